@@ -1,0 +1,17 @@
+/**
+ * The scene language: text → syntax tree → scene graph. Knows text and meaning, nothing of rays.
+ */
+export { parse, type ParseResult } from './parse.ts';
+export {
+  compile,
+  textureRequests,
+  MAX_TRACED_SAMPLES,
+  type CompileOptions,
+  type CompileResult,
+  type TextureLoad,
+  type TextureRequest,
+} from './compile.ts';
+export { formatDiagnostic, hasErrors, LineIndex, type Diagnostic, type Severity } from './diagnostics.ts';
+export { BLOCKS, KEYS, blockSpec, keySpec, keysOf, describeExpected, type BlockName, type KeySpec } from './keys.ts';
+export type { Block, Entry, SceneAst, Span } from './ast.ts';
+export * from './scene.ts';

@@ -1,0 +1,185 @@
+/**
+ * The one table of the `.rt` language: every block, every key, its value type, arity, default
+ * and a one-line doc. The parser validates against it, the compiler reads defaults from it, the
+ * editor's completion and hover docs show it, and `docs/scene-language.md` is generated from it.
+ */
+
+export type BlockName = 'global' | 'eye' | 'light' | 'item' | 'group';
+
+/** How a key's values are read. Each kind fixes the token syntax; arity is in the key spec. */
+export type ValueKind =
+  /** Decimal numbers (sign, leading dot and exponent allowed). */
+  | 'number'
+  /** Whole-scale percentages: `reflect 20` means 0.2. Read as a number. */
+  | 'percent'
+  /** Angles in degrees. Read as numbers. */
+  | 'degrees'
+  /** Six hex digits `RRGGBB`, either case. */
+  | 'colour'
+  /** 0 or 1. */
+  | 'flag'
+  /** A whole number. */
+  | 'integer'
+  /** The rest of the line, as written (a file path). */
+  | 'path'
+  /** One word out of `choices`. */
+  | 'choice';
+
+export interface KeySpec {
+  readonly block: BlockName;
+  readonly key: string;
+  readonly kind: ValueKind;
+  /** Fewest and most values the key takes. */
+  readonly minValues: number;
+  readonly maxValues: number;
+  /** The default as it would be written in a file, or `null` when the key has none. */
+  readonly defaultText: string | null;
+  /** One line, shown in completions, hover docs and the reference. */
+  readonly doc: string;
+  /** Allowed words for `choice` keys. */
+  readonly choices?: readonly string[];
+  /** Inclusive bounds checked on every numeric value (after reading, before scaling). */
+  readonly min?: number;
+  readonly max?: number;
+  /** The key must be present in its block. */
+  readonly required?: boolean;
+}
+
+export interface BlockSpec {
+  readonly name: BlockName;
+  /** `global` and `eye` appear once; a later block overrides keys of an earlier one. */
+  readonly single: boolean;
+  readonly doc: string;
+}
+
+/** The largest image side the renderer accepts, in pixels. */
+export const MAX_IMAGE_SIDE = 8192;
+/** Cap on `max_reflect`: each bounce is one level of recursion in the tracer. */
+export const MAX_BOUNCES = 100;
+/** Cap on the random rays per sample (`highdef u n`). */
+export const MAX_RANDOM_RAYS = 64;
+/** Cap on `pnoise_octave`: beyond ~30 octaves 2^i overflows the noise lattice's precision. */
+export const MAX_NOISE_OCTAVES = 24;
+
+export const SHAPE_TYPES = ['plane', 'sphere', 'cylinder', 'cone', 'portal'] as const;
+export type ShapeType = (typeof SHAPE_TYPES)[number];
+
+export const BLOCKS: readonly BlockSpec[] = [
+  { name: 'global', single: true, doc: 'Image size, lens, supersampling, bounces and ambient light.' },
+  { name: 'eye', single: true, doc: 'The camera: where it stands and how it is turned. It looks along +x; z is up.' },
+  { name: 'light', single: false, doc: 'A coloured point light casting hard shadows.' },
+  { name: 'item', single: false, doc: 'A shape with its transform, colour, surface pattern and material.' },
+  { name: 'group', single: false, doc: 'Draws one copy of every item whose group_id is this id, moved, turned and scaled.' },
+];
+
+const numberKey = (
+  block: BlockName,
+  key: string,
+  kind: ValueKind,
+  count: number,
+  defaultText: string | null,
+  doc: string,
+  extra: Partial<KeySpec> = {},
+): KeySpec => ({ block, key, kind, minValues: count, maxValues: count, defaultText, doc, ...extra });
+
+export const KEYS: readonly KeySpec[] = [
+  // global
+  numberKey('global', 'width', 'integer', 1, '640', 'Width of the image, in pixels.', { min: 1, max: MAX_IMAGE_SIDE }),
+  numberKey('global', 'height', 'integer', 1, '480', 'Height of the image, in pixels.', { min: 1, max: MAX_IMAGE_SIDE }),
+  numberKey('global', 'distscreen', 'number', 1, '1000',
+    'Distance from the eye to the screen plane, in pixels; a larger value is a longer lens.', { min: 1e-6 }),
+  {
+    block: 'global', key: 'highdef', kind: 'number', minValues: 1, maxValues: 2, defaultText: '1 0',
+    doc: 'u [n]: trace u× the image size (u > 1 supersamples on a grid, u < 1 drafts); n extra random rays per sample.',
+  },
+  numberKey('global', 'max_reflect', 'integer', 1, '10',
+    'How many bounces (reflection, transparency, portal) a ray may take.', { min: 0, max: MAX_BOUNCES }),
+  numberKey('global', 'l_color', 'colour', 1, '000000', 'Colour of the ambient light.'),
+  numberKey('global', 'l_intensity', 'percent', 1, '0', 'Strength of the ambient light, in percent of l_color.'),
+  // eye
+  numberKey('eye', 'coords', 'number', 3, '0 0 0', 'Position of the eye.'),
+  numberKey('eye', 'rot', 'degrees', 3, '0 0 0', 'Rotation of the eye, degrees about x, y and z.'),
+  // light
+  numberKey('light', 'coords', 'number', 3, '0 0 0', 'Position of the light.'),
+  numberKey('light', 'color', 'colour', 1, 'FFFFFF', 'Colour of the light.'),
+  // item
+  {
+    block: 'item', key: 'type', kind: 'choice', minValues: 1, maxValues: 1, defaultText: null, required: true,
+    choices: SHAPE_TYPES, doc: 'The shape: plane, sphere, cylinder, cone or portal.',
+  },
+  numberKey('item', 'coords', 'number', 3, '0 0 0', 'Translation of the item.'),
+  numberKey('item', 'rot', 'degrees', 3, '0 0 0', 'Rotation of the item, degrees about x, y and z (applied z first).'),
+  numberKey('item', 'radius', 'number', 1, '2',
+    'Sphere or cylinder radius; portal size; for a cone the squared slope k in x²+y² = k·z².', { min: 0 }),
+  numberKey('item', 'color', 'colour', 1, 'FFFFFF', 'Base colour.'),
+  numberKey('item', 'color2', 'colour', 1, null,
+    'Second colour for checkerboard and noise; by default 1 − color per channel.'),
+  numberKey('item', 'reflect', 'percent', 1, '0', 'Mirror share, in percent.', { min: 0, max: 100 }),
+  numberKey('item', 'opacity', 'percent', 1, '100', '100 is opaque; less lets the ray through, straight on.', { min: 0, max: 100 }),
+  numberKey('item', 'brightness', 'percent', 1, '0', 'Added to every channel of the colour before lighting, in percent.'),
+  numberKey('item', 'intensity', 'percent', 1, '100', 'Scales the light the item receives (not its ambient term), in percent.'),
+  numberKey('item', 'limits', 'number', 6, '0 0 0 0 0 0',
+    'Object-space box xmin xmax ymin ymax zmin zmax cutting the shape; an axis with min ≥ max is not cut.'),
+  numberKey('item', 'checkerboard', 'number', 1, null, 'Checker square size (two colours: color and color2).', { min: 1e-9 }),
+  { block: 'item', key: 'tex', kind: 'path', minValues: 1, maxValues: 1, defaultText: null,
+    doc: 'Texture image (PNG or JPEG), relative to the scene file.' },
+  numberKey('item', 'tex_rep', 'flag', 1, '0', '1 repeats the texture; 0 shows it once, the item colour elsewhere.'),
+  numberKey('item', 'tex_coef', 'number', 1, '1', 'Texture scale factor: texel coordinates are multiplied by it.'),
+  numberKey('item', 'tex_cut', 'flag', 1, '0', '1 makes texels of exactly tex_color_cut transparent.'),
+  numberKey('item', 'tex_color_cut', 'colour', 1, null, 'The texel colour made transparent when tex_cut is 1.'),
+  numberKey('item', 'pnoise', 'integer', 1, '0',
+    'Perlin noise: 0 none, 1 plain, 2 rings (frac(20·noise)), 3 cos(noise).', { min: 0, max: 3 }),
+  numberKey('item', 'pnoise_freq', 'number', 1, '1', 'Base frequency of the noise.'),
+  numberKey('item', 'pnoise_octave', 'integer', 1, '1', 'How many octaves of noise are summed.', { min: 0, max: MAX_NOISE_OCTAVES }),
+  numberKey('item', 'pnoise_pers', 'number', 1, '1', 'Persistence: octave i is weighted by pnoise_pers^i.'),
+  numberKey('item', 'group_id', 'integer', 1, null, 'Makes the item a template of group id, drawn only through its groups.'),
+  numberKey('item', 'portal_id', 'integer', 1, null, 'Two portals with the same id are a pair.'),
+  // group
+  numberKey('group', 'id', 'integer', 1, null, 'Which templates (items with this group_id) the group draws.', { required: true }),
+  numberKey('group', 'coords', 'number', 3, '0 0 0', 'Translation of the group.'),
+  numberKey('group', 'rot', 'degrees', 3, '0 0 0', 'Rotation of the group, degrees about x, y and z.'),
+  numberKey('group', 'size_mul', 'number', 1, '1', 'Uniform scale of the group.', { min: 1e-9 }),
+];
+
+const keyIndex = new Map<string, KeySpec>(KEYS.map((spec) => [`${spec.block}.${spec.key}`, spec]));
+const blockIndex = new Map<string, BlockSpec>(BLOCKS.map((spec) => [spec.name, spec]));
+
+/** The spec of `key` in `block`, or undefined when the block has no such key. */
+export function keySpec(block: BlockName, key: string): KeySpec | undefined {
+  return keyIndex.get(`${block}.${key}`);
+}
+
+/** The spec of a block by name, or undefined when there is no such block. */
+export function blockSpec(name: string): BlockSpec | undefined {
+  return blockIndex.get(name);
+}
+
+/** Every key of one block, in table order. */
+export function keysOf(block: BlockName): KeySpec[] {
+  return KEYS.filter((spec) => spec.block === block);
+}
+
+/** A short human description of what a key expects, as used in diagnostics: `3 numbers`. */
+export function describeExpected(spec: KeySpec): string {
+  const count =
+    spec.minValues === spec.maxValues ? `${spec.minValues}` : `${spec.minValues} or ${spec.maxValues}`;
+  const plural = spec.maxValues > 1;
+  switch (spec.kind) {
+    case 'colour':
+      return 'a colour RRGGBB (six hex digits)';
+    case 'flag':
+      return '0 or 1';
+    case 'path':
+      return 'a file path';
+    case 'choice':
+      return `one of ${(spec.choices ?? []).join(', ')}`;
+    case 'integer':
+      return plural ? `${count} whole numbers` : '1 whole number';
+    case 'percent':
+      return '1 number (a percentage)';
+    case 'degrees':
+      return `${count} numbers (degrees)`;
+    case 'number':
+      return plural ? `${count} numbers` : '1 number';
+  }
+}

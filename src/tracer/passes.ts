@@ -1,0 +1,73 @@
+/**
+ * The progressive pass plan. Pass s traces the samples whose x and y are multiples of s, except
+ * those an earlier pass traced (x and y both multiples of 2s); the first pass traces all of its
+ * samples. Over the six passes every sample is traced exactly once.
+ *
+ * Work is cut into tiles: rectangles of the traced buffer, aligned to the pass's square size, so
+ * a tile of any pass can be traced by anyone, in any order, with the same result.
+ */
+
+/** Square sizes of the passes, coarsest first. */
+export const PASS_SIZES: readonly number[] = [32, 16, 8, 4, 2, 1];
+
+/** Samples per tile side in each pass: a tile of pass s covers (TILE_SAMPLES·s)² buffer pixels. */
+export const TILE_SAMPLES = 32;
+
+export interface Tile {
+  /** Index into PASS_SIZES. */
+  readonly pass: number;
+  /** Buffer rectangle: x0 ≤ x < x1, y0 ≤ y < y1. */
+  readonly x0: number;
+  readonly y0: number;
+  readonly x1: number;
+  readonly y1: number;
+}
+
+/** Whether pass `pass` traces the sample at buffer position (x, y). */
+export function tracedInPass(pass: number, x: number, y: number): boolean {
+  const size = PASS_SIZES[pass];
+  if (x % size !== 0 || y % size !== 0) return false;
+  if (pass === 0) return true;
+  const previous = size * 2;
+  return x % previous !== 0 || y % previous !== 0;
+}
+
+/**
+ * Calls `visit(x, y)` for each sample a tile traces, row by row. The tracer and the painters
+ * walk samples in this one order, which is what ties a tile's result bytes to positions.
+ */
+export function forEachSample(tile: Tile, visit: (x: number, y: number) => void): void {
+  const size = PASS_SIZES[tile.pass];
+  const startX = Math.ceil(tile.x0 / size) * size;
+  const startY = Math.ceil(tile.y0 / size) * size;
+  const previous = size * 2;
+  for (let y = startY; y < tile.y1; y += size) {
+    const rowWasTraced = tile.pass > 0 && y % previous === 0;
+    for (let x = startX; x < tile.x1; x += size) {
+      if (rowWasTraced && x % previous === 0) continue;
+      visit(x, y);
+    }
+  }
+}
+
+/** How many samples a tile traces. */
+export function sampleCount(tile: Tile): number {
+  let count = 0;
+  forEachSample(tile, () => count++);
+  return count;
+}
+
+/** Every tile of every pass for a buffer, pass by pass; within a pass, rows from the top. */
+export function planTiles(bufferWidth: number, bufferHeight: number): Tile[] {
+  const tiles: Tile[] = [];
+  PASS_SIZES.forEach((size, pass) => {
+    const side = TILE_SAMPLES * size;
+    for (let y0 = 0; y0 < bufferHeight; y0 += side) {
+      for (let x0 = 0; x0 < bufferWidth; x0 += side) {
+        const tile = { pass, x0, y0, x1: Math.min(x0 + side, bufferWidth), y1: Math.min(y0 + side, bufferHeight) };
+        if (sampleCount(tile) > 0) tiles.push(tile);
+      }
+    }
+  });
+  return tiles;
+}
