@@ -1,0 +1,29 @@
+/**
+ * Every message between a render's owner and its trace workers, in one place. Requests carry the
+ * render's id so results of a stopped or restarted render can be recognised and dropped.
+ */
+
+import type { PackedScene } from '../tracer/pack.ts';
+import type { Tile } from '../tracer/passes.ts';
+import type { RayCounts } from '../tracer/tracer.ts';
+
+/** Owner → worker. */
+export type ToWorker =
+  /** The scene of a render; sent to each worker once, before its first tile of that render. */
+  | { readonly type: 'scene'; readonly renderId: number; readonly packed: PackedScene }
+  /** Trace one tile of the current scene. */
+  | { readonly type: 'tile'; readonly renderId: number; readonly jobId: number; readonly tile: Tile };
+
+/** Worker → owner. */
+export type FromWorker =
+  /** A traced tile: 3 bytes per sample, in `forEachSample` order. */
+  | {
+      readonly type: 'tile-done';
+      readonly renderId: number;
+      readonly jobId: number;
+      readonly samples: Uint8Array;
+      /** Rays traced for this tile, by kind. */
+      readonly rays: RayCounts;
+    }
+  /** A tile failed; the message is the error's text (errors cross as data). */
+  | { readonly type: 'tile-failed'; readonly renderId: number; readonly jobId: number; readonly message: string };

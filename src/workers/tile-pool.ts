@@ -1,0 +1,203 @@
+/**
+ * A pool of trace workers and the scheduling of one render's tiles over it, the same for the
+ * browser and for Node: tiles are handed out pass by pass from a queue as workers free up, the
+ * scene goes to each worker once per render, and a worker that dies is replaced and its tile
+ * handed out again. Workers are created once and kept for later renders.
+ */
+
+import { planTiles, type PackedScene, type RayCounts, type Tile } from '../tracer/index.ts';
+import { GlobalField } from '../tracer/pack.ts';
+import type { FromWorker, ToWorker } from './protocol.ts';
+
+/** One worker as the pool sees it, whatever the host. */
+export interface TracePort {
+  post(message: ToWorker): void;
+  /** Registers the handlers; called once per port. */
+  listen(onMessage: (message: FromWorker) => void, onFailure: (reason: string) => void): void;
+  terminate(): void;
+}
+
+export interface RenderCallbacks {
+  /** A tile's samples, as soon as they arrive (3 bytes per sample, `forEachSample` order). */
+  onTile(tile: Tile, samples: Uint8Array): void;
+  /** A worker failed (it is replaced, its tile retried); for showing, not for control. */
+  onWorkerError?(message: string): void;
+}
+
+export interface RenderStats {
+  readonly tiles: number;
+  readonly rays: RayCounts;
+}
+
+export interface RenderHandle {
+  /** Settles when every tile is painted (resolves) or the render is cancelled or fails (rejects). */
+  readonly done: Promise<RenderStats>;
+  /** Stops handing out tiles; results still in flight are dropped. */
+  cancel(): void;
+}
+
+/** How often one tile may fail before the render gives up (a deterministic bug would loop). */
+const MAX_TILE_ATTEMPTS = 3;
+
+export class RenderCancelled extends Error {
+  constructor() {
+    super('render cancelled');
+    this.name = 'RenderCancelled';
+  }
+}
+
+interface Slot {
+  port: TracePort;
+  /** The render whose scene this worker holds. */
+  sceneOf: number;
+  /** The job it is tracing, or -1 when free. */
+  job: number;
+}
+
+interface ActiveRender {
+  readonly id: number;
+  readonly packed: PackedScene;
+  readonly tiles: readonly Tile[];
+  readonly callbacks: RenderCallbacks;
+  /** Job ids still to hand out, in order (retries go to the front). */
+  readonly queue: number[];
+  readonly attempts: number[];
+  remaining: number;
+  readonly rays: RayCounts;
+  resolve(stats: RenderStats): void;
+  reject(error: Error): void;
+}
+
+export class TilePool {
+  private readonly slots: Slot[] = [];
+  private nextRenderId = 1;
+  private active: ActiveRender | null = null;
+
+  constructor(
+    private readonly createPort: () => TracePort,
+    readonly size: number,
+  ) {
+    if (!(size >= 1)) throw new Error(`a pool needs at least one worker, got ${size}`);
+    for (let i = 0; i < size; i++) this.slots.push(this.openSlot());
+  }
+
+  private openSlot(): Slot {
+    const slot: Slot = { port: this.createPort(), sceneOf: -1, job: -1 };
+    slot.port.listen(
+      (message) => this.onMessage(slot, message),
+      (reason) => this.onFailure(slot, reason),
+    );
+    return slot;
+  }
+
+  /** Starts rendering `packed`, cancelling any render still running. */
+  render(packed: PackedScene, callbacks: RenderCallbacks): RenderHandle {
+    this.cancelActive();
+    const tiles = planTiles(packed.globals[GlobalField.BufferWidth], packed.globals[GlobalField.BufferHeight]);
+    let resolve!: (stats: RenderStats) => void;
+    let reject!: (error: Error) => void;
+    const done = new Promise<RenderStats>((res, rej) => {
+      resolve = res;
+      reject = rej;
+    });
+    const render: ActiveRender = {
+      id: this.nextRenderId++,
+      packed,
+      tiles,
+      callbacks,
+      queue: tiles.map((_, i) => i),
+      attempts: tiles.map(() => 0),
+      remaining: tiles.length,
+      rays: { camera: 0, shadow: 0, reflected: 0, transmitted: 0 },
+      resolve,
+      reject,
+    };
+    this.active = render;
+    if (tiles.length === 0) resolve({ tiles: 0, rays: render.rays });
+    else this.dispatch();
+    return {
+      done,
+      cancel: () => {
+        if (this.active === render) this.cancelActive();
+      },
+    };
+  }
+
+  /** Ends every worker; the pool cannot be used afterwards. */
+  close(): void {
+    this.cancelActive();
+    for (const slot of this.slots) slot.port.terminate();
+    this.slots.length = 0;
+  }
+
+  private cancelActive(): void {
+    const render = this.active;
+    if (!render) return;
+    this.active = null;
+    // Busy workers finish their tile; its result is dropped by its render id.
+    render.reject(new RenderCancelled());
+  }
+
+  private dispatch(): void {
+    const render = this.active;
+    if (!render) return;
+    for (const slot of this.slots) {
+      if (slot.job !== -1) continue;
+      const job = render.queue.shift();
+      if (job === undefined) return;
+      if (slot.sceneOf !== render.id) {
+        slot.port.post({ type: 'scene', renderId: render.id, packed: render.packed });
+        slot.sceneOf = render.id;
+      }
+      slot.job = job;
+      render.attempts[job]++;
+      slot.port.post({ type: 'tile', renderId: render.id, jobId: job, tile: render.tiles[job] });
+    }
+  }
+
+  private onMessage(slot: Slot, message: FromWorker): void {
+    slot.job = -1;
+    const render = this.active;
+    if (!render || message.renderId !== render.id) {
+      this.dispatch();
+      return;
+    }
+    if (message.type === 'tile-failed') {
+      this.retry(render, message.jobId, message.message);
+    } else {
+      render.rays.camera += message.rays.camera;
+      render.rays.shadow += message.rays.shadow;
+      render.rays.reflected += message.rays.reflected;
+      render.rays.transmitted += message.rays.transmitted;
+      render.remaining--;
+      render.callbacks.onTile(render.tiles[message.jobId], message.samples);
+      if (render.remaining === 0 && this.active === render) {
+        this.active = null;
+        render.resolve({ tiles: render.tiles.length, rays: render.rays });
+        return;
+      }
+    }
+    this.dispatch();
+  }
+
+  private retry(render: ActiveRender, job: number, reason: string): void {
+    render.callbacks.onWorkerError?.(reason);
+    if (render.attempts[job] >= MAX_TILE_ATTEMPTS) {
+      this.active = null;
+      render.reject(new Error(`tile ${job} failed ${MAX_TILE_ATTEMPTS} times: ${reason}`));
+      return;
+    }
+    render.queue.unshift(job);
+  }
+
+  private onFailure(slot: Slot, reason: string): void {
+    const index = this.slots.indexOf(slot);
+    if (index < 0) return; // already replaced or closed
+    const job = slot.job;
+    slot.port.terminate();
+    this.slots[index] = this.openSlot();
+    const render = this.active;
+    if (render && job !== -1) this.retry(render, job, `a worker died: ${reason}`);
+    this.dispatch();
+  }
+}
