@@ -241,7 +241,8 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
     }
   }
 
-  if (hasErrors(sink.diagnostics)) return { scene: null, diagnostics: sink.diagnostics };
+  const diagnostics = [...sink.diagnostics].sort((a, b) => a.from - b.from);
+  if (hasErrors(diagnostics)) return { scene: null, diagnostics };
   const scene: Scene = {
     width,
     height,
@@ -256,7 +257,7 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
     textures: textures.list,
     seed,
   };
-  return { scene, diagnostics: sink.diagnostics };
+  return { scene, diagnostics };
 }
 
 function checkHighdef(

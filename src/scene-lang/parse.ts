@@ -189,15 +189,16 @@ export function parse(text: string): ParseResult {
       const token = tokens[index];
       if (open === null) {
         if (pendingName) {
+          const name = pendingName;
+          pendingName = null;
+          startBlock(name);
           if (token.text === '{') {
-            startBlock(pendingName);
-            pendingName = null;
             index++;
             continue;
           }
-          sink.error(pendingName.from, pendingName.to, `expected "{" after block name ${quote(pendingName.text)}`);
-          pendingName = null;
-          // fall through: this token may begin the next block
+          // Read on as if the brace were there: one error, not one per key below.
+          sink.error(name.from, name.to, `expected "{" after block name ${quote(name.text)}`);
+          continue;
         }
         if (token.text === '{') {
           sink.error(token.from, token.to, `"{" without a block name; expected one of ${BLOCK_NAMES} before it`);
@@ -210,9 +211,14 @@ export function parse(text: string): ParseResult {
           index++;
           continue;
         }
-        pendingName = token;
-        index++;
-        continue;
+        if (blockSpec(token.text) || tokens[index + 1]?.text === '{') {
+          // A block name, or an unknown one directly before its brace (startBlock reports it).
+          pendingName = token;
+          index++;
+          continue;
+        }
+        sink.error(token.from, line.contentEnd, `expected a block name (${BLOCK_NAMES}), got ${quote(token.text)}`);
+        break; // the rest of the line is part of the same mistake
       }
       // Inside a block.
       const current: OpenBlock = open;
@@ -279,8 +285,9 @@ export function parse(text: string): ParseResult {
     }
   }
 
-  if (pendingName) {
-    sink.error(pendingName.from, pendingName.to, `expected "{" after block name ${quote(pendingName.text)}`);
+  if (pendingName !== null) {
+    const name: Token = pendingName;
+    sink.error(name.from, name.to, `expected "{" after block name ${quote(name.text)}`);
   }
   if (open !== null) {
     const unclosed: OpenBlock = open;

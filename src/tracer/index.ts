@@ -5,6 +5,6 @@
 export { packScene, type PackedScene } from './pack.ts';
 export { PASS_SIZES, TILE_SAMPLES, forEachSample, planTiles, sampleCount, tracedInPass, type Tile } from './passes.ts';
 export { SAMPLE_BYTES, TileRenderer } from './render-tile.ts';
-export { Tracer, type RayCounts } from './tracer.ts';
+export { Tracer, type Probe, type RayCounts } from './tracer.ts';
 export { SampleImage, displayRegion, resolvePixels } from './image.ts';
 export { renderSamples } from './render-scene.ts';

@@ -39,6 +39,18 @@ export interface RayCounts {
   transmitted: number;
 }
 
+/** What `Tracer.probe` reports of a hit. */
+export interface Probe {
+  /** Index of the item in the packed scene (drawn order: ungrouped items, then group copies). */
+  readonly item: number;
+  /** Distance along the (unit) world ray. */
+  readonly t: number;
+  readonly point: readonly [number, number, number];
+  readonly objectPoint: readonly [number, number, number];
+  /** Unit world normal. */
+  readonly normal: readonly [number, number, number];
+}
+
 export class Tracer {
   private readonly items: Float64Array;
   private readonly lights: Float64Array;
@@ -69,6 +81,10 @@ export class Tracer {
   private surfaceG = 0;
   private surfaceB = 0;
   private surfaceAlpha = 1;
+  // The unit world normal of the last `worldNormal`.
+  private normalX = 0;
+  private normalY = 0;
+  private normalZ = 0;
   red = 0;
   green = 0;
   blue = 0;
@@ -314,6 +330,67 @@ export class Tracer {
   }
 
   /**
+   * The unit world normal of item `at` at object-space point (x, y, z) into `normal*`: the
+   * object-space normal goes out through worldFromObject as a direction, then is normalised.
+   * Reads the object-space ray (`obj*`) for the plane, whose normal faces the ray.
+   */
+  private worldNormal(at: number, shape: number, x: number, y: number, z: number): void {
+    const m = this.items;
+    let nx: number, ny: number, nz: number;
+    switch (shape) {
+      case SHAPE_PLANE:
+        nx = 0; ny = 0; nz = this.objDZ > 0 ? -1 : 1;
+        break;
+      case SHAPE_SPHERE:
+        nx = x; ny = y; nz = z;
+        break;
+      case SHAPE_CYLINDER:
+        nx = x; ny = y; nz = 0;
+        break;
+      case SHAPE_CONE: {
+        // Exactly the 2012 program's expression (k is the radius key), which its renders show.
+        const k = m[at + ItemField.Radius];
+        nx = x; ny = y; nz = -z * Math.tan(k * k);
+        break;
+      }
+      default:
+        nx = 0; ny = 0; nz = 1;
+    }
+    const w = at + ItemField.WorldFromObject;
+    let wx = m[w] * nx + m[w + 1] * ny + m[w + 2] * nz;
+    let wy = m[w + 4] * nx + m[w + 5] * ny + m[w + 6] * nz;
+    let wz = m[w + 8] * nx + m[w + 9] * ny + m[w + 10] * nz;
+    const length = Math.sqrt(wx * wx + wy * wy + wz * wz);
+    if (length > 0) {
+      wx /= length; wy /= length; wz /= length;
+    }
+    this.normalX = wx;
+    this.normalY = wy;
+    this.normalZ = wz;
+  }
+
+  /**
+   * The nearest hit along a world ray, as an object: for tests and tools, not for per-ray use
+   * (it allocates its answer). Null for a miss.
+   */
+  probe(ox: number, oy: number, oz: number, dx: number, dy: number, dz: number): Probe | null {
+    if (!this.findNearest(ox, oy, oz, dx, dy, dz, Infinity)) return null;
+    const at = this.hitItem;
+    const shape = this.items[at + ItemField.Shape];
+    const objectPoint: [number, number, number] = [this.hitX, this.hitY, this.hitZ];
+    const t = this.hitT;
+    this.toObjectSpace(at, ox, oy, oz, dx, dy, dz);
+    this.worldNormal(at, shape, objectPoint[0], objectPoint[1], objectPoint[2]);
+    return {
+      item: at / ITEM_STRIDE,
+      t,
+      point: [ox + t * dx, oy + t * dy, oz + t * dz],
+      objectPoint,
+      normal: [this.normalX, this.normalY, this.normalZ],
+    };
+  }
+
+  /**
    * Traces one world ray (d normalised) at bounce `depth` into `red`, `green`, `blue`.
    * Intermediate colours are not clamped.
    */
@@ -330,35 +407,9 @@ export class Tracer {
     const shape = m[at + ItemField.Shape];
     const lx = this.hitX, ly = this.hitY, lz = this.hitZ;
 
-    // The object-space normal, then out through worldFromObject (as a direction) and normalised.
     this.toObjectSpace(at, ox, oy, oz, dx, dy, dz);
-    let nx: number, ny: number, nz: number;
-    switch (shape) {
-      case SHAPE_PLANE:
-        nx = 0; ny = 0; nz = this.objDZ > 0 ? -1 : 1;
-        break;
-      case SHAPE_SPHERE:
-        nx = lx; ny = ly; nz = lz;
-        break;
-      case SHAPE_CYLINDER:
-        nx = lx; ny = ly; nz = 0;
-        break;
-      case SHAPE_CONE: {
-        const k = m[at + ItemField.Radius];
-        nx = lx; ny = ly; nz = -lz * Math.tan(k * k);
-        break;
-      }
-      default:
-        nx = 0; ny = 0; nz = 1;
-    }
-    const w = at + ItemField.WorldFromObject;
-    let wnx = m[w] * nx + m[w + 1] * ny + m[w + 2] * nz;
-    let wny = m[w + 4] * nx + m[w + 5] * ny + m[w + 6] * nz;
-    let wnz = m[w + 8] * nx + m[w + 9] * ny + m[w + 10] * nz;
-    const normalLength = Math.sqrt(wnx * wnx + wny * wny + wnz * wnz);
-    if (normalLength > 0) {
-      wnx /= normalLength; wny /= normalLength; wnz /= normalLength;
-    }
+    this.worldNormal(at, shape, lx, ly, lz);
+    const wnx = this.normalX, wny = this.normalY, wnz = this.normalZ;
 
     this.surfaceColour(at, shape, lx, ly, lz);
     const cr = this.surfaceR, cg = this.surfaceG, cb = this.surfaceB;

@@ -1,0 +1,79 @@
+/**
+ * A tile pool of browser module workers running the same tracer as the CLI's worker threads.
+ * The workers are created once and kept across renders; the TilePool does the scheduling, the
+ * per-render scene hand-off, the retries and the replacement of a worker that fails.
+ */
+
+import type { RayCounts, Tile } from '../tracer/index.ts';
+import type { PackedScene } from '../tracer/pack.ts';
+import type { FromWorker } from './protocol.ts';
+import { TilePool, type RenderHandle, type TracePort } from './tile-pool.ts';
+
+/** Callbacks of one browser render: as the TilePool's, plus the rays each accepted tile cost. */
+export interface BrowserRenderCallbacks {
+  /** A tile of the current render, as soon as it arrives, with the rays its worker traced for it. */
+  onTile(tile: Tile, samples: Uint8Array, rays: RayCounts): void;
+  /** A worker threw or died; it has been replaced and its tile handed out again. For showing only. */
+  onWorkerError?(message: string): void;
+}
+
+const NO_RAYS: RayCounts = { camera: 0, shadow: 0, reflected: 0, transmitted: 0 };
+
+/** One worker per logical core, at least one. */
+export function defaultWorkerCount(): number {
+  return Math.max(1, navigator.hardwareConcurrency || 1);
+}
+
+export class BrowserPool {
+  private readonly pool: TilePool;
+  /**
+   * The worker message being handled. The TilePool calls `onTile` synchronously from inside its
+   * message handler, for accepted tiles only, so this is how a tile is tied to its ray counts
+   * without the pool having to know about them.
+   */
+  private current: FromWorker | null = null;
+
+  constructor(readonly size = defaultWorkerCount()) {
+    this.pool = new TilePool(() => this.openPort(), size);
+  }
+
+  /** Starts rendering `packed`, cancelling the render still running, if any. */
+  render(packed: PackedScene, callbacks: BrowserRenderCallbacks): RenderHandle {
+    return this.pool.render(packed, {
+      onTile: (tile, samples) => {
+        const message = this.current;
+        callbacks.onTile(tile, samples, message?.type === 'tile-done' ? message.rays : NO_RAYS);
+      },
+      onWorkerError: callbacks.onWorkerError,
+    });
+  }
+
+  /** Ends every worker; the pool cannot be used afterwards. */
+  close(): void {
+    this.pool.close();
+  }
+
+  private openPort(): TracePort {
+    const worker = new Worker(new URL('./browser-trace-worker.ts', import.meta.url), { type: 'module', name: 'trace' });
+    return {
+      post: (message) => worker.postMessage(message),
+      listen: (onMessage, onFailure) => {
+        worker.addEventListener('message', (event: MessageEvent<FromWorker>) => {
+          this.current = event.data;
+          try {
+            onMessage(event.data);
+          } finally {
+            this.current = null;
+          }
+        });
+        worker.addEventListener('error', (event) => {
+          // Handled here: the pool replaces the worker, and the page shows the message.
+          event.preventDefault();
+          onFailure(event.message || 'the worker failed to start or threw');
+        });
+        worker.addEventListener('messageerror', () => onFailure('a message from the worker could not be read'));
+      },
+      terminate: () => worker.terminate(),
+    };
+  }
+}

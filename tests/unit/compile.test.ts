@@ -1,0 +1,160 @@
+import { mat4, vec4 } from 'gl-matrix';
+import { describe, expect, it } from 'vitest';
+import { ShapeKind, type SceneItem } from '../../src/scene-lang/index.ts';
+import { build, buildClean, located } from '../support/scenes.ts';
+
+/** Applies a column-major 4×4 matrix to a point. */
+function transformPoint(m: Float64Array, p: [number, number, number]): number[] {
+  const out = vec4.transformMat4(vec4.create(), [p[0], p[1], p[2], 1], m as unknown as mat4);
+  return Array.from(out.slice(0, 3), (v) => Math.round(v * 1e6) / 1e6 + 0);
+}
+
+const item = (body: string) => `item {\n${body}\n}\n`;
+
+describe('compile', () => {
+  it('fills every default from the key table', () => {
+    const { scene } = buildClean(item('type sphere'));
+    expect(scene.width).toBe(640);
+    expect(scene.height).toBe(480);
+    expect(scene.distscreen).toBe(1000);
+    expect(scene.supersample).toBe(1);
+    expect(scene.randomRays).toBe(0);
+    expect(scene.maxBounces).toBe(10);
+    expect(scene.ambient).toEqual([0, 0, 0]);
+    expect(scene.eye.position).toEqual([0, 0, 0]);
+    const [sphere] = scene.items;
+    expect(sphere.shape).toBe(ShapeKind.Sphere);
+    expect(sphere.radius).toBe(2);
+    expect(sphere.color).toEqual([1, 1, 1]);
+    expect(sphere.color2).toEqual([0, 0, 0]);
+    expect([sphere.reflect, sphere.opacity, sphere.brightness, sphere.intensity]).toEqual([0, 1, 0, 1]);
+    expect(sphere.limits).toEqual([0, 0, 0, 0, 0, 0]);
+    expect(sphere.checkerSize).toBe(0);
+    expect(sphere.texture).toBe(-1);
+    expect(sphere.noise).toEqual({ mode: 0, frequency: 1, octaves: 1, persistence: 1 });
+    expect(sphere.portalPartner).toBe(-1);
+  });
+
+  it('turns percentages into fractions and colours into channels', () => {
+    const { scene } = buildClean(
+      'global {\n l_color 336699\n l_intensity 50\n}\n' + item('type plane\n color FF8000\n reflect 20\n opacity 70\n brightness 150\n intensity 40'),
+    );
+    expect(scene.ambient.map((c) => +c.toFixed(6))).toEqual([0.1, 0.2, 0.3]);
+    const [plane] = scene.items;
+    expect(plane.color).toEqual([1, 128 / 255, 0]);
+    expect(plane.color2).toEqual([0, 127 / 255, 1]);
+    expect([plane.reflect, plane.opacity, plane.brightness, plane.intensity]).toEqual([0.2, 0.7, 1.5, 0.4]);
+  });
+
+  it('builds T = Translate·RotX·RotY·RotZ from degrees, and its inverse', () => {
+    const { scene } = buildClean(item('type sphere\n coords 10 20 30\n rot 90 0 0'));
+    const [sphere] = scene.items;
+    // RotX(90°) takes +y to +z; then the translation.
+    expect(transformPoint(sphere.worldFromObject, [0, 1, 0])).toEqual([10, 20, 31]);
+    expect(transformPoint(sphere.objectFromWorld, [10, 20, 31])).toEqual([0, 1, 0]);
+    const product = mat4.multiply(mat4.create(), sphere.worldFromObject as unknown as mat4, sphere.objectFromWorld as unknown as mat4);
+    expect(Array.from(product, (v) => Math.round(v * 1e9) / 1e9 + 0)).toEqual(Array.from(mat4.create()));
+  });
+
+  it('applies rotations z first, then y, then x', () => {
+    const { scene } = buildClean(item('type sphere\n rot 90 90 0'));
+    // RotY(90°) takes +x to −z; RotX(90°) then takes −z to +y.
+    expect(transformPoint(scene.items[0].worldFromObject, [1, 0, 0])).toEqual([0, 1, 0]);
+  });
+
+  it('draws one copy of a group\'s templates per group block, and none of an unused template', () => {
+    const text =
+      item('type sphere\n coords 1 0 0\n group_id 7') +
+      item('type plane') +
+      'group {\n id 7\n coords 0 10 0\n}\ngroup {\n id 7\n coords 0 20 0\n rot 0 0 90\n size_mul 2\n}\n';
+    const { scene } = buildClean(text);
+    expect(scene.items.map((i) => i.shape)).toEqual([ShapeKind.Plane, ShapeKind.Sphere, ShapeKind.Sphere]);
+    const centre = (i: SceneItem) => transformPoint(i.worldFromObject, [0, 0, 0]);
+    expect(centre(scene.items[1])).toEqual([1, 10, 0]);
+    // T = Scale(2)·Translate(0 20 0)·RotZ(90°)·Translate(1 0 0): the item's offset turns to +y, all doubled.
+    expect(centre(scene.items[2])).toEqual([0, 42, 0]);
+  });
+
+  it('warns about a group_id that names no group, and a group that draws nothing', () => {
+    const { scene, diagnostics } = build(item('type sphere\n group_id 3') + 'group {\n id 4\n}\n');
+    expect(scene?.items).toHaveLength(0);
+    expect(located(diagnostics)).toEqual([
+      'warning 3:2-12 group_id 3 names no group, so this item is not drawn',
+      'warning 6:2-6 group id 4 draws nothing: no item has group_id 4',
+    ]);
+  });
+
+  it('pairs portals by portal_id', () => {
+    const { scene } = buildClean(item('type portal\n portal_id 5') + item('type sphere') + item('type portal\n portal_id 5'));
+    expect(scene.items.map((i) => i.portalPartner)).toEqual([2, -1, 0]);
+  });
+
+  it('reports an unpaired portal, a portal without an id, and an id used three times', () => {
+    expect(located(build(item('type portal\n portal_id 1')).diagnostics)).toEqual([
+      'error 3:2-13 unpaired portal: no other portal has portal_id 1',
+    ]);
+    expect(located(build(item('type portal')).diagnostics)).toEqual([
+      'error 2:1-12 portal has no portal_id; give it and its partner the same portal_id',
+    ]);
+    const triple = build(item('type portal\n portal_id 2').repeat(3));
+    expect(triple.scene).toBeNull();
+    expect(located(triple.diagnostics)[0]).toBe('error 3:2-13 portal_id 2 is drawn 3 times; portals pair up two by two');
+  });
+
+  it('attaches a loaded texture, and keeps the colour with a warning when one cannot be loaded', () => {
+    const image = { width: 2, height: 1, rgba: new Uint8Array([255, 0, 0, 255, 0, 0, 255, 0]) };
+    const loaded = buildClean(item('type plane\n tex a.png'), new Map([['a.png', image]]));
+    expect(loaded.scene.textures).toEqual([{ path: 'a.png', image }]);
+    expect(loaded.scene.items[0].texture).toBe(0);
+
+    const missing = build(item('type plane\n color 00FF00\n tex b.png'), new Map([['b.png', { error: 'no file at /x/b.png' }]]));
+    expect(located(missing.diagnostics)).toEqual(['warning 4:6-11 tex: cannot use "b.png": no file at /x/b.png; the item keeps its colour']);
+    expect(missing.scene?.items[0].texture).toBe(-1);
+    expect(missing.scene?.items[0].color).toEqual([0, 1, 0]);
+  });
+
+  it('refuses a texture larger than the limit', () => {
+    const huge = { width: 9000, height: 1, rgba: new Uint8Array(9000 * 4) };
+    const { diagnostics } = build(item('type plane\n tex big.png'), new Map([['big.png', huge]]));
+    expect(located(diagnostics)).toEqual([
+      'warning 3:6-13 tex: cannot use "big.png": it is 9000×1 texels, larger than the limit of 8192 on a side; the item keeps its colour',
+    ]);
+  });
+
+  it('checks highdef and the traced image size', () => {
+    expect(located(build('global {\n highdef 1.5\n}').diagnostics)).toEqual([
+      'error 2:10-13 highdef u above 1 must be a whole number (2, 3, …) so samples fill pixels evenly, got 1.5',
+    ]);
+    expect(located(build('global {\n highdef 0.3\n}').diagnostics)).toEqual([
+      'error 2:10-13 highdef u below 1 must be 1/k (0.5, 0.25, …) so each sample fills whole pixels, got 0.3',
+    ]);
+    expect(located(build('global {\n highdef 0\n}').diagnostics)).toEqual(['error 2:10-11 highdef u must be greater than 0, got 0']);
+    expect(located(build('global {\n highdef 1 -2\n}').diagnostics)).toEqual([
+      'error 2:12-14 highdef n (random rays per sample) must be a whole number from 0 to 64, got -2',
+    ]);
+    expect(located(build('global {\n width 8192\n height 8192\n highdef 2\n}').diagnostics)).toEqual([
+      'error 4:10-11 the image is traced at 16384×16384 samples (width·u × height·u), more than the limit of 67108864 (8192×8192)',
+    ]);
+  });
+
+  it('lets a later global or eye block override keys of an earlier one', () => {
+    const { scene } = buildClean('global {\n width 100\n height 50\n}\nglobal {\n width 200\n}\neye {\n coords 1 2 3\n}\neye {\n rot 0 0 0\n}');
+    expect([scene.width, scene.height]).toEqual([200, 50]);
+    expect(scene.eye.position).toEqual([1, 2, 3]);
+  });
+
+  it('warns that tex_cut needs tex_color_cut', () => {
+    const image = { width: 1, height: 1, rgba: new Uint8Array([0, 0, 0, 255]) };
+    expect(located(build(item('type plane\n tex a.png\n tex_cut 1'), new Map([['a.png', image]])).diagnostics)).toEqual([
+      'warning 4:2-11 tex_cut 1 needs tex_color_cut RRGGBB to say which colour to cut; it has no effect',
+    ]);
+  });
+
+  it('seeds random rays from the scene content', () => {
+    const a = buildClean(item('type sphere\n radius 3'));
+    const b = buildClean('# a comment changes nothing\n' + item('type sphere\n radius 3'));
+    const c = buildClean(item('type sphere\n radius 4'));
+    expect(a.scene.seed).toBe(b.scene.seed);
+    expect(a.scene.seed).not.toBe(c.scene.seed);
+  });
+});
