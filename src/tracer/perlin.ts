@@ -35,7 +35,20 @@ function gradient(hash: number, x: number, y: number, z: number): number {
 
 /** Improved Perlin noise at (x, y, z). Zero on every lattice point. */
 export function improvedNoise(x: number, y: number, z: number): number {
+  const point = new Float64Array([x, y, z, 0]);
+  noise3(point);
+  return point[3];
+}
+
+/**
+ * The same noise for per-ray code: reads the point from `point[0..2]` and writes the value to
+ * `point[3]`, so no number is boxed crossing the call.
+ */
+export function noise3(point: Float64Array): void {
   const p = LATTICE_HASH;
+  let x = point[0];
+  let y = point[1];
+  let z = point[2];
   const fx = Math.floor(x);
   const fy = Math.floor(y);
   const fz = Math.floor(z);
@@ -56,7 +69,7 @@ export function improvedNoise(x: number, y: number, z: number): number {
   const B = p[X + 1] + Y;
   const BA = p[B] + Z;
   const BB = p[B + 1] + Z;
-  return lerp(
+  point[3] = lerp(
     w,
     lerp(v, lerp(u, gradient(p[AA], x, y, z), gradient(p[BA], x - 1, y, z)), lerp(u, gradient(p[AB], x, y - 1, z), gradient(p[BB], x - 1, y - 1, z))),
     lerp(

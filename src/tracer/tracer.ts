@@ -1,12 +1,14 @@
 /**
  * The ray tracer proper: finds hits, shades them, follows reflected, transmitted and portal rays.
  *
- * Per-ray code allocates nothing: rays travel as scalar arguments, a hit is held in a few fields
+ * Per-ray code allocates nothing. V8 boxes a floating-point number passed to, or returned from, a
+ * call it does not inline, so numbers never cross a call as arguments: rays travel in typed-array
+ * registers (`ray` for the ray under test, `stack` for each bounce's ray), a hit is held in fields
  * of the tracer and copied to locals before recursing, and colours come back in `red`, `green`,
  * `blue`. The same class runs in a browser worker, a Node worker thread and a unit test.
  */
 
-import { improvedNoise } from './perlin.ts';
+import { noise3 } from './perlin.ts';
 import { GlobalField, ITEM_STRIDE, ItemField, LIGHT_STRIDE, TEXTURE_STRIDE, type PackedScene } from './pack.ts';
 
 /** How far a secondary ray starts off its surface, so that it does not hit that surface again. */
@@ -63,6 +65,22 @@ export class Tracer {
   private readonly ambientG: number;
   private readonly ambientB: number;
 
+  /** The world ray (origin, direction) that `findNearest`, `occluded` and `intersectItem` test. */
+  private readonly ray = new Float64Array(6);
+  /** The ray of each bounce: `trace(depth)` reads its ray at `depth · 6`. */
+  private readonly stack: Float64Array;
+  /** Input of `noise3`: the point, then its result. */
+  private readonly noisePoint = new Float64Array(4);
+  /** Where a root must fall short of (the nearest hit so far, or the light). */
+  private limitT = 0;
+  /** Roots of the item under test, and the one that counted. */
+  private nearRoot = 0;
+  private farRoot = 0;
+  private rootT = 0;
+  /** The object-space point `surfaceColour` and `worldNormal` work on. */
+  private pointX = 0;
+  private pointY = 0;
+  private pointZ = 0;
   // The nearest hit of the last `findNearest`: item index, distance, object-space point.
   private hitItem = -1;
   private hitT = 0;
@@ -103,17 +121,24 @@ export class Tracer {
     this.ambientR = g[GlobalField.Ambient];
     this.ambientG = g[GlobalField.Ambient + 1];
     this.ambientB = g[GlobalField.Ambient + 2];
+    this.stack = new Float64Array((this.maxBounces + 1) * 6);
+    this.cameraRay = this.stack.subarray(0, 6);
   }
 
-  /** Traces a camera ray (D normalised); the colour lands in `red`, `green`, `blue`. */
-  traceCameraRay(ox: number, oy: number, oz: number, dx: number, dy: number, dz: number): void {
+  /** Where a caller writes a camera ray (origin, unit direction) before `traceCameraRay`. */
+  readonly cameraRay: Float64Array;
+
+  /** Traces the ray in `cameraRay`; the colour lands in `red`, `green`, `blue`. */
+  traceCameraRay(): void {
     this.rays.camera++;
-    this.trace(ox, oy, oz, dx, dy, dz, 0);
+    this.trace(0);
   }
 
-  /** Moves the world ray (o, d) into item `at`'s object space (d is not renormalised, so t is kept). */
-  private toObjectSpace(at: number, ox: number, oy: number, oz: number, dx: number, dy: number, dz: number): void {
+  /** Moves the world ray in `ray` into item `at`'s object space (d is not renormalised, so t is kept). */
+  private toObjectSpace(at: number): void {
     const m = this.items;
+    const ray = this.ray;
+    const ox = ray[0], oy = ray[1], oz = ray[2], dx = ray[3], dy = ray[4], dz = ray[5];
     const b = at + ItemField.ObjectFromWorld;
     this.objOX = m[b] * ox + m[b + 1] * oy + m[b + 2] * oz + m[b + 3];
     this.objOY = m[b + 4] * ox + m[b + 5] * oy + m[b + 6] * oz + m[b + 7];
@@ -123,46 +148,45 @@ export class Tracer {
     this.objDZ = m[b + 8] * dx + m[b + 9] * dy + m[b + 10] * dz;
   }
 
-  /** Whether an object-space point of item `at` lies inside its limits (bounds inclusive). */
-  private insideLimits(at: number, x: number, y: number, z: number): boolean {
+  /**
+   * Whether a root of item `at` (the far one, or the near one) counts: 0 < t < limitT, inside the
+   * limits (bounds inclusive) and, for a portal, inside its ellipse. Sets `rootT` when it does.
+   */
+  private rootCounts(at: number, shape: number, far: boolean): boolean {
+    const t = far ? this.farRoot : this.nearRoot;
+    if (!(t > 0 && t < this.limitT)) return false;
     const m = this.items;
+    const x = this.objOX + t * this.objDX;
+    const y = this.objOY + t * this.objDY;
+    const z = this.objOZ + t * this.objDZ;
+    if (shape === SHAPE_PORTAL && m[at + ItemField.RadiusSquared] - (x * x + 2 * y * y) < 0) return false;
     const axes = m[at + ItemField.LimitAxes];
-    if (axes === 0) return true;
-    const l = at + ItemField.Limits;
-    if ((axes & 1) !== 0 && (x < m[l] || x > m[l + 1])) return false;
-    if ((axes & 2) !== 0 && (y < m[l + 2] || y > m[l + 3])) return false;
-    if ((axes & 4) !== 0 && (z < m[l + 4] || z > m[l + 5])) return false;
+    if (axes !== 0) {
+      const l = at + ItemField.Limits;
+      if ((axes & 1) !== 0 && (x < m[l] || x > m[l + 1])) return false;
+      if ((axes & 2) !== 0 && (y < m[l + 2] || y > m[l + 3])) return false;
+      if ((axes & 4) !== 0 && (z < m[l + 4] || z > m[l + 5])) return false;
+    }
+    this.rootT = t;
     return true;
   }
 
   /**
-   * Whether a root t of item `at` (object-space ray in `obj*`) counts: in range, inside the
-   * limits and, for shapes with an elliptic outline, inside it.
+   * Whether the ray in `ray` hits item `at` closer than `limitT`; the distance goes to `rootT`.
+   * Roots are tried nearest first. A root on a texel of alpha 0 misses the item altogether (its
+   * far root is not tried).
    */
-  private rootCounts(at: number, shape: number, t: number, nearest: number): boolean {
-    if (!(t > 0 && t < nearest)) return false;
-    const x = this.objOX + t * this.objDX;
-    const y = this.objOY + t * this.objDY;
-    const z = this.objOZ + t * this.objDZ;
-    if (shape === SHAPE_PORTAL && this.items[at + ItemField.RadiusSquared] - (x * x + 2 * y * y) < 0) return false;
-    return this.insideLimits(at, x, y, z);
-  }
-
-  /**
-   * The distance to item `at` along the world ray, or −1 for a miss; roots are tried nearest
-   * first. A root on a texel of alpha 0 misses the item altogether (its far root is not tried).
-   */
-  private intersectItem(at: number, ox: number, oy: number, oz: number, dx: number, dy: number, dz: number, nearest: number): number {
-    this.toObjectSpace(at, ox, oy, oz, dx, dy, dz);
+  private intersectItem(at: number): boolean {
+    this.toObjectSpace(at);
     const m = this.items;
     const shape = m[at + ItemField.Shape];
     const px = this.objOX, py = this.objOY, pz = this.objOZ;
     const vx = this.objDX, vy = this.objDY, vz = this.objDZ;
-    let t = -1;
+    let found = false;
     if (shape === SHAPE_PLANE || shape === SHAPE_PORTAL) {
-      if (vz === 0) return -1;
-      const root = -pz / vz;
-      if (this.rootCounts(at, shape, root, nearest)) t = root;
+      if (vz === 0) return false;
+      this.nearRoot = -pz / vz;
+      found = this.rootCounts(at, shape, false);
     } else {
       // Coefficients of a·t² + b·t + c = 0 for the quadric in object space.
       let a: number, b: number, c: number;
@@ -182,69 +206,71 @@ export class Tracer {
         c = px * px + py * py - k * pz * pz;
       }
       if (Math.abs(a) < LINEAR_EPSILON) {
-        if (b === 0) return -1;
-        const root = -c / b;
-        if (this.rootCounts(at, shape, root, nearest)) t = root;
+        if (b === 0) return false;
+        this.nearRoot = -c / b;
+        found = this.rootCounts(at, shape, false);
       } else {
         const discriminant = b * b - 4 * a * c;
-        if (discriminant < 0) return -1;
+        if (discriminant < 0) return false;
         const s = Math.sqrt(discriminant);
-        let near = (-b - s) / (2 * a);
-        let far = (-b + s) / (2 * a);
-        if (near > far) {
-          const swap = near;
-          near = far;
-          far = swap;
-        }
-        if (this.rootCounts(at, shape, near, nearest)) t = near;
-        else if (this.rootCounts(at, shape, far, nearest)) t = far;
+        const t1 = (-b - s) / (2 * a);
+        const t2 = (-b + s) / (2 * a);
+        // With a < 0 (a cone seen steeply) the roots come out swapped.
+        this.nearRoot = t1 < t2 ? t1 : t2;
+        this.farRoot = t1 < t2 ? t2 : t1;
+        found = this.rootCounts(at, shape, false) || this.rootCounts(at, shape, true);
       }
     }
-    if (t < 0) return -1;
+    if (!found) return false;
     if (m[at + ItemField.TextureHasHoles] !== 0) {
-      this.surfaceColour(at, shape, px + t * vx, py + t * vy, pz + t * vz);
-      if (this.surfaceAlpha === 0) return -1;
+      const t = this.rootT;
+      this.pointX = px + t * vx;
+      this.pointY = py + t * vy;
+      this.pointZ = pz + t * vz;
+      this.surfaceColour(at, shape);
+      if (this.surfaceAlpha === 0) return false;
     }
-    return t;
+    return true;
   }
 
-  /** Finds the nearest hit along a world ray closer than `maxT`; fills `hit*`. Returns whether one was found. */
-  private findNearest(ox: number, oy: number, oz: number, dx: number, dy: number, dz: number, maxT: number): boolean {
-    let nearest = maxT;
+  /** Finds the nearest hit along the ray in `ray`; fills `hit*`. Returns whether there is one. */
+  private findNearest(): boolean {
+    this.limitT = Infinity;
     let found = -1;
     let fx = 0, fy = 0, fz = 0;
     for (let i = 0, at = 0; i < this.itemCount; i++, at += ITEM_STRIDE) {
-      const t = this.intersectItem(at, ox, oy, oz, dx, dy, dz, nearest);
-      if (t < 0) continue;
-      nearest = t;
+      if (!this.intersectItem(at)) continue;
+      const t = this.rootT;
+      this.limitT = t;
       found = at;
       fx = this.objOX + t * this.objDX;
       fy = this.objOY + t * this.objDY;
       fz = this.objOZ + t * this.objDZ;
     }
     this.hitItem = found;
-    this.hitT = nearest;
+    this.hitT = this.limitT;
     this.hitX = fx;
     this.hitY = fy;
     this.hitZ = fz;
     return found >= 0;
   }
 
-  /** Whether anything lies on the segment from (o) along unit (d) shorter than `distance`. */
-  private occluded(ox: number, oy: number, oz: number, dx: number, dy: number, dz: number, distance: number): boolean {
+  /** Whether anything lies on the ray in `ray` closer than `limitT` (an any-hit query). */
+  private occluded(): boolean {
     this.rays.shadow++;
     for (let i = 0, at = 0; i < this.itemCount; i++, at += ITEM_STRIDE) {
-      if (this.intersectItem(at, ox, oy, oz, dx, dy, dz, distance) >= 0) return true;
+      if (this.intersectItem(at)) return true;
     }
     return false;
   }
 
   /**
-   * The colour of item `at` at object-space point p, after texture, checkerboard and noise, into
-   * `surfaceR/G/B`, and the texel's alpha into `surfaceAlpha`.
+   * The colour of item `at` at the object-space point in `point*`, after texture, checkerboard
+   * and noise, into `surfaceR/G/B`, and the texel's alpha into `surfaceAlpha`.
    */
-  private surfaceColour(at: number, shape: number, x: number, y: number, z: number): void {
+  private surfaceColour(at: number, shape: number): void {
     const m = this.items;
+    const x = this.pointX, y = this.pointY, z = this.pointZ;
     let r = m[at + ItemField.Color];
     let g = m[at + ItemField.Color + 1];
     let b = m[at + ItemField.Color + 2];
@@ -311,8 +337,13 @@ export class Tracer {
       let frequency = m[at + ItemField.NoiseFrequency];
       let weight = 1;
       let n = 0;
+      const probe = this.noisePoint;
       for (let i = 0; i < octaves; i++) {
-        n += weight * improvedNoise(frequency * x, frequency * y, frequency * z);
+        probe[0] = frequency * x;
+        probe[1] = frequency * y;
+        probe[2] = frequency * z;
+        noise3(probe);
+        n += weight * probe[3];
         weight *= persistence;
         frequency *= 2;
       }
@@ -330,12 +361,13 @@ export class Tracer {
   }
 
   /**
-   * The unit world normal of item `at` at object-space point (x, y, z) into `normal*`: the
+   * The unit world normal of item `at` at the object-space point in `point*` into `normal*`: the
    * object-space normal goes out through worldFromObject as a direction, then is normalised.
    * Reads the object-space ray (`obj*`) for the plane, whose normal faces the ray.
    */
-  private worldNormal(at: number, shape: number, x: number, y: number, z: number): void {
+  private worldNormal(at: number, shape: number): void {
     const m = this.items;
+    const x = this.pointX, y = this.pointY, z = this.pointZ;
     let nx: number, ny: number, nz: number;
     switch (shape) {
       case SHAPE_PLANE:
@@ -374,13 +406,17 @@ export class Tracer {
    * (it allocates its answer). Null for a miss.
    */
   probe(ox: number, oy: number, oz: number, dx: number, dy: number, dz: number): Probe | null {
-    if (!this.findNearest(ox, oy, oz, dx, dy, dz, Infinity)) return null;
+    this.ray.set([ox, oy, oz, dx, dy, dz]);
+    if (!this.findNearest()) return null;
     const at = this.hitItem;
     const shape = this.items[at + ItemField.Shape];
     const objectPoint: [number, number, number] = [this.hitX, this.hitY, this.hitZ];
     const t = this.hitT;
-    this.toObjectSpace(at, ox, oy, oz, dx, dy, dz);
-    this.worldNormal(at, shape, objectPoint[0], objectPoint[1], objectPoint[2]);
+    this.toObjectSpace(at);
+    this.pointX = this.hitX;
+    this.pointY = this.hitY;
+    this.pointZ = this.hitZ;
+    this.worldNormal(at, shape);
     return {
       item: at / ITEM_STRIDE,
       t,
@@ -391,11 +427,17 @@ export class Tracer {
   }
 
   /**
-   * Traces one world ray (d normalised) at bounce `depth` into `red`, `green`, `blue`.
-   * Intermediate colours are not clamped.
+   * Traces the world ray of bounce `depth` (in `stack`, d normalised) into `red`, `green`,
+   * `blue`. Intermediate colours are not clamped.
    */
-  private trace(ox: number, oy: number, oz: number, dx: number, dy: number, dz: number, depth: number): void {
-    if (!this.findNearest(ox, oy, oz, dx, dy, dz, Infinity)) {
+  private trace(depth: number): void {
+    const stack = this.stack;
+    const base = depth * 6;
+    const ox = stack[base], oy = stack[base + 1], oz = stack[base + 2];
+    const dx = stack[base + 3], dy = stack[base + 4], dz = stack[base + 5];
+    const ray = this.ray;
+    ray[0] = ox; ray[1] = oy; ray[2] = oz; ray[3] = dx; ray[4] = dy; ray[5] = dz;
+    if (!this.findNearest()) {
       this.red = 0;
       this.green = 0;
       this.blue = 0;
@@ -407,11 +449,14 @@ export class Tracer {
     const shape = m[at + ItemField.Shape];
     const lx = this.hitX, ly = this.hitY, lz = this.hitZ;
 
-    this.toObjectSpace(at, ox, oy, oz, dx, dy, dz);
-    this.worldNormal(at, shape, lx, ly, lz);
+    this.toObjectSpace(at);
+    this.pointX = lx;
+    this.pointY = ly;
+    this.pointZ = lz;
+    this.worldNormal(at, shape);
     const wnx = this.normalX, wny = this.normalY, wnz = this.normalZ;
 
-    this.surfaceColour(at, shape, lx, ly, lz);
+    this.surfaceColour(at, shape);
     const cr = this.surfaceR, cg = this.surfaceG, cb = this.surfaceB;
     let opacity = m[at + ItemField.Opacity] * this.surfaceAlpha;
 
@@ -447,9 +492,12 @@ export class Tracer {
         const lightDistance = Math.sqrt(tlx * tlx + tly * tly + tlz * tlz);
         if (lightDistance === 0) continue;
         tlx /= lightDistance; tly /= lightDistance; tlz /= lightDistance;
-        if (this.occluded(px + SURFACE_OFFSET * tlx, py + SURFACE_OFFSET * tly, pz + SURFACE_OFFSET * tlz, tlx, tly, tlz, lightDistance - SURFACE_OFFSET)) {
-          continue;
-        }
+        ray[0] = px + SURFACE_OFFSET * tlx;
+        ray[1] = py + SURFACE_OFFSET * tly;
+        ray[2] = pz + SURFACE_OFFSET * tlz;
+        ray[3] = tlx; ray[4] = tly; ray[5] = tlz;
+        this.limitT = lightDistance - SURFACE_OFFSET;
+        if (this.occluded()) continue;
         const lambert = Math.abs(wnx * tlx + wny * tly + wnz * tlz) * intensity;
         r += lambert * (cr + brightness) * this.lights[l + 3];
         g += lambert * (cg + brightness) * this.lights[l + 4];
@@ -463,13 +511,18 @@ export class Tracer {
     b += cb * this.ambientB;
 
     if (depth < this.maxBounces) {
+      const next = base + 6;
       if (opacity < 1) {
         this.rays.transmitted++;
-        if (shape === SHAPE_PORTAL) {
-          this.trace(px + SURFACE_OFFSET * exitDX, py + SURFACE_OFFSET * exitDY, pz + SURFACE_OFFSET * exitDZ, exitDX, exitDY, exitDZ, depth + 1);
-        } else {
-          this.trace(px + SURFACE_OFFSET * dx, py + SURFACE_OFFSET * dy, pz + SURFACE_OFFSET * dz, dx, dy, dz, depth + 1);
-        }
+        // Straight on through the item, or out of the partner portal.
+        const tx = shape === SHAPE_PORTAL ? exitDX : dx;
+        const ty = shape === SHAPE_PORTAL ? exitDY : dy;
+        const tz = shape === SHAPE_PORTAL ? exitDZ : dz;
+        stack[next] = px + SURFACE_OFFSET * tx;
+        stack[next + 1] = py + SURFACE_OFFSET * ty;
+        stack[next + 2] = pz + SURFACE_OFFSET * tz;
+        stack[next + 3] = tx; stack[next + 4] = ty; stack[next + 5] = tz;
+        this.trace(depth + 1);
         const share = 1 - opacity;
         r += (this.red - r) * share;
         g += (this.green - g) * share;
@@ -480,8 +533,13 @@ export class Tracer {
         this.rays.reflected++;
         const hx = ox + t * dx, hy = oy + t * dy, hz = oz + t * dz;
         const along = 2 * (dx * wnx + dy * wny + dz * wnz);
-        const rx = dx - along * wnx, ry = dy - along * wny, rz = dz - along * wnz;
-        this.trace(hx + SURFACE_OFFSET * wnx, hy + SURFACE_OFFSET * wny, hz + SURFACE_OFFSET * wnz, rx, ry, rz, depth + 1);
+        stack[next] = hx + SURFACE_OFFSET * wnx;
+        stack[next + 1] = hy + SURFACE_OFFSET * wny;
+        stack[next + 2] = hz + SURFACE_OFFSET * wnz;
+        stack[next + 3] = dx - along * wnx;
+        stack[next + 4] = dy - along * wny;
+        stack[next + 5] = dz - along * wnz;
+        this.trace(depth + 1);
         r += (this.red - r) * reflect;
         g += (this.green - g) * reflect;
         b += (this.blue - b) * reflect;

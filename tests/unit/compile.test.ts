@@ -6,7 +6,7 @@ import { build, buildClean, located } from '../support/scenes.ts';
 /** Applies a column-major 4×4 matrix to a point. */
 function transformPoint(m: Float64Array, p: [number, number, number]): number[] {
   const out = vec4.transformMat4(vec4.create(), [p[0], p[1], p[2], 1], m as unknown as mat4);
-  return Array.from(out.slice(0, 3), (v) => Math.round(v * 1e6) / 1e6 + 0);
+  return [out[0], out[1], out[2]].map((v) => Math.round(v * 1e6) / 1e6 + 0);
 }
 
 const item = (body: string) => `item {\n${body}\n}\n`;

@@ -1,0 +1,123 @@
+/**
+ * The page: wires the editor, the gallery, the buttons, the render controller and the worker
+ * pool together. Everything with behaviour of its own lives in its own module; this file only
+ * connects them.
+ */
+
+import { BrowserPool } from '../workers/browser-pool.ts';
+import { Gallery } from './gallery.ts';
+import { RenderController } from './render-controller.ts';
+import { RenderStatus } from './render-status.ts';
+import { downloadCanvasPng } from './save-png.ts';
+import { DEFAULT_SCENE, GALLERY, findScene, loadDraft, saveDraft, sceneText, type GalleryScene } from './scene-library.ts';
+import { SceneEditor } from './scene-editor.ts';
+import './app.css';
+
+function element<T extends HTMLElement>(selector: string): T {
+  const found = document.querySelector<T>(selector);
+  if (!found) throw new Error(`the page has no ${selector}`);
+  return found;
+}
+
+const canvas = element<HTMLCanvasElement>('canvas#render');
+const runButton = element<HTMLButtonElement>('#run');
+const stopButton = element<HTMLButtonElement>('#stop');
+const saveButton = element<HTMLButtonElement>('#save');
+const revertButton = element<HTMLButtonElement>('#revert');
+const sceneLabel = element<HTMLElement>('#scene-name');
+const messages = element<HTMLElement>('#messages');
+
+/** Shows a short message under the canvas; worker errors and notices go here. */
+function showMessage(kind: 'error' | 'notice', text: string): void {
+  const item = document.createElement('div');
+  item.className = `message ${kind}`;
+  item.textContent = text;
+  const close = item.appendChild(document.createElement('button'));
+  close.className = 'message-close';
+  close.textContent = '×';
+  close.setAttribute('aria-label', 'Dismiss');
+  close.addEventListener('click', () => item.remove());
+  messages.prepend(item);
+  while (messages.childElementCount > 4) messages.lastElementChild?.remove();
+}
+
+let current: GalleryScene = findScene(DEFAULT_SCENE) ?? GALLERY[0];
+
+const pool = new BrowserPool();
+const status = new RenderStatus(element('#render-status'));
+const gallery = new Gallery(element('#gallery'), GALLERY, (scene) => loadDraft(scene.name) !== null);
+
+const editor = new SceneEditor(element('#editor'), {
+  scenePath: () => current.path,
+  onChange: (text) => {
+    if (!saveDraft(current, text)) showMessage('error', 'Your edits could not be kept in this browser’s storage.');
+    showEdited(text !== current.original);
+  },
+  onRun: () => rayTrace(),
+});
+
+const controller = new RenderController(pool, canvas, status, {
+  onDiagnostics: (diagnostics) => editor.showDiagnostics(diagnostics),
+  onWorkerError: (message) => showMessage('error', `A trace worker failed and was replaced: ${message}`),
+  onRunningChange: (running) => {
+    stopButton.disabled = !running;
+  },
+});
+
+function showEdited(edited: boolean): void {
+  gallery.markEdited(current.name, edited);
+  revertButton.disabled = !edited;
+  sceneLabel.classList.toggle('edited', edited);
+}
+
+function rayTrace(startedAt = performance.now()): void {
+  void controller.start(editor.text, current.path, startedAt);
+}
+
+function openScene(name: string): void {
+  const scene = findScene(name);
+  if (!scene) {
+    showMessage('notice', `There is no scene named “${name}”; showing ${current.name}.`);
+    history.replaceState(null, '', `#${current.name}`);
+    return;
+  }
+  current = scene;
+  editor.open(scene.name, sceneText(scene));
+  sceneLabel.textContent = `${scene.name}.rt`;
+  document.title = `${scene.name}.rt · rt studio`;
+  gallery.select(scene.name);
+  showEdited(editor.text !== scene.original);
+  rayTrace();
+}
+
+runButton.addEventListener('click', (event) => rayTrace(event.timeStamp || performance.now()));
+stopButton.addEventListener('click', () => controller.stop());
+saveButton.addEventListener('click', () => {
+  downloadCanvasPng(canvas, `${current.name}.png`).catch((error: Error) => showMessage('error', error.message));
+});
+revertButton.addEventListener('click', () => {
+  // One undoable change: Ctrl-Z brings the edits back.
+  editor.replaceText(current.original);
+  showMessage('notice', `${current.name}.rt is back to the original text (Ctrl/Cmd-Z undoes this).`);
+});
+window.addEventListener('hashchange', () => {
+  const name = decodeURIComponent(location.hash.slice(1));
+  if (name && name !== current.name) openScene(name);
+});
+
+const isolated = globalThis.crossOriginIsolated === true && typeof SharedArrayBuffer === 'function';
+element('#environment').textContent =
+  `${pool.size} trace worker${pool.size === 1 ? '' : 's'} · ` +
+  (isolated ? 'cross-origin isolated (SharedArrayBuffer available)' : 'not cross-origin isolated (no SharedArrayBuffer)');
+element('#environment').dataset.isolated = String(isolated);
+
+if (GALLERY.length === 0) {
+  showMessage('error', 'No scenes were bundled: scenes/*.rt is empty.');
+} else {
+  const requested = decodeURIComponent(location.hash.slice(1));
+  if (requested && findScene(requested)) current = findScene(requested)!;
+  else if (requested) showMessage('notice', `There is no scene named “${requested}”; showing ${current.name}.`);
+  history.replaceState(null, '', `#${current.name}`);
+  openScene(current.name);
+  editor.view.focus();
+}

@@ -1,0 +1,127 @@
+/**
+ * Paints one render's tiles onto the canvas, pixel for pixel as the CLI assembles its PNG: each
+ * tile goes into a SampleImage (`paintTile`) the moment it arrives, and the display rectangles it
+ * affects are resolved (`resolvePixels`, the CLI's averaging) into one ImageData and put on the
+ * canvas once per animation frame.
+ *
+ * Tiles are painted in pass order: a tile of a finer pass that arrives while a coarser pass is
+ * still missing tiles is held back until that pass is complete. So the canvas always shows whole
+ * passes plus part of the next one, and when a pass completes the canvas is updated at once and
+ * shows exactly that pass (the 32-pass as uniform 32×32 squares).
+ */
+
+import { PASS_SIZES, SAMPLE_BYTES, SampleImage, displayRegion, planTiles, resolvePixels, type PackedScene, type Tile } from '../tracer/index.ts';
+import { GlobalField } from '../tracer/pack.ts';
+
+interface Region {
+  readonly x0: number;
+  readonly y0: number;
+  readonly x1: number;
+  readonly y1: number;
+}
+
+export class ProgressiveCanvas {
+  readonly width: number;
+  readonly height: number;
+  /** Samples in the whole render (`width·u × height·u`). */
+  readonly sampleTotal: number;
+  /** Samples painted so far. */
+  samplesPainted = 0;
+  private readonly supersample: number;
+  private readonly image: SampleImage;
+  private readonly pixels: ImageData;
+  private readonly tilesInPass: number[];
+  private readonly paintedInPass: number[];
+  private readonly held: { tile: Tile; samples: Uint8Array }[][];
+  private dirty: Region[] = [];
+  /** Index of the first pass not yet complete (PASS_SIZES.length when all are). */
+  private passIndex = 0;
+
+  /**
+   * Sizes the canvas for `packed` (which clears it only when the size changes, so the previous
+   * image stays under the new one until it is painted over). `onPassPainted(pass)` is called
+   * right after the canvas first shows pass `pass` complete.
+   */
+  constructor(
+    private readonly context: CanvasRenderingContext2D,
+    packed: PackedScene,
+    private readonly onPassPainted: (pass: number) => void,
+  ) {
+    this.width = packed.globals[GlobalField.Width];
+    this.height = packed.globals[GlobalField.Height];
+    this.supersample = packed.globals[GlobalField.Supersample];
+    const bufferWidth = packed.globals[GlobalField.BufferWidth];
+    const bufferHeight = packed.globals[GlobalField.BufferHeight];
+    this.sampleTotal = bufferWidth * bufferHeight;
+    this.image = new SampleImage(bufferWidth, bufferHeight);
+    const canvas = context.canvas;
+    if (canvas.width !== this.width || canvas.height !== this.height) {
+      canvas.width = this.width;
+      canvas.height = this.height;
+    }
+    this.pixels = context.createImageData(this.width, this.height);
+    this.tilesInPass = PASS_SIZES.map(() => 0);
+    this.paintedInPass = PASS_SIZES.map(() => 0);
+    this.held = PASS_SIZES.map(() => []);
+    for (const tile of planTiles(bufferWidth, bufferHeight)) this.tilesInPass[tile.pass]++;
+    this.skipEmptyPasses();
+  }
+
+  /** The square size of the pass being traced (1 once all are done). */
+  get passSize(): number {
+    return PASS_SIZES[Math.min(this.passIndex, PASS_SIZES.length - 1)];
+  }
+
+  /** Takes a tile's samples (3 bytes each, `forEachSample` order); the canvas shows it at the next flush. */
+  accept(tile: Tile, samples: Uint8Array): void {
+    if (tile.pass > this.passIndex) {
+      this.held[tile.pass].push({ tile, samples });
+      return;
+    }
+    this.paint(tile, samples);
+    while (this.passIndex < PASS_SIZES.length && this.paintedInPass[this.passIndex] === this.tilesInPass[this.passIndex]) {
+      const completed = this.passIndex++;
+      this.skipEmptyPasses();
+      this.flush();
+      this.onPassPainted(completed);
+      if (this.passIndex < PASS_SIZES.length) {
+        const waiting = this.held[this.passIndex];
+        this.held[this.passIndex] = [];
+        for (const held of waiting) this.paint(held.tile, held.samples);
+      }
+    }
+  }
+
+  /** Puts every display rectangle painted since the last flush on the canvas. */
+  flush(): void {
+    if (this.dirty.length === 0) return;
+    const seen = new Set<string>();
+    for (const region of this.dirty) {
+      const key = `${region.x0},${region.y0},${region.x1},${region.y1}`;
+      if (seen.has(key) || region.x1 <= region.x0 || region.y1 <= region.y0) continue;
+      seen.add(key);
+      resolvePixels(this.image, this.supersample, this.width, this.height, this.pixels.data, region);
+      this.context.putImageData(this.pixels, 0, 0, region.x0, region.y0, region.x1 - region.x0, region.y1 - region.y0);
+    }
+    this.dirty = [];
+  }
+
+  /** Resolves and puts the whole image: after the last tile, the canvas equals the CLI's PNG. */
+  finish(): void {
+    resolvePixels(this.image, this.supersample, this.width, this.height, this.pixels.data);
+    this.context.putImageData(this.pixels, 0, 0);
+    this.dirty = [];
+  }
+
+  private paint(tile: Tile, samples: Uint8Array): void {
+    this.image.paintTile(tile, samples);
+    this.paintedInPass[tile.pass]++;
+    this.samplesPainted += samples.length / SAMPLE_BYTES;
+    this.dirty.push(displayRegion(tile, this.supersample, this.width, this.height));
+  }
+
+  /** A tiny buffer may have passes with no tiles at all; they count as complete. */
+  private skipEmptyPasses(): void {
+    while (this.passIndex < PASS_SIZES.length && this.tilesInPass[this.passIndex] === 0) this.passIndex++;
+  }
+}

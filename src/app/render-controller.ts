@@ -1,0 +1,159 @@
+/**
+ * One render at a time, from a click to the last pixel: compile the editor's text, hand the
+ * packed scene to the worker pool, paint tiles as they arrive, refresh the canvas and the status
+ * once per animation frame. Ray Trace during a render restarts it (the pool drops stale tiles by
+ * render id, and each render paints through its own ProgressiveCanvas); Stop freezes the canvas
+ * on what has been painted. A scene with errors is not rendered and the last image stays.
+ */
+
+import type { Diagnostic } from '../scene-lang/index.ts';
+import type { PackedScene } from '../tracer/index.ts';
+import type { BrowserPool } from '../workers/browser-pool.ts';
+import { RenderCancelled, type RenderHandle } from '../workers/tile-pool.ts';
+import { ProgressiveCanvas } from './progressive-canvas.ts';
+import type { Progress, RenderStatus } from './render-status.ts';
+import { compileSceneText } from './scene-compiler.ts';
+
+export interface RenderEvents {
+  /** The diagnostics of the text a render was asked for (before it starts, or instead of it). */
+  onDiagnostics(diagnostics: readonly Diagnostic[]): void;
+  /** A worker threw or died; the pool replaced it and the render goes on. */
+  onWorkerError(message: string): void;
+  /** A render started or ended (to enable buttons). */
+  onRunningChange(running: boolean): void;
+}
+
+interface ActiveRender {
+  readonly handle: RenderHandle;
+  readonly painter: ProgressiveCanvas;
+  rays: number;
+  frame: number;
+}
+
+export class RenderController {
+  /** Bumped by every start and stop; a compile that finishes for an older one is dropped. */
+  private generation = 0;
+  private active: ActiveRender | null = null;
+  private compiling = false;
+  private readonly context: CanvasRenderingContext2D;
+
+  constructor(
+    private readonly pool: BrowserPool,
+    canvas: HTMLCanvasElement,
+    private readonly status: RenderStatus,
+    private readonly events: RenderEvents,
+  ) {
+    const context = canvas.getContext('2d', { alpha: false });
+    if (!context) throw new Error('the browser gave no 2D context for the canvas');
+    this.context = context;
+  }
+
+  get running(): boolean {
+    return this.active !== null || this.compiling;
+  }
+
+  /** Renders `text` (the scene at project path `scenePath`); `startedAt` is the click's `performance.now()`. */
+  async start(text: string, scenePath: string, startedAt = performance.now()): Promise<void> {
+    const generation = ++this.generation;
+    this.cancelActive();
+    this.status.begin(startedAt);
+    this.compiling = true;
+    this.events.onRunningChange(true);
+    let compiled;
+    try {
+      compiled = await compileSceneText(text, scenePath);
+    } catch (error) {
+      if (generation !== this.generation) return;
+      this.compiling = false;
+      this.status.error('Could not prepare the scene', String((error as Error)?.message ?? error));
+      this.events.onRunningChange(false);
+      return;
+    }
+    if (generation !== this.generation) return;
+    this.compiling = false;
+    this.events.onDiagnostics(compiled.diagnostics);
+    if (!compiled.packed) {
+      const errors = compiled.diagnostics.filter((d) => d.severity === 'error');
+      const first = errors[0];
+      this.status.error(
+        `${errors.length} error${errors.length === 1 ? '' : 's'} in the scene: not rendered`,
+        `${first ? `line ${first.line}: ${first.message}. ` : ''}The last image stays until the scene is fixed.`,
+      );
+      this.events.onRunningChange(false);
+      return;
+    }
+    this.run(compiled.packed);
+  }
+
+  /** Stops the render, leaving on the canvas what has been painted. */
+  stop(): void {
+    if (!this.running) return;
+    this.generation++;
+    this.compiling = false;
+    const active = this.active;
+    const progress = active ? this.progressOf(active) : null;
+    this.cancelActive();
+    this.status.stopped(progress);
+    this.events.onRunningChange(false);
+  }
+
+  private run(packed: PackedScene): void {
+    const painter = new ProgressiveCanvas(this.context, packed, (pass) => {
+      const now = performance.now();
+      if (pass === 0) this.status.firstPassPainted(now);
+      this.status.pass(painter.passSize);
+    });
+    const handle = this.pool.render(packed, {
+      onTile: (tile, samples, rays) => {
+        if (this.active !== active) return;
+        active.rays += rays.camera + rays.shadow + rays.reflected + rays.transmitted;
+        painter.accept(tile, samples);
+      },
+      onWorkerError: (message) => this.events.onWorkerError(message),
+    });
+    const active: ActiveRender = { handle, painter, rays: 0, frame: 0 };
+    this.active = active;
+    const frame = () => {
+      if (this.active !== active) return;
+      painter.flush();
+      this.status.progress(this.progressOf(active), performance.now());
+      active.frame = requestAnimationFrame(frame);
+    };
+    active.frame = requestAnimationFrame(frame);
+    handle.done.then(
+      () => {
+        if (this.active !== active) return;
+        painter.finish();
+        this.finishActive();
+        this.status.done(this.progressOf(active), performance.now(), this.pool.size);
+        this.events.onRunningChange(false);
+      },
+      (error: Error) => {
+        if (error instanceof RenderCancelled || this.active !== active) return;
+        painter.flush();
+        this.finishActive();
+        this.status.error('The render failed', error.message);
+        this.events.onRunningChange(false);
+      },
+    );
+  }
+
+  private progressOf(active: ActiveRender): Progress {
+    const painter = active.painter;
+    return { samplesDone: painter.samplesPainted, samplesTotal: painter.sampleTotal, rays: active.rays, passSize: painter.passSize };
+  }
+
+  /** Cancels the running render; the canvas keeps everything painted so far. */
+  private cancelActive(): void {
+    const active = this.active;
+    if (!active) return;
+    active.handle.cancel();
+    active.painter.flush();
+    this.finishActive();
+  }
+
+  private finishActive(): void {
+    if (this.active) cancelAnimationFrame(this.active.frame);
+    this.active = null;
+  }
+}

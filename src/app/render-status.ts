@@ -1,0 +1,120 @@
+/**
+ * The render's progress as the page shows it, and as tests read it: `#render-status` carries
+ * `data-state` (idle, rendering, done, stopped, error), `data-pass` (the square size being
+ * traced), `data-ms-first-pass` (from the click to the 32-pass painted on the canvas) and
+ * `data-ms-total` (from the click to the last pixel painted). Inside it: a bar of the share of
+ * samples done, and a line with elapsed time, time left, rays per second and the pass.
+ */
+
+export type RenderState = 'idle' | 'rendering' | 'done' | 'stopped' | 'error';
+
+export interface Progress {
+  readonly samplesDone: number;
+  readonly samplesTotal: number;
+  readonly rays: number;
+  readonly passSize: number;
+}
+
+const seconds = (ms: number) => (ms < 10_000 ? `${(ms / 1000).toFixed(1)} s` : `${Math.round(ms / 1000)} s`);
+
+function raysPerSecond(rays: number, ms: number): string {
+  if (ms <= 0 || rays === 0) return '– rays/s';
+  const rate = (rays * 1000) / ms;
+  return rate >= 1e6 ? `${(rate / 1e6).toFixed(2)} M rays/s` : `${(rate / 1e3).toFixed(0)} k rays/s`;
+}
+
+export class RenderStatus {
+  private readonly fill: HTMLElement;
+  private readonly headline: HTMLElement;
+  private readonly details: HTMLElement;
+  private startedAt = 0;
+
+  constructor(readonly root: HTMLElement) {
+    root.replaceChildren();
+    const bar = root.appendChild(document.createElement('div'));
+    bar.className = 'progress';
+    bar.setAttribute('role', 'progressbar');
+    bar.setAttribute('aria-label', 'Samples traced');
+    bar.setAttribute('aria-valuemin', '0');
+    bar.setAttribute('aria-valuemax', '100');
+    this.fill = bar.appendChild(document.createElement('div'));
+    this.fill.className = 'progress-fill';
+    const line = root.appendChild(document.createElement('div'));
+    line.className = 'status-line';
+    this.headline = line.appendChild(document.createElement('span'));
+    this.headline.className = 'status-headline';
+    this.details = line.appendChild(document.createElement('span'));
+    this.details.className = 'status-details';
+    this.set('idle', 'Ready', 'Ctrl/Cmd-Enter or Ray Trace renders the scene.');
+  }
+
+  get state(): RenderState {
+    return this.root.dataset.state as RenderState;
+  }
+
+  /** A render was asked for at `startedAt` (a `performance.now()` time). */
+  begin(startedAt: number): void {
+    this.startedAt = startedAt;
+    delete this.root.dataset.msFirstPass;
+    delete this.root.dataset.msTotal;
+    this.root.dataset.pass = '32';
+    this.setShare(0);
+    this.set('rendering', 'Preparing…', 'reading the scene and its textures');
+  }
+
+  /** The square size now being traced. */
+  pass(size: number): void {
+    this.root.dataset.pass = String(size);
+  }
+
+  /** The 32-pass is on the canvas. */
+  firstPassPainted(now: number): void {
+    this.root.dataset.msFirstPass = String(Math.round(now - this.startedAt));
+  }
+
+  progress(progress: Progress, now: number): void {
+    const elapsed = now - this.startedAt;
+    const share = progress.samplesTotal ? progress.samplesDone / progress.samplesTotal : 0;
+    const left = share > 0 ? (elapsed * (1 - share)) / share : NaN;
+    this.setShare(share);
+    this.set(
+      'rendering',
+      `Pass ${progress.passSize} · ${(share * 100).toFixed(share < 0.1 ? 1 : 0)}%`,
+      `${seconds(elapsed)} elapsed · ${Number.isFinite(left) ? `${seconds(left)} left` : 'estimating'} · ${raysPerSecond(progress.rays, elapsed)}`,
+    );
+  }
+
+  /** The last pixel is on the canvas. */
+  done(progress: Progress, now: number, workers: number): void {
+    const elapsed = now - this.startedAt;
+    this.root.dataset.msTotal = String(Math.round(elapsed));
+    this.root.dataset.pass = '1';
+    this.setShare(1);
+    this.set(
+      'done',
+      `Done in ${seconds(elapsed)}`,
+      `${progress.samplesTotal.toLocaleString('en')} samples · ${progress.rays.toLocaleString('en')} rays · ` +
+        `${raysPerSecond(progress.rays, elapsed)} on ${workers} worker${workers === 1 ? '' : 's'}`,
+    );
+  }
+
+  stopped(progress: Progress | null): void {
+    const share = progress && progress.samplesTotal ? progress.samplesDone / progress.samplesTotal : 0;
+    this.set('stopped', 'Stopped', progress ? `at pass ${progress.passSize}, ${(share * 100).toFixed(0)}% of samples traced` : 'before tracing began');
+  }
+
+  error(headline: string, details: string): void {
+    this.set('error', headline, details);
+  }
+
+  private setShare(share: number): void {
+    this.fill.style.width = `${(share * 100).toFixed(2)}%`;
+    this.fill.parentElement?.setAttribute('aria-valuenow', (share * 100).toFixed(0));
+  }
+
+  private set(state: RenderState, headline: string, details: string): void {
+    this.root.dataset.state = state;
+    this.headline.textContent = headline;
+    this.details.textContent = details;
+  }
+}
