@@ -1,0 +1,28 @@
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+import { KEYS } from '../../src/scene-lang/index.ts';
+import { languageReference } from '../../src/scene-lang/reference.ts';
+import { REPO_ROOT } from '../support/shared.ts';
+
+describe('the scene-language reference', () => {
+  it('is the committed docs/scene-language.md (run `npm run docs` after changing the key table)', () => {
+    expect(readFileSync(join(REPO_ROOT, 'docs/scene-language.md'), 'utf8')).toBe(languageReference());
+  });
+
+  it('documents every key of the table', () => {
+    const text = languageReference();
+    for (const spec of KEYS) expect(text).toContain(`| \`${spec.key}\` |`);
+  });
+});
+
+describe('the reference\'s example', () => {
+  it('is a scene that compiles with no diagnostics', async () => {
+    const { build } = await import('../support/scenes.ts');
+    const example = /```\n([\s\S]*?)```/.exec(languageReference())?.[1];
+    expect(example).toBeDefined();
+    const built = build(example!);
+    expect(built.diagnostics).toEqual([]);
+    expect(built.scene?.items).toHaveLength(2);
+  });
+});
