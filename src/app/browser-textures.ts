@@ -6,7 +6,6 @@
  * which reports them on the `tex` line. Decoded images are cached by URL.
  */
 
-import jpeg from 'jpeg-js';
 import { MAX_TEXTURE_SIDE, type TextureLoad, type TextureRequest } from '../scene-lang/index.ts';
 import { textureUrl } from './texture-url.ts';
 
@@ -66,6 +65,8 @@ async function fetchTexture(url: string): Promise<TextureLoad> {
 export async function decodeTexture(bytes: Uint8Array): Promise<TextureLoad> {
   try {
     if (bytes.length >= 3 && bytes[0] === 0xff && bytes[1] === 0xd8 && bytes[2] === 0xff) {
+      // Loaded on first use: most scenes have no JPEG.
+      const { default: jpeg } = await import('jpeg-js');
       const image = jpeg.decode(bytes, {
         useTArray: true,
         formatAsRGBA: true,
