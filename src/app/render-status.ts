@@ -116,5 +116,6 @@ export class RenderStatus {
     this.root.dataset.state = state;
     this.headline.textContent = headline;
     this.details.textContent = details;
+    this.details.title = details;
   }
 }

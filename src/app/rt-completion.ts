@@ -4,7 +4,15 @@
  * its one-line doc from the key table, the one source of truth for the language.
  */
 
-import { snippetCompletion, type Completion, type CompletionContext, type CompletionResult } from '@codemirror/autocomplete';
+import {
+  insertCompletionText,
+  snippetCompletion,
+  startCompletion,
+  type Completion,
+  type CompletionContext,
+  type CompletionResult,
+} from '@codemirror/autocomplete';
+import type { EditorView } from '@codemirror/view';
 import { BLOCKS, describeExpected, keySpec, keysOf, type KeySpec } from '../scene-lang/index.ts';
 import { enclosingBlock } from './enclosing-block.ts';
 
@@ -20,13 +28,19 @@ const blockOptions: Completion[] = BLOCKS.map((block) =>
   snippetCompletion(`${block.name}\n{\n\t\${}\n}`, { label: block.name, type: 'class', detail: 'block', info: block.doc }),
 );
 
+/** Inserts `key ` and opens the completion of its words (the shapes after `type`). */
+function applyThenOfferChoices(view: EditorView, completion: Completion, from: number, to: number): void {
+  view.dispatch(insertCompletionText(view.state, `${completion.label} `, from, to));
+  startCompletion(view);
+}
+
 function keyOptions(block: Parameters<typeof keysOf>[0]): Completion[] {
   return keysOf(block).map((spec) => ({
     label: spec.key,
     type: 'property',
     detail: keySummary(spec),
     info: spec.doc,
-    apply: `${spec.key} `,
+    apply: spec.kind === 'choice' ? applyThenOfferChoices : `${spec.key} `,
   }));
 }
 

@@ -41,6 +41,7 @@ export class SceneEditor {
       rtLinter(options.scenePath),
       lintGutter(),
       editorTheme,
+      EditorView.lineWrapping,
       Prec.highest(
         keymap.of([
           {
