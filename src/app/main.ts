@@ -43,7 +43,9 @@ function showMessage(kind: 'error' | 'notice', text: string): void {
 
 let current: GalleryScene = findScene(DEFAULT_SCENE) ?? GALLERY[0];
 
-const pool = new BrowserPool();
+const pool = new BrowserPool({
+  onWorkerFailure: (reason) => showMessage('error', `A trace worker failed and was replaced: ${reason}`),
+});
 const status = new RenderStatus(element('#render-status'));
 const gallery = new Gallery(element('#gallery'), GALLERY, (scene) => loadDraft(scene.name) !== null);
 
@@ -58,7 +60,10 @@ const editor = new SceneEditor(element('#editor'), {
 
 const controller = new RenderController(pool, canvas, status, {
   onDiagnostics: (diagnostics) => editor.showDiagnostics(diagnostics),
-  onWorkerError: (message) => showMessage('error', `A trace worker failed and was replaced: ${message}`),
+  // A dead worker is already reported by the pool; what is left are tiles the tracer failed.
+  onWorkerError: (message) => {
+    if (!message.startsWith('a worker died')) showMessage('error', `A tile failed and is traced again: ${message}`);
+  },
   onRunningChange: (running) => {
     stopButton.disabled = !running;
   },

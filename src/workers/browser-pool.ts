@@ -17,6 +17,16 @@ export interface BrowserRenderCallbacks {
   onWorkerError?(message: string): void;
 }
 
+export interface BrowserPoolOptions {
+  /** How many workers; by default one per logical core. */
+  readonly workers?: number;
+  /** Hears of every worker that throws or dies (between renders too), as it is replaced. */
+  readonly onWorkerFailure?: (reason: string) => void;
+}
+
+/** The longest wait before replacing a worker that keeps failing. */
+const MAX_REPLACE_DELAY_MS = 10_000;
+
 const NO_RAYS: RayCounts = { camera: 0, shadow: 0, reflected: 0, transmitted: 0 };
 
 /** One worker per logical core, at least one. */
@@ -32,9 +42,16 @@ export class BrowserPool {
    * without the pool having to know about them.
    */
   private current: FromWorker | null = null;
+  /** Failures since a worker last sent anything; replacements slow down as it grows. */
+  private failuresInARow = 0;
 
-  constructor(readonly size = defaultWorkerCount()) {
-    this.pool = new TilePool(() => this.openPort(), size);
+  readonly size: number;
+  private readonly onWorkerFailure: (reason: string) => void;
+
+  constructor(options: BrowserPoolOptions = {}) {
+    this.size = options.workers ?? defaultWorkerCount();
+    this.onWorkerFailure = options.onWorkerFailure ?? (() => {});
+    this.pool = new TilePool(() => this.openPort(), this.size);
   }
 
   /** Starts rendering `packed`, cancelling the render still running, if any. */
@@ -58,7 +75,20 @@ export class BrowserPool {
     return {
       post: (message) => worker.postMessage(message),
       listen: (onMessage, onFailure) => {
+        let failed = false;
+        const fail = (reason: string) => {
+          if (failed) return;
+          failed = true;
+          this.onWorkerFailure(reason);
+          // A worker that cannot even start (a missing script) would be replaced in a tight
+          // loop: after a few failures in a row, wait longer before each replacement.
+          const delay = this.failuresInARow < 3 ? 0 : Math.min(MAX_REPLACE_DELAY_MS, 100 * 2 ** (this.failuresInARow - 3));
+          this.failuresInARow++;
+          if (delay === 0) onFailure(reason);
+          else setTimeout(() => onFailure(reason), delay);
+        };
         worker.addEventListener('message', (event: MessageEvent<FromWorker>) => {
+          this.failuresInARow = 0;
           this.current = event.data;
           try {
             onMessage(event.data);
@@ -69,9 +99,9 @@ export class BrowserPool {
         worker.addEventListener('error', (event) => {
           // Handled here: the pool replaces the worker, and the page shows the message.
           event.preventDefault();
-          onFailure(event.message || 'the worker failed to start or threw');
+          fail(event.message || 'the worker failed to start or threw');
         });
-        worker.addEventListener('messageerror', () => onFailure('a message from the worker could not be read'));
+        worker.addEventListener('messageerror', () => fail('a message from the worker could not be read'));
       },
       terminate: () => worker.terminate(),
     };
