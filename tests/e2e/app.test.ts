@@ -188,6 +188,34 @@ describe('progressive refinement', () => {
   });
 });
 
+describe('worker failures', () => {
+  it('a worker that fails is replaced, the failure is shown, and the render still ends right', async () => {
+    const context = await browser.newContext({ viewport: { width: 1400, height: 860 } });
+    try {
+      const page = await context.newPage();
+      // The first worker's script throws as it loads; later workers get the real one.
+      let broken = 0;
+      await page.route('**/browser-trace-worker-*.js', async (route) => {
+        if (broken++ > 0) return route.continue();
+        await route.fulfill({
+          status: 200,
+          contentType: 'text/javascript',
+          headers: { 'Cross-Origin-Embedder-Policy': 'require-corp', 'Cross-Origin-Opener-Policy': 'same-origin' },
+          body: 'throw new Error("injected worker failure");',
+        });
+      });
+      await page.goto(`${server.url}#portals`);
+      await waitForState(page, 'done');
+      expect(broken).toBeGreaterThan(1);
+      await expect.poll(() => page.locator('#messages .message.error').count()).toBeGreaterThan(0);
+      expect(await page.locator('#messages').textContent()).toMatch(/worker failed and was replaced/);
+      expect(differingBytes(await canvasPixels(page), await cliImage('portals'))).toBe(0);
+    } finally {
+      await context.close();
+    }
+  });
+});
+
 describe('editing', () => {
   it('a syntax error shows a diagnostic on its line, and the last image stays', async () => {
     const page = await openApp(browser, server.url, 'welcome');
@@ -231,6 +259,45 @@ describe('editing', () => {
       const underlined = page.locator('.cm-lintRange-warning', { hasText: 'no-such-file.jpg' });
       await expect.poll(() => underlined.count()).toBeGreaterThan(0);
       expect(await status(page)).toMatchObject({ state: 'done' });
+    } finally {
+      await closePage(page);
+    }
+  });
+
+  it('completes the keys of the enclosing block and the shapes after type, with their docs', async () => {
+    const page = await openApp(browser, server.url, 'welcome');
+    try {
+      await page.locator('.cm-content').click();
+      await page.keyboard.press('ControlOrMeta+End');
+      await page.keyboard.insertText('\nlight\n{\n  ');
+      await page.keyboard.press('Control+Space');
+      const labels = page.locator('.cm-tooltip-autocomplete .cm-completionLabel');
+      // Exactly the light's keys, not those of any other block.
+      await expect.poll(async () => (await labels.allTextContents()).sort()).toEqual(['color', 'coords']);
+      await page.keyboard.type('co');
+      await expect.poll(() => page.locator('.cm-completionInfo').textContent()).toMatch(/colour of the light|position of the light/i);
+      await page.keyboard.press('Escape');
+      await page.keyboard.insertText('ords 0 0 0\n}\nitem\n{\n  ');
+      await page.keyboard.type('typ');
+      await page.waitForSelector('.cm-tooltip-autocomplete');
+      await page.keyboard.press('Enter');
+      await expect
+        .poll(() => page.locator('.cm-tooltip-autocomplete .cm-completionLabel').allTextContents())
+        .toEqual(['cone', 'cylinder', 'plane', 'portal', 'sphere']);
+    } finally {
+      await closePage(page);
+    }
+  });
+
+  it('shows a key’s doc on hover', async () => {
+    const page = await openApp(browser, server.url, 'welcome');
+    try {
+      const key = page.locator('.cm-line', { hasText: 'distscreen' }).first();
+      const box = (await key.boundingBox())!;
+      await page.mouse.move(box.x + 24, box.y + box.height / 2);
+      const tooltip = page.locator('.cm-tooltip-hover');
+      await expect.poll(() => tooltip.textContent()).toContain('global.distscreen');
+      expect(await tooltip.textContent()).toContain('Distance from the eye to the screen plane');
     } finally {
       await closePage(page);
     }
