@@ -105,6 +105,13 @@ revertButton.addEventListener('click', () => {
   editor.replaceText(current.original);
   showMessage('notice', `${current.name}.rt is back to the original text (Ctrl/Cmd-Z undoes this).`);
 });
+// Ctrl/Cmd-Enter anywhere on the page (the editor has its own binding, which runs first).
+window.addEventListener('keydown', (event) => {
+  if (event.key === 'Enter' && (event.ctrlKey || event.metaKey) && !event.defaultPrevented) {
+    event.preventDefault();
+    rayTrace();
+  }
+});
 window.addEventListener('hashchange', () => {
   const name = decodeURIComponent(location.hash.slice(1));
   if (name && name !== current.name) openScene(name);

@@ -15,6 +15,8 @@ export interface CompiledText {
   /** Null when there is any error. */
   readonly scene: Scene | null;
   readonly packed: PackedScene | null;
+  /** Some texture could not be loaded (the compiler reported it on its `tex` line). */
+  readonly textureFailed: boolean;
 }
 
 let last: { text: string; scenePath: string; result: Promise<CompiledText> } | null = null;
@@ -26,13 +28,13 @@ let last: { text: string; scenePath: string; result: Promise<CompiledText> } | n
 export function compileSceneText(text: string, scenePath: string): Promise<CompiledText> {
   if (last && last.text === text && last.scenePath === scenePath) return last.result;
   const result = compileNow(text, scenePath);
-  last = { text, scenePath, result };
+  const kept = { text, scenePath, result };
+  last = kept;
+  // A texture that failed may load next time (the file was added, the network came back).
+  void result.then((compiled) => {
+    if (compiled.textureFailed && last === kept) last = null;
+  });
   return result;
-}
-
-/** Forgets the kept result, so the next compile loads failed textures again. */
-export function forgetCompiled(): void {
-  last = null;
 }
 
 async function compileNow(text: string, scenePath: string): Promise<CompiledText> {
@@ -40,6 +42,7 @@ async function compileNow(text: string, scenePath: string): Promise<CompiledText
   const textures = await loadBrowserTextures(textureRequests(parsed.ast), scenePath);
   const compiled = compile(parsed.ast, text, { textures });
   const diagnostics = [...parsed.diagnostics, ...compiled.diagnostics].sort((a, b) => a.from - b.from);
-  if (hasErrors(diagnostics) || !compiled.scene) return { text, diagnostics, scene: null, packed: null };
-  return { text, diagnostics, scene: compiled.scene, packed: packScene(compiled.scene) };
+  const textureFailed = [...textures.values()].some((load) => 'error' in load);
+  if (hasErrors(diagnostics) || !compiled.scene) return { text, diagnostics, scene: null, packed: null, textureFailed };
+  return { text, diagnostics, scene: compiled.scene, packed: packScene(compiled.scene), textureFailed };
 }
