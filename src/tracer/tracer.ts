@@ -73,9 +73,7 @@ export class Tracer {
   private readonly noisePoint = new Float64Array(4);
   /** Where a root must fall short of (the nearest hit so far, or the light). */
   private limitT = 0;
-  /** Roots of the item under test, and the one that counted. */
-  private nearRoot = 0;
-  private farRoot = 0;
+  /** The root of the last `intersectItem` that counted. */
   private rootT = 0;
   /** The object-space point `surfaceColour` and `worldNormal` work on. */
   private pointX = 0;
@@ -149,56 +147,46 @@ export class Tracer {
   }
 
   /**
-   * Whether a root of item `at` (the far one, or the near one) counts: 0 < t < limitT, inside the
-   * limits (bounds inclusive) and, for a portal, inside its ellipse. Sets `rootT` when it does.
-   */
-  private rootCounts(at: number, shape: number, far: boolean): boolean {
-    const t = far ? this.farRoot : this.nearRoot;
-    if (!(t > 0 && t < this.limitT)) return false;
-    const m = this.items;
-    const x = this.objOX + t * this.objDX;
-    const y = this.objOY + t * this.objDY;
-    const z = this.objOZ + t * this.objDZ;
-    if (shape === SHAPE_PORTAL && m[at + ItemField.RadiusSquared] - (x * x + 2 * y * y) < 0) return false;
-    const axes = m[at + ItemField.LimitAxes];
-    if (axes !== 0) {
-      const l = at + ItemField.Limits;
-      if ((axes & 1) !== 0 && (x < m[l] || x > m[l + 1])) return false;
-      if ((axes & 2) !== 0 && (y < m[l + 2] || y > m[l + 3])) return false;
-      if ((axes & 4) !== 0 && (z < m[l + 4] || z > m[l + 5])) return false;
-    }
-    this.rootT = t;
-    return true;
-  }
-
-  /**
-   * Whether the ray in `ray` hits item `at` closer than `limitT`; the distance goes to `rootT`.
-   * Roots are tried nearest first. A root on a texel of alpha 0 misses the item altogether (its
-   * far root is not tried).
+   * Whether the ray in `ray` hits item `at` closer than `limitT`; the distance goes to `rootT` and
+   * the object-space ray to `obj*`. Roots are tried nearest first; one counts when 0 < t < limitT,
+   * its object-space point lies inside the limits (bounds inclusive) and, for a portal, inside
+   * its ellipse. A root on a texel of alpha 0 misses the item altogether (its far root is not
+   * tried). Everything stays in locals until a root counts: this is the innermost loop.
    */
   private intersectItem(at: number): boolean {
-    this.toObjectSpace(at);
     const m = this.items;
+    const ray = this.ray;
+    const ox = ray[0], oy = ray[1], oz = ray[2], dx = ray[3], dy = ray[4], dz = ray[5];
+    const o = at + ItemField.ObjectFromWorld;
     const shape = m[at + ItemField.Shape];
-    const px = this.objOX, py = this.objOY, pz = this.objOZ;
-    const vx = this.objDX, vy = this.objDY, vz = this.objDZ;
-    let found = false;
-    if (shape === SHAPE_PLANE || shape === SHAPE_PORTAL) {
+    const limitT = this.limitT;
+    // The object-space z row first: a plane or portal is decided on it alone, mostly as a miss.
+    const pz = m[o + 8] * ox + m[o + 9] * oy + m[o + 10] * oz + m[o + 11];
+    const vz = m[o + 8] * dx + m[o + 9] * dy + m[o + 10] * dz;
+    const flat = shape === SHAPE_PLANE || shape === SHAPE_PORTAL;
+    // Both start as numbers: a variable that may hold undefined would box every value it takes.
+    let near = -1;
+    let far = -1;
+    if (flat) {
       if (vz === 0) return false;
-      this.nearRoot = -pz / vz;
-      found = this.rootCounts(at, shape, false);
-    } else {
+      near = -pz / vz;
+      if (!(near > 0 && near < limitT)) return false;
+    }
+    const px = m[o] * ox + m[o + 1] * oy + m[o + 2] * oz + m[o + 3];
+    const py = m[o + 4] * ox + m[o + 5] * oy + m[o + 6] * oz + m[o + 7];
+    const vx = m[o] * dx + m[o + 1] * dy + m[o + 2] * dz;
+    const vy = m[o + 4] * dx + m[o + 5] * dy + m[o + 6] * dz;
+    if (!flat) {
       // Coefficients of a·t² + b·t + c = 0 for the quadric in object space.
       let a: number, b: number, c: number;
-      const r2 = m[at + ItemField.RadiusSquared];
       if (shape === SHAPE_SPHERE) {
         a = vx * vx + vy * vy + vz * vz;
         b = 2 * (px * vx + py * vy + pz * vz);
-        c = px * px + py * py + pz * pz - r2;
+        c = px * px + py * py + pz * pz - m[at + ItemField.RadiusSquared];
       } else if (shape === SHAPE_CYLINDER) {
         a = vx * vx + vy * vy;
         b = 2 * (px * vx + py * vy);
-        c = px * px + py * py - r2;
+        c = px * px + py * py - m[at + ItemField.RadiusSquared];
       } else {
         const k = m[at + ItemField.Radius];
         a = vx * vx + vy * vy - k * vz * vz;
@@ -207,29 +195,47 @@ export class Tracer {
       }
       if (Math.abs(a) < LINEAR_EPSILON) {
         if (b === 0) return false;
-        this.nearRoot = -c / b;
-        found = this.rootCounts(at, shape, false);
+        near = -c / b;
       } else {
         const discriminant = b * b - 4 * a * c;
         if (discriminant < 0) return false;
-        const s = Math.sqrt(discriminant);
-        const t1 = (-b - s) / (2 * a);
-        const t2 = (-b + s) / (2 * a);
+        const root = Math.sqrt(discriminant);
+        const t1 = (-b - root) / (2 * a);
+        const t2 = (-b + root) / (2 * a);
         // With a < 0 (a cone seen steeply) the roots come out swapped.
-        this.nearRoot = t1 < t2 ? t1 : t2;
-        this.farRoot = t1 < t2 ? t2 : t1;
-        found = this.rootCounts(at, shape, false) || this.rootCounts(at, shape, true);
+        near = t1 < t2 ? t1 : t2;
+        far = t1 < t2 ? t2 : t1;
       }
     }
-    if (!found) return false;
+    const axes = m[at + ItemField.LimitAxes];
+    const l = at + ItemField.Limits;
+    let t = -1;
+    for (let attempt = 0; attempt < 2; attempt++) {
+      const candidate = attempt === 0 ? near : far;
+      if (!(candidate > 0 && candidate < limitT)) continue;
+      const x = px + candidate * vx;
+      const y = py + candidate * vy;
+      const z = pz + candidate * vz;
+      if (shape === SHAPE_PORTAL && m[at + ItemField.RadiusSquared] - (x * x + 2 * y * y) < 0) continue;
+      if (axes !== 0) {
+        if ((axes & 1) !== 0 && (x < m[l] || x > m[l + 1])) continue;
+        if ((axes & 2) !== 0 && (y < m[l + 2] || y > m[l + 3])) continue;
+        if ((axes & 4) !== 0 && (z < m[l + 4] || z > m[l + 5])) continue;
+      }
+      t = candidate;
+      break;
+    }
+    if (t < 0) return false;
+    this.objOX = px; this.objOY = py; this.objOZ = pz;
+    this.objDX = vx; this.objDY = vy; this.objDZ = vz;
     if (m[at + ItemField.TextureHasHoles] !== 0) {
-      const t = this.rootT;
       this.pointX = px + t * vx;
       this.pointY = py + t * vy;
       this.pointZ = pz + t * vz;
       this.surfaceColour(at, shape);
       if (this.surfaceAlpha === 0) return false;
     }
+    this.rootT = t;
     return true;
   }
 
