@@ -5,6 +5,7 @@
 
 import type { Scene, SceneItem } from '../scene-lang/scene.ts';
 import { bufferSize } from '../scene-lang/scene.ts';
+import { buildBvh } from './bvh.ts';
 
 /** Offsets into one item's record in `PackedScene.items`. */
 export const enum ItemField {
@@ -77,6 +78,10 @@ export interface PackedScene {
   readonly textureInfo: Int32Array;
   /** Every texture's RGBA texels, one after another. */
   readonly texels: Uint8Array;
+  /** The hierarchy over bounded items (see bvh.ts): nodes, leaf item offsets, unbounded item offsets. */
+  readonly bvhNodes: Float64Array;
+  readonly bvhItems: Int32Array;
+  readonly unboundedItems: Int32Array;
 }
 
 /** Copies a column-major 4×4 affine matrix into `out` as row-major 3×4. */
@@ -197,5 +202,15 @@ export function packScene(scene: Scene): PackedScene {
     items[at + ItemField.PortalPartner] = item.portalPartner;
   });
 
-  return { globals, lights, items, textureInfo, texels };
+  const bvh = buildBvh(items, scene.items.length);
+  return {
+    globals,
+    lights,
+    items,
+    textureInfo,
+    texels,
+    bvhNodes: bvh.nodes,
+    bvhItems: bvh.leafItems,
+    unboundedItems: bvh.unbounded,
+  };
 }

@@ -9,6 +9,7 @@
  */
 
 import { noise3 } from './perlin.ts';
+import { MAX_BVH_DEPTH, NODE_STRIDE } from './bvh.ts';
 import { GlobalField, ITEM_STRIDE, ItemField, LIGHT_STRIDE, TEXTURE_STRIDE, type PackedScene } from './pack.ts';
 
 /** How far a secondary ray starts off its surface, so that it does not hit that surface again. */
@@ -58,7 +59,11 @@ export class Tracer {
   private readonly lights: Float64Array;
   private readonly texels: Uint8Array;
   private readonly textureInfo: Int32Array;
-  private readonly itemCount: number;
+  private readonly bvhNodes: Float64Array;
+  private readonly bvhItems: Int32Array;
+  private readonly unboundedItems: Int32Array;
+  /** Node indices still to visit in a BVH walk. */
+  private readonly bvhStack = new Int32Array(MAX_BVH_DEPTH * 2);
   private readonly lightCount: number;
   private readonly maxBounces: number;
   private readonly ambientR: number;
@@ -73,6 +78,12 @@ export class Tracer {
   private readonly noisePoint = new Float64Array(4);
   /** Where a root must fall short of (the nearest hit so far, or the light). */
   private limitT = 0;
+  /**
+   * The item at `limitT`, or −1: a root exactly at `limitT` still counts for an item drawn
+   * before it, so ties between coincident surfaces go to the first drawn whatever the order of
+   * the tests.
+   */
+  private limitItem = -1;
   /** The root of the last `intersectItem` that counted. */
   private rootT = 0;
   /** The object-space point `surfaceColour` and `worldNormal` work on. */
@@ -113,7 +124,9 @@ export class Tracer {
     this.texels = packed.texels;
     this.textureInfo = packed.textureInfo;
     const g = packed.globals;
-    this.itemCount = g[GlobalField.ItemCount];
+    this.bvhNodes = packed.bvhNodes;
+    this.bvhItems = packed.bvhItems;
+    this.unboundedItems = packed.unboundedItems;
     this.lightCount = g[GlobalField.LightCount];
     this.maxBounces = g[GlobalField.MaxBounces];
     this.ambientR = g[GlobalField.Ambient];
@@ -170,7 +183,7 @@ export class Tracer {
     if (flat) {
       if (vz === 0) return false;
       near = -pz / vz;
-      if (!(near > 0 && near < limitT)) return false;
+      if (!(near > 0 && (near < limitT || (near === limitT && at < this.limitItem)))) return false;
     }
     const px = m[o] * ox + m[o + 1] * oy + m[o + 2] * oz + m[o + 3];
     const py = m[o + 4] * ox + m[o + 5] * oy + m[o + 6] * oz + m[o + 7];
@@ -212,7 +225,7 @@ export class Tracer {
     let t = -1;
     for (let attempt = 0; attempt < 2; attempt++) {
       const candidate = attempt === 0 ? near : far;
-      if (!(candidate > 0 && candidate < limitT)) continue;
+      if (!(candidate > 0 && (candidate < limitT || (candidate === limitT && at < this.limitItem)))) continue;
       const x = px + candidate * vx;
       const y = py + candidate * vy;
       const z = pz + candidate * vz;
@@ -242,30 +255,84 @@ export class Tracer {
   /** Finds the nearest hit along the ray in `ray`; fills `hit*`. Returns whether there is one. */
   private findNearest(): boolean {
     this.limitT = Infinity;
-    let found = -1;
-    let fx = 0, fy = 0, fz = 0;
-    for (let i = 0, at = 0; i < this.itemCount; i++, at += ITEM_STRIDE) {
-      if (!this.intersectItem(at)) continue;
-      const t = this.rootT;
-      this.limitT = t;
-      found = at;
-      fx = this.objOX + t * this.objDX;
-      fy = this.objOY + t * this.objDY;
-      fz = this.objOZ + t * this.objDZ;
-    }
-    this.hitItem = found;
+    this.limitItem = -1;
+    const unbounded = this.unboundedItems;
+    for (let i = 0; i < unbounded.length; i++) this.tryNearest(unbounded[i]);
+    if (this.bvhNodes.length > 0) this.walkBvh(false);
+    this.hitItem = this.limitItem;
     this.hitT = this.limitT;
-    this.hitX = fx;
-    this.hitY = fy;
-    this.hitZ = fz;
-    return found >= 0;
+    return this.limitItem >= 0;
+  }
+
+  /** Tests item `at` and, when it is the nearest so far, makes it the hit. */
+  private tryNearest(at: number): void {
+    if (!this.intersectItem(at)) return;
+    const t = this.rootT;
+    this.limitT = t;
+    this.limitItem = at;
+    this.hitX = this.objOX + t * this.objDX;
+    this.hitY = this.objOY + t * this.objDY;
+    this.hitZ = this.objOZ + t * this.objDZ;
   }
 
   /** Whether anything lies on the ray in `ray` closer than `limitT` (an any-hit query). */
   private occluded(): boolean {
     this.rays.shadow++;
-    for (let i = 0, at = 0; i < this.itemCount; i++, at += ITEM_STRIDE) {
-      if (this.intersectItem(at)) return true;
+    this.limitItem = -1;
+    const unbounded = this.unboundedItems;
+    for (let i = 0; i < unbounded.length; i++) if (this.intersectItem(unbounded[i])) return true;
+    return this.bvhNodes.length > 0 && this.walkBvh(true);
+  }
+
+  /**
+   * Visits the BVH nodes whose box the ray in `ray` enters before `limitT`, testing their items:
+   * for the nearest hit (`tryNearest`), or until the first hit when `anyHit`. Returns whether an
+   * any-hit query was answered yes.
+   */
+  private walkBvh(anyHit: boolean): boolean {
+    const nodes = this.bvhNodes;
+    const leafItems = this.bvhItems;
+    const stack = this.bvhStack;
+    const ray = this.ray;
+    const ox = ray[0], oy = ray[1], oz = ray[2];
+    // Reciprocal directions for the slab test; a zero component gives ±Infinity, and a NaN from
+    // 0·Infinity compares false below, which leaves that axis out.
+    const ix = 1 / ray[3], iy = 1 / ray[4], iz = 1 / ray[5];
+    let top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const node = stack[--top];
+      const b = node * NODE_STRIDE;
+      let enter = 0;
+      let leave = this.limitT;
+      let t1 = (nodes[b] - ox) * ix, t2 = (nodes[b + 3] - ox) * ix;
+      if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
+      if (t1 > enter) enter = t1;
+      if (t2 < leave) leave = t2;
+      t1 = (nodes[b + 1] - oy) * iy; t2 = (nodes[b + 4] - oy) * iy;
+      if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
+      if (t1 > enter) enter = t1;
+      if (t2 < leave) leave = t2;
+      t1 = (nodes[b + 2] - oz) * iz; t2 = (nodes[b + 5] - oz) * iz;
+      if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
+      if (t1 > enter) enter = t1;
+      if (t2 < leave) leave = t2;
+      if (enter > leave) continue;
+      const count = nodes[b + 7];
+      if (count > 0) {
+        const first = nodes[b + 6];
+        for (let k = 0; k < count; k++) {
+          const at = leafItems[first + k];
+          if (anyHit) {
+            if (this.intersectItem(at)) return true;
+          } else {
+            this.tryNearest(at);
+          }
+        }
+      } else {
+        stack[top++] = nodes[b + 6];
+        stack[top++] = node + 1;
+      }
     }
     return false;
   }

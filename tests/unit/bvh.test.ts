@@ -1,0 +1,70 @@
+import { describe, expect, it } from 'vitest';
+import { ITEM_STRIDE } from '../../src/tracer/pack.ts';
+import { Tracer, renderSamples, type PackedScene } from '../../src/tracer/index.ts';
+import { buildBvh } from '../../src/tracer/bvh.ts';
+import { buildClean } from '../support/scenes.ts';
+
+/** The same scene with every item tested linearly, as if it had no hierarchy. */
+function withoutBvh(packed: PackedScene): PackedScene {
+  const count = packed.items.length / ITEM_STRIDE;
+  return { ...packed, bvhNodes: new Float64Array(0), bvhItems: new Int32Array(0), unboundedItems: Int32Array.from({ length: count }, (_, i) => i * ITEM_STRIDE) };
+}
+
+function seeded(seed: number) {
+  let state = seed;
+  return () => {
+    state = (Math.imul(state, 1664525) + 1013904223) >>> 0;
+    return state / 2 ** 32;
+  };
+}
+
+describe('the bounding volume hierarchy', () => {
+  it('holds bounded items in its leaves and lists unbounded ones apart', () => {
+    const { packed } = buildClean(
+      'item {\n type plane\n}\nitem {\n type sphere\n}\nitem {\n type cylinder\n}\n' +
+        'item {\n type cylinder\n limits 0 0 0 0 -1 1\n}\nitem {\n type cone\n limits 0 0 0 0 0 2\n}\n' +
+        'item {\n type plane\n limits -1 1 -1 1 0 0\n}\nitem {\n type portal\n portal_id 1\n}\nitem {\n type portal\n portal_id 1\n}\n',
+    );
+    const bvh = buildBvh(packed.items, 8);
+    expect(Array.from(bvh.unbounded, (at) => at / ITEM_STRIDE)).toEqual([0, 2]);
+    expect(Array.from(bvh.leafItems, (at) => at / ITEM_STRIDE).sort()).toEqual([1, 3, 4, 5, 6, 7]);
+  });
+
+  it('finds the same nearest hit as testing every item, for random rays among many shapes', () => {
+    const random = seeded(99);
+    let text = 'item {\n type plane\n coords 0 0 -60\n}\n';
+    const shapes = ['sphere', 'cylinder\n limits 0 0 0 0 -3 3', 'cone\n limits 0 0 0 0 1 4', 'plane\n limits -4 4 -2 2 0 0'];
+    for (let i = 0; i < 300; i++) {
+      const at = () => (random() * 100 - 50).toFixed(3);
+      const angle = () => (random() * 360).toFixed(1);
+      text += `item {\n type ${shapes[i % shapes.length]}\n radius ${(1 + random() * 3).toFixed(2)}\n coords ${at()} ${at()} ${at()}\n rot ${angle()} ${angle()} ${angle()}\n}\n`;
+    }
+    text += 'item {\n type sphere\n radius 1\n group_id 1\n}\ngroup {\n id 1\n coords 5 5 5\n size_mul 4\n}\n';
+    const { packed } = buildClean(text);
+    expect(packed.bvhItems.length).toBeGreaterThan(290);
+    const fast = new Tracer(packed);
+    const brute = new Tracer(withoutBvh(packed));
+    let hits = 0;
+    for (let i = 0; i < 3000; i++) {
+      const o = [random() * 160 - 80, random() * 160 - 80, random() * 160 - 80];
+      const d = [random() - 0.5, random() - 0.5, random() - 0.5];
+      const length = Math.hypot(d[0], d[1], d[2]);
+      const a = fast.probe(o[0], o[1], o[2], d[0] / length, d[1] / length, d[2] / length);
+      const b = brute.probe(o[0], o[1], o[2], d[0] / length, d[1] / length, d[2] / length);
+      expect(a).toEqual(b);
+      if (a) hits++;
+    }
+    expect(hits).toBeGreaterThan(1000);
+  });
+
+  it('renders the same image as testing every item, shadows and reflections included', () => {
+    const random = seeded(7);
+    let text = 'global {\n width 96\n height 64\n}\neye {\n coords -150 0 30\n}\nlight {\n coords -50 60 120\n}\n' +
+      'item {\n type plane\n coords 0 0 -20\n reflect 30\n checkerboard 15\n}\n';
+    for (let i = 0; i < 120; i++) {
+      text += `item {\n type sphere\n radius ${(2 + random() * 6).toFixed(2)}\n coords ${(random() * 200).toFixed(2)} ${(random() * 160 - 80).toFixed(2)} ${(random() * 40 - 15).toFixed(2)}\n reflect ${i % 3 === 0 ? 40 : 0}\n}\n`;
+    }
+    const { packed } = buildClean(text);
+    expect(renderSamples(packed).image.samples).toEqual(renderSamples(withoutBvh(packed)).image.samples);
+  });
+});
