@@ -5,6 +5,7 @@
 
 import { SampleImage, planTiles, type PackedScene, type RayCounts } from '../tracer/index.ts';
 import { GlobalField } from '../tracer/pack.ts';
+import type { TilePool } from '../workers/tile-pool.ts';
 import { createNodePool } from './node-pool.ts';
 import type { RgbaImage } from './png.ts';
 import { shownImage } from './render-image.ts';
@@ -13,29 +14,41 @@ export interface RenderResult {
   readonly image: RgbaImage;
   readonly samples: number;
   readonly rays: RayCounts;
+  /** From the start of the render to the last tile of the 32-pass painted. */
   readonly msFirstPass: number;
+  /** From the start of the render to the last tile painted. */
   readonly msTotal: number;
 }
 
+/** Renders on an existing pool (whose workers may already be warm); the pool stays open. */
+export async function renderOnPool(pool: TilePool, packed: PackedScene): Promise<RenderResult> {
+  const started = performance.now();
+  const width = packed.globals[GlobalField.BufferWidth];
+  const height = packed.globals[GlobalField.BufferHeight];
+  const samples = new SampleImage(width, height);
+  const firstPassTiles = planTiles(width, height).filter((tile) => tile.pass === 0).length;
+  let firstPassDone = 0;
+  let msFirstPass = 0;
+  const handle = pool.render(packed, {
+    onTile(tile, data) {
+      samples.paintTile(tile, data);
+      if (tile.pass === 0 && ++firstPassDone === firstPassTiles) msFirstPass = performance.now() - started;
+    },
+    onWorkerError: (message) => process.stderr.write(`warning: ${message}\n`),
+  });
+  const stats = await handle.done;
+  const msTotal = performance.now() - started;
+  return { image: shownImage(packed, samples), samples: width * height, rays: stats.rays, msFirstPass, msTotal };
+}
+
+/** Starts `workers` worker threads, renders, and ends them. Times include starting the workers. */
 export async function renderWithWorkers(packed: PackedScene, workers: number): Promise<RenderResult> {
   const started = performance.now();
   const pool = createNodePool(workers);
   try {
-    const width = packed.globals[GlobalField.BufferWidth];
-    const height = packed.globals[GlobalField.BufferHeight];
-    const samples = new SampleImage(width, height);
-    const firstPassTiles = planTiles(width, height).filter((tile) => tile.pass === 0).length;
-    let firstPassDone = 0;
-    let msFirstPass = 0;
-    const handle = pool.render(packed, {
-      onTile(tile, data) {
-        samples.paintTile(tile, data);
-        if (tile.pass === 0 && ++firstPassDone === firstPassTiles) msFirstPass = performance.now() - started;
-      },
-      onWorkerError: (message) => process.stderr.write(`warning: ${message}\n`),
-    });
-    const stats = await handle.done;
-    return { image: shownImage(packed, samples), samples: width * height, rays: stats.rays, msFirstPass, msTotal: performance.now() - started };
+    const result = await renderOnPool(pool, packed);
+    const startup = result.msTotal === 0 ? 0 : performance.now() - started - result.msTotal;
+    return { ...result, msFirstPass: result.msFirstPass + startup, msTotal: result.msTotal + startup };
   } finally {
     pool.close();
   }

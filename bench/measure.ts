@@ -1,0 +1,48 @@
+/**
+ * Renders one scene file with the CLI engine and prints one JSON line of measurements. Run in a
+ * child process per scene by bench/run.ts, so that peak memory is the scene's own. Worker start-up
+ * (about a quarter second: each thread loads the TypeScript sources) is measured apart.
+ */
+
+import { GlobalField } from '../src/tracer/pack.ts';
+import { loadSceneFile, loadSceneText } from '../src/node/load-scene.ts';
+import { createNodePool } from '../src/node/node-pool.ts';
+import { renderOnPool } from '../src/node/render-file.ts';
+
+const [file, workersText] = process.argv.slice(2);
+const workers = Number(workersText);
+const loadStarted = performance.now();
+const loaded = await loadSceneFile(file);
+if (!loaded.packed) {
+  console.log(JSON.stringify({ file, error: loaded.diagnostics.map((d) => `${d.line}:${d.column} ${d.message}`).join('; ') }));
+  process.exit(1);
+}
+const msLoad = performance.now() - loadStarted;
+// Warm the workers first, as the browser's are between renders: the figures are the render's own.
+const poolStarted = performance.now();
+const pool = createNodePool(workers);
+const warmUp = await loadSceneText('global {\n width 64\n height 64\n}\nitem {\n type sphere\n}\n', file);
+await renderOnPool(pool, warmUp.packed!);
+const msWorkerStart = performance.now() - poolStarted;
+const result = await renderOnPool(pool, loaded.packed);
+pool.close();
+const g = loaded.packed.globals;
+const rays = result.rays;
+const totalRays = rays.camera + rays.shadow + rays.reflected + rays.transmitted;
+console.log(
+  JSON.stringify({
+    file,
+    width: g[GlobalField.Width],
+    height: g[GlobalField.Height],
+    samples: result.samples,
+    items: g[GlobalField.ItemCount],
+    rays: { ...rays, total: totalRays },
+    msLoad: Math.round(msLoad),
+    msWorkerStart: Math.round(msWorkerStart),
+    msFirstPass: Math.round(result.msFirstPass),
+    msTotal: Math.round(result.msTotal),
+    workers,
+    mraysPerSecondPerWorker: +(totalRays / result.msTotal / 1000 / workers).toFixed(3),
+    peakMB: Math.round(process.resourceUsage().maxRSS / 1024),
+  }),
+);

@@ -1,0 +1,110 @@
+/**
+ * `npm run bench [-- --quick] [-- --workers N]`: the CLI engine over the 2012 corpus (when
+ * ../shared/conformance is present), the project's scenes, the growing sphere series and one
+ * 4096×4096 render. Prints a table, then one JSON document with every figure.
+ */
+
+import { execFile } from 'node:child_process';
+import { existsSync, mkdtempSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
+import { availableParallelism, cpus, tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { promisify } from 'node:util';
+import { SPHERE_SERIES, sphereSeriesScene } from './sphere-series.ts';
+
+const run = promisify(execFile);
+const root = resolve(import.meta.dirname, '..');
+const corpus = process.env.RT_CONFORMANCE_DIR ?? resolve(root, '../shared/conformance');
+const args = process.argv.slice(2);
+const quick = args.includes('--quick');
+const workersArg = args.indexOf('--workers');
+const workers = workersArg >= 0 ? Number(args[workersArg + 1]) : availableParallelism();
+
+interface Case {
+  readonly group: string;
+  readonly name: string;
+  readonly file: string;
+  /** The 2012 program's time for the scene, where known. */
+  readonly ms2012?: number;
+}
+
+const scratch = mkdtempSync(join(tmpdir(), 'rt-bench-'));
+const cases: Case[] = [];
+if (existsSync(join(corpus, 'scenes'))) {
+  const timings = JSON.parse(readFileSync(join(corpus, 'timings.json'), 'utf8')) as { scenes: { name: string; ms_total: number }[] };
+  for (const f of readdirSync(join(corpus, 'scenes')).filter((f) => f.endsWith('.rt')).sort()) {
+    const name = f.slice(0, -3);
+    cases.push({ group: 'corpus', name, file: join(corpus, 'scenes', f), ms2012: timings.scenes.find((s) => s.name === name)?.ms_total });
+  }
+} else {
+  console.error(`(no corpus at ${corpus}: its scenes are left out)`);
+}
+for (const f of readdirSync(join(root, 'scenes')).filter((f) => f.endsWith('.rt')).sort()) {
+  cases.push({ group: 'project', name: f.slice(0, -3), file: join(root, 'scenes', f) });
+}
+for (const count of quick ? SPHERE_SERIES.slice(0, 3) : SPHERE_SERIES) {
+  const file = join(scratch, `spheres-${count}.rt`);
+  writeFileSync(file, sphereSeriesScene(count));
+  cases.push({ group: 'sphere series', name: `spheres-${count}`, file });
+}
+if (!quick) {
+  const big = join(root, 'scenes', `welcome-4096.rt`.replace('welcome-4096', 'welcome'));
+  const file = join(scratch, 'welcome-4096.rt');
+  // The welcome scene at 4096×4096: textures (none here) would resolve from the scratch folder.
+  writeFileSync(file, readFileSync(big, 'utf8').replace(/width\s+\d+/, 'width 4096').replace(/height\s+\d+/, 'height 4096'));
+  cases.push({ group: 'large', name: 'welcome-4096', file });
+}
+
+interface Measurement {
+  file: string;
+  width: number;
+  height: number;
+  samples: number;
+  items: number;
+  rays: { camera: number; shadow: number; reflected: number; transmitted: number; total: number };
+  msFirstPass: number;
+  msTotal: number;
+  mraysPerSecondPerWorker: number;
+  peakMB: number;
+  error?: string;
+}
+
+const results: (Case & Partial<Measurement>)[] = [];
+const pad = (text: string | number, width: number) => String(text).padStart(width);
+console.log(`CLI engine, ${workers} worker thread${workers === 1 ? '' : 's'}, ${cpus()[0]?.model ?? 'unknown CPU'}, Node ${process.version}`);
+console.log(`${'group'.padEnd(14)}${'scene'.padEnd(30)}${pad('size', 11)}${pad('items', 7)}${pad('Mrays', 8)}${pad('first ms', 9)}${pad('total ms', 9)}${pad('Mr/s/w', 8)}${pad('peak MB', 8)}${pad('2012 ms', 9)}${pad('×', 6)}`);
+for (const c of cases) {
+  let measurement: Measurement;
+  try {
+    const { stdout } = await run(join(root, 'node_modules/.bin/tsx'), [join(root, 'bench/measure.ts'), c.file, String(workers)], {
+      cwd: root,
+      maxBuffer: 1 << 20,
+    });
+    measurement = JSON.parse(stdout.trim().split('\n').pop()!);
+  } catch (error) {
+    const output = (error as { stdout?: string }).stdout ?? '';
+    measurement = output ? JSON.parse(output.trim().split('\n').pop()!) : ({ error: String(error) } as Measurement);
+  }
+  results.push({ ...c, ...measurement });
+  if (measurement.error) {
+    console.log(`${c.group.padEnd(14)}${c.name.padEnd(30)} failed: ${measurement.error}`);
+    continue;
+  }
+  const speedup = c.ms2012 ? (c.ms2012 / measurement.msTotal).toFixed(1) : '';
+  console.log(
+    `${c.group.padEnd(14)}${c.name.padEnd(30)}${pad(`${measurement.width}×${measurement.height}`, 11)}${pad(measurement.items, 7)}` +
+      `${pad((measurement.rays.total / 1e6).toFixed(2), 8)}${pad(measurement.msFirstPass, 9)}${pad(measurement.msTotal, 9)}` +
+      `${pad(measurement.mraysPerSecondPerWorker.toFixed(2), 8)}${pad(measurement.peakMB, 8)}${pad(c.ms2012 ?? '', 9)}${pad(speedup, 6)}`,
+  );
+}
+
+const corpusResults = results.filter((r) => r.group === 'corpus' && r.msTotal !== undefined);
+const summary = corpusResults.length
+  ? {
+      corpusMsTotal: corpusResults.reduce((sum, r) => sum + r.msTotal!, 0),
+      corpus2012MsTotal: corpusResults.reduce((sum, r) => sum + (r.ms2012 ?? 0), 0),
+    }
+  : {};
+if (corpusResults.length) {
+  console.log(`corpus: ${summary.corpusMsTotal} ms in all, against ${summary.corpus2012MsTotal} ms for the 2012 program (${(summary.corpus2012MsTotal! / summary.corpusMsTotal!).toFixed(1)}×)`);
+}
+console.log(JSON.stringify({ engine: 'cli', workers, cpu: cpus()[0]?.model, node: process.version, summary, scenes: results }, null, 1));
