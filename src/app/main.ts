@@ -9,7 +9,7 @@ import { Gallery } from './gallery.ts';
 import { RenderController } from './render-controller.ts';
 import { RenderStatus } from './render-status.ts';
 import { downloadCanvasPng } from './save-png.ts';
-import { DEFAULT_SCENE, GALLERY, findScene, loadDraft, saveDraft, sceneText, type GalleryScene } from './scene-library.ts';
+import { DEFAULT_SCENE, GALLERY, fetchScene, findScene, loadDraft, saveDraft, sceneText, type GalleryScene } from './scene-library.ts';
 import { SceneEditor } from './scene-editor.ts';
 import './app.css';
 
@@ -47,7 +47,7 @@ const pool = new BrowserPool({
   onWorkerFailure: (reason) => showMessage('error', `A trace worker failed and was replaced: ${reason}`),
 });
 const status = new RenderStatus(element('#render-status'));
-const gallery = new Gallery(element('#gallery'), GALLERY, (scene) => loadDraft(scene.name) !== null);
+const gallery = new Gallery(element('#gallery'), GALLERY, (scene) => loadDraft(scene.key) !== null);
 
 const editor = new SceneEditor(element('#editor'), {
   scenePath: () => current.path,
@@ -70,7 +70,7 @@ const controller = new RenderController(pool, canvas, status, {
 });
 
 function showEdited(edited: boolean): void {
-  gallery.markEdited(current.name, edited);
+  gallery.markEdited(current.key, edited);
   revertButton.disabled = !edited;
   sceneLabel.classList.toggle('edited', edited);
 }
@@ -79,18 +79,43 @@ function rayTrace(startedAt = performance.now()): void {
   void controller.start(editor.text, current.path, startedAt);
 }
 
+/** The fragment that opens a scene: `#NAME` for a gallery scene, `#url=…` for another. */
+const fragmentOf = (scene: GalleryScene) => (scene.key === scene.name ? `#${scene.name}` : `#url=${encodeURIComponent(scene.path)}`);
+
 function openScene(name: string): void {
   const scene = findScene(name);
   if (!scene) {
     showMessage('notice', `There is no scene named “${name}”; showing ${current.name}.`);
-    history.replaceState(null, '', `#${current.name}`);
+    history.replaceState(null, '', fragmentOf(current));
     return;
   }
+  showScene(scene);
+}
+
+/** Opens a scene fetched from a URL; on failure the current scene stays and the reason is shown. */
+function openUrlScene(url: string): void {
+  fetchScene(url).then(showScene, (error: Error) => {
+    showMessage('error', `${error.message}; showing ${current.name}.`);
+    history.replaceState(null, '', fragmentOf(current));
+  });
+}
+
+/** Opens `hash` (`#NAME` or `#url=…`) unless it names the scene already open. */
+function openFragment(hash: string): void {
+  const fragment = decodeURIComponent(hash.slice(1));
+  if (fragment.startsWith('url=')) {
+    if (fragment.slice(4) !== current.path) openUrlScene(fragment.slice(4));
+  } else if (fragment && fragment !== current.name) {
+    openScene(fragment);
+  }
+}
+
+function showScene(scene: GalleryScene): void {
   current = scene;
-  editor.open(scene.name, sceneText(scene));
+  editor.open(scene.key, sceneText(scene));
   sceneLabel.textContent = `${scene.name}.rt`;
   document.title = `${scene.name}.rt · rt studio`;
-  gallery.select(scene.name);
+  gallery.select(scene.key);
   showEdited(editor.text !== scene.original);
   rayTrace();
 }
@@ -112,10 +137,7 @@ window.addEventListener('keydown', (event) => {
     rayTrace();
   }
 });
-window.addEventListener('hashchange', () => {
-  const name = decodeURIComponent(location.hash.slice(1));
-  if (name && name !== current.name) openScene(name);
-});
+window.addEventListener('hashchange', () => openFragment(location.hash));
 
 const isolated = globalThis.crossOriginIsolated === true && typeof SharedArrayBuffer === 'function';
 element('#environment').textContent =
@@ -127,9 +149,13 @@ if (GALLERY.length === 0) {
   showMessage('error', 'No scenes were bundled: scenes/*.rt is empty.');
 } else {
   const requested = decodeURIComponent(location.hash.slice(1));
-  if (requested && findScene(requested)) current = findScene(requested)!;
-  else if (requested) showMessage('notice', `There is no scene named “${requested}”; showing ${current.name}.`);
-  history.replaceState(null, '', `#${current.name}`);
-  openScene(current.name);
+  if (requested.startsWith('url=')) {
+    openUrlScene(requested.slice(4));
+  } else {
+    if (requested && findScene(requested)) current = findScene(requested)!;
+    else if (requested) showMessage('notice', `There is no scene named “${requested}”; showing ${current.name}.`);
+    history.replaceState(null, '', `#${current.name}`);
+    openScene(current.name);
+  }
   editor.view.focus();
 }

@@ -2,7 +2,8 @@
  * Where a scene's `tex` path is fetched from. A path resolves against the scene file's folder, in
  * project paths (a gallery scene lives at `scenes/NAME.rt`); the site serves the project's
  * `public/` folder at its root, so a resolved path under `public/` maps to a site URL and any
- * other path cannot be fetched. Absolute http(s) URLs are used as written.
+ * other path cannot be fetched. Absolute http(s) URLs are used as written, and a scene opened from a
+ * URL resolves its textures against that URL.
  */
 
 export type TextureLocation = { readonly url: string } | { readonly error: string };
@@ -17,6 +18,8 @@ export function textureUrl(texPath: string, scenePath: string, baseUrl: string):
   if (ABSOLUTE_URL.test(texPath)) {
     return /^https?:/i.test(texPath) ? { url: texPath } : { error: `only http(s) URLs can be fetched, not ${texPath}` };
   }
+  // A scene opened from a URL: its textures resolve against that URL, as a browser would.
+  if (/^https?:/i.test(scenePath)) return { url: new URL(texPath, scenePath).href };
   const resolved = projectPath(texPath, scenePath);
   if (resolved === null) return { error: `"${texPath}" points above the project's folder` };
   if (!resolved.startsWith('public/')) {

@@ -1,0 +1,114 @@
+/**
+ * `npm run bench:browser [-- --quick]`: the same scenes as `npm run bench`, through the real app in
+ * headless Chromium: opens each scene, renders it once to warm the workers and the texture cache,
+ * then presses Ray Trace and reads `data-ms-first-pass` and `data-ms-total` of `#render-status`
+ * (the median of three runs). Corpus and generated scenes are served to the page by request
+ * interception, so nothing is copied into the project.
+ */
+
+import { existsSync, readFileSync, readdirSync } from 'node:fs';
+import { join, resolve } from 'node:path';
+import type { Page } from 'playwright';
+import { launchChromium } from '../tests/e2e/support/chromium.ts';
+import { openApp, rayTrace } from '../tests/e2e/support/app-page.ts';
+import { startPreview } from '../tests/e2e/support/preview-server.ts';
+import { SPHERE_SERIES, sphereSeriesScene } from './sphere-series.ts';
+
+const root = resolve(import.meta.dirname, '..');
+const corpus = process.env.RT_CONFORMANCE_DIR ?? resolve(root, '../shared/conformance');
+const quick = process.argv.includes('--quick');
+const RUNS = quick ? 1 : 3;
+
+interface Case {
+  readonly group: string;
+  readonly name: string;
+  /** The URL fragment that opens it. */
+  readonly fragment: string;
+  readonly ms2012?: { total: number; firstPass: number };
+}
+
+const cases: Case[] = [];
+if (existsSync(join(corpus, 'scenes'))) {
+  const timings = JSON.parse(readFileSync(join(corpus, 'timings.json'), 'utf8')) as {
+    scenes: { name: string; ms_total: number; ms_first_pass32: number }[];
+  };
+  for (const f of readdirSync(join(corpus, 'scenes')).filter((f) => f.endsWith('.rt')).sort()) {
+    const name = f.slice(0, -3);
+    const known = timings.scenes.find((s) => s.name === name);
+    cases.push({
+      group: 'corpus',
+      name,
+      fragment: `url=/bench-scenes/corpus/${f}`,
+      ms2012: known && { total: known.ms_total, firstPass: known.ms_first_pass32 },
+    });
+  }
+} else {
+  console.error(`(no corpus at ${corpus}: its scenes are left out)`);
+}
+for (const f of readdirSync(join(root, 'scenes')).filter((f) => f.endsWith('.rt')).sort()) {
+  cases.push({ group: 'project', name: f.slice(0, -3), fragment: f.slice(0, -3) });
+}
+for (const count of quick ? SPHERE_SERIES.slice(0, 3) : SPHERE_SERIES) {
+  cases.push({ group: 'sphere series', name: `spheres-${count}`, fragment: `url=/bench-scenes/series/spheres-${count}.rt` });
+}
+
+/** Answers the page's requests for /bench-scenes/… from the corpus folder or the generator. */
+async function serveBenchScenes(page: Page): Promise<void> {
+  await page.route('**/bench-scenes/**', async (route) => {
+    const path = decodeURIComponent(new URL(route.request().url()).pathname);
+    const headers = { 'Cross-Origin-Resource-Policy': 'same-origin' };
+    const series = /^\/bench-scenes\/series\/spheres-(\d+)\.rt$/.exec(path);
+    if (series) return route.fulfill({ status: 200, body: sphereSeriesScene(Number(series[1])), contentType: 'text/plain', headers });
+    const file = path.startsWith('/bench-scenes/corpus/') ? join(corpus, 'scenes', path.slice('/bench-scenes/corpus/'.length)) : '';
+    if (file && existsSync(file)) return route.fulfill({ status: 200, path: file, headers });
+    return route.fulfill({ status: 404, body: 'not found' });
+  });
+}
+
+const server = await startPreview();
+const browser = await launchChromium();
+const results: Record<string, unknown>[] = [];
+const pad = (text: string | number, width: number) => String(text).padStart(width);
+console.log(`the app in headless Chromium ${browser.version()}, median of ${RUNS} warm run${RUNS === 1 ? '' : 's'}`);
+console.log(`${'group'.padEnd(14)}${'scene'.padEnd(30)}${pad('first ms', 9)}${pad('total ms', 9)}${pad('2012 first', 11)}${pad('2012 total', 11)}${pad('×', 7)}`);
+try {
+  const page = await openApp(browser, server.url, 'welcome');
+  await serveBenchScenes(page);
+  for (const c of cases) {
+    await page.evaluate((fragment) => {
+      location.hash = fragment;
+    }, c.fragment);
+    // Opening a scene renders it: that first render warms the texture cache and the workers.
+    await page.waitForFunction(
+      (fragment) => decodeURIComponent(location.hash.slice(1)).endsWith(fragment.replace(/^url=/, '')) &&
+        document.querySelector('#render-status')?.getAttribute('data-state') === 'done',
+      c.fragment,
+      { timeout: 300_000 },
+    );
+    const firstPass: number[] = [];
+    const total: number[] = [];
+    for (let run = 0; run < RUNS; run++) {
+      const status = await rayTrace(page);
+      firstPass.push(Number(status.msFirstPass));
+      total.push(Number(status.msTotal));
+    }
+    const median = (values: number[]) => [...values].sort((a, b) => a - b)[values.length >> 1];
+    const result = { group: c.group, name: c.name, msFirstPass: median(firstPass), msTotal: median(total), runs: total, ms2012: c.ms2012 };
+    results.push(result);
+    const speedup = c.ms2012 ? (c.ms2012.total / result.msTotal).toFixed(1) : '';
+    console.log(
+      `${c.group.padEnd(14)}${c.name.padEnd(30)}${pad(result.msFirstPass, 9)}${pad(result.msTotal, 9)}` +
+        `${pad(c.ms2012?.firstPass ?? '', 11)}${pad(c.ms2012?.total ?? '', 11)}${pad(speedup, 7)}`,
+    );
+  }
+} finally {
+  await browser.close();
+  await server.close();
+}
+const corpusResults = results.filter((r) => r.group === 'corpus') as { msTotal: number; msFirstPass: number; ms2012?: { total: number } }[];
+if (corpusResults.length) {
+  const ours = corpusResults.reduce((sum, r) => sum + r.msTotal, 0);
+  const theirs = corpusResults.reduce((sum, r) => sum + (r.ms2012?.total ?? 0), 0);
+  console.log(`corpus: ${ours} ms in all, against ${theirs} ms for the 2012 program (${(theirs / ours).toFixed(1)}×); slowest first pass ${Math.max(...corpusResults.map((r) => r.msFirstPass))} ms`);
+}
+console.log(JSON.stringify({ engine: 'browser', runs: RUNS, scenes: results }, null, 1));
