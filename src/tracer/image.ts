@@ -17,6 +17,8 @@ export class SampleImage {
   readonly samples: Uint8Array;
   /** The pass index that last painted each buffer pixel, or UNPAINTED. */
   private readonly paintedBy: Uint8Array;
+  /** The finest pass painted so far, or -1: while tiles come in pass order, no pixel needs checking. */
+  private finestPass = -1;
 
   constructor(
     readonly bufferWidth: number,
@@ -31,20 +33,39 @@ export class SampleImage {
     const size = PASS_SIZES[tile.pass];
     const pass = tile.pass;
     const width = this.bufferWidth;
+    const samples = this.samples;
+    const paintedBy = this.paintedBy;
+    // In pass order (the usual case) nothing finer can be under this tile: fill whole rows.
+    const inOrder = pass >= this.finestPass;
+    if (pass > this.finestPass) this.finestPass = pass;
     let offset = 0;
     forEachSample(tile, (x, y) => {
       const r = data[offset], g = data[offset + 1], b = data[offset + 2];
       offset += SAMPLE_BYTES;
       const xEnd = Math.min(x + size, width);
       const yEnd = Math.min(y + size, this.bufferHeight);
+      if (inOrder) {
+        const first = y * width;
+        for (let i = (first + x) * 3, end = (first + xEnd) * 3; i < end; i += 3) {
+          samples[i] = r;
+          samples[i + 1] = g;
+          samples[i + 2] = b;
+        }
+        paintedBy.fill(pass, first + x, first + xEnd);
+        for (let row = y + 1; row < yEnd; row++) {
+          samples.copyWithin((row * width + x) * 3, (first + x) * 3, (first + xEnd) * 3);
+          paintedBy.fill(pass, row * width + x, row * width + xEnd);
+        }
+        return;
+      }
       for (let py = y; py < yEnd; py++) {
         for (let px = x, i = py * width + x; px < xEnd; px++, i++) {
-          const painted = this.paintedBy[i];
+          const painted = paintedBy[i];
           if (painted !== UNPAINTED && painted > pass) continue;
-          this.paintedBy[i] = pass;
-          this.samples[i * 3] = r;
-          this.samples[i * 3 + 1] = g;
-          this.samples[i * 3 + 2] = b;
+          paintedBy[i] = pass;
+          samples[i * 3] = r;
+          samples[i * 3 + 1] = g;
+          samples[i * 3 + 2] = b;
         }
       }
     });
@@ -86,6 +107,18 @@ export function resolvePixels(
   const samples = image.samples;
   const bufferWidth = image.bufferWidth;
   const bufferHeight = image.bufferHeight;
+  if (Math.round(supersample) === 1 && supersample >= 1) {
+    // One sample per pixel: a straight copy, RGB to RGBA.
+    for (let y = region.y0; y < region.y1; y++) {
+      for (let x = region.x0, i = (y * bufferWidth + x) * 3, o = (y * width + x) * 4; x < region.x1; x++, i += 3, o += 4) {
+        out[o] = samples[i];
+        out[o + 1] = samples[i + 1];
+        out[o + 2] = samples[i + 2];
+        out[o + 3] = 255;
+      }
+    }
+    return;
+  }
   if (supersample >= 1) {
     const k = Math.round(supersample);
     const count = k * k;

@@ -10,8 +10,13 @@
 /** Square sizes of the passes, coarsest first. */
 export const PASS_SIZES: readonly number[] = [32, 16, 8, 4, 2, 1];
 
-/** Samples per tile side in each pass: a tile of pass s covers (TILE_SAMPLES·s)² buffer pixels. */
-export const TILE_SAMPLES = 32;
+/**
+ * Samples per tile side in each pass: a tile of pass s covers (TILE_SAMPLES[pass]·s)² buffer
+ * pixels. The first pass is cut finer so every worker shares it (it is what the user waits for);
+ * later passes use larger tiles, since each message costs tens of microseconds. Chosen by
+ * measurement with `npm run bench:browser`.
+ */
+export const TILE_SAMPLES: readonly number[] = [16, 64, 64, 64, 64, 64];
 
 export interface Tile {
   /** Index into PASS_SIZES. */
@@ -50,18 +55,24 @@ export function forEachSample(tile: Tile, visit: (x: number, y: number) => void)
   }
 }
 
-/** How many samples a tile traces. */
+/** How many multiples of `step` lie in [from, to). */
+function multiplesIn(from: number, to: number, step: number): number {
+  return Math.max(0, Math.ceil(to / step) - Math.ceil(from / step));
+}
+
+/** How many samples a tile traces (what `forEachSample` visits, counted without visiting). */
 export function sampleCount(tile: Tile): number {
-  let count = 0;
-  forEachSample(tile, () => count++);
-  return count;
+  const size = PASS_SIZES[tile.pass];
+  const all = multiplesIn(tile.x0, tile.x1, size) * multiplesIn(tile.y0, tile.y1, size);
+  if (tile.pass === 0) return all;
+  return all - multiplesIn(tile.x0, tile.x1, size * 2) * multiplesIn(tile.y0, tile.y1, size * 2);
 }
 
 /** Every tile of every pass for a buffer, pass by pass; within a pass, rows from the top. */
 export function planTiles(bufferWidth: number, bufferHeight: number): Tile[] {
   const tiles: Tile[] = [];
   PASS_SIZES.forEach((size, pass) => {
-    const side = TILE_SAMPLES * size;
+    const side = TILE_SAMPLES[pass] * size;
     for (let y0 = 0; y0 < bufferHeight; y0 += side) {
       for (let x0 = 0; x0 < bufferWidth; x0 += side) {
         const tile = { pass, x0, y0, x1: Math.min(x0 + side, bufferWidth), y1: Math.min(y0 + side, bufferHeight) };

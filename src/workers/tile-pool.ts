@@ -38,6 +38,11 @@ export interface RenderHandle {
 
 /** How often one tile may fail before the render gives up (a deterministic bug would loop). */
 const MAX_TILE_ATTEMPTS = 3;
+/**
+ * Tiles handed to one worker before it has answered: with two, a worker starts its next tile
+ * while the owner (a busy page's main thread) is still handling the last one's result.
+ */
+const TILES_IN_FLIGHT = 2;
 
 export class RenderCancelled extends Error {
   constructor() {
@@ -50,8 +55,8 @@ interface Slot {
   port: TracePort;
   /** The render whose scene this worker holds. */
   sceneOf: number;
-  /** The job it is tracing, or -1 when free. */
-  job: number;
+  /** The tiles it has been handed and not yet answered, by render. */
+  readonly inFlight: { renderId: number; job: number }[];
 }
 
 interface ActiveRender {
@@ -82,7 +87,7 @@ export class TilePool {
   }
 
   private openSlot(): Slot {
-    const slot: Slot = { port: this.createPort(), sceneOf: -1, job: -1 };
+    const slot: Slot = { port: this.createPort(), sceneOf: -1, inFlight: [] };
     slot.port.listen(
       (message) => this.onMessage(slot, message),
       (reason) => this.onFailure(slot, reason),
@@ -141,22 +146,26 @@ export class TilePool {
   private dispatch(): void {
     const render = this.active;
     if (!render) return;
-    for (const slot of this.slots) {
-      if (slot.job !== -1) continue;
-      const job = render.queue.shift();
-      if (job === undefined) return;
-      if (slot.sceneOf !== render.id) {
-        slot.port.post({ type: 'scene', renderId: render.id, packed: render.packed });
-        slot.sceneOf = render.id;
+    // Round by round, so that free workers share the first tiles (the 32-pass) evenly.
+    for (let depth = 1; depth <= TILES_IN_FLIGHT; depth++) {
+      for (const slot of this.slots) {
+        if (slot.inFlight.length >= depth) continue;
+        const job = render.queue.shift();
+        if (job === undefined) return;
+        if (slot.sceneOf !== render.id) {
+          slot.port.post({ type: 'scene', renderId: render.id, packed: render.packed });
+          slot.sceneOf = render.id;
+        }
+        slot.inFlight.push({ renderId: render.id, job });
+        render.attempts[job]++;
+        slot.port.post({ type: 'tile', renderId: render.id, jobId: job, tile: render.tiles[job] });
       }
-      slot.job = job;
-      render.attempts[job]++;
-      slot.port.post({ type: 'tile', renderId: render.id, jobId: job, tile: render.tiles[job] });
     }
   }
 
   private onMessage(slot: Slot, message: FromWorker): void {
-    slot.job = -1;
+    const answered = slot.inFlight.findIndex((entry) => entry.renderId === message.renderId && entry.job === message.jobId);
+    if (answered >= 0) slot.inFlight.splice(answered, 1);
     const render = this.active;
     if (!render || message.renderId !== render.id) {
       this.dispatch();
@@ -193,11 +202,15 @@ export class TilePool {
   private onFailure(slot: Slot, reason: string): void {
     const index = this.slots.indexOf(slot);
     if (index < 0) return; // already replaced or closed
-    const job = slot.job;
     slot.port.terminate();
     this.slots[index] = this.openSlot();
     const render = this.active;
-    if (render && job !== -1) this.retry(render, job, `a worker died: ${reason}`);
+    if (render) {
+      for (const entry of slot.inFlight) {
+        if (entry.renderId === render.id) this.retry(render, entry.job, `a worker died: ${reason}`);
+        if (this.active !== render) break; // the render gave up on a tile
+      }
+    }
     this.dispatch();
   }
 }
