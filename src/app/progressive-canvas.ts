@@ -7,7 +7,9 @@
  * Tiles are painted in pass order: a tile of a finer pass that arrives while a coarser pass is
  * still missing tiles is held back until that pass is complete. So the canvas always shows whole
  * passes plus part of the next one, and when a pass completes the canvas is updated at once and
- * shows exactly that pass (the 32-pass as uniform 32×32 squares).
+ * shows exactly that pass (the 32-pass as uniform 32×32 squares). Held tiles are let in a task
+ * later, not in the same one, so a completed pass is what the page shows and reports before the
+ * next one is painted over it, even when all of the next pass's tiles were already waiting.
  */
 
 import { PASS_SIZES, SAMPLE_BYTES, SampleImage, displayRegion, planTiles, resolvePixels, type PackedScene, type Tile } from '../tracer/index.ts';
@@ -36,6 +38,11 @@ export class ProgressiveCanvas {
   private dirty: Region[] = [];
   /** Index of the first pass not yet complete (PASS_SIZES.length when all are). */
   private passIndex = 0;
+  /** A task that lets held tiles in is queued. */
+  private releaseQueued = false;
+  /** The render was stopped or replaced: nothing more is painted. */
+  private disposed = false;
+  private readonly releaseChannel = new MessageChannel();
 
   /**
    * Sizes the canvas for `packed` (which clears it only when the size changes, so the previous
@@ -65,6 +72,10 @@ export class ProgressiveCanvas {
     this.held = PASS_SIZES.map(() => []);
     for (const tile of planTiles(bufferWidth, bufferHeight)) this.tilesInPass[tile.pass]++;
     this.skipEmptyPasses();
+    this.releaseChannel.port1.onmessage = () => {
+      this.releaseQueued = false;
+      if (!this.disposed) this.releaseHeld();
+    };
   }
 
   /** The square size of the pass being traced (1 once all are done). */
@@ -74,22 +85,41 @@ export class ProgressiveCanvas {
 
   /** Takes a tile's samples (3 bytes each, `forEachSample` order); the canvas shows it at the next flush. */
   accept(tile: Tile, samples: Uint8Array): void {
-    if (tile.pass > this.passIndex) {
+    if (this.disposed) return;
+    if (tile.pass > this.passIndex || this.releaseQueued) {
       this.held[tile.pass].push({ tile, samples });
       return;
     }
     this.paint(tile, samples);
-    while (this.passIndex < PASS_SIZES.length && this.paintedInPass[this.passIndex] === this.tilesInPass[this.passIndex]) {
-      const completed = this.passIndex++;
-      this.skipEmptyPasses();
-      this.flush();
-      this.onPassPainted(completed);
-      if (this.passIndex < PASS_SIZES.length) {
-        const waiting = this.held[this.passIndex];
-        this.held[this.passIndex] = [];
-        for (const held of waiting) this.paint(held.tile, held.samples);
-      }
+    this.completePass();
+  }
+
+  /** Stops all painting of this render (it was stopped or replaced). */
+  dispose(): void {
+    this.disposed = true;
+    this.releaseChannel.port1.close();
+  }
+
+  /** When the current pass has all its tiles: shows it, reports it, and queues the next pass's tiles. */
+  private completePass(): void {
+    if (this.passIndex >= PASS_SIZES.length || this.paintedInPass[this.passIndex] !== this.tilesInPass[this.passIndex]) return;
+    const completed = this.passIndex++;
+    this.skipEmptyPasses();
+    this.flush();
+    this.onPassPainted(completed);
+    if (this.passIndex < PASS_SIZES.length && !this.releaseQueued) {
+      this.releaseQueued = true;
+      this.releaseChannel.port2.postMessage(null);
     }
+  }
+
+  /** Paints the held tiles of the current pass; completing it queues the next. */
+  private releaseHeld(): void {
+    if (this.passIndex >= PASS_SIZES.length) return;
+    const waiting = this.held[this.passIndex];
+    this.held[this.passIndex] = [];
+    for (const held of waiting) this.paint(held.tile, held.samples);
+    this.completePass();
   }
 
   /** Puts every display rectangle painted since the last flush on the canvas. */
@@ -106,8 +136,14 @@ export class ProgressiveCanvas {
     this.dirty = [];
   }
 
-  /** Resolves and puts the whole image: after the last tile, the canvas equals the CLI's PNG. */
+  /** Paints whatever is still held, then resolves and puts the whole image: the CLI's PNG. */
   finish(): void {
+    for (let pass = 0; pass < PASS_SIZES.length; pass++) {
+      for (const held of this.held[pass]) this.paint(held.tile, held.samples);
+      this.held[pass] = [];
+    }
+    this.passIndex = PASS_SIZES.length;
+    this.dispose();
     resolvePixels(this.image, this.supersample, this.width, this.height, this.pixels.data);
     this.context.putImageData(this.pixels, 0, 0);
     this.dirty = [];

@@ -149,6 +149,7 @@ export class RenderController {
     if (!active) return;
     active.handle.cancel();
     active.painter.flush();
+    active.painter.dispose();
     this.finishActive();
   }
 
