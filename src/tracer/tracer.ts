@@ -62,6 +62,8 @@ export class Tracer {
   private readonly bvhNodes: Float64Array;
   private readonly bvhItems: Int32Array;
   private readonly unboundedItems: Int32Array;
+  /** Per light, the item that last blocked a shadow ray towards it (an offset), or −1. */
+  private readonly lastBlocker: Int32Array;
   /** Node indices still to visit in a BVH walk. */
   private readonly bvhStack = new Int32Array(MAX_BVH_DEPTH * 2);
   private readonly lightCount: number;
@@ -133,6 +135,7 @@ export class Tracer {
     this.ambientG = g[GlobalField.Ambient + 1];
     this.ambientB = g[GlobalField.Ambient + 2];
     this.stack = new Float64Array((this.maxBounces + 1) * 6);
+    this.lastBlocker = new Int32Array(this.lightCount).fill(-1);
     this.cameraRay = this.stack.subarray(0, 6);
   }
 
@@ -276,12 +279,21 @@ export class Tracer {
   }
 
   /** Whether anything lies on the ray in `ray` closer than `limitT` (an any-hit query). */
-  private occluded(): boolean {
+  private occluded(light: number): boolean {
     this.rays.shadow++;
     this.limitItem = -1;
+    // Neighbouring shadow rays towards one light are mostly stopped by the same item: ask it first.
+    const cached = this.lastBlocker[light];
+    if (cached >= 0 && this.intersectItem(cached)) return true;
     const unbounded = this.unboundedItems;
-    for (let i = 0; i < unbounded.length; i++) if (this.intersectItem(unbounded[i])) return true;
-    return this.bvhNodes.length > 0 && this.walkBvh(true);
+    for (let i = 0; i < unbounded.length; i++) {
+      const at = unbounded[i];
+      if (at !== cached && this.intersectItem(at)) {
+        this.lastBlocker[light] = at;
+        return true;
+      }
+    }
+    return this.bvhNodes.length > 0 && this.walkBvh(true, light);
   }
 
   /**
@@ -289,7 +301,7 @@ export class Tracer {
    * for the nearest hit (`tryNearest`), or until the first hit when `anyHit`. Returns whether an
    * any-hit query was answered yes.
    */
-  private walkBvh(anyHit: boolean): boolean {
+  private walkBvh(anyHit: boolean, light = -1): boolean {
     const nodes = this.bvhNodes;
     const leafItems = this.bvhItems;
     const stack = this.bvhStack;
@@ -324,7 +336,10 @@ export class Tracer {
         for (let k = 0; k < count; k++) {
           const at = leafItems[first + k];
           if (anyHit) {
-            if (this.intersectItem(at)) return true;
+            if (this.intersectItem(at)) {
+              this.lastBlocker[light] = at;
+              return true;
+            }
           } else {
             this.tryNearest(at);
           }
@@ -570,7 +585,7 @@ export class Tracer {
         ray[2] = pz + SURFACE_OFFSET * tlz;
         ray[3] = tlx; ray[4] = tly; ray[5] = tlz;
         this.limitT = lightDistance - SURFACE_OFFSET;
-        if (this.occluded()) continue;
+        if (this.occluded(i)) continue;
         const lambert = Math.abs(wnx * tlx + wny * tly + wnz * tlz) * intensity;
         r += lambert * (cr + brightness) * this.lights[l + 3];
         g += lambert * (cg + brightness) * this.lights[l + 4];
