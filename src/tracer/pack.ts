@@ -4,7 +4,7 @@
  */
 
 import type { Scene, SceneItem } from '../scene-lang/scene.ts';
-import { bufferSize } from '../scene-lang/scene.ts';
+import { ShapeKind, bufferSize } from '../scene-lang/scene.ts';
 import { buildBvh } from './bvh.ts';
 
 /** Offsets into one item's record in `PackedScene.items`. */
@@ -39,8 +39,16 @@ export const enum ItemField {
   PortalPartner = 52,
   /** Radius squared, cached (the cone's k is the radius itself; this is r² for the others). */
   RadiusSquared = 53,
+  /**
+   * 1 for a sphere that can be hit in world space: its transform keeps shapes (rotation,
+   * translation, uniform scale) and it has no limits and no texture holes.
+   */
+  WorldSphere = 54,
+  /** Its centre and radius² in world space, when WorldSphere is 1. */
+  WorldCentre = 55,
+  WorldRadiusSquared = 58,
 }
-export const ITEM_STRIDE = 54;
+export const ITEM_STRIDE = 59;
 
 /** Offsets into `PackedScene.globals`. */
 export const enum GlobalField {
@@ -89,6 +97,21 @@ function writeAffineRows(out: Float64Array, at: number, m: Float64Array): void {
   for (let row = 0; row < 3; row++) {
     for (let col = 0; col < 4; col++) out[at + row * 4 + col] = m[col * 4 + row];
   }
+}
+
+/**
+ * The scale of an affine matrix that only rotates, translates and scales uniformly (its columns
+ * orthogonal and of one length), or 0 for any other.
+ */
+function uniformScale(m: Float64Array): number {
+  const column = (c: number) => [m[c * 4], m[c * 4 + 1], m[c * 4 + 2]];
+  const [x, y, z] = [column(0), column(1), column(2)];
+  const dot = (a: number[], b: number[]) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  const length = Math.sqrt(dot(x, x));
+  const tolerance = 1e-12 * length * length;
+  const same = Math.abs(dot(y, y) - length * length) <= tolerance && Math.abs(dot(z, z) - length * length) <= tolerance;
+  const orthogonal = Math.abs(dot(x, y)) <= tolerance && Math.abs(dot(y, z)) <= tolerance && Math.abs(dot(x, z)) <= tolerance;
+  return same && orthogonal ? length : 0;
 }
 
 /**
@@ -200,6 +223,12 @@ export function packScene(scene: Scene): PackedScene {
     items[at + ItemField.NoiseOctaves] = item.noise.octaves;
     items[at + ItemField.NoisePersistence] = item.noise.persistence;
     items[at + ItemField.PortalPartner] = item.portalPartner;
+    const scale = uniformScale(item.worldFromObject);
+    if (item.shape === ShapeKind.Sphere && scale > 0 && axes === 0 && items[at + ItemField.TextureHasHoles] === 0) {
+      items[at + ItemField.WorldSphere] = 1;
+      items.set([item.worldFromObject[12], item.worldFromObject[13], item.worldFromObject[14]], at + ItemField.WorldCentre);
+      items[at + ItemField.WorldRadiusSquared] = (item.radius * scale) ** 2;
+    }
   });
 
   const bvh = buildBvh(items, scene.items.length);

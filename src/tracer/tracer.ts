@@ -173,6 +173,23 @@ export class Tracer {
     const m = this.items;
     const ray = this.ray;
     const ox = ray[0], oy = ray[1], oz = ray[2], dx = ray[3], dy = ray[4], dz = ray[5];
+    if (m[at + ItemField.WorldSphere] !== 0) {
+      // A plain sphere, in world space: |o + t·d − c|² = R², with |d| = 1.
+      const cx = ox - m[at + ItemField.WorldCentre], cy = oy - m[at + ItemField.WorldCentre + 1], cz = oz - m[at + ItemField.WorldCentre + 2];
+      const half = cx * dx + cy * dy + cz * dz;
+      const discriminant = half * half - (cx * cx + cy * cy + cz * cz - m[at + ItemField.WorldRadiusSquared]);
+      if (discriminant < 0) return false;
+      const root = Math.sqrt(discriminant);
+      const limitT = this.limitT;
+      let t = -half - root;
+      if (!(t > 0 && (t < limitT || (t === limitT && at < this.limitItem)))) {
+        t = -half + root;
+        if (!(t > 0 && (t < limitT || (t === limitT && at < this.limitItem)))) return false;
+      }
+      this.toObjectSpace(at);
+      this.rootT = t;
+      return true;
+    }
     const o = at + ItemField.ObjectFromWorld;
     const shape = m[at + ItemField.Shape];
     const limitT = this.limitT;
