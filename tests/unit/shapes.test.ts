@@ -111,3 +111,31 @@ describe('textures with holes', () => {
     expect(tracer.probe(0.25, -0.5, 5, 0, 0, -1)).not.toBeNull();
   });
 });
+
+describe('world-space spheres', () => {
+  it('hit where the object-space test hits', () => {
+    // A limit that cuts nothing sends the same sphere down the object-space path.
+    const placed = 'coords 3 -4 5\n rot 10 20 30\n radius 6';
+    const world = new Tracer(buildClean(item(`type sphere\n ${placed}`)).packed);
+    const object = new Tracer(buildClean(item(`type sphere\n ${placed}\n limits -1000 1000 0 0 0 0`)).packed);
+    let state = 3;
+    const random = () => {
+      state = (Math.imul(state, 1664525) + 1013904223) >>> 0;
+      return state / 2 ** 32 - 0.5;
+    };
+    let hits = 0;
+    for (let i = 0; i < 2000; i++) {
+      const o = [3 + 30 * random(), -4 + 30 * random(), 5 + 30 * random()];
+      const d = [random(), random(), random()];
+      const length = Math.hypot(d[0], d[1], d[2]);
+      const a = world.probe(o[0], o[1], o[2], d[0] / length, d[1] / length, d[2] / length);
+      const b = object.probe(o[0], o[1], o[2], d[0] / length, d[1] / length, d[2] / length);
+      expect(a === null).toBe(b === null);
+      if (!a || !b) continue;
+      hits++;
+      expect(a.t).toBeCloseTo(b.t, 9);
+      for (let k = 0; k < 3; k++) expect(a.normal[k]).toBeCloseTo(b.normal[k], 9);
+    }
+    expect(hits).toBeGreaterThan(100);
+  });
+});
