@@ -27,8 +27,6 @@ export interface BrowserPoolOptions {
 /** The longest wait before replacing a worker that keeps failing. */
 const MAX_REPLACE_DELAY_MS = 10_000;
 
-const NO_RAYS: RayCounts = { camera: 0, shadow: 0, reflected: 0, transmitted: 0 };
-
 /** One worker per logical core, at least one. */
 export function defaultWorkerCount(): number {
   return Math.max(1, navigator.hardwareConcurrency || 1);
@@ -36,12 +34,6 @@ export function defaultWorkerCount(): number {
 
 export class BrowserPool {
   private readonly pool: TilePool;
-  /**
-   * The worker message being handled. The TilePool calls `onTile` synchronously from inside its
-   * message handler, for accepted tiles only, so this is how a tile is tied to its ray counts
-   * without the pool having to know about them.
-   */
-  private current: FromWorker | null = null;
   /** Failures since a worker last sent anything; replacements slow down as it grows. */
   private failuresInARow = 0;
 
@@ -56,13 +48,7 @@ export class BrowserPool {
 
   /** Starts rendering `packed`, cancelling the render still running, if any. */
   render(packed: PackedScene, callbacks: BrowserRenderCallbacks): RenderHandle {
-    return this.pool.render(packed, {
-      onTile: (tile, samples) => {
-        const message = this.current;
-        callbacks.onTile(tile, samples, message?.type === 'tile-done' ? message.rays : NO_RAYS);
-      },
-      onWorkerError: callbacks.onWorkerError,
-    });
+    return this.pool.render(packed, callbacks);
   }
 
   /** Ends every worker; the pool cannot be used afterwards. */
@@ -89,12 +75,7 @@ export class BrowserPool {
         };
         worker.addEventListener('message', (event: MessageEvent<FromWorker>) => {
           this.failuresInARow = 0;
-          this.current = event.data;
-          try {
-            onMessage(event.data);
-          } finally {
-            this.current = null;
-          }
+          onMessage(event.data);
         });
         worker.addEventListener('error', (event) => {
           // Handled here: the pool replaces the worker, and the page shows the message.

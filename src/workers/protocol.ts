@@ -9,8 +9,12 @@ import type { RayCounts } from '../tracer/tracer.ts';
 
 /** Owner → worker. */
 export type ToWorker =
-  /** The scene of a render; sent to each worker once, before its first tile of that render. */
-  | { readonly type: 'scene'; readonly renderId: number; readonly packed: PackedScene }
+  /**
+   * The scene of a render; sent to each worker once, before its first tile of that render.
+   * `packed` is null when it is the very scene the worker already holds (a render of the same
+   * text again), which spares copying its texels.
+   */
+  | { readonly type: 'scene'; readonly renderId: number; readonly packed: PackedScene | null }
   /** Trace one tile of the current scene. */
   | { readonly type: 'tile'; readonly renderId: number; readonly jobId: number; readonly tile: Tile };
 

@@ -18,8 +18,8 @@ export interface TracePort {
 }
 
 export interface RenderCallbacks {
-  /** A tile's samples, as soon as they arrive (3 bytes per sample, `forEachSample` order). */
-  onTile(tile: Tile, samples: Uint8Array): void;
+  /** A tile's samples, as soon as they arrive (3 bytes per sample, `forEachSample` order), and the rays it took. */
+  onTile(tile: Tile, samples: Uint8Array, rays: RayCounts): void;
   /** A worker failed (it is replaced, its tile retried); for showing, not for control. */
   onWorkerError?(message: string): void;
 }
@@ -53,8 +53,9 @@ export class RenderCancelled extends Error {
 
 interface Slot {
   port: TracePort;
-  /** The render whose scene this worker holds. */
+  /** The render whose scene this worker holds, and that scene. */
   sceneOf: number;
+  scene: PackedScene | null;
   /** The tiles it has been handed and not yet answered, by render. */
   readonly inFlight: { renderId: number; job: number }[];
 }
@@ -68,6 +69,8 @@ interface ActiveRender {
   readonly queue: number[];
   readonly attempts: number[];
   remaining: number;
+  /** Tiles of the first pass not yet answered; later tiles wait for them (see `dispatch`). */
+  firstPassRemaining: number;
   readonly rays: RayCounts;
   resolve(stats: RenderStats): void;
   reject(error: Error): void;
@@ -87,7 +90,7 @@ export class TilePool {
   }
 
   private openSlot(): Slot {
-    const slot: Slot = { port: this.createPort(), sceneOf: -1, inFlight: [] };
+    const slot: Slot = { port: this.createPort(), sceneOf: -1, scene: null, inFlight: [] };
     slot.port.listen(
       (message) => this.onMessage(slot, message),
       (reason) => this.onFailure(slot, reason),
@@ -113,6 +116,7 @@ export class TilePool {
       queue: tiles.map((_, i) => i),
       attempts: tiles.map(() => 0),
       remaining: tiles.length,
+      firstPassRemaining: tiles.filter((tile) => tile.pass === 0).length,
       rays: { camera: 0, shadow: 0, reflected: 0, transmitted: 0 },
       resolve,
       reject,
@@ -150,11 +154,17 @@ export class TilePool {
     for (let depth = 1; depth <= TILES_IN_FLIGHT; depth++) {
       for (const slot of this.slots) {
         if (slot.inFlight.length >= depth) continue;
-        const job = render.queue.shift();
-        if (job === undefined) return;
+        const next = render.queue[0];
+        if (next === undefined) return;
+        // The first pass is a barrier: while its results are on their way, workers busy with
+        // later tiles would take the cores the owner needs to receive and paint it.
+        if (render.tiles[next].pass > 0 && render.firstPassRemaining > 0) return;
+        const job = render.queue.shift()!;
         if (slot.sceneOf !== render.id) {
-          slot.port.post({ type: 'scene', renderId: render.id, packed: render.packed });
+          const same = slot.scene === render.packed;
+          slot.port.post({ type: 'scene', renderId: render.id, packed: same ? null : render.packed });
           slot.sceneOf = render.id;
+          slot.scene = render.packed;
         }
         slot.inFlight.push({ renderId: render.id, job });
         render.attempts[job]++;
@@ -179,7 +189,8 @@ export class TilePool {
       render.rays.reflected += message.rays.reflected;
       render.rays.transmitted += message.rays.transmitted;
       render.remaining--;
-      render.callbacks.onTile(render.tiles[message.jobId], message.samples);
+      if (render.tiles[message.jobId].pass === 0) render.firstPassRemaining--;
+      render.callbacks.onTile(render.tiles[message.jobId], message.samples, message.rays);
       if (render.remaining === 0 && this.active === render) {
         this.active = null;
         render.resolve({ tiles: render.tiles.length, rays: render.rays });

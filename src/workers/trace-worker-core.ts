@@ -15,7 +15,9 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
   return (message) => {
     if (message.type === 'scene') {
       renderId = message.renderId;
-      renderer = new TileRenderer(message.packed);
+      // A fresh renderer even for the same scene: nothing of one render carries into the next.
+      const packed = message.packed ?? renderer?.packed;
+      renderer = packed ? new TileRenderer(packed) : null;
       return;
     }
     if (message.renderId !== renderId || renderer === null) {
