@@ -47,10 +47,10 @@ for (const count of quick ? SPHERE_SERIES.slice(0, 3) : SPHERE_SERIES) {
   cases.push({ group: 'sphere series', name: `spheres-${count}`, file });
 }
 if (!quick) {
-  const big = join(root, 'scenes', `welcome-4096.rt`.replace('welcome-4096', 'welcome'));
+  // The welcome scene (which has no textures) at 4096×4096, for the peak-memory target.
   const file = join(scratch, 'welcome-4096.rt');
-  // The welcome scene at 4096×4096: textures (none here) would resolve from the scratch folder.
-  writeFileSync(file, readFileSync(big, 'utf8').replace(/width\s+\d+/, 'width 4096').replace(/height\s+\d+/, 'height 4096'));
+  const welcome = readFileSync(join(root, 'scenes', 'welcome.rt'), 'utf8');
+  writeFileSync(file, welcome.replace(/width\s+\d+/, 'width 4096').replace(/height\s+\d+/, 'height 4096'));
   cases.push({ group: 'large', name: 'welcome-4096', file });
 }
 

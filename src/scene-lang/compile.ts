@@ -25,6 +25,11 @@ import {
 
 /** The most samples one render may trace (8192² — about 200 MB of 8-bit RGB samples). */
 export const MAX_TRACED_SAMPLES = 8192 * 8192;
+/**
+ * The most items a scene may draw, group copies included (each costs about 500 bytes in every
+ * worker): groups multiply, so a few lines could otherwise ask for billions.
+ */
+export const MAX_DRAWN_ITEMS = 2_000_000;
 
 /** What a host found when it tried to load a texture: the image, or why there is none. */
 export type TextureLoad = Texture | { readonly error: string };
@@ -201,9 +206,33 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
     }
   }
 
+  // Count before building: groups multiply, and a scene over the limit must fail fast.
+  const groupBlocks = blocksNamed('group');
+  let drawnCount = ungrouped.length;
+  let overLimit = false;
+  if (drawnCount > MAX_DRAWN_ITEMS) {
+    const first = ungrouped[MAX_DRAWN_ITEMS].block.nameSpan;
+    sink.error(first.from, first.to, `the scene draws more than ${MAX_DRAWN_ITEMS} items, the limit; this is item ${MAX_DRAWN_ITEMS + 1}`);
+    overLimit = true;
+  }
+  for (const block of groupBlocks) {
+    const idEntry = lastEntry(block, 'id');
+    if (overLimit || !idEntry) continue;
+    drawnCount += templatesByGroup.get(idEntry.numbers[0])?.length ?? 0;
+    if (drawnCount > MAX_DRAWN_ITEMS) {
+      sink.error(
+        idEntry.span.from,
+        idEntry.span.to,
+        `this group would bring the scene to more than ${MAX_DRAWN_ITEMS} drawn items (group copies included), the limit`,
+      );
+      overLimit = true;
+    }
+  }
+  if (overLimit) return { scene: null, diagnostics: [...sink.diagnostics].sort((a, b) => a.from - b.from) };
+
   const drawn: DrawnItem[] = ungrouped.map((template) => ({ template, worldFromObject: template.localFromObject }));
   const groupIds = new Set<number>();
-  for (const block of blocksNamed('group')) {
+  for (const block of groupBlocks) {
     const reader = new BlockReader('group', [block]);
     const idEntry = reader.entry('id');
     if (!idEntry) continue;

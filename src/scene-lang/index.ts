@@ -5,6 +5,7 @@ export { parse, type ParseResult } from './parse.ts';
 export {
   compile,
   textureRequests,
+  MAX_DRAWN_ITEMS,
   MAX_TRACED_SAMPLES,
   type CompileOptions,
   type CompileResult,

@@ -5,7 +5,7 @@
  */
 
 import { BLOCKS, KEYS, MAX_BOUNCES, MAX_IMAGE_SIDE, MAX_NOISE_OCTAVES, MAX_RANDOM_RAYS, describeExpected, keysOf } from './keys.ts';
-import { MAX_TRACED_SAMPLES } from './compile.ts';
+import { MAX_DRAWN_ITEMS, MAX_TRACED_SAMPLES } from './compile.ts';
 import { MAX_TEXTURE_SIDE } from './scene.ts';
 
 const INTRO = `# The \`.rt\` scene language
@@ -85,6 +85,7 @@ behind it and a mirror mixes in its reflection. Only the final pixel is clamped 
 | \`max_reflect\` | 0 to ${MAX_BOUNCES} | each bounce is one level of recursion |
 | \`pnoise_octave\` | 0 to ${MAX_NOISE_OCTAVES} | beyond that the octaves' frequencies lose precision |
 | texture side | ${MAX_TEXTURE_SIDE} texels | larger images are refused with a warning; the item keeps its colour |
+| drawn items, group copies included | ${MAX_DRAWN_ITEMS} | every worker holds every item; groups multiply them |
 `;
 
 function keyTable(block: (typeof BLOCKS)[number]['name']): string {

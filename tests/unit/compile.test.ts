@@ -158,3 +158,18 @@ describe('compile', () => {
     expect(a.scene.seed).not.toBe(c.scene.seed);
   });
 });
+
+describe('the drawn-item limit', () => {
+  it('stops a group that would draw more items than the limit, at its id', async () => {
+    const { MAX_DRAWN_ITEMS } = await import('../../src/scene-lang/index.ts');
+    // 1000 templates drawn by 2001 groups: just over two million copies.
+    const templates = 'item {\n type sphere\n group_id 1\n}\n'.repeat(1000);
+    const groups = 'group {\n id 1\n}\n'.repeat(Math.floor(MAX_DRAWN_ITEMS / 1000) + 1);
+    const { scene, diagnostics } = build(templates + groups);
+    expect(scene).toBeNull();
+    const errors = diagnostics.filter((d) => d.severity === 'error');
+    expect(errors).toHaveLength(1);
+    expect(errors[0].message).toBe(`this group would bring the scene to more than ${MAX_DRAWN_ITEMS} drawn items (group copies included), the limit`);
+    expect(errors[0].line).toBe(4000 + 3 * (Math.floor(MAX_DRAWN_ITEMS / 1000)) + 2);
+  });
+});
