@@ -1,7 +1,8 @@
 /**
  * Renders one scene file with the CLI engine and prints one JSON line of measurements. Run in a
  * child process per scene by bench/run.ts, so that peak memory is the scene's own. Worker start-up
- * (about a quarter second: each thread loads the TypeScript sources) is measured apart.
+ * (about a quarter second: each thread loads the TypeScript sources) is measured apart, and the
+ * scene is rendered twice: `msTotalCold` is the first render, the other figures the second.
  */
 
 import { GlobalField } from '../src/tracer/pack.ts';
@@ -24,6 +25,9 @@ const pool = createNodePool(workers);
 const warmUp = await loadSceneText('global {\n width 64\n height 64\n}\nitem {\n type sphere\n}\n', file);
 await renderOnPool(pool, warmUp.packed!);
 const msWorkerStart = performance.now() - poolStarted;
+// The first render of the scene compiles its code paths in the workers; the second is what the
+// app's warm runs are compared with. Both are reported.
+const cold = await renderOnPool(pool, loaded.packed);
 const result = await renderOnPool(pool, loaded.packed);
 pool.close();
 const g = loaded.packed.globals;
@@ -41,6 +45,7 @@ console.log(
     msWorkerStart: Math.round(msWorkerStart),
     msFirstPass: Math.round(result.msFirstPass),
     msTotal: Math.round(result.msTotal),
+    msTotalCold: Math.round(cold.msTotal),
     workers,
     mraysPerSecondPerWorker: +(totalRays / result.msTotal / 1000 / workers).toFixed(3),
     peakMB: Math.round(process.resourceUsage().maxRSS / 1024),

@@ -63,6 +63,7 @@ interface Measurement {
   rays: { camera: number; shadow: number; reflected: number; transmitted: number; total: number };
   msFirstPass: number;
   msTotal: number;
+  msTotalCold: number;
   mraysPerSecondPerWorker: number;
   peakMB: number;
   error?: string;
@@ -71,7 +72,8 @@ interface Measurement {
 const results: (Case & Partial<Measurement>)[] = [];
 const pad = (text: string | number, width: number) => String(text).padStart(width);
 console.log(`CLI engine, ${workers} worker thread${workers === 1 ? '' : 's'}, ${cpus()[0]?.model ?? 'unknown CPU'}, Node ${process.version}`);
-console.log(`${'group'.padEnd(14)}${'scene'.padEnd(30)}${pad('size', 11)}${pad('items', 7)}${pad('Mrays', 8)}${pad('first ms', 9)}${pad('total ms', 9)}${pad('Mr/s/w', 8)}${pad('peak MB', 8)}${pad('2012 ms', 9)}${pad('×', 6)}`);
+console.log('(first and total: the second render of each scene, as the app\'s warm runs; cold: the first)');
+console.log(`${'group'.padEnd(14)}${'scene'.padEnd(30)}${pad('size', 11)}${pad('items', 7)}${pad('Mrays', 8)}${pad('first ms', 9)}${pad('total ms', 9)}${pad('cold ms', 8)}${pad('Mr/s/w', 8)}${pad('peak MB', 8)}${pad('2012 ms', 9)}${pad('×', 6)}`);
 for (const c of cases) {
   let measurement: Measurement;
   try {
@@ -92,7 +94,7 @@ for (const c of cases) {
   const speedup = c.ms2012 ? (c.ms2012 / measurement.msTotal).toFixed(1) : '';
   console.log(
     `${c.group.padEnd(14)}${c.name.padEnd(30)}${pad(`${measurement.width}×${measurement.height}`, 11)}${pad(measurement.items, 7)}` +
-      `${pad((measurement.rays.total / 1e6).toFixed(2), 8)}${pad(measurement.msFirstPass, 9)}${pad(measurement.msTotal, 9)}` +
+      `${pad((measurement.rays.total / 1e6).toFixed(2), 8)}${pad(measurement.msFirstPass, 9)}${pad(measurement.msTotal, 9)}${pad(measurement.msTotalCold, 8)}` +
       `${pad(measurement.mraysPerSecondPerWorker.toFixed(2), 8)}${pad(measurement.peakMB, 8)}${pad(c.ms2012 ?? '', 9)}${pad(speedup, 6)}`,
   );
 }
