@@ -14,6 +14,9 @@ import { ProgressiveCanvas } from './progressive-canvas.ts';
 import type { Progress, RenderStatus } from './render-status.ts';
 import { compileSceneText } from './scene-compiler.ts';
 
+/** Animation frames per canvas and status update while a render runs. */
+const FRAMES_PER_UPDATE = 4;
+
 export interface RenderEvents {
   /** The diagnostics of the text a render was asked for (before it starts, or instead of it). */
   onDiagnostics(diagnostics: readonly Diagnostic[]): void;
@@ -113,10 +116,15 @@ export class RenderController {
     });
     const active: ActiveRender = { handle, painter, rays: 0, frame: 0 };
     this.active = active;
+    let frames = 0;
     const frame = () => {
       if (this.active !== active) return;
-      painter.flush();
-      this.status.progress(this.progressOf(active), performance.now());
+      // Every fourth frame (about 15 a second) is smooth enough to watch, and leaves the cores
+      // the page shares with its workers to the workers; a completed pass is shown at once anyway.
+      if (frames++ % FRAMES_PER_UPDATE === 0) {
+        painter.flush();
+        this.status.progress(this.progressOf(active), performance.now());
+      }
       active.frame = requestAnimationFrame(frame);
     };
     active.frame = requestAnimationFrame(frame);
