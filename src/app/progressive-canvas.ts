@@ -2,7 +2,7 @@
  * Paints one render's tiles onto the canvas, pixel for pixel as the CLI assembles its PNG: each
  * tile goes into a SampleImage (`paintTile`) the moment it arrives, and the display rectangles it
  * affects are resolved (`resolvePixels`, the CLI's averaging) into one ImageData and put on the
- * canvas once per animation frame.
+ * canvas at each flush (every few animation frames while rendering, and at once when a pass completes).
  *
  * Tiles are painted in pass order: a tile of a finer pass that arrives while a coarser pass is
  * still missing tiles is held back until that pass is complete. So the canvas always shows whole

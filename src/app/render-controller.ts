@@ -1,7 +1,7 @@
 /**
  * One render at a time, from a click to the last pixel: compile the editor's text, hand the
  * packed scene to the worker pool, paint tiles as they arrive, refresh the canvas and the status
- * once per animation frame. Ray Trace during a render restarts it (the pool drops stale tiles by
+ * every few animation frames. Ray Trace during a render restarts it (the pool drops stale tiles by
  * render id, and each render paints through its own ProgressiveCanvas); Stop freezes the canvas
  * on what has been painted. A scene with errors is not rendered and the last image stays.
  */
