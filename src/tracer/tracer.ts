@@ -259,8 +259,6 @@ export class Tracer {
       break;
     }
     if (t < 0) return false;
-    this.objOX = px; this.objOY = py; this.objOZ = pz;
-    this.objDX = vx; this.objDY = vy; this.objDZ = vz;
     if (m[at + ItemField.TextureHasHoles] !== 0) {
       this.pointX = px + t * vx;
       this.pointY = py + t * vy;
@@ -268,6 +266,9 @@ export class Tracer {
       this.surfaceColour(at, shape);
       if (this.surfaceAlpha === 0) return false;
     }
+    // Only a hit sets the object-space ray, so after a search it is the nearest hit's.
+    this.objOX = px; this.objOY = py; this.objOZ = pz;
+    this.objDX = vx; this.objDY = vy; this.objDZ = vz;
     this.rootT = t;
     return true;
   }
@@ -554,7 +555,7 @@ export class Tracer {
     const shape = m[at + ItemField.Shape];
     const lx = this.hitX, ly = this.hitY, lz = this.hitZ;
 
-    this.toObjectSpace(at);
+    // The object-space ray (obj*) is still the nearest hit's, from findNearest.
     this.pointX = lx;
     this.pointY = ly;
     this.pointZ = lz;
