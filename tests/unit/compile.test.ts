@@ -173,3 +173,31 @@ describe('the drawn-item limit', () => {
     expect(errors[0].line).toBe(4000 + 3 * (Math.floor(MAX_DRAWN_ITEMS / 1000)) + 2);
   });
 });
+
+describe('the remaining compiler warnings', () => {
+  it('says group_id 0 means no group, and draws the item on its own', () => {
+    const { scene, diagnostics } = build(item('type sphere\n group_id 0'));
+    expect(located(diagnostics)).toEqual(['warning 3:2-12 group_id 0 means no group: the item is drawn on its own']);
+    expect(scene?.items).toHaveLength(1);
+  });
+
+  it('says portal_id has no effect on other shapes', () => {
+    expect(located(build(item('type sphere\n portal_id 4')).diagnostics)).toEqual(['warning 3:2-13 portal_id has no effect on a sphere']);
+  });
+
+  it('says texture keys have no effect without tex', () => {
+    expect(located(build(item('type plane\n tex_color_cut 00FF00')).diagnostics)).toEqual([
+      'warning 3:2-22 tex_color_cut has no effect on an item without tex',
+    ]);
+  });
+
+  it('reports a texture the host did not load, and one with no texels', () => {
+    expect(located(build(item('type plane\n tex a.png')).diagnostics)).toEqual([
+      'warning 3:6-11 tex: cannot use "a.png": it was not loaded; the item keeps its colour',
+    ]);
+    const empty = new Map([['e.png', { width: 0, height: 0, rgba: new Uint8Array(0) }]]);
+    expect(located(build(item('type plane\n tex e.png'), empty).diagnostics)).toEqual([
+      'warning 3:6-11 tex: cannot use "e.png": it has no texels; the item keeps its colour',
+    ]);
+  });
+});

@@ -158,3 +158,13 @@ describe('parse', () => {
     }
   });
 });
+
+describe('parse, numbers out of reach', () => {
+  it('reports a number too large to be one', () => {
+    expect(located(parse('eye {\n coords 1e400 0 0\n}').diagnostics)).toEqual(['error 2:9-14 coords: "1e400" is too large to be a number']);
+  });
+
+  it('reports a tex with no path', () => {
+    expect(located(parse('item {\n type plane\n tex\n}').diagnostics)).toEqual(['error 3:2-5 tex expects a file path, got nothing']);
+  });
+});
