@@ -27,6 +27,7 @@ const DEVIATIONS: Record<string, { share: number; reason: string }> = {
 const EXPECTED_SCENES = 24;
 
 const skip = corpusSkipReason();
+if (skip) console.warn(`corpus tests skipped: ${skip}`);
 const names = skip ? [] : readdirSync(join(CORPUS_DIR, 'scenes')).filter((f) => f.endsWith('.rt')).map((f) => f.slice(0, -3)).sort();
 
 describe.skipIf(skip !== null)(`the 2012 corpus${skip ? ` (skipped: ${skip})` : ''}`, () => {
