@@ -7,10 +7,8 @@
  */
 
 import { MAX_TEXTURE_SIDE, type TextureLoad, type TextureRequest } from '../scene-lang/index.ts';
+import { NOT_AN_IMAGE, decodeFailure, fileTooLarge, imageFormat } from '../textures/formats.ts';
 import { textureUrl } from './texture-url.ts';
-
-/** Largest texture file fetched, in bytes (as the CLI's limit). */
-const MAX_TEXTURE_FILE_BYTES = 64 * 1024 * 1024;
 
 /** Decoded textures by URL; failures are not kept, so a fixed file loads on the next try. */
 const cache = new Map<string, Promise<TextureLoad>>();
@@ -55,32 +53,25 @@ async function fetchTexture(url: string): Promise<TextureLoad> {
     return { error: `no file at ${url}${response.ok ? '' : ` (HTTP ${response.status})`}` };
   }
   const bytes = new Uint8Array(await response.arrayBuffer());
-  if (bytes.length > MAX_TEXTURE_FILE_BYTES) {
-    return { error: `the file is ${bytes.length} bytes, more than the limit of ${MAX_TEXTURE_FILE_BYTES}` };
-  }
-  return decodeTexture(bytes);
+  return fileTooLarge(bytes.length) ?? decodeTexture(bytes);
 }
 
 /** Decodes PNG or JPEG bytes, chosen by their signature rather than the file name. */
 export async function decodeTexture(bytes: Uint8Array): Promise<TextureLoad> {
   try {
-    if (bytes.length >= 3 && bytes[0] === 0xff && bytes[1] === 0xd8 && bytes[2] === 0xff) {
-      // Loaded on first use: most scenes have no JPEG.
-      const { default: jpeg } = await import('jpeg-js');
-      const image = jpeg.decode(bytes, {
-        useTArray: true,
-        formatAsRGBA: true,
-        maxResolutionInMP: (MAX_TEXTURE_SIDE * MAX_TEXTURE_SIDE) / 1e6,
-        maxMemoryUsageInMB: 1024,
-      });
-      return { width: image.width, height: image.height, rgba: image.data };
+    switch (imageFormat(bytes)) {
+      case 'jpeg': {
+        // Loaded on first use: most scenes have no JPEG.
+        const { decodeJpeg } = await import('../textures/jpeg.ts');
+        return decodeJpeg(bytes);
+      }
+      case 'png':
+        return await decodeWithBrowser(bytes);
+      default:
+        return NOT_AN_IMAGE;
     }
-    if (bytes.length >= 8 && bytes[0] === 0x89 && bytes[1] === 0x50 && bytes[2] === 0x4e && bytes[3] === 0x47) {
-      return await decodeWithBrowser(bytes);
-    }
-    return { error: 'it is neither a PNG nor a JPEG file' };
   } catch (error) {
-    return { error: `it could not be decoded (${(error as Error).message})` };
+    return decodeFailure(error);
   }
 }
 
