@@ -20,9 +20,11 @@ export interface RenderResult {
   readonly msTotal: number;
 }
 
-/** Renders on an existing pool (whose workers may already be warm); the pool stays open. */
-export async function renderOnPool(pool: TilePool, packed: PackedScene): Promise<RenderResult> {
-  const started = performance.now();
+/**
+ * Renders on an existing pool (whose workers may already be warm); the pool stays open. Times
+ * count from `started` (by default, now).
+ */
+export async function renderOnPool(pool: TilePool, packed: PackedScene, started = performance.now()): Promise<RenderResult> {
   const width = packed.globals[GlobalField.BufferWidth];
   const height = packed.globals[GlobalField.BufferHeight];
   const samples = new SampleImage(width, height);
@@ -46,9 +48,7 @@ export async function renderWithWorkers(packed: PackedScene, workers: number): P
   const started = performance.now();
   const pool = createNodePool(workers);
   try {
-    const result = await renderOnPool(pool, packed);
-    const startup = result.msTotal === 0 ? 0 : performance.now() - started - result.msTotal;
-    return { ...result, msFirstPass: result.msFirstPass + startup, msTotal: result.msTotal + startup };
+    return await renderOnPool(pool, packed, started);
   } finally {
     pool.close();
   }
