@@ -5,7 +5,7 @@
  * scene is rendered twice: `msTotalCold` is the first render, the other figures the second.
  */
 
-import { GlobalField } from '../src/tracer/pack.ts';
+import { drawnItemCount, imageSize } from '../src/tracer/index.ts';
 import { loadSceneFile, loadSceneText } from '../src/node/load-scene.ts';
 import { createNodePool } from '../src/node/node-pool.ts';
 import { renderOnPool } from '../src/node/render-file.ts';
@@ -30,16 +30,16 @@ const msWorkerStart = performance.now() - poolStarted;
 const cold = await renderOnPool(pool, loaded.packed);
 const result = await renderOnPool(pool, loaded.packed);
 pool.close();
-const g = loaded.packed.globals;
+const { width, height } = imageSize(loaded.packed);
 const rays = result.rays;
 const totalRays = rays.camera + rays.shadow + rays.reflected + rays.transmitted;
 console.log(
   JSON.stringify({
     file,
-    width: g[GlobalField.Width],
-    height: g[GlobalField.Height],
+    width,
+    height,
     samples: result.samples,
-    items: g[GlobalField.ItemCount],
+    items: drawnItemCount(loaded.packed),
     rays: { ...rays, total: totalRays },
     msLoad: Math.round(msLoad),
     msWorkerStart: Math.round(msWorkerStart),

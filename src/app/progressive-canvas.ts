@@ -12,8 +12,19 @@
  * next one is painted over it, even when all of the next pass's tiles were already waiting.
  */
 
-import { PASS_SIZES, SAMPLE_BYTES, SampleImage, displayRegion, planTiles, resolvePixels, type PackedScene, type Tile } from '../tracer/index.ts';
-import { GlobalField } from '../tracer/pack.ts';
+import {
+  PASS_SIZES,
+  SAMPLE_BYTES,
+  SampleImage,
+  displayRegion,
+  imageSize,
+  planTiles,
+  resolvePixels,
+  sampleBufferSize,
+  supersampling,
+  type PackedScene,
+  type Tile,
+} from '../tracer/index.ts';
 
 interface Region {
   readonly x0: number;
@@ -54,11 +65,9 @@ export class ProgressiveCanvas {
     packed: PackedScene,
     private readonly onPassPainted: (pass: number) => void,
   ) {
-    this.width = packed.globals[GlobalField.Width];
-    this.height = packed.globals[GlobalField.Height];
-    this.supersample = packed.globals[GlobalField.Supersample];
-    const bufferWidth = packed.globals[GlobalField.BufferWidth];
-    const bufferHeight = packed.globals[GlobalField.BufferHeight];
+    ({ width: this.width, height: this.height } = imageSize(packed));
+    this.supersample = supersampling(packed);
+    const { width: bufferWidth, height: bufferHeight } = sampleBufferSize(packed);
     this.sampleTotal = bufferWidth * bufferHeight;
     this.image = new SampleImage(bufferWidth, bufferHeight);
     const canvas = context.canvas;

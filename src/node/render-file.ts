@@ -3,8 +3,7 @@
  * browser. The image does not depend on the number of workers.
  */
 
-import { SampleImage, planTiles, type PackedScene, type RayCounts } from '../tracer/index.ts';
-import { GlobalField } from '../tracer/pack.ts';
+import { SampleImage, planTiles, sampleBufferSize, type PackedScene, type RayCounts } from '../tracer/index.ts';
 import type { TilePool } from '../workers/tile-pool.ts';
 import { createNodePool } from './node-pool.ts';
 import type { RgbaImage } from './png.ts';
@@ -25,8 +24,7 @@ export interface RenderResult {
  * count from `started` (by default, now).
  */
 export async function renderOnPool(pool: TilePool, packed: PackedScene, started = performance.now()): Promise<RenderResult> {
-  const width = packed.globals[GlobalField.BufferWidth];
-  const height = packed.globals[GlobalField.BufferHeight];
+  const { width, height } = sampleBufferSize(packed);
   const samples = new SampleImage(width, height);
   const firstPassTiles = planTiles(width, height).filter((tile) => tile.pass === 0).length;
   let firstPassDone = 0;

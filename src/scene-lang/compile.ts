@@ -8,11 +8,10 @@
 import { mat4 } from 'gl-matrix';
 import { lastEntry, type Block, type Entry, type SceneAst, type Span } from './ast.ts';
 import { DiagnosticSink, LineIndex, hasErrors, type Diagnostic } from './diagnostics.ts';
-import { MAX_RANDOM_RAYS, keySpec, type BlockName } from './keys.ts';
+import { MAX_RANDOM_RAYS, keySpec, type BlockName, type ShapeType } from './keys.ts';
 import {
   MAX_TEXTURE_SIDE,
-  NoiseMode,
-  ShapeKind,
+  type NoiseMode,
   bufferSize,
   type Light,
   type Rgb,
@@ -63,13 +62,6 @@ export function textureRequests(ast: SceneAst): TextureRequest[] {
 }
 
 const DEGREES = Math.PI / 180;
-const SHAPE_BY_NAME: Record<string, ShapeKind> = {
-  plane: ShapeKind.Plane,
-  sphere: ShapeKind.Sphere,
-  cylinder: ShapeKind.Cylinder,
-  cone: ShapeKind.Cone,
-  portal: ShapeKind.Portal,
-};
 
 /** Reads keys of one block (or of several merged blocks) with the table's defaults. */
 class BlockReader {
@@ -148,7 +140,7 @@ function hashString(hash: number, text: string): number {
 interface ItemTemplate {
   readonly block: Block;
   readonly reader: BlockReader;
-  readonly shape: ShapeKind;
+  readonly shape: ShapeType;
   readonly localFromObject: Float64Array;
 }
 
@@ -189,7 +181,8 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
     const template: ItemTemplate = {
       block,
       reader,
-      shape: SHAPE_BY_NAME[typeEntry.text],
+      // The parser accepts only the table's choices for `type`.
+      shape: typeEntry.text as ShapeType,
       localFromObject: placement(reader.vec3('coords'), reader.vec3('rot')),
     };
     const groupEntry = reader.entry('group_id');
@@ -396,7 +389,7 @@ function pairPortals(drawn: readonly DrawnItem[], sink: DiagnosticSink): number[
   const byId = new Map<number, number[]>();
   drawn.forEach(({ template }, index) => {
     const entry = template.reader.entry('portal_id');
-    if (template.shape !== ShapeKind.Portal) {
+    if (template.shape !== 'portal') {
       if (entry) sink.warning(entry.span.from, entry.span.to, `portal_id has no effect on a ${template.reader.entry('type')!.text}`);
       return;
     }

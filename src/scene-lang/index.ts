@@ -13,6 +13,6 @@ export {
   type TextureRequest,
 } from './compile.ts';
 export { formatDiagnostic, hasErrors, LineIndex, type Diagnostic, type Severity } from './diagnostics.ts';
-export { BLOCKS, KEYS, blockSpec, keySpec, keysOf, describeExpected, type BlockName, type KeySpec } from './keys.ts';
+export { BLOCKS, KEYS, SHAPE_TYPES, blockSpec, keySpec, keysOf, describeExpected, type BlockName, type KeySpec, type ShapeType } from './keys.ts';
 export type { Block, Entry, SceneAst, Span } from './ast.ts';
 export * from './scene.ts';

@@ -4,24 +4,10 @@
  * it knows nothing of text positions beyond what diagnostics need, and nothing of rays.
  */
 
-/** The closed set of shapes; the tracer dispatches on these tags. */
-export const ShapeKind = {
-  Plane: 0,
-  Sphere: 1,
-  Cylinder: 2,
-  Cone: 3,
-  Portal: 4,
-} as const;
-export type ShapeKind = (typeof ShapeKind)[keyof typeof ShapeKind];
+import type { ShapeType } from './keys.ts';
 
-/** Perlin post-functions of `pnoise`. */
-export const NoiseMode = {
-  None: 0,
-  Plain: 1,
-  Rings: 2,
-  Cosine: 3,
-} as const;
-export type NoiseMode = (typeof NoiseMode)[keyof typeof NoiseMode];
+/** Perlin post-functions, by the numbers of the `pnoise` key: 0 none, 1 plain, 2 rings, 3 cosine. */
+export type NoiseMode = 0 | 1 | 2 | 3;
 
 /** An RGB colour with channels in [0, 1] (brightness may push shaded colours above). */
 export type Rgb = readonly [number, number, number];
@@ -44,7 +30,8 @@ export interface SceneTexture {
 }
 
 export interface SceneItem {
-  readonly shape: ShapeKind;
+  /** The shape, by its name in the language (`type sphere`). */
+  readonly shape: ShapeType;
   /** Object space → world space (column-major 4×4, as gl-matrix lays it out). */
   readonly worldFromObject: Float64Array;
   /** World space → object space: the inverse of `worldFromObject`. */

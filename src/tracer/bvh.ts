@@ -1,159 +1,143 @@
 /**
- * A bounding volume hierarchy over the items that have a finite extent (spheres, portals, and any
- * shape whose limits close it), built when the scene is packed. Unbounded items (a plane without
- * limits, an uncut cylinder or cone) are listed apart and tested on every ray.
+ * Builds the bounding volume hierarchy over the items that have a finite extent (spheres,
+ * portals, and any shape whose limits close it), when the scene is packed. Unbounded items (a
+ * plane without limits, an uncut cylinder or cone) are listed apart and tested on every ray.
+ *
+ * Median splits on the axis where the items' centres spread most, leaves of up to `LEAF_SIZE`
+ * items; the nodes are written depth first in the `NodeField` layout, each inner node followed
+ * by its lower child, so a walk can take the child nearer the ray first by the sign of the ray
+ * on the split axis. The build partitions index arrays in place (no objects per item), so a
+ * million items build in well under a second.
  */
 
-import { ITEM_STRIDE, ItemField } from './pack.ts';
+import { MAX_BVH_DEPTH, NODE_STRIDE, NodeField } from './layout.ts';
 
-const SHAPE_PLANE = 0;
-const SHAPE_SPHERE = 1;
-const SHAPE_CYLINDER = 2;
-const SHAPE_CONE = 3;
-const SHAPE_PORTAL = 4;
-
-/** Numbers per node in `BvhLayout.nodes`: box min xyz, box max xyz, first, count. */
-export const NODE_STRIDE = 8;
 /** Items per leaf at most; below this a split costs more than it saves. */
 const LEAF_SIZE = 4;
-/** The deepest a traversal stack can get: median splits halve the items each level. */
-export const MAX_BVH_DEPTH = 64;
 
 export interface BvhLayout {
-  /**
-   * `NODE_STRIDE` numbers per node. An inner node has count 0 and its children at index + 1 and
-   * at `first`; a leaf has count > 0 and its items at `leafItems[first … first + count)`.
-   */
+  /** `NODE_STRIDE` numbers per node, as `NodeField` lays them out. */
   readonly nodes: Float64Array;
-  /** Item offsets (into `PackedScene.items`) of the leaves, in drawn order within each leaf. */
-  readonly leafItems: Int32Array;
-  /** Item offsets of the unbounded items, in drawn order. */
+  /** Item indices of the leaves, in drawn order within each leaf. */
+  readonly leaves: Int32Array;
+  /** Item indices of the unbounded items, in drawn order. */
   readonly unbounded: Int32Array;
 }
 
-/** The object-space box of an item, or null when it is unbounded. */
-function objectBox(items: Float64Array, at: number): number[] | null {
-  const shape = items[at + ItemField.Shape];
-  const r = items[at + ItemField.Radius];
-  // The shape's own extent per axis ([min, max] × 3), Infinity where it has none.
-  let box: number[];
-  switch (shape) {
-    case SHAPE_SPHERE:
-      box = [-r, r, -r, r, -r, r];
-      break;
-    case SHAPE_PORTAL:
-      box = [-r, r, -r / Math.SQRT2, r / Math.SQRT2, 0, 0];
-      break;
-    case SHAPE_PLANE:
-      box = [-Infinity, Infinity, -Infinity, Infinity, 0, 0];
-      break;
-    case SHAPE_CYLINDER:
-      box = [-r, r, -r, r, -Infinity, Infinity];
-      break;
-    default:
-      box = [-Infinity, Infinity, -Infinity, Infinity, -Infinity, Infinity];
-  }
-  // Limits cut the extent; for a cone, cut z bounds its radius too (√k·|z|).
-  const axes = items[at + ItemField.LimitAxes];
-  for (let axis = 0; axis < 3; axis++) {
-    if ((axes & (1 << axis)) === 0) continue;
-    box[axis * 2] = Math.max(box[axis * 2], items[at + ItemField.Limits + axis * 2]);
-    box[axis * 2 + 1] = Math.min(box[axis * 2 + 1], items[at + ItemField.Limits + axis * 2 + 1]);
-  }
-  if (shape === SHAPE_CONE && Number.isFinite(box[4]) && Number.isFinite(box[5])) {
-    const reach = Math.sqrt(Math.max(0, r)) * Math.max(Math.abs(box[4]), Math.abs(box[5]));
-    box[0] = Math.max(box[0], -reach);
-    box[1] = Math.min(box[1], reach);
-    box[2] = Math.max(box[2], -reach);
-    box[3] = Math.min(box[3], reach);
-  }
-  return box.every(Number.isFinite) ? box : null;
-}
-
-/** The world box (min xyz, max xyz) of an object box's eight corners through worldFromObject. */
-function worldBox(items: Float64Array, at: number, box: number[]): number[] {
-  const w = at + ItemField.WorldFromObject;
-  const out = [Infinity, Infinity, Infinity, -Infinity, -Infinity, -Infinity];
-  for (let corner = 0; corner < 8; corner++) {
-    const x = box[corner & 1 ? 1 : 0];
-    const y = box[corner & 2 ? 3 : 2];
-    const z = box[corner & 4 ? 5 : 4];
-    for (let row = 0; row < 3; row++) {
-      const v = items[w + row * 4] * x + items[w + row * 4 + 1] * y + items[w + row * 4 + 2] * z + items[w + row * 4 + 3];
-      out[row] = Math.min(out[row], v);
-      out[row + 3] = Math.max(out[row + 3], v);
-    }
-  }
-  // Widen by a hair so that hits exactly on a box face (a flat portal, say) are never culled.
-  for (let axis = 0; axis < 3; axis++) {
-    const pad = 1e-7 * Math.max(1, Math.abs(out[axis]), Math.abs(out[axis + 3]));
-    out[axis] -= pad;
-    out[axis + 3] += pad;
-  }
-  return out;
-}
-
-interface Entry {
-  readonly at: number;
-  readonly box: number[];
-  readonly centre: [number, number, number];
-}
-
-export function buildBvh(items: Float64Array, itemCount: number): BvhLayout {
-  const bounded: Entry[] = [];
+/**
+ * Builds the hierarchy of `count` items. `boxOf(i, out)` writes item i's world box (min xyz, max
+ * xyz) into `out[0..5]` and returns true, or returns false when the item is unbounded.
+ */
+export function buildBvh(count: number, boxOf: (item: number, out: Float64Array) => boolean): BvhLayout {
+  const boxes = new Float64Array(count * 6);
+  const centres = new Float64Array(count * 3);
+  const bounded = new Int32Array(count);
   const unbounded: number[] = [];
-  for (let i = 0; i < itemCount; i++) {
-    const at = i * ITEM_STRIDE;
-    const box = objectBox(items, at);
-    if (!box) {
-      unbounded.push(at);
+  const box = new Float64Array(6);
+  let boundedCount = 0;
+  for (let i = 0; i < count; i++) {
+    if (!boxOf(i, box)) {
+      unbounded.push(i);
       continue;
     }
-    const world = worldBox(items, at, box);
-    bounded.push({ at, box: world, centre: [(world[0] + world[3]) / 2, (world[1] + world[4]) / 2, (world[2] + world[5]) / 2] });
+    boxes.set(box, i * 6);
+    for (let k = 0; k < 3; k++) centres[i * 3 + k] = (box[k] + box[k + 3]) / 2;
+    bounded[boundedCount++] = i;
   }
 
-  const nodes: number[] = [];
-  const leafItems: number[] = [];
-  // Builds the subtree of `entries` at the next free node; returns nothing, writes in place.
-  const build = (entries: Entry[], depth: number): void => {
-    const index = nodes.length / NODE_STRIDE;
-    const bounds = [Infinity, Infinity, Infinity, -Infinity, -Infinity, -Infinity];
-    for (const e of entries) {
-      for (let k = 0; k < 3; k++) {
-        bounds[k] = Math.min(bounds[k], e.box[k]);
-        bounds[k + 3] = Math.max(bounds[k + 3], e.box[k + 3]);
-      }
+  const order = bounded.subarray(0, boundedCount);
+  let nodes = new Float64Array(Math.max(1, Math.ceil(boundedCount / 2)) * NODE_STRIDE);
+  let nodeCount = 0;
+  const leaves = new Int32Array(boundedCount);
+  let leafCount = 0;
+
+  // Builds the subtree of order[from, to) at the next free node.
+  const build = (from: number, to: number, depth: number): void => {
+    const node = nodeCount++;
+    if (nodeCount * NODE_STRIDE > nodes.length) {
+      const grown = new Float64Array(nodes.length * 2);
+      grown.set(nodes);
+      nodes = grown;
     }
-    nodes.push(...bounds, 0, 0);
-    if (entries.length <= LEAF_SIZE || depth >= MAX_BVH_DEPTH - 2) {
-      // Drawn order within a leaf keeps ties between coincident surfaces as the item list has them.
-      const sorted = [...entries].sort((a, b) => a.at - b.at);
-      nodes[index * NODE_STRIDE + 6] = leafItems.length;
-      nodes[index * NODE_STRIDE + 7] = sorted.length;
-      for (const e of sorted) leafItems.push(e.at);
+    const b = node * NODE_STRIDE;
+    let minX = Infinity, minY = Infinity, minZ = Infinity, maxX = -Infinity, maxY = -Infinity, maxZ = -Infinity;
+    let lowX = Infinity, lowY = Infinity, lowZ = Infinity, highX = -Infinity, highY = -Infinity, highZ = -Infinity;
+    for (let k = from; k < to; k++) {
+      const i = order[k];
+      const o = i * 6;
+      if (boxes[o] < minX) minX = boxes[o];
+      if (boxes[o + 1] < minY) minY = boxes[o + 1];
+      if (boxes[o + 2] < minZ) minZ = boxes[o + 2];
+      if (boxes[o + 3] > maxX) maxX = boxes[o + 3];
+      if (boxes[o + 4] > maxY) maxY = boxes[o + 4];
+      if (boxes[o + 5] > maxZ) maxZ = boxes[o + 5];
+      const c = i * 3;
+      if (centres[c] < lowX) lowX = centres[c];
+      if (centres[c] > highX) highX = centres[c];
+      if (centres[c + 1] < lowY) lowY = centres[c + 1];
+      if (centres[c + 1] > highY) highY = centres[c + 1];
+      if (centres[c + 2] < lowZ) lowZ = centres[c + 2];
+      if (centres[c + 2] > highZ) highZ = centres[c + 2];
+    }
+    nodes[b + NodeField.Min] = minX;
+    nodes[b + NodeField.Min + 1] = minY;
+    nodes[b + NodeField.Min + 2] = minZ;
+    nodes[b + NodeField.Max] = maxX;
+    nodes[b + NodeField.Max + 1] = maxY;
+    nodes[b + NodeField.Max + 2] = maxZ;
+    if (to - from <= LEAF_SIZE || depth >= MAX_BVH_DEPTH - 2) {
+      // Drawn order within a leaf, as a plain loop over the items would meet them.
+      const leaf = order.subarray(from, to).sort();
+      nodes[b + NodeField.Next] = leafCount;
+      nodes[b + NodeField.Kind] = leaf.length;
+      leaves.set(leaf, leafCount);
+      leafCount += leaf.length;
       return;
     }
-    // Split at the median centre along the axis where the centres spread most.
-    let axis = 0;
-    let widest = -1;
-    for (let k = 0; k < 3; k++) {
-      let low = Infinity, high = -Infinity;
-      for (const e of entries) {
-        low = Math.min(low, e.centre[k]);
-        high = Math.max(high, e.centre[k]);
-      }
-      if (high - low > widest) {
-        widest = high - low;
-        axis = k;
+    const spreadX = highX - lowX, spreadY = highY - lowY, spreadZ = highZ - lowZ;
+    const axis = spreadX >= spreadY && spreadX >= spreadZ ? 0 : spreadY >= spreadZ ? 1 : 2;
+    const half = (from + to) >> 1;
+    selectMedian(order, centres, axis, from, to, half);
+    nodes[b + NodeField.Kind] = -1 - axis;
+    build(from, half, depth + 1);
+    nodes[b + NodeField.Next] = nodeCount;
+    build(half, to, depth + 1);
+  };
+  if (boundedCount > 0) build(0, boundedCount, 0);
+  return { nodes: nodes.slice(0, nodeCount * NODE_STRIDE), leaves, unbounded: Int32Array.from(unbounded) };
+}
+
+/** Whether item a comes before item b along `axis` (by centre, then by index, so the order is total). */
+function before(centres: Float64Array, axis: number, a: number, b: number): boolean {
+  const ca = centres[a * 3 + axis];
+  const cb = centres[b * 3 + axis];
+  return ca < cb || (ca === cb && a < b);
+}
+
+/**
+ * Reorders order[from, to) so that order[k] is the item a full sort would put there, with every
+ * item before it coming before it (Hoare's selection, in place).
+ */
+function selectMedian(order: Int32Array, centres: Float64Array, axis: number, from: number, to: number, k: number): void {
+  let low = from;
+  let high = to - 1;
+  while (low < high) {
+    const pivot = order[(low + high) >> 1];
+    let i = low;
+    let j = high;
+    while (i <= j) {
+      while (before(centres, axis, order[i], pivot)) i++;
+      while (before(centres, axis, pivot, order[j])) j--;
+      if (i <= j) {
+        const swap = order[i];
+        order[i] = order[j];
+        order[j] = swap;
+        i++;
+        j--;
       }
     }
-    const sorted = [...entries].sort((a, b) => a.centre[axis] - b.centre[axis] || a.at - b.at);
-    const half = sorted.length >> 1;
-    build(sorted.slice(0, half), depth + 1);
-    nodes[index * NODE_STRIDE + 6] = nodes.length / NODE_STRIDE;
-    build(sorted.slice(half), depth + 1);
-  };
-  if (bounded.length > 0) build(bounded, 0);
-  return { nodes: new Float64Array(nodes), leafItems: new Int32Array(leafItems), unbounded: new Int32Array(unbounded) };
+    if (k <= j) high = j;
+    else if (k >= i) low = i;
+    else return;
+  }
 }

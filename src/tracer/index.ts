@@ -2,7 +2,8 @@
  * The tracer: packed scene → traced tiles → assembled image. Knows rays, nothing of the DOM,
  * workers or text.
  */
-export { packScene, type PackedScene } from './pack.ts';
+export { packScene, type PackOptions, type SceneAllocator } from './pack.ts';
+export { drawnItemCount, imageSize, sampleBufferSize, supersampling, type PackedScene } from './packed-scene.ts';
 export { PASS_SIZES, TILE_SAMPLES, forEachSample, planTiles, sampleCount, tracedInPass, type Tile } from './passes.ts';
 export { SAMPLE_BYTES, TileRenderer } from './render-tile.ts';
 export { Tracer, type Probe, type RayCounts } from './tracer.ts';

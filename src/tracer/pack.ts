@@ -1,98 +1,54 @@
 /**
- * Packs a scene graph into flat typed arrays: the layout the tracer reads per ray, and what
- * crosses to workers (structured-clone or transfer friendly; no classes, no closures).
+ * Packs a scene graph into one buffer in the layout of `layout.ts`: what the tracer reads per ray,
+ * and what crosses to workers (a transferable or shared buffer; no classes, no closures).
  */
 
-import type { Scene, SceneItem } from '../scene-lang/scene.ts';
-import { ShapeKind, bufferSize } from '../scene-lang/scene.ts';
+import type { Scene, SceneItem, ShapeType } from '../scene-lang/index.ts';
+import { bufferSize } from '../scene-lang/index.ts';
 import { buildBvh } from './bvh.ts';
+import {
+  HEADER_FIELDS,
+  Header,
+  ITEM_STRIDE,
+  ItemField,
+  LATTICE_BYTES,
+  LIGHT_STRIDE,
+  LightField,
+  NODE_STRIDE,
+  ShapeTag,
+  TEXTURE_STRIDE,
+  TextureField,
+} from './layout.ts';
+import type { PackedScene } from './packed-scene.ts';
+import { LATTICE_HASH } from './perlin.ts';
 
-/** Offsets into one item's record in `PackedScene.items`. */
-export const enum ItemField {
-  Shape = 0,
-  /** objectFromWorld, row-major 3×4 (the last row of an affine matrix is implied). */
-  ObjectFromWorld = 1,
-  /** worldFromObject, row-major 3×4. */
-  WorldFromObject = 13,
-  Radius = 25,
-  Color = 26,
-  Color2 = 29,
-  Reflect = 32,
-  Opacity = 33,
-  Brightness = 34,
-  Intensity = 35,
-  /** xmin xmax ymin ymax zmin zmax. */
-  Limits = 36,
-  /** Bit 0, 1, 2: the x, y, z axis is cut by the limits. */
-  LimitAxes = 42,
-  CheckerSize = 43,
-  /** Index into the texture table, or −1. */
-  Texture = 44,
-  TextureRepeat = 45,
-  TextureScale = 46,
-  /** 1 when some texel of the item's texture has alpha 0: such hits need a texture lookup. */
-  TextureHasHoles = 47,
-  NoiseMode = 48,
-  NoiseFrequency = 49,
-  NoiseOctaves = 50,
-  NoisePersistence = 51,
-  PortalPartner = 52,
-  /** Radius squared, cached (the cone's k is the radius itself; this is r² for the others). */
-  RadiusSquared = 53,
+const TAG_OF_SHAPE: Record<ShapeType, ShapeTag> = {
+  plane: ShapeTag.Plane,
+  sphere: ShapeTag.Sphere,
+  cylinder: ShapeTag.Cylinder,
+  cone: ShapeTag.Cone,
+  portal: ShapeTag.Portal,
+};
+
+/** Gives the buffer and the (8-aligned) offset to write a scene of `byteLength` bytes at. */
+export type SceneAllocator = (byteLength: number) => { buffer: ArrayBuffer | SharedArrayBuffer; byteOffset: number };
+
+export interface PackOptions {
+  /** Where to write the scene: by default a new ArrayBuffer of its length. */
+  readonly allocate?: SceneAllocator;
   /**
-   * 1 for a sphere that can be hit in world space: its transform keeps shapes (rotation,
-   * translation, uniform scale) and it has no limits and no texture holes.
+   * False lists every item as unbounded, so each ray tests them all in drawn order: the plain
+   * loop that tests hold the hierarchy against. Default true.
    */
-  WorldSphere = 54,
-  /** Its centre and radius² in world space, when WorldSphere is 1. */
-  WorldCentre = 55,
-  WorldRadiusSquared = 58,
-}
-export const ITEM_STRIDE = 59;
-
-/** Offsets into `PackedScene.globals`. */
-export const enum GlobalField {
-  Width = 0,
-  Height = 1,
-  BufferWidth = 2,
-  BufferHeight = 3,
-  Supersample = 4,
-  RandomRays = 5,
-  Distscreen = 6,
-  MaxBounces = 7,
-  Ambient = 8,
-  EyePosition = 11,
-  /** worldFromCamera rotation, row-major 3×3. */
-  EyeRotation = 14,
-  Seed = 23,
-  LightCount = 24,
-  ItemCount = 25,
-}
-export const GLOBAL_COUNT = 26;
-
-/** Offsets into one light's record. */
-export const LIGHT_STRIDE = 6;
-
-/** Offsets into one texture's record in `PackedScene.textureInfo`: texel offset, width, height. */
-export const TEXTURE_STRIDE = 3;
-
-export interface PackedScene {
-  readonly globals: Float64Array;
-  /** `LIGHT_STRIDE` numbers per light: position, colour. */
-  readonly lights: Float64Array;
-  /** `ITEM_STRIDE` numbers per drawn item, fields as in `ItemField`. */
-  readonly items: Float64Array;
-  /** `TEXTURE_STRIDE` integers per texture: offset into `texels` (in texels), width, height. */
-  readonly textureInfo: Int32Array;
-  /** Every texture's RGBA texels, one after another. */
-  readonly texels: Uint8Array;
-  /** The hierarchy over bounded items (see bvh.ts): nodes, leaf item offsets, unbounded item offsets. */
-  readonly bvhNodes: Float64Array;
-  readonly bvhItems: Int32Array;
-  readonly unboundedItems: Int32Array;
+  readonly hierarchy?: boolean;
 }
 
-/** Copies a column-major 4×4 affine matrix into `out` as row-major 3×4. */
+const newBuffer: SceneAllocator = (byteLength) => ({ buffer: new ArrayBuffer(byteLength), byteOffset: 0 });
+
+/** Rounds a byte count up to the 8-byte boundary every section starts on. */
+const align8 = (bytes: number) => Math.ceil(bytes / 8) * 8;
+
+/** Writes a column-major 4×4 affine matrix as row-major 3×4 at `out[at]`. */
 function writeAffineRows(out: Float64Array, at: number, m: Float64Array): void {
   for (let row = 0; row < 3; row++) {
     for (let col = 0; col < 4; col++) out[at + row * 4 + col] = m[col * 4 + row];
@@ -104,14 +60,82 @@ function writeAffineRows(out: Float64Array, at: number, m: Float64Array): void {
  * orthogonal and of one length), or 0 for any other.
  */
 function uniformScale(m: Float64Array): number {
-  const column = (c: number) => [m[c * 4], m[c * 4 + 1], m[c * 4 + 2]];
-  const [x, y, z] = [column(0), column(1), column(2)];
-  const dot = (a: number[], b: number[]) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-  const length = Math.sqrt(dot(x, x));
+  const dot = (a: number, b: number) => m[a * 4] * m[b * 4] + m[a * 4 + 1] * m[b * 4 + 1] + m[a * 4 + 2] * m[b * 4 + 2];
+  const length = Math.sqrt(dot(0, 0));
   const tolerance = 1e-12 * length * length;
-  const same = Math.abs(dot(y, y) - length * length) <= tolerance && Math.abs(dot(z, z) - length * length) <= tolerance;
-  const orthogonal = Math.abs(dot(x, y)) <= tolerance && Math.abs(dot(y, z)) <= tolerance && Math.abs(dot(x, z)) <= tolerance;
+  const same = Math.abs(dot(1, 1) - length * length) <= tolerance && Math.abs(dot(2, 2) - length * length) <= tolerance;
+  const orthogonal = Math.abs(dot(0, 1)) <= tolerance && Math.abs(dot(1, 2)) <= tolerance && Math.abs(dot(0, 2)) <= tolerance;
   return same && orthogonal ? length : 0;
+}
+
+/** Bits 0, 1, 2 set where the item's limits cut the x, y, z axis (min < max). */
+function limitAxes(item: SceneItem): number {
+  let axes = 0;
+  for (let axis = 0; axis < 3; axis++) if (item.limits[axis * 2] < item.limits[axis * 2 + 1]) axes |= 1 << axis;
+  return axes;
+}
+
+/**
+ * Writes the world box of `item` (min xyz, max xyz) into `out` and returns true, or returns false
+ * when the item is unbounded: its object box's eight corners go through worldFromObject.
+ */
+function worldBox(item: SceneItem, out: Float64Array): boolean {
+  const r = item.radius;
+  // The shape's own extent per axis ([min, max] × 3), Infinity where it has none.
+  let box: number[];
+  switch (item.shape) {
+    case 'sphere':
+      box = [-r, r, -r, r, -r, r];
+      break;
+    case 'portal':
+      box = [-r, r, -r / Math.SQRT2, r / Math.SQRT2, 0, 0];
+      break;
+    case 'plane':
+      box = [-Infinity, Infinity, -Infinity, Infinity, 0, 0];
+      break;
+    case 'cylinder':
+      box = [-r, r, -r, r, -Infinity, Infinity];
+      break;
+    case 'cone':
+      box = [-Infinity, Infinity, -Infinity, Infinity, -Infinity, Infinity];
+  }
+  // Limits cut the extent; for a cone, cut z bounds its radius too (√k·|z|).
+  const axes = limitAxes(item);
+  for (let axis = 0; axis < 3; axis++) {
+    if ((axes & (1 << axis)) === 0) continue;
+    box[axis * 2] = Math.max(box[axis * 2], item.limits[axis * 2]);
+    box[axis * 2 + 1] = Math.min(box[axis * 2 + 1], item.limits[axis * 2 + 1]);
+  }
+  if (item.shape === 'cone' && Number.isFinite(box[4]) && Number.isFinite(box[5])) {
+    const reach = Math.sqrt(Math.max(0, r)) * Math.max(Math.abs(box[4]), Math.abs(box[5]));
+    box[0] = Math.max(box[0], -reach);
+    box[1] = Math.min(box[1], reach);
+    box[2] = Math.max(box[2], -reach);
+    box[3] = Math.min(box[3], reach);
+  }
+  if (!box.every(Number.isFinite)) return false;
+  const m = item.worldFromObject;
+  for (let axis = 0; axis < 3; axis++) {
+    out[axis] = Infinity;
+    out[axis + 3] = -Infinity;
+  }
+  for (let corner = 0; corner < 8; corner++) {
+    const x = box[corner & 1 ? 1 : 0];
+    const y = box[corner & 2 ? 3 : 2];
+    const z = box[corner & 4 ? 5 : 4];
+    for (let row = 0; row < 3; row++) {
+      const v = m[row] * x + m[4 + row] * y + m[8 + row] * z + m[12 + row];
+      if (v < out[row]) out[row] = v;
+      if (v > out[row + 3]) out[row + 3] = v;
+    }
+  }
+  // Widen by a hair so that hits exactly on a box face (a flat portal, say) are never culled.
+  for (let axis = 0; axis < 3; axis++) {
+    const pad = 1e-7 * Math.max(1, Math.abs(out[axis]), Math.abs(out[axis + 3]));
+    out[axis] -= pad;
+    out[axis + 3] += pad;
+  }
+  return true;
 }
 
 /**
@@ -123,123 +147,152 @@ interface TextureVariant {
   readonly colourKey: SceneItem['colourKey'];
 }
 
-export function packScene(scene: Scene): PackedScene {
-  const buffer = bufferSize(scene);
-  const globals = new Float64Array(GLOBAL_COUNT);
-  globals[GlobalField.Width] = scene.width;
-  globals[GlobalField.Height] = scene.height;
-  globals[GlobalField.BufferWidth] = buffer.width;
-  globals[GlobalField.BufferHeight] = buffer.height;
-  globals[GlobalField.Supersample] = scene.supersample;
-  globals[GlobalField.RandomRays] = scene.randomRays;
-  globals[GlobalField.Distscreen] = scene.distscreen;
-  globals[GlobalField.MaxBounces] = scene.maxBounces;
-  globals.set(scene.ambient, GlobalField.Ambient);
-  globals.set(scene.eye.position, GlobalField.EyePosition);
-  const rotation = scene.eye.worldFromCamera;
-  for (let row = 0; row < 3; row++) {
-    for (let col = 0; col < 3; col++) globals[GlobalField.EyeRotation + row * 3 + col] = rotation[col * 4 + row];
-  }
-  globals[GlobalField.Seed] = scene.seed;
-  globals[GlobalField.LightCount] = scene.lights.length;
-  globals[GlobalField.ItemCount] = scene.items.length;
+const sameKey = (a: SceneItem['colourKey'], b: SceneItem['colourKey']) =>
+  a === b || (a !== null && b !== null && a.every((c, i) => c === b[i]));
 
-  const lights = new Float64Array(scene.lights.length * LIGHT_STRIDE);
-  scene.lights.forEach((light, i) => {
-    lights.set(light.position, i * LIGHT_STRIDE);
-    lights.set(light.color, i * LIGHT_STRIDE + 3);
-  });
+export function packScene(scene: Scene, options: PackOptions = {}): PackedScene {
+  const items = scene.items;
+  const { allocate = newBuffer, hierarchy = true } = options;
+  const bvh = buildBvh(items.length, hierarchy ? (i, out) => worldBox(items[i], out) : () => false);
 
   // One texture variant per (image, colour key) pair actually used.
   const variants: TextureVariant[] = [];
-  const variantOf = (item: SceneItem): number => {
-    if (item.texture < 0) return -1;
+  const variantOf = new Int32Array(items.length).fill(-1);
+  items.forEach((item, i) => {
+    if (item.texture < 0) return;
     const image = scene.textures[item.texture].image;
-    const key = item.colourKey;
-    const found = variants.findIndex(
-      (v) => v.image === image && (v.colourKey === key || (v.colourKey && key && v.colourKey.every((c, i) => c === key[i]))),
-    );
-    if (found >= 0) return found;
-    variants.push({ image, colourKey: key });
-    return variants.length - 1;
-  };
-  const itemVariants = scene.items.map(variantOf);
-
+    let found = variants.findIndex((v) => v.image === image && sameKey(v.colourKey, item.colourKey));
+    if (found < 0) found = variants.push({ image, colourKey: item.colourKey }) - 1;
+    variantOf[i] = found;
+  });
   let texelCount = 0;
   for (const v of variants) texelCount += v.image.width * v.image.height;
-  const texels = new Uint8Array(texelCount * 4);
-  const textureInfo = new Int32Array(variants.length * TEXTURE_STRIDE);
+
+  // Section offsets, in bytes from the scene's start.
+  const lightsAt = HEADER_FIELDS * 8;
+  const itemsAt = lightsAt + scene.lights.length * LIGHT_STRIDE * 8;
+  const nodesAt = itemsAt + items.length * ITEM_STRIDE * 8;
+  const leavesAt = nodesAt + bvh.nodes.length * 8;
+  const unboundedAt = align8(leavesAt + bvh.leaves.length * 4);
+  const texturesAt = align8(unboundedAt + bvh.unbounded.length * 4);
+  const latticeAt = texturesAt + variants.length * TEXTURE_STRIDE * 8;
+  const texelsAt = latticeAt + LATTICE_BYTES;
+  const byteLength = align8(texelsAt + texelCount * 4);
+
+  const { buffer, byteOffset } = allocate(byteLength);
+  const f64 = (at: number, count: number) => new Float64Array(buffer, byteOffset + at, count);
+  const i32 = (at: number, count: number) => new Int32Array(buffer, byteOffset + at, count);
+
+  const header = f64(0, HEADER_FIELDS);
+  const size = bufferSize(scene);
+  header[Header.Width] = scene.width;
+  header[Header.Height] = scene.height;
+  header[Header.BufferWidth] = size.width;
+  header[Header.BufferHeight] = size.height;
+  header[Header.Supersample] = scene.supersample;
+  header[Header.RandomRays] = scene.randomRays;
+  header[Header.Distscreen] = scene.distscreen;
+  header[Header.MaxBounces] = scene.maxBounces;
+  header.set(scene.ambient, Header.Ambient);
+  header.set(scene.eye.position, Header.EyePosition);
+  const rotation = scene.eye.worldFromCamera;
+  for (let row = 0; row < 3; row++) {
+    for (let col = 0; col < 3; col++) header[Header.EyeRotation + row * 3 + col] = rotation[col * 4 + row];
+  }
+  header[Header.Seed] = scene.seed;
+  header[Header.LightCount] = scene.lights.length;
+  header[Header.ItemCount] = items.length;
+  header[Header.NodeCount] = bvh.nodes.length / NODE_STRIDE;
+  header[Header.LeafItemCount] = bvh.leaves.length;
+  header[Header.UnboundedCount] = bvh.unbounded.length;
+  header[Header.TextureCount] = variants.length;
+  header[Header.TexelBytes] = texelCount * 4;
+  header[Header.LightsAt] = lightsAt;
+  header[Header.ItemsAt] = itemsAt;
+  header[Header.NodesAt] = nodesAt;
+  header[Header.LeavesAt] = leavesAt;
+  header[Header.UnboundedAt] = unboundedAt;
+  header[Header.TexturesAt] = texturesAt;
+  header[Header.LatticeAt] = latticeAt;
+  header[Header.TexelsAt] = texelsAt;
+  header[Header.ByteLength] = byteLength;
+
+  const lights = f64(lightsAt, scene.lights.length * LIGHT_STRIDE);
+  scene.lights.forEach((light, i) => {
+    lights.set(light.position, i * LIGHT_STRIDE + LightField.Position);
+    lights.set(light.color, i * LIGHT_STRIDE + LightField.Color);
+  });
+
+  f64(nodesAt, bvh.nodes.length).set(bvh.nodes);
+  i32(leavesAt, bvh.leaves.length).set(bvh.leaves);
+  i32(unboundedAt, bvh.unbounded.length).set(bvh.unbounded);
+  new Uint8Array(buffer, byteOffset + latticeAt, LATTICE_BYTES).set(LATTICE_HASH);
+
+  const texels = new Uint8Array(buffer, byteOffset + texelsAt, texelCount * 4);
+  const textureRecords = f64(texturesAt, variants.length * TEXTURE_STRIDE);
   const variantHasHoles: boolean[] = [];
-  let offset = 0;
-  variants.forEach((variant, i) => {
-    const { image, colourKey } = variant;
+  let firstTexel = 0;
+  variants.forEach(({ image, colourKey }, i) => {
     const count = image.width * image.height;
-    texels.set(image.rgba.subarray(0, count * 4), offset * 4);
+    texels.set(image.rgba.subarray(0, count * 4), firstTexel * 4);
     let holes = false;
-    for (let t = offset * 4; t < (offset + count) * 4; t += 4) {
+    for (let t = firstTexel * 4; t < (firstTexel + count) * 4; t += 4) {
       if (colourKey && texels[t] === colourKey[0] && texels[t + 1] === colourKey[1] && texels[t + 2] === colourKey[2]) {
         texels[t + 3] = 0;
       }
       if (texels[t + 3] === 0) holes = true;
     }
     variantHasHoles.push(holes);
-    textureInfo[i * TEXTURE_STRIDE] = offset;
-    textureInfo[i * TEXTURE_STRIDE + 1] = image.width;
-    textureInfo[i * TEXTURE_STRIDE + 2] = image.height;
-    offset += count;
+    textureRecords[i * TEXTURE_STRIDE + TextureField.FirstTexel] = firstTexel;
+    textureRecords[i * TEXTURE_STRIDE + TextureField.Width] = image.width;
+    textureRecords[i * TEXTURE_STRIDE + TextureField.Height] = image.height;
+    firstTexel += count;
   });
 
-  const items = new Float64Array(scene.items.length * ITEM_STRIDE);
-  scene.items.forEach((item, i) => {
+  const records = f64(itemsAt, items.length * ITEM_STRIDE);
+  for (let i = 0; i < items.length; i++) {
+    const item = items[i];
     const at = i * ITEM_STRIDE;
-    items[at + ItemField.Shape] = item.shape;
-    writeAffineRows(items, at + ItemField.ObjectFromWorld, item.objectFromWorld);
-    writeAffineRows(items, at + ItemField.WorldFromObject, item.worldFromObject);
-    items[at + ItemField.Radius] = item.radius;
-    items[at + ItemField.RadiusSquared] = item.radius * item.radius;
-    items.set(item.color, at + ItemField.Color);
-    items.set(item.color2, at + ItemField.Color2);
-    items[at + ItemField.Reflect] = item.reflect;
-    items[at + ItemField.Opacity] = item.opacity;
-    items[at + ItemField.Brightness] = item.brightness;
-    items[at + ItemField.Intensity] = item.intensity;
-    let axes = 0;
-    for (let axis = 0; axis < 3; axis++) {
-      const min = item.limits[axis * 2];
-      const max = item.limits[axis * 2 + 1];
-      items[at + ItemField.Limits + axis * 2] = min;
-      items[at + ItemField.Limits + axis * 2 + 1] = max;
-      if (min < max) axes |= 1 << axis;
+    const shape = TAG_OF_SHAPE[item.shape];
+    const axes = limitAxes(item);
+    const variant = variantOf[i];
+    const holes = variant >= 0 && variantHasHoles[variant];
+    records[at + ItemField.Shape] = shape;
+    writeAffineRows(records, at + ItemField.ObjectFromWorld, item.objectFromWorld);
+    records[at + ItemField.RadiusSquared] = item.radius * item.radius;
+    records[at + ItemField.Radius] = item.radius;
+    records[at + ItemField.LimitAxes] = axes;
+    for (let k = 0; k < 6; k++) records[at + ItemField.Limits + k] = item.limits[k];
+    records[at + ItemField.TextureHasHoles] = holes ? 1 : 0;
+    const scale = shape === ShapeTag.Sphere && axes === 0 && !holes ? uniformScale(item.worldFromObject) : 0;
+    if (scale > 0) {
+      const m = item.worldFromObject;
+      records[at + ItemField.WorldSphere] = 1;
+      records[at + ItemField.WorldCentre] = m[12];
+      records[at + ItemField.WorldCentre + 1] = m[13];
+      records[at + ItemField.WorldCentre + 2] = m[14];
+      records[at + ItemField.WorldRadiusSquared] = (item.radius * scale) ** 2;
     }
-    items[at + ItemField.LimitAxes] = axes;
-    items[at + ItemField.CheckerSize] = item.checkerSize;
-    const variant = itemVariants[i];
-    items[at + ItemField.Texture] = variant;
-    items[at + ItemField.TextureRepeat] = item.textureRepeat ? 1 : 0;
-    items[at + ItemField.TextureScale] = item.textureScale;
-    items[at + ItemField.TextureHasHoles] = variant >= 0 && variantHasHoles[variant] ? 1 : 0;
-    items[at + ItemField.NoiseMode] = item.noise.mode;
-    items[at + ItemField.NoiseFrequency] = item.noise.frequency;
-    items[at + ItemField.NoiseOctaves] = item.noise.octaves;
-    items[at + ItemField.NoisePersistence] = item.noise.persistence;
-    items[at + ItemField.PortalPartner] = item.portalPartner;
-    const scale = uniformScale(item.worldFromObject);
-    if (item.shape === ShapeKind.Sphere && scale > 0 && axes === 0 && items[at + ItemField.TextureHasHoles] === 0) {
-      items[at + ItemField.WorldSphere] = 1;
-      items.set([item.worldFromObject[12], item.worldFromObject[13], item.worldFromObject[14]], at + ItemField.WorldCentre);
-      items[at + ItemField.WorldRadiusSquared] = (item.radius * scale) ** 2;
-    }
-  });
-
-  const bvh = buildBvh(items, scene.items.length);
-  return {
-    globals,
-    lights,
-    items,
-    textureInfo,
-    texels,
-    bvhNodes: bvh.nodes,
-    bvhItems: bvh.leafItems,
-    unboundedItems: bvh.unbounded,
-  };
+    writeAffineRows(records, at + ItemField.WorldFromObject, item.worldFromObject);
+    records[at + ItemField.Color] = item.color[0];
+    records[at + ItemField.Color + 1] = item.color[1];
+    records[at + ItemField.Color + 2] = item.color[2];
+    records[at + ItemField.Color2] = item.color2[0];
+    records[at + ItemField.Color2 + 1] = item.color2[1];
+    records[at + ItemField.Color2 + 2] = item.color2[2];
+    records[at + ItemField.Reflect] = item.reflect;
+    records[at + ItemField.Opacity] = item.opacity;
+    records[at + ItemField.Brightness] = item.brightness;
+    records[at + ItemField.Intensity] = item.intensity;
+    records[at + ItemField.CheckerSize] = item.checkerSize;
+    records[at + ItemField.Texture] = variant;
+    records[at + ItemField.TextureRepeat] = item.textureRepeat ? 1 : 0;
+    records[at + ItemField.TextureScale] = item.textureScale;
+    records[at + ItemField.NoiseMode] = item.noise.mode;
+    records[at + ItemField.NoiseFrequency] = item.noise.frequency;
+    records[at + ItemField.NoiseOctaves] = item.noise.octaves;
+    records[at + ItemField.NoisePersistence] = item.noise.persistence;
+    records[at + ItemField.PortalPartner] = item.portalPartner;
+  }
+  return { buffer, byteOffset, byteLength };
 }

@@ -4,13 +4,12 @@
  */
 
 import { SampleImage } from './image.ts';
-import { GlobalField, type PackedScene } from './pack.ts';
+import { sampleBufferSize, type PackedScene } from './packed-scene.ts';
 import { planTiles, sampleCount } from './passes.ts';
 import { SAMPLE_BYTES, TileRenderer } from './render-tile.ts';
 
 export function renderSamples(packed: PackedScene): { image: SampleImage; renderer: TileRenderer } {
-  const width = packed.globals[GlobalField.BufferWidth];
-  const height = packed.globals[GlobalField.BufferHeight];
+  const { width, height } = sampleBufferSize(packed);
   const renderer = new TileRenderer(packed);
   const image = new SampleImage(width, height);
   const tiles = planTiles(width, height);

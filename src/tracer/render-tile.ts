@@ -4,7 +4,8 @@
  * image and z is up; buffer pixel (x, y) counts from the top-left, at its integer corner.
  */
 
-import { GlobalField, type PackedScene } from './pack.ts';
+import { Header } from './layout.ts';
+import { sceneViews, type PackedScene } from './packed-scene.ts';
 import { forEachSample, type Tile } from './passes.ts';
 import { Tracer } from './tracer.ts';
 
@@ -41,7 +42,7 @@ export class TileRenderer {
 
   constructor(readonly packed: PackedScene) {
     this.tracer = new Tracer(packed);
-    this.g = packed.globals;
+    this.g = sceneViews(packed).header;
   }
 
   /**
@@ -52,18 +53,18 @@ export class TileRenderer {
     const g = this.g;
     const tracer = this.tracer;
     const camera = tracer.cameraRay;
-    const extra = g[GlobalField.RandomRays];
-    const u = g[GlobalField.Supersample];
-    const distscreen = g[GlobalField.Distscreen];
-    const halfWidth = g[GlobalField.BufferWidth] / 2;
-    const halfHeight = g[GlobalField.BufferHeight] / 2;
-    const e = GlobalField.EyeRotation;
-    const p = GlobalField.EyePosition;
+    const extra = g[Header.RandomRays];
+    const u = g[Header.Supersample];
+    const distscreen = g[Header.Distscreen];
+    const halfWidth = g[Header.BufferWidth] / 2;
+    const halfHeight = g[Header.BufferHeight] / 2;
+    const e = Header.EyeRotation;
+    const p = Header.EyePosition;
     let r = 0, gr = 0, b = 0;
     for (let ray = 0; ray <= extra; ray++) {
       let sx = x, sy = y;
       if (ray > 0) {
-        jitter(this.offsets, g[GlobalField.Seed], x, y, ray);
+        jitter(this.offsets, g[Header.Seed], x, y, ray);
         sx += this.offsets[0];
         sy += this.offsets[1];
       }

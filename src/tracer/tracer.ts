@@ -9,8 +9,21 @@
  */
 
 import { noise3 } from './perlin.ts';
-import { MAX_BVH_DEPTH, NODE_STRIDE } from './bvh.ts';
-import { GlobalField, ITEM_STRIDE, ItemField, LIGHT_STRIDE, TEXTURE_STRIDE, type PackedScene } from './pack.ts';
+import {
+  Header,
+  ITEM_STRIDE,
+  ItemField,
+  LIGHT_STRIDE,
+  LightField,
+  MAX_BVH_DEPTH,
+  NODE_STRIDE,
+  NodeField,
+  NoiseTag,
+  ShapeTag,
+  TEXTURE_STRIDE,
+  TextureField,
+} from './layout.ts';
+import { sceneViews, type PackedScene } from './packed-scene.ts';
 
 /** How far a secondary ray starts off its surface, so that it does not hit that surface again. */
 const SURFACE_OFFSET = 1e-4;
@@ -21,14 +34,11 @@ const CHECKER_IMAGE_SIDE = 500;
 /** Portal rims fade in over this many squared units from the ellipse's edge. */
 const PORTAL_RIM_FALLOFF = 2000;
 
-const SHAPE_PLANE = 0;
-const SHAPE_SPHERE = 1;
-const SHAPE_CYLINDER = 2;
-const SHAPE_CONE = 3;
-const SHAPE_PORTAL = 4;
-
-const NOISE_RINGS = 2;
-const NOISE_COSINE = 3;
+const SHAPE_PLANE = ShapeTag.Plane;
+const SHAPE_SPHERE = ShapeTag.Sphere;
+const SHAPE_CYLINDER = ShapeTag.Cylinder;
+const SHAPE_CONE = ShapeTag.Cone;
+const SHAPE_PORTAL = ShapeTag.Portal;
 
 const clampUnit = (x: number) => (x < -1 ? -1 : x > 1 ? 1 : x);
 /** `a mod m` in [0, m), for negative `a` too. */
@@ -58,7 +68,7 @@ export class Tracer {
   private readonly items: Float64Array;
   private readonly lights: Float64Array;
   private readonly texels: Uint8Array;
-  private readonly textureInfo: Int32Array;
+  private readonly textureInfo: Float64Array;
   private readonly bvhNodes: Float64Array;
   private readonly bvhItems: Int32Array;
   private readonly unboundedItems: Int32Array;
@@ -121,19 +131,20 @@ export class Tracer {
   readonly rays: RayCounts = { camera: 0, shadow: 0, reflected: 0, transmitted: 0 };
 
   constructor(packed: PackedScene) {
-    this.items = packed.items;
-    this.lights = packed.lights;
-    this.texels = packed.texels;
-    this.textureInfo = packed.textureInfo;
-    const g = packed.globals;
-    this.bvhNodes = packed.bvhNodes;
-    this.bvhItems = packed.bvhItems;
-    this.unboundedItems = packed.unboundedItems;
-    this.lightCount = g[GlobalField.LightCount];
-    this.maxBounces = g[GlobalField.MaxBounces];
-    this.ambientR = g[GlobalField.Ambient];
-    this.ambientG = g[GlobalField.Ambient + 1];
-    this.ambientB = g[GlobalField.Ambient + 2];
+    const views = sceneViews(packed);
+    this.items = views.items;
+    this.lights = views.lights;
+    this.texels = views.texels;
+    this.textureInfo = views.textures;
+    const g = views.header;
+    this.bvhNodes = views.nodes;
+    this.bvhItems = views.leaves;
+    this.unboundedItems = views.unbounded;
+    this.lightCount = g[Header.LightCount];
+    this.maxBounces = g[Header.MaxBounces];
+    this.ambientR = g[Header.Ambient];
+    this.ambientG = g[Header.Ambient + 1];
+    this.ambientB = g[Header.Ambient + 2];
     this.stack = new Float64Array((this.maxBounces + 1) * 6);
     this.lastBlocker = new Int32Array(this.lightCount).fill(-1);
     this.cameraRay = this.stack.subarray(0, 6);
@@ -278,7 +289,7 @@ export class Tracer {
     this.limitT = Infinity;
     this.limitItem = -1;
     const unbounded = this.unboundedItems;
-    for (let i = 0; i < unbounded.length; i++) this.tryNearest(unbounded[i]);
+    for (let i = 0; i < unbounded.length; i++) this.tryNearest(unbounded[i] * ITEM_STRIDE);
     if (this.bvhNodes.length > 0) this.walkBvh(false);
     this.hitItem = this.limitItem;
     this.hitT = this.limitT;
@@ -305,7 +316,7 @@ export class Tracer {
     if (cached >= 0 && this.intersectItem(cached)) return true;
     const unbounded = this.unboundedItems;
     for (let i = 0; i < unbounded.length; i++) {
-      const at = unbounded[i];
+      const at = unbounded[i] * ITEM_STRIDE;
       if (at !== cached && this.intersectItem(at)) {
         this.lastBlocker[light] = at;
         return true;
@@ -315,9 +326,9 @@ export class Tracer {
   }
 
   /**
-   * Visits the BVH nodes whose box the ray in `ray` enters before `limitT`, testing their items:
-   * for the nearest hit (`tryNearest`), or until the first hit when `anyHit`. Returns whether an
-   * any-hit query was answered yes.
+   * Visits the BVH nodes whose box the ray in `ray` enters before `limitT`, nearer child first,
+   * testing their items: for the nearest hit (`tryNearest`), or until the first hit when
+   * `anyHit`. Returns whether an any-hit query was answered yes.
    */
   private walkBvh(anyHit: boolean, light = -1): boolean {
     const nodes = this.bvhNodes;
@@ -335,24 +346,24 @@ export class Tracer {
       const b = node * NODE_STRIDE;
       let enter = 0;
       let leave = this.limitT;
-      let t1 = (nodes[b] - ox) * ix, t2 = (nodes[b + 3] - ox) * ix;
+      let t1 = (nodes[b + NodeField.Min] - ox) * ix, t2 = (nodes[b + NodeField.Max] - ox) * ix;
       if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
       if (t1 > enter) enter = t1;
       if (t2 < leave) leave = t2;
-      t1 = (nodes[b + 1] - oy) * iy; t2 = (nodes[b + 4] - oy) * iy;
+      t1 = (nodes[b + NodeField.Min + 1] - oy) * iy; t2 = (nodes[b + NodeField.Max + 1] - oy) * iy;
       if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
       if (t1 > enter) enter = t1;
       if (t2 < leave) leave = t2;
-      t1 = (nodes[b + 2] - oz) * iz; t2 = (nodes[b + 5] - oz) * iz;
+      t1 = (nodes[b + NodeField.Min + 2] - oz) * iz; t2 = (nodes[b + NodeField.Max + 2] - oz) * iz;
       if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
       if (t1 > enter) enter = t1;
       if (t2 < leave) leave = t2;
       if (enter > leave) continue;
-      const count = nodes[b + 7];
-      if (count > 0) {
-        const first = nodes[b + 6];
-        for (let k = 0; k < count; k++) {
-          const at = leafItems[first + k];
+      const kind = nodes[b + NodeField.Kind];
+      if (kind > 0) {
+        const first = nodes[b + NodeField.Next];
+        for (let k = 0; k < kind; k++) {
+          const at = leafItems[first + k] * ITEM_STRIDE;
           if (anyHit) {
             if (this.intersectItem(at)) {
               this.lastBlocker[light] = at;
@@ -363,8 +374,11 @@ export class Tracer {
           }
         }
       } else {
-        stack[top++] = nodes[b + 6];
-        stack[top++] = node + 1;
+        // The lower child follows its parent; go into the one on the ray's side first.
+        const axis = -1 - kind;
+        const lowerFirst = ray[3 + axis] >= 0;
+        stack[top++] = lowerFirst ? nodes[b + NodeField.Next] : node + 1;
+        stack[top++] = lowerFirst ? node + 1 : nodes[b + NodeField.Next];
       }
     }
     return false;
@@ -399,8 +413,8 @@ export class Tracer {
       }
       if (texture >= 0) {
         const info = texture * TEXTURE_STRIDE;
-        const width = this.textureInfo[info + 1];
-        const height = this.textureInfo[info + 2];
+        const width = this.textureInfo[info + TextureField.Width];
+        const height = this.textureInfo[info + TextureField.Height];
         const u = shape === SHAPE_PLANE || shape === SHAPE_PORTAL ? width / 2 - y : width * uFraction;
         const v = shape === SHAPE_PLANE || shape === SHAPE_PORTAL ? height / 2 - x : height * vFraction;
         const scale = m[at + ItemField.TextureScale];
@@ -415,7 +429,7 @@ export class Tracer {
           inside = tx >= 0 && tx < width && ty >= 0 && ty < height;
         }
         if (inside) {
-          const texel = (this.textureInfo[info] + ty * width + tx) * 4;
+          const texel = (this.textureInfo[info + TextureField.FirstTexel] + ty * width + tx) * 4;
           r = this.texels[texel] / 255;
           g = this.texels[texel + 1] / 255;
           b = this.texels[texel + 2] / 255;
@@ -453,8 +467,8 @@ export class Tracer {
         weight *= persistence;
         frequency *= 2;
       }
-      if (noiseMode === NOISE_RINGS) n = 20 * n - Math.floor(20 * n);
-      else if (noiseMode === NOISE_COSINE) n = Math.cos(n);
+      if (noiseMode === NoiseTag.Rings) n = 20 * n - Math.floor(20 * n);
+      else if (noiseMode === NoiseTag.Cosine) n = Math.cos(n);
       const share = (clampUnit(n) + 1) / 2;
       r += (m[at + ItemField.Color2] - r) * share;
       g += (m[at + ItemField.Color2 + 1] - g) * share;
@@ -594,7 +608,8 @@ export class Tracer {
       const brightness = m[at + ItemField.Brightness];
       for (let i = 0; i < this.lightCount; i++) {
         const l = i * LIGHT_STRIDE;
-        let tlx = this.lights[l] - px, tly = this.lights[l + 1] - py, tlz = this.lights[l + 2] - pz;
+        const lp = l + LightField.Position;
+        let tlx = this.lights[lp] - px, tly = this.lights[lp + 1] - py, tlz = this.lights[lp + 2] - pz;
         const lightDistance = Math.sqrt(tlx * tlx + tly * tly + tlz * tlz);
         if (lightDistance === 0) continue;
         tlx /= lightDistance; tly /= lightDistance; tlz /= lightDistance;
@@ -605,9 +620,9 @@ export class Tracer {
         this.limitT = lightDistance - SURFACE_OFFSET;
         if (this.occluded(i)) continue;
         const lambert = Math.abs(wnx * tlx + wny * tly + wnz * tlz) * intensity;
-        r += lambert * (cr + brightness) * this.lights[l + 3];
-        g += lambert * (cg + brightness) * this.lights[l + 4];
-        b += lambert * (cb + brightness) * this.lights[l + 5];
+        r += lambert * (cr + brightness) * this.lights[l + LightField.Color];
+        g += lambert * (cg + brightness) * this.lights[l + LightField.Color + 1];
+        b += lambert * (cb + brightness) * this.lights[l + LightField.Color + 2];
       }
     } else {
       r = cr; g = cg; b = cb;

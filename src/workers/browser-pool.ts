@@ -5,7 +5,7 @@
  */
 
 import type { RayCounts, Tile } from '../tracer/index.ts';
-import type { PackedScene } from '../tracer/pack.ts';
+import type { PackedScene } from '../tracer/packed-scene.ts';
 import type { FromWorker } from './protocol.ts';
 import { TilePool, type RenderHandle, type TracePort } from './tile-pool.ts';
 

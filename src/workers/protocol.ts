@@ -3,7 +3,7 @@
  * render's id so results of a stopped or restarted render can be recognised and dropped.
  */
 
-import type { PackedScene } from '../tracer/pack.ts';
+import type { PackedScene } from '../tracer/packed-scene.ts';
 import type { Tile } from '../tracer/passes.ts';
 import type { RayCounts } from '../tracer/tracer.ts';
 

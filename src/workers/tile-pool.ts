@@ -5,8 +5,7 @@
  * handed out again. Workers are created once and kept for later renders.
  */
 
-import { planTiles, type PackedScene, type RayCounts, type Tile } from '../tracer/index.ts';
-import { GlobalField } from '../tracer/pack.ts';
+import { planTiles, sampleBufferSize, type PackedScene, type RayCounts, type Tile } from '../tracer/index.ts';
 import type { FromWorker, ToWorker } from './protocol.ts';
 
 /** One worker as the pool sees it, whatever the host. */
@@ -101,7 +100,8 @@ export class TilePool {
   /** Starts rendering `packed`, cancelling any render still running. */
   render(packed: PackedScene, callbacks: RenderCallbacks): RenderHandle {
     this.cancelActive();
-    const tiles = planTiles(packed.globals[GlobalField.BufferWidth], packed.globals[GlobalField.BufferHeight]);
+    const { width, height } = sampleBufferSize(packed);
+    const tiles = planTiles(width, height);
     let resolve!: (stats: RenderStats) => void;
     let reject!: (error: Error) => void;
     const done = new Promise<RenderStats>((res, rej) => {

@@ -1,14 +1,11 @@
 import { describe, expect, it } from 'vitest';
-import { ITEM_STRIDE } from '../../src/tracer/pack.ts';
-import { Tracer, renderSamples, type PackedScene } from '../../src/tracer/index.ts';
-import { buildBvh } from '../../src/tracer/bvh.ts';
+import { Tracer, packScene, renderSamples } from '../../src/tracer/index.ts';
+import { sceneViews } from '../../src/tracer/packed-scene.ts';
+import type { Scene } from '../../src/scene-lang/index.ts';
 import { buildClean } from '../support/scenes.ts';
 
 /** The same scene with every item tested linearly, as if it had no hierarchy. */
-function withoutBvh(packed: PackedScene): PackedScene {
-  const count = packed.items.length / ITEM_STRIDE;
-  return { ...packed, bvhNodes: new Float64Array(0), bvhItems: new Int32Array(0), unboundedItems: Int32Array.from({ length: count }, (_, i) => i * ITEM_STRIDE) };
-}
+const withoutBvh = (scene: Scene) => packScene(scene, { hierarchy: false });
 
 function seeded(seed: number) {
   let state = seed;
@@ -25,9 +22,9 @@ describe('the bounding volume hierarchy', () => {
         'item {\n type cylinder\n limits 0 0 0 0 -1 1\n}\nitem {\n type cone\n limits 0 0 0 0 0 2\n}\n' +
         'item {\n type plane\n limits -1 1 -1 1 0 0\n}\nitem {\n type portal\n portal_id 1\n}\nitem {\n type portal\n portal_id 1\n}\n',
     );
-    const bvh = buildBvh(packed.items, 8);
-    expect(Array.from(bvh.unbounded, (at) => at / ITEM_STRIDE)).toEqual([0, 2]);
-    expect(Array.from(bvh.leafItems, (at) => at / ITEM_STRIDE).sort()).toEqual([1, 3, 4, 5, 6, 7]);
+    const views = sceneViews(packed);
+    expect(Array.from(views.unbounded)).toEqual([0, 2]);
+    expect(Array.from(views.leaves).sort()).toEqual([1, 3, 4, 5, 6, 7]);
   });
 
   it('finds the same nearest hit as testing every item, for random rays among many shapes', () => {
@@ -40,10 +37,10 @@ describe('the bounding volume hierarchy', () => {
       text += `item {\n type ${shapes[i % shapes.length]}\n radius ${(1 + random() * 3).toFixed(2)}\n coords ${at()} ${at()} ${at()}\n rot ${angle()} ${angle()} ${angle()}\n}\n`;
     }
     text += 'item {\n type sphere\n radius 1\n group_id 1\n}\ngroup {\n id 1\n coords 5 5 5\n size_mul 4\n}\n';
-    const { packed } = buildClean(text);
-    expect(packed.bvhItems.length).toBeGreaterThan(290);
+    const { scene, packed } = buildClean(text);
+    expect(sceneViews(packed).leaves.length).toBeGreaterThan(290);
     const fast = new Tracer(packed);
-    const brute = new Tracer(withoutBvh(packed));
+    const brute = new Tracer(withoutBvh(scene));
     let hits = 0;
     for (let i = 0; i < 3000; i++) {
       const o = [random() * 160 - 80, random() * 160 - 80, random() * 160 - 80];
@@ -64,7 +61,7 @@ describe('the bounding volume hierarchy', () => {
     for (let i = 0; i < 120; i++) {
       text += `item {\n type sphere\n radius ${(2 + random() * 6).toFixed(2)}\n coords ${(random() * 200).toFixed(2)} ${(random() * 160 - 80).toFixed(2)} ${(random() * 40 - 15).toFixed(2)}\n reflect ${i % 3 === 0 ? 40 : 0}\n}\n`;
     }
-    const { packed } = buildClean(text);
-    expect(renderSamples(packed).image.samples).toEqual(renderSamples(withoutBvh(packed)).image.samples);
+    const { scene, packed } = buildClean(text);
+    expect(renderSamples(packed).image.samples).toEqual(renderSamples(withoutBvh(scene)).image.samples);
   });
 });

@@ -1,6 +1,6 @@
 import { mat4, vec4 } from 'gl-matrix';
 import { describe, expect, it } from 'vitest';
-import { ShapeKind, type SceneItem } from '../../src/scene-lang/index.ts';
+import { type SceneItem } from '../../src/scene-lang/index.ts';
 import { build, buildClean, located } from '../support/scenes.ts';
 
 /** Applies a column-major 4×4 matrix to a point. */
@@ -23,7 +23,7 @@ describe('compile', () => {
     expect(scene.ambient).toEqual([0, 0, 0]);
     expect(scene.eye.position).toEqual([0, 0, 0]);
     const [sphere] = scene.items;
-    expect(sphere.shape).toBe(ShapeKind.Sphere);
+    expect(sphere.shape).toBe('sphere');
     expect(sphere.radius).toBe(2);
     expect(sphere.color).toEqual([1, 1, 1]);
     expect(sphere.color2).toEqual([0, 0, 0]);
@@ -68,7 +68,7 @@ describe('compile', () => {
       item('type plane') +
       'group {\n id 7\n coords 0 10 0\n}\ngroup {\n id 7\n coords 0 20 0\n rot 0 0 90\n size_mul 2\n}\n';
     const { scene } = buildClean(text);
-    expect(scene.items.map((i) => i.shape)).toEqual([ShapeKind.Plane, ShapeKind.Sphere, ShapeKind.Sphere]);
+    expect(scene.items.map((i) => i.shape)).toEqual(['plane', 'sphere', 'sphere']);
     const centre = (i: SceneItem) => transformPoint(i.worldFromObject, [0, 0, 0]);
     expect(centre(scene.items[1])).toEqual([1, 10, 0]);
     // T = Scale(2)·Translate(0 20 0)·RotZ(90°)·Translate(1 0 0): the item's offset turns to +y, all doubled.

@@ -1,0 +1,175 @@
+/**
+ * The packed scene's memory layout: every record, field, stride and tag the tracer reads, defined
+ * once. The packer writes it, the JavaScript tracer reads it through typed arrays, and the
+ * WebAssembly kernel (`kernel/assembly/`, compiled by AssemblyScript from this very file) reads it
+ * with loads at the same offsets. So this file imports nothing and holds only constant enums and
+ * numbers: the subset both compilers accept.
+ *
+ * A packed scene is one buffer of sections, each starting on an 8-byte boundary:
+ *
+ *   header   HEADER_FIELDS numbers (f64): image, camera and counts, then the sections' offsets
+ *   lights   LIGHT_STRIDE numbers (f64) per light
+ *   items    ITEM_STRIDE numbers (f64) per drawn item
+ *   nodes    NODE_STRIDE numbers (f64) per hierarchy node
+ *   leaves   one i32 item index per item in a leaf, leaf by leaf
+ *   unbound  one i32 item index per item the hierarchy cannot hold, in drawn order
+ *   textures TEXTURE_STRIDE numbers (f64) per texture
+ *   lattice  LATTICE_BYTES bytes: the noise's permutation, written twice
+ *   texels   4 bytes (RGBA) per texel of every texture, one after another
+ *
+ * Offsets of sections are in bytes from the start of the scene; offsets of fields are in numbers
+ * from the start of their record. Outside `src/tracer/` nothing reads these: hosts use the
+ * accessors of `packed-scene.ts`.
+ */
+
+/** The closed set of shapes, as the tracer dispatches on them. */
+export const enum ShapeTag {
+  Plane = 0,
+  Sphere = 1,
+  Cylinder = 2,
+  Cone = 3,
+  Portal = 4,
+}
+
+/** Perlin post-functions, with the numbers the language's `pnoise` key gives them. */
+export const enum NoiseTag {
+  None = 0,
+  Plain = 1,
+  Rings = 2,
+  Cosine = 3,
+}
+
+/** Fields of the header (f64 each). Counts and offsets are whole numbers. */
+export const enum Header {
+  /** The shown image, in pixels. */
+  Width = 0,
+  Height = 1,
+  /** The traced buffer (`width·u × height·u` samples). */
+  BufferWidth = 2,
+  BufferHeight = 3,
+  /** `highdef u`. */
+  Supersample = 4,
+  /** `highdef … n`: extra jittered rays per sample. */
+  RandomRays = 5,
+  Distscreen = 6,
+  MaxBounces = 7,
+  /** Ambient light colour × intensity (3). */
+  Ambient = 8,
+  /** The eye's world position (3). */
+  EyePosition = 11,
+  /** worldFromCamera rotation, row-major 3×3 (9). */
+  EyeRotation = 14,
+  /** Seeds the random rays. */
+  Seed = 23,
+  LightCount = 24,
+  ItemCount = 25,
+  NodeCount = 26,
+  /** Items in the leaves of the hierarchy. */
+  LeafItemCount = 27,
+  UnboundedCount = 28,
+  TextureCount = 29,
+  TexelBytes = 30,
+  /** Byte offsets of the sections, from the start of the scene. */
+  LightsAt = 31,
+  ItemsAt = 32,
+  NodesAt = 33,
+  LeavesAt = 34,
+  UnboundedAt = 35,
+  TexturesAt = 36,
+  LatticeAt = 37,
+  TexelsAt = 38,
+  /** The whole scene's length in bytes. */
+  ByteLength = 39,
+}
+export const HEADER_FIELDS = 40;
+
+/** Fields of a light (f64 each). */
+export const enum LightField {
+  /** World position (3). */
+  Position = 0,
+  /** Colour × intensity (3). */
+  Color = 3,
+}
+export const LIGHT_STRIDE = 6;
+
+/**
+ * Fields of a drawn item (f64 each). What a hit test reads comes first, so a candidate that is
+ * not kept touches only the record's first cache lines; what shading reads follows.
+ */
+export const enum ItemField {
+  /** A `ShapeTag`. */
+  Shape = 0,
+  /** objectFromWorld, row-major 3×4 (the affine matrix's last row is implied) (12). */
+  ObjectFromWorld = 1,
+  /** The radius key squared. */
+  RadiusSquared = 13,
+  /** The radius key as written (for the cone: its k, the slope of r² = k·z²). */
+  Radius = 14,
+  /** Bits 0, 1, 2: the x, y, z axis is cut by the limits. */
+  LimitAxes = 15,
+  /** Object-space xmin xmax ymin ymax zmin zmax (6). */
+  Limits = 16,
+  /** 1 when some texel of the item's texture has alpha 0: its hit test must look it up. */
+  TextureHasHoles = 22,
+  /**
+   * 1 for a sphere that can be hit in world space: its transform keeps shapes (rotation,
+   * translation, uniform scale) and it has no limits and no texture holes.
+   */
+  WorldSphere = 23,
+  /** With WorldSphere: the centre in world space (3) and the world radius squared. */
+  WorldCentre = 24,
+  WorldRadiusSquared = 27,
+  /** worldFromObject, row-major 3×4 (12). */
+  WorldFromObject = 28,
+  /** Colour and second colour (checkerboard, noise), RGB in [0, 1] (3 + 3). */
+  Color = 40,
+  Color2 = 43,
+  /** Fractions in [0, 1]; brightness and intensity may exceed 1. */
+  Reflect = 46,
+  Opacity = 47,
+  Brightness = 48,
+  Intensity = 49,
+  /** Checker square size, or 0 for none. */
+  CheckerSize = 50,
+  /** Index of the item's texture, or −1. */
+  Texture = 51,
+  TextureRepeat = 52,
+  TextureScale = 53,
+  /** A `NoiseTag`, then the noise's base frequency, octave count and persistence. */
+  NoiseMode = 54,
+  NoiseFrequency = 55,
+  NoiseOctaves = 56,
+  NoisePersistence = 57,
+  /** Index of the paired portal, or −1. */
+  PortalPartner = 58,
+}
+export const ITEM_STRIDE = 59;
+
+/**
+ * Fields of a hierarchy node (f64 each). Node 0 is the root. An inner node's first child follows
+ * it; its second child is at `Next`.
+ */
+export const enum NodeField {
+  /** The node's world box: min xyz, max xyz (3 + 3). */
+  Min = 0,
+  Max = 3,
+  /** A leaf's first entry in the leaves section, or an inner node's second child. */
+  Next = 6,
+  /** A leaf's item count (≥ 1), or for an inner node −1 − its split axis (0, 1, 2). */
+  Kind = 7,
+}
+export const NODE_STRIDE = 8;
+/** The deepest the hierarchy is built, which bounds a traversal's stack. */
+export const MAX_BVH_DEPTH = 64;
+
+/** Fields of a texture (f64 each). */
+export const enum TextureField {
+  /** Offset of its first texel in the texels section, in texels. */
+  FirstTexel = 0,
+  Width = 1,
+  Height = 2,
+}
+export const TEXTURE_STRIDE = 3;
+
+/** The noise's permutation of 0…255, written twice so that `p[p[x] + y]` never wraps. */
+export const LATTICE_BYTES = 512;

@@ -1,0 +1,76 @@
+/**
+ * A packed scene as hosts hold it (one buffer, see `layout.ts`), and the accessors they read it
+ * through: nothing outside the tracer reads the layout's offsets.
+ */
+
+import {
+  HEADER_FIELDS,
+  Header,
+  ITEM_STRIDE,
+  LATTICE_BYTES,
+  LIGHT_STRIDE,
+  NODE_STRIDE,
+  TEXTURE_STRIDE,
+} from './layout.ts';
+
+/** The scene: `byteLength` bytes at `byteOffset` of `buffer`, in the layout of `layout.ts`. */
+export interface PackedScene {
+  readonly buffer: ArrayBuffer | SharedArrayBuffer;
+  readonly byteOffset: number;
+  readonly byteLength: number;
+}
+
+const header = (packed: PackedScene) => new Float64Array(packed.buffer, packed.byteOffset, HEADER_FIELDS);
+
+/** The shown image's size, in pixels. */
+export function imageSize(packed: PackedScene): { width: number; height: number } {
+  const h = header(packed);
+  return { width: h[Header.Width], height: h[Header.Height] };
+}
+
+/** The traced buffer's size, in samples (`width·u × height·u`). */
+export function sampleBufferSize(packed: PackedScene): { width: number; height: number } {
+  const h = header(packed);
+  return { width: h[Header.BufferWidth], height: h[Header.BufferHeight] };
+}
+
+/** `highdef u`: samples per pixel along each axis (u > 1), or pixels per sample inverted (u < 1). */
+export function supersampling(packed: PackedScene): number {
+  return header(packed)[Header.Supersample];
+}
+
+/** How many items the scene draws, group copies included. */
+export function drawnItemCount(packed: PackedScene): number {
+  return header(packed)[Header.ItemCount];
+}
+
+/** Typed views of every section, for the tracer's own reading. */
+export interface SceneViews {
+  readonly header: Float64Array;
+  readonly lights: Float64Array;
+  readonly items: Float64Array;
+  readonly nodes: Float64Array;
+  readonly leaves: Int32Array;
+  readonly unbounded: Int32Array;
+  readonly textures: Float64Array;
+  readonly lattice: Uint8Array;
+  readonly texels: Uint8Array;
+}
+
+export function sceneViews(packed: PackedScene): SceneViews {
+  const { buffer, byteOffset } = packed;
+  const h = header(packed);
+  const f64 = (at: Header, count: number) => new Float64Array(buffer, byteOffset + h[at], count);
+  const i32 = (at: Header, count: number) => new Int32Array(buffer, byteOffset + h[at], count);
+  return {
+    header: h,
+    lights: f64(Header.LightsAt, h[Header.LightCount] * LIGHT_STRIDE),
+    items: f64(Header.ItemsAt, h[Header.ItemCount] * ITEM_STRIDE),
+    nodes: f64(Header.NodesAt, h[Header.NodeCount] * NODE_STRIDE),
+    leaves: i32(Header.LeavesAt, h[Header.LeafItemCount]),
+    unbounded: i32(Header.UnboundedAt, h[Header.UnboundedCount]),
+    textures: f64(Header.TexturesAt, h[Header.TextureCount] * TEXTURE_STRIDE),
+    lattice: new Uint8Array(buffer, byteOffset + h[Header.LatticeAt], LATTICE_BYTES),
+    texels: new Uint8Array(buffer, byteOffset + h[Header.TexelsAt], h[Header.TexelBytes]),
+  };
+}
