@@ -3,14 +3,16 @@
  * tools use it; the CLI and the browser hand the same tiles to worker pools instead.
  */
 
+import { createTileTracer, type TraceEngine } from './engine.ts';
 import { SampleImage } from './image.ts';
+import type { RayCounts } from './tracer.ts';
 import { sampleBufferSize, type PackedScene } from './packed-scene.ts';
 import { planTiles, sampleCount } from './passes.ts';
-import { SAMPLE_BYTES, TileRenderer } from './render-tile.ts';
+import { SAMPLE_BYTES } from './render-tile.ts';
 
-export function renderSamples(packed: PackedScene): { image: SampleImage; renderer: TileRenderer } {
+export function renderSamples(packed: PackedScene, engine?: TraceEngine): { image: SampleImage; rays: RayCounts } {
   const { width, height } = sampleBufferSize(packed);
-  const renderer = new TileRenderer(packed);
+  const tracer = createTileTracer(packed, engine);
   const image = new SampleImage(width, height);
   const tiles = planTiles(width, height);
   let scratch = new Uint8Array(0);
@@ -18,8 +20,8 @@ export function renderSamples(packed: PackedScene): { image: SampleImage; render
     const bytes = sampleCount(tile) * SAMPLE_BYTES;
     if (scratch.length < bytes) scratch = new Uint8Array(bytes);
     const out = scratch.subarray(0, bytes);
-    renderer.traceTile(tile, out);
+    tracer.traceTile(tile, out);
     image.paintTile(tile, out);
   }
-  return { image, renderer };
+  return { image, rays: tracer.rayCounts() };
 }

@@ -7,7 +7,8 @@
 import { Header } from './layout.ts';
 import { sceneViews, type PackedScene } from './packed-scene.ts';
 import { forEachSample, type Tile } from './passes.ts';
-import { Tracer } from './tracer.ts';
+import type { TileTracer } from './kernel/kernel.ts';
+import { Tracer, type RayCounts } from './tracer.ts';
 
 /** Bytes per traced sample in a tile's result: R, G, B. */
 export const SAMPLE_BYTES = 3;
@@ -33,7 +34,7 @@ function jitter(out: Float64Array, seed: number, x: number, y: number, ray: numb
 }
 
 /** Makes camera rays and traces tiles for one packed scene; reuse it for every tile of a render. */
-export class TileRenderer {
+export class TileRenderer implements TileTracer {
   readonly tracer: Tracer;
   private readonly g: Float64Array;
 
@@ -88,6 +89,10 @@ export class TileRenderer {
     out[offset] = Math.floor((255 * r) / count);
     out[offset + 1] = Math.floor((255 * gr) / count);
     out[offset + 2] = Math.floor((255 * b) / count);
+  }
+
+  rayCounts(): RayCounts {
+    return { ...this.tracer.rays };
   }
 
   /** Traces every sample of `tile` into `out` (3 bytes each, in `forEachSample` order). */

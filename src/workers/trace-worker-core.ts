@@ -1,34 +1,35 @@
 /**
  * What a trace worker does with each message, independent of the host (browser Worker or Node
- * worker thread): keep one tile renderer per render, trace tiles into fresh buffers, and send
+ * worker thread): keep one tile tracer per render, trace tiles into fresh buffers, and send
  * them back as transferables.
  */
 
-import { SAMPLE_BYTES, TileRenderer, sampleCount } from '../tracer/index.ts';
+import { SAMPLE_BYTES, createTileTracer, sampleCount, type PackedScene, type TileTracer } from '../tracer/index.ts';
 import type { FromWorker, ToWorker } from './protocol.ts';
 
 export type PostToOwner = (message: FromWorker, transfer: ArrayBuffer[]) => void;
 
 export function createTraceWorker(post: PostToOwner): (message: ToWorker) => void {
   let renderId = -1;
-  let renderer: TileRenderer | null = null;
+  let packed: PackedScene | null = null;
+  let tracer: TileTracer | null = null;
   return (message) => {
     if (message.type === 'scene') {
       renderId = message.renderId;
-      // A fresh renderer even for the same scene: nothing of one render carries into the next.
-      const packed = message.packed ?? renderer?.packed;
-      renderer = packed ? new TileRenderer(packed) : null;
+      // A fresh tracer even for the same scene: nothing of one render carries into the next.
+      packed = message.packed ?? packed;
+      tracer = packed ? createTileTracer(packed) : null;
       return;
     }
-    if (message.renderId !== renderId || renderer === null) {
+    if (message.renderId !== renderId || tracer === null) {
       post({ type: 'tile-failed', renderId: message.renderId, jobId: message.jobId, message: 'the worker has no scene for this render' }, []);
       return;
     }
     try {
       const samples = new Uint8Array(sampleCount(message.tile) * SAMPLE_BYTES);
-      const before = { ...renderer.tracer.rays };
-      renderer.traceTile(message.tile, samples);
-      const after = renderer.tracer.rays;
+      const before = tracer.rayCounts();
+      tracer.traceTile(message.tile, samples);
+      const after = tracer.rayCounts();
       const rays = {
         camera: after.camera - before.camera,
         shadow: after.shadow - before.shadow,

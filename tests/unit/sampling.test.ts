@@ -33,7 +33,7 @@ describe('sampling', () => {
     let differing = 0;
     for (let i = 0; i < plain.length; i++) if (plain[i] !== once[i]) differing++;
     expect(differing).toBeGreaterThan(10);
-    expect(renderSamples(jittered).renderer.tracer.rays.camera).toBe(64 * 48 * 5);
+    expect(renderSamples(jittered).rays.camera).toBe(64 * 48 * 5);
   });
 
   it('traces width·u × height·u samples for highdef u', () => {

@@ -1,0 +1,24 @@
+/**
+ * Which tracer traces tiles: the WebAssembly kernel (`kernel/`), or the JavaScript tracer
+ * (`tracer.ts`, `render-tile.ts`) that it is held against and that stands in where WebAssembly
+ * cannot run (a page whose policy forbids compiling it). Both give the same bytes.
+ */
+
+import { KernelTileRenderer, kernelAvailable, type TileTracer } from './kernel/kernel.ts';
+import type { PackedScene } from './packed-scene.ts';
+import { TileRenderer } from './render-tile.ts';
+
+export type TraceEngine = 'kernel' | 'javascript';
+
+let available: boolean | null = null;
+
+/** The kernel where this thread can run it, else the JavaScript tracer. */
+export function defaultEngine(): TraceEngine {
+  available ??= kernelAvailable();
+  return available ? 'kernel' : 'javascript';
+}
+
+/** A tile tracer for `packed`; reuse it for every tile of a render. */
+export function createTileTracer(packed: PackedScene, engine: TraceEngine = defaultEngine()): TileTracer {
+  return engine === 'kernel' ? new KernelTileRenderer(packed) : new TileRenderer(packed);
+}

@@ -1,0 +1,139 @@
+/**
+ * The integrator: the colour along a world ray, from direct light (every light not in shadow),
+ * ambient light, and the bounces — straight on through a partly transparent item or out of the
+ * partner portal, and the mirror ray. As `Tracer.trace` in `src/tracer/tracer.ts` computes it.
+ */
+
+import { ItemField, LIGHT_STRIDE, LightField, ShapeTag } from '../../layout';
+import { ITEM_BYTES, ambientB, ambientG, ambientR, f64At, items, lightCount, lights, maxBounces } from './scene';
+import * as search from './search';
+import { findNearest, occluded } from './search';
+import * as shapes from './shapes';
+import { worldNormal } from './shapes';
+import * as surface from './surface';
+import { surfaceColour } from './surface';
+
+// @ts-ignore: decorator
+@external('host', 'exp') declare function hostExp(x: f64): f64;
+
+/** How far a secondary ray starts off its surface, so that it does not hit that surface again. */
+const SURFACE_OFFSET: f64 = 1e-4;
+/** Portal rims fade in over this many squared units from the ellipse's edge. */
+const PORTAL_RIM_FALLOFF: f64 = 2000;
+
+export let reflectedRays: f64 = 0;
+export let transmittedRays: f64 = 0;
+
+// The colour of the last `trace`; intermediate colours are not clamped.
+export let red: f64 = 0;
+export let green: f64 = 0;
+export let blue: f64 = 0;
+
+// @ts-ignore: decorator
+@inline function setRay(ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, dz: f64): void {
+  shapes.rayOX = ox; shapes.rayOY = oy; shapes.rayOZ = oz;
+  shapes.rayDX = dx; shapes.rayDY = dy; shapes.rayDZ = dz;
+}
+
+/** Traces the world ray (o, d), d of unit length, at bounce `depth`, into `red`, `green`, `blue`. */
+export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, dz: f64): void {
+  setRay(ox, oy, oz, dx, dy, dz);
+  if (!findNearest()) {
+    red = 0;
+    green = 0;
+    blue = 0;
+    return;
+  }
+  const at = search.hitItem;
+  const t = search.hitT;
+  const shape = <i32>f64At(at, ItemField.Shape);
+  const lx = search.hitX, ly = search.hitY, lz = search.hitZ;
+  const odx = search.hitObjectDX, ody = search.hitObjectDY, odz = search.hitObjectDZ;
+
+  worldNormal(at, shape, lx, ly, lz, odz);
+  const wnx = shapes.normalX, wny = shapes.normalY, wnz = shapes.normalZ;
+
+  surfaceColour(at, shape, lx, ly, lz);
+  const cr = surface.surfaceR, cg = surface.surfaceG, cb = surface.surfaceB;
+  let opacity = f64At(at, ItemField.Opacity) * surface.surfaceAlpha;
+
+  // Where light is gathered from: the hit, or for a portal the exit point on its partner.
+  let px = ox + t * dx, py = oy + t * dy, pz = oz + t * dz;
+  let exitDX: f64 = 0, exitDY: f64 = 0, exitDZ: f64 = 0;
+  if (shape == ShapeTag.Portal) {
+    const partner = items + <usize>f64At(at, ItemField.PortalPartner) * ITEM_BYTES;
+    const w = partner + (<usize>ItemField.WorldFromObject << 3);
+    px = load<f64>(w) * lx + load<f64>(w, 8) * ly + load<f64>(w, 16) * lz + load<f64>(w, 24);
+    py = load<f64>(w, 32) * lx + load<f64>(w, 40) * ly + load<f64>(w, 48) * lz + load<f64>(w, 56);
+    pz = load<f64>(w, 64) * lx + load<f64>(w, 72) * ly + load<f64>(w, 80) * lz + load<f64>(w, 88);
+    exitDX = load<f64>(w) * odx + load<f64>(w, 8) * ody + load<f64>(w, 16) * odz;
+    exitDY = load<f64>(w, 32) * odx + load<f64>(w, 40) * ody + load<f64>(w, 48) * odz;
+    exitDZ = load<f64>(w, 64) * odx + load<f64>(w, 72) * ody + load<f64>(w, 80) * odz;
+    const exitLength = Math.sqrt(exitDX * exitDX + exitDY * exitDY + exitDZ * exitDZ);
+    exitDX /= exitLength; exitDY /= exitLength; exitDZ /= exitLength;
+    // The rim: opaque at the ellipse's edge, clear towards its middle.
+    const inside = f64At(at, ItemField.RadiusSquared) - lx * lx - 2 * ly * ly;
+    opacity = 1 - f64At(at, ItemField.Opacity) * (1 - hostExp(-inside / PORTAL_RIM_FALLOFF));
+  }
+
+  // Direct light: every light not in shadow.
+  let r: f64, g: f64, b: f64;
+  if (lightCount > 0) {
+    r = 0; g = 0; b = 0;
+    const intensity = f64At(at, ItemField.Intensity);
+    const brightness = f64At(at, ItemField.Brightness);
+    for (let i = 0; i < lightCount; i++) {
+      const l = lights + (<usize>(i * LIGHT_STRIDE) << 3);
+      let tlx = f64At(l, LightField.Position) - px;
+      let tly = f64At(l, LightField.Position + 1) - py;
+      let tlz = f64At(l, LightField.Position + 2) - pz;
+      const lightDistance = Math.sqrt(tlx * tlx + tly * tly + tlz * tlz);
+      if (lightDistance == 0) continue;
+      tlx /= lightDistance; tly /= lightDistance; tlz /= lightDistance;
+      setRay(px + SURFACE_OFFSET * tlx, py + SURFACE_OFFSET * tly, pz + SURFACE_OFFSET * tlz, tlx, tly, tlz);
+      shapes.limitT = lightDistance - SURFACE_OFFSET;
+      if (occluded(i)) continue;
+      const lambert = Math.abs(wnx * tlx + wny * tly + wnz * tlz) * intensity;
+      r += lambert * (cr + brightness) * f64At(l, LightField.Color);
+      g += lambert * (cg + brightness) * f64At(l, LightField.Color + 1);
+      b += lambert * (cb + brightness) * f64At(l, LightField.Color + 2);
+    }
+  } else {
+    r = cr; g = cg; b = cb;
+  }
+  r += cr * ambientR;
+  g += cg * ambientG;
+  b += cb * ambientB;
+
+  if (depth < maxBounces) {
+    if (opacity < 1) {
+      transmittedRays++;
+      // Straight on through the item, or out of the partner portal.
+      const tx = shape == ShapeTag.Portal ? exitDX : dx;
+      const ty = shape == ShapeTag.Portal ? exitDY : dy;
+      const tz = shape == ShapeTag.Portal ? exitDZ : dz;
+      trace(depth + 1, px + SURFACE_OFFSET * tx, py + SURFACE_OFFSET * ty, pz + SURFACE_OFFSET * tz, tx, ty, tz);
+      const share = 1 - opacity;
+      r += (red - r) * share;
+      g += (green - g) * share;
+      b += (blue - b) * share;
+    }
+    const reflect = f64At(at, ItemField.Reflect);
+    if (reflect > 0) {
+      reflectedRays++;
+      const hx = ox + t * dx, hy = oy + t * dy, hz = oz + t * dz;
+      const along = 2 * (dx * wnx + dy * wny + dz * wnz);
+      trace(
+        depth + 1,
+        hx + SURFACE_OFFSET * wnx, hy + SURFACE_OFFSET * wny, hz + SURFACE_OFFSET * wnz,
+        dx - along * wnx, dy - along * wny, dz - along * wnz,
+      );
+      r += (red - r) * reflect;
+      g += (green - g) * reflect;
+      b += (blue - b) * reflect;
+    }
+  }
+  red = r;
+  green = g;
+  blue = b;
+}

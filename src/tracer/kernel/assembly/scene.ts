@@ -1,0 +1,103 @@
+/**
+ * The bound scene: where its sections lie in linear memory, and the header values every ray
+ * reads, copied into globals once per scene by `bind`. Field reads of items, lights and nodes go
+ * through the `@inline` loads below, which compile to a single `f64.load offset=…`.
+ *
+ * AssemblyScript, compiled to WebAssembly by `npm run build:kernel`. It reads the layout that
+ * `src/tracer/layout.ts` defines, imported from that very file.
+ */
+
+import { HEADER_FIELDS, Header, ITEM_STRIDE, LIGHT_STRIDE, MAX_BVH_DEPTH, NODE_STRIDE, TEXTURE_STRIDE } from '../../layout';
+
+export const ITEM_BYTES: usize = ITEM_STRIDE << 3;
+export const LIGHT_BYTES: usize = LIGHT_STRIDE << 3;
+export const NODE_BYTES: usize = NODE_STRIDE << 3;
+export const TEXTURE_BYTES: usize = TEXTURE_STRIDE << 3;
+/** Bytes of a worker's scratch area besides its last-blocker table: the BVH walk's stack. */
+export const STACK_BYTES: usize = MAX_BVH_DEPTH * 2 * 4;
+
+// Section addresses.
+export let items: usize = 0;
+export let lights: usize = 0;
+export let nodes: usize = 0;
+export let leaves: usize = 0;
+export let unbounded: usize = 0;
+export let textures: usize = 0;
+export let lattice: usize = 0;
+export let texels: usize = 0;
+// Counts.
+export let itemCount: i32 = 0;
+export let lightCount: i32 = 0;
+export let nodeCount: i32 = 0;
+export let unboundedCount: i32 = 0;
+// The image, the camera and the integrator's settings.
+export let bufferWidth: f64 = 0;
+export let bufferHeight: f64 = 0;
+export let supersample: f64 = 1;
+export let randomRays: i32 = 0;
+export let distscreen: f64 = 0;
+export let maxBounces: i32 = 0;
+export let ambientR: f64 = 0;
+export let ambientG: f64 = 0;
+export let ambientB: f64 = 0;
+export let header: usize = 0;
+export let seed: i32 = 0;
+// This worker's scratch: the BVH stack (i32 node indices), then one last-blocker per light.
+export let bvhStack: usize = 0;
+export let lastBlocker: usize = 0;
+
+/** Reads field `field` of the record at `record`. */
+// @ts-ignore: decorator
+@inline export function f64At(record: usize, field: i32): f64 {
+  return load<f64>(record + (<usize>field << 3));
+}
+
+/** JavaScript's ToInt32 of a whole number, as `x | 0` gives it (modulo 2³², not saturated). */
+// @ts-ignore: decorator
+@inline export function toInt32(x: f64): i32 {
+  return <i32>(<i64>x);
+}
+
+/**
+ * Binds the scene at `scene` and the scratch area at `scratch` (STACK_BYTES + 4 bytes per light,
+ * owned by the calling worker alone).
+ */
+export function bind(scene: usize, scratch: usize): void {
+  header = scene;
+  const h = scene;
+  items = scene + <usize>f64At(h, Header.ItemsAt);
+  lights = scene + <usize>f64At(h, Header.LightsAt);
+  nodes = scene + <usize>f64At(h, Header.NodesAt);
+  leaves = scene + <usize>f64At(h, Header.LeavesAt);
+  unbounded = scene + <usize>f64At(h, Header.UnboundedAt);
+  textures = scene + <usize>f64At(h, Header.TexturesAt);
+  lattice = scene + <usize>f64At(h, Header.LatticeAt);
+  texels = scene + <usize>f64At(h, Header.TexelsAt);
+  itemCount = <i32>f64At(h, Header.ItemCount);
+  lightCount = <i32>f64At(h, Header.LightCount);
+  nodeCount = <i32>f64At(h, Header.NodeCount);
+  unboundedCount = <i32>f64At(h, Header.UnboundedCount);
+  bufferWidth = f64At(h, Header.BufferWidth);
+  bufferHeight = f64At(h, Header.BufferHeight);
+  supersample = f64At(h, Header.Supersample);
+  randomRays = <i32>f64At(h, Header.RandomRays);
+  distscreen = f64At(h, Header.Distscreen);
+  maxBounces = <i32>f64At(h, Header.MaxBounces);
+  ambientR = f64At(h, Header.Ambient);
+  ambientG = f64At(h, Header.Ambient + 1);
+  ambientB = f64At(h, Header.Ambient + 2);
+  seed = toInt32(f64At(h, Header.Seed));
+  bvhStack = scratch;
+  lastBlocker = scratch + STACK_BYTES;
+  for (let i = 0; i < lightCount; i++) store<usize>(lastBlocker + (<usize>i << 2), 0);
+}
+
+/** Bytes of scratch a worker needs for a scene of `lightCount` lights. */
+export function scratchBytes(lights: i32): usize {
+  return STACK_BYTES + (<usize>lights << 2);
+}
+
+/** Numbers in the header, for a host's check that it and the kernel agree on the layout. */
+export function headerFields(): i32 {
+  return HEADER_FIELDS;
+}

@@ -1,0 +1,178 @@
+/**
+ * The cheap hit test of each shape: given the world ray in `ray*` and the distance a root must
+ * fall short of (`limitT`, with `limitItem` for ties), the distance of the item's nearest root
+ * that counts, or −1. Nothing else is computed for a candidate: no hit point, normal or colour.
+ * Then the normal of the kept hit, from its object-space point.
+ *
+ * The arithmetic is the JavaScript tracer's (`src/tracer/tracer.ts`), operation for operation, so
+ * both give the same bits: WebAssembly has no fused multiply-add and rounds as JavaScript does.
+ */
+
+import { ItemField, ShapeTag } from '../../layout';
+import { f64At } from './scene';
+import { textureAlpha } from './surface';
+
+/** Below this |a| a quadratic is solved as linear (a ray parallel to a cylinder's axis, a cone's side). */
+const LINEAR_EPSILON: f64 = 1e-12;
+
+// The world ray under test: origin, unit direction.
+export let rayOX: f64 = 0;
+export let rayOY: f64 = 0;
+export let rayOZ: f64 = 0;
+export let rayDX: f64 = 0;
+export let rayDY: f64 = 0;
+export let rayDZ: f64 = 0;
+/** A root must lie before this distance (the nearest hit so far, or the light)… */
+export let limitT: f64 = 0;
+/**
+ * …or exactly at it for an item drawn before `limitItem` (its address; 0 for none), so ties
+ * between coincident surfaces go to the first drawn whatever the order of the tests.
+ */
+export let limitItem: usize = 0;
+
+/** Whether distance t counts for item `at`: ahead of the origin and before the limit. */
+// @ts-ignore: decorator
+@inline function counts(t: f64, at: usize): bool {
+  return t > 0 && (t < limitT || (t == limitT && at < limitItem));
+}
+
+/**
+ * The distance of item `at`'s nearest root that counts, or −1. Roots are tried nearest first; one
+ * counts when 0 < t < limitT, its object-space point lies inside the limits (bounds inclusive)
+ * and, for a portal, inside its ellipse. A root on a texel of alpha 0 misses the item altogether
+ * (its far root is not tried).
+ */
+export function intersect(at: usize): f64 {
+  const ox = rayOX, oy = rayOY, oz = rayOZ, dx = rayDX, dy = rayDY, dz = rayDZ;
+  if (f64At(at, ItemField.WorldSphere) != 0) {
+    // A plain sphere, in world space: |o + t·d − c|² = R², with |d| = 1.
+    const cx = ox - f64At(at, ItemField.WorldCentre);
+    const cy = oy - f64At(at, ItemField.WorldCentre + 1);
+    const cz = oz - f64At(at, ItemField.WorldCentre + 2);
+    const half = cx * dx + cy * dy + cz * dz;
+    const discriminant = half * half - (cx * cx + cy * cy + cz * cz - f64At(at, ItemField.WorldRadiusSquared));
+    if (discriminant < 0) return -1;
+    const root = Math.sqrt(discriminant);
+    let t = -half - root;
+    if (!counts(t, at)) {
+      t = -half + root;
+      if (!counts(t, at)) return -1;
+    }
+    return t;
+  }
+  const o = at + (<usize>ItemField.ObjectFromWorld << 3);
+  const shape = <i32>f64At(at, ItemField.Shape);
+  // The object-space z row first: a plane or portal is decided on it alone, mostly as a miss.
+  const pz = load<f64>(o, 64) * ox + load<f64>(o, 72) * oy + load<f64>(o, 80) * oz + load<f64>(o, 88);
+  const vz = load<f64>(o, 64) * dx + load<f64>(o, 72) * dy + load<f64>(o, 80) * dz;
+  const flat = shape == ShapeTag.Plane || shape == ShapeTag.Portal;
+  let near: f64 = -1;
+  let far: f64 = -1;
+  if (flat) {
+    if (vz == 0) return -1;
+    near = -pz / vz;
+    if (!counts(near, at)) return -1;
+  }
+  const px = load<f64>(o) * ox + load<f64>(o, 8) * oy + load<f64>(o, 16) * oz + load<f64>(o, 24);
+  const py = load<f64>(o, 32) * ox + load<f64>(o, 40) * oy + load<f64>(o, 48) * oz + load<f64>(o, 56);
+  const vx = load<f64>(o) * dx + load<f64>(o, 8) * dy + load<f64>(o, 16) * dz;
+  const vy = load<f64>(o, 32) * dx + load<f64>(o, 40) * dy + load<f64>(o, 48) * dz;
+  if (!flat) {
+    // Coefficients of a·t² + b·t + c = 0 for the quadric in object space.
+    let a: f64, b: f64, c: f64;
+    if (shape == ShapeTag.Sphere) {
+      a = vx * vx + vy * vy + vz * vz;
+      b = 2 * (px * vx + py * vy + pz * vz);
+      c = px * px + py * py + pz * pz - f64At(at, ItemField.RadiusSquared);
+    } else if (shape == ShapeTag.Cylinder) {
+      a = vx * vx + vy * vy;
+      b = 2 * (px * vx + py * vy);
+      c = px * px + py * py - f64At(at, ItemField.RadiusSquared);
+    } else {
+      const k = f64At(at, ItemField.Radius);
+      a = vx * vx + vy * vy - k * vz * vz;
+      b = 2 * (px * vx + py * vy - k * pz * vz);
+      c = px * px + py * py - k * pz * pz;
+    }
+    if (Math.abs(a) < LINEAR_EPSILON) {
+      if (b == 0) return -1;
+      near = -c / b;
+    } else {
+      const discriminant = b * b - 4 * a * c;
+      if (discriminant < 0) return -1;
+      const root = Math.sqrt(discriminant);
+      const t1 = (-b - root) / (2 * a);
+      const t2 = (-b + root) / (2 * a);
+      // With a < 0 (a cone seen steeply) the roots come out swapped.
+      near = t1 < t2 ? t1 : t2;
+      far = t1 < t2 ? t2 : t1;
+    }
+  }
+  const axes = <i32>f64At(at, ItemField.LimitAxes);
+  let t: f64 = -1;
+  for (let attempt = 0; attempt < 2; attempt++) {
+    const candidate = attempt == 0 ? near : far;
+    if (!counts(candidate, at)) continue;
+    const x = px + candidate * vx;
+    const y = py + candidate * vy;
+    const z = pz + candidate * vz;
+    if (shape == ShapeTag.Portal && f64At(at, ItemField.RadiusSquared) - (x * x + 2 * y * y) < 0) continue;
+    if (axes != 0) {
+      if ((axes & 1) != 0 && (x < f64At(at, ItemField.Limits) || x > f64At(at, ItemField.Limits + 1))) continue;
+      if ((axes & 2) != 0 && (y < f64At(at, ItemField.Limits + 2) || y > f64At(at, ItemField.Limits + 3))) continue;
+      if ((axes & 4) != 0 && (z < f64At(at, ItemField.Limits + 4) || z > f64At(at, ItemField.Limits + 5))) continue;
+    }
+    t = candidate;
+    break;
+  }
+  if (t < 0) return -1;
+  if (f64At(at, ItemField.TextureHasHoles) != 0 && textureAlpha(at, shape, px + t * vx, py + t * vy, pz + t * vz) == 0) return -1;
+  return t;
+}
+
+// The unit world normal of the last `worldNormal`.
+export let normalX: f64 = 0;
+export let normalY: f64 = 0;
+export let normalZ: f64 = 0;
+
+// @ts-ignore: decorator
+@external('host', 'tan') declare function hostTan(x: f64): f64;
+
+/**
+ * The unit world normal of item `at` at object-space point (x, y, z) into `normal*`: the
+ * object-space normal goes out through worldFromObject as a direction, then is normalised. A
+ * plane's faces the ray, whose object-space z direction is `objectDZ`.
+ */
+export function worldNormal(at: usize, shape: i32, x: f64, y: f64, z: f64, objectDZ: f64): void {
+  let nx: f64, ny: f64, nz: f64;
+  switch (shape) {
+    case ShapeTag.Plane:
+      nx = 0; ny = 0; nz = objectDZ > 0 ? -1 : 1;
+      break;
+    case ShapeTag.Sphere:
+      nx = x; ny = y; nz = z;
+      break;
+    case ShapeTag.Cylinder:
+      nx = x; ny = y; nz = 0;
+      break;
+    case ShapeTag.Cone: {
+      // Exactly the 2012 program's expression (k is the radius key), which its renders show.
+      const k = f64At(at, ItemField.Radius);
+      nx = x; ny = y; nz = -z * hostTan(k * k);
+      break;
+    }
+    default:
+      nx = 0; ny = 0; nz = 1;
+  }
+  const w = at + (<usize>ItemField.WorldFromObject << 3);
+  let wx = load<f64>(w) * nx + load<f64>(w, 8) * ny + load<f64>(w, 16) * nz;
+  let wy = load<f64>(w, 32) * nx + load<f64>(w, 40) * ny + load<f64>(w, 48) * nz;
+  let wz = load<f64>(w, 64) * nx + load<f64>(w, 72) * ny + load<f64>(w, 80) * nz;
+  const length = Math.sqrt(wx * wx + wy * wy + wz * wz);
+  if (length > 0) {
+    wx /= length; wy /= length; wz /= length;
+  }
+  normalX = wx;
+  normalY = wy;
+  normalZ = wz;
+}

@@ -1,0 +1,210 @@
+/**
+ * Surface evaluation at an object-space point: the texel a texture shows there (whose alpha the
+ * hit test asks alone, for holed textures), then the full colour after texture, checkerboard and
+ * Perlin noise, for the kept hit only.
+ *
+ * Trigonometry comes from the host's `Math` (imported), so the kernel rounds exactly as the
+ * JavaScript tracer does; everything else is plain IEEE arithmetic.
+ */
+
+import { ItemField, NoiseTag, ShapeTag, TextureField } from '../../layout';
+import { TEXTURE_BYTES, f64At, lattice, textures, texels, toInt32 } from './scene';
+
+// @ts-ignore: decorator
+@external('host', 'acos') declare function hostAcos(x: f64): f64;
+// @ts-ignore: decorator
+@external('host', 'sin') declare function hostSin(x: f64): f64;
+// @ts-ignore: decorator
+@external('host', 'cos') declare function hostCos(x: f64): f64;
+
+/** Checkerboards map like a 500×500 texture. */
+const CHECKER_IMAGE_SIDE: f64 = 500;
+
+// @ts-ignore: decorator
+@inline function clampUnit(x: f64): f64 {
+  return x < -1 ? -1 : x > 1 ? 1 : x;
+}
+
+/** `a mod m` in [0, m), for negative `a` too. */
+// @ts-ignore: decorator
+@inline function floorMod(a: f64, m: f64): f64 {
+  return a - m * Math.floor(a / m);
+}
+
+// Spherical coordinates of the last `sphericalFractions`, as fractions of an image.
+let uFraction: f64 = 0;
+let vFraction: f64 = 0;
+
+/** The point's spherical coordinates (shared by sphere, cylinder and cone) into `u/vFraction`. */
+function sphericalFractions(x: f64, y: f64, z: f64): void {
+  const length = Math.sqrt(x * x + y * y + z * z);
+  const qx = length > 0 ? x / length : 0;
+  const qy = length > 0 ? y / length : 0;
+  const qz = length > 0 ? z / length : 1;
+  const phi = hostAcos(clampUnit(qz));
+  const sinPhi = hostSin(phi);
+  const theta = sinPhi > 0 ? hostAcos(clampUnit(qy / sinPhi)) / (2 * Math.PI) : 0;
+  uFraction = qx > 0 ? 1 - theta : theta;
+  vFraction = phi / Math.PI;
+}
+
+/**
+ * The address of the texel item `at`'s texture shows at (x, y, z), or 0 when the point falls
+ * outside a texture that does not repeat. `sphericalFractions` must have run for round shapes.
+ */
+function texelAddress(at: usize, flat: bool, x: f64, y: f64): usize {
+  const info = textures + <usize>f64At(at, ItemField.Texture) * TEXTURE_BYTES;
+  const width = f64At(info, TextureField.Width);
+  const height = f64At(info, TextureField.Height);
+  const u = flat ? width / 2 - y : width * uFraction;
+  const v = flat ? height / 2 - x : height * vFraction;
+  const scale = f64At(at, ItemField.TextureScale);
+  // The coefficient skips texels rather than resampling.
+  let tx = Math.floor(Math.floor(u) * scale);
+  let ty = Math.floor(Math.floor(v) * scale);
+  if (f64At(at, ItemField.TextureRepeat) != 0) {
+    tx = floorMod(tx, width);
+    ty = floorMod(ty, height);
+  }
+  // Also false for a NaN coordinate, which a repeat leaves NaN.
+  if (!(tx >= 0 && tx < width && ty >= 0 && ty < height)) return 0;
+  return texels + (<usize>(f64At(info, TextureField.FirstTexel) + ty * width + tx) << 2);
+}
+
+/** The alpha of item `at`'s texture at object-space point (x, y, z): what a holed texture's hit test asks. */
+export function textureAlpha(at: usize, shape: i32, x: f64, y: f64, z: f64): f64 {
+  const flat = shape == ShapeTag.Plane || shape == ShapeTag.Portal;
+  if (!flat) sphericalFractions(x, y, z);
+  const texel = texelAddress(at, flat, x, y);
+  return texel == 0 ? 1 : <f64>load<u8>(texel, 3) / 255;
+}
+
+// The result of the last `surfaceColour`.
+export let surfaceR: f64 = 0;
+export let surfaceG: f64 = 0;
+export let surfaceB: f64 = 0;
+export let surfaceAlpha: f64 = 1;
+
+/**
+ * The colour of item `at` at object-space point (x, y, z), after texture, checkerboard and
+ * noise, into `surfaceR/G/B`, and the texel's alpha into `surfaceAlpha`.
+ */
+export function surfaceColour(at: usize, shape: i32, x: f64, y: f64, z: f64): void {
+  let r = f64At(at, ItemField.Color);
+  let g = f64At(at, ItemField.Color + 1);
+  let b = f64At(at, ItemField.Color + 2);
+  let alpha: f64 = 1;
+  const hasTexture = f64At(at, ItemField.Texture) >= 0;
+  const checker = f64At(at, ItemField.CheckerSize);
+  if (hasTexture || checker > 0) {
+    const flat = shape == ShapeTag.Plane || shape == ShapeTag.Portal;
+    if (flat) {
+      uFraction = 0;
+      vFraction = 0;
+    } else {
+      sphericalFractions(x, y, z);
+    }
+    if (hasTexture) {
+      const texel = texelAddress(at, flat, x, y);
+      if (texel != 0) {
+        r = <f64>load<u8>(texel) / 255;
+        g = <f64>load<u8>(texel, 1) / 255;
+        b = <f64>load<u8>(texel, 2) / 255;
+        alpha = <f64>load<u8>(texel, 3) / 255;
+      }
+    }
+    if (checker > 0) {
+      const u = flat ? CHECKER_IMAGE_SIDE / 2 - y : CHECKER_IMAGE_SIDE * uFraction;
+      const v = flat ? CHECKER_IMAGE_SIDE / 2 - x : CHECKER_IMAGE_SIDE * vFraction;
+      if ((floorMod(u / checker, 1) > 0.5) == (floorMod(v / checker, 1) > 0.5)) {
+        r = f64At(at, ItemField.Color2);
+        g = f64At(at, ItemField.Color2 + 1);
+        b = f64At(at, ItemField.Color2 + 2);
+      } else {
+        r = f64At(at, ItemField.Color);
+        g = f64At(at, ItemField.Color + 1);
+        b = f64At(at, ItemField.Color + 2);
+      }
+    }
+  }
+  const noiseMode = <i32>f64At(at, ItemField.NoiseMode);
+  if (noiseMode != NoiseTag.None) {
+    const octaves = f64At(at, ItemField.NoiseOctaves);
+    const persistence = f64At(at, ItemField.NoisePersistence);
+    let frequency = f64At(at, ItemField.NoiseFrequency);
+    let weight: f64 = 1;
+    let n: f64 = 0;
+    for (let i: f64 = 0; i < octaves; i++) {
+      n += weight * noise3(frequency * x, frequency * y, frequency * z);
+      weight *= persistence;
+      frequency *= 2;
+    }
+    if (noiseMode == NoiseTag.Rings) n = 20 * n - Math.floor(20 * n);
+    else if (noiseMode == NoiseTag.Cosine) n = hostCos(n);
+    const share = (clampUnit(n) + 1) / 2;
+    r += (f64At(at, ItemField.Color2) - r) * share;
+    g += (f64At(at, ItemField.Color2 + 1) - g) * share;
+    b += (f64At(at, ItemField.Color2 + 2) - b) * share;
+  }
+  surfaceR = r;
+  surfaceG = g;
+  surfaceB = b;
+  surfaceAlpha = alpha;
+}
+
+// @ts-ignore: decorator
+@inline function fade(t: f64): f64 {
+  return t * t * t * (t * (t * 6 - 15) + 10);
+}
+
+// @ts-ignore: decorator
+@inline function lerp(t: f64, a: f64, b: f64): f64 {
+  return a + t * (b - a);
+}
+
+/** Dot product of the offset (x, y, z) with one of 12 gradient directions picked by the hash. */
+// @ts-ignore: decorator
+@inline function gradient(hash: i32, x: f64, y: f64, z: f64): f64 {
+  const h = hash & 15;
+  const u = h < 8 ? x : y;
+  const v = h < 4 ? y : h == 12 || h == 14 ? x : z;
+  return ((h & 1) == 0 ? u : -u) + ((h & 2) == 0 ? v : -v);
+}
+
+// @ts-ignore: decorator
+@inline function p(i: i32): i32 {
+  return <i32>load<u8>(lattice + <usize>i);
+}
+
+/** Ken Perlin's improved noise at (x, y, z), as `src/tracer/perlin.ts` computes it. */
+function noise3(x: f64, y: f64, z: f64): f64 {
+  const fx = Math.floor(x);
+  const fy = Math.floor(y);
+  const fz = Math.floor(z);
+  // The unit cube that holds the point, and the point's place in it.
+  const X = toInt32(fx) & 255;
+  const Y = toInt32(fy) & 255;
+  const Z = toInt32(fz) & 255;
+  x -= fx;
+  y -= fy;
+  z -= fz;
+  const u = fade(x);
+  const v = fade(y);
+  const w = fade(z);
+  // Hash the cube's eight corners.
+  const A = p(X) + Y;
+  const AA = p(A) + Z;
+  const AB = p(A + 1) + Z;
+  const B = p(X + 1) + Y;
+  const BA = p(B) + Z;
+  const BB = p(B + 1) + Z;
+  return lerp(
+    w,
+    lerp(v, lerp(u, gradient(p(AA), x, y, z), gradient(p(BA), x - 1, y, z)), lerp(u, gradient(p(AB), x, y - 1, z), gradient(p(BB), x - 1, y - 1, z))),
+    lerp(
+      v,
+      lerp(u, gradient(p(AA + 1), x, y, z - 1), gradient(p(BA + 1), x - 1, y, z - 1)),
+      lerp(u, gradient(p(AB + 1), x, y - 1, z - 1), gradient(p(BB + 1), x - 1, y - 1, z - 1)),
+    ),
+  );
+}

@@ -1,0 +1,155 @@
+/**
+ * The host side of the WebAssembly tracing kernel (`assembly/`): compiling it once per thread,
+ * placing a scene in its linear memory, and tracing tiles through it. The same code runs in a
+ * browser worker, a Node worker thread and a unit test.
+ *
+ * A kernel's memory holds, from address `SCENE_AT`, the packed scene, and after it the worker's
+ * private area: its scratch (the BVH walk's stack, a last blocker per light) and the bytes of the
+ * tile being traced. A scene packed into a shared memory (`packSharedScene`) is imported as is by
+ * every worker's kernel, each growing the memory by a private area of its own; any other scene
+ * is copied into a memory of the worker's own.
+ */
+
+import { Header, HEADER_FIELDS } from '../layout.ts';
+import { packScene } from '../pack.ts';
+import { sceneViews, type PackedScene } from '../packed-scene.ts';
+import { PASS_SIZES, TILE_SAMPLES, type Tile } from '../passes.ts';
+import type { RayCounts } from '../tracer.ts';
+import type { Scene } from '../../scene-lang/index.ts';
+import { KERNEL_WASM, KERNEL_WASM_SHARED } from './generated/kernel-wasm.ts';
+
+/** Where a scene starts in a kernel's memory: address 0 means "no item" to the kernel. */
+const SCENE_AT = 1024;
+const PAGE_BYTES = 65536;
+/** Bytes of the largest tile's result: 3 per sample. */
+const MAX_TILE_BYTES = Math.max(...TILE_SAMPLES) ** 2 * 3;
+/** Pages a shared scene's memory may grow by, for the private areas of the workers reading it. */
+const SHARED_GROWTH_PAGES = 1024;
+
+interface KernelExports {
+  bind(scene: number, scratch: number): void;
+  traceTile(pass: number, size: number, x0: number, y0: number, x1: number, y1: number, out: number): number;
+  rayCount(kind: number): number;
+  resetRayCounts(): void;
+  scratchBytes(lights: number): number;
+  headerFields(): number;
+}
+
+/** The host functions the kernel imports: the very `Math` the JavaScript tracer calls. */
+const HOST_MATH = { acos: Math.acos, sin: Math.sin, cos: Math.cos, tan: Math.tan, exp: Math.exp };
+
+const modules = new Map<boolean, WebAssembly.Module>();
+
+function decodeBase64(text: string): Uint8Array<ArrayBuffer> {
+  const binary = atob(text);
+  const bytes = new Uint8Array(binary.length);
+  for (let i = 0; i < binary.length; i++) bytes[i] = binary.charCodeAt(i);
+  return bytes;
+}
+
+/** The compiled kernel for a memory of its own or a shared one, compiled once per thread. */
+function kernelModule(shared: boolean): WebAssembly.Module {
+  let module = modules.get(shared);
+  if (!module) {
+    module = new WebAssembly.Module(decodeBase64(shared ? KERNEL_WASM_SHARED : KERNEL_WASM));
+    modules.set(shared, module);
+  }
+  return module;
+}
+
+/** Whether this thread can compile and run the kernel (WebAssembly present and allowed). */
+export function kernelAvailable(): boolean {
+  try {
+    kernelModule(false);
+    return true;
+  } catch {
+    return false;
+  }
+}
+
+/** Whether scenes can be packed into shared memory here (SharedArrayBuffer: Node, or a cross-origin isolated page). */
+export function sharedScenesAvailable(): boolean {
+  try {
+    const memory = new WebAssembly.Memory({ initial: 1, maximum: 1, shared: true });
+    return typeof SharedArrayBuffer !== 'undefined' && memory.buffer instanceof SharedArrayBuffer;
+  } catch {
+    return false;
+  }
+}
+
+/** A packed scene whose buffer is a shared kernel memory, which workers import instead of copying. */
+export interface SharedPackedScene extends PackedScene {
+  readonly memory: WebAssembly.Memory;
+}
+
+export function isSharedScene(packed: PackedScene): packed is SharedPackedScene {
+  return 'memory' in packed && packed.memory instanceof WebAssembly.Memory;
+}
+
+/** Packs `scene` into a shared memory at the address kernels expect it, for all workers to read. */
+export function packSharedScene(scene: Scene): SharedPackedScene {
+  let memory: WebAssembly.Memory | null = null;
+  const packed = packScene(scene, {
+    allocate(byteLength) {
+      const pages = Math.ceil((SCENE_AT + byteLength) / PAGE_BYTES);
+      memory = new WebAssembly.Memory({ initial: pages, maximum: pages + SHARED_GROWTH_PAGES, shared: true });
+      return { buffer: memory.buffer, byteOffset: SCENE_AT };
+    },
+  });
+  return { ...packed, memory: memory! };
+}
+
+/** What both tile tracers offer: the JavaScript `TileRenderer` and the kernel's. */
+export interface TileTracer {
+  /** Traces every sample of `tile` into `out` (3 bytes each, in `forEachSample` order). */
+  traceTile(tile: Tile, out: Uint8Array): void;
+  /** Rays traced so far for this scene, by kind. */
+  rayCounts(): RayCounts;
+}
+
+/** Traces tiles of one packed scene through the WebAssembly kernel. */
+export class KernelTileRenderer implements TileTracer {
+  private readonly kernel: KernelExports;
+  private readonly memory: WebAssembly.Memory;
+  /** The tile result area in the kernel's memory. */
+  private readonly tileAt: number;
+
+  constructor(packed: PackedScene) {
+    const lights = sceneViews(packed).header[Header.LightCount];
+    const privateBytes = Math.ceil((lights * 4 + 4096 + MAX_TILE_BYTES) / 8) * 8;
+    let sceneAt: number;
+    let privateAt: number;
+    if (isSharedScene(packed)) {
+      this.memory = packed.memory;
+      sceneAt = packed.byteOffset;
+      // memory.grow is atomic: each worker gets an area of its own, whatever the others do.
+      privateAt = this.memory.grow(Math.ceil(privateBytes / PAGE_BYTES)) * PAGE_BYTES;
+    } else {
+      sceneAt = SCENE_AT;
+      privateAt = SCENE_AT + Math.ceil(packed.byteLength / 8) * 8;
+      this.memory = new WebAssembly.Memory({ initial: Math.ceil((privateAt + privateBytes) / PAGE_BYTES) });
+      new Uint8Array(this.memory.buffer, sceneAt, packed.byteLength).set(
+        new Uint8Array(packed.buffer, packed.byteOffset, packed.byteLength),
+      );
+    }
+    const instance = new WebAssembly.Instance(kernelModule(isSharedScene(packed)), { env: { memory: this.memory }, host: HOST_MATH });
+    this.kernel = instance.exports as unknown as KernelExports;
+    if (this.kernel.headerFields() !== HEADER_FIELDS) throw new Error('the tracing kernel was built for another scene layout: run npm run build:kernel');
+    const scratch = this.kernel.scratchBytes(lights);
+    if (scratch + MAX_TILE_BYTES > privateBytes) throw new Error('the kernel needs more scratch than its host gave it');
+    this.tileAt = privateAt + Math.ceil(scratch / 8) * 8;
+    this.kernel.bind(sceneAt, privateAt);
+    this.kernel.resetRayCounts();
+  }
+
+  traceTile(tile: Tile, out: Uint8Array): void {
+    const bytes = this.kernel.traceTile(tile.pass, PASS_SIZES[tile.pass], tile.x0, tile.y0, tile.x1, tile.y1, this.tileAt);
+    // A grown shared memory has a new buffer: take it afresh for every tile.
+    out.set(new Uint8Array(this.memory.buffer, this.tileAt, bytes));
+  }
+
+  rayCounts(): RayCounts {
+    const k = this.kernel;
+    return { camera: k.rayCount(0), shadow: k.rayCount(1), reflected: k.rayCount(2), transmitted: k.rayCount(3) };
+  }
+}
