@@ -75,7 +75,8 @@ export class RenderController {
     if (generation !== this.generation) return;
     this.compiling = false;
     this.events.onDiagnostics(compiled.diagnostics);
-    if (!compiled.packed) {
+    const packed = compiled.packed();
+    if (!packed) {
       const errors = compiled.diagnostics.filter((d) => d.severity === 'error');
       const first = errors[0];
       this.status.error(
@@ -85,7 +86,7 @@ export class RenderController {
       this.events.onRunningChange(false);
       return;
     }
-    this.run(compiled.packed);
+    this.run(packed);
   }
 
   /** Stops the render, leaving on the canvas what has been painted. */

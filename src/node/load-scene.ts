@@ -1,15 +1,16 @@
 /**
- * Reads a scene file and takes it through parse → textures → compile → pack, for Node hosts.
+ * Reads a scene file and takes it through the scene pipeline (`buildScene`), then packs it for
+ * the worker pool, for Node hosts.
  */
 
 import { readFile } from 'node:fs/promises';
-import { compile, hasErrors, parse, textureRequests, type Diagnostic, type Scene } from '../scene-lang/index.ts';
-import { packScene, type PackedScene } from '../tracer/index.ts';
+import { buildScene, type Diagnostic, type Scene } from '../scene-lang/index.ts';
+import { packForWorkers, type PackedScene } from '../tracer/index.ts';
 import { loadTextures } from './textures.ts';
 
 export interface LoadedScene {
   readonly source: string;
-  readonly diagnostics: Diagnostic[];
+  readonly diagnostics: readonly Diagnostic[];
   readonly scene: Scene | null;
   readonly packed: PackedScene | null;
 }
@@ -20,10 +21,6 @@ export async function loadSceneFile(file: string): Promise<LoadedScene> {
 }
 
 export async function loadSceneText(source: string, file: string): Promise<LoadedScene> {
-  const parsed = parse(source);
-  const textures = await loadTextures(textureRequests(parsed.ast), file);
-  const compiled = compile(parsed.ast, source, { textures });
-  const diagnostics = [...parsed.diagnostics, ...compiled.diagnostics].sort((a, b) => a.from - b.from);
-  if (hasErrors(diagnostics) || !compiled.scene) return { source, diagnostics, scene: null, packed: null };
-  return { source, diagnostics, scene: compiled.scene, packed: packScene(compiled.scene) };
+  const built = await buildScene(source, file, loadTextures);
+  return { source, diagnostics: built.diagnostics, scene: built.scene, packed: built.scene ? packForWorkers(built.scene) : null };
 }

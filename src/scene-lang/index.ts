@@ -2,6 +2,7 @@
  * The scene language: text → syntax tree → scene graph. Knows text and meaning, nothing of rays.
  */
 export { parse, type ParseResult } from './parse.ts';
+export { buildScene, buildSceneWith, type BuiltScene, type TextureLoader } from './build-scene.ts';
 export {
   compile,
   textureRequests,

@@ -4,7 +4,9 @@
  * cannot run (a page whose policy forbids compiling it). Both give the same bytes.
  */
 
-import { KernelTileRenderer, kernelAvailable, type TileTracer } from './kernel/kernel.ts';
+import type { Scene } from '../scene-lang/index.ts';
+import { KernelTileRenderer, kernelAvailable, packSharedScene, sharedScenesAvailable, type TileTracer } from './kernel/kernel.ts';
+import { packScene } from './pack.ts';
 import type { PackedScene } from './packed-scene.ts';
 import { TileRenderer } from './render-tile.ts';
 
@@ -22,3 +24,15 @@ export function defaultEngine(): TraceEngine {
 export function createTileTracer(packed: PackedScene, engine: TraceEngine = defaultEngine()): TileTracer {
   return engine === 'kernel' ? new KernelTileRenderer(packed) : new TileRenderer(packed);
 }
+
+/**
+ * Packs a scene for a pool of workers: into shared memory where this host has it (Node, or a
+ * cross-origin isolated page), so that every worker reads the one copy; else into a buffer that
+ * each worker receives a copy of.
+ */
+export function packForWorkers(scene: Scene): PackedScene {
+  shared ??= sharedScenesAvailable() && defaultEngine() === 'kernel';
+  return shared ? packSharedScene(scene) : packScene(scene);
+}
+
+let shared: boolean | null = null;

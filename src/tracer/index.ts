@@ -9,5 +9,5 @@ export { SAMPLE_BYTES, TileRenderer } from './render-tile.ts';
 export { Tracer, type Probe, type RayCounts } from './tracer.ts';
 export { SampleImage, displayRegion, resolvePixels } from './image.ts';
 export { renderSamples } from './render-scene.ts';
-export { createTileTracer, defaultEngine, type TraceEngine } from './engine.ts';
+export { createTileTracer, defaultEngine, packForWorkers, type TraceEngine } from './engine.ts';
 export { isSharedScene, packSharedScene, sharedScenesAvailable, type SharedPackedScene, type TileTracer } from './kernel/kernel.ts';

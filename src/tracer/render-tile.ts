@@ -35,7 +35,7 @@ function jitter(out: Float64Array, seed: number, x: number, y: number, ray: numb
 
 /** Makes camera rays and traces tiles for one packed scene; reuse it for every tile of a render. */
 export class TileRenderer implements TileTracer {
-  readonly tracer: Tracer;
+  tracer: Tracer;
   private readonly g: Float64Array;
 
   /** Scratch for the jitter of one random ray. */
@@ -89,6 +89,10 @@ export class TileRenderer implements TileTracer {
     out[offset] = Math.floor((255 * r) / count);
     out[offset + 1] = Math.floor((255 * gr) / count);
     out[offset + 2] = Math.floor((255 * b) / count);
+  }
+
+  restart(): void {
+    this.tracer = new Tracer(this.packed);
   }
 
   rayCounts(): RayCounts {

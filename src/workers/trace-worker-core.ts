@@ -16,9 +16,14 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
   return (message) => {
     if (message.type === 'scene') {
       renderId = message.renderId;
-      // A fresh tracer even for the same scene: nothing of one render carries into the next.
-      packed = message.packed ?? packed;
-      tracer = packed ? createTileTracer(packed) : null;
+      // The same scene again (packed null) restarts its tracer: nothing of one render carries
+      // into the next, and a kernel keeps its memory.
+      if (message.packed) {
+        packed = message.packed;
+        tracer = createTileTracer(packed);
+      } else {
+        tracer?.restart();
+      }
       return;
     }
     if (message.renderId !== renderId || tracer === null) {

@@ -103,8 +103,10 @@ export function packSharedScene(scene: Scene): SharedPackedScene {
 export interface TileTracer {
   /** Traces every sample of `tile` into `out` (3 bytes each, in `forEachSample` order). */
   traceTile(tile: Tile, out: Uint8Array): void;
-  /** Rays traced so far for this scene, by kind. */
+  /** Rays traced since the tracer was made or restarted, by kind. */
   rayCounts(): RayCounts;
+  /** Starts a new render of the same scene: counts at zero, nothing of the last render kept. */
+  restart(): void;
 }
 
 /** Traces tiles of one packed scene through the WebAssembly kernel. */
@@ -113,6 +115,8 @@ export class KernelTileRenderer implements TileTracer {
   private readonly memory: WebAssembly.Memory;
   /** The tile result area in the kernel's memory. */
   private readonly tileAt: number;
+  private readonly sceneAt: number;
+  private readonly privateAt: number;
 
   constructor(packed: PackedScene) {
     const lights = sceneViews(packed).header[Header.LightCount];
@@ -138,7 +142,13 @@ export class KernelTileRenderer implements TileTracer {
     const scratch = this.kernel.scratchBytes(lights);
     if (scratch + MAX_TILE_BYTES > privateBytes) throw new Error('the kernel needs more scratch than its host gave it');
     this.tileAt = privateAt + Math.ceil(scratch / 8) * 8;
-    this.kernel.bind(sceneAt, privateAt);
+    this.sceneAt = sceneAt;
+    this.privateAt = privateAt;
+    this.restart();
+  }
+
+  restart(): void {
+    this.kernel.bind(this.sceneAt, this.privateAt);
     this.kernel.resetRayCounts();
   }
 

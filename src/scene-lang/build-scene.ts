@@ -1,0 +1,46 @@
+/**
+ * The one text → scene pipeline that the CLI, the page and the tests share: parse, load the
+ * textures the text names (through the host's loader: files in Node, fetches in the page),
+ * compile. Diagnostics of both stages come back together in text order. Packing for the tracer is
+ * the next stage's business (`packScene`), done only when a scene is rendered: the editor's
+ * linter builds the scene on every pause in typing and never packs it.
+ */
+
+import { compile, textureRequests, type TextureLoad, type TextureRequest } from './compile.ts';
+import { hasErrors, type Diagnostic } from './diagnostics.ts';
+import { parse, type ParseResult } from './parse.ts';
+import type { Scene } from './scene.ts';
+
+/** Loads the textures of `requests` for the scene at `scenePath` (paths resolve against its folder). */
+export type TextureLoader = (requests: readonly TextureRequest[], scenePath: string) => Promise<ReadonlyMap<string, TextureLoad>>;
+
+export interface BuiltScene {
+  readonly text: string;
+  /** Parse and compile diagnostics together, in text order. */
+  readonly diagnostics: readonly Diagnostic[];
+  /** Null when there is any error. */
+  readonly scene: Scene | null;
+  /** Some texture could not be loaded (the compiler reported it on its `tex` line as a warning). */
+  readonly textureFailed: boolean;
+}
+
+/** Builds the scene of `text` with textures already at hand (none, by default). */
+export function buildSceneWith(text: string, textures?: ReadonlyMap<string, TextureLoad>): BuiltScene {
+  return compileParsed(text, parse(text), textures);
+}
+
+/** Builds the scene of `text`, the file at `scenePath`, loading its textures with `loadTextures`. */
+export async function buildScene(text: string, scenePath: string, loadTextures?: TextureLoader): Promise<BuiltScene> {
+  const parsed = parse(text);
+  const requests = textureRequests(parsed.ast);
+  const textures = loadTextures && requests.length > 0 ? await loadTextures(requests, scenePath) : undefined;
+  return compileParsed(text, parsed, textures);
+}
+
+function compileParsed(text: string, parsed: ParseResult, textures: ReadonlyMap<string, TextureLoad> | undefined): BuiltScene {
+  const compiled = compile(parsed.ast, text, { textures });
+  const diagnostics = [...parsed.diagnostics, ...compiled.diagnostics].sort((a, b) => a.from - b.from);
+  const textureFailed = textures !== undefined && [...textures.values()].some((load) => 'error' in load);
+  const scene = hasErrors(diagnostics) ? null : compiled.scene;
+  return { text, diagnostics, scene, textureFailed };
+}
