@@ -7,7 +7,7 @@
  */
 
 import type { Diagnostic } from '../scene-lang/index.ts';
-import type { PackedScene } from '../tracer/index.ts';
+import { isSharedScene, type PackedScene, type TraceEngine } from '../tracer/index.ts';
 import type { BrowserPool } from '../workers/browser-pool.ts';
 import { RenderCancelled, type RenderHandle } from '../workers/tile-pool.ts';
 import { ProgressiveCanvas } from './progressive-canvas.ts';
@@ -31,6 +31,10 @@ interface ActiveRender {
   readonly painter: ProgressiveCanvas;
   rays: number;
   frame: number;
+  /** The tracers that traced its tiles (the kernel, unless WebAssembly could not run). */
+  readonly engines: Set<TraceEngine>;
+  /** Whether the workers read the one packed scene in shared memory. */
+  readonly sharedScene: boolean;
 }
 
 export class RenderController {
@@ -108,14 +112,15 @@ export class RenderController {
       this.status.pass(painter.passSize);
     });
     const handle = this.pool.render(packed, {
-      onTile: (tile, samples, rays) => {
+      onTile: (tile, samples, rays, engine) => {
         if (this.active !== active) return;
         active.rays += rays.camera + rays.shadow + rays.reflected + rays.transmitted;
+        active.engines.add(engine);
         painter.accept(tile, samples);
       },
       onWorkerError: (message) => this.events.onWorkerError(message),
     });
-    const active: ActiveRender = { handle, painter, rays: 0, frame: 0 };
+    const active: ActiveRender = { handle, painter, rays: 0, frame: 0, engines: new Set(), sharedScene: isSharedScene(packed) };
     this.active = active;
     let frames = 0;
     const frame = () => {
@@ -134,7 +139,7 @@ export class RenderController {
         if (this.active !== active) return;
         painter.finish();
         this.finishActive();
-        this.status.done(this.progressOf(active), performance.now(), this.pool.size);
+        this.status.done(this.progressOf(active), performance.now(), this.pool.size, { engines: [...active.engines], sharedScene: active.sharedScene });
         this.events.onRunningChange(false);
       },
       (error: Error) => {

@@ -2,9 +2,12 @@
  * The render's progress as the page shows it, and as tests read it: `#render-status` carries
  * `data-state` (idle, rendering, done, stopped, error), `data-pass` (the square size being
  * traced), `data-ms-first-pass` (from the click to the 32-pass painted on the canvas) and
- * `data-ms-total` (from the click to the last pixel painted). Inside it: a bar of the share of
+ * `data-ms-total` (from the click to the last pixel painted), and once done `data-engine` (`kernel`
+ * or `javascript`: which tracer the workers ran) and `data-scene-memory` (`shared` or `copied`). Inside it: a bar of the share of
  * samples done, and a line with elapsed time, time left, rays per second and the pass.
  */
+
+import type { TraceEngine } from '../tracer/index.ts';
 
 export type RenderState = 'idle' | 'rendering' | 'done' | 'stopped' | 'error';
 
@@ -84,17 +87,20 @@ export class RenderStatus {
     );
   }
 
-  /** The last pixel is on the canvas. */
-  done(progress: Progress, now: number, workers: number): void {
+  /** The last pixel is on the canvas; `how` says which tracers did it and whether the workers shared the scene. */
+  done(progress: Progress, now: number, workers: number, how: { engines: readonly TraceEngine[]; sharedScene: boolean }): void {
     const elapsed = now - this.startedAt;
     this.root.dataset.msTotal = String(Math.round(elapsed));
+    this.root.dataset.engine = how.engines.join(' ');
+    this.root.dataset.sceneMemory = how.sharedScene ? 'shared' : 'copied';
     this.root.dataset.pass = '1';
     this.setShare(1);
     this.set(
       'done',
       `Done in ${seconds(elapsed)}`,
       `${progress.samplesTotal.toLocaleString('en')} samples · ${progress.rays.toLocaleString('en')} rays · ` +
-        `${raysPerSecond(progress.rays, elapsed)} on ${workers} worker${workers === 1 ? '' : 's'}`,
+        `${raysPerSecond(progress.rays, elapsed)} on ${workers} worker${workers === 1 ? '' : 's'}` +
+        (how.engines.includes('javascript') ? ' (JavaScript tracer: WebAssembly is not available here)' : ''),
     );
   }
 

@@ -75,36 +75,32 @@ function limitAxes(item: SceneItem): number {
   return axes;
 }
 
+/** Scratch for `worldBox`: the object box, [min, max] per axis. */
+const objectBox = new Float64Array(6);
+
 /**
  * Writes the world box of `item` (min xyz, max xyz) into `out` and returns true, or returns false
  * when the item is unbounded: its object box's eight corners go through worldFromObject.
  */
 function worldBox(item: SceneItem, out: Float64Array): boolean {
   const r = item.radius;
-  // The shape's own extent per axis ([min, max] × 3), Infinity where it has none.
-  let box: number[];
-  switch (item.shape) {
-    case 'sphere':
-      box = [-r, r, -r, r, -r, r];
-      break;
-    case 'portal':
-      box = [-r, r, -r / Math.SQRT2, r / Math.SQRT2, 0, 0];
-      break;
-    case 'plane':
-      box = [-Infinity, Infinity, -Infinity, Infinity, 0, 0];
-      break;
-    case 'cylinder':
-      box = [-r, r, -r, r, -Infinity, Infinity];
-      break;
-    case 'cone':
-      box = [-Infinity, Infinity, -Infinity, Infinity, -Infinity, Infinity];
-  }
+  const box = objectBox;
+  // The shape's own extent per axis, Infinity where it has none.
+  const flat = item.shape === 'plane' || item.shape === 'portal';
+  const round = item.shape === 'sphere' || item.shape === 'cylinder';
+  const reachX = round ? r : item.shape === 'portal' ? r : Infinity;
+  const reachY = round ? r : item.shape === 'portal' ? r / Math.SQRT2 : Infinity;
+  const reachZ = item.shape === 'sphere' ? r : flat ? 0 : Infinity;
+  box[0] = -reachX; box[1] = reachX;
+  box[2] = -reachY; box[3] = reachY;
+  box[4] = -reachZ; box[5] = reachZ;
   // Limits cut the extent; for a cone, cut z bounds its radius too (√k·|z|).
-  const axes = limitAxes(item);
+  const limits = item.limits;
   for (let axis = 0; axis < 3; axis++) {
-    if ((axes & (1 << axis)) === 0) continue;
-    box[axis * 2] = Math.max(box[axis * 2], item.limits[axis * 2]);
-    box[axis * 2 + 1] = Math.min(box[axis * 2 + 1], item.limits[axis * 2 + 1]);
+    const min = limits[axis * 2], max = limits[axis * 2 + 1];
+    if (!(min < max)) continue;
+    if (min > box[axis * 2]) box[axis * 2] = min;
+    if (max < box[axis * 2 + 1]) box[axis * 2 + 1] = max;
   }
   if (item.shape === 'cone' && Number.isFinite(box[4]) && Number.isFinite(box[5])) {
     const reach = Math.sqrt(Math.max(0, r)) * Math.max(Math.abs(box[4]), Math.abs(box[5]));
@@ -113,7 +109,7 @@ function worldBox(item: SceneItem, out: Float64Array): boolean {
     box[2] = Math.max(box[2], -reach);
     box[3] = Math.min(box[3], reach);
   }
-  if (!box.every(Number.isFinite)) return false;
+  for (let k = 0; k < 6; k++) if (!Number.isFinite(box[k])) return false;
   const m = item.worldFromObject;
   for (let axis = 0; axis < 3; axis++) {
     out[axis] = Infinity;

@@ -5,6 +5,7 @@
 
 import type { PackedScene } from '../tracer/packed-scene.ts';
 import type { Tile } from '../tracer/passes.ts';
+import type { TraceEngine } from '../tracer/engine.ts';
 import type { RayCounts } from '../tracer/tracer.ts';
 
 /** Owner → worker. */
@@ -28,6 +29,8 @@ export type FromWorker =
       readonly samples: Uint8Array;
       /** Rays traced for this tile, by kind. */
       readonly rays: RayCounts;
+      /** Which tracer traced it: the WebAssembly kernel, or the JavaScript tracer where WebAssembly cannot run. */
+      readonly engine: TraceEngine;
     }
   /** A tile failed; the message is the error's text (errors cross as data). */
   | { readonly type: 'tile-failed'; readonly renderId: number; readonly jobId: number; readonly message: string };

@@ -5,7 +5,7 @@
  * handed out again. Workers are created once and kept for later renders.
  */
 
-import { planTiles, sampleBufferSize, type PackedScene, type RayCounts, type Tile } from '../tracer/index.ts';
+import { planTiles, sampleBufferSize, type PackedScene, type RayCounts, type Tile, type TraceEngine } from '../tracer/index.ts';
 import type { FromWorker, ToWorker } from './protocol.ts';
 
 /** One worker as the pool sees it, whatever the host. */
@@ -17,8 +17,11 @@ export interface TracePort {
 }
 
 export interface RenderCallbacks {
-  /** A tile's samples, as soon as they arrive (3 bytes per sample, `forEachSample` order), and the rays it took. */
-  onTile(tile: Tile, samples: Uint8Array, rays: RayCounts): void;
+  /**
+   * A tile's samples, as soon as they arrive (3 bytes per sample, `forEachSample` order), the rays
+   * it took and the tracer that traced it.
+   */
+  onTile(tile: Tile, samples: Uint8Array, rays: RayCounts, engine: TraceEngine): void;
   /** A worker failed (it is replaced, its tile retried); for showing, not for control. */
   onWorkerError?(message: string): void;
 }
@@ -190,7 +193,7 @@ export class TilePool {
       render.rays.transmitted += message.rays.transmitted;
       render.remaining--;
       if (render.tiles[message.jobId].pass === 0) render.firstPassRemaining--;
-      render.callbacks.onTile(render.tiles[message.jobId], message.samples, message.rays);
+      render.callbacks.onTile(render.tiles[message.jobId], message.samples, message.rays, message.engine);
       if (render.remaining === 0 && this.active === render) {
         this.active = null;
         render.resolve({ tiles: render.tiles.length, rays: render.rays });

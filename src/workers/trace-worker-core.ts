@@ -4,7 +4,7 @@
  * them back as transferables.
  */
 
-import { SAMPLE_BYTES, createTileTracer, sampleCount, type PackedScene, type TileTracer } from '../tracer/index.ts';
+import { SAMPLE_BYTES, createTileTracer, defaultEngine, sampleCount, type PackedScene, type TileTracer } from '../tracer/index.ts';
 import type { FromWorker, ToWorker } from './protocol.ts';
 
 export type PostToOwner = (message: FromWorker, transfer: ArrayBuffer[]) => void;
@@ -41,7 +41,7 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
         reflected: after.reflected - before.reflected,
         transmitted: after.transmitted - before.transmitted,
       };
-      post({ type: 'tile-done', renderId, jobId: message.jobId, samples, rays }, [samples.buffer]);
+      post({ type: 'tile-done', renderId, jobId: message.jobId, samples, rays, engine: defaultEngine() }, [samples.buffer]);
     } catch (error) {
       post({ type: 'tile-failed', renderId, jobId: message.jobId, message: String((error as Error)?.stack ?? error) }, []);
     }

@@ -74,6 +74,8 @@ describe('the finished canvas equals the CLI’s PNG, byte for byte', () => {
       timings[scene] = { msFirstPass: Number(done.msFirstPass), msTotal: Number(done.msTotal) };
       expect(Number(done.msFirstPass)).toBeGreaterThan(0);
       expect(Number(done.msTotal)).toBeGreaterThanOrEqual(Number(done.msFirstPass));
+      // The page is cross-origin isolated: its workers run the WebAssembly kernel on one shared scene.
+      expect([done.engine, done.sceneMemory]).toEqual(['kernel', 'shared']);
       const canvas = await canvasPixels(page);
       const reference = await cliImage(scene);
       expect([canvas.width, canvas.height]).toEqual([reference.width, reference.height]);

@@ -13,6 +13,8 @@ export interface StatusData {
   readonly pass?: string;
   readonly msFirstPass?: string;
   readonly msTotal?: string;
+  readonly engine?: string;
+  readonly sceneMemory?: string;
 }
 
 /** A fresh page (own storage) on the app at `#scene`, after its opening render has finished. */
