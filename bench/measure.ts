@@ -19,6 +19,8 @@ if (!loaded.packed) {
   process.exit(1);
 }
 const msLoad = performance.now() - loadStarted;
+// Memory with the scene loaded and packed, before any worker: what the workers add is the rest.
+const rssLoadedMB = Math.round(process.memoryUsage().rss / 1e6);
 // Warm the workers first, as the browser's are between renders: the figures are the render's own.
 const poolStarted = performance.now();
 const pool = createNodePool(workers);
@@ -42,6 +44,9 @@ console.log(
     items: drawnItemCount(loaded.packed),
     rays: { ...rays, total: totalRays },
     msLoad: Math.round(msLoad),
+    msStages: Object.fromEntries(Object.entries(loaded.ms).map(([stage, ms]) => [stage, Math.round(ms)])),
+    packedMB: +(loaded.packed.byteLength / 1e6).toFixed(1),
+    rssLoadedMB,
     msWorkerStart: Math.round(msWorkerStart),
     msFirstPass: Math.round(result.msFirstPass),
     msTotal: Math.round(result.msTotal),

@@ -3,7 +3,7 @@
  * image size, camera and light whatever n is, so cost can be compared as the scene grows.
  */
 
-export const SPHERE_SERIES = [10, 100, 1000, 10000, 100000] as const;
+export const SPHERE_SERIES = [10, 100, 1000, 10000, 100000, 1000000] as const;
 
 /** The `.rt` text of the series scene with `count` spheres. */
 export function sphereSeriesScene(count: number): string {

@@ -13,14 +13,23 @@ export interface LoadedScene {
   readonly diagnostics: readonly Diagnostic[];
   readonly scene: Scene | null;
   readonly packed: PackedScene | null;
+  /** Milliseconds per stage: reading the file, parsing, loading textures, compiling, packing (with the hierarchy). */
+  readonly ms: { readonly read: number; readonly parse: number; readonly textures: number; readonly compile: number; readonly pack: number };
 }
 
 export async function loadSceneFile(file: string): Promise<LoadedScene> {
+  const started = performance.now();
   const source = await readFile(file, 'utf8');
-  return loadSceneText(source, file);
+  const loaded = await loadSceneText(source, file);
+  return { ...loaded, ms: { ...loaded.ms, read: performance.now() - started - sumOfStages(loaded.ms) } };
 }
 
 export async function loadSceneText(source: string, file: string): Promise<LoadedScene> {
   const built = await buildScene(source, file, loadTextures);
-  return { source, diagnostics: built.diagnostics, scene: built.scene, packed: built.scene ? packForWorkers(built.scene) : null };
+  const started = performance.now();
+  const packed = built.scene ? packForWorkers(built.scene) : null;
+  const ms = { read: 0, ...built.ms, pack: performance.now() - started };
+  return { source, diagnostics: built.diagnostics, scene: built.scene, packed, ms };
 }
+
+const sumOfStages = (ms: LoadedScene['ms']) => ms.parse + ms.textures + ms.compile + ms.pack;

@@ -22,25 +22,37 @@ export interface BuiltScene {
   readonly scene: Scene | null;
   /** Some texture could not be loaded (the compiler reported it on its `tex` line as a warning). */
   readonly textureFailed: boolean;
+  /** Milliseconds each stage took, for benchmarks and status lines. */
+  readonly ms: { readonly parse: number; readonly textures: number; readonly compile: number };
 }
 
 /** Builds the scene of `text` with textures already at hand (none, by default). */
 export function buildSceneWith(text: string, textures?: ReadonlyMap<string, TextureLoad>): BuiltScene {
-  return compileParsed(text, parse(text), textures);
+  const started = performance.now();
+  const parsed = parse(text);
+  return compileParsed(text, parsed, textures, { parse: performance.now() - started, textures: 0 });
 }
 
 /** Builds the scene of `text`, the file at `scenePath`, loading its textures with `loadTextures`. */
 export async function buildScene(text: string, scenePath: string, loadTextures?: TextureLoader): Promise<BuiltScene> {
+  const started = performance.now();
   const parsed = parse(text);
+  const parsedAt = performance.now();
   const requests = textureRequests(parsed.ast);
   const textures = loadTextures && requests.length > 0 ? await loadTextures(requests, scenePath) : undefined;
-  return compileParsed(text, parsed, textures);
+  return compileParsed(text, parsed, textures, { parse: parsedAt - started, textures: performance.now() - parsedAt });
 }
 
-function compileParsed(text: string, parsed: ParseResult, textures: ReadonlyMap<string, TextureLoad> | undefined): BuiltScene {
+function compileParsed(
+  text: string,
+  parsed: ParseResult,
+  textures: ReadonlyMap<string, TextureLoad> | undefined,
+  ms: { parse: number; textures: number },
+): BuiltScene {
+  const started = performance.now();
   const compiled = compile(parsed.ast, text, { textures });
   const diagnostics = [...parsed.diagnostics, ...compiled.diagnostics].sort((a, b) => a.from - b.from);
   const textureFailed = textures !== undefined && [...textures.values()].some((load) => 'error' in load);
   const scene = hasErrors(diagnostics) ? null : compiled.scene;
-  return { text, diagnostics, scene, textureFailed };
+  return { text, diagnostics, scene, textureFailed, ms: { ...ms, compile: performance.now() - started } };
 }

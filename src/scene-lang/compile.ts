@@ -7,7 +7,7 @@
 
 import { mat4 } from 'gl-matrix';
 import { lastEntry, type Block, type Entry, type SceneAst, type Span } from './ast.ts';
-import { DiagnosticSink, LineIndex, hasErrors, type Diagnostic } from './diagnostics.ts';
+import { DiagnosticSink, hasErrors, type Diagnostic } from './diagnostics.ts';
 import { MAX_RANDOM_RAYS, keySpec, type BlockName, type ShapeType } from './keys.ts';
 import {
   MAX_TEXTURE_SIDE,
@@ -84,10 +84,7 @@ class BlockReader {
 
   numbers(key: string): readonly number[] {
     const found = this.entry(key);
-    if (found) return found.numbers;
-    const text = keySpec(this.blockName, key)?.defaultText;
-    if (text == null) throw new Error(`key ${this.blockName}.${key} has no default`);
-    return keySpec(this.blockName, key)?.kind === 'colour' ? hexToBytes(text) : text.split(' ').map(Number);
+    return found ? found.numbers : defaultNumbers(this.blockName, key);
   }
 
   number(key: string): number {
@@ -109,6 +106,23 @@ class BlockReader {
   fraction(key: string): number {
     return this.number(key) / 100;
   }
+}
+
+const defaults = new Map<BlockName, Map<string, readonly number[]>>();
+
+/** The table's default of a key, as the numbers it would parse to (read once per key). */
+function defaultNumbers(block: BlockName, key: string): readonly number[] {
+  let ofBlock = defaults.get(block);
+  if (!ofBlock) defaults.set(block, (ofBlock = new Map()));
+  let numbers = ofBlock.get(key);
+  if (!numbers) {
+    const spec = keySpec(block, key);
+    const text = spec?.defaultText;
+    if (text == null) throw new Error(`key ${block}.${key} has no default`);
+    numbers = Object.freeze(spec?.kind === 'colour' ? hexToBytes(text) : text.split(' ').map(Number));
+    ofBlock.set(key, numbers);
+  }
+  return numbers;
 }
 
 function hexToBytes(hex: string): number[] {
@@ -151,7 +165,7 @@ interface DrawnItem {
 
 /** Compiles a parsed scene. Never throws on user input. */
 export function compile(ast: SceneAst, source: string, options: CompileOptions = {}): CompileResult {
-  const sink = new DiagnosticSink(new LineIndex(source));
+  const sink = new DiagnosticSink(source);
   const blocksNamed = (name: BlockName) => ast.blocks.filter((b) => b.name === name);
 
   // Global settings and the eye: later blocks override keys of earlier ones.
@@ -256,10 +270,14 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
     buildItem(item, textures.indexOf.get(item.template) ?? -1, partners[index]),
   );
 
+  // The hash of `block.key=n,n,…text;` for every valid entry, piece by piece (no string per entry).
   let seed = 0x811c9dc5;
   for (const block of ast.blocks) {
     for (const entry of block.entries) {
-      if (entry.valid) seed = hashString(seed, `${block.name}.${entry.key}=${entry.numbers.join(',')}${entry.text};`);
+      if (!entry.valid) continue;
+      seed = hashString(hashString(hashString(hashString(seed, block.name), '.'), entry.key), '=');
+      entry.numbers.forEach((n, i) => (seed = hashString(i > 0 ? hashString(seed, ',') : seed, String(n))));
+      seed = hashString(hashString(seed, entry.text), ';');
     }
   }
 

@@ -46,14 +46,23 @@ export class LineIndex {
 /** Collects diagnostics for one text, locating each as it is added. */
 export class DiagnosticSink {
   readonly diagnostics: Diagnostic[] = [];
+  private index: LineIndex | null = null;
 
-  constructor(private readonly lines: LineIndex) {}
+  /** `lines` is the text's line index, or the text itself, indexed at the first diagnostic (a clean text never is). */
+  constructor(private readonly lines: LineIndex | string) {}
 
   add(severity: Severity, from: number, to: number, message: string): void {
-    const start = this.lines.locate(from);
-    const end = this.lines.locate(Math.max(from, to));
+    this.index ??= typeof this.lines === 'string' ? new LineIndex(this.lines) : this.lines;
+    const start = this.index.locate(from);
+    const end = this.index.locate(Math.max(from, to));
     const endColumn = end.line === start.line ? end.column : start.column + 1;
     this.diagnostics.push({ from, to: Math.max(from, to), line: start.line, column: start.column, endColumn, severity, message });
+  }
+
+  /** The 1-based line of an offset of the text. */
+  lineOf(offset: number): number {
+    this.index ??= typeof this.lines === 'string' ? new LineIndex(this.lines) : this.lines;
+    return this.index.locate(offset).line;
   }
 
   error(from: number, to: number, message: string): void {

@@ -141,12 +141,15 @@ export const KEYS: readonly KeySpec[] = [
   numberKey('group', 'size_mul', 'number', 1, '1', 'Uniform scale of the group.', { min: 1e-9 }),
 ];
 
-const keyIndex = new Map<string, KeySpec>(KEYS.map((spec) => [`${spec.block}.${spec.key}`, spec]));
+// Lookups by block, then key: the parser asks for every entry of a file, so no string is built per ask.
+const keysByBlock = new Map<string, Map<string, KeySpec>>(BLOCKS.map((block) => [block.name, new Map()]));
+for (const spec of KEYS) keysByBlock.get(spec.block)!.set(spec.key, spec);
+const blockKeys = new Map<string, KeySpec[]>(BLOCKS.map((block) => [block.name, KEYS.filter((spec) => spec.block === block.name)]));
 const blockIndex = new Map<string, BlockSpec>(BLOCKS.map((spec) => [spec.name, spec]));
 
 /** The spec of `key` in `block`, or undefined when the block has no such key. */
 export function keySpec(block: BlockName, key: string): KeySpec | undefined {
-  return keyIndex.get(`${block}.${key}`);
+  return keysByBlock.get(block)?.get(key);
 }
 
 /** The spec of a block by name, or undefined when there is no such block. */
@@ -155,8 +158,8 @@ export function blockSpec(name: string): BlockSpec | undefined {
 }
 
 /** Every key of one block, in table order. */
-export function keysOf(block: BlockName): KeySpec[] {
-  return KEYS.filter((spec) => spec.block === block);
+export function keysOf(block: BlockName): readonly KeySpec[] {
+  return blockKeys.get(block) ?? [];
 }
 
 /** A short human description of what a key expects, as used in diagnostics: `3 numbers`. */

@@ -5,7 +5,7 @@
  */
 
 import type { Block, Entry, SceneAst, Span } from './ast.ts';
-import { DiagnosticSink, LineIndex, type Diagnostic } from './diagnostics.ts';
+import { DiagnosticSink, type Diagnostic } from './diagnostics.ts';
 import { BLOCKS, blockSpec, describeExpected, keySpec, keysOf, type BlockName, type KeySpec } from './keys.ts';
 
 export interface ParseResult {
@@ -151,8 +151,7 @@ interface OpenBlock {
 
 /** Parses `.rt` text (LF or CRLF) into blocks and diagnostics. Never throws. */
 export function parse(text: string): ParseResult {
-  const lineIndex = new LineIndex(text);
-  const sink = new DiagnosticSink(lineIndex);
+  const sink = new DiagnosticSink(text);
   const blocks: Block[] = [];
   const lines = tokenize(text);
   const lineText = (from: number, to: number) => text.slice(from, to);
@@ -238,7 +237,7 @@ export function parse(text: string): ParseResult {
         sink.error(
           current.nameToken.from,
           current.nameToken.to,
-          `block ${quote(current.nameToken.text)} is not closed before the next block at line ${lineIndex.locate(token.from).line}; add "}"`,
+          `block ${quote(current.nameToken.text)} is not closed before the next block at line ${sink.lineOf(token.from)}; add "}"`,
         );
         closeBlock(token.from);
         startBlock(token);
