@@ -13,121 +13,205 @@ export interface ParseResult {
   readonly diagnostics: Diagnostic[];
 }
 
+/**
+ * The tokens of one line, as offsets into the text: token i runs from `starts[i]` to `ends[i]`.
+ * Braces are tokens of their own, `#` starts a comment. Reused from line to line, so reading a
+ * file makes no object per token.
+ */
+class LineTokens {
+  starts = new Int32Array(64);
+  ends = new Int32Array(64);
+  count = 0;
+  /** End of the line's content before any comment and trailing white space. */
+  contentEnd = 0;
+
+  constructor(private readonly text: string) {}
+
+  /** Reads the line starting at `from`; returns where the next line starts. */
+  read(from: number): number {
+    const text = this.text;
+    this.count = 0;
+    this.contentEnd = from;
+    let wordStart = -1;
+    let i = from;
+    for (; i < text.length; i++) {
+      const code = text.charCodeAt(i);
+      if (code === 10) break;
+      if (code === 35 /* # */) {
+        if (wordStart >= 0) this.push(wordStart, i);
+        wordStart = -1;
+        const newline = text.indexOf('\n', i);
+        i = newline < 0 ? text.length : newline;
+        break;
+      }
+      if (code === 32 || code === 9 || code === 13 || code === 12 || code === 11) {
+        if (wordStart >= 0) this.push(wordStart, i);
+        wordStart = -1;
+      } else if (code === 123 /* { */ || code === 125 /* } */) {
+        if (wordStart >= 0) this.push(wordStart, i);
+        wordStart = -1;
+        this.push(i, i + 1);
+      } else if (wordStart < 0) {
+        wordStart = i;
+      }
+    }
+    if (wordStart >= 0) this.push(wordStart, i);
+    return i + 1;
+  }
+
+  private push(from: number, to: number): void {
+    if (this.count === this.starts.length) {
+      const starts = new Int32Array(this.count * 2);
+      const ends = new Int32Array(this.count * 2);
+      starts.set(this.starts);
+      ends.set(this.ends);
+      this.starts = starts;
+      this.ends = ends;
+    }
+    this.starts[this.count] = from;
+    this.ends[this.count] = to;
+    this.count++;
+    this.contentEnd = to;
+  }
+
+  /** The character code of a one-character token, or −1. */
+  single(i: number): number {
+    return this.ends[i] - this.starts[i] === 1 ? this.text.charCodeAt(this.starts[i]) : -1;
+  }
+
+  word(i: number): string {
+    return this.text.slice(this.starts[i], this.ends[i]);
+  }
+}
+
+const BLOCK_NAMES = BLOCKS.map((b) => b.name).join(', ');
+const OPEN = 123;
+const CLOSE = 125;
+
+/** A token kept past its line: a block name waiting for its brace, or an open block's name. */
 interface Token {
   readonly text: string;
   readonly from: number;
   readonly to: number;
 }
 
-interface Line {
-  readonly tokens: Token[];
-  /** End of the line's content before any comment and trailing white space. */
-  readonly contentEnd: number;
-}
-
-const NUMBER = /^[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?$/;
-const COLOUR = /^[0-9a-fA-F]{6}$/;
-const BLOCK_NAMES = BLOCKS.map((b) => b.name).join(', ');
-
-/** Splits the text into lines of tokens; braces are tokens of their own, `#` starts a comment. */
-function tokenize(text: string): Line[] {
-  const lines: Line[] = [];
-  let tokens: Token[] = [];
-  let contentEnd = 0;
-  let wordStart = -1;
-  let inComment = false;
-  const endWord = (at: number) => {
-    if (wordStart >= 0) {
-      tokens.push({ text: text.slice(wordStart, at), from: wordStart, to: at });
-      contentEnd = at;
-      wordStart = -1;
-    }
-  };
-  for (let i = 0; i <= text.length; i++) {
-    const code = i < text.length ? text.charCodeAt(i) : 10;
-    if (code === 10) {
-      endWord(i);
-      lines.push({ tokens, contentEnd });
-      tokens = [];
-      inComment = false;
-      continue;
-    }
-    if (inComment) continue;
-    if (code === 35 /* # */) {
-      endWord(i);
-      inComment = true;
-    } else if (code === 32 || code === 9 || code === 13 || code === 12 || code === 11) {
-      endWord(i);
-    } else if (code === 123 /* { */ || code === 125 /* } */) {
-      endWord(i);
-      tokens.push({ text: text[i], from: i, to: i + 1 });
-      contentEnd = i + 1;
-    } else if (wordStart < 0) {
-      wordStart = i;
-    }
-  }
-  return lines;
-}
+const tokenAt = (line: LineTokens, i: number): Token => ({ text: line.word(i), from: line.starts[i], to: line.ends[i] });
 
 const quote = (text: string) => JSON.stringify(text.length > 40 ? `${text.slice(0, 40)}…` : text);
 
-/** Reads the value tokens of one entry against its spec, reporting what does not fit. */
+const isDigit = (code: number) => code >= 48 && code <= 57;
+
+/**
+ * Whether text[from, to) is a decimal number: sign, digits with an optional point, or a leading
+ * point, and an optional exponent (`[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?`).
+ */
+function isNumber(text: string, from: number, to: number): boolean {
+  let i = from;
+  let code = text.charCodeAt(i);
+  if (code === 43 || code === 45) code = text.charCodeAt(++i);
+  let digits = 0;
+  while (i < to && isDigit(text.charCodeAt(i))) {
+    i++;
+    digits++;
+  }
+  if (i < to && text.charCodeAt(i) === 46 /* . */) {
+    i++;
+    while (i < to && isDigit(text.charCodeAt(i))) {
+      i++;
+      digits++;
+    }
+  }
+  if (digits === 0) return false;
+  if (i < to && (text.charCodeAt(i) | 32) === 101 /* e */) {
+    i++;
+    code = text.charCodeAt(i);
+    if (i < to && (code === 43 || code === 45)) i++;
+    let exponent = 0;
+    while (i < to && isDigit(text.charCodeAt(i))) {
+      i++;
+      exponent++;
+    }
+    if (exponent === 0) return false;
+  }
+  return i === to;
+}
+
+/** Whether text[from, to) is six hex digits. */
+function isColour(text: string, from: number, to: number): boolean {
+  if (to - from !== 6) return false;
+  for (let i = from; i < to; i++) {
+    const code = text.charCodeAt(i);
+    const lower = code | 32;
+    if (!(isDigit(code) || (lower >= 97 && lower <= 102))) return false;
+  }
+  return true;
+}
+
+/** Reads the value tokens [first, end) of one entry against its spec, reporting what does not fit. */
 function readValues(
   spec: KeySpec,
-  keyToken: Token,
-  values: Token[],
-  lineText: (from: number, to: number) => string,
+  line: LineTokens,
+  keyIndex: number,
+  first: number,
+  end: number,
+  text: string,
   lineEnd: number,
   sink: DiagnosticSink,
 ): { valid: boolean; numbers: number[]; text: string; valueSpans: Span[] } {
   const where = `${spec.key} expects ${describeExpected(spec)}`;
-  const spans: Span[] = values.map((t) => ({ from: t.from, to: t.to }));
+  const count = end - first;
+  const spans: Span[] = [];
+  for (let i = first; i < end; i++) spans.push({ from: line.starts[i], to: line.ends[i] });
   const fail = (from: number, to: number, message: string) => {
     sink.error(from, to, message);
     return { valid: false, numbers: [], text: '', valueSpans: spans };
   };
-  if (values.length === 0) {
-    return fail(keyToken.from, keyToken.to, `${where}, got nothing`);
+  if (count === 0) {
+    return fail(line.starts[keyIndex], line.ends[keyIndex], `${where}, got nothing`);
   }
   if (spec.kind === 'path') {
     // A path is the rest of the line, so it may hold spaces.
-    const from = values[0].from;
-    return { valid: true, numbers: [], text: lineText(from, lineEnd), valueSpans: [{ from, to: lineEnd }] };
+    const from = line.starts[first];
+    return { valid: true, numbers: [], text: text.slice(from, lineEnd), valueSpans: [{ from, to: lineEnd }] };
   }
-  if (values.length < spec.minValues || values.length > spec.maxValues) {
-    const got = values.map((t) => t.text).join(' ');
-    const last = values[values.length - 1];
-    return fail(values[0].from, last.to, `${where}, got ${values.length} value${values.length === 1 ? '' : 's'}: ${quote(got)}`);
+  if (count < spec.minValues || count > spec.maxValues) {
+    const words: string[] = [];
+    for (let i = first; i < end; i++) words.push(line.word(i));
+    const got = words.join(' ');
+    return fail(line.starts[first], line.ends[end - 1], `${where}, got ${count} value${count === 1 ? '' : 's'}: ${quote(got)}`);
   }
   if (spec.kind === 'choice') {
-    const word = values[0].text;
+    const word = line.word(first);
     if (!spec.choices?.includes(word)) {
-      return fail(values[0].from, values[0].to, `${spec.key} expects ${describeExpected(spec)}, got ${quote(word)}`);
+      return fail(line.starts[first], line.ends[first], `${spec.key} expects ${describeExpected(spec)}, got ${quote(word)}`);
     }
     return { valid: true, numbers: [], text: word, valueSpans: spans };
   }
   const numbers: number[] = [];
-  for (const token of values) {
+  for (let i = first; i < end; i++) {
+    const from = line.starts[i];
+    const to = line.ends[i];
     if (spec.kind === 'colour') {
-      if (!COLOUR.test(token.text)) {
-        return fail(token.from, token.to, `${where}, got ${quote(token.text)}`);
+      if (!isColour(text, from, to)) {
+        return fail(from, to, `${where}, got ${quote(line.word(i))}`);
       }
-      const hex = parseInt(token.text, 16);
+      const hex = parseInt(text.slice(from, to), 16);
       numbers.push((hex >> 16) & 255, (hex >> 8) & 255, hex & 255);
       continue;
     }
-    if (!NUMBER.test(token.text)) {
-      return fail(token.from, token.to, `${where}, got ${quote(token.text)}`);
+    if (!isNumber(text, from, to)) {
+      return fail(from, to, `${where}, got ${quote(line.word(i))}`);
     }
-    const value = Number(token.text);
+    const written = text.slice(from, to);
+    const value = Number(written);
     if (!Number.isFinite(value)) {
-      return fail(token.from, token.to, `${spec.key}: ${quote(token.text)} is too large to be a number`);
+      return fail(from, to, `${spec.key}: ${quote(written)} is too large to be a number`);
     }
     if ((spec.kind === 'integer' || spec.kind === 'flag') && !Number.isInteger(value)) {
-      return fail(token.from, token.to, `${where}, got ${quote(token.text)}`);
+      return fail(from, to, `${where}, got ${quote(written)}`);
     }
     if (spec.kind === 'flag' && value !== 0 && value !== 1) {
-      return fail(token.from, token.to, `${where}, got ${quote(token.text)}`);
+      return fail(from, to, `${where}, got ${quote(written)}`);
     }
     if ((spec.min !== undefined && value < spec.min) || (spec.max !== undefined && value > spec.max)) {
       const range =
@@ -136,7 +220,7 @@ function readValues(
           : spec.min === undefined
             ? `at most ${spec.max}`
             : `between ${spec.min} and ${spec.max}`;
-      return fail(token.from, token.to, `${spec.key} must be ${range}, got ${token.text}`);
+      return fail(from, to, `${spec.key} must be ${range}, got ${written}`);
     }
     numbers.push(value);
   }
@@ -153,8 +237,7 @@ interface OpenBlock {
 export function parse(text: string): ParseResult {
   const sink = new DiagnosticSink(text);
   const blocks: Block[] = [];
-  const lines = tokenize(text);
-  const lineText = (from: number, to: number) => text.slice(from, to);
+  const line = new LineTokens(text);
 
   /** A block name that has been read, waiting for its `{`. */
   let pendingName: Token | null = null;
@@ -181,17 +264,18 @@ export function parse(text: string): ParseResult {
     open = { name: spec ? spec.name : null, nameToken, entries: [] };
   };
 
-  for (const line of lines) {
+  for (let lineStart = 0; lineStart <= text.length; ) {
+    lineStart = line.read(lineStart);
     let index = 0;
-    const tokens = line.tokens;
-    while (index < tokens.length) {
-      const token = tokens[index];
+    const count = line.count;
+    while (index < count) {
+      const brace = line.single(index);
       if (open === null) {
         if (pendingName) {
           const name = pendingName;
           pendingName = null;
           startBlock(name);
-          if (token.text === '{') {
+          if (brace === OPEN) {
             index++;
             continue;
           }
@@ -199,79 +283,84 @@ export function parse(text: string): ParseResult {
           sink.error(name.from, name.to, `expected "{" after block name ${quote(name.text)}`);
           continue;
         }
-        if (token.text === '{') {
-          sink.error(token.from, token.to, `"{" without a block name; expected one of ${BLOCK_NAMES} before it`);
-          open = { name: null, nameToken: token, entries: [] };
+        if (brace === OPEN) {
+          sink.error(line.starts[index], line.ends[index], `"{" without a block name; expected one of ${BLOCK_NAMES} before it`);
+          open = { name: null, nameToken: tokenAt(line, index), entries: [] };
           index++;
           continue;
         }
-        if (token.text === '}') {
-          sink.error(token.from, token.to, 'unmatched "}": no block is open here');
+        if (brace === CLOSE) {
+          sink.error(line.starts[index], line.ends[index], 'unmatched "}": no block is open here');
           index++;
           continue;
         }
-        if (blockSpec(token.text) || tokens[index + 1]?.text === '{') {
+        const word = line.word(index);
+        if (blockSpec(word) || (index + 1 < count && line.single(index + 1) === OPEN)) {
           // A block name, or an unknown one directly before its brace (startBlock reports it).
-          pendingName = token;
+          pendingName = tokenAt(line, index);
           index++;
           continue;
         }
-        sink.error(token.from, line.contentEnd, `expected a block name (${BLOCK_NAMES}), got ${quote(token.text)}`);
+        sink.error(line.starts[index], line.contentEnd, `expected a block name (${BLOCK_NAMES}), got ${quote(word)}`);
         break; // the rest of the line is part of the same mistake
       }
       // Inside a block.
       const current: OpenBlock = open;
-      if (token.text === '}') {
-        closeBlock(token.to);
+      if (brace === CLOSE) {
+        closeBlock(line.ends[index]);
         index++;
         continue;
       }
-      if (token.text === '{') {
-        sink.error(token.from, token.to, `unexpected "{" inside ${current.name ?? 'a'} block; is a "}" missing above?`);
+      if (brace === OPEN) {
+        sink.error(line.starts[index], line.ends[index], `unexpected "{" inside ${current.name ?? 'a'} block; is a "}" missing above?`);
         index++;
         continue;
       }
+      const key = line.word(index);
       // A block name followed by "{" inside a block means the previous block lost its "}".
-      const next = tokens[index + 1];
-      if (blockSpec(token.text) && next && next.text === '{') {
+      if (index + 1 < count && line.single(index + 1) === OPEN && blockSpec(key)) {
         sink.error(
           current.nameToken.from,
           current.nameToken.to,
-          `block ${quote(current.nameToken.text)} is not closed before the next block at line ${sink.lineOf(token.from)}; add "}"`,
+          `block ${quote(current.nameToken.text)} is not closed before the next block at line ${sink.lineOf(line.starts[index])}; add "}"`,
         );
-        closeBlock(token.from);
-        startBlock(token);
+        closeBlock(line.starts[index]);
+        startBlock(tokenAt(line, index));
         index += 2;
         continue;
       }
       // key value value … up to the end of the line or a "}".
       let end = index + 1;
-      while (end < tokens.length && tokens[end].text !== '}' && tokens[end].text !== '{') end++;
-      const values = tokens.slice(index + 1, end);
-      const valueEnd = end < tokens.length ? tokens[end].from : line.contentEnd;
-      const trimmedEnd = values.length ? Math.max(values[values.length - 1].to, Math.min(valueEnd, line.contentEnd)) : token.to;
+      while (end < count && line.single(end) !== CLOSE && line.single(end) !== OPEN) end++;
+      const keyFrom = line.starts[index];
+      const keyTo = line.ends[index];
+      const valueCount = end - index - 1;
+      const valueEnd = end < count ? line.starts[end] : line.contentEnd;
+      const trimmedEnd = valueCount > 0 ? Math.max(line.ends[end - 1], Math.min(valueEnd, line.contentEnd)) : keyTo;
       if (current.name) {
-        const spec = keySpec(current.name, token.text);
+        const spec = keySpec(current.name, key);
         if (!spec) {
-          const known = token.text !== token.text.toLowerCase() && keySpec(current.name, token.text.toLowerCase());
+          const known = key !== key.toLowerCase() && keySpec(current.name, key.toLowerCase());
           sink.warning(
-            token.from,
-            token.to,
+            keyFrom,
+            keyTo,
             known
-              ? `unknown key ${quote(token.text)} in ${current.name}: keys are lower case (did you mean "${token.text.toLowerCase()}"?); it has no effect`
-              : `unknown key ${quote(token.text)} in ${current.name} has no effect and is ignored`,
+              ? `unknown key ${quote(key)} in ${current.name}: keys are lower case (did you mean "${key.toLowerCase()}"?); it has no effect`
+              : `unknown key ${quote(key)} in ${current.name} has no effect and is ignored`,
           );
+          const valueSpans: Span[] = [];
+          for (let i = index + 1; i < end; i++) valueSpans.push({ from: line.starts[i], to: line.ends[i] });
           current.entries.push({
-            key: token.text, keySpan: { from: token.from, to: token.to }, span: { from: token.from, to: trimmedEnd },
-            valueSpans: values.map((t) => ({ from: t.from, to: t.to })), spec: undefined, valid: false, numbers: [], text: '',
+            key, keySpan: { from: keyFrom, to: keyTo }, span: { from: keyFrom, to: trimmedEnd },
+            valueSpans, spec: undefined, valid: false, numbers: [], text: '',
           });
         } else {
-          const pathEnd = spec.kind === 'path' ? trimPathEnd(text, values, valueEnd) : valueEnd;
-          const read = readValues(spec, token, values, lineText, pathEnd, sink);
+          const pathEnd = spec.kind === 'path' ? trimPathEnd(text, line, index + 1, end, valueEnd) : valueEnd;
+          const read = readValues(spec, line, index, index + 1, end, text, pathEnd, sink);
           current.entries.push({
-            key: token.text,
-            keySpan: { from: token.from, to: token.to },
-            span: { from: token.from, to: spec.kind === 'path' && read.valid ? pathEnd : trimmedEnd },
+            key,
+            keySpan: { from: keyFrom, to: keyTo },
+            span: { from: keyFrom, to: spec.kind === 'path' && read.valid ? pathEnd : trimmedEnd },
             valueSpans: read.valueSpans,
             spec,
             valid: read.valid,
@@ -301,12 +390,12 @@ export function parse(text: string): ParseResult {
   return { ast: { blocks }, diagnostics: sink.diagnostics };
 }
 
-/** The end of a path value: the last value token before a brace or the end of the line. */
-function trimPathEnd(text: string, values: Token[], limit: number): number {
-  if (values.length === 0) return limit;
-  let end = Math.min(limit, text.length);
-  while (end > values[0].from && /\s/.test(text[end - 1])) end--;
-  return Math.max(end, values[values.length - 1].to);
+/** The end of a path value (tokens [first, end)): the last value token before a brace or the end of the line. */
+function trimPathEnd(text: string, line: LineTokens, first: number, end: number, limit: number): number {
+  if (first === end) return limit;
+  let at = Math.min(limit, text.length);
+  while (at > line.starts[first] && /\s/.test(text[at - 1])) at--;
+  return Math.max(at, line.ends[end - 1]);
 }
 
 function checkRequiredKeys(blocks: readonly Block[], sink: DiagnosticSink): void {
