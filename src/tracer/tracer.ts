@@ -1,11 +1,15 @@
 /**
- * The ray tracer proper: finds hits, shades them, follows reflected, transmitted and portal rays.
+ * The JavaScript ray tracer: finds hits, shades them, follows reflected, transmitted and portal
+ * rays. It is the reference the WebAssembly kernel (`kernel/assembly/`) is held to, bit for bit,
+ * and the tracer of hosts where WebAssembly cannot run. Its stages are the kernel's: the cheap hit
+ * test (`intersectItem`, a distance and nothing else), the search that keeps the nearest candidate
+ * and then writes the hit record for it alone (`findNearest`), surface evaluation with the alpha
+ * test apart (`surfaceColour`), and the integrator (`trace`).
  *
  * Per-ray code allocates nothing. V8 boxes a floating-point number passed to, or returned from, a
- * call it does not inline, so numbers never cross a call as arguments: rays travel in typed-array
- * registers (`ray` for the ray under test, `stack` for each bounce's ray), a hit is held in fields
- * of the tracer and copied to locals before recursing, and colours come back in `red`, `green`,
- * `blue`. The same class runs in a browser worker, a Node worker thread and a unit test.
+ * call it does not inline, so numbers never cross a call as arguments: they travel in small
+ * Float64Array records with named fields (the ray under test, each bounce's ray, the hit, the
+ * surface point, its colour and normal), and colours come back in `red`, `green`, `blue`.
  */
 
 import { noise3 } from './perlin.ts';
@@ -39,6 +43,28 @@ const SHAPE_SPHERE = ShapeTag.Sphere;
 const SHAPE_CYLINDER = ShapeTag.Cylinder;
 const SHAPE_CONE = ShapeTag.Cone;
 const SHAPE_PORTAL = ShapeTag.Portal;
+
+/** The hit record of `findNearest` (`Tracer.hit`), written once for the kept candidate. */
+const enum HitField {
+  /** The item's offset in the items section. */
+  Item = 0,
+  /** Distance along the world ray. */
+  T = 1,
+  /** The world ray in the item's object space (direction not renormalised, so t is kept) (3 + 3). */
+  ObjectOrigin = 2,
+  ObjectDirection = 5,
+  /** The object-space hit point (3). */
+  Point = 8,
+}
+const HIT_FIELDS = 11;
+
+/** The surface record of `surfaceColour`: colour, then the texel's alpha. */
+const enum SurfaceField {
+  R = 0,
+  G = 1,
+  B = 2,
+  Alpha = 3,
+}
 
 const clampUnit = (x: number) => (x < -1 ? -1 : x > 1 ? 1 : x);
 /** `a mod m` in [0, m), for negative `a` too. */
@@ -96,34 +122,16 @@ export class Tracer {
    * the tests.
    */
   private limitItem = -1;
-  /** The root of the last `intersectItem` that counted. */
-  private rootT = 0;
-  /** The object-space point `surfaceColour` and `worldNormal` work on. */
-  private pointX = 0;
-  private pointY = 0;
-  private pointZ = 0;
-  // The nearest hit of the last `findNearest`: item index, distance, object-space point.
-  private hitItem = -1;
-  private hitT = 0;
-  private hitX = 0;
-  private hitY = 0;
-  private hitZ = 0;
-  // Object-space ray of the last `toObjectSpace`.
-  private objOX = 0;
-  private objOY = 0;
-  private objOZ = 0;
-  private objDX = 0;
-  private objDY = 0;
-  private objDZ = 0;
-  // Result registers of `surfaceColour` (colour, alpha) and `trace` (colour).
-  private surfaceR = 0;
-  private surfaceG = 0;
-  private surfaceB = 0;
-  private surfaceAlpha = 1;
-  // The unit world normal of the last `worldNormal`.
-  private normalX = 0;
-  private normalY = 0;
-  private normalZ = 0;
+  /** The distance `intersectItem` found, when it answers yes: read by its caller at once. */
+  private candidateT = 0;
+  /** The nearest hit of the last `findNearest` that found one (fields `HitField`). */
+  private readonly hit = new Float64Array(HIT_FIELDS);
+  /** The object-space point `surfaceColour` and `worldNormal` evaluate (3). */
+  private readonly point = new Float64Array(3);
+  /** The result of `surfaceColour` (fields `SurfaceField`). */
+  private readonly surface = new Float64Array(4);
+  /** The unit world normal of the last `worldNormal` (3). */
+  private readonly normal = new Float64Array(3);
   red = 0;
   green = 0;
   blue = 0;
@@ -159,23 +167,38 @@ export class Tracer {
     this.trace(0);
   }
 
-  /** Moves the world ray in `ray` into item `at`'s object space (d is not renormalised, so t is kept). */
-  private toObjectSpace(at: number): void {
+  /**
+   * Writes the hit record for item `at` at distance t: the world ray in `ray` moved into the item's
+   * object space (the very expressions of its hit test), and the object-space point.
+   */
+  private recordHit(at: number, t: number): void {
     const m = this.items;
     const ray = this.ray;
+    const hit = this.hit;
     const ox = ray[0], oy = ray[1], oz = ray[2], dx = ray[3], dy = ray[4], dz = ray[5];
     const b = at + ItemField.ObjectFromWorld;
-    this.objOX = m[b] * ox + m[b + 1] * oy + m[b + 2] * oz + m[b + 3];
-    this.objOY = m[b + 4] * ox + m[b + 5] * oy + m[b + 6] * oz + m[b + 7];
-    this.objOZ = m[b + 8] * ox + m[b + 9] * oy + m[b + 10] * oz + m[b + 11];
-    this.objDX = m[b] * dx + m[b + 1] * dy + m[b + 2] * dz;
-    this.objDY = m[b + 4] * dx + m[b + 5] * dy + m[b + 6] * dz;
-    this.objDZ = m[b + 8] * dx + m[b + 9] * dy + m[b + 10] * dz;
+    const pox = m[b] * ox + m[b + 1] * oy + m[b + 2] * oz + m[b + 3];
+    const poy = m[b + 4] * ox + m[b + 5] * oy + m[b + 6] * oz + m[b + 7];
+    const poz = m[b + 8] * ox + m[b + 9] * oy + m[b + 10] * oz + m[b + 11];
+    const pdx = m[b] * dx + m[b + 1] * dy + m[b + 2] * dz;
+    const pdy = m[b + 4] * dx + m[b + 5] * dy + m[b + 6] * dz;
+    const pdz = m[b + 8] * dx + m[b + 9] * dy + m[b + 10] * dz;
+    hit[HitField.Item] = at;
+    hit[HitField.T] = t;
+    hit[HitField.ObjectOrigin] = pox;
+    hit[HitField.ObjectOrigin + 1] = poy;
+    hit[HitField.ObjectOrigin + 2] = poz;
+    hit[HitField.ObjectDirection] = pdx;
+    hit[HitField.ObjectDirection + 1] = pdy;
+    hit[HitField.ObjectDirection + 2] = pdz;
+    hit[HitField.Point] = pox + t * pdx;
+    hit[HitField.Point + 1] = poy + t * pdy;
+    hit[HitField.Point + 2] = poz + t * pdz;
   }
 
   /**
-   * Whether the ray in `ray` hits item `at` closer than `limitT`; the distance goes to `rootT` and
-   * the object-space ray to `obj*`. Roots are tried nearest first; one counts when 0 < t < limitT,
+   * Whether the ray in `ray` hits item `at` closer than `limitT`; the distance goes to
+   * `candidateT`, and nothing else is computed. Roots are tried nearest first; one counts when 0 < t < limitT,
    * its object-space point lies inside the limits (bounds inclusive) and, for a portal, inside
    * its ellipse. A root on a texel of alpha 0 misses the item altogether (its far root is not
    * tried). Everything stays in locals until a root counts: this is the innermost loop.
@@ -197,8 +220,7 @@ export class Tracer {
         t = -half + root;
         if (!(t > 0 && (t < limitT || (t === limitT && at < this.limitItem)))) return false;
       }
-      this.toObjectSpace(at);
-      this.rootT = t;
+      this.candidateT = t;
       return true;
     }
     const o = at + ItemField.ObjectFromWorld;
@@ -271,40 +293,35 @@ export class Tracer {
     }
     if (t < 0) return false;
     if (m[at + ItemField.TextureHasHoles] !== 0) {
-      this.pointX = px + t * vx;
-      this.pointY = py + t * vy;
-      this.pointZ = pz + t * vz;
-      this.surfaceColour(at, shape);
-      if (this.surfaceAlpha === 0) return false;
+      this.point[0] = px + t * vx;
+      this.point[1] = py + t * vy;
+      this.point[2] = pz + t * vz;
+      if (this.textureAlpha(at, shape) === 0) return false;
     }
-    // Only a hit sets the object-space ray, so after a search it is the nearest hit's.
-    this.objOX = px; this.objOY = py; this.objOZ = pz;
-    this.objDX = vx; this.objDY = vy; this.objDZ = vz;
-    this.rootT = t;
+    this.candidateT = t;
     return true;
   }
 
-  /** Finds the nearest hit along the ray in `ray`; fills `hit*`. Returns whether there is one. */
+  /**
+   * Finds the nearest hit along the ray in `ray` and writes the hit record for it. Returns whether
+   * there is one.
+   */
   private findNearest(): boolean {
     this.limitT = Infinity;
     this.limitItem = -1;
     const unbounded = this.unboundedItems;
     for (let i = 0; i < unbounded.length; i++) this.tryNearest(unbounded[i] * ITEM_STRIDE);
     if (this.bvhNodes.length > 0) this.walkBvh(false);
-    this.hitItem = this.limitItem;
-    this.hitT = this.limitT;
-    return this.limitItem >= 0;
+    if (this.limitItem < 0) return false;
+    this.recordHit(this.limitItem, this.limitT);
+    return true;
   }
 
-  /** Tests item `at` and, when it is the nearest so far, makes it the hit. */
+  /** Tests item `at` and, when it is the nearest so far, makes it the one to beat. */
   private tryNearest(at: number): void {
     if (!this.intersectItem(at)) return;
-    const t = this.rootT;
-    this.limitT = t;
+    this.limitT = this.candidateT;
     this.limitItem = at;
-    this.hitX = this.objOX + t * this.objDX;
-    this.hitY = this.objOY + t * this.objDY;
-    this.hitZ = this.objOZ + t * this.objDZ;
   }
 
   /** Whether anything lies on the ray in `ray` closer than `limitT` (an any-hit query). */
@@ -385,12 +402,22 @@ export class Tracer {
   }
 
   /**
-   * The colour of item `at` at the object-space point in `point*`, after texture, checkerboard
-   * and noise, into `surfaceR/G/B`, and the texel's alpha into `surfaceAlpha`.
+   * The alpha of item `at`'s texture at the object-space point in `point`: all that a holed
+   * texture's hit test needs (the full colour is for the kept hit only).
    */
-  private surfaceColour(at: number, shape: number): void {
+  private textureAlpha(at: number, shape: number): number {
+    this.surfaceColour(at, shape, true);
+    return this.surface[SurfaceField.Alpha];
+  }
+
+  /**
+   * The colour of item `at` at the object-space point in `point`, after texture, checkerboard
+   * and noise, into `surface`, with the texel's alpha; `alphaOnly` stops after the texel.
+   */
+  private surfaceColour(at: number, shape: number, alphaOnly = false): void {
     const m = this.items;
-    const x = this.pointX, y = this.pointY, z = this.pointZ;
+    const point = this.point;
+    const x = point[0], y = point[1], z = point[2];
     let r = m[at + ItemField.Color];
     let g = m[at + ItemField.Color + 1];
     let b = m[at + ItemField.Color + 2];
@@ -425,9 +452,9 @@ export class Tracer {
         if (m[at + ItemField.TextureRepeat] !== 0) {
           tx = floorMod(tx, width);
           ty = floorMod(ty, height);
-        } else {
-          inside = tx >= 0 && tx < width && ty >= 0 && ty < height;
         }
+        // Also false for a NaN coordinate, which a repeat leaves NaN.
+        inside = tx >= 0 && tx < width && ty >= 0 && ty < height;
         if (inside) {
           const texel = (this.textureInfo[info + TextureField.FirstTexel] + ty * width + tx) * 4;
           r = this.texels[texel] / 255;
@@ -435,6 +462,10 @@ export class Tracer {
           b = this.texels[texel + 2] / 255;
           alpha = this.texels[texel + 3] / 255;
         }
+      }
+      if (alphaOnly) {
+        this.surface[SurfaceField.Alpha] = alpha;
+        return;
       }
       if (checker > 0) {
         const u = shape === SHAPE_PLANE || shape === SHAPE_PORTAL ? CHECKER_IMAGE_SIDE / 2 - y : CHECKER_IMAGE_SIDE * uFraction;
@@ -474,24 +505,26 @@ export class Tracer {
       g += (m[at + ItemField.Color2 + 1] - g) * share;
       b += (m[at + ItemField.Color2 + 2] - b) * share;
     }
-    this.surfaceR = r;
-    this.surfaceG = g;
-    this.surfaceB = b;
-    this.surfaceAlpha = alpha;
+    const surface = this.surface;
+    surface[SurfaceField.R] = r;
+    surface[SurfaceField.G] = g;
+    surface[SurfaceField.B] = b;
+    surface[SurfaceField.Alpha] = alpha;
   }
 
   /**
-   * The unit world normal of item `at` at the object-space point in `point*` into `normal*`: the
-   * object-space normal goes out through worldFromObject as a direction, then is normalised.
-   * Reads the object-space ray (`obj*`) for the plane, whose normal faces the ray.
+   * The unit world normal of item `at` at the hit record's object-space point into `normal`: the
+   * object-space normal goes out through worldFromObject as a direction, then is normalised. A
+   * plane's faces the hit's ray.
    */
   private worldNormal(at: number, shape: number): void {
     const m = this.items;
-    const x = this.pointX, y = this.pointY, z = this.pointZ;
+    const hit = this.hit;
+    const x = hit[HitField.Point], y = hit[HitField.Point + 1], z = hit[HitField.Point + 2];
     let nx: number, ny: number, nz: number;
     switch (shape) {
       case SHAPE_PLANE:
-        nx = 0; ny = 0; nz = this.objDZ > 0 ? -1 : 1;
+        nx = 0; ny = 0; nz = hit[HitField.ObjectDirection + 2] > 0 ? -1 : 1;
         break;
       case SHAPE_SPHERE:
         nx = x; ny = y; nz = z;
@@ -516,9 +549,9 @@ export class Tracer {
     if (length > 0) {
       wx /= length; wy /= length; wz /= length;
     }
-    this.normalX = wx;
-    this.normalY = wy;
-    this.normalZ = wz;
+    this.normal[0] = wx;
+    this.normal[1] = wy;
+    this.normal[2] = wz;
   }
 
   /**
@@ -528,21 +561,16 @@ export class Tracer {
   probe(ox: number, oy: number, oz: number, dx: number, dy: number, dz: number): Probe | null {
     this.ray.set([ox, oy, oz, dx, dy, dz]);
     if (!this.findNearest()) return null;
-    const at = this.hitItem;
-    const shape = this.items[at + ItemField.Shape];
-    const objectPoint: [number, number, number] = [this.hitX, this.hitY, this.hitZ];
-    const t = this.hitT;
-    this.toObjectSpace(at);
-    this.pointX = this.hitX;
-    this.pointY = this.hitY;
-    this.pointZ = this.hitZ;
-    this.worldNormal(at, shape);
+    const hit = this.hit;
+    const at = hit[HitField.Item];
+    const t = hit[HitField.T];
+    this.worldNormal(at, this.items[at + ItemField.Shape]);
     return {
       item: at / ITEM_STRIDE,
       t,
       point: [ox + t * dx, oy + t * dy, oz + t * dz],
-      objectPoint,
-      normal: [this.normalX, this.normalY, this.normalZ],
+      objectPoint: [hit[HitField.Point], hit[HitField.Point + 1], hit[HitField.Point + 2]],
+      normal: [this.normal[0], this.normal[1], this.normal[2]],
     };
   }
 
@@ -564,28 +592,29 @@ export class Tracer {
       return;
     }
     const m = this.items;
-    const at = this.hitItem;
-    const t = this.hitT;
+    const hit = this.hit;
+    const at = hit[HitField.Item];
+    const t = hit[HitField.T];
     const shape = m[at + ItemField.Shape];
-    const lx = this.hitX, ly = this.hitY, lz = this.hitZ;
+    const lx = hit[HitField.Point], ly = hit[HitField.Point + 1], lz = hit[HitField.Point + 2];
+    const odx = hit[HitField.ObjectDirection], ody = hit[HitField.ObjectDirection + 1], odz = hit[HitField.ObjectDirection + 2];
 
-    // The object-space ray (obj*) is still the nearest hit's, from findNearest.
-    this.pointX = lx;
-    this.pointY = ly;
-    this.pointZ = lz;
     this.worldNormal(at, shape);
-    const wnx = this.normalX, wny = this.normalY, wnz = this.normalZ;
+    const wnx = this.normal[0], wny = this.normal[1], wnz = this.normal[2];
 
+    this.point[0] = lx;
+    this.point[1] = ly;
+    this.point[2] = lz;
     this.surfaceColour(at, shape);
-    const cr = this.surfaceR, cg = this.surfaceG, cb = this.surfaceB;
-    let opacity = m[at + ItemField.Opacity] * this.surfaceAlpha;
+    const surface = this.surface;
+    const cr = surface[SurfaceField.R], cg = surface[SurfaceField.G], cb = surface[SurfaceField.B];
+    let opacity = m[at + ItemField.Opacity] * surface[SurfaceField.Alpha];
 
     // Where light is gathered from: the hit, or for a portal the exit point on its partner.
     let px = ox + t * dx, py = oy + t * dy, pz = oz + t * dz;
     let exitDX = 0, exitDY = 0, exitDZ = 0;
     if (shape === SHAPE_PORTAL) {
       const partner = m[at + ItemField.PortalPartner] * ITEM_STRIDE;
-      const odx = this.objDX, ody = this.objDY, odz = this.objDZ;
       const b = partner + ItemField.WorldFromObject;
       px = m[b] * lx + m[b + 1] * ly + m[b + 2] * lz + m[b + 3];
       py = m[b + 4] * lx + m[b + 5] * ly + m[b + 6] * lz + m[b + 7];
