@@ -10,7 +10,7 @@ import { existsSync, readFileSync, readdirSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import type { Page } from 'playwright';
 import { launchChromium } from '../tests/e2e/support/chromium.ts';
-import { openApp, rayTrace } from '../tests/e2e/support/app-page.ts';
+import { openApp, rayTrace, type StatusData } from '../tests/e2e/support/app-page.ts';
 import { startPreview } from '../tests/e2e/support/preview-server.ts';
 import { SPHERE_SERIES, sphereSeriesScene } from './sphere-series.ts';
 
@@ -87,13 +87,30 @@ try {
     );
     const firstPass: number[] = [];
     const total: number[] = [];
+    const statuses: StatusData[] = [];
     for (let run = 0; run < RUNS; run++) {
       const status = await rayTrace(page);
+      statuses.push(status);
       firstPass.push(Number(status.msFirstPass));
       total.push(Number(status.msTotal));
     }
     const median = (values: number[]) => [...values].sort((a, b) => a - b)[values.length >> 1];
-    const result = { group: c.group, name: c.name, msFirstPass: median(firstPass), msTotal: median(total), runs: total, ms2012: c.ms2012 };
+    // Where the time of the median run went, as the page measured it.
+    const typical = statuses[total.indexOf(median(total))];
+    const stages = Object.fromEntries(
+      (['msCompile', 'msPack', 'msTrace', 'msPaint'] as const).map((stage) => [stage, Number(typical[stage])]),
+    );
+    const result = {
+      group: c.group,
+      name: c.name,
+      msFirstPass: median(firstPass),
+      msTotal: median(total),
+      runs: total,
+      stages,
+      engine: typical.engine,
+      sceneMemory: typical.sceneMemory,
+      ms2012: c.ms2012,
+    };
     results.push(result);
     const speedup = c.ms2012 ? (c.ms2012.total / result.msTotal).toFixed(1) : '';
     console.log(

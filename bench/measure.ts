@@ -51,6 +51,11 @@ console.log(
     msFirstPass: Math.round(result.msFirstPass),
     msTotal: Math.round(result.msTotal),
     msTotalCold: Math.round(cold.msTotal),
+    // Where the warm render's time went: tracing (per worker), painting on the owner thread, and
+    // the rest (messages, scheduling, waiting) as what the total leaves over.
+    msTracePerWorker: Math.round(result.msTrace / workers),
+    msPaint: Math.round(result.msPaint),
+    nsPerRay: +((result.msTrace * 1e6) / totalRays).toFixed(1),
     workers,
     mraysPerSecondPerWorker: +(totalRays / result.msTotal / 1000 / workers).toFixed(3),
     peakMB: Math.round(process.resourceUsage().maxRSS / 1024),

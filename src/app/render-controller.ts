@@ -35,6 +35,9 @@ interface ActiveRender {
   readonly engines: Set<TraceEngine>;
   /** Whether the workers read the one packed scene in shared memory. */
   readonly sharedScene: boolean;
+  /** Milliseconds in the workers' tracers (all together), and on this thread painting. */
+  msTrace: number;
+  msPaint: number;
 }
 
 export class RenderController {
@@ -79,7 +82,9 @@ export class RenderController {
     if (generation !== this.generation) return;
     this.compiling = false;
     this.events.onDiagnostics(compiled.diagnostics);
+    const packStarted = performance.now();
     const packed = compiled.packed();
+    this.status.prepared(packStarted);
     if (!packed) {
       const errors = compiled.diagnostics.filter((d) => d.severity === 'error');
       const first = errors[0];
@@ -112,15 +117,19 @@ export class RenderController {
       this.status.pass(painter.passSize);
     });
     const handle = this.pool.render(packed, {
-      onTile: (tile, samples, rays, engine) => {
+      onTile: (tile, samples, { rays, engine, msTrace }) => {
         if (this.active !== active) return;
         active.rays += rays.camera + rays.shadow + rays.reflected + rays.transmitted;
         active.engines.add(engine);
+        active.msTrace += msTrace;
+        const paintStarted = performance.now();
         painter.accept(tile, samples);
+        active.msPaint += performance.now() - paintStarted;
       },
       onWorkerError: (message) => this.events.onWorkerError(message),
     });
-    const active: ActiveRender = { handle, painter, rays: 0, frame: 0, engines: new Set(), sharedScene: isSharedScene(packed) };
+    this.status.dispatched(performance.now());
+    const active: ActiveRender = { handle, painter, rays: 0, frame: 0, engines: new Set(), sharedScene: isSharedScene(packed), msTrace: 0, msPaint: 0 };
     this.active = active;
     let frames = 0;
     const frame = () => {
@@ -128,7 +137,9 @@ export class RenderController {
       // Every fourth frame (about 15 a second) is smooth enough to watch, and leaves the cores
       // the page shares with its workers to the workers; a completed pass is shown at once anyway.
       if (frames++ % FRAMES_PER_UPDATE === 0) {
+        const paintStarted = performance.now();
         painter.flush();
+        active.msPaint += performance.now() - paintStarted;
         this.status.progress(this.progressOf(active), performance.now());
       }
       active.frame = requestAnimationFrame(frame);
@@ -137,9 +148,16 @@ export class RenderController {
     handle.done.then(
       () => {
         if (this.active !== active) return;
+        const paintStarted = performance.now();
         painter.finish();
+        active.msPaint += performance.now() - paintStarted;
         this.finishActive();
-        this.status.done(this.progressOf(active), performance.now(), this.pool.size, { engines: [...active.engines], sharedScene: active.sharedScene });
+        this.status.done(this.progressOf(active), performance.now(), this.pool.size, {
+          engines: [...active.engines],
+          sharedScene: active.sharedScene,
+          msTracePerWorker: active.msTrace / this.pool.size,
+          msPaint: active.msPaint,
+        });
         this.events.onRunningChange(false);
       },
       (error: Error) => {

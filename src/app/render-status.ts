@@ -2,8 +2,11 @@
  * The render's progress as the page shows it, and as tests read it: `#render-status` carries
  * `data-state` (idle, rendering, done, stopped, error), `data-pass` (the square size being
  * traced), `data-ms-first-pass` (from the click to the 32-pass painted on the canvas) and
- * `data-ms-total` (from the click to the last pixel painted), and once done `data-engine` (`kernel`
- * or `javascript`: which tracer the workers ran) and `data-scene-memory` (`shared` or `copied`). Inside it: a bar of the share of
+ * `data-ms-total` (from the click to the last pixel painted), and where the time went:
+ * `data-ms-compile` (click to compiled), `data-ms-pack` (packing and sending the scene),
+ * `data-ms-trace` (per worker, in its tracer) and `data-ms-paint` (this thread, painting); once done
+ * also `data-engine` (`kernel` or `javascript`: which tracer the workers ran) and
+ * `data-scene-memory` (`shared` or `copied`). Inside it: a bar of the share of
  * samples done, and a line with elapsed time, time left, rays per second and the pass.
  */
 
@@ -31,6 +34,7 @@ export class RenderStatus {
   private readonly headline: HTMLElement;
   private readonly details: HTMLElement;
   private startedAt = 0;
+  private packStarted = 0;
 
   constructor(readonly root: HTMLElement) {
     root.replaceChildren();
@@ -58,16 +62,28 @@ export class RenderStatus {
   /** A render was asked for at `startedAt` (a `performance.now()` time). */
   begin(startedAt: number): void {
     this.startedAt = startedAt;
-    delete this.root.dataset.msFirstPass;
-    delete this.root.dataset.msTotal;
+    for (const hook of ['msFirstPass', 'msTotal', 'msCompile', 'msPack', 'msTrace', 'msPaint', 'engine', 'sceneMemory']) delete this.root.dataset[hook];
     this.root.dataset.pass = '32';
     this.setShare(0);
     this.set('rendering', 'Preparing…', 'reading the scene and its textures');
   }
 
+  /** The scene is compiled and about to be packed (`packStarted`): the time so far was preparing it. */
+  prepared(packStarted: number): void {
+    this.root.dataset.msCompile = String(Math.round(packStarted - this.startedAt));
+    this.packStarted = packStarted;
+  }
+
   /** The square size now being traced. */
   pass(size: number): void {
     this.root.dataset.pass = String(size);
+  }
+
+  /** The first tile is out to the workers: packing and sending the scene are over. */
+  dispatched(now: number): void {
+    if (this.root.dataset.msCompile !== undefined && this.root.dataset.msPack === undefined) {
+      this.root.dataset.msPack = String(Math.round(now - this.packStarted));
+    }
   }
 
   /** The 32-pass is on the canvas. */
@@ -87,9 +103,19 @@ export class RenderStatus {
     );
   }
 
-  /** The last pixel is on the canvas; `how` says which tracers did it and whether the workers shared the scene. */
-  done(progress: Progress, now: number, workers: number, how: { engines: readonly TraceEngine[]; sharedScene: boolean }): void {
+  /**
+   * The last pixel is on the canvas; `how` says which tracers did it, whether the workers shared
+   * the scene, and where the time went.
+   */
+  done(
+    progress: Progress,
+    now: number,
+    workers: number,
+    how: { engines: readonly TraceEngine[]; sharedScene: boolean; msTracePerWorker: number; msPaint: number },
+  ): void {
     const elapsed = now - this.startedAt;
+    this.root.dataset.msTrace = String(Math.round(how.msTracePerWorker));
+    this.root.dataset.msPaint = String(Math.round(how.msPaint));
     this.root.dataset.msTotal = String(Math.round(elapsed));
     this.root.dataset.engine = how.engines.join(' ');
     this.root.dataset.sceneMemory = how.sharedScene ? 'shared' : 'copied';

@@ -17,6 +17,9 @@ export interface RenderResult {
   readonly msFirstPass: number;
   /** From the start of the render to the last tile painted. */
   readonly msTotal: number;
+  /** Time in the workers' tracers (all workers together), and on this thread painting samples. */
+  readonly msTrace: number;
+  readonly msPaint: number;
 }
 
 /**
@@ -29,16 +32,19 @@ export async function renderOnPool(pool: TilePool, packed: PackedScene, started 
   const firstPassTiles = planTiles(width, height).filter((tile) => tile.pass === 0).length;
   let firstPassDone = 0;
   let msFirstPass = 0;
+  let msPaint = 0;
   const handle = pool.render(packed, {
     onTile(tile, data) {
+      const paintStarted = performance.now();
       samples.paintTile(tile, data);
+      msPaint += performance.now() - paintStarted;
       if (tile.pass === 0 && ++firstPassDone === firstPassTiles) msFirstPass = performance.now() - started;
     },
     onWorkerError: (message) => process.stderr.write(`warning: ${message}\n`),
   });
   const stats = await handle.done;
   const msTotal = performance.now() - started;
-  return { image: shownImage(packed, samples), samples: width * height, rays: stats.rays, msFirstPass, msTotal };
+  return { image: shownImage(packed, samples), samples: width * height, rays: stats.rays, msFirstPass, msTotal, msTrace: stats.msTrace, msPaint };
 }
 
 /** Starts `workers` worker threads, renders, and ends them. Times include starting the workers. */

@@ -4,15 +4,15 @@
  * per-render scene hand-off, the retries and the replacement of a worker that fails.
  */
 
-import type { RayCounts, Tile, TraceEngine } from '../tracer/index.ts';
+import type { Tile } from '../tracer/index.ts';
 import type { PackedScene } from '../tracer/packed-scene.ts';
-import type { FromWorker } from './protocol.ts';
+import type { FromWorker, TileReport } from './protocol.ts';
 import { TilePool, type RenderHandle, type TracePort } from './tile-pool.ts';
 
 /** Callbacks of one browser render: as the TilePool's, plus the rays each accepted tile cost. */
 export interface BrowserRenderCallbacks {
-  /** A tile of the current render, as soon as it arrives, with the rays its worker traced for it and the tracer that did. */
-  onTile(tile: Tile, samples: Uint8Array, rays: RayCounts, engine: TraceEngine): void;
+  /** A tile of the current render, as soon as it arrives, with its worker's report. */
+  onTile(tile: Tile, samples: Uint8Array, report: TileReport): void;
   /** A worker threw or died; it has been replaced and its tile handed out again. For showing only. */
   onWorkerError?(message: string): void;
 }

@@ -19,6 +19,16 @@ export type ToWorker =
   /** Trace one tile of the current scene. */
   | { readonly type: 'tile'; readonly renderId: number; readonly jobId: number; readonly tile: Tile };
 
+/** What a worker tells of a traced tile besides its samples. */
+export interface TileReport {
+  /** Rays traced for this tile, by kind. */
+  readonly rays: RayCounts;
+  /** Which tracer traced it: the WebAssembly kernel, or the JavaScript tracer where WebAssembly cannot run. */
+  readonly engine: TraceEngine;
+  /** Milliseconds the worker spent tracing it. */
+  readonly msTrace: number;
+}
+
 /** Worker → owner. */
 export type FromWorker =
   /** A traced tile: 3 bytes per sample, in `forEachSample` order. */
@@ -27,10 +37,7 @@ export type FromWorker =
       readonly renderId: number;
       readonly jobId: number;
       readonly samples: Uint8Array;
-      /** Rays traced for this tile, by kind. */
-      readonly rays: RayCounts;
-      /** Which tracer traced it: the WebAssembly kernel, or the JavaScript tracer where WebAssembly cannot run. */
-      readonly engine: TraceEngine;
+      readonly report: TileReport;
     }
   /** A tile failed; the message is the error's text (errors cross as data). */
   | { readonly type: 'tile-failed'; readonly renderId: number; readonly jobId: number; readonly message: string };

@@ -5,8 +5,8 @@
  * handed out again. Workers are created once and kept for later renders.
  */
 
-import { planTiles, sampleBufferSize, type PackedScene, type RayCounts, type Tile, type TraceEngine } from '../tracer/index.ts';
-import type { FromWorker, ToWorker } from './protocol.ts';
+import { planTiles, sampleBufferSize, type PackedScene, type RayCounts, type Tile } from '../tracer/index.ts';
+import type { FromWorker, TileReport, ToWorker } from './protocol.ts';
 
 /** One worker as the pool sees it, whatever the host. */
 export interface TracePort {
@@ -18,10 +18,10 @@ export interface TracePort {
 
 export interface RenderCallbacks {
   /**
-   * A tile's samples, as soon as they arrive (3 bytes per sample, `forEachSample` order), the rays
-   * it took and the tracer that traced it.
+   * A tile's samples, as soon as they arrive (3 bytes per sample, `forEachSample` order), and its
+   * worker's report: the rays it took, the tracer that traced it and how long that took.
    */
-  onTile(tile: Tile, samples: Uint8Array, rays: RayCounts, engine: TraceEngine): void;
+  onTile(tile: Tile, samples: Uint8Array, report: TileReport): void;
   /** A worker failed (it is replaced, its tile retried); for showing, not for control. */
   onWorkerError?(message: string): void;
 }
@@ -29,6 +29,8 @@ export interface RenderCallbacks {
 export interface RenderStats {
   readonly tiles: number;
   readonly rays: RayCounts;
+  /** Milliseconds the workers spent tracing, all of them together. */
+  readonly msTrace: number;
 }
 
 export interface RenderHandle {
@@ -74,6 +76,7 @@ interface ActiveRender {
   /** Tiles of the first pass not yet answered; later tiles wait for them (see `dispatch`). */
   firstPassRemaining: number;
   readonly rays: RayCounts;
+  msTrace: number;
   resolve(stats: RenderStats): void;
   reject(error: Error): void;
 }
@@ -121,11 +124,12 @@ export class TilePool {
       remaining: tiles.length,
       firstPassRemaining: tiles.filter((tile) => tile.pass === 0).length,
       rays: { camera: 0, shadow: 0, reflected: 0, transmitted: 0 },
+      msTrace: 0,
       resolve,
       reject,
     };
     this.active = render;
-    if (tiles.length === 0) resolve({ tiles: 0, rays: render.rays });
+    if (tiles.length === 0) resolve({ tiles: 0, rays: render.rays, msTrace: 0 });
     else this.dispatch();
     return {
       done,
@@ -187,16 +191,18 @@ export class TilePool {
     if (message.type === 'tile-failed') {
       this.retry(render, message.jobId, message.message);
     } else {
-      render.rays.camera += message.rays.camera;
-      render.rays.shadow += message.rays.shadow;
-      render.rays.reflected += message.rays.reflected;
-      render.rays.transmitted += message.rays.transmitted;
+      const { rays, msTrace } = message.report;
+      render.rays.camera += rays.camera;
+      render.rays.shadow += rays.shadow;
+      render.rays.reflected += rays.reflected;
+      render.rays.transmitted += rays.transmitted;
+      render.msTrace += msTrace;
       render.remaining--;
       if (render.tiles[message.jobId].pass === 0) render.firstPassRemaining--;
-      render.callbacks.onTile(render.tiles[message.jobId], message.samples, message.rays, message.engine);
+      render.callbacks.onTile(render.tiles[message.jobId], message.samples, message.report);
       if (render.remaining === 0 && this.active === render) {
         this.active = null;
-        render.resolve({ tiles: render.tiles.length, rays: render.rays });
+        render.resolve({ tiles: render.tiles.length, rays: render.rays, msTrace: render.msTrace });
         return;
       }
     }

@@ -33,7 +33,9 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
     try {
       const samples = new Uint8Array(sampleCount(message.tile) * SAMPLE_BYTES);
       const before = tracer.rayCounts();
+      const started = performance.now();
       tracer.traceTile(message.tile, samples);
+      const msTrace = performance.now() - started;
       const after = tracer.rayCounts();
       const rays = {
         camera: after.camera - before.camera,
@@ -41,7 +43,7 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
         reflected: after.reflected - before.reflected,
         transmitted: after.transmitted - before.transmitted,
       };
-      post({ type: 'tile-done', renderId, jobId: message.jobId, samples, rays, engine: defaultEngine() }, [samples.buffer]);
+      post({ type: 'tile-done', renderId, jobId: message.jobId, samples, report: { rays, engine: defaultEngine(), msTrace } }, [samples.buffer]);
     } catch (error) {
       post({ type: 'tile-failed', renderId, jobId: message.jobId, message: String((error as Error)?.stack ?? error) }, []);
     }

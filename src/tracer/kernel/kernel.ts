@@ -69,6 +69,8 @@ export function kernelAvailable(): boolean {
 
 /** Whether scenes can be packed into shared memory here (SharedArrayBuffer: Node, or a cross-origin isolated page). */
 export function sharedScenesAvailable(): boolean {
+  // A page that is not cross-origin isolated may not post shared memory to its workers.
+  if ((globalThis as { crossOriginIsolated?: boolean }).crossOriginIsolated === false) return false;
   try {
     const memory = new WebAssembly.Memory({ initial: 1, maximum: 1, shared: true });
     return typeof SharedArrayBuffer !== 'undefined' && memory.buffer instanceof SharedArrayBuffer;

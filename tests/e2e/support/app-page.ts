@@ -15,6 +15,10 @@ export interface StatusData {
   readonly msTotal?: string;
   readonly engine?: string;
   readonly sceneMemory?: string;
+  readonly msCompile?: string;
+  readonly msPack?: string;
+  readonly msTrace?: string;
+  readonly msPaint?: string;
 }
 
 /** A fresh page (own storage) on the app at `#scene`, after its opening render has finished. */
