@@ -281,7 +281,10 @@ describe('editing', () => {
       await page.keyboard.press('Escape');
       await page.keyboard.insertText('ords 0 0 0\n}\nitem\n{\n  ');
       await page.keyboard.type('typ');
-      await page.waitForSelector('.cm-tooltip-autocomplete');
+      await page.waitForSelector('.cm-tooltip-autocomplete li[aria-selected]');
+      // CodeMirror ignores Enter for its interactionDelay (75 ms) after the list opens, so that a
+      // key pressed as the list appears is not taken as picking from it; wait past that.
+      await page.waitForTimeout(150);
       await page.keyboard.press('Enter');
       await expect
         .poll(() => page.locator('.cm-tooltip-autocomplete .cm-completionLabel').allTextContents())
