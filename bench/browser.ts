@@ -76,6 +76,9 @@ try {
   await serveBenchScenes(page);
   for (const c of cases) {
     await page.evaluate((fragment) => {
+      // Forget the last scene's "done", so that only the new scene's opening render can end the wait.
+      const status = document.querySelector<HTMLElement>('#render-status');
+      if (status) status.dataset.state = 'opening';
       location.hash = fragment;
     }, c.fragment);
     // Opening a scene renders it: that first render warms the texture cache and the workers.
