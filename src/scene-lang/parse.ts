@@ -95,6 +95,67 @@ interface Token {
   readonly to: number;
 }
 
+/**
+ * The value spans of every entry of one parse, two offsets per value (from, to), one after
+ * another: entries point into it rather than each holding span objects.
+ */
+class SpanArena {
+  data = new Int32Array(4096);
+  length = 0;
+
+  /** Appends a span; returns its index. */
+  push(from: number, to: number): number {
+    if (this.length + 2 > this.data.length) {
+      const grown = new Int32Array(this.data.length * 2);
+      grown.set(this.data);
+      this.data = grown;
+    }
+    this.data[this.length] = from;
+    this.data[this.length + 1] = to;
+    this.length += 2;
+    return (this.length >> 1) - 1;
+  }
+}
+
+/**
+ * An entry as the parser makes it: its offsets kept as numbers, the span objects of the `Entry`
+ * interface made only when asked for (by a diagnostic, mostly), so that a large file's entries
+ * cost one object and their numbers.
+ */
+class ParsedEntry implements Entry {
+  constructor(
+    readonly key: string,
+    readonly spec: KeySpec | undefined,
+    readonly valid: boolean,
+    readonly numbers: readonly number[],
+    readonly text: string,
+    private readonly keyFrom: number,
+    private readonly keyTo: number,
+    private readonly end: number,
+    private readonly arena: SpanArena,
+    private readonly firstValue: number,
+    private readonly valueCount: number,
+  ) {}
+
+  get keySpan(): Span {
+    return { from: this.keyFrom, to: this.keyTo };
+  }
+
+  get span(): Span {
+    return { from: this.keyFrom, to: this.end };
+  }
+
+  get valueSpans(): readonly Span[] {
+    const spans: Span[] = [];
+    const data = this.arena.data;
+    for (let i = 0; i < this.valueCount; i++) {
+      const at = (this.firstValue + i) * 2;
+      spans.push({ from: data[at], to: data[at + 1] });
+    }
+    return spans;
+  }
+}
+
 const tokenAt = (line: LineTokens, i: number): Token => ({ text: line.word(i), from: line.starts[i], to: line.ends[i] });
 
 const quote = (text: string) => JSON.stringify(text.length > 40 ? `${text.slice(0, 40)}…` : text);
@@ -147,7 +208,14 @@ function isColour(text: string, from: number, to: number): boolean {
   return true;
 }
 
-/** Reads the value tokens [first, end) of one entry against its spec, reporting what does not fit. */
+/** What `readValues` read: reused from entry to entry. */
+const read = { valid: false, numbers: [] as number[], text: '' };
+const NO_NUMBERS: readonly number[] = Object.freeze([]);
+
+/**
+ * Reads the value tokens [first, end) of one entry against its spec into `read`, reporting what
+ * does not fit. A path is the rest of the line, up to `lineEnd`.
+ */
 function readValues(
   spec: KeySpec,
   line: LineTokens,
@@ -157,22 +225,25 @@ function readValues(
   text: string,
   lineEnd: number,
   sink: DiagnosticSink,
-): { valid: boolean; numbers: number[]; text: string; valueSpans: Span[] } {
+): typeof read {
   const where = `${spec.key} expects ${describeExpected(spec)}`;
   const count = end - first;
-  const spans: Span[] = [];
-  for (let i = first; i < end; i++) spans.push({ from: line.starts[i], to: line.ends[i] });
+  const done = (valid: boolean, numbers: number[], value: string) => {
+    read.valid = valid;
+    read.numbers = numbers;
+    read.text = value;
+    return read;
+  };
   const fail = (from: number, to: number, message: string) => {
     sink.error(from, to, message);
-    return { valid: false, numbers: [], text: '', valueSpans: spans };
+    return done(false, [], '');
   };
   if (count === 0) {
     return fail(line.starts[keyIndex], line.ends[keyIndex], `${where}, got nothing`);
   }
   if (spec.kind === 'path') {
     // A path is the rest of the line, so it may hold spaces.
-    const from = line.starts[first];
-    return { valid: true, numbers: [], text: text.slice(from, lineEnd), valueSpans: [{ from, to: lineEnd }] };
+    return done(true, [], text.slice(line.starts[first], lineEnd));
   }
   if (count < spec.minValues || count > spec.maxValues) {
     const words: string[] = [];
@@ -185,7 +256,7 @@ function readValues(
     if (!spec.choices?.includes(word)) {
       return fail(line.starts[first], line.ends[first], `${spec.key} expects ${describeExpected(spec)}, got ${quote(word)}`);
     }
-    return { valid: true, numbers: [], text: word, valueSpans: spans };
+    return done(true, [], word);
   }
   const numbers: number[] = [];
   for (let i = first; i < end; i++) {
@@ -224,7 +295,7 @@ function readValues(
     }
     numbers.push(value);
   }
-  return { valid: true, numbers, text: '', valueSpans: spans };
+  return done(true, numbers, '');
 }
 
 interface OpenBlock {
@@ -238,6 +309,13 @@ export function parse(text: string): ParseResult {
   const sink = new DiagnosticSink(text);
   const blocks: Block[] = [];
   const line = new LineTokens(text);
+  const arena = new SpanArena();
+  // The spans of values [first, end) of the current line, in the arena; returns the first's index.
+  const keepSpans = (first: number, end: number) => {
+    const at = arena.length >> 1;
+    for (let i = first; i < end; i++) arena.push(line.starts[i], line.ends[i]);
+    return at;
+  };
 
   /** A block name that has been read, waiting for its `{`. */
   let pendingName: Token | null = null;
@@ -348,25 +426,20 @@ export function parse(text: string): ParseResult {
               ? `unknown key ${quote(key)} in ${current.name}: keys are lower case (did you mean "${key.toLowerCase()}"?); it has no effect`
               : `unknown key ${quote(key)} in ${current.name} has no effect and is ignored`,
           );
-          const valueSpans: Span[] = [];
-          for (let i = index + 1; i < end; i++) valueSpans.push({ from: line.starts[i], to: line.ends[i] });
-          current.entries.push({
-            key, keySpan: { from: keyFrom, to: keyTo }, span: { from: keyFrom, to: trimmedEnd },
-            valueSpans, spec: undefined, valid: false, numbers: [], text: '',
-          });
+          const first = keepSpans(index + 1, end);
+          current.entries.push(new ParsedEntry(key, undefined, false, NO_NUMBERS, '', keyFrom, keyTo, trimmedEnd, arena, first, valueCount));
         } else {
-          const pathEnd = spec.kind === 'path' ? trimPathEnd(text, line, index + 1, end, valueEnd) : valueEnd;
-          const read = readValues(spec, line, index, index + 1, end, text, pathEnd, sink);
-          current.entries.push({
-            key,
-            keySpan: { from: keyFrom, to: keyTo },
-            span: { from: keyFrom, to: spec.kind === 'path' && read.valid ? pathEnd : trimmedEnd },
-            valueSpans: read.valueSpans,
-            spec,
-            valid: read.valid,
-            numbers: read.numbers,
-            text: read.text,
-          });
+          const isPath = spec.kind === 'path';
+          const pathEnd = isPath ? trimPathEnd(text, line, index + 1, end, valueEnd) : valueEnd;
+          const { valid, numbers, text: value } = readValues(spec, line, index, index + 1, end, text, pathEnd, sink);
+          // A read path is one value, to the end of the line; otherwise each token is one.
+          const pathRead = isPath && valid;
+          const first = pathRead ? arena.push(line.starts[index + 1], pathEnd) : keepSpans(index + 1, end);
+          const spanEnd = pathRead ? pathEnd : trimmedEnd;
+          current.entries.push(
+            // The table's own string for the key: one string for every entry of that key.
+            new ParsedEntry(spec.key, spec, valid, numbers.length ? numbers : NO_NUMBERS, value, keyFrom, keyTo, spanEnd, arena, first, pathRead ? 1 : valueCount),
+          );
         }
       }
       index = end;
