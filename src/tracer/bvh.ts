@@ -40,7 +40,7 @@ export function buildBvh(count: number, boxOf: (item: number, out: Float64Array)
       unbounded.push(i);
       continue;
     }
-    boxes.set(box, i * 6);
+    for (let k = 0; k < 6; k++) boxes[i * 6 + k] = box[k];
     for (let k = 0; k < 3; k++) centres[i * 3 + k] = (box[k] + box[k + 3]) / 2;
     bounded[boundedCount++] = i;
   }

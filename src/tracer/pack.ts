@@ -60,12 +60,17 @@ function writeAffineRows(out: Float64Array, at: number, m: Float64Array): void {
  * orthogonal and of one length), or 0 for any other.
  */
 function uniformScale(m: Float64Array): number {
-  const dot = (a: number, b: number) => m[a * 4] * m[b * 4] + m[a * 4 + 1] * m[b * 4 + 1] + m[a * 4 + 2] * m[b * 4 + 2];
-  const length = Math.sqrt(dot(0, 0));
+  const length = Math.sqrt(columnDot(m, 0, 0));
   const tolerance = 1e-12 * length * length;
-  const same = Math.abs(dot(1, 1) - length * length) <= tolerance && Math.abs(dot(2, 2) - length * length) <= tolerance;
-  const orthogonal = Math.abs(dot(0, 1)) <= tolerance && Math.abs(dot(1, 2)) <= tolerance && Math.abs(dot(0, 2)) <= tolerance;
+  const same = Math.abs(columnDot(m, 1, 1) - length * length) <= tolerance && Math.abs(columnDot(m, 2, 2) - length * length) <= tolerance;
+  const orthogonal =
+    Math.abs(columnDot(m, 0, 1)) <= tolerance && Math.abs(columnDot(m, 1, 2)) <= tolerance && Math.abs(columnDot(m, 0, 2)) <= tolerance;
   return same && orthogonal ? length : 0;
+}
+
+/** The dot product of columns a and b of a column-major 4×4 matrix (their xyz parts). */
+function columnDot(m: Float64Array, a: number, b: number): number {
+  return m[a * 4] * m[b * 4] + m[a * 4 + 1] * m[b * 4 + 1] + m[a * 4 + 2] * m[b * 4 + 2];
 }
 
 /** Bits 0, 1, 2 set where the item's limits cut the x, y, z axis (min < max). */
