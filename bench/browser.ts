@@ -1,5 +1,5 @@
 /**
- * `npm run bench:browser [-- --quick]`: the same scenes as `npm run bench`, through the real app in
+ * `npm run bench:browser [-- --quick] [-- --million]`: the same scenes as `npm run bench`, through the real app in
  * headless Chromium: opens each scene, renders it once to warm the workers and the texture cache,
  * then presses Ray Trace and reads `data-ms-first-pass` and `data-ms-total` of `#render-status`
  * (the median of three runs). Corpus and generated scenes are served to the page by request
@@ -48,7 +48,11 @@ if (existsSync(join(corpus, 'scenes'))) {
 for (const f of readdirSync(join(root, 'scenes')).filter((f) => f.endsWith('.rt')).sort()) {
   cases.push({ group: 'project', name: f.slice(0, -3), fragment: f.slice(0, -3) });
 }
-for (const count of quick ? SPHERE_SERIES.slice(0, 3) : SPHERE_SERIES) {
+// A million spheres is 84 MB of text, which the page parses and compiles on its main thread today:
+// it runs only when asked for (`-- --million`).
+const million = process.argv.includes('--million');
+const series = quick ? SPHERE_SERIES.slice(0, 3) : SPHERE_SERIES.filter((count) => million || count < 1_000_000);
+for (const count of series) {
   cases.push({ group: 'sphere series', name: `spheres-${count}`, fragment: `url=/bench-scenes/series/spheres-${count}.rt` });
 }
 
