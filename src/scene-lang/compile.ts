@@ -130,9 +130,24 @@ function hexToBytes(hex: string): number[] {
   return [(value >> 16) & 255, (value >> 8) & 255, value & 255];
 }
 
+/** Matrices handed out of shared blocks: a scene's items would otherwise cost a buffer each. */
+const MATRICES_PER_BLOCK = 4096;
+let matrixBlock = new Float64Array(0);
+let matricesLeft = 0;
+
+/** A zeroed 4×4 matrix (a view of a shared block). */
+function newMatrix(): Float64Array {
+  if (matricesLeft === 0) {
+    matrixBlock = new Float64Array(MATRICES_PER_BLOCK * 16);
+    matricesLeft = MATRICES_PER_BLOCK;
+  }
+  const at = (MATRICES_PER_BLOCK - matricesLeft--) * 16;
+  return matrixBlock.subarray(at, at + 16);
+}
+
 /** `Translate(coords)·RotX·RotY·RotZ`, the transform of an item, a group or (without translation) the eye. */
 function placement(coords: Vec3, rotDegrees: Vec3, scale = 1): Float64Array {
-  const m = mat4.identity(new Float64Array(16)) as Float64Array;
+  const m = mat4.identity(newMatrix()) as Float64Array;
   if (scale !== 1) mat4.scale(m, m, [scale, scale, scale]);
   mat4.translate(m, m, coords as [number, number, number]);
   mat4.rotateX(m, m, rotDegrees[0] * DEGREES);
@@ -252,7 +267,7 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
     }
     const worldFromGroup = placement(reader.vec3('coords'), reader.vec3('rot'), reader.number('size_mul'));
     for (const template of templates) {
-      const worldFromObject = mat4.multiply(new Float64Array(16), worldFromGroup, template.localFromObject) as Float64Array;
+      const worldFromObject = mat4.multiply(newMatrix(), worldFromGroup, template.localFromObject) as Float64Array;
       drawn.push({ template, worldFromObject });
     }
   }
@@ -446,7 +461,7 @@ function pairPortals(drawn: readonly DrawnItem[], sink: DiagnosticSink): number[
 function buildItem(drawnItem: DrawnItem, texture: number, portalPartner: number): SceneItem {
   const { reader, shape } = drawnItem.template;
   const worldFromObject = drawnItem.worldFromObject;
-  const objectFromWorld = new Float64Array(16);
+  const objectFromWorld = newMatrix();
   // Scale is never 0 (size_mul > 0) and rotations are orthonormal, so the inverse exists.
   mat4.invert(objectFromWorld, worldFromObject);
   const color = reader.colour('color');
