@@ -168,10 +168,14 @@ export class Tracer {
   }
 
   /**
-   * Writes the hit record for item `at` at distance t: the world ray in `ray` moved into the item's
-   * object space (the very expressions of its hit test), and the object-space point.
+   * Writes the hit record for the kept candidate (`limitItem` at `limitT`): the world ray in `ray`
+   * moved into the item's object space (the very expressions of its hit test), and the
+   * object-space point. (It reads the candidate from fields: a double passed as an argument would
+   * be boxed.)
    */
-  private recordHit(at: number, t: number): void {
+  private recordHit(): void {
+    const at = this.limitItem;
+    const t = this.limitT;
     const m = this.items;
     const ray = this.ray;
     const hit = this.hit;
@@ -296,7 +300,8 @@ export class Tracer {
       this.point[0] = px + t * vx;
       this.point[1] = py + t * vy;
       this.point[2] = pz + t * vz;
-      if (this.textureAlpha(at, shape) === 0) return false;
+      this.surfaceColour(at, shape, true);
+      if (this.surface[SurfaceField.Alpha] === 0) return false;
     }
     this.candidateT = t;
     return true;
@@ -313,7 +318,7 @@ export class Tracer {
     for (let i = 0; i < unbounded.length; i++) this.tryNearest(unbounded[i] * ITEM_STRIDE);
     if (this.bvhNodes.length > 0) this.walkBvh(false);
     if (this.limitItem < 0) return false;
-    this.recordHit(this.limitItem, this.limitT);
+    this.recordHit();
     return true;
   }
 
@@ -402,17 +407,9 @@ export class Tracer {
   }
 
   /**
-   * The alpha of item `at`'s texture at the object-space point in `point`: all that a holed
-   * texture's hit test needs (the full colour is for the kept hit only).
-   */
-  private textureAlpha(at: number, shape: number): number {
-    this.surfaceColour(at, shape, true);
-    return this.surface[SurfaceField.Alpha];
-  }
-
-  /**
    * The colour of item `at` at the object-space point in `point`, after texture, checkerboard
-   * and noise, into `surface`, with the texel's alpha; `alphaOnly` stops after the texel.
+   * and noise, into `surface`, with the texel's alpha; `alphaOnly` stops after the texel, which
+   * is all that a holed texture's hit test needs (the full colour is for the kept hit only).
    */
   private surfaceColour(at: number, shape: number, alphaOnly = false): void {
     const m = this.items;

@@ -1,0 +1,60 @@
+/**
+ * Run by tests/unit/allocation.test.ts in a child process whose young generation is tiny
+ * (`--max-semi-space-size=1`), so that even one small object per ray would set off collections
+ * by the hundred: traces a tile 10 and then 100 times with the engine named on the command line,
+ * counting garbage collections, and prints one JSON line.
+ */
+
+import { PerformanceObserver } from 'node:perf_hooks';
+import { SAMPLE_BYTES, createTileTracer, sampleCount, type Tile, type TraceEngine } from '../../src/tracer/index.ts';
+import { buildClean } from './scenes.ts';
+
+const engine = process.argv[2] as TraceEngine;
+
+const texture = { width: 4, height: 4, rgba: new Uint8Array(64).map((_, i) => (i % 4 === 3 ? (i % 8 === 3 ? 0 : 255) : i * 16)) };
+/** Every shape, texture holes, noise, checkerboard, two lights, portals, reflection and transparency. */
+const SCENE = `global {\n width 64\n height 64\n max_reflect 4\n}\neye {\n coords -100 0 0\n}\n` +
+  'light {\n coords -50 30 40\n}\nlight {\n coords -50 -30 40\n color 8080FF\n}\n' +
+  'item {\n type sphere\n radius 20\n reflect 50\n checkerboard 20\n}\n' +
+  'item {\n type cylinder\n radius 5\n coords 10 30 0\n opacity 50\n pnoise 2\n pnoise_octave 3\n}\n' +
+  'item {\n type cone\n radius 0.1\n coords 10 -30 0\n limits 0 0 0 0 -20 20\n}\n' +
+  'item {\n type plane\n coords 0 0 -20\n tex t.png\n tex_rep 1\n}\n' +
+  'item {\n type portal\n coords 30 0 0\n rot 0 90 0\n radius 15\n portal_id 1\n}\n' +
+  'item {\n type portal\n coords 0 0 40\n rot 0 180 0\n radius 15\n portal_id 1\n}\n';
+
+let collections = 0;
+const observer = new PerformanceObserver((list) => {
+  collections += list.getEntries().length;
+});
+observer.observe({ entryTypes: ['gc'] });
+
+/** Collections while `work` runs (their entries arrive a moment later). */
+async function collectionsDuring(work: () => void): Promise<number> {
+  await new Promise((resolve) => setTimeout(resolve, 20));
+  const before = collections;
+  work();
+  await new Promise((resolve) => setTimeout(resolve, 50));
+  return collections - before;
+}
+
+const { packed } = buildClean(SCENE, new Map([['t.png', texture]]));
+const tracer = createTileTracer(packed, engine);
+const tile: Tile = { pass: 5, x0: 0, y0: 0, x1: 64, y1: 64 };
+const out = new Uint8Array(sampleCount(tile) * SAMPLE_BYTES);
+const trace = (times: number) => () => {
+  for (let i = 0; i < times; i++) tracer.traceTile(tile, out);
+};
+trace(20)(); // warm up: let the optimising compiler settle
+const before = tracer.rayCounts();
+const few = await collectionsDuring(trace(10));
+const many = await collectionsDuring(trace(100));
+const after = tracer.rayCounts();
+observer.disconnect();
+console.log(
+  JSON.stringify({
+    few,
+    many,
+    camera: after.camera - before.camera,
+    secondary: after.shadow + after.reflected + after.transmitted - (before.shadow + before.reflected + before.transmitted),
+  }),
+);
