@@ -38,11 +38,6 @@ const CHECKER_IMAGE_SIDE = 500;
 /** Portal rims fade in over this many squared units from the ellipse's edge. */
 const PORTAL_RIM_FALLOFF = 2000;
 
-const SHAPE_PLANE = ShapeTag.Plane;
-const SHAPE_SPHERE = ShapeTag.Sphere;
-const SHAPE_CYLINDER = ShapeTag.Cylinder;
-const SHAPE_CONE = ShapeTag.Cone;
-const SHAPE_PORTAL = ShapeTag.Portal;
 
 /** The hit record of `findNearest` (`Tracer.hit`), written once for the kept candidate. */
 const enum HitField {
@@ -233,7 +228,7 @@ export class Tracer {
     // The object-space z row first: a plane or portal is decided on it alone, mostly as a miss.
     const pz = m[o + 8] * ox + m[o + 9] * oy + m[o + 10] * oz + m[o + 11];
     const vz = m[o + 8] * dx + m[o + 9] * dy + m[o + 10] * dz;
-    const flat = shape === SHAPE_PLANE || shape === SHAPE_PORTAL;
+    const flat = shape === ShapeTag.Plane || shape === ShapeTag.Portal;
     // Both start as numbers: a variable that may hold undefined would box every value it takes.
     let near = -1;
     let far = -1;
@@ -249,11 +244,11 @@ export class Tracer {
     if (!flat) {
       // Coefficients of a·t² + b·t + c = 0 for the quadric in object space.
       let a: number, b: number, c: number;
-      if (shape === SHAPE_SPHERE) {
+      if (shape === ShapeTag.Sphere) {
         a = vx * vx + vy * vy + vz * vz;
         b = 2 * (px * vx + py * vy + pz * vz);
         c = px * px + py * py + pz * pz - m[at + ItemField.RadiusSquared];
-      } else if (shape === SHAPE_CYLINDER) {
+      } else if (shape === ShapeTag.Cylinder) {
         a = vx * vx + vy * vy;
         b = 2 * (px * vx + py * vy);
         c = px * px + py * py - m[at + ItemField.RadiusSquared];
@@ -286,7 +281,7 @@ export class Tracer {
       const x = px + candidate * vx;
       const y = py + candidate * vy;
       const z = pz + candidate * vz;
-      if (shape === SHAPE_PORTAL && m[at + ItemField.RadiusSquared] - (x * x + 2 * y * y) < 0) continue;
+      if (shape === ShapeTag.Portal && m[at + ItemField.RadiusSquared] - (x * x + 2 * y * y) < 0) continue;
       if (axes !== 0) {
         if ((axes & 1) !== 0 && (x < m[l] || x > m[l + 1])) continue;
         if ((axes & 2) !== 0 && (y < m[l + 2] || y > m[l + 3])) continue;
@@ -424,7 +419,7 @@ export class Tracer {
     if (texture >= 0 || checker > 0) {
       // Spherical coordinates (shared by sphere, cylinder and cone), as fractions of the image.
       let uFraction = 0, vFraction = 0;
-      if (shape !== SHAPE_PLANE && shape !== SHAPE_PORTAL) {
+      if (shape !== ShapeTag.Plane && shape !== ShapeTag.Portal) {
         const length = Math.sqrt(x * x + y * y + z * z);
         const qx = length > 0 ? x / length : 0;
         const qy = length > 0 ? y / length : 0;
@@ -439,8 +434,8 @@ export class Tracer {
         const info = texture * TEXTURE_STRIDE;
         const width = this.textureInfo[info + TextureField.Width];
         const height = this.textureInfo[info + TextureField.Height];
-        const u = shape === SHAPE_PLANE || shape === SHAPE_PORTAL ? width / 2 - y : width * uFraction;
-        const v = shape === SHAPE_PLANE || shape === SHAPE_PORTAL ? height / 2 - x : height * vFraction;
+        const u = shape === ShapeTag.Plane || shape === ShapeTag.Portal ? width / 2 - y : width * uFraction;
+        const v = shape === ShapeTag.Plane || shape === ShapeTag.Portal ? height / 2 - x : height * vFraction;
         const scale = m[at + ItemField.TextureScale];
         // The coefficient skips texels rather than resampling.
         let tx = Math.floor(Math.floor(u) * scale);
@@ -465,8 +460,8 @@ export class Tracer {
         return;
       }
       if (checker > 0) {
-        const u = shape === SHAPE_PLANE || shape === SHAPE_PORTAL ? CHECKER_IMAGE_SIDE / 2 - y : CHECKER_IMAGE_SIDE * uFraction;
-        const v = shape === SHAPE_PLANE || shape === SHAPE_PORTAL ? CHECKER_IMAGE_SIDE / 2 - x : CHECKER_IMAGE_SIDE * vFraction;
+        const u = shape === ShapeTag.Plane || shape === ShapeTag.Portal ? CHECKER_IMAGE_SIDE / 2 - y : CHECKER_IMAGE_SIDE * uFraction;
+        const v = shape === ShapeTag.Plane || shape === ShapeTag.Portal ? CHECKER_IMAGE_SIDE / 2 - x : CHECKER_IMAGE_SIDE * vFraction;
         if (floorMod(u / checker, 1) > 0.5 === floorMod(v / checker, 1) > 0.5) {
           r = m[at + ItemField.Color2];
           g = m[at + ItemField.Color2 + 1];
@@ -520,16 +515,16 @@ export class Tracer {
     const x = hit[HitField.Point], y = hit[HitField.Point + 1], z = hit[HitField.Point + 2];
     let nx: number, ny: number, nz: number;
     switch (shape) {
-      case SHAPE_PLANE:
+      case ShapeTag.Plane:
         nx = 0; ny = 0; nz = hit[HitField.ObjectDirection + 2] > 0 ? -1 : 1;
         break;
-      case SHAPE_SPHERE:
+      case ShapeTag.Sphere:
         nx = x; ny = y; nz = z;
         break;
-      case SHAPE_CYLINDER:
+      case ShapeTag.Cylinder:
         nx = x; ny = y; nz = 0;
         break;
-      case SHAPE_CONE: {
+      case ShapeTag.Cone: {
         // Exactly the 2012 program's expression (k is the radius key), which its renders show.
         const k = m[at + ItemField.Radius];
         nx = x; ny = y; nz = -z * Math.tan(k * k);
@@ -610,7 +605,7 @@ export class Tracer {
     // Where light is gathered from: the hit, or for a portal the exit point on its partner.
     let px = ox + t * dx, py = oy + t * dy, pz = oz + t * dz;
     let exitDX = 0, exitDY = 0, exitDZ = 0;
-    if (shape === SHAPE_PORTAL) {
+    if (shape === ShapeTag.Portal) {
       const partner = m[at + ItemField.PortalPartner] * ITEM_STRIDE;
       const b = partner + ItemField.WorldFromObject;
       px = m[b] * lx + m[b + 1] * ly + m[b + 2] * lz + m[b + 3];
@@ -662,9 +657,9 @@ export class Tracer {
       if (opacity < 1) {
         this.rays.transmitted++;
         // Straight on through the item, or out of the partner portal.
-        const tx = shape === SHAPE_PORTAL ? exitDX : dx;
-        const ty = shape === SHAPE_PORTAL ? exitDY : dy;
-        const tz = shape === SHAPE_PORTAL ? exitDZ : dz;
+        const tx = shape === ShapeTag.Portal ? exitDX : dx;
+        const ty = shape === ShapeTag.Portal ? exitDY : dy;
+        const tz = shape === ShapeTag.Portal ? exitDZ : dz;
         stack[next] = px + SURFACE_OFFSET * tx;
         stack[next + 1] = py + SURFACE_OFFSET * ty;
         stack[next + 2] = pz + SURFACE_OFFSET * tz;
