@@ -31,7 +31,9 @@ if (upToDate && !process.argv.includes('--force')) process.exit(0);
 
 // -O3 for speed; the stub runtime and no assertions, because the kernel allocates nothing and
 // its inputs come from the packer; no abort import, so the host supplies only Math functions.
-const common = ['--runtime', 'stub', '-O3', '--noAssert', '--use', 'abort=', '--importMemory', '--initialMemory', '1'];
+// SIMD (off by default in AssemblyScript 0.28) for the pairs of unbounded items; every engine
+// that runs the kernel has it (Node 16.4+, Chromium 91+, Firefox 89+, Safari 16.4+).
+const common = ['--runtime', 'stub', '-O3', '--noAssert', '--use', 'abort=', '--importMemory', '--initialMemory', '1', '--enable', 'simd'];
 const variants = {
   KERNEL_WASM: [],
   KERNEL_WASM_SHARED: ['--sharedMemory', '--maximumMemory', '65536', '--enable', 'threads'],

@@ -13,6 +13,8 @@
  *   nodes    NODE_STRIDE numbers (f64) per hierarchy node
  *   leaves   one i32 item index per item in a leaf, leaf by leaf
  *   unbound  one i32 item index per item the hierarchy cannot hold, in drawn order
+ *   pairs    PAIR_STRIDE numbers (f64) per pair of unbounded items the kernel tests two at a time
+ *   unpaired one i32 item index per unbounded item in no pair
  *   textures TEXTURE_STRIDE numbers (f64) per texture
  *   lattice  LATTICE_BYTES bytes: the noise's permutation, written twice
  *   texels   4 bytes (RGBA) per texel of every texture, one after another
@@ -80,8 +82,13 @@ export const enum Header {
   TexelsAt = 38,
   /** The whole scene's length in bytes. */
   ByteLength = 39,
+  /** Pairs of unbounded items (see `PairField`), and the unbounded items in none. */
+  PairCount = 40,
+  UnpairedCount = 41,
+  PairsAt = 42,
+  UnpairedAt = 43,
 }
-export const HEADER_FIELDS = 40;
+export const HEADER_FIELDS = 44;
 
 /** Fields of a light (f64 each). */
 export const enum LightField {
@@ -161,6 +168,41 @@ export const enum NodeField {
 export const NODE_STRIDE = 8;
 /** The deepest the hierarchy is built, which bounds a traversal's stack. */
 export const MAX_BVH_DEPTH = 64;
+
+/**
+ * What the two items of a pair are: both of one kind, tested by the same arithmetic. Only items
+ * with no limits and no texture holes are paired, so a root that counts is a hit.
+ */
+export const enum PairKind {
+  /** Planes: decided on the object-space z row alone. */
+  Plane = 0,
+  /** Cylinders: decided on the object-space x and y rows alone. */
+  Cylinder = 1,
+  /** Spheres hit in world space (`ItemField.WorldSphere`). */
+  WorldSphere = 2,
+}
+
+/**
+ * Fields of a pair of unbounded items, in structure-of-arrays form: each field is two numbers
+ * (f64), lane 0 for the first item, lane 1 for the second, so that the kernel loads a field of
+ * both items as one f64x2 vector. Field indices count such lane pairs (16 bytes each). The values
+ * are copies of the items' own fields (`ItemField`), so each lane computes what the item's
+ * scalar hit test computes, operation for operation.
+ */
+export const enum PairField {
+  /** A `PairKind` in both lanes. */
+  Kind = 0,
+  /** The items' indices. */
+  Item = 1,
+  /** objectFromWorld, row-major 3×4 (12): `ItemField.ObjectFromWorld`. */
+  ObjectFromWorld = 2,
+  /** `ItemField.RadiusSquared`, or for world spheres `ItemField.WorldRadiusSquared`. */
+  RadiusSquared = 14,
+  /** World spheres: `ItemField.WorldCentre` (3). */
+  WorldCentre = 15,
+}
+/** Numbers (f64) per pair: 18 fields of two lanes. */
+export const PAIR_STRIDE = 36;
 
 /** Fields of a texture (f64 each). */
 export const enum TextureField {

@@ -15,6 +15,9 @@ import {
   LIGHT_STRIDE,
   LightField,
   NODE_STRIDE,
+  PAIR_STRIDE,
+  PairField,
+  PairKind,
   ShapeTag,
   TEXTURE_STRIDE,
   TextureField,
@@ -47,6 +50,8 @@ const newBuffer: SceneAllocator = (byteLength) => ({ buffer: new ArrayBuffer(byt
 
 /** Rounds a byte count up to the 8-byte boundary every section starts on. */
 const align8 = (bytes: number) => Math.ceil(bytes / 8) * 8;
+/** The pairs start on a 16-byte boundary too, where the kernel's vector loads are aligned. */
+const align16 = (bytes: number) => Math.ceil(bytes / 16) * 16;
 
 /** Writes a column-major 4×4 affine matrix as row-major 3×4 at `out[at]`. */
 function writeAffineRows(out: Float64Array, at: number, m: Float64Array): void {
@@ -167,6 +172,9 @@ export function packScene(scene: Scene, options: PackOptions = {}): PackedScene 
   });
   let texelCount = 0;
   for (const v of variants) texelCount += v.image.width * v.image.height;
+  const variantHasHoles = variants.map(textureHasHoles);
+  const holesOf = (i: number) => variantOf[i] >= 0 && variantHasHoles[variantOf[i]];
+  const { pairs, unpaired } = pairUnbounded(items, bvh.unbounded, holesOf);
 
   // Section offsets, in bytes from the scene's start.
   const lightsAt = HEADER_FIELDS * 8;
@@ -174,7 +182,9 @@ export function packScene(scene: Scene, options: PackOptions = {}): PackedScene 
   const nodesAt = itemsAt + items.length * ITEM_STRIDE * 8;
   const leavesAt = nodesAt + bvh.nodes.length * 8;
   const unboundedAt = align8(leavesAt + bvh.leaves.length * 4);
-  const texturesAt = align8(unboundedAt + bvh.unbounded.length * 4);
+  const pairsAt = align16(unboundedAt + bvh.unbounded.length * 4);
+  const unpairedAt = pairsAt + pairs.length * PAIR_STRIDE * 8;
+  const texturesAt = align8(unpairedAt + unpaired.length * 4);
   const latticeAt = texturesAt + variants.length * TEXTURE_STRIDE * 8;
   const texelsAt = latticeAt + LATTICE_BYTES;
   const byteLength = align8(texelsAt + texelCount * 4);
@@ -216,6 +226,10 @@ export function packScene(scene: Scene, options: PackOptions = {}): PackedScene 
   header[Header.LatticeAt] = latticeAt;
   header[Header.TexelsAt] = texelsAt;
   header[Header.ByteLength] = byteLength;
+  header[Header.PairCount] = pairs.length;
+  header[Header.UnpairedCount] = unpaired.length;
+  header[Header.PairsAt] = pairsAt;
+  header[Header.UnpairedAt] = unpairedAt;
 
   const lights = f64(lightsAt, scene.lights.length * LIGHT_STRIDE);
   scene.lights.forEach((light, i) => {
@@ -230,19 +244,15 @@ export function packScene(scene: Scene, options: PackOptions = {}): PackedScene 
 
   const texels = new Uint8Array(buffer, byteOffset + texelsAt, texelCount * 4);
   const textureRecords = f64(texturesAt, variants.length * TEXTURE_STRIDE);
-  const variantHasHoles: boolean[] = [];
   let firstTexel = 0;
   variants.forEach(({ image, colourKey }, i) => {
     const count = image.width * image.height;
     texels.set(image.rgba.subarray(0, count * 4), firstTexel * 4);
-    let holes = false;
     for (let t = firstTexel * 4; t < (firstTexel + count) * 4; t += 4) {
       if (colourKey && texels[t] === colourKey[0] && texels[t + 1] === colourKey[1] && texels[t + 2] === colourKey[2]) {
         texels[t + 3] = 0;
       }
-      if (texels[t + 3] === 0) holes = true;
     }
-    variantHasHoles.push(holes);
     textureRecords[i * TEXTURE_STRIDE + TextureField.FirstTexel] = firstTexel;
     textureRecords[i * TEXTURE_STRIDE + TextureField.Width] = image.width;
     textureRecords[i * TEXTURE_STRIDE + TextureField.Height] = image.height;
@@ -256,7 +266,7 @@ export function packScene(scene: Scene, options: PackOptions = {}): PackedScene 
     const shape = TAG_OF_SHAPE[item.shape];
     const axes = limitAxes(item);
     const variant = variantOf[i];
-    const holes = variant >= 0 && variantHasHoles[variant];
+    const holes = holesOf(i);
     records[at + ItemField.Shape] = shape;
     writeAffineRows(records, at + ItemField.ObjectFromWorld, item.objectFromWorld);
     records[at + ItemField.RadiusSquared] = item.radius * item.radius;
@@ -294,5 +304,71 @@ export function packScene(scene: Scene, options: PackOptions = {}): PackedScene 
     records[at + ItemField.NoisePersistence] = item.noise.persistence;
     records[at + ItemField.PortalPartner] = item.portalPartner;
   }
+
+  const pairRecords = f64(pairsAt, pairs.length * PAIR_STRIDE);
+  pairs.forEach(({ kind, first, second }, p) => {
+    const at = p * PAIR_STRIDE;
+    [first, second].forEach((item, lane) => {
+      const record = item * ITEM_STRIDE;
+      const field = (f: PairField, offset = 0) => at + (f + offset) * 2 + lane;
+      pairRecords[field(PairField.Kind)] = kind;
+      pairRecords[field(PairField.Item)] = item;
+      for (let k = 0; k < 12; k++) pairRecords[field(PairField.ObjectFromWorld, k)] = records[record + ItemField.ObjectFromWorld + k];
+      const radiusSquared = kind === PairKind.WorldSphere ? ItemField.WorldRadiusSquared : ItemField.RadiusSquared;
+      pairRecords[field(PairField.RadiusSquared)] = records[record + radiusSquared];
+      for (let k = 0; k < 3; k++) pairRecords[field(PairField.WorldCentre, k)] = records[record + ItemField.WorldCentre + k];
+    });
+  });
+  i32(unpairedAt, unpaired.length).set(unpaired);
   return { buffer, byteOffset, byteLength };
+}
+
+/** Whether a texture variant has a texel of alpha 0, its colour key counted as alpha 0. */
+function textureHasHoles({ image, colourKey }: TextureVariant): boolean {
+  const rgba = image.rgba;
+  for (let t = 0; t < image.width * image.height * 4; t += 4) {
+    if (rgba[t + 3] === 0) return true;
+    if (colourKey && rgba[t] === colourKey[0] && rgba[t + 1] === colourKey[1] && rgba[t + 2] === colourKey[2]) return true;
+  }
+  return false;
+}
+
+interface UnboundedPair {
+  readonly kind: PairKind;
+  readonly first: number;
+  readonly second: number;
+}
+
+/**
+ * Splits the unbounded items into pairs of one kind, which the kernel tests two at a time, and
+ * the rest (other shapes, items with limits or texture holes, a kind's odd one out), in drawn
+ * order. A nearest hit is the nearest root with ties to the first drawn, and an any-hit query a
+ * yes or no, whatever order the items are tested in: so items may be regrouped freely.
+ */
+function pairUnbounded(
+  items: readonly SceneItem[],
+  unbounded: Int32Array,
+  holesOf: (i: number) => boolean,
+): { pairs: UnboundedPair[]; unpaired: Int32Array } {
+  const byKind = new Map<PairKind, number[]>();
+  const unpaired: number[] = [];
+  for (const i of unbounded) {
+    const item = items[i];
+    let kind: PairKind | null = null;
+    if (limitAxes(item) === 0 && !holesOf(i)) {
+      if (item.shape === 'plane') kind = PairKind.Plane;
+      else if (item.shape === 'cylinder') kind = PairKind.Cylinder;
+      else if (item.shape === 'sphere' && uniformScale(item.worldFromObject) > 0) kind = PairKind.WorldSphere;
+    }
+    if (kind === null) unpaired.push(i);
+    else if (byKind.has(kind)) byKind.get(kind)!.push(i);
+    else byKind.set(kind, [i]);
+  }
+  const pairs: UnboundedPair[] = [];
+  for (const [kind, members] of byKind) {
+    for (let k = 0; k + 1 < members.length; k += 2) pairs.push({ kind, first: members[k], second: members[k + 1] });
+    if (members.length % 2 === 1) unpaired.push(members[members.length - 1]);
+  }
+  unpaired.sort((a, b) => a - b);
+  return { pairs, unpaired: Int32Array.from(unpaired) };
 }

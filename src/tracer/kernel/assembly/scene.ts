@@ -7,12 +7,13 @@
  * `src/tracer/layout.ts` defines, imported from that very file.
  */
 
-import { HEADER_FIELDS, Header, ITEM_STRIDE, LIGHT_STRIDE, MAX_BVH_DEPTH, NODE_STRIDE, TEXTURE_STRIDE } from '../../layout';
+import { HEADER_FIELDS, Header, ITEM_STRIDE, LIGHT_STRIDE, MAX_BVH_DEPTH, NODE_STRIDE, PAIR_STRIDE, TEXTURE_STRIDE } from '../../layout';
 
 export const ITEM_BYTES: usize = ITEM_STRIDE << 3;
 export const LIGHT_BYTES: usize = LIGHT_STRIDE << 3;
 export const NODE_BYTES: usize = NODE_STRIDE << 3;
 export const TEXTURE_BYTES: usize = TEXTURE_STRIDE << 3;
+export const PAIR_BYTES: usize = PAIR_STRIDE << 3;
 /** Bytes of a worker's scratch area besides its last-blocker table: the BVH walk's stack. */
 export const STACK_BYTES: usize = MAX_BVH_DEPTH * 2 * 4;
 
@@ -22,6 +23,8 @@ export let lights: usize = 0;
 export let nodes: usize = 0;
 export let leaves: usize = 0;
 export let unbounded: usize = 0;
+export let pairs: usize = 0;
+export let unpaired: usize = 0;
 export let textures: usize = 0;
 export let lattice: usize = 0;
 export let texels: usize = 0;
@@ -30,6 +33,8 @@ export let itemCount: i32 = 0;
 export let lightCount: i32 = 0;
 export let nodeCount: i32 = 0;
 export let unboundedCount: i32 = 0;
+export let pairCount: i32 = 0;
+export let unpairedCount: i32 = 0;
 // The image, the camera and the integrator's settings.
 export let bufferWidth: f64 = 0;
 export let bufferHeight: f64 = 0;
@@ -70,6 +75,8 @@ export function bind(scene: usize, scratch: usize): void {
   nodes = scene + <usize>f64At(h, Header.NodesAt);
   leaves = scene + <usize>f64At(h, Header.LeavesAt);
   unbounded = scene + <usize>f64At(h, Header.UnboundedAt);
+  pairs = scene + <usize>f64At(h, Header.PairsAt);
+  unpaired = scene + <usize>f64At(h, Header.UnpairedAt);
   textures = scene + <usize>f64At(h, Header.TexturesAt);
   lattice = scene + <usize>f64At(h, Header.LatticeAt);
   texels = scene + <usize>f64At(h, Header.TexelsAt);
@@ -77,6 +84,8 @@ export function bind(scene: usize, scratch: usize): void {
   lightCount = <i32>f64At(h, Header.LightCount);
   nodeCount = <i32>f64At(h, Header.NodeCount);
   unboundedCount = <i32>f64At(h, Header.UnboundedCount);
+  pairCount = <i32>f64At(h, Header.PairCount);
+  unpairedCount = <i32>f64At(h, Header.UnpairedCount);
   bufferWidth = f64At(h, Header.BufferWidth);
   bufferHeight = f64At(h, Header.BufferHeight);
   supersample = f64At(h, Header.Supersample);

@@ -8,7 +8,8 @@
  */
 
 import { ItemField, NodeField } from '../../layout';
-import { ITEM_BYTES, NODE_BYTES, bvhStack, f64At, items, lastBlocker, leaves, nodeCount, nodes, unbounded, unboundedCount } from './scene';
+import { anyInPairs, nearestInPairs } from './pairs';
+import { ITEM_BYTES, NODE_BYTES, bvhStack, f64At, items, lastBlocker, leaves, nodeCount, nodes, unbounded, unboundedCount, unpaired, unpairedCount } from './scene';
 import * as shapes from './shapes';
 import { intersect, rayDX, rayDY, rayDZ, rayOX, rayOY, rayOZ } from './shapes';
 
@@ -39,11 +40,22 @@ export let hitZ: f64 = 0;
   }
 }
 
+/** The nearest of the unbounded items, two at a time where they pair (`pairs.ts`), else one by one. */
+export function nearestUnbounded(): void {
+  nearestInPairs();
+  for (let i = 0; i < unpairedCount; i++) tryNearest(items + <usize>load<i32>(unpaired + (<usize>i << 2)) * ITEM_BYTES);
+}
+
+/** The nearest of the unbounded items, one by one in drawn order: what the pairs are benchmarked against. */
+export function nearestUnboundedOneByOne(): void {
+  for (let i = 0; i < unboundedCount; i++) tryNearest(items + <usize>load<i32>(unbounded + (<usize>i << 2)) * ITEM_BYTES);
+}
+
 /** Finds the nearest hit along the ray in `shapes.ray*` and fills the hit record; returns whether there is one. */
 export function findNearest(): bool {
   shapes.limitT = Infinity;
   shapes.limitItem = 0;
-  for (let i = 0; i < unboundedCount; i++) tryNearest(items + <usize>load<i32>(unbounded + (<usize>i << 2)) * ITEM_BYTES);
+  nearestUnbounded();
   if (nodeCount > 0) walk(false, 0);
   const at = shapes.limitItem;
   if (at == 0) return false;
@@ -73,8 +85,10 @@ export function occluded(light: i32): bool {
   const slot = lastBlocker + (<usize>light << 2);
   const cached = load<usize>(slot);
   if (cached != 0 && intersect(cached) >= 0) return true;
-  for (let i = 0; i < unboundedCount; i++) {
-    const at = items + <usize>load<i32>(unbounded + (<usize>i << 2)) * ITEM_BYTES;
+  // Which item blocks does not change the answer, only which is asked first next time.
+  if (anyInPairs(slot)) return true;
+  for (let i = 0; i < unpairedCount; i++) {
+    const at = items + <usize>load<i32>(unpaired + (<usize>i << 2)) * ITEM_BYTES;
     if (at != cached && intersect(at) >= 0) {
       store<usize>(slot, at);
       return true;

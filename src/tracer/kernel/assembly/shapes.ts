@@ -13,7 +13,7 @@ import { f64At } from './scene';
 import { textureAlpha } from './surface';
 
 /** Below this |a| a quadratic is solved as linear (a ray parallel to a cylinder's axis, a cone's side). */
-const LINEAR_EPSILON: f64 = 1e-12;
+export const LINEAR_EPSILON: f64 = 1e-12;
 
 // The world ray under test: origin, unit direction.
 export let rayOX: f64 = 0;
@@ -32,7 +32,7 @@ export let limitItem: usize = 0;
 
 /** Whether distance t counts for item `at`: ahead of the origin and before the limit. */
 // @ts-ignore: decorator
-@inline function counts(t: f64, at: usize): bool {
+@inline export function counts(t: f64, at: usize): bool {
   return t > 0 && (t < limitT || (t == limitT && at < limitItem));
 }
 
