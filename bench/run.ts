@@ -1,5 +1,5 @@
 /**
- * `npm run bench [-- --quick] [-- --workers N]`: the CLI engine over the 2012 corpus (when
+ * `npm run bench [-- --quick] [-- --workers N]` (`-- --kernel`: bench/kernel.ts): the CLI engine over the 2012 corpus (when
  * ../shared/conformance is present), the project's scenes, the growing sphere series and one
  * 4096×4096 render. Prints a table, then one JSON document with every figure.
  */
@@ -15,6 +15,11 @@ const run = promisify(execFile);
 const root = resolve(import.meta.dirname, '..');
 const corpus = process.env.RT_CONFORMANCE_DIR ?? resolve(root, '../shared/conformance');
 const args = process.argv.slice(2);
+// `--kernel`: the tracing kernel's own benchmark (hit tests and single-thread tiles) instead.
+if (args.includes('--kernel')) {
+  await import('./kernel.ts');
+  process.exit(process.exitCode ?? 0);
+}
 const quick = args.includes('--quick');
 const workersArg = args.indexOf('--workers');
 const workers = workersArg >= 0 ? Number(args[workersArg + 1]) : availableParallelism();

@@ -1,0 +1,355 @@
+/**
+ * `npm run bench -- --kernel [--quick] [--baseline REV] [--runs N]`: the tracing kernel's own
+ * benchmark, on one thread.
+ *
+ * 1. Hit tests: nanoseconds per ray–item test of cylinders, spheres and planes, 2^20 random rays
+ *    against 12 unbounded items of one shape, in the JavaScript tracer (`Tracer.findNearest`),
+ *    in the scalar kernel (`intersect`, item by item) and in the SIMD kernel (pairs of items in
+ *    f64x2 lanes, `pairs.ts`). Every variant's nearest root and item per ray must be the
+ *    JavaScript tracer's, bit for bit.
+ * 2. Tiles: ns per sample and Mrays/s of the first passes of the heaviest corpus scenes, traced by
+ *    the JavaScript tracer, by this tree's kernel and by the kernel of git revision REV (default
+ *    main, compiled here from its sources), paired: each run traces every variant in turn.
+ *
+ * Figures are medians of the runs (default 5). Prints tables, then one JSON document.
+ */
+
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { cpus, tmpdir } from 'node:os';
+import { dirname, join, resolve } from 'node:path';
+import { buildSceneWith } from '../src/scene-lang/index.ts';
+import { loadSceneFile } from '../src/node/load-scene.ts';
+import {
+  PASS_SIZES,
+  SAMPLE_BYTES,
+  Tracer,
+  createTileTracer,
+  packScene,
+  planTiles,
+  sampleBufferSize,
+  sampleCount,
+  type PackedScene,
+  type RayCounts,
+  type Tile,
+} from '../src/tracer/index.ts';
+import { ITEM_STRIDE } from '../src/tracer/layout.ts';
+
+const root = resolve(import.meta.dirname, '..');
+const corpus = process.env.RT_CONFORMANCE_DIR ?? resolve(root, '../shared/conformance');
+const args = process.argv.slice(2);
+const quick = args.includes('--quick');
+const option = (name: string, fallback: string) => (args.includes(name) ? args[args.indexOf(name) + 1] : fallback);
+const baseline = option('--baseline', 'main');
+const runs = Number(option('--runs', quick ? '3' : '5'));
+const RAY_COUNT = quick ? 1 << 17 : 1 << 20;
+const ITEMS_PER_SHAPE = 12;
+/** Tiles of the passes before this one: a sixteenth of the samples, spread over the whole image. */
+const TILE_PASSES = quick ? 3 : 4;
+const HEAVY_SCENES = ['cylinders_3-spheres_reflect', 'origin', 'ventil'];
+const compiler = join(root, 'node_modules/assemblyscript/bin/asc.js');
+/** The flags of scripts/build-kernel.mjs for a memory of the kernel's own. */
+const KERNEL_FLAGS = ['--runtime', 'stub', '-O3', '--noAssert', '--use', 'abort=', '--importMemory', '--initialMemory', '1', '--enable', 'simd'];
+const HOST_MATH = { acos: Math.acos, sin: Math.sin, cos: Math.cos, tan: Math.tan, exp: Math.exp };
+const PAGE_BYTES = 65536;
+/** Where scenes go in a kernel's memory, as in src/tracer/kernel/kernel.ts. */
+const SCENE_AT = 1024;
+
+const median = (values: number[]) => [...values].sort((a, b) => a - b)[Math.floor(values.length / 2)];
+const pad = (text: string | number, width: number) => String(text).padStart(width);
+
+function compileAssemblyScript(entry: string): WebAssembly.Module {
+  const work = mkdtempSync(join(tmpdir(), 'rt-bench-asc-'));
+  try {
+    const wasm = join(work, 'out.wasm');
+    execFileSync(process.execPath, [compiler, entry, ...KERNEL_FLAGS, '-o', wasm], { stdio: 'inherit' });
+    return new WebAssembly.Module(readFileSync(wasm));
+  } finally {
+    rmSync(work, { recursive: true, force: true });
+  }
+}
+
+/** The kernel as git revision `rev` has it, compiled from its sources; null where git cannot give them. */
+function kernelAtRevision(rev: string): WebAssembly.Module | null {
+  const git = (...gitArgs: string[]) => execFileSync('git', gitArgs, { cwd: root, encoding: 'utf8', maxBuffer: 1 << 24, stdio: ['ignore', 'pipe', 'ignore'] });
+  const work = mkdtempSync(join(tmpdir(), 'rt-bench-rev-'));
+  try {
+    const files = ['src/tracer/layout.ts', ...git('ls-tree', '--name-only', `${rev}:src/tracer/kernel/assembly/`).trim().split('\n').map((f) => `src/tracer/kernel/assembly/${f}`)];
+    for (const file of files) {
+      mkdirSync(dirname(join(work, file)), { recursive: true });
+      writeFileSync(join(work, file), git('show', `${rev}:${file}`));
+    }
+    return compileAssemblyScript(join(work, 'src/tracer/kernel/assembly/index.ts'));
+  } catch {
+    return null;
+  } finally {
+    rmSync(work, { recursive: true, force: true });
+  }
+}
+
+/** A seeded generator of uniform numbers in [0, 1) (mulberry32), so every run sees the same rays. */
+function random(seed: number): () => number {
+  let state = seed >>> 0;
+  return () => {
+    state = (state + 0x6d2b79f5) >>> 0;
+    let t = state;
+    t = Math.imul(t ^ (t >>> 15), t | 1);
+    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}
+
+// ---- 1. Hit tests -------------------------------------------------------------------------
+
+type Shape = 'cylinder' | 'sphere' | 'plane';
+
+/** Twelve items of one shape spread over the box [−200, 200]³, turned every way. */
+function shapeScene(shape: Shape, next: () => number): PackedScene {
+  const within = (extent: number) => ((next() * 2 - 1) * extent).toFixed(3);
+  let text = 'global {\n width 16\n height 16\n}\n';
+  for (let i = 0; i < ITEMS_PER_SHAPE; i++) {
+    const radius = shape === 'cylinder' ? 5 + next() * 10 : 10 + next() * 20;
+    text += `item {\n type ${shape}\n radius ${radius.toFixed(3)}\n coords ${within(150)} ${within(150)} ${within(150)}\n rot ${within(180)} ${within(180)} ${within(180)}\n}\n`;
+  }
+  const built = buildSceneWith(text);
+  if (!built.scene) throw new Error(`the ${shape} scene does not build: ${built.diagnostics.map((d) => d.message).join('; ')}`);
+  // No hierarchy: every item is unbounded, as planes and cylinders are in the corpus.
+  return packScene(built.scene, { hierarchy: false });
+}
+
+/** RAY_COUNT rays from points in the box [−200, 200]³ in uniformly random directions. */
+function randomRays(next: () => number): Float64Array {
+  const rays = new Float64Array(RAY_COUNT * 6);
+  for (let i = 0; i < RAY_COUNT; i++) {
+    const z = next() * 2 - 1;
+    const angle = next() * 2 * Math.PI;
+    const across = Math.sqrt(1 - z * z);
+    rays.set([(next() * 2 - 1) * 200, (next() * 2 - 1) * 200, (next() * 2 - 1) * 200, across * Math.cos(angle), across * Math.sin(angle), z], i * 6);
+  }
+  return rays;
+}
+
+/** Nearest root and item index per ray (−1 and −1 for none), 2 numbers each. */
+type Nearest = Float64Array;
+
+/** What the JavaScript tracer keeps private and the benchmark drives directly. */
+interface TracerInternals {
+  readonly ray: Float64Array;
+  findNearest(): boolean;
+  readonly hitT: number;
+  readonly hitItem: number;
+}
+
+function javascriptNearest(packed: PackedScene, rays: Float64Array, out: Nearest): void {
+  const tracer = new Tracer(packed) as unknown as TracerInternals;
+  const ray = tracer.ray;
+  for (let i = 0; i < RAY_COUNT; i++) {
+    const r = i * 6;
+    ray[0] = rays[r]; ray[1] = rays[r + 1]; ray[2] = rays[r + 2];
+    ray[3] = rays[r + 3]; ray[4] = rays[r + 4]; ray[5] = rays[r + 5];
+    const hit = tracer.findNearest();
+    out[i * 2] = hit ? tracer.hitT : -1;
+    out[i * 2 + 1] = hit ? tracer.hitItem / ITEM_STRIDE : -1;
+  }
+}
+
+interface RayTestExports {
+  bind(scene: number, scratch: number): void;
+  nearestOneByOne(rays: number, count: number, out: number): void;
+  nearestPaired(rays: number, count: number, out: number): void;
+}
+
+/** The bench module in a memory of its own: scene, scratch, rays, results. */
+function rayTestInstance(module: WebAssembly.Module, packed: PackedScene, rays: Float64Array) {
+  const sceneBytes = Math.ceil(packed.byteLength / 16) * 16;
+  const scratchAt = SCENE_AT + sceneBytes;
+  const raysAt = scratchAt + 4096;
+  const outAt = raysAt + rays.byteLength;
+  const memory = new WebAssembly.Memory({ initial: Math.ceil((outAt + RAY_COUNT * 16) / PAGE_BYTES) });
+  new Uint8Array(memory.buffer, SCENE_AT, packed.byteLength).set(new Uint8Array(packed.buffer, packed.byteOffset, packed.byteLength));
+  new Float64Array(memory.buffer, raysAt, rays.length).set(rays);
+  const exports = new WebAssembly.Instance(module, { env: { memory }, host: HOST_MATH }).exports as unknown as RayTestExports;
+  exports.bind(SCENE_AT, scratchAt);
+  return { exports, raysAt, out: new Float64Array(memory.buffer, outAt, RAY_COUNT * 2) };
+}
+
+function sameBits(a: Float64Array, b: Float64Array): boolean {
+  const x = new BigUint64Array(a.buffer, a.byteOffset, a.length);
+  const y = new BigUint64Array(b.buffer, b.byteOffset, b.length);
+  for (let i = 0; i < x.length; i++) if (x[i] !== y[i]) return false;
+  return x.length === y.length;
+}
+
+interface HitTestFigure {
+  shape: Shape;
+  variant: string;
+  nsPerTest: number;
+  msRuns: number[];
+  hitFraction: number;
+  identical: boolean;
+}
+
+function benchHitTests(): HitTestFigure[] {
+  const module = compileAssemblyScript(join(root, 'bench/assembly/ray-tests.ts'));
+  const figures: HitTestFigure[] = [];
+  const next = random(2012);
+  for (const shape of ['cylinder', 'sphere', 'plane'] as const) {
+    const packed = shapeScene(shape, next);
+    const rays = randomRays(next);
+    const reference: Nearest = new Float64Array(RAY_COUNT * 2);
+    const wasm = rayTestInstance(module, packed, rays);
+    const variants: { name: string; run: (out: Nearest) => void }[] = [
+      { name: 'javascript', run: (out) => javascriptNearest(packed, rays, out) },
+      { name: 'wasm scalar', run: (out) => { wasm.exports.nearestOneByOne(wasm.raysAt, RAY_COUNT, wasm.out.byteOffset); out.set(wasm.out); } },
+      { name: 'wasm simd f64x2', run: (out) => { wasm.exports.nearestPaired(wasm.raysAt, RAY_COUNT, wasm.out.byteOffset); out.set(wasm.out); } },
+    ];
+    variants[0].run(reference);
+    let hits = 0;
+    for (let i = 0; i < RAY_COUNT; i++) if (reference[i * 2 + 1] >= 0) hits++;
+    const results = variants.map(() => new Float64Array(RAY_COUNT * 2));
+    const ms = variants.map((): number[] => []);
+    // A warm-up round, then `runs` rounds, each timing every variant in turn.
+    for (let round = -1; round < runs; round++) {
+      variants.forEach((variant, v) => {
+        const started = performance.now();
+        variant.run(results[v]);
+        if (round >= 0) ms[v].push(performance.now() - started);
+      });
+    }
+    variants.forEach((variant, v) =>
+      figures.push({
+        shape,
+        variant: variant.name,
+        nsPerTest: +((median(ms[v]) * 1e6) / (RAY_COUNT * ITEMS_PER_SHAPE)).toFixed(2),
+        msRuns: ms[v].map((m) => +m.toFixed(1)),
+        hitFraction: +(hits / RAY_COUNT).toFixed(3),
+        identical: sameBits(results[v], reference),
+      }),
+    );
+  }
+  return figures;
+}
+
+// ---- 2. Tiles -----------------------------------------------------------------------------
+
+interface TileTracing {
+  traceTile(tile: Tile, out: Uint8Array): void;
+  rayCounts(): RayCounts;
+}
+
+interface KernelExports {
+  bind(scene: number, scratch: number): void;
+  traceTile(pass: number, size: number, x0: number, y0: number, x1: number, y1: number, out: number): number;
+  rayCount(kind: number): number;
+  scratchBytes(lights: number): number;
+}
+
+/** Any build of the kernel tracing tiles, hosted as src/tracer/kernel/kernel.ts hosts the current one. */
+function moduleTileTracer(module: WebAssembly.Module, packed: PackedScene): TileTracing {
+  const privateAt = SCENE_AT + Math.ceil(packed.byteLength / 16) * 16;
+  const tileAt = privateAt + 65536;
+  const memory = new WebAssembly.Memory({ initial: Math.ceil((tileAt + 64 * 64 * 3) / PAGE_BYTES) + 1 });
+  new Uint8Array(memory.buffer, SCENE_AT, packed.byteLength).set(new Uint8Array(packed.buffer, packed.byteOffset, packed.byteLength));
+  const kernel = new WebAssembly.Instance(module, { env: { memory }, host: HOST_MATH }).exports as unknown as KernelExports;
+  kernel.bind(SCENE_AT, privateAt);
+  return {
+    traceTile(tile, out) {
+      const bytes = kernel.traceTile(tile.pass, PASS_SIZES[tile.pass], tile.x0, tile.y0, tile.x1, tile.y1, tileAt);
+      out.set(new Uint8Array(memory.buffer, tileAt, bytes));
+    },
+    rayCounts: () => ({ camera: kernel.rayCount(0), shadow: kernel.rayCount(1), reflected: kernel.rayCount(2), transmitted: kernel.rayCount(3) }),
+  };
+}
+
+interface TileFigure {
+  scene: string;
+  variant: string;
+  samples: number;
+  rays: number;
+  nsPerSample: number;
+  mraysPerSecond: number;
+  msRuns: number[];
+  identical: boolean;
+}
+
+async function benchTiles(baselineModule: WebAssembly.Module | null): Promise<TileFigure[]> {
+  const figures: TileFigure[] = [];
+  for (const name of HEAVY_SCENES) {
+    const file = join(corpus, 'scenes', `${name}.rt`);
+    if (!existsSync(file)) continue;
+    const { scene } = await loadSceneFile(file);
+    // A plain buffer, which every kernel copies into a memory of its own.
+    const packed = packScene(scene!);
+    const { width, height } = sampleBufferSize(packed);
+    const tiles = planTiles(width, height).filter((tile) => tile.pass < TILE_PASSES);
+    const samples = tiles.reduce((sum, tile) => sum + sampleCount(tile), 0);
+    const variants: { name: string; make: () => TileTracing }[] = [
+      { name: 'javascript', make: () => createTileTracer(packed, 'javascript') },
+      { name: 'kernel', make: () => createTileTracer(packed, 'kernel') },
+    ];
+    if (baselineModule) variants.push({ name: `kernel@${baseline}`, make: () => moduleTileTracer(baselineModule, packed) });
+    const tracers = variants.map((v) => v.make());
+    const images = variants.map(() => new Uint8Array(samples * SAMPLE_BYTES));
+    const ms = variants.map((): number[] => []);
+    const rays = variants.map(() => 0);
+    for (let round = -1; round < runs; round++) {
+      tracers.forEach((tracer, v) => {
+        const before = tracer.rayCounts();
+        let at = 0;
+        const started = performance.now();
+        for (const tile of tiles) {
+          const out = images[v].subarray(at, at + sampleCount(tile) * SAMPLE_BYTES);
+          tracer.traceTile(tile, out);
+          at += out.length;
+        }
+        const elapsed = performance.now() - started;
+        const after = tracer.rayCounts();
+        rays[v] = after.camera + after.shadow + after.reflected + after.transmitted - (before.camera + before.shadow + before.reflected + before.transmitted);
+        if (round >= 0) ms[v].push(elapsed);
+      });
+    }
+    variants.forEach((variant, v) => {
+      const m = median(ms[v]);
+      figures.push({
+        scene: name,
+        variant: variant.name,
+        samples,
+        rays: rays[v],
+        nsPerSample: Math.round((m * 1e6) / samples),
+        mraysPerSecond: +(rays[v] / m / 1000).toFixed(2),
+        msRuns: ms[v].map((x) => Math.round(x)),
+        identical: images[v].every((byte, i) => byte === images[0][i]) && rays[v] === rays[0],
+      });
+    });
+  }
+  return figures;
+}
+
+// ---- Report -------------------------------------------------------------------------------
+
+console.log(`tracing kernel, one thread, ${cpus()[0]?.model ?? 'unknown CPU'}, Node ${process.version}, median of ${runs} runs`);
+const hitTests = benchHitTests();
+console.log(`\nhit tests: ${RAY_COUNT} random rays × ${ITEMS_PER_SHAPE} unbounded items of one shape, nearest root per ray`);
+console.log(`${'shape'.padEnd(10)}${'variant'.padEnd(18)}${pad('ns/test', 9)}${pad('× js', 7)}${pad('hits', 7)}  same bits as javascript`);
+for (const f of hitTests) {
+  const javascript = hitTests.find((g) => g.shape === f.shape && g.variant === 'javascript')!;
+  console.log(`${f.shape.padEnd(10)}${f.variant.padEnd(18)}${pad(f.nsPerTest.toFixed(2), 9)}${pad((javascript.nsPerTest / f.nsPerTest).toFixed(2), 7)}${pad(f.hitFraction, 7)}  ${f.identical ? 'yes' : 'NO'}`);
+}
+
+const baselineModule = kernelAtRevision(baseline);
+if (!baselineModule) console.log(`\n(no kernel at git revision ${baseline}: its column is left out)`);
+const tiles = await benchTiles(baselineModule);
+if (tiles.length === 0) console.log(`\n(no corpus at ${corpus}: no tile figures)`);
+else {
+  console.log(`\ntiles: passes 0–${TILE_PASSES - 1} of the heaviest corpus scenes, warm`);
+  console.log(`${'scene'.padEnd(30)}${'variant'.padEnd(16)}${pad('samples', 9)}${pad('Mrays', 8)}${pad('ns/sample', 11)}${pad('Mrays/s', 9)}${pad('× js', 7)}  same bytes`);
+  for (const f of tiles) {
+    const javascript = tiles.find((g) => g.scene === f.scene && g.variant === 'javascript')!;
+    console.log(
+      `${f.scene.padEnd(30)}${f.variant.padEnd(16)}${pad(f.samples, 9)}${pad((f.rays / 1e6).toFixed(2), 8)}${pad(f.nsPerSample, 11)}` +
+        `${pad(f.mraysPerSecond.toFixed(2), 9)}${pad((javascript.nsPerSample / f.nsPerSample).toFixed(2), 7)}  ${f.identical ? 'yes' : 'NO'}`,
+    );
+  }
+}
+console.log(JSON.stringify({ bench: 'kernel', cpu: cpus()[0]?.model, node: process.version, runs, rays: RAY_COUNT, baseline, hitTests, tiles }, null, 1));
+if (hitTests.some((f) => !f.identical) || tiles.some((f) => !f.identical)) process.exitCode = 1;
