@@ -11,7 +11,10 @@
  *    the JavaScript tracer, by this tree's kernel and by the kernel of git revision REV (default
  *    main, compiled here from its sources), paired: each run traces every variant in turn.
  *
- * Figures are medians of the runs (default 5). Prints tables, then one JSON document.
+ * Figures are medians of the runs (default 5; `--runs N`), with the best run beside them; a
+ * variant's speed against another is the median of their per-run ratios, which pairing keeps
+ * steady on a shared, noisy machine. `--only hits|tiles` runs one half. Prints tables, then one
+ * JSON document.
  */
 
 import { execFileSync } from 'node:child_process';
@@ -42,6 +45,8 @@ const quick = args.includes('--quick');
 const option = (name: string, fallback: string) => (args.includes(name) ? args[args.indexOf(name) + 1] : fallback);
 const baseline = option('--baseline', 'main');
 const runs = Number(option('--runs', quick ? '3' : '5'));
+/** `--only hits` or `--only tiles`: one half of the benchmark. */
+const only = option('--only', 'both');
 const RAY_COUNT = quick ? 1 << 17 : 1 << 20;
 const ITEMS_PER_SHAPE = 12;
 /** Tiles of the passes before this one: a sixteenth of the samples, spread over the whole image. */
@@ -184,6 +189,9 @@ interface HitTestFigure {
   shape: Shape;
   variant: string;
   nsPerTest: number;
+  bestNsPerTest: number;
+  /** The JavaScript tracer's time over this variant's, median of the per-run ratios. */
+  speedupOverJavascript: number;
   msRuns: number[];
   hitFraction: number;
   identical: boolean;
@@ -221,6 +229,8 @@ function benchHitTests(): HitTestFigure[] {
         shape,
         variant: variant.name,
         nsPerTest: +((median(ms[v]) * 1e6) / (RAY_COUNT * ITEMS_PER_SHAPE)).toFixed(2),
+        bestNsPerTest: +((Math.min(...ms[v]) * 1e6) / (RAY_COUNT * ITEMS_PER_SHAPE)).toFixed(2),
+        speedupOverJavascript: +median(ms[v].map((x, run) => ms[0][run] / x)).toFixed(2),
         msRuns: ms[v].map((m) => +m.toFixed(1)),
         hitFraction: +(hits / RAY_COUNT).toFixed(3),
         identical: sameBits(results[v], reference),
@@ -267,6 +277,9 @@ interface TileFigure {
   samples: number;
   rays: number;
   nsPerSample: number;
+  bestNsPerSample: number;
+  /** The baseline kernel's time over this variant's, median of the per-run ratios. */
+  speedupOverBaseline: number | null;
   mraysPerSecond: number;
   msRuns: number[];
   identical: boolean;
@@ -308,6 +321,7 @@ async function benchTiles(baselineModule: WebAssembly.Module | null): Promise<Ti
         if (round >= 0) ms[v].push(elapsed);
       });
     }
+    const base = baselineModule ? variants.length - 1 : -1;
     variants.forEach((variant, v) => {
       const m = median(ms[v]);
       figures.push({
@@ -316,6 +330,8 @@ async function benchTiles(baselineModule: WebAssembly.Module | null): Promise<Ti
         samples,
         rays: rays[v],
         nsPerSample: Math.round((m * 1e6) / samples),
+        bestNsPerSample: Math.round((Math.min(...ms[v]) * 1e6) / samples),
+        speedupOverBaseline: base >= 0 ? +median(ms[v].map((x, run) => ms[base][run] / x)).toFixed(2) : null,
         mraysPerSecond: +(rays[v] / m / 1000).toFixed(2),
         msRuns: ms[v].map((x) => Math.round(x)),
         identical: images[v].every((byte, i) => byte === images[0][i]) && rays[v] === rays[0],
@@ -328,26 +344,30 @@ async function benchTiles(baselineModule: WebAssembly.Module | null): Promise<Ti
 // ---- Report -------------------------------------------------------------------------------
 
 console.log(`tracing kernel, one thread, ${cpus()[0]?.model ?? 'unknown CPU'}, Node ${process.version}, median of ${runs} runs`);
-const hitTests = benchHitTests();
-console.log(`\nhit tests: ${RAY_COUNT} random rays × ${ITEMS_PER_SHAPE} unbounded items of one shape, nearest root per ray`);
-console.log(`${'shape'.padEnd(10)}${'variant'.padEnd(18)}${pad('ns/test', 9)}${pad('× js', 7)}${pad('hits', 7)}  same bits as javascript`);
-for (const f of hitTests) {
-  const javascript = hitTests.find((g) => g.shape === f.shape && g.variant === 'javascript')!;
-  console.log(`${f.shape.padEnd(10)}${f.variant.padEnd(18)}${pad(f.nsPerTest.toFixed(2), 9)}${pad((javascript.nsPerTest / f.nsPerTest).toFixed(2), 7)}${pad(f.hitFraction, 7)}  ${f.identical ? 'yes' : 'NO'}`);
+const hitTests = only === 'tiles' ? [] : benchHitTests();
+if (hitTests.length > 0) {
+  console.log(`\nhit tests: ${RAY_COUNT} random rays × ${ITEMS_PER_SHAPE} unbounded items of one shape, nearest root per ray`);
+  console.log(`${'shape'.padEnd(10)}${'variant'.padEnd(18)}${pad('ns/test', 9)}${pad('best', 7)}${pad('× js', 7)}${pad('hits', 7)}  same bits as javascript`);
+  for (const f of hitTests) {
+    console.log(
+      `${f.shape.padEnd(10)}${f.variant.padEnd(18)}${pad(f.nsPerTest.toFixed(2), 9)}${pad(f.bestNsPerTest.toFixed(2), 7)}` +
+        `${pad(f.speedupOverJavascript.toFixed(2), 7)}${pad(f.hitFraction, 7)}  ${f.identical ? 'yes' : 'NO'}`,
+    );
+  }
 }
 
-const baselineModule = kernelAtRevision(baseline);
-if (!baselineModule) console.log(`\n(no kernel at git revision ${baseline}: its column is left out)`);
-const tiles = await benchTiles(baselineModule);
-if (tiles.length === 0) console.log(`\n(no corpus at ${corpus}: no tile figures)`);
-else {
-  console.log(`\ntiles: passes 0–${TILE_PASSES - 1} of the heaviest corpus scenes, warm`);
-  console.log(`${'scene'.padEnd(30)}${'variant'.padEnd(16)}${pad('samples', 9)}${pad('Mrays', 8)}${pad('ns/sample', 11)}${pad('Mrays/s', 9)}${pad('× js', 7)}  same bytes`);
+const baselineModule = only === 'hits' ? null : kernelAtRevision(baseline);
+if (only !== 'hits' && !baselineModule) console.log(`\n(no kernel at git revision ${baseline}: its column is left out)`);
+const tiles = only === 'hits' ? [] : await benchTiles(baselineModule);
+if (only !== 'hits' && tiles.length === 0) console.log(`\n(no corpus at ${corpus}: no tile figures)`);
+if (tiles.length > 0) {
+  console.log(`\ntiles: passes 0–${TILE_PASSES - 1} of the heaviest corpus scenes, warm; × ${baseline}: paired per run`);
+  console.log(`${'scene'.padEnd(30)}${'variant'.padEnd(16)}${pad('samples', 9)}${pad('Mrays', 8)}${pad('ns/sample', 11)}${pad('best', 7)}${pad('Mrays/s', 9)}${pad('× js', 7)}${pad(`× ${baseline}`, 9)}  same bytes`);
   for (const f of tiles) {
     const javascript = tiles.find((g) => g.scene === f.scene && g.variant === 'javascript')!;
     console.log(
-      `${f.scene.padEnd(30)}${f.variant.padEnd(16)}${pad(f.samples, 9)}${pad((f.rays / 1e6).toFixed(2), 8)}${pad(f.nsPerSample, 11)}` +
-        `${pad(f.mraysPerSecond.toFixed(2), 9)}${pad((javascript.nsPerSample / f.nsPerSample).toFixed(2), 7)}  ${f.identical ? 'yes' : 'NO'}`,
+      `${f.scene.padEnd(30)}${f.variant.padEnd(16)}${pad(f.samples, 9)}${pad((f.rays / 1e6).toFixed(2), 8)}${pad(f.nsPerSample, 11)}${pad(f.bestNsPerSample, 7)}` +
+        `${pad(f.mraysPerSecond.toFixed(2), 9)}${pad((javascript.nsPerSample / f.nsPerSample).toFixed(2), 7)}${pad(f.speedupOverBaseline?.toFixed(2) ?? '', 9)}  ${f.identical ? 'yes' : 'NO'}`,
     );
   }
 }

@@ -10,6 +10,7 @@ import {
   LATTICE_BYTES,
   LIGHT_STRIDE,
   NODE_STRIDE,
+  PAIR_STRIDE,
   TEXTURE_STRIDE,
 } from './layout.ts';
 
@@ -52,6 +53,8 @@ export interface SceneViews {
   readonly nodes: Float64Array;
   readonly leaves: Int32Array;
   readonly unbounded: Int32Array;
+  readonly pairs: Float64Array;
+  readonly unpaired: Int32Array;
   readonly textures: Float64Array;
   readonly lattice: Uint8Array;
   readonly texels: Uint8Array;
@@ -69,6 +72,8 @@ export function sceneViews(packed: PackedScene): SceneViews {
     nodes: f64(Header.NodesAt, h[Header.NodeCount] * NODE_STRIDE),
     leaves: i32(Header.LeavesAt, h[Header.LeafItemCount]),
     unbounded: i32(Header.UnboundedAt, h[Header.UnboundedCount]),
+    pairs: f64(Header.PairsAt, h[Header.PairCount] * PAIR_STRIDE),
+    unpaired: i32(Header.UnpairedAt, h[Header.UnpairedCount]),
     textures: f64(Header.TexturesAt, h[Header.TextureCount] * TEXTURE_STRIDE),
     lattice: new Uint8Array(buffer, byteOffset + h[Header.LatticeAt], LATTICE_BYTES),
     texels: new Uint8Array(buffer, byteOffset + h[Header.TexelsAt], h[Header.TexelBytes]),

@@ -8,7 +8,10 @@ import { readdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { loadSceneFile } from '../../src/node/load-scene.ts';
-import { SAMPLE_BYTES, createTileTracer, planTiles, renderSamples, sampleBufferSize, sampleCount, type PackedScene, type TraceEngine } from '../../src/tracer/index.ts';
+import { SAMPLE_BYTES, createTileTracer, packScene, planTiles, renderSamples, sampleBufferSize, sampleCount, type PackedScene, type TraceEngine } from '../../src/tracer/index.ts';
+import { PAIR_STRIDE, PairField, PairKind } from '../../src/tracer/layout.ts';
+import { sceneViews } from '../../src/tracer/packed-scene.ts';
+import { buildClean } from '../support/scenes.ts';
 import { sceneNames, scenePath } from '../golden/goldens.ts';
 import { CORPUS_DIR, corpusSkipReason } from '../support/shared.ts';
 
@@ -53,5 +56,56 @@ describe('the WebAssembly kernel', () => {
     expect(differingBytes(kernel.bytes, javascript.bytes)).toBe(0);
     expect(kernel.rays).toEqual(javascript.rays);
     expect(kernel.rays.camera).toBeGreaterThan(0);
+  });
+});
+
+/**
+ * Coincident floors, cylinders and spheres (ties, inside a pair and between a pair and an
+ * unpaired item), a cylinder parallel to the centre camera ray (the linear case) paired with one
+ * that the ray hits, seen through transparent items and in mirrors.
+ */
+const PAIRED_SCENE =
+  'global {\n width 64\n height 48\n max_reflect 4\n}\neye {\n coords -100 0 0\n}\nlight {\n coords -50 30 40\n}\n' +
+  'item {\n type plane\n coords 0 0 -20\n color ff0000\n reflect 30\n}\n' +
+  'item {\n type plane\n coords 0 0 -20\n color 00ff00\n}\n' +
+  'item {\n type plane\n coords 0 0 -20\n color 0000ff\n}\n' +
+  'item {\n type plane\n coords 0 0 40\n opacity 50\n}\n' +
+  'item {\n type cylinder\n radius 3\n coords 0 20 0\n rot 0 90 0\n opacity 60\n}\n' +
+  'item {\n type cylinder\n radius 5\n coords 30 0 0\n color ff00ff\n}\n' +
+  'item {\n type cylinder\n radius 5\n coords 30 0 0\n color 00ffff\n}\n' +
+  'item {\n type cylinder\n radius 4\n coords 50 -20 0\n rot 20 0 0\n reflect 50\n}\n' +
+  'item {\n type cylinder\n radius 2\n coords 60 0 0\n limits 0 0 0 0 -5 5\n}\n' +
+  'item {\n type sphere\n radius 10\n coords 40 -10 5\n reflect 40\n}\n' +
+  'item {\n type sphere\n radius 10\n coords 40 -10 5\n color 00ff00\n}\n' +
+  'item {\n type sphere\n radius 6\n coords 20 15 -10\n opacity 50\n}\n';
+
+describe('the pairs of unbounded items the kernel tests two at a time', () => {
+  it('pair unbounded items of one kind without limits, and list the rest apart in drawn order', () => {
+    const { scene } = buildClean(PAIRED_SCENE);
+    const lanes = (packed: PackedScene) => {
+      const { pairs, unpaired } = sceneViews(packed);
+      const paired: [number, number, number][] = [];
+      for (let at = 0; at < pairs.length; at += PAIR_STRIDE) {
+        paired.push([pairs[at + PairField.Kind * 2], pairs[at + PairField.Item * 2], pairs[at + PairField.Item * 2 + 1]]);
+      }
+      return { paired, unpaired: Array.from(unpaired) };
+    };
+    expect(lanes(packScene(scene))).toEqual({
+      paired: [[PairKind.Plane, 0, 1], [PairKind.Plane, 2, 3], [PairKind.Cylinder, 4, 5], [PairKind.Cylinder, 6, 7]],
+      unpaired: [],
+    });
+    expect(lanes(packScene(scene, { hierarchy: false }))).toEqual({
+      paired: [[PairKind.Plane, 0, 1], [PairKind.Plane, 2, 3], [PairKind.Cylinder, 4, 5], [PairKind.Cylinder, 6, 7], [PairKind.WorldSphere, 9, 10]],
+      unpaired: [8, 11],
+    });
+  });
+
+  it.each([true, false])('trace ties and axis-parallel rays to the same bytes and rays as the JavaScript tracer (hierarchy: %s)', (hierarchy) => {
+    const { scene } = buildClean(PAIRED_SCENE);
+    const packed = packScene(scene, { hierarchy });
+    const kernel = renderSamples(packed, 'kernel');
+    const javascript = renderSamples(packed, 'javascript');
+    expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
+    expect(kernel.rays).toEqual(javascript.rays);
   });
 });
