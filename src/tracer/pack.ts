@@ -158,7 +158,11 @@ const sameKey = (a: SceneItem['colourKey'], b: SceneItem['colourKey']) =>
 export function packScene(scene: Scene, options: PackOptions = {}): PackedScene {
   const items = scene.items;
   const { allocate = newBuffer, hierarchy = true } = options;
-  const bvh = buildBvh(items.length, hierarchy ? (i, out) => worldBox(items[i], out) : () => false);
+  let bvh = buildBvh(items.length, hierarchy ? (i, out) => worldBox(items[i], out) : () => false);
+  // A hierarchy of one leaf (a few bounded items) saves less than its box test costs every ray:
+  // its items join the unbounded ones, where the kernel pairs them. Which list holds an item
+  // changes no hit, only the order of the tests.
+  if (bvh.nodes.length === NODE_STRIDE) bvh = buildBvh(items.length, () => false);
 
   // One texture variant per (image, colour key) pair actually used.
   const variants: TextureVariant[] = [];

@@ -77,7 +77,9 @@ const PAIRED_SCENE =
   'item {\n type cylinder\n radius 2\n coords 60 0 0\n limits 0 0 0 0 -5 5\n}\n' +
   'item {\n type sphere\n radius 10\n coords 40 -10 5\n reflect 40\n}\n' +
   'item {\n type sphere\n radius 10\n coords 40 -10 5\n color 00ff00\n}\n' +
-  'item {\n type sphere\n radius 6\n coords 20 15 -10\n opacity 50\n}\n';
+  'item {\n type sphere\n radius 6\n coords 20 15 -10\n opacity 50\n}\n' +
+  'item {\n type sphere\n radius 4\n coords 60 20 -12\n}\n' +
+  'item {\n type sphere\n radius 4\n coords 60 -25 8\n reflect 60\n}\n';
 
 describe('the pairs of unbounded items the kernel tests two at a time', () => {
   it('pair unbounded items of one kind without limits, and list the rest apart in drawn order', () => {
@@ -95,9 +97,18 @@ describe('the pairs of unbounded items the kernel tests two at a time', () => {
       unpaired: [],
     });
     expect(lanes(packScene(scene, { hierarchy: false }))).toEqual({
-      paired: [[PairKind.Plane, 0, 1], [PairKind.Plane, 2, 3], [PairKind.Cylinder, 4, 5], [PairKind.Cylinder, 6, 7], [PairKind.WorldSphere, 9, 10]],
-      unpaired: [8, 11],
+      paired: [[PairKind.Plane, 0, 1], [PairKind.Plane, 2, 3], [PairKind.Cylinder, 4, 5], [PairKind.Cylinder, 6, 7], [PairKind.WorldSphere, 9, 10], [PairKind.WorldSphere, 11, 12]],
+      unpaired: [8, 13],
     });
+  });
+
+  it('take in the items of a hierarchy that would be one leaf', () => {
+    const { packed } = buildClean('item {\n type plane\n}\nitem {\n type sphere\n}\nitem {\n type sphere\n coords 5 0 0\n}\n');
+    const views = sceneViews(packed);
+    expect(views.nodes.length).toBe(0);
+    expect(Array.from(views.unbounded)).toEqual([0, 1, 2]);
+    expect(views.pairs.length / PAIR_STRIDE).toBe(1);
+    expect(Array.from(views.unpaired)).toEqual([0]);
   });
 
   it.each([true, false])('trace ties and axis-parallel rays to the same bytes and rays as the JavaScript tracer (hierarchy: %s)', (hierarchy) => {
