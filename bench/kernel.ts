@@ -9,7 +9,8 @@
  *    JavaScript tracer's, bit for bit.
  * 2. Tiles: ns per sample and Mrays/s of the first passes of the heaviest corpus scenes, traced by
  *    the JavaScript tracer, by this tree's kernel and by the kernel of git revision REV (default
- *    main, compiled here from its sources), paired: each run traces every variant in turn.
+ *    main, compiled here from its sources, tracing the scene as REV's packer lays it out),
+ *    paired: each run traces every variant in turn.
  *
  * Figures are medians of the runs (default 5; `--runs N`), with the best run beside them; a
  * variant's speed against another is the median of their per-run ratios, which pairing keeps
@@ -18,9 +19,10 @@
  */
 
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { cpus, tmpdir } from 'node:os';
-import { dirname, join, resolve } from 'node:path';
+import { join, resolve } from 'node:path';
+import { pathToFileURL } from 'node:url';
 import { buildSceneWith } from '../src/scene-lang/index.ts';
 import { loadSceneFile } from '../src/node/load-scene.ts';
 import {
@@ -74,17 +76,25 @@ function compileAssemblyScript(entry: string): WebAssembly.Module {
   }
 }
 
-/** The kernel as git revision `rev` has it, compiled from its sources; null where git cannot give them. */
-function kernelAtRevision(rev: string): WebAssembly.Module | null {
-  const git = (...gitArgs: string[]) => execFileSync('git', gitArgs, { cwd: root, encoding: 'utf8', maxBuffer: 1 << 24, stdio: ['ignore', 'pipe', 'ignore'] });
-  const work = mkdtempSync(join(tmpdir(), 'rt-bench-rev-'));
+/** A git revision's kernel and packer, which together traced scenes before this tree's changes. */
+interface Baseline {
+  readonly module: WebAssembly.Module;
+  readonly packScene: typeof packScene;
+}
+
+/**
+ * The kernel and packer of git revision `rev`, from git's copy of its `src/`: the kernel compiled
+ * here, the packer imported. Null where git cannot give them.
+ */
+async function baselineAtRevision(rev: string): Promise<Baseline | null> {
+  // Inside node_modules, so that the revision's imports of packages resolve to this tree's.
+  mkdirSync(join(root, 'node_modules/.cache'), { recursive: true });
+  const work = mkdtempSync(join(root, 'node_modules/.cache/rt-bench-rev-'));
   try {
-    const files = ['src/tracer/layout.ts', ...git('ls-tree', '--name-only', `${rev}:src/tracer/kernel/assembly/`).trim().split('\n').map((f) => `src/tracer/kernel/assembly/${f}`)];
-    for (const file of files) {
-      mkdirSync(dirname(join(work, file)), { recursive: true });
-      writeFileSync(join(work, file), git('show', `${rev}:${file}`));
-    }
-    return compileAssemblyScript(join(work, 'src/tracer/kernel/assembly/index.ts'));
+    execFileSync('sh', ['-c', `git archive --format=tar "$1" src | tar -x -C "$2"`, 'sh', rev, work], { cwd: root, stdio: ['ignore', 'ignore', 'ignore'] });
+    const module = compileAssemblyScript(join(work, 'src/tracer/kernel/assembly/index.ts'));
+    const packer = (await import(pathToFileURL(join(work, 'src/tracer/pack.ts')).href)) as { packScene: typeof packScene };
+    return { module, packScene: packer.packScene };
   } catch {
     return null;
   } finally {
@@ -285,7 +295,7 @@ interface TileFigure {
   identical: boolean;
 }
 
-async function benchTiles(baselineModule: WebAssembly.Module | null): Promise<TileFigure[]> {
+async function benchTiles(baselineAt: Baseline | null): Promise<TileFigure[]> {
   const figures: TileFigure[] = [];
   for (const name of HEAVY_SCENES) {
     const file = join(corpus, 'scenes', `${name}.rt`);
@@ -300,7 +310,8 @@ async function benchTiles(baselineModule: WebAssembly.Module | null): Promise<Ti
       { name: 'javascript', make: () => createTileTracer(packed, 'javascript') },
       { name: 'kernel', make: () => createTileTracer(packed, 'kernel') },
     ];
-    if (baselineModule) variants.push({ name: `kernel@${baseline}`, make: () => moduleTileTracer(baselineModule, packed) });
+    // The baseline traces the scene as its own packer lays it out.
+    if (baselineAt) variants.push({ name: `kernel@${baseline}`, make: () => moduleTileTracer(baselineAt.module, baselineAt.packScene(scene!)) });
     const tracers = variants.map((v) => v.make());
     const images = variants.map(() => new Uint8Array(samples * SAMPLE_BYTES));
     const ms = variants.map((): number[] => []);
@@ -321,7 +332,7 @@ async function benchTiles(baselineModule: WebAssembly.Module | null): Promise<Ti
         if (round >= 0) ms[v].push(elapsed);
       });
     }
-    const base = baselineModule ? variants.length - 1 : -1;
+    const base = baselineAt ? variants.length - 1 : -1;
     variants.forEach((variant, v) => {
       const m = median(ms[v]);
       figures.push({
@@ -356,9 +367,9 @@ if (hitTests.length > 0) {
   }
 }
 
-const baselineModule = only === 'hits' ? null : kernelAtRevision(baseline);
-if (only !== 'hits' && !baselineModule) console.log(`\n(no kernel at git revision ${baseline}: its column is left out)`);
-const tiles = only === 'hits' ? [] : await benchTiles(baselineModule);
+const baselineAt = only === 'hits' ? null : await baselineAtRevision(baseline);
+if (only !== 'hits' && !baselineAt) console.log(`\n(no kernel at git revision ${baseline}: its column is left out)`);
+const tiles = only === 'hits' ? [] : await benchTiles(baselineAt);
 if (only !== 'hits' && tiles.length === 0) console.log(`\n(no corpus at ${corpus}: no tile figures)`);
 if (tiles.length > 0) {
   console.log(`\ntiles: passes 0–${TILE_PASSES - 1} of the heaviest corpus scenes, warm; × ${baseline}: paired per run`);
