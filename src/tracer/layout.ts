@@ -14,6 +14,7 @@
  *   leaves   one i32 item index per item in a leaf, leaf by leaf
  *   unbound  one i32 item index per item the hierarchy cannot hold, in drawn order
  *   pairs    PAIR_STRIDE numbers (f64) per pair of unbounded items the kernel tests two at a time
+ *            (on a 16-byte boundary, for its vector loads)
  *   unpaired one i32 item index per unbounded item in no pair
  *   textures TEXTURE_STRIDE numbers (f64) per texture
  *   lattice  LATTICE_BYTES bytes: the noise's permutation, written twice
