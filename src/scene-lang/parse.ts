@@ -210,6 +210,21 @@ function isColour(text: string, from: number, to: number): boolean {
 
 /** What `readValues` read: reused from entry to entry. */
 const read = { valid: false, numbers: [] as number[], text: '' };
+
+function readDone(valid: boolean, numbers: number[], value: string): typeof read {
+  read.valid = valid;
+  read.numbers = numbers;
+  read.text = value;
+  return read;
+}
+
+function readFailed(sink: DiagnosticSink, from: number, to: number, message: string): typeof read {
+  sink.error(from, to, message);
+  return readDone(false, [], '');
+}
+
+/** `radius expects 1 number`: the start of most value messages (made only for a message). */
+const expects = (spec: KeySpec) => `${spec.key} expects ${describeExpected(spec)}`;
 const NO_NUMBERS: readonly number[] = Object.freeze([]);
 
 /**
@@ -226,37 +241,26 @@ function readValues(
   lineEnd: number,
   sink: DiagnosticSink,
 ): typeof read {
-  const where = `${spec.key} expects ${describeExpected(spec)}`;
   const count = end - first;
-  const done = (valid: boolean, numbers: number[], value: string) => {
-    read.valid = valid;
-    read.numbers = numbers;
-    read.text = value;
-    return read;
-  };
-  const fail = (from: number, to: number, message: string) => {
-    sink.error(from, to, message);
-    return done(false, [], '');
-  };
   if (count === 0) {
-    return fail(line.starts[keyIndex], line.ends[keyIndex], `${where}, got nothing`);
+    return readFailed(sink, line.starts[keyIndex], line.ends[keyIndex], `${expects(spec)}, got nothing`);
   }
   if (spec.kind === 'path') {
     // A path is the rest of the line, so it may hold spaces.
-    return done(true, [], text.slice(line.starts[first], lineEnd));
+    return readDone(true, [], text.slice(line.starts[first], lineEnd));
   }
   if (count < spec.minValues || count > spec.maxValues) {
     const words: string[] = [];
     for (let i = first; i < end; i++) words.push(line.word(i));
     const got = words.join(' ');
-    return fail(line.starts[first], line.ends[end - 1], `${where}, got ${count} value${count === 1 ? '' : 's'}: ${quote(got)}`);
+    return readFailed(sink, line.starts[first], line.ends[end - 1], `${expects(spec)}, got ${count} value${count === 1 ? '' : 's'}: ${quote(got)}`);
   }
   if (spec.kind === 'choice') {
     const word = line.word(first);
     if (!spec.choices?.includes(word)) {
-      return fail(line.starts[first], line.ends[first], `${spec.key} expects ${describeExpected(spec)}, got ${quote(word)}`);
+      return readFailed(sink, line.starts[first], line.ends[first], `${spec.key} expects ${describeExpected(spec)}, got ${quote(word)}`);
     }
-    return done(true, [], word);
+    return readDone(true, [], word);
   }
   const numbers: number[] = [];
   for (let i = first; i < end; i++) {
@@ -264,25 +268,25 @@ function readValues(
     const to = line.ends[i];
     if (spec.kind === 'colour') {
       if (!isColour(text, from, to)) {
-        return fail(from, to, `${where}, got ${quote(line.word(i))}`);
+        return readFailed(sink, from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
       }
       const hex = parseInt(text.slice(from, to), 16);
       numbers.push((hex >> 16) & 255, (hex >> 8) & 255, hex & 255);
       continue;
     }
     if (!isNumber(text, from, to)) {
-      return fail(from, to, `${where}, got ${quote(line.word(i))}`);
+      return readFailed(sink, from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
     }
     const written = text.slice(from, to);
     const value = Number(written);
     if (!Number.isFinite(value)) {
-      return fail(from, to, `${spec.key}: ${quote(written)} is too large to be a number`);
+      return readFailed(sink, from, to, `${spec.key}: ${quote(written)} is too large to be a number`);
     }
     if ((spec.kind === 'integer' || spec.kind === 'flag') && !Number.isInteger(value)) {
-      return fail(from, to, `${where}, got ${quote(written)}`);
+      return readFailed(sink, from, to, `${expects(spec)}, got ${quote(written)}`);
     }
     if (spec.kind === 'flag' && value !== 0 && value !== 1) {
-      return fail(from, to, `${where}, got ${quote(written)}`);
+      return readFailed(sink, from, to, `${expects(spec)}, got ${quote(written)}`);
     }
     if ((spec.min !== undefined && value < spec.min) || (spec.max !== undefined && value > spec.max)) {
       const range =
@@ -291,11 +295,11 @@ function readValues(
           : spec.min === undefined
             ? `at most ${spec.max}`
             : `between ${spec.min} and ${spec.max}`;
-      return fail(from, to, `${spec.key} must be ${range}, got ${written}`);
+      return readFailed(sink, from, to, `${spec.key} must be ${range}, got ${written}`);
     }
     numbers.push(value);
   }
-  return done(true, numbers, '');
+  return readDone(true, numbers, '');
 }
 
 interface OpenBlock {
@@ -474,8 +478,13 @@ function trimPathEnd(text: string, line: LineTokens, first: number, end: number,
 function checkRequiredKeys(blocks: readonly Block[], sink: DiagnosticSink): void {
   for (const block of blocks) {
     for (const spec of keysOf(block.name)) {
-      if (!spec.required || block.entries.some((e) => e.key === spec.key)) continue;
+      if (!spec.required || hasKey(block, spec.key)) continue;
       sink.error(block.nameSpan.from, block.nameSpan.to, `${block.name} has no ${spec.key}; expected ${spec.key} ${describeExpected(spec)}`);
     }
   }
+}
+
+function hasKey(block: Block, key: string): boolean {
+  for (const entry of block.entries) if (entry.key === key) return true;
+  return false;
 }
