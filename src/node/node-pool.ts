@@ -5,18 +5,28 @@ import { Worker } from 'node:worker_threads';
 import type { FromWorker } from '../workers/protocol.ts';
 import { TilePool, type TracePort } from '../workers/tile-pool.ts';
 
-const WORKER_ENTRY = new URL('./node-trace-worker.ts', import.meta.url).href;
 /**
- * The worker's source is TypeScript. Node 20 does not hand a thread the loader its parent runs
- * under, so each thread registers tsx itself before importing the entry.
+ * The worker's entry: its TypeScript when this module runs from sources (tsx, vitest), and the
+ * worker's plain-JS bundle beside the CLI's once built, because the Node build
+ * (scripts/node-build.js) rewrites this very expression to the URL of the chunk it makes of it.
  */
-const WORKER_BOOTSTRAP = `
-  import(${JSON.stringify(import.meta.resolve('tsx/esm/api'))})
-    .then(({ register }) => { register(); return import(${JSON.stringify(WORKER_ENTRY)}); });
-`;
+const WORKER_ENTRY = new URL('./node-trace-worker.ts', import.meta.url);
+
+/**
+ * A built worker starts as it is. A TypeScript one needs tsx, and Node 20 does not hand a thread
+ * the loader its parent runs under, so each thread registers tsx itself before importing the entry.
+ */
+function startWorker(): Worker {
+  if (!WORKER_ENTRY.pathname.endsWith('.ts')) return new Worker(WORKER_ENTRY);
+  const bootstrap = `
+    import(${JSON.stringify(import.meta.resolve('tsx/esm/api'))})
+      .then(({ register }) => { register(); return import(${JSON.stringify(WORKER_ENTRY.href)}); });
+  `;
+  return new Worker(bootstrap, { eval: true });
+}
 
 function nodeWorkerPort(): TracePort {
-  const worker = new Worker(WORKER_BOOTSTRAP, { eval: true });
+  const worker = startWorker();
   return {
     post: (message) => worker.postMessage(message),
     listen(onMessage, onFailure) {
