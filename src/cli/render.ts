@@ -1,6 +1,8 @@
 /**
- * `npm run render -- SCENE.rt -o OUT.png [--workers N]`: renders a scene headless to PNG with a
- * pool of worker threads running the browser's tracer. Diagnostics print as FILE:LINE:COL.
+ * `rt-render SCENE.rt -o OUT.png [--workers N]` (in this repository `npm run render -- …`):
+ * renders a scene headless to PNG with a pool of worker threads running the browser's tracer.
+ * Diagnostics print as FILE:LINE:COL. Exits 0 when rendered, 1 on scene errors, 2 on bad usage.
+ * It runs as the bundle scripts/node-build.js makes of it (package.json's `bin`).
  */
 
 import { writeFile } from 'node:fs/promises';
@@ -10,7 +12,8 @@ import { defaultWorkerCount } from '../node/node-pool.ts';
 import { encodePng } from '../node/png.ts';
 import { renderWithWorkers } from '../node/render-file.ts';
 
-const USAGE = `usage: npm run render -- SCENE.rt -o OUT.png [--workers N]
+const USAGE = `usage: rt-render SCENE.rt -o OUT.png [--workers N]
+       (in the rt-studio repository: npm run render -- SCENE.rt -o OUT.png [--workers N])
 
 Renders SCENE.rt to a width × height PNG. Texture paths resolve relative to the scene file.
   -o, --output FILE   where to write the PNG (required)
