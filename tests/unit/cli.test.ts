@@ -1,21 +1,30 @@
-/** The headless renderer as a user runs it: a child process with arguments, files and an exit code. */
+/**
+ * The headless renderer as a user runs it: the built bin of package.json (rt-render) as a child
+ * process, with arguments, files and an exit code.
+ */
 
-import { execFile } from 'node:child_process';
-import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { execFile, execFileSync } from 'node:child_process';
+import { cpSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { join } from 'node:path';
+import { basename, dirname, join } from 'node:path';
 import { promisify } from 'node:util';
-import { describe, expect, it } from 'vitest';
+import { beforeAll, describe, expect, it } from 'vitest';
 import { decodePng } from '../../src/node/png.ts';
 import { REPO_ROOT } from '../support/shared.ts';
 
-const run = promisify(execFile);
-const TSX = join(REPO_ROOT, 'node_modules/.bin/tsx');
-const CLI = join(REPO_ROOT, 'src/cli/render.ts');
+const execute = promisify(execFile);
+const BIN = join(REPO_ROOT, JSON.parse(readFileSync(join(REPO_ROOT, 'package.json'), 'utf8')).bin['rt-render']);
 
-async function render(args: string[]): Promise<{ code: number; stdout: string; stderr: string }> {
+interface Run {
+  code: number;
+  stdout: string;
+  stderr: string;
+}
+
+/** Runs `file` as a program (a bin runs through its shebang), never throwing on a non-zero exit. */
+async function run(file: string, args: string[]): Promise<Run> {
   try {
-    const { stdout, stderr } = await run(TSX, [CLI, ...args], { cwd: REPO_ROOT });
+    const { stdout, stderr } = await execute(file, args, { cwd: REPO_ROOT });
     return { code: 0, stdout, stderr };
   } catch (error) {
     const failure = error as { code: number; stdout: string; stderr: string };
@@ -23,9 +32,16 @@ async function render(args: string[]): Promise<{ code: number; stdout: string; s
   }
 }
 
+const render = (args: string[]) => run(BIN, args);
+
+// The tests are of the sources as they are now, so an out-of-date build is rebuilt first.
+beforeAll(() => {
+  execFileSync(process.execPath, [join(REPO_ROOT, 'scripts/node-build.js'), '--if-stale'], { cwd: REPO_ROOT, stdio: 'inherit' });
+});
+
 const work = mkdtempSync(join(tmpdir(), 'rt-cli-'));
 
-describe('npm run render', () => {
+describe('rt-render', () => {
   it('gives the same bytes for 1 and 3 workers', async () => {
     const scene = join(REPO_ROOT, 'scenes/portals.rt');
     const one = await render([scene, '-o', join(work, 'one.png'), '--workers', '1']);
@@ -63,14 +79,50 @@ describe('npm run render', () => {
     expect(decodePng(readFileSync(join(work, 'warn.png'))).width).toBe(8);
   });
 
-  it('explains bad arguments', async () => {
-    expect((await render([])).stderr).toContain('no scene given');
-    expect((await render(['x.rt'])).stderr).toContain('no output given: add -o OUT.png');
-    const workers = await render(['x.rt', '-o', 'y.png', '--workers', 'many']);
-    expect(workers.code).toBe(2);
-    expect(workers.stderr).toContain('--workers expects a whole number from 1 to 256, got "many"');
+  it('explains bad arguments and exits 2', async () => {
+    const cases: [string[], string][] = [
+      [[], 'no scene given'],
+      [['x.rt'], 'no output given: add -o OUT.png'],
+      [['x.rt', '-o', 'y.png', '--workers', 'many'], '--workers expects a whole number from 1 to 256, got "many"'],
+      [['x.rt', '-o', 'y.png', '--colour'], 'unknown option --colour'],
+      [['x.rt', 'z.rt', '-o', 'y.png'], 'one scene at a time: got x.rt and z.rt'],
+    ];
+    for (const [args, message] of cases) {
+      const result = await render(args);
+      expect(result.code, args.join(' ')).toBe(2);
+      expect(result.stderr).toContain(message);
+      expect(result.stdout).toBe('');
+    }
+  });
+
+  it('exits 1 when the scene cannot be read', async () => {
     const missing = await render([join(work, 'absent.rt'), '-o', join(work, 'absent.png')]);
     expect(missing.code).toBe(1);
     expect(missing.stderr).toContain('cannot read the scene');
+  });
+
+  it('prints its usage under its own name with --help and exits 0', async () => {
+    const help = await render(['--help']);
+    expect(help.code).toBe(0);
+    expect(help.stdout).toMatch(/^usage: rt-render SCENE\.rt -o OUT\.png \[--workers N\]\n/);
+    expect(help.stdout).toContain('npm run render -- SCENE.rt');
+  });
+
+  it('needs nothing beside its build: a copy outside the repository renders, without tsx or node_modules', async () => {
+    const copy = join(mkdtempSync(join(tmpdir(), 'rt-bin-')), 'bin');
+    cpSync(dirname(BIN), copy, { recursive: true });
+    const scene = join(REPO_ROOT, 'scenes/portals.rt');
+    const result = await run(join(copy, basename(BIN)), [scene, '-o', join(work, 'copy.png'), '--workers', '2']);
+    expect(result.stderr).toBe('');
+    expect(result.code).toBe(0);
+    expect(decodePng(readFileSync(join(work, 'copy.png'))).width).toBe(480);
+  });
+});
+
+describe('npm run render', () => {
+  it('runs the same CLI as the bin', async () => {
+    const help = await run(process.execPath, [join(REPO_ROOT, 'scripts/render.js'), '--help']);
+    expect(help.code).toBe(0);
+    expect(help.stdout).toBe((await render(['--help'])).stdout);
   });
 });
