@@ -8,9 +8,10 @@
 import { writeFile } from 'node:fs/promises';
 import { formatDiagnostic, hasErrors } from '../scene-lang/index.ts';
 import { loadSceneFile } from '../node/load-scene.ts';
-import { defaultWorkerCount } from '../node/node-pool.ts';
+import { createNodePool, defaultWorkerCount } from '../node/node-pool.ts';
 import { encodePng } from '../node/png.ts';
-import { renderWithWorkers } from '../node/render-file.ts';
+import { renderOnPool } from '../node/render-file.ts';
+import type { TilePool } from '../workers/tile-pool.ts';
 
 const USAGE = `usage: rt-render SCENE.rt -o OUT.png [--workers N]
        (in the rt-studio repository: npm run render -- SCENE.rt -o OUT.png [--workers N])
@@ -58,6 +59,18 @@ async function main(): Promise<number> {
     (isHelp ? process.stdout : process.stderr).write(`${options}\n`);
     return isHelp ? 0 : 2;
   }
+  // The workers start before the scene is read, so that they boot while this thread parses and
+  // compiles it (a scene with errors ends them unused). The time printed counts from here.
+  const started = performance.now();
+  const pool = createNodePool(options.workers);
+  try {
+    return await renderScene(options, pool, started);
+  } finally {
+    pool.close();
+  }
+}
+
+async function renderScene(options: Options, pool: TilePool, started: number): Promise<number> {
   let loaded;
   try {
     loaded = await loadSceneFile(options.scene);
@@ -73,7 +86,7 @@ async function main(): Promise<number> {
   }
   let result;
   try {
-    result = await renderWithWorkers(loaded.packed, options.workers);
+    result = await renderOnPool(pool, loaded.packed, started);
   } catch (error) {
     process.stderr.write(`${options.scene}: the render failed: ${(error as Error).message}\n`);
     return 1;
