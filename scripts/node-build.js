@@ -20,7 +20,7 @@ const CLI_SOURCE = 'src/cli/render.ts';
 /** Written last by a build: when it started, what it read and what it wrote. */
 const MANIFEST = 'build.json';
 /** Read by every build without being a module of it: a change to any of them calls for a new build. */
-const BUILD_INPUTS = ['package.json', 'package-lock.json', relative(ROOT, import.meta.filename)];
+const BUILD_INPUTS = ['package.json', 'package-lock.json', 'tsconfig.json', relative(ROOT, import.meta.filename)];
 
 /** The built CLI, where package.json's `bin` says it is (the build writes it there). */
 export function builtCli() {
