@@ -75,7 +75,10 @@ function workerEntries() {
   };
 }
 
-/** Builds dist/node (the folder of the bin) and writes its manifest. */
+/**
+ * Builds the folder of the bin and writes its manifest. Not inside the app's dist/: `vite build`
+ * empties that folder first.
+ */
 export async function buildNode() {
   const started = Date.now();
   const cli = builtCli();
