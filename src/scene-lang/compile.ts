@@ -166,6 +166,24 @@ function hashString(hash: number, text: string): number {
   return h;
 }
 
+/**
+ * The seed of a scene's random rays: the hash of `block.key=n,n,…text;` for every valid entry,
+ * piece by piece (no string per entry). Only random rays read it, so a scene without them skips
+ * the hashing (a large scene's numbers would each be turned into text).
+ */
+function contentSeed(ast: SceneAst): number {
+  let seed = 0x811c9dc5;
+  for (const block of ast.blocks) {
+    for (const entry of block.entries) {
+      if (!entry.valid) continue;
+      seed = hashString(hashString(hashString(hashString(seed, block.name), '.'), entry.key), '=');
+      entry.numbers.forEach((n, i) => (seed = hashString(i > 0 ? hashString(seed, ',') : seed, String(n))));
+      seed = hashString(hashString(seed, entry.text), ';');
+    }
+  }
+  return seed;
+}
+
 interface ItemTemplate {
   readonly block: Block;
   readonly reader: BlockReader;
@@ -285,16 +303,7 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
     buildItem(item, textures.indexOf.get(item.template) ?? -1, partners[index]),
   );
 
-  // The hash of `block.key=n,n,…text;` for every valid entry, piece by piece (no string per entry).
-  let seed = 0x811c9dc5;
-  for (const block of ast.blocks) {
-    for (const entry of block.entries) {
-      if (!entry.valid) continue;
-      seed = hashString(hashString(hashString(hashString(seed, block.name), '.'), entry.key), '=');
-      entry.numbers.forEach((n, i) => (seed = hashString(i > 0 ? hashString(seed, ',') : seed, String(n))));
-      seed = hashString(hashString(seed, entry.text), ';');
-    }
-  }
+  const seed = randomRays > 0 ? contentSeed(ast) : 0;
 
   const diagnostics = [...sink.diagnostics].sort((a, b) => a.from - b.from);
   if (hasErrors(diagnostics)) return { scene: null, diagnostics };

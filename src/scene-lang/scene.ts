@@ -90,7 +90,10 @@ export interface Scene {
   /** Every drawn item: ungrouped items, then one copy per group instance. */
   readonly items: readonly SceneItem[];
   readonly textures: readonly SceneTexture[];
-  /** Seeds the random rays; derived from the scene's content so renders are reproducible. */
+  /**
+   * Seeds the random rays; derived from the scene's content so renders are reproducible (0 for a
+   * scene without random rays, which nothing else reads it for).
+   */
   readonly seed: number;
 }
 

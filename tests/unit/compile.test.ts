@@ -151,11 +151,16 @@ describe('compile', () => {
   });
 
   it('seeds random rays from the scene content', () => {
-    const a = buildClean(item('type sphere\n radius 3'));
-    const b = buildClean('# a comment changes nothing\n' + item('type sphere\n radius 3'));
-    const c = buildClean(item('type sphere\n radius 4'));
+    const randomRays = 'global {\n highdef 1 2\n}\n';
+    const a = buildClean(randomRays + item('type sphere\n radius 3'));
+    const b = buildClean('# a comment changes nothing\n' + randomRays + item('type sphere\n radius 3'));
+    const c = buildClean(randomRays + item('type sphere\n radius 4'));
     expect(a.scene.seed).toBe(b.scene.seed);
     expect(a.scene.seed).not.toBe(c.scene.seed);
+  });
+
+  it('gives a scene without random rays no seed, which nothing else reads', () => {
+    expect(buildClean(item('type sphere\n radius 3')).scene.seed).toBe(0);
   });
 });
 
