@@ -12,6 +12,7 @@ export {
   type TextureLoad,
   type TextureRequest,
 } from './compile.ts';
+export { printScene } from './print.ts';
 export { formatDiagnostic, hasErrors, LineIndex, type Diagnostic, type Severity } from './diagnostics.ts';
 export { BLOCKS, KEYS, blockSpec, keySpec, keysOf, describeExpected, type BlockName, type KeySpec } from './keys.ts';
 export type { Block, Entry, SceneAst, Span } from './ast.ts';

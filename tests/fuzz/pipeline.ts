@@ -1,0 +1,110 @@
+/**
+ * The fuzzer's only contact with the product: one scene text through parse → compile → pack →
+ * trace, at a small image size, checked for the faults the fuzzer looks for. When the pipeline
+ * changes shape (one `buildScene`, a WebAssembly kernel), this is the file to adapt.
+ */
+
+import { compile, hasErrors, parse, textureRequests, type Diagnostic, type Scene, type TextureLoad } from '../../src/scene-lang/index.ts';
+import { bufferSize } from '../../src/scene-lang/scene.ts';
+import { SAMPLE_BYTES, TileRenderer, packScene, planTiles, sampleCount } from '../../src/tracer/index.ts';
+
+/** The largest traced buffer side of a fuzz case: big enough for every pass, small enough for thousands of cases a second. */
+const FUZZ_BUFFER_SIDE = 24;
+/** Random rays per sample are capped too: they multiply the work without new code paths beyond the second. */
+const FUZZ_RANDOM_RAYS = 2;
+
+/** What went wrong with one case, or null when it passed. `kind` is what minimising keeps fixed. */
+export interface CaseFault {
+  readonly kind: 'throw' | 'range' | 'colour' | 'slow' | 'hang';
+  readonly detail: string;
+}
+
+/**
+ * A texture for every path a scene names, so fuzzed scenes reach the texture code: a 3×2 image
+ * with one transparent texel, or a load failure for paths containing "missing".
+ */
+function fuzzTextures(paths: readonly string[]): Map<string, TextureLoad> {
+  const loads = new Map<string, TextureLoad>();
+  for (const path of paths) {
+    if (path.includes('missing')) {
+      loads.set(path, { error: 'no such file (fuzz)' });
+      continue;
+    }
+    const rgba = new Uint8Array(3 * 2 * 4);
+    for (let i = 0; i < rgba.length; i++) rgba[i] = (i * 73 + path.length * 31) & 255;
+    rgba[3] = 0;
+    loads.set(path, { width: 3, height: 2, rgba });
+  }
+  return loads;
+}
+
+/** The first way a diagnostic disagrees with its text, or null. */
+export function diagnosticRangeFault(text: string, diagnostic: Diagnostic): string | null {
+  const { from, to, line, column } = diagnostic;
+  if (!(Number.isInteger(from) && Number.isInteger(to) && 0 <= from && from <= to && to <= text.length)) {
+    return `range ${from}–${to} outside 0–${text.length}: ${diagnostic.message}`;
+  }
+  const before = text.slice(0, from);
+  const expectedLine = before.split('\n').length;
+  const expectedColumn = from - (before.lastIndexOf('\n') + 1) + 1;
+  if (line !== expectedLine || column !== expectedColumn) {
+    return `line:column ${line}:${column} for offset ${from}, expected ${expectedLine}:${expectedColumn}: ${diagnostic.message}`;
+  }
+  return null;
+}
+
+/** The scene at a small size: the centre of its image (the eye and lens unchanged), fewer random rays. */
+function shrink(scene: Scene): Scene {
+  const u = scene.supersample;
+  const side = (pixels: number) => Math.max(1, Math.min(pixels, Math.floor(FUZZ_BUFFER_SIDE / u)));
+  return { ...scene, width: side(scene.width), height: side(scene.height), randomRays: Math.min(scene.randomRays, FUZZ_RANDOM_RAYS) };
+}
+
+/** Runs one case to its end; throws only when the product does. */
+function runPipeline(text: string): CaseFault | null {
+  const parsed = parse(text);
+  const compiled = compile(parsed.ast, text, { textures: fuzzTextures(textureRequests(parsed.ast).map((r) => r.path)) });
+  const diagnostics = [...parsed.diagnostics, ...compiled.diagnostics];
+  for (const diagnostic of diagnostics) {
+    const fault = diagnosticRangeFault(text, diagnostic);
+    if (fault) return { kind: 'range', detail: fault };
+  }
+  // As in both hosts: any error, of either stage, and nothing is rendered.
+  if (!compiled.scene || hasErrors(diagnostics)) return null;
+  const scene = shrink(compiled.scene);
+  const packed = packScene(scene);
+  const renderer = new TileRenderer(packed);
+  // Every camera ray's colour, before the tile clamps it to bytes (where NaN turns silently to 0).
+  const tracer = renderer.tracer;
+  const traceCameraRay = tracer.traceCameraRay.bind(tracer);
+  let bad: string | null = null;
+  tracer.traceCameraRay = () => {
+    traceCameraRay();
+    if (bad === null && !(Number.isFinite(tracer.red) && Number.isFinite(tracer.green) && Number.isFinite(tracer.blue))) {
+      bad = `a camera ray returned (${tracer.red}, ${tracer.green}, ${tracer.blue})`;
+    }
+  };
+  const buffer = bufferSize(scene);
+  for (const tile of planTiles(buffer.width, buffer.height)) {
+    renderer.traceTile(tile, new Uint8Array(sampleCount(tile) * SAMPLE_BYTES));
+    if (bad !== null) return { kind: 'colour', detail: bad };
+  }
+  return null;
+}
+
+/** The longest a case may take before it counts as a hang (the issue's criterion). */
+export const CASE_TIME_LIMIT_MS = 2000;
+
+/** Runs one case and reports its fault, if any: a throw, a bad range, a non-finite colour, or over the time limit. */
+export function checkCase(text: string): CaseFault | null {
+  const started = performance.now();
+  let fault: CaseFault | null;
+  try {
+    fault = runPipeline(text);
+  } catch (error) {
+    fault = { kind: 'throw', detail: String((error as Error)?.stack ?? error) };
+  }
+  const ms = performance.now() - started;
+  if (!fault && ms > CASE_TIME_LIMIT_MS) fault = { kind: 'slow', detail: `took ${ms.toFixed(0)} ms` };
+  return fault;
+}

@@ -1,0 +1,52 @@
+/**
+ * The fuzzer's fixed-seed round (the long runs are `npm run fuzz`, see the README): mutated
+ * corpus and project scenes through parse → compile → pack → trace, none of which may throw,
+ * put a diagnostic outside its text, return a non-finite colour or take over 2 s.
+ */
+
+import { readFileSync, readdirSync } from 'node:fs';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+import { KNOWN_FAULTS } from '../fuzz/known.ts';
+import { REGRESSIONS_DIR, loadSeeds, minimise, runCases, type FuzzFailure } from '../fuzz/fuzz.ts';
+import { makeCase } from '../fuzz/mutate.ts';
+import { checkCase } from '../fuzz/pipeline.ts';
+
+const ROUND_SEED = 1;
+const ROUND_CASES = 10_000;
+
+const describeFailure = (f: FuzzFailure) => `case ${f.index} (${f.fault.kind}): ${f.fault.detail.split('\n')[0]}`;
+
+describe('the fuzzer', () => {
+  it(`runs a fixed-seed round of ${ROUND_CASES} cases without a fault`, () => {
+    const failures: FuzzFailure[] = [];
+    runCases(loadSeeds(), ROUND_SEED, 0, ROUND_CASES, (failure) => failures.push(failure));
+    const unexplained = failures.filter((failure) => !KNOWN_FAULTS.some((known) => known.explains(failure)));
+    expect(unexplained.map(describeFailure)).toEqual([]);
+  });
+
+  it('makes the same case from the same seed and index, and different ones otherwise', () => {
+    const seeds = loadSeeds();
+    expect(makeCase(seeds, 5, 17)).toBe(makeCase(seeds, 5, 17));
+    const distinct = new Set(Array.from({ length: 50 }, (_, i) => makeCase(seeds, 5, i)));
+    expect(distinct.size).toBeGreaterThan(45);
+  });
+
+  it('minimises a failing case to the lines that make it fail', async () => {
+    // A stand-in check: "fails" while the text still holds both marker lines.
+    const text = ['a', 'KEEP-1', 'b', 'c', 'KEEP-2', 'd', 'e'].join('\n');
+    const check = (candidate: string) =>
+      candidate.includes('KEEP-1') && candidate.includes('KEEP-2') ? { kind: 'throw' as const, detail: 'stand-in' } : null;
+    expect(await minimise(text, 'throw', check)).toBe('KEEP-1\nKEEP-2');
+  });
+
+  it.each(readdirSync(REGRESSIONS_DIR).filter((f) => f.endsWith('.rt')))('regression scene %s passes', (file) => {
+    expect(checkCase(readFileSync(join(REGRESSIONS_DIR, file), 'utf8'))).toBeNull();
+  });
+
+  // it.fails: these pass while the fault is there; when src/tracer fixes it, they fail, and the
+  // scene moves to tests/fuzz/regressions/ and its entry leaves KNOWN_FAULTS.
+  it.fails.each(KNOWN_FAULTS.map((known) => [known.name, known]))('known tracer fault %s still needs its fix', (_, known) => {
+    expect(checkCase(known.scene)).toBeNull();
+  });
+});
