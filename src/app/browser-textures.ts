@@ -7,7 +7,7 @@
  */
 
 import { MAX_TEXTURE_SIDE, type TextureLoad, type TextureRequest } from '../scene-lang/index.ts';
-import { NOT_AN_IMAGE, decodeFailure, fileTooLarge, imageFormat } from '../textures/formats.ts';
+import { NOT_AN_IMAGE, declaredTooLarge, decodeFailure, fileTooLarge, imageFormat } from '../textures/formats.ts';
 import { textureUrl } from './texture-url.ts';
 
 /** Decoded textures by URL; failures are not kept, so a fixed file loads on the next try. */
@@ -58,6 +58,8 @@ async function fetchTexture(url: string): Promise<TextureLoad> {
 
 /** Decodes PNG or JPEG bytes, chosen by their signature rather than the file name. */
 export async function decodeTexture(bytes: Uint8Array): Promise<TextureLoad> {
+  const refused = declaredTooLarge(bytes);
+  if (refused) return refused;
   try {
     switch (imageFormat(bytes)) {
       case 'jpeg': {

@@ -19,9 +19,10 @@ export async function loadSceneFile(file: string): Promise<LoadedScene> {
   return loadSceneText(source, file);
 }
 
-export async function loadSceneText(source: string, file: string): Promise<LoadedScene> {
+/** `textureRoots`: when given, the only folders textures are read from (see `loadTextures`). */
+export async function loadSceneText(source: string, file: string, textureRoots?: readonly string[]): Promise<LoadedScene> {
   const parsed = parse(source);
-  const textures = await loadTextures(textureRequests(parsed.ast), file);
+  const textures = await loadTextures(textureRequests(parsed.ast), file, textureRoots);
   const compiled = compile(parsed.ast, source, { textures });
   const diagnostics = [...parsed.diagnostics, ...compiled.diagnostics].sort((a, b) => a.from - b.from);
   if (hasErrors(diagnostics) || !compiled.scene) return { source, diagnostics, scene: null, packed: null };

@@ -160,6 +160,11 @@ interface DrawnItem {
 /** Compiles a parsed scene. Never throws on user input. */
 export function compile(ast: SceneAst, source: string, options: CompileOptions = {}): CompileResult {
   const sink = new DiagnosticSink(new LineIndex(source));
+  if (ast.blocks.length === 0 && onlyCommentsAndSpace(source)) {
+    // An empty file would render a black 640×480 image: almost surely the wrong file.
+    sink.error(0, 0, 'the scene is empty: it has no blocks, so there is nothing to draw (start with item { … })');
+    return { scene: null, diagnostics: sink.diagnostics };
+  }
   const blocksNamed = (name: BlockName) => ast.blocks.filter((b) => b.name === name);
 
   // Global settings and the eye: later blocks override keys of earlier ones.
@@ -287,6 +292,19 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
     seed,
   };
   return { scene, diagnostics };
+}
+
+/** True when the text holds nothing but white space and comments. */
+function onlyCommentsAndSpace(source: string): boolean {
+  for (let i = 0; i < source.length; i++) {
+    const code = source.charCodeAt(i);
+    if (code === 35 /* # */) {
+      while (i < source.length && source.charCodeAt(i) !== 10) i++;
+    } else if (!(code === 32 || code === 9 || code === 10 || code === 13 || code === 11 || code === 12)) {
+      return false;
+    }
+  }
+  return true;
 }
 
 function checkHighdef(

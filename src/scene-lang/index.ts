@@ -14,6 +14,6 @@ export {
 } from './compile.ts';
 export { printScene } from './print.ts';
 export { formatDiagnostic, hasErrors, LineIndex, type Diagnostic, type Severity } from './diagnostics.ts';
-export { BLOCKS, KEYS, blockSpec, keySpec, keysOf, describeExpected, type BlockName, type KeySpec } from './keys.ts';
+export { BLOCKS, KEYS, MAX_SCENE_LENGTH, blockSpec, keySpec, keysOf, describeExpected, type BlockName, type KeySpec } from './keys.ts';
 export type { Block, Entry, SceneAst, Span } from './ast.ts';
 export * from './scene.ts';

@@ -58,6 +58,11 @@ export const MAX_IMAGE_SIDE = 8192;
 export const MAX_BOUNCES = 100;
 /** Cap on the random rays per sample (`highdef u n`). */
 export const MAX_RANDOM_RAYS = 64;
+/**
+ * The longest scene text read, in UTF-16 code units (and the largest scene file, in bytes): the
+ * 100 000-sphere benchmark scene is about 7 MB, and a paste of anything far larger is a mistake.
+ */
+export const MAX_SCENE_LENGTH = 16 * 1024 * 1024;
 /** Cap on `pnoise_octave`: beyond ~30 octaves 2^i overflows the noise lattice's precision. */
 export const MAX_NOISE_OCTAVES = 24;
 

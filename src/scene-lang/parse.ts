@@ -6,7 +6,7 @@
 
 import type { Block, Entry, SceneAst, Span } from './ast.ts';
 import { DiagnosticSink, LineIndex, type Diagnostic } from './diagnostics.ts';
-import { BLOCKS, blockSpec, describeExpected, keySpec, keysOf, type BlockName, type KeySpec } from './keys.ts';
+import { BLOCKS, MAX_SCENE_LENGTH, blockSpec, describeExpected, keySpec, keysOf, type BlockName, type KeySpec } from './keys.ts';
 
 export interface ParseResult {
   readonly ast: SceneAst;
@@ -154,6 +154,11 @@ export function parse(text: string): ParseResult {
   const lineIndex = new LineIndex(text);
   const sink = new DiagnosticSink(lineIndex);
   const blocks: Block[] = [];
+  if (text.length > MAX_SCENE_LENGTH) {
+    // Reading on would only make the page or the CLI slow for a text that is surely a mistake.
+    sink.error(0, 0, `the scene is ${text.length} characters long, more than the limit of ${MAX_SCENE_LENGTH}; nothing of it was read`);
+    return { ast: { blocks }, diagnostics: sink.diagnostics };
+  }
   const lines = tokenize(text);
   const lineText = (from: number, to: number) => text.slice(from, to);
 
@@ -181,6 +186,9 @@ export function parse(text: string): ParseResult {
     // An unknown block is still read to its brace so that its keys do not raise more errors.
     open = { name: spec ? spec.name : null, nameToken, entries: [] };
   };
+
+  /** The line where a second entry was last reported, so a one-line block gets one error. */
+  let secondEntryReportedOn: Line | null = null;
 
   for (const line of lines) {
     let index = 0;
@@ -248,6 +256,21 @@ export function parse(text: string): ParseResult {
       // key value value … up to the end of the line or a "}".
       let end = index + 1;
       while (end < tokens.length && tokens[end].text !== '}' && tokens[end].text !== '{') end++;
+      // A key of this block among the values is a second entry on the line (`item { type sphere
+      // radius 3 }`): one error, and the entry is read as if it had its own line.
+      const ownSpec = current.name ? keySpec(current.name, token.text) : undefined;
+      if (current.name && ownSpec?.kind !== 'path') {
+        const blockName = current.name;
+        const split = tokens.slice(index + 2, end).findIndex((t) => keySpec(blockName, t.text) !== undefined);
+        if (split >= 0) {
+          const second = tokens[index + 2 + split];
+          if (secondEntryReportedOn !== line) {
+            secondEntryReportedOn = line;
+            sink.error(second.from, second.to, `${quote(second.text)} starts a second entry on the line of ${quote(token.text)}; each key and its values go on a line of their own`);
+          }
+          end = index + 2 + split;
+        }
+      }
       const values = tokens.slice(index + 1, end);
       const valueEnd = end < tokens.length ? tokens[end].from : line.contentEnd;
       const trimmedEnd = values.length ? Math.max(values[values.length - 1].to, Math.min(valueEnd, line.contentEnd)) : token.to;
@@ -260,7 +283,9 @@ export function parse(text: string): ParseResult {
             token.to,
             known
               ? `unknown key ${quote(token.text)} in ${current.name}: keys are lower case (did you mean "${token.text.toLowerCase()}"?); it has no effect`
-              : `unknown key ${quote(token.text)} in ${current.name} has no effect and is ignored`,
+              : current.name === 'group' && token.text === 'group_id'
+                ? 'groups do not nest: group_id has no effect in a group, which draws the items whose group_id is its id'
+                : `unknown key ${quote(token.text)} in ${current.name} has no effect and is ignored`,
           );
           current.entries.push({
             key: token.text, keySpan: { from: token.from, to: token.to }, span: { from: token.from, to: trimmedEnd },
@@ -299,6 +324,7 @@ export function parse(text: string): ParseResult {
     closeBlock(text.length);
   }
   checkRequiredKeys(blocks, sink);
+  checkRepeatedKeys(blocks, lineIndex, sink);
   return { ast: { blocks }, diagnostics: sink.diagnostics };
 }
 
@@ -308,6 +334,23 @@ function trimPathEnd(text: string, values: Token[], limit: number): number {
   let end = Math.min(limit, text.length);
   while (end > values[0].from && /\s/.test(text[end - 1])) end--;
   return Math.max(end, values[values.length - 1].to);
+}
+
+/** A key given twice in a block: legal (the last counts, and the corpus relies on it), but worth a warning where it is overridden. */
+function checkRepeatedKeys(blocks: readonly Block[], lines: LineIndex, sink: DiagnosticSink): void {
+  for (const block of blocks) {
+    const later = new Map<string, Entry>();
+    for (let i = block.entries.length - 1; i >= 0; i--) {
+      const entry = block.entries[i];
+      if (!entry.valid || !entry.spec) continue;
+      const counting = later.get(entry.key);
+      if (counting) {
+        sink.warning(entry.keySpan.from, entry.keySpan.to, `${entry.key} is given again on line ${lines.locate(counting.keySpan.from).line}; the last one counts`);
+      } else {
+        later.set(entry.key, entry);
+      }
+    }
+  }
 }
 
 function checkRequiredKeys(blocks: readonly Block[], sink: DiagnosticSink): void {

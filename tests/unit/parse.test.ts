@@ -121,9 +121,9 @@ describe('parse', () => {
     ]);
   });
 
-  it('takes the last value of a key given twice', () => {
+  it('takes the last value of a key given twice, with a warning on the line it overrides', () => {
     const { ast, diagnostics } = parse('item {\n type plane\n rot 1 2 3\n rot 4 5 6\n}');
-    expect(diagnostics).toEqual([]);
+    expect(located(diagnostics)).toEqual(['warning 3:2-5 rot is given again on line 4; the last one counts']);
     const rots = ast.blocks[0].entries.filter((e) => e.key === 'rot');
     expect(rots.map((e) => e.numbers)).toEqual([[1, 2, 3], [4, 5, 6]]);
   });
