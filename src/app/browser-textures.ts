@@ -23,7 +23,17 @@ export async function loadBrowserTextures(
   await Promise.all(
     requests.map(async ({ path }) => {
       const location = textureUrl(path, scenePath, baseUrl);
-      loads.set(path, 'error' in location ? location : await cachedLoad(new URL(location.url, document.baseURI).href));
+      if ('error' in location) {
+        loads.set(path, location);
+        return;
+      }
+      const url = new URL(location.url, document.baseURI);
+      // A scene must not make the page fetch from another site (and COEP would block it anyway).
+      if (url.origin !== window.location.origin) {
+        loads.set(path, { error: `it is on another site (${url.origin}); textures are read only from this site` });
+        return;
+      }
+      loads.set(path, await cachedLoad(url.href));
     }),
   );
   return loads;

@@ -59,7 +59,13 @@ const editor = new SceneEditor(element('#editor'), {
 });
 
 const controller = new RenderController(pool, canvas, status, {
-  onDiagnostics: (diagnostics) => editor.showDiagnostics(diagnostics),
+  onDiagnostics: (diagnostics) => {
+    editor.showDiagnostics(diagnostics);
+    // A test hook: what the editor underlines, as data (see docs/browser-app.md).
+    element('#editor').dataset.diagnostics = JSON.stringify(
+      diagnostics.map(({ severity, line, column, message }) => ({ severity, line, column, message })),
+    );
+  },
   // A dead worker is already reported by the pool; what is left are tiles the tracer failed.
   onWorkerError: (message) => {
     if (!message.startsWith('a worker died')) showMessage('error', `A tile failed and is traced again: ${message}`);
