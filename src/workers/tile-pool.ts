@@ -5,7 +5,7 @@
  * handed out again. Workers are created once and kept for later renders.
  */
 
-import { planTiles, type PackedScene, type RayCounts, type Tile } from '../tracer/index.ts';
+import { planTiles, sampleCount, type PackedScene, type RayCounts, type Tile } from '../tracer/index.ts';
 import { GlobalField } from '../tracer/pack.ts';
 import type { FromWorker, ToWorker } from './protocol.ts';
 
@@ -44,6 +44,31 @@ const MAX_TILE_ATTEMPTS = 3;
  */
 const TILES_IN_FLIGHT = 2;
 
+/**
+ * When a worker counts as hung (a loop inside the tracer never answers, and a thread cannot be
+ * interrupted): its oldest tile has taken longer than its samples at the render's measured rate
+ * allow. The worker is then ended and replaced and its tiles handed out again.
+ */
+export interface TileDeadlines {
+  /** Before any tile of the render has come back, the allowance of a tile. */
+  readonly initialMs: number;
+  /** A tile may take this many times its samples at the render's mean time per sample so far… */
+  readonly factor: number;
+  /** …but never less than this (timers and a busy machine jitter by tens of ms). */
+  readonly minimumMs: number;
+  /** How often the pool looks for a hung worker while a render runs. */
+  readonly checkEveryMs: number;
+}
+
+/**
+ * Generous, since a false alarm costs a tile traced twice while a missed hang costs the render:
+ * tiles of one pass differ in cost by more than tenfold (sky against a mirror).
+ */
+export const DEFAULT_TILE_DEADLINES: TileDeadlines = { initialMs: 30_000, factor: 50, minimumMs: 3_000, checkEveryMs: 250 };
+
+/** The start of the notice a hung worker gives (one per hung worker, through `onWorkerError`). */
+export const HUNG_WORKER = 'a worker hung';
+
 export class RenderCancelled extends Error {
   constructor() {
     super('render cancelled');
@@ -57,7 +82,9 @@ interface Slot {
   sceneOf: number;
   scene: PackedScene | null;
   /** The tiles it has been handed and not yet answered, by render. */
-  readonly inFlight: { renderId: number; job: number }[];
+  readonly inFlight: { renderId: number; job: number; samples: number }[];
+  /** When its oldest tile in flight became the one it works on (performance.now()). */
+  headSince: number;
 }
 
 interface ActiveRender {
@@ -72,6 +99,9 @@ interface ActiveRender {
   /** Tiles of the first pass not yet answered; later tiles wait for them (see `dispatch`). */
   firstPassRemaining: number;
   readonly rays: RayCounts;
+  /** Time workers spent on the tiles that came back, and their samples: the measured rate. */
+  tracedMs: number;
+  tracedSamples: number;
   resolve(stats: RenderStats): void;
   reject(error: Error): void;
 }
@@ -80,17 +110,19 @@ export class TilePool {
   private readonly slots: Slot[] = [];
   private nextRenderId = 1;
   private active: ActiveRender | null = null;
+  private watchdog: ReturnType<typeof setInterval> | null = null;
 
   constructor(
     private readonly createPort: () => TracePort,
     readonly size: number,
+    private readonly deadlines: TileDeadlines = DEFAULT_TILE_DEADLINES,
   ) {
     if (!(size >= 1)) throw new Error(`a pool needs at least one worker, got ${size}`);
     for (let i = 0; i < size; i++) this.slots.push(this.openSlot());
   }
 
   private openSlot(): Slot {
-    const slot: Slot = { port: this.createPort(), sceneOf: -1, scene: null, inFlight: [] };
+    const slot: Slot = { port: this.createPort(), sceneOf: -1, scene: null, inFlight: [], headSince: 0 };
     slot.port.listen(
       (message) => this.onMessage(slot, message),
       (reason) => this.onFailure(slot, reason),
@@ -118,12 +150,17 @@ export class TilePool {
       remaining: tiles.length,
       firstPassRemaining: tiles.filter((tile) => tile.pass === 0).length,
       rays: { camera: 0, shadow: 0, reflected: 0, transmitted: 0 },
+      tracedMs: 0,
+      tracedSamples: 0,
       resolve,
       reject,
     };
     this.active = render;
     if (tiles.length === 0) resolve({ tiles: 0, rays: render.rays });
-    else this.dispatch();
+    else {
+      this.watchForHungWorkers();
+      this.dispatch();
+    }
     return {
       done,
       cancel: () => {
@@ -135,6 +172,8 @@ export class TilePool {
   /** Ends every worker; the pool cannot be used afterwards. */
   close(): void {
     this.cancelActive();
+    if (this.watchdog !== null) clearInterval(this.watchdog);
+    this.watchdog = null;
     for (const slot of this.slots) slot.port.terminate();
     this.slots.length = 0;
   }
@@ -166,7 +205,8 @@ export class TilePool {
           slot.sceneOf = render.id;
           slot.scene = render.packed;
         }
-        slot.inFlight.push({ renderId: render.id, job });
+        if (slot.inFlight.length === 0) slot.headSince = performance.now();
+        slot.inFlight.push({ renderId: render.id, job, samples: sampleCount(render.tiles[job]) });
         render.attempts[job]++;
         slot.port.post({ type: 'tile', renderId: render.id, jobId: job, tile: render.tiles[job] });
       }
@@ -175,8 +215,17 @@ export class TilePool {
 
   private onMessage(slot: Slot, message: FromWorker): void {
     const answered = slot.inFlight.findIndex((entry) => entry.renderId === message.renderId && entry.job === message.jobId);
-    if (answered >= 0) slot.inFlight.splice(answered, 1);
     const render = this.active;
+    if (answered === 0) {
+      // The worker's oldest tile: the time since it became the head is what the tile took.
+      const now = performance.now();
+      if (render && message.renderId === render.id && message.type === 'tile-done') {
+        render.tracedMs += now - slot.headSince;
+        render.tracedSamples += slot.inFlight[0].samples;
+      }
+      slot.headSince = now;
+    }
+    if (answered >= 0) slot.inFlight.splice(answered, 1);
     if (!render || message.renderId !== render.id) {
       this.dispatch();
       return;
@@ -200,8 +249,8 @@ export class TilePool {
     this.dispatch();
   }
 
-  private retry(render: ActiveRender, job: number, reason: string): void {
-    render.callbacks.onWorkerError?.(reason);
+  private retry(render: ActiveRender, job: number, reason: string, report = true): void {
+    if (report) render.callbacks.onWorkerError?.(reason);
     if (render.attempts[job] >= MAX_TILE_ATTEMPTS) {
       this.active = null;
       render.reject(new Error(`tile ${job} failed ${MAX_TILE_ATTEMPTS} times: ${reason}`));
@@ -211,17 +260,58 @@ export class TilePool {
   }
 
   private onFailure(slot: Slot, reason: string): void {
+    this.replace(slot, `a worker died: ${reason}`, false);
+  }
+
+  /**
+   * Ends a worker, opens another in its place and hands its tiles out again. A death is reported
+   * per tile; a hang once (`reportOnce`), as the user needs one notice, not one per tile.
+   */
+  private replace(slot: Slot, reason: string, reportOnce: boolean): void {
     const index = this.slots.indexOf(slot);
     if (index < 0) return; // already replaced or closed
     slot.port.terminate();
     this.slots[index] = this.openSlot();
     const render = this.active;
     if (render) {
+      if (reportOnce) render.callbacks.onWorkerError?.(reason);
       for (const entry of slot.inFlight) {
-        if (entry.renderId === render.id) this.retry(render, entry.job, `a worker died: ${reason}`);
+        if (entry.renderId === render.id) this.retry(render, entry.job, reason, !reportOnce);
         if (this.active !== render) break; // the render gave up on a tile
       }
     }
     this.dispatch();
+  }
+
+  /** Checks the workers' oldest tiles against their deadlines while a render runs. */
+  private watchForHungWorkers(): void {
+    if (this.watchdog !== null) return;
+    this.watchdog = setInterval(() => {
+      if (!this.active) {
+        clearInterval(this.watchdog!);
+        this.watchdog = null;
+        return;
+      }
+      this.replaceHungWorkers(this.active);
+    }, this.deadlines.checkEveryMs);
+  }
+
+  private replaceHungWorkers(render: ActiveRender): void {
+    const now = performance.now();
+    const msPerSample = render.tracedSamples > 0 ? render.tracedMs / render.tracedSamples : null;
+    for (const slot of [...this.slots]) {
+      const head = slot.inFlight[0];
+      if (!head || head.renderId !== render.id) continue;
+      const allowed =
+        msPerSample === null ? this.deadlines.initialMs : Math.max(this.deadlines.minimumMs, this.deadlines.factor * head.samples * msPerSample);
+      const spent = now - slot.headSince;
+      if (spent <= allowed) continue;
+      this.replace(
+        slot,
+        `${HUNG_WORKER}: it spent ${Math.round(spent)} ms on a tile of ${head.samples} samples (allowed ${Math.round(allowed)} ms), so it was ended and replaced, and the tile is traced again`,
+        true,
+      );
+      if (this.active !== render) return;
+    }
   }
 }
