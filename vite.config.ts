@@ -1,4 +1,4 @@
-import { defineConfig } from 'vite';
+import { defineConfig, type Plugin } from 'vite';
 
 /**
  * The app is a static page. Cross-origin isolation (COOP + COEP) is sent by both the dev server
@@ -10,9 +10,41 @@ const isolationHeaders = {
   'Cross-Origin-Embedder-Policy': 'require-corp',
 };
 
+/**
+ * The Content-Security-Policy of the app: scripts and workers only from the site, no inline
+ * script and no eval — but WebAssembly may be compiled ('wasm-unsafe-eval' allows exactly that),
+ * as the tracer's kernel is moving to wasm. Styles may be inline because CodeMirror and Vite's
+ * CSS injection add <style> elements. connect-src 'self' covers fetches of scenes and textures
+ * and the dev server's websocket. Sent as a header by the dev server and `vite preview`, and
+ * written into the built index.html as a <meta> for static hosting.
+ */
+export const CONTENT_SECURITY_POLICY = [
+  "default-src 'self'",
+  "script-src 'self' 'wasm-unsafe-eval'",
+  "worker-src 'self'",
+  "style-src 'self' 'unsafe-inline'",
+  "img-src 'self' data: blob:",
+  "connect-src 'self'",
+  "object-src 'none'",
+  "base-uri 'self'",
+  "form-action 'none'",
+].join('; ');
+
+const headers = { ...isolationHeaders, 'Content-Security-Policy': CONTENT_SECURITY_POLICY };
+
+/** Puts the policy into the built page, for hosts that send no such header. */
+function cspMeta(): Plugin {
+  return {
+    name: 'rt-studio-csp-meta',
+    apply: 'build',
+    transformIndexHtml: () => [{ tag: 'meta', attrs: { 'http-equiv': 'Content-Security-Policy', content: CONTENT_SECURITY_POLICY }, injectTo: 'head-prepend' }],
+  };
+}
+
 export default defineConfig({
-  server: { headers: isolationHeaders },
-  preview: { headers: isolationHeaders },
+  plugins: [cspMeta()],
+  server: { headers },
+  preview: { headers },
   worker: { format: 'es' },
   build: { target: 'es2022' },
 });

@@ -5,11 +5,12 @@
  */
 
 import { BrowserPool } from '../workers/browser-pool.ts';
+import { HUNG_WORKER } from '../workers/tile-pool.ts';
 import { Gallery } from './gallery.ts';
 import { RenderController } from './render-controller.ts';
 import { RenderStatus } from './render-status.ts';
 import { downloadCanvasPng } from './save-png.ts';
-import { DEFAULT_SCENE, GALLERY, fetchScene, findScene, loadDraft, saveDraft, sceneText, type GalleryScene } from './scene-library.ts';
+import { DEFAULT_SCENE, GALLERY, decodeFragment, draftKeyOf, fetchScene, findScene, loadDraft, saveDraft, sceneText, type GalleryScene } from './scene-library.ts';
 import { SceneEditor } from './scene-editor.ts';
 import './app.css';
 
@@ -27,11 +28,23 @@ const revertButton = element<HTMLButtonElement>('#revert');
 const sceneLabel = element<HTMLElement>('#scene-name');
 const messages = element<HTMLElement>('#messages');
 
-/** Shows a short message under the canvas; worker errors and notices go here. */
-function showMessage(kind: 'error' | 'notice', text: string): void {
+/** A button in a message: its label and what it does (the message closes after). */
+type MessageAction = readonly [label: string, act: () => void];
+
+/** Shows a short message under the canvas; worker errors and notices go here. Text is only ever inserted as text. */
+function showMessage(kind: 'error' | 'notice', text: string, actions: readonly MessageAction[] = []): HTMLElement {
   const item = document.createElement('div');
   item.className = `message ${kind}`;
   item.textContent = text;
+  for (const [label, act] of actions) {
+    const action = item.appendChild(document.createElement('button'));
+    action.className = 'message-action';
+    action.textContent = label;
+    action.addEventListener('click', () => {
+      item.remove();
+      act();
+    });
+  }
   const close = item.appendChild(document.createElement('button'));
   close.className = 'message-close';
   close.textContent = '×';
@@ -39,7 +52,11 @@ function showMessage(kind: 'error' | 'notice', text: string): void {
   close.addEventListener('click', () => item.remove());
   messages.prepend(item);
   while (messages.childElementCount > 4) messages.lastElementChild?.remove();
+  return item;
 }
+
+/** Storage refused a draft (full, blocked, broken): said once per page, since edits stay in the editor's memory. */
+let toldStorageFailed = false;
 
 let current: GalleryScene = findScene(DEFAULT_SCENE) ?? GALLERY[0];
 
@@ -52,7 +69,10 @@ const gallery = new Gallery(element('#gallery'), GALLERY, (scene) => loadDraft(s
 const editor = new SceneEditor(element('#editor'), {
   scenePath: () => current.path,
   onChange: (text) => {
-    if (!saveDraft(current, text)) showMessage('error', 'Your edits could not be kept in this browser’s storage.');
+    if (!saveDraft(current, text) && !toldStorageFailed) {
+      toldStorageFailed = true;
+      showMessage('error', 'This browser’s storage refused your edits (it is full or blocked). They are kept while this page is open; copy them somewhere before you close it.');
+    }
     showEdited(text !== current.original);
   },
   onRun: () => rayTrace(),
@@ -68,7 +88,8 @@ const controller = new RenderController(pool, canvas, status, {
   },
   // A dead worker is already reported by the pool; what is left are tiles the tracer failed.
   onWorkerError: (message) => {
-    if (!message.startsWith('a worker died')) showMessage('error', `A tile failed and is traced again: ${message}`);
+    if (message.startsWith(HUNG_WORKER)) showMessage('notice', `A trace worker stopped answering and was replaced: ${message.slice(HUNG_WORKER.length + 2)}.`);
+    else if (!message.startsWith('a worker died')) showMessage('error', `A tile failed and is traced again: ${message}`);
   },
   onRunningChange: (running) => {
     stopButton.disabled = !running;
@@ -108,7 +129,7 @@ function openUrlScene(url: string): void {
 
 /** Opens `hash` (`#NAME` or `#url=…`) unless it names the scene already open. */
 function openFragment(hash: string): void {
-  const fragment = decodeURIComponent(hash.slice(1));
+  const fragment = decodeFragment(hash.slice(1));
   if (fragment.startsWith('url=')) {
     if (fragment.slice(4) !== current.path) openUrlScene(fragment.slice(4));
   } else if (fragment && fragment !== current.name) {
@@ -145,6 +166,30 @@ window.addEventListener('keydown', (event) => {
 });
 window.addEventListener('hashchange', () => openFragment(location.hash));
 
+// Another tab saved a draft of the scene open here: say so and let the user choose, rather than
+// let the next keystroke in either tab overwrite the other silently.
+let otherTabNotice: HTMLElement | null = null;
+window.addEventListener('storage', (event) => {
+  if (event.storageArea !== null && event.storageArea !== safeLocalStorage()) return;
+  if (draftKeyOf(event.key) !== current.key) return;
+  const scene = current;
+  const theirs = event.newValue ?? scene.original;
+  if (theirs === editor.text) return;
+  otherTabNotice?.remove();
+  otherTabNotice = showMessage('notice', `${scene.name}.rt was changed in another tab.`, [
+    ['Use the other tab’s text', () => current === scene && editor.replaceText(theirs)],
+    ['Keep mine', () => current === scene && saveDraft(scene, editor.text)],
+  ]);
+});
+
+function safeLocalStorage(): Storage | null {
+  try {
+    return localStorage;
+  } catch {
+    return null;
+  }
+}
+
 const isolated = globalThis.crossOriginIsolated === true && typeof SharedArrayBuffer === 'function';
 element('#environment').textContent =
   `${pool.size} trace worker${pool.size === 1 ? '' : 's'} · ` +
@@ -154,7 +199,7 @@ element('#environment').dataset.isolated = String(isolated);
 if (GALLERY.length === 0) {
   showMessage('error', 'No scenes were bundled: scenes/*.rt is empty.');
 } else {
-  const requested = decodeURIComponent(location.hash.slice(1));
+  const requested = decodeFragment(location.hash.slice(1));
   if (requested.startsWith('url=')) {
     openUrlScene(requested.slice(4));
   } else {

@@ -3,6 +3,8 @@
  * in localStorage per scene as they are typed so that a reload loses nothing.
  */
 
+import { MAX_SCENE_LENGTH } from '../scene-lang/index.ts';
+
 export interface GalleryScene {
   /** File name without `.rt`; also the URL fragment that opens it (`#welcome`). */
   readonly name: string;
@@ -36,16 +38,46 @@ export function findScene(name: string): GalleryScene | undefined {
   return GALLERY.find((scene) => scene.name === name);
 }
 
+/** The longest `#url=` a link may carry: a scene's address, not a scene. */
+export const MAX_SCENE_URL_LENGTH = 2048;
+
+const shown = (text: string) => JSON.stringify(text.length > 80 ? `${text.slice(0, 80)}…` : text);
+
 /**
- * A scene fetched from a URL (`#url=/scenes/x.rt`, or any URL the page may fetch): its textures
- * resolve against that URL. Throws when the fetch fails, with a message for the user.
+ * A scene fetched from a URL of this site (`#url=/scenes/x.rt`): its textures resolve against
+ * that URL. Only http(s) URLs of the page's own origin are fetched, and only a scene within the
+ * size limit is read. Throws with a message for the user otherwise.
  */
 export async function fetchScene(url: string): Promise<GalleryScene> {
-  const href = new URL(url, document.baseURI).href;
+  if (url.length > MAX_SCENE_URL_LENGTH) throw new Error(`the #url= link is ${url.length} characters long, more than the limit of ${MAX_SCENE_URL_LENGTH}`);
+  let parsed: URL;
+  try {
+    parsed = new URL(url, document.baseURI);
+  } catch {
+    throw new Error(`${shown(url)} is not a URL`);
+  }
+  if (parsed.protocol !== 'http:' && parsed.protocol !== 'https:') {
+    throw new Error(`only http and https scenes can be opened by a link, not ${shown(parsed.protocol)}`);
+  }
+  if (parsed.origin !== location.origin) {
+    throw new Error(`only scenes of this site can be opened by a link, not ones on ${shown(parsed.origin)}`);
+  }
+  const href = parsed.href;
   const response = await fetch(href);
-  if (!response.ok) throw new Error(`could not open ${href}: ${response.status} ${response.statusText}`);
-  const file = new URL(href).pathname.split('/').pop() || 'scene.rt';
-  return { name: file.replace(/\.rt$/, ''), path: href, key: `url:${href}`, original: await response.text() };
+  if (!response.ok) throw new Error(`could not open ${shown(href)}: ${response.status} ${response.statusText}`);
+  // A dev or preview server answers an unknown path with the page itself.
+  if ((response.headers.get('content-type') ?? '').startsWith('text/html')) throw new Error(`could not open ${shown(href)}: there is no scene there`);
+  const declared = Number(response.headers.get('content-length') ?? 0);
+  if (declared > MAX_SCENE_LENGTH) throw new Error(`${shown(href)} is ${declared} bytes, more than the limit of ${MAX_SCENE_LENGTH} for a scene`);
+  const text = await response.text();
+  if (text.length > MAX_SCENE_LENGTH) throw new Error(`${shown(href)} is longer than the limit of ${MAX_SCENE_LENGTH} characters for a scene`);
+  const file = parsed.pathname.split('/').pop() || 'scene.rt';
+  return { name: decodeFragment(file).replace(/\.rt$/, ''), path: href, key: `url:${href}`, original: text };
+}
+
+/** The scene key a localStorage key holds the draft of, or null for another key. */
+export function draftKeyOf(storageKey: string | null): string | null {
+  return storageKey !== null && storageKey.startsWith(STORAGE_PREFIX) ? storageKey.slice(STORAGE_PREFIX.length) : null;
 }
 
 /** The user's edited text of a scene (by its key), or null when it is unedited (or storage is unavailable). */
@@ -75,4 +107,13 @@ export function sceneText(scene: GalleryScene): string {
 
 export function thumbnailUrl(scene: GalleryScene): string {
   return `${import.meta.env.BASE_URL}thumbnails/${scene.name}.png`;
+}
+
+/** `decodeURIComponent`, but a malformed escape (`%E0`) is kept as written rather than thrown. */
+export function decodeFragment(text: string): string {
+  try {
+    return decodeURIComponent(text);
+  } catch {
+    return text;
+  }
 }

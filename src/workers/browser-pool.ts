@@ -8,6 +8,7 @@ import type { RayCounts, Tile } from '../tracer/index.ts';
 import type { PackedScene } from '../tracer/pack.ts';
 import type { FromWorker } from './protocol.ts';
 import { TilePool, type RenderHandle, type TracePort } from './tile-pool.ts';
+import { createTraceWorker } from './trace-worker-core.ts';
 
 /** Callbacks of one browser render: as the TilePool's, plus the rays each accepted tile cost. */
 export interface BrowserRenderCallbacks {
@@ -40,10 +41,27 @@ export class BrowserPool {
   readonly size: number;
   private readonly onWorkerFailure: (reason: string) => void;
 
+  /** True when no worker could be created and tiles are traced on the page's own thread. */
+  readonly inPage: boolean;
+
   constructor(options: BrowserPoolOptions = {}) {
-    this.size = options.workers ?? defaultWorkerCount();
     this.onWorkerFailure = options.onWorkerFailure ?? (() => {});
-    this.pool = new TilePool(() => this.openPort(), this.size);
+    // `new Worker` throws where workers are disabled (a policy, a sandboxed frame): the page then
+    // traces on its own thread with one in-page port, slower but working.
+    let first: Worker | null = null;
+    try {
+      first = this.startWorker();
+    } catch (error) {
+      this.onWorkerFailure(`no trace worker can start here (${(error as Error)?.message ?? error}); rendering on the page itself, which is slower`);
+    }
+    this.inPage = first === null;
+    this.size = this.inPage ? 1 : (options.workers ?? defaultWorkerCount());
+    this.pool = new TilePool(() => {
+      if (this.inPage) return inPagePort();
+      const worker = first ?? this.startWorker();
+      first = null;
+      return this.portOf(worker);
+    }, this.size);
   }
 
   /** Starts rendering `packed`, cancelling the render still running, if any. */
@@ -56,8 +74,11 @@ export class BrowserPool {
     this.pool.close();
   }
 
-  private openPort(): TracePort {
-    const worker = new Worker(new URL('./browser-trace-worker.ts', import.meta.url), { type: 'module', name: 'trace' });
+  private startWorker(): Worker {
+    return new Worker(new URL('./browser-trace-worker.ts', import.meta.url), { type: 'module', name: 'trace' });
+  }
+
+  private portOf(worker: Worker): TracePort {
     return {
       post: (message) => worker.postMessage(message),
       listen: (onMessage, onFailure) => {
@@ -87,4 +108,20 @@ export class BrowserPool {
       terminate: () => worker.terminate(),
     };
   }
+}
+
+/** The trace worker's core on the page's own thread, answering each message a task later. */
+function inPagePort(): TracePort {
+  let onMessage: (message: FromWorker) => void = () => {};
+  let ended = false;
+  const handle = createTraceWorker((message) => setTimeout(() => !ended && onMessage(message), 0));
+  return {
+    post: (message) => setTimeout(() => !ended && handle(message), 0),
+    listen: (receive) => {
+      onMessage = receive;
+    },
+    terminate: () => {
+      ended = true;
+    },
+  };
 }
