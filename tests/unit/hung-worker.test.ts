@@ -4,6 +4,7 @@
  * in-process fake workers, and with real Node worker threads that loop forever.
  */
 
+import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { createNodePool } from '../../src/node/node-pool.ts';
 import { SampleImage, renderSamples } from '../../src/tracer/index.ts';
@@ -109,5 +110,17 @@ describe('a Node worker thread that hangs inside a tile', () => {
     expect(Atomics.load(hangOnce, 0)).toBe(1); // it did hang
     expect(image.samples).toEqual(expected);
     expect(notices.filter((m) => m.startsWith(HUNG_WORKER))).toHaveLength(1);
+  });
+});
+
+describe('a scene whose rays never end', () => {
+  it('fails its render with a message instead of hanging (tests/fuzz/known/exponential-ray-tree.rt)', async () => {
+    const { packed } = buildClean(readFileSync(new URL('../fuzz/known/exponential-ray-tree.rt', import.meta.url), 'utf8'));
+    const pool = createNodePool(2, { deadlines: { initialMs: 1_500, factor: 20, minimumMs: 1_000, checkEveryMs: 50 } });
+    try {
+      await expect(pool.render(packed, { onTile: () => {} }).done).rejects.toThrow(new RegExp(`failed 3 times: ${HUNG_WORKER}`));
+    } finally {
+      pool.close();
+    }
   });
 });
