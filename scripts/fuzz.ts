@@ -104,15 +104,24 @@ async function runAll(start: number, end: number, onFailure: (found: Found) => v
 
 /** Checks one text in a fresh worker with the hang deadline: how a hang is minimised. */
 function checkInWorker(text: string): Promise<CaseFault | null> {
-  const worker = startWorker({ seed, from: 0, to: 0, progress: new Int32Array(new SharedArrayBuffer(4)), text });
+  const progress = new Int32Array(new SharedArrayBuffer(4));
+  progress[0] = -1;
+  const worker = startWorker({ seed, from: 0, to: 0, progress, text });
   return new Promise((resolveCheck) => {
-    const timer = setTimeout(() => {
-      void worker.terminate();
-      resolveCheck({ kind: 'hang', detail: 'did not finish' });
-    }, HANG_AFTER_MS);
+    // The deadline runs from when the worker starts the case: starting a thread under tsx can take seconds.
+    let startedAt = -1;
+    const poll = setInterval(() => {
+      if (Atomics.load(progress, 0) < 0) return;
+      if (startedAt < 0) startedAt = performance.now();
+      else if (performance.now() - startedAt > HANG_AFTER_MS) {
+        clearInterval(poll);
+        void worker.terminate();
+        resolveCheck({ kind: 'hang', detail: 'did not finish' });
+      }
+    }, POLL_MS);
     worker.on('message', (message: FuzzWorkerMessage) => {
       if (message.type !== 'checked') return;
-      clearTimeout(timer);
+      clearInterval(poll);
       void worker.terminate();
       resolveCheck(message.kind ? { kind: message.kind as CaseFault['kind'], detail: message.detail } : null);
     });
@@ -146,7 +155,10 @@ for (const [signature, { count, first }] of bySignature) {
   const name = `fault-${++n}-${first.fault.kind}-case-${first.index}`;
   writeFileSync(join(out, `${name}.rt`), text);
   const check = first.fault.kind === 'hang' ? checkInWorker : checkCase;
-  const minimal = await minimise(text, first.fault.kind, check);
+  let minimal = await minimise(text, first.fault.kind, check);
+  // A hang is judged by a clock on a shared machine: keep the minimised case only if it still
+  // hangs when checked once more on its own.
+  if (first.fault.kind === 'hang' && (await checkInWorker(minimal))?.kind !== 'hang') minimal = text;
   writeFileSync(join(out, `${name}.min.rt`), minimal);
   faults.push({ signature, count, firstCase: first.index, file: `${name}.rt`, minimised: `${name}.min.rt`, detail: first.fault.detail.slice(0, 2000) });
 }

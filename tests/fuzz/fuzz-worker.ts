@@ -14,7 +14,7 @@ export interface FuzzWorkerData {
   readonly seed: number;
   readonly from: number;
   readonly to: number;
-  /** [0]: the index of the case being run (−1 between cases). */
+  /** [0]: the index of the case being run (−1 before and between cases). */
   readonly progress: Int32Array;
   /** Check this one text instead of running cases (minimising a hang). */
   readonly text?: string;
@@ -31,6 +31,8 @@ const port = parentPort;
 const data = workerData as FuzzWorkerData;
 
 if (data.text !== undefined) {
+  // Says the case has started, so the parent's deadline leaves out the thread's start-up.
+  Atomics.store(data.progress, 0, 0);
   const fault = checkCase(data.text);
   port.postMessage({ type: 'checked', kind: fault?.kind ?? null, detail: fault?.detail ?? '' } satisfies FuzzWorkerMessage);
 } else {

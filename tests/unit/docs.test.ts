@@ -26,3 +26,11 @@ describe('the reference\'s example', () => {
     expect(built.scene?.items).toHaveLength(2);
   });
 });
+
+describe('the bad-input catalogue', () => {
+  it('has a row in docs/bad-inputs.md for every class in tests/catalogue/bad-inputs.ts, and no other', async () => {
+    const { BAD_INPUTS } = await import('../catalogue/bad-inputs.ts');
+    const documented = [...readFileSync(join(REPO_ROOT, 'docs/bad-inputs.md'), 'utf8').matchAll(/^\| `([a-z0-9-]+)` \|/gm)].map((m) => m[1]);
+    expect(documented.sort()).toEqual(BAD_INPUTS.map((row) => row.id).sort());
+  });
+});
