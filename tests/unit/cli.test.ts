@@ -28,8 +28,11 @@ const work = mkdtempSync(join(tmpdir(), 'rt-cli-'));
 describe('npm run render', () => {
   it('gives the same bytes for 1 and 3 workers', async () => {
     const scene = join(REPO_ROOT, 'scenes/portals.rt');
-    const one = await render([scene, '-o', join(work, 'one.png'), '--workers', '1']);
-    const three = await render([scene, '-o', join(work, 'three.png'), '--workers', '3']);
+    // portals.rt's textures are in public/textures, outside its folder: allow them, so the scene is whole.
+    const textures = ['--textures', join(REPO_ROOT, 'public/textures')];
+    const one = await render([scene, '-o', join(work, 'one.png'), '--workers', '1', ...textures]);
+    const three = await render([scene, '-o', join(work, 'three.png'), '--workers', '3', ...textures]);
+    expect(one.stderr).toBe('');
     expect(one.code).toBe(0);
     expect(three.code).toBe(0);
     const bytesOne = readFileSync(join(work, 'one.png'));
