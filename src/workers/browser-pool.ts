@@ -25,6 +25,12 @@ export interface BrowserPoolOptions {
   readonly onWorkerFailure?: (reason: string) => void;
 }
 
+/**
+ * Failures with no worker ever answering after which the page stops trying workers: two, so a
+ * tile of the first render is traced in the page before the pool gives it up (three attempts).
+ */
+const WORKERLESS_AFTER_FAILURES = 2;
+
 /** The longest wait before replacing a worker that keeps failing. */
 const MAX_REPLACE_DELAY_MS = 10_000;
 
@@ -41,8 +47,13 @@ export class BrowserPool {
   readonly size: number;
   private readonly onWorkerFailure: (reason: string) => void;
 
-  /** True when no worker could be created and tiles are traced on the page's own thread. */
-  readonly inPage: boolean;
+  /**
+   * True when tiles are traced on the page's own thread: no worker could be created, or none
+   * ever answered (its script fails to load) before `WORKERLESS_AFTER_FAILURES` failures.
+   */
+  inPage: boolean;
+  /** Whether any worker has sent anything yet. */
+  private anyAnswered = false;
 
   constructor(options: BrowserPoolOptions = {}) {
     this.onWorkerFailure = options.onWorkerFailure ?? (() => {});
@@ -58,8 +69,14 @@ export class BrowserPool {
     this.size = this.inPage ? 1 : (options.workers ?? defaultWorkerCount());
     this.pool = new TilePool(() => {
       if (this.inPage) return inPagePort();
-      const worker = first ?? this.startWorker();
+      let worker = first;
       first = null;
+      try {
+        worker ??= this.startWorker();
+      } catch (error) {
+        this.goInPage(`a trace worker could not be replaced (${(error as Error)?.message ?? error})`);
+        return inPagePort();
+      }
       return this.portOf(worker);
     }, this.size);
   }
@@ -72,6 +89,13 @@ export class BrowserPool {
   /** Ends every worker; the pool cannot be used afterwards. */
   close(): void {
     this.pool.close();
+  }
+
+  /** Switches replacements to in-page ports, saying why once. */
+  private goInPage(reason: string): void {
+    if (this.inPage) return;
+    this.inPage = true;
+    this.onWorkerFailure(`${reason}; rendering on the page itself from now on, which is slower`);
   }
 
   private startWorker(): Worker {
@@ -87,6 +111,9 @@ export class BrowserPool {
           if (failed) return;
           failed = true;
           this.onWorkerFailure(reason);
+          if (!this.anyAnswered && this.failuresInARow + 1 >= WORKERLESS_AFTER_FAILURES) {
+            this.goInPage('no trace worker has started (is its script missing?)');
+          }
           // A worker that cannot even start (a missing script) would be replaced in a tight
           // loop: after a few failures in a row, wait longer before each replacement.
           const delay = this.failuresInARow < 3 ? 0 : Math.min(MAX_REPLACE_DELAY_MS, 100 * 2 ** (this.failuresInARow - 3));
@@ -96,6 +123,7 @@ export class BrowserPool {
         };
         worker.addEventListener('message', (event: MessageEvent<FromWorker>) => {
           this.failuresInARow = 0;
+          this.anyAnswered = true;
           onMessage(event.data);
         });
         worker.addEventListener('error', (event) => {

@@ -153,6 +153,16 @@ describe('storage', () => {
 });
 
 describe('workers', () => {
+  it('whose script cannot be loaded leave the page rendering on its own thread, saying so', async () => {
+    const context = await browser.newContext({ viewport: { width: 1400, height: 860 } });
+    await context.route('**/browser-trace-worker-*.js', (route) => route.fulfill({ status: 404, body: 'gone' }));
+    const { page, misdeeds } = await open('#welcome', undefined, context);
+    await waitForState(page, 'done');
+    expect(await page.locator('#messages .message', { hasText: 'no trace worker has started' }).count()).toBe(1);
+    expect(misdeeds.pageErrors).toEqual([]);
+    await context.close();
+  });
+
   it('that cannot start leave the page rendering on its own thread, with one message', async () => {
     const { page, misdeeds } = await open('#welcome', () => {
       window.Worker = function () {
