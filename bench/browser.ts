@@ -1,9 +1,10 @@
 /**
- * `npm run bench:browser [-- --quick]`: the same scenes as `npm run bench`, through the real app in
+ * `npm run bench:browser [-- --quick]` (or `-- --stop` for the Stop measurement alone): the same scenes as `npm run bench`, through the real app in
  * headless Chromium: opens each scene, renders it once to warm the workers and the texture cache,
  * then presses Ray Trace and reads `data-ms-first-pass` and `data-ms-total` of `#render-status`
  * (the median of three runs). Corpus and generated scenes are served to the page by request
- * interception, so nothing is copied into the project.
+ * interception, so nothing is copied into the project. Then it measures how fast Stop answers
+ * in the middle of the last pass (the heaviest tiles) of the heaviest corpus scene.
  */
 
 import { existsSync, readFileSync, readdirSync } from 'node:fs';
@@ -18,6 +19,10 @@ const root = resolve(import.meta.dirname, '..');
 const corpus = process.env.RT_CONFORMANCE_DIR ?? resolve(root, '../shared/conformance');
 const quick = process.argv.includes('--quick');
 const RUNS = quick ? 1 : 3;
+const stopOnly = process.argv.includes('--stop');
+/** The corpus scene with the most work per tile (3.6 s in the app, the slowest of the corpus). */
+const STOP_SCENE = 'cylinders_3-spheres_reflect';
+const STOP_RUNS = 5;
 
 interface Case {
   readonly group: string;
@@ -65,26 +70,64 @@ async function serveBenchScenes(page: Page): Promise<void> {
   });
 }
 
+/** Opens a scene by its fragment and waits for the render that opening starts. */
+async function openScene(page: Page, fragment: string): Promise<void> {
+  await page.evaluate((value) => {
+    location.hash = value;
+  }, fragment);
+  await page.waitForFunction(
+    (value) => decodeURIComponent(location.hash.slice(1)).endsWith(value.replace(/^url=/, '')) &&
+      document.querySelector('#render-status')?.getAttribute('data-state') === 'done',
+    fragment,
+    { timeout: 300_000 },
+  );
+}
+
+/**
+ * Ms from a click on Stop (the event's own time stamp, so time the click waited for a busy main
+ * thread counts) to `data-state="stopped"`, each taken while the last pass is being traced.
+ */
+async function measureStop(page: Page): Promise<number[]> {
+  const times: number[] = [];
+  for (let run = 0; run < STOP_RUNS; run++) {
+    await page.getByRole('button', { name: 'Ray Trace', exact: true }).click();
+    await page.waitForSelector('#render-status[data-pass="1"][data-state="rendering"]', { state: 'attached', timeout: 60_000 });
+    await page.evaluate(() => {
+      const probe: { clicked?: number; stopped?: number } = {};
+      (window as unknown as { stopProbe: typeof probe }).stopProbe = probe;
+      document.querySelector('#stop')!.addEventListener('click', (event) => (probe.clicked = event.timeStamp), { once: true, capture: true });
+      const status = document.querySelector('#render-status')!;
+      const observer = new MutationObserver(() => {
+        if (status.getAttribute('data-state') === 'stopped') {
+          probe.stopped = performance.now();
+          observer.disconnect();
+        }
+      });
+      observer.observe(status, { attributes: true, attributeFilter: ['data-state'] });
+    });
+    await page.getByRole('button', { name: 'Stop', exact: true }).click();
+    await page.waitForSelector('#render-status[data-state="stopped"]', { state: 'attached' });
+    times.push(Math.round(await page.evaluate(() => {
+      const probe = (window as unknown as { stopProbe: { clicked: number; stopped: number } }).stopProbe;
+      return probe.stopped - probe.clicked;
+    })));
+  }
+  return times;
+}
+
 const server = await startPreview();
 const browser = await launchChromium();
 const results: Record<string, unknown>[] = [];
 const pad = (text: string | number, width: number) => String(text).padStart(width);
 console.log(`the app in headless Chromium ${browser.version()}, median of ${RUNS} warm run${RUNS === 1 ? '' : 's'}`);
 console.log(`${'group'.padEnd(14)}${'scene'.padEnd(30)}${pad('first ms', 9)}${pad('total ms', 9)}${pad('2012 first', 11)}${pad('2012 total', 11)}${pad('×', 7)}`);
+let stopMs: number[] = [];
 try {
   const page = await openApp(browser, server.url, 'welcome');
   await serveBenchScenes(page);
-  for (const c of cases) {
-    await page.evaluate((fragment) => {
-      location.hash = fragment;
-    }, c.fragment);
+  for (const c of stopOnly ? [] : cases) {
     // Opening a scene renders it: that first render warms the texture cache and the workers.
-    await page.waitForFunction(
-      (fragment) => decodeURIComponent(location.hash.slice(1)).endsWith(fragment.replace(/^url=/, '')) &&
-        document.querySelector('#render-status')?.getAttribute('data-state') === 'done',
-      c.fragment,
-      { timeout: 300_000 },
-    );
+    await openScene(page, c.fragment);
     const firstPass: number[] = [];
     const total: number[] = [];
     for (let run = 0; run < RUNS; run++) {
@@ -101,6 +144,12 @@ try {
         `${pad(c.ms2012?.firstPass ?? '', 11)}${pad(c.ms2012?.total ?? '', 11)}${pad(speedup, 7)}`,
     );
   }
+  const stopCase = cases.find((c) => c.name === STOP_SCENE);
+  if (stopCase) {
+    await openScene(page, stopCase.fragment);
+    stopMs = await measureStop(page);
+    console.log(`Stop during the last pass of ${STOP_SCENE}: ${stopMs.join(', ')} ms from the click to "stopped"`);
+  }
 } finally {
   await browser.close();
   await server.close();
@@ -111,4 +160,4 @@ if (corpusResults.length) {
   const theirs = corpusResults.reduce((sum, r) => sum + (r.ms2012?.total ?? 0), 0);
   console.log(`corpus: ${ours} ms in all, against ${theirs} ms for the 2012 program (${(theirs / ours).toFixed(1)}×); slowest first pass ${Math.max(...corpusResults.map((r) => r.msFirstPass))} ms`);
 }
-console.log(JSON.stringify({ engine: 'browser', runs: RUNS, scenes: results }, null, 1));
+console.log(JSON.stringify({ engine: 'browser', runs: RUNS, scenes: results, stopMs }, null, 1));
