@@ -4,11 +4,14 @@
  * the same scene, and a browser where workers cannot start.
  */
 
+import { fileURLToPath } from 'node:url';
 import type { Browser, BrowserContext, Page } from 'playwright';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { launchChromium } from './support/chromium.ts';
 import { button, waitForState } from './support/app-page.ts';
 import { startPreview, type PreviewServer } from './support/preview-server.ts';
+
+const ROOT = fileURLToPath(new URL('../../', import.meta.url));
 
 let server: PreviewServer;
 let browser: Browser;
@@ -68,6 +71,29 @@ describe('the Content-Security-Policy', () => {
     expect(await page.evaluate(() => (window as unknown as { cspViolations: string[] }).cspViolations)).toEqual([]);
     expect(misdeeds).toEqual({ pageErrors: [], consoleErrors: [], dialogs: [] });
     await page.context().close();
+  });
+});
+
+describe('the dev server', () => {
+  it('sends the same policy, and the app renders under it without a violation', async () => {
+    const { createServer } = await import('vite');
+    const dev = await createServer({ root: ROOT, logLevel: 'warn', server: { host: '127.0.0.1', port: 0, strictPort: false } });
+    await dev.listen();
+    const context = await browser.newContext({ viewport: { width: 1400, height: 860 } });
+    try {
+      const page = await context.newPage();
+      const errors: string[] = [];
+      page.on('pageerror', (error) => errors.push(error.message));
+      page.on('console', (message) => message.type() === 'error' && errors.push(message.text()));
+      await page.addInitScript(() => document.addEventListener('securitypolicyviolation', (event) => console.error(`CSP violation: ${event.violatedDirective}`)));
+      const response = await page.goto(`${dev.resolvedUrls!.local[0]}#welcome`);
+      expect(response?.headers()['content-security-policy']).toContain("script-src 'self' 'wasm-unsafe-eval'");
+      await waitForState(page, 'done', 120_000);
+      expect(errors).toEqual([]);
+    } finally {
+      await context.close();
+      await dev.close();
+    }
   });
 });
 
