@@ -7,7 +7,7 @@
  */
 
 import { MAX_TEXTURE_SIDE, type TextureLoad, type TextureRequest } from '../scene-lang/index.ts';
-import { NOT_AN_IMAGE, decodeFailure, fileTooLarge, imageFormat } from '../textures/formats.ts';
+import { NOT_AN_IMAGE, declaredTooLarge, decodeFailure, fileTooLarge, imageFormat } from '../textures/formats.ts';
 import { textureUrl } from './texture-url.ts';
 
 /** Decoded textures by URL; failures are not kept, so a fixed file loads on the next try. */
@@ -23,7 +23,17 @@ export async function loadBrowserTextures(
   await Promise.all(
     requests.map(async ({ path }) => {
       const location = textureUrl(path, scenePath, baseUrl);
-      loads.set(path, 'error' in location ? location : await cachedLoad(new URL(location.url, document.baseURI).href));
+      if ('error' in location) {
+        loads.set(path, location);
+        return;
+      }
+      const url = new URL(location.url, document.baseURI);
+      // A scene must not make the page fetch from another site (and COEP would block it anyway).
+      if (url.origin !== window.location.origin) {
+        loads.set(path, { error: `it is on another site (${url.origin}); textures are read only from this site` });
+        return;
+      }
+      loads.set(path, await cachedLoad(url.href));
     }),
   );
   return loads;
@@ -58,6 +68,8 @@ async function fetchTexture(url: string): Promise<TextureLoad> {
 
 /** Decodes PNG or JPEG bytes, chosen by their signature rather than the file name. */
 export async function decodeTexture(bytes: Uint8Array): Promise<TextureLoad> {
+  const refused = declaredTooLarge(bytes);
+  if (refused) return refused;
   try {
     switch (imageFormat(bytes)) {
       case 'jpeg': {

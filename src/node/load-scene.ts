@@ -24,8 +24,9 @@ export async function loadSceneFile(file: string): Promise<LoadedScene> {
   return { ...loaded, ms: { ...loaded.ms, read: performance.now() - started - sumOfStages(loaded.ms) } };
 }
 
-export async function loadSceneText(source: string, file: string): Promise<LoadedScene> {
-  const built = await buildScene(source, file, loadTextures);
+/** `textureRoots`: when given, the only folders textures are read from (see `loadTextures`). */
+export async function loadSceneText(source: string, file: string, textureRoots?: readonly string[]): Promise<LoadedScene> {
+  const built = await buildScene(source, file, (requests, scenePath) => loadTextures(requests, scenePath, textureRoots));
   const started = performance.now();
   const packed = built.scene ? packForWorkers(built.scene) : null;
   const ms = { read: 0, ...built.ms, pack: performance.now() - started };

@@ -3,7 +3,7 @@
 import { availableParallelism } from 'node:os';
 import { Worker } from 'node:worker_threads';
 import type { FromWorker } from '../workers/protocol.ts';
-import { TilePool, type TracePort } from '../workers/tile-pool.ts';
+import { TilePool, type TileDeadlines, type TracePort } from '../workers/tile-pool.ts';
 
 /**
  * The worker's entry: its TypeScript when this module runs from sources (tsx, vitest), and the
@@ -16,17 +16,17 @@ const WORKER_ENTRY = new URL('./node-trace-worker.ts', import.meta.url);
  * A built worker starts as it is. A TypeScript one needs tsx, and Node 20 does not hand a thread
  * the loader its parent runs under, so each thread registers tsx itself before importing the entry.
  */
-function startWorker(): Worker {
-  if (!WORKER_ENTRY.pathname.endsWith('.ts')) return new Worker(WORKER_ENTRY);
+function startWorker(entry: URL, workerData: unknown): Worker {
+  if (!entry.pathname.endsWith('.ts')) return new Worker(entry, { workerData });
   const bootstrap = `
     import(${JSON.stringify(import.meta.resolve('tsx/esm/api'))})
-      .then(({ register }) => { register(); return import(${JSON.stringify(WORKER_ENTRY.href)}); });
+      .then(({ register }) => { register(); return import(${JSON.stringify(entry.href)}); });
   `;
-  return new Worker(bootstrap, { eval: true });
+  return new Worker(bootstrap, { eval: true, workerData });
 }
 
-function nodeWorkerPort(): TracePort {
-  const worker = startWorker();
+function nodeWorkerPort(options: NodePoolOptions): TracePort {
+  const worker = startWorker(options.entry ?? WORKER_ENTRY, options.workerData);
   return {
     post: (message) => worker.postMessage(message),
     listen(onMessage, onFailure) {
@@ -43,6 +43,14 @@ function nodeWorkerPort(): TracePort {
 /** The default worker count: one per core. */
 export const defaultWorkerCount = () => availableParallelism();
 
-export function createNodePool(workers = defaultWorkerCount()): TilePool {
-  return new TilePool(nodeWorkerPort, workers);
+export interface NodePoolOptions {
+  /** The worker's entry module (fault tests use one that misbehaves); by default node-trace-worker.ts. */
+  readonly entry?: URL;
+  readonly workerData?: unknown;
+  /** When a worker counts as hung; by default the TilePool's. */
+  readonly deadlines?: TileDeadlines;
+}
+
+export function createNodePool(workers = defaultWorkerCount(), options: NodePoolOptions = {}): TilePool {
+  return new TilePool(() => nodeWorkerPort(options), workers, options.deadlines);
 }

@@ -13,7 +13,20 @@ export {
   type TextureLoad,
   type TextureRequest,
 } from './compile.ts';
+export { printScene } from './print.ts';
 export { formatDiagnostic, hasErrors, LineIndex, type Diagnostic, type Severity } from './diagnostics.ts';
-export { BLOCKS, KEYS, SHAPE_TYPES, blockSpec, keySpec, keysOf, describeExpected, type BlockName, type KeySpec, type ShapeType } from './keys.ts';
+export {
+  BLOCKS,
+  KEYS,
+  MAX_SCENE_LENGTH,
+  SHAPE_TYPES,
+  blockSpec,
+  keySpec,
+  keysOf,
+  describeExpected,
+  type BlockName,
+  type KeySpec,
+  type ShapeType,
+} from './keys.ts';
 export type { Block, Entry, SceneAst, Span } from './ast.ts';
 export * from './scene.ts';

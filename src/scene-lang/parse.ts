@@ -6,7 +6,7 @@
 
 import type { Block, Entry, SceneAst, Span } from './ast.ts';
 import { DiagnosticSink, type Diagnostic } from './diagnostics.ts';
-import { BLOCKS, blockSpec, describeExpected, keySpec, keysOf, type BlockName, type KeySpec } from './keys.ts';
+import { BLOCKS, MAX_SCENE_LENGTH, blockSpec, describeExpected, keySpec, keysOf, type BlockName, type KeySpec } from './keys.ts';
 
 export interface ParseResult {
   readonly ast: SceneAst;
@@ -25,7 +25,7 @@ class LineTokens {
   /** End of the line's content before any comment and trailing white space. */
   contentEnd = 0;
 
-  constructor(private readonly text: string) {}
+  constructor(readonly text: string) {}
 
   /** Reads the line starting at `from`; returns where the next line starts. */
   read(from: number): number {
@@ -312,6 +312,11 @@ interface OpenBlock {
 export function parse(text: string): ParseResult {
   const sink = new DiagnosticSink(text);
   const blocks: Block[] = [];
+  if (text.length > MAX_SCENE_LENGTH) {
+    // Reading on would only make the page or the CLI slow for a text that is surely a mistake.
+    sink.error(0, 0, `the scene is ${text.length} characters long, more than the limit of ${MAX_SCENE_LENGTH}; nothing of it was read`);
+    return { ast: { blocks }, diagnostics: sink.diagnostics };
+  }
   const line = new LineTokens(text);
   const arena = new SpanArena();
   // The spans of values [first, end) of the current line, in the arena; returns the first's index.
@@ -346,7 +351,11 @@ export function parse(text: string): ParseResult {
     open = { name: spec ? spec.name : null, nameToken, entries: [] };
   };
 
+  /** The start of the line where a second entry was last reported, so a one-line block gets one error. */
+  let secondEntryReportedOn = -1;
+
   for (let lineStart = 0; lineStart <= text.length; ) {
+    const thisLine = lineStart;
     lineStart = line.read(lineStart);
     let index = 0;
     const count = line.count;
@@ -414,6 +423,22 @@ export function parse(text: string): ParseResult {
       // key value value … up to the end of the line or a "}".
       let end = index + 1;
       while (end < count && line.single(end) !== CLOSE && line.single(end) !== OPEN) end++;
+      // A key of this block among the values is a second entry on the line (`item { type sphere
+      // radius 3 }`): one error, and the entry is read as if it had its own line.
+      if (current.name && keySpec(current.name, key)?.kind !== 'path') {
+        const split = secondKeyAt(line, current.name, index + 2, end);
+        if (split >= 0) {
+          if (secondEntryReportedOn !== thisLine) {
+            secondEntryReportedOn = thisLine;
+            sink.error(
+              line.starts[split],
+              line.ends[split],
+              `${quote(line.word(split))} starts a second entry on the line of ${quote(key)}; each key and its values go on a line of their own`,
+            );
+          }
+          end = split;
+        }
+      }
       const keyFrom = line.starts[index];
       const keyTo = line.ends[index];
       const valueCount = end - index - 1;
@@ -428,7 +453,9 @@ export function parse(text: string): ParseResult {
             keyTo,
             known
               ? `unknown key ${quote(key)} in ${current.name}: keys are lower case (did you mean "${key.toLowerCase()}"?); it has no effect`
-              : `unknown key ${quote(key)} in ${current.name} has no effect and is ignored`,
+              : current.name === 'group' && key === 'group_id'
+                ? 'groups do not nest: group_id has no effect in a group, which draws the items whose group_id is its id'
+                : `unknown key ${quote(key)} in ${current.name} has no effect and is ignored`,
           );
           const first = keepSpans(index + 1, end);
           current.entries.push(new ParsedEntry(key, undefined, false, NO_NUMBERS, '', keyFrom, keyTo, trimmedEnd, arena, first, valueCount));
@@ -464,7 +491,47 @@ export function parse(text: string): ParseResult {
     closeBlock(text.length);
   }
   checkRequiredKeys(blocks, sink);
+  checkRepeatedKeys(blocks, sink);
   return { ast: { blocks }, diagnostics: sink.diagnostics };
+}
+
+/**
+ * The first token of [from, end) that is a key of `block`, or −1. Keys are lower-case words, so
+ * only tokens that start with a letter are looked up (numbers, the usual values, never are).
+ */
+function secondKeyAt(line: LineTokens, block: BlockName, from: number, end: number): number {
+  for (let i = from; i < end; i++) {
+    const first = line.text.charCodeAt(line.starts[i]);
+    if (first >= 97 && first <= 122 && keySpec(block, line.word(i)) !== undefined) return i;
+  }
+  return -1;
+}
+
+/**
+ * A key given twice in a block: legal (the last counts, and the corpus relies on it), but worth a
+ * warning where it is overridden. Blocks hold a handful of entries, so each is compared with the
+ * later ones rather than indexed.
+ */
+function checkRepeatedKeys(blocks: readonly Block[], sink: DiagnosticSink): void {
+  for (const block of blocks) {
+    const entries = block.entries;
+    for (let i = entries.length - 1; i >= 0; i--) {
+      const entry = entries[i];
+      if (!entry.valid || !entry.spec) continue;
+      for (let j = i + 1; j < entries.length; j++) {
+        const later = entries[j];
+        if (later.key !== entry.key || !later.valid || !later.spec) continue;
+        // Name the one that counts: the last of the key's valid entries.
+        let counting = later;
+        for (let k = j + 1; k < entries.length; k++) {
+          if (entries[k].key === entry.key && entries[k].valid && entries[k].spec) counting = entries[k];
+        }
+        const keySpan = entry.keySpan;
+        sink.warning(keySpan.from, keySpan.to, `${entry.key} is given again on line ${sink.lineOf(counting.keySpan.from)}; the last one counts`);
+        break;
+      }
+    }
+  }
 }
 
 /** The end of a path value (tokens [first, end)): the last value token before a brace or the end of the line. */

@@ -8,6 +8,7 @@ import type { Tile } from '../tracer/index.ts';
 import type { PackedScene } from '../tracer/packed-scene.ts';
 import type { FromWorker, TileReport } from './protocol.ts';
 import { TilePool, type RenderHandle, type TracePort } from './tile-pool.ts';
+import { createTraceWorker } from './trace-worker-core.ts';
 
 /** Callbacks of one browser render: as the TilePool's, plus the rays each accepted tile cost. */
 export interface BrowserRenderCallbacks {
@@ -23,6 +24,12 @@ export interface BrowserPoolOptions {
   /** Hears of every worker that throws or dies (between renders too), as it is replaced. */
   readonly onWorkerFailure?: (reason: string) => void;
 }
+
+/**
+ * Failures with no worker ever answering after which the page stops trying workers: two, so a
+ * tile of the first render is traced in the page before the pool gives it up (three attempts).
+ */
+const WORKERLESS_AFTER_FAILURES = 2;
 
 /** The longest wait before replacing a worker that keeps failing. */
 const MAX_REPLACE_DELAY_MS = 10_000;
@@ -40,10 +47,38 @@ export class BrowserPool {
   readonly size: number;
   private readonly onWorkerFailure: (reason: string) => void;
 
+  /**
+   * True when tiles are traced on the page's own thread: no worker could be created, or none
+   * ever answered (its script fails to load) before `WORKERLESS_AFTER_FAILURES` failures.
+   */
+  inPage: boolean;
+  /** Whether any worker has sent anything yet. */
+  private anyAnswered = false;
+
   constructor(options: BrowserPoolOptions = {}) {
-    this.size = options.workers ?? defaultWorkerCount();
     this.onWorkerFailure = options.onWorkerFailure ?? (() => {});
-    this.pool = new TilePool(() => this.openPort(), this.size);
+    // `new Worker` throws where workers are disabled (a policy, a sandboxed frame): the page then
+    // traces on its own thread with one in-page port, slower but working.
+    let first: Worker | null = null;
+    try {
+      first = this.startWorker();
+    } catch (error) {
+      this.onWorkerFailure(`no trace worker can start here (${(error as Error)?.message ?? error}); rendering on the page itself, which is slower`);
+    }
+    this.inPage = first === null;
+    this.size = this.inPage ? 1 : (options.workers ?? defaultWorkerCount());
+    this.pool = new TilePool(() => {
+      if (this.inPage) return inPagePort();
+      let worker = first;
+      first = null;
+      try {
+        worker ??= this.startWorker();
+      } catch (error) {
+        this.goInPage(`a trace worker could not be replaced (${(error as Error)?.message ?? error})`);
+        return inPagePort();
+      }
+      return this.portOf(worker);
+    }, this.size);
   }
 
   /** Starts rendering `packed`, cancelling the render still running, if any. */
@@ -56,8 +91,18 @@ export class BrowserPool {
     this.pool.close();
   }
 
-  private openPort(): TracePort {
-    const worker = new Worker(new URL('./browser-trace-worker.ts', import.meta.url), { type: 'module', name: 'trace' });
+  /** Switches replacements to in-page ports, saying why once. */
+  private goInPage(reason: string): void {
+    if (this.inPage) return;
+    this.inPage = true;
+    this.onWorkerFailure(`${reason}; rendering on the page itself from now on, which is slower`);
+  }
+
+  private startWorker(): Worker {
+    return new Worker(new URL('./browser-trace-worker.ts', import.meta.url), { type: 'module', name: 'trace' });
+  }
+
+  private portOf(worker: Worker): TracePort {
     return {
       post: (message) => worker.postMessage(message),
       listen: (onMessage, onFailure) => {
@@ -66,6 +111,9 @@ export class BrowserPool {
           if (failed) return;
           failed = true;
           this.onWorkerFailure(reason);
+          if (!this.anyAnswered && this.failuresInARow + 1 >= WORKERLESS_AFTER_FAILURES) {
+            this.goInPage('no trace worker has started (is its script missing?)');
+          }
           // A worker that cannot even start (a missing script) would be replaced in a tight
           // loop: after a few failures in a row, wait longer before each replacement.
           const delay = this.failuresInARow < 3 ? 0 : Math.min(MAX_REPLACE_DELAY_MS, 100 * 2 ** (this.failuresInARow - 3));
@@ -75,6 +123,7 @@ export class BrowserPool {
         };
         worker.addEventListener('message', (event: MessageEvent<FromWorker>) => {
           this.failuresInARow = 0;
+          this.anyAnswered = true;
           onMessage(event.data);
         });
         worker.addEventListener('error', (event) => {
@@ -87,4 +136,20 @@ export class BrowserPool {
       terminate: () => worker.terminate(),
     };
   }
+}
+
+/** The trace worker's core on the page's own thread, answering each message a task later. */
+function inPagePort(): TracePort {
+  let onMessage: (message: FromWorker) => void = () => {};
+  let ended = false;
+  const handle = createTraceWorker((message) => setTimeout(() => !ended && onMessage(message), 0));
+  return {
+    post: (message) => setTimeout(() => !ended && handle(message), 0),
+    listen: (receive) => {
+      onMessage = receive;
+    },
+    terminate: () => {
+      ended = true;
+    },
+  };
 }

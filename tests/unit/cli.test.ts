@@ -44,8 +44,11 @@ const work = mkdtempSync(join(tmpdir(), 'rt-cli-'));
 describe('rt-render', () => {
   it('gives the same bytes for 1 and 3 workers', async () => {
     const scene = join(REPO_ROOT, 'scenes/portals.rt');
-    const one = await render([scene, '-o', join(work, 'one.png'), '--workers', '1']);
-    const three = await render([scene, '-o', join(work, 'three.png'), '--workers', '3']);
+    // portals.rt's textures are in public/textures, outside its folder: allow them, so the scene is whole.
+    const textures = ['--textures', join(REPO_ROOT, 'public/textures')];
+    const one = await render([scene, '-o', join(work, 'one.png'), '--workers', '1', ...textures]);
+    const three = await render([scene, '-o', join(work, 'three.png'), '--workers', '3', ...textures]);
+    expect(one.stderr).toBe('');
     expect(one.code).toBe(0);
     expect(three.code).toBe(0);
     const bytesOne = readFileSync(join(work, 'one.png'));
@@ -104,7 +107,7 @@ describe('rt-render', () => {
   it('prints its usage under its own name with --help and exits 0', async () => {
     const help = await render(['--help']);
     expect(help.code).toBe(0);
-    expect(help.stdout).toMatch(/^usage: rt-render SCENE\.rt -o OUT\.png \[--workers N\]\n/);
+    expect(help.stdout).toMatch(/^usage: rt-render SCENE\.rt -o OUT\.png \[--workers N\] \[--textures DIR\]…\n/);
     expect(help.stdout).toContain('npm run render -- SCENE.rt');
   });
 
@@ -112,7 +115,8 @@ describe('rt-render', () => {
     const copy = join(mkdtempSync(join(tmpdir(), 'rt-bin-')), 'bin');
     cpSync(dirname(BIN), copy, { recursive: true });
     const scene = join(REPO_ROOT, 'scenes/portals.rt');
-    const result = await run(join(copy, basename(BIN)), [scene, '-o', join(work, 'copy.png'), '--workers', '2']);
+    const textures = join(REPO_ROOT, 'public/textures');
+    const result = await run(join(copy, basename(BIN)), [scene, '-o', join(work, 'copy.png'), '--workers', '2', '--textures', textures]);
     expect(result.stderr).toBe('');
     expect(result.code).toBe(0);
     expect(decodePng(readFileSync(join(work, 'copy.png'))).width).toBe(480);
