@@ -1,5 +1,5 @@
 /**
- * `npm run bench:browser [-- --quick] [-- --million]`: the same scenes as `npm run bench`, through the real app in
+ * `npm run bench:browser [-- --quick] [-- --million] [-- --runs N] [-- --only NAME,NAME]`: the same scenes as `npm run bench`, through the real app in
  * headless Chromium: opens each scene, renders it once to warm the workers and the texture cache,
  * then presses Ray Trace and reads `data-ms-first-pass` and `data-ms-total` of `#render-status`
  * (the median of three runs). Corpus and generated scenes are served to the page by request
@@ -17,7 +17,14 @@ import { SPHERE_SERIES, sphereSeriesScene } from './sphere-series.ts';
 const root = resolve(import.meta.dirname, '..');
 const corpus = process.env.RT_CONFORMANCE_DIR ?? resolve(root, '../shared/conformance');
 const quick = process.argv.includes('--quick');
-const RUNS = quick ? 1 : 3;
+/** The value after `flag` on the command line, if any. */
+const option = (flag: string) => {
+  const at = process.argv.indexOf(flag);
+  return at >= 0 ? process.argv[at + 1] : undefined;
+};
+// `--runs N` and `--only a,b` measure a few scenes more often: timings vary by ±20% here.
+const RUNS = Number(option('--runs') ?? (quick ? 1 : 3));
+const only = option('--only')?.split(',');
 
 interface Case {
   readonly group: string;
@@ -55,6 +62,7 @@ const series = quick ? SPHERE_SERIES.slice(0, 3) : SPHERE_SERIES.filter((count) 
 for (const count of series) {
   cases.push({ group: 'sphere series', name: `spheres-${count}`, fragment: `url=/bench-scenes/series/spheres-${count}.rt` });
 }
+if (only) cases.splice(0, cases.length, ...cases.filter((c) => only.includes(c.name)));
 
 /** Answers the page's requests for /bench-scenes/… from the corpus folder or the generator. */
 async function serveBenchScenes(page: Page): Promise<void> {
@@ -74,7 +82,7 @@ const browser = await launchChromium();
 const results: Record<string, unknown>[] = [];
 const pad = (text: string | number, width: number) => String(text).padStart(width);
 console.log(`the app in headless Chromium ${browser.version()}, median of ${RUNS} warm run${RUNS === 1 ? '' : 's'}`);
-console.log(`${'group'.padEnd(14)}${'scene'.padEnd(30)}${pad('first ms', 9)}${pad('total ms', 9)}${pad('2012 first', 11)}${pad('2012 total', 11)}${pad('×', 7)}`);
+console.log(`${'group'.padEnd(14)}${'scene'.padEnd(30)}${pad('first ms', 9)}${pad('total ms', 9)}${pad('2012 first', 11)}${pad('2012 total', 11)}${pad('×', 7)}  compile/pack/trace/paint ms`);
 try {
   const page = await openApp(browser, server.url, 'welcome');
   await serveBenchScenes(page);
@@ -122,7 +130,8 @@ try {
     const speedup = c.ms2012 ? (c.ms2012.total / result.msTotal).toFixed(1) : '';
     console.log(
       `${c.group.padEnd(14)}${c.name.padEnd(30)}${pad(result.msFirstPass, 9)}${pad(result.msTotal, 9)}` +
-        `${pad(c.ms2012?.firstPass ?? '', 11)}${pad(c.ms2012?.total ?? '', 11)}${pad(speedup, 7)}`,
+        `${pad(c.ms2012?.firstPass ?? '', 11)}${pad(c.ms2012?.total ?? '', 11)}${pad(speedup, 7)}  ` +
+        Object.values(stages).join('/'),
     );
   }
 } finally {
