@@ -28,36 +28,78 @@ export class SampleImage {
     this.paintedBy = new Uint8Array(bufferWidth * bufferHeight).fill(UNPAINTED);
   }
 
+  /** Makes the buffer as new (nothing painted), for another render of the same size. */
+  clear(): void {
+    this.paintedBy.fill(UNPAINTED);
+    this.finestPass = -1;
+  }
+
   /** Paints a tile's result bytes (as `TileRenderer.traceTile` wrote them) into the buffer. */
   paintTile(tile: Tile, data: Uint8Array): void {
-    const size = PASS_SIZES[tile.pass];
     const pass = tile.pass;
-    const width = this.bufferWidth;
-    const samples = this.samples;
-    const paintedBy = this.paintedBy;
     // In pass order (the usual case) nothing finer can be under this tile: fill whole rows.
     const inOrder = pass >= this.finestPass;
     if (pass > this.finestPass) this.finestPass = pass;
+    if (inOrder) this.paintInOrder(tile, data);
+    else this.paintUnderFiner(tile, data);
+  }
+
+  /**
+   * Paints a tile where nothing finer is painted yet. Each row of samples is written once into
+   * the first buffer row of its squares and then copied down whole, which is what makes a large
+   * tile of a coarse pass cheap. The squares a row skips (traced by the pass before) hold that
+   * pass's sample down the whole square already, so copying them down with the row changes
+   * nothing. The walk is `forEachSample`'s, written out.
+   */
+  private paintInOrder(tile: Tile, data: Uint8Array): void {
+    const pass = tile.pass;
+    const size = PASS_SIZES[pass];
+    const width = this.bufferWidth;
+    const height = this.bufferHeight;
+    const samples = this.samples;
+    const paintedBy = this.paintedBy;
+    const startX = Math.ceil(tile.x0 / size) * size;
+    const startY = Math.ceil(tile.y0 / size) * size;
+    const previous = size * 2;
+    let offset = 0;
+    for (let y = startY; y < tile.y1; y += size) {
+      const rowWasTraced = pass > 0 && y % previous === 0;
+      const first = y * width;
+      let spanEnd = startX;
+      for (let x = startX; x < tile.x1; x += size) {
+        const xEnd = Math.min(x + size, width);
+        spanEnd = xEnd;
+        if (rowWasTraced && x % previous === 0) continue;
+        const r = data[offset], g = data[offset + 1], b = data[offset + 2];
+        offset += SAMPLE_BYTES;
+        for (let j = first + x, i = j * 3, end = first + xEnd; j < end; j++, i += 3) {
+          samples[i] = r;
+          samples[i + 1] = g;
+          samples[i + 2] = b;
+          paintedBy[j] = pass;
+        }
+      }
+      const yEnd = Math.min(y + size, height);
+      for (let row = y + 1; row < yEnd; row++) {
+        samples.copyWithin((row * width + startX) * 3, (first + startX) * 3, (first + spanEnd) * 3);
+        paintedBy.copyWithin(row * width + startX, first + startX, first + spanEnd);
+      }
+    }
+  }
+
+  /** Paints a tile that arrived after a finer pass: only the pixels nothing finer has painted. */
+  private paintUnderFiner(tile: Tile, data: Uint8Array): void {
+    const pass = tile.pass;
+    const size = PASS_SIZES[pass];
+    const width = this.bufferWidth;
+    const samples = this.samples;
+    const paintedBy = this.paintedBy;
     let offset = 0;
     forEachSample(tile, (x, y) => {
       const r = data[offset], g = data[offset + 1], b = data[offset + 2];
       offset += SAMPLE_BYTES;
       const xEnd = Math.min(x + size, width);
       const yEnd = Math.min(y + size, this.bufferHeight);
-      if (inOrder) {
-        const first = y * width;
-        for (let i = (first + x) * 3, end = (first + xEnd) * 3; i < end; i += 3) {
-          samples[i] = r;
-          samples[i + 1] = g;
-          samples[i + 2] = b;
-        }
-        paintedBy.fill(pass, first + x, first + xEnd);
-        for (let row = y + 1; row < yEnd; row++) {
-          samples.copyWithin((row * width + x) * 3, (first + x) * 3, (first + xEnd) * 3);
-          paintedBy.fill(pass, row * width + x, row * width + xEnd);
-        }
-        return;
-      }
       for (let py = y; py < yEnd; py++) {
         for (let px = x, i = py * width + x; px < xEnd; px++, i++) {
           const painted = paintedBy[i];
@@ -92,6 +134,9 @@ export function displayRegion(
   return { x0: tile.x0 * k, y0: tile.y0 * k, x1: Math.min(width, tile.x1 * k), y1: Math.min(height, tile.y1 * k) };
 }
 
+/** Whether this machine stores a Uint32 with its lowest byte first (RGBA then packs as ABGR). */
+const LITTLE_ENDIAN = new Uint8Array(new Uint32Array([1]).buffer)[0] === 1;
+
 /**
  * Writes shown pixels of the rectangle [x0, x1) × [y0, y1) into `out`, an RGBA image of
  * `width × height` (alpha 255).
@@ -103,6 +148,84 @@ export function resolvePixels(
   height: number,
   out: Uint8Array | Uint8ClampedArray,
   region = { x0: 0, y0: 0, x1: width, y1: height },
+): void {
+  if (region.x1 <= region.x0 || region.y1 <= region.y0) return;
+  // The page resolves a whole 1280×1024 image for a pass in a few frames' time: writing each
+  // pixel as one 32-bit word is about three times faster than four byte stores.
+  if (LITTLE_ENDIAN && out.byteOffset % 4 === 0) {
+    resolveWords(image, supersample, width, new Uint32Array(out.buffer, out.byteOffset, width * height), region);
+  } else {
+    resolveBytes(image, supersample, width, out, region);
+  }
+}
+
+type Region = { readonly x0: number; readonly y0: number; readonly x1: number; readonly y1: number };
+
+/** `resolvePixels` into little-endian RGBA words. */
+function resolveWords(image: SampleImage, supersample: number, width: number, out: Uint32Array, region: Region): void {
+  const samples = image.samples;
+  const bufferWidth = image.bufferWidth;
+  const bufferHeight = image.bufferHeight;
+  const { x0, y0, x1, y1 } = region;
+  if (Math.round(supersample) === 1 && supersample >= 1) {
+    for (let y = y0; y < y1; y++) {
+      for (let o = y * width + x0, end = y * width + x1, i = (y * bufferWidth + x0) * 3; o < end; o++, i += 3) {
+        out[o] = samples[i] | (samples[i + 1] << 8) | (samples[i + 2] << 16) | 0xff000000;
+      }
+    }
+    return;
+  }
+  if (supersample >= 1) {
+    const k = Math.round(supersample);
+    const count = k * k;
+    for (let y = y0; y < y1; y++) {
+      for (let x = x0; x < x1; x++) {
+        let r = 0, g = 0, b = 0;
+        for (let sy = y * k; sy < y * k + k; sy++) {
+          for (let sx = x * k, i = (sy * bufferWidth + sx) * 3; sx < x * k + k; sx++, i += 3) {
+            r += samples[i];
+            g += samples[i + 1];
+            b += samples[i + 2];
+          }
+        }
+        // Round half up: floor(mean + 1/2), in integers (all positive, so truncation floors).
+        out[y * width + x] =
+          ((2 * r + count) / (2 * count)) | (((2 * g + count) / (2 * count)) << 8) | (((2 * b + count) / (2 * count)) << 16) | 0xff000000;
+      }
+    }
+    return;
+  }
+  // Each sample fills a k×k square: resolve a row once, then copy it down its square.
+  const k = Math.round(1 / supersample);
+  let resolvedRow = -1;
+  let previousSampleRow = -1;
+  for (let y = y0; y < y1; y++) {
+    const sy = Math.min(Math.floor(y / k), bufferHeight - 1);
+    if (sy === previousSampleRow) {
+      out.copyWithin(y * width + x0, resolvedRow * width + x0, resolvedRow * width + x1);
+      continue;
+    }
+    previousSampleRow = sy;
+    resolvedRow = y;
+    for (let x = x0, row = y * width; x < x1; ) {
+      const sx = Math.min(Math.floor(x / k), bufferWidth - 1);
+      const i = (sy * bufferWidth + sx) * 3;
+      const pixel = samples[i] | (samples[i + 1] << 8) | (samples[i + 2] << 16) | 0xff000000;
+      // The pixels this sample fills in this row (the last sample also fills any remainder).
+      const end = sx === bufferWidth - 1 ? x1 : Math.min(x1, (sx + 1) * k);
+      out.fill(pixel, row + x, row + end);
+      x = end;
+    }
+  }
+}
+
+/** `resolvePixels` byte by byte, for an output that is not word-aligned (or a big-endian machine). */
+function resolveBytes(
+  image: SampleImage,
+  supersample: number,
+  width: number,
+  out: Uint8Array | Uint8ClampedArray,
+  region: Region,
 ): void {
   const samples = image.samples;
   const bufferWidth = image.bufferWidth;

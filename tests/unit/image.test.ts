@@ -41,9 +41,51 @@ describe('painting samples', () => {
       }
     }
   });
+
+  it('shows after each pass the sample of the finest square painted over every pixel', () => {
+    const tiles = planTiles(70, 45);
+    const image = new SampleImage(70, 45);
+    [32, 16, 8, 4, 2, 1].forEach((size, pass) => {
+      for (const tile of tiles.filter((t) => t.pass === pass)) image.paintTile(tile, fakeSamples(tile, positional));
+      for (let y = 0; y < 45; y++) {
+        for (let x = 0; x < 70; x++) {
+          const corner = positional(x - (x % size), y - (y % size));
+          expect(Array.from(image.samples.subarray((y * 70 + x) * 3, (y * 70 + x) * 3 + 3))).toEqual(corner);
+        }
+      }
+    });
+  });
+
+  it('paints a reused buffer as a new one after clear()', () => {
+    const tiles = planTiles(70, 45);
+    const fresh = new SampleImage(70, 45);
+    for (const tile of tiles) fresh.paintTile(tile, fakeSamples(tile, positional));
+    const reused = new SampleImage(70, 45);
+    for (const tile of tiles) reused.paintTile(tile, fakeSamples(tile, () => [1, 2, 3]));
+    reused.clear();
+    for (const tile of tiles) reused.paintTile(tile, fakeSamples(tile, positional));
+    expect(reused.samples).toEqual(fresh.samples);
+  });
 });
 
 describe('resolving the shown image', () => {
+  it('writes the same bytes into any output, word-aligned or not, for any highdef and region', () => {
+    for (const [width, height, supersample] of [[37, 23, 1], [37, 23, 2], [37, 23, 3], [37, 23, 0.25], [40, 24, 0.5]]) {
+      const bufferWidth = supersample >= 1 ? width * supersample : Math.ceil(width * supersample);
+      const bufferHeight = supersample >= 1 ? height * supersample : Math.ceil(height * supersample);
+      const image = new SampleImage(bufferWidth, bufferHeight);
+      image.samples.forEach((_, i) => (image.samples[i] = (i * 37 + (i >> 5)) & 255));
+      for (const region of [undefined, { x0: 3, y0: 5, x1: 29, y1: 19 }]) {
+        const aligned = new Uint8ClampedArray(width * height * 4);
+        const unaligned = new Uint8Array(width * height * 4 + 1).subarray(1);
+        resolvePixels(image, supersample, width, height, aligned, region);
+        resolvePixels(image, supersample, width, height, unaligned, region);
+        expect(Array.from(aligned), `highdef ${supersample}`).toEqual(Array.from(unaligned));
+      }
+    }
+  });
+
+
   it('averages u×u samples per pixel for highdef u > 1, rounding half up', () => {
     const image = new SampleImage(4, 2);
     // Pixel (0, 0) ← samples (0,0), (1,0), (0,1), (1,1).
