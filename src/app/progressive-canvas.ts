@@ -26,6 +26,37 @@ import {
   type Tile,
 } from '../tracer/index.ts';
 
+/** The buffers of the last render on each canvas, reused by the next render of the same size. */
+interface Buffers {
+  readonly image: SampleImage;
+  readonly pixels: ImageData;
+}
+const buffersOf = new WeakMap<CanvasRenderingContext2D, Buffers>();
+
+/**
+ * A cleared SampleImage and an ImageData for a render, reusing the last render's when the sizes
+ * match: a 1280×1024 render needs 10 MB of them, and allocating (and later collecting) that on
+ * every click cost the page's main thread milliseconds before the first tile. Only one render
+ * paints a canvas at a time (the previous one is disposed first), so sharing them is safe.
+ */
+function buffersFor(context: CanvasRenderingContext2D, bufferWidth: number, bufferHeight: number, width: number, height: number): Buffers {
+  const last = buffersOf.get(context);
+  if (
+    last &&
+    last.image.bufferWidth === bufferWidth &&
+    last.image.bufferHeight === bufferHeight &&
+    last.pixels.width === width &&
+    last.pixels.height === height
+  ) {
+    // The stale samples need no clearing: a pixel is resolved only once a tile has painted it.
+    last.image.clear();
+    return last;
+  }
+  const buffers = { image: new SampleImage(bufferWidth, bufferHeight), pixels: context.createImageData(width, height) };
+  buffersOf.set(context, buffers);
+  return buffers;
+}
+
 interface Region {
   readonly x0: number;
   readonly y0: number;
@@ -69,13 +100,12 @@ export class ProgressiveCanvas {
     this.supersample = supersampling(packed);
     const { width: bufferWidth, height: bufferHeight } = sampleBufferSize(packed);
     this.sampleTotal = bufferWidth * bufferHeight;
-    this.image = new SampleImage(bufferWidth, bufferHeight);
     const canvas = context.canvas;
     if (canvas.width !== this.width || canvas.height !== this.height) {
       canvas.width = this.width;
       canvas.height = this.height;
     }
-    this.pixels = context.createImageData(this.width, this.height);
+    ({ image: this.image, pixels: this.pixels } = buffersFor(context, bufferWidth, bufferHeight, this.width, this.height));
     this.tilesInPass = PASS_SIZES.map(() => 0);
     this.paintedInPass = PASS_SIZES.map(() => 0);
     this.held = PASS_SIZES.map(() => []);
@@ -103,9 +133,14 @@ export class ProgressiveCanvas {
     this.completePass();
   }
 
-  /** Stops all painting of this render (it was stopped or replaced). */
+  /**
+   * Stops all painting of this render (it was stopped, replaced or failed); flush first to show
+   * what it has painted. Its buffers go to the next render on this canvas.
+   */
   dispose(): void {
+    if (this.disposed) return;
     this.disposed = true;
+    this.dirty = [];
     this.releaseChannel.port1.close();
   }
 
@@ -133,7 +168,7 @@ export class ProgressiveCanvas {
 
   /** Puts every display rectangle painted since the last flush on the canvas. */
   flush(): void {
-    if (this.dirty.length === 0) return;
+    if (this.disposed || this.dirty.length === 0) return;
     const seen = new Set<string>();
     for (const region of this.dirty) {
       const key = `${region.x0},${region.y0},${region.x1},${region.y1}`;
@@ -145,17 +180,19 @@ export class ProgressiveCanvas {
     this.dirty = [];
   }
 
-  /** Paints whatever is still held, then resolves and puts the whole image: the CLI's PNG. */
+  /**
+   * Paints whatever is still held and puts it on the canvas, which then shows the CLI's PNG:
+   * every pixel was resolved, and resolved again after each tile that changed its samples.
+   */
   finish(): void {
+    if (this.disposed) return;
     for (let pass = 0; pass < PASS_SIZES.length; pass++) {
       for (const held of this.held[pass]) this.paint(held.tile, held.samples);
       this.held[pass] = [];
     }
     this.passIndex = PASS_SIZES.length;
+    this.flush();
     this.dispose();
-    resolvePixels(this.image, this.supersample, this.width, this.height, this.pixels.data);
-    this.context.putImageData(this.pixels, 0, 0);
-    this.dirty = [];
   }
 
   private paint(tile: Tile, samples: Uint8Array): void {

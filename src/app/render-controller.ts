@@ -111,11 +111,8 @@ export class RenderController {
   }
 
   private run(packed: PackedScene): void {
-    const painter = new ProgressiveCanvas(this.context, packed, (pass) => {
-      const now = performance.now();
-      if (pass === 0) this.status.firstPassPainted(now);
-      this.status.pass(painter.passSize);
-    });
+    // The tiles go out first, so the workers trace while this thread sets up the painting; no
+    // tile can come back before this task ends.
     const handle = this.pool.render(packed, {
       onTile: (tile, samples, { rays, engine, msTrace }) => {
         if (this.active !== active) return;
@@ -129,6 +126,11 @@ export class RenderController {
       onWorkerError: (message) => this.events.onWorkerError(message),
     });
     this.status.dispatched(performance.now());
+    const painter = new ProgressiveCanvas(this.context, packed, (pass) => {
+      const now = performance.now();
+      if (pass === 0) this.status.firstPassPainted(now);
+      this.status.pass(painter.passSize);
+    });
     const active: ActiveRender = { handle, painter, rays: 0, frame: 0, engines: new Set(), sharedScene: isSharedScene(packed), msTrace: 0, msPaint: 0 };
     this.active = active;
     let frames = 0;
@@ -181,12 +183,15 @@ export class RenderController {
     if (!active) return;
     active.handle.cancel();
     active.painter.flush();
-    active.painter.dispose();
     this.finishActive();
   }
 
+  /** Forgets the active render; its painter paints nothing more (its buffers go to the next one). */
   private finishActive(): void {
-    if (this.active) cancelAnimationFrame(this.active.frame);
+    if (this.active) {
+      cancelAnimationFrame(this.active.frame);
+      this.active.painter.dispose();
+    }
     this.active = null;
   }
 }
