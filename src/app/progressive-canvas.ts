@@ -2,13 +2,14 @@
  * Paints one render's tiles onto the canvas, pixel for pixel as the CLI assembles its PNG: each
  * tile goes into a SampleImage (`paintTile`) the moment it arrives, and the display rectangles it
  * affects are resolved (`resolvePixels`, the CLI's averaging) into one ImageData and put on the
- * canvas at each flush (every few animation frames while rendering, and at once when a pass completes).
+ * canvas at each flush (every few animation frames while rendering, at once when the 32-pass
+ * completes, and after the last tile).
  *
  * Tiles are painted in pass order: a tile of a finer pass that arrives while a coarser pass is
  * still missing tiles is held back until that pass is complete. So the canvas always shows whole
- * passes plus part of the next one, and when a pass completes the canvas is updated at once and
- * shows exactly that pass (the 32-pass as uniform 32×32 squares). Held tiles are let in a task
- * later, not in the same one, so a completed pass is what the page shows and reports before the
+ * passes plus part of the next one. When the 32-pass completes the canvas is updated at once and
+ * shows exactly that pass, as uniform 32×32 squares; the held tiles of the 16-pass are let in a
+ * task later, not in the same one, so the 32-pass is what the page shows and reports before the
  * next one is painted over it, even when all of the next pass's tiles were already waiting.
  */
 
@@ -64,6 +65,10 @@ interface Region {
   readonly y1: number;
 }
 
+const area = (r: Region) => (r.x1 - r.x0) * (r.y1 - r.y0);
+const contains = (outer: Region, inner: Region) =>
+  outer.x0 <= inner.x0 && outer.y0 <= inner.y0 && outer.x1 >= inner.x1 && outer.y1 >= inner.y1;
+
 export class ProgressiveCanvas {
   readonly width: number;
   readonly height: number;
@@ -88,13 +93,13 @@ export class ProgressiveCanvas {
 
   /**
    * Sizes the canvas for `packed` (which clears it only when the size changes, so the previous
-   * image stays under the new one until it is painted over). `onPassPainted(pass)` is called
-   * right after the canvas first shows pass `pass` complete.
+   * image stays under the new one until it is painted over). `onPassComplete(pass)` is called
+   * when every tile of pass `pass` is painted; for the 32-pass, right after the canvas shows it.
    */
   constructor(
     private readonly context: CanvasRenderingContext2D,
     packed: PackedScene,
-    private readonly onPassPainted: (pass: number) => void,
+    private readonly onPassComplete: (pass: number) => void,
   ) {
     ({ width: this.width, height: this.height } = imageSize(packed));
     this.supersample = supersampling(packed);
@@ -113,7 +118,9 @@ export class ProgressiveCanvas {
     this.skipEmptyPasses();
     this.releaseChannel.port1.onmessage = () => {
       this.releaseQueued = false;
-      if (!this.disposed) this.releaseHeld();
+      if (this.disposed) return;
+      this.paintHeld();
+      this.completePass();
     };
   }
 
@@ -144,36 +151,50 @@ export class ProgressiveCanvas {
     this.releaseChannel.port1.close();
   }
 
-  /** When the current pass has all its tiles: shows it, reports it, and queues the next pass's tiles. */
+  /**
+   * When the current pass has all its tiles: reports it and lets the next pass's held tiles in.
+   * The 32-pass is also put on the canvas at once, and its successors are let in only a task
+   * later, so the page shows and reports exactly that pass. A later pass waits for the next
+   * flush like any tile: only what is on the canvas at a frame is ever seen, and on a small
+   * scene, where every pass covers the whole image and all six complete within a few frames,
+   * resolving and putting the whole image once per pass was most of the page's work.
+   */
   private completePass(): void {
-    if (this.passIndex >= PASS_SIZES.length || this.paintedInPass[this.passIndex] !== this.tilesInPass[this.passIndex]) return;
-    const completed = this.passIndex++;
-    this.skipEmptyPasses();
-    this.flush();
-    this.onPassPainted(completed);
-    if (this.passIndex < PASS_SIZES.length && !this.releaseQueued) {
-      this.releaseQueued = true;
-      this.releaseChannel.port2.postMessage(null);
+    while (this.passIndex < PASS_SIZES.length && this.paintedInPass[this.passIndex] === this.tilesInPass[this.passIndex]) {
+      const completed = this.passIndex++;
+      this.skipEmptyPasses();
+      if (completed === 0) {
+        this.flush();
+        this.onPassComplete(completed);
+        if (this.passIndex < PASS_SIZES.length && !this.releaseQueued) {
+          this.releaseQueued = true;
+          this.releaseChannel.port2.postMessage(null);
+        }
+        return;
+      }
+      this.onPassComplete(completed);
+      this.paintHeld();
     }
   }
 
-  /** Paints the held tiles of the current pass; completing it queues the next. */
-  private releaseHeld(): void {
+  /** Paints the held tiles of the current pass. */
+  private paintHeld(): void {
     if (this.passIndex >= PASS_SIZES.length) return;
     const waiting = this.held[this.passIndex];
     this.held[this.passIndex] = [];
     for (const held of waiting) this.paint(held.tile, held.samples);
-    this.completePass();
   }
 
   /** Puts every display rectangle painted since the last flush on the canvas. */
   flush(): void {
     if (this.disposed || this.dirty.length === 0) return;
-    const seen = new Set<string>();
-    for (const region of this.dirty) {
-      const key = `${region.x0},${region.y0},${region.x1},${region.y1}`;
-      if (seen.has(key) || region.x1 <= region.x0 || region.y1 <= region.y0) continue;
-      seen.add(key);
+    // Largest first, and none inside one already put: on a small scene the tiles of several
+    // passes each cover the whole image, and resolving it once per tile was most of a flush.
+    const regions = this.dirty.filter((r) => r.x1 > r.x0 && r.y1 > r.y0).sort((a, b) => area(b) - area(a));
+    const put: Region[] = [];
+    for (const region of regions) {
+      if (put.some((outer) => contains(outer, region))) continue;
+      put.push(region);
       resolvePixels(this.image, this.supersample, this.width, this.height, this.pixels.data, region);
       this.context.putImageData(this.pixels, 0, 0, region.x0, region.y0, region.x1 - region.x0, region.y1 - region.y0);
     }
