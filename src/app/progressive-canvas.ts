@@ -164,7 +164,8 @@ export class ProgressiveCanvas {
       const completed = this.passIndex++;
       this.skipEmptyPasses();
       if (completed === 0) {
-        this.flush();
+        // Only the 32-pass is painted: its rows repeat in bands of 32, and are copied, not resolved.
+        this.flush(PASS_SIZES[0]);
         this.onPassComplete(completed);
         if (this.passIndex < PASS_SIZES.length && !this.releaseQueued) {
           this.releaseQueued = true;
@@ -185,8 +186,11 @@ export class ProgressiveCanvas {
     for (const held of waiting) this.paint(held.tile, held.samples);
   }
 
-  /** Puts every display rectangle painted since the last flush on the canvas. */
-  flush(): void {
+  /**
+   * Puts every display rectangle painted since the last flush on the canvas. `rowBand` is
+   * `resolvePixels`' promise about the samples (1 promises nothing).
+   */
+  flush(rowBand = 1): void {
     if (this.disposed || this.dirty.length === 0) return;
     // Largest first, and none inside one already put: on a small scene the tiles of several
     // passes each cover the whole image, and resolving it once per tile was most of a flush.
@@ -195,7 +199,7 @@ export class ProgressiveCanvas {
     for (const region of regions) {
       if (put.some((outer) => contains(outer, region))) continue;
       put.push(region);
-      resolvePixels(this.image, this.supersample, this.width, this.height, this.pixels.data, region);
+      resolvePixels(this.image, this.supersample, this.width, this.height, this.pixels.data, region, rowBand);
       this.context.putImageData(this.pixels, 0, 0, region.x0, region.y0, region.x1 - region.x0, region.y1 - region.y0);
     }
     this.dirty = [];

@@ -139,7 +139,9 @@ const LITTLE_ENDIAN = new Uint8Array(new Uint32Array([1]).buffer)[0] === 1;
 
 /**
  * Writes shown pixels of the rectangle [x0, x1) × [y0, y1) into `out`, an RGBA image of
- * `width × height` (alpha 255).
+ * `width × height` (alpha 255). `rowBand` may promise that every buffer row repeats the one above
+ * it except at multiples of `rowBand` (as after the 32-pass, with 32): rows that read only such
+ * repeats are then copied from the row above instead of resolved again.
  */
 export function resolvePixels(
   image: SampleImage,
@@ -148,12 +150,13 @@ export function resolvePixels(
   height: number,
   out: Uint8Array | Uint8ClampedArray,
   region = { x0: 0, y0: 0, x1: width, y1: height },
+  rowBand = 1,
 ): void {
   if (region.x1 <= region.x0 || region.y1 <= region.y0) return;
   // The page resolves a whole 1280×1024 image for a pass in a few frames' time: writing each
   // pixel as one 32-bit word is about three times faster than four byte stores.
   if (LITTLE_ENDIAN && out.byteOffset % 4 === 0) {
-    resolveWords(image, supersample, width, new Uint32Array(out.buffer, out.byteOffset, width * height), region);
+    resolveWords(image, supersample, width, new Uint32Array(out.buffer, out.byteOffset, width * height), region, rowBand);
   } else {
     resolveBytes(image, supersample, width, out, region);
   }
@@ -161,24 +164,46 @@ export function resolvePixels(
 
 type Region = { readonly x0: number; readonly y0: number; readonly x1: number; readonly y1: number };
 
-/** `resolvePixels` into little-endian RGBA words. */
-function resolveWords(image: SampleImage, supersample: number, width: number, out: Uint32Array, region: Region): void {
+/** `resolvePixels` into little-endian RGBA words, row by row. */
+function resolveWords(image: SampleImage, supersample: number, width: number, out: Uint32Array, region: Region, rowBand: number): void {
   const samples = image.samples;
   const bufferWidth = image.bufferWidth;
   const bufferHeight = image.bufferHeight;
   const { x0, y0, x1, y1 } = region;
-  if (Math.round(supersample) === 1 && supersample >= 1) {
-    for (let y = y0; y < y1; y++) {
-      for (let o = y * width + x0, end = y * width + x1, i = (y * bufferWidth + x0) * 3; o < end; o++, i += 3) {
+  const averaged = supersample >= 1 && Math.round(supersample) > 1;
+  const k = supersample >= 1 ? Math.round(supersample) : Math.round(1 / supersample);
+  // The band of buffer rows a shown row reads, or -1 when it reads rows of two bands.
+  const bandOf = (y: number): number => {
+    const first = supersample < 1 ? Math.min(Math.floor(y / k), bufferHeight - 1) : y * (averaged ? k : 1);
+    const last = averaged ? first + k - 1 : first;
+    const band = Math.floor(first / rowBand);
+    return band === Math.floor(last / rowBand) ? band : -1;
+  };
+  let previousBand = -1;
+  for (let y = y0; y < y1; y++) {
+    const row = y * width;
+    const band = bandOf(y);
+    if (band >= 0 && band === previousBand) {
+      out.copyWithin(row + x0, row - width + x0, row - width + x1);
+      continue;
+    }
+    previousBand = band;
+    if (supersample < 1) {
+      // Each sample fills k pixels of the row (the last sample also any remainder).
+      const sy = Math.min(Math.floor(y / k), bufferHeight - 1);
+      for (let x = x0; x < x1; ) {
+        const sx = Math.min(Math.floor(x / k), bufferWidth - 1);
+        const i = (sy * bufferWidth + sx) * 3;
+        const end = sx === bufferWidth - 1 ? x1 : Math.min(x1, (sx + 1) * k);
+        out.fill(samples[i] | (samples[i + 1] << 8) | (samples[i + 2] << 16) | 0xff000000, row + x, row + end);
+        x = end;
+      }
+    } else if (!averaged) {
+      for (let o = row + x0, end = row + x1, i = (y * bufferWidth + x0) * 3; o < end; o++, i += 3) {
         out[o] = samples[i] | (samples[i + 1] << 8) | (samples[i + 2] << 16) | 0xff000000;
       }
-    }
-    return;
-  }
-  if (supersample >= 1) {
-    const k = Math.round(supersample);
-    const count = k * k;
-    for (let y = y0; y < y1; y++) {
+    } else {
+      const count = k * k;
       for (let x = x0; x < x1; x++) {
         let r = 0, g = 0, b = 0;
         for (let sy = y * k; sy < y * k + k; sy++) {
@@ -189,32 +214,9 @@ function resolveWords(image: SampleImage, supersample: number, width: number, ou
           }
         }
         // Round half up: floor(mean + 1/2), in integers (all positive, so truncation floors).
-        out[y * width + x] =
+        out[row + x] =
           ((2 * r + count) / (2 * count)) | (((2 * g + count) / (2 * count)) << 8) | (((2 * b + count) / (2 * count)) << 16) | 0xff000000;
       }
-    }
-    return;
-  }
-  // Each sample fills a k×k square: resolve a row once, then copy it down its square.
-  const k = Math.round(1 / supersample);
-  let resolvedRow = -1;
-  let previousSampleRow = -1;
-  for (let y = y0; y < y1; y++) {
-    const sy = Math.min(Math.floor(y / k), bufferHeight - 1);
-    if (sy === previousSampleRow) {
-      out.copyWithin(y * width + x0, resolvedRow * width + x0, resolvedRow * width + x1);
-      continue;
-    }
-    previousSampleRow = sy;
-    resolvedRow = y;
-    for (let x = x0, row = y * width; x < x1; ) {
-      const sx = Math.min(Math.floor(x / k), bufferWidth - 1);
-      const i = (sy * bufferWidth + sx) * 3;
-      const pixel = samples[i] | (samples[i + 1] << 8) | (samples[i + 2] << 16) | 0xff000000;
-      // The pixels this sample fills in this row (the last sample also fills any remainder).
-      const end = sx === bufferWidth - 1 ? x1 : Math.min(x1, (sx + 1) * k);
-      out.fill(pixel, row + x, row + end);
-      x = end;
     }
   }
 }

@@ -105,6 +105,22 @@ describe('resolving the shown image', () => {
     expect([pixel(0, 0), pixel(1, 1), pixel(2, 0), pixel(3, 1)]).toEqual([[1, 2, 3], [1, 2, 3], [4, 5, 6], [4, 5, 6]]);
   });
 
+  it('copies the rows of the 32-pass it is told repeat, to the same bytes as resolving them', () => {
+    for (const [width, height, supersample] of [[70, 45, 1], [37, 23, 3], [70, 45, 0.25]]) {
+      const bufferWidth = supersample >= 1 ? width * supersample : Math.ceil(width * supersample);
+      const bufferHeight = supersample >= 1 ? height * supersample : Math.ceil(height * supersample);
+      const image = new SampleImage(bufferWidth, bufferHeight);
+      for (const tile of planTiles(bufferWidth, bufferHeight).filter((t) => t.pass === 0)) image.paintTile(tile, fakeSamples(tile, positional));
+      for (const region of [undefined, { x0: 3, y0: 5, x1: 29, y1: 19 }]) {
+        const copied = new Uint8ClampedArray(width * height * 4);
+        const resolved = new Uint8ClampedArray(width * height * 4);
+        resolvePixels(image, supersample, width, height, copied, region, 32);
+        resolvePixels(image, supersample, width, height, resolved, region);
+        expect(Array.from(copied), `highdef ${supersample}`).toEqual(Array.from(resolved));
+      }
+    }
+  });
+
   it('maps a buffer rectangle to the shown pixels it affects', () => {
     expect(displayRegion({ x0: 32, y0: 0, x1: 65, y1: 31 }, 2, 100, 100)).toEqual({ x0: 16, y0: 0, x1: 33, y1: 16 });
     expect(displayRegion({ x0: 32, y0: 0, x1: 64, y1: 32 }, 0.25, 200, 100)).toEqual({ x0: 128, y0: 0, x1: 200, y1: 100 });
