@@ -137,7 +137,7 @@ export class RenderController {
     const frame = () => {
       if (this.active !== active) return;
       // Every fourth frame (about 15 a second) is smooth enough to watch, and leaves the cores
-      // the page shares with its workers to the workers; a completed pass is shown at once anyway.
+      // the page shares with its workers to the workers; the 32-pass is shown at once anyway.
       if (frames++ % FRAMES_PER_UPDATE === 0) {
         const paintStarted = performance.now();
         painter.flush();
