@@ -1,5 +1,5 @@
 /**
- * `npm run bench [-- --quick] [-- --workers N]`: the CLI engine over the 2012 corpus (when
+ * `npm run bench [-- --quick] [-- --workers N] [-- --povray]`: the CLI engine over the 2012 corpus (when
  * ../shared/conformance is present), the project's scenes, the growing sphere series and one
  * 4096×4096 render. Prints a table, then one JSON document with every figure.
  */
@@ -18,6 +18,11 @@ const args = process.argv.slice(2);
 const quick = args.includes('--quick');
 const workersArg = args.indexOf('--workers');
 const workers = workersArg >= 0 ? Number(args[workersArg + 1]) : availableParallelism();
+if (args.includes('--povray')) {
+  // The POV-Ray comparison is a bench of its own (bench/povray.ts): run it alone and stop.
+  await (await import('./povray.ts')).runPovrayBench(args);
+  process.exit(0);
+}
 
 interface Case {
   readonly group: string;
