@@ -79,6 +79,16 @@ function povMatrix(m: Float64Array): string {
 }
 
 /**
+ * The `matrix` (POV-Ray's 12 numbers) of the checker pattern for our `checkerboard size` on a
+ * plane, from pattern space to object space: x = 250 − s·Y, y = 250 − s·X, z = Z with s = size/2
+ * (see `surface`).
+ */
+export function checkerWarp(size: number): number[] {
+  const s = size / 2;
+  return [0, -s, 0, -s, 0, 0, 0, 0, 1, 250, 250, 0];
+}
+
+/**
  * The finish and pigment that make POV-Ray's shading ours. Ours is
  * `local = Σ intensity·C·lightColour·|N·L| + C·ambient`, then `mix(local, reflected, reflect)`.
  * POV-Ray adds `ambient·C·ambient_light + diffuse·C·lightColour·|N·L|^brilliance + reflection·R`
@@ -102,9 +112,7 @@ function surface(item: SceneItem, index: number): string {
     // POV-Ray's checker takes its first colour when ⌊X⌋ + ⌊Y⌋ + ⌊Z⌋ is even, at the pattern
     // point (X, Y, Z) = (u/s, v/s, z). Its pattern transform maps pattern space to object space:
     // x = 250 − s·Y, y = 250 − s·X, z = Z.
-    const s = item.checkerSize / 2;
-    const warp = `matrix ${vec([0, -s, 0, -s, 0, 0, 0, 0, 1, 250, 250, 0])}`;
-    pigment = `pigment { checker ${rgb(item.color2)}${filter}, ${rgb(item.color)}${filter} ${warp} }`;
+    pigment = `pigment { checker ${rgb(item.color2)}${filter}, ${rgb(item.color)}${filter} matrix ${vec(checkerWarp(item.checkerSize))} }`;
   }
   const finish = [
     `ambient ${num(k)}`,
