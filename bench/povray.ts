@@ -99,12 +99,18 @@ export function checkerWarp(size: number): number[] {
  * (1 − reflect)(1 − o) through and keeps (1 − reflect)·o of the surface; t and an extra factor k
  * on diffuse and ambient match both.
  */
-function surface(item: SceneItem, index: number): string {
+function surface(item: SceneItem, index: number, scene: Scene): string {
+  // Brightness is added to the colour under the lights only, not in the ambient term; with no
+  // ambient light, adding it to the pigment is the same thing (POV-Ray's colours may exceed 1).
+  if (item.brightness !== 0 && scene.ambient.some((c) => c !== 0)) {
+    throw new UnsupportedScene(`item ${index}: brightness with ambient light (POV-Ray would add it to the ambient term too)`);
+  }
+  const bright = (c: Rgb): Rgb => [c[0] + item.brightness, c[1] + item.brightness, c[2] + item.brightness];
   const reflect = item.reflect;
   const transmit = (1 - reflect) * (1 - item.opacity);
   const k = transmit < 1 ? ((1 - reflect) * item.opacity) / (1 - transmit) : 0;
   const filter = transmit > 0 ? ` transmit ${num(transmit)}` : '';
-  let pigment = `pigment { ${rgb(item.color)}${filter} }`;
+  let pigment = `pigment { ${rgb(bright(item.color))}${filter} }`;
   if (item.checkerSize > 0) {
     if (item.shape !== 'plane') throw new UnsupportedScene(`item ${index}: a checkerboard on a ${item.shape} (spherical mapping)`);
     // Ours: the object-space point maps to (u, v) = (250 − y, 250 − x), and takes color2 when
@@ -112,7 +118,7 @@ function surface(item: SceneItem, index: number): string {
     // POV-Ray's checker takes its first colour when ⌊X⌋ + ⌊Y⌋ + ⌊Z⌋ is even, at the pattern
     // point (X, Y, Z) = (u/s, v/s, z). Its pattern transform maps pattern space to object space:
     // x = 250 − s·Y, y = 250 − s·X, z = Z.
-    pigment = `pigment { checker ${rgb(item.color2)}${filter}, ${rgb(item.color)}${filter} matrix ${vec(checkerWarp(item.checkerSize))} }`;
+    pigment = `pigment { checker ${rgb(bright(item.color2))}${filter}, ${rgb(bright(item.color))}${filter} matrix ${vec(checkerWarp(item.checkerSize))} }`;
   }
   const finish = [
     `ambient ${num(k)}`,
@@ -127,36 +133,69 @@ function surface(item: SceneItem, index: number): string {
   return `texture { ${pigment} finish { ${finish} } }`;
 }
 
-/** One item as an SDL object, in our world coordinates. */
-function itemSdl(item: SceneItem, index: number): string {
+/** One item as SDL, in our world coordinates; what is only approximated goes to `approximations`. */
+function itemSdl(item: SceneItem, index: number, scene: Scene, approximations: string[]): string {
   const limited = [0, 2, 4].some((a) => item.limits[a] < item.limits[a + 1]);
   if (limited) throw new UnsupportedScene(`item ${index}: limits (a cut ${item.shape})`);
   if (item.texture >= 0) throw new UnsupportedScene(`item ${index}: a texture image`);
   if (item.noise.mode !== 0) throw new UnsupportedScene(`item ${index}: Perlin noise`);
-  if (item.brightness !== 0) throw new UnsupportedScene(`item ${index}: brightness (POV-Ray cannot add to the colour only under lights)`);
-  const texture = surface(item, index);
   const m = item.worldFromObject;
+  let placement = ` ${povMatrix(m)}`;
+  // The shape's SDL up to its modifiers, for its radius shrunk by `shrink` (the shadow twin's).
+  let shape: (shrink: number) => string;
   switch (item.shape) {
     case 'sphere': {
       // A plain colour does not turn with the sphere, so a rigid (or uniformly scaled) sphere is
       // written at its world centre: a transformed POV-Ray sphere becomes a slower ellipsoid.
       const scale = Math.hypot(m[0], m[1], m[2]);
       const rigid = [0, 4, 8].every((c) => Math.abs(Math.hypot(m[c], m[c + 1], m[c + 2]) - scale) < 1e-12 * scale);
-      if (rigid) return `sphere { ${vec([m[12], m[13], m[14]])}, ${num(item.radius * scale)} double_illuminate ${texture} }`;
-      return `sphere { <0, 0, 0>, ${num(item.radius)} double_illuminate ${texture} ${povMatrix(m)} }`;
+      if (rigid) placement = '';
+      shape = (shrink) =>
+        rigid ? `sphere { ${vec([m[12], m[13], m[14]])}, ${num(item.radius * scale * shrink)}` : `sphere { <0, 0, 0>, ${num(item.radius * shrink)}`;
+      break;
     }
     case 'plane':
-      return `plane { z, 0 double_illuminate ${texture} ${povMatrix(m)} }`;
+      shape = () => 'plane { z, 0';
+      break;
     case 'cylinder':
       // Ours is infinite along object z: x² + y² = r², POV-Ray's quadric, which is unbounded too.
-      return `quadric { <1, 1, 0>, <0, 0, 0>, <0, 0, 0>, ${num(-item.radius * item.radius)} double_illuminate ${texture} ${povMatrix(m)} }`;
+      shape = (shrink) => `quadric { <1, 1, 0>, <0, 0, 0>, <0, 0, 0>, ${num(-((item.radius * shrink) ** 2))}`;
+      break;
+    case 'cone':
+      // The surface x² + y² = k·z² is ours exactly, but POV-Ray shades it with its true normal
+      // (x, y, −k·z), ours with (x, y, −z·tan(k²)) as the 2012 renders show: its shading differs,
+      // and so do the bounces off it.
+      approximations.push(`item ${index}: the cone's normal is POV-Ray's true one, not our (x, y, −z·tan(k²))`);
+      shape = () => `quadric { <1, 1, ${num(-item.radius)}>, <0, 0, 0>, <0, 0, 0>, 0`;
+      break;
     default:
       throw new UnsupportedScene(`item ${index}: a ${item.shape}`);
   }
+  const transparent = item.opacity < 1;
+  // POV-Ray does not count a ray that passes straight through a surface as a trace level; we
+  // count it as a bounce. A refracting interior of index 1 + 1e-6 (which bends rays by less than
+  // a millionth) makes POV-Ray count it.
+  const interior = transparent ? ' interior { ior 1.000001 }' : '';
+  const object = `${shape(1)} double_illuminate ${surface(item, index, scene)}${interior}${placement} }`;
+  if (!transparent) return object;
+  // POV-Ray lets a shadow ray through a transmitting surface (dimmed); ours stops at any hit. An
+  // opaque twin just inside the shape, seen by shadow rays only (no_image, no_reflection), stops
+  // them as ours stop. Only a closed shape has an inside for it.
+  if (item.shape === 'plane' || item.shape === 'cone') {
+    approximations.push(`item ${index}: POV-Ray's shadow rays pass through this transparent ${item.shape}; ours stop at it`);
+    return object;
+  }
+  return `${object}\n${shape(1 - 1e-4)} no_image no_reflection pigment { rgb 0 }${placement} }`;
 }
 
 /** The SDL text of a compiled scene; throws `UnsupportedScene` for what it cannot reproduce. */
 export function sceneToPov(scene: Scene, title = 'scene'): string {
+  return writePov(scene, title).sdl;
+}
+
+/** The SDL text, and what in it only approximates our scene (nothing, for the sphere series). */
+export function writePov(scene: Scene, title = 'scene'): { sdl: string; approximations: string[] } {
+  const approximations: string[] = [];
   if (scene.lights.length === 0) throw new UnsupportedScene('no lights (our unlit scenes show flat colours)');
   const camera = povCamera(scene);
   const lines = [
@@ -168,9 +207,9 @@ export function sceneToPov(scene: Scene, title = 'scene'): string {
     'background { rgb 0 }',
     `camera { perspective location ${vec(camera.location)} direction ${vec(camera.direction)} right ${vec(camera.right)} up ${vec(camera.up)} }`,
     ...scene.lights.map((light) => `light_source { ${vec(light.position)} ${rgb(light.color)} }`),
-    ...scene.items.map(itemSdl),
+    ...scene.items.map((item, index) => itemSdl(item, index, scene, approximations)),
   ];
-  return `${lines.join('\n')}\n`;
+  return { sdl: `${lines.join('\n')}\n`, approximations };
 }
 
 /** What POV-Ray's render statistics (on stderr) tell. */
@@ -287,8 +326,9 @@ export async function runPovrayBench(args: readonly string[]): Promise<void> {
   const results = [];
   for (const c of cases) {
     let sdl: string;
+    let approximations: string[];
     try {
-      sdl = sceneToPov(c.scene, c.name);
+      ({ sdl, approximations } = writePov(c.scene, c.name));
     } catch (error) {
       if (!(error instanceof UnsupportedScene)) throw error;
       console.log(`${c.name.padEnd(30)} skipped: ${error.message}`);
@@ -327,6 +367,7 @@ export async function runPovrayBench(args: readonly string[]): Promise<void> {
       povrayBoundingMs: last.boundingMs,
       povrayRays: { total: last.rays, shadowTests: last.shadowTests, reflected: last.reflectedRays, transmitted: last.transmittedRays, maxLevel: last.maxLevel },
       oursRays: rays,
+      approximations,
       pixelsWithin8: +match.share.toFixed(4),
       maxChannelDifference: match.maxDifference,
       images: { povray: povPng, ours: ourPng, sdl: povFile },
@@ -335,6 +376,7 @@ export async function runPovrayBench(args: readonly string[]): Promise<void> {
       `${c.name.padEnd(30)}${pad(povMs, 11)}${pad(ourMs, 9)}${pad((povMs / ourMs).toFixed(2), 7)}${pad(last.shadowTests, 12)}${pad(rays.shadow, 12)}` +
         `${pad(last.reflectedRays, 10)}${pad(rays.reflected, 10)}${pad(`${(100 * match.share).toFixed(1)}%`, 8)}`,
     );
+    for (const note of approximations) console.log(`${''.padEnd(30)}(approximated: ${note})`);
   }
   console.log(`(ratio: POV-Ray's time over ours, above 1 where we are faster; images and SDL in ${scratch})`);
   console.log(JSON.stringify({ engine: 'povray-comparison', threads, runs, cpu: cpus()[0]?.model, node: process.version, loadAtStart: load, loadAtEnd: loadavg(), scenes: results }, null, 1));

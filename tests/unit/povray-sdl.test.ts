@@ -3,7 +3,7 @@
 // and the reading of POV-Ray's statistics. POV-Ray itself is exercised by `npm run bench -- --povray`.
 import { mat4 } from 'gl-matrix';
 import { describe, expect, it } from 'vitest';
-import { checkerWarp, parsePovStats, povCamera, sceneToPov, UnsupportedScene } from '../../bench/povray.ts';
+import { checkerWarp, parsePovStats, povCamera, sceneToPov, UnsupportedScene, writePov } from '../../bench/povray.ts';
 import { sphereSeriesScene } from '../../bench/sphere-series.ts';
 import { buildSceneWith } from '../../src/scene-lang/index.ts';
 import { packForWorkers, TileRenderer } from '../../src/tracer/index.ts';
@@ -92,13 +92,26 @@ describe('POV-Ray SDL writer', () => {
     expect(sdl).toContain('max_trace_level 11 adc_bailout 0');
     // Every object is lit from both sides, so a light behind a surface still costs a shadow ray.
     expect(sdl.match(/double_illuminate/g)).toHaveLength(101);
+    // A transparent sphere refracts by index 1 + 1e-6, so that POV-Ray counts its pass-through as
+    // a level, and has a black twin just inside it that only shadow rays meet.
+    const glass = sceneToPov(sceneOf('light {\n coords 0 0 100\n}\nitem {\n type sphere\n radius 10\n opacity 70\n}\n'));
+    expect(glass).toContain('transmit 0.3');
+    expect(glass).toContain('interior { ior 1.000001 }');
+    expect(glass).toMatch(/sphere \{ <0, 0, 0>, 9\.999\d* no_image no_reflection pigment \{ rgb 0 \}/);
   });
 
-  it('refuses what it cannot reproduce rather than write a different scene', () => {
+  it('refuses what it cannot reproduce rather than write a different scene, and names what it approximates', () => {
     const base = 'light {\n coords 0 0 100\n}\n';
-    for (const item of ['type cone', 'type sphere\n pnoise 1', 'type sphere\n limits 0 1 0 0 0 0', 'type sphere\n brightness 20', 'type sphere\n checkerboard 5']) {
+    for (const item of ['type sphere\n pnoise 1', 'type sphere\n limits 0 1 0 0 0 0', 'type sphere\n checkerboard 5']) {
       expect(() => sceneToPov(sceneOf(`${base}item {\n ${item}\n}\n`))).toThrow(UnsupportedScene);
     }
+    // Brightness goes into the pigment only while there is no ambient light to carry it too.
+    expect(sceneToPov(sceneOf(`${base}item {\n type sphere\n brightness 20\n}\n`))).toContain('rgb <1.2, 1.2, 1.2>');
+    const ambient = 'global {\n l_color ffffff\n l_intensity 10\n}\n';
+    expect(() => sceneToPov(sceneOf(`${ambient}${base}item {\n type sphere\n brightness 20\n}\n`))).toThrow(UnsupportedScene);
+    // A cone is written, but its shading is only near ours, and the writer says so.
+    expect(writePov(sceneOf(`${base}item {\n type cone\n}\n`)).approximations).toHaveLength(1);
+    expect(writePov(sceneOf(sphereSeriesScene(10))).approximations).toEqual([]);
     expect(() => sceneToPov(sceneOf('item {\n type sphere\n}\n'))).toThrow(UnsupportedScene);
     expect(() => sceneToPov(sceneOf(`global {\n highdef 2\n}\n${base}item {\n type sphere\n}\n`))).toThrow(UnsupportedScene);
   });
