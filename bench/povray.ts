@@ -221,6 +221,8 @@ export interface PovStats {
   readonly shadowTests: number;
   readonly reflectedRays: number;
   readonly transmittedRays: number;
+  /** Our transparent items refract in POV-Ray's SDL (see `itemSdl`): their rays count here. */
+  readonly refractedRays: number;
   readonly maxLevel: string;
 }
 
@@ -242,6 +244,7 @@ export function parsePovStats(stderr: string): PovStats {
     shadowTests: count(/^Shadow Ray Tests:\s+(\d+)/m),
     reflectedRays: count(/^Reflected Rays:\s+(\d+)/m),
     transmittedRays: count(/^Transmitted Rays:\s+(\d+)/m),
+    refractedRays: count(/^Refracted Rays:\s+(\d+)/m),
     maxLevel: /Max Level:\s+(\S+)/.exec(stderr)?.[1] ?? '',
   };
 }
@@ -258,7 +261,7 @@ const median = (values: number[]) => {
 };
 
 /** Share of pixels whose channels all lie within `tolerance`/255 of the other image's, and the largest difference. */
-function agreement(a: Uint8Array, b: Uint8Array, tolerance: number): { share: number; maxDifference: number } {
+function agreement(a: Uint8Array, b: Uint8Array, tolerance: number): { share: number; beyond: number; maxDifference: number } {
   let within = 0;
   let maxDifference = 0;
   const pixels = a.length / 4;
@@ -267,7 +270,7 @@ function agreement(a: Uint8Array, b: Uint8Array, tolerance: number): { share: nu
     if (d <= tolerance) within++;
     if (d > maxDifference) maxDifference = d;
   }
-  return { share: within / pixels, maxDifference };
+  return { share: within / pixels, beyond: pixels - within, maxDifference };
 }
 
 interface Case {
@@ -321,7 +324,7 @@ export async function runPovrayBench(args: readonly string[]): Promise<void> {
   console.log('(POV-Ray: its Trace Time, no start-up, parse or bounding; ours: the warm second render\'s msTotal)');
   const pad = (text: string | number, width: number) => String(text).padStart(width);
   console.log(
-    `${'scene'.padEnd(30)}${pad('POV-Ray ms', 11)}${pad('ours ms', 9)}${pad('ratio', 7)}${pad('shadow POV', 12)}${pad('shadow ours', 12)}${pad('refl POV', 10)}${pad('refl ours', 10)}${pad('≤8/255', 8)}`,
+    `${'scene'.padEnd(30)}${pad('POV-Ray ms', 11)}${pad('ours ms', 9)}${pad('ratio', 7)}${pad('shadow POV', 12)}${pad('shadow ours', 12)}${pad('refl POV', 10)}${pad('refl ours', 10)}${pad('≤8/255', 9)}`,
   );
   const results = [];
   for (const c of cases) {
@@ -335,6 +338,8 @@ export async function runPovrayBench(args: readonly string[]): Promise<void> {
       results.push({ scene: c.name, skipped: error.message });
       continue;
     }
+    // The machine is shared: what its load was while this scene ran goes with the figures.
+    const loadBefore = loadavg()[0];
     const povFile = join(scratch, `${c.name}.pov`);
     writeFileSync(povFile, sdl);
     const povPng = join(scratch, `${c.name}-povray.png`);
@@ -361,24 +366,28 @@ export async function runPovrayBench(args: readonly string[]): Promise<void> {
       povrayTraceMs: povMs,
       oursMs: ourMs,
       ratio: +(povMs / ourMs).toFixed(2),
+      load1min: { before: loadBefore, after: loadavg()[0] },
       povrayRuns: pov.map((s) => s.traceMs),
       oursRuns: ours.map((s) => s.msTotal),
       povrayParseMs: last.parseMs,
       povrayBoundingMs: last.boundingMs,
-      povrayRays: { total: last.rays, shadowTests: last.shadowTests, reflected: last.reflectedRays, transmitted: last.transmittedRays, maxLevel: last.maxLevel },
+      povrayRays: { total: last.rays, shadowTests: last.shadowTests, reflected: last.reflectedRays, transmitted: last.transmittedRays + last.refractedRays, maxLevel: last.maxLevel },
       oursRays: rays,
       approximations,
-      pixelsWithin8: +match.share.toFixed(4),
+      pixelsWithin8: +match.share.toFixed(6),
+      pixelsBeyond8: match.beyond,
       maxChannelDifference: match.maxDifference,
       images: { povray: povPng, ours: ourPng, sdl: povFile },
     });
     console.log(
       `${c.name.padEnd(30)}${pad(povMs, 11)}${pad(ourMs, 9)}${pad((povMs / ourMs).toFixed(2), 7)}${pad(last.shadowTests, 12)}${pad(rays.shadow, 12)}` +
-        `${pad(last.reflectedRays, 10)}${pad(rays.reflected, 10)}${pad(`${(100 * match.share).toFixed(1)}%`, 8)}`,
+        `${pad(last.reflectedRays, 10)}${pad(rays.reflected, 10)}${pad(`${(100 * match.share).toFixed(3)}%`, 9)}`,
     );
     for (const note of approximations) console.log(`${''.padEnd(30)}(approximated: ${note})`);
   }
-  console.log(`(ratio: POV-Ray's time over ours, above 1 where we are faster; images and SDL in ${scratch})`);
+  console.log("(ratio: POV-Ray's time over ours, above 1 where we are faster. Shadow rays are one per traced hit and light on both sides;");
+  console.log(" POV-Ray's reflected count also holds the rays it refuses at max_trace_level, which we never start.)");
+  console.log(`(images and SDL in ${scratch})`);
   console.log(JSON.stringify({ engine: 'povray-comparison', threads, runs, cpu: cpus()[0]?.model, node: process.version, loadAtStart: load, loadAtEnd: loadavg(), scenes: results }, null, 1));
 }
 

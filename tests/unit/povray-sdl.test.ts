@@ -133,6 +133,7 @@ describe('POV-Ray SDL writer', () => {
       shadowTests: 307200,
       reflectedRays: 1200,
       transmittedRays: 0,
+      refractedRays: 0,
       maxLevel: '3/11',
     });
   });
