@@ -324,7 +324,7 @@ export async function runPovrayBench(args: readonly string[]): Promise<void> {
   console.log('(POV-Ray: its Trace Time, no start-up, parse or bounding; ours: the warm second render\'s msTotal)');
   const pad = (text: string | number, width: number) => String(text).padStart(width);
   console.log(
-    `${'scene'.padEnd(30)}${pad('POV-Ray ms', 11)}${pad('ours ms', 9)}${pad('ratio', 7)}${pad('shadow POV', 12)}${pad('shadow ours', 12)}${pad('refl POV', 10)}${pad('refl ours', 10)}${pad('≤8/255', 9)}`,
+    `${'scene'.padEnd(30)}${pad('POV-Ray ms', 11)}${pad('ours ms', 9)}${pad('ratio', 7)}${pad('min ×', 8)}${pad('shadow POV', 12)}${pad('shadow ours', 12)}${pad('refl POV', 10)}${pad('refl ours', 10)}${pad('≤8/255', 9)}`,
   );
   const results = [];
   for (const c of cases) {
@@ -358,6 +358,9 @@ export async function runPovrayBench(args: readonly string[]): Promise<void> {
     const match = agreement(decodePng(readFileSync(povPng)).data, decodePng(readFileSync(ourPng)).data, 8);
     const povMs = median(pov.map((s) => s.traceMs));
     const ourMs = median(ours.map((s) => s.msTotal));
+    // On a shared machine the fastest run is the one least disturbed: kept beside the median.
+    const povMinMs = Math.min(...pov.map((s) => s.traceMs));
+    const ourMinMs = Math.min(...ours.map((s) => s.msTotal));
     const last = pov[pov.length - 1];
     const rays = ours[ours.length - 1].rays;
     results.push({
@@ -366,6 +369,9 @@ export async function runPovrayBench(args: readonly string[]): Promise<void> {
       povrayTraceMs: povMs,
       oursMs: ourMs,
       ratio: +(povMs / ourMs).toFixed(2),
+      povrayMinMs: povMinMs,
+      oursMinMs: ourMinMs,
+      ratioOfMinima: +(povMinMs / ourMinMs).toFixed(2),
       load1min: { before: loadBefore, after: loadavg()[0] },
       povrayRuns: pov.map((s) => s.traceMs),
       oursRuns: ours.map((s) => s.msTotal),
@@ -380,12 +386,12 @@ export async function runPovrayBench(args: readonly string[]): Promise<void> {
       images: { povray: povPng, ours: ourPng, sdl: povFile },
     });
     console.log(
-      `${c.name.padEnd(30)}${pad(povMs, 11)}${pad(ourMs, 9)}${pad((povMs / ourMs).toFixed(2), 7)}${pad(last.shadowTests, 12)}${pad(rays.shadow, 12)}` +
+      `${c.name.padEnd(30)}${pad(povMs, 11)}${pad(ourMs, 9)}${pad((povMs / ourMs).toFixed(2), 7)}${pad((povMinMs / ourMinMs).toFixed(2), 8)}${pad(last.shadowTests, 12)}${pad(rays.shadow, 12)}` +
         `${pad(last.reflectedRays, 10)}${pad(rays.reflected, 10)}${pad(`${(100 * match.share).toFixed(3)}%`, 9)}`,
     );
     for (const note of approximations) console.log(`${''.padEnd(30)}(approximated: ${note})`);
   }
-  console.log("(ratio: POV-Ray's time over ours, above 1 where we are faster. Shadow rays are one per traced hit and light on both sides;");
+  console.log("(ratio: POV-Ray's median over ours, above 1 where we are faster; min ×: the same for each side's fastest run. Shadow rays are one per traced hit and light on both sides;");
   console.log(" POV-Ray's reflected count also holds the rays it refuses at max_trace_level, which we never start.)");
   console.log(`(images and SDL in ${scratch})`);
   console.log(JSON.stringify({ engine: 'povray-comparison', threads, runs, cpu: cpus()[0]?.model, node: process.version, loadAtStart: load, loadAtEnd: loadavg(), scenes: results }, null, 1));
