@@ -345,7 +345,7 @@ export async function runPovrayBench(args: readonly string[]): Promise<void> {
     const povPng = join(scratch, `${c.name}-povray.png`);
     const ourPng = join(scratch, `${c.name}-ours.png`);
     const pov: PovStats[] = [];
-    const ours: { msTotal: number; rays: { camera: number; shadow: number; reflected: number; transmitted: number } }[] = [];
+    const ours: { msTotal: number; msLoad: number; rays: { camera: number; shadow: number; reflected: number; transmitted: number } }[] = [];
     for (let i = 0; i < runs; i++) {
       pov.push(await renderPovray(povFile, povPng, c.scene, threads));
       ours.push(await measureOurs(c.rtFile, threads));
@@ -377,6 +377,8 @@ export async function runPovrayBench(args: readonly string[]): Promise<void> {
       oursRuns: ours.map((s) => s.msTotal),
       povrayParseMs: last.parseMs,
       povrayBoundingMs: last.boundingMs,
+      // What the left-out start of each side costs: POV-Ray's parse and bounding, our parse, compile and pack.
+      oursLoadMs: ours[ours.length - 1].msLoad,
       povrayRays: { total: last.rays, shadowTests: last.shadowTests, reflected: last.reflectedRays, transmitted: last.transmittedRays + last.refractedRays, maxLevel: last.maxLevel },
       oursRays: rays,
       approximations,
@@ -428,6 +430,7 @@ async function measureOurs(rtFile: string, threads: number) {
   });
   return JSON.parse(stdout.trim().split('\n').pop()!) as {
     msTotal: number;
+    msLoad: number;
     rays: { camera: number; shadow: number; reflected: number; transmitted: number };
   };
 }
