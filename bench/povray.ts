@@ -6,7 +6,8 @@
  * same numbers. POV-Ray's figure is its own "Trace Time" (start-up, parse and bounding left out);
  * ours is the warm second render's `msTotal` from bench/measure.ts. Each side is run `--runs`
  * times (3 by default), interleaved so that a change of load hits both, and the median is kept.
- * `--corpus` adds the corpus scenes whose features the SDL writer can reproduce.
+ * `--corpus` adds the reflective corpus scenes origin.rt and cylinders_3-spheres_reflect.rt; the
+ * cone of origin.rt is only approximated (its normal), and the table says so.
  */
 
 import { execFile } from 'node:child_process';
@@ -301,7 +302,8 @@ export async function runPovrayBench(args: readonly string[]): Promise<void> {
     if (!built.scene) throw new Error(`${name}: the scene does not build`);
     cases.push({ name, rtFile, scene: built.scene, spheres });
   };
-  // The million-sphere scene is left out: POV-Ray's parser alone takes minutes over it.
+  // The million-sphere scene is left out to keep the bench short: POV-Ray parses 100 000 spheres
+  // in about 0.75 s, so a million would add some 8 s of parsing to each of its runs.
   for (const count of SPHERE_SERIES.filter((n) => n <= (quick ? 1000 : 100000))) {
     const rtFile = join(scratch, `spheres-${count}.rt`);
     writeFileSync(rtFile, sphereSeriesScene(count));
