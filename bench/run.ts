@@ -1,5 +1,5 @@
 /**
- * `npm run bench [-- --quick] [-- --workers N] [-- --povray]`: the CLI engine over the 2012 corpus (when
+ * `npm run bench [-- --quick] [-- --workers N]`: the CLI engine over the 2012 corpus (when
  * ../shared/conformance is present), the project's scenes, the growing sphere series and one
  * 4096×4096 render. Prints a table, then one JSON document with every figure.
  */
