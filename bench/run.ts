@@ -23,6 +23,11 @@ if (args.includes('--kernel')) {
 const quick = args.includes('--quick');
 const workersArg = args.indexOf('--workers');
 const workers = workersArg >= 0 ? Number(args[workersArg + 1]) : availableParallelism();
+if (args.includes('--povray')) {
+  // The POV-Ray comparison is a bench of its own (bench/povray.ts): run it alone and stop.
+  await (await import('./povray.ts')).runPovrayBench(args);
+  process.exit(0);
+}
 
 interface Case {
   readonly group: string;
