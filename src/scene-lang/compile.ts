@@ -8,7 +8,7 @@
 import { mat4 } from 'gl-matrix';
 import { lastEntry, type Block, type Entry, type SceneAst, type Span } from './ast.ts';
 import { DiagnosticSink, hasErrors, type Diagnostic } from './diagnostics.ts';
-import { MAX_RANDOM_RAYS, keySpec, type BlockName, type ShapeType } from './keys.ts';
+import { MAX_RANDOM_RAYS, MAX_TREE_RAYS, keySpec, type BlockName, type ShapeType } from './keys.ts';
 import {
   MAX_TEXTURE_SIDE,
   type NoiseMode,
@@ -307,6 +307,7 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
   const items: SceneItem[] = drawn.map((item, index) =>
     buildItem(item, textures.indexOf.get(item.template) ?? -1, partners[index]),
   );
+  warnOfDeepRayTrees(global, drawn, items, sink);
 
   const seed = randomRays > 0 ? contentSeed(ast) : 0;
 
@@ -340,6 +341,29 @@ function onlyCommentsAndSpace(source: string): boolean {
     }
   }
   return true;
+}
+
+/**
+ * A ray that meets an item that both reflects and lets light through (partly opaque, textured,
+ * or a portal) splits in two, so with such items a camera ray's tree may double at every bounce.
+ * Past `MAX_TREE_RAYS` the tracer stops splitting; say so where the depth allows it.
+ */
+function warnOfDeepRayTrees(global: BlockReader, drawn: readonly DrawnItem[], items: readonly SceneItem[], sink: DiagnosticSink): void {
+  const bounces = global.number('max_reflect');
+  // A tree split at every one of its levels holds 2^(bounces + 1) − 2 secondary rays.
+  if (2 ** (bounces + 1) - 2 <= MAX_TREE_RAYS) return;
+  const splitting = items.findIndex(
+    (item) => item.reflect > 0 && (item.opacity < 1 || item.texture >= 0 || item.shape === 'portal'),
+  );
+  if (splitting < 0) return;
+  const itemSpan = drawn[splitting].template.block.nameSpan;
+  const at = global.entry('max_reflect')?.span ?? itemSpan;
+  sink.warning(
+    at.from,
+    at.to,
+    `with max_reflect ${bounces}, rays that meet items which both reflect and let light through (the item at line ${sink.lineOf(itemSpan.from)}) ` +
+      `can split into up to 2^${bounces} rays per pixel; the tracer stops each pixel's tree at ${MAX_TREE_RAYS} rays, so the deepest reflections there are left out`,
+  );
 }
 
 function checkHighdef(

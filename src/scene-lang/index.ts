@@ -19,6 +19,7 @@ export {
   BLOCKS,
   KEYS,
   MAX_SCENE_LENGTH,
+  MAX_TREE_RAYS,
   SHAPE_TYPES,
   blockSpec,
   keySpec,

@@ -56,6 +56,13 @@ export interface BlockSpec {
 export const MAX_IMAGE_SIDE = 8192;
 /** Cap on `max_reflect`: each bounce is one level of recursion in the tracer. */
 export const MAX_BOUNCES = 100;
+/**
+ * The most secondary rays one camera ray may lead to. A ray that meets an item that both
+ * reflects and lets light through splits in two, so between such items the tree can double at
+ * every bounce (2^100 rays at `max_reflect 100`); past this many the tracer stops splitting and
+ * the compiler warns of it. The deepest tree of any corpus or project scene holds 50 rays.
+ */
+export const MAX_TREE_RAYS = 4096;
 /** Cap on the random rays per sample (`highdef u n`). */
 export const MAX_RANDOM_RAYS = 64;
 /**

@@ -4,7 +4,7 @@
  * docs/scene-language.md; a test checks the committed file is current.
  */
 
-import { BLOCKS, KEYS, MAX_BOUNCES, MAX_IMAGE_SIDE, MAX_NOISE_OCTAVES, MAX_RANDOM_RAYS, describeExpected, keysOf } from './keys.ts';
+import { BLOCKS, KEYS, MAX_BOUNCES, MAX_IMAGE_SIDE, MAX_NOISE_OCTAVES, MAX_RANDOM_RAYS, MAX_TREE_RAYS, describeExpected, keysOf } from './keys.ts';
 import { MAX_DRAWN_ITEMS, MAX_TRACED_SAMPLES } from './compile.ts';
 import { MAX_TEXTURE_SIDE } from './scene.ts';
 
@@ -83,6 +83,7 @@ behind it and a mirror mixes in its reflection. Only the final pixel is clamped 
 | \`highdef u\` | a whole number, or 1/k | samples must fill pixels evenly |
 | \`highdef n\` | 0 to ${MAX_RANDOM_RAYS} | each is a full extra camera ray per sample |
 | \`max_reflect\` | 0 to ${MAX_BOUNCES} | each bounce is one level of recursion |
+| secondary rays per camera ray | ${MAX_TREE_RAYS} | items that both reflect and let light through split every ray in two; past the limit the tree stops splitting, with a warning when the scene allows it |
 | \`pnoise_octave\` | 0 to ${MAX_NOISE_OCTAVES} | beyond that the octaves' frequencies lose precision |
 | texture side | ${MAX_TEXTURE_SIDE} texels | larger images are refused with a warning; the item keeps its colour |
 | drawn items, group copies included | ${MAX_DRAWN_ITEMS} | every worker holds every item; groups multiply them |

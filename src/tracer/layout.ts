@@ -88,8 +88,10 @@ export const enum Header {
   UnpairedCount = 41,
   PairsAt = 42,
   UnpairedAt = 43,
+  /** The most secondary rays (reflected or passed through) one camera ray's tree may hold. */
+  RayTreeLimit = 44,
 }
-export const HEADER_FIELDS = 44;
+export const HEADER_FIELDS = 45;
 
 /** Fields of a light (f64 each). */
 export const enum LightField {

@@ -4,7 +4,7 @@
  */
 
 import type { Scene, SceneItem, ShapeType } from '../scene-lang/index.ts';
-import { bufferSize } from '../scene-lang/index.ts';
+import { MAX_TREE_RAYS, bufferSize } from '../scene-lang/index.ts';
 import { buildBvh } from './bvh.ts';
 import {
   HEADER_FIELDS,
@@ -231,6 +231,7 @@ export function packScene(scene: Scene, options: PackOptions = {}): PackedScene 
   header[Header.LatticeAt] = latticeAt;
   header[Header.TexelsAt] = texelsAt;
   header[Header.ByteLength] = byteLength;
+  header[Header.RayTreeLimit] = MAX_TREE_RAYS;
   header[Header.PairCount] = pairs.length;
   header[Header.UnpairedCount] = unpaired.length;
   header[Header.PairsAt] = pairsAt;

@@ -99,6 +99,9 @@ export class Tracer {
   private readonly bvhStack = new Int32Array(MAX_BVH_DEPTH * 2);
   private readonly lightCount: number;
   private readonly maxBounces: number;
+  /** The most secondary rays a camera ray's tree may hold, and how many this one's holds so far. */
+  private readonly rayTreeLimit: number;
+  private treeRays = 0;
   private readonly ambientR: number;
   private readonly ambientG: number;
   private readonly ambientB: number;
@@ -145,6 +148,7 @@ export class Tracer {
     this.unboundedItems = views.unbounded;
     this.lightCount = g[Header.LightCount];
     this.maxBounces = g[Header.MaxBounces];
+    this.rayTreeLimit = g[Header.RayTreeLimit];
     this.ambientR = g[Header.Ambient];
     this.ambientG = g[Header.Ambient + 1];
     this.ambientB = g[Header.Ambient + 2];
@@ -159,6 +163,7 @@ export class Tracer {
   /** Traces the ray in `cameraRay`; the colour lands in `red`, `green`, `blue`. */
   traceCameraRay(): void {
     this.rays.camera++;
+    this.treeRays = 0;
     this.trace(0);
   }
 
@@ -654,7 +659,8 @@ export class Tracer {
 
     if (depth < this.maxBounces) {
       const next = base + 6;
-      if (opacity < 1) {
+      if (opacity < 1 && this.treeRays < this.rayTreeLimit) {
+        this.treeRays++;
         this.rays.transmitted++;
         // Straight on through the item, or out of the partner portal.
         const tx = shape === ShapeTag.Portal ? exitDX : dx;
@@ -671,7 +677,8 @@ export class Tracer {
         b += (this.blue - b) * share;
       }
       const reflect = m[at + ItemField.Reflect];
-      if (reflect > 0) {
+      if (reflect > 0 && this.treeRays < this.rayTreeLimit) {
+        this.treeRays++;
         this.rays.reflected++;
         const hx = ox + t * dx, hy = oy + t * dy, hz = oz + t * dz;
         const along = 2 * (dx * wnx + dy * wny + dz * wnz);

@@ -162,6 +162,12 @@ export const BAD_INPUTS: readonly BadInput[] = [
     cli: error(2, 12, 'highdef n (random rays per sample) must be a whole number from 0 to 64, got 65'),
     page: error(2, 12, 'highdef n (random rays per sample) must be a whole number from 0 to 64, got 65'),
   },
+  {
+    id: 'limit-ray-tree',
+    scene: 'global {\n max_reflect 12\n}\nitem {\n type plane\n reflect 50\n opacity 50\n}\n',
+    cli: warning(2, 2, /split into up to 2\^12 rays per pixel; the tracer stops each pixel's tree at 4096 rays/),
+    page: warning(2, 2, /split into up to 2\^12 rays per pixel; the tracer stops each pixel's tree at 4096 rays/),
+  },
   { id: 'limit-bounces', scene: `global {\n max_reflect 101\n}\n${SPHERE}`, cli: error(2, 14, 'max_reflect must be between 0 and 100, got 101'), page: error(2, 14, 'max_reflect must be between 0 and 100, got 101') },
   {
     id: 'limit-octaves',

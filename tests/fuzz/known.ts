@@ -1,5 +1,5 @@
 /**
- * Faults the fuzzer finds that are not fixed yet: each names its scene in tests/fuzz/known/ and a
+ * Faults the fuzzer finds that are not fixed yet: each names its scene (kept in tests/fuzz/known/) and a
  * test that tells a case of it from any other fault, so the fixed-seed round still fails on
  * everything else.
  */
@@ -14,10 +14,8 @@ export interface KnownFault {
 }
 
 /**
- * None open. The first, a NaN colour from a repeated texture seen almost edge-on (its texel
- * coordinates past 1e17, where a repeat no longer lands inside the texture), was fixed in the
- * tracer and its scene is now a regression scene (tests/fuzz/regressions/). The exponential ray
- * tree (tests/fuzz/known/exponential-ray-tree.rt) is a hang the pool's deadline turns into a
- * failed render; see tests/unit/hung-worker.test.ts.
+ * None open. Both faults found so far were fixed in the tracer, and their scenes are regression
+ * scenes (tests/fuzz/regressions/): a NaN colour from a repeated texture seen almost edge-on, and
+ * a ray tree that doubled at every bounce.
  */
 export const KNOWN_FAULTS: readonly KnownFault[] = [];

@@ -8,6 +8,7 @@ import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { createNodePool } from '../../src/node/node-pool.ts';
 import { SampleImage, renderSamples } from '../../src/tracer/index.ts';
+import { MAX_TREE_RAYS } from '../../src/scene-lang/index.ts';
 import type { FromWorker, ToWorker } from '../../src/workers/protocol.ts';
 import { HUNG_WORKER, TilePool, type TileDeadlines, type TracePort } from '../../src/workers/tile-pool.ts';
 import { createTraceWorker } from '../../src/workers/trace-worker-core.ts';
@@ -113,12 +114,16 @@ describe('a Node worker thread that hangs inside a tile', () => {
   });
 });
 
-describe('a scene whose rays never end', () => {
-  it('fails its render with a message instead of hanging (tests/fuzz/known/exponential-ray-tree.rt)', async () => {
-    const { packed } = buildClean(readFileSync(new URL('../fuzz/known/exponential-ray-tree.rt', import.meta.url), 'utf8'));
-    const pool = createNodePool(2, { deadlines: { initialMs: 1_500, factor: 20, minimumMs: 1_000, checkEveryMs: 50 } });
+describe('a scene whose ray trees would never end', () => {
+  it('renders with each camera ray\'s tree cut at MAX_TREE_RAYS (tests/fuzz/regressions/exponential-ray-tree.rt)', async () => {
+    const { packed, diagnostics } = buildClean(readFileSync(new URL('../fuzz/regressions/exponential-ray-tree.rt', import.meta.url), 'utf8'));
+    expect(diagnostics.map((d) => d.message)).toEqual([expect.stringContaining(`the tracer stops each pixel's tree at ${MAX_TREE_RAYS} rays`)]);
+    const pool = createNodePool(2);
     try {
-      await expect(pool.render(packed, { onTile: () => {} }).done).rejects.toThrow(new RegExp(`failed 3 times: ${HUNG_WORKER}`));
+      const { rays } = await pool.render(packed, { onTile: () => {} }).done;
+      // Up to 2^50 rays per camera ray were asked for; every tree held MAX_TREE_RAYS at most.
+      expect(rays.reflected + rays.transmitted).toBeLessThanOrEqual(rays.camera * MAX_TREE_RAYS);
+      expect(rays.reflected + rays.transmitted).toBeGreaterThan(rays.camera * (MAX_TREE_RAYS / 2));
     } finally {
       pool.close();
     }

@@ -71,6 +71,7 @@ function traceSample(x: i32, y: i32, out: usize): void {
     const dy = (f64At(h, e + 3) * cx + f64At(h, e + 4) * cy + f64At(h, e + 5) * cz) / length;
     const dz = (f64At(h, e + 6) * cx + f64At(h, e + 7) * cy + f64At(h, e + 8) * cz) / length;
     cameraRays++;
+    integrator.treeRays = 0;
     trace(0, eyeX, eyeY, eyeZ, dx, dy, dz);
     r += clampUnit(integrator.red);
     g += clampUnit(integrator.green);

@@ -5,7 +5,7 @@
  */
 
 import { ItemField, LIGHT_STRIDE, LightField, ShapeTag } from '../../layout';
-import { ITEM_BYTES, ambientB, ambientG, ambientR, f64At, items, lightCount, lights, maxBounces } from './scene';
+import { ITEM_BYTES, ambientB, ambientG, ambientR, f64At, items, lightCount, lights, maxBounces, rayTreeLimit } from './scene';
 import * as search from './search';
 import { findNearest, occluded } from './search';
 import * as shapes from './shapes';
@@ -22,6 +22,8 @@ const SURFACE_OFFSET: f64 = 1e-4;
 const PORTAL_RIM_FALLOFF: f64 = 2000;
 
 export let reflectedRays: f64 = 0;
+/** Secondary rays in the tree of the camera ray being traced (the camera side resets it). */
+export let treeRays: i32 = 0;
 export let transmittedRays: f64 = 0;
 
 // The colour of the last `trace`; intermediate colours are not clamped.
@@ -106,7 +108,8 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
   b += cb * ambientB;
 
   if (depth < maxBounces) {
-    if (opacity < 1) {
+    if (opacity < 1 && treeRays < rayTreeLimit) {
+      treeRays++;
       transmittedRays++;
       // Straight on through the item, or out of the partner portal.
       const tx = shape == ShapeTag.Portal ? exitDX : dx;
@@ -119,7 +122,8 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
       b += (blue - b) * share;
     }
     const reflect = f64At(at, ItemField.Reflect);
-    if (reflect > 0) {
+    if (reflect > 0 && treeRays < rayTreeLimit) {
+      treeRays++;
       reflectedRays++;
       const hx = ox + t * dx, hy = oy + t * dy, hz = oz + t * dz;
       const along = 2 * (dx * wnx + dy * wny + dz * wnz);

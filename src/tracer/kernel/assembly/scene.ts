@@ -42,6 +42,8 @@ export let supersample: f64 = 1;
 export let randomRays: i32 = 0;
 export let distscreen: f64 = 0;
 export let maxBounces: i32 = 0;
+/** The most secondary rays a camera ray's tree may hold. */
+export let rayTreeLimit: i32 = 0;
 export let ambientR: f64 = 0;
 export let ambientG: f64 = 0;
 export let ambientB: f64 = 0;
@@ -92,6 +94,7 @@ export function bind(scene: usize, scratch: usize): void {
   randomRays = <i32>f64At(h, Header.RandomRays);
   distscreen = f64At(h, Header.Distscreen);
   maxBounces = <i32>f64At(h, Header.MaxBounces);
+  rayTreeLimit = <i32>f64At(h, Header.RayTreeLimit);
   ambientR = f64At(h, Header.Ambient);
   ambientG = f64At(h, Header.Ambient + 1);
   ambientB = f64At(h, Header.Ambient + 2);
