@@ -67,9 +67,9 @@ export const MAX_TREE_RAYS = 4096;
 export const MAX_RANDOM_RAYS = 64;
 /**
  * The longest scene text read, in UTF-16 code units (and the largest scene file, in bytes): the
- * 100 000-sphere benchmark scene is about 7 MB, and a paste of anything far larger is a mistake.
+ * million-sphere benchmark scene is 84 MB, and anything far larger is surely a mistake.
  */
-export const MAX_SCENE_LENGTH = 16 * 1024 * 1024;
+export const MAX_SCENE_LENGTH = 128 * 1024 * 1024;
 /** Cap on `pnoise_octave`: beyond ~30 octaves 2^i overflows the noise lattice's precision. */
 export const MAX_NOISE_OCTAVES = 24;
 

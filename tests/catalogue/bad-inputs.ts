@@ -89,6 +89,8 @@ function tooManyItems(): string {
 const TOO_MANY_GROUP_LINE = 4 * 1000 + 3 * Math.floor(MAX_DRAWN_ITEMS / 1000) + 2;
 
 const SCENE_50_MB = 50 * 1024 * 1024;
+/** One byte past MAX_SCENE_LENGTH (128 MiB). */
+const SCENE_OVER_LIMIT = 128 * 1024 * 1024 + 1;
 
 export const BAD_INPUTS: readonly BadInput[] = [
   { id: 'unknown-block', scene: 'sphere {\n radius 3\n}\n', cli: error(1, 1, 'unknown block "sphere"'), page: error(1, 1, 'unknown block "sphere"') },
@@ -209,10 +211,17 @@ export const BAD_INPUTS: readonly BadInput[] = [
   { id: 'scene-empty', scene: '', cli: error(1, 1, 'the scene is empty'), page: error(1, 1, 'the scene is empty') },
   { id: 'scene-comments-only', scene: '# nothing yet\n\n', cli: error(1, 1, 'the scene is empty'), page: error(1, 1, 'the scene is empty') },
   {
+    // Under the size limit (a million spheres are 84 MB), so it is read: all white space.
     id: 'scene-50-mb',
     scene: '',
     sceneBytes: () => new Uint8Array(SCENE_50_MB).fill(0x20),
-    cli: error(null, null, `the file is ${SCENE_50_MB} bytes, more than the limit`),
+    cli: error(1, 1, 'the scene is empty'),
+  },
+  {
+    id: 'scene-over-limit',
+    scene: '',
+    sceneBytes: () => new Uint8Array(SCENE_OVER_LIMIT).fill(0x20),
+    cli: error(null, null, `the file is ${SCENE_OVER_LIMIT} bytes, more than the limit`),
   },
   {
     id: 'binary-junk',
