@@ -138,12 +138,22 @@ const pad = (text: string | number, width: number) => String(text).padStart(widt
 console.log(`the app in headless Chromium ${browser.version()}, median of ${RUNS} warm run${RUNS === 1 ? '' : 's'}`);
 console.log(`${'group'.padEnd(14)}${'scene'.padEnd(30)}${pad('first ms', 9)}${pad('total ms', 9)}${pad('2012 first', 11)}${pad('2012 total', 11)}${pad('×', 7)}  compile/pack/trace/paint ms`);
 let stopMs: number[] = [];
+let pageLost = false;
 try {
   const page = await openApp(browser, server.url, 'welcome');
   await serveBenchScenes(page);
   for (const c of stopOnly ? [] : cases) {
     // Opening a scene renders it: that first render warms the texture cache and the workers.
-    await openScene(page, c.fragment);
+    try {
+      await openScene(page, c.fragment);
+    } catch (error) {
+      // The million-sphere scene can take the tab down (out of memory): say so, and end there.
+      const message = String((error as Error)?.message ?? error).split('\n')[0];
+      results.push({ group: c.group, name: c.name, error: message });
+      console.log(`${c.group.padEnd(14)}${c.name.padEnd(30)} failed to open: ${message}`);
+      pageLost = true;
+      break;
+    }
     const firstPass: number[] = [];
     const total: number[] = [];
     const statuses: StatusData[] = [];
@@ -179,7 +189,7 @@ try {
     );
   }
   const stopCase = cases.find((c) => c.name === STOP_SCENE);
-  if (stopCase) {
+  if (stopCase && !pageLost) {
     await openScene(page, stopCase.fragment);
     stopMs = await measureStop(page);
     console.log(`Stop during the last pass of ${STOP_SCENE}: ${stopMs.join(', ')} ms from the click to "stopped"`);

@@ -23,10 +23,10 @@ interface BrowserScene {
   ms2012?: { total: number; firstPass: number };
 }
 
-/** The last JSON document in a command's saved output. */
+/** The last JSON document in a command's saved output (whatever follows its closing brace is left out). */
 function lastJson<T>(file: string): T {
   const text = readFileSync(file, 'utf8');
-  return JSON.parse(text.slice(text.lastIndexOf('\n{') + 1)) as T;
+  return JSON.parse(text.slice(text.lastIndexOf('\n{') + 1, text.lastIndexOf('}') + 1)) as T;
 }
 
 const [cliFile, browserFile] = process.argv.slice(2);
