@@ -39,6 +39,7 @@ import {
   type Tile,
 } from '../src/tracer/index.ts';
 import { ITEM_STRIDE } from '../src/tracer/layout.ts';
+import { HitField } from '../src/tracer/tracer.ts';
 
 const root = resolve(import.meta.dirname, '..');
 const corpus = process.env.RT_CONFORMANCE_DIR ?? resolve(root, '../shared/conformance');
@@ -151,8 +152,8 @@ type Nearest = Float64Array;
 interface TracerInternals {
   readonly ray: Float64Array;
   findNearest(): boolean;
-  readonly hitT: number;
-  readonly hitItem: number;
+  /** The hit record, fields `HitField`. */
+  readonly hit: Float64Array;
 }
 
 function javascriptNearest(packed: PackedScene, rays: Float64Array, out: Nearest): void {
@@ -163,8 +164,8 @@ function javascriptNearest(packed: PackedScene, rays: Float64Array, out: Nearest
     ray[0] = rays[r]; ray[1] = rays[r + 1]; ray[2] = rays[r + 2];
     ray[3] = rays[r + 3]; ray[4] = rays[r + 4]; ray[5] = rays[r + 5];
     const hit = tracer.findNearest();
-    out[i * 2] = hit ? tracer.hitT : -1;
-    out[i * 2 + 1] = hit ? tracer.hitItem / ITEM_STRIDE : -1;
+    out[i * 2] = hit ? tracer.hit[HitField.T] : -1;
+    out[i * 2 + 1] = hit ? tracer.hit[HitField.Item] / ITEM_STRIDE : -1;
   }
 }
 

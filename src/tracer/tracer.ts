@@ -40,7 +40,7 @@ const PORTAL_RIM_FALLOFF = 2000;
 
 
 /** The hit record of `findNearest` (`Tracer.hit`), written once for the kept candidate. */
-const enum HitField {
+export const enum HitField {
   /** The item's offset in the items section. */
   Item = 0,
   /** Distance along the world ray. */
