@@ -49,6 +49,11 @@ export function noise3(point: Float64Array): void {
   let x = point[0];
   let y = point[1];
   let z = point[2];
+  // Past the doubles' range (a far hit at a high octave) the lattice has no cell: call it 0.
+  if (!(Number.isFinite(x) && Number.isFinite(y) && Number.isFinite(z))) {
+    point[3] = 0;
+    return;
+  }
   const fx = Math.floor(x);
   const fy = Math.floor(y);
   const fz = Math.floor(z);

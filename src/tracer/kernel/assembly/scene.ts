@@ -59,10 +59,16 @@ export let lastBlocker: usize = 0;
   return load<f64>(record + (<usize>field << 3));
 }
 
-/** JavaScript's ToInt32 of a whole number, as `x | 0` gives it (modulo 2³², not saturated). */
+/**
+ * JavaScript's ToInt32, as `x | 0` gives it: truncated, then modulo 2³² (not saturated), and 0
+ * for NaN and ±Infinity. Below 2⁶³ a 64-bit truncation wraps to it exactly; above, the remainder
+ * by 2³² is taken in doubles, which is exact (both terms are multiples of a power of two ≥ 2¹¹).
+ */
 // @ts-ignore: decorator
 @inline export function toInt32(x: f64): i32 {
-  return <i32>(<i64>x);
+  if (Math.abs(x) < 9.2e18) return <i32>(<i64>x);
+  if (!isFinite(x)) return 0;
+  return <i32>(<u32>(x - 4294967296 * Math.floor(x / 4294967296)));
 }
 
 /**

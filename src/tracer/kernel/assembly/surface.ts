@@ -178,6 +178,8 @@ export function surfaceColour(at: usize, shape: i32, x: f64, y: f64, z: f64): vo
 
 /** Ken Perlin's improved noise at (x, y, z), as `src/tracer/perlin.ts` computes it. */
 function noise3(x: f64, y: f64, z: f64): f64 {
+  // Past the doubles' range (a far hit at a high octave) the lattice has no cell: call it 0.
+  if (!(isFinite(x) && isFinite(y) && isFinite(z))) return 0;
   const fx = Math.floor(x);
   const fy = Math.floor(y);
   const fz = Math.floor(z);
