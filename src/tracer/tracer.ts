@@ -543,8 +543,12 @@ export class Tracer {
     let wy = m[w + 4] * nx + m[w + 5] * ny + m[w + 6] * nz;
     let wz = m[w + 8] * nx + m[w + 9] * ny + m[w + 10] * nz;
     const length = Math.sqrt(wx * wx + wy * wy + wz * wz);
-    if (length > 0) {
+    if (length > 0 && length < Infinity) {
       wx /= length; wy /= length; wz /= length;
+    } else {
+      // No direction to be had (a zero, or a cone of k = 1e308 whose tan(k²) is NaN): no normal,
+      // as at a point where it vanishes, rather than NaN in every colour it touches.
+      wx = 0; wy = 0; wz = 0;
     }
     this.normal[0] = wx;
     this.normal[1] = wy;

@@ -169,8 +169,12 @@ export function worldNormal(at: usize, shape: i32, x: f64, y: f64, z: f64, objec
   let wy = load<f64>(w, 32) * nx + load<f64>(w, 40) * ny + load<f64>(w, 48) * nz;
   let wz = load<f64>(w, 64) * nx + load<f64>(w, 72) * ny + load<f64>(w, 80) * nz;
   const length = Math.sqrt(wx * wx + wy * wy + wz * wz);
-  if (length > 0) {
+  if (length > 0 && length < Infinity) {
     wx /= length; wy /= length; wz /= length;
+  } else {
+    // No direction to be had (a zero, or a cone of k = 1e308 whose tan(k²) is NaN): no normal,
+    // as at a point where it vanishes, rather than NaN in every colour it touches.
+    wx = 0; wy = 0; wz = 0;
   }
   normalX = wx;
   normalY = wy;
