@@ -121,31 +121,26 @@ export class KernelTileRenderer implements TileTracer {
   private readonly privateAt: number;
 
   constructor(packed: PackedScene) {
-    const lights = sceneViews(packed).header[Header.LightCount];
-    const privateBytes = Math.ceil((lights * 4 + 4096 + MAX_TILE_BYTES) / 8) * 8;
-    let sceneAt: number;
-    let privateAt: number;
-    if (isSharedScene(packed)) {
+    const shared = isSharedScene(packed);
+    if (shared) {
       this.memory = packed.memory;
-      sceneAt = packed.byteOffset;
-      // memory.grow is atomic: each worker gets an area of its own, whatever the others do.
-      privateAt = this.memory.grow(Math.ceil(privateBytes / PAGE_BYTES)) * PAGE_BYTES;
+      this.sceneAt = packed.byteOffset;
     } else {
-      sceneAt = SCENE_AT;
-      privateAt = SCENE_AT + Math.ceil(packed.byteLength / 8) * 8;
-      this.memory = new WebAssembly.Memory({ initial: Math.ceil((privateAt + privateBytes) / PAGE_BYTES) });
-      new Uint8Array(this.memory.buffer, sceneAt, packed.byteLength).set(
+      this.sceneAt = SCENE_AT;
+      this.memory = new WebAssembly.Memory({ initial: Math.ceil((SCENE_AT + packed.byteLength) / PAGE_BYTES) });
+      new Uint8Array(this.memory.buffer, SCENE_AT, packed.byteLength).set(
         new Uint8Array(packed.buffer, packed.byteOffset, packed.byteLength),
       );
     }
-    const instance = new WebAssembly.Instance(kernelModule(isSharedScene(packed)), { env: { memory: this.memory }, host: HOST_MATH });
+    const instance = new WebAssembly.Instance(kernelModule(shared), { env: { memory: this.memory }, host: HOST_MATH });
     this.kernel = instance.exports as unknown as KernelExports;
     if (this.kernel.headerFields() !== HEADER_FIELDS) throw new Error('the tracing kernel was built for another scene layout: run npm run build:kernel');
-    const scratch = this.kernel.scratchBytes(lights);
-    if (scratch + MAX_TILE_BYTES > privateBytes) throw new Error('the kernel needs more scratch than its host gave it');
-    this.tileAt = privateAt + Math.ceil(scratch / 8) * 8;
-    this.sceneAt = sceneAt;
-    this.privateAt = privateAt;
+    // This worker's own area, past everything the memory holds: the scratch the kernel asks for
+    // this scene, then the tile's bytes. memory.grow is atomic, so on a shared memory each worker
+    // gets an area of its own whatever the others do.
+    const scratch = Math.ceil(this.kernel.scratchBytes(sceneViews(packed).header[Header.LightCount]) / 8) * 8;
+    this.privateAt = this.memory.grow(Math.ceil((scratch + MAX_TILE_BYTES) / PAGE_BYTES)) * PAGE_BYTES;
+    this.tileAt = this.privateAt + scratch;
     this.restart();
   }
 
