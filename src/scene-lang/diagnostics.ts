@@ -52,17 +52,20 @@ export class DiagnosticSink {
   constructor(private readonly lines: LineIndex | string) {}
 
   add(severity: Severity, from: number, to: number, message: string): void {
-    this.index ??= typeof this.lines === 'string' ? new LineIndex(this.lines) : this.lines;
-    const start = this.index.locate(from);
-    const end = this.index.locate(Math.max(from, to));
+    const start = this.lineIndex().locate(from);
+    const end = this.lineIndex().locate(Math.max(from, to));
     const endColumn = end.line === start.line ? end.column : start.column + 1;
     this.diagnostics.push({ from, to: Math.max(from, to), line: start.line, column: start.column, endColumn, severity, message });
   }
 
   /** The 1-based line of an offset of the text. */
   lineOf(offset: number): number {
+    return this.lineIndex().locate(offset).line;
+  }
+
+  private lineIndex(): LineIndex {
     this.index ??= typeof this.lines === 'string' ? new LineIndex(this.lines) : this.lines;
-    return this.index.locate(offset).line;
+    return this.index;
   }
 
   error(from: number, to: number, message: string): void {
