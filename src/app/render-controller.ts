@@ -40,6 +40,13 @@ interface ActiveRender {
   msPaint: number;
 }
 
+/** Runs `paint` and adds its time to the render's painting time. */
+function timePainting(active: ActiveRender, paint: () => void): void {
+  const started = performance.now();
+  paint();
+  active.msPaint += performance.now() - started;
+}
+
 export class RenderController {
   /** Bumped by every start and stop; a compile that finishes for an older one is dropped. */
   private generation = 0;
@@ -119,9 +126,7 @@ export class RenderController {
         active.rays += rays.camera + rays.shadow + rays.reflected + rays.transmitted;
         active.engines.add(engine);
         active.msTrace += msTrace;
-        const paintStarted = performance.now();
-        painter.accept(tile, samples);
-        active.msPaint += performance.now() - paintStarted;
+        timePainting(active, () => painter.accept(tile, samples));
       },
       onWorkerError: (message) => this.events.onWorkerError(message),
     });
@@ -139,9 +144,7 @@ export class RenderController {
       // Every fourth frame (about 15 a second) is smooth enough to watch, and leaves the cores
       // the page shares with its workers to the workers; the 32-pass is shown at once anyway.
       if (frames++ % FRAMES_PER_UPDATE === 0) {
-        const paintStarted = performance.now();
-        painter.flush();
-        active.msPaint += performance.now() - paintStarted;
+        timePainting(active, () => painter.flush());
         this.status.progress(this.progressOf(active), performance.now());
       }
       active.frame = requestAnimationFrame(frame);
@@ -150,9 +153,7 @@ export class RenderController {
     handle.done.then(
       () => {
         if (this.active !== active) return;
-        const paintStarted = performance.now();
-        painter.finish();
-        active.msPaint += performance.now() - paintStarted;
+        timePainting(active, () => painter.finish());
         this.finishActive();
         this.status.done(this.progressOf(active), performance.now(), this.pool.size, {
           engines: [...active.engines],
