@@ -12,7 +12,9 @@ import { TileRenderer } from './render-tile.ts';
 
 export type TraceEngine = 'kernel' | 'javascript';
 
+/** Whether this thread can run the kernel, and whether its scenes can be shared: asked once. */
 let available: boolean | null = null;
+let shared: boolean | null = null;
 
 /** The kernel where this thread can run it, else the JavaScript tracer. */
 export function defaultEngine(): TraceEngine {
@@ -34,5 +36,3 @@ export function packForWorkers(scene: Scene): PackedScene {
   shared ??= sharedScenesAvailable() && defaultEngine() === 'kernel';
   return shared ? packSharedScene(scene) : packScene(scene);
 }
-
-let shared: boolean | null = null;
