@@ -518,14 +518,10 @@ function checkRepeatedKeys(blocks: readonly Block[], sink: DiagnosticSink): void
     for (let i = entries.length - 1; i >= 0; i--) {
       const entry = entries[i];
       if (!entry.valid || !entry.spec) continue;
-      for (let j = i + 1; j < entries.length; j++) {
-        const later = entries[j];
-        if (later.key !== entry.key || !later.valid || !later.spec) continue;
-        // Name the one that counts: the last of the key's valid entries.
-        let counting = later;
-        for (let k = j + 1; k < entries.length; k++) {
-          if (entries[k].key === entry.key && entries[k].valid && entries[k].spec) counting = entries[k];
-        }
+      // The one that counts: the last valid entry of the key, when it comes after this one.
+      for (let j = entries.length - 1; j > i; j--) {
+        const counting = entries[j];
+        if (counting.key !== entry.key || !counting.valid || !counting.spec) continue;
         const keySpan = entry.keySpan;
         sink.warning(keySpan.from, keySpan.to, `${entry.key} is given again on line ${sink.lineOf(counting.keySpan.from)}; the last one counts`);
         break;
