@@ -34,13 +34,24 @@ export function buildSceneWith(text: string, textures?: ReadonlyMap<string, Text
 }
 
 /** Builds the scene of `text`, the file at `scenePath`, loading its textures with `loadTextures`. */
-export async function buildScene(text: string, scenePath: string, loadTextures?: TextureLoader): Promise<BuiltScene> {
+export function buildScene(text: string, scenePath: string, loadTextures?: TextureLoader): Promise<BuiltScene> {
   const started = performance.now();
   const parsed = parse(text);
-  const parsedAt = performance.now();
+  return buildParsedScene(text, parsed, scenePath, loadTextures, performance.now() - started);
+}
+
+/** Builds the scene of `text` from its parse (`msParse` took), loading its textures with `loadTextures`. */
+export async function buildParsedScene(
+  text: string,
+  parsed: ParseResult,
+  scenePath: string,
+  loadTextures: TextureLoader | undefined,
+  msParse: number,
+): Promise<BuiltScene> {
+  const started = performance.now();
   const requests = textureRequests(parsed.ast);
   const textures = loadTextures && requests.length > 0 ? await loadTextures(requests, scenePath) : undefined;
-  return compileParsed(text, parsed, textures, { parse: parsedAt - started, textures: performance.now() - parsedAt });
+  return compileParsed(text, parsed, textures, { parse: msParse, textures: performance.now() - started });
 }
 
 function compileParsed(

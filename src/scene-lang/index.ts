@@ -2,7 +2,8 @@
  * The scene language: text → syntax tree → scene graph. Knows text and meaning, nothing of rays.
  */
 export { parse, type ParseResult } from './parse.ts';
-export { buildScene, buildSceneWith, type BuiltScene, type TextureLoader } from './build-scene.ts';
+export { buildScene, buildParsedScene, buildSceneWith, type BuiltScene, type TextureLoader } from './build-scene.ts';
+export { SceneDocument, type TextChange } from './document.ts';
 export {
   compile,
   textureRequests,
