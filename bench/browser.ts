@@ -1,11 +1,13 @@
 /**
  * `npm run bench:browser [-- --quick] [-- --million] [-- --runs N] [-- --only NAME,NAME]` (or
- * `-- --stop` for the Stop measurement alone): the same scenes as `npm run bench`, through the real app in
+ * `-- --stop` for the Stop measurement alone, `-- --interactive` for the big-scene one alone): the same scenes as `npm run bench`, through the real app in
  * headless Chromium: opens each scene, renders it once to warm the workers and the texture cache,
  * then presses Ray Trace and reads `data-ms-first-pass` and `data-ms-total` of `#render-status`
  * (the median of three runs). Corpus and generated scenes are served to the page by request
  * interception, so nothing is copied into the project. Then it measures how fast Stop answers
- * in the middle of the last pass (the heaviest tiles) of the heaviest corpus scene.
+ * in the middle of the last pass (the heaviest tiles) of the heaviest corpus scene, and last how
+ * the page answers while the 100,000-sphere scene (with `--million` also the 1,000,000 one) is
+ * opened and typed into (bench/interactive.ts).
  */
 
 import { existsSync, readFileSync, readdirSync } from 'node:fs';
@@ -14,6 +16,7 @@ import type { Page } from 'playwright';
 import { launchChromium } from '../tests/e2e/support/chromium.ts';
 import { openApp, rayTrace, type StatusData } from '../tests/e2e/support/app-page.ts';
 import { startPreview } from '../tests/e2e/support/preview-server.ts';
+import { measureInteractive, printInteractive, type InteractiveResult } from './interactive.ts';
 import { SPHERE_SERIES, sphereSeriesScene } from './sphere-series.ts';
 
 const root = resolve(import.meta.dirname, '..');
@@ -28,6 +31,7 @@ const option = (flag: string) => {
 const RUNS = Number(option('--runs') ?? (quick ? 1 : 3));
 const only = option('--only')?.split(',');
 const stopOnly = process.argv.includes('--stop');
+const interactiveOnly = process.argv.includes('--interactive');
 /** The corpus scene with the most work per tile (the slowest of the corpus). */
 const STOP_SCENE = 'cylinders_3-spheres_reflect';
 const STOP_RUNS = 5;
@@ -69,6 +73,12 @@ for (const count of series) {
   cases.push({ group: 'sphere series', name: `spheres-${count}`, fragment: `url=/bench-scenes/series/spheres-${count}.rt` });
 }
 if (only) cases.splice(0, cases.length, ...cases.filter((c) => only.includes(c.name)));
+/** The big scenes the page must stay interactive with, by sphere count. */
+const INTERACTIVE_SERIES = million ? [100_000, 1_000_000] : [100_000];
+
+/** Generated sphere-series texts by count (the million-sphere one takes seconds to make). */
+const seriesTexts = new Map<number, string>();
+const seriesText = (count: number) => seriesTexts.get(count) ?? seriesTexts.set(count, sphereSeriesScene(count)).get(count)!;
 
 /** Answers the page's requests for /bench-scenes/… from the corpus folder or the generator. */
 async function serveBenchScenes(page: Page): Promise<void> {
@@ -76,7 +86,7 @@ async function serveBenchScenes(page: Page): Promise<void> {
     const path = decodeURIComponent(new URL(route.request().url()).pathname);
     const headers = { 'Cross-Origin-Resource-Policy': 'same-origin' };
     const series = /^\/bench-scenes\/series\/spheres-(\d+)\.rt$/.exec(path);
-    if (series) return route.fulfill({ status: 200, body: sphereSeriesScene(Number(series[1])), contentType: 'text/plain', headers });
+    if (series) return route.fulfill({ status: 200, body: seriesText(Number(series[1])), contentType: 'text/plain', headers });
     const file = path.startsWith('/bench-scenes/corpus/') ? join(corpus, 'scenes', path.slice('/bench-scenes/corpus/'.length)) : '';
     if (file && existsSync(file)) return route.fulfill({ status: 200, path: file, headers });
     return route.fulfill({ status: 404, body: 'not found' });
@@ -138,11 +148,12 @@ const pad = (text: string | number, width: number) => String(text).padStart(widt
 console.log(`the app in headless Chromium ${browser.version()}, median of ${RUNS} warm run${RUNS === 1 ? '' : 's'}`);
 console.log(`${'group'.padEnd(14)}${'scene'.padEnd(30)}${pad('first ms', 9)}${pad('total ms', 9)}${pad('2012 first', 11)}${pad('2012 total', 11)}${pad('×', 7)}  compile/pack/trace/paint ms`);
 let stopMs: number[] = [];
+const interactive: InteractiveResult[] = [];
 let pageLost = false;
 try {
   const page = await openApp(browser, server.url, 'welcome');
   await serveBenchScenes(page);
-  for (const c of stopOnly ? [] : cases) {
+  for (const c of stopOnly || interactiveOnly ? [] : cases) {
     // Opening a scene renders it: that first render warms the texture cache and the workers.
     try {
       await openScene(page, c.fragment);
@@ -189,10 +200,29 @@ try {
     );
   }
   const stopCase = cases.find((c) => c.name === STOP_SCENE);
-  if (stopCase && !pageLost) {
+  if (stopCase && !pageLost && !interactiveOnly) {
     await openScene(page, stopCase.fragment);
     stopMs = await measureStop(page);
     console.log(`Stop during the last pass of ${STOP_SCENE}: ${stopMs.join(', ')} ms from the click to "stopped"`);
+  }
+  await page.context().close();
+  if (!stopOnly && !quick) {
+    // Each big scene in a fresh page of its own, so the measurements are not those of a page
+    // that has held the scenes above.
+    for (const count of INTERACTIVE_SERIES) {
+      const name = `spheres-${count}`;
+      const megabytes = +(seriesText(count).length / 1e6).toFixed(1);
+      const big = await openApp(browser, server.url, 'welcome');
+      await serveBenchScenes(big);
+      try {
+        interactive.push(await measureInteractive(big, name, `url=/bench-scenes/series/${name}.rt`, megabytes));
+      } catch (error) {
+        interactive.push({ name, megabytes, error: String((error as Error)?.message ?? error).split('\n')[0] } as InteractiveResult);
+      } finally {
+        await big.context().close().catch(() => {});
+      }
+    }
+    printInteractive(interactive);
   }
 } finally {
   await browser.close();
@@ -204,4 +234,4 @@ if (corpusResults.length) {
   const theirs = corpusResults.reduce((sum, r) => sum + (r.ms2012?.total ?? 0), 0);
   console.log(`corpus: ${ours} ms in all, against ${theirs} ms for the 2012 program (${(theirs / ours).toFixed(1)}×); slowest first pass ${Math.max(...corpusResults.map((r) => r.msFirstPass))} ms`);
 }
-console.log(JSON.stringify({ engine: 'browser', runs: RUNS, scenes: results, stopMs }, null, 1));
+console.log(JSON.stringify({ engine: 'browser', runs: RUNS, scenes: results, stopMs, interactive }, null, 1));

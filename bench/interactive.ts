@@ -1,0 +1,201 @@
+/**
+ * How the page answers while a big scene is opened and typed into (`npm run bench:browser`, the
+ * "interactive" section; `-- --interactive` runs it alone). For each sphere-series size it measures,
+ * in the page, with a `longtask` PerformanceObserver and the app's data hooks:
+ *
+ * - opening it through `#url=`: the longest main-thread task, and the time to the 32-pass painted;
+ * - typing 10 characters at 10 a second into one item's block: the longest task, and each
+ *   keystroke's time to the next animation frame (from the key event's own time stamp);
+ * - single keystrokes (each left to settle): the time to the diagnostics of that revision shown
+ *   (`#editor[data-lint-revision]`) and, with Live on, to that revision's 32-pass painted
+ *   (`#render-status[data-revision]` and `data-ms-first-pass`).
+ *
+ * The characters are digits appended to the first sphere's radius, so the scene stays valid and
+ * every edit is inside one item's block, the first one: the edit that moves the most text after it.
+ */
+
+import type { Page } from 'playwright';
+
+/** Longest tasks, from the observer installed by `watchLongTasks`. */
+interface PageProbe {
+  longTasks: { start: number; duration: number }[];
+}
+
+declare global {
+  interface Window {
+    benchProbe?: PageProbe;
+  }
+}
+
+export interface InteractiveResult {
+  readonly name: string;
+  readonly megabytes: number;
+  readonly open: { longestTaskMs: number; firstPassMs: number | null };
+  readonly typing: { longestTaskMs: number; keyToFrameMs: number[] };
+  readonly edits: { keyToDiagnosticsMs: (number | null)[]; keyToFirstPassMs: (number | null)[] };
+  readonly error?: string;
+}
+
+const median = (values: readonly (number | null)[]): number | null => {
+  const known = values.filter((v): v is number => v !== null).sort((a, b) => a - b);
+  return known.length ? known[known.length >> 1] : null;
+};
+
+/** Installs the long-task observer (once per page) and empties its record. */
+async function watchLongTasks(page: Page): Promise<void> {
+  await page.evaluate(() => {
+    if (!window.benchProbe) {
+      const probe: PageProbe = { longTasks: [] };
+      window.benchProbe = probe;
+      new PerformanceObserver((list) => {
+        for (const entry of list.getEntries()) probe.longTasks.push({ start: entry.startTime, duration: entry.duration });
+      }).observe({ type: 'longtask', buffered: false });
+    }
+    window.benchProbe.longTasks = [];
+  });
+}
+
+/** The longest task since `watchLongTasks` (0 when none lasted 50 ms, the observer's threshold). */
+const longestTask = (page: Page) =>
+  page.evaluate(() => Math.round(Math.max(0, ...window.benchProbe!.longTasks.map((task) => task.duration))));
+
+/** Opens `fragment`; returns ms from setting the hash to the opening render's 32-pass painted. */
+async function openAndTime(page: Page, fragment: string): Promise<number | null> {
+  const painted = await page.evaluate(
+    (value) =>
+      new Promise<number | null>((resolve) => {
+        const status = document.querySelector<HTMLElement>('#render-status')!;
+        status.dataset.state = 'opening';
+        delete status.dataset.msFirstPass;
+        const started = performance.now();
+        const observer = new MutationObserver(() => {
+          if (status.dataset.msFirstPass !== undefined) {
+            observer.disconnect();
+            resolve(Math.round(performance.now() - started));
+          } else if (status.dataset.state === 'error') {
+            observer.disconnect();
+            resolve(null);
+          }
+        });
+        observer.observe(status, { attributes: true });
+        location.hash = value;
+      }),
+    fragment,
+  );
+  await page.waitForSelector('#render-status[data-state="done"]', { state: 'attached', timeout: 600_000 });
+  return painted;
+}
+
+/** Puts the cursor at the end of the first sphere's `radius` line. */
+async function placeCursorInFirstSphere(page: Page): Promise<void> {
+  await page.locator('.cm-content').click();
+  await page.keyboard.press('ControlOrMeta+Home');
+  await page.locator('.cm-line', { hasText: /^\s*radius / }).first().click();
+  await page.keyboard.press('End');
+}
+
+/** Types `key`; returns ms from its keydown's time stamp to the next animation frame. */
+async function typeAndAwaitFrame(page: Page, key: string): Promise<number> {
+  await page.evaluate(() => {
+    window.addEventListener('keydown', (event) => ((window as unknown as { keyAt: number }).keyAt = event.timeStamp), { once: true, capture: true });
+  });
+  await page.keyboard.type(key);
+  return page.evaluate(
+    () =>
+      new Promise<number>((resolve) =>
+        requestAnimationFrame(() => resolve(Math.round(performance.now() - (window as unknown as { keyAt: number }).keyAt))),
+      ),
+  );
+}
+
+/**
+ * Types `key` and waits (up to `timeoutMs`) for that revision's diagnostics and, with Live on, its
+ * 32-pass; returns both times from the keydown (null for a hook that never answered).
+ */
+async function typeAndAwaitResults(page: Page, key: string, timeoutMs: number): Promise<{ diagnostics: number | null; firstPass: number | null }> {
+  await page.evaluate((timeout) => {
+    const editor = document.querySelector<HTMLElement>('#editor')!;
+    const status = document.querySelector<HTMLElement>('#render-status')!;
+    const result: { diagnostics: number | null; firstPass: number | null; done: Promise<void> } = { diagnostics: null, firstPass: null, done: Promise.resolve() };
+    (window as unknown as { editProbe: typeof result }).editProbe = result;
+    result.done = new Promise<void>((resolve) => {
+      let keyAt = 0;
+      window.addEventListener('keydown', (event) => (keyAt = event.timeStamp), { once: true, capture: true });
+      // (No named closures here: the bench runs through tsx, whose helpers do not exist in the page.)
+      const observer = new MutationObserver(() => {
+        const revision = editor.dataset.revision;
+        if (!keyAt || revision === undefined) return;
+        if (result.diagnostics === null && editor.dataset.lintRevision === revision) result.diagnostics = Math.round(performance.now() - keyAt);
+        if (result.firstPass === null && status.dataset.revision === revision && status.dataset.msFirstPass !== undefined) {
+          result.firstPass = Math.round(performance.now() - keyAt);
+        }
+        if (result.diagnostics !== null && result.firstPass !== null) {
+          observer.disconnect();
+          clearTimeout(timer);
+          resolve();
+        }
+      });
+      const timer = setTimeout(() => {
+        observer.disconnect();
+        resolve();
+      }, timeout);
+      observer.observe(editor, { attributes: true });
+      observer.observe(status, { attributes: true });
+    });
+  }, timeoutMs);
+  await page.keyboard.type(key);
+  return page.evaluate(async () => {
+    const probe = (window as unknown as { editProbe: { diagnostics: number | null; firstPass: number | null; done: Promise<void> } }).editProbe;
+    await probe.done;
+    return { diagnostics: probe.diagnostics, firstPass: probe.firstPass };
+  });
+}
+
+/** Measures one big scene, already served at `fragment`, in a page of the app. */
+export async function measureInteractive(page: Page, name: string, fragment: string, megabytes: number): Promise<InteractiveResult> {
+  await watchLongTasks(page);
+  const firstPassMs = await openAndTime(page, fragment);
+  const open = { longestTaskMs: await longestTask(page), firstPassMs };
+  // Let the opening's own work (the linter's first build) settle before typing.
+  await page.waitForTimeout(2000);
+  await placeCursorInFirstSphere(page);
+  await page.waitForTimeout(1000);
+
+  await watchLongTasks(page);
+  const keyToFrameMs: number[] = [];
+  for (let i = 0; i < 10; i++) {
+    const startedAt = Date.now();
+    keyToFrameMs.push(await typeAndAwaitFrame(page, '1'));
+    await page.waitForTimeout(Math.max(0, 100 - (Date.now() - startedAt)));
+  }
+  // Tasks that the burst started may run after it: wait for them before reading the longest.
+  await page.waitForTimeout(3000);
+  const typing = { longestTaskMs: await longestTask(page), keyToFrameMs };
+
+  const keyToDiagnosticsMs: (number | null)[] = [];
+  const keyToFirstPassMs: (number | null)[] = [];
+  for (let i = 0; i < 5; i++) {
+    const { diagnostics, firstPass } = await typeAndAwaitResults(page, '1', 15_000);
+    keyToDiagnosticsMs.push(diagnostics);
+    keyToFirstPassMs.push(firstPass);
+    await page.waitForTimeout(500);
+  }
+  return { name, megabytes, open, typing, edits: { keyToDiagnosticsMs, keyToFirstPassMs } };
+}
+
+/** The table rows of the results (medians of the per-keystroke figures). */
+export function printInteractive(results: readonly InteractiveResult[]): void {
+  const pad = (text: string | number | null, width: number) => String(text ?? '–').padStart(width);
+  console.log('big scenes in the page (ms; medians of per-keystroke figures; – where a hook never answered):');
+  console.log(`${'scene'.padEnd(16)}${pad('MB', 6)}${pad('open task', 11)}${pad('open→32', 9)}${pad('type task', 11)}${pad('key→frame', 11)}${pad('key→lint', 10)}${pad('key→32', 8)}`);
+  for (const r of results) {
+    if (r.error) {
+      console.log(`${r.name.padEnd(16)}${pad(r.megabytes, 6)}  failed: ${r.error}`);
+      continue;
+    }
+    console.log(
+      `${r.name.padEnd(16)}${pad(r.megabytes, 6)}${pad(r.open.longestTaskMs, 11)}${pad(r.open.firstPassMs, 9)}${pad(r.typing.longestTaskMs, 11)}` +
+        `${pad(median(r.typing.keyToFrameMs), 11)}${pad(median(r.edits.keyToDiagnosticsMs), 10)}${pad(median(r.edits.keyToFirstPassMs), 8)}`,
+    );
+  }
+}
