@@ -1,16 +1,21 @@
 /**
- * The page: wires the editor, the gallery, the buttons, the render controller and the worker
- * pool together. Everything with behaviour of its own lives in its own module; this file only
- * connects them.
+ * The page: wires the editor, the gallery, the buttons, the language client, the render
+ * controller and the worker pool together. Everything with behaviour of its own lives in its own
+ * module; this file only connects them.
  */
 
+import type { Diagnostic } from '../scene-lang/index.ts';
 import { BrowserPool } from '../workers/browser-pool.ts';
 import { HUNG_WORKER } from '../workers/tile-pool.ts';
+import { DraftSaver } from './draft-saver.ts';
 import { Gallery } from './gallery.ts';
+import { LanguageClient } from './language-client.ts';
+import { liveSetting } from './live-setting.ts';
 import { RenderController } from './render-controller.ts';
+import type { RenderTrigger } from './render-status.ts';
 import { RenderStatus } from './render-status.ts';
 import { downloadCanvasPng } from './save-png.ts';
-import { DEFAULT_SCENE, GALLERY, decodeFragment, draftKeyOf, fetchScene, findScene, loadDraft, saveDraft, sceneText, type GalleryScene } from './scene-library.ts';
+import { DEFAULT_SCENE, GALLERY, decodeFragment, draftKeyOf, fetchScene, findScene, loadDraft, saveDraft, type GalleryScene } from './scene-library.ts';
 import { SceneEditor } from './scene-editor.ts';
 import './app.css';
 
@@ -27,6 +32,8 @@ const saveButton = element<HTMLButtonElement>('#save');
 const revertButton = element<HTMLButtonElement>('#revert');
 const sceneLabel = element<HTMLElement>('#scene-name');
 const messages = element<HTMLElement>('#messages');
+const editorElement = element<HTMLElement>('#editor');
+const liveBox = element<HTMLInputElement>('#live');
 
 /** A button in a message: its label and what it does (the message closes after). */
 type MessageAction = readonly [label: string, act: () => void];
@@ -57,6 +64,8 @@ function showMessage(kind: 'error' | 'notice', text: string, actions: readonly M
 
 /** Storage refused a draft (full, blocked, broken): said once per page, since edits stay in the editor's memory. */
 let toldStorageFailed = false;
+/** Scenes too long for storage, each said once. */
+const toldTooLarge = new Set<string>();
 
 let current: GalleryScene = findScene(DEFAULT_SCENE) ?? GALLERY[0];
 
@@ -65,27 +74,47 @@ const pool = new BrowserPool({
 });
 const status = new RenderStatus(element('#render-status'));
 const gallery = new Gallery(element('#gallery'), GALLERY, (scene) => loadDraft(scene.key) !== null);
+const live = liveSetting(liveBox);
 
-const editor = new SceneEditor(element('#editor'), {
-  scenePath: () => current.path,
-  onChange: (text) => {
-    if (!saveDraft(current, text) && !toldStorageFailed) {
-      toldStorageFailed = true;
-      showMessage('error', 'This browser’s storage refused your edits (it is full or blocked). They are kept while this page is open; copy them somewhere before you close it.');
-    }
-    showEdited(text !== current.original);
-  },
-  onRun: () => rayTrace(),
+const drafts = new DraftSaver((scene, edited, outcome) => {
+  if (scene === current) showEdited(edited);
+  else gallery.markEdited(scene.key, edited);
+  if (outcome === 'refused' && !toldStorageFailed) {
+    toldStorageFailed = true;
+    showMessage('error', 'This browser’s storage refused your edits (it is full or blocked). They are kept while this page is open; copy them somewhere before you close it.');
+  } else if (outcome === 'too-large' && !toldTooLarge.has(scene.key)) {
+    toldTooLarge.add(scene.key);
+    showMessage('notice', `${scene.name}.rt is too long for this browser’s storage: your edits are kept while this page is open, but not after you close or reload it.`);
+  }
 });
 
-const controller = new RenderController(pool, canvas, status, {
-  onDiagnostics: (diagnostics) => {
-    editor.showDiagnostics(diagnostics);
-    // A test hook: what the editor underlines, as data (see docs/browser-app.md).
-    element('#editor').dataset.diagnostics = JSON.stringify(
-      diagnostics.map(({ severity, line, column, message }) => ({ severity, line, column, message })),
-    );
+const editor = new SceneEditor(editorElement, {
+  onChange: (changes, doc) => {
+    editorElement.dataset.revision = String(language.edit(changes));
+    drafts.edited(current, doc);
+    // A length that differs says "edited" at once; an equal one waits for the draft's comparison.
+    if (doc.length !== current.original.length) showEdited(true);
+    if (live.on) rayTrace('edit');
   },
+  onRun: () => rayTrace('key'),
+});
+
+/** Shows diagnostics of `revision` in the editor if it is the text shown, with the test hooks (see docs/browser-app.md). */
+function showDiagnostics(revision: number, diagnostics: readonly Diagnostic[]): void {
+  if (revision !== language.revision) return;
+  editor.showDiagnostics(diagnostics);
+  editorElement.dataset.lintRevision = String(revision);
+  editorElement.dataset.diagnostics = JSON.stringify(diagnostics.map(({ severity, line, column, message }) => ({ severity, line, column, message })));
+}
+
+const language = new LanguageClient({
+  onDiagnostics: showDiagnostics,
+  onFailure: (message) => showMessage('error', message),
+  shownText: () => editor.doc,
+});
+
+const controller = new RenderController(language, pool, canvas, status, {
+  onDiagnostics: showDiagnostics,
   // A dead worker is already reported by the pool; what is left are tiles the tracer failed.
   onWorkerError: (message) => {
     if (message.startsWith(HUNG_WORKER)) showMessage('notice', `A trace worker stopped answering and was replaced: ${message.slice(HUNG_WORKER.length + 2)}.`);
@@ -102,8 +131,8 @@ function showEdited(edited: boolean): void {
   sceneLabel.classList.toggle('edited', edited);
 }
 
-function rayTrace(startedAt = performance.now()): void {
-  void controller.start(editor.text, current.path, startedAt);
+function rayTrace(trigger: RenderTrigger, startedAt = performance.now()): void {
+  void controller.start(trigger, startedAt);
 }
 
 /** The fragment that opens a scene: `#NAME` for a gallery scene, `#url=…` for another. */
@@ -138,16 +167,24 @@ function openFragment(hash: string): void {
 }
 
 function showScene(scene: GalleryScene): void {
+  // The draft of the scene being left is written before `current` moves on.
+  drafts.flush();
   current = scene;
-  editor.open(scene.key, sceneText(scene));
+  const draft = loadDraft(scene.key);
+  const fresh = editor.open(scene.key, draft ?? scene.original);
+  // The one message of the whole text: a scene shown before is known to the worker already.
+  const revision = fresh ? language.open(scene.key, draft ?? scene.original, scene.path) : language.show(scene.key, scene.path);
+  editorElement.dataset.revision = String(revision);
   sceneLabel.textContent = `${scene.name}.rt`;
   document.title = `${scene.name}.rt · rt studio`;
   gallery.select(scene.key);
-  showEdited(editor.text !== scene.original);
-  rayTrace();
+  // A draft is kept only while it differs from the original; a kept editor state says so itself.
+  if (fresh) showEdited(draft !== null);
+  else drafts.edited(scene, editor.doc);
+  rayTrace('open');
 }
 
-runButton.addEventListener('click', (event) => rayTrace(event.timeStamp || performance.now()));
+runButton.addEventListener('click', (event) => rayTrace('button', event.timeStamp || performance.now()));
 stopButton.addEventListener('click', () => controller.stop());
 saveButton.addEventListener('click', () => {
   downloadCanvasPng(canvas, `${current.name}.png`).catch((error: Error) => showMessage('error', error.message));
@@ -161,7 +198,7 @@ revertButton.addEventListener('click', () => {
 window.addEventListener('keydown', (event) => {
   if (event.key === 'Enter' && (event.ctrlKey || event.metaKey) && !event.defaultPrevented) {
     event.preventDefault();
-    rayTrace();
+    rayTrace('key', event.timeStamp || performance.now());
   }
 });
 window.addEventListener('hashchange', () => openFragment(location.hash));

@@ -1,25 +1,31 @@
 /**
- * One render at a time, from a click to the last pixel: compile the editor's text, hand the
- * packed scene to the worker pool, paint tiles as they arrive, refresh the canvas and the status
- * every few animation frames. Ray Trace during a render restarts it (the pool drops stale tiles by
- * render id, and each render paints through its own ProgressiveCanvas); Stop freezes the canvas
- * on what has been painted. A scene with errors is not rendered and the last image stays.
+ * One render at a time, from a request to the last pixel: ask the language client for the packed
+ * scene of the newest text (the language worker compiles and packs it), hand it to the worker
+ * pool, paint tiles as they arrive, refresh the canvas and the status every few animation frames.
+ * A new request during a render restarts it (the pool drops stale tiles by render id, and each
+ * render paints through its own ProgressiveCanvas); Stop freezes the canvas on what has been
+ * painted. A scene with errors is not rendered and the last image stays.
  */
 
 import type { Diagnostic } from '../scene-lang/index.ts';
 import { isSharedScene, type PackedScene, type TraceEngine } from '../tracer/index.ts';
 import type { BrowserPool } from '../workers/browser-pool.ts';
 import { RenderCancelled, type RenderHandle } from '../workers/tile-pool.ts';
+import type { RenderableScene } from './language-client.ts';
 import { ProgressiveCanvas } from './progressive-canvas.ts';
-import type { Progress, RenderStatus } from './render-status.ts';
-import { compileSceneText } from './scene-compiler.ts';
+import type { Progress, RenderStatus, RenderTrigger } from './render-status.ts';
 
 /** Animation frames per canvas and status update while a render runs. */
 const FRAMES_PER_UPDATE = 4;
 
+/** Where a render gets its scene: the packed scene of the newest text (`LanguageClient`). */
+export interface SceneSource {
+  render(): Promise<RenderableScene>;
+}
+
 export interface RenderEvents {
-  /** The diagnostics of the text a render was asked for (before it starts, or instead of it). */
-  onDiagnostics(diagnostics: readonly Diagnostic[]): void;
+  /** The diagnostics of the revision a render was asked for (before it starts, or instead of it). */
+  onDiagnostics(revision: number, diagnostics: readonly Diagnostic[]): void;
   /** A worker threw or died; the pool replaced it and the render goes on. */
   onWorkerError(message: string): void;
   /** A render started or ended (to enable buttons). */
@@ -55,6 +61,7 @@ export class RenderController {
   private readonly context: CanvasRenderingContext2D;
 
   constructor(
+    private readonly source: SceneSource,
     private readonly pool: BrowserPool,
     canvas: HTMLCanvasElement,
     private readonly status: RenderStatus,
@@ -69,17 +76,21 @@ export class RenderController {
     return this.active !== null || this.compiling;
   }
 
-  /** Renders `text` (the scene at project path `scenePath`); `startedAt` is the click's `performance.now()`. */
-  async start(text: string, scenePath: string, startedAt = performance.now()): Promise<void> {
+  /**
+   * Renders the newest text; `trigger` says what asked (for the status hooks) and `startedAt` is
+   * the `performance.now()` of the click, key or edit that did.
+   */
+  async start(trigger: RenderTrigger, startedAt = performance.now()): Promise<void> {
     const generation = ++this.generation;
     this.cancelActive();
-    this.status.begin(startedAt);
+    this.status.begin(startedAt, trigger);
     this.compiling = true;
     this.events.onRunningChange(true);
-    let compiled;
+    let compiled: RenderableScene;
     try {
-      compiled = await compileSceneText(text, scenePath);
+      compiled = await this.source.render();
     } catch (error) {
+      // A newer request replaced this one, and has its own generation.
       if (generation !== this.generation) return;
       this.compiling = false;
       this.status.error('Could not prepare the scene', String((error as Error)?.message ?? error));
@@ -88,10 +99,10 @@ export class RenderController {
     }
     if (generation !== this.generation) return;
     this.compiling = false;
-    this.events.onDiagnostics(compiled.diagnostics);
-    const packStarted = performance.now();
-    const packed = compiled.packed();
-    this.status.prepared(packStarted);
+    this.events.onDiagnostics(compiled.revision, compiled.diagnostics);
+    const { packed } = compiled;
+    // The worker packed the scene just before it arrived.
+    this.status.prepared(performance.now() - compiled.msPack, compiled.revision);
     if (!packed) {
       const errors = compiled.diagnostics.filter((d) => d.severity === 'error');
       const first = errors[0];

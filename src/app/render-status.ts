@@ -6,13 +6,18 @@
  * `data-ms-compile` (click to compiled), `data-ms-pack` (packing and sending the scene),
  * `data-ms-trace` (per worker, in its tracer) and `data-ms-paint` (this thread, painting); once done
  * also `data-engine` (`kernel` or `javascript`: which tracer the workers ran) and
- * `data-scene-memory` (`shared` or `copied`). Inside it: a bar of the share of
+ * `data-scene-memory` (`shared` or `copied`). `data-trigger` says what asked for the render
+ * (`edit`, `button`, `key` or `open`) and `data-revision` which revision of the text it renders,
+ * once that is known. Inside it: a bar of the share of
  * samples done, and a line with elapsed time, time left, rays per second and the pass.
  */
 
 import type { TraceEngine } from '../tracer/index.ts';
 
 export type RenderState = 'idle' | 'rendering' | 'done' | 'stopped' | 'error';
+
+/** What asked for a render: a live edit, the Ray Trace button, Ctrl/Cmd-Enter, or opening a scene. */
+export type RenderTrigger = 'edit' | 'button' | 'key' | 'open';
 
 export interface Progress {
   readonly samplesDone: number;
@@ -59,17 +64,19 @@ export class RenderStatus {
     return this.root.dataset.state as RenderState;
   }
 
-  /** A render was asked for at `startedAt` (a `performance.now()` time). */
-  begin(startedAt: number): void {
+  /** A render was asked for by `trigger` at `startedAt` (a `performance.now()` time). */
+  begin(startedAt: number, trigger: RenderTrigger): void {
     this.startedAt = startedAt;
-    for (const hook of ['msFirstPass', 'msTotal', 'msCompile', 'msPack', 'msTrace', 'msPaint', 'engine', 'sceneMemory']) delete this.root.dataset[hook];
+    for (const hook of ['msFirstPass', 'msTotal', 'msCompile', 'msPack', 'msTrace', 'msPaint', 'engine', 'sceneMemory', 'revision']) delete this.root.dataset[hook];
+    this.root.dataset.trigger = trigger;
     this.root.dataset.pass = '32';
     this.setShare(0);
     this.set('rendering', 'Preparing…', 'reading the scene and its textures');
   }
 
-  /** The scene is compiled and about to be packed (`packStarted`): the time so far was preparing it. */
-  prepared(packStarted: number): void {
+  /** Revision `revision` of the text was compiled and then packed from `packStarted`: the time before was preparing it. */
+  prepared(packStarted: number, revision: number): void {
+    this.root.dataset.revision = String(revision);
     this.root.dataset.msCompile = String(Math.round(packStarted - this.startedAt));
     this.packStarted = packStarted;
   }

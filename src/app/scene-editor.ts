@@ -1,26 +1,25 @@
 /**
  * The scene editor: CodeMirror 6 with the `.rt` language (highlighting, completion, hover docs,
- * lint from the real compiler) and one editor state per scene, so switching scenes keeps each
- * one's undo history. Ctrl/Cmd-Enter asks for a render.
+ * and the real compiler's diagnostics, pushed in as they come) and one editor state per scene, so
+ * switching scenes keeps each one's undo history. Ctrl/Cmd-Enter asks for a render. Each edit is
+ * handed on as its changes: nothing per keystroke reads the whole text.
  */
 
 import { basicSetup } from 'codemirror';
 import { setDiagnostics, lintGutter } from '@codemirror/lint';
 import { syntaxHighlighting } from '@codemirror/language';
-import { EditorState, Prec, type Extension } from '@codemirror/state';
+import { EditorState, Prec, type ChangeSet, type Extension, type Text } from '@codemirror/state';
 import { EditorView, keymap } from '@codemirror/view';
-import type { Diagnostic } from '../scene-lang/index.ts';
+import type { Diagnostic, TextChange } from '../scene-lang/index.ts';
 import { editorTheme } from './editor-theme.ts';
 import { rtCompletion } from './rt-completion.ts';
 import { rtHover } from './rt-hover.ts';
 import { rtHighlightStyle, rtLanguage } from './rt-language.ts';
-import { rtLinter, toLintDiagnostics } from './rt-lint.ts';
+import { toLintDiagnostics } from './rt-lint.ts';
 
 export interface SceneEditorOptions {
-  /** Project path of the scene being edited (texture paths resolve against its folder). */
-  scenePath(): string;
-  /** The text changed (each keystroke). */
-  onChange(text: string): void;
+  /** The text changed (each keystroke): what changed, and the new document. */
+  onChange(changes: readonly TextChange[], doc: Text): void;
   /** Ctrl/Cmd-Enter. */
   onRun(): void;
 }
@@ -38,7 +37,6 @@ export class SceneEditor {
       rtLanguage.data.of({ autocomplete: rtCompletion }),
       syntaxHighlighting(rtHighlightStyle),
       rtHover,
-      rtLinter(options.scenePath),
       lintGutter(),
       editorTheme,
       EditorView.lineWrapping,
@@ -54,19 +52,30 @@ export class SceneEditor {
         ]),
       ),
       EditorView.updateListener.of((update) => {
-        if (update.docChanged) options.onChange(update.state.doc.toString());
+        if (update.docChanged) options.onChange(textChanges(update.changes), update.state.doc);
       }),
     ];
     this.view = new EditorView({ parent, state: EditorState.create({ doc: '', extensions: this.extensions }) });
   }
 
-  /** Shows scene `name`: its kept state if it was open before, else a fresh one holding `text`. */
-  open(name: string, text: string): void {
+  /**
+   * Shows scene `name`: its kept state if it was open before, else a fresh one holding `text`.
+   * Returns whether it made a fresh one (a kept state keeps its own text).
+   */
+  open(name: string, text: string): boolean {
     if (this.current) this.states.set(this.current, this.view.state);
     this.current = name;
-    this.view.setState(this.states.get(name) ?? EditorState.create({ doc: text, extensions: this.extensions }));
+    const kept = this.states.get(name);
+    this.view.setState(kept ?? EditorState.create({ doc: text, extensions: this.extensions }));
+    return kept === undefined;
   }
 
+  /** The document shown (CodeMirror's; `toString()` copies it whole). */
+  get doc(): Text {
+    return this.view.state.doc;
+  }
+
+  /** The whole text, copied: for rare uses (a click), never per keystroke. */
   get text(): string {
     return this.view.state.doc.toString();
   }
@@ -88,4 +97,13 @@ export class SceneEditor {
     this.view.dispatch({ selection: { anchor: from, head: Math.min(diagnostic.to, doc.length) }, scrollIntoView: true });
     this.view.focus();
   }
+}
+
+/** A CodeMirror change set as `TextChange`s in application order (offsets after the changes before each). */
+export function textChanges(changes: ChangeSet): TextChange[] {
+  const out: TextChange[] = [];
+  changes.iterChanges((fromA, toA, fromB, _toB, inserted) => {
+    out.push({ from: fromB, to: fromB + (toA - fromA), insert: inserted.toString() });
+  });
+  return out;
 }

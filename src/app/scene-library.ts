@@ -1,6 +1,6 @@
 /**
  * The project's scenes (`scenes/*.rt`, bundled at build time) and the user's edits of them, kept
- * in localStorage per scene as they are typed so that a reload loses nothing.
+ * in localStorage per scene (written in idle time by `DraftSaver`) so that a reload loses nothing.
  */
 
 import { MAX_SCENE_LENGTH } from '../scene-lang/index.ts';
@@ -94,6 +94,16 @@ export function saveDraft(scene: GalleryScene, text: string): boolean {
   try {
     if (text === scene.original) localStorage.removeItem(STORAGE_PREFIX + scene.key);
     else localStorage.setItem(STORAGE_PREFIX + scene.key, text);
+    return true;
+  } catch {
+    return false;
+  }
+}
+
+/** Forgets the draft of a scene. Returns false when storage refused. */
+export function removeDraft(scene: GalleryScene): boolean {
+  try {
+    localStorage.removeItem(STORAGE_PREFIX + scene.key);
     return true;
   } catch {
     return false;

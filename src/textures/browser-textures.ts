@@ -1,5 +1,6 @@
 /**
- * Loads a scene's textures in the page, so that the texels equal what the Node hosts decode:
+ * Loads a scene's textures in a browser, in the page or in a worker (the language worker builds
+ * scenes off the main thread), so that the texels equal what the Node hosts decode:
  * PNG through `createImageBitmap` with no colour-space conversion and no premultiplication (read
  * back from an OffscreenCanvas), JPEG through jpeg-js, the CLI's own decoder (browsers' JPEG
  * decoders round differently by a few levels). Failures come back as data for the compiler,
@@ -7,7 +8,7 @@
  */
 
 import { MAX_TEXTURE_SIDE, type TextureLoad, type TextureRequest } from '../scene-lang/index.ts';
-import { NOT_AN_IMAGE, declaredTooLarge, decodeFailure, fileTooLarge, imageFormat } from '../textures/formats.ts';
+import { NOT_AN_IMAGE, declaredTooLarge, decodeFailure, fileTooLarge, imageFormat } from './formats.ts';
 import { textureUrl } from './texture-url.ts';
 
 /** Decoded textures by URL; failures are not kept, so a fixed file loads on the next try. */
@@ -22,14 +23,16 @@ export async function loadBrowserTextures(
   const loads = new Map<string, TextureLoad>();
   await Promise.all(
     requests.map(async ({ path }) => {
-      const location = textureUrl(path, scenePath, baseUrl);
-      if ('error' in location) {
-        loads.set(path, location);
+      const where = textureUrl(path, scenePath, baseUrl);
+      if ('error' in where) {
+        loads.set(path, where);
         return;
       }
-      const url = new URL(location.url, document.baseURI);
+      // `self.location` is the page's address in the page and the script's in a worker; both are
+      // on the site's origin, and the URLs resolved here are absolute paths or absolute URLs.
+      const url = new URL(where.url, self.location.href);
       // A scene must not make the page fetch from another site (and COEP would block it anyway).
-      if (url.origin !== window.location.origin) {
+      if (url.origin !== self.location.origin) {
         loads.set(path, { error: `it is on another site (${url.origin}); textures are read only from this site` });
         return;
       }
@@ -74,7 +77,7 @@ export async function decodeTexture(bytes: Uint8Array): Promise<TextureLoad> {
     switch (imageFormat(bytes)) {
       case 'jpeg': {
         // Loaded on first use: most scenes have no JPEG.
-        const { decodeJpeg } = await import('../textures/jpeg.ts');
+        const { decodeJpeg } = await import('./jpeg.ts');
         return decodeJpeg(bytes);
       }
       case 'png':

@@ -1,0 +1,274 @@
+/**
+ * The page's side of the language worker: it owns the worker, numbers every version of every
+ * document it sends, passes on the diagnostics of the text the editor shows (and drops those of a
+ * text already edited further), and answers a render with the packed scene of the newest text.
+ * The worker builds each revision once, for the linter and a render alike.
+ *
+ * When the worker cannot start, throws or dies, the page says so and runs the same worker core on
+ * its own thread, for scenes up to `IN_PAGE_LANGUAGE_LIMIT`; a larger scene is refused with a
+ * message rather than freezing the page.
+ */
+
+import type { Diagnostic, TextChange } from '../scene-lang/index.ts';
+import type { PackedScene } from '../tracer/index.ts';
+import type { FromLanguageWorker, ToLanguageWorker } from '../workers/language-protocol.ts';
+import { createLanguageWorker } from '../workers/language-worker-core.ts';
+import { loadBrowserTextures } from '../textures/browser-textures.ts';
+
+/**
+ * The longest scene checked and packed on the page's own thread once the worker failed, in
+ * characters: building a scene costs about 0.3 ms per kB here, so a 1 MB scene holds the page
+ * for a few hundred ms per keystroke, and anything longer would freeze it.
+ */
+export const IN_PAGE_LANGUAGE_LIMIT = 1_000_000;
+
+/** A document as the client reads it, only when a new host must be told its whole text. */
+export interface DocumentText {
+  readonly length: number;
+  toString(): string;
+}
+
+export interface LanguageClientOptions {
+  /** The diagnostics of the revision the editor shows, as soon as they are known. */
+  onDiagnostics(revision: number, diagnostics: readonly Diagnostic[]): void;
+  /** Something the user should know: the worker failed, a scene is too large to check. */
+  onFailure(message: string): void;
+  /** The text of the document shown, read only when a host must be told it whole (the worker was replaced). */
+  shownText(): DocumentText;
+  /** Starts the worker; tests pass one that fails. */
+  startWorker?: () => Worker;
+}
+
+/** What a render gets: a revision's diagnostics, and its packed scene unless it has errors. */
+export interface RenderableScene {
+  readonly revision: number;
+  readonly diagnostics: readonly Diagnostic[];
+  /** Null when the revision has errors. */
+  readonly packed: PackedScene | null;
+  /** Milliseconds packing took. */
+  readonly msPack: number;
+}
+
+/** A render request that a newer one replaced before it was answered. */
+export class RenderSuperseded extends Error {
+  constructor() {
+    super('a newer render was asked for');
+    this.name = 'RenderSuperseded';
+  }
+}
+
+/** Where the language work runs: its port, and whether it is the worker or the page itself. */
+interface LanguageHost {
+  readonly inPage: boolean;
+  post(message: ToLanguageWorker): void;
+  close(): void;
+}
+
+const defaultWorker = () => new Worker(new URL('../workers/language-worker.ts', import.meta.url), { type: 'module', name: 'language' });
+
+const megabytes = (characters: number) => `${(characters / 1e6).toFixed(1)} MB`;
+
+export class LanguageClient {
+  private host: LanguageHost;
+  private nextRevision = 1;
+  private nextRequestId = 1;
+  /** Each open document's newest revision, and the revision the host holds of it. */
+  private readonly revisions = new Map<string, number>();
+  private readonly told = new Map<string, number>();
+  /** Documents too large for the page's own thread, already said so. */
+  private readonly refused = new Set<string>();
+  private shown: { readonly docId: string; readonly scenePath: string } | null = null;
+  /** The diagnostics last received, whichever revision they are of. */
+  private lastDiagnostics: { readonly revision: number; readonly diagnostics: readonly Diagnostic[] } | null = null;
+  /** The scene last packed: a render of the same revision reuses it (and the trace workers keep it). */
+  private lastScene: RenderableScene | null = null;
+  private waiting: {
+    readonly requestId: number;
+    readonly resolve: (scene: RenderableScene) => void;
+    readonly reject: (error: Error) => void;
+  } | null = null;
+
+  constructor(private readonly options: LanguageClientOptions) {
+    this.host = this.startHost();
+  }
+
+  /** Whether the language work runs on the page's own thread (the worker failed or could not start). */
+  get inPage(): boolean {
+    return this.host.inPage;
+  }
+
+  /** The newest revision of the document shown (0 before any). */
+  get revision(): number {
+    return this.shown ? (this.revisions.get(this.shown.docId) ?? 0) : 0;
+  }
+
+  /** Shows a document whose text is `text` (new, or replacing what was known of it); returns its revision. */
+  open(docId: string, text: string, scenePath: string): number {
+    const revision = this.nextRevision++;
+    this.revisions.set(docId, revision);
+    this.shown = { docId, scenePath };
+    this.refused.delete(docId);
+    this.tell(docId, text);
+    return revision;
+  }
+
+  /** Shows a document opened before, as it was left; returns its revision. */
+  show(docId: string, scenePath: string): number {
+    this.shown = { docId, scenePath };
+    return this.revisions.get(docId) ?? this.open(docId, this.options.shownText().toString(), scenePath);
+  }
+
+  /** The shown document changed by `changes`; returns the new revision. */
+  edit(changes: readonly TextChange[]): number {
+    const docId = this.shown!.docId;
+    const revision = this.nextRevision++;
+    this.revisions.set(docId, revision);
+    if (this.told.has(docId)) {
+      this.told.set(docId, revision);
+      this.host.post({ type: 'edit', docId, revision, changes });
+    } else {
+      this.tell(docId, this.options.shownText());
+    }
+    return revision;
+  }
+
+  /**
+   * The packed scene of the shown document's newest text (or, if edits come while it is being
+   * built, of a newer one); rejects with `RenderSuperseded` when another render is asked for first.
+   */
+  render(): Promise<RenderableScene> {
+    const docId = this.shown!.docId;
+    const revision = this.revision;
+    this.waiting?.reject(new RenderSuperseded());
+    this.waiting = null;
+    if (this.lastScene?.revision === revision) return Promise.resolve({ ...this.lastScene, msPack: 0 });
+    if (!this.told.has(docId)) this.tell(docId, this.options.shownText());
+    if (this.refused.has(docId)) return Promise.reject(new Error(this.tooLargeMessage(this.options.shownText().length)));
+    const requestId = this.nextRequestId++;
+    return new Promise((resolve, reject) => {
+      this.waiting = { requestId, resolve, reject };
+      this.host.post({ type: 'render', docId, revision, requestId });
+    });
+  }
+
+  /** Gives the host a document's whole text, unless the page's own thread cannot take it. */
+  private tell(docId: string, text: DocumentText): void {
+    this.told.delete(docId);
+    if (this.host.inPage && text.length > IN_PAGE_LANGUAGE_LIMIT) {
+      if (!this.refused.has(docId)) this.options.onFailure(this.tooLargeMessage(text.length));
+      this.refused.add(docId);
+      return;
+    }
+    const revision = this.revisions.get(docId)!;
+    this.told.set(docId, revision);
+    this.host.post({ type: 'open', docId, revision, text: text.toString(), scenePath: this.shown!.scenePath });
+  }
+
+  private tooLargeMessage(length: number): string {
+    return (
+      `This scene is ${megabytes(length)}, too large to check and render on the page’s own thread ` +
+      `(the limit there is ${megabytes(IN_PAGE_LANGUAGE_LIMIT)}) now that the language worker has failed; reload the page to try again.`
+    );
+  }
+
+  private receive(message: FromLanguageWorker): void {
+    switch (message.type) {
+      case 'diagnostics':
+        this.lastDiagnostics = { revision: message.revision, diagnostics: message.diagnostics };
+        if (message.revision === this.revision) this.options.onDiagnostics(message.revision, message.diagnostics);
+        break;
+      case 'scene':
+      case 'not-rendered': {
+        const waiting = this.waiting;
+        if (waiting?.requestId !== message.requestId) return;
+        this.waiting = null;
+        const diagnostics = this.lastDiagnostics?.revision === message.revision ? this.lastDiagnostics.diagnostics : [];
+        const scene: RenderableScene =
+          message.type === 'scene'
+            ? { revision: message.revision, diagnostics, packed: message.packed, msPack: message.ms.pack }
+            : { revision: message.revision, diagnostics, packed: null, msPack: 0 };
+        if (scene.packed) this.lastScene = scene;
+        waiting.resolve(scene);
+        break;
+      }
+      case 'failed':
+        this.hostFailed(message.message);
+        break;
+    }
+  }
+
+  /** The worker failed: say so, and carry on with the same core on this thread. */
+  private hostFailed(reason: string): void {
+    if (this.host.inPage) {
+      // The core itself threw (a bug): nothing is left to fall back to, so the render fails.
+      this.options.onFailure(`Checking the scene failed: ${reason}`);
+      const waiting = this.waiting;
+      this.waiting = null;
+      waiting?.reject(new Error(reason));
+      return;
+    }
+    this.host.close();
+    this.options.onFailure(
+      `The language worker failed (${reason}); scenes up to ${megabytes(IN_PAGE_LANGUAGE_LIMIT)} are checked and rendered on the page itself from now on, which is slower.`,
+    );
+    this.host = inPageHost((message) => this.receive(message));
+    this.told.clear();
+    const shown = this.shown;
+    if (!shown) return;
+    this.tell(shown.docId, this.options.shownText());
+    const waiting = this.waiting;
+    if (!waiting) return;
+    if (this.refused.has(shown.docId)) {
+      this.waiting = null;
+      waiting.reject(new Error(this.tooLargeMessage(this.options.shownText().length)));
+    } else {
+      this.host.post({ type: 'render', docId: shown.docId, revision: this.revision, requestId: waiting.requestId });
+    }
+  }
+
+  private startHost(): LanguageHost {
+    let worker: Worker;
+    try {
+      worker = (this.options.startWorker ?? defaultWorker)();
+    } catch (error) {
+      this.options.onFailure(
+        `The language worker cannot start here (${(error as Error)?.message ?? error}); scenes up to ${megabytes(IN_PAGE_LANGUAGE_LIMIT)} are checked on the page itself, which is slower.`,
+      );
+      return inPageHost((message) => this.receive(message));
+    }
+    let failed = false;
+    const fail = (reason: string) => {
+      if (failed) return;
+      failed = true;
+      this.hostFailed(reason);
+    };
+    worker.addEventListener('message', (event: MessageEvent<FromLanguageWorker>) => !failed && this.receive(event.data));
+    worker.addEventListener('error', (event) => {
+      // Handled here: the page falls back and shows the message.
+      event.preventDefault();
+      fail(event.message || 'it failed to start or threw');
+    });
+    worker.addEventListener('messageerror', () => fail('a message from it could not be read'));
+    return {
+      inPage: false,
+      post: (message) => worker.postMessage(message),
+      close: () => {
+        failed = true;
+        worker.terminate();
+      },
+    };
+  }
+}
+
+/** The worker's core on the page's own thread, each message handled a task later, as a worker would. */
+function inPageHost(receive: (message: FromLanguageWorker) => void): LanguageHost {
+  let closed = false;
+  const handle = createLanguageWorker((message) => setTimeout(() => !closed && receive(message), 0), { loadTextures: loadBrowserTextures });
+  return {
+    inPage: true,
+    post: (message) => setTimeout(() => !closed && handle(message), 0),
+    close: () => {
+      closed = true;
+    },
+  };
+}

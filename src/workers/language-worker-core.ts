@@ -1,0 +1,141 @@
+/**
+ * What the language worker does with each message, independent of the host (a browser worker,
+ * the page's own thread when the worker failed, or a unit test): hold a `SceneDocument` per open
+ * document, apply edits as they arrive, build the newest revision once the queued messages are
+ * handled (so a burst of edits costs one build), post its diagnostics, and pack the built scene
+ * when a render asks for it.
+ */
+
+import { SceneDocument, type BuiltScene, type TextureLoader } from '../scene-lang/index.ts';
+import { isSharedScene, packForWorkers } from '../tracer/index.ts';
+import type { FromLanguageWorker, ToLanguageWorker } from './language-protocol.ts';
+
+export type PostToPage = (message: FromLanguageWorker, transfer: ArrayBuffer[]) => void;
+
+export interface LanguageWorkerOptions {
+  /** Loads the textures a scene names (none are loaded without one). */
+  readonly loadTextures?: TextureLoader;
+  /**
+   * Runs `work` after the messages already queued have been handled. By default a timer task:
+   * messages that arrived before it run first, which is what makes a burst of edits one build.
+   */
+  readonly later?: (work: () => void) => void;
+}
+
+interface OpenDocument {
+  readonly document: SceneDocument;
+  /** The revision of the document's current text. */
+  revision: number;
+}
+
+/** A finished build: the document and revision it is of. */
+interface Build {
+  readonly docId: string;
+  readonly revision: number;
+  readonly result: BuiltScene;
+}
+
+const afterQueuedMessages = (work: () => void) => void setTimeout(work, 0);
+
+export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOptions = {}): (message: ToLanguageWorker) => void {
+  const later = options.later ?? afterQueuedMessages;
+  const documents = new Map<string, OpenDocument>();
+  /** The document opened, edited or rendered last (the one shown): the one a build is for when no render waits. */
+  let activeDocId: string | null = null;
+  /** The newest build, kept so that a render of it does not build again. */
+  let lastBuild: Build | null = null;
+  let waitingRender: { readonly docId: string; readonly requestId: number } | null = null;
+  let scheduled = false;
+  let working = false;
+
+  const fail = (error: unknown) => post({ type: 'failed', message: String((error as Error)?.stack ?? error) }, []);
+
+  const isBuilt = (docId: string) => {
+    const open = documents.get(docId);
+    return open !== undefined && lastBuild !== null && lastBuild.docId === docId && lastBuild.revision === open.revision;
+  };
+
+  const schedule = () => {
+    if (scheduled || working) return;
+    scheduled = true;
+    later(() => {
+      scheduled = false;
+      working = true;
+      work()
+        .catch(fail)
+        .finally(() => {
+          working = false;
+          // Messages that came during a build's texture loads still want their answer.
+          if (needsWork()) schedule();
+        });
+    });
+  };
+
+  const needsWork = () => (waitingRender !== null ? true : activeDocId !== null && !isBuilt(activeDocId));
+
+  async function work(): Promise<void> {
+    while (needsWork()) {
+      const docId = waitingRender?.docId ?? activeDocId!;
+      const open = documents.get(docId);
+      if (!open) throw new Error(`a render of ${docId}, which is not open`);
+      if (!isBuilt(docId)) {
+        const revision = open.revision;
+        const result = await open.document.build(options.loadTextures);
+        lastBuild = { docId, revision, result };
+        // Edits during the texture loads made this build stale: the loop builds the newest.
+        if (open.revision !== revision) continue;
+        post({ type: 'diagnostics', revision, diagnostics: result.diagnostics, ms: result.ms }, []);
+      }
+      const render = waitingRender;
+      if (render === null || render.docId !== docId) continue;
+      waitingRender = null;
+      answerRender(render.requestId, lastBuild!);
+    }
+  }
+
+  function answerRender(requestId: number, build: Build): void {
+    const { revision, result } = build;
+    if (!result.scene) {
+      post({ type: 'not-rendered', revision, requestId, reason: 'errors' }, []);
+      return;
+    }
+    const started = performance.now();
+    const packed = packForWorkers(result.scene);
+    const ms = { pack: performance.now() - started };
+    // A shared scene crosses without a copy; any other buffer is handed over (this side packs
+    // afresh if asked again).
+    const transfer = isSharedScene(packed) || !(packed.buffer instanceof ArrayBuffer) ? [] : [packed.buffer];
+    post({ type: 'scene', revision, requestId, packed, pickMap: null, ms }, transfer);
+  }
+
+  function handle(message: ToLanguageWorker): void {
+    switch (message.type) {
+      case 'open':
+        documents.set(message.docId, { document: new SceneDocument(message.text, message.scenePath), revision: message.revision });
+        if (lastBuild?.docId === message.docId) lastBuild = null;
+        activeDocId = message.docId;
+        break;
+      case 'edit': {
+        const open = documents.get(message.docId);
+        if (!open) throw new Error(`an edit of ${message.docId}, which is not open`);
+        open.document.edit(message.changes);
+        open.revision = message.revision;
+        activeDocId = message.docId;
+        break;
+      }
+      case 'render':
+        waitingRender = { docId: message.docId, requestId: message.requestId };
+        activeDocId = message.docId;
+        break;
+    }
+    schedule();
+  }
+
+  return (message) => {
+    try {
+      handle(message);
+    } catch (error) {
+      fail(error);
+    }
+  };
+}

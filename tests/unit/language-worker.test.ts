@@ -1,0 +1,219 @@
+/**
+ * The language worker's core and the page's client of it, in Node: edits are applied as they
+ * come, a burst of them is built once, the diagnostics and the packed scene equal a fresh build of
+ * the final text, stale results are dropped, and a failing worker leaves the page checking scenes
+ * on its own thread.
+ */
+
+import { afterEach, describe, expect, it, vi } from 'vitest';
+import { LanguageClient, type DocumentText } from '../../src/app/language-client.ts';
+import { SceneDocument, buildSceneWith, type Diagnostic, type TextChange } from '../../src/scene-lang/index.ts';
+import { packScene, type PackedScene } from '../../src/tracer/index.ts';
+import type { FromLanguageWorker, ToLanguageWorker } from '../../src/workers/language-protocol.ts';
+import { createLanguageWorker } from '../../src/workers/language-worker-core.ts';
+
+const SCENE =
+  'global {\n width 40\n height 30\n}\neye {\n coords -100 0 0\n}\nlight {\n coords -50 40 40\n}\n' +
+  'item {\n type sphere\n radius 20\n color ff0000\n}\nitem {\n type plane\n coords 0 0 -20\n}\n';
+
+/** Applies changes in order, as the worker's document must. */
+function applied(text: string, changes: readonly TextChange[]): string {
+  for (const { from, to, insert } of changes) text = text.slice(0, from) + insert + text.slice(to);
+  return text;
+}
+
+/** The bytes of a packed scene, wherever it lives. */
+const bytesOf = (packed: PackedScene) => new Uint8Array(packed.buffer, packed.byteOffset, packed.byteLength).slice();
+
+/** The core, with everything it posts recorded; `settle()` waits until it has answered. */
+function startCore() {
+  const posted: FromLanguageWorker[] = [];
+  const handle = createLanguageWorker((message) => posted.push(message));
+  const settle = () => new Promise((resolve) => setTimeout(resolve, 20));
+  return { posted, handle, settle };
+}
+
+const diagnosticsOf = (posted: FromLanguageWorker[]) => posted.filter((m) => m.type === 'diagnostics');
+
+afterEach(() => {
+  vi.restoreAllMocks();
+});
+
+describe('the language worker core', () => {
+  it('applies edits as they come, and its diagnostics equal a fresh build of the edited text', async () => {
+    const { posted, handle, settle } = startCore();
+    handle({ type: 'open', docId: 'a', revision: 1, text: SCENE, scenePath: 'scenes/a.rt' });
+    await settle();
+    // Break the radius, then add an unknown key: both edits in one change set, in application order.
+    const at = SCENE.indexOf('radius 20') + 'radius '.length;
+    const changes: TextChange[] = [
+      { from: at, to: at + 2, insert: '2o' },
+      { from: SCENE.indexOf('coords 0 0 -20'), to: SCENE.indexOf('coords 0 0 -20'), insert: 'wobble 3\n ' },
+    ];
+    handle({ type: 'edit', docId: 'a', revision: 2, changes });
+    await settle();
+    const last = diagnosticsOf(posted).at(-1)!;
+    expect(last.revision).toBe(2);
+    const fresh = buildSceneWith(applied(SCENE, changes));
+    expect(last.diagnostics).toEqual(fresh.diagnostics);
+    expect(last.diagnostics.map((d) => d.severity)).toContain('error');
+  });
+
+  it('builds a burst of queued edits once, for the newest revision', async () => {
+    const { posted, handle, settle } = startCore();
+    const build = vi.spyOn(SceneDocument.prototype, 'build');
+    handle({ type: 'open', docId: 'a', revision: 1, text: SCENE, scenePath: 'scenes/a.rt' });
+    let text = SCENE;
+    for (let revision = 2; revision <= 6; revision++) {
+      const change = { from: text.length, to: text.length, insert: `# comment ${revision}\n` };
+      text = applied(text, [change]);
+      handle({ type: 'edit', docId: 'a', revision, changes: [change] });
+    }
+    await settle();
+    expect(build).toHaveBeenCalledTimes(1);
+    expect(diagnosticsOf(posted).map((m) => m.revision)).toEqual([6]);
+  });
+
+  it('packs the built scene for a render without building it again, equal to a fresh pack', async () => {
+    const { posted, handle, settle } = startCore();
+    const build = vi.spyOn(SceneDocument.prototype, 'build');
+    handle({ type: 'open', docId: 'a', revision: 1, text: SCENE, scenePath: 'scenes/a.rt' });
+    handle({ type: 'render', docId: 'a', revision: 1, requestId: 7 });
+    await settle();
+    expect(build).toHaveBeenCalledTimes(1);
+    expect(posted.map((m) => m.type)).toEqual(['diagnostics', 'scene']);
+    const scene = posted[1] as Extract<FromLanguageWorker, { type: 'scene' }>;
+    expect([scene.revision, scene.requestId, scene.pickMap]).toEqual([1, 7, null]);
+    expect(bytesOf(scene.packed)).toEqual(bytesOf(packScene(buildSceneWith(SCENE).scene!)));
+    // Asked again for the same revision: packed again from the same build.
+    handle({ type: 'render', docId: 'a', revision: 1, requestId: 8 });
+    await settle();
+    expect(build).toHaveBeenCalledTimes(1);
+    expect(posted.at(-1)).toMatchObject({ type: 'scene', revision: 1, requestId: 8 });
+  });
+
+  it('renders the newest text when edits come after the request, and answers only the newest request', async () => {
+    const { posted, handle, settle } = startCore();
+    handle({ type: 'open', docId: 'a', revision: 1, text: SCENE, scenePath: 'scenes/a.rt' });
+    handle({ type: 'render', docId: 'a', revision: 1, requestId: 1 });
+    const recolour = { from: SCENE.indexOf('ff0000'), to: SCENE.indexOf('ff0000') + 6, insert: '00ff00' };
+    handle({ type: 'edit', docId: 'a', revision: 2, changes: [recolour] });
+    handle({ type: 'render', docId: 'a', revision: 2, requestId: 2 });
+    await settle();
+    const scenes = posted.filter((m) => m.type === 'scene');
+    expect(scenes.map((m) => [m.revision, m.requestId])).toEqual([[2, 2]]);
+    expect(bytesOf(scenes[0].packed)).toEqual(bytesOf(packScene(buildSceneWith(applied(SCENE, [recolour])).scene!)));
+  });
+
+  it('answers a render of a text with errors with not-rendered, after its diagnostics', async () => {
+    const { posted, handle, settle } = startCore();
+    handle({ type: 'open', docId: 'a', revision: 1, text: SCENE.replace('radius 20', 'radius 2o'), scenePath: 'scenes/a.rt' });
+    handle({ type: 'render', docId: 'a', revision: 1, requestId: 3 });
+    await settle();
+    expect(posted.map((m) => m.type)).toEqual(['diagnostics', 'not-rendered']);
+    expect(posted[1]).toEqual({ type: 'not-rendered', revision: 1, requestId: 3, reason: 'errors' });
+  });
+
+  it('keeps one document per id, and builds the one rendered', async () => {
+    const { posted, handle, settle } = startCore();
+    handle({ type: 'open', docId: 'a', revision: 1, text: SCENE, scenePath: 'scenes/a.rt' });
+    handle({ type: 'open', docId: 'b', revision: 2, text: 'item {\n type plane\n}\n', scenePath: 'scenes/b.rt' });
+    handle({ type: 'render', docId: 'a', revision: 1, requestId: 1 });
+    await settle();
+    expect(posted.filter((m) => m.type === 'scene').map((m) => m.revision)).toEqual([1]);
+  });
+
+  it('reports an edit outside the text as a failure of its own, not a diagnostic', async () => {
+    const { posted, handle, settle } = startCore();
+    handle({ type: 'open', docId: 'a', revision: 1, text: SCENE, scenePath: 'scenes/a.rt' });
+    handle({ type: 'edit', docId: 'a', revision: 2, changes: [{ from: SCENE.length + 5, to: SCENE.length + 6, insert: 'x' }] });
+    await settle();
+    expect(posted.find((m) => m.type === 'failed')?.message).toMatch(/outside the text/);
+  });
+});
+
+/** A stand-in for the browser's Worker whose answers the test sends itself. */
+class ScriptedWorker extends EventTarget {
+  readonly received: ToLanguageWorker[] = [];
+  terminated = false;
+  postMessage(message: ToLanguageWorker): void {
+    this.received.push(message);
+  }
+  answer(message: FromLanguageWorker): void {
+    this.dispatchEvent(Object.assign(new Event('message'), { data: message }));
+  }
+  fail(reason: string): void {
+    this.dispatchEvent(Object.assign(new Event('error', { cancelable: true }), { message: reason }));
+  }
+  terminate(): void {
+    this.terminated = true;
+  }
+}
+
+function startClient(text: { value: string }) {
+  const worker = new ScriptedWorker();
+  const shown: { revision: number; diagnostics: readonly Diagnostic[] }[] = [];
+  const failures: string[] = [];
+  const client = new LanguageClient({
+    onDiagnostics: (revision, diagnostics) => shown.push({ revision, diagnostics }),
+    onFailure: (message) => failures.push(message),
+    shownText: (): DocumentText => text.value,
+    startWorker: () => worker as unknown as Worker,
+  });
+  return { worker, client, shown, failures };
+}
+
+const NO_TIMES = { parse: 0, textures: 0, compile: 0 };
+
+describe('the page’s language client', () => {
+  it('sends a keystroke as its changes and drops diagnostics of a text already edited further', () => {
+    const text = { value: SCENE };
+    const { worker, client, shown } = startClient(text);
+    const opened = client.open('a', SCENE, 'scenes/a.rt');
+    const edited = client.edit([{ from: 0, to: 0, insert: '#' }]);
+    expect(worker.received.map((m) => m.type)).toEqual(['open', 'edit']);
+    expect(worker.received[1]).toEqual({ type: 'edit', docId: 'a', revision: edited, changes: [{ from: 0, to: 0, insert: '#' }] });
+    worker.answer({ type: 'diagnostics', revision: opened, diagnostics: [], ms: NO_TIMES });
+    expect(shown).toEqual([]);
+    worker.answer({ type: 'diagnostics', revision: edited, diagnostics: [], ms: NO_TIMES });
+    expect(shown.map((s) => s.revision)).toEqual([edited]);
+  });
+
+  it('gives a render only the answer to its own request, and reuses a scene already packed', async () => {
+    const { worker, client } = startClient({ value: SCENE });
+    const revision = client.open('a', SCENE, 'scenes/a.rt');
+    const first = client.render();
+    const second = client.render();
+    await expect(first).rejects.toThrow('a newer render');
+    const request = worker.received.at(-1) as Extract<ToLanguageWorker, { type: 'render' }>;
+    const packed = packScene(buildSceneWith(SCENE).scene!);
+    worker.answer({ type: 'scene', revision, requestId: request.requestId - 1, packed, pickMap: null, ms: { pack: 1 } });
+    worker.answer({ type: 'scene', revision, requestId: request.requestId, packed, pickMap: null, ms: { pack: 1 } });
+    expect((await second).packed).toBe(packed);
+    const again = await client.render();
+    expect(again.packed).toBe(packed);
+    expect(worker.received.filter((m) => m.type === 'render')).toHaveLength(2);
+  });
+
+  it('falls back to the page’s own thread when the worker fails, and still renders', async () => {
+    const text = { value: SCENE };
+    const { worker, client, failures } = startClient(text);
+    client.open('a', SCENE, 'scenes/a.rt');
+    const rendering = client.render();
+    worker.fail('injected');
+    expect(worker.terminated).toBe(true);
+    expect(failures[0]).toMatch(/language worker failed \(injected\)/);
+    expect(client.inPage).toBe(true);
+    const scene = await rendering;
+    expect(bytesOf(scene.packed!)).toEqual(bytesOf(packScene(buildSceneWith(SCENE).scene!)));
+  });
+
+  it('refuses a scene too large for the page’s own thread with a message, not a frozen page', async () => {
+    const huge = `${SCENE}${'# filler line\n'.repeat(100_000)}`;
+    const { worker, client, failures } = startClient({ value: huge });
+    client.open('a', huge, 'scenes/a.rt');
+    worker.fail('injected');
+    await expect(client.render()).rejects.toThrow(/too large to check and render on the page’s own thread/);
+    expect(failures.filter((f) => /too large/.test(f))).toHaveLength(1);
+  });
+});
