@@ -1,11 +1,11 @@
 /**
  * Keeps the user's edits in localStorage without costing keystrokes: an edit only marks its scene
- * as waiting, and the whole text is compared with the original and written when the page is next
- * idle (or hidden, so a reload or a closed tab loses nothing). A scene too long for storage is not
+ * as waiting; when the page is next idle (or hidden, so a reload or a closed tab loses nothing)
+ * the text is compared with the original, through the parts they share, and written. A scene too long for storage is not
  * written at all: its edits stay in the editor's memory for the session, and the page says so.
  */
 
-import type { Text } from '@codemirror/state';
+import { Text } from '@codemirror/state';
 import { removeDraft, saveDraft, type GalleryScene } from './scene-library.ts';
 
 /**
@@ -29,12 +29,22 @@ export type DraftOutcome = 'saved' | 'unedited' | 'too-large' | 'refused';
 export class DraftSaver {
   private waiting: { readonly scene: GalleryScene; doc: Text } | null = null;
   private idle: number | null = null;
+  /**
+   * Each scene's original text as a document. The one the editor opened a scene with shares its
+   * unchanged parts with every later version, so `Text.eq` skips them and costs only the edits.
+   */
+  private readonly originals = new Map<string, Text>();
 
   /** `onKept` hears, for each write, whether the text differs from the original and what storage did. */
   constructor(private readonly onKept: (scene: GalleryScene, edited: boolean, outcome: DraftOutcome) => void) {
     const flushNow = () => this.flush();
     addEventListener('pagehide', flushNow);
     document.addEventListener('visibilitychange', () => document.visibilityState === 'hidden' && flushNow());
+  }
+
+  /** The editor opened `scene` as `doc`, which is its original text when `isOriginal`. */
+  opened(scene: GalleryScene, doc: Text, isOriginal: boolean): void {
+    if (isOriginal) this.originals.set(scene.key, doc);
   }
 
   /** `scene` now reads `doc`: keep it at the next idle moment (a later edit moves that moment on). */
@@ -53,7 +63,7 @@ export class DraftSaver {
     this.waiting = null;
     if (!waiting) return;
     const { scene, doc } = waiting;
-    const edited = isEdited(scene, doc);
+    const edited = !doc.eq(this.originalOf(scene));
     let outcome: DraftOutcome;
     if (!edited) outcome = removeDraft(scene) ? 'unedited' : 'refused';
     // An older, shorter draft would come back on reload in place of these edits: drop it.
@@ -61,13 +71,14 @@ export class DraftSaver {
     else outcome = saveDraft(scene, doc.toString()) ? 'saved' : 'refused';
     this.onKept(scene, edited, outcome);
   }
-}
 
-/**
- * Whether `doc` differs from the scene as shipped: a length that differs answers at once, else
- * the lines are compared (CodeMirror splits the original into lines the same way).
- */
-export function isEdited(scene: GalleryScene, doc: Text): boolean {
-  if (doc.length !== scene.original.length && !scene.original.includes('\r')) return true;
-  return doc.toString() !== scene.original.replace(/\r\n?/g, '\n');
+  /** The scene's original as a document: the editor's own where it opened the original, else split here once. */
+  private originalOf(scene: GalleryScene): Text {
+    let original = this.originals.get(scene.key);
+    if (!original) {
+      original = Text.of(scene.original.split(/\r\n?|\n/));
+      this.originals.set(scene.key, original);
+    }
+    return original;
+  }
 }

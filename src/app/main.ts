@@ -178,9 +178,13 @@ function showScene(scene: GalleryScene): void {
   sceneLabel.textContent = `${scene.name}.rt`;
   document.title = `${scene.name}.rt · rt studio`;
   gallery.select(scene.key);
-  // A draft is kept only while it differs from the original; a kept editor state says so itself.
-  if (fresh) showEdited(draft !== null);
-  else drafts.edited(scene, editor.doc);
+  // A draft is kept only while it differs from the original; a kept editor state is compared afresh.
+  if (fresh) {
+    drafts.opened(scene, editor.doc, draft === null);
+    showEdited(draft !== null);
+  } else {
+    drafts.edited(scene, editor.doc);
+  }
   rayTrace('open');
 }
 

@@ -56,7 +56,7 @@ export function rtCompletion(context: CompletionContext): CompletionResult | nul
   const words = head.slice(head.lastIndexOf('{') + 1).split(/\s+/).filter(Boolean);
   if (head.includes('}')) return null;
   if (word.from === word.to && !context.explicit && words.length === 0 && head.trim() === '') return null;
-  const block = enclosingBlock(context.state.doc.toString(), word.from);
+  const block = enclosingBlock(context.state.doc, word.from);
   if (block === null) {
     return words.length === 0 ? { from: word.from, options: blockOptions, validFor: /^\w*$/ } : null;
   }

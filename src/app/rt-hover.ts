@@ -36,7 +36,7 @@ export const rtHover = hoverTooltip((view, pos, side): Tooltip | null => {
   // Only the first word of an entry is a key (or the first after a `{` on the same line).
   const head = text.slice(0, start);
   const isFirst = head.slice(head.lastIndexOf('{') + 1).trim() === '' && !head.includes('}');
-  const block = enclosingBlock(view.state.doc.toString(), line.from + start);
+  const block = enclosingBlock(view.state.doc, line.from + start);
   let dom: HTMLElement | null = null;
   if (block === null) {
     const spec = blockSpec(word);

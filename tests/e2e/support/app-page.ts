@@ -19,6 +19,8 @@ export interface StatusData {
   readonly msPack?: string;
   readonly msTrace?: string;
   readonly msPaint?: string;
+  readonly trigger?: 'edit' | 'button' | 'key' | 'open';
+  readonly revision?: string;
 }
 
 /** A fresh page (own storage) on the app at `#scene`, after its opening render has finished. */
