@@ -17,8 +17,9 @@ import { loadBrowserTextures } from '../textures/browser-textures.ts';
 
 /**
  * The longest scene checked and packed on the page's own thread once the worker failed, in
- * characters: building a scene costs about 0.3 ms per kB here, so a 1 MB scene holds the page
- * for a few hundred ms per keystroke, and anything longer would freeze it.
+ * characters: a build there costs about 0.3 ms per kB (2.0–2.4 s per keystroke for the 8.4 MB
+ * scene of 100 000 spheres), so a 1 MB scene holds the page for about 300 ms per keystroke, and
+ * anything much longer would freeze it.
  */
 export const IN_PAGE_LANGUAGE_LIMIT = 1_000_000;
 

@@ -2,8 +2,8 @@
  * The one text → scene pipeline that the CLI, the page and the tests share: parse, load the
  * textures the text names (through the host's loader: files in Node, fetches in the page),
  * compile. Diagnostics of both stages come back together in text order. Packing for the tracer is
- * the next stage's business (`packScene`), done only when a scene is rendered: the editor's
- * linter builds the scene on every pause in typing and never packs it.
+ * the next stage's business (`packScene`), done only when a scene is rendered: the language
+ * worker builds each revision of the edited text for its diagnostics, and packs only for a render.
  */
 
 import { compile, textureRequests, type TextureLoad, type TextureRequest } from './compile.ts';
