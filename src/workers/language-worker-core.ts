@@ -47,6 +47,8 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
   let waitingRender: { readonly docId: string; readonly requestId: number } | null = null;
   let scheduled = false;
   let working = false;
+  /** A build or pack threw (a bug): nothing is retried until the next message, or it would loop. */
+  let gaveUp = false;
 
   const fail = (error: unknown) => post({ type: 'failed', message: String((error as Error)?.stack ?? error) }, []);
 
@@ -62,7 +64,11 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
       scheduled = false;
       working = true;
       work()
-        .catch(fail)
+        .catch((error) => {
+          gaveUp = true;
+          waitingRender = null;
+          fail(error);
+        })
         .finally(() => {
           working = false;
           // Messages that came during a build's texture loads still want their answer.
@@ -71,7 +77,7 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
     });
   };
 
-  const needsWork = () => (waitingRender !== null ? true : activeDocId !== null && !isBuilt(activeDocId));
+  const needsWork = () => !gaveUp && (waitingRender !== null || (activeDocId !== null && !isBuilt(activeDocId)));
 
   async function work(): Promise<void> {
     while (needsWork()) {
@@ -109,6 +115,7 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
   }
 
   function handle(message: ToLanguageWorker): void {
+    gaveUp = false;
     switch (message.type) {
       case 'open':
         documents.set(message.docId, { document: new SceneDocument(message.text, message.scenePath), revision: message.revision });

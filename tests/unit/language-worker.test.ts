@@ -130,6 +130,20 @@ describe('the language worker core', () => {
     await settle();
     expect(posted.find((m) => m.type === 'failed')?.message).toMatch(/outside the text/);
   });
+
+  it('reports a build that throws once, and does not retry it until the next message', async () => {
+    const { posted, handle, settle } = startCore();
+    vi.spyOn(SceneDocument.prototype, 'build').mockImplementation(() => Promise.reject(new Error('a bug in the compiler')));
+    handle({ type: 'open', docId: 'a', revision: 1, text: SCENE, scenePath: 'scenes/a.rt' });
+    handle({ type: 'render', docId: 'a', revision: 1, requestId: 1 });
+    await settle();
+    await settle();
+    expect(posted.map((m) => m.type)).toEqual(['failed']);
+    vi.restoreAllMocks();
+    handle({ type: 'render', docId: 'a', revision: 1, requestId: 2 });
+    await settle();
+    expect(posted.map((m) => m.type)).toEqual(['failed', 'diagnostics', 'scene']);
+  });
 });
 
 /** A stand-in for the browser's Worker whose answers the test sends itself. */
