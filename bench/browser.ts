@@ -61,7 +61,7 @@ if (existsSync(join(corpus, 'scenes'))) {
 for (const f of readdirSync(join(root, 'scenes')).filter((f) => f.endsWith('.rt')).sort()) {
   cases.push({ group: 'project', name: f.slice(0, -3), fragment: f.slice(0, -3) });
 }
-// A million spheres is 84 MB of text, which the page parses and compiles on its main thread today:
+// A million spheres is 84 MB of text, which the page holds in its editor and parses and compiles in its language worker:
 // it runs only when asked for (`-- --million`).
 const million = process.argv.includes('--million');
 const series = quick ? SPHERE_SERIES.slice(0, 3) : SPHERE_SERIES.filter((count) => million || count < 1_000_000);
