@@ -18,6 +18,14 @@ export const MAX_DRAFT_LENGTH = 2_000_000;
 /** How long a draft may wait for an idle moment before it is written anyway, in ms. */
 const MAX_DRAFT_WAIT_MS = 2000;
 
+/**
+ * Drafts longer than this (in characters) are written only after a pause in typing of
+ * `TYPING_PAUSE_MS`: writing one costs about 50 ms per million characters here, a long task that
+ * a keystroke arriving during it would wait for, so it should not follow every keystroke.
+ */
+const LONG_DRAFT_LENGTH = 250_000;
+const TYPING_PAUSE_MS = 1000;
+
 /** `requestIdleCallback` where the browser has it (Safari does not), else a short pause. */
 const whenIdle: (work: () => void, options: IdleRequestOptions) => number =
   typeof requestIdleCallback === 'function' ? (work, options) => requestIdleCallback(work, options) : (work) => setTimeout(work, 200) as unknown as number;
@@ -29,6 +37,7 @@ export type DraftOutcome = 'saved' | 'unedited' | 'too-large' | 'refused';
 export class DraftSaver {
   private waiting: { readonly scene: GalleryScene; doc: Text } | null = null;
   private idle: number | null = null;
+  private pause: ReturnType<typeof setTimeout> | null = null;
   /**
    * Each scene's original text as a document. The one the editor opened a scene with shares its
    * unchanged parts with every later version, so `Text.eq` skips them and costs only the edits.
@@ -51,14 +60,18 @@ export class DraftSaver {
   edited(scene: GalleryScene, doc: Text): void {
     if (this.waiting && this.waiting.scene !== scene) this.flush();
     this.waiting = { scene, doc };
-    if (this.idle !== null) cancelIdle(this.idle);
-    this.idle = whenIdle(() => this.flush(), { timeout: MAX_DRAFT_WAIT_MS });
+    this.cancelTimers();
+    const write = () => {
+      this.pause = null;
+      this.idle = whenIdle(() => this.flush(), { timeout: MAX_DRAFT_WAIT_MS });
+    };
+    if (doc.length > LONG_DRAFT_LENGTH) this.pause = setTimeout(write, TYPING_PAUSE_MS);
+    else write();
   }
 
   /** Writes the waiting draft now, if any. */
   flush(): void {
-    if (this.idle !== null) cancelIdle(this.idle);
-    this.idle = null;
+    this.cancelTimers();
     const waiting = this.waiting;
     this.waiting = null;
     if (!waiting) return;
@@ -70,6 +83,13 @@ export class DraftSaver {
     else if (doc.length > MAX_DRAFT_LENGTH) outcome = removeDraft(scene) ? 'too-large' : 'refused';
     else outcome = saveDraft(scene, doc.toString()) ? 'saved' : 'refused';
     this.onKept(scene, edited, outcome);
+  }
+
+  private cancelTimers(): void {
+    if (this.idle !== null) cancelIdle(this.idle);
+    if (this.pause !== null) clearTimeout(this.pause);
+    this.idle = null;
+    this.pause = null;
   }
 
   /** The scene's original as a document: the editor's own where it opened the original, else split here once. */
