@@ -110,11 +110,6 @@ export function removeDraft(scene: GalleryScene): boolean {
   }
 }
 
-/** The text to show for a scene: the draft if there is one, else the original. */
-export function sceneText(scene: GalleryScene): string {
-  return loadDraft(scene.key) ?? scene.original;
-}
-
 export function thumbnailUrl(scene: GalleryScene): string {
   return `${import.meta.env.BASE_URL}thumbnails/${scene.name}.png`;
 }
