@@ -1,6 +1,6 @@
 /**
  * The project's scenes (`scenes/*.rt`, bundled at build time) and the user's edits of them, kept
- * in localStorage per scene as they are typed so that a reload loses nothing.
+ * in localStorage per scene (written in idle time by `DraftSaver`) so that a reload loses nothing.
  */
 
 import { MAX_SCENE_LENGTH } from '../scene-lang/index.ts';
@@ -100,9 +100,14 @@ export function saveDraft(scene: GalleryScene, text: string): boolean {
   }
 }
 
-/** The text to show for a scene: the draft if there is one, else the original. */
-export function sceneText(scene: GalleryScene): string {
-  return loadDraft(scene.key) ?? scene.original;
+/** Forgets the draft of a scene. Returns false when storage refused. */
+export function removeDraft(scene: GalleryScene): boolean {
+  try {
+    localStorage.removeItem(STORAGE_PREFIX + scene.key);
+    return true;
+  } catch {
+    return false;
+  }
 }
 
 export function thumbnailUrl(scene: GalleryScene): string {
