@@ -18,7 +18,7 @@ export class Gallery {
       card.dataset.scene = scene.name;
       const image = card.appendChild(document.createElement('img'));
       image.src = thumbnailUrl(scene);
-      image.alt = '';
+      image.alt = `Render of ${scene.name}`;
       image.loading = 'lazy';
       image.decoding = 'async';
       image.addEventListener('error', () => card.classList.add('no-thumbnail'), { once: true });

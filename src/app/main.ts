@@ -5,6 +5,7 @@
  */
 
 import { BrowserPool } from '../workers/browser-pool.ts';
+import { CanvasFit } from './canvas-fit.ts';
 import { HUNG_WORKER } from '../workers/tile-pool.ts';
 import { Gallery } from './gallery.ts';
 import { RenderController } from './render-controller.ts';
@@ -27,6 +28,7 @@ const saveButton = element<HTMLButtonElement>('#save');
 const revertButton = element<HTMLButtonElement>('#revert');
 const sceneLabel = element<HTMLElement>('#scene-name');
 const messages = element<HTMLElement>('#messages');
+const actualSizeButton = element<HTMLButtonElement>('#actual-size');
 
 /** A button in a message: its label and what it does (the message closes after). */
 type MessageAction = readonly [label: string, act: () => void];
@@ -35,7 +37,9 @@ type MessageAction = readonly [label: string, act: () => void];
 function showMessage(kind: 'error' | 'notice', text: string, actions: readonly MessageAction[] = []): HTMLElement {
   const item = document.createElement('div');
   item.className = `message ${kind}`;
-  item.textContent = text;
+  const body = item.appendChild(document.createElement('span'));
+  body.className = 'message-text';
+  body.textContent = text;
   for (const [label, act] of actions) {
     const action = item.appendChild(document.createElement('button'));
     action.className = 'message-action';
@@ -146,6 +150,12 @@ function showScene(scene: GalleryScene): void {
   showEdited(editor.text !== scene.original);
   rayTrace();
 }
+
+const canvasFit = new CanvasFit(canvas, element('.canvas-frame'));
+actualSizeButton.addEventListener('click', () => {
+  canvasFit.mode = canvasFit.mode === 'fit' ? 'actual' : 'fit';
+  actualSizeButton.setAttribute('aria-pressed', String(canvasFit.mode === 'actual'));
+});
 
 runButton.addEventListener('click', (event) => rayTrace(event.timeStamp || performance.now()));
 stopButton.addEventListener('click', () => controller.stop());

@@ -11,6 +11,7 @@
  */
 
 import type { TraceEngine } from '../tracer/index.ts';
+import { TimeLeft, passName } from './time-left.ts';
 
 export type RenderState = 'idle' | 'rendering' | 'done' | 'stopped' | 'error';
 
@@ -35,6 +36,7 @@ export class RenderStatus {
   private readonly details: HTMLElement;
   private startedAt = 0;
   private packStarted = 0;
+  private timeLeft = new TimeLeft();
 
   constructor(readonly root: HTMLElement) {
     root.replaceChildren();
@@ -62,6 +64,7 @@ export class RenderStatus {
   /** A render was asked for at `startedAt` (a `performance.now()` time). */
   begin(startedAt: number): void {
     this.startedAt = startedAt;
+    this.timeLeft = new TimeLeft();
     for (const hook of ['msFirstPass', 'msTotal', 'msCompile', 'msPack', 'msTrace', 'msPaint', 'engine', 'sceneMemory']) delete this.root.dataset[hook];
     this.root.dataset.pass = '32';
     this.setShare(0);
@@ -94,12 +97,12 @@ export class RenderStatus {
   progress(progress: Progress, now: number): void {
     const elapsed = now - this.startedAt;
     const share = progress.samplesTotal ? progress.samplesDone / progress.samplesTotal : 0;
-    const left = share > 0 ? (elapsed * (1 - share)) / share : NaN;
+    const left = this.timeLeft.estimate(progress.samplesDone, progress.samplesTotal, now);
     this.setShare(share);
     this.set(
       'rendering',
-      `Pass ${progress.passSize} · ${(share * 100).toFixed(share < 0.1 ? 1 : 0)}%`,
-      `${seconds(elapsed)} elapsed · ${Number.isFinite(left) ? `${seconds(left)} left` : 'estimating'} · ${raysPerSecond(progress.rays, elapsed)}`,
+      `${passName(progress.passSize)} · ${(share * 100).toFixed(share < 0.1 ? 1 : 0)}%`,
+      `${seconds(elapsed)} elapsed${left === null ? '' : ` · ${seconds(left)} left`} · ${raysPerSecond(progress.rays, elapsed)}`,
     );
   }
 
@@ -132,7 +135,7 @@ export class RenderStatus {
 
   stopped(progress: Progress | null): void {
     const share = progress && progress.samplesTotal ? progress.samplesDone / progress.samplesTotal : 0;
-    this.set('stopped', 'Stopped', progress ? `at pass ${progress.passSize}, ${(share * 100).toFixed(0)}% of samples traced` : 'before tracing began');
+    this.set('stopped', 'Stopped', progress ? `while tracing ${passName(progress.passSize)}, ${(share * 100).toFixed(0)}% of samples traced` : 'before tracing began');
   }
 
   error(headline: string, details: string): void {

@@ -42,6 +42,8 @@ export class SceneEditor {
       lintGutter(),
       editorTheme,
       EditorView.lineWrapping,
+      // The text area's accessible name (CodeMirror's content element is the focusable textbox).
+      EditorView.contentAttributes.of({ 'aria-label': 'Scene text (.rt)' }),
       Prec.highest(
         keymap.of([
           {

@@ -22,8 +22,13 @@ export interface StatusData {
 }
 
 /** A fresh page (own storage) on the app at `#scene`, after its opening render has finished. */
-export async function openApp(browser: Browser, baseUrl: string, scene: string): Promise<Page> {
-  const context = await browser.newContext({ viewport: { width: 1400, height: 860 }, acceptDownloads: true });
+export async function openApp(
+  browser: Browser,
+  baseUrl: string,
+  scene: string,
+  viewport: { width: number; height: number } = { width: 1400, height: 860 },
+): Promise<Page> {
+  const context = await browser.newContext({ viewport, acceptDownloads: true });
   const page = await context.newPage();
   page.on('pageerror', (error) => console.error(`page error: ${error.message}`));
   await page.goto(`${baseUrl}#${scene}`);
