@@ -35,8 +35,21 @@ type MessageAction = readonly [label: string, act: () => void];
 
 /** Shows a short message under the canvas; worker errors and notices go here. Text is only ever inserted as text. */
 function showMessage(kind: 'error' | 'notice', text: string, actions: readonly MessageAction[] = []): HTMLElement {
+  // The same message again (a link opened twice, a worker replaced again) is one line with a count.
+  for (const shown of messages.querySelectorAll<HTMLElement>('.message')) {
+    if (shown.dataset.kind !== kind || shown.dataset.text !== text || actions.length > 0) continue;
+    const count = Number(shown.dataset.count ?? 1) + 1;
+    shown.dataset.count = String(count);
+    const badge = shown.querySelector<HTMLElement>('.message-count') ?? shown.insertBefore(document.createElement('span'), shown.querySelector('.message-close'));
+    badge.className = 'message-count';
+    badge.textContent = `×${count}`;
+    messages.prepend(shown);
+    return shown;
+  }
   const item = document.createElement('div');
   item.className = `message ${kind}`;
+  item.dataset.kind = kind;
+  item.dataset.text = text;
   const body = item.appendChild(document.createElement('span'));
   body.className = 'message-text';
   body.textContent = text;
@@ -128,6 +141,8 @@ function openUrlScene(url: string): void {
   fetchScene(url).then(showScene, (error: Error) => {
     showMessage('error', `${error.message}; showing ${current.name}.`);
     history.replaceState(null, '', fragmentOf(current));
+    // A link that opened the page: nothing is shown yet, so show what the message promises.
+    if (!shownOnce) showScene(current);
   });
 }
 
@@ -141,7 +156,11 @@ function openFragment(hash: string): void {
   }
 }
 
+/** Whether any scene has been put in the editor yet (a failed `#url=` at start-up has none). */
+let shownOnce = false;
+
 function showScene(scene: GalleryScene): void {
+  shownOnce = true;
   current = scene;
   editor.open(scene.key, sceneText(scene));
   sceneLabel.textContent = `${scene.name}.rt`;

@@ -63,16 +63,44 @@ export async function fetchScene(url: string): Promise<GalleryScene> {
     throw new Error(`only scenes of this site can be opened by a link, not ones on ${shown(parsed.origin)}`);
   }
   const href = parsed.href;
+  // Messages name the address as a person wrote it, not percent-encoded (`%3Cx%3E`).
+  const where = shown(decodeFragment(href));
   const response = await fetch(href);
-  if (!response.ok) throw new Error(`could not open ${shown(href)}: ${response.status} ${response.statusText}`);
-  // A dev or preview server answers an unknown path with the page itself.
-  if ((response.headers.get('content-type') ?? '').startsWith('text/html')) throw new Error(`could not open ${shown(href)}: there is no scene there`);
+  if (response.status === 404) throw new Error(`no scene at ${where}`);
+  if (!response.ok) throw new Error(`could not open ${where}: ${response.status} ${response.statusText}`);
+  // A dev or preview server answers an unknown path with the page itself, and a path may name
+  // an image or data: only text is a scene.
+  const type = (response.headers.get('content-type') ?? '').split(';')[0].trim().toLowerCase();
+  if (type === 'text/html' || type === 'application/xhtml+xml') throw new Error(`no scene at ${where} (the server answered with a web page)`);
+  if (type && !type.startsWith('text/') && type !== 'application/octet-stream') {
+    throw new Error(`no scene at ${where}: it is ${shown(type)}, not .rt text`);
+  }
   const declared = Number(response.headers.get('content-length') ?? 0);
-  if (declared > MAX_SCENE_LENGTH) throw new Error(`${shown(href)} is ${declared} bytes, more than the limit of ${MAX_SCENE_LENGTH} for a scene`);
+  if (declared > MAX_SCENE_LENGTH) throw new Error(`${where} is ${declared} bytes, more than the limit of ${MAX_SCENE_LENGTH} for a scene`);
   const text = await response.text();
-  if (text.length > MAX_SCENE_LENGTH) throw new Error(`${shown(href)} is longer than the limit of ${MAX_SCENE_LENGTH} characters for a scene`);
+  if (text.length > MAX_SCENE_LENGTH) throw new Error(`${where} is longer than the limit of ${MAX_SCENE_LENGTH} characters for a scene`);
+  const notScene = notSceneText(text);
+  if (notScene) throw new Error(`no scene at ${where}: ${notScene}`);
   const file = parsed.pathname.split('/').pop() || 'scene.rt';
   return { name: decodeFragment(file).replace(/\.rt$/, ''), path: href, key: `url:${href}`, original: text };
+}
+
+/**
+ * Why `text` cannot be a scene, judged by its content (for a server that labels everything
+ * `text/plain`): a web page, or binary data. Null when it may be one (errors are the parser's).
+ */
+export function notSceneText(text: string): string | null {
+  const start = text.slice(0, 512).trimStart().toLowerCase();
+  if (start.startsWith('<!doctype html') || start.startsWith('<html')) return 'it is a web page, not .rt text';
+  // NUL never occurs in text, and U+FFFD is what undecodable bytes became.
+  const sample = text.slice(0, 4096);
+  let unreadable = 0;
+  for (let i = 0; i < sample.length; i++) {
+    const code = sample.charCodeAt(i);
+    if (code === 0) return 'it is binary data, not .rt text';
+    if (code === 0xfffd) unreadable++;
+  }
+  return unreadable > 8 ? 'it is not UTF-8 text' : null;
 }
 
 /** The scene key a localStorage key holds the draft of, or null for another key. */

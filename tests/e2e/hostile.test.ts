@@ -117,7 +117,9 @@ describe('markup in text', () => {
     expect(await page.locator('.cm-tooltip-lint').textContent()).toContain(PAYLOAD.slice(0, 30));
     // A link to a file that is not there: its name goes into a message.
     await page.evaluate((hash) => (location.hash = hash), `#url=${encodeURIComponent(`/nowhere/${FILE_PAYLOAD}.rt`)}`);
-    await page.locator('#messages .message', { hasText: 'there is no scene there' }).waitFor();
+    await page.locator('#messages .message', { hasText: `no scene at "http` }).waitFor();
+    // The name is shown as written, not percent-encoded.
+    expect(await messagesText(page)).toContain(FILE_PAYLOAD.slice(0, 30));
     expect(await page.locator('img[src="x"]').count()).toBe(0);
     expect(await page.evaluate(() => (window as unknown as { pwned?: number }).pwned)).toBeUndefined();
     expect(misdeeds).toEqual({ pageErrors: [], consoleErrors: [], dialogs: [] });
@@ -131,14 +133,48 @@ describe('#url= links', () => {
     ['javascript:', '#url=javascript:alert(1)', 'only http and https scenes can be opened by a link, not "javascript:"'],
     ['data:', `#url=${encodeURIComponent('data:text/plain,item {')}`, 'only http and https scenes can be opened by a link, not "data:"'],
     ['too long', `#url=/${'a'.repeat(3000)}.rt`, 'more than the limit of 2048'],
-    ['a malformed escape', '#url=/%E0%A4%A.rt', 'could not open'],
-    ['a path with no scene', '#url=/no/such/scene.rt', 'there is no scene there'],
+    ['a malformed escape', '#url=/%E0%A4%A.rt', 'no scene at "http'],
+    ['a path with no scene', '#url=/no/such/scene.rt', 'no scene at "http'],
+    ['a path with a space in its name', '#url=/no/such%20scene.rt', '/no/such scene.rt'],
   ])('are refused for %s with a message, and the page keeps its scene', async (_, fragment, message) => {
     const { page, misdeeds } = await open(fragment);
     await page.waitForSelector('#messages .message.error');
     expect(await messagesText(page)).toContain(message);
     expect(misdeeds.pageErrors).toEqual([]);
     expect(misdeeds.dialogs).toEqual([]);
+    await page.context().close();
+  });
+});
+
+describe('#url= answers that are not scenes', () => {
+  it.each([
+    ['a web page labelled as text', 'text/plain', Buffer.from('<!DOCTYPE html><html><body>not found</body></html>'), 'it is a web page, not .rt text'],
+    ['an image', 'image/png', Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0, 0, 0, 13]), 'it is "image/png", not .rt text'],
+    ['binary data labelled as text', 'text/plain', Buffer.from([0x69, 0x74, 0x65, 0x6d, 0x00, 0x01, 0x02]), 'it is binary data, not .rt text'],
+  ])('are refused for %s, and nothing is loaded', async (_, contentType, body, message) => {
+    const context = await browser.newContext({ viewport: { width: 1400, height: 860 } });
+    await context.route('**/served/**', (route) => route.fulfill({ status: 200, body, contentType }));
+    const { page, misdeeds } = await open('#url=/served/thing.rt', undefined, context);
+    await page.waitForSelector('#messages .message.error');
+    expect(await messagesText(page)).toContain(message);
+    // The page shows the scene the message names instead, not an empty editor.
+    expect(await page.locator('#scene-name').textContent()).toBe('welcome.rt');
+    await waitForState(page, 'done');
+    expect(misdeeds.pageErrors).toEqual([]);
+    await context.close();
+  });
+});
+
+describe('messages', () => {
+  it('the same notice given again is shown once, with a count', async () => {
+    const { page } = await open('#nosuchscene');
+    await page.waitForSelector('#messages .message');
+    for (let i = 0; i < 3; i++) {
+      await page.evaluate(() => (location.hash = '#welcome'));
+      await page.evaluate(() => (location.hash = '#nosuchscene'));
+    }
+    await expect.poll(() => page.locator('#messages .message', { hasText: 'There is no scene named' }).count()).toBe(1);
+    await expect.poll(() => page.locator('#messages .message .message-count').textContent()).toBe('×4');
     await page.context().close();
   });
 });
