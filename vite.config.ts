@@ -1,4 +1,7 @@
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
 import { defineConfig, type Plugin } from 'vite';
+import { markdownToHtml } from './scripts/markdown.ts';
 
 /**
  * The app is a static page. Cross-origin isolation (COOP + COEP) is sent by both the dev server
@@ -41,8 +44,28 @@ function cspMeta(): Plugin {
   };
 }
 
+const REFERENCE_MODULE = 'virtual:scene-language-reference';
+const REFERENCE_FILE = fileURLToPath(new URL('./docs/scene-language.md', import.meta.url));
+
+/**
+ * The scene-language reference (docs/scene-language.md, generated from the key table) as HTML,
+ * made when the app is built, so the page's help panel needs no fetch and no Markdown code.
+ */
+function sceneLanguageReference(): Plugin {
+  const resolved = `\0${REFERENCE_MODULE}`;
+  return {
+    name: 'rt-studio-scene-language-reference',
+    resolveId: (id) => (id === REFERENCE_MODULE ? resolved : undefined),
+    load(id) {
+      if (id !== resolved) return undefined;
+      this.addWatchFile(REFERENCE_FILE);
+      return `export default ${JSON.stringify(markdownToHtml(readFileSync(REFERENCE_FILE, 'utf8')))};`;
+    },
+  };
+}
+
 export default defineConfig({
-  plugins: [cspMeta()],
+  plugins: [cspMeta(), sceneLanguageReference()],
   server: { headers },
   preview: { headers },
   worker: { format: 'es' },

@@ -6,6 +6,7 @@
 
 import { BrowserPool } from '../workers/browser-pool.ts';
 import { CanvasFit } from './canvas-fit.ts';
+import { ReferencePanel } from './reference-panel.ts';
 import { HUNG_WORKER } from '../workers/tile-pool.ts';
 import { Gallery } from './gallery.ts';
 import { RenderController } from './render-controller.ts';
@@ -169,6 +170,9 @@ function showScene(scene: GalleryScene): void {
   showEdited(editor.text !== scene.original);
   rayTrace();
 }
+
+const reference = new ReferencePanel(element<HTMLDialogElement>('dialog#reference'));
+element('#reference-open').addEventListener('click', () => reference.open());
 
 const canvasFit = new CanvasFit(canvas, element('.canvas-frame'));
 actualSizeButton.addEventListener('click', () => {

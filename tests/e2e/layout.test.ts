@@ -144,4 +144,21 @@ describe('names', () => {
     for (const alt of alts) expect(alt).toMatch(/^Render of \S+/);
     await page.context().close();
   });
+
+  it('the Reference button shows the scene-language reference, built into the page', async () => {
+    const page = await openApp(browser, server.url, 'welcome', { width: 1400, height: 860 });
+    const requests: string[] = [];
+    page.on('request', (request) => requests.push(request.url()));
+    await page.getByRole('button', { name: 'Reference', exact: true }).click();
+    const dialog = page.getByRole('dialog', { name: 'Scene language reference' });
+    await dialog.waitFor();
+    const text = (await dialog.textContent()) ?? '';
+    // The generated reference: its headings and keys, with their defaults.
+    for (const expected of ['Blocks and keys', 'max_reflect', 'pnoise_octave', 'portal_id']) expect(text).toContain(expected);
+    expect(await dialog.locator('table').count()).toBeGreaterThan(4);
+    expect(requests).toEqual([]); // nothing fetched: it was built into the page
+    await page.keyboard.press('Escape');
+    await expect.poll(() => dialog.isVisible()).toBe(false);
+    await page.context().close();
+  });
 });
