@@ -11,7 +11,7 @@ import { HUNG_WORKER } from '../workers/tile-pool.ts';
 import { Gallery } from './gallery.ts';
 import { RenderController } from './render-controller.ts';
 import { RenderStatus } from './render-status.ts';
-import { downloadCanvasPng } from './save-png.ts';
+import { downloadCanvasPng } from './downloads.ts';
 import { DEFAULT_SCENE, GALLERY, decodeFragment, draftKeyOf, fetchScene, findScene, loadDraft, saveDraft, sceneText, type GalleryScene } from './scene-library.ts';
 import { SceneEditor } from './scene-editor.ts';
 import './app.css';
