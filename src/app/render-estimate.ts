@@ -1,0 +1,84 @@
+/**
+ * How long a render will take, said before it starts, so that a click that asks for minutes is
+ * told so (with Stop at hand) instead of looking stuck. Two sources, the better one first:
+ *
+ * - the last finished render of the same scene on this page: its milliseconds per traced sample,
+ *   times the samples now asked for (what an edit-and-render loop mostly is);
+ * - otherwise a model: rays per sample from the scene's numbers (random rays, lights, whether
+ *   rays can bounce) at the rays per second this machine last measured (kept across reloads).
+ */
+
+export interface RenderShape {
+  /** Samples the render traces (width·u × height·u). */
+  readonly samples: number;
+  /** `highdef … n`: extra random rays per sample. */
+  readonly randomRays: number;
+  readonly lights: number;
+  readonly maxBounces: number;
+  /** Whether any item reflects or lets light through (so rays go on after their first hit). */
+  readonly bounces: boolean;
+}
+
+/** A render this long or longer is announced before it starts. */
+export const ANNOUNCED_RENDER_MS = 10_000;
+
+/** Rays per second assumed before this machine has measured any (the two-core machine's figure). */
+const DEFAULT_RAYS_PER_SECOND = 2e6;
+
+/**
+ * Rays per sample, modelled: each camera ray (1 + n per sample) sends a shadow ray per light at
+ * its hit, and where rays bounce, about one secondary ray per camera ray does the same again.
+ */
+export function modelledRaysPerSample(shape: RenderShape): number {
+  const secondaries = shape.bounces && shape.maxBounces > 0 ? 1 : 0;
+  return (1 + shape.randomRays) * (1 + shape.lights) * (1 + secondaries);
+}
+
+interface Measured {
+  readonly key: string;
+  readonly msPerSample: number;
+}
+
+/** Where the machine's rate is kept (localStorage in the page; a map in tests). */
+export interface RateStore {
+  getItem(key: string): string | null;
+  setItem(key: string, value: string): void;
+}
+
+const RATE_KEY = 'rt-studio.rays-per-second';
+
+export class RenderEstimator {
+  private last: Measured | null = null;
+
+  constructor(private readonly store: RateStore | null) {}
+
+  /** Milliseconds the render of scene `key` with `shape` will take, by the best source at hand. */
+  estimateMs(key: string, shape: RenderShape): number {
+    if (this.last && this.last.key === key) return this.last.msPerSample * shape.samples;
+    return (shape.samples * modelledRaysPerSample(shape) * 1000) / this.raysPerSecond();
+  }
+
+  /** A finished render of scene `key`: `samples` traced with `rays` in `ms`. */
+  record(key: string, samples: number, rays: number, ms: number): void {
+    if (!(ms > 0) || samples <= 0) return;
+    this.last = { key, msPerSample: ms / samples };
+    // Tiny renders are mostly start-up; only a render of some length says how fast tracing is.
+    if (rays > 0 && ms >= 200) {
+      try {
+        this.store?.setItem(RATE_KEY, String(Math.round((rays * 1000) / ms)));
+      } catch {
+        // Storage refused: the rate is kept for this page only, through `last`.
+      }
+    }
+  }
+
+  private raysPerSecond(): number {
+    let stored: number | null = null;
+    try {
+      stored = Number(this.store?.getItem(RATE_KEY));
+    } catch {
+      stored = null;
+    }
+    return stored && stored > 0 ? stored : DEFAULT_RAYS_PER_SECOND;
+  }
+}

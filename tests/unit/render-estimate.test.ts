@@ -1,0 +1,43 @@
+import { describe, expect, it } from 'vitest';
+import { RenderEstimator, modelledRaysPerSample, type RateStore, type RenderShape } from '../../src/app/render-estimate.ts';
+
+const memoryStore = (): RateStore & { values: Map<string, string> } => {
+  const values = new Map<string, string>();
+  return { values, getItem: (key) => values.get(key) ?? null, setItem: (key, value) => void values.set(key, value) };
+};
+
+const shape = (over: Partial<RenderShape> = {}): RenderShape => ({ samples: 640 * 480, randomRays: 0, lights: 1, maxBounces: 10, bounces: false, ...over });
+
+describe('the estimate of a render', () => {
+  it('models rays per sample from random rays, lights and bounces', () => {
+    expect(modelledRaysPerSample(shape())).toBe(2);
+    expect(modelledRaysPerSample(shape({ lights: 3 }))).toBe(4);
+    expect(modelledRaysPerSample(shape({ lights: 2, bounces: true }))).toBe(6);
+    expect(modelledRaysPerSample(shape({ bounces: true, maxBounces: 0 }))).toBe(2);
+    expect(modelledRaysPerSample(shape({ randomRays: 4 }))).toBe(10);
+  });
+
+  it('uses the rate this machine last measured, kept across pages', () => {
+    const store = memoryStore();
+    new RenderEstimator(store).record('a', 1_000_000, 3_000_000, 1000); // 3 M rays/s
+    const fresh = new RenderEstimator(store);
+    // 307,200 samples × 2 rays at 3 M rays/s.
+    expect(fresh.estimateMs('b', shape())).toBeCloseTo((640 * 480 * 2 * 1000) / 3e6, 6);
+  });
+
+  it('uses the same scene’s last render per sample when there is one', () => {
+    const estimator = new RenderEstimator(memoryStore());
+    estimator.record('scene', 100_000, 500_000, 2000); // 20 µs per sample
+    expect(estimator.estimateMs('scene', shape({ samples: 400_000 }))).toBeCloseTo(8000, 6);
+  });
+
+  it('does not learn a rate from a tiny render, nor break when storage refuses', () => {
+    const store = memoryStore();
+    const estimator = new RenderEstimator(store);
+    estimator.record('tiny', 100, 300, 5);
+    expect(store.values.size).toBe(0);
+    const refusing = new RenderEstimator({ getItem: () => { throw new Error('blocked'); }, setItem: () => { throw new Error('blocked'); } });
+    refusing.record('x', 1e6, 2e6, 1000);
+    expect(refusing.estimateMs('y', shape())).toBeGreaterThan(0);
+  });
+});
