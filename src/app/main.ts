@@ -6,6 +6,8 @@
 
 import type { Diagnostic } from '../scene-lang/index.ts';
 import { BrowserPool } from '../workers/browser-pool.ts';
+import { CanvasFit } from './canvas-fit.ts';
+import { ReferencePanel } from './reference-panel.ts';
 import { HUNG_WORKER } from '../workers/tile-pool.ts';
 import { DraftSaver } from './draft-saver.ts';
 import { Gallery } from './gallery.ts';
@@ -13,7 +15,7 @@ import { LanguageClient } from './language-client.ts';
 import { liveSetting } from './live-setting.ts';
 import { RenderController } from './render-controller.ts';
 import { RenderStatus, type RenderTrigger } from './render-status.ts';
-import { downloadCanvasPng } from './save-png.ts';
+import { downloadCanvasPng } from './downloads.ts';
 import { DEFAULT_SCENE, GALLERY, decodeFragment, draftKeyOf, fetchScene, findScene, loadDraft, saveDraft, type GalleryScene } from './scene-library.ts';
 import { SceneEditor } from './scene-editor.ts';
 import './app.css';
@@ -33,15 +35,31 @@ const sceneLabel = element<HTMLElement>('#scene-name');
 const messages = element<HTMLElement>('#messages');
 const editorElement = element<HTMLElement>('#editor');
 const liveBox = element<HTMLInputElement>('#live');
+const actualSizeButton = element<HTMLButtonElement>('#actual-size');
 
 /** A button in a message: its label and what it does (the message closes after). */
 type MessageAction = readonly [label: string, act: () => void];
 
 /** Shows a short message under the canvas; worker errors and notices go here. Text is only ever inserted as text. */
 function showMessage(kind: 'error' | 'notice', text: string, actions: readonly MessageAction[] = []): HTMLElement {
+  // The same message again (a link opened twice, a worker replaced again) is one line with a count.
+  for (const shown of messages.querySelectorAll<HTMLElement>('.message')) {
+    if (shown.dataset.kind !== kind || shown.dataset.text !== text || actions.length > 0) continue;
+    const count = Number(shown.dataset.count ?? 1) + 1;
+    shown.dataset.count = String(count);
+    const badge = shown.querySelector<HTMLElement>('.message-count') ?? shown.insertBefore(document.createElement('span'), shown.querySelector('.message-close'));
+    badge.className = 'message-count';
+    badge.textContent = `×${count}`;
+    messages.prepend(shown);
+    return shown;
+  }
   const item = document.createElement('div');
   item.className = `message ${kind}`;
-  item.textContent = text;
+  item.dataset.kind = kind;
+  item.dataset.text = text;
+  const body = item.appendChild(document.createElement('span'));
+  body.className = 'message-text';
+  body.textContent = text;
   for (const [label, act] of actions) {
     const action = item.appendChild(document.createElement('button'));
     action.className = 'message-action';
@@ -152,6 +170,8 @@ function openUrlScene(url: string): void {
   fetchScene(url).then(showScene, (error: Error) => {
     showMessage('error', `${error.message}; showing ${current.name}.`);
     history.replaceState(null, '', fragmentOf(current));
+    // A link that opened the page: nothing is shown yet, so show what the message promises.
+    if (!shownOnce) showScene(current);
   });
 }
 
@@ -165,9 +185,13 @@ function openFragment(hash: string): void {
   }
 }
 
+/** Whether any scene has been put in the editor yet (a failed `#url=` at start-up has none). */
+let shownOnce = false;
+
 function showScene(scene: GalleryScene): void {
   // The draft of the scene being left is written before `current` moves on.
   drafts.flush();
+  shownOnce = true;
   current = scene;
   const draft = loadDraft(scene.key);
   const fresh = editor.open(scene.key, draft ?? scene.original);
@@ -186,6 +210,15 @@ function showScene(scene: GalleryScene): void {
   }
   rayTrace('open');
 }
+
+const reference = new ReferencePanel(element<HTMLDialogElement>('dialog#reference'));
+element('#reference-open').addEventListener('click', () => reference.open());
+
+const canvasFit = new CanvasFit(canvas, element('.canvas-frame'));
+actualSizeButton.addEventListener('click', () => {
+  canvasFit.mode = canvasFit.mode === 'fit' ? 'actual' : 'fit';
+  actualSizeButton.setAttribute('aria-pressed', String(canvasFit.mode === 'actual'));
+});
 
 runButton.addEventListener('click', (event) => rayTrace('button', event.timeStamp || performance.now()));
 stopButton.addEventListener('click', () => controller.stop());
