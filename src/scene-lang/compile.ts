@@ -6,7 +6,7 @@
  */
 
 import { mat4 } from 'gl-matrix';
-import { lastEntry, type Block, type Entry, type SceneAst, type Span } from './ast.ts';
+import { ParsedBlock, keyIdOf, lastEntry, type Block, type Entry, type SceneAst, type Span } from './ast.ts';
 import { DiagnosticSink, hasErrors, type Diagnostic } from './diagnostics.ts';
 import { MAX_RANDOM_RAYS, MAX_TREE_RAYS, keySpec, type BlockName, type ShapeType } from './keys.ts';
 import {
@@ -63,8 +63,16 @@ export function textureRequests(ast: SceneAst): TextureRequest[] {
 
 const DEGREES = Math.PI / 180;
 
-/** Reads keys of one block (or of several merged blocks) with the table's defaults. */
+/**
+ * Reads keys of one block (or of several merged blocks) with the table's defaults. Parsed blocks
+ * are read by key id straight from their entry columns; an `Entry` view is made only for `entry`
+ * and `numbers`.
+ */
 class BlockReader {
+  /** Where the last `find` found its key: a block of `blocks` and an entry index in it. */
+  private foundBlock: ParsedBlock | null = null;
+  private foundIndex = -1;
+
   constructor(
     private readonly blockName: BlockName,
     private readonly blocks: readonly Block[],
@@ -79,7 +87,7 @@ class BlockReader {
   }
 
   has(key: string): boolean {
-    return this.entry(key) !== undefined;
+    return this.find(key) ? this.foundIndex >= 0 : this.entry(key) !== undefined;
   }
 
   numbers(key: string): readonly number[] {
@@ -88,23 +96,56 @@ class BlockReader {
   }
 
   number(key: string): number {
-    return this.numbers(key)[0];
+    return this.numberOf(key, 0);
   }
 
   vec3(key: string): Vec3 {
-    const [x, y, z] = this.numbers(key);
-    return [x, y, z];
+    if (!this.find(key)) {
+      const [x, y, z] = this.numbers(key);
+      return [x, y, z];
+    }
+    return [this.numberOf(key, 0), this.numberOf(key, 1), this.numberOf(key, 2)];
   }
 
   /** A colour key as channels in [0, 1]. */
   colour(key: string): Rgb {
-    const [r, g, b] = this.numbers(key);
-    return [r / 255, g / 255, b / 255];
+    if (!this.find(key)) {
+      const [r, g, b] = this.numbers(key);
+      return [r / 255, g / 255, b / 255];
+    }
+    return [this.numberOf(key, 0) / 255, this.numberOf(key, 1) / 255, this.numberOf(key, 2) / 255];
   }
 
   /** A percentage key as a fraction. */
   fraction(key: string): number {
     return this.number(key) / 100;
+  }
+
+  /** Value `i` of a key (its default when no block gives it), read without making an entry. */
+  private numberOf(key: string, i: number): number {
+    if (!this.find(key)) return this.numbers(key)[i];
+    return this.foundIndex >= 0 ? this.foundBlock!.numberAt(this.foundIndex, i) : defaultNumbers(this.blockName, key)[i];
+  }
+
+  /**
+   * Looks `key` up by id in the parsed blocks, last block first, into `foundBlock`/`foundIndex`
+   * (index −1: no block gives it). False when some block is not a `ParsedBlock`.
+   */
+  private find(key: string): boolean {
+    const keyId = keyIdOf(this.blockName, key);
+    this.foundBlock = null;
+    this.foundIndex = -1;
+    for (let i = this.blocks.length - 1; i >= 0; i--) {
+      const block = this.blocks[i];
+      if (!(block instanceof ParsedBlock)) return false;
+      const index = block.lastValidIndex(keyId);
+      if (index >= 0) {
+        this.foundBlock = block;
+        this.foundIndex = index;
+        return true;
+      }
+    }
+    return true;
   }
 }
 

@@ -2,14 +2,26 @@
  * The `.rt` parser. It never throws on any input: it returns the blocks it could read and a
  * diagnostic for everything it could not, then carries on with the next line, so one typo never
  * hides the rest of the file.
+ *
+ * It reads the text in segments: from a line start where no block is open or pending to the next
+ * such line start. A segment's blocks and problems depend on its own text only, so `reparse` can
+ * read again just the segments an edit touched and keep the others (see `document.ts`). Entries
+ * go into typed-array columns (`EntryColumns`), not an object each.
  */
 
-import type { Block, Entry, SceneAst, Span } from './ast.ts';
-import { DiagnosticSink, type Diagnostic } from './diagnostics.ts';
-import { BLOCKS, MAX_SCENE_LENGTH, blockSpec, describeExpected, keySpec, keysOf, type BlockName, type KeySpec } from './keys.ts';
+import { EntryColumns, EntryFlag, ParsedBlock, UNKNOWN_KEY, keyIdOf, type SceneAst } from './ast.ts';
+import { DiagnosticSink, type Diagnostic, type Severity } from './diagnostics.ts';
+import { BLOCKS, KEYS as KEY_TABLE, MAX_SCENE_LENGTH, describeExpected, keySpec, keysOf, type BlockName, type KeySpec } from './keys.ts';
+
+// Module-level copies of imported bindings that the hot loops read: a per-file TypeScript loader
+// (tsx, vitest) turns each read of an import into a getter call.
+const KEYS = KEY_TABLE;
+const VALID = EntryFlag.Valid;
+const UNKNOWN = UNKNOWN_KEY;
 
 export interface ParseResult {
   readonly ast: SceneAst;
+  /** Located when first read, from the offsets of the text the parse is of. */
   readonly diagnostics: Diagnostic[];
 }
 
@@ -88,411 +100,662 @@ const BLOCK_NAMES = BLOCKS.map((b) => b.name).join(', ');
 const OPEN = 123;
 const CLOSE = 125;
 
-/** A token kept past its line: a block name waiting for its brace, or an open block's name. */
-interface Token {
-  readonly text: string;
-  readonly from: number;
-  readonly to: number;
-}
-
-/**
- * The value spans of every entry of one parse, two offsets per value (from, to), one after
- * another: entries point into it rather than each holding span objects.
- */
-class SpanArena {
-  data = new Int32Array(4096);
-  length = 0;
-
-  /** Appends a span; returns its index. */
-  push(from: number, to: number): number {
-    if (this.length + 2 > this.data.length) {
-      const grown = new Int32Array(this.data.length * 2);
-      grown.set(this.data);
-      this.data = grown;
-    }
-    this.data[this.length] = from;
-    this.data[this.length + 1] = to;
-    this.length += 2;
-    return (this.length >> 1) - 1;
-  }
-}
-
-/**
- * An entry as the parser makes it: its offsets kept as numbers, the span objects of the `Entry`
- * interface made only when asked for (by a diagnostic, mostly), so that a large file's entries
- * cost one object and their numbers.
- */
-class ParsedEntry implements Entry {
-  constructor(
-    readonly key: string,
-    readonly spec: KeySpec | undefined,
-    readonly valid: boolean,
-    readonly numbers: readonly number[],
-    readonly text: string,
-    private readonly keyFrom: number,
-    private readonly keyTo: number,
-    private readonly end: number,
-    private readonly arena: SpanArena,
-    private readonly firstValue: number,
-    private readonly valueCount: number,
-  ) {}
-
-  get keySpan(): Span {
-    return { from: this.keyFrom, to: this.keyTo };
-  }
-
-  get span(): Span {
-    return { from: this.keyFrom, to: this.end };
-  }
-
-  get valueSpans(): readonly Span[] {
-    const spans: Span[] = [];
-    const data = this.arena.data;
-    for (let i = 0; i < this.valueCount; i++) {
-      const at = (this.firstValue + i) * 2;
-      spans.push({ from: data[at], to: data[at + 1] });
-    }
-    return spans;
-  }
-}
-
-const tokenAt = (line: LineTokens, i: number): Token => ({ text: line.word(i), from: line.starts[i], to: line.ends[i] });
-
 const quote = (text: string) => JSON.stringify(text.length > 40 ? `${text.slice(0, 40)}…` : text);
+
+/** The block named by text[from, to), or null. */
+function blockNameAt(text: string, from: number, to: number): BlockName | null {
+  for (const { name } of BLOCKS) if (name.length === to - from && text.startsWith(name, from)) return name;
+  return null;
+}
+
+/**
+ * Key lookup from character codes, no string made: per block, the ids of its keys by (length,
+ * first letter), chained through `nextKeyOfSlot`, then checked with `startsWith`.
+ */
+const KEY_SLOT_LENGTHS = 16;
+const keySlots = new Map<BlockName, Int16Array>();
+const nextKeyOfSlot = new Int16Array(KEYS.length).fill(-1);
+const keySlot = (length: number, first: number) => length * 32 + ((first - 97) & 31);
+for (const { name } of BLOCKS) keySlots.set(name, new Int16Array(KEY_SLOT_LENGTHS * 32).fill(-1));
+for (let id = KEYS.length - 1; id >= 0; id--) {
+  const { block, key } = KEYS[id];
+  if (key.length >= KEY_SLOT_LENGTHS) throw new Error(`key ${key} is too long for the key lookup`);
+  const slots = keySlots.get(block)!;
+  const slot = keySlot(key.length, key.charCodeAt(0));
+  nextKeyOfSlot[id] = slots[slot];
+  slots[slot] = id;
+}
+
+/** The id of the key of `block` written at text[from, to), or −1. */
+function keyIdAt(block: BlockName, text: string, from: number, to: number): number {
+  const length = to - from;
+  const first = text.charCodeAt(from);
+  if (length >= KEY_SLOT_LENGTHS || first < 97 || first > 122) return -1;
+  for (let id = keySlots.get(block)![keySlot(length, first)]; id >= 0; id = nextKeyOfSlot[id]) {
+    if (text.startsWith(KEYS[id].key, from)) return id;
+  }
+  return -1;
+}
+
+/** Words of `choice` keys, interned: every `EntryColumns` starts its strings with them. */
+const CHOICE_WORDS: readonly string[] = [...new Set(KEYS.flatMap((spec) => spec.choices ?? []))];
+const choiceIndex = (word: string) => 1 + CHOICE_WORDS.indexOf(word);
 
 const isDigit = (code: number) => code >= 48 && code <= 57;
 
+/** 10^0 … 10^22, every one exact in a double. */
+const EXACT_POWERS_OF_TEN = Float64Array.from({ length: 23 }, (_, i) => Number(`1e${i}`));
+/** A mantissa up to this times 10 plus a digit stays at most 2^53, so every step is exact. */
+const MANTISSA_GROWS_EXACTLY = Math.floor((2 ** 53 - 9) / 10);
+/** Exponents past this are not read digit by digit (the slow path reads them). */
+const LARGEST_READ_EXPONENT = 100_000;
+
 /**
- * Whether text[from, to) is a decimal number: sign, digits with an optional point, or a leading
- * point, and an optional exponent (`[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?`).
+ * The decimal number text[from, to) (`[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?`), exactly as
+ * `Number()` reads it, or NaN when the text is not one. Fast path (Clinger): the digits make an
+ * integer m ≤ 2^53 and the power of ten k has |k| ≤ 22, so m and 10^k are exact doubles and one
+ * correctly rounded division or multiplication gives the correctly rounded value. Anything else
+ * goes to `Number()`.
  */
-function isNumber(text: string, from: number, to: number): boolean {
+export function readDecimal(text: string, from: number, to: number): number {
   let i = from;
   let code = text.charCodeAt(i);
-  if (code === 43 || code === 45) code = text.charCodeAt(++i);
+  const negative = code === 45;
+  if (code === 43 || code === 45) i++;
+  let mantissa = 0;
+  let exact = true;
   let digits = 0;
-  while (i < to && isDigit(text.charCodeAt(i))) {
-    i++;
+  let scale = 0;
+  for (; i < to; i++) {
+    const digit = text.charCodeAt(i) - 48;
+    if (digit < 0 || digit > 9) break;
+    if (mantissa <= MANTISSA_GROWS_EXACTLY) mantissa = mantissa * 10 + digit;
+    else exact = false;
     digits++;
   }
   if (i < to && text.charCodeAt(i) === 46 /* . */) {
-    i++;
-    while (i < to && isDigit(text.charCodeAt(i))) {
-      i++;
+    for (i++; i < to; i++) {
+      const digit = text.charCodeAt(i) - 48;
+      if (digit < 0 || digit > 9) break;
+      if (mantissa <= MANTISSA_GROWS_EXACTLY) mantissa = mantissa * 10 + digit;
+      else exact = false;
+      scale--;
       digits++;
     }
   }
-  if (digits === 0) return false;
+  if (digits === 0) return NaN;
   if (i < to && (text.charCodeAt(i) | 32) === 101 /* e */) {
     i++;
     code = text.charCodeAt(i);
-    if (i < to && (code === 43 || code === 45)) i++;
-    let exponent = 0;
-    while (i < to && isDigit(text.charCodeAt(i))) {
+    let exponentSign = 1;
+    if (i < to && (code === 43 || code === 45)) {
+      if (code === 45) exponentSign = -1;
       i++;
-      exponent++;
     }
-    if (exponent === 0) return false;
+    let exponent = 0;
+    let exponentDigits = 0;
+    for (; i < to; i++) {
+      const digit = text.charCodeAt(i) - 48;
+      if (digit < 0 || digit > 9) break;
+      if (exponent <= LARGEST_READ_EXPONENT) exponent = exponent * 10 + digit;
+      else exact = false;
+      exponentDigits++;
+    }
+    if (exponentDigits === 0) return NaN;
+    scale += exponentSign * exponent;
   }
-  return i === to;
+  if (i !== to) return NaN;
+  if (!exact || scale < -22 || scale > 22) return Number(text.slice(from, to));
+  const magnitude = scale < 0 ? mantissa / EXACT_POWERS_OF_TEN[-scale] : mantissa * EXACT_POWERS_OF_TEN[scale];
+  return negative ? -magnitude : magnitude;
 }
 
-/** Whether text[from, to) is six hex digits. */
-function isColour(text: string, from: number, to: number): boolean {
-  if (to - from !== 6) return false;
+/** The value of a hex digit's character code, or −1. */
+function hexDigit(code: number): number {
+  if (isDigit(code)) return code - 48;
+  const lower = code | 32;
+  return lower >= 97 && lower <= 102 ? lower - 87 : -1;
+}
+
+/** text[from, to) as a colour RRGGBB (24 bits), or −1 when it is not six hex digits. */
+function readColour(text: string, from: number, to: number): number {
+  if (to - from !== 6) return -1;
+  let value = 0;
   for (let i = from; i < to; i++) {
-    const code = text.charCodeAt(i);
-    const lower = code | 32;
-    if (!(isDigit(code) || (lower >= 97 && lower <= 102))) return false;
+    const digit = hexDigit(text.charCodeAt(i));
+    if (digit < 0) return -1;
+    value = value * 16 + digit;
   }
-  return true;
-}
-
-/** What `readValues` read: reused from entry to entry. */
-const read = { valid: false, numbers: [] as number[], text: '' };
-
-function readDone(valid: boolean, numbers: number[], value: string): typeof read {
-  read.valid = valid;
-  read.numbers = numbers;
-  read.text = value;
-  return read;
-}
-
-function readFailed(sink: DiagnosticSink, from: number, to: number, message: string): typeof read {
-  sink.error(from, to, message);
-  return readDone(false, [], '');
+  return value;
 }
 
 /** `radius expects 1 number`: the start of most value messages (made only for a message). */
 const expects = (spec: KeySpec) => `${spec.key} expects ${describeExpected(spec)}`;
-const NO_NUMBERS: readonly number[] = Object.freeze([]);
 
 /**
- * Reads the value tokens [first, end) of one entry against its spec into `read`, reporting what
- * does not fit. A path is the rest of the line, up to `lineEnd`.
+ * A problem found while reading a segment, its offsets relative to the segment's start. A message
+ * that names a line (`… on line N`) holds the offset whose line it names, so the number is that of
+ * the text the diagnostics are read for, however lines were added above since.
  */
-function readValues(
-  spec: KeySpec,
-  line: LineTokens,
-  keyIndex: number,
-  first: number,
-  end: number,
-  text: string,
-  lineEnd: number,
-  sink: DiagnosticSink,
-): typeof read {
-  const count = end - first;
-  if (count === 0) {
-    return readFailed(sink, line.starts[keyIndex], line.ends[keyIndex], `${expects(spec)}, got nothing`);
+interface HeldDiagnostic {
+  readonly severity: Severity;
+  readonly from: number;
+  readonly to: number;
+  readonly message: string;
+  /** Relative offset whose 1-based line goes between `message` and `messageEnd`, or −1. */
+  readonly lineOf: number;
+  readonly messageEnd: string;
+}
+
+/** The problems of one segment: those found reading it, in order, then its blocks' missing and repeated keys. */
+interface SegmentProblems {
+  found: HeldDiagnostic[] | null;
+  missingKeys: HeldDiagnostic[] | null;
+  repeatedKeys: HeldDiagnostic[] | null;
+}
+
+/**
+ * The segments of a parse, in text order, one row each: where each starts and how long it is,
+ * whether it ends at a clean line start (rather than at the end of the text), how many blocks it
+ * read, and its problems (none for most).
+ */
+class SegmentTable {
+  count = 0;
+  starts: Int32Array;
+  lengths: Int32Array;
+  blockCounts: Int32Array;
+  endsAtLineStart: Uint8Array;
+  readonly problems: (SegmentProblems | undefined)[] = [];
+
+  constructor(capacity: number) {
+    const rows = Math.max(16, capacity | 0);
+    this.starts = new Int32Array(rows);
+    this.lengths = new Int32Array(rows);
+    this.blockCounts = new Int32Array(rows);
+    this.endsAtLineStart = new Uint8Array(rows);
   }
-  if (spec.kind === 'path') {
-    // A path is the rest of the line, so it may hold spaces.
-    return readDone(true, [], text.slice(line.starts[first], lineEnd));
-  }
-  if (count < spec.minValues || count > spec.maxValues) {
-    const words: string[] = [];
-    for (let i = first; i < end; i++) words.push(line.word(i));
-    const got = words.join(' ');
-    return readFailed(sink, line.starts[first], line.ends[end - 1], `${expects(spec)}, got ${count} value${count === 1 ? '' : 's'}: ${quote(got)}`);
-  }
-  if (spec.kind === 'choice') {
-    const word = line.word(first);
-    if (!spec.choices?.includes(word)) {
-      return readFailed(sink, line.starts[first], line.ends[first], `${spec.key} expects ${describeExpected(spec)}, got ${quote(word)}`);
+
+  push(start: number, length: number, blockCount: number, endsAtLineStart: boolean, problems: SegmentProblems | undefined): void {
+    if (this.count === this.starts.length) {
+      const rows = this.count * 2;
+      this.starts = growTo(this.starts, new Int32Array(rows));
+      this.lengths = growTo(this.lengths, new Int32Array(rows));
+      this.blockCounts = growTo(this.blockCounts, new Int32Array(rows));
+      this.endsAtLineStart = growTo(this.endsAtLineStart, new Uint8Array(rows));
     }
-    return readDone(true, [], word);
+    const row = this.count++;
+    this.starts[row] = start;
+    this.lengths[row] = length;
+    this.blockCounts[row] = blockCount;
+    this.endsAtLineStart[row] = endsAtLineStart ? 1 : 0;
+    if (problems) this.problems[row] = problems;
   }
-  const numbers: number[] = [];
-  for (let i = first; i < end; i++) {
-    const from = line.starts[i];
-    const to = line.ends[i];
-    if (spec.kind === 'colour') {
-      if (!isColour(text, from, to)) {
-        return readFailed(sink, from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
+
+  /** Appends rows [from, to) of `other`, moved by `shift`. */
+  pushRows(other: SegmentTable, from: number, to: number, shift: number): void {
+    for (let row = from; row < to; row++) {
+      this.push(other.starts[row] + shift, other.lengths[row], other.blockCounts[row], other.endsAtLineStart[row] === 1, other.problems[row]);
+    }
+  }
+}
+
+function growTo<T extends Int32Array | Uint8Array>(from: T, to: T): T {
+  to.set(from);
+  return to;
+}
+
+/** A scene's parse: its blocks, and what a text revision needs to be parsed again from it. */
+class SceneParse implements ParseResult {
+  readonly ast: SceneAst;
+  private located: Diagnostic[] | null = null;
+
+  constructor(
+    readonly text: string,
+    readonly segments: SegmentTable,
+    readonly blocks: readonly ParsedBlock[],
+    /** A problem of the whole text (too long to read), or null. */
+    readonly textProblem: string | null,
+  ) {
+    this.ast = { blocks };
+  }
+
+  get diagnostics(): Diagnostic[] {
+    if (this.located) return this.located;
+    const sink = new DiagnosticSink(this.text);
+    if (this.textProblem) sink.error(0, 0, this.textProblem);
+    const { problems, starts } = this.segments;
+    // Problems found while reading come first, then missing keys, then repeated ones, as one pass over the text would find them.
+    problems.forEach((held, row) => held?.found && locate(sink, starts[row], held.found));
+    problems.forEach((held, row) => held?.missingKeys && locate(sink, starts[row], held.missingKeys));
+    problems.forEach((held, row) => held?.repeatedKeys && locate(sink, starts[row], held.repeatedKeys));
+    return (this.located = sink.diagnostics);
+  }
+}
+
+function locate(sink: DiagnosticSink, base: number, held: readonly HeldDiagnostic[]): void {
+  for (const problem of held) {
+    const message = problem.lineOf < 0 ? problem.message : `${problem.message}${sink.lineOf(base + problem.lineOf)}${problem.messageEnd}`;
+    sink.add(problem.severity, base + problem.from, base + problem.to, message);
+  }
+}
+
+/**
+ * Reads segments of one text from a clean line start, into one set of entry columns. `stopAt`
+ * says, at each clean line start, whether the rest is already known (`reparse` splices it in).
+ */
+class SegmentReader {
+  readonly segments: SegmentTable;
+  readonly blocks: ParsedBlock[] = [];
+  private readonly line: LineTokens;
+  private readonly columns: EntryColumns;
+  /** The segment being read: its start, its blocks so far and its problems. */
+  private segmentStart: number;
+  private segmentBlocks = 0;
+  private segmentProblems: SegmentProblems | undefined = undefined;
+
+  /** A block name read and waiting for its `{` (from, or −1), and its end. */
+  private pendingFrom = -1;
+  private pendingTo = -1;
+  private open = false;
+  /** The open block's name, or null for an unknown block (read to its brace, its keys unchecked). */
+  private openName: BlockName | null = null;
+  private openFrom = 0;
+  private openTo = 0;
+  private openFirstEntry = 0;
+  /** The start of the line where a second entry was last reported, so a one-line block gets one error. */
+  private secondEntryReportedOn = -1;
+
+  constructor(
+    private readonly text: string,
+    from: number,
+    expectedEntries: number,
+  ) {
+    this.line = new LineTokens(text);
+    this.columns = new EntryColumns(expectedEntries);
+    this.columns.strings.push(...CHOICE_WORDS);
+    this.segments = new SegmentTable(expectedEntries >> 2);
+    this.segmentStart = from;
+  }
+
+  /** Reads from the reader's start to the end, or to the first clean line start `stopAt` accepts; returns whether it stopped there. */
+  read(stopAt: ((offset: number) => boolean) | null): boolean {
+    const text = this.text;
+    let lineStart = this.segmentStart;
+    while (lineStart <= text.length) {
+      if (stopAt && !this.open && this.pendingFrom < 0 && stopAt(lineStart)) {
+        this.endSegment(lineStart, true);
+        return true;
       }
-      const hex = parseInt(text.slice(from, to), 16);
-      numbers.push((hex >> 16) & 255, (hex >> 8) & 255, hex & 255);
-      continue;
+      const thisLine = lineStart;
+      lineStart = this.line.read(lineStart);
+      this.readLine(thisLine);
+      if (!this.open && this.pendingFrom < 0 && this.line.count > 0 && lineStart <= text.length) this.endSegment(lineStart, true);
     }
-    if (!isNumber(text, from, to)) {
-      return readFailed(sink, from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
-    }
-    const written = text.slice(from, to);
-    const value = Number(written);
-    if (!Number.isFinite(value)) {
-      return readFailed(sink, from, to, `${spec.key}: ${quote(written)} is too large to be a number`);
-    }
-    if ((spec.kind === 'integer' || spec.kind === 'flag') && !Number.isInteger(value)) {
-      return readFailed(sink, from, to, `${expects(spec)}, got ${quote(written)}`);
-    }
-    if (spec.kind === 'flag' && value !== 0 && value !== 1) {
-      return readFailed(sink, from, to, `${expects(spec)}, got ${quote(written)}`);
-    }
-    if ((spec.min !== undefined && value < spec.min) || (spec.max !== undefined && value > spec.max)) {
-      const range =
-        spec.max === undefined
-          ? `at least ${spec.min}`
-          : spec.min === undefined
-            ? `at most ${spec.max}`
-            : `between ${spec.min} and ${spec.max}`;
-      return readFailed(sink, from, to, `${spec.key} must be ${range}, got ${written}`);
-    }
-    numbers.push(value);
+    this.finish();
+    return false;
   }
-  return readDone(true, numbers, '');
-}
 
-interface OpenBlock {
-  name: BlockName | null;
-  nameToken: Token;
-  entries: Entry[];
-}
-
-/** Parses `.rt` text (LF or CRLF) into blocks and diagnostics. Never throws. */
-export function parse(text: string): ParseResult {
-  const sink = new DiagnosticSink(text);
-  const blocks: Block[] = [];
-  if (text.length > MAX_SCENE_LENGTH) {
-    // Reading on would only make the page or the CLI slow for a text that is surely a mistake.
-    sink.error(0, 0, `the scene is ${text.length} characters long, more than the limit of ${MAX_SCENE_LENGTH}; nothing of it was read`);
-    return { ast: { blocks }, diagnostics: sink.diagnostics };
-  }
-  const line = new LineTokens(text);
-  const arena = new SpanArena();
-  // The spans of values [first, end) of the current line, in the arena; returns the first's index.
-  const keepSpans = (first: number, end: number) => {
-    const at = arena.length >> 1;
-    for (let i = first; i < end; i++) arena.push(line.starts[i], line.ends[i]);
-    return at;
-  };
-
-  /** A block name that has been read, waiting for its `{`. */
-  let pendingName: Token | null = null;
-  let open: OpenBlock | null = null;
-
-  const closeBlock = (to: number) => {
-    if (open && open.name) {
-      blocks.push({
-        name: open.name,
-        nameSpan: { from: open.nameToken.from, to: open.nameToken.to },
-        span: { from: open.nameToken.from, to },
-        entries: open.entries,
-      });
+  private endSegment(at: number, atLineStart: boolean): void {
+    const length = at - this.segmentStart;
+    if (length > 0 || this.segmentBlocks > 0 || this.segmentProblems) {
+      this.segments.push(this.segmentStart, length, this.segmentBlocks, atLineStart, this.segmentProblems);
     }
-    open = null;
-  };
+    this.segmentStart = at;
+    this.segmentBlocks = 0;
+    this.segmentProblems = undefined;
+  }
 
-  const startBlock = (nameToken: Token) => {
-    const spec = blockSpec(nameToken.text);
-    if (!spec) {
-      sink.error(nameToken.from, nameToken.to, `unknown block ${quote(nameToken.text)}; expected one of ${BLOCK_NAMES}`);
+  private finish(): void {
+    const text = this.text;
+    if (this.pendingFrom >= 0) {
+      this.error(this.pendingFrom, this.pendingTo, `expected "{" after block name ${quote(text.slice(this.pendingFrom, this.pendingTo))}`);
+    }
+    if (this.open) {
+      this.error(this.openFrom, this.openTo, `block ${quote(text.slice(this.openFrom, this.openTo))} is never closed; add "}" at its end`);
+      this.closeBlock(text.length);
+    }
+    this.endSegment(text.length, false);
+  }
+
+  /** Keeps a problem of the segment being read (offsets absolute; kept relative to the segment). */
+  private hold(kind: keyof SegmentProblems, severity: Severity, from: number, to: number, message: string, lineOf = -1, messageEnd = ''): void {
+    const base = this.segmentStart;
+    const problems = (this.segmentProblems ??= { found: null, missingKeys: null, repeatedKeys: null });
+    (problems[kind] ??= []).push({ severity, from: from - base, to: to - base, message, lineOf: lineOf < 0 ? -1 : lineOf - base, messageEnd });
+  }
+
+  private error(from: number, to: number, message: string, lineOf = -1, messageEnd = ''): void {
+    this.hold('found', 'error', from, to, message, lineOf, messageEnd);
+  }
+
+  private warning(from: number, to: number, message: string): void {
+    this.hold('found', 'warning', from, to, message);
+  }
+
+  private startBlock(from: number, to: number): void {
+    const name = blockNameAt(this.text, from, to);
+    if (!name) {
+      this.error(from, to, `unknown block ${quote(this.text.slice(from, to))}; expected one of ${BLOCK_NAMES}`);
     }
     // An unknown block is still read to its brace so that its keys do not raise more errors.
-    open = { name: spec ? spec.name : null, nameToken, entries: [] };
-  };
+    this.open = true;
+    this.openName = name;
+    this.openFrom = from;
+    this.openTo = to;
+    this.openFirstEntry = this.columns.count;
+  }
 
-  /** The start of the line where a second entry was last reported, so a one-line block gets one error. */
-  let secondEntryReportedOn = -1;
+  private closeBlock(to: number): void {
+    const name = this.openName;
+    this.open = false;
+    this.openName = null;
+    if (!name) return;
+    const block = new ParsedBlock(
+      name,
+      this.openFrom,
+      this.columns,
+      this.openFirstEntry,
+      this.columns.count - this.openFirstEntry,
+      this.openTo - this.openFrom,
+      to - this.openFrom,
+    );
+    this.blocks.push(block);
+    this.segmentBlocks++;
+    this.checkRequiredKeys(block);
+    this.checkRepeatedKeys(block);
+  }
 
-  for (let lineStart = 0; lineStart <= text.length; ) {
-    const thisLine = lineStart;
-    lineStart = line.read(lineStart);
-    let index = 0;
+  private checkRequiredKeys(block: ParsedBlock): void {
+    for (const spec of keysOf(block.name)) {
+      if (!spec.required || block.hasKeyId(keyIdOf(block.name, spec.key))) continue;
+      this.hold(
+        'missingKeys',
+        'error',
+        this.openFrom,
+        this.openTo,
+        `${block.name} has no ${spec.key}; expected ${spec.key} ${describeExpected(spec)}`,
+      );
+    }
+  }
+
+  /**
+   * A key given twice in a block: legal (the last counts, and the corpus relies on it), but worth a
+   * warning where it is overridden. Blocks hold a handful of entries, so each is compared with the
+   * later ones rather than indexed.
+   */
+  private checkRepeatedKeys(block: ParsedBlock): void {
+    const columns = this.columns;
+    const first = block.firstEntry;
+    const base = block.from;
+    for (let i = block.entryCount - 1; i >= 0; i--) {
+      const row = first + i;
+      const id = columns.keyId[row];
+      if ((columns.flags[row] & VALID) === 0 || id === UNKNOWN) continue;
+      // The one that counts: the last valid entry of the key, when it comes after this one.
+      for (let j = block.entryCount - 1; j > i; j--) {
+        const counting = first + j;
+        if (columns.keyId[counting] !== id || (columns.flags[counting] & VALID) === 0) continue;
+        this.hold(
+          'repeatedKeys',
+          'warning',
+          base + columns.keyFrom[row],
+          base + columns.keyTo[row],
+          `${KEYS[id].key} is given again on line `,
+          base + columns.keyFrom[counting],
+          '; the last one counts',
+        );
+        break;
+      }
+    }
+  }
+
+  private readLine(thisLine: number): void {
+    const line = this.line;
+    const text = this.text;
     const count = line.count;
+    let index = 0;
     while (index < count) {
       const brace = line.single(index);
-      if (open === null) {
-        if (pendingName) {
-          const name = pendingName;
-          pendingName = null;
-          startBlock(name);
+      if (!this.open) {
+        if (this.pendingFrom >= 0) {
+          const from = this.pendingFrom;
+          const to = this.pendingTo;
+          this.pendingFrom = -1;
+          this.startBlock(from, to);
           if (brace === OPEN) {
             index++;
             continue;
           }
           // Read on as if the brace were there: one error, not one per key below.
-          sink.error(name.from, name.to, `expected "{" after block name ${quote(name.text)}`);
+          this.error(from, to, `expected "{" after block name ${quote(text.slice(from, to))}`);
           continue;
         }
         if (brace === OPEN) {
-          sink.error(line.starts[index], line.ends[index], `"{" without a block name; expected one of ${BLOCK_NAMES} before it`);
-          open = { name: null, nameToken: tokenAt(line, index), entries: [] };
+          this.error(line.starts[index], line.ends[index], `"{" without a block name; expected one of ${BLOCK_NAMES} before it`);
+          this.open = true;
+          this.openName = null;
+          this.openFrom = line.starts[index];
+          this.openTo = line.ends[index];
           index++;
           continue;
         }
         if (brace === CLOSE) {
-          sink.error(line.starts[index], line.ends[index], 'unmatched "}": no block is open here');
+          this.error(line.starts[index], line.ends[index], 'unmatched "}": no block is open here');
           index++;
           continue;
         }
-        const word = line.word(index);
-        if (blockSpec(word) || (index + 1 < count && line.single(index + 1) === OPEN)) {
+        if (blockNameAt(text, line.starts[index], line.ends[index]) || (index + 1 < count && line.single(index + 1) === OPEN)) {
           // A block name, or an unknown one directly before its brace (startBlock reports it).
-          pendingName = tokenAt(line, index);
+          this.pendingFrom = line.starts[index];
+          this.pendingTo = line.ends[index];
           index++;
           continue;
         }
-        sink.error(line.starts[index], line.contentEnd, `expected a block name (${BLOCK_NAMES}), got ${quote(word)}`);
+        this.error(line.starts[index], line.contentEnd, `expected a block name (${BLOCK_NAMES}), got ${quote(line.word(index))}`);
         break; // the rest of the line is part of the same mistake
       }
       // Inside a block.
-      const current: OpenBlock = open;
       if (brace === CLOSE) {
-        closeBlock(line.ends[index]);
+        this.closeBlock(line.ends[index]);
         index++;
         continue;
       }
+      const blockName = this.openName;
       if (brace === OPEN) {
-        sink.error(line.starts[index], line.ends[index], `unexpected "{" inside ${current.name ?? 'a'} block; is a "}" missing above?`);
+        this.error(line.starts[index], line.ends[index], `unexpected "{" inside ${blockName ?? 'a'} block; is a "}" missing above?`);
         index++;
         continue;
       }
-      const key = line.word(index);
+      const keyFrom = line.starts[index];
+      const keyTo = line.ends[index];
       // A block name followed by "{" inside a block means the previous block lost its "}".
-      if (index + 1 < count && line.single(index + 1) === OPEN && blockSpec(key)) {
-        sink.error(
-          current.nameToken.from,
-          current.nameToken.to,
-          `block ${quote(current.nameToken.text)} is not closed before the next block at line ${sink.lineOf(line.starts[index])}; add "}"`,
+      if (index + 1 < count && line.single(index + 1) === OPEN && blockNameAt(text, keyFrom, keyTo)) {
+        this.error(
+          this.openFrom,
+          this.openTo,
+          `block ${quote(text.slice(this.openFrom, this.openTo))} is not closed before the next block at line `,
+          keyFrom,
+          '; add "}"',
         );
-        closeBlock(line.starts[index]);
-        startBlock(tokenAt(line, index));
+        this.closeBlock(keyFrom);
+        this.startBlock(keyFrom, keyTo);
         index += 2;
         continue;
       }
       // key value value … up to the end of the line or a "}".
       let end = index + 1;
       while (end < count && line.single(end) !== CLOSE && line.single(end) !== OPEN) end++;
+      const keyId = blockName ? keyIdAt(blockName, text, keyFrom, keyTo) : -1;
+      const spec = keyId >= 0 ? KEYS[keyId] : undefined;
       // A key of this block among the values is a second entry on the line (`item { type sphere
       // radius 3 }`): one error, and the entry is read as if it had its own line.
-      if (current.name && keySpec(current.name, key)?.kind !== 'path') {
-        const split = secondKeyAt(line, current.name, index + 2, end);
+      if (blockName && spec?.kind !== 'path') {
+        const split = secondKeyAt(line, blockName, index + 2, end);
         if (split >= 0) {
-          if (secondEntryReportedOn !== thisLine) {
-            secondEntryReportedOn = thisLine;
-            sink.error(
+          if (this.secondEntryReportedOn !== thisLine) {
+            this.secondEntryReportedOn = thisLine;
+            this.error(
               line.starts[split],
               line.ends[split],
-              `${quote(line.word(split))} starts a second entry on the line of ${quote(key)}; each key and its values go on a line of their own`,
+              `${quote(line.word(split))} starts a second entry on the line of ${quote(text.slice(keyFrom, keyTo))}; each key and its values go on a line of their own`,
             );
           }
           end = split;
         }
       }
-      const keyFrom = line.starts[index];
-      const keyTo = line.ends[index];
-      const valueCount = end - index - 1;
-      const valueEnd = end < count ? line.starts[end] : line.contentEnd;
-      const trimmedEnd = valueCount > 0 ? Math.max(line.ends[end - 1], Math.min(valueEnd, line.contentEnd)) : keyTo;
-      if (current.name) {
-        const spec = keySpec(current.name, key);
-        if (!spec) {
-          const known = key !== key.toLowerCase() && keySpec(current.name, key.toLowerCase());
-          sink.warning(
-            keyFrom,
-            keyTo,
-            known
-              ? `unknown key ${quote(key)} in ${current.name}: keys are lower case (did you mean "${key.toLowerCase()}"?); it has no effect`
-              : current.name === 'group' && key === 'group_id'
-                ? 'groups do not nest: group_id has no effect in a group, which draws the items whose group_id is its id'
-                : `unknown key ${quote(key)} in ${current.name} has no effect and is ignored`,
-          );
-          const first = keepSpans(index + 1, end);
-          current.entries.push(new ParsedEntry(key, undefined, false, NO_NUMBERS, '', keyFrom, keyTo, trimmedEnd, arena, first, valueCount));
-        } else {
-          const isPath = spec.kind === 'path';
-          const pathEnd = isPath ? trimPathEnd(text, line, index + 1, end, valueEnd) : valueEnd;
-          const { valid, numbers, text: value } = readValues(spec, line, index, index + 1, end, text, pathEnd, sink);
-          // A read path is one value, to the end of the line; otherwise each token is one.
-          const pathRead = isPath && valid;
-          const first = pathRead ? arena.push(line.starts[index + 1], pathEnd) : keepSpans(index + 1, end);
-          const spanEnd = pathRead ? pathEnd : trimmedEnd;
-          current.entries.push(
-            // The table's own string for the key: one string for every entry of that key.
-            new ParsedEntry(spec.key, spec, valid, numbers.length ? numbers : NO_NUMBERS, value, keyFrom, keyTo, spanEnd, arena, first, pathRead ? 1 : valueCount),
-          );
-        }
-      }
+      if (blockName) this.readEntry(blockName, spec, keyId, index, end);
       index = end;
     }
   }
 
-  if (pendingName !== null) {
-    const name: Token = pendingName;
-    sink.error(name.from, name.to, `expected "{" after block name ${quote(name.text)}`);
+  /** Reads the entry of the key at token `keyIndex`, values up to token `end`, into a new row. */
+  private readEntry(blockName: BlockName, spec: KeySpec | undefined, keyId: number, keyIndex: number, end: number): void {
+    const line = this.line;
+    const text = this.text;
+    const columns = this.columns;
+    const base = this.openFrom;
+    const count = line.count;
+    const keyFrom = line.starts[keyIndex];
+    const keyTo = line.ends[keyIndex];
+    const valueCount = end - keyIndex - 1;
+    const valueEnd = end < count ? line.starts[end] : line.contentEnd;
+    const trimmedEnd = valueCount > 0 ? Math.max(line.ends[end - 1], Math.min(valueEnd, line.contentEnd)) : keyTo;
+    columns.reserveRow();
+    const row = columns.count++;
+    columns.keyFrom[row] = keyFrom - base;
+    columns.keyTo[row] = keyTo - base;
+    columns.firstNumber[row] = columns.numberTotal;
+    columns.numberCount[row] = 0;
+    columns.firstValue[row] = columns.valueSpanCount;
+    if (!spec) {
+      const key = text.slice(keyFrom, keyTo);
+      const known = key !== key.toLowerCase() && keySpec(blockName, key.toLowerCase());
+      this.warning(
+        keyFrom,
+        keyTo,
+        known
+          ? `unknown key ${quote(key)} in ${blockName}: keys are lower case (did you mean "${key.toLowerCase()}"?); it has no effect`
+          : blockName === 'group' && key === 'group_id'
+            ? 'groups do not nest: group_id has no effect in a group, which draws the items whose group_id is its id'
+            : `unknown key ${quote(key)} in ${blockName} has no effect and is ignored`,
+      );
+      columns.keyId[row] = UNKNOWN;
+      columns.flags[row] = 0;
+      columns.textIndex[row] = columns.addString(key);
+      this.keepValueSpans(keyIndex + 1, end);
+      columns.valueCount[row] = valueCount;
+      columns.end[row] = trimmedEnd - base;
+      return;
+    }
+    columns.keyId[row] = keyId;
+    columns.textIndex[row] = 0;
+    if (spec.kind === 'path') {
+      const pathEnd = trimPathEnd(text, line, keyIndex + 1, end, valueEnd);
+      if (valueCount === 0) {
+        this.error(keyFrom, keyTo, `${expects(spec)}, got nothing`);
+      } else {
+        // A path is the rest of the line, so it may hold spaces: one value.
+        columns.flags[row] = VALID;
+        columns.textIndex[row] = columns.addString(text.slice(line.starts[keyIndex + 1], pathEnd));
+        columns.pushValueSpan(line.starts[keyIndex + 1] - base, pathEnd - base);
+        columns.valueCount[row] = 1;
+        columns.end[row] = pathEnd - base;
+        return;
+      }
+    } else {
+      const valid = this.readValues(spec, keyIndex, end, row);
+      columns.flags[row] = valid ? VALID : 0;
+      if (!valid) columns.numberTotal = columns.firstNumber[row];
+      columns.numberCount[row] = columns.numberTotal - columns.firstNumber[row];
+    }
+    this.keepValueSpans(keyIndex + 1, end);
+    columns.valueCount[row] = valueCount;
+    columns.end[row] = trimmedEnd - base;
   }
-  if (open !== null) {
-    const unclosed: OpenBlock = open;
-    sink.error(
-      unclosed.nameToken.from,
-      unclosed.nameToken.to,
-      `block ${quote(unclosed.nameToken.text)} is never closed; add "}" at its end`,
-    );
-    closeBlock(text.length);
+
+  private keepValueSpans(first: number, end: number): void {
+    const base = this.openFrom;
+    for (let i = first; i < end; i++) this.columns.pushValueSpan(this.line.starts[i] - base, this.line.ends[i] - base);
   }
-  checkRequiredKeys(blocks, sink);
-  checkRepeatedKeys(blocks, sink);
-  return { ast: { blocks }, diagnostics: sink.diagnostics };
+
+  /**
+   * Reads the value tokens (keyIndex, end) of one entry against its spec into the columns (numbers
+   * and the text of row `row`), reporting what does not fit; returns whether they fit.
+   */
+  private readValues(spec: KeySpec, keyIndex: number, end: number, row: number): boolean {
+    const line = this.line;
+    const text = this.text;
+    const columns = this.columns;
+    const first = keyIndex + 1;
+    const count = end - first;
+    if (count === 0) {
+      this.error(line.starts[keyIndex], line.ends[keyIndex], `${expects(spec)}, got nothing`);
+      return false;
+    }
+    if (count < spec.minValues || count > spec.maxValues) {
+      const words: string[] = [];
+      for (let i = first; i < end; i++) words.push(line.word(i));
+      const got = words.join(' ');
+      this.error(line.starts[first], line.ends[end - 1], `${expects(spec)}, got ${count} value${count === 1 ? '' : 's'}: ${quote(got)}`);
+      return false;
+    }
+    if (spec.kind === 'choice') {
+      const from = line.starts[first];
+      const to = line.ends[first];
+      for (const choice of spec.choices ?? []) {
+        if (choice.length === to - from && text.startsWith(choice, from)) {
+          columns.textIndex[row] = choiceIndex(choice);
+          return true;
+        }
+      }
+      this.error(from, to, `${spec.key} expects ${describeExpected(spec)}, got ${quote(line.word(first))}`);
+      return false;
+    }
+    for (let i = first; i < end; i++) {
+      const from = line.starts[i];
+      const to = line.ends[i];
+      if (spec.kind === 'colour') {
+        const rgb = readColour(text, from, to);
+        if (rgb < 0) {
+          this.error(from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
+          return false;
+        }
+        columns.pushNumber((rgb >> 16) & 255);
+        columns.pushNumber((rgb >> 8) & 255);
+        columns.pushNumber(rgb & 255);
+        continue;
+      }
+      const value = readDecimal(text, from, to);
+      if (value !== value) {
+        this.error(from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
+        return false;
+      }
+      if (value === Infinity || value === -Infinity) {
+        this.error(from, to, `${spec.key}: ${quote(line.word(i))} is too large to be a number`);
+        return false;
+      }
+      if ((spec.kind === 'integer' || spec.kind === 'flag') && !Number.isInteger(value)) {
+        this.error(from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
+        return false;
+      }
+      if (spec.kind === 'flag' && value !== 0 && value !== 1) {
+        this.error(from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
+        return false;
+      }
+      if ((spec.min !== undefined && value < spec.min) || (spec.max !== undefined && value > spec.max)) {
+        const range =
+          spec.max === undefined
+            ? `at least ${spec.min}`
+            : spec.min === undefined
+              ? `at most ${spec.max}`
+              : `between ${spec.min} and ${spec.max}`;
+        this.error(from, to, `${spec.key} must be ${range}, got ${line.word(i)}`);
+        return false;
+      }
+      columns.pushNumber(value);
+    }
+    return true;
+  }
 }
 
 /**
@@ -501,33 +764,9 @@ export function parse(text: string): ParseResult {
  */
 function secondKeyAt(line: LineTokens, block: BlockName, from: number, end: number): number {
   for (let i = from; i < end; i++) {
-    const first = line.text.charCodeAt(line.starts[i]);
-    if (first >= 97 && first <= 122 && keySpec(block, line.word(i)) !== undefined) return i;
+    if (keyIdAt(block, line.text, line.starts[i], line.ends[i]) >= 0) return i;
   }
   return -1;
-}
-
-/**
- * A key given twice in a block: legal (the last counts, and the corpus relies on it), but worth a
- * warning where it is overridden. Blocks hold a handful of entries, so each is compared with the
- * later ones rather than indexed.
- */
-function checkRepeatedKeys(blocks: readonly Block[], sink: DiagnosticSink): void {
-  for (const block of blocks) {
-    const entries = block.entries;
-    for (let i = entries.length - 1; i >= 0; i--) {
-      const entry = entries[i];
-      if (!entry.valid || !entry.spec) continue;
-      // The one that counts: the last valid entry of the key, when it comes after this one.
-      for (let j = entries.length - 1; j > i; j--) {
-        const counting = entries[j];
-        if (counting.key !== entry.key || !counting.valid || !counting.spec) continue;
-        const keySpan = entry.keySpan;
-        sink.warning(keySpan.from, keySpan.to, `${entry.key} is given again on line ${sink.lineOf(counting.keySpan.from)}; the last one counts`);
-        break;
-      }
-    }
-  }
 }
 
 /** The end of a path value (tokens [first, end)): the last value token before a brace or the end of the line. */
@@ -538,16 +777,76 @@ function trimPathEnd(text: string, line: LineTokens, first: number, end: number,
   return Math.max(at, line.ends[end - 1]);
 }
 
-function checkRequiredKeys(blocks: readonly Block[], sink: DiagnosticSink): void {
-  for (const block of blocks) {
-    for (const spec of keysOf(block.name)) {
-      if (!spec.required || hasKey(block, spec.key)) continue;
-      sink.error(block.nameSpan.from, block.nameSpan.to, `${block.name} has no ${spec.key}; expected ${spec.key} ${describeExpected(spec)}`);
-    }
-  }
+/** Rows to make room for at first: about one entry per 16 characters, as in generated scenes. */
+const expectedEntries = (characters: number) => Math.min(1 << 20, characters >> 4);
+
+const tooLong = (text: string) =>
+  // Reading on would only make the page or the CLI slow for a text that is surely a mistake.
+  `the scene is ${text.length} characters long, more than the limit of ${MAX_SCENE_LENGTH}; nothing of it was read`;
+
+/** Parses `.rt` text (LF or CRLF) into blocks and diagnostics. Never throws. */
+export function parse(text: string): ParseResult {
+  if (text.length > MAX_SCENE_LENGTH) return new SceneParse(text, new SegmentTable(0), [], tooLong(text));
+  const reader = new SegmentReader(text, 0, expectedEntries(text.length));
+  reader.read(null);
+  return new SceneParse(text, reader.segments, reader.blocks, null);
 }
 
-function hasKey(block: Block, key: string): boolean {
-  for (const entry of block.entries) if (entry.key === key) return true;
-  return false;
+/**
+ * Where one text differs from an earlier one: text[from, to) replaced old text[from, oldTo); what
+ * comes before `from` and after is the same in both.
+ */
+export interface ChangedRange {
+  readonly from: number;
+  readonly to: number;
+  readonly oldTo: number;
+}
+
+/**
+ * The parse of `text`, derived from `previous`, the parse of the text before `changed`: segments
+ * wholly before the change and those after it from the first clean line start where the new text
+ * runs on as the old did are kept (the same objects, those after moved), the rest is read again.
+ * The result equals `parse(text)` in every block, entry and diagnostic. `previous` must be a
+ * result of `parse` or `reparse` of the old text; the blocks it shares with the new parse move
+ * with the new text, so `previous` is spent.
+ */
+export function reparse(previous: ParseResult, text: string, changed: ChangedRange): ParseResult {
+  if (!(previous instanceof SceneParse) || previous.textProblem !== null || text.length > MAX_SCENE_LENGTH) return parse(text);
+  const segments = previous.segments;
+  const { starts, lengths, blockCounts, endsAtLineStart } = segments;
+  const shift = text.length - previous.text.length;
+  // Kept before: segments ending at a clean line start no later than the change.
+  let before = 0;
+  let blocksBefore = 0;
+  while (before < segments.count && endsAtLineStart[before] === 1 && starts[before] + lengths[before] <= changed.from) {
+    blocksBefore += blockCounts[before];
+    before++;
+  }
+  const restart = before < segments.count ? starts[before] : before > 0 ? starts[before - 1] + lengths[before - 1] : 0;
+  // Kept after: the old segments from the first one that starts, moved, at a clean line start at or after the change.
+  let after = before;
+  const stopAt = (offset: number) => {
+    if (offset < changed.to) return false;
+    const oldOffset = offset - shift;
+    while (after < segments.count && starts[after] < oldOffset) after++;
+    return after < segments.count && starts[after] === oldOffset;
+  };
+  const reader = new SegmentReader(text, restart, 64);
+  const keptAfter = reader.read(stopAt) ? after : segments.count;
+  let blocksThrough = blocksBefore;
+  for (let i = before; i < keptAfter; i++) blocksThrough += blockCounts[i];
+
+  const table = new SegmentTable(before + reader.segments.count + segments.count - keptAfter);
+  table.pushRows(segments, 0, before, 0);
+  table.pushRows(reader.segments, 0, reader.segments.count, 0);
+  table.pushRows(segments, keptAfter, segments.count, shift);
+  const oldBlocks = previous.blocks;
+  const blocks = oldBlocks.slice(0, blocksBefore);
+  for (const block of reader.blocks) blocks.push(block);
+  for (let i = blocksThrough; i < oldBlocks.length; i++) {
+    const block = oldBlocks[i];
+    block.from += shift;
+    blocks.push(block);
+  }
+  return new SceneParse(text, table, blocks, null);
 }
