@@ -8,7 +8,7 @@
  */
 
 import { buildParsedScene, type BuiltScene, type TextureLoader } from './build-scene.ts';
-import { parse, type ParseResult } from './parse.ts';
+import { parse, reparse, type ChangedRange, type ParseResult } from './parse.ts';
 
 /**
  * One replacement in a change set, in application order: `from`/`to` are offsets in the text as
@@ -20,9 +20,20 @@ export interface TextChange {
   readonly insert: string;
 }
 
+/**
+ * The text of a scene being edited and its parse. `parse()` after `edit()` reads again only the
+ * part of the text the edits touched: blocks the edits did not touch are the same objects as in
+ * the previous parse (moved to their new offsets), so a consumer may cache work per block in a
+ * `WeakMap` keyed on the block. A parse result is current until the next `parse()` after an edit,
+ * which moves the blocks it shares with the new one: read a result before asking for the next.
+ */
 export class SceneDocument {
   private source: string;
   private parsed: ParseResult | null = null;
+  /** The last parse, of the text before `changed`, while edits wait to be parsed. */
+  private previous: ParseResult | null = null;
+  /** What the edits since `previous` changed, or null when nothing did. */
+  private changed: ChangedRange | null = null;
 
   constructor(
     text: string,
@@ -39,17 +50,27 @@ export class SceneDocument {
   /** Applies one edit (a change set, in order). */
   edit(changes: readonly TextChange[]): void {
     let text = this.source;
+    let changed = this.changed;
     for (const { from, to, insert } of changes) {
       if (!(from >= 0 && from <= to && to <= text.length)) throw new RangeError(`an edit of ${from}–${to} is outside the text (${text.length} characters)`);
       text = text.slice(0, from) + insert + text.slice(to);
+      changed = widen(changed, from, to, insert.length);
     }
     this.source = text;
+    if (this.parsed) this.previous = this.parsed;
     this.parsed = null;
+    this.changed = changed;
   }
 
-  /** The parse of the current text. */
+  /** The parse of the current text: derived from the previous parse when there is one. */
   parse(): ParseResult {
-    return (this.parsed ??= parse(this.source));
+    if (this.parsed) return this.parsed;
+    const previous = this.previous;
+    const changed = this.changed;
+    this.parsed = previous && changed ? reparse(previous, this.source, changed) : previous && !changed ? previous : parse(this.source);
+    this.previous = null;
+    this.changed = null;
+    return this.parsed;
   }
 
   /** The scene of the current text, its textures loaded with `loadTextures`. */
@@ -58,4 +79,19 @@ export class SceneDocument {
     const parsed = this.parse();
     return buildParsedScene(this.source, parsed, this.path, loadTextures, performance.now() - started);
   }
+}
+
+/**
+ * The range that differs from the text of the last parse once one more replacement (of `from`–`to`
+ * of the current text by `inserted` characters) is applied. Text before `from` and after the
+ * replaced part is unchanged by it, so the range grows to cover the replacement and moves by its
+ * change of length.
+ */
+function widen(changed: ChangedRange | null, from: number, to: number, inserted: number): ChangedRange {
+  const lengthChange = inserted - (to - from);
+  if (!changed) return { from, to: from + inserted, oldTo: to };
+  // Past the current range, the current text is the old text moved by (changed.to − changed.oldTo).
+  const currentToOld = changed.oldTo - changed.to;
+  const end = Math.max(changed.to, to);
+  return { from: Math.min(changed.from, from), to: end + lengthChange, oldTo: end + currentToOld };
 }

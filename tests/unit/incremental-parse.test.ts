@@ -1,0 +1,177 @@
+/**
+ * The parse a `SceneDocument` derives from the previous one after an edit equals a full parse of
+ * the new text, and keeps the blocks the edit did not touch as the same objects. Checked with
+ * fast-check (fixed seed) on generated scenes, well-formed and not, and generated change sets.
+ */
+
+import { readdirSync, readFileSync } from 'node:fs';
+import fc from 'fast-check';
+import { describe, expect, it } from 'vitest';
+import { MAX_SCENE_LENGTH, SceneDocument, parse, type Block, type ParseResult, type TextChange } from '../../src/scene-lang/index.ts';
+
+const SEED = 20261214;
+const runs = (numRuns: number) => ({ seed: SEED, numRuns });
+
+/** Everything a parse says, as plain data: blocks, each entry's fields and spans, diagnostics. */
+function snapshot(result: ParseResult) {
+  const numbers = (list: readonly number[]) => list.map((n) => (Object.is(n, -0) ? '-0' : n));
+  return {
+    blocks: result.ast.blocks.map((block) => ({
+      name: block.name,
+      nameSpan: { ...block.nameSpan },
+      span: { ...block.span },
+      entries: block.entries.map((entry) => ({
+        key: entry.key,
+        keySpan: { ...entry.keySpan },
+        span: { ...entry.span },
+        valueSpans: entry.valueSpans.map((span) => ({ ...span })),
+        spec: entry.spec?.key,
+        valid: entry.valid,
+        numbers: numbers(entry.numbers),
+        text: entry.text,
+      })),
+    })),
+    diagnostics: result.diagnostics.map((d) => ({ ...d })),
+  };
+}
+
+/** Lines scenes are made of: well-formed ones, and the mistakes the parser recovers from. */
+const LINES = [
+  'item {', 'eye {', 'global {', 'light {', 'group {', 'blob {', '}', '{', '  }  # closed', '',
+  '  type sphere', '  type cube', '  type plane', '  radius 3', '  radius -1', '  radius 1e400', '  radius +.5e1',
+  '  coords 1 2', '  coords 1 -2.5 3', '  coords -0 0.1 5.', '  rot 10 20 30', '  color FF00aa', '  color 12345',
+  '  color2 000000 ffffff', '  tex tex/my earth.png  ', '  tex', '  Radius 2', '  group_id 1', '  group_id', '  id 2',
+  '  size_mul 2', '  width 640', '  width 10.5', '  highdef 2 4', '  max_reflect 3', '  reflect 120', '  tex_rep 2',
+  '# a comment', 'item { type sphere radius 3 }', 'item', 'light { coords 1 2 3 }', 'eye { rot 1 2 3', '} item {',
+  'radius 2', '  portal_id 4', '  pnoise 2  # rings',
+];
+
+const sceneText = fc
+  .tuple(fc.array(fc.constantFrom(...LINES), { maxLength: 40 }), fc.boolean(), fc.boolean())
+  .map(([lines, crlf, finalNewline]) => lines.join(crlf ? '\r\n' : '\n') + (finalNewline ? '\n' : ''));
+
+/** Well-formed blocks only: every block closed on a line of its own. */
+const wellFormedScene = fc
+  .array(
+    fc.tuple(
+      fc.constantFrom('item', 'light', 'group', 'eye', 'global'),
+      fc.array(fc.constantFrom('  type sphere', '  radius 3', '  coords 1 2 3', '  color FF00aa', '  id 2', '  width 64', '  rot 1 2 3'), {
+        maxLength: 5,
+      }),
+    ),
+    { minLength: 1, maxLength: 12 },
+  )
+  .map((blocks) => blocks.map(([name, lines]) => `${name} {\n${lines.map((line) => `${line}\n`).join('')}}\n`).join(''));
+
+const INSERTS = ['', 'x', '1', ' ', '\n', '\r\n', '{', '}', '#', 'item {\n', 'radius 5\n', ' 2 3', '}\nlight {\n', '\n}\n', 'type plane', 'e5', '-'];
+
+describe('SceneDocument parses incrementally', () => {
+  it('gives the blocks, entries and diagnostics of a full parse after any edits of any scene', () => {
+    fc.assert(
+      fc.property(
+        fc.oneof(sceneText, wellFormedScene),
+        fc.array(fc.tuple(fc.boolean(), fc.integer({ min: 0, max: 2 ** 30 })), { minLength: 1, maxLength: 4 }),
+        fc.integer({ min: 0, max: 2 ** 30 }),
+        (text, rounds, seed) => {
+          const document = new SceneDocument(text, 'scene.rt');
+          document.parse();
+          // Change sets are drawn against the text as it is when they apply.
+          let random = seed;
+          const next = (n: number) => ((random = (Math.imul(random, 1103515245) + 12345) >>> 0) >>> 8) % n;
+          for (const [twoEdits] of rounds) {
+            const sets: TextChange[][] = [];
+            let length = document.text.length;
+            for (let k = 0; k < (twoEdits ? 2 : 1); k++) {
+              const set: TextChange[] = [];
+              for (let c = 0, count = 1 + next(3); c < count; c++) {
+                const from = next(length + 1);
+                const to = Math.min(length, from + next(13));
+                const insert = INSERTS[next(INSERTS.length)] + (next(3) === 0 ? LINES[next(LINES.length)] : '');
+                set.push({ from, to, insert });
+                length += insert.length - (to - from);
+              }
+              sets.push(set);
+              document.edit(set);
+            }
+            const incremental = document.parse();
+            expect(snapshot(incremental)).toEqual(snapshot(parse(document.text)));
+          }
+        },
+      ),
+      runs(1500),
+    );
+  });
+
+  it('keeps every block but the edited one as the same object when one entry line changes', () => {
+    fc.assert(
+      fc.property(wellFormedScene, fc.nat(), fc.constantFrom('7', '0.5', 'abc', 'ff', '-1', 'type'), (text, pick, insert) => {
+        const document = new SceneDocument(text, 'scene.rt');
+        const before = document.parse().ast.blocks;
+        // The value of some entry line: just after its last space.
+        const valueLines = [...text.matchAll(/^ {2}\S+ (\S+)$/gm)];
+        fc.pre(valueLines.length > 0);
+        const line = valueLines[pick % valueLines.length];
+        const from = line.index! + line[0].lastIndexOf(' ') + 1;
+        const edited = before.findIndex((block) => block.span.from <= from && from < block.span.to);
+        document.edit([{ from, to: from + line[1].length, insert }]);
+        const after = document.parse().ast.blocks;
+        expect(snapshot(document.parse())).toEqual(snapshot(parse(document.text)));
+        expect(after.length).toBe(before.length);
+        after.forEach((block, i) => (i === edited ? expect(block).not.toBe(before[i]) : expect(block).toBe(before[i])));
+      }),
+      runs(300),
+    );
+  });
+
+  it('gives a full parse after edits of the project scenes, which keep the blocks before the edit', () => {
+    const folder = new URL('../../scenes/', import.meta.url);
+    const scenes = readdirSync(folder).filter((name) => name.endsWith('.rt')).map((name) => readFileSync(new URL(name, folder), 'utf8'));
+    fc.assert(
+      fc.property(fc.constantFrom(...scenes), fc.nat(), fc.nat({ max: 20 }), fc.constantFrom(...INSERTS), (text, at, removed, insert) => {
+        const document = new SceneDocument(text, 'scene.rt');
+        const before = document.parse().ast.blocks;
+        const from = at % (text.length + 1);
+        const to = Math.min(text.length, from + removed);
+        document.edit([{ from, to, insert }]);
+        const after = document.parse();
+        expect(snapshot(after)).toEqual(snapshot(parse(document.text)));
+        // A block that ends on a line before the edit, with only closed blocks and blank or comment lines after it, is kept.
+        const lineStart = text.lastIndexOf('\n', from - 1) + 1;
+        const kept = (block: Block) => block.span.to < lineStart && /^[^{}]*$/.test(text.slice(block.span.to, lineStart).replace(/#.*$/gm, ''));
+        const lastBlockBefore = before.filter(kept).pop();
+        if (lastBlockBefore && !/\S/.test(text.slice(lastBlockBefore.span.to, lineStart).replace(/#.*$/gm, ''))) {
+          for (const block of before.filter(kept)) expect(after.ast.blocks).toContain(block);
+        }
+      }),
+      runs(300),
+    );
+  });
+
+  it('moves the line numbers of its messages with lines added or removed above them', () => {
+    const text = 'item {\n  type sphere\n  radius 1\n}\nitem {\n  type sphere\n  radius 2\n  radius 3\n}\neye {\n  coords 1 2 3\nlight {\n}\n';
+    const document = new SceneDocument(text, 'scene.rt');
+    expect(document.parse().diagnostics.map((d) => d.message)).toEqual([
+      'block "eye" is not closed before the next block at line 12; add "}"',
+      'radius is given again on line 8; the last one counts',
+    ]);
+    document.edit([{ from: 0, to: 0, insert: '\n\n# two more lines\n' }]);
+    expect(document.parse().diagnostics.map((d) => d.message)).toEqual([
+      'block "eye" is not closed before the next block at line 15; add "}"',
+      'radius is given again on line 11; the last one counts',
+    ]);
+    expect(snapshot(document.parse())).toEqual(snapshot(parse(document.text)));
+  });
+
+  it('reads nothing of a text over the size limit, and everything again once it is back under it', () => {
+    const text = 'item {\n  type sphere\n}\n';
+    const document = new SceneDocument(text, 'scene.rt');
+    document.parse();
+    const padding = ' '.repeat(MAX_SCENE_LENGTH);
+    document.edit([{ from: text.length, to: text.length, insert: padding }]);
+    expect(snapshot(document.parse())).toEqual(snapshot(parse(document.text)));
+    expect(document.parse().ast.blocks).toEqual([]);
+    document.edit([{ from: text.length, to: document.text.length, insert: 'light {\n}\n' }]);
+    expect(snapshot(document.parse())).toEqual(snapshot(parse(document.text)));
+    expect(document.parse().ast.blocks.map((b) => b.name)).toEqual(['item', 'light']);
+  });
+});
