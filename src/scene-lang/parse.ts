@@ -42,23 +42,28 @@ class LineTokens {
   /** Reads the line starting at `from`; returns where the next line starts. */
   read(from: number): number {
     const text = this.text;
+    const length = text.length;
     this.count = 0;
     this.contentEnd = from;
     let wordStart = -1;
     let i = from;
-    for (; i < text.length; i++) {
+    for (; i < length; i++) {
       const code = text.charCodeAt(i);
-      if (code === 10) break;
-      if (code === 35 /* # */) {
-        if (wordStart >= 0) this.push(wordStart, i);
-        wordStart = -1;
-        const newline = text.indexOf('\n', i);
-        i = newline < 0 ? text.length : newline;
-        break;
+      // Most characters are word characters: letters, digits, '.', '-' (all above '#').
+      if (code > 35 && code !== 123 && code !== 125) {
+        if (wordStart < 0) wordStart = i;
+        continue;
       }
+      if (code === 10) break;
       if (code === 32 || code === 9 || code === 13 || code === 12 || code === 11) {
         if (wordStart >= 0) this.push(wordStart, i);
         wordStart = -1;
+      } else if (code === 35 /* # */) {
+        if (wordStart >= 0) this.push(wordStart, i);
+        wordStart = -1;
+        const newline = text.indexOf('\n', i);
+        i = newline < 0 ? length : newline;
+        break;
       } else if (code === 123 /* { */ || code === 125 /* } */) {
         if (wordStart >= 0) this.push(wordStart, i);
         wordStart = -1;
@@ -109,29 +114,40 @@ function blockNameAt(text: string, from: number, to: number): BlockName | null {
 }
 
 /**
- * Key lookup from character codes, no string made: per block, the ids of its keys by (length,
- * first letter), chained through `nextKeyOfSlot`, then checked with `startsWith`.
+ * What the parser looks up per block name, found once when a block opens: its keys by (length,
+ * first letter), for lookup from character codes with no string made (`keyIdAt`), and the ids of
+ * its required keys.
  */
+interface KeyLookup {
+  /** The first key id of each (length, first letter) slot, or −1; further ones chain through `nextKeyOfSlot`. */
+  readonly slots: Int16Array;
+  readonly required: readonly number[];
+}
+
 const KEY_SLOT_LENGTHS = 16;
-const keySlots = new Map<BlockName, Int16Array>();
 const nextKeyOfSlot = new Int16Array(KEYS.length).fill(-1);
 const keySlot = (length: number, first: number) => length * 32 + ((first - 97) & 31);
-for (const { name } of BLOCKS) keySlots.set(name, new Int16Array(KEY_SLOT_LENGTHS * 32).fill(-1));
+const keyLookups = new Map<BlockName, KeyLookup>(
+  BLOCKS.map(({ name }) => [
+    name,
+    { slots: new Int16Array(KEY_SLOT_LENGTHS * 32).fill(-1), required: keysOf(name).filter((spec) => spec.required).map((spec) => keyIdOf(name, spec.key)) },
+  ]),
+);
 for (let id = KEYS.length - 1; id >= 0; id--) {
   const { block, key } = KEYS[id];
   if (key.length >= KEY_SLOT_LENGTHS) throw new Error(`key ${key} is too long for the key lookup`);
-  const slots = keySlots.get(block)!;
+  const slots = keyLookups.get(block)!.slots;
   const slot = keySlot(key.length, key.charCodeAt(0));
   nextKeyOfSlot[id] = slots[slot];
   slots[slot] = id;
 }
 
-/** The id of the key of `block` written at text[from, to), or −1. */
-function keyIdAt(block: BlockName, text: string, from: number, to: number): number {
+/** The id of the key written at text[from, to) among a block's `slots`, or −1. */
+function keyIdAt(slots: Int16Array, text: string, from: number, to: number): number {
   const length = to - from;
   const first = text.charCodeAt(from);
   if (length >= KEY_SLOT_LENGTHS || first < 97 || first > 122) return -1;
-  for (let id = keySlots.get(block)![keySlot(length, first)]; id >= 0; id = nextKeyOfSlot[id]) {
+  for (let id = slots[keySlot(length, first)]; id >= 0; id = nextKeyOfSlot[id]) {
     if (text.startsWith(KEYS[id].key, from)) return id;
   }
   return -1;
@@ -359,6 +375,8 @@ class SegmentReader {
   private open = false;
   /** The open block's name, or null for an unknown block (read to its brace, its keys unchecked). */
   private openName: BlockName | null = null;
+  /** The open block's key lookup (null for an unknown block). */
+  private openKeys: KeyLookup | null = null;
   private openFrom = 0;
   private openTo = 0;
   private openFirstEntry = 0;
@@ -440,6 +458,7 @@ class SegmentReader {
     // An unknown block is still read to its brace so that its keys do not raise more errors.
     this.open = true;
     this.openName = name;
+    this.openKeys = name ? keyLookups.get(name)! : null;
     this.openFrom = from;
     this.openTo = to;
     this.openFirstEntry = this.columns.count;
@@ -466,8 +485,9 @@ class SegmentReader {
   }
 
   private checkRequiredKeys(block: ParsedBlock): void {
-    for (const spec of keysOf(block.name)) {
-      if (!spec.required || block.hasKeyId(keyIdOf(block.name, spec.key))) continue;
+    for (const id of this.openKeys!.required) {
+      if (block.hasKeyId(id)) continue;
+      const spec = KEYS[id];
       this.hold(
         'missingKeys',
         'error',
@@ -534,6 +554,7 @@ class SegmentReader {
           this.error(line.starts[index], line.ends[index], `"{" without a block name; expected one of ${BLOCK_NAMES} before it`);
           this.open = true;
           this.openName = null;
+          this.openKeys = null;
           this.openFrom = line.starts[index];
           this.openTo = line.ends[index];
           index++;
@@ -585,12 +606,12 @@ class SegmentReader {
       // key value value … up to the end of the line or a "}".
       let end = index + 1;
       while (end < count && line.single(end) !== CLOSE && line.single(end) !== OPEN) end++;
-      const keyId = blockName ? keyIdAt(blockName, text, keyFrom, keyTo) : -1;
+      const keyId = this.openKeys ? keyIdAt(this.openKeys.slots, text, keyFrom, keyTo) : -1;
       const spec = keyId >= 0 ? KEYS[keyId] : undefined;
       // A key of this block among the values is a second entry on the line (`item { type sphere
       // radius 3 }`): one error, and the entry is read as if it had its own line.
       if (blockName && spec?.kind !== 'path') {
-        const split = secondKeyAt(line, blockName, index + 2, end);
+        const split = secondKeyAt(line, this.openKeys!.slots, index + 2, end);
         if (split >= 0) {
           if (this.secondEntryReportedOn !== thisLine) {
             this.secondEntryReportedOn = thisLine;
@@ -762,9 +783,9 @@ class SegmentReader {
  * The first token of [from, end) that is a key of `block`, or −1. Keys are lower-case words, so
  * only tokens that start with a letter are looked up (numbers, the usual values, never are).
  */
-function secondKeyAt(line: LineTokens, block: BlockName, from: number, end: number): number {
+function secondKeyAt(line: LineTokens, slots: Int16Array, from: number, end: number): number {
   for (let i = from; i < end; i++) {
-    if (keyIdAt(block, line.text, line.starts[i], line.ends[i]) >= 0) return i;
+    if (keyIdAt(slots, line.text, line.starts[i], line.ends[i]) >= 0) return i;
   }
   return -1;
 }
