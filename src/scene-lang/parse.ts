@@ -107,9 +107,14 @@ const CLOSE = 125;
 
 const quote = (text: string) => JSON.stringify(text.length > 40 ? `${text.slice(0, 40)}…` : text);
 
+const BLOCK_NAME_LIST: readonly BlockName[] = BLOCKS.map((block) => block.name);
+
 /** The block named by text[from, to), or null. */
 function blockNameAt(text: string, from: number, to: number): BlockName | null {
-  for (const { name } of BLOCKS) if (name.length === to - from && text.startsWith(name, from)) return name;
+  for (let i = 0; i < BLOCK_NAME_LIST.length; i++) {
+    const name = BLOCK_NAME_LIST[i];
+    if (name.length === to - from && text.startsWith(name, from)) return name;
+  }
   return null;
 }
 
@@ -309,9 +314,19 @@ class SegmentTable {
 
   /** Appends rows [from, to) of `other`, moved by `shift`. */
   pushRows(other: SegmentTable, from: number, to: number, shift: number): void {
-    for (let row = from; row < to; row++) {
-      this.push(other.starts[row] + shift, other.lengths[row], other.blockCounts[row], other.endsAtLineStart[row] === 1, other.problems[row]);
-    }
+    const rows = to - from;
+    if (rows <= 0) return;
+    if (this.count + rows > this.starts.length) throw new RangeError('a segment table is filled past the rows it was made for');
+    const at = this.count;
+    this.starts.set(other.starts.subarray(from, to), at);
+    this.lengths.set(other.lengths.subarray(from, to), at);
+    this.blockCounts.set(other.blockCounts.subarray(from, to), at);
+    this.endsAtLineStart.set(other.endsAtLineStart.subarray(from, to), at);
+    if (shift !== 0) for (let row = at; row < at + rows; row++) this.starts[row] += shift;
+    other.problems.forEach((problems, row) => {
+      if (row >= from && row < to) this.problems[at + row - from] = problems;
+    });
+    this.count += rows;
   }
 }
 
