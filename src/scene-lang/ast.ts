@@ -162,8 +162,8 @@ function grow<T extends Int16Array | Uint8Array | Int32Array | Float64Array>(fro
  * changing `from` alone.
  */
 export class ParsedBlock implements Block {
-  private views: (Entry | undefined)[] | null = null;
-  private allViews: readonly Entry[] | null = null;
+  /** The entry views made so far, by index (all of them once `entries` was read). */
+  private views: Entry[] | null = null;
 
   constructor(
     readonly name: BlockName,
@@ -172,13 +172,12 @@ export class ParsedBlock implements Block {
     readonly columns: EntryColumns,
     readonly firstEntry: number,
     readonly entryCount: number,
-    private readonly nameLength: number,
     /** From the name to the block's end. */
     private readonly length: number,
   ) {}
 
   get nameSpan(): Span {
-    return { from: this.from, to: this.from + this.nameLength };
+    return { from: this.from, to: this.from + this.name.length };
   }
 
   get span(): Span {
@@ -186,17 +185,13 @@ export class ParsedBlock implements Block {
   }
 
   get entries(): readonly Entry[] {
-    if (!this.allViews) {
-      const all: Entry[] = [];
-      for (let i = 0; i < this.entryCount; i++) all.push(this.entryAt(i));
-      this.allViews = all;
-    }
-    return this.allViews;
+    for (let i = 0; i < this.entryCount; i++) this.entryAt(i);
+    return (this.views ??= []);
   }
 
   /** The `Entry` view of the block's i-th entry: the same object every time it is asked for. */
   entryAt(i: number): Entry {
-    const views = (this.views ??= new Array<Entry | undefined>(this.entryCount));
+    const views = (this.views ??= new Array<Entry>(this.entryCount));
     return (views[i] ??= new EntryView(this, this.firstEntry + i));
   }
 

@@ -160,7 +160,35 @@ function keyIdAt(slots: Int16Array, text: string, from: number, to: number): num
 
 /** Words of `choice` keys, interned: every `EntryColumns` starts its strings with them. */
 const CHOICE_WORDS: readonly string[] = [...new Set(KEYS.flatMap((spec) => spec.choices ?? []))];
-const choiceIndex = (word: string) => 1 + CHOICE_WORDS.indexOf(word);
+
+/** How a key's values are read, as the hot loop tells them apart. */
+const enum Reading {
+  /** Numbers, percentages and degrees. */
+  Decimal,
+  Whole,
+  Flag,
+  Colour,
+  Path,
+  Choice,
+}
+
+const readingOf = (spec: KeySpec): Reading =>
+  spec.kind === 'integer' ? Reading.Whole
+    : spec.kind === 'flag' ? Reading.Flag
+      : spec.kind === 'colour' ? Reading.Colour
+        : spec.kind === 'path' ? Reading.Path
+          : spec.kind === 'choice' ? Reading.Choice
+            : Reading.Decimal;
+
+// The facts of the key table that every entry reads, by key id, in typed arrays: the specs
+// themselves differ in shape by their optional fields, which makes reading them slow in a hot loop.
+const KEY_READING = Uint8Array.from(KEYS, readingOf);
+const KEY_MIN_VALUES = Uint8Array.from(KEYS, (spec) => spec.minValues);
+const KEY_MAX_VALUES = Uint8Array.from(KEYS, (spec) => spec.maxValues);
+const KEY_LOWEST = Float64Array.from(KEYS, (spec) => spec.min ?? -Infinity);
+const KEY_HIGHEST = Float64Array.from(KEYS, (spec) => spec.max ?? Infinity);
+/** A choice key's words as indices into every `EntryColumns`' strings (see `CHOICE_WORDS`). */
+const KEY_CHOICES: readonly (readonly number[])[] = KEYS.map((spec) => (spec.choices ?? []).map((word) => 1 + CHOICE_WORDS.indexOf(word)));
 
 const isDigit = (code: number) => code >= 48 && code <= 57;
 
@@ -173,12 +201,25 @@ const LARGEST_READ_EXPONENT = 100_000;
 
 /**
  * The decimal number text[from, to) (`[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?`), exactly as
- * `Number()` reads it, or NaN when the text is not one. Fast path (Clinger): the digits make an
- * integer m ≤ 2^53 and the power of ten k has |k| ≤ 22, so m and 10^k are exact doubles and one
- * correctly rounded division or multiplication gives the correctly rounded value. Anything else
- * goes to `Number()`.
+ * `Number()` reads it, or NaN when the text is not one.
  */
 export function readDecimal(text: string, from: number, to: number): number {
+  return scanDecimal(text, from, to) ? decimalRead[0] : NaN;
+}
+
+/**
+ * Where `scanDecimal` leaves the number it read: a double returned from a call that is not inlined
+ * would be boxed, one heap object per number of the file.
+ */
+const decimalRead = new Float64Array(1);
+
+/**
+ * Reads the decimal number text[from, to) into `decimalRead[0]`; false when the text is not one.
+ * Fast path (Clinger): the digits make an integer m ≤ 2^53 and the power of ten k has |k| ≤ 22, so
+ * m and 10^k are exact doubles and one correctly rounded division or multiplication gives the
+ * correctly rounded value, the one `Number()` gives. Anything else goes to `Number()`.
+ */
+function scanDecimal(text: string, from: number, to: number): boolean {
   let i = from;
   let code = text.charCodeAt(i);
   const negative = code === 45;
@@ -204,7 +245,7 @@ export function readDecimal(text: string, from: number, to: number): number {
       digits++;
     }
   }
-  if (digits === 0) return NaN;
+  if (digits === 0) return false;
   if (i < to && (text.charCodeAt(i) | 32) === 101 /* e */) {
     i++;
     code = text.charCodeAt(i);
@@ -222,13 +263,17 @@ export function readDecimal(text: string, from: number, to: number): number {
       else exact = false;
       exponentDigits++;
     }
-    if (exponentDigits === 0) return NaN;
+    if (exponentDigits === 0) return false;
     scale += exponentSign * exponent;
   }
-  if (i !== to) return NaN;
-  if (!exact || scale < -22 || scale > 22) return Number(text.slice(from, to));
+  if (i !== to) return false;
+  if (!exact || scale < -22 || scale > 22) {
+    decimalRead[0] = Number(text.slice(from, to));
+    return true;
+  }
   const magnitude = scale < 0 ? mantissa / EXACT_POWERS_OF_TEN[-scale] : mantissa * EXACT_POWERS_OF_TEN[scale];
-  return negative ? -magnitude : magnitude;
+  decimalRead[0] = negative ? -magnitude : magnitude;
+  return true;
 }
 
 /** The value of a hex digit's character code, or −1. */
@@ -490,7 +535,6 @@ class SegmentReader {
       this.columns,
       this.openFirstEntry,
       this.columns.count - this.openFirstEntry,
-      this.openTo - this.openFrom,
       to - this.openFrom,
     );
     this.blocks.push(block);
@@ -625,7 +669,7 @@ class SegmentReader {
       const spec = keyId >= 0 ? KEYS[keyId] : undefined;
       // A key of this block among the values is a second entry on the line (`item { type sphere
       // radius 3 }`): one error, and the entry is read as if it had its own line.
-      if (blockName && spec?.kind !== 'path') {
+      if (blockName && !(keyId >= 0 && KEY_READING[keyId] === Reading.Path)) {
         const split = secondKeyAt(line, this.openKeys!.slots, index + 2, end);
         if (split >= 0) {
           if (this.secondEntryReportedOn !== thisLine) {
@@ -685,7 +729,7 @@ class SegmentReader {
     }
     columns.keyId[row] = keyId;
     columns.textIndex[row] = 0;
-    if (spec.kind === 'path') {
+    if (KEY_READING[keyId] === Reading.Path) {
       const pathEnd = trimPathEnd(text, line, keyIndex + 1, end, valueEnd);
       if (valueCount === 0) {
         this.error(keyFrom, keyTo, `${expects(spec)}, got nothing`);
@@ -699,7 +743,7 @@ class SegmentReader {
         return;
       }
     } else {
-      const valid = this.readValues(spec, keyIndex, end, row);
+      const valid = this.readValues(spec, keyId, keyIndex, end, row);
       columns.flags[row] = valid ? VALID : 0;
       if (!valid) columns.numberTotal = columns.firstNumber[row];
       columns.numberCount[row] = columns.numberTotal - columns.firstNumber[row];
@@ -718,29 +762,32 @@ class SegmentReader {
    * Reads the value tokens (keyIndex, end) of one entry against its spec into the columns (numbers
    * and the text of row `row`), reporting what does not fit; returns whether they fit.
    */
-  private readValues(spec: KeySpec, keyIndex: number, end: number, row: number): boolean {
+  private readValues(spec: KeySpec, keyId: number, keyIndex: number, end: number, row: number): boolean {
     const line = this.line;
     const text = this.text;
     const columns = this.columns;
     const first = keyIndex + 1;
     const count = end - first;
+    const reading = KEY_READING[keyId];
     if (count === 0) {
       this.error(line.starts[keyIndex], line.ends[keyIndex], `${expects(spec)}, got nothing`);
       return false;
     }
-    if (count < spec.minValues || count > spec.maxValues) {
+    if (count < KEY_MIN_VALUES[keyId] || count > KEY_MAX_VALUES[keyId]) {
       const words: string[] = [];
       for (let i = first; i < end; i++) words.push(line.word(i));
       const got = words.join(' ');
       this.error(line.starts[first], line.ends[end - 1], `${expects(spec)}, got ${count} value${count === 1 ? '' : 's'}: ${quote(got)}`);
       return false;
     }
-    if (spec.kind === 'choice') {
+    if (reading === Reading.Choice) {
       const from = line.starts[first];
       const to = line.ends[first];
-      for (const choice of spec.choices ?? []) {
-        if (choice.length === to - from && text.startsWith(choice, from)) {
-          columns.textIndex[row] = choiceIndex(choice);
+      const choices = KEY_CHOICES[keyId];
+      for (let c = 0; c < choices.length; c++) {
+        const word = columns.strings[choices[c]];
+        if (word.length === to - from && text.startsWith(word, from)) {
+          columns.textIndex[row] = choices[c];
           return true;
         }
       }
@@ -750,7 +797,7 @@ class SegmentReader {
     for (let i = first; i < end; i++) {
       const from = line.starts[i];
       const to = line.ends[i];
-      if (spec.kind === 'colour') {
+      if (reading === Reading.Colour) {
         const rgb = readColour(text, from, to);
         if (rgb < 0) {
           this.error(from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
@@ -761,24 +808,24 @@ class SegmentReader {
         columns.pushNumber(rgb & 255);
         continue;
       }
-      const value = readDecimal(text, from, to);
-      if (value !== value) {
+      if (!scanDecimal(text, from, to)) {
         this.error(from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
         return false;
       }
+      const value = decimalRead[0];
       if (value === Infinity || value === -Infinity) {
         this.error(from, to, `${spec.key}: ${quote(line.word(i))} is too large to be a number`);
         return false;
       }
-      if ((spec.kind === 'integer' || spec.kind === 'flag') && !Number.isInteger(value)) {
+      if ((reading === Reading.Whole || reading === Reading.Flag) && !Number.isInteger(value)) {
         this.error(from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
         return false;
       }
-      if (spec.kind === 'flag' && value !== 0 && value !== 1) {
+      if (reading === Reading.Flag && value !== 0 && value !== 1) {
         this.error(from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
         return false;
       }
-      if ((spec.min !== undefined && value < spec.min) || (spec.max !== undefined && value > spec.max)) {
+      if (value < KEY_LOWEST[keyId] || value > KEY_HIGHEST[keyId]) {
         const range =
           spec.max === undefined
             ? `at least ${spec.min}`
