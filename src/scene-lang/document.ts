@@ -77,6 +77,8 @@ export class SceneDocument {
   build(loadTextures?: TextureLoader): Promise<BuiltScene> {
     const started = performance.now();
     const parsed = this.parse();
+    // Located now, while the parse's offsets are those of this text (see the class comment).
+    void parsed.diagnostics;
     return buildParsedScene(this.source, parsed, this.path, loadTextures, performance.now() - started);
   }
 }

@@ -323,7 +323,7 @@ interface SegmentProblems {
 /**
  * The segments of a parse, in text order, one row each: where each starts and how long it is,
  * whether it ends at a clean line start (rather than at the end of the text), how many blocks it
- * read, and its problems (none for most).
+ * read, and its problems (by row, for the few that have any).
  */
 class SegmentTable {
   count = 0;
@@ -331,7 +331,7 @@ class SegmentTable {
   lengths: Int32Array;
   blockCounts: Int32Array;
   endsAtLineStart: Uint8Array;
-  readonly problems: (SegmentProblems | undefined)[] = [];
+  problems = new Map<number, SegmentProblems>();
 
   constructor(capacity: number) {
     const rows = Math.max(16, capacity | 0);
@@ -342,36 +342,47 @@ class SegmentTable {
   }
 
   push(start: number, length: number, blockCount: number, endsAtLineStart: boolean, problems: SegmentProblems | undefined): void {
-    if (this.count === this.starts.length) {
-      const rows = this.count * 2;
-      this.starts = growTo(this.starts, new Int32Array(rows));
-      this.lengths = growTo(this.lengths, new Int32Array(rows));
-      this.blockCounts = growTo(this.blockCounts, new Int32Array(rows));
-      this.endsAtLineStart = growTo(this.endsAtLineStart, new Uint8Array(rows));
-    }
+    if (this.count === this.starts.length) this.reserve(this.count * 2);
     const row = this.count++;
     this.starts[row] = start;
     this.lengths[row] = length;
     this.blockCounts[row] = blockCount;
     this.endsAtLineStart[row] = endsAtLineStart ? 1 : 0;
-    if (problems) this.problems[row] = problems;
+    if (problems) this.problems.set(row, problems);
   }
 
-  /** Appends rows [from, to) of `other`, moved by `shift`. */
-  pushRows(other: SegmentTable, from: number, to: number, shift: number): void {
-    const rows = to - from;
-    if (rows <= 0) return;
-    if (this.count + rows > this.starts.length) throw new RangeError('a segment table is filled past the rows it was made for');
-    const at = this.count;
-    this.starts.set(other.starts.subarray(from, to), at);
-    this.lengths.set(other.lengths.subarray(from, to), at);
-    this.blockCounts.set(other.blockCounts.subarray(from, to), at);
-    this.endsAtLineStart.set(other.endsAtLineStart.subarray(from, to), at);
-    if (shift !== 0) for (let row = at; row < at + rows; row++) this.starts[row] += shift;
-    other.problems.forEach((problems, row) => {
-      if (row >= from && row < to) this.problems[at + row - from] = problems;
-    });
-    this.count += rows;
+  /** Replaces rows [from, to) by the rows of `replacement`, in place, moving the rows after them by `shift`. */
+  replaceRows(from: number, to: number, replacement: SegmentTable, shift: number): void {
+    const added = replacement.count - (to - from);
+    const count = this.count + added;
+    if (count > this.starts.length) this.reserve(Math.max(count, this.starts.length * 2));
+    if (added !== 0) {
+      this.starts.copyWithin(to + added, to, this.count);
+      this.lengths.copyWithin(to + added, to, this.count);
+      this.blockCounts.copyWithin(to + added, to, this.count);
+      this.endsAtLineStart.copyWithin(to + added, to, this.count);
+    }
+    const rows = replacement.count;
+    this.starts.set(replacement.starts.subarray(0, rows), from);
+    this.lengths.set(replacement.lengths.subarray(0, rows), from);
+    this.blockCounts.set(replacement.blockCounts.subarray(0, rows), from);
+    this.endsAtLineStart.set(replacement.endsAtLineStart.subarray(0, rows), from);
+    if (shift !== 0) for (let row = from + rows; row < count; row++) this.starts[row] += shift;
+    const problems = new Map<number, SegmentProblems>();
+    for (const [row, held] of this.problems) {
+      if (row < from) problems.set(row, held);
+      else if (row >= to) problems.set(row + added, held);
+    }
+    for (const [row, held] of replacement.problems) problems.set(from + row, held);
+    this.problems = problems;
+    this.count = count;
+  }
+
+  private reserve(rows: number): void {
+    this.starts = growTo(this.starts, new Int32Array(rows));
+    this.lengths = growTo(this.lengths, new Int32Array(rows));
+    this.blockCounts = growTo(this.blockCounts, new Int32Array(rows));
+    this.endsAtLineStart = growTo(this.endsAtLineStart, new Uint8Array(rows));
   }
 }
 
@@ -385,10 +396,13 @@ class SceneParse implements ParseResult {
   readonly ast: SceneAst;
   private located: Diagnostic[] | null = null;
 
+  /** Set once `reparse` has derived a newer parse from this one, which took over its block list and segments. */
+  spent = false;
+
   constructor(
     readonly text: string,
     readonly segments: SegmentTable,
-    readonly blocks: readonly ParsedBlock[],
+    readonly blocks: ParsedBlock[],
     /** A problem of the whole text (too long to read), or null. */
     readonly textProblem: string | null,
   ) {
@@ -397,19 +411,21 @@ class SceneParse implements ParseResult {
 
   get diagnostics(): Diagnostic[] {
     if (this.located) return this.located;
+    if (this.spent) throw new Error('the diagnostics of a parse were first asked for after a newer parse was derived from it; read them before');
     const sink = new DiagnosticSink(this.text);
     if (this.textProblem) sink.error(0, 0, this.textProblem);
     const { problems, starts } = this.segments;
+    const rows = [...problems.keys()].sort((a, b) => a - b);
     // Problems found while reading come first, then missing keys, then repeated ones, as one pass over the text would find them.
-    problems.forEach((held, row) => held?.found && locate(sink, starts[row], held.found));
-    problems.forEach((held, row) => held?.missingKeys && locate(sink, starts[row], held.missingKeys));
-    problems.forEach((held, row) => held?.repeatedKeys && locate(sink, starts[row], held.repeatedKeys));
+    for (const row of rows) locate(sink, starts[row], problems.get(row)!.found);
+    for (const row of rows) locate(sink, starts[row], problems.get(row)!.missingKeys);
+    for (const row of rows) locate(sink, starts[row], problems.get(row)!.repeatedKeys);
     return (this.located = sink.diagnostics);
   }
 }
 
-function locate(sink: DiagnosticSink, base: number, held: readonly HeldDiagnostic[]): void {
-  for (const problem of held) {
+function locate(sink: DiagnosticSink, base: number, held: readonly HeldDiagnostic[] | null): void {
+  for (const problem of held ?? []) {
     const message = problem.lineOf < 0 ? problem.message : `${problem.message}${sink.lineOf(base + problem.lineOf)}${problem.messageEnd}`;
     sink.add(problem.severity, base + problem.from, base + problem.to, message);
   }
@@ -861,7 +877,7 @@ function trimPathEnd(text: string, line: LineTokens, first: number, end: number,
 }
 
 /** Rows to make room for at first: about one entry per 16 characters, as in generated scenes. */
-const expectedEntries = (characters: number) => Math.min(1 << 20, characters >> 4);
+const expectedEntries = (characters: number) => characters >> 4;
 
 const tooLong = (text: string) =>
   // Reading on would only make the page or the CLI slow for a text that is surely a mistake.
@@ -893,8 +909,11 @@ export interface ChangedRange {
  * result of `parse` or `reparse` of the old text; the blocks it shares with the new parse move
  * with the new text, so `previous` is spent.
  */
+/** Blocks passed to `splice` as arguments at most (more would overflow the stack). */
+const MAX_SPLICED_BLOCKS = 4096;
+
 export function reparse(previous: ParseResult, text: string, changed: ChangedRange): ParseResult {
-  if (!(previous instanceof SceneParse) || previous.textProblem !== null || text.length > MAX_SCENE_LENGTH) return parse(text);
+  if (!(previous instanceof SceneParse) || previous.spent || previous.textProblem !== null || text.length > MAX_SCENE_LENGTH) return parse(text);
   const segments = previous.segments;
   const { starts, lengths, blockCounts, endsAtLineStart } = segments;
   const shift = text.length - previous.text.length;
@@ -919,17 +938,20 @@ export function reparse(previous: ParseResult, text: string, changed: ChangedRan
   let blocksThrough = blocksBefore;
   for (let i = before; i < keptAfter; i++) blocksThrough += blockCounts[i];
 
-  const table = new SegmentTable(before + reader.segments.count + segments.count - keptAfter);
-  table.pushRows(segments, 0, before, 0);
-  table.pushRows(reader.segments, 0, reader.segments.count, 0);
-  table.pushRows(segments, keptAfter, segments.count, shift);
-  const oldBlocks = previous.blocks;
-  const blocks = oldBlocks.slice(0, blocksBefore);
-  for (const block of reader.blocks) blocks.push(block);
-  for (let i = blocksThrough; i < oldBlocks.length; i++) {
-    const block = oldBlocks[i];
-    block.from += shift;
-    blocks.push(block);
+  // The previous parse's block list and segment table become the new parse's, changed in place:
+  // copying them would cost more than the reading for a large scene.
+  previous.spent = true;
+  segments.replaceRows(before, keptAfter, reader.segments, shift);
+  const blocks = previous.blocks;
+  for (let i = blocksThrough; i < blocks.length; i++) blocks[i].from += shift;
+  if (reader.blocks.length <= MAX_SPLICED_BLOCKS) {
+    blocks.splice(blocksBefore, blocksThrough - blocksBefore, ...reader.blocks);
+  } else {
+    const tail = blocks.splice(blocksThrough);
+    blocks.length = blocksBefore;
+    for (const block of reader.blocks) blocks.push(block);
+    for (const block of tail) blocks.push(block);
   }
+  const table = segments;
   return new SceneParse(text, table, blocks, null);
 }

@@ -106,7 +106,7 @@ describe('SceneDocument parses incrementally', () => {
     fc.assert(
       fc.property(wellFormedScene, fc.nat(), fc.constantFrom('7', '0.5', 'abc', 'ff', '-1', 'type'), (text, pick, insert) => {
         const document = new SceneDocument(text, 'scene.rt');
-        const before = document.parse().ast.blocks;
+        const before = [...document.parse().ast.blocks];
         // The value of some entry line: just after its last space.
         const valueLines = [...text.matchAll(/^ {2}\S+ (\S+)$/gm)];
         fc.pre(valueLines.length > 0);
@@ -129,7 +129,7 @@ describe('SceneDocument parses incrementally', () => {
     fc.assert(
       fc.property(fc.constantFrom(...scenes), fc.nat(), fc.nat({ max: 20 }), fc.constantFrom(...INSERTS), (text, at, removed, insert) => {
         const document = new SceneDocument(text, 'scene.rt');
-        const before = document.parse().ast.blocks;
+        const before = [...document.parse().ast.blocks];
         const from = at % (text.length + 1);
         const to = Math.min(text.length, from + removed);
         document.edit([{ from, to, insert }]);
