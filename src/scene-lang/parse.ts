@@ -11,6 +11,7 @@
 
 import { EntryColumns, EntryFlag, ParsedBlock, UNKNOWN_KEY, keyIdOf, type SceneAst } from './ast.ts';
 import { DiagnosticSink, type Diagnostic, type Severity } from './diagnostics.ts';
+import * as readNumber from './read-number.ts';
 import { BLOCKS, KEYS as KEY_TABLE, MAX_SCENE_LENGTH, describeExpected, keySpec, keysOf, type BlockName, type KeySpec } from './keys.ts';
 
 // Module-level copies of imported bindings that the hot loops read: a per-file TypeScript loader
@@ -18,6 +19,9 @@ import { BLOCKS, KEYS as KEY_TABLE, MAX_SCENE_LENGTH, describeExpected, keySpec,
 const KEYS = KEY_TABLE;
 const VALID = EntryFlag.Valid;
 const UNKNOWN = UNKNOWN_KEY;
+const scanDecimal = readNumber.scanDecimal;
+const decimalRead = readNumber.decimalRead;
+const readColour = readNumber.readColour;
 
 export interface ParseResult {
   readonly ast: SceneAst;
@@ -101,13 +105,13 @@ class LineTokens {
   }
 }
 
-const BLOCK_NAMES = BLOCKS.map((b) => b.name).join(', ');
 const OPEN = 123;
 const CLOSE = 125;
 
 const quote = (text: string) => JSON.stringify(text.length > 40 ? `${text.slice(0, 40)}…` : text);
 
 const BLOCK_NAME_LIST: readonly BlockName[] = BLOCKS.map((block) => block.name);
+const BLOCK_NAMES = BLOCK_NAME_LIST.join(', ');
 
 /** The block named by text[from, to), or null. */
 function blockNameAt(text: string, from: number, to: number): BlockName | null {
@@ -189,111 +193,6 @@ const KEY_LOWEST = Float64Array.from(KEYS, (spec) => spec.min ?? -Infinity);
 const KEY_HIGHEST = Float64Array.from(KEYS, (spec) => spec.max ?? Infinity);
 /** A choice key's words as indices into every `EntryColumns`' strings (see `CHOICE_WORDS`). */
 const KEY_CHOICES: readonly (readonly number[])[] = KEYS.map((spec) => (spec.choices ?? []).map((word) => 1 + CHOICE_WORDS.indexOf(word)));
-
-const isDigit = (code: number) => code >= 48 && code <= 57;
-
-/** 10^0 … 10^22, every one exact in a double. */
-const EXACT_POWERS_OF_TEN = Float64Array.from({ length: 23 }, (_, i) => Number(`1e${i}`));
-/** A mantissa up to this times 10 plus a digit stays at most 2^53, so every step is exact. */
-const MANTISSA_GROWS_EXACTLY = Math.floor((2 ** 53 - 9) / 10);
-/** Exponents past this are not read digit by digit (the slow path reads them). */
-const LARGEST_READ_EXPONENT = 100_000;
-
-/**
- * The decimal number text[from, to) (`[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?`), exactly as
- * `Number()` reads it, or NaN when the text is not one.
- */
-export function readDecimal(text: string, from: number, to: number): number {
-  return scanDecimal(text, from, to) ? decimalRead[0] : NaN;
-}
-
-/**
- * Where `scanDecimal` leaves the number it read: a double returned from a call that is not inlined
- * would be boxed, one heap object per number of the file.
- */
-const decimalRead = new Float64Array(1);
-
-/**
- * Reads the decimal number text[from, to) into `decimalRead[0]`; false when the text is not one.
- * Fast path (Clinger): the digits make an integer m ≤ 2^53 and the power of ten k has |k| ≤ 22, so
- * m and 10^k are exact doubles and one correctly rounded division or multiplication gives the
- * correctly rounded value, the one `Number()` gives. Anything else goes to `Number()`.
- */
-function scanDecimal(text: string, from: number, to: number): boolean {
-  let i = from;
-  let code = text.charCodeAt(i);
-  const negative = code === 45;
-  if (code === 43 || code === 45) i++;
-  let mantissa = 0;
-  let exact = true;
-  let digits = 0;
-  let scale = 0;
-  for (; i < to; i++) {
-    const digit = text.charCodeAt(i) - 48;
-    if (digit < 0 || digit > 9) break;
-    if (mantissa <= MANTISSA_GROWS_EXACTLY) mantissa = mantissa * 10 + digit;
-    else exact = false;
-    digits++;
-  }
-  if (i < to && text.charCodeAt(i) === 46 /* . */) {
-    for (i++; i < to; i++) {
-      const digit = text.charCodeAt(i) - 48;
-      if (digit < 0 || digit > 9) break;
-      if (mantissa <= MANTISSA_GROWS_EXACTLY) mantissa = mantissa * 10 + digit;
-      else exact = false;
-      scale--;
-      digits++;
-    }
-  }
-  if (digits === 0) return false;
-  if (i < to && (text.charCodeAt(i) | 32) === 101 /* e */) {
-    i++;
-    code = text.charCodeAt(i);
-    let exponentSign = 1;
-    if (i < to && (code === 43 || code === 45)) {
-      if (code === 45) exponentSign = -1;
-      i++;
-    }
-    let exponent = 0;
-    let exponentDigits = 0;
-    for (; i < to; i++) {
-      const digit = text.charCodeAt(i) - 48;
-      if (digit < 0 || digit > 9) break;
-      if (exponent <= LARGEST_READ_EXPONENT) exponent = exponent * 10 + digit;
-      else exact = false;
-      exponentDigits++;
-    }
-    if (exponentDigits === 0) return false;
-    scale += exponentSign * exponent;
-  }
-  if (i !== to) return false;
-  if (!exact || scale < -22 || scale > 22) {
-    decimalRead[0] = Number(text.slice(from, to));
-    return true;
-  }
-  const magnitude = scale < 0 ? mantissa / EXACT_POWERS_OF_TEN[-scale] : mantissa * EXACT_POWERS_OF_TEN[scale];
-  decimalRead[0] = negative ? -magnitude : magnitude;
-  return true;
-}
-
-/** The value of a hex digit's character code, or −1. */
-function hexDigit(code: number): number {
-  if (isDigit(code)) return code - 48;
-  const lower = code | 32;
-  return lower >= 97 && lower <= 102 ? lower - 87 : -1;
-}
-
-/** text[from, to) as a colour RRGGBB (24 bits), or −1 when it is not six hex digits. */
-function readColour(text: string, from: number, to: number): number {
-  if (to - from !== 6) return -1;
-  let value = 0;
-  for (let i = from; i < to; i++) {
-    const digit = hexDigit(text.charCodeAt(i));
-    if (digit < 0) return -1;
-    value = value * 16 + digit;
-  }
-  return value;
-}
 
 /** `radius expects 1 number`: the start of most value messages (made only for a message). */
 const expects = (spec: KeySpec) => `${spec.key} expects ${describeExpected(spec)}`;

@@ -5,7 +5,7 @@
 
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { readDecimal } from '../../src/scene-lang/parse.ts';
+import { readDecimal } from '../../src/scene-lang/read-number.ts';
 
 const SEED = 20261214;
 
