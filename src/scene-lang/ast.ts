@@ -5,8 +5,8 @@
  *
  * The model and the layout are kept apart: `Block` and `Entry` are the convenient objects, while
  * the parser writes entries into `EntryColumns`, typed arrays shared by every block of one parse
- * run, and a `ParsedBlock` hands out `Entry` views of its rows only when asked (most readers ask
- * by key id through `lastValidEntry` and read numbers straight from the columns).
+ * run, and a `ParsedBlock` hands out `Entry` views of its rows only when asked. Readers in a hot
+ * loop ask by key id instead (`keyIdOf`, `ParsedBlock.lastValidIndex`, `ParsedBlock.numberAt`).
  */
 
 import { KEYS, type BlockName, type KeySpec } from './keys.ts';
@@ -44,9 +44,10 @@ export interface Block {
 
 export interface SceneAst {
   /**
-   * The blocks in text order. Those parsed by `parse` are `ParsedBlock`s; a `SceneDocument`
-   * keeps a block that an edit did not touch as the same object from one revision's parse to
-   * the next (its offsets moved with the text), so per-block work can be cached on the object.
+   * The blocks in text order; those made by the parser are `ParsedBlock`s. Across the parses of
+   * a `SceneDocument`, a block that an edit did not touch stays the same object (its offsets
+   * move with the text, its entries and values do not change), so per-block work can be cached
+   * in a `WeakMap` keyed on the block. A block that was read again is a new object.
    */
   readonly blocks: readonly Block[];
 }

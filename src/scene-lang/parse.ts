@@ -775,8 +775,12 @@ function trimPathEnd(text: string, line: LineTokens, first: number, end: number,
   return Math.max(at, line.ends[end - 1]);
 }
 
-/** Rows to make room for at first: about one entry per 16 characters, as in generated scenes. */
-const expectedEntries = (characters: number) => characters >> 4;
+/**
+ * Rows to make room for at first: about one entry per 16 characters, as in generated scenes, but
+ * no more than 4 M rows (about 270 MB of columns), so that a huge text of comments does not
+ * reserve for entries it does not have; a larger scene's columns grow as it is read.
+ */
+const expectedEntries = (characters: number) => Math.min(characters >> 4, 1 << 22);
 
 const tooLong = (text: string) =>
   // Reading on would only make the page or the CLI slow for a text that is surely a mistake.
