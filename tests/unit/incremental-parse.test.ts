@@ -174,4 +174,26 @@ describe('SceneDocument parses incrementally', () => {
     expect(snapshot(document.parse())).toEqual(snapshot(parse(document.text)));
     expect(document.parse().ast.blocks.map((b) => b.name)).toEqual(['item', 'light']);
   });
+
+  it('derives a parse from the last one read however many edits came between, and from none before the first', () => {
+    const document = new SceneDocument('item {\n  type sphere\n}\n', 'scene.rt');
+    document.edit([{ from: 0, to: 0, insert: 'light {\n}\n' }]);
+    expect(snapshot(document.parse())).toEqual(snapshot(parse(document.text)));
+    const [light, item] = document.parse().ast.blocks;
+    document.edit([{ from: document.text.length, to: document.text.length, insert: 'eye {\n' }]);
+    document.edit([{ from: document.text.length, to: document.text.length, insert: '  rot 1 2 3\n}\n' }]);
+    const blocks = document.parse().ast.blocks;
+    expect(snapshot(document.parse())).toEqual(snapshot(parse(document.text)));
+    expect(blocks[0]).toBe(light);
+    expect(blocks[1]).toBe(item);
+    expect(blocks[2].name).toBe('eye');
+  });
+
+  it('says so when the diagnostics of a parse are first asked for after a newer parse took its blocks', () => {
+    const document = new SceneDocument('item {\n  type cube\n}\nlight {\n}\n', 'scene.rt');
+    const first = document.parse();
+    document.edit([{ from: 0, to: 0, insert: '\n' }]);
+    document.parse();
+    expect(() => first.diagnostics).toThrow(/newer parse/);
+  });
 });
