@@ -96,7 +96,7 @@ class BlockReader {
   }
 
   number(key: string): number {
-    return this.numberOf(key, 0);
+    return this.find(key) ? this.foundNumber(key, 0) : this.numbers(key)[0];
   }
 
   vec3(key: string): Vec3 {
@@ -104,7 +104,7 @@ class BlockReader {
       const [x, y, z] = this.numbers(key);
       return [x, y, z];
     }
-    return [this.numberOf(key, 0), this.numberOf(key, 1), this.numberOf(key, 2)];
+    return [this.foundNumber(key, 0), this.foundNumber(key, 1), this.foundNumber(key, 2)];
   }
 
   /** A colour key as channels in [0, 1]. */
@@ -113,7 +113,7 @@ class BlockReader {
       const [r, g, b] = this.numbers(key);
       return [r / 255, g / 255, b / 255];
     }
-    return [this.numberOf(key, 0) / 255, this.numberOf(key, 1) / 255, this.numberOf(key, 2) / 255];
+    return [this.foundNumber(key, 0) / 255, this.foundNumber(key, 1) / 255, this.foundNumber(key, 2) / 255];
   }
 
   /** A percentage key as a fraction. */
@@ -121,9 +121,8 @@ class BlockReader {
     return this.number(key) / 100;
   }
 
-  /** Value `i` of a key (its default when no block gives it), read without making an entry. */
-  private numberOf(key: string, i: number): number {
-    if (!this.find(key)) return this.numbers(key)[i];
+  /** Value `i` of the key the last `find` looked up (its default when no block gives it), read without making an entry. */
+  private foundNumber(key: string, i: number): number {
     return this.foundIndex >= 0 ? this.foundBlock!.numberAt(this.foundIndex, i) : defaultNumbers(this.blockName, key)[i];
   }
 
