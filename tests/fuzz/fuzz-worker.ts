@@ -33,14 +33,15 @@ const data = workerData as FuzzWorkerData;
 if (data.text !== undefined) {
   // Says the case has started, so the parent's deadline leaves out the thread's start-up.
   Atomics.store(data.progress, 0, 0);
-  const fault = checkCase(data.text);
+  // Threads share the process's CPU clock: each times its cases by the wall.
+  const fault = checkCase(data.text, () => performance.now());
   port.postMessage({ type: 'checked', kind: fault?.kind ?? null, detail: fault?.detail ?? '' } satisfies FuzzWorkerMessage);
 } else {
   const seeds = loadSeeds();
   for (let index = data.from; index < data.to; index++) {
     Atomics.store(data.progress, 0, index);
     const text = makeCase(seeds, data.seed, index);
-    const fault = checkCase(text);
+    const fault = checkCase(text, () => performance.now());
     if (fault) port.postMessage({ type: 'failure', index, text, kind: fault.kind, detail: fault.detail } satisfies FuzzWorkerMessage);
   }
   Atomics.store(data.progress, 0, -1);

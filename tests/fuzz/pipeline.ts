@@ -104,16 +104,33 @@ function runPipeline(text: string): CaseFault | null {
 /** The longest a case may take before it counts as a hang (the issue's criterion). */
 export const CASE_TIME_LIMIT_MS = 2000;
 
-/** Runs one case and reports its fault, if any: a throw, a bad range, a non-finite colour, or over the time limit. */
-export function checkCase(text: string): CaseFault | null {
-  const started = performance.now();
+/** A clock in milliseconds, to time a case by. */
+export type CaseClock = () => number;
+
+/**
+ * CPU milliseconds this process has used, user and system: the clock of a case run on a
+ * process's only JavaScript thread (the unit tests). Wall time would count whatever else the
+ * machine runs (CI's other jobs, the test runner's other files), and a case that truly blows up
+ * spends the CPU itself. Threads of one process share it, so they time cases by the wall.
+ */
+export const processCpuClock: CaseClock = () => {
+  const { user, system } = process.cpuUsage();
+  return (user + system) / 1000;
+};
+
+/**
+ * Runs one case and reports its fault, if any: a throw, a bad range, a non-finite colour, or over
+ * the time limit by `clock`.
+ */
+export function checkCase(text: string, clock: CaseClock = processCpuClock): CaseFault | null {
+  const started = clock();
   let fault: CaseFault | null;
   try {
     fault = runPipeline(text);
   } catch (error) {
     fault = { kind: 'throw', detail: String((error as Error)?.stack ?? error) };
   }
-  const ms = performance.now() - started;
+  const ms = clock() - started;
   if (!fault && ms > CASE_TIME_LIMIT_MS) fault = { kind: 'slow', detail: `took ${ms.toFixed(0)} ms` };
   return fault;
 }
