@@ -7,7 +7,9 @@
 import type { Diagnostic } from '../scene-lang/index.ts';
 import { BrowserPool } from '../workers/browser-pool.ts';
 import { CanvasFit } from './canvas-fit.ts';
+import { ProblemsPanel } from './problems-panel.ts';
 import { ReferencePanel } from './reference-panel.ts';
+import { SceneTransfer, isShareFragment } from './scene-transfer.ts';
 import { HUNG_WORKER } from '../workers/tile-pool.ts';
 import { DraftSaver } from './draft-saver.ts';
 import { Gallery } from './gallery.ts';
@@ -116,10 +118,14 @@ const editor = new SceneEditor(editorElement, {
   onRun: () => rayTrace('key'),
 });
 
+const problems = new ProblemsPanel(element('#problems'), (diagnostic) => editor.reveal(diagnostic));
+
 /** Shows diagnostics of `revision` in the editor if it is the text shown, with the test hooks (see docs/browser-app.md). */
 function showDiagnostics(revision: number, diagnostics: readonly Diagnostic[]): void {
   if (revision !== language.revision) return;
   editor.showDiagnostics(diagnostics);
+  problems.show(diagnostics);
+  if (!diagnostics.some((d) => d.severity === 'error')) status.sceneFixed();
   editorElement.dataset.lintRevision = String(revision);
   editorElement.dataset.diagnostics = JSON.stringify(diagnostics.map(({ severity, line, column, message }) => ({ severity, line, column, message })));
 }
@@ -140,6 +146,9 @@ const controller = new RenderController(language, pool, canvas, status, {
   onRunningChange: (running) => {
     stopButton.disabled = !running;
   },
+  onLongRender: (ms) =>
+    showMessage('notice', `This render will take about ${Math.round(ms / 1000)} s (an estimate from this machine’s last renders); Stop ends it and keeps what is painted.`),
+  sceneKey: () => current.key,
 });
 
 function showEdited(edited: boolean): void {
@@ -153,7 +162,8 @@ function rayTrace(trigger: RenderTrigger, startedAt = performance.now()): void {
 }
 
 /** The fragment that opens a scene: `#NAME` for a gallery scene, `#url=…` for another. */
-const fragmentOf = (scene: GalleryScene) => (scene.key === scene.name ? `#${scene.name}` : `#url=${encodeURIComponent(scene.path)}`);
+const fragmentOf = (scene: GalleryScene) =>
+  scene.fragment ?? (scene.key === scene.name ? `#${scene.name}` : `#url=${encodeURIComponent(scene.path)}`);
 
 function openScene(name: string): void {
   const scene = findScene(name);
@@ -175,10 +185,26 @@ function openUrlScene(url: string): void {
   });
 }
 
-/** Opens `hash` (`#NAME` or `#url=…`) unless it names the scene already open. */
+/** Puts the fragment that opens `scene` in the address bar (none for a scene from a file). */
+function showFragmentOf(scene: GalleryScene): void {
+  history.replaceState(null, '', fragmentOf(scene) || location.pathname + location.search);
+}
+
+/** Opens a shared link's scene; on failure the current scene stays (or, at start-up, the default one is shown). */
+function openSharedScene(fragment: string): void {
+  void transfer.openShared(fragment).then((opened) => {
+    if (opened) return;
+    showFragmentOf(current);
+    if (!shownOnce) showScene(current);
+  });
+}
+
+/** Opens `hash` (`#NAME`, `#url=…` or `#scene=…`) unless it names the scene already open. */
 function openFragment(hash: string): void {
   const fragment = decodeFragment(hash.slice(1));
-  if (fragment.startsWith('url=')) {
+  if (isShareFragment(fragment)) {
+    if (`#${fragment}` !== current.fragment) openSharedScene(fragment);
+  } else if (fragment.startsWith('url=')) {
     if (fragment.slice(4) !== current.path) openUrlScene(fragment.slice(4));
   } else if (fragment && fragment !== current.name) {
     openScene(fragment);
@@ -210,6 +236,21 @@ function showScene(scene: GalleryScene): void {
   }
   rayTrace('open');
 }
+
+const transfer = new SceneTransfer({
+  text: () => editor.text,
+  sceneName: () => current.name,
+  open: (scene) => {
+    showScene(scene);
+    showFragmentOf(scene);
+  },
+  message: (kind, text) => showMessage(kind, text),
+});
+transfer.attach(
+  { share: element('#share'), open: element('#open'), download: element('#download') },
+  element<HTMLInputElement>('#open-file'),
+  editorElement,
+);
 
 const reference = new ReferencePanel(element<HTMLDialogElement>('dialog#reference'));
 element('#reference-open').addEventListener('click', () => reference.open());
@@ -273,7 +314,9 @@ if (GALLERY.length === 0) {
   showMessage('error', 'No scenes were bundled: scenes/*.rt is empty.');
 } else {
   const requested = decodeFragment(location.hash.slice(1));
-  if (requested.startsWith('url=')) {
+  if (isShareFragment(requested)) {
+    openSharedScene(requested);
+  } else if (requested.startsWith('url=')) {
     openUrlScene(requested.slice(4));
   } else {
     if (requested && findScene(requested)) current = findScene(requested)!;

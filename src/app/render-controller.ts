@@ -8,11 +8,12 @@
  */
 
 import type { Diagnostic } from '../scene-lang/index.ts';
-import { isSharedScene, type PackedScene, type TraceEngine } from '../tracer/index.ts';
+import { isSharedScene, renderCostFacts, type PackedScene, type TraceEngine } from '../tracer/index.ts';
 import type { BrowserPool } from '../workers/browser-pool.ts';
 import { RenderCancelled, type RenderHandle } from '../workers/tile-pool.ts';
 import type { RenderableScene } from './language-client.ts';
 import { ProgressiveCanvas } from './progressive-canvas.ts';
+import { ANNOUNCED_RENDER_MS, RenderEstimator } from './render-estimate.ts';
 import type { Progress, RenderStatus, RenderTrigger } from './render-status.ts';
 
 /** Animation frames per canvas and status update while a render runs. */
@@ -30,6 +31,10 @@ export interface RenderEvents {
   onWorkerError(message: string): void;
   /** A render started or ended (to enable buttons). */
   onRunningChange(running: boolean): void;
+  /** A render about to start is estimated to take `ms`, at least `ANNOUNCED_RENDER_MS`. */
+  onLongRender(ms: number): void;
+  /** The scene being rendered, as the key its estimate is kept under (the document's key). */
+  sceneKey(): string;
 }
 
 interface ActiveRender {
@@ -44,6 +49,11 @@ interface ActiveRender {
   /** Milliseconds in the workers' tracers (all together), and on this thread painting. */
   msTrace: number;
   msPaint: number;
+  /** Warnings of its scene, for the status at its end. */
+  readonly warnings: number;
+  /** When its tiles went out, and the scene key its time is kept under for the next estimate. */
+  readonly dispatchedAt: number;
+  readonly sceneKey: string;
 }
 
 /** Runs `paint` and adds its time to the render's painting time. */
@@ -59,6 +69,7 @@ export class RenderController {
   private active: ActiveRender | null = null;
   private compiling = false;
   private readonly context: CanvasRenderingContext2D;
+  private readonly estimator = new RenderEstimator(safeStorage());
 
   constructor(
     private readonly source: SceneSource,
@@ -106,14 +117,14 @@ export class RenderController {
     if (!packed) {
       const errors = compiled.diagnostics.filter((d) => d.severity === 'error');
       const first = errors[0];
-      this.status.error(
+      this.status.refused(
         `${errors.length} error${errors.length === 1 ? '' : 's'} in the scene: not rendered`,
         `${first ? `line ${first.line}: ${first.message}. ` : ''}The last image stays until the scene is fixed.`,
       );
       this.events.onRunningChange(false);
       return;
     }
-    this.run(packed);
+    this.run(packed, compiled.diagnostics.filter((d) => d.severity === 'warning').length);
   }
 
   /** Stops the render, leaving on the canvas what has been painted. */
@@ -128,7 +139,11 @@ export class RenderController {
     this.events.onRunningChange(false);
   }
 
-  private run(packed: PackedScene): void {
+  private run(packed: PackedScene, warnings: number): void {
+    const sceneKey = this.events.sceneKey();
+    const estimate = this.estimator.estimateMs(sceneKey, renderCostFacts(packed));
+    this.status.estimated(estimate);
+    if (estimate >= ANNOUNCED_RENDER_MS) this.events.onLongRender(estimate);
     // The tiles go out first, so the workers trace while this thread sets up the painting; no
     // tile can come back before this task ends.
     const handle = this.pool.render(packed, {
@@ -147,7 +162,19 @@ export class RenderController {
       if (pass === 0) this.status.firstPassPainted(now);
       this.status.pass(painter.passSize);
     });
-    const active: ActiveRender = { handle, painter, rays: 0, frame: 0, engines: new Set(), sharedScene: isSharedScene(packed), msTrace: 0, msPaint: 0 };
+    const active: ActiveRender = {
+      handle,
+      painter,
+      rays: 0,
+      frame: 0,
+      engines: new Set(),
+      sharedScene: isSharedScene(packed),
+      msTrace: 0,
+      msPaint: 0,
+      warnings,
+      dispatchedAt: performance.now(),
+      sceneKey,
+    };
     this.active = active;
     let frames = 0;
     const frame = () => {
@@ -166,11 +193,14 @@ export class RenderController {
         if (this.active !== active) return;
         timePainting(active, () => painter.finish());
         this.finishActive();
-        this.status.done(this.progressOf(active), performance.now(), this.pool.size, {
+        const now = performance.now();
+        this.estimator.record(active.sceneKey, painter.sampleTotal, active.rays, now - active.dispatchedAt);
+        this.status.done(this.progressOf(active), now, this.pool.size, {
           engines: [...active.engines],
           sharedScene: active.sharedScene,
           msTracePerWorker: active.msTrace / this.pool.size,
           msPaint: active.msPaint,
+          warnings: active.warnings,
         });
         this.events.onRunningChange(false);
       },
@@ -205,5 +235,14 @@ export class RenderController {
       this.active.painter.dispose();
     }
     this.active = null;
+  }
+}
+
+/** localStorage, or null where reading it throws (blocked storage). */
+function safeStorage(): Storage | null {
+  try {
+    return localStorage;
+  } catch {
+    return null;
   }
 }

@@ -8,16 +8,10 @@
  *   rays can bounce) at the rays per second this machine last measured (kept across reloads).
  */
 
-export interface RenderShape {
-  /** Samples the render traces (width·u × height·u). */
-  readonly samples: number;
-  /** `highdef … n`: extra random rays per sample. */
-  readonly randomRays: number;
-  readonly lights: number;
-  readonly maxBounces: number;
-  /** Whether any item reflects or lets light through (so rays go on after their first hit). */
-  readonly bounces: boolean;
-}
+import type { RenderCostFacts } from '../tracer/index.ts';
+
+/** The facts an estimate is made from. */
+export type RenderShape = RenderCostFacts;
 
 /** A render this long or longer is announced before it starts. */
 export const ANNOUNCED_RENDER_MS = 10_000;

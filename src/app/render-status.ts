@@ -70,7 +70,7 @@ export class RenderStatus {
   begin(startedAt: number, trigger: RenderTrigger): void {
     this.startedAt = startedAt;
     this.timeLeft = new TimeLeft();
-    for (const hook of ['msFirstPass', 'msTotal', 'msCompile', 'msPack', 'msTrace', 'msPaint', 'engine', 'sceneMemory', 'revision']) delete this.root.dataset[hook];
+    for (const hook of ['msFirstPass', 'msTotal', 'msCompile', 'msPack', 'msTrace', 'msPaint', 'msEstimate', 'engine', 'sceneMemory', 'revision', 'refused']) delete this.root.dataset[hook];
     this.root.dataset.trigger = trigger;
     this.root.dataset.pass = '32';
     this.setShare(0);
@@ -82,6 +82,27 @@ export class RenderStatus {
     this.root.dataset.revision = String(revision);
     this.root.dataset.msCompile = String(Math.round(packStarted - this.startedAt));
     this.packStarted = packStarted;
+  }
+
+  /** The render is estimated to take `ms` (`data-ms-estimate`). */
+  estimated(ms: number): void {
+    this.root.dataset.msEstimate = String(Math.round(ms));
+  }
+
+  /**
+   * The text compiles again after a render was refused for its errors: the status stops saying
+   * "not rendered" (the image is the last one rendered until the next render).
+   */
+  sceneFixed(): void {
+    if (this.state === 'error' && this.root.dataset.refused === 'errors') {
+      this.set('idle', 'Ready', 'The scene has no errors now: Ray Trace or Ctrl/Cmd-Enter renders it.');
+    }
+  }
+
+  /** The render was refused because the scene has errors. */
+  refused(headline: string, details: string): void {
+    this.set('error', headline, details);
+    this.root.dataset.refused = 'errors';
   }
 
   /** The square size now being traced. */
@@ -121,7 +142,7 @@ export class RenderStatus {
     progress: Progress,
     now: number,
     workers: number,
-    how: { engines: readonly TraceEngine[]; sharedScene: boolean; msTracePerWorker: number; msPaint: number },
+    how: { engines: readonly TraceEngine[]; sharedScene: boolean; msTracePerWorker: number; msPaint: number; warnings: number },
   ): void {
     const elapsed = now - this.startedAt;
     this.root.dataset.msTrace = String(Math.round(how.msTracePerWorker));
@@ -133,7 +154,7 @@ export class RenderStatus {
     this.setShare(1);
     this.set(
       'done',
-      `Done in ${seconds(elapsed)}`,
+      `Done in ${seconds(elapsed)}${how.warnings > 0 ? ` · ${how.warnings} warning${how.warnings === 1 ? '' : 's'}` : ''}`,
       `${progress.samplesTotal.toLocaleString('en')} samples · ${progress.rays.toLocaleString('en')} rays · ` +
         `${raysPerSecond(progress.rays, elapsed)} on ${workers} worker${workers === 1 ? '' : 's'}` +
         (how.engines.includes('javascript') ? ' (JavaScript tracer: WebAssembly is not available here)' : ''),

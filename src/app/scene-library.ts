@@ -17,6 +17,8 @@ export interface GalleryScene {
   readonly key: string;
   /** The text as shipped. */
   readonly original: string;
+  /** The URL fragment that opens it, for a scene that is neither `#NAME` nor `#url=…` (a shared link; '' for none). */
+  readonly fragment?: string;
 }
 
 /** The scene opened when the URL names none. */
@@ -101,6 +103,28 @@ export function notSceneText(text: string): string | null {
     if (code === 0xfffd) unreadable++;
   }
   return unreadable > 8 ? 'it is not UTF-8 text' : null;
+}
+
+/** FNV-1a of a text, as 8 hex digits: a short name for a text's draft. */
+function textHash(text: string): string {
+  let hash = 0x811c9dc5;
+  for (let i = 0; i < text.length; i++) hash = Math.imul(hash ^ text.charCodeAt(i), 0x01000193) >>> 0;
+  return hash.toString(16).padStart(8, '0');
+}
+
+/**
+ * A scene that arrived in a link (`#scene=…`, see share-link.ts). Its edits are kept as a draft of
+ * its own, by the text it arrived with, so it never writes over a gallery scene's draft; its
+ * texture paths resolve as a gallery scene's do, on this site only.
+ */
+export function sharedScene(text: string, fragment: string): GalleryScene {
+  return { name: 'shared', path: 'scenes/shared.rt', key: `shared:${textHash(text)}`, original: text, fragment };
+}
+
+/** A scene opened from a file of the user's (Open, or dropped on the editor); textures resolve on the site, as for a gallery scene. */
+export function fileScene(fileName: string, text: string): GalleryScene {
+  const name = fileName.replace(/\.rt$/i, '') || 'scene';
+  return { name, path: `scenes/${name}.rt`, key: `file:${name}:${textHash(text)}`, original: text, fragment: '' };
 }
 
 /** The scene key a localStorage key holds the draft of, or null for another key. */

@@ -3,7 +3,7 @@
  * workers or text.
  */
 export { packScene, type PackOptions, type SceneAllocator } from './pack.ts';
-export { drawnItemCount, imageSize, sampleBufferSize, supersampling, type PackedScene } from './packed-scene.ts';
+export { drawnItemCount, imageSize, renderCostFacts, sampleBufferSize, supersampling, type PackedScene, type RenderCostFacts } from './packed-scene.ts';
 export { PASS_SIZES, TILE_SAMPLES, forEachSample, planTiles, sampleCount, tracedInPass, type Tile } from './passes.ts';
 export { SAMPLE_BYTES, TileRenderer } from './render-tile.ts';
 export { Tracer, type Probe, type RayCounts } from './tracer.ts';

@@ -7,10 +7,12 @@ import {
   HEADER_FIELDS,
   Header,
   ITEM_STRIDE,
+  ItemField,
   LATTICE_BYTES,
   LIGHT_STRIDE,
   NODE_STRIDE,
   PAIR_STRIDE,
+  ShapeTag,
   TEXTURE_STRIDE,
 } from './layout.ts';
 
@@ -43,6 +45,34 @@ export function supersampling(packed: PackedScene): number {
 /** How many items the scene draws, group copies included. */
 export function drawnItemCount(packed: PackedScene): number {
   return header(packed)[Header.ItemCount];
+}
+
+/** What a render's cost grows with, for telling its time before it starts. */
+export interface RenderCostFacts {
+  /** Samples the render traces (width·u × height·u). */
+  readonly samples: number;
+  /** `highdef … n`: extra random rays per sample. */
+  readonly randomRays: number;
+  readonly lights: number;
+  readonly maxBounces: number;
+  /** Whether any item reflects or lets light through (so rays go on after their first hit). */
+  readonly bounces: boolean;
+}
+
+export function renderCostFacts(packed: PackedScene): RenderCostFacts {
+  const h = header(packed);
+  const items = new Float64Array(packed.buffer, packed.byteOffset + h[Header.ItemsAt], h[Header.ItemCount] * ITEM_STRIDE);
+  let bounces = false;
+  for (let at = 0; at < items.length && !bounces; at += ITEM_STRIDE) {
+    bounces = items[at + ItemField.Reflect] > 0 || items[at + ItemField.Opacity] < 1 || items[at + ItemField.Shape] === ShapeTag.Portal;
+  }
+  return {
+    samples: h[Header.BufferWidth] * h[Header.BufferHeight],
+    randomRays: h[Header.RandomRays],
+    lights: h[Header.LightCount],
+    maxBounces: h[Header.MaxBounces],
+    bounces,
+  };
 }
 
 /** Typed views of every section, for the tracer's own reading. */

@@ -1,0 +1,90 @@
+/**
+ * Scenes in and out of the page besides the gallery: **Share** puts a link holding the whole text
+ * in the address bar and on the clipboard; **Open** (or a file dropped on the editor) reads a
+ * `.rt` from disk; **Download** saves the text being edited. What arrives opens as a scene of its
+ * own (see `sharedScene`, `fileScene`), so it never writes over a gallery scene's saved edits.
+ */
+
+import { downloadSceneText } from './downloads.ts';
+import { readSceneFile } from './scene-file.ts';
+import { fileScene, sharedScene, type GalleryScene } from './scene-library.ts';
+import { MAX_SHARE_LINK_LENGTH, readShareFragment, shareFragment, SHARE_PREFIX } from './share-link.ts';
+
+export interface TransferHost {
+  /** The text being edited, and the name of its scene (for file names). */
+  text(): string;
+  sceneName(): string;
+  /** Shows a scene that arrived (renders it). */
+  open(scene: GalleryScene): void;
+  message(kind: 'error' | 'notice', text: string): void;
+}
+
+/** Whether a URL fragment (without `#`) is a shared scene. */
+export const isShareFragment = (fragment: string) => fragment.startsWith(SHARE_PREFIX);
+
+export class SceneTransfer {
+  constructor(private readonly host: TransferHost) {}
+
+  /** Wires the buttons, the hidden file input and drops on `dropTarget`. */
+  attach(buttons: { share: HTMLElement; open: HTMLElement; download: HTMLElement }, fileInput: HTMLInputElement, dropTarget: HTMLElement): void {
+    buttons.share.addEventListener('click', () => void this.share());
+    buttons.download.addEventListener('click', () => downloadSceneText(this.host.text(), `${this.host.sceneName()}.rt`));
+    buttons.open.addEventListener('click', () => fileInput.click());
+    fileInput.addEventListener('change', () => {
+      const file = fileInput.files?.[0];
+      fileInput.value = ''; // the same file chosen again is a new choice
+      if (file) void this.openFile(file);
+    });
+    // A file dropped on the editor opens it; text dragged within the editor stays CodeMirror's.
+    const carriesFiles = (event: DragEvent) => event.dataTransfer?.types.includes('Files') === true;
+    dropTarget.addEventListener('dragover', (event) => {
+      if (!carriesFiles(event)) return;
+      event.preventDefault();
+      event.dataTransfer!.dropEffect = 'copy';
+    }, { capture: true });
+    dropTarget.addEventListener('drop', (event) => {
+      if (!carriesFiles(event)) return;
+      event.preventDefault();
+      event.stopPropagation();
+      const file = event.dataTransfer?.files[0];
+      if (file) void this.openFile(file);
+    }, { capture: true });
+  }
+
+  /** Puts a link holding the scene in the address bar and, where allowed, on the clipboard. */
+  async share(): Promise<void> {
+    const fragment = await shareFragment(this.host.text());
+    if (fragment.length > MAX_SHARE_LINK_LENGTH) {
+      this.host.message('error', `This scene makes a link of ${fragment.length} characters, more than the limit of ${MAX_SHARE_LINK_LENGTH}; Download it and send the file instead.`);
+      return;
+    }
+    // Replaced, not pushed: the link names the text shown, and opening it again must not reload it.
+    history.replaceState(null, '', `#${fragment}`);
+    try {
+      await navigator.clipboard.writeText(location.href);
+      this.host.message('notice', 'A link holding this scene is in the address bar and on the clipboard.');
+    } catch {
+      this.host.message('notice', 'A link holding this scene is in the address bar; copy it from there (the clipboard was not available).');
+    }
+  }
+
+  /** Opens the scene of a `scene=…` fragment, or says why it cannot. Returns whether it opened. */
+  async openShared(fragment: string): Promise<boolean> {
+    const read = await readShareFragment(fragment);
+    if ('error' in read) {
+      this.host.message('error', `${read.error[0].toUpperCase()}${read.error.slice(1)}.`);
+      return false;
+    }
+    this.host.open(sharedScene(read.text, `#${fragment}`));
+    return true;
+  }
+
+  async openFile(file: File): Promise<void> {
+    const read = await readSceneFile(file);
+    if ('error' in read) {
+      this.host.message('error', `${read.error[0].toUpperCase()}${read.error.slice(1)}; nothing was opened.`);
+      return;
+    }
+    this.host.open(fileScene(file.name, read.text));
+  }
+}

@@ -1,0 +1,154 @@
+/**
+ * The studio's ways in and out and its account of problems: the problems panel lists every
+ * diagnostic and moves the cursor; the status counts warnings and forgets stale errors; a long
+ * render is announced with its estimate; a scene travels as a link (Share) or a file (Open, drop,
+ * Download) without writing over the gallery's saved edits.
+ */
+
+import { readFileSync } from 'node:fs';
+import type { Browser, Page } from 'playwright';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { launchChromium } from './support/chromium.ts';
+import { sceneFile } from './support/cli-reference.ts';
+import { button, openApp, setEditorText, waitForState } from './support/app-page.ts';
+import { startPreview, type PreviewServer } from './support/preview-server.ts';
+
+let server: PreviewServer;
+let browser: Browser;
+
+beforeAll(async () => {
+  server = await startPreview();
+  browser = await launchChromium();
+});
+
+afterAll(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+const welcome = readFileSync(sceneFile('welcome'), 'utf8');
+/** welcome.rt with two warnings: a key given twice, and a texture that is not there. */
+const WARNED = welcome.replace('  radius  40\n', '  radius  40\n  radius  41\n').replace('  color   E0322C\n', '  color   E0322C\n  tex     nothere.png\n');
+
+const dataset = (page: Page, selector: string) => page.$eval(selector, (element) => ({ ...(element as HTMLElement).dataset }));
+
+describe('problems', () => {
+  it('are all listed with their lines; a click puts the cursor there; the status counts warnings', async () => {
+    const page = await openApp(browser, server.url, 'welcome');
+    await setEditorText(page, WARNED);
+    await page.waitForFunction(() => document.querySelectorAll('#problems .problem').length === 2);
+    const lines = await page.$$eval('#problems .problem', (items) => items.map((item) => Number((item as HTMLElement).dataset.line)));
+    const diagnostics = JSON.parse((await dataset(page, '#editor')).diagnostics!) as { line: number }[];
+    expect(lines.sort()).toEqual(diagnostics.map((d) => d.line).sort());
+    await waitForState(page, 'done');
+    expect(await page.locator('#render-status .status-headline').textContent()).toMatch(/^Done in [\d.]+ s · 2 warnings$/);
+    // Clicking the texture warning selects its range in the editor.
+    const texLine = WARNED.split('\n').findIndex((line) => line.includes('nothere.png')) + 1;
+    await page.locator(`#problems .problem[data-line="${texLine}"] button`).click();
+    const selected = await page.evaluate(() => getSelection()?.toString() ?? '');
+    expect(selected).toBe('nothere.png');
+    await page.context().close();
+  });
+
+  it('stop saying "not rendered" as soon as the text compiles again', async () => {
+    const page = await openApp(browser, server.url, 'welcome');
+    await page.locator('#live').uncheck();
+    await setEditorText(page, welcome.replace('  radius  40\n', '  radius  -4\n'));
+    await button(page, 'Ray Trace').click();
+    await waitForState(page, 'error');
+    expect(await page.locator('#render-status').textContent()).toContain('not rendered');
+    expect(await page.locator('#problems .problem.error').count()).toBe(1);
+    await setEditorText(page, welcome);
+    await waitForState(page, 'idle');
+    expect(await page.locator('#render-status').textContent()).not.toContain('not rendered');
+    expect(await page.locator('#problems').isHidden()).toBe(true);
+    await page.context().close();
+  });
+});
+
+describe('the estimate', () => {
+  it('is on every render, and a render estimated past 10 s is announced as it starts', async () => {
+    const page = await openApp(browser, server.url, 'welcome');
+    const estimate = Number((await dataset(page, '#render-status')).msEstimate);
+    expect(estimate).toBeGreaterThan(0);
+    // Four thousand times the samples of welcome: far past 10 s on any machine.
+    await setEditorText(page, welcome.replace(/width\s+480/, 'width 7680').replace(/height\s+360/, 'height 5760').replace(/highdef\s+1/, 'highdef 1 3'));
+    await page.locator('#messages .message', { hasText: 'This render will take about' }).waitFor();
+    expect(Number((await dataset(page, '#render-status')).msEstimate)).toBeGreaterThan(10_000);
+    expect(await button(page, 'Stop').isEnabled()).toBe(true);
+    await button(page, 'Stop').click();
+    await waitForState(page, 'stopped');
+    await page.context().close();
+  });
+});
+
+describe('a scene travels', () => {
+  it('as a link: Share puts it in the address bar, and the link opens it elsewhere without touching saved edits', async () => {
+    const context = await browser.newContext({ viewport: { width: 1400, height: 860 }, permissions: ['clipboard-read', 'clipboard-write'] });
+    const page = await context.newPage();
+    await page.goto(`${server.url}#welcome`);
+    await waitForState(page, 'done');
+    const shared = welcome.replace('E0322C', '2050E0');
+    await setEditorText(page, shared);
+    await page.getByRole('button', { name: 'Share', exact: true }).click();
+    await page.locator('#messages .message', { hasText: 'A link holding this scene' }).waitFor();
+    const link = page.url();
+    expect(link).toMatch(/#scene=[A-Za-z0-9_-]+$/);
+    expect(await page.evaluate(() => navigator.clipboard.readText())).toBe(link);
+    // Another tab of the same site, with its own edit of welcome saved.
+    const other = await context.newPage();
+    await other.goto(`${server.url}#welcome`);
+    await waitForState(other, 'done');
+    await setEditorText(other, `${welcome}\n# mine\n`);
+    await other.waitForTimeout(1500); // the draft is written in idle time
+    await other.goto(link);
+    await other.reload();
+    await waitForState(other, 'done');
+    expect(await other.locator('#scene-name').textContent()).toBe('shared.rt');
+    expect(await other.evaluate(() => document.querySelector('.cm-content')!.textContent)).toContain('2050E0');
+    expect(await other.evaluate(() => localStorage.getItem('rt-studio.draft.welcome'))).toBe(`${welcome}\n# mine\n`);
+    await context.close();
+  });
+
+  it('a damaged link is a message, and nothing is loaded', async () => {
+    const page = await openApp(browser, server.url, 'welcome');
+    await page.evaluate(() => (location.hash = '#scene=AAAA$$$'));
+    await page.locator('#messages .message.error', { hasText: 'The shared link is damaged' }).waitFor();
+    expect(await page.locator('#scene-name').textContent()).toBe('welcome.rt');
+    await page.context().close();
+  });
+
+  it('as a file: Open reads a .rt, a dropped file opens too, Download saves the text', async () => {
+    const page = await openApp(browser, server.url, 'welcome');
+    const text = welcome.replace('E0322C', '30C030');
+    const chooser = page.waitForEvent('filechooser');
+    await page.getByRole('button', { name: 'Open', exact: true }).click();
+    await (await chooser).setFiles({ name: 'green.rt', mimeType: 'text/plain', buffer: Buffer.from(text) });
+    await page.waitForFunction(() => document.querySelector('#scene-name')?.textContent === 'green.rt');
+    await waitForState(page, 'done');
+    const download = page.waitForEvent('download');
+    await page.getByRole('button', { name: 'Download', exact: true }).click();
+    const saved = await download;
+    expect(saved.suggestedFilename()).toBe('green.rt');
+    expect(readFileSync((await saved.path())!, 'utf8')).toBe(text);
+    // A file dropped on the editor.
+    const dropped = welcome.replace('E0322C', 'C0C030');
+    const transfer = await page.evaluateHandle((content) => {
+      const data = new DataTransfer();
+      data.items.add(new File([content], 'yellow.rt', { type: 'text/plain' }));
+      return data;
+    }, dropped);
+    await page.dispatchEvent('#editor', 'dragover', { dataTransfer: transfer });
+    await page.dispatchEvent('#editor', 'drop', { dataTransfer: transfer });
+    await page.waitForFunction(() => document.querySelector('#scene-name')?.textContent === 'yellow.rt');
+    expect(await page.evaluate(() => document.querySelector('.cm-content')!.textContent)).toContain('C0C030');
+    // Not a scene: refused, and the scene stays.
+    const refused = page.waitForEvent('filechooser');
+    await page.getByRole('button', { name: 'Open', exact: true }).click();
+    await (await refused).setFiles({ name: 'photo.rt', mimeType: 'image/png', buffer: Buffer.from([0x89, 0x50, 0x4e, 0x47, 0, 0, 0]) });
+    await page.locator('#messages .message.error', { hasText: 'is not UTF-8 text' }).waitFor();
+    expect(await page.locator('#scene-name').textContent()).toBe('yellow.rt');
+    await page.context().close();
+  });
+});
+
