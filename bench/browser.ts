@@ -16,7 +16,7 @@ import type { Page } from 'playwright';
 import { launchChromium } from '../tests/e2e/support/chromium.ts';
 import { openApp, rayTrace, type StatusData } from '../tests/e2e/support/app-page.ts';
 import { startPreview } from '../tests/e2e/support/preview-server.ts';
-import { measureInteractive, printInteractive, type InteractiveResult } from './interactive.ts';
+import { measureInteractive, printInteractive, typeAndAwaitResults, type InteractiveResult } from './interactive.ts';
 import { SPHERE_SERIES, sphereSeriesScene } from './sphere-series.ts';
 
 const root = resolve(import.meta.dirname, '..');
@@ -35,6 +35,9 @@ const interactiveOnly = process.argv.includes('--interactive');
 /** The corpus scene with the most work per tile (the slowest of the corpus). */
 const STOP_SCENE = 'cylinders_3-spheres_reflect';
 const STOP_RUNS = 5;
+/** Scenes whose render takes less than this are timed as Live re-renders too, from a keystroke. */
+const LIVE_SCENE_MS = 1000;
+const LIVE_RUNS = 5;
 
 interface Case {
   readonly group: string;
@@ -146,7 +149,7 @@ const browser = await launchChromium();
 const results: Record<string, unknown>[] = [];
 const pad = (text: string | number, width: number) => String(text).padStart(width);
 console.log(`the app in headless Chromium ${browser.version()}, median of ${RUNS} warm run${RUNS === 1 ? '' : 's'}`);
-console.log(`${'group'.padEnd(14)}${'scene'.padEnd(30)}${pad('first ms', 9)}${pad('total ms', 9)}${pad('2012 first', 11)}${pad('2012 total', 11)}${pad('×', 7)}  compile/pack/trace/paint ms`);
+console.log(`${'group'.padEnd(14)}${'scene'.padEnd(30)}${pad('first ms', 9)}${pad('total ms', 9)}${pad('2012 first', 11)}${pad('2012 total', 11)}${pad('×', 7)}${pad('est. ms', 9)}${pad('key→32', 8)}  compile/pack/trace/paint ms`);
 let stopMs: number[] = [];
 const interactive: InteractiveResult[] = [];
 let pageLost = false;
@@ -175,6 +178,18 @@ try {
       total.push(Number(status.msTotal));
     }
     const median = (values: number[]) => [...values].sort((a, b) => a - b)[values.length >> 1];
+    // With Live on, a keystroke renders: the time from the key event to that edit's 32-pass, for
+    // the scenes light enough to re-render as one types (a space typed at the end of the text).
+    const keyToFirstPass: number[] = [];
+    if (median(total) < LIVE_SCENE_MS) {
+      await page.locator('.cm-content').click();
+      await page.keyboard.press('ControlOrMeta+End');
+      for (let run = 0; run < LIVE_RUNS; run++) {
+        const { firstPass } = await typeAndAwaitResults(page, ' ', 10_000);
+        if (firstPass !== null) keyToFirstPass.push(firstPass);
+        await page.waitForSelector('#render-status[data-state="done"]', { state: 'attached', timeout: 60_000 });
+      }
+    }
     // Where the time of the median run went, as the page measured it.
     const typical = statuses[total.indexOf(median(total))];
     const stages = Object.fromEntries(
@@ -189,13 +204,16 @@ try {
       stages,
       engine: typical.engine,
       sceneMemory: typical.sceneMemory,
+      msEstimate: Number(typical.msEstimate),
+      msKeyToFirstPass: keyToFirstPass.length ? median(keyToFirstPass) : null,
       ms2012: c.ms2012,
     };
     results.push(result);
     const speedup = c.ms2012 ? (c.ms2012.total / result.msTotal).toFixed(1) : '';
     console.log(
       `${c.group.padEnd(14)}${c.name.padEnd(30)}${pad(result.msFirstPass, 9)}${pad(result.msTotal, 9)}` +
-        `${pad(c.ms2012?.firstPass ?? '', 11)}${pad(c.ms2012?.total ?? '', 11)}${pad(speedup, 7)}  ` +
+        `${pad(c.ms2012?.firstPass ?? '', 11)}${pad(c.ms2012?.total ?? '', 11)}${pad(speedup, 7)}` +
+        `${pad(result.msEstimate, 9)}${pad(result.msKeyToFirstPass ?? '', 8)}  ` +
         Object.values(stages).join('/'),
     );
   }

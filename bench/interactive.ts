@@ -112,7 +112,7 @@ async function typeAndAwaitFrame(page: Page, key: string): Promise<number> {
  * Types `key` and waits (up to `timeoutMs`) for that revision's diagnostics and, with Live on, its
  * 32-pass; returns both times from the keydown (null for a hook that never answered).
  */
-async function typeAndAwaitResults(page: Page, key: string, timeoutMs: number): Promise<{ diagnostics: number | null; firstPass: number | null }> {
+export async function typeAndAwaitResults(page: Page, key: string, timeoutMs: number): Promise<{ diagnostics: number | null; firstPass: number | null }> {
   await page.evaluate((timeout) => {
     const editor = document.querySelector<HTMLElement>('#editor')!;
     const status = document.querySelector<HTMLElement>('#render-status')!;

@@ -19,6 +19,7 @@ export interface StatusData {
   readonly msPack?: string;
   readonly msTrace?: string;
   readonly msPaint?: string;
+  readonly msEstimate?: string;
   readonly trigger?: 'edit' | 'button' | 'key' | 'open';
   readonly revision?: string;
 }
