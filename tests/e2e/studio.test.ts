@@ -10,7 +10,7 @@ import type { Browser, Page } from 'playwright';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { launchChromium } from './support/chromium.ts';
 import { sceneFile } from './support/cli-reference.ts';
-import { button, openApp, setEditorText, waitForState } from './support/app-page.ts';
+import { button, canvasPixels, differingBytes, openApp, setEditorText, waitForState } from './support/app-page.ts';
 import { startPreview, type PreviewServer } from './support/preview-server.ts';
 
 let server: PreviewServer;
@@ -152,3 +152,60 @@ describe('a scene travels', () => {
   });
 });
 
+
+describe('live typing', () => {
+  it('at 20 characters a second into a heavy scene paints only the newest text, and ends on a clean render of it', async () => {
+    const page = await openApp(browser, server.url, 'welcome');
+    const errors: string[] = [];
+    page.on('console', (message) => message.type() === 'error' && errors.push(message.text()));
+    page.on('pageerror', (error) => errors.push(error.message));
+    // welcome at four times the pixels and 2×2 supersampling: each render outlasts a keystroke.
+    const heavy = welcome.replace(/width\s+480/, 'width 960').replace(/height\s+360/, 'height 720').replace(/highdef\s+1/, 'highdef 2');
+    await setEditorText(page, heavy);
+    await waitForState(page, 'done');
+    // Every time the status reports a pass painted, the render's revision must be the editor's.
+    await page.evaluate(() => {
+      const editor = document.querySelector<HTMLElement>('#editor')!;
+      const status = document.querySelector<HTMLElement>('#render-status')!;
+      const stale: string[] = [];
+      (window as unknown as { stalePasses: string[] }).stalePasses = stale;
+      new MutationObserver(() => {
+        if (status.dataset.state === 'rendering' && status.dataset.revision !== undefined && status.dataset.revision !== editor.dataset.revision) {
+          stale.push(`pass ${status.dataset.pass} of revision ${status.dataset.revision} with the editor at ${editor.dataset.revision}`);
+        }
+      }).observe(status, { attributes: true, attributeFilter: ['data-pass', 'data-ms-first-pass'] });
+    });
+    // Digits typed into the red ball's radius, 50 ms apart.
+    await page.locator('.cm-line', { hasText: /^\s*radius\s+40$/ }).first().click();
+    await page.keyboard.press('End');
+    for (let i = 0; i < 20; i++) {
+      await page.keyboard.type(String(i % 10));
+      await page.waitForTimeout(50);
+    }
+    const finalText = await page.evaluate(() => {
+      const editor = document.querySelector('.cm-content') as HTMLElement & { cmView?: { view: { state: { doc: { toString(): string } } } } };
+      return editor.cmView?.view.state.doc.toString() ?? null;
+    });
+    await page.waitForFunction(() => {
+      const editor = document.querySelector<HTMLElement>('#editor')!.dataset;
+      const status = document.querySelector<HTMLElement>('#render-status')!.dataset;
+      return status.revision === editor.revision && status.state === 'done';
+    }, undefined, { timeout: 120_000 });
+    expect(await page.evaluate(() => (window as unknown as { stalePasses: string[] }).stalePasses)).toEqual([]);
+    const typed = await canvasPixels(page);
+    // A clean render of the same text in a fresh page.
+    const fresh = await openApp(browser, server.url, 'welcome');
+    expect(finalText).toContain('radius  4001234567890123456789\n');
+    await setEditorText(fresh, finalText!);
+    await waitForState(fresh, 'done');
+    await fresh.waitForFunction(() => {
+      const editor = document.querySelector<HTMLElement>('#editor')!.dataset;
+      const status = document.querySelector<HTMLElement>('#render-status')!.dataset;
+      return status.revision === editor.revision && status.state === 'done';
+    });
+    expect(differingBytes(typed, await canvasPixels(fresh))).toBe(0);
+    expect(errors).toEqual([]);
+    await page.context().close();
+    await fresh.context().close();
+  });
+});
