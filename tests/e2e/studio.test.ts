@@ -178,14 +178,10 @@ describe('live typing', () => {
     // Digits typed into the red ball's radius, 50 ms apart.
     await page.locator('.cm-line', { hasText: /^\s*radius\s+40$/ }).first().click();
     await page.keyboard.press('End');
-    for (let i = 0; i < 20; i++) {
-      await page.keyboard.type(String(i % 10));
+    for (const key of '.0123456789012345678') {
+      await page.keyboard.type(key);
       await page.waitForTimeout(50);
     }
-    const finalText = await page.evaluate(() => {
-      const editor = document.querySelector('.cm-content') as HTMLElement & { cmView?: { view: { state: { doc: { toString(): string } } } } };
-      return editor.cmView?.view.state.doc.toString() ?? null;
-    });
     await page.waitForFunction(() => {
       const editor = document.querySelector<HTMLElement>('#editor')!.dataset;
       const status = document.querySelector<HTMLElement>('#render-status')!.dataset;
@@ -193,10 +189,14 @@ describe('live typing', () => {
     }, undefined, { timeout: 120_000 });
     expect(await page.evaluate(() => (window as unknown as { stalePasses: string[] }).stalePasses)).toEqual([]);
     const typed = await canvasPixels(page);
+    // The text typed, as the page holds it (through Download).
+    const download = page.waitForEvent('download');
+    await page.getByRole('button', { name: 'Download', exact: true }).click();
+    const finalText = readFileSync((await (await download).path())!, 'utf8');
+    expect(finalText).toMatch(/^\s*radius\s+40\.0123456789012345678$/m);
     // A clean render of the same text in a fresh page.
     const fresh = await openApp(browser, server.url, 'welcome');
-    expect(finalText).toContain('radius  4001234567890123456789\n');
-    await setEditorText(fresh, finalText!);
+    await setEditorText(fresh, finalText);
     await waitForState(fresh, 'done');
     await fresh.waitForFunction(() => {
       const editor = document.querySelector<HTMLElement>('#editor')!.dataset;
