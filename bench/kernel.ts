@@ -23,7 +23,7 @@ import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:f
 import { cpus, tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { buildSceneWith } from '../src/scene-lang/index.ts';
+import { buildSceneWith, type TextureLoad } from '../src/scene-lang/index.ts';
 import { loadSceneFile } from '../src/node/load-scene.ts';
 import {
   PASS_SIZES,
@@ -77,15 +77,16 @@ function compileAssemblyScript(entry: string): WebAssembly.Module {
   }
 }
 
-/** A git revision's kernel and packer, which together traced scenes before this tree's changes. */
+/** A git revision's kernel, compiler and packer, which together traced scenes before this tree's changes. */
 interface Baseline {
   readonly module: WebAssembly.Module;
-  readonly packScene: typeof packScene;
+  /** The scene of `text` as the revision compiles and packs it (its scene graph may differ from this tree's). */
+  readonly packText: (text: string, textures: ReadonlyMap<string, TextureLoad>) => PackedScene;
 }
 
 /**
- * The kernel and packer of git revision `rev`, from git's copy of its `src/`: the kernel compiled
- * here, the packer imported. Null where git cannot give them.
+ * The kernel, compiler and packer of git revision `rev`, from git's copy of its `src/`: the kernel
+ * compiled here, the compiler and packer imported. Null where git cannot give them.
  */
 async function baselineAtRevision(rev: string): Promise<Baseline | null> {
   // Inside node_modules, so that the revision's imports of packages resolve to this tree's.
@@ -95,7 +96,8 @@ async function baselineAtRevision(rev: string): Promise<Baseline | null> {
     execFileSync('sh', ['-c', `git archive --format=tar "$1" src | tar -x -C "$2"`, 'sh', rev, work], { cwd: root, stdio: ['ignore', 'ignore', 'ignore'] });
     const module = compileAssemblyScript(join(work, 'src/tracer/kernel/assembly/index.ts'));
     const packer = (await import(pathToFileURL(join(work, 'src/tracer/pack.ts')).href)) as { packScene: typeof packScene };
-    return { module, packScene: packer.packScene };
+    const language = (await import(pathToFileURL(join(work, 'src/scene-lang/index.ts')).href)) as { buildSceneWith: typeof buildSceneWith };
+    return { module, packText: (text, textures) => packer.packScene(language.buildSceneWith(text, textures).scene!) };
   } catch {
     return null;
   } finally {
@@ -301,7 +303,7 @@ async function benchTiles(baselineAt: Baseline | null): Promise<TileFigure[]> {
   for (const name of HEAVY_SCENES) {
     const file = join(corpus, 'scenes', `${name}.rt`);
     if (!existsSync(file)) continue;
-    const { scene } = await loadSceneFile(file);
+    const { scene, source } = await loadSceneFile(file);
     // A plain buffer, which every kernel copies into a memory of its own.
     const packed = packScene(scene!);
     const { width, height } = sampleBufferSize(packed);
@@ -312,7 +314,8 @@ async function benchTiles(baselineAt: Baseline | null): Promise<TileFigure[]> {
       { name: 'kernel', make: () => createTileTracer(packed, 'kernel') },
     ];
     // The baseline traces the scene as its own packer lays it out.
-    if (baselineAt) variants.push({ name: `kernel@${baseline}`, make: () => moduleTileTracer(baselineAt.module, baselineAt.packScene(scene!)) });
+    const textures = new Map(scene!.textures.map((texture) => [texture.path, texture.image]));
+    if (baselineAt) variants.push({ name: `kernel@${baseline}`, make: () => moduleTileTracer(baselineAt.module, baselineAt.packText(source, textures)) });
     const tracers = variants.map((v) => v.make());
     const images = variants.map(() => new Uint8Array(samples * SAMPLE_BYTES));
     const ms = variants.map((): number[] => []);

@@ -15,7 +15,7 @@ import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus, loadavg, tmpdir } from 'node:os';
 import { delimiter, join, resolve } from 'node:path';
 import { promisify } from 'node:util';
-import { buildSceneWith, type Rgb, type Scene, type SceneItem, type Vec3 } from '../src/scene-lang/index.ts';
+import { buildSceneWith, sceneItemList, type Rgb, type Scene, type SceneItem, type Vec3 } from '../src/scene-lang/index.ts';
 import { decodePng } from '../src/node/png.ts';
 import { SPHERE_SERIES, sphereSeriesScene } from './sphere-series.ts';
 
@@ -208,7 +208,7 @@ export function writePov(scene: Scene, title = 'scene'): { sdl: string; approxim
     'background { rgb 0 }',
     `camera { perspective location ${vec(camera.location)} direction ${vec(camera.direction)} right ${vec(camera.right)} up ${vec(camera.up)} }`,
     ...scene.lights.map((light) => `light_source { ${vec(light.position)} ${rgb(light.color)} }`),
-    ...scene.items.map((item, index) => itemSdl(item, index, scene, approximations)),
+    ...sceneItemList(scene.items).map((item, index) => itemSdl(item, index, scene, approximations)),
   ];
   return { sdl: `${lines.join('\n')}\n`, approximations };
 }

@@ -8,15 +8,15 @@
 import { mat4 } from 'gl-matrix';
 import { lastEntry, type Block, type Entry, type SceneAst, type Span } from './ast.ts';
 import { DiagnosticSink, hasErrors, type Diagnostic } from './diagnostics.ts';
-import { MAX_RANDOM_RAYS, MAX_TREE_RAYS, keySpec, type BlockName, type ShapeType } from './keys.ts';
+import { MAX_RANDOM_RAYS, MAX_TREE_RAYS, SHAPE_TYPES, keySpec, type BlockName } from './keys.ts';
 import {
   MAX_TEXTURE_SIDE,
-  type NoiseMode,
   bufferSize,
+  newSceneItems,
   type Light,
   type Rgb,
   type Scene,
-  type SceneItem,
+  type SceneItems,
   type SceneTexture,
   type Texture,
   type Vec3,
@@ -36,6 +36,8 @@ export type TextureLoad = Texture | { readonly error: string };
 export interface CompileOptions {
   /** Textures by the path written in the scene (see `textureRequests`). Missing paths are reported. */
   readonly textures?: ReadonlyMap<string, TextureLoad>;
+  /** Keeps each item block's work for the next compile of the same document (see `CompileCache`). */
+  readonly cache?: CompileCache;
 }
 
 export interface CompileResult {
@@ -130,24 +132,9 @@ function hexToBytes(hex: string): number[] {
   return [(value >> 16) & 255, (value >> 8) & 255, value & 255];
 }
 
-/** Matrices handed out of shared blocks: a scene's items would otherwise cost a buffer each. */
-const MATRICES_PER_BLOCK = 4096;
-let matrixBlock = new Float64Array(0);
-let matricesLeft = 0;
-
-/** A zeroed 4×4 matrix (a view of a shared block). */
-function newMatrix(): Float64Array {
-  if (matricesLeft === 0) {
-    matrixBlock = new Float64Array(MATRICES_PER_BLOCK * 16);
-    matricesLeft = MATRICES_PER_BLOCK;
-  }
-  const at = (MATRICES_PER_BLOCK - matricesLeft--) * 16;
-  return matrixBlock.subarray(at, at + 16);
-}
-
-/** `Translate(coords)·RotX·RotY·RotZ`, the transform of an item, a group or (without translation) the eye. */
-function placement(coords: Vec3, rotDegrees: Vec3, scale = 1): Float64Array {
-  const m = mat4.identity(newMatrix()) as Float64Array;
+/** `Translate(coords)·RotX·RotY·RotZ` into `out`: the transform of an item, a group or (without translation) the eye. */
+function placement(out: Float64Array, coords: Vec3, rotDegrees: Vec3, scale = 1): Float64Array {
+  const m = mat4.identity(out) as Float64Array;
   if (scale !== 1) mat4.scale(m, m, [scale, scale, scale]);
   mat4.translate(m, m, coords as [number, number, number]);
   mat4.rotateX(m, m, rotDegrees[0] * DEGREES);
@@ -184,16 +171,77 @@ function contentSeed(ast: SceneAst): number {
   return seed;
 }
 
-interface ItemTemplate {
-  readonly block: Block;
-  readonly reader: BlockReader;
-  readonly shape: ShapeType;
-  readonly localFromObject: Float64Array;
+const PORTAL = SHAPE_TYPES.indexOf('portal');
+const SHAPE_INDEX = new Map<string, number>(SHAPE_TYPES.map((name, index) => [name, index]));
+
+/** Keys an item block gives whose entries later checks need (bits of `ItemTemplates.mentions`). */
+const enum Mentions {
+  GroupId = 1,
+  Texture = 2,
+  TextureCut = 4,
+  TextureColourCut = 8,
+  PortalId = 16,
 }
 
-interface DrawnItem {
-  readonly template: ItemTemplate;
-  readonly worldFromObject: Float64Array;
+/**
+ * The item blocks of one compile that have a type, in text order. What each block's keys give is
+ * in a row: of the drawn items for an ungrouped item (its one copy), else of the grouped
+ * templates, whose `worldFromObject` holds the item's local transform. The arrays hold room for
+ * every block; `count` of them are used.
+ */
+interface ItemTemplates {
+  readonly count: number;
+  readonly blocks: readonly Block[];
+  /** Index of the block in `ast.blocks`. */
+  readonly blockIndex: Int32Array;
+  /** `group_id`, or 0 without one (0 draws the item on its own). */
+  readonly groupId: Float64Array;
+  readonly portalId: Float64Array;
+  readonly mentions: Uint8Array;
+  readonly row: Int32Array;
+}
+
+/** A compile's templates with the rows they point into. */
+interface CompiledItems {
+  readonly templates: ItemTemplates;
+  readonly items: SceneItems;
+  readonly grouped: SceneItems;
+}
+
+/**
+ * What a compile keeps for the next compile of the same document: each item block's template
+ * (shape, transforms and every value read from its keys), found again by the `Block` object, which
+ * the parser keeps for a block an edit did not touch. So after an edit of one block only that
+ * block is read again. It holds the latest compile's work only (about the size of its items).
+ */
+export class CompileCache {
+  private last: CompiledItems | null = null;
+  /** The last compile's templates by block, built the first time a block is not where it was. */
+  private byBlock: Map<Block, number> | null = null;
+
+  /** The last compile's templates and rows (for `compile`). */
+  get previous(): CompiledItems | null {
+    return this.last;
+  }
+
+  /** The index of `block` among the last compile's templates, or -1; `hint` is where it is likely. */
+  find(block: Block, hint: number): number {
+    const last = this.last;
+    if (!last) return -1;
+    const { blocks, count } = last.templates;
+    if (hint < count && blocks[hint] === block) return hint;
+    if (!this.byBlock) {
+      this.byBlock = new Map();
+      for (let t = 0; t < count; t++) this.byBlock.set(blocks[t], t);
+    }
+    return this.byBlock.get(block) ?? -1;
+  }
+
+  /** Keeps `compiled` in place of the last compile's work (for `compile`). */
+  remember(compiled: CompiledItems): void {
+    this.last = compiled;
+    this.byBlock = null;
+  }
 }
 
 /** Compiles a parsed scene. Never throws on user input. */
@@ -224,46 +272,29 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
   });
 
   // Items: ungrouped ones are drawn as they are; grouped ones are templates.
-  const ungrouped: ItemTemplate[] = [];
-  const templatesByGroup = new Map<number, ItemTemplate[]>();
-  for (const block of blocksNamed('item')) {
-    const reader = new BlockReader('item', [block]);
-    const typeEntry = reader.entry('type');
-    if (!typeEntry) continue; // reported by the parser
-    const template: ItemTemplate = {
-      block,
-      reader,
-      // The parser accepts only the table's choices for `type`.
-      shape: typeEntry.text as ShapeType,
-      localFromObject: placement(reader.vec3('coords'), reader.vec3('rot')),
-    };
-    const groupEntry = reader.entry('group_id');
-    if (groupEntry && groupEntry.numbers[0] === 0) {
-      sink.warning(groupEntry.span.from, groupEntry.span.to, 'group_id 0 means no group: the item is drawn on its own');
-    }
-    if (groupEntry && groupEntry.numbers[0] !== 0) {
-      const id = groupEntry.numbers[0];
-      const list = templatesByGroup.get(id) ?? [];
-      list.push(template);
-      templatesByGroup.set(id, list);
-    } else {
-      ungrouped.push(template);
-    }
-  }
+  const cache = options.cache;
+  const previous = cache?.previous ?? null;
+  const gathered = gatherTemplates(ast, cache, sink);
+  const { templates, templatesByGroup, ungroupedCount, groupedCount } = gathered;
+  const readerOf = (t: number) => new BlockReader('item', [templates.blocks[t]]);
 
   // Count before building: groups multiply, and a scene over the limit must fail fast.
-  const groupBlocks = blocksNamed('group');
-  let drawnCount = ungrouped.length;
+  const groupBlocks: number[] = [];
+  ast.blocks.forEach((block, index) => block.name === 'group' && groupBlocks.push(index));
+  const groupReaders = groupBlocks.map((index) => new BlockReader('group', [ast.blocks[index]]));
+  let drawnCount = ungroupedCount;
   let overLimit = false;
   if (drawnCount > MAX_DRAWN_ITEMS) {
-    const first = ungrouped[MAX_DRAWN_ITEMS].block.nameSpan;
+    let t = 0;
+    for (let seen = 0; templates.groupId[t] !== 0 || seen++ < MAX_DRAWN_ITEMS; t++);
+    const first = templates.blocks[t].nameSpan;
     sink.error(first.from, first.to, `the scene draws more than ${MAX_DRAWN_ITEMS} items, the limit; this is item ${MAX_DRAWN_ITEMS + 1}`);
     overLimit = true;
   }
-  for (const block of groupBlocks) {
-    const idEntry = lastEntry(block, 'id');
+  for (const reader of groupReaders) {
+    const idEntry = reader.entry('id');
     if (overLimit || !idEntry) continue;
-    drawnCount += templatesByGroup.get(idEntry.numbers[0])?.length ?? 0;
+    drawnCount += templatesByGroup.get(reader.number('id'))?.length ?? 0;
     if (drawnCount > MAX_DRAWN_ITEMS) {
       sink.error(
         idEntry.span.from,
@@ -275,39 +306,76 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
   }
   if (overLimit) return { scene: null, diagnostics: [...sink.diagnostics].sort((a, b) => a.from - b.from) };
 
-  const drawn: DrawnItem[] = ungrouped.map((template) => ({ template, worldFromObject: template.localFromObject }));
-  const groupIds = new Set<number>();
-  for (const block of groupBlocks) {
-    const reader = new BlockReader('group', [block]);
-    const idEntry = reader.entry('id');
-    if (!idEntry) continue;
-    const id = idEntry.numbers[0];
-    groupIds.add(id);
-    const templates = templatesByGroup.get(id);
-    if (!templates) {
-      sink.warning(idEntry.span.from, idEntry.span.to, `group id ${id} draws nothing: no item has group_id ${id}`);
-      continue;
+  // Each template's row: copied from the last compile where its block is unchanged, else read.
+  const items = newSceneItems(drawnCount);
+  const grouped = newSceneItems(groupedCount);
+  const templateOfRow = new Int32Array(drawnCount);
+  for (let t = 0; t < templates.count; t++) {
+    const row = templates.row[t];
+    const ungrouped = templates.groupId[t] === 0;
+    const target = ungrouped ? items : grouped;
+    const from = gathered.previousIndex[t];
+    if (from >= 0) {
+      const source = previous!.templates.groupId[from] === 0 ? previous!.items : previous!.grouped;
+      const sourceRow = previous!.templates.row[from];
+      copyItemKeys(source, sourceRow, target, row);
+      copyMatrix(source.worldFromObject, sourceRow, target.worldFromObject, row);
+      if (ungrouped) copyMatrix(source.objectFromWorld, sourceRow, target.objectFromWorld, row);
+    } else {
+      const reader = readerOf(t);
+      // The parser accepts only the table's choices for `type`.
+      readItemKeys(reader, SHAPE_INDEX.get(reader.entry('type')!.text)!, target, row);
+      placement(localFromObject, reader.vec3('coords'), reader.vec3('rot'));
+      copyMatrix(localFromObject, 0, target.worldFromObject, row);
+      if (ungrouped) invertInto(target.objectFromWorld, row, localFromObject);
     }
-    const worldFromGroup = placement(reader.vec3('coords'), reader.vec3('rot'), reader.number('size_mul'));
-    for (const template of templates) {
-      const worldFromObject = mat4.multiply(newMatrix(), worldFromGroup, template.localFromObject) as Float64Array;
-      drawn.push({ template, worldFromObject });
-    }
-  }
-  for (const [id, templates] of templatesByGroup) {
-    if (groupIds.has(id)) continue;
-    for (const template of templates) {
-      const entry = template.reader.entry('group_id')!;
-      sink.warning(entry.span.from, entry.span.to, `group_id ${id} names no group, so this item is not drawn`);
+    if (ungrouped) {
+      items.sourceBlock[row] = templates.blockIndex[t];
+      items.groupBlock[row] = -1;
+      templateOfRow[row] = t;
     }
   }
 
-  const textures = attachTextures(drawn, options.textures, sink);
-  const partners = pairPortals(drawn, sink);
-  const items: SceneItem[] = drawn.map((item, index) =>
-    buildItem(item, textures.indexOf.get(item.template) ?? -1, partners[index]),
-  );
-  warnOfDeepRayTrees(global, drawn, items, sink);
+  // One copy of each template per group drawing it.
+  let nextRow = ungroupedCount;
+  const groupIds = new Set<number>();
+  groupReaders.forEach((reader, g) => {
+    const idEntry = reader.entry('id');
+    if (!idEntry) return;
+    const id = reader.number('id');
+    groupIds.add(id);
+    const members = templatesByGroup.get(id);
+    if (!members) {
+      sink.warning(idEntry.span.from, idEntry.span.to, `group id ${id} draws nothing: no item has group_id ${id}`);
+      return;
+    }
+    const worldFromGroup = placement(new Float64Array(16), reader.vec3('coords'), reader.vec3('rot'), reader.number('size_mul'));
+    for (const t of members) {
+      const row = nextRow++;
+      const templateRow = templates.row[t];
+      copyItemKeys(grouped, templateRow, items, row);
+      copyMatrix(grouped.worldFromObject, templateRow, localFromObject, 0);
+      mat4.multiply(worldFromObject, worldFromGroup, localFromObject);
+      copyMatrix(worldFromObject, 0, items.worldFromObject, row);
+      invertInto(items.objectFromWorld, row, worldFromObject);
+      items.sourceBlock[row] = templates.blockIndex[t];
+      items.groupBlock[row] = groupBlocks[g];
+      templateOfRow[row] = t;
+    }
+  });
+  for (const [id, members] of templatesByGroup) {
+    if (groupIds.has(id)) continue;
+    for (const t of members) {
+      const entry = readerOf(t).entry('group_id')!;
+      sink.warning(entry.span.from, entry.span.to, `group_id ${id} names no group, so this item is not drawn`);
+    }
+  }
+  cache?.remember({ templates, items, grouped });
+
+  const textures = attachTextures(templates, templateOfRow, readerOf, options.textures, sink);
+  for (let row = 0; row < drawnCount; row++) items.texture[row] = textures.indexOf[templateOfRow[row]];
+  pairPortals(items, templates, templateOfRow, readerOf, sink);
+  warnOfDeepRayTrees(global, ast, items, sink);
 
   const seed = randomRays > 0 ? contentSeed(ast) : 0;
 
@@ -321,13 +389,158 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
     distscreen: global.number('distscreen'),
     maxBounces: global.number('max_reflect'),
     ambient,
-    eye: { position: eyeReader.vec3('coords'), worldFromCamera: placement([0, 0, 0], eyeReader.vec3('rot')) },
+    eye: { position: eyeReader.vec3('coords'), worldFromCamera: placement(new Float64Array(16), [0, 0, 0], eyeReader.vec3('rot')) },
     lights,
     items,
     textures: textures.list,
     seed,
   };
   return { scene, diagnostics };
+}
+
+/** Scratch matrices of the item transforms, written and copied out for every item. */
+const localFromObject = new Float64Array(16);
+const worldFromObject = new Float64Array(16);
+const inverse = new Float64Array(16);
+
+/** Copies 4×4 matrix `from` of `source` to matrix `to` of `target` (16 numbers each). */
+function copyMatrix(source: Float64Array, from: number, target: Float64Array, to: number): void {
+  for (let k = 0; k < 16; k++) target[to * 16 + k] = source[from * 16 + k];
+}
+
+/** Writes the inverse of `m` as matrix `row` of `target`. */
+function invertInto(target: Float64Array, row: number, m: Float64Array): void {
+  // Scale is never 0 (size_mul > 0) and rotations are orthonormal, so the inverse exists; were it
+  // ever not to, the item keeps a zero matrix rather than its neighbour's.
+  if (mat4.invert(inverse, m) === null) inverse.fill(0);
+  copyMatrix(inverse, 0, target, row);
+}
+
+interface GatheredTemplates {
+  readonly templates: ItemTemplates;
+  /** Per template, its index among the cache's last templates (its block unchanged), or -1. */
+  readonly previousIndex: Int32Array;
+  /** Templates by group id, ids in the order they first appear. */
+  readonly templatesByGroup: Map<number, number[]>;
+  readonly ungroupedCount: number;
+  readonly groupedCount: number;
+}
+
+/**
+ * Finds the item blocks, what each mentions and which group it belongs to (from the cache where
+ * the block is unchanged), and gives each its row. Warns of `group_id 0`.
+ */
+function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: DiagnosticSink): GatheredTemplates {
+  const capacity = ast.blocks.length;
+  const blocks: Block[] = [];
+  const blockIndex = new Int32Array(capacity);
+  const groupId = new Float64Array(capacity);
+  const portalId = new Float64Array(capacity);
+  const mentions = new Uint8Array(capacity);
+  const row = new Int32Array(capacity);
+  const previousIndex = new Int32Array(capacity);
+  const previous = cache?.previous?.templates;
+  const templatesByGroup = new Map<number, number[]>();
+  let ungroupedCount = 0;
+  let groupedCount = 0;
+  let hint = 0;
+  for (let index = 0; index < capacity; index++) {
+    const block = ast.blocks[index];
+    if (block.name !== 'item') continue;
+    const t = blocks.length;
+    const found = cache ? cache.find(block, hint) : -1;
+    let reader: BlockReader | null = null;
+    if (found >= 0) {
+      hint = found + 1;
+      groupId[t] = previous!.groupId[found];
+      portalId[t] = previous!.portalId[found];
+      mentions[t] = previous!.mentions[found];
+    } else {
+      reader = new BlockReader('item', [block]);
+      if (!reader.has('type')) continue; // reported by the parser
+      const hasGroupId = reader.has('group_id');
+      const hasPortalId = reader.has('portal_id');
+      groupId[t] = hasGroupId ? reader.number('group_id') : 0;
+      portalId[t] = hasPortalId ? reader.number('portal_id') : 0;
+      mentions[t] =
+        (hasGroupId ? Mentions.GroupId : 0) |
+        (reader.has('tex') ? Mentions.Texture : 0) |
+        (reader.has('tex_cut') ? Mentions.TextureCut : 0) |
+        (reader.has('tex_color_cut') ? Mentions.TextureColourCut : 0) |
+        (hasPortalId ? Mentions.PortalId : 0);
+    }
+    blocks.push(block);
+    blockIndex[t] = index;
+    previousIndex[t] = found;
+    const id = groupId[t];
+    if (id === 0 && mentions[t] & Mentions.GroupId) {
+      const entry = (reader ?? new BlockReader('item', [block])).entry('group_id')!;
+      sink.warning(entry.span.from, entry.span.to, 'group_id 0 means no group: the item is drawn on its own');
+    }
+    if (id !== 0) {
+      row[t] = groupedCount++;
+      const members = templatesByGroup.get(id);
+      if (members) members.push(t);
+      else templatesByGroup.set(id, [t]);
+    } else {
+      row[t] = ungroupedCount++;
+    }
+  }
+  const templates: ItemTemplates = { count: blocks.length, blocks, blockIndex, groupId, portalId, mentions, row };
+  return { templates, previousIndex, templatesByGroup, ungroupedCount, groupedCount };
+}
+
+/** Writes what an item's keys give (all but its transforms, texture, partner and origin) as row `row` of `target`. */
+function readItemKeys(reader: BlockReader, shape: number, target: SceneItems, row: number): void {
+  target.shape[row] = shape;
+  target.radius[row] = reader.number('radius');
+  const color = reader.colour('color');
+  const color2: Rgb = reader.has('color2') ? reader.colour('color2') : [1 - color[0], 1 - color[1], 1 - color[2]];
+  const cutsColour = reader.has('tex_cut') && reader.number('tex_cut') === 1 && reader.has('tex_color_cut');
+  const colourKey = cutsColour ? reader.numbers('tex_color_cut') : null;
+  for (let k = 0; k < 3; k++) {
+    target.color[row * 3 + k] = color[k];
+    target.color2[row * 3 + k] = color2[k];
+    target.colourKey[row * 3 + k] = colourKey ? colourKey[k] : 0;
+  }
+  target.hasColourKey[row] = colourKey ? 1 : 0;
+  target.reflect[row] = reader.fraction('reflect');
+  target.opacity[row] = reader.fraction('opacity');
+  target.brightness[row] = reader.fraction('brightness');
+  target.intensity[row] = reader.fraction('intensity');
+  const limits = reader.numbers('limits');
+  for (let k = 0; k < 6; k++) target.limits[row * 6 + k] = limits[k];
+  target.checkerSize[row] = reader.has('checkerboard') ? reader.number('checkerboard') : 0;
+  target.textureRepeat[row] = reader.number('tex_rep') === 1 ? 1 : 0;
+  target.textureScale[row] = reader.number('tex_coef');
+  target.noiseMode[row] = reader.number('pnoise');
+  target.noiseFrequency[row] = reader.number('pnoise_freq');
+  target.noiseOctaves[row] = reader.number('pnoise_octave');
+  target.noisePersistence[row] = reader.number('pnoise_pers');
+}
+
+/** Copies what `readItemKeys` writes from row `from` of `source` to row `to` of `target`. */
+function copyItemKeys(source: SceneItems, from: number, target: SceneItems, to: number): void {
+  target.shape[to] = source.shape[from];
+  target.radius[to] = source.radius[from];
+  for (let k = 0; k < 3; k++) {
+    target.color[to * 3 + k] = source.color[from * 3 + k];
+    target.color2[to * 3 + k] = source.color2[from * 3 + k];
+    target.colourKey[to * 3 + k] = source.colourKey[from * 3 + k];
+  }
+  target.hasColourKey[to] = source.hasColourKey[from];
+  target.reflect[to] = source.reflect[from];
+  target.opacity[to] = source.opacity[from];
+  target.brightness[to] = source.brightness[from];
+  target.intensity[to] = source.intensity[from];
+  for (let k = 0; k < 6; k++) target.limits[to * 6 + k] = source.limits[from * 6 + k];
+  target.checkerSize[to] = source.checkerSize[from];
+  target.textureRepeat[to] = source.textureRepeat[from];
+  target.textureScale[to] = source.textureScale[from];
+  target.noiseMode[to] = source.noiseMode[from];
+  target.noiseFrequency[to] = source.noiseFrequency[from];
+  target.noiseOctaves[to] = source.noiseOctaves[from];
+  target.noisePersistence[to] = source.noisePersistence[from];
 }
 
 /** True when the text holds nothing but white space and comments. */
@@ -348,15 +561,15 @@ function onlyCommentsAndSpace(source: string): boolean {
  * or a portal) splits in two, so with such items a camera ray's tree may double at every bounce.
  * Past `MAX_TREE_RAYS` the tracer stops splitting; say so where the depth allows it.
  */
-function warnOfDeepRayTrees(global: BlockReader, drawn: readonly DrawnItem[], items: readonly SceneItem[], sink: DiagnosticSink): void {
+function warnOfDeepRayTrees(global: BlockReader, ast: SceneAst, items: SceneItems, sink: DiagnosticSink): void {
   const bounces = global.number('max_reflect');
   // A tree split at every one of its levels holds 2^(bounces + 1) − 2 secondary rays.
   if (2 ** (bounces + 1) - 2 <= MAX_TREE_RAYS) return;
-  const splitting = items.findIndex(
-    (item) => item.reflect > 0 && (item.opacity < 1 || item.texture >= 0 || item.shape === 'portal'),
-  );
-  if (splitting < 0) return;
-  const itemSpan = drawn[splitting].template.block.nameSpan;
+  let splitting = 0;
+  const splits = (i: number) => items.reflect[i] > 0 && (items.opacity[i] < 1 || items.texture[i] >= 0 || items.shape[i] === PORTAL);
+  while (splitting < items.count && !splits(splitting)) splitting++;
+  if (splitting === items.count) return;
+  const itemSpan = ast.blocks[items.sourceBlock[splitting]].nameSpan;
   const at = global.entry('max_reflect')?.span ?? itemSpan;
   sink.warning(
     at.from,
@@ -408,21 +621,28 @@ function checkHighdef(
 
 interface AttachedTextures {
   readonly list: SceneTexture[];
-  readonly indexOf: Map<ItemTemplate, number>;
+  /** Per template, its index in `list`, or -1. */
+  readonly indexOf: Int32Array;
 }
 
+/** Gives each textured template its texture, in drawn order; warns of textures that cannot be used and of cut keys without effect. */
 function attachTextures(
-  drawn: readonly DrawnItem[],
+  templates: ItemTemplates,
+  templateOfRow: Int32Array,
+  readerOf: (template: number) => BlockReader,
   loads: ReadonlyMap<string, TextureLoad> | undefined,
   sink: DiagnosticSink,
 ): AttachedTextures {
   const list: SceneTexture[] = [];
   const byPath = new Map<string, number>();
-  const indexOf = new Map<ItemTemplate, number>();
+  const indexOf = new Int32Array(templates.count).fill(-1);
   const reported = new Set<Entry>();
-  for (const { template } of drawn) {
-    const entry = template.reader.entry('tex');
-    if (!entry || indexOf.has(template)) continue;
+  // Each template is looked at once, where it is first drawn: its later copies would repeat it.
+  const seen = new Uint8Array(templates.count);
+  for (const t of templateOfRow) {
+    if (!(templates.mentions[t] & Mentions.Texture) || seen[t]) continue;
+    seen[t] = 1;
+    const entry = readerOf(t).entry('tex')!;
     const path = entry.text;
     let index = byPath.get(path);
     if (index === undefined) {
@@ -448,17 +668,20 @@ function attachTextures(
       list.push({ path, image: load });
       byPath.set(path, index);
     }
-    indexOf.set(template, index);
+    indexOf[t] = index;
   }
-  for (const { template } of drawn) {
-    const reader = template.reader;
+  seen.fill(0);
+  for (const t of templateOfRow) {
+    if (!(templates.mentions[t] & (Mentions.TextureCut | Mentions.TextureColourCut)) || seen[t]) continue;
+    seen[t] = 1;
+    const reader = readerOf(t);
     const cut = reader.entry('tex_cut');
     const key = reader.entry('tex_color_cut');
-    if (cut && cut.numbers[0] === 1 && !key && !reported.has(cut)) {
+    if (cut && reader.number('tex_cut') === 1 && !key && !reported.has(cut)) {
       reported.add(cut);
       sink.warning(cut.span.from, cut.span.to, 'tex_cut 1 needs tex_color_cut RRGGBB to say which colour to cut; it has no effect');
     }
-    if ((cut || key) && !reader.has('tex') && !reported.has((cut ?? key)!)) {
+    if ((cut || key) && !(templates.mentions[t] & Mentions.Texture) && !reported.has((cut ?? key)!)) {
       const entry = (cut ?? key)!;
       reported.add(entry);
       sink.warning(entry.span.from, entry.span.to, `${entry.key} has no effect on an item without tex`);
@@ -467,34 +690,45 @@ function attachTextures(
   return { list, indexOf };
 }
 
-/** Pairs drawn portals by `portal_id`; returns each drawn item's partner index (or -1). */
-function pairPortals(drawn: readonly DrawnItem[], sink: DiagnosticSink): number[] {
-  const partners = drawn.map(() => -1);
+/** Pairs drawn portals by `portal_id` into `items.portalPartner` (-1 for none). */
+function pairPortals(
+  items: SceneItems,
+  templates: ItemTemplates,
+  templateOfRow: Int32Array,
+  readerOf: (template: number) => BlockReader,
+  sink: DiagnosticSink,
+): void {
+  items.portalPartner.fill(-1);
   const byId = new Map<number, number[]>();
-  drawn.forEach(({ template }, index) => {
-    const entry = template.reader.entry('portal_id');
-    if (template.shape !== 'portal') {
-      if (entry) sink.warning(entry.span.from, entry.span.to, `portal_id has no effect on a ${template.reader.entry('type')!.text}`);
-      return;
+  for (let row = 0; row < items.count; row++) {
+    const t = templateOfRow[row];
+    const hasPortalId = (templates.mentions[t] & Mentions.PortalId) !== 0;
+    if (items.shape[row] !== PORTAL) {
+      if (hasPortalId) {
+        const entry = readerOf(t).entry('portal_id')!;
+        sink.warning(entry.span.from, entry.span.to, `portal_id has no effect on a ${SHAPE_TYPES[items.shape[row]]}`);
+      }
+      continue;
     }
-    if (!entry) {
-      const typeEntry = template.reader.entry('type')!;
+    if (!hasPortalId) {
+      const typeEntry = readerOf(t).entry('type')!;
       sink.error(typeEntry.span.from, typeEntry.span.to, 'portal has no portal_id; give it and its partner the same portal_id');
-      return;
+      continue;
     }
-    const list = byId.get(entry.numbers[0]) ?? [];
-    list.push(index);
-    byId.set(entry.numbers[0], list);
-  });
+    const id = templates.portalId[t];
+    const members = byId.get(id);
+    if (members) members.push(row);
+    else byId.set(id, [row]);
+  }
   const reported = new Set<Entry>();
   for (const [id, members] of byId) {
     if (members.length === 2) {
-      partners[members[0]] = members[1];
-      partners[members[1]] = members[0];
+      items.portalPartner[members[0]] = members[1];
+      items.portalPartner[members[1]] = members[0];
       continue;
     }
-    for (const index of members) {
-      const entry = drawn[index].template.reader.entry('portal_id')!;
+    for (const row of members) {
+      const entry = readerOf(templateOfRow[row]).entry('portal_id')!;
       if (reported.has(entry)) continue;
       reported.add(entry);
       sink.error(
@@ -506,41 +740,4 @@ function pairPortals(drawn: readonly DrawnItem[], sink: DiagnosticSink): number[
       );
     }
   }
-  return partners;
-}
-
-function buildItem(drawnItem: DrawnItem, texture: number, portalPartner: number): SceneItem {
-  const { reader, shape } = drawnItem.template;
-  const worldFromObject = drawnItem.worldFromObject;
-  const objectFromWorld = newMatrix();
-  // Scale is never 0 (size_mul > 0) and rotations are orthonormal, so the inverse exists.
-  mat4.invert(objectFromWorld, worldFromObject);
-  const color = reader.colour('color');
-  const color2: Rgb = reader.has('color2') ? reader.colour('color2') : [1 - color[0], 1 - color[1], 1 - color[2]];
-  const cutsColour = reader.has('tex_cut') && reader.number('tex_cut') === 1 && reader.has('tex_color_cut');
-  return {
-    shape,
-    worldFromObject,
-    objectFromWorld,
-    radius: reader.number('radius'),
-    color,
-    color2,
-    reflect: reader.fraction('reflect'),
-    opacity: reader.fraction('opacity'),
-    brightness: reader.fraction('brightness'),
-    intensity: reader.fraction('intensity'),
-    limits: reader.numbers('limits'),
-    checkerSize: reader.has('checkerboard') ? reader.number('checkerboard') : 0,
-    texture,
-    textureRepeat: reader.number('tex_rep') === 1,
-    textureScale: reader.number('tex_coef'),
-    colourKey: cutsColour ? (reader.numbers('tex_color_cut') as unknown as Rgb) : null,
-    noise: {
-      mode: reader.number('pnoise') as NoiseMode,
-      frequency: reader.number('pnoise_freq'),
-      octaves: reader.number('pnoise_octave'),
-      persistence: reader.number('pnoise_pers'),
-    },
-    portalPartner,
-  };
 }

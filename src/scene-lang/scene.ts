@@ -4,7 +4,7 @@
  * it knows nothing of text positions beyond what diagnostics need, and nothing of rays.
  */
 
-import type { ShapeType } from './keys.ts';
+import { SHAPE_TYPES, type ShapeType } from './keys.ts';
 
 /** Perlin post-functions, by the numbers of the `pnoise` key: 0 none, 1 plain, 2 rings, 3 cosine. */
 export type NoiseMode = 0 | 1 | 2 | 3;
@@ -29,30 +29,108 @@ export interface SceneTexture {
   readonly image: Texture;
 }
 
-export interface SceneItem {
-  /** The shape, by its name in the language (`type sphere`). */
-  readonly shape: ShapeType;
-  /** Object space → world space (column-major 4×4, as gl-matrix lays it out). */
+/**
+ * Every drawn item, column by column: item i's fields are at i (or at i·k for a field of k
+ * numbers) of each array. A large scene is a few dozen arrays rather than an object and a handful
+ * of arrays per item, so building it, packing it and keeping it cost little beyond the numbers.
+ * Read one item as an object with `sceneItem` (for tests and rare readers).
+ */
+export interface SceneItems {
+  readonly count: number;
+  /** The shape, as an index into `SHAPE_TYPES` (the language's names). */
+  readonly shape: Uint8Array;
+  /** Object space → world space (16 per item: column-major 4×4, as gl-matrix lays it out). */
   readonly worldFromObject: Float64Array;
-  /** World space → object space: the inverse of `worldFromObject`. */
+  /** World space → object space: the inverse of `worldFromObject` (16 per item). */
+  readonly objectFromWorld: Float64Array;
+  readonly radius: Float64Array;
+  /** RGB in [0, 1] (3 per item); color2 is the checkerboard's and the noise's second colour. */
+  readonly color: Float64Array;
+  readonly color2: Float64Array;
+  /** Fractions in [0, 1] (brightness and intensity may exceed it). */
+  readonly reflect: Float64Array;
+  readonly opacity: Float64Array;
+  readonly brightness: Float64Array;
+  readonly intensity: Float64Array;
+  /** `xmin xmax ymin ymax zmin zmax` in object space (6 per item); an axis with min ≥ max is not cut. */
+  readonly limits: Float64Array;
+  /** Checker square size, or 0 for none. */
+  readonly checkerSize: Float64Array;
+  /** Index into `Scene.textures`, or -1 for none. */
+  readonly texture: Int32Array;
+  /** 1 when the texture repeats. */
+  readonly textureRepeat: Uint8Array;
+  readonly textureScale: Float64Array;
+  /** 1 when texels of `colourKey` are made transparent (`tex_cut` with `tex_color_cut`). */
+  readonly hasColourKey: Uint8Array;
+  /** That texel colour as 0–255 bytes (3 per item; zeros without a key). */
+  readonly colourKey: Uint8Array;
+  /** A `NoiseMode`, then the noise's base frequency, octave count and persistence. */
+  readonly noiseMode: Uint8Array;
+  readonly noiseFrequency: Float64Array;
+  readonly noiseOctaves: Uint8Array;
+  readonly noisePersistence: Float64Array;
+  /** Index of the paired portal, or -1. */
+  readonly portalPartner: Int32Array;
+  /** Index in `SceneAst.blocks` of the item block this item was drawn from. */
+  readonly sourceBlock: Int32Array;
+  /** Index in `SceneAst.blocks` of the group block that drew this copy, or -1 for an ungrouped item. */
+  readonly groupBlock: Int32Array;
+}
+
+/** Zeroed columns for `count` items. */
+export function newSceneItems(count: number): SceneItems {
+  return {
+    count,
+    shape: new Uint8Array(count),
+    worldFromObject: new Float64Array(count * 16),
+    objectFromWorld: new Float64Array(count * 16),
+    radius: new Float64Array(count),
+    color: new Float64Array(count * 3),
+    color2: new Float64Array(count * 3),
+    reflect: new Float64Array(count),
+    opacity: new Float64Array(count),
+    brightness: new Float64Array(count),
+    intensity: new Float64Array(count),
+    limits: new Float64Array(count * 6),
+    checkerSize: new Float64Array(count),
+    texture: new Int32Array(count),
+    textureRepeat: new Uint8Array(count),
+    textureScale: new Float64Array(count),
+    hasColourKey: new Uint8Array(count),
+    colourKey: new Uint8Array(count * 3),
+    noiseMode: new Uint8Array(count),
+    noiseFrequency: new Float64Array(count),
+    noiseOctaves: new Uint8Array(count),
+    noisePersistence: new Float64Array(count),
+    portalPartner: new Int32Array(count),
+    sourceBlock: new Int32Array(count),
+    groupBlock: new Int32Array(count),
+  };
+}
+
+/** The shape of item i, by its name in the language. */
+export function itemShape(items: SceneItems, i: number): ShapeType {
+  return SHAPE_TYPES[items.shape[i]];
+}
+
+/** One drawn item as a plain object: a copy of its columns (matrices are views of them). */
+export interface SceneItem {
+  readonly shape: ShapeType;
+  readonly worldFromObject: Float64Array;
   readonly objectFromWorld: Float64Array;
   readonly radius: number;
   readonly color: Rgb;
   readonly color2: Rgb;
-  /** Fractions in [0, 1] (brightness and intensity may exceed it). */
   readonly reflect: number;
   readonly opacity: number;
   readonly brightness: number;
   readonly intensity: number;
-  /** `xmin xmax ymin ymax zmin zmax` in object space; an axis with min ≥ max is not cut. */
   readonly limits: readonly number[];
-  /** Checker square size, or 0 for none. */
   readonly checkerSize: number;
-  /** Index into `Scene.textures`, or -1 for none. */
   readonly texture: number;
   readonly textureRepeat: boolean;
   readonly textureScale: number;
-  /** Texel colour made transparent (`tex_cut` with `tex_color_cut`), as 0–255 bytes, or null. */
   readonly colourKey: Rgb | null;
   readonly noise: {
     readonly mode: NoiseMode;
@@ -60,8 +138,47 @@ export interface SceneItem {
     readonly octaves: number;
     readonly persistence: number;
   };
-  /** Index in `Scene.items` of the paired portal, or -1. */
   readonly portalPartner: number;
+  readonly sourceBlock: number;
+  readonly groupBlock: number;
+}
+
+/** Item i of `items` as an object; allocates, so it is for tests and rare readers, not for loops over a scene. */
+export function sceneItem(items: SceneItems, i: number): SceneItem {
+  if (!(i >= 0 && i < items.count)) throw new RangeError(`item ${i} is not among the ${items.count} drawn items`);
+  const triple = (column: Float64Array | Uint8Array): Rgb => [column[i * 3], column[i * 3 + 1], column[i * 3 + 2]];
+  return {
+    shape: itemShape(items, i),
+    worldFromObject: items.worldFromObject.subarray(i * 16, i * 16 + 16),
+    objectFromWorld: items.objectFromWorld.subarray(i * 16, i * 16 + 16),
+    radius: items.radius[i],
+    color: triple(items.color),
+    color2: triple(items.color2),
+    reflect: items.reflect[i],
+    opacity: items.opacity[i],
+    brightness: items.brightness[i],
+    intensity: items.intensity[i],
+    limits: Array.from(items.limits.subarray(i * 6, i * 6 + 6)),
+    checkerSize: items.checkerSize[i],
+    texture: items.texture[i],
+    textureRepeat: items.textureRepeat[i] === 1,
+    textureScale: items.textureScale[i],
+    colourKey: items.hasColourKey[i] === 1 ? triple(items.colourKey) : null,
+    noise: {
+      mode: items.noiseMode[i] as NoiseMode,
+      frequency: items.noiseFrequency[i],
+      octaves: items.noiseOctaves[i],
+      persistence: items.noisePersistence[i],
+    },
+    portalPartner: items.portalPartner[i],
+    sourceBlock: items.sourceBlock[i],
+    groupBlock: items.groupBlock[i],
+  };
+}
+
+/** Every item as an object (see `sceneItem`). */
+export function sceneItemList(items: SceneItems): SceneItem[] {
+  return Array.from({ length: items.count }, (_, i) => sceneItem(items, i));
 }
 
 export interface Light {
@@ -87,8 +204,8 @@ export interface Scene {
     readonly worldFromCamera: Float64Array;
   };
   readonly lights: readonly Light[];
-  /** Every drawn item: ungrouped items, then one copy per group instance. */
-  readonly items: readonly SceneItem[];
+  /** Every drawn item: ungrouped items in text order, then one copy per group instance. */
+  readonly items: SceneItems;
   readonly textures: readonly SceneTexture[];
   /**
    * Seeds the random rays; derived from the scene's content so renders are reproducible (0 for a

@@ -1,11 +1,13 @@
 /**
  * Packs a scene graph into one buffer in the layout of `layout.ts`: what the tracer reads per ray,
- * and what crosses to workers (a transferable or shared buffer; no classes, no closures).
+ * and what crosses to workers (a transferable or shared buffer; no classes, no closures). The
+ * items are read straight from the scene's columns, with nothing allocated per item. After an edit,
+ * `repackScene` copies the previous buffer and rewrites only what the edit changed.
  */
 
-import type { Scene, SceneItem, ShapeType } from '../scene-lang/index.ts';
-import { MAX_TREE_RAYS, bufferSize } from '../scene-lang/index.ts';
-import { buildBvh } from './bvh.ts';
+import type { Scene, SceneItems, ShapeType, Texture } from '../scene-lang/index.ts';
+import { MAX_TREE_RAYS, SHAPE_TYPES, bufferSize } from '../scene-lang/index.ts';
+import { buildBvh, type BvhLayout } from './bvh.ts';
 import {
   HEADER_FIELDS,
   Header,
@@ -22,7 +24,7 @@ import {
   TEXTURE_STRIDE,
   TextureField,
 } from './layout.ts';
-import type { PackedScene } from './packed-scene.ts';
+import { sceneViews, type PackedScene } from './packed-scene.ts';
 import { LATTICE_HASH } from './perlin.ts';
 
 const TAG_OF_SHAPE: Record<ShapeType, ShapeTag> = {
@@ -32,6 +34,8 @@ const TAG_OF_SHAPE: Record<ShapeType, ShapeTag> = {
   cone: ShapeTag.Cone,
   portal: ShapeTag.Portal,
 };
+/** The tag of each shape by its index in `SHAPE_TYPES`, as the scene's items hold it. */
+const TAG_OF_SHAPE_INDEX = Uint8Array.from(SHAPE_TYPES, (name) => TAG_OF_SHAPE[name]);
 
 /** Gives the buffer and the (8-aligned) offset to write a scene of `byteLength` bytes at. */
 export type SceneAllocator = (byteLength: number) => { buffer: ArrayBuffer | SharedArrayBuffer; byteOffset: number };
@@ -53,35 +57,41 @@ const align8 = (bytes: number) => Math.ceil(bytes / 8) * 8;
 /** The pairs start on a 16-byte boundary too, where the kernel's vector loads are aligned. */
 const align16 = (bytes: number) => Math.ceil(bytes / 16) * 16;
 
-/** Writes a column-major 4×4 affine matrix as row-major 3×4 at `out[at]`. */
-function writeAffineRows(out: Float64Array, at: number, m: Float64Array): void {
+/** Writes column-major 4×4 affine matrix `m` of `matrices` (16 numbers each) as row-major 3×4 at `out[at]`. */
+function writeAffineRows(out: Float64Array, at: number, matrices: Float64Array, m: number): void {
   for (let row = 0; row < 3; row++) {
-    for (let col = 0; col < 4; col++) out[at + row * 4 + col] = m[col * 4 + row];
+    for (let col = 0; col < 4; col++) out[at + row * 4 + col] = matrices[m * 16 + col * 4 + row];
   }
 }
 
 /**
- * The scale of an affine matrix that only rotates, translates and scales uniformly (its columns
- * orthogonal and of one length), or 0 for any other.
+ * The scale of affine matrix `m` of `matrices` when it only rotates, translates and scales
+ * uniformly (its columns orthogonal and of one length), or 0 for any other.
  */
-function uniformScale(m: Float64Array): number {
-  const length = Math.sqrt(columnDot(m, 0, 0));
+function uniformScale(matrices: Float64Array, m: number): number {
+  const at = m * 16;
+  const length = Math.sqrt(columnDot(matrices, at, 0, 0));
   const tolerance = 1e-12 * length * length;
-  const same = Math.abs(columnDot(m, 1, 1) - length * length) <= tolerance && Math.abs(columnDot(m, 2, 2) - length * length) <= tolerance;
+  const same =
+    Math.abs(columnDot(matrices, at, 1, 1) - length * length) <= tolerance &&
+    Math.abs(columnDot(matrices, at, 2, 2) - length * length) <= tolerance;
   const orthogonal =
-    Math.abs(columnDot(m, 0, 1)) <= tolerance && Math.abs(columnDot(m, 1, 2)) <= tolerance && Math.abs(columnDot(m, 0, 2)) <= tolerance;
+    Math.abs(columnDot(matrices, at, 0, 1)) <= tolerance &&
+    Math.abs(columnDot(matrices, at, 1, 2)) <= tolerance &&
+    Math.abs(columnDot(matrices, at, 0, 2)) <= tolerance;
   return same && orthogonal ? length : 0;
 }
 
-/** The dot product of columns a and b of a column-major 4×4 matrix (their xyz parts). */
-function columnDot(m: Float64Array, a: number, b: number): number {
-  return m[a * 4] * m[b * 4] + m[a * 4 + 1] * m[b * 4 + 1] + m[a * 4 + 2] * m[b * 4 + 2];
+/** The dot product of columns a and b of the column-major 4×4 matrix at `matrices[at]` (their xyz parts). */
+function columnDot(matrices: Float64Array, at: number, a: number, b: number): number {
+  return matrices[at + a * 4] * matrices[at + b * 4] + matrices[at + a * 4 + 1] * matrices[at + b * 4 + 1] + matrices[at + a * 4 + 2] * matrices[at + b * 4 + 2];
 }
 
-/** Bits 0, 1, 2 set where the item's limits cut the x, y, z axis (min < max). */
-function limitAxes(item: SceneItem): number {
+/** Bits 0, 1, 2 set where item i's limits cut the x, y, z axis (min < max). */
+function limitAxes(items: SceneItems, i: number): number {
+  const limits = items.limits;
   let axes = 0;
-  for (let axis = 0; axis < 3; axis++) if (item.limits[axis * 2] < item.limits[axis * 2 + 1]) axes |= 1 << axis;
+  for (let axis = 0; axis < 3; axis++) if (limits[i * 6 + axis * 2] < limits[i * 6 + axis * 2 + 1]) axes |= 1 << axis;
   return axes;
 }
 
@@ -89,30 +99,31 @@ function limitAxes(item: SceneItem): number {
 const objectBox = new Float64Array(6);
 
 /**
- * Writes the world box of `item` (min xyz, max xyz) into `out` and returns true, or returns false
+ * Writes the world box of item i (min xyz, max xyz) into `out` and returns true, or returns false
  * when the item is unbounded: its object box's eight corners go through worldFromObject.
  */
-function worldBox(item: SceneItem, out: Float64Array): boolean {
-  const r = item.radius;
+function worldBox(items: SceneItems, i: number, out: Float64Array): boolean {
+  const r = items.radius[i];
+  const shape = TAG_OF_SHAPE_INDEX[items.shape[i]];
   const box = objectBox;
   // The shape's own extent per axis, Infinity where it has none.
-  const flat = item.shape === 'plane' || item.shape === 'portal';
-  const round = item.shape === 'sphere' || item.shape === 'cylinder';
-  const reachX = round ? r : item.shape === 'portal' ? r : Infinity;
-  const reachY = round ? r : item.shape === 'portal' ? r / Math.SQRT2 : Infinity;
-  const reachZ = item.shape === 'sphere' ? r : flat ? 0 : Infinity;
+  const flat = shape === ShapeTag.Plane || shape === ShapeTag.Portal;
+  const round = shape === ShapeTag.Sphere || shape === ShapeTag.Cylinder;
+  const reachX = round ? r : shape === ShapeTag.Portal ? r : Infinity;
+  const reachY = round ? r : shape === ShapeTag.Portal ? r / Math.SQRT2 : Infinity;
+  const reachZ = shape === ShapeTag.Sphere ? r : flat ? 0 : Infinity;
   box[0] = -reachX; box[1] = reachX;
   box[2] = -reachY; box[3] = reachY;
   box[4] = -reachZ; box[5] = reachZ;
   // Limits cut the extent; for a cone, cut z bounds its radius too (√k·|z|).
-  const limits = item.limits;
+  const limits = items.limits;
   for (let axis = 0; axis < 3; axis++) {
-    const min = limits[axis * 2], max = limits[axis * 2 + 1];
+    const min = limits[i * 6 + axis * 2], max = limits[i * 6 + axis * 2 + 1];
     if (!(min < max)) continue;
     if (min > box[axis * 2]) box[axis * 2] = min;
     if (max < box[axis * 2 + 1]) box[axis * 2 + 1] = max;
   }
-  if (item.shape === 'cone' && Number.isFinite(box[4]) && Number.isFinite(box[5])) {
+  if (shape === ShapeTag.Cone && Number.isFinite(box[4]) && Number.isFinite(box[5])) {
     const reach = Math.sqrt(Math.max(0, r)) * Math.max(Math.abs(box[4]), Math.abs(box[5]));
     box[0] = Math.max(box[0], -reach);
     box[1] = Math.min(box[1], reach);
@@ -120,7 +131,8 @@ function worldBox(item: SceneItem, out: Float64Array): boolean {
     box[3] = Math.min(box[3], reach);
   }
   for (let k = 0; k < 6; k++) if (!Number.isFinite(box[k])) return false;
-  const m = item.worldFromObject;
+  const m = items.worldFromObject;
+  const at = i * 16;
   for (let axis = 0; axis < 3; axis++) {
     out[axis] = Infinity;
     out[axis + 3] = -Infinity;
@@ -130,7 +142,7 @@ function worldBox(item: SceneItem, out: Float64Array): boolean {
     const y = box[corner & 2 ? 3 : 2];
     const z = box[corner & 4 ? 5 : 4];
     for (let row = 0; row < 3; row++) {
-      const v = m[row] * x + m[4 + row] * y + m[8 + row] * z + m[12 + row];
+      const v = m[at + row] * x + m[at + 4 + row] * y + m[at + 8 + row] * z + m[at + 12 + row];
       if (v < out[row]) out[row] = v;
       if (v > out[row + 3]) out[row + 3] = v;
     }
@@ -144,62 +156,171 @@ function worldBox(item: SceneItem, out: Float64Array): boolean {
   return true;
 }
 
+/** The hierarchy of the scene's items, or (`hierarchy` false) every item listed as unbounded. */
+function buildHierarchy(items: SceneItems, hierarchy: boolean): BvhLayout {
+  const bvh = buildBvh(items.count, hierarchy ? (i, out) => worldBox(items, i, out) : () => false);
+  // A hierarchy of one leaf (a few bounded items) saves less than its box test costs every ray:
+  // its items join the unbounded ones, where the kernel pairs them. Which list holds an item
+  // changes no hit, only the order of the tests.
+  return bvh.nodes.length === NODE_STRIDE ? buildBvh(items.count, () => false) : bvh;
+}
+
 /**
  * A texture as the tracer sees it for one item: the item's colour key, when it has one, is baked
  * in as alpha 0, so items sharing an image but not a key get copies of their own.
  */
 interface TextureVariant {
-  readonly image: Scene['textures'][number]['image'];
-  readonly colourKey: SceneItem['colourKey'];
+  readonly image: Texture;
+  /** The key as 0xRRGGBB, or -1 for none. */
+  readonly colourKey: number;
 }
 
-const sameKey = (a: SceneItem['colourKey'], b: SceneItem['colourKey']) =>
-  a === b || (a !== null && b !== null && a.every((c, i) => c === b[i]));
+interface TexturePlan {
+  /** One variant per (image, colour key) pair actually used, in order of first use. */
+  readonly variants: readonly TextureVariant[];
+  /** Each item's variant, or -1. */
+  readonly variantOf: Int32Array;
+  readonly texelCount: number;
+}
 
-export function packScene(scene: Scene, options: PackOptions = {}): PackedScene {
+function planTextures(scene: Scene): TexturePlan {
   const items = scene.items;
-  const { allocate = newBuffer, hierarchy = true } = options;
-  let bvh = buildBvh(items.length, hierarchy ? (i, out) => worldBox(items[i], out) : () => false);
-  // A hierarchy of one leaf (a few bounded items) saves less than its box test costs every ray:
-  // its items join the unbounded ones, where the kernel pairs them. Which list holds an item
-  // changes no hit, only the order of the tests.
-  if (bvh.nodes.length === NODE_STRIDE) bvh = buildBvh(items.length, () => false);
-
-  // One texture variant per (image, colour key) pair actually used.
   const variants: TextureVariant[] = [];
-  const variantOf = new Int32Array(items.length).fill(-1);
-  items.forEach((item, i) => {
-    if (item.texture < 0) return;
-    const image = scene.textures[item.texture].image;
-    let found = variants.findIndex((v) => v.image === image && sameKey(v.colourKey, item.colourKey));
-    if (found < 0) found = variants.push({ image, colourKey: item.colourKey }) - 1;
+  const variantOf = new Int32Array(items.count).fill(-1);
+  for (let i = 0; i < items.count; i++) {
+    if (items.texture[i] < 0) continue;
+    const image = scene.textures[items.texture[i]].image;
+    const key = items.hasColourKey[i] ? (items.colourKey[i * 3] << 16) | (items.colourKey[i * 3 + 1] << 8) | items.colourKey[i * 3 + 2] : -1;
+    let found = variants.findIndex((v) => v.image === image && v.colourKey === key);
+    if (found < 0) found = variants.push({ image, colourKey: key }) - 1;
     variantOf[i] = found;
-  });
+  }
   let texelCount = 0;
   for (const v of variants) texelCount += v.image.width * v.image.height;
-  const variantHasHoles = variants.map(textureHasHoles);
-  const holesOf = (i: number) => variantOf[i] >= 0 && variantHasHoles[variantOf[i]];
-  const { pairs, unpaired } = pairUnbounded(items, bvh.unbounded, holesOf);
+  return { variants, variantOf, texelCount };
+}
 
-  // Section offsets, in bytes from the scene's start.
+/** Whether a texture variant has a texel of alpha 0, its colour key counted as alpha 0. */
+function textureHasHoles({ image, colourKey }: TextureVariant): boolean {
+  const rgba = image.rgba;
+  const [r, g, b] = [(colourKey >> 16) & 255, (colourKey >> 8) & 255, colourKey & 255];
+  for (let t = 0; t < image.width * image.height * 4; t += 4) {
+    if (rgba[t + 3] === 0) return true;
+    if (colourKey >= 0 && rgba[t] === r && rgba[t + 1] === g && rgba[t + 2] === b) return true;
+  }
+  return false;
+}
+
+/** Everything decided before a byte is written: the hierarchy, textures, pairs and where each section goes. */
+interface PackPlan {
+  readonly bvh: BvhLayout;
+  readonly textures: TexturePlan;
+  /** Per item: 1 when its texture variant has holes. */
+  readonly holes: Uint8Array;
+  readonly pairs: Pairs;
+  readonly layout: Float64Array;
+}
+
+/** The section offsets and counts of the header, as `Header` fields in a scratch header. */
+function planLayout(scene: Scene, bvh: BvhLayout, textures: TexturePlan, pairs: Pairs): Float64Array {
+  const h = new Float64Array(HEADER_FIELDS);
   const lightsAt = HEADER_FIELDS * 8;
   const itemsAt = lightsAt + scene.lights.length * LIGHT_STRIDE * 8;
-  const nodesAt = itemsAt + items.length * ITEM_STRIDE * 8;
+  const nodesAt = itemsAt + scene.items.count * ITEM_STRIDE * 8;
   const leavesAt = nodesAt + bvh.nodes.length * 8;
   const unboundedAt = align8(leavesAt + bvh.leaves.length * 4);
   const pairsAt = align16(unboundedAt + bvh.unbounded.length * 4);
-  const unpairedAt = pairsAt + pairs.length * PAIR_STRIDE * 8;
-  const texturesAt = align8(unpairedAt + unpaired.length * 4);
-  const latticeAt = texturesAt + variants.length * TEXTURE_STRIDE * 8;
+  const unpairedAt = pairsAt + pairs.count * PAIR_STRIDE * 8;
+  const texturesAt = align8(unpairedAt + pairs.unpaired.length * 4);
+  const latticeAt = texturesAt + textures.variants.length * TEXTURE_STRIDE * 8;
   const texelsAt = latticeAt + LATTICE_BYTES;
-  const byteLength = align8(texelsAt + texelCount * 4);
+  h[Header.LightCount] = scene.lights.length;
+  h[Header.ItemCount] = scene.items.count;
+  h[Header.NodeCount] = bvh.nodes.length / NODE_STRIDE;
+  h[Header.LeafItemCount] = bvh.leaves.length;
+  h[Header.UnboundedCount] = bvh.unbounded.length;
+  h[Header.TextureCount] = textures.variants.length;
+  h[Header.TexelBytes] = textures.texelCount * 4;
+  h[Header.LightsAt] = lightsAt;
+  h[Header.ItemsAt] = itemsAt;
+  h[Header.NodesAt] = nodesAt;
+  h[Header.LeavesAt] = leavesAt;
+  h[Header.UnboundedAt] = unboundedAt;
+  h[Header.TexturesAt] = texturesAt;
+  h[Header.LatticeAt] = latticeAt;
+  h[Header.TexelsAt] = texelsAt;
+  h[Header.ByteLength] = align8(texelsAt + textures.texelCount * 4);
+  h[Header.PairCount] = pairs.count;
+  h[Header.UnpairedCount] = pairs.unpaired.length;
+  h[Header.PairsAt] = pairsAt;
+  h[Header.UnpairedAt] = unpairedAt;
+  return h;
+}
 
+/** The header fields `planLayout` decides: counts and offsets, which a repack must find unchanged. */
+const LAYOUT_FIELDS = [
+  Header.LightCount, Header.ItemCount, Header.NodeCount, Header.LeafItemCount, Header.UnboundedCount, Header.TextureCount,
+  Header.TexelBytes, Header.LightsAt, Header.ItemsAt, Header.NodesAt, Header.LeavesAt, Header.UnboundedAt, Header.TexturesAt,
+  Header.LatticeAt, Header.TexelsAt, Header.ByteLength, Header.PairCount, Header.UnpairedCount, Header.PairsAt, Header.UnpairedAt,
+] as const;
+
+function planPack(scene: Scene, bvh: BvhLayout, textures: TexturePlan): PackPlan {
+  const variantHasHoles = textures.variants.map(textureHasHoles);
+  const holes = new Uint8Array(scene.items.count);
+  for (let i = 0; i < holes.length; i++) if (textures.variantOf[i] >= 0 && variantHasHoles[textures.variantOf[i]]) holes[i] = 1;
+  const pairs = pairUnbounded(scene.items, bvh.unbounded, holes);
+  return { bvh, textures, holes, pairs, layout: planLayout(scene, bvh, textures, pairs) };
+}
+
+export function packScene(scene: Scene, options: PackOptions = {}): PackedScene {
+  const { allocate = newBuffer, hierarchy = true } = options;
+  const plan = planPack(scene, buildHierarchy(scene.items, hierarchy), planTextures(scene));
+  return writeScene(scene, plan, allocate);
+}
+
+/** Writes every section of `scene` as `plan` lays it out, into a buffer from `allocate`. */
+function writeScene(scene: Scene, plan: PackPlan, allocate: SceneAllocator): PackedScene {
+  const byteLength = plan.layout[Header.ByteLength];
   const { buffer, byteOffset } = allocate(byteLength);
-  const f64 = (at: number, count: number) => new Float64Array(buffer, byteOffset + at, count);
-  const i32 = (at: number, count: number) => new Int32Array(buffer, byteOffset + at, count);
+  const packed = { buffer, byteOffset, byteLength };
+  const views = writeHeader(packed, scene, plan.layout);
 
-  const header = f64(0, HEADER_FIELDS);
+  const lights = views.lights;
+  scene.lights.forEach((light, i) => {
+    lights.set(light.position, i * LIGHT_STRIDE + LightField.Position);
+    lights.set(light.color, i * LIGHT_STRIDE + LightField.Color);
+  });
+  writeHierarchy(views, plan.bvh);
+  views.lattice.set(LATTICE_HASH);
+
+  const texels = views.texels;
+  const textureRecords = views.textures;
+  let firstTexel = 0;
+  plan.textures.variants.forEach(({ image, colourKey }, i) => {
+    const count = image.width * image.height;
+    texels.set(image.rgba.subarray(0, count * 4), firstTexel * 4);
+    if (colourKey >= 0) {
+      const [r, g, b] = [(colourKey >> 16) & 255, (colourKey >> 8) & 255, colourKey & 255];
+      for (let t = firstTexel * 4; t < (firstTexel + count) * 4; t += 4) {
+        if (texels[t] === r && texels[t + 1] === g && texels[t + 2] === b) texels[t + 3] = 0;
+      }
+    }
+    textureRecords[i * TEXTURE_STRIDE + TextureField.FirstTexel] = firstTexel;
+    textureRecords[i * TEXTURE_STRIDE + TextureField.Width] = image.width;
+    textureRecords[i * TEXTURE_STRIDE + TextureField.Height] = image.height;
+    firstTexel += count;
+  });
+
+  for (let i = 0; i < scene.items.count; i++) writeItem(views.items, scene.items, i, plan);
+  writePairs(views, plan.pairs);
+  return packed;
+}
+
+/** Writes the header of `scene` with the counts and offsets of `layout`; returns the views of the sections. */
+function writeHeader(packed: PackedScene, scene: Scene, layout: Float64Array): ReturnType<typeof sceneViews> {
+  const header = new Float64Array(packed.buffer, packed.byteOffset, HEADER_FIELDS);
   const size = bufferSize(scene);
+  for (const field of LAYOUT_FIELDS) header[field] = layout[field];
   header[Header.Width] = scene.width;
   header[Header.Height] = scene.height;
   header[Header.BufferWidth] = size.width;
@@ -215,134 +336,84 @@ export function packScene(scene: Scene, options: PackOptions = {}): PackedScene 
     for (let col = 0; col < 3; col++) header[Header.EyeRotation + row * 3 + col] = rotation[col * 4 + row];
   }
   header[Header.Seed] = scene.seed;
-  header[Header.LightCount] = scene.lights.length;
-  header[Header.ItemCount] = items.length;
-  header[Header.NodeCount] = bvh.nodes.length / NODE_STRIDE;
-  header[Header.LeafItemCount] = bvh.leaves.length;
-  header[Header.UnboundedCount] = bvh.unbounded.length;
-  header[Header.TextureCount] = variants.length;
-  header[Header.TexelBytes] = texelCount * 4;
-  header[Header.LightsAt] = lightsAt;
-  header[Header.ItemsAt] = itemsAt;
-  header[Header.NodesAt] = nodesAt;
-  header[Header.LeavesAt] = leavesAt;
-  header[Header.UnboundedAt] = unboundedAt;
-  header[Header.TexturesAt] = texturesAt;
-  header[Header.LatticeAt] = latticeAt;
-  header[Header.TexelsAt] = texelsAt;
-  header[Header.ByteLength] = byteLength;
   header[Header.RayTreeLimit] = MAX_TREE_RAYS;
-  header[Header.PairCount] = pairs.length;
-  header[Header.UnpairedCount] = unpaired.length;
-  header[Header.PairsAt] = pairsAt;
-  header[Header.UnpairedAt] = unpairedAt;
+  return sceneViews(packed);
+}
 
-  const lights = f64(lightsAt, scene.lights.length * LIGHT_STRIDE);
-  scene.lights.forEach((light, i) => {
-    lights.set(light.position, i * LIGHT_STRIDE + LightField.Position);
-    lights.set(light.color, i * LIGHT_STRIDE + LightField.Color);
-  });
+function writeHierarchy(views: ReturnType<typeof sceneViews>, bvh: BvhLayout): void {
+  views.nodes.set(bvh.nodes);
+  views.leaves.set(bvh.leaves);
+  views.unbounded.set(bvh.unbounded);
+}
 
-  f64(nodesAt, bvh.nodes.length).set(bvh.nodes);
-  i32(leavesAt, bvh.leaves.length).set(bvh.leaves);
-  i32(unboundedAt, bvh.unbounded.length).set(bvh.unbounded);
-  new Uint8Array(buffer, byteOffset + latticeAt, LATTICE_BYTES).set(LATTICE_HASH);
-
-  const texels = new Uint8Array(buffer, byteOffset + texelsAt, texelCount * 4);
-  const textureRecords = f64(texturesAt, variants.length * TEXTURE_STRIDE);
-  let firstTexel = 0;
-  variants.forEach(({ image, colourKey }, i) => {
-    const count = image.width * image.height;
-    texels.set(image.rgba.subarray(0, count * 4), firstTexel * 4);
-    for (let t = firstTexel * 4; t < (firstTexel + count) * 4; t += 4) {
-      if (colourKey && texels[t] === colourKey[0] && texels[t + 1] === colourKey[1] && texels[t + 2] === colourKey[2]) {
-        texels[t + 3] = 0;
-      }
-    }
-    textureRecords[i * TEXTURE_STRIDE + TextureField.FirstTexel] = firstTexel;
-    textureRecords[i * TEXTURE_STRIDE + TextureField.Width] = image.width;
-    textureRecords[i * TEXTURE_STRIDE + TextureField.Height] = image.height;
-    firstTexel += count;
-  });
-
-  const records = f64(itemsAt, items.length * ITEM_STRIDE);
-  for (let i = 0; i < items.length; i++) {
-    const item = items[i];
-    const at = i * ITEM_STRIDE;
-    const shape = TAG_OF_SHAPE[item.shape];
-    const axes = limitAxes(item);
-    const variant = variantOf[i];
-    const holes = holesOf(i);
-    records[at + ItemField.Shape] = shape;
-    writeAffineRows(records, at + ItemField.ObjectFromWorld, item.objectFromWorld);
-    records[at + ItemField.RadiusSquared] = item.radius * item.radius;
-    records[at + ItemField.Radius] = item.radius;
-    records[at + ItemField.LimitAxes] = axes;
-    for (let k = 0; k < 6; k++) records[at + ItemField.Limits + k] = item.limits[k];
-    records[at + ItemField.TextureHasHoles] = holes ? 1 : 0;
-    const scale = shape === ShapeTag.Sphere && axes === 0 && !holes ? uniformScale(item.worldFromObject) : 0;
-    if (scale > 0) {
-      const m = item.worldFromObject;
-      records[at + ItemField.WorldSphere] = 1;
-      records[at + ItemField.WorldCentre] = m[12];
-      records[at + ItemField.WorldCentre + 1] = m[13];
-      records[at + ItemField.WorldCentre + 2] = m[14];
-      records[at + ItemField.WorldRadiusSquared] = (item.radius * scale) ** 2;
-    }
-    writeAffineRows(records, at + ItemField.WorldFromObject, item.worldFromObject);
-    records[at + ItemField.Color] = item.color[0];
-    records[at + ItemField.Color + 1] = item.color[1];
-    records[at + ItemField.Color + 2] = item.color[2];
-    records[at + ItemField.Color2] = item.color2[0];
-    records[at + ItemField.Color2 + 1] = item.color2[1];
-    records[at + ItemField.Color2 + 2] = item.color2[2];
-    records[at + ItemField.Reflect] = item.reflect;
-    records[at + ItemField.Opacity] = item.opacity;
-    records[at + ItemField.Brightness] = item.brightness;
-    records[at + ItemField.Intensity] = item.intensity;
-    records[at + ItemField.CheckerSize] = item.checkerSize;
-    records[at + ItemField.Texture] = variant;
-    records[at + ItemField.TextureRepeat] = item.textureRepeat ? 1 : 0;
-    records[at + ItemField.TextureScale] = item.textureScale;
-    records[at + ItemField.NoiseMode] = item.noise.mode;
-    records[at + ItemField.NoiseFrequency] = item.noise.frequency;
-    records[at + ItemField.NoiseOctaves] = item.noise.octaves;
-    records[at + ItemField.NoisePersistence] = item.noise.persistence;
-    records[at + ItemField.PortalPartner] = item.portalPartner;
+/** Writes the record of item i, every field of it (so that a record rewritten in a copied buffer keeps nothing of the old one). */
+function writeItem(records: Float64Array, items: SceneItems, i: number, plan: PackPlan): void {
+  const at = i * ITEM_STRIDE;
+  const shape = TAG_OF_SHAPE_INDEX[items.shape[i]];
+  const axes = limitAxes(items, i);
+  const holes = plan.holes[i] === 1;
+  const radius = items.radius[i];
+  records[at + ItemField.Shape] = shape;
+  writeAffineRows(records, at + ItemField.ObjectFromWorld, items.objectFromWorld, i);
+  records[at + ItemField.RadiusSquared] = radius * radius;
+  records[at + ItemField.Radius] = radius;
+  records[at + ItemField.LimitAxes] = axes;
+  for (let k = 0; k < 6; k++) records[at + ItemField.Limits + k] = items.limits[i * 6 + k];
+  records[at + ItemField.TextureHasHoles] = holes ? 1 : 0;
+  const scale = shape === ShapeTag.Sphere && axes === 0 && !holes ? uniformScale(items.worldFromObject, i) : 0;
+  const m = items.worldFromObject;
+  records[at + ItemField.WorldSphere] = scale > 0 ? 1 : 0;
+  records[at + ItemField.WorldCentre] = scale > 0 ? m[i * 16 + 12] : 0;
+  records[at + ItemField.WorldCentre + 1] = scale > 0 ? m[i * 16 + 13] : 0;
+  records[at + ItemField.WorldCentre + 2] = scale > 0 ? m[i * 16 + 14] : 0;
+  records[at + ItemField.WorldRadiusSquared] = scale > 0 ? (radius * scale) ** 2 : 0;
+  writeAffineRows(records, at + ItemField.WorldFromObject, m, i);
+  for (let k = 0; k < 3; k++) {
+    records[at + ItemField.Color + k] = items.color[i * 3 + k];
+    records[at + ItemField.Color2 + k] = items.color2[i * 3 + k];
   }
+  records[at + ItemField.Reflect] = items.reflect[i];
+  records[at + ItemField.Opacity] = items.opacity[i];
+  records[at + ItemField.Brightness] = items.brightness[i];
+  records[at + ItemField.Intensity] = items.intensity[i];
+  records[at + ItemField.CheckerSize] = items.checkerSize[i];
+  records[at + ItemField.Texture] = plan.textures.variantOf[i];
+  records[at + ItemField.TextureRepeat] = items.textureRepeat[i];
+  records[at + ItemField.TextureScale] = items.textureScale[i];
+  records[at + ItemField.NoiseMode] = items.noiseMode[i];
+  records[at + ItemField.NoiseFrequency] = items.noiseFrequency[i];
+  records[at + ItemField.NoiseOctaves] = items.noiseOctaves[i];
+  records[at + ItemField.NoisePersistence] = items.noisePersistence[i];
+  records[at + ItemField.PortalPartner] = items.portalPartner[i];
+}
 
-  const pairRecords = f64(pairsAt, pairs.length * PAIR_STRIDE);
-  pairs.forEach(({ kind, first, second }, p) => {
+/** Writes the pairs (copies of their items' records, which must be written first) and the unpaired list. */
+function writePairs(views: ReturnType<typeof sceneViews>, pairs: Pairs): void {
+  const records = views.items;
+  const out = views.pairs;
+  for (let p = 0; p < pairs.count; p++) {
+    const kind = pairs.kind[p];
     const at = p * PAIR_STRIDE;
-    [first, second].forEach((item, lane) => {
+    const radiusSquared = kind === PairKind.WorldSphere ? ItemField.WorldRadiusSquared : ItemField.RadiusSquared;
+    for (let lane = 0; lane < 2; lane++) {
+      const item = pairs.items[p * 2 + lane];
       const record = item * ITEM_STRIDE;
-      const field = (f: PairField, offset = 0) => at + (f + offset) * 2 + lane;
-      pairRecords[field(PairField.Kind)] = kind;
-      pairRecords[field(PairField.Item)] = item;
-      for (let k = 0; k < 12; k++) pairRecords[field(PairField.ObjectFromWorld, k)] = records[record + ItemField.ObjectFromWorld + k];
-      const radiusSquared = kind === PairKind.WorldSphere ? ItemField.WorldRadiusSquared : ItemField.RadiusSquared;
-      pairRecords[field(PairField.RadiusSquared)] = records[record + radiusSquared];
-      for (let k = 0; k < 3; k++) pairRecords[field(PairField.WorldCentre, k)] = records[record + ItemField.WorldCentre + k];
-    });
-  });
-  i32(unpairedAt, unpaired.length).set(unpaired);
-  return { buffer, byteOffset, byteLength };
-}
-
-/** Whether a texture variant has a texel of alpha 0, its colour key counted as alpha 0. */
-function textureHasHoles({ image, colourKey }: TextureVariant): boolean {
-  const rgba = image.rgba;
-  for (let t = 0; t < image.width * image.height * 4; t += 4) {
-    if (rgba[t + 3] === 0) return true;
-    if (colourKey && rgba[t] === colourKey[0] && rgba[t + 1] === colourKey[1] && rgba[t + 2] === colourKey[2]) return true;
+      out[at + PairField.Kind * 2 + lane] = kind;
+      out[at + PairField.Item * 2 + lane] = item;
+      for (let k = 0; k < 12; k++) out[at + (PairField.ObjectFromWorld + k) * 2 + lane] = records[record + ItemField.ObjectFromWorld + k];
+      out[at + PairField.RadiusSquared * 2 + lane] = records[record + radiusSquared];
+      for (let k = 0; k < 3; k++) out[at + (PairField.WorldCentre + k) * 2 + lane] = records[record + ItemField.WorldCentre + k];
+    }
   }
-  return false;
+  views.unpaired.set(pairs.unpaired);
 }
 
-interface UnboundedPair {
-  readonly kind: PairKind;
-  readonly first: number;
-  readonly second: number;
+/** Pairs of unbounded items of one kind: `kind[p]`, and the items at `items[2p]`, `items[2p + 1]`. */
+interface Pairs {
+  readonly count: number;
+  readonly kind: Uint8Array;
+  readonly items: Int32Array;
+  readonly unpaired: Int32Array;
 }
 
 /**
@@ -351,30 +422,33 @@ interface UnboundedPair {
  * order. A nearest hit is the nearest root with ties to the first drawn, and an any-hit query a
  * yes or no, whatever order the items are tested in: so items may be regrouped freely.
  */
-function pairUnbounded(
-  items: readonly SceneItem[],
-  unbounded: Int32Array,
-  holesOf: (i: number) => boolean,
-): { pairs: UnboundedPair[]; unpaired: Int32Array } {
+function pairUnbounded(items: SceneItems, unbounded: Int32Array, holes: Uint8Array): Pairs {
   const byKind = new Map<PairKind, number[]>();
   const unpaired: number[] = [];
   for (const i of unbounded) {
-    const item = items[i];
+    const shape = TAG_OF_SHAPE_INDEX[items.shape[i]];
     let kind: PairKind | null = null;
-    if (limitAxes(item) === 0 && !holesOf(i)) {
-      if (item.shape === 'plane') kind = PairKind.Plane;
-      else if (item.shape === 'cylinder') kind = PairKind.Cylinder;
-      else if (item.shape === 'sphere' && uniformScale(item.worldFromObject) > 0) kind = PairKind.WorldSphere;
+    if (limitAxes(items, i) === 0 && !holes[i]) {
+      if (shape === ShapeTag.Plane) kind = PairKind.Plane;
+      else if (shape === ShapeTag.Cylinder) kind = PairKind.Cylinder;
+      else if (shape === ShapeTag.Sphere && uniformScale(items.worldFromObject, i) > 0) kind = PairKind.WorldSphere;
     }
     if (kind === null) unpaired.push(i);
     else if (byKind.has(kind)) byKind.get(kind)!.push(i);
     else byKind.set(kind, [i]);
   }
-  const pairs: UnboundedPair[] = [];
+  let count = 0;
+  for (const members of byKind.values()) count += members.length >> 1;
+  const kinds = new Uint8Array(count);
+  const pairItems = new Int32Array(count * 2);
+  let p = 0;
   for (const [kind, members] of byKind) {
-    for (let k = 0; k + 1 < members.length; k += 2) pairs.push({ kind, first: members[k], second: members[k + 1] });
+    for (let k = 0; k + 1 < members.length; k += 2, p++) {
+      kinds[p] = kind;
+      pairItems[p * 2] = members[k];
+      pairItems[p * 2 + 1] = members[k + 1];
+    }
     if (members.length % 2 === 1) unpaired.push(members[members.length - 1]);
   }
-  unpaired.sort((a, b) => a - b);
-  return { pairs, unpaired: Int32Array.from(unpaired) };
+  return { count, kind: kinds, items: pairItems, unpaired: Int32Array.from(unpaired).sort() };
 }

@@ -1,6 +1,6 @@
 import { mat4, vec4 } from 'gl-matrix';
 import { describe, expect, it } from 'vitest';
-import { type SceneItem } from '../../src/scene-lang/index.ts';
+import { sceneItem, sceneItemList, type SceneItem } from '../../src/scene-lang/index.ts';
 import { build, buildClean, located } from '../support/scenes.ts';
 
 /** Applies a column-major 4×4 matrix to a point. */
@@ -22,7 +22,7 @@ describe('compile', () => {
     expect(scene.maxBounces).toBe(10);
     expect(scene.ambient).toEqual([0, 0, 0]);
     expect(scene.eye.position).toEqual([0, 0, 0]);
-    const [sphere] = scene.items;
+    const [sphere] = sceneItemList(scene.items);
     expect(sphere.shape).toBe('sphere');
     expect(sphere.radius).toBe(2);
     expect(sphere.color).toEqual([1, 1, 1]);
@@ -40,7 +40,7 @@ describe('compile', () => {
       'global {\n l_color 336699\n l_intensity 50\n}\n' + item('type plane\n color FF8000\n reflect 20\n opacity 70\n brightness 150\n intensity 40'),
     );
     expect(scene.ambient.map((c) => +c.toFixed(6))).toEqual([0.1, 0.2, 0.3]);
-    const [plane] = scene.items;
+    const [plane] = sceneItemList(scene.items);
     expect(plane.color).toEqual([1, 128 / 255, 0]);
     expect(plane.color2).toEqual([0, 127 / 255, 1]);
     expect([plane.reflect, plane.opacity, plane.brightness, plane.intensity]).toEqual([0.2, 0.7, 1.5, 0.4]);
@@ -48,7 +48,7 @@ describe('compile', () => {
 
   it('builds T = Translate·RotX·RotY·RotZ from degrees, and its inverse', () => {
     const { scene } = buildClean(item('type sphere\n coords 10 20 30\n rot 90 0 0'));
-    const [sphere] = scene.items;
+    const [sphere] = sceneItemList(scene.items);
     // RotX(90°) takes +y to +z; then the translation.
     expect(transformPoint(sphere.worldFromObject, [0, 1, 0])).toEqual([10, 20, 31]);
     expect(transformPoint(sphere.objectFromWorld, [10, 20, 31])).toEqual([0, 1, 0]);
@@ -59,7 +59,7 @@ describe('compile', () => {
   it('applies rotations z first, then y, then x', () => {
     const { scene } = buildClean(item('type sphere\n rot 90 90 0'));
     // RotY(90°) takes +x to −z; RotX(90°) then takes −z to +y.
-    expect(transformPoint(scene.items[0].worldFromObject, [1, 0, 0])).toEqual([0, 1, 0]);
+    expect(transformPoint(sceneItem(scene.items, 0).worldFromObject, [1, 0, 0])).toEqual([0, 1, 0]);
   });
 
   it('draws one copy of a group\'s templates per group block, and none of an unused template', () => {
@@ -68,16 +68,16 @@ describe('compile', () => {
       item('type plane') +
       'group {\n id 7\n coords 0 10 0\n}\ngroup {\n id 7\n coords 0 20 0\n rot 0 0 90\n size_mul 2\n}\n';
     const { scene } = buildClean(text);
-    expect(scene.items.map((i) => i.shape)).toEqual(['plane', 'sphere', 'sphere']);
+    expect(sceneItemList(scene.items).map((i) => i.shape)).toEqual(['plane', 'sphere', 'sphere']);
     const centre = (i: SceneItem) => transformPoint(i.worldFromObject, [0, 0, 0]);
-    expect(centre(scene.items[1])).toEqual([1, 10, 0]);
+    expect(centre(sceneItem(scene.items, 1))).toEqual([1, 10, 0]);
     // T = Scale(2)·Translate(0 20 0)·RotZ(90°)·Translate(1 0 0): the item's offset turns to +y, all doubled.
-    expect(centre(scene.items[2])).toEqual([0, 42, 0]);
+    expect(centre(sceneItem(scene.items, 2))).toEqual([0, 42, 0]);
   });
 
   it('warns about a group_id that names no group, and a group that draws nothing', () => {
     const { scene, diagnostics } = build(item('type sphere\n group_id 3') + 'group {\n id 4\n}\n');
-    expect(scene?.items).toHaveLength(0);
+    expect(scene?.items.count).toBe(0);
     expect(located(diagnostics)).toEqual([
       'warning 3:2-12 group_id 3 names no group, so this item is not drawn',
       'warning 6:2-6 group id 4 draws nothing: no item has group_id 4',
@@ -86,7 +86,7 @@ describe('compile', () => {
 
   it('pairs portals by portal_id', () => {
     const { scene } = buildClean(item('type portal\n portal_id 5') + item('type sphere') + item('type portal\n portal_id 5'));
-    expect(scene.items.map((i) => i.portalPartner)).toEqual([2, -1, 0]);
+    expect(sceneItemList(scene.items).map((i) => i.portalPartner)).toEqual([2, -1, 0]);
   });
 
   it('reports an unpaired portal, a portal without an id, and an id used three times', () => {
@@ -105,12 +105,12 @@ describe('compile', () => {
     const image = { width: 2, height: 1, rgba: new Uint8Array([255, 0, 0, 255, 0, 0, 255, 0]) };
     const loaded = buildClean(item('type plane\n tex a.png'), new Map([['a.png', image]]));
     expect(loaded.scene.textures).toEqual([{ path: 'a.png', image }]);
-    expect(loaded.scene.items[0].texture).toBe(0);
+    expect(sceneItem(loaded.scene.items, 0).texture).toBe(0);
 
     const missing = build(item('type plane\n color 00FF00\n tex b.png'), new Map([['b.png', { error: 'no file at /x/b.png' }]]));
     expect(located(missing.diagnostics)).toEqual(['warning 4:6-11 tex: cannot use "b.png": no file at /x/b.png; the item keeps its colour']);
-    expect(missing.scene?.items[0].texture).toBe(-1);
-    expect(missing.scene?.items[0].color).toEqual([0, 1, 0]);
+    expect(missing.scene && sceneItem(missing.scene.items, 0).texture).toBe(-1);
+    expect(missing.scene && sceneItem(missing.scene.items, 0).color).toEqual([0, 1, 0]);
   });
 
   it('refuses a texture larger than the limit', () => {
@@ -183,7 +183,7 @@ describe('the remaining compiler warnings', () => {
   it('says group_id 0 means no group, and draws the item on its own', () => {
     const { scene, diagnostics } = build(item('type sphere\n group_id 0'));
     expect(located(diagnostics)).toEqual(['warning 3:2-12 group_id 0 means no group: the item is drawn on its own']);
-    expect(scene?.items).toHaveLength(1);
+    expect(scene?.items.count).toBe(1);
   });
 
   it('says portal_id has no effect on other shapes', () => {

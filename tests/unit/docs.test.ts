@@ -23,7 +23,7 @@ describe('the reference\'s example', () => {
     expect(example).toBeDefined();
     const built = build(example!);
     expect(built.diagnostics).toEqual([]);
-    expect(built.scene?.items).toHaveLength(2);
+    expect(built.scene?.items.count).toBe(2);
   });
 });
 
