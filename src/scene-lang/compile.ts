@@ -13,6 +13,7 @@ import {
   MAX_TEXTURE_SIDE,
   bufferSize,
   newSceneItems,
+  resizeSceneItems,
   type Light,
   type Rgb,
   type Scene,
@@ -273,9 +274,8 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
 
   // Items: ungrouped ones are drawn as they are; grouped ones are templates.
   const cache = options.cache;
-  const previous = cache?.previous ?? null;
   const gathered = gatherTemplates(ast, cache, sink);
-  const { templates, templatesByGroup, ungroupedCount, groupedCount } = gathered;
+  const { templates, templatesByGroup, ungroupedCount } = gathered;
   const readerOf = (t: number) => new BlockReader('item', [templates.blocks[t]]);
 
   // Count before building: groups multiply, and a scene over the limit must fail fast.
@@ -306,34 +306,16 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
   }
   if (overLimit) return { scene: null, diagnostics: [...sink.diagnostics].sort((a, b) => a.from - b.from) };
 
-  // Each template's row: copied from the last compile where its block is unchanged, else read.
-  const items = newSceneItems(drawnCount);
-  const grouped = newSceneItems(groupedCount);
+  // The ungrouped items' rows are their drawn copies; the groups' copies follow them.
+  const { grouped } = gathered;
+  const items = drawnCount === gathered.ungrouped.count ? gathered.ungrouped : resizeSceneItems(gathered.ungrouped, drawnCount);
   const templateOfRow = new Int32Array(drawnCount);
   for (let t = 0; t < templates.count; t++) {
+    if (templates.groupId[t] !== 0) continue;
     const row = templates.row[t];
-    const ungrouped = templates.groupId[t] === 0;
-    const target = ungrouped ? items : grouped;
-    const from = gathered.previousIndex[t];
-    if (from >= 0) {
-      const source = previous!.templates.groupId[from] === 0 ? previous!.items : previous!.grouped;
-      const sourceRow = previous!.templates.row[from];
-      copyItemKeys(source, sourceRow, target, row);
-      copyMatrix(source.worldFromObject, sourceRow, target.worldFromObject, row);
-      if (ungrouped) copyMatrix(source.objectFromWorld, sourceRow, target.objectFromWorld, row);
-    } else {
-      const reader = readerOf(t);
-      // The parser accepts only the table's choices for `type`.
-      readItemKeys(reader, SHAPE_INDEX.get(reader.entry('type')!.text)!, target, row);
-      placement(localFromObject, reader.vec3('coords'), reader.vec3('rot'));
-      copyMatrix(localFromObject, 0, target.worldFromObject, row);
-      if (ungrouped) invertInto(target.objectFromWorld, row, localFromObject);
-    }
-    if (ungrouped) {
-      items.sourceBlock[row] = templates.blockIndex[t];
-      items.groupBlock[row] = -1;
-      templateOfRow[row] = t;
-    }
+    items.sourceBlock[row] = templates.blockIndex[t];
+    items.groupBlock[row] = -1;
+    templateOfRow[row] = t;
   }
 
   // One copy of each template per group drawing it.
@@ -418,33 +400,37 @@ function invertInto(target: Float64Array, row: number, m: Float64Array): void {
 
 interface GatheredTemplates {
   readonly templates: ItemTemplates;
-  /** Per template, its index among the cache's last templates (its block unchanged), or -1. */
-  readonly previousIndex: Int32Array;
+  /** The ungrouped items' rows, in text order (room for as many as the scene may draw). */
+  readonly ungrouped: SceneItems;
+  /** The grouped templates' rows (`worldFromObject` holding the local transform). */
+  readonly grouped: SceneItems;
   /** Templates by group id, ids in the order they first appear. */
   readonly templatesByGroup: Map<number, number[]>;
   readonly ungroupedCount: number;
-  readonly groupedCount: number;
 }
 
 /**
- * Finds the item blocks, what each mentions and which group it belongs to (from the cache where
- * the block is unchanged), and gives each its row. Warns of `group_id 0`.
+ * Reads every item block into its template and row, or copies both from the cache where the
+ * block is unchanged. Warns of `group_id 0`.
  */
 function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: DiagnosticSink): GatheredTemplates {
-  const capacity = ast.blocks.length;
+  let capacity = 0;
+  for (const block of ast.blocks) if (block.name === 'item') capacity++;
   const blocks: Block[] = [];
   const blockIndex = new Int32Array(capacity);
   const groupId = new Float64Array(capacity);
   const portalId = new Float64Array(capacity);
   const mentions = new Uint8Array(capacity);
   const row = new Int32Array(capacity);
-  const previousIndex = new Int32Array(capacity);
-  const previous = cache?.previous?.templates;
+  // Past the limit the scene fails, so no room is made for more.
+  const ungrouped = newSceneItems(Math.min(capacity, MAX_DRAWN_ITEMS));
+  let grouped = newSceneItems(0);
+  const previous = cache?.previous;
   const templatesByGroup = new Map<number, number[]>();
   let ungroupedCount = 0;
   let groupedCount = 0;
   let hint = 0;
-  for (let index = 0; index < capacity; index++) {
+  for (let index = 0; index < ast.blocks.length; index++) {
     const block = ast.blocks[index];
     if (block.name !== 'item') continue;
     const t = blocks.length;
@@ -452,9 +438,9 @@ function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: D
     let reader: BlockReader | null = null;
     if (found >= 0) {
       hint = found + 1;
-      groupId[t] = previous!.groupId[found];
-      portalId[t] = previous!.portalId[found];
-      mentions[t] = previous!.mentions[found];
+      groupId[t] = previous!.templates.groupId[found];
+      portalId[t] = previous!.templates.portalId[found];
+      mentions[t] = previous!.templates.mentions[found];
     } else {
       reader = new BlockReader('item', [block]);
       if (!reader.has('type')) continue; // reported by the parser
@@ -471,32 +457,79 @@ function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: D
     }
     blocks.push(block);
     blockIndex[t] = index;
-    previousIndex[t] = found;
     const id = groupId[t];
     if (id === 0 && mentions[t] & Mentions.GroupId) {
       const entry = (reader ?? new BlockReader('item', [block])).entry('group_id')!;
       sink.warning(entry.span.from, entry.span.to, 'group_id 0 means no group: the item is drawn on its own');
     }
+    let target: SceneItems;
     if (id !== 0) {
       row[t] = groupedCount++;
+      if (groupedCount > grouped.count) grouped = resizeSceneItems(grouped, Math.max(16, grouped.count * 2));
+      target = grouped;
       const members = templatesByGroup.get(id);
       if (members) members.push(t);
       else templatesByGroup.set(id, [t]);
     } else {
       row[t] = ungroupedCount++;
+      if (row[t] >= ungrouped.count) continue;
+      target = ungrouped;
+    }
+    const ownCopy = id === 0;
+    if (found >= 0) {
+      const source = ownCopy ? previous!.items : previous!.grouped;
+      const sourceRow = previous!.templates.row[found];
+      copyItemKeys(source, sourceRow, target, row[t]);
+      copyMatrix(source.worldFromObject, sourceRow, target.worldFromObject, row[t]);
+      if (ownCopy) copyMatrix(source.objectFromWorld, sourceRow, target.objectFromWorld, row[t]);
+    } else {
+      // The parser accepts only the table's choices for `type`.
+      const absent = keyless();
+      readItemKeys(reader!, SHAPE_INDEX.get(reader!.entry('type')!.text)!, mentions[t], absent.row, target, row[t]);
+      const coords = reader!.has('coords') ? reader!.vec3('coords') : absent.coords;
+      const rot = reader!.has('rot') ? reader!.vec3('rot') : absent.rot;
+      placement(localFromObject, coords, rot);
+      copyMatrix(localFromObject, 0, target.worldFromObject, row[t]);
+      if (ownCopy) invertInto(target.objectFromWorld, row[t], localFromObject);
     }
   }
   const templates: ItemTemplates = { count: blocks.length, blocks, blockIndex, groupId, portalId, mentions, row };
-  return { templates, previousIndex, templatesByGroup, ungroupedCount, groupedCount };
+  const ungroupedRows = ungroupedCount === ungrouped.count ? ungrouped : resizeSceneItems(ungrouped, Math.min(ungroupedCount, MAX_DRAWN_ITEMS));
+  return { templates, ungrouped: ungroupedRows, grouped, templatesByGroup, ungroupedCount };
 }
 
-/** Writes what an item's keys give (all but its transforms, texture, partner and origin) as row `row` of `target`. */
-function readItemKeys(reader: BlockReader, shape: number, target: SceneItems, row: number): void {
+/**
+ * What an item block without keys (but its type) gives, read once through the key table: an
+ * absent key is copied from here, which is cheaper than asking the table for it again.
+ */
+let keylessItem: { readonly row: SceneItems; readonly coords: Vec3; readonly rot: Vec3 } | null = null;
+
+function keyless(): NonNullable<typeof keylessItem> {
+  if (!keylessItem) {
+    const reader = new BlockReader('item', []);
+    const row = newSceneItems(1);
+    readItemKeys(reader, 0, 0, null, row, 0);
+    keylessItem = { row, coords: reader.vec3('coords'), rot: reader.vec3('rot') };
+  }
+  return keylessItem;
+}
+
+/** Whether the block gives `key`, or the table's default is to be read (no `absent` row). */
+function given(reader: BlockReader, absent: SceneItems | null, key: string): boolean {
+  return absent === null || reader.has(key);
+}
+
+/**
+ * Writes what an item's keys give (all but its transforms, texture, partner and origin) as row
+ * `row` of `target`; keys the block does not give are copied from row 0 of `absent` (or, when it
+ * is null, read from the table's defaults).
+ */
+function readItemKeys(reader: BlockReader, shape: number, mentions: number, absent: SceneItems | null, target: SceneItems, row: number): void {
   target.shape[row] = shape;
-  target.radius[row] = reader.number('radius');
-  const color = reader.colour('color');
-  const color2: Rgb = reader.has('color2') ? reader.colour('color2') : [1 - color[0], 1 - color[1], 1 - color[2]];
-  const cutsColour = reader.has('tex_cut') && reader.number('tex_cut') === 1 && reader.has('tex_color_cut');
+  target.radius[row] = given(reader, absent, 'radius') ? reader.number('radius') : absent!.radius[0];
+  const color = given(reader, absent, 'color') ? reader.colour('color') : absent!.color;
+  const color2: ArrayLike<number> = reader.has('color2') ? reader.colour('color2') : [1 - color[0], 1 - color[1], 1 - color[2]];
+  const cutsColour = mentions & Mentions.TextureCut && reader.number('tex_cut') === 1 && mentions & Mentions.TextureColourCut;
   const colourKey = cutsColour ? reader.numbers('tex_color_cut') : null;
   for (let k = 0; k < 3; k++) {
     target.color[row * 3 + k] = color[k];
@@ -504,19 +537,19 @@ function readItemKeys(reader: BlockReader, shape: number, target: SceneItems, ro
     target.colourKey[row * 3 + k] = colourKey ? colourKey[k] : 0;
   }
   target.hasColourKey[row] = colourKey ? 1 : 0;
-  target.reflect[row] = reader.fraction('reflect');
-  target.opacity[row] = reader.fraction('opacity');
-  target.brightness[row] = reader.fraction('brightness');
-  target.intensity[row] = reader.fraction('intensity');
-  const limits = reader.numbers('limits');
+  target.reflect[row] = given(reader, absent, 'reflect') ? reader.fraction('reflect') : absent!.reflect[0];
+  target.opacity[row] = given(reader, absent, 'opacity') ? reader.fraction('opacity') : absent!.opacity[0];
+  target.brightness[row] = given(reader, absent, 'brightness') ? reader.fraction('brightness') : absent!.brightness[0];
+  target.intensity[row] = given(reader, absent, 'intensity') ? reader.fraction('intensity') : absent!.intensity[0];
+  const limits = given(reader, absent, 'limits') ? reader.numbers('limits') : absent!.limits;
   for (let k = 0; k < 6; k++) target.limits[row * 6 + k] = limits[k];
   target.checkerSize[row] = reader.has('checkerboard') ? reader.number('checkerboard') : 0;
-  target.textureRepeat[row] = reader.number('tex_rep') === 1 ? 1 : 0;
-  target.textureScale[row] = reader.number('tex_coef');
-  target.noiseMode[row] = reader.number('pnoise');
-  target.noiseFrequency[row] = reader.number('pnoise_freq');
-  target.noiseOctaves[row] = reader.number('pnoise_octave');
-  target.noisePersistence[row] = reader.number('pnoise_pers');
+  target.textureRepeat[row] = given(reader, absent, 'tex_rep') ? (reader.number('tex_rep') === 1 ? 1 : 0) : absent!.textureRepeat[0];
+  target.textureScale[row] = given(reader, absent, 'tex_coef') ? reader.number('tex_coef') : absent!.textureScale[0];
+  target.noiseMode[row] = given(reader, absent, 'pnoise') ? reader.number('pnoise') : absent!.noiseMode[0];
+  target.noiseFrequency[row] = given(reader, absent, 'pnoise_freq') ? reader.number('pnoise_freq') : absent!.noiseFrequency[0];
+  target.noiseOctaves[row] = given(reader, absent, 'pnoise_octave') ? reader.number('pnoise_octave') : absent!.noiseOctaves[0];
+  target.noisePersistence[row] = given(reader, absent, 'pnoise_pers') ? reader.number('pnoise_pers') : absent!.noisePersistence[0];
 }
 
 /** Copies what `readItemKeys` writes from row `from` of `source` to row `to` of `target`. */

@@ -109,6 +109,19 @@ export function newSceneItems(count: number): SceneItems {
   };
 }
 
+/** Columns for `count` items holding the first items of `items` (as many as fit), the rest zeroed. */
+export function resizeSceneItems(items: SceneItems, count: number): SceneItems {
+  const resized = newSceneItems(count);
+  const kept = Math.min(count, items.count);
+  if (kept === 0) return resized;
+  for (const [name, column] of Object.entries(resized) as [keyof SceneItems, SceneItems[keyof SceneItems]][]) {
+    if (typeof column === 'number') continue;
+    const width = column.length / count;
+    column.set((items[name] as typeof column).subarray(0, kept * width));
+  }
+  return resized;
+}
+
 /** The shape of item i, by its name in the language. */
 export function itemShape(items: SceneItems, i: number): ShapeType {
   return SHAPE_TYPES[items.shape[i]];

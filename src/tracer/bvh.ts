@@ -30,18 +30,19 @@ export interface BvhLayout {
  */
 export function buildBvh(count: number, boxOf: (item: number, out: Float64Array) => boolean): BvhLayout {
   const boxes = new Float64Array(count * 6);
-  const centres = new Float64Array(count * 3);
   const bounded = new Int32Array(count);
   const unbounded: number[] = [];
   const box = new Float64Array(6);
   let boundedCount = 0;
+  // The centres by position in `order`, moved with it, so that scans and the selection read memory in order.
+  const centres = [new Float64Array(count), new Float64Array(count), new Float64Array(count)] as const;
   for (let i = 0; i < count; i++) {
     if (!boxOf(i, box)) {
       unbounded.push(i);
       continue;
     }
     for (let k = 0; k < 6; k++) boxes[i * 6 + k] = box[k];
-    for (let k = 0; k < 3; k++) centres[i * 3 + k] = (box[k] + box[k + 3]) / 2;
+    for (let k = 0; k < 3; k++) centres[k][boundedCount] = (box[k] + box[k + 3]) / 2;
     bounded[boundedCount++] = i;
   }
 
@@ -50,8 +51,10 @@ export function buildBvh(count: number, boxOf: (item: number, out: Float64Array)
   let nodeCount = 0;
   const leaves = new Int32Array(boundedCount);
   let leafCount = 0;
+  const [centreX, centreY, centreZ] = centres;
 
-  // Builds the subtree of order[from, to) at the next free node.
+  // Builds the subtree of order[from, to) at the next free node. A node's box is the union of its
+  // children's (the same numbers as a scan of its items: min and max do not depend on order).
   const build = (from: number, to: number, depth: number): void => {
     const node = nodeCount++;
     if (nodeCount * NODE_STRIDE > nodes.length) {
@@ -60,39 +63,47 @@ export function buildBvh(count: number, boxOf: (item: number, out: Float64Array)
       nodes = grown;
     }
     const b = node * NODE_STRIDE;
-    let minX = Infinity, minY = Infinity, minZ = Infinity, maxX = -Infinity, maxY = -Infinity, maxZ = -Infinity;
+    if (to - from <= LEAF_SIZE || depth >= MAX_BVH_DEPTH - 2) {
+      let minX = Infinity, minY = Infinity, minZ = Infinity, maxX = -Infinity, maxY = -Infinity, maxZ = -Infinity;
+      for (let k = from; k < to; k++) {
+        const o = order[k] * 6;
+        if (boxes[o] < minX) minX = boxes[o];
+        if (boxes[o + 1] < minY) minY = boxes[o + 1];
+        if (boxes[o + 2] < minZ) minZ = boxes[o + 2];
+        if (boxes[o + 3] > maxX) maxX = boxes[o + 3];
+        if (boxes[o + 4] > maxY) maxY = boxes[o + 4];
+        if (boxes[o + 5] > maxZ) maxZ = boxes[o + 5];
+      }
+      nodes[b + NodeField.Min] = minX;
+      nodes[b + NodeField.Min + 1] = minY;
+      nodes[b + NodeField.Min + 2] = minZ;
+      nodes[b + NodeField.Max] = maxX;
+      nodes[b + NodeField.Max + 1] = maxY;
+      nodes[b + NodeField.Max + 2] = maxZ;
+      // Drawn order within a leaf, as a plain loop over the items would meet them.
+      for (let k = from; k < to; k++) {
+        const item = order[k];
+        let at = leafCount + (k - from);
+        while (at > leafCount && leaves[at - 1] > item) {
+          leaves[at] = leaves[at - 1];
+          at--;
+        }
+        leaves[at] = item;
+      }
+      nodes[b + NodeField.Next] = leafCount;
+      nodes[b + NodeField.Kind] = to - from;
+      leafCount += to - from;
+      return;
+    }
     let lowX = Infinity, lowY = Infinity, lowZ = Infinity, highX = -Infinity, highY = -Infinity, highZ = -Infinity;
     for (let k = from; k < to; k++) {
-      const i = order[k];
-      const o = i * 6;
-      if (boxes[o] < minX) minX = boxes[o];
-      if (boxes[o + 1] < minY) minY = boxes[o + 1];
-      if (boxes[o + 2] < minZ) minZ = boxes[o + 2];
-      if (boxes[o + 3] > maxX) maxX = boxes[o + 3];
-      if (boxes[o + 4] > maxY) maxY = boxes[o + 4];
-      if (boxes[o + 5] > maxZ) maxZ = boxes[o + 5];
-      const c = i * 3;
-      if (centres[c] < lowX) lowX = centres[c];
-      if (centres[c] > highX) highX = centres[c];
-      if (centres[c + 1] < lowY) lowY = centres[c + 1];
-      if (centres[c + 1] > highY) highY = centres[c + 1];
-      if (centres[c + 2] < lowZ) lowZ = centres[c + 2];
-      if (centres[c + 2] > highZ) highZ = centres[c + 2];
-    }
-    nodes[b + NodeField.Min] = minX;
-    nodes[b + NodeField.Min + 1] = minY;
-    nodes[b + NodeField.Min + 2] = minZ;
-    nodes[b + NodeField.Max] = maxX;
-    nodes[b + NodeField.Max + 1] = maxY;
-    nodes[b + NodeField.Max + 2] = maxZ;
-    if (to - from <= LEAF_SIZE || depth >= MAX_BVH_DEPTH - 2) {
-      // Drawn order within a leaf, as a plain loop over the items would meet them.
-      const leaf = order.subarray(from, to).sort();
-      nodes[b + NodeField.Next] = leafCount;
-      nodes[b + NodeField.Kind] = leaf.length;
-      leaves.set(leaf, leafCount);
-      leafCount += leaf.length;
-      return;
+      const x = centreX[k], y = centreY[k], z = centreZ[k];
+      if (x < lowX) lowX = x;
+      if (x > highX) highX = x;
+      if (y < lowY) lowY = y;
+      if (y > highY) highY = y;
+      if (z < lowZ) lowZ = z;
+      if (z > highZ) highZ = z;
     }
     const spreadX = highX - lowX, spreadY = highY - lowY, spreadZ = highZ - lowZ;
     const axis = spreadX >= spreadY && spreadX >= spreadZ ? 0 : spreadY >= spreadZ ? 1 : 2;
@@ -100,38 +111,54 @@ export function buildBvh(count: number, boxOf: (item: number, out: Float64Array)
     selectMedian(order, centres, axis, from, to, half);
     nodes[b + NodeField.Kind] = -1 - axis;
     build(from, half, depth + 1);
-    nodes[b + NodeField.Next] = nodeCount;
+    const second = nodeCount;
+    nodes[b + NodeField.Next] = second;
     build(half, to, depth + 1);
+    const first = (node + 1) * NODE_STRIDE;
+    const other = second * NODE_STRIDE;
+    for (let k = 0; k < 3; k++) {
+      const min = nodes[other + NodeField.Min + k], max = nodes[other + NodeField.Max + k];
+      nodes[b + NodeField.Min + k] = min < nodes[first + NodeField.Min + k] ? min : nodes[first + NodeField.Min + k];
+      nodes[b + NodeField.Max + k] = max > nodes[first + NodeField.Max + k] ? max : nodes[first + NodeField.Max + k];
+    }
   };
   if (boundedCount > 0) build(0, boundedCount, 0);
   return { nodes: nodes.slice(0, nodeCount * NODE_STRIDE), leaves, unbounded: Int32Array.from(unbounded) };
 }
 
-/** Whether item a comes before item b along `axis` (by centre, then by index, so the order is total). */
-function before(centres: Float64Array, axis: number, a: number, b: number): boolean {
-  const ca = centres[a * 3 + axis];
-  const cb = centres[b * 3 + axis];
-  return ca < cb || (ca === cb && a < b);
-}
-
 /**
- * Reorders order[from, to) so that order[k] is the item a full sort would put there, with every
- * item before it coming before it (Hoare's selection, in place).
+ * Reorders order[from, to) (and the centres with it) so that order[k] is the item a full sort
+ * would put there, with every item before it coming before it (Hoare's selection, in place). Items
+ * are ordered by centre on `axis`, then by index, so the order is total.
  */
-function selectMedian(order: Int32Array, centres: Float64Array, axis: number, from: number, to: number, k: number): void {
+function selectMedian(
+  order: Int32Array,
+  centres: readonly [Float64Array, Float64Array, Float64Array],
+  axis: number,
+  from: number,
+  to: number,
+  k: number,
+): void {
+  const key = centres[axis];
+  const [x, y, z] = centres;
   let low = from;
   let high = to - 1;
   while (low < high) {
-    const pivot = order[(low + high) >> 1];
+    const middle = (low + high) >> 1;
+    const pivot = order[middle];
+    const pivotKey = key[middle];
     let i = low;
     let j = high;
     while (i <= j) {
-      while (before(centres, axis, order[i], pivot)) i++;
-      while (before(centres, axis, pivot, order[j])) j--;
+      while (key[i] < pivotKey || (key[i] === pivotKey && order[i] < pivot)) i++;
+      while (pivotKey < key[j] || (pivotKey === key[j] && pivot < order[j])) j--;
       if (i <= j) {
         const swap = order[i];
         order[i] = order[j];
         order[j] = swap;
+        const sx = x[i], sy = y[i], sz = z[i];
+        x[i] = x[j]; y[i] = y[j]; z[i] = z[j];
+        x[j] = sx; y[j] = sy; z[j] = sz;
         i++;
         j--;
       }
