@@ -219,6 +219,12 @@ export class CompileCache {
   private last: CompiledItems | null = null;
   /** The last compile's templates by block, built the first time a block is not where it was. */
   private byBlock: Map<Block, number> | null = null;
+  private reusedByLast = 0;
+
+  /** How many item blocks the latest compile took from the cache rather than read. */
+  get reused(): number {
+    return this.reusedByLast;
+  }
 
   /** The last compile's templates and rows (for `compile`). */
   get previous(): CompiledItems | null {
@@ -238,10 +244,11 @@ export class CompileCache {
     return this.byBlock.get(block) ?? -1;
   }
 
-  /** Keeps `compiled` in place of the last compile's work (for `compile`). */
-  remember(compiled: CompiledItems): void {
+  /** Keeps `compiled`, of which `reused` templates came from here, in place of the last compile's work (for `compile`). */
+  remember(compiled: CompiledItems, reused: number): void {
     this.last = compiled;
     this.byBlock = null;
+    this.reusedByLast = reused;
   }
 }
 
@@ -352,7 +359,7 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
       sink.warning(entry.span.from, entry.span.to, `group_id ${id} names no group, so this item is not drawn`);
     }
   }
-  cache?.remember({ templates, items, grouped });
+  cache?.remember({ templates, items, grouped }, gathered.reused);
 
   const textures = attachTextures(templates, templateOfRow, readerOf, options.textures, sink);
   for (let row = 0; row < drawnCount; row++) items.texture[row] = textures.indexOf[templateOfRow[row]];
@@ -407,6 +414,8 @@ interface GatheredTemplates {
   /** Templates by group id, ids in the order they first appear. */
   readonly templatesByGroup: Map<number, number[]>;
   readonly ungroupedCount: number;
+  /** How many templates were copied from the cache. */
+  readonly reused: number;
 }
 
 /**
@@ -430,6 +439,7 @@ function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: D
   let ungroupedCount = 0;
   let groupedCount = 0;
   let hint = 0;
+  let reused = 0;
   for (let index = 0; index < ast.blocks.length; index++) {
     const block = ast.blocks[index];
     if (block.name !== 'item') continue;
@@ -438,6 +448,7 @@ function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: D
     let reader: BlockReader | null = null;
     if (found >= 0) {
       hint = found + 1;
+      reused++;
       groupId[t] = previous!.templates.groupId[found];
       portalId[t] = previous!.templates.portalId[found];
       mentions[t] = previous!.templates.mentions[found];
@@ -495,7 +506,7 @@ function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: D
   }
   const templates: ItemTemplates = { count: blocks.length, blocks, blockIndex, groupId, portalId, mentions, row };
   const ungroupedRows = ungroupedCount === ungrouped.count ? ungrouped : resizeSceneItems(ungrouped, Math.min(ungroupedCount, MAX_DRAWN_ITEMS));
-  return { templates, ungrouped: ungroupedRows, grouped, templatesByGroup, ungroupedCount };
+  return { templates, ungrouped: ungroupedRows, grouped, templatesByGroup, ungroupedCount, reused };
 }
 
 /**

@@ -7,6 +7,7 @@ export { SceneDocument, type TextChange } from './document.ts';
 export {
   compile,
   textureRequests,
+  CompileCache,
   MAX_DRAWN_ITEMS,
   MAX_TRACED_SAMPLES,
   type CompileOptions,

@@ -1,6 +1,16 @@
 import { mat4, vec4 } from 'gl-matrix';
 import { describe, expect, it } from 'vitest';
-import { sceneItem, sceneItemList, type SceneItem } from '../../src/scene-lang/index.ts';
+import {
+  CompileCache,
+  compile,
+  parse,
+  sceneItem,
+  sceneItemList,
+  type CompileResult,
+  type SceneAst,
+  type SceneItem,
+} from '../../src/scene-lang/index.ts';
+import { EditedScene, seededRandom } from '../support/edited-scenes.ts';
 import { build, buildClean, located } from '../support/scenes.ts';
 
 /** Applies a column-major 4×4 matrix to a point. */
@@ -204,5 +214,66 @@ describe('the remaining compiler warnings', () => {
     expect(located(build(item('type plane\n tex e.png'), empty).diagnostics)).toEqual([
       'warning 3:6-11 tex: cannot use "e.png": it has no texels; the item keeps its colour',
     ]);
+  });
+});
+
+/** A compile's result with every item column as its bytes, so that equal means the same bits (−0, NaN). */
+function exactly(result: CompileResult) {
+  const { scene, diagnostics } = result;
+  if (!scene) return { scene, diagnostics };
+  const columns = Object.entries(scene.items).map(([name, column]) =>
+    typeof column === 'number' ? [name, column] : [name, Array.from(new Uint8Array(column.buffer, column.byteOffset, column.byteLength))],
+  );
+  return { scene: { ...scene, items: Object.fromEntries(columns) }, diagnostics };
+}
+
+/** A 2×1 texture whose first texel is the generated scenes' colour key (red). */
+const TEXTURES = new Map([['a.png', { width: 2, height: 1, rgba: new Uint8Array([255, 0, 0, 255, 0, 90, 200, 255]) }]]);
+
+describe('compiling again with a cache', () => {
+  it('gives exactly the scene and diagnostics of a fresh compile, edit after edit', () => {
+    const edited = new EditedScene(seededRandom(7), 60);
+    const cache = new CompileCache();
+    compile(edited.ast, edited.text, { textures: TEXTURES, cache });
+    let scenes = 0;
+    for (let step = 0; step < 60; step++) {
+      edited.edit();
+      const cached = compile(edited.ast, edited.text, { textures: TEXTURES, cache });
+      // Every item block but the edited one is taken from the cache.
+      expect(cache.reused).toBe(60 - 1);
+      const fresh = compile(parse(edited.text).ast, edited.text, { textures: TEXTURES });
+      expect(exactly(cached)).toEqual(exactly(fresh));
+      if (cached.scene) scenes++;
+    }
+    // The edits are of scenes that build, mostly, and of their warnings.
+    expect(scenes).toBeGreaterThan(40);
+  });
+
+  it('gives exactly a fresh compile when warmed on another tree that shares some of its blocks', () => {
+    const edited = new EditedScene(seededRandom(8), 40);
+    const { text, ast } = edited;
+    const cache = new CompileCache();
+    // Warm on the blocks in reverse order, with every third block read from a parse of its own.
+    const other = parse(text).ast;
+    const warm: SceneAst = { blocks: ast.blocks.map((block, i) => (i % 3 === 0 ? other.blocks[i] : block)).reverse() };
+    compile(warm, text, { textures: TEXTURES, cache });
+    const cached = compile(ast, text, { textures: TEXTURES, cache });
+    expect(exactly(cached)).toEqual(exactly(compile(parse(text).ast, text, { textures: TEXTURES })));
+    // The blocks the warm tree shared were taken from the cache, wherever they had moved to.
+    expect(cache.reused).toBe(ast.blocks.filter((block, i) => block.name === 'item' && i % 3 !== 0).length);
+    expect(cached.scene?.items.count).toBeGreaterThan(30);
+  });
+
+  it('maps each drawn item back to its item block and the group block that drew it', () => {
+    const text = [
+      item('type sphere'),
+      item('type plane\n group_id 5'),
+      'group {\n id 5\n}\n',
+      item('type cone'),
+      'group {\n id 5\n coords 1 0 0\n}\n',
+    ].join('');
+    const { scene } = buildClean(text);
+    expect(Array.from(scene.items.sourceBlock)).toEqual([0, 3, 1, 1]);
+    expect(Array.from(scene.items.groupBlock)).toEqual([-1, -1, 2, 4]);
   });
 });
