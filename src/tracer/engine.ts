@@ -5,8 +5,8 @@
  */
 
 import type { Scene } from '../scene-lang/index.ts';
-import { KernelTileRenderer, kernelAvailable, packSharedScene, sharedScenesAvailable, type TileTracer } from './kernel/kernel.ts';
-import { packScene } from './pack.ts';
+import { KernelTileRenderer, kernelAvailable, packSharedScene, repackSharedScene, sharedScenesAvailable, type TileTracer } from './kernel/kernel.ts';
+import { packScene, repackScene, type PackedRevision } from './pack.ts';
 import type { PackedScene } from './packed-scene.ts';
 import { TileRenderer } from './render-tile.ts';
 
@@ -33,6 +33,18 @@ export function createTileTracer(packed: PackedScene, engine: TraceEngine = defa
  * each worker receives a copy of.
  */
 export function packForWorkers(scene: Scene): PackedScene {
-  shared ??= sharedScenesAvailable() && defaultEngine() === 'kernel';
-  return shared ? packSharedScene(scene) : packScene(scene);
+  return sharesScenes() ? packSharedScene(scene) : packScene(scene);
+}
+
+/**
+ * Packs `scene` for a pool of workers as `packForWorkers` does, from the packing of an earlier
+ * revision (which `packForWorkers` or this made): after a small edit it copies that packing and
+ * rewrites only what changed (see `repackScene`), which is the same bytes, sooner.
+ */
+export function repackForWorkers(previous: PackedRevision, scene: Scene): PackedScene {
+  return sharesScenes() ? repackSharedScene(previous, scene) : repackScene(previous, scene);
+}
+
+function sharesScenes(): boolean {
+  return (shared ??= sharedScenesAvailable() && defaultEngine() === 'kernel');
 }

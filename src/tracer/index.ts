@@ -2,12 +2,12 @@
  * The tracer: packed scene → traced tiles → assembled image. Knows rays, nothing of the DOM,
  * workers or text.
  */
-export { packScene, type PackOptions, type SceneAllocator } from './pack.ts';
+export { packScene, repackScene, type PackOptions, type PackedRevision, type RepackedScene, type SceneAllocator } from './pack.ts';
 export { drawnItemCount, imageSize, sampleBufferSize, supersampling, type PackedScene } from './packed-scene.ts';
 export { PASS_SIZES, TILE_SAMPLES, forEachSample, planTiles, sampleCount, tracedInPass, type Tile } from './passes.ts';
 export { SAMPLE_BYTES, TileRenderer } from './render-tile.ts';
 export { Tracer, type Probe, type RayCounts } from './tracer.ts';
 export { SampleImage, displayRegion, resolvePixels } from './image.ts';
 export { renderSamples } from './render-scene.ts';
-export { createTileTracer, defaultEngine, packForWorkers, type TraceEngine } from './engine.ts';
-export { isSharedScene, packSharedScene, sharedScenesAvailable, type SharedPackedScene, type TileTracer } from './kernel/kernel.ts';
+export { createTileTracer, defaultEngine, packForWorkers, repackForWorkers, type TraceEngine } from './engine.ts';
+export { isSharedScene, packSharedScene, repackSharedScene, sharedScenesAvailable, type SharedPackedScene, type TileTracer } from './kernel/kernel.ts';

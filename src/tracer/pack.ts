@@ -452,3 +452,114 @@ function pairUnbounded(items: SceneItems, unbounded: Int32Array, holes: Uint8Arr
   }
   return { count, kind: kinds, items: pairItems, unpaired: Int32Array.from(unpaired).sort() };
 }
+
+/** A scene and its packing (as `packScene` or `repackScene` made it), kept to pack the scene's next revision by copying. */
+export interface PackedRevision {
+  readonly scene: Scene;
+  readonly packed: PackedScene;
+}
+
+/** A packed scene, and what `repackScene` rewrote of the previous one's copy (null: it packed afresh). */
+export interface RepackedScene extends PackedScene {
+  readonly rewritten: { readonly items: number; readonly hierarchy: boolean } | null;
+}
+
+/**
+ * Packs `scene`, byte for byte as `packScene(scene, options)` would, from the packing of an
+ * earlier revision of it: when the two have as many items and lights and use the same texture
+ * images with the same colour keys, and the sections come out the same size, it copies the
+ * previous buffer and rewrites the header, the lights, the records of the items that differ and
+ * the pairs; and the hierarchy only if some item's world box may have changed (its shape, radius,
+ * limits or transform). Else it packs afresh. `previous.packed` must be what `packScene` (or this)
+ * made of `previous.scene` with the same `hierarchy` option; it is only read.
+ */
+export function repackScene(previous: PackedRevision, scene: Scene, options: PackOptions = {}): RepackedScene {
+  const { allocate = newBuffer, hierarchy = true } = options;
+  const before = previous.scene;
+  const items = scene.items;
+  const textures = planTextures(scene);
+  const earlierTextures = planTextures(before);
+  if (items.count !== before.items.count || scene.lights.length !== before.lights.length || !sameVariants(textures, earlierTextures)) {
+    return { ...packScene(scene, options), rewritten: null };
+  }
+  const changed = new Uint8Array(items.count);
+  const boxesMoved = markChangedItems(before.items, items, changed);
+  markChangedColumn(new Uint32Array(earlierTextures.variantOf.buffer), new Uint32Array(textures.variantOf.buffer), 1, changed);
+
+  // A flat list (no nodes) depends on no box; a hierarchy stays while no box moved.
+  const earlier = sceneViews(previous.packed);
+  const hadNodes = earlier.header[Header.NodeCount] > 0;
+  const keepHierarchy = hierarchy ? hadNodes && !boxesMoved : !hadNodes;
+  const bvh = keepHierarchy ? { nodes: earlier.nodes, leaves: earlier.leaves, unbounded: earlier.unbounded } : buildHierarchy(items, hierarchy);
+  const plan = planPack(scene, bvh, textures);
+  if (LAYOUT_FIELDS.some((field) => plan.layout[field] !== earlier.header[field])) {
+    return { ...writeScene(scene, plan, allocate), rewritten: null };
+  }
+
+  const byteLength = plan.layout[Header.ByteLength];
+  const { buffer, byteOffset } = allocate(byteLength);
+  new Uint8Array(buffer, byteOffset, byteLength).set(new Uint8Array(previous.packed.buffer, previous.packed.byteOffset, byteLength));
+  const packed = { buffer, byteOffset, byteLength };
+  const views = writeHeader(packed, scene, plan.layout);
+  scene.lights.forEach((light, i) => {
+    views.lights.set(light.position, i * LIGHT_STRIDE + LightField.Position);
+    views.lights.set(light.color, i * LIGHT_STRIDE + LightField.Color);
+  });
+  let rewrittenItems = 0;
+  for (let i = 0; i < items.count; i++) {
+    if (!changed[i]) continue;
+    writeItem(views.items, items, i, plan);
+    rewrittenItems++;
+  }
+  if (!keepHierarchy) writeHierarchy(views, plan.bvh);
+  writePairs(views, plan.pairs);
+  return { ...packed, rewritten: { items: rewrittenItems, hierarchy: !keepHierarchy } };
+}
+
+/** Whether two revisions use the same texture variants in the same order (so their texels are the same bytes). */
+function sameVariants(a: TexturePlan, b: TexturePlan): boolean {
+  return (
+    a.variants.length === b.variants.length &&
+    a.variants.every((variant, i) => variant.image === b.variants[i].image && variant.colourKey === b.variants[i].colourKey)
+  );
+}
+
+/**
+ * Marks in `changed` the items whose columns differ bit for bit (so −0 differs from 0), leaving
+ * out those no record reads (texture and colour key, which reach it as the texture variant, and
+ * the items' origins). Returns whether any column a world box is made of differs.
+ */
+function markChangedItems(before: SceneItems, after: SceneItems, changed: Uint8Array): boolean {
+  const bits = (column: Float64Array | Uint8Array | Int32Array) =>
+    column instanceof Uint8Array ? column : new Uint32Array(column.buffer, column.byteOffset, column.byteLength / 4);
+  const compare = (name: keyof SceneItems, width: number): boolean => {
+    const a = before[name], b = after[name];
+    if (typeof a === 'number' || typeof b === 'number') throw new TypeError(`${name} is not a column`);
+    const words = a instanceof Float64Array ? width * 2 : width;
+    return markChangedColumn(bits(a), bits(b), words, changed);
+  };
+  // Every comparison runs: each marks its own items.
+  const boxes = [compare('shape', 1), compare('radius', 1), compare('limits', 6), compare('worldFromObject', 16)];
+  compare('objectFromWorld', 16);
+  compare('color', 3);
+  compare('color2', 3);
+  for (const name of ['reflect', 'opacity', 'brightness', 'intensity', 'checkerSize', 'textureRepeat', 'textureScale'] as const) compare(name, 1);
+  for (const name of ['noiseMode', 'noiseFrequency', 'noiseOctaves', 'noisePersistence', 'portalPartner'] as const) compare(name, 1);
+  return boxes.some(Boolean);
+}
+
+/** Marks item i in `changed` where words [i·width, (i + 1)·width) of `a` and `b` differ; returns whether any did. */
+function markChangedColumn(a: Uint8Array | Uint32Array, b: Uint8Array | Uint32Array, width: number, changed: Uint8Array): boolean {
+  let any = false;
+  for (let i = 0; i < changed.length; i++) {
+    const from = i * width;
+    for (let k = 0; k < width; k++) {
+      if (a[from + k] !== b[from + k]) {
+        changed[i] = 1;
+        any = true;
+        break;
+      }
+    }
+  }
+  return any;
+}

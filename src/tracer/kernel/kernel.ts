@@ -11,7 +11,7 @@
  */
 
 import { Header, HEADER_FIELDS } from '../layout.ts';
-import { packScene } from '../pack.ts';
+import { packScene, repackScene, type PackedRevision, type RepackedScene, type SceneAllocator } from '../pack.ts';
 import { sceneViews, type PackedScene } from '../packed-scene.ts';
 import { PASS_SIZES, TILE_SAMPLES, type Tile } from '../passes.ts';
 import type { RayCounts } from '../tracer.ts';
@@ -90,15 +90,30 @@ export function isSharedScene(packed: PackedScene): packed is SharedPackedScene 
 
 /** Packs `scene` into a shared memory at the address kernels expect it, for all workers to read. */
 export function packSharedScene(scene: Scene): SharedPackedScene {
+  const memory = sharedSceneMemory();
+  return { ...packScene(scene, { allocate: memory.allocate }), memory: memory.get() };
+}
+
+/**
+ * Packs `scene` into a new shared memory as `packSharedScene` would, by copying the packing of an
+ * earlier revision where the edit allows it (see `repackScene`).
+ */
+export function repackSharedScene(previous: PackedRevision, scene: Scene): SharedPackedScene & RepackedScene {
+  const memory = sharedSceneMemory();
+  return { ...repackScene(previous, scene, { allocate: memory.allocate }), memory: memory.get() };
+}
+
+/** An allocator of one scene's shared memory, and the memory it made. */
+function sharedSceneMemory(): { allocate: SceneAllocator; get: () => WebAssembly.Memory } {
   let memory: WebAssembly.Memory | null = null;
-  const packed = packScene(scene, {
+  return {
     allocate(byteLength) {
       const pages = Math.ceil((SCENE_AT + byteLength) / PAGE_BYTES);
       memory = new WebAssembly.Memory({ initial: pages, maximum: pages + SHARED_GROWTH_PAGES, shared: true });
       return { buffer: memory.buffer, byteOffset: SCENE_AT };
     },
-  });
-  return { ...packed, memory: memory! };
+    get: () => memory!,
+  };
 }
 
 /** What both tile tracers offer: the JavaScript `TileRenderer` and the kernel's. */
