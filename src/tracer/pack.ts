@@ -484,7 +484,7 @@ export function repackScene(previous: PackedRevision, scene: Scene, options: Pac
   }
   const changed = new Uint8Array(items.count);
   const boxesMoved = markChangedItems(before.items, items, changed);
-  markChangedColumn(new Uint32Array(earlierTextures.variantOf.buffer), new Uint32Array(textures.variantOf.buffer), 1, changed);
+  markChangedWords(earlierTextures.variantOf, textures.variantOf, 1, changed);
 
   // A flat list (no nodes) depends on no box; a hierarchy stays while no box moved.
   const earlier = sceneViews(previous.packed);
@@ -530,35 +530,58 @@ function sameVariants(a: TexturePlan, b: TexturePlan): boolean {
  * the items' origins). Returns whether any column a world box is made of differs.
  */
 function markChangedItems(before: SceneItems, after: SceneItems, changed: Uint8Array): boolean {
-  const bits = (column: Float64Array | Uint8Array | Int32Array) =>
-    column instanceof Uint8Array ? column : new Uint32Array(column.buffer, column.byteOffset, column.byteLength / 4);
-  const compare = (name: keyof SceneItems, width: number): boolean => {
-    const a = before[name], b = after[name];
-    if (typeof a === 'number' || typeof b === 'number') throw new TypeError(`${name} is not a column`);
-    const words = a instanceof Float64Array ? width * 2 : width;
-    return markChangedColumn(bits(a), bits(b), words, changed);
-  };
+  const numbers = (name: FloatColumn, width: number) => markChangedNumbers(before[name], after[name], width, changed);
+  const bytes = (name: ByteColumn) => markChangedBytes(before[name], after[name], changed);
   // Every comparison runs: each marks its own items.
-  const boxes = [compare('shape', 1), compare('radius', 1), compare('limits', 6), compare('worldFromObject', 16)];
-  compare('objectFromWorld', 16);
-  compare('color', 3);
-  compare('color2', 3);
-  for (const name of ['reflect', 'opacity', 'brightness', 'intensity', 'checkerSize', 'textureRepeat', 'textureScale'] as const) compare(name, 1);
-  for (const name of ['noiseMode', 'noiseFrequency', 'noiseOctaves', 'noisePersistence', 'portalPartner'] as const) compare(name, 1);
-  return boxes.some(Boolean);
+  const boxMoved = [bytes('shape'), numbers('radius', 1), numbers('limits', 6), numbers('worldFromObject', 16)].some(Boolean);
+  numbers('objectFromWorld', 16);
+  numbers('color', 3);
+  numbers('color2', 3);
+  for (const name of ['reflect', 'opacity', 'brightness', 'intensity', 'checkerSize', 'textureScale'] as const) numbers(name, 1);
+  for (const name of ['noiseFrequency', 'noisePersistence'] as const) numbers(name, 1);
+  for (const name of ['textureRepeat', 'noiseMode', 'noiseOctaves'] as const) bytes(name);
+  markChangedWords(before.portalPartner, after.portalPartner, 1, changed);
+  return boxMoved;
 }
 
-/** Marks item i in `changed` where words [i·width, (i + 1)·width) of `a` and `b` differ; returns whether any did. */
-function markChangedColumn(a: Uint8Array | Uint32Array, b: Uint8Array | Uint32Array, width: number, changed: Uint8Array): boolean {
+type FloatColumn = { [K in keyof SceneItems]: SceneItems[K] extends Float64Array ? K : never }[keyof SceneItems];
+type ByteColumn = { [K in keyof SceneItems]: SceneItems[K] extends Uint8Array ? K : never }[keyof SceneItems];
+
+/**
+ * Marks item ⌊k / width⌋ in `changed` for every number k where `a` and `b` differ in their bits:
+ * as numbers, or as zeros of different signs (a NaN counts as changed, which rewrites it).
+ */
+function markChangedNumbers(a: Float64Array, b: Float64Array, width: number, changed: Uint8Array): boolean {
   let any = false;
-  for (let i = 0; i < changed.length; i++) {
-    const from = i * width;
-    for (let k = 0; k < width; k++) {
-      if (a[from + k] !== b[from + k]) {
-        changed[i] = 1;
-        any = true;
-        break;
-      }
+  for (let k = 0; k < a.length; k++) {
+    const x = a[k], y = b[k];
+    if (x !== y || (x === 0 && 1 / x !== 1 / y)) {
+      changed[(k / width) | 0] = 1;
+      any = true;
+    }
+  }
+  return any;
+}
+
+/** Marks item ⌊w / width⌋ in `changed` for every whole number w where `a` and `b` differ; returns whether any did. */
+function markChangedWords(a: Int32Array, b: Int32Array, width: number, changed: Uint8Array): boolean {
+  let any = false;
+  for (let w = 0; w < a.length; w++) {
+    if (a[w] !== b[w]) {
+      changed[(w / width) | 0] = 1;
+      any = true;
+    }
+  }
+  return any;
+}
+
+/** Marks item i in `changed` where byte i of `a` and `b` differ; returns whether any did. */
+function markChangedBytes(a: Uint8Array, b: Uint8Array, changed: Uint8Array): boolean {
+  let any = false;
+  for (let i = 0; i < a.length; i++) {
+    if (a[i] !== b[i]) {
+      changed[i] = 1;
+      any = true;
     }
   }
   return any;
