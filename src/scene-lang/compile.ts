@@ -213,7 +213,8 @@ interface CompiledItems {
  * What a compile keeps for the next compile of the same document: each item block's template
  * (shape, transforms and every value read from its keys), found again by the `Block` object, which
  * the parser keeps for a block an edit did not touch. So after an edit of one block only that
- * block is read again. It holds the latest compile's work only (about the size of its items).
+ * block is read again. It holds the latest compile's work only: its items (which its scene holds
+ * too) and its tree's item blocks. A block object must not change once parsed.
  */
 export class CompileCache {
   private last: CompiledItems | null = null;
@@ -292,8 +293,9 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
   let drawnCount = ungroupedCount;
   let overLimit = false;
   if (drawnCount > MAX_DRAWN_ITEMS) {
-    let t = 0;
-    for (let seen = 0; templates.groupId[t] !== 0 || seen++ < MAX_DRAWN_ITEMS; t++);
+    // The first ungrouped item past the limit.
+    let t = -1;
+    for (let ungrouped = 0; ungrouped <= MAX_DRAWN_ITEMS; ) if (templates.groupId[++t] === 0) ungrouped++;
     const first = templates.blocks[t].nameSpan;
     sink.error(first.from, first.to, `the scene draws more than ${MAX_DRAWN_ITEMS} items, the limit; this is item ${MAX_DRAWN_ITEMS + 1}`);
     overLimit = true;
