@@ -459,19 +459,20 @@ export interface PackedRevision {
   readonly packed: PackedScene;
 }
 
-/** A packed scene, and what `repackScene` rewrote of the previous one's copy (null: it packed afresh). */
+/** A packed scene, and how many item records `repackScene` rewrote in the previous one's copy (null: it packed afresh). */
 export interface RepackedScene extends PackedScene {
-  readonly rewritten: { readonly items: number; readonly hierarchy: boolean } | null;
+  readonly rewrittenItems: number | null;
 }
 
 /**
  * Packs `scene`, byte for byte as `packScene(scene, options)` would, from the packing of an
- * earlier revision of it: when the two have as many items and lights and use the same texture
- * images with the same colour keys, and the sections come out the same size, it copies the
- * previous buffer and rewrites the header, the lights, the records of the items that differ and
- * the pairs; and the hierarchy only if some item's world box may have changed (its shape, radius,
- * limits or transform). Else it packs afresh. `previous.packed` must be what `packScene` (or this)
- * made of `previous.scene` with the same `hierarchy` option; it is only read.
+ * earlier revision of it. When the two have as many items and lights, use the same texture images
+ * with the same colour keys, and no item's world box may have moved (its shape, radius, limits and
+ * transform are the same), it copies the previous buffer, hierarchy and all, and rewrites the
+ * header, the lights, the records of the items that differ and the pairs. Else it packs afresh:
+ * once the hierarchy is built again, writing every record costs no more than comparing and copying
+ * them. `previous.packed` must be what `packScene` (or this) made of `previous.scene` with the same
+ * `hierarchy` option; it is only read. `allocate` must give new memory.
  */
 export function repackScene(previous: PackedRevision, scene: Scene, options: PackOptions = {}): RepackedScene {
   const { allocate = newBuffer, hierarchy = true } = options;
@@ -479,23 +480,23 @@ export function repackScene(previous: PackedRevision, scene: Scene, options: Pac
   const items = scene.items;
   const textures = planTextures(scene);
   const earlierTextures = planTextures(before);
+  const afresh = (): RepackedScene => ({ ...packScene(scene, options), rewrittenItems: null });
   if (items.count !== before.items.count || scene.lights.length !== before.lights.length || !sameVariants(textures, earlierTextures)) {
-    return { ...packScene(scene, options), rewritten: null };
+    return afresh();
   }
-  const changed = new Uint8Array(items.count);
-  const boxesMoved = markChangedItems(before.items, items, changed);
-  markChangedWords(earlierTextures.variantOf, textures.variantOf, 1, changed);
-
   // A flat list (no nodes) depends on no box; a hierarchy stays while no box moved.
   const earlier = sceneViews(previous.packed);
   const hadNodes = earlier.header[Header.NodeCount] > 0;
-  const keepHierarchy = hierarchy ? hadNodes && !boxesMoved : !hadNodes;
-  const bvh = keepHierarchy ? { nodes: earlier.nodes, leaves: earlier.leaves, unbounded: earlier.unbounded } : buildHierarchy(items, hierarchy);
-  const plan = planPack(scene, bvh, textures);
-  if (LAYOUT_FIELDS.some((field) => plan.layout[field] !== earlier.header[field])) {
-    return { ...writeScene(scene, plan, allocate), rewritten: null };
-  }
+  if (hierarchy !== hadNodes) return afresh();
+  const changed = new Uint8Array(items.count);
+  if (markChangedBoxes(before.items, items, changed) && hierarchy) return afresh();
+  markChangedRecords(before.items, items, changed);
+  markChangedWords(earlierTextures.variantOf, textures.variantOf, 1, changed);
 
+  const plan = planPack(scene, { nodes: earlier.nodes, leaves: earlier.leaves, unbounded: earlier.unbounded }, textures);
+  if (LAYOUT_FIELDS.some((field) => plan.layout[field] !== earlier.header[field])) {
+    return { ...writeScene(scene, plan, allocate), rewrittenItems: null };
+  }
   const byteLength = plan.layout[Header.ByteLength];
   const { buffer, byteOffset } = allocate(byteLength);
   new Uint8Array(buffer, byteOffset, byteLength).set(new Uint8Array(previous.packed.buffer, previous.packed.byteOffset, byteLength));
@@ -511,9 +512,8 @@ export function repackScene(previous: PackedRevision, scene: Scene, options: Pac
     writeItem(views.items, items, i, plan);
     rewrittenItems++;
   }
-  if (!keepHierarchy) writeHierarchy(views, plan.bvh);
   writePairs(views, plan.pairs);
-  return { ...packed, rewritten: { items: rewrittenItems, hierarchy: !keepHierarchy } };
+  return { ...packed, rewrittenItems };
 }
 
 /** Whether two revisions use the same texture variants in the same order (so their texels are the same bytes). */
@@ -525,15 +525,28 @@ function sameVariants(a: TexturePlan, b: TexturePlan): boolean {
 }
 
 /**
- * Marks in `changed` the items whose columns differ bit for bit (so −0 differs from 0), leaving
- * out those no record reads (texture and colour key, which reach it as the texture variant, and
- * the items' origins). Returns whether any column a world box is made of differs.
+ * Marks in `changed` the items whose world box may differ: whose columns the box (and the record)
+ * is made of differ bit for bit. Returns whether any did.
  */
-function markChangedItems(before: SceneItems, after: SceneItems, changed: Uint8Array): boolean {
+function markChangedBoxes(before: SceneItems, after: SceneItems, changed: Uint8Array): boolean {
+  // Every comparison runs: each marks its own items.
+  const moved = [
+    markChangedBytes(before.shape, after.shape, changed),
+    markChangedNumbers(before.radius, after.radius, 1, changed),
+    markChangedNumbers(before.limits, after.limits, 6, changed),
+    markChangedNumbers(before.worldFromObject, after.worldFromObject, 16, changed),
+  ];
+  return moved.some(Boolean);
+}
+
+/**
+ * Marks in `changed` the items whose other columns a record is made of differ bit for bit (so −0
+ * differs from 0). The texture and colour key reach the record as the texture variant, compared
+ * apart; the items' origins reach no record.
+ */
+function markChangedRecords(before: SceneItems, after: SceneItems, changed: Uint8Array): void {
   const numbers = (name: FloatColumn, width: number) => markChangedNumbers(before[name], after[name], width, changed);
   const bytes = (name: ByteColumn) => markChangedBytes(before[name], after[name], changed);
-  // Every comparison runs: each marks its own items.
-  const boxMoved = [bytes('shape'), numbers('radius', 1), numbers('limits', 6), numbers('worldFromObject', 16)].some(Boolean);
   numbers('objectFromWorld', 16);
   numbers('color', 3);
   numbers('color2', 3);
@@ -541,7 +554,6 @@ function markChangedItems(before: SceneItems, after: SceneItems, changed: Uint8A
   for (const name of ['noiseFrequency', 'noisePersistence'] as const) numbers(name, 1);
   for (const name of ['textureRepeat', 'noiseMode', 'noiseOctaves'] as const) bytes(name);
   markChangedWords(before.portalPartner, after.portalPartner, 1, changed);
-  return boxMoved;
 }
 
 type FloatColumn = { [K in keyof SceneItems]: SceneItems[K] extends Float64Array ? K : never }[keyof SceneItems];

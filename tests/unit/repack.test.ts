@@ -41,37 +41,34 @@ describe('repacking an edited scene', () => {
   for (const options of [{}, { hierarchy: false }] as PackOptions[]) {
     it(`gives exactly the bytes of a fresh pack after random edits (hierarchy ${options.hierarchy ?? true})`, () => {
       let copied = 0;
-      let kept = 0;
       let previous: { scene: Scene; packed: PackedScene } | null = null;
       forEachRevision(11, 150, 80, 'any', (before, after) => {
         // Repack from the previous repack, as a host would, edit after edit.
         if (previous?.scene !== before) previous = { scene: before, packed: packScene(before, options) };
         const repacked = repackScene(previous, after, options);
         expect(firstDifference(repacked, packScene(after, options))).toBeNull();
-        if (repacked.rewritten) copied++;
-        if (repacked.rewritten && !repacked.rewritten.hierarchy) kept++;
+        if (repacked.rewrittenItems !== null) copied++;
         previous = { scene: after, packed: repacked };
       });
-      // Most edits change neither counts nor textures, so the buffer is copied; some keep the hierarchy too.
-      expect(copied).toBeGreaterThan(40);
-      expect(kept).toBeGreaterThan(5);
+      // Many edits change no world box (and a flat list depends on none), so the buffer is copied.
+      expect(copied).toBeGreaterThan(options.hierarchy === false ? 50 : 15);
     });
   }
 
   it('rewrites one record and keeps the hierarchy for a change of colour', () => {
     forEachRevision(12, 120, 10, 'colour', (before, after) => {
       const repacked = repackScene({ scene: before, packed: packScene(before) }, after);
-      expect(repacked.rewritten).toEqual({ items: expect.any(Number), hierarchy: false });
       // A colour edit of a grouped item changes each of its copies.
-      expect(repacked.rewritten!.items).toBeLessThanOrEqual(2);
+      expect(repacked.rewrittenItems).toBeGreaterThanOrEqual(1);
+      expect(repacked.rewrittenItems).toBeLessThanOrEqual(2);
       expect(firstDifference(repacked, packScene(after))).toBeNull();
     });
   });
 
-  it('rebuilds the hierarchy for a move', () => {
+  it('packs afresh for a move, which needs a new hierarchy', () => {
     forEachRevision(13, 120, 10, 'move', (before, after) => {
       const repacked = repackScene({ scene: before, packed: packScene(before) }, after);
-      expect(repacked.rewritten?.hierarchy).toBe(true);
+      expect(repacked.rewrittenItems).toBeNull();
       expect(firstDifference(repacked, packScene(after))).toBeNull();
     });
   });
@@ -83,7 +80,7 @@ describe('repacking an edited scene', () => {
     };
     const [before, after] = [scene(20), scene(19)];
     const repacked = repackScene({ scene: before, packed: packScene(before) }, after);
-    expect(repacked.rewritten).toBeNull();
+    expect(repacked.rewrittenItems).toBeNull();
     expect(firstDifference(repacked, packScene(after))).toBeNull();
   });
 
