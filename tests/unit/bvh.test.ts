@@ -1,5 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { Tracer, packScene, renderSamples } from '../../src/tracer/index.ts';
+import { buildBvh } from '../../src/tracer/bvh.ts';
+import { MAX_BVH_DEPTH, NODE_STRIDE } from '../../src/tracer/layout.ts';
 import { sceneViews } from '../../src/tracer/packed-scene.ts';
 import type { Scene } from '../../src/scene-lang/index.ts';
 import { buildClean } from '../support/scenes.ts';
@@ -63,5 +65,64 @@ describe('the bounding volume hierarchy', () => {
     }
     const { scene, packed } = buildClean(text);
     expect(renderSamples(packed).image.samples).toEqual(renderSamples(withoutBvh(scene)).image.samples);
+  });
+});
+
+/**
+ * The hierarchy by its definition, slowly: at each node the items are sorted by centre on the axis
+ * where the centres spread most (ties by index), split at the middle, and boxed by a scan.
+ */
+function referenceBvh(boxes: (number[] | null)[]): { nodes: number[]; leaves: number[]; unbounded: number[] } {
+  const nodes: number[] = [];
+  const leaves: number[] = [];
+  const centre = (i: number, axis: number) => (boxes[i]![axis] + boxes[i]![axis + 3]) / 2;
+  const build = (members: number[], depth: number) => {
+    const at = nodes.length;
+    nodes.push(...[0, 1, 2].map((k) => Math.min(...members.map((i) => boxes[i]![k]))));
+    nodes.push(...[3, 4, 5].map((k) => Math.max(...members.map((i) => boxes[i]![k]))), 0, 0);
+    if (members.length <= 4 || depth >= MAX_BVH_DEPTH - 2) {
+      nodes[at + 6] = leaves.length;
+      nodes[at + 7] = members.length;
+      leaves.push(...[...members].sort((a, b) => a - b));
+      return;
+    }
+    const spread = [0, 1, 2].map((axis) => {
+      const values = members.map((i) => centre(i, axis));
+      return Math.max(...values) - Math.min(...values);
+    });
+    const axis = spread[0] >= spread[1] && spread[0] >= spread[2] ? 0 : spread[1] >= spread[2] ? 1 : 2;
+    const sorted = [...members].sort((a, b) => centre(a, axis) - centre(b, axis) || a - b);
+    const half = members.length >> 1;
+    nodes[at + 7] = -1 - axis;
+    build(sorted.slice(0, half), depth + 1);
+    nodes[at + 6] = nodes.length / NODE_STRIDE;
+    build(sorted.slice(half), depth + 1);
+  };
+  const bounded = boxes.flatMap((box, i) => (box ? [i] : []));
+  if (bounded.length > 0) build(bounded, 0);
+  return { nodes, leaves, unbounded: boxes.flatMap((box, i) => (box ? [] : [i])) };
+}
+
+describe('the hierarchy builder', () => {
+  it('builds the hierarchy its definition gives, node for node, ties and all', () => {
+    const random = seeded(5);
+    for (const count of [1, 5, 9, 100, 1500]) {
+      // Boxes on a coarse grid, so that many centres tie on an axis; a few items are unbounded.
+      const boxes = Array.from({ length: count }, () => {
+        if (random() < 0.05) return null;
+        const at = [0, 1, 2].map(() => Math.floor(random() * 8) * 10);
+        const size = [0, 1, 2].map(() => 1 + Math.floor(random() * 3));
+        return [...at.map((c, k) => c - size[k]), ...at.map((c, k) => c + size[k])];
+      });
+      const built = buildBvh(count, (i, out) => {
+        const box = boxes[i];
+        if (box) out.set(box);
+        return box !== null;
+      });
+      const expected = referenceBvh(boxes);
+      expect(Array.from(built.nodes)).toEqual(expected.nodes);
+      expect(Array.from(built.leaves)).toEqual(expected.leaves);
+      expect(Array.from(built.unbounded)).toEqual(expected.unbounded);
+    }
   });
 });
