@@ -106,7 +106,7 @@ function referenceBvh(boxes: (number[] | null)[]): { nodes: number[]; leaves: nu
 describe('the hierarchy builder', () => {
   it('builds the hierarchy its definition gives, node for node, ties and all', () => {
     const random = seeded(5);
-    for (const count of [1, 5, 9, 100, 1500]) {
+    for (const count of [1, 5, 9, 100, 1500, 4000]) {
       // Boxes on a coarse grid, so that many centres tie on an axis; a few items are unbounded.
       const boxes = Array.from({ length: count }, () => {
         if (random() < 0.05) return null;
