@@ -144,6 +144,25 @@ function placement(out: Float64Array, coords: Vec3, rotDegrees: Vec3, scale = 1)
   return m;
 }
 
+/** The rotation `itemPlacement` made last, and the upper three rows of its matrix. */
+const lastRotation = { degrees: [NaN, NaN, NaN] as number[], rows: new Float64Array(16) };
+
+/**
+ * `placement(out, coords, rotDegrees)` without a scale, the same numbers, cheaper for items
+ * turned as the one before (most are not turned at all): translation from the identity writes
+ * only the last column, and the rotations only the others, so the rotated rows are kept.
+ */
+function itemPlacement(out: Float64Array, coords: Vec3, rotDegrees: Vec3): Float64Array {
+  const last = lastRotation;
+  if (!(Object.is(rotDegrees[0], last.degrees[0]) && Object.is(rotDegrees[1], last.degrees[1]) && Object.is(rotDegrees[2], last.degrees[2]))) {
+    placement(last.rows, [0, 0, 0], rotDegrees);
+    last.degrees = [rotDegrees[0], rotDegrees[1], rotDegrees[2]];
+  }
+  mat4.translate(out, mat4.identity(out), coords as [number, number, number]);
+  for (let k = 0; k < 12; k++) out[k] = last.rows[k];
+  return out;
+}
+
 /** FNV-1a over a string, folded into a running 32-bit hash. */
 function hashString(hash: number, text: string): number {
   let h = hash >>> 0;
@@ -501,7 +520,7 @@ function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: D
       readItemKeys(reader!, SHAPE_INDEX.get(reader!.entry('type')!.text)!, mentions[t], absent.row, target, row[t]);
       const coords = reader!.has('coords') ? reader!.vec3('coords') : absent.coords;
       const rot = reader!.has('rot') ? reader!.vec3('rot') : absent.rot;
-      placement(localFromObject, coords, rot);
+      itemPlacement(localFromObject, coords, rot);
       copyMatrix(localFromObject, 0, target.worldFromObject, row[t]);
       if (ownCopy) invertInto(target.objectFromWorld, row[t], localFromObject);
     }
