@@ -12,6 +12,7 @@ import { MAX_RANDOM_RAYS, MAX_TREE_RAYS, SHAPE_TYPES, keySpec, type BlockName } 
 import {
   MAX_TEXTURE_SIDE,
   bufferSize,
+  copySceneItemRows,
   newSceneItems,
   resizeSceneItems,
   type Light,
@@ -461,6 +462,8 @@ function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: D
   let groupedCount = 0;
   let hint = 0;
   let reused = 0;
+  /** Rows [from, from + count) of the last compile's items, to be copied to rows [to, to + count). */
+  let run = { from: 0, to: 0, count: 0 };
   for (let index = 0; index < ast.blocks.length; index++) {
     const block = ast.blocks[index];
     if (block.name !== 'item') continue;
@@ -508,12 +511,20 @@ function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: D
       target = ungrouped;
     }
     const ownCopy = id === 0;
-    if (found >= 0) {
-      const source = ownCopy ? previous!.items : previous!.grouped;
+    if (found >= 0 && ownCopy) {
+      // Unchanged ungrouped items come in runs of rows, copied column by column at once.
+      const sourceRow = previous!.templates.row[found];
+      if (run.count > 0 && sourceRow === run.from + run.count && row[t] === run.to + run.count) {
+        run.count++;
+      } else {
+        copySceneItemRows(previous!.items, run.from, ungrouped, run.to, run.count);
+        run = { from: sourceRow, to: row[t], count: 1 };
+      }
+    } else if (found >= 0) {
+      const source = previous!.grouped;
       const sourceRow = previous!.templates.row[found];
       copyItemKeys(source, sourceRow, target, row[t]);
       copyMatrix(source.worldFromObject, sourceRow, target.worldFromObject, row[t]);
-      if (ownCopy) copyMatrix(source.objectFromWorld, sourceRow, target.objectFromWorld, row[t]);
     } else {
       // The parser accepts only the table's choices for `type`.
       const absent = keyless();
@@ -525,6 +536,7 @@ function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: D
       if (ownCopy) invertInto(target.objectFromWorld, row[t], localFromObject);
     }
   }
+  copySceneItemRows(previous?.items ?? ungrouped, run.from, ungrouped, run.to, run.count);
   const templates: ItemTemplates = { count: blocks.length, blocks, blockIndex, groupId, portalId, mentions, row };
   const ungroupedRows = ungroupedCount === ungrouped.count ? ungrouped : resizeSceneItems(ungrouped, Math.min(ungroupedCount, MAX_DRAWN_ITEMS));
   return { templates, ungrouped: ungroupedRows, grouped, templatesByGroup, ungroupedCount, reused };

@@ -122,6 +122,16 @@ export function resizeSceneItems(items: SceneItems, count: number): SceneItems {
   return resized;
 }
 
+/** Copies items [from, from + count) of `source`, every column, to items [to, to + count) of `target`. */
+export function copySceneItemRows(source: SceneItems, from: number, target: SceneItems, to: number, count: number): void {
+  if (count === 0) return;
+  for (const [name, column] of Object.entries(target) as [keyof SceneItems, SceneItems[keyof SceneItems]][]) {
+    if (typeof column === 'number') continue;
+    const width = column.length / target.count;
+    column.set((source[name] as typeof column).subarray(from * width, (from + count) * width), to * width);
+  }
+}
+
 /** The shape of item i, by its name in the language. */
 export function itemShape(items: SceneItems, i: number): ShapeType {
   return SHAPE_TYPES[items.shape[i]];
