@@ -183,6 +183,7 @@ interface TexturePlan {
   readonly texelCount: number;
 }
 
+/** The texture variants the scene's items use, and each item's. */
 function planTextures(scene: Scene): TexturePlan {
   const items = scene.items;
   const variants: TextureVariant[] = [];
@@ -191,8 +192,9 @@ function planTextures(scene: Scene): TexturePlan {
     if (items.texture[i] < 0) continue;
     const image = scene.textures[items.texture[i]].image;
     const key = items.hasColourKey[i] ? (items.colourKey[i * 3] << 16) | (items.colourKey[i * 3 + 1] << 8) | items.colourKey[i * 3 + 2] : -1;
-    let found = variants.findIndex((v) => v.image === image && v.colourKey === key);
-    if (found < 0) found = variants.push({ image, colourKey: key }) - 1;
+    let found = 0;
+    while (found < variants.length && !(variants[found].image === image && variants[found].colourKey === key)) found++;
+    if (found === variants.length) variants.push({ image, colourKey: key });
     variantOf[i] = found;
   }
   let texelCount = 0;
