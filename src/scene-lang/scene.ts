@@ -78,35 +78,37 @@ export interface SceneItems {
   readonly groupBlock: Int32Array;
 }
 
-/** Zeroed columns for `count` items. */
+/**
+ * Bytes per item of each column, widest elements first so that every column of one buffer stays
+ * aligned: 8 a number (Float64Array), 4 an index (Int32Array), 1 a byte (Uint8Array).
+ */
+const COLUMN_BYTES: Record<Exclude<keyof SceneItems, 'count'>, number> = {
+  worldFromObject: 128, objectFromWorld: 128, radius: 8, color: 24, color2: 24, reflect: 8, opacity: 8, brightness: 8,
+  intensity: 8, limits: 48, checkerSize: 8, textureScale: 8, noiseFrequency: 8, noisePersistence: 8,
+  texture: 4, portalPartner: 4, sourceBlock: 4, groupBlock: 4,
+  shape: 1, textureRepeat: 1, hasColourKey: 1, colourKey: 3, noiseMode: 1, noiseOctaves: 1,
+};
+
+/**
+ * Zeroed columns for `count` items, all in one buffer: one large allocation rather than two dozen,
+ * which spares a large scene's heap a full collection per column.
+ */
 export function newSceneItems(count: number): SceneItems {
-  return {
-    count,
-    shape: new Uint8Array(count),
-    worldFromObject: new Float64Array(count * 16),
-    objectFromWorld: new Float64Array(count * 16),
-    radius: new Float64Array(count),
-    color: new Float64Array(count * 3),
-    color2: new Float64Array(count * 3),
-    reflect: new Float64Array(count),
-    opacity: new Float64Array(count),
-    brightness: new Float64Array(count),
-    intensity: new Float64Array(count),
-    limits: new Float64Array(count * 6),
-    checkerSize: new Float64Array(count),
-    texture: new Int32Array(count),
-    textureRepeat: new Uint8Array(count),
-    textureScale: new Float64Array(count),
-    hasColourKey: new Uint8Array(count),
-    colourKey: new Uint8Array(count * 3),
-    noiseMode: new Uint8Array(count),
-    noiseFrequency: new Float64Array(count),
-    noiseOctaves: new Uint8Array(count),
-    noisePersistence: new Float64Array(count),
-    portalPartner: new Int32Array(count),
-    sourceBlock: new Int32Array(count),
-    groupBlock: new Int32Array(count),
-  };
+  let bytes = 0;
+  for (const size of Object.values(COLUMN_BYTES)) bytes += size * count;
+  const buffer = new ArrayBuffer(bytes);
+  const items: Record<string, unknown> = { count };
+  let at = 0;
+  for (const [name, size] of Object.entries(COLUMN_BYTES)) {
+    items[name] =
+      size % 8 === 0
+        ? new Float64Array(buffer, at, (size / 8) * count)
+        : size === 4
+          ? new Int32Array(buffer, at, count)
+          : new Uint8Array(buffer, at, size * count);
+    at += size * count;
+  }
+  return items as unknown as SceneItems;
 }
 
 /** Columns for `count` items holding the first items of `items` (as many as fit), the rest zeroed. */
