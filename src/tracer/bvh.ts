@@ -29,13 +29,15 @@ export interface BvhLayout {
  * xyz) into `out[0..5]` and returns true, or returns false when the item is unbounded.
  */
 export function buildBvh(count: number, boxOf: (item: number, out: Float64Array) => boolean): BvhLayout {
-  const boxes = new Float64Array(count * 6);
-  const bounded = new Int32Array(count);
+  // The working arrays share one buffer: a large scene's heap is spared a full collection per array.
+  const scratch = new ArrayBuffer(count * (6 + 3) * 8 + count * 2 * 4);
+  const boxes = new Float64Array(scratch, 0, count * 6);
+  // The centres by position in `order`, moved with it, so that scans and the selection read memory in order.
+  const centres = [0, 1, 2].map((axis) => new Float64Array(scratch, (6 + axis) * count * 8, count)) as unknown as readonly [Float64Array, Float64Array, Float64Array];
+  const bounded = new Int32Array(scratch, 9 * count * 8, count);
   const unbounded: number[] = [];
   const box = new Float64Array(6);
   let boundedCount = 0;
-  // The centres by position in `order`, moved with it, so that scans and the selection read memory in order.
-  const centres = [new Float64Array(count), new Float64Array(count), new Float64Array(count)] as const;
   for (let i = 0; i < count; i++) {
     if (!boxOf(i, box)) {
       unbounded.push(i);
@@ -47,9 +49,9 @@ export function buildBvh(count: number, boxOf: (item: number, out: Float64Array)
   }
 
   const order = bounded.subarray(0, boundedCount);
-  let nodes = new Float64Array(Math.max(1, Math.ceil(boundedCount / 2)) * NODE_STRIDE);
+  const nodes = new Float64Array(boundedCount > 0 ? subtreeNodes(boundedCount, 0) * NODE_STRIDE : 0);
   let nodeCount = 0;
-  const leaves = new Int32Array(boundedCount);
+  const leaves = new Int32Array(scratch, 9 * count * 8 + count * 4, boundedCount);
   let leafCount = 0;
   const [centreX, centreY, centreZ] = centres;
 
@@ -57,11 +59,6 @@ export function buildBvh(count: number, boxOf: (item: number, out: Float64Array)
   // children's (the same numbers as a scan of its items: min and max do not depend on order).
   const build = (from: number, to: number, depth: number): void => {
     const node = nodeCount++;
-    if (nodeCount * NODE_STRIDE > nodes.length) {
-      const grown = new Float64Array(nodes.length * 2);
-      grown.set(nodes);
-      nodes = grown;
-    }
     const b = node * NODE_STRIDE;
     if (to - from <= LEAF_SIZE || depth >= MAX_BVH_DEPTH - 2) {
       let minX = Infinity, minY = Infinity, minZ = Infinity, maxX = -Infinity, maxY = -Infinity, maxZ = -Infinity;
@@ -123,7 +120,19 @@ export function buildBvh(count: number, boxOf: (item: number, out: Float64Array)
     }
   };
   if (boundedCount > 0) build(0, boundedCount, 0);
-  return { nodes: nodes.slice(0, nodeCount * NODE_STRIDE), leaves, unbounded: Int32Array.from(unbounded) };
+  return { nodes, leaves, unbounded: Int32Array.from(unbounded) };
+}
+
+/**
+ * How many nodes the subtree of `count` items `depth` below the root has: its shape depends on
+ * the count alone (a leaf, or halves of ⌊count/2⌋ and the rest), so the nodes are allocated once.
+ */
+function subtreeNodes(count: number, depth: number): number {
+  if (count <= LEAF_SIZE || depth >= MAX_BVH_DEPTH - 2) return 1;
+  const lower = count >> 1;
+  const first = subtreeNodes(lower, depth + 1);
+  // The halves differ by at most one item, so most levels need one count, not two.
+  return 1 + first + (count - lower === lower ? first : subtreeNodes(count - lower, depth + 1));
 }
 
 /**
