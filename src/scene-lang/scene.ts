@@ -79,8 +79,8 @@ export interface SceneItems {
 }
 
 /**
- * Bytes per item of each column, widest elements first so that every column of one buffer stays
- * aligned: 8 a number (Float64Array), 4 an index (Int32Array), 1 a byte (Uint8Array).
+ * Bytes per item of each column, in the order they lie in one buffer: widest elements first, so
+ * that every column stays aligned (numbers 8 bytes each, indices 4, bytes 1).
  */
 const COLUMN_BYTES: Record<Exclude<keyof SceneItems, 'count'>, number> = {
   worldFromObject: 128, objectFromWorld: 128, radius: 8, color: 24, color2: 24, reflect: 8, opacity: 8, brightness: 8,
@@ -97,18 +97,43 @@ export function newSceneItems(count: number): SceneItems {
   let bytes = 0;
   for (const size of Object.values(COLUMN_BYTES)) bytes += size * count;
   const buffer = new ArrayBuffer(bytes);
-  const items: Record<string, unknown> = { count };
   let at = 0;
-  for (const [name, size] of Object.entries(COLUMN_BYTES)) {
-    items[name] =
-      size % 8 === 0
-        ? new Float64Array(buffer, at, (size / 8) * count)
-        : size === 4
-          ? new Int32Array(buffer, at, count)
-          : new Uint8Array(buffer, at, size * count);
-    at += size * count;
-  }
-  return items as unknown as SceneItems;
+  const take = (name: keyof typeof COLUMN_BYTES) => {
+    const from = at;
+    at += COLUMN_BYTES[name] * count;
+    return from;
+  };
+  const f64 = (name: keyof typeof COLUMN_BYTES) => new Float64Array(buffer, take(name), (COLUMN_BYTES[name] / 8) * count);
+  const i32 = (name: keyof typeof COLUMN_BYTES) => new Int32Array(buffer, take(name), count);
+  const u8 = (name: keyof typeof COLUMN_BYTES) => new Uint8Array(buffer, take(name), COLUMN_BYTES[name] * count);
+  // Written out in the table's order, so that every scene's columns have one shape.
+  return {
+    count,
+    worldFromObject: f64('worldFromObject'),
+    objectFromWorld: f64('objectFromWorld'),
+    radius: f64('radius'),
+    color: f64('color'),
+    color2: f64('color2'),
+    reflect: f64('reflect'),
+    opacity: f64('opacity'),
+    brightness: f64('brightness'),
+    intensity: f64('intensity'),
+    limits: f64('limits'),
+    checkerSize: f64('checkerSize'),
+    textureScale: f64('textureScale'),
+    noiseFrequency: f64('noiseFrequency'),
+    noisePersistence: f64('noisePersistence'),
+    texture: i32('texture'),
+    portalPartner: i32('portalPartner'),
+    sourceBlock: i32('sourceBlock'),
+    groupBlock: i32('groupBlock'),
+    shape: u8('shape'),
+    textureRepeat: u8('textureRepeat'),
+    hasColourKey: u8('hasColourKey'),
+    colourKey: u8('colourKey'),
+    noiseMode: u8('noiseMode'),
+    noiseOctaves: u8('noiseOctaves'),
+  };
 }
 
 /** Columns for `count` items holding the first items of `items` (as many as fit), the rest zeroed. */
