@@ -4,7 +4,7 @@
  * it knows nothing of text positions beyond what diagnostics need, and nothing of rays.
  */
 
-import type { ShapeType } from './keys.ts';
+import { SHAPE_TYPES, type ShapeType } from './keys.ts';
 
 /** Perlin post-functions, by the numbers of the `pnoise` key: 0 none, 1 plain, 2 rings, 3 cosine. */
 export type NoiseMode = 0 | 1 | 2 | 3;
@@ -29,30 +29,158 @@ export interface SceneTexture {
   readonly image: Texture;
 }
 
-export interface SceneItem {
-  /** The shape, by its name in the language (`type sphere`). */
-  readonly shape: ShapeType;
-  /** Object space → world space (column-major 4×4, as gl-matrix lays it out). */
+/**
+ * Every drawn item, column by column: item i's fields are at i (or at i·k for a field of k
+ * numbers) of each array. A large scene is a few dozen arrays rather than an object and a handful
+ * of arrays per item, so building it, packing it and keeping it cost little beyond the numbers.
+ * Read one item as an object with `sceneItem` (for tests and rare readers).
+ */
+export interface SceneItems {
+  readonly count: number;
+  /** The shape, as an index into `SHAPE_TYPES` (the language's names). */
+  readonly shape: Uint8Array;
+  /** Object space → world space (16 per item: column-major 4×4, as gl-matrix lays it out). */
   readonly worldFromObject: Float64Array;
-  /** World space → object space: the inverse of `worldFromObject`. */
+  /** World space → object space: the inverse of `worldFromObject` (16 per item). */
+  readonly objectFromWorld: Float64Array;
+  readonly radius: Float64Array;
+  /** RGB in [0, 1] (3 per item); color2 is the checkerboard's and the noise's second colour. */
+  readonly color: Float64Array;
+  readonly color2: Float64Array;
+  /** Fractions in [0, 1] (brightness and intensity may exceed it). */
+  readonly reflect: Float64Array;
+  readonly opacity: Float64Array;
+  readonly brightness: Float64Array;
+  readonly intensity: Float64Array;
+  /** `xmin xmax ymin ymax zmin zmax` in object space (6 per item); an axis with min ≥ max is not cut. */
+  readonly limits: Float64Array;
+  /** Checker square size, or 0 for none. */
+  readonly checkerSize: Float64Array;
+  /** Index into `Scene.textures`, or -1 for none. */
+  readonly texture: Int32Array;
+  /** 1 when the texture repeats. */
+  readonly textureRepeat: Uint8Array;
+  readonly textureScale: Float64Array;
+  /** 1 when texels of `colourKey` are made transparent (`tex_cut` with `tex_color_cut`). */
+  readonly hasColourKey: Uint8Array;
+  /** That texel colour as 0–255 bytes (3 per item; zeros without a key). */
+  readonly colourKey: Uint8Array;
+  /** A `NoiseMode`, then the noise's base frequency, octave count and persistence. */
+  readonly noiseMode: Uint8Array;
+  readonly noiseFrequency: Float64Array;
+  readonly noiseOctaves: Uint8Array;
+  readonly noisePersistence: Float64Array;
+  /** Index of the paired portal, or -1. */
+  readonly portalPartner: Int32Array;
+  /** Index in `SceneAst.blocks` of the item block this item was drawn from. */
+  readonly sourceBlock: Int32Array;
+  /** Index in `SceneAst.blocks` of the group block that drew this copy, or -1 for an ungrouped item. */
+  readonly groupBlock: Int32Array;
+}
+
+/**
+ * Bytes per item of each column, in the order they lie in one buffer: widest elements first, so
+ * that every column stays aligned (numbers 8 bytes each, indices 4, bytes 1).
+ */
+const COLUMN_BYTES: Record<Exclude<keyof SceneItems, 'count'>, number> = {
+  worldFromObject: 128, objectFromWorld: 128, radius: 8, color: 24, color2: 24, reflect: 8, opacity: 8, brightness: 8,
+  intensity: 8, limits: 48, checkerSize: 8, textureScale: 8, noiseFrequency: 8, noisePersistence: 8,
+  texture: 4, portalPartner: 4, sourceBlock: 4, groupBlock: 4,
+  shape: 1, textureRepeat: 1, hasColourKey: 1, colourKey: 3, noiseMode: 1, noiseOctaves: 1,
+};
+
+/**
+ * Zeroed columns for `count` items, all in one buffer: one large allocation rather than two dozen,
+ * which spares a large scene's heap a full collection per column.
+ */
+export function newSceneItems(count: number): SceneItems {
+  let bytes = 0;
+  for (const size of Object.values(COLUMN_BYTES)) bytes += size * count;
+  const buffer = new ArrayBuffer(bytes);
+  let at = 0;
+  const take = (name: keyof typeof COLUMN_BYTES) => {
+    const from = at;
+    at += COLUMN_BYTES[name] * count;
+    return from;
+  };
+  const f64 = (name: keyof typeof COLUMN_BYTES) => new Float64Array(buffer, take(name), (COLUMN_BYTES[name] / 8) * count);
+  const i32 = (name: keyof typeof COLUMN_BYTES) => new Int32Array(buffer, take(name), count);
+  const u8 = (name: keyof typeof COLUMN_BYTES) => new Uint8Array(buffer, take(name), COLUMN_BYTES[name] * count);
+  // Written out in the table's order, so that every scene's columns have one shape.
+  return {
+    count,
+    worldFromObject: f64('worldFromObject'),
+    objectFromWorld: f64('objectFromWorld'),
+    radius: f64('radius'),
+    color: f64('color'),
+    color2: f64('color2'),
+    reflect: f64('reflect'),
+    opacity: f64('opacity'),
+    brightness: f64('brightness'),
+    intensity: f64('intensity'),
+    limits: f64('limits'),
+    checkerSize: f64('checkerSize'),
+    textureScale: f64('textureScale'),
+    noiseFrequency: f64('noiseFrequency'),
+    noisePersistence: f64('noisePersistence'),
+    texture: i32('texture'),
+    portalPartner: i32('portalPartner'),
+    sourceBlock: i32('sourceBlock'),
+    groupBlock: i32('groupBlock'),
+    shape: u8('shape'),
+    textureRepeat: u8('textureRepeat'),
+    hasColourKey: u8('hasColourKey'),
+    colourKey: u8('colourKey'),
+    noiseMode: u8('noiseMode'),
+    noiseOctaves: u8('noiseOctaves'),
+  };
+}
+
+/** Columns for `count` items holding the first items of `items` (as many as fit), the rest zeroed. */
+export function resizeSceneItems(items: SceneItems, count: number): SceneItems {
+  const resized = newSceneItems(count);
+  const kept = Math.min(count, items.count);
+  if (kept === 0) return resized;
+  for (const [name, column] of Object.entries(resized) as [keyof SceneItems, SceneItems[keyof SceneItems]][]) {
+    if (typeof column === 'number') continue;
+    const width = column.length / count;
+    column.set((items[name] as typeof column).subarray(0, kept * width));
+  }
+  return resized;
+}
+
+/** Copies items [from, from + count) of `source`, every column, to items [to, to + count) of `target`. */
+export function copySceneItemRows(source: SceneItems, from: number, target: SceneItems, to: number, count: number): void {
+  if (count === 0) return;
+  for (const [name, column] of Object.entries(target) as [keyof SceneItems, SceneItems[keyof SceneItems]][]) {
+    if (typeof column === 'number') continue;
+    const width = column.length / target.count;
+    column.set((source[name] as typeof column).subarray(from * width, (from + count) * width), to * width);
+  }
+}
+
+/** The shape of item i, by its name in the language. */
+export function itemShape(items: SceneItems, i: number): ShapeType {
+  return SHAPE_TYPES[items.shape[i]];
+}
+
+/** One drawn item as a plain object: a copy of its columns (matrices are views of them). */
+export interface SceneItem {
+  readonly shape: ShapeType;
+  readonly worldFromObject: Float64Array;
   readonly objectFromWorld: Float64Array;
   readonly radius: number;
   readonly color: Rgb;
   readonly color2: Rgb;
-  /** Fractions in [0, 1] (brightness and intensity may exceed it). */
   readonly reflect: number;
   readonly opacity: number;
   readonly brightness: number;
   readonly intensity: number;
-  /** `xmin xmax ymin ymax zmin zmax` in object space; an axis with min ≥ max is not cut. */
   readonly limits: readonly number[];
-  /** Checker square size, or 0 for none. */
   readonly checkerSize: number;
-  /** Index into `Scene.textures`, or -1 for none. */
   readonly texture: number;
   readonly textureRepeat: boolean;
   readonly textureScale: number;
-  /** Texel colour made transparent (`tex_cut` with `tex_color_cut`), as 0–255 bytes, or null. */
   readonly colourKey: Rgb | null;
   readonly noise: {
     readonly mode: NoiseMode;
@@ -60,8 +188,47 @@ export interface SceneItem {
     readonly octaves: number;
     readonly persistence: number;
   };
-  /** Index in `Scene.items` of the paired portal, or -1. */
   readonly portalPartner: number;
+  readonly sourceBlock: number;
+  readonly groupBlock: number;
+}
+
+/** Item i of `items` as an object; allocates, so it is for tests and rare readers, not for loops over a scene. */
+export function sceneItem(items: SceneItems, i: number): SceneItem {
+  if (!(i >= 0 && i < items.count)) throw new RangeError(`item ${i} is not among the ${items.count} drawn items`);
+  const triple = (column: Float64Array | Uint8Array): Rgb => [column[i * 3], column[i * 3 + 1], column[i * 3 + 2]];
+  return {
+    shape: itemShape(items, i),
+    worldFromObject: items.worldFromObject.subarray(i * 16, i * 16 + 16),
+    objectFromWorld: items.objectFromWorld.subarray(i * 16, i * 16 + 16),
+    radius: items.radius[i],
+    color: triple(items.color),
+    color2: triple(items.color2),
+    reflect: items.reflect[i],
+    opacity: items.opacity[i],
+    brightness: items.brightness[i],
+    intensity: items.intensity[i],
+    limits: Array.from(items.limits.subarray(i * 6, i * 6 + 6)),
+    checkerSize: items.checkerSize[i],
+    texture: items.texture[i],
+    textureRepeat: items.textureRepeat[i] === 1,
+    textureScale: items.textureScale[i],
+    colourKey: items.hasColourKey[i] === 1 ? triple(items.colourKey) : null,
+    noise: {
+      mode: items.noiseMode[i] as NoiseMode,
+      frequency: items.noiseFrequency[i],
+      octaves: items.noiseOctaves[i],
+      persistence: items.noisePersistence[i],
+    },
+    portalPartner: items.portalPartner[i],
+    sourceBlock: items.sourceBlock[i],
+    groupBlock: items.groupBlock[i],
+  };
+}
+
+/** Every item as an object (see `sceneItem`). */
+export function sceneItemList(items: SceneItems): SceneItem[] {
+  return Array.from({ length: items.count }, (_, i) => sceneItem(items, i));
 }
 
 export interface Light {
@@ -87,8 +254,8 @@ export interface Scene {
     readonly worldFromCamera: Float64Array;
   };
   readonly lights: readonly Light[];
-  /** Every drawn item: ungrouped items, then one copy per group instance. */
-  readonly items: readonly SceneItem[];
+  /** Every drawn item: ungrouped items in text order, then one copy per group instance. */
+  readonly items: SceneItems;
   readonly textures: readonly SceneTexture[];
   /**
    * Seeds the random rays; derived from the scene's content so renders are reproducible (0 for a
