@@ -6,7 +6,7 @@
  * worker builds each revision of the edited text for its diagnostics, and packs only for a render.
  */
 
-import { compile, textureRequests, type TextureLoad, type TextureRequest } from './compile.ts';
+import { compile, textureRequests, type CompileCache, type TextureLoad, type TextureRequest } from './compile.ts';
 import { hasErrors, type Diagnostic } from './diagnostics.ts';
 import { parse, type ParseResult } from './parse.ts';
 import type { Scene } from './scene.ts';
@@ -40,18 +40,22 @@ export function buildScene(text: string, scenePath: string, loadTextures?: Textu
   return buildParsedScene(text, parsed, scenePath, loadTextures, performance.now() - started);
 }
 
-/** Builds the scene of `text` from its parse (`msParse` took), loading its textures with `loadTextures`. */
+/**
+ * Builds the scene of `text` from its parse (`msParse` took), loading its textures with
+ * `loadTextures`; `cache` carries unchanged item blocks' work over from the document's last build.
+ */
 export async function buildParsedScene(
   text: string,
   parsed: ParseResult,
   scenePath: string,
   loadTextures: TextureLoader | undefined,
   msParse: number,
+  cache?: CompileCache,
 ): Promise<BuiltScene> {
   const started = performance.now();
   const requests = textureRequests(parsed.ast);
   const textures = loadTextures && requests.length > 0 ? await loadTextures(requests, scenePath) : undefined;
-  return compileParsed(text, parsed, textures, { parse: msParse, textures: performance.now() - started });
+  return compileParsed(text, parsed, textures, { parse: msParse, textures: performance.now() - started }, cache);
 }
 
 function compileParsed(
@@ -59,9 +63,10 @@ function compileParsed(
   parsed: ParseResult,
   textures: ReadonlyMap<string, TextureLoad> | undefined,
   ms: { parse: number; textures: number },
+  cache?: CompileCache,
 ): BuiltScene {
   const started = performance.now();
-  const compiled = compile(parsed.ast, text, { textures });
+  const compiled = compile(parsed.ast, text, { textures, cache });
   const diagnostics = [...parsed.diagnostics, ...compiled.diagnostics].sort((a, b) => a.from - b.from);
   const textureFailed = textures !== undefined && [...textures.values()].some((load) => 'error' in load);
   const scene = hasErrors(diagnostics) ? null : compiled.scene;

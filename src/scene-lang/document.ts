@@ -8,6 +8,7 @@
  */
 
 import { buildParsedScene, type BuiltScene, type TextureLoader } from './build-scene.ts';
+import { CompileCache } from './compile.ts';
 import { parse, reparse, type ChangedRange, type ParseResult } from './parse.ts';
 
 /**
@@ -34,6 +35,8 @@ export class SceneDocument {
   private previous: ParseResult | null = null;
   /** What the edits since `previous` changed, or null when nothing did. */
   private changed: ChangedRange | null = null;
+  /** The last build's work per item block, for the next build (blocks an edit left are the same objects). */
+  private readonly compiled = new CompileCache();
 
   constructor(
     text: string,
@@ -79,7 +82,12 @@ export class SceneDocument {
     const parsed = this.parse();
     // Located now, while the parse's offsets are those of this text (see the class comment).
     void parsed.diagnostics;
-    return buildParsedScene(this.source, parsed, this.path, loadTextures, performance.now() - started);
+    return buildParsedScene(this.source, parsed, this.path, loadTextures, performance.now() - started, this.compiled);
+  }
+
+  /** How many item blocks the last build took from the previous one rather than compiled again. */
+  get reusedItemBlocks(): number {
+    return this.compiled.reused;
   }
 }
 

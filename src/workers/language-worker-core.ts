@@ -7,7 +7,7 @@
  */
 
 import { SceneDocument, type BuiltScene, type TextureLoader } from '../scene-lang/index.ts';
-import { isSharedScene, packForWorkers } from '../tracer/index.ts';
+import { packForWorkers, repackForWorkers, type PackedRevision } from '../tracer/index.ts';
 import type { FromLanguageWorker, ToLanguageWorker } from './language-protocol.ts';
 
 export type PostToPage = (message: FromLanguageWorker, transfer: ArrayBuffer[]) => void;
@@ -45,6 +45,12 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
   /** The newest build, kept so that a render of it does not build again. */
   let lastBuild: Build | null = null;
   let waitingRender: { readonly docId: string; readonly requestId: number } | null = null;
+  /**
+   * The last scene packed and its packing, per document, so the next revision's render copies it
+   * and rewrites only what an edit changed (`repackForWorkers`). Its buffer stays readable here:
+   * shared memory is shared, and any other buffer is posted as a copy rather than handed over.
+   */
+  const lastPacked = new Map<string, PackedRevision>();
   let scheduled = false;
   let working = false;
   /** A build or pack threw (a bug): nothing is retried until the next message, or it would loop. */
@@ -100,18 +106,17 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
   }
 
   function answerRender(requestId: number, build: Build): void {
-    const { revision, result } = build;
+    const { docId, revision, result } = build;
     if (!result.scene) {
       post({ type: 'not-rendered', revision, requestId, reason: 'errors' }, []);
       return;
     }
     const started = performance.now();
-    const packed = packForWorkers(result.scene);
+    const previous = lastPacked.get(docId);
+    const packed = previous ? repackForWorkers(previous, result.scene) : packForWorkers(result.scene);
+    lastPacked.set(docId, { scene: result.scene, packed });
     const ms = { pack: performance.now() - started };
-    // A shared scene crosses without a copy; any other buffer is handed over (this side packs
-    // afresh if asked again).
-    const transfer = isSharedScene(packed) || !(packed.buffer instanceof ArrayBuffer) ? [] : [packed.buffer];
-    post({ type: 'scene', revision, requestId, packed, pickMap: null, ms }, transfer);
+    post({ type: 'scene', revision, requestId, packed, pickMap: null, ms }, []);
   }
 
   function handle(message: ToLanguageWorker): void {
@@ -119,6 +124,7 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
     switch (message.type) {
       case 'open':
         documents.set(message.docId, { document: new SceneDocument(message.text, message.scenePath), revision: message.revision });
+        lastPacked.delete(message.docId);
         if (lastBuild?.docId === message.docId) lastBuild = null;
         activeDocId = message.docId;
         break;
