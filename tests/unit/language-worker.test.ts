@@ -8,6 +8,7 @@
 import { afterEach, describe, expect, it, vi } from 'vitest';
 import { LanguageClient, type DocumentText } from '../../src/app/language-client.ts';
 import { SceneDocument, buildSceneWith, type Diagnostic, type TextChange } from '../../src/scene-lang/index.ts';
+import * as tracer from '../../src/tracer/index.ts';
 import { packScene, type PackedScene } from '../../src/tracer/index.ts';
 import type { FromLanguageWorker, ToLanguageWorker } from '../../src/workers/language-protocol.ts';
 import { createLanguageWorker } from '../../src/workers/language-worker-core.ts';
@@ -103,6 +104,44 @@ describe('the language worker core', () => {
     const scenes = posted.filter((m) => m.type === 'scene');
     expect(scenes.map((m) => [m.revision, m.requestId])).toEqual([[2, 2]]);
     expect(bytesOf(scenes[0].packed)).toEqual(bytesOf(packScene(buildSceneWith(applied(SCENE, [recolour])).scene!)));
+  });
+
+  it('re-packs each rendered revision from the last, to the bytes of a fresh pack, and the compile reuses unchanged blocks', async () => {
+    const { posted, handle, settle } = startCore();
+    const repack = vi.spyOn(tracer, 'repackForWorkers');
+    handle({ type: 'open', docId: 'a', revision: 1, text: SCENE, scenePath: 'scenes/a.rt' });
+    handle({ type: 'render', docId: 'a', revision: 1, requestId: 1 });
+    await settle();
+    let text = SCENE;
+    // A colour (the packing is copied), then a radius (a box moves: packed afresh), then a new item.
+    const edits = [
+      { from: text.indexOf('ff0000'), to: text.indexOf('ff0000') + 6, insert: '00ff00' },
+      { from: text.indexOf('radius 20') + 7, to: text.indexOf('radius 20') + 9, insert: '25' },
+      { from: text.length, to: text.length, insert: 'item {\n type sphere\n coords 0 30 0\n radius 5\n}\n' },
+    ];
+    for (const [i, change] of edits.entries()) {
+      text = applied(text, [change]);
+      handle({ type: 'edit', docId: 'a', revision: i + 2, changes: [change] });
+      handle({ type: 'render', docId: 'a', revision: i + 2, requestId: i + 2 });
+      await settle();
+      const scene = posted.at(-1) as Extract<FromLanguageWorker, { type: 'scene' }>;
+      expect(scene).toMatchObject({ type: 'scene', revision: i + 2 });
+      expect(bytesOf(scene.packed)).toEqual(bytesOf(packScene(buildSceneWith(text).scene!)));
+    }
+    expect(repack).toHaveBeenCalledTimes(edits.length);
+  });
+
+  it('builds an edited document with the blocks the edit left taken from the last build', async () => {
+    const document = new SceneDocument(SCENE, 'scenes/a.rt');
+    await document.build();
+    const at = SCENE.indexOf('ff0000');
+    document.edit([{ from: at, to: at + 6, insert: '0000ff' }]);
+    const built = await document.build();
+    // Two item blocks: the sphere was edited, the plane was not.
+    expect(document.reusedItemBlocks).toBe(1);
+    const fresh = buildSceneWith(applied(SCENE, [{ from: at, to: at + 6, insert: '0000ff' }]));
+    expect(bytesOf(packScene(built.scene!))).toEqual(bytesOf(packScene(fresh.scene!)));
+    expect(built.diagnostics).toEqual(fresh.diagnostics);
   });
 
   it('answers a render of a text with errors with not-rendered, after its diagnostics', async () => {
