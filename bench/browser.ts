@@ -10,7 +10,7 @@
  * opened and typed into (bench/interactive.ts).
  */
 
-import { existsSync, readFileSync, readdirSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import type { Page } from 'playwright';
 import { launchChromium } from '../tests/e2e/support/chromium.ts';
@@ -83,13 +83,22 @@ const INTERACTIVE_SERIES = million ? [100_000, 1_000_000] : [100_000];
 const seriesTexts = new Map<number, string>();
 const seriesText = (count: number) => seriesTexts.get(count) ?? seriesTexts.set(count, sphereSeriesScene(count)).get(count)!;
 
-/** Answers the page's requests for /bench-scenes/… from the corpus folder or the generator. */
+/**
+ * The generated scenes are written into the build the preview server serves (dist/, made for
+ * this run), so the page fetches them as from any static host: answering 84 MB through the
+ * browser's request interception would measure that instead.
+ */
+const servedSeries = join(root, 'dist', 'bench-scenes', 'series');
+mkdirSync(servedSeries, { recursive: true });
+for (const count of new Set([...series, ...(stopOnly ? [] : INTERACTIVE_SERIES)])) {
+  writeFileSync(join(servedSeries, `spheres-${count}.rt`), seriesText(count));
+}
+
+/** Answers the page's requests for /bench-scenes/corpus/… from the corpus folder. */
 async function serveBenchScenes(page: Page): Promise<void> {
-  await page.route('**/bench-scenes/**', async (route) => {
+  await page.route('**/bench-scenes/corpus/**', async (route) => {
     const path = decodeURIComponent(new URL(route.request().url()).pathname);
     const headers = { 'Cross-Origin-Resource-Policy': 'same-origin' };
-    const series = /^\/bench-scenes\/series\/spheres-(\d+)\.rt$/.exec(path);
-    if (series) return route.fulfill({ status: 200, body: seriesText(Number(series[1])), contentType: 'text/plain', headers });
     const file = path.startsWith('/bench-scenes/corpus/') ? join(corpus, 'scenes', path.slice('/bench-scenes/corpus/'.length)) : '';
     if (file && existsSync(file)) return route.fulfill({ status: 200, path: file, headers });
     return route.fulfill({ status: 404, body: 'not found' });
@@ -245,6 +254,7 @@ try {
 } finally {
   await browser.close();
   await server.close();
+  rmSync(join(root, 'dist', 'bench-scenes'), { recursive: true, force: true });
 }
 const corpusResults = results.filter((r) => r.group === 'corpus') as { msTotal: number; msFirstPass: number; ms2012?: { total: number } }[];
 if (corpusResults.length) {

@@ -220,9 +220,11 @@ function showScene(scene: GalleryScene): void {
   shownOnce = true;
   current = scene;
   const draft = loadDraft(scene.key);
-  const fresh = editor.open(scene.key, draft ?? scene.original);
-  // The one message of the whole text: a scene shown before is known to the worker already.
+  const fresh = !editor.has(scene.key);
+  // The one message of the whole text: a scene shown before is known to the worker already. It
+  // goes first, so the worker parses while CodeMirror builds its document of the same text.
   const revision = fresh ? language.open(scene.key, draft ?? scene.original, scene.path) : language.show(scene.key, scene.path);
+  editor.open(scene.key, draft ?? scene.original);
   editorElement.dataset.revision = String(revision);
   sceneLabel.textContent = `${scene.name}.rt`;
   document.title = `${scene.name}.rt · rt studio`;

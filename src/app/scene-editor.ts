@@ -60,6 +60,11 @@ export class SceneEditor {
     this.view = new EditorView({ parent, state: EditorState.create({ doc: '', extensions: this.extensions }) });
   }
 
+  /** Whether scene `name` has been open before (its state is kept). */
+  has(name: string): boolean {
+    return this.states.has(name) || (this.current === name && name !== '');
+  }
+
   /**
    * Shows scene `name`: its kept state if it was open before, else a fresh one holding `text`.
    * Returns whether it made a fresh one (a kept state keeps its own text).
