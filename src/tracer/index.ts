@@ -6,6 +6,7 @@ export { packScene, repackScene, type PackOptions, type PackedRevision, type Rep
 export { drawnItemCount, imageSize, sampleBufferSize, supersampling, type PackedScene } from './packed-scene.ts';
 export { PASS_SIZES, TILE_SAMPLES, forEachSample, planTiles, sampleCount, tracedInPass, type Tile } from './passes.ts';
 export { SAMPLE_BYTES, TileRenderer } from './render-tile.ts';
+export { pickedSample, probeItem } from './pick.ts';
 export { Tracer, type Probe, type RayCounts } from './tracer.ts';
 export { SampleImage, displayRegion, resolvePixels } from './image.ts';
 export { renderSamples } from './render-scene.ts';

@@ -53,14 +53,7 @@ export class TileRenderer implements TileTracer {
   traceSample(x: number, y: number, out: Uint8Array, offset: number): void {
     const g = this.g;
     const tracer = this.tracer;
-    const camera = tracer.cameraRay;
     const extra = g[Header.RandomRays];
-    const u = g[Header.Supersample];
-    const distscreen = g[Header.Distscreen];
-    const halfWidth = g[Header.BufferWidth] / 2;
-    const halfHeight = g[Header.BufferHeight] / 2;
-    const e = Header.EyeRotation;
-    const p = Header.EyePosition;
     let r = 0, gr = 0, b = 0;
     for (let ray = 0; ray <= extra; ray++) {
       let sx = x, sy = y;
@@ -69,17 +62,7 @@ export class TileRenderer implements TileTracer {
         sx += this.offsets[0];
         sy += this.offsets[1];
       }
-      // Camera space: forward is +x at the screen's distance, the image's left is +y, up is +z.
-      const cx = distscreen;
-      const cy = (halfWidth - sx) / u;
-      const cz = (halfHeight - sy) / u;
-      const length = Math.sqrt(cx * cx + cy * cy + cz * cz);
-      camera[0] = g[p];
-      camera[1] = g[p + 1];
-      camera[2] = g[p + 2];
-      camera[3] = (g[e] * cx + g[e + 1] * cy + g[e + 2] * cz) / length;
-      camera[4] = (g[e + 3] * cx + g[e + 4] * cy + g[e + 5] * cz) / length;
-      camera[5] = (g[e + 6] * cx + g[e + 7] * cy + g[e + 8] * cz) / length;
+      this.aimCameraRay(sx, sy);
       tracer.traceCameraRay();
       r += tracer.red < 0 ? 0 : tracer.red > 1 ? 1 : tracer.red;
       gr += tracer.green < 0 ? 0 : tracer.green > 1 ? 1 : tracer.green;
@@ -89,6 +72,29 @@ export class TileRenderer implements TileTracer {
     out[offset] = Math.floor((255 * r) / count);
     out[offset + 1] = Math.floor((255 * gr) / count);
     out[offset + 2] = Math.floor((255 * b) / count);
+  }
+
+  /**
+   * Writes the camera ray through buffer position (sx, sy) into the tracer's `cameraRay`: the one
+   * definition of the camera, used for every traced sample and for picking.
+   */
+  aimCameraRay(sx: number, sy: number): void {
+    const g = this.g;
+    const camera = this.tracer.cameraRay;
+    const u = g[Header.Supersample];
+    const e = Header.EyeRotation;
+    const p = Header.EyePosition;
+    // Camera space: forward is +x at the screen's distance, the image's left is +y, up is +z.
+    const cx = g[Header.Distscreen];
+    const cy = (g[Header.BufferWidth] / 2 - sx) / u;
+    const cz = (g[Header.BufferHeight] / 2 - sy) / u;
+    const length = Math.sqrt(cx * cx + cy * cy + cz * cz);
+    camera[0] = g[p];
+    camera[1] = g[p + 1];
+    camera[2] = g[p + 2];
+    camera[3] = (g[e] * cx + g[e + 1] * cy + g[e + 2] * cz) / length;
+    camera[4] = (g[e + 3] * cx + g[e + 4] * cy + g[e + 5] * cz) / length;
+    camera[5] = (g[e + 6] * cx + g[e + 7] * cy + g[e + 8] * cz) / length;
   }
 
   restart(): void {
