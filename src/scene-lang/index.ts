@@ -16,6 +16,7 @@ export {
   type TextureRequest,
 } from './compile.ts';
 export { printScene } from './print.ts';
+export { pickMapBuffers, pickMapOf, type PickMap } from './pick-map.ts';
 export { formatDiagnostic, hasErrors, LineIndex, type Diagnostic, type Severity } from './diagnostics.ts';
 export {
   BLOCKS,

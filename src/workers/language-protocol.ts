@@ -6,7 +6,7 @@
  * changes, never the whole text.
  */
 
-import type { BuiltScene, Diagnostic, TextChange } from '../scene-lang/index.ts';
+import type { BuiltScene, Diagnostic, PickMap, TextChange } from '../scene-lang/index.ts';
 import type { PackedScene } from '../tracer/packed-scene.ts';
 
 /** Page → language worker. */
@@ -45,12 +45,8 @@ export type FromLanguageWorker =
       readonly revision: number;
       readonly requestId: number;
       readonly packed: PackedScene;
-      /**
-       * For each drawn item, the text offset where its item block starts (for picking an item on
-       * the canvas). Null until the scene graph says which block drew each item: today group
-       * copies are expanded inside the compiler, which does not hand that out.
-       */
-      readonly pickMap: Int32Array | null;
+      /** Which blocks of this revision's text drew each item, for picking items on the canvas (transferred). */
+      readonly pickMap: PickMap;
       /** Milliseconds spent packing. */
       readonly ms: { readonly pack: number };
     }

@@ -6,7 +6,7 @@
  * when a render asks for it.
  */
 
-import { SceneDocument, type BuiltScene, type TextureLoader } from '../scene-lang/index.ts';
+import { SceneDocument, pickMapBuffers, pickMapOf, type BuiltScene, type TextureLoader } from '../scene-lang/index.ts';
 import { isSharedScene, packForWorkers } from '../tracer/index.ts';
 import type { FromLanguageWorker, ToLanguageWorker } from './language-protocol.ts';
 
@@ -111,7 +111,10 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
     // A shared scene crosses without a copy; any other buffer is handed over (this side packs
     // afresh if asked again).
     const transfer = isSharedScene(packed) || !(packed.buffer instanceof ArrayBuffer) ? [] : [packed.buffer];
-    post({ type: 'scene', revision, requestId, packed, pickMap: null, ms }, transfer);
+    // The document has not been edited since this build (a render waits for the newest build), so
+    // its parse is the one the scene was compiled from, at this text's offsets.
+    const pickMap = pickMapOf(result.scene, documents.get(build.docId)!.document.parse().ast);
+    post({ type: 'scene', revision, requestId, packed, pickMap, ms }, [...transfer, ...pickMapBuffers(pickMap)]);
   }
 
   function handle(message: ToLanguageWorker): void {

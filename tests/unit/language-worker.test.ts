@@ -83,7 +83,12 @@ describe('the language worker core', () => {
     expect(build).toHaveBeenCalledTimes(1);
     expect(posted.map((m) => m.type)).toEqual(['diagnostics', 'scene']);
     const scene = posted[1] as Extract<FromLanguageWorker, { type: 'scene' }>;
-    expect([scene.revision, scene.requestId, scene.pickMap]).toEqual([1, 7, null]);
+    expect([scene.revision, scene.requestId]).toEqual([1, 7]);
+    // The sphere and the plane, drawn from blocks 3 and 4 (after global, eye and light), ungrouped.
+    expect([...scene.pickMap.itemBlock]).toEqual([3, 4]);
+    expect([...scene.pickMap.groupBlock]).toEqual([-1, -1]);
+    expect(scene.pickMap.blockFrom[3]).toBe(SCENE.indexOf('item'));
+    expect(scene.pickMap.blockTo[4]).toBe(SCENE.length - 1);
     expect(bytesOf(scene.packed)).toEqual(bytesOf(packScene(buildSceneWith(SCENE).scene!)));
     // Asked again for the same revision: packed again from the same build.
     handle({ type: 'render', docId: 'a', revision: 1, requestId: 8 });
@@ -103,6 +108,20 @@ describe('the language worker core', () => {
     const scenes = posted.filter((m) => m.type === 'scene');
     expect(scenes.map((m) => [m.revision, m.requestId])).toEqual([[2, 2]]);
     expect(bytesOf(scenes[0].packed)).toEqual(bytesOf(packScene(buildSceneWith(applied(SCENE, [recolour])).scene!)));
+  });
+
+  it('gives with a render the block offsets of the text rendered, after edits that moved them', async () => {
+    const { posted, handle, settle } = startCore();
+    handle({ type: 'open', docId: 'a', revision: 1, text: SCENE, scenePath: 'scenes/a.rt' });
+    handle({ type: 'render', docId: 'a', revision: 1, requestId: 1 });
+    await settle();
+    const comment = { from: 0, to: 0, insert: '# a comment before every block\n' };
+    handle({ type: 'edit', docId: 'a', revision: 2, changes: [comment] });
+    handle({ type: 'render', docId: 'a', revision: 2, requestId: 2 });
+    await settle();
+    const [before, after] = posted.filter((m) => m.type === 'scene');
+    expect([...after.pickMap.blockFrom]).toEqual([...before.pickMap.blockFrom].map((from) => from + comment.insert.length));
+    expect(after.pickMap.blockFrom[3]).toBe(applied(SCENE, [comment]).indexOf('item'));
   });
 
   it('answers a render of a text with errors with not-rendered, after its diagnostics', async () => {
@@ -178,6 +197,7 @@ function startClient(text: { value: string }) {
 }
 
 const NO_TIMES = { parse: 0, textures: 0, compile: 0 };
+const NO_PICK_MAP = { itemBlock: new Int32Array(0), groupBlock: new Int32Array(0), blockFrom: new Int32Array(0), blockTo: new Int32Array(0) };
 
 describe('the page’s language client', () => {
   it('sends a keystroke as its changes and drops diagnostics of a text already edited further', () => {
@@ -201,8 +221,8 @@ describe('the page’s language client', () => {
     await expect(first).rejects.toThrow('a newer render');
     const request = worker.received.at(-1) as Extract<ToLanguageWorker, { type: 'render' }>;
     const packed = packScene(buildSceneWith(SCENE).scene!);
-    worker.answer({ type: 'scene', revision, requestId: request.requestId - 1, packed, pickMap: null, ms: { pack: 1 } });
-    worker.answer({ type: 'scene', revision, requestId: request.requestId, packed, pickMap: null, ms: { pack: 1 } });
+    worker.answer({ type: 'scene', revision, requestId: request.requestId - 1, packed, pickMap: NO_PICK_MAP, ms: { pack: 1 } });
+    worker.answer({ type: 'scene', revision, requestId: request.requestId, packed, pickMap: NO_PICK_MAP, ms: { pack: 1 } });
     expect((await second).packed).toBe(packed);
     const again = await client.render();
     expect(again.packed).toBe(packed);
