@@ -9,7 +9,7 @@
  * message rather than freezing the page.
  */
 
-import type { Diagnostic, TextChange } from '../scene-lang/index.ts';
+import type { Diagnostic, PickMap, TextChange } from '../scene-lang/index.ts';
 import type { PackedScene } from '../tracer/index.ts';
 import type { FromLanguageWorker, ToLanguageWorker } from '../workers/language-protocol.ts';
 import { createLanguageWorker } from '../workers/language-worker-core.ts';
@@ -46,6 +46,8 @@ export interface RenderableScene {
   readonly diagnostics: readonly Diagnostic[];
   /** Null when the revision has errors. */
   readonly packed: PackedScene | null;
+  /** Which blocks of the revision's text drew each item (null with `packed`). */
+  readonly pickMap: PickMap | null;
   /** Milliseconds packing took. */
   readonly msPack: number;
 }
@@ -186,8 +188,8 @@ export class LanguageClient {
         const diagnostics = this.lastDiagnostics?.revision === message.revision ? this.lastDiagnostics.diagnostics : [];
         const scene: RenderableScene =
           message.type === 'scene'
-            ? { revision: message.revision, diagnostics, packed: message.packed, msPack: message.ms.pack }
-            : { revision: message.revision, diagnostics, packed: null, msPack: 0 };
+            ? { revision: message.revision, diagnostics, packed: message.packed, pickMap: message.pickMap, msPack: message.ms.pack }
+            : { revision: message.revision, diagnostics, packed: null, pickMap: null, msPack: 0 };
         if (scene.packed) this.lastScene = scene;
         waiting.resolve(scene);
         break;

@@ -7,6 +7,7 @@
 import type { Diagnostic } from '../scene-lang/index.ts';
 import { BrowserPool } from '../workers/browser-pool.ts';
 import { CanvasFit } from './canvas-fit.ts';
+import { CanvasPicker } from './canvas-picker.ts';
 import { ReferencePanel } from './reference-panel.ts';
 import { HUNG_WORKER } from '../workers/tile-pool.ts';
 import { DraftSaver } from './draft-saver.ts';
@@ -106,8 +107,10 @@ const drafts = new DraftSaver((scene, edited, outcome) => {
 });
 
 const editor = new SceneEditor(editorElement, {
-  onChange: (changes, doc) => {
-    editorElement.dataset.revision = String(language.edit(changes));
+  onChange: (changes, doc, mapping) => {
+    const revision = language.edit(changes);
+    editorElement.dataset.revision = String(revision);
+    picker.edited(revision, mapping);
     drafts.edited(current, doc);
     // A length that differs says "edited" at once; an equal one waits for the draft's comparison.
     if (doc.length !== current.original.length) showEdited(true);
@@ -140,7 +143,10 @@ const controller = new RenderController(language, pool, canvas, status, {
   onRunningChange: (running) => {
     stopButton.disabled = !running;
   },
+  onSceneShown: (scene) => picker.show(scene),
 });
+
+const picker = new CanvasPicker(canvas, editor, status);
 
 function showEdited(edited: boolean): void {
   gallery.markEdited(current.key, edited);
@@ -195,6 +201,7 @@ function showScene(scene: GalleryScene): void {
   current = scene;
   const draft = loadDraft(scene.key);
   const fresh = editor.open(scene.key, draft ?? scene.original);
+  picker.clear();
   // The one message of the whole text: a scene shown before is known to the worker already.
   const revision = fresh ? language.open(scene.key, draft ?? scene.original, scene.path) : language.show(scene.key, scene.path);
   editorElement.dataset.revision = String(revision);

@@ -12,6 +12,7 @@ import { isSharedScene, type PackedScene, type TraceEngine } from '../tracer/ind
 import type { BrowserPool } from '../workers/browser-pool.ts';
 import { RenderCancelled, type RenderHandle } from '../workers/tile-pool.ts';
 import type { RenderableScene } from './language-client.ts';
+import type { PickableScene } from './canvas-picker.ts';
 import { ProgressiveCanvas } from './progressive-canvas.ts';
 import type { Progress, RenderStatus, RenderTrigger } from './render-status.ts';
 
@@ -30,6 +31,8 @@ export interface RenderEvents {
   onWorkerError(message: string): void;
   /** A render started or ended (to enable buttons). */
   onRunningChange(running: boolean): void;
+  /** The canvas is about to show the render of `scene` (for picking items on it). */
+  onSceneShown(scene: PickableScene): void;
 }
 
 interface ActiveRender {
@@ -113,6 +116,7 @@ export class RenderController {
       this.events.onRunningChange(false);
       return;
     }
+    this.events.onSceneShown({ revision: compiled.revision, packed, pickMap: compiled.pickMap! });
     this.run(packed);
   }
 

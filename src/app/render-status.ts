@@ -8,8 +8,10 @@
  * also `data-engine` (`kernel` or `javascript`: which tracer the workers ran) and
  * `data-scene-memory` (`shared` or `copied`). `data-trigger` says what asked for the render
  * (`edit`, `button`, `key` or `open`) and `data-revision` which revision of the text it renders,
- * once that is known. Inside it: a bar of the share of
- * samples done, and a line with elapsed time, time left, rays per second and the pass.
+ * once that is known. `data-picked-line` is the first line of the block of the item last picked
+ * on the canvas, or `none` when the pick found the background. Inside it: a bar of the share of
+ * samples done, a line with elapsed time, time left, rays per second and the pass, and a line
+ * saying which item is under the pointer or was picked last.
  */
 
 import type { TraceEngine } from '../tracer/index.ts';
@@ -39,6 +41,9 @@ export class RenderStatus {
   private readonly fill: HTMLElement;
   private readonly headline: HTMLElement;
   private readonly details: HTMLElement;
+  private readonly pickLine: HTMLElement;
+  /** What the last pick found, shown again when the pointer leaves the canvas. */
+  private pickedText = '';
   private startedAt = 0;
   private packStarted = 0;
   private timeLeft = new TimeLeft();
@@ -59,6 +64,8 @@ export class RenderStatus {
     this.headline.className = 'status-headline';
     this.details = line.appendChild(document.createElement('span'));
     this.details.className = 'status-details';
+    this.pickLine = root.appendChild(document.createElement('div'));
+    this.pickLine.className = 'pick-line';
     this.set('idle', 'Ready', 'Ctrl/Cmd-Enter or Ray Trace renders the scene.');
   }
 
@@ -147,6 +154,18 @@ export class RenderStatus {
 
   error(headline: string, details: string): void {
     this.set('error', headline, details);
+  }
+
+  /** A click on the canvas picked the item whose block starts on `line` (null: the background), described by `text`. */
+  picked(line: number | null, text: string): void {
+    this.root.dataset.pickedLine = line === null ? 'none' : String(line);
+    this.pickedText = text;
+    this.pickLine.textContent = text;
+  }
+
+  /** The pointer is over what `text` describes; null when it left the canvas. */
+  hovered(text: string | null): void {
+    this.pickLine.textContent = text ?? this.pickedText;
   }
 
   private setShare(share: number): void {

@@ -8,7 +8,7 @@
 import { basicSetup } from 'codemirror';
 import { setDiagnostics, lintGutter } from '@codemirror/lint';
 import { syntaxHighlighting } from '@codemirror/language';
-import { EditorState, Prec, type ChangeSet, type Extension, type Text } from '@codemirror/state';
+import { EditorSelection, EditorState, Prec, type ChangeDesc, type ChangeSet, type Extension, type Text } from '@codemirror/state';
 import { EditorView, keymap } from '@codemirror/view';
 import type { Diagnostic, TextChange } from '../scene-lang/index.ts';
 import { editorTheme } from './editor-theme.ts';
@@ -18,8 +18,13 @@ import { rtHighlightStyle, rtLanguage } from './rt-language.ts';
 import { toLintDiagnostics } from './rt-lint.ts';
 
 export interface SceneEditorOptions {
-  /** The text changed (each keystroke): what changed, and the new document. */
-  onChange(changes: readonly TextChange[], doc: Text): void;
+  /**
+   * The text changed (each keystroke): what changed (as `TextChange`s, and as CodeMirror's
+   * description, for mapping positions), and the new document.
+   */
+  onChange(changes: readonly TextChange[], doc: Text, mapping: ChangeDesc): void;
+  /** The main cursor moved, or the text changed under it: its position. */
+  onCursor?(head: number): void;
   /** Ctrl/Cmd-Enter. */
   onRun(): void;
 }
@@ -54,7 +59,8 @@ export class SceneEditor {
         ]),
       ),
       EditorView.updateListener.of((update) => {
-        if (update.docChanged) options.onChange(textChanges(update.changes), update.state.doc);
+        if (update.docChanged) options.onChange(textChanges(update.changes), update.state.doc, update.changes.desc);
+        if (update.docChanged || update.selectionSet) options.onCursor?.(update.state.selection.main.head);
       }),
     ];
     this.view = new EditorView({ parent, state: EditorState.create({ doc: '', extensions: this.extensions }) });
@@ -90,6 +96,25 @@ export class SceneEditor {
   /** Shows diagnostics now, without waiting for the linter's pause. */
   showDiagnostics(diagnostics: readonly Diagnostic[]): void {
     this.view.dispatch(setDiagnostics(this.view.state, toLintDiagnostics(diagnostics, this.view.state.doc)));
+  }
+
+  /** The main cursor's position. */
+  get cursor(): number {
+    return this.view.state.selection.main.head;
+  }
+
+  /**
+   * Selects `from`–`to` with the cursor at `from` (a block picked on the canvas: the cursor on its
+   * first line), scrolled so that line is in view.
+   */
+  selectFromStart(from: number, to: number): void {
+    const doc = this.view.state.doc;
+    const head = Math.min(from, doc.length);
+    this.view.dispatch({
+      selection: EditorSelection.single(Math.min(to, doc.length), head),
+      effects: EditorView.scrollIntoView(head, { y: 'nearest' }),
+    });
+    this.view.focus();
   }
 
   /** Puts the cursor on a diagnostic's range and scrolls to it. */

@@ -11,6 +11,8 @@ export interface PickMap {
   readonly itemBlock: Int32Array;
   /** Per drawn item: the index of the group block that drew it, or −1 for an ungrouped item. */
   readonly groupBlock: Int32Array;
+  /** Per drawn item: its shape, as an index into `SHAPE_TYPES`. */
+  readonly shape: Uint8Array;
   /** Per block of the text: the offset of its name and the offset past its end (its `span`). */
   readonly blockFrom: Int32Array;
   readonly blockTo: Int32Array;
@@ -26,10 +28,11 @@ export function pickMapOf(scene: Scene, ast: SceneAst): PickMap {
     blockTo[i] = blocks[i].span.to;
   }
   // Copies: the scene's columns share one buffer, which stays with the scene.
-  return { itemBlock: scene.items.sourceBlock.slice(), groupBlock: scene.items.groupBlock.slice(), blockFrom, blockTo };
+  const items = scene.items;
+  return { itemBlock: items.sourceBlock.slice(), groupBlock: items.groupBlock.slice(), shape: items.shape.slice(), blockFrom, blockTo };
 }
 
 /** The buffers of a pick map, to transfer with it. */
 export function pickMapBuffers(map: PickMap): ArrayBuffer[] {
-  return [map.itemBlock.buffer, map.groupBlock.buffer, map.blockFrom.buffer, map.blockTo.buffer] as ArrayBuffer[];
+  return [map.itemBlock.buffer, map.groupBlock.buffer, map.shape.buffer, map.blockFrom.buffer, map.blockTo.buffer] as ArrayBuffer[];
 }

@@ -197,7 +197,7 @@ function startClient(text: { value: string }) {
 }
 
 const NO_TIMES = { parse: 0, textures: 0, compile: 0 };
-const NO_PICK_MAP = { itemBlock: new Int32Array(0), groupBlock: new Int32Array(0), blockFrom: new Int32Array(0), blockTo: new Int32Array(0) };
+const NO_PICK_MAP = { itemBlock: new Int32Array(0), groupBlock: new Int32Array(0), shape: new Uint8Array(0), blockFrom: new Int32Array(0), blockTo: new Int32Array(0) };
 
 describe('the page’s language client', () => {
   it('sends a keystroke as its changes and drops diagnostics of a text already edited further', () => {

@@ -1,0 +1,140 @@
+/**
+ * The image points into the text: a click on the canvas selects the block of the item under the
+ * pointer (through the tracer's own camera ray, `probeItem`, on the packed scene the canvas
+ * shows), and hovering names that item in the status line. The scene's pick map says which blocks
+ * drew each item, at the offsets of the revision rendered; edits made since are mapped through.
+ */
+
+import type { ChangeDesc, Text } from '@codemirror/state';
+import { SHAPE_TYPES, type PickMap } from '../scene-lang/index.ts';
+import { imageSize, probeItem, type PackedScene } from '../tracer/index.ts';
+import type { RenderStatus } from './render-status.ts';
+
+/** A rendered scene as picking needs it: its packed scene, its pick map, and the revision of the text it is of. */
+export interface PickableScene {
+  readonly revision: number;
+  readonly packed: PackedScene;
+  readonly pickMap: PickMap;
+}
+
+/** What the picker moves in the editor. */
+export interface PickEditor {
+  readonly doc: Text;
+  /** Selects `from`–`to` with the cursor at `from`, scrolled into view. */
+  selectFromStart(from: number, to: number): void;
+}
+
+/** Milliseconds between two hover probes: the pointer moves far more often than anyone reads. */
+const HOVER_INTERVAL_MS = 80;
+
+/** The item a pick found, its blocks' offsets in the current text. */
+interface PickedItem {
+  readonly item: number;
+  readonly shape: string;
+  readonly from: number;
+  readonly to: number;
+  /** The offset of the group block that drew it, or −1. */
+  readonly groupFrom: number;
+}
+
+export class CanvasPicker {
+  private scene: PickableScene | null = null;
+  /** The edits after revisions, oldest first: those after the shown scene's map its offsets into the text. */
+  private edits: { readonly revision: number; readonly changes: ChangeDesc }[] = [];
+  private hoverTimer: ReturnType<typeof setTimeout> | null = null;
+  private pointer: { readonly clientX: number; readonly clientY: number } | null = null;
+
+  constructor(
+    private readonly canvas: HTMLCanvasElement,
+    private readonly editor: PickEditor,
+    private readonly status: RenderStatus,
+  ) {
+    canvas.addEventListener('click', (event) => this.pick(event));
+    canvas.addEventListener('pointermove', (event) => {
+      this.pointer = { clientX: event.clientX, clientY: event.clientY };
+      this.hoverTimer ??= setTimeout(() => {
+        this.hoverTimer = null;
+        if (this.pointer) this.status.hovered(this.describe(this.itemAt(this.pointer)));
+      }, HOVER_INTERVAL_MS);
+    });
+    canvas.addEventListener('pointerleave', () => {
+      this.pointer = null;
+      this.status.hovered(null);
+    });
+  }
+
+  /** The scene now on the canvas (a render of it started). */
+  show(scene: PickableScene): void {
+    this.scene = scene;
+    this.edits = this.edits.filter((edit) => edit.revision > scene.revision);
+  }
+
+  /** Another document is shown: nothing on the canvas is of its text until it renders. */
+  clear(): void {
+    this.scene = null;
+    this.edits = [];
+  }
+
+  /** The text became `revision` by `changes`. */
+  edited(revision: number, changes: ChangeDesc): void {
+    this.edits.push({ revision, changes });
+  }
+
+  /** Maps offsets of the shown scene's text to the current text. */
+  private mappingToCurrent(): ChangeDesc | null {
+    let mapping: ChangeDesc | null = null;
+    for (const edit of this.edits) mapping = mapping ? mapping.composeDesc(edit.changes) : edit.changes;
+    return mapping;
+  }
+
+  /** The item under a pointer position, or null for the background or outside the image. */
+  private itemAt(pointer: { readonly clientX: number; readonly clientY: number }): PickedItem | null {
+    const scene = this.scene;
+    if (!scene) return null;
+    const { width, height } = imageSize(scene.packed);
+    const canvas = this.canvas;
+    // The canvas still shows an image of another size until the new render's first pass.
+    if (canvas.width !== width || canvas.height !== height) return null;
+    // The canvas is scaled to fit its pane: CSS pixels on screen → pixels of the image.
+    const shown = canvas.getBoundingClientRect();
+    if (shown.width === 0 || shown.height === 0) return null;
+    const x = Math.floor(((pointer.clientX - shown.left) * width) / shown.width);
+    const y = Math.floor(((pointer.clientY - shown.top) * height) / shown.height);
+    if (x < 0 || y < 0 || x >= width || y >= height) return null;
+    const item = probeItem(scene.packed, x, y);
+    if (item < 0) return null;
+    const map = scene.pickMap;
+    const block = map.itemBlock[item];
+    const group = map.groupBlock[item];
+    const mapping = this.mappingToCurrent();
+    const current = (offset: number, assoc: -1 | 1) => (mapping ? mapping.mapPos(offset, assoc) : offset);
+    return {
+      item,
+      shape: SHAPE_TYPES[map.shape[item]],
+      from: current(map.blockFrom[block], 1),
+      to: current(map.blockTo[block], -1),
+      groupFrom: group < 0 ? -1 : current(map.blockFrom[group], 1),
+    };
+  }
+
+  private lineOf(offset: number): number {
+    return this.editor.doc.lineAt(Math.min(offset, this.editor.doc.length)).number;
+  }
+
+  private describe(picked: PickedItem | null): string {
+    if (!picked) return this.scene ? 'Background: no item here' : '';
+    const group = picked.groupFrom < 0 ? '' : `, drawn by the group at line ${this.lineOf(picked.groupFrom)}`;
+    return `${picked.shape} · item at line ${this.lineOf(picked.from)}${group}`;
+  }
+
+  private pick(event: MouseEvent): void {
+    if (!this.scene) return;
+    const picked = this.itemAt(event);
+    if (!picked) {
+      this.status.picked(null, 'Background: no item here');
+      return;
+    }
+    this.editor.selectFromStart(picked.from, picked.to);
+    this.status.picked(this.lineOf(picked.from), `Picked: ${this.describe(picked)}`);
+  }
+}
