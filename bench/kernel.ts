@@ -262,7 +262,7 @@ interface TileTracing {
 
 interface KernelExports {
   bind(scene: number, scratch: number): void;
-  traceTile(pass: number, size: number, x0: number, y0: number, x1: number, y1: number, out: number): number;
+  traceTile(pass: number, size: number, x0: number, y0: number, x1: number, y1: number, out: number, ids: number): number;
   rayCount(kind: number): number;
   scratchBytes(lights: number): number;
 }
@@ -271,13 +271,15 @@ interface KernelExports {
 function moduleTileTracer(module: WebAssembly.Module, packed: PackedScene): TileTracing {
   const privateAt = SCENE_AT + Math.ceil(packed.byteLength / 16) * 16;
   const tileAt = privateAt + 65536;
-  const memory = new WebAssembly.Memory({ initial: Math.ceil((tileAt + 64 * 64 * 3) / PAGE_BYTES) + 1 });
+  // The tile's colours (3 bytes a sample), then its item ids (4 bytes a sample; builds before them ignore the address).
+  const idsAt = tileAt + 64 * 64 * 3;
+  const memory = new WebAssembly.Memory({ initial: Math.ceil((idsAt + 64 * 64 * 4) / PAGE_BYTES) + 1 });
   new Uint8Array(memory.buffer, SCENE_AT, packed.byteLength).set(new Uint8Array(packed.buffer, packed.byteOffset, packed.byteLength));
   const kernel = new WebAssembly.Instance(module, { env: { memory }, host: HOST_MATH }).exports as unknown as KernelExports;
   kernel.bind(SCENE_AT, privateAt);
   return {
     traceTile(tile, out) {
-      const bytes = kernel.traceTile(tile.pass, PASS_SIZES[tile.pass], tile.x0, tile.y0, tile.x1, tile.y1, tileAt);
+      const bytes = kernel.traceTile(tile.pass, PASS_SIZES[tile.pass], tile.x0, tile.y0, tile.x1, tile.y1, tileAt, idsAt);
       out.set(new Uint8Array(memory.buffer, tileAt, bytes));
     },
     rayCounts: () => ({ camera: kernel.rayCount(0), shadow: kernel.rayCount(1), reflected: kernel.rayCount(2), transmitted: kernel.rayCount(3) }),

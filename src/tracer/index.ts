@@ -7,6 +7,7 @@ export { drawnItemCount, imageSize, sampleBufferSize, supersampling, type Packed
 export { PASS_SIZES, TILE_SAMPLES, forEachSample, planTiles, sampleCount, tracedInPass, type Tile } from './passes.ts';
 export { SAMPLE_BYTES, TileRenderer } from './render-tile.ts';
 export { pickedSample, probeItem } from './pick.ts';
+export { NO_ID_YET, PixelItemIds } from './item-ids.ts';
 export { Tracer, type Probe, type RayCounts } from './tracer.ts';
 export { SampleImage, displayRegion, resolvePixels } from './image.ts';
 export { renderSamples } from './render-scene.ts';

@@ -12,7 +12,12 @@ import { TileRenderer } from './render-tile.ts';
  * sample that covers it. Its centre ray is what both picking and the item-id buffer read.
  */
 export function pickedSample(u: number, x: number, y: number): { x: number; y: number } {
-  return { x: Math.floor(x * u), y: Math.floor(y * u) };
+  return { x: pickedCoordinate(u, x), y: pickedCoordinate(u, y) };
+}
+
+/** `pickedSample` along one axis: the buffer coordinate of the sample picked for pixel coordinate `p`. */
+export function pickedCoordinate(u: number, p: number): number {
+  return Math.floor(p * u);
 }
 
 /**

@@ -48,9 +48,10 @@ export class TileRenderer implements TileTracer {
 
   /**
    * Traces buffer sample (x, y), the centre ray plus `highdef n` jittered ones, each clamped to
-   * [0, 1] and averaged; writes 3 bytes, floor(255·c), at `out[offset]`.
+   * [0, 1] and averaged; writes 3 bytes, floor(255·c), at `out[offset]`, and the item the centre
+   * ray hit first (−1 for none) at `ids[offset / SAMPLE_BYTES]` when `ids` is given.
    */
-  traceSample(x: number, y: number, out: Uint8Array, offset: number): void {
+  traceSample(x: number, y: number, out: Uint8Array, offset: number, ids?: Int32Array): void {
     const g = this.g;
     const tracer = this.tracer;
     const extra = g[Header.RandomRays];
@@ -64,6 +65,7 @@ export class TileRenderer implements TileTracer {
       }
       this.aimCameraRay(sx, sy);
       tracer.traceCameraRay();
+      if (ray === 0 && ids) ids[offset / SAMPLE_BYTES] = tracer.cameraItem;
       r += tracer.red < 0 ? 0 : tracer.red > 1 ? 1 : tracer.red;
       gr += tracer.green < 0 ? 0 : tracer.green > 1 ? 1 : tracer.green;
       b += tracer.blue < 0 ? 0 : tracer.blue > 1 ? 1 : tracer.blue;
@@ -105,11 +107,11 @@ export class TileRenderer implements TileTracer {
     return { ...this.tracer.rays };
   }
 
-  /** Traces every sample of `tile` into `out` (3 bytes each, in `forEachSample` order). */
-  traceTile(tile: Tile, out: Uint8Array): void {
+  /** Traces every sample of `tile` into `out` (3 bytes each, in `forEachSample` order) and its item ids into `ids`. */
+  traceTile(tile: Tile, out: Uint8Array, ids?: Int32Array): void {
     let offset = 0;
     forEachSample(tile, (x, y) => {
-      this.traceSample(x, y, out, offset);
+      this.traceSample(x, y, out, offset, ids);
       offset += SAMPLE_BYTES;
     });
   }

@@ -133,6 +133,8 @@ export class Tracer {
   red = 0;
   green = 0;
   blue = 0;
+  /** The drawn item the last camera ray hit first, or −1: the image's item id of its sample. */
+  cameraItem = -1;
 
   readonly rays: RayCounts = { camera: 0, shadow: 0, reflected: 0, transmitted: 0 };
 
@@ -586,7 +588,9 @@ export class Tracer {
     const dx = stack[base + 3], dy = stack[base + 4], dz = stack[base + 5];
     const ray = this.ray;
     ray[0] = ox; ray[1] = oy; ray[2] = oz; ray[3] = dx; ray[4] = dy; ray[5] = dz;
-    if (!this.findNearest()) {
+    const found = this.findNearest();
+    if (depth === 0) this.cameraItem = found ? this.limitItem / ITEM_STRIDE : -1;
+    if (!found) {
       this.red = 0;
       this.green = 0;
       this.blue = 0;

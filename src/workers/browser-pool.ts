@@ -12,8 +12,8 @@ import { createTraceWorker } from './trace-worker-core.ts';
 
 /** Callbacks of one browser render: as the TilePool's, plus the rays each accepted tile cost. */
 export interface BrowserRenderCallbacks {
-  /** A tile of the current render, as soon as it arrives, with its worker's report. */
-  onTile(tile: Tile, samples: Uint8Array, report: TileReport): void;
+  /** A tile of the current render, as soon as it arrives, with its worker's report and its samples' item ids. */
+  onTile(tile: Tile, samples: Uint8Array, report: TileReport, ids: Int32Array): void;
   /** A worker threw or died; it has been replaced and its tile handed out again. For showing only. */
   onWorkerError?(message: string): void;
 }

@@ -31,12 +31,16 @@ export interface TileReport {
 
 /** Worker → owner. */
 export type FromWorker =
-  /** A traced tile: 3 bytes per sample, in `forEachSample` order. */
+  /**
+   * A traced tile: 3 bytes per sample, in `forEachSample` order, and per sample the drawn item its
+   * centre ray hit first (−1: none), for outlining items on the image without tracing again.
+   */
   | {
       readonly type: 'tile-done';
       readonly renderId: number;
       readonly jobId: number;
       readonly samples: Uint8Array;
+      readonly ids: Int32Array;
       readonly report: TileReport;
     }
   /** A tile failed; the message is the error's text (errors cross as data). */

@@ -18,10 +18,11 @@ export interface TracePort {
 
 export interface RenderCallbacks {
   /**
-   * A tile's samples, as soon as they arrive (3 bytes per sample, `forEachSample` order), and its
-   * worker's report: the rays it took, the tracer that traced it and how long that took.
+   * A tile's samples, as soon as they arrive (3 bytes per sample, `forEachSample` order), its
+   * worker's report (the rays it took, the tracer that traced it and how long that took), and the
+   * item id of each sample (see `tile-done`).
    */
-  onTile(tile: Tile, samples: Uint8Array, report: TileReport): void;
+  onTile(tile: Tile, samples: Uint8Array, report: TileReport, ids: Int32Array): void;
   /** A worker failed (it is replaced, its tile retried); for showing, not for control. */
   onWorkerError?(message: string): void;
 }
@@ -249,7 +250,7 @@ export class TilePool {
       render.msTrace += msTrace;
       render.remaining--;
       if (render.tiles[message.jobId].pass === 0) render.firstPassRemaining--;
-      render.callbacks.onTile(render.tiles[message.jobId], message.samples, message.report);
+      render.callbacks.onTile(render.tiles[message.jobId], message.samples, message.report, message.ids);
       if (render.remaining === 0 && this.active === render) {
         this.active = null;
         render.resolve({ tiles: render.tiles.length, rays: render.rays, msTrace: render.msTrace });

@@ -1,6 +1,6 @@
 /**
  * What a trace worker does with each message, independent of the host (browser Worker or Node
- * worker thread): keep one tile tracer per render, trace tiles into fresh buffers, and send
+ * worker thread): keep one tile tracer per render, trace tiles (colours and item ids) into fresh buffers, and send
  * them back as transferables.
  */
 
@@ -32,9 +32,10 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
     }
     try {
       const samples = new Uint8Array(sampleCount(message.tile) * SAMPLE_BYTES);
+      const ids = new Int32Array(sampleCount(message.tile));
       const before = tracer.rayCounts();
       const started = performance.now();
-      tracer.traceTile(message.tile, samples);
+      tracer.traceTile(message.tile, samples, ids);
       const msTrace = performance.now() - started;
       const after = tracer.rayCounts();
       const rays = {
@@ -43,7 +44,7 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
         reflected: after.reflected - before.reflected,
         transmitted: after.transmitted - before.transmitted,
       };
-      post({ type: 'tile-done', renderId, jobId: message.jobId, samples, report: { rays, engine: defaultEngine(), msTrace } }, [samples.buffer]);
+      post({ type: 'tile-done', renderId, jobId: message.jobId, samples, ids, report: { rays, engine: defaultEngine(), msTrace } }, [samples.buffer, ids.buffer]);
     } catch (error) {
       post({ type: 'tile-failed', renderId, jobId: message.jobId, message: String((error as Error)?.stack ?? error) }, []);
     }

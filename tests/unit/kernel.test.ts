@@ -8,7 +8,7 @@ import { readdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { loadSceneFile } from '../../src/node/load-scene.ts';
-import { SAMPLE_BYTES, createTileTracer, packScene, planTiles, renderSamples, sampleBufferSize, sampleCount, type PackedScene, type TraceEngine } from '../../src/tracer/index.ts';
+import { SAMPLE_BYTES, createTileTracer, drawnItemCount, packScene, planTiles, renderSamples, sampleBufferSize, sampleCount, type PackedScene, type TraceEngine } from '../../src/tracer/index.ts';
 import { PAIR_STRIDE, PairField, PairKind } from '../../src/tracer/layout.ts';
 import { sceneViews } from '../../src/tracer/packed-scene.ts';
 import { buildClean } from '../support/scenes.ts';
@@ -18,19 +18,24 @@ import { CORPUS_DIR, corpusSkipReason } from '../support/shared.ts';
 const corpusSkip = corpusSkipReason();
 const corpus = corpusSkip ? [] : readdirSync(join(CORPUS_DIR, 'scenes')).filter((f) => f.endsWith('.rt')).map((f) => join(CORPUS_DIR, 'scenes', f));
 
-/** The bytes of every tile of the first `passes` passes, one after another, and the rays they took. */
+/**
+ * The bytes and item ids of every tile of the first `passes` passes, one after another, and the
+ * rays they took.
+ */
 function traceCoarsePasses(packed: PackedScene, engine: TraceEngine, passes: number) {
   const { width, height } = sampleBufferSize(packed);
   const tracer = createTileTracer(packed, engine);
   const tiles = planTiles(width, height).filter((tile) => tile.pass < passes);
-  const bytes = new Uint8Array(tiles.reduce((sum, tile) => sum + sampleCount(tile) * SAMPLE_BYTES, 0));
+  const samples = tiles.reduce((sum, tile) => sum + sampleCount(tile), 0);
+  const bytes = new Uint8Array(samples * SAMPLE_BYTES);
+  const ids = new Int32Array(samples);
   let at = 0;
   for (const tile of tiles) {
-    const out = bytes.subarray(at, at + sampleCount(tile) * SAMPLE_BYTES);
-    tracer.traceTile(tile, out);
-    at += out.length;
+    const count = sampleCount(tile);
+    tracer.traceTile(tile, bytes.subarray(at * SAMPLE_BYTES, (at + count) * SAMPLE_BYTES), ids.subarray(at, at + count));
+    at += count;
   }
-  return { bytes, rays: tracer.rayCounts() };
+  return { bytes, ids, rays: tracer.rayCounts() };
 }
 
 function differingBytes(a: Uint8Array, b: Uint8Array): number {
@@ -49,11 +54,23 @@ describe('the WebAssembly kernel', () => {
     expect(kernel.rays.camera).toBeGreaterThan(0);
   });
 
+  it.each(sceneNames())('writes the same item ids as the JavaScript tracer for the project scene %s', async (name) => {
+    const { packed } = await loadSceneFile(scenePath(name));
+    const kernel = traceCoarsePasses(packed!, 'kernel', 6);
+    const javascript = traceCoarsePasses(packed!, 'javascript', 6);
+    expect(kernel.ids).toEqual(javascript.ids);
+    // Every id is an item or the background, and some camera ray hits something.
+    const items = drawnItemCount(packed!);
+    expect(kernel.ids.every((id) => id >= -1 && id < items)).toBe(true);
+    expect(kernel.ids.some((id) => id >= 0)).toBe(true);
+  });
+
   it.skipIf(corpusSkip !== null).each(corpus)('traces the first four passes of %s to the same bytes and rays as the JavaScript tracer', async (file) => {
     const { packed } = await loadSceneFile(file);
     const kernel = traceCoarsePasses(packed!, 'kernel', 4);
     const javascript = traceCoarsePasses(packed!, 'javascript', 4);
     expect(differingBytes(kernel.bytes, javascript.bytes)).toBe(0);
+    expect(kernel.ids).toEqual(javascript.ids);
     expect(kernel.rays).toEqual(javascript.rays);
     expect(kernel.rays.camera).toBeGreaterThan(0);
   });

@@ -1,7 +1,19 @@
 /** Picking: the item a pixel of the image shows, through the tracer's own camera ray. */
 
 import { describe, expect, it } from 'vitest';
-import { pickedSample, probeItem } from '../../src/tracer/index.ts';
+import {
+  PixelItemIds,
+  SAMPLE_BYTES,
+  createTileTracer,
+  imageSize,
+  pickedSample,
+  planTiles,
+  probeItem,
+  sampleBufferSize,
+  sampleCount,
+  supersampling,
+  type PackedScene,
+} from '../../src/tracer/index.ts';
 import { buildClean } from '../support/scenes.ts';
 
 /** A block of the language, one entry a line. */
@@ -46,5 +58,46 @@ describe('probeItem', () => {
     expect(picked).toBe(2);
     expect(scene.items.sourceBlock[picked]).toBe(3);
     expect(scene.items.groupBlock[picked]).toBe(5);
+  });
+});
+
+/** The item id of every pixel, assembled from the ids the kernel writes beside the colours. */
+function pixelIds(packed: PackedScene): PixelItemIds {
+  const { width, height } = sampleBufferSize(packed);
+  const size = imageSize(packed);
+  const tracer = createTileTracer(packed, 'kernel');
+  const pixels = new PixelItemIds(size.width, size.height, supersampling(packed));
+  // Finest pass first: the ids do not depend on the order tiles arrive in.
+  for (const tile of planTiles(width, height).reverse()) {
+    const ids = new Int32Array(sampleCount(tile));
+    tracer.traceTile(tile, new Uint8Array(ids.length * SAMPLE_BYTES), ids);
+    pixels.paintTile(tile, ids);
+  }
+  return pixels;
+}
+
+describe('the item ids of a traced image', () => {
+  it.each([1, 2, 0.5])('are what probeItem picks at every pixel (highdef %s)', (highdef) => {
+    const { packed } = buildClean(
+      SCENE(
+        highdef,
+        block('light', 'coords 0 100 100') +
+          block('item', 'type plane', 'coords 0 0 -60', 'checkerboard 20') +
+          block('item', 'type sphere', 'radius 30', 'group_id 2') +
+          block('group', 'id 2', 'coords 300 60 0') +
+          block('group', 'id 2', 'coords 300 -60 0'),
+      ),
+    );
+    const { ids, width, height } = pixelIds(packed);
+    const seen = new Set<number>();
+    for (let y = 0; y < height; y++) {
+      for (let x = 0; x < width; x++) {
+        const id = ids[y * width + x];
+        if (id !== probeItem(packed, x, y)) expect({ x, y, id }).toEqual({ x, y, id: probeItem(packed, x, y) });
+        seen.add(id);
+      }
+    }
+    // The background, the plane and both copies of the sphere; no pixel left without an id.
+    expect([...seen].sort()).toEqual([-1, 0, 1, 2]);
   });
 });

@@ -14,6 +14,7 @@ import { Header, HEADER_FIELDS } from '../layout.ts';
 import { packScene, repackScene, type PackedRevision, type RepackedScene, type SceneAllocator } from '../pack.ts';
 import { sceneViews, type PackedScene } from '../packed-scene.ts';
 import { PASS_SIZES, TILE_SAMPLES, type Tile } from '../passes.ts';
+import { SAMPLE_BYTES } from '../render-tile.ts';
 import type { RayCounts } from '../tracer.ts';
 import type { Scene } from '../../scene-lang/index.ts';
 import { KERNEL_WASM, KERNEL_WASM_SHARED } from './generated/kernel-wasm.ts';
@@ -21,14 +22,16 @@ import { KERNEL_WASM, KERNEL_WASM_SHARED } from './generated/kernel-wasm.ts';
 /** Where a scene starts in a kernel's memory: address 0 means "no item" to the kernel. */
 const SCENE_AT = 1024;
 const PAGE_BYTES = 65536;
-/** Bytes of the largest tile's result: 3 per sample. */
-const MAX_TILE_BYTES = Math.max(...TILE_SAMPLES) ** 2 * 3;
+/** Samples of the largest tile. */
+const MAX_TILE_SAMPLES = Math.max(...TILE_SAMPLES) ** 2;
+/** Bytes of the largest tile's result: 3 per sample, then an i32 item id per sample. */
+const MAX_TILE_BYTES = MAX_TILE_SAMPLES * (SAMPLE_BYTES + 4);
 /** Pages a shared scene's memory may grow by, for the private areas of the workers reading it. */
 const SHARED_GROWTH_PAGES = 1024;
 
 interface KernelExports {
   bind(scene: number, scratch: number): void;
-  traceTile(pass: number, size: number, x0: number, y0: number, x1: number, y1: number, out: number): number;
+  traceTile(pass: number, size: number, x0: number, y0: number, x1: number, y1: number, out: number, ids: number): number;
   rayCount(kind: number): number;
   resetRayCounts(): void;
   scratchBytes(lights: number): number;
@@ -118,8 +121,11 @@ function sharedSceneMemory(): { allocate: SceneAllocator; get: () => WebAssembly
 
 /** What both tile tracers offer: the JavaScript `TileRenderer` and the kernel's. */
 export interface TileTracer {
-  /** Traces every sample of `tile` into `out` (3 bytes each, in `forEachSample` order). */
-  traceTile(tile: Tile, out: Uint8Array): void;
+  /**
+   * Traces every sample of `tile` into `out` (3 bytes each, in `forEachSample` order) and, when
+   * given, into `ids` the index of the drawn item each sample's centre ray hit first (−1: none).
+   */
+  traceTile(tile: Tile, out: Uint8Array, ids?: Int32Array): void;
   /** Rays traced since the tracer was made or restarted, by kind. */
   rayCounts(): RayCounts;
   /** Starts a new render of the same scene: counts at zero, nothing of the last render kept. */
@@ -130,8 +136,9 @@ export interface TileTracer {
 export class KernelTileRenderer implements TileTracer {
   private readonly kernel: KernelExports;
   private readonly memory: WebAssembly.Memory;
-  /** The tile result area in the kernel's memory. */
+  /** The tile result area in the kernel's memory: the colours, then the item ids (4-byte aligned). */
   private readonly tileAt: number;
+  private readonly idsAt: number;
   private readonly sceneAt: number;
   private readonly privateAt: number;
 
@@ -156,6 +163,7 @@ export class KernelTileRenderer implements TileTracer {
     const scratch = Math.ceil(this.kernel.scratchBytes(sceneViews(packed).header[Header.LightCount]) / 8) * 8;
     this.privateAt = this.memory.grow(Math.ceil((scratch + MAX_TILE_BYTES) / PAGE_BYTES)) * PAGE_BYTES;
     this.tileAt = this.privateAt + scratch;
+    this.idsAt = this.tileAt + MAX_TILE_SAMPLES * SAMPLE_BYTES;
     this.restart();
   }
 
@@ -164,10 +172,11 @@ export class KernelTileRenderer implements TileTracer {
     this.kernel.resetRayCounts();
   }
 
-  traceTile(tile: Tile, out: Uint8Array): void {
-    const bytes = this.kernel.traceTile(tile.pass, PASS_SIZES[tile.pass], tile.x0, tile.y0, tile.x1, tile.y1, this.tileAt);
+  traceTile(tile: Tile, out: Uint8Array, ids?: Int32Array): void {
+    const bytes = this.kernel.traceTile(tile.pass, PASS_SIZES[tile.pass], tile.x0, tile.y0, tile.x1, tile.y1, this.tileAt, this.idsAt);
     // A grown shared memory has a new buffer: take it afresh for every tile.
     out.set(new Uint8Array(this.memory.buffer, this.tileAt, bytes));
+    if (ids) ids.set(new Int32Array(this.memory.buffer, this.idsAt, bytes / SAMPLE_BYTES));
   }
 
   rayCounts(): RayCounts {

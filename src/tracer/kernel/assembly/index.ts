@@ -1,5 +1,5 @@
 /**
- * The tracing kernel's exports: bind a scene, trace a tile of a pass into 3 bytes per sample, read
+ * The tracing kernel's exports: bind a scene, trace a tile of a pass into 3 bytes and an item id per sample, read
  * the ray counts. One call per tile, so the engine's optimising tier sees hot code from the first
  * tiles on, and nothing crosses the host boundary per ray.
  *
@@ -45,9 +45,10 @@ function jitter(x: i32, y: i32, ray: i32): void {
 
 /**
  * Traces buffer sample (x, y), the centre ray plus `highdef n` jittered ones, each clamped to
- * [0, 1] and averaged; writes 3 bytes, floor(255·c), at `out`.
+ * [0, 1] and averaged; writes 3 bytes, floor(255·c), at `out`, and the item the centre ray hit
+ * first (−1 for none) as an i32 at `id`.
  */
-function traceSample(x: i32, y: i32, out: usize): void {
+function traceSample(x: i32, y: i32, out: usize, id: usize): void {
   const h = header;
   const halfWidth = bufferWidth / 2;
   const halfHeight = bufferHeight / 2;
@@ -73,6 +74,7 @@ function traceSample(x: i32, y: i32, out: usize): void {
     cameraRays++;
     integrator.treeRays = 0;
     trace(0, eyeX, eyeY, eyeZ, dx, dy, dz);
+    if (ray == 0) store<i32>(id, integrator.cameraItem);
     r += clampUnit(integrator.red);
     g += clampUnit(integrator.green);
     b += clampUnit(integrator.blue);
@@ -85,20 +87,23 @@ function traceSample(x: i32, y: i32, out: usize): void {
 
 /**
  * Traces every sample of the tile [x0, x1) × [y0, y1) of pass `pass`, whose squares are `size`
- * samples a side, into 3 bytes per sample at `out`. Returns the bytes written.
+ * samples a side, into 3 bytes per sample at `out` and an item id (i32) per sample at `ids`.
+ * Returns the bytes of colour written.
  */
-export function traceTile(pass: i32, size: i32, x0: i32, y0: i32, x1: i32, y1: i32, out: usize): usize {
+export function traceTile(pass: i32, size: i32, x0: i32, y0: i32, x1: i32, y1: i32, out: usize, ids: usize): usize {
   // The first multiples of `size` at or after the tile's corner.
   const startX = (x0 + size - 1) / size * size;
   const startY = (y0 + size - 1) / size * size;
   const previous = size * 2;
   let at = out;
+  let id = ids;
   for (let y = startY; y < y1; y += size) {
     const rowWasTraced = pass > 0 && y % previous == 0;
     for (let x = startX; x < x1; x += size) {
       if (rowWasTraced && x % previous == 0) continue;
-      traceSample(x, y, at);
+      traceSample(x, y, at, id);
       at += 3;
+      id += 4;
     }
   }
   return at - out;

@@ -37,10 +37,15 @@ export let blue: f64 = 0;
   shapes.rayDX = dx; shapes.rayDY = dy; shapes.rayDZ = dz;
 }
 
+/** The drawn item the last camera ray (depth 0) hit first, or −1: the image's item id of its sample. */
+export let cameraItem: i32 = -1;
+
 /** Traces the world ray (o, d), d of unit length, at bounce `depth`, into `red`, `green`, `blue`. */
 export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, dz: f64): void {
   setRay(ox, oy, oz, dx, dy, dz);
-  if (!findNearest()) {
+  const found = findNearest();
+  if (depth == 0) cameraItem = found ? <i32>((search.hitItem - items) / ITEM_BYTES) : -1;
+  if (!found) {
     red = 0;
     green = 0;
     blue = 0;
