@@ -1,13 +1,16 @@
 /**
- * The image points into the text: a click on the canvas selects the block of the item under the
- * pointer (through the tracer's own camera ray, `probeItem`, on the packed scene the canvas
- * shows), and hovering names that item in the status line. The scene's pick map says which blocks
- * drew each item, at the offsets of the revision rendered; edits made since are mapped through.
+ * The image points into the text, and back: a click on the canvas selects the block of the item
+ * under the pointer (through the tracer's own camera ray, `probeItem`, on the packed scene the
+ * canvas shows), hovering names that item in the status line, and while the editor's cursor is in
+ * an item block (or a group block) the items it drew are outlined over the image, from the
+ * finished render's item ids. The scene's pick map says which blocks drew each item, at the
+ * offsets of the revision rendered; edits made since are mapped through.
  */
 
 import type { ChangeDesc, Text } from '@codemirror/state';
 import { SHAPE_TYPES, type PickMap } from '../scene-lang/index.ts';
-import { imageSize, probeItem, type PackedScene } from '../tracer/index.ts';
+import { imageSize, probeItem, type PackedScene, type PixelItemIds } from '../tracer/index.ts';
+import type { ItemOutline } from './item-outline.ts';
 import type { RenderStatus } from './render-status.ts';
 
 /** A rendered scene as picking needs it: its packed scene, its pick map, and the revision of the text it is of. */
@@ -20,6 +23,8 @@ export interface PickableScene {
 /** What the picker moves in the editor. */
 export interface PickEditor {
   readonly doc: Text;
+  /** The main cursor's position. */
+  readonly cursor: number;
   /** Selects `from`–`to` with the cursor at `from`, scrolled into view. */
   selectFromStart(from: number, to: number): void;
 }
@@ -43,11 +48,17 @@ export class CanvasPicker {
   private edits: { readonly revision: number; readonly changes: ChangeDesc }[] = [];
   private hoverTimer: ReturnType<typeof setTimeout> | null = null;
   private pointer: { readonly clientX: number; readonly clientY: number } | null = null;
+  /** The finished render's item per pixel, null while the canvas shows a render still running. */
+  private pixels: PixelItemIds | null = null;
+  /** The block (of the shown scene's text) whose items are outlined, or −1. */
+  private outlinedBlock = -1;
+  private outlineFrame = 0;
 
   constructor(
     private readonly canvas: HTMLCanvasElement,
     private readonly editor: PickEditor,
     private readonly status: RenderStatus,
+    private readonly outline: ItemOutline,
   ) {
     canvas.addEventListener('click', (event) => this.pick(event));
     canvas.addEventListener('pointermove', (event) => {
@@ -67,12 +78,80 @@ export class CanvasPicker {
   show(scene: PickableScene): void {
     this.scene = scene;
     this.edits = this.edits.filter((edit) => edit.revision > scene.revision);
+    this.setPixels(null);
+  }
+
+  /** The render of the scene shown is done: what each pixel shows, for outlining. */
+  rendered(pixels: PixelItemIds): void {
+    this.setPixels(pixels);
   }
 
   /** Another document is shown: nothing on the canvas is of its text until it renders. */
   clear(): void {
     this.scene = null;
     this.edits = [];
+    this.setPixels(null);
+  }
+
+  /** The editor's cursor moved: outline what its block drew, once per frame at most. */
+  cursorMoved(): void {
+    this.outlineFrame ||= requestAnimationFrame(() => {
+      this.outlineFrame = 0;
+      this.outlineAtCursor();
+    });
+  }
+
+  private setPixels(pixels: PixelItemIds | null): void {
+    this.pixels = pixels;
+    this.outlinedBlock = -1;
+    this.outlineAtCursor();
+  }
+
+  /** Outlines the items drawn by the block at the cursor, or hides the outline when there are none. */
+  private outlineAtCursor(): void {
+    const scene = this.scene;
+    const pixels = this.pixels;
+    const block = scene && pixels ? this.blockAt(this.toShownText(this.editor.cursor)) : -1;
+    if (block === this.outlinedBlock) return;
+    this.outlinedBlock = block;
+    if (block < 0) {
+      this.outline.hide();
+      return;
+    }
+    const map = scene!.pickMap;
+    // An item block draws its own item and, as a template, every group copy of it; a group block its copies.
+    const outlined = new Uint8Array(map.itemBlock.length);
+    let any = false;
+    for (let i = 0; i < outlined.length; i++) {
+      if (map.itemBlock[i] !== block && map.groupBlock[i] !== block) continue;
+      outlined[i] = 1;
+      any = true;
+    }
+    if (any) this.outline.show(pixels!, outlined);
+    else this.outline.hide();
+  }
+
+  /** The index of the block of the shown scene's text that holds `offset` (its ends included), or −1. */
+  private blockAt(offset: number): number {
+    const { blockFrom, blockTo } = this.scene!.pickMap;
+    // The last block starting at or before the offset (blocks are in text order and do not nest).
+    let low = 0, high = blockFrom.length - 1, found = -1;
+    while (low <= high) {
+      const middle = (low + high) >> 1;
+      if (blockFrom[middle] <= offset) {
+        found = middle;
+        low = middle + 1;
+      } else {
+        high = middle - 1;
+      }
+    }
+    return found >= 0 && offset <= blockTo[found] ? found : -1;
+  }
+
+  /** Maps an offset of the current text back to the shown scene's text. */
+  private toShownText(offset: number): number {
+    const mapping = this.mappingToCurrent();
+    return mapping ? mapping.invertedDesc.mapPos(offset, -1) : offset;
   }
 
   /** The text became `revision` by `changes`. */

@@ -8,6 +8,7 @@ import type { Diagnostic } from '../scene-lang/index.ts';
 import { BrowserPool } from '../workers/browser-pool.ts';
 import { CanvasFit } from './canvas-fit.ts';
 import { CanvasPicker } from './canvas-picker.ts';
+import { ItemOutline } from './item-outline.ts';
 import { ReferencePanel } from './reference-panel.ts';
 import { HUNG_WORKER } from '../workers/tile-pool.ts';
 import { DraftSaver } from './draft-saver.ts';
@@ -117,6 +118,7 @@ const editor = new SceneEditor(editorElement, {
     if (live.on) rayTrace('edit');
   },
   onRun: () => rayTrace('key'),
+  onCursor: () => picker.cursorMoved(),
 });
 
 /** Shows diagnostics of `revision` in the editor if it is the text shown, with the test hooks (see docs/browser-app.md). */
@@ -144,9 +146,10 @@ const controller = new RenderController(language, pool, canvas, status, {
     stopButton.disabled = !running;
   },
   onSceneShown: (scene) => picker.show(scene),
+  onItemIds: (pixels) => picker.rendered(pixels),
 });
 
-const picker = new CanvasPicker(canvas, editor, status);
+const picker = new CanvasPicker(canvas, editor, status, new ItemOutline(element<HTMLCanvasElement>('canvas#pick-overlay')));
 
 function showEdited(edited: boolean): void {
   gallery.markEdited(current.key, edited);

@@ -8,7 +8,7 @@
  */
 
 import type { Diagnostic } from '../scene-lang/index.ts';
-import { isSharedScene, type PackedScene, type TraceEngine } from '../tracer/index.ts';
+import { PixelItemIds, imageSize, isSharedScene, supersampling, type PackedScene, type TraceEngine } from '../tracer/index.ts';
 import type { BrowserPool } from '../workers/browser-pool.ts';
 import { RenderCancelled, type RenderHandle } from '../workers/tile-pool.ts';
 import type { RenderableScene } from './language-client.ts';
@@ -33,6 +33,8 @@ export interface RenderEvents {
   onRunningChange(running: boolean): void;
   /** The canvas is about to show the render of `scene` (for picking items on it). */
   onSceneShown(scene: PickableScene): void;
+  /** The render of the scene last shown is done: the item each of its pixels shows. */
+  onItemIds(pixels: PixelItemIds): void;
 }
 
 interface ActiveRender {
@@ -62,6 +64,8 @@ export class RenderController {
   private active: ActiveRender | null = null;
   private compiling = false;
   private readonly context: CanvasRenderingContext2D;
+  /** The last render's item ids, reused by the next render of the same size. */
+  private itemIds: PixelItemIds | null = null;
 
   constructor(
     private readonly source: SceneSource,
@@ -136,8 +140,9 @@ export class RenderController {
     // The tiles go out first, so the workers trace while this thread sets up the painting; no
     // tile can come back before this task ends.
     const handle = this.pool.render(packed, {
-      onTile: (tile, samples, { rays, engine, msTrace }) => {
+      onTile: (tile, samples, { rays, engine, msTrace }, ids) => {
         if (this.active !== active) return;
+        itemIds.paintTile(tile, ids);
         active.rays += rays.camera + rays.shadow + rays.reflected + rays.transmitted;
         active.engines.add(engine);
         active.msTrace += msTrace;
@@ -146,6 +151,7 @@ export class RenderController {
       onWorkerError: (message) => this.events.onWorkerError(message),
     });
     this.status.dispatched(performance.now());
+    const itemIds = this.itemIdsFor(packed);
     const painter = new ProgressiveCanvas(this.context, packed, (pass) => {
       const now = performance.now();
       if (pass === 0) this.status.firstPassPainted(now);
@@ -177,6 +183,7 @@ export class RenderController {
           msPaint: active.msPaint,
         });
         this.events.onRunningChange(false);
+        this.events.onItemIds(itemIds);
       },
       (error: Error) => {
         if (error instanceof RenderCancelled || this.active !== active) return;
@@ -186,6 +193,16 @@ export class RenderController {
         this.events.onRunningChange(false);
       },
     );
+  }
+
+  /** Item ids for a render of `packed`, all unknown: the last render's buffer when the sizes match. */
+  private itemIdsFor(packed: PackedScene): PixelItemIds {
+    const { width, height } = imageSize(packed);
+    const u = supersampling(packed);
+    const last = this.itemIds;
+    if (last && last.width === width && last.height === height && last.supersample === u) last.clear();
+    else this.itemIds = new PixelItemIds(width, height, u);
+    return this.itemIds!;
   }
 
   private progressOf(active: ActiveRender): Progress {

@@ -25,6 +25,11 @@ export class PixelItemIds {
     this.ids = new Int32Array(width * height).fill(NO_ID_YET);
   }
 
+  /** Forgets every id, for another render of the same size. */
+  clear(): void {
+    this.ids.fill(NO_ID_YET);
+  }
+
   /** Takes the ids of a tile's samples (in `forEachSample` order) for the pixels they are picked for. */
   paintTile(tile: Tile, sampleIds: Int32Array): void {
     const { width, ids } = this;

@@ -1,17 +1,19 @@
 /**
- * The image points into the text: a click on an item of the canvas puts the editor's cursor on
- * the first line of its block, whatever the canvas's display scaling, and a click on the
- * background says so.
+ * The image points into the text, and back: a click on an item of the canvas puts the editor's
+ * cursor on the first line of its block, whatever the canvas's display scaling, a click on the
+ * background says so, and the cursor in an item block outlines that item over the image without
+ * touching the render's pixels.
  */
 
 import { readFileSync } from 'node:fs';
 import type { Browser, Page } from 'playwright';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { loadSceneFile } from '../../src/node/load-scene.ts';
+import { parse } from '../../src/scene-lang/index.ts';
 import { probeItem, type PackedScene } from '../../src/tracer/index.ts';
 import { launchChromium } from './support/chromium.ts';
 import { sceneFile } from './support/cli-reference.ts';
-import { openApp } from './support/app-page.ts';
+import { canvasPixels, differingBytes, openApp } from './support/app-page.ts';
 import { startPreview, type PreviewServer } from './support/preview-server.ts';
 
 let server: PreviewServer;
@@ -109,3 +111,92 @@ describe('picking items on the canvas', () => {
     }
   });
 });
+
+/** The RGBA of pixel (x, y) of the outline overlay. */
+const overlayPixel = (page: Page, x: number, y: number) =>
+  page.$eval(
+    'canvas#pick-overlay',
+    (element, [x, y]) => [...(element as HTMLCanvasElement).getContext('2d')!.getImageData(x, y, 1, 1).data],
+    [x, y] as const,
+  );
+
+/** Puts the editor's cursor at the start of 1-based line `line`, with the keyboard. */
+async function cursorToLine(page: Page, line: number): Promise<void> {
+  await page.locator('.cm-content').click();
+  await page.keyboard.press('ControlOrMeta+Home');
+  // Lines wrap, so ArrowDown moves by lines on screen: press it until the cursor is on the line.
+  for (let presses = 0; presses < 1000 && (await cursorLine(page)) < line; presses++) await page.keyboard.press('ArrowDown');
+  expect(await cursorLine(page)).toBe(line);
+}
+
+describe('outlining the item at the cursor', () => {
+  it('the cursor in an item block outlines that item over the image, and the render’s pixels stay as they were', async () => {
+    const page = await openApp(browser, server.url, 'welcome');
+    try {
+      const before = await canvasPixels(page);
+      expect(await page.$eval('canvas#pick-overlay', (element) => (element as HTMLCanvasElement).hidden)).toBe(true);
+      // Inside the red ball's block, on its `type` line.
+      await cursorToLine(page, redBallLine + 2);
+      await page.waitForSelector('canvas#pick-overlay:not([hidden])', { state: 'attached' });
+      const red = centreOf(welcome, RED_BALL);
+      expect((await overlayPixel(page, red.x, red.y))[3]).toBeGreaterThan(0);
+      // The outline is the item's: the background and the other balls stay clear.
+      const green = centreOf(welcome, 3);
+      expect((await overlayPixel(page, green.x, green.y))[3]).toBe(0);
+      expect((await overlayPixel(page, 240, 0))[3]).toBe(0);
+      // Every pixel of the overlay that is not clear shows the red ball.
+      const overlay = await page.$eval('canvas#pick-overlay', (element) => {
+        const canvas = element as HTMLCanvasElement;
+        return [...canvas.getContext('2d')!.getImageData(0, 0, canvas.width, canvas.height).data].filter((_, i) => i % 4 === 3);
+      });
+      expect(overlay.length).toBe(480 * 360);
+      for (let y = 0; y < 360; y += 5) {
+        for (let x = 0; x < 480; x += 5) if (overlay[y * 480 + x] > 0) expect(probeItem(welcome, x, y)).toBe(RED_BALL);
+      }
+      expect(differingBytes(await canvasPixels(page), before)).toBe(0);
+      // Out of every block: no outline.
+      await cursorToLine(page, 1);
+      await page.waitForSelector('canvas#pick-overlay[hidden]', { state: 'attached' });
+    } finally {
+      await page.context().close();
+    }
+  });
+
+  it('the cursor in a group template outlines every copy of it', async () => {
+    const page = await openApp(browser, server.url, 'pokeballs');
+    try {
+      const { packed, scene } = await loadSceneFile(sceneFile('pokeballs'));
+      const items = scene!.items;
+      // The first template item that is drawn more than once.
+      const copies = [...items.sourceBlock].map((block, item) => ({ block, item })).filter(({ block }) => block === items.sourceBlock[items.count - 1]);
+      expect(copies.length).toBeGreaterThan(1);
+      const text = readFileSync(sceneFile('pokeballs'), 'utf8');
+      const blockLine = text.slice(0, blockStart(text, copies[0].block)).split('\n').length;
+      await cursorToLine(page, blockLine + 2);
+      await page.waitForSelector('canvas#pick-overlay:not([hidden])', { state: 'attached' });
+      const size = await page.$eval('canvas#pick-overlay', (element) => [(element as HTMLCanvasElement).width, (element as HTMLCanvasElement).height]);
+      // Each copy that is seen somewhere is outlined there.
+      let outlinedCopies = 0;
+      for (const { item } of copies) {
+        const at = firstPixelOf(packed!, item, size[0], size[1]);
+        if (!at) continue;
+        expect((await overlayPixel(page, at.x, at.y))[3]).toBeGreaterThan(0);
+        outlinedCopies++;
+      }
+      expect(outlinedCopies).toBeGreaterThan(1);
+    } finally {
+      await page.context().close();
+    }
+  });
+});
+
+/** The offset where block `index` of `text` starts (its name), read with the parser. */
+function blockStart(text: string, index: number): number {
+  return parse(text).ast.blocks[index].span.from;
+}
+
+/** A pixel (on a grid of 4) that shows `item`, or null. */
+function firstPixelOf(packed: PackedScene, item: number, width: number, height: number): { x: number; y: number } | null {
+  for (let y = 0; y < height; y += 4) for (let x = 0; x < width; x += 4) if (probeItem(packed, x, y) === item) return { x, y };
+  return null;
+}
