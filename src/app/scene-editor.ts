@@ -112,7 +112,7 @@ export class SceneEditor {
     const head = Math.min(from, doc.length);
     this.view.dispatch({
       selection: EditorSelection.single(Math.min(to, doc.length), head),
-      effects: EditorView.scrollIntoView(head, { y: 'nearest' }),
+      effects: EditorView.scrollIntoView(head, { y: 'start', yMargin: 40 }),
     });
     this.view.focus();
   }
