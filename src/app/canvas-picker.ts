@@ -34,7 +34,6 @@ const HOVER_INTERVAL_MS = 80;
 
 /** The item a pick found, its blocks' offsets in the current text. */
 interface PickedItem {
-  readonly item: number;
   readonly shape: string;
   readonly from: number;
   readonly to: number;
@@ -65,7 +64,8 @@ export class CanvasPicker {
       this.pointer = { clientX: event.clientX, clientY: event.clientY };
       this.hoverTimer ??= setTimeout(() => {
         this.hoverTimer = null;
-        if (this.pointer) this.status.hovered(this.describe(this.itemAt(this.pointer)));
+        const pixel = this.pointer && this.pixelAt(this.pointer);
+        this.status.hovered(pixel ? this.describe(this.itemAt(pixel.x, pixel.y)) : null);
       }, HOVER_INTERVAL_MS);
     });
     canvas.addEventListener('pointerleave', () => {
@@ -166,8 +166,8 @@ export class CanvasPicker {
     return mapping;
   }
 
-  /** The item under a pointer position, or null for the background or outside the image. */
-  private itemAt(pointer: { readonly clientX: number; readonly clientY: number }): PickedItem | null {
+  /** The pixel of the shown scene's image under a pointer position, or null when it is not over one. */
+  private pixelAt(pointer: { readonly clientX: number; readonly clientY: number }): { x: number; y: number } | null {
     const scene = this.scene;
     if (!scene) return null;
     const { width, height } = imageSize(scene.packed);
@@ -179,7 +179,12 @@ export class CanvasPicker {
     if (shown.width === 0 || shown.height === 0) return null;
     const x = Math.floor(((pointer.clientX - shown.left) * width) / shown.width);
     const y = Math.floor(((pointer.clientY - shown.top) * height) / shown.height);
-    if (x < 0 || y < 0 || x >= width || y >= height) return null;
+    return x < 0 || y < 0 || x >= width || y >= height ? null : { x, y };
+  }
+
+  /** The item pixel (x, y) of the shown scene shows, or null for the background. */
+  private itemAt(x: number, y: number): PickedItem | null {
+    const scene = this.scene!;
     const item = probeItem(scene.packed, x, y);
     if (item < 0) return null;
     const map = scene.pickMap;
@@ -188,7 +193,6 @@ export class CanvasPicker {
     const mapping = this.mappingToCurrent();
     const current = (offset: number, assoc: -1 | 1) => (mapping ? mapping.mapPos(offset, assoc) : offset);
     return {
-      item,
       shape: SHAPE_TYPES[map.shape[item]],
       from: current(map.blockFrom[block], 1),
       to: current(map.blockTo[block], -1),
@@ -201,14 +205,15 @@ export class CanvasPicker {
   }
 
   private describe(picked: PickedItem | null): string {
-    if (!picked) return this.scene ? 'Background: no item here' : '';
+    if (!picked) return 'Background: no item here';
     const group = picked.groupFrom < 0 ? '' : `, drawn by the group at line ${this.lineOf(picked.groupFrom)}`;
     return `${picked.shape} · item at line ${this.lineOf(picked.from)}${group}`;
   }
 
   private pick(event: MouseEvent): void {
-    if (!this.scene) return;
-    const picked = this.itemAt(event);
+    const pixel = this.pixelAt(event);
+    if (!pixel) return;
+    const picked = this.itemAt(pixel.x, pixel.y);
     if (!picked) {
       this.status.picked(null, 'Background: no item here');
       return;

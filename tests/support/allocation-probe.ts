@@ -2,7 +2,8 @@
  * Run by tests/unit/allocation.test.ts in a child process whose young generation is tiny
  * (`--max-semi-space-size=1`), so that even one small object per ray would set off collections
  * by the hundred: traces a tile 10 and then 100 times with the engine named on the command line,
- * counting garbage collections, and prints one JSON line.
+ * colours and item ids as the trace workers ask for them, counting garbage collections, and
+ * prints one JSON line.
  */
 
 import { PerformanceObserver } from 'node:perf_hooks';
@@ -41,8 +42,9 @@ const { packed } = buildClean(SCENE, new Map([['t.png', texture]]));
 const tracer = createTileTracer(packed, engine);
 const tile: Tile = { pass: 5, x0: 0, y0: 0, x1: 64, y1: 64 };
 const out = new Uint8Array(sampleCount(tile) * SAMPLE_BYTES);
+const ids = new Int32Array(sampleCount(tile));
 const trace = (times: number) => () => {
-  for (let i = 0; i < times; i++) tracer.traceTile(tile, out);
+  for (let i = 0; i < times; i++) tracer.traceTile(tile, out, ids);
 };
 trace(20)(); // warm up: let the optimising compiler settle
 const before = tracer.rayCounts();
