@@ -61,8 +61,14 @@ async function clickPixel(page: Page, x: number, y: number): Promise<void> {
   await page.mouse.click(left + (x + 0.5) * scaleX, top + (y + 0.5) * scaleY);
 }
 
-/** The line number of the editor's cursor (CodeMirror marks its line in the line-number gutter). */
-const cursorLine = (page: Page) => page.$eval('.cm-lineNumbers .cm-activeLineGutter', (element) => Number(element.textContent));
+/**
+ * The line number of the editor's cursor (CodeMirror marks its line in the line-number gutter,
+ * which it settles in its measure phase: read after two frames, not while a scroll is redrawn).
+ */
+async function cursorLine(page: Page): Promise<number> {
+  await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
+  return page.$eval('.cm-lineNumbers .cm-activeLineGutter', (element) => Number(element.textContent));
+}
 
 const pickedLine = (page: Page) => page.$eval('#render-status', (element) => (element as HTMLElement).dataset.pickedLine);
 
@@ -84,11 +90,30 @@ describe('picking items on the canvas', () => {
     }
   });
 
+  it('a click on a group copy picks its template’s item block and names the group block', async () => {
+    const page = await openApp(browser, server.url, 'pokeballs');
+    try {
+      const { packed, scene } = await loadSceneFile(sceneFile('pokeballs'));
+      const text = readFileSync(sceneFile('pokeballs'), 'utf8');
+      const lineOf = (block: number) => text.slice(0, blockStart(text, block)).split('\n').length;
+      const size = await page.$eval('canvas#render', (element) => [(element as HTMLCanvasElement).width, (element as HTMLCanvasElement).height]);
+      const copy = [...scene!.items.groupBlock].findIndex((group, item) => group >= 0 && firstPixelOf(packed!, item, size[0], size[1]) !== null);
+      const at = firstPixelOf(packed!, copy, size[0], size[1])!;
+      await clickPixel(page, at.x, at.y);
+      const templateLine = lineOf(scene!.items.sourceBlock[copy]);
+      await page.waitForSelector(`#render-status[data-picked-line="${templateLine}"]`, { state: 'attached' });
+      expect(await cursorLine(page)).toBe(templateLine);
+      expect(await page.textContent('#render-status .pick-line')).toContain(`group at line ${lineOf(scene!.items.groupBlock[copy])}`);
+    } finally {
+      await page.context().close();
+    }
+  });
+
   it('a click on the background says so', async () => {
     const page = await openApp(browser, server.url, 'welcome');
     try {
-      expect(probeItem(welcome, 240, 0)).toBe(-1);
-      await clickPixel(page, 240, 0);
+      expect(probeItem(welcome, 240, 10)).toBe(-1);
+      await clickPixel(page, 240, 10);
       await page.waitForSelector('#render-status[data-picked-line="none"]', { state: 'attached' });
       expect(await page.textContent('#render-status .pick-line')).toContain('Background');
     } finally {
@@ -143,7 +168,7 @@ describe('outlining the item at the cursor', () => {
       // The outline is the item's: the background and the other balls stay clear.
       const green = centreOf(welcome, 3);
       expect((await overlayPixel(page, green.x, green.y))[3]).toBe(0);
-      expect((await overlayPixel(page, 240, 0))[3]).toBe(0);
+      expect((await overlayPixel(page, 240, 10))[3]).toBe(0);
       // Every pixel of the overlay that is not clear shows the red ball.
       const overlay = await page.$eval('canvas#pick-overlay', (element) => {
         const canvas = element as HTMLCanvasElement;
