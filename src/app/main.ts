@@ -8,6 +8,8 @@ import type { Diagnostic } from '../scene-lang/index.ts';
 import { BrowserPool } from '../workers/browser-pool.ts';
 import { CanvasFit } from './canvas-fit.ts';
 import { ProblemsPanel } from './problems-panel.ts';
+import { CanvasPicker } from './canvas-picker.ts';
+import { ItemOutline } from './item-outline.ts';
 import { ReferencePanel } from './reference-panel.ts';
 import { SceneTransfer, isShareFragment } from './scene-transfer.ts';
 import { HUNG_WORKER } from '../workers/tile-pool.ts';
@@ -108,14 +110,17 @@ const drafts = new DraftSaver((scene, edited, outcome) => {
 });
 
 const editor = new SceneEditor(editorElement, {
-  onChange: (changes, doc) => {
-    editorElement.dataset.revision = String(language.edit(changes));
+  onChange: (changes, doc, mapping) => {
+    const revision = language.edit(changes);
+    editorElement.dataset.revision = String(revision);
+    picker.edited(revision, mapping);
     drafts.edited(current, doc);
     // A length that differs says "edited" at once; an equal one waits for the draft's comparison.
     if (doc.length !== current.original.length) showEdited(true);
     if (live.on) rayTrace('edit');
   },
   onRun: () => rayTrace('key'),
+  onCursor: () => picker.cursorMoved(),
 });
 
 const problems = new ProblemsPanel(element('#problems'), (diagnostic) => editor.reveal(diagnostic));
@@ -149,7 +154,11 @@ const controller = new RenderController(language, pool, canvas, status, {
   onLongRender: (ms) =>
     showMessage('notice', `This render will take about ${Math.round(ms / 1000)} s (an estimate from this machine’s last renders); Stop ends it and keeps what is painted.`),
   sceneKey: () => current.key,
+  onSceneShown: (scene) => picker.show(scene),
+  onItemIds: (pixels) => picker.rendered(pixels),
 });
+
+const picker = new CanvasPicker(canvas, editor, status, new ItemOutline(element<HTMLCanvasElement>('canvas#pick-overlay')));
 
 function showEdited(edited: boolean): void {
   gallery.markEdited(current.key, edited);
@@ -223,6 +232,7 @@ function showScene(scene: GalleryScene): void {
   const fresh = !editor.has(scene.key);
   // The one message of the whole text: a scene shown before is known to the worker already. It
   // goes first, so the worker parses while CodeMirror builds its document of the same text.
+  picker.clear();
   const revision = fresh ? language.open(scene.key, draft ?? scene.original, scene.path) : language.show(scene.key, scene.path);
   editor.open(scene.key, draft ?? scene.original);
   editorElement.dataset.revision = String(revision);

@@ -8,10 +8,11 @@
  */
 
 import type { Diagnostic } from '../scene-lang/index.ts';
-import { isSharedScene, renderCostFacts, type PackedScene, type TraceEngine } from '../tracer/index.ts';
+import { PixelItemIds, imageSize, isSharedScene, renderCostFacts, supersampling, type PackedScene, type TraceEngine } from '../tracer/index.ts';
 import type { BrowserPool } from '../workers/browser-pool.ts';
 import { RenderCancelled, type RenderHandle } from '../workers/tile-pool.ts';
 import type { RenderableScene } from './language-client.ts';
+import type { PickableScene } from './canvas-picker.ts';
 import { ProgressiveCanvas } from './progressive-canvas.ts';
 import { ANNOUNCED_RENDER_MS, RenderEstimator } from './render-estimate.ts';
 import type { Progress, RenderStatus, RenderTrigger } from './render-status.ts';
@@ -35,6 +36,10 @@ export interface RenderEvents {
   onLongRender(ms: number): void;
   /** The scene being rendered, as the key its estimate is kept under (the document's key). */
   sceneKey(): string;
+  /** The canvas is about to show the render of `scene` (for picking items on it). */
+  onSceneShown(scene: PickableScene): void;
+  /** The render of the scene last shown is done: the item each of its pixels shows. */
+  onItemIds(pixels: PixelItemIds): void;
 }
 
 interface ActiveRender {
@@ -70,6 +75,8 @@ export class RenderController {
   private compiling = false;
   private readonly context: CanvasRenderingContext2D;
   private readonly estimator = new RenderEstimator(safeStorage());
+  /** The last render's item ids, reused by the next render of the same size. */
+  private itemIds: PixelItemIds | null = null;
 
   constructor(
     private readonly source: SceneSource,
@@ -124,6 +131,7 @@ export class RenderController {
       this.events.onRunningChange(false);
       return;
     }
+    this.events.onSceneShown({ revision: compiled.revision, packed, pickMap: compiled.pickMap! });
     this.run(packed, compiled.diagnostics.filter((d) => d.severity === 'warning').length);
   }
 
@@ -147,8 +155,9 @@ export class RenderController {
     // The tiles go out first, so the workers trace while this thread sets up the painting; no
     // tile can come back before this task ends.
     const handle = this.pool.render(packed, {
-      onTile: (tile, samples, { rays, engine, msTrace }) => {
+      onTile: (tile, samples, { rays, engine, msTrace }, ids) => {
         if (this.active !== active) return;
+        itemIds.paintTile(tile, ids);
         active.rays += rays.camera + rays.shadow + rays.reflected + rays.transmitted;
         active.engines.add(engine);
         active.msTrace += msTrace;
@@ -157,6 +166,7 @@ export class RenderController {
       onWorkerError: (message) => this.events.onWorkerError(message),
     });
     this.status.dispatched(performance.now());
+    const itemIds = this.itemIdsFor(packed);
     const painter = new ProgressiveCanvas(this.context, packed, (pass) => {
       const now = performance.now();
       if (pass === 0) this.status.firstPassPainted(now);
@@ -203,6 +213,7 @@ export class RenderController {
           warnings: active.warnings,
         });
         this.events.onRunningChange(false);
+        this.events.onItemIds(itemIds);
       },
       (error: Error) => {
         if (error instanceof RenderCancelled || this.active !== active) return;
@@ -212,6 +223,16 @@ export class RenderController {
         this.events.onRunningChange(false);
       },
     );
+  }
+
+  /** Item ids for a render of `packed`, all unknown: the last render's buffer when the sizes match. */
+  private itemIdsFor(packed: PackedScene): PixelItemIds {
+    const { width, height } = imageSize(packed);
+    const u = supersampling(packed);
+    const last = this.itemIds;
+    if (last && last.width === width && last.height === height && last.supersample === u) last.clear();
+    else this.itemIds = new PixelItemIds(width, height, u);
+    return this.itemIds!;
   }
 
   private progressOf(active: ActiveRender): Progress {

@@ -48,19 +48,13 @@ export class TileRenderer implements TileTracer {
 
   /**
    * Traces buffer sample (x, y), the centre ray plus `highdef n` jittered ones, each clamped to
-   * [0, 1] and averaged; writes 3 bytes, floor(255·c), at `out[offset]`.
+   * [0, 1] and averaged; writes 3 bytes, floor(255·c), at `out[offset]`, and the item the centre
+   * ray hit first (−1 for none) at `ids[offset / SAMPLE_BYTES]` when `ids` is given.
    */
-  traceSample(x: number, y: number, out: Uint8Array, offset: number): void {
+  traceSample(x: number, y: number, out: Uint8Array, offset: number, ids?: Int32Array): void {
     const g = this.g;
     const tracer = this.tracer;
-    const camera = tracer.cameraRay;
     const extra = g[Header.RandomRays];
-    const u = g[Header.Supersample];
-    const distscreen = g[Header.Distscreen];
-    const halfWidth = g[Header.BufferWidth] / 2;
-    const halfHeight = g[Header.BufferHeight] / 2;
-    const e = Header.EyeRotation;
-    const p = Header.EyePosition;
     let r = 0, gr = 0, b = 0;
     for (let ray = 0; ray <= extra; ray++) {
       let sx = x, sy = y;
@@ -69,18 +63,9 @@ export class TileRenderer implements TileTracer {
         sx += this.offsets[0];
         sy += this.offsets[1];
       }
-      // Camera space: forward is +x at the screen's distance, the image's left is +y, up is +z.
-      const cx = distscreen;
-      const cy = (halfWidth - sx) / u;
-      const cz = (halfHeight - sy) / u;
-      const length = Math.sqrt(cx * cx + cy * cy + cz * cz);
-      camera[0] = g[p];
-      camera[1] = g[p + 1];
-      camera[2] = g[p + 2];
-      camera[3] = (g[e] * cx + g[e + 1] * cy + g[e + 2] * cz) / length;
-      camera[4] = (g[e + 3] * cx + g[e + 4] * cy + g[e + 5] * cz) / length;
-      camera[5] = (g[e + 6] * cx + g[e + 7] * cy + g[e + 8] * cz) / length;
+      this.aimCameraRay(sx, sy);
       tracer.traceCameraRay();
+      if (ray === 0 && ids) ids[offset / SAMPLE_BYTES] = tracer.cameraItem;
       r += tracer.red < 0 ? 0 : tracer.red > 1 ? 1 : tracer.red;
       gr += tracer.green < 0 ? 0 : tracer.green > 1 ? 1 : tracer.green;
       b += tracer.blue < 0 ? 0 : tracer.blue > 1 ? 1 : tracer.blue;
@@ -91,6 +76,29 @@ export class TileRenderer implements TileTracer {
     out[offset + 2] = Math.floor((255 * b) / count);
   }
 
+  /**
+   * Writes the camera ray through buffer position (sx, sy) into the tracer's `cameraRay`: the one
+   * definition of the camera, used for every traced sample and for picking.
+   */
+  aimCameraRay(sx: number, sy: number): void {
+    const g = this.g;
+    const camera = this.tracer.cameraRay;
+    const u = g[Header.Supersample];
+    const e = Header.EyeRotation;
+    const p = Header.EyePosition;
+    // Camera space: forward is +x at the screen's distance, the image's left is +y, up is +z.
+    const cx = g[Header.Distscreen];
+    const cy = (g[Header.BufferWidth] / 2 - sx) / u;
+    const cz = (g[Header.BufferHeight] / 2 - sy) / u;
+    const length = Math.sqrt(cx * cx + cy * cy + cz * cz);
+    camera[0] = g[p];
+    camera[1] = g[p + 1];
+    camera[2] = g[p + 2];
+    camera[3] = (g[e] * cx + g[e + 1] * cy + g[e + 2] * cz) / length;
+    camera[4] = (g[e + 3] * cx + g[e + 4] * cy + g[e + 5] * cz) / length;
+    camera[5] = (g[e + 6] * cx + g[e + 7] * cy + g[e + 8] * cz) / length;
+  }
+
   restart(): void {
     this.tracer = new Tracer(this.packed);
   }
@@ -99,11 +107,11 @@ export class TileRenderer implements TileTracer {
     return { ...this.tracer.rays };
   }
 
-  /** Traces every sample of `tile` into `out` (3 bytes each, in `forEachSample` order). */
-  traceTile(tile: Tile, out: Uint8Array): void {
+  /** Traces every sample of `tile` into `out` (3 bytes each, in `forEachSample` order) and its item ids into `ids`. */
+  traceTile(tile: Tile, out: Uint8Array, ids?: Int32Array): void {
     let offset = 0;
     forEachSample(tile, (x, y) => {
-      this.traceSample(x, y, out, offset);
+      this.traceSample(x, y, out, offset, ids);
       offset += SAMPLE_BYTES;
     });
   }

@@ -6,7 +6,7 @@
  * when a render asks for it.
  */
 
-import { SceneDocument, type BuiltScene, type TextureLoader } from '../scene-lang/index.ts';
+import { SceneDocument, pickMapBuffers, pickMapOf, type BuiltScene, type TextureLoader } from '../scene-lang/index.ts';
 import { packForWorkers, repackForWorkers, type PackedRevision } from '../tracer/index.ts';
 import type { FromLanguageWorker, ToLanguageWorker } from './language-protocol.ts';
 
@@ -116,7 +116,11 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
     const packed = previous ? repackForWorkers(previous, result.scene) : packForWorkers(result.scene);
     lastPacked.set(docId, { scene: result.scene, packed });
     const ms = { pack: performance.now() - started };
-    post({ type: 'scene', revision, requestId, packed, pickMap: null, ms }, []);
+    // The document has not been edited since this build (a render waits for the newest build), so
+    // its parse is the one the scene was compiled from, at this text's offsets. The packing is
+    // not handed over: it stays readable here for the next revision's repack.
+    const pickMap = pickMapOf(result.scene, documents.get(build.docId)!.document.parse().ast);
+    post({ type: 'scene', revision, requestId, packed, pickMap, ms }, pickMapBuffers(pickMap));
   }
 
   function handle(message: ToLanguageWorker): void {
