@@ -221,7 +221,20 @@ function blockStart(text: string, index: number): number {
 }
 
 /** A pixel (on a grid of 4) that shows `item`, or null. */
+/**
+ * The first pixel (on a grid of 4) that shows `item` with all eight neighbours showing it too: a
+ * click lands on whole CSS pixels (the browser rounds the event's position), which at a
+ * fitted canvas's scale may fall in the pixel beside the one aimed at.
+ */
 function firstPixelOf(packed: PackedScene, item: number, width: number, height: number): { x: number; y: number } | null {
-  for (let y = 0; y < height; y += 4) for (let x = 0; x < width; x += 4) if (probeItem(packed, x, y) === item) return { x, y };
+  const shows = (x: number, y: number) => x >= 0 && y >= 0 && x < width && y < height && probeItem(packed, x, y) === item;
+  for (let y = 0; y < height; y += 4) {
+    for (let x = 0; x < width; x += 4) {
+      if (!shows(x, y)) continue;
+      let inside = true;
+      for (let dy = -1; dy <= 1 && inside; dy++) for (let dx = -1; dx <= 1 && inside; dx++) inside = shows(x + dx, y + dy);
+      if (inside) return { x, y };
+    }
+  }
   return null;
 }
