@@ -28,6 +28,8 @@ export class ProblemsPanel {
   }
 
   show(diagnostics: readonly Diagnostic[]): void {
+    // Most edits of a clean scene leave it clean: then the page has nothing to change.
+    if (diagnostics.length === 0 && this.root.hidden) return;
     const errors = diagnostics.filter((d) => d.severity === 'error');
     const others = diagnostics.filter((d) => d.severity !== 'error');
     this.root.hidden = diagnostics.length === 0;

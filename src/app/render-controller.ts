@@ -100,7 +100,9 @@ export class RenderController {
    */
   async start(trigger: RenderTrigger, startedAt = performance.now()): Promise<void> {
     const generation = ++this.generation;
-    this.cancelActive();
+    // Tiles of the old text that arrived but are not on the canvas yet stay off it: once newer
+    // text is asked for, only its render paints (and a keystroke's task does no painting).
+    this.cancelActive('drop-unpainted');
     this.status.begin(startedAt, trigger);
     this.compiling = true;
     this.events.onRunningChange(true);
@@ -142,7 +144,7 @@ export class RenderController {
     this.compiling = false;
     const active = this.active;
     const progress = active ? this.progressOf(active) : null;
-    this.cancelActive();
+    this.cancelActive('paint-received');
     this.status.stopped(progress);
     this.events.onRunningChange(false);
   }
@@ -240,12 +242,15 @@ export class RenderController {
     return { samplesDone: painter.samplesPainted, samplesTotal: painter.sampleTotal, rays: active.rays, passSize: painter.passSize };
   }
 
-  /** Cancels the running render; the canvas keeps everything painted so far. */
-  private cancelActive(): void {
+  /**
+   * Cancels the running render; the canvas keeps everything painted so far and, when stopped
+   * (`paint-received`), also the tiles that arrived since the last canvas update.
+   */
+  private cancelActive(received: 'paint-received' | 'drop-unpainted'): void {
     const active = this.active;
     if (!active) return;
     active.handle.cancel();
-    active.painter.flush();
+    if (received === 'paint-received') active.painter.flush();
     this.finishActive();
   }
 
