@@ -236,13 +236,21 @@ try {
   if (!stopOnly && !quick) {
     // Each big scene in a fresh page of its own, so the measurements are not those of a page
     // that has held the scenes above.
-    for (const count of INTERACTIVE_SERIES) {
-      const name = `spheres-${count}`;
-      const megabytes = +(seriesText(count).length / 1e6).toFixed(1);
-      const big = await openApp(browser, server.url, 'welcome');
+    // The welcome scene (65 lines) first: what "as smooth as a small scene" means on this machine.
+    const interactiveCases = [
+      { name: 'welcome', fragment: 'welcome', megabytes: +(readFileSync(join(root, 'scenes', 'welcome.rt'), 'utf8').length / 1e6).toFixed(3) },
+      ...INTERACTIVE_SERIES.map((count) => ({
+        name: `spheres-${count}`,
+        fragment: `url=/bench-scenes/series/spheres-${count}.rt`,
+        megabytes: +(seriesText(count).length / 1e6).toFixed(1),
+      })),
+    ];
+    for (const { name, fragment, megabytes } of interactiveCases) {
+      // Opened from another scene, so that opening this one is a change of scene.
+      const big = await openApp(browser, server.url, name === 'welcome' ? 'ambient' : 'welcome');
       await serveBenchScenes(big);
       try {
-        interactive.push(await measureInteractive(big, name, `url=/bench-scenes/series/${name}.rt`, megabytes));
+        interactive.push(await measureInteractive(big, name, fragment, megabytes));
       } catch (error) {
         interactive.push({ name, megabytes, error: String((error as Error)?.message ?? error).split('\n')[0] } as InteractiveResult);
       } finally {
