@@ -10,16 +10,17 @@
  */
 
 import type { Diagnostic, PickMap, TextChange } from '../scene-lang/index.ts';
-import type { PackedScene } from '../tracer/index.ts';
+import type { PackedScene, RenderCostFacts } from '../tracer/index.ts';
 import type { FromLanguageWorker, ToLanguageWorker } from '../workers/language-protocol.ts';
 import { createLanguageWorker } from '../workers/language-worker-core.ts';
 import { loadBrowserTextures } from '../textures/browser-textures.ts';
 
 /**
  * The longest scene checked and packed on the page's own thread once the worker failed, in
- * characters: a build there costs about 0.3 ms per kB (2.0–2.4 s per keystroke for the 8.4 MB
- * scene of 100 000 spheres), so a 1 MB scene holds the page for about 300 ms per keystroke, and
- * anything much longer would freeze it.
+ * characters. Opening one there costs its whole parse, compile and pack in one task, about
+ * 0.05 ms per kB (400 ms for the 8.4 MB scene of 100 000 spheres; `npm run bench -- --language`),
+ * and each edit's render a repack proportional to the scene: a 1 MB scene keeps both within a
+ * frame or three, and much longer ones would make the page stutter at every keystroke.
  */
 export const IN_PAGE_LANGUAGE_LIMIT = 1_000_000;
 
@@ -48,6 +49,8 @@ export interface RenderableScene {
   readonly packed: PackedScene | null;
   /** Which blocks of the revision's text drew each item (null with `packed`). */
   readonly pickMap: PickMap | null;
+  /** What its render's time grows with, for the estimate; null when it has errors. */
+  readonly cost: RenderCostFacts | null;
   /** Milliseconds packing took. */
   readonly msPack: number;
 }
@@ -188,8 +191,8 @@ export class LanguageClient {
         const diagnostics = this.lastDiagnostics?.revision === message.revision ? this.lastDiagnostics.diagnostics : [];
         const scene: RenderableScene =
           message.type === 'scene'
-            ? { revision: message.revision, diagnostics, packed: message.packed, pickMap: message.pickMap, msPack: message.ms.pack }
-            : { revision: message.revision, diagnostics, packed: null, pickMap: null, msPack: 0 };
+            ? { revision: message.revision, diagnostics, packed: message.packed, pickMap: message.pickMap, cost: message.cost, msPack: message.ms.pack }
+            : { revision: message.revision, diagnostics, packed: null, pickMap: null, cost: null, msPack: 0 };
         if (scene.packed) this.lastScene = scene;
         waiting.resolve(scene);
         break;

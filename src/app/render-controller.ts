@@ -8,7 +8,7 @@
  */
 
 import type { Diagnostic } from '../scene-lang/index.ts';
-import { PixelItemIds, imageSize, isSharedScene, renderCostFacts, supersampling, type PackedScene, type TraceEngine } from '../tracer/index.ts';
+import { PixelItemIds, imageSize, isSharedScene, supersampling, type PackedScene, type RenderCostFacts, type TraceEngine } from '../tracer/index.ts';
 import type { BrowserPool } from '../workers/browser-pool.ts';
 import { RenderCancelled, type RenderHandle } from '../workers/tile-pool.ts';
 import type { RenderableScene } from './language-client.ts';
@@ -134,7 +134,7 @@ export class RenderController {
       return;
     }
     this.events.onSceneShown({ revision: compiled.revision, packed, pickMap: compiled.pickMap! });
-    this.run(packed, compiled.diagnostics.filter((d) => d.severity === 'warning').length);
+    this.run(packed, compiled.cost!, compiled.diagnostics.filter((d) => d.severity === 'warning').length);
   }
 
   /** Stops the render, leaving on the canvas what has been painted. */
@@ -149,9 +149,9 @@ export class RenderController {
     this.events.onRunningChange(false);
   }
 
-  private run(packed: PackedScene, warnings: number): void {
+  private run(packed: PackedScene, cost: RenderCostFacts, warnings: number): void {
     const sceneKey = this.events.sceneKey();
-    const estimate = this.estimator.estimateMs(sceneKey, renderCostFacts(packed));
+    const estimate = this.estimator.estimateMs(sceneKey, cost);
     this.status.estimated(estimate);
     if (estimate >= ANNOUNCED_RENDER_MS) this.events.onLongRender(estimate);
     // The tiles go out first, so the workers trace while this thread sets up the painting; no

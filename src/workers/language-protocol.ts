@@ -7,7 +7,7 @@
  */
 
 import type { BuiltScene, Diagnostic, PickMap, TextChange } from '../scene-lang/index.ts';
-import type { PackedScene } from '../tracer/packed-scene.ts';
+import type { PackedScene, RenderCostFacts } from '../tracer/packed-scene.ts';
 
 /** Page → language worker. */
 export type ToLanguageWorker =
@@ -47,6 +47,8 @@ export type FromLanguageWorker =
       readonly packed: PackedScene;
       /** Which blocks of this revision's text drew each item, for picking items on the canvas (transferred). */
       readonly pickMap: PickMap;
+      /** What its render's time grows with (read here, not on the page: it scans every item). */
+      readonly cost: RenderCostFacts;
       /** Milliseconds spent packing. */
       readonly ms: { readonly pack: number };
     }

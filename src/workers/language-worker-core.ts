@@ -7,7 +7,7 @@
  */
 
 import { SceneDocument, pickMapBuffers, pickMapOf, type BuiltScene, type TextureLoader } from '../scene-lang/index.ts';
-import { packForWorkers, repackForWorkers, type PackedRevision } from '../tracer/index.ts';
+import { packForWorkers, renderCostFacts, repackForWorkers, type PackedRevision } from '../tracer/index.ts';
 import type { FromLanguageWorker, ToLanguageWorker } from './language-protocol.ts';
 
 export type PostToPage = (message: FromLanguageWorker, transfer: ArrayBuffer[]) => void;
@@ -120,7 +120,7 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
     // its parse is the one the scene was compiled from, at this text's offsets. The packing is
     // not handed over: it stays readable here for the next revision's repack.
     const pickMap = pickMapOf(result.scene, documents.get(build.docId)!.document.parse().ast);
-    post({ type: 'scene', revision, requestId, packed, pickMap, ms }, pickMapBuffers(pickMap));
+    post({ type: 'scene', revision, requestId, packed, pickMap, cost: renderCostFacts(packed), ms }, pickMapBuffers(pickMap));
   }
 
   function handle(message: ToLanguageWorker): void {

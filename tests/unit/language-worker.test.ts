@@ -260,8 +260,8 @@ describe('the page’s language client', () => {
     await expect(first).rejects.toThrow('a newer render');
     const request = worker.received.at(-1) as Extract<ToLanguageWorker, { type: 'render' }>;
     const packed = packScene(buildSceneWith(SCENE).scene!);
-    worker.answer({ type: 'scene', revision, requestId: request.requestId - 1, packed, pickMap: NO_PICK_MAP, ms: { pack: 1 } });
-    worker.answer({ type: 'scene', revision, requestId: request.requestId, packed, pickMap: NO_PICK_MAP, ms: { pack: 1 } });
+    worker.answer({ type: 'scene', revision, requestId: request.requestId - 1, packed, pickMap: NO_PICK_MAP, cost: tracer.renderCostFacts(packed), ms: { pack: 1 } });
+    worker.answer({ type: 'scene', revision, requestId: request.requestId, packed, pickMap: NO_PICK_MAP, cost: tracer.renderCostFacts(packed), ms: { pack: 1 } });
     expect((await second).packed).toBe(packed);
     const again = await client.render();
     expect(again.packed).toBe(packed);
