@@ -188,11 +188,12 @@ try {
     }
     const median = (values: number[]) => [...values].sort((a, b) => a - b)[values.length >> 1];
     // With Live on, a keystroke renders: the time from the key event to that edit's 32-pass, for
-    // the scenes light enough to re-render as one types (a space typed at the end of the text).
+    // the scenes light enough to re-render as one types (spaces typed at the end of the first
+    // line, which leave every scene as valid as it was).
     const keyToFirstPass: number[] = [];
     if (median(total) < LIVE_SCENE_MS) {
-      await page.locator('.cm-content').click();
-      await page.keyboard.press('ControlOrMeta+End');
+      await page.locator('.cm-content .cm-line').first().click();
+      await page.keyboard.press('End');
       for (let run = 0; run < LIVE_RUNS; run++) {
         const { firstPass } = await typeAndAwaitResults(page, ' ', 10_000);
         if (firstPass !== null) keyToFirstPass.push(firstPass);

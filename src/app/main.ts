@@ -20,7 +20,7 @@ import { liveSetting } from './live-setting.ts';
 import { RenderController } from './render-controller.ts';
 import { RenderStatus, type RenderTrigger } from './render-status.ts';
 import { downloadCanvasPng } from './downloads.ts';
-import { DEFAULT_SCENE, GALLERY, decodeFragment, draftKeyOf, fetchScene, findScene, loadDraft, saveDraft, type GalleryScene } from './scene-library.ts';
+import { DEFAULT_SCENE, GALLERY, decodeFragment, draftKeyOf, editorText, fetchScene, findScene, loadDraft, saveDraft, type GalleryScene } from './scene-library.ts';
 import { SceneEditor } from './scene-editor.ts';
 import './app.css';
 
@@ -228,7 +228,8 @@ function showScene(scene: GalleryScene): void {
   drafts.flush();
   shownOnce = true;
   current = scene;
-  const draft = loadDraft(scene.key);
+  const stored = loadDraft(scene.key);
+  const draft = stored === null ? null : editorText(stored);
   const fresh = !editor.has(scene.key);
   // The one message of the whole text: a scene shown before is known to the worker already. It
   // goes first, so the worker parses while CodeMirror builds its document of the same text.

@@ -15,10 +15,21 @@ export interface GalleryScene {
   readonly path: string;
   /** Where its edits are kept: the name for a gallery scene, `url:` and the URL for another. */
   readonly key: string;
-  /** The text as shipped. */
+  /** The text as shipped, with its line breaks as the editor holds them (`editorText`). */
   readonly original: string;
   /** The URL fragment that opens it, for a scene that is neither `#NAME` nor `#url=…` (a shared link; '' for none). */
   readonly fragment?: string;
+}
+
+/**
+ * A scene's text with every line break a `\n`, as CodeMirror's document holds it (it splits lines
+ * at CRLF and CR too, and counts each break as one character). Every text the page shows goes
+ * through this first, so the offsets of an edit mean the same in the editor, in the language
+ * worker's copy of the text and in the original it is compared with. (The language reads CRLF
+ * and LF alike, so the scene is the same.)
+ */
+export function editorText(text: string): string {
+  return text.includes('\r') ? text.replace(/\r\n?/g, '\n') : text;
 }
 
 /** The scene opened when the URL names none. */
@@ -30,7 +41,7 @@ const files = import.meta.glob('/scenes/*.rt', { query: '?raw', import: 'default
 export const GALLERY: readonly GalleryScene[] = Object.entries(files)
   .map(([file, original]) => {
     const name = file.slice(file.lastIndexOf('/') + 1, -'.rt'.length);
-    return { name, path: `scenes/${name}.rt`, key: name, original };
+    return { name, path: `scenes/${name}.rt`, key: name, original: editorText(original) };
   })
   .sort((a, b) => (a.name === DEFAULT_SCENE ? -1 : b.name === DEFAULT_SCENE ? 1 : a.name.localeCompare(b.name)));
 
@@ -84,7 +95,7 @@ export async function fetchScene(url: string): Promise<GalleryScene> {
   const notScene = notSceneText(text);
   if (notScene) throw new Error(`no scene at ${where}: ${notScene}`);
   const file = parsed.pathname.split('/').pop() || 'scene.rt';
-  return { name: decodeFragment(file).replace(/\.rt$/, ''), path: href, key: `url:${href}`, original: text };
+  return { name: decodeFragment(file).replace(/\.rt$/, ''), path: href, key: `url:${href}`, original: editorText(text) };
 }
 
 /**
@@ -118,13 +129,13 @@ function textHash(text: string): string {
  * texture paths resolve as a gallery scene's do, on this site only.
  */
 export function sharedScene(text: string, fragment: string): GalleryScene {
-  return { name: 'shared', path: 'scenes/shared.rt', key: `shared:${textHash(text)}`, original: text, fragment };
+  return { name: 'shared', path: 'scenes/shared.rt', key: `shared:${textHash(text)}`, original: editorText(text), fragment };
 }
 
 /** A scene opened from a file of the user's (Open, or dropped on the editor); textures resolve on the site, as for a gallery scene. */
 export function fileScene(fileName: string, text: string): GalleryScene {
   const name = fileName.replace(/\.rt$/i, '') || 'scene';
-  return { name, path: `scenes/${name}.rt`, key: `file:${name}:${textHash(text)}`, original: text, fragment: '' };
+  return { name, path: `scenes/${name}.rt`, key: `file:${name}:${textHash(text)}`, original: editorText(text), fragment: '' };
 }
 
 /** The scene key a localStorage key holds the draft of, or null for another key. */

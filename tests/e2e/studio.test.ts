@@ -209,3 +209,36 @@ describe('live typing', () => {
     await fresh.context().close();
   });
 });
+
+describe('a scene with CRLF line breaks', () => {
+  it('is edited at the offsets the editor shows: an edit at its end lints and renders as in an LF scene', async () => {
+    const context = await browser.newContext({ viewport: { width: 1400, height: 860 } });
+    const crlf = welcome.replace(/\n/g, '\r\n');
+    await context.route('**/crlf/*.rt', (route) =>
+      route.fulfill({ status: 200, body: crlf, contentType: 'text/plain', headers: { 'Cross-Origin-Resource-Policy': 'same-origin' } }),
+    );
+    const page = await context.newPage();
+    await page.goto(`${server.url}#url=/crlf/welcome.rt`);
+    await waitForState(page, 'done');
+    // Opened, not edited: the editor's text is the original.
+    expect(await button(page, 'Revert').isDisabled()).toBe(true);
+    await page.locator('.cm-content').click();
+    await page.keyboard.press('ControlOrMeta+End');
+    await page.keyboard.type('\nitem {\ntype sphere\nradius 5\ncoords 0 0 300');
+    await page.waitForFunction(() => {
+      const editor = document.querySelector<HTMLElement>('#editor')!.dataset;
+      const status = document.querySelector<HTMLElement>('#render-status')!.dataset;
+      return editor.revision === editor.lintRevision && status.revision === editor.revision && status.state === 'done';
+    });
+    // The editor closed the brace it opened; the scene has one more item and no problem at all.
+    expect(JSON.parse((await dataset(page, '#editor')).diagnostics!)).toEqual([]);
+    const download = page.waitForEvent('download');
+    await page.getByRole('button', { name: 'Download', exact: true }).click();
+    const saved = readFileSync((await (await download).path())!, 'utf8');
+    // The editor holds LF breaks, and the typed block is where it was typed: at the end.
+    expect(saved.startsWith(welcome)).toBe(true);
+    expect(saved).not.toContain('\r');
+    expect(saved.slice(welcome.length).replace(/\s+/g, ' ').trim()).toBe('item { type sphere radius 5 coords 0 0 300 }');
+    await context.close();
+  });
+});
