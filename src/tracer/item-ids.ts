@@ -16,6 +16,13 @@ export class PixelItemIds {
   /** Per pixel, row by row: the drawn item's index, −1 for the background, `NO_ID_YET` before its sample came. */
   readonly ids: Int32Array;
 
+  /**
+   * `firstPixel` of every buffer column and row (one past the last too), made once: a render
+   * paints every sample through them on the page's thread, which the workers share two cores with.
+   */
+  private readonly firstPixelX: Int32Array;
+  private readonly firstPixelY: Int32Array;
+
   constructor(
     readonly width: number,
     readonly height: number,
@@ -23,6 +30,16 @@ export class PixelItemIds {
     readonly supersample: number,
   ) {
     this.ids = new Int32Array(width * height).fill(NO_ID_YET);
+    this.firstPixelX = this.firstPixels(width);
+    this.firstPixelY = this.firstPixels(height);
+  }
+
+  /** `firstPixel(s)` for every buffer coordinate s of an axis of `pixels` pixels, and one past. */
+  private firstPixels(pixels: number): Int32Array {
+    const samples = Math.ceil(pixels * this.supersample) + 1;
+    const table = new Int32Array(samples + 1);
+    for (let s = 0; s <= samples; s++) table[s] = Math.min(pixels, this.firstPixel(s));
+    return table;
   }
 
   /** Forgets every id, for another render of the same size. */
@@ -32,14 +49,14 @@ export class PixelItemIds {
 
   /** Takes the ids of a tile's samples (in `forEachSample` order) for the pixels they are picked for. */
   paintTile(tile: Tile, sampleIds: Int32Array): void {
-    const { width, ids } = this;
+    const { width, ids, firstPixelX, firstPixelY } = this;
     let i = 0;
     forEachSample(tile, (sx, sy) => {
       const id = sampleIds[i++];
-      const x0 = this.firstPixel(sx), x1 = this.firstPixel(sx + 1);
-      const y1 = Math.min(this.height, this.firstPixel(sy + 1));
-      for (let py = this.firstPixel(sy); py < y1; py++) {
-        for (let px = x0; px < x1 && px < width; px++) ids[py * width + px] = id;
+      const x0 = firstPixelX[sx], x1 = firstPixelX[sx + 1];
+      const y1 = firstPixelY[sy + 1];
+      for (let py = firstPixelY[sy]; py < y1; py++) {
+        for (let px = x0; px < x1; px++) ids[py * width + px] = id;
       }
     });
   }

@@ -136,6 +136,31 @@ describe('names', () => {
     await page.context().close();
   });
 
+  it('the time left is shown only once the rate is measured, not from the first pass', async () => {
+    const page = await openApp(browser, server.url, 'welcome', { width: 1400, height: 860 });
+    // Sixteen times welcome's samples and 2×2 supersampling: a render of several seconds.
+    const slow = readFileSync(sceneFile('welcome'), 'utf8').replace(/width\s+480/, 'width 1920').replace(/height\s+360/, 'height 1440').replace(/highdef\s+1/, 'highdef 2');
+    await setEditorText(page, slow);
+    // Every status line of the render, as it changes.
+    await page.evaluate(() => {
+      const lines: { pass: string; text: string }[] = [];
+      (window as unknown as { statusLines: typeof lines }).statusLines = lines;
+      const status = document.querySelector<HTMLElement>('#render-status')!;
+      new MutationObserver(() => {
+        const text = status.querySelector('.status-details')?.textContent ?? '';
+        if (status.dataset.state === 'rendering' && lines.at(-1)?.text !== text) lines.push({ pass: status.dataset.pass ?? '', text });
+      }).observe(status, { attributes: true, childList: true, subtree: true, characterData: true });
+    });
+    await page.getByRole('button', { name: 'Ray Trace', exact: true }).click();
+    await expect.poll(() => page.locator('#render-status .status-details').textContent(), { timeout: 60_000 }).toMatch(/ left · /);
+    await page.getByRole('button', { name: 'Stop', exact: true }).click();
+    const lines = await page.evaluate(() => (window as unknown as { statusLines: { pass: string; text: string }[] }).statusLines);
+    // The 32- and 16-passes trace a few hundred samples in milliseconds: no figure from them.
+    expect(lines.filter((line) => line.pass === '32' || line.pass === '16').every((line) => !line.text.includes(' left'))).toBe(true);
+    expect(lines.some((line) => line.text.includes(' left'))).toBe(true);
+    await page.context().close();
+  });
+
   it('the editor and the gallery thumbnails have accessible names', async () => {
     const page = await openApp(browser, server.url, 'welcome', { width: 1400, height: 860 });
     expect(await page.getByRole('textbox', { name: 'Scene text (.rt)' }).count()).toBe(1);
