@@ -25,8 +25,13 @@ afterAll(async () => {
   await server?.close();
 });
 
-/** Where the canvas, its pane and its frame are on screen, and the canvas's own size. */
-function geometry(page: Page) {
+/**
+ * Where the canvas, its pane and its frame are on screen, and the canvas's own size, once layout
+ * has settled: the canvas is refitted by a ResizeObserver, which runs after the layout that
+ * resized its pane, so the fitted size is on screen a frame later.
+ */
+async function geometry(page: Page) {
+  await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
   return page.evaluate(() => {
     const box = (selector: string) => {
       const r = document.querySelector(selector)!.getBoundingClientRect();
