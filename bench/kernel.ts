@@ -40,6 +40,7 @@ import {
 } from '../src/tracer/index.ts';
 import { ITEM_STRIDE } from '../src/tracer/layout.ts';
 import { HitField } from '../src/tracer/tracer.ts';
+import { seededRandom } from '../tests/support/seeded-random.ts';
 
 const root = resolve(import.meta.dirname, '..');
 const corpus = process.env.RT_CONFORMANCE_DIR ?? resolve(root, '../shared/conformance');
@@ -105,17 +106,6 @@ async function baselineAtRevision(rev: string): Promise<Baseline | null> {
   }
 }
 
-/** A seeded generator of uniform numbers in [0, 1) (mulberry32), so every run sees the same rays. */
-function random(seed: number): () => number {
-  let state = seed >>> 0;
-  return () => {
-    state = (state + 0x6d2b79f5) >>> 0;
-    let t = state;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 // ---- 1. Hit tests -------------------------------------------------------------------------
 
@@ -213,7 +203,7 @@ interface HitTestFigure {
 function benchHitTests(): HitTestFigure[] {
   const module = compileAssemblyScript(join(root, 'bench/assembly/ray-tests.ts'));
   const figures: HitTestFigure[] = [];
-  const next = random(2012);
+  const next = seededRandom(2012);
   for (const shape of ['cylinder', 'sphere', 'plane'] as const) {
     const packed = shapeScene(shape, next);
     const rays = randomRays(next);

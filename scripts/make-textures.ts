@@ -19,6 +19,7 @@ import { fileURLToPath } from "node:url";
 import { crc32 } from "node:zlib";
 import { PNG } from "pngjs";
 import jpeg from "jpeg-js";
+import { seededRandom } from '../tests/support/seeded-random.ts';
 
 const OUT_DIR = join(dirname(fileURLToPath(import.meta.url)), "..", "public", "textures");
 const SIZE = 256;
@@ -28,24 +29,13 @@ const MAX_BYTES = 150 * 1024;
 // Deterministic helpers
 // ---------------------------------------------------------------------------
 
-/** mulberry32: a small seeded PRNG returning floats in [0, 1). */
-function mulberry32(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 /**
  * Periodic 2D value noise: random values on a `period`×`period` lattice, smoothstep
  * interpolation, wrapping at the lattice edge so the result tiles.
  */
 function makeValueNoise(seed: number, period: number): (x: number, y: number) => number {
-  const rand = mulberry32(seed);
+  const rand = seededRandom(seed);
   const lattice = new Float64Array(period * period);
   for (let i = 0; i < lattice.length; i++) lattice[i] = rand();
   const at = (ix: number, iy: number): number => {
@@ -193,7 +183,7 @@ function bricks(): void {
   const MORTAR = 4;
   const grain = makeFbm(37, 32, 2, 0.5);
   const blotch = makeFbm(41, 8, 3, 0.5);
-  const rand = mulberry32(97);
+  const rand = seededRandom(97);
   // One shade per brick (rows × bricks per row), drawn before the pixel loop.
   const shades: number[] = [];
   for (let i = 0; i < (SIZE / BH) * (SIZE / BW); i++) shades.push(rand());
@@ -285,7 +275,7 @@ function stencil(): void {
 
 function leaves(): void {
   const data = newImage(); // all zero: transparent black
-  const rand = mulberry32(71);
+  const rand = seededRandom(71);
   const shade = makeFbm(61, 16, 2, 0.5);
   const palette: RGB[] = [
     [62, 140, 48],
@@ -347,7 +337,7 @@ function leaves(): void {
 
 function keyed(): void {
   const data = newImage();
-  const rand = mulberry32(89);
+  const rand = seededRandom(89);
   const holes: { x: number; y: number; r: number }[] = [];
   for (let i = 0; i < 22; i++) holes.push({ x: rand() * SIZE, y: rand() * SIZE, r: 7 + rand() * 16 });
   const grain = makeFbm(83, 8, 4, 0.5);

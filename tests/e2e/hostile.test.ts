@@ -5,26 +5,14 @@
  */
 
 import { fileURLToPath } from 'node:url';
-import type { Browser, BrowserContext, Page } from 'playwright';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { launchChromium } from './support/chromium.ts';
+import type { BrowserContext, Page } from 'playwright';
+import { describe, expect, it } from 'vitest';
 import { button, waitForState } from './support/app-page.ts';
-import { startPreview, type PreviewServer } from './support/preview-server.ts';
+import { servedApp } from './support/served-app.ts';
 
 const ROOT = fileURLToPath(new URL('../../', import.meta.url));
 
-let server: PreviewServer;
-let browser: Browser;
-
-beforeAll(async () => {
-  server = await startPreview();
-  browser = await launchChromium();
-});
-
-afterAll(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const app = servedApp();
 
 /** What a page did that it must not: errors thrown, console errors, dialogs, CSP violations. */
 interface Misdeeds {
@@ -35,7 +23,7 @@ interface Misdeeds {
 
 /** A page in a fresh context with `initScript` run before the app's own scripts. */
 async function open(fragment: string, initScript?: () => void, context?: BrowserContext): Promise<{ page: Page; misdeeds: Misdeeds }> {
-  const ownContext = context ?? (await browser.newContext({ viewport: { width: 1400, height: 860 } }));
+  const ownContext = context ?? (await app.browser.newContext({ viewport: { width: 1400, height: 860 } }));
   const page = await ownContext.newPage();
   const misdeeds: Misdeeds = { pageErrors: [], consoleErrors: [], dialogs: [] };
   page.on('pageerror', (error) => misdeeds.pageErrors.push(error.message));
@@ -51,7 +39,7 @@ async function open(fragment: string, initScript?: () => void, context?: Browser
     document.addEventListener('securitypolicyviolation', (event) => violations.push(`${event.violatedDirective} ${event.blockedURI}`));
   });
   if (initScript) await page.addInitScript(initScript);
-  await page.goto(`${server.url}${fragment}`);
+  await page.goto(`${app.server.url}${fragment}`);
   return { page, misdeeds };
 }
 
@@ -59,7 +47,7 @@ const messagesText = (page: Page) => page.locator('#messages').innerText();
 
 describe('the Content-Security-Policy', () => {
   it('is sent and written into the page, and the app renders under it without a violation', async () => {
-    const response = await fetch(server.url);
+    const response = await fetch(app.server.url);
     const header = response.headers.get('content-security-policy') ?? '';
     expect(header).toContain("script-src 'self' 'wasm-unsafe-eval'");
     expect(header).not.toMatch(/'unsafe-eval'|script-src[^;]*'unsafe-inline'/);
@@ -79,7 +67,7 @@ describe('the dev server', () => {
     const { createServer } = await import('vite');
     const dev = await createServer({ root: ROOT, logLevel: 'warn', server: { host: '127.0.0.1', port: 0, strictPort: false } });
     await dev.listen();
-    const context = await browser.newContext({ viewport: { width: 1400, height: 860 } });
+    const context = await app.browser.newContext({ viewport: { width: 1400, height: 860 } });
     try {
       const page = await context.newPage();
       const errors: string[] = [];
@@ -103,7 +91,7 @@ describe('markup in text', () => {
   const FILE_PAYLOAD = '<img src=x onerror=window.pwned=1;alert(1)>';
 
   it('is shown as text in the scene name, editor, diagnostics, status and messages, never as elements', async () => {
-    const context = await browser.newContext({ viewport: { width: 1400, height: 860 } });
+    const context = await app.browser.newContext({ viewport: { width: 1400, height: 860 } });
     // A scene on this site whose file name, text, keys and texture path all carry the payload.
     const scene = `# ${PAYLOAD}\n${PAYLOAD} {\n}\nitem {\n type plane\n ${PAYLOAD} 1\n tex ${PAYLOAD}.png\n}\n`;
     await context.route('**/hostile/**', (route) => route.fulfill({ status: 200, body: scene, contentType: 'text/plain' }));
@@ -152,7 +140,7 @@ describe('#url= answers that are not scenes', () => {
     ['an image', 'image/png', Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0, 0, 0, 13]), 'it is "image/png", not .rt text'],
     ['binary data labelled as text', 'text/plain', Buffer.from([0x69, 0x74, 0x65, 0x6d, 0x00, 0x01, 0x02]), 'it is binary data, not .rt text'],
   ])('are refused for %s, and nothing is loaded', async (_, contentType, body, message) => {
-    const context = await browser.newContext({ viewport: { width: 1400, height: 860 } });
+    const context = await app.browser.newContext({ viewport: { width: 1400, height: 860 } });
     await context.route('**/served/**', (route) => route.fulfill({ status: 200, body, contentType }));
     const { page, misdeeds } = await open('#url=/served/thing.rt', undefined, context);
     await page.waitForSelector('#messages .message.error');
@@ -198,7 +186,7 @@ describe('storage', () => {
   });
 
   it('tells a second tab that its scene’s draft changed, and lets it take the other text', async () => {
-    const context = await browser.newContext({ viewport: { width: 1400, height: 860 } });
+    const context = await app.browser.newContext({ viewport: { width: 1400, height: 860 } });
     const { page: first } = await open('#welcome', undefined, context);
     const { page: second } = await open('#welcome', undefined, context);
     await waitForState(first, 'done');
@@ -216,7 +204,7 @@ describe('storage', () => {
 
 describe('workers', () => {
   it('whose script cannot be loaded leave the page rendering on its own thread, saying so', async () => {
-    const context = await browser.newContext({ viewport: { width: 1400, height: 860 } });
+    const context = await app.browser.newContext({ viewport: { width: 1400, height: 860 } });
     await context.route('**/browser-trace-worker-*.js', (route) => route.fulfill({ status: 404, body: 'gone' }));
     const { page, misdeeds } = await open('#welcome', undefined, context);
     await waitForState(page, 'done');

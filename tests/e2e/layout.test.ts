@@ -4,26 +4,14 @@
  * status names passes by their squares, and the editor and the gallery have accessible names.
  */
 
-import type { Browser, Page } from 'playwright';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { launchChromium } from './support/chromium.ts';
+import type { Page } from 'playwright';
+import { describe, expect, it } from 'vitest';
 import { openApp, setEditorText } from './support/app-page.ts';
 import { sceneFile } from './support/cli-reference.ts';
 import { readFileSync } from 'node:fs';
-import { startPreview, type PreviewServer } from './support/preview-server.ts';
+import { servedApp } from './support/served-app.ts';
 
-let server: PreviewServer;
-let browser: Browser;
-
-beforeAll(async () => {
-  server = await startPreview();
-  browser = await launchChromium();
-});
-
-afterAll(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const app = servedApp();
 
 /**
  * Where the canvas, its pane and its frame are on screen, and the canvas's own size, once layout
@@ -70,7 +58,7 @@ describe('the canvas in its pane', () => {
     [1900, 1000],
   ]) {
     it(`is scaled to fit at ${width} px wide, never clipped`, async () => {
-      const page = await openApp(browser, server.url, 'welcome', { width, height });
+      const page = await openApp(app.browser, app.server.url, 'welcome', { width, height });
       const g = await geometry(page);
       expectFittedInFrame(g);
       expect(g.paneOverflows).toBe(false);
@@ -81,7 +69,7 @@ describe('the canvas in its pane', () => {
   }
 
   it('shows the image pixel for pixel with the 1:1 toggle, scrolling where it does not fit, and back', async () => {
-    const page = await openApp(browser, server.url, 'welcome', { width: 800, height: 700 });
+    const page = await openApp(app.browser, app.server.url, 'welcome', { width: 800, height: 700 });
     const toggle = page.getByRole('button', { name: '1:1' });
     await toggle.click();
     expect(await toggle.getAttribute('aria-pressed')).toBe('true');
@@ -99,7 +87,7 @@ describe('the canvas in its pane', () => {
   });
 
   it('keeps fitting when the window is resized', async () => {
-    const page = await openApp(browser, server.url, 'welcome', { width: 1900, height: 1000 });
+    const page = await openApp(app.browser, app.server.url, 'welcome', { width: 1900, height: 1000 });
     await page.setViewportSize({ width: 900, height: 700 });
     await page.waitForTimeout(100); // one layout and one resize observation
     expectFittedInFrame(await geometry(page));
@@ -109,7 +97,7 @@ describe('the canvas in its pane', () => {
 
 describe('long lines', () => {
   it('a long message wraps inside the pane: the canvas stays centred and whole', async () => {
-    const page = await openApp(browser, server.url, 'welcome', { width: 800, height: 700 });
+    const page = await openApp(app.browser, app.server.url, 'welcome', { width: 800, height: 700 });
     const before = await geometry(page);
     await page.evaluate(() => (location.hash = `url=/${'x'.repeat(300)}.rt`));
     await page.locator('#messages .message').first().waitFor();
@@ -127,7 +115,7 @@ describe('long lines', () => {
 
 describe('names', () => {
   it('the status names passes by their squares', async () => {
-    const page = await openApp(browser, server.url, 'welcome', { width: 1400, height: 860 });
+    const page = await openApp(app.browser, app.server.url, 'welcome', { width: 1400, height: 860 });
     // welcome.rt made slow enough to watch its passes: sixteen times the samples.
     await setEditorText(page, readFileSync(sceneFile('welcome'), 'utf8').replace(/width\s+480/, 'width 1920').replace(/height\s+360/, 'height 1440'));
     await page.getByRole('button', { name: 'Ray Trace', exact: true }).click();
@@ -142,7 +130,7 @@ describe('names', () => {
   });
 
   it('the time left is shown only once the rate is measured, not from the first pass', async () => {
-    const page = await openApp(browser, server.url, 'welcome', { width: 1400, height: 860 });
+    const page = await openApp(app.browser, app.server.url, 'welcome', { width: 1400, height: 860 });
     // Sixteen times welcome's samples and 2×2 supersampling: a render of several seconds.
     const slow = readFileSync(sceneFile('welcome'), 'utf8').replace(/width\s+480/, 'width 1920').replace(/height\s+360/, 'height 1440').replace(/highdef\s+1/, 'highdef 2');
     await setEditorText(page, slow);
@@ -167,7 +155,7 @@ describe('names', () => {
   });
 
   it('the editor and the gallery thumbnails have accessible names', async () => {
-    const page = await openApp(browser, server.url, 'welcome', { width: 1400, height: 860 });
+    const page = await openApp(app.browser, app.server.url, 'welcome', { width: 1400, height: 860 });
     expect(await page.getByRole('textbox', { name: 'Scene text (.rt)' }).count()).toBe(1);
     const alts = await page.$$eval('#gallery img', (images) => images.map((image) => (image as HTMLImageElement).alt));
     expect(alts.length).toBeGreaterThan(5);
@@ -176,7 +164,7 @@ describe('names', () => {
   });
 
   it('the Reference button shows the scene-language reference, built into the page', async () => {
-    const page = await openApp(browser, server.url, 'welcome', { width: 1400, height: 860 });
+    const page = await openApp(app.browser, app.server.url, 'welcome', { width: 1400, height: 860 });
     const requests: string[] = [];
     page.on('request', (request) => requests.push(request.url()));
     await page.getByRole('button', { name: 'Reference', exact: true }).click();

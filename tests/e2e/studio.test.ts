@@ -6,25 +6,13 @@
  */
 
 import { readFileSync } from 'node:fs';
-import type { Browser, Page } from 'playwright';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { launchChromium } from './support/chromium.ts';
+import type { Page } from 'playwright';
+import { describe, expect, it } from 'vitest';
 import { sceneFile } from './support/cli-reference.ts';
 import { button, canvasPixels, differingBytes, openApp, setEditorText, waitForState } from './support/app-page.ts';
-import { startPreview, type PreviewServer } from './support/preview-server.ts';
+import { servedApp } from './support/served-app.ts';
 
-let server: PreviewServer;
-let browser: Browser;
-
-beforeAll(async () => {
-  server = await startPreview();
-  browser = await launchChromium();
-});
-
-afterAll(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const app = servedApp();
 
 const welcome = readFileSync(sceneFile('welcome'), 'utf8');
 /** welcome.rt with two warnings: a key given twice, and a texture that is not there. */
@@ -34,7 +22,7 @@ const dataset = (page: Page, selector: string) => page.$eval(selector, (element)
 
 describe('problems', () => {
   it('are all listed with their lines; a click puts the cursor there; the status counts warnings', async () => {
-    const page = await openApp(browser, server.url, 'welcome');
+    const page = await openApp(app.browser, app.server.url, 'welcome');
     await setEditorText(page, WARNED);
     await page.waitForFunction(() => document.querySelectorAll('#problems .problem').length === 2);
     const lines = await page.$$eval('#problems .problem', (items) => items.map((item) => Number((item as HTMLElement).dataset.line)));
@@ -51,7 +39,7 @@ describe('problems', () => {
   });
 
   it('stop saying "not rendered" as soon as the text compiles again', async () => {
-    const page = await openApp(browser, server.url, 'welcome');
+    const page = await openApp(app.browser, app.server.url, 'welcome');
     await page.locator('#live').uncheck();
     await setEditorText(page, welcome.replace('  radius  40\n', '  radius  -4\n'));
     await button(page, 'Ray Trace').click();
@@ -68,7 +56,7 @@ describe('problems', () => {
 
 describe('the estimate', () => {
   it('is on every render, and a render estimated past 10 s is announced as it starts', async () => {
-    const page = await openApp(browser, server.url, 'welcome');
+    const page = await openApp(app.browser, app.server.url, 'welcome');
     const estimate = Number((await dataset(page, '#render-status')).msEstimate);
     expect(estimate).toBeGreaterThan(0);
     // Four thousand times the samples of welcome: far past 10 s on any machine.
@@ -84,9 +72,9 @@ describe('the estimate', () => {
 
 describe('a scene travels', () => {
   it('as a link: Share puts it in the address bar, and the link opens it elsewhere without touching saved edits', async () => {
-    const context = await browser.newContext({ viewport: { width: 1400, height: 860 }, permissions: ['clipboard-read', 'clipboard-write'] });
+    const context = await app.browser.newContext({ viewport: { width: 1400, height: 860 }, permissions: ['clipboard-read', 'clipboard-write'] });
     const page = await context.newPage();
-    await page.goto(`${server.url}#welcome`);
+    await page.goto(`${app.server.url}#welcome`);
     await waitForState(page, 'done');
     const shared = welcome.replace('E0322C', '2050E0');
     await setEditorText(page, shared);
@@ -97,7 +85,7 @@ describe('a scene travels', () => {
     expect(await page.evaluate(() => navigator.clipboard.readText())).toBe(link);
     // Another tab of the same site, with its own edit of welcome saved.
     const other = await context.newPage();
-    await other.goto(`${server.url}#welcome`);
+    await other.goto(`${app.server.url}#welcome`);
     await waitForState(other, 'done');
     await setEditorText(other, `${welcome}\n# mine\n`);
     await other.waitForTimeout(1500); // the draft is written in idle time
@@ -111,7 +99,7 @@ describe('a scene travels', () => {
   });
 
   it('a damaged link is a message, and nothing is loaded', async () => {
-    const page = await openApp(browser, server.url, 'welcome');
+    const page = await openApp(app.browser, app.server.url, 'welcome');
     await page.evaluate(() => (location.hash = '#scene=AAAA$$$'));
     await page.locator('#messages .message.error', { hasText: 'The shared link is damaged' }).waitFor();
     expect(await page.locator('#scene-name').textContent()).toBe('welcome.rt');
@@ -119,7 +107,7 @@ describe('a scene travels', () => {
   });
 
   it('as a file: Open reads a .rt, a dropped file opens too, Download saves the text', async () => {
-    const page = await openApp(browser, server.url, 'welcome');
+    const page = await openApp(app.browser, app.server.url, 'welcome');
     const text = welcome.replace('E0322C', '30C030');
     const chooser = page.waitForEvent('filechooser');
     await page.getByRole('button', { name: 'Open', exact: true }).click();
@@ -155,7 +143,7 @@ describe('a scene travels', () => {
 
 describe('live typing', () => {
   it('at 20 characters a second into a heavy scene paints only the newest text, and ends on a clean render of it', async () => {
-    const page = await openApp(browser, server.url, 'welcome');
+    const page = await openApp(app.browser, app.server.url, 'welcome');
     const errors: string[] = [];
     page.on('console', (message) => message.type() === 'error' && errors.push(message.text()));
     page.on('pageerror', (error) => errors.push(error.message));
@@ -195,7 +183,7 @@ describe('live typing', () => {
     const finalText = readFileSync((await (await download).path())!, 'utf8');
     expect(finalText).toMatch(/^\s*radius\s+40\.0123456789012345678$/m);
     // A clean render of the same text in a fresh page.
-    const fresh = await openApp(browser, server.url, 'welcome');
+    const fresh = await openApp(app.browser, app.server.url, 'welcome');
     await setEditorText(fresh, finalText);
     await waitForState(fresh, 'done');
     await fresh.waitForFunction(() => {
@@ -212,13 +200,13 @@ describe('live typing', () => {
 
 describe('a scene with CRLF line breaks', () => {
   it('is edited at the offsets the editor shows: an edit at its end lints and renders as in an LF scene', async () => {
-    const context = await browser.newContext({ viewport: { width: 1400, height: 860 } });
+    const context = await app.browser.newContext({ viewport: { width: 1400, height: 860 } });
     const crlf = welcome.replace(/\n/g, '\r\n');
     await context.route('**/crlf/*.rt', (route) =>
       route.fulfill({ status: 200, body: crlf, contentType: 'text/plain', headers: { 'Cross-Origin-Resource-Policy': 'same-origin' } }),
     );
     const page = await context.newPage();
-    await page.goto(`${server.url}#url=/crlf/welcome.rt`);
+    await page.goto(`${app.server.url}#url=/crlf/welcome.rt`);
     await waitForState(page, 'done');
     // Opened, not edited: the editor's text is the original.
     expect(await button(page, 'Revert').isDisabled()).toBe(true);

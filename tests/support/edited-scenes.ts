@@ -7,18 +7,6 @@
 
 import { parse, type Block, type SceneAst } from '../../src/scene-lang/index.ts';
 
-/** A seeded generator of uniform numbers in [0, 1) (mulberry32). */
-export function seededRandom(seed: number): () => number {
-  let state = seed >>> 0;
-  return () => {
-    state = (state + 0x6d2b79f5) >>> 0;
-    let t = state;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
-
 /** Portals pair up, so the generated ones are a fixed pair; items may still carry a portal_id. */
 const SHAPES = ['sphere', 'plane', 'cylinder', 'cone'] as const;
 

@@ -10,7 +10,8 @@ import {
   type SceneAst,
   type SceneItem,
 } from '../../src/scene-lang/index.ts';
-import { EditedScene, seededRandom } from '../support/edited-scenes.ts';
+import { EditedScene } from '../support/edited-scenes.ts';
+import { seededRandom } from '../support/seeded-random.ts';
 import { build, buildClean, located } from '../support/scenes.ts';
 
 /** Applies a column-major 4×4 matrix to a point. */

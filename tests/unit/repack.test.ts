@@ -9,7 +9,8 @@ import {
   type PackedScene,
   type PackOptions,
 } from '../../src/tracer/index.ts';
-import { EditedScene, seededRandom } from '../support/edited-scenes.ts';
+import { EditedScene } from '../support/edited-scenes.ts';
+import { seededRandom } from '../support/seeded-random.ts';
 
 const bytes = (packed: PackedScene) => new Uint8Array(packed.buffer, packed.byteOffset, packed.byteLength);
 

@@ -1,0 +1,28 @@
+/**
+ * The built app served (`vite preview`) and a headless Chromium launched for one test file, both
+ * closed after it: `const app = servedApp();` at the top of the file, then `app.server.url` and
+ * `app.browser` in its tests.
+ */
+
+import type { Browser } from 'playwright';
+import { afterAll, beforeAll } from 'vitest';
+import { launchChromium } from './chromium.ts';
+import { startPreview, type PreviewServer } from './preview-server.ts';
+
+export interface ServedApp {
+  readonly server: PreviewServer;
+  readonly browser: Browser;
+}
+
+export function servedApp(): ServedApp {
+  const app = {} as { server: PreviewServer; browser: Browser };
+  beforeAll(async () => {
+    app.server = await startPreview();
+    app.browser = await launchChromium();
+  });
+  afterAll(async () => {
+    await app.browser?.close();
+    await app.server?.close();
+  });
+  return app;
+}
