@@ -24,6 +24,15 @@ import { loadBrowserTextures } from '../textures/browser-textures.ts';
  */
 export const IN_PAGE_LANGUAGE_LIMIT = 1_000_000;
 
+/**
+ * How long a render may wait for the language worker before it counts as hung (a loop in the
+ * parser or compiler, which sends no event), for a text of `characters`: ten seconds, and one
+ * more per megabyte (the million-sphere scene's 84 MB build and pack take about 5 s).
+ */
+export function languageDeadlineMs(characters: number): number {
+  return 10_000 + characters / 1000;
+}
+
 /** A document as the client reads it, only when a new host must be told its whole text. */
 export interface DocumentText {
   readonly length: number;
@@ -39,6 +48,8 @@ export interface LanguageClientOptions {
   shownText(): DocumentText;
   /** Starts the worker; tests pass one that fails. */
   startWorker?: () => Worker;
+  /** How long a render may wait for the worker (`languageDeadlineMs` by default; tests pass a short one). */
+  deadlineMs?: (characters: number) => number;
 }
 
 /** What a render gets: a revision's diagnostics, and its packed scene unless it has errors. */
@@ -93,6 +104,9 @@ export class LanguageClient {
     readonly resolve: (scene: RenderableScene) => void;
     readonly reject: (error: Error) => void;
   } | null = null;
+  /** The hang deadline of the render waiting, and the revision a worker last hung on. */
+  private deadline: ReturnType<typeof setTimeout> | null = null;
+  private hungOn = 0;
 
   constructor(private readonly options: LanguageClientOptions) {
     this.host = this.startHost();
@@ -147,6 +161,7 @@ export class LanguageClient {
     const revision = this.revision;
     this.waiting?.reject(new RenderSuperseded());
     this.waiting = null;
+    this.armDeadline();
     if (this.lastScene?.revision === revision) return Promise.resolve({ ...this.lastScene, msPack: 0 });
     if (!this.told.has(docId)) this.tell(docId, this.options.shownText());
     if (this.refused.has(docId)) return Promise.reject(new Error(this.tooLargeMessage(this.options.shownText().length)));
@@ -154,7 +169,48 @@ export class LanguageClient {
     return new Promise((resolve, reject) => {
       this.waiting = { requestId, resolve, reject };
       this.host.post({ type: 'render', docId, revision, requestId });
+      this.armDeadline();
     });
+  }
+
+  /** A worker that does not answer the waiting render in time is hung: `workerHung` ends it. */
+  private armDeadline(): void {
+    if (this.deadline !== null) clearTimeout(this.deadline);
+    this.deadline = null;
+    // The page's own thread cannot be timed from itself: a hang there is the page's.
+    if (this.host.inPage || !this.waiting) return;
+    const ms = (this.options.deadlineMs ?? languageDeadlineMs)(this.options.shownText().length);
+    this.deadline = setTimeout(() => this.workerHung(ms), ms);
+  }
+
+  /**
+   * The worker did not answer a render in `ms`: it is ended and a new one started with the
+   * shown text. Falling back to the page's own thread would freeze the page on the same text,
+   * so when a new worker hangs on the same revision too, the render fails with a message
+   * instead, and the next edit tries again.
+   */
+  private workerHung(ms: number): void {
+    this.deadline = null;
+    const waiting = this.waiting;
+    const shown = this.shown;
+    if (!waiting || !shown) return;
+    this.host.close();
+    const revision = this.revision;
+    const again = this.hungOn === revision;
+    this.hungOn = revision;
+    this.host = this.startHost();
+    this.told.clear();
+    this.tell(shown.docId, this.options.shownText());
+    if (again) {
+      this.waiting = null;
+      const message = `The language worker stopped answering on this text twice (no answer in ${Math.round(ms / 1000)} s; a bug): the scene is not rendered. Edit it to try again.`;
+      this.options.onFailure(message);
+      waiting.reject(new Error(message));
+      return;
+    }
+    this.options.onFailure(`The language worker stopped answering (no answer in ${Math.round(ms / 1000)} s) and was replaced; the render goes on.`);
+    this.host.post({ type: 'render', docId: shown.docId, revision, requestId: waiting.requestId });
+    this.armDeadline();
   }
 
   /** Gives the host a document's whole text, unless the page's own thread cannot take it. */
@@ -188,6 +244,8 @@ export class LanguageClient {
         const waiting = this.waiting;
         if (waiting?.requestId !== message.requestId) return;
         this.waiting = null;
+        this.hungOn = 0;
+        this.armDeadline();
         const diagnostics = this.lastDiagnostics?.revision === message.revision ? this.lastDiagnostics.diagnostics : [];
         const scene: RenderableScene =
           message.type === 'scene'
@@ -218,6 +276,7 @@ export class LanguageClient {
       `The language worker failed (${reason}); scenes up to ${megabytes(IN_PAGE_LANGUAGE_LIMIT)} are checked and rendered on the page itself from now on, which is slower.`,
     );
     this.host = inPageHost((message) => this.receive(message));
+    this.armDeadline(); // no deadline on the page's own thread
     this.told.clear();
     const shown = this.shown;
     if (!shown) return;

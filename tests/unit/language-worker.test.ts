@@ -239,6 +239,42 @@ const NO_TIMES = { parse: 0, textures: 0, compile: 0 };
 const NO_PICK_MAP = { itemBlock: new Int32Array(0), groupBlock: new Int32Array(0), shape: new Uint8Array(0), blockFrom: new Int32Array(0), blockTo: new Int32Array(0) };
 
 describe('the page’s language client', () => {
+  it('replaces a worker that does not answer a render in time, and fails the render when the new one hangs on the same text too', async () => {
+    const workers: ScriptedWorker[] = [];
+    const failures: string[] = [];
+    const client = new LanguageClient({
+      onDiagnostics: () => {},
+      onFailure: (message) => failures.push(message),
+      shownText: (): DocumentText => SCENE,
+      startWorker: () => {
+        workers.push(new ScriptedWorker());
+        return workers.at(-1) as unknown as Worker;
+      },
+      deadlineMs: () => 30,
+    });
+    const revision = client.open('a', SCENE, 'scenes/a.rt');
+    const render = client.render();
+    await new Promise((resolve) => setTimeout(resolve, 60));
+    // The first worker is ended; a second one is told the text and asked for the same render.
+    expect(workers).toHaveLength(2);
+    expect(workers[0].terminated).toBe(true);
+    expect(workers[1].received.map((m) => m.type)).toEqual(['open', 'render']);
+    expect(failures).toEqual([expect.stringContaining('stopped answering (no answer in 0 s) and was replaced')]);
+    // It hangs too: the render fails with a message, and a third worker waits for the next edit.
+    await expect(render).rejects.toThrow('stopped answering on this text twice');
+    expect(workers).toHaveLength(3);
+    expect(workers[1].terminated).toBe(true);
+    expect(client.inPage).toBe(false);
+    // A worker that answers in time is not replaced.
+    const next = client.render();
+    const request = workers[2].received.at(-1) as Extract<ToLanguageWorker, { type: 'render' }>;
+    const packed = packScene(buildSceneWith(SCENE).scene!);
+    workers[2].answer({ type: 'scene', revision, requestId: request.requestId, packed, pickMap: NO_PICK_MAP, cost: tracer.renderCostFacts(packed), ms: { pack: 1 } });
+    expect((await next).packed).toBe(packed);
+    await new Promise((resolve) => setTimeout(resolve, 60));
+    expect(workers).toHaveLength(3);
+  });
+
   it('sends a keystroke as its changes and drops diagnostics of a text already edited further', () => {
     const text = { value: SCENE };
     const { worker, client, shown } = startClient(text);
