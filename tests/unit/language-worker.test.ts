@@ -240,39 +240,49 @@ const NO_PICK_MAP = { itemBlock: new Int32Array(0), groupBlock: new Int32Array(0
 
 describe('the page’s language client', () => {
   it('replaces a worker that does not answer a render in time, and fails the render when the new one hangs on the same text too', async () => {
-    const workers: ScriptedWorker[] = [];
-    const failures: string[] = [];
-    const client = new LanguageClient({
-      onDiagnostics: () => {},
-      onFailure: (message) => failures.push(message),
-      shownText: (): DocumentText => SCENE,
-      startWorker: () => {
-        workers.push(new ScriptedWorker());
-        return workers.at(-1) as unknown as Worker;
-      },
-      deadlineMs: () => 30,
-    });
-    const revision = client.open('a', SCENE, 'scenes/a.rt');
-    const render = client.render();
-    await new Promise((resolve) => setTimeout(resolve, 60));
-    // The first worker is ended; a second one is told the text and asked for the same render.
-    expect(workers).toHaveLength(2);
-    expect(workers[0].terminated).toBe(true);
-    expect(workers[1].received.map((m) => m.type)).toEqual(['open', 'render']);
-    expect(failures).toEqual([expect.stringContaining('stopped answering (no answer in 0 s) and was replaced')]);
-    // It hangs too: the render fails with a message, and a third worker waits for the next edit.
-    await expect(render).rejects.toThrow('stopped answering on this text twice');
-    expect(workers).toHaveLength(3);
-    expect(workers[1].terminated).toBe(true);
-    expect(client.inPage).toBe(false);
-    // A worker that answers in time is not replaced.
-    const next = client.render();
-    const request = workers[2].received.at(-1) as Extract<ToLanguageWorker, { type: 'render' }>;
-    const packed = packScene(buildSceneWith(SCENE).scene!);
-    workers[2].answer({ type: 'scene', revision, requestId: request.requestId, packed, pickMap: NO_PICK_MAP, cost: tracer.renderCostFacts(packed), ms: { pack: 1 } });
-    expect((await next).packed).toBe(packed);
-    await new Promise((resolve) => setTimeout(resolve, 60));
-    expect(workers).toHaveLength(3);
+    // The client's clock is faked: the deadline passes when the test says so, not by waiting.
+    vi.useFakeTimers();
+    try {
+      const workers: ScriptedWorker[] = [];
+      const failures: string[] = [];
+      const client = new LanguageClient({
+        onDiagnostics: () => {},
+        onFailure: (message) => failures.push(message),
+        shownText: (): DocumentText => SCENE,
+        startWorker: () => {
+          workers.push(new ScriptedWorker());
+          return workers.at(-1) as unknown as Worker;
+        },
+        deadlineMs: () => 10_000,
+      });
+      const revision = client.open('a', SCENE, 'scenes/a.rt');
+      const render = client.render();
+      const failed = expect(render).rejects.toThrow('stopped answering on this text twice');
+      vi.advanceTimersByTime(9_999);
+      expect(workers).toHaveLength(1);
+      vi.advanceTimersByTime(1);
+      // The first worker is ended; a second one is told the text and asked for the same render.
+      expect(workers).toHaveLength(2);
+      expect(workers[0].terminated).toBe(true);
+      expect(workers[1].received.map((m) => m.type)).toEqual(['open', 'render']);
+      expect(failures).toEqual([expect.stringContaining('stopped answering (no answer in 10 s) and was replaced')]);
+      // It hangs too: the render fails with a message, and a third worker waits for the next edit.
+      vi.advanceTimersByTime(10_000);
+      await failed;
+      expect(workers).toHaveLength(3);
+      expect(workers[1].terminated).toBe(true);
+      expect(client.inPage).toBe(false);
+      // A worker that answers in time is not replaced.
+      const next = client.render();
+      const request = workers[2].received.at(-1) as Extract<ToLanguageWorker, { type: 'render' }>;
+      const packed = packScene(buildSceneWith(SCENE).scene!);
+      workers[2].answer({ type: 'scene', revision, requestId: request.requestId, packed, pickMap: NO_PICK_MAP, cost: tracer.renderCostFacts(packed), ms: { pack: 1 } });
+      expect((await next).packed).toBe(packed);
+      vi.advanceTimersByTime(60_000);
+      expect(workers).toHaveLength(3);
+    } finally {
+      vi.useRealTimers();
+    }
   });
 
   it('sends a keystroke as its changes and drops diagnostics of a text already edited further', () => {
