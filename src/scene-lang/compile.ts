@@ -8,6 +8,7 @@
 import { mat4 } from 'gl-matrix';
 import { ParsedBlock, keyIdOf, lastEntry, type Block, type Entry, type SceneAst, type Span } from './ast.ts';
 import { DiagnosticSink, hasErrors, type Diagnostic } from './diagnostics.ts';
+import { colourByte, readColour } from './read-number.ts';
 import { MAX_RANDOM_RAYS, MAX_TREE_RAYS, SHAPE_TYPES, keySpec, type BlockName } from './keys.ts';
 import {
   MAX_TEXTURE_SIDE,
@@ -163,16 +164,15 @@ function defaultNumbers(block: BlockName, key: string): readonly number[] {
     const spec = keySpec(block, key);
     const text = spec?.defaultText;
     if (text == null) throw new Error(`key ${block}.${key} has no default`);
-    numbers = Object.freeze(spec?.kind === 'colour' ? hexToBytes(text) : text.split(' ').map(Number));
+    numbers = Object.freeze(spec?.kind === 'colour' ? colourChannels(readColour(text, 0, text.length)) : text.split(' ').map(Number));
     ofBlock.set(key, numbers);
   }
   return numbers;
 }
 
-function hexToBytes(hex: string): number[] {
-  const value = parseInt(hex, 16);
-  return [(value >> 16) & 255, (value >> 8) & 255, value & 255];
-}
+
+/** A colour's three bytes, as the parser reads them (`colourByte`). */
+const colourChannels = (rgb: number) => [colourByte(rgb, 0), colourByte(rgb, 1), colourByte(rgb, 2)];
 
 /** `Translate(coords)·RotX·RotY·RotZ` into `out`: the transform of an item, a group or (without translation) the eye. */
 function placement(out: Float64Array, coords: Vec3, rotDegrees: Vec3, scale = 1): Float64Array {

@@ -22,6 +22,7 @@ const UNKNOWN = UNKNOWN_KEY;
 const scanDecimal = readNumber.scanDecimal;
 const decimalRead = readNumber.decimalRead;
 const readColour = readNumber.readColour;
+const colourByte = readNumber.colourByte;
 
 export interface ParseResult {
   readonly ast: SceneAst;
@@ -718,9 +719,9 @@ class SegmentReader {
           this.error(from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
           return false;
         }
-        columns.pushNumber((rgb >> 16) & 255);
-        columns.pushNumber((rgb >> 8) & 255);
-        columns.pushNumber(rgb & 255);
+        columns.pushNumber(colourByte(rgb, 0));
+        columns.pushNumber(colourByte(rgb, 1));
+        columns.pushNumber(colourByte(rgb, 2));
         continue;
       }
       if (!scanDecimal(text, from, to)) {

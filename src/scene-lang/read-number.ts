@@ -96,6 +96,11 @@ function hexDigit(code: number): number {
   return lower >= 97 && lower <= 102 ? lower - 87 : -1;
 }
 
+/** Channel `channel` (0 red, 1 green, 2 blue) of a colour read by `readColour`, as the byte the syntax tree holds. */
+export function colourByte(rgb: number, channel: 0 | 1 | 2): number {
+  return (rgb >> (16 - 8 * channel)) & 255;
+}
+
 /** text[from, to) as a colour RRGGBB (24 bits), or −1 when it is not six hex digits. */
 export function readColour(text: string, from: number, to: number): number {
   if (to - from !== 6) return -1;
