@@ -20,7 +20,7 @@ import { liveSetting } from './live-setting.ts';
 import { RenderController } from './render-controller.ts';
 import { RenderStatus, type RenderTrigger } from './render-status.ts';
 import { downloadCanvasPng } from './downloads.ts';
-import { DEFAULT_SCENE, GALLERY, decodeFragment, draftKeyOf, editorText, fetchScene, findScene, loadDraft, saveDraft, type GalleryScene } from './scene-library.ts';
+import { DEFAULT_SCENE, GALLERY, decodeFragment, draftKeyOf, editorText, fetchScene, findScene, loadDraft, pageStorage, saveDraft, type GalleryScene } from './scene-library.ts';
 import { SceneEditor } from './scene-editor.ts';
 import './app.css';
 
@@ -297,7 +297,7 @@ window.addEventListener('hashchange', () => openFragment(location.hash));
 // let the next keystroke in either tab overwrite the other silently.
 let otherTabNotice: HTMLElement | null = null;
 window.addEventListener('storage', (event) => {
-  if (event.storageArea !== null && event.storageArea !== safeLocalStorage()) return;
+  if (event.storageArea !== null && event.storageArea !== pageStorage()) return;
   if (draftKeyOf(event.key) !== current.key) return;
   const scene = current;
   const theirs = event.newValue ?? scene.original;
@@ -308,14 +308,6 @@ window.addEventListener('storage', (event) => {
     ['Keep mine', () => current === scene && saveDraft(scene, editor.text)],
   ]);
 });
-
-function safeLocalStorage(): Storage | null {
-  try {
-    return localStorage;
-  } catch {
-    return null;
-  }
-}
 
 const isolated = globalThis.crossOriginIsolated === true && typeof SharedArrayBuffer === 'function';
 element('#environment').textContent =

@@ -15,6 +15,7 @@ import type { RenderableScene } from './language-client.ts';
 import type { PickableScene } from './canvas-picker.ts';
 import { ProgressiveCanvas } from './progressive-canvas.ts';
 import { ANNOUNCED_RENDER_MS, RenderEstimator } from './render-estimate.ts';
+import { pageStorage } from './scene-library.ts';
 import type { Progress, RenderStatus, RenderTrigger } from './render-status.ts';
 
 /** Animation frames per canvas and status update while a render runs. */
@@ -74,7 +75,7 @@ export class RenderController {
   private active: ActiveRender | null = null;
   private compiling = false;
   private readonly context: CanvasRenderingContext2D;
-  private readonly estimator = new RenderEstimator(safeStorage());
+  private readonly estimator = new RenderEstimator(pageStorage());
   /** The last render's item ids, reused by the next render of the same size. */
   private itemIds: PixelItemIds | null = null;
 
@@ -261,14 +262,5 @@ export class RenderController {
       this.active.painter.dispose();
     }
     this.active = null;
-  }
-}
-
-/** localStorage, or null where reading it throws (blocked storage). */
-function safeStorage(): Storage | null {
-  try {
-    return localStorage;
-  } catch {
-    return null;
   }
 }

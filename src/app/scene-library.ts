@@ -138,6 +138,15 @@ export function fileScene(fileName: string, text: string): GalleryScene {
   return { name, path: `scenes/${name}.rt`, key: `file:${name}:${textHash(text)}`, original: editorText(text), fragment: '' };
 }
 
+/** The page's localStorage, or null where reading it throws (storage blocked). */
+export function pageStorage(): Storage | null {
+  try {
+    return localStorage;
+  } catch {
+    return null;
+  }
+}
+
 /** The scene key a localStorage key holds the draft of, or null for another key. */
 export function draftKeyOf(storageKey: string | null): string | null {
   return storageKey !== null && storageKey.startsWith(STORAGE_PREFIX) ? storageKey.slice(STORAGE_PREFIX.length) : null;
