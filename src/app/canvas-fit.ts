@@ -30,12 +30,6 @@ export class CanvasFit {
     this.layout();
   }
 
-  /** Image pixels per CSS pixel on screen (for mapping a pointer to a pixel of the image). */
-  get pixelsPerCssPixel(): number {
-    const shown = this.canvas.getBoundingClientRect().width;
-    return shown > 0 ? this.canvas.width / shown : 1;
-  }
-
   private layout(): void {
     const { width, height } = this.canvas;
     if (width === 0 || height === 0) return;
