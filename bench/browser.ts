@@ -18,6 +18,7 @@ import { openApp, rayTrace, type StatusData } from '../tests/e2e/support/app-pag
 import { startPreview } from '../tests/e2e/support/preview-server.ts';
 import { measureInteractive, printInteractive, typeAndAwaitResults, type InteractiveResult } from './interactive.ts';
 import { SPHERE_SERIES, sphereSeriesScene } from './sphere-series.ts';
+import { median } from './median.ts';
 
 const root = resolve(import.meta.dirname, '..');
 const corpus = process.env.RT_CONFORMANCE_DIR ?? resolve(root, '../shared/conformance');
@@ -186,7 +187,6 @@ try {
       firstPass.push(Number(status.msFirstPass));
       total.push(Number(status.msTotal));
     }
-    const median = (values: number[]) => [...values].sort((a, b) => a - b)[values.length >> 1];
     // With Live on, a keystroke renders: the time from the key event to that edit's 32-pass, for
     // the scenes light enough to re-render as one types (spaces typed at the end of the first
     // line, which leave every scene as valid as it was).

@@ -15,6 +15,7 @@
  */
 
 import type { Page } from 'playwright';
+import { median } from './median.ts';
 
 /** Longest tasks, from the observer installed by `watchLongTasks`. */
 interface PageProbe {
@@ -36,9 +37,10 @@ export interface InteractiveResult {
   readonly error?: string;
 }
 
-const median = (values: readonly (number | null)[]): number | null => {
-  const known = values.filter((v): v is number => v !== null).sort((a, b) => a - b);
-  return known.length ? known[known.length >> 1] : null;
+/** The median of the figures a hook answered, or null when none did. */
+const medianKnown = (values: readonly (number | null)[]): number | null => {
+  const known = values.filter((v): v is number => v !== null);
+  return known.length ? median(known) : null;
 };
 
 /** Installs the long-task observer (once per page) and empties its record. */
@@ -195,7 +197,7 @@ export function printInteractive(results: readonly InteractiveResult[]): void {
     }
     console.log(
       `${r.name.padEnd(16)}${pad(r.megabytes, 6)}${pad(r.open.longestTaskMs, 11)}${pad(r.open.firstPassMs, 9)}${pad(r.typing.longestTaskMs, 11)}` +
-        `${pad(median(r.typing.keyToFrameMs), 11)}${pad(median(r.edits.keyToDiagnosticsMs), 10)}${pad(median(r.edits.keyToFirstPassMs), 8)}`,
+        `${pad(medianKnown(r.typing.keyToFrameMs), 11)}${pad(medianKnown(r.edits.keyToDiagnosticsMs), 10)}${pad(medianKnown(r.edits.keyToFirstPassMs), 8)}`,
     );
   }
 }

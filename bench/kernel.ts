@@ -41,6 +41,7 @@ import {
 import { ITEM_STRIDE } from '../src/tracer/layout.ts';
 import { HitField } from '../src/tracer/tracer.ts';
 import { seededRandom } from '../tests/support/seeded-random.ts';
+import { median } from './median.ts';
 
 const root = resolve(import.meta.dirname, '..');
 const corpus = process.env.RT_CONFORMANCE_DIR ?? resolve(root, '../shared/conformance');
@@ -64,7 +65,6 @@ const PAGE_BYTES = 65536;
 /** Where scenes go in a kernel's memory, as in src/tracer/kernel/kernel.ts. */
 const SCENE_AT = 1024;
 
-const median = (values: number[]) => [...values].sort((a, b) => a - b)[Math.floor(values.length / 2)];
 const pad = (text: string | number, width: number) => String(text).padStart(width);
 
 function compileAssemblyScript(entry: string): WebAssembly.Module {

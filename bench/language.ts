@@ -10,13 +10,13 @@
 import { CompileCache, compile, parse, SceneDocument, type TextChange } from '../src/scene-lang/index.ts';
 import { packScene, repackScene, type PackedRevision } from '../src/tracer/pack.ts';
 import { sphereSeriesScene } from './sphere-series.ts';
+import { median } from './median.ts';
 
 const args = process.argv.slice(2);
 const runsAt = args.indexOf('--runs');
 const RUNS = runsAt >= 0 ? Number(args[runsAt + 1]) : 5;
 const COUNTS = args.includes('--quick') ? [10_000] : [10_000, 100_000, 1_000_000];
 
-const median = (values: number[]) => [...values].sort((a, b) => a - b)[values.length >> 1];
 const timed = <T>(work: () => T): [T, number] => {
   const started = performance.now();
   const result = work();
