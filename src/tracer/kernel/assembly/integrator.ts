@@ -4,8 +4,8 @@
  * partner portal, and the mirror ray. As `Tracer.trace` in `src/tracer/tracer.ts` computes it.
  */
 
-import { ItemField, LIGHT_STRIDE, LightField, ShapeTag } from '../../layout';
-import { ITEM_BYTES, ambientB, ambientG, ambientR, f64At, items, lightCount, lights, maxBounces, rayTreeLimit } from './scene';
+import { ItemField, LightField, ShapeTag } from '../../layout';
+import { ITEM_BYTES, LIGHT_BYTES, ambientB, ambientG, ambientR, f64At, items, lightCount, lights, maxBounces, rayTreeLimit } from './scene';
 import * as search from './search';
 import { findNearest, occluded } from './search';
 import * as shapes from './shapes';
@@ -90,7 +90,7 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
     const intensity = f64At(at, ItemField.Intensity);
     const brightness = f64At(at, ItemField.Brightness);
     for (let i = 0; i < lightCount; i++) {
-      const l = lights + (<usize>(i * LIGHT_STRIDE) << 3);
+      const l = lights + <usize>i * LIGHT_BYTES;
       let tlx = f64At(l, LightField.Position) - px;
       let tly = f64At(l, LightField.Position + 1) - py;
       let tlz = f64At(l, LightField.Position + 2) - pz;
