@@ -19,6 +19,9 @@ export interface TransferHost {
   message(kind: 'error' | 'notice', text: string): void;
 }
 
+/** A reason as the start of a message: its first letter a capital. */
+const asSentence = (reason: string) => reason.charAt(0).toUpperCase() + reason.slice(1);
+
 /** Whether a URL fragment (without `#`) is a shared scene. */
 export const isShareFragment = (fragment: string) => fragment.startsWith(SHARE_PREFIX);
 
@@ -72,7 +75,7 @@ export class SceneTransfer {
   async openShared(fragment: string): Promise<boolean> {
     const read = await readShareFragment(fragment);
     if ('error' in read) {
-      this.host.message('error', `${read.error[0].toUpperCase()}${read.error.slice(1)}.`);
+      this.host.message('error', `${asSentence(read.error)}.`);
       return false;
     }
     this.host.open(sharedScene(read.text, `#${fragment}`));
@@ -82,7 +85,7 @@ export class SceneTransfer {
   async openFile(file: File): Promise<void> {
     const read = await readSceneFile(file);
     if ('error' in read) {
-      this.host.message('error', `${read.error[0].toUpperCase()}${read.error.slice(1)}; nothing was opened.`);
+      this.host.message('error', `${asSentence(read.error)}; nothing was opened.`);
       return;
     }
     this.host.open(fileScene(file.name, read.text));
