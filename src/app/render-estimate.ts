@@ -10,9 +10,6 @@
 
 import type { RenderCostFacts } from '../tracer/index.ts';
 
-/** The facts an estimate is made from. */
-export type RenderShape = RenderCostFacts;
-
 /** A render this long or longer is announced before it starts. */
 export const ANNOUNCED_RENDER_MS = 10_000;
 
@@ -23,7 +20,7 @@ const DEFAULT_RAYS_PER_SECOND = 2e6;
  * Rays per sample, modelled: each camera ray (1 + n per sample) sends a shadow ray per light at
  * its hit, and where rays bounce, about one secondary ray per camera ray does the same again.
  */
-export function modelledRaysPerSample(shape: RenderShape): number {
+export function modelledRaysPerSample(shape: RenderCostFacts): number {
   const secondaries = shape.bounces && shape.maxBounces > 0 ? 1 : 0;
   return (1 + shape.randomRays) * (1 + shape.lights) * (1 + secondaries);
 }
@@ -47,7 +44,7 @@ export class RenderEstimator {
   constructor(private readonly store: RateStore | null) {}
 
   /** Milliseconds the render of scene `key` with `shape` will take, by the best source at hand. */
-  estimateMs(key: string, shape: RenderShape): number {
+  estimateMs(key: string, shape: RenderCostFacts): number {
     if (this.last && this.last.key === key) return this.last.msPerSample * shape.samples;
     return (shape.samples * modelledRaysPerSample(shape) * 1000) / this.raysPerSecond();
   }

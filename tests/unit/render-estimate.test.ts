@@ -1,12 +1,13 @@
 import { describe, expect, it } from 'vitest';
-import { RenderEstimator, modelledRaysPerSample, type RateStore, type RenderShape } from '../../src/app/render-estimate.ts';
+import { RenderEstimator, modelledRaysPerSample, type RateStore } from '../../src/app/render-estimate.ts';
+import type { RenderCostFacts } from '../../src/tracer/index.ts';
 
 const memoryStore = (): RateStore & { values: Map<string, string> } => {
   const values = new Map<string, string>();
   return { values, getItem: (key) => values.get(key) ?? null, setItem: (key, value) => void values.set(key, value) };
 };
 
-const shape = (over: Partial<RenderShape> = {}): RenderShape => ({ samples: 640 * 480, randomRays: 0, lights: 1, maxBounces: 10, bounces: false, ...over });
+const shape = (over: Partial<RenderCostFacts> = {}): RenderCostFacts => ({ samples: 640 * 480, randomRays: 0, lights: 1, maxBounces: 10, bounces: false, ...over });
 
 describe('the estimate of a render', () => {
   it('models rays per sample from random rays, lights and bounces', () => {
