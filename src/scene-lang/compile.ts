@@ -425,6 +425,7 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
 
   const textures = attachTextures(templates, templateOfRow, readerOf, options.textures, sink);
   for (let row = 0; row < drawnCount; row++) items.texture[row] = textures.indexOf[templateOfRow[row]];
+  items.mesh.fill(-1);
   pairPortals(items, templates, templateOfRow, readerOf, sink);
   warnOfDeepRayTrees(global, ast, items, sink);
 
@@ -444,6 +445,7 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
     lights,
     items,
     textures: textures.list,
+    meshes: [],
     seed,
   };
   return { scene, diagnostics };

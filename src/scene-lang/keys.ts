@@ -73,7 +73,7 @@ export const MAX_SCENE_LENGTH = 128 * 1024 * 1024;
 /** Cap on `pnoise_octave`: beyond ~30 octaves 2^i overflows the noise lattice's precision. */
 export const MAX_NOISE_OCTAVES = 24;
 
-export const SHAPE_TYPES = ['plane', 'sphere', 'cylinder', 'cone', 'portal'] as const;
+export const SHAPE_TYPES = ['plane', 'sphere', 'cylinder', 'cone', 'portal', 'mesh'] as const;
 export type ShapeType = (typeof SHAPE_TYPES)[number];
 
 export const BLOCKS: readonly BlockSpec[] = [

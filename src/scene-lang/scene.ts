@@ -23,6 +23,32 @@ export interface Texture {
 /** The largest texture side accepted, in texels. */
 export const MAX_TEXTURE_SIDE = 8192;
 
+/**
+ * A triangle mesh, as read from a Wavefront OBJ file. A vertex is one distinct (position, texture
+ * coordinate, normal) triple of the file's faces, so every per-vertex array has one entry per
+ * vertex and a triangle is three vertex indices.
+ */
+export interface TriangleMesh {
+  /** xyz per vertex (3 each), in the model's own units: object space before the item's `scale`. */
+  readonly positions: Float64Array;
+  /** Three vertex indices per triangle, in the file's winding order. */
+  readonly triangles: Uint32Array;
+  /**
+   * A unit normal per vertex (3 each): the file's `vn` where a face gives one, elsewhere the
+   * angle-weighted mean of the normals of the faces that share the vertex's position. `smooth 1`
+   * interpolates them; flat shading reads the face's own normal and ignores them.
+   */
+  readonly normals: Float64Array;
+  /** Texture coordinates per vertex (2 each) from `vt`, or null when no face gives them. */
+  readonly uvs: Float64Array | null;
+}
+
+export interface SceneMesh {
+  /** The path as written in the scene (the key meshes are loaded by). */
+  readonly path: string;
+  readonly mesh: TriangleMesh;
+}
+
 export interface SceneTexture {
   /** The path as written in the scene (the key textures are loaded by). */
   readonly path: string;
@@ -72,6 +98,10 @@ export interface SceneItems {
   readonly noisePersistence: Float64Array;
   /** Index of the paired portal, or -1. */
   readonly portalPartner: Int32Array;
+  /** Index into `Scene.meshes` for a mesh item, or -1. */
+  readonly mesh: Int32Array;
+  /** 1 when a mesh item interpolates its vertex normals (`smooth 1`). */
+  readonly smooth: Uint8Array;
   /** Index in `SceneAst.blocks` of the item block this item was drawn from. */
   readonly sourceBlock: Int32Array;
   /** Index in `SceneAst.blocks` of the group block that drew this copy, or -1 for an ungrouped item. */
@@ -85,8 +115,8 @@ export interface SceneItems {
 const COLUMN_BYTES: Record<Exclude<keyof SceneItems, 'count'>, number> = {
   worldFromObject: 128, objectFromWorld: 128, radius: 8, color: 24, color2: 24, reflect: 8, opacity: 8, brightness: 8,
   intensity: 8, limits: 48, checkerSize: 8, textureScale: 8, noiseFrequency: 8, noisePersistence: 8,
-  texture: 4, portalPartner: 4, sourceBlock: 4, groupBlock: 4,
-  shape: 1, textureRepeat: 1, hasColourKey: 1, colourKey: 3, noiseMode: 1, noiseOctaves: 1,
+  texture: 4, portalPartner: 4, mesh: 4, sourceBlock: 4, groupBlock: 4,
+  shape: 1, textureRepeat: 1, hasColourKey: 1, colourKey: 3, noiseMode: 1, noiseOctaves: 1, smooth: 1,
 };
 
 /**
@@ -125,6 +155,7 @@ export function newSceneItems(count: number): SceneItems {
     noisePersistence: f64('noisePersistence'),
     texture: i32('texture'),
     portalPartner: i32('portalPartner'),
+    mesh: i32('mesh'),
     sourceBlock: i32('sourceBlock'),
     groupBlock: i32('groupBlock'),
     shape: u8('shape'),
@@ -133,6 +164,7 @@ export function newSceneItems(count: number): SceneItems {
     colourKey: u8('colourKey'),
     noiseMode: u8('noiseMode'),
     noiseOctaves: u8('noiseOctaves'),
+    smooth: u8('smooth'),
   };
 }
 
@@ -189,6 +221,8 @@ export interface SceneItem {
     readonly persistence: number;
   };
   readonly portalPartner: number;
+  readonly mesh: number;
+  readonly smooth: boolean;
   readonly sourceBlock: number;
   readonly groupBlock: number;
 }
@@ -221,6 +255,8 @@ export function sceneItem(items: SceneItems, i: number): SceneItem {
       persistence: items.noisePersistence[i],
     },
     portalPartner: items.portalPartner[i],
+    mesh: items.mesh[i],
+    smooth: items.smooth[i] === 1,
     sourceBlock: items.sourceBlock[i],
     groupBlock: items.groupBlock[i],
   };
@@ -257,6 +293,8 @@ export interface Scene {
   /** Every drawn item: ungrouped items in text order, then one copy per group instance. */
   readonly items: SceneItems;
   readonly textures: readonly SceneTexture[];
+  /** The triangle meshes that mesh items draw, each once however many items draw it. */
+  readonly meshes: readonly SceneMesh[];
   /**
    * Seeds the random rays; derived from the scene's content so renders are reproducible (0 for a
    * scene without random rays, which nothing else reads it for).

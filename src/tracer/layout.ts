@@ -32,6 +32,8 @@ export const enum ShapeTag {
   Cylinder = 2,
   Cone = 3,
   Portal = 4,
+  /** A triangle mesh, drawn through its own hierarchy in object space. */
+  Mesh = 5,
 }
 
 /** Perlin post-functions, with the numbers the language's `pnoise` key gives them. */

@@ -33,6 +33,7 @@ const TAG_OF_SHAPE: Record<ShapeType, ShapeTag> = {
   cylinder: ShapeTag.Cylinder,
   cone: ShapeTag.Cone,
   portal: ShapeTag.Portal,
+  mesh: ShapeTag.Mesh,
 };
 /** The tag of each shape by its index in `SHAPE_TYPES`, as the scene's items hold it. */
 const TAG_OF_SHAPE_INDEX = Uint8Array.from(SHAPE_TYPES, (name) => TAG_OF_SHAPE[name]);
