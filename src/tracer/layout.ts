@@ -19,6 +19,12 @@
  *   textures TEXTURE_STRIDE numbers (f64) per texture
  *   lattice  LATTICE_BYTES bytes: the noise's permutation, written twice
  *   texels   4 bytes (RGBA) per texel of every texture, one after another
+ *   meshes   MESH_STRIDE numbers (f64) per triangle mesh (on a 16-byte boundary)
+ *   mesh data per mesh, in object space: its hierarchy's nodes (NODE_STRIDE f64 each), its
+ *            vertices (3 f64 each), their normals (3 f64 each, only when an item draws it smooth)
+ *            and texture coordinates (2 f64 each, only when it has them and an item's texture or
+ *            checkerboard reads them), then its triangles (3 i32 vertex indices each, in leaf
+ *            order: a leaf is a contiguous range of them), each part on an 8-byte boundary
  *
  * Offsets of sections are in bytes from the start of the scene; offsets of fields are in numbers
  * from the start of their record. Outside `src/tracer/` nothing reads these: hosts use the
@@ -92,8 +98,14 @@ export const enum Header {
   UnpairedAt = 43,
   /** The most secondary rays (reflected or passed through) one camera ray's tree may hold. */
   RayTreeLimit = 44,
+  // 45–46 and 55–59 are other features' fields.
+  /** Triangle meshes: their records (`MeshField`) and the data they point into. */
+  MeshCount = 47,
+  MeshesAt = 48,
+  MeshDataAt = 49,
+  MeshDataBytes = 50,
 }
-export const HEADER_FIELDS = 45;
+export const HEADER_FIELDS = 51;
 
 /** Fields of a light (f64 each). */
 export const enum LightField {
@@ -154,8 +166,13 @@ export const enum ItemField {
   NoisePersistence = 57,
   /** Index of the paired portal, or −1. */
   PortalPartner = 58,
+  // 59 is another feature's field.
+  /** Index of the mesh a mesh item draws (its record in the meshes section), or −1. */
+  Mesh = 60,
+  /** 1 when a mesh item interpolates its vertex normals (`smooth 1`), 0 for flat faces. */
+  Smooth = 61,
 }
-export const ITEM_STRIDE = 59;
+export const ITEM_STRIDE = 62;
 
 /**
  * Fields of a hierarchy node (f64 each). Node 0 is the root. An inner node's first child follows
@@ -208,6 +225,31 @@ export const enum PairField {
 }
 /** Numbers (f64) per pair: 18 fields of two lanes. */
 export const PAIR_STRIDE = 36;
+
+/**
+ * Fields of a triangle mesh's record (f64 each). Offsets are in bytes from the start of the mesh
+ * data section; several items may draw one mesh, which is packed once. Its hierarchy is built
+ * over its triangles in object space (`mesh-bvh.ts`), in the `NodeField` layout: a leaf's `Next`
+ * is its first triangle and `Kind` its triangle count.
+ */
+export const enum MeshField {
+  NodeCount = 0,
+  NodesAt = 1,
+  TriangleCount = 2,
+  /** 3 i32 vertex indices per triangle. */
+  TrianglesAt = 3,
+  VertexCount = 4,
+  /** xyz per vertex (f64). */
+  VerticesAt = 5,
+  /** Unit normal per vertex (3 f64), or −1 when no item draws the mesh smooth. */
+  NormalsAt = 6,
+  /** uv per vertex (2 f64), or −1 when the mesh has none or no item reads them. */
+  UvsAt = 7,
+  /** The mesh's object-space box: min xyz, max xyz (3 + 3). */
+  Min = 8,
+  Max = 11,
+}
+export const MESH_STRIDE = 14;
 
 /** Fields of a texture (f64 each). */
 export const enum TextureField {

@@ -5,7 +5,7 @@
  * `repackScene` copies the previous buffer and rewrites only what the edit changed.
  */
 
-import type { Scene, SceneItems, ShapeType, Texture } from '../scene-lang/index.ts';
+import type { Scene, SceneItems, ShapeType, Texture, TriangleMesh } from '../scene-lang/index.ts';
 import { MAX_TREE_RAYS, SHAPE_TYPES, bufferSize } from '../scene-lang/index.ts';
 import { buildBvh, type BvhLayout } from './bvh.ts';
 import {
@@ -16,6 +16,8 @@ import {
   LATTICE_BYTES,
   LIGHT_STRIDE,
   LightField,
+  MESH_STRIDE,
+  MeshField,
   NODE_STRIDE,
   PAIR_STRIDE,
   PairField,
@@ -24,6 +26,7 @@ import {
   TEXTURE_STRIDE,
   TextureField,
 } from './layout.ts';
+import { meshHierarchy, type MeshHierarchy } from './mesh-bvh.ts';
 import { sceneViews, type PackedScene } from './packed-scene.ts';
 import { LATTICE_HASH } from './perlin.ts';
 
@@ -103,10 +106,11 @@ const objectBox = new Float64Array(6);
  * Writes the world box of item i (min xyz, max xyz) into `out` and returns true, or returns false
  * when the item is unbounded: its object box's eight corners go through worldFromObject.
  */
-function worldBox(items: SceneItems, i: number, out: Float64Array): boolean {
+function worldBox(items: SceneItems, i: number, meshes: MeshPlan, out: Float64Array): boolean {
   const r = items.radius[i];
   const shape = TAG_OF_SHAPE_INDEX[items.shape[i]];
   const box = objectBox;
+  if (shape === ShapeTag.Mesh) return meshWorldBox(items, i, meshes, out);
   // The shape's own extent per axis, Infinity where it has none.
   const flat = shape === ShapeTag.Plane || shape === ShapeTag.Portal;
   const round = shape === ShapeTag.Sphere || shape === ShapeTag.Cylinder;
@@ -132,6 +136,44 @@ function worldBox(items: SceneItems, i: number, out: Float64Array): boolean {
     box[3] = Math.min(box[3], reach);
   }
   for (let k = 0; k < 6; k++) if (!Number.isFinite(box[k])) return false;
+  transformBox(items, i, out);
+  return true;
+}
+
+/**
+ * The world box of mesh item i: its mesh's object box, cut by its limits, through worldFromObject.
+ * An item whose mesh index names no mesh draws nothing: a point at its origin.
+ */
+function meshWorldBox(items: SceneItems, i: number, meshes: MeshPlan, out: Float64Array): boolean {
+  const box = objectBox;
+  const mesh = meshOfItem(items, i, meshes);
+  const bounds = mesh >= 0 ? meshes.hierarchies[mesh].bounds : null;
+  for (let axis = 0; axis < 3; axis++) {
+    let min = bounds ? bounds[axis] : 0;
+    let max = bounds ? bounds[axis + 3] : 0;
+    const limitMin = items.limits[i * 6 + axis * 2], limitMax = items.limits[i * 6 + axis * 2 + 1];
+    if (limitMin < limitMax) {
+      if (limitMin > min) min = limitMin;
+      if (limitMax < max) max = limitMax;
+      // Limits that miss the mesh leave nothing: an empty box still needs a place.
+      if (max < min) max = min;
+    }
+    box[axis * 2] = min;
+    box[axis * 2 + 1] = max;
+  }
+  transformBox(items, i, out);
+  return true;
+}
+
+/** Item i's mesh (an index into the scene's meshes), or −1 when it names none. */
+function meshOfItem(items: SceneItems, i: number, meshes: MeshPlan): number {
+  const mesh = items.mesh[i];
+  return TAG_OF_SHAPE_INDEX[items.shape[i]] === ShapeTag.Mesh && mesh >= 0 && mesh < meshes.hierarchies.length ? mesh : -1;
+}
+
+/** The world box (into `out`) of the object box in `objectBox` of item i: its eight corners through worldFromObject, widened by a hair. */
+function transformBox(items: SceneItems, i: number, out: Float64Array): void {
+  const box = objectBox;
   const m = items.worldFromObject;
   const at = i * 16;
   for (let axis = 0; axis < 3; axis++) {
@@ -154,12 +196,11 @@ function worldBox(items: SceneItems, i: number, out: Float64Array): boolean {
     out[axis] -= pad;
     out[axis + 3] += pad;
   }
-  return true;
 }
 
 /** The hierarchy of the scene's items, or (`hierarchy` false) every item listed as unbounded. */
-function buildHierarchy(items: SceneItems, hierarchy: boolean): BvhLayout {
-  const bvh = buildBvh(items.count, hierarchy ? (i, out) => worldBox(items, i, out) : () => false);
+function buildHierarchy(items: SceneItems, meshes: MeshPlan, hierarchy: boolean): BvhLayout {
+  const bvh = buildBvh(items.count, hierarchy ? (i, out) => worldBox(items, i, meshes, out) : () => false);
   // A hierarchy of one leaf (a few bounded items) saves less than its box test costs every ray:
   // its items join the unbounded ones, where the kernel pairs them. Which list holds an item
   // changes no hit, only the order of the tests.
@@ -214,10 +255,90 @@ function textureHasHoles({ image, colourKey }: TextureVariant): boolean {
   return false;
 }
 
+/**
+ * The scene's meshes as packed: each one's hierarchy (built once per `TriangleMesh`, see
+ * `meshHierarchy`), whether its normals and texture coordinates are packed, and where each of its
+ * parts lies in the mesh data section.
+ */
+interface MeshPlan {
+  readonly meshes: readonly TriangleMesh[];
+  readonly hierarchies: readonly MeshHierarchy[];
+  /** Per mesh: 1 when some item draws it smooth (its normals are packed). */
+  readonly withNormals: Uint8Array;
+  /** Per mesh: 1 when it has texture coordinates and some item's texture or checkerboard reads them. */
+  readonly withUvs: Uint8Array;
+  /** Per mesh, `MESH_STRIDE` numbers: its record. */
+  readonly records: Float64Array;
+  readonly dataBytes: number;
+}
+
+function planMeshes(scene: Scene): MeshPlan {
+  const meshes = scene.meshes.map((entry) => entry.mesh);
+  const hierarchies = meshes.map(meshHierarchy);
+  const withNormals = new Uint8Array(meshes.length);
+  const withUvs = new Uint8Array(meshes.length);
+  const items = scene.items;
+  for (let i = 0; i < items.count; i++) {
+    const mesh = TAG_OF_SHAPE_INDEX[items.shape[i]] === ShapeTag.Mesh ? items.mesh[i] : -1;
+    if (!(mesh >= 0 && mesh < meshes.length)) continue;
+    if (items.smooth[i]) withNormals[mesh] = 1;
+    if (meshes[mesh].uvs && (items.texture[i] >= 0 || items.checkerSize[i] > 0)) withUvs[mesh] = 1;
+  }
+  const records = new Float64Array(meshes.length * MESH_STRIDE);
+  let at = 0;
+  meshes.forEach((mesh, k) => {
+    const hierarchy = hierarchies[k];
+    const vertexCount = mesh.positions.length / 3;
+    const r = k * MESH_STRIDE;
+    records[r + MeshField.NodeCount] = hierarchy.nodeCount;
+    records[r + MeshField.NodesAt] = at;
+    at += hierarchy.nodeCount * NODE_STRIDE * 8;
+    records[r + MeshField.VertexCount] = vertexCount;
+    records[r + MeshField.VerticesAt] = at;
+    at += vertexCount * 3 * 8;
+    records[r + MeshField.NormalsAt] = withNormals[k] ? at : -1;
+    if (withNormals[k]) at += vertexCount * 3 * 8;
+    records[r + MeshField.UvsAt] = withUvs[k] ? at : -1;
+    if (withUvs[k]) at += vertexCount * 2 * 8;
+    records[r + MeshField.TriangleCount] = hierarchy.triangles.length / 3;
+    records[r + MeshField.TrianglesAt] = at;
+    at = align8(at + hierarchy.triangles.length * 4);
+    for (let axis = 0; axis < 6; axis++) records[r + MeshField.Min + axis] = hierarchy.bounds[axis];
+  });
+  return { meshes, hierarchies, withNormals, withUvs, records, dataBytes: at };
+}
+
+/** Writes the mesh records and data of `plan`. */
+function writeMeshes(views: ReturnType<typeof sceneViews>, plan: MeshPlan): void {
+  views.meshes.set(plan.records);
+  const data = views.meshData;
+  const numbers = new Float64Array(data.buffer, data.byteOffset, data.byteLength >> 3);
+  const words = new Int32Array(data.buffer, data.byteOffset, data.byteLength >> 2);
+  plan.meshes.forEach((mesh, k) => {
+    const r = k * MESH_STRIDE;
+    const records = plan.records;
+    numbers.set(plan.hierarchies[k].nodes, records[r + MeshField.NodesAt] / 8);
+    const vertexCount = records[r + MeshField.VertexCount];
+    numbers.set(mesh.positions.subarray(0, vertexCount * 3), records[r + MeshField.VerticesAt] / 8);
+    if (plan.withNormals[k]) numbers.set(mesh.normals.subarray(0, vertexCount * 3), records[r + MeshField.NormalsAt] / 8);
+    if (plan.withUvs[k]) numbers.set(mesh.uvs!.subarray(0, vertexCount * 2), records[r + MeshField.UvsAt] / 8);
+    words.set(plan.hierarchies[k].triangles, records[r + MeshField.TrianglesAt] / 4);
+  });
+}
+
+/** Whether two mesh plans pack the same bytes: the same mesh objects, with the same parts. */
+function sameMeshes(a: MeshPlan, b: MeshPlan): boolean {
+  return (
+    a.meshes.length === b.meshes.length &&
+    a.meshes.every((mesh, k) => mesh === b.meshes[k] && a.withNormals[k] === b.withNormals[k] && a.withUvs[k] === b.withUvs[k])
+  );
+}
+
 /** Everything decided before a byte is written: the hierarchy, textures, pairs and where each section goes. */
 interface PackPlan {
   readonly bvh: BvhLayout;
   readonly textures: TexturePlan;
+  readonly meshes: MeshPlan;
   /** Per item: 1 when its texture variant has holes. */
   readonly holes: Uint8Array;
   readonly pairs: Pairs;
@@ -225,7 +346,7 @@ interface PackPlan {
 }
 
 /** The section offsets and counts of the header, as `Header` fields in a scratch header. */
-function planLayout(scene: Scene, bvh: BvhLayout, textures: TexturePlan, pairs: Pairs): Float64Array {
+function planLayout(scene: Scene, bvh: BvhLayout, textures: TexturePlan, pairs: Pairs, meshes: MeshPlan): Float64Array {
   const h = new Float64Array(HEADER_FIELDS);
   const lightsAt = HEADER_FIELDS * 8;
   const itemsAt = lightsAt + scene.lights.length * LIGHT_STRIDE * 8;
@@ -237,6 +358,8 @@ function planLayout(scene: Scene, bvh: BvhLayout, textures: TexturePlan, pairs: 
   const texturesAt = align8(unpairedAt + pairs.unpaired.length * 4);
   const latticeAt = texturesAt + textures.variants.length * TEXTURE_STRIDE * 8;
   const texelsAt = latticeAt + LATTICE_BYTES;
+  const meshesAt = align16(texelsAt + textures.texelCount * 4);
+  const meshDataAt = meshesAt + meshes.meshes.length * MESH_STRIDE * 8;
   h[Header.LightCount] = scene.lights.length;
   h[Header.ItemCount] = scene.items.count;
   h[Header.NodeCount] = bvh.nodes.length / NODE_STRIDE;
@@ -252,7 +375,11 @@ function planLayout(scene: Scene, bvh: BvhLayout, textures: TexturePlan, pairs: 
   h[Header.TexturesAt] = texturesAt;
   h[Header.LatticeAt] = latticeAt;
   h[Header.TexelsAt] = texelsAt;
-  h[Header.ByteLength] = align8(texelsAt + textures.texelCount * 4);
+  h[Header.MeshCount] = meshes.meshes.length;
+  h[Header.MeshesAt] = meshesAt;
+  h[Header.MeshDataAt] = meshDataAt;
+  h[Header.MeshDataBytes] = meshes.dataBytes;
+  h[Header.ByteLength] = meshDataAt + meshes.dataBytes;
   h[Header.PairCount] = pairs.count;
   h[Header.UnpairedCount] = pairs.unpaired.length;
   h[Header.PairsAt] = pairsAt;
@@ -265,19 +392,21 @@ const LAYOUT_FIELDS = [
   Header.LightCount, Header.ItemCount, Header.NodeCount, Header.LeafItemCount, Header.UnboundedCount, Header.TextureCount,
   Header.TexelBytes, Header.LightsAt, Header.ItemsAt, Header.NodesAt, Header.LeavesAt, Header.UnboundedAt, Header.TexturesAt,
   Header.LatticeAt, Header.TexelsAt, Header.ByteLength, Header.PairCount, Header.UnpairedCount, Header.PairsAt, Header.UnpairedAt,
+  Header.MeshCount, Header.MeshesAt, Header.MeshDataAt, Header.MeshDataBytes,
 ] as const;
 
-function planPack(scene: Scene, bvh: BvhLayout, textures: TexturePlan): PackPlan {
+function planPack(scene: Scene, bvh: BvhLayout, textures: TexturePlan, meshes: MeshPlan): PackPlan {
   const variantHasHoles = textures.variants.map(textureHasHoles);
   const holes = new Uint8Array(scene.items.count);
   for (let i = 0; i < holes.length; i++) if (textures.variantOf[i] >= 0 && variantHasHoles[textures.variantOf[i]]) holes[i] = 1;
   const pairs = pairUnbounded(scene.items, bvh.unbounded, holes);
-  return { bvh, textures, holes, pairs, layout: planLayout(scene, bvh, textures, pairs) };
+  return { bvh, textures, meshes, holes, pairs, layout: planLayout(scene, bvh, textures, pairs, meshes) };
 }
 
 export function packScene(scene: Scene, options: PackOptions = {}): PackedScene {
   const { allocate = newBuffer, hierarchy = true } = options;
-  const plan = planPack(scene, buildHierarchy(scene.items, hierarchy), planTextures(scene));
+  const meshes = planMeshes(scene);
+  const plan = planPack(scene, buildHierarchy(scene.items, meshes, hierarchy), planTextures(scene), meshes);
   return writeScene(scene, plan, allocate);
 }
 
@@ -295,6 +424,7 @@ function writeScene(scene: Scene, plan: PackPlan, allocate: SceneAllocator): Pac
   });
   writeHierarchy(views, plan.bvh);
   views.lattice.set(LATTICE_HASH);
+  writeMeshes(views, plan.meshes);
 
   const texels = views.texels;
   const textureRecords = views.textures;
@@ -388,6 +518,8 @@ function writeItem(records: Float64Array, items: SceneItems, i: number, plan: Pa
   records[at + ItemField.NoiseOctaves] = items.noiseOctaves[i];
   records[at + ItemField.NoisePersistence] = items.noisePersistence[i];
   records[at + ItemField.PortalPartner] = items.portalPartner[i];
+  records[at + ItemField.Mesh] = meshOfItem(items, i, plan.meshes);
+  records[at + ItemField.Smooth] = items.smooth[i];
 }
 
 /** Writes the pairs (copies of their items' records, which must be written first) and the unpaired list. */
@@ -483,8 +615,14 @@ export function repackScene(previous: PackedRevision, scene: Scene, options: Pac
   const items = scene.items;
   const textures = planTextures(scene);
   const earlierTextures = planTextures(before);
+  const meshes = planMeshes(scene);
   const afresh = (): RepackedScene => ({ ...packScene(scene, options), rewrittenItems: null });
-  if (items.count !== before.items.count || scene.lights.length !== before.lights.length || !sameVariants(textures, earlierTextures)) {
+  if (
+    items.count !== before.items.count ||
+    scene.lights.length !== before.lights.length ||
+    !sameVariants(textures, earlierTextures) ||
+    !sameMeshes(meshes, planMeshes(before))
+  ) {
     return afresh();
   }
   // A flat list (no nodes) depends on no box; a hierarchy stays while no box moved.
@@ -496,7 +634,7 @@ export function repackScene(previous: PackedRevision, scene: Scene, options: Pac
   markChangedRecords(before.items, items, changed);
   markChangedWords(earlierTextures.variantOf, textures.variantOf, 1, changed);
 
-  const plan = planPack(scene, { nodes: earlier.nodes, leaves: earlier.leaves, unbounded: earlier.unbounded }, textures);
+  const plan = planPack(scene, { nodes: earlier.nodes, leaves: earlier.leaves, unbounded: earlier.unbounded }, textures, meshes);
   if (LAYOUT_FIELDS.some((field) => plan.layout[field] !== earlier.header[field])) {
     return { ...writeScene(scene, plan, allocate), rewrittenItems: null };
   }
@@ -538,6 +676,7 @@ function markChangedBoxes(before: SceneItems, after: SceneItems, changed: Uint8A
     markChangedNumbers(before.radius, after.radius, 1, changed),
     markChangedNumbers(before.limits, after.limits, 6, changed),
     markChangedNumbers(before.worldFromObject, after.worldFromObject, 16, changed),
+    markChangedWords(before.mesh, after.mesh, 1, changed),
   ];
   return moved.some(Boolean);
 }
@@ -555,7 +694,7 @@ function markChangedRecords(before: SceneItems, after: SceneItems, changed: Uint
   numbers('color2', 3);
   for (const name of ['reflect', 'opacity', 'brightness', 'intensity', 'checkerSize', 'textureScale'] as const) numbers(name, 1);
   for (const name of ['noiseFrequency', 'noisePersistence'] as const) numbers(name, 1);
-  for (const name of ['textureRepeat', 'noiseMode', 'noiseOctaves'] as const) bytes(name);
+  for (const name of ['textureRepeat', 'noiseMode', 'noiseOctaves', 'smooth'] as const) bytes(name);
   markChangedWords(before.portalPartner, after.portalPartner, 1, changed);
 }
 

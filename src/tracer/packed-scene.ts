@@ -10,6 +10,7 @@ import {
   ItemField,
   LATTICE_BYTES,
   LIGHT_STRIDE,
+  MESH_STRIDE,
   NODE_STRIDE,
   PAIR_STRIDE,
   ShapeTag,
@@ -88,6 +89,9 @@ export interface SceneViews {
   readonly textures: Float64Array;
   readonly lattice: Uint8Array;
   readonly texels: Uint8Array;
+  readonly meshes: Float64Array;
+  /** The mesh data section, which the mesh records' offsets count into. */
+  readonly meshData: Uint8Array;
 }
 
 export function sceneViews(packed: PackedScene): SceneViews {
@@ -107,5 +111,7 @@ export function sceneViews(packed: PackedScene): SceneViews {
     textures: f64(Header.TexturesAt, h[Header.TextureCount] * TEXTURE_STRIDE),
     lattice: new Uint8Array(buffer, byteOffset + h[Header.LatticeAt], LATTICE_BYTES),
     texels: new Uint8Array(buffer, byteOffset + h[Header.TexelsAt], h[Header.TexelBytes]),
+    meshes: f64(Header.MeshesAt, h[Header.MeshCount] * MESH_STRIDE),
+    meshData: new Uint8Array(buffer, byteOffset + h[Header.MeshDataAt], h[Header.MeshDataBytes]),
   };
 }

@@ -20,6 +20,8 @@ import {
   LIGHT_STRIDE,
   LightField,
   MAX_BVH_DEPTH,
+  MESH_STRIDE,
+  MeshField,
   NODE_STRIDE,
   NodeField,
   NoiseTag,
@@ -50,8 +52,11 @@ export const enum HitField {
   ObjectDirection = 5,
   /** The object-space hit point (3). */
   Point = 8,
+  /** For a mesh: the packed triangle hit, and the barycentric weights of its three vertices (3). */
+  Triangle = 11,
+  Weights = 12,
 }
-const HIT_FIELDS = 11;
+const HIT_FIELDS = 15;
 
 /** The surface record of `surfaceColour`: colour, then the texel's alpha. */
 const enum SurfaceField {
@@ -97,6 +102,24 @@ export class Tracer {
   private readonly lastBlocker: Int32Array;
   /** Node indices still to visit in a BVH walk. */
   private readonly bvhStack = new Int32Array(MAX_BVH_DEPTH * 2);
+  /** Node indices still to visit in a mesh's own hierarchy (walked inside a scene BVH leaf). */
+  private readonly meshStack = new Int32Array(MAX_BVH_DEPTH * 2);
+  /** The mesh records, and the mesh data section as numbers and as 32-bit words. */
+  private readonly meshRecords: Float64Array;
+  private readonly meshNumbers: Float64Array;
+  private readonly meshWords: Int32Array;
+  /** Whether the hit tests answer an any-hit query (a shadow ray): a mesh stops at its first triangle. */
+  private anyHit = false;
+  /** The triangle and barycentric weights of `intersectItem`'s mesh candidate, and of the kept one. */
+  private candidateTriangle = -1;
+  private readonly candidateWeights = new Float64Array(3);
+  private keptTriangle = -1;
+  private readonly keptWeights = new Float64Array(3);
+  /** The mesh triangle and weights `surfaceColour` reads for a mesh item. */
+  private surfaceTriangle = -1;
+  private readonly surfaceWeights = new Float64Array(3);
+  /** Texture fractions of a mesh's point, from its texture coordinates (u, v). */
+  private readonly meshFractions = new Float64Array(2);
   private readonly lightCount: number;
   private readonly maxBounces: number;
   /** The most secondary rays a camera ray's tree may hold, and how many this one's holds so far. */
@@ -148,6 +171,10 @@ export class Tracer {
     this.bvhNodes = views.nodes;
     this.bvhItems = views.leaves;
     this.unboundedItems = views.unbounded;
+    this.meshRecords = views.meshes;
+    const data = views.meshData;
+    this.meshNumbers = new Float64Array(data.buffer, data.byteOffset, data.byteLength >> 3);
+    this.meshWords = new Int32Array(data.buffer, data.byteOffset, data.byteLength >> 2);
     this.lightCount = g[Header.LightCount];
     this.maxBounces = g[Header.MaxBounces];
     this.rayTreeLimit = g[Header.RayTreeLimit];
@@ -200,6 +227,10 @@ export class Tracer {
     hit[HitField.Point] = pox + t * pdx;
     hit[HitField.Point + 1] = poy + t * pdy;
     hit[HitField.Point + 2] = poz + t * pdz;
+    hit[HitField.Triangle] = this.keptTriangle;
+    hit[HitField.Weights] = this.keptWeights[0];
+    hit[HitField.Weights + 1] = this.keptWeights[1];
+    hit[HitField.Weights + 2] = this.keptWeights[2];
   }
 
   /**
@@ -231,6 +262,7 @@ export class Tracer {
     }
     const o = at + ItemField.ObjectFromWorld;
     const shape = m[at + ItemField.Shape];
+    if (shape === ShapeTag.Mesh) return this.intersectMesh(at);
     const limitT = this.limitT;
     // The object-space z row first: a plane or portal is decided on it alone, mostly as a miss.
     const pz = m[o + 8] * ox + m[o + 9] * oy + m[o + 10] * oz + m[o + 11];
@@ -310,10 +342,177 @@ export class Tracer {
   }
 
   /**
+   * Whether the ray in `ray` hits a triangle of mesh item `at` that counts (as `intersectItem`
+   * says), walking the mesh's own hierarchy in object space; the distance goes to `candidateT`,
+   * the triangle and its barycentric weights to `candidateTriangle` and `candidateWeights`. The
+   * ray goes into object space as for every shape (its direction not renormalised), so the
+   * object-space t is the world t. Among triangles at one distance the first packed wins, as
+   * items do, so the walk's order never shows. A triangle outside the limits or on a texture hole
+   * does not count, and the walk goes on. An any-hit query stops at the first that counts.
+   *
+   * The ray–triangle test is the watertight one of Woop, Benthin and Wald (2013): the vertices
+   * go into a space where the ray is the +z axis from the origin (axes permuted so the ray's
+   * largest component is z, then sheared), where a hit is the origin lying inside the triangle's
+   * 2D projection. Each vertex's transform depends on the vertex and the ray alone, and the edge
+   * function of an edge is the exact negation of itself walked the other way, so a ray through an
+   * edge or vertex shared by triangles has a sign every one of them agrees on: it is inside one
+   * of them, or on the edge, where a zero counts as inside (hit twice, never zero times).
+   */
+  private intersectMesh(at: number): boolean {
+    const m = this.items;
+    const mesh = m[at + ItemField.Mesh];
+    if (mesh < 0) return false;
+    const record = mesh * MESH_STRIDE;
+    const records = this.meshRecords;
+    if (records[record + MeshField.NodeCount] === 0) return false;
+    const numbers = this.meshNumbers;
+    const words = this.meshWords;
+    const nodes = records[record + MeshField.NodesAt] / 8;
+    const vertices = records[record + MeshField.VerticesAt] / 8;
+    const triangles = records[record + MeshField.TrianglesAt] / 4;
+    const ray = this.ray;
+    const ox = ray[0], oy = ray[1], oz = ray[2], dx = ray[3], dy = ray[4], dz = ray[5];
+    // The ray in object space, with the very expressions of `recordHit`.
+    const b = at + ItemField.ObjectFromWorld;
+    const px = m[b] * ox + m[b + 1] * oy + m[b + 2] * oz + m[b + 3];
+    const py = m[b + 4] * ox + m[b + 5] * oy + m[b + 6] * oz + m[b + 7];
+    const pz = m[b + 8] * ox + m[b + 9] * oy + m[b + 10] * oz + m[b + 11];
+    const vx = m[b] * dx + m[b + 1] * dy + m[b + 2] * dz;
+    const vy = m[b + 4] * dx + m[b + 5] * dy + m[b + 6] * dz;
+    const vz = m[b + 8] * dx + m[b + 9] * dy + m[b + 10] * dz;
+    // The permutation: kz the axis of the largest |component|, kx, ky the next two (swapped for a
+    // negative kz, which keeps the winding; no face is culled, so it only fixes the signs).
+    const ax = Math.abs(vx), ay = Math.abs(vy), az = Math.abs(vz);
+    const kz = ax >= ay ? (ax >= az ? 0 : 2) : ay >= az ? 1 : 2;
+    let kx = kz === 2 ? 0 : kz + 1;
+    let ky = kx === 2 ? 0 : kx + 1;
+    const dkz = kz === 0 ? vx : kz === 1 ? vy : vz;
+    if (dkz < 0) {
+      const swap = kx;
+      kx = ky;
+      ky = swap;
+    }
+    const dkx = kx === 0 ? vx : kx === 1 ? vy : vz;
+    const dky = ky === 0 ? vx : ky === 1 ? vy : vz;
+    const okx = kx === 0 ? px : kx === 1 ? py : pz;
+    const oky = ky === 0 ? px : ky === 1 ? py : pz;
+    const okz = kz === 0 ? px : kz === 1 ? py : pz;
+    const shearX = dkx / dkz, shearY = dky / dkz, shearZ = 1 / dkz;
+
+    const anyHit = this.anyHit;
+    const tieItem = at < this.limitItem;
+    const axes = m[at + ItemField.LimitAxes];
+    const l = at + ItemField.Limits;
+    const holes = m[at + ItemField.TextureHasHoles] !== 0;
+    let bestT = this.limitT;
+    let bestTriangle = -1;
+    let bestU = 0, bestV = 0, bestW = 0, bestDet = 1;
+
+    const ix = 1 / vx, iy = 1 / vy, iz = 1 / vz;
+    const stack = this.meshStack;
+    let top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const node = stack[--top];
+      const n = nodes + node * NODE_STRIDE;
+      let enter = 0;
+      let leave = bestT;
+      let t1 = (numbers[n + NodeField.Min] - px) * ix, t2 = (numbers[n + NodeField.Max] - px) * ix;
+      if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
+      if (t1 > enter) enter = t1;
+      if (t2 < leave) leave = t2;
+      t1 = (numbers[n + NodeField.Min + 1] - py) * iy; t2 = (numbers[n + NodeField.Max + 1] - py) * iy;
+      if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
+      if (t1 > enter) enter = t1;
+      if (t2 < leave) leave = t2;
+      t1 = (numbers[n + NodeField.Min + 2] - pz) * iz; t2 = (numbers[n + NodeField.Max + 2] - pz) * iz;
+      if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
+      if (t1 > enter) enter = t1;
+      if (t2 < leave) leave = t2;
+      if (enter > leave) continue;
+      const kind = numbers[n + NodeField.Kind];
+      const next = numbers[n + NodeField.Next];
+      if (kind < 0) {
+        const axis = -1 - kind;
+        const lowerFirst = (axis === 0 ? vx : axis === 1 ? vy : vz) >= 0;
+        stack[top++] = lowerFirst ? next : node + 1;
+        stack[top++] = lowerFirst ? node + 1 : next;
+        continue;
+      }
+      for (let triangle = next; triangle < next + kind; triangle++) {
+        const corners = triangles + triangle * 3;
+        const va = vertices + words[corners] * 3, vb = vertices + words[corners + 1] * 3, vc = vertices + words[corners + 2] * 3;
+        const aKz = numbers[va + kz] - okz, bKz = numbers[vb + kz] - okz, cKz = numbers[vc + kz] - okz;
+        const aX = numbers[va + kx] - okx - shearX * aKz, aY = numbers[va + ky] - oky - shearY * aKz;
+        const bX = numbers[vb + kx] - okx - shearX * bKz, bY = numbers[vb + ky] - oky - shearY * bKz;
+        const cX = numbers[vc + kx] - okx - shearX * cKz, cY = numbers[vc + ky] - oky - shearY * cKz;
+        const u = cX * bY - cY * bX;
+        const v = aX * cY - aY * cX;
+        const w = bX * aY - bY * aX;
+        if ((u < 0 || v < 0 || w < 0) && (u > 0 || v > 0 || w > 0)) continue;
+        const det = u + v + w;
+        if (det === 0) continue;
+        const t = (u * (shearZ * aKz) + v * (shearZ * bKz) + w * (shearZ * cKz)) / det;
+        if (!(t > 0 && (t < bestT || (t === bestT && (bestTriangle < 0 ? tieItem : triangle < bestTriangle))))) continue;
+        if (axes !== 0) {
+          const x = px + t * vx, y = py + t * vy, z = pz + t * vz;
+          if ((axes & 1) !== 0 && (x < m[l] || x > m[l + 1])) continue;
+          if ((axes & 2) !== 0 && (y < m[l + 2] || y > m[l + 3])) continue;
+          if ((axes & 4) !== 0 && (z < m[l + 4] || z > m[l + 5])) continue;
+        }
+        if (holes) {
+          this.point[0] = px + t * vx;
+          this.point[1] = py + t * vy;
+          this.point[2] = pz + t * vz;
+          this.surfaceTriangle = triangle;
+          this.surfaceWeights[0] = u / det;
+          this.surfaceWeights[1] = v / det;
+          this.surfaceWeights[2] = w / det;
+          this.surfaceColour(at, ShapeTag.Mesh, true);
+          if (this.surface[SurfaceField.Alpha] === 0) continue;
+        }
+        bestT = t;
+        bestTriangle = triangle;
+        bestU = u; bestV = v; bestW = w; bestDet = det;
+        if (anyHit) break;
+      }
+      if (anyHit && bestTriangle >= 0) break;
+    }
+    if (bestTriangle < 0) return false;
+    this.candidateT = bestT;
+    this.candidateTriangle = bestTriangle;
+    this.candidateWeights[0] = bestU / bestDet;
+    this.candidateWeights[1] = bestV / bestDet;
+    this.candidateWeights[2] = bestW / bestDet;
+    return true;
+  }
+
+  /**
+   * The texture fractions (u, v in [0, 1] of the image, v from the top) of mesh item `at` at
+   * `surfaceTriangle` into `meshFractions`, from its vertices' texture coordinates blended by
+   * `surfaceWeights`; false when its mesh has none packed (then it maps as a sphere does).
+   */
+  private meshTextureFractions(at: number): boolean {
+    const record = this.items[at + ItemField.Mesh] * MESH_STRIDE;
+    const uvsAt = this.meshRecords[record + MeshField.UvsAt];
+    if (uvsAt < 0) return false;
+    const numbers = this.meshNumbers;
+    const uvs = uvsAt / 8;
+    const corners = this.meshRecords[record + MeshField.TrianglesAt] / 4 + this.surfaceTriangle * 3;
+    const a = uvs + this.meshWords[corners] * 2, b = uvs + this.meshWords[corners + 1] * 2, c = uvs + this.meshWords[corners + 2] * 2;
+    const w = this.surfaceWeights;
+    this.meshFractions[0] = w[0] * numbers[a] + w[1] * numbers[b] + w[2] * numbers[c];
+    // OBJ's v runs up the image, the texel rows down it.
+    this.meshFractions[1] = 1 - (w[0] * numbers[a + 1] + w[1] * numbers[b + 1] + w[2] * numbers[c + 1]);
+    return true;
+  }
+
+  /**
    * Finds the nearest hit along the ray in `ray` and writes the hit record for it. Returns whether
    * there is one.
    */
   private findNearest(): boolean {
+    this.anyHit = false;
     this.limitT = Infinity;
     this.limitItem = -1;
     const unbounded = this.unboundedItems;
@@ -329,11 +528,16 @@ export class Tracer {
     if (!this.intersectItem(at)) return;
     this.limitT = this.candidateT;
     this.limitItem = at;
+    this.keptTriangle = this.candidateTriangle;
+    this.keptWeights[0] = this.candidateWeights[0];
+    this.keptWeights[1] = this.candidateWeights[1];
+    this.keptWeights[2] = this.candidateWeights[2];
   }
 
   /** Whether anything lies on the ray in `ray` closer than `limitT` (an any-hit query). */
   private occluded(light: number): boolean {
     this.rays.shadow++;
+    this.anyHit = true;
     this.limitItem = -1;
     // Neighbouring shadow rays towards one light are mostly stopped by the same item: ask it first.
     const cached = this.lastBlocker[light];
@@ -424,9 +628,13 @@ export class Tracer {
     const texture = m[at + ItemField.Texture];
     const checker = m[at + ItemField.CheckerSize];
     if (texture >= 0 || checker > 0) {
-      // Spherical coordinates (shared by sphere, cylinder and cone), as fractions of the image.
+      // Spherical coordinates (shared by sphere, cylinder, cone and a mesh without texture
+      // coordinates), as fractions of the image.
       let uFraction = 0, vFraction = 0;
-      if (shape !== ShapeTag.Plane && shape !== ShapeTag.Portal) {
+      if (shape === ShapeTag.Mesh && this.meshTextureFractions(at)) {
+        uFraction = this.meshFractions[0];
+        vFraction = this.meshFractions[1];
+      } else if (shape !== ShapeTag.Plane && shape !== ShapeTag.Portal) {
         const length = Math.sqrt(x * x + y * y + z * z);
         const qx = length > 0 ? x / length : 0;
         const qy = length > 0 ? y / length : 0;
@@ -517,6 +725,7 @@ export class Tracer {
    * plane's faces the hit's ray.
    */
   private worldNormal(at: number, shape: number): void {
+    if (shape === ShapeTag.Mesh) return this.meshWorldNormal(at);
     const m = this.items;
     const hit = this.hit;
     const x = hit[HitField.Point], y = hit[HitField.Point + 1], z = hit[HitField.Point + 2];
@@ -550,6 +759,54 @@ export class Tracer {
     } else {
       // No direction to be had (a zero, or a cone of k = 1e308 whose tan(k²) is NaN): no normal,
       // as at a point where it vanishes, rather than NaN in every colour it touches.
+      wx = 0; wy = 0; wz = 0;
+    }
+    this.normal[0] = wx;
+    this.normal[1] = wy;
+    this.normal[2] = wz;
+  }
+
+  /**
+   * The unit world normal of mesh item `at` at the hit record's triangle into `normal`: the
+   * triangle's own (geometric) normal, or with `smooth` its vertex normals blended by the hit's
+   * barycentric weights, turned to face the ray (by the geometric normal) and taken to world space
+   * through the inverse transpose of worldFromObject (the transpose of objectFromWorld), which
+   * keeps it normal to the surface under any affine transform.
+   */
+  private meshWorldNormal(at: number): void {
+    const m = this.items;
+    const hit = this.hit;
+    const record = m[at + ItemField.Mesh] * MESH_STRIDE;
+    const records = this.meshRecords;
+    const numbers = this.meshNumbers;
+    const words = this.meshWords;
+    const vertices = records[record + MeshField.VerticesAt] / 8;
+    const corners = records[record + MeshField.TrianglesAt] / 4 + hit[HitField.Triangle] * 3;
+    const ia = words[corners], ib = words[corners + 1], ic = words[corners + 2];
+    const a = vertices + ia * 3, b = vertices + ib * 3, c = vertices + ic * 3;
+    const e1x = numbers[b] - numbers[a], e1y = numbers[b + 1] - numbers[a + 1], e1z = numbers[b + 2] - numbers[a + 2];
+    const e2x = numbers[c] - numbers[a], e2y = numbers[c + 1] - numbers[a + 1], e2z = numbers[c + 2] - numbers[a + 2];
+    let nx = e1y * e2z - e1z * e2y;
+    let ny = e1z * e2x - e1x * e2z;
+    let nz = e1x * e2y - e1y * e2x;
+    const facing = nx * hit[HitField.ObjectDirection] + ny * hit[HitField.ObjectDirection + 1] + nz * hit[HitField.ObjectDirection + 2] > 0 ? -1 : 1;
+    if (m[at + ItemField.Smooth] !== 0) {
+      const normals = records[record + MeshField.NormalsAt] / 8;
+      const na = normals + ia * 3, nb = normals + ib * 3, nc = normals + ic * 3;
+      const w0 = hit[HitField.Weights], w1 = hit[HitField.Weights + 1], w2 = hit[HitField.Weights + 2];
+      nx = w0 * numbers[na] + w1 * numbers[nb] + w2 * numbers[nc];
+      ny = w0 * numbers[na + 1] + w1 * numbers[nb + 1] + w2 * numbers[nc + 1];
+      nz = w0 * numbers[na + 2] + w1 * numbers[nb + 2] + w2 * numbers[nc + 2];
+    }
+    nx *= facing; ny *= facing; nz *= facing;
+    const o = at + ItemField.ObjectFromWorld;
+    let wx = m[o] * nx + m[o + 4] * ny + m[o + 8] * nz;
+    let wy = m[o + 1] * nx + m[o + 5] * ny + m[o + 9] * nz;
+    let wz = m[o + 2] * nx + m[o + 6] * ny + m[o + 10] * nz;
+    const length = Math.sqrt(wx * wx + wy * wy + wz * wz);
+    if (length > 0 && length < Infinity) {
+      wx /= length; wy /= length; wz /= length;
+    } else {
       wx = 0; wy = 0; wz = 0;
     }
     this.normal[0] = wx;
@@ -610,6 +867,10 @@ export class Tracer {
     this.point[0] = lx;
     this.point[1] = ly;
     this.point[2] = lz;
+    this.surfaceTriangle = hit[HitField.Triangle];
+    this.surfaceWeights[0] = hit[HitField.Weights];
+    this.surfaceWeights[1] = hit[HitField.Weights + 1];
+    this.surfaceWeights[2] = hit[HitField.Weights + 2];
     this.surfaceColour(at, shape);
     const surface = this.surface;
     const cr = surface[SurfaceField.R], cg = surface[SurfaceField.G], cb = surface[SurfaceField.B];

@@ -6,6 +6,8 @@
 
 import { ItemField, LightField, ShapeTag } from '../../layout';
 import { ITEM_BYTES, LIGHT_BYTES, ambientB, ambientG, ambientR, f64At, items, lightCount, lights, maxBounces, rayTreeLimit } from './scene';
+import * as meshes from './meshes';
+import { meshWorldNormal } from './meshes';
 import * as search from './search';
 import { findNearest, occluded } from './search';
 import * as shapes from './shapes';
@@ -57,9 +59,14 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
   const lx = search.hitX, ly = search.hitY, lz = search.hitZ;
   const odx = search.hitObjectDX, ody = search.hitObjectDY, odz = search.hitObjectDZ;
 
-  worldNormal(at, shape, lx, ly, lz, odz);
+  if (shape == ShapeTag.Mesh) meshWorldNormal(at, odx, ody, odz);
+  else worldNormal(at, shape, lx, ly, lz, odz);
   const wnx = shapes.normalX, wny = shapes.normalY, wnz = shapes.normalZ;
 
+  surface.surfaceTriangle = meshes.keptTriangle;
+  surface.surfaceW0 = meshes.keptW0;
+  surface.surfaceW1 = meshes.keptW1;
+  surface.surfaceW2 = meshes.keptW2;
   surfaceColour(at, shape, lx, ly, lz);
   const cr = surface.surfaceR, cg = surface.surfaceG, cb = surface.surfaceB;
   let opacity = f64At(at, ItemField.Opacity) * surface.surfaceAlpha;

@@ -7,14 +7,15 @@
  * `src/tracer/layout.ts` defines, imported from that very file.
  */
 
-import { HEADER_FIELDS, Header, ITEM_STRIDE, LIGHT_STRIDE, MAX_BVH_DEPTH, NODE_STRIDE, PAIR_STRIDE, TEXTURE_STRIDE } from '../../layout';
+import { HEADER_FIELDS, Header, ITEM_STRIDE, LIGHT_STRIDE, MAX_BVH_DEPTH, MESH_STRIDE, NODE_STRIDE, PAIR_STRIDE, TEXTURE_STRIDE } from '../../layout';
 
 export const ITEM_BYTES: usize = ITEM_STRIDE << 3;
 export const LIGHT_BYTES: usize = LIGHT_STRIDE << 3;
 export const NODE_BYTES: usize = NODE_STRIDE << 3;
 export const TEXTURE_BYTES: usize = TEXTURE_STRIDE << 3;
 export const PAIR_BYTES: usize = PAIR_STRIDE << 3;
-/** Bytes of a worker's scratch area besides its last-blocker table: the BVH walk's stack. */
+export const MESH_BYTES: usize = MESH_STRIDE << 3;
+/** Bytes of one hierarchy walk's stack. */
 export const STACK_BYTES: usize = MAX_BVH_DEPTH * 2 * 4;
 
 // Section addresses.
@@ -28,6 +29,9 @@ export let unpaired: usize = 0;
 export let textures: usize = 0;
 export let lattice: usize = 0;
 export let texels: usize = 0;
+export let meshes: usize = 0;
+/** The mesh data section, which the mesh records' offsets count into. */
+export let meshData: usize = 0;
 // Counts.
 export let itemCount: i32 = 0;
 export let lightCount: i32 = 0;
@@ -49,8 +53,10 @@ export let ambientG: f64 = 0;
 export let ambientB: f64 = 0;
 export let header: usize = 0;
 export let seed: i32 = 0;
-// This worker's scratch: the BVH stack (i32 node indices), then one last-blocker per light.
+// This worker's scratch: the BVH stack (i32 node indices), a mesh hierarchy's stack (walked
+// inside a leaf of the scene's), then one last-blocker per light.
 export let bvhStack: usize = 0;
+export let meshStack: usize = 0;
 export let lastBlocker: usize = 0;
 
 /** Reads field `field` of the record at `record`. */
@@ -72,7 +78,7 @@ export let lastBlocker: usize = 0;
 }
 
 /**
- * Binds the scene at `scene` and the scratch area at `scratch` (STACK_BYTES + 4 bytes per light,
+ * Binds the scene at `scene` and the scratch area at `scratch` (2·STACK_BYTES + 4 bytes per light,
  * owned by the calling worker alone).
  */
 export function bind(scene: usize, scratch: usize): void {
@@ -88,6 +94,8 @@ export function bind(scene: usize, scratch: usize): void {
   textures = scene + <usize>f64At(h, Header.TexturesAt);
   lattice = scene + <usize>f64At(h, Header.LatticeAt);
   texels = scene + <usize>f64At(h, Header.TexelsAt);
+  meshes = scene + <usize>f64At(h, Header.MeshesAt);
+  meshData = scene + <usize>f64At(h, Header.MeshDataAt);
   itemCount = <i32>f64At(h, Header.ItemCount);
   lightCount = <i32>f64At(h, Header.LightCount);
   nodeCount = <i32>f64At(h, Header.NodeCount);
@@ -106,13 +114,14 @@ export function bind(scene: usize, scratch: usize): void {
   ambientB = f64At(h, Header.Ambient + 2);
   seed = toInt32(f64At(h, Header.Seed));
   bvhStack = scratch;
-  lastBlocker = scratch + STACK_BYTES;
+  meshStack = scratch + STACK_BYTES;
+  lastBlocker = scratch + 2 * STACK_BYTES;
   for (let i = 0; i < lightCount; i++) store<usize>(lastBlocker + (<usize>i << 2), 0);
 }
 
 /** Bytes of scratch a worker needs for a scene of `lightCount` lights. */
 export function scratchBytes(lights: i32): usize {
-  return STACK_BYTES + (<usize>lights << 2);
+  return 2 * STACK_BYTES + (<usize>lights << 2);
 }
 
 /** Numbers in the header, for a host's check that it and the kernel agree on the layout. */

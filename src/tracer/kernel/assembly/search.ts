@@ -8,6 +8,7 @@
  */
 
 import { ItemField, NodeField } from '../../layout';
+import * as meshes from './meshes';
 import { anyInPairs, nearestInPairs } from './pairs';
 import { ITEM_BYTES, NODE_BYTES, bvhStack, f64At, items, lastBlocker, leaves, nodeCount, nodes, unbounded, unboundedCount, unpaired, unpairedCount } from './scene';
 import * as shapes from './shapes';
@@ -37,6 +38,10 @@ export let hitZ: f64 = 0;
   if (t >= 0) {
     shapes.limitT = t;
     shapes.limitItem = at;
+    meshes.keptTriangle = meshes.candidateTriangle;
+    meshes.keptW0 = meshes.candidateW0;
+    meshes.keptW1 = meshes.candidateW1;
+    meshes.keptW2 = meshes.candidateW2;
   }
 }
 
@@ -53,6 +58,7 @@ export function nearestUnboundedOneByOne(): void {
 
 /** Finds the nearest hit along the ray in `shapes.ray*` and fills the hit record; returns whether there is one. */
 export function findNearest(): bool {
+  meshes.anyHit = false;
   shapes.limitT = Infinity;
   shapes.limitItem = 0;
   nearestUnbounded();
@@ -80,6 +86,7 @@ export function findNearest(): bool {
 /** Whether anything lies on the ray in `shapes.ray*` before `shapes.limitT`, towards light `light`. */
 export function occluded(light: i32): bool {
   shadowRays++;
+  meshes.anyHit = true;
   shapes.limitItem = 0;
   // Neighbouring shadow rays towards one light are mostly stopped by the same item: ask it first.
   const slot = lastBlocker + (<usize>light << 2);

@@ -9,6 +9,7 @@
  */
 
 import { ItemField, ShapeTag } from '../../layout';
+import { intersectMesh } from './meshes';
 import { f64At } from './scene';
 import { textureAlpha } from './surface';
 
@@ -62,6 +63,7 @@ export function intersect(at: usize): f64 {
   }
   const o = at + (<usize>ItemField.ObjectFromWorld << 3);
   const shape = <i32>f64At(at, ItemField.Shape);
+  if (shape == ShapeTag.Mesh) return intersectMesh(at);
   // The object-space z row first: a plane or portal is decided on it alone, mostly as a miss.
   const pz = load<f64>(o, 64) * ox + load<f64>(o, 72) * oy + load<f64>(o, 80) * oz + load<f64>(o, 88);
   const vz = load<f64>(o, 64) * dx + load<f64>(o, 72) * dy + load<f64>(o, 80) * dz;

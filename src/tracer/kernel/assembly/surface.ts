@@ -7,8 +7,8 @@
  * JavaScript tracer does; everything else is plain IEEE arithmetic.
  */
 
-import { ItemField, NoiseTag, ShapeTag, TextureField } from '../../layout';
-import { TEXTURE_BYTES, f64At, lattice, textures, texels, toInt32 } from './scene';
+import { ItemField, MeshField, NoiseTag, ShapeTag, TextureField } from '../../layout';
+import { MESH_BYTES, TEXTURE_BYTES, f64At, lattice, meshData, meshes, textures, texels, toInt32 } from './scene';
 
 // @ts-ignore: decorator
 @external('host', 'acos') declare function hostAcos(x: f64): f64;
@@ -48,6 +48,37 @@ function sphericalFractions(x: f64, y: f64, z: f64): void {
   vFraction = phi / Math.PI;
 }
 
+// The mesh triangle (packed index) and barycentric weights a mesh item's surface is read at.
+export let surfaceTriangle: i32 = 0;
+export let surfaceW0: f64 = 0;
+export let surfaceW1: f64 = 0;
+export let surfaceW2: f64 = 0;
+
+/**
+ * Mesh item `at`'s texture fractions at `surfaceTriangle` into `u/vFraction`, from its vertices'
+ * texture coordinates blended by the surface weights; false when its mesh has none packed (then
+ * it maps as a sphere does).
+ */
+function meshTextureFractions(at: usize): bool {
+  const record = meshes + <usize>f64At(at, ItemField.Mesh) * MESH_BYTES;
+  const uvsAt = f64At(record, MeshField.UvsAt);
+  if (uvsAt < 0) return false;
+  const uvs = meshData + <usize>uvsAt;
+  const corners = meshData + <usize>f64At(record, MeshField.TrianglesAt) + (<usize>surfaceTriangle * 12);
+  const a = uvs + (<usize>load<i32>(corners) << 4);
+  const b = uvs + (<usize>load<i32>(corners, 4) << 4);
+  const c = uvs + (<usize>load<i32>(corners, 8) << 4);
+  uFraction = surfaceW0 * load<f64>(a) + surfaceW1 * load<f64>(b) + surfaceW2 * load<f64>(c);
+  // OBJ's v runs up the image, the texel rows down it.
+  vFraction = 1 - (surfaceW0 * load<f64>(a, 8) + surfaceW1 * load<f64>(b, 8) + surfaceW2 * load<f64>(c, 8));
+  return true;
+}
+
+/** The texture fractions of item `at` at (x, y, z) into `u/vFraction`, for a shape that is not flat. */
+function roundFractions(at: usize, shape: i32, x: f64, y: f64, z: f64): void {
+  if (shape != ShapeTag.Mesh || !meshTextureFractions(at)) sphericalFractions(x, y, z);
+}
+
 /**
  * The address of the texel item `at`'s texture shows at (x, y, z), or 0 when the point falls
  * outside a texture that does not repeat. `sphericalFractions` must have run for round shapes.
@@ -74,7 +105,7 @@ function texelAddress(at: usize, flat: bool, x: f64, y: f64): usize {
 /** The alpha of item `at`'s texture at object-space point (x, y, z): what a holed texture's hit test asks. */
 export function textureAlpha(at: usize, shape: i32, x: f64, y: f64, z: f64): f64 {
   const flat = shape == ShapeTag.Plane || shape == ShapeTag.Portal;
-  if (!flat) sphericalFractions(x, y, z);
+  if (!flat) roundFractions(at, shape, x, y, z);
   const texel = texelAddress(at, flat, x, y);
   return texel == 0 ? 1 : <f64>load<u8>(texel, 3) / 255;
 }
@@ -102,7 +133,7 @@ export function surfaceColour(at: usize, shape: i32, x: f64, y: f64, z: f64): vo
       uFraction = 0;
       vFraction = 0;
     } else {
-      sphericalFractions(x, y, z);
+      roundFractions(at, shape, x, y, z);
     }
     if (hasTexture) {
       const texel = texelAddress(at, flat, x, y);

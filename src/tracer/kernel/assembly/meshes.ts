@@ -1,0 +1,189 @@
+/**
+ * Triangle meshes: the hit test of a mesh item (a walk of the mesh's own hierarchy in object
+ * space, with the watertight ray–triangle test of Woop, Benthin and Wald, 2013) and the normal of
+ * its kept hit. As `Tracer.intersectMesh` and `Tracer.meshWorldNormal` in `src/tracer/tracer.ts`
+ * compute them, operation for operation (that file's comments say why each step is as it is).
+ */
+
+import { ItemField, MeshField, NodeField, ShapeTag } from '../../layout';
+import { MESH_BYTES, NODE_BYTES, f64At, meshData, meshStack, meshes } from './scene';
+import * as shapes from './shapes';
+import * as surface from './surface';
+import { textureAlpha } from './surface';
+
+/** Whether the hit tests answer an any-hit query (a shadow ray): a mesh stops at its first triangle. */
+export let anyHit: bool = false;
+
+// The triangle and barycentric weights of the last mesh candidate `intersectMesh` found…
+export let candidateTriangle: i32 = 0;
+export let candidateW0: f64 = 0;
+export let candidateW1: f64 = 0;
+export let candidateW2: f64 = 0;
+// …and of the kept one (copied by the search when a candidate becomes the nearest).
+export let keptTriangle: i32 = 0;
+export let keptW0: f64 = 0;
+export let keptW1: f64 = 0;
+export let keptW2: f64 = 0;
+
+/** The distance of mesh item `at`'s nearest triangle hit that counts, or −1 (any one, for an any-hit query). */
+export function intersectMesh(at: usize): f64 {
+  const mesh = f64At(at, ItemField.Mesh);
+  if (mesh < 0) return -1;
+  const record = meshes + <usize>mesh * MESH_BYTES;
+  if (f64At(record, MeshField.NodeCount) == 0) return -1;
+  const nodes = meshData + <usize>f64At(record, MeshField.NodesAt);
+  const vertices = meshData + <usize>f64At(record, MeshField.VerticesAt);
+  const triangles = meshData + <usize>f64At(record, MeshField.TrianglesAt);
+  const ox = shapes.rayOX, oy = shapes.rayOY, oz = shapes.rayOZ, dx = shapes.rayDX, dy = shapes.rayDY, dz = shapes.rayDZ;
+  const o = at + (<usize>ItemField.ObjectFromWorld << 3);
+  const px = load<f64>(o) * ox + load<f64>(o, 8) * oy + load<f64>(o, 16) * oz + load<f64>(o, 24);
+  const py = load<f64>(o, 32) * ox + load<f64>(o, 40) * oy + load<f64>(o, 48) * oz + load<f64>(o, 56);
+  const pz = load<f64>(o, 64) * ox + load<f64>(o, 72) * oy + load<f64>(o, 80) * oz + load<f64>(o, 88);
+  const vx = load<f64>(o) * dx + load<f64>(o, 8) * dy + load<f64>(o, 16) * dz;
+  const vy = load<f64>(o, 32) * dx + load<f64>(o, 40) * dy + load<f64>(o, 48) * dz;
+  const vz = load<f64>(o, 64) * dx + load<f64>(o, 72) * dy + load<f64>(o, 80) * dz;
+  const ax = Math.abs(vx), ay = Math.abs(vy), az = Math.abs(vz);
+  const kz: i32 = ax >= ay ? (ax >= az ? 0 : 2) : ay >= az ? 1 : 2;
+  let kx: i32 = kz == 2 ? 0 : kz + 1;
+  let ky: i32 = kx == 2 ? 0 : kx + 1;
+  const dkz = kz == 0 ? vx : kz == 1 ? vy : vz;
+  if (dkz < 0) {
+    const swap = kx;
+    kx = ky;
+    ky = swap;
+  }
+  const dkx = kx == 0 ? vx : kx == 1 ? vy : vz;
+  const dky = ky == 0 ? vx : ky == 1 ? vy : vz;
+  const okx = kx == 0 ? px : kx == 1 ? py : pz;
+  const oky = ky == 0 ? px : ky == 1 ? py : pz;
+  const okz = kz == 0 ? px : kz == 1 ? py : pz;
+  const shearX = dkx / dkz, shearY = dky / dkz, shearZ = 1 / dkz;
+  // Byte offsets of the permuted axes within a vertex.
+  const bx = <usize>kx << 3, by = <usize>ky << 3, bz = <usize>kz << 3;
+
+  const any = anyHit;
+  const tieItem = at < shapes.limitItem;
+  const axes = <i32>f64At(at, ItemField.LimitAxes);
+  const holes = f64At(at, ItemField.TextureHasHoles) != 0;
+  let bestT = shapes.limitT;
+  let bestTriangle: i32 = -1;
+  let bestU: f64 = 0, bestV: f64 = 0, bestW: f64 = 0, bestDet: f64 = 1;
+
+  const ix = 1 / vx, iy = 1 / vy, iz = 1 / vz;
+  const lowerFirstX = vx >= 0, lowerFirstY = vy >= 0, lowerFirstZ = vz >= 0;
+  const stack = meshStack;
+  store<i32>(stack, 0);
+  let top: usize = 1;
+  while (top > 0) {
+    top--;
+    const node = load<i32>(stack + (top << 2));
+    const n = nodes + <usize>node * NODE_BYTES;
+    let enter: f64 = 0;
+    let leave = bestT;
+    let t1 = (f64At(n, NodeField.Min) - px) * ix, t2 = (f64At(n, NodeField.Max) - px) * ix;
+    if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
+    if (t1 > enter) enter = t1;
+    if (t2 < leave) leave = t2;
+    t1 = (f64At(n, NodeField.Min + 1) - py) * iy; t2 = (f64At(n, NodeField.Max + 1) - py) * iy;
+    if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
+    if (t1 > enter) enter = t1;
+    if (t2 < leave) leave = t2;
+    t1 = (f64At(n, NodeField.Min + 2) - pz) * iz; t2 = (f64At(n, NodeField.Max + 2) - pz) * iz;
+    if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
+    if (t1 > enter) enter = t1;
+    if (t2 < leave) leave = t2;
+    if (enter > leave) continue;
+    const kind = <i32>f64At(n, NodeField.Kind);
+    const next = <i32>f64At(n, NodeField.Next);
+    if (kind < 0) {
+      const axis = -1 - kind;
+      const lowerFirst = axis == 0 ? lowerFirstX : axis == 1 ? lowerFirstY : lowerFirstZ;
+      store<i32>(stack + (top << 2), lowerFirst ? next : node + 1);
+      store<i32>(stack + ((top + 1) << 2), lowerFirst ? node + 1 : next);
+      top += 2;
+      continue;
+    }
+    for (let triangle = next; triangle < next + kind; triangle++) {
+      const corners = triangles + <usize>triangle * 12;
+      const va = vertices + <usize>load<i32>(corners) * 24;
+      const vb = vertices + <usize>load<i32>(corners, 4) * 24;
+      const vc = vertices + <usize>load<i32>(corners, 8) * 24;
+      const aKz = load<f64>(va + bz) - okz, bKz = load<f64>(vb + bz) - okz, cKz = load<f64>(vc + bz) - okz;
+      const aX = load<f64>(va + bx) - okx - shearX * aKz, aY = load<f64>(va + by) - oky - shearY * aKz;
+      const bX = load<f64>(vb + bx) - okx - shearX * bKz, bY = load<f64>(vb + by) - oky - shearY * bKz;
+      const cX = load<f64>(vc + bx) - okx - shearX * cKz, cY = load<f64>(vc + by) - oky - shearY * cKz;
+      const u = cX * bY - cY * bX;
+      const v = aX * cY - aY * cX;
+      const w = bX * aY - bY * aX;
+      if ((u < 0 || v < 0 || w < 0) && (u > 0 || v > 0 || w > 0)) continue;
+      const det = u + v + w;
+      if (det == 0) continue;
+      const t = (u * (shearZ * aKz) + v * (shearZ * bKz) + w * (shearZ * cKz)) / det;
+      if (!(t > 0 && (t < bestT || (t == bestT && (bestTriangle < 0 ? tieItem : triangle < bestTriangle))))) continue;
+      if (axes != 0) {
+        const x = px + t * vx, y = py + t * vy, z = pz + t * vz;
+        if ((axes & 1) != 0 && (x < f64At(at, ItemField.Limits) || x > f64At(at, ItemField.Limits + 1))) continue;
+        if ((axes & 2) != 0 && (y < f64At(at, ItemField.Limits + 2) || y > f64At(at, ItemField.Limits + 3))) continue;
+        if ((axes & 4) != 0 && (z < f64At(at, ItemField.Limits + 4) || z > f64At(at, ItemField.Limits + 5))) continue;
+      }
+      if (holes) {
+        surface.surfaceTriangle = triangle;
+        surface.surfaceW0 = u / det;
+        surface.surfaceW1 = v / det;
+        surface.surfaceW2 = w / det;
+        if (textureAlpha(at, ShapeTag.Mesh, px + t * vx, py + t * vy, pz + t * vz) == 0) continue;
+      }
+      bestT = t;
+      bestTriangle = triangle;
+      bestU = u; bestV = v; bestW = w; bestDet = det;
+      if (any) break;
+    }
+    if (any && bestTriangle >= 0) break;
+  }
+  if (bestTriangle < 0) return -1;
+  candidateTriangle = bestTriangle;
+  candidateW0 = bestU / bestDet;
+  candidateW1 = bestV / bestDet;
+  candidateW2 = bestW / bestDet;
+  return bestT;
+}
+
+/**
+ * The unit world normal of mesh item `at` at the kept triangle into `shapes.normal*`: geometric
+ * or (smooth) blended, facing the object-space ray direction (dx, dy, dz), through the transpose of
+ * objectFromWorld.
+ */
+export function meshWorldNormal(at: usize, dx: f64, dy: f64, dz: f64): void {
+  const record = meshes + <usize>f64At(at, ItemField.Mesh) * MESH_BYTES;
+  const vertices = meshData + <usize>f64At(record, MeshField.VerticesAt);
+  const corners = meshData + <usize>f64At(record, MeshField.TrianglesAt) + (<usize>keptTriangle * 12);
+  const ia = <usize>load<i32>(corners), ib = <usize>load<i32>(corners, 4), ic = <usize>load<i32>(corners, 8);
+  const a = vertices + ia * 24, b = vertices + ib * 24, c = vertices + ic * 24;
+  const e1x = load<f64>(b) - load<f64>(a), e1y = load<f64>(b, 8) - load<f64>(a, 8), e1z = load<f64>(b, 16) - load<f64>(a, 16);
+  const e2x = load<f64>(c) - load<f64>(a), e2y = load<f64>(c, 8) - load<f64>(a, 8), e2z = load<f64>(c, 16) - load<f64>(a, 16);
+  let nx = e1y * e2z - e1z * e2y;
+  let ny = e1z * e2x - e1x * e2z;
+  let nz = e1x * e2y - e1y * e2x;
+  const facing: f64 = nx * dx + ny * dy + nz * dz > 0 ? -1 : 1;
+  if (f64At(at, ItemField.Smooth) != 0) {
+    const normals = meshData + <usize>f64At(record, MeshField.NormalsAt);
+    const na = normals + ia * 24, nb = normals + ib * 24, nc = normals + ic * 24;
+    nx = keptW0 * load<f64>(na) + keptW1 * load<f64>(nb) + keptW2 * load<f64>(nc);
+    ny = keptW0 * load<f64>(na, 8) + keptW1 * load<f64>(nb, 8) + keptW2 * load<f64>(nc, 8);
+    nz = keptW0 * load<f64>(na, 16) + keptW1 * load<f64>(nb, 16) + keptW2 * load<f64>(nc, 16);
+  }
+  nx *= facing; ny *= facing; nz *= facing;
+  const o = at + (<usize>ItemField.ObjectFromWorld << 3);
+  let wx = load<f64>(o) * nx + load<f64>(o, 32) * ny + load<f64>(o, 64) * nz;
+  let wy = load<f64>(o, 8) * nx + load<f64>(o, 40) * ny + load<f64>(o, 72) * nz;
+  let wz = load<f64>(o, 16) * nx + load<f64>(o, 48) * ny + load<f64>(o, 80) * nz;
+  const length = Math.sqrt(wx * wx + wy * wy + wz * wz);
+  if (length > 0 && length < Infinity) {
+    wx /= length; wy /= length; wz /= length;
+  } else {
+    wx = 0; wy = 0; wz = 0;
+  }
+  shapes.normalX = wx;
+  shapes.normalY = wy;
+  shapes.normalZ = wz;
+}
