@@ -22,7 +22,7 @@ export const MESH_LEAF_SIZE = 4;
 /** Buckets of the binned SAH along the split axis. */
 const BIN_COUNT = 16;
 /** A node visit's cost against one triangle test, for the SAH's leaf-or-split decision. */
-const TRAVERSAL_COST = 1;
+const TRAVERSAL_COST = 2;
 /**
  * Node boxes are widened by this fraction of the mesh's largest coordinate, so that the slab
  * test's rounding never culls a triangle whose hit lies on the face of its leaf's box (an edge
@@ -76,21 +76,30 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   }
   const pad = BOX_PAD * (Number.isFinite(largest) ? largest : 0);
 
-  let nodes = new Float64Array(Math.max(1, count) * NODE_STRIDE);
+  // Room for about as many nodes as triangles (a tree with leaves of one or two has as many), grown if need be.
+  let nodes = new Float64Array((count + (count >> 3) + 1) * NODE_STRIDE);
   let nodeCount = 0;
   const binCounts = new Int32Array(BIN_COUNT);
   const binBoxes = new Float64Array(BIN_COUNT * 6);
-  const rightArea = new Float64Array(BIN_COUNT);
-  const rightCount = new Int32Array(BIN_COUNT);
+  // For a split after bin b: the box and count of bins (b, BIN_COUNT).
+  const rightBoxes = new Float64Array(BIN_COUNT * 6);
+  const rightCounts = new Int32Array(BIN_COUNT);
+  // Per depth: the box (6) and doubled-centroid box (6) of the node being built there, and of
+  // its second child while the first is built.
+  const nodeBoxes = new Float64Array(MAX_BVH_DEPTH * 12);
+  const secondBoxes = new Float64Array(MAX_BVH_DEPTH * 12);
 
-  const swap = (i: number, j: number): void => {
-    const t = order[i];
-    order[i] = order[j];
-    order[j] = t;
-    for (let k = 0; k < 6; k++) {
-      const v = boxes[i * 6 + k];
-      boxes[i * 6 + k] = boxes[j * 6 + k];
-      boxes[j * 6 + k] = v;
+  /** Writes the box and doubled-centroid box of positions [from, to) into `out[at..at + 12)`. */
+  const scanBoxes = (from: number, to: number, out: Float64Array, at: number): void => {
+    for (let k = 0; k < 6; k++) out[at + k] = out[at + 6 + k] = k < 3 ? Infinity : -Infinity;
+    for (let i = from; i < to; i++) {
+      for (let k = 0; k < 3; k++) {
+        const min = boxes[i * 6 + k], max = boxes[i * 6 + 3 + k], centre = min + max;
+        if (min < out[at + k]) out[at + k] = min;
+        if (max > out[at + 3 + k]) out[at + 3 + k] = max;
+        if (centre < out[at + 6 + k]) out[at + 6 + k] = centre;
+        if (centre > out[at + 9 + k]) out[at + 9 + k] = centre;
+      }
     }
   };
 
@@ -102,26 +111,9 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
     }
     const node = nodeCount++;
     const at = node * NODE_STRIDE;
-    // The node's box and its centroids' box (centroids doubled: min + max, halved by nothing).
-    let minX = Infinity, minY = Infinity, minZ = Infinity, maxX = -Infinity, maxY = -Infinity, maxZ = -Infinity;
-    let lowX = Infinity, lowY = Infinity, lowZ = Infinity, highX = -Infinity, highY = -Infinity, highZ = -Infinity;
-    for (let k = from; k < to; k++) {
-      const o = k * 6;
-      const x0 = boxes[o], y0 = boxes[o + 1], z0 = boxes[o + 2], x1 = boxes[o + 3], y1 = boxes[o + 4], z1 = boxes[o + 5];
-      if (x0 < minX) minX = x0;
-      if (y0 < minY) minY = y0;
-      if (z0 < minZ) minZ = z0;
-      if (x1 > maxX) maxX = x1;
-      if (y1 > maxY) maxY = y1;
-      if (z1 > maxZ) maxZ = z1;
-      const cx = x0 + x1, cy = y0 + y1, cz = z0 + z1;
-      if (cx < lowX) lowX = cx;
-      if (cx > highX) highX = cx;
-      if (cy < lowY) lowY = cy;
-      if (cy > highY) highY = cy;
-      if (cz < lowZ) lowZ = cz;
-      if (cz > highZ) highZ = cz;
-    }
+    const own = depth * 12;
+    const minX = nodeBoxes[own], minY = nodeBoxes[own + 1], minZ = nodeBoxes[own + 2];
+    const maxX = nodeBoxes[own + 3], maxY = nodeBoxes[own + 4], maxZ = nodeBoxes[own + 5];
     nodes[at + NodeField.Min] = minX - pad;
     nodes[at + NodeField.Min + 1] = minY - pad;
     nodes[at + NodeField.Min + 2] = minZ - pad;
@@ -129,41 +121,35 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
     nodes[at + NodeField.Max + 1] = maxY + pad;
     nodes[at + NodeField.Max + 2] = maxZ + pad;
     const n = to - from;
-    const leaf = (): void => {
+    if (n <= 1 || depth >= MAX_BVH_DEPTH - 2) {
       nodes[at + NodeField.Next] = from;
       nodes[at + NodeField.Kind] = n;
-    };
-    if (n <= 1 || depth >= MAX_BVH_DEPTH - 2) return leaf();
+      return;
+    }
 
-    const spreadX = highX - lowX, spreadY = highY - lowY, spreadZ = highZ - lowZ;
+    const spreadX = nodeBoxes[own + 9] - nodeBoxes[own + 6];
+    const spreadY = nodeBoxes[own + 10] - nodeBoxes[own + 7];
+    const spreadZ = nodeBoxes[own + 11] - nodeBoxes[own + 8];
     const axis = spreadX >= spreadY && spreadX >= spreadZ ? 0 : spreadY >= spreadZ ? 1 : 2;
-    const low = axis === 0 ? lowX : axis === 1 ? lowY : lowZ;
+    const low = nodeBoxes[own + 6 + axis];
     const spread = axis === 0 ? spreadX : axis === 1 ? spreadY : spreadZ;
-    // Bucket of a doubled centroid c: the same expression when binning and when partitioning.
-    const scale = spread > 0 && spread < Infinity ? BIN_COUNT / spread : 0;
+    // A small node gets as many buckets as triangles: more could not separate them better, and
+    // the buckets' own cost dominates the lowest levels. The bucket of a doubled centroid is the
+    // same expression when binning and when partitioning.
+    const bins = n < BIN_COUNT ? n : BIN_COUNT;
+    const scale = spread > 0 && spread < Infinity ? bins / spread : 0;
+    const child = (depth + 1) * 12;
     let split = -1;
     if (scale > 0) {
-      binCounts.fill(0);
-      for (let b = 0; b < BIN_COUNT; b++) {
-        binBoxes[b * 6] = binBoxes[b * 6 + 1] = binBoxes[b * 6 + 2] = Infinity;
-        binBoxes[b * 6 + 3] = binBoxes[b * 6 + 4] = binBoxes[b * 6 + 5] = -Infinity;
+      binCounts.fill(0, 0, bins);
+      for (let b = 0; b < bins * 6; b += 6) {
+        binBoxes[b] = binBoxes[b + 1] = binBoxes[b + 2] = Infinity;
+        binBoxes[b + 3] = binBoxes[b + 4] = binBoxes[b + 5] = -Infinity;
       }
-      for (let k = from; k < to; k++) {
-        const o = k * 6;
-        let bin = ((boxes[o + axis] + boxes[o + 3 + axis] - low) * scale) | 0;
-        if (bin >= BIN_COUNT) bin = BIN_COUNT - 1;
-        else if (bin < 0) bin = 0;
-        binCounts[bin]++;
-        const q = bin * 6;
-        for (let j = 0; j < 3; j++) {
-          if (boxes[o + j] < binBoxes[q + j]) binBoxes[q + j] = boxes[o + j];
-          if (boxes[o + 3 + j] > binBoxes[q + 3 + j]) binBoxes[q + 3 + j] = boxes[o + 3 + j];
-        }
-      }
-      // Sweep from the right: the area and count of bins (b, BIN_COUNT) for a split after bin b.
+      binTriangles(boxes, from, to, axis, low, scale, bins, binCounts, binBoxes);
       let rx0 = Infinity, ry0 = Infinity, rz0 = Infinity, rx1 = -Infinity, ry1 = -Infinity, rz1 = -Infinity;
       let right = 0;
-      for (let b = BIN_COUNT - 1; b > 0; b--) {
+      for (let b = bins - 1; b > 0; b--) {
         const q = b * 6;
         if (binBoxes[q] < rx0) rx0 = binBoxes[q];
         if (binBoxes[q + 1] < ry0) ry0 = binBoxes[q + 1];
@@ -172,13 +158,15 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
         if (binBoxes[q + 4] > ry1) ry1 = binBoxes[q + 4];
         if (binBoxes[q + 5] > rz1) rz1 = binBoxes[q + 5];
         right += binCounts[b];
-        rightCount[b - 1] = right;
-        rightArea[b - 1] = right > 0 ? halfArea(rx1 - rx0, ry1 - ry0, rz1 - rz0) : 0;
+        const r = (b - 1) * 6;
+        rightCounts[b - 1] = right;
+        rightBoxes[r] = rx0; rightBoxes[r + 1] = ry0; rightBoxes[r + 2] = rz0;
+        rightBoxes[r + 3] = rx1; rightBoxes[r + 4] = ry1; rightBoxes[r + 5] = rz1;
       }
       let lx0 = Infinity, ly0 = Infinity, lz0 = Infinity, lx1 = -Infinity, ly1 = -Infinity, lz1 = -Infinity;
       let left = 0;
       let bestCost = Infinity;
-      for (let b = 0; b < BIN_COUNT - 1; b++) {
+      for (let b = 0; b < bins - 1; b++) {
         const q = b * 6;
         if (binBoxes[q] < lx0) lx0 = binBoxes[q];
         if (binBoxes[q + 1] < ly0) ly0 = binBoxes[q + 1];
@@ -187,45 +175,53 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
         if (binBoxes[q + 4] > ly1) ly1 = binBoxes[q + 4];
         if (binBoxes[q + 5] > lz1) lz1 = binBoxes[q + 5];
         left += binCounts[b];
-        if (left === 0 || rightCount[b] === 0) continue;
-        const cost = halfArea(lx1 - lx0, ly1 - ly0, lz1 - lz0) * left + rightArea[b] * rightCount[b];
+        if (left === 0 || rightCounts[b] === 0) continue;
+        const r = b * 6;
+        const cost =
+          halfArea(lx1 - lx0, ly1 - ly0, lz1 - lz0) * left +
+          halfArea(rightBoxes[r + 3] - rightBoxes[r], rightBoxes[r + 4] - rightBoxes[r + 1], rightBoxes[r + 5] - rightBoxes[r + 2]) * rightCounts[b];
         if (cost < bestCost) {
           bestCost = cost;
           split = b;
+          nodeBoxes[child] = lx0; nodeBoxes[child + 1] = ly0; nodeBoxes[child + 2] = lz0;
+          nodeBoxes[child + 3] = lx1; nodeBoxes[child + 4] = ly1; nodeBoxes[child + 5] = lz1;
         }
       }
       const area = halfArea(maxX - minX, maxY - minY, maxZ - minZ);
       // A small node stays a leaf when testing its triangles costs no more than splitting it.
-      if (n <= MESH_LEAF_SIZE && (split < 0 || n <= TRAVERSAL_COST + bestCost / area)) return leaf();
+      if (n <= MESH_LEAF_SIZE && (split < 0 || n <= TRAVERSAL_COST + bestCost / area)) split = -2;
     } else if (n <= MESH_LEAF_SIZE) {
-      return leaf();
+      split = -2;
+    }
+    if (split === -2) {
+      nodes[at + NodeField.Next] = from;
+      nodes[at + NodeField.Kind] = n;
+      return;
     }
 
     let middle: number;
+    const second = depth * 12;
     if (split >= 0) {
-      let i = from;
-      let j = to - 1;
-      while (i <= j) {
-        let bin = ((boxes[i * 6 + axis] + boxes[i * 6 + 3 + axis] - low) * scale) | 0;
-        if (bin >= BIN_COUNT) bin = BIN_COUNT - 1;
-        else if (bin < 0) bin = 0;
-        if (bin <= split) i++;
-        else swap(i, j--);
-      }
-      middle = i;
+      middle = partitionTriangles(boxes, order, from, to, axis, low, scale, bins, split, nodeBoxes, child + 6, secondBoxes, second + 6);
+      const r = split * 6;
+      for (let k = 0; k < 6; k++) secondBoxes[second + k] = rightBoxes[r + k];
     } else {
       // Every centroid in one place (or no finite spread): halves by position, which ends the recursion.
       middle = (from + to) >> 1;
+      scanBoxes(from, middle, nodeBoxes, child);
+      scanBoxes(middle, to, secondBoxes, second);
     }
     nodes[at + NodeField.Kind] = -1 - axis;
     build(from, middle, depth + 1);
     nodes[at + NodeField.Next] = nodeCount;
+    for (let k = 0; k < 12; k++) nodeBoxes[child + k] = secondBoxes[second + k];
     build(middle, to, depth + 1);
   };
 
   const triangles = new Int32Array(count * 3);
   const bounds = new Float64Array(6);
   if (count > 0) {
+    scanBoxes(0, count, nodeBoxes, 0);
     build(0, count, 0);
     for (let k = 0; k < count; k++) {
       const t = order[k] * 3;
@@ -236,6 +232,82 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
     for (let k = 0; k < 6; k++) bounds[k] = nodes[k];
   }
   return { nodes: nodes.subarray(0, nodeCount * NODE_STRIDE), nodeCount, triangles, bounds };
+}
+
+/**
+ * Counts the triangles at positions [from, to) into `bins` buckets by their doubled centroid on
+ * `axis`, and takes each bucket's box. (Hot loops live in functions of their own, where the
+ * arrays are locals the compiler keeps in registers, not variables of a closure.)
+ */
+function binTriangles(
+  boxes: Float64Array, from: number, to: number, axis: number, low: number, scale: number, bins: number,
+  binCounts: Int32Array, binBoxes: Float64Array,
+): void {
+  for (let o = from * 6; o < to * 6; o += 6) {
+    let bin = ((boxes[o + axis] + boxes[o + 3 + axis] - low) * scale) | 0;
+    if (bin >= bins) bin = bins - 1;
+    binCounts[bin]++;
+    const q = bin * 6;
+    const x0 = boxes[o], y0 = boxes[o + 1], z0 = boxes[o + 2], x1 = boxes[o + 3], y1 = boxes[o + 4], z1 = boxes[o + 5];
+    if (x0 < binBoxes[q]) binBoxes[q] = x0;
+    if (y0 < binBoxes[q + 1]) binBoxes[q + 1] = y0;
+    if (z0 < binBoxes[q + 2]) binBoxes[q + 2] = z0;
+    if (x1 > binBoxes[q + 3]) binBoxes[q + 3] = x1;
+    if (y1 > binBoxes[q + 4]) binBoxes[q + 4] = y1;
+    if (z1 > binBoxes[q + 5]) binBoxes[q + 5] = z1;
+  }
+}
+
+/**
+ * Moves the triangles at positions [from, to) whose bucket is at most `split` before the others
+ * (their boxes and indices together), writing the doubled-centroid box of the first side and of
+ * the second into `first[firstAt..]` and `second[secondAt..]` (6 each). Returns where the second side starts.
+ */
+function partitionTriangles(
+  boxes: Float64Array, order: Int32Array, from: number, to: number, axis: number, low: number, scale: number, bins: number,
+  split: number, first: Float64Array, firstAt: number, second: Float64Array, secondAt: number,
+): number {
+  let lcx0 = Infinity, lcy0 = Infinity, lcz0 = Infinity, lcx1 = -Infinity, lcy1 = -Infinity, lcz1 = -Infinity;
+  let rcx0 = Infinity, rcy0 = Infinity, rcz0 = Infinity, rcx1 = -Infinity, rcy1 = -Infinity, rcz1 = -Infinity;
+  let i = from;
+  let j = to - 1;
+  while (i <= j) {
+    const o = i * 6;
+    const cx = boxes[o] + boxes[o + 3], cy = boxes[o + 1] + boxes[o + 4], cz = boxes[o + 2] + boxes[o + 5];
+    let bin = (((axis === 0 ? cx : axis === 1 ? cy : cz) - low) * scale) | 0;
+    if (bin >= bins) bin = bins - 1;
+    if (bin <= split) {
+      if (cx < lcx0) lcx0 = cx;
+      if (cx > lcx1) lcx1 = cx;
+      if (cy < lcy0) lcy0 = cy;
+      if (cy > lcy1) lcy1 = cy;
+      if (cz < lcz0) lcz0 = cz;
+      if (cz > lcz1) lcz1 = cz;
+      i++;
+      continue;
+    }
+    if (cx < rcx0) rcx0 = cx;
+    if (cx > rcx1) rcx1 = cx;
+    if (cy < rcy0) rcy0 = cy;
+    if (cy > rcy1) rcy1 = cy;
+    if (cz < rcz0) rcz0 = cz;
+    if (cz > rcz1) rcz1 = cz;
+    const p = j * 6;
+    for (let k = 0; k < 6; k++) {
+      const v = boxes[o + k];
+      boxes[o + k] = boxes[p + k];
+      boxes[p + k] = v;
+    }
+    const swap = order[i];
+    order[i] = order[j];
+    order[j] = swap;
+    j--;
+  }
+  first[firstAt] = lcx0; first[firstAt + 1] = lcy0; first[firstAt + 2] = lcz0;
+  first[firstAt + 3] = lcx1; first[firstAt + 4] = lcy1; first[firstAt + 5] = lcz1;
+  second[secondAt] = rcx0; second[secondAt + 1] = rcy0; second[secondAt + 2] = rcz0;
+  second[secondAt + 3] = rcx1; second[secondAt + 4] = rcy1; second[secondAt + 5] = rcz1;
+  return i;
 }
 
 /** Half the surface area of a box of these sides (the SAH compares areas, so the factor 2 is dropped). */

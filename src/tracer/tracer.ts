@@ -88,6 +88,9 @@ export interface Probe {
   readonly objectPoint: readonly [number, number, number];
   /** Unit world normal. */
   readonly normal: readonly [number, number, number];
+  /** For a mesh item: the packed triangle hit (leaf order), and its vertices' barycentric weights; else −1 and zeros. */
+  readonly triangle: number;
+  readonly weights: readonly [number, number, number];
 }
 
 export class Tracer {
@@ -825,12 +828,15 @@ export class Tracer {
     const at = hit[HitField.Item];
     const t = hit[HitField.T];
     this.worldNormal(at, this.items[at + ItemField.Shape]);
+    const mesh = this.items[at + ItemField.Shape] === ShapeTag.Mesh;
     return {
       item: at / ITEM_STRIDE,
       t,
       point: [ox + t * dx, oy + t * dy, oz + t * dz],
       objectPoint: [hit[HitField.Point], hit[HitField.Point + 1], hit[HitField.Point + 2]],
       normal: [this.normal[0], this.normal[1], this.normal[2]],
+      triangle: mesh ? hit[HitField.Triangle] : -1,
+      weights: mesh ? [hit[HitField.Weights], hit[HitField.Weights + 1], hit[HitField.Weights + 2]] : [0, 0, 0],
     };
   }
 
