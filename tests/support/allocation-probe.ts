@@ -7,13 +7,18 @@
  */
 
 import { PerformanceObserver } from 'node:perf_hooks';
-import { SAMPLE_BYTES, createTileTracer, sampleCount, type Tile, type TraceEngine } from '../../src/tracer/index.ts';
-import { buildClean } from './scenes.ts';
+import { icosphere, terrain } from '../../src/meshes/generate.ts';
+import { SAMPLE_BYTES, createTileTracer, packScene, sampleCount, type Tile, type TraceEngine } from '../../src/tracer/index.ts';
+import { meshScene } from './mesh-scenes.ts';
 
 const engine = process.argv[2] as TraceEngine;
 
 const texture = { width: 4, height: 4, rgba: new Uint8Array(64).map((_, i) => (i % 4 === 3 ? (i % 8 === 3 ? 0 : 255) : i * 16)) };
-/** Every shape, texture holes, noise, checkerboard, two lights, portals, reflection and transparency. */
+/**
+ * Every shape, texture holes, noise, checkerboard, two lights, portals, reflection and
+ * transparency; the last two spheres are made meshes (smooth with a holed texture by texture
+ * coordinates, and flat with a checkerboard).
+ */
 const SCENE = `global {\n width 64\n height 64\n max_reflect 4\n}\neye {\n coords -100 0 0\n}\n` +
   'light {\n coords -50 30 40\n}\nlight {\n coords -50 -30 40\n color 8080FF\n}\n' +
   'item {\n type sphere\n radius 20\n reflect 50\n checkerboard 20\n}\n' +
@@ -21,7 +26,9 @@ const SCENE = `global {\n width 64\n height 64\n max_reflect 4\n}\neye {\n coord
   'item {\n type cone\n radius 0.1\n coords 10 -30 0\n limits 0 0 0 0 -20 20\n}\n' +
   'item {\n type plane\n coords 0 0 -20\n tex t.png\n tex_rep 1\n}\n' +
   'item {\n type portal\n coords 30 0 0\n rot 0 90 0\n radius 15\n portal_id 1\n}\n' +
-  'item {\n type portal\n coords 0 0 40\n rot 0 180 0\n radius 15\n portal_id 1\n}\n';
+  'item {\n type portal\n coords 0 0 40\n rot 0 180 0\n radius 15\n portal_id 1\n}\n' +
+  'item {\n type sphere\n coords 10 0 -15\n rot 0 0 30\n tex t.png\n tex_rep 1\n opacity 70\n}\n' +
+  'item {\n type sphere\n coords 0 -20 20\n checkerboard 10\n reflect 30\n}\n';
 
 let collections = 0;
 const observer = new PerformanceObserver((list) => {
@@ -38,7 +45,8 @@ async function collectionsDuring(work: () => void): Promise<number> {
   return collections - before;
 }
 
-const { packed } = buildClean(SCENE, new Map([['t.png', texture]]));
+const meshes = [terrain(12, { size: 40, height: 4 }), icosphere(2, 8)];
+const packed = packScene(meshScene(SCENE, meshes, [{ mesh: 0, smooth: true }, { mesh: 1 }], new Map([['t.png', texture]]), 1));
 const tracer = createTileTracer(packed, engine);
 const tile: Tile = { pass: 5, x0: 0, y0: 0, x1: 64, y1: 64 };
 const out = new Uint8Array(sampleCount(tile) * SAMPLE_BYTES);

@@ -9,8 +9,10 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { loadSceneFile } from '../../src/node/load-scene.ts';
 import { SAMPLE_BYTES, createTileTracer, drawnItemCount, packScene, planTiles, renderSamples, sampleBufferSize, sampleCount, type PackedScene, type TraceEngine } from '../../src/tracer/index.ts';
-import { PAIR_STRIDE, PairField, PairKind } from '../../src/tracer/layout.ts';
+import { icosphere, terrain, torusKnot } from '../../src/meshes/generate.ts';
+import { Header, ITEM_STRIDE, ItemField, PAIR_STRIDE, PairField, PairKind } from '../../src/tracer/layout.ts';
 import { sceneViews } from '../../src/tracer/packed-scene.ts';
+import { meshTestScenes } from '../support/mesh-scenes.ts';
 import { buildClean } from '../support/scenes.ts';
 import { sceneNames, scenePath } from '../golden/goldens.ts';
 import { CORPUS_DIR, corpusSkipReason } from '../support/shared.ts';
@@ -135,5 +137,33 @@ describe('the pairs of unbounded items the kernel tests two at a time', () => {
     const javascript = renderSamples(packed, 'javascript');
     expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
     expect(kernel.rays).toEqual(javascript.rays);
+  });
+});
+
+describe('the kernel on triangle meshes', () => {
+  const scenes = meshTestScenes({
+    knot: torusKnot({ radius: 8, tube: 2.5, tubularSegments: 96, radialSegments: 12 }),
+    terrain: terrain(30, { size: 60, height: 4 }),
+    sphere: icosphere(3, 9),
+  });
+
+  it.each(Object.keys(scenes))('traces the mesh scene "%s" to the same bytes, ids and rays as the JavaScript tracer', (name) => {
+    const packed = packScene(scenes[name]());
+    const kernel = renderSamples(packed, 'kernel');
+    const javascript = renderSamples(packed, 'javascript');
+    expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
+    expect(kernel.rays).toEqual(javascript.rays);
+    const kernelIds = traceCoarsePasses(packed, 'kernel', 6).ids;
+    expect(kernelIds).toEqual(traceCoarsePasses(packed, 'javascript', 6).ids);
+    // The mesh items are seen (the floor is item 0).
+    expect(kernelIds.some((id) => id > 0)).toBe(true);
+  });
+
+  it('draws a group of one mesh twice from one packed copy of its triangles', () => {
+    const packed = packScene(scenes.group());
+    const views = sceneViews(packed);
+    expect(views.header[Header.ItemCount]).toBe(3);
+    expect(views.header[Header.MeshCount]).toBe(1);
+    expect([1, 2].map((i) => views.items[i * ITEM_STRIDE + ItemField.Mesh])).toEqual([0, 0]);
   });
 });
