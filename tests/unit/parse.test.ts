@@ -67,7 +67,7 @@ describe('parse', () => {
 
   it('reports an unknown type with the choices', () => {
     expect(messages('item {\n type blob\n}')).toEqual([
-      'error 2:7-11 type expects one of plane, sphere, cylinder, cone, portal, got "blob"',
+      'error 2:7-11 type expects one of plane, sphere, cylinder, cone, portal, mesh, got "blob"',
     ]);
   });
 
