@@ -113,9 +113,11 @@ export class Tracer {
   private readonly meshWords: Int32Array;
   /** Whether the hit tests answer an any-hit query (a shadow ray): a mesh stops at its first triangle. */
   private anyHit = false;
-  /** The triangle and barycentric weights of `intersectItem`'s mesh candidate, and of the kept one. */
-  private candidateTriangle = -1;
-  private readonly candidateWeights = new Float64Array(3);
+  /**
+   * The triangle and barycentric weights of the nearest mesh hit so far: a nearest-hit query
+   * keeps every candidate `intersectItem` answers yes for (it answers only those that count), so
+   * `intersectMesh` writes them here itself; an any-hit query leaves them.
+   */
   private keptTriangle = -1;
   private readonly keptWeights = new Float64Array(3);
   /** The mesh triangle and weights `surfaceColour` reads for a mesh item. */
@@ -347,7 +349,8 @@ export class Tracer {
   /**
    * Whether the ray in `ray` hits a triangle of mesh item `at` that counts (as `intersectItem`
    * says), walking the mesh's own hierarchy in object space; the distance goes to `candidateT`,
-   * the triangle and its barycentric weights to `candidateTriangle` and `candidateWeights`. The
+   * and for a nearest-hit query the triangle and its barycentric weights to `keptTriangle` and
+   * `keptWeights`. The
    * ray goes into object space as for every shape (its direction not renormalised), so the
    * object-space t is the world t. Among triangles at one distance the first packed wins, as
    * items do, so the walk's order never shows. A triangle outside the limits or on a texture hole
@@ -483,10 +486,12 @@ export class Tracer {
     }
     if (bestTriangle < 0) return false;
     this.candidateT = bestT;
-    this.candidateTriangle = bestTriangle;
-    this.candidateWeights[0] = bestU / bestDet;
-    this.candidateWeights[1] = bestV / bestDet;
-    this.candidateWeights[2] = bestW / bestDet;
+    if (!anyHit) {
+      this.keptTriangle = bestTriangle;
+      this.keptWeights[0] = bestU / bestDet;
+      this.keptWeights[1] = bestV / bestDet;
+      this.keptWeights[2] = bestW / bestDet;
+    }
     return true;
   }
 
@@ -531,10 +536,6 @@ export class Tracer {
     if (!this.intersectItem(at)) return;
     this.limitT = this.candidateT;
     this.limitItem = at;
-    this.keptTriangle = this.candidateTriangle;
-    this.keptWeights[0] = this.candidateWeights[0];
-    this.keptWeights[1] = this.candidateWeights[1];
-    this.keptWeights[2] = this.candidateWeights[2];
   }
 
   /** Whether anything lies on the ray in `ray` closer than `limitT` (an any-hit query). */

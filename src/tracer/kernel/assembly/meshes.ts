@@ -14,12 +14,9 @@ import { textureAlpha } from './surface';
 /** Whether the hit tests answer an any-hit query (a shadow ray): a mesh stops at its first triangle. */
 export let anyHit: bool = false;
 
-// The triangle and barycentric weights of the last mesh candidate `intersectMesh` found…
-export let candidateTriangle: i32 = 0;
-export let candidateW0: f64 = 0;
-export let candidateW1: f64 = 0;
-export let candidateW2: f64 = 0;
-// …and of the kept one (copied by the search when a candidate becomes the nearest).
+// The triangle and barycentric weights of the nearest mesh hit so far: a nearest-hit query keeps
+// every candidate `intersect` answers (it answers only those that count), so `intersectMesh`
+// writes them here itself; an any-hit query leaves them.
 export let keptTriangle: i32 = 0;
 export let keptW0: f64 = 0;
 export let keptW1: f64 = 0;
@@ -141,10 +138,12 @@ export function intersectMesh(at: usize): f64 {
     if (any && bestTriangle >= 0) break;
   }
   if (bestTriangle < 0) return -1;
-  candidateTriangle = bestTriangle;
-  candidateW0 = bestU / bestDet;
-  candidateW1 = bestV / bestDet;
-  candidateW2 = bestW / bestDet;
+  if (!any) {
+    keptTriangle = bestTriangle;
+    keptW0 = bestU / bestDet;
+    keptW1 = bestV / bestDet;
+    keptW2 = bestW / bestDet;
+  }
   return bestT;
 }
 

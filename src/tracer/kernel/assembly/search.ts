@@ -38,10 +38,6 @@ export let hitZ: f64 = 0;
   if (t >= 0) {
     shapes.limitT = t;
     shapes.limitItem = at;
-    meshes.keptTriangle = meshes.candidateTriangle;
-    meshes.keptW0 = meshes.candidateW0;
-    meshes.keptW1 = meshes.candidateW1;
-    meshes.keptW2 = meshes.candidateW2;
   }
 }
 
