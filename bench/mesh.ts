@@ -2,7 +2,8 @@
  * `npm run bench -- --mesh [--quick] [--runs N] [--javascript]`: triangle meshes on one thread.
  *
  * 1. Build: the binned-SAH hierarchy of the generated terrain of a million triangles
- *    (`terrain(707)`, 999 698 triangles), built afresh each run: ms, and ms per million triangles.
+ *    (`terrain(707)`, 999 698 triangles), built afresh each run: ms (wall, and the process's CPU
+ *    time, which waits on a busy machine do not count), and ms per million triangles.
  * 2. Pack: the whole scene with that mesh (its hierarchy kept, as a repack finds it), and the
  *    bytes of the mesh sections per triangle, with and without the hierarchy.
  * 3. Trace: a full 640×480 frame of the terrain (one light, so one shadow ray per hit) through
@@ -14,49 +15,17 @@
  */
 
 import { terrain } from '../src/meshes/generate.ts';
-import { SHAPE_TYPES, buildSceneWith, type Scene, type TriangleMesh } from '../src/scene-lang/index.ts';
 import { createTileTracer, packScene, planTiles, sampleBufferSize, sampleCount, SAMPLE_BYTES, type PackedScene, type TraceEngine } from '../src/tracer/index.ts';
 import { Header } from '../src/tracer/layout.ts';
 import { buildMeshHierarchy, meshHierarchy } from '../src/tracer/mesh-bvh.ts';
 import { sceneViews } from '../src/tracer/packed-scene.ts';
 import { median } from './median.ts';
+import { terrainScene } from './mesh-scene.ts';
 
 const args = process.argv.slice(2);
 const quick = args.includes('--quick');
 const runs = Number(args.includes('--runs') ? args[args.indexOf('--runs') + 1] : quick ? 1 : 3);
 const side = quick ? 224 : 707;
-
-/** The terrain seen from above at a slant, lit from one side. */
-export const TERRAIN_SCENE = `global
-{
-  width 640
-  height 480
-  distscreen 500
-}
-eye
-{
-  coords -620 0 330
-  rot 0 28 0
-}
-light
-{
-  coords -300 500 600
-}
-item
-{
-  type sphere
-  color 7FA060
-}
-`;
-
-/** The terrain scene drawing `mesh` (its one sphere made the mesh item). */
-export function terrainScene(mesh: TriangleMesh): Scene {
-  const built = buildSceneWith(TERRAIN_SCENE);
-  const scene = built.scene!;
-  scene.items.shape[0] = SHAPE_TYPES.indexOf('mesh');
-  scene.items.mesh[0] = 0;
-  return { ...scene, meshes: [{ path: 'terrain.obj', mesh }] };
-}
 
 function traceFrame(packed: PackedScene, engine: TraceEngine) {
   const { width, height } = sampleBufferSize(packed);
@@ -76,10 +45,15 @@ function traceFrame(packed: PackedScene, engine: TraceEngine) {
 const mesh = terrain(side, { size: 1000, height: 60 });
 const triangles = mesh.triangles.length / 3;
 const buildMs: number[] = [];
+// The process's CPU time too: on a machine shared with other work, wall time counts the waits.
+const buildCpuMs: number[] = [];
 for (let run = 0; run < runs; run++) {
+  const cpu = process.cpuUsage();
   const started = performance.now();
   buildMeshHierarchy(mesh);
   buildMs.push(performance.now() - started);
+  const used = process.cpuUsage(cpu);
+  buildCpuMs.push((used.user + used.system) / 1000);
 }
 meshHierarchy(mesh);
 const scene = terrainScene(mesh);
@@ -93,7 +67,11 @@ const hierarchyBytes = hierarchy.nodes.byteLength;
 
 console.log(`Meshes, one thread, terrain of ${triangles} triangles (${mesh.positions.length / 3} vertices), Node ${process.version}`);
 const buildMedian = median(buildMs);
-console.log(`hierarchy build: ${buildMedian.toFixed(0)} ms (best ${Math.min(...buildMs).toFixed(0)}), ${(buildMedian / (triangles / 1e6)).toFixed(0)} ms per million triangles, ${hierarchy.nodeCount} nodes`);
+const buildCpuMedian = median(buildCpuMs);
+console.log(
+  `hierarchy build: ${buildMedian.toFixed(0)} ms (best ${Math.min(...buildMs).toFixed(0)}; CPU ${buildCpuMedian.toFixed(0)} ms), ` +
+    `${(buildMedian / (triangles / 1e6)).toFixed(0)} ms per million triangles, ${hierarchy.nodeCount} nodes`,
+);
 console.log(`pack (hierarchy kept): ${packMs.toFixed(0)} ms`);
 console.log(
   `mesh sections: ${(meshBytes / triangles).toFixed(1)} bytes per triangle, ${((meshBytes - hierarchyBytes) / triangles).toFixed(1)} without the hierarchy (${(hierarchyBytes / triangles).toFixed(1)})`,
@@ -111,6 +89,7 @@ console.log(
     triangles,
     buildMs: buildMedian,
     buildMsPerMillion: buildMedian / (triangles / 1e6),
+    buildCpuMs: buildCpuMedian,
     packMs,
     bytesPerTriangle: meshBytes / triangles,
     bytesPerTriangleWithoutHierarchy: (meshBytes - hierarchyBytes) / triangles,

@@ -84,6 +84,8 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   // For a split after bin b: the box and count of bins (b, BIN_COUNT).
   const rightBoxes = new Float64Array(BIN_COUNT * 6);
   const rightCounts = new Int32Array(BIN_COUNT);
+  // The SAH cost of the split `bestSplit` chose.
+  const splitCost = new Float64Array(1);
   // Per depth: the box (6) and doubled-centroid box (6) of the node being built there, and of
   // its second child while the first is built.
   const nodeBoxes = new Float64Array(MAX_BVH_DEPTH * 12);
@@ -141,52 +143,9 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
     const child = (depth + 1) * 12;
     let split = -1;
     if (scale > 0) {
-      binCounts.fill(0, 0, bins);
-      for (let b = 0; b < bins * 6; b += 6) {
-        binBoxes[b] = binBoxes[b + 1] = binBoxes[b + 2] = Infinity;
-        binBoxes[b + 3] = binBoxes[b + 4] = binBoxes[b + 5] = -Infinity;
-      }
       binTriangles(boxes, from, to, axis, low, scale, bins, binCounts, binBoxes);
-      let rx0 = Infinity, ry0 = Infinity, rz0 = Infinity, rx1 = -Infinity, ry1 = -Infinity, rz1 = -Infinity;
-      let right = 0;
-      for (let b = bins - 1; b > 0; b--) {
-        const q = b * 6;
-        if (binBoxes[q] < rx0) rx0 = binBoxes[q];
-        if (binBoxes[q + 1] < ry0) ry0 = binBoxes[q + 1];
-        if (binBoxes[q + 2] < rz0) rz0 = binBoxes[q + 2];
-        if (binBoxes[q + 3] > rx1) rx1 = binBoxes[q + 3];
-        if (binBoxes[q + 4] > ry1) ry1 = binBoxes[q + 4];
-        if (binBoxes[q + 5] > rz1) rz1 = binBoxes[q + 5];
-        right += binCounts[b];
-        const r = (b - 1) * 6;
-        rightCounts[b - 1] = right;
-        rightBoxes[r] = rx0; rightBoxes[r + 1] = ry0; rightBoxes[r + 2] = rz0;
-        rightBoxes[r + 3] = rx1; rightBoxes[r + 4] = ry1; rightBoxes[r + 5] = rz1;
-      }
-      let lx0 = Infinity, ly0 = Infinity, lz0 = Infinity, lx1 = -Infinity, ly1 = -Infinity, lz1 = -Infinity;
-      let left = 0;
-      let bestCost = Infinity;
-      for (let b = 0; b < bins - 1; b++) {
-        const q = b * 6;
-        if (binBoxes[q] < lx0) lx0 = binBoxes[q];
-        if (binBoxes[q + 1] < ly0) ly0 = binBoxes[q + 1];
-        if (binBoxes[q + 2] < lz0) lz0 = binBoxes[q + 2];
-        if (binBoxes[q + 3] > lx1) lx1 = binBoxes[q + 3];
-        if (binBoxes[q + 4] > ly1) ly1 = binBoxes[q + 4];
-        if (binBoxes[q + 5] > lz1) lz1 = binBoxes[q + 5];
-        left += binCounts[b];
-        if (left === 0 || rightCounts[b] === 0) continue;
-        const r = b * 6;
-        const cost =
-          halfArea(lx1 - lx0, ly1 - ly0, lz1 - lz0) * left +
-          halfArea(rightBoxes[r + 3] - rightBoxes[r], rightBoxes[r + 4] - rightBoxes[r + 1], rightBoxes[r + 5] - rightBoxes[r + 2]) * rightCounts[b];
-        if (cost < bestCost) {
-          bestCost = cost;
-          split = b;
-          nodeBoxes[child] = lx0; nodeBoxes[child + 1] = ly0; nodeBoxes[child + 2] = lz0;
-          nodeBoxes[child + 3] = lx1; nodeBoxes[child + 4] = ly1; nodeBoxes[child + 5] = lz1;
-        }
-      }
+      split = bestSplit(bins, binCounts, binBoxes, rightCounts, rightBoxes, nodeBoxes, child, splitCost);
+      const bestCost = splitCost[0];
       const area = halfArea(maxX - minX, maxY - minY, maxZ - minZ);
       // A small node stays a leaf when testing its triangles costs no more than splitting it.
       if (n <= MESH_LEAF_SIZE && (split < 0 || n <= TRAVERSAL_COST + bestCost / area)) split = -2;
@@ -243,6 +202,16 @@ function binTriangles(
   boxes: Float64Array, from: number, to: number, axis: number, low: number, scale: number, bins: number,
   binCounts: Int32Array, binBoxes: Float64Array,
 ): void {
+  for (let b = 0; b < bins; b++) {
+    binCounts[b] = 0;
+    const q = b * 6;
+    binBoxes[q] = Infinity;
+    binBoxes[q + 1] = Infinity;
+    binBoxes[q + 2] = Infinity;
+    binBoxes[q + 3] = -Infinity;
+    binBoxes[q + 4] = -Infinity;
+    binBoxes[q + 5] = -Infinity;
+  }
   for (let o = from * 6; o < to * 6; o += 6) {
     let bin = ((boxes[o + axis] + boxes[o + 3 + axis] - low) * scale) | 0;
     if (bin >= bins) bin = bins - 1;
@@ -256,6 +225,62 @@ function binTriangles(
     if (y1 > binBoxes[q + 4]) binBoxes[q + 4] = y1;
     if (z1 > binBoxes[q + 5]) binBoxes[q + 5] = z1;
   }
+}
+
+/**
+ * The split of the SAH's least cost among the `bins` buckets' (after bucket b, for the b it
+ * returns, or −1 when every triangle fell in one bucket): writes its cost into `cost[0]` and the
+ * box of the buckets before it into `leftBox[leftAt..leftAt + 6)`. `rightCounts` and `rightBoxes`
+ * are scratch.
+ */
+function bestSplit(
+  bins: number, binCounts: Int32Array, binBoxes: Float64Array, rightCounts: Int32Array, rightBoxes: Float64Array,
+  leftBox: Float64Array, leftAt: number, cost: Float64Array,
+): number {
+  // Sweep from the right: the box and count of buckets (b, bins) for a split after bucket b.
+  let rx0 = Infinity, ry0 = Infinity, rz0 = Infinity, rx1 = -Infinity, ry1 = -Infinity, rz1 = -Infinity;
+  let right = 0;
+  for (let b = bins - 1; b > 0; b--) {
+    const q = b * 6;
+    if (binBoxes[q] < rx0) rx0 = binBoxes[q];
+    if (binBoxes[q + 1] < ry0) ry0 = binBoxes[q + 1];
+    if (binBoxes[q + 2] < rz0) rz0 = binBoxes[q + 2];
+    if (binBoxes[q + 3] > rx1) rx1 = binBoxes[q + 3];
+    if (binBoxes[q + 4] > ry1) ry1 = binBoxes[q + 4];
+    if (binBoxes[q + 5] > rz1) rz1 = binBoxes[q + 5];
+    right += binCounts[b];
+    const r = (b - 1) * 6;
+    rightCounts[b - 1] = right;
+    rightBoxes[r] = rx0; rightBoxes[r + 1] = ry0; rightBoxes[r + 2] = rz0;
+    rightBoxes[r + 3] = rx1; rightBoxes[r + 4] = ry1; rightBoxes[r + 5] = rz1;
+  }
+  let lx0 = Infinity, ly0 = Infinity, lz0 = Infinity, lx1 = -Infinity, ly1 = -Infinity, lz1 = -Infinity;
+  let left = 0;
+  let bestCost = Infinity;
+  let split = -1;
+  for (let b = 0; b < bins - 1; b++) {
+    const q = b * 6;
+    if (binBoxes[q] < lx0) lx0 = binBoxes[q];
+    if (binBoxes[q + 1] < ly0) ly0 = binBoxes[q + 1];
+    if (binBoxes[q + 2] < lz0) lz0 = binBoxes[q + 2];
+    if (binBoxes[q + 3] > lx1) lx1 = binBoxes[q + 3];
+    if (binBoxes[q + 4] > ly1) ly1 = binBoxes[q + 4];
+    if (binBoxes[q + 5] > lz1) lz1 = binBoxes[q + 5];
+    left += binCounts[b];
+    if (left === 0 || rightCounts[b] === 0) continue;
+    const r = b * 6;
+    const x = lx1 - lx0, y = ly1 - ly0, z = lz1 - lz0;
+    const rx = rightBoxes[r + 3] - rightBoxes[r], ry = rightBoxes[r + 4] - rightBoxes[r + 1], rz = rightBoxes[r + 5] - rightBoxes[r + 2];
+    const splitCost = (x * y + y * z + z * x) * left + (rx * ry + ry * rz + rz * rx) * rightCounts[b];
+    if (splitCost < bestCost) {
+      bestCost = splitCost;
+      split = b;
+      leftBox[leftAt] = lx0; leftBox[leftAt + 1] = ly0; leftBox[leftAt + 2] = lz0;
+      leftBox[leftAt + 3] = lx1; leftBox[leftAt + 4] = ly1; leftBox[leftAt + 5] = lz1;
+    }
+  }
+  cost[0] = bestCost;
+  return split;
 }
 
 /**
@@ -293,11 +318,11 @@ function partitionTriangles(
     if (cz < rcz0) rcz0 = cz;
     if (cz > rcz1) rcz1 = cz;
     const p = j * 6;
-    for (let k = 0; k < 6; k++) {
-      const v = boxes[o + k];
-      boxes[o + k] = boxes[p + k];
-      boxes[p + k] = v;
-    }
+    const x0 = boxes[o], y0 = boxes[o + 1], z0 = boxes[o + 2], x1 = boxes[o + 3], y1 = boxes[o + 4], z1 = boxes[o + 5];
+    boxes[o] = boxes[p]; boxes[o + 1] = boxes[p + 1]; boxes[o + 2] = boxes[p + 2];
+    boxes[o + 3] = boxes[p + 3]; boxes[o + 4] = boxes[p + 4]; boxes[o + 5] = boxes[p + 5];
+    boxes[p] = x0; boxes[p + 1] = y0; boxes[p + 2] = z0;
+    boxes[p + 3] = x1; boxes[p + 4] = y1; boxes[p + 5] = z1;
     const swap = order[i];
     order[i] = order[j];
     order[j] = swap;
