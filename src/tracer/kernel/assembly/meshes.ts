@@ -67,6 +67,12 @@ export function intersectMesh(at: usize): f64 {
   let bestU: f64 = 0, bestV: f64 = 0, bestW: f64 = 0, bestDet: f64 = 1;
 
   const ix = 1 / vx, iy = 1 / vy, iz = 1 / vz;
+  // The x and y slabs in the two lanes of f64x2 vectors (a node's min x, y and max x, y are
+  // adjacent), with the tracer's arithmetic lane by lane: pmin(a, b) is `b < a ? b : a` and
+  // pmax(a, b) is `a < b ? b : a`, the very comparisons of its swaps and updates.
+  const originXY = f64x2.replace_lane(f64x2.splat(px), 1, py);
+  const inverseXY = f64x2.replace_lane(f64x2.splat(ix), 1, iy);
+  const zero = f64x2.splat(0);
   const lowerFirstX = vx >= 0, lowerFirstY = vy >= 0, lowerFirstZ = vz >= 0;
   const stack = meshStack;
   store<i32>(stack, 0);
@@ -75,17 +81,16 @@ export function intersectMesh(at: usize): f64 {
     top--;
     const node = load<i32>(stack + (top << 2));
     const n = nodes + <usize>node * NODE_BYTES;
-    let enter: f64 = 0;
-    let leave = bestT;
-    let t1 = (f64At(n, NodeField.Min) - px) * ix, t2 = (f64At(n, NodeField.Max) - px) * ix;
-    if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
-    if (t1 > enter) enter = t1;
-    if (t2 < leave) leave = t2;
-    t1 = (f64At(n, NodeField.Min + 1) - py) * iy; t2 = (f64At(n, NodeField.Max + 1) - py) * iy;
-    if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
-    if (t1 > enter) enter = t1;
-    if (t2 < leave) leave = t2;
-    t1 = (f64At(n, NodeField.Min + 2) - pz) * iz; t2 = (f64At(n, NodeField.Max + 2) - pz) * iz;
+    const near = f64x2.mul(f64x2.sub(v128.load(n, NodeField.Min << 3, 8), originXY), inverseXY);
+    const far = f64x2.mul(f64x2.sub(v128.load(n, NodeField.Max << 3, 8), originXY), inverseXY);
+    // Per lane: t1, t2 swapped into order, then `enter` raised to t1 and `leave` lowered to t2.
+    const enters = f64x2.pmax(zero, f64x2.pmin(near, far));
+    const leaves = f64x2.pmin(f64x2.splat(bestT), f64x2.pmax(far, near));
+    const enterX = f64x2.extract_lane(enters, 0), enterY = f64x2.extract_lane(enters, 1);
+    const leaveX = f64x2.extract_lane(leaves, 0), leaveY = f64x2.extract_lane(leaves, 1);
+    let enter = enterY > enterX ? enterY : enterX;
+    let leave = leaveY < leaveX ? leaveY : leaveX;
+    let t1 = (f64At(n, NodeField.Min + 2) - pz) * iz, t2 = (f64At(n, NodeField.Max + 2) - pz) * iz;
     if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
     if (t1 > enter) enter = t1;
     if (t2 < leave) leave = t2;
