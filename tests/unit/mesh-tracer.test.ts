@@ -7,13 +7,15 @@
  */
 
 import { describe, expect, it } from 'vitest';
-import { icosphere, terrain } from '../../src/meshes/generate.ts';
+import { icosphere, terrain, torusKnot } from '../../src/meshes/generate.ts';
 import type { Scene, TriangleMesh } from '../../src/scene-lang/index.ts';
-import { Tracer, packScene, packSharedScene, renderSamples, repackScene, sharedScenesAvailable, type PackedScene } from '../../src/tracer/index.ts';
+import { renderWithWorkers } from '../../src/node/render-file.ts';
+import { shownImage } from '../../src/node/render-image.ts';
+import { Tracer, packForWorkers, packScene, packSharedScene, renderSamples, repackScene, sharedScenesAvailable, type PackedScene } from '../../src/tracer/index.ts';
 import { Header, MAX_BVH_DEPTH, MESH_STRIDE, MeshField, NODE_STRIDE, NodeField } from '../../src/tracer/layout.ts';
 import { MESH_LEAF_SIZE, buildMeshHierarchy, meshHierarchy } from '../../src/tracer/mesh-bvh.ts';
 import { sceneViews } from '../../src/tracer/packed-scene.ts';
-import { meshScene, octahedron, packedMeshScene, triangleMesh } from '../support/mesh-scenes.ts';
+import { meshScene, meshTestScenes, octahedron, packedMeshScene, triangleMesh } from '../support/mesh-scenes.ts';
 import { seededRandom } from '../support/seeded-random.ts';
 
 const ONE_ITEM = 'item {\n type sphere\n}\n';
@@ -315,5 +317,19 @@ describe('the packed mesh sections', () => {
     expect(shared.buffer).toBeInstanceOf(SharedArrayBuffer);
     expect(bytes(shared)).toEqual(bytes(packScene(scene)));
     expect(renderSamples(shared, 'kernel').image.samples).toEqual(renderSamples(packScene(scene), 'javascript').image.samples);
+  });
+});
+
+describe('a mesh scene rendered by worker threads', () => {
+  it('gives the same bytes with one worker and with three, as the JavaScript tracer does alone', async () => {
+    const scene = meshTestScenes({ knot: torusKnot({ radius: 8, tube: 2.5, tubularSegments: 64, radialSegments: 8 }), terrain: terrain(20, { size: 60, height: 4 }), sphere: icosphere(2, 9) })[
+      'reflective and transparent'
+    ]();
+    const one = await renderWithWorkers(packForWorkers(scene), 1);
+    const three = await renderWithWorkers(packForWorkers(scene), 3);
+    const alone = packScene(scene);
+    expect(one.image.data).toEqual(three.image.data);
+    expect(one.image.data).toEqual(shownImage(alone, renderSamples(alone, 'javascript').image).data);
+    expect(one.rays).toEqual(three.rays);
   });
 });
