@@ -15,13 +15,16 @@
 
 import {
   PASS_SIZES,
+  REFINE_PASS,
   SAMPLE_BYTES,
   SampleImage,
   displayRegion,
   imageSize,
   planTiles,
+  refinesEdges,
   resolvePixels,
   sampleBufferSize,
+  sampleCount,
   supersampling,
   type PackedScene,
   type Tile,
@@ -72,8 +75,12 @@ const contains = (outer: Region, inner: Region) =>
 export class ProgressiveCanvas {
   readonly width: number;
   readonly height: number;
-  /** Samples in the whole render (`width·u × height·u`). */
+  /** Samples in the traced buffer (`width·u × height·u`, or one per pixel: `sampleBufferSize`). */
+  readonly bufferSamples: number;
+  /** Samples the render's tiles hold: the buffer's, and the buffer's again when the refine pass runs. */
   readonly sampleTotal: number;
+  /** Passes in the render's plan: the six of `PASS_SIZES`, and the refine pass for adaptive sampling. */
+  private readonly passCount: number;
   /** Samples painted so far. */
   samplesPainted = 0;
   private readonly supersample: number;
@@ -83,7 +90,7 @@ export class ProgressiveCanvas {
   private readonly paintedInPass: number[];
   private readonly held: { tile: Tile; samples: Uint8Array }[][];
   private dirty: Region[] = [];
-  /** Index of the first pass not yet complete (PASS_SIZES.length when all are). */
+  /** Index of the first pass not yet complete (`passCount` when all are). */
   private passIndex = 0;
   /** A task that lets held tiles in is queued. */
   private releaseQueued = false;
@@ -104,17 +111,20 @@ export class ProgressiveCanvas {
     ({ width: this.width, height: this.height } = imageSize(packed));
     this.supersample = supersampling(packed);
     const { width: bufferWidth, height: bufferHeight } = sampleBufferSize(packed);
-    this.sampleTotal = bufferWidth * bufferHeight;
+    this.bufferSamples = bufferWidth * bufferHeight;
+    const tiles = planTiles(bufferWidth, bufferHeight, refinesEdges(packed));
+    this.passCount = refinesEdges(packed) ? REFINE_PASS + 1 : PASS_SIZES.length;
+    this.sampleTotal = tiles.reduce((total, tile) => total + sampleCount(tile), 0);
     const canvas = context.canvas;
     if (canvas.width !== this.width || canvas.height !== this.height) {
       canvas.width = this.width;
       canvas.height = this.height;
     }
     ({ image: this.image, pixels: this.pixels } = buffersFor(context, bufferWidth, bufferHeight, this.width, this.height));
-    this.tilesInPass = PASS_SIZES.map(() => 0);
-    this.paintedInPass = PASS_SIZES.map(() => 0);
-    this.held = PASS_SIZES.map(() => []);
-    for (const tile of planTiles(bufferWidth, bufferHeight)) this.tilesInPass[tile.pass]++;
+    this.tilesInPass = Array.from({ length: this.passCount }, () => 0);
+    this.paintedInPass = Array.from({ length: this.passCount }, () => 0);
+    this.held = Array.from({ length: this.passCount }, () => []);
+    for (const tile of tiles) this.tilesInPass[tile.pass]++;
     this.skipEmptyPasses();
     this.releaseChannel.port1.onmessage = () => {
       this.releaseQueued = false;
@@ -124,9 +134,10 @@ export class ProgressiveCanvas {
     };
   }
 
-  /** The square size of the pass being traced (1 once all are done). */
-  get passSize(): number {
-    return PASS_SIZES[Math.min(this.passIndex, PASS_SIZES.length - 1)];
+  /** The square size of the pass being traced (the last pass's once all are done), or `'refine'` for the adaptive refine pass. */
+  get passSize(): number | 'refine' {
+    const pass = Math.min(this.passIndex, this.passCount - 1);
+    return pass === REFINE_PASS ? 'refine' : PASS_SIZES[pass];
   }
 
   /** Takes a tile's samples (3 bytes each, `forEachSample` order); the canvas shows it at the next flush. */
@@ -160,14 +171,14 @@ export class ProgressiveCanvas {
    * resolving and putting the whole image once per pass was most of the page's work.
    */
   private completePass(): void {
-    while (this.passIndex < PASS_SIZES.length && this.paintedInPass[this.passIndex] === this.tilesInPass[this.passIndex]) {
+    while (this.passIndex < this.passCount && this.paintedInPass[this.passIndex] === this.tilesInPass[this.passIndex]) {
       const completed = this.passIndex++;
       this.skipEmptyPasses();
       if (completed === 0) {
         // Only the 32-pass is painted: its rows repeat in bands of 32, and are copied, not resolved.
         this.flush(PASS_SIZES[0]);
         this.onPassComplete(completed);
-        if (this.passIndex < PASS_SIZES.length && !this.releaseQueued) {
+        if (this.passIndex < this.passCount && !this.releaseQueued) {
           this.releaseQueued = true;
           this.releaseChannel.port2.postMessage(null);
         }
@@ -180,7 +191,7 @@ export class ProgressiveCanvas {
 
   /** Paints the held tiles of the current pass. */
   private paintHeld(): void {
-    if (this.passIndex >= PASS_SIZES.length) return;
+    if (this.passIndex >= this.passCount) return;
     const waiting = this.held[this.passIndex];
     this.held[this.passIndex] = [];
     for (const held of waiting) this.paint(held.tile, held.samples);
@@ -211,11 +222,11 @@ export class ProgressiveCanvas {
    */
   finish(): void {
     if (this.disposed) return;
-    for (let pass = 0; pass < PASS_SIZES.length; pass++) {
+    for (let pass = 0; pass < this.passCount; pass++) {
       for (const held of this.held[pass]) this.paint(held.tile, held.samples);
       this.held[pass] = [];
     }
-    this.passIndex = PASS_SIZES.length;
+    this.passIndex = this.passCount;
     this.flush();
     this.dispose();
   }
@@ -229,6 +240,6 @@ export class ProgressiveCanvas {
 
   /** A tiny buffer may have passes with no tiles at all; they count as complete. */
   private skipEmptyPasses(): void {
-    while (this.passIndex < PASS_SIZES.length && this.tilesInPass[this.passIndex] === 0) this.passIndex++;
+    while (this.passIndex < this.passCount && this.tilesInPass[this.passIndex] === 0) this.passIndex++;
   }
 }

@@ -207,7 +207,7 @@ export class RenderController {
         timePainting(active, () => painter.finish());
         this.finishActive();
         const now = performance.now();
-        this.estimator.record(active.sceneKey, painter.sampleTotal, active.rays, now - active.dispatchedAt);
+        this.estimator.record(active.sceneKey, painter.bufferSamples, active.rays, now - active.dispatchedAt);
         this.status.done(this.progressOf(active), now, this.pool.size, {
           engines: [...active.engines],
           sharedScene: active.sharedScene,

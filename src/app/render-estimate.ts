@@ -17,12 +17,13 @@ export const ANNOUNCED_RENDER_MS = 10_000;
 const DEFAULT_RAYS_PER_SECOND = 2e6;
 
 /**
- * Rays per sample, modelled: each camera ray (1 + n per sample) sends a shadow ray per light at
+ * Rays per sample, modelled: each camera ray (1 + n per sample for `highdef u n`, more or fewer
+ * with other sampling: `cameraRaysPerSample`) sends a shadow ray per light at
  * its hit, and where rays bounce, about one secondary ray per camera ray does the same again.
  */
 export function modelledRaysPerSample(shape: RenderCostFacts): number {
   const secondaries = shape.bounces && shape.maxBounces > 0 ? 1 : 0;
-  return (1 + shape.randomRays) * (1 + shape.lights) * (1 + secondaries);
+  return shape.cameraRaysPerSample * (1 + shape.lights) * (1 + secondaries);
 }
 
 interface Measured {

@@ -26,7 +26,8 @@ export interface Progress {
   readonly samplesDone: number;
   readonly samplesTotal: number;
   readonly rays: number;
-  readonly passSize: number;
+  /** The square size of the pass being traced, or `'refine'`: the adaptive refine pass. */
+  readonly passSize: number | 'refine';
 }
 
 const seconds = (ms: number) => (ms < 10_000 ? `${(ms / 1000).toFixed(1)} s` : `${Math.round(ms / 1000)} s`);
@@ -112,8 +113,8 @@ export class RenderStatus {
     this.root.dataset.refused = 'errors';
   }
 
-  /** The square size now being traced. */
-  pass(size: number): void {
+  /** The square size now being traced, or `'refine'` (`data-pass="refine"`). */
+  pass(size: number | 'refine'): void {
     this.root.dataset.pass = String(size);
   }
 

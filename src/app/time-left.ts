@@ -29,7 +29,11 @@ export class TimeLeft {
   }
 }
 
-/** A pass by its squares: `32×32 squares`, …, `single pixels` (a number alone read like "the first pass"). */
-export function passName(squareSize: number): string {
+/**
+ * A pass by its squares: `32×32 squares`, …, `single pixels` (a number alone read like "the first
+ * pass"); the adaptive refine pass is `refining edges`.
+ */
+export function passName(squareSize: number | 'refine'): string {
+  if (squareSize === 'refine') return 'refining edges';
   return squareSize === 1 ? 'single pixels' : `${squareSize}×${squareSize} squares`;
 }

@@ -3,7 +3,7 @@
  * browser. The image does not depend on the number of workers.
  */
 
-import { SampleImage, planTiles, sampleBufferSize, type PackedScene, type RayCounts } from '../tracer/index.ts';
+import { SampleImage, planTiles, refinesEdges, sampleBufferSize, type PackedScene, type RayCounts } from '../tracer/index.ts';
 import type { TilePool } from '../workers/tile-pool.ts';
 import { createNodePool } from './node-pool.ts';
 import type { RgbaImage } from './png.ts';
@@ -29,7 +29,7 @@ export interface RenderResult {
 export async function renderOnPool(pool: TilePool, packed: PackedScene, started = performance.now()): Promise<RenderResult> {
   const { width, height } = sampleBufferSize(packed);
   const samples = new SampleImage(width, height);
-  const firstPassTiles = planTiles(width, height).filter((tile) => tile.pass === 0).length;
+  const firstPassTiles = planTiles(width, height, refinesEdges(packed)).filter((tile) => tile.pass === 0).length;
   let firstPassDone = 0;
   let msFirstPass = 0;
   let msPaint = 0;

@@ -9,10 +9,11 @@ import { mat4 } from 'gl-matrix';
 import { ParsedBlock, keyIdOf, lastEntry, type Block, type Entry, type SceneAst, type Span } from './ast.ts';
 import { DiagnosticSink, hasErrors, type Diagnostic } from './diagnostics.ts';
 import { colourByte, readColour } from './read-number.ts';
-import { MAX_RANDOM_RAYS, MAX_TREE_RAYS, SHAPE_TYPES, keySpec, type BlockName } from './keys.ts';
+import { MAX_RANDOM_RAYS, MAX_SAMPLING_GRID, MAX_TREE_RAYS, SHAPE_TYPES, keySpec, type BlockName, type SamplingStrategy } from './keys.ts';
 import {
   MAX_TEXTURE_SIDE,
   bufferSize,
+  samplingGridSide,
   copySceneItemRows,
   newSceneItems,
   resizeSceneItems,
@@ -119,6 +120,11 @@ class BlockReader {
       return [r / 255, g / 255, b / 255];
     }
     return [this.foundNumber(key, 0) / 255, this.foundNumber(key, 1) / 255, this.foundNumber(key, 2) / 255];
+  }
+
+  /** A `choice` key's word (the parser accepts only the table's words), or the table's default. */
+  word(key: string): string {
+    return this.entry(key)?.text ?? keySpec(this.blockName, key)!.defaultText!;
   }
 
   /** A percentage key as a fraction. */
@@ -329,7 +335,9 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
   const width = global.number('width');
   const height = global.number('height');
   const [supersample, randomRays = 0] = global.numbers('highdef');
-  checkHighdef(global, supersample, randomRays, width, height, sink);
+  const sampling = global.word('sampling') as SamplingStrategy;
+  checkHighdef(global, supersample, randomRays, sampling, width, height, sink);
+  checkSampling(global, supersample, randomRays, sampling, sink);
 
   const ambientColour = global.colour('l_color');
   const ambientShare = global.fraction('l_intensity');
@@ -429,7 +437,7 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
   pairPortals(items, templates, templateOfRow, readerOf, sink);
   warnOfDeepRayTrees(global, ast, items, sink);
 
-  const seed = randomRays > 0 ? contentSeed(ast) : 0;
+  const seed = randomRays > 0 || RANDOM_STRATEGIES.has(sampling) ? contentSeed(ast) : 0;
 
   const diagnostics = [...sink.diagnostics].sort((a, b) => a.from - b.from);
   if (hasErrors(diagnostics)) return { scene: null, diagnostics };
@@ -438,6 +446,8 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
     height,
     supersample,
     randomRays,
+    sampling,
+    samplingThreshold: global.number('sampling_threshold'),
     distscreen: global.number('distscreen'),
     maxBounces: global.number('max_reflect'),
     ambient,
@@ -702,6 +712,7 @@ function checkHighdef(
   global: BlockReader,
   supersample: number,
   randomRays: number,
+  sampling: SamplingStrategy,
   width: number,
   height: number,
   sink: DiagnosticSink,
@@ -728,12 +739,54 @@ function checkHighdef(
   if (!Number.isInteger(randomRays) || randomRays < 0 || randomRays > MAX_RANDOM_RAYS) {
     sink.error(at(1).from, at(1).to, `highdef n (random rays per sample) must be a whole number from 0 to ${MAX_RANDOM_RAYS}, got ${randomRays}`);
   }
-  const buffer = bufferSize({ width, height, supersample });
+  const buffer = bufferSize({ width, height, supersample, sampling });
   if (buffer.width * buffer.height > MAX_TRACED_SAMPLES) {
     sink.error(
       at(0).from,
       at(0).to,
       `the image is traced at ${buffer.width}×${buffer.height} samples (width·u × height·u), more than the limit of ${MAX_TRACED_SAMPLES} (8192×8192)`,
+    );
+  }
+}
+
+/** The strategies whose rays are placed at random, and so need the scene's seed. */
+const RANDOM_STRATEGIES: ReadonlySet<SamplingStrategy> = new Set(['random', 'jittered', 'adaptive']);
+
+/**
+ * Checks what `sampling` makes of `highdef` (u and n are valid numbers by now, or already
+ * reported): k×k rays per pixel are capped, n and u are said to have no effect where they have
+ * none, and so is a threshold without adaptive sampling.
+ */
+function checkSampling(global: BlockReader, supersample: number, randomRays: number, sampling: SamplingStrategy, sink: DiagnosticSink): void {
+  const samplingEntry = global.entry('sampling');
+  const highdef = global.entry('highdef');
+  const threshold = global.entry('sampling_threshold');
+  if (threshold && sampling !== 'adaptive') {
+    sink.warning(threshold.span.from, threshold.span.to, `sampling_threshold has no effect with sampling ${sampling}: only sampling adaptive refines pixels`);
+  }
+  if (sampling === 'corner' || !(supersample > 0)) return;
+  const k = samplingGridSide(supersample);
+  if (highdef && randomRays > 0) {
+    const at = highdef.valueSpans[1];
+    sink.warning(at.from, at.to, `highdef n (random rays per sample) has no effect with sampling ${sampling}: it applies to sampling corner only`);
+  }
+  if (sampling !== 'middle' && k > MAX_SAMPLING_GRID) {
+    const at = highdef!.valueSpans[0];
+    sink.error(
+      at.from,
+      at.to,
+      `with sampling ${sampling}, highdef u is k for k×k rays per pixel and may be at most ${MAX_SAMPLING_GRID} (${MAX_SAMPLING_GRID ** 2} rays), got ${supersample}`,
+    );
+  }
+  if (sampling === 'middle' && highdef && supersample > 1) {
+    const at = highdef.valueSpans[0];
+    sink.warning(at.from, at.to, `highdef u above 1 has no effect with sampling middle: it traces one ray through each pixel's centre`);
+  }
+  if (sampling === 'adaptive' && k < 2 && samplingEntry) {
+    sink.warning(
+      samplingEntry.valueSpans[0].from,
+      samplingEntry.valueSpans[0].to,
+      `sampling adaptive refines pixels with k×k jittered rays for highdef k; with highdef ${supersample} nothing is refined (give highdef 2 or more)`,
     );
   }
 }

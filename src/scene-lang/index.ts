@@ -23,6 +23,8 @@ export {
   KEYS,
   MAX_SCENE_LENGTH,
   MAX_TREE_RAYS,
+  MAX_SAMPLING_GRID,
+  SAMPLING_STRATEGIES,
   SHAPE_TYPES,
   blockSpec,
   keySpec,
@@ -30,6 +32,7 @@ export {
   describeExpected,
   type BlockName,
   type KeySpec,
+  type SamplingStrategy,
   type ShapeType,
 } from './keys.ts';
 export type { Block, Entry, SceneAst, Span } from './ast.ts';

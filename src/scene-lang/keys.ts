@@ -73,6 +73,24 @@ export const MAX_SCENE_LENGTH = 128 * 1024 * 1024;
 /** Cap on `pnoise_octave`: beyond ~30 octaves 2^i overflows the noise lattice's precision. */
 export const MAX_NOISE_OCTAVES = 24;
 
+/**
+ * Where each pixel's camera rays go (`global.sampling`), as the language writes them; the packer
+ * maps them to the layout's `SamplingTag` in this order.
+ */
+export const SAMPLING_STRATEGIES = ['corner', 'middle', 'grid', 'random', 'jittered', 'adaptive'] as const;
+export type SamplingStrategy = (typeof SAMPLING_STRATEGIES)[number];
+/**
+ * The largest k (`highdef u`) a strategy other than `corner` accepts: k×k rays per pixel, so 64
+ * rays, about what `highdef 1 64` (65) allows the corner strategy.
+ */
+export const MAX_SAMPLING_GRID = 8;
+/**
+ * The default `sampling_threshold`, in 8-bit colour steps: a difference of 16 (about 6%) is
+ * what a stair step on an edge or a checker border shows, while the smooth shading of a curved
+ * surface changes by a few steps from pixel to pixel and is left alone.
+ */
+export const DEFAULT_SAMPLING_THRESHOLD = 16;
+
 export const SHAPE_TYPES = ['plane', 'sphere', 'cylinder', 'cone', 'portal', 'mesh'] as const;
 export type ShapeType = (typeof SHAPE_TYPES)[number];
 
@@ -104,6 +122,14 @@ export const KEYS: readonly KeySpec[] = [
     block: 'global', key: 'highdef', kind: 'number', minValues: 1, maxValues: 2, defaultText: '1 0',
     doc: 'u [n]: trace u× the image size (u > 1 supersamples on a grid, u < 1 drafts); n extra random rays per sample.',
   },
+  {
+    block: 'global', key: 'sampling', kind: 'choice', minValues: 1, maxValues: 1, defaultText: 'corner',
+    choices: SAMPLING_STRATEGIES,
+    doc: 'Where each pixel\'s rays go: corner (2012: u×u samples at their corners), middle, grid, random, jittered (k×k for highdef k), or adaptive (a centre ray, k×k jittered where neighbours differ).',
+  },
+  numberKey('global', 'sampling_threshold', 'number', 1, String(DEFAULT_SAMPLING_THRESHOLD),
+    'For sampling adaptive: a pixel is refined when a channel differs from a neighbour\'s by more than this many 1/255 steps.',
+    { min: 0, max: 255 }),
   numberKey('global', 'max_reflect', 'integer', 1, '10',
     'How many bounces (reflection, transparency, portal) a ray may take.', { min: 0, max: MAX_BOUNCES }),
   numberKey('global', 'l_color', 'colour', 1, '000000', 'Colour of the ambient light.'),

@@ -134,7 +134,8 @@ interface KeyLookup {
   readonly required: readonly number[];
 }
 
-const KEY_SLOT_LENGTHS = 16;
+/** Keys are shorter than this (the longest, `sampling_threshold`, has 18 letters). */
+const KEY_SLOT_LENGTHS = 24;
 const nextKeyOfSlot = new Int16Array(KEYS.length).fill(-1);
 const keySlot = (length: number, first: number) => length * 32 + ((first - 97) & 31);
 const keyLookups = new Map<BlockName, KeyLookup>(

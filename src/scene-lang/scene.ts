@@ -4,7 +4,7 @@
  * it knows nothing of text positions beyond what diagnostics need, and nothing of rays.
  */
 
-import { SHAPE_TYPES, type ShapeType } from './keys.ts';
+import { SHAPE_TYPES, type SamplingStrategy, type ShapeType } from './keys.ts';
 
 /** Perlin post-functions, by the numbers of the `pnoise` key: 0 none, 1 plain, 2 rings, 3 cosine. */
 export type NoiseMode = 0 | 1 | 2 | 3;
@@ -278,8 +278,12 @@ export interface Scene {
   readonly height: number;
   /** `highdef u`: samples per pixel along each axis (u > 1), or pixels per sample inverted (u < 1). */
   readonly supersample: number;
-  /** `highdef … n`: extra random rays per traced sample. */
+  /** `highdef … n`: extra random rays per traced sample (the `corner` strategy only). */
   readonly randomRays: number;
+  /** `sampling`: where each pixel's camera rays go (see `SamplingTag` in the tracer's layout). */
+  readonly sampling: SamplingStrategy;
+  /** `sampling_threshold`: 8-bit steps past which `adaptive` refines a pixel. */
+  readonly samplingThreshold: number;
   readonly distscreen: number;
   readonly maxBounces: number;
   /** `l_color × l_intensity`. */
@@ -297,15 +301,36 @@ export interface Scene {
   readonly meshes: readonly SceneMesh[];
   /**
    * Seeds the random rays; derived from the scene's content so renders are reproducible (0 for a
-   * scene without random rays, which nothing else reads it for).
+   * scene without random rays — no `highdef n` and no random, jittered or adaptive sampling —
+   * which nothing else reads it for).
    */
   readonly seed: number;
 }
 
-/** The traced buffer's size: `width·u × height·u` samples. */
-export function bufferSize(scene: Pick<Scene, 'width' | 'height' | 'supersample'>): { width: number; height: number } {
+/**
+ * The traced buffer's size: `width·u × height·u` samples for the `corner` strategy and for drafts
+ * (u < 1); otherwise one sample per pixel, `width × height`, each the mean of its k×k rays.
+ */
+export function bufferSize(scene: Pick<Scene, 'width' | 'height' | 'supersample' | 'sampling'>): { width: number; height: number } {
+  const scale = bufferScale(scene.supersample, scene.sampling);
   return {
-    width: Math.max(1, Math.round(scene.width * scene.supersample)),
-    height: Math.max(1, Math.round(scene.height * scene.supersample)),
+    width: Math.max(1, Math.round(scene.width * scale)),
+    height: Math.max(1, Math.round(scene.height * scale)),
   };
+}
+
+/**
+ * Buffer samples per pixel along each axis: `highdef u` for the `corner` strategy and for drafts
+ * (u < 1, where a buffer cell stands for the pixel), else 1.
+ */
+export function bufferScale(supersample: number, sampling: SamplingStrategy): number {
+  return sampling === 'corner' || supersample < 1 ? supersample : 1;
+}
+
+/**
+ * k, the side of the k×k rays a strategy other than `corner` traces per sample: the whole number
+ * nearest `highdef u`, at least 1 (so 1 for drafts). `middle` ignores it.
+ */
+export function samplingGridSide(supersample: number): number {
+  return Math.max(1, Math.round(supersample));
 }

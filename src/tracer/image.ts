@@ -2,12 +2,13 @@
  * Assembles traced samples into the shown image, the same way for the CLI and the canvas.
  *
  * Each traced sample of pass s fills its s×s square of the sample buffer (clipped at the edge)
- * unless a finer pass already painted there, so tiles may arrive in any order. The shown image is
+ * unless a finer pass already painted there, so tiles may arrive in any order. The adaptive
+ * refine pass counts as the finest: its samples overwrite the single-pixel pass's. The shown image is
  * `width × height`: for `highdef u > 1` each pixel is the rounded mean of its u×u samples; for
  * u < 1 each sample fills its 1/u square of pixels.
  */
 
-import { PASS_SIZES, forEachSample, type Tile } from './passes.ts';
+import { forEachSample, passSize, skipsEarlierSamples, type Tile } from './passes.ts';
 import { SAMPLE_BYTES } from './render-tile.ts';
 
 const UNPAINTED = 255;
@@ -53,7 +54,8 @@ export class SampleImage {
    */
   private paintInOrder(tile: Tile, data: Uint8Array): void {
     const pass = tile.pass;
-    const size = PASS_SIZES[pass];
+    const size = passSize(pass);
+    const skips = skipsEarlierSamples(pass);
     const width = this.bufferWidth;
     const height = this.bufferHeight;
     const samples = this.samples;
@@ -63,7 +65,7 @@ export class SampleImage {
     const previous = size * 2;
     let offset = 0;
     for (let y = startY; y < tile.y1; y += size) {
-      const rowWasTraced = pass > 0 && y % previous === 0;
+      const rowWasTraced = skips && y % previous === 0;
       const first = y * width;
       let spanEnd = startX;
       for (let x = startX; x < tile.x1; x += size) {
@@ -90,7 +92,7 @@ export class SampleImage {
   /** Paints a tile that arrived after a finer pass: only the pixels nothing finer has painted. */
   private paintUnderFiner(tile: Tile, data: Uint8Array): void {
     const pass = tile.pass;
-    const size = PASS_SIZES[pass];
+    const size = passSize(pass);
     const width = this.bufferWidth;
     const samples = this.samples;
     const paintedBy = this.paintedBy;

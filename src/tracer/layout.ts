@@ -92,8 +92,38 @@ export const enum Header {
   UnpairedAt = 43,
   /** The most secondary rays (reflected or passed through) one camera ray's tree may hold. */
   RayTreeLimit = 44,
+  /** Where each pixel's camera rays go: a `SamplingTag` (`global.sampling`). */
+  Sampling = 45,
+  /** `sampling_threshold`: the 8-bit colour step past which the adaptive pass refines a pixel. */
+  SamplingThreshold = 46,
 }
-export const HEADER_FIELDS = 45;
+export const HEADER_FIELDS = 47;
+
+/**
+ * Where a sample's camera rays go, with the numbers the packer writes for the `sampling` key's
+ * words. k is `highdef u` (at least 1): every strategy but `Corner` traces one buffer sample per
+ * pixel (per buffer cell for u < 1), the mean of its rays.
+ */
+export const enum SamplingTag {
+  /** The 2012 behaviour: u×u samples per pixel, each at its integer corner plus `highdef n` random rays. */
+  Corner = 0,
+  /** One ray through the pixel's centre. */
+  Middle = 1,
+  /** k×k rays at the centres of a regular k×k subdivision of the pixel. */
+  Grid = 2,
+  /** k×k rays at uniform random points of the pixel. */
+  Random = 3,
+  /** One uniform random ray in each of the pixel's k×k strata. */
+  Jittered = 4,
+  /** One centre ray, then (the refine pass) k×k jittered rays where a pixel differs from a neighbour. */
+  Adaptive = 5,
+}
+
+/**
+ * The side of a tile of the adaptive refine pass, in samples: it bounds the kernel's scratch of
+ * centre colours, which holds a tile and its one-sample border.
+ */
+export const REFINE_TILE_SIDE = 64;
 
 /** Fields of a light (f64 each). */
 export const enum LightField {

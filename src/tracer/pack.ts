@@ -5,7 +5,7 @@
  * `repackScene` copies the previous buffer and rewrites only what the edit changed.
  */
 
-import type { Scene, SceneItems, ShapeType, Texture } from '../scene-lang/index.ts';
+import type { SamplingStrategy, Scene, SceneItems, ShapeType, Texture } from '../scene-lang/index.ts';
 import { MAX_TREE_RAYS, SHAPE_TYPES, bufferSize } from '../scene-lang/index.ts';
 import { buildBvh, type BvhLayout } from './bvh.ts';
 import {
@@ -20,6 +20,7 @@ import {
   PAIR_STRIDE,
   PairField,
   PairKind,
+  SamplingTag,
   ShapeTag,
   TEXTURE_STRIDE,
   TextureField,
@@ -34,6 +35,14 @@ const TAG_OF_SHAPE: Record<ShapeType, ShapeTag> = {
   cone: ShapeTag.Cone,
   portal: ShapeTag.Portal,
   mesh: ShapeTag.Mesh,
+};
+const TAG_OF_SAMPLING: Record<SamplingStrategy, SamplingTag> = {
+  corner: SamplingTag.Corner,
+  middle: SamplingTag.Middle,
+  grid: SamplingTag.Grid,
+  random: SamplingTag.Random,
+  jittered: SamplingTag.Jittered,
+  adaptive: SamplingTag.Adaptive,
 };
 /** The tag of each shape by its index in `SHAPE_TYPES`, as the scene's items hold it. */
 const TAG_OF_SHAPE_INDEX = Uint8Array.from(SHAPE_TYPES, (name) => TAG_OF_SHAPE[name]);
@@ -340,6 +349,8 @@ function writeHeader(packed: PackedScene, scene: Scene, layout: Float64Array): R
   }
   header[Header.Seed] = scene.seed;
   header[Header.RayTreeLimit] = MAX_TREE_RAYS;
+  header[Header.Sampling] = TAG_OF_SAMPLING[scene.sampling];
+  header[Header.SamplingThreshold] = scene.samplingThreshold;
   return sceneViews(packed);
 }
 

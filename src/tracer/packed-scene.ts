@@ -3,6 +3,7 @@
  * through: nothing outside the tracer reads the layout's offsets.
  */
 
+import { samplingSetup } from './sampling.ts';
 import {
   HEADER_FIELDS,
   Header,
@@ -37,10 +38,34 @@ export function sampleBufferSize(packed: PackedScene): { width: number; height: 
   return { width: h[Header.BufferWidth], height: h[Header.BufferHeight] };
 }
 
-/** `highdef u`: samples per pixel along each axis (u > 1), or pixels per sample inverted (u < 1). */
+/**
+ * Buffer samples per pixel along each axis (u > 1), or pixels per sample inverted (u < 1): `highdef
+ * u` for the corner strategy and for drafts, else 1 (one sample per pixel, the mean of its rays).
+ */
 export function supersampling(packed: PackedScene): number {
-  return header(packed)[Header.Supersample];
+  return samplingSetup(header(packed)).bufferScale;
 }
+
+/** Whether the scene's pass plan ends with the adaptive refine pass (`REFINE_PASS`). */
+export function refinesEdges(packed: PackedScene): boolean {
+  return samplingSetup(header(packed)).refines;
+}
+
+/**
+ * What a sample of the refine pass may cost at most, in samples of the passes before it (one
+ * centre ray each): its centre ray again, its share of the tile's border, and k² jittered rays.
+ */
+export function refineSampleWeight(packed: PackedScene): number {
+  const grid = samplingSetup(header(packed)).grid;
+  return 2 + grid * grid;
+}
+
+/**
+ * The share of pixels the render estimate assumes the adaptive pass refines. The project's
+ * `sampling` scene, made to be full of edges, refines about a fifth of its pixels at the default
+ * threshold; ordinary scenes fewer.
+ */
+export const ESTIMATED_REFINED_SHARE = 0.2;
 
 /** How many items the scene draws, group copies included. */
 export function drawnItemCount(packed: PackedScene): number {
@@ -51,8 +76,12 @@ export function drawnItemCount(packed: PackedScene): number {
 export interface RenderCostFacts {
   /** Samples the render traces (width·u × height·u). */
   readonly samples: number;
-  /** `highdef … n`: extra random rays per sample. */
-  readonly randomRays: number;
+  /**
+   * Camera rays per sample, all passes together: 1 + n (corner), 1 (middle), k² (grid, random,
+   * jittered); adaptive: 1, plus the refine pass's centre rays again (a tile and its border, about
+   * 1) and k² for the `ESTIMATED_REFINED_SHARE` of pixels it refines.
+   */
+  readonly cameraRaysPerSample: number;
   readonly lights: number;
   readonly maxBounces: number;
   /** Whether any item reflects or lets light through (so rays go on after their first hit). */
@@ -68,11 +97,17 @@ export function renderCostFacts(packed: PackedScene): RenderCostFacts {
   }
   return {
     samples: h[Header.BufferWidth] * h[Header.BufferHeight],
-    randomRays: h[Header.RandomRays],
+    cameraRaysPerSample: cameraRaysPerSample(h),
     lights: h[Header.LightCount],
     maxBounces: h[Header.MaxBounces],
     bounces,
   };
+}
+
+function cameraRaysPerSample(h: Float64Array): number {
+  const sampling = samplingSetup(h);
+  if (!sampling.refines) return sampling.raysPerSample;
+  return sampling.raysPerSample + 1 + ESTIMATED_REFINED_SHARE * sampling.grid * sampling.grid;
 }
 
 /** Typed views of every section, for the tracer's own reading. */

@@ -3,9 +3,14 @@
  * those an earlier pass traced (x and y both multiples of 2s); the first pass traces all of its
  * samples. Over the six passes every sample is traced exactly once.
  *
+ * A scene with adaptive sampling has a seventh pass, `REFINE_PASS`, after them: its tiles hold
+ * every sample of their rectangle, traced again with more rays where the image has edges.
+ *
  * Work is cut into tiles: rectangles of the traced buffer, aligned to the pass's square size, so
  * a tile of any pass can be traced by anyone, in any order, with the same result.
  */
+
+import { REFINE_TILE_SIDE } from './layout.ts';
 
 /** Square sizes of the passes, coarsest first. */
 export const PASS_SIZES: readonly number[] = [32, 16, 8, 4, 2, 1];
@@ -17,6 +22,22 @@ export const PASS_SIZES: readonly number[] = [32, 16, 8, 4, 2, 1];
  * measurement with `npm run bench:browser`.
  */
 export const TILE_SAMPLES: readonly number[] = [16, 64, 64, 64, 64, 64];
+
+/**
+ * The index of the adaptive refine pass, after the six of `PASS_SIZES`: its tiles are
+ * `REFINE_TILE_SIDE` samples a side and hold every sample of their rectangle.
+ */
+export const REFINE_PASS = PASS_SIZES.length;
+
+/** The square size a sample of pass `pass` fills: 1 for the refine pass. */
+export function passSize(pass: number): number {
+  return pass === REFINE_PASS ? 1 : PASS_SIZES[pass];
+}
+
+/** Whether pass `pass` skips the samples at multiples of twice its size (an earlier pass traced them). */
+export function skipsEarlierSamples(pass: number): boolean {
+  return pass > 0 && pass < REFINE_PASS;
+}
 
 export interface Tile {
   /** Index into PASS_SIZES. */
@@ -30,9 +51,9 @@ export interface Tile {
 
 /** Whether pass `pass` traces the sample at buffer position (x, y). */
 export function tracedInPass(pass: number, x: number, y: number): boolean {
-  const size = PASS_SIZES[pass];
+  const size = passSize(pass);
   if (x % size !== 0 || y % size !== 0) return false;
-  if (pass === 0) return true;
+  if (!skipsEarlierSamples(pass)) return true;
   const previous = size * 2;
   return x % previous !== 0 || y % previous !== 0;
 }
@@ -42,12 +63,13 @@ export function tracedInPass(pass: number, x: number, y: number): boolean {
  * walk samples in this one order, which is what ties a tile's result bytes to positions.
  */
 export function forEachSample(tile: Tile, visit: (x: number, y: number) => void): void {
-  const size = PASS_SIZES[tile.pass];
+  const size = passSize(tile.pass);
   const startX = Math.ceil(tile.x0 / size) * size;
   const startY = Math.ceil(tile.y0 / size) * size;
   const previous = size * 2;
+  const skips = skipsEarlierSamples(tile.pass);
   for (let y = startY; y < tile.y1; y += size) {
-    const rowWasTraced = tile.pass > 0 && y % previous === 0;
+    const rowWasTraced = skips && y % previous === 0;
     for (let x = startX; x < tile.x1; x += size) {
       if (rowWasTraced && x % previous === 0) continue;
       visit(x, y);
@@ -62,17 +84,21 @@ function multiplesIn(from: number, to: number, step: number): number {
 
 /** How many samples a tile traces (what `forEachSample` visits, counted without visiting). */
 export function sampleCount(tile: Tile): number {
-  const size = PASS_SIZES[tile.pass];
+  const size = passSize(tile.pass);
   const all = multiplesIn(tile.x0, tile.x1, size) * multiplesIn(tile.y0, tile.y1, size);
-  if (tile.pass === 0) return all;
+  if (!skipsEarlierSamples(tile.pass)) return all;
   return all - multiplesIn(tile.x0, tile.x1, size * 2) * multiplesIn(tile.y0, tile.y1, size * 2);
 }
 
-/** Every tile of every pass for a buffer, pass by pass; within a pass, rows from the top. */
-export function planTiles(bufferWidth: number, bufferHeight: number): Tile[] {
+/**
+ * Every tile of every pass for a buffer, pass by pass; within a pass, rows from the top. With
+ * `refine` (adaptive sampling that refines: `refinesEdges`), the refine pass's tiles come last.
+ */
+export function planTiles(bufferWidth: number, bufferHeight: number, refine = false): Tile[] {
   const tiles: Tile[] = [];
-  PASS_SIZES.forEach((size, pass) => {
-    const side = TILE_SAMPLES[pass] * size;
+  const sides = PASS_SIZES.map((size, pass) => TILE_SAMPLES[pass] * size);
+  if (refine) sides.push(REFINE_TILE_SIDE);
+  sides.forEach((side, pass) => {
     for (let y0 = 0; y0 < bufferHeight; y0 += side) {
       for (let x0 = 0; x0 < bufferWidth; x0 += side) {
         const tile = { pass, x0, y0, x1: Math.min(x0 + side, bufferWidth), y1: Math.min(y0 + side, bufferHeight) };

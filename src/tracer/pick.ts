@@ -9,7 +9,8 @@ import { TileRenderer } from './render-tile.ts';
 /**
  * The buffer sample that stands for pixel (x, y) when picking: with u×u samples per pixel
  * (`highdef u`, u > 1), the pixel's top-left one; with one sample spread over 1/u pixels, the one
- * sample that covers it. Its centre ray is what both picking and the item-id buffer read.
+ * sample that covers it. Its first ray (`TileRenderer.aimFirstRay`: the corner ray, or the
+ * first the sampling strategy places) is what both picking and the item-id buffer read.
  */
 export function pickedSample(u: number, x: number, y: number): { x: number; y: number } {
   return { x: pickedCoordinate(u, x), y: pickedCoordinate(u, y) };
@@ -27,7 +28,7 @@ export function pickedCoordinate(u: number, p: number): number {
 export function probeItem(packed: PackedScene, x: number, y: number): number {
   const sample = pickedSample(supersampling(packed), x, y);
   const renderer = new TileRenderer(packed);
-  renderer.aimCameraRay(sample.x, sample.y);
+  renderer.aimFirstRay(sample.x, sample.y);
   const ray = renderer.tracer.cameraRay;
   return renderer.tracer.probe(ray[0], ray[1], ray[2], ray[3], ray[4], ray[5])?.item ?? -1;
 }

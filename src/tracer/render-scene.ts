@@ -6,7 +6,7 @@
 import { createTileTracer, type TraceEngine } from './engine.ts';
 import { SampleImage } from './image.ts';
 import type { RayCounts } from './tracer.ts';
-import { sampleBufferSize, type PackedScene } from './packed-scene.ts';
+import { refinesEdges, sampleBufferSize, type PackedScene } from './packed-scene.ts';
 import { planTiles, sampleCount } from './passes.ts';
 import { SAMPLE_BYTES } from './render-tile.ts';
 
@@ -14,7 +14,7 @@ export function renderSamples(packed: PackedScene, engine?: TraceEngine): { imag
   const { width, height } = sampleBufferSize(packed);
   const tracer = createTileTracer(packed, engine);
   const image = new SampleImage(width, height);
-  const tiles = planTiles(width, height);
+  const tiles = planTiles(width, height, refinesEdges(packed));
   let scratch = new Uint8Array(0);
   for (const tile of tiles) {
     const bytes = sampleCount(tile) * SAMPLE_BYTES;

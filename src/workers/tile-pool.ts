@@ -5,7 +5,7 @@
  * handed out again. Workers are created once and kept for later renders.
  */
 
-import { planTiles, sampleBufferSize, sampleCount, type PackedScene, type RayCounts, type Tile } from '../tracer/index.ts';
+import { REFINE_PASS, planTiles, refineSampleWeight, refinesEdges, sampleBufferSize, sampleCount, type PackedScene, type RayCounts, type Tile } from '../tracer/index.ts';
 import type { FromWorker, TileReport, ToWorker } from './protocol.ts';
 
 /** One worker as the pool sees it, whatever the host. */
@@ -74,6 +74,14 @@ export const DEFAULT_TILE_DEADLINES: TileDeadlines = { initialMs: 30_000, factor
 /** The start of the notice a hung worker gives (one per hung worker, through `onWorkerError`). */
 export const HUNG_WORKER = 'a worker hung';
 
+/**
+ * A tile's samples as its deadline and the measured rate count them: a sample of the adaptive
+ * refine pass may cost many of the earlier passes' (`refineSampleWeight`).
+ */
+function tileWeight(packed: PackedScene, tile: Tile): number {
+  return sampleCount(tile) * (tile.pass === REFINE_PASS ? refineSampleWeight(packed) : 1);
+}
+
 export class RenderCancelled extends Error {
   constructor() {
     super('render cancelled');
@@ -141,7 +149,7 @@ export class TilePool {
   render(packed: PackedScene, callbacks: RenderCallbacks): RenderHandle {
     this.cancelActive();
     const { width, height } = sampleBufferSize(packed);
-    const tiles = planTiles(width, height);
+    const tiles = planTiles(width, height, refinesEdges(packed));
     let resolve!: (stats: RenderStats) => void;
     let reject!: (error: Error) => void;
     const done = new Promise<RenderStats>((res, rej) => {
@@ -215,7 +223,7 @@ export class TilePool {
           slot.scene = render.packed;
         }
         if (slot.inFlight.length === 0) slot.headSince = performance.now();
-        slot.inFlight.push({ renderId: render.id, job, samples: sampleCount(render.tiles[job]) });
+        slot.inFlight.push({ renderId: render.id, job, samples: tileWeight(render.packed, render.tiles[job]) });
         render.attempts[job]++;
         slot.port.post({ type: 'tile', renderId: render.id, jobId: job, tile: render.tiles[job] });
       }

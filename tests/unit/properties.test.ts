@@ -155,7 +155,7 @@ describe('properties of the tracer', () => {
         fc.integer({ min: 1, max: 200 }),
         fc.constantFrom(0.125, 0.25, 0.5, 1, 2, 3),
         (width, height, supersample) => {
-          const buffer = bufferSize({ width, height, supersample });
+          const buffer = bufferSize({ width, height, supersample, sampling: 'corner' });
           const seen = new Uint8Array(buffer.width * buffer.height);
           let outsideTile = 0;
           let miscounted = 0;

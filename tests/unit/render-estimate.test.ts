@@ -7,7 +7,7 @@ const memoryStore = (): RateStore & { values: Map<string, string> } => {
   return { values, getItem: (key) => values.get(key) ?? null, setItem: (key, value) => void values.set(key, value) };
 };
 
-const shape = (over: Partial<RenderCostFacts> = {}): RenderCostFacts => ({ samples: 640 * 480, randomRays: 0, lights: 1, maxBounces: 10, bounces: false, ...over });
+const shape = (over: Partial<RenderCostFacts> = {}): RenderCostFacts => ({ samples: 640 * 480, cameraRaysPerSample: 1, lights: 1, maxBounces: 10, bounces: false, ...over });
 
 describe('the estimate of a render', () => {
   it('models rays per sample from random rays, lights and bounces', () => {
@@ -15,7 +15,7 @@ describe('the estimate of a render', () => {
     expect(modelledRaysPerSample(shape({ lights: 3 }))).toBe(4);
     expect(modelledRaysPerSample(shape({ lights: 2, bounces: true }))).toBe(6);
     expect(modelledRaysPerSample(shape({ bounces: true, maxBounces: 0 }))).toBe(2);
-    expect(modelledRaysPerSample(shape({ randomRays: 4 }))).toBe(10);
+    expect(modelledRaysPerSample(shape({ cameraRaysPerSample: 5 }))).toBe(10);
   });
 
   it('uses the rate this machine last measured, kept across pages', () => {

@@ -10,10 +10,10 @@
  * is copied into a memory of the worker's own.
  */
 
-import { Header, HEADER_FIELDS } from '../layout.ts';
+import { Header, HEADER_FIELDS, REFINE_TILE_SIDE } from '../layout.ts';
 import { packScene, repackScene, type PackedRevision, type RepackedScene, type SceneAllocator } from '../pack.ts';
 import { sceneViews, type PackedScene } from '../packed-scene.ts';
-import { PASS_SIZES, TILE_SAMPLES, type Tile } from '../passes.ts';
+import { PASS_SIZES, REFINE_PASS, TILE_SAMPLES, type Tile } from '../passes.ts';
 import { SAMPLE_BYTES } from '../render-tile.ts';
 import type { RayCounts } from '../tracer.ts';
 import type { Scene } from '../../scene-lang/index.ts';
@@ -22,8 +22,8 @@ import { KERNEL_WASM, KERNEL_WASM_SHARED } from './generated/kernel-wasm.ts';
 /** Where a scene starts in a kernel's memory: address 0 means "no item" to the kernel. */
 const SCENE_AT = 1024;
 const PAGE_BYTES = 65536;
-/** Samples of the largest tile. */
-const MAX_TILE_SAMPLES = Math.max(...TILE_SAMPLES) ** 2;
+/** Samples of the largest tile (of the six passes or the adaptive refine pass). */
+const MAX_TILE_SAMPLES = Math.max(...TILE_SAMPLES, REFINE_TILE_SIDE) ** 2;
 /** Bytes of the largest tile's result: 3 per sample, then an i32 item id per sample. */
 const MAX_TILE_BYTES = MAX_TILE_SAMPLES * (SAMPLE_BYTES + 4);
 /** Pages a shared scene's memory may grow by, for the private areas of the workers reading it. */
@@ -32,6 +32,7 @@ const SHARED_GROWTH_PAGES = 1024;
 interface KernelExports {
   bind(scene: number, scratch: number): void;
   traceTile(pass: number, size: number, x0: number, y0: number, x1: number, y1: number, out: number, ids: number): number;
+  refineTile(x0: number, y0: number, x1: number, y1: number, out: number, ids: number): number;
   rayCount(kind: number): number;
   resetRayCounts(): void;
   scratchBytes(lights: number): number;
@@ -173,7 +174,10 @@ export class KernelTileRenderer implements TileTracer {
   }
 
   traceTile(tile: Tile, out: Uint8Array, ids?: Int32Array): void {
-    const bytes = this.kernel.traceTile(tile.pass, PASS_SIZES[tile.pass], tile.x0, tile.y0, tile.x1, tile.y1, this.tileAt, this.idsAt);
+    const bytes =
+      tile.pass === REFINE_PASS
+        ? this.kernel.refineTile(tile.x0, tile.y0, tile.x1, tile.y1, this.tileAt, this.idsAt)
+        : this.kernel.traceTile(tile.pass, PASS_SIZES[tile.pass], tile.x0, tile.y0, tile.x1, tile.y1, this.tileAt, this.idsAt);
     // A grown shared memory has a new buffer: take it afresh for every tile.
     out.set(new Uint8Array(this.memory.buffer, this.tileAt, bytes));
     if (ids) ids.set(new Int32Array(this.memory.buffer, this.idsAt, bytes / SAMPLE_BYTES));

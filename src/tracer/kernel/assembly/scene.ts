@@ -7,15 +7,17 @@
  * `src/tracer/layout.ts` defines, imported from that very file.
  */
 
-import { HEADER_FIELDS, Header, ITEM_STRIDE, LIGHT_STRIDE, MAX_BVH_DEPTH, NODE_STRIDE, PAIR_STRIDE, TEXTURE_STRIDE } from '../../layout';
+import { HEADER_FIELDS, Header, ITEM_STRIDE, LIGHT_STRIDE, MAX_BVH_DEPTH, NODE_STRIDE, PAIR_STRIDE, REFINE_TILE_SIDE, SamplingTag, TEXTURE_STRIDE } from '../../layout';
 
 export const ITEM_BYTES: usize = ITEM_STRIDE << 3;
 export const LIGHT_BYTES: usize = LIGHT_STRIDE << 3;
 export const NODE_BYTES: usize = NODE_STRIDE << 3;
 export const TEXTURE_BYTES: usize = TEXTURE_STRIDE << 3;
 export const PAIR_BYTES: usize = PAIR_STRIDE << 3;
-/** Bytes of a worker's scratch area besides its last-blocker table: the BVH walk's stack. */
+/** Bytes of the BVH walk's stack. */
 export const STACK_BYTES: usize = MAX_BVH_DEPTH * 2 * 4;
+/** Bytes of the refine pass's centre colours: a tile and its one-sample border, RGB. */
+export const CENTRES_BYTES: usize = (REFINE_TILE_SIDE + 2) * (REFINE_TILE_SIDE + 2) * 3;
 
 // Section addresses.
 export let items: usize = 0;
@@ -49,8 +51,19 @@ export let ambientG: f64 = 0;
 export let ambientB: f64 = 0;
 export let header: usize = 0;
 export let seed: i32 = 0;
-// This worker's scratch: the BVH stack (i32 node indices), then one last-blocker per light.
+// Sampling, as `src/tracer/sampling.ts` `samplingSetup` reads it.
+export let sampling: i32 = SamplingTag.Corner;
+/** k: rays per sample along each axis (`samplingGridSide`: the whole number nearest u, at least 1). */
+export let samplingGrid: i32 = 1;
+/** Rays each sample of passes 32…1 traces. */
+export let raysPerSample: i32 = 1;
+/** Buffer samples per pixel along each axis: the camera's scale. */
+export let bufferScale: f64 = 1;
+export let samplingThreshold: f64 = 0;
+// This worker's scratch: the BVH stack (i32 node indices), the refine pass's centre colours,
+// then one last-blocker per light.
 export let bvhStack: usize = 0;
+export let centres: usize = 0;
 export let lastBlocker: usize = 0;
 
 /** Reads field `field` of the record at `record`. */
@@ -72,8 +85,8 @@ export let lastBlocker: usize = 0;
 }
 
 /**
- * Binds the scene at `scene` and the scratch area at `scratch` (STACK_BYTES + 4 bytes per light,
- * owned by the calling worker alone).
+ * Binds the scene at `scene` and the scratch area at `scratch` (`scratchBytes`, owned by the
+ * calling worker alone).
  */
 export function bind(scene: usize, scratch: usize): void {
   header = scene;
@@ -105,14 +118,23 @@ export function bind(scene: usize, scratch: usize): void {
   ambientG = f64At(h, Header.Ambient + 1);
   ambientB = f64At(h, Header.Ambient + 2);
   seed = toInt32(f64At(h, Header.Seed));
+  sampling = <i32>f64At(h, Header.Sampling);
+  samplingGrid = <i32>Math.max(1, Math.round(supersample));
+  raysPerSample =
+    sampling == SamplingTag.Corner ? 1 + randomRays
+    : sampling == SamplingTag.Middle || sampling == SamplingTag.Adaptive ? 1
+    : samplingGrid * samplingGrid;
+  bufferScale = sampling == SamplingTag.Corner || supersample < 1 ? supersample : 1;
+  samplingThreshold = f64At(h, Header.SamplingThreshold);
   bvhStack = scratch;
-  lastBlocker = scratch + STACK_BYTES;
+  centres = scratch + STACK_BYTES;
+  lastBlocker = centres + CENTRES_BYTES;
   for (let i = 0; i < lightCount; i++) store<usize>(lastBlocker + (<usize>i << 2), 0);
 }
 
 /** Bytes of scratch a worker needs for a scene of `lightCount` lights. */
 export function scratchBytes(lights: i32): usize {
-  return STACK_BYTES + (<usize>lights << 2);
+  return STACK_BYTES + CENTRES_BYTES + (<usize>lights << 2);
 }
 
 /** Numbers in the header, for a host's check that it and the kernel agree on the layout. */
