@@ -170,6 +170,53 @@ describe('compile', () => {
     expect(a.scene.seed).not.toBe(c.scene.seed);
   });
 
+  it('reads sampling and sampling_threshold, corner and 16 by default', () => {
+    const plain = buildClean(item('type sphere')).scene;
+    expect([plain.sampling, plain.samplingThreshold]).toEqual(['corner', 16]);
+    const adaptive = buildClean('global {\n highdef 2\n sampling adaptive\n sampling_threshold 8.5\n}\n' + item('type sphere')).scene;
+    expect([adaptive.sampling, adaptive.samplingThreshold]).toEqual(['adaptive', 8.5]);
+  });
+
+  it('seeds random, jittered and adaptive sampling, and no other strategy without random rays', () => {
+    const seedOf = (sampling: string) => buildClean(`global {\n highdef 2\n sampling ${sampling}\n}\n` + item('type sphere')).scene.seed;
+    for (const sampling of ['random', 'jittered', 'adaptive']) expect(seedOf(sampling), sampling).not.toBe(0);
+    for (const sampling of ['corner', 'middle', 'grid']) expect(seedOf(sampling), sampling).toBe(0);
+  });
+
+  it('refuses a sampling word it does not know and a threshold out of range', () => {
+    expect(located(build('global {\n sampling fancy\n}\n' + item('type sphere')).diagnostics)).toEqual([
+      expect.stringMatching(/^error 2:11-16 .*sampling.*corner, middle, grid, random, jittered, adaptive/),
+    ]);
+    expect(located(build('global {\n highdef 2\n sampling adaptive\n sampling_threshold 300\n}\n' + item('type sphere')).diagnostics)).toEqual([
+      expect.stringMatching(/^error 4:21-24 .*sampling_threshold.*255/),
+    ]);
+    expect(located(build('global {\n highdef 2\n sampling adaptive\n sampling_threshold -1\n}\n' + item('type sphere')).diagnostics)).toEqual([
+      expect.stringMatching(/^error 4:21-23 .*sampling_threshold/),
+    ]);
+  });
+
+  it('caps k×k rays per pixel, and says where highdef and sampling_threshold have no effect', () => {
+    const diagnostics = (global: string) => located(build(`global {\n${global}\n}\n` + item('type sphere')).diagnostics);
+    expect(diagnostics(' highdef 9\n sampling grid')).toEqual([
+      'error 2:10-11 with sampling grid, highdef u is k for k×k rays per pixel and may be at most 8 (64 rays), got 9',
+    ]);
+    expect(diagnostics(' highdef 2 4\n sampling jittered')).toEqual([
+      'warning 2:12-13 highdef n (random rays per sample) has no effect with sampling jittered: it applies to sampling corner only',
+    ]);
+    expect(diagnostics(' highdef 3\n sampling middle')).toEqual([
+      "warning 2:10-11 highdef u above 1 has no effect with sampling middle: it traces one ray through each pixel's centre",
+    ]);
+    expect(diagnostics(' sampling adaptive')).toEqual([
+      'warning 2:11-19 sampling adaptive refines pixels with k×k jittered rays for highdef k; with highdef 1 nothing is refined (give highdef 2 or more)',
+    ]);
+    expect(diagnostics(' highdef 2\n sampling_threshold 4')).toEqual([
+      'warning 3:2-22 sampling_threshold has no effect with sampling corner: only sampling adaptive refines pixels',
+    ]);
+    // The corner strategy keeps highdef as it was: u up to the traced-size limit, n random rays.
+    expect(diagnostics(' highdef 9 4')).toEqual([]);
+    expect(diagnostics(' highdef 4\n sampling adaptive\n sampling_threshold 30')).toEqual([]);
+  });
+
   it('gives a scene without random rays no seed, which nothing else reads', () => {
     expect(buildClean(item('type sphere\n radius 3')).scene.seed).toBe(0);
   });

@@ -8,7 +8,21 @@ import { readdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { loadSceneFile } from '../../src/node/load-scene.ts';
-import { SAMPLE_BYTES, createTileTracer, drawnItemCount, packScene, planTiles, renderSamples, sampleBufferSize, sampleCount, type PackedScene, type TraceEngine } from '../../src/tracer/index.ts';
+import {
+  REFINE_PASS,
+  SAMPLE_BYTES,
+  createTileTracer,
+  drawnItemCount,
+  packScene,
+  planTiles,
+  refinesEdges,
+  renderSamples,
+  sampleBufferSize,
+  sampleCount,
+  type PackedScene,
+  type TraceEngine,
+} from '../../src/tracer/index.ts';
+import { SAMPLING_STRATEGIES } from '../../src/scene-lang/index.ts';
 import { PAIR_STRIDE, PairField, PairKind } from '../../src/tracer/layout.ts';
 import { sceneViews } from '../../src/tracer/packed-scene.ts';
 import { buildClean } from '../support/scenes.ts';
@@ -19,13 +33,13 @@ const corpusSkip = corpusSkipReason();
 const corpus = corpusSkip ? [] : readdirSync(join(CORPUS_DIR, 'scenes')).filter((f) => f.endsWith('.rt')).map((f) => join(CORPUS_DIR, 'scenes', f));
 
 /**
- * The bytes and item ids of every tile of the first `passes` passes, one after another, and the
- * rays they took.
+ * The bytes and item ids of every tile of the first `passes` passes (the adaptive refine pass
+ * being the seventh), one after another, and the rays they took.
  */
 function traceCoarsePasses(packed: PackedScene, engine: TraceEngine, passes: number) {
   const { width, height } = sampleBufferSize(packed);
   const tracer = createTileTracer(packed, engine);
-  const tiles = planTiles(width, height).filter((tile) => tile.pass < passes);
+  const tiles = planTiles(width, height, refinesEdges(packed)).filter((tile) => tile.pass < passes);
   const samples = tiles.reduce((sum, tile) => sum + sampleCount(tile), 0);
   const bytes = new Uint8Array(samples * SAMPLE_BYTES);
   const ids = new Int32Array(samples);
@@ -56,8 +70,8 @@ describe('the WebAssembly kernel', () => {
 
   it.each(sceneNames())('writes the same item ids as the JavaScript tracer for the project scene %s', async (name) => {
     const { packed } = await loadSceneFile(scenePath(name));
-    const kernel = traceCoarsePasses(packed!, 'kernel', 6);
-    const javascript = traceCoarsePasses(packed!, 'javascript', 6);
+    const kernel = traceCoarsePasses(packed!, 'kernel', REFINE_PASS + 1);
+    const javascript = traceCoarsePasses(packed!, 'javascript', REFINE_PASS + 1);
     expect(kernel.ids).toEqual(javascript.ids);
     // Every id is an item or the background, and some camera ray hits something.
     const items = drawnItemCount(packed!);
@@ -73,6 +87,37 @@ describe('the WebAssembly kernel', () => {
     expect(kernel.ids).toEqual(javascript.ids);
     expect(kernel.rays).toEqual(javascript.rays);
     expect(kernel.rays.camera).toBeGreaterThan(0);
+  });
+});
+
+/** A small scene of edges for the sampling strategies: a checkered ball, thin posts, a checker floor. */
+const samplingScene = (sampling: string, highdef: string, threshold = '') =>
+  `global {\n width 40\n height 30\n distscreen 60\n highdef ${highdef}\n sampling ${sampling}\n${threshold ? ` sampling_threshold ${threshold}\n` : ''}}\n` +
+  'eye {\n coords -100 0 10\n}\nlight {\n coords -60 40 60\n}\n' +
+  'item {\n type sphere\n radius 22\n checkerboard 9\n color FF2000\n reflect 30\n}\n' +
+  'item {\n type cylinder\n coords -40 12 0\n radius 0.6\n color 20E040\n}\n' +
+  'item {\n type plane\n coords 0 0 -20\n checkerboard 4\n color F0F0F0\n}\n';
+
+describe('the WebAssembly kernel with each sampling strategy', () => {
+  const cases = SAMPLING_STRATEGIES.flatMap((sampling) =>
+    ['0.5', '1', '3', ...(sampling === 'corner' ? ['2 3'] : [])].map((highdef) => [sampling, highdef] as const),
+  );
+  it.each(cases)('traces sampling %s with highdef %s to the same bytes, item ids and rays as the JavaScript tracer', (sampling, highdef) => {
+    const { packed } = buildClean(samplingScene(sampling, highdef));
+    const kernel = traceCoarsePasses(packed, 'kernel', REFINE_PASS + 1);
+    const javascript = traceCoarsePasses(packed, 'javascript', REFINE_PASS + 1);
+    expect(differingBytes(kernel.bytes, javascript.bytes)).toBe(0);
+    expect(kernel.ids).toEqual(javascript.ids);
+    expect(kernel.rays).toEqual(javascript.rays);
+    expect(kernel.rays.camera).toBeGreaterThan(0);
+  });
+
+  it.each(['0', '5', '40', '255'])('refines the same samples as the JavaScript tracer at sampling_threshold %s', (threshold) => {
+    const { packed } = buildClean(samplingScene('adaptive', '4', threshold));
+    const kernel = renderSamples(packed, 'kernel');
+    const javascript = renderSamples(packed, 'javascript');
+    expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
+    expect(kernel.rays).toEqual(javascript.rays);
   });
 });
 

@@ -9,6 +9,7 @@ import {
   pickedSample,
   planTiles,
   probeItem,
+  refinesEdges,
   sampleBufferSize,
   sampleCount,
   supersampling,
@@ -20,8 +21,8 @@ import { buildClean } from '../support/scenes.ts';
 const block = (name: string, ...entries: string[]) => `${name}\n{\n${entries.map((entry) => `  ${entry}\n`).join('')}}\n`;
 
 /** An eye at the origin looking along +x (blocks 0 and 1); the image's centre looks straight ahead. */
-const SCENE = (highdef: number, items: string) =>
-  block('global', 'width 200', 'height 100', 'distscreen 100', `highdef ${highdef}`) + block('eye', 'coords 0 0 0') + items;
+const SCENE = (highdef: number, items: string, sampling = 'corner') =>
+  block('global', 'width 200', 'height 100', 'distscreen 100', `highdef ${highdef}`, `sampling ${sampling}`) + block('eye', 'coords 0 0 0') + items;
 
 const SPHERE_AHEAD = block('item', 'type sphere', 'coords 300 0 0', 'radius 40', 'color FF0000');
 
@@ -68,7 +69,7 @@ function pixelIds(packed: PackedScene): PixelItemIds {
   const tracer = createTileTracer(packed, 'kernel');
   const pixels = new PixelItemIds(size.width, size.height, supersampling(packed));
   // Finest pass first: the ids do not depend on the order tiles arrive in.
-  for (const tile of planTiles(width, height).reverse()) {
+  for (const tile of planTiles(width, height, refinesEdges(packed)).reverse()) {
     const ids = new Int32Array(sampleCount(tile));
     tracer.traceTile(tile, new Uint8Array(ids.length * SAMPLE_BYTES), ids);
     pixels.paintTile(tile, ids);
@@ -77,7 +78,11 @@ function pixelIds(packed: PackedScene): PixelItemIds {
 }
 
 describe('the item ids of a traced image', () => {
-  it.each([1, 2, 0.5])('are what probeItem picks at every pixel (highdef %s)', (highdef) => {
+  const cases = [
+    ...[1, 2, 0.5].map((highdef) => [highdef, 'corner'] as const),
+    ...(['middle', 'grid', 'random', 'jittered', 'adaptive'] as const).flatMap((sampling) => [[2, sampling] as const, [0.5, sampling] as const]),
+  ];
+  it.each(cases)('are what probeItem picks at every pixel (highdef %s, sampling %s)', (highdef, sampling) => {
     const { packed } = buildClean(
       SCENE(
         highdef,
@@ -86,6 +91,7 @@ describe('the item ids of a traced image', () => {
           block('item', 'type sphere', 'radius 30', 'group_id 2') +
           block('group', 'id 2', 'coords 300 60 0') +
           block('group', 'id 2', 'coords 300 -60 0'),
+        sampling,
       ),
     );
     const { ids, width, height } = pixelIds(packed);
