@@ -20,7 +20,7 @@ import { fileURLToPath } from "node:url";
 const SCENES_DIR = process.argv[2] ?? join(dirname(fileURLToPath(import.meta.url)), "..", "scenes");
 
 const KEYS: Record<string, string[]> = {
-  global: ["width", "height", "distscreen", "highdef", "max_reflect", "l_color", "l_intensity"],
+  global: ["width", "height", "distscreen", "highdef", "sampling", "sampling_threshold", "max_reflect", "l_color", "l_intensity"],
   eye: ["coords", "rot"],
   light: ["coords", "color"],
   item: [

@@ -61,11 +61,11 @@ export function refineSampleWeight(packed: PackedScene): number {
 }
 
 /**
- * The share of pixels the render estimate assumes the adaptive pass refines. The project's
- * `sampling` scene, made to be full of edges, refines about a fifth of its pixels at the default
- * threshold; ordinary scenes fewer.
+ * The share of pixels the render estimate assumes the adaptive pass refines: at the default
+ * threshold `welcome` at `highdef 4` refines 30% of its pixels, and `sampling`, made of edges
+ * and far checkers, 44% (`npm run bench -- --sampling`).
  */
-export const ESTIMATED_REFINED_SHARE = 0.2;
+export const ESTIMATED_REFINED_SHARE = 0.3;
 
 /** How many items the scene draws, group copies included. */
 export function drawnItemCount(packed: PackedScene): number {

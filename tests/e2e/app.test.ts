@@ -32,6 +32,7 @@ const SCENES: Record<string, string> = {
   portals: 'portal pairs',
   draft: 'highdef 0.5: each sample fills 2×2 pixels',
   'random-rays': 'highdef 1 4: random rays per sample',
+  sampling: 'sampling adaptive: a seventh pass refines edges with 4×4 jittered rays',
 };
 
 let server: PreviewServer;
