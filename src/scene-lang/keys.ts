@@ -120,7 +120,7 @@ export const KEYS: readonly KeySpec[] = [
     'Distance from the eye to the screen plane, in pixels; a larger value is a longer lens.', { min: 1e-6 }),
   {
     block: 'global', key: 'highdef', kind: 'number', minValues: 1, maxValues: 2, defaultText: '1 0',
-    doc: 'u [n]: trace u× the image size (u > 1 supersamples on a grid, u < 1 drafts); n extra random rays per sample.',
+    doc: 'u [n]: trace u× the image size (u > 1 supersamples on a grid, u < 1 drafts), or k×k rays per pixel for sampling other than corner; n extra random rays per sample (corner only).',
   },
   {
     block: 'global', key: 'sampling', kind: 'choice', minValues: 1, maxValues: 1, defaultText: 'corner',

@@ -4,7 +4,19 @@
  * docs/scene-language.md; a test checks the committed file is current.
  */
 
-import { BLOCKS, KEYS, MAX_BOUNCES, MAX_IMAGE_SIDE, MAX_NOISE_OCTAVES, MAX_RANDOM_RAYS, MAX_TREE_RAYS, describeExpected, keysOf } from './keys.ts';
+import {
+  BLOCKS,
+  DEFAULT_SAMPLING_THRESHOLD,
+  KEYS,
+  MAX_BOUNCES,
+  MAX_IMAGE_SIDE,
+  MAX_NOISE_OCTAVES,
+  MAX_RANDOM_RAYS,
+  MAX_SAMPLING_GRID,
+  MAX_TREE_RAYS,
+  describeExpected,
+  keysOf,
+} from './keys.ts';
 import { MAX_DRAWN_ITEMS, MAX_TRACED_SAMPLES } from './compile.ts';
 import { MAX_TEXTURE_SIDE } from './scene.ts';
 
@@ -74,6 +86,23 @@ light the colour is shown flat. The ambient term \`colour · l_color · l_intens
 both. While bounces remain (\`max_reflect\`), a partly transparent item mixes in what lies
 behind it and a mirror mixes in its reflection. Only the final pixel is clamped to [0, 1].
 
+## Sampling
+
+\`sampling\` chooses where each pixel's camera rays go; k is \`highdef u\` (the whole number
+nearest it, at least 1, so 1 for a draft, where a traced cell stands for the pixel).
+
+| \`sampling\` | rays per pixel | where |
+|---|---|---|
+| \`corner\` (default) | u² × (1 + n) | the 2012 way: the image is traced at u× its size, each sample at its integer corner plus \`highdef n\` random rays around it, u×u samples averaged per pixel |
+| \`middle\` | 1 | the pixel's centre |
+| \`grid\` | k² | the centres of a regular k×k subdivision of the pixel |
+| \`random\` | k² | uniform random points of the pixel |
+| \`jittered\` | k² | one uniform random point in each of the k×k strata |
+| \`adaptive\` | 1, or about 2 + k² | one centre ray per pixel through the passes 32 to 1; then a last pass (the status says "refining edges") traces the centre rays again with a one-pixel border and gives k×k jittered rays to each pixel whose 8-bit colour differs from one of its 8 neighbours' by more than \`sampling_threshold\` (default ${DEFAULT_SAMPLING_THRESHOLD}) in some channel, as POV-Ray's \`+AM\` does |
+
+\`highdef n\` applies to \`corner\` only. Random points are seeded from the scene and the pixel, so
+a render is the same bytes every time, on any number of workers.
+
 ## Limits
 
 | what | limit | why |
@@ -82,6 +111,8 @@ behind it and a mirror mixes in its reflection. Only the final pixel is clamped 
 | traced samples (\`width·u × height·u\`) | ${MAX_TRACED_SAMPLES} (8192²) | the sample buffer is 3 bytes per sample |
 | \`highdef u\` | a whole number, or 1/k | samples must fill pixels evenly |
 | \`highdef n\` | 0 to ${MAX_RANDOM_RAYS} | each is a full extra camera ray per sample |
+| \`highdef u\` with \`sampling\` other than \`corner\` | at most ${MAX_SAMPLING_GRID} | k×k rays per pixel: ${MAX_SAMPLING_GRID ** 2} at most |
+| \`sampling_threshold\` | 0 to 255 | a difference of 8-bit colour steps |
 | \`max_reflect\` | 0 to ${MAX_BOUNCES} | each bounce is one level of recursion |
 | secondary rays per camera ray | ${MAX_TREE_RAYS} | items that both reflect and let light through split every ray in two; past the limit the tree stops splitting, with a warning when the scene allows it |
 | \`pnoise_octave\` | 0 to ${MAX_NOISE_OCTAVES} | beyond that the octaves' frequencies lose precision |
