@@ -50,6 +50,9 @@ export function povCamera(scene: Scene): PovCamera {
   if (scene.supersample !== 1 || scene.randomRays !== 0) {
     throw new UnsupportedScene('highdef other than 1 0 (POV-Ray would trace a different sample grid)');
   }
+  if (scene.sampling !== 'corner') {
+    throw new UnsupportedScene(`sampling ${scene.sampling} (POV-Ray's rays would go elsewhere in the pixel)`);
+  }
   const m = scene.eye.worldFromCamera;
   // gl-matrix is column-major: column k is the world image of camera axis k.
   const f: Vec3 = [m[0], m[1], m[2]];

@@ -87,7 +87,7 @@ function runPipeline(text: string): CaseFault | null {
     }
   };
   const buffer = bufferSize(scene);
-  for (const tile of planTiles(buffer.width, buffer.height)) {
+  for (const tile of planTiles(buffer.width, buffer.height, renderer.sampling.refines)) {
     const bytes = new Uint8Array(sampleCount(tile) * SAMPLE_BYTES);
     renderer.traceTile(tile, bytes);
     if (bad !== null) return { kind: 'colour', detail: bad };

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { PASS_SIZES, forEachSample, planTiles, sampleCount, tracedInPass } from '../../src/tracer/index.ts';
+import { PASS_SIZES, REFINE_PASS, forEachSample, planTiles, sampleCount, tracedInPass } from '../../src/tracer/index.ts';
 
 describe('the progressive pass plan', () => {
   it('has the square sizes 32, 16, 8, 4, 2, 1', () => {
@@ -48,8 +48,20 @@ describe('the progressive pass plan', () => {
     expect(new Set(passes)).toEqual(new Set([0, 1, 2, 3, 4, 5]));
   });
 
+  it('ends with the refine pass, which holds every sample once more, only when asked', () => {
+    const seen = new Uint8Array(150 * 70);
+    const tiles = planTiles(150, 70, true);
+    expect(tiles.map((t) => t.pass)).toEqual([...planTiles(150, 70).map((t) => t.pass), ...tiles.filter((t) => t.pass === REFINE_PASS).map(() => REFINE_PASS)]);
+    for (const tile of tiles.filter((t) => t.pass === REFINE_PASS)) {
+      expect([tile.x1 - tile.x0 <= 64, tile.y1 - tile.y0 <= 64]).toEqual([true, true]);
+      forEachSample(tile, (x, y) => seen[y * 150 + x]++);
+    }
+    expect(seen.every((count) => count === 1)).toBe(true);
+    expect(tracedInPass(REFINE_PASS, 3, 5)).toBe(true);
+  });
+
   it('counts the samples forEachSample visits', () => {
-    for (const tile of planTiles(70, 40)) {
+    for (const tile of planTiles(70, 40, true)) {
       let visited = 0;
       forEachSample(tile, () => visited++);
       expect(sampleCount(tile)).toBe(visited);

@@ -38,4 +38,8 @@ describe('pass names', () => {
     expect(passName(2)).toBe('2×2 squares');
     expect(passName(1)).toBe('single pixels');
   });
+
+  it('names the adaptive refine pass by what it does', () => {
+    expect(passName('refine')).toBe('refining edges');
+  });
 });
