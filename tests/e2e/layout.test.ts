@@ -6,7 +6,7 @@
 
 import type { Page } from 'playwright';
 import { describe, expect, it } from 'vitest';
-import { openApp, setEditorText } from './support/app-page.ts';
+import { openApp, setEditorText, waitForState } from './support/app-page.ts';
 import { sceneFile } from './support/cli-reference.ts';
 import { readFileSync } from 'node:fs';
 import { servedApp } from './support/served-app.ts';
@@ -151,6 +151,35 @@ describe('names', () => {
     // The 32- and 16-passes trace a few hundred samples in milliseconds: no figure from them.
     expect(lines.filter((line) => line.pass === '32' || line.pass === '16').every((line) => !line.text.includes(' left'))).toBe(true);
     expect(lines.some((line) => line.text.includes(' left'))).toBe(true);
+    await page.context().close();
+  });
+
+  it('names the adaptive refine pass "refining edges" while it runs, after the six passes', async () => {
+    const page = await openApp(app.browser, app.server.url, 'sampling', { width: 1400, height: 860 });
+    // sampling.rt at 25 times its pixels: the refine pass takes long enough to be seen.
+    const slow = readFileSync(sceneFile('sampling'), 'utf8').replace(/width\s+160/, 'width 800').replace(/height\s+120/, 'height 600').replace(/distscreen\s+183/, 'distscreen 915');
+    await setEditorText(page, slow);
+    await page.evaluate(() => {
+      const lines: { pass: string; headline: string }[] = [];
+      (window as unknown as { statusLines: typeof lines }).statusLines = lines;
+      const status = document.querySelector<HTMLElement>('#render-status')!;
+      new MutationObserver(() => {
+        const headline = status.querySelector('.status-headline')?.textContent ?? '';
+        if (status.dataset.state === 'rendering' && lines.at(-1)?.headline !== headline) lines.push({ pass: status.dataset.pass ?? '', headline });
+      }).observe(status, { attributes: true, childList: true, subtree: true, characterData: true });
+    });
+    await page.getByRole('button', { name: 'Ray Trace', exact: true }).click();
+    await waitForState(page, 'done');
+    const all = await page.evaluate(() => (window as unknown as { statusLines: { pass: string; headline: string }[] }).statusLines);
+    // The lines of the last render (with Live on, the edit itself started one before the click).
+    const lines = all.slice(all.map((line) => line.pass).lastIndexOf('32'));
+    expect(lines.length).toBeGreaterThan(1);
+    const refining = lines.filter((line) => line.pass === 'refine');
+    expect(refining.length).toBeGreaterThan(0);
+    expect(refining.every((line) => /^refining edges · \d/.test(line.headline))).toBe(true);
+    // It comes last: no pass of squares is named after it.
+    const first = lines.findIndex((line) => line.pass === 'refine');
+    expect(lines.slice(first).every((line) => line.pass === 'refine')).toBe(true);
     await page.context().close();
   });
 
