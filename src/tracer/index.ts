@@ -5,7 +5,7 @@
 export { packScene, repackScene, type PackOptions, type PackedRevision, type RepackedScene, type SceneAllocator } from './pack.ts';
 export { ESTIMATED_REFINED_SHARE, drawnItemCount, imageSize, refineSampleWeight, refinesEdges, renderCostFacts, sampleBufferSize, supersampling, type PackedScene, type RenderCostFacts } from './packed-scene.ts';
 export { PASS_SIZES, REFINE_PASS, TILE_SAMPLES, forEachSample, passSize, planTiles, sampleCount, tracedInPass, type Tile } from './passes.ts';
-export { placeRay, samplingSetup, type SamplingSetup } from './sampling.ts';
+export { RayPlacer, samplingSetup, type SamplingSetup } from './sampling.ts';
 export { SAMPLE_BYTES, TileRenderer } from './render-tile.ts';
 export { pickedSample, probeItem } from './pick.ts';
 export { NO_ID_YET, PixelItemIds } from './item-ids.ts';

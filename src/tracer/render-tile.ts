@@ -8,7 +8,7 @@
 import { Header, REFINE_TILE_SIDE, SamplingTag } from './layout.ts';
 import { sceneViews, type PackedScene } from './packed-scene.ts';
 import { REFINE_PASS, forEachSample, type Tile } from './passes.ts';
-import { placeRay, samplingSetup, type SamplingSetup } from './sampling.ts';
+import { RayPlacer, samplingSetup, type SamplingSetup } from './sampling.ts';
 import type { TileTracer } from './kernel/kernel.ts';
 import { Tracer, type RayCounts } from './tracer.ts';
 
@@ -22,8 +22,8 @@ export class TileRenderer implements TileTracer {
 
   /** Where the rays of a sample go. */
   readonly sampling: SamplingSetup;
-  /** Scratch: the buffer position of one ray. */
-  private readonly position = new Float64Array(2);
+  /** Where each ray of a sample goes. */
+  private readonly placer: RayPlacer;
   /** The clamped colours `traceRays` summed, and the item its first ray hit first. */
   private readonly sum = new Float64Array(3);
   private firstItem = -1;
@@ -34,6 +34,7 @@ export class TileRenderer implements TileTracer {
     this.tracer = new Tracer(packed);
     this.g = sceneViews(packed).header;
     this.sampling = samplingSetup(this.g);
+    this.placer = new RayPlacer(this.sampling.grid, this.g[Header.Seed]);
   }
 
   /**
@@ -52,12 +53,11 @@ export class TileRenderer implements TileTracer {
   /** Traces `count` rays of sample (x, y) placed by strategy `tag`, into `sum` and `firstItem`. */
   private traceRays(x: number, y: number, tag: SamplingTag, count: number): void {
     const tracer = this.tracer;
-    const position = this.position;
-    const grid = this.sampling.grid;
-    const seed = this.g[Header.Seed];
+    const placer = this.placer;
+    const position = placer.position;
     let r = 0, gr = 0, b = 0;
     for (let ray = 0; ray < count; ray++) {
-      placeRay(position, tag, grid, seed, x, y, ray);
+      placer.place(tag, x, y, ray);
       this.aimCameraRay(position[0], position[1]);
       tracer.traceCameraRay();
       if (ray === 0) this.firstItem = tracer.cameraItem;
@@ -87,7 +87,7 @@ export class TileRenderer implements TileTracer {
    * and the centre ray's item as its id.
    */
   private refineTile(tile: Tile, out: Uint8Array, ids?: Int32Array): void {
-    const { grid, threshold } = this.sampling;
+    const grid = this.sampling.grid;
     const centres = this.centres;
     const bx0 = Math.max(0, tile.x0 - 1), by0 = Math.max(0, tile.y0 - 1);
     const bx1 = Math.min(this.g[Header.BufferWidth], tile.x1 + 1), by1 = Math.min(this.g[Header.BufferHeight], tile.y1 + 1);
@@ -104,7 +104,7 @@ export class TileRenderer implements TileTracer {
     for (let y = tile.y0; y < tile.y1; y++) {
       for (let x = tile.x0; x < tile.x1; x++, offset += SAMPLE_BYTES) {
         const at = ((y - by0) * border + (x - bx0)) * SAMPLE_BYTES;
-        if (differsFromNeighbours(centres, at, border, x > bx0, x < bx1 - 1, y > by0, y < by1 - 1, threshold)) {
+        if (this.differsFromNeighbours(at, border, x > bx0, x < bx1 - 1, y > by0, y < by1 - 1)) {
           this.traceRays(x, y, SamplingTag.Jittered, grid * grid);
           this.writeMean(out, offset, grid * grid);
         } else {
@@ -117,13 +117,34 @@ export class TileRenderer implements TileTracer {
   }
 
   /**
+   * Whether the centre colour at `centres[at]` differs from one of its 8 neighbours' (those the
+   * flags say exist: left, right, above, below) by more than the threshold in some channel.
+   * `rowLength` is in samples. (The threshold is read here, not passed: a double argument would be
+   * boxed per call.)
+   */
+  private differsFromNeighbours(at: number, rowLength: number, left: boolean, right: boolean, up: boolean, down: boolean): boolean {
+    const centres = this.centres;
+    const threshold = this.sampling.threshold;
+    const row = rowLength * SAMPLE_BYTES;
+    for (let dy = up ? -1 : 0; dy <= (down ? 1 : 0); dy++) {
+      for (let dx = left ? -1 : 0; dx <= (right ? 1 : 0); dx++) {
+        const other = at + dy * row + dx * SAMPLE_BYTES;
+        for (let c = 0; c < SAMPLE_BYTES; c++) {
+          if (Math.abs(centres[at + c] - centres[other + c]) > threshold) return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  /**
    * Aims the camera ray of pixel picking at the first ray of buffer sample (x, y), the ray whose
    * item a tile's ids record (adaptive sampling: the centre ray).
    */
   aimFirstRay(x: number, y: number): void {
     const tag = this.sampling.tag;
-    placeRay(this.position, tag === SamplingTag.Adaptive ? SamplingTag.Middle : tag, this.sampling.grid, this.g[Header.Seed], x, y, 0);
-    this.aimCameraRay(this.position[0], this.position[1]);
+    this.placer.place(tag === SamplingTag.Adaptive ? SamplingTag.Middle : tag, x, y, 0);
+    this.aimCameraRay(this.placer.position[0], this.placer.position[1]);
   }
 
   /**
@@ -168,29 +189,3 @@ export class TileRenderer implements TileTracer {
   }
 }
 
-/**
- * Whether the colour at `centres[at]` differs from one of its 8 neighbours' (those the flags say
- * exist: left, right, above, below) by more than `threshold` in some channel. `rowLength` is in
- * samples.
- */
-function differsFromNeighbours(
-  centres: Uint8Array,
-  at: number,
-  rowLength: number,
-  left: boolean,
-  right: boolean,
-  up: boolean,
-  down: boolean,
-  threshold: number,
-): boolean {
-  const row = rowLength * SAMPLE_BYTES;
-  for (let dy = up ? -1 : 0; dy <= (down ? 1 : 0); dy++) {
-    for (let dx = left ? -1 : 0; dx <= (right ? 1 : 0); dx++) {
-      const other = at + dy * row + dx * SAMPLE_BYTES;
-      for (let c = 0; c < SAMPLE_BYTES; c++) {
-        if (Math.abs(centres[at + c] - centres[other + c]) > threshold) return true;
-      }
-    }
-  }
-  return false;
-}

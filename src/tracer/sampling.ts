@@ -54,56 +54,76 @@ function mix32(h: number): number {
 }
 
 /**
- * Writes a uniform offset in [−0.5, 0.5) per axis into `out[0..1]`, from the scene seed, the
- * sample and the ray's index: the same numbers whoever traces the sample. (Each is a multiple of
- * 2^−32, so adding 0.5 to it, or a small whole number, is exact.)
+ * Places the rays of a scene's samples. The seed and k are fields, not arguments, so that per-ray
+ * calls pass only small integers (a double passed to a call V8 does not inline is boxed).
  */
-export function jitter(out: Float64Array, seed: number, x: number, y: number, ray: number): void {
-  const h = mix32(seed ^ mix32(x + mix32(y + mix32(ray))));
-  out[0] = (mix32(h) >>> 0) / 4294967296 - 0.5;
-  out[1] = (mix32(h ^ 0x5bd1e995) >>> 0) / 4294967296 - 0.5;
-}
+export class RayPlacer {
+  /** The buffer position `place` wrote last: x, y. */
+  readonly position = new Float64Array(2);
+  private readonly seed: number;
 
-/**
- * Writes the buffer position of ray `ray` (0 ≤ ray < rays) of sample (x, y) under strategy `tag`
- * into `out[0..1]`. Adaptive sampling asks for `Middle` in passes 32…1 and `Jittered` when it
- * refines. `grid` is k.
- */
-export function placeRay(out: Float64Array, tag: SamplingTag, grid: number, seed: number, x: number, y: number, ray: number): void {
-  switch (tag) {
-    case SamplingTag.Corner:
-      if (ray === 0) {
-        out[0] = x;
-        out[1] = y;
-      } else {
-        jitter(out, seed, x, y, ray);
-        out[0] = x + out[0];
-        out[1] = y + out[1];
+  constructor(
+    /** k. */
+    readonly grid: number,
+    seed: number,
+  ) {
+    this.seed = seed | 0;
+  }
+
+  /**
+   * Writes the buffer position of ray `ray` (0 ≤ ray < rays) of sample (x, y) under strategy
+   * `tag` into `position`. Adaptive sampling asks for `Middle` in passes 32…1 and `Jittered` when
+   * it refines.
+   */
+  place(tag: SamplingTag, x: number, y: number, ray: number): void {
+    const out = this.position;
+    const grid = this.grid;
+    switch (tag) {
+      case SamplingTag.Corner:
+        if (ray === 0) {
+          out[0] = x;
+          out[1] = y;
+        } else {
+          this.jitter(x, y, ray);
+          out[0] = x + out[0];
+          out[1] = y + out[1];
+        }
+        return;
+      case SamplingTag.Grid: {
+        const column = ray % grid;
+        const row = (ray - column) / grid;
+        out[0] = x + (column + 0.5) / grid;
+        out[1] = y + (row + 0.5) / grid;
+        return;
       }
-      return;
-    case SamplingTag.Grid: {
-      const column = ray % grid;
-      const row = (ray - column) / grid;
-      out[0] = x + (column + 0.5) / grid;
-      out[1] = y + (row + 0.5) / grid;
-      return;
+      case SamplingTag.Random:
+        this.jitter(x, y, ray);
+        out[0] = x + (out[0] + 0.5);
+        out[1] = y + (out[1] + 0.5);
+        return;
+      case SamplingTag.Jittered: {
+        const column = ray % grid;
+        const row = (ray - column) / grid;
+        this.jitter(x, y, ray);
+        out[0] = x + (column + (out[0] + 0.5)) / grid;
+        out[1] = y + (row + (out[1] + 0.5)) / grid;
+        return;
+      }
+      default:
+        // Middle, and adaptive's first ray.
+        out[0] = x + 0.5;
+        out[1] = y + 0.5;
     }
-    case SamplingTag.Random:
-      jitter(out, seed, x, y, ray);
-      out[0] = x + (out[0] + 0.5);
-      out[1] = y + (out[1] + 0.5);
-      return;
-    case SamplingTag.Jittered: {
-      const column = ray % grid;
-      const row = (ray - column) / grid;
-      jitter(out, seed, x, y, ray);
-      out[0] = x + (column + (out[0] + 0.5)) / grid;
-      out[1] = y + (row + (out[1] + 0.5)) / grid;
-      return;
-    }
-    default:
-      // Middle, and adaptive's first ray.
-      out[0] = x + 0.5;
-      out[1] = y + 0.5;
+  }
+
+  /**
+   * Writes a uniform offset in [−0.5, 0.5) per axis into `position`, from the scene seed, the
+   * sample and the ray's index: the same numbers whoever traces the sample. (Each is a multiple
+   * of 2^−32, so adding 0.5 to it, or a small whole number, is exact.)
+   */
+  private jitter(x: number, y: number, ray: number): void {
+    const h = mix32(this.seed ^ mix32(x + mix32(y + mix32(ray))));
+    this.position[0] = (mix32(h) >>> 0) / 4294967296 - 0.5;
+    this.position[1] = (mix32(h ^ 0x5bd1e995) >>> 0) / 4294967296 - 0.5;
   }
 }

@@ -7,14 +7,16 @@
  */
 
 import { PerformanceObserver } from 'node:perf_hooks';
-import { SAMPLE_BYTES, createTileTracer, sampleCount, type Tile, type TraceEngine } from '../../src/tracer/index.ts';
+import { REFINE_PASS, SAMPLE_BYTES, createTileTracer, sampleCount, type Tile, type TraceEngine } from '../../src/tracer/index.ts';
 import { buildClean } from './scenes.ts';
 
 const engine = process.argv[2] as TraceEngine;
+/** `adaptive`: trace a tile of the adaptive refine pass (2×2 jittered rays where edges are) instead. */
+const adaptive = process.argv[3] === 'adaptive';
 
 const texture = { width: 4, height: 4, rgba: new Uint8Array(64).map((_, i) => (i % 4 === 3 ? (i % 8 === 3 ? 0 : 255) : i * 16)) };
 /** Every shape, texture holes, noise, checkerboard, two lights, portals, reflection and transparency. */
-const SCENE = `global {\n width 64\n height 64\n max_reflect 4\n}\neye {\n coords -100 0 0\n}\n` +
+const SCENE = `global {\n width 64\n height 64\n max_reflect 4\n${adaptive ? ' highdef 2\n sampling adaptive\n' : ''}}\neye {\n coords -100 0 0\n}\n` +
   'light {\n coords -50 30 40\n}\nlight {\n coords -50 -30 40\n color 8080FF\n}\n' +
   'item {\n type sphere\n radius 20\n reflect 50\n checkerboard 20\n}\n' +
   'item {\n type cylinder\n radius 5\n coords 10 30 0\n opacity 50\n pnoise 2\n pnoise_octave 3\n}\n' +
@@ -40,7 +42,7 @@ async function collectionsDuring(work: () => void): Promise<number> {
 
 const { packed } = buildClean(SCENE, new Map([['t.png', texture]]));
 const tracer = createTileTracer(packed, engine);
-const tile: Tile = { pass: 5, x0: 0, y0: 0, x1: 64, y1: 64 };
+const tile: Tile = { pass: adaptive ? REFINE_PASS : 5, x0: 0, y0: 0, x1: 64, y1: 64 };
 const out = new Uint8Array(sampleCount(tile) * SAMPLE_BYTES);
 const ids = new Int32Array(sampleCount(tile));
 const trace = (times: number) => () => {

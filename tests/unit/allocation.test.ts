@@ -26,4 +26,13 @@ describe('per-ray allocation', () => {
     // per-tile work (the tile's ray counts), never one that scales with the rays.
     expect(many).toBeLessThanOrEqual(few + 2);
   });
+
+  it.each(['javascript', 'kernel'])('%s: the adaptive refine pass allocates nothing per ray either', async (engine) => {
+    const { stdout } = await run(process.execPath, ['--max-semi-space-size=1', '--import', 'tsx', PROBE, engine, 'adaptive'], { cwd: REPO_ROOT });
+    const { few, many, camera } = JSON.parse(stdout.trim().split('\n').pop()!);
+    // Each refine tile retraces its 64×64 centre rays and a border (65×65 at the corner), and
+    // 2×2 more rays for each pixel it refines: some are.
+    expect(camera).toBeGreaterThan(110 * 65 * 65);
+    expect(many).toBeLessThanOrEqual(few + 2);
+  });
 });

@@ -4,7 +4,7 @@ import {
   REFINE_PASS,
   SampleImage,
   createTileTracer,
-  placeRay,
+  RayPlacer,
   planTiles,
   refinesEdges,
   renderSamples,
@@ -103,9 +103,10 @@ describe('sampling strategies', () => {
   });
 
   it('place rays where each strategy says, inside the sample', () => {
-    const at = new Float64Array(2);
-    const positions = (tag: SamplingTag, k: number, x: number, y: number) =>
-      Array.from({ length: k * k }, (_, ray) => (placeRay(at, tag, k, 12345, x, y, ray), [at[0], at[1]]));
+    const positions = (tag: SamplingTag, k: number, x: number, y: number) => {
+      const placer = new RayPlacer(k, 12345);
+      return Array.from({ length: k * k }, (_, ray) => (placer.place(tag, x, y, ray), [placer.position[0], placer.position[1]]));
+    };
     expect(positions(SamplingTag.Middle, 1, 7, 3)).toEqual([[7.5, 3.5]]);
     expect(positions(SamplingTag.Corner, 1, 7, 3)).toEqual([[7, 3]]);
     expect(positions(SamplingTag.Grid, 2, 7, 3)).toEqual([[7.25, 3.25], [7.75, 3.25], [7.25, 3.75], [7.75, 3.75]]);
