@@ -1,8 +1,10 @@
 import { describe, expect, it } from 'vitest';
 import { SAMPLING_STRATEGIES } from '../../src/scene-lang/index.ts';
 import {
+  ESTIMATED_REFINED_SHARE,
   REFINE_PASS,
   SampleImage,
+  renderCostFacts,
   createTileTracer,
   RayPlacer,
   planTiles,
@@ -204,6 +206,16 @@ describe('sampling strategies', () => {
     const wide = sampled('adaptive', '2').replace('width 64', `width ${REFINE_TILE_SIDE + 20}`);
     const { packed } = buildClean(wide);
     expect(renderScattered(packed, 3)).toEqual(renderSamples(packed, 'javascript').image.samples);
+  });
+
+  it('tell the render estimate their samples and camera rays per sample', () => {
+    const facts = (sampling: string, highdef: string) => renderCostFacts(buildClean(sampled(sampling, highdef)).packed);
+    expect(facts('corner', '2 3')).toMatchObject({ samples: 128 * 96, cameraRaysPerSample: 4 });
+    expect(facts('middle', '3')).toMatchObject({ samples: 64 * 48, cameraRaysPerSample: 1 });
+    for (const sampling of ['grid', 'random', 'jittered']) expect(facts(sampling, '3')).toMatchObject({ samples: 64 * 48, cameraRaysPerSample: 9 });
+    // Adaptive: the centre ray, the refine pass's centre rays again, and k² for the share it is assumed to refine.
+    expect(facts('adaptive', '4')).toMatchObject({ samples: 64 * 48, cameraRaysPerSample: 2 + ESTIMATED_REFINED_SHARE * 16 });
+    expect(facts('adaptive', '1')).toMatchObject({ samples: 64 * 48, cameraRaysPerSample: 1 });
   });
 
   it('has no refine pass where it would refine nothing (adaptive with k = 1) or for other strategies', () => {
