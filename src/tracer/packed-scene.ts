@@ -63,7 +63,7 @@ export function refineSampleWeight(packed: PackedScene): number {
 /**
  * The share of pixels the render estimate assumes the adaptive pass refines: at the default
  * threshold `welcome` at `highdef 4` refines 30% of its pixels, and `sampling`, made of edges
- * and far checkers, 44% (`npm run bench -- --sampling`).
+ * and far checkers, 47% (`npm run bench -- --sampling`).
  */
 export const ESTIMATED_REFINED_SHARE = 0.3;
 
