@@ -38,7 +38,7 @@ export class TileRenderer implements TileTracer {
   }
 
   /**
-   * Traces buffer sample (x, y): its rays as the scene's sampling places them (`placeRay`; the
+   * Traces buffer sample (x, y): its rays as the scene's sampling places them (`RayPlacer`; the
    * corner strategy's are the corner ray plus `highdef n` jittered ones), each clamped to [0, 1]
    * and averaged; writes 3 bytes, floor(255·c), at `out[offset]`, and the item the first ray hit
    * first (−1 for none) at `ids[offset / SAMPLE_BYTES]` when `ids` is given.

@@ -49,7 +49,7 @@ let rayY: f64 = 0;
 
 /**
  * The buffer position of ray `ray` of sample (x, y) under strategy `tag`, into `rayX`, `rayY`:
- * `placeRay` of `src/tracer/sampling.ts`, operation for operation.
+ * `RayPlacer.place` of `src/tracer/sampling.ts`, operation for operation.
  */
 function placeRay(tag: i32, x: i32, y: i32, ray: i32): void {
   const grid = samplingGrid;
