@@ -242,6 +242,7 @@ const enum Mentions {
   TextureCut = 4,
   TextureColourCut = 8,
   PortalId = 16,
+  RefractIndex = 32,
 }
 
 /**
@@ -335,10 +336,7 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
   const ambientShare = global.fraction('l_intensity');
   const ambient: Rgb = [ambientColour[0] * ambientShare, ambientColour[1] * ambientShare, ambientColour[2] * ambientShare];
 
-  const lights: Light[] = blocksNamed('light').map((block) => {
-    const reader = new BlockReader('light', [block]);
-    return { position: reader.vec3('coords'), color: reader.colour('color') };
-  });
+  const lights: Light[] = blocksNamed('light').map((block) => readLight(new BlockReader('light', [block]), sink));
 
   // Items: ungrouped ones are drawn as they are; grouped ones are templates.
   const cache = options.cache;
@@ -427,9 +425,11 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
   for (let row = 0; row < drawnCount; row++) items.texture[row] = textures.indexOf[templateOfRow[row]];
   items.mesh.fill(-1);
   pairPortals(items, templates, templateOfRow, readerOf, sink);
+  warnOfIdleRefraction(items, templates, templateOfRow, readerOf, sink);
   warnOfDeepRayTrees(global, ast, items, sink);
 
-  const seed = randomRays > 0 ? contentSeed(ast) : 0;
+  // Random rays and the sample points on soft lights read the seed; other scenes skip its hashing.
+  const seed = randomRays > 0 || lights.some((light) => light.size > 0) ? contentSeed(ast) : 0;
 
   const diagnostics = [...sink.diagnostics].sort((a, b) => a.from - b.from);
   if (hasErrors(diagnostics)) return { scene: null, diagnostics };
@@ -530,7 +530,8 @@ function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: D
         (reader.has('tex') ? Mentions.Texture : 0) |
         (reader.has('tex_cut') ? Mentions.TextureCut : 0) |
         (reader.has('tex_color_cut') ? Mentions.TextureColourCut : 0) |
-        (hasPortalId ? Mentions.PortalId : 0);
+        (hasPortalId ? Mentions.PortalId : 0) |
+        (reader.has('refract_index') ? Mentions.RefractIndex : 0);
     }
     blocks.push(block);
     blockIndex[t] = index;
@@ -627,6 +628,7 @@ function readItemKeys(reader: BlockReader, shape: number, mentions: number, abse
   target.opacity[row] = given(reader, absent, 'opacity') ? reader.fraction('opacity') : absent!.opacity[0];
   target.brightness[row] = given(reader, absent, 'brightness') ? reader.fraction('brightness') : absent!.brightness[0];
   target.intensity[row] = given(reader, absent, 'intensity') ? reader.fraction('intensity') : absent!.intensity[0];
+  target.refractIndex[row] = mentions & Mentions.RefractIndex ? reader.number('refract_index') : 0;
   const limits = given(reader, absent, 'limits') ? reader.numbers('limits') : absent!.limits;
   for (let k = 0; k < 6; k++) target.limits[row * 6 + k] = limits[k];
   target.checkerSize[row] = reader.has('checkerboard') ? reader.number('checkerboard') : 0;
@@ -652,6 +654,7 @@ function copyItemKeys(source: SceneItems, from: number, target: SceneItems, to: 
   target.opacity[to] = source.opacity[from];
   target.brightness[to] = source.brightness[from];
   target.intensity[to] = source.intensity[from];
+  target.refractIndex[to] = source.refractIndex[from];
   for (let k = 0; k < 6; k++) target.limits[to * 6 + k] = source.limits[from * 6 + k];
   target.checkerSize[to] = source.checkerSize[from];
   target.textureRepeat[to] = source.textureRepeat[from];
@@ -660,6 +663,50 @@ function copyItemKeys(source: SceneItems, from: number, target: SceneItems, to: 
   target.noiseFrequency[to] = source.noiseFrequency[from];
   target.noiseOctaves[to] = source.noiseOctaves[from];
   target.noisePersistence[to] = source.noisePersistence[from];
+}
+
+/** A light block's keys; warns of `samples` on a point light, where every sample is the same ray. */
+function readLight(reader: BlockReader, sink: DiagnosticSink): Light {
+  const size = reader.number('size');
+  const samples = reader.number('samples');
+  const samplesEntry = reader.entry('samples');
+  if (size === 0 && samples > 1 && samplesEntry) {
+    sink.warning(
+      samplesEntry.span.from,
+      samplesEntry.span.to,
+      `samples ${samples} has no effect on a point light: every shadow ray would go to the same point; give the light a size (its diameter) for soft shadows`,
+    );
+  }
+  return { position: reader.vec3('coords'), color: reader.colour('color'), size, samples: size > 0 ? samples : 1 };
+}
+
+/**
+ * Warns where `refract_index` cannot bend anything: on an opaque item (opacity 100 and no
+ * texture, whose texels might let light through) and on a portal, whose rays go out of its partner.
+ * Each template once, where it is first drawn.
+ */
+function warnOfIdleRefraction(
+  items: SceneItems,
+  templates: ItemTemplates,
+  templateOfRow: Int32Array,
+  readerOf: (template: number) => BlockReader,
+  sink: DiagnosticSink,
+): void {
+  const seen = new Uint8Array(templates.count);
+  for (let row = 0; row < items.count; row++) {
+    const t = templateOfRow[row];
+    if (!(templates.mentions[t] & Mentions.RefractIndex) || seen[t]) continue;
+    seen[t] = 1;
+    const why =
+      items.shape[row] === PORTAL
+        ? 'a portal: rays through it go out of its partner, unbent'
+        : items.opacity[row] >= 1 && items.texture[row] < 0
+          ? 'an opaque item (opacity 100): no light goes through it to bend; give it an opacity below 100'
+          : null;
+    if (why === null) continue;
+    const entry = readerOf(t).entry('refract_index')!;
+    sink.warning(entry.span.from, entry.span.to, `refract_index has no effect on ${why}`);
+  }
 }
 
 /** True when the text holds nothing but white space and comments. */
@@ -685,7 +732,9 @@ function warnOfDeepRayTrees(global: BlockReader, ast: SceneAst, items: SceneItem
   // A tree split at every one of its levels holds 2^(bounces + 1) − 2 secondary rays.
   if (2 ** (bounces + 1) - 2 <= MAX_TREE_RAYS) return;
   let splitting = 0;
-  const splits = (i: number) => items.reflect[i] > 0 && (items.opacity[i] < 1 || items.texture[i] >= 0 || items.shape[i] === PORTAL);
+  // A refracting item splits what it lets through into a bent ray and a Fresnel reflection.
+  const splits = (i: number) =>
+    (items.reflect[i] > 0 || items.refractIndex[i] > 0) && (items.opacity[i] < 1 || items.texture[i] >= 0 || items.shape[i] === PORTAL);
   while (splitting < items.count && !splits(splitting)) splitting++;
   if (splitting === items.count) return;
   const itemSpan = ast.blocks[items.sourceBlock[splitting]].nameSpan;

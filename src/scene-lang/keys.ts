@@ -70,6 +70,16 @@ export const MAX_RANDOM_RAYS = 64;
  * million-sphere benchmark scene is 84 MB, and anything far larger is surely a mistake.
  */
 export const MAX_SCENE_LENGTH = 128 * 1024 * 1024;
+/**
+ * Bounds on `refract_index`. Below 1 Snell's law would bend light away from the normal on entering
+ * (no transparent material does in visible light) and Schlick's approximation no longer holds;
+ * the densest transparent materials are under 4.1 (germanium, in infrared), so 10 leaves room
+ * without letting a typo (15 for 1.5) pass.
+ */
+export const MIN_REFRACT_INDEX = 1;
+export const MAX_REFRACT_INDEX = 10;
+/** Cap on a light's `samples`: shadow rays per light per hit, each as dear as a whole point light. */
+export const MAX_SHADOW_SAMPLES = 256;
 /** Cap on `pnoise_octave`: beyond ~30 octaves 2^i overflows the noise lattice's precision. */
 export const MAX_NOISE_OCTAVES = 24;
 
@@ -79,7 +89,7 @@ export type ShapeType = (typeof SHAPE_TYPES)[number];
 export const BLOCKS: readonly BlockSpec[] = [
   { name: 'global', single: true, doc: 'Image size, lens, supersampling, bounces and ambient light.' },
   { name: 'eye', single: true, doc: 'The camera: where it stands and how it is turned. It looks along +x; z is up.' },
-  { name: 'light', single: false, doc: 'A coloured point light casting hard shadows.' },
+  { name: 'light', single: false, doc: 'A coloured light: a point casting hard shadows, or with size and samples a disc casting soft ones.' },
   { name: 'item', single: false, doc: 'A shape with its transform, colour, surface pattern and material.' },
   { name: 'group', single: false, doc: 'Draws one copy of every item whose group_id is this id, moved, turned and scaled.' },
 ];
@@ -114,6 +124,11 @@ export const KEYS: readonly KeySpec[] = [
   // light
   numberKey('light', 'coords', 'number', 3, '0 0 0', 'Position of the light.'),
   numberKey('light', 'color', 'colour', 1, 'FFFFFF', 'Colour of the light.'),
+  numberKey('light', 'size', 'number', 1, '0',
+    'Diameter of the light, a disc facing the point it lights, for soft shadows; 0 is a point light (hard shadows).', { min: 0 }),
+  numberKey('light', 'samples', 'integer', 1, '1',
+    'Shadow rays per hit towards a light with size, at spread points of its disc; the light shows by the share that gets through.',
+    { min: 1, max: MAX_SHADOW_SAMPLES }),
   // item
   {
     block: 'item', key: 'type', kind: 'choice', minValues: 1, maxValues: 1, defaultText: null, required: true,
@@ -127,7 +142,10 @@ export const KEYS: readonly KeySpec[] = [
   numberKey('item', 'color2', 'colour', 1, null,
     'Second colour for checkerboard and noise; by default 1 − color per channel.'),
   numberKey('item', 'reflect', 'percent', 1, '0', 'Mirror share, in percent.', { min: 0, max: 100 }),
-  numberKey('item', 'opacity', 'percent', 1, '100', '100 is opaque; less lets the ray through, straight on.', { min: 0, max: 100 }),
+  numberKey('item', 'opacity', 'percent', 1, '100', '100 is opaque; less lets the ray through, straight on (bent, with refract_index).', { min: 0, max: 100 }),
+  numberKey('item', 'refract_index', 'number', 1, null,
+    'Index of refraction of a see-through item (glass 1.5, water 1.33): light through it bends and partly reflects. Default none: straight through.',
+    { min: MIN_REFRACT_INDEX, max: MAX_REFRACT_INDEX }),
   numberKey('item', 'brightness', 'percent', 1, '0', 'Added to every channel of the colour before lighting, in percent.'),
   numberKey('item', 'intensity', 'percent', 1, '100', 'Scales the light the item receives (not its ambient term), in percent.'),
   numberKey('item', 'limits', 'number', 6, '0 0 0 0 0 0',

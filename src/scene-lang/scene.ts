@@ -78,6 +78,8 @@ export interface SceneItems {
   readonly opacity: Float64Array;
   readonly brightness: Float64Array;
   readonly intensity: Float64Array;
+  /** `refract_index`, or 0 for none (light through the item goes straight on). */
+  readonly refractIndex: Float64Array;
   /** `xmin xmax ymin ymax zmin zmax` in object space (6 per item); an axis with min ≥ max is not cut. */
   readonly limits: Float64Array;
   /** Checker square size, or 0 for none. */
@@ -114,7 +116,7 @@ export interface SceneItems {
  */
 const COLUMN_BYTES: Record<Exclude<keyof SceneItems, 'count'>, number> = {
   worldFromObject: 128, objectFromWorld: 128, radius: 8, color: 24, color2: 24, reflect: 8, opacity: 8, brightness: 8,
-  intensity: 8, limits: 48, checkerSize: 8, textureScale: 8, noiseFrequency: 8, noisePersistence: 8,
+  intensity: 8, refractIndex: 8, limits: 48, checkerSize: 8, textureScale: 8, noiseFrequency: 8, noisePersistence: 8,
   texture: 4, portalPartner: 4, mesh: 4, sourceBlock: 4, groupBlock: 4,
   shape: 1, textureRepeat: 1, hasColourKey: 1, colourKey: 3, noiseMode: 1, noiseOctaves: 1, smooth: 1,
 };
@@ -148,6 +150,7 @@ export function newSceneItems(count: number): SceneItems {
     opacity: f64('opacity'),
     brightness: f64('brightness'),
     intensity: f64('intensity'),
+    refractIndex: f64('refractIndex'),
     limits: f64('limits'),
     checkerSize: f64('checkerSize'),
     textureScale: f64('textureScale'),
@@ -208,6 +211,8 @@ export interface SceneItem {
   readonly opacity: number;
   readonly brightness: number;
   readonly intensity: number;
+  /** 0 for none. */
+  readonly refractIndex: number;
   readonly limits: readonly number[];
   readonly checkerSize: number;
   readonly texture: number;
@@ -242,6 +247,7 @@ export function sceneItem(items: SceneItems, i: number): SceneItem {
     opacity: items.opacity[i],
     brightness: items.brightness[i],
     intensity: items.intensity[i],
+    refractIndex: items.refractIndex[i],
     limits: Array.from(items.limits.subarray(i * 6, i * 6 + 6)),
     checkerSize: items.checkerSize[i],
     texture: items.texture[i],
@@ -270,6 +276,10 @@ export function sceneItemList(items: SceneItems): SceneItem[] {
 export interface Light {
   readonly position: Vec3;
   readonly color: Rgb;
+  /** Diameter of the disc the light is (facing the point it lights); 0 for a point light. */
+  readonly size: number;
+  /** Shadow rays per hit towards the disc; 1 for a point light. */
+  readonly samples: number;
 }
 
 export interface Scene {

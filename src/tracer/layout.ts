@@ -101,8 +101,12 @@ export const enum LightField {
   Position = 0,
   /** Colour × intensity (3). */
   Color = 3,
+  /** `size`: the diameter of the disc the light is, facing the point it lights; 0 for a point light. */
+  Size = 6,
+  /** `samples`: shadow rays per hit towards the disc (1 for a point light). */
+  Samples = 7,
 }
-export const LIGHT_STRIDE = 6;
+export const LIGHT_STRIDE = 8;
 
 /**
  * Fields of a drawn item (f64 each). What a hit test reads comes first, so a candidate that is
@@ -154,8 +158,20 @@ export const enum ItemField {
   NoisePersistence = 57,
   /** Index of the paired portal, or −1. */
   PortalPartner = 58,
+  /**
+   * `refract_index`: the index of refraction of what the item encloses (its outward side is air,
+   * or the medium around it), or 0 for none: light through it goes straight on, as in 2012.
+   */
+  RefractIndex = 59,
 }
-export const ITEM_STRIDE = 59;
+export const ITEM_STRIDE = 60;
+
+/**
+ * Room in the medium stack (the refracting items a ray is inside, innermost last): a ray enters
+ * at most one item per bounce, and `max_reflect` is at most 100 (`MAX_BOUNCES`), so the camera
+ * ray's tree never holds more than 100 at once. A test holds it above `MAX_BOUNCES`.
+ */
+export const MEDIUM_STACK_DEPTH = 104;
 
 /**
  * Fields of a hierarchy node (f64 each). Node 0 is the root. An inner node's first child follows

@@ -288,11 +288,7 @@ function writeScene(scene: Scene, plan: PackPlan, allocate: SceneAllocator): Pac
   const packed = { buffer, byteOffset, byteLength };
   const views = writeHeader(packed, scene, plan.layout);
 
-  const lights = views.lights;
-  scene.lights.forEach((light, i) => {
-    lights.set(light.position, i * LIGHT_STRIDE + LightField.Position);
-    lights.set(light.color, i * LIGHT_STRIDE + LightField.Color);
-  });
+  writeLights(views.lights, scene);
   writeHierarchy(views, plan.bvh);
   views.lattice.set(LATTICE_HASH);
 
@@ -317,6 +313,16 @@ function writeScene(scene: Scene, plan: PackPlan, allocate: SceneAllocator): Pac
   for (let i = 0; i < scene.items.count; i++) writeItem(views.items, scene.items, i, plan);
   writePairs(views, plan.pairs);
   return packed;
+}
+
+/** Writes every light's record. */
+function writeLights(lights: Float64Array, scene: Scene): void {
+  scene.lights.forEach((light, i) => {
+    lights.set(light.position, i * LIGHT_STRIDE + LightField.Position);
+    lights.set(light.color, i * LIGHT_STRIDE + LightField.Color);
+    lights[i * LIGHT_STRIDE + LightField.Size] = light.size;
+    lights[i * LIGHT_STRIDE + LightField.Samples] = light.samples;
+  });
 }
 
 /** Writes the header of `scene` with the counts and offsets of `layout`; returns the views of the sections. */
@@ -388,6 +394,8 @@ function writeItem(records: Float64Array, items: SceneItems, i: number, plan: Pa
   records[at + ItemField.NoiseOctaves] = items.noiseOctaves[i];
   records[at + ItemField.NoisePersistence] = items.noisePersistence[i];
   records[at + ItemField.PortalPartner] = items.portalPartner[i];
+  // A portal's rays go out of its partner unbent (the compiler warns of the key there).
+  records[at + ItemField.RefractIndex] = shape === ShapeTag.Portal ? 0 : items.refractIndex[i];
 }
 
 /** Writes the pairs (copies of their items' records, which must be written first) and the unpaired list. */
@@ -505,10 +513,7 @@ export function repackScene(previous: PackedRevision, scene: Scene, options: Pac
   new Uint8Array(buffer, byteOffset, byteLength).set(new Uint8Array(previous.packed.buffer, previous.packed.byteOffset, byteLength));
   const packed = { buffer, byteOffset, byteLength };
   const views = writeHeader(packed, scene, plan.layout);
-  scene.lights.forEach((light, i) => {
-    views.lights.set(light.position, i * LIGHT_STRIDE + LightField.Position);
-    views.lights.set(light.color, i * LIGHT_STRIDE + LightField.Color);
-  });
+  writeLights(views.lights, scene);
   let rewrittenItems = 0;
   for (let i = 0; i < items.count; i++) {
     if (!changed[i]) continue;
@@ -553,7 +558,7 @@ function markChangedRecords(before: SceneItems, after: SceneItems, changed: Uint
   numbers('objectFromWorld', 16);
   numbers('color', 3);
   numbers('color2', 3);
-  for (const name of ['reflect', 'opacity', 'brightness', 'intensity', 'checkerSize', 'textureScale'] as const) numbers(name, 1);
+  for (const name of ['reflect', 'opacity', 'brightness', 'intensity', 'checkerSize', 'textureScale', 'refractIndex'] as const) numbers(name, 1);
   for (const name of ['noiseFrequency', 'noisePersistence'] as const) numbers(name, 1);
   for (const name of ['textureRepeat', 'noiseMode', 'noiseOctaves'] as const) bytes(name);
   markChangedWords(before.portalPartner, after.portalPartner, 1, changed);

@@ -4,6 +4,7 @@
  * image and z is up; buffer pixel (x, y) counts from the top-left, at its integer corner.
  */
 
+import { mix32 } from './hash.ts';
 import { Header } from './layout.ts';
 import { sceneViews, type PackedScene } from './packed-scene.ts';
 import { forEachSample, type Tile } from './passes.ts';
@@ -12,16 +13,6 @@ import { Tracer, type RayCounts } from './tracer.ts';
 
 /** Bytes per traced sample in a tile's result: R, G, B. */
 export const SAMPLE_BYTES = 3;
-
-/** A 32-bit integer hash step (a murmur3-style finaliser), for seeded random rays. */
-function mix32(h: number): number {
-  h ^= h >>> 16;
-  h = Math.imul(h, 0x85ebca6b);
-  h ^= h >>> 13;
-  h = Math.imul(h, 0xc2b2ae35);
-  h ^= h >>> 16;
-  return h | 0;
-}
 
 /**
  * Writes a uniform offset in [−0.5, 0.5) per axis into `out[0..1]`, from the scene seed, the
@@ -64,6 +55,9 @@ export class TileRenderer implements TileTracer {
         sy += this.offsets[1];
       }
       this.aimCameraRay(sx, sy);
+      tracer.sampleX = x;
+      tracer.sampleY = y;
+      tracer.sampleRay = ray;
       tracer.traceCameraRay();
       if (ray === 0 && ids) ids[offset / SAMPLE_BYTES] = tracer.cameraItem;
       r += tracer.red < 0 ? 0 : tracer.red > 1 ? 1 : tracer.red;

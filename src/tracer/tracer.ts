@@ -12,6 +12,8 @@
  * surface point, its colour and normal), and colours come back in `red`, `green`, `blue`.
  */
 
+import { mix32 } from './hash.ts';
+import { DISC_FIELDS, DiscField, REFRACTION_FIELDS, RefractionField, discPoint, refract } from './optics.ts';
 import { noise3 } from './perlin.ts';
 import {
   Header,
@@ -20,6 +22,7 @@ import {
   LIGHT_STRIDE,
   LightField,
   MAX_BVH_DEPTH,
+  MEDIUM_STACK_DEPTH,
   NODE_STRIDE,
   NodeField,
   NoiseTag,
@@ -37,6 +40,8 @@ const LINEAR_EPSILON = 1e-12;
 const CHECKER_IMAGE_SIDE = 500;
 /** Portal rims fade in over this many squared units from the ellipse's edge. */
 const PORTAL_RIM_FALLOFF = 2000;
+/** Mixed into the hash of a soft light's sample pattern, so that it is not the jitter's. */
+export const SOFT_SHADOW_SALT = 0x2f6b3c1d;
 
 
 /** The hit record of `findNearest` (`Tracer.hit`), written once for the kept candidate. */
@@ -105,6 +110,8 @@ export class Tracer {
   private readonly ambientR: number;
   private readonly ambientG: number;
   private readonly ambientB: number;
+  /** The scene seed, as a 32-bit integer (`x | 0`, as the kernel's `toInt32`). */
+  private readonly seed: number;
 
   /** The world ray (origin, direction) that `findNearest`, `occluded` and `intersectItem` test. */
   private readonly ray = new Float64Array(6);
@@ -135,6 +142,24 @@ export class Tracer {
   blue = 0;
   /** The drawn item the last camera ray hit first, or −1: the image's item id of its sample. */
   cameraItem = -1;
+  /**
+   * The buffer sample and random ray (0: the centre ray) of the camera ray being traced, set by
+   * its caller: with the scene seed they seed the turn of each soft light's sample pattern.
+   */
+  sampleX = 0;
+  sampleY = 0;
+  sampleRay = 0;
+
+  /** The refracting items the current ray is inside (offsets), outermost first; `mediaCount` are used. */
+  private readonly media = new Int32Array(MEDIUM_STACK_DEPTH);
+  private mediaCount = 0;
+  /** The record of `refract` (fields `RefractionField`). */
+  private readonly refraction = new Float64Array(REFRACTION_FIELDS);
+  /** The record of `discPoint` (fields `DiscField`). */
+  private readonly disc = new Float64Array(DISC_FIELDS);
+  /** The lit point `visibleShare` looks from (3), and its answer. */
+  private readonly litPoint = new Float64Array(3);
+  private visibleShareOfLight = 0;
 
   readonly rays: RayCounts = { camera: 0, shadow: 0, reflected: 0, transmitted: 0 };
 
@@ -154,6 +179,7 @@ export class Tracer {
     this.ambientR = g[Header.Ambient];
     this.ambientG = g[Header.Ambient + 1];
     this.ambientB = g[Header.Ambient + 2];
+    this.seed = g[Header.Seed] | 0;
     this.stack = new Float64Array((this.maxBounces + 1) * 6);
     this.lastBlocker = new Int32Array(this.lightCount).fill(-1);
     this.cameraRay = this.stack.subarray(0, 6);
@@ -166,6 +192,7 @@ export class Tracer {
   traceCameraRay(): void {
     this.rays.camera++;
     this.treeRays = 0;
+    this.mediaCount = 0;
     this.trace(0);
   }
 
@@ -558,6 +585,81 @@ export class Tracer {
   }
 
   /**
+   * The share of light `light` (a disc, size > 0) that reaches the point in `litPoint`, into
+   * `visibleShareOfLight`: `samples` shadow rays go to spread points of the disc (`discPoint`),
+   * which faces the point, and the share is the fraction not blocked. Blockers are as for a point
+   * light: any hit, whatever its opacity. The pattern's turn is a hash of the scene seed, the
+   * sample, the camera ray, the light and the hit's place in the ray's tree, so every tracer
+   * draws the same points.
+   */
+  private visibleShare(light: number): void {
+    const lights = this.lights;
+    const l = light * LIGHT_STRIDE;
+    const lit = this.litPoint;
+    const px = lit[0], py = lit[1], pz = lit[2];
+    const cx = lights[l + LightField.Position], cy = lights[l + LightField.Position + 1], cz = lights[l + LightField.Position + 2];
+    let wx = cx - px, wy = cy - py, wz = cz - pz;
+    const centreDistance = Math.sqrt(wx * wx + wy * wy + wz * wz);
+    wx /= centreDistance; wy /= centreDistance; wz /= centreDistance;
+    // Two unit axes across the direction to the centre: the disc's plane.
+    let ax: number, ay: number, az: number;
+    if (Math.abs(wx) < 0.9) {
+      const length = Math.sqrt(wz * wz + wy * wy);
+      ax = 0; ay = wz / length; az = -wy / length;
+    } else {
+      const length = Math.sqrt(wz * wz + wx * wx);
+      ax = -wz / length; ay = 0; az = wx / length;
+    }
+    const bx = wy * az - wz * ay, by = wz * ax - wx * az, bz = wx * ay - wy * ax;
+    const halfSize = lights[l + LightField.Size] / 2;
+    const samples = lights[l + LightField.Samples];
+    const hash = mix32(this.seed ^ mix32(this.sampleX + mix32(this.sampleY + mix32(this.sampleRay + mix32(light + mix32(this.treeRays ^ SOFT_SHADOW_SALT))))));
+    const disc = this.disc;
+    disc[DiscField.Count] = samples;
+    disc[DiscField.Rotation] = ((hash >>> 0) / 4294967296) * (2 * Math.PI);
+    const ray = this.ray;
+    let seen = 0;
+    for (let k = 0; k < samples; k++) {
+      disc[DiscField.Index] = k;
+      discPoint(disc);
+      const u = halfSize * disc[DiscField.U], v = halfSize * disc[DiscField.V];
+      let tlx = cx + u * ax + v * bx - px, tly = cy + u * ay + v * by - py, tlz = cz + u * az + v * bz - pz;
+      const distance = Math.sqrt(tlx * tlx + tly * tly + tlz * tlz);
+      if (distance === 0) {
+        seen++;
+        continue;
+      }
+      tlx /= distance; tly /= distance; tlz /= distance;
+      ray[0] = px + SURFACE_OFFSET * tlx;
+      ray[1] = py + SURFACE_OFFSET * tly;
+      ray[2] = pz + SURFACE_OFFSET * tlz;
+      ray[3] = tlx; ray[4] = tly; ray[5] = tlz;
+      this.limitT = distance - SURFACE_OFFSET;
+      if (!this.occluded(light)) seen++;
+    }
+    this.visibleShareOfLight = seen / samples;
+  }
+
+  /**
+   * The share of light `light` that reaches world point (x, y, z), as `trace` would weigh it at a
+   * hit there (for tests and tools): 1 or 0 for a point light, the visible fraction of a disc.
+   */
+  lightVisibility(x: number, y: number, z: number, light: number): number {
+    const l = light * LIGHT_STRIDE;
+    if (this.lights[l + LightField.Size] > 0) {
+      this.litPoint[0] = x; this.litPoint[1] = y; this.litPoint[2] = z;
+      this.visibleShare(light);
+      return this.visibleShareOfLight;
+    }
+    let tlx = this.lights[l] - x, tly = this.lights[l + 1] - y, tlz = this.lights[l + 2] - z;
+    const lightDistance = Math.sqrt(tlx * tlx + tly * tly + tlz * tlz);
+    tlx /= lightDistance; tly /= lightDistance; tlz /= lightDistance;
+    this.ray.set([x + SURFACE_OFFSET * tlx, y + SURFACE_OFFSET * tly, z + SURFACE_OFFSET * tlz, tlx, tly, tlz]);
+    this.limitT = lightDistance - SURFACE_OFFSET;
+    return this.occluded(light) ? 0 : 1;
+  }
+
+  /**
    * The nearest hit along a world ray, as an object: for tests and tools, not for per-ray use
    * (it allocates its answer). Null for a miss.
    */
@@ -652,8 +754,18 @@ export class Tracer {
         ray[2] = pz + SURFACE_OFFSET * tlz;
         ray[3] = tlx; ray[4] = tly; ray[5] = tlz;
         this.limitT = lightDistance - SURFACE_OFFSET;
-        if (this.occluded(i)) continue;
-        const lambert = Math.abs(wnx * tlx + wny * tly + wnz * tlz) * intensity;
+        let lambert: number;
+        if (this.lights[l + LightField.Size] === 0) {
+          if (this.occluded(i)) continue;
+          lambert = Math.abs(wnx * tlx + wny * tly + wnz * tlz) * intensity;
+        } else {
+          // A disc: the point light's Lambert term, towards its centre, times the share seen.
+          this.litPoint[0] = px; this.litPoint[1] = py; this.litPoint[2] = pz;
+          this.visibleShare(i);
+          const share = this.visibleShareOfLight;
+          if (share === 0) continue;
+          lambert = Math.abs(wnx * tlx + wny * tly + wnz * tlz) * intensity * share;
+        }
         r += lambert * (cr + brightness) * this.lights[l + LightField.Color];
         g += lambert * (cg + brightness) * this.lights[l + LightField.Color + 1];
         b += lambert * (cb + brightness) * this.lights[l + LightField.Color + 2];
@@ -667,7 +779,91 @@ export class Tracer {
 
     if (depth < this.maxBounces) {
       const next = base + 6;
-      if (opacity < 1 && this.treeRays < this.rayTreeLimit) {
+      const refractIndex = m[at + ItemField.RefractIndex];
+      if (opacity < 1 && refractIndex > 0) {
+        // Bent through the surface, with a Fresnel share reflected. The outward normal tells
+        // entering from leaving: a sphere's, cylinder's or cone's normal points out; a plane's
+        // faces the ray, and its object-space +z side is the outside.
+        const flip = shape === ShapeTag.Plane && odz > 0 ? -1 : 1;
+        const onx = flip * wnx, ony = flip * wny, onz = flip * wnz;
+        const entering = dx * onx + dy * ony + dz * onz < 0;
+        // The normal on the side the ray comes from.
+        const fnx = entering ? onx : -onx, fny = entering ? ony : -ony, fnz = entering ? onz : -onz;
+        const media = this.media;
+        const count = this.mediaCount;
+        // Where this item is in the stack, and the innermost medium other than it (1 outside all).
+        let position = -1;
+        let around = -1;
+        for (let k = count - 1; k >= 0 && (position < 0 || around < 0); k--) {
+          if (media[k] === at) {
+            if (position < 0) position = k;
+          } else if (around < 0) {
+            around = m[media[k] + ItemField.RefractIndex];
+          }
+        }
+        if (around < 0) around = 1;
+        const record = this.refraction;
+        record[RefractionField.DX] = dx; record[RefractionField.DY] = dy; record[RefractionField.DZ] = dz;
+        record[RefractionField.NX] = fnx; record[RefractionField.NY] = fny; record[RefractionField.NZ] = fnz;
+        record[RefractionField.N1] = entering ? (count > 0 ? m[media[count - 1] + ItemField.RefractIndex] : 1) : refractIndex;
+        record[RefractionField.N2] = entering ? refractIndex : around;
+        const transmits = refract(record);
+        const fresnel = record[RefractionField.Reflectance];
+        let throughR = 0, throughG = 0, throughB = 0;
+        let traced = false;
+        if (transmits && this.treeRays < this.rayTreeLimit) {
+          this.treeRays++;
+          this.rays.transmitted++;
+          const tx = record[RefractionField.TX], ty = record[RefractionField.TY], tz = record[RefractionField.TZ];
+          stack[next] = px - SURFACE_OFFSET * fnx;
+          stack[next + 1] = py - SURFACE_OFFSET * fny;
+          stack[next + 2] = pz - SURFACE_OFFSET * fnz;
+          stack[next + 3] = tx; stack[next + 4] = ty; stack[next + 5] = tz;
+          // The bent ray is inside the item when entering, outside it when leaving.
+          if (entering) {
+            if (count < MEDIUM_STACK_DEPTH) media[count] = at;
+            this.mediaCount = count < MEDIUM_STACK_DEPTH ? count + 1 : count;
+          } else if (position >= 0) {
+            for (let k = position; k < count - 1; k++) media[k] = media[k + 1];
+            this.mediaCount = count - 1;
+          }
+          this.trace(depth + 1);
+          if (!entering && position >= 0) {
+            for (let k = count - 1; k > position; k--) media[k] = media[k - 1];
+            media[position] = at;
+          }
+          this.mediaCount = count;
+          throughR = this.red; throughG = this.green; throughB = this.blue;
+          traced = true;
+        }
+        if (fresnel > 0 && (traced || !transmits) && this.treeRays < this.rayTreeLimit) {
+          this.treeRays++;
+          this.rays.reflected++;
+          const along = 2 * (dx * fnx + dy * fny + dz * fnz);
+          stack[next] = px + SURFACE_OFFSET * fnx;
+          stack[next + 1] = py + SURFACE_OFFSET * fny;
+          stack[next + 2] = pz + SURFACE_OFFSET * fnz;
+          stack[next + 3] = dx - along * fnx;
+          stack[next + 4] = dy - along * fny;
+          stack[next + 5] = dz - along * fnz;
+          this.trace(depth + 1);
+          if (traced) {
+            throughR += (this.red - throughR) * fresnel;
+            throughG += (this.green - throughG) * fresnel;
+            throughB += (this.blue - throughB) * fresnel;
+          } else {
+            throughR = this.red; throughG = this.green; throughB = this.blue;
+          }
+          traced = true;
+        }
+        // Past the ray-tree limit a share that could not be traced is left out, as for straight rays.
+        if (traced) {
+          const share = 1 - opacity;
+          r += (throughR - r) * share;
+          g += (throughG - g) * share;
+          b += (throughB - b) * share;
+        }
+      } else if (opacity < 1 && this.treeRays < this.rayTreeLimit) {
         this.treeRays++;
         this.rays.transmitted++;
         // Straight on through the item, or out of the partner portal.

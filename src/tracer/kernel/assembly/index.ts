@@ -13,21 +13,11 @@ import { bufferHeight, bufferWidth, distscreen, f64At, header, randomRays, seed,
 import * as integrator from './integrator';
 import { trace } from './integrator';
 import * as search from './search';
+import { mix32 } from './hash';
 
 export { bind, headerFields, scratchBytes } from './scene';
 
 let cameraRays: f64 = 0;
-
-/** A 32-bit integer hash step (a murmur3-style finaliser), for seeded random rays. */
-// @ts-ignore: decorator
-@inline function mix32(h: i32): i32 {
-  h ^= h >>> 16;
-  h = h * 0x85ebca6b;
-  h ^= h >>> 13;
-  h = h * 0xc2b2ae35;
-  h ^= h >>> 16;
-  return h;
-}
 
 /** Uniform offsets in [−0.5, 0.5), per axis, of random ray `ray` of sample (x, y). */
 let jitterX: f64 = 0;
@@ -73,6 +63,10 @@ function traceSample(x: i32, y: i32, out: usize, id: usize): void {
     const dz = (f64At(h, e + 6) * cx + f64At(h, e + 7) * cy + f64At(h, e + 8) * cz) / length;
     cameraRays++;
     integrator.treeRays = 0;
+    integrator.mediumCount = 0;
+    integrator.sampleX = x;
+    integrator.sampleY = y;
+    integrator.sampleRay = ray;
     trace(0, eyeX, eyeY, eyeZ, dx, dy, dz);
     if (ray == 0) store<i32>(id, integrator.cameraItem);
     r += clampUnit(integrator.red);

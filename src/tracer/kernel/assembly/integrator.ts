@@ -4,8 +4,11 @@
  * partner portal, and the mirror ray. As `Tracer.trace` in `src/tracer/tracer.ts` computes it.
  */
 
-import { ItemField, LightField, ShapeTag } from '../../layout';
-import { ITEM_BYTES, LIGHT_BYTES, ambientB, ambientG, ambientR, f64At, items, lightCount, lights, maxBounces, rayTreeLimit } from './scene';
+import { ItemField, LightField, MEDIUM_STACK_DEPTH, ShapeTag } from '../../layout';
+import { mix32 } from './hash';
+import * as optics from './optics';
+import { discPoint, refract } from './optics';
+import { ITEM_BYTES, LIGHT_BYTES, ambientB, ambientG, ambientR, f64At, items, lightCount, lights, maxBounces, mediumStack, rayTreeLimit, seed } from './scene';
 import * as search from './search';
 import { findNearest, occluded } from './search';
 import * as shapes from './shapes';
@@ -20,6 +23,8 @@ import { surfaceColour } from './surface';
 const SURFACE_OFFSET: f64 = 1e-4;
 /** Portal rims fade in over this many squared units from the ellipse's edge. */
 const PORTAL_RIM_FALLOFF: f64 = 2000;
+/** `SOFT_SHADOW_SALT` of `src/tracer/tracer.ts`. */
+const SOFT_SHADOW_SALT: i32 = 0x2f6b3c1d;
 
 export let reflectedRays: f64 = 0;
 /** Secondary rays in the tree of the camera ray being traced (the camera side resets it). */
@@ -39,6 +44,64 @@ export let blue: f64 = 0;
 
 /** The drawn item the last camera ray (depth 0) hit first, or −1: the image's item id of its sample. */
 export let cameraItem: i32 = -1;
+
+/** The buffer sample and random ray of the camera ray being traced (the camera side sets them). */
+export let sampleX: i32 = 0;
+export let sampleY: i32 = 0;
+export let sampleRay: i32 = 0;
+/** Refracting items (addresses) in the medium stack: the ones the current ray is inside. */
+export let mediumCount: i32 = 0;
+
+// @ts-ignore: decorator
+@inline function mediumAt(k: i32): usize {
+  return load<u32>(mediumStack + (<usize>k << 2));
+}
+
+// @ts-ignore: decorator
+@inline function setMediumAt(k: i32, at: usize): void {
+  store<u32>(mediumStack + (<usize>k << 2), <u32>at);
+}
+
+/**
+ * The share of light `light` (a disc) that reaches (px, py, pz), as `Tracer.visibleShare`
+ * computes it: `samples` shadow rays to spread points of the disc facing the point.
+ */
+function visibleShare(light: i32, px: f64, py: f64, pz: f64): f64 {
+  const l = lights + <usize>light * LIGHT_BYTES;
+  const cx = f64At(l, LightField.Position), cy = f64At(l, LightField.Position + 1), cz = f64At(l, LightField.Position + 2);
+  let wx = cx - px, wy = cy - py, wz = cz - pz;
+  const centreDistance = Math.sqrt(wx * wx + wy * wy + wz * wz);
+  wx /= centreDistance; wy /= centreDistance; wz /= centreDistance;
+  let ax: f64, ay: f64, az: f64;
+  if (Math.abs(wx) < 0.9) {
+    const length = Math.sqrt(wz * wz + wy * wy);
+    ax = 0; ay = wz / length; az = -wy / length;
+  } else {
+    const length = Math.sqrt(wz * wz + wx * wx);
+    ax = -wz / length; ay = 0; az = wx / length;
+  }
+  const bx = wy * az - wz * ay, by = wz * ax - wx * az, bz = wx * ay - wy * ax;
+  const halfSize = f64At(l, LightField.Size) / 2;
+  const samples = f64At(l, LightField.Samples);
+  const hash = mix32(seed ^ mix32(sampleX + mix32(sampleY + mix32(sampleRay + mix32(light + mix32(treeRays ^ SOFT_SHADOW_SALT))))));
+  const rotation = (<f64>(<u32>hash) / 4294967296) * (2 * Math.PI);
+  let seen: f64 = 0;
+  for (let k: f64 = 0; k < samples; k++) {
+    discPoint(k, samples, rotation);
+    const u = halfSize * optics.discU, v = halfSize * optics.discV;
+    let tlx = cx + u * ax + v * bx - px, tly = cy + u * ay + v * by - py, tlz = cz + u * az + v * bz - pz;
+    const distance = Math.sqrt(tlx * tlx + tly * tly + tlz * tlz);
+    if (distance == 0) {
+      seen++;
+      continue;
+    }
+    tlx /= distance; tly /= distance; tlz /= distance;
+    setRay(px + SURFACE_OFFSET * tlx, py + SURFACE_OFFSET * tly, pz + SURFACE_OFFSET * tlz, tlx, tly, tlz);
+    shapes.limitT = distance - SURFACE_OFFSET;
+    if (!occluded(light)) seen++;
+  }
+  return seen / samples;
+}
 
 /** Traces the world ray (o, d), d of unit length, at bounce `depth`, into `red`, `green`, `blue`. */
 export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, dz: f64): void {
@@ -99,8 +162,15 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
       tlx /= lightDistance; tly /= lightDistance; tlz /= lightDistance;
       setRay(px + SURFACE_OFFSET * tlx, py + SURFACE_OFFSET * tly, pz + SURFACE_OFFSET * tlz, tlx, tly, tlz);
       shapes.limitT = lightDistance - SURFACE_OFFSET;
-      if (occluded(i)) continue;
-      const lambert = Math.abs(wnx * tlx + wny * tly + wnz * tlz) * intensity;
+      let lambert: f64;
+      if (f64At(l, LightField.Size) == 0) {
+        if (occluded(i)) continue;
+        lambert = Math.abs(wnx * tlx + wny * tly + wnz * tlz) * intensity;
+      } else {
+        const share = visibleShare(i, px, py, pz);
+        if (share == 0) continue;
+        lambert = Math.abs(wnx * tlx + wny * tly + wnz * tlz) * intensity * share;
+      }
       r += lambert * (cr + brightness) * f64At(l, LightField.Color);
       g += lambert * (cg + brightness) * f64At(l, LightField.Color + 1);
       b += lambert * (cb + brightness) * f64At(l, LightField.Color + 2);
@@ -113,7 +183,76 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
   b += cb * ambientB;
 
   if (depth < maxBounces) {
-    if (opacity < 1 && treeRays < rayTreeLimit) {
+    const refractIndex = f64At(at, ItemField.RefractIndex);
+    if (opacity < 1 && refractIndex > 0) {
+      // As `Tracer.trace`: bent through the surface, with a Fresnel share reflected.
+      const flip: f64 = shape == ShapeTag.Plane && odz > 0 ? -1 : 1;
+      const onx = flip * wnx, ony = flip * wny, onz = flip * wnz;
+      const entering = dx * onx + dy * ony + dz * onz < 0;
+      const fnx = entering ? onx : -onx, fny = entering ? ony : -ony, fnz = entering ? onz : -onz;
+      const count = mediumCount;
+      let position: i32 = -1;
+      let around: f64 = -1;
+      for (let k = count - 1; k >= 0 && (position < 0 || around < 0); k--) {
+        const medium = mediumAt(k);
+        if (medium == at) {
+          if (position < 0) position = k;
+        } else if (around < 0) {
+          around = f64At(medium, ItemField.RefractIndex);
+        }
+      }
+      if (around < 0) around = 1;
+      const n1 = entering ? (count > 0 ? f64At(mediumAt(count - 1), ItemField.RefractIndex) : 1) : refractIndex;
+      const n2 = entering ? refractIndex : around;
+      const transmits = refract(dx, dy, dz, fnx, fny, fnz, n1, n2);
+      const fresnel = optics.reflectance;
+      let throughR: f64 = 0, throughG: f64 = 0, throughB: f64 = 0;
+      let traced = false;
+      if (transmits && treeRays < rayTreeLimit) {
+        treeRays++;
+        transmittedRays++;
+        const tx = optics.refractedX, ty = optics.refractedY, tz = optics.refractedZ;
+        if (entering) {
+          if (count < MEDIUM_STACK_DEPTH) setMediumAt(count, at);
+          mediumCount = count < MEDIUM_STACK_DEPTH ? count + 1 : count;
+        } else if (position >= 0) {
+          for (let k = position; k < count - 1; k++) setMediumAt(k, mediumAt(k + 1));
+          mediumCount = count - 1;
+        }
+        trace(depth + 1, px - SURFACE_OFFSET * fnx, py - SURFACE_OFFSET * fny, pz - SURFACE_OFFSET * fnz, tx, ty, tz);
+        if (!entering && position >= 0) {
+          for (let k = count - 1; k > position; k--) setMediumAt(k, mediumAt(k - 1));
+          setMediumAt(position, at);
+        }
+        mediumCount = count;
+        throughR = red; throughG = green; throughB = blue;
+        traced = true;
+      }
+      if (fresnel > 0 && (traced || !transmits) && treeRays < rayTreeLimit) {
+        treeRays++;
+        reflectedRays++;
+        const along = 2 * (dx * fnx + dy * fny + dz * fnz);
+        trace(
+          depth + 1,
+          px + SURFACE_OFFSET * fnx, py + SURFACE_OFFSET * fny, pz + SURFACE_OFFSET * fnz,
+          dx - along * fnx, dy - along * fny, dz - along * fnz,
+        );
+        if (traced) {
+          throughR += (red - throughR) * fresnel;
+          throughG += (green - throughG) * fresnel;
+          throughB += (blue - throughB) * fresnel;
+        } else {
+          throughR = red; throughG = green; throughB = blue;
+        }
+        traced = true;
+      }
+      if (traced) {
+        const share = 1 - opacity;
+        r += (throughR - r) * share;
+        g += (throughG - g) * share;
+        b += (throughB - b) * share;
+      }
+    } else if (opacity < 1 && treeRays < rayTreeLimit) {
       treeRays++;
       transmittedRays++;
       // Straight on through the item, or out of the partner portal.

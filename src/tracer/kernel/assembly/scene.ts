@@ -7,15 +7,17 @@
  * `src/tracer/layout.ts` defines, imported from that very file.
  */
 
-import { HEADER_FIELDS, Header, ITEM_STRIDE, LIGHT_STRIDE, MAX_BVH_DEPTH, NODE_STRIDE, PAIR_STRIDE, TEXTURE_STRIDE } from '../../layout';
+import { HEADER_FIELDS, Header, ITEM_STRIDE, LIGHT_STRIDE, MAX_BVH_DEPTH, MEDIUM_STACK_DEPTH, NODE_STRIDE, PAIR_STRIDE, TEXTURE_STRIDE } from '../../layout';
 
 export const ITEM_BYTES: usize = ITEM_STRIDE << 3;
 export const LIGHT_BYTES: usize = LIGHT_STRIDE << 3;
 export const NODE_BYTES: usize = NODE_STRIDE << 3;
 export const TEXTURE_BYTES: usize = TEXTURE_STRIDE << 3;
 export const PAIR_BYTES: usize = PAIR_STRIDE << 3;
-/** Bytes of a worker's scratch area besides its last-blocker table: the BVH walk's stack. */
+/** Bytes of the BVH walk's stack, the start of a worker's scratch area. */
 export const STACK_BYTES: usize = MAX_BVH_DEPTH * 2 * 4;
+/** Bytes of the medium stack that follows it: an item address (u32) per refracting item a ray is inside. */
+export const MEDIUM_BYTES: usize = MEDIUM_STACK_DEPTH * 4;
 
 // Section addresses.
 export let items: usize = 0;
@@ -49,8 +51,9 @@ export let ambientG: f64 = 0;
 export let ambientB: f64 = 0;
 export let header: usize = 0;
 export let seed: i32 = 0;
-// This worker's scratch: the BVH stack (i32 node indices), then one last-blocker per light.
+// This worker's scratch: the BVH stack (i32 node indices), the medium stack, then one last-blocker per light.
 export let bvhStack: usize = 0;
+export let mediumStack: usize = 0;
 export let lastBlocker: usize = 0;
 
 /** Reads field `field` of the record at `record`. */
@@ -72,7 +75,7 @@ export let lastBlocker: usize = 0;
 }
 
 /**
- * Binds the scene at `scene` and the scratch area at `scratch` (STACK_BYTES + 4 bytes per light,
+ * Binds the scene at `scene` and the scratch area at `scratch` (`scratchBytes` of them,
  * owned by the calling worker alone).
  */
 export function bind(scene: usize, scratch: usize): void {
@@ -106,13 +109,14 @@ export function bind(scene: usize, scratch: usize): void {
   ambientB = f64At(h, Header.Ambient + 2);
   seed = toInt32(f64At(h, Header.Seed));
   bvhStack = scratch;
-  lastBlocker = scratch + STACK_BYTES;
+  mediumStack = scratch + STACK_BYTES;
+  lastBlocker = mediumStack + MEDIUM_BYTES;
   for (let i = 0; i < lightCount; i++) store<usize>(lastBlocker + (<usize>i << 2), 0);
 }
 
 /** Bytes of scratch a worker needs for a scene of `lightCount` lights. */
 export function scratchBytes(lights: i32): usize {
-  return STACK_BYTES + (<usize>lights << 2);
+  return STACK_BYTES + MEDIUM_BYTES + (<usize>lights << 2);
 }
 
 /** Numbers in the header, for a host's check that it and the kernel agree on the layout. */

@@ -1,0 +1,15 @@
+/**
+ * The integer hash that seeds random choices, as `src/tracer/hash.ts` computes it with Math.imul:
+ * i32 multiplies wrap the same way.
+ */
+
+/** A 32-bit integer hash step (a murmur3-style finaliser). */
+// @ts-ignore: decorator
+@inline export function mix32(h: i32): i32 {
+  h ^= h >>> 16;
+  h = h * 0x85ebca6b;
+  h ^= h >>> 13;
+  h = h * 0xc2b2ae35;
+  h ^= h >>> 16;
+  return h;
+}
