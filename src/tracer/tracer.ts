@@ -789,24 +789,30 @@ export class Tracer {
         const entering = dx * onx + dy * ony + dz * onz < 0;
         // The normal on the side the ray comes from.
         const fnx = entering ? onx : -onx, fny = entering ? ony : -ony, fnz = entering ? onz : -onz;
+        // The medium stack: the ray is in its innermost (last entered) item, or in air (index 1).
+        // Entering pushes the item; leaving takes it out, or when the ray never entered it (it
+        // began inside, or the item is one face of a slab) the medium the ray is in.
         const media = this.media;
         const count = this.mediaCount;
-        // Where this item is in the stack, and the innermost medium other than it (1 outside all).
         let position = -1;
-        let around = -1;
-        for (let k = count - 1; k >= 0 && (position < 0 || around < 0); k--) {
+        for (let k = count - 1; k >= 0; k--) {
           if (media[k] === at) {
-            if (position < 0) position = k;
-          } else if (around < 0) {
-            around = m[media[k] + ItemField.RefractIndex];
+            position = k;
+            break;
           }
         }
-        if (around < 0) around = 1;
+        if (!entering && position < 0) position = count - 1;
+        const current = count > 0 ? m[media[count - 1] + ItemField.RefractIndex] : entering ? 1 : refractIndex;
+        let beyond = refractIndex;
+        if (!entering) {
+          const top = position === count - 1 ? count - 2 : count - 1;
+          beyond = top >= 0 ? m[media[top] + ItemField.RefractIndex] : 1;
+        }
         const record = this.refraction;
         record[RefractionField.DX] = dx; record[RefractionField.DY] = dy; record[RefractionField.DZ] = dz;
         record[RefractionField.NX] = fnx; record[RefractionField.NY] = fny; record[RefractionField.NZ] = fnz;
-        record[RefractionField.N1] = entering ? (count > 0 ? m[media[count - 1] + ItemField.RefractIndex] : 1) : refractIndex;
-        record[RefractionField.N2] = entering ? refractIndex : around;
+        record[RefractionField.N1] = current;
+        record[RefractionField.N2] = beyond;
         const transmits = refract(record);
         const fresnel = record[RefractionField.Reflectance];
         let throughR = 0, throughG = 0, throughB = 0;
@@ -819,7 +825,9 @@ export class Tracer {
           stack[next + 1] = py - SURFACE_OFFSET * fny;
           stack[next + 2] = pz - SURFACE_OFFSET * fnz;
           stack[next + 3] = tx; stack[next + 4] = ty; stack[next + 5] = tz;
-          // The bent ray is inside the item when entering, outside it when leaving.
+          // The bent ray is inside the item when entering, outside it when leaving; the stack is
+          // put back as it was once the bent ray's tree is traced.
+          const removed = position >= 0 ? media[position] : -1;
           if (entering) {
             if (count < MEDIUM_STACK_DEPTH) media[count] = at;
             this.mediaCount = count < MEDIUM_STACK_DEPTH ? count + 1 : count;
@@ -830,7 +838,7 @@ export class Tracer {
           this.trace(depth + 1);
           if (!entering && position >= 0) {
             for (let k = count - 1; k > position; k--) media[k] = media[k - 1];
-            media[position] = at;
+            media[position] = removed;
           }
           this.mediaCount = count;
           throughR = this.red; throughG = this.green; throughB = this.blue;

@@ -13,11 +13,15 @@ import { buildClean } from './scenes.ts';
 const engine = process.argv[2] as TraceEngine;
 
 const texture = { width: 4, height: 4, rgba: new Uint8Array(64).map((_, i) => (i % 4 === 3 ? (i % 8 === 3 ? 0 : 255) : i * 16)) };
-/** Every shape, texture holes, noise, checkerboard, two lights, portals, reflection and transparency. */
+/**
+ * Every shape, texture holes, noise, checkerboard, a point light and a disc light, portals,
+ * reflection, transparency and refraction.
+ */
 const SCENE = `global {\n width 64\n height 64\n max_reflect 4\n}\neye {\n coords -100 0 0\n}\n` +
-  'light {\n coords -50 30 40\n}\nlight {\n coords -50 -30 40\n color 8080FF\n}\n' +
+  'light {\n coords -50 30 40\n}\nlight {\n coords -50 -30 40\n color 8080FF\n size 10\n samples 4\n}\n' +
   'item {\n type sphere\n radius 20\n reflect 50\n checkerboard 20\n}\n' +
   'item {\n type cylinder\n radius 5\n coords 10 30 0\n opacity 50\n pnoise 2\n pnoise_octave 3\n}\n' +
+  'item {\n type sphere\n radius 8\n coords -20 -10 10\n opacity 10\n refract_index 1.5\n}\n' +
   'item {\n type cone\n radius 0.1\n coords 10 -30 0\n limits 0 0 0 0 -20 20\n}\n' +
   'item {\n type plane\n coords 0 0 -20\n tex t.png\n tex_rep 1\n}\n' +
   'item {\n type portal\n coords 30 0 0\n rot 0 90 0\n radius 15\n portal_id 1\n}\n' +

@@ -190,20 +190,24 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
       const onx = flip * wnx, ony = flip * wny, onz = flip * wnz;
       const entering = dx * onx + dy * ony + dz * onz < 0;
       const fnx = entering ? onx : -onx, fny = entering ? ony : -ony, fnz = entering ? onz : -onz;
+      // The medium stack, as `Tracer.trace` keeps it.
       const count = mediumCount;
       let position: i32 = -1;
-      let around: f64 = -1;
-      for (let k = count - 1; k >= 0 && (position < 0 || around < 0); k--) {
-        const medium = mediumAt(k);
-        if (medium == at) {
-          if (position < 0) position = k;
-        } else if (around < 0) {
-          around = f64At(medium, ItemField.RefractIndex);
+      for (let k = count - 1; k >= 0; k--) {
+        if (mediumAt(k) == at) {
+          position = k;
+          break;
         }
       }
-      if (around < 0) around = 1;
-      const n1 = entering ? (count > 0 ? f64At(mediumAt(count - 1), ItemField.RefractIndex) : 1) : refractIndex;
-      const n2 = entering ? refractIndex : around;
+      if (!entering && position < 0) position = count - 1;
+      const current: f64 = count > 0 ? f64At(mediumAt(count - 1), ItemField.RefractIndex) : entering ? 1 : refractIndex;
+      let beyond = refractIndex;
+      if (!entering) {
+        const top = position == count - 1 ? count - 2 : count - 1;
+        beyond = top >= 0 ? f64At(mediumAt(top), ItemField.RefractIndex) : 1;
+      }
+      const n1 = current;
+      const n2 = beyond;
       const transmits = refract(dx, dy, dz, fnx, fny, fnz, n1, n2);
       const fresnel = optics.reflectance;
       let throughR: f64 = 0, throughG: f64 = 0, throughB: f64 = 0;
@@ -212,6 +216,7 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
         treeRays++;
         transmittedRays++;
         const tx = optics.refractedX, ty = optics.refractedY, tz = optics.refractedZ;
+        const removed: usize = position >= 0 ? mediumAt(position) : 0;
         if (entering) {
           if (count < MEDIUM_STACK_DEPTH) setMediumAt(count, at);
           mediumCount = count < MEDIUM_STACK_DEPTH ? count + 1 : count;
@@ -222,7 +227,7 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
         trace(depth + 1, px - SURFACE_OFFSET * fnx, py - SURFACE_OFFSET * fny, pz - SURFACE_OFFSET * fnz, tx, ty, tz);
         if (!entering && position >= 0) {
           for (let k = count - 1; k > position; k--) setMediumAt(k, mediumAt(k - 1));
-          setMediumAt(position, at);
+          setMediumAt(position, removed);
         }
         mediumCount = count;
         throughR = red; throughG = green; throughB = blue;
