@@ -137,3 +137,42 @@ describe('the pairs of unbounded items the kernel tests two at a time', () => {
     expect(kernel.rays).toEqual(javascript.rays);
   });
 });
+
+/**
+ * The optics at their edges: a glass ball inside water and one crossing its surface (nested and
+ * overlapping media), a slab of two planes, a camera under water (it starts inside a medium no
+ * ray entered), total internal reflection, a refracting mirror ball (three rays per hit) deep
+ * enough to reach the ray-tree limit, a holed texture on glass, and a disc light beside a point
+ * light with random rays.
+ */
+const OPTICS_SCENES = {
+  media:
+    'global {\n width 64\n height 48\n max_reflect 8\n}\neye {\n coords -120 0 40\n rot 0 20 0\n}\nlight {\n coords -50 30 80\n size 20\n samples 5\n}\nlight {\n coords 0 -60 60\n}\n' +
+    'item {\n type plane\n opacity 10\n color 3080c0\n refract_index 1.33\n limits -60 60 -60 60 0 0\n}\n' +
+    'item {\n type sphere\n coords 10 -10 -15\n radius 12\n opacity 5\n refract_index 1.5\n}\n' +
+    'item {\n type sphere\n coords 0 25 0\n radius 12\n opacity 0\n refract_index 1.6\n reflect 20\n}\n' +
+    'item {\n type plane\n coords 0 0 -40\n checkerboard 10\n}\n' +
+    'item {\n type plane\n coords 60 0 0\n rot 0 -80 0\n opacity 0\n refract_index 1.5\n}\n' +
+    'item {\n type plane\n coords 70 0 0\n rot 0 100 0\n opacity 0\n refract_index 1.5\n}\n' +
+    'item {\n type sphere\n coords 40 -30 10\n radius 8\n opacity 30\n refract_index 1.5\n tex t.png\n tex_rep 1\n}\n',
+  underWater:
+    'global {\n width 48\n height 48\n max_reflect 5\n highdef 1 2\n}\neye {\n coords 0 0 -30\n rot 0 -50 0\n}\nlight {\n coords 0 0 80\n size 30\n samples 3\n}\n' +
+    'item {\n type plane\n opacity 0\n refract_index 1.33\n}\n' +
+    'item {\n type plane\n coords 0 0 -80\n checkerboard 15\n}\nitem {\n type sphere\n coords 60 0 40\n radius 20\n color ff8000\n}\n',
+  deepTree:
+    'global {\n width 24\n height 24\n max_reflect 14\n}\neye {\n coords -60 0 0\n}\n' +
+    'item {\n type sphere\n radius 20\n opacity 0\n reflect 30\n refract_index 1.5\n}\n' +
+    'item {\n type sphere\n radius 8\n opacity 0\n refract_index 2\n}\nitem {\n type plane\n coords 0 0 -30\n checkerboard 8\n reflect 50\n}\n',
+};
+
+describe('the kernel on refraction and soft shadows', () => {
+  const texture = { width: 4, height: 4, rgba: new Uint8Array(64).map((_, i) => (i % 4 === 3 ? (i % 8 === 3 ? 0 : 128) : i * 16)) };
+  it.each(Object.entries(OPTICS_SCENES))('traces %s to the same bytes and rays as the JavaScript tracer', (_, text) => {
+    const { packed } = buildClean(text, new Map([['t.png', texture]]));
+    const kernel = renderSamples(packed, 'kernel');
+    const javascript = renderSamples(packed, 'javascript');
+    expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
+    expect(kernel.rays).toEqual(javascript.rays);
+    expect(kernel.rays.transmitted).toBeGreaterThan(0);
+  });
+});
