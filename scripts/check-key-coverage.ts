@@ -22,11 +22,12 @@ const SCENES_DIR = process.argv[2] ?? join(dirname(fileURLToPath(import.meta.url
 const KEYS: Record<string, string[]> = {
   global: ["width", "height", "distscreen", "highdef", "max_reflect", "l_color", "l_intensity"],
   eye: ["coords", "rot"],
-  light: ["coords", "color"],
+  light: ["coords", "color", "size", "samples"],
   item: [
     "type", "coords", "rot", "radius", "color", "color2", "reflect", "opacity", "brightness",
     "intensity", "limits", "checkerboard", "tex", "tex_rep", "tex_coef", "tex_cut",
     "tex_color_cut", "pnoise", "pnoise_freq", "pnoise_octave", "pnoise_pers", "group_id", "portal_id",
+    "refract_index",
   ],
   group: ["id", "coords", "rot", "size_mul"],
 };

@@ -32,6 +32,8 @@ const SCENES: Record<string, string> = {
   portals: 'portal pairs',
   draft: 'highdef 0.5: each sample fills 2×2 pixels',
   'random-rays': 'highdef 1 4: random rays per sample',
+  refraction: 'refract_index: bent rays, Fresnel shares and nested media',
+  'soft-shadows': 'light size and samples: seeded points on a disc light',
 };
 
 let server: PreviewServer;
