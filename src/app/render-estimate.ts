@@ -17,12 +17,14 @@ export const ANNOUNCED_RENDER_MS = 10_000;
 const DEFAULT_RAYS_PER_SECOND = 2e6;
 
 /**
- * Rays per sample, modelled: each camera ray (1 + n per sample) sends a shadow ray per light at
- * its hit, and where rays bounce, about one secondary ray per camera ray does the same again.
+ * Rays per sample, modelled: each camera ray (1 + n per sample) sends its shadow rays at its hit
+ * (one per point light, `samples` per disc light), and where rays bounce, about one secondary ray
+ * per camera ray does the same again; two where items refract (the bent ray and its Fresnel
+ * reflection).
  */
 export function modelledRaysPerSample(shape: RenderCostFacts): number {
-  const secondaries = shape.bounces && shape.maxBounces > 0 ? 1 : 0;
-  return (1 + shape.randomRays) * (1 + shape.lights) * (1 + secondaries);
+  const secondaries = shape.bounces && shape.maxBounces > 0 ? (shape.refracts ? 2 : 1) : 0;
+  return (1 + shape.randomRays) * (1 + shape.shadowRaysPerHit) * (1 + secondaries);
 }
 
 interface Measured {

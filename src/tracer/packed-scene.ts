@@ -10,6 +10,7 @@ import {
   ItemField,
   LATTICE_BYTES,
   LIGHT_STRIDE,
+  LightField,
   NODE_STRIDE,
   PAIR_STRIDE,
   ShapeTag,
@@ -54,24 +55,36 @@ export interface RenderCostFacts {
   /** `highdef … n`: extra random rays per sample. */
   readonly randomRays: number;
   readonly lights: number;
+  /** Shadow rays per hit towards all lights: 1 per point light, `samples` per disc light. */
+  readonly shadowRaysPerHit: number;
   readonly maxBounces: number;
   /** Whether any item reflects or lets light through (so rays go on after their first hit). */
   readonly bounces: boolean;
+  /** Whether any item refracts: its hits send a bent ray and a Fresnel reflection, two rays for one. */
+  readonly refracts: boolean;
 }
 
 export function renderCostFacts(packed: PackedScene): RenderCostFacts {
   const h = header(packed);
   const items = new Float64Array(packed.buffer, packed.byteOffset + h[Header.ItemsAt], h[Header.ItemCount] * ITEM_STRIDE);
   let bounces = false;
-  for (let at = 0; at < items.length && !bounces; at += ITEM_STRIDE) {
-    bounces = items[at + ItemField.Reflect] > 0 || items[at + ItemField.Opacity] < 1 || items[at + ItemField.Shape] === ShapeTag.Portal;
+  let refracts = false;
+  for (let at = 0; at < items.length && !refracts; at += ITEM_STRIDE) {
+    const through = items[at + ItemField.Opacity] < 1;
+    bounces ||= items[at + ItemField.Reflect] > 0 || through || items[at + ItemField.Shape] === ShapeTag.Portal;
+    refracts = through && items[at + ItemField.RefractIndex] > 0;
   }
+  const lights = new Float64Array(packed.buffer, packed.byteOffset + h[Header.LightsAt], h[Header.LightCount] * LIGHT_STRIDE);
+  let shadowRaysPerHit = 0;
+  for (let at = 0; at < lights.length; at += LIGHT_STRIDE) shadowRaysPerHit += lights[at + LightField.Size] > 0 ? lights[at + LightField.Samples] : 1;
   return {
     samples: h[Header.BufferWidth] * h[Header.BufferHeight],
     randomRays: h[Header.RandomRays],
     lights: h[Header.LightCount],
+    shadowRaysPerHit,
     maxBounces: h[Header.MaxBounces],
     bounces,
+    refracts,
   };
 }
 

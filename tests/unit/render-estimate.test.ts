@@ -1,13 +1,18 @@
 import { describe, expect, it } from 'vitest';
 import { RenderEstimator, modelledRaysPerSample, type RateStore } from '../../src/app/render-estimate.ts';
-import type { RenderCostFacts } from '../../src/tracer/index.ts';
+import { renderCostFacts, type RenderCostFacts } from '../../src/tracer/index.ts';
+import { buildClean } from '../support/scenes.ts';
 
 const memoryStore = (): RateStore & { values: Map<string, string> } => {
   const values = new Map<string, string>();
   return { values, getItem: (key) => values.get(key) ?? null, setItem: (key, value) => void values.set(key, value) };
 };
 
-const shape = (over: Partial<RenderCostFacts> = {}): RenderCostFacts => ({ samples: 640 * 480, randomRays: 0, lights: 1, maxBounces: 10, bounces: false, ...over });
+/** Facts of a scene of point lights (one shadow ray each per hit) unless `over` says otherwise. */
+const shape = (over: Partial<RenderCostFacts> = {}): RenderCostFacts => {
+  const lights = over.lights ?? 1;
+  return { samples: 640 * 480, randomRays: 0, lights, shadowRaysPerHit: lights, maxBounces: 10, bounces: false, refracts: false, ...over };
+};
 
 describe('the estimate of a render', () => {
   it('models rays per sample from random rays, lights and bounces', () => {
@@ -16,6 +21,23 @@ describe('the estimate of a render', () => {
     expect(modelledRaysPerSample(shape({ lights: 2, bounces: true }))).toBe(6);
     expect(modelledRaysPerSample(shape({ bounces: true, maxBounces: 0 }))).toBe(2);
     expect(modelledRaysPerSample(shape({ randomRays: 4 }))).toBe(10);
+  });
+
+  it('counts a disc light’s samples as its shadow rays, and two secondary rays where items refract', () => {
+    // A point light and a disc light of 16 samples: 17 shadow rays per hit.
+    expect(modelledRaysPerSample(shape({ lights: 2, shadowRaysPerHit: 17 }))).toBe(18);
+    expect(modelledRaysPerSample(shape({ lights: 2, shadowRaysPerHit: 17, bounces: true }))).toBe(36);
+    expect(modelledRaysPerSample(shape({ bounces: true, refracts: true }))).toBe(6);
+  });
+
+  it('reads the facts from a packed scene', () => {
+    const { packed } = buildClean(
+      'global {\n width 20\n height 10\n}\nlight {\n coords 0 0 9\n}\nlight {\n coords 0 0 9\n size 5\n samples 16\n}\n' +
+        'item {\n type sphere\n opacity 50\n refract_index 1.5\n}\n',
+    );
+    expect(renderCostFacts(packed)).toEqual({ samples: 200, randomRays: 0, lights: 2, shadowRaysPerHit: 17, maxBounces: 10, bounces: true, refracts: true });
+    const plain = renderCostFacts(buildClean('light {\n coords 0 0 9\n}\nitem {\n type sphere\n opacity 50\n}\n').packed);
+    expect([plain.shadowRaysPerHit, plain.bounces, plain.refracts]).toEqual([1, true, false]);
   });
 
   it('uses the rate this machine last measured, kept across pages', () => {
