@@ -1,7 +1,7 @@
 /**
  * `npm run bench [-- --quick] [-- --workers N]` (`-- --kernel`: bench/kernel.ts, `-- --language`: bench/language.ts): the CLI engine over the 2012 corpus (when
- * ../shared/conformance is present), the project's scenes, the growing sphere series and one
- * 4096×4096 render. Prints a table, then one JSON document with every figure.
+ * ../shared/conformance is present), the project's scenes, the optics scenes with and without their
+ * keys (what refraction and soft shadows cost), the growing sphere series and one 4096×4096 render. Prints a table, then one JSON document with every figure.
  */
 
 import { execFile } from 'node:child_process';
@@ -61,6 +61,16 @@ for (const count of quick ? SPHERE_SERIES.slice(0, 3) : SPHERE_SERIES) {
   writeFileSync(file, sphereSeriesScene(count));
   cases.push({ group: 'sphere series', name: `spheres-${count}`, file });
 }
+// The cost of the optics: each optics scene as written, and without its keys (straight-through
+// transparency for refraction.rt, point lights for soft-shadows.rt), the same scene otherwise.
+const OPTICS_KEYS: Record<string, RegExp> = { refraction: /^\s*refract_index\b.*$/gm, 'soft-shadows': /^\s*(size|samples)\b.*$/gm };
+for (const [name, keys] of Object.entries(OPTICS_KEYS)) {
+  const text = readFileSync(join(root, 'scenes', `${name}.rt`), 'utf8');
+  const without = join(scratch, `${name}-without-keys.rt`);
+  writeFileSync(without, text.replace(keys, ''));
+  cases.push({ group: 'optics', name, file: join(root, 'scenes', `${name}.rt`) });
+  cases.push({ group: 'optics', name: `${name}-without-keys`, file: without });
+}
 if (!quick) {
   // The welcome scene (which has no textures) at 4096×4096, for the peak-memory target.
   const file = join(scratch, 'welcome-4096.rt');
@@ -114,6 +124,19 @@ for (const c of cases) {
   );
 }
 
+const optics: Record<string, { msWith: number; msWithout: number; raysWith: number; raysWithout: number }> = {};
+for (const name of Object.keys(OPTICS_KEYS)) {
+  const withKeys = results.find((r) => r.group === 'optics' && r.name === name);
+  const withoutKeys = results.find((r) => r.group === 'optics' && r.name === `${name}-without-keys`);
+  if (withKeys?.msTotal === undefined || withoutKeys?.msTotal === undefined) continue;
+  optics[name] = { msWith: withKeys.msTotal, msWithout: withoutKeys.msTotal, raysWith: withKeys.rays!.total, raysWithout: withoutKeys.rays!.total };
+  console.log(
+    `optics: ${name} ${withKeys.msTotal} ms and ${(withKeys.rays!.total / 1e6).toFixed(2)} Mrays with its keys, ` +
+      `${withoutKeys.msTotal} ms and ${(withoutKeys.rays!.total / 1e6).toFixed(2)} Mrays without ` +
+      `(${(withKeys.msTotal / withoutKeys.msTotal).toFixed(1)}× the time, ${(withKeys.rays!.total / withoutKeys.rays!.total).toFixed(1)}× the rays)`,
+  );
+}
+
 const corpusResults = results.filter((r) => r.group === 'corpus' && r.msTotal !== undefined);
 const summary = corpusResults.length
   ? {
@@ -124,4 +147,4 @@ const summary = corpusResults.length
 if (corpusResults.length) {
   console.log(`corpus: ${summary.corpusMsTotal} ms in all, against ${summary.corpus2012MsTotal} ms for the 2012 program (${(summary.corpus2012MsTotal! / summary.corpusMsTotal!).toFixed(1)}×)`);
 }
-console.log(JSON.stringify({ engine: 'cli', workers, cpu: cpus()[0]?.model, node: process.version, summary, scenes: results }, null, 1));
+console.log(JSON.stringify({ engine: 'cli', workers, cpu: cpus()[0]?.model, node: process.version, summary, optics, scenes: results }, null, 1));
