@@ -178,6 +178,18 @@ export const BAD_INPUTS: readonly BadInput[] = [
     page: error(4, 16, 'pnoise_octave must be between 0 and 24, got 25'),
   },
   {
+    id: 'limit-refract-index',
+    scene: 'item {\n type sphere\n opacity 50\n refract_index 15\n}\n',
+    cli: error(4, 16, 'refract_index must be between 1 and 10, got 15'),
+    page: error(4, 16, 'refract_index must be between 1 and 10, got 15'),
+  },
+  {
+    id: 'limit-shadow-samples',
+    scene: `light {\n coords 0 0 9\n size 10\n samples 300\n}\n${SPHERE}`,
+    cli: error(4, 10, 'samples must be between 1 and 256, got 300'),
+    page: error(4, 10, 'samples must be between 1 and 256, got 300'),
+  },
+  {
     id: 'limit-drawn-items',
     scene: tooManyItems(),
     cli: error(TOO_MANY_GROUP_LINE, 2, `this group would bring the scene to more than ${MAX_DRAWN_ITEMS} drawn items`),
