@@ -32,7 +32,7 @@ const SCENES: Record<string, string> = {
   portals: 'portal pairs',
   draft: 'highdef 0.5: each sample fills 2×2 pixels',
   'random-rays': 'highdef 1 4: random rays per sample',
-  refraction: 'refract_index: bent rays, Fresnel shares and nested media',
+  refraction: 'refract_index: bent rays and Fresnel shares',
   'soft-shadows': 'light size and samples: seeded points on a disc light',
 };
 
