@@ -7,7 +7,8 @@
  */
 
 import { describe, expect, it } from 'vitest';
-import { MAX_BOUNCES, MAX_SHADOW_SAMPLES } from '../../src/scene-lang/keys.ts';
+import { keySummary } from '../../src/app/rt-completion.ts';
+import { MAX_BOUNCES, MAX_SHADOW_SAMPLES, keySpec } from '../../src/scene-lang/keys.ts';
 import { MEDIUM_STACK_DEPTH } from '../../src/tracer/layout.ts';
 import { DISC_FIELDS, DiscField, GOLDEN_ANGLE, REFRACTION_FIELDS, RefractionField, discPoint, refract } from '../../src/tracer/optics.ts';
 import { Tracer, renderSamples, type PackedScene } from '../../src/tracer/index.ts';
@@ -274,6 +275,16 @@ describe('the integrator', () => {
     // Hit, then (depth 1) the far side from inside: each splits in two; depth 2 may not split.
     expect(ray.rays.transmitted).toBe(2);
     expect(ray.rays.reflected).toBe(2);
+  });
+});
+
+describe('the key table', () => {
+  it('gives each optics key a default the hover and completions show', () => {
+    expect(keySummary(keySpec('light', 'size')!)).toBe('1 number · default 0');
+    expect(keySummary(keySpec('light', 'samples')!)).toBe('1 whole number · default 1');
+    // No number stands for "none": the doc says it.
+    expect(keySummary(keySpec('item', 'refract_index')!)).toBe('1 number');
+    expect(keySpec('item', 'refract_index')!.doc).toMatch(/Default none: straight through\.$/);
   });
 });
 
