@@ -1,6 +1,6 @@
 /**
- * The JavaScript ray tracer: finds hits, shades them, follows reflected, transmitted and portal
- * rays. It is the reference the WebAssembly kernel (`kernel/assembly/`) is held to, bit for bit,
+ * The JavaScript ray tracer: finds hits, shades them (point lights, and disc lights by the share
+ * of their spread points in view), follows reflected, transmitted, refracted and portal rays. It is the reference the WebAssembly kernel (`kernel/assembly/`) is held to, bit for bit,
  * and the tracer of hosts where WebAssembly cannot run. Its stages are the kernel's: the cheap hit
  * test (`intersectItem`, a distance and nothing else), the search that keeps the nearest candidate
  * and then writes the hit record for it alone (`findNearest`), surface evaluation with the alpha

@@ -1,7 +1,8 @@
 /**
- * The integrator: the colour along a world ray, from direct light (every light not in shadow),
- * ambient light, and the bounces — straight on through a partly transparent item or out of the
- * partner portal, and the mirror ray. As `Tracer.trace` in `src/tracer/tracer.ts` computes it.
+ * The integrator: the colour along a world ray, from direct light (every light not in shadow, or
+ * the visible share of a disc light), ambient light, and the bounces — straight on through a
+ * partly transparent item or out of the partner portal, bent with a Fresnel reflection through a
+ * refracting one, and the mirror ray. As `Tracer.trace` in `src/tracer/tracer.ts` computes it.
  */
 
 import { ItemField, LightField, MEDIUM_STACK_DEPTH, ShapeTag } from '../../layout';
