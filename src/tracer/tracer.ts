@@ -1,6 +1,7 @@
 /**
  * The JavaScript ray tracer: finds hits, shades them (point lights, and disc lights by the share
- * of their spread points in view), follows reflected, transmitted, refracted and portal rays. It is the reference the WebAssembly kernel (`kernel/assembly/`) is held to, bit for bit,
+ * of their spread points in view), follows reflected, transmitted, refracted and portal rays. It
+ * is the reference the WebAssembly kernel (`kernel/assembly/`) is held to, bit for bit,
  * and the tracer of hosts where WebAssembly cannot run. Its stages are the kernel's: the cheap hit
  * test (`intersectItem`, a distance and nothing else), the search that keeps the nearest candidate
  * and then writes the hit record for it alone (`findNearest`), surface evaluation with the alpha
@@ -150,7 +151,7 @@ export class Tracer {
   sampleY = 0;
   sampleRay = 0;
 
-  /** The refracting items the current ray is inside (offsets), outermost first; `mediaCount` are used. */
+  /** The refracting items the current ray is inside (offsets), in the order entered; `mediaCount` are used. */
   private readonly media = new Int32Array(MEDIUM_STACK_DEPTH);
   private mediaCount = 0;
   /** The record of `refract` (fields `RefractionField`). */
@@ -844,7 +845,7 @@ export class Tracer {
           throughR = this.red; throughG = this.green; throughB = this.blue;
           traced = true;
         }
-        if (fresnel > 0 && (traced || !transmits) && this.treeRays < this.rayTreeLimit) {
+        if (fresnel > 0 && this.treeRays < this.rayTreeLimit) {
           this.treeRays++;
           this.rays.reflected++;
           const along = 2 * (dx * fnx + dy * fny + dz * fnz);

@@ -234,7 +234,7 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
         throughR = red; throughG = green; throughB = blue;
         traced = true;
       }
-      if (fresnel > 0 && (traced || !transmits) && treeRays < rayTreeLimit) {
+      if (fresnel > 0 && treeRays < rayTreeLimit) {
         treeRays++;
         reflectedRays++;
         const along = 2 * (dx * fnx + dy * fny + dz * fnz);
