@@ -9,6 +9,7 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { loadSceneFile } from '../../src/node/load-scene.ts';
 import { SAMPLE_BYTES, createTileTracer, drawnItemCount, packScene, planTiles, renderSamples, sampleBufferSize, sampleCount, type PackedScene, type TraceEngine } from '../../src/tracer/index.ts';
+import { MAX_TREE_RAYS } from '../../src/scene-lang/keys.ts';
 import { PAIR_STRIDE, PairField, PairKind } from '../../src/tracer/layout.ts';
 import { sceneViews } from '../../src/tracer/packed-scene.ts';
 import { buildClean } from '../support/scenes.ts';
@@ -167,12 +168,14 @@ const OPTICS_SCENES = {
 
 describe('the kernel on refraction and soft shadows', () => {
   const texture = { width: 4, height: 4, rgba: new Uint8Array(64).map((_, i) => (i % 4 === 3 ? (i % 8 === 3 ? 0 : 128) : i * 16)) };
-  it.each(Object.entries(OPTICS_SCENES))('traces %s to the same bytes and rays as the JavaScript tracer', (_, text) => {
+  it.each(Object.entries(OPTICS_SCENES))('traces %s to the same bytes and rays as the JavaScript tracer', (name, text) => {
     const { packed } = buildClean(text, new Map([['t.png', texture]]));
     const kernel = renderSamples(packed, 'kernel');
     const javascript = renderSamples(packed, 'javascript');
     expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
     expect(kernel.rays).toEqual(javascript.rays);
     expect(kernel.rays.transmitted).toBeGreaterThan(0);
+    // Every camera ray's tree in the deep scene is cut at the limit.
+    if (name === 'deepTree') expect(kernel.rays.reflected + kernel.rays.transmitted).toBe(MAX_TREE_RAYS * kernel.rays.camera);
   });
 });
