@@ -290,7 +290,7 @@ describe('editing', () => {
       await page.keyboard.press('Enter');
       await expect
         .poll(() => page.locator('.cm-tooltip-autocomplete .cm-completionLabel').allTextContents())
-        .toEqual(['cone', 'cylinder', 'plane', 'portal', 'sphere']);
+        .toEqual(['cone', 'cylinder', 'mesh', 'plane', 'portal', 'sphere']);
     } finally {
       await closePage(page);
     }
