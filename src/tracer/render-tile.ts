@@ -59,6 +59,9 @@ export class TileRenderer implements TileTracer {
     for (let ray = 0; ray < count; ray++) {
       placer.place(tag, x, y, ray);
       this.aimCameraRay(position[0], position[1]);
+      tracer.sampleX = x;
+      tracer.sampleY = y;
+      tracer.sampleRay = ray;
       tracer.traceCameraRay();
       if (ray === 0) this.firstItem = tracer.cameraItem;
       r += tracer.red < 0 ? 0 : tracer.red > 1 ? 1 : tracer.red;

@@ -9,6 +9,7 @@
  */
 
 import { samplingGridSide } from '../scene-lang/scene.ts';
+import { mix32 } from './hash.ts';
 import { Header, SamplingTag } from './layout.ts';
 
 /** What a tracer needs to know of the scene's sampling, read once from the header. */
@@ -41,16 +42,6 @@ export function samplingSetup(header: Float64Array): SamplingSetup {
     bufferScale: tag === SamplingTag.Corner || u < 1 ? u : 1,
     threshold: header[Header.SamplingThreshold],
   };
-}
-
-/** A 32-bit integer hash step (a murmur3-style finaliser), for seeded random rays. */
-function mix32(h: number): number {
-  h ^= h >>> 16;
-  h = Math.imul(h, 0x85ebca6b);
-  h ^= h >>> 13;
-  h = Math.imul(h, 0xc2b2ae35);
-  h ^= h >>> 16;
-  return h | 0;
 }
 
 /**

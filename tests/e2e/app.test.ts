@@ -33,6 +33,8 @@ const SCENES: Record<string, string> = {
   draft: 'highdef 0.5: each sample fills 2×2 pixels',
   'random-rays': 'highdef 1 4: random rays per sample',
   sampling: 'sampling adaptive: a seventh pass refines edges with 4×4 jittered rays',
+  refraction: 'refract_index: bent rays and Fresnel shares',
+  'soft-shadows': 'light size and samples: seeded points on a disc light',
 };
 
 let server: PreviewServer;
@@ -276,7 +278,7 @@ describe('editing', () => {
       await page.keyboard.press('Control+Space');
       const labels = page.locator('.cm-tooltip-autocomplete .cm-completionLabel');
       // Exactly the light's keys, not those of any other block.
-      await expect.poll(async () => (await labels.allTextContents()).sort()).toEqual(['color', 'coords']);
+      await expect.poll(async () => (await labels.allTextContents()).sort()).toEqual(['color', 'coords', 'samples', 'size']);
       await page.keyboard.type('co');
       await expect.poll(() => page.locator('.cm-completionInfo').textContent()).toMatch(/colour of the light|position of the light/i);
       await page.keyboard.press('Escape');
@@ -289,7 +291,7 @@ describe('editing', () => {
       await page.keyboard.press('Enter');
       await expect
         .poll(() => page.locator('.cm-tooltip-autocomplete .cm-completionLabel').allTextContents())
-        .toEqual(['cone', 'cylinder', 'plane', 'portal', 'sphere']);
+        .toEqual(['cone', 'cylinder', 'mesh', 'plane', 'portal', 'sphere']);
     } finally {
       await closePage(page);
     }

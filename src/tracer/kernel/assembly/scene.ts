@@ -7,15 +7,17 @@
  * `src/tracer/layout.ts` defines, imported from that very file.
  */
 
-import { HEADER_FIELDS, Header, ITEM_STRIDE, LIGHT_STRIDE, MAX_BVH_DEPTH, NODE_STRIDE, PAIR_STRIDE, REFINE_TILE_SIDE, SamplingTag, TEXTURE_STRIDE } from '../../layout';
+import { HEADER_FIELDS, Header, ITEM_STRIDE, LIGHT_STRIDE, MAX_BVH_DEPTH, MEDIUM_STACK_DEPTH, NODE_STRIDE, PAIR_STRIDE, REFINE_TILE_SIDE, SamplingTag, TEXTURE_STRIDE } from '../../layout';
 
 export const ITEM_BYTES: usize = ITEM_STRIDE << 3;
 export const LIGHT_BYTES: usize = LIGHT_STRIDE << 3;
 export const NODE_BYTES: usize = NODE_STRIDE << 3;
 export const TEXTURE_BYTES: usize = TEXTURE_STRIDE << 3;
 export const PAIR_BYTES: usize = PAIR_STRIDE << 3;
-/** Bytes of the BVH walk's stack. */
+/** Bytes of the BVH walk's stack, the start of a worker's scratch area. */
 export const STACK_BYTES: usize = MAX_BVH_DEPTH * 2 * 4;
+/** Bytes of the medium stack that follows it: an item address (u32) per refracting item a ray is inside. */
+export const MEDIUM_BYTES: usize = MEDIUM_STACK_DEPTH * 4;
 /** Bytes of the refine pass's centre colours: a tile and its one-sample border, RGB. */
 export const CENTRES_BYTES: usize = (REFINE_TILE_SIDE + 2) * (REFINE_TILE_SIDE + 2) * 3;
 
@@ -60,9 +62,10 @@ export let raysPerSample: i32 = 1;
 /** Buffer samples per pixel along each axis: the camera's scale. */
 export let bufferScale: f64 = 1;
 export let samplingThreshold: f64 = 0;
-// This worker's scratch: the BVH stack (i32 node indices), the refine pass's centre colours,
-// then one last-blocker per light.
+// This worker's scratch: the BVH stack (i32 node indices), the medium stack, the refine pass's
+// centre colours, then one last-blocker per light.
 export let bvhStack: usize = 0;
+export let mediumStack: usize = 0;
 export let centres: usize = 0;
 export let lastBlocker: usize = 0;
 
@@ -85,8 +88,8 @@ export let lastBlocker: usize = 0;
 }
 
 /**
- * Binds the scene at `scene` and the scratch area at `scratch` (`scratchBytes`, owned by the
- * calling worker alone).
+ * Binds the scene at `scene` and the scratch area at `scratch` (`scratchBytes` of them,
+ * owned by the calling worker alone).
  */
 export function bind(scene: usize, scratch: usize): void {
   header = scene;
@@ -127,14 +130,15 @@ export function bind(scene: usize, scratch: usize): void {
   bufferScale = sampling == SamplingTag.Corner || supersample < 1 ? supersample : 1;
   samplingThreshold = f64At(h, Header.SamplingThreshold);
   bvhStack = scratch;
-  centres = scratch + STACK_BYTES;
+  mediumStack = scratch + STACK_BYTES;
+  centres = mediumStack + MEDIUM_BYTES;
   lastBlocker = centres + CENTRES_BYTES;
   for (let i = 0; i < lightCount; i++) store<usize>(lastBlocker + (<usize>i << 2), 0);
 }
 
 /** Bytes of scratch a worker needs for a scene of `lightCount` lights. */
 export function scratchBytes(lights: i32): usize {
-  return STACK_BYTES + CENTRES_BYTES + (<usize>lights << 2);
+  return STACK_BYTES + MEDIUM_BYTES + CENTRES_BYTES + (<usize>lights << 2);
 }
 
 /** Numbers in the header, for a host's check that it and the kernel agree on the layout. */
