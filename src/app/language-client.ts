@@ -13,6 +13,7 @@ import type { Diagnostic, PickMap, TextChange } from '../scene-lang/index.ts';
 import type { PackedScene, RenderCostFacts } from '../tracer/index.ts';
 import type { FromLanguageWorker, ToLanguageWorker } from '../workers/language-protocol.ts';
 import { createLanguageWorker } from '../workers/language-worker-core.ts';
+import { loadBrowserMeshes } from '../meshes/browser-meshes.ts';
 import { loadBrowserTextures } from '../textures/browser-textures.ts';
 
 /**
@@ -328,7 +329,7 @@ export class LanguageClient {
 /** The worker's core on the page's own thread, each message handled a task later, as a worker would. */
 function inPageHost(receive: (message: FromLanguageWorker) => void): LanguageHost {
   let closed = false;
-  const handle = createLanguageWorker((message) => setTimeout(() => !closed && receive(message), 0), { loadTextures: loadBrowserTextures });
+  const handle = createLanguageWorker((message) => setTimeout(() => !closed && receive(message), 0), { loaders: { textures: loadBrowserTextures, meshes: loadBrowserMeshes } });
   return {
     inPage: true,
     post: (message) => setTimeout(() => !closed && handle(message), 0),

@@ -6,6 +6,7 @@
 import { readFile } from 'node:fs/promises';
 import { buildScene, type Diagnostic, type Scene } from '../scene-lang/index.ts';
 import { packForWorkers, type PackedScene } from '../tracer/index.ts';
+import { loadMeshes } from './meshes.ts';
 import { loadTextures } from './textures.ts';
 
 export interface LoadedScene {
@@ -13,7 +14,7 @@ export interface LoadedScene {
   readonly diagnostics: readonly Diagnostic[];
   readonly scene: Scene | null;
   readonly packed: PackedScene | null;
-  /** Milliseconds per stage: reading the file, parsing, loading textures, compiling, packing (with the hierarchy). */
+  /** Milliseconds per stage: reading the file, parsing, loading textures and meshes, compiling, packing (with the hierarchy). */
   readonly ms: { readonly read: number; readonly parse: number; readonly textures: number; readonly compile: number; readonly pack: number };
 }
 
@@ -24,9 +25,12 @@ export async function loadSceneFile(file: string): Promise<LoadedScene> {
   return { ...loaded, ms: { ...loaded.ms, read: performance.now() - started - sumOfStages(loaded.ms) } };
 }
 
-/** `textureRoots`: when given, the only folders textures are read from (see `loadTextures`). */
+/** `textureRoots`: when given, the only folders textures and meshes are read from (see `loadNodeAssets`). */
 export async function loadSceneText(source: string, file: string, textureRoots?: readonly string[]): Promise<LoadedScene> {
-  const built = await buildScene(source, file, (requests, scenePath) => loadTextures(requests, scenePath, textureRoots));
+  const built = await buildScene(source, file, {
+    textures: (requests, scenePath) => loadTextures(requests, scenePath, textureRoots),
+    meshes: (requests, scenePath) => loadMeshes(requests, scenePath, textureRoots),
+  });
   const started = performance.now();
   const packed = built.scene ? packForWorkers(built.scene) : null;
   const ms = { read: 0, ...built.ms, pack: performance.now() - started };

@@ -20,8 +20,10 @@ import {
   type Rgb,
   type Scene,
   type SceneItems,
+  type SceneMesh,
   type SceneTexture,
   type Texture,
+  type TriangleMesh,
   type Vec3,
 } from './scene.ts';
 
@@ -36,9 +38,31 @@ export const MAX_DRAWN_ITEMS = 2_000_000;
 /** What a host found when it tried to load a texture: the image, or why there is none. */
 export type TextureLoad = Texture | { readonly error: string };
 
+/** A problem in a mesh file: where in the file (line 0 for the file as a whole) and what. */
+export interface MeshProblem {
+  readonly line: number;
+  readonly column: number;
+  readonly message: string;
+}
+
+/**
+ * What a host found when it tried to load a mesh: the file's mesh (null when it has no faces or
+ * is past a limit) with the problems of its lines, `unlisted` more of them only counted; or why
+ * the file could not be read at all.
+ */
+export type MeshLoad =
+  | { readonly mesh: TriangleMesh | null; readonly problems: readonly MeshProblem[]; readonly unlisted: number }
+  | { readonly error: string };
+
 export interface CompileOptions {
   /** Textures by the path written in the scene (see `textureRequests`). Missing paths are reported. */
   readonly textures?: ReadonlyMap<string, TextureLoad>;
+  /**
+   * Meshes by the path written in the scene (see `meshRequests`). The compiler puts each mesh
+   * object in the scene as it is, so a host that keeps its loads keeps the scene's meshes the
+   * same objects from one build to the next (the tracer keeps a mesh's hierarchy by identity).
+   */
+  readonly meshes?: ReadonlyMap<string, MeshLoad>;
   /** Keeps each item block's work for the next compile of the same document (see `CompileCache`). */
   readonly cache?: CompileCache;
 }
@@ -49,21 +73,34 @@ export interface CompileResult {
   readonly diagnostics: Diagnostic[];
 }
 
-export interface TextureRequest {
+/** A file a scene names, for its host to load before compiling. */
+export interface AssetRequest {
   readonly path: string;
   /** Where the path is written (the first time, if several items share it). */
   readonly span: Span;
 }
+export type TextureRequest = AssetRequest;
+export type MeshRequest = AssetRequest;
+
+/** The paths that item key `key` names in a scene, once each. */
+function assetRequests(ast: SceneAst, key: 'tex' | 'mesh'): AssetRequest[] {
+  const seen = new Map<string, AssetRequest>();
+  for (const block of ast.blocks) {
+    if (block.name !== 'item') continue;
+    const entry = lastEntry(block, key);
+    if (entry && !seen.has(entry.text)) seen.set(entry.text, { path: entry.text, span: entry.valueSpans[0] });
+  }
+  return [...seen.values()];
+}
 
 /** The texture paths a scene names, once each, so a host can load them before compiling. */
 export function textureRequests(ast: SceneAst): TextureRequest[] {
-  const seen = new Map<string, TextureRequest>();
-  for (const block of ast.blocks) {
-    if (block.name !== 'item') continue;
-    const tex = lastEntry(block, 'tex');
-    if (tex && !seen.has(tex.text)) seen.set(tex.text, { path: tex.text, span: tex.valueSpans[0] });
-  }
-  return [...seen.values()];
+  return assetRequests(ast, 'tex');
+}
+
+/** The mesh paths a scene names, once each, so a host can load them before compiling. */
+export function meshRequests(ast: SceneAst): MeshRequest[] {
+  return assetRequests(ast, 'mesh');
 }
 
 const DEGREES = Math.PI / 180;
@@ -189,11 +226,13 @@ function placement(out: Float64Array, coords: Vec3, rotDegrees: Vec3, scale = 1)
 const lastRotation = { degrees: [NaN, NaN, NaN] as number[], rows: new Float64Array(16) };
 
 /**
- * `placement(out, coords, rotDegrees)` without a scale, the same numbers, cheaper for items
- * turned as the one before (most are not turned at all): translation from the identity writes
- * only the last column, and the rotations only the others, so the rotated rows are kept.
+ * An item's `Translate(coords)·RotX·RotY·RotZ·Scale(scale)`: `placement(out, coords, rotDegrees)`
+ * (the same numbers) cheaper for items turned as the one before (most are not turned at all):
+ * translation from the identity writes only the last column, and the rotations only the others,
+ * so the rotated rows are kept. The item's `scale` comes last, about its own origin; at 1 it is
+ * not applied at all, so an unscaled item's matrix is the same bits as before the key existed.
  */
-function itemPlacement(out: Float64Array, coords: Vec3, rotDegrees: Vec3): Float64Array {
+function itemPlacement(out: Float64Array, coords: Vec3, rotDegrees: Vec3, scale: number): Float64Array {
   const last = lastRotation;
   if (!(Object.is(rotDegrees[0], last.degrees[0]) && Object.is(rotDegrees[1], last.degrees[1]) && Object.is(rotDegrees[2], last.degrees[2]))) {
     placement(last.rows, [0, 0, 0], rotDegrees);
@@ -201,6 +240,7 @@ function itemPlacement(out: Float64Array, coords: Vec3, rotDegrees: Vec3): Float
   }
   mat4.translate(out, mat4.identity(out), coords as [number, number, number]);
   for (let k = 0; k < 12; k++) out[k] = last.rows[k];
+  if (scale !== 1) mat4.scale(out, out, [scale, scale, scale]);
   return out;
 }
 
@@ -233,6 +273,7 @@ function contentSeed(ast: SceneAst): number {
 }
 
 const PORTAL = SHAPE_TYPES.indexOf('portal');
+const MESH = SHAPE_TYPES.indexOf('mesh');
 const SHAPE_INDEX = new Map<string, number>(SHAPE_TYPES.map((name, index) => [name, index]));
 
 /** Keys an item block gives whose entries later checks need (bits of `ItemTemplates.mentions`). */
@@ -242,6 +283,8 @@ const enum Mentions {
   TextureCut = 4,
   TextureColourCut = 8,
   PortalId = 16,
+  MeshPath = 32,
+  Smooth = 64,
 }
 
 /**
@@ -425,7 +468,7 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
 
   const textures = attachTextures(templates, templateOfRow, readerOf, options.textures, sink);
   for (let row = 0; row < drawnCount; row++) items.texture[row] = textures.indexOf[templateOfRow[row]];
-  items.mesh.fill(-1);
+  const meshes = attachMeshes(items, templates, templateOfRow, readerOf, options.meshes, sink);
   pairPortals(items, templates, templateOfRow, readerOf, sink);
   warnOfDeepRayTrees(global, ast, items, sink);
 
@@ -445,7 +488,7 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
     lights,
     items,
     textures: textures.list,
-    meshes: [],
+    meshes,
     seed,
   };
   return { scene, diagnostics };
@@ -530,7 +573,9 @@ function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: D
         (reader.has('tex') ? Mentions.Texture : 0) |
         (reader.has('tex_cut') ? Mentions.TextureCut : 0) |
         (reader.has('tex_color_cut') ? Mentions.TextureColourCut : 0) |
-        (hasPortalId ? Mentions.PortalId : 0);
+        (hasPortalId ? Mentions.PortalId : 0) |
+        (reader.has('mesh') ? Mentions.MeshPath : 0) |
+        (reader.has('smooth') ? Mentions.Smooth : 0);
     }
     blocks.push(block);
     blockIndex[t] = index;
@@ -573,7 +618,7 @@ function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: D
       readItemKeys(reader!, SHAPE_INDEX.get(reader!.entry('type')!.text)!, mentions[t], absent.row, target, row[t]);
       const coords = reader!.has('coords') ? reader!.vec3('coords') : absent.coords;
       const rot = reader!.has('rot') ? reader!.vec3('rot') : absent.rot;
-      itemPlacement(localFromObject, coords, rot);
+      itemPlacement(localFromObject, coords, rot, reader!.has('scale') ? reader!.number('scale') : 1);
       copyMatrix(localFromObject, 0, target.worldFromObject, row[t]);
       if (ownCopy) invertInto(target.objectFromWorld, row[t], localFromObject);
     }
@@ -636,6 +681,7 @@ function readItemKeys(reader: BlockReader, shape: number, mentions: number, abse
   target.noiseFrequency[row] = given(reader, absent, 'pnoise_freq') ? reader.number('pnoise_freq') : absent!.noiseFrequency[0];
   target.noiseOctaves[row] = given(reader, absent, 'pnoise_octave') ? reader.number('pnoise_octave') : absent!.noiseOctaves[0];
   target.noisePersistence[row] = given(reader, absent, 'pnoise_pers') ? reader.number('pnoise_pers') : absent!.noisePersistence[0];
+  target.smooth[row] = given(reader, absent, 'smooth') ? (reader.number('smooth') === 1 ? 1 : 0) : absent!.smooth[0];
 }
 
 /** Copies what `readItemKeys` writes from row `from` of `source` to row `to` of `target`. */
@@ -660,6 +706,7 @@ function copyItemKeys(source: SceneItems, from: number, target: SceneItems, to: 
   target.noiseFrequency[to] = source.noiseFrequency[from];
   target.noiseOctaves[to] = source.noiseOctaves[from];
   target.noisePersistence[to] = source.noisePersistence[from];
+  target.smooth[to] = source.smooth[from];
 }
 
 /** True when the text holds nothing but white space and comments. */
@@ -807,6 +854,82 @@ function attachTextures(
     }
   }
   return { list, indexOf };
+}
+
+/**
+ * Gives each mesh item its mesh in `items.mesh` (−1 where it has none: such an item draws
+ * nothing) and returns the scene's meshes, each once, in drawn order. A mesh item without `mesh`
+ * is an error; a file's problems are warnings on the `mesh` entry that first loads it, with the
+ * file's own line and column; `mesh` and `smooth` on another shape, and `radius` on a mesh, are
+ * warnings (no effect).
+ */
+function attachMeshes(
+  items: SceneItems,
+  templates: ItemTemplates,
+  templateOfRow: Int32Array,
+  readerOf: (template: number) => BlockReader,
+  loads: ReadonlyMap<string, MeshLoad> | undefined,
+  sink: DiagnosticSink,
+): SceneMesh[] {
+  const list: SceneMesh[] = [];
+  const byPath = new Map<string, number>();
+  const indexOf = new Int32Array(templates.count).fill(-1);
+  // Each template is looked at once, where it is first drawn; its later copies take its index.
+  const seen = new Uint8Array(templates.count);
+  for (let row = 0; row < items.count; row++) {
+    const t = templateOfRow[row];
+    if (seen[t]) {
+      items.mesh[row] = indexOf[t];
+      continue;
+    }
+    seen[t] = 1;
+    items.mesh[row] = -1;
+    if (items.shape[row] !== MESH) {
+      if (templates.mentions[t] & (Mentions.MeshPath | Mentions.Smooth)) {
+        const reader = readerOf(t);
+        for (const key of ['mesh', 'smooth']) {
+          const entry = reader.entry(key);
+          if (entry) sink.warning(entry.span.from, entry.span.to, `${key} has no effect on a ${SHAPE_TYPES[items.shape[row]]}; it is for type mesh`);
+        }
+      }
+      continue;
+    }
+    const reader = readerOf(t);
+    const radius = reader.entry('radius');
+    if (radius) sink.warning(radius.span.from, radius.span.to, 'radius has no effect on a mesh, which is drawn in its file\'s units; use scale to size it');
+    const entry = reader.entry('mesh');
+    if (!entry) {
+      const typeEntry = reader.entry('type')!;
+      sink.error(typeEntry.span.from, typeEntry.span.to, 'a mesh item needs mesh PATH: the Wavefront OBJ file of its triangles');
+      continue;
+    }
+    const path = entry.text;
+    const at = entry.valueSpans[0];
+    let index = byPath.get(path);
+    if (index === undefined) {
+      const load = loads?.get(path);
+      if (load === undefined || 'error' in load) {
+        sink.warning(at.from, at.to, `mesh: cannot use "${path}": ${load?.error ?? 'it was not loaded'}; the item is not drawn`);
+        byPath.set(path, -1);
+        continue;
+      }
+      // Said once, on the entry that loads the file: the file's own line and column, then what.
+      load.problems.forEach((problem, i) => {
+        const place = problem.line > 0 ? `${path}:${problem.line}:${problem.column}` : path;
+        // A file without a mesh ends with the problem that decided it.
+        const last = !load.mesh && i === load.problems.length - 1;
+        sink.warning(at.from, at.to, `mesh: ${place}: ${problem.message}${last ? '; the item is not drawn' : ''}`);
+      });
+      if (load.unlisted > 0) {
+        sink.warning(at.from, at.to, `mesh: ${path}: ${load.unlisted} more problem${load.unlisted === 1 ? '' : 's'} like these are not listed`);
+      }
+      index = load.mesh ? list.push({ path, mesh: load.mesh }) - 1 : -1;
+      byPath.set(path, index);
+    }
+    indexOf[t] = index;
+    items.mesh[row] = index;
+  }
+  return list;
 }
 
 /** Pairs drawn portals by `portal_id` into `items.portalPartner` (-1 for none). */

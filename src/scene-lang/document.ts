@@ -7,7 +7,7 @@
  * allows it (see `parse.ts`), so an edit in one block of a large scene costs that block.
  */
 
-import { buildParsedScene, type BuiltScene, type TextureLoader } from './build-scene.ts';
+import { buildParsedScene, type BuiltScene, type AssetLoaders } from './build-scene.ts';
 import { CompileCache } from './compile.ts';
 import { parse, reparse, type ChangedRange, type ParseResult } from './parse.ts';
 
@@ -76,13 +76,13 @@ export class SceneDocument {
     return this.parsed;
   }
 
-  /** The scene of the current text, its textures loaded with `loadTextures`. */
-  build(loadTextures?: TextureLoader): Promise<BuiltScene> {
+  /** The scene of the current text, its textures and meshes loaded with `loaders`. */
+  build(loaders?: AssetLoaders): Promise<BuiltScene> {
     const started = performance.now();
     const parsed = this.parse();
     // Located now, while the parse's offsets are those of this text (see the class comment).
     void parsed.diagnostics;
-    return buildParsedScene(this.source, parsed, this.path, loadTextures, performance.now() - started, this.compiled);
+    return buildParsedScene(this.source, parsed, this.path, loaders, performance.now() - started, this.compiled);
   }
 
   /** How many item blocks the last build took from the previous one rather than compiled again. */

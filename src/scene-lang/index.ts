@@ -2,11 +2,12 @@
  * The scene language: text → syntax tree → scene graph. Knows text and meaning, nothing of rays.
  */
 export { parse, type ParseResult } from './parse.ts';
-export { buildScene, buildParsedScene, buildSceneWith, type BuiltScene, type TextureLoader } from './build-scene.ts';
+export { buildScene, buildParsedScene, buildSceneWith, type BuiltScene, type AssetLoader, type AssetLoaders, type MeshLoader, type TextureLoader } from './build-scene.ts';
 export { SceneDocument, type TextChange } from './document.ts';
 export {
   compile,
   textureRequests,
+  meshRequests,
   CompileCache,
   MAX_DRAWN_ITEMS,
   MAX_TRACED_SAMPLES,
@@ -14,6 +15,10 @@ export {
   type CompileResult,
   type TextureLoad,
   type TextureRequest,
+  type AssetRequest,
+  type MeshLoad,
+  type MeshProblem,
+  type MeshRequest,
 } from './compile.ts';
 export { printScene } from './print.ts';
 export { pickMapBuffers, pickMapOf, type PickMap } from './pick-map.ts';

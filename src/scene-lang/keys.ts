@@ -117,10 +117,12 @@ export const KEYS: readonly KeySpec[] = [
   // item
   {
     block: 'item', key: 'type', kind: 'choice', minValues: 1, maxValues: 1, defaultText: null, required: true,
-    choices: SHAPE_TYPES, doc: 'The shape: plane, sphere, cylinder, cone or portal.',
+    choices: SHAPE_TYPES, doc: 'The shape: plane, sphere, cylinder, cone, portal, or mesh (triangles from the OBJ file that mesh names).',
   },
   numberKey('item', 'coords', 'number', 3, '0 0 0', 'Translation of the item.'),
   numberKey('item', 'rot', 'degrees', 3, '0 0 0', 'Rotation of the item, degrees about x, y and z (applied z first).'),
+  numberKey('item', 'scale', 'number', 1, '1',
+    'Uniform scale of the item about its own origin, before rot and coords (a mesh is drawn in its file\'s units times this).', { min: 1e-9 }),
   numberKey('item', 'radius', 'number', 1, '2',
     'Sphere or cylinder radius; portal size; for a cone the squared slope k in x²+y² = k·z².', { min: 0 }),
   numberKey('item', 'color', 'colour', 1, 'FFFFFF', 'Base colour.'),
@@ -144,6 +146,9 @@ export const KEYS: readonly KeySpec[] = [
   numberKey('item', 'pnoise_freq', 'number', 1, '1', 'Base frequency of the noise.'),
   numberKey('item', 'pnoise_octave', 'integer', 1, '1', 'How many octaves of noise are summed.', { min: 0, max: MAX_NOISE_OCTAVES }),
   numberKey('item', 'pnoise_pers', 'number', 1, '1', 'Persistence: octave i is weighted by pnoise_pers^i.'),
+  { block: 'item', key: 'mesh', kind: 'path', minValues: 1, maxValues: 1, defaultText: null,
+    doc: 'For type mesh: the Wavefront OBJ file of its triangles, relative to the scene file (read like tex).' },
+  numberKey('item', 'smooth', 'flag', 1, '0', 'For type mesh: 1 interpolates vertex normals across faces; 0 shades each face flat.'),
   numberKey('item', 'group_id', 'integer', 1, null, 'Makes the item a template of group id, drawn only through its groups.'),
   numberKey('item', 'portal_id', 'integer', 1, null, 'Two portals with the same id are a pair.'),
   // group

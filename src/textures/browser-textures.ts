@@ -4,70 +4,16 @@
  * PNG through `createImageBitmap` with no colour-space conversion and no premultiplication (read
  * back from an OffscreenCanvas), JPEG through jpeg-js, the CLI's own decoder (browsers' JPEG
  * decoders round differently by a few levels). Failures come back as data for the compiler,
- * which reports them on the `tex` line. Decoded images are cached by URL.
+ * which reports them on the `tex` line. Where a file may be fetched from, and the cache of
+ * decoded files by URL, are shared with meshes (`browserAssetLoader`).
  */
 
-import { MAX_TEXTURE_SIDE, type TextureLoad, type TextureRequest } from '../scene-lang/index.ts';
-import { NOT_AN_IMAGE, declaredTooLarge, decodeFailure, fileTooLarge, imageFormat } from './formats.ts';
-import { textureUrl } from './texture-url.ts';
-
-/** Decoded textures by URL; failures are not kept, so a fixed file loads on the next try. */
-const cache = new Map<string, Promise<TextureLoad>>();
+import { browserAssetLoader } from '../assets/browser-assets.ts';
+import { MAX_TEXTURE_SIDE, type TextureLoad } from '../scene-lang/index.ts';
+import { MAX_TEXTURE_FILE_BYTES, NOT_AN_IMAGE, declaredTooLarge, decodeFailure, imageFormat } from './formats.ts';
 
 /** Loads every requested texture of the scene at project path `scenePath`, keyed by the path as written. */
-export async function loadBrowserTextures(
-  requests: readonly TextureRequest[],
-  scenePath: string,
-  baseUrl = import.meta.env.BASE_URL,
-): Promise<Map<string, TextureLoad>> {
-  const loads = new Map<string, TextureLoad>();
-  await Promise.all(
-    requests.map(async ({ path }) => {
-      const where = textureUrl(path, scenePath, baseUrl);
-      if ('error' in where) {
-        loads.set(path, where);
-        return;
-      }
-      // `self.location` is the page's address in the page and the script's in a worker; both are
-      // on the site's origin, and the URLs resolved here are absolute paths or absolute URLs.
-      const url = new URL(where.url, self.location.href);
-      // A scene must not make the page fetch from another site (and COEP would block it anyway).
-      if (url.origin !== self.location.origin) {
-        loads.set(path, { error: `it is on another site (${url.origin}); textures are read only from this site` });
-        return;
-      }
-      loads.set(path, await cachedLoad(url.href));
-    }),
-  );
-  return loads;
-}
-
-function cachedLoad(url: string): Promise<TextureLoad> {
-  let load = cache.get(url);
-  if (!load) {
-    load = fetchTexture(url);
-    cache.set(url, load);
-    void load.then((result) => {
-      if ('error' in result) cache.delete(url);
-    });
-  }
-  return load;
-}
-
-async function fetchTexture(url: string): Promise<TextureLoad> {
-  let response: Response;
-  try {
-    response = await fetch(url);
-  } catch (error) {
-    return { error: `it could not be fetched from ${url} (${(error as Error).message})` };
-  }
-  // A dev or preview server answers an unknown path with the page itself.
-  if (!response.ok || (response.headers.get('content-type') ?? '').startsWith('text/html')) {
-    return { error: `no file at ${url}${response.ok ? '' : ` (HTTP ${response.status})`}` };
-  }
-  const bytes = new Uint8Array(await response.arrayBuffer());
-  return fileTooLarge(bytes.length) ?? decodeTexture(bytes);
-}
+export const loadBrowserTextures = browserAssetLoader<TextureLoad>({ noun: 'textures', maxBytes: MAX_TEXTURE_FILE_BYTES, decode: decodeTexture });
 
 /** Decodes PNG or JPEG bytes, chosen by their signature rather than the file name. */
 export async function decodeTexture(bytes: Uint8Array): Promise<TextureLoad> {

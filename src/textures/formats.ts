@@ -6,12 +6,7 @@
 import { MAX_TEXTURE_SIDE, type TextureLoad } from '../scene-lang/index.ts';
 
 /** Largest texture file read, in bytes; a bigger one is refused before decoding. */
-const MAX_TEXTURE_FILE_BYTES = 64 * 1024 * 1024;
-
-/** Why a file of `length` bytes is not read, or null when it may be. */
-export function fileTooLarge(length: number): TextureLoad | null {
-  return length > MAX_TEXTURE_FILE_BYTES ? { error: `the file is ${length} bytes, more than the limit of ${MAX_TEXTURE_FILE_BYTES}` } : null;
-}
+export const MAX_TEXTURE_FILE_BYTES = 64 * 1024 * 1024;
 
 export type ImageFormat = 'png' | 'jpeg';
 

@@ -6,15 +6,15 @@
  * when a render asks for it.
  */
 
-import { SceneDocument, pickMapBuffers, pickMapOf, type BuiltScene, type TextureLoader } from '../scene-lang/index.ts';
+import { SceneDocument, pickMapBuffers, pickMapOf, type AssetLoaders, type BuiltScene } from '../scene-lang/index.ts';
 import { packForWorkers, renderCostFacts, repackForWorkers, type PackedRevision } from '../tracer/index.ts';
 import type { FromLanguageWorker, ToLanguageWorker } from './language-protocol.ts';
 
 export type PostToPage = (message: FromLanguageWorker, transfer: ArrayBuffer[]) => void;
 
 export interface LanguageWorkerOptions {
-  /** Loads the textures a scene names (none are loaded without one). */
-  readonly loadTextures?: TextureLoader;
+  /** Loads the textures and meshes a scene names (a kind without a loader is not loaded). */
+  readonly loaders?: AssetLoaders;
   /**
    * Runs `work` after the messages already queued have been handled. By default a timer task:
    * messages that arrived before it run first, which is what makes a burst of edits one build.
@@ -92,7 +92,7 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
       if (!open) throw new Error(`a render of ${docId}, which is not open`);
       if (!isBuilt(docId)) {
         const revision = open.revision;
-        const result = await open.document.build(options.loadTextures);
+        const result = await open.document.build(options.loaders);
         lastBuild = { docId, revision, result };
         // Edits during the texture loads made this build stale: the loop builds the newest.
         if (open.revision !== revision) continue;

@@ -4,6 +4,7 @@
  * the worker's global scope and gives it the browser's texture loader.
  */
 
+import { loadBrowserMeshes } from '../meshes/browser-meshes.ts';
 import { loadBrowserTextures } from '../textures/browser-textures.ts';
 import type { ToLanguageWorker } from './language-protocol.ts';
 import { createLanguageWorker } from './language-worker-core.ts';
@@ -15,5 +16,5 @@ interface WorkerScope {
 }
 
 const scope = self as unknown as WorkerScope;
-const handle = createLanguageWorker((message, transfer) => scope.postMessage(message, transfer), { loadTextures: loadBrowserTextures });
+const handle = createLanguageWorker((message, transfer) => scope.postMessage(message, transfer), { loaders: { textures: loadBrowserTextures, meshes: loadBrowserMeshes } });
 scope.addEventListener('message', (event: MessageEvent<ToLanguageWorker>) => handle(event.data));
