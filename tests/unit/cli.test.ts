@@ -65,7 +65,7 @@ describe('rt-render', () => {
     expect(result.code).toBe(1);
     expect(result.stderr.split('\n')).toEqual([
       `${scene}:3:10: error: radius expects 1 number, got "1O"`,
-      `${scene}:6:8: error: type expects one of plane, sphere, cylinder, cone, portal, got "torus"`,
+      `${scene}:6:8: error: type expects one of plane, sphere, cylinder, cone, portal, mesh, got "torus"`,
       `${scene}:7:3: warning: unknown key "bump" in item has no effect and is ignored`,
       `${scene}: 2 errors; nothing rendered`,
       '',

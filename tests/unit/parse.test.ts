@@ -67,7 +67,7 @@ describe('parse', () => {
 
   it('reports an unknown type with the choices', () => {
     expect(messages('item {\n type blob\n}')).toEqual([
-      'error 2:7-11 type expects one of plane, sphere, cylinder, cone, portal, got "blob"',
+      'error 2:7-11 type expects one of plane, sphere, cylinder, cone, portal, mesh, got "blob"',
     ]);
   });
 
@@ -116,7 +116,7 @@ describe('parse', () => {
 
   it('requires type in an item and id in a group', () => {
     expect(messages('item {\n color FF0000\n}\ngroup {\n}')).toEqual([
-      'error 1:1-5 item has no type; expected type one of plane, sphere, cylinder, cone, portal',
+      'error 1:1-5 item has no type; expected type one of plane, sphere, cylinder, cone, portal, mesh',
       'error 4:1-6 group has no id; expected id 1 whole number',
     ]);
   });
