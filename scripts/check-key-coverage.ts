@@ -27,6 +27,7 @@ const KEYS: Record<string, string[]> = {
     "type", "coords", "rot", "radius", "color", "color2", "reflect", "opacity", "brightness",
     "intensity", "limits", "checkerboard", "tex", "tex_rep", "tex_coef", "tex_cut",
     "tex_color_cut", "pnoise", "pnoise_freq", "pnoise_octave", "pnoise_pers", "group_id", "portal_id",
+    "scale", "mesh", "smooth",
   ],
   group: ["id", "coords", "rot", "size_mul"],
 };
@@ -101,7 +102,7 @@ for (const u of uses) {
 // Value variants the scene set is meant to show: warnings only.
 const has = (pred: (u: Use) => boolean): boolean => uses.some(pred);
 const variants: [string, boolean][] = [
-  ...["plane", "sphere", "cylinder", "cone", "portal"].map(
+  ...["plane", "sphere", "cylinder", "cone", "portal", "mesh"].map(
     (t): [string, boolean] => [`item.type ${t}`, has((u) => u.key === "type" && u.values[0] === t)],
   ),
   ...["1", "2", "3"].map(
@@ -111,6 +112,7 @@ const variants: [string, boolean][] = [
   ["global.highdef with 2 numbers", has((u) => u.key === "highdef" && u.values.length === 2)],
   ["global.highdef > 1", has((u) => u.key === "highdef" && Number(u.values[0]) > 1)],
   ["global.highdef < 1", has((u) => u.key === "highdef" && Number(u.values[0]) < 1)],
+  ["item.smooth 1", has((u) => u.key === "smooth" && u.values[0] === "1")],
   ["group.size_mul != 1", has((u) => u.block === "group" && u.key === "size_mul" && Number(u.values[0]) !== 1)],
 ];
 for (const [what, ok] of variants) if (!ok) console.warn(`warning: no scene shows ${what}`);
