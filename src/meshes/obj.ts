@@ -12,16 +12,10 @@
  * that uses it is skipped with a message naming the line. Only the limits reject the whole file.
  */
 
-import type { MeshLoad, MeshProblem, TriangleMesh } from '../scene-lang/index.ts';
+import { MAX_MESH_TRIANGLES, type MeshLoad, type MeshProblem, type TriangleMesh } from '../scene-lang/index.ts';
 import { decimalRead, scanDecimal } from '../scene-lang/read-number.ts';
 import { computeMissingNormals } from './vertex-normals.ts';
 
-/**
- * The most triangles one mesh may have. Each costs the tracer its three indices and a share of the
- * hierarchy and vertices (about 100 bytes with normals), in every worker when memory is not shared,
- * so 4 M is about 400 MB: the benchmark's million-triangle terrain four times over.
- */
-export const MAX_MESH_TRIANGLES = 4 * 1024 * 1024;
 /**
  * The largest OBJ file read, in bytes (checked by the hosts before reading, and here on the text).
  * A file of 4 M triangles with texture coordinates and normals is about 250 MB; the text of a

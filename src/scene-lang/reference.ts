@@ -6,7 +6,7 @@
 
 import { BLOCKS, KEYS, MAX_BOUNCES, MAX_IMAGE_SIDE, MAX_NOISE_OCTAVES, MAX_RANDOM_RAYS, MAX_TREE_RAYS, describeExpected, keysOf } from './keys.ts';
 import { MAX_DRAWN_ITEMS, MAX_TRACED_SAMPLES } from './compile.ts';
-import { MAX_TEXTURE_SIDE } from './scene.ts';
+import { MAX_MESH_TRIANGLES, MAX_TEXTURE_SIDE } from './scene.ts';
 
 const INTRO = `# The \`.rt\` scene language
 
@@ -44,7 +44,7 @@ item {
 - **Numbers** are decimal, with an optional sign, a leading dot (\`.3\`) or an exponent (\`1e-3\`).
 - **Colours** are six hex digits \`RRGGBB\`, either case.
 - **Angles** are degrees. **Percentages** are whole-scale: \`reflect 20\` is a 20% mirror.
-- **Paths** (\`tex\`) are the rest of the line, relative to the scene file.
+- **Paths** (\`tex\`, \`mesh\`) are the rest of the line, relative to the scene file.
 - A key given twice in one block takes its last value. \`global\` and \`eye\` may appear more than
   once; a later block overrides the keys it sets.
 - Keys are lower case. An unknown key is a warning: it has no effect and the rest renders.
@@ -52,7 +52,7 @@ item {
 ## Coordinates
 
 Right-handed with **z up**. The eye looks along **+x**; **+y is to the left** of the image. Each
-item is placed by \`T = Translate(coords)·RotX·RotY·RotZ\`; an item drawn through a group gets
+item is placed by \`T = Translate(coords)·RotX·RotY·RotZ·Scale(scale)\`; an item drawn through a group gets
 \`T_group·T_item\` with \`T_group = Scale(size_mul)·Translate·RotX·RotY·RotZ\`. Shapes are defined in
 their own object space:
 
@@ -63,6 +63,7 @@ their own object space:
 | \`cylinder\` | axis z, radius \`radius\` | infinite along z unless cut |
 | \`cone\` | x² + y² = k·z² with k = \`radius\` | double and infinite unless cut |
 | \`portal\` | z = 0 where x² + 2y² ≤ \`radius\`² | pairs with the portal of the same \`portal_id\` |
+| \`mesh\` | the triangles of the OBJ file \`mesh\`, in its units | \`v\`, \`vt\`, \`vn\`, \`f\` (polygons fan-triangulated, negative indices); flat faces, or \`smooth 1\` for the vertex normals (\`vn\`, else angle-weighted from the faces); texture coordinates from \`vt\`; a bad line is a warning naming the file's line and is skipped |
 `;
 
 const OUTRO = `## Shading, in one paragraph
@@ -87,6 +88,7 @@ behind it and a mirror mixes in its reflection. Only the final pixel is clamped 
 | \`pnoise_octave\` | 0 to ${MAX_NOISE_OCTAVES} | beyond that the octaves' frequencies lose precision |
 | texture side | ${MAX_TEXTURE_SIDE} texels | larger images are refused with a warning; the item keeps its colour |
 | drawn items, group copies included | ${MAX_DRAWN_ITEMS} | every worker holds every item; groups multiply them |
+| triangles of one mesh | ${MAX_MESH_TRIANGLES} | every worker holds every mesh (once, however many items draw it), with its hierarchy |
 `;
 
 function keyTable(block: (typeof BLOCKS)[number]['name']): string {

@@ -24,6 +24,13 @@ export interface Texture {
 export const MAX_TEXTURE_SIDE = 8192;
 
 /**
+ * The most triangles one mesh may have. Each costs the tracer its three indices and a share of the
+ * hierarchy and vertices (about 100 bytes with normals), in every worker when memory is not shared,
+ * so 4 M is about 400 MB: the benchmark's million-triangle terrain four times over.
+ */
+export const MAX_MESH_TRIANGLES = 4 * 1024 * 1024;
+
+/**
  * A triangle mesh, as read from a Wavefront OBJ file. A vertex is one distinct (position, texture
  * coordinate, normal) triple of the file's faces, so every per-vertex array has one entry per
  * vertex and a triangle is three vertex indices.

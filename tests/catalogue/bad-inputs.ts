@@ -6,7 +6,7 @@
  */
 
 import { encodePng } from '../../src/node/png.ts';
-import { MAX_DRAWN_ITEMS } from '../../src/scene-lang/index.ts';
+import { MAX_DRAWN_ITEMS, MAX_MESH_TRIANGLES } from '../../src/scene-lang/index.ts';
 
 export interface Expected {
   readonly severity: 'error' | 'warning';
@@ -66,6 +66,24 @@ const texturedRow = (id: string, file: string, bytes: (() => Uint8Array) | null,
   cli: warning(3, 6, `tex: cannot use "${texturePath(file)}": ${message}`),
   page: warning(3, 6, `tex: cannot use "${texturePath(file)}": ${pageMessage}`),
 });
+
+/** A mesh item drawing the catalogue file `name` (kept beside the textures, under the same folder rules). */
+const meshScene = (name: string) => `item {\n type mesh\n mesh ${texturePath(name)}\n}\n`;
+const SQUARE_OBJ = 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n';
+const text = (obj: string) => () => new TextEncoder().encode(obj);
+/**
+ * A row whose OBJ file has a problem: the warning is on the scene's `mesh` path (3:7) and names
+ * the file's own line and column (`obj` is the message after `mesh: `, path included).
+ */
+const meshRow = (id: string, file: string, bytes: (() => Uint8Array) | null, message: (path: string) => string, pageMessage = message): BadInput => ({
+  id,
+  scene: meshScene(file),
+  files: bytes ? { [file]: bytes } : undefined,
+  cli: warning(3, 7, `mesh: ${message(texturePath(file))}`),
+  page: warning(3, 7, `mesh: ${pageMessage(texturePath(file))}`),
+});
+/** One polygon of `corners` corners over three vertices: corners − 2 triangles, in a file of about 2 bytes a corner. */
+const bigPolygon = (corners: number) => () => new TextEncoder().encode(`v 0 0 0\nv 1 0 0\nv 0 1 0\nf${' 1 2 3'.repeat(Math.ceil(corners / 3)).slice(0, 2 * corners)}\nf 1 2 3\n`);
 
 /** Seeded bytes that are not UTF-8 (and not text of any kind). */
 function binaryJunk(): Uint8Array {
@@ -201,6 +219,35 @@ export const BAD_INPUTS: readonly BadInput[] = [
     // A path to the CLI, and no file of that name is beside the scene.
     cli: warning(3, 6, 'tex: cannot use "https://elsewhere.example/bricks.png": no file at'),
     page: warning(3, 6, 'tex: cannot use "https://elsewhere.example/bricks.png": it is on another site (https://elsewhere.example)'),
+  },
+  {
+    id: 'mesh-without-path',
+    scene: 'item {\n type mesh\n}\n',
+    cli: error(2, 2, 'a mesh item needs mesh PATH: the Wavefront OBJ file of its triangles'),
+    page: error(2, 2, 'a mesh item needs mesh PATH: the Wavefront OBJ file of its triangles'),
+  },
+  {
+    id: 'mesh-key-on-sphere',
+    scene: 'item {\n type sphere\n mesh ball.obj\n}\n',
+    cli: warning(3, 2, 'mesh has no effect on a sphere; it is for type mesh'),
+    page: warning(3, 2, 'mesh has no effect on a sphere; it is for type mesh'),
+  },
+  meshRow('mesh-missing', 'absent.obj', null, (path) => `cannot use "${path}": no file at`),
+  meshRow('mesh-bad-number', 'bad-number.obj', text(SQUARE_OBJ + 'v 1 two 3\nf 1 2 3\n'), (path) => `${path}:5:5: v expects numbers, got "two"; the line is skipped`),
+  meshRow('mesh-index-out-of-range', 'far.obj', text(SQUARE_OBJ + 'f 1 2 3\nf 1 2 9\n'), (path) => `${path}:6:7: v index 9 is out of range`),
+  meshRow('mesh-index-zero', 'zero.obj', text(SQUARE_OBJ + 'f 0 1 2\nf 1 2 3\n'), (path) => `${path}:5:3: v index 0 names nothing: OBJ counts from 1`),
+  meshRow('mesh-bad-corner', 'corner.obj', text(SQUARE_OBJ + 'f 1 2/x 3\nf 1 2 3\n'), (path) => `${path}:5:5: "2/x" is not a face corner`),
+  meshRow('mesh-degenerate-face', 'two-corners.obj', text(SQUARE_OBJ + 'f 1 2\nf 1 2 3\n'), (path) => `${path}:5:1: a face needs at least 3 corners, this one has 2; it is skipped`),
+  meshRow('mesh-unknown-statement', 'unknown.obj', text(SQUARE_OBJ + 'vx 1 2 3\nf 1 2 3\n'), (path) => `${path}:5:1: unknown statement "vx"; the line is skipped`),
+  meshRow('mesh-unsupported', 'lines.obj', text(SQUARE_OBJ + 'f 1 2 3\nl 1 2\nl 2 3\n'), (path) => `${path}:6:1: l is not drawn: only faces (f) are (said once, at the first)`),
+  meshRow('mesh-no-faces', 'points.obj', text(SQUARE_OBJ), (path) => `${path}: the file has no faces (f lines), so there is nothing to draw; the item is not drawn`),
+  meshRow('limit-mesh-triangles', 'huge.obj', bigPolygon(MAX_MESH_TRIANGLES + 2),
+    (path) => `${path}:5:1: the mesh has more than ${MAX_MESH_TRIANGLES} triangles by this face, the limit; the file is not used; the item is not drawn`),
+  {
+    id: 'mesh-path-escapes',
+    scene: 'item {\n type mesh\n mesh ../../etc/passwd\n}\n',
+    cli: warning(3, 7, /^mesh: cannot use "\.\.\/\.\.\/etc\/passwd": it resolves to \S*\/etc\/passwd, outside the folders meshes are read from/),
+    page: warning(3, 7, `mesh: cannot use "../../etc/passwd": "../../etc/passwd" points above the project's folder`),
   },
   {
     id: 'scene-not-utf8',

@@ -1,8 +1,8 @@
 import { describe, expect, it } from 'vitest';
 import { terrain } from '../../src/meshes/generate.ts';
-import { MAX_LISTED_MESH_PROBLEMS, MAX_MESH_TRIANGLES, parseObj, type ObjParse } from '../../src/meshes/obj.ts';
+import { MAX_LISTED_MESH_PROBLEMS, parseObj, type ObjParse } from '../../src/meshes/obj.ts';
 import { writeObj } from '../../src/meshes/write-obj.ts';
-import type { TriangleMesh } from '../../src/scene-lang/index.ts';
+import { MAX_MESH_TRIANGLES, type TriangleMesh } from '../../src/scene-lang/index.ts';
 
 const lines = (...text: string[]) => text.join('\n') + '\n';
 const SQUARE = lines('v 0 0 0', 'v 1 0 0', 'v 1 1 0', 'v 0 1 0');
