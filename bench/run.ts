@@ -1,5 +1,5 @@
 /**
- * `npm run bench [-- --quick] [-- --workers N]` (`-- --kernel`: bench/kernel.ts, `-- --language`: bench/language.ts): the CLI engine over the 2012 corpus (when
+ * `npm run bench [-- --quick] [-- --workers N]` (`-- --kernel`: bench/kernel.ts, `-- --language`: bench/language.ts, `-- --obj`: bench/obj.ts): the CLI engine over the 2012 corpus (when
  * ../shared/conformance is present), the project's scenes, the growing sphere series and one
  * 4096×4096 render. Prints a table, then one JSON document with every figure.
  */
@@ -18,6 +18,11 @@ const args = process.argv.slice(2);
 // `--kernel`: the tracing kernel's own benchmark (hit tests and single-thread tiles) instead.
 if (args.includes('--kernel')) {
   await import('./kernel.ts');
+  process.exit(process.exitCode ?? 0);
+}
+// `--obj`: the OBJ reader on the million-triangle terrain (bench/obj.ts).
+if (args.includes('--obj')) {
+  await import('./obj.ts');
   process.exit(process.exitCode ?? 0);
 }
 // `--language`: the scene pipeline's stages (parse, compile, pack, an edit) on the sphere series.

@@ -13,7 +13,7 @@
  */
 
 import { MAX_MESH_TRIANGLES, type MeshLoad, type MeshProblem, type TriangleMesh } from '../scene-lang/index.ts';
-import { decimalRead, scanDecimal } from '../scene-lang/read-number.ts';
+import { decimalRead as importedDecimalRead, scanDecimal as importedScanDecimal } from '../scene-lang/read-number.ts';
 import { computeMissingNormals } from './vertex-normals.ts';
 
 /**
@@ -24,6 +24,11 @@ import { computeMissingNormals } from './vertex-normals.ts';
 export const MAX_MESH_FILE_BYTES = 256 * 1024 * 1024;
 /** Problems listed in full per file; the rest are counted (a broken exporter repeats one mistake a million times). */
 export const MAX_LISTED_MESH_PROBLEMS = 20;
+
+// Bound once: some module loaders (tsx's, which the benchmarks run under) read an import through a
+// getter at every use, and these two are used for every number of a file.
+const scanDecimal = importedScanDecimal;
+const decimalRead = importedDecimalRead;
 
 /** Statements that are read and ignored: the item's keys give the material, and one item is one mesh. */
 const IGNORED = new Set(['o', 'g', 's', 'usemtl', 'mtllib']);
@@ -155,18 +160,17 @@ export function parseObj(text: string): ObjParse {
     return v;
   };
 
-  /**
-   * Index `raw` as written (1-based, or negative from the last of `count` elements) as an element
-   * number, or a message saying why it names none.
-   */
-  const resolve = (raw: number, count: number, kind: string): number | string => {
-    if (raw === 0) return `${kind} index 0 names nothing: OBJ counts from 1 (or back from −1)`;
+  /** Element number of index `raw` as written (1-based, or negative from the last of `count`), or −1 when it names none. */
+  const elementOf = (raw: number, count: number): number => {
+    // raw 0 lands on `count`, out of range like any other index that names nothing.
     const index = raw > 0 ? raw - 1 : count + raw;
-    if (index < 0 || index >= count) {
-      return `${kind} index ${raw} is out of range: ${count === 0 ? `no ${kind} line comes before it` : `the ${count} ${kind} line${count === 1 ? '' : 's'} before it are numbered 1 to ${count} (or −1 to −${count})`}`;
-    }
-    return index;
+    return index >= 0 && index < count ? index : -1;
   };
+  /** Why index `raw` names none of `count` elements of `kind`. */
+  const unnamed = (raw: number, count: number, kind: string): string =>
+    raw === 0
+      ? `${kind} index 0 names nothing: OBJ counts from 1 (or back from −1)`
+      : `${kind} index ${raw} is out of range: ${count === 0 ? `no ${kind} line comes before it` : `the ${count} ${kind} line${count === 1 ? '' : 's'} before it are numbered 1 to ${count} (or −1 to −${count})`}`;
 
   /** Reads the numbers of a `v`, `vt` or `vn` line into `values`, or reports the line; false when it is bad. */
   const readNumbers = (
@@ -238,47 +242,42 @@ export function parseObj(text: string): ObjParse {
         while (i < lineEnd && isSpace(text.charCodeAt(i))) i++;
         if (i >= lineEnd || text.charCodeAt(i) === 35) break;
         const from = i;
-        while (i < lineEnd && !isSpace(text.charCodeAt(i))) i++;
-        const to = i;
         const column = from - lineStart + 1;
-        // v, v/vt, v//vn or v/vt/vn.
-        const rawPosition = readIndex(text, from, to);
+        // v, v/vt, v//vn or v/vt/vn, read in one pass; the corner must end at a space or the line's end.
+        const rawPosition = readIndex(text, from, lineEnd);
         let rawUv = NOT_AN_INDEX, rawNormal = NOT_AN_INDEX;
         let at = indexEnd;
         let wellFormed = rawPosition !== NOT_AN_INDEX;
-        if (wellFormed && at < to) {
-          if (text.charCodeAt(at) !== 47 /* / */) wellFormed = false;
-          else if (text.charCodeAt(at + 1) === 47) {
-            rawNormal = readIndex(text, at + 2, to);
-            wellFormed = rawNormal !== NOT_AN_INDEX && indexEnd === to;
+        if (wellFormed && at < lineEnd && text.charCodeAt(at) === 47 /* / */) {
+          if (text.charCodeAt(at + 1) === 47) {
+            rawNormal = readIndex(text, at + 2, lineEnd);
+            wellFormed = rawNormal !== NOT_AN_INDEX;
           } else {
-            rawUv = readIndex(text, at + 1, to);
-            at = indexEnd;
+            rawUv = readIndex(text, at + 1, lineEnd);
             wellFormed = rawUv !== NOT_AN_INDEX;
-            if (wellFormed && at < to) {
-              if (text.charCodeAt(at) !== 47) wellFormed = false;
-              else {
-                rawNormal = readIndex(text, at + 1, to);
-                wellFormed = rawNormal !== NOT_AN_INDEX && indexEnd === to;
-              }
+            if (wellFormed && indexEnd < lineEnd && text.charCodeAt(indexEnd) === 47) {
+              rawNormal = readIndex(text, indexEnd + 1, lineEnd);
+              wellFormed = rawNormal !== NOT_AN_INDEX;
             }
           }
+          at = indexEnd;
         }
-        if (!wellFormed) {
-          problem(lineNumber, column, `"${text.slice(from, Math.min(to, from + 40))}" is not a face corner (v, v/vt, v//vn or v/vt/vn, in whole numbers); the face is skipped`);
+        i = at;
+        if (!wellFormed || (i < lineEnd && !isSpace(text.charCodeAt(i)))) {
+          while (i < lineEnd && !isSpace(text.charCodeAt(i))) i++;
+          problem(lineNumber, column, `"${text.slice(from, Math.min(i, from + 40))}" is not a face corner (v, v/vt, v//vn or v/vt/vn, in whole numbers); the face is skipped`);
           bad = true;
           break;
         }
-        const position = resolve(rawPosition, positionCount, 'v');
-        const uv = rawUv === NOT_AN_INDEX ? -1 : resolve(rawUv, uvCount, 'vt');
-        const normal = rawNormal === NOT_AN_INDEX ? -1 : resolve(rawNormal, normalCount, 'vn');
-        const unresolved = typeof position === 'string' ? position : typeof uv === 'string' ? uv : typeof normal === 'string' ? normal : null;
-        if (unresolved !== null) {
-          problem(lineNumber, column, `${unresolved}; the face is skipped`);
+        const p = elementOf(rawPosition, positionCount);
+        const t = rawUv === NOT_AN_INDEX ? -1 : elementOf(rawUv, uvCount);
+        const n = rawNormal === NOT_AN_INDEX ? -1 : elementOf(rawNormal, normalCount);
+        if (p < 0 || (t < 0 && rawUv !== NOT_AN_INDEX) || (n < 0 && rawNormal !== NOT_AN_INDEX)) {
+          const why = p < 0 ? unnamed(rawPosition, positionCount, 'v') : t < 0 && rawUv !== NOT_AN_INDEX ? unnamed(rawUv, uvCount, 'vt') : unnamed(rawNormal, normalCount, 'vn');
+          problem(lineNumber, column, `${why}; the face is skipped`);
           bad = true;
           break;
         }
-        const p = position as number, t = uv as number, n = normal as number;
         const badPosition = badPositionLine.array[p], badUv = t >= 0 ? badUvLine.array[t] : 0, badNormal = n >= 0 ? badNormalLine.array[n] : 0;
         if (badPosition || badUv || badNormal) {
           const [kind, badLine] = badPosition ? ['v', badPosition] : badUv ? ['vt', badUv] : ['vn', badNormal];
@@ -357,7 +356,7 @@ export function parseObj(text: string): ObjParse {
       positions[3 * v + 2] = fp[3 * p + 2];
       if (vertexUv.array[v] >= 0) hasUvs = true;
       const n = vertexNormal.array[v];
-      const length = n >= 0 ? Math.hypot(fn[3 * n], fn[3 * n + 1], fn[3 * n + 2]) : 0;
+      const length = n >= 0 ? Math.sqrt(fn[3 * n] * fn[3 * n] + fn[3 * n + 1] * fn[3 * n + 1] + fn[3 * n + 2] * fn[3 * n + 2]) : 0;
       if (length > 0) {
         normals[3 * v] = fn[3 * n] / length;
         normals[3 * v + 1] = fn[3 * n + 1] / length;

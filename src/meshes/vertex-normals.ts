@@ -24,7 +24,7 @@ export function computeMissingNormals(mesh: TriangleMesh, positionOfVertex: Int3
     const nx = aby * acz - abz * acy, ny = abz * acx - abx * acz, nz = abx * acy - aby * acx;
     // |ab × ac| is twice the area; each corner's angle is atan2(|u × w|, u · w) of its two edges,
     // and |u × w| is the same twice-area at every corner.
-    const twiceArea = Math.hypot(nx, ny, nz);
+    const twiceArea = Math.sqrt(nx * nx + ny * ny + nz * nz);
     if (!(twiceArea > 0)) continue;
     const angleA = Math.atan2(twiceArea, abx * acx + aby * acy + abz * acz);
     const angleB = Math.atan2(twiceArea, -(abx * bcx + aby * bcy + abz * bcz));
@@ -38,7 +38,7 @@ export function computeMissingNormals(mesh: TriangleMesh, positionOfVertex: Int3
   for (let v = 0; v < positionOfVertex.length; v++) {
     if (!Number.isNaN(normals[3 * v])) continue;
     const s = 3 * positionOfVertex[v];
-    const length = Math.hypot(sum[s], sum[s + 1], sum[s + 2]);
+    const length = Math.sqrt(sum[s] * sum[s] + sum[s + 1] * sum[s + 1] + sum[s + 2] * sum[s + 2]);
     if (length > 0) {
       normals[3 * v] = sum[s] / length;
       normals[3 * v + 1] = sum[s + 1] / length;
