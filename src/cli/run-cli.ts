@@ -18,11 +18,11 @@ import { writeFileAtomically } from '../node/write-atomic.ts';
 const USAGE = `usage: rt-render SCENE.rt -o OUT.png [--workers N] [--textures DIR]…
        (in the rt-studio repository: npm run render -- SCENE.rt -o OUT.png …)
 
-Renders SCENE.rt to a width × height PNG. Texture paths resolve relative to the scene file, and
-textures are read only from inside the scene's folder or a folder named with --textures.
+Renders SCENE.rt to a width × height PNG. Texture and mesh paths resolve relative to the scene
+file, and are read only from inside the scene's folder or a folder named with --textures.
   -o, --output FILE   where to write the PNG (required)
   -w, --workers N     worker threads (default: one per core, here ${defaultWorkerCount()})
-  -t, --textures DIR  also read textures from inside DIR (may be given more than once)
+  -t, --textures DIR  also read textures and meshes from inside DIR (may be given more than once)
   -q, --quiet         print diagnostics only, no summary line
   -h, --help          show this help`;
 
