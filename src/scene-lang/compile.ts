@@ -681,7 +681,8 @@ function readItemKeys(reader: BlockReader, shape: number, mentions: number, abse
   target.noiseFrequency[row] = given(reader, absent, 'pnoise_freq') ? reader.number('pnoise_freq') : absent!.noiseFrequency[0];
   target.noiseOctaves[row] = given(reader, absent, 'pnoise_octave') ? reader.number('pnoise_octave') : absent!.noiseOctaves[0];
   target.noisePersistence[row] = given(reader, absent, 'pnoise_pers') ? reader.number('pnoise_pers') : absent!.noisePersistence[0];
-  target.smooth[row] = given(reader, absent, 'smooth') ? (reader.number('smooth') === 1 ? 1 : 0) : absent!.smooth[0];
+  // Only a mesh has vertex normals to interpolate (on another shape the key is warned of and has no effect).
+  target.smooth[row] = shape === MESH && (given(reader, absent, 'smooth') ? reader.number('smooth') === 1 : absent!.smooth[0] === 1) ? 1 : 0;
 }
 
 /** Copies what `readItemKeys` writes from row `from` of `source` to row `to` of `target`. */

@@ -47,6 +47,7 @@ describe('compiling mesh items', () => {
       "warning 9:2-10 radius has no effect on a mesh, which is drawn in its file's units; use scale to size it",
     ]);
     expect(built.scene).not.toBeNull();
+    expect(sceneItem(built.scene!.items, 0)).toMatchObject({ shape: 'sphere', mesh: -1, smooth: false });
   });
 
   it('reports a bad OBJ line on the scene’s mesh entry, naming the file’s line and column', () => {
