@@ -1,10 +1,10 @@
-import { mkdirSync, mkdtempSync, writeFileSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { truncate } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { icosphere } from '../../src/meshes/generate.ts';
-import { MAX_MESH_FILE_BYTES, parseObj } from '../../src/meshes/obj.ts';
+import { MAX_MESH_FILE_BYTES, parseObj, readObjFile } from '../../src/meshes/obj.ts';
 import { writeObj } from '../../src/meshes/write-obj.ts';
 import { loadSceneText } from '../../src/node/load-scene.ts';
 import { CompileCache, SceneDocument, buildSceneWith, compile, parse, sceneItem, type MeshLoad } from '../../src/scene-lang/index.ts';
@@ -210,5 +210,33 @@ describe('loading meshes in a browser', () => {
     } finally {
       Object.assign(globalThis, saved);
     }
+  });
+});
+
+describe('the project’s models (public/models, made by npm run build:models)', () => {
+  const models = join(import.meta.dirname, '../../public/models');
+  const read = (name: string) => readObjFile(readFileSync(join(models, name)));
+
+  it('reads the bunny whole: 3 674 triangles, no problems, unit normals computed', () => {
+    const bunny = read('bunny.obj');
+    expect(bunny.problems).toEqual([]);
+    expect(bunny.mesh!.triangles.length / 3).toBe(3674);
+    const n = bunny.mesh!.normals;
+    for (let v = 0; v < n.length; v += 3) expect(Math.abs(Math.hypot(n[v], n[v + 1], n[v + 2]) - 1)).toBeLessThan(1e-12);
+  });
+
+  it('reads the icosphere as written: on the unit sphere, each normal its position', () => {
+    const sphere = read('icosphere.obj');
+    expect(sphere.problems).toEqual([]);
+    const { positions: p, normals: n, triangles } = sphere.mesh!;
+    expect(triangles.length / 3).toBe(81920);
+    for (let v = 0; v < p.length; v += 3) {
+      expect(Math.abs(Math.hypot(p[v], p[v + 1], p[v + 2]) - 1)).toBeLessThan(1e-15 * 4);
+      for (let c = 0; c < 3; c++) expect(Math.abs(n[v + c] - p[v + c])).toBeLessThan(1e-15 * 4);
+    }
+  });
+
+  it('reads the other models with no problems', () => {
+    for (const name of ['icosphere-1.obj', 'torus-knot.obj']) expect(read(name).problems, name).toEqual([]);
   });
 });
