@@ -1,6 +1,6 @@
 /**
  * The Wavefront OBJ reader: one pass over the file's text, line by line, with no string made per
- * line or number (numbers go through the scene parser's exact reader, `scanDecimal`). It reads
+ * line or number (numbers go through the scene parser's exact reader, `scanDecimalPrefix`). It reads
  * `v`, `vt`, `vn` and `f` (triangles and polygons, fan-triangulated; `v`, `v/vt`, `v//vn` and
  * `v/vt/vn` corners; negative indices counting back from the last element), skips comments, and
  * accepts and ignores the grouping and material statements. Problems are data with the OBJ line
@@ -13,7 +13,7 @@
  */
 
 import { MAX_MESH_TRIANGLES, type MeshLoad, type MeshProblem, type TriangleMesh } from '../scene-lang/index.ts';
-import { decimalRead as importedDecimalRead, scanDecimal as importedScanDecimal } from '../scene-lang/read-number.ts';
+import { decimalRead as importedDecimalRead, scanDecimalPrefix as importedScanDecimalPrefix } from '../scene-lang/read-number.ts';
 import { computeMissingNormals } from './vertex-normals.ts';
 
 /**
@@ -27,7 +27,7 @@ export const MAX_LISTED_MESH_PROBLEMS = 20;
 
 // Bound once: some module loaders (tsx's, which the benchmarks run under) read an import through a
 // getter at every use, and these two are used for every number of a file.
-const scanDecimal = importedScanDecimal;
+const scanDecimalPrefix = importedScanDecimalPrefix;
 const decimalRead = importedDecimalRead;
 
 /** Statements that are read and ignored: the item's keys give the material, and one item is one mesh. */
@@ -184,8 +184,11 @@ export function parseObj(text: string): ObjParse {
       while (i < end && isSpace(text.charCodeAt(i))) i++;
       if (i >= end || text.charCodeAt(i) === 35 /* # */) break;
       const from = i;
-      while (i < end && !isSpace(text.charCodeAt(i))) i++;
-      if (!scanDecimal(text, from, i) || !Number.isFinite(decimalRead[0])) {
+      // The number must end where its token does: at a space or the end of the line.
+      i = scanDecimalPrefix(text, from, end);
+      if (i < 0 || (i < end && !isSpace(text.charCodeAt(i))) || !Number.isFinite(decimalRead[0])) {
+        i = from;
+        while (i < end && !isSpace(text.charCodeAt(i))) i++;
         problem(lineNumber, from - lineStart + 1, `${keyword} expects numbers, got "${text.slice(from, Math.min(i, from + 40))}"; the line is skipped`);
         return false;
       }

@@ -26,13 +26,20 @@ export function readDecimal(text: string, from: number, to: number): number {
  */
 export const decimalRead = new Float64Array(1);
 
+/** Reads the decimal number text[from, to) into `decimalRead[0]`; false when the text is not one. */
+export function scanDecimal(text: string, from: number, to: number): boolean {
+  return scanDecimalPrefix(text, from, to) === to;
+}
+
 /**
- * Reads the decimal number text[from, to) into `decimalRead[0]`; false when the text is not one.
+ * Reads the decimal number that starts at `from` (and ends at `to` at the latest) into
+ * `decimalRead[0]` and returns where it ends, or −1 when no number starts there. A reader of
+ * space-separated numbers (the OBJ reader) checks what follows instead of finding each end first.
  * Fast path (Clinger): the digits make an integer m ≤ 2^53 and the power of ten k has |k| ≤ 22, so
  * m and 10^k are exact doubles and one correctly rounded division or multiplication gives the
  * correctly rounded value, the one `Number()` gives. Anything else goes to `Number()`.
  */
-export function scanDecimal(text: string, from: number, to: number): boolean {
+export function scanDecimalPrefix(text: string, from: number, to: number): number {
   let i = from;
   let code = text.charCodeAt(i);
   const negative = code === 45;
@@ -58,7 +65,7 @@ export function scanDecimal(text: string, from: number, to: number): boolean {
       digits++;
     }
   }
-  if (digits === 0) return false;
+  if (digits === 0) return -1;
   if (i < to && (text.charCodeAt(i) | 32) === 101 /* e */) {
     i++;
     code = text.charCodeAt(i);
@@ -76,17 +83,16 @@ export function scanDecimal(text: string, from: number, to: number): boolean {
       else exact = false;
       exponentDigits++;
     }
-    if (exponentDigits === 0) return false;
+    if (exponentDigits === 0) return -1;
     scale += exponentSign * exponent;
   }
-  if (i !== to) return false;
   if (!exact || scale < -22 || scale > 22) {
-    decimalRead[0] = Number(text.slice(from, to));
-    return true;
+    decimalRead[0] = Number(text.slice(from, i));
+    return i;
   }
   const magnitude = scale < 0 ? mantissa / EXACT_POWERS_OF_TEN[-scale] : mantissa * EXACT_POWERS_OF_TEN[scale];
   decimalRead[0] = negative ? -magnitude : magnitude;
-  return true;
+  return i;
 }
 
 /** The value of a hex digit's character code, or −1. */
