@@ -3,7 +3,8 @@
  * (bench/terrain.ts), in this one Node process and thread: the whole load of a host (bytes →
  * text → mesh, `readObjFile`) and the parse of the text alone, for the file with `v/vt/vn`
  * corners and for one with plain `v` corners, whose normals the reader computes (angle-weighted).
- * Prints medians of several runs and the time per million triangles (the target is ≤ 1.0 s).
+ * Prints medians of several runs and the time per million triangles (the target is ≤ 1.0 s), as
+ * wall time and as this process's CPU time (less moved by other work on a shared machine).
  */
 
 import { readFileSync, statSync } from 'node:fs';
@@ -26,23 +27,27 @@ for (const { name, file } of variants) {
   const bytes = readFileSync(file);
   const text = bytes.toString('latin1');
   const load: number[] = [];
+  const loadCpu: number[] = [];
   const parse: number[] = [];
   let triangles = 0;
   for (let run = 0; run < RUNS; run++) {
+    const cpu = process.cpuUsage();
     let started = performance.now();
     const loaded = readObjFile(bytes);
     load.push(performance.now() - started);
+    const used = process.cpuUsage(cpu);
+    loadCpu.push((used.user + used.system) / 1000);
     started = performance.now();
     parseObj(text);
     parse.push(performance.now() - started);
     triangles = loaded.mesh!.triangles.length / 3;
   }
   const perMillion = (ms: number) => (ms / (triangles / 1e6)).toFixed(0);
-  const result = { name, file, megabytes: statSync(file).size / 1e6, triangles, loadMs: median(load), parseMs: median(parse) };
+  const result = { name, file, megabytes: statSync(file).size / 1e6, triangles, loadMs: median(load), loadCpuMs: median(loadCpu), parseMs: median(parse) };
   results.push(result);
   console.log(
     `${name.padEnd(30)} ${result.megabytes.toFixed(1)} MB, ${triangles} triangles: load ${result.loadMs.toFixed(0)} ms ` +
-      `(${perMillion(result.loadMs)} ms per million triangles), parse of the text ${result.parseMs.toFixed(0)} ms`,
+      `(${perMillion(result.loadMs)} ms per million triangles; CPU ${perMillion(result.loadCpuMs)} ms), parse of the text ${result.parseMs.toFixed(0)} ms`,
   );
 }
 console.log(JSON.stringify({ bench: 'obj', runs: RUNS, node: process.version, results }, null, 1));
