@@ -1,6 +1,6 @@
 /**
  * `npm run bench [-- --quick] [-- --workers N]` (`-- --kernel`: bench/kernel.ts, `-- --language`: bench/language.ts,
- * `-- --sampling`: bench/sampling.ts): the CLI engine over the 2012 corpus (when
+ * `-- --sampling`: bench/sampling.ts, `-- --obj`: bench/obj.ts): the CLI engine over the 2012 corpus (when
  * ../shared/conformance is present), the project's scenes, the optics scenes with and without their
  * keys (what refraction and soft shadows cost), the growing sphere series and one 4096×4096 render.
  * Prints a table, then one JSON document with every figure.
@@ -25,6 +25,11 @@ if (args.includes('--kernel')) {
 // `--sampling [SCENE]`: the cost of each sampling strategy on one scene (scenes/sampling.rt).
 if (args.includes('--sampling')) {
   await import('./sampling.ts');
+  process.exit(process.exitCode ?? 0);
+}
+// `--obj`: the OBJ reader on the million-triangle terrain (bench/obj.ts).
+if (args.includes('--obj')) {
+  await import('./obj.ts');
   process.exit(process.exitCode ?? 0);
 }
 // `--language`: the scene pipeline's stages (parse, compile, pack, an edit) on the sphere series.
