@@ -9,10 +9,11 @@ import { mat4 } from 'gl-matrix';
 import { ParsedBlock, keyIdOf, lastEntry, type Block, type Entry, type SceneAst, type Span } from './ast.ts';
 import { DiagnosticSink, hasErrors, type Diagnostic } from './diagnostics.ts';
 import { colourByte, readColour } from './read-number.ts';
-import { MAX_RANDOM_RAYS, MAX_TREE_RAYS, SHAPE_TYPES, keySpec, type BlockName } from './keys.ts';
+import { MAX_RANDOM_RAYS, MAX_SAMPLING_GRID, MAX_TREE_RAYS, SHAPE_TYPES, keySpec, type BlockName, type SamplingStrategy } from './keys.ts';
 import {
   MAX_TEXTURE_SIDE,
   bufferSize,
+  samplingGridSide,
   copySceneItemRows,
   newSceneItems,
   resizeSceneItems,
@@ -20,8 +21,10 @@ import {
   type Rgb,
   type Scene,
   type SceneItems,
+  type SceneMesh,
   type SceneTexture,
   type Texture,
+  type TriangleMesh,
   type Vec3,
 } from './scene.ts';
 
@@ -36,9 +39,31 @@ export const MAX_DRAWN_ITEMS = 2_000_000;
 /** What a host found when it tried to load a texture: the image, or why there is none. */
 export type TextureLoad = Texture | { readonly error: string };
 
+/** A problem in a mesh file: where in the file (line 0 for the file as a whole) and what. */
+export interface MeshProblem {
+  readonly line: number;
+  readonly column: number;
+  readonly message: string;
+}
+
+/**
+ * What a host found when it tried to load a mesh: the file's mesh (null when it has no faces or
+ * is past a limit) with the problems of its lines, `unlisted` more of them only counted; or why
+ * the file could not be read at all.
+ */
+export type MeshLoad =
+  | { readonly mesh: TriangleMesh | null; readonly problems: readonly MeshProblem[]; readonly unlisted: number }
+  | { readonly error: string };
+
 export interface CompileOptions {
   /** Textures by the path written in the scene (see `textureRequests`). Missing paths are reported. */
   readonly textures?: ReadonlyMap<string, TextureLoad>;
+  /**
+   * Meshes by the path written in the scene (see `meshRequests`). The compiler puts each mesh
+   * object in the scene as it is, so a host that keeps its loads keeps the scene's meshes the
+   * same objects from one build to the next (the tracer keeps a mesh's hierarchy by identity).
+   */
+  readonly meshes?: ReadonlyMap<string, MeshLoad>;
   /** Keeps each item block's work for the next compile of the same document (see `CompileCache`). */
   readonly cache?: CompileCache;
 }
@@ -49,21 +74,34 @@ export interface CompileResult {
   readonly diagnostics: Diagnostic[];
 }
 
-export interface TextureRequest {
+/** A file a scene names, for its host to load before compiling. */
+export interface AssetRequest {
   readonly path: string;
   /** Where the path is written (the first time, if several items share it). */
   readonly span: Span;
 }
+export type TextureRequest = AssetRequest;
+export type MeshRequest = AssetRequest;
+
+/** The paths that item key `key` names in a scene, once each. */
+function assetRequests(ast: SceneAst, key: 'tex' | 'mesh'): AssetRequest[] {
+  const seen = new Map<string, AssetRequest>();
+  for (const block of ast.blocks) {
+    if (block.name !== 'item') continue;
+    const entry = lastEntry(block, key);
+    if (entry && !seen.has(entry.text)) seen.set(entry.text, { path: entry.text, span: entry.valueSpans[0] });
+  }
+  return [...seen.values()];
+}
 
 /** The texture paths a scene names, once each, so a host can load them before compiling. */
 export function textureRequests(ast: SceneAst): TextureRequest[] {
-  const seen = new Map<string, TextureRequest>();
-  for (const block of ast.blocks) {
-    if (block.name !== 'item') continue;
-    const tex = lastEntry(block, 'tex');
-    if (tex && !seen.has(tex.text)) seen.set(tex.text, { path: tex.text, span: tex.valueSpans[0] });
-  }
-  return [...seen.values()];
+  return assetRequests(ast, 'tex');
+}
+
+/** The mesh paths a scene names, once each, so a host can load them before compiling. */
+export function meshRequests(ast: SceneAst): MeshRequest[] {
+  return assetRequests(ast, 'mesh');
 }
 
 const DEGREES = Math.PI / 180;
@@ -119,6 +157,11 @@ class BlockReader {
       return [r / 255, g / 255, b / 255];
     }
     return [this.foundNumber(key, 0) / 255, this.foundNumber(key, 1) / 255, this.foundNumber(key, 2) / 255];
+  }
+
+  /** A `choice` key's word (the parser accepts only the table's words), or the table's default. */
+  word(key: string): string {
+    return this.entry(key)?.text ?? keySpec(this.blockName, key)!.defaultText!;
   }
 
   /** A percentage key as a fraction. */
@@ -189,11 +232,13 @@ function placement(out: Float64Array, coords: Vec3, rotDegrees: Vec3, scale = 1)
 const lastRotation = { degrees: [NaN, NaN, NaN] as number[], rows: new Float64Array(16) };
 
 /**
- * `placement(out, coords, rotDegrees)` without a scale, the same numbers, cheaper for items
- * turned as the one before (most are not turned at all): translation from the identity writes
- * only the last column, and the rotations only the others, so the rotated rows are kept.
+ * An item's `Translate(coords)·RotX·RotY·RotZ·Scale(scale)`: `placement(out, coords, rotDegrees)`
+ * (the same numbers) cheaper for items turned as the one before (most are not turned at all):
+ * translation from the identity writes only the last column, and the rotations only the others,
+ * so the rotated rows are kept. The item's `scale` comes last, about its own origin; at 1 it is
+ * not applied at all, so an unscaled item's matrix is the same bits as before the key existed.
  */
-function itemPlacement(out: Float64Array, coords: Vec3, rotDegrees: Vec3): Float64Array {
+function itemPlacement(out: Float64Array, coords: Vec3, rotDegrees: Vec3, scale: number): Float64Array {
   const last = lastRotation;
   if (!(Object.is(rotDegrees[0], last.degrees[0]) && Object.is(rotDegrees[1], last.degrees[1]) && Object.is(rotDegrees[2], last.degrees[2]))) {
     placement(last.rows, [0, 0, 0], rotDegrees);
@@ -201,6 +246,7 @@ function itemPlacement(out: Float64Array, coords: Vec3, rotDegrees: Vec3): Float
   }
   mat4.translate(out, mat4.identity(out), coords as [number, number, number]);
   for (let k = 0; k < 12; k++) out[k] = last.rows[k];
+  if (scale !== 1) mat4.scale(out, out, [scale, scale, scale]);
   return out;
 }
 
@@ -233,6 +279,7 @@ function contentSeed(ast: SceneAst): number {
 }
 
 const PORTAL = SHAPE_TYPES.indexOf('portal');
+const MESH = SHAPE_TYPES.indexOf('mesh');
 const SHAPE_INDEX = new Map<string, number>(SHAPE_TYPES.map((name, index) => [name, index]));
 
 /** Keys an item block gives whose entries later checks need (bits of `ItemTemplates.mentions`). */
@@ -242,6 +289,9 @@ const enum Mentions {
   TextureCut = 4,
   TextureColourCut = 8,
   PortalId = 16,
+  RefractIndex = 32,
+  MeshPath = 64,
+  Smooth = 128,
 }
 
 /**
@@ -329,16 +379,15 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
   const width = global.number('width');
   const height = global.number('height');
   const [supersample, randomRays = 0] = global.numbers('highdef');
-  checkHighdef(global, supersample, randomRays, width, height, sink);
+  const sampling = global.word('sampling') as SamplingStrategy;
+  checkHighdef(global, supersample, randomRays, sampling, width, height, sink);
+  checkSampling(global, supersample, randomRays, sampling, sink);
 
   const ambientColour = global.colour('l_color');
   const ambientShare = global.fraction('l_intensity');
   const ambient: Rgb = [ambientColour[0] * ambientShare, ambientColour[1] * ambientShare, ambientColour[2] * ambientShare];
 
-  const lights: Light[] = blocksNamed('light').map((block) => {
-    const reader = new BlockReader('light', [block]);
-    return { position: reader.vec3('coords'), color: reader.colour('color') };
-  });
+  const lights: Light[] = blocksNamed('light').map((block) => readLight(new BlockReader('light', [block]), sink));
 
   // Items: ungrouped ones are drawn as they are; grouped ones are templates.
   const cache = options.cache;
@@ -425,11 +474,15 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
 
   const textures = attachTextures(templates, templateOfRow, readerOf, options.textures, sink);
   for (let row = 0; row < drawnCount; row++) items.texture[row] = textures.indexOf[templateOfRow[row]];
-  items.mesh.fill(-1);
+  const meshes = attachMeshes(items, templates, templateOfRow, readerOf, options.meshes, sink);
   pairPortals(items, templates, templateOfRow, readerOf, sink);
+  warnOfIdleRefraction(items, templates, templateOfRow, readerOf, sink);
   warnOfDeepRayTrees(global, ast, items, sink);
 
-  const seed = randomRays > 0 ? contentSeed(ast) : 0;
+  // Random rays, random sample placement and the sample points on soft lights read the seed;
+  // other scenes skip its hashing.
+  const seed =
+    randomRays > 0 || RANDOM_STRATEGIES.has(sampling) || lights.some((light) => light.size > 0) ? contentSeed(ast) : 0;
 
   const diagnostics = [...sink.diagnostics].sort((a, b) => a.from - b.from);
   if (hasErrors(diagnostics)) return { scene: null, diagnostics };
@@ -438,6 +491,8 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
     height,
     supersample,
     randomRays,
+    sampling,
+    samplingThreshold: global.number('sampling_threshold'),
     distscreen: global.number('distscreen'),
     maxBounces: global.number('max_reflect'),
     ambient,
@@ -445,7 +500,7 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
     lights,
     items,
     textures: textures.list,
-    meshes: [],
+    meshes,
     seed,
   };
   return { scene, diagnostics };
@@ -530,7 +585,10 @@ function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: D
         (reader.has('tex') ? Mentions.Texture : 0) |
         (reader.has('tex_cut') ? Mentions.TextureCut : 0) |
         (reader.has('tex_color_cut') ? Mentions.TextureColourCut : 0) |
-        (hasPortalId ? Mentions.PortalId : 0);
+        (hasPortalId ? Mentions.PortalId : 0) |
+        (reader.has('refract_index') ? Mentions.RefractIndex : 0) |
+        (reader.has('mesh') ? Mentions.MeshPath : 0) |
+        (reader.has('smooth') ? Mentions.Smooth : 0);
     }
     blocks.push(block);
     blockIndex[t] = index;
@@ -573,7 +631,7 @@ function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: D
       readItemKeys(reader!, SHAPE_INDEX.get(reader!.entry('type')!.text)!, mentions[t], absent.row, target, row[t]);
       const coords = reader!.has('coords') ? reader!.vec3('coords') : absent.coords;
       const rot = reader!.has('rot') ? reader!.vec3('rot') : absent.rot;
-      itemPlacement(localFromObject, coords, rot);
+      itemPlacement(localFromObject, coords, rot, reader!.has('scale') ? reader!.number('scale') : 1);
       copyMatrix(localFromObject, 0, target.worldFromObject, row[t]);
       if (ownCopy) invertInto(target.objectFromWorld, row[t], localFromObject);
     }
@@ -627,6 +685,7 @@ function readItemKeys(reader: BlockReader, shape: number, mentions: number, abse
   target.opacity[row] = given(reader, absent, 'opacity') ? reader.fraction('opacity') : absent!.opacity[0];
   target.brightness[row] = given(reader, absent, 'brightness') ? reader.fraction('brightness') : absent!.brightness[0];
   target.intensity[row] = given(reader, absent, 'intensity') ? reader.fraction('intensity') : absent!.intensity[0];
+  target.refractIndex[row] = mentions & Mentions.RefractIndex ? reader.number('refract_index') : 0;
   const limits = given(reader, absent, 'limits') ? reader.numbers('limits') : absent!.limits;
   for (let k = 0; k < 6; k++) target.limits[row * 6 + k] = limits[k];
   target.checkerSize[row] = reader.has('checkerboard') ? reader.number('checkerboard') : 0;
@@ -636,6 +695,8 @@ function readItemKeys(reader: BlockReader, shape: number, mentions: number, abse
   target.noiseFrequency[row] = given(reader, absent, 'pnoise_freq') ? reader.number('pnoise_freq') : absent!.noiseFrequency[0];
   target.noiseOctaves[row] = given(reader, absent, 'pnoise_octave') ? reader.number('pnoise_octave') : absent!.noiseOctaves[0];
   target.noisePersistence[row] = given(reader, absent, 'pnoise_pers') ? reader.number('pnoise_pers') : absent!.noisePersistence[0];
+  // Only a mesh has vertex normals to interpolate (on another shape the key is warned of and has no effect).
+  target.smooth[row] = shape === MESH && (given(reader, absent, 'smooth') ? reader.number('smooth') === 1 : absent!.smooth[0] === 1) ? 1 : 0;
 }
 
 /** Copies what `readItemKeys` writes from row `from` of `source` to row `to` of `target`. */
@@ -652,6 +713,7 @@ function copyItemKeys(source: SceneItems, from: number, target: SceneItems, to: 
   target.opacity[to] = source.opacity[from];
   target.brightness[to] = source.brightness[from];
   target.intensity[to] = source.intensity[from];
+  target.refractIndex[to] = source.refractIndex[from];
   for (let k = 0; k < 6; k++) target.limits[to * 6 + k] = source.limits[from * 6 + k];
   target.checkerSize[to] = source.checkerSize[from];
   target.textureRepeat[to] = source.textureRepeat[from];
@@ -660,6 +722,51 @@ function copyItemKeys(source: SceneItems, from: number, target: SceneItems, to: 
   target.noiseFrequency[to] = source.noiseFrequency[from];
   target.noiseOctaves[to] = source.noiseOctaves[from];
   target.noisePersistence[to] = source.noisePersistence[from];
+  target.smooth[to] = source.smooth[from];
+}
+
+/** A light block's keys; warns of `samples` on a point light, where every sample is the same ray. */
+function readLight(reader: BlockReader, sink: DiagnosticSink): Light {
+  const size = reader.number('size');
+  const samples = reader.number('samples');
+  const samplesEntry = reader.entry('samples');
+  if (size === 0 && samples > 1 && samplesEntry) {
+    sink.warning(
+      samplesEntry.span.from,
+      samplesEntry.span.to,
+      `samples ${samples} has no effect on a point light: every shadow ray would go to the same point; give the light a size (its diameter) for soft shadows`,
+    );
+  }
+  return { position: reader.vec3('coords'), color: reader.colour('color'), size, samples: size > 0 ? samples : 1 };
+}
+
+/**
+ * Warns where `refract_index` cannot bend anything: on an opaque item (opacity 100 and no
+ * texture, whose texels might let light through) and on a portal, whose rays go out of its partner.
+ * Each template once, where it is first drawn.
+ */
+function warnOfIdleRefraction(
+  items: SceneItems,
+  templates: ItemTemplates,
+  templateOfRow: Int32Array,
+  readerOf: (template: number) => BlockReader,
+  sink: DiagnosticSink,
+): void {
+  const seen = new Uint8Array(templates.count);
+  for (let row = 0; row < items.count; row++) {
+    const t = templateOfRow[row];
+    if (!(templates.mentions[t] & Mentions.RefractIndex) || seen[t]) continue;
+    seen[t] = 1;
+    const why =
+      items.shape[row] === PORTAL
+        ? 'a portal: rays through it go out of its partner, unbent'
+        : items.opacity[row] >= 1 && items.texture[row] < 0
+          ? 'an opaque item (opacity 100): no light goes through it to bend; give it an opacity below 100'
+          : null;
+    if (why === null) continue;
+    const entry = readerOf(t).entry('refract_index')!;
+    sink.warning(entry.span.from, entry.span.to, `refract_index has no effect on ${why}`);
+  }
 }
 
 /** True when the text holds nothing but white space and comments. */
@@ -685,7 +792,9 @@ function warnOfDeepRayTrees(global: BlockReader, ast: SceneAst, items: SceneItem
   // A tree split at every one of its levels holds 2^(bounces + 1) − 2 secondary rays.
   if (2 ** (bounces + 1) - 2 <= MAX_TREE_RAYS) return;
   let splitting = 0;
-  const splits = (i: number) => items.reflect[i] > 0 && (items.opacity[i] < 1 || items.texture[i] >= 0 || items.shape[i] === PORTAL);
+  // A refracting item splits what it lets through into a bent ray and a Fresnel reflection.
+  const splits = (i: number) =>
+    (items.reflect[i] > 0 || items.refractIndex[i] > 0) && (items.opacity[i] < 1 || items.texture[i] >= 0 || items.shape[i] === PORTAL);
   while (splitting < items.count && !splits(splitting)) splitting++;
   if (splitting === items.count) return;
   const itemSpan = ast.blocks[items.sourceBlock[splitting]].nameSpan;
@@ -702,6 +811,7 @@ function checkHighdef(
   global: BlockReader,
   supersample: number,
   randomRays: number,
+  sampling: SamplingStrategy,
   width: number,
   height: number,
   sink: DiagnosticSink,
@@ -728,12 +838,54 @@ function checkHighdef(
   if (!Number.isInteger(randomRays) || randomRays < 0 || randomRays > MAX_RANDOM_RAYS) {
     sink.error(at(1).from, at(1).to, `highdef n (random rays per sample) must be a whole number from 0 to ${MAX_RANDOM_RAYS}, got ${randomRays}`);
   }
-  const buffer = bufferSize({ width, height, supersample });
+  const buffer = bufferSize({ width, height, supersample, sampling });
   if (buffer.width * buffer.height > MAX_TRACED_SAMPLES) {
     sink.error(
       at(0).from,
       at(0).to,
       `the image is traced at ${buffer.width}×${buffer.height} samples (width·u × height·u), more than the limit of ${MAX_TRACED_SAMPLES} (8192×8192)`,
+    );
+  }
+}
+
+/** The strategies whose rays are placed at random, and so need the scene's seed. */
+const RANDOM_STRATEGIES: ReadonlySet<SamplingStrategy> = new Set(['random', 'jittered', 'adaptive']);
+
+/**
+ * Checks what `sampling` makes of `highdef` (u and n are valid numbers by now, or already
+ * reported): k×k rays per pixel are capped, n and u are said to have no effect where they have
+ * none, and so is a threshold without adaptive sampling.
+ */
+function checkSampling(global: BlockReader, supersample: number, randomRays: number, sampling: SamplingStrategy, sink: DiagnosticSink): void {
+  const samplingEntry = global.entry('sampling');
+  const highdef = global.entry('highdef');
+  const threshold = global.entry('sampling_threshold');
+  if (threshold && sampling !== 'adaptive') {
+    sink.warning(threshold.span.from, threshold.span.to, `sampling_threshold has no effect with sampling ${sampling}: only sampling adaptive refines pixels`);
+  }
+  if (sampling === 'corner' || !(supersample > 0)) return;
+  const k = samplingGridSide(supersample);
+  if (highdef && randomRays > 0) {
+    const at = highdef.valueSpans[1];
+    sink.warning(at.from, at.to, `highdef n (random rays per sample) has no effect with sampling ${sampling}: it applies to sampling corner only`);
+  }
+  if (sampling !== 'middle' && k > MAX_SAMPLING_GRID) {
+    const at = highdef!.valueSpans[0];
+    sink.error(
+      at.from,
+      at.to,
+      `with sampling ${sampling}, highdef u is k for k×k rays per pixel and may be at most ${MAX_SAMPLING_GRID} (${MAX_SAMPLING_GRID ** 2} rays), got ${supersample}`,
+    );
+  }
+  if (sampling === 'middle' && highdef && supersample > 1) {
+    const at = highdef.valueSpans[0];
+    sink.warning(at.from, at.to, `highdef u above 1 has no effect with sampling middle: it traces one ray through each pixel's centre`);
+  }
+  if (sampling === 'adaptive' && k < 2 && samplingEntry) {
+    sink.warning(
+      samplingEntry.valueSpans[0].from,
+      samplingEntry.valueSpans[0].to,
+      `sampling adaptive refines pixels with k×k jittered rays for highdef k; with highdef ${supersample} nothing is refined (give highdef 2 or more)`,
     );
   }
 }
@@ -807,6 +959,82 @@ function attachTextures(
     }
   }
   return { list, indexOf };
+}
+
+/**
+ * Gives each mesh item its mesh in `items.mesh` (−1 where it has none: such an item draws
+ * nothing) and returns the scene's meshes, each once, in drawn order. A mesh item without `mesh`
+ * is an error; a file's problems are warnings on the `mesh` entry that first loads it, with the
+ * file's own line and column; `mesh` and `smooth` on another shape, and `radius` on a mesh, are
+ * warnings (no effect).
+ */
+function attachMeshes(
+  items: SceneItems,
+  templates: ItemTemplates,
+  templateOfRow: Int32Array,
+  readerOf: (template: number) => BlockReader,
+  loads: ReadonlyMap<string, MeshLoad> | undefined,
+  sink: DiagnosticSink,
+): SceneMesh[] {
+  const list: SceneMesh[] = [];
+  const byPath = new Map<string, number>();
+  const indexOf = new Int32Array(templates.count).fill(-1);
+  // Each template is looked at once, where it is first drawn; its later copies take its index.
+  const seen = new Uint8Array(templates.count);
+  for (let row = 0; row < items.count; row++) {
+    const t = templateOfRow[row];
+    if (seen[t]) {
+      items.mesh[row] = indexOf[t];
+      continue;
+    }
+    seen[t] = 1;
+    items.mesh[row] = -1;
+    if (items.shape[row] !== MESH) {
+      if (templates.mentions[t] & (Mentions.MeshPath | Mentions.Smooth)) {
+        const reader = readerOf(t);
+        for (const key of ['mesh', 'smooth']) {
+          const entry = reader.entry(key);
+          if (entry) sink.warning(entry.span.from, entry.span.to, `${key} has no effect on a ${SHAPE_TYPES[items.shape[row]]}; it is for type mesh`);
+        }
+      }
+      continue;
+    }
+    const reader = readerOf(t);
+    const radius = reader.entry('radius');
+    if (radius) sink.warning(radius.span.from, radius.span.to, 'radius has no effect on a mesh, which is drawn in its file\'s units; use scale to size it');
+    const entry = reader.entry('mesh');
+    if (!entry) {
+      const typeEntry = reader.entry('type')!;
+      sink.error(typeEntry.span.from, typeEntry.span.to, 'a mesh item needs mesh PATH: the Wavefront OBJ file of its triangles');
+      continue;
+    }
+    const path = entry.text;
+    const at = entry.valueSpans[0];
+    let index = byPath.get(path);
+    if (index === undefined) {
+      const load = loads?.get(path);
+      if (load === undefined || 'error' in load) {
+        sink.warning(at.from, at.to, `mesh: cannot use "${path}": ${load?.error ?? 'it was not loaded'}; the item is not drawn`);
+        byPath.set(path, -1);
+        continue;
+      }
+      // Said once, on the entry that loads the file: the file's own line and column, then what.
+      load.problems.forEach((problem, i) => {
+        const place = problem.line > 0 ? `${path}:${problem.line}:${problem.column}` : path;
+        // A file without a mesh ends with the problem that decided it.
+        const last = !load.mesh && i === load.problems.length - 1;
+        sink.warning(at.from, at.to, `mesh: ${place}: ${problem.message}${last ? '; the item is not drawn' : ''}`);
+      });
+      if (load.unlisted > 0) {
+        sink.warning(at.from, at.to, `mesh: ${path}: ${load.unlisted} more problem${load.unlisted === 1 ? '' : 's'} like these are not listed`);
+      }
+      index = load.mesh ? list.push({ path, mesh: load.mesh }) - 1 : -1;
+      byPath.set(path, index);
+    }
+    indexOf[t] = index;
+    items.mesh[row] = index;
+  }
+  return list;
 }
 
 /** Pairs drawn portals by `portal_id` into `items.portalPartner` (-1 for none). */

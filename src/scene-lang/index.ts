@@ -2,11 +2,12 @@
  * The scene language: text → syntax tree → scene graph. Knows text and meaning, nothing of rays.
  */
 export { parse, type ParseResult } from './parse.ts';
-export { buildScene, buildParsedScene, buildSceneWith, type BuiltScene, type TextureLoader } from './build-scene.ts';
+export { buildScene, buildParsedScene, buildSceneWith, type BuiltScene, type AssetLoader, type AssetLoaders, type MeshLoader, type TextureLoader } from './build-scene.ts';
 export { SceneDocument, type TextChange } from './document.ts';
 export {
   compile,
   textureRequests,
+  meshRequests,
   CompileCache,
   MAX_DRAWN_ITEMS,
   MAX_TRACED_SAMPLES,
@@ -14,6 +15,10 @@ export {
   type CompileResult,
   type TextureLoad,
   type TextureRequest,
+  type AssetRequest,
+  type MeshLoad,
+  type MeshProblem,
+  type MeshRequest,
 } from './compile.ts';
 export { printScene } from './print.ts';
 export { pickMapBuffers, pickMapOf, type PickMap } from './pick-map.ts';
@@ -23,6 +28,8 @@ export {
   KEYS,
   MAX_SCENE_LENGTH,
   MAX_TREE_RAYS,
+  MAX_SAMPLING_GRID,
+  SAMPLING_STRATEGIES,
   SHAPE_TYPES,
   blockSpec,
   keySpec,
@@ -30,6 +37,7 @@ export {
   describeExpected,
   type BlockName,
   type KeySpec,
+  type SamplingStrategy,
   type ShapeType,
 } from './keys.ts';
 export type { Block, Entry, SceneAst, Span } from './ast.ts';

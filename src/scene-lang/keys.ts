@@ -70,8 +70,36 @@ export const MAX_RANDOM_RAYS = 64;
  * million-sphere benchmark scene is 84 MB, and anything far larger is surely a mistake.
  */
 export const MAX_SCENE_LENGTH = 128 * 1024 * 1024;
+/**
+ * Bounds on `refract_index`. Below 1 Snell's law would bend light away from the normal on entering
+ * (no transparent material does in visible light) and Schlick's approximation no longer holds;
+ * the densest transparent materials are under 4.1 (germanium, in infrared), so 10 leaves room
+ * without letting a typo (15 for 1.5) pass.
+ */
+export const MIN_REFRACT_INDEX = 1;
+export const MAX_REFRACT_INDEX = 10;
+/** Cap on a light's `samples`: shadow rays per light per hit, each as dear as a whole point light. */
+export const MAX_SHADOW_SAMPLES = 256;
 /** Cap on `pnoise_octave`: beyond ~30 octaves 2^i overflows the noise lattice's precision. */
 export const MAX_NOISE_OCTAVES = 24;
+
+/**
+ * Where each pixel's camera rays go (`global.sampling`), as the language writes them; the packer
+ * maps them to the layout's `SamplingTag` in this order.
+ */
+export const SAMPLING_STRATEGIES = ['corner', 'middle', 'grid', 'random', 'jittered', 'adaptive'] as const;
+export type SamplingStrategy = (typeof SAMPLING_STRATEGIES)[number];
+/**
+ * The largest k (`highdef u`) a strategy other than `corner` accepts: k×k rays per pixel, so 64
+ * rays, about what `highdef 1 64` (65) allows the corner strategy.
+ */
+export const MAX_SAMPLING_GRID = 8;
+/**
+ * The default `sampling_threshold`, in 8-bit colour steps: a difference of 16 (about 6%) is
+ * what a stair step on an edge or a checker border shows, while the smooth shading of a curved
+ * surface changes by a few steps from pixel to pixel and is left alone.
+ */
+export const DEFAULT_SAMPLING_THRESHOLD = 16;
 
 export const SHAPE_TYPES = ['plane', 'sphere', 'cylinder', 'cone', 'portal', 'mesh'] as const;
 export type ShapeType = (typeof SHAPE_TYPES)[number];
@@ -79,7 +107,7 @@ export type ShapeType = (typeof SHAPE_TYPES)[number];
 export const BLOCKS: readonly BlockSpec[] = [
   { name: 'global', single: true, doc: 'Image size, lens, supersampling, bounces and ambient light.' },
   { name: 'eye', single: true, doc: 'The camera: where it stands and how it is turned. It looks along +x; z is up.' },
-  { name: 'light', single: false, doc: 'A coloured point light casting hard shadows.' },
+  { name: 'light', single: false, doc: 'A coloured light: a point casting hard shadows, or with size and samples a disc casting soft ones.' },
   { name: 'item', single: false, doc: 'A shape with its transform, colour, surface pattern and material.' },
   { name: 'group', single: false, doc: 'Draws one copy of every item whose group_id is this id, moved, turned and scaled.' },
 ];
@@ -102,8 +130,16 @@ export const KEYS: readonly KeySpec[] = [
     'Distance from the eye to the screen plane, in pixels; a larger value is a longer lens.', { min: 1e-6 }),
   {
     block: 'global', key: 'highdef', kind: 'number', minValues: 1, maxValues: 2, defaultText: '1 0',
-    doc: 'u [n]: trace u× the image size (u > 1 supersamples on a grid, u < 1 drafts); n extra random rays per sample.',
+    doc: 'u [n]: trace u× the image size (u > 1 supersamples on a grid, u < 1 drafts), or k×k rays per pixel for sampling other than corner; n extra random rays per sample (corner only).',
   },
+  {
+    block: 'global', key: 'sampling', kind: 'choice', minValues: 1, maxValues: 1, defaultText: 'corner',
+    choices: SAMPLING_STRATEGIES,
+    doc: 'Where each pixel\'s rays go: corner (2012: u×u samples at their corners), middle, grid, random, jittered (k×k for highdef k), or adaptive (a centre ray, k×k jittered where neighbours differ).',
+  },
+  numberKey('global', 'sampling_threshold', 'number', 1, String(DEFAULT_SAMPLING_THRESHOLD),
+    'For sampling adaptive: a pixel is refined when a channel differs from a neighbour\'s by more than this many 1/255 steps.',
+    { min: 0, max: 255 }),
   numberKey('global', 'max_reflect', 'integer', 1, '10',
     'How many bounces (reflection, transparency, portal) a ray may take.', { min: 0, max: MAX_BOUNCES }),
   numberKey('global', 'l_color', 'colour', 1, '000000', 'Colour of the ambient light.'),
@@ -114,20 +150,30 @@ export const KEYS: readonly KeySpec[] = [
   // light
   numberKey('light', 'coords', 'number', 3, '0 0 0', 'Position of the light.'),
   numberKey('light', 'color', 'colour', 1, 'FFFFFF', 'Colour of the light.'),
+  numberKey('light', 'size', 'number', 1, '0',
+    'Diameter of the light, a disc facing the point it lights, for soft shadows; 0 is a point light (hard shadows).', { min: 0 }),
+  numberKey('light', 'samples', 'integer', 1, '1',
+    'Shadow rays per hit towards a light with size, at spread points of its disc; the light shows by the share that gets through.',
+    { min: 1, max: MAX_SHADOW_SAMPLES }),
   // item
   {
     block: 'item', key: 'type', kind: 'choice', minValues: 1, maxValues: 1, defaultText: null, required: true,
-    choices: SHAPE_TYPES, doc: 'The shape: plane, sphere, cylinder, cone or portal.',
+    choices: SHAPE_TYPES, doc: 'The shape: plane, sphere, cylinder, cone, portal, or mesh (triangles from the OBJ file that mesh names).',
   },
   numberKey('item', 'coords', 'number', 3, '0 0 0', 'Translation of the item.'),
   numberKey('item', 'rot', 'degrees', 3, '0 0 0', 'Rotation of the item, degrees about x, y and z (applied z first).'),
+  numberKey('item', 'scale', 'number', 1, '1',
+    'Uniform scale of the item about its own origin, before rot and coords (a mesh is drawn in its file\'s units times this).', { min: 1e-9 }),
   numberKey('item', 'radius', 'number', 1, '2',
     'Sphere or cylinder radius; portal size; for a cone the squared slope k in x²+y² = k·z².', { min: 0 }),
   numberKey('item', 'color', 'colour', 1, 'FFFFFF', 'Base colour.'),
   numberKey('item', 'color2', 'colour', 1, null,
     'Second colour for checkerboard and noise; by default 1 − color per channel.'),
   numberKey('item', 'reflect', 'percent', 1, '0', 'Mirror share, in percent.', { min: 0, max: 100 }),
-  numberKey('item', 'opacity', 'percent', 1, '100', '100 is opaque; less lets the ray through, straight on.', { min: 0, max: 100 }),
+  numberKey('item', 'opacity', 'percent', 1, '100', '100 is opaque; less lets the ray through, straight on (bent, with refract_index).', { min: 0, max: 100 }),
+  numberKey('item', 'refract_index', 'number', 1, null,
+    'Index of refraction of a see-through item (glass 1.5, water 1.33): light through it bends and partly reflects. Default none: straight through.',
+    { min: MIN_REFRACT_INDEX, max: MAX_REFRACT_INDEX }),
   numberKey('item', 'brightness', 'percent', 1, '0', 'Added to every channel of the colour before lighting, in percent.'),
   numberKey('item', 'intensity', 'percent', 1, '100', 'Scales the light the item receives (not its ambient term), in percent.'),
   numberKey('item', 'limits', 'number', 6, '0 0 0 0 0 0',
@@ -144,6 +190,9 @@ export const KEYS: readonly KeySpec[] = [
   numberKey('item', 'pnoise_freq', 'number', 1, '1', 'Base frequency of the noise.'),
   numberKey('item', 'pnoise_octave', 'integer', 1, '1', 'How many octaves of noise are summed.', { min: 0, max: MAX_NOISE_OCTAVES }),
   numberKey('item', 'pnoise_pers', 'number', 1, '1', 'Persistence: octave i is weighted by pnoise_pers^i.'),
+  { block: 'item', key: 'mesh', kind: 'path', minValues: 1, maxValues: 1, defaultText: null,
+    doc: 'For type mesh: the Wavefront OBJ file of its triangles, relative to the scene file (read like tex).' },
+  numberKey('item', 'smooth', 'flag', 1, '0', 'For type mesh: 1 interpolates vertex normals across faces; 0 shades each face flat.'),
   numberKey('item', 'group_id', 'integer', 1, null, 'Makes the item a template of group id, drawn only through its groups.'),
   numberKey('item', 'portal_id', 'integer', 1, null, 'Two portals with the same id are a pair.'),
   // group

@@ -4,9 +4,21 @@
  * docs/scene-language.md; a test checks the committed file is current.
  */
 
-import { BLOCKS, KEYS, MAX_BOUNCES, MAX_IMAGE_SIDE, MAX_NOISE_OCTAVES, MAX_RANDOM_RAYS, MAX_TREE_RAYS, describeExpected, keysOf } from './keys.ts';
+import {
+  BLOCKS,
+  DEFAULT_SAMPLING_THRESHOLD,
+  KEYS,
+  MAX_BOUNCES,
+  MAX_IMAGE_SIDE,
+  MAX_NOISE_OCTAVES,
+  MAX_RANDOM_RAYS,
+  MAX_SAMPLING_GRID,
+  MAX_TREE_RAYS,
+  describeExpected,
+  keysOf,
+} from './keys.ts';
 import { MAX_DRAWN_ITEMS, MAX_TRACED_SAMPLES } from './compile.ts';
-import { MAX_TEXTURE_SIDE } from './scene.ts';
+import { MAX_MESH_TRIANGLES, MAX_TEXTURE_SIDE } from './scene.ts';
 
 const INTRO = `# The \`.rt\` scene language
 
@@ -44,7 +56,7 @@ item {
 - **Numbers** are decimal, with an optional sign, a leading dot (\`.3\`) or an exponent (\`1e-3\`).
 - **Colours** are six hex digits \`RRGGBB\`, either case.
 - **Angles** are degrees. **Percentages** are whole-scale: \`reflect 20\` is a 20% mirror.
-- **Paths** (\`tex\`) are the rest of the line, relative to the scene file.
+- **Paths** (\`tex\`, \`mesh\`) are the rest of the line, relative to the scene file.
 - A key given twice in one block takes its last value. \`global\` and \`eye\` may appear more than
   once; a later block overrides the keys it sets.
 - Keys are lower case. An unknown key is a warning: it has no effect and the rest renders.
@@ -52,7 +64,7 @@ item {
 ## Coordinates
 
 Right-handed with **z up**. The eye looks along **+x**; **+y is to the left** of the image. Each
-item is placed by \`T = Translate(coords)·RotX·RotY·RotZ\`; an item drawn through a group gets
+item is placed by \`T = Translate(coords)·RotX·RotY·RotZ·Scale(scale)\`; an item drawn through a group gets
 \`T_group·T_item\` with \`T_group = Scale(size_mul)·Translate·RotX·RotY·RotZ\`. Shapes are defined in
 their own object space:
 
@@ -63,6 +75,7 @@ their own object space:
 | \`cylinder\` | axis z, radius \`radius\` | infinite along z unless cut |
 | \`cone\` | x² + y² = k·z² with k = \`radius\` | double and infinite unless cut |
 | \`portal\` | z = 0 where x² + 2y² ≤ \`radius\`² | pairs with the portal of the same \`portal_id\` |
+| \`mesh\` | the triangles of the OBJ file \`mesh\`, in its units | \`v\`, \`vt\`, \`vn\`, \`f\` (polygons fan-triangulated, negative indices); flat faces, or \`smooth 1\` for the vertex normals (\`vn\`, else angle-weighted from the faces); texture coordinates from \`vt\`; a bad line is a warning naming the file's line and is skipped |
 `;
 
 const OUTRO = `## Shading, in one paragraph
@@ -74,6 +87,23 @@ light the colour is shown flat. The ambient term \`colour · l_color · l_intens
 both. While bounces remain (\`max_reflect\`), a partly transparent item mixes in what lies
 behind it and a mirror mixes in its reflection. Only the final pixel is clamped to [0, 1].
 
+## Sampling
+
+\`sampling\` chooses where each pixel's camera rays go; k is \`highdef u\` (the whole number
+nearest it, at least 1, so 1 for a draft, where a traced cell stands for the pixel).
+
+| \`sampling\` | rays per pixel | where |
+|---|---|---|
+| \`corner\` (default) | u² × (1 + n) | the 2012 way: the image is traced at u× its size, each sample at its integer corner plus \`highdef n\` random rays around it, u×u samples averaged per pixel |
+| \`middle\` | 1 | the pixel's centre |
+| \`grid\` | k² | the centres of a regular k×k subdivision of the pixel |
+| \`random\` | k² | uniform random points of the pixel |
+| \`jittered\` | k² | one uniform random point in each of the k×k strata |
+| \`adaptive\` | 1, or about 2 + k² | one centre ray per pixel through the passes 32 to 1; then a last pass (the status says "refining edges") traces the centre rays again with a one-pixel border and gives k×k jittered rays to each pixel whose 8-bit colour differs from one of its 8 neighbours' by more than \`sampling_threshold\` (default ${DEFAULT_SAMPLING_THRESHOLD}) in some channel, as POV-Ray's \`+AM\` does |
+
+\`highdef n\` applies to \`corner\` only. Random points are seeded from the scene and the pixel, so
+a render is the same bytes every time, on any number of workers.
+
 ## Limits
 
 | what | limit | why |
@@ -82,11 +112,14 @@ behind it and a mirror mixes in its reflection. Only the final pixel is clamped 
 | traced samples (\`width·u × height·u\`) | ${MAX_TRACED_SAMPLES} (8192²) | the sample buffer is 3 bytes per sample |
 | \`highdef u\` | a whole number, or 1/k | samples must fill pixels evenly |
 | \`highdef n\` | 0 to ${MAX_RANDOM_RAYS} | each is a full extra camera ray per sample |
+| \`highdef u\` with \`sampling\` other than \`corner\` | at most ${MAX_SAMPLING_GRID} | k×k rays per pixel: ${MAX_SAMPLING_GRID ** 2} at most |
+| \`sampling_threshold\` | 0 to 255 | a difference of 8-bit colour steps |
 | \`max_reflect\` | 0 to ${MAX_BOUNCES} | each bounce is one level of recursion |
 | secondary rays per camera ray | ${MAX_TREE_RAYS} | items that both reflect and let light through split every ray in two; past the limit the tree stops splitting, with a warning when the scene allows it |
 | \`pnoise_octave\` | 0 to ${MAX_NOISE_OCTAVES} | beyond that the octaves' frequencies lose precision |
 | texture side | ${MAX_TEXTURE_SIDE} texels | larger images are refused with a warning; the item keeps its colour |
 | drawn items, group copies included | ${MAX_DRAWN_ITEMS} | every worker holds every item; groups multiply them |
+| triangles of one mesh | ${MAX_MESH_TRIANGLES} | every worker holds every mesh (once, however many items draw it), with its hierarchy |
 `;
 
 function keyTable(block: (typeof BLOCKS)[number]['name']): string {

@@ -4,7 +4,7 @@
  * it knows nothing of text positions beyond what diagnostics need, and nothing of rays.
  */
 
-import { SHAPE_TYPES, type ShapeType } from './keys.ts';
+import { SHAPE_TYPES, type SamplingStrategy, type ShapeType } from './keys.ts';
 
 /** Perlin post-functions, by the numbers of the `pnoise` key: 0 none, 1 plain, 2 rings, 3 cosine. */
 export type NoiseMode = 0 | 1 | 2 | 3;
@@ -22,6 +22,13 @@ export interface Texture {
 
 /** The largest texture side accepted, in texels. */
 export const MAX_TEXTURE_SIDE = 8192;
+
+/**
+ * The most triangles one mesh may have. Each costs the tracer its three indices and a share of the
+ * hierarchy and vertices (about 100 bytes with normals), in every worker when memory is not shared,
+ * so 4 M is about 400 MB: the benchmark's million-triangle terrain four times over.
+ */
+export const MAX_MESH_TRIANGLES = 4 * 1024 * 1024;
 
 /**
  * A triangle mesh, as read from a Wavefront OBJ file. A vertex is one distinct (position, texture
@@ -78,6 +85,8 @@ export interface SceneItems {
   readonly opacity: Float64Array;
   readonly brightness: Float64Array;
   readonly intensity: Float64Array;
+  /** `refract_index`, or 0 for none (light through the item goes straight on). */
+  readonly refractIndex: Float64Array;
   /** `xmin xmax ymin ymax zmin zmax` in object space (6 per item); an axis with min ≥ max is not cut. */
   readonly limits: Float64Array;
   /** Checker square size, or 0 for none. */
@@ -114,7 +123,7 @@ export interface SceneItems {
  */
 const COLUMN_BYTES: Record<Exclude<keyof SceneItems, 'count'>, number> = {
   worldFromObject: 128, objectFromWorld: 128, radius: 8, color: 24, color2: 24, reflect: 8, opacity: 8, brightness: 8,
-  intensity: 8, limits: 48, checkerSize: 8, textureScale: 8, noiseFrequency: 8, noisePersistence: 8,
+  intensity: 8, refractIndex: 8, limits: 48, checkerSize: 8, textureScale: 8, noiseFrequency: 8, noisePersistence: 8,
   texture: 4, portalPartner: 4, mesh: 4, sourceBlock: 4, groupBlock: 4,
   shape: 1, textureRepeat: 1, hasColourKey: 1, colourKey: 3, noiseMode: 1, noiseOctaves: 1, smooth: 1,
 };
@@ -148,6 +157,7 @@ export function newSceneItems(count: number): SceneItems {
     opacity: f64('opacity'),
     brightness: f64('brightness'),
     intensity: f64('intensity'),
+    refractIndex: f64('refractIndex'),
     limits: f64('limits'),
     checkerSize: f64('checkerSize'),
     textureScale: f64('textureScale'),
@@ -208,6 +218,8 @@ export interface SceneItem {
   readonly opacity: number;
   readonly brightness: number;
   readonly intensity: number;
+  /** 0 for none. */
+  readonly refractIndex: number;
   readonly limits: readonly number[];
   readonly checkerSize: number;
   readonly texture: number;
@@ -242,6 +254,7 @@ export function sceneItem(items: SceneItems, i: number): SceneItem {
     opacity: items.opacity[i],
     brightness: items.brightness[i],
     intensity: items.intensity[i],
+    refractIndex: items.refractIndex[i],
     limits: Array.from(items.limits.subarray(i * 6, i * 6 + 6)),
     checkerSize: items.checkerSize[i],
     texture: items.texture[i],
@@ -270,6 +283,10 @@ export function sceneItemList(items: SceneItems): SceneItem[] {
 export interface Light {
   readonly position: Vec3;
   readonly color: Rgb;
+  /** Diameter of the disc the light is (facing the point it lights); 0 for a point light. */
+  readonly size: number;
+  /** Shadow rays per hit towards the disc; 1 for a point light. */
+  readonly samples: number;
 }
 
 export interface Scene {
@@ -278,8 +295,12 @@ export interface Scene {
   readonly height: number;
   /** `highdef u`: samples per pixel along each axis (u > 1), or pixels per sample inverted (u < 1). */
   readonly supersample: number;
-  /** `highdef … n`: extra random rays per traced sample. */
+  /** `highdef … n`: extra random rays per traced sample (the `corner` strategy only). */
   readonly randomRays: number;
+  /** `sampling`: where each pixel's camera rays go (see `SamplingTag` in the tracer's layout). */
+  readonly sampling: SamplingStrategy;
+  /** `sampling_threshold`: 8-bit steps past which `adaptive` refines a pixel. */
+  readonly samplingThreshold: number;
   readonly distscreen: number;
   readonly maxBounces: number;
   /** `l_color × l_intensity`. */
@@ -297,15 +318,36 @@ export interface Scene {
   readonly meshes: readonly SceneMesh[];
   /**
    * Seeds the random rays; derived from the scene's content so renders are reproducible (0 for a
-   * scene without random rays, which nothing else reads it for).
+   * scene without random rays — no `highdef n` and no random, jittered or adaptive sampling —
+   * which nothing else reads it for).
    */
   readonly seed: number;
 }
 
-/** The traced buffer's size: `width·u × height·u` samples. */
-export function bufferSize(scene: Pick<Scene, 'width' | 'height' | 'supersample'>): { width: number; height: number } {
+/**
+ * The traced buffer's size: `width·u × height·u` samples for the `corner` strategy and for drafts
+ * (u < 1); otherwise one sample per pixel, `width × height`, each the mean of its k×k rays.
+ */
+export function bufferSize(scene: Pick<Scene, 'width' | 'height' | 'supersample' | 'sampling'>): { width: number; height: number } {
+  const scale = bufferScale(scene.supersample, scene.sampling);
   return {
-    width: Math.max(1, Math.round(scene.width * scene.supersample)),
-    height: Math.max(1, Math.round(scene.height * scene.supersample)),
+    width: Math.max(1, Math.round(scene.width * scale)),
+    height: Math.max(1, Math.round(scene.height * scale)),
   };
+}
+
+/**
+ * Buffer samples per pixel along each axis: `highdef u` for the `corner` strategy and for drafts
+ * (u < 1, where a buffer cell stands for the pixel), else 1.
+ */
+export function bufferScale(supersample: number, sampling: SamplingStrategy): number {
+  return sampling === 'corner' || supersample < 1 ? supersample : 1;
+}
+
+/**
+ * k, the side of the k×k rays a strategy other than `corner` traces per sample: the whole number
+ * nearest `highdef u`, at least 1 (so 1 for drafts). `middle` ignores it.
+ */
+export function samplingGridSide(supersample: number): number {
+  return Math.max(1, Math.round(supersample));
 }

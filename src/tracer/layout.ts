@@ -98,7 +98,11 @@ export const enum Header {
   UnpairedAt = 43,
   /** The most secondary rays (reflected or passed through) one camera ray's tree may hold. */
   RayTreeLimit = 44,
-  // 45–46 and 55–59 are other features' fields.
+  /** Where each pixel's camera rays go: a `SamplingTag` (`global.sampling`). */
+  Sampling = 45,
+  /** `sampling_threshold`: the 8-bit colour step past which the adaptive pass refines a pixel. */
+  SamplingThreshold = 46,
+  // 55–59 are other features' fields.
   /** Triangle meshes: their records (`MeshField`) and the data they point into. */
   MeshCount = 47,
   MeshesAt = 48,
@@ -107,14 +111,44 @@ export const enum Header {
 }
 export const HEADER_FIELDS = 51;
 
+/**
+ * Where a sample's camera rays go, with the numbers the packer writes for the `sampling` key's
+ * words. k is `highdef u` (at least 1): every strategy but `Corner` traces one buffer sample per
+ * pixel (per buffer cell for u < 1), the mean of its rays.
+ */
+export const enum SamplingTag {
+  /** The 2012 behaviour: u×u samples per pixel, each at its integer corner plus `highdef n` random rays. */
+  Corner = 0,
+  /** One ray through the pixel's centre. */
+  Middle = 1,
+  /** k×k rays at the centres of a regular k×k subdivision of the pixel. */
+  Grid = 2,
+  /** k×k rays at uniform random points of the pixel. */
+  Random = 3,
+  /** One uniform random ray in each of the pixel's k×k strata. */
+  Jittered = 4,
+  /** One centre ray, then (the refine pass) k×k jittered rays where a pixel differs from a neighbour. */
+  Adaptive = 5,
+}
+
+/**
+ * The side of a tile of the adaptive refine pass, in samples: it bounds the kernel's scratch of
+ * centre colours, which holds a tile and its one-sample border.
+ */
+export const REFINE_TILE_SIDE = 64;
+
 /** Fields of a light (f64 each). */
 export const enum LightField {
   /** World position (3). */
   Position = 0,
   /** Colour × intensity (3). */
   Color = 3,
+  /** `size`: the diameter of the disc the light is, facing the point it lights; 0 for a point light. */
+  Size = 6,
+  /** `samples`: shadow rays per hit towards the disc (1 for a point light). */
+  Samples = 7,
 }
-export const LIGHT_STRIDE = 6;
+export const LIGHT_STRIDE = 8;
 
 /**
  * Fields of a drawn item (f64 each). What a hit test reads comes first, so a candidate that is
@@ -166,13 +200,24 @@ export const enum ItemField {
   NoisePersistence = 57,
   /** Index of the paired portal, or −1. */
   PortalPartner = 58,
-  // 59 is another feature's field.
+  /**
+   * `refract_index`: the index of refraction of what the item encloses (its outward side is air,
+   * or the medium around it), or 0 for none: light through it goes straight on, as in 2012.
+   */
+  RefractIndex = 59,
   /** Index of the mesh a mesh item draws (its record in the meshes section), or −1. */
   Mesh = 60,
   /** 1 when a mesh item interpolates its vertex normals (`smooth 1`), 0 for flat faces. */
   Smooth = 61,
 }
 export const ITEM_STRIDE = 62;
+
+/**
+ * Room in the medium stack (the refracting items a ray is inside, innermost last): a ray enters
+ * at most one item per bounce, and `max_reflect` is at most 100 (`MAX_BOUNCES`), so the camera
+ * ray's tree never holds more than 100 at once. A test holds it above `MAX_BOUNCES`.
+ */
+export const MEDIUM_STACK_DEPTH = 104;
 
 /**
  * Fields of a hierarchy node (f64 each). Node 0 is the root. An inner node's first child follows

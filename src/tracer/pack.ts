@@ -5,7 +5,7 @@
  * `repackScene` copies the previous buffer and rewrites only what the edit changed.
  */
 
-import type { Scene, SceneItems, ShapeType, Texture, TriangleMesh } from '../scene-lang/index.ts';
+import type { SamplingStrategy, Scene, SceneItems, ShapeType, Texture, TriangleMesh } from '../scene-lang/index.ts';
 import { MAX_TREE_RAYS, SHAPE_TYPES, bufferSize } from '../scene-lang/index.ts';
 import { buildBvh, type BvhLayout } from './bvh.ts';
 import {
@@ -22,6 +22,7 @@ import {
   PAIR_STRIDE,
   PairField,
   PairKind,
+  SamplingTag,
   ShapeTag,
   TEXTURE_STRIDE,
   TextureField,
@@ -37,6 +38,14 @@ const TAG_OF_SHAPE: Record<ShapeType, ShapeTag> = {
   cone: ShapeTag.Cone,
   portal: ShapeTag.Portal,
   mesh: ShapeTag.Mesh,
+};
+const TAG_OF_SAMPLING: Record<SamplingStrategy, SamplingTag> = {
+  corner: SamplingTag.Corner,
+  middle: SamplingTag.Middle,
+  grid: SamplingTag.Grid,
+  random: SamplingTag.Random,
+  jittered: SamplingTag.Jittered,
+  adaptive: SamplingTag.Adaptive,
 };
 /** The tag of each shape by its index in `SHAPE_TYPES`, as the scene's items hold it. */
 const TAG_OF_SHAPE_INDEX = Uint8Array.from(SHAPE_TYPES, (name) => TAG_OF_SHAPE[name]);
@@ -417,11 +426,7 @@ function writeScene(scene: Scene, plan: PackPlan, allocate: SceneAllocator): Pac
   const packed = { buffer, byteOffset, byteLength };
   const views = writeHeader(packed, scene, plan.layout);
 
-  const lights = views.lights;
-  scene.lights.forEach((light, i) => {
-    lights.set(light.position, i * LIGHT_STRIDE + LightField.Position);
-    lights.set(light.color, i * LIGHT_STRIDE + LightField.Color);
-  });
+  writeLights(views.lights, scene);
   writeHierarchy(views, plan.bvh);
   views.lattice.set(LATTICE_HASH);
   writeMeshes(views, plan.meshes);
@@ -449,6 +454,16 @@ function writeScene(scene: Scene, plan: PackPlan, allocate: SceneAllocator): Pac
   return packed;
 }
 
+/** Writes every light's record. */
+function writeLights(lights: Float64Array, scene: Scene): void {
+  scene.lights.forEach((light, i) => {
+    lights.set(light.position, i * LIGHT_STRIDE + LightField.Position);
+    lights.set(light.color, i * LIGHT_STRIDE + LightField.Color);
+    lights[i * LIGHT_STRIDE + LightField.Size] = light.size;
+    lights[i * LIGHT_STRIDE + LightField.Samples] = light.samples;
+  });
+}
+
 /** Writes the header of `scene` with the counts and offsets of `layout`; returns the views of the sections. */
 function writeHeader(packed: PackedScene, scene: Scene, layout: Float64Array): ReturnType<typeof sceneViews> {
   const header = new Float64Array(packed.buffer, packed.byteOffset, HEADER_FIELDS);
@@ -470,6 +485,8 @@ function writeHeader(packed: PackedScene, scene: Scene, layout: Float64Array): R
   }
   header[Header.Seed] = scene.seed;
   header[Header.RayTreeLimit] = MAX_TREE_RAYS;
+  header[Header.Sampling] = TAG_OF_SAMPLING[scene.sampling];
+  header[Header.SamplingThreshold] = scene.samplingThreshold;
   return sceneViews(packed);
 }
 
@@ -518,6 +535,8 @@ function writeItem(records: Float64Array, items: SceneItems, i: number, plan: Pa
   records[at + ItemField.NoiseOctaves] = items.noiseOctaves[i];
   records[at + ItemField.NoisePersistence] = items.noisePersistence[i];
   records[at + ItemField.PortalPartner] = items.portalPartner[i];
+  // A portal's rays go out of its partner unbent (the compiler warns of the key there).
+  records[at + ItemField.RefractIndex] = shape === ShapeTag.Portal ? 0 : items.refractIndex[i];
   records[at + ItemField.Mesh] = meshOfItem(items, i, plan.meshes);
   records[at + ItemField.Smooth] = items.smooth[i];
 }
@@ -643,10 +662,7 @@ export function repackScene(previous: PackedRevision, scene: Scene, options: Pac
   new Uint8Array(buffer, byteOffset, byteLength).set(new Uint8Array(previous.packed.buffer, previous.packed.byteOffset, byteLength));
   const packed = { buffer, byteOffset, byteLength };
   const views = writeHeader(packed, scene, plan.layout);
-  scene.lights.forEach((light, i) => {
-    views.lights.set(light.position, i * LIGHT_STRIDE + LightField.Position);
-    views.lights.set(light.color, i * LIGHT_STRIDE + LightField.Color);
-  });
+  writeLights(views.lights, scene);
   let rewrittenItems = 0;
   for (let i = 0; i < items.count; i++) {
     if (!changed[i]) continue;
@@ -692,7 +708,7 @@ function markChangedRecords(before: SceneItems, after: SceneItems, changed: Uint
   numbers('objectFromWorld', 16);
   numbers('color', 3);
   numbers('color2', 3);
-  for (const name of ['reflect', 'opacity', 'brightness', 'intensity', 'checkerSize', 'textureScale'] as const) numbers(name, 1);
+  for (const name of ['reflect', 'opacity', 'brightness', 'intensity', 'checkerSize', 'textureScale', 'refractIndex'] as const) numbers(name, 1);
   for (const name of ['noiseFrequency', 'noisePersistence'] as const) numbers(name, 1);
   for (const name of ['textureRepeat', 'noiseMode', 'noiseOctaves', 'smooth'] as const) bytes(name);
   markChangedWords(before.portalPartner, after.portalPartner, 1, changed);

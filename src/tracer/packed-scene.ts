@@ -3,6 +3,7 @@
  * through: nothing outside the tracer reads the layout's offsets.
  */
 
+import { samplingSetup } from './sampling.ts';
 import {
   HEADER_FIELDS,
   Header,
@@ -11,6 +12,7 @@ import {
   LATTICE_BYTES,
   LIGHT_STRIDE,
   MESH_STRIDE,
+  LightField,
   NODE_STRIDE,
   PAIR_STRIDE,
   ShapeTag,
@@ -38,10 +40,34 @@ export function sampleBufferSize(packed: PackedScene): { width: number; height: 
   return { width: h[Header.BufferWidth], height: h[Header.BufferHeight] };
 }
 
-/** `highdef u`: samples per pixel along each axis (u > 1), or pixels per sample inverted (u < 1). */
+/**
+ * Buffer samples per pixel along each axis (u > 1), or pixels per sample inverted (u < 1): `highdef
+ * u` for the corner strategy and for drafts, else 1 (one sample per pixel, the mean of its rays).
+ */
 export function supersampling(packed: PackedScene): number {
-  return header(packed)[Header.Supersample];
+  return samplingSetup(header(packed)).bufferScale;
 }
+
+/** Whether the scene's pass plan ends with the adaptive refine pass (`REFINE_PASS`). */
+export function refinesEdges(packed: PackedScene): boolean {
+  return samplingSetup(header(packed)).refines;
+}
+
+/**
+ * What a sample of the refine pass may cost at most, in samples of the passes before it (one
+ * centre ray each): its centre ray again, its share of the tile's border, and k² jittered rays.
+ */
+export function refineSampleWeight(packed: PackedScene): number {
+  const grid = samplingSetup(header(packed)).grid;
+  return 2 + grid * grid;
+}
+
+/**
+ * The share of pixels the render estimate assumes the adaptive pass refines: at the default
+ * threshold `welcome` at `highdef 4` refines 30% of its pixels, and `sampling`, made of edges
+ * and far checkers, 47% (`npm run bench -- --sampling`).
+ */
+export const ESTIMATED_REFINED_SHARE = 0.3;
 
 /** How many items the scene draws, group copies included. */
 export function drawnItemCount(packed: PackedScene): number {
@@ -52,28 +78,50 @@ export function drawnItemCount(packed: PackedScene): number {
 export interface RenderCostFacts {
   /** Samples the render traces (width·u × height·u). */
   readonly samples: number;
-  /** `highdef … n`: extra random rays per sample. */
-  readonly randomRays: number;
+  /**
+   * Camera rays per sample, all passes together: 1 + n (corner), 1 (middle), k² (grid, random,
+   * jittered); adaptive: 1, plus the refine pass's centre rays again (a tile and its border, about
+   * 1) and k² for the `ESTIMATED_REFINED_SHARE` of pixels it refines.
+   */
+  readonly cameraRaysPerSample: number;
   readonly lights: number;
+  /** Shadow rays per hit towards all lights: 1 per point light, `samples` per disc light. */
+  readonly shadowRaysPerHit: number;
   readonly maxBounces: number;
   /** Whether any item reflects or lets light through (so rays go on after their first hit). */
   readonly bounces: boolean;
+  /** Whether any item refracts: its hits send a bent ray and a Fresnel reflection, two rays for one. */
+  readonly refracts: boolean;
 }
 
 export function renderCostFacts(packed: PackedScene): RenderCostFacts {
   const h = header(packed);
   const items = new Float64Array(packed.buffer, packed.byteOffset + h[Header.ItemsAt], h[Header.ItemCount] * ITEM_STRIDE);
   let bounces = false;
-  for (let at = 0; at < items.length && !bounces; at += ITEM_STRIDE) {
-    bounces = items[at + ItemField.Reflect] > 0 || items[at + ItemField.Opacity] < 1 || items[at + ItemField.Shape] === ShapeTag.Portal;
+  let refracts = false;
+  for (let at = 0; at < items.length && !refracts; at += ITEM_STRIDE) {
+    const through = items[at + ItemField.Opacity] < 1;
+    bounces ||= items[at + ItemField.Reflect] > 0 || through || items[at + ItemField.Shape] === ShapeTag.Portal;
+    refracts = through && items[at + ItemField.RefractIndex] > 0;
   }
+  const lights = new Float64Array(packed.buffer, packed.byteOffset + h[Header.LightsAt], h[Header.LightCount] * LIGHT_STRIDE);
+  let shadowRaysPerHit = 0;
+  for (let at = 0; at < lights.length; at += LIGHT_STRIDE) shadowRaysPerHit += lights[at + LightField.Size] > 0 ? lights[at + LightField.Samples] : 1;
   return {
     samples: h[Header.BufferWidth] * h[Header.BufferHeight],
-    randomRays: h[Header.RandomRays],
+    cameraRaysPerSample: cameraRaysPerSample(h),
     lights: h[Header.LightCount],
+    shadowRaysPerHit,
     maxBounces: h[Header.MaxBounces],
     bounces,
+    refracts,
   };
+}
+
+function cameraRaysPerSample(h: Float64Array): number {
+  const sampling = samplingSetup(h);
+  if (!sampling.refines) return sampling.raysPerSample;
+  return sampling.raysPerSample + 1 + ESTIMATED_REFINED_SHARE * sampling.grid * sampling.grid;
 }
 
 /** Typed views of every section, for the tracer's own reading. */

@@ -8,21 +8,24 @@
 
 import { PerformanceObserver } from 'node:perf_hooks';
 import { icosphere, terrain } from '../../src/meshes/generate.ts';
-import { SAMPLE_BYTES, createTileTracer, packScene, sampleCount, type Tile, type TraceEngine } from '../../src/tracer/index.ts';
+import { REFINE_PASS, SAMPLE_BYTES, createTileTracer, packScene, sampleCount, type Tile, type TraceEngine } from '../../src/tracer/index.ts';
 import { meshScene } from './mesh-scenes.ts';
 
 const engine = process.argv[2] as TraceEngine;
+/** `adaptive`: trace a tile of the adaptive refine pass (2×2 jittered rays where edges are) instead. */
+const adaptive = process.argv[3] === 'adaptive';
 
 const texture = { width: 4, height: 4, rgba: new Uint8Array(64).map((_, i) => (i % 4 === 3 ? (i % 8 === 3 ? 0 : 255) : i * 16)) };
 /**
- * Every shape, texture holes, noise, checkerboard, two lights, portals, reflection and
- * transparency; the last two spheres are made meshes (smooth with a holed texture by texture
- * coordinates, and flat with a checkerboard).
+ * Every shape, texture holes, noise, checkerboard, a point light and a disc light, portals,
+ * reflection, transparency and refraction; the last two spheres are made meshes (smooth with a
+ * holed texture by texture coordinates, and flat with a checkerboard).
  */
-const SCENE = `global {\n width 64\n height 64\n max_reflect 4\n}\neye {\n coords -100 0 0\n}\n` +
-  'light {\n coords -50 30 40\n}\nlight {\n coords -50 -30 40\n color 8080FF\n}\n' +
+const SCENE = `global {\n width 64\n height 64\n max_reflect 4\n${adaptive ? ' highdef 2\n sampling adaptive\n' : ''}}\neye {\n coords -100 0 0\n}\n` +
+  'light {\n coords -50 30 40\n}\nlight {\n coords -50 -30 40\n color 8080FF\n size 10\n samples 4\n}\n' +
   'item {\n type sphere\n radius 20\n reflect 50\n checkerboard 20\n}\n' +
   'item {\n type cylinder\n radius 5\n coords 10 30 0\n opacity 50\n pnoise 2\n pnoise_octave 3\n}\n' +
+  'item {\n type sphere\n radius 8\n coords -20 -10 10\n opacity 10\n refract_index 1.5\n}\n' +
   'item {\n type cone\n radius 0.1\n coords 10 -30 0\n limits 0 0 0 0 -20 20\n}\n' +
   'item {\n type plane\n coords 0 0 -20\n tex t.png\n tex_rep 1\n}\n' +
   'item {\n type portal\n coords 30 0 0\n rot 0 90 0\n radius 15\n portal_id 1\n}\n' +
@@ -46,9 +49,9 @@ async function collectionsDuring(work: () => void): Promise<number> {
 }
 
 const meshes = [terrain(12, { size: 40, height: 4 }), icosphere(2, 8)];
-const packed = packScene(meshScene(SCENE, meshes, [{ mesh: 0, smooth: true }, { mesh: 1 }], new Map([['t.png', texture]]), 1));
+const packed = packScene(meshScene(SCENE, meshes, [{ mesh: 0, smooth: true }, { mesh: 1 }], new Map([['t.png', texture]]), 2));
 const tracer = createTileTracer(packed, engine);
-const tile: Tile = { pass: 5, x0: 0, y0: 0, x1: 64, y1: 64 };
+const tile: Tile = { pass: adaptive ? REFINE_PASS : 5, x0: 0, y0: 0, x1: 64, y1: 64 };
 const out = new Uint8Array(sampleCount(tile) * SAMPLE_BYTES);
 const ids = new Int32Array(sampleCount(tile));
 const trace = (times: number) => () => {

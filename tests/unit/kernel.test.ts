@@ -8,7 +8,22 @@ import { readdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { loadSceneFile } from '../../src/node/load-scene.ts';
-import { SAMPLE_BYTES, createTileTracer, drawnItemCount, packScene, planTiles, renderSamples, sampleBufferSize, sampleCount, type PackedScene, type TraceEngine } from '../../src/tracer/index.ts';
+import {
+  REFINE_PASS,
+  SAMPLE_BYTES,
+  createTileTracer,
+  drawnItemCount,
+  packScene,
+  planTiles,
+  refinesEdges,
+  renderSamples,
+  sampleBufferSize,
+  sampleCount,
+  type PackedScene,
+  type TraceEngine,
+} from '../../src/tracer/index.ts';
+import { SAMPLING_STRATEGIES } from '../../src/scene-lang/index.ts';
+import { MAX_TREE_RAYS } from '../../src/scene-lang/keys.ts';
 import { icosphere, terrain, torusKnot } from '../../src/meshes/generate.ts';
 import { Header, ITEM_STRIDE, ItemField, PAIR_STRIDE, PairField, PairKind } from '../../src/tracer/layout.ts';
 import { sceneViews } from '../../src/tracer/packed-scene.ts';
@@ -21,13 +36,13 @@ const corpusSkip = corpusSkipReason();
 const corpus = corpusSkip ? [] : readdirSync(join(CORPUS_DIR, 'scenes')).filter((f) => f.endsWith('.rt')).map((f) => join(CORPUS_DIR, 'scenes', f));
 
 /**
- * The bytes and item ids of every tile of the first `passes` passes, one after another, and the
- * rays they took.
+ * The bytes and item ids of every tile of the first `passes` passes (the adaptive refine pass
+ * being the seventh), one after another, and the rays they took.
  */
 function traceCoarsePasses(packed: PackedScene, engine: TraceEngine, passes: number) {
   const { width, height } = sampleBufferSize(packed);
   const tracer = createTileTracer(packed, engine);
-  const tiles = planTiles(width, height).filter((tile) => tile.pass < passes);
+  const tiles = planTiles(width, height, refinesEdges(packed)).filter((tile) => tile.pass < passes);
   const samples = tiles.reduce((sum, tile) => sum + sampleCount(tile), 0);
   const bytes = new Uint8Array(samples * SAMPLE_BYTES);
   const ids = new Int32Array(samples);
@@ -58,8 +73,8 @@ describe('the WebAssembly kernel', () => {
 
   it.each(sceneNames())('writes the same item ids as the JavaScript tracer for the project scene %s', async (name) => {
     const { packed } = await loadSceneFile(scenePath(name));
-    const kernel = traceCoarsePasses(packed!, 'kernel', 6);
-    const javascript = traceCoarsePasses(packed!, 'javascript', 6);
+    const kernel = traceCoarsePasses(packed!, 'kernel', REFINE_PASS + 1);
+    const javascript = traceCoarsePasses(packed!, 'javascript', REFINE_PASS + 1);
     expect(kernel.ids).toEqual(javascript.ids);
     // Every id is an item or the background, and some camera ray hits something.
     const items = drawnItemCount(packed!);
@@ -75,6 +90,37 @@ describe('the WebAssembly kernel', () => {
     expect(kernel.ids).toEqual(javascript.ids);
     expect(kernel.rays).toEqual(javascript.rays);
     expect(kernel.rays.camera).toBeGreaterThan(0);
+  });
+});
+
+/** A small scene of edges for the sampling strategies: a checkered ball, thin posts, a checker floor. */
+const samplingScene = (sampling: string, highdef: string, threshold = '') =>
+  `global {\n width 40\n height 30\n distscreen 60\n highdef ${highdef}\n sampling ${sampling}\n${threshold ? ` sampling_threshold ${threshold}\n` : ''}}\n` +
+  'eye {\n coords -100 0 10\n}\nlight {\n coords -60 40 60\n}\n' +
+  'item {\n type sphere\n radius 22\n checkerboard 9\n color FF2000\n reflect 30\n}\n' +
+  'item {\n type cylinder\n coords -40 12 0\n radius 0.6\n color 20E040\n}\n' +
+  'item {\n type plane\n coords 0 0 -20\n checkerboard 4\n color F0F0F0\n}\n';
+
+describe('the WebAssembly kernel with each sampling strategy', () => {
+  const cases = SAMPLING_STRATEGIES.flatMap((sampling) =>
+    ['0.5', '1', '3', ...(sampling === 'corner' ? ['2 3'] : [])].map((highdef) => [sampling, highdef] as const),
+  );
+  it.each(cases)('traces sampling %s with highdef %s to the same bytes, item ids and rays as the JavaScript tracer', (sampling, highdef) => {
+    const { packed } = buildClean(samplingScene(sampling, highdef));
+    const kernel = traceCoarsePasses(packed, 'kernel', REFINE_PASS + 1);
+    const javascript = traceCoarsePasses(packed, 'javascript', REFINE_PASS + 1);
+    expect(differingBytes(kernel.bytes, javascript.bytes)).toBe(0);
+    expect(kernel.ids).toEqual(javascript.ids);
+    expect(kernel.rays).toEqual(javascript.rays);
+    expect(kernel.rays.camera).toBeGreaterThan(0);
+  });
+
+  it.each(['0', '5', '40', '255'])('refines the same samples as the JavaScript tracer at sampling_threshold %s', (threshold) => {
+    const { packed } = buildClean(samplingScene('adaptive', '4', threshold));
+    const kernel = renderSamples(packed, 'kernel');
+    const javascript = renderSamples(packed, 'javascript');
+    expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
+    expect(kernel.rays).toEqual(javascript.rays);
   });
 });
 
@@ -137,6 +183,47 @@ describe('the pairs of unbounded items the kernel tests two at a time', () => {
     const javascript = renderSamples(packed, 'javascript');
     expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
     expect(kernel.rays).toEqual(javascript.rays);
+  });
+});
+
+/**
+ * The optics at their edges: a glass ball inside water and one crossing its surface (nested and
+ * overlapping media), a slab of two planes, a camera under water (it starts inside a medium no
+ * ray entered), total internal reflection, a refracting mirror ball (three rays per hit) deep
+ * enough to reach the ray-tree limit, a holed texture on glass, and a disc light beside a point
+ * light with random rays.
+ */
+const OPTICS_SCENES = {
+  media:
+    'global {\n width 64\n height 48\n max_reflect 8\n}\neye {\n coords -120 0 40\n rot 0 20 0\n}\nlight {\n coords -50 30 80\n size 20\n samples 5\n}\nlight {\n coords 0 -60 60\n}\n' +
+    'item {\n type plane\n opacity 10\n color 3080c0\n refract_index 1.33\n limits -60 60 -60 60 0 0\n}\n' +
+    'item {\n type sphere\n coords 10 -10 -15\n radius 12\n opacity 5\n refract_index 1.5\n}\n' +
+    'item {\n type sphere\n coords 0 25 0\n radius 12\n opacity 0\n refract_index 1.6\n reflect 20\n}\n' +
+    'item {\n type plane\n coords 0 0 -40\n checkerboard 10\n}\n' +
+    'item {\n type plane\n coords 60 0 0\n rot 0 -80 0\n opacity 0\n refract_index 1.5\n}\n' +
+    'item {\n type plane\n coords 70 0 0\n rot 0 100 0\n opacity 0\n refract_index 1.5\n}\n' +
+    'item {\n type sphere\n coords 40 -30 10\n radius 8\n opacity 30\n refract_index 1.5\n tex t.png\n tex_rep 1\n}\n',
+  underWater:
+    'global {\n width 48\n height 48\n max_reflect 5\n highdef 1 2\n}\neye {\n coords 0 0 -30\n rot 0 -50 0\n}\nlight {\n coords 0 0 80\n size 30\n samples 3\n}\n' +
+    'item {\n type plane\n opacity 0\n refract_index 1.33\n}\n' +
+    'item {\n type plane\n coords 0 0 -80\n checkerboard 15\n}\nitem {\n type sphere\n coords 60 0 40\n radius 20\n color ff8000\n}\n',
+  deepTree:
+    'global {\n width 24\n height 24\n max_reflect 14\n}\neye {\n coords -60 0 0\n}\n' +
+    'item {\n type sphere\n radius 20\n opacity 0\n reflect 30\n refract_index 1.5\n}\n' +
+    'item {\n type sphere\n radius 8\n opacity 0\n refract_index 2\n}\nitem {\n type plane\n coords 0 0 -30\n checkerboard 8\n reflect 50\n}\n',
+};
+
+describe('the kernel on refraction and soft shadows', () => {
+  const texture = { width: 4, height: 4, rgba: new Uint8Array(64).map((_, i) => (i % 4 === 3 ? (i % 8 === 3 ? 0 : 128) : i * 16)) };
+  it.each(Object.entries(OPTICS_SCENES))('traces %s to the same bytes and rays as the JavaScript tracer', (name, text) => {
+    const { packed } = buildClean(text, new Map([['t.png', texture]]));
+    const kernel = renderSamples(packed, 'kernel');
+    const javascript = renderSamples(packed, 'javascript');
+    expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
+    expect(kernel.rays).toEqual(javascript.rays);
+    expect(kernel.rays.transmitted).toBeGreaterThan(0);
+    // Every camera ray's tree in the deep scene is cut at the limit.
+    if (name === 'deepTree') expect(kernel.rays.reflected + kernel.rays.transmitted).toBe(MAX_TREE_RAYS * kernel.rays.camera);
   });
 });
 

@@ -333,3 +333,21 @@ describe('a mesh scene rendered by worker threads', () => {
     expect(one.rays).toEqual(three.rays);
   });
 });
+
+describe('a refracting mesh', () => {
+  it('bends light as the glass sphere it approximates does: its winding tells entering from leaving', () => {
+    const text =
+      'global {\n width 100\n height 75\n distscreen 125\n max_reflect 8\n}\neye {\n coords -200 0 30\n rot 0 8 0\n}\nlight {\n coords -100 100 200\n}\n' +
+      'item {\n type plane\n coords 0 0 -40\n checkerboard 10\n}\nitem {\n type plane\n coords 120 0 0\n rot 0 -90 0\n checkerboard 15\n color ff8040\n}\n' +
+      'item {\n type sphere\n radius 40\n opacity 0\n refract_index 1.5\n}\n';
+    const sphere = renderSamples(packScene(meshScene(text, [], [])), 'kernel').image.samples;
+    const packed = packScene(meshScene(text, [icosphere(6, 40)], [{ mesh: 0, smooth: true }]));
+    const kernel = renderSamples(packed, 'kernel');
+    const javascript = renderSamples(packed, 'javascript');
+    expect(kernel.image.samples).toEqual(javascript.image.samples);
+    expect(kernel.rays).toEqual(javascript.rays);
+    let far = 0;
+    for (let i = 0; i < sphere.length; i++) if (Math.abs(sphere[i] - kernel.image.samples[i]) > 24) far++;
+    expect(far).toBeLessThan(sphere.length / 200);
+  });
+});

@@ -21,6 +21,12 @@ export let keptTriangle: i32 = 0;
 export let keptW0: f64 = 0;
 export let keptW1: f64 = 0;
 export let keptW2: f64 = 0;
+/**
+ * −1 when the last `meshWorldNormal` turned the triangle's own normal (by its winding: outward for
+ * a closed mesh wound counter-clockwise seen from outside) to face the ray, else 1: its product
+ * with the normal is the outward one refraction tells entering from leaving by.
+ */
+export let facing: f64 = 1;
 
 /** The distance of mesh item `at`'s nearest triangle hit that counts, or −1 (any one, for an any-hit query). */
 export function intersectMesh(at: usize): f64 {
@@ -168,7 +174,7 @@ export function meshWorldNormal(at: usize, dx: f64, dy: f64, dz: f64): void {
   let nx = e1y * e2z - e1z * e2y;
   let ny = e1z * e2x - e1x * e2z;
   let nz = e1x * e2y - e1y * e2x;
-  const facing: f64 = nx * dx + ny * dy + nz * dz > 0 ? -1 : 1;
+  facing = nx * dx + ny * dy + nz * dz > 0 ? -1 : 1;
   if (f64At(at, ItemField.Smooth) != 0) {
     const normals = meshData + <usize>f64At(record, MeshField.NormalsAt);
     const na = normals + ia * 24, nb = normals + ib * 24, nc = normals + ic * 24;

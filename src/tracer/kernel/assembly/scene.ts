@@ -7,7 +7,7 @@
  * `src/tracer/layout.ts` defines, imported from that very file.
  */
 
-import { HEADER_FIELDS, Header, ITEM_STRIDE, LIGHT_STRIDE, MAX_BVH_DEPTH, MESH_STRIDE, NODE_STRIDE, PAIR_STRIDE, TEXTURE_STRIDE } from '../../layout';
+import { HEADER_FIELDS, Header, ITEM_STRIDE, LIGHT_STRIDE, MAX_BVH_DEPTH, MEDIUM_STACK_DEPTH, MESH_STRIDE, NODE_STRIDE, PAIR_STRIDE, REFINE_TILE_SIDE, SamplingTag, TEXTURE_STRIDE } from '../../layout';
 
 export const ITEM_BYTES: usize = ITEM_STRIDE << 3;
 export const LIGHT_BYTES: usize = LIGHT_STRIDE << 3;
@@ -15,8 +15,12 @@ export const NODE_BYTES: usize = NODE_STRIDE << 3;
 export const TEXTURE_BYTES: usize = TEXTURE_STRIDE << 3;
 export const PAIR_BYTES: usize = PAIR_STRIDE << 3;
 export const MESH_BYTES: usize = MESH_STRIDE << 3;
-/** Bytes of one hierarchy walk's stack. */
+/** Bytes of one hierarchy walk's stack (the scene's, then a mesh's), the start of a worker's scratch area. */
 export const STACK_BYTES: usize = MAX_BVH_DEPTH * 2 * 4;
+/** Bytes of the medium stack that follows it: an item address (u32) per refracting item a ray is inside. */
+export const MEDIUM_BYTES: usize = MEDIUM_STACK_DEPTH * 4;
+/** Bytes of the refine pass's centre colours: a tile and its one-sample border, RGB. */
+export const CENTRES_BYTES: usize = (REFINE_TILE_SIDE + 2) * (REFINE_TILE_SIDE + 2) * 3;
 
 // Section addresses.
 export let items: usize = 0;
@@ -53,10 +57,22 @@ export let ambientG: f64 = 0;
 export let ambientB: f64 = 0;
 export let header: usize = 0;
 export let seed: i32 = 0;
+// Sampling, as `src/tracer/sampling.ts` `samplingSetup` reads it.
+export let sampling: i32 = SamplingTag.Corner;
+/** k: rays per sample along each axis (`samplingGridSide`: the whole number nearest u, at least 1). */
+export let samplingGrid: i32 = 1;
+/** Rays each sample of passes 32…1 traces. */
+export let raysPerSample: i32 = 1;
+/** Buffer samples per pixel along each axis: the camera's scale. */
+export let bufferScale: f64 = 1;
+export let samplingThreshold: f64 = 0;
 // This worker's scratch: the BVH stack (i32 node indices), a mesh hierarchy's stack (walked
-// inside a leaf of the scene's), then one last-blocker per light.
+// inside a leaf of the scene's), the medium stack, the refine pass's centre colours, then one
+// last-blocker per light.
 export let bvhStack: usize = 0;
 export let meshStack: usize = 0;
+export let mediumStack: usize = 0;
+export let centres: usize = 0;
 export let lastBlocker: usize = 0;
 
 /** Reads field `field` of the record at `record`. */
@@ -78,7 +94,7 @@ export let lastBlocker: usize = 0;
 }
 
 /**
- * Binds the scene at `scene` and the scratch area at `scratch` (2·STACK_BYTES + 4 bytes per light,
+ * Binds the scene at `scene` and the scratch area at `scratch` (`scratchBytes` of them,
  * owned by the calling worker alone).
  */
 export function bind(scene: usize, scratch: usize): void {
@@ -113,15 +129,25 @@ export function bind(scene: usize, scratch: usize): void {
   ambientG = f64At(h, Header.Ambient + 1);
   ambientB = f64At(h, Header.Ambient + 2);
   seed = toInt32(f64At(h, Header.Seed));
+  sampling = <i32>f64At(h, Header.Sampling);
+  samplingGrid = <i32>Math.max(1, Math.round(supersample));
+  raysPerSample =
+    sampling == SamplingTag.Corner ? 1 + randomRays
+    : sampling == SamplingTag.Middle || sampling == SamplingTag.Adaptive ? 1
+    : samplingGrid * samplingGrid;
+  bufferScale = sampling == SamplingTag.Corner || supersample < 1 ? supersample : 1;
+  samplingThreshold = f64At(h, Header.SamplingThreshold);
   bvhStack = scratch;
   meshStack = scratch + STACK_BYTES;
-  lastBlocker = scratch + 2 * STACK_BYTES;
+  mediumStack = meshStack + STACK_BYTES;
+  centres = mediumStack + MEDIUM_BYTES;
+  lastBlocker = centres + CENTRES_BYTES;
   for (let i = 0; i < lightCount; i++) store<usize>(lastBlocker + (<usize>i << 2), 0);
 }
 
 /** Bytes of scratch a worker needs for a scene of `lightCount` lights. */
 export function scratchBytes(lights: i32): usize {
-  return 2 * STACK_BYTES + (<usize>lights << 2);
+  return 2 * STACK_BYTES + MEDIUM_BYTES + CENTRES_BYTES + (<usize>lights << 2);
 }
 
 /** Numbers in the header, for a host's check that it and the kernel agree on the layout. */
