@@ -7,7 +7,9 @@
  * interception, so nothing is copied into the project. Then it measures how fast Stop answers
  * in the middle of the last pass (the heaviest tiles) of the heaviest corpus scene, and last how
  * the page answers while the 100,000-sphere scene (with `--million` also the 1,000,000 one) is
- * opened and typed into (bench/interactive.ts).
+ * opened and typed into (bench/interactive.ts). The million-triangle terrain (bench/terrain.ts) is
+ * among the scenes, unless `--quick`: its first opening (fetch, OBJ read, hierarchy build in the
+ * language worker, render) is timed too.
  */
 
 import { existsSync, mkdirSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
@@ -18,6 +20,7 @@ import { openApp, rayTrace, type StatusData } from '../tests/e2e/support/app-pag
 import { startPreview } from '../tests/e2e/support/preview-server.ts';
 import { measureInteractive, printInteractive, typeAndAwaitResults, type InteractiveResult } from './interactive.ts';
 import { SPHERE_SERIES, sphereSeriesScene } from './sphere-series.ts';
+import { BENCH_MODELS, terrainObj, terrainScene } from './terrain.ts';
 import { median } from './median.ts';
 
 const root = resolve(import.meta.dirname, '..');
@@ -75,6 +78,13 @@ const million = process.argv.includes('--million');
 const series = quick ? SPHERE_SERIES.slice(0, 3) : SPHERE_SERIES.filter((count) => million || count < 1_000_000);
 for (const count of series) {
   cases.push({ group: 'sphere series', name: `spheres-${count}`, fragment: `url=/bench-scenes/series/spheres-${count}.rt` });
+}
+// The terrain's OBJ file (written after the build, which empties dist/) beside a scene that draws it.
+const TERRAIN_CASE = 'terrain-1M';
+if (!quick) {
+  terrainObj();
+  writeFileSync(join(BENCH_MODELS, 'terrain.rt'), terrainScene());
+  cases.push({ group: 'meshes', name: TERRAIN_CASE, fragment: 'url=/bench-scenes/models/terrain.rt' });
 }
 if (only) cases.splice(0, cases.length, ...cases.filter((c) => only.includes(c.name)));
 /** The big scenes the page must stay interactive with, by sphere count. */
@@ -168,6 +178,7 @@ try {
   await serveBenchScenes(page);
   for (const c of stopOnly || interactiveOnly ? [] : cases) {
     // Opening a scene renders it: that first render warms the texture cache and the workers.
+    const openStarted = performance.now();
     try {
       await openScene(page, c.fragment);
     } catch (error) {
@@ -178,6 +189,9 @@ try {
       pageLost = true;
       break;
     }
+    // From the hash change to "done", as this process sees it (it polls): files, build, first render.
+    const msOpen = Math.round(performance.now() - openStarted);
+    if (c.name === TERRAIN_CASE) console.log(`${c.group.padEnd(14)}${c.name.padEnd(30)} opened and rendered in ${msOpen} ms (fetch, OBJ read, hierarchy build, render)`);
     const firstPass: number[] = [];
     const total: number[] = [];
     const statuses: StatusData[] = [];
@@ -210,6 +224,7 @@ try {
       name: c.name,
       msFirstPass: median(firstPass),
       msTotal: median(total),
+      msOpen,
       runs: total,
       stages,
       engine: typical.engine,

@@ -14,13 +14,13 @@
  * one JSON document.
  */
 
-import { terrain } from '../src/meshes/generate.ts';
+import { buildSceneWith } from '../src/scene-lang/index.ts';
 import { createTileTracer, packScene, planTiles, sampleBufferSize, sampleCount, SAMPLE_BYTES, type PackedScene, type TraceEngine } from '../src/tracer/index.ts';
 import { Header } from '../src/tracer/layout.ts';
 import { buildMeshHierarchy, meshHierarchy } from '../src/tracer/mesh-bvh.ts';
 import { sceneViews } from '../src/tracer/packed-scene.ts';
 import { median } from './median.ts';
-import { terrainScene } from './mesh-scene.ts';
+import { terrainMesh, terrainScene } from './terrain.ts';
 
 const args = process.argv.slice(2);
 const quick = args.includes('--quick');
@@ -42,7 +42,7 @@ function traceFrame(packed: PackedScene, engine: TraceEngine) {
   return { ms, rays: total, mraysPerSecond: total / ms / 1000 };
 }
 
-const mesh = terrain(side, { size: 1000, height: 60 });
+const mesh = terrainMesh(side);
 const triangles = mesh.triangles.length / 3;
 const buildMs: number[] = [];
 // The process's CPU time too: on a machine shared with other work, wall time counts the waits.
@@ -56,7 +56,9 @@ for (let run = 0; run < runs; run++) {
   buildCpuMs.push((used.user + used.system) / 1000);
 }
 meshHierarchy(mesh);
-const scene = terrainScene(mesh);
+// The scene `npm run bench:browser` opens, with the generated mesh handed over as a host's loader would.
+const meshPath = 'models/terrain.obj';
+const scene = buildSceneWith(terrainScene(), undefined, new Map([[meshPath, { mesh, problems: [], unlisted: 0 }]])).scene!;
 const packStarted = performance.now();
 const packed = packScene(scene);
 const packMs = performance.now() - packStarted;

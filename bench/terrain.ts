@@ -9,8 +9,16 @@ import { mkdirSync, statSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { terrain } from '../src/meshes/generate.ts';
 import { writeObj, type ObjWriteOptions } from '../src/meshes/write-obj.ts';
+import type { TriangleMesh } from '../src/scene-lang/index.ts';
 
 export const TERRAIN_SIDE = 707;
+/** Its extent and relief, in scene units: what `terrainScene`'s camera frames. */
+const TERRAIN_SHAPE = { size: 400, height: 30 };
+
+/** The benchmark's terrain, `side` vertices along each edge (`TERRAIN_SIDE` for the million triangles). */
+export function terrainMesh(side = TERRAIN_SIDE): TriangleMesh {
+  return terrain(side, TERRAIN_SHAPE);
+}
 const root = resolve(import.meta.dirname, '..');
 export const BENCH_MODELS = join(root, 'dist', 'bench-scenes', 'models');
 
@@ -33,7 +41,7 @@ export function terrainObj(name = 'terrain.obj', options: ObjWriteOptions = {}):
   mkdirSync(BENCH_MODELS, { recursive: true });
   // 9 significant digits, as an exporter of 32-bit floats writes them (enough to round-trip one);
   // the full 17 of a double would send every number down the reader's slow path, as no real file does.
-  const mesh = terrain(TERRAIN_SIDE, { size: 400, height: 30 });
+  const mesh = terrainMesh();
   writeFileSync(file, writeObj(mesh, { comment: `terrain(${TERRAIN_SIDE}): bench/terrain.ts`, digits: 9, ...options }));
   return file;
 }
