@@ -35,6 +35,8 @@ const SCENES: Record<string, string> = {
   sampling: 'sampling adaptive: a seventh pass refines edges with 4×4 jittered rays',
   refraction: 'refract_index: bent rays and Fresnel shares',
   'soft-shadows': 'light size and samples: seeded points on a disc light',
+  bunny: 'an OBJ mesh read in the language worker, smooth and flat',
+  meshes: 'generated OBJ meshes, checkerboards on them, a group drawing one mesh twice',
 };
 
 let server: PreviewServer;
