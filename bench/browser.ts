@@ -83,8 +83,9 @@ for (const count of series) {
 const TERRAIN_CASE = 'terrain-1M';
 if (!quick) {
   terrainObj();
-  writeFileSync(join(BENCH_MODELS, 'terrain.rt'), terrainScene());
-  cases.push({ group: 'meshes', name: TERRAIN_CASE, fragment: 'url=/bench-scenes/models/terrain.rt' });
+  // Beside the models folder, which its `mesh models/terrain.obj` names.
+  writeFileSync(join(BENCH_MODELS, '..', 'terrain.rt'), terrainScene());
+  cases.push({ group: 'meshes', name: TERRAIN_CASE, fragment: 'url=/bench-scenes/terrain.rt' });
 }
 if (only) cases.splice(0, cases.length, ...cases.filter((c) => only.includes(c.name)));
 /** The big scenes the page must stay interactive with, by sphere count. */
@@ -191,6 +192,9 @@ try {
     }
     // From the hash change to "done", as this process sees it (it polls): files, build, first render.
     const msOpen = Math.round(performance.now() - openStarted);
+    // A scene whose files did not load renders, with warnings: a figure of it would measure nothing.
+    const problems = await page.locator('#problems .problem').allTextContents();
+    if (problems.length) console.log(`${c.group.padEnd(14)}${c.name.padEnd(30)} has problems: ${problems.join(' | ')}`);
     if (c.name === TERRAIN_CASE) console.log(`${c.group.padEnd(14)}${c.name.padEnd(30)} opened and rendered in ${msOpen} ms (fetch, OBJ read, hierarchy build, render)`);
     const firstPass: number[] = [];
     const total: number[] = [];
