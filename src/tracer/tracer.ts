@@ -827,15 +827,22 @@ export class Tracer {
     let nx = e1y * e2z - e1z * e2y;
     let ny = e1z * e2x - e1x * e2z;
     let nz = e1x * e2y - e1y * e2x;
-    const facing = nx * hit[HitField.ObjectDirection] + ny * hit[HitField.ObjectDirection + 1] + nz * hit[HitField.ObjectDirection + 2] > 0 ? -1 : 1;
+    const odx = hit[HitField.ObjectDirection], ody = hit[HitField.ObjectDirection + 1], odz = hit[HitField.ObjectDirection + 2];
+    const facing = nx * odx + ny * ody + nz * odz > 0 ? -1 : 1;
     this.meshFacing = facing;
     if (m[at + ItemField.Smooth] !== 0) {
       const normals = records[record + MeshField.NormalsAt] / 8;
       const na = normals + ia * 3, nb = normals + ib * 3, nc = normals + ic * 3;
       const w0 = hit[HitField.Weights], w1 = hit[HitField.Weights + 1], w2 = hit[HitField.Weights + 2];
-      nx = w0 * numbers[na] + w1 * numbers[nb] + w2 * numbers[nc];
-      ny = w0 * numbers[na + 1] + w1 * numbers[nb + 1] + w2 * numbers[nc + 1];
-      nz = w0 * numbers[na + 2] + w1 * numbers[nb + 2] + w2 * numbers[nc + 2];
+      const bx = w0 * numbers[na] + w1 * numbers[nb] + w2 * numbers[nc];
+      const by = w0 * numbers[na + 1] + w1 * numbers[nb + 1] + w2 * numbers[nc + 1];
+      const bz = w0 * numbers[na + 2] + w1 * numbers[nb + 2] + w2 * numbers[nc + 2];
+      // Near a silhouette the blend can face away from the ray while the triangle faces it; there
+      // the triangle's own normal is kept, so that the normal always lies on the ray's side of the
+      // triangle (refraction tells entering from leaving by it, and a light behind it stays dark).
+      if (facing * (bx * odx + by * ody + bz * odz) < 0) {
+        nx = bx; ny = by; nz = bz;
+      }
     }
     nx *= facing; ny *= facing; nz *= facing;
     const o = at + ItemField.ObjectFromWorld;

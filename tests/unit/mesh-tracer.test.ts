@@ -27,6 +27,31 @@ const unit = (x: number, y: number, z: number): [number, number, number] => {
   return [x / length, y / length, z / length];
 };
 
+describe('a smooth mesh\'s shading normal', () => {
+  it('lies on the ray\'s side of the triangle it hit, at grazing hits near the silhouette too', () => {
+    // A coarse sphere (80 triangles): its blended normals lean far from its faces, so near the
+    // silhouette a blend can face away from a ray that hits the front of its triangle (turned, so
+    // that triangles straddle the outline seen along x).
+    const sphere = icosphere(1, 1);
+    const tracer = new Tracer(packedMeshScene(placedItem('scale 10;rot 17 29 41'), [sphere], [{ mesh: 0, smooth: true }]).packed);
+    const random = seededRandom(12);
+    let grazing = 0;
+    let hits = 0;
+    for (let ray = 0; ray < 20_000; ray++) {
+      // Rays along +x through points of a disc a little larger than the sphere's outline.
+      const y = (random() * 2 - 1) * 10.5, z = (random() * 2 - 1) * 10.5;
+      const hit = tracer.probe(-50, y, z, 1, 0, 0);
+      if (!hit) continue;
+      hits++;
+      if (Math.hypot(y, z) > 9) grazing++;
+      // d · n ≤ 0: the normal faces the ray (d is +x).
+      expect(hit.normal[0]).toBeLessThanOrEqual(0);
+    }
+    expect(hits).toBeGreaterThan(10_000);
+    expect(grazing).toBeGreaterThan(1_000);
+  });
+});
+
 describe('the watertight ray–triangle test', () => {
   // One triangle in the z = 0 plane: A at the origin, B on x, C on y.
   const single = triangleMesh([0, 0, 0, 4, 0, 0, 0, 4, 0], [0, 1, 2]);

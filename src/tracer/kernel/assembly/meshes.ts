@@ -178,9 +178,13 @@ export function meshWorldNormal(at: usize, dx: f64, dy: f64, dz: f64): void {
   if (f64At(at, ItemField.Smooth) != 0) {
     const normals = meshData + <usize>f64At(record, MeshField.NormalsAt);
     const na = normals + ia * 24, nb = normals + ib * 24, nc = normals + ic * 24;
-    nx = keptW0 * load<f64>(na) + keptW1 * load<f64>(nb) + keptW2 * load<f64>(nc);
-    ny = keptW0 * load<f64>(na, 8) + keptW1 * load<f64>(nb, 8) + keptW2 * load<f64>(nc, 8);
-    nz = keptW0 * load<f64>(na, 16) + keptW1 * load<f64>(nb, 16) + keptW2 * load<f64>(nc, 16);
+    const bx = keptW0 * load<f64>(na) + keptW1 * load<f64>(nb) + keptW2 * load<f64>(nc);
+    const by = keptW0 * load<f64>(na, 8) + keptW1 * load<f64>(nb, 8) + keptW2 * load<f64>(nc, 8);
+    const bz = keptW0 * load<f64>(na, 16) + keptW1 * load<f64>(nb, 16) + keptW2 * load<f64>(nc, 16);
+    // As `Tracer.meshWorldNormal`: the triangle's own normal where the blend faces away from the ray.
+    if (facing * (bx * dx + by * dy + bz * dz) < 0) {
+      nx = bx; ny = by; nz = bz;
+    }
   }
   nx *= facing; ny *= facing; nz *= facing;
   const o = at + (<usize>ItemField.ObjectFromWorld << 3);
