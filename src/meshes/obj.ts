@@ -99,12 +99,15 @@ export type ObjParse = Extract<MeshLoad, { readonly mesh: unknown }>;
 export function parseObj(text: string): ObjParse {
   const problems: MeshProblem[] = [];
   let unlisted = 0;
+  /** A bad line: listed up to MAX_LISTED_MESH_PROBLEMS, then only counted. */
   const problem = (line: number, column: number, message: string) => {
     if (problems.length < MAX_LISTED_MESH_PROBLEMS) problems.push({ line, column, message });
     else unlisted++;
   };
+  /** What is said of the whole file (a limit, the notes said once): always listed, however many bad lines came first. */
+  const fileProblem = (line: number, column: number, message: string) => void problems.push({ line, column, message });
   if (text.length > MAX_MESH_FILE_BYTES) {
-    problem(0, 0, `the file is ${text.length} characters long, more than the limit of ${MAX_MESH_FILE_BYTES}; it was not read`);
+    fileProblem(0, 0, `the file is ${text.length} characters long, more than the limit of ${MAX_MESH_FILE_BYTES}; it was not read`);
     return { mesh: null, problems, unlisted };
   }
 
@@ -302,7 +305,7 @@ export function parseObj(text: string): ObjParse {
       }
       const added = face.length - 2;
       if (triangles.length / 3 + added > MAX_MESH_TRIANGLES) {
-        problem(lineNumber, keywordStart - lineStart + 1, `the mesh has more than ${MAX_MESH_TRIANGLES} triangles by this face, the limit; the file is not used`);
+        fileProblem(lineNumber, keywordStart - lineStart + 1, `the mesh has more than ${MAX_MESH_TRIANGLES} triangles by this face, the limit; the file is not used`);
         overLimit = true;
         break;
       }
@@ -332,15 +335,15 @@ export function parseObj(text: string): ObjParse {
   const firstLine = (seen: Map<string, number>) => Math.min(...seen.values());
   const names = (seen: Map<string, number>) => [...seen.keys()].join(', ');
   if (ignoredSeen.size > 0) {
-    problem(firstLine(ignoredSeen), 1, `${names(ignoredSeen)} ${ignoredSeen.size === 1 ? 'is' : 'are'} read and ignored: the item's keys give the material, and the whole file is one mesh (said once, at the first)`);
+    fileProblem(firstLine(ignoredSeen), 1, `${names(ignoredSeen)} ${ignoredSeen.size === 1 ? 'is' : 'are'} read and ignored: the item's keys give the material, and the whole file is one mesh (said once, at the first)`);
   }
   if (unsupportedSeen.size > 0) {
-    problem(firstLine(unsupportedSeen), 1, `${names(unsupportedSeen)} ${unsupportedSeen.size === 1 ? 'is' : 'are'} not drawn: only faces (f) are (said once, at the first)`);
+    fileProblem(firstLine(unsupportedSeen), 1, `${names(unsupportedSeen)} ${unsupportedSeen.size === 1 ? 'is' : 'are'} not drawn: only faces (f) are (said once, at the first)`);
   }
   problems.sort((a, b) => a.line - b.line || a.column - b.column);
   if (overLimit) return { mesh: null, problems, unlisted };
   if (triangles.length === 0) {
-    problems.push({ line: 0, column: 0, message: 'the file has no faces (f lines), so there is nothing to draw' });
+    fileProblem(0, 0, 'the file has no faces (f lines), so there is nothing to draw');
     return { mesh: null, problems, unlisted };
   }
   return { mesh: buildMesh(), problems, unlisted };

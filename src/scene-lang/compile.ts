@@ -15,6 +15,7 @@ import {
   bufferSize,
   samplingGridSide,
   copySceneItemRows,
+  MAX_MESH_TRIANGLES,
   newSceneItems,
   resizeSceneItems,
   type Light,
@@ -978,6 +979,8 @@ function attachMeshes(
 ): SceneMesh[] {
   const list: SceneMesh[] = [];
   const byPath = new Map<string, number>();
+  /** Triangles of the meshes listed so far, each mesh once: held to MAX_MESH_TRIANGLES for the scene. */
+  let sceneTriangles = 0;
   const indexOf = new Int32Array(templates.count).fill(-1);
   // Each template is looked at once, where it is first drawn; its later copies take its index.
   const seen = new Uint8Array(templates.count);
@@ -1028,7 +1031,18 @@ function attachMeshes(
       if (load.unlisted > 0) {
         sink.warning(at.from, at.to, `mesh: ${path}: ${load.unlisted} more problem${load.unlisted === 1 ? '' : 's'} like these are not listed`);
       }
-      index = load.mesh ? list.push({ path, mesh: load.mesh }) - 1 : -1;
+      index = -1;
+      if (load.mesh) {
+        const triangles = load.mesh.triangles.length / 3;
+        if (sceneTriangles + triangles > MAX_MESH_TRIANGLES) {
+          sink.error(at.from, at.to,
+            `mesh: with "${path}" (${triangles} triangles) the scene's meshes would hold ${sceneTriangles + triangles} triangles, ` +
+              `more than the limit of ${MAX_MESH_TRIANGLES} for one scene (every worker holds them all); draw fewer or smaller meshes`);
+        } else {
+          sceneTriangles += triangles;
+          index = list.push({ path, mesh: load.mesh }) - 1;
+        }
+      }
       byPath.set(path, index);
     }
     indexOf[t] = index;

@@ -119,7 +119,7 @@ a render is the same bytes every time, on any number of workers.
 | \`pnoise_octave\` | 0 to ${MAX_NOISE_OCTAVES} | beyond that the octaves' frequencies lose precision |
 | texture side | ${MAX_TEXTURE_SIDE} texels | larger images are refused with a warning; the item keeps its colour |
 | drawn items, group copies included | ${MAX_DRAWN_ITEMS} | every worker holds every item; groups multiply them |
-| triangles of one mesh | ${MAX_MESH_TRIANGLES} | every worker holds every mesh (once, however many items draw it), with its hierarchy |
+| triangles of one mesh, and of all a scene's meshes together | ${MAX_MESH_TRIANGLES} | every worker holds every mesh (once, however many items draw it), with its hierarchy; a file over it is not used (a warning), a scene over it is an error on the \`mesh\` entry that passes it |
 `;
 
 function keyTable(block: (typeof BLOCKS)[number]['name']): string {

@@ -24,7 +24,8 @@ export interface Texture {
 export const MAX_TEXTURE_SIDE = 8192;
 
 /**
- * The most triangles one mesh may have. Each costs the tracer its three indices and a share of the
+ * The most triangles one mesh may have, and all the meshes of a scene together (each mesh counted
+ * once, however many items draw it). Each costs the tracer its three indices and a share of the
  * hierarchy and vertices (about 100 bytes with normals), in every worker when memory is not shared,
  * so 4 M is about 400 MB: the benchmark's million-triangle terrain four times over.
  */
@@ -317,9 +318,9 @@ export interface Scene {
   /** The triangle meshes that mesh items draw, each once however many items draw it. */
   readonly meshes: readonly SceneMesh[];
   /**
-   * Seeds the random rays; derived from the scene's content so renders are reproducible (0 for a
-   * scene without random rays — no `highdef n` and no random, jittered or adaptive sampling —
-   * which nothing else reads it for).
+   * Seeds the random rays and the soft lights' sample patterns; derived from the scene's content so
+   * renders are reproducible (0 for a scene with neither — no `highdef n`, no random, jittered or
+   * adaptive sampling and no light with a size — which nothing else reads it for).
    */
   readonly seed: number;
 }

@@ -7,7 +7,7 @@ import { icosphere } from '../../src/meshes/generate.ts';
 import { MAX_MESH_FILE_BYTES, parseObj, readObjFile } from '../../src/meshes/obj.ts';
 import { writeObj } from '../../src/meshes/write-obj.ts';
 import { loadSceneText } from '../../src/node/load-scene.ts';
-import { CompileCache, SceneDocument, buildSceneWith, compile, parse, sceneItem, type MeshLoad } from '../../src/scene-lang/index.ts';
+import { CompileCache, MAX_MESH_TRIANGLES, SceneDocument, buildSceneWith, compile, parse, sceneItem, type MeshLoad } from '../../src/scene-lang/index.ts';
 import { located } from '../support/scenes.ts';
 
 const TRIANGLE_OBJ = 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n';
@@ -30,6 +30,23 @@ describe('compiling mesh items', () => {
     const built = buildSceneWith('item {\n type sphere\n}\n' + meshItem(), undefined, loads({ 'tri.obj': TRIANGLE_OBJ }));
     expect(sceneItem(built.scene!.items, 0)).toMatchObject({ mesh: -1, smooth: false });
     expect(sceneItem(built.scene!.items, 1)).toMatchObject({ mesh: 0, smooth: false });
+  });
+
+  it('holds all a scene\'s meshes together to the triangle limit, counting a mesh once however often it is drawn', () => {
+    // Two meshes of 3/5 of the limit each (their triangles all one degenerate corner: only the count matters here).
+    const big = (): MeshLoad => {
+      const count = Math.ceil((MAX_MESH_TRIANGLES * 3) / 5);
+      return { mesh: { positions: new Float64Array(3), triangles: new Uint32Array(count * 3), normals: new Float64Array(3), uvs: null }, problems: [], unlisted: 0 };
+    };
+    const meshes = new Map([['a.obj', big()], ['b.obj', big()]]);
+    const item = (path: string) => `item {\n type mesh\n mesh ${path}\n}\n`;
+    expect(buildSceneWith(item('a.obj') + item('a.obj'), undefined, meshes).diagnostics).toEqual([]);
+    const over = buildSceneWith(item('a.obj') + item('b.obj'), undefined, meshes);
+    expect(over.scene).toBeNull();
+    expect(located(over.diagnostics)).toEqual([
+      `error 7:7-12 mesh: with "b.obj" (${Math.ceil((MAX_MESH_TRIANGLES * 3) / 5)} triangles) the scene's meshes would hold ${2 * Math.ceil((MAX_MESH_TRIANGLES * 3) / 5)} triangles, ` +
+        `more than the limit of ${MAX_MESH_TRIANGLES} for one scene (every worker holds them all); draw fewer or smaller meshes`,
+    ]);
   });
 
   it('is an error for a mesh item without mesh', () => {

@@ -207,6 +207,12 @@ describe('OBJ: every bad line, with its line and column', () => {
     expect(parsed.unlisted).toBe(5);
   });
 
+  it('always lists what it says of the whole file, however many bad lines came before', () => {
+    const parsed = parseObj(SQUARE + 'f 1 2\n'.repeat(MAX_LISTED_MESH_PROBLEMS + 5) + 'g body\nf 1 2 3\n');
+    expect(parsed.unlisted).toBe(5);
+    expect(parsed.problems.some((p) => p.message.startsWith('g is read and ignored'))).toBe(true);
+  });
+
   it('has no mesh, and says why, when no face could be read', () => {
     expect(problemsOf(parseObj(SQUARE))).toEqual(['0:0 the file has no faces (f lines), so there is nothing to draw']);
     const parsed = parseObj(SQUARE + 'f 1 2 9\n');
