@@ -28,8 +28,6 @@ export interface BuiltScene {
   readonly diagnostics: readonly Diagnostic[];
   /** Null when there is any error. */
   readonly scene: Scene | null;
-  /** Some texture could not be loaded (the compiler reported it on its `tex` line as a warning). */
-  readonly textureFailed: boolean;
   /**
    * Milliseconds each stage took, for benchmarks and status lines; `textures` is the loading of
    * every file the text names, textures and meshes alike (they load at the same time).
@@ -87,7 +85,6 @@ function compileParsed(
   const { textures, meshes } = loads;
   const compiled = compile(parsed.ast, text, { textures, meshes, cache });
   const diagnostics = [...parsed.diagnostics, ...compiled.diagnostics].sort((a, b) => a.from - b.from);
-  const textureFailed = textures !== undefined && [...textures.values()].some((load) => 'error' in load);
   const scene = hasErrors(diagnostics) ? null : compiled.scene;
-  return { text, diagnostics, scene, textureFailed, ms: { ...ms, compile: performance.now() - started } };
+  return { text, diagnostics, scene, ms: { ...ms, compile: performance.now() - started } };
 }

@@ -102,7 +102,6 @@ export const enum Header {
   Sampling = 45,
   /** `sampling_threshold`: the 8-bit colour step past which the adaptive pass refines a pixel. */
   SamplingThreshold = 46,
-  // 55–59 are other features' fields.
   /** Triangle meshes: their records (`MeshField`) and the data they point into. */
   MeshCount = 47,
   MeshesAt = 48,
@@ -307,3 +306,14 @@ export const TEXTURE_STRIDE = 3;
 
 /** The noise's permutation of 0…255, written twice so that `p[p[x] + y]` never wraps. */
 export const LATTICE_BYTES = 512;
+
+/**
+ * Constants of the seeded random choices and the soft lights' sample pattern, here because both
+ * tracers must use the same bits (the kernel compiles this file too).
+ */
+/** Mixed into the jitter's second axis, so that its two offsets are not the same hash. */
+export const JITTER_SECOND_AXIS_SALT = 0x5bd1e995;
+/** Mixed into the hash of a soft light's sample pattern, so that it is not the jitter's. */
+export const SOFT_SHADOW_SALT = 0x2f6b3c1d;
+/** The golden angle, π(3 − √5) radians, the sunflower pattern's turn per point, written out. */
+export const GOLDEN_ANGLE = 2.399963229728653;

@@ -8,6 +8,8 @@
  * to a call it does not inline, and per-ray code allocates nothing.
  */
 
+import { GOLDEN_ANGLE } from './layout.ts';
+
 /** Fields of the record `refract` reads and writes. */
 export const enum RefractionField {
   /** In: the unit direction of the ray (3). */
@@ -62,8 +64,6 @@ export function refract(record: Float64Array): boolean {
   return true;
 }
 
-/** The golden angle, π(3 − √5) radians, written out so both compilers read the same bits. */
-export const GOLDEN_ANGLE = 2.399963229728653;
 
 /** Fields of the record `discPoint` reads and writes. */
 export const enum DiscField {

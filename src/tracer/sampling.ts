@@ -10,7 +10,7 @@
 
 import { samplingGridSide } from '../scene-lang/scene.ts';
 import { mix32 } from './hash.ts';
-import { Header, SamplingTag } from './layout.ts';
+import { Header, JITTER_SECOND_AXIS_SALT, SamplingTag } from './layout.ts';
 
 /** What a tracer needs to know of the scene's sampling, read once from the header. */
 export interface SamplingSetup {
@@ -115,6 +115,6 @@ export class RayPlacer {
   private jitter(x: number, y: number, ray: number): void {
     const h = mix32(this.seed ^ mix32(x + mix32(y + mix32(ray))));
     this.position[0] = (mix32(h) >>> 0) / 4294967296 - 0.5;
-    this.position[1] = (mix32(h ^ 0x5bd1e995) >>> 0) / 4294967296 - 0.5;
+    this.position[1] = (mix32(h ^ JITTER_SECOND_AXIS_SALT) >>> 0) / 4294967296 - 0.5;
   }
 }

@@ -29,6 +29,7 @@ import {
   NODE_STRIDE,
   NodeField,
   NoiseTag,
+  SOFT_SHADOW_SALT,
   ShapeTag,
   TEXTURE_STRIDE,
   TextureField,
@@ -43,8 +44,6 @@ const LINEAR_EPSILON = 1e-12;
 const CHECKER_IMAGE_SIDE = 500;
 /** Portal rims fade in over this many squared units from the ellipse's edge. */
 const PORTAL_RIM_FALLOFF = 2000;
-/** Mixed into the hash of a soft light's sample pattern, so that it is not the jitter's. */
-export const SOFT_SHADOW_SALT = 0x2f6b3c1d;
 
 
 /** The hit record of `findNearest` (`Tracer.hit`), written once for the kept candidate. */

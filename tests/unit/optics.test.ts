@@ -10,7 +10,8 @@ import { describe, expect, it } from 'vitest';
 import { keySummary } from '../../src/app/rt-completion.ts';
 import { MAX_BOUNCES, MAX_SHADOW_SAMPLES, keySpec } from '../../src/scene-lang/keys.ts';
 import { MEDIUM_STACK_DEPTH } from '../../src/tracer/layout.ts';
-import { DISC_FIELDS, DiscField, GOLDEN_ANGLE, REFRACTION_FIELDS, RefractionField, discPoint, refract } from '../../src/tracer/optics.ts';
+import { DISC_FIELDS, DiscField, REFRACTION_FIELDS, RefractionField, discPoint, refract } from '../../src/tracer/optics.ts';
+import { GOLDEN_ANGLE } from '../../src/tracer/layout.ts';
 import { Tracer, renderSamples, type PackedScene } from '../../src/tracer/index.ts';
 import { build, buildClean, located } from '../support/scenes.ts';
 

@@ -8,7 +8,7 @@
  * (`src/tracer/passes.ts`): rows from the top, skipping those an earlier pass traced.
  */
 
-import { Header, SamplingTag } from '../../layout';
+import { Header, JITTER_SECOND_AXIS_SALT, SamplingTag } from '../../layout';
 import { bufferHeight, bufferScale, bufferWidth, centres, distscreen, f64At, header, raysPerSample, sampling, samplingGrid, samplingThreshold, seed } from './scene';
 import * as integrator from './integrator';
 import { trace } from './integrator';
@@ -25,7 +25,7 @@ let jitterY: f64 = 0;
 function jitter(x: i32, y: i32, ray: i32): void {
   const h = mix32(seed ^ mix32(x + mix32(y + mix32(ray))));
   jitterX = <f64>(<u32>mix32(h)) / 4294967296 - 0.5;
-  jitterY = <f64>(<u32>mix32(h ^ 0x5bd1e995)) / 4294967296 - 0.5;
+  jitterY = <f64>(<u32>mix32(h ^ JITTER_SECOND_AXIS_SALT)) / 4294967296 - 0.5;
 }
 
 // @ts-ignore: decorator

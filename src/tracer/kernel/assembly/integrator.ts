@@ -5,7 +5,7 @@
  * refracting one, and the mirror ray. As `Tracer.trace` in `src/tracer/tracer.ts` computes it.
  */
 
-import { ItemField, LightField, MEDIUM_STACK_DEPTH, ShapeTag } from '../../layout';
+import { ItemField, LightField, MEDIUM_STACK_DEPTH, SOFT_SHADOW_SALT, ShapeTag } from '../../layout';
 import { mix32 } from './hash';
 import * as optics from './optics';
 import { discPoint, refract } from './optics';
@@ -26,8 +26,6 @@ import { surfaceColour } from './surface';
 const SURFACE_OFFSET: f64 = 1e-4;
 /** Portal rims fade in over this many squared units from the ellipse's edge. */
 const PORTAL_RIM_FALLOFF: f64 = 2000;
-/** `SOFT_SHADOW_SALT` of `src/tracer/tracer.ts`. */
-const SOFT_SHADOW_SALT: i32 = 0x2f6b3c1d;
 
 export let reflectedRays: f64 = 0;
 /** Secondary rays in the tree of the camera ray being traced (the camera side resets it). */

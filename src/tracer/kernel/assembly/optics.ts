@@ -4,13 +4,13 @@
  * disc. Results come back in globals.
  */
 
+import { GOLDEN_ANGLE } from '../../layout';
+
 // @ts-ignore: decorator
 @external('host', 'sin') declare function hostSin(x: f64): f64;
 // @ts-ignore: decorator
 @external('host', 'cos') declare function hostCos(x: f64): f64;
 
-/** The golden angle, π(3 − √5) radians: `GOLDEN_ANGLE` of `src/tracer/optics.ts`. */
-const GOLDEN_ANGLE: f64 = 2.399963229728653;
 
 // The refracted unit direction of the last `refract` that answered true, and its reflectance.
 export let refractedX: f64 = 0;
