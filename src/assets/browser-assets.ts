@@ -8,17 +8,10 @@
  */
 
 import { assetUrl } from './asset-url.ts';
-import { fileTooLarge } from './file-size.ts';
+import { fileTooLarge, type AssetFailure, type AssetKind } from './asset-kind.ts';
 
-export type AssetFailure = { readonly error: string };
-
-/** What differs between kinds of file: how big one may be, and how its bytes become a load. */
-export interface BrowserAssetKind<Load> {
-  /** What the files are, in messages ("textures"). */
-  readonly noun: string;
-  readonly maxBytes: number;
-  decode(bytes: Uint8Array): Promise<Load | AssetFailure> | Load | AssetFailure;
-}
+/** A kind of file as the browser loads it: its decoder may answer later (`createImageBitmap`). */
+export type BrowserAssetKind<Load> = AssetKind<Load, Promise<Load | AssetFailure> | Load | AssetFailure>;
 
 /** Loads every requested file of the scene at project path `scenePath`, keyed by the path as written. */
 export type BrowserAssetLoader<Load> = (

@@ -8,17 +8,7 @@
 
 import { readFile, realpath, stat } from 'node:fs/promises';
 import { dirname, isAbsolute, relative, resolve } from 'node:path';
-import { fileTooLarge } from '../assets/file-size.ts';
-
-export type AssetFailure = { readonly error: string };
-
-/** What differs between kinds of file: how big one may be, and how its bytes become a load. */
-export interface NodeAssetKind<Load> {
-  /** What the files are, in messages ("textures"). */
-  readonly noun: string;
-  readonly maxBytes: number;
-  decode(bytes: Uint8Array): Load | AssetFailure;
-}
+import { fileTooLarge, type AssetFailure, type AssetKind } from '../assets/asset-kind.ts';
 
 /** `file` with its symbolic links resolved, or as given when it does not exist. */
 async function realFile(file: string): Promise<string> {
@@ -44,7 +34,7 @@ async function outsideRoots(file: string, roots: readonly string[], noun: string
  * by the path as written. Without `roots` any path is read (tests and tools on the project's own scenes).
  */
 export async function loadNodeAssets<Load>(
-  kind: NodeAssetKind<Load>,
+  kind: AssetKind<Load>,
   requests: readonly { readonly path: string }[],
   sceneFile: string,
   roots?: readonly string[],
