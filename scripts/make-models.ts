@@ -6,6 +6,7 @@
  *   icosphere.obj   a unit sphere, the icosahedron subdivided 6 times (81 920 triangles), exact normals
  *   torus-knot.obj  a (2, 3) torus knot of radius 1 and tube 0.3 (49 152 triangles), exact normals
  *   icosphere-1.obj a unit sphere subdivided once (80 triangles): facets big enough to see flat against smooth
+ *   hills.obj       a height field 1 wide (a 96×96 grid, 18 432 triangles) with texture coordinates (vt)
  *
  *   npx tsx scripts/make-models.ts [--force]
  *
@@ -54,6 +55,12 @@ const MODELS: readonly { file: string; comment: string; make: () => TriangleMesh
     file: 'icosphere-1.obj',
     comment: 'A unit sphere: an icosahedron subdivided once, 80 triangles. Written by scripts/make-models.ts.',
     make: async () => (await import('../src/meshes/generate.ts')).icosphere(1, 1),
+    normals: true,
+  },
+  {
+    file: 'hills.obj',
+    comment: 'A height field 1 wide and at most 0.06 high: terrain(96), 18432 triangles, with normals and texture coordinates. Written by scripts/make-models.ts.',
+    make: async () => (await import('../src/meshes/generate.ts')).terrain(96, { size: 1, height: 0.06 }),
     normals: true,
   },
   {

@@ -37,6 +37,7 @@ const SCENES: Record<string, string> = {
   'soft-shadows': 'light size and samples: seeded points on a disc light',
   bunny: 'an OBJ mesh read in the language worker, smooth and flat',
   meshes: 'generated OBJ meshes, checkerboards on them, a group drawing one mesh twice',
+  hills: 'a mesh textured through its vt coordinates',
 };
 
 let server: PreviewServer;
