@@ -4,23 +4,32 @@
  * put a diagnostic outside its text, return a non-finite colour or take over 2 s.
  */
 
-import { readFileSync, readdirSync } from 'node:fs';
+import { execFile } from 'node:child_process';
+import { readdirSync } from 'node:fs';
 import { join } from 'node:path';
+import { promisify } from 'node:util';
 import { describe, expect, it } from 'vitest';
 import { KNOWN_FAULTS } from '../fuzz/known.ts';
-import { REGRESSIONS_DIR, loadSeeds, minimise, runCases, type FuzzFailure } from '../fuzz/fuzz.ts';
+import { REGRESSIONS_DIR, loadSeeds, minimise, type FuzzFailure } from '../fuzz/fuzz.ts';
 import { makeCase } from '../fuzz/mutate.ts';
 import { checkCase } from '../fuzz/pipeline.ts';
+import { REPO_ROOT } from '../support/shared.ts';
 
+const run = promisify(execFile);
+const ROUND_PROCESS = join(REPO_ROOT, 'tests/fuzz/round-process.ts');
+/** Runs cases in a child process, so that each case's time is the code's own (see round-process.ts). */
+async function failuresInChild(...args: string[]): Promise<FuzzFailure[]> {
+  const { stdout } = await run(process.execPath, ['--import', 'tsx', ROUND_PROCESS, ...args], { cwd: REPO_ROOT, maxBuffer: 64 * 1024 * 1024 });
+  return JSON.parse(stdout.trim().split('\n').pop()!) as FuzzFailure[];
+}
 const ROUND_SEED = 1;
 const ROUND_CASES = 10_000;
 
 const describeFailure = (f: FuzzFailure) => `case ${f.index} (${f.fault.kind}): ${f.fault.detail.split('\n')[0]}`;
 
 describe('the fuzzer', () => {
-  it(`runs a fixed-seed round of ${ROUND_CASES} cases without a fault`, () => {
-    const failures: FuzzFailure[] = [];
-    runCases(loadSeeds(), ROUND_SEED, 0, ROUND_CASES, (failure) => failures.push(failure));
+  it(`runs a fixed-seed round of ${ROUND_CASES} cases without a fault`, async () => {
+    const failures = await failuresInChild(String(ROUND_SEED), String(ROUND_CASES));
     const unexplained = failures.filter((failure) => !KNOWN_FAULTS.some((known) => known.explains(failure)));
     expect(unexplained.map(describeFailure)).toEqual([]);
   });
@@ -40,8 +49,8 @@ describe('the fuzzer', () => {
     expect(await minimise(text, 'throw', check)).toBe('KEEP-1\nKEEP-2');
   });
 
-  it.each(readdirSync(REGRESSIONS_DIR).filter((f) => f.endsWith('.rt')))('regression scene %s passes', (file) => {
-    expect(checkCase(readFileSync(join(REGRESSIONS_DIR, file), 'utf8'))).toBeNull();
+  it.each(readdirSync(REGRESSIONS_DIR).filter((f) => f.endsWith('.rt')))('regression scene %s passes', async (file) => {
+    expect((await failuresInChild('--scenes', join(REGRESSIONS_DIR, file))).map((f) => f.fault)).toEqual([]);
   });
 
   // it.fails: these pass while the fault is there; when src/tracer fixes it, they fail, and the
