@@ -54,7 +54,9 @@ export const EXTREME_NUMBERS: readonly string[] = [
 const NUMBER_TOKEN = /[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?/g;
 const KEY_NAMES = [...new Set(KEYS.map((k) => k.key))];
 const BLOCK_NAMES = BLOCKS.map((b) => b.name);
-const WORDS = [...KEY_NAMES, ...BLOCK_NAMES, 'plane', 'sphere', 'cylinder', 'cone', 'portal', '{', '}', '#', 'FFFFFF', '000000', 'tex.png', 'missing.png'];
+/** Every word a `choice` key takes (the shapes, the sampling strategies), from the key table. */
+const CHOICE_WORDS = [...new Set(KEYS.flatMap((k) => k.choices ?? []))];
+const WORDS = [...KEY_NAMES, ...BLOCK_NAMES, ...CHOICE_WORDS, '{', '}', '#', 'FFFFFF', '000000', 'tex.png', 'missing.png', 'model.obj'];
 
 type Mutation = (text: string, random: Random, others: readonly string[]) => string;
 

@@ -5,7 +5,8 @@
  * to bytes) and by the WebAssembly kernel, which must give the same bytes.
  */
 
-import { buildSceneWith, parse, textureRequests, type Diagnostic, type Scene, type TextureLoad } from '../../src/scene-lang/index.ts';
+import { icosphere } from '../../src/meshes/generate.ts';
+import { buildSceneWith, meshRequests, parse, textureRequests, type Diagnostic, type MeshLoad, type Scene, type TextureLoad } from '../../src/scene-lang/index.ts';
 import { bufferSize } from '../../src/scene-lang/scene.ts';
 import { SAMPLE_BYTES, TileRenderer, createTileTracer, packScene, planTiles, sampleCount } from '../../src/tracer/index.ts';
 
@@ -39,6 +40,14 @@ function fuzzTextures(paths: readonly string[]): Map<string, TextureLoad> {
   return loads;
 }
 
+/** The mesh every fuzzed `mesh` path loads: a coarse sphere (80 triangles), one object for every case. */
+const FUZZ_MESH = icosphere(1, 1);
+
+/** A mesh for every path a scene names, so fuzzed scenes reach the mesh code, or a failure for paths containing "missing". */
+function fuzzMeshes(paths: readonly string[]): Map<string, MeshLoad> {
+  return new Map(paths.map((path): [string, MeshLoad] => [path, path.includes('missing') ? { error: 'no such file (fuzz)' } : { mesh: FUZZ_MESH, problems: [], unlisted: 0 }]));
+}
+
 /** The first way a diagnostic disagrees with its text, or null. */
 export function diagnosticRangeFault(text: string, diagnostic: Diagnostic): string | null {
   const { from, to, line, column } = diagnostic;
@@ -54,17 +63,22 @@ export function diagnosticRangeFault(text: string, diagnostic: Diagnostic): stri
   return null;
 }
 
-/** The scene at a small size: the centre of its image (the eye and lens unchanged), fewer random rays. */
+/**
+ * The scene at a small size: the centre of its image (the eye and lens unchanged), fewer random
+ * rays, and a supersampling of at most the buffer's side (at `highdef 65` even one pixel would be
+ * 65×65 samples, each with a ray tree of up to MAX_TREE_RAYS: seconds of bounded work, not a hang).
+ */
 function shrink(scene: Scene): Scene {
-  const u = scene.supersample;
+  const u = Math.min(scene.supersample, FUZZ_BUFFER_SIDE);
   const side = (pixels: number) => Math.max(1, Math.min(pixels, Math.floor(FUZZ_BUFFER_SIDE / u)));
-  return { ...scene, width: side(scene.width), height: side(scene.height), randomRays: Math.min(scene.randomRays, FUZZ_RANDOM_RAYS) };
+  return { ...scene, supersample: u, width: side(scene.width), height: side(scene.height), randomRays: Math.min(scene.randomRays, FUZZ_RANDOM_RAYS) };
 }
 
 /** Runs one case to its end; throws only when the product does. */
 function runPipeline(text: string): CaseFault | null {
-  // The hosts' pipeline (buildScene), with textures at hand: the requests come from a parse of its own.
-  const built = buildSceneWith(text, fuzzTextures(textureRequests(parse(text).ast).map((r) => r.path)));
+  // The hosts' pipeline (buildScene), with textures and meshes at hand: the requests come from a parse of its own.
+  const { ast } = parse(text);
+  const built = buildSceneWith(text, fuzzTextures(textureRequests(ast).map((r) => r.path)), fuzzMeshes(meshRequests(ast).map((r) => r.path)));
   for (const diagnostic of built.diagnostics) {
     const fault = diagnosticRangeFault(text, diagnostic);
     if (fault) return { kind: 'range', detail: fault };
