@@ -172,7 +172,7 @@ export const KEYS: readonly KeySpec[] = [
   numberKey('item', 'reflect', 'percent', 1, '0', 'Mirror share, in percent.', { min: 0, max: 100 }),
   numberKey('item', 'opacity', 'percent', 1, '100', '100 is opaque; less lets the ray through, straight on (bent, with refract_index).', { min: 0, max: 100 }),
   numberKey('item', 'refract_index', 'number', 1, null,
-    'Index of refraction of a see-through item (glass 1.5, water 1.33): light through it bends and partly reflects. Default none: straight through.',
+    'Index of refraction of a see-through item (glass 1.5, water 1.33): light through it bends and partly reflects, and shadow rays pass it. Default none: straight through.',
     { min: MIN_REFRACT_INDEX, max: MAX_REFRACT_INDEX }),
   numberKey('item', 'brightness', 'percent', 1, '0', 'Added to every channel of the colour before lighting, in percent.'),
   numberKey('item', 'intensity', 'percent', 1, '100', 'Scales the light the item receives (not its ambient term), in percent.'),

@@ -582,7 +582,9 @@ function pairUnbounded(items: SceneItems, unbounded: Int32Array, holes: Uint8Arr
   for (const i of unbounded) {
     const shape = TAG_OF_SHAPE_INDEX[items.shape[i]];
     let kind: PairKind | null = null;
-    if (limitAxes(items, i) === 0 && !holes[i]) {
+    // Refracting see-through items are tested one by one: a shadow ray passes them (`intersectItem`).
+    const shadowClear = items.refractIndex[i] > 0 && items.opacity[i] < 1;
+    if (limitAxes(items, i) === 0 && !holes[i] && !shadowClear) {
       if (shape === ShapeTag.Plane) kind = PairKind.Plane;
       else if (shape === ShapeTag.Cylinder) kind = PairKind.Cylinder;
       else if (shape === ShapeTag.Sphere && uniformScale(items.worldFromObject, i) > 0) kind = PairKind.WorldSphere;

@@ -280,6 +280,9 @@ export class Tracer {
    */
   private intersectItem(at: number): boolean {
     const m = this.items;
+    // A see-through refracting item lets a shadow ray through (its light bends, which a shadow
+    // ray does not follow; no caustics): otherwise glass and water would cast full shadows.
+    if (this.anyHit && m[at + ItemField.RefractIndex] > 0 && m[at + ItemField.Opacity] < 1) return false;
     const ray = this.ray;
     const ox = ray[0], oy = ray[1], oz = ray[2], dx = ray[3], dy = ray[4], dz = ray[5];
     if (m[at + ItemField.WorldSphere] !== 0) {
@@ -863,7 +866,7 @@ export class Tracer {
    * The share of light `light` (a disc, size > 0) that reaches the point in `litPoint`, into
    * `visibleShareOfLight`: `samples` shadow rays go to spread points of the disc (`discPoint`),
    * which faces the point, and the share is the fraction not blocked. Blockers are as for a point
-   * light: any hit, whatever its opacity. The pattern's turn is a hash of the scene seed, the
+   * light (`intersectItem`: any hit but a see-through refracting item). The pattern's turn is a hash of the scene seed, the
    * sample, the camera ray, the light and the hit's place in the ray's tree, so every tracer
    * draws the same points.
    */

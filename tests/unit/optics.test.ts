@@ -9,9 +9,8 @@
 import { describe, expect, it } from 'vitest';
 import { keySummary } from '../../src/app/rt-completion.ts';
 import { MAX_BOUNCES, MAX_SHADOW_SAMPLES, keySpec } from '../../src/scene-lang/keys.ts';
-import { MEDIUM_STACK_DEPTH } from '../../src/tracer/layout.ts';
 import { DISC_FIELDS, DiscField, REFRACTION_FIELDS, RefractionField, discPoint, refract } from '../../src/tracer/optics.ts';
-import { GOLDEN_ANGLE } from '../../src/tracer/layout.ts';
+import { GOLDEN_ANGLE, MEDIUM_STACK_DEPTH } from '../../src/tracer/layout.ts';
 import { Tracer, renderSamples, type PackedScene } from '../../src/tracer/index.ts';
 import { build, buildClean, located } from '../support/scenes.ts';
 
@@ -398,3 +397,23 @@ function countMisses(samples: Uint8Array): number {
   for (let i = 0; i < samples.length; i += 3) if (samples[i] === 0 && samples[i + 1] === 0 && samples[i + 2] === 0) misses++;
   return misses;
 }
+
+describe('shadows of refracting items', () => {
+  // The eye looks along +x at a wall (x = 150); the light is high above it, and a see-through
+  // sheet at z = 150 lies across the light's path to the wall, not across the eye's.
+  const scene = (sheet: string) =>
+    'global {\n width 9\n height 9\n distscreen 100\n max_reflect 2\n}\neye {\n coords 0 0 0\n}\nlight {\n coords 100 0 300\n}\n' +
+    'item {\n type plane\n coords 150 0 0\n rot 0 90 0\n}\n' +
+    `item {\n type plane\n coords 150 0 150\n limits -60 60 -60 60 0 0\n ${sheet}\n}\n`;
+  // The centre pixel (its ray through the pixel's corner, half a pixel off the axis), lit at about
+  // |n·l| = 50/√(50² + 300²) of white, or black in shadow.
+  const centre = (sheet: string, engine: 'javascript' | 'kernel') => renderSamples(buildClean(scene(sheet)).packed, engine).image.samples[(4 * 9 + 4) * 3];
+  const lit = Math.floor(255 * (50 / Math.hypot(50, 300)));
+
+  it.each(['javascript', 'kernel'] as const)('%s: a see-through refracting item lets shadow rays through; other items still block them', (engine) => {
+    expect(Math.abs(centre('opacity 10\n refract_index 1.5', engine) - lit)).toBeLessThanOrEqual(2);
+    expect(centre('opacity 10', engine)).toBe(0);
+    // An opaque item with an index (which the compiler warns has no effect) still casts its shadow.
+    expect(centre('refract_index 1.5', engine)).toBe(0);
+  });
+});

@@ -9,7 +9,7 @@
  */
 
 import { ItemField, ShapeTag } from '../../layout';
-import { intersectMesh } from './meshes';
+import { anyHit, intersectMesh } from './meshes';
 import { f64At } from './scene';
 import { textureAlpha } from './surface';
 
@@ -44,6 +44,8 @@ export let limitItem: usize = 0;
  * (its far root is not tried).
  */
 export function intersect(at: usize): f64 {
+  // As `Tracer.intersectItem`: a see-through refracting item lets a shadow ray through.
+  if (anyHit && f64At(at, ItemField.RefractIndex) > 0 && f64At(at, ItemField.Opacity) < 1) return -1;
   const ox = rayOX, oy = rayOY, oz = rayOZ, dx = rayDX, dy = rayDY, dz = rayDZ;
   if (f64At(at, ItemField.WorldSphere) != 0) {
     // A plain sphere, in world space: |o + t·d − c|² = R², with |d| = 1.
