@@ -866,9 +866,9 @@ export class Tracer {
    * The share of light `light` (a disc, size > 0) that reaches the point in `litPoint`, into
    * `visibleShareOfLight`: `samples` shadow rays go to spread points of the disc (`discPoint`),
    * which faces the point, and the share is the fraction not blocked. Blockers are as for a point
-   * light (`intersectItem`: any hit but a see-through refracting item). The pattern's turn is a hash of the scene seed, the
-   * sample, the camera ray, the light and the hit's place in the ray's tree, so every tracer
-   * draws the same points.
+   * light (`intersectItem`: any hit but a see-through refracting item). The pattern's turn is a
+   * hash of the scene seed, the sample, the camera ray, the light and the hit's place in the ray's
+   * tree, so every tracer draws the same points.
    */
   private visibleShare(light: number): void {
     const lights = this.lights;
