@@ -790,15 +790,23 @@ export class Tracer {
         nx = 0; ny = 0; nz = 1;
     }
     const w = at + ItemField.WorldFromObject;
-    let wx = m[w] * nx + m[w + 1] * ny + m[w + 2] * nz;
-    let wy = m[w + 4] * nx + m[w + 5] * ny + m[w + 6] * nz;
-    let wz = m[w + 8] * nx + m[w + 9] * ny + m[w + 10] * nz;
+    this.setUnitNormal(
+      m[w] * nx + m[w + 1] * ny + m[w + 2] * nz,
+      m[w + 4] * nx + m[w + 5] * ny + m[w + 6] * nz,
+      m[w + 8] * nx + m[w + 9] * ny + m[w + 10] * nz,
+    );
+  }
+
+  /**
+   * Writes (wx, wy, wz) made unit into `normal`. With no direction to be had (a zero, or a cone of
+   * k = 1e308 whose tan(k²) is NaN) the normal is zero, as at a point where it vanishes, rather
+   * than NaN in every colour it touches.
+   */
+  private setUnitNormal(wx: number, wy: number, wz: number): void {
     const length = Math.sqrt(wx * wx + wy * wy + wz * wz);
     if (length > 0 && length < Infinity) {
       wx /= length; wy /= length; wz /= length;
     } else {
-      // No direction to be had (a zero, or a cone of k = 1e308 whose tan(k²) is NaN): no normal,
-      // as at a point where it vanishes, rather than NaN in every colour it touches.
       wx = 0; wy = 0; wz = 0;
     }
     this.normal[0] = wx;
@@ -848,18 +856,11 @@ export class Tracer {
     }
     nx *= facing; ny *= facing; nz *= facing;
     const o = at + ItemField.ObjectFromWorld;
-    let wx = m[o] * nx + m[o + 4] * ny + m[o + 8] * nz;
-    let wy = m[o + 1] * nx + m[o + 5] * ny + m[o + 9] * nz;
-    let wz = m[o + 2] * nx + m[o + 6] * ny + m[o + 10] * nz;
-    const length = Math.sqrt(wx * wx + wy * wy + wz * wz);
-    if (length > 0 && length < Infinity) {
-      wx /= length; wy /= length; wz /= length;
-    } else {
-      wx = 0; wy = 0; wz = 0;
-    }
-    this.normal[0] = wx;
-    this.normal[1] = wy;
-    this.normal[2] = wz;
+    this.setUnitNormal(
+      m[o] * nx + m[o + 4] * ny + m[o + 8] * nz,
+      m[o + 1] * nx + m[o + 5] * ny + m[o + 9] * nz,
+      m[o + 2] * nx + m[o + 6] * ny + m[o + 10] * nz,
+    );
   }
 
   /**

@@ -188,16 +188,9 @@ export function meshWorldNormal(at: usize, dx: f64, dy: f64, dz: f64): void {
   }
   nx *= facing; ny *= facing; nz *= facing;
   const o = at + (<usize>ItemField.ObjectFromWorld << 3);
-  let wx = load<f64>(o) * nx + load<f64>(o, 32) * ny + load<f64>(o, 64) * nz;
-  let wy = load<f64>(o, 8) * nx + load<f64>(o, 40) * ny + load<f64>(o, 72) * nz;
-  let wz = load<f64>(o, 16) * nx + load<f64>(o, 48) * ny + load<f64>(o, 80) * nz;
-  const length = Math.sqrt(wx * wx + wy * wy + wz * wz);
-  if (length > 0 && length < Infinity) {
-    wx /= length; wy /= length; wz /= length;
-  } else {
-    wx = 0; wy = 0; wz = 0;
-  }
-  shapes.normalX = wx;
-  shapes.normalY = wy;
-  shapes.normalZ = wz;
+  shapes.setUnitNormal(
+    load<f64>(o) * nx + load<f64>(o, 32) * ny + load<f64>(o, 64) * nz,
+    load<f64>(o, 8) * nx + load<f64>(o, 40) * ny + load<f64>(o, 72) * nz,
+    load<f64>(o, 16) * nx + load<f64>(o, 48) * ny + load<f64>(o, 80) * nz,
+  );
 }

@@ -169,15 +169,24 @@ export function worldNormal(at: usize, shape: i32, x: f64, y: f64, z: f64, objec
       nx = 0; ny = 0; nz = 1;
   }
   const w = at + (<usize>ItemField.WorldFromObject << 3);
-  let wx = load<f64>(w) * nx + load<f64>(w, 8) * ny + load<f64>(w, 16) * nz;
-  let wy = load<f64>(w, 32) * nx + load<f64>(w, 40) * ny + load<f64>(w, 48) * nz;
-  let wz = load<f64>(w, 64) * nx + load<f64>(w, 72) * ny + load<f64>(w, 80) * nz;
+  setUnitNormal(
+    load<f64>(w) * nx + load<f64>(w, 8) * ny + load<f64>(w, 16) * nz,
+    load<f64>(w, 32) * nx + load<f64>(w, 40) * ny + load<f64>(w, 48) * nz,
+    load<f64>(w, 64) * nx + load<f64>(w, 72) * ny + load<f64>(w, 80) * nz,
+  );
+}
+
+/**
+ * Writes (wx, wy, wz) made unit into `normalX…`: `Tracer.setUnitNormal`. With no direction to be
+ * had (a zero, or a cone of k = 1e308 whose tan(k²) is NaN) the normal is zero, as at a point
+ * where it vanishes, rather than NaN in every colour it touches.
+ */
+// @ts-ignore: decorator
+@inline export function setUnitNormal(wx: f64, wy: f64, wz: f64): void {
   const length = Math.sqrt(wx * wx + wy * wy + wz * wz);
   if (length > 0 && length < Infinity) {
     wx /= length; wy /= length; wz /= length;
   } else {
-    // No direction to be had (a zero, or a cone of k = 1e308 whose tan(k²) is NaN): no normal,
-    // as at a point where it vanishes, rather than NaN in every colour it touches.
     wx = 0; wy = 0; wz = 0;
   }
   normalX = wx;
