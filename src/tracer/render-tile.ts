@@ -44,8 +44,8 @@ export class TileRenderer implements TileTracer {
    * first (−1 for none) at `ids[offset / SAMPLE_BYTES]` when `ids` is given.
    */
   traceSample(x: number, y: number, out: Uint8Array, offset: number, ids?: Int32Array): void {
-    const { tag, raysPerSample } = this.sampling;
-    this.traceRays(x, y, tag === SamplingTag.Adaptive ? SamplingTag.Middle : tag, raysPerSample);
+    const { passTag, raysPerSample } = this.sampling;
+    this.traceRays(x, y, passTag, raysPerSample);
     if (ids) ids[offset / SAMPLE_BYTES] = this.firstItem;
     this.writeMean(out, offset, raysPerSample);
   }
@@ -145,8 +145,7 @@ export class TileRenderer implements TileTracer {
    * item a tile's ids record (adaptive sampling: the centre ray).
    */
   aimFirstRay(x: number, y: number): void {
-    const tag = this.sampling.tag;
-    this.placer.place(tag === SamplingTag.Adaptive ? SamplingTag.Middle : tag, x, y, 0);
+    this.placer.place(this.sampling.passTag, x, y, 0);
     this.aimCameraRay(this.placer.position[0], this.placer.position[1]);
   }
 

@@ -15,6 +15,8 @@ import { Header, JITTER_SECOND_AXIS_SALT, SamplingTag } from './layout.ts';
 /** What a tracer needs to know of the scene's sampling, read once from the header. */
 export interface SamplingSetup {
   readonly tag: SamplingTag;
+  /** Where the rays of passes 32…1 go: the strategy's own places, or for adaptive its centre ray (`Middle`). */
+  readonly passTag: SamplingTag;
   /** k: rays per sample along each axis for grid, random, jittered and adaptive refinement. */
   readonly grid: number;
   /** Rays each sample of passes 32…1 traces: 1 + n (corner), 1 (middle, adaptive) or k² (the others). */
@@ -32,10 +34,11 @@ export function samplingSetup(header: Float64Array): SamplingSetup {
   const tag = header[Header.Sampling] as SamplingTag;
   const u = header[Header.Supersample];
   const grid = samplingGridSide(u);
-  const raysPerSample =
-    tag === SamplingTag.Corner ? 1 + header[Header.RandomRays] : tag === SamplingTag.Middle || tag === SamplingTag.Adaptive ? 1 : grid * grid;
+  const passTag = tag === SamplingTag.Adaptive ? SamplingTag.Middle : tag;
+  const raysPerSample = passTag === SamplingTag.Corner ? 1 + header[Header.RandomRays] : passTag === SamplingTag.Middle ? 1 : grid * grid;
   return {
     tag,
+    passTag,
     grid,
     raysPerSample,
     refines: tag === SamplingTag.Adaptive && grid >= 2,

@@ -9,7 +9,7 @@
  */
 
 import { Header, JITTER_SECOND_AXIS_SALT, SamplingTag } from '../../layout';
-import { bufferHeight, bufferScale, bufferWidth, centres, distscreen, f64At, header, raysPerSample, sampling, samplingGrid, samplingThreshold, seed } from './scene';
+import { bufferHeight, bufferScale, bufferWidth, centres, distscreen, f64At, header, passSampling, raysPerSample, samplingGrid, samplingThreshold, seed } from './scene';
 import * as integrator from './integrator';
 import { trace } from './integrator';
 import * as search from './search';
@@ -132,7 +132,7 @@ function writeMean(out: usize, count: i32): void {
  * none) as an i32 at `id`.
  */
 function traceSample(x: i32, y: i32, out: usize, id: usize): void {
-  traceRays(x, y, sampling == SamplingTag.Adaptive ? SamplingTag.Middle : sampling, raysPerSample);
+  traceRays(x, y, passSampling, raysPerSample);
   store<i32>(id, firstItem);
   writeMean(out, raysPerSample);
 }

@@ -61,6 +61,8 @@ export let seed: i32 = 0;
 export let sampling: i32 = SamplingTag.Corner;
 /** k: rays per sample along each axis (`samplingGridSide`: the whole number nearest u, at least 1). */
 export let samplingGrid: i32 = 1;
+/** Where the rays of passes 32…1 go: `SamplingSetup.passTag` (adaptive's centre ray is `Middle`). */
+export let passSampling: i32 = SamplingTag.Corner;
 /** Rays each sample of passes 32…1 traces. */
 export let raysPerSample: i32 = 1;
 /** Buffer samples per pixel along each axis: the camera's scale. */
@@ -131,9 +133,10 @@ export function bind(scene: usize, scratch: usize): void {
   seed = toInt32(f64At(h, Header.Seed));
   sampling = <i32>f64At(h, Header.Sampling);
   samplingGrid = <i32>Math.max(1, Math.round(supersample));
+  passSampling = sampling == SamplingTag.Adaptive ? SamplingTag.Middle : sampling;
   raysPerSample =
-    sampling == SamplingTag.Corner ? 1 + randomRays
-    : sampling == SamplingTag.Middle || sampling == SamplingTag.Adaptive ? 1
+    passSampling == SamplingTag.Corner ? 1 + randomRays
+    : passSampling == SamplingTag.Middle ? 1
     : samplingGrid * samplingGrid;
   bufferScale = sampling == SamplingTag.Corner || supersample < 1 ? supersample : 1;
   samplingThreshold = f64At(h, Header.SamplingThreshold);
