@@ -6,7 +6,9 @@
  * worker builds each revision of the edited text for its diagnostics, and packs only for a render.
  */
 
-import { compile, meshRequests, textureRequests, type AssetRequest, type CompileCache, type MeshLoad, type TextureLoad } from './compile.ts';
+import { compile } from './compile.ts';
+import { meshRequests, textureRequests, type AssetRequest, type MeshLoad, type TextureLoad } from './asset-loads.ts';
+import type { CompileCache } from './item-templates.ts';
 import { hasErrors, type Diagnostic } from './diagnostics.ts';
 import { parse, type ParseResult } from './parse.ts';
 import type { Scene } from './scene.ts';

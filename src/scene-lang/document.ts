@@ -8,7 +8,7 @@
  */
 
 import { buildParsedScene, type BuiltScene, type AssetLoaders } from './build-scene.ts';
-import { CompileCache } from './compile.ts';
+import { CompileCache } from './item-templates.ts';
 import { parse, reparse, type ChangedRange, type ParseResult } from './parse.ts';
 
 /**

@@ -4,22 +4,19 @@
 export { parse, type ParseResult } from './parse.ts';
 export { buildScene, buildParsedScene, buildSceneWith, type BuiltScene, type AssetLoader, type AssetLoaders, type MeshLoader, type TextureLoader } from './build-scene.ts';
 export { SceneDocument, type TextChange } from './document.ts';
+export { compile, type CompileOptions, type CompileResult } from './compile.ts';
+export { CompileCache, MAX_DRAWN_ITEMS } from './item-templates.ts';
+export { MAX_TRACED_SAMPLES } from './compile-checks.ts';
 export {
-  compile,
   textureRequests,
   meshRequests,
-  CompileCache,
-  MAX_DRAWN_ITEMS,
-  MAX_TRACED_SAMPLES,
-  type CompileOptions,
-  type CompileResult,
   type TextureLoad,
   type TextureRequest,
   type AssetRequest,
   type MeshLoad,
   type MeshProblem,
   type MeshRequest,
-} from './compile.ts';
+} from './asset-loads.ts';
 export { printScene } from './print.ts';
 export { pickMapBuffers, pickMapOf, type PickMap } from './pick-map.ts';
 export { formatDiagnostic, hasErrors, LineIndex, type Diagnostic, type Severity } from './diagnostics.ts';

@@ -17,7 +17,8 @@ import {
   describeExpected,
   keysOf,
 } from './keys.ts';
-import { MAX_DRAWN_ITEMS, MAX_TRACED_SAMPLES } from './compile.ts';
+import { MAX_TRACED_SAMPLES } from './compile-checks.ts';
+import { MAX_DRAWN_ITEMS } from './item-templates.ts';
 import { MAX_MESH_TRIANGLES, MAX_TEXTURE_SIDE } from './scene.ts';
 
 const INTRO = `# The \`.rt\` scene language

@@ -1,0 +1,208 @@
+/**
+ * The compiler's item templates, one per item block with a type, and the cache that keeps them
+ * for the next compile of the same document, so that an edit of one block reads only that block.
+ */
+
+import type { Block, SceneAst } from './ast.ts';
+import type { DiagnosticSink } from './diagnostics.ts';
+import { copySceneItemRows, newSceneItems, resizeSceneItems, type SceneItems } from './scene.ts';
+import { BlockReader } from './block-reader.ts';
+import { Mentions, SHAPE_INDEX, copyItemKeys, keyless, readItemKeys } from './item-keys.ts';
+import { copyMatrix, invertInto, itemPlacement } from './placement.ts';
+
+/**
+ * The most items a scene may draw, group copies included (each costs about 500 bytes in every
+ * worker): groups multiply, so a few lines could otherwise ask for billions.
+ */
+export const MAX_DRAWN_ITEMS = 2_000_000;
+
+/**
+ * The item blocks of one compile that have a type, in text order. What each block's keys give is
+ * in a row: of the drawn items for an ungrouped item (its one copy), else of the grouped
+ * templates, whose `worldFromObject` holds the item's local transform. The arrays hold room for
+ * every block; `count` of them are used.
+ */
+export interface ItemTemplates {
+  readonly count: number;
+  readonly blocks: readonly Block[];
+  /** Index of the block in `ast.blocks`. */
+  readonly blockIndex: Int32Array;
+  /** `group_id`, or 0 without one (0 draws the item on its own). */
+  readonly groupId: Float64Array;
+  readonly portalId: Float64Array;
+  readonly mentions: Uint8Array;
+  readonly row: Int32Array;
+}
+
+/** A compile's templates with the rows they point into. */
+export interface CompiledItems {
+  readonly templates: ItemTemplates;
+  readonly items: SceneItems;
+  readonly grouped: SceneItems;
+}
+
+/**
+ * What a compile keeps for the next compile of the same document: each item block's template
+ * (shape, transforms and every value read from its keys), found again by the `Block` object, which
+ * the parser keeps for a block an edit did not touch. So after an edit of one block only that
+ * block is read again. It holds the latest compile's work only: its items (which its scene holds
+ * too) and its tree's item blocks. A block object must not change once parsed.
+ */
+export class CompileCache {
+  private last: CompiledItems | null = null;
+  /** The last compile's templates by block, built the first time a block is not where it was. */
+  private byBlock: Map<Block, number> | null = null;
+  private reusedByLast = 0;
+
+  /** How many item blocks the latest compile took from the cache rather than read. */
+  get reused(): number {
+    return this.reusedByLast;
+  }
+
+  /** The last compile's templates and rows (for `compile`). */
+  get previous(): CompiledItems | null {
+    return this.last;
+  }
+
+  /** The index of `block` among the last compile's templates, or -1; `hint` is where it is likely. */
+  find(block: Block, hint: number): number {
+    const last = this.last;
+    if (!last) return -1;
+    const { blocks, count } = last.templates;
+    if (hint < count && blocks[hint] === block) return hint;
+    if (!this.byBlock) {
+      this.byBlock = new Map();
+      for (let t = 0; t < count; t++) this.byBlock.set(blocks[t], t);
+    }
+    return this.byBlock.get(block) ?? -1;
+  }
+
+  /** Keeps `compiled`, of which `reused` templates came from here, in place of the last compile's work (for `compile`). */
+  remember(compiled: CompiledItems, reused: number): void {
+    this.last = compiled;
+    this.byBlock = null;
+    this.reusedByLast = reused;
+  }
+}
+
+/** Scratch matrix of an item's transform, written and copied out for every item read. */
+const localFromObject = new Float64Array(16);
+
+/** What `gatherTemplates` read (or took from the cache) of a scene's item blocks. */
+export interface GatheredTemplates {
+  readonly templates: ItemTemplates;
+  /** The ungrouped items' rows, in text order (room for as many as the scene may draw). */
+  readonly ungrouped: SceneItems;
+  /** The grouped templates' rows (`worldFromObject` holding the local transform). */
+  readonly grouped: SceneItems;
+  /** Templates by group id, ids in the order they first appear. */
+  readonly templatesByGroup: Map<number, number[]>;
+  readonly ungroupedCount: number;
+  /** How many templates were copied from the cache. */
+  readonly reused: number;
+}
+
+/**
+ * Reads every item block into its template and row, or copies both from the cache where the
+ * block is unchanged. Warns of `group_id 0`.
+ */
+export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, sink: DiagnosticSink): GatheredTemplates {
+  let capacity = 0;
+  for (const block of ast.blocks) if (block.name === 'item') capacity++;
+  const blocks: Block[] = [];
+  const blockIndex = new Int32Array(capacity);
+  const groupId = new Float64Array(capacity);
+  const portalId = new Float64Array(capacity);
+  const mentions = new Uint8Array(capacity);
+  const row = new Int32Array(capacity);
+  // Past the limit the scene fails, so no room is made for more.
+  const ungrouped = newSceneItems(Math.min(capacity, MAX_DRAWN_ITEMS));
+  let grouped = newSceneItems(0);
+  const previous = cache?.previous;
+  const templatesByGroup = new Map<number, number[]>();
+  let ungroupedCount = 0;
+  let groupedCount = 0;
+  let hint = 0;
+  let reused = 0;
+  /** Rows [from, from + count) of the last compile's items, to be copied to rows [to, to + count). */
+  let run = { from: 0, to: 0, count: 0 };
+  for (let index = 0; index < ast.blocks.length; index++) {
+    const block = ast.blocks[index];
+    if (block.name !== 'item') continue;
+    const t = blocks.length;
+    const found = cache ? cache.find(block, hint) : -1;
+    let reader: BlockReader | null = null;
+    if (found >= 0) {
+      hint = found + 1;
+      reused++;
+      groupId[t] = previous!.templates.groupId[found];
+      portalId[t] = previous!.templates.portalId[found];
+      mentions[t] = previous!.templates.mentions[found];
+    } else {
+      reader = new BlockReader('item', [block]);
+      if (!reader.has('type')) continue; // reported by the parser
+      const hasGroupId = reader.has('group_id');
+      const hasPortalId = reader.has('portal_id');
+      groupId[t] = hasGroupId ? reader.number('group_id') : 0;
+      portalId[t] = hasPortalId ? reader.number('portal_id') : 0;
+      mentions[t] =
+        (hasGroupId ? Mentions.GroupId : 0) |
+        (reader.has('tex') ? Mentions.Texture : 0) |
+        (reader.has('tex_cut') ? Mentions.TextureCut : 0) |
+        (reader.has('tex_color_cut') ? Mentions.TextureColourCut : 0) |
+        (hasPortalId ? Mentions.PortalId : 0) |
+        (reader.has('refract_index') ? Mentions.RefractIndex : 0) |
+        (reader.has('mesh') ? Mentions.MeshPath : 0) |
+        (reader.has('smooth') ? Mentions.Smooth : 0);
+    }
+    blocks.push(block);
+    blockIndex[t] = index;
+    const id = groupId[t];
+    if (id === 0 && mentions[t] & Mentions.GroupId) {
+      const entry = (reader ?? new BlockReader('item', [block])).entry('group_id')!;
+      sink.warning(entry.span.from, entry.span.to, 'group_id 0 means no group: the item is drawn on its own');
+    }
+    let target: SceneItems;
+    if (id !== 0) {
+      row[t] = groupedCount++;
+      if (groupedCount > grouped.count) grouped = resizeSceneItems(grouped, Math.max(16, grouped.count * 2));
+      target = grouped;
+      const members = templatesByGroup.get(id);
+      if (members) members.push(t);
+      else templatesByGroup.set(id, [t]);
+    } else {
+      row[t] = ungroupedCount++;
+      if (row[t] >= ungrouped.count) continue;
+      target = ungrouped;
+    }
+    const ownCopy = id === 0;
+    if (found >= 0 && ownCopy) {
+      // Unchanged ungrouped items come in runs of rows, copied column by column at once.
+      const sourceRow = previous!.templates.row[found];
+      if (run.count > 0 && sourceRow === run.from + run.count && row[t] === run.to + run.count) {
+        run.count++;
+      } else {
+        copySceneItemRows(previous!.items, run.from, ungrouped, run.to, run.count);
+        run = { from: sourceRow, to: row[t], count: 1 };
+      }
+    } else if (found >= 0) {
+      const source = previous!.grouped;
+      const sourceRow = previous!.templates.row[found];
+      copyItemKeys(source, sourceRow, target, row[t]);
+      copyMatrix(source.worldFromObject, sourceRow, target.worldFromObject, row[t]);
+    } else {
+      // The parser accepts only the table's choices for `type`.
+      const absent = keyless();
+      readItemKeys(reader!, SHAPE_INDEX.get(reader!.entry('type')!.text)!, mentions[t], absent.row, target, row[t]);
+      const coords = reader!.has('coords') ? reader!.vec3('coords') : absent.coords;
+      const rot = reader!.has('rot') ? reader!.vec3('rot') : absent.rot;
+      itemPlacement(localFromObject, coords, rot, reader!.has('scale') ? reader!.number('scale') : 1);
+      copyMatrix(localFromObject, 0, target.worldFromObject, row[t]);
+      if (ownCopy) invertInto(target.objectFromWorld, row[t], localFromObject);
+    }
+  }
+  copySceneItemRows(previous?.items ?? ungrouped, run.from, ungrouped, run.to, run.count);
+  const templates: ItemTemplates = { count: blocks.length, blocks, blockIndex, groupId, portalId, mentions, row };
+  const ungroupedRows = ungroupedCount === ungrouped.count ? ungrouped : resizeSceneItems(ungrouped, Math.min(ungroupedCount, MAX_DRAWN_ITEMS));
+  return { templates, ungrouped: ungroupedRows, grouped, templatesByGroup, ungroupedCount, reused };
+}
