@@ -10,7 +10,8 @@ import { compile } from './compile.ts';
 import { meshRequests, textureRequests, type AssetRequest, type MeshLoad, type TextureLoad } from './asset-loads.ts';
 import type { CompileCache } from './item-templates.ts';
 import { hasErrors, type Diagnostic } from './diagnostics.ts';
-import { parse, type ParseResult } from './parse.ts';
+import { parse } from './parse.ts';
+import type { ParseResult } from './scene-parse.ts';
 import type { Scene } from './scene.ts';
 
 /** Loads the files of `requests` for the scene at `scenePath` (paths resolve against its folder), by the path as written. */

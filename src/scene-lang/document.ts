@@ -9,7 +9,9 @@
 
 import { buildParsedScene, type BuiltScene, type AssetLoaders } from './build-scene.ts';
 import { CompileCache } from './item-templates.ts';
-import { parse, reparse, type ChangedRange, type ParseResult } from './parse.ts';
+import { parse } from './parse.ts';
+import { reparse, type ChangedRange } from './reparse.ts';
+import type { ParseResult } from './scene-parse.ts';
 
 /**
  * One replacement in a change set, in application order: `from`/`to` are offsets in the text as

@@ -1,7 +1,8 @@
 /**
  * The scene language: text → syntax tree → scene graph. Knows text and meaning, nothing of rays.
  */
-export { parse, type ParseResult } from './parse.ts';
+export { parse } from './parse.ts';
+export type { ParseResult } from './scene-parse.ts';
 export { buildScene, buildParsedScene, buildSceneWith, type BuiltScene, type AssetLoader, type AssetLoaders, type MeshLoader, type TextureLoader } from './build-scene.ts';
 export { SceneDocument, type TextChange } from './document.ts';
 export { compile, type CompileOptions, type CompileResult } from './compile.ts';

@@ -7,12 +7,20 @@
  * such line start. A segment's blocks and problems depend on its own text only, so `reparse` can
  * read again just the segments an edit touched and keep the others (see `document.ts`). Entries
  * go into typed-array columns (`EntryColumns`), not an object each.
+ *
+ * Beside it: `line-tokens.ts` cuts a line into tokens, `key-lookup.ts` finds block names and keys
+ * from character codes, `scene-parse.ts` holds what a parse keeps (its segments and their
+ * problems) and `reparse.ts` reads again only what an edit touched.
  */
 
-import { EntryColumns, EntryFlag, ParsedBlock, UNKNOWN_KEY, keyIdOf, type SceneAst } from './ast.ts';
-import { DiagnosticSink, type Diagnostic, type Severity } from './diagnostics.ts';
+import { EntryColumns, EntryFlag, ParsedBlock, UNKNOWN_KEY } from './ast.ts';
+import type { Severity } from './diagnostics.ts';
 import * as readNumber from './read-number.ts';
-import { BLOCKS, KEYS as KEY_TABLE, MAX_SCENE_LENGTH, describeExpected, keySpec, keysOf, type BlockName, type KeySpec } from './keys.ts';
+import { KEYS as KEY_TABLE, MAX_SCENE_LENGTH, describeExpected, keySpec, type BlockName, type KeySpec } from './keys.ts';
+import * as keyLookup from './key-lookup.ts';
+import type { KeyLookup } from './key-lookup.ts';
+import { LineTokens } from './line-tokens.ts';
+import { SceneParse, SegmentTable, type ParseResult, type SegmentProblems } from './scene-parse.ts';
 
 // Module-level copies of imported bindings that the hot loops read: a per-file TypeScript loader
 // (tsx, vitest) turns each read of an import into a getter call.
@@ -23,146 +31,15 @@ const scanDecimal = readNumber.scanDecimal;
 const decimalRead = readNumber.decimalRead;
 const readColour = readNumber.readColour;
 const colourByte = readNumber.colourByte;
-
-export interface ParseResult {
-  readonly ast: SceneAst;
-  /** Located when first read, from the offsets of the text the parse is of. */
-  readonly diagnostics: Diagnostic[];
-}
-
-/**
- * The tokens of one line, as offsets into the text: token i runs from `starts[i]` to `ends[i]`.
- * Braces are tokens of their own, `#` starts a comment. Reused from line to line, so reading a
- * file makes no object per token.
- */
-class LineTokens {
-  starts = new Int32Array(64);
-  ends = new Int32Array(64);
-  count = 0;
-  /** End of the line's content before any comment and trailing white space. */
-  contentEnd = 0;
-
-  constructor(readonly text: string) {}
-
-  /** Reads the line starting at `from`; returns where the next line starts. */
-  read(from: number): number {
-    const text = this.text;
-    const length = text.length;
-    this.count = 0;
-    this.contentEnd = from;
-    let wordStart = -1;
-    let i = from;
-    for (; i < length; i++) {
-      const code = text.charCodeAt(i);
-      // Most characters are word characters: letters, digits, '.', '-' (all above '#').
-      if (code > 35 && code !== 123 && code !== 125) {
-        if (wordStart < 0) wordStart = i;
-        continue;
-      }
-      if (code === 10) break;
-      if (code === 32 || code === 9 || code === 13 || code === 12 || code === 11) {
-        if (wordStart >= 0) this.push(wordStart, i);
-        wordStart = -1;
-      } else if (code === 35 /* # */) {
-        if (wordStart >= 0) this.push(wordStart, i);
-        wordStart = -1;
-        const newline = text.indexOf('\n', i);
-        i = newline < 0 ? length : newline;
-        break;
-      } else if (code === 123 /* { */ || code === 125 /* } */) {
-        if (wordStart >= 0) this.push(wordStart, i);
-        wordStart = -1;
-        this.push(i, i + 1);
-      } else if (wordStart < 0) {
-        wordStart = i;
-      }
-    }
-    if (wordStart >= 0) this.push(wordStart, i);
-    return i + 1;
-  }
-
-  private push(from: number, to: number): void {
-    if (this.count === this.starts.length) {
-      const starts = new Int32Array(this.count * 2);
-      const ends = new Int32Array(this.count * 2);
-      starts.set(this.starts);
-      ends.set(this.ends);
-      this.starts = starts;
-      this.ends = ends;
-    }
-    this.starts[this.count] = from;
-    this.ends[this.count] = to;
-    this.count++;
-    this.contentEnd = to;
-  }
-
-  /** The character code of a one-character token, or −1. */
-  single(i: number): number {
-    return this.ends[i] - this.starts[i] === 1 ? this.text.charCodeAt(this.starts[i]) : -1;
-  }
-
-  word(i: number): string {
-    return this.text.slice(this.starts[i], this.ends[i]);
-  }
-}
+const keyIdAt = keyLookup.keyIdAt;
+const blockNameAt = keyLookup.blockNameAt;
+const keyLookups = keyLookup.keyLookups;
+const BLOCK_NAMES = keyLookup.BLOCK_NAMES;
 
 const OPEN = 123;
 const CLOSE = 125;
 
 const quote = (text: string) => JSON.stringify(text.length > 40 ? `${text.slice(0, 40)}…` : text);
-
-const BLOCK_NAME_LIST: readonly BlockName[] = BLOCKS.map((block) => block.name);
-const BLOCK_NAMES = BLOCK_NAME_LIST.join(', ');
-
-/** The block named by text[from, to), or null. */
-function blockNameAt(text: string, from: number, to: number): BlockName | null {
-  for (let i = 0; i < BLOCK_NAME_LIST.length; i++) {
-    const name = BLOCK_NAME_LIST[i];
-    if (name.length === to - from && text.startsWith(name, from)) return name;
-  }
-  return null;
-}
-
-/**
- * What the parser looks up per block name, found once when a block opens: its keys by (length,
- * first letter), for lookup from character codes with no string made (`keyIdAt`), and the ids of
- * its required keys.
- */
-interface KeyLookup {
-  /** The first key id of each (length, first letter) slot, or −1; further ones chain through `nextKeyOfSlot`. */
-  readonly slots: Int16Array;
-  readonly required: readonly number[];
-}
-
-/** Keys are shorter than this (the longest, `sampling_threshold`, has 18 letters). */
-const KEY_SLOT_LENGTHS = 24;
-const nextKeyOfSlot = new Int16Array(KEYS.length).fill(-1);
-const keySlot = (length: number, first: number) => length * 32 + ((first - 97) & 31);
-const keyLookups = new Map<BlockName, KeyLookup>(
-  BLOCKS.map(({ name }) => [
-    name,
-    { slots: new Int16Array(KEY_SLOT_LENGTHS * 32).fill(-1), required: keysOf(name).filter((spec) => spec.required).map((spec) => keyIdOf(name, spec.key)) },
-  ]),
-);
-for (let id = KEYS.length - 1; id >= 0; id--) {
-  const { block, key } = KEYS[id];
-  if (key.length >= KEY_SLOT_LENGTHS) throw new Error(`key ${key} is too long for the key lookup`);
-  const slots = keyLookups.get(block)!.slots;
-  const slot = keySlot(key.length, key.charCodeAt(0));
-  nextKeyOfSlot[id] = slots[slot];
-  slots[slot] = id;
-}
-
-/** The id of the key written at text[from, to) among a block's `slots`, or −1. */
-function keyIdAt(slots: Int16Array, text: string, from: number, to: number): number {
-  const length = to - from;
-  const first = text.charCodeAt(from);
-  if (length >= KEY_SLOT_LENGTHS || first < 97 || first > 122) return -1;
-  for (let id = slots[keySlot(length, first)]; id >= 0; id = nextKeyOfSlot[id]) {
-    if (text.startsWith(KEYS[id].key, from)) return id;
-  }
-  return -1;
-}
 
 /** Words of `choice` keys, interned: every `EntryColumns` starts its strings with them. */
 const CHOICE_WORDS: readonly string[] = [...new Set(KEYS.flatMap((spec) => spec.choices ?? []))];
@@ -200,143 +77,10 @@ const KEY_CHOICES: readonly (readonly number[])[] = KEYS.map((spec) => (spec.cho
 const expects = (spec: KeySpec) => `${spec.key} expects ${describeExpected(spec)}`;
 
 /**
- * A problem found while reading a segment, its offsets relative to the segment's start. A message
- * that names a line (`… on line N`) holds the offset whose line it names, so the number is that of
- * the text the diagnostics are read for, however lines were added above since.
- */
-interface HeldDiagnostic {
-  readonly severity: Severity;
-  readonly from: number;
-  readonly to: number;
-  readonly message: string;
-  /** Relative offset whose 1-based line goes between `message` and `messageEnd`, or −1. */
-  readonly lineOf: number;
-  readonly messageEnd: string;
-}
-
-/** The problems of one segment: those found reading it, in order, then its blocks' missing and repeated keys. */
-interface SegmentProblems {
-  found: HeldDiagnostic[] | null;
-  missingKeys: HeldDiagnostic[] | null;
-  repeatedKeys: HeldDiagnostic[] | null;
-}
-
-/**
- * The segments of a parse, in text order, one row each: where each starts and how long it is,
- * whether it ends at a clean line start (rather than at the end of the text), how many blocks it
- * read, and its problems (by row, for the few that have any).
- */
-class SegmentTable {
-  count = 0;
-  starts: Int32Array;
-  lengths: Int32Array;
-  blockCounts: Int32Array;
-  endsAtLineStart: Uint8Array;
-  problems = new Map<number, SegmentProblems>();
-
-  constructor(capacity: number) {
-    const rows = Math.max(16, capacity | 0);
-    this.starts = new Int32Array(rows);
-    this.lengths = new Int32Array(rows);
-    this.blockCounts = new Int32Array(rows);
-    this.endsAtLineStart = new Uint8Array(rows);
-  }
-
-  push(start: number, length: number, blockCount: number, endsAtLineStart: boolean, problems: SegmentProblems | undefined): void {
-    if (this.count === this.starts.length) this.reserve(this.count * 2);
-    const row = this.count++;
-    this.starts[row] = start;
-    this.lengths[row] = length;
-    this.blockCounts[row] = blockCount;
-    this.endsAtLineStart[row] = endsAtLineStart ? 1 : 0;
-    if (problems) this.problems.set(row, problems);
-  }
-
-  /** Replaces rows [from, to) by the rows of `replacement`, in place, moving the rows after them by `shift`. */
-  replaceRows(from: number, to: number, replacement: SegmentTable, shift: number): void {
-    const added = replacement.count - (to - from);
-    const count = this.count + added;
-    if (count > this.starts.length) this.reserve(Math.max(count, this.starts.length * 2));
-    if (added !== 0) {
-      this.starts.copyWithin(to + added, to, this.count);
-      this.lengths.copyWithin(to + added, to, this.count);
-      this.blockCounts.copyWithin(to + added, to, this.count);
-      this.endsAtLineStart.copyWithin(to + added, to, this.count);
-    }
-    const rows = replacement.count;
-    this.starts.set(replacement.starts.subarray(0, rows), from);
-    this.lengths.set(replacement.lengths.subarray(0, rows), from);
-    this.blockCounts.set(replacement.blockCounts.subarray(0, rows), from);
-    this.endsAtLineStart.set(replacement.endsAtLineStart.subarray(0, rows), from);
-    if (shift !== 0) for (let row = from + rows; row < count; row++) this.starts[row] += shift;
-    const problems = new Map<number, SegmentProblems>();
-    for (const [row, held] of this.problems) {
-      if (row < from) problems.set(row, held);
-      else if (row >= to) problems.set(row + added, held);
-    }
-    for (const [row, held] of replacement.problems) problems.set(from + row, held);
-    this.problems = problems;
-    this.count = count;
-  }
-
-  private reserve(rows: number): void {
-    this.starts = growTo(this.starts, new Int32Array(rows));
-    this.lengths = growTo(this.lengths, new Int32Array(rows));
-    this.blockCounts = growTo(this.blockCounts, new Int32Array(rows));
-    this.endsAtLineStart = growTo(this.endsAtLineStart, new Uint8Array(rows));
-  }
-}
-
-function growTo<T extends Int32Array | Uint8Array>(from: T, to: T): T {
-  to.set(from);
-  return to;
-}
-
-/** A scene's parse: its blocks, and what a text revision needs to be parsed again from it. */
-class SceneParse implements ParseResult {
-  readonly ast: SceneAst;
-  private located: Diagnostic[] | null = null;
-
-  /** Set once `reparse` has derived a newer parse from this one, which took over its block list and segments. */
-  spent = false;
-
-  constructor(
-    readonly text: string,
-    readonly segments: SegmentTable,
-    readonly blocks: ParsedBlock[],
-    /** A problem of the whole text (too long to read), or null. */
-    readonly textProblem: string | null,
-  ) {
-    this.ast = { blocks };
-  }
-
-  get diagnostics(): Diagnostic[] {
-    if (this.located) return this.located;
-    if (this.spent) throw new Error('the diagnostics of a parse were first asked for after a newer parse was derived from it; read them before');
-    const sink = new DiagnosticSink(this.text);
-    if (this.textProblem) sink.error(0, 0, this.textProblem);
-    const { problems, starts } = this.segments;
-    const rows = [...problems.keys()].sort((a, b) => a - b);
-    // Problems found while reading come first, then missing keys, then repeated ones, as one pass over the text would find them.
-    for (const row of rows) locate(sink, starts[row], problems.get(row)!.found);
-    for (const row of rows) locate(sink, starts[row], problems.get(row)!.missingKeys);
-    for (const row of rows) locate(sink, starts[row], problems.get(row)!.repeatedKeys);
-    return (this.located = sink.diagnostics);
-  }
-}
-
-function locate(sink: DiagnosticSink, base: number, held: readonly HeldDiagnostic[] | null): void {
-  for (const problem of held ?? []) {
-    const message = problem.lineOf < 0 ? problem.message : `${problem.message}${sink.lineOf(base + problem.lineOf)}${problem.messageEnd}`;
-    sink.add(problem.severity, base + problem.from, base + problem.to, message);
-  }
-}
-
-/**
  * Reads segments of one text from a clean line start, into one set of entry columns. `stopAt`
  * says, at each clean line start, whether the rest is already known (`reparse` splices it in).
  */
-class SegmentReader {
+export class SegmentReader {
   readonly segments: SegmentTable;
   readonly blocks: ParsedBlock[] = [];
   private readonly line: LineTokens;
@@ -794,69 +538,4 @@ export function parse(text: string): ParseResult {
   const reader = new SegmentReader(text, 0, expectedEntries(text.length));
   reader.read(null);
   return new SceneParse(text, reader.segments, reader.blocks, null);
-}
-
-/**
- * Where one text differs from an earlier one: text[from, to) replaced old text[from, oldTo); what
- * comes before `from` and after is the same in both.
- */
-export interface ChangedRange {
-  readonly from: number;
-  readonly to: number;
-  readonly oldTo: number;
-}
-
-/**
- * The parse of `text`, derived from `previous`, the parse of the text before `changed`: segments
- * wholly before the change and those after it from the first clean line start where the new text
- * runs on as the old did are kept (the same objects, those after moved), the rest is read again.
- * The result equals `parse(text)` in every block, entry and diagnostic. `previous` must be a
- * result of `parse` or `reparse` of the old text; the blocks it shares with the new parse move
- * with the new text, so `previous` is spent.
- */
-/** Blocks passed to `splice` as arguments at most (more would overflow the stack). */
-const MAX_SPLICED_BLOCKS = 4096;
-
-export function reparse(previous: ParseResult, text: string, changed: ChangedRange): ParseResult {
-  if (!(previous instanceof SceneParse) || previous.spent || previous.textProblem !== null || text.length > MAX_SCENE_LENGTH) return parse(text);
-  const segments = previous.segments;
-  const { starts, lengths, blockCounts, endsAtLineStart } = segments;
-  const shift = text.length - previous.text.length;
-  // Kept before: segments ending at a clean line start no later than the change.
-  let before = 0;
-  let blocksBefore = 0;
-  while (before < segments.count && endsAtLineStart[before] === 1 && starts[before] + lengths[before] <= changed.from) {
-    blocksBefore += blockCounts[before];
-    before++;
-  }
-  const restart = before < segments.count ? starts[before] : before > 0 ? starts[before - 1] + lengths[before - 1] : 0;
-  // Kept after: the old segments from the first one that starts, moved, at a clean line start at or after the change.
-  let after = before;
-  const stopAt = (offset: number) => {
-    if (offset < changed.to) return false;
-    const oldOffset = offset - shift;
-    while (after < segments.count && starts[after] < oldOffset) after++;
-    return after < segments.count && starts[after] === oldOffset;
-  };
-  const reader = new SegmentReader(text, restart, 64);
-  const keptAfter = reader.read(stopAt) ? after : segments.count;
-  let blocksThrough = blocksBefore;
-  for (let i = before; i < keptAfter; i++) blocksThrough += blockCounts[i];
-
-  // The previous parse's block list and segment table become the new parse's, changed in place:
-  // copying them would cost more than the reading for a large scene.
-  previous.spent = true;
-  segments.replaceRows(before, keptAfter, reader.segments, shift);
-  const blocks = previous.blocks;
-  for (let i = blocksThrough; i < blocks.length; i++) blocks[i].from += shift;
-  if (reader.blocks.length <= MAX_SPLICED_BLOCKS) {
-    blocks.splice(blocksBefore, blocksThrough - blocksBefore, ...reader.blocks);
-  } else {
-    const tail = blocks.splice(blocksThrough);
-    blocks.length = blocksBefore;
-    for (const block of reader.blocks) blocks.push(block);
-    for (const block of tail) blocks.push(block);
-  }
-  const table = segments;
-  return new SceneParse(text, table, blocks, null);
 }
