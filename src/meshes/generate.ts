@@ -6,7 +6,7 @@
  * surface is known analytically (the sphere, the knot's tube, the height field's gradient).
  */
 
-import type { TriangleMesh } from '../scene-lang/scene.ts';
+import type { TriangleMesh } from '../scene-lang/scene-graph.ts';
 
 /** The icosahedron's 12 vertices (before normalising): cyclic permutations of (0, ±1, ±φ). */
 function icosahedron(): { positions: number[]; triangles: number[] } {

@@ -6,7 +6,7 @@
 import { lastEntry, type Entry, type SceneAst, type Span } from './ast.ts';
 import type { DiagnosticSink } from './diagnostics.ts';
 import { SHAPE_TYPES } from './keys.ts';
-import { MAX_MESH_TRIANGLES, MAX_TEXTURE_SIDE, type SceneItems, type SceneMesh, type SceneTexture, type Texture, type TriangleMesh } from './scene.ts';
+import { MAX_MESH_TRIANGLES, MAX_TEXTURE_SIDE, type SceneItems, type SceneMesh, type SceneTexture, type Texture, type TriangleMesh } from './scene-graph.ts';
 import type { BlockReader } from './block-reader.ts';
 import { MESH, Mentions } from './item-keys.ts';
 import type { ItemTemplates } from './item-templates.ts';

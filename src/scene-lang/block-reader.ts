@@ -6,7 +6,7 @@
 import { ParsedBlock, keyIdOf, lastEntry, type Block, type Entry } from './ast.ts';
 import { colourByte, readColour } from './read-number.ts';
 import { keySpec, type BlockName } from './keys.ts';
-import type { Rgb, Vec3 } from './scene.ts';
+import type { Rgb, Vec3 } from './scene-graph.ts';
 
 /**
  * Reads keys of one block (or of several merged blocks) with the table's defaults. Parsed blocks

@@ -12,7 +12,7 @@ import type { CompileCache } from './item-templates.ts';
 import { hasErrors, type Diagnostic } from './diagnostics.ts';
 import { parse } from './parse.ts';
 import type { ParseResult } from './scene-parse.ts';
-import type { Scene } from './scene.ts';
+import type { Scene } from './scene-graph.ts';
 
 /** Loads the files of `requests` for the scene at `scenePath` (paths resolve against its folder), by the path as written. */
 export type AssetLoader<Load> = (requests: readonly AssetRequest[], scenePath: string) => Promise<ReadonlyMap<string, Load>>;

@@ -6,7 +6,7 @@
 import type { SceneAst } from './ast.ts';
 import type { DiagnosticSink } from './diagnostics.ts';
 import { MAX_RANDOM_RAYS, MAX_SAMPLING_GRID, MAX_TREE_RAYS, type SamplingStrategy } from './keys.ts';
-import { bufferSize, samplingGridSide, type SceneItems } from './scene.ts';
+import { bufferSize, samplingGridSide, type SceneItems } from './scene-graph.ts';
 import type { BlockReader } from './block-reader.ts';
 import { Mentions, PORTAL } from './item-keys.ts';
 import type { ItemTemplates } from './item-templates.ts';

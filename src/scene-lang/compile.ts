@@ -15,7 +15,7 @@ import { mat4 } from 'gl-matrix';
 import type { Entry, SceneAst } from './ast.ts';
 import { DiagnosticSink, hasErrors, type Diagnostic } from './diagnostics.ts';
 import { SHAPE_TYPES, type BlockName, type SamplingStrategy } from './keys.ts';
-import { resizeSceneItems, type Light, type Rgb, type Scene, type SceneItems } from './scene.ts';
+import { resizeSceneItems, type Light, type Rgb, type Scene, type SceneItems } from './scene-graph.ts';
 import { BlockReader } from './block-reader.ts';
 import { copyMatrix, invertInto, placement } from './placement.ts';
 import { Mentions, PORTAL, copyItemKeys } from './item-keys.ts';

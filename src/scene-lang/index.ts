@@ -39,4 +39,4 @@ export {
   type ShapeType,
 } from './keys.ts';
 export type { Block, Entry, SceneAst, Span } from './ast.ts';
-export * from './scene.ts';
+export * from './scene-graph.ts';

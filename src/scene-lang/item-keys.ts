@@ -4,7 +4,7 @@
  */
 
 import { SHAPE_TYPES } from './keys.ts';
-import { newSceneItems, type SceneItems, type Vec3 } from './scene.ts';
+import { newSceneItems, type SceneItems, type Vec3 } from './scene-graph.ts';
 import { BlockReader } from './block-reader.ts';
 
 /** Index in `SHAPE_TYPES` of a portal (as `SceneItems.shape` holds it). */

@@ -5,7 +5,7 @@
 
 import type { Block, SceneAst } from './ast.ts';
 import type { DiagnosticSink } from './diagnostics.ts';
-import { copySceneItemRows, newSceneItems, resizeSceneItems, type SceneItems } from './scene.ts';
+import { copySceneItemRows, newSceneItems, resizeSceneItems, type SceneItems } from './scene-graph.ts';
 import { BlockReader } from './block-reader.ts';
 import { Mentions, SHAPE_INDEX, copyItemKeys, keyless, readItemKeys } from './item-keys.ts';
 import { copyMatrix, invertInto, itemPlacement } from './placement.ts';

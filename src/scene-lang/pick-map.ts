@@ -4,7 +4,7 @@
  */
 
 import type { SceneAst } from './ast.ts';
-import type { Scene } from './scene.ts';
+import type { Scene } from './scene-graph.ts';
 
 export interface PickMap {
   /** Per drawn item (the scene's item order): the index of its item block (a group copy: its template's). */

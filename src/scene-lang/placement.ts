@@ -4,7 +4,7 @@
  */
 
 import { mat4 } from 'gl-matrix';
-import type { Vec3 } from './scene.ts';
+import type { Vec3 } from './scene-graph.ts';
 
 const DEGREES = Math.PI / 180;
 

@@ -19,7 +19,7 @@ import {
 } from './keys.ts';
 import { MAX_TRACED_SAMPLES } from './compile-checks.ts';
 import { MAX_DRAWN_ITEMS } from './item-templates.ts';
-import { MAX_MESH_TRIANGLES, MAX_TEXTURE_SIDE } from './scene.ts';
+import { MAX_MESH_TRIANGLES, MAX_TEXTURE_SIDE } from './scene-graph.ts';
 
 const INTRO = `# The \`.rt\` scene language
 

@@ -8,7 +8,7 @@
  * sample's square, which is the pixel (a buffer cell, for drafts).
  */
 
-import { samplingGridSide } from '../scene-lang/scene.ts';
+import { samplingGridSide } from '../scene-lang/scene-graph.ts';
 import { mix32 } from './hash.ts';
 import { Header, JITTER_SECOND_AXIS_SALT, SamplingTag } from './layout.ts';
 

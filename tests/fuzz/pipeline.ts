@@ -7,7 +7,7 @@
 
 import { icosphere } from '../../src/meshes/generate.ts';
 import { buildSceneWith, meshRequests, parse, textureRequests, type Diagnostic, type MeshLoad, type Scene, type TextureLoad } from '../../src/scene-lang/index.ts';
-import { bufferSize } from '../../src/scene-lang/scene.ts';
+import { bufferSize } from '../../src/scene-lang/scene-graph.ts';
 import { SAMPLE_BYTES, TileRenderer, createTileTracer, packScene, planTiles, sampleCount } from '../../src/tracer/index.ts';
 
 /** The largest traced buffer side of a fuzz case: big enough for every pass, small enough for thousands of cases a second. */

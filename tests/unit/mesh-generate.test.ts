@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { icosphere, terrain, torusKnot } from '../../src/meshes/generate.ts';
-import type { TriangleMesh } from '../../src/scene-lang/scene.ts';
+import type { TriangleMesh } from '../../src/scene-lang/scene-graph.ts';
 
 /** The unnormalised right-hand normal of triangle t. */
 function faceNormal(mesh: TriangleMesh, t: number): [number, number, number] {
