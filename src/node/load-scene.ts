@@ -6,8 +6,8 @@
 import { readFile } from 'node:fs/promises';
 import { buildScene, type Diagnostic, type Scene } from '../scene-lang/index.ts';
 import { packForWorkers, type PackedScene } from '../tracer/index.ts';
-import { loadMeshes } from './meshes.ts';
-import { loadTextures } from './textures.ts';
+import { loadMeshes } from '../meshes/node-meshes.ts';
+import { loadTextures } from '../textures/node-textures.ts';
 
 export interface LoadedScene {
   readonly source: string;

@@ -5,9 +5,9 @@
 
 import { PNG } from 'pngjs';
 import type { TextureLoad, TextureRequest } from '../scene-lang/index.ts';
-import { MAX_TEXTURE_FILE_BYTES, NOT_AN_IMAGE, declaredTooLarge, decodeFailure, imageFormat } from '../textures/formats.ts';
-import { decodeJpeg } from '../textures/jpeg.ts';
-import { loadNodeAssets } from './assets.ts';
+import { MAX_TEXTURE_FILE_BYTES, NOT_AN_IMAGE, declaredTooLarge, decodeFailure, imageFormat } from './formats.ts';
+import { decodeJpeg } from './jpeg.ts';
+import { loadNodeAssets } from '../assets/node-assets.ts';
 
 /** Decodes PNG or JPEG bytes, chosen by their signature rather than the file name. */
 export function decodeImage(bytes: Uint8Array): TextureLoad {
