@@ -15,9 +15,9 @@
 import { existsSync, mkdirSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import type { Page } from 'playwright';
-import { launchChromium } from '../tests/e2e/support/chromium.ts';
-import { openApp, rayTrace, type StatusData } from '../tests/e2e/support/app-page.ts';
-import { startPreview } from '../tests/e2e/support/preview-server.ts';
+import { launchChromium } from '../scripts/support/chromium.ts';
+import { openApp, rayTrace, type StatusData } from '../scripts/support/app-page.ts';
+import { startPreview } from '../scripts/support/preview-server.ts';
 import { measureInteractive, printInteractive, typeAndAwaitResults, type InteractiveResult } from './interactive.ts';
 import { SPHERE_SERIES, sphereSeriesScene } from './sphere-series.ts';
 import { BENCH_MODELS, terrainObj, terrainScene } from './terrain.ts';

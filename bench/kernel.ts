@@ -40,7 +40,7 @@ import {
 } from '../src/tracer/index.ts';
 import { ITEM_STRIDE } from '../src/tracer/layout.ts';
 import { HitField } from '../src/tracer/tracer.ts';
-import { seededRandom } from '../tests/support/seeded-random.ts';
+import { seededRandom } from '../scripts/support/seeded-random.ts';
 import { median } from './median.ts';
 
 const root = resolve(import.meta.dirname, '..');

@@ -9,7 +9,7 @@ import { loadSceneFile } from '../src/node/load-scene.ts';
 import { decodePng, encodePng } from '../src/node/png.ts';
 import { shownImage } from '../src/node/render-image.ts';
 import { renderSamples } from '../src/tracer/index.ts';
-import { agreement, differenceImage } from '../tests/support/image-compare.ts';
+import { agreement, differenceImage } from './support/image-compare.ts';
 
 const corpus = resolve(import.meta.dirname, '../../shared/conformance');
 const args = process.argv.slice(2);

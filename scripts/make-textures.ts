@@ -19,7 +19,7 @@ import { fileURLToPath } from "node:url";
 import { crc32 } from "node:zlib";
 import { PNG } from "pngjs";
 import jpeg from "jpeg-js";
-import { seededRandom } from '../tests/support/seeded-random.ts';
+import { seededRandom } from './support/seeded-random.ts';
 
 const OUT_DIR = join(dirname(fileURLToPath(import.meta.url)), "..", "public", "textures");
 const SIZE = 256;

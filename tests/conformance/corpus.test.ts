@@ -11,7 +11,7 @@ import { loadSceneFile } from '../../src/node/load-scene.ts';
 import { defaultWorkerCount } from '../../src/node/node-pool.ts';
 import { decodePng } from '../../src/node/png.ts';
 import { renderWithWorkers } from '../../src/node/render-file.ts';
-import { agreement } from '../support/image-compare.ts';
+import { agreement } from '../../scripts/support/image-compare.ts';
 import { CORPUS_DIR, corpusSkipReason } from '../support/shared.ts';
 
 const REQUIRED_SHARE = 0.99;

@@ -8,7 +8,7 @@ import { readFileSync } from 'node:fs';
 import type { Browser, Page } from 'playwright';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { decodePng, type RgbaImage } from '../../src/node/png.ts';
-import { launchChromium } from './support/chromium.ts';
+import { launchChromium } from '../../scripts/support/chromium.ts';
 import { cliImage, sceneFile } from './support/cli-reference.ts';
 import {
   button,
@@ -20,8 +20,8 @@ import {
   status,
   visibleEditorText,
   waitForState,
-} from './support/app-page.ts';
-import { startPreview, type PreviewServer } from './support/preview-server.ts';
+} from '../../scripts/support/app-page.ts';
+import { startPreview, type PreviewServer } from '../../scripts/support/preview-server.ts';
 
 /** Gallery scenes whose finished canvas must equal the CLI's image, and what each exercises. */
 const SCENES: Record<string, string> = {

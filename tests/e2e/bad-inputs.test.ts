@@ -8,9 +8,9 @@
 import type { Browser, Page } from 'playwright';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { BAD_INPUTS, TEXTURE_FOLDER, type Expected } from '../catalogue/bad-inputs.ts';
-import { launchChromium } from './support/chromium.ts';
-import { button, canvasPixels, differingBytes, openApp, status, waitForState } from './support/app-page.ts';
-import { startPreview, type PreviewServer } from './support/preview-server.ts';
+import { launchChromium } from '../../scripts/support/chromium.ts';
+import { button, canvasPixels, differingBytes, openApp, status, waitForState } from '../../scripts/support/app-page.ts';
+import { startPreview, type PreviewServer } from '../../scripts/support/preview-server.ts';
 
 let server: PreviewServer;
 let browser: Browser;

@@ -7,7 +7,7 @@
 import { fileURLToPath } from 'node:url';
 import type { BrowserContext, Page } from 'playwright';
 import { describe, expect, it } from 'vitest';
-import { button, waitForState } from './support/app-page.ts';
+import { button, waitForState } from '../../scripts/support/app-page.ts';
 import { servedApp } from './support/served-app.ts';
 
 const ROOT = fileURLToPath(new URL('../../', import.meta.url));

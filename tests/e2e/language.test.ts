@@ -7,10 +7,10 @@
 import type { Browser, Page } from 'playwright';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { sphereSeriesScene } from '../../bench/sphere-series.ts';
-import { launchChromium } from './support/chromium.ts';
+import { launchChromium } from '../../scripts/support/chromium.ts';
 import { cliImage } from './support/cli-reference.ts';
-import { button, canvasPixels, differingBytes, openApp, status, waitForState } from './support/app-page.ts';
-import { startPreview, type PreviewServer } from './support/preview-server.ts';
+import { button, canvasPixels, differingBytes, openApp, status, waitForState } from '../../scripts/support/app-page.ts';
+import { startPreview, type PreviewServer } from '../../scripts/support/preview-server.ts';
 
 let server: PreviewServer;
 let browser: Browser;

@@ -6,7 +6,7 @@
 
 import type { Page } from 'playwright';
 import { describe, expect, it } from 'vitest';
-import { openApp, setEditorText, waitForState } from './support/app-page.ts';
+import { openApp, setEditorText, waitForState } from '../../scripts/support/app-page.ts';
 import { sceneFile } from './support/cli-reference.ts';
 import { readFileSync } from 'node:fs';
 import { servedApp } from './support/served-app.ts';

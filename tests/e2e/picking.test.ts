@@ -11,10 +11,10 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { loadSceneFile } from '../../src/node/load-scene.ts';
 import { parse } from '../../src/scene-lang/index.ts';
 import { probeItem, type PackedScene } from '../../src/tracer/index.ts';
-import { launchChromium } from './support/chromium.ts';
+import { launchChromium } from '../../scripts/support/chromium.ts';
 import { sceneFile } from './support/cli-reference.ts';
-import { canvasPixels, differingBytes, openApp } from './support/app-page.ts';
-import { startPreview, type PreviewServer } from './support/preview-server.ts';
+import { canvasPixels, differingBytes, openApp } from '../../scripts/support/app-page.ts';
+import { startPreview, type PreviewServer } from '../../scripts/support/preview-server.ts';
 
 let server: PreviewServer;
 let browser: Browser;

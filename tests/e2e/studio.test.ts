@@ -9,7 +9,7 @@ import { readFileSync } from 'node:fs';
 import type { Page } from 'playwright';
 import { describe, expect, it } from 'vitest';
 import { sceneFile } from './support/cli-reference.ts';
-import { button, canvasPixels, differingBytes, openApp, setEditorText, waitForState } from './support/app-page.ts';
+import { button, canvasPixels, differingBytes, openApp, setEditorText, waitForState } from '../../scripts/support/app-page.ts';
 import { servedApp } from './support/served-app.ts';
 
 const app = servedApp();

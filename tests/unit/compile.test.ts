@@ -11,7 +11,7 @@ import {
   type SceneItem,
 } from '../../src/scene-lang/index.ts';
 import { EditedScene } from '../support/edited-scenes.ts';
-import { seededRandom } from '../support/seeded-random.ts';
+import { seededRandom } from '../../scripts/support/seeded-random.ts';
 import { build, buildClean, located } from '../support/scenes.ts';
 
 /** Applies a column-major 4×4 matrix to a point. */

@@ -16,7 +16,7 @@ import { Header, MAX_BVH_DEPTH, MESH_STRIDE, MeshField, NODE_STRIDE, NodeField }
 import { MESH_LEAF_SIZE, buildMeshHierarchy, meshHierarchy } from '../../src/tracer/mesh-bvh.ts';
 import { sceneViews } from '../../src/tracer/packed-scene.ts';
 import { meshScene, meshTestScenes, octahedron, packedMeshScene, triangleMesh } from '../support/mesh-scenes.ts';
-import { seededRandom } from '../support/seeded-random.ts';
+import { seededRandom } from '../../scripts/support/seeded-random.ts';
 
 const ONE_ITEM = 'item {\n type sphere\n}\n';
 const placedItem = (keys: string) => `item {\n type sphere\n ${keys.split(';').join('\n ')}\n}\n`;

@@ -16,7 +16,7 @@ import { icosphere } from '../../src/meshes/generate.ts';
 import { Tracer, packScene } from '../../src/tracer/index.ts';
 import type { TriangleMesh } from '../../src/scene-lang/index.ts';
 import { meshScene, triangleMesh } from '../support/mesh-scenes.ts';
-import { seededRandom } from '../support/seeded-random.ts';
+import { seededRandom } from '../../scripts/support/seeded-random.ts';
 
 const RAYS = 1_000_000;
 

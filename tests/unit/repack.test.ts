@@ -10,7 +10,7 @@ import {
   type PackOptions,
 } from '../../src/tracer/index.ts';
 import { EditedScene } from '../support/edited-scenes.ts';
-import { seededRandom } from '../support/seeded-random.ts';
+import { seededRandom } from '../../scripts/support/seeded-random.ts';
 
 const bytes = (packed: PackedScene) => new Uint8Array(packed.buffer, packed.byteOffset, packed.byteLength);
 

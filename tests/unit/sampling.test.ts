@@ -19,7 +19,7 @@ import {
 import { Header, REFINE_TILE_SIDE, SamplingTag } from '../../src/tracer/layout.ts';
 import { LATTICE_HASH, improvedNoise } from '../../src/tracer/perlin.ts';
 import { buildClean } from '../support/scenes.ts';
-import { seededRandom } from '../support/seeded-random.ts';
+import { seededRandom } from '../../scripts/support/seeded-random.ts';
 
 const scene = (highdef: string) => `global {\n width 64\n height 48\n highdef ${highdef}\n}\neye {\n coords -100 0 0\n}\n` +
   'light {\n coords -50 30 40\n}\nitem {\n type sphere\n radius 20\n checkerboard 20\n color FF0000\n}\n' +

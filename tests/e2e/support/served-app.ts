@@ -6,8 +6,8 @@
 
 import type { Browser } from 'playwright';
 import { afterAll, beforeAll } from 'vitest';
-import { launchChromium } from './chromium.ts';
-import { startPreview, type PreviewServer } from './preview-server.ts';
+import { launchChromium } from '../../../scripts/support/chromium.ts';
+import { startPreview, type PreviewServer } from '../../../scripts/support/preview-server.ts';
 
 export interface ServedApp {
   readonly server: PreviewServer;

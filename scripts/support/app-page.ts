@@ -4,7 +4,7 @@
  */
 
 import type { Browser, Page } from 'playwright';
-import type { RgbaImage } from '../../../src/node/png.ts';
+import type { RgbaImage } from '../../src/node/png.ts';
 
 export type RenderState = 'idle' | 'rendering' | 'done' | 'stopped' | 'error';
 

@@ -14,7 +14,7 @@ export interface PreviewServer {
   close(): Promise<void>;
 }
 
-const ROOT = fileURLToPath(new URL('../../../', import.meta.url));
+const ROOT = fileURLToPath(new URL('../../', import.meta.url));
 
 export async function startPreview(): Promise<PreviewServer> {
   if (!existsSync(`${ROOT}dist/index.html`)) {

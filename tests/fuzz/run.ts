@@ -1,17 +1,17 @@
 /**
- * `npm run fuzz -- --cases N --seed S [--from K] [--out DIR]`: the seeded mutation fuzzer (see
- * tests/fuzz/). Cases run in a worker thread that is ended and restarted past a case that hangs.
- * Each distinct fault (kind and first line) is written to DIR once as found and once minimised;
- * DIR/summary.json records the run. Exits 1 when any case failed.
+ * `npm run fuzz -- --cases N --seed S [--from K] [--out DIR]`: the command of the seeded mutation
+ * fuzzer, beside its pieces (tests/fuzz/). Cases run in a worker thread that is ended and
+ * restarted past a case that hangs. Each distinct fault (kind and first line) is written to DIR
+ * once as found and once minimised; DIR/summary.json records the run. Exits 1 when any case failed.
  */
 
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { Worker } from 'node:worker_threads';
-import { loadSeeds, minimise } from '../tests/fuzz/fuzz.ts';
-import type { FuzzWorkerData, FuzzWorkerMessage } from '../tests/fuzz/fuzz-worker.ts';
-import { makeCase } from '../tests/fuzz/mutate.ts';
-import { CASE_TIME_LIMIT_MS, checkCase, type CaseFault } from '../tests/fuzz/pipeline.ts';
+import { loadSeeds, minimise } from './fuzz.ts';
+import type { FuzzWorkerData, FuzzWorkerMessage } from './fuzz-worker.ts';
+import { makeCase } from './mutate.ts';
+import { CASE_TIME_LIMIT_MS, checkCase, type CaseFault } from './pipeline.ts';
 
 const USAGE = 'usage: npm run fuzz -- --cases N --seed S [--from K] [--out DIR]';
 /** A case still running this long after it was first seen is ended as a hang (a little over the limit: the check polls). */
@@ -38,7 +38,7 @@ const seed = wholeNumber('--seed', '1');
 const from = wholeNumber('--from', '0');
 const out = resolve(option('--out', 'out/fuzz'));
 
-const WORKER_ENTRY = new URL('../tests/fuzz/fuzz-worker.ts', import.meta.url).href;
+const WORKER_ENTRY = new URL('./fuzz-worker.ts', import.meta.url).href;
 // As in src/node/node-pool.ts: a thread does not inherit tsx, so it registers it itself.
 const BOOTSTRAP = `
   import(${JSON.stringify(import.meta.resolve('tsx/esm/api'))})
