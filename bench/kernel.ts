@@ -302,8 +302,8 @@ async function benchTiles(baselineAt: Baseline | null): Promise<TileFigure[]> {
     const tiles = planTiles(width, height).filter((tile) => tile.pass < TILE_PASSES);
     const samples = tiles.reduce((sum, tile) => sum + sampleCount(tile), 0);
     const variants: { name: string; make: () => TileTracing }[] = [
-      { name: 'javascript', make: () => createTileTracer(packed, 'javascript') },
-      { name: 'kernel', make: () => createTileTracer(packed, 'kernel') },
+      { name: 'javascript', make: () => createTileTracer(packed, 'handwritten') },
+      { name: 'kernel', make: () => createTileTracer(packed, 'simd') },
     ];
     // The baseline traces the scene as its own packer lays it out.
     const textures = new Map(scene!.textures.map((texture) => [texture.path, texture.image]));

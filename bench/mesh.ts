@@ -78,7 +78,7 @@ console.log(`pack (hierarchy kept): ${packMs.toFixed(0)} ms`);
 console.log(
   `mesh sections: ${(meshBytes / triangles).toFixed(1)} bytes per triangle, ${((meshBytes - hierarchyBytes) / triangles).toFixed(1)} without the hierarchy (${(hierarchyBytes / triangles).toFixed(1)})`,
 );
-const engines: TraceEngine[] = args.includes('--javascript') ? ['kernel', 'javascript'] : ['kernel'];
+const engines: TraceEngine[] = args.includes('--javascript') ? ['simd', 'handwritten'] : ['simd'];
 const traces: Record<string, { ms: number; best: number; rays: number; mraysPerSecond: number }> = {};
 for (const engine of engines) {
   const frames = Array.from({ length: runs }, () => traceFrame(packed, engine));

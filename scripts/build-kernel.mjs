@@ -1,14 +1,23 @@
-// Compiles the tracing kernel (src/tracer/kernel/assembly/, AssemblyScript) to WebAssembly and
-// writes it, base64-encoded, into src/tracer/kernel/generated/kernel-wasm.ts, which the tracer
-// imports in every host (browser workers, Node worker threads, tests) without a fetch or a file
-// read. Two builds: one for a memory of its own, one importing a shared memory that every worker
-// of a render reads the scene from. Run by `npm ci` (prepare) and before dev, build and tests;
-// it does nothing when the generated file is newer than every source. scripts/render.js imports
+// Compiles the tracing kernel (src/tracer/kernel/assembly/, AssemblyScript) into the three trace
+// engines, from the one source:
+//   simd    WebAssembly with f64x2 SIMD (pairs.ts, the mesh slab test in meshes.ts);
+//   scalar  the same kernel without SIMD, where a host's WebAssembly lacks it (the SIMD sites have
+//           scalar twins chosen at compile time by ASC_FEATURE_SIMD);
+//   js      Binaryen's wasm2js of the scalar build: JavaScript with the same arithmetic, for hosts
+//           where WebAssembly is absent or may not be compiled (a Content-Security-Policy without
+//           'wasm-unsafe-eval').
+// The WebAssembly builds are written base64-encoded into src/tracer/kernel/generated/kernel-wasm.ts,
+// each for a memory of its own and for a shared memory that every worker of a render reads the
+// scene from; the JavaScript one into src/tracer/kernel/generated/kernel-js.ts, as a function that
+// instantiates it. Every host (browser workers, Node worker threads, tests) imports them without
+// a fetch or a file read. Run by `npm ci` (prepare) and before dev, build and tests; it does nothing
+// when both generated files are newer than every source. scripts/render.js imports
 // buildKernelIfStale, so that `npm run render` checks it in its own process.
 //
 // Plain JavaScript, so that it runs straight after `npm ci` with nothing but Node.
 
-import { execFileSync } from 'node:child_process';
+import { execFile } from 'node:child_process';
+import { promisify } from 'node:util';
 import { mkdirSync, readFileSync, readdirSync, statSync, writeFileSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
@@ -17,52 +26,108 @@ import { fileURLToPath } from 'node:url';
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const sources = join(root, 'src/tracer/kernel/assembly');
 const layout = join(root, 'src/tracer/layout.ts');
-const output = join(root, 'src/tracer/kernel/generated/kernel-wasm.ts');
+const generated = join(root, 'src/tracer/kernel/generated');
+const wasmOutput = join(generated, 'kernel-wasm.ts');
+const jsOutput = join(generated, 'kernel-js.ts');
 const compiler = join(root, 'node_modules/assemblyscript/bin/asc.js');
+// Binaryen comes with AssemblyScript (its dependency), so no package of its own.
+const wasm2js = join(root, 'node_modules/binaryen/bin/wasm2js');
+const run = promisify(execFile);
 
-/** Builds the kernel unless its generated module is newer than every source (or `force`). */
-export function buildKernelIfStale(force = false) {
+/** Builds the kernel unless its generated modules are newer than every source (or `force`). */
+export async function buildKernelIfStale(force = false) {
   const inputs = [layout, fileURLToPath(import.meta.url), ...readdirSync(sources).map((name) => join(sources, name))];
   const newestInput = Math.max(...inputs.map((file) => statSync(file).mtimeMs));
   let upToDate = false;
   try {
-    upToDate = statSync(output).mtimeMs > newestInput;
+    upToDate = Math.min(statSync(wasmOutput).mtimeMs, statSync(jsOutput).mtimeMs) > newestInput;
   } catch {
     // Not built yet.
   }
   if (upToDate && !force) return;
-  buildKernel();
+  await buildKernel();
 }
 
-function buildKernel() {
+async function buildKernel() {
   // -O3 for speed; the stub runtime and no assertions, because the kernel allocates nothing and
   // its inputs come from the packer; no abort import, so the host supplies only Math functions.
-  const common = ['--runtime', 'stub', '-O3', '--noAssert', '--use', 'abort=', '--importMemory', '--initialMemory', '1', '--enable', 'simd'];
+  const common = ['--runtime', 'stub', '-O3', '--noAssert', '--use', 'abort=', '--importMemory', '--initialMemory', '1'];
+  const shared = ['--sharedMemory', '--maximumMemory', '65536', '--enable', 'threads'];
+  const simd = ['--enable', 'simd'];
   const variants = {
-    KERNEL_WASM: [],
-    KERNEL_WASM_SHARED: ['--sharedMemory', '--maximumMemory', '65536', '--enable', 'threads'],
+    KERNEL_WASM_SIMD: simd,
+    KERNEL_WASM_SIMD_SHARED: [...simd, ...shared],
+    KERNEL_WASM_SCALAR: [],
+    KERNEL_WASM_SCALAR_SHARED: shared,
   };
   const work = mkdtempSync(join(tmpdir(), 'rt-kernel-'));
   const encoded = {};
+  let javascript;
   try {
-    for (const [name, flags] of Object.entries(variants)) {
+    // The compilers run side by side: each is a Node process of its own.
+    const compile = async (name, flags) => {
       const wasm = join(work, `${name}.wasm`);
-      execFileSync(process.execPath, [compiler, join(sources, 'index.ts'), ...common, ...flags, '-o', wasm], { stdio: 'inherit' });
+      await run(process.execPath, [compiler, join(sources, 'index.ts'), ...common, ...flags, '-o', wasm]);
       encoded[name] = readFileSync(wasm).toString('base64');
-    }
+      return wasm;
+    };
+    const [scalarWasm] = await Promise.all([
+      compile('KERNEL_WASM_SCALAR', variants.KERNEL_WASM_SCALAR),
+      ...Object.entries(variants)
+        .filter(([name]) => name !== 'KERNEL_WASM_SCALAR')
+        .map(([name, flags]) => compile(name, flags)),
+    ]);
+    // wasm2js cannot translate a SIMD instruction: that it succeeds also shows the scalar build has none.
+    const js = join(work, 'kernel.js');
+    await run(process.execPath, [wasm2js, scalarWasm, '--all-features', '-O3', '-o', js]);
+    javascript = instantiable(readFileSync(js, 'utf8'));
+  } catch (error) {
+    // A compiler's own message says what is wrong with the source.
+    process.stderr.write(`${error.stdout ?? ''}${error.stderr ?? ''}`);
+    throw new Error(`building the kernel failed: ${error.message.split('\n')[0]}`);
   } finally {
     rmSync(work, { recursive: true, force: true });
   }
-  mkdirSync(dirname(output), { recursive: true });
+  mkdirSync(generated, { recursive: true });
+  const banner = `// Generated by scripts/build-kernel.mjs from src/tracer/kernel/assembly/: do not edit, do not commit.\n`;
   writeFileSync(
-    output,
-    `// Generated by scripts/build-kernel.mjs from src/tracer/kernel/assembly/: do not edit, do not commit.\n` +
-      Object.entries(encoded)
-        .map(([name, base64]) => `export const ${name} = '${base64}';\n`)
+    wasmOutput,
+    banner +
+      Object.keys(variants)
+        .map((name) => `export const ${name} = '${encoded[name]}';\n`)
         .join(''),
   );
-  console.log(`kernel: ${Object.entries(encoded).map(([n, b]) => `${n} ${Math.round((b.length * 3) / 4 / 1024)} KB`).join(', ')}`);
+  writeFileSync(jsOutput, banner + javascript);
+  const kilobytes = (bytes) => `${Math.round(bytes / 1024)} KB`;
+  console.log(
+    `kernel: ${Object.keys(variants).map((n) => `${n} ${kilobytes((encoded[n].length * 3) / 4)}`).join(', ')}, js ${kilobytes(javascript.length)}`,
+  );
+}
+
+/**
+ * wasm2js writes an ES module that imports its host functions from a module named `host` and
+ * instantiates itself once, over a memory of 64 KB, when loaded. The trace engine needs one
+ * instance per scene, over a memory the host made: this keeps wasm2js's `asmFunc(imports)` (whose
+ * imports are those of the WebAssembly builds: `env.memory`, an object with a `buffer` that it
+ * gives a `grow`, and `host`) and exports it, dropping the import and the instance.
+ */
+function instantiable(module) {
+  const start = module.indexOf('function asmFunc(imports) {');
+  const end = module.indexOf('\nvar memasmFunc = ');
+  if (start < 0 || end < start) throw new Error('wasm2js wrote a module of an unexpected shape: see instantiable() in scripts/build-kernel.mjs');
+  return (
+    '// @ts-nocheck: machine-written JavaScript, typed where kernel.ts imports it.\n' +
+    '/** Instantiates the kernel as JavaScript: the `imports` of the WebAssembly builds, the same exports. */\n' +
+    'export function instantiateKernel(imports) {\n  return asmFunc(imports);\n}\n\n' +
+    module.slice(start, end) +
+    '\n'
+  );
 }
 
 // Run as a script (npm run build:kernel), not when imported by scripts/render.js.
-if (process.argv[1] === fileURLToPath(import.meta.url)) buildKernelIfStale(process.argv.includes('--force'));
+if (process.argv[1] === fileURLToPath(import.meta.url)) {
+  buildKernelIfStale(process.argv.includes('--force')).catch((error) => {
+    console.error(error.message);
+    process.exit(1);
+  });
+}

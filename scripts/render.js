@@ -10,6 +10,6 @@ import { buildKernelIfStale } from './build-kernel.mjs';
 import { buildIfStale, builtCli } from './node-build.js';
 
 // The kernel first: the CLI's build embeds it.
-buildKernelIfStale();
+await buildKernelIfStale();
 await buildIfStale();
 await import(pathToFileURL(builtCli()).href);

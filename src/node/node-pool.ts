@@ -2,6 +2,7 @@
 
 import { availableParallelism } from 'node:os';
 import { Worker } from 'node:worker_threads';
+import type { TraceEngine } from '../tracer/engine.ts';
 import type { FromWorker } from '../workers/protocol.ts';
 import { TilePool, type TileDeadlines, type TracePort } from '../workers/tile-pool.ts';
 
@@ -49,8 +50,10 @@ export interface NodePoolOptions {
   readonly workerData?: unknown;
   /** When a worker counts as hung; by default the TilePool's. */
   readonly deadlines?: TileDeadlines;
+  /** The engine the workers trace with (the CLI's `--engine`); by default the fastest they run. */
+  readonly engine?: TraceEngine;
 }
 
 export function createNodePool(workers = defaultWorkerCount(), options: NodePoolOptions = {}): TilePool {
-  return new TilePool(() => nodeWorkerPort(options), workers, options.deadlines);
+  return new TilePool(() => nodeWorkerPort(options), workers, options.deadlines, options.engine);
 }

@@ -1,36 +1,60 @@
 /**
- * Which tracer traces tiles: the WebAssembly kernel (`kernel/`), or the JavaScript tracer
- * (`tracer.ts`, `render-tile.ts`) that it is held against and that stands in where WebAssembly
- * cannot run (a page whose policy forbids compiling it). Both give the same bytes.
+ * Which tracer traces tiles: one of the kernel's three builds (`kernel/`, all from the one
+ * AssemblyScript source: `simd`, `scalar` WebAssembly where SIMD is missing, and `js`, wasm2js's
+ * JavaScript of it, where WebAssembly may not be compiled), or the hand-written JavaScript tracer
+ * (`tracer.ts`, `render-tile.ts`), `handwritten`, kept only to be measured against until it is
+ * removed. All give the same bytes.
  */
 
 import type { Scene } from '../scene-lang/index.ts';
-import { KernelTileRenderer, kernelAvailable, packSharedScene, repackSharedScene, sharedScenesAvailable, type TileTracer } from './kernel/kernel.ts';
+import {
+  KERNEL_ENGINES,
+  KernelTileRenderer,
+  isWasmEngine,
+  kernelEngineAvailable,
+  packSharedScene,
+  repackSharedScene,
+  sharedScenesAvailable,
+  type KernelEngine,
+  type TileTracer,
+} from './kernel/kernel.ts';
 import { packScene, repackScene, type PackedRevision } from './pack.ts';
 import type { PackedScene } from './packed-scene.ts';
 import { TileRenderer } from './render-tile.ts';
 
-export type TraceEngine = 'kernel' | 'javascript';
+/** The engines a user may choose (the CLI's `--engine`, the page's `?engine=`), fastest first. */
+export const TRACE_ENGINES = KERNEL_ENGINES;
+export type TraceEngine = KernelEngine | 'handwritten';
 
-/** Whether this thread can run the kernel, and whether its scenes can be shared: asked once. */
-let available: boolean | null = null;
+/** Whether `name` is one of `TRACE_ENGINES`. */
+export function isTraceEngine(name: string): name is KernelEngine {
+  return (TRACE_ENGINES as readonly string[]).includes(name);
+}
+
+/** The fastest engine this thread runs, and whether its scenes can be shared: asked once. */
+let fastest: KernelEngine | null = null;
 let shared: boolean | null = null;
 
-/** The kernel where this thread can run it, else the JavaScript tracer. */
-export function defaultEngine(): TraceEngine {
-  available ??= kernelAvailable();
-  return available ? 'kernel' : 'javascript';
+/** The fastest engine this thread runs: `simd` where SIMD WebAssembly compiles, else `scalar`, else `js`. */
+export function defaultEngine(): KernelEngine {
+  return (fastest ??= TRACE_ENGINES.find(kernelEngineAvailable) ?? 'js');
+}
+
+/** Whether this thread can run `engine`. */
+export function engineAvailable(engine: TraceEngine): boolean {
+  return engine === 'handwritten' || kernelEngineAvailable(engine);
 }
 
 /** A tile tracer for `packed`; reuse it for every tile of a render. */
 export function createTileTracer(packed: PackedScene, engine: TraceEngine = defaultEngine()): TileTracer {
-  return engine === 'kernel' ? new KernelTileRenderer(packed) : new TileRenderer(packed);
+  return engine === 'handwritten' ? new TileRenderer(packed) : new KernelTileRenderer(packed, engine);
 }
 
 /**
  * Packs a scene for a pool of workers: into shared memory where this host has it (Node, or a
- * cross-origin isolated page), so that every worker reads the one copy; else into a buffer that
- * each worker receives a copy of.
+ * cross-origin isolated page) and this thread's engine is WebAssembly, so that every worker reads
+ * the one copy; else into a buffer that each worker receives a copy of. (A `js` worker handed a
+ * shared scene copies it into a memory of its own.)
  */
 export function packForWorkers(scene: Scene): PackedScene {
   return sharesScenes() ? packSharedScene(scene) : packScene(scene);
@@ -46,5 +70,5 @@ export function repackForWorkers(previous: PackedRevision, scene: Scene): Packed
 }
 
 function sharesScenes(): boolean {
-  return (shared ??= sharedScenesAvailable() && defaultEngine() === 'kernel');
+  return (shared ??= isWasmEngine(defaultEngine()) && sharedScenesAvailable());
 }

@@ -12,5 +12,5 @@ export { NO_ID_YET, PixelItemIds } from './item-ids.ts';
 export { Tracer, type Probe, type RayCounts } from './tracer.ts';
 export { SampleImage, displayRegion, resolvePixels } from './image.ts';
 export { renderSamples } from './render-scene.ts';
-export { createTileTracer, defaultEngine, packForWorkers, repackForWorkers, type TraceEngine } from './engine.ts';
+export { TRACE_ENGINES, createTileTracer, defaultEngine, engineAvailable, isTraceEngine, packForWorkers, repackForWorkers, type TraceEngine } from './engine.ts';
 export { isSharedScene, packSharedScene, repackSharedScene, sharedScenesAvailable, type SharedPackedScene, type TileTracer } from './kernel/kernel.ts';

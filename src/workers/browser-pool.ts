@@ -5,6 +5,7 @@
  */
 
 import type { Tile } from '../tracer/index.ts';
+import type { TraceEngine } from '../tracer/engine.ts';
 import type { PackedScene } from '../tracer/packed-scene.ts';
 import type { FromWorker, TileReport } from './protocol.ts';
 import { TilePool, type RenderHandle, type TracePort } from './tile-pool.ts';
@@ -23,6 +24,8 @@ export interface BrowserPoolOptions {
   readonly workers?: number;
   /** Hears of every worker that throws or dies (between renders too), as it is replaced. */
   readonly onWorkerFailure?: (reason: string) => void;
+  /** The engine the workers trace with (the page's `?engine=`, for tests); by default the fastest each runs. */
+  readonly engine?: TraceEngine;
 }
 
 /**
@@ -78,7 +81,7 @@ export class BrowserPool {
         return inPagePort();
       }
       return this.portOf(worker);
-    }, this.size);
+    }, this.size, undefined, options.engine);
   }
 
   /** Starts rendering `packed`, cancelling the render still running, if any. */

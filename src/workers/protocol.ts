@@ -13,9 +13,10 @@ export type ToWorker =
   /**
    * The scene of a render; sent to each worker once, before its first tile of that render.
    * `packed` is null when it is the very scene the worker already holds (a render of the same
-   * text again), which spares copying its texels.
+   * text again), which spares copying its texels. `engine` is the one to trace with (the pool's
+   * choice: the CLI's `--engine`, the page's `?engine=`); absent, the fastest this worker runs.
    */
-  | { readonly type: 'scene'; readonly renderId: number; readonly packed: PackedScene | null }
+  | { readonly type: 'scene'; readonly renderId: number; readonly packed: PackedScene | null; readonly engine?: TraceEngine }
   /** Trace one tile of the current scene. */
   | { readonly type: 'tile'; readonly renderId: number; readonly jobId: number; readonly tile: Tile };
 
@@ -23,7 +24,10 @@ export type ToWorker =
 export interface TileReport {
   /** Rays traced for this tile, by kind. */
   readonly rays: RayCounts;
-  /** Which tracer traced it: the WebAssembly kernel, or the JavaScript tracer where WebAssembly cannot run. */
+  /**
+   * Which engine traced it: `simd`, or where SIMD WebAssembly cannot run `scalar`, or where no
+   * WebAssembly may be compiled the generated `js` (unless the pool chose one).
+   */
   readonly engine: TraceEngine;
   /** Milliseconds the worker spent tracing it. */
   readonly msTrace: number;

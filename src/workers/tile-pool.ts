@@ -6,6 +6,7 @@
  */
 
 import { REFINE_PASS, planTiles, refineSampleWeight, refinesEdges, sampleBufferSize, sampleCount, type PackedScene, type RayCounts, type Tile } from '../tracer/index.ts';
+import type { TraceEngine } from '../tracer/engine.ts';
 import type { FromWorker, TileReport, ToWorker } from './protocol.ts';
 
 /** One worker as the pool sees it, whatever the host. */
@@ -131,6 +132,8 @@ export class TilePool {
     private readonly createPort: () => TracePort,
     readonly size: number,
     private readonly deadlines: TileDeadlines = DEFAULT_TILE_DEADLINES,
+    /** The engine every worker traces with; by default each worker's fastest. */
+    private readonly engine?: TraceEngine,
   ) {
     if (!(size >= 1)) throw new Error(`a pool needs at least one worker, got ${size}`);
     for (let i = 0; i < size; i++) this.slots.push(this.openSlot());
@@ -218,7 +221,7 @@ export class TilePool {
         const job = render.queue.shift()!;
         if (slot.sceneOf !== render.id) {
           const same = slot.scene === render.packed;
-          slot.port.post({ type: 'scene', renderId: render.id, packed: same ? null : render.packed });
+          slot.port.post({ type: 'scene', renderId: render.id, packed: same ? null : render.packed, engine: this.engine });
           slot.sceneOf = render.id;
           slot.scene = render.packed;
         }

@@ -4,7 +4,7 @@
  * them back as transferables.
  */
 
-import { SAMPLE_BYTES, createTileTracer, defaultEngine, sampleCount, type PackedScene, type TileTracer } from '../tracer/index.ts';
+import { SAMPLE_BYTES, createTileTracer, defaultEngine, sampleCount, type PackedScene, type TileTracer, type TraceEngine } from '../tracer/index.ts';
 import type { FromWorker, ToWorker } from './protocol.ts';
 
 export type PostToOwner = (message: FromWorker, transfer: ArrayBuffer[]) => void;
@@ -13,14 +13,17 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
   let renderId = -1;
   let packed: PackedScene | null = null;
   let tracer: TileTracer | null = null;
+  let engine: TraceEngine = 'js';
   return (message) => {
     if (message.type === 'scene') {
       renderId = message.renderId;
       // The same scene again (packed null) restarts its tracer: nothing of one render carries
       // into the next, and a kernel keeps its memory.
+      // (A pool's engine is the same for every render, so a restarted tracer is still its.)
       if (message.packed) {
         packed = message.packed;
-        tracer = createTileTracer(packed);
+        engine = message.engine ?? defaultEngine();
+        tracer = createTileTracer(packed, engine);
       } else {
         tracer?.restart();
       }
@@ -44,7 +47,7 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
         reflected: after.reflected - before.reflected,
         transmitted: after.transmitted - before.transmitted,
       };
-      post({ type: 'tile-done', renderId, jobId: message.jobId, samples, ids, report: { rays, engine: defaultEngine(), msTrace } }, [samples.buffer, ids.buffer]);
+      post({ type: 'tile-done', renderId, jobId: message.jobId, samples, ids, report: { rays, engine, msTrace } }, [samples.buffer, ids.buffer]);
     } catch (error) {
       post({ type: 'tile-failed', renderId, jobId: message.jobId, message: String((error as Error)?.stack ?? error) }, []);
     }

@@ -81,7 +81,7 @@ describe('the finished canvas equals the CLI’s PNG, byte for byte', () => {
       expect(Number(done.msFirstPass)).toBeGreaterThan(0);
       expect(Number(done.msTotal)).toBeGreaterThanOrEqual(Number(done.msFirstPass));
       // The page is cross-origin isolated: its workers run the WebAssembly kernel on one shared scene.
-      expect([done.engine, done.sceneMemory]).toEqual(['kernel', 'shared']);
+      expect([done.engine, done.sceneMemory]).toEqual(['simd', 'shared']);
       const canvas = await canvasPixels(page);
       const reference = await cliImage(scene);
       expect([canvas.width, canvas.height]).toEqual([reference.width, reference.height]);

@@ -1,7 +1,11 @@
 /**
- * The WebAssembly kernel against the JavaScript tracer: the same bytes and ray counts for every
- * project scene, whole, and for every corpus scene over its first four passes (a sixteenth of its
- * samples, spread over the whole image: the JavaScript tracer is the slow side of the test).
+ * The kernel's three builds against each other (`scalar` and `js` held to `simd`): the same bytes,
+ * item ids and ray counts for every project scene and every corpus scene, whole, and for each
+ * scene below made to reach an edge (ties inside pairs, axis-parallel rays, meshes, optics).
+ *
+ * And, until it is removed, the SIMD kernel against the hand-written JavaScript tracer
+ * (`handwritten`): every project scene, whole, and every corpus scene over its first four passes
+ * (a sixteenth of its samples, spread over the whole image: it is the slow side of the test).
  */
 
 import { readdirSync } from 'node:fs';
@@ -61,11 +65,44 @@ function differingBytes(a: Uint8Array, b: Uint8Array): number {
   return differing + Math.abs(a.length - b.length);
 }
 
+/** The builds held to `simd`: the scalar WebAssembly, and wasm2js's JavaScript of it. */
+const OTHER_BUILDS = ['scalar', 'js'] as const;
+
+/**
+ * Traces the first `passes` passes of `packed` (every sample, by default) with `simd` and with each
+ * of `engines`, and expects the same bytes, item ids and rays.
+ */
+function expectBuildsAgree(packed: PackedScene, passes = REFINE_PASS + 1, engines: readonly (typeof OTHER_BUILDS)[number][] = OTHER_BUILDS): void {
+  const simd = traceCoarsePasses(packed, 'simd', passes);
+  expect(simd.rays.camera).toBeGreaterThan(0);
+  for (const engine of engines) {
+    const other = traceCoarsePasses(packed, engine, passes);
+    expect(differingBytes(other.bytes, simd.bytes), `${engine}: bytes differing from simd`).toBe(0);
+    expect(other.ids, `${engine}: item ids`).toEqual(simd.ids);
+    expect(other.rays, `${engine}: rays`).toEqual(simd.rays);
+  }
+}
+
+describe("the kernel's three builds", () => {
+  it.each(sceneNames())('trace the project scene %s to the same bytes, item ids and rays', async (name) => {
+    const { packed } = await loadSceneFile(scenePath(name));
+    expectBuildsAgree(packed!);
+  });
+
+  // Whole for scalar; for js (several times slower) the first four passes, a sixteenth of the
+  // samples spread over the image: the CLI's tests (cli.test.ts) render some of these whole with it.
+  it.skipIf(corpusSkip !== null).each(corpus)('trace the corpus scene %s to the same bytes, item ids and rays', async (file) => {
+    const { packed } = await loadSceneFile(file);
+    expectBuildsAgree(packed!, REFINE_PASS + 1, ['scalar']);
+    expectBuildsAgree(packed!, 4, ['js']);
+  });
+});
+
 describe('the WebAssembly kernel', () => {
   it.each(sceneNames())('traces the project scene %s to the same bytes and rays as the JavaScript tracer', async (name) => {
     const { packed } = await loadSceneFile(scenePath(name));
-    const kernel = renderSamples(packed!, 'kernel');
-    const javascript = renderSamples(packed!, 'javascript');
+    const kernel = renderSamples(packed!, 'simd');
+    const javascript = renderSamples(packed!, 'handwritten');
     expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
     expect(kernel.rays).toEqual(javascript.rays);
     expect(kernel.rays.camera).toBeGreaterThan(0);
@@ -73,8 +110,8 @@ describe('the WebAssembly kernel', () => {
 
   it.each(sceneNames())('writes the same item ids as the JavaScript tracer for the project scene %s', async (name) => {
     const { packed } = await loadSceneFile(scenePath(name));
-    const kernel = traceCoarsePasses(packed!, 'kernel', REFINE_PASS + 1);
-    const javascript = traceCoarsePasses(packed!, 'javascript', REFINE_PASS + 1);
+    const kernel = traceCoarsePasses(packed!, 'simd', REFINE_PASS + 1);
+    const javascript = traceCoarsePasses(packed!, 'handwritten', REFINE_PASS + 1);
     expect(kernel.ids).toEqual(javascript.ids);
     // Every id is an item or the background, and some camera ray hits something.
     const items = drawnItemCount(packed!);
@@ -84,8 +121,8 @@ describe('the WebAssembly kernel', () => {
 
   it.skipIf(corpusSkip !== null).each(corpus)('traces the first four passes of %s to the same bytes and rays as the JavaScript tracer', async (file) => {
     const { packed } = await loadSceneFile(file);
-    const kernel = traceCoarsePasses(packed!, 'kernel', 4);
-    const javascript = traceCoarsePasses(packed!, 'javascript', 4);
+    const kernel = traceCoarsePasses(packed!, 'simd', 4);
+    const javascript = traceCoarsePasses(packed!, 'handwritten', 4);
     expect(differingBytes(kernel.bytes, javascript.bytes)).toBe(0);
     expect(kernel.ids).toEqual(javascript.ids);
     expect(kernel.rays).toEqual(javascript.rays);
@@ -107,20 +144,22 @@ describe('the WebAssembly kernel with each sampling strategy', () => {
   );
   it.each(cases)('traces sampling %s with highdef %s to the same bytes, item ids and rays as the JavaScript tracer', (sampling, highdef) => {
     const { packed } = buildClean(samplingScene(sampling, highdef));
-    const kernel = traceCoarsePasses(packed, 'kernel', REFINE_PASS + 1);
-    const javascript = traceCoarsePasses(packed, 'javascript', REFINE_PASS + 1);
+    const kernel = traceCoarsePasses(packed, 'simd', REFINE_PASS + 1);
+    const javascript = traceCoarsePasses(packed, 'handwritten', REFINE_PASS + 1);
     expect(differingBytes(kernel.bytes, javascript.bytes)).toBe(0);
     expect(kernel.ids).toEqual(javascript.ids);
     expect(kernel.rays).toEqual(javascript.rays);
     expect(kernel.rays.camera).toBeGreaterThan(0);
+    expectBuildsAgree(packed);
   });
 
   it.each(['0', '5', '40', '255'])('refines the same samples as the JavaScript tracer at sampling_threshold %s', (threshold) => {
     const { packed } = buildClean(samplingScene('adaptive', '4', threshold));
-    const kernel = renderSamples(packed, 'kernel');
-    const javascript = renderSamples(packed, 'javascript');
+    const kernel = renderSamples(packed, 'simd');
+    const javascript = renderSamples(packed, 'handwritten');
     expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
     expect(kernel.rays).toEqual(javascript.rays);
+    expectBuildsAgree(packed);
   });
 });
 
@@ -179,10 +218,12 @@ describe('the pairs of unbounded items the kernel tests two at a time', () => {
   it.each([true, false])('trace ties and axis-parallel rays to the same bytes and rays as the JavaScript tracer (hierarchy: %s)', (hierarchy) => {
     const { scene } = buildClean(PAIRED_SCENE);
     const packed = packScene(scene, { hierarchy });
-    const kernel = renderSamples(packed, 'kernel');
-    const javascript = renderSamples(packed, 'javascript');
+    const kernel = renderSamples(packed, 'simd');
+    const javascript = renderSamples(packed, 'handwritten');
     expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
     expect(kernel.rays).toEqual(javascript.rays);
+    // The scalar builds test each pair's items one by one: the same nearest hits and ties.
+    expectBuildsAgree(packed);
   });
 });
 
@@ -217,11 +258,12 @@ describe('the kernel on refraction and soft shadows', () => {
   const texture = { width: 4, height: 4, rgba: new Uint8Array(64).map((_, i) => (i % 4 === 3 ? (i % 8 === 3 ? 0 : 128) : i * 16)) };
   it.each(Object.entries(OPTICS_SCENES))('traces %s to the same bytes and rays as the JavaScript tracer', (name, text) => {
     const { packed } = buildClean(text, new Map([['t.png', texture]]));
-    const kernel = renderSamples(packed, 'kernel');
-    const javascript = renderSamples(packed, 'javascript');
+    const kernel = renderSamples(packed, 'simd');
+    const javascript = renderSamples(packed, 'handwritten');
     expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
     expect(kernel.rays).toEqual(javascript.rays);
     expect(kernel.rays.transmitted).toBeGreaterThan(0);
+    expectBuildsAgree(packed);
     // Every camera ray's tree in the deep scene is cut at the limit.
     if (name === 'deepTree') expect(kernel.rays.reflected + kernel.rays.transmitted).toBe(MAX_TREE_RAYS * kernel.rays.camera);
   });
@@ -236,12 +278,14 @@ describe('the kernel on triangle meshes', () => {
 
   it.each(Object.keys(scenes))('traces the mesh scene "%s" to the same bytes, ids and rays as the JavaScript tracer', (name) => {
     const packed = packScene(scenes[name]());
-    const kernel = renderSamples(packed, 'kernel');
-    const javascript = renderSamples(packed, 'javascript');
+    const kernel = renderSamples(packed, 'simd');
+    const javascript = renderSamples(packed, 'handwritten');
     expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
     expect(kernel.rays).toEqual(javascript.rays);
-    const kernelIds = traceCoarsePasses(packed, 'kernel', 6).ids;
-    expect(kernelIds).toEqual(traceCoarsePasses(packed, 'javascript', 6).ids);
+    const kernelIds = traceCoarsePasses(packed, 'simd', 6).ids;
+    expect(kernelIds).toEqual(traceCoarsePasses(packed, 'handwritten', 6).ids);
+    // The scalar builds take each node's x and y slabs one after the other.
+    expectBuildsAgree(packed, 6);
     // The mesh items are seen (the floor is item 0).
     expect(kernelIds.some((id) => id > 0)).toBe(true);
   });

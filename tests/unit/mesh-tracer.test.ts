@@ -231,7 +231,7 @@ describe('the icosphere of 80 000 triangles', () => {
     const mesh = icosphere(6, RADIUS);
     expect(mesh.triangles.length / 3).toBe(81920);
     const mask = (packed: PackedScene) => {
-      const { image } = renderSamples(packed, 'kernel');
+      const { image } = renderSamples(packed, 'simd');
       const covered = new Uint8Array(200 * 160);
       for (let i = 0; i < covered.length; i++) covered[i] = image.samples[i * 3] > 0 ? 1 : 0;
       return covered;
@@ -283,8 +283,8 @@ describe('what passes a candidate triangle over', () => {
         'item {\n type plane\n coords 0 0 -3\n}\n' + placedItem('tex holes.png'),
       [layers], [{ mesh: 0 }], textures,
     ).packed;
-    const kernel = renderSamples(lit, 'kernel');
-    expect(kernel.image.samples).toEqual(renderSamples(lit, 'javascript').image.samples);
+    const kernel = renderSamples(lit, 'simd');
+    expect(kernel.image.samples).toEqual(renderSamples(lit, 'handwritten').image.samples);
   });
 });
 
@@ -341,7 +341,7 @@ describe('the packed mesh sections', () => {
     const shared = packSharedScene(scene);
     expect(shared.buffer).toBeInstanceOf(SharedArrayBuffer);
     expect(bytes(shared)).toEqual(bytes(packScene(scene)));
-    expect(renderSamples(shared, 'kernel').image.samples).toEqual(renderSamples(packScene(scene), 'javascript').image.samples);
+    expect(renderSamples(shared, 'simd').image.samples).toEqual(renderSamples(packScene(scene), 'handwritten').image.samples);
   });
 });
 
@@ -354,7 +354,7 @@ describe('a mesh scene rendered by worker threads', () => {
     const three = await renderWithWorkers(packForWorkers(scene), 3);
     const alone = packScene(scene);
     expect(one.image.data).toEqual(three.image.data);
-    expect(one.image.data).toEqual(shownImage(alone, renderSamples(alone, 'javascript').image).data);
+    expect(one.image.data).toEqual(shownImage(alone, renderSamples(alone, 'handwritten').image).data);
     expect(one.rays).toEqual(three.rays);
   });
 });
@@ -365,10 +365,10 @@ describe('a refracting mesh', () => {
       'global {\n width 100\n height 75\n distscreen 125\n max_reflect 8\n}\neye {\n coords -200 0 30\n rot 0 8 0\n}\nlight {\n coords -100 100 200\n}\n' +
       'item {\n type plane\n coords 0 0 -40\n checkerboard 10\n}\nitem {\n type plane\n coords 120 0 0\n rot 0 -90 0\n checkerboard 15\n color ff8040\n}\n' +
       'item {\n type sphere\n radius 40\n opacity 0\n refract_index 1.5\n}\n';
-    const sphere = renderSamples(packScene(meshScene(text, [], [])), 'kernel').image.samples;
+    const sphere = renderSamples(packScene(meshScene(text, [], [])), 'simd').image.samples;
     const packed = packScene(meshScene(text, [icosphere(6, 40)], [{ mesh: 0, smooth: true }]));
-    const kernel = renderSamples(packed, 'kernel');
-    const javascript = renderSamples(packed, 'javascript');
+    const kernel = renderSamples(packed, 'simd');
+    const javascript = renderSamples(packed, 'handwritten');
     expect(kernel.image.samples).toEqual(javascript.image.samples);
     expect(kernel.rays).toEqual(javascript.rays);
     let far = 0;

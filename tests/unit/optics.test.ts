@@ -371,7 +371,7 @@ describe('a disc light', () => {
     const text = (light: string) =>
       `global {\n width 64\n height 48\n}\neye {\n coords -200 0 60\n rot 0 15 0\n}\nlight {\n coords -50 80 120\n${light}}\n` +
       'item {\n type sphere\n radius 30\n}\nitem {\n type plane\n coords 0 0 -30\n checkerboard 20\n}\n';
-    for (const engine of ['javascript', 'kernel'] as const) {
+    for (const engine of ['handwritten', 'simd'] as const) {
       const plain = renderSamples(buildClean(text('')).packed, engine);
       for (const light of [' size 0\n samples 1\n', ' size 0\n samples 16\n']) {
         const keyed = renderSamples(build(text(light)).packed!, engine);
@@ -384,8 +384,8 @@ describe('a disc light', () => {
   it('spends `samples` shadow rays per hit, and lights by the share, deterministically', () => {
     const text = `global {\n width 48\n height 32\n}\neye {\n coords -200 0 60\n rot 0 15 0\n}\nlight {\n coords -50 80 120\n size 30\n samples 9\n}\n` +
       'item {\n type sphere\n radius 30\n}\nitem {\n type plane\n coords 0 0 -30\n}\n';
-    const first = renderSamples(buildClean(text).packed, 'javascript');
-    const again = renderSamples(buildClean(text).packed, 'javascript');
+    const first = renderSamples(buildClean(text).packed, 'handwritten');
+    const again = renderSamples(buildClean(text).packed, 'handwritten');
     expect(again.image.samples).toEqual(first.image.samples);
     expect(first.rays.shadow).toBe(9 * first.rays.camera - 9 * countMisses(first.image.samples));
   });
@@ -407,10 +407,10 @@ describe('shadows of refracting items', () => {
     `item {\n type plane\n coords 150 0 150\n limits -60 60 -60 60 0 0\n ${sheet}\n}\n`;
   // The centre pixel (its ray through the pixel's corner, half a pixel off the axis), lit at about
   // |n·l| = 50/√(50² + 300²) of white, or black in shadow.
-  const centre = (sheet: string, engine: 'javascript' | 'kernel') => renderSamples(buildClean(scene(sheet)).packed, engine).image.samples[(4 * 9 + 4) * 3];
+  const centre = (sheet: string, engine: 'handwritten' | 'simd') => renderSamples(buildClean(scene(sheet)).packed, engine).image.samples[(4 * 9 + 4) * 3];
   const lit = Math.floor(255 * (50 / Math.hypot(50, 300)));
 
-  it.each(['javascript', 'kernel'] as const)('%s: a see-through refracting item lets shadow rays through; other items still block them', (engine) => {
+  it.each(['handwritten', 'simd'] as const)('%s: a see-through refracting item lets shadow rays through; other items still block them', (engine) => {
     expect(Math.abs(centre('opacity 10\n refract_index 1.5', engine) - lit)).toBeLessThanOrEqual(2);
     expect(centre('opacity 10', engine)).toBe(0);
     // An opaque item with an index (which the compiler warns has no effect) still casts its shadow.

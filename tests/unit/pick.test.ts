@@ -66,7 +66,7 @@ describe('probeItem', () => {
 function pixelIds(packed: PackedScene): PixelItemIds {
   const { width, height } = sampleBufferSize(packed);
   const size = imageSize(packed);
-  const tracer = createTileTracer(packed, 'kernel');
+  const tracer = createTileTracer(packed, 'simd');
   const pixels = new PixelItemIds(size.width, size.height, supersampling(packed));
   // Finest pass first: the ids do not depend on the order tiles arrive in.
   for (const tile of planTiles(width, height, refinesEdges(packed)).reverse()) {

@@ -79,7 +79,7 @@ function renderScattered(packed: PackedScene, seed: number): Uint8Array {
   const image = new SampleImage(width, height);
   tiles.forEach((tile, i) => {
     const out = new Uint8Array(sampleCount(tile) * SAMPLE_BYTES);
-    createTileTracer(packed, i % 2 === 0 ? 'kernel' : 'javascript').traceTile(tile, out);
+    createTileTracer(packed, i % 2 === 0 ? 'simd' : 'handwritten').traceTile(tile, out);
     image.paintTile(tile, out);
   });
   return image.samples;
@@ -88,7 +88,7 @@ function renderScattered(packed: PackedScene, seed: number): Uint8Array {
 describe('sampling strategies', () => {
   it.each(SAMPLING_STRATEGIES)('render %s to the same bytes whatever tracer traces which tile, in any order', (sampling) => {
     const { packed } = buildClean(sampled(sampling, '3'));
-    const inOrder = renderSamples(packed, 'kernel').image.samples;
+    const inOrder = renderSamples(packed, 'simd').image.samples;
     expect(renderScattered(packed, 1)).toEqual(inOrder);
     expect(renderScattered(packed, 2)).toEqual(inOrder);
   });
@@ -205,7 +205,7 @@ describe('sampling strategies', () => {
     // Tiles of the refine pass are REFINE_TILE_SIDE a side; a scene wider than one tile has inner borders.
     const wide = sampled('adaptive', '2').replace('width 64', `width ${REFINE_TILE_SIDE + 20}`);
     const { packed } = buildClean(wide);
-    expect(renderScattered(packed, 3)).toEqual(renderSamples(packed, 'javascript').image.samples);
+    expect(renderScattered(packed, 3)).toEqual(renderSamples(packed, 'handwritten').image.samples);
   });
 
   it('tell the render estimate their samples and camera rays per sample', () => {

@@ -1,7 +1,9 @@
 /**
- * The host side of the WebAssembly tracing kernel (`assembly/`): compiling it once per thread,
- * placing a scene in its linear memory, and tracing tiles through it. The same code runs in a
- * browser worker, a Node worker thread and a unit test.
+ * The host side of the tracing kernel (`assembly/`) in its three builds (`KernelEngine`):
+ * compiling or instantiating it once per scene, placing a scene in its linear memory, and tracing
+ * tiles through it. The same code runs in a browser worker, a Node worker thread and a unit test,
+ * and hosts all three builds: the JavaScript one (wasm2js's) takes the very imports of the
+ * WebAssembly ones, with a plain object standing for the memory (see `KernelMemory`).
  *
  * A kernel's memory holds, from address `SCENE_AT`, the packed scene, and after it the worker's
  * private area: its scratch (the BVH walk's stack, a last blocker per light) and the bytes of the
@@ -17,7 +19,16 @@ import { PASS_SIZES, REFINE_PASS, TILE_SAMPLES, type Tile } from '../passes.ts';
 import { SAMPLE_BYTES } from '../render-tile.ts';
 import type { RayCounts } from '../tracer.ts';
 import type { Scene } from '../../scene-lang/index.ts';
-import { KERNEL_WASM, KERNEL_WASM_SHARED } from './generated/kernel-wasm.ts';
+import { instantiateKernel } from './generated/kernel-js.ts';
+import { KERNEL_WASM_SCALAR, KERNEL_WASM_SCALAR_SHARED, KERNEL_WASM_SIMD, KERNEL_WASM_SIMD_SHARED } from './generated/kernel-wasm.ts';
+
+/**
+ * The kernel's builds (scripts/build-kernel.mjs), fastest first: WebAssembly with SIMD, WebAssembly
+ * without it, and wasm2js's JavaScript of the latter, which runs where WebAssembly may not be
+ * compiled. All three give the same bytes.
+ */
+export const KERNEL_ENGINES = ['simd', 'scalar', 'js'] as const;
+export type KernelEngine = (typeof KERNEL_ENGINES)[number];
 
 /** Where a scene starts in a kernel's memory: address 0 means "no item" to the kernel. */
 const SCENE_AT = 1024;
@@ -42,7 +53,22 @@ interface KernelExports {
 /** The host functions the kernel imports: the very `Math` the JavaScript tracer calls. */
 const HOST_MATH = { acos: Math.acos, sin: Math.sin, cos: Math.cos, tan: Math.tan, exp: Math.exp };
 
-const modules = new Map<boolean, WebAssembly.Module>();
+/**
+ * What the kernel reads its memory through: a `WebAssembly.Memory`, or for the `js` build a plain
+ * object holding an ArrayBuffer, which wasm2js's code gives a `grow` that replaces the buffer by a
+ * bigger copy (as a grown memory's buffer is replaced). No WebAssembly is needed for that one.
+ */
+interface KernelMemory {
+  readonly buffer: ArrayBufferLike;
+  grow(pages: number): number;
+}
+
+type WasmEngine = Exclude<KernelEngine, 'js'>;
+const WASM_BUILDS: Record<WasmEngine, { own: string; shared: string }> = {
+  simd: { own: KERNEL_WASM_SIMD, shared: KERNEL_WASM_SIMD_SHARED },
+  scalar: { own: KERNEL_WASM_SCALAR, shared: KERNEL_WASM_SCALAR_SHARED },
+};
+const modules = new Map<string, WebAssembly.Module>();
 
 function decodeBase64(text: string): Uint8Array<ArrayBuffer> {
   const binary = atob(text);
@@ -51,24 +77,36 @@ function decodeBase64(text: string): Uint8Array<ArrayBuffer> {
   return bytes;
 }
 
-/** The compiled kernel for a memory of its own or a shared one, compiled once per thread. */
-function kernelModule(shared: boolean): WebAssembly.Module {
-  let module = modules.get(shared);
+/** A WebAssembly build of the kernel for a memory of its own or a shared one, compiled once per thread. */
+function kernelModule(engine: WasmEngine, shared: boolean): WebAssembly.Module {
+  const key = `${engine} ${shared}`;
+  let module = modules.get(key);
   if (!module) {
-    module = new WebAssembly.Module(decodeBase64(shared ? KERNEL_WASM_SHARED : KERNEL_WASM));
-    modules.set(shared, module);
+    const build = WASM_BUILDS[engine];
+    module = new WebAssembly.Module(decodeBase64(shared ? build.shared : build.own));
+    modules.set(key, module);
   }
   return module;
 }
 
-/** Whether this thread can compile and run the kernel (WebAssembly present and allowed). */
-export function kernelAvailable(): boolean {
+/**
+ * Whether this thread can run `engine`: a WebAssembly build where WebAssembly is present, allowed
+ * (a page's Content-Security-Policy may forbid compiling it) and has the build's features (SIMD);
+ * the `js` build everywhere.
+ */
+export function kernelEngineAvailable(engine: KernelEngine): boolean {
+  if (engine === 'js') return true;
   try {
-    kernelModule(false);
+    kernelModule(engine, false);
     return true;
   } catch {
     return false;
   }
+}
+
+/** Whether `engine` is a WebAssembly build, which can import a scene's shared memory. */
+export function isWasmEngine(engine: KernelEngine): engine is WasmEngine {
+  return engine !== 'js';
 }
 
 /** Whether scenes can be packed into shared memory here (SharedArrayBuffer: Node, or a cross-origin isolated page). */
@@ -88,8 +126,10 @@ export interface SharedPackedScene extends PackedScene {
   readonly memory: WebAssembly.Memory;
 }
 
+/** Whether `packed` lives in a shared kernel memory (`packSharedScene`). */
 export function isSharedScene(packed: PackedScene): packed is SharedPackedScene {
-  return 'memory' in packed && packed.memory instanceof WebAssembly.Memory;
+  // Where WebAssembly is absent there is no such memory (and no `WebAssembly.Memory` to ask).
+  return typeof WebAssembly !== 'undefined' && 'memory' in packed && packed.memory instanceof WebAssembly.Memory;
 }
 
 /** Packs `scene` into a shared memory at the address kernels expect it, for all workers to read. */
@@ -133,30 +173,39 @@ export interface TileTracer {
   restart(): void;
 }
 
-/** Traces tiles of one packed scene through the WebAssembly kernel. */
+/**
+ * Traces tiles of one packed scene through a build of the kernel. A WebAssembly build imports a
+ * shared scene's memory as is; the `js` build copies every scene into a memory of its own.
+ */
 export class KernelTileRenderer implements TileTracer {
   private readonly kernel: KernelExports;
-  private readonly memory: WebAssembly.Memory;
+  private readonly memory: KernelMemory;
   /** The tile result area in the kernel's memory: the colours, then the item ids (4-byte aligned). */
   private readonly tileAt: number;
   private readonly idsAt: number;
   private readonly sceneAt: number;
   private readonly privateAt: number;
 
-  constructor(packed: PackedScene) {
-    const shared = isSharedScene(packed);
+  constructor(packed: PackedScene, engine: KernelEngine) {
+    const shared = isWasmEngine(engine) && isSharedScene(packed);
     if (shared) {
       this.memory = packed.memory;
       this.sceneAt = packed.byteOffset;
     } else {
       this.sceneAt = SCENE_AT;
-      this.memory = new WebAssembly.Memory({ initial: Math.ceil((SCENE_AT + packed.byteLength) / PAGE_BYTES) });
+      const pages = Math.ceil((SCENE_AT + packed.byteLength) / PAGE_BYTES);
+      // wasm2js's code writes `grow` into its memory object, and a new `buffer` when it grows.
+      this.memory = isWasmEngine(engine)
+        ? new WebAssembly.Memory({ initial: pages })
+        : ({ buffer: new ArrayBuffer(pages * PAGE_BYTES) } as KernelMemory);
       new Uint8Array(this.memory.buffer, SCENE_AT, packed.byteLength).set(
         new Uint8Array(packed.buffer, packed.byteOffset, packed.byteLength),
       );
     }
-    const instance = new WebAssembly.Instance(kernelModule(shared), { env: { memory: this.memory }, host: HOST_MATH });
-    this.kernel = instance.exports as unknown as KernelExports;
+    const imports = { env: { memory: this.memory }, host: HOST_MATH };
+    this.kernel = isWasmEngine(engine)
+      ? (new WebAssembly.Instance(kernelModule(engine, shared), imports as WebAssembly.Imports).exports as unknown as KernelExports)
+      : (instantiateKernel(imports) as KernelExports);
     if (this.kernel.headerFields() !== HEADER_FIELDS) throw new Error('the tracing kernel was built for another scene layout: run npm run build:kernel');
     // This worker's own area, past everything the memory holds: the scratch the kernel asks for
     // this scene, then the tile's bytes. memory.grow is atomic, so on a shared memory each worker

@@ -75,10 +75,9 @@ export function intersectMesh(at: usize): f64 {
   const ix = 1 / vx, iy = 1 / vy, iz = 1 / vz;
   // The x and y slabs in the two lanes of f64x2 vectors (a node's min x, y and max x, y are
   // adjacent), with the tracer's arithmetic lane by lane: pmin(a, b) is `b < a ? b : a` and
-  // pmax(a, b) is `a < b ? b : a`, the very comparisons of its swaps and updates.
-  const originXY = f64x2.replace_lane(f64x2.splat(px), 1, py);
-  const inverseXY = f64x2.replace_lane(f64x2.splat(ix), 1, iy);
-  const zero = f64x2.splat(0);
+  // pmax(a, b) is `a < b ? b : a`, the very comparisons of its swaps and updates. Built without
+  // SIMD (`ASC_FEATURE_SIMD` is a compile-time constant: the other branch is not compiled), each
+  // lane is written out with those comparisons, in scalar instructions.
   const lowerFirstX = vx >= 0, lowerFirstY = vy >= 0, lowerFirstZ = vz >= 0;
   const stack = meshStack;
   store<i32>(stack, 0);
@@ -87,13 +86,29 @@ export function intersectMesh(at: usize): f64 {
     top--;
     const node = load<i32>(stack + (top << 2));
     const n = nodes + <usize>node * NODE_BYTES;
-    const near = f64x2.mul(f64x2.sub(v128.load(n, NodeField.Min << 3, 8), originXY), inverseXY);
-    const far = f64x2.mul(f64x2.sub(v128.load(n, NodeField.Max << 3, 8), originXY), inverseXY);
-    // Per lane: t1, t2 swapped into order, then `enter` raised to t1 and `leave` lowered to t2.
-    const enters = f64x2.pmax(zero, f64x2.pmin(near, far));
-    const leaves = f64x2.pmin(f64x2.splat(bestT), f64x2.pmax(far, near));
-    const enterX = f64x2.extract_lane(enters, 0), enterY = f64x2.extract_lane(enters, 1);
-    const leaveX = f64x2.extract_lane(leaves, 0), leaveY = f64x2.extract_lane(leaves, 1);
+    let enterX: f64, enterY: f64, leaveX: f64, leaveY: f64;
+    if (ASC_FEATURE_SIMD) {
+      // Made here, not before the loop: a vector local cannot outlive the branch the scalar build
+      // drops (a splat per node costs nothing measurable: see the README).
+      const originXY = f64x2.replace_lane(f64x2.splat(px), 1, py);
+      const inverseXY = f64x2.replace_lane(f64x2.splat(ix), 1, iy);
+      const zero = f64x2.splat(0);
+      const near = f64x2.mul(f64x2.sub(v128.load(n, NodeField.Min << 3, 8), originXY), inverseXY);
+      const far = f64x2.mul(f64x2.sub(v128.load(n, NodeField.Max << 3, 8), originXY), inverseXY);
+      // Per lane: t1, t2 swapped into order, then `enter` raised to t1 and `leave` lowered to t2.
+      const enters = f64x2.pmax(zero, f64x2.pmin(near, far));
+      const leaves = f64x2.pmin(f64x2.splat(bestT), f64x2.pmax(far, near));
+      enterX = f64x2.extract_lane(enters, 0); enterY = f64x2.extract_lane(enters, 1);
+      leaveX = f64x2.extract_lane(leaves, 0); leaveY = f64x2.extract_lane(leaves, 1);
+    } else {
+      const nearX = (f64At(n, NodeField.Min) - px) * ix, farX = (f64At(n, NodeField.Max) - px) * ix;
+      const nearY = (f64At(n, NodeField.Min + 1) - py) * iy, farY = (f64At(n, NodeField.Max + 1) - py) * iy;
+      // pmin(near, far), pmax(0, that); pmax(far, near), pmin(bestT, that): lane by lane.
+      const lowX = farX < nearX ? farX : nearX, lowY = farY < nearY ? farY : nearY;
+      const highX = farX < nearX ? nearX : farX, highY = farY < nearY ? nearY : farY;
+      enterX = 0 < lowX ? lowX : 0; enterY = 0 < lowY ? lowY : 0;
+      leaveX = highX < bestT ? highX : bestT; leaveY = highY < bestT ? highY : bestT;
+    }
     let enter = enterY > enterX ? enterY : enterX;
     let leave = leaveY < leaveX ? leaveY : leaveX;
     let t1 = (f64At(n, NodeField.Min + 2) - pz) * iz, t2 = (f64At(n, NodeField.Max + 2) - pz) * iz;

@@ -8,6 +8,11 @@
  *
  * A pair skips its square root and divisions only when both discriminants are negative: the one
  * branch on the data is taken for both lanes at once, and misses are what most rays meet.
+ *
+ * Built without SIMD (the scalar engine, and the JavaScript that wasm2js makes of it), a pair's
+ * two items are tested one after the other by `intersect`, lane 0 first: the same roots, met in
+ * the same order, so the same nearest hit and the same ties. `ASC_FEATURE_SIMD` is a compile-time
+ * constant, so the branch not taken is not compiled at all (no vector instruction in that build).
  */
 
 import { PairField, PairKind } from '../../layout';
@@ -116,6 +121,20 @@ function pairRoots(pair: usize): v128 {
 
 /** Tests every pair for the nearest hit, making each nearer hit the one to beat. */
 export function nearestInPairs(): void {
+  if (!ASC_FEATURE_SIMD) {
+    for (let p = 0; p < pairCount; p++) {
+      const pair = pairs + <usize>p * PAIR_BYTES;
+      for (let lane = 0; lane < 2; lane++) {
+        const at = itemOf(pair, lane);
+        const t = intersect(at);
+        if (t >= 0) {
+          shapes.limitT = t;
+          shapes.limitItem = at;
+        }
+      }
+    }
+    return;
+  }
   for (let p = 0; p < pairCount; p++) {
     const pair = pairs + <usize>p * PAIR_BYTES;
     const roots = pairRoots(pair);
@@ -135,6 +154,19 @@ export function nearestInPairs(): void {
 
 /** Whether some pair's item lies on the ray before `shapes.limitT`; its address goes to `blockerSlot`. */
 export function anyInPairs(blockerSlot: usize): bool {
+  if (!ASC_FEATURE_SIMD) {
+    for (let p = 0; p < pairCount; p++) {
+      const pair = pairs + <usize>p * PAIR_BYTES;
+      for (let lane = 0; lane < 2; lane++) {
+        const at = itemOf(pair, lane);
+        if (intersect(at) >= 0) {
+          store<usize>(blockerSlot, at);
+          return true;
+        }
+      }
+    }
+    return false;
+  }
   for (let p = 0; p < pairCount; p++) {
     const pair = pairs + <usize>p * PAIR_BYTES;
     const roots = pairRoots(pair);

@@ -85,14 +85,17 @@ export let lastBlocker: usize = 0;
 
 /**
  * JavaScript's ToInt32, as `x | 0` gives it: truncated, then modulo 2³² (not saturated), and 0
- * for NaN and ±Infinity. Below 2⁶³ a 64-bit truncation wraps to it exactly; above, the remainder
- * by 2³² is taken in doubles, which is exact (both terms are multiples of a power of two ≥ 2¹¹).
+ * for NaN and ±Infinity. Below 2³¹ a 32-bit truncation is it; above, the remainder of the
+ * truncated value by 2³² is taken in doubles, which is exact (both terms are integers, multiples
+ * of a power of two that their difference, below 2³², is a multiple of too). No 64-bit integers:
+ * wasm2js (the `js` engine) cannot lower a saturating 64-bit truncation.
  */
 // @ts-ignore: decorator
 @inline export function toInt32(x: f64): i32 {
-  if (Math.abs(x) < 9.2e18) return <i32>(<i64>x);
+  if (Math.abs(x) < 2147483648) return <i32>x;
   if (!isFinite(x)) return 0;
-  return <i32>(<u32>(x - 4294967296 * Math.floor(x / 4294967296)));
+  const whole = Math.trunc(x);
+  return <i32>(<u32>(whole - 4294967296 * Math.floor(whole / 4294967296)));
 }
 
 /**
