@@ -117,11 +117,46 @@ function instantiable(module) {
   if (start < 0 || end < start) throw new Error('wasm2js wrote a module of an unexpected shape: see instantiable() in scripts/build-kernel.mjs');
   return (
     '// @ts-nocheck: machine-written JavaScript, typed where kernel.ts imports it.\n' +
+    '// wasm2js\'s globals moved into typed arrays by scripts/build-kernel.mjs (globalsInTypedArrays).\n' +
     '/** Instantiates the kernel as JavaScript: the `imports` of the WebAssembly builds, the same exports. */\n' +
     'export function instantiateKernel(imports) {\n  return asmFunc(imports);\n}\n\n' +
-    module.slice(start, end) +
+    globalsInTypedArrays(module.slice(start, end)) +
     '\n'
   );
+}
+
+/**
+ * wasm2js keeps the kernel's globals (the ray under test, the nearest hit so far, …) as variables
+ * of its closure. V8 stores a closure variable holding a double as a heap number, and a fresh one
+ * for each write: garbage on every ray. Moved into a Float64Array (the f64 globals) and an
+ * Int32Array (the i32 ones), each write is a store, and each read gives the very value (a double,
+ * or an int32 as `| 0` gives it), so the arithmetic is untouched.
+ */
+function globalsInTypedArrays(body) {
+  const declaration = /^ var global\$(\d+) = (-?[0-9.]+);\n/gm;
+  const slots = new Map();
+  const initial = { f64: [], i32: [] };
+  for (const [, index, value] of body.matchAll(declaration)) {
+    // wasm2js writes an f64 constant with a decimal point, an i32 one without.
+    const type = value.includes('.') ? 'f64' : 'i32';
+    slots.set(index, `${type}Globals[${initial[type].length}]`);
+    initial[type].push(value);
+  }
+  if (slots.size === 0) throw new Error('wasm2js wrote no globals of the expected shape: see globalsInTypedArrays() in scripts/build-kernel.mjs');
+  const declarations =
+    ` var f64Globals = new Float64Array([${initial.f64.join(', ')}]);\n` + ` var i32Globals = new Int32Array([${initial.i32.join(', ')}]);\n`;
+  let first = true;
+  const withoutDeclarations = body.replace(declaration, () => {
+    const replacement = first ? declarations : '';
+    first = false;
+    return replacement;
+  });
+  const rewritten = withoutDeclarations.replace(/\bglobal\$(\d+)\b/g, (name, index) => {
+    const slot = slots.get(index);
+    if (!slot) throw new Error(`wasm2js's ${name} has no declaration: see globalsInTypedArrays() in scripts/build-kernel.mjs`);
+    return slot;
+  });
+  return rewritten;
 }
 
 // Run as a script (npm run build:kernel), not when imported by scripts/render.js.

@@ -6,6 +6,7 @@
 
 import type { Diagnostic } from '../scene-lang/index.ts';
 import { BrowserPool } from '../workers/browser-pool.ts';
+import { TRACE_ENGINES, isTraceEngine } from '../tracer/engine.ts';
 import { CanvasFit } from './canvas-fit.ts';
 import { ProblemsPanel } from './problems-panel.ts';
 import { CanvasPicker } from './canvas-picker.ts';
@@ -90,9 +91,15 @@ const toldTooLarge = new Set<string>();
 
 let current: GalleryScene = findScene(DEFAULT_SCENE) ?? GALLERY[0];
 
+/** `?engine=simd|scalar|js` makes every worker trace with that engine (a test hook: docs/browser-app.md). */
+const forcedEngine = new URLSearchParams(location.search).get('engine');
 const pool = new BrowserPool({
   onWorkerFailure: (reason) => showMessage('error', `A trace worker failed and was replaced: ${reason}`),
+  engine: forcedEngine !== null && isTraceEngine(forcedEngine) ? forcedEngine : undefined,
 });
+if (forcedEngine !== null && !isTraceEngine(forcedEngine)) {
+  showMessage('error', `?engine=${forcedEngine} is not an engine (${TRACE_ENGINES.join(', ')}): the workers choose their fastest`);
+}
 const status = new RenderStatus(element('#render-status'));
 const gallery = new Gallery(element('#gallery'), GALLERY, (scene) => loadDraft(scene.key) !== null);
 const live = liveSetting(liveBox);

@@ -5,7 +5,8 @@
  * `data-ms-total` (from the click to the last pixel painted), and where the time went:
  * `data-ms-compile` (click to compiled), `data-ms-pack` (packing and sending the scene),
  * `data-ms-trace` (per worker, in its tracer) and `data-ms-paint` (this thread, painting); once done
- * also `data-engine` (`kernel` or `javascript`: which tracer the workers ran) and
+ * also `data-engine` (which engines the workers traced with, space-separated: `simd`, `scalar`
+ * where WebAssembly lacks SIMD, `js` where WebAssembly may not be compiled) and
  * `data-scene-memory` (`shared` or `copied`). `data-trigger` says what asked for the render
  * (`edit`, `button`, `key` or `open`) and `data-revision` which revision of the text it renders,
  * once that is known. `data-picked-line` is the first line of the block of the item last picked
@@ -16,6 +17,16 @@
 
 import type { TraceEngine } from '../tracer/index.ts';
 import { TimeLeft, passName } from './time-left.ts';
+
+/**
+ * What the status line says when the workers could not run the fastest engine: users should
+ * know why a render is slower than it might be.
+ */
+function fallbackNotice(engines: readonly TraceEngine[]): string {
+  if (engines.includes('js')) return ' (JavaScript kernel: this page may not compile WebAssembly, which is several times faster)';
+  if (engines.includes('scalar')) return ' (scalar WebAssembly: this browser has no WebAssembly SIMD)';
+  return '';
+}
 
 export type RenderState = 'idle' | 'rendering' | 'done' | 'stopped' | 'error';
 
@@ -165,7 +176,7 @@ export class RenderStatus {
       `Done in ${seconds(elapsed)}${how.warnings > 0 ? ` · ${how.warnings} warning${how.warnings === 1 ? '' : 's'}` : ''}`,
       `${progress.samplesTotal.toLocaleString('en')} samples · ${progress.rays.toLocaleString('en')} rays · ` +
         `${raysPerSecond(progress.rays, elapsed)} on ${workers} worker${workers === 1 ? '' : 's'}` +
-        (how.engines.includes('javascript') ? ' (JavaScript tracer: WebAssembly is not available here)' : ''),
+        fallbackNotice(how.engines),
     );
   }
 

@@ -14,8 +14,9 @@ import { encodePng } from '../node/png.ts';
 import { renderOnPool } from '../node/render-file.ts';
 import { readSceneFile } from '../node/scene-file.ts';
 import { writeFileAtomically } from '../node/write-atomic.ts';
+import { TRACE_ENGINES, defaultEngine, engineAvailable, isTraceEngine, type TraceEngine } from '../tracer/engine.ts';
 
-const USAGE = `usage: rt-render SCENE.rt -o OUT.png [--workers N] [--textures DIR]…
+const USAGE = `usage: rt-render SCENE.rt -o OUT.png [--workers N] [--textures DIR]… [--engine NAME]
        (in the rt-studio repository: npm run render -- SCENE.rt -o OUT.png …)
 
 Renders SCENE.rt to a width × height PNG. Texture and mesh paths resolve relative to the scene
@@ -23,6 +24,8 @@ file, and are read only from inside the scene's folder or a folder named with --
   -o, --output FILE   where to write the PNG (required)
   -w, --workers N     worker threads (default: one per core, here ${defaultWorkerCount()})
   -t, --textures DIR  also read textures and meshes from inside DIR (may be given more than once)
+  -e, --engine NAME   ${TRACE_ENGINES.join(', ')}: the kernel's build the workers trace with, all
+                      giving the same bytes (default: the fastest this host runs, here ${defaultEngine()})
   -q, --quiet         print diagnostics only, no summary line
   -h, --help          show this help`;
 
@@ -32,6 +35,7 @@ interface Options {
   workers: number;
   textureFolders: string[];
   quiet: boolean;
+  engine: TraceEngine;
 }
 
 /** Where the CLI writes: the process's streams, or a test's buffers. */
@@ -45,6 +49,7 @@ function parseArguments(argv: string[]): Options | string {
   let output: string | undefined;
   let workers = defaultWorkerCount();
   let quiet = false;
+  let engine: TraceEngine = defaultEngine();
   const textureFolders: string[] = [];
   for (let i = 0; i < argv.length; i++) {
     const arg = argv[i];
@@ -60,13 +65,18 @@ function parseArguments(argv: string[]): Options | string {
       const value = argv[++i];
       workers = Number(value);
       if (!Number.isInteger(workers) || workers < 1 || workers > 256) return `--workers expects a whole number from 1 to 256, got ${JSON.stringify(value)}`;
+    } else if (arg === '-e' || arg === '--engine') {
+      const value = argv[++i];
+      if (value === undefined || !isTraceEngine(value)) return `--engine expects one of ${TRACE_ENGINES.join(', ')}, got ${JSON.stringify(value ?? '')}`;
+      if (!engineAvailable(value)) return `--engine ${value} cannot run here (this host's WebAssembly lacks what it needs); the fastest it runs is ${defaultEngine()}`;
+      engine = value;
     } else if (arg.startsWith('-')) return `unknown option ${arg}\n\n${USAGE}`;
     else if (scene === undefined) scene = arg;
     else return `one scene at a time: got ${scene} and ${arg}`;
   }
   if (!scene) return `no scene given\n\n${USAGE}`;
   if (!output) return `no output given: add -o OUT.png\n\n${USAGE}`;
-  return { scene, output, workers, textureFolders, quiet };
+  return { scene, output, workers, textureFolders, quiet, engine };
 }
 
 /** Runs the CLI on `argv` (the arguments after the script); resolves to the exit code. Never throws. */
@@ -90,7 +100,7 @@ async function run(argv: string[], io: CliOutput): Promise<number> {
   // The workers start before the scene is read, so that they boot while this thread parses and
   // compiles it (a scene with errors ends them unused). The time printed counts from here.
   const started = performance.now();
-  const pool = createNodePool(options.workers);
+  const pool = createNodePool(options.workers, { engine: options.engine });
   try {
     return await renderScene(options, io, pool, started);
   } finally {
@@ -133,7 +143,7 @@ async function renderScene(options: Options, io: CliOutput, pool: ReturnType<typ
     io.stdout.write(
       `${options.output}: ${scene.width}×${scene.height}, ${result.samples} samples, ${total} rays ` +
         `(camera ${rays.camera}, shadow ${rays.shadow}, reflected ${rays.reflected}, through ${rays.transmitted}), ` +
-        `${result.msTotal.toFixed(0)} ms on ${options.workers} worker${options.workers === 1 ? '' : 's'}\n`,
+        `${result.msTotal.toFixed(0)} ms on ${options.workers} worker${options.workers === 1 ? '' : 's'} (${options.engine})\n`,
     );
   }
   return 0;

@@ -2,13 +2,14 @@
  * The fuzzer's only contact with the product: one scene text through parse → compile → pack →
  * trace, at a small image size, checked for the faults the fuzzer looks for: through the hosts'
  * `buildScene`, traced by the JavaScript tracer (whose colours are checked before they are clamped
- * to bytes) and by the WebAssembly kernel, which must give the same bytes.
+ * to bytes) and by the kernel's three builds (simd, scalar, js), which must give one another's
+ * bytes and item ids.
  */
 
 import { icosphere } from '../../src/meshes/generate.ts';
 import { buildSceneWith, meshRequests, parse, textureRequests, type Diagnostic, type MeshLoad, type Scene, type TextureLoad } from '../../src/scene-lang/index.ts';
 import { bufferSize } from '../../src/scene-lang/scene.ts';
-import { SAMPLE_BYTES, TileRenderer, createTileTracer, packScene, planTiles, sampleCount } from '../../src/tracer/index.ts';
+import { SAMPLE_BYTES, TRACE_ENGINES, TileRenderer, createTileTracer, packScene, planTiles, sampleCount } from '../../src/tracer/index.ts';
 
 /** The largest traced buffer side of a fuzz case: big enough for every pass, small enough for thousands of cases a second. */
 const FUZZ_BUFFER_SIDE = 24;
@@ -17,7 +18,7 @@ const FUZZ_RANDOM_RAYS = 2;
 
 /** What went wrong with one case, or null when it passed. `kind` is what minimising keeps fixed. */
 export interface CaseFault {
-  readonly kind: 'throw' | 'range' | 'colour' | 'kernel' | 'slow' | 'hang';
+  readonly kind: 'throw' | 'range' | 'colour' | 'engines' | 'slow' | 'hang';
   readonly detail: string;
 }
 
@@ -88,8 +89,8 @@ function runPipeline(text: string): CaseFault | null {
   const scene = shrink(built.scene);
   const packed = packScene(scene);
   const renderer = new TileRenderer(packed);
-  // The kernel every host traces with must give the JavaScript tracer's bytes, tile by tile.
-  const kernel = createTileTracer(packed, 'kernel');
+  // The kernel's builds (every host traces with one of them) must agree, tile by tile.
+  const [reference, ...others] = TRACE_ENGINES.map((engine) => ({ engine, tracer: createTileTracer(packed, engine) }));
   // Every camera ray's colour, before the tile clamps it to bytes (where NaN turns silently to 0).
   const tracer = renderer.tracer;
   const traceCameraRay = tracer.traceCameraRay.bind(tracer);
@@ -105,11 +106,21 @@ function runPipeline(text: string): CaseFault | null {
     const bytes = new Uint8Array(sampleCount(tile) * SAMPLE_BYTES);
     renderer.traceTile(tile, bytes);
     if (bad !== null) return { kind: 'colour', detail: bad };
-    const kernelBytes = new Uint8Array(bytes.length);
-    kernel.traceTile(tile, kernelBytes);
-    const differs = kernelBytes.findIndex((byte, i) => byte !== bytes[i]);
-    if (differs >= 0) {
-      return { kind: 'kernel', detail: `the kernel traced byte ${differs} of a tile of pass ${tile.pass} as ${kernelBytes[differs]}, the JavaScript tracer as ${bytes[differs]}` };
+    const referenceBytes = new Uint8Array(bytes.length);
+    const referenceIds = new Int32Array(sampleCount(tile));
+    reference.tracer.traceTile(tile, referenceBytes, referenceIds);
+    for (const { engine, tracer: other } of others) {
+      const otherBytes = new Uint8Array(bytes.length);
+      const otherIds = new Int32Array(referenceIds.length);
+      other.traceTile(tile, otherBytes, otherIds);
+      const differs = otherBytes.findIndex((byte, i) => byte !== referenceBytes[i]);
+      if (differs >= 0) {
+        return { kind: 'engines', detail: `${engine} traced byte ${differs} of a tile of pass ${tile.pass} as ${otherBytes[differs]}, ${reference.engine} as ${referenceBytes[differs]}` };
+      }
+      const idDiffers = otherIds.findIndex((id, i) => id !== referenceIds[i]);
+      if (idDiffers >= 0) {
+        return { kind: 'engines', detail: `${engine} gave sample ${idDiffers} of a tile of pass ${tile.pass} item ${otherIds[idDiffers]}, ${reference.engine} item ${referenceIds[idDiffers]}` };
+      }
     }
   }
   return null;

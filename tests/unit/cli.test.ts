@@ -10,7 +10,7 @@ import { basename, dirname, join } from 'node:path';
 import { promisify } from 'node:util';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { decodePng } from '../../src/node/png.ts';
-import { REPO_ROOT } from '../support/shared.ts';
+import { CORPUS_DIR, REPO_ROOT, corpusSkipReason } from '../support/shared.ts';
 
 const execute = promisify(execFile);
 const BIN = join(REPO_ROOT, JSON.parse(readFileSync(join(REPO_ROOT, 'package.json'), 'utf8')).bin['rt-render']);
@@ -55,7 +55,7 @@ describe('rt-render', () => {
     expect(readFileSync(join(work, 'three.png')).equals(bytesOne)).toBe(true);
     const image = decodePng(bytesOne);
     expect([image.width, image.height]).toEqual([480, 360]);
-    expect(one.stdout).toMatch(/^.*one\.png: 480×360, 172800 samples, \d+ rays \(camera 172800, shadow \d+, reflected \d+, through \d+\), \d+ ms on 1 worker\n$/);
+    expect(one.stdout).toMatch(/^.*one\.png: 480×360, 172800 samples, \d+ rays \(camera 172800, shadow \d+, reflected \d+, through \d+\), \d+ ms on 1 worker \((simd|scalar|js)\)\n$/);
   });
 
   it('prints every diagnostic as FILE:LINE:COL and exits non-zero on errors', async () => {
@@ -89,6 +89,8 @@ describe('rt-render', () => {
       [['x.rt', '-o', 'y.png', '--workers', 'many'], '--workers expects a whole number from 1 to 256, got "many"'],
       [['x.rt', '-o', 'y.png', '--colour'], 'unknown option --colour'],
       [['x.rt', 'z.rt', '-o', 'y.png'], 'one scene at a time: got x.rt and z.rt'],
+      [['x.rt', '-o', 'y.png', '--engine', 'gpu'], '--engine expects one of simd, scalar, js, got "gpu"'],
+      [['x.rt', '-o', 'y.png', '--engine'], '--engine expects one of simd, scalar, js, got ""'],
     ];
     for (const [args, message] of cases) {
       const result = await render(args);
@@ -107,7 +109,7 @@ describe('rt-render', () => {
   it('prints its usage under its own name with --help and exits 0', async () => {
     const help = await render(['--help']);
     expect(help.code).toBe(0);
-    expect(help.stdout).toMatch(/^usage: rt-render SCENE\.rt -o OUT\.png \[--workers N\] \[--textures DIR\]…\n/);
+    expect(help.stdout).toMatch(/^usage: rt-render SCENE\.rt -o OUT\.png \[--workers N\] \[--textures DIR\]… \[--engine NAME\]\n/);
     expect(help.stdout).toContain('npm run render -- SCENE.rt');
   });
 
@@ -128,5 +130,37 @@ describe('npm run render', () => {
     const help = await run(process.execPath, [join(REPO_ROOT, 'scripts/render.js'), '--help']);
     expect(help.code).toBe(0);
     expect(help.stdout).toBe((await render(['--help'])).stdout);
+  });
+});
+
+/**
+ * Scenes rendered whole by each engine through the bin: the meshes (the slab test's scalar twin),
+ * and corpus scenes with pairs of planes and spheres, Perlin noise, portals and cut-out textures.
+ * kernel.test.ts holds the engines to one another on every scene in-process; this is the path a
+ * user takes, option, worker threads and PNG included.
+ */
+const ENGINE_SCENES = [
+  join(REPO_ROOT, 'scenes/meshes.rt'),
+  ...(corpusSkipReason() ? [] : ['ball.rt', 'perlin.rt', 'portal.rt', 'texturing_cut.rt'].map((name) => join(CORPUS_DIR, 'scenes', name))),
+];
+
+describe('rt-render --engine', () => {
+  it.each(ENGINE_SCENES)('renders %s to the same PNG bytes and rays with simd, scalar and js', async (scene) => {
+    const results = [];
+    for (const engine of ['simd', 'scalar', 'js']) {
+      const output = join(work, `${basename(scene, '.rt')}-${engine}.png`);
+      const result = await render([scene, '-o', output, '--engine', engine, '--workers', '2', '--textures', join(REPO_ROOT, 'public')]);
+      // (The corpus scenes have warnings: keys the 2012 program ignored too.)
+      expect(result.stderr, engine).not.toMatch(/error|not drawn/);
+      expect(result.code, engine).toBe(0);
+      expect(result.stdout, engine).toContain(`(${engine})\n`);
+      // The summary without its timing: sizes, samples and the rays of each kind.
+      results.push({ png: readFileSync(output), rays: result.stdout.replace(/, \d+ ms on .*$/s, '').replace(/^.*?: /, '') });
+    }
+    expect(results[0].rays).toMatch(/camera [1-9]/);
+    for (const other of results.slice(1)) {
+      expect(other.rays).toBe(results[0].rays);
+      expect(Buffer.compare(other.png, results[0].png)).toBe(0);
+    }
   });
 });
