@@ -16,14 +16,28 @@ export interface PreviewServer {
 
 const ROOT = fileURLToPath(new URL('../../../', import.meta.url));
 
-export async function startPreview(): Promise<PreviewServer> {
+/** What one test may change about how the app is served. */
+export interface PreviewOptions {
+  /** A Content-Security-Policy header instead of the app's own (the built page's <meta> still applies too). */
+  readonly contentSecurityPolicy?: string;
+}
+
+export async function startPreview(options: PreviewOptions = {}): Promise<PreviewServer> {
   if (!existsSync(`${ROOT}dist/index.html`)) {
     throw new Error('there is no build in dist/: run `npm run build` first (`npm test` does)');
   }
   const server = await preview({
     root: ROOT,
     logLevel: 'warn',
-    preview: { host: '127.0.0.1', port: 0, strictPort: false, open: false },
+    preview: {
+      host: '127.0.0.1',
+      port: 0,
+      strictPort: false,
+      open: false,
+      // Merged over vite.config.ts's headers: this one replaces the app's policy, on every
+      // response (a worker's policy is its own script's header, not the page's).
+      ...(options.contentSecurityPolicy ? { headers: { 'Content-Security-Policy': options.contentSecurityPolicy } } : {}),
+    },
   });
   const address = server.httpServer.address() as AddressInfo | null;
   if (!address || typeof address === 'string') throw new Error('vite preview is not listening');
