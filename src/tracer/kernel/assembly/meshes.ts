@@ -89,7 +89,8 @@ export function intersectMesh(at: usize): f64 {
     let enterX: f64, enterY: f64, leaveX: f64, leaveY: f64;
     if (ASC_FEATURE_SIMD) {
       // Made here, not before the loop: a vector local cannot outlive the branch the scalar build
-      // drops (a splat per node costs nothing measurable: see the README).
+      // drops (measured against vectors made before the loop: no difference beyond a shared
+      // machine's noise, 39–61 ms against 48–61 ms best of 15 on four mesh scenes).
       const originXY = f64x2.replace_lane(f64x2.splat(px), 1, py);
       const inverseXY = f64x2.replace_lane(f64x2.splat(ix), 1, iy);
       const zero = f64x2.splat(0);
