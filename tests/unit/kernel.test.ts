@@ -8,8 +8,10 @@
  * (a sixteenth of its samples, spread over the whole image: it is the slow side of the test).
  */
 
+import { execFile } from 'node:child_process';
 import { readdirSync } from 'node:fs';
 import { join } from 'node:path';
+import { promisify } from 'node:util';
 import { describe, expect, it } from 'vitest';
 import { loadSceneFile } from '../../src/node/load-scene.ts';
 import {
@@ -34,8 +36,10 @@ import { sceneViews } from '../../src/tracer/packed-scene.ts';
 import { meshTestScenes } from '../support/mesh-scenes.ts';
 import { buildClean } from '../support/scenes.ts';
 import { sceneNames, scenePath } from '../golden/goldens.ts';
-import { CORPUS_DIR, corpusSkipReason } from '../support/shared.ts';
+import { CORPUS_DIR, REPO_ROOT, corpusSkipReason } from '../support/shared.ts';
 
+const run = promisify(execFile);
+const NO_WASM_PROBE = join(REPO_ROOT, 'tests/support/no-wasm-probe.ts');
 const corpusSkip = corpusSkipReason();
 const corpus = corpusSkip ? [] : readdirSync(join(CORPUS_DIR, 'scenes')).filter((f) => f.endsWith('.rt')).map((f) => join(CORPUS_DIR, 'scenes', f));
 
@@ -84,6 +88,17 @@ function expectBuildsAgree(packed: PackedScene, passes = REFINE_PASS + 1, engine
 }
 
 describe("the kernel's three builds", () => {
+  it('fall back to js where there is no WebAssembly at all, with the bytes of simd', async () => {
+    const scene = scenePath('portals');
+    const { stdout } = await run(process.execPath, ['--import', 'tsx', NO_WASM_PROBE, scene], { cwd: REPO_ROOT, maxBuffer: 64 * 1024 * 1024 });
+    const probe = JSON.parse(stdout.trim().split('\n').pop()!);
+    expect([probe.engine, probe.hasWebAssembly]).toEqual(['js', false]);
+    const { packed } = await loadSceneFile(scene);
+    const simd = renderSamples(packed!, 'simd');
+    expect(probe.rays).toEqual(simd.rays);
+    expect(differingBytes(new Uint8Array(Buffer.from(probe.samples, 'base64')), simd.image.samples)).toBe(0);
+  });
+
   it.each(sceneNames())('trace the project scene %s to the same bytes, item ids and rays', async (name) => {
     const { packed } = await loadSceneFile(scenePath(name));
     expectBuildsAgree(packed!);
