@@ -156,7 +156,7 @@ export const LIGHT_STRIDE = 8;
 export const enum ItemField {
   /** A `ShapeTag`. */
   Shape = 0,
-  /** objectFromWorld, row-major 3×4 (the affine matrix's last row is implied) (12). */
+  /** objectFromWorld, row-major 3×4 (the affine matrix's last row is implied) (12, `MatrixField`). */
   ObjectFromWorld = 1,
   /** The radius key squared. */
   RadiusSquared = 13,
@@ -176,7 +176,7 @@ export const enum ItemField {
   /** With WorldSphere: the centre in world space (3) and the world radius squared. */
   WorldCentre = 24,
   WorldRadiusSquared = 27,
-  /** worldFromObject, row-major 3×4 (12). */
+  /** worldFromObject, row-major 3×4 (12, `MatrixField`). */
   WorldFromObject = 28,
   /** Colour and second colour (checkerboard, noise), RGB in [0, 1] (3 + 3). */
   Color = 40,
@@ -210,6 +210,18 @@ export const enum ItemField {
   Smooth = 61,
 }
 export const ITEM_STRIDE = 62;
+
+/**
+ * The numbers of a row-major 3×4 affine matrix (`ItemField.ObjectFromWorld`, `WorldFromObject`,
+ * `PairField.ObjectFromWorld`), from its first: row r, column c is `r·4 + c`; column W is the
+ * translation, which a direction does not take.
+ */
+export const enum MatrixField {
+  XX = 0, XY = 1, XZ = 2, XW = 3,
+  YX = 4, YY = 5, YZ = 6, YW = 7,
+  ZX = 8, ZY = 9, ZZ = 10, ZW = 11,
+}
+export const MATRIX_FIELDS = 12;
 
 /**
  * Room in the medium stack (the refracting items a ray is inside, innermost last): a ray enters
@@ -294,6 +306,11 @@ export const enum MeshField {
   Max = 11,
 }
 export const MESH_STRIDE = 14;
+/** Bytes of a mesh triangle: 3 i32 vertex indices. */
+export const TRIANGLE_BYTES = 12;
+/** Bytes of a mesh vertex's position or normal (3 f64), and of its texture coordinates (2 f64). */
+export const VERTEX_BYTES = 24;
+export const UV_BYTES = 16;
 
 /** Fields of a texture (f64 each). */
 export const enum TextureField {
@@ -317,3 +334,54 @@ export const JITTER_SECOND_AXIS_SALT = 0x5bd1e995;
 export const SOFT_SHADOW_SALT = 0x2f6b3c1d;
 /** The golden angle, π(3 − √5) radians, the sunflower pattern's turn per point, written out. */
 export const GOLDEN_ANGLE = 2.399963229728653;
+
+/** Bytes per traced sample in a tile's result: R, G, B; then, apart, an i32 item id per sample. */
+export const SAMPLE_BYTES = 3;
+export const ITEM_ID_BYTES = 4;
+
+/*
+ * Constants of the tracer's arithmetic, which the kernel reads from here.
+ */
+/** How far a secondary ray starts off its surface, so that it does not hit that surface again. */
+export const SURFACE_OFFSET = 1e-4;
+/** Below this |a| a quadratic is solved as linear (a ray parallel to a cylinder's axis, a cone's side). */
+export const LINEAR_EPSILON = 1e-12;
+/** Checkerboards map like a 500×500 texture. */
+export const CHECKER_IMAGE_SIDE = 500;
+/** Portal rims fade in over this many squared units from the ellipse's edge. */
+export const PORTAL_RIM_FALLOFF = 2000;
+
+/**
+ * A world ray a host hands the kernel's probes (f64 each, in the kernel's memory): its origin and
+ * unit direction (3 + 3).
+ */
+export const enum RayField {
+  Origin = 0,
+  Direction = 3,
+}
+export const RAY_FIELDS = 6;
+
+/**
+ * The kernel's answer to a probe of one world ray (f64 each): `PROBE_FIELDS` numbers, then one
+ * per light of the scene. On a miss only `Item` (−1) is written.
+ */
+export const enum ProbeField {
+  /** The drawn item hit (its index: ungrouped items, then group copies), or −1. */
+  Item = 0,
+  /** Distance along the unit world ray. */
+  T = 1,
+  /** The hit point in world space and in the item's object space (3 + 3). */
+  Point = 2,
+  ObjectPoint = 5,
+  /** The unit world normal, as shading reads it (3). */
+  Normal = 8,
+  /** For a mesh item: the packed triangle hit (leaf order), else −1; and its vertices' barycentric weights, else 0 (1 + 3). */
+  Triangle = 11,
+  Weights = 12,
+  /**
+   * Per light, from here on: the share of it the hit point sees, as shading's shadow rays see it
+   * (1 or 0 for a point light, the visible fraction of a disc).
+   */
+  LightShares = 15,
+}
+export const PROBE_FIELDS = 15;

@@ -1,77 +1,31 @@
 /**
- * The tracing kernel's exports: bind a scene, trace a tile of a pass into 3 bytes and an item id per sample, read
- * the ray counts. One call per tile, so the engine's optimising tier sees hot code from the first
- * tiles on, and nothing crosses the host boundary per ray.
+ * The tracing kernel's exports: bind a scene, trace a tile of a pass into 3 bytes and an item id
+ * per sample, read the ray counts. One call per tile, so the engine's optimising tier sees hot
+ * code from the first tiles on, and nothing crosses the host boundary per ray. Then the probes of
+ * tools and tests (`probe.ts`) and the kernel's maths one call at a time, for the unit tests
+ * (`checks.ts`).
  *
- * Camera rays are made as `src/tracer/render-tile.ts` makes them (its comment states the camera's
- * convention), and the samples of a tile are visited in `forEachSample`'s order
- * (`src/tracer/passes.ts`): rows from the top, skipping those an earlier pass traced.
+ * The loops of `traceTile` and `refineTile` below are the definition of a tile's sample order:
+ * rows from the top, skipping the samples an earlier pass traced (`forEachSample` of
+ * `src/tracer/passes.ts` is held to them by a test). Camera rays are made by `camera.ts`.
  */
 
-import { Header, JITTER_SECOND_AXIS_SALT, SamplingTag } from '../../layout';
-import { bufferHeight, bufferScale, bufferWidth, centres, distscreen, f64At, header, passSampling, raysPerSample, samplingGrid, samplingThreshold, seed } from './scene';
+import { SAMPLE_BYTES } from '../../layout';
+import * as camera from './camera';
+import { aimCamera, cameraDX, cameraDY, cameraDZ, eyeX, eyeY, eyeZ, placeRay, rayX, rayY } from './camera';
+import { bufferHeight, bufferWidth, centres, passSampling, raysPerSample, samplingGrid, samplingThreshold } from './scene';
+import { SamplingTag } from '../../layout';
 import * as integrator from './integrator';
 import { trace } from './integrator';
 import * as search from './search';
-import { mix32 } from './hash';
 
 export { bind, headerFields, scratchBytes } from './scene';
-
-let cameraRays: f64 = 0;
-
-/** Uniform offsets in [−0.5, 0.5), per axis, of random ray `ray` of sample (x, y). */
-let jitterX: f64 = 0;
-let jitterY: f64 = 0;
-function jitter(x: i32, y: i32, ray: i32): void {
-  const h = mix32(seed ^ mix32(x + mix32(y + mix32(ray))));
-  jitterX = <f64>(<u32>mix32(h)) / 4294967296 - 0.5;
-  jitterY = <f64>(<u32>mix32(h ^ JITTER_SECOND_AXIS_SALT)) / 4294967296 - 0.5;
-}
+export { aimFirstRay, probe, probeRays, traceRay } from './probe';
+export { discPointOf, noiseAt, placedRay, refractionOf } from './checks';
 
 // @ts-ignore: decorator
 @inline function clampUnit(c: f64): f64 {
   return c < 0 ? 0 : c > 1 ? 1 : c;
-}
-
-/** The buffer position `placeRay` wrote last. */
-let rayX: f64 = 0;
-let rayY: f64 = 0;
-
-/**
- * The buffer position of ray `ray` of sample (x, y) under strategy `tag`, into `rayX`, `rayY`:
- * `RayPlacer.place` of `src/tracer/sampling.ts`, operation for operation.
- */
-function placeRay(tag: i32, x: i32, y: i32, ray: i32): void {
-  const grid = samplingGrid;
-  if (tag == SamplingTag.Corner) {
-    if (ray == 0) {
-      rayX = <f64>x;
-      rayY = <f64>y;
-    } else {
-      jitter(x, y, ray);
-      rayX = <f64>x + jitterX;
-      rayY = <f64>y + jitterY;
-    }
-  } else if (tag == SamplingTag.Grid) {
-    const column = ray % grid;
-    const row = (ray - column) / grid;
-    rayX = <f64>x + (<f64>column + 0.5) / <f64>grid;
-    rayY = <f64>y + (<f64>row + 0.5) / <f64>grid;
-  } else if (tag == SamplingTag.Random) {
-    jitter(x, y, ray);
-    rayX = <f64>x + (jitterX + 0.5);
-    rayY = <f64>y + (jitterY + 0.5);
-  } else if (tag == SamplingTag.Jittered) {
-    const column = ray % grid;
-    const row = (ray - column) / grid;
-    jitter(x, y, ray);
-    rayX = <f64>x + (<f64>column + (jitterX + 0.5)) / <f64>grid;
-    rayY = <f64>y + (<f64>row + (jitterY + 0.5)) / <f64>grid;
-  } else {
-    // Middle, and adaptive's first ray.
-    rayX = <f64>x + 0.5;
-    rayY = <f64>y + 0.5;
-  }
 }
 
 /** The clamped colours `traceRays` summed, and the item its first ray hit first. */
@@ -82,31 +36,19 @@ let firstItem: i32 = -1;
 
 /** Traces `count` rays of sample (x, y) placed by strategy `tag`, into `sumR…` and `firstItem`. */
 function traceRays(x: i32, y: i32, tag: i32, count: i32): void {
-  const h = header;
-  const halfWidth = bufferWidth / 2;
-  const halfHeight = bufferHeight / 2;
-  const u = bufferScale;
-  const eyeX = f64At(h, Header.EyePosition), eyeY = f64At(h, Header.EyePosition + 1), eyeZ = f64At(h, Header.EyePosition + 2);
+  const ex = eyeX(), ey = eyeY(), ez = eyeZ();
   let r: f64 = 0, g: f64 = 0, b: f64 = 0;
   for (let ray = 0; ray < count; ray++) {
     placeRay(tag, x, y, ray);
-    const sx = rayX, sy = rayY;
-    // Camera space: forward is +x at the screen's distance, the image's left is +y, up is +z.
-    const cx = distscreen;
-    const cy = (halfWidth - sx) / u;
-    const cz = (halfHeight - sy) / u;
-    const length = Math.sqrt(cx * cx + cy * cy + cz * cz);
-    const e = Header.EyeRotation;
-    const dx = (f64At(h, e) * cx + f64At(h, e + 1) * cy + f64At(h, e + 2) * cz) / length;
-    const dy = (f64At(h, e + 3) * cx + f64At(h, e + 4) * cy + f64At(h, e + 5) * cz) / length;
-    const dz = (f64At(h, e + 6) * cx + f64At(h, e + 7) * cy + f64At(h, e + 8) * cz) / length;
-    cameraRays++;
+    aimCamera(rayX, rayY);
+    const dx = cameraDX, dy = cameraDY, dz = cameraDZ;
+    camera.cameraRays++;
     integrator.treeRays = 0;
     integrator.mediumCount = 0;
     integrator.sampleX = x;
     integrator.sampleY = y;
     integrator.sampleRay = ray;
-    trace(0, eyeX, eyeY, eyeZ, dx, dy, dz);
+    trace(0, ex, ey, ez, dx, dy, dz);
     if (ray == 0) firstItem = integrator.cameraItem;
     r += clampUnit(integrator.red);
     g += clampUnit(integrator.green);
@@ -154,7 +96,7 @@ export function traceTile(pass: i32, size: i32, x0: i32, y0: i32, x1: i32, y1: i
     for (let x = startX; x < x1; x += size) {
       if (rowWasTraced && x % previous == 0) continue;
       traceSample(x, y, at, id);
-      at += 3;
+      at += SAMPLE_BYTES;
       id += 4;
     }
   }
@@ -178,14 +120,14 @@ export function refineTile(x0: i32, y0: i32, x1: i32, y1: i32, out: usize, ids: 
   for (let y = by0; y < by1; y++) {
     for (let x = bx0; x < bx1; x++) {
       traceRays(x, y, SamplingTag.Middle, 1);
-      writeMean(centres + <usize>(((y - by0) * border + (x - bx0)) * 3), 1);
+      writeMean(centres + <usize>(((y - by0) * border + (x - bx0)) * SAMPLE_BYTES), 1);
       if (x >= x0 && x < x1 && y >= y0 && y < y1) store<i32>(ids + (<usize>((y - y0) * tileWidth + (x - x0)) << 2), firstItem);
     }
   }
   let at = out;
   for (let y = y0; y < y1; y++) {
     for (let x = x0; x < x1; x++) {
-      const centre = centres + <usize>(((y - by0) * border + (x - bx0)) * 3);
+      const centre = centres + <usize>(((y - by0) * border + (x - bx0)) * SAMPLE_BYTES);
       if (differsFromNeighbours(centre, border, x > bx0, x < bx1 - 1, y > by0, y < by1 - 1)) {
         traceRays(x, y, SamplingTag.Jittered, grid * grid);
         writeMean(at, grid * grid);
@@ -194,7 +136,7 @@ export function refineTile(x0: i32, y0: i32, x1: i32, y1: i32, out: usize, ids: 
         store<u8>(at, load<u8>(centre, 1), 1);
         store<u8>(at, load<u8>(centre, 2), 2);
       }
-      at += 3;
+      at += SAMPLE_BYTES;
     }
   }
   return at - out;
@@ -202,12 +144,12 @@ export function refineTile(x0: i32, y0: i32, x1: i32, y1: i32, out: usize, ids: 
 
 /** Whether the colour at `centre` differs from one of its 8 neighbours' (those the flags say exist) by more than the threshold in some channel. */
 function differsFromNeighbours(centre: usize, rowLength: i32, left: bool, right: bool, up: bool, down: bool): bool {
-  const row = rowLength * 3;
+  const row = rowLength * SAMPLE_BYTES;
   const threshold = samplingThreshold;
   for (let dy = up ? -1 : 0; dy <= (down ? 1 : 0); dy++) {
     for (let dx = left ? -1 : 0; dx <= (right ? 1 : 0); dx++) {
-      const other = centre + <usize>(dy * row + dx * 3);
-      for (let c: usize = 0; c < 3; c++) {
+      const other = centre + <usize>(dy * row + dx * SAMPLE_BYTES);
+      for (let c: usize = 0; c < <usize>SAMPLE_BYTES; c++) {
         if (<f64>abs(<i32>load<u8>(centre + c) - <i32>load<u8>(other + c)) > threshold) return true;
       }
     }
@@ -217,7 +159,7 @@ function differsFromNeighbours(centre: usize, rowLength: i32, left: bool, right:
 
 /** Rays traced since the scene was bound, by kind: 0 camera, 1 shadow, 2 reflected, 3 transmitted. */
 export function rayCount(kind: i32): f64 {
-  if (kind == 0) return cameraRays;
+  if (kind == 0) return camera.cameraRays;
   if (kind == 1) return search.shadowRays;
   if (kind == 2) return integrator.reflectedRays;
   return integrator.transmittedRays;
@@ -225,7 +167,7 @@ export function rayCount(kind: i32): f64 {
 
 /** Sets every ray count to zero (a new render). */
 export function resetRayCounts(): void {
-  cameraRays = 0;
+  camera.cameraRays = 0;
   search.shadowRays = 0;
   integrator.reflectedRays = 0;
   integrator.transmittedRays = 0;

@@ -5,7 +5,7 @@
  * refracting one, and the mirror ray. As `Tracer.trace` in `src/tracer/tracer.ts` computes it.
  */
 
-import { ItemField, LightField, MEDIUM_STACK_DEPTH, SOFT_SHADOW_SALT, ShapeTag } from '../../layout';
+import { ItemField, LightField, MatrixField, MEDIUM_STACK_DEPTH, PORTAL_RIM_FALLOFF, ShapeTag, SOFT_SHADOW_SALT, SURFACE_OFFSET } from '../../layout';
 import { mix32 } from './hash';
 import * as optics from './optics';
 import { discPoint, refract } from './optics';
@@ -14,7 +14,8 @@ import { meshWorldNormal } from './meshes';
 import { ITEM_BYTES, LIGHT_BYTES, ambientB, ambientG, ambientR, f64At, items, lightCount, lights, maxBounces, mediumStack, rayTreeLimit, seed } from './scene';
 import * as search from './search';
 import { findNearest, occluded } from './search';
-import * as shapes from './shapes';
+import * as query from './query';
+import { setRay } from './query';
 import { worldNormal } from './shapes';
 import * as surface from './surface';
 import { surfaceColour } from './surface';
@@ -22,10 +23,6 @@ import { surfaceColour } from './surface';
 // @ts-ignore: decorator
 @external('host', 'exp') declare function hostExp(x: f64): f64;
 
-/** How far a secondary ray starts off its surface, so that it does not hit that surface again. */
-const SURFACE_OFFSET: f64 = 1e-4;
-/** Portal rims fade in over this many squared units from the ellipse's edge. */
-const PORTAL_RIM_FALLOFF: f64 = 2000;
 
 export let reflectedRays: f64 = 0;
 /** Secondary rays in the tree of the camera ray being traced (the camera side resets it). */
@@ -36,12 +33,6 @@ export let transmittedRays: f64 = 0;
 export let red: f64 = 0;
 export let green: f64 = 0;
 export let blue: f64 = 0;
-
-// @ts-ignore: decorator
-@inline function setRay(ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, dz: f64): void {
-  shapes.rayOX = ox; shapes.rayOY = oy; shapes.rayOZ = oz;
-  shapes.rayDX = dx; shapes.rayDY = dy; shapes.rayDZ = dz;
-}
 
 /** The drawn item the last camera ray (depth 0) hit first, or −1: the image's item id of its sample. */
 export let cameraItem: i32 = -1;
@@ -98,10 +89,37 @@ function visibleShare(light: i32, px: f64, py: f64, pz: f64): f64 {
     }
     tlx /= distance; tly /= distance; tlz /= distance;
     setRay(px + SURFACE_OFFSET * tlx, py + SURFACE_OFFSET * tly, pz + SURFACE_OFFSET * tlz, tlx, tly, tlz);
-    shapes.limitT = distance - SURFACE_OFFSET;
+    query.limitT = distance - SURFACE_OFFSET;
     if (!occluded(light)) seen++;
   }
   return seen / samples;
+}
+
+/** The unit direction from the point `lightShare` lit last towards its light. */
+let towardLightX: f64 = 0;
+let towardLightY: f64 = 0;
+let towardLightZ: f64 = 0;
+
+/**
+ * The share of light `light` that reaches world point (px, py, pz), as the shadow rays see it:
+ * 1 or 0 for a point light, the visible fraction of a disc (`visibleShare`), and 0 for a light at
+ * the point itself (it lights nothing there). Leaves the direction towards the light in
+ * `towardLight*`.
+ */
+// @ts-ignore: decorator
+@inline export function lightShare(light: i32, px: f64, py: f64, pz: f64): f64 {
+  const l = lights + <usize>light * LIGHT_BYTES;
+  let tlx = f64At(l, LightField.Position) - px;
+  let tly = f64At(l, LightField.Position + 1) - py;
+  let tlz = f64At(l, LightField.Position + 2) - pz;
+  const lightDistance = Math.sqrt(tlx * tlx + tly * tly + tlz * tlz);
+  if (lightDistance == 0) return 0;
+  tlx /= lightDistance; tly /= lightDistance; tlz /= lightDistance;
+  towardLightX = tlx; towardLightY = tly; towardLightZ = tlz;
+  setRay(px + SURFACE_OFFSET * tlx, py + SURFACE_OFFSET * tly, pz + SURFACE_OFFSET * tlz, tlx, tly, tlz);
+  query.limitT = lightDistance - SURFACE_OFFSET;
+  if (f64At(l, LightField.Size) == 0) return occluded(light) ? 0 : 1;
+  return visibleShare(light, px, py, pz);
 }
 
 /** Traces the world ray (o, d), d of unit length, at bounce `depth`, into `red`, `green`, `blue`. */
@@ -123,12 +141,12 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
 
   if (shape == ShapeTag.Mesh) meshWorldNormal(at, odx, ody, odz);
   else worldNormal(at, shape, lx, ly, lz, odz);
-  const wnx = shapes.normalX, wny = shapes.normalY, wnz = shapes.normalZ;
+  const wnx = query.normalX, wny = query.normalY, wnz = query.normalZ;
 
-  surface.surfaceTriangle = meshes.keptTriangle;
-  surface.surfaceW0 = meshes.keptW0;
-  surface.surfaceW1 = meshes.keptW1;
-  surface.surfaceW2 = meshes.keptW2;
+  surface.surfaceTriangle = query.keptTriangle;
+  surface.surfaceW0 = query.keptW0;
+  surface.surfaceW1 = query.keptW1;
+  surface.surfaceW2 = query.keptW2;
   surfaceColour(at, shape, lx, ly, lz);
   const cr = surface.surfaceR, cg = surface.surfaceG, cb = surface.surfaceB;
   let opacity = f64At(at, ItemField.Opacity) * surface.surfaceAlpha;
@@ -139,17 +157,17 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
   if (shape == ShapeTag.Portal) {
     const partner = items + <usize>f64At(at, ItemField.PortalPartner) * ITEM_BYTES;
     const w = partner + (<usize>ItemField.WorldFromObject << 3);
-    px = load<f64>(w) * lx + load<f64>(w, 8) * ly + load<f64>(w, 16) * lz + load<f64>(w, 24);
-    py = load<f64>(w, 32) * lx + load<f64>(w, 40) * ly + load<f64>(w, 48) * lz + load<f64>(w, 56);
-    pz = load<f64>(w, 64) * lx + load<f64>(w, 72) * ly + load<f64>(w, 80) * lz + load<f64>(w, 88);
-    exitDX = load<f64>(w) * odx + load<f64>(w, 8) * ody + load<f64>(w, 16) * odz;
-    exitDY = load<f64>(w, 32) * odx + load<f64>(w, 40) * ody + load<f64>(w, 48) * odz;
-    exitDZ = load<f64>(w, 64) * odx + load<f64>(w, 72) * ody + load<f64>(w, 80) * odz;
+    px = load<f64>(w, MatrixField.XX << 3) * lx + load<f64>(w, MatrixField.XY << 3) * ly + load<f64>(w, MatrixField.XZ << 3) * lz + load<f64>(w, MatrixField.XW << 3);
+    py = load<f64>(w, MatrixField.YX << 3) * lx + load<f64>(w, MatrixField.YY << 3) * ly + load<f64>(w, MatrixField.YZ << 3) * lz + load<f64>(w, MatrixField.YW << 3);
+    pz = load<f64>(w, MatrixField.ZX << 3) * lx + load<f64>(w, MatrixField.ZY << 3) * ly + load<f64>(w, MatrixField.ZZ << 3) * lz + load<f64>(w, MatrixField.ZW << 3);
+    exitDX = load<f64>(w, MatrixField.XX << 3) * odx + load<f64>(w, MatrixField.XY << 3) * ody + load<f64>(w, MatrixField.XZ << 3) * odz;
+    exitDY = load<f64>(w, MatrixField.YX << 3) * odx + load<f64>(w, MatrixField.YY << 3) * ody + load<f64>(w, MatrixField.YZ << 3) * odz;
+    exitDZ = load<f64>(w, MatrixField.ZX << 3) * odx + load<f64>(w, MatrixField.ZY << 3) * ody + load<f64>(w, MatrixField.ZZ << 3) * odz;
     const exitLength = Math.sqrt(exitDX * exitDX + exitDY * exitDY + exitDZ * exitDZ);
     exitDX /= exitLength; exitDY /= exitLength; exitDZ /= exitLength;
     // The rim: opaque at the ellipse's edge, clear towards its middle.
     const inside = f64At(at, ItemField.RadiusSquared) - lx * lx - 2 * ly * ly;
-    opacity = 1 - f64At(at, ItemField.Opacity) * (1 - hostExp(-inside / PORTAL_RIM_FALLOFF));
+    opacity = 1 - f64At(at, ItemField.Opacity) * (1 - hostExp(-inside / <f64>PORTAL_RIM_FALLOFF));
   }
 
   // Direct light: every light not in shadow.
@@ -159,24 +177,12 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
     const intensity = f64At(at, ItemField.Intensity);
     const brightness = f64At(at, ItemField.Brightness);
     for (let i = 0; i < lightCount; i++) {
+      const share = lightShare(i, px, py, pz);
+      if (share == 0) continue;
       const l = lights + <usize>i * LIGHT_BYTES;
-      let tlx = f64At(l, LightField.Position) - px;
-      let tly = f64At(l, LightField.Position + 1) - py;
-      let tlz = f64At(l, LightField.Position + 2) - pz;
-      const lightDistance = Math.sqrt(tlx * tlx + tly * tly + tlz * tlz);
-      if (lightDistance == 0) continue;
-      tlx /= lightDistance; tly /= lightDistance; tlz /= lightDistance;
-      setRay(px + SURFACE_OFFSET * tlx, py + SURFACE_OFFSET * tly, pz + SURFACE_OFFSET * tlz, tlx, tly, tlz);
-      shapes.limitT = lightDistance - SURFACE_OFFSET;
-      let lambert: f64;
-      if (f64At(l, LightField.Size) == 0) {
-        if (occluded(i)) continue;
-        lambert = Math.abs(wnx * tlx + wny * tly + wnz * tlz) * intensity;
-      } else {
-        const share = visibleShare(i, px, py, pz);
-        if (share == 0) continue;
-        lambert = Math.abs(wnx * tlx + wny * tly + wnz * tlz) * intensity * share;
-      }
+      const tlx = towardLightX, tly = towardLightY, tlz = towardLightZ;
+      // A point light's share is 1, and x·1 is x: the same bits as leaving it out.
+      const lambert = Math.abs(wnx * tlx + wny * tly + wnz * tlz) * intensity * share;
       r += lambert * (cr + brightness) * f64At(l, LightField.Color);
       g += lambert * (cg + brightness) * f64At(l, LightField.Color + 1);
       b += lambert * (cb + brightness) * f64At(l, LightField.Color + 2);

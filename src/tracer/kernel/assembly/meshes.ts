@@ -5,22 +5,13 @@
  * compute them, operation for operation (that file's comments say why each step is as it is).
  */
 
-import { ItemField, MeshField, NodeField, ShapeTag } from '../../layout';
+import { ItemField, MatrixField, MeshField, NodeField, ShapeTag, TRIANGLE_BYTES, VERTEX_BYTES } from '../../layout';
 import { MESH_BYTES, NODE_BYTES, f64At, meshData, meshStack, meshes } from './scene';
-import * as shapes from './shapes';
+import * as query from './query';
+import { setUnitNormal } from './query';
 import * as surface from './surface';
 import { textureAlpha } from './surface';
 
-/** Whether the hit tests answer an any-hit query (a shadow ray): a mesh stops at its first triangle. */
-export let anyHit: bool = false;
-
-// The triangle and barycentric weights of the nearest mesh hit so far: a nearest-hit query keeps
-// every candidate `intersect` answers (it answers only those that count), so `intersectMesh`
-// writes them here itself; an any-hit query leaves them.
-export let keptTriangle: i32 = 0;
-export let keptW0: f64 = 0;
-export let keptW1: f64 = 0;
-export let keptW2: f64 = 0;
 /**
  * −1 when the last `meshWorldNormal` turned the triangle's own normal (by its winding: outward for
  * a closed mesh wound counter-clockwise seen from outside) to face the ray, else 1: its product
@@ -37,14 +28,14 @@ export function intersectMesh(at: usize): f64 {
   const nodes = meshData + <usize>f64At(record, MeshField.NodesAt);
   const vertices = meshData + <usize>f64At(record, MeshField.VerticesAt);
   const triangles = meshData + <usize>f64At(record, MeshField.TrianglesAt);
-  const ox = shapes.rayOX, oy = shapes.rayOY, oz = shapes.rayOZ, dx = shapes.rayDX, dy = shapes.rayDY, dz = shapes.rayDZ;
+  const ox = query.rayOX, oy = query.rayOY, oz = query.rayOZ, dx = query.rayDX, dy = query.rayDY, dz = query.rayDZ;
   const o = at + (<usize>ItemField.ObjectFromWorld << 3);
-  const px = load<f64>(o) * ox + load<f64>(o, 8) * oy + load<f64>(o, 16) * oz + load<f64>(o, 24);
-  const py = load<f64>(o, 32) * ox + load<f64>(o, 40) * oy + load<f64>(o, 48) * oz + load<f64>(o, 56);
-  const pz = load<f64>(o, 64) * ox + load<f64>(o, 72) * oy + load<f64>(o, 80) * oz + load<f64>(o, 88);
-  const vx = load<f64>(o) * dx + load<f64>(o, 8) * dy + load<f64>(o, 16) * dz;
-  const vy = load<f64>(o, 32) * dx + load<f64>(o, 40) * dy + load<f64>(o, 48) * dz;
-  const vz = load<f64>(o, 64) * dx + load<f64>(o, 72) * dy + load<f64>(o, 80) * dz;
+  const px = load<f64>(o, MatrixField.XX << 3) * ox + load<f64>(o, MatrixField.XY << 3) * oy + load<f64>(o, MatrixField.XZ << 3) * oz + load<f64>(o, MatrixField.XW << 3);
+  const py = load<f64>(o, MatrixField.YX << 3) * ox + load<f64>(o, MatrixField.YY << 3) * oy + load<f64>(o, MatrixField.YZ << 3) * oz + load<f64>(o, MatrixField.YW << 3);
+  const pz = load<f64>(o, MatrixField.ZX << 3) * ox + load<f64>(o, MatrixField.ZY << 3) * oy + load<f64>(o, MatrixField.ZZ << 3) * oz + load<f64>(o, MatrixField.ZW << 3);
+  const vx = load<f64>(o, MatrixField.XX << 3) * dx + load<f64>(o, MatrixField.XY << 3) * dy + load<f64>(o, MatrixField.XZ << 3) * dz;
+  const vy = load<f64>(o, MatrixField.YX << 3) * dx + load<f64>(o, MatrixField.YY << 3) * dy + load<f64>(o, MatrixField.YZ << 3) * dz;
+  const vz = load<f64>(o, MatrixField.ZX << 3) * dx + load<f64>(o, MatrixField.ZY << 3) * dy + load<f64>(o, MatrixField.ZZ << 3) * dz;
   const ax = Math.abs(vx), ay = Math.abs(vy), az = Math.abs(vz);
   const kz: i32 = ax >= ay ? (ax >= az ? 0 : 2) : ay >= az ? 1 : 2;
   let kx: i32 = kz == 2 ? 0 : kz + 1;
@@ -64,11 +55,11 @@ export function intersectMesh(at: usize): f64 {
   // Byte offsets of the permuted axes within a vertex.
   const bx = <usize>kx << 3, by = <usize>ky << 3, bz = <usize>kz << 3;
 
-  const any = anyHit;
-  const tieItem = at < shapes.limitItem;
+  const any = query.anyHit;
+  const tieItem = at < query.limitItem;
   const axes = <i32>f64At(at, ItemField.LimitAxes);
   const holes = f64At(at, ItemField.TextureHasHoles) != 0;
-  let bestT = shapes.limitT;
+  let bestT = query.limitT;
   let bestTriangle: i32 = -1;
   let bestU: f64 = 0, bestV: f64 = 0, bestW: f64 = 0, bestDet: f64 = 1;
 
@@ -112,10 +103,10 @@ export function intersectMesh(at: usize): f64 {
       continue;
     }
     for (let triangle = next; triangle < next + kind; triangle++) {
-      const corners = triangles + <usize>triangle * 12;
-      const va = vertices + <usize>load<i32>(corners) * 24;
-      const vb = vertices + <usize>load<i32>(corners, 4) * 24;
-      const vc = vertices + <usize>load<i32>(corners, 8) * 24;
+      const corners = triangles + <usize>triangle * TRIANGLE_BYTES;
+      const va = vertices + <usize>load<i32>(corners) * VERTEX_BYTES;
+      const vb = vertices + <usize>load<i32>(corners, 4) * VERTEX_BYTES;
+      const vc = vertices + <usize>load<i32>(corners, 8) * VERTEX_BYTES;
       const aKz = load<f64>(va + bz) - okz, bKz = load<f64>(vb + bz) - okz, cKz = load<f64>(vc + bz) - okz;
       const aX = load<f64>(va + bx) - okx - shearX * aKz, aY = load<f64>(va + by) - oky - shearY * aKz;
       const bX = load<f64>(vb + bx) - okx - shearX * bKz, bY = load<f64>(vb + by) - oky - shearY * bKz;
@@ -150,25 +141,25 @@ export function intersectMesh(at: usize): f64 {
   }
   if (bestTriangle < 0) return -1;
   if (!any) {
-    keptTriangle = bestTriangle;
-    keptW0 = bestU / bestDet;
-    keptW1 = bestV / bestDet;
-    keptW2 = bestW / bestDet;
+    query.keptTriangle = bestTriangle;
+    query.keptW0 = bestU / bestDet;
+    query.keptW1 = bestV / bestDet;
+    query.keptW2 = bestW / bestDet;
   }
   return bestT;
 }
 
 /**
- * The unit world normal of mesh item `at` at the kept triangle into `shapes.normal*`: geometric
+ * The unit world normal of mesh item `at` at the kept triangle into `query.normal*`: geometric
  * or (smooth) blended, facing the object-space ray direction (dx, dy, dz), through the transpose of
  * objectFromWorld.
  */
 export function meshWorldNormal(at: usize, dx: f64, dy: f64, dz: f64): void {
   const record = meshes + <usize>f64At(at, ItemField.Mesh) * MESH_BYTES;
   const vertices = meshData + <usize>f64At(record, MeshField.VerticesAt);
-  const corners = meshData + <usize>f64At(record, MeshField.TrianglesAt) + (<usize>keptTriangle * 12);
+  const corners = meshData + <usize>f64At(record, MeshField.TrianglesAt) + (<usize>query.keptTriangle * TRIANGLE_BYTES);
   const ia = <usize>load<i32>(corners), ib = <usize>load<i32>(corners, 4), ic = <usize>load<i32>(corners, 8);
-  const a = vertices + ia * 24, b = vertices + ib * 24, c = vertices + ic * 24;
+  const a = vertices + ia * VERTEX_BYTES, b = vertices + ib * VERTEX_BYTES, c = vertices + ic * VERTEX_BYTES;
   const e1x = load<f64>(b) - load<f64>(a), e1y = load<f64>(b, 8) - load<f64>(a, 8), e1z = load<f64>(b, 16) - load<f64>(a, 16);
   const e2x = load<f64>(c) - load<f64>(a), e2y = load<f64>(c, 8) - load<f64>(a, 8), e2z = load<f64>(c, 16) - load<f64>(a, 16);
   let nx = e1y * e2z - e1z * e2y;
@@ -177,10 +168,11 @@ export function meshWorldNormal(at: usize, dx: f64, dy: f64, dz: f64): void {
   facing = nx * dx + ny * dy + nz * dz > 0 ? -1 : 1;
   if (f64At(at, ItemField.Smooth) != 0) {
     const normals = meshData + <usize>f64At(record, MeshField.NormalsAt);
-    const na = normals + ia * 24, nb = normals + ib * 24, nc = normals + ic * 24;
-    const bx = keptW0 * load<f64>(na) + keptW1 * load<f64>(nb) + keptW2 * load<f64>(nc);
-    const by = keptW0 * load<f64>(na, 8) + keptW1 * load<f64>(nb, 8) + keptW2 * load<f64>(nc, 8);
-    const bz = keptW0 * load<f64>(na, 16) + keptW1 * load<f64>(nb, 16) + keptW2 * load<f64>(nc, 16);
+    const na = normals + ia * VERTEX_BYTES, nb = normals + ib * VERTEX_BYTES, nc = normals + ic * VERTEX_BYTES;
+    const w0 = query.keptW0, w1 = query.keptW1, w2 = query.keptW2;
+    const bx = w0 * load<f64>(na) + w1 * load<f64>(nb) + w2 * load<f64>(nc);
+    const by = w0 * load<f64>(na, 8) + w1 * load<f64>(nb, 8) + w2 * load<f64>(nc, 8);
+    const bz = w0 * load<f64>(na, 16) + w1 * load<f64>(nb, 16) + w2 * load<f64>(nc, 16);
     // As `Tracer.meshWorldNormal`: the triangle's own normal where the blend faces away from the ray.
     if (facing * (bx * dx + by * dy + bz * dz) < 0) {
       nx = bx; ny = by; nz = bz;
@@ -188,9 +180,9 @@ export function meshWorldNormal(at: usize, dx: f64, dy: f64, dz: f64): void {
   }
   nx *= facing; ny *= facing; nz *= facing;
   const o = at + (<usize>ItemField.ObjectFromWorld << 3);
-  shapes.setUnitNormal(
-    load<f64>(o) * nx + load<f64>(o, 32) * ny + load<f64>(o, 64) * nz,
-    load<f64>(o, 8) * nx + load<f64>(o, 40) * ny + load<f64>(o, 72) * nz,
-    load<f64>(o, 16) * nx + load<f64>(o, 48) * ny + load<f64>(o, 80) * nz,
+  setUnitNormal(
+    load<f64>(o, MatrixField.XX << 3) * nx + load<f64>(o, MatrixField.YX << 3) * ny + load<f64>(o, MatrixField.ZX << 3) * nz,
+    load<f64>(o, MatrixField.XY << 3) * nx + load<f64>(o, MatrixField.YY << 3) * ny + load<f64>(o, MatrixField.ZY << 3) * nz,
+    load<f64>(o, MatrixField.XZ << 3) * nx + load<f64>(o, MatrixField.YZ << 3) * ny + load<f64>(o, MatrixField.ZZ << 3) * nz,
   );
 }

@@ -10,10 +10,11 @@
  * branch on the data is taken for both lanes at once, and misses are what most rays meet.
  */
 
-import { PairField, PairKind } from '../../layout';
+import { LINEAR_EPSILON, PairField, PairKind } from '../../layout';
 import { ITEM_BYTES, PAIR_BYTES, items, pairCount, pairs } from './scene';
-import * as shapes from './shapes';
-import { LINEAR_EPSILON, intersect, rayDX, rayDY, rayDZ, rayOX, rayOY, rayOZ } from './shapes';
+import * as query from './query';
+import { rayDX, rayDY, rayDZ, rayOX, rayOY, rayOZ } from './query';
+import { intersect } from './shapes';
 
 /** Field `field` of both items of the pair at `pair`, as one vector (lane 0: the first item). */
 // @ts-ignore: decorator
@@ -56,7 +57,7 @@ function pairRoots(pair: usize): v128 {
   const kind = <i32>load<f64>(pair);
   const zero = f64x2.splat(0);
   const none = f64x2.splat(-1);
-  const limit = f64x2.splat(shapes.limitT);
+  const limit = f64x2.splat(query.limitT);
   const ox = f64x2.splat(rayOX), oy = f64x2.splat(rayOY), oz = f64x2.splat(rayOZ);
   const dx = f64x2.splat(rayDX), dy = f64x2.splat(rayDY), dz = f64x2.splat(rayDZ);
   let near: v128, far: v128;
@@ -108,10 +109,10 @@ function pairRoots(pair: usize): v128 {
   return v128.bitselect(near, v128.bitselect(far, none, farCounts), nearCounts);
 }
 
-/** Whether root t of lane `lane` counts under the tie rule (`counts` of `shapes.ts`). */
+/** Whether root t of lane `lane` counts under the tie rule (`counts` of `query.ts`). */
 // @ts-ignore: decorator
 @inline function laneCounts(t: f64, pair: usize, lane: i32): bool {
-  return t > 0 && (t < shapes.limitT || (t == shapes.limitT && itemOf(pair, lane) < shapes.limitItem));
+  return t > 0 && (t < query.limitT || (t == query.limitT && itemOf(pair, lane) < query.limitItem));
 }
 
 /** Tests every pair for the nearest hit, making each nearer hit the one to beat. */
@@ -122,18 +123,18 @@ export function nearestInPairs(): void {
     // Lane by lane, as if tested one after the other: the second lane meets the first's hit.
     const first = f64x2.extract_lane(roots, 0);
     if (laneCounts(first, pair, 0)) {
-      shapes.limitT = first;
-      shapes.limitItem = itemOf(pair, 0);
+      query.limitT = first;
+      query.limitItem = itemOf(pair, 0);
     }
     const second = f64x2.extract_lane(roots, 1);
     if (laneCounts(second, pair, 1)) {
-      shapes.limitT = second;
-      shapes.limitItem = itemOf(pair, 1);
+      query.limitT = second;
+      query.limitItem = itemOf(pair, 1);
     }
   }
 }
 
-/** Whether some pair's item lies on the ray before `shapes.limitT`; its address goes to `blockerSlot`. */
+/** Whether some pair's item lies on the ray before `query.limitT`; its address goes to `blockerSlot`. */
 export function anyInPairs(blockerSlot: usize): bool {
   for (let p = 0; p < pairCount; p++) {
     const pair = pairs + <usize>p * PAIR_BYTES;

@@ -7,12 +7,12 @@
  * over, from the kept candidate alone: the candidates that lose never compute a point.
  */
 
-import { ItemField, NodeField } from '../../layout';
-import * as meshes from './meshes';
+import { ItemField, MatrixField, NodeField } from '../../layout';
 import { anyInPairs, nearestInPairs } from './pairs';
+import * as query from './query';
+import { rayDX, rayDY, rayDZ, rayOX, rayOY, rayOZ } from './query';
 import { ITEM_BYTES, NODE_BYTES, bvhStack, f64At, items, lastBlocker, leaves, nodeCount, nodes, unbounded, unboundedCount, unpaired, unpairedCount } from './scene';
-import * as shapes from './shapes';
-import { intersect, rayDX, rayDY, rayDZ, rayOX, rayOY, rayOZ } from './shapes';
+import { intersect } from './shapes';
 
 /** Shadow rays traced so far, for the host's ray counts. */
 export let shadowRays: f64 = 0;
@@ -36,8 +36,8 @@ export let hitZ: f64 = 0;
 @inline function tryNearest(at: usize): void {
   const t = intersect(at);
   if (t >= 0) {
-    shapes.limitT = t;
-    shapes.limitItem = at;
+    query.limitT = t;
+    query.limitItem = at;
   }
 }
 
@@ -52,38 +52,51 @@ export function nearestUnboundedOneByOne(): void {
   for (let i = 0; i < unboundedCount; i++) tryNearest(items + <usize>load<i32>(unbounded + (<usize>i << 2)) * ITEM_BYTES);
 }
 
-/** Finds the nearest hit along the ray in `shapes.ray*` and fills the hit record; returns whether there is one. */
+/** Finds the nearest hit along the ray in `query.ray*` and fills the hit record; returns whether there is one. */
 export function findNearest(): bool {
-  meshes.anyHit = false;
-  shapes.limitT = Infinity;
-  shapes.limitItem = 0;
+  query.anyHit = false;
+  query.limitT = Infinity;
+  query.limitItem = 0;
   nearestUnbounded();
   if (nodeCount > 0) walk(false, 0);
-  const at = shapes.limitItem;
+  const at = query.limitItem;
   if (at == 0) return false;
-  const t = shapes.limitT;
+  const t = query.limitT;
   hitItem = at;
   hitT = t;
   // The kept hit's object-space ray, with the very expressions of its hit test.
   const o = at + (<usize>ItemField.ObjectFromWorld << 3);
   const ox = rayOX, oy = rayOY, oz = rayOZ, dx = rayDX, dy = rayDY, dz = rayDZ;
-  hitObjectOX = load<f64>(o) * ox + load<f64>(o, 8) * oy + load<f64>(o, 16) * oz + load<f64>(o, 24);
-  hitObjectOY = load<f64>(o, 32) * ox + load<f64>(o, 40) * oy + load<f64>(o, 48) * oz + load<f64>(o, 56);
-  hitObjectOZ = load<f64>(o, 64) * ox + load<f64>(o, 72) * oy + load<f64>(o, 80) * oz + load<f64>(o, 88);
-  hitObjectDX = load<f64>(o) * dx + load<f64>(o, 8) * dy + load<f64>(o, 16) * dz;
-  hitObjectDY = load<f64>(o, 32) * dx + load<f64>(o, 40) * dy + load<f64>(o, 48) * dz;
-  hitObjectDZ = load<f64>(o, 64) * dx + load<f64>(o, 72) * dy + load<f64>(o, 80) * dz;
+  hitObjectOX = load<f64>(o, MatrixField.XX << 3) * ox + load<f64>(o, MatrixField.XY << 3) * oy + load<f64>(o, MatrixField.XZ << 3) * oz + load<f64>(o, MatrixField.XW << 3);
+  hitObjectOY = load<f64>(o, MatrixField.YX << 3) * ox + load<f64>(o, MatrixField.YY << 3) * oy + load<f64>(o, MatrixField.YZ << 3) * oz + load<f64>(o, MatrixField.YW << 3);
+  hitObjectOZ = load<f64>(o, MatrixField.ZX << 3) * ox + load<f64>(o, MatrixField.ZY << 3) * oy + load<f64>(o, MatrixField.ZZ << 3) * oz + load<f64>(o, MatrixField.ZW << 3);
+  hitObjectDX = load<f64>(o, MatrixField.XX << 3) * dx + load<f64>(o, MatrixField.XY << 3) * dy + load<f64>(o, MatrixField.XZ << 3) * dz;
+  hitObjectDY = load<f64>(o, MatrixField.YX << 3) * dx + load<f64>(o, MatrixField.YY << 3) * dy + load<f64>(o, MatrixField.YZ << 3) * dz;
+  hitObjectDZ = load<f64>(o, MatrixField.ZX << 3) * dx + load<f64>(o, MatrixField.ZY << 3) * dy + load<f64>(o, MatrixField.ZZ << 3) * dz;
   hitX = hitObjectOX + t * hitObjectDX;
   hitY = hitObjectOY + t * hitObjectDY;
   hitZ = hitObjectOZ + t * hitObjectDZ;
   return true;
 }
 
-/** Whether anything lies on the ray in `shapes.ray*` before `shapes.limitT`, towards light `light`. */
+/**
+ * Whether item `at` lets shadow rays through whatever the ray meets: a see-through refracting
+ * item, whose light does not bend towards the point (no caustics) but is not blocked either.
+ */
+// @ts-ignore: decorator
+@inline function letsShadowsThrough(at: usize): bool {
+  return f64At(at, ItemField.RefractIndex) > 0 && f64At(at, ItemField.Opacity) < 1;
+}
+
+/**
+ * Whether anything lies on the ray in `query.ray*` before `query.limitT`, towards light `light`.
+ * See-through refracting items are never asked (`letsShadowsThrough`); the packer keeps them out
+ * of pairs, and a last blocker is only ever an item that blocked.
+ */
 export function occluded(light: i32): bool {
   shadowRays++;
-  meshes.anyHit = true;
-  shapes.limitItem = 0;
+  query.anyHit = true;
+  query.limitItem = 0;
   // Neighbouring shadow rays towards one light are mostly stopped by the same item: ask it first.
   const slot = lastBlocker + (<usize>light << 2);
   const cached = load<usize>(slot);
@@ -92,7 +105,7 @@ export function occluded(light: i32): bool {
   if (anyInPairs(slot)) return true;
   for (let i = 0; i < unpairedCount; i++) {
     const at = items + <usize>load<i32>(unpaired + (<usize>i << 2)) * ITEM_BYTES;
-    if (at != cached && intersect(at) >= 0) {
+    if (at != cached && !letsShadowsThrough(at) && intersect(at) >= 0) {
       store<usize>(slot, at);
       return true;
     }
@@ -101,7 +114,7 @@ export function occluded(light: i32): bool {
 }
 
 /**
- * Visits the nodes whose box the ray enters before `shapes.limitT`, testing their items: for the
+ * Visits the nodes whose box the ray enters before `query.limitT`, testing their items: for the
  * nearest hit, or until the first hit when `anyHit` (remembering the blocker at `blockerSlot`).
  * Returns whether an any-hit query was answered yes.
  */
@@ -120,7 +133,7 @@ function walk(anyHit: bool, blockerSlot: usize): bool {
     const node = load<i32>(stack + (top << 2));
     const b = nodes + <usize>node * NODE_BYTES;
     let enter: f64 = 0;
-    let leave = shapes.limitT;
+    let leave = query.limitT;
     let t1 = (f64At(b, NodeField.Min) - ox) * ix, t2 = (f64At(b, NodeField.Max) - ox) * ix;
     if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
     if (t1 > enter) enter = t1;
@@ -140,7 +153,7 @@ function walk(anyHit: bool, blockerSlot: usize): bool {
       for (let k = 0; k < kind; k++) {
         const at = items + <usize>load<i32>(leaves + (<usize>(next + k) << 2)) * ITEM_BYTES;
         if (anyHit) {
-          if (intersect(at) >= 0) {
+          if (!letsShadowsThrough(at) && intersect(at) >= 0) {
             store<usize>(blockerSlot, at);
             return true;
           }

@@ -8,34 +8,11 @@
  * both give the same bits: WebAssembly has no fused multiply-add and rounds as JavaScript does.
  */
 
-import { ItemField, ShapeTag } from '../../layout';
-import { anyHit, intersectMesh } from './meshes';
+import { ItemField, LINEAR_EPSILON, MatrixField, ShapeTag } from '../../layout';
+import { intersectMesh } from './meshes';
+import { counts, rayDX, rayDY, rayDZ, rayOX, rayOY, rayOZ, setUnitNormal } from './query';
 import { f64At } from './scene';
 import { textureAlpha } from './surface';
-
-/** Below this |a| a quadratic is solved as linear (a ray parallel to a cylinder's axis, a cone's side). */
-export const LINEAR_EPSILON: f64 = 1e-12;
-
-// The world ray under test: origin, unit direction.
-export let rayOX: f64 = 0;
-export let rayOY: f64 = 0;
-export let rayOZ: f64 = 0;
-export let rayDX: f64 = 0;
-export let rayDY: f64 = 0;
-export let rayDZ: f64 = 0;
-/** A root must lie before this distance (the nearest hit so far, or the light)… */
-export let limitT: f64 = 0;
-/**
- * …or exactly at it for an item drawn before `limitItem` (its address; 0 for none), so ties
- * between coincident surfaces go to the first drawn whatever the order of the tests.
- */
-export let limitItem: usize = 0;
-
-/** Whether distance t counts for item `at`: ahead of the origin and before the limit. */
-// @ts-ignore: decorator
-@inline export function counts(t: f64, at: usize): bool {
-  return t > 0 && (t < limitT || (t == limitT && at < limitItem));
-}
 
 /**
  * The distance of item `at`'s nearest root that counts, or −1. Roots are tried nearest first; one
@@ -44,8 +21,6 @@ export let limitItem: usize = 0;
  * (its far root is not tried).
  */
 export function intersect(at: usize): f64 {
-  // As `Tracer.intersectItem`: a see-through refracting item lets a shadow ray through.
-  if (anyHit && f64At(at, ItemField.RefractIndex) > 0 && f64At(at, ItemField.Opacity) < 1) return -1;
   const ox = rayOX, oy = rayOY, oz = rayOZ, dx = rayDX, dy = rayDY, dz = rayDZ;
   if (f64At(at, ItemField.WorldSphere) != 0) {
     // A plain sphere, in world space: |o + t·d − c|² = R², with |d| = 1.
@@ -67,8 +42,8 @@ export function intersect(at: usize): f64 {
   const shape = <i32>f64At(at, ItemField.Shape);
   if (shape == ShapeTag.Mesh) return intersectMesh(at);
   // The object-space z row first: a plane or portal is decided on it alone, mostly as a miss.
-  const pz = load<f64>(o, 64) * ox + load<f64>(o, 72) * oy + load<f64>(o, 80) * oz + load<f64>(o, 88);
-  const vz = load<f64>(o, 64) * dx + load<f64>(o, 72) * dy + load<f64>(o, 80) * dz;
+  const pz = load<f64>(o, MatrixField.ZX << 3) * ox + load<f64>(o, MatrixField.ZY << 3) * oy + load<f64>(o, MatrixField.ZZ << 3) * oz + load<f64>(o, MatrixField.ZW << 3);
+  const vz = load<f64>(o, MatrixField.ZX << 3) * dx + load<f64>(o, MatrixField.ZY << 3) * dy + load<f64>(o, MatrixField.ZZ << 3) * dz;
   const flat = shape == ShapeTag.Plane || shape == ShapeTag.Portal;
   let near: f64 = -1;
   let far: f64 = -1;
@@ -77,10 +52,10 @@ export function intersect(at: usize): f64 {
     near = -pz / vz;
     if (!counts(near, at)) return -1;
   }
-  const px = load<f64>(o) * ox + load<f64>(o, 8) * oy + load<f64>(o, 16) * oz + load<f64>(o, 24);
-  const py = load<f64>(o, 32) * ox + load<f64>(o, 40) * oy + load<f64>(o, 48) * oz + load<f64>(o, 56);
-  const vx = load<f64>(o) * dx + load<f64>(o, 8) * dy + load<f64>(o, 16) * dz;
-  const vy = load<f64>(o, 32) * dx + load<f64>(o, 40) * dy + load<f64>(o, 48) * dz;
+  const px = load<f64>(o, MatrixField.XX << 3) * ox + load<f64>(o, MatrixField.XY << 3) * oy + load<f64>(o, MatrixField.XZ << 3) * oz + load<f64>(o, MatrixField.XW << 3);
+  const py = load<f64>(o, MatrixField.YX << 3) * ox + load<f64>(o, MatrixField.YY << 3) * oy + load<f64>(o, MatrixField.YZ << 3) * oz + load<f64>(o, MatrixField.YW << 3);
+  const vx = load<f64>(o, MatrixField.XX << 3) * dx + load<f64>(o, MatrixField.XY << 3) * dy + load<f64>(o, MatrixField.XZ << 3) * dz;
+  const vy = load<f64>(o, MatrixField.YX << 3) * dx + load<f64>(o, MatrixField.YY << 3) * dy + load<f64>(o, MatrixField.YZ << 3) * dz;
   if (!flat) {
     // Coefficients of a·t² + b·t + c = 0 for the quadric in object space.
     let a: f64, b: f64, c: f64;
@@ -134,16 +109,11 @@ export function intersect(at: usize): f64 {
   return t;
 }
 
-// The unit world normal of the last `worldNormal`.
-export let normalX: f64 = 0;
-export let normalY: f64 = 0;
-export let normalZ: f64 = 0;
-
 // @ts-ignore: decorator
 @external('host', 'tan') declare function hostTan(x: f64): f64;
 
 /**
- * The unit world normal of item `at` at object-space point (x, y, z) into `normal*`: the
+ * The unit world normal of item `at` at object-space point (x, y, z) into `query.normal*`: the
  * object-space normal goes out through worldFromObject as a direction, then is normalised. A
  * plane's faces the ray, whose object-space z direction is `objectDZ`.
  */
@@ -170,26 +140,8 @@ export function worldNormal(at: usize, shape: i32, x: f64, y: f64, z: f64, objec
   }
   const w = at + (<usize>ItemField.WorldFromObject << 3);
   setUnitNormal(
-    load<f64>(w) * nx + load<f64>(w, 8) * ny + load<f64>(w, 16) * nz,
-    load<f64>(w, 32) * nx + load<f64>(w, 40) * ny + load<f64>(w, 48) * nz,
-    load<f64>(w, 64) * nx + load<f64>(w, 72) * ny + load<f64>(w, 80) * nz,
+    load<f64>(w, MatrixField.XX << 3) * nx + load<f64>(w, MatrixField.XY << 3) * ny + load<f64>(w, MatrixField.XZ << 3) * nz,
+    load<f64>(w, MatrixField.YX << 3) * nx + load<f64>(w, MatrixField.YY << 3) * ny + load<f64>(w, MatrixField.YZ << 3) * nz,
+    load<f64>(w, MatrixField.ZX << 3) * nx + load<f64>(w, MatrixField.ZY << 3) * ny + load<f64>(w, MatrixField.ZZ << 3) * nz,
   );
-}
-
-/**
- * Writes (wx, wy, wz) made unit into `normalX…`: `Tracer.setUnitNormal`. With no direction to be
- * had (a zero, or a cone of k = 1e308 whose tan(k²) is NaN) the normal is zero, as at a point
- * where it vanishes, rather than NaN in every colour it touches.
- */
-// @ts-ignore: decorator
-@inline export function setUnitNormal(wx: f64, wy: f64, wz: f64): void {
-  const length = Math.sqrt(wx * wx + wy * wy + wz * wz);
-  if (length > 0 && length < Infinity) {
-    wx /= length; wy /= length; wz /= length;
-  } else {
-    wx = 0; wy = 0; wz = 0;
-  }
-  normalX = wx;
-  normalY = wy;
-  normalZ = wz;
 }

@@ -7,7 +7,7 @@
  * JavaScript tracer does; everything else is plain IEEE arithmetic.
  */
 
-import { ItemField, MeshField, NoiseTag, ShapeTag, TextureField } from '../../layout';
+import { CHECKER_IMAGE_SIDE, ItemField, MeshField, NoiseTag, ShapeTag, TextureField, TRIANGLE_BYTES, UV_BYTES } from '../../layout';
 import { MESH_BYTES, TEXTURE_BYTES, f64At, lattice, meshData, meshes, textures, texels, toInt32 } from './scene';
 
 // @ts-ignore: decorator
@@ -17,8 +17,6 @@ import { MESH_BYTES, TEXTURE_BYTES, f64At, lattice, meshData, meshes, textures, 
 // @ts-ignore: decorator
 @external('host', 'cos') declare function hostCos(x: f64): f64;
 
-/** Checkerboards map like a 500×500 texture. */
-const CHECKER_IMAGE_SIDE: f64 = 500;
 
 // @ts-ignore: decorator
 @inline function clampUnit(x: f64): f64 {
@@ -64,10 +62,10 @@ function meshTextureFractions(at: usize): bool {
   const uvsAt = f64At(record, MeshField.UvsAt);
   if (uvsAt < 0) return false;
   const uvs = meshData + <usize>uvsAt;
-  const corners = meshData + <usize>f64At(record, MeshField.TrianglesAt) + (<usize>surfaceTriangle * 12);
-  const a = uvs + (<usize>load<i32>(corners) << 4);
-  const b = uvs + (<usize>load<i32>(corners, 4) << 4);
-  const c = uvs + (<usize>load<i32>(corners, 8) << 4);
+  const corners = meshData + <usize>f64At(record, MeshField.TrianglesAt) + (<usize>surfaceTriangle * TRIANGLE_BYTES);
+  const a = uvs + <usize>load<i32>(corners) * UV_BYTES;
+  const b = uvs + <usize>load<i32>(corners, 4) * UV_BYTES;
+  const c = uvs + <usize>load<i32>(corners, 8) * UV_BYTES;
   uFraction = surfaceW0 * load<f64>(a) + surfaceW1 * load<f64>(b) + surfaceW2 * load<f64>(c);
   // OBJ's v runs up the image, the texel rows down it.
   vFraction = 1 - (surfaceW0 * load<f64>(a, 8) + surfaceW1 * load<f64>(b, 8) + surfaceW2 * load<f64>(c, 8));
@@ -145,8 +143,8 @@ export function surfaceColour(at: usize, shape: i32, x: f64, y: f64, z: f64): vo
       }
     }
     if (checker > 0) {
-      const u = flat ? CHECKER_IMAGE_SIDE / 2 - y : CHECKER_IMAGE_SIDE * uFraction;
-      const v = flat ? CHECKER_IMAGE_SIDE / 2 - x : CHECKER_IMAGE_SIDE * vFraction;
+      const u = flat ? <f64>CHECKER_IMAGE_SIDE / 2 - y : <f64>CHECKER_IMAGE_SIDE * uFraction;
+      const v = flat ? <f64>CHECKER_IMAGE_SIDE / 2 - x : <f64>CHECKER_IMAGE_SIDE * vFraction;
       if ((floorMod(u / checker, 1) > 0.5) == (floorMod(v / checker, 1) > 0.5)) {
         r = f64At(at, ItemField.Color2);
         g = f64At(at, ItemField.Color2 + 1);
@@ -208,7 +206,7 @@ export function surfaceColour(at: usize, shape: i32, x: f64, y: f64, z: f64): vo
 }
 
 /** Ken Perlin's improved noise at (x, y, z), as `src/tracer/perlin.ts` computes it. */
-function noise3(x: f64, y: f64, z: f64): f64 {
+export function noise3(x: f64, y: f64, z: f64): f64 {
   // Past the doubles' range (a far hit at a high octave) the lattice has no cell: call it 0.
   if (!(isFinite(x) && isFinite(y) && isFinite(z))) return 0;
   const fx = Math.floor(x);
