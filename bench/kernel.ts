@@ -3,14 +3,13 @@
  * benchmark, on one thread.
  *
  * 1. Hit tests: nanoseconds per ray–item test of cylinders, spheres and planes, 2^20 random rays
- *    against 12 unbounded items of one shape, in the JavaScript tracer (`Tracer.findNearest`),
- *    in the scalar kernel (`intersect`, item by item) and in the SIMD kernel (pairs of items in
- *    f64x2 lanes, `pairs.ts`). Every variant's nearest root and item per ray must be the
- *    JavaScript tracer's, bit for bit.
+ *    against 12 unbounded items of one shape, in the scalar kernel (`intersect`, item by item)
+ *    and in the SIMD kernel (pairs of items in f64x2 lanes, `pairs.ts`). The pairs' nearest root
+ *    and item per ray must be the scalar test's, bit for bit.
  * 2. Tiles: ns per sample and Mrays/s of the first passes of the heaviest corpus scenes, traced by
- *    the JavaScript tracer, by this tree's kernel and by the kernel of git revision REV (default
- *    main, compiled here from its sources, tracing the scene as REV's packer lays it out),
- *    paired: each run traces every variant in turn.
+ *    this tree's kernel and by the kernel of git revision REV (default main, compiled here from
+ *    its sources, tracing the scene as REV's packer lays it out), paired: each run traces every
+ *    variant in turn. The baseline must trace the same bytes and rays.
  *
  * Figures are medians of the runs (default 5; `--runs N`), with the best run beside them; a
  * variant's speed against another is the median of their per-run ratios, which pairing keeps
@@ -28,7 +27,6 @@ import { loadSceneFile } from '../src/node/load-scene.ts';
 import {
   PASS_SIZES,
   SAMPLE_BYTES,
-  Tracer,
   createTileTracer,
   packScene,
   planTiles,
@@ -38,8 +36,6 @@ import {
   type RayCounts,
   type Tile,
 } from '../src/tracer/index.ts';
-import { ITEM_STRIDE } from '../src/tracer/layout.ts';
-import { HitField } from '../src/tracer/tracer.ts';
 import { seededRandom } from '../tests/support/seeded-random.ts';
 import { median } from './median.ts';
 
@@ -140,27 +136,6 @@ function randomRays(next: () => number): Float64Array {
 /** Nearest root and item index per ray (−1 and −1 for none), 2 numbers each. */
 type Nearest = Float64Array;
 
-/** What the JavaScript tracer keeps private and the benchmark drives directly. */
-interface TracerInternals {
-  readonly ray: Float64Array;
-  findNearest(): boolean;
-  /** The hit record, fields `HitField`. */
-  readonly hit: Float64Array;
-}
-
-function javascriptNearest(packed: PackedScene, rays: Float64Array, out: Nearest): void {
-  const tracer = new Tracer(packed) as unknown as TracerInternals;
-  const ray = tracer.ray;
-  for (let i = 0; i < RAY_COUNT; i++) {
-    const r = i * 6;
-    ray[0] = rays[r]; ray[1] = rays[r + 1]; ray[2] = rays[r + 2];
-    ray[3] = rays[r + 3]; ray[4] = rays[r + 4]; ray[5] = rays[r + 5];
-    const hit = tracer.findNearest();
-    out[i * 2] = hit ? tracer.hit[HitField.T] : -1;
-    out[i * 2 + 1] = hit ? tracer.hit[HitField.Item] / ITEM_STRIDE : -1;
-  }
-}
-
 interface RayTestExports {
   bind(scene: number, scratch: number): void;
   nearestOneByOne(rays: number, count: number, out: number): void;
@@ -193,8 +168,8 @@ interface HitTestFigure {
   variant: string;
   nsPerTest: number;
   bestNsPerTest: number;
-  /** The JavaScript tracer's time over this variant's, median of the per-run ratios. */
-  speedupOverJavascript: number;
+  /** The scalar kernel's time over this variant's, median of the per-run ratios. */
+  speedupOverScalar: number;
   msRuns: number[];
   hitFraction: number;
   identical: boolean;
@@ -210,7 +185,6 @@ function benchHitTests(): HitTestFigure[] {
     const reference: Nearest = new Float64Array(RAY_COUNT * 2);
     const wasm = rayTestInstance(module, packed, rays);
     const variants: { name: string; run: (out: Nearest) => void }[] = [
-      { name: 'javascript', run: (out) => javascriptNearest(packed, rays, out) },
       { name: 'wasm scalar', run: (out) => { wasm.exports.nearestOneByOne(wasm.raysAt, RAY_COUNT, wasm.out.byteOffset); out.set(wasm.out); } },
       { name: 'wasm simd f64x2', run: (out) => { wasm.exports.nearestPaired(wasm.raysAt, RAY_COUNT, wasm.out.byteOffset); out.set(wasm.out); } },
     ];
@@ -233,7 +207,7 @@ function benchHitTests(): HitTestFigure[] {
         variant: variant.name,
         nsPerTest: +((median(ms[v]) * 1e6) / (RAY_COUNT * ITEMS_PER_SHAPE)).toFixed(2),
         bestNsPerTest: +((Math.min(...ms[v]) * 1e6) / (RAY_COUNT * ITEMS_PER_SHAPE)).toFixed(2),
-        speedupOverJavascript: +median(ms[v].map((x, run) => ms[0][run] / x)).toFixed(2),
+        speedupOverScalar: +median(ms[v].map((x, run) => ms[0][run] / x)).toFixed(2),
         msRuns: ms[v].map((m) => +m.toFixed(1)),
         hitFraction: +(hits / RAY_COUNT).toFixed(3),
         identical: sameBits(results[v], reference),
@@ -302,7 +276,6 @@ async function benchTiles(baselineAt: Baseline | null): Promise<TileFigure[]> {
     const tiles = planTiles(width, height).filter((tile) => tile.pass < TILE_PASSES);
     const samples = tiles.reduce((sum, tile) => sum + sampleCount(tile), 0);
     const variants: { name: string; make: () => TileTracing }[] = [
-      { name: 'javascript', make: () => createTileTracer(packed, 'javascript') },
       { name: 'kernel', make: () => createTileTracer(packed, 'kernel') },
     ];
     // The baseline traces the scene as its own packer lays it out.
@@ -354,11 +327,11 @@ console.log(`tracing kernel, one thread, ${cpus()[0]?.model ?? 'unknown CPU'}, N
 const hitTests = only === 'tiles' ? [] : benchHitTests();
 if (hitTests.length > 0) {
   console.log(`\nhit tests: ${RAY_COUNT} random rays × ${ITEMS_PER_SHAPE} unbounded items of one shape, nearest root per ray`);
-  console.log(`${'shape'.padEnd(10)}${'variant'.padEnd(18)}${pad('ns/test', 9)}${pad('best', 7)}${pad('× js', 7)}${pad('hits', 7)}  same bits as javascript`);
+  console.log(`${'shape'.padEnd(10)}${'variant'.padEnd(18)}${pad('ns/test', 9)}${pad('best', 7)}${pad('× scalar', 9)}${pad('hits', 7)}  same bits as scalar`);
   for (const f of hitTests) {
     console.log(
       `${f.shape.padEnd(10)}${f.variant.padEnd(18)}${pad(f.nsPerTest.toFixed(2), 9)}${pad(f.bestNsPerTest.toFixed(2), 7)}` +
-        `${pad(f.speedupOverJavascript.toFixed(2), 7)}${pad(f.hitFraction, 7)}  ${f.identical ? 'yes' : 'NO'}`,
+        `${pad(f.speedupOverScalar.toFixed(2), 9)}${pad(f.hitFraction, 7)}  ${f.identical ? 'yes' : 'NO'}`,
     );
   }
 }
@@ -369,12 +342,11 @@ const tiles = only === 'hits' ? [] : await benchTiles(baselineAt);
 if (only !== 'hits' && tiles.length === 0) console.log(`\n(no corpus at ${corpus}: no tile figures)`);
 if (tiles.length > 0) {
   console.log(`\ntiles: passes 0–${TILE_PASSES - 1} of the heaviest corpus scenes, warm; × ${baseline}: paired per run`);
-  console.log(`${'scene'.padEnd(30)}${'variant'.padEnd(16)}${pad('samples', 9)}${pad('Mrays', 8)}${pad('ns/sample', 11)}${pad('best', 7)}${pad('Mrays/s', 9)}${pad('× js', 7)}${pad(`× ${baseline}`, 9)}  same bytes`);
+  console.log(`${'scene'.padEnd(30)}${'variant'.padEnd(16)}${pad('samples', 9)}${pad('Mrays', 8)}${pad('ns/sample', 11)}${pad('best', 7)}${pad('Mrays/s', 9)}${pad(`× ${baseline}`, 9)}  same bytes`);
   for (const f of tiles) {
-    const javascript = tiles.find((g) => g.scene === f.scene && g.variant === 'javascript')!;
     console.log(
       `${f.scene.padEnd(30)}${f.variant.padEnd(16)}${pad(f.samples, 9)}${pad((f.rays / 1e6).toFixed(2), 8)}${pad(f.nsPerSample, 11)}${pad(f.bestNsPerSample, 7)}` +
-        `${pad(f.mraysPerSecond.toFixed(2), 9)}${pad((javascript.nsPerSample / f.nsPerSample).toFixed(2), 7)}${pad(f.speedupOverBaseline?.toFixed(2) ?? '', 9)}  ${f.identical ? 'yes' : 'NO'}`,
+        `${pad(f.mraysPerSecond.toFixed(2), 9)}${pad(f.speedupOverBaseline?.toFixed(2) ?? '', 9)}  ${f.identical ? 'yes' : 'NO'}`,
     );
   }
 }

@@ -1,5 +1,5 @@
 /**
- * `npm run bench -- --mesh [--quick] [--runs N] [--javascript]`: triangle meshes on one thread.
+ * `npm run bench -- --mesh [--quick] [--runs N]`: triangle meshes on one thread.
  *
  * 1. Build: the binned-SAH hierarchy of the generated terrain of a million triangles
  *    (`terrain(707)`, 999 698 triangles), built afresh each run: ms (wall, and the process's CPU
@@ -7,8 +7,7 @@
  * 2. Pack: the whole scene with that mesh (its hierarchy kept, as a repack finds it), and the
  *    bytes of the mesh sections per triangle, with and without the hierarchy.
  * 3. Trace: a full 640×480 frame of the terrain (one light, so one shadow ray per hit) through
- *    the kernel's tiles on this thread, every pass, with rays/s; `--javascript` adds the
- *    JavaScript tracer.
+ *    the kernel's tiles on this thread, every pass, with rays/s.
  *
  * Figures are medians of the runs (default 3), with the best beside them. Prints a table, then
  * one JSON document.
@@ -78,7 +77,7 @@ console.log(`pack (hierarchy kept): ${packMs.toFixed(0)} ms`);
 console.log(
   `mesh sections: ${(meshBytes / triangles).toFixed(1)} bytes per triangle, ${((meshBytes - hierarchyBytes) / triangles).toFixed(1)} without the hierarchy (${(hierarchyBytes / triangles).toFixed(1)})`,
 );
-const engines: TraceEngine[] = args.includes('--javascript') ? ['kernel', 'javascript'] : ['kernel'];
+const engines: TraceEngine[] = ['kernel'];
 const traces: Record<string, { ms: number; best: number; rays: number; mraysPerSecond: number }> = {};
 for (const engine of engines) {
   const frames = Array.from({ length: runs }, () => traceFrame(packed, engine));

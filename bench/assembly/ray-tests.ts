@@ -7,26 +7,26 @@
 
 import { ITEM_BYTES, items } from '../../src/tracer/kernel/assembly/scene';
 import { nearestUnbounded, nearestUnboundedOneByOne } from '../../src/tracer/kernel/assembly/search';
-import * as shapes from '../../src/tracer/kernel/assembly/shapes';
+import * as query from '../../src/tracer/kernel/assembly/query';
 
 export { bind } from '../../src/tracer/kernel/assembly/scene';
 
 // @ts-ignore: decorator
 @inline function setRay(ray: usize): void {
-  shapes.rayOX = load<f64>(ray);
-  shapes.rayOY = load<f64>(ray, 8);
-  shapes.rayOZ = load<f64>(ray, 16);
-  shapes.rayDX = load<f64>(ray, 24);
-  shapes.rayDY = load<f64>(ray, 32);
-  shapes.rayDZ = load<f64>(ray, 40);
-  shapes.limitT = Infinity;
-  shapes.limitItem = 0;
+  query.rayOX = load<f64>(ray);
+  query.rayOY = load<f64>(ray, 8);
+  query.rayOZ = load<f64>(ray, 16);
+  query.rayDX = load<f64>(ray, 24);
+  query.rayDY = load<f64>(ray, 32);
+  query.rayDZ = load<f64>(ray, 40);
+  query.limitT = Infinity;
+  query.limitItem = 0;
 }
 
 // @ts-ignore: decorator
 @inline function storeResult(out: usize): void {
-  const at = shapes.limitItem;
-  store<f64>(out, at == 0 ? -1 : shapes.limitT);
+  const at = query.limitItem;
+  store<f64>(out, at == 0 ? -1 : query.limitT);
   store<f64>(out, at == 0 ? -1 : <f64>((at - items) / ITEM_BYTES), 8);
 }
 

@@ -164,8 +164,7 @@ export class RenderStatus {
       'done',
       `Done in ${seconds(elapsed)}${how.warnings > 0 ? ` · ${how.warnings} warning${how.warnings === 1 ? '' : 's'}` : ''}`,
       `${progress.samplesTotal.toLocaleString('en')} samples · ${progress.rays.toLocaleString('en')} rays · ` +
-        `${raysPerSecond(progress.rays, elapsed)} on ${workers} worker${workers === 1 ? '' : 's'}` +
-        (how.engines.includes('javascript') ? ' (JavaScript tracer: WebAssembly is not available here)' : ''),
+        `${raysPerSecond(progress.rays, elapsed)} on ${workers} worker${workers === 1 ? '' : 's'}`,
     );
   }
 

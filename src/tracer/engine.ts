@@ -1,30 +1,31 @@
 /**
- * Which tracer traces tiles: the WebAssembly kernel (`kernel/`), or the JavaScript tracer
- * (`tracer.ts`, `render-tile.ts`) that it is held against and that stands in where WebAssembly
- * cannot run (a page whose policy forbids compiling it). Both give the same bytes.
+ * Which tracer traces tiles: the WebAssembly kernel (`kernel/`), the only code that intersects,
+ * shades and integrates.
  */
 
 import type { Scene } from '../scene-lang/index.ts';
-import { KernelTileRenderer, kernelAvailable, packSharedScene, repackSharedScene, sharedScenesAvailable, type TileTracer } from './kernel/kernel.ts';
+import { KernelTileRenderer, packSharedScene, repackSharedScene, sharedScenesAvailable } from './kernel/kernel.ts';
 import { packScene, repackScene, type PackedRevision } from './pack.ts';
 import type { PackedScene } from './packed-scene.ts';
-import { TileRenderer } from './render-tile.ts';
+import type { TileTracer } from './tile-tracer.ts';
 
-export type TraceEngine = 'kernel' | 'javascript';
+/** The engines a tile can be traced by. */
+export type TraceEngine = 'kernel';
 
-/** Whether this thread can run the kernel, and whether its scenes can be shared: asked once. */
-let available: boolean | null = null;
+/** Whether this thread's scenes can be shared: asked once. */
 let shared: boolean | null = null;
 
-/** The kernel where this thread can run it, else the JavaScript tracer. */
+/** The engine tiles are traced by here. */
 export function defaultEngine(): TraceEngine {
-  available ??= kernelAvailable();
-  return available ? 'kernel' : 'javascript';
+  return 'kernel';
 }
 
 /** A tile tracer for `packed`; reuse it for every tile of a render. */
 export function createTileTracer(packed: PackedScene, engine: TraceEngine = defaultEngine()): TileTracer {
-  return engine === 'kernel' ? new KernelTileRenderer(packed) : new TileRenderer(packed);
+  switch (engine) {
+    case 'kernel':
+      return new KernelTileRenderer(packed);
+  }
 }
 
 /**
@@ -46,5 +47,5 @@ export function repackForWorkers(previous: PackedRevision, scene: Scene): Packed
 }
 
 function sharesScenes(): boolean {
-  return (shared ??= sharedScenesAvailable() && defaultEngine() === 'kernel');
+  return (shared ??= sharedScenesAvailable());
 }

@@ -9,7 +9,7 @@
  */
 
 import { forEachSample, passSize, skipsEarlierSamples, type Tile } from './passes.ts';
-import { SAMPLE_BYTES } from './render-tile.ts';
+import { SAMPLE_BYTES } from './tile-tracer.ts';
 
 const UNPAINTED = 255;
 
@@ -35,7 +35,7 @@ export class SampleImage {
     this.finestPass = -1;
   }
 
-  /** Paints a tile's result bytes (as `TileRenderer.traceTile` wrote them) into the buffer. */
+  /** Paints a tile's result bytes (as `TileTracer.traceTile` wrote them) into the buffer. */
   paintTile(tile: Tile, data: Uint8Array): void {
     const pass = tile.pass;
     // In pass order (the usual case) nothing finer can be under this tile: fill whole rows.

@@ -1,6 +1,6 @@
 /**
  * The packed scene's memory layout: every record, field, stride and tag the tracer reads, defined
- * once. The packer writes it, the JavaScript tracer reads it through typed arrays, and the
+ * once. The packer writes it, hosts read it through typed arrays (`packed-scene.ts`), and the
  * WebAssembly kernel (`kernel/assembly/`, compiled by AssemblyScript from this very file) reads it
  * with loads at the same offsets. So this file imports nothing and holds only constant enums and
  * numbers: the subset both compilers accept.

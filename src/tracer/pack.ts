@@ -582,7 +582,7 @@ function pairUnbounded(items: SceneItems, unbounded: Int32Array, holes: Uint8Arr
   for (const i of unbounded) {
     const shape = TAG_OF_SHAPE_INDEX[items.shape[i]];
     let kind: PairKind | null = null;
-    // Refracting see-through items are tested one by one: a shadow ray passes them (`intersectItem`).
+    // Refracting see-through items are tested one by one: the shadow-ray search passes them over (`letsShadowsThrough`).
     const shadowClear = items.refractIndex[i] > 0 && items.opacity[i] < 1;
     if (limitAxes(items, i) === 0 && !holes[i] && !shadowClear) {
       if (shape === ShapeTag.Plane) kind = PairKind.Plane;

@@ -1,6 +1,7 @@
 /**
- * Ken Perlin's improved noise (2002): gradient noise on the integer lattice with a quintic fade,
- * using the reference permutation of 0…255. Returns values in about [−1, 1].
+ * The lattice of Ken Perlin's improved noise (2002): his reference permutation of 0…255, which
+ * the packer writes into every scene (`Header.LatticeAt`) for the kernel's noise
+ * (`kernel/assembly/surface.ts`, `noise3`) to read.
  */
 
 // The reference permutation from Perlin's "Improving Noise" (SIGGRAPH 2002).
@@ -18,69 +19,6 @@ const PERMUTATION = [
   195, 78, 66, 215, 61, 156, 180,
 ];
 
-/** The permutation written twice, so `p[p[x] + y]` never needs a wrap. Exported for its test. */
+/** The permutation written twice, so `p[p[x] + y]` never needs a wrap. */
 export const LATTICE_HASH = new Uint8Array(512);
 for (let i = 0; i < 512; i++) LATTICE_HASH[i] = PERMUTATION[i & 255];
-
-const fade = (t: number) => t * t * t * (t * (t * 6 - 15) + 10);
-const lerp = (t: number, a: number, b: number) => a + t * (b - a);
-
-/** Dot product of the offset (x, y, z) with one of 12 gradient directions picked by the hash. */
-function gradient(hash: number, x: number, y: number, z: number): number {
-  const h = hash & 15;
-  const u = h < 8 ? x : y;
-  const v = h < 4 ? y : h === 12 || h === 14 ? x : z;
-  return ((h & 1) === 0 ? u : -u) + ((h & 2) === 0 ? v : -v);
-}
-
-/** Improved Perlin noise at (x, y, z). Zero on every lattice point. */
-export function improvedNoise(x: number, y: number, z: number): number {
-  const point = new Float64Array([x, y, z, 0]);
-  noise3(point);
-  return point[3];
-}
-
-/**
- * The same noise for per-ray code: reads the point from `point[0..2]` and writes the value to
- * `point[3]`, so no number is boxed crossing the call.
- */
-export function noise3(point: Float64Array): void {
-  const p = LATTICE_HASH;
-  let x = point[0];
-  let y = point[1];
-  let z = point[2];
-  // Past the doubles' range (a far hit at a high octave) the lattice has no cell: call it 0.
-  if (!(Number.isFinite(x) && Number.isFinite(y) && Number.isFinite(z))) {
-    point[3] = 0;
-    return;
-  }
-  const fx = Math.floor(x);
-  const fy = Math.floor(y);
-  const fz = Math.floor(z);
-  // The unit cube that holds the point, and the point's place in it.
-  const X = fx & 255;
-  const Y = fy & 255;
-  const Z = fz & 255;
-  x -= fx;
-  y -= fy;
-  z -= fz;
-  const u = fade(x);
-  const v = fade(y);
-  const w = fade(z);
-  // Hash the cube's eight corners.
-  const A = p[X] + Y;
-  const AA = p[A] + Z;
-  const AB = p[A + 1] + Z;
-  const B = p[X + 1] + Y;
-  const BA = p[B] + Z;
-  const BB = p[B + 1] + Z;
-  point[3] = lerp(
-    w,
-    lerp(v, lerp(u, gradient(p[AA], x, y, z), gradient(p[BA], x - 1, y, z)), lerp(u, gradient(p[AB], x, y - 1, z), gradient(p[BB], x - 1, y - 1, z))),
-    lerp(
-      v,
-      lerp(u, gradient(p[AA + 1], x, y, z - 1), gradient(p[BA + 1], x - 1, y, z - 1)),
-      lerp(u, gradient(p[AB + 1], x, y - 1, z - 1), gradient(p[BB + 1], x - 1, y - 1, z - 1)),
-    ),
-  );
-}

@@ -1,15 +1,15 @@
 /**
  * Which item a pixel of the image shows: the item the camera ray of the pixel's picked sample hits
- * first. The same camera and nearest-hit search as the traced image, one ray, no shading.
+ * first. The kernel's own camera and nearest-hit search (`KernelProbe`), one ray, no shading.
  */
 
+import { KernelProbe } from './kernel/probe.ts';
 import { supersampling, type PackedScene } from './packed-scene.ts';
-import { TileRenderer } from './render-tile.ts';
 
 /**
  * The buffer sample that stands for pixel (x, y) when picking: with u×u samples per pixel
  * (`highdef u`, u > 1), the pixel's top-left one; with one sample spread over 1/u pixels, the one
- * sample that covers it. Its first ray (`TileRenderer.aimFirstRay`: the corner ray, or the
+ * sample that covers it. Its first ray (`KernelProbe.firstRay`: the corner ray, or the
  * first the sampling strategy places) is what both picking and the item-id buffer read.
  */
 export function pickedSample(u: number, x: number, y: number): { x: number; y: number } {
@@ -22,13 +22,23 @@ export function pickedCoordinate(u: number, p: number): number {
 }
 
 /**
+ * The kernel probe of each packed scene picked in, made on its first pick: hovering picks at
+ * every pointer move, and a probe costs a kernel instance (and, for a scene not in shared memory,
+ * a copy of it). It goes with the packed scene.
+ */
+const probes = new WeakMap<PackedScene, KernelProbe>();
+
+/**
  * The index of the drawn item (ungrouped items, then group copies, as `drawnItemCount` counts
  * them) that pixel (x, y) of the shown image shows, or −1 for the background.
  */
 export function probeItem(packed: PackedScene, x: number, y: number): number {
   const sample = pickedSample(supersampling(packed), x, y);
-  const renderer = new TileRenderer(packed);
-  renderer.aimFirstRay(sample.x, sample.y);
-  const ray = renderer.tracer.cameraRay;
-  return renderer.tracer.probe(ray[0], ray[1], ray[2], ray[3], ray[4], ray[5])?.item ?? -1;
+  let probe = probes.get(packed);
+  if (!probe) {
+    probe = new KernelProbe(packed);
+    probes.set(packed, probe);
+  }
+  const ray = probe.firstRay(sample.x, sample.y);
+  return probe.probe(...ray)?.item ?? -1;
 }

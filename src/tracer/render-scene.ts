@@ -5,10 +5,10 @@
 
 import { createTileTracer, type TraceEngine } from './engine.ts';
 import { SampleImage } from './image.ts';
-import type { RayCounts } from './tracer.ts';
+import type { RayCounts } from './tile-tracer.ts';
 import { refinesEdges, sampleBufferSize, type PackedScene } from './packed-scene.ts';
 import { planTiles, sampleCount } from './passes.ts';
-import { SAMPLE_BYTES } from './render-tile.ts';
+import { SAMPLE_BYTES } from './tile-tracer.ts';
 
 export function renderSamples(packed: PackedScene, engine?: TraceEngine): { image: SampleImage; rays: RayCounts } {
   const { width, height } = sampleBufferSize(packed);

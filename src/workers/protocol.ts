@@ -6,7 +6,7 @@
 import type { PackedScene } from '../tracer/packed-scene.ts';
 import type { Tile } from '../tracer/passes.ts';
 import type { TraceEngine } from '../tracer/engine.ts';
-import type { RayCounts } from '../tracer/tracer.ts';
+import type { RayCounts } from '../tracer/tile-tracer.ts';
 
 /** Owner → worker. */
 export type ToWorker =
@@ -23,7 +23,7 @@ export type ToWorker =
 export interface TileReport {
   /** Rays traced for this tile, by kind. */
   readonly rays: RayCounts;
-  /** Which tracer traced it: the WebAssembly kernel, or the JavaScript tracer where WebAssembly cannot run. */
+  /** Which tracer traced it (`TraceEngine`). */
   readonly engine: TraceEngine;
   /** Milliseconds the worker spent tracing it. */
   readonly msTrace: number;

@@ -1,14 +1,16 @@
 /**
  * The fuzzer's only contact with the product: one scene text through parse → compile → pack →
  * trace, at a small image size, checked for the faults the fuzzer looks for: through the hosts'
- * `buildScene`, traced by the JavaScript tracer (whose colours are checked before they are clamped
- * to bytes) and by the WebAssembly kernel, which must give the same bytes.
+ * `buildScene`, traced by the WebAssembly kernel, whose colours are checked before they are
+ * clamped to bytes (the first camera ray of every sample, through its probe), and whose every tile
+ * must be a function of the scene alone: the same bytes from a tracer that traced every tile
+ * before it and from a fresh one.
  */
 
 import { icosphere } from '../../src/meshes/generate.ts';
 import { buildSceneWith, meshRequests, parse, textureRequests, type Diagnostic, type MeshLoad, type Scene, type TextureLoad } from '../../src/scene-lang/index.ts';
 import { bufferSize } from '../../src/scene-lang/scene.ts';
-import { SAMPLE_BYTES, TileRenderer, createTileTracer, packScene, planTiles, sampleCount } from '../../src/tracer/index.ts';
+import { KernelProbe, SAMPLE_BYTES, createTileTracer, packScene, planTiles, refinesEdges, sampleCount } from '../../src/tracer/index.ts';
 
 /** The largest traced buffer side of a fuzz case: big enough for every pass, small enough for thousands of cases a second. */
 const FUZZ_BUFFER_SIDE = 24;
@@ -87,29 +89,24 @@ function runPipeline(text: string): CaseFault | null {
   if (!built.scene) return null;
   const scene = shrink(built.scene);
   const packed = packScene(scene);
-  const renderer = new TileRenderer(packed);
-  // The kernel every host traces with must give the JavaScript tracer's bytes, tile by tile.
-  const kernel = createTileTracer(packed, 'kernel');
-  // Every camera ray's colour, before the tile clamps it to bytes (where NaN turns silently to 0).
-  const tracer = renderer.tracer;
-  const traceCameraRay = tracer.traceCameraRay.bind(tracer);
-  let bad: string | null = null;
-  tracer.traceCameraRay = () => {
-    traceCameraRay();
-    if (bad === null && !(Number.isFinite(tracer.red) && Number.isFinite(tracer.green) && Number.isFinite(tracer.blue))) {
-      bad = `a camera ray returned (${tracer.red}, ${tracer.green}, ${tracer.blue})`;
-    }
-  };
   const buffer = bufferSize(scene);
-  for (const tile of planTiles(buffer.width, buffer.height, renderer.sampling.refines)) {
+  // Every sample's first camera ray's colour, before a tile clamps it to bytes (where NaN turns silently to 0).
+  const probe = new KernelProbe(packed);
+  for (let y = 0; y < buffer.height; y++) {
+    for (let x = 0; x < buffer.width; x++) {
+      const [r, g, b] = probe.trace(...probe.firstRay(x, y)).colour;
+      if (!(Number.isFinite(r) && Number.isFinite(g) && Number.isFinite(b))) return { kind: 'colour', detail: `the camera ray of sample (${x}, ${y}) returned (${r}, ${g}, ${b})` };
+    }
+  }
+  const tracer = createTileTracer(packed);
+  for (const tile of planTiles(buffer.width, buffer.height, refinesEdges(packed))) {
     const bytes = new Uint8Array(sampleCount(tile) * SAMPLE_BYTES);
-    renderer.traceTile(tile, bytes);
-    if (bad !== null) return { kind: 'colour', detail: bad };
-    const kernelBytes = new Uint8Array(bytes.length);
-    kernel.traceTile(tile, kernelBytes);
-    const differs = kernelBytes.findIndex((byte, i) => byte !== bytes[i]);
+    tracer.traceTile(tile, bytes);
+    const alone = new Uint8Array(bytes.length);
+    createTileTracer(packed).traceTile(tile, alone);
+    const differs = alone.findIndex((byte, i) => byte !== bytes[i]);
     if (differs >= 0) {
-      return { kind: 'kernel', detail: `the kernel traced byte ${differs} of a tile of pass ${tile.pass} as ${kernelBytes[differs]}, the JavaScript tracer as ${bytes[differs]}` };
+      return { kind: 'kernel', detail: `a fresh kernel traced byte ${differs} of a tile of pass ${tile.pass} as ${alone[differs]}, the one that traced the tiles before it as ${bytes[differs]}` };
     }
   }
   return null;

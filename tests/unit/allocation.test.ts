@@ -2,7 +2,9 @@
  * Per-ray code allocates nothing: in a child process with a young generation of 1 MB, tracing ten
  * times as many rays must not cause more garbage collections. (A tracer that allocated even one
  * 16-byte number per ray would fill that generation every 60 000 rays: hundreds of collections
- * over the million rays traced here.) Both engines: the JavaScript tracer and the kernel.
+ * over the million rays traced here.) Measured for the kernel, the one engine today: what it holds
+ * is the host's per-tile work (its loop is in WebAssembly); the rule bites hardest on an engine
+ * that runs the tracer as JavaScript, which this test is to take in when there is one.
  */
 
 import { execFile } from 'node:child_process';
@@ -17,7 +19,7 @@ const PROBE = join(REPO_ROOT, 'tests/support/allocation-probe.ts');
 const SAMPLES_PER_TILE = sampleCount({ pass: 5, x0: 0, y0: 0, x1: 64, y1: 64 });
 
 describe('per-ray allocation', () => {
-  it.each(['javascript', 'kernel'])('%s: garbage does not grow with the number of rays traced', async (engine) => {
+  it.each(['kernel'])('%s: garbage does not grow with the number of rays traced', async (engine) => {
     const { stdout } = await run(process.execPath, ['--max-semi-space-size=1', '--import', 'tsx', PROBE, engine], { cwd: REPO_ROOT });
     const { few, many, camera, secondary } = JSON.parse(stdout.trim().split('\n').pop()!);
     expect(camera).toBe(110 * SAMPLES_PER_TILE);
@@ -27,7 +29,7 @@ describe('per-ray allocation', () => {
     expect(many).toBeLessThanOrEqual(few + 2);
   });
 
-  it.each(['javascript', 'kernel'])('%s: the adaptive refine pass allocates nothing per ray either', async (engine) => {
+  it.each(['kernel'])('%s: the adaptive refine pass allocates nothing per ray either', async (engine) => {
     const { stdout } = await run(process.execPath, ['--max-semi-space-size=1', '--import', 'tsx', PROBE, engine, 'adaptive'], { cwd: REPO_ROOT });
     const { few, many, camera } = JSON.parse(stdout.trim().split('\n').pop()!);
     // Each refine tile retraces its 64×64 centre rays and a border (65×65 at the corner), and

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { Tracer, packScene, renderSamples } from '../../src/tracer/index.ts';
+import { KernelProbe, packScene, renderSamples } from '../../src/tracer/index.ts';
 import { buildBvh } from '../../src/tracer/bvh.ts';
 import { MAX_BVH_DEPTH, NODE_STRIDE } from '../../src/tracer/layout.ts';
 import { sceneViews } from '../../src/tracer/packed-scene.ts';
@@ -41,8 +41,8 @@ describe('the bounding volume hierarchy', () => {
     text += 'item {\n type sphere\n radius 1\n group_id 1\n}\ngroup {\n id 1\n coords 5 5 5\n size_mul 4\n}\n';
     const { scene, packed } = buildClean(text);
     expect(sceneViews(packed).leaves.length).toBeGreaterThan(290);
-    const fast = new Tracer(packed);
-    const brute = new Tracer(withoutBvh(scene));
+    const fast = new KernelProbe(packed);
+    const brute = new KernelProbe(withoutBvh(scene));
     let hits = 0;
     for (let i = 0; i < 3000; i++) {
       const o = [random() * 160 - 80, random() * 160 - 80, random() * 160 - 80];

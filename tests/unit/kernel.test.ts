@@ -1,7 +1,10 @@
 /**
- * The WebAssembly kernel against the JavaScript tracer: the same bytes and ray counts for every
- * project scene, whole, and for every corpus scene over its first four passes (a sixteenth of its
- * samples, spread over the whole image: the JavaScript tracer is the slow side of the test).
+ * The WebAssembly kernel's tiles against its other paths: each sample's item id is what the probe
+ * of that sample's first camera ray hits (so a tile's samples are in `forEachSample`'s order, the
+ * order the painter reads them in), for every project scene and corpus scene over the first passes
+ * and for each sampling strategy; the hierarchy and the pairs give the bytes and rays of the plain
+ * loop over every item; the camera rays are as many as the sampling says. The bytes of the project
+ * scenes and of the corpus are held to their images by `tests/golden` and `tests/conformance`.
  */
 
 import { readdirSync } from 'node:fs';
@@ -9,16 +12,19 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { loadSceneFile } from '../../src/node/load-scene.ts';
 import {
+  KernelProbe,
   REFINE_PASS,
   SAMPLE_BYTES,
   createTileTracer,
   drawnItemCount,
+  forEachSample,
   packScene,
   planTiles,
   refinesEdges,
   renderSamples,
   sampleBufferSize,
   sampleCount,
+  samplingSetup,
   type PackedScene,
   type TraceEngine,
 } from '../../src/tracer/index.ts';
@@ -52,7 +58,28 @@ function traceCoarsePasses(packed: PackedScene, engine: TraceEngine, passes: num
     tracer.traceTile(tile, bytes.subarray(at * SAMPLE_BYTES, (at + count) * SAMPLE_BYTES), ids.subarray(at, at + count));
     at += count;
   }
-  return { bytes, ids, rays: tracer.rayCounts() };
+  return { tiles, bytes, ids, rays: tracer.rayCounts() };
+}
+
+/**
+ * The ids of `traceCoarsePasses`'s tiles that are not the item the probe of their sample's first
+ * camera ray hits, the sample taken where `forEachSample` says (at most 5, as x, y, id, probed),
+ * and how many ids there were.
+ */
+function idsUnlikeProbes(packed: PackedScene, passes: number) {
+  const { tiles, ids } = traceCoarsePasses(packed, 'kernel', passes);
+  const probe = new KernelProbe(packed);
+  const unlike: number[][] = [];
+  let at = 0;
+  for (const tile of tiles) {
+    forEachSample(tile, (x, y) => {
+      const probed = probe.probe(...probe.firstRay(x, y))?.item ?? -1;
+      if (probed !== ids[at] && unlike.length < 5) unlike.push([x, y, ids[at], probed]);
+      at++;
+    });
+  }
+  expect(at).toBe(ids.length);
+  return { unlike, ids };
 }
 
 function differingBytes(a: Uint8Array, b: Uint8Array): number {
@@ -62,34 +89,19 @@ function differingBytes(a: Uint8Array, b: Uint8Array): number {
 }
 
 describe('the WebAssembly kernel', () => {
-  it.each(sceneNames())('traces the project scene %s to the same bytes and rays as the JavaScript tracer', async (name) => {
+  it.each(sceneNames())('writes as the item id of each sample, in forEachSample order, what the probe of its first ray hits: project scene %s', async (name) => {
     const { packed } = await loadSceneFile(scenePath(name));
-    const kernel = renderSamples(packed!, 'kernel');
-    const javascript = renderSamples(packed!, 'javascript');
-    expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
-    expect(kernel.rays).toEqual(javascript.rays);
-    expect(kernel.rays.camera).toBeGreaterThan(0);
-  });
-
-  it.each(sceneNames())('writes the same item ids as the JavaScript tracer for the project scene %s', async (name) => {
-    const { packed } = await loadSceneFile(scenePath(name));
-    const kernel = traceCoarsePasses(packed!, 'kernel', REFINE_PASS + 1);
-    const javascript = traceCoarsePasses(packed!, 'javascript', REFINE_PASS + 1);
-    expect(kernel.ids).toEqual(javascript.ids);
+    const { unlike, ids } = idsUnlikeProbes(packed!, 4);
+    expect(unlike).toEqual([]);
     // Every id is an item or the background, and some camera ray hits something.
     const items = drawnItemCount(packed!);
-    expect(kernel.ids.every((id) => id >= -1 && id < items)).toBe(true);
-    expect(kernel.ids.some((id) => id >= 0)).toBe(true);
+    expect(ids.every((id) => id >= -1 && id < items)).toBe(true);
+    expect(ids.some((id) => id >= 0)).toBe(true);
   });
 
-  it.skipIf(corpusSkip !== null).each(corpus)('traces the first four passes of %s to the same bytes and rays as the JavaScript tracer', async (file) => {
+  it.skipIf(corpusSkip !== null).each(corpus)('writes as the item id of each sample what the probe of its first ray hits: %s, first four passes', async (file) => {
     const { packed } = await loadSceneFile(file);
-    const kernel = traceCoarsePasses(packed!, 'kernel', 4);
-    const javascript = traceCoarsePasses(packed!, 'javascript', 4);
-    expect(differingBytes(kernel.bytes, javascript.bytes)).toBe(0);
-    expect(kernel.ids).toEqual(javascript.ids);
-    expect(kernel.rays).toEqual(javascript.rays);
-    expect(kernel.rays.camera).toBeGreaterThan(0);
+    expect(idsUnlikeProbes(packed!, 4).unlike).toEqual([]);
   });
 });
 
@@ -105,22 +117,22 @@ describe('the WebAssembly kernel with each sampling strategy', () => {
   const cases = SAMPLING_STRATEGIES.flatMap((sampling) =>
     ['0.5', '1', '3', ...(sampling === 'corner' ? ['2 3'] : [])].map((highdef) => [sampling, highdef] as const),
   );
-  it.each(cases)('traces sampling %s with highdef %s to the same bytes, item ids and rays as the JavaScript tracer', (sampling, highdef) => {
+  it.each(cases)('with sampling %s and highdef %s, writes the probed item as each id and traces the camera rays the sampling asks for', (sampling, highdef) => {
     const { packed } = buildClean(samplingScene(sampling, highdef));
-    const kernel = traceCoarsePasses(packed, 'kernel', REFINE_PASS + 1);
-    const javascript = traceCoarsePasses(packed, 'javascript', REFINE_PASS + 1);
-    expect(differingBytes(kernel.bytes, javascript.bytes)).toBe(0);
-    expect(kernel.ids).toEqual(javascript.ids);
-    expect(kernel.rays).toEqual(javascript.rays);
-    expect(kernel.rays.camera).toBeGreaterThan(0);
+    expect(idsUnlikeProbes(packed, REFINE_PASS).unlike).toEqual([]);
+    // Passes 32…1 trace every sample once, with the rays the sampling gives a sample.
+    const { rays } = traceCoarsePasses(packed, 'kernel', REFINE_PASS);
+    const { width, height } = sampleBufferSize(packed);
+    const { raysPerSample } = samplingSetup(sceneViews(packed).header);
+    expect(rays.camera).toBe(width * height * raysPerSample);
   });
 
-  it.each(['0', '5', '40', '255'])('refines the same samples as the JavaScript tracer at sampling_threshold %s', (threshold) => {
-    const { packed } = buildClean(samplingScene('adaptive', '4', threshold));
-    const kernel = renderSamples(packed, 'kernel');
-    const javascript = renderSamples(packed, 'javascript');
-    expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
-    expect(kernel.rays).toEqual(javascript.rays);
+  it.each(['0', '5', '40', '255'])('traces adaptive sampling at sampling_threshold %s with a hierarchy or without, to the same bytes and rays', (threshold) => {
+    const { scene } = buildClean(samplingScene('adaptive', '4', threshold));
+    const fast = renderSamples(packScene(scene));
+    const plain = renderSamples(packScene(scene, { hierarchy: false }));
+    expect(differingBytes(fast.image.samples, plain.image.samples)).toBe(0);
+    expect(fast.rays).toEqual(plain.rays);
   });
 });
 
@@ -176,13 +188,13 @@ describe('the pairs of unbounded items the kernel tests two at a time', () => {
     expect(Array.from(views.unpaired)).toEqual([0]);
   });
 
-  it.each([true, false])('trace ties and axis-parallel rays to the same bytes and rays as the JavaScript tracer (hierarchy: %s)', (hierarchy) => {
+  it('trace ties and axis-parallel rays to the bytes and rays of a packing without a hierarchy, whose pairs differ', () => {
     const { scene } = buildClean(PAIRED_SCENE);
-    const packed = packScene(scene, { hierarchy });
-    const kernel = renderSamples(packed, 'kernel');
-    const javascript = renderSamples(packed, 'javascript');
-    expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
-    expect(kernel.rays).toEqual(javascript.rays);
+    const fast = renderSamples(packScene(scene));
+    const plain = renderSamples(packScene(scene, { hierarchy: false }));
+    expect(differingBytes(fast.image.samples, plain.image.samples)).toBe(0);
+    expect(fast.rays).toEqual(plain.rays);
+    expect(fast.rays.camera).toBeGreaterThan(0);
   });
 });
 
@@ -215,15 +227,15 @@ const OPTICS_SCENES = {
 
 describe('the kernel on refraction and soft shadows', () => {
   const texture = { width: 4, height: 4, rgba: new Uint8Array(64).map((_, i) => (i % 4 === 3 ? (i % 8 === 3 ? 0 : 128) : i * 16)) };
-  it.each(Object.entries(OPTICS_SCENES))('traces %s to the same bytes and rays as the JavaScript tracer', (name, text) => {
-    const { packed } = buildClean(text, new Map([['t.png', texture]]));
-    const kernel = renderSamples(packed, 'kernel');
-    const javascript = renderSamples(packed, 'javascript');
-    expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
-    expect(kernel.rays).toEqual(javascript.rays);
-    expect(kernel.rays.transmitted).toBeGreaterThan(0);
+  it.each(Object.entries(OPTICS_SCENES))('traces %s with a hierarchy or without to the same bytes and rays, bending rays', (name, text) => {
+    const { scene } = buildClean(text, new Map([['t.png', texture]]));
+    const fast = renderSamples(packScene(scene));
+    const plain = renderSamples(packScene(scene, { hierarchy: false }));
+    expect(differingBytes(fast.image.samples, plain.image.samples)).toBe(0);
+    expect(fast.rays).toEqual(plain.rays);
+    expect(fast.rays.transmitted).toBeGreaterThan(0);
     // Every camera ray's tree in the deep scene is cut at the limit.
-    if (name === 'deepTree') expect(kernel.rays.reflected + kernel.rays.transmitted).toBe(MAX_TREE_RAYS * kernel.rays.camera);
+    if (name === 'deepTree') expect(fast.rays.reflected + fast.rays.transmitted).toBe(MAX_TREE_RAYS * fast.rays.camera);
   });
 });
 
@@ -234,16 +246,12 @@ describe('the kernel on triangle meshes', () => {
     sphere: icosphere(3, 9),
   });
 
-  it.each(Object.keys(scenes))('traces the mesh scene "%s" to the same bytes, ids and rays as the JavaScript tracer', (name) => {
+  it.each(Object.keys(scenes))('writes the probed item as the id of each sample of the mesh scene "%s", and sees its meshes', (name) => {
     const packed = packScene(scenes[name]());
-    const kernel = renderSamples(packed, 'kernel');
-    const javascript = renderSamples(packed, 'javascript');
-    expect(differingBytes(kernel.image.samples, javascript.image.samples)).toBe(0);
-    expect(kernel.rays).toEqual(javascript.rays);
-    const kernelIds = traceCoarsePasses(packed, 'kernel', 6).ids;
-    expect(kernelIds).toEqual(traceCoarsePasses(packed, 'javascript', 6).ids);
+    const { unlike, ids } = idsUnlikeProbes(packed, 6);
+    expect(unlike).toEqual([]);
     // The mesh items are seen (the floor is item 0).
-    expect(kernelIds.some((id) => id > 0)).toBe(true);
+    expect(ids.some((id) => id > 0)).toBe(true);
   });
 
   it('draws a group of one mesh twice from one packed copy of its triangles', () => {

@@ -11,7 +11,7 @@ import { icosphere, terrain, torusKnot } from '../../src/meshes/generate.ts';
 import type { Scene, TriangleMesh } from '../../src/scene-lang/index.ts';
 import { renderWithWorkers } from '../../src/node/render-file.ts';
 import { shownImage } from '../../src/node/render-image.ts';
-import { Tracer, packForWorkers, packScene, packSharedScene, renderSamples, repackScene, sharedScenesAvailable, type PackedScene } from '../../src/tracer/index.ts';
+import { KernelProbe, packForWorkers, packScene, packSharedScene, renderSamples, repackScene, sharedScenesAvailable, type PackedScene } from '../../src/tracer/index.ts';
 import { Header, MAX_BVH_DEPTH, MESH_STRIDE, MeshField, NODE_STRIDE, NodeField } from '../../src/tracer/layout.ts';
 import { MESH_LEAF_SIZE, buildMeshHierarchy, meshHierarchy } from '../../src/tracer/mesh-bvh.ts';
 import { sceneViews } from '../../src/tracer/packed-scene.ts';
@@ -33,7 +33,7 @@ describe('a smooth mesh\'s shading normal', () => {
     // silhouette a blend can face away from a ray that hits the front of its triangle (turned, so
     // that triangles straddle the outline seen along x).
     const sphere = icosphere(1, 1);
-    const tracer = new Tracer(packedMeshScene(placedItem('scale 10;rot 17 29 41'), [sphere], [{ mesh: 0, smooth: true }]).packed);
+    const tracer = new KernelProbe(packedMeshScene(placedItem('scale 10;rot 17 29 41'), [sphere], [{ mesh: 0, smooth: true }]).packed);
     const random = seededRandom(12);
     let grazing = 0;
     let hits = 0;
@@ -58,7 +58,7 @@ describe('the watertight ray–triangle test', () => {
   const weightsAt = (w: readonly number[]) => [w[1] * 4, w[2] * 4];
 
   it('hits at the barycentric weights of the point it aims at, with the distance along the ray', () => {
-    const tracer = new Tracer(packedMeshScene(ONE_ITEM, [single], [{ mesh: 0 }]).packed);
+    const tracer = new KernelProbe(packedMeshScene(ONE_ITEM, [single], [{ mesh: 0 }]).packed);
     for (const w of [[1 / 3, 1 / 3, 1 / 3], [0.25, 0.25, 0.5], [0.7, 0.1, 0.2], [0.05, 0.9, 0.05]]) {
       const [x, y] = weightsAt(w);
       const down = tracer.probe(x, y, 10, 0, 0, -1)!;
@@ -77,7 +77,7 @@ describe('the watertight ray–triangle test', () => {
 
   it('keeps t and the weights through the item transform, the normal through its inverse transpose', () => {
     const { scene, packed } = packedMeshScene(placedItem('coords 5 -3 2;rot 30 45 60'), [single], [{ mesh: 0 }]);
-    const tracer = new Tracer(packed);
+    const tracer = new KernelProbe(packed);
     const m = scene.items.worldFromObject;
     const world = (x: number, y: number, z: number) => [0, 1, 2].map((r) => m[r] * x + m[4 + r] * y + m[8 + r] * z + m[12 + r]);
     const w = [0.2, 0.3, 0.5];
@@ -94,7 +94,7 @@ describe('the watertight ray–triangle test', () => {
   });
 
   it('hits exactly on edges and vertices, and misses just outside them', () => {
-    const tracer = new Tracer(packedMeshScene(ONE_ITEM, [single], [{ mesh: 0 }]).packed);
+    const tracer = new KernelProbe(packedMeshScene(ONE_ITEM, [single], [{ mesh: 0 }]).packed);
     // The weights, with a zero of either sign as 0.
     const weights = (x: number, y: number) => tracer.probe(x, y, 5, 0, 0, -1)?.weights.map((w) => w + 0);
     expect(weights(2, 0)).toEqual([0.5, 0.5, 0]);
@@ -121,9 +121,9 @@ describe('the watertight ray–triangle test', () => {
       [0, 0, 0, ...Array.from({ length: 6 }, (_, k) => [Math.cos((k * Math.PI) / 3), Math.sin((k * Math.PI) / 3), 0]).flat()],
       Array.from({ length: 6 }, (_, k) => [0, 1 + k, 1 + ((k + 1) % 6)]).flat(),
     );
-    const squareTracer = new Tracer(packedMeshScene(ONE_ITEM, [square], [{ mesh: 0 }]).packed);
+    const squareTracer = new KernelProbe(packedMeshScene(ONE_ITEM, [square], [{ mesh: 0 }]).packed);
     for (const s of [0.1, 0.25, 1 / 3, 0.5, 0.9]) expect(squareTracer.probe(s, s, 3, 0, 0, -1)).not.toBeNull();
-    const fanTracer = new Tracer(packedMeshScene(ONE_ITEM, [fan], [{ mesh: 0 }]).packed);
+    const fanTracer = new KernelProbe(packedMeshScene(ONE_ITEM, [fan], [{ mesh: 0 }]).packed);
     const random = seededRandom(5);
     for (let i = 0; i < 200; i++) {
       const d = unit(random() - 0.5, random() - 0.5, -1);
@@ -207,8 +207,8 @@ describe('the mesh hierarchy', () => {
       [{ mesh: 0 }, { mesh: 1 }, { mesh: 0, smooth: true }],
     );
     const packed = packScene(scene);
-    const fast = new Tracer(packed);
-    const brute = new Tracer(everyTriangle(packed));
+    const fast = new KernelProbe(packed);
+    const brute = new KernelProbe(everyTriangle(packed));
     const random = seededRandom(21);
     let hits = 0;
     for (let i = 0; i < 20000; i++) {
@@ -266,25 +266,33 @@ describe('what passes a candidate triangle over', () => {
   );
 
   it('limits cut the nearer triangle, and the walk goes on to the next', () => {
-    const cut = new Tracer(packedMeshScene(placedItem('limits 0 0 0 0 -2 -0.5'), [layers], [{ mesh: 0 }]).packed);
+    const cut = new KernelProbe(packedMeshScene(placedItem('limits 0 0 0 0 -2 -0.5'), [layers], [{ mesh: 0 }]).packed);
     expect(cut.probe(0.3, 0.6, 5, 0, 0, -1)?.t).toBeCloseTo(6, 12);
-    const whole = new Tracer(packedMeshScene(ONE_ITEM, [layers], [{ mesh: 0 }]).packed);
+    const whole = new KernelProbe(packedMeshScene(ONE_ITEM, [layers], [{ mesh: 0 }]).packed);
     expect(whole.probe(0.3, 0.6, 5, 0, 0, -1)?.t).toBe(5);
   });
 
   it('a texture hole at the nearer triangle’s texture coordinates lets the ray on', () => {
     // Texel 0 (u < 0.5) is a hole, texel 1 is opaque; the upper square maps to u = 0.1, the lower to 0.9.
     const textures = new Map([['holes.png', { width: 2, height: 1, rgba: new Uint8Array([255, 0, 0, 0, 0, 255, 0, 255]) }]]);
-    const holed = new Tracer(packedMeshScene(placedItem('tex holes.png'), [layers], [{ mesh: 0 }], textures).packed);
+    const holed = new KernelProbe(packedMeshScene(placedItem('tex holes.png'), [layers], [{ mesh: 0 }], textures).packed);
     expect(holed.probe(0.3, 0.6, 5, 0, 0, -1)?.t).toBeCloseTo(6, 12);
-    // A shadow ray does not stop at the hole either: the lower square still casts one.
-    const lit = packedMeshScene(
-      'global {\n width 8\n height 8\n}\neye {\n coords 0.5 0.5 -20\n rot 0 -90 0\n}\nlight {\n coords 0.5 0.5 10\n}\n' +
-        'item {\n type plane\n coords 0 0 -3\n}\n' + placedItem('tex holes.png'),
+    // A shadow ray does not stop at the hole either, and the lower square still casts a shadow:
+    // from the floor under both squares the light is hidden; from (1.12, 0.5) on the floor the
+    // way to it crosses the upper square's hole alone (at x ≈ 0.98 there, 1.02 at the lower one).
+    const lit = new KernelProbe(packedMeshScene(
+      'light {\n coords 0.5 0.5 10\n}\nitem {\n type plane\n coords 0 0 -3\n}\n' + placedItem('tex holes.png'),
       [layers], [{ mesh: 0 }], textures,
-    ).packed;
-    const kernel = renderSamples(lit, 'kernel');
-    expect(kernel.image.samples).toEqual(renderSamples(lit, 'javascript').image.samples);
+    ).packed);
+    const floorShare = (x: number, y: number) => {
+      const hit = lit.probe(x, y, -10, 0, 0, 1)!;
+      expect(hit.point).toEqual([x, y, -3]);
+      return hit.lights;
+    };
+    expect(floorShare(0.5, 0.5)).toEqual([0]);
+    expect(floorShare(1.12, 0.5)).toEqual([1]);
+    expect(floorShare(1.2, 0.5)).toEqual([1]);
+    expect(floorShare(1.05, 0.5)).toEqual([0]);
   });
 });
 
@@ -341,12 +349,12 @@ describe('the packed mesh sections', () => {
     const shared = packSharedScene(scene);
     expect(shared.buffer).toBeInstanceOf(SharedArrayBuffer);
     expect(bytes(shared)).toEqual(bytes(packScene(scene)));
-    expect(renderSamples(shared, 'kernel').image.samples).toEqual(renderSamples(packScene(scene), 'javascript').image.samples);
+    expect(renderSamples(shared).image.samples).toEqual(renderSamples(packScene(scene)).image.samples);
   });
 });
 
 describe('a mesh scene rendered by worker threads', () => {
-  it('gives the same bytes with one worker and with three, as the JavaScript tracer does alone', async () => {
+  it('gives the same bytes with one worker and with three, as the kernel does on the calling thread', async () => {
     const scene = meshTestScenes({ knot: torusKnot({ radius: 8, tube: 2.5, tubularSegments: 64, radialSegments: 8 }), terrain: terrain(20, { size: 60, height: 4 }), sphere: icosphere(2, 9) })[
       'reflective and transparent'
     ]();
@@ -354,7 +362,7 @@ describe('a mesh scene rendered by worker threads', () => {
     const three = await renderWithWorkers(packForWorkers(scene), 3);
     const alone = packScene(scene);
     expect(one.image.data).toEqual(three.image.data);
-    expect(one.image.data).toEqual(shownImage(alone, renderSamples(alone, 'javascript').image).data);
+    expect(one.image.data).toEqual(shownImage(alone, renderSamples(alone).image).data);
     expect(one.rays).toEqual(three.rays);
   });
 });
@@ -365,14 +373,14 @@ describe('a refracting mesh', () => {
       'global {\n width 100\n height 75\n distscreen 125\n max_reflect 8\n}\neye {\n coords -200 0 30\n rot 0 8 0\n}\nlight {\n coords -100 100 200\n}\n' +
       'item {\n type plane\n coords 0 0 -40\n checkerboard 10\n}\nitem {\n type plane\n coords 120 0 0\n rot 0 -90 0\n checkerboard 15\n color ff8040\n}\n' +
       'item {\n type sphere\n radius 40\n opacity 0\n refract_index 1.5\n}\n';
-    const sphere = renderSamples(packScene(meshScene(text, [], [])), 'kernel').image.samples;
-    const packed = packScene(meshScene(text, [icosphere(6, 40)], [{ mesh: 0, smooth: true }]));
-    const kernel = renderSamples(packed, 'kernel');
-    const javascript = renderSamples(packed, 'javascript');
-    expect(kernel.image.samples).toEqual(javascript.image.samples);
-    expect(kernel.rays).toEqual(javascript.rays);
+    const sphere = renderSamples(packScene(meshScene(text, [], [])));
+    const mesh = renderSamples(packScene(meshScene(text, [icosphere(6, 40)], [{ mesh: 0, smooth: true }])));
+    // Bent through both surfaces: the mesh's winding must tell entering from leaving, as the
+    // sphere's normal does, or the rays would not split alike.
+    expect(mesh.rays.transmitted).toBeGreaterThan(0);
+    expect(Math.abs(mesh.rays.transmitted - sphere.rays.transmitted)).toBeLessThan(sphere.rays.transmitted / 100);
     let far = 0;
-    for (let i = 0; i < sphere.length; i++) if (Math.abs(sphere[i] - kernel.image.samples[i]) > 24) far++;
-    expect(far).toBeLessThan(sphere.length / 200);
+    for (let i = 0; i < sphere.image.samples.length; i++) if (Math.abs(sphere.image.samples[i] - mesh.image.samples[i]) > 24) far++;
+    expect(far).toBeLessThan(sphere.image.samples.length / 200);
   });
 });

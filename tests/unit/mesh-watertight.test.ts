@@ -13,7 +13,7 @@
 
 import { describe, expect, it } from 'vitest';
 import { icosphere } from '../../src/meshes/generate.ts';
-import { Tracer, packScene } from '../../src/tracer/index.ts';
+import { KernelProbe, packScene } from '../../src/tracer/index.ts';
 import type { TriangleMesh } from '../../src/scene-lang/index.ts';
 import { meshScene, triangleMesh } from '../support/mesh-scenes.ts';
 import { seededRandom } from '../support/seeded-random.ts';
@@ -72,7 +72,7 @@ function missedRays(mesh: TriangleMesh, text: string, scale: readonly number[], 
   const object = scene.items.objectFromWorld;
   for (let column = 0; column < 3; column++) for (let row = 0; row < 3; row++) world[column * 4 + row] *= scale[column];
   for (let column = 0; column < 4; column++) for (let row = 0; row < 3; row++) object[column * 4 + row] /= scale[row];
-  const tracer = new Tracer(packScene(scene));
+  const tracer = new KernelProbe(packScene(scene));
   const toWorld = (x: number, y: number, z: number, out: number[]) => {
     for (let row = 0; row < 3; row++) out[row] = world[row] * x + world[4 + row] * y + world[8 + row] * z + world[12 + row];
   };
@@ -146,7 +146,7 @@ describe('the watertight ray–triangle test', () => {
 
   it('hits rays along the axes exactly through the vertices and edges of a cube, where edge functions are exactly zero', () => {
     const n = 6;
-    const tracer = new Tracer(packScene(meshScene('item {\n type sphere\n}\n', [gridCube(n)], [{ mesh: 0 }])));
+    const tracer = new KernelProbe(packScene(meshScene('item {\n type sphere\n}\n', [gridCube(n)], [{ mesh: 0 }])));
     const missed: number[][] = [];
     let rays = 0;
     // Every point of the half-unit grid on each face: vertices, edge midpoints (straight and diagonal), square centres.

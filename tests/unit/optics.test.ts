@@ -9,9 +9,8 @@
 import { describe, expect, it } from 'vitest';
 import { keySummary } from '../../src/app/rt-completion.ts';
 import { MAX_BOUNCES, MAX_SHADOW_SAMPLES, keySpec } from '../../src/scene-lang/keys.ts';
-import { DISC_FIELDS, DiscField, REFRACTION_FIELDS, RefractionField, discPoint, refract } from '../../src/tracer/optics.ts';
 import { GOLDEN_ANGLE, MEDIUM_STACK_DEPTH } from '../../src/tracer/layout.ts';
-import { Tracer, renderSamples, type PackedScene } from '../../src/tracer/index.ts';
+import { KernelChecks, KernelProbe, renderSamples, type PackedScene } from '../../src/tracer/index.ts';
 import { build, buildClean, located } from '../support/scenes.ts';
 
 type Vec = [number, number, number];
@@ -21,14 +20,13 @@ const unit = (a: Vec): Vec => {
   return [a[0] / length, a[1] / length, a[2] / length];
 };
 
-/** `refract` for direction d, normal n (either side: it is turned to face d) and indices n1 → n2. */
+/** The kernel's maths, over any scene. */
+const checks = new KernelChecks(buildClean('item {\n type sphere\n}\n').packed);
+
+/** The kernel's `refract` for direction d, normal n (either side: it is turned to face d) and indices n1 → n2. */
 function bend(d: Vec, n: Vec, n1: number, n2: number): { direction: Vec | null; reflectance: number } {
   const facing: Vec = dot(d, n) < 0 ? n : [-n[0], -n[1], -n[2]];
-  const record = new Float64Array(REFRACTION_FIELDS);
-  record.set([...d, ...facing, n1, n2]);
-  const transmits = refract(record);
-  const direction: Vec | null = transmits ? [record[RefractionField.TX], record[RefractionField.TY], record[RefractionField.TZ]] : null;
-  return { direction, reflectance: record[RefractionField.Reflectance] };
+  return checks.refract(d, facing, n1, n2);
 }
 
 /** A ray at `degrees` from the −z normal of a horizontal surface, travelling down and along +x. */
@@ -85,15 +83,11 @@ describe('refract: Snell and Schlick', () => {
 
   it('spreads disc points over the unit disc, one per equal area, from the golden angle', () => {
     expect(GOLDEN_ANGLE).toBe(Math.PI * (3 - Math.sqrt(5)));
-    const record = new Float64Array(DISC_FIELDS);
     const count = 200;
     let inner = 0;
     for (let k = 0; k < count; k++) {
-      record[DiscField.Index] = k;
-      record[DiscField.Count] = count;
-      record[DiscField.Rotation] = 0.3;
-      discPoint(record);
-      const r = Math.hypot(record[DiscField.U], record[DiscField.V]);
+      const [u, v] = checks.discPoint(k, count, 0.3);
+      const r = Math.hypot(u, v);
       expect(r).toBeLessThan(1);
       if (r < Math.SQRT1_2) inner++;
     }
@@ -107,14 +101,14 @@ describe('refract: Snell and Schlick', () => {
 });
 
 /** The nearest hit of a ray in `packed`, with its unit normal; fails the test on a miss. */
-function hitOf(tracer: Tracer, origin: Vec, direction: Vec) {
+function hitOf(tracer: KernelProbe, origin: Vec, direction: Vec) {
   const hit = tracer.probe(...origin, ...direction);
   expect(hit).not.toBeNull();
   return { point: [...hit!.point] as Vec, normal: [...hit!.normal] as Vec };
 }
 
 /** Follows a ray from `origin` along `direction` through surfaces, bending it at each from index `indices[i]` to `indices[i + 1]`. */
-function follow(tracer: Tracer, origin: Vec, direction: Vec, indices: readonly number[]) {
+function follow(tracer: KernelProbe, origin: Vec, direction: Vec, indices: readonly number[]) {
   let o = origin, d = direction;
   for (let i = 0; i + 1 < indices.length; i++) {
     const { point, normal } = hitOf(tracer, o, d);
@@ -136,7 +130,7 @@ describe('a ray through a glass slab', () => {
   it('comes out parallel, displaced sideways by t·sin(θ − θt)/cos θt', () => {
     const n = 1.5;
     const thickness = 40;
-    const tracer = new Tracer(buildClean(slab(thickness, n)).packed);
+    const tracer = new KernelProbe(buildClean(slab(thickness, n)).packed);
     for (const degrees of [15, 45, 70]) {
       const theta = (degrees * Math.PI) / 180;
       const thetaT = Math.asin(Math.sin(theta) / n);
@@ -162,18 +156,17 @@ describe('a ray through a glass slab', () => {
     const thickness = 40;
     const floor = `item {\n type plane\n coords 0 0 ${floorZ}\n tex ramp.png\n}\n`;
     const { packed } = buildClean(slab(thickness, n, floor), new Map([['ramp.png', { width: side, height: side, rgba }]]));
-    const tracer = new Tracer(packed);
+    const tracer = new KernelProbe(packed);
     const degrees = 45;
     const d = downAt(degrees);
     const start: Vec = [-60, 0, 60];
-    tracer.cameraRay.set([...start, ...d]);
-    tracer.traceCameraRay();
-    expect(tracer.rays.transmitted).toBeGreaterThanOrEqual(2);
+    const traced = tracer.trace(...start, ...d);
+    expect(traced.rays.transmitted).toBeGreaterThanOrEqual(2);
     // Through each face, (1 − F) of the light goes on; what the faces reflect inside adds < 0.2%.
     const first = bend(d, UP, 1, n);
     const second = bend(first.direction!, UP, n, 1);
     const through = (1 - first.reflectance) * (1 - second.reflectance);
-    const row = (tracer.red * 255) / through;
+    const row = (traced.colour[0] * 255) / through;
     const bent = follow(tracer, start, d, [1, n, 1]);
     const landX = bent.origin[0] + ((floorZ - bent.origin[2]) / bent.direction[2]) * bent.direction[0];
     const straightX = start[0] + ((floorZ - start[2]) / d[2]) * d[0];
@@ -187,7 +180,7 @@ describe('a ball lens', () => {
     const n = 1.5;
     const radius = 50;
     const focal = (n * radius) / (2 * (n - 1));
-    const tracer = new Tracer(buildClean(`item {\n type sphere\n radius ${radius}\n opacity 0\n refract_index ${n}\n}\n`).packed);
+    const tracer = new KernelProbe(buildClean(`item {\n type sphere\n radius ${radius}\n opacity 0\n refract_index ${n}\n}\n`).packed);
     // Rays parallel to +x at height h cross the axis short of f by the ball's spherical
     // aberration, which grows as h²: about f·(h/R)² here. At h ≤ R/100 that is < 0.01 of 75.
     for (const h of [0.1, 0.25, 0.5]) {
@@ -201,10 +194,7 @@ describe('a ball lens', () => {
 
 /** A camera ray from `origin` along `direction` through `packed`: its colour and its rays. */
 function cameraRay(packed: PackedScene, origin: Vec, direction: Vec) {
-  const tracer = new Tracer(packed);
-  tracer.cameraRay.set([...origin, ...unit(direction)]);
-  tracer.traceCameraRay();
-  return { colour: [tracer.red, tracer.green, tracer.blue], rays: { ...tracer.rays } };
+  return new KernelProbe(packed).trace(...origin, ...unit(direction));
 }
 
 describe('the integrator', () => {
@@ -240,11 +230,10 @@ describe('the integrator', () => {
       'item {\n type sphere\n coords 0 0 -60\n radius 30\n opacity 0\n refract_index 1.5\n}\n' +
       'item {\n type plane\n coords 0 0 -120\n tex ramp.png\n}\n';
     const { packed } = buildClean(scene, new Map([['ramp.png', { width: side, height: side, rgba }]]));
-    const tracer = new Tracer(packed);
+    const tracer = new KernelProbe(packed);
     const d = unit([0.3, 0, -1]);
     const start: Vec = [-40, 0, 50];
-    tracer.cameraRay.set([...start, ...d]);
-    tracer.traceCameraRay();
+    const traced = tracer.trace(...start, ...d);
     const landing = (indices: number[]) => {
       const out = follow(tracer, start, d, indices);
       return out.origin[0] + ((-120 - out.origin[2]) / out.direction[2]) * out.direction[0];
@@ -263,7 +252,7 @@ describe('the integrator', () => {
       dir = bent.direction!;
       o = [point[0] + 1e-7 * dir[0], point[1] + 1e-7 * dir[1], point[2] + 1e-7 * dir[2]];
     }
-    const row = (tracer.red * 255) / weight;
+    const row = (traced.colour[0] * 255) / weight;
     expect(Math.abs(right - glassFromAir)).toBeGreaterThan(3);
     expect(Math.abs(row - Math.floor(128 - right))).toBeLessThan(1.5);
     expect(Math.abs(row - Math.floor(128 - glassFromAir))).toBeGreaterThan(2);
@@ -323,6 +312,13 @@ describe('a disc light', () => {
         'item {\n type plane\n}\n',
     ).packed;
 
+  /** The share of the light the probe reports at floor point (x, 0, 0), reached by a ray from below. */
+  const shareAt = (probe: KernelProbe, x: number) => {
+    const hit = probe.probe(x, 0, -10, 0, 0, 1)!;
+    expect(hit.point).toEqual([x, 0, 0]);
+    return hit.lights[0];
+  };
+
   /** The share of the disc (facing the point) seen from floor point (x, 0, 0), by a fine grid over it. */
   function exactShare(x: number): number {
     const w = unit([-x, 0, H]);
@@ -346,10 +342,10 @@ describe('a disc light', () => {
 
   it('lights a point in the penumbra by the visible fraction of the disc, within the sampling error', () => {
     const samples = 256;
-    const tracer = new Tracer(scene(samples));
+    const tracer = new KernelProbe(scene(samples));
     // The penumbra on the floor spans x in (−D/2, D/2)·h/(H − h) around 0.
     for (const x of [-15, -8, -3, 0, 4, 10, 16]) {
-      const share = tracer.lightVisibility(x, 0, 0, 0);
+      const share = shareAt(tracer, x);
       const exact = exactShare(x);
       expect(exact).toBeGreaterThan(0.02);
       expect(exact).toBeLessThan(0.98);
@@ -362,30 +358,28 @@ describe('a disc light', () => {
   });
 
   it('lights a point out of the penumbra fully, and one in the umbra not at all', () => {
-    const tracer = new Tracer(scene(64));
-    expect(tracer.lightVisibility(40, 0, 0, 0)).toBe(1);
-    expect(tracer.lightVisibility(-40, 0, 0, 0)).toBe(0);
+    const tracer = new KernelProbe(scene(64));
+    expect(shareAt(tracer, 40)).toBe(1);
+    expect(shareAt(tracer, -40)).toBe(0);
   });
 
   it('is a point light, byte for byte, with size 0, whatever its samples', () => {
     const text = (light: string) =>
       `global {\n width 64\n height 48\n}\neye {\n coords -200 0 60\n rot 0 15 0\n}\nlight {\n coords -50 80 120\n${light}}\n` +
       'item {\n type sphere\n radius 30\n}\nitem {\n type plane\n coords 0 0 -30\n checkerboard 20\n}\n';
-    for (const engine of ['javascript', 'kernel'] as const) {
-      const plain = renderSamples(buildClean(text('')).packed, engine);
-      for (const light of [' size 0\n samples 1\n', ' size 0\n samples 16\n']) {
-        const keyed = renderSamples(build(text(light)).packed!, engine);
-        expect(keyed.image.samples).toEqual(plain.image.samples);
-        expect(keyed.rays).toEqual(plain.rays);
-      }
+    const plain = renderSamples(buildClean(text('')).packed);
+    for (const light of [' size 0\n samples 1\n', ' size 0\n samples 16\n']) {
+      const keyed = renderSamples(build(text(light)).packed!);
+      expect(keyed.image.samples).toEqual(plain.image.samples);
+      expect(keyed.rays).toEqual(plain.rays);
     }
   });
 
   it('spends `samples` shadow rays per hit, and lights by the share, deterministically', () => {
     const text = `global {\n width 48\n height 32\n}\neye {\n coords -200 0 60\n rot 0 15 0\n}\nlight {\n coords -50 80 120\n size 30\n samples 9\n}\n` +
       'item {\n type sphere\n radius 30\n}\nitem {\n type plane\n coords 0 0 -30\n}\n';
-    const first = renderSamples(buildClean(text).packed, 'javascript');
-    const again = renderSamples(buildClean(text).packed, 'javascript');
+    const first = renderSamples(buildClean(text).packed);
+    const again = renderSamples(buildClean(text).packed);
     expect(again.image.samples).toEqual(first.image.samples);
     expect(first.rays.shadow).toBe(9 * first.rays.camera - 9 * countMisses(first.image.samples));
   });
@@ -407,13 +401,21 @@ describe('shadows of refracting items', () => {
     `item {\n type plane\n coords 150 0 150\n limits -60 60 -60 60 0 0\n ${sheet}\n}\n`;
   // The centre pixel (its ray through the pixel's corner, half a pixel off the axis), lit at about
   // |n·l| = 50/√(50² + 300²) of white, or black in shadow.
-  const centre = (sheet: string, engine: 'javascript' | 'kernel') => renderSamples(buildClean(scene(sheet)).packed, engine).image.samples[(4 * 9 + 4) * 3];
+  const centre = (sheet: string) => renderSamples(buildClean(scene(sheet)).packed).image.samples[(4 * 9 + 4) * 3];
   const lit = Math.floor(255 * (50 / Math.hypot(50, 300)));
 
-  it.each(['javascript', 'kernel'] as const)('%s: a see-through refracting item lets shadow rays through; other items still block them', (engine) => {
-    expect(Math.abs(centre('opacity 10\n refract_index 1.5', engine) - lit)).toBeLessThanOrEqual(2);
-    expect(centre('opacity 10', engine)).toBe(0);
+  it('a see-through refracting item lets shadow rays through; other items still block them', () => {
+    expect(Math.abs(centre('opacity 10\n refract_index 1.5') - lit)).toBeLessThanOrEqual(2);
+    expect(centre('opacity 10')).toBe(0);
     // An opaque item with an index (which the compiler warns has no effect) still casts its shadow.
-    expect(centre('refract_index 1.5', engine)).toBe(0);
+    expect(centre('refract_index 1.5')).toBe(0);
+  });
+
+  it('are seen by the probe as shading sees them: a light share of 1 behind a see-through refracting sheet, 0 behind others', () => {
+    // A ray along +x from the eye reaches the wall at (150, 0, 0), under the sheet.
+    const share = (sheet: string) => new KernelProbe(buildClean(scene(sheet)).packed).probe(0, 0, 0, 1, 0, 0)!.lights;
+    expect(share('opacity 10\n refract_index 1.5')).toEqual([1]);
+    expect(share('opacity 10')).toEqual([0]);
+    expect(share('refract_index 1.5')).toEqual([0]);
   });
 });

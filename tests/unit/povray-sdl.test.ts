@@ -6,7 +6,7 @@ import { describe, expect, it } from 'vitest';
 import { checkerWarp, parsePovStats, povCamera, sceneToPov, UnsupportedScene, writePov } from '../../bench/povray.ts';
 import { sphereSeriesScene } from '../../bench/sphere-series.ts';
 import { buildSceneWith } from '../../src/scene-lang/index.ts';
-import { packForWorkers, TileRenderer } from '../../src/tracer/index.ts';
+import { KernelProbe, packForWorkers } from '../../src/tracer/index.ts';
 
 const sceneOf = (text: string) => {
   const built = buildSceneWith(text);
@@ -40,14 +40,13 @@ describe('POV-Ray SDL writer', () => {
     it(`aims each pixel's ray where our tracer traces buffer corner (i, j): ${name}`, () => {
       const scene = sceneOf(text);
       const camera = povCamera(scene);
-      const renderer = new TileRenderer(packForWorkers(scene));
+      const probe = new KernelProbe(packForWorkers(scene));
       const w = scene.width;
       const h = scene.height;
       const pixels = [[0, 0], [w - 1, 0], [0, h - 1], [w - 1, h - 1], [w >> 1, h >> 1], [17, 5], [3, h - 9]];
       for (const [i, j] of pixels) {
-        // The tracer leaves the camera ray it traced in `cameraRay` (bounces use later slots).
-        renderer.traceSample(i, j, new Uint8Array(3), 0);
-        const ours = [...renderer.tracer.cameraRay];
+        // The first camera ray of buffer sample (i, j): its corner ray, with the default sampling.
+        const ours = probe.firstRay(i, j);
         expect(ours.slice(0, 3)).toEqual([...camera.location]);
         const theirs = unit(povRay(camera, i, j, w, h));
         for (let k = 0; k < 3; k++) expect(theirs[k]).toBeCloseTo(ours[3 + k], 12);

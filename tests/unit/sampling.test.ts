@@ -6,18 +6,17 @@ import {
   SampleImage,
   renderCostFacts,
   createTileTracer,
-  RayPlacer,
+  KernelChecks,
   planTiles,
   refinesEdges,
   renderSamples,
   sampleBufferSize,
   sampleCount,
   SAMPLE_BYTES,
-  TileRenderer,
   type PackedScene,
 } from '../../src/tracer/index.ts';
 import { Header, REFINE_TILE_SIDE, SamplingTag } from '../../src/tracer/layout.ts';
-import { LATTICE_HASH, improvedNoise } from '../../src/tracer/perlin.ts';
+import { LATTICE_HASH } from '../../src/tracer/perlin.ts';
 import { buildClean } from '../support/scenes.ts';
 import { seededRandom } from '../support/seeded-random.ts';
 
@@ -29,8 +28,8 @@ describe('sampling', () => {
   it('traces a tile to the same bytes on any renderer, in any order', () => {
     const { packed } = buildClean(scene('1'));
     const tiles = planTiles(64, 48);
-    const a = new TileRenderer(packed);
-    const b = new TileRenderer(packed);
+    const a = createTileTracer(packed);
+    const b = createTileTracer(packed);
     for (const tile of [...tiles].reverse()) b.traceTile(tile, new Uint8Array(sampleCount(tile) * SAMPLE_BYTES));
     for (const tile of tiles) {
       const first = new Uint8Array(sampleCount(tile) * SAMPLE_BYTES);
@@ -66,7 +65,7 @@ const sampled = (sampling: string, highdef: string, threshold?: number) =>
 
 /**
  * Renders `packed` with every tile traced by a tracer of its own (as if each went to another
- * worker), the kernel and the JavaScript tracer in turn, in a shuffled order.
+ * worker), in a shuffled order.
  */
 function renderScattered(packed: PackedScene, seed: number): Uint8Array {
   const { width, height } = sampleBufferSize(packed);
@@ -77,9 +76,9 @@ function renderScattered(packed: PackedScene, seed: number): Uint8Array {
     [tiles[i], tiles[j]] = [tiles[j], tiles[i]];
   }
   const image = new SampleImage(width, height);
-  tiles.forEach((tile, i) => {
+  tiles.forEach((tile) => {
     const out = new Uint8Array(sampleCount(tile) * SAMPLE_BYTES);
-    createTileTracer(packed, i % 2 === 0 ? 'kernel' : 'javascript').traceTile(tile, out);
+    createTileTracer(packed).traceTile(tile, out);
     image.paintTile(tile, out);
   });
   return image.samples;
@@ -88,7 +87,7 @@ function renderScattered(packed: PackedScene, seed: number): Uint8Array {
 describe('sampling strategies', () => {
   it.each(SAMPLING_STRATEGIES)('render %s to the same bytes whatever tracer traces which tile, in any order', (sampling) => {
     const { packed } = buildClean(sampled(sampling, '3'));
-    const inOrder = renderSamples(packed, 'kernel').image.samples;
+    const inOrder = renderSamples(packed).image.samples;
     expect(renderScattered(packed, 1)).toEqual(inOrder);
     expect(renderScattered(packed, 2)).toEqual(inOrder);
   });
@@ -105,10 +104,9 @@ describe('sampling strategies', () => {
   });
 
   it('place rays where each strategy says, inside the sample', () => {
-    const positions = (tag: SamplingTag, k: number, x: number, y: number) => {
-      const placer = new RayPlacer(k, 12345);
-      return Array.from({ length: k * k }, (_, ray) => (placer.place(tag, x, y, ray), [placer.position[0], placer.position[1]]));
-    };
+    const checks = new KernelChecks(buildClean(scene('1')).packed);
+    const positions = (tag: SamplingTag, k: number, x: number, y: number) =>
+      Array.from({ length: k * k }, (_, ray) => checks.placeRay(tag, k, 12345, x, y, ray));
     expect(positions(SamplingTag.Middle, 1, 7, 3)).toEqual([[7.5, 3.5]]);
     expect(positions(SamplingTag.Corner, 1, 7, 3)).toEqual([[7, 3]]);
     expect(positions(SamplingTag.Grid, 2, 7, 3)).toEqual([[7.25, 3.25], [7.75, 3.25], [7.25, 3.75], [7.75, 3.75]]);
@@ -205,7 +203,7 @@ describe('sampling strategies', () => {
     // Tiles of the refine pass are REFINE_TILE_SIDE a side; a scene wider than one tile has inner borders.
     const wide = sampled('adaptive', '2').replace('width 64', `width ${REFINE_TILE_SIDE + 20}`);
     const { packed } = buildClean(wide);
-    expect(renderScattered(packed, 3)).toEqual(renderSamples(packed, 'javascript').image.samples);
+    expect(renderScattered(packed, 3)).toEqual(renderSamples(packed).image.samples);
   });
 
   it('tell the render estimate their samples and camera rays per sample', () => {
@@ -250,6 +248,9 @@ describe('Perlin noise', () => {
   });
 
   it('is zero on the lattice, bounded, and continuous', () => {
+    // The kernel's noise, over the lattice the packer wrote.
+    const checks = new KernelChecks(buildClean(scene('1')).packed);
+    const improvedNoise = (x: number, y: number, z: number) => checks.noise(x, y, z);
     expect(improvedNoise(3, -7, 12)).toBe(0);
     let state = 7;
     for (let i = 0; i < 2000; i++) {

@@ -1,12 +1,12 @@
 import { describe, expect, it } from 'vitest';
-import { Tracer } from '../../src/tracer/index.ts';
+import { KernelProbe } from '../../src/tracer/index.ts';
 import { buildClean } from '../support/scenes.ts';
 
 /** The nearest hit of one ray in a scene of items, rounded for comparison. */
 function probe(items: string, origin: [number, number, number], direction: [number, number, number], textures?: Map<string, { width: number; height: number; rgba: Uint8Array }>) {
   const { packed } = buildClean(items, textures);
   const length = Math.hypot(...direction);
-  const hit = new Tracer(packed).probe(...origin, direction[0] / length, direction[1] / length, direction[2] / length);
+  const hit = new KernelProbe(packed).probe(...origin, direction[0] / length, direction[1] / length, direction[2] / length);
   if (!hit) return null;
   const round = (v: readonly number[]) => v.map((x) => Math.round(x * 1e6) / 1e6 + 0);
   return { item: hit.item, t: Math.round(hit.t * 1e6) / 1e6, point: round(hit.point), normal: round(hit.normal), objectPoint: round(hit.objectPoint) };
@@ -106,7 +106,7 @@ describe('textures with holes', () => {
     const keyed = new Map([['k.png', { width: 2, height: 1, rgba: new Uint8Array([0, 54, 255, 255, 1, 2, 3, 255]) }]]);
     const scene = item('type plane\n tex k.png\n tex_cut 1\n tex_color_cut 0036FF');
     const { packed } = buildClean(scene, keyed);
-    const tracer = new Tracer(packed);
+    const tracer = new KernelProbe(packed);
     expect(tracer.probe(0.25, 0.5, 5, 0, 0, -1)).toBeNull();
     expect(tracer.probe(0.25, -0.5, 5, 0, 0, -1)).not.toBeNull();
   });
@@ -116,8 +116,8 @@ describe('world-space spheres', () => {
   it('hit where the object-space test hits', () => {
     // A limit that cuts nothing sends the same sphere down the object-space path.
     const placed = 'coords 3 -4 5\n rot 10 20 30\n radius 6';
-    const world = new Tracer(buildClean(item(`type sphere\n ${placed}`)).packed);
-    const object = new Tracer(buildClean(item(`type sphere\n ${placed}\n limits -1000 1000 0 0 0 0`)).packed);
+    const world = new KernelProbe(buildClean(item(`type sphere\n ${placed}`)).packed);
+    const object = new KernelProbe(buildClean(item(`type sphere\n ${placed}\n limits -1000 1000 0 0 0 0`)).packed);
     let state = 3;
     const random = () => {
       state = (Math.imul(state, 1664525) + 1013904223) >>> 0;

@@ -10,12 +10,11 @@
  * is copied into a memory of the worker's own.
  */
 
-import { Header, HEADER_FIELDS, REFINE_TILE_SIDE } from '../layout.ts';
+import { Header, HEADER_FIELDS, ITEM_ID_BYTES, REFINE_TILE_SIDE } from '../layout.ts';
 import { packScene, repackScene, type PackedRevision, type RepackedScene, type SceneAllocator } from '../pack.ts';
 import { sceneViews, type PackedScene } from '../packed-scene.ts';
 import { PASS_SIZES, REFINE_PASS, TILE_SAMPLES, type Tile } from '../passes.ts';
-import { SAMPLE_BYTES } from '../render-tile.ts';
-import type { RayCounts } from '../tracer.ts';
+import { SAMPLE_BYTES, type RayCounts, type TileTracer } from '../tile-tracer.ts';
 import type { Scene } from '../../scene-lang/index.ts';
 import { KERNEL_WASM, KERNEL_WASM_SHARED } from './generated/kernel-wasm.ts';
 
@@ -24,12 +23,13 @@ const SCENE_AT = 1024;
 const PAGE_BYTES = 65536;
 /** Samples of the largest tile (of the six passes or the adaptive refine pass). */
 const MAX_TILE_SAMPLES = Math.max(...TILE_SAMPLES, REFINE_TILE_SIDE) ** 2;
-/** Bytes of the largest tile's result: 3 per sample, then an i32 item id per sample. */
-const MAX_TILE_BYTES = MAX_TILE_SAMPLES * (SAMPLE_BYTES + 4);
+/** Bytes of the largest tile's result: its colours, then an i32 item id per sample. */
+const MAX_TILE_BYTES = MAX_TILE_SAMPLES * (SAMPLE_BYTES + ITEM_ID_BYTES);
 /** Pages a shared scene's memory may grow by, for the private areas of the workers reading it. */
 const SHARED_GROWTH_PAGES = 1024;
 
-interface KernelExports {
+/** The kernel's exports (`assembly/index.ts`). Addresses are byte offsets in its memory. */
+export interface KernelExports {
   bind(scene: number, scratch: number): void;
   traceTile(pass: number, size: number, x0: number, y0: number, x1: number, y1: number, out: number, ids: number): number;
   refineTile(x0: number, y0: number, x1: number, y1: number, out: number, ids: number): number;
@@ -37,9 +37,18 @@ interface KernelExports {
   resetRayCounts(): void;
   scratchBytes(lights: number): number;
   headerFields(): number;
+  // The probes of `probe.ts`.
+  probe(ray: number, answer: number): number;
+  aimFirstRay(x: number, y: number, ray: number): void;
+  traceRay(ray: number, colour: number): void;
+  // The maths for the unit tests, of `assembly/checks.ts`.
+  refractionOf(dx: number, dy: number, dz: number, nx: number, ny: number, nz: number, n1: number, n2: number, out: number): number;
+  discPointOf(index: number, count: number, rotation: number, out: number): void;
+  noiseAt(x: number, y: number, z: number): number;
+  placedRay(tag: number, grid: number, seed: number, x: number, y: number, ray: number, out: number): void;
 }
 
-/** The host functions the kernel imports: the very `Math` the JavaScript tracer calls. */
+/** The host functions the kernel imports: JavaScript's `Math`, so that it rounds as every host does. */
 const HOST_MATH = { acos: Math.acos, sin: Math.sin, cos: Math.cos, tan: Math.tan, exp: Math.exp };
 
 const modules = new Map<boolean, WebAssembly.Module>();
@@ -120,30 +129,20 @@ function sharedSceneMemory(): { allocate: SceneAllocator; get: () => WebAssembly
   };
 }
 
-/** What both tile tracers offer: the JavaScript `TileRenderer` and the kernel's. */
-export interface TileTracer {
-  /**
-   * Traces every sample of `tile` into `out` (3 bytes each, in `forEachSample` order) and, when
-   * given, into `ids` the index of the drawn item each sample's centre ray hit first (−1: none).
-   */
-  traceTile(tile: Tile, out: Uint8Array, ids?: Int32Array): void;
-  /** Rays traced since the tracer was made or restarted, by kind. */
-  rayCounts(): RayCounts;
-  /** Starts a new render of the same scene: counts at zero, nothing of the last render kept. */
-  restart(): void;
-}
+/**
+ * A kernel instance bound to one packed scene, with a private area of `extraBytes` of its own
+ * after the scratch the scene needs (at `freeAt`): the tile tracer's and the probes' common start.
+ */
+export class KernelInstance {
+  readonly kernel: KernelExports;
+  readonly memory: WebAssembly.Memory;
+  readonly sceneAt: number;
+  /** The scratch area the kernel was bound with. */
+  readonly privateAt: number;
+  /** The first of the `extraBytes` that are the caller's own (8-byte aligned). */
+  readonly freeAt: number;
 
-/** Traces tiles of one packed scene through the WebAssembly kernel. */
-export class KernelTileRenderer implements TileTracer {
-  private readonly kernel: KernelExports;
-  private readonly memory: WebAssembly.Memory;
-  /** The tile result area in the kernel's memory: the colours, then the item ids (4-byte aligned). */
-  private readonly tileAt: number;
-  private readonly idsAt: number;
-  private readonly sceneAt: number;
-  private readonly privateAt: number;
-
-  constructor(packed: PackedScene) {
+  constructor(packed: PackedScene, extraBytes: number) {
     const shared = isSharedScene(packed);
     if (shared) {
       this.memory = packed.memory;
@@ -158,33 +157,58 @@ export class KernelTileRenderer implements TileTracer {
     const instance = new WebAssembly.Instance(kernelModule(shared), { env: { memory: this.memory }, host: HOST_MATH });
     this.kernel = instance.exports as unknown as KernelExports;
     if (this.kernel.headerFields() !== HEADER_FIELDS) throw new Error('the tracing kernel was built for another scene layout: run npm run build:kernel');
-    // This worker's own area, past everything the memory holds: the scratch the kernel asks for
-    // this scene, then the tile's bytes. memory.grow is atomic, so on a shared memory each worker
+    // This instance's own area, past everything the memory holds: the scratch the kernel asks for
+    // this scene, then the caller's bytes. memory.grow is atomic, so on a shared memory each worker
     // gets an area of its own whatever the others do.
     const scratch = Math.ceil(this.kernel.scratchBytes(sceneViews(packed).header[Header.LightCount]) / 8) * 8;
-    this.privateAt = this.memory.grow(Math.ceil((scratch + MAX_TILE_BYTES) / PAGE_BYTES)) * PAGE_BYTES;
-    this.tileAt = this.privateAt + scratch;
-    this.idsAt = this.tileAt + MAX_TILE_SAMPLES * SAMPLE_BYTES;
-    this.restart();
+    this.privateAt = this.memory.grow(Math.ceil((scratch + extraBytes) / PAGE_BYTES)) * PAGE_BYTES;
+    this.freeAt = this.privateAt + scratch;
+    this.bind();
   }
 
-  restart(): void {
+  /** Binds the scene afresh (nothing of earlier rays kept) and sets the ray counts to zero. */
+  bind(): void {
     this.kernel.bind(this.sceneAt, this.privateAt);
     this.kernel.resetRayCounts();
   }
 
-  traceTile(tile: Tile, out: Uint8Array, ids?: Int32Array): void {
-    const bytes =
-      tile.pass === REFINE_PASS
-        ? this.kernel.refineTile(tile.x0, tile.y0, tile.x1, tile.y1, this.tileAt, this.idsAt)
-        : this.kernel.traceTile(tile.pass, PASS_SIZES[tile.pass], tile.x0, tile.y0, tile.x1, tile.y1, this.tileAt, this.idsAt);
-    // A grown shared memory has a new buffer: take it afresh for every tile.
-    out.set(new Uint8Array(this.memory.buffer, this.tileAt, bytes));
-    if (ids) ids.set(new Int32Array(this.memory.buffer, this.idsAt, bytes / SAMPLE_BYTES));
-  }
-
+  /** Rays traced since the last `bind`, by kind. */
   rayCounts(): RayCounts {
     const k = this.kernel;
     return { camera: k.rayCount(0), shadow: k.rayCount(1), reflected: k.rayCount(2), transmitted: k.rayCount(3) };
+  }
+}
+
+/** Traces tiles of one packed scene through the WebAssembly kernel. */
+export class KernelTileRenderer implements TileTracer {
+  private readonly instance: KernelInstance;
+  /** The tile result area in the kernel's memory: the colours, then the item ids (4-byte aligned). */
+  private readonly tileAt: number;
+  private readonly idsAt: number;
+
+  constructor(packed: PackedScene) {
+    this.instance = new KernelInstance(packed, MAX_TILE_BYTES);
+    this.tileAt = this.instance.freeAt;
+    this.idsAt = this.tileAt + MAX_TILE_SAMPLES * SAMPLE_BYTES;
+  }
+
+  restart(): void {
+    this.instance.bind();
+  }
+
+  traceTile(tile: Tile, out: Uint8Array, ids?: Int32Array): void {
+    const kernel = this.instance.kernel;
+    const bytes =
+      tile.pass === REFINE_PASS
+        ? kernel.refineTile(tile.x0, tile.y0, tile.x1, tile.y1, this.tileAt, this.idsAt)
+        : kernel.traceTile(tile.pass, PASS_SIZES[tile.pass], tile.x0, tile.y0, tile.x1, tile.y1, this.tileAt, this.idsAt);
+    // A grown shared memory has a new buffer: take it afresh for every tile.
+    const buffer = this.instance.memory.buffer;
+    out.set(new Uint8Array(buffer, this.tileAt, bytes));
+    if (ids) ids.set(new Int32Array(buffer, this.idsAt, bytes / SAMPLE_BYTES));
+  }
+
+  rayCounts(): RayCounts {
+    return this.instance.rayCounts();
   }
 }

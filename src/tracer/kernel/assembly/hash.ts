@@ -1,6 +1,6 @@
 /**
- * The integer hash that seeds random choices, as `src/tracer/hash.ts` computes it with Math.imul:
- * i32 multiplies wrap the same way.
+ * The integer hash that seeds random choices (jittered camera rays, the turn of a soft light's
+ * sample pattern): i32 multiplies wrap, as Math.imul does.
  */
 
 /** A 32-bit integer hash step (a murmur3-style finaliser). */

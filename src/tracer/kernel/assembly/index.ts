@@ -20,7 +20,7 @@ import { trace } from './integrator';
 import * as search from './search';
 
 export { bind, headerFields, scratchBytes } from './scene';
-export { aimFirstRay, probe, probeRays, traceRay } from './probe';
+export { aimFirstRay, probe, traceRay } from './probe';
 export { discPointOf, noiseAt, placedRay, refractionOf } from './checks';
 
 // @ts-ignore: decorator
@@ -104,8 +104,7 @@ export function traceTile(pass: i32, size: i32, x0: i32, y0: i32, x1: i32, y1: i
 }
 
 /**
- * Traces the adaptive refine pass over the tile [x0, x1) × [y0, y1), as `TileRenderer`'s
- * `refineTile` does: the centre rays of the tile and its one-sample border (clipped at the
+ * Traces the adaptive refine pass over the tile [x0, x1) × [y0, y1): the centre rays of the tile and its one-sample border (clipped at the
  * buffer's edge) into `centres`, then k×k jittered rays for each sample whose 8-bit centre colour
  * differs from a neighbour's by more than the threshold in some channel; the others keep their
  * centre colour. Writes every sample of the tile, row by row, with the centre ray's item as its

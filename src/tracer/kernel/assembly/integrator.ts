@@ -2,7 +2,7 @@
  * The integrator: the colour along a world ray, from direct light (every light not in shadow, or
  * the visible share of a disc light), ambient light, and the bounces — straight on through a
  * partly transparent item or out of the partner portal, bent with a Fresnel reflection through a
- * refracting one, and the mirror ray. As `Tracer.trace` in `src/tracer/tracer.ts` computes it.
+ * refracting one, and the mirror ray.
  */
 
 import { ItemField, LightField, MatrixField, MEDIUM_STACK_DEPTH, PORTAL_RIM_FALLOFF, ShapeTag, SOFT_SHADOW_SALT, SURFACE_OFFSET } from '../../layout';
@@ -55,8 +55,7 @@ export let mediumCount: i32 = 0;
 }
 
 /**
- * The share of light `light` (a disc) that reaches (px, py, pz), as `Tracer.visibleShare`
- * computes it: `samples` shadow rays to spread points of the disc facing the point.
+ * The share of light `light` (a disc) that reaches (px, py, pz): `samples` shadow rays to spread points of the disc facing the point.
  */
 function visibleShare(light: i32, px: f64, py: f64, pz: f64): f64 {
   const l = lights + <usize>light * LIGHT_BYTES;
@@ -197,12 +196,12 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
   if (depth < maxBounces) {
     const refractIndex = f64At(at, ItemField.RefractIndex);
     if (opacity < 1 && refractIndex > 0) {
-      // As `Tracer.trace`: bent through the surface, with a Fresnel share reflected.
+      // Bent through the surface, with a Fresnel share reflected.
       const flip: f64 = shape == ShapeTag.Plane && odz > 0 ? -1 : shape == ShapeTag.Mesh ? meshes.facing : 1;
       const onx = flip * wnx, ony = flip * wny, onz = flip * wnz;
       const entering = dx * onx + dy * ony + dz * onz < 0;
       const fnx = entering ? onx : -onx, fny = entering ? ony : -ony, fnz = entering ? onz : -onz;
-      // The medium stack, as `Tracer.trace` keeps it.
+      // The medium stack: the refracting items the ray is inside, innermost last.
       const count = mediumCount;
       let position: i32 = -1;
       for (let k = count - 1; k >= 0; k--) {

@@ -1,8 +1,7 @@
 /**
  * Triangle meshes: the hit test of a mesh item (a walk of the mesh's own hierarchy in object
  * space, with the watertight ray–triangle test of Woop, Benthin and Wald, 2013) and the normal of
- * its kept hit. As `Tracer.intersectMesh` and `Tracer.meshWorldNormal` in `src/tracer/tracer.ts`
- * compute them, operation for operation (that file's comments say why each step is as it is).
+ * its kept hit. `docs/architecture.md` (Triangle meshes) says why each step is as it is.
  */
 
 import { ItemField, MatrixField, MeshField, NodeField, ShapeTag, TRIANGLE_BYTES, VERTEX_BYTES } from '../../layout';
@@ -173,7 +172,7 @@ export function meshWorldNormal(at: usize, dx: f64, dy: f64, dz: f64): void {
     const bx = w0 * load<f64>(na) + w1 * load<f64>(nb) + w2 * load<f64>(nc);
     const by = w0 * load<f64>(na, 8) + w1 * load<f64>(nb, 8) + w2 * load<f64>(nc, 8);
     const bz = w0 * load<f64>(na, 16) + w1 * load<f64>(nb, 16) + w2 * load<f64>(nc, 16);
-    // As `Tracer.meshWorldNormal`: the triangle's own normal where the blend faces away from the ray.
+    // The triangle's own normal where the blend faces away from the ray (a blend cannot face it).
     if (facing * (bx * dx + by * dy + bz * dz) < 0) {
       nx = bx; ny = by; nz = bz;
     }

@@ -1,5 +1,5 @@
 /**
- * The optics of the integrator, as `src/tracer/optics.ts` defines them, operation for operation:
+ * The optics of the integrator:
  * the refracted direction with its Schlick reflectance, and the spread points of a soft light's
  * disc. Results come back in globals.
  */

@@ -1,13 +1,13 @@
 /**
  * Probes for tools and tests: one world ray's nearest hit with everything shading knows of it
- * (`probe`, many at once with `probeRays`), the first camera ray of a buffer sample, which page
+ * (`probe`), the first camera ray of a buffer sample, which page
  * picking follows (`aimFirstRay`), and one camera ray's colour (`traceRay`). They run the very
  * searches, normals and shadow rays of the tiles; nothing here is on a tile's path.
  *
  * Rays and answers lie in the caller's memory, in the layout's `RayField` and `ProbeField`.
  */
 
-import { ItemField, PROBE_FIELDS, ProbeField, RAY_FIELDS, RayField, ShapeTag } from '../../layout';
+import { ItemField, ProbeField, RayField, ShapeTag } from '../../layout';
 import * as camera from './camera';
 import { aimCamera, cameraDX, cameraDY, cameraDZ, eyeX, eyeY, eyeZ, placeRay, rayX, rayY } from './camera';
 import * as integrator from './integrator';
@@ -75,19 +75,6 @@ export function probe(ray: usize, answer: usize): bool {
   resetRayIdentity();
   for (let i = 0; i < lightCount; i++) setField(answer, ProbeField.LightShares + i, lightShare(i, px, py, pz));
   return true;
-}
-
-/**
- * Answers `count` world rays, one after another from `rays`, into answers one after another
- * from `answers` (each `PROBE_FIELDS` + light count numbers); returns how many hit.
- */
-export function probeRays(rays: usize, count: i32, answers: usize): i32 {
-  const answerBytes = <usize>(PROBE_FIELDS + lightCount) << 3;
-  let hits = 0;
-  for (let i = 0; i < count; i++) {
-    if (probe(rays + (<usize>(i * RAY_FIELDS) << 3), answers + <usize>i * answerBytes)) hits++;
-  }
-  return hits;
 }
 
 /**

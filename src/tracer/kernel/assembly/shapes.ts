@@ -4,8 +4,8 @@
  * that counts, or −1. Nothing else is computed for a candidate: no hit point, normal or colour.
  * Then the normal of the kept hit, from its object-space point.
  *
- * The arithmetic is the JavaScript tracer's (`src/tracer/tracer.ts`), operation for operation, so
- * both give the same bits: WebAssembly has no fused multiply-add and rounds as JavaScript does.
+ * WebAssembly has no fused multiply-add and rounds as JavaScript does, so the roots are the same
+ * bits on every host.
  */
 
 import { ItemField, LINEAR_EPSILON, MatrixField, ShapeTag } from '../../layout';

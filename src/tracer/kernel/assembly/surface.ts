@@ -3,8 +3,8 @@
  * hit test asks alone, for holed textures), then the full colour after texture, checkerboard and
  * Perlin noise, for the kept hit only.
  *
- * Trigonometry comes from the host's `Math` (imported), so the kernel rounds exactly as the
- * JavaScript tracer does; everything else is plain IEEE arithmetic.
+ * Trigonometry comes from the host's `Math` (imported), so the kernel rounds exactly as every
+ * host does; everything else is plain IEEE arithmetic.
  */
 
 import { CHECKER_IMAGE_SIDE, ItemField, MeshField, NoiseTag, ShapeTag, TextureField, TRIANGLE_BYTES, UV_BYTES } from '../../layout';
@@ -205,7 +205,7 @@ export function surfaceColour(at: usize, shape: i32, x: f64, y: f64, z: f64): vo
   return <i32>load<u8>(lattice + <usize>i);
 }
 
-/** Ken Perlin's improved noise at (x, y, z), as `src/tracer/perlin.ts` computes it. */
+/** Ken Perlin's improved noise at (x, y, z), over the lattice the packer writes (`src/tracer/perlin.ts`). */
 export function noise3(x: f64, y: f64, z: f64): f64 {
   // Past the doubles' range (a far hit at a high octave) the lattice has no cell: call it 0.
   if (!(isFinite(x) && isFinite(y) && isFinite(z))) return 0;

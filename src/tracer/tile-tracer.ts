@@ -1,0 +1,30 @@
+/**
+ * The contract between whoever traces tiles (the kernel's host, `kernel/kernel.ts`) and whoever
+ * hands them out and paints them (the workers, `render-scene.ts`, the painter `image.ts`): what a
+ * tile tracer offers, the bytes of a traced sample, and the ray counts it reports.
+ */
+
+import type { Tile } from './passes.ts';
+
+export { SAMPLE_BYTES } from './layout.ts';
+
+/** Counts of rays by kind, for benchmarks and the CLI's summary. */
+export interface RayCounts {
+  camera: number;
+  shadow: number;
+  reflected: number;
+  transmitted: number;
+}
+
+/** What a tile tracer offers. */
+export interface TileTracer {
+  /**
+   * Traces every sample of `tile` into `out` (`SAMPLE_BYTES` each, in `forEachSample` order) and,
+   * when given, into `ids` the index of the drawn item each sample's first ray hit first (−1: none).
+   */
+  traceTile(tile: Tile, out: Uint8Array, ids?: Int32Array): void;
+  /** Rays traced since the tracer was made or restarted, by kind. */
+  rayCounts(): RayCounts;
+  /** Starts a new render of the same scene: counts at zero, nothing of the last render kept. */
+  restart(): void;
+}
