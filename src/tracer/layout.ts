@@ -107,8 +107,21 @@ export const enum Header {
   MeshesAt = 48,
   MeshDataAt = 49,
   MeshDataBytes = 50,
+  /**
+   * The sampling as the tracer and the hosts read it, derived once by the packer from the keys
+   * above (`samplingFacts` of `sampling.ts`). k: rays per sample along each axis.
+   */
+  SamplingGrid = 51,
+  /** Where the rays of passes 32…1 go: a `SamplingTag` (adaptive's centre ray is `Middle`). */
+  PassSampling = 52,
+  /** Rays each sample of passes 32…1 traces. */
+  RaysPerSample = 53,
+  /** Buffer samples per pixel along each axis: the camera's scale. */
+  BufferScale = 54,
+  /** 1 when the adaptive refine pass runs, else 0. */
+  Refines = 55,
 }
-export const HEADER_FIELDS = 51;
+export const HEADER_FIELDS = 56;
 
 /**
  * Where a sample's camera rays go, with the numbers the packer writes for the `sampling` key's

@@ -30,6 +30,7 @@ import {
 import { meshHierarchy, type MeshHierarchy } from './mesh-bvh.ts';
 import { sceneViews, type PackedScene } from './packed-scene.ts';
 import { LATTICE_HASH } from './perlin.ts';
+import { samplingFacts } from './sampling.ts';
 
 const TAG_OF_SHAPE: Record<ShapeType, ShapeTag> = {
   plane: ShapeTag.Plane,
@@ -487,6 +488,12 @@ function writeHeader(packed: PackedScene, scene: Scene, layout: Float64Array): R
   header[Header.RayTreeLimit] = MAX_TREE_RAYS;
   header[Header.Sampling] = TAG_OF_SAMPLING[scene.sampling];
   header[Header.SamplingThreshold] = scene.samplingThreshold;
+  const sampling = samplingFacts(TAG_OF_SAMPLING[scene.sampling], scene.supersample, scene.randomRays);
+  header[Header.SamplingGrid] = sampling.grid;
+  header[Header.PassSampling] = sampling.passTag;
+  header[Header.RaysPerSample] = sampling.raysPerSample;
+  header[Header.BufferScale] = sampling.bufferScale;
+  header[Header.Refines] = sampling.refines ? 1 : 0;
   return sceneViews(packed);
 }
 

@@ -59,8 +59,9 @@ export function tracedInPass(pass: number, x: number, y: number): boolean {
 }
 
 /**
- * Calls `visit(x, y)` for each sample a tile traces, row by row. The tracer and the painters
- * walk samples in this one order, which is what ties a tile's result bytes to positions.
+ * Calls `visit(x, y)` for each sample a tile traces, row by row: the order of the kernel's
+ * `traceTile` and `refineTile` loops (`kernel/assembly/index.ts`), which define it, and which
+ * `tests/unit/kernel.test.ts` holds this walk to. The painters read a tile's result bytes in it.
  */
 export function forEachSample(tile: Tile, visit: (x: number, y: number) => void): void {
   const size = passSize(tile.pass);

@@ -1,17 +1,14 @@
 /**
- * Where a sample's camera rays go (`global.sampling`, the layout's `SamplingTag`): the JavaScript
- * definition, which the kernel (`kernel/assembly/index.ts`) repeats operation for operation.
- *
- * Positions are in buffer coordinates: the sample at buffer (x, y) covers [x, x + 1) × [y, y + 1).
- * `corner` puts its first ray on the integer corner (x, y) and its `highdef n` random rays within
- * half a sample of it, as the 2012 program did; every other strategy places its rays inside the
- * sample's square, which is the pixel (a buffer cell, for drafts).
+ * What a scene's sampling (`global.sampling`, the layout's `SamplingTag`, and `highdef u n`) means
+ * for its tracing: k, the rays per sample, the camera's buffer scale, whether it refines. Derived
+ * once, here, and written into the header by the packer; where each ray goes is the kernel's
+ * (`kernel/assembly/camera.ts`).
  */
 
 import { samplingGridSide } from '../scene-lang/scene.ts';
 import { Header, SamplingTag } from './layout.ts';
 
-/** What a tracer needs to know of the scene's sampling, read once from the header. */
+/** What a tracer needs to know of the scene's sampling. */
 export interface SamplingSetup {
   readonly tag: SamplingTag;
   /** Where the rays of passes 32…1 go: the strategy's own places, or for adaptive its centre ray (`Middle`). */
@@ -28,20 +25,31 @@ export interface SamplingSetup {
   readonly threshold: number;
 }
 
-/** The sampling of a packed scene, from its header (see `Header.Sampling`). */
-export function samplingSetup(header: Float64Array): SamplingSetup {
-  const tag = header[Header.Sampling] as SamplingTag;
-  const u = header[Header.Supersample];
+/**
+ * The sampling facts of strategy `tag` at `highdef u n`, derived here once: the packer writes
+ * them into the header (`Header.SamplingGrid` …), where the kernel and `samplingSetup` read them.
+ */
+export function samplingFacts(tag: SamplingTag, u: number, randomRays: number): Omit<SamplingSetup, 'tag' | 'threshold'> {
   const grid = samplingGridSide(u);
   const passTag = tag === SamplingTag.Adaptive ? SamplingTag.Middle : tag;
-  const raysPerSample = passTag === SamplingTag.Corner ? 1 + header[Header.RandomRays] : passTag === SamplingTag.Middle ? 1 : grid * grid;
   return {
-    tag,
     passTag,
     grid,
-    raysPerSample,
+    raysPerSample: passTag === SamplingTag.Corner ? 1 + randomRays : passTag === SamplingTag.Middle ? 1 : grid * grid,
     refines: tag === SamplingTag.Adaptive && grid >= 2,
     bufferScale: tag === SamplingTag.Corner || u < 1 ? u : 1,
+  };
+}
+
+/** The sampling of a packed scene, as its header holds it (see `Header.Sampling`). */
+export function samplingSetup(header: Float64Array): SamplingSetup {
+  return {
+    tag: header[Header.Sampling] as SamplingTag,
+    passTag: header[Header.PassSampling] as SamplingTag,
+    grid: header[Header.SamplingGrid],
+    raysPerSample: header[Header.RaysPerSample],
+    refines: header[Header.Refines] !== 0,
+    bufferScale: header[Header.BufferScale],
     threshold: header[Header.SamplingThreshold],
   };
 }

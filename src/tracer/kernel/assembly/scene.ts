@@ -46,8 +46,6 @@ export let unpairedCount: i32 = 0;
 // The image, the camera and the integrator's settings.
 export let bufferWidth: f64 = 0;
 export let bufferHeight: f64 = 0;
-export let supersample: f64 = 1;
-export let randomRays: i32 = 0;
 export let distscreen: f64 = 0;
 export let maxBounces: i32 = 0;
 /** The most secondary rays a camera ray's tree may hold. */
@@ -57,9 +55,8 @@ export let ambientG: f64 = 0;
 export let ambientB: f64 = 0;
 export let header: usize = 0;
 export let seed: i32 = 0;
-// Sampling, as `src/tracer/sampling.ts` `samplingSetup` reads it.
-export let sampling: i32 = SamplingTag.Corner;
-/** k: rays per sample along each axis (`samplingGridSide`: the whole number nearest u, at least 1). */
+// Sampling, as the packer derived it (`samplingFacts` of `src/tracer/sampling.ts`).
+/** k: rays per sample along each axis. */
 export let samplingGrid: i32 = 1;
 /** Where the rays of passes 32…1 go: `SamplingSetup.passTag` (adaptive's centre ray is `Middle`). */
 export let passSampling: i32 = SamplingTag.Corner;
@@ -122,8 +119,6 @@ export function bind(scene: usize, scratch: usize): void {
   unpairedCount = <i32>f64At(h, Header.UnpairedCount);
   bufferWidth = f64At(h, Header.BufferWidth);
   bufferHeight = f64At(h, Header.BufferHeight);
-  supersample = f64At(h, Header.Supersample);
-  randomRays = <i32>f64At(h, Header.RandomRays);
   distscreen = f64At(h, Header.Distscreen);
   maxBounces = <i32>f64At(h, Header.MaxBounces);
   rayTreeLimit = <i32>f64At(h, Header.RayTreeLimit);
@@ -131,14 +126,10 @@ export function bind(scene: usize, scratch: usize): void {
   ambientG = f64At(h, Header.Ambient + 1);
   ambientB = f64At(h, Header.Ambient + 2);
   seed = toInt32(f64At(h, Header.Seed));
-  sampling = <i32>f64At(h, Header.Sampling);
-  samplingGrid = <i32>Math.max(1, Math.round(supersample));
-  passSampling = sampling == SamplingTag.Adaptive ? SamplingTag.Middle : sampling;
-  raysPerSample =
-    passSampling == SamplingTag.Corner ? 1 + randomRays
-    : passSampling == SamplingTag.Middle ? 1
-    : samplingGrid * samplingGrid;
-  bufferScale = sampling == SamplingTag.Corner || supersample < 1 ? supersample : 1;
+  samplingGrid = <i32>f64At(h, Header.SamplingGrid);
+  passSampling = <i32>f64At(h, Header.PassSampling);
+  raysPerSample = <i32>f64At(h, Header.RaysPerSample);
+  bufferScale = f64At(h, Header.BufferScale);
   samplingThreshold = f64At(h, Header.SamplingThreshold);
   bvhStack = scratch;
   meshStack = scratch + STACK_BYTES;
