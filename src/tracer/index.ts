@@ -10,7 +10,6 @@ export { SAMPLE_BYTES, type RayCounts, type TileTracer } from './tile-tracer.ts'
 export { pickedSample, probeItem } from './pick.ts';
 export { NO_ID_YET, PixelItemIds } from './item-ids.ts';
 export { KernelProbe, type Probe, type Ray } from './kernel/probe.ts';
-export { KernelChecks } from './kernel/checks.ts';
 export { SampleImage, displayRegion, resolvePixels } from './image.ts';
 export { renderSamples } from './render-scene.ts';
 export { createTileTracer, defaultEngine, packForWorkers, repackForWorkers, type TraceEngine } from './engine.ts';

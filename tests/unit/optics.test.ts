@@ -10,7 +10,8 @@ import { describe, expect, it } from 'vitest';
 import { keySummary } from '../../src/app/rt-completion.ts';
 import { MAX_BOUNCES, MAX_SHADOW_SAMPLES, keySpec } from '../../src/scene-lang/keys.ts';
 import { GOLDEN_ANGLE, MEDIUM_STACK_DEPTH } from '../../src/tracer/layout.ts';
-import { KernelChecks, KernelProbe, renderSamples, type PackedScene } from '../../src/tracer/index.ts';
+import { KernelProbe, renderSamples, type PackedScene } from '../../src/tracer/index.ts';
+import { KernelChecks } from '../../src/tracer/kernel/checks.ts';
 import { build, buildClean, located } from '../support/scenes.ts';
 
 type Vec = [number, number, number];

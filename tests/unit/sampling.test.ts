@@ -6,7 +6,6 @@ import {
   SampleImage,
   renderCostFacts,
   createTileTracer,
-  KernelChecks,
   planTiles,
   refinesEdges,
   renderSamples,
@@ -15,6 +14,7 @@ import {
   SAMPLE_BYTES,
   type PackedScene,
 } from '../../src/tracer/index.ts';
+import { KernelChecks } from '../../src/tracer/kernel/checks.ts';
 import { Header, REFINE_TILE_SIDE, SamplingTag } from '../../src/tracer/layout.ts';
 import { LATTICE_HASH } from '../../src/tracer/perlin.ts';
 import { buildClean } from '../support/scenes.ts';

@@ -9,15 +9,15 @@
 
 import { Header, JITTER_SECOND_AXIS_SALT, SamplingTag } from '../../layout';
 import { bufferHeight, bufferScale, bufferWidth, distscreen, f64At, header, samplingGrid, seed } from './scene';
-import { mix32 } from './hash';
+import { mix32, unitOfHash } from './hash';
 
 /** Uniform offsets in [−0.5, 0.5), per axis, of random ray `ray` of sample (x, y). */
 let jitterX: f64 = 0;
 let jitterY: f64 = 0;
 function jitter(x: i32, y: i32, ray: i32): void {
   const h = mix32(seed ^ mix32(x + mix32(y + mix32(ray))));
-  jitterX = <f64>(<u32>mix32(h)) / 4294967296 - 0.5;
-  jitterY = <f64>(<u32>mix32(h ^ JITTER_SECOND_AXIS_SALT)) / 4294967296 - 0.5;
+  jitterX = unitOfHash(mix32(h)) - 0.5;
+  jitterY = unitOfHash(mix32(h ^ JITTER_SECOND_AXIS_SALT)) - 0.5;
 }
 
 /** The buffer position `placeRay` wrote last. */

@@ -13,3 +13,9 @@
   h ^= h >>> 16;
   return h;
 }
+
+/** The 32-bit hash `h`, read as unsigned, as a fraction in [0, 1): a multiple of 2⁻³². */
+// @ts-ignore: decorator
+@inline export function unitOfHash(h: i32): f64 {
+  return <f64>(<u32>h) / 4294967296;
+}

@@ -10,11 +10,10 @@
  * `src/tracer/passes.ts` is held to them by a test). Camera rays are made by `camera.ts`.
  */
 
-import { SAMPLE_BYTES } from '../../layout';
+import { ITEM_ID_BYTES, SAMPLE_BYTES, SamplingTag } from '../../layout';
 import * as camera from './camera';
 import { aimCamera, cameraDX, cameraDY, cameraDZ, eyeX, eyeY, eyeZ, placeRay, rayX, rayY } from './camera';
 import { bufferHeight, bufferWidth, centres, passSampling, raysPerSample, samplingGrid, samplingThreshold } from './scene';
-import { SamplingTag } from '../../layout';
 import * as integrator from './integrator';
 import { trace } from './integrator';
 import * as search from './search';
@@ -97,7 +96,7 @@ export function traceTile(pass: i32, size: i32, x0: i32, y0: i32, x1: i32, y1: i
       if (rowWasTraced && x % previous == 0) continue;
       traceSample(x, y, at, id);
       at += SAMPLE_BYTES;
-      id += 4;
+      id += ITEM_ID_BYTES;
     }
   }
   return at - out;
@@ -120,7 +119,7 @@ export function refineTile(x0: i32, y0: i32, x1: i32, y1: i32, out: usize, ids: 
     for (let x = bx0; x < bx1; x++) {
       traceRays(x, y, SamplingTag.Middle, 1);
       writeMean(centres + <usize>(((y - by0) * border + (x - bx0)) * SAMPLE_BYTES), 1);
-      if (x >= x0 && x < x1 && y >= y0 && y < y1) store<i32>(ids + (<usize>((y - y0) * tileWidth + (x - x0)) << 2), firstItem);
+      if (x >= x0 && x < x1 && y >= y0 && y < y1) store<i32>(ids + <usize>((y - y0) * tileWidth + (x - x0)) * ITEM_ID_BYTES, firstItem);
     }
   }
   let at = out;

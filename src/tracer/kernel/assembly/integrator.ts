@@ -6,7 +6,7 @@
  */
 
 import { ItemField, LightField, MatrixField, MEDIUM_STACK_DEPTH, PORTAL_RIM_FALLOFF, ShapeTag, SOFT_SHADOW_SALT, SURFACE_OFFSET } from '../../layout';
-import { mix32 } from './hash';
+import { mix32, unitOfHash } from './hash';
 import * as optics from './optics';
 import { discPoint, refract } from './optics';
 import * as meshes from './meshes';
@@ -75,7 +75,7 @@ function visibleShare(light: i32, px: f64, py: f64, pz: f64): f64 {
   const halfSize = f64At(l, LightField.Size) / 2;
   const samples = f64At(l, LightField.Samples);
   const hash = mix32(seed ^ mix32(sampleX + mix32(sampleY + mix32(sampleRay + mix32(light + mix32(treeRays ^ SOFT_SHADOW_SALT))))));
-  const rotation = (<f64>(<u32>hash) / 4294967296) * (2 * Math.PI);
+  const rotation = unitOfHash(hash) * (2 * Math.PI);
   let seen: f64 = 0;
   for (let k: f64 = 0; k < samples; k++) {
     discPoint(k, samples, rotation);
