@@ -393,7 +393,8 @@ export const enum ProbeField {
   Weights = 12,
   /**
    * Per light, from here on: the share of it the hit point sees, as shading's shadow rays see it
-   * (1 or 0 for a point light, the visible fraction of a disc).
+   * (1 or 0 for a point light, the visible fraction of a disc). At a portal shading gathers light
+   * at its partner's exit point instead; the probe reports the hit point's.
    */
   LightShares = 15,
 }
