@@ -28,7 +28,8 @@ export let rayY: f64 = 0;
  * The buffer position of ray `ray` of sample (x, y) under strategy `tag`, into `rayX`, `rayY`:
  * (`Middle`: its centre; adaptive's first ray).
  */
-export function placeRay(tag: i32, x: i32, y: i32, ray: i32): void {
+// @ts-ignore: decorator
+@inline export function placeRay(tag: i32, x: i32, y: i32, ray: i32): void {
   const grid = samplingGrid;
   if (tag == SamplingTag.Corner) {
     if (ray == 0) {

@@ -22,7 +22,8 @@ export let reflectance: f64 = 0;
  * Bends the unit ray d through a surface of unit normal n (on the side d comes from) from index
  * n1 into n2; false under total internal reflection (reflectance 1).
  */
-export function refract(dx: f64, dy: f64, dz: f64, nx: f64, ny: f64, nz: f64, n1: f64, n2: f64): bool {
+// @ts-ignore: decorator
+@inline export function refract(dx: f64, dy: f64, dz: f64, nx: f64, ny: f64, nz: f64, n1: f64, n2: f64): bool {
   const eta = n1 / n2;
   const cosIncident = -(dx * nx + dy * ny + dz * nz);
   const sinSquaredTransmitted = eta * eta * (1 - cosIncident * cosIncident);
@@ -48,7 +49,8 @@ export let discU: f64 = 0;
 export let discV: f64 = 0;
 
 /** Point `index` of `count` of the sunflower over the unit disc, turned by `rotation`. */
-export function discPoint(index: f64, count: f64, rotation: f64): void {
+// @ts-ignore: decorator
+@inline export function discPoint(index: f64, count: f64, rotation: f64): void {
   const radius = Math.sqrt((index + 0.5) / count);
   const angle = index * GOLDEN_ANGLE + rotation;
   discU = radius * hostCos(angle);

@@ -116,7 +116,8 @@ function pairRoots(pair: usize): v128 {
 }
 
 /** Tests every pair for the nearest hit, making each nearer hit the one to beat. */
-export function nearestInPairs(): void {
+// @ts-ignore: decorator
+@inline export function nearestInPairs(): void {
   for (let p = 0; p < pairCount; p++) {
     const pair = pairs + <usize>p * PAIR_BYTES;
     const roots = pairRoots(pair);

@@ -5,6 +5,12 @@
  * searches, normals and shadow rays of the tiles; nothing here is on a tile's path.
  *
  * Rays and answers lie in the caller's memory, in the layout's `RayField` and `ProbeField`.
+ *
+ * A function the tile path calls from one place is inlined there by Binaryen; calling it from here
+ * too would make it a call on every ray. So those this file and `checks.ts` share with the tile
+ * path (`findNearest` with its `nearestUnbounded` and `nearestInPairs`, `worldNormal`, `placeRay`, `refract`, `discPoint`,
+ * `lightShare`) are
+ * `@inline`: the tiles' code stays what it was.
  */
 
 import { ItemField, ProbeField, RayField, ShapeTag } from '../../layout';

@@ -42,7 +42,8 @@ export let hitZ: f64 = 0;
 }
 
 /** The nearest of the unbounded items, two at a time where they pair (`pairs.ts`), else one by one. */
-export function nearestUnbounded(): void {
+// @ts-ignore: decorator
+@inline export function nearestUnbounded(): void {
   nearestInPairs();
   for (let i = 0; i < unpairedCount; i++) tryNearest(items + <usize>load<i32>(unpaired + (<usize>i << 2)) * ITEM_BYTES);
 }
@@ -53,7 +54,8 @@ export function nearestUnboundedOneByOne(): void {
 }
 
 /** Finds the nearest hit along the ray in `query.ray*` and fills the hit record; returns whether there is one. */
-export function findNearest(): bool {
+// @ts-ignore: decorator
+@inline export function findNearest(): bool {
   query.anyHit = false;
   query.limitT = Infinity;
   query.limitItem = 0;

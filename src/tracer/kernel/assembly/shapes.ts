@@ -117,7 +117,8 @@ export function intersect(at: usize): f64 {
  * object-space normal goes out through worldFromObject as a direction, then is normalised. A
  * plane's faces the ray, whose object-space z direction is `objectDZ`.
  */
-export function worldNormal(at: usize, shape: i32, x: f64, y: f64, z: f64, objectDZ: f64): void {
+// @ts-ignore: decorator
+@inline export function worldNormal(at: usize, shape: i32, x: f64, y: f64, z: f64, objectDZ: f64): void {
   let nx: f64, ny: f64, nz: f64;
   switch (shape) {
     case ShapeTag.Plane:
