@@ -92,8 +92,9 @@ export function nearestUnboundedOneByOne(): void {
 
 /**
  * Whether anything lies on the ray in `query.ray*` before `query.limitT`, towards light `light`.
- * See-through refracting items are never asked (`letsShadowsThrough`); the packer keeps them out
- * of pairs, and a last blocker is only ever an item that blocked.
+ * A hit on a see-through refracting item does not count (`letsShadowsThrough`, asked after the hit
+ * test, so that the misses most tests are pay nothing for it); the packer keeps such items out of
+ * pairs, and a last blocker is only ever an item that blocked.
  */
 export function occluded(light: i32): bool {
   shadowRays++;
@@ -107,7 +108,7 @@ export function occluded(light: i32): bool {
   if (anyInPairs(slot)) return true;
   for (let i = 0; i < unpairedCount; i++) {
     const at = items + <usize>load<i32>(unpaired + (<usize>i << 2)) * ITEM_BYTES;
-    if (at != cached && !letsShadowsThrough(at) && intersect(at) >= 0) {
+    if (at != cached && intersect(at) >= 0 && !letsShadowsThrough(at)) {
       store<usize>(slot, at);
       return true;
     }
@@ -155,7 +156,7 @@ function walk(anyHit: bool, blockerSlot: usize): bool {
       for (let k = 0; k < kind; k++) {
         const at = items + <usize>load<i32>(leaves + (<usize>(next + k) << 2)) * ITEM_BYTES;
         if (anyHit) {
-          if (!letsShadowsThrough(at) && intersect(at) >= 0) {
+          if (intersect(at) >= 0 && !letsShadowsThrough(at)) {
             store<usize>(blockerSlot, at);
             return true;
           }
