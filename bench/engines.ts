@@ -3,8 +3,9 @@
  * 2012 corpus in the CLI's pool (worker threads, warm: each engine has its pool, open throughout),
  * paired: scene by scene, each round renders it once with every engine, the order turning round
  * each time, so that the load of a shared machine falls on all alike. Prints, per engine, the sum
- * over the corpus of each scene's median, and the ratios that matter: the generated `js` against
- * the hand-written tracer (`handwritten`) it replaces, and `scalar` against `simd`.
+ * over the corpus of each scene's median, and the ratios of `scalar` and `js` against `simd`. (The
+ * hand-written JavaScript tracer that `js` replaced is measured against it in the README, from
+ * before it was removed.)
  */
 
 import { readdirSync } from 'node:fs';
@@ -19,7 +20,7 @@ const args = process.argv.slice(2);
 const option = (name: string) => (args.includes(name) ? args[args.indexOf(name) + 1] : undefined);
 const rounds = Number(option('--rounds') ?? 3);
 const workers = Number(option('--workers') ?? availableParallelism());
-const engines = (option('--only')?.split(',') ?? ['js', 'handwritten', 'scalar', 'simd']) as TraceEngine[];
+const engines = (option('--only')?.split(',') ?? ['js', 'scalar', 'simd']) as TraceEngine[];
 const corpus = resolve(process.env.RT_CONFORMANCE_DIR ?? resolve(import.meta.dirname, '../../shared/conformance'), 'scenes');
 const files = readdirSync(corpus).filter((f) => f.endsWith('.rt')).sort();
 
@@ -50,6 +51,6 @@ try {
 const totals = Object.fromEntries(engines.map((e) => [e, files.reduce((sum, f) => sum + median(times.get(e)!.get(f)!), 0)]));
 console.log(`corpus, sum of medians: ${engines.map((e) => `${e} ${(totals[e] / 1000).toFixed(2)} s`).join(', ')}`);
 const ratio = (a: string, b: string) => (a in totals && b in totals ? `${a}/${b} ${(totals[a] / totals[b]).toFixed(2)}` : null);
-console.log([ratio('js', 'handwritten'), ratio('scalar', 'simd'), ratio('js', 'simd')].filter(Boolean).join(', '));
+console.log([ratio('scalar', 'simd'), ratio('js', 'simd')].filter(Boolean).join(', '));
 console.log(`load at end ${loadavg()[0].toFixed(2)}`);
 console.log(JSON.stringify({ bench: 'engines', rounds, workers, totals, scenes: Object.fromEntries(engines.map((e) => [e, Object.fromEntries(times.get(e)!)])) }));

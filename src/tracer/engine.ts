@@ -1,53 +1,51 @@
 /**
  * Which tracer traces tiles: one of the kernel's three builds (`kernel/`, all from the one
- * AssemblyScript source: `simd`, `scalar` WebAssembly where SIMD is missing, and `js`, wasm2js's
- * JavaScript of it, where WebAssembly may not be compiled), or the hand-written JavaScript tracer
- * (`tracer.ts`, `render-tile.ts`), `handwritten`, kept only to be measured against until it is
- * removed. All give the same bytes.
+ * AssemblyScript source, the only code that intersects, shades and integrates): `simd`, `scalar`
+ * WebAssembly where SIMD is missing, and `js`, wasm2js's JavaScript of it, where WebAssembly may
+ * not be compiled. All give the same bytes.
  */
 
 import type { Scene } from '../scene-lang/index.ts';
 import {
   KERNEL_ENGINES,
   KernelTileRenderer,
+  fastestKernelEngine,
   isWasmEngine,
   kernelEngineAvailable,
   packSharedScene,
   repackSharedScene,
   sharedScenesAvailable,
   type KernelEngine,
-  type TileTracer,
 } from './kernel/kernel.ts';
 import { packScene, repackScene, type PackedRevision } from './pack.ts';
 import type { PackedScene } from './packed-scene.ts';
-import { TileRenderer } from './render-tile.ts';
+import type { TileTracer } from './tile-tracer.ts';
 
 /** The engines a user may choose (the CLI's `--engine`, the page's `?engine=`), fastest first. */
 export const TRACE_ENGINES = KERNEL_ENGINES;
-export type TraceEngine = KernelEngine | 'handwritten';
+export type TraceEngine = KernelEngine;
 
 /** Whether `name` is one of `TRACE_ENGINES`. */
 export function isTraceEngine(name: string): name is KernelEngine {
   return (TRACE_ENGINES as readonly string[]).includes(name);
 }
 
-/** The fastest engine this thread runs, and whether its scenes can be shared: asked once. */
-let fastest: KernelEngine | null = null;
+/** Whether this thread's scenes can be shared: asked once. */
 let shared: boolean | null = null;
 
 /** The fastest engine this thread runs: `simd` where SIMD WebAssembly compiles, else `scalar`, else `js`. */
 export function defaultEngine(): KernelEngine {
-  return (fastest ??= TRACE_ENGINES.find(kernelEngineAvailable) ?? 'js');
+  return fastestKernelEngine();
 }
 
 /** Whether this thread can run `engine`. */
 export function engineAvailable(engine: TraceEngine): boolean {
-  return engine === 'handwritten' || kernelEngineAvailable(engine);
+  return kernelEngineAvailable(engine);
 }
 
 /** A tile tracer for `packed`; reuse it for every tile of a render. */
 export function createTileTracer(packed: PackedScene, engine: TraceEngine = defaultEngine()): TileTracer {
-  return engine === 'handwritten' ? new TileRenderer(packed) : new KernelTileRenderer(packed, engine);
+  return new KernelTileRenderer(packed, engine);
 }
 
 /**

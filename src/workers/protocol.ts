@@ -6,7 +6,7 @@
 import type { PackedScene } from '../tracer/packed-scene.ts';
 import type { Tile } from '../tracer/passes.ts';
 import type { TraceEngine } from '../tracer/engine.ts';
-import type { RayCounts } from '../tracer/tracer.ts';
+import type { RayCounts } from '../tracer/tile-tracer.ts';
 
 /** Owner → worker. */
 export type ToWorker =

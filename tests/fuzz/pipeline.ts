@@ -1,15 +1,16 @@
 /**
  * The fuzzer's only contact with the product: one scene text through parse → compile → pack →
  * trace, at a small image size, checked for the faults the fuzzer looks for: through the hosts'
- * `buildScene`, traced by the JavaScript tracer (whose colours are checked before they are clamped
- * to bytes) and by the kernel's three builds (simd, scalar, js), which must give one another's
- * bytes and item ids.
+ * `buildScene`, traced by the kernel, whose colours are checked before they are clamped to bytes
+ * (the first camera ray of every sample, through its probe); its three builds (simd, scalar, js)
+ * must give one another's bytes and item ids, and every tile must be a function of the scene
+ * alone: the same bytes from a tracer that traced every tile before it and from a fresh one.
  */
 
 import { icosphere } from '../../src/meshes/generate.ts';
 import { buildSceneWith, meshRequests, parse, textureRequests, type Diagnostic, type MeshLoad, type Scene, type TextureLoad } from '../../src/scene-lang/index.ts';
 import { bufferSize } from '../../src/scene-lang/scene-graph.ts';
-import { SAMPLE_BYTES, TRACE_ENGINES, TileRenderer, createTileTracer, packScene, planTiles, sampleCount } from '../../src/tracer/index.ts';
+import { KernelProbe, SAMPLE_BYTES, TRACE_ENGINES, createTileTracer, packScene, planTiles, refinesEdges, sampleCount } from '../../src/tracer/index.ts';
 
 /** The largest traced buffer side of a fuzz case: big enough for every pass, small enough for thousands of cases a second. */
 const FUZZ_BUFFER_SIDE = 24;
@@ -18,7 +19,7 @@ const FUZZ_RANDOM_RAYS = 2;
 
 /** What went wrong with one case, or null when it passed. `kind` is what minimising keeps fixed. */
 export interface CaseFault {
-  readonly kind: 'throw' | 'range' | 'colour' | 'engines' | 'slow' | 'hang';
+  readonly kind: 'throw' | 'range' | 'colour' | 'engines' | 'kernel' | 'slow' | 'hang';
   readonly detail: string;
 }
 
@@ -88,39 +89,39 @@ function runPipeline(text: string): CaseFault | null {
   if (!built.scene) return null;
   const scene = shrink(built.scene);
   const packed = packScene(scene);
-  const renderer = new TileRenderer(packed);
+  const buffer = bufferSize(scene);
+  // Every sample's first camera ray's colour, before a tile clamps it to bytes (where NaN turns silently to 0).
+  const probe = new KernelProbe(packed);
+  for (let y = 0; y < buffer.height; y++) {
+    for (let x = 0; x < buffer.width; x++) {
+      const [r, g, b] = probe.trace(...probe.firstRay(x, y)).colour;
+      if (!(Number.isFinite(r) && Number.isFinite(g) && Number.isFinite(b))) return { kind: 'colour', detail: `the camera ray of sample (${x}, ${y}) returned (${r}, ${g}, ${b})` };
+    }
+  }
   // The kernel's builds (every host traces with one of them) must agree, tile by tile.
   const [reference, ...others] = TRACE_ENGINES.map((engine) => ({ engine, tracer: createTileTracer(packed, engine) }));
-  // Every camera ray's colour, before the tile clamps it to bytes (where NaN turns silently to 0).
-  const tracer = renderer.tracer;
-  const traceCameraRay = tracer.traceCameraRay.bind(tracer);
-  let bad: string | null = null;
-  tracer.traceCameraRay = () => {
-    traceCameraRay();
-    if (bad === null && !(Number.isFinite(tracer.red) && Number.isFinite(tracer.green) && Number.isFinite(tracer.blue))) {
-      bad = `a camera ray returned (${tracer.red}, ${tracer.green}, ${tracer.blue})`;
-    }
-  };
-  const buffer = bufferSize(scene);
-  for (const tile of planTiles(buffer.width, buffer.height, renderer.sampling.refines)) {
+  for (const tile of planTiles(buffer.width, buffer.height, refinesEdges(packed))) {
     const bytes = new Uint8Array(sampleCount(tile) * SAMPLE_BYTES);
-    renderer.traceTile(tile, bytes);
-    if (bad !== null) return { kind: 'colour', detail: bad };
-    const referenceBytes = new Uint8Array(bytes.length);
-    const referenceIds = new Int32Array(sampleCount(tile));
-    reference.tracer.traceTile(tile, referenceBytes, referenceIds);
+    const ids = new Int32Array(sampleCount(tile));
+    reference.tracer.traceTile(tile, bytes, ids);
     for (const { engine, tracer: other } of others) {
       const otherBytes = new Uint8Array(bytes.length);
-      const otherIds = new Int32Array(referenceIds.length);
+      const otherIds = new Int32Array(ids.length);
       other.traceTile(tile, otherBytes, otherIds);
-      const differs = otherBytes.findIndex((byte, i) => byte !== referenceBytes[i]);
+      const differs = otherBytes.findIndex((byte, i) => byte !== bytes[i]);
       if (differs >= 0) {
-        return { kind: 'engines', detail: `${engine} traced byte ${differs} of a tile of pass ${tile.pass} as ${otherBytes[differs]}, ${reference.engine} as ${referenceBytes[differs]}` };
+        return { kind: 'engines', detail: `${engine} traced byte ${differs} of a tile of pass ${tile.pass} as ${otherBytes[differs]}, ${reference.engine} as ${bytes[differs]}` };
       }
-      const idDiffers = otherIds.findIndex((id, i) => id !== referenceIds[i]);
+      const idDiffers = otherIds.findIndex((id, i) => id !== ids[i]);
       if (idDiffers >= 0) {
-        return { kind: 'engines', detail: `${engine} gave sample ${idDiffers} of a tile of pass ${tile.pass} item ${otherIds[idDiffers]}, ${reference.engine} item ${referenceIds[idDiffers]}` };
+        return { kind: 'engines', detail: `${engine} gave sample ${idDiffers} of a tile of pass ${tile.pass} item ${otherIds[idDiffers]}, ${reference.engine} item ${ids[idDiffers]}` };
       }
+    }
+    const alone = new Uint8Array(bytes.length);
+    createTileTracer(packed, reference.engine).traceTile(tile, alone);
+    const differs = alone.findIndex((byte, i) => byte !== bytes[i]);
+    if (differs >= 0) {
+      return { kind: 'kernel', detail: `a fresh kernel traced byte ${differs} of a tile of pass ${tile.pass} as ${alone[differs]}, the one that traced the tiles before it as ${bytes[differs]}` };
     }
   }
   return null;

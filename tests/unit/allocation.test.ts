@@ -3,8 +3,8 @@
  * times as many rays must not cause more garbage collections. (A tracer that allocated even one
  * 16-byte number per ray would fill that generation every 60 000 rays: hundreds of collections
  * over the million rays traced here.) Every engine: the kernel's WebAssembly builds (which cannot
- * allocate on the JavaScript heap while tracing, but would show a host call that did), the
- * hand-written tracer while it lasts, and `js`, wasm2js's JavaScript, which does not hold yet.
+ * allocate on the JavaScript heap while tracing, but would show a host call that did), and
+ * `js`, wasm2js's JavaScript, which does not hold yet.
  *
  * KNOWN DEFECT of `js`: its globals are kept in typed arrays (scripts/build-kernel.mjs), which
  * took it from some 3 000 collections per 100 tiles to some 80, but it still allocates about two
@@ -23,7 +23,7 @@ import { REPO_ROOT } from '../support/shared.ts';
 
 const run = promisify(execFile);
 const PROBE = join(REPO_ROOT, 'tests/support/allocation-probe.ts');
-const ENGINES = ['simd', 'scalar', 'handwritten'];
+const ENGINES = ['simd', 'scalar'];
 const SAMPLES_PER_TILE = sampleCount({ pass: 5, x0: 0, y0: 0, x1: 64, y1: 64 });
 
 describe('per-ray allocation', () => {
