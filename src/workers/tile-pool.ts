@@ -82,6 +82,12 @@ function tileWeight(packed: PackedScene, tile: Tile): number {
   return sampleCount(tile) * (tile.pass === REFINE_PASS ? refineSampleWeight(packed) : 1);
 }
 
+/** Every tile of a scene's frame, in the order the pool hands them out. */
+export function planScene(packed: PackedScene): Tile[] {
+  const { width, height } = sampleBufferSize(packed);
+  return planTiles(width, height, refinesEdges(packed));
+}
+
 export class RenderCancelled extends Error {
   constructor() {
     super('render cancelled');
@@ -145,11 +151,12 @@ export class TilePool {
     return slot;
   }
 
-  /** Starts rendering `packed`, cancelling any render still running. */
-  render(packed: PackedScene, callbacks: RenderCallbacks): RenderHandle {
+  /**
+   * Starts rendering `packed`, cancelling any render still running. `tiles` (by default the whole
+   * plan, `planTiles`) may be a part of the plan: a shard's share of the frame.
+   */
+  render(packed: PackedScene, callbacks: RenderCallbacks, tiles: readonly Tile[] = planScene(packed)): RenderHandle {
     this.cancelActive();
-    const { width, height } = sampleBufferSize(packed);
-    const tiles = planTiles(width, height, refinesEdges(packed));
     let resolve!: (stats: RenderStats) => void;
     let reject!: (error: Error) => void;
     const done = new Promise<RenderStats>((res, rej) => {

@@ -7,6 +7,7 @@ import { existsSync, readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { loadSceneFile } from '../../src/node/load-scene.ts';
 import { defaultWorkerCount } from '../../src/node/node-pool.ts';
+import { compareImages } from '../../src/node/image-compare.ts';
 import { decodePng } from '../../src/node/png.ts';
 import { renderWithWorkers } from '../../src/node/render-file.ts';
 import { goldenPath, sceneNames, scenePath } from './goldens.ts';
@@ -26,8 +27,8 @@ describe('golden images of the project\'s scenes', () => {
     const { image } = await renderWithWorkers(loaded.packed!, defaultWorkerCount());
     const golden = decodePng(readFileSync(goldenPath(name)));
     expect([image.width, image.height]).toEqual([golden.width, golden.height]);
-    let differing = 0;
-    for (let i = 0; i < golden.data.length; i++) if (image.data[i] !== golden.data[i]) differing++;
-    expect(differing, `${name}: ${differing} bytes differ from ${goldenPath(name)}`).toBe(0);
+    // The comparison of `rt-render check` at its strictest (threshold 0: every channel equal).
+    const { differing, maxDelta } = compareImages(image, golden, 0);
+    expect(differing, `${name}: ${differing} pixels differ from ${goldenPath(name)} (by up to ${maxDelta})`).toBe(0);
   });
 });
