@@ -1,73 +1,44 @@
 /**
- * The CLI's logic, `rt-render SCENE.rt -o OUT.png [--workers N] [--textures DIR]`, as a
- * function of its arguments and output streams (src/cli/render.ts is the process around it):
- * renders a scene headless to PNG with a pool of worker threads running the browser's tracer.
- * Diagnostics print as FILE:LINE:COL. Bad input of any kind ends in a message and exit code 1,
- * with nothing written: the PNG goes to a temporary file that is renamed only when complete.
+ * The CLI's logic as a function of its arguments and output streams (src/cli/render.ts is the
+ * process around it; src/cli/arguments.ts its command line):
+ *
+ *   rt-render SCENE.rt -o OUT.png            one scene
+ *   rt-render SCENE… --out-dir DIR           many scenes on one warm pool of worker threads
+ *   rt-render check SCENE… --golden DIR      render and compare with golden PNGs, report, JUnit
+ *   rt-render SCENE.rt --shard I/N -o P.bin  one shard of a render; `rt-render merge` joins them
+ *
+ * Diagnostics print as FILE:LINE:COL. A scene with errors is reported and the others still run;
+ * nothing half-written is ever left: every file goes to a temporary file renamed when complete.
  */
 
-import { dirname, resolve } from 'node:path';
+import { mkdir, readFile } from 'node:fs/promises';
+import { basename, dirname, join, relative, resolve } from 'node:path';
 import { formatDiagnostic, hasErrors } from '../scene-lang/index.ts';
-import { loadSceneText } from '../node/load-scene.ts';
-import { createNodePool, defaultWorkerCount } from '../node/node-pool.ts';
-import { encodePng } from '../node/png.ts';
-import { renderOnPool } from '../node/render-file.ts';
+import { compareImages, differenceImage, sameSize } from '../node/image-compare.ts';
+import { loadSceneText, type LoadedScene } from '../node/load-scene.ts';
+import { createNodePool } from '../node/node-pool.ts';
+import { decodePng, encodePng, type RgbaImage } from '../node/png.ts';
+import { renderOnPool, type RenderResult } from '../node/render-file.ts';
 import { readSceneFile } from '../node/scene-file.ts';
+import { mergeParts, renderShard } from '../node/shards.ts';
 import { writeFileAtomically } from '../node/write-atomic.ts';
-
-const USAGE = `usage: rt-render SCENE.rt -o OUT.png [--workers N] [--textures DIR]…
-       (in the rt-studio repository: npm run render -- SCENE.rt -o OUT.png …)
-
-Renders SCENE.rt to a width × height PNG. Texture and mesh paths resolve relative to the scene
-file, and are read only from inside the scene's folder or a folder named with --textures.
-  -o, --output FILE   where to write the PNG (required)
-  -w, --workers N     worker threads (default: one per core, here ${defaultWorkerCount()})
-  -t, --textures DIR  also read textures and meshes from inside DIR (may be given more than once)
-  -q, --quiet         print diagnostics only, no summary line
-  -h, --help          show this help`;
-
-interface Options {
-  scene: string;
-  output: string;
-  workers: number;
-  textureFolders: string[];
-  quiet: boolean;
-}
+import type { TilePool } from '../workers/tile-pool.ts';
+import { parseArguments, usage, type Options } from './arguments.ts';
+import { junitXml, reportHtml, reportImageName, type CheckResult } from './check-report.ts';
+import { ProgressLine } from './progress.ts';
+import { SCENE_EXTENSION, expandScenePaths } from './scene-paths.ts';
 
 /** Where the CLI writes: the process's streams, or a test's buffers. */
 export interface CliOutput {
   readonly stdout: { write(text: string): unknown };
-  readonly stderr: { write(text: string): unknown };
+  /** `isTTY` and `columns` as Node's streams have them: the progress line is for terminals only. */
+  readonly stderr: { write(text: string): unknown; readonly isTTY?: boolean; readonly columns?: number };
 }
 
-function parseArguments(argv: string[]): Options | string {
-  let scene: string | undefined;
-  let output: string | undefined;
-  let workers = defaultWorkerCount();
-  let quiet = false;
-  const textureFolders: string[] = [];
-  for (let i = 0; i < argv.length; i++) {
-    const arg = argv[i];
-    if (arg === '-h' || arg === '--help') return USAGE;
-    if (arg === '-q' || arg === '--quiet') quiet = true;
-    else if (arg === '-o' || arg === '--output') output = argv[++i];
-    else if (arg === '-t' || arg === '--textures') {
-      const folder = argv[++i];
-      if (!folder) return `--textures expects a folder\n\n${USAGE}`;
-      textureFolders.push(folder);
-    }
-    else if (arg === '-w' || arg === '--workers') {
-      const value = argv[++i];
-      workers = Number(value);
-      if (!Number.isInteger(workers) || workers < 1 || workers > 256) return `--workers expects a whole number from 1 to 256, got ${JSON.stringify(value)}`;
-    } else if (arg.startsWith('-')) return `unknown option ${arg}\n\n${USAGE}`;
-    else if (scene === undefined) scene = arg;
-    else return `one scene at a time: got ${scene} and ${arg}`;
-  }
-  if (!scene) return `no scene given\n\n${USAGE}`;
-  if (!output) return `no output given: add -o OUT.png\n\n${USAGE}`;
-  return { scene, output, workers, textureFolders, quiet };
-}
+/** Exit statuses: all done, a scene failed (had errors, or differs from its golden), bad arguments. */
+export const EXIT_OK = 0;
+export const EXIT_FAILED = 1;
+export const EXIT_BAD_ARGUMENTS = 2;
 
 /** Runs the CLI on `argv` (the arguments after the script); resolves to the exit code. Never throws. */
 export async function runCli(argv: string[], io: CliOutput): Promise<number> {
@@ -76,65 +47,340 @@ export async function runCli(argv: string[], io: CliOutput): Promise<number> {
   } catch (error) {
     // A bug, not bad input; still a message and exit code 1 rather than a stack trace.
     io.stderr.write(`error: ${(error as Error)?.message ?? String(error)}\n`);
-    return 1;
+    return EXIT_FAILED;
+  }
+}
+
+/** The CLI's printing: progress on stderr, erased before any other line. */
+class Printer {
+  readonly progress: ProgressLine | null;
+
+  constructor(
+    private readonly io: CliOutput,
+    showProgress: boolean,
+  ) {
+    this.progress = showProgress ? new ProgressLine({ write: (text) => io.stderr.write(text), columns: io.stderr.columns }) : null;
+  }
+
+  out(line: string): void {
+    this.progress?.clear();
+    this.io.stdout.write(`${line}\n`);
+  }
+
+  err(line: string): void {
+    this.progress?.clear();
+    this.io.stderr.write(`${line}\n`);
   }
 }
 
 async function run(argv: string[], io: CliOutput): Promise<number> {
   const options = parseArguments(argv);
-  if (typeof options === 'string') {
-    const isHelp = options === USAGE;
-    (isHelp ? io.stdout : io.stderr).write(`${options}\n`);
-    return isHelp ? 0 : 2;
+  if ('error' in options) {
+    io.stderr.write(`${options.error}\n\n${usage(options.command)}\n`);
+    return EXIT_BAD_ARGUMENTS;
   }
-  // The workers start before the scene is read, so that they boot while this thread parses and
-  // compiles it (a scene with errors ends them unused). The time printed counts from here.
+  if (options.help) {
+    io.stdout.write(`${usage(options.command)}\n`);
+    return EXIT_OK;
+  }
+  const printer = new Printer(io, options.progress || (!options.quiet && io.stderr.isTTY === true));
+  if (options.command === 'merge') return merge(options, printer);
+  const scenes = await expandScenePaths(options.inputs);
+  if ('error' in scenes) {
+    io.stderr.write(`${scenes.error}\n`);
+    return EXIT_BAD_ARGUMENTS;
+  }
+  const problem = sceneListProblem(options, scenes);
+  if (problem) {
+    io.stderr.write(`${problem}\n`);
+    return EXIT_BAD_ARGUMENTS;
+  }
+  // The workers start before the first scene is read, so that they boot while this thread parses
+  // and compiles it. The time printed for one scene counts from here.
   const started = performance.now();
   const pool = createNodePool(options.workers);
   try {
-    return await renderScene(options, io, pool, started);
+    if (options.command === 'check') return await check(options, scenes, pool, printer);
+    if (options.shard) return await renderPart(options, scenes[0], pool, printer, started);
+    return await renderScenes(options, scenes, pool, printer, started);
   } finally {
     pool.close();
   }
 }
 
-async function renderScene(options: Options, io: CliOutput, pool: ReturnType<typeof createNodePool>, started: number): Promise<number> {
-  const read = await readSceneFile(options.scene);
+/** A scene's name: its file name without `.rt`, which names its PNG in --out-dir and --golden. */
+const sceneName = (scene: string) => basename(scene, SCENE_EXTENSION);
+
+/** Why these scenes cannot go with these options (one output file, clashing names), or null. */
+function sceneListProblem(options: Options, scenes: readonly string[]): string | null {
+  if (options.command === 'render' && options.output && scenes.length > 1) {
+    return `${options.shard ? '--shard renders one scene' : '-o names one file'}, but ${scenes.length} scenes were given (${scenes.slice(0, 3).join(', ')}${scenes.length > 3 ? ', …' : ''})${options.shard ? '' : ': use --out-dir DIR'}`;
+  }
+  if (options.command === 'check' || options.outDir) {
+    const byName = new Map<string, string>();
+    for (const scene of scenes) {
+      const other = byName.get(sceneName(scene));
+      if (other) return `${other} and ${scene} have the same name, so both would be ${sceneName(scene)}.png; rename one or run them separately`;
+      byName.set(sceneName(scene), scene);
+    }
+  }
+  return null;
+}
+
+/** Reads, compiles and packs a scene, printing its diagnostics; null when it has errors. */
+async function loadScene(scene: string, options: Options, printer: Printer): Promise<(LoadedScene & { packed: NonNullable<LoadedScene['packed']>; scene: NonNullable<LoadedScene['scene']> }) | { error: string }> {
+  const read = await readSceneFile(scene);
   if ('error' in read) {
     const place = read.line === undefined ? '' : `:${read.line}:${read.column}`;
-    io.stderr.write(`${options.scene}${place}: error: ${read.error}\n${options.scene}: nothing rendered\n`);
-    return 1;
+    printer.err(`${scene}${place}: error: ${read.error}`);
+    printer.err(`${scene}: nothing rendered`);
+    return { error: read.error };
   }
-  const roots = [dirname(resolve(options.scene)), ...options.textureFolders.map((folder) => resolve(folder))];
-  const loaded = await loadSceneText(read.text, options.scene, roots);
-  for (const diagnostic of loaded.diagnostics) io.stderr.write(`${formatDiagnostic(options.scene, diagnostic)}\n`);
+  const roots = [dirname(resolve(scene)), ...options.textureFolders.map((folder) => resolve(folder))];
+  const loaded = await loadSceneText(read.text, scene, roots);
+  for (const diagnostic of loaded.diagnostics) printer.err(formatDiagnostic(scene, diagnostic));
   if (hasErrors(loaded.diagnostics) || !loaded.packed || !loaded.scene) {
     const errors = loaded.diagnostics.filter((d) => d.severity === 'error').length;
-    io.stderr.write(`${options.scene}: ${errors} error${errors === 1 ? '' : 's'}; nothing rendered\n`);
-    return 1;
+    const message = `${errors} error${errors === 1 ? '' : 's'}; nothing rendered`;
+    printer.err(`${scene}: ${message}`);
+    return { error: `the scene has ${message}` };
   }
-  let result;
+  return loaded as LoadedScene & { packed: NonNullable<LoadedScene['packed']>; scene: NonNullable<LoadedScene['scene']> };
+}
+
+/** What a batch's progress line calls a scene: `[3/24] name.rt`, or the file alone. */
+const progressLabel = (scene: string, index: number, count: number) => (count > 1 ? `[${index + 1}/${count}] ${basename(scene)}` : basename(scene));
+
+/** Loads and renders one scene with the progress line; the error's text when it has errors or the render fails. */
+async function renderOne(scene: string, label: string, options: Options, pool: TilePool, printer: Printer, started = performance.now()) {
+  const loaded = await loadScene(scene, options, printer);
+  if ('error' in loaded) return loaded;
+  printer.progress?.begin(label);
   try {
-    result = await renderOnPool(pool, loaded.packed, started);
+    const result = await renderOnPool(pool, loaded.packed, started, {
+      onProgress: (progress) => printer.progress?.update(progress),
+      onWorkerError: (message) => printer.err(`warning: ${message}`),
+    });
+    printer.progress?.clear();
+    return { loaded, result };
   } catch (error) {
-    io.stderr.write(`${options.scene}: the render failed: ${(error as Error).message}; nothing written\n`);
-    return 1;
+    printer.err(`${scene}: the render failed: ${(error as Error).message}; nothing written`);
+    return { error: `the render failed: ${(error as Error).message}` };
+  }
+}
+
+const plural = (count: number, noun: string) => `${count} ${noun}${count === 1 ? '' : 's'}`;
+
+/** The one-line summary of a written render. */
+function renderSummary(output: string, result: RenderResult, loaded: LoadedScene, workers: number): string {
+  const { rays } = result;
+  const total = rays.camera + rays.shadow + rays.reflected + rays.transmitted;
+  return (
+    `${output}: ${loaded.scene!.width}×${loaded.scene!.height}, ${result.samples} samples, ${total} rays ` +
+    `(camera ${rays.camera}, shadow ${rays.shadow}, reflected ${rays.reflected}, through ${rays.transmitted}), ` +
+    `${result.msTotal.toFixed(0)} ms on ${plural(workers, 'worker')}`
+  );
+}
+
+async function renderScenes(options: Options, scenes: readonly string[], pool: TilePool, printer: Printer, started: number): Promise<number> {
+  if (options.outDir) await mkdir(options.outDir, { recursive: true });
+  const failed: string[] = [];
+  for (const [i, scene] of scenes.entries()) {
+    const output = options.output ?? join(options.outDir!, `${sceneName(scene)}.png`);
+    const rendered = await renderOne(scene, progressLabel(scene, i, scenes.length), options, pool, printer, i === 0 ? started : performance.now());
+    if ('error' in rendered) {
+      failed.push(scene);
+      continue;
+    }
+    try {
+      await writeFileAtomically(output, encodePng(rendered.result.image));
+    } catch (error) {
+      printer.err(`${output}: cannot write the PNG: ${(error as Error).message}`);
+      failed.push(scene);
+      continue;
+    }
+    if (!options.quiet) printer.out(renderSummary(output, rendered.result, rendered.loaded, options.workers));
+  }
+  if (options.outDir && !options.quiet) {
+    const seconds = ((performance.now() - started) / 1000).toFixed(2);
+    const failures = failed.length > 0 ? `, ${failed.length} not (${failed.join(', ')})` : '';
+    printer.out(`${plural(scenes.length, 'scene')} in ${seconds} s: ${scenes.length - failed.length} written to ${options.outDir}${failures}`);
+  }
+  return failed.length > 0 ? EXIT_FAILED : EXIT_OK;
+}
+
+async function renderPart(options: Options, scene: string, pool: TilePool, printer: Printer, started: number): Promise<number> {
+  const shard = options.shard!;
+  const loaded = await loadScene(scene, options, printer);
+  if ('error' in loaded) return EXIT_FAILED;
+  printer.progress?.begin(`${basename(scene)} shard ${shard.index}/${shard.count}`);
+  let part;
+  try {
+    part = await renderShard(pool, loaded.packed, shard, {
+      onProgress: (progress) => printer.progress?.update(progress),
+      onWorkerError: (message) => printer.err(`warning: ${message}`),
+    });
+  } catch (error) {
+    printer.err(`${scene}: the render failed: ${(error as Error).message}; nothing written`);
+    return EXIT_FAILED;
   }
   try {
-    await writeFileAtomically(options.output, encodePng(result.image));
+    await writeFileAtomically(options.output!, part.bytes);
   } catch (error) {
-    io.stderr.write(`${options.output}: cannot write the PNG: ${(error as Error).message}\n`);
-    return 1;
+    printer.err(`${options.output}: cannot write the part: ${(error as Error).message}`);
+    return EXIT_FAILED;
   }
   if (!options.quiet) {
-    const { rays } = result;
+    const { rays } = part.stats;
     const total = rays.camera + rays.shadow + rays.reflected + rays.transmitted;
-    const scene = loaded.scene;
-    io.stdout.write(
-      `${options.output}: ${scene.width}×${scene.height}, ${result.samples} samples, ${total} rays ` +
-        `(camera ${rays.camera}, shadow ${rays.shadow}, reflected ${rays.reflected}, through ${rays.transmitted}), ` +
-        `${result.msTotal.toFixed(0)} ms on ${options.workers} worker${options.workers === 1 ? '' : 's'}\n`,
-    );
+    const ms = (performance.now() - started).toFixed(0);
+    printer.out(`${options.output}: shard ${shard.index}/${shard.count} of ${scene}, ${part.tiles} of ${part.planTiles} tiles, ${total} rays, ${ms} ms on ${plural(options.workers, 'worker')}`);
   }
-  return 0;
+  return EXIT_OK;
+}
+
+async function merge(options: Options, printer: Printer): Promise<number> {
+  const started = performance.now();
+  const inputs = [];
+  for (const name of options.inputs) {
+    try {
+      inputs.push({ name, bytes: new Uint8Array(await readFile(name)) });
+    } catch (error) {
+      printer.err(`${name}: error: cannot read the part: ${(error as Error).message}`);
+      return EXIT_FAILED;
+    }
+  }
+  const merged = mergeParts(inputs);
+  if ('error' in merged) {
+    printer.err(`error: ${merged.error}; nothing written`);
+    return EXIT_FAILED;
+  }
+  try {
+    await writeFileAtomically(options.output!, encodePng(merged.image));
+  } catch (error) {
+    printer.err(`${options.output}: cannot write the PNG: ${(error as Error).message}`);
+    return EXIT_FAILED;
+  }
+  if (!options.quiet) printer.out(`${options.output}: ${merged.image.width}×${merged.image.height}, merged from ${plural(merged.shards, 'shard')} in ${(performance.now() - started).toFixed(0)} ms`);
+  return EXIT_OK;
+}
+
+/** How many differing pixels `check` allows in an image of `total` pixels, and how to say so. */
+function allowance(options: Options): { allows: (differing: number, total: number) => boolean; text: string } {
+  if (options.maxDiffRatio !== undefined) {
+    const ratio = options.maxDiffRatio;
+    return { allows: (differing, total) => differing / total <= ratio, text: `at most ${ratio} of the pixels (--max-diff-ratio)` };
+  }
+  const pixels = options.maxDiffPixels ?? 0;
+  return { allows: (differing) => differing <= pixels, text: `at most ${plural(pixels, 'pixel')}` };
+}
+
+/** The golden of a scene: its image, or that there is none, or why it cannot be read. */
+async function readGolden(path: string): Promise<RgbaImage | 'missing' | { error: string }> {
+  let bytes;
+  try {
+    bytes = await readFile(path);
+  } catch (error) {
+    if ((error as NodeJS.ErrnoException).code === 'ENOENT') return 'missing';
+    return { error: `cannot read the golden ${path}: ${(error as Error).message}` };
+  }
+  try {
+    return decodePng(bytes);
+  } catch (error) {
+    return { error: `the golden ${path} is not a PNG that can be read (${(error as Error).message})` };
+  }
+}
+
+async function check(options: Options, scenes: readonly string[], pool: TilePool, printer: Printer): Promise<number> {
+  const started = performance.now();
+  const golden = options.golden!;
+  const { allows, text: allowedText } = allowance(options);
+  if (options.report) await mkdir(options.report, { recursive: true });
+  if (options.update) await mkdir(golden, { recursive: true });
+  const results: CheckResult[] = [];
+  for (const [i, scene] of scenes.entries()) {
+    const sceneStarted = performance.now();
+    const name = sceneName(scene);
+    const goldenPath = join(golden, `${name}.png`);
+    const base = { scene, name, figures: [] as [string, string][], images: {} as CheckResult['images'] };
+    const finish = (result: Omit<CheckResult, 'seconds'>) => {
+      results.push({ ...result, seconds: (performance.now() - sceneStarted) / 1000 });
+      const mark = { passed: 'pass', failed: 'FAIL', error: 'FAIL', updated: 'updated' }[result.status];
+      if (result.status === 'failed' || result.status === 'error') printer.err(`${mark} ${scene}: ${result.message}`);
+      else if (!options.quiet) printer.out(`${mark} ${scene}: ${result.message}`);
+    };
+    const rendered = await renderOne(scene, progressLabel(scene, i, scenes.length), options, pool, printer);
+    if ('error' in rendered) {
+      finish({ ...base, status: 'error', message: rendered.error, figures: [['scene', scene]] });
+      continue;
+    }
+    const actual = rendered.result.image;
+    const expected = await readGolden(goldenPath);
+    const size = (image: RgbaImage) => `${image.width}×${image.height}`;
+    let failure: { message: string; figures: [string, string][]; diff?: RgbaImage } | null = null;
+    let passMessage = '';
+    if (expected === 'missing') {
+      failure = { message: `no golden image at ${goldenPath}; run with --update to write it`, figures: [['golden', `${goldenPath} (missing)`]] };
+    } else if ('error' in expected) {
+      failure = { message: expected.error, figures: [['golden', goldenPath]] };
+    } else if (!sameSize(actual, expected)) {
+      failure = { message: `the image is ${size(actual)}, but its golden ${goldenPath} is ${size(expected)}`, figures: [['actual size', size(actual)], ['golden size', size(expected)], ['golden', goldenPath]] };
+    } else {
+      const difference = compareImages(actual, expected, options.threshold);
+      const share = `${difference.differing} of ${difference.total} (${((100 * difference.differing) / difference.total).toPrecision(3)}%)`;
+      const figures: [string, string][] = [
+        ['differing pixels', share],
+        ['threshold', `a channel differs by more than ${options.threshold}`],
+        ['allowed', allowedText],
+        ['largest channel difference', String(difference.maxDelta)],
+        ['golden', goldenPath],
+      ];
+      if (allows(difference.differing, difference.total)) {
+        passMessage = `${plural(difference.differing, 'pixel')} of ${difference.total} over the threshold (${allowedText})`;
+      } else {
+        failure = {
+          message: `${plural(difference.differing, 'pixel')} differ${difference.differing === 1 ? 's' : ''} by more than ${options.threshold} (up to ${difference.maxDelta}); ${allowedText} may`,
+          figures,
+          diff: differenceImage(actual, expected, options.threshold),
+        };
+      }
+    }
+    if (!failure) {
+      finish({ ...base, status: 'passed', message: passMessage });
+      continue;
+    }
+    if (options.update) {
+      await writeFileAtomically(goldenPath, encodePng(actual));
+      finish({ ...base, status: 'updated', message: `golden written to ${goldenPath} (${failure.message})` });
+      continue;
+    }
+    const images: { actual?: string; expected?: string; diff?: string } = {};
+    if (options.report) {
+      const save = async (which: 'actual' | 'expected' | 'diff', image: RgbaImage) => {
+        images[which] = reportImageName(name, which);
+        await writeFileAtomically(join(options.report!, images[which]!), encodePng(image));
+      };
+      await save('actual', actual);
+      if (typeof expected === 'object' && !('error' in expected)) await save('expected', expected);
+      if (failure.diff) await save('diff', failure.diff);
+      failure.figures.push(...Object.entries(images).map(([which, file]) => [which, join(options.report!, file)] as [string, string]));
+    }
+    finish({ ...base, status: 'failed', message: failure.message, figures: failure.figures, images });
+  }
+  const seconds = (performance.now() - started) / 1000;
+  const count = (status: CheckResult['status']) => results.filter((r) => r.status === status).length;
+  const failed = count('failed') + count('error');
+  if (options.report) {
+    const index = join(options.report, 'index.html');
+    await writeFileAtomically(index, new TextEncoder().encode(reportHtml(results, { golden: relative(options.report, golden) || '.', threshold: options.threshold, allowed: allowedText })));
+  }
+  if (options.junit) {
+    await mkdir(dirname(resolve(options.junit)), { recursive: true });
+    await writeFileAtomically(options.junit, new TextEncoder().encode(junitXml(results, seconds, new Date())));
+  }
+  const updated = count('updated') > 0 ? `, ${count('updated')} golden${count('updated') === 1 ? '' : 's'} written` : '';
+  const summary = `${plural(results.length, 'scene')} checked in ${seconds.toFixed(2)} s: ${count('passed')} passed, ${failed} failed${updated}`;
+  if (failed > 0) printer.err(`${summary}${options.report ? `; report: ${join(options.report, 'index.html')}` : ''}`);
+  else if (!options.quiet) printer.out(summary);
+  return failed > 0 ? EXIT_FAILED : EXIT_OK;
 }

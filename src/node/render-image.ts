@@ -4,9 +4,14 @@ import type { PackedScene } from '../tracer/index.ts';
 import { imageSize, resolvePixels, supersampling, type SampleImage } from '../tracer/index.ts';
 import type { RgbaImage } from './png.ts';
 
+/** The shown `width × height` image of a sample buffer traced at `supersample` (see `supersampling`). */
+export function resolveImage(samples: SampleImage, supersample: number, width: number, height: number): RgbaImage {
+  const data = new Uint8Array(width * height * 4);
+  resolvePixels(samples, supersample, width, height, data);
+  return { width, height, data };
+}
+
 export function shownImage(packed: PackedScene, samples: SampleImage): RgbaImage {
   const { width, height } = imageSize(packed);
-  const data = new Uint8Array(width * height * 4);
-  resolvePixels(samples, supersampling(packed), width, height, data);
-  return { width, height, data };
+  return resolveImage(samples, supersampling(packed), width, height);
 }

@@ -88,7 +88,8 @@ describe('rt-render', () => {
       [['x.rt'], 'no output given: add -o OUT.png'],
       [['x.rt', '-o', 'y.png', '--workers', 'many'], '--workers expects a whole number from 1 to 256, got "many"'],
       [['x.rt', '-o', 'y.png', '--colour'], 'unknown option --colour'],
-      [['x.rt', 'z.rt', '-o', 'y.png'], 'one scene at a time: got x.rt and z.rt'],
+      // Many scenes go to a folder (--out-dir), not to one file.
+      [['x.rt', 'z.rt', '-o', 'y.png'], '-o names one file, but 2 scenes were given (x.rt, z.rt): use --out-dir DIR'],
     ];
     for (const [args, message] of cases) {
       const result = await render(args);

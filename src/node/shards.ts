@@ -1,0 +1,151 @@
+/**
+ * Splitting a render across processes or machines: `--shard I/N` traces every N-th tile of the
+ * frame's plan (from the I-th), into a part file (`part-file.ts`), and a merge paints every
+ * part's tiles into one buffer. Tiles trace the same wherever and in whatever order they are
+ * traced, so the merged image is byte for byte the whole render's.
+ */
+
+import { SampleImage, sampleBufferSize, sampleCount, supersampling, imageSize, refinesEdges, planTiles, type PackedScene, type Tile } from '../tracer/index.ts';
+import { planScene, type TilePool } from '../workers/tile-pool.ts';
+import { PART_TILE_SAMPLE_BYTES, PartKind, readPart, rendererDigest, sceneDigest, writePart, type Part, type PartHeader, type PartTile } from './part-file.ts';
+import type { RgbaImage } from './png.ts';
+import { resolveImage } from './render-image.ts';
+import { traceOnPool, type TraceOptions } from './render-file.ts';
+
+/** One shard of N: `index` from 1 to `count`. */
+export interface Shard {
+  readonly index: number;
+  readonly count: number;
+}
+
+/** The most shards a frame is cut into (far more than machines anyone spreads one image over). */
+export const MAX_SHARDS = 10_000;
+
+/** Reads `I/N` (1 ≤ I ≤ N ≤ MAX_SHARDS), or says why it is not a shard. */
+export function parseShard(text: string): Shard | string {
+  const match = /^(\d+)\/(\d+)$/.exec(text.trim());
+  const why = `--shard expects I/N, shard I of N, with 1 ≤ I ≤ N ≤ ${MAX_SHARDS} (as 2/4), got ${JSON.stringify(text)}`;
+  if (!match) return why;
+  const index = Number(match[1]);
+  const count = Number(match[2]);
+  if (count < 1 || count > MAX_SHARDS || index < 1 || index > count) return why;
+  return { index, count };
+}
+
+/** Whether tile `planIndex` of the plan is the shard's: every N-th tile, which spreads each pass's cost. */
+export const isShardTile = (planIndex: number, shard: Shard) => planIndex % shard.count === shard.index - 1;
+
+/** Traces the shard's tiles of `packed` and returns its part file's bytes. */
+export async function renderShard(pool: TilePool, packed: PackedScene, shard: Shard, options: Pick<TraceOptions, 'onProgress' | 'onWorkerError'> = {}) {
+  const plan = planScene(packed);
+  const indexOf = new Map<Tile, number>(plan.map((tile, i) => [tile, i]));
+  const mine = plan.filter((_, i) => isShardTile(i, shard));
+  const tiles: PartTile[] = [];
+  const stats = await traceOnPool(pool, packed, {
+    ...options,
+    tiles: mine,
+    // The pool hands back the very tile objects it was given.
+    onTile: (tile, samples) => tiles.push({ index: indexOf.get(tile)!, samples }),
+  });
+  tiles.sort((a, b) => a.index - b.index);
+  const buffer = sampleBufferSize(packed);
+  const shown = imageSize(packed);
+  const bytes = writePart({
+    header: {
+      kind: PartKind.Tiles,
+      index: shard.index,
+      count: shard.count,
+      sceneDigest: sceneDigest(packed),
+      rendererDigest: rendererDigest(),
+      width: shown.width,
+      height: shown.height,
+      bufferWidth: buffer.width,
+      bufferHeight: buffer.height,
+      supersample: supersampling(packed),
+      refines: refinesEdges(packed),
+      planTiles: plan.length,
+      sampleRange: [0, 0],
+    },
+    tiles,
+  });
+  return { bytes, tiles: mine.length, planTiles: plan.length, stats };
+}
+
+/** A part file as the merge is given it: a name for messages, and its bytes. */
+export interface PartInput {
+  readonly name: string;
+  readonly bytes: Uint8Array;
+}
+
+/** The fields of a header every part of one frame shares, with how a mismatch is told. */
+const FRAME_FIELDS: readonly { readonly differs: (a: PartHeader, b: PartHeader) => boolean; readonly say: (h: PartHeader) => string; readonly what: string }[] = [
+  { what: 'another kind of part', differs: (a, b) => a.kind !== b.kind, say: (h) => (h.kind === PartKind.Tiles ? 'tiles' : 'sample ranges') },
+  { what: 'another renderer version', differs: (a, b) => a.rendererDigest !== b.rendererDigest, say: (h) => `renderer ${h.rendererDigest.slice(0, 12)}` },
+  { what: 'another scene', differs: (a, b) => a.sceneDigest !== b.sceneDigest, say: (h) => `scene ${h.sceneDigest.slice(0, 12)}` },
+  {
+    what: 'another size',
+    differs: (a, b) => a.width !== b.width || a.height !== b.height || a.bufferWidth !== b.bufferWidth || a.bufferHeight !== b.bufferHeight || a.supersample !== b.supersample,
+    say: (h) => `${h.width}×${h.height} (traced at ${h.bufferWidth}×${h.bufferHeight})`,
+  },
+  { what: 'another plan', differs: (a, b) => a.refines !== b.refines || a.planTiles !== b.planTiles, say: (h) => `${h.planTiles} tiles${h.refines ? ', refined' : ''}` },
+  { what: 'another shard count', differs: (a, b) => a.count !== b.count, say: (h) => `shard ${h.index}/${h.count}` },
+];
+
+/**
+ * Assembles parts into the frame's image, or says which part is wrong and how: unreadable, of
+ * another frame (scene, size, renderer, shard count), repeated, missing, or with tiles that do
+ * not fit. Parts may come in any order.
+ */
+export function mergeParts(inputs: readonly PartInput[]): { readonly image: RgbaImage; readonly shards: number } | { readonly error: string } {
+  if (inputs.length === 0) return { error: 'no parts given' };
+  const parts: { name: string; part: Part }[] = [];
+  for (const input of inputs) {
+    const part = readPart(input.bytes);
+    if ('error' in part) return { error: `${input.name}: ${part.error}` };
+    parts.push({ name: input.name, part });
+  }
+  const first = parts[0];
+  for (const { name, part } of parts.slice(1)) {
+    for (const field of FRAME_FIELDS) {
+      if (field.differs(part.header, first.part.header)) {
+        return { error: `${name}: ${field.what} (${field.say(part.header)}) than ${first.name} (${field.say(first.part.header)}); the parts of one render come from one scene and one build` };
+      }
+    }
+  }
+  const header = first.part.header;
+  if (header.kind !== PartKind.Tiles) return { error: `${first.name}: a part of sample ranges; merging those comes with the path tracer, and this rt-render has none` };
+  const byShard = new Map<number, string>();
+  for (const { name, part } of parts) {
+    const other = byShard.get(part.header.index);
+    if (other !== undefined) return { error: `${name}: shard ${part.header.index}/${header.count} again (${other} is that shard too)` };
+    byShard.set(part.header.index, name);
+  }
+  const missing: number[] = [];
+  for (let index = 1; index <= header.count; index++) if (!byShard.has(index)) missing.push(index);
+  if (missing.length > 0) {
+    const listed = missing.length > 10 ? `${missing.slice(0, 10).join(', ')} and ${missing.length - 10} more` : missing.join(', ');
+    return { error: `shard${missing.length === 1 ? '' : 's'} ${listed} of ${header.count} missing: the ${parts.length} parts given are shard${parts.length === 1 ? '' : 's'} ${[...byShard.keys()].sort((a, b) => a - b).join(', ')}` };
+  }
+  const plan = planTiles(header.bufferWidth, header.bufferHeight, header.refines);
+  if (plan.length !== header.planTiles) return { error: `${first.name}: its frame has ${header.planTiles} tiles, but this rt-render cuts it into ${plan.length}` };
+  const samplesOf: (Uint8Array | undefined)[] = new Array(plan.length);
+  for (const { name, part } of parts) {
+    const shard = { index: part.header.index, count: header.count };
+    for (const tile of (part as Extract<Part, { tiles: unknown }>).tiles) {
+      if (tile.index >= plan.length || !isShardTile(tile.index, shard)) return { error: `${name}: tile ${tile.index} is not one of shard ${shard.index}/${shard.count}'s` };
+      if (samplesOf[tile.index]) return { error: `${name}: tile ${tile.index} is in the part twice` };
+      const expected = sampleCount(plan[tile.index]) * PART_TILE_SAMPLE_BYTES;
+      if (tile.samples.length !== expected) return { error: `${name}: tile ${tile.index} has ${tile.samples.length} bytes of samples, not ${expected}` };
+      samplesOf[tile.index] = tile.samples;
+    }
+  }
+  const absent = samplesOf.findIndex((samples) => samples === undefined);
+  if (plan.length > 0 && (absent >= 0 || samplesOf.length < plan.length)) {
+    const index = absent >= 0 ? absent : samplesOf.length;
+    return { error: `${byShard.get((index % header.count) + 1)}: tile ${index} of its shard is missing` };
+  }
+  // In plan order, as the whole render paints them.
+  const samples = new SampleImage(header.bufferWidth, header.bufferHeight);
+  plan.forEach((tile, i) => samples.paintTile(tile, samplesOf[i]!));
+  return { image: resolveImage(samples, header.supersample, header.width, header.height), shards: header.count };
+}
