@@ -6,8 +6,8 @@
  * data for the compiler.
  */
 
-import { readFile, realpath, stat } from 'node:fs/promises';
-import { dirname, isAbsolute, relative, resolve } from 'node:path';
+import { lstat, readFile, realpath, stat } from 'node:fs/promises';
+import { dirname, isAbsolute, relative, resolve, sep } from 'node:path';
 import { fileTooLarge, type AssetFailure, type AssetKind } from '../assets/asset-kind.ts';
 
 /** `file` with its symbolic links resolved, or as given when it does not exist. */
@@ -19,14 +19,45 @@ async function realFile(file: string): Promise<string> {
   }
 }
 
-/** Why `file` may not be read when files must come from `roots`, or null. */
-async function outsideRoots(file: string, roots: readonly string[], noun: string): Promise<AssetFailure | null> {
-  const real = await realFile(file);
-  for (const root of roots) {
-    const within = relative(await realFile(resolve(root)), real);
-    if (within !== '' && !within.startsWith('..') && !isAbsolute(within)) return null;
+const isInside = (folder: string, path: string) => {
+  const within = relative(folder, path);
+  return within !== '' && !within.startsWith('..') && !isAbsolute(within);
+};
+
+/**
+ * The symbolic link on the way to `file` (below one of `roots`, as written) whose target is
+ * outside every real root, and that target; null when no link leads out.
+ */
+async function linkLeadingOut(file: string, roots: readonly string[], realRoots: readonly string[]): Promise<{ link: string; target: string } | null> {
+  const parts = file.split(sep);
+  for (let end = 2; end <= parts.length; end++) {
+    const prefix = parts.slice(0, end).join(sep);
+    if (!roots.some((root) => isInside(resolve(root), prefix))) continue;
+    const isLink = await lstat(prefix).then((s) => s.isSymbolicLink(), () => false);
+    if (!isLink) continue;
+    const target = await realFile(prefix);
+    if (!realRoots.some((root) => isInside(root, target) || root === target)) return { link: prefix, target };
   }
-  return { error: `it resolves to ${file}, outside the folders ${noun} are read from (${roots.join(', ')}); allow its folder with --textures` };
+  return null;
+}
+
+/**
+ * Why `file` may not be read when files must come from `roots`, or null. A link out of the roots
+ * is named with its target, and the message says which folder to allow, since asset folders
+ * shared through links are common.
+ */
+async function outsideRoots(file: string, roots: readonly string[], noun: string, sceneFolder: string): Promise<AssetFailure | null> {
+  const real = await realFile(file);
+  const realRoots = await Promise.all(roots.map((root) => realFile(resolve(root))));
+  if (realRoots.some((root) => isInside(root, real))) return null;
+  const from = `outside the folders ${noun} are read from (${roots.join(', ')})`;
+  const link = await linkLeadingOut(file, roots, realRoots);
+  if (link) {
+    const name = isInside(sceneFolder, link.link) ? relative(sceneFolder, link.link) : link.link;
+    const allow = (await stat(link.target).then((s) => s.isDirectory(), () => false)) ? link.target : dirname(link.target);
+    return { error: `${name} is a link to ${link.target}, ${from}; allow it with --textures ${allow}` };
+  }
+  return { error: `it resolves to ${real}, ${from}; allow its folder with --textures` };
 }
 
 /**
@@ -44,7 +75,7 @@ export async function loadNodeAssets<Load>(
   await Promise.all(
     requests.map(async ({ path }) => {
       const file = resolve(folder, path);
-      const refused = roots ? await outsideRoots(file, roots, kind.noun) : null;
+      const refused = roots ? await outsideRoots(file, roots, kind.noun, folder) : null;
       if (refused) {
         loads.set(path, refused);
         return;

@@ -89,6 +89,27 @@ describe('textures and output in the CLI', () => {
     expect(result.stderr).toContain('outside the folders textures are read from');
   });
 
+  it('names a linked texture folder and its target, and says how to allow it', async () => {
+    const { realpathSync, symlinkSync } = await import('node:fs');
+    // A scene folder whose tex/ is a link to a folder elsewhere, as shared asset folders are.
+    const elsewhere = join(root, 'elsewhere', 'tex');
+    mkdirSync(elsewhere, { recursive: true });
+    writeFileSync(join(elsewhere, 'earth.png'), 'not an image, but readable');
+    const sceneDir = join(root, 'linked-scene');
+    mkdirSync(sceneDir, { recursive: true });
+    if (!existsSync(join(sceneDir, 'tex'))) symlinkSync(elsewhere, join(sceneDir, 'tex'));
+    const linked = join(sceneDir, 'earth.rt');
+    writeFileSync(linked, 'global {\n width 8\n height 8\n}\nitem {\n type plane\n tex tex/earth.png\n}\n');
+    const target = realpathSync(elsewhere);
+    const refused = await cli([linked, '-o', join(root, 'd.png'), '--workers', '1']);
+    expect(refused.stderr).toContain(
+      `${linked}:7:6: warning: tex: cannot use "tex/earth.png": tex is a link to ${target}, outside the folders textures are read from (${sceneDir}); allow it with --textures ${target}`,
+    );
+    // The advice works: with that folder allowed the file is read (and found not to be an image).
+    const allowed = await cli([linked, '-o', join(root, 'd.png'), '--workers', '1', '--textures', target]);
+    expect(allowed.stderr).toContain('it is neither a PNG nor a JPEG file');
+  });
+
   it('writes nothing, not even a temporary file, when the PNG cannot be written', async () => {
     const good = join(root, 'good.rt');
     writeFileSync(good, 'global {\n width 8\n height 8\n}\nitem {\n type sphere\n}\n');
