@@ -81,7 +81,7 @@ export interface PartInput {
 const FRAME_FIELDS: readonly { readonly differs: (a: PartHeader, b: PartHeader) => boolean; readonly say: (h: PartHeader) => string; readonly what: string }[] = [
   { what: 'another kind of part', differs: (a, b) => a.kind !== b.kind, say: (h) => (h.kind === PartKind.Tiles ? 'tiles' : 'sample ranges') },
   { what: 'another renderer version', differs: (a, b) => a.rendererDigest !== b.rendererDigest, say: (h) => `renderer ${h.rendererDigest.slice(0, 12)}` },
-  { what: 'another scene', differs: (a, b) => a.sceneDigest !== b.sceneDigest, say: (h) => `scene ${h.sceneDigest.slice(0, 12)}` },
+  { what: 'another scene', differs: (a, b) => a.sceneDigest !== b.sceneDigest, say: (h) => `${h.width}×${h.height}, scene ${h.sceneDigest.slice(0, 12)}` },
   {
     what: 'another size',
     differs: (a, b) => a.width !== b.width || a.height !== b.height || a.bufferWidth !== b.bufferWidth || a.bufferHeight !== b.bufferHeight || a.supersample !== b.supersample,
