@@ -117,6 +117,7 @@ export function mergeParts(inputs: readonly PartInput[]): { readonly image: Rgba
   const byShard = new Map<number, string>();
   for (const { name, part } of parts) {
     const other = byShard.get(part.header.index);
+    if (other === name) return { error: `${name}: given twice` };
     if (other !== undefined) return { error: `${name}: shard ${part.header.index}/${header.count} again (${other} is that shard too)` };
     byShard.set(part.header.index, name);
   }

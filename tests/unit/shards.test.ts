@@ -108,7 +108,8 @@ describe('merging shards', () => {
     const parts: { name: string; bytes: Uint8Array }[] = [];
     for (let index = 1; index <= 3; index++) parts.push({ name: `part-${index}.bin`, bytes: (await renderShard(pool, one, { index, count: 3 })).bytes });
     expect(mergeParts([parts[0], parts[2]])).toEqual({ error: 'shard 2 of 3 missing: the 2 parts given are shards 1, 3' });
-    expect(mergeParts([parts[0], parts[1], parts[1], parts[2]])).toEqual({ error: 'part-2.bin: shard 2/3 again (part-2.bin is that shard too)' });
+    expect(mergeParts([parts[0], parts[1], parts[1], parts[2]])).toEqual({ error: 'part-2.bin: given twice' });
+    expect(mergeParts([parts[0], parts[1], { ...parts[1], name: 'copy.bin' }, parts[2]])).toEqual({ error: 'copy.bin: shard 2/3 again (part-2.bin is that shard too)' });
     expect(mergeParts([])).toEqual({ error: 'no parts given' });
     const damaged = { name: 'part-3.bin', bytes: parts[2].bytes.slice(0, 200) };
     expect(mergeParts([parts[0], parts[1], damaged])).toEqual({ error: expect.stringMatching(/^part-3\.bin: .*cut short/) });
