@@ -231,6 +231,11 @@ describe('rt-render check', () => {
     expect(xml).toContain(`<error message="the scene has 1 error; nothing rendered" type="scene-error">`);
     expect(xml).toContain('[[ATTACHMENT|ball-diff.png]]');
     writeFileSync(missing, tinyBytes);
+    // A golden that is not a PNG is a failure that says so.
+    writeFileSync(join(golden, 'wide.png'), 'not a PNG');
+    const unreadable = await cli(['check', join(scenes, 'wide.rt'), '--golden', golden, ...W]);
+    expect(unreadable.code).toBe(1);
+    expect(unreadable.stderr).toContain(`FAIL ${join(scenes, 'wide.rt')}: the golden ${join(golden, 'wide.png')} is not a PNG that can be read (`);
   });
 
   it('writes the goldens that are missing or fail with --update, and leaves the passing ones alone', async () => {

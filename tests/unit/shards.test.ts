@@ -120,6 +120,8 @@ describe('merging shards', () => {
     expect(mergeParts([parts[0], sameSize, parts[2]])).toEqual({ error: expect.stringMatching(/^forged-2\.bin: another scene \(640×480, scene [0-9a-f]{12}\) than part-1\.bin/) });
     const otherBuild = { name: 'old-2.bin', bytes: reseal(parts[1].bytes, (view) => view.setUint8(56, view.getUint8(56) ^ 0xff)) };
     expect(mergeParts([parts[0], otherBuild, parts[2]])).toEqual({ error: expect.stringMatching(/^old-2\.bin: another renderer version/) });
+    const sums = writePart({ header: { ...header, kind: PartKind.Samples, index: 1, count: 1, planTiles: 0, sampleRange: [0, 16] }, sums: new Float64Array(8 * 4 * 3) });
+    expect(mergeParts([{ name: 'sums.bin', bytes: sums }])).toEqual({ error: 'sums.bin: a part of sample ranges; merging those comes with the path tracer, and this rt-render has none' });
     const fourths = { name: 'part-2-of-4.bin', bytes: (await renderShard(pool, one, { index: 2, count: 4 })).bytes };
     expect(mergeParts([parts[0], fourths, parts[2]])).toEqual({ error: expect.stringMatching(/^part-2-of-4\.bin: another shard count \(shard 2\/4\)/) });
   });
