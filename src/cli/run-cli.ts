@@ -17,7 +17,8 @@ import { formatDiagnostic, hasErrors } from '../scene-lang/index.ts';
 import { compareImages, differenceImage, sameSize } from '../node/image-compare.ts';
 import { loadSceneText, type LoadedScene } from '../node/load-scene.ts';
 import { createNodePool } from '../node/node-pool.ts';
-import { decodePng, encodePng, encodePngAsync, type RgbaImage } from '../node/png.ts';
+import { decodePng, encodePng, type RgbaImage } from '../node/png.ts';
+import { PngEncoder } from '../node/png-encoder.ts';
 import { renderOnPool, type RenderResult } from '../node/render-file.ts';
 import { readSceneFile } from '../node/scene-file.ts';
 import { mergeParts, renderShard } from '../node/shards.ts';
@@ -185,8 +186,9 @@ function renderSummary(output: string, result: RenderResult, loaded: LoadedScene
 async function renderScenes(options: Options, scenes: readonly string[], pool: TilePool, printer: Printer, started: number): Promise<number> {
   if (options.outDir) await mkdir(options.outDir, { recursive: true });
   const failed: string[] = [];
-  // A scene's PNG is compressed and written while the next scene renders; one at a time, so a
-  // batch holds at most two images.
+  // A scene's PNG is encoded (on a thread of its own) and written while the next scene renders;
+  // one at a time, so a batch holds at most two images.
+  const encoder = new PngEncoder();
   let writing: Promise<void> = Promise.resolve();
   for (const [i, scene] of scenes.entries()) {
     const output = options.output ?? join(options.outDir!, `${sceneName(scene)}.png`);
@@ -197,7 +199,8 @@ async function renderScenes(options: Options, scenes: readonly string[], pool: T
     }
     if (!options.quiet) printer.out(renderSummary(output, rendered.result, rendered.loaded, options.workers));
     await writing;
-    writing = encodePngAsync(rendered.result.image)
+    writing = encoder
+      .encode(rendered.result.image)
       .then((png) => writeFileAtomically(output, png))
       .catch((error) => {
         printer.err(`${output}: cannot write the PNG: ${(error as Error).message}`);
@@ -205,6 +208,7 @@ async function renderScenes(options: Options, scenes: readonly string[], pool: T
       });
   }
   await writing;
+  encoder.close();
   if (options.outDir && !options.quiet) {
     const seconds = ((performance.now() - started) / 1000).toFixed(2);
     const failures = failed.length > 0 ? `, ${failed.length} not (${failed.join(', ')})` : '';

@@ -16,7 +16,7 @@ const WORKER_ENTRY = new URL('./node-trace-worker.ts', import.meta.url);
  * A built worker starts as it is. A TypeScript one needs tsx, and Node 20 does not hand a thread
  * the loader its parent runs under, so each thread registers tsx itself before importing the entry.
  */
-function startWorker(entry: URL, workerData: unknown): Worker {
+export function startWorker(entry: URL, workerData?: unknown): Worker {
   if (!entry.pathname.endsWith('.ts')) return new Worker(entry, { workerData });
   const bootstrap = `
     import(${JSON.stringify(import.meta.resolve('tsx/esm/api'))})

@@ -7,10 +7,7 @@
  */
 
 import { PNG } from 'pngjs';
-import { promisify } from 'node:util';
-import { crc32, deflate, deflateSync } from 'node:zlib';
-
-const deflateAsync = promisify(deflate);
+import { crc32, deflateSync } from 'node:zlib';
 
 export interface RgbaImage {
   readonly width: number;
@@ -101,14 +98,6 @@ function pngFile(image: RgbaImage, compressed: Uint8Array): Buffer {
 /** Encodes an RGBA image as an 8-bit RGBA PNG (deterministic bytes for equal pixels). */
 export function encodePng(image: RgbaImage): Buffer {
   return pngFile(image, deflateSync(filterRows(image.data, image.width, image.height), DEFLATE));
-}
-
-/**
- * `encodePng`, with the compression (half its time) on libuv's thread pool, so that a batch can
- * render its next scene meanwhile. The same bytes.
- */
-export async function encodePngAsync(image: RgbaImage): Promise<Buffer> {
-  return pngFile(image, await deflateAsync(filterRows(image.data, image.width, image.height), DEFLATE));
 }
 
 export function decodePng(bytes: Uint8Array): RgbaImage {

@@ -7,7 +7,8 @@ import { readFileSync, readdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { PNG } from 'pngjs';
 import { describe, expect, it } from 'vitest';
-import { decodePng, encodePng, encodePngAsync, type RgbaImage } from '../../src/node/png.ts';
+import { PngEncoder } from '../../src/node/png-encoder.ts';
+import { decodePng, encodePng, type RgbaImage } from '../../src/node/png.ts';
 import { seededRandom } from '../support/seeded-random.ts';
 import { REPO_ROOT } from '../support/shared.ts';
 
@@ -41,8 +42,17 @@ describe('encodePng', () => {
     for (const image of images) expect(encodePng(image).equals(pngjsBytes(image)), `${image.width}×${image.height}`).toBe(true);
   });
 
-  it('writes the same bytes when compressing off the main thread', async () => {
-    const image = decodePng(readFileSync(join(REPO_ROOT, 'tests/golden/welcome.png')));
-    expect((await encodePngAsync(image)).equals(encodePng(image))).toBe(true);
+  it('writes the same bytes on its own thread (PngEncoder), several images at once', async () => {
+    const encoder = new PngEncoder();
+    try {
+      const names = ['welcome', 'draft', 'noise'];
+      const images = names.map((name) => decodePng(readFileSync(join(REPO_ROOT, `tests/golden/${name}.png`))));
+      const expected = images.map((image) => encodePng(image));
+      // The pixels move to the worker, so each job gets a copy.
+      const encoded = await Promise.all(images.map((image) => encoder.encode({ ...image, data: image.data.slice() })));
+      encoded.forEach((png, i) => expect(Buffer.from(png).equals(expected[i]), names[i]).toBe(true));
+    } finally {
+      encoder.close();
+    }
   });
 });
