@@ -341,6 +341,7 @@ async function check(options: Options, scenes: readonly string[], pool: TilePool
         ['threshold', `a channel differs by more than ${options.threshold}`],
         ['allowed', allowedText],
         ['largest channel difference', String(difference.maxDelta)],
+        ...(difference.first ? [['first differing pixel', `x ${difference.first.x}, y ${difference.first.y} (from the top left)`] as [string, string]] : []),
         ['golden', goldenPath],
       ];
       if (allows(difference.differing, difference.total)) {

@@ -12,6 +12,8 @@ export interface ImageDifference {
   readonly total: number;
   /** The largest difference of any channel of any pixel (0 to 255). */
   readonly maxDelta: number;
+  /** The first differing pixel, row by row from the top left, or null. */
+  readonly first: { readonly x: number; readonly y: number } | null;
 }
 
 /** Which channels count: RGBA, or RGB when alpha is to be ignored (references without it). */
@@ -38,12 +40,16 @@ export function compareImages(actual: RgbaImage, expected: RgbaImage, threshold 
   const total = expected.width * expected.height;
   let differing = 0;
   let maxDelta = 0;
+  let first = -1;
   for (let pixel = 0; pixel < total; pixel++) {
     const delta = pixelDelta(actual.data, expected.data, pixel, channels);
-    if (delta > threshold) differing++;
+    if (delta > threshold) {
+      if (differing === 0) first = pixel;
+      differing++;
+    }
     if (delta > maxDelta) maxDelta = delta;
   }
-  return { differing, total, maxDelta };
+  return { differing, total, maxDelta, first: first < 0 ? null : { x: first % expected.width, y: Math.floor(first / expected.width) } };
 }
 
 /**

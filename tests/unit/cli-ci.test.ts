@@ -229,6 +229,7 @@ describe('rt-render check', () => {
     ]);
     expect(xml).toContain('<failure message="1 pixel differs by more than 0 (up to 1); at most 0 pixels may" type="image-mismatch">differing pixels: 1 of 1200 (0.0833%)');
     expect(xml).toContain(`<error message="the scene has 1 error; nothing rendered" type="scene-error">`);
+    expect(xml).toContain('first differing pixel: x 0, y 0 (from the top left)');
     expect(xml).toContain('[[ATTACHMENT|ball-diff.png]]');
     writeFileSync(missing, tinyBytes);
     // A golden that is not a PNG is a failure that says so.
