@@ -88,8 +88,8 @@ h1 { font-size: 1.3em; } h2 { font-size: 1.1em; margin-bottom: 0.2em; } small { 
 section { border-top: 1px solid #ccc; padding: 0.5em 0 1em; }
 .message { color: #a00; margin: 0.2em 0; }
 dl { display: grid; grid-template-columns: max-content auto; gap: 0 1em; margin: 0.4em 0; } dt { color: #666; } dd { margin: 0; }
-.images { display: flex; gap: 1em; flex-wrap: wrap; align-items: flex-start; }
-figure { margin: 0; } figure img { max-width: 32vw; image-rendering: pixelated; border: 1px solid #ccc; display: block; }
+.images { display: flex; gap: 1em; align-items: flex-start; }
+figure { margin: 0; flex: 0 1 auto; min-width: 0; } figure img { max-width: 100%; image-rendering: pixelated; border: 1px solid #ccc; display: block; }
 figure.none div { width: 12em; height: 6em; display: grid; place-items: center; border: 1px dashed #aaa; color: #666; }
 figcaption { text-align: center; color: #444; }
 </style>
