@@ -128,7 +128,7 @@ function sceneListProblem(options: Options, scenes: readonly string[]): string |
   return null;
 }
 
-/** Reads, compiles and packs a scene, printing its diagnostics; null when it has errors. */
+/** Reads, compiles and packs a scene, printing its diagnostics; the reason when it cannot be rendered. */
 async function loadScene(scene: string, options: Options, printer: Printer): Promise<(LoadedScene & { packed: NonNullable<LoadedScene['packed']>; scene: NonNullable<LoadedScene['scene']> }) | { error: string }> {
   const read = await readSceneFile(scene);
   if ('error' in read) {

@@ -5,7 +5,7 @@
  * traced, so the merged image is byte for byte the whole render's.
  */
 
-import { SampleImage, sampleBufferSize, sampleCount, supersampling, imageSize, refinesEdges, planTiles, type PackedScene, type Tile } from '../tracer/index.ts';
+import { SampleImage, imageSize, planTiles, refinesEdges, sampleBufferSize, sampleCount, supersampling, type PackedScene, type Tile } from '../tracer/index.ts';
 import { planScene, type TilePool } from '../workers/tile-pool.ts';
 import { PART_TILE_SAMPLE_BYTES, PartKind, readPart, rendererDigest, sceneDigest, writePart, type Part, type PartHeader, type PartTile } from './part-file.ts';
 import type { RgbaImage } from './png.ts';
@@ -140,10 +140,8 @@ export function mergeParts(inputs: readonly PartInput[]): { readonly image: Rgba
       samplesOf[tile.index] = tile.samples;
     }
   }
-  const absent = samplesOf.findIndex((samples) => samples === undefined);
-  if (plan.length > 0 && (absent >= 0 || samplesOf.length < plan.length)) {
-    const index = absent >= 0 ? absent : samplesOf.length;
-    return { error: `${byShard.get((index % header.count) + 1)}: tile ${index} of its shard is missing` };
+  for (let index = 0; index < plan.length; index++) {
+    if (!samplesOf[index]) return { error: `${byShard.get((index % header.count) + 1)}: tile ${index} of its shard is missing` };
   }
   // In plan order, as the whole render paints them.
   const samples = new SampleImage(header.bufferWidth, header.bufferHeight);

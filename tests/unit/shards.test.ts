@@ -120,6 +120,13 @@ describe('merging shards', () => {
     expect(mergeParts([parts[0], sameSize, parts[2]])).toEqual({ error: expect.stringMatching(/^forged-2\.bin: another scene \(640×480, scene [0-9a-f]{12}\) than part-1\.bin/) });
     const otherBuild = { name: 'old-2.bin', bytes: reseal(parts[1].bytes, (view) => view.setUint8(56, view.getUint8(56) ^ 0xff)) };
     expect(mergeParts([parts[0], otherBuild, parts[2]])).toEqual({ error: expect.stringMatching(/^old-2\.bin: another renderer version/) });
+    // A part of the right shard that lacks one of its tiles, or holds another shard's.
+    const second = readPart(parts[1].bytes);
+    if ('error' in second || !('tiles' in second)) throw new Error('part 2 does not read back');
+    const short = { name: 'short-2.bin', bytes: writePart({ header: second.header, tiles: second.tiles.slice(1) }) };
+    expect(mergeParts([parts[0], short, parts[2]])).toEqual({ error: `short-2.bin: tile ${second.tiles[0].index} of its shard is missing` });
+    const stray = { name: 'stray-2.bin', bytes: writePart({ header: second.header, tiles: [...second.tiles, { index: 0, samples: new Uint8Array(3) }] }) };
+    expect(mergeParts([parts[0], stray, parts[2]])).toEqual({ error: "stray-2.bin: tile 0 is not one of shard 2/3's" });
     const sums = writePart({ header: { ...header, kind: PartKind.Samples, index: 1, count: 1, planTiles: 0, sampleRange: [0, 16] }, sums: new Float64Array(8 * 4 * 3) });
     expect(mergeParts([{ name: 'sums.bin', bytes: sums }])).toEqual({ error: 'sums.bin: a part of sample ranges; merging those comes with the path tracer, and this rt-render has none' });
     const fourths = { name: 'part-2-of-4.bin', bytes: (await renderShard(pool, one, { index: 2, count: 4 })).bytes };
