@@ -11,7 +11,7 @@
  * nothing half-written is ever left: every file goes to a temporary file renamed when complete.
  */
 
-import { mkdir, readFile } from 'node:fs/promises';
+import { mkdir, readFile, rm } from 'node:fs/promises';
 import { basename, dirname, join, relative, resolve } from 'node:path';
 import { formatDiagnostic, hasErrors } from '../scene-lang/index.ts';
 import { compareImages, differenceImage, sameSize } from '../node/image-compare.ts';
@@ -186,9 +186,11 @@ function renderSummary(output: string, result: RenderResult, loaded: LoadedScene
 async function renderScenes(options: Options, scenes: readonly string[], pool: TilePool, printer: Printer, started: number): Promise<number> {
   if (options.outDir) await mkdir(options.outDir, { recursive: true });
   const failed: string[] = [];
-  // A scene's PNG is encoded (on a thread of its own) and written while the next scene renders;
-  // one at a time, so a batch holds at most two images.
+  // In a batch a scene's PNG is encoded (on a thread of its own) and written while the next
+  // scene renders; one at a time, so a batch holds at most two images. One scene is encoded
+  // here, which spares starting the thread.
   const encoder = new PngEncoder();
+  const encode = scenes.length > 1 ? (image: RgbaImage) => encoder.encode(image) : async (image: RgbaImage) => encodePng(image);
   let writing: Promise<void> = Promise.resolve();
   for (const [i, scene] of scenes.entries()) {
     const output = options.output ?? join(options.outDir!, `${sceneName(scene)}.png`);
@@ -199,8 +201,7 @@ async function renderScenes(options: Options, scenes: readonly string[], pool: T
     }
     if (!options.quiet) printer.out(renderSummary(output, rendered.result, rendered.loaded, options.workers));
     await writing;
-    writing = encoder
-      .encode(rendered.result.image)
+    writing = encode(rendered.result.image)
       .then((png) => writeFileAtomically(output, png))
       .catch((error) => {
         printer.err(`${output}: cannot write the PNG: ${(error as Error).message}`);
@@ -303,7 +304,12 @@ async function check(options: Options, scenes: readonly string[], pool: TilePool
   const started = performance.now();
   const golden = options.golden!;
   const { allows, text: allowedText } = allowance(options);
-  if (options.report) await mkdir(options.report, { recursive: true });
+  if (options.report) {
+    await mkdir(options.report, { recursive: true });
+    // A scene's images from an earlier run would be taken for this run's.
+    const stale = scenes.flatMap((scene) => (['actual', 'expected', 'diff'] as const).map((which) => join(options.report!, reportImageName(sceneName(scene), which))));
+    await Promise.all(stale.map((file) => rm(file, { force: true })));
+  }
   if (options.update) await mkdir(golden, { recursive: true });
   const results: CheckResult[] = [];
   for (const [i, scene] of scenes.entries()) {

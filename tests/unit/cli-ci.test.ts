@@ -232,6 +232,10 @@ describe('rt-render check', () => {
     expect(xml).toContain('first differing pixel: x 0, y 0 (from the top left)');
     expect(xml).toContain('[[ATTACHMENT|ball-diff.png]]');
     writeFileSync(missing, tinyBytes);
+    // A second run drops the images of scenes that pass now.
+    expect((await cli(['check', join(scenes, 'tiny.rt'), '--golden', golden, '--report', report, ...W])).code).toBe(0);
+    expect(readdirSync(report).filter((f) => f.startsWith('tiny-'))).toEqual([]);
+    expect(readdirSync(report)).toContain('ball-diff.png'); // not checked this time: left alone
     // A golden that is not a PNG is a failure that says so.
     writeFileSync(join(golden, 'wide.png'), 'not a PNG');
     const unreadable = await cli(['check', join(scenes, 'wide.rt'), '--golden', golden, ...W]);
