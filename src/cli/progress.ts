@@ -38,8 +38,8 @@ export function progressText(label: string, progress: RenderProgress, elapsedMs:
 
 export interface ProgressLineOptions {
   readonly write: (text: string) => void;
-  /** The terminal's width; the line is cut to fit, since a wrapped line cannot be redrawn in place. */
-  readonly columns?: number;
+  /** The terminal's width, now (it changes when the window does); the line is cut to fit, since a wrapped line cannot be redrawn in place. */
+  readonly columns?: () => number | undefined;
   readonly now?: () => number;
 }
 
@@ -67,7 +67,7 @@ export class ProgressLine {
     if (now - this.lastDrawn < REDRAW_INTERVAL_MS) return;
     this.lastDrawn = now;
     let text = progressText(this.label, progress, now - this.started);
-    const columns = this.options.columns ?? 0;
+    const columns = this.options.columns?.() ?? 0;
     if (columns > 1 && text.length > columns - 1) text = text.slice(0, columns - 1);
     this.options.write(`${ERASE_LINE}${text}`);
     this.shown = true;

@@ -60,7 +60,7 @@ class Printer {
     private readonly io: CliOutput,
     showProgress: boolean,
   ) {
-    this.progress = showProgress ? new ProgressLine({ write: (text) => io.stderr.write(text), columns: io.stderr.columns }) : null;
+    this.progress = showProgress ? new ProgressLine({ write: (text) => io.stderr.write(text), columns: () => io.stderr.columns }) : null;
   }
 
   out(line: string): void {

@@ -76,6 +76,13 @@ describe('rt-render SCENE… --out-dir DIR', () => {
     const glob = await cli([join(scenes, 't*.rt'), join(scenes, 'wide.rt'), '--out-dir', globbed, ...W]);
     expect(glob.code).toBe(0);
     expect(readdirSync(globbed).sort()).toEqual(['tiny.png', 'wide.png']);
+    // A character class, and a glob that names a folder (its scenes).
+    const classes = await cli([join(scenes, '[bt]*.rt'), '--out-dir', join(root, 'out-class'), ...W]);
+    expect(classes.code).toBe(0);
+    expect(readdirSync(join(root, 'out-class')).sort()).toEqual(['ball.png', 'tiny.png']);
+    const folders = await cli([join(root, 'sc?nes'), '--out-dir', join(root, 'out-folders'), ...W]);
+    expect(readdirSync(join(root, 'out-folders')).sort()).toEqual(['ball.png', 'tiny.png', 'wide.png']);
+    expect(folders.code).toBe(0);
     const deep = await cli([join(root, '**', 'ball.rt'), '--out-dir', join(root, 'out-deep'), ...W]);
     expect(deep.code).toBe(0);
     expect(readdirSync(join(root, 'out-deep'))).toEqual(['ball.png']);
@@ -272,7 +279,7 @@ describe('the progress line', () => {
   it(`is redrawn in place at most ${MAX_REDRAWS_PER_SECOND} times a second, cut to the terminal, and erased before other output`, () => {
     let now = 0;
     const written: string[] = [];
-    const line = new ProgressLine({ write: (text) => written.push(text), now: () => now, columns: 30 });
+    const line = new ProgressLine({ write: (text) => written.push(text), now: () => now, columns: () => 30 });
     line.begin('scene.rt');
     for (let ms = 0; ms <= 1000; ms += 10) {
       now = ms;
