@@ -37,7 +37,8 @@ interface OptionSpec {
   /** The value's placeholder in the usage; absent for a flag. */
   readonly value?: string;
   readonly commands: readonly Command[];
-  readonly help: string;
+  /** Its line in the usage, or one per command where it means something else in each. */
+  readonly help: string | Readonly<Partial<Record<Command, string>>>;
   /** Stores the value (a flag gets ''), or returns why it is not one. */
   readonly apply: (options: Options, value: string) => string | void;
 }
@@ -60,7 +61,7 @@ export const OPTIONS: readonly OptionSpec[] = [
     names: ['-o', '--output'],
     value: 'FILE',
     commands: ['render', 'merge'],
-    help: 'where to write the PNG (one scene), or the part file with --shard',
+    help: { render: 'where to write the PNG (one scene), or the part file with --shard', merge: 'where to write the merged PNG (required)' },
     apply: (o, v) => void (o.output = v),
   },
   {
@@ -200,7 +201,10 @@ writes, byte for byte. A missing, repeated or mismatched part is an error that n
 
 /** The usage text of a command, options from the table. */
 export function usage(command: Command): string {
-  const rows = OPTIONS.filter((spec) => spec.commands.includes(command)).map((spec) => [`${spec.names.join(', ')}${spec.value ? ` ${spec.value}` : ''}`, spec.help]);
+  const rows = OPTIONS.filter((spec) => spec.commands.includes(command)).map((spec) => [
+    `${spec.names.join(', ')}${spec.value ? ` ${spec.value}` : ''}`,
+    typeof spec.help === 'string' ? spec.help : (spec.help[command] ?? ''),
+  ]);
   const width = Math.max(...rows.map(([left]) => left.length));
   return `${SYNOPSIS[command]}\n\n${rows.map(([left, help]) => `  ${left.padEnd(width)}  ${help}`).join('\n')}`;
 }
