@@ -88,7 +88,7 @@ const FRAME_FIELDS: readonly { readonly differs: (a: PartHeader, b: PartHeader) 
     say: (h) => `${h.width}×${h.height} (traced at ${h.bufferWidth}×${h.bufferHeight})`,
   },
   { what: 'another plan', differs: (a, b) => a.refines !== b.refines || a.planTiles !== b.planTiles, say: (h) => `${h.planTiles} tiles${h.refines ? ', refined' : ''}` },
-  { what: 'another shard count', differs: (a, b) => a.count !== b.count, say: (h) => `shard ${h.index}/${h.count}` },
+  { what: 'another shard count', differs: (a, b) => a.count !== b.count, say: (h) => `cut into ${h.count}` },
 ];
 
 /**
@@ -104,8 +104,14 @@ export function mergeParts(inputs: readonly PartInput[]): { readonly image: Rgba
     if ('error' in part) return { error: `${input.name}: ${part.error}` };
     parts.push({ name: input.name, part });
   }
-  const first = parts[0];
-  for (const { name, part } of parts.slice(1)) {
+  // The frame is the one most parts are of (the first such part stands for it), so that a stale
+  // part is the one named even when it comes first.
+  const frameKey = (h: PartHeader) => FRAME_FIELDS.map((field) => field.say(h)).join('|');
+  const counts = new Map<string, number>();
+  for (const { part } of parts) counts.set(frameKey(part.header), (counts.get(frameKey(part.header)) ?? 0) + 1);
+  const most = Math.max(...counts.values());
+  const first = parts.find(({ part }) => counts.get(frameKey(part.header)) === most)!;
+  for (const { name, part } of parts) {
     for (const field of FRAME_FIELDS) {
       if (field.differs(part.header, first.part.header)) {
         return { error: `${name}: ${field.what} (${field.say(part.header)}) than ${first.name} (${field.say(first.part.header)}); the parts of one render come from one scene and one build` };

@@ -129,7 +129,9 @@ describe('merging shards', () => {
     expect(mergeParts([parts[0], stray, parts[2]])).toEqual({ error: "stray-2.bin: tile 0 is not one of shard 2/3's" });
     const sums = writePart({ header: { ...header, kind: PartKind.Samples, index: 1, count: 1, planTiles: 0, sampleRange: [0, 16] }, sums: new Float64Array(8 * 4 * 3) });
     expect(mergeParts([{ name: 'sums.bin', bytes: sums }])).toEqual({ error: 'sums.bin: a part of sample ranges; merging those comes with the path tracer, and this rt-render has none' });
+    // A stale part first in the list is still the one named.
+    expect(mergeParts([foreign, parts[0], parts[1], parts[2]])).toEqual({ error: expect.stringMatching(/^other-2\.bin: another scene \(160×120, .*\) than part-1\.bin/) });
     const fourths = { name: 'part-2-of-4.bin', bytes: (await renderShard(pool, one, { index: 2, count: 4 })).bytes };
-    expect(mergeParts([parts[0], fourths, parts[2]])).toEqual({ error: expect.stringMatching(/^part-2-of-4\.bin: another shard count \(shard 2\/4\)/) });
+    expect(mergeParts([parts[0], fourths, parts[2]])).toEqual({ error: expect.stringMatching(/^part-2-of-4\.bin: another shard count \(cut into 4\) than part-1\.bin \(cut into 3\)/) });
   });
 });
