@@ -10,6 +10,7 @@ import { parseShard, type Shard } from '../node/shards.ts';
 export type Command = 'render' | 'check' | 'merge';
 const COMMANDS: readonly Command[] = ['render', 'check', 'merge'];
 
+/** A parsed command line: the command, its inputs and every option's value. */
 export interface Options {
   readonly command: Command;
   /** Scenes (files, folders, globs) for render and check; part files for merge. */

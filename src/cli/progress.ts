@@ -36,6 +36,7 @@ export function progressText(label: string, progress: RenderProgress, elapsedMs:
   return `${label}  pass ${progress.pass + 1}/${progress.passes}  ${(progress.done * 100).toFixed(0).padStart(3)}%  ${rate}  ${left}`;
 }
 
+/** Where the line goes, how wide it may be, and the clock (a test's, or `performance.now`). */
 export interface ProgressLineOptions {
   readonly write: (text: string) => void;
   /** The terminal's width, now (it changes when the window does); the line is cut to fit, since a wrapped line cannot be redrawn in place. */

@@ -42,8 +42,6 @@ export type PartKind = (typeof PartKind)[keyof typeof PartKind];
 const HEADER_BYTES = 128;
 const DIGEST_BYTES = 32;
 const FLAG_REFINES = 1;
-/** Bytes per sample of a tile (RGB), as the workers send them. */
-const TILE_SAMPLE_BYTES = 3;
 /** A tile's index in the plan and the length of its samples, before them (two u32). */
 const TILE_ENTRY_BYTES = 8;
 /** Bytes per buffer pixel of a sample range: three float64 sums. */
@@ -75,6 +73,7 @@ export interface PartTile {
   readonly samples: Uint8Array;
 }
 
+/** A part: its header and its share, tiles or sums by its kind. */
 export type Part =
   | { readonly header: PartHeader & { readonly kind: typeof PartKind.Tiles }; readonly tiles: readonly PartTile[] }
   | { readonly header: PartHeader & { readonly kind: typeof PartKind.Samples }; readonly sums: Float64Array };
@@ -206,5 +205,3 @@ function readTiles(payload: Uint8Array): PartTile[] | { readonly error: string }
   return tiles;
 }
 
-/** Bytes a sample of a tile takes in a kind-1 part (RGB, as the workers send them). */
-export const PART_TILE_SAMPLE_BYTES = TILE_SAMPLE_BYTES;

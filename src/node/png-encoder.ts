@@ -20,6 +20,7 @@ export type PngResult = { readonly id: number; readonly png: Uint8Array } | { re
 /** The worker's entry (the Node build rewrites this to the URL of its bundled chunk, as node-pool.ts's). */
 const PNG_WORKER_ENTRY = new URL('./png-worker.ts', import.meta.url);
 
+/** One PNG worker thread, started on the first image and ended by `close`. */
 export class PngEncoder {
   private worker: Worker | null = null;
   private nextId = 1;

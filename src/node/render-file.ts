@@ -34,6 +34,7 @@ export interface RenderProgress {
   readonly rays: number;
 }
 
+/** What `traceOnPool` traces and whom it tells. */
 export interface TraceOptions {
   /** The tiles to trace (by default the whole plan, `planScene`): a shard's share. */
   readonly tiles?: readonly Tile[];

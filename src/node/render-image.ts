@@ -11,6 +11,7 @@ export function resolveImage(samples: SampleImage, supersample: number, width: n
   return { width, height, data };
 }
 
+/** The shown image of a packed scene's finished sample buffer. */
 export function shownImage(packed: PackedScene, samples: SampleImage): RgbaImage {
   const { width, height } = imageSize(packed);
   return resolveImage(samples, supersampling(packed), width, height);

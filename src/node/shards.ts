@@ -5,9 +5,9 @@
  * traced, so the merged image is byte for byte the whole render's.
  */
 
-import { SampleImage, imageSize, planTiles, refinesEdges, sampleBufferSize, sampleCount, supersampling, type PackedScene, type Tile } from '../tracer/index.ts';
+import { SAMPLE_BYTES, SampleImage, imageSize, planTiles, refinesEdges, sampleBufferSize, sampleCount, supersampling, type PackedScene, type Tile } from '../tracer/index.ts';
 import { planScene, type TilePool } from '../workers/tile-pool.ts';
-import { PART_TILE_SAMPLE_BYTES, PartKind, readPart, rendererDigest, sceneDigest, writePart, type Part, type PartHeader, type PartTile } from './part-file.ts';
+import { PartKind, readPart, rendererDigest, sceneDigest, writePart, type Part, type PartHeader, type PartTile } from './part-file.ts';
 import type { RgbaImage } from './png.ts';
 import { resolveImage } from './render-image.ts';
 import { traceOnPool, type TraceOptions } from './render-file.ts';
@@ -141,7 +141,7 @@ export function mergeParts(inputs: readonly PartInput[]): { readonly image: Rgba
     for (const tile of (part as Extract<Part, { tiles: unknown }>).tiles) {
       if (tile.index >= plan.length || !isShardTile(tile.index, shard)) return { error: `${name}: tile ${tile.index} is not one of shard ${shard.index}/${shard.count}'s` };
       if (samplesOf[tile.index]) return { error: `${name}: tile ${tile.index} is in the part twice` };
-      const expected = sampleCount(plan[tile.index]) * PART_TILE_SAMPLE_BYTES;
+      const expected = sampleCount(plan[tile.index]) * SAMPLE_BYTES;
       if (tile.samples.length !== expected) return { error: `${name}: tile ${tile.index} has ${tile.samples.length} bytes of samples, not ${expected}` };
       samplesOf[tile.index] = tile.samples;
     }
