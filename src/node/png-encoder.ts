@@ -26,14 +26,16 @@ export class PngEncoder {
   private nextId = 1;
   private readonly waiting = new Map<number, { resolve: (png: Uint8Array) => void; reject: (error: Error) => void }>();
 
-  /** Encodes `image`; its pixels are moved to the worker, so the image must not be used afterwards. */
+  /** Encodes `image`; its pixels are moved to the worker (when they fill their buffer), so the image must not be used afterwards. */
   encode(image: RgbaImage): Promise<Uint8Array> {
     const worker = this.start();
     const id = this.nextId++;
+    // Only a buffer the image has to itself may move (a view into a larger one is copied).
+    const data = image.data.byteOffset === 0 && image.data.byteLength === image.data.buffer.byteLength ? image.data : image.data.slice();
     return new Promise((resolve, reject) => {
       this.waiting.set(id, { resolve, reject });
-      const job: PngJob = { id, image };
-      worker.postMessage(job, [image.data.buffer as ArrayBuffer]);
+      const job: PngJob = { id, image: { width: image.width, height: image.height, data } };
+      worker.postMessage(job, [data.buffer as ArrayBuffer]);
     });
   }
 
