@@ -121,6 +121,10 @@ describe('rt-render', () => {
     expect(result.stderr).toBe('');
     expect(result.code).toBe(0);
     expect(decodePng(readFileSync(join(work, 'copy.png'))).width).toBe(480);
+    // A batch too, which encodes its PNGs on a thread of its own (a chunk of the build).
+    const batch = await run(join(copy, basename(BIN)), [join(REPO_ROOT, 'scenes/draft.rt'), join(REPO_ROOT, 'scenes/sampling.rt'), '--out-dir', join(work, 'copies'), '-q']);
+    expect(batch).toEqual({ code: 0, stdout: '', stderr: '' });
+    expect(decodePng(readFileSync(join(work, 'copies', 'sampling.png'))).width).toBe(160);
   });
 });
 
