@@ -394,7 +394,9 @@ async function check(options: Options, scenes: readonly string[], pool: TilePool
     await writeFileAtomically(options.junit, new TextEncoder().encode(junitXml(results, seconds, new Date())));
   }
   const updated = count('updated') > 0 ? `, ${count('updated')} golden${count('updated') === 1 ? '' : 's'} written` : '';
-  const summary = `${plural(results.length, 'scene')} checked in ${seconds.toFixed(2)} s: ${count('passed')} passed, ${failed} failed${updated}`;
+  const failedNames = results.filter((r) => r.status === 'failed' || r.status === 'error').map((r) => r.name);
+  const named = failedNames.length > 10 ? `${failedNames.slice(0, 10).join(', ')} and ${failedNames.length - 10} more` : failedNames.join(', ');
+  const summary = `${plural(results.length, 'scene')} checked in ${seconds.toFixed(2)} s: ${count('passed')} passed, ${failed} failed${failed > 0 ? ` (${named})` : ''}${updated}`;
   if (failed > 0) printer.err(`${summary}${options.report ? `; report: ${join(options.report, 'index.html')}` : ''}`);
   else if (!options.quiet) printer.out(summary);
   return failed > 0 ? EXIT_FAILED : EXIT_OK;

@@ -214,7 +214,7 @@ describe('rt-render check', () => {
     expect(result.stderr).toContain(`FAIL ${join(scenes, 'ball.rt')}: 1 pixel differs by more than 0 (up to 1)`);
     expect(result.stderr).toContain(`FAIL ${broken}: the scene has 1 error; nothing rendered`);
     expect(result.stderr).toContain(`4 scenes checked in `);
-    expect(result.stderr).toContain(`: 0 passed, 4 failed; report: ${join(report, 'index.html')}`);
+    expect(result.stderr).toContain(`: 0 passed, 4 failed (ball, tiny, wide, broken); report: ${join(report, 'index.html')}`);
     // Each failure's images: all three where there is a golden of the same size.
     expect(readdirSync(report).sort()).toEqual(['ball-actual.png', 'ball-diff.png', 'ball-expected.png', 'index.html', 'tiny-actual.png', 'wide-actual.png', 'wide-expected.png']);
     const diff = decodePng(readFileSync(join(report, 'ball-diff.png')));
