@@ -88,9 +88,10 @@ describe('rt-render', () => {
       [['x.rt'], 'no output given: add -o OUT.png'],
       [['x.rt', '-o', 'y.png', '--workers', 'many'], '--workers expects a whole number from 1 to 256, got "many"'],
       [['x.rt', '-o', 'y.png', '--colour'], 'unknown option --colour'],
-      [['x.rt', 'z.rt', '-o', 'y.png'], 'one scene at a time: got x.rt and z.rt'],
+      // Many scenes go to a folder (--out-dir), not to one file.
+      [['x.rt', 'z.rt', '-o', 'y.png'], '-o names one file, but 2 scenes were given (x.rt, z.rt): use --out-dir DIR'],
       [['x.rt', '-o', 'y.png', '--engine', 'gpu'], '--engine expects one of simd, scalar, js, got "gpu"'],
-      [['x.rt', '-o', 'y.png', '--engine'], '--engine expects one of simd, scalar, js, got ""'],
+      [['x.rt', '-o', 'y.png', '--engine'], '--engine expects NAME'],
     ];
     for (const [args, message] of cases) {
       const result = await render(args);
@@ -122,6 +123,10 @@ describe('rt-render', () => {
     expect(result.stderr).toBe('');
     expect(result.code).toBe(0);
     expect(decodePng(readFileSync(join(work, 'copy.png'))).width).toBe(480);
+    // A batch too, which encodes its PNGs on a thread of its own (a chunk of the build).
+    const batch = await run(join(copy, basename(BIN)), [join(REPO_ROOT, 'scenes/draft.rt'), join(REPO_ROOT, 'scenes/sampling.rt'), '--out-dir', join(work, 'copies'), '-q']);
+    expect(batch).toEqual({ code: 0, stdout: '', stderr: '' });
+    expect(decodePng(readFileSync(join(work, 'copies', 'sampling.png'))).width).toBe(160);
   });
 });
 
