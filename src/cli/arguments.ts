@@ -191,7 +191,7 @@ export const OPTIONS: readonly OptionSpec[] = [
 ];
 
 const SYNOPSIS: Record<Command, string> = {
-  render: `usage: rt-render SCENE.rt -o OUT.png [--workers N] [--textures DIR]…
+  render: `usage: rt-render SCENE.rt -o OUT.png [--workers N] [--textures DIR]… [--engine NAME]
        rt-render SCENE… --out-dir DIR [options]
        rt-render SCENE.rt --shard I/N -o PART.bin [options]
        rt-render check SCENE… --golden DIR [options]      (rt-render check --help)
