@@ -1,0 +1,90 @@
+/**
+ * `npm run bench -- --against-base DIR [--rounds N] [--scenes a,b]`: this tree's `js` engine (wasm2js's
+ * JavaScript of the kernel) against the hand-written JavaScript tracer of an older checkout at DIR
+ * (one from before the tracer was deleted, with its `node_modules` installed and its kernel built;
+ * its `createTileTracer(packed, 'javascript')`), on one thread, over the corpus scenes.
+ *
+ * Each tree loads and packs the scene with its own loader (the packed layouts may differ), and
+ * renders it whole on this thread (`renderSamples`); the two alternate within each round, first
+ * one then the other, so that a shared machine's load falls on both alike. The two images must be
+ * the same bytes. Prints each scene's median times and their ratio, then the sum of the medians
+ * and its ratio, then one JSON document.
+ */
+
+import { existsSync, readdirSync } from 'node:fs';
+import { cpus, loadavg } from 'node:os';
+import { join, resolve } from 'node:path';
+import { pathToFileURL } from 'node:url';
+import { loadSceneFile } from '../src/node/load-scene.ts';
+import { renderSamples } from '../src/tracer/index.ts';
+import { median } from './median.ts';
+
+const args = process.argv.slice(2);
+const option = (name: string) => (args.includes(name) ? args[args.indexOf(name) + 1] : undefined);
+const baseDir = resolve(option('--against-base') ?? '');
+const rounds = Number(option('--rounds') ?? 3);
+const only = option('--scenes')?.split(',');
+const corpus = resolve(process.env.RT_CONFORMANCE_DIR ?? resolve(import.meta.dirname, '../../shared/conformance'), 'scenes');
+
+/** What this bench needs of the older tree. */
+interface BaseTree {
+  loadSceneFile(file: string): Promise<{ packed?: unknown }>;
+  renderSamples(packed: unknown, engine: string): { image: { samples: Uint8Array } };
+}
+
+const baseTracer = join(baseDir, 'src/tracer/index.ts');
+const baseLoader = join(baseDir, 'src/node/load-scene.ts');
+if (!option('--against-base') || !existsSync(baseTracer) || !existsSync(baseLoader)) {
+  console.error(
+    `--against-base DIR: no older checkout at ${baseDir || '(none given)'} (it needs src/tracer/index.ts and src/node/load-scene.ts, ` +
+      'from before the hand-written JavaScript tracer was deleted, with its node_modules and its kernel built): nothing to compare with',
+  );
+  process.exit(1);
+}
+const base: BaseTree = {
+  ...((await import(pathToFileURL(baseLoader).href)) as Pick<BaseTree, 'loadSceneFile'>),
+  ...((await import(pathToFileURL(baseTracer).href)) as Pick<BaseTree, 'renderSamples'>),
+};
+
+const files = readdirSync(corpus)
+  .filter((f) => f.endsWith('.rt') && (!only || only.includes(f.slice(0, -3))))
+  .sort();
+const pad = (text: string | number, width: number) => String(text).padStart(width);
+console.log(
+  `js (this tree) against javascript (${baseDir}), ${files.length} corpus scenes, one thread, ${rounds} alternating rounds, ` +
+    `${cpus()[0]?.model}, Node ${process.version}, load ${loadavg()[0].toFixed(2)}`,
+);
+console.log(`${'scene'.padEnd(36)}${pad('js ms', 9)}${pad('base ms', 9)}${pad('js/base', 9)}`);
+const scenes: Record<string, { js: number[]; base: number[] }> = {};
+for (const file of files) {
+  const path = join(corpus, file);
+  const ours = await loadSceneFile(path);
+  const theirs = await base.loadSceneFile(path);
+  if (!ours.packed || !theirs.packed) throw new Error(`${file} does not compile in one of the trees`);
+  const times = { js: [] as number[], base: [] as number[] };
+  const renderOurs = () => renderSamples(ours.packed!, 'js').image.samples;
+  const renderBase = () => base.renderSamples(theirs.packed, 'javascript').image.samples;
+  // A warm-up render each, which also holds the two to the same bytes.
+  const a = renderOurs();
+  const b = renderBase();
+  if (a.length !== b.length || a.some((byte, i) => byte !== b[i])) throw new Error(`${file}: the two trees render different bytes`);
+  for (let round = 0; round < rounds; round++) {
+    const order = round % 2 === 0 ? (['js', 'base'] as const) : (['base', 'js'] as const);
+    for (const engine of order) {
+      const started = performance.now();
+      if (engine === 'js') renderOurs();
+      else renderBase();
+      times[engine].push(performance.now() - started);
+    }
+  }
+  scenes[file.slice(0, -3)] = times;
+  const js = median(times.js), old = median(times.base);
+  console.log(`${file.slice(0, -3).padEnd(36)}${pad(js.toFixed(0), 9)}${pad(old.toFixed(0), 9)}${pad((js / old).toFixed(2), 9)}`);
+}
+const total = (engine: 'js' | 'base') => Object.values(scenes).reduce((sum, times) => sum + median(times[engine]), 0);
+const ratios = Object.values(scenes).map((times) => median(times.js) / median(times.base));
+console.log(
+  `corpus, sum of medians: js ${(total('js') / 1000).toFixed(2)} s, base ${(total('base') / 1000).toFixed(2)} s, js/base ${(total('js') / total('base')).toFixed(2)}; ` +
+    `per-scene ratios from ${Math.min(...ratios).toFixed(2)} to ${Math.max(...ratios).toFixed(2)}, median ${median(ratios).toFixed(2)}; load at end ${loadavg()[0].toFixed(2)}`,
+);
+console.log(JSON.stringify({ bench: 'against-base', base: baseDir, rounds, totals: { js: total('js'), base: total('base') }, scenes }));
