@@ -3,15 +3,10 @@
  * times as many rays must not cause more garbage collections. (A tracer that allocated even one
  * 16-byte number per ray would fill that generation every 60 000 rays: hundreds of collections
  * over the million rays traced here.) Every engine: the kernel's WebAssembly builds (which cannot
- * allocate on the JavaScript heap while tracing, but would show a host call that did), and
- * `js`, wasm2js's JavaScript, which does not hold yet.
- *
- * KNOWN DEFECT of `js`: its globals are kept in typed arrays (scripts/build-kernel.mjs), which
- * took it from some 3 000 collections per 100 tiles to some 80, but it still allocates about two
- * heap numbers per ray: wasm2js keeps the kernel's functions, and V8 boxes a double passed to or
- * returned from a JavaScript function it does not inline (`intersect` returns one per candidate,
- * `trace` takes seven). Its case is marked `fails` so that it turns red the day it holds; the fix
- * is in the kernel (per-candidate results through globals rather than f64 returns and arguments).
+ * allocate on the JavaScript heap while tracing, but would show a host call that did), and `js`,
+ * wasm2js's JavaScript, where V8 would box a double kept in a closure variable (hence the globals
+ * in typed arrays, scripts/build-kernel.mjs) or passed to or returned from a function it does not
+ * inline (hence the kernel's per-ray functions take and give their doubles through globals).
  */
 
 import { execFile } from 'node:child_process';
@@ -23,7 +18,7 @@ import { REPO_ROOT } from '../support/shared.ts';
 
 const run = promisify(execFile);
 const PROBE = join(REPO_ROOT, 'tests/support/allocation-probe.ts');
-const ENGINES = ['simd', 'scalar'];
+const ENGINES = ['simd', 'scalar', 'js'];
 const SAMPLES_PER_TILE = sampleCount({ pass: 5, x0: 0, y0: 0, x1: 64, y1: 64 });
 
 describe('per-ray allocation', () => {
@@ -43,13 +38,6 @@ describe('per-ray allocation', () => {
     // Each refine tile retraces its 64×64 centre rays and a border (65×65 at the corner), and
     // 2×2 more rays for each pixel it refines: some are.
     expect(camera).toBeGreaterThan(110 * 65 * 65);
-    expect(many).toBeLessThanOrEqual(few + 2);
-  });
-
-  it.fails('js (known defect, see above): garbage does not grow with the number of rays traced', async () => {
-    const { stdout } = await run(process.execPath, ['--max-semi-space-size=1', '--import', 'tsx', PROBE, 'js'], { cwd: REPO_ROOT });
-    const { few, many, camera } = JSON.parse(stdout.trim().split('\n').pop()!);
-    expect(camera).toBe(110 * SAMPLES_PER_TILE);
     expect(many).toBeLessThanOrEqual(few + 2);
   });
 });

@@ -16,6 +16,7 @@ import { aimCamera, cameraDX, cameraDY, cameraDZ, eyeX, eyeY, eyeZ, placeRay, ra
 import { bufferHeight, bufferWidth, centres, passSampling, raysPerSample, samplingGrid, samplingThreshold } from './scene';
 import * as integrator from './integrator';
 import { trace } from './integrator';
+import { setRay } from './query';
 import * as search from './search';
 
 export { bind, headerFields, scratchBytes } from './scene';
@@ -47,7 +48,8 @@ function traceRays(x: i32, y: i32, tag: i32, count: i32): void {
     integrator.sampleX = x;
     integrator.sampleY = y;
     integrator.sampleRay = ray;
-    trace(0, ex, ey, ez, dx, dy, dz);
+    setRay(ex, ey, ez, dx, dy, dz);
+    trace(0);
     if (ray == 0) firstItem = integrator.cameraItem;
     r += clampUnit(integrator.red);
     g += clampUnit(integrator.green);

@@ -54,10 +54,19 @@ export let mediumCount: i32 = 0;
   store<u32>(mediumStack + (<usize>k << 2), <u32>at);
 }
 
+// The point `visibleShare` looks at the light from, and its answer. Globals rather than arguments
+// and a result, as for `trace`: the `js` engine would box each double across the call.
+let litX: f64 = 0;
+let litY: f64 = 0;
+let litZ: f64 = 0;
+let visibleFraction: f64 = 0;
+
 /**
- * The share of light `light` (a disc) that reaches (px, py, pz): `samples` shadow rays to spread points of the disc facing the point.
+ * The share of light `light` (a disc) that reaches (litX, litY, litZ), into `visibleFraction`:
+ * `samples` shadow rays to spread points of the disc facing the point.
  */
-function visibleShare(light: i32, px: f64, py: f64, pz: f64): f64 {
+function visibleShare(light: i32): void {
+  const px = litX, py = litY, pz = litZ;
   const l = lights + <usize>light * LIGHT_BYTES;
   const cx = f64At(l, LightField.Position), cy = f64At(l, LightField.Position + 1), cz = f64At(l, LightField.Position + 2);
   let wx = cx - px, wy = cy - py, wz = cz - pz;
@@ -91,7 +100,7 @@ function visibleShare(light: i32, px: f64, py: f64, pz: f64): f64 {
     query.limitT = distance - SURFACE_OFFSET;
     if (!occluded(light)) seen++;
   }
-  return seen / samples;
+  visibleFraction = seen / samples;
 }
 
 /** The unit direction from the point `lightShare` lit last towards its light. */
@@ -118,12 +127,19 @@ let towardLightZ: f64 = 0;
   setRay(px + SURFACE_OFFSET * tlx, py + SURFACE_OFFSET * tly, pz + SURFACE_OFFSET * tlz, tlx, tly, tlz);
   query.limitT = lightDistance - SURFACE_OFFSET;
   if (f64At(l, LightField.Size) == 0) return occluded(light) ? 0 : 1;
-  return visibleShare(light, px, py, pz);
+  litX = px; litY = py; litZ = pz;
+  visibleShare(light);
+  return visibleFraction;
 }
 
-/** Traces the world ray (o, d), d of unit length, at bounce `depth`, into `red`, `green`, `blue`. */
-export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, dz: f64): void {
-  setRay(ox, oy, oz, dx, dy, dz);
+/**
+ * Traces the world ray in `query.ray*` (set by `setRay`; its direction of unit length) at bounce
+ * `depth`, into `red`, `green`, `blue`. The ray comes in globals, not arguments: the `js` engine
+ * (wasm2js's JavaScript) would box each of its six doubles on every call (V8 inlines no
+ * recursive function this large), heap numbers on every ray.
+ */
+export function trace(depth: i32): void {
+  const ox = query.rayOX, oy = query.rayOY, oz = query.rayOZ, dx = query.rayDX, dy = query.rayDY, dz = query.rayDZ;
   const found = findNearest();
   if (depth == 0) cameraItem = found ? <i32>((search.hitItem - items) / ITEM_BYTES) : -1;
   if (!found) {
@@ -146,7 +162,8 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
   surface.surfaceW0 = query.keptW0;
   surface.surfaceW1 = query.keptW1;
   surface.surfaceW2 = query.keptW2;
-  surfaceColour(at, shape, lx, ly, lz);
+  surface.setSurfacePoint(lx, ly, lz);
+  surfaceColour(at, shape);
   const cr = surface.surfaceR, cg = surface.surfaceG, cb = surface.surfaceB;
   let opacity = f64At(at, ItemField.Opacity) * surface.surfaceAlpha;
 
@@ -235,7 +252,8 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
           for (let k = position; k < count - 1; k++) setMediumAt(k, mediumAt(k + 1));
           mediumCount = count - 1;
         }
-        trace(depth + 1, px - SURFACE_OFFSET * fnx, py - SURFACE_OFFSET * fny, pz - SURFACE_OFFSET * fnz, tx, ty, tz);
+        setRay(px - SURFACE_OFFSET * fnx, py - SURFACE_OFFSET * fny, pz - SURFACE_OFFSET * fnz, tx, ty, tz);
+        trace(depth + 1);
         if (!entering && position >= 0) {
           for (let k = count - 1; k > position; k--) setMediumAt(k, mediumAt(k - 1));
           setMediumAt(position, removed);
@@ -248,11 +266,11 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
         treeRays++;
         reflectedRays++;
         const along = 2 * (dx * fnx + dy * fny + dz * fnz);
-        trace(
-          depth + 1,
+        setRay(
           px + SURFACE_OFFSET * fnx, py + SURFACE_OFFSET * fny, pz + SURFACE_OFFSET * fnz,
           dx - along * fnx, dy - along * fny, dz - along * fnz,
         );
+        trace(depth + 1);
         if (traced) {
           throughR += (red - throughR) * fresnel;
           throughG += (green - throughG) * fresnel;
@@ -275,7 +293,8 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
       const tx = shape == ShapeTag.Portal ? exitDX : dx;
       const ty = shape == ShapeTag.Portal ? exitDY : dy;
       const tz = shape == ShapeTag.Portal ? exitDZ : dz;
-      trace(depth + 1, px + SURFACE_OFFSET * tx, py + SURFACE_OFFSET * ty, pz + SURFACE_OFFSET * tz, tx, ty, tz);
+      setRay(px + SURFACE_OFFSET * tx, py + SURFACE_OFFSET * ty, pz + SURFACE_OFFSET * tz, tx, ty, tz);
+      trace(depth + 1);
       const share = 1 - opacity;
       r += (red - r) * share;
       g += (green - g) * share;
@@ -287,11 +306,11 @@ export function trace(depth: i32, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, d
       reflectedRays++;
       const hx = ox + t * dx, hy = oy + t * dy, hz = oz + t * dz;
       const along = 2 * (dx * wnx + dy * wny + dz * wnz);
-      trace(
-        depth + 1,
+      setRay(
         hx + SURFACE_OFFSET * wnx, hy + SURFACE_OFFSET * wny, hz + SURFACE_OFFSET * wnz,
         dx - along * wnx, dy - along * wny, dz - along * wnz,
       );
+      trace(depth + 1);
       r += (red - r) * reflect;
       g += (green - g) * reflect;
       b += (blue - b) * reflect;

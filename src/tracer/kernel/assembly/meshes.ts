@@ -9,7 +9,7 @@ import { MESH_BYTES, NODE_BYTES, f64At, meshData, meshStack, meshes } from './sc
 import * as query from './query';
 import { setUnitNormal } from './query';
 import * as surface from './surface';
-import { textureAlpha } from './surface';
+import { textureShowsHole } from './surface';
 
 /**
  * −1 when the last `meshWorldNormal` turned the triangle's own normal (by its winding: outward for
@@ -18,12 +18,15 @@ import { textureAlpha } from './surface';
  */
 export let facing: f64 = 1;
 
-/** The distance of mesh item `at`'s nearest triangle hit that counts, or −1 (any one, for an any-hit query). */
-export function intersectMesh(at: usize): f64 {
+/**
+ * Whether mesh item `at` has a triangle hit that counts, the nearest one's distance (any one's,
+ * for an any-hit query) in `query.rootT`, as `intersect` answers.
+ */
+export function intersectMesh(at: usize): bool {
   const mesh = f64At(at, ItemField.Mesh);
-  if (mesh < 0) return -1;
+  if (mesh < 0) return false;
   const record = meshes + <usize>mesh * MESH_BYTES;
-  if (f64At(record, MeshField.NodeCount) == 0) return -1;
+  if (f64At(record, MeshField.NodeCount) == 0) return false;
   const nodes = meshData + <usize>f64At(record, MeshField.NodesAt);
   const vertices = meshData + <usize>f64At(record, MeshField.VerticesAt);
   const triangles = meshData + <usize>f64At(record, MeshField.TrianglesAt);
@@ -145,7 +148,8 @@ export function intersectMesh(at: usize): f64 {
         surface.surfaceW0 = u / det;
         surface.surfaceW1 = v / det;
         surface.surfaceW2 = w / det;
-        if (textureAlpha(at, ShapeTag.Mesh, px + t * vx, py + t * vy, pz + t * vz) == 0) continue;
+        surface.setSurfacePoint(px + t * vx, py + t * vy, pz + t * vz);
+        if (textureShowsHole(at, ShapeTag.Mesh)) continue;
       }
       bestT = t;
       bestTriangle = triangle;
@@ -154,22 +158,25 @@ export function intersectMesh(at: usize): f64 {
     }
     if (any && bestTriangle >= 0) break;
   }
-  if (bestTriangle < 0) return -1;
+  if (bestTriangle < 0) return false;
   if (!any) {
     query.keptTriangle = bestTriangle;
     query.keptW0 = bestU / bestDet;
     query.keptW1 = bestV / bestDet;
     query.keptW2 = bestW / bestDet;
   }
-  return bestT;
+  query.rootT = bestT;
+  return true;
 }
 
 /**
  * The unit world normal of mesh item `at` at the kept triangle into `query.normal*`: geometric
  * or (smooth) blended, facing the object-space ray direction (dx, dy, dz), through the transpose of
- * objectFromWorld.
+ * objectFromWorld. Inlined (once per hit, in `trace` and the probe): the `js` engine would box
+ * its three doubles otherwise.
  */
-export function meshWorldNormal(at: usize, dx: f64, dy: f64, dz: f64): void {
+// @ts-ignore: decorator
+@inline export function meshWorldNormal(at: usize, dx: f64, dy: f64, dz: f64): void {
   const record = meshes + <usize>f64At(at, ItemField.Mesh) * MESH_BYTES;
   const vertices = meshData + <usize>f64At(record, MeshField.VerticesAt);
   const corners = meshData + <usize>f64At(record, MeshField.TrianglesAt) + (<usize>query.keptTriangle * TRIANGLE_BYTES);

@@ -84,7 +84,9 @@ function pairRoots(pair: usize): v128 {
     const c = f64x2.sub(f64x2.add(f64x2.mul(px, px), f64x2.mul(py, py)), lanes(pair, PairField.RadiusSquared));
     if (v128.any_true(f64x2.lt(f64x2.abs(a), f64x2.splat(LINEAR_EPSILON)))) {
       // A ray along a cylinder's axis: the scalar test's linear case, item by item (rare).
-      return f64x2.replace_lane(f64x2.splat(intersect(itemOf(pair, 0))), 1, intersect(itemOf(pair, 1)));
+      const first = intersect(itemOf(pair, 0)) ? query.rootT : -1;
+      const second = intersect(itemOf(pair, 1)) ? query.rootT : -1;
+      return f64x2.replace_lane(f64x2.splat(first), 1, second);
     }
     const discriminant = f64x2.sub(f64x2.mul(b, b), f64x2.mul(f64x2.mul(f64x2.splat(4), a), c));
     if (!v128.any_true(f64x2.ge(discriminant, zero))) return none;
@@ -128,9 +130,8 @@ function pairRoots(pair: usize): v128 {
       const pair = pairs + <usize>p * PAIR_BYTES;
       for (let lane = 0; lane < 2; lane++) {
         const at = itemOf(pair, lane);
-        const t = intersect(at);
-        if (t >= 0) {
-          query.limitT = t;
+        if (intersect(at)) {
+          query.limitT = query.rootT;
           query.limitItem = at;
         }
       }
@@ -161,7 +162,7 @@ export function anyInPairs(blockerSlot: usize): bool {
       const pair = pairs + <usize>p * PAIR_BYTES;
       for (let lane = 0; lane < 2; lane++) {
         const at = itemOf(pair, lane);
-        if (intersect(at) >= 0) {
+        if (intersect(at)) {
           store<usize>(blockerSlot, at);
           return true;
         }

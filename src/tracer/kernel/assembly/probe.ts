@@ -106,11 +106,11 @@ export function aimFirstRay(x: i32, y: i32, ray: usize): void {
 export function traceRay(ray: usize, colour: usize): void {
   resetRayIdentity();
   camera.cameraRays++;
-  trace(
-    0,
+  setRay(
     f64At(ray, RayField.Origin), f64At(ray, RayField.Origin + 1), f64At(ray, RayField.Origin + 2),
     f64At(ray, RayField.Direction), f64At(ray, RayField.Direction + 1), f64At(ray, RayField.Direction + 2),
   );
+  trace(0);
   store<f64>(colour, integrator.red);
   store<f64>(colour, integrator.green, 8);
   store<f64>(colour, integrator.blue, 16);

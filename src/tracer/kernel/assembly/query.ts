@@ -35,6 +35,13 @@ export let limitItem: usize = 0;
   return t > 0 && (t < limitT || (t == limitT && at < limitItem));
 }
 
+/**
+ * The distance of the root the last hit test (`intersect`, `intersectMesh`) answered true for.
+ * A global rather than the tests' return value: the \`js\` engine (wasm2js's JavaScript) would box
+ * a double returned from a function V8 does not inline, a heap number per hit.
+ */
+export let rootT: f64 = 0;
+
 /** Whether the hit tests answer an any-hit query (a shadow ray): a mesh stops at its first triangle. */
 export let anyHit: bool = false;
 

@@ -34,9 +34,8 @@ export let hitZ: f64 = 0;
 /** Tests item `at` and, when it is the nearest so far, makes it the one to beat. */
 // @ts-ignore: decorator
 @inline function tryNearest(at: usize): void {
-  const t = intersect(at);
-  if (t >= 0) {
-    query.limitT = t;
+  if (intersect(at)) {
+    query.limitT = query.rootT;
     query.limitItem = at;
   }
 }
@@ -103,12 +102,12 @@ export function occluded(light: i32): bool {
   // Neighbouring shadow rays towards one light are mostly stopped by the same item: ask it first.
   const slot = lastBlocker + (<usize>light << 2);
   const cached = load<usize>(slot);
-  if (cached != 0 && intersect(cached) >= 0) return true;
+  if (cached != 0 && intersect(cached)) return true;
   // Which item blocks does not change the answer, only which is asked first next time.
   if (anyInPairs(slot)) return true;
   for (let i = 0; i < unpairedCount; i++) {
     const at = items + <usize>load<i32>(unpaired + (<usize>i << 2)) * ITEM_BYTES;
-    if (at != cached && intersect(at) >= 0 && !letsShadowsThrough(at)) {
+    if (at != cached && intersect(at) && !letsShadowsThrough(at)) {
       store<usize>(slot, at);
       return true;
     }
@@ -156,7 +155,7 @@ function walk(anyHit: bool, blockerSlot: usize): bool {
       for (let k = 0; k < kind; k++) {
         const at = items + <usize>load<i32>(leaves + (<usize>(next + k) << 2)) * ITEM_BYTES;
         if (anyHit) {
-          if (intersect(at) >= 0 && !letsShadowsThrough(at)) {
+          if (intersect(at) && !letsShadowsThrough(at)) {
             store<usize>(blockerSlot, at);
             return true;
           }

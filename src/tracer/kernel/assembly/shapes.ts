@@ -1,7 +1,7 @@
 /**
  * The cheap hit test of each shape: given the world ray in `ray*` and the distance a root must
- * fall short of (`limitT`, with `limitItem` for ties), the distance of the item's nearest root
- * that counts, or −1. Nothing else is computed for a candidate: no hit point, normal or colour.
+ * fall short of (`limitT`, with `limitItem` for ties), whether the item has a root that counts,
+ * the nearest one's distance in `rootT`. Nothing else is computed for a candidate: no hit point, normal or colour.
  * Then the normal of the kept hit, from its object-space point.
  *
  * WebAssembly has no fused multiply-add and rounds as JavaScript does, so the roots are the same
@@ -10,17 +10,20 @@
 
 import { ItemField, LINEAR_EPSILON, MatrixField, ShapeTag } from '../../layout';
 import { intersectMesh } from './meshes';
+import * as query from './query';
 import { counts, rayDX, rayDY, rayDZ, rayOX, rayOY, rayOZ, setUnitNormal } from './query';
 import { f64At } from './scene';
-import { textureAlpha } from './surface';
+import * as surface from './surface';
+import { textureShowsHole } from './surface';
 
 /**
- * The distance of item `at`'s nearest root that counts, or −1. Roots are tried nearest first; one
+ * Whether item `at` has a root that counts; the nearest one's distance goes to `query.rootT`.
+ * (Answered through a global, not returned: see `rootT`.) Roots are tried nearest first; one
  * counts when 0 < t < limitT, its object-space point lies inside the limits (bounds inclusive)
  * and, for a portal, inside its ellipse. A root on a texel of alpha 0 misses the item altogether
  * (its far root is not tried).
  */
-export function intersect(at: usize): f64 {
+export function intersect(at: usize): bool {
   const ox = rayOX, oy = rayOY, oz = rayOZ, dx = rayDX, dy = rayDY, dz = rayDZ;
   if (f64At(at, ItemField.WorldSphere) != 0) {
     // A plain sphere, in world space: |o + t·d − c|² = R², with |d| = 1.
@@ -29,14 +32,15 @@ export function intersect(at: usize): f64 {
     const cz = oz - f64At(at, ItemField.WorldCentre + 2);
     const half = cx * dx + cy * dy + cz * dz;
     const discriminant = half * half - (cx * cx + cy * cy + cz * cz - f64At(at, ItemField.WorldRadiusSquared));
-    if (discriminant < 0) return -1;
+    if (discriminant < 0) return false;
     const root = Math.sqrt(discriminant);
     let t = -half - root;
     if (!counts(t, at)) {
       t = -half + root;
-      if (!counts(t, at)) return -1;
+      if (!counts(t, at)) return false;
     }
-    return t;
+    query.rootT = t;
+    return true;
   }
   const o = at + (<usize>ItemField.ObjectFromWorld << 3);
   const shape = <i32>f64At(at, ItemField.Shape);
@@ -48,9 +52,9 @@ export function intersect(at: usize): f64 {
   let near: f64 = -1;
   let far: f64 = -1;
   if (flat) {
-    if (vz == 0) return -1;
+    if (vz == 0) return false;
     near = -pz / vz;
-    if (!counts(near, at)) return -1;
+    if (!counts(near, at)) return false;
   }
   const px = load<f64>(o, MatrixField.XX << 3) * ox + load<f64>(o, MatrixField.XY << 3) * oy + load<f64>(o, MatrixField.XZ << 3) * oz + load<f64>(o, MatrixField.XW << 3);
   const py = load<f64>(o, MatrixField.YX << 3) * ox + load<f64>(o, MatrixField.YY << 3) * oy + load<f64>(o, MatrixField.YZ << 3) * oz + load<f64>(o, MatrixField.YW << 3);
@@ -74,11 +78,11 @@ export function intersect(at: usize): f64 {
       c = px * px + py * py - k * pz * pz;
     }
     if (Math.abs(a) < LINEAR_EPSILON) {
-      if (b == 0) return -1;
+      if (b == 0) return false;
       near = -c / b;
     } else {
       const discriminant = b * b - 4 * a * c;
-      if (discriminant < 0) return -1;
+      if (discriminant < 0) return false;
       const root = Math.sqrt(discriminant);
       const t1 = (-b - root) / (2 * a);
       const t2 = (-b + root) / (2 * a);
@@ -104,9 +108,13 @@ export function intersect(at: usize): f64 {
     t = candidate;
     break;
   }
-  if (t < 0) return -1;
-  if (f64At(at, ItemField.TextureHasHoles) != 0 && textureAlpha(at, shape, px + t * vx, py + t * vy, pz + t * vz) == 0) return -1;
-  return t;
+  if (t < 0) return false;
+  if (f64At(at, ItemField.TextureHasHoles) != 0) {
+    surface.setSurfacePoint(px + t * vx, py + t * vy, pz + t * vz);
+    if (textureShowsHole(at, shape)) return false;
+  }
+  query.rootT = t;
+  return true;
 }
 
 // @ts-ignore: decorator

@@ -29,12 +29,28 @@ import { MESH_BYTES, TEXTURE_BYTES, f64At, lattice, meshData, meshes, textures, 
   return a - m * Math.floor(a / m);
 }
 
+// The object-space point the surface is read at (`setSurfacePoint`). Globals rather than
+// arguments, as every input and result here: the \`js\` engine (wasm2js's JavaScript) would box each
+// double passed to a function V8 does not inline, heap numbers per ray.
+let surfaceX: f64 = 0;
+let surfaceY: f64 = 0;
+let surfaceZ: f64 = 0;
+
+/** Sets the object-space point that `textureShowsHole` and `surfaceColour` read the surface at. */
+// @ts-ignore: decorator
+@inline export function setSurfacePoint(x: f64, y: f64, z: f64): void {
+  surfaceX = x;
+  surfaceY = y;
+  surfaceZ = z;
+}
+
 // Spherical coordinates of the last `sphericalFractions`, as fractions of an image.
 let uFraction: f64 = 0;
 let vFraction: f64 = 0;
 
-/** The point's spherical coordinates (shared by sphere, cylinder and cone) into `u/vFraction`. */
-function sphericalFractions(x: f64, y: f64, z: f64): void {
+/** The surface point's spherical coordinates (shared by sphere, cylinder and cone) into `u/vFraction`. */
+function sphericalFractions(): void {
+  const x = surfaceX, y = surfaceY, z = surfaceZ;
   const length = Math.sqrt(x * x + y * y + z * z);
   const qx = length > 0 ? x / length : 0;
   const qy = length > 0 ? y / length : 0;
@@ -72,16 +88,17 @@ function meshTextureFractions(at: usize): bool {
   return true;
 }
 
-/** The texture fractions of item `at` at (x, y, z) into `u/vFraction`, for a shape that is not flat. */
-function roundFractions(at: usize, shape: i32, x: f64, y: f64, z: f64): void {
-  if (shape != ShapeTag.Mesh || !meshTextureFractions(at)) sphericalFractions(x, y, z);
+/** The texture fractions of item `at` at the surface point into `u/vFraction`, for a shape that is not flat. */
+function roundFractions(at: usize, shape: i32): void {
+  if (shape != ShapeTag.Mesh || !meshTextureFractions(at)) sphericalFractions();
 }
 
 /**
- * The address of the texel item `at`'s texture shows at (x, y, z), or 0 when the point falls
- * outside a texture that does not repeat. `sphericalFractions` must have run for round shapes.
+ * The address of the texel item `at`'s texture shows at the surface point, or 0 when the point
+ * falls outside a texture that does not repeat. `sphericalFractions` must have run for round shapes.
  */
-function texelAddress(at: usize, flat: bool, x: f64, y: f64): usize {
+function texelAddress(at: usize, flat: bool): usize {
+  const x = surfaceX, y = surfaceY;
   const info = textures + <usize>f64At(at, ItemField.Texture) * TEXTURE_BYTES;
   const width = f64At(info, TextureField.Width);
   const height = f64At(info, TextureField.Height);
@@ -100,12 +117,12 @@ function texelAddress(at: usize, flat: bool, x: f64, y: f64): usize {
   return texels + (<usize>(f64At(info, TextureField.FirstTexel) + ty * width + tx) << 2);
 }
 
-/** The alpha of item `at`'s texture at object-space point (x, y, z): what a holed texture's hit test asks. */
-export function textureAlpha(at: usize, shape: i32, x: f64, y: f64, z: f64): f64 {
+/** Whether item `at`'s texture shows a hole (a texel of alpha 0) at the surface point: what a holed texture's hit test asks. */
+export function textureShowsHole(at: usize, shape: i32): bool {
   const flat = shape == ShapeTag.Plane || shape == ShapeTag.Portal;
-  if (!flat) roundFractions(at, shape, x, y, z);
-  const texel = texelAddress(at, flat, x, y);
-  return texel == 0 ? 1 : <f64>load<u8>(texel, 3) / 255;
+  if (!flat) roundFractions(at, shape);
+  const texel = texelAddress(at, flat);
+  return texel != 0 && load<u8>(texel, 3) == 0;
 }
 
 // The result of the last `surfaceColour`.
@@ -115,10 +132,11 @@ export let surfaceB: f64 = 0;
 export let surfaceAlpha: f64 = 1;
 
 /**
- * The colour of item `at` at object-space point (x, y, z), after texture, checkerboard and
- * noise, into `surfaceR/G/B`, and the texel's alpha into `surfaceAlpha`.
+ * The colour of item `at` at the surface point, after texture, checkerboard and noise, into
+ * `surfaceR/G/B`, and the texel's alpha into `surfaceAlpha`.
  */
-export function surfaceColour(at: usize, shape: i32, x: f64, y: f64, z: f64): void {
+export function surfaceColour(at: usize, shape: i32): void {
+  const x = surfaceX, y = surfaceY, z = surfaceZ;
   let r = f64At(at, ItemField.Color);
   let g = f64At(at, ItemField.Color + 1);
   let b = f64At(at, ItemField.Color + 2);
@@ -131,10 +149,10 @@ export function surfaceColour(at: usize, shape: i32, x: f64, y: f64, z: f64): vo
       uFraction = 0;
       vFraction = 0;
     } else {
-      roundFractions(at, shape, x, y, z);
+      roundFractions(at, shape);
     }
     if (hasTexture) {
-      const texel = texelAddress(at, flat, x, y);
+      const texel = texelAddress(at, flat);
       if (texel != 0) {
         r = <f64>load<u8>(texel) / 255;
         g = <f64>load<u8>(texel, 1) / 255;
@@ -205,8 +223,12 @@ export function surfaceColour(at: usize, shape: i32, x: f64, y: f64, z: f64): vo
   return <i32>load<u8>(lattice + <usize>i);
 }
 
-/** Ken Perlin's improved noise at (x, y, z), over the lattice the packer writes (`src/tracer/perlin.ts`). */
-export function noise3(x: f64, y: f64, z: f64): f64 {
+/**
+ * Ken Perlin's improved noise at (x, y, z), over the lattice the packer writes (`src/tracer/perlin.ts`).
+ * Inlined: called per octave, its arguments and result would be boxed by the `js` engine otherwise.
+ */
+// @ts-ignore: decorator
+@inline export function noise3(x: f64, y: f64, z: f64): f64 {
   // Past the doubles' range (a far hit at a high octave) the lattice has no cell: call it 0.
   if (!(isFinite(x) && isFinite(y) && isFinite(z))) return 0;
   const fx = Math.floor(x);
