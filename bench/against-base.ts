@@ -7,8 +7,9 @@
  * Each tree loads and packs the scene with its own loader (the packed layouts may differ), and
  * renders it whole on this thread (`renderSamples`); the two alternate within each round, first
  * one then the other, so that a shared machine's load falls on both alike. The two images must be
- * the same bytes. Prints each scene's median times and their ratio, then the sum of the medians
- * and its ratio, then one JSON document.
+ * the same bytes. Each render is timed by the clock and by this process's CPU time (which a
+ * loaded machine's other work disturbs less). Prints each scene's median times and their ratios,
+ * then the sums of the medians and their ratios, then one JSON document.
  */
 
 import { existsSync, readdirSync } from 'node:fs';
@@ -54,14 +55,16 @@ console.log(
   `js (this tree) against javascript (${baseDir}), ${files.length} corpus scenes, one thread, ${rounds} alternating rounds, ` +
     `${cpus()[0]?.model}, Node ${process.version}, load ${loadavg()[0].toFixed(2)}`,
 );
-console.log(`${'scene'.padEnd(36)}${pad('js ms', 9)}${pad('base ms', 9)}${pad('js/base', 9)}`);
-const scenes: Record<string, { js: number[]; base: number[] }> = {};
+console.log(`${'scene'.padEnd(36)}${pad('js ms', 9)}${pad('base ms', 9)}${pad('js/base', 9)}${pad('js cpu', 9)}${pad('base cpu', 9)}${pad('js/base', 9)}`);
+type Times = { js: number[]; base: number[] };
+const scenes: Record<string, { wall: Times; cpu: Times }> = {};
 for (const file of files) {
   const path = join(corpus, file);
   const ours = await loadSceneFile(path);
   const theirs = await base.loadSceneFile(path);
   if (!ours.packed || !theirs.packed) throw new Error(`${file} does not compile in one of the trees`);
-  const times = { js: [] as number[], base: [] as number[] };
+  const wall: Times = { js: [], base: [] };
+  const cpu: Times = { js: [], base: [] };
   const renderOurs = () => renderSamples(ours.packed!, 'js').image.samples;
   const renderBase = () => base.renderSamples(theirs.packed, 'javascript').image.samples;
   // A warm-up render each, which also holds the two to the same bytes.
@@ -72,19 +75,28 @@ for (const file of files) {
     const order = round % 2 === 0 ? (['js', 'base'] as const) : (['base', 'js'] as const);
     for (const engine of order) {
       const started = performance.now();
+      const cpuBefore = process.cpuUsage();
       if (engine === 'js') renderOurs();
       else renderBase();
-      times[engine].push(performance.now() - started);
+      const cpuUsed = process.cpuUsage(cpuBefore);
+      wall[engine].push(performance.now() - started);
+      cpu[engine].push((cpuUsed.user + cpuUsed.system) / 1000);
     }
   }
-  scenes[file.slice(0, -3)] = times;
-  const js = median(times.js), old = median(times.base);
-  console.log(`${file.slice(0, -3).padEnd(36)}${pad(js.toFixed(0), 9)}${pad(old.toFixed(0), 9)}${pad((js / old).toFixed(2), 9)}`);
+  scenes[file.slice(0, -3)] = { wall, cpu };
+  const columns = [wall, cpu].map((times) => {
+    const js = median(times.js), old = median(times.base);
+    return `${pad(js.toFixed(0), 9)}${pad(old.toFixed(0), 9)}${pad((js / old).toFixed(2), 9)}`;
+  });
+  console.log(`${file.slice(0, -3).padEnd(36)}${columns.join('')}`);
 }
-const total = (engine: 'js' | 'base') => Object.values(scenes).reduce((sum, times) => sum + median(times[engine]), 0);
-const ratios = Object.values(scenes).map((times) => median(times.js) / median(times.base));
-console.log(
-  `corpus, sum of medians: js ${(total('js') / 1000).toFixed(2)} s, base ${(total('base') / 1000).toFixed(2)} s, js/base ${(total('js') / total('base')).toFixed(2)}; ` +
-    `per-scene ratios from ${Math.min(...ratios).toFixed(2)} to ${Math.max(...ratios).toFixed(2)}, median ${median(ratios).toFixed(2)}; load at end ${loadavg()[0].toFixed(2)}`,
-);
-console.log(JSON.stringify({ bench: 'against-base', base: baseDir, rounds, totals: { js: total('js'), base: total('base') }, scenes }));
+for (const clock of ['wall', 'cpu'] as const) {
+  const total = (engine: 'js' | 'base') => Object.values(scenes).reduce((sum, times) => sum + median(times[clock][engine]), 0);
+  const ratios = Object.values(scenes).map((times) => median(times[clock].js) / median(times[clock].base));
+  console.log(
+    `corpus, sum of medians (${clock === 'wall' ? 'clock' : 'CPU time'}): js ${(total('js') / 1000).toFixed(2)} s, base ${(total('base') / 1000).toFixed(2)} s, ` +
+      `js/base ${(total('js') / total('base')).toFixed(2)}; per-scene ratios from ${Math.min(...ratios).toFixed(2)} to ${Math.max(...ratios).toFixed(2)}, median ${median(ratios).toFixed(2)}`,
+  );
+}
+console.log(`load at end ${loadavg()[0].toFixed(2)}`);
+console.log(JSON.stringify({ bench: 'against-base', base: baseDir, rounds, scenes }));
