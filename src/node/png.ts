@@ -30,57 +30,128 @@ function chunk(type: string, data: Uint8Array): Buffer {
   return bytes;
 }
 
+/** Filter types (PNG specification, 9.2), in the order pngjs tries them. */
+const NONE = 0, SUB = 1, UP = 2, AVERAGE = 3, PAETH = 4;
+
 /**
  * The rows, each behind its filter byte. A row takes the filter (None, Sub, Up, Average, Paeth)
  * whose differences, taken as signed numbers and not modulo 256, have the least sum of absolute
- * values, the first of equals: pngjs's rule, which decides the bytes.
+ * values, the first of equals: pngjs's rule, which decides the bytes. The first pixel of a row
+ * (nothing to its left) and the first row (nothing above) are walked apart from the rest, so the
+ * inner loops test nothing but the data.
  */
 function filterRows(data: Uint8Array, width: number, height: number): Uint8Array {
   const rowBytes = width * BYTES_PER_PIXEL;
   const out = new Uint8Array((rowBytes + 1) * height);
-  const bpp = BYTES_PER_PIXEL;
   for (let y = 0, row = 0, at = 0; y < height; y++, row += rowBytes, at += rowBytes + 1) {
-    const hasUp = y > 0;
-    let none = 0, sub = 0, up = 0, average = 0, paeth = 0;
-    for (let x = 0; x < rowBytes; x++) {
-      const value = data[row + x];
-      const left = x >= bpp ? data[row + x - bpp] : 0;
-      const above = hasUp ? data[row + x - rowBytes] : 0;
-      const upLeft = hasUp && x >= bpp ? data[row + x - rowBytes - bpp] : 0;
-      none += value;
-      sub += Math.abs(value - left);
-      up += Math.abs(value - above);
-      average += Math.abs(value - ((left + above) >> 1));
-      paeth += Math.abs(value - paethPredictor(left, above, upLeft));
-    }
-    let filter = 0, least = none;
-    if (sub < least) (filter = 1), (least = sub);
-    if (up < least) (filter = 2), (least = up);
-    if (average < least) (filter = 3), (least = average);
-    if (paeth < least) filter = 4;
+    const filter = y === 0 ? bestFirstRowFilter(data, rowBytes) : bestFilter(data, row, rowBytes);
     out[at] = filter;
-    for (let x = 0; x < rowBytes; x++) {
-      const value = data[row + x];
-      const left = x >= bpp ? data[row + x - bpp] : 0;
-      const above = hasUp ? data[row + x - rowBytes] : 0;
-      let predicted = 0;
-      if (filter === 1) predicted = left;
-      else if (filter === 2) predicted = above;
-      else if (filter === 3) predicted = (left + above) >> 1;
-      else if (filter === 4) predicted = paethPredictor(left, above, hasUp && x >= bpp ? data[row + x - rowBytes - bpp] : 0);
-      out[at + 1 + x] = value - predicted; // stored modulo 256
-    }
+    writeFiltered(data, row, rowBytes, y > 0, filter, out, at + 1);
   }
   return out;
 }
 
+/** The absolute value of a small integer, without a call. */
+const abs = (value: number) => (value < 0 ? -value : value);
+
+/**
+ * The filter of the first row: with nothing above, Up is None, Average predicts half the left
+ * byte and Paeth predicts the left one (Sub).
+ */
+function bestFirstRowFilter(data: Uint8Array, rowBytes: number): number {
+  const bpp = BYTES_PER_PIXEL;
+  let none = 0, sub = 0, average = 0;
+  for (let x = 0; x < Math.min(bpp, rowBytes); x++) {
+    const value = data[x];
+    none += value;
+    sub += value;
+    average += value;
+  }
+  for (let x = bpp; x < rowBytes; x++) {
+    const value = data[x];
+    const left = data[x - bpp];
+    none += value;
+    sub += abs(value - left);
+    average += abs(value - (left >> 1));
+  }
+  return leastSum(none, sub, none, average, sub);
+}
+
+/** The filter of the row at `row` (not the first): the five sums in one walk. */
+function bestFilter(data: Uint8Array, row: number, rowBytes: number): number {
+  const bpp = BYTES_PER_PIXEL;
+  let none = 0, sub = 0, up = 0, average = 0, paeth = 0;
+  // The first pixel: left and upper left are 0, so Paeth predicts the byte above.
+  for (let x = 0, i = row; x < Math.min(bpp, rowBytes); x++, i++) {
+    const value = data[i];
+    const above = data[i - rowBytes];
+    none += value;
+    sub += value;
+    up += abs(value - above);
+    average += abs(value - (above >> 1));
+    paeth += abs(value - above);
+  }
+  for (let i = row + bpp, end = row + rowBytes; i < end; i++) {
+    const value = data[i];
+    const left = data[i - bpp];
+    const above = data[i - rowBytes];
+    const upLeft = data[i - rowBytes - bpp];
+    none += value;
+    sub += abs(value - left);
+    up += abs(value - above);
+    average += abs(value - ((left + above) >> 1));
+    paeth += abs(value - paethPredictor(left, above, upLeft));
+  }
+  return leastSum(none, sub, up, average, paeth);
+}
+
+/** The filter of the least sum, the first of equals. */
+function leastSum(none: number, sub: number, up: number, average: number, paeth: number): number {
+  let filter = NONE, least = none;
+  if (sub < least) (filter = SUB), (least = sub);
+  if (up < least) (filter = UP), (least = up);
+  if (average < least) (filter = AVERAGE), (least = average);
+  if (paeth < least) filter = PAETH;
+  return filter;
+}
+
+/** Writes the row at `row` through `filter` into `out` at `at` (bytes modulo 256). */
+function writeFiltered(data: Uint8Array, row: number, rowBytes: number, hasUp: boolean, filter: number, out: Uint8Array, at: number): void {
+  const bpp = BYTES_PER_PIXEL;
+  const first = Math.min(bpp, rowBytes);
+  const end = row + rowBytes;
+  const shift = at - row;
+  if (filter === NONE || (filter === UP && !hasUp)) {
+    out.set(data.subarray(row, end), at);
+  } else if (filter === SUB || (filter === PAETH && !hasUp)) {
+    // Paeth with nothing above predicts the left byte, as Sub does.
+    out.set(data.subarray(row, row + first), at);
+    for (let i = row + bpp; i < end; i++) out[i + shift] = data[i] - data[i - bpp];
+  } else if (filter === UP) {
+    for (let i = row; i < end; i++) out[i + shift] = data[i] - data[i - rowBytes];
+  } else if (filter === AVERAGE) {
+    if (hasUp) {
+      for (let i = row; i < row + first; i++) out[i + shift] = data[i] - (data[i - rowBytes] >> 1);
+      for (let i = row + bpp; i < end; i++) out[i + shift] = data[i] - ((data[i - bpp] + data[i - rowBytes]) >> 1);
+    } else {
+      out.set(data.subarray(row, row + first), at);
+      for (let i = row + bpp; i < end; i++) out[i + shift] = data[i] - (data[i - bpp] >> 1);
+    }
+  } else {
+    // Paeth below the first row: the first pixel predicts the byte above.
+    for (let i = row; i < row + first; i++) out[i + shift] = data[i] - data[i - rowBytes];
+    for (let i = row + bpp; i < end; i++) out[i + shift] = data[i] - paethPredictor(data[i - bpp], data[i - rowBytes], data[i - rowBytes - bpp]);
+  }
+}
+
 /** The PNG specification's Paeth predictor: of left, above and upper left, the nearest to left + above − upper left. */
 function paethPredictor(left: number, above: number, upLeft: number): number {
-  const estimate = left + above - upLeft;
-  const toLeft = Math.abs(estimate - left);
-  const toAbove = Math.abs(estimate - above);
-  const toUpLeft = Math.abs(estimate - upLeft);
-  if (toLeft <= toAbove && toLeft <= toUpLeft) return left;
+  // estimate − left is above − upLeft, and so on: the estimate itself is never needed.
+  const toLeft = abs(above - upLeft);
+  const toAbove = abs(left - upLeft);
+  const toUpLeft = abs(left + above - 2 * upLeft);
+  // The first of equals in the order left, above, upper left.
+  if (toLeft <= toAbove) return toLeft <= toUpLeft ? left : upLeft;
   return toAbove <= toUpLeft ? above : upLeft;
 }
 
