@@ -128,33 +128,69 @@ function sceneListProblem(options: Options, scenes: readonly string[]): string |
   return null;
 }
 
-/** Reads, compiles and packs a scene, printing its diagnostics; the reason when it cannot be rendered. */
-async function loadScene(scene: string, options: Options, printer: Printer): Promise<(LoadedScene & { packed: NonNullable<LoadedScene['packed']>; scene: NonNullable<LoadedScene['scene']> }) | { error: string }> {
+/** A scene that can be rendered: compiled and packed. */
+type RenderableScene = LoadedScene & { packed: NonNullable<LoadedScene['packed']>; scene: NonNullable<LoadedScene['scene']> };
+
+/** Reads, compiles and packs a scene, handing each diagnostic line to `report`; the reason when it cannot be rendered. */
+async function loadScene(scene: string, options: Options, report: (line: string) => void): Promise<RenderableScene | { error: string }> {
   const read = await readSceneFile(scene);
   if ('error' in read) {
     const place = read.line === undefined ? '' : `:${read.line}:${read.column}`;
-    printer.err(`${scene}${place}: error: ${read.error}`);
-    printer.err(`${scene}: nothing rendered`);
+    report(`${scene}${place}: error: ${read.error}`);
+    report(`${scene}: nothing rendered`);
     return { error: read.error };
   }
   const roots = [dirname(resolve(scene)), ...options.textureFolders.map((folder) => resolve(folder))];
   const loaded = await loadSceneText(read.text, scene, roots);
-  for (const diagnostic of loaded.diagnostics) printer.err(formatDiagnostic(scene, diagnostic));
+  for (const diagnostic of loaded.diagnostics) report(formatDiagnostic(scene, diagnostic));
   if (hasErrors(loaded.diagnostics) || !loaded.packed || !loaded.scene) {
     const errors = loaded.diagnostics.filter((d) => d.severity === 'error').length;
     const message = `${errors} error${errors === 1 ? '' : 's'}; nothing rendered`;
-    printer.err(`${scene}: ${message}`);
+    report(`${scene}: ${message}`);
     return { error: `the scene has ${message}` };
   }
-  return loaded as LoadedScene & { packed: NonNullable<LoadedScene['packed']>; scene: NonNullable<LoadedScene['scene']> };
+  return loaded as RenderableScene;
+}
+
+/** A scene loaded ahead of its turn, and the lines (its diagnostics) it prints when its turn comes. */
+interface PreparedScene {
+  readonly lines: readonly string[];
+  readonly loaded: RenderableScene | { error: string };
+}
+
+async function prepareScene(scene: string, options: Options): Promise<PreparedScene> {
+  const lines: string[] = [];
+  const loaded = await loadScene(scene, options, (line) => lines.push(line));
+  return { lines, loaded };
+}
+
+/**
+ * The scenes in order with what `prepare` made of each, the next one prepared while the caller
+ * handles this one: a batch reads, compiles and packs scene k + 1 (and decodes its textures)
+ * while scene k traces, instead of leaving the workers idle meanwhile.
+ */
+async function* preparedInTurn<T>(scenes: readonly string[], prepare: (scene: string) => Promise<T>): AsyncGenerator<[number, string, T]> {
+  const start = (scene: string) => {
+    const promise = prepare(scene);
+    // Awaited at its turn, which rethrows; until then a failure must not count as unhandled.
+    promise.catch(() => undefined);
+    return promise;
+  };
+  let next = scenes.length > 0 ? start(scenes[0]) : null;
+  for (const [i, scene] of scenes.entries()) {
+    const current = await next!;
+    next = i + 1 < scenes.length ? start(scenes[i + 1]) : null;
+    yield [i, scene, current];
+  }
 }
 
 /** What a batch's progress line calls a scene: `[3/24] name.rt`, or the file alone. */
 const progressLabel = (scene: string, index: number, count: number) => (count > 1 ? `[${index + 1}/${count}] ${basename(scene)}` : basename(scene));
 
-/** Loads and renders one scene with the progress line; the error's text when it has errors or the render fails. */
-async function renderOne(scene: string, label: string, options: Options, pool: TilePool, printer: Printer, started = performance.now()) {
-  const loaded = await loadScene(scene, options, printer);
+/** Renders one prepared scene with the progress line, printing its diagnostics first; the error's text when it has errors or the render fails. */
+async function renderOne(scene: string, prepared: PreparedScene, label: string, pool: TilePool, printer: Printer, started = performance.now()) {
+  for (const line of prepared.lines) printer.err(line);
+  const loaded = prepared.loaded;
   if ('error' in loaded) return loaded;
   printer.progress?.begin(label);
   try {
@@ -192,9 +228,9 @@ async function renderScenes(options: Options, scenes: readonly string[], pool: T
   const encoder = new PngEncoder();
   const encode = scenes.length > 1 ? (image: RgbaImage) => encoder.encode(image) : async (image: RgbaImage) => encodePng(image);
   let writing: Promise<void> = Promise.resolve();
-  for (const [i, scene] of scenes.entries()) {
+  for await (const [i, scene, prepared] of preparedInTurn(scenes, (next) => prepareScene(next, options))) {
     const output = options.output ?? join(options.outDir!, `${sceneName(scene)}.png`);
-    const rendered = await renderOne(scene, progressLabel(scene, i, scenes.length), options, pool, printer, i === 0 ? started : performance.now());
+    const rendered = await renderOne(scene, prepared, progressLabel(scene, i, scenes.length), pool, printer, i === 0 ? started : performance.now());
     if ('error' in rendered) {
       failed.push(scene);
       continue;
@@ -220,7 +256,7 @@ async function renderScenes(options: Options, scenes: readonly string[], pool: T
 
 async function renderPart(options: Options, scene: string, pool: TilePool, printer: Printer, started: number): Promise<number> {
   const shard = options.shard!;
-  const loaded = await loadScene(scene, options, printer);
+  const loaded = await loadScene(scene, options, (line) => printer.err(line));
   if ('error' in loaded) return EXIT_FAILED;
   printer.progress?.begin(`${basename(scene)} shard ${shard.index}/${shard.count}`);
   let part;
@@ -312,10 +348,16 @@ async function check(options: Options, scenes: readonly string[], pool: TilePool
   }
   if (options.update) await mkdir(golden, { recursive: true });
   const results: CheckResult[] = [];
-  for (const [i, scene] of scenes.entries()) {
+  const goldenOf = (scene: string) => join(golden, `${sceneName(scene)}.png`);
+  // A scene's golden is read and decoded with the scene, while the scene before it renders.
+  const prepare = async (scene: string) => {
+    const [prepared, expected] = await Promise.all([prepareScene(scene, options), readGolden(goldenOf(scene))]);
+    return { prepared, expected };
+  };
+  for await (const [i, scene, { prepared, expected }] of preparedInTurn(scenes, prepare)) {
     const sceneStarted = performance.now();
     const name = sceneName(scene);
-    const goldenPath = join(golden, `${name}.png`);
+    const goldenPath = goldenOf(scene);
     const base = { scene, name, figures: [] as [string, string][], images: {} as CheckResult['images'] };
     const finish = (result: Omit<CheckResult, 'seconds'>) => {
       results.push({ ...result, seconds: (performance.now() - sceneStarted) / 1000 });
@@ -323,13 +365,12 @@ async function check(options: Options, scenes: readonly string[], pool: TilePool
       if (result.status === 'failed' || result.status === 'error') printer.err(`${mark} ${scene}: ${result.message}`);
       else if (!options.quiet) printer.out(`${mark} ${scene}: ${result.message}`);
     };
-    const rendered = await renderOne(scene, progressLabel(scene, i, scenes.length), options, pool, printer);
+    const rendered = await renderOne(scene, prepared, progressLabel(scene, i, scenes.length), pool, printer);
     if ('error' in rendered) {
       finish({ ...base, status: 'error', message: rendered.error, figures: [['scene', scene]] });
       continue;
     }
     const actual = rendered.result.image;
-    const expected = await readGolden(goldenPath);
     const size = (image: RgbaImage) => `${image.width}×${image.height}`;
     let failure: { message: string; figures: [string, string][]; diff?: RgbaImage } | null = null;
     let passMessage = '';

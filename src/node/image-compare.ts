@@ -29,6 +29,11 @@ function pixelDelta(a: Uint8Array, b: Uint8Array, pixel: number, channels: Chann
   return worst;
 }
 
+/** Whether two byte arrays hold the same bytes. */
+function sameBytes(a: Uint8Array, b: Uint8Array): boolean {
+  return Buffer.from(a.buffer, a.byteOffset, a.byteLength).equals(Buffer.from(b.buffer, b.byteOffset, b.byteLength));
+}
+
 /** Whether two images have the same width and height (the comparisons below need it). */
 export function sameSize(a: RgbaImage, b: RgbaImage): boolean {
   return a.width === b.width && a.height === b.height;
@@ -38,6 +43,9 @@ export function sameSize(a: RgbaImage, b: RgbaImage): boolean {
 export function compareImages(actual: RgbaImage, expected: RgbaImage, threshold = 0, channels: Channels = 4): ImageDifference {
   if (!sameSize(actual, expected)) throw new Error(`cannot compare a ${actual.width}×${actual.height} image with a ${expected.width}×${expected.height} one`);
   const total = expected.width * expected.height;
+  // Equal bytes (a passing golden check, the usual case) differ nowhere: one memory compare
+  // instead of the walk below. A negative threshold counts even equal pixels, so it walks.
+  if (threshold >= 0 && sameBytes(actual.data, expected.data)) return { differing: 0, total, maxDelta: 0, first: null };
   let differing = 0;
   let maxDelta = 0;
   let first = -1;
