@@ -1,6 +1,7 @@
 /**
  * `npm run bench [-- --quick] [-- --workers N]` (`-- --kernel`: bench/kernel.ts, `-- --language`: bench/language.ts,
- * `-- --sampling`: bench/sampling.ts, `-- --engines`: bench/engines.ts, `-- --obj`: bench/obj.ts, `-- --mesh`: bench/mesh.ts): the CLI engine over the 2012 corpus (when
+ * `-- --sampling`: bench/sampling.ts, `-- --engines`: bench/engines.ts, `-- --obj`: bench/obj.ts, `-- --mesh`: bench/mesh.ts,
+ * `-- --batch`: bench/batch.ts): the CLI engine over the 2012 corpus (when
  * ../shared/conformance is present), the project's scenes, the optics scenes with and without their
  * keys (what refraction and soft shadows cost), the growing sphere series and one 4096×4096 render.
  * Prints a table, then one JSON document with every figure.
@@ -25,6 +26,11 @@ if (args.includes('--kernel')) {
 // `--engines`: the trace engines against one another over the corpus, paired (bench/engines.ts).
 if (args.includes('--engines')) {
   await import('./engines.ts');
+  process.exit(process.exitCode ?? 0);
+}
+// `--batch`: the whole `rt-render --out-dir` and `check` commands over the corpus against the sum of warm renders (bench/batch.ts).
+if (args.includes('--batch')) {
+  await import('./batch.ts');
   process.exit(process.exitCode ?? 0);
 }
 // `--mesh`: triangle meshes (bench/mesh.ts): the terrain's hierarchy build, packing and a frame.

@@ -219,15 +219,19 @@ function renderSummary(output: string, result: RenderResult, loaded: LoadedScene
   );
 }
 
+/** Rendered images a batch holds while their PNGs are encoded and written, besides the one rendering. */
+const MAX_IMAGES_WAITING = 2;
+
 async function renderScenes(options: Options, scenes: readonly string[], pool: TilePool, printer: Printer, started: number): Promise<number> {
   if (options.outDir) await mkdir(options.outDir, { recursive: true });
   const failed: string[] = [];
   // In a batch a scene's PNG is encoded (on a thread of its own) and written while the next
-  // scene renders; one at a time, so a batch holds at most two images. One scene is encoded
+  // scenes render; the next render waits only when MAX_IMAGES_WAITING images are still to be
+  // written (a run of small scenes renders faster than its PNGs encode). One scene is encoded
   // here, which spares starting the thread.
   const encoder = new PngEncoder();
   const encode = scenes.length > 1 ? (image: RgbaImage) => encoder.encode(image) : async (image: RgbaImage) => encodePng(image);
-  let writing: Promise<void> = Promise.resolve();
+  const writing: Promise<void>[] = [];
   for await (const [i, scene, prepared] of preparedInTurn(scenes, (next) => prepareScene(next, options))) {
     const output = options.output ?? join(options.outDir!, `${sceneName(scene)}.png`);
     const rendered = await renderOne(scene, prepared, progressLabel(scene, i, scenes.length), pool, printer, i === 0 ? started : performance.now());
@@ -236,15 +240,19 @@ async function renderScenes(options: Options, scenes: readonly string[], pool: T
       continue;
     }
     if (!options.quiet) printer.out(renderSummary(output, rendered.result, rendered.loaded, options));
-    await writing;
-    writing = encode(rendered.result.image)
-      .then((png) => writeFileAtomically(output, png))
-      .catch((error) => {
-        printer.err(`${output}: cannot write the PNG: ${(error as Error).message}`);
-        failed.push(scene);
-      });
+    while (writing.length >= MAX_IMAGES_WAITING) await writing.shift();
+    writing.push(
+      encode(rendered.result.image)
+        .then((png) => writeFileAtomically(output, png))
+        .catch((error) => {
+          printer.err(`${output}: cannot write the PNG: ${(error as Error).message}`);
+          failed.push(scene);
+        }),
+    );
   }
-  await writing;
+  await Promise.all(writing);
+  // A PNG that could not be written is named in the scenes' order, with those that did not render.
+  failed.sort((a, b) => scenes.indexOf(a) - scenes.indexOf(b));
   encoder.close();
   if (options.outDir && !options.quiet) {
     const seconds = ((performance.now() - started) / 1000).toFixed(2);

@@ -99,6 +99,39 @@ describe('rt-render SCENE… --out-dir DIR', () => {
     expect(result.stdout).toContain(`: 2 written to ${out}, 2 not (${broken}, ${join(root, 'absent.rt')})`);
   });
 
+  it('prints each scene\'s diagnostics at its turn, though the next scene is read while one renders', async () => {
+    // One log of both streams, in the order written.
+    const log: string[] = [];
+    const warned = join(root, 'warned.rt');
+    writeFileSync(warned, scene(16, 12).replace(' width 16', ' width 16\n shine 3'));
+    const code = await runCli([join(scenes, 'ball.rt'), broken, warned, join(scenes, 'wide.rt'), '--out-dir', join(root, 'out-order'), ...W], {
+      stdout: { write: (text: string) => log.push(...text.trimEnd().split('\n').map((line) => `out ${line}`)) },
+      stderr: { write: (text: string) => log.push(...text.trimEnd().split('\n').map((line) => `err ${line}`)), isTTY: false },
+    });
+    expect(code).toBe(1);
+    const place = (start: string) => log.findIndex((line) => line.startsWith(start));
+    const order = [
+      place(`out ${join(root, 'out-order', 'ball.png')}:`),
+      place(`err ${broken}:2:`),
+      place(`err ${broken}: 1 error; nothing rendered`),
+      place(`err ${warned}:3:`),
+      place(`out ${join(root, 'out-order', 'warned.png')}:`),
+      place(`out ${join(root, 'out-order', 'wide.png')}:`),
+      place('out 4 scenes in '),
+    ];
+    expect(order.every((at) => at >= 0), log.join('\n')).toBe(true);
+    expect([...order].sort((a, b) => a - b)).toEqual(order);
+    // The check prints them in the same places, before each scene's verdict.
+    log.length = 0;
+    await runCli(['check', join(scenes, 'ball.rt'), warned, '--golden', join(root, 'out-order'), ...W], {
+      stdout: { write: (text: string) => log.push(...text.trimEnd().split('\n').map((line) => `out ${line}`)) },
+      stderr: { write: (text: string) => log.push(...text.trimEnd().split('\n').map((line) => `err ${line}`)), isTTY: false },
+    });
+    const checked = [place(`out pass ${join(scenes, 'ball.rt')}`), place(`err ${warned}:3:`), place(`out pass ${warned}`)];
+    expect(checked.every((at) => at >= 0), log.join('\n')).toBe(true);
+    expect([...checked].sort((a, b) => a - b)).toEqual(checked);
+  });
+
   it('says nothing but problems with --quiet', async () => {
     const result = await cli([scenes, '--out-dir', join(root, 'out-quiet'), '-q', ...W]);
     expect(result).toEqual({ code: 0, stdout: '', stderr: '' });
