@@ -8,7 +8,7 @@
  */
 
 import { CompileCache, compile, parse, SceneDocument, type TextChange } from '../src/scene-lang/index.ts';
-import { packScene, repackScene, type PackedRevision } from '../src/tracer/pack.ts';
+import { packScene, repackScene, type PackedRevision } from '../src/tracer/pack/pack.ts';
 import { sphereSeriesScene } from './sphere-series.ts';
 import { median } from './median.ts';
 

@@ -16,8 +16,8 @@
 import { buildSceneWith } from '../src/scene-lang/index.ts';
 import { createTileTracer, packScene, planTiles, sampleBufferSize, sampleCount, SAMPLE_BYTES, type PackedScene, type TraceEngine } from '../src/tracer/index.ts';
 import { Header } from '../src/tracer/layout.ts';
-import { buildMeshHierarchy, meshHierarchy } from '../src/tracer/mesh-bvh.ts';
-import { sceneViews } from '../src/tracer/packed-scene.ts';
+import { buildMeshHierarchy, meshHierarchy } from '../src/tracer/pack/mesh-bvh.ts';
+import { sceneViews } from '../src/tracer/pack/packed-scene.ts';
 import { median } from './median.ts';
 import { terrainMesh, terrainScene } from './terrain.ts';
 

@@ -5,11 +5,11 @@
  * direction); each result is 2 f64: the nearest root (or −1) and the item's index (or −1).
  */
 
-import { ITEM_BYTES, items } from '../../src/tracer/kernel/assembly/scene';
+import { ITEM_BYTES, items } from '../../src/tracer/kernel/assembly/bound-scene';
 import { nearestUnbounded, nearestUnboundedOneByOne } from '../../src/tracer/kernel/assembly/search';
 import * as query from '../../src/tracer/kernel/assembly/query';
 
-export { bind } from '../../src/tracer/kernel/assembly/scene';
+export { bind } from '../../src/tracer/kernel/assembly/bound-scene';
 
 // @ts-ignore: decorator
 @inline function setRay(ray: usize): void {

@@ -6,7 +6,7 @@
 
 import type { Diagnostic } from '../scene-lang/index.ts';
 import { BrowserPool } from '../workers/browser-pool.ts';
-import { TRACE_ENGINES, isTraceEngine } from '../tracer/engine.ts';
+import { TRACE_ENGINES, isTraceEngine } from '../tracer/kernel/engine.ts';
 import { CanvasFit } from './canvas-fit.ts';
 import { ProblemsPanel } from './problems-panel.ts';
 import { CanvasPicker } from './canvas-picker.ts';

@@ -6,7 +6,7 @@
  */
 
 import { downloadSceneText } from './downloads.ts';
-import { readSceneFile } from './scene-file.ts';
+import { readSceneFile } from './open-scene-file.ts';
 import { fileScene, sharedScene, type GalleryScene } from './scene-library.ts';
 import { MAX_SHARE_LINK_LENGTH, readShareFragment, shareFragment, SHARE_PREFIX } from './share-link.ts';
 

@@ -5,7 +5,7 @@
 
 import { defaultWorkerCount } from '../node/node-pool.ts';
 import { parseShard, type Shard } from '../node/shards.ts';
-import { TRACE_ENGINES, defaultEngine, engineAvailable, isTraceEngine, type TraceEngine } from '../tracer/engine.ts';
+import { TRACE_ENGINES, defaultEngine, engineAvailable, isTraceEngine, type TraceEngine } from '../tracer/kernel/engine.ts';
 
 /** `render` (the default: no command word), `check` against goldens, `merge` shard parts. */
 export type Command = 'render' | 'check' | 'merge';

@@ -20,7 +20,7 @@ import { createNodePool } from '../node/node-pool.ts';
 import { decodePng, encodePng, type RgbaImage } from '../node/png.ts';
 import { PngEncoder } from '../node/png-encoder.ts';
 import { renderOnPool, type RenderResult } from '../node/render-file.ts';
-import { readSceneFile } from '../node/scene-file.ts';
+import { readSceneFile } from '../node/read-scene-file.ts';
 import { mergeParts, renderShard } from '../node/shards.ts';
 import { writeFileAtomically } from '../node/write-atomic.ts';
 import type { TilePool } from '../workers/tile-pool.ts';

@@ -2,7 +2,7 @@
 
 import { availableParallelism } from 'node:os';
 import { Worker } from 'node:worker_threads';
-import type { TraceEngine } from '../tracer/engine.ts';
+import type { TraceEngine } from '../tracer/kernel/engine.ts';
 import type { FromWorker } from '../workers/protocol.ts';
 import { TilePool, type TileDeadlines, type TracePort } from '../workers/tile-pool.ts';
 

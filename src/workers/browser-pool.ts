@@ -5,8 +5,8 @@
  */
 
 import type { Tile } from '../tracer/index.ts';
-import type { TraceEngine } from '../tracer/engine.ts';
-import type { PackedScene } from '../tracer/packed-scene.ts';
+import type { TraceEngine } from '../tracer/kernel/engine.ts';
+import type { PackedScene } from '../tracer/pack/packed-scene.ts';
 import type { FromWorker, TileReport } from './protocol.ts';
 import { TilePool, type RenderHandle, type TracePort } from './tile-pool.ts';
 import { createTraceWorker } from './trace-worker-core.ts';

@@ -7,7 +7,7 @@
  */
 
 import type { BuiltScene, Diagnostic, PickMap, TextChange } from '../scene-lang/index.ts';
-import type { PackedScene, RenderCostFacts } from '../tracer/packed-scene.ts';
+import type { PackedScene, RenderCostFacts } from '../tracer/pack/packed-scene.ts';
 
 /** Page → language worker. */
 export type ToLanguageWorker =

@@ -3,9 +3,9 @@
  * render's id so results of a stopped or restarted render can be recognised and dropped.
  */
 
-import type { PackedScene } from '../tracer/packed-scene.ts';
+import type { PackedScene } from '../tracer/pack/packed-scene.ts';
 import type { Tile } from '../tracer/passes.ts';
-import type { TraceEngine } from '../tracer/engine.ts';
+import type { TraceEngine } from '../tracer/kernel/engine.ts';
 import type { RayCounts } from '../tracer/tile-tracer.ts';
 
 /** Owner → worker. */

@@ -6,7 +6,7 @@
  */
 
 import { REFINE_PASS, planTiles, refineSampleWeight, refinesEdges, sampleBufferSize, sampleCount, type PackedScene, type RayCounts, type Tile } from '../tracer/index.ts';
-import type { TraceEngine } from '../tracer/engine.ts';
+import type { TraceEngine } from '../tracer/kernel/engine.ts';
 import type { FromWorker, TileReport, ToWorker } from './protocol.ts';
 
 /** One worker as the pool sees it, whatever the host. */

@@ -1,8 +1,8 @@
 import { describe, expect, it } from 'vitest';
 import { KernelProbe, packScene, renderSamples } from '../../src/tracer/index.ts';
-import { buildBvh } from '../../src/tracer/bvh.ts';
+import { buildBvh } from '../../src/tracer/pack/scene-bvh.ts';
 import { MAX_BVH_DEPTH, NODE_STRIDE } from '../../src/tracer/layout.ts';
-import { sceneViews } from '../../src/tracer/packed-scene.ts';
+import { sceneViews } from '../../src/tracer/pack/packed-scene.ts';
 import type { Scene } from '../../src/scene-lang/index.ts';
 import { buildClean } from '../support/scenes.ts';
 

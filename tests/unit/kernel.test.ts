@@ -15,7 +15,7 @@ import { loadSceneFile } from '../../src/node/load-scene.ts';
 import { KernelProbe, REFINE_PASS, drawnItemCount, forEachSample, packScene, renderSamples, sampleBufferSize, samplingSetup, type PackedScene } from '../../src/tracer/index.ts';
 import { MAX_TREE_RAYS } from '../../src/scene-lang/keys.ts';
 import { Header, ITEM_STRIDE, ItemField, PAIR_STRIDE, PairField, PairKind } from '../../src/tracer/layout.ts';
-import { sceneViews } from '../../src/tracer/packed-scene.ts';
+import { sceneViews } from '../../src/tracer/pack/packed-scene.ts';
 import { OPTICS_SCENES, OPTICS_TEXTURE, PAIRED_SCENE, SAMPLING_CASES, differingBytes, meshEdgeScenes, samplingScene, traceCoarsePasses } from '../support/kernel-cases.ts';
 import { buildClean } from '../support/scenes.ts';
 import { sceneNames, scenePath } from '../golden/goldens.ts';

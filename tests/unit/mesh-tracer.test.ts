@@ -13,8 +13,8 @@ import { renderWithWorkers } from '../../src/node/render-file.ts';
 import { shownImage } from '../../src/node/render-image.ts';
 import { KernelProbe, packForWorkers, packScene, packSharedScene, renderSamples, repackScene, sharedScenesAvailable, type PackedScene } from '../../src/tracer/index.ts';
 import { Header, MAX_BVH_DEPTH, MESH_STRIDE, MeshField, NODE_STRIDE, NodeField } from '../../src/tracer/layout.ts';
-import { MESH_LEAF_SIZE, buildMeshHierarchy, meshHierarchy } from '../../src/tracer/mesh-bvh.ts';
-import { sceneViews } from '../../src/tracer/packed-scene.ts';
+import { MESH_LEAF_SIZE, buildMeshHierarchy, meshHierarchy } from '../../src/tracer/pack/mesh-bvh.ts';
+import { sceneViews } from '../../src/tracer/pack/packed-scene.ts';
 import { meshScene, meshTestScenes, octahedron, packedMeshScene, triangleMesh } from '../support/mesh-scenes.ts';
 import { seededRandom } from '../../scripts/support/seeded-random.ts';
 

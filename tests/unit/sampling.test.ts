@@ -16,7 +16,7 @@ import {
 } from '../../src/tracer/index.ts';
 import { KernelChecks } from '../../src/tracer/kernel/checks.ts';
 import { Header, REFINE_TILE_SIDE, SamplingTag } from '../../src/tracer/layout.ts';
-import { LATTICE_HASH } from '../../src/tracer/perlin.ts';
+import { LATTICE_HASH } from '../../src/tracer/pack/perlin.ts';
 import { buildClean } from '../support/scenes.ts';
 import { seededRandom } from '../../scripts/support/seeded-random.ts';
 

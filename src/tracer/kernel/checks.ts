@@ -5,7 +5,7 @@
  */
 
 import type { SamplingTag } from '../layout.ts';
-import type { PackedScene } from '../packed-scene.ts';
+import type { PackedScene } from '../pack/packed-scene.ts';
 import { KernelInstance, fastestKernelEngine, type KernelEngine } from './kernel.ts';
 
 /** Numbers the largest answer fills: a direction and a reflectance. */

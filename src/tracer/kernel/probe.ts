@@ -6,7 +6,7 @@
  */
 
 import { Header, PROBE_FIELDS, ProbeField, RAY_FIELDS, RayField } from '../layout.ts';
-import { sceneViews, type PackedScene } from '../packed-scene.ts';
+import { sceneViews, type PackedScene } from '../pack/packed-scene.ts';
 import type { RayCounts } from '../tile-tracer.ts';
 import { KernelInstance, fastestKernelEngine, type KernelEngine } from './kernel.ts';
 

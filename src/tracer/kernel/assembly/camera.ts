@@ -8,7 +8,7 @@
  */
 
 import { Header, JITTER_SECOND_AXIS_SALT, SamplingTag } from '../../layout';
-import { bufferHeight, bufferScale, bufferWidth, distscreen, f64At, header, samplingGrid, seed } from './scene';
+import { bufferHeight, bufferScale, bufferWidth, distscreen, f64At, header, samplingGrid, seed } from './bound-scene';
 import { mix32, unitOfHash } from './hash';
 
 /** Uniform offsets in [−0.5, 0.5), per axis, of random ray `ray` of sample (x, y). */

@@ -6,7 +6,7 @@
 
 import * as optics from './optics';
 import { discPoint, refract } from './optics';
-import * as scene from './scene';
+import * as scene from './bound-scene';
 import * as camera from './camera';
 import { placeRay } from './camera';
 import { noise3 } from './surface';

@@ -13,12 +13,12 @@
 import { ITEM_ID_BYTES, SAMPLE_BYTES, SamplingTag } from '../../layout';
 import * as camera from './camera';
 import { aimCamera, cameraDX, cameraDY, cameraDZ, eyeX, eyeY, eyeZ, placeRay, rayX, rayY } from './camera';
-import { bufferHeight, bufferWidth, centres, passSampling, raysPerSample, samplingGrid, samplingThreshold } from './scene';
+import { bufferHeight, bufferWidth, centres, passSampling, raysPerSample, samplingGrid, samplingThreshold } from './bound-scene';
 import * as integrator from './integrator';
 import { trace } from './integrator';
 import * as search from './search';
 
-export { bind, headerFields, scratchBytes } from './scene';
+export { bind, headerFields, scratchBytes } from './bound-scene';
 export { aimFirstRay, probe, traceRay } from './probe';
 export { discPointOf, noiseAt, placedRay, refractionOf } from './checks';
 

@@ -11,7 +11,7 @@ import * as optics from './optics';
 import { discPoint, refract } from './optics';
 import * as meshes from './meshes';
 import { meshWorldNormal } from './meshes';
-import { ITEM_BYTES, LIGHT_BYTES, ambientB, ambientG, ambientR, f64At, items, lightCount, lights, maxBounces, mediumStack, rayTreeLimit, seed } from './scene';
+import { ITEM_BYTES, LIGHT_BYTES, ambientB, ambientG, ambientR, f64At, items, lightCount, lights, maxBounces, mediumStack, rayTreeLimit, seed } from './bound-scene';
 import * as search from './search';
 import { findNearest, occluded } from './search';
 import * as query from './query';

@@ -5,7 +5,7 @@
  */
 
 import { ItemField, MatrixField, MeshField, NodeField, ShapeTag, TRIANGLE_BYTES, VERTEX_BYTES } from '../../layout';
-import { MESH_BYTES, NODE_BYTES, f64At, meshData, meshStack, meshes } from './scene';
+import { MESH_BYTES, NODE_BYTES, f64At, meshData, meshStack, meshes } from './bound-scene';
 import * as query from './query';
 import { setUnitNormal } from './query';
 import * as surface from './surface';

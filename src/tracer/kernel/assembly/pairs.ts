@@ -16,7 +16,7 @@
  */
 
 import { LINEAR_EPSILON, PairField, PairKind } from '../../layout';
-import { ITEM_BYTES, PAIR_BYTES, items, pairCount, pairs } from './scene';
+import { ITEM_BYTES, PAIR_BYTES, items, pairCount, pairs } from './bound-scene';
 import * as query from './query';
 import { rayDX, rayDY, rayDZ, rayOX, rayOY, rayOZ } from './query';
 import { intersect } from './shapes';

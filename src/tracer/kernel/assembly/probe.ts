@@ -21,7 +21,7 @@ import { lightShare, trace } from './integrator';
 import { meshWorldNormal } from './meshes';
 import * as query from './query';
 import { setRay } from './query';
-import { ITEM_BYTES, f64At, items, lightCount, passSampling } from './scene';
+import { ITEM_BYTES, f64At, items, lightCount, passSampling } from './bound-scene';
 import * as search from './search';
 import { findNearest } from './search';
 import { worldNormal } from './shapes';

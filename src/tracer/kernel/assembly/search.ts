@@ -11,7 +11,7 @@ import { ItemField, MatrixField, NodeField } from '../../layout';
 import { anyInPairs, nearestInPairs } from './pairs';
 import * as query from './query';
 import { rayDX, rayDY, rayDZ, rayOX, rayOY, rayOZ } from './query';
-import { ITEM_BYTES, NODE_BYTES, bvhStack, f64At, items, lastBlocker, leaves, nodeCount, nodes, unbounded, unboundedCount, unpaired, unpairedCount } from './scene';
+import { ITEM_BYTES, NODE_BYTES, bvhStack, f64At, items, lastBlocker, leaves, nodeCount, nodes, unbounded, unboundedCount, unpaired, unpairedCount } from './bound-scene';
 import { intersect } from './shapes';
 
 /** Shadow rays traced so far, for the host's ray counts. */

@@ -11,7 +11,7 @@
 import { ItemField, LINEAR_EPSILON, MatrixField, ShapeTag } from '../../layout';
 import { intersectMesh } from './meshes';
 import { counts, rayDX, rayDY, rayDZ, rayOX, rayOY, rayOZ, setUnitNormal } from './query';
-import { f64At } from './scene';
+import { f64At } from './bound-scene';
 import { textureAlpha } from './surface';
 
 /**

@@ -8,7 +8,7 @@
  */
 
 import { CHECKER_IMAGE_SIDE, ItemField, MeshField, NoiseTag, ShapeTag, TextureField, TRIANGLE_BYTES, UV_BYTES } from '../../layout';
-import { MESH_BYTES, TEXTURE_BYTES, f64At, lattice, meshData, meshes, textures, texels, toInt32 } from './scene';
+import { MESH_BYTES, TEXTURE_BYTES, f64At, lattice, meshData, meshes, textures, texels, toInt32 } from './bound-scene';
 
 // @ts-ignore: decorator
 @external('host', 'acos') declare function hostAcos(x: f64): f64;

@@ -5,7 +5,7 @@
  * not be compiled. All give the same bytes.
  */
 
-import type { Scene } from '../scene-lang/index.ts';
+import type { Scene } from '../../scene-lang/index.ts';
 import {
   KERNEL_ENGINES,
   KernelTileRenderer,
@@ -16,10 +16,10 @@ import {
   repackSharedScene,
   sharedScenesAvailable,
   type KernelEngine,
-} from './kernel/kernel.ts';
-import { packScene, repackScene, type PackedRevision } from './pack.ts';
-import type { PackedScene } from './packed-scene.ts';
-import type { TileTracer } from './tile-tracer.ts';
+} from './kernel.ts';
+import { packScene, repackScene, type PackedRevision } from '../pack/pack.ts';
+import type { PackedScene } from '../pack/packed-scene.ts';
+import type { TileTracer } from '../tile-tracer.ts';
 
 /** The engines a user may choose (the CLI's `--engine`, the page's `?engine=`), fastest first. */
 export const TRACE_ENGINES = KERNEL_ENGINES;

@@ -6,8 +6,8 @@
  * last tile every pixel holds the id of the final image, whatever order tiles came in.
  */
 
-import { forEachSample, type Tile } from './passes.ts';
-import { pickedCoordinate } from './pick.ts';
+import { forEachSample, type Tile } from '../passes.ts';
+import { pickedCoordinate } from '../kernel/pick.ts';
 
 /** An id before any tile painted the pixel's sample. */
 export const NO_ID_YET = -2;

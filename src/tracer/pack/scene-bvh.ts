@@ -10,7 +10,7 @@
  * million items build in well under a second.
  */
 
-import { MAX_BVH_DEPTH, NODE_STRIDE, NodeField } from './layout.ts';
+import { MAX_BVH_DEPTH, NODE_STRIDE, NodeField } from '../layout.ts';
 
 /** Items per leaf at most; below this a split costs more than it saves. */
 const LEAF_SIZE = 4;

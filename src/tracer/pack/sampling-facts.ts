@@ -5,8 +5,8 @@
  * (`kernel/assembly/camera.ts`).
  */
 
-import { samplingGridSide } from '../scene-lang/scene-graph.ts';
-import { Header, SamplingTag } from './layout.ts';
+import { samplingGridSide } from '../../scene-lang/scene-graph.ts';
+import { Header, SamplingTag } from '../layout.ts';
 
 /** What a tracer needs to know of the scene's sampling. */
 export interface SamplingSetup {

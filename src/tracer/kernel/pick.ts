@@ -3,8 +3,8 @@
  * first. The kernel's own camera and nearest-hit search (`KernelProbe`), one ray, no shading.
  */
 
-import { KernelProbe } from './kernel/probe.ts';
-import { supersampling, type PackedScene } from './packed-scene.ts';
+import { KernelProbe } from './probe.ts';
+import { supersampling, type PackedScene } from '../pack/packed-scene.ts';
 
 /**
  * The buffer sample that stands for pixel (x, y) when picking: with u×u samples per pixel

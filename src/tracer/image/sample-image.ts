@@ -8,8 +8,8 @@
  * u < 1 each sample fills its 1/u square of pixels.
  */
 
-import { forEachSample, passSize, skipsEarlierSamples, type Tile } from './passes.ts';
-import { SAMPLE_BYTES } from './tile-tracer.ts';
+import { forEachSample, passSize, skipsEarlierSamples, type Tile } from '../passes.ts';
+import { SAMPLE_BYTES } from '../tile-tracer.ts';
 
 const UNPAINTED = 255;
 

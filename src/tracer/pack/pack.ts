@@ -5,9 +5,9 @@
  * `repackScene` copies the previous buffer and rewrites only what the edit changed.
  */
 
-import type { SamplingStrategy, Scene, SceneItems, ShapeType, Texture, TriangleMesh } from '../scene-lang/index.ts';
-import { MAX_TREE_RAYS, SHAPE_TYPES, bufferSize } from '../scene-lang/index.ts';
-import { buildBvh, type BvhLayout } from './bvh.ts';
+import type { SamplingStrategy, Scene, SceneItems, ShapeType, Texture, TriangleMesh } from '../../scene-lang/index.ts';
+import { MAX_TREE_RAYS, SHAPE_TYPES, bufferSize } from '../../scene-lang/index.ts';
+import { buildBvh, type BvhLayout } from './scene-bvh.ts';
 import {
   HEADER_FIELDS,
   Header,
@@ -26,11 +26,11 @@ import {
   ShapeTag,
   TEXTURE_STRIDE,
   TextureField,
-} from './layout.ts';
+} from '../layout.ts';
 import { meshHierarchy, type MeshHierarchy } from './mesh-bvh.ts';
 import { sceneViews, type PackedScene } from './packed-scene.ts';
 import { LATTICE_HASH } from './perlin.ts';
-import { samplingFacts } from './sampling.ts';
+import { samplingFacts } from './sampling-facts.ts';
 
 const TAG_OF_SHAPE: Record<ShapeType, ShapeTag> = {
   plane: ShapeTag.Plane,

@@ -14,8 +14,8 @@
  * kept by the `TriangleMesh` object (a WeakMap, so a mesh no scene holds is let go).
  */
 
-import type { TriangleMesh } from '../scene-lang/index.ts';
-import { MAX_BVH_DEPTH, NODE_STRIDE, NodeField } from './layout.ts';
+import type { TriangleMesh } from '../../scene-lang/index.ts';
+import { MAX_BVH_DEPTH, NODE_STRIDE, NodeField } from '../layout.ts';
 
 /** Triangles a leaf holds at most (unless the depth bound forces a larger one). */
 export const MESH_LEAF_SIZE = 4;

@@ -3,12 +3,12 @@
  * tools use it; the CLI and the browser hand the same tiles to worker pools instead.
  */
 
-import { createTileTracer, type TraceEngine } from './engine.ts';
-import { SampleImage } from './image.ts';
-import type { RayCounts } from './tile-tracer.ts';
-import { refinesEdges, sampleBufferSize, type PackedScene } from './packed-scene.ts';
-import { planTiles, sampleCount } from './passes.ts';
-import { SAMPLE_BYTES } from './tile-tracer.ts';
+import { createTileTracer, type TraceEngine } from '../kernel/engine.ts';
+import { SampleImage } from './sample-image.ts';
+import type { RayCounts } from '../tile-tracer.ts';
+import { refinesEdges, sampleBufferSize, type PackedScene } from '../pack/packed-scene.ts';
+import { planTiles, sampleCount } from '../passes.ts';
+import { SAMPLE_BYTES } from '../tile-tracer.ts';
 
 export function renderSamples(packed: PackedScene, engine?: TraceEngine): { image: SampleImage; rays: RayCounts } {
   const { width, height } = sampleBufferSize(packed);

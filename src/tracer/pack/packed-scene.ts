@@ -3,7 +3,7 @@
  * through: nothing outside the tracer reads the layout's offsets.
  */
 
-import { samplingSetup } from './sampling.ts';
+import { samplingSetup } from './sampling-facts.ts';
 import {
   HEADER_FIELDS,
   Header,
@@ -17,7 +17,7 @@ import {
   PAIR_STRIDE,
   ShapeTag,
   TEXTURE_STRIDE,
-} from './layout.ts';
+} from '../layout.ts';
 
 /** The scene: `byteLength` bytes at `byteOffset` of `buffer`, in the layout of `layout.ts`. */
 export interface PackedScene {
