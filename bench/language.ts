@@ -8,7 +8,8 @@
  */
 
 import { CompileCache, compile, parse, SceneDocument, type TextChange } from '../src/scene-lang/index.ts';
-import { packScene, repackScene, type PackedRevision } from '../src/tracer/pack/pack.ts';
+import { packScene } from '../src/tracer/pack/pack.ts';
+import { repackScene, type PackedRevision } from '../src/tracer/pack/repack.ts';
 import { sphereSeriesScene } from './sphere-series.ts';
 import { median } from './median.ts';
 

@@ -17,7 +17,8 @@ import {
   sharedScenesAvailable,
   type KernelEngine,
 } from './kernel.ts';
-import { packScene, repackScene, type PackedRevision } from '../pack/pack.ts';
+import { packScene } from '../pack/pack.ts';
+import { repackScene, type PackedRevision } from '../pack/repack.ts';
 import type { PackedScene } from '../pack/packed-scene.ts';
 import type { TileTracer } from '../tile-tracer.ts';
 

@@ -13,7 +13,8 @@
  */
 
 import { Header, HEADER_FIELDS, ITEM_ID_BYTES, REFINE_TILE_SIDE } from '../layout.ts';
-import { packScene, repackScene, type PackedRevision, type RepackedScene, type SceneAllocator } from '../pack/pack.ts';
+import { packScene, type SceneAllocator } from '../pack/pack.ts';
+import { repackScene, type PackedRevision, type RepackedScene } from '../pack/repack.ts';
 import { sceneViews, type PackedScene } from '../pack/packed-scene.ts';
 import { PASS_SIZES, REFINE_PASS, TILE_SAMPLES, type Tile } from '../passes.ts';
 import { SAMPLE_BYTES, type RayCounts, type TileTracer } from '../tile-tracer.ts';

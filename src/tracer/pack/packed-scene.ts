@@ -26,6 +26,11 @@ export interface PackedScene {
   readonly byteLength: number;
 }
 
+/** Rounds a byte count up to the 8-byte boundary every section starts on. */
+export const align8 = (bytes: number) => Math.ceil(bytes / 8) * 8;
+/** Rounds a byte count up to a 16-byte boundary: the pairs and meshes start on one, where the kernel's vector loads are aligned. */
+export const align16 = (bytes: number) => Math.ceil(bytes / 16) * 16;
+
 const header = (packed: PackedScene) => new Float64Array(packed.buffer, packed.byteOffset, HEADER_FIELDS);
 
 /** The shown image's size, in pixels. */
