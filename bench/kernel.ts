@@ -92,7 +92,9 @@ async function baselineAtRevision(rev: string): Promise<Baseline | null> {
   try {
     execFileSync('sh', ['-c', `git archive --format=tar "$1" src | tar -x -C "$2"`, 'sh', rev, work], { cwd: root, stdio: ['ignore', 'ignore', 'ignore'] });
     const module = compileAssemblyScript(join(work, 'src/tracer/kernel/assembly/index.ts'));
-    const packer = (await import(pathToFileURL(join(work, 'src/tracer/pack.ts')).href)) as { packScene: typeof packScene };
+    // The packer moved into src/tracer/pack/ (older revisions have it at src/tracer/pack.ts).
+    const packerPath = ['src/tracer/pack/pack.ts', 'src/tracer/pack.ts'].map((path) => join(work, path)).find((path) => existsSync(path))!;
+    const packer = (await import(pathToFileURL(packerPath).href)) as { packScene: typeof packScene };
     const language = (await import(pathToFileURL(join(work, 'src/scene-lang/index.ts')).href)) as { buildSceneWith: typeof buildSceneWith };
     return { module, packText: (text, textures) => packer.packScene(language.buildSceneWith(text, textures).scene!) };
   } catch {

@@ -1,6 +1,6 @@
 /**
  * The packed scene's memory layout: every record, field, stride and tag the tracer reads, defined
- * once. The packer writes it, hosts read it through typed arrays (`packed-scene.ts`), and the
+ * once. The packer writes it, hosts read it through typed arrays (`pack/packed-scene.ts`), and the
  * WebAssembly kernel (`kernel/assembly/`, compiled by AssemblyScript from this very file) reads it
  * with loads at the same offsets. So this file imports nothing and holds only constant enums and
  * numbers: the subset both compilers accept.
@@ -28,7 +28,7 @@
  *
  * Offsets of sections are in bytes from the start of the scene; offsets of fields are in numbers
  * from the start of their record. Outside `src/tracer/` nothing reads these: hosts use the
- * accessors of `packed-scene.ts`.
+ * accessors of `pack/packed-scene.ts`.
  */
 
 /** The closed set of shapes, as the tracer dispatches on them. */
@@ -109,7 +109,7 @@ export const enum Header {
   MeshDataBytes = 50,
   /**
    * The sampling as the tracer and the hosts read it, derived once by the packer from the keys
-   * above (`samplingFacts` of `sampling.ts`). k: rays per sample along each axis.
+   * above (`samplingFacts` of `pack/sampling-facts.ts`). k: rays per sample along each axis.
    */
   SamplingGrid = 51,
   /** Where the rays of passes 32…1 go: a `SamplingTag` (adaptive's centre ray is `Middle`). */
@@ -298,7 +298,7 @@ export const PAIR_STRIDE = 36;
 /**
  * Fields of a triangle mesh's record (f64 each). Offsets are in bytes from the start of the mesh
  * data section; several items may draw one mesh, which is packed once. Its hierarchy is built
- * over its triangles in object space (`mesh-bvh.ts`), in the `NodeField` layout: a leaf's `Next`
+ * over its triangles in object space (`pack/mesh-bvh.ts`), in the `NodeField` layout: a leaf's `Next`
  * is its first triangle and `Kind` its triangle count.
  */
 export const enum MeshField {

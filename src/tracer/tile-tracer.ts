@@ -1,7 +1,8 @@
 /**
  * The contract between whoever traces tiles (the kernel's host, `kernel/kernel.ts`) and whoever
- * hands them out and paints them (the workers, `render-scene.ts`, the painter `image.ts`): what a
- * tile tracer offers, the bytes of a traced sample, and the ray counts it reports.
+ * hands them out and paints them (the workers, `image/render-samples.ts`, the painter
+ * `image/sample-image.ts`): what a tile tracer offers, the bytes of a traced sample, and the ray
+ * counts it reports.
  */
 
 import type { Tile } from './passes.ts';
