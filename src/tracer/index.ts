@@ -13,5 +13,5 @@ export { NO_ID_YET, PixelItemIds } from './image/item-ids.ts';
 export { KernelProbe, type Probe, type Ray } from './kernel/probe.ts';
 export { SampleImage, displayRegion, resolvePixels } from './image/sample-image.ts';
 export { renderSamples } from './image/render-samples.ts';
-export { TRACE_ENGINES, createTileTracer, defaultEngine, engineAvailable, isTraceEngine, packForWorkers, repackForWorkers, type TraceEngine } from './kernel/engine.ts';
-export { isSharedScene, packSharedScene, repackSharedScene, sharedScenesAvailable, type SharedPackedScene } from './kernel/kernel.ts';
+export { TRACE_ENGINES, defaultEngine, engineAvailable, isTraceEngine, type TraceEngine } from './kernel/engine.ts';
+export { createTileTracer, isSharedScene, packForWorkers, packSharedScene, repackForWorkers, repackSharedScene, sharedScenesAvailable, type SharedPackedScene } from './kernel/kernel.ts';

@@ -234,7 +234,6 @@ export const enum MatrixField {
   YX = 4, YY = 5, YZ = 6, YW = 7,
   ZX = 8, ZY = 9, ZZ = 10, ZW = 11,
 }
-export const MATRIX_FIELDS = 12;
 
 /**
  * Room in the medium stack (the refracting items a ray is inside, innermost last): a ray enters

@@ -3,7 +3,8 @@
  * tools use it; the CLI and the browser hand the same tiles to worker pools instead.
  */
 
-import { createTileTracer, type TraceEngine } from '../kernel/engine.ts';
+import type { TraceEngine } from '../kernel/engine.ts';
+import { createTileTracer } from '../kernel/kernel.ts';
 import { SampleImage } from './sample-image.ts';
 import type { RayCounts } from '../tile-tracer.ts';
 import { refinesEdges, sampleBufferSize, type PackedScene } from '../pack/packed-scene.ts';

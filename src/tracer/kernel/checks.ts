@@ -6,7 +6,8 @@
 
 import type { SamplingTag } from '../layout.ts';
 import type { PackedScene } from '../pack/packed-scene.ts';
-import { KernelInstance, fastestKernelEngine, type KernelEngine } from './kernel.ts';
+import { defaultEngine, type TraceEngine } from './engine.ts';
+import { KernelInstance } from './kernel.ts';
 
 /** Numbers the largest answer fills: a direction and a reflectance. */
 const ANSWER_FIELDS = 4;
@@ -17,7 +18,7 @@ export class KernelChecks {
   private readonly instance: KernelInstance;
   private readonly answerAt: number;
 
-  constructor(packed: PackedScene, engine: KernelEngine = fastestKernelEngine()) {
+  constructor(packed: PackedScene, engine: TraceEngine = defaultEngine()) {
     this.instance = new KernelInstance(packed, ANSWER_FIELDS * F64_BYTES, engine);
     this.answerAt = this.instance.freeAt;
   }

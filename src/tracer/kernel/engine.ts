@@ -1,73 +1,77 @@
 /**
- * Which tracer traces tiles: one of the kernel's three builds (`kernel/`, all from the one
- * AssemblyScript source, the only code that intersects, shades and integrates): `simd`, `scalar`
- * WebAssembly where SIMD is missing, and `js`, wasm2js's JavaScript of it, where WebAssembly may
- * not be compiled. All give the same bytes.
+ * Which tracer traces tiles: one of the kernel's three builds (`kernel.ts` hosts them all, all from
+ * the one AssemblyScript source, the only code that intersects, shades and integrates): `simd`,
+ * `scalar` WebAssembly where SIMD is missing, and `js`, wasm2js's JavaScript of it, where
+ * WebAssembly may not be compiled. All give the same bytes.
  */
 
-import type { Scene } from '../../scene-lang/index.ts';
-import {
-  KERNEL_ENGINES,
-  KernelTileRenderer,
-  fastestKernelEngine,
-  isWasmEngine,
-  kernelEngineAvailable,
-  packSharedScene,
-  repackSharedScene,
-  sharedScenesAvailable,
-  type KernelEngine,
-} from './kernel.ts';
-import { packScene } from '../pack/pack.ts';
-import { repackScene, type PackedRevision } from '../pack/repack.ts';
-import type { PackedScene } from '../pack/packed-scene.ts';
-import type { TileTracer } from '../tile-tracer.ts';
+import { KERNEL_WASM_SCALAR, KERNEL_WASM_SCALAR_SHARED, KERNEL_WASM_SIMD, KERNEL_WASM_SIMD_SHARED } from './generated/kernel-wasm.ts';
 
-/** The engines a user may choose (the CLI's `--engine`, the page's `?engine=`), fastest first. */
-export const TRACE_ENGINES = KERNEL_ENGINES;
-export type TraceEngine = KernelEngine;
+/**
+ * The kernel's builds (scripts/build-kernel.mjs), which a user may choose (the CLI's `--engine`,
+ * the page's `?engine=`), fastest first: WebAssembly with SIMD, WebAssembly without it, and
+ * wasm2js's JavaScript of the latter.
+ */
+export const TRACE_ENGINES = ['simd', 'scalar', 'js'] as const;
+/** One of `TRACE_ENGINES`. */
+export type TraceEngine = (typeof TRACE_ENGINES)[number];
 
 /** Whether `name` is one of `TRACE_ENGINES`. */
-export function isTraceEngine(name: string): name is KernelEngine {
+export function isTraceEngine(name: string): name is TraceEngine {
   return (TRACE_ENGINES as readonly string[]).includes(name);
 }
 
-/** Whether this thread's scenes can be shared: asked once. */
-let shared: boolean | null = null;
+/** The WebAssembly builds, which can import a shared memory. */
+export type WasmEngine = Exclude<TraceEngine, 'js'>;
+const WASM_BUILDS: Record<WasmEngine, { own: string; shared: string }> = {
+  simd: { own: KERNEL_WASM_SIMD, shared: KERNEL_WASM_SIMD_SHARED },
+  scalar: { own: KERNEL_WASM_SCALAR, shared: KERNEL_WASM_SCALAR_SHARED },
+};
+const modules = new Map<string, WebAssembly.Module>();
 
-/** The fastest engine this thread runs: `simd` where SIMD WebAssembly compiles, else `scalar`, else `js`. */
-export function defaultEngine(): KernelEngine {
-  return fastestKernelEngine();
+/** The bytes of a base64 text (a build, as `generated/kernel-wasm.ts` holds it). */
+function decodeBase64(text: string): Uint8Array<ArrayBuffer> {
+  const binary = atob(text);
+  const bytes = new Uint8Array(binary.length);
+  for (let i = 0; i < binary.length; i++) bytes[i] = binary.charCodeAt(i);
+  return bytes;
 }
 
-/** Whether this thread can run `engine`. */
+/** A WebAssembly build of the kernel for a memory of its own or a shared one, compiled once per thread. */
+export function kernelModule(engine: WasmEngine, shared: boolean): WebAssembly.Module {
+  const key = `${engine} ${shared}`;
+  let module = modules.get(key);
+  if (!module) {
+    const build = WASM_BUILDS[engine];
+    module = new WebAssembly.Module(decodeBase64(shared ? build.shared : build.own));
+    modules.set(key, module);
+  }
+  return module;
+}
+
+/**
+ * Whether this thread can run `engine`: a WebAssembly build where WebAssembly is present, allowed
+ * (a page's Content-Security-Policy may forbid compiling it) and has the build's features (SIMD);
+ * the `js` build everywhere.
+ */
 export function engineAvailable(engine: TraceEngine): boolean {
-  return kernelEngineAvailable(engine);
+  if (engine === 'js') return true;
+  try {
+    kernelModule(engine, false);
+    return true;
+  } catch {
+    return false;
+  }
 }
 
-/** A tile tracer for `packed`; reuse it for every tile of a render. */
-export function createTileTracer(packed: PackedScene, engine: TraceEngine = defaultEngine()): TileTracer {
-  return new KernelTileRenderer(packed, engine);
+let fastest: TraceEngine | null = null;
+
+/** The fastest build this thread runs: `simd` where SIMD WebAssembly compiles, else `scalar`, else `js`. Asked once. */
+export function defaultEngine(): TraceEngine {
+  return (fastest ??= TRACE_ENGINES.find(engineAvailable) ?? 'js');
 }
 
-/**
- * Packs a scene for a pool of workers: into shared memory where this host has it (Node, or a
- * cross-origin isolated page) and this thread's engine is WebAssembly, so that every worker reads
- * the one copy; else into a buffer that each worker receives a copy of. (A `js` worker handed a
- * shared scene copies it into a memory of its own.)
- */
-export function packForWorkers(scene: Scene): PackedScene {
-  return sharesScenes() ? packSharedScene(scene) : packScene(scene);
-}
-
-/**
- * Packs `scene` for a pool of workers as `packForWorkers` does, from the packing of an earlier
- * revision (which `packForWorkers` or this made): after a small edit it copies that packing and
- * rewrites only what changed (see `repackScene`), which is the same bytes, sooner.
- */
-export function repackForWorkers(previous: PackedRevision, scene: Scene): PackedScene {
-  return sharesScenes() ? repackSharedScene(previous, scene) : repackScene(previous, scene);
-}
-
-function sharesScenes(): boolean {
-  return (shared ??= isWasmEngine(defaultEngine()) && sharedScenesAvailable());
+/** Whether `engine` is a WebAssembly build, which can import a scene's shared memory. */
+export function isWasmEngine(engine: TraceEngine): engine is WasmEngine {
+  return engine !== 'js';
 }

@@ -1,5 +1,5 @@
 /**
- * The host side of the tracing kernel (`assembly/`) in its three builds (`KernelEngine`):
+ * The host side of the tracing kernel (`assembly/`) in its three builds (`TraceEngine`):
  * compiling or instantiating it once per scene, placing a scene in its linear memory, and tracing
  * tiles through it. The same code runs in a browser worker, a Node worker thread and a unit test,
  * and hosts all three builds: the JavaScript one (wasm2js's) takes the very imports of the
@@ -20,15 +20,7 @@ import { PASS_SIZES, REFINE_PASS, TILE_SAMPLES, type Tile } from '../passes.ts';
 import { SAMPLE_BYTES, type RayCounts, type TileTracer } from '../tile-tracer.ts';
 import type { Scene } from '../../scene-lang/index.ts';
 import { instantiateKernel } from './generated/kernel-js.ts';
-import { KERNEL_WASM_SCALAR, KERNEL_WASM_SCALAR_SHARED, KERNEL_WASM_SIMD, KERNEL_WASM_SIMD_SHARED } from './generated/kernel-wasm.ts';
-
-/**
- * The kernel's builds (scripts/build-kernel.mjs), fastest first: WebAssembly with SIMD, WebAssembly
- * without it, and wasm2js's JavaScript of the latter, which runs where WebAssembly may not be
- * compiled. All three give the same bytes.
- */
-export const KERNEL_ENGINES = ['simd', 'scalar', 'js'] as const;
-export type KernelEngine = (typeof KERNEL_ENGINES)[number];
+import { defaultEngine, isWasmEngine, kernelModule, type TraceEngine } from './engine.ts';
 
 /** Where a scene starts in a kernel's memory: address 0 means "no item" to the kernel. */
 const SCENE_AT = 1024;
@@ -73,59 +65,6 @@ interface KernelMemory {
   grow(pages: number): number;
 }
 
-type WasmEngine = Exclude<KernelEngine, 'js'>;
-const WASM_BUILDS: Record<WasmEngine, { own: string; shared: string }> = {
-  simd: { own: KERNEL_WASM_SIMD, shared: KERNEL_WASM_SIMD_SHARED },
-  scalar: { own: KERNEL_WASM_SCALAR, shared: KERNEL_WASM_SCALAR_SHARED },
-};
-const modules = new Map<string, WebAssembly.Module>();
-
-function decodeBase64(text: string): Uint8Array<ArrayBuffer> {
-  const binary = atob(text);
-  const bytes = new Uint8Array(binary.length);
-  for (let i = 0; i < binary.length; i++) bytes[i] = binary.charCodeAt(i);
-  return bytes;
-}
-
-/** A WebAssembly build of the kernel for a memory of its own or a shared one, compiled once per thread. */
-function kernelModule(engine: WasmEngine, shared: boolean): WebAssembly.Module {
-  const key = `${engine} ${shared}`;
-  let module = modules.get(key);
-  if (!module) {
-    const build = WASM_BUILDS[engine];
-    module = new WebAssembly.Module(decodeBase64(shared ? build.shared : build.own));
-    modules.set(key, module);
-  }
-  return module;
-}
-
-/**
- * Whether this thread can run `engine`: a WebAssembly build where WebAssembly is present, allowed
- * (a page's Content-Security-Policy may forbid compiling it) and has the build's features (SIMD);
- * the `js` build everywhere.
- */
-export function kernelEngineAvailable(engine: KernelEngine): boolean {
-  if (engine === 'js') return true;
-  try {
-    kernelModule(engine, false);
-    return true;
-  } catch {
-    return false;
-  }
-}
-
-let fastest: KernelEngine | null = null;
-
-/** The fastest build this thread runs: `simd` where SIMD WebAssembly compiles, else `scalar`, else `js`. Asked once. */
-export function fastestKernelEngine(): KernelEngine {
-  return (fastest ??= KERNEL_ENGINES.find(kernelEngineAvailable) ?? 'js');
-}
-
-/** Whether `engine` is a WebAssembly build, which can import a scene's shared memory. */
-export function isWasmEngine(engine: KernelEngine): engine is WasmEngine {
-  return engine !== 'js';
-}
-
 /** Whether scenes can be packed into shared memory here (SharedArrayBuffer: Node, or a cross-origin isolated page). */
 export function sharedScenesAvailable(): boolean {
   // A page that is not cross-origin isolated may not post shared memory to its workers.
@@ -164,6 +103,32 @@ export function repackSharedScene(previous: PackedRevision, scene: Scene): Share
   return { ...repackScene(previous, scene, { allocate: memory.allocate }), memory: memory.get() };
 }
 
+/** Whether this thread's scenes are packed for workers into shared memory: asked once. */
+let shared: boolean | null = null;
+
+function sharesScenes(): boolean {
+  return (shared ??= isWasmEngine(defaultEngine()) && sharedScenesAvailable());
+}
+
+/**
+ * Packs a scene for a pool of workers: into shared memory where this host has it (Node, or a
+ * cross-origin isolated page) and this thread's engine is WebAssembly, so that every worker reads
+ * the one copy; else into a buffer that each worker receives a copy of. (A `js` worker handed a
+ * shared scene copies it into a memory of its own.)
+ */
+export function packForWorkers(scene: Scene): PackedScene {
+  return sharesScenes() ? packSharedScene(scene) : packScene(scene);
+}
+
+/**
+ * Packs `scene` for a pool of workers as `packForWorkers` does, from the packing of an earlier
+ * revision (which `packForWorkers` or this made): after a small edit it copies that packing and
+ * rewrites only what changed (see `repackScene`), which is the same bytes, sooner.
+ */
+export function repackForWorkers(previous: PackedRevision, scene: Scene): PackedScene {
+  return sharesScenes() ? repackSharedScene(previous, scene) : repackScene(previous, scene);
+}
+
 /** An allocator of one scene's shared memory, and the memory it made. */
 function sharedSceneMemory(): { allocate: SceneAllocator; get: () => WebAssembly.Memory } {
   let memory: WebAssembly.Memory | null = null;
@@ -190,7 +155,7 @@ export class KernelInstance {
   /** The first of the `extraBytes` that are the caller's own (8-byte aligned). */
   readonly freeAt: number;
 
-  constructor(packed: PackedScene, extraBytes: number, readonly engine: KernelEngine) {
+  constructor(packed: PackedScene, extraBytes: number, readonly engine: TraceEngine) {
     // A WebAssembly build imports a shared scene's memory as is; the `js` build copies every scene
     // into a memory of its own.
     const shared = isWasmEngine(engine) && isSharedScene(packed);
@@ -235,14 +200,14 @@ export class KernelInstance {
   }
 }
 
-/** Traces tiles of one packed scene through a build of the kernel. */
-export class KernelTileRenderer implements TileTracer {
+/** Traces tiles of one packed scene through a build of the kernel (`createTileTracer`). */
+class KernelTileRenderer implements TileTracer {
   private readonly instance: KernelInstance;
   /** The tile result area in the kernel's memory: the colours, then the item ids (4-byte aligned). */
   private readonly tileAt: number;
   private readonly idsAt: number;
 
-  constructor(packed: PackedScene, engine: KernelEngine) {
+  constructor(packed: PackedScene, engine: TraceEngine) {
     this.instance = new KernelInstance(packed, MAX_TILE_BYTES, engine);
     this.tileAt = this.instance.freeAt;
     this.idsAt = this.tileAt + MAX_TILE_SAMPLES * SAMPLE_BYTES;
@@ -267,4 +232,9 @@ export class KernelTileRenderer implements TileTracer {
   rayCounts(): RayCounts {
     return this.instance.rayCounts();
   }
+}
+
+/** A tile tracer for `packed` through build `engine` of the kernel; reuse it for every tile of a render. */
+export function createTileTracer(packed: PackedScene, engine: TraceEngine = defaultEngine()): TileTracer {
+  return new KernelTileRenderer(packed, engine);
 }

@@ -8,7 +8,8 @@
 import { Header, PROBE_FIELDS, ProbeField, RAY_FIELDS, RayField } from '../layout.ts';
 import { sceneViews, type PackedScene } from '../pack/packed-scene.ts';
 import type { RayCounts } from '../tile-tracer.ts';
-import { KernelInstance, fastestKernelEngine, type KernelEngine } from './kernel.ts';
+import { defaultEngine, type TraceEngine } from './engine.ts';
+import { KernelInstance } from './kernel.ts';
 
 /** What a probe reports of a hit. */
 export interface Probe {
@@ -40,7 +41,7 @@ export class KernelProbe {
   private readonly raysAt: number;
   private readonly answersAt: number;
 
-  constructor(packed: PackedScene, engine: KernelEngine = fastestKernelEngine()) {
+  constructor(packed: PackedScene, engine: TraceEngine = defaultEngine()) {
     const lightCount = sceneViews(packed).header[Header.LightCount];
     // A ray, then an answer: its fields and a share per light.
     const bytes = (RAY_FIELDS + PROBE_FIELDS + lightCount) * F64_BYTES;

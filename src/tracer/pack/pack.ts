@@ -54,6 +54,7 @@ export interface PackOptions {
   readonly hierarchy?: boolean;
 }
 
+/** The default allocator: a new ArrayBuffer of the scene's length. */
 export const newBuffer: SceneAllocator = (byteLength) => ({ buffer: new ArrayBuffer(byteLength), byteOffset: 0 });
 
 /** Writes column-major 4×4 affine matrix `m` of `matrices` (16 numbers each) as row-major 3×4 at `out[at]`. */
@@ -124,6 +125,7 @@ export const LAYOUT_FIELDS = [
   Header.MeshCount, Header.MeshesAt, Header.MeshDataAt, Header.MeshDataBytes,
 ] as const;
 
+/** Plans the packing of `scene` over hierarchy `bvh`: which items have texture holes, the pairs, the layout. */
 export function planPack(scene: Scene, bvh: BvhLayout, textures: TexturePlan, meshes: MeshPlan): PackPlan {
   const variantHasHoles = textures.variants.map(textureHasHoles);
   const holes = new Uint8Array(scene.items.count);

@@ -18,6 +18,7 @@ interface TextureVariant {
   readonly colourKey: number;
 }
 
+/** The texture variants of a scene, each item's, and their texels' count. */
 export interface TexturePlan {
   /** One variant per (image, colour key) pair actually used, in order of first use. */
   readonly variants: readonly TextureVariant[];
