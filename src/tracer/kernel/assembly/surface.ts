@@ -8,7 +8,7 @@
  */
 
 import { CHECKER_IMAGE_SIDE, ItemField, MeshField, NoiseTag, ShapeTag, TextureField, TRIANGLE_BYTES, UV_BYTES } from '../../layout';
-import { MESH_BYTES, TEXTURE_BYTES, f64At, lattice, meshData, meshes, textures, texels, toInt32 } from './scene';
+import { MESH_BYTES, TEXTURE_BYTES, f64At, lattice, meshData, meshes, textures, texels, toInt32 } from './bound-scene';
 
 // @ts-ignore: decorator
 @external('host', 'acos') declare function hostAcos(x: f64): f64;
@@ -224,7 +224,7 @@ export function surfaceColour(at: usize, shape: i32): void {
 }
 
 /**
- * Ken Perlin's improved noise at (x, y, z), over the lattice the packer writes (`src/tracer/perlin.ts`).
+ * Ken Perlin's improved noise at (x, y, z), over the lattice the packer writes (`src/tracer/pack/perlin.ts`).
  * Inlined: called per octave, its arguments and result would be boxed by the `js` engine otherwise.
  */
 // @ts-ignore: decorator

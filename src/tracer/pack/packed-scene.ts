@@ -3,7 +3,7 @@
  * through: nothing outside the tracer reads the layout's offsets.
  */
 
-import { samplingSetup } from './sampling.ts';
+import { samplingSetup } from './sampling-facts.ts';
 import {
   HEADER_FIELDS,
   Header,
@@ -17,7 +17,7 @@ import {
   PAIR_STRIDE,
   ShapeTag,
   TEXTURE_STRIDE,
-} from './layout.ts';
+} from '../layout.ts';
 
 /** The scene: `byteLength` bytes at `byteOffset` of `buffer`, in the layout of `layout.ts`. */
 export interface PackedScene {
@@ -25,6 +25,11 @@ export interface PackedScene {
   readonly byteOffset: number;
   readonly byteLength: number;
 }
+
+/** Rounds a byte count up to the 8-byte boundary every section starts on. */
+export const align8 = (bytes: number) => Math.ceil(bytes / 8) * 8;
+/** Rounds a byte count up to a 16-byte boundary: the pairs and meshes start on one, where the kernel's vector loads are aligned. */
+export const align16 = (bytes: number) => Math.ceil(bytes / 16) * 16;
 
 const header = (packed: PackedScene) => new Float64Array(packed.buffer, packed.byteOffset, HEADER_FIELDS);
 

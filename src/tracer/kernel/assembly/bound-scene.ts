@@ -55,7 +55,7 @@ export let ambientG: f64 = 0;
 export let ambientB: f64 = 0;
 export let header: usize = 0;
 export let seed: i32 = 0;
-// Sampling, as the packer derived it (`samplingFacts` of `src/tracer/sampling.ts`).
+// Sampling, as the packer derived it (`samplingFacts` of `src/tracer/pack/sampling-facts.ts`).
 /** k: rays per sample along each axis. */
 export let samplingGrid: i32 = 1;
 /** Where the rays of passes 32…1 go: `SamplingSetup.passTag` (adaptive's centre ray is `Middle`). */
