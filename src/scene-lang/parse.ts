@@ -20,6 +20,7 @@ import { KEYS as KEY_TABLE, MAX_SCENE_LENGTH, describeExpected, keySpec, type Bl
 import * as keyLookup from './key-lookup.ts';
 import type { KeyLookup } from './key-lookup.ts';
 import { LineTokens } from './line-tokens.ts';
+import { nearestKey } from './key-suggestion.ts';
 import { SceneParse, SegmentTable, type ParseResult, type SegmentProblems } from './scene-parse.ts';
 
 // Module-level copies of imported bindings that the hot loops read: a per-file TypeScript loader
@@ -75,6 +76,22 @@ const KEY_CHOICES: readonly (readonly number[])[] = KEYS.map((spec) => (spec.cho
 
 /** `radius expects 1 number`: the start of most value messages (made only for a message). */
 const expects = (spec: KeySpec) => `${spec.key} expects ${describeExpected(spec)}`;
+
+/**
+ * The message for a key with no value, whose name ends at `keyTo` of `text`. A value written
+ * after a `#` is a comment, which is why nothing was read: `color #E0322C` is said to be that,
+ * since a web colour's `#` is the likeliest slip of all (made only for a message).
+ */
+function nothingMessage(spec: KeySpec, text: string, keyTo: number): string {
+  let at = keyTo;
+  while (text[at] === ' ' || text[at] === '\t') at++;
+  if (text[at] !== '#') return `${expects(spec)}, got nothing`;
+  if (spec.kind === 'colour') {
+    const written = /^#([0-9A-Fa-f]{6})\b/.exec(text.slice(at, at + 8));
+    return `\`#\` starts a comment: write colours without it${written ? ` (${spec.key} ${written[1]})` : ''}; ${expects(spec)}`;
+  }
+  return `${expects(spec)}, got nothing: \`#\` starts a comment, so what follows it on the line is not read`;
+}
 
 /**
  * Reads segments of one text from a clean line start, into one set of entry columns. `stopAt`
@@ -371,6 +388,7 @@ export class SegmentReader {
     if (!spec) {
       const key = text.slice(keyFrom, keyTo);
       const known = key !== key.toLowerCase() && keySpec(blockName, key.toLowerCase());
+      const near = known || (blockName === 'group' && key === 'group_id') ? null : nearestKey(blockName, key.toLowerCase());
       this.warning(
         keyFrom,
         keyTo,
@@ -378,7 +396,9 @@ export class SegmentReader {
           ? `unknown key ${quote(key)} in ${blockName}: keys are lower case (did you mean "${key.toLowerCase()}"?); it has no effect`
           : blockName === 'group' && key === 'group_id'
             ? 'groups do not nest: group_id has no effect in a group, which draws the items whose group_id is its id'
-            : `unknown key ${quote(key)} in ${blockName} has no effect and is ignored`,
+            : near
+              ? `unknown key ${quote(key)} in ${blockName} (did you mean "${near}"?); it has no effect`
+              : `unknown key ${quote(key)} in ${blockName} has no effect and is ignored`,
       );
       columns.keyId[row] = UNKNOWN;
       columns.flags[row] = 0;
@@ -393,7 +413,7 @@ export class SegmentReader {
     if (KEY_READING[keyId] === Reading.Path) {
       const pathEnd = trimPathEnd(text, line, keyIndex + 1, end, valueEnd);
       if (valueCount === 0) {
-        this.error(keyFrom, keyTo, `${expects(spec)}, got nothing`);
+        this.error(keyFrom, keyTo, nothingMessage(spec, text, keyTo));
       } else {
         // A path is the rest of the line, so it may hold spaces: one value.
         columns.flags[row] = VALID;
@@ -431,7 +451,7 @@ export class SegmentReader {
     const count = end - first;
     const reading = KEY_READING[keyId];
     if (count === 0) {
-      this.error(line.starts[keyIndex], line.ends[keyIndex], `${expects(spec)}, got nothing`);
+      this.error(line.starts[keyIndex], line.ends[keyIndex], nothingMessage(spec, text, line.ends[keyIndex]));
       return false;
     }
     if (count < KEY_MIN_VALUES[keyId] || count > KEY_MAX_VALUES[keyId]) {
