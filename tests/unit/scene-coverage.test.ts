@@ -3,6 +3,7 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { KEYS, parse } from '../../src/scene-lang/index.ts';
+import { loadSceneFile } from '../../src/node/load-scene.ts';
 import { sceneNames, scenePath } from '../golden/goldens.ts';
 
 describe('the project\'s scenes', () => {
@@ -22,4 +23,14 @@ describe('the project\'s scenes', () => {
       expect(diagnostics.filter((d) => d.severity === 'error'), name).toEqual([]);
     }
   });
+
+  // A gallery scene opens with its problems listed under the image: a shipped one has none, so a
+  // new user never takes a deliberate warning for something they broke (bad inputs are in
+  // tests/catalogue/bad-inputs.ts instead).
+  it('compile with no warnings, textures and meshes loaded', async () => {
+    for (const name of sceneNames()) {
+      const { diagnostics } = await loadSceneFile(scenePath(name));
+      expect(diagnostics.map((d) => `${d.line}:${d.column} ${d.message}`), name).toEqual([]);
+    }
+  }, 60_000);
 });
