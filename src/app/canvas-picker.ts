@@ -52,6 +52,8 @@ export class CanvasPicker {
   /** The block (of the shown scene's text) whose items are outlined, or −1. */
   private outlinedBlock = -1;
   private outlineFrame = 0;
+  /** The revision of the last finished render of this text (Infinity: none). */
+  private finishedRevision = Infinity;
 
   constructor(
     private readonly canvas: HTMLCanvasElement,
@@ -77,12 +79,21 @@ export class CanvasPicker {
   /** The scene now on the canvas (a render of it started). */
   show(scene: PickableScene): void {
     this.scene = scene;
-    this.edits = this.edits.filter((edit) => edit.revision > scene.revision);
+    // The edits since the last finished render stay too: its image may be put back (`restored`).
+    const oldest = Math.min(scene.revision, this.finishedRevision);
+    this.edits = this.edits.filter((edit) => edit.revision > oldest);
     this.setPixels(null);
   }
 
   /** The render of the scene shown is done: what each pixel shows, for outlining. */
   rendered(pixels: PixelItemIds): void {
+    if (this.scene) this.finishedRevision = this.scene.revision;
+    this.setPixels(pixels);
+  }
+
+  /** The canvas shows the last finished render again (`scene`, its item ids `pixels`). */
+  restored(scene: PickableScene, pixels: PixelItemIds): void {
+    this.scene = scene;
     this.setPixels(pixels);
   }
 
@@ -90,7 +101,10 @@ export class CanvasPicker {
   clear(): void {
     this.scene = null;
     this.edits = [];
+    this.finishedRevision = Infinity;
     this.setPixels(null);
+    // What was picked is of the text left: its "Picked:" line goes with it.
+    this.status.picked(undefined, '');
   }
 
   /** The editor's cursor moved: outline what its block drew, once per frame at most. */
@@ -103,7 +117,9 @@ export class CanvasPicker {
 
   private setPixels(pixels: PixelItemIds | null): void {
     this.pixels = pixels;
+    // The outline drawn was of the image replaced: hidden now, drawn again for the new one.
     this.outlinedBlock = -1;
+    this.outline.hide();
     this.outlineAtCursor();
   }
 

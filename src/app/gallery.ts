@@ -8,7 +8,7 @@ import { thumbnailUrl, type GalleryScene } from './scene-library.ts';
 export class Gallery {
   private readonly cards = new Map<string, HTMLAnchorElement>();
 
-  constructor(root: HTMLElement, scenes: readonly GalleryScene[], isEdited: (scene: GalleryScene) => boolean) {
+  constructor(private readonly root: HTMLElement, scenes: readonly GalleryScene[], isEdited: (scene: GalleryScene) => boolean) {
     root.replaceChildren();
     for (const scene of scenes) {
       const card = root.appendChild(document.createElement('a'));
@@ -37,7 +37,20 @@ export class Gallery {
       if (selected) card.setAttribute('aria-current', 'page');
       else card.removeAttribute('aria-current');
     }
-    this.cards.get(name)?.scrollIntoView({ block: 'nearest', inline: 'nearest' });
+    const card = this.cards.get(name);
+    if (card) this.scrollToCard(card);
+  }
+
+  /**
+   * Scrolls the strip sideways so that `card` is in view. Only the strip moves: `scrollIntoView`
+   * would scroll the page too, and on a phone, where the page scrolls down, it jumped to the
+   * gallery at the bottom on every scene opened.
+   */
+  private scrollToCard(card: HTMLElement): void {
+    const strip = this.root.getBoundingClientRect();
+    const shown = card.getBoundingClientRect();
+    if (shown.left < strip.left) this.root.scrollLeft -= strip.left - shown.left;
+    else if (shown.right > strip.right) this.root.scrollLeft += shown.right - strip.right;
   }
 
   markEdited(name: string, edited: boolean): void {

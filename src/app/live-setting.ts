@@ -10,10 +10,14 @@ export interface LiveSetting {
   readonly on: boolean;
 }
 
-/** Binds `box` to the remembered setting; read `on` when an edit happens. */
-export function liveSetting(box: HTMLInputElement): LiveSetting {
+/**
+ * Binds `box` to the remembered setting; read `on` when an edit happens. `onTurnedOn` is called
+ * when the user turns Live back on (so that edits made while it was off are rendered then).
+ */
+export function liveSetting(box: HTMLInputElement, onTurnedOn: () => void = () => {}): LiveSetting {
   box.checked = remembered() ?? true;
   box.addEventListener('change', () => {
+    if (box.checked) onTurnedOn();
     try {
       localStorage.setItem(STORAGE_KEY, box.checked ? 'on' : 'off');
     } catch {

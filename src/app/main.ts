@@ -19,11 +19,13 @@ import { Gallery } from './gallery.ts';
 import { LanguageClient } from './language-client.ts';
 import { liveSetting } from './live-setting.ts';
 import { RenderController } from './render-controller.ts';
+import { RenderNotice } from './render-notice.ts';
 import { RenderStatus, type RenderTrigger } from './render-status.ts';
 import { downloadCanvasPng } from './downloads.ts';
 import { DEFAULT_SCENE, GALLERY, decodeFragment, draftKeyOf, editorText, fetchScene, findScene, loadDraft, pageStorage, saveDraft, type GalleryScene } from './scene-library.ts';
 import { SceneEditor } from './scene-editor.ts';
 import './app.css';
+import './narrow-layout.css';
 
 function element<T extends HTMLElement>(selector: string): T {
   const found = document.querySelector<T>(selector);
@@ -102,7 +104,11 @@ if (forcedEngine !== null && !isTraceEngine(forcedEngine)) {
 }
 const status = new RenderStatus(element('#render-status'));
 const gallery = new Gallery(element('#gallery'), GALLERY, (scene) => loadDraft(scene.key) !== null);
-const live = liveSetting(liveBox);
+// Defect fixes of issue 20: Live turned back on renders the edits made while it was off, and
+// the long-render notice goes with its render.
+let editedSinceRender = false;
+const live = liveSetting(liveBox, () => editedSinceRender && rayTrace('edit'));
+const longRenderNotice = new RenderNotice();
 
 const drafts = new DraftSaver((scene, edited, outcome) => {
   if (scene === current) showEdited(edited);
@@ -124,6 +130,7 @@ const editor = new SceneEditor(editorElement, {
     drafts.edited(current, doc);
     // A length that differs says "edited" at once; an equal one waits for the draft's comparison.
     if (doc.length !== current.original.length) showEdited(true);
+    editedSinceRender = true;
     if (live.on) rayTrace('edit');
   },
   onRun: () => rayTrace('key'),
@@ -157,12 +164,16 @@ const controller = new RenderController(language, pool, canvas, status, {
   },
   onRunningChange: (running) => {
     stopButton.disabled = !running;
+    longRenderNotice.end();
   },
   onLongRender: (ms) =>
-    showMessage('notice', `This render will take about ${Math.round(ms / 1000)} s (an estimate from this machine’s last renders); Stop ends it and keeps what is painted.`),
+    longRenderNotice.show(
+      showMessage('notice', `This render will take about ${Math.round(ms / 1000)} s (an estimate from this machine’s last renders); Stop ends it and keeps what is painted.`),
+    ),
   sceneKey: () => current.key,
   onSceneShown: (scene) => picker.show(scene),
   onItemIds: (pixels) => picker.rendered(pixels),
+  onImageRestored: ({ scene, itemIds }) => picker.restored(scene, itemIds),
 });
 
 const picker = new CanvasPicker(canvas, editor, status, new ItemOutline(element<HTMLCanvasElement>('canvas#pick-overlay')));
@@ -174,6 +185,7 @@ function showEdited(edited: boolean): void {
 }
 
 function rayTrace(trigger: RenderTrigger, startedAt = performance.now()): void {
+  editedSinceRender = false;
   void controller.start(trigger, startedAt);
 }
 
@@ -264,7 +276,7 @@ const transfer = new SceneTransfer({
     showScene(scene);
     showFragmentOf(scene);
   },
-  message: (kind, text) => showMessage(kind, text),
+  message: (kind, text, actions) => showMessage(kind, text, actions),
 });
 transfer.attach(
   { share: element('#share'), open: element('#open'), download: element('#download') },
@@ -336,5 +348,6 @@ if (GALLERY.length === 0) {
     history.replaceState(null, '', `#${current.name}`);
     openScene(current.name);
   }
-  editor.view.focus();
+  // Focused without scrolling the page: on a phone the editor is below the image, which stays in view.
+  editor.view.contentDOM.focus({ preventScroll: true });
 }

@@ -13,6 +13,7 @@ import type { BrowserPool } from '../workers/browser-pool.ts';
 import { RenderCancelled, type RenderHandle } from '../workers/tile-pool.ts';
 import type { RenderableScene } from './language-client.ts';
 import type { PickableScene } from './canvas-picker.ts';
+import { FinishedImage, type FinishedRender } from './finished-image.ts';
 import { ProgressiveCanvas } from './progressive-canvas.ts';
 import { ANNOUNCED_RENDER_MS, RenderEstimator } from './render-estimate.ts';
 import { pageStorage } from './scene-library.ts';
@@ -41,6 +42,8 @@ export interface RenderEvents {
   onSceneShown(scene: PickableScene): void;
   /** The render of the scene last shown is done: the item each of its pixels shows. */
   onItemIds(pixels: PixelItemIds): void;
+  /** The canvas shows `render` again: the last finished image, put back after a render that could not finish. */
+  onImageRestored(render: FinishedRender): void;
 }
 
 interface ActiveRender {
@@ -76,8 +79,14 @@ export class RenderController {
   private compiling = false;
   private readonly context: CanvasRenderingContext2D;
   private readonly estimator = new RenderEstimator(pageStorage());
-  /** The last render's item ids, reused by the next render of the same size. */
+  /** Item ids of an earlier render, reused by the next render of the same size (unless the finished image holds them). */
   private itemIds: PixelItemIds | null = null;
+  private spareItemIds: PixelItemIds | null = null;
+  /** The last finished image, put back when a render cannot finish (never a tear of interrupted ones). */
+  private readonly finished = new FinishedImage();
+  private readonly canvas: HTMLCanvasElement;
+  /** The scene of the render running (or last run). */
+  private shown: PickableScene | null = null;
 
   constructor(
     private readonly source: SceneSource,
@@ -89,6 +98,13 @@ export class RenderController {
     const context = canvas.getContext('2d', { alpha: false });
     if (!context) throw new Error('the browser gave no 2D context for the canvas');
     this.context = context;
+    this.canvas = canvas;
+  }
+
+  /** Puts the last finished image back if renders that did not finish painted over it. */
+  private restoreFinished(): void {
+    const restored = this.finished.restore(this.canvas, this.context);
+    if (restored) this.events.onImageRestored(restored);
   }
 
   get running(): boolean {
@@ -114,6 +130,7 @@ export class RenderController {
       // A newer request replaced this one, and has its own generation.
       if (generation !== this.generation) return;
       this.compiling = false;
+      this.restoreFinished();
       this.status.error('Could not prepare the scene', String((error as Error)?.message ?? error));
       this.events.onRunningChange(false);
       return;
@@ -125,6 +142,7 @@ export class RenderController {
     // The worker packed the scene just before it arrived.
     this.status.prepared(performance.now() - compiled.msPack, compiled.revision);
     if (!packed) {
+      this.restoreFinished();
       const errors = compiled.diagnostics.filter((d) => d.severity === 'error');
       const first = errors[0];
       this.status.refused(
@@ -134,7 +152,8 @@ export class RenderController {
       this.events.onRunningChange(false);
       return;
     }
-    this.events.onSceneShown({ revision: compiled.revision, packed, pickMap: compiled.pickMap! });
+    this.shown = { revision: compiled.revision, packed, pickMap: compiled.pickMap! };
+    this.events.onSceneShown(this.shown);
     this.run(packed, compiled.cost!, compiled.diagnostics.filter((d) => d.severity === 'warning').length);
   }
 
@@ -146,6 +165,8 @@ export class RenderController {
     const active = this.active;
     const progress = active ? this.progressOf(active) : null;
     this.cancelActive('paint-received');
+    // Stop keeps what is painted: the user's choice, not to be replaced by an older image.
+    this.finished.accept();
     this.status.stopped(progress);
     this.events.onRunningChange(false);
   }
@@ -169,7 +190,9 @@ export class RenderController {
       onWorkerError: (message) => this.events.onWorkerError(message),
     });
     this.status.dispatched(performance.now());
+    this.finished.renderStarts(sceneKey);
     const itemIds = this.itemIdsFor(packed);
+    const pickable = this.shown!;
     const painter = new ProgressiveCanvas(this.context, packed, (pass) => {
       const now = performance.now();
       if (pass === 0) this.status.firstPassPainted(now);
@@ -216,12 +239,14 @@ export class RenderController {
           warnings: active.warnings,
         });
         this.events.onRunningChange(false);
+        this.finished.keep(this.canvas, sceneKey, { scene: pickable, itemIds });
         this.events.onItemIds(itemIds);
       },
       (error: Error) => {
         if (error instanceof RenderCancelled || this.active !== active) return;
         painter.flush();
         this.finishActive();
+        this.restoreFinished();
         this.status.error('The render failed', error.message);
         this.events.onRunningChange(false);
       },
@@ -232,10 +257,13 @@ export class RenderController {
   private itemIdsFor(packed: PackedScene): PixelItemIds {
     const { width, height } = imageSize(packed);
     const u = supersampling(packed);
-    const last = this.itemIds;
-    if (last && last.width === width && last.height === height && last.supersample === u) last.clear();
-    else this.itemIds = new PixelItemIds(width, height, u);
-    return this.itemIds!;
+    let buffer = this.itemIds;
+    // The finished image's ids stay as they are: the render uses the other buffer.
+    if (buffer !== null && buffer === this.finished.itemIds) [buffer, this.spareItemIds] = [this.spareItemIds, buffer];
+    if (buffer && buffer.width === width && buffer.height === height && buffer.supersample === u) buffer.clear();
+    else buffer = new PixelItemIds(width, height, u);
+    this.itemIds = buffer;
+    return buffer;
   }
 
   private progressOf(active: ActiveRender): Progress {

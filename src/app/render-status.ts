@@ -189,9 +189,13 @@ export class RenderStatus {
     this.set('error', headline, details);
   }
 
-  /** A click on the canvas picked the item whose block starts on `line` (null: the background), described by `text`. */
-  picked(line: number | null, text: string): void {
-    this.root.dataset.pickedLine = line === null ? 'none' : String(line);
+  /**
+   * A click on the canvas picked the item whose block starts on `line` (null: the background),
+   * described by `text`; `undefined` forgets the last pick (another scene is shown).
+   */
+  picked(line: number | null | undefined, text: string): void {
+    if (line === undefined) delete this.root.dataset.pickedLine;
+    else this.root.dataset.pickedLine = line === null ? 'none' : String(line);
     this.pickedText = text;
     this.pickLine.textContent = text;
   }

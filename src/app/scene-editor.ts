@@ -8,9 +8,10 @@
 import { basicSetup } from 'codemirror';
 import { setDiagnostics, lintGutter } from '@codemirror/lint';
 import { syntaxHighlighting } from '@codemirror/language';
-import { EditorSelection, EditorState, Prec, type ChangeDesc, type ChangeSet, type Extension, type Text } from '@codemirror/state';
+import { EditorSelection, EditorState, Prec, StateEffect, type ChangeDesc, type ChangeSet, type Extension, type Text } from '@codemirror/state';
 import { EditorView, keymap } from '@codemirror/view';
 import type { Diagnostic, TextChange } from '../scene-lang/index.ts';
+import { closeBraceStepsOver } from './close-brace.ts';
 import { editorTheme } from './editor-theme.ts';
 import { rtCompletion } from './rt-completion.ts';
 import { rtHover } from './rt-hover.ts';
@@ -33,6 +34,8 @@ export class SceneEditor {
   readonly view: EditorView;
   private readonly extensions: Extension[];
   private readonly states = new Map<string, EditorState>();
+  /** Where each scene's text was scrolled to when another was shown. */
+  private readonly scrolls = new Map<string, StateEffect<unknown>>();
   private current = '';
 
   constructor(parent: HTMLElement, options: SceneEditorOptions) {
@@ -42,6 +45,7 @@ export class SceneEditor {
       rtLanguage.data.of({ autocomplete: rtCompletion }),
       syntaxHighlighting(rtHighlightStyle),
       rtHover,
+      closeBraceStepsOver,
       lintGutter(),
       editorTheme,
       EditorView.lineWrapping,
@@ -76,10 +80,18 @@ export class SceneEditor {
    * Returns whether it made a fresh one (a kept state keeps its own text).
    */
   open(name: string, text: string): boolean {
-    if (this.current) this.states.set(this.current, this.view.state);
+    if (this.current) {
+      this.states.set(this.current, this.view.state);
+      this.scrolls.set(this.current, this.view.scrollSnapshot());
+    }
     this.current = name;
     const kept = this.states.get(name);
     this.view.setState(kept ?? EditorState.create({ doc: text, extensions: this.extensions }));
+    // The scroller is the view's, not the state's: a scene shown again scrolls back to where it
+    // was left, and a new one opens at its top (not at the line the last scene was scrolled to).
+    const scroll = this.scrolls.get(name);
+    if (kept && scroll) this.view.dispatch({ effects: scroll });
+    else this.view.scrollDOM.scrollTop = 0;
     return kept === undefined;
   }
 

@@ -8,7 +8,7 @@
 import { downloadSceneText } from './downloads.ts';
 import { readSceneFile } from './scene-file.ts';
 import { fileScene, sharedScene, type GalleryScene } from './scene-library.ts';
-import { MAX_SHARE_LINK_LENGTH, readShareFragment, shareFragment, SHARE_PREFIX } from './share-link.ts';
+import { LONG_LINK_LENGTH, MAX_SHARE_LINK_LENGTH, readShareFragment, shareFragment, SHARE_PREFIX } from './share-link.ts';
 
 export interface TransferHost {
   /** The text being edited, and the name of its scene (for file names). */
@@ -16,7 +16,8 @@ export interface TransferHost {
   sceneName(): string;
   /** Shows a scene that arrived (renders it). */
   open(scene: GalleryScene): void;
-  message(kind: 'error' | 'notice', text: string): void;
+  /** Shows a message, with buttons (a label and what it does) when `actions` has any. */
+  message(kind: 'error' | 'notice', text: string, actions?: readonly (readonly [label: string, act: () => void])[]): void;
 }
 
 /** A reason as the start of a message: its first letter a capital. */
@@ -31,7 +32,7 @@ export class SceneTransfer {
   /** Wires the buttons, the hidden file input and drops on `dropTarget`. */
   attach(buttons: { share: HTMLElement; open: HTMLElement; download: HTMLElement }, fileInput: HTMLInputElement, dropTarget: HTMLElement): void {
     buttons.share.addEventListener('click', () => void this.share());
-    buttons.download.addEventListener('click', () => downloadSceneText(this.host.text(), `${this.host.sceneName()}.rt`));
+    buttons.download.addEventListener('click', () => this.download());
     buttons.open.addEventListener('click', () => fileInput.click());
     fileInput.addEventListener('change', () => {
       const file = fileInput.files?.[0];
@@ -63,12 +64,23 @@ export class SceneTransfer {
     }
     // Replaced, not pushed: the link names the text shown, and opening it again must not reload it.
     history.replaceState(null, '', `#${fragment}`);
+    const length = location.href.length;
+    // A link longer than most places keep is cut or refused when pasted: say so, with the file at hand.
+    const tooLong = length > LONG_LINK_LENGTH
+      ? ` It is ${length.toLocaleString('en')} characters long: most sites and chats keep links of up to ${LONG_LINK_LENGTH.toLocaleString('en')}, so send the scene as a file instead.`
+      : '';
+    const actions = tooLong ? [['Download', () => this.download()] as const] : [];
     try {
       await navigator.clipboard.writeText(location.href);
-      this.host.message('notice', 'A link holding this scene is in the address bar and on the clipboard.');
+      this.host.message('notice', `A link holding this scene is in the address bar and on the clipboard.${tooLong}`, actions);
     } catch {
-      this.host.message('notice', 'A link holding this scene is in the address bar; copy it from there (the clipboard was not available).');
+      this.host.message('notice', `A link holding this scene is in the address bar; copy it from there (the clipboard was not available).${tooLong}`, actions);
     }
+  }
+
+  /** Saves the text being edited as a `.rt` file. */
+  download(): void {
+    downloadSceneText(this.host.text(), `${this.host.sceneName()}.rt`);
   }
 
   /** Opens the scene of a `scene=…` fragment, or says why it cannot. Returns whether it opened. */

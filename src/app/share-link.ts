@@ -15,6 +15,12 @@ export const SHARE_PREFIX = 'scene=';
  */
 export const MAX_SHARE_LINK_LENGTH = 1_000_000;
 
+/**
+ * The longest link, in characters, that most sites, chats and mail programs keep whole: a longer
+ * one is still made (browsers open it), but the page says how long it is and offers Download.
+ */
+export const LONG_LINK_LENGTH = 8000;
+
 /** The longest scene text a link may unpack to (a large generated scene belongs in a file). */
 export const MAX_SHARED_SCENE_LENGTH = 4 * 1024 * 1024;
 
