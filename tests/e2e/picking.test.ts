@@ -1,8 +1,8 @@
 /**
  * The image points into the text, and back: a click on an item of the canvas puts the editor's
  * cursor on the first line of its block, whatever the canvas's display scaling, a click on the
- * background says so, and the cursor in an item block outlines that item over the image without
- * touching the render's pixels.
+ * background says so, and the cursor in an item block outlines that item over the image (a
+ * contour around it, nothing over it) without touching the render's pixels.
  */
 
 import { readFileSync } from 'node:fs';
@@ -163,21 +163,33 @@ describe('outlining the item at the cursor', () => {
       // Inside the red ball's block, on its `type` line.
       await cursorToLine(page, redBallLine + 2);
       await page.waitForSelector('canvas#pick-overlay:not([hidden])', { state: 'attached' });
+      // A contour around the ball, never over it (issue 20, defect 2): its centre is the render's own.
       const red = centreOf(welcome, RED_BALL);
-      expect((await overlayPixel(page, red.x, red.y))[3]).toBeGreaterThan(0);
+      expect((await overlayPixel(page, red.x, red.y))[3]).toBe(0);
       // The outline is the item's: the background and the other balls stay clear.
       const green = centreOf(welcome, 3);
       expect((await overlayPixel(page, green.x, green.y))[3]).toBe(0);
       expect((await overlayPixel(page, 240, 10))[3]).toBe(0);
-      // Every pixel of the overlay that is not clear shows the red ball.
+      // Every pixel of the overlay that is not clear lies off the red ball, within 3 pixels of it.
       const overlay = await page.$eval('canvas#pick-overlay', (element) => {
         const canvas = element as HTMLCanvasElement;
         return [...canvas.getContext('2d')!.getImageData(0, 0, canvas.width, canvas.height).data].filter((_, i) => i % 4 === 3);
       });
       expect(overlay.length).toBe(480 * 360);
+      const nearRedBall = (x: number, y: number) => {
+        for (let dy = -3; dy <= 3; dy++) for (let dx = -3; dx <= 3; dx++) if (probeItem(welcome, x + dx, y + dy) === RED_BALL) return true;
+        return false;
+      };
+      let outlined = 0;
       for (let y = 0; y < 360; y += 5) {
-        for (let x = 0; x < 480; x += 5) if (overlay[y * 480 + x] > 0) expect(probeItem(welcome, x, y)).toBe(RED_BALL);
+        for (let x = 0; x < 480; x += 5) {
+          if (overlay[y * 480 + x] === 0) continue;
+          outlined++;
+          expect(probeItem(welcome, x, y)).not.toBe(RED_BALL);
+          expect(nearRedBall(x, y)).toBe(true);
+        }
       }
+      expect(outlined).toBeGreaterThan(0);
       expect(differingBytes(await canvasPixels(page), before)).toBe(0);
       // Out of every block: no outline.
       await cursorToLine(page, 1);
@@ -205,7 +217,12 @@ describe('outlining the item at the cursor', () => {
       for (const { item } of copies) {
         const at = firstPixelOf(packed!, item, size[0], size[1]);
         if (!at) continue;
-        expect((await overlayPixel(page, at.x, at.y))[3]).toBeGreaterThan(0);
+        // Inside the copy the render shows through; just off its edge (to the right) is the contour.
+        expect((await overlayPixel(page, at.x, at.y))[3]).toBe(0);
+        let x = at.x;
+        while (x < size[0] - 1 && probeItem(packed!, x, at.y) === item) x++;
+        if (copies.some((copy) => copy.item === probeItem(packed!, x, at.y))) continue; // another copy, outlined itself
+        expect((await overlayPixel(page, x, at.y))[3]).toBeGreaterThan(0);
         outlinedCopies++;
       }
       expect(outlinedCopies).toBeGreaterThan(1);
