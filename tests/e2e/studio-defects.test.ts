@@ -212,11 +212,15 @@ describe('7: a typed `}` steps over the auto-inserted one', () => {
       await page.locator('.cm-content').click();
       await page.keyboard.press('ControlOrMeta+End');
       await page.keyboard.press('Enter');
+      // Escape closes any completion offered, so that Enter is a line break, not a choice.
       await page.keyboard.type('item {');
+      await page.keyboard.press('Escape');
       await page.keyboard.press('Enter');
       await page.keyboard.type('type sphere');
+      await page.keyboard.press('Escape');
       await page.keyboard.press('Enter');
       await page.keyboard.type('radius 5');
+      await page.keyboard.press('Escape');
       await page.keyboard.press('Enter');
       await page.keyboard.type('}');
       await frames(page);
@@ -256,6 +260,10 @@ describe('9: the long-render notice lasts as long as its render', () => {
     const page = await openApp(app.browser, app.server.url, 'welcome');
     try {
       const notice = page.locator('#messages .message.notice', { hasText: 'This render will take about' });
+      // First a render of welcome at its size with 16 random rays a sample: the estimate of the
+      // large one after it is then at least 36 times that render's time, whatever the machine's load.
+      await setEditorText(page, welcomeText.replace(/highdef\s+1/, 'highdef 1 16'));
+      await page.waitForSelector(`#render-status[data-revision="${await editorRevision(page)}"][data-state="done"]`, { state: 'attached', timeout: 60_000 });
       await setEditorText(page, slowWelcome);
       await notice.waitFor({ timeout: 20_000 });
       await page.getByRole('button', { name: 'Stop', exact: true }).click();
