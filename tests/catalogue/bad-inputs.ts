@@ -113,6 +113,18 @@ const SCENE_OVER_LIMIT = 128 * 1024 * 1024 + 1;
 export const BAD_INPUTS: readonly BadInput[] = [
   { id: 'unknown-block', scene: 'sphere {\n radius 3\n}\n', cli: error(1, 1, 'unknown block "sphere"'), page: error(1, 1, 'unknown block "sphere"') },
   { id: 'unknown-key', scene: 'item {\n type sphere\n bump 3\n}\n', cli: warning(3, 2, 'unknown key "bump" in item'), page: warning(3, 2, 'unknown key "bump" in item') },
+  {
+    id: 'misspelt-key',
+    scene: 'item {\n type sphere\n radis 3\n}\n',
+    cli: warning(3, 2, 'unknown key "radis" in item (did you mean "radius"?)'),
+    page: warning(3, 2, 'unknown key "radis" in item (did you mean "radius"?)'),
+  },
+  {
+    id: 'colour-with-hash',
+    scene: 'item {\n type sphere\n color #E0322C\n}\n',
+    cli: error(3, 2, '`#` starts a comment: write colours without it (color E0322C)'),
+    page: error(3, 2, '`#` starts a comment: write colours without it (color E0322C)'),
+  },
   { id: 'unknown-type', scene: 'item {\n type torus\n}\n', cli: error(2, 7, 'type expects one of plane'), page: error(2, 7, 'type expects one of plane') },
   { id: 'wrong-arity', scene: 'item {\n type sphere\n coords 1 2\n}\n', cli: error(3, 9, 'coords expects 3 numbers, got 2 values'), page: error(3, 9, 'coords expects 3 numbers, got 2 values') },
   { id: 'bad-number', scene: 'item {\n type sphere\n radius 1O\n}\n', cli: error(3, 9, 'radius expects 1 number, got "1O"'), page: error(3, 9, 'radius expects 1 number, got "1O"') },
