@@ -33,7 +33,7 @@ export interface PickEditor {
 const HOVER_INTERVAL_MS = 80;
 
 /** The item a pick found, its blocks' offsets in the current text. */
-interface PickedItem {
+export interface PickedItem {
   readonly shape: string;
   readonly from: number;
   readonly to: number;
@@ -184,9 +184,18 @@ export class CanvasPicker {
 
   /** The item pixel (x, y) of the shown scene shows, or null for the background. */
   private itemAt(x: number, y: number): PickedItem | null {
+    const item = probeItem(this.scene!.packed, x, y);
+    return item < 0 ? null : this.blocksOf(item);
+  }
+
+  /** The scene now on the canvas, or null (the camera and item gestures probe it). */
+  get shownScene(): PickableScene | null {
+    return this.scene;
+  }
+
+  /** The blocks that drew item `item` of the shown scene, at their offsets in the current text. */
+  blocksOf(item: number): PickedItem {
     const scene = this.scene!;
-    const item = probeItem(scene.packed, x, y);
-    if (item < 0) return null;
     const map = scene.pickMap;
     const block = map.itemBlock[item];
     const group = map.groupBlock[item];

@@ -4,12 +4,14 @@
  * module; this file only connects them.
  */
 
+import type { Text } from '@codemirror/state';
 import type { Diagnostic } from '../scene-lang/index.ts';
 import { BrowserPool } from '../workers/browser-pool.ts';
 import { TRACE_ENGINES, isTraceEngine } from '../tracer/engine.ts';
 import { CanvasFit } from './canvas-fit.ts';
 import { ProblemsPanel } from './problems-panel.ts';
 import { CanvasPicker } from './canvas-picker.ts';
+import { CameraGestures } from './camera-gestures.ts';
 import { ItemOutline } from './item-outline.ts';
 import { ReferencePanel } from './reference-panel.ts';
 import { SceneTransfer, isShareFragment } from './scene-transfer.ts';
@@ -22,7 +24,7 @@ import { RenderController } from './render-controller.ts';
 import { RenderStatus, type RenderTrigger } from './render-status.ts';
 import { downloadCanvasPng } from './downloads.ts';
 import { DEFAULT_SCENE, GALLERY, decodeFragment, draftKeyOf, editorText, fetchScene, findScene, loadDraft, pageStorage, saveDraft, type GalleryScene } from './scene-library.ts';
-import { SceneEditor } from './scene-editor.ts';
+import { SceneEditor, textChanges } from './scene-editor.ts';
 import './app.css';
 
 function element<T extends HTMLElement>(selector: string): T {
@@ -145,7 +147,7 @@ function showDiagnostics(revision: number, diagnostics: readonly Diagnostic[]): 
 const language = new LanguageClient({
   onDiagnostics: showDiagnostics,
   onFailure: (message) => showMessage('error', message),
-  shownText: () => editor.doc,
+  shownText: (): Text => gestures.previewText ?? editor.doc,
 });
 
 const controller = new RenderController(language, pool, canvas, status, {
@@ -166,6 +168,18 @@ const controller = new RenderController(language, pool, canvas, status, {
 });
 
 const picker = new CanvasPicker(canvas, editor, status, new ItemOutline(element<HTMLCanvasElement>('canvas#pick-overlay')));
+
+// By hand (issue 20): camera and item gestures on the image; their frames are rendered, not put in the editor.
+const gestures = new CameraGestures(canvas, element('#render-status'), {
+  view: editor.view,
+  picker,
+  preview: (changes): number => {
+    const revision: number = language.edit(textChanges(changes));
+    picker.edited(revision, changes.desc);
+    if (live.on) rayTrace('edit');
+    return revision;
+  },
+});
 
 function showEdited(edited: boolean): void {
   gallery.markEdited(current.key, edited);

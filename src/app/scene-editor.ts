@@ -132,7 +132,7 @@ export class SceneEditor {
 }
 
 /** A CodeMirror change set as `TextChange`s in application order (offsets after the changes before each). */
-function textChanges(changes: ChangeSet): TextChange[] {
+export function textChanges(changes: ChangeSet): TextChange[] {
   const out: TextChange[] = [];
   changes.iterChanges((fromA, toA, fromB, _toB, inserted) => {
     out.push({ from: fromB, to: fromB + (toA - fromA), insert: inserted.toString() });

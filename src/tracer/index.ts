@@ -3,11 +3,11 @@
  * workers or text.
  */
 export { packScene, repackScene, type PackOptions, type PackedRevision, type RepackedScene, type SceneAllocator } from './pack.ts';
-export { ESTIMATED_REFINED_SHARE, drawnItemCount, imageSize, refineSampleWeight, refinesEdges, renderCostFacts, sampleBufferSize, supersampling, type PackedScene, type RenderCostFacts } from './packed-scene.ts';
+export { ESTIMATED_REFINED_SHARE, distscreenOf, drawnItemCount, imageSize, refineSampleWeight, refinesEdges, renderCostFacts, sampleBufferSize, supersampling, type PackedScene, type RenderCostFacts } from './packed-scene.ts';
 export { PASS_SIZES, REFINE_PASS, TILE_SAMPLES, forEachSample, passSize, planTiles, sampleCount, tracedInPass, type Tile } from './passes.ts';
 export { samplingSetup, type SamplingSetup } from './sampling.ts';
 export { SAMPLE_BYTES, type RayCounts, type TileTracer } from './tile-tracer.ts';
-export { pickedSample, probeItem } from './pick.ts';
+export { pickedSample, probeItem, probePixel } from './pick.ts';
 export { NO_ID_YET, PixelItemIds } from './item-ids.ts';
 export { KernelProbe, type Probe, type Ray } from './kernel/probe.ts';
 export { SampleImage, displayRegion, resolvePixels } from './image.ts';

@@ -34,6 +34,11 @@ export function imageSize(packed: PackedScene): { width: number; height: number 
   return { width: h[Header.Width], height: h[Header.Height] };
 }
 
+/** `distscreen`: the distance from the eye to the screen plane, in image pixels (the camera gestures scale by it). */
+export function distscreenOf(packed: PackedScene): number {
+  return header(packed)[Header.Distscreen];
+}
+
 /** The traced buffer's size, in samples (`width·u × height·u`). */
 export function sampleBufferSize(packed: PackedScene): { width: number; height: number } {
   const h = header(packed);

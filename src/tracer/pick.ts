@@ -3,7 +3,7 @@
  * first. The kernel's own camera and nearest-hit search (`KernelProbe`), one ray, no shading.
  */
 
-import { KernelProbe } from './kernel/probe.ts';
+import { KernelProbe, type Probe } from './kernel/probe.ts';
 import { supersampling, type PackedScene } from './packed-scene.ts';
 
 /**
@@ -33,6 +33,11 @@ const probes = new WeakMap<PackedScene, KernelProbe>();
  * them) that pixel (x, y) of the shown image shows, or −1 for the background.
  */
 export function probeItem(packed: PackedScene, x: number, y: number): number {
+  return probePixel(packed, x, y)?.item ?? -1;
+}
+
+/** The nearest hit of the ray `probeItem` traces for pixel (x, y) (its item, world point, distance), or null for the background. */
+export function probePixel(packed: PackedScene, x: number, y: number): Probe | null {
   const sample = pickedSample(supersampling(packed), x, y);
   let probe = probes.get(packed);
   if (!probe) {
@@ -40,5 +45,5 @@ export function probeItem(packed: PackedScene, x: number, y: number): number {
     probes.set(packed, probe);
   }
   const ray = probe.firstRay(sample.x, sample.y);
-  return probe.probe(...ray)?.item ?? -1;
+  return probe.probe(...ray);
 }
