@@ -7,7 +7,7 @@
  */
 
 import { readFileSync } from 'node:fs';
-import type { Page } from 'playwright';
+import type { CDPSession, Page } from 'playwright';
 import { describe, expect, it } from 'vitest';
 import { loadSceneText } from '../../src/node/load-scene.ts';
 import { renderWithWorkers } from '../../src/node/render-file.ts';
@@ -166,10 +166,12 @@ async function centreOf(item: number): Promise<{ x: number; y: number }> {
 }
 
 /** Touches through Chromium's input (CDP), as a touch screen sends them: each finger a point. */
+const touchSessions = new WeakMap<Page, CDPSession>();
 async function touch(page: Page, type: 'touchStart' | 'touchMove' | 'touchEnd', points: { x: number; y: number }[]): Promise<void> {
-  const session = await page.context().newCDPSession(page);
+  // One session per page: Chromium keeps the touches down per session.
+  let session = touchSessions.get(page);
+  if (!session) touchSessions.set(page, (session = await page.context().newCDPSession(page)));
   await session.send('Input.dispatchTouchEvent', { type, touchPoints: points.map((p, id) => ({ x: p.x, y: p.y, id })) });
-  await session.detach();
 }
 
 describe('touch', () => {
