@@ -1,6 +1,7 @@
 /**
  * `npm run bench:browser [-- --quick] [-- --million] [-- --runs N] [-- --only NAME,NAME]` (or
- * `-- --stop` for the Stop measurement alone, `-- --interactive` for the big-scene one alone): the same scenes as `npm run bench`, through the real app in
+ * `-- --stop` for the Stop measurement alone, `-- --interactive` for the big-scene one alone, `-- --drag` for the
+ * camera drag's frames per second on the light gallery scenes alone, bench/drag.ts): the same scenes as `npm run bench`, through the real app in
  * headless Chromium: opens each scene, renders it once to warm the workers and the texture cache,
  * then presses Ray Trace and reads `data-ms-first-pass` and `data-ms-total` of `#render-status`
  * (the median of three runs). Corpus and generated scenes are served to the page by request
@@ -22,6 +23,7 @@ import { measureInteractive, printInteractive, typeAndAwaitResults, type Interac
 import { SPHERE_SERIES, sphereSeriesScene } from './sphere-series.ts';
 import { BENCH_MODELS, terrainObj, terrainScene } from './terrain.ts';
 import { median } from './median.ts';
+import { DRAG_SCENES, measureDrag, printDrag } from './drag.ts';
 
 const root = resolve(import.meta.dirname, '..');
 const corpus = process.env.RT_CONFORMANCE_DIR ?? resolve(root, '../shared/conformance');
@@ -167,6 +169,27 @@ async function measureStop(page: Page): Promise<number[]> {
 
 const server = await startPreview();
 const browser = await launchChromium();
+
+if (process.argv.includes('--drag')) {
+  // The camera drag alone: each light gallery scene in a fresh page, warmed by its opening render.
+  const dragged = [];
+  try {
+    for (const name of only ?? DRAG_SCENES) {
+      const page = await openApp(browser, server.url, name);
+      try {
+        dragged.push(await measureDrag(page, name));
+      } finally {
+        await page.context().close();
+      }
+    }
+  } finally {
+    await browser.close();
+    await server.close();
+  }
+  printDrag(dragged);
+  console.log(JSON.stringify({ engine: 'browser', drag: dragged }, null, 1));
+  process.exit(0);
+}
 const results: Record<string, unknown>[] = [];
 const pad = (text: string | number, width: number) => String(text).padStart(width);
 console.log(`the app in headless Chromium ${browser.version()}, median of ${RUNS} warm run${RUNS === 1 ? '' : 's'}`);

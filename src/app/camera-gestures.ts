@@ -6,20 +6,19 @@
  * Alt-drag on an item moves it (a group copy: its `group` block) in the plane facing the eye.
  *
  * Each frame of a gesture is the text with the `eye` block's `coords` and `rot` (or the item's
- * `coords`) rewritten, sent to the language worker and rendered through the usual path, but not
- * put in the editor: its text and undo history change once, at the gesture's end, by one
- * transaction (frames outside the history would be mapped into the history's earlier events and
- * garble their undo, since they replace the same values). A new frame waits for the previous one's 32-pass (or 150 ms), so the image keeps
+ * `coords`) rewritten, rendered through the usual path but not put in the editor (`TextPreview`):
+ * its text and undo history change once, at the gesture's end, by one transaction. A new frame waits for the previous one's 32-pass (or 150 ms), so the image keeps
  * up with the pointer instead of restarting renders it never shows.
  */
 
-import { ChangeSet, type Text } from '@codemirror/state';
+import type { Text } from '@codemirror/state';
 import type { EditorView } from '@codemirror/view';
 import { parse } from '../scene-lang/index.ts';
 import type { SceneAst } from '../scene-lang/ast.ts';
 import { distscreenOf, imageSize, probePixel } from '../tracer/index.ts';
 import { depthOf, dolly, moveFacing, orbit, pan, type Camera, type Vec3 } from './camera-math.ts';
 import type { CanvasPicker } from './canvas-picker.ts';
+import type { TextPreview } from './text-preview.ts';
 import { COORD_DECIMALS, blockAt, cameraOf, eyeEdits, formatVec3, lastEntry, setKey, type TextEdit } from './scene-text-edit.ts';
 import './camera-gestures.css';
 
@@ -30,8 +29,8 @@ export type GestureKind = 'orbit' | 'pan' | 'dolly' | 'move';
 const DRAG_THRESHOLD_PX = 4;
 /** A wheel burst ends this long after its last event: one burst is one undoable edit. */
 const WHEEL_IDLE_MS = 300;
-/** The longest a frame waits for the previous view's 32-pass before the next view is sent. */
-const FRAME_WAIT_MS = 150;
+/** The longest a frame waits for the previous view's 32-pass before the next view is sent (a view that never shows, as after an error, must not stall the drag). */
+const FRAME_WAIT_MS = 1000;
 /** Dolly factor per wheel pixel: 100 px (one notch) brings the eye about 10% nearer. */
 const DOLLY_PER_PIXEL = 0.001;
 
@@ -52,8 +51,6 @@ interface Gesture {
   panY: number;
   /** The dolly's distance factor, multiplied up over the gesture. */
   factor: number;
-  /** The last frame's change of `base`, applied to the editor. */
-  applied: ChangeSet | null;
   /** The revision the last frame made, and when it was sent. */
   revision: number;
   sentAt: number;
@@ -64,17 +61,12 @@ interface Gesture {
 export interface CameraGestureHost {
   readonly view: EditorView;
   readonly picker: CanvasPicker;
-  /**
-   * Renders the text shown changed by `changes` (a frame, or the way back to the editor's text)
-   * without touching the editor: the language worker's copy and the picker follow; returns the revision.
-   */
-  preview(changes: ChangeSet): number;
+  /** Renders the frames, and writes the gesture's end into the editor. */
+  readonly preview: TextPreview;
 }
 
 export class CameraGestures {
   private gesture: Gesture | null = null;
-  /** The text being rendered while a gesture runs (the editor still holds the text it started from), or null. */
-  private previewed: Text | null = null;
   /** Pointers down on the canvas, by id: where each started and is now. */
   private readonly pointers = new Map<number, { x: number; y: number; startX: number; startY: number }>();
   private pressed: { kind: GestureKind; x: number; y: number; id: number } | null = null;
@@ -97,11 +89,6 @@ export class CameraGestures {
     // The middle button's auto-scroll would take over the pointer.
     canvas.addEventListener('mousedown', (event) => event.button === 1 && event.preventDefault());
     canvas.addEventListener('contextmenu', (event) => this.gesture && event.preventDefault());
-  }
-
-  /** The text the renderer holds: a gesture's frame while one runs, else null (the editor's text). */
-  get previewText(): Text | null {
-    return this.previewed;
   }
 
   private down(event: PointerEvent): void {
@@ -240,6 +227,7 @@ export class CameraGestures {
     const originDepth = depthOf(camera, [0, 0, 0]);
     const fallbackDepth = originDepth > 1 ? originDepth : 500;
     const pivot: Vec3 = hit ? [hit.point[0], hit.point[1], hit.point[2]] : pointAhead(camera, fallbackDepth);
+    this.host.preview.begin();
     this.gesture = {
       kind,
       base,
@@ -254,7 +242,6 @@ export class CameraGestures {
       panX: 0,
       panY: 0,
       factor: 1,
-      applied: null,
       revision: -1,
       sentAt: 0,
       pending: false,
@@ -302,28 +289,15 @@ export class CameraGestures {
     return eyeEdits(text, gesture.ast, camera);
   }
 
-  /**
-   * Puts the gesture's state into what is rendered: a frame goes to the renderer only (the
-   * editor's text and undo history stay as they were), and the gesture's end (`final`) takes the
-   * renderer back to the editor's text and applies the last frame's change to the editor as one
-   * undoable edit.
-   */
+  /** Renders the gesture's state (a frame), or (`final`) writes it into the editor as one undoable edit. */
   private apply(gesture: Gesture, final: boolean): void {
-    const view = this.host.view;
-    const changes = ChangeSet.of(this.editsOf(gesture), gesture.base.length);
-    const back = gesture.applied ? gesture.applied.invert(gesture.base) : null;
     if (final) {
-      if (back && !back.empty) this.host.preview(back);
-      this.previewed = null;
-      // The text changed under the gesture (another scene opened): nothing is written.
-      if (view.state.doc === gesture.base && !changes.empty) view.dispatch({ changes, userEvent: `move.${gesture.kind}`, scrollIntoView: false });
+      this.host.preview.commit(`move.${gesture.kind}`, this.editsOf(gesture));
       return;
     }
-    const step = back ? back.compose(changes) : changes;
-    gesture.applied = changes;
-    if (step.empty) return;
-    gesture.revision = this.host.preview(step);
-    this.previewed = changes.apply(gesture.base);
+    const revision = this.host.preview.step(this.editsOf(gesture));
+    if (revision < 0) return;
+    gesture.revision = revision;
     gesture.sentAt = performance.now();
   }
 

@@ -1,12 +1,17 @@
 /**
  * How the render is shown in its pane: scaled to fit (the default; enlarged pixels stay square
  * and sharp, `image-rendering: pixelated`), or pixel for pixel (`1:1`, one image pixel per device
- * pixel, the pane scrolling when the image is larger). Either way the whole image is reachable and
- * its aspect ratio kept. The canvas's own size (its `width`/`height`, set by each render) is
+ * pixel, the pane scrolling when the image is larger), or zoomed (`2×`, `4×`: each image pixel
+ * 2×2 or 4×4 device pixels, the pane scrolling and the zoomed image panned by dragging with the
+ * right button, see canvas-zoom.ts). Either way the whole image is reachable and its aspect ratio kept. The canvas's own size (its `width`/`height`, set by each render) is
  * watched, as is the pane's, so nothing else needs to tell this module when either changes.
  */
 
-export type CanvasScale = 'fit' | 'actual';
+/** How the image is shown: fitted, pixel for pixel, or 2 or 4 device pixels per image pixel. */
+export type CanvasScale = 'fit' | 'actual' | 'zoom2' | 'zoom4';
+
+/** Device pixels per image pixel of each scale that is not `fit`. */
+const DEVICE_PIXELS: Record<Exclude<CanvasScale, 'fit'>, number> = { actual: 1, zoom2: 2, zoom4: 4 };
 
 export class CanvasFit {
   private scale: CanvasScale = 'fit';
@@ -35,8 +40,8 @@ export class CanvasFit {
     if (width === 0 || height === 0) return;
     let shownWidth: number;
     let shownHeight: number;
-    if (this.scale === 'actual') {
-      const ratio = globalThis.devicePixelRatio || 1;
+    if (this.scale !== 'fit') {
+      const ratio = (globalThis.devicePixelRatio || 1) / DEVICE_PIXELS[this.scale];
       shownWidth = width / ratio;
       shownHeight = height / ratio;
     } else {

@@ -9,9 +9,12 @@ import type { Diagnostic } from '../scene-lang/index.ts';
 import { BrowserPool } from '../workers/browser-pool.ts';
 import { TRACE_ENGINES, isTraceEngine } from '../tracer/engine.ts';
 import { CanvasFit } from './canvas-fit.ts';
+import { attachCanvasZoom } from './canvas-zoom.ts';
 import { ProblemsPanel } from './problems-panel.ts';
 import { CanvasPicker } from './canvas-picker.ts';
 import { CameraGestures } from './camera-gestures.ts';
+import { TextPreview } from './text-preview.ts';
+import { valueHandles } from './value-handles.ts';
 import { ItemOutline } from './item-outline.ts';
 import { ReferencePanel } from './reference-panel.ts';
 import { SceneTransfer, isShareFragment } from './scene-transfer.ts';
@@ -147,7 +150,7 @@ function showDiagnostics(revision: number, diagnostics: readonly Diagnostic[]): 
 const language = new LanguageClient({
   onDiagnostics: showDiagnostics,
   onFailure: (message) => showMessage('error', message),
-  shownText: (): Text => gestures.previewText ?? editor.doc,
+  shownText: (): Text => textPreview.text ?? editor.doc,
 });
 
 const controller = new RenderController(language, pool, canvas, status, {
@@ -169,17 +172,16 @@ const controller = new RenderController(language, pool, canvas, status, {
 
 const picker = new CanvasPicker(canvas, editor, status, new ItemOutline(element<HTMLCanvasElement>('canvas#pick-overlay')));
 
-// By hand (issue 20): camera and item gestures on the image; their frames are rendered, not put in the editor.
-const gestures = new CameraGestures(canvas, element('#render-status'), {
-  view: editor.view,
-  picker,
-  preview: (changes): number => {
-    const revision: number = language.edit(textChanges(changes));
-    picker.edited(revision, changes.desc);
-    if (live.on) rayTrace('edit');
-    return revision;
-  },
+// By hand (issue 20): camera and item gestures on the image, colour swatches and number
+// scrubbing in the editor; their steps are rendered, not put in the editor, until they end.
+const textPreview = new TextPreview(editor.view, (changes): number => {
+  const revision: number = language.edit(textChanges(changes));
+  picker.edited(revision, changes.desc);
+  if (live.on) rayTrace('edit');
+  return revision;
 });
+new CameraGestures(canvas, element('#render-status'), { view: editor.view, picker, preview: textPreview });
+editor.addExtension(valueHandles(() => textPreview));
 
 function showEdited(edited: boolean): void {
   gallery.markEdited(current.key, edited);
@@ -291,9 +293,11 @@ element('#reference-open').addEventListener('click', () => reference.open());
 
 const canvasFit = new CanvasFit(canvas, element('.canvas-frame'));
 actualSizeButton.addEventListener('click', () => {
-  canvasFit.mode = canvasFit.mode === 'fit' ? 'actual' : 'fit';
+  canvasFit.mode = canvasFit.mode === 'actual' ? 'fit' : 'actual';
   actualSizeButton.setAttribute('aria-pressed', String(canvasFit.mode === 'actual'));
 });
+// By hand (issue 20): 2× and 4× zoom, panned by a right-button drag.
+attachCanvasZoom(canvasFit, element('.canvas-frame'), [element<HTMLButtonElement>('#zoom-2'), element<HTMLButtonElement>('#zoom-4')], actualSizeButton);
 
 runButton.addEventListener('click', (event) => rayTrace('button', event.timeStamp || performance.now()));
 stopButton.addEventListener('click', () => controller.stop());

@@ -8,7 +8,7 @@
 import { basicSetup } from 'codemirror';
 import { setDiagnostics, lintGutter } from '@codemirror/lint';
 import { syntaxHighlighting } from '@codemirror/language';
-import { EditorSelection, EditorState, Prec, type ChangeDesc, type ChangeSet, type Extension, type Text } from '@codemirror/state';
+import { EditorSelection, EditorState, Prec, StateEffect, type ChangeDesc, type ChangeSet, type Extension, type Text } from '@codemirror/state';
 import { EditorView, keymap } from '@codemirror/view';
 import type { Diagnostic, TextChange } from '../scene-lang/index.ts';
 import { editorTheme } from './editor-theme.ts';
@@ -64,6 +64,12 @@ export class SceneEditor {
       }),
     ];
     this.view = new EditorView({ parent, state: EditorState.create({ doc: '', extensions: this.extensions }) });
+  }
+
+  /** Adds an extension to this editor and to every scene's state from now on (kept states keep their config). */
+  addExtension(extension: Extension): void {
+    this.extensions.push(extension);
+    this.view.dispatch({ effects: StateEffect.appendConfig.of(extension) });
   }
 
   /** Whether scene `name` has been open before (its state is kept). */
