@@ -79,8 +79,11 @@ function pickColour(view: EditorView, preview: TextPreview, pos: number, anchor:
   document.body.append(input);
   preview.begin();
   const edit = () => [{ from: token.from, to: token.to, insert: colourText(input.value, token.text) }];
+  let closed = false;
   const done = (write: boolean) => {
-    if (!input.isConnected) return;
+    // Removing the input blurs it: the blur that follows a change must do nothing.
+    if (closed) return;
+    closed = true;
     if (write) preview.commit('input.colour', edit());
     else preview.cancel();
     input.remove();
