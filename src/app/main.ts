@@ -123,6 +123,8 @@ const drafts = new DraftSaver((scene, edited, outcome) => {
 
 const editor = new SceneEditor(editorElement, {
   onChange: (changes, doc, mapping) => {
+    // Typing during a gesture (issue 20, by hand) ends its preview: the worker goes back to the editor's text first.
+    textPreview.cancel();
     const revision = language.edit(changes);
     editorElement.dataset.revision = String(revision);
     picker.edited(revision, mapping);
@@ -247,6 +249,8 @@ function openFragment(hash: string): void {
 let shownOnce = false;
 
 function showScene(scene: GalleryScene): void {
+  // A gesture's preview (issue 20, by hand) is of the scene being left: its worker copy goes back first.
+  textPreview.cancel();
   // The draft of the scene being left is written before `current` moves on.
   drafts.flush();
   shownOnce = true;
