@@ -11,7 +11,7 @@ import type { CDPSession, Page } from 'playwright';
 import { describe, expect, it } from 'vitest';
 import { loadSceneText } from '../../src/node/load-scene.ts';
 import { renderWithWorkers } from '../../src/node/render-file.ts';
-import { parse } from '../../src/scene-lang/index.ts';
+import { parse, pickMapOf } from '../../src/scene-lang/index.ts';
 import { cameraOf } from '../../src/app/scene-text-edit.ts';
 import { probeItem } from '../../src/tracer/index.ts';
 import { canvasPixels, differingBytes, openApp } from '../../scripts/support/app-page.ts';
@@ -235,6 +235,45 @@ describe('moving an item by hand', () => {
       await expectCanvasIsRenderOf(page, text);
       await undo(page);
       expect(await editorText(page)).toBe(welcomeText);
+    } finally {
+      await page.context().close();
+    }
+  });
+});
+
+describe('moving a group copy by hand', () => {
+  it('Alt-drag on a pokeball moves its group block: only that group’s coords change', async () => {
+    const text = readFileSync(sceneFile('pokeballs'), 'utf8');
+    const loaded = await loadSceneText(text, sceneFile('pokeballs'));
+    const map = pickMapOf(loaded.scene!, parse(text).ast);
+    // The first group block ("front left"): a pixel near the middle of what it drew.
+    const groupBlock = parse(text).ast.blocks.findIndex((b) => b.name === 'group');
+    const { width, height } = loaded.scene!;
+    const hits: { x: number; y: number }[] = [];
+    for (let y = 0; y < height; y += 3) for (let x = 0; x < width; x += 3) {
+      const item = probeItem(loaded.packed!, x, y);
+      if (item >= 0 && map.groupBlock[item] === groupBlock) hits.push({ x, y });
+    }
+    const pixel = hits[Math.floor(hits.length / 2)];
+    const page = await openApp(app.browser, app.server.url, 'pokeballs');
+    try {
+      const from = await clientOf(page, pixel.x, pixel.y);
+      await page.keyboard.down('Alt');
+      await page.mouse.move(from.x, from.y);
+      await page.mouse.down();
+      for (let i = 1; i <= 5; i++) await page.mouse.move(from.x, from.y - i * 6);
+      await page.mouse.up();
+      await page.keyboard.up('Alt');
+      await settled(page);
+      const edited = await editorText(page);
+      const frontLeft = /(# front left, turned to look at the eye\n\{\n  id      1\n  coords  )([^\n]*)\n/;
+      expect(edited.replace(frontLeft, '$1…\n')).toBe(text.replace(frontLeft, '$1…\n'));
+      const [, y, z] = frontLeft.exec(edited)![2].split(' ').map(Number);
+      // Dragged up: the group rises (and stays at y 60 within rounding: the eye looks along +x).
+      expect(z).toBeGreaterThan(5);
+      expect(Math.abs(y - 60)).toBeLessThan(z / 5);
+      const reference = (await renderWithWorkers((await loadSceneText(edited, sceneFile('pokeballs'))).packed!, 2)).image;
+      expect(differingBytes(await canvasPixels(page), reference)).toBe(0);
     } finally {
       await page.context().close();
     }
