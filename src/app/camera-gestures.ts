@@ -1,6 +1,7 @@
 /**
- * Moving the camera and items by hand on the image. A drag orbits the eye about the point under
- * the pointer (the probe's hit, else a point as far ahead as the scene's origin); Shift-drag or
+ * Moving the camera and items by hand on the image. A drag orbits the eye about the picked item's
+ * centre (the cursor in its block), else the point under the pointer (the probe's hit, else a
+ * point as far ahead as the scene's origin); Shift-drag or
  * the middle button pans; the wheel (and a touch pad's pinch, which Chromium sends as a wheel
  * with Ctrl) dollies and its sideways scroll turns; one finger orbits and two pan and pinch.
  * Alt-drag on an item moves it (a group copy: its `group` block) in the plane facing the eye.
@@ -223,10 +224,13 @@ export class CameraGestures {
         scale: scale || 1,
       };
     }
-    // Without a hit, the pivot lies ahead as far as the world's origin (or 500 units).
+    // An orbit turns about the picked item's centre (the cursor in an ungrouped item's block,
+    // where picking puts it), else the point under the pointer; without a hit, about the point
+    // ahead as far as the world's origin (or 500 units).
     const originDepth = depthOf(camera, [0, 0, 0]);
     const fallbackDepth = originDepth > 1 ? originDepth : 500;
-    const pivot: Vec3 = hit ? [hit.point[0], hit.point[1], hit.point[2]] : pointAhead(camera, fallbackDepth);
+    const picked = kind === 'orbit' ? pickedCentre(ast, this.host.view.state.selection.main.head) : null;
+    const pivot: Vec3 = picked ?? (hit ? [hit.point[0], hit.point[1], hit.point[2]] : pointAhead(camera, fallbackDepth));
     this.host.preview.begin();
     this.gesture = {
       kind,
@@ -322,4 +326,13 @@ function pointAhead(camera: Camera, depth: number): Vec3 {
   // depthOf is linear along the line of sight, so the point at depth d is the eye plus d × forward.
   const ahead = dolly(camera, 1, 1 - depth).position;
   return ahead;
+}
+
+/** The centre (`coords`) of the ungrouped item whose block holds the cursor, or null. */
+function pickedCentre(ast: SceneAst, cursor: number): Vec3 | null {
+  const block = blockAt(ast, cursor);
+  if (!block || block.name !== 'item' || lastEntry(block, 'group_id')) return null;
+  const coords = lastEntry(block, 'coords');
+  if (!coords) return [0, 0, 0];
+  return coords.valid && coords.numbers.length === 3 ? [coords.numbers[0], coords.numbers[1], coords.numbers[2]] : null;
 }

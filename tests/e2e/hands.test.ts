@@ -279,3 +279,28 @@ describe('moving a group copy by hand', () => {
     }
   });
 });
+
+describe('orbiting a picked item', () => {
+  it('after a click picks the red ball, a drag turns about its centre: the eye keeps its distance to (40, 90, 0)', async () => {
+    const page = await openApp(app.browser, app.server.url, 'welcome');
+    try {
+      const centre = await centreOf(1);
+      const at = await clientOf(page, centre.x + 0.5, centre.y + 0.5);
+      await page.mouse.click(at.x, at.y);
+      await page.waitForSelector('#render-status[data-picked-line]', { state: 'attached' });
+      const from = await clientOf(page, 100, 300);
+      await page.mouse.move(from.x, from.y);
+      await page.mouse.down();
+      for (let i = 1; i <= 6; i++) await page.mouse.move(from.x + i * 10, from.y - i * 4);
+      await page.mouse.up();
+      await settled(page);
+      const distance = (c: { position: readonly number[] }) => Math.hypot(c.position[0] - 40, c.position[1] - 90, c.position[2]);
+      const before = cameraOf(parse(welcomeText).ast), after = cameraOf(parse(await editorText(page)).ast);
+      expect(after.position).not.toEqual(before.position);
+      expect(Math.abs(distance(after) - distance(before))).toBeLessThan(0.02);
+      await expectCanvasIsRenderOf(page, await editorText(page));
+    } finally {
+      await page.context().close();
+    }
+  });
+});
