@@ -4,12 +4,17 @@
  * module; this file only connects them.
  */
 
+import type { Text } from '@codemirror/state';
 import type { Diagnostic } from '../scene-lang/index.ts';
 import { BrowserPool } from '../workers/browser-pool.ts';
 import { TRACE_ENGINES, isTraceEngine } from '../tracer/kernel/engine.ts';
 import { CanvasFit } from './canvas-fit.ts';
+import { attachCanvasZoom } from './canvas-zoom.ts';
 import { ProblemsPanel } from './problems-panel.ts';
 import { CanvasPicker } from './canvas-picker.ts';
+import { CameraGestures } from './camera-gestures.ts';
+import { TextPreview } from './text-preview.ts';
+import { valueHandles } from './value-handles.ts';
 import { ItemOutline } from './item-outline.ts';
 import { ReferencePanel } from './reference-panel.ts';
 import { SceneTransfer, isShareFragment } from './scene-transfer.ts';
@@ -23,7 +28,7 @@ import { RenderNotice } from './render-notice.ts';
 import { RenderStatus, type RenderTrigger } from './render-status.ts';
 import { downloadCanvasPng } from './downloads.ts';
 import { DEFAULT_SCENE, GALLERY, decodeFragment, draftKeyOf, editorText, fetchScene, findScene, loadDraft, pageStorage, saveDraft, type GalleryScene } from './scene-library.ts';
-import { SceneEditor } from './scene-editor.ts';
+import { SceneEditor, textChanges } from './scene-editor.ts';
 import './app.css';
 import './narrow-layout.css';
 
@@ -124,6 +129,8 @@ const drafts = new DraftSaver((scene, edited, outcome) => {
 
 const editor = new SceneEditor(editorElement, {
   onChange: (changes, doc, mapping) => {
+    // Typing during a gesture (issue 20, by hand) ends its preview: the worker goes back to the editor's text first.
+    textPreview.cancel();
     const revision = language.edit(changes);
     editorElement.dataset.revision = String(revision);
     picker.edited(revision, mapping);
@@ -152,7 +159,7 @@ function showDiagnostics(revision: number, diagnostics: readonly Diagnostic[]): 
 const language = new LanguageClient({
   onDiagnostics: showDiagnostics,
   onFailure: (message) => showMessage('error', message),
-  shownText: () => editor.doc,
+  shownText: (): Text => textPreview.text ?? editor.doc,
 });
 
 const controller = new RenderController(language, pool, canvas, status, {
@@ -177,6 +184,17 @@ const controller = new RenderController(language, pool, canvas, status, {
 });
 
 const picker = new CanvasPicker(canvas, editor, status, new ItemOutline(element<HTMLCanvasElement>('canvas#pick-overlay')));
+
+// By hand (issue 20): camera and item gestures on the image, colour swatches and number
+// scrubbing in the editor; their steps are rendered, not put in the editor, until they end.
+const textPreview = new TextPreview(editor.view, (changes): number => {
+  const revision: number = language.edit(textChanges(changes));
+  picker.edited(revision, changes.desc);
+  if (live.on) rayTrace('edit');
+  return revision;
+});
+new CameraGestures(canvas, element('#render-status'), { view: editor.view, picker, preview: textPreview });
+editor.addExtension(valueHandles(() => textPreview));
 
 function showEdited(edited: boolean): void {
   gallery.markEdited(current.key, edited);
@@ -243,6 +261,8 @@ function openFragment(hash: string): void {
 let shownOnce = false;
 
 function showScene(scene: GalleryScene): void {
+  // A gesture's preview (issue 20, by hand) is of the scene being left: its worker copy goes back first.
+  textPreview.cancel();
   // The draft of the scene being left is written before `current` moves on.
   drafts.flush();
   shownOnce = true;
@@ -289,9 +309,11 @@ element('#reference-open').addEventListener('click', () => reference.open());
 
 const canvasFit = new CanvasFit(canvas, element('.canvas-frame'));
 actualSizeButton.addEventListener('click', () => {
-  canvasFit.mode = canvasFit.mode === 'fit' ? 'actual' : 'fit';
+  canvasFit.mode = canvasFit.mode === 'actual' ? 'fit' : 'actual';
   actualSizeButton.setAttribute('aria-pressed', String(canvasFit.mode === 'actual'));
 });
+// By hand (issue 20): 2× and 4× zoom, panned by a right-button drag.
+attachCanvasZoom(canvasFit, element('.canvas-frame'), [element<HTMLButtonElement>('#zoom-2'), element<HTMLButtonElement>('#zoom-4')], actualSizeButton);
 
 runButton.addEventListener('click', (event) => rayTrace('button', event.timeStamp || performance.now()));
 stopButton.addEventListener('click', () => controller.stop());

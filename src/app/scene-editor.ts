@@ -70,6 +70,12 @@ export class SceneEditor {
     this.view = new EditorView({ parent, state: EditorState.create({ doc: '', extensions: this.extensions }) });
   }
 
+  /** Adds an extension to this editor and to every scene's state from now on (kept states keep their config). */
+  addExtension(extension: Extension): void {
+    this.extensions.push(extension);
+    this.view.dispatch({ effects: StateEffect.appendConfig.of(extension) });
+  }
+
   /** Whether scene `name` has been open before (its state is kept). */
   has(name: string): boolean {
     return this.states.has(name) || (this.current === name && name !== '');
@@ -144,7 +150,7 @@ export class SceneEditor {
 }
 
 /** A CodeMirror change set as `TextChange`s in application order (offsets after the changes before each). */
-function textChanges(changes: ChangeSet): TextChange[] {
+export function textChanges(changes: ChangeSet): TextChange[] {
   const out: TextChange[] = [];
   changes.iterChanges((fromA, toA, fromB, _toB, inserted) => {
     out.push({ from: fromB, to: fromB + (toA - fromA), insert: inserted.toString() });

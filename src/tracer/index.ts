@@ -4,11 +4,11 @@
  */
 export { packScene, type PackOptions, type SceneAllocator } from './pack/pack.ts';
 export { repackScene, type PackedRevision, type RepackedScene } from './pack/repack.ts';
-export { ESTIMATED_REFINED_SHARE, drawnItemCount, imageSize, refineSampleWeight, refinesEdges, renderCostFacts, sampleBufferSize, supersampling, type PackedScene, type RenderCostFacts } from './pack/packed-scene.ts';
+export { ESTIMATED_REFINED_SHARE, distscreenOf, drawnItemCount, imageSize, refineSampleWeight, refinesEdges, renderCostFacts, sampleBufferSize, supersampling, type PackedScene, type RenderCostFacts } from './pack/packed-scene.ts';
 export { PASS_SIZES, REFINE_PASS, TILE_SAMPLES, forEachSample, passSize, planTiles, sampleCount, tracedInPass, type Tile } from './passes.ts';
 export { samplingSetup, type SamplingSetup } from './pack/sampling-facts.ts';
 export { SAMPLE_BYTES, type RayCounts, type TileTracer } from './tile-tracer.ts';
-export { pickedSample, probeItem } from './kernel/pick.ts';
+export { pickedSample, probeItem, probePixel } from './kernel/pick.ts';
 export { NO_ID_YET, PixelItemIds } from './image/item-ids.ts';
 export { KernelProbe, type Probe, type Ray } from './kernel/probe.ts';
 export { SampleImage, displayRegion, resolvePixels } from './image/sample-image.ts';
