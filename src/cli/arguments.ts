@@ -6,6 +6,7 @@
 import { defaultWorkerCount } from '../node/node-pool.ts';
 import { parseShard, type Shard } from '../node/shards.ts';
 import { TRACE_ENGINES, defaultEngine, engineAvailable, isTraceEngine, type TraceEngine } from '../tracer/engine.ts';
+import { MAX_IMAGE_SIDE, type ImageSize } from '../scene-lang/index.ts';
 
 /** `render` (the default: no command word), `check` against goldens, `merge` shard parts. */
 export type Command = 'render' | 'check' | 'merge';
@@ -22,6 +23,8 @@ export interface Options {
   /** The kernel's build the workers trace with. */
   engine: TraceEngine;
   readonly textureFolders: string[];
+  /** `--scale K` or `--width N`: render each scene at this size, its framing kept (see `resizeScene`). */
+  size?: ImageSize;
   quiet: boolean;
   progress: boolean;
   shard?: Shard;
@@ -166,6 +169,30 @@ export const OPTIONS: readonly OptionSpec[] = [
       if (!isTraceEngine(v)) return `--engine expects one of ${TRACE_ENGINES.join(', ')}, got ${JSON.stringify(v)}`;
       if (!engineAvailable(v)) return `--engine ${v} cannot run here (this host's WebAssembly lacks what it needs); the fastest it runs is ${defaultEngine()}`;
       o.engine = v;
+    },
+  },
+  {
+    names: ['--scale'],
+    value: 'K',
+    commands: RENDERING,
+    help: 'render at K times the scene\'s width and height (2 for twice as wide), distscreen scaled too so the framing stays',
+    apply: (o, v) => {
+      const value = numberIn('--scale', v, 0, MAX_IMAGE_SIDE, false);
+      if (typeof value === 'string' || value === 0) return `--scale expects a number above 0 and at most ${MAX_IMAGE_SIDE}, got ${JSON.stringify(v)}`;
+      if (o.size) return 'give --scale or --width, not both';
+      o.size = { scale: value };
+    },
+  },
+  {
+    names: ['--width'],
+    value: 'N',
+    commands: RENDERING,
+    help: `render N pixels wide (1 to ${MAX_IMAGE_SIDE}), the height following the scene's aspect and distscreen scaled so the framing stays`,
+    apply: (o, v) => {
+      const value = numberIn('--width', v, 1, MAX_IMAGE_SIDE, true);
+      if (typeof value === 'string') return value;
+      if (o.size) return 'give --scale or --width, not both';
+      o.size = { width: value };
     },
   },
   {

@@ -13,7 +13,7 @@
 
 import { mkdir, readFile, rm } from 'node:fs/promises';
 import { basename, dirname, join, relative, resolve } from 'node:path';
-import { formatDiagnostic, hasErrors } from '../scene-lang/index.ts';
+import { formatDiagnostic, hasErrors, resizeScene } from '../scene-lang/index.ts';
 import { compareImages, differenceImage, sameSize } from '../node/image-compare.ts';
 import { loadSceneText, type LoadedScene } from '../node/load-scene.ts';
 import { createNodePool } from '../node/node-pool.ts';
@@ -23,6 +23,7 @@ import { renderOnPool, type RenderResult } from '../node/render-file.ts';
 import { readSceneFile } from '../node/scene-file.ts';
 import { mergeParts, renderShard } from '../node/shards.ts';
 import { writeFileAtomically } from '../node/write-atomic.ts';
+import { repackForWorkers } from '../tracer/index.ts';
 import type { TilePool } from '../workers/tile-pool.ts';
 import { parseArguments, usage, type Options } from './arguments.ts';
 import { junitXml, reportHtml, reportImageName, type CheckResult } from './check-report.ts';
@@ -146,7 +147,14 @@ async function loadScene(scene: string, options: Options, printer: Printer): Pro
     printer.err(`${scene}: ${message}`);
     return { error: `the scene has ${message}` };
   }
-  return loaded as LoadedScene & { packed: NonNullable<LoadedScene['packed']>; scene: NonNullable<LoadedScene['scene']> };
+  if (!options.size) return loaded as LoadedScene & { packed: NonNullable<LoadedScene['packed']>; scene: NonNullable<LoadedScene['scene']> };
+  // --scale / --width: the page's Export… rule; the packing is copied and its header rewritten.
+  const resized = resizeScene(loaded.scene, { size: options.size });
+  if ('error' in resized) {
+    printer.err(`${scene}: error: ${resized.error}; nothing rendered`);
+    return { error: resized.error };
+  }
+  return { ...loaded, scene: resized, packed: repackForWorkers({ scene: loaded.scene, packed: loaded.packed }, resized) };
 }
 
 /** What a batch's progress line calls a scene: `[3/24] name.rt`, or the file alone. */

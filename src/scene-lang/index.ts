@@ -24,6 +24,7 @@ export { formatDiagnostic, hasErrors, LineIndex, type Diagnostic, type Severity 
 export {
   BLOCKS,
   KEYS,
+  MAX_IMAGE_SIDE,
   MAX_SCENE_LENGTH,
   MAX_TREE_RAYS,
   MAX_SAMPLING_GRID,
@@ -40,3 +41,13 @@ export {
 } from './keys.ts';
 export type { Block, Entry, SceneAst, Span } from './ast.ts';
 export * from './scene-graph.ts';
+export {
+  MAX_EXPORT_SUPERSAMPLE,
+  largestWidth,
+  resizeScene,
+  resizedSettings,
+  type ImageResize,
+  type ImageSize,
+  type ResizedSettings,
+  type SizedScene,
+} from './image-resize.ts';
