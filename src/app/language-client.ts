@@ -9,7 +9,7 @@
  * message rather than freezing the page.
  */
 
-import type { Diagnostic, PickMap, TextChange } from '../scene-lang/index.ts';
+import type { Diagnostic, ImageResize, PickMap, TextChange } from '../scene-lang/index.ts';
 import type { PackedScene, RenderCostFacts } from '../tracer/index.ts';
 import type { FromLanguageWorker, ToLanguageWorker } from '../workers/language-protocol.ts';
 import { createLanguageWorker } from '../workers/language-worker-core.ts';
@@ -65,6 +65,8 @@ export interface RenderableScene {
   readonly cost: RenderCostFacts | null;
   /** Milliseconds packing took. */
   readonly msPack: number;
+  /** Why a render asked at another size was refused (it passes the language's limits); null otherwise. */
+  readonly sizeProblem?: string;
 }
 
 /** A render request that a newer one replaced before it was answered. */
@@ -102,6 +104,8 @@ export class LanguageClient {
   private lastScene: RenderableScene | null = null;
   private waiting: {
     readonly requestId: number;
+    /** Asked at another size: its scene is not the text's own, so it is not kept for reuse. */
+    readonly resize: ImageResize | undefined;
     readonly resolve: (scene: RenderableScene) => void;
     readonly reject: (error: Error) => void;
   } | null = null;
@@ -156,22 +160,31 @@ export class LanguageClient {
   /**
    * The packed scene of the shown document's newest text (or, if edits come while it is being
    * built, of a newer one); rejects with `RenderSuperseded` when another render is asked for first.
+   * With `resize`, the scene at that size with its framing kept (`resizeScene`), or `sizeProblem`.
    */
-  render(): Promise<RenderableScene> {
+  render(resize?: ImageResize): Promise<RenderableScene> {
     const docId = this.shown!.docId;
     const revision = this.revision;
     this.waiting?.reject(new RenderSuperseded());
     this.waiting = null;
     this.armDeadline();
-    if (this.lastScene?.revision === revision) return Promise.resolve({ ...this.lastScene, msPack: 0 });
+    if (!resize && this.lastScene?.revision === revision) return Promise.resolve({ ...this.lastScene, msPack: 0 });
     if (!this.told.has(docId)) this.tell(docId, this.options.shownText());
     if (this.refused.has(docId)) return Promise.reject(new Error(this.tooLargeMessage(this.options.shownText().length)));
     const requestId = this.nextRequestId++;
     return new Promise((resolve, reject) => {
-      this.waiting = { requestId, resolve, reject };
-      this.host.post({ type: 'render', docId, revision, requestId });
+      this.waiting = { requestId, resize, resolve, reject };
+      this.host.post({ type: 'render', docId, revision, requestId, resize });
       this.armDeadline();
     });
+  }
+
+  /** Ends the worker (a client made for one task, such as an export, when it is done). */
+  close(): void {
+    this.waiting?.reject(new RenderSuperseded());
+    this.waiting = null;
+    this.armDeadline();
+    this.host.close();
   }
 
   /** A worker that does not answer the waiting render in time is hung: `workerHung` ends it. */
@@ -210,7 +223,7 @@ export class LanguageClient {
       return;
     }
     this.options.onFailure(`The language worker stopped answering (no answer in ${Math.round(ms / 1000)} s) and was replaced; the render goes on.`);
-    this.host.post({ type: 'render', docId: shown.docId, revision, requestId: waiting.requestId });
+    this.host.post({ type: 'render', docId: shown.docId, revision, requestId: waiting.requestId, resize: waiting.resize });
     this.armDeadline();
   }
 
@@ -251,8 +264,8 @@ export class LanguageClient {
         const scene: RenderableScene =
           message.type === 'scene'
             ? { revision: message.revision, diagnostics, packed: message.packed, pickMap: message.pickMap, cost: message.cost, msPack: message.ms.pack }
-            : { revision: message.revision, diagnostics, packed: null, pickMap: null, cost: null, msPack: 0 };
-        if (scene.packed) this.lastScene = scene;
+            : { revision: message.revision, diagnostics, packed: null, pickMap: null, cost: null, msPack: 0, sizeProblem: message.reason === 'size' ? message.message : undefined };
+        if (scene.packed && !waiting.resize) this.lastScene = scene;
         waiting.resolve(scene);
         break;
       }
@@ -288,7 +301,7 @@ export class LanguageClient {
       this.waiting = null;
       waiting.reject(new Error(this.tooLargeMessage(this.options.shownText().length)));
     } else {
-      this.host.post({ type: 'render', docId: shown.docId, revision: this.revision, requestId: waiting.requestId });
+      this.host.post({ type: 'render', docId: shown.docId, revision: this.revision, requestId: waiting.requestId, resize: waiting.resize });
     }
   }
 

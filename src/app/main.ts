@@ -23,6 +23,7 @@ import { RenderStatus, type RenderTrigger } from './render-status.ts';
 import { downloadCanvasPng } from './downloads.ts';
 import { DEFAULT_SCENE, GALLERY, decodeFragment, draftKeyOf, editorText, fetchScene, findScene, loadDraft, pageStorage, saveDraft, type GalleryScene } from './scene-library.ts';
 import { SceneEditor } from './scene-editor.ts';
+import { ExportDialog } from './export-dialog.ts';
 import './app.css';
 
 function element<T extends HTMLElement>(selector: string): T {
@@ -161,7 +162,10 @@ const controller = new RenderController(language, pool, canvas, status, {
   onLongRender: (ms) =>
     showMessage('notice', `This render will take about ${Math.round(ms / 1000)} s (an estimate from this machine’s last renders); Stop ends it and keeps what is painted.`),
   sceneKey: () => current.key,
-  onSceneShown: (scene) => picker.show(scene),
+  onSceneShown: (scene) => {
+    picker.show(scene);
+    exporter.sceneShown(scene.packed);
+  },
   onItemIds: (pixels) => picker.rendered(pixels),
 });
 
@@ -274,6 +278,18 @@ transfer.attach(
 
 const reference = new ReferencePanel(element<HTMLDialogElement>('dialog#reference'));
 element('#reference-open').addEventListener('click', () => reference.open());
+
+// Export…: the scene as a PNG at any size (the on-screen render pauses while it traces).
+const exporter = new ExportDialog(element<HTMLDialogElement>('dialog#export'), pool, {
+  scene: () => ({ text: editor.text, path: current.path, name: current.name }),
+  pauseRender: () => {
+    const running = controller.running;
+    controller.stop();
+    return running;
+  },
+  resumeRender: () => rayTrace('button'),
+});
+element('#export-open').addEventListener('click', () => exporter.open());
 
 const canvasFit = new CanvasFit(canvas, element('.canvas-frame'));
 actualSizeButton.addEventListener('click', () => {

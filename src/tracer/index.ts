@@ -2,7 +2,7 @@
  * The tracer: packed scene → traced tiles → assembled image. Knows rays, nothing of the DOM,
  * workers or text.
  */
-export { packScene, repackScene, type PackOptions, type PackedRevision, type RepackedScene, type SceneAllocator } from './pack.ts';
+export { packScene, repackScene, sizedSceneOf, type PackOptions, type PackedRevision, type RepackedScene, type SceneAllocator } from './pack.ts';
 export { ESTIMATED_REFINED_SHARE, drawnItemCount, imageSize, refineSampleWeight, refinesEdges, renderCostFacts, sampleBufferSize, supersampling, type PackedScene, type RenderCostFacts } from './packed-scene.ts';
 export { PASS_SIZES, REFINE_PASS, TILE_SAMPLES, forEachSample, passSize, planTiles, sampleCount, tracedInPass, type Tile } from './passes.ts';
 export { samplingSetup, type SamplingSetup } from './sampling.ts';

@@ -5,8 +5,8 @@
  * `repackScene` copies the previous buffer and rewrites only what the edit changed.
  */
 
-import type { SamplingStrategy, Scene, SceneItems, ShapeType, Texture, TriangleMesh } from '../scene-lang/index.ts';
-import { MAX_TREE_RAYS, SHAPE_TYPES, bufferSize } from '../scene-lang/index.ts';
+import type { SamplingStrategy, Scene, SceneItems, ShapeType, SizedScene, Texture, TriangleMesh } from '../scene-lang/index.ts';
+import { MAX_TREE_RAYS, SAMPLING_STRATEGIES, SHAPE_TYPES, bufferSize } from '../scene-lang/index.ts';
 import { buildBvh, type BvhLayout } from './bvh.ts';
 import {
   HEADER_FIELDS,
@@ -466,6 +466,22 @@ function writeLights(lights: Float64Array, scene: Scene): void {
 }
 
 /** Writes the header of `scene` with the counts and offsets of `layout`; returns the views of the sections. */
+/**
+ * What `writeHeader` wrote of the settings that sizing a scene reads (see `resizeScene`), for a host
+ * that holds only the packing: the page's Export… previews sizes and limits with them.
+ */
+export function sizedSceneOf(packed: PackedScene): SizedScene {
+  const header = new Float64Array(packed.buffer, packed.byteOffset, HEADER_FIELDS);
+  const tag = header[Header.Sampling];
+  return {
+    width: header[Header.Width],
+    height: header[Header.Height],
+    distscreen: header[Header.Distscreen],
+    supersample: header[Header.Supersample],
+    sampling: SAMPLING_STRATEGIES.find((strategy) => TAG_OF_SAMPLING[strategy] === tag) ?? 'corner',
+  };
+}
+
 function writeHeader(packed: PackedScene, scene: Scene, layout: Float64Array): ReturnType<typeof sceneViews> {
   const header = new Float64Array(packed.buffer, packed.byteOffset, HEADER_FIELDS);
   const size = bufferSize(scene);

@@ -6,7 +6,7 @@
  * changes, never the whole text.
  */
 
-import type { BuiltScene, Diagnostic, PickMap, TextChange } from '../scene-lang/index.ts';
+import type { BuiltScene, Diagnostic, ImageResize, PickMap, TextChange } from '../scene-lang/index.ts';
 import type { PackedScene, RenderCostFacts } from '../tracer/packed-scene.ts';
 
 /** Page → language worker. */
@@ -27,7 +27,14 @@ export type ToLanguageWorker =
    * document when edits came after it: a render shows the text as it is by the time it starts.
    * A newer request replaces one still waiting.
    */
-  | { readonly type: 'render'; readonly docId: string; readonly revision: number; readonly requestId: number };
+  | {
+      readonly type: 'render';
+      readonly docId: string;
+      readonly revision: number;
+      readonly requestId: number;
+      /** Render at another size (and `highdef u`), the framing kept (`resizeScene`): the page's Export…. */
+      readonly resize?: ImageResize;
+    };
 
 /** Milliseconds each stage of a build took (as `BuiltScene.ms`). */
 export type BuildTimes = BuiltScene['ms'];
@@ -54,5 +61,7 @@ export type FromLanguageWorker =
     }
   /** A render request that gave no scene: the revision has errors (its diagnostics say which). */
   | { readonly type: 'not-rendered'; readonly revision: number; readonly requestId: number; readonly reason: 'errors' }
+  /** A render request whose `resize` passes the scene language's limits for this scene: why. */
+  | { readonly type: 'not-rendered'; readonly revision: number; readonly requestId: number; readonly reason: 'size'; readonly message: string }
   /** The worker hit a bug of its own (never a problem in the text, which is a diagnostic). */
   | { readonly type: 'failed'; readonly message: string };

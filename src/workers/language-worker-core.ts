@@ -6,7 +6,7 @@
  * when a render asks for it.
  */
 
-import { SceneDocument, pickMapBuffers, pickMapOf, type AssetLoaders, type BuiltScene } from '../scene-lang/index.ts';
+import { SceneDocument, pickMapBuffers, pickMapOf, resizeScene, type AssetLoaders, type BuiltScene, type ImageResize } from '../scene-lang/index.ts';
 import { packForWorkers, renderCostFacts, repackForWorkers, type PackedRevision } from '../tracer/index.ts';
 import type { FromLanguageWorker, ToLanguageWorker } from './language-protocol.ts';
 
@@ -44,7 +44,7 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
   let activeDocId: string | null = null;
   /** The newest build, kept so that a render of it does not build again. */
   let lastBuild: Build | null = null;
-  let waitingRender: { readonly docId: string; readonly requestId: number } | null = null;
+  let waitingRender: { readonly docId: string; readonly requestId: number; readonly resize?: ImageResize } | null = null;
   /**
    * The last scene packed and its packing, per document, so the next revision's render copies it
    * and rewrites only what an edit changed (`repackForWorkers`). Its buffer stays readable here:
@@ -101,25 +101,31 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
       const render = waitingRender;
       if (render === null || render.docId !== docId) continue;
       waitingRender = null;
-      answerRender(render.requestId, lastBuild!);
+      answerRender(render.requestId, lastBuild!, render.resize);
     }
   }
 
-  function answerRender(requestId: number, build: Build): void {
+  function answerRender(requestId: number, build: Build, resize?: ImageResize): void {
     const { docId, revision, result } = build;
     if (!result.scene) {
       post({ type: 'not-rendered', revision, requestId, reason: 'errors' }, []);
       return;
     }
+    const scene = resize ? resizeScene(result.scene, resize) : result.scene;
+    if ('error' in scene) {
+      post({ type: 'not-rendered', revision, requestId, reason: 'size', message: scene.error }, []);
+      return;
+    }
     const started = performance.now();
     const previous = lastPacked.get(docId);
-    const packed = previous ? repackForWorkers(previous, result.scene) : packForWorkers(result.scene);
-    lastPacked.set(docId, { scene: result.scene, packed });
+    const packed = previous ? repackForWorkers(previous, scene) : packForWorkers(scene);
+    // A resized scene is a one-off: the next revision's repack starts from the scene as written.
+    if (!resize) lastPacked.set(docId, { scene, packed });
     const ms = { pack: performance.now() - started };
     // The document has not been edited since this build (a render waits for the newest build), so
     // its parse is the one the scene was compiled from, at this text's offsets. The packing is
     // not handed over: it stays readable here for the next revision's repack.
-    const pickMap = pickMapOf(result.scene, documents.get(build.docId)!.document.parse().ast);
+    const pickMap = pickMapOf(scene, documents.get(build.docId)!.document.parse().ast);
     post({ type: 'scene', revision, requestId, packed, pickMap, cost: renderCostFacts(packed), ms }, pickMapBuffers(pickMap));
   }
 
@@ -141,7 +147,7 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
         break;
       }
       case 'render':
-        waitingRender = { docId: message.docId, requestId: message.requestId };
+        waitingRender = { docId: message.docId, requestId: message.requestId, resize: message.resize };
         activeDocId = message.docId;
         break;
     }
