@@ -94,7 +94,8 @@ export class ExportDialog {
 
   open(): void {
     if (this.dialog.open) return;
-    if (this.shown && this.width.value === '') this.width.value = String(this.shown.width);
+    // The width field starts from the scene's own width, unless a width is what was chosen.
+    if (this.shown && (this.width.value === '' || !this.sizeRadio('width').checked)) this.width.value = String(this.shown.width);
     this.preview();
     this.dialog.showModal();
   }
@@ -123,6 +124,9 @@ export class ExportDialog {
     }
     const resize = this.chosen();
     this.part('own-quality').textContent = `The scene’s own (highdef ${scene.supersample})`;
+    // sampling middle traces one ray per pixel whatever highdef says: no other quality to offer.
+    for (const option of this.quality.options) option.disabled = scene.sampling === 'middle' && option.value !== 'scene';
+    if (this.quality.selectedOptions[0]?.disabled) this.quality.value = 'scene';
     const settings = resizedSettings(scene, resize);
     const u = resize.supersample ?? scene.supersample;
     const limit = `at most ${largestWidth(scene, u)} px wide at this quality (sides up to ${MAX_IMAGE_SIDE} px, 8192² traced samples)`;
