@@ -5,8 +5,8 @@
  * `repackScene` (`repack.ts`) copies the previous buffer and rewrites only what the edit changed.
  */
 
-import type { SamplingStrategy, Scene, SceneItems } from '../../scene-lang/index.ts';
-import { MAX_TREE_RAYS, bufferSize } from '../../scene-lang/index.ts';
+import type { SamplingStrategy, Scene, SceneItems, SizedScene } from '../../scene-lang/index.ts';
+import { MAX_TREE_RAYS, SAMPLING_STRATEGIES, bufferSize } from '../../scene-lang/index.ts';
 import {
   HEADER_FIELDS,
   Header,
@@ -168,6 +168,22 @@ export function writeLights(lights: Float64Array, scene: Scene): void {
     lights[i * LIGHT_STRIDE + LightField.Size] = light.size;
     lights[i * LIGHT_STRIDE + LightField.Samples] = light.samples;
   });
+}
+
+/**
+ * What `writeHeader` wrote of the settings that sizing a scene reads (see `resizeScene`), for a host
+ * that holds only the packing: the page's Export… previews sizes and limits with them.
+ */
+export function sizedSceneOf(packed: PackedScene): SizedScene {
+  const header = new Float64Array(packed.buffer, packed.byteOffset, HEADER_FIELDS);
+  const tag = header[Header.Sampling];
+  return {
+    width: header[Header.Width],
+    height: header[Header.Height],
+    distscreen: header[Header.Distscreen],
+    supersample: header[Header.Supersample],
+    sampling: SAMPLING_STRATEGIES.find((strategy) => TAG_OF_SAMPLING[strategy] === tag) ?? 'corner',
+  };
 }
 
 /** Writes the header of `scene` with the counts and offsets of `layout`; returns the views of the sections. */
