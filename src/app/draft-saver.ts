@@ -44,8 +44,11 @@ export class DraftSaver {
    */
   private readonly originals = new Map<string, Text>();
 
-  /** `onKept` hears, for each write, whether the text differs from the original and what storage did. */
-  constructor(private readonly onKept: (scene: GalleryScene, edited: boolean, outcome: DraftOutcome) => void) {
+  /**
+   * `onKept` hears, for each write, whether the text differs from the original, what storage did,
+   * and the text kept (an own scene copies it on into IndexedDB: own-scenes.ts).
+   */
+  constructor(private readonly onKept: (scene: GalleryScene, edited: boolean, outcome: DraftOutcome, doc: Text) => void) {
     const flushNow = () => this.flush();
     addEventListener('pagehide', flushNow);
     document.addEventListener('visibilitychange', () => document.visibilityState === 'hidden' && flushNow());
@@ -69,6 +72,11 @@ export class DraftSaver {
     else write();
   }
 
+  /** Whether edits wait for their idle moment (`flush` writes them). */
+  get pending(): boolean {
+    return this.waiting !== null;
+  }
+
   /** Writes the waiting draft now, if any. */
   flush(): void {
     this.cancelTimers();
@@ -82,7 +90,7 @@ export class DraftSaver {
     // An older, shorter draft would come back on reload in place of these edits: drop it.
     else if (doc.length > MAX_DRAFT_LENGTH) outcome = removeDraft(scene) ? 'too-large' : 'refused';
     else outcome = saveDraft(scene, doc.toString()) ? 'saved' : 'refused';
-    this.onKept(scene, edited, outcome);
+    this.onKept(scene, edited, outcome, doc);
   }
 
   private cancelTimers(): void {

@@ -23,6 +23,7 @@ import { RenderStatus, type RenderTrigger } from './render-status.ts';
 import { downloadCanvasPng } from './downloads.ts';
 import { DEFAULT_SCENE, GALLERY, decodeFragment, draftKeyOf, editorText, fetchScene, findScene, loadDraft, pageStorage, saveDraft, type GalleryScene } from './scene-library.ts';
 import { SceneEditor } from './scene-editor.ts';
+import { isOwnScene, MyScenes, OWN_SCENE_PREFIX } from './my-scenes.ts';
 import './app.css';
 
 function element<T extends HTMLElement>(selector: string): T {
@@ -104,7 +105,13 @@ const status = new RenderStatus(element('#render-status'));
 const gallery = new Gallery(element('#gallery'), GALLERY, (scene) => loadDraft(scene.key) !== null);
 const live = liveSetting(liveBox);
 
-const drafts = new DraftSaver((scene, edited, outcome) => {
+/** Scenes whose edits storage refused (kept in memory only): closing the tab asks first. */
+const unstored = new Set<string>();
+
+const drafts = new DraftSaver((scene, edited, outcome, doc) => {
+  if (outcome === 'refused' || outcome === 'too-large') unstored.add(scene.key);
+  else unstored.delete(scene.key);
+  myScenes.kept(scene, () => doc.toString());
   if (scene === current) showEdited(edited);
   else gallery.markEdited(scene.key, edited);
   if (outcome === 'refused' && !toldStorageFailed) {
@@ -122,6 +129,11 @@ const editor = new SceneEditor(editorElement, {
     editorElement.dataset.revision = String(revision);
     picker.edited(revision, mapping);
     drafts.edited(current, doc);
+    // The address bar holds a Share link no longer: show the scene's own (defect 5).
+    if (shareLinkShown) {
+      shareLinkShown = false;
+      showFragmentOf(current);
+    }
     // A length that differs says "edited" at once; an equal one waits for the draft's comparison.
     if (doc.length !== current.original.length) showEdited(true);
     if (live.on) rayTrace('edit');
@@ -169,8 +181,10 @@ const picker = new CanvasPicker(canvas, editor, status, new ItemOutline(element<
 
 function showEdited(edited: boolean): void {
   gallery.markEdited(current.key, edited);
-  revertButton.disabled = !edited;
-  sceneLabel.classList.toggle('edited', edited);
+  // An own scene is saved as it is edited, and has no shipped text to go back to.
+  const own = isOwnScene(current);
+  revertButton.disabled = own || !edited;
+  sceneLabel.classList.toggle('edited', edited && !own);
 }
 
 function rayTrace(trigger: RenderTrigger, startedAt = performance.now()): void {
@@ -206,8 +220,35 @@ function showFragmentOf(scene: GalleryScene): void {
   history.replaceState(null, '', fragmentOf(scene) || location.pathname + location.search);
 }
 
+/** Opens the own scene of a `my=ID` fragment, once the stored scenes are read; else says so. */
+async function openOwnScene(fragment: string): Promise<void> {
+  await myScenes.load();
+  const scene = myScenes.fromFragment(fragment);
+  if (scene) {
+    showScene(scene);
+    return;
+  }
+  showMessage('notice', `That scene is not in My scenes of this browser (it was deleted, or made in another browser); showing ${current.name}.`);
+  showFragmentOf(current);
+  if (!shownOnce) showScene(current);
+}
+
 /** Opens a shared link's scene; on failure the current scene stays (or, at start-up, the default one is shown). */
-function openSharedScene(fragment: string): void {
+async function openSharedScene(fragment: string): Promise<void> {
+  // A link this tab shared opens the scene it came from, with the work since (defect 5).
+  const instead = myScenes.insteadOfLink(fragment);
+  if (instead !== null) {
+    history.replaceState(null, '', instead);
+    const target = decodeFragment(instead.slice(1));
+    if (target.startsWith(OWN_SCENE_PREFIX)) {
+      await openOwnScene(target);
+    } else {
+      openFragment(instead);
+      if (!shownOnce) showScene(current);
+    }
+    return;
+  }
+  await myScenes.load();
   void transfer.openShared(fragment).then((opened) => {
     if (opened) return;
     showFragmentOf(current);
@@ -219,10 +260,13 @@ function openSharedScene(fragment: string): void {
 function openFragment(hash: string): void {
   const fragment = decodeFragment(hash.slice(1));
   if (isShareFragment(fragment)) {
-    if (`#${fragment}` !== current.fragment) openSharedScene(fragment);
+    void openSharedScene(fragment);
   } else if (fragment.startsWith('url=')) {
     if (fragment.slice(4) !== current.path) openUrlScene(fragment.slice(4));
-  } else if (fragment && fragment !== current.name) {
+  } else if (fragment.startsWith(OWN_SCENE_PREFIX)) {
+    if (`#${fragment}` !== current.fragment) void openOwnScene(fragment);
+  } else if (fragment && fragment !== current.key) {
+    // By key, not by name: an own scene named like a gallery scene must not hide its card (defect 3).
     openScene(fragment);
   }
 }
@@ -235,7 +279,8 @@ function showScene(scene: GalleryScene): void {
   drafts.flush();
   shownOnce = true;
   current = scene;
-  const stored = loadDraft(scene.key);
+  const own = isOwnScene(scene) ? myScenes.textOf(scene) : null;
+  const stored = own ? (own.fromDraft ? own.text : null) : loadDraft(scene.key);
   const draft = stored === null ? null : editorText(stored);
   const fresh = !editor.has(scene.key);
   // The one message of the whole text: a scene shown before is known to the worker already. It
@@ -245,24 +290,46 @@ function showScene(scene: GalleryScene): void {
   editor.open(scene.key, draft ?? scene.original);
   editorElement.dataset.revision = String(revision);
   sceneLabel.textContent = `${scene.name}.rt`;
-  document.title = `${scene.name}.rt · rt studio`;
+  myScenes.shown(scene);
   gallery.select(scene.key);
   // A draft is kept only while it differs from the original; a kept editor state is compared afresh.
   if (fresh) {
     drafts.opened(scene, editor.doc, draft === null);
     showEdited(draft !== null);
+    // An own scene's draft is newer than its stored text: store it.
+    if (own && draft !== null) drafts.edited(scene, editor.doc);
   } else {
     drafts.edited(scene, editor.doc);
   }
   rayTrace('open');
 }
 
+// My scenes (the user's own, in IndexedDB), New, and the question before closing with unstored edits.
+/** Whether the address bar holds the link of the last Share (until the next edit). */
+let shareLinkShown = false;
+const myScenes = new MyScenes(
+  {
+    current: () => current,
+    currentText: () => editor.text,
+    show: (scene) => {
+      showScene(scene);
+      showFragmentOf(scene);
+    },
+    showDefault: () => openFragment(`#${DEFAULT_SCENE}`),
+    flush: () => drafts.flush(),
+    hasUnstoredEdits: () => drafts.pending || unstored.size > 0,
+    message: (kind, text, actions) => showMessage(kind, text, actions),
+  },
+  { panel: element('#my-scenes'), toggle: element('#my-scenes-toggle'), newButton: element('#new-scene'), badge: element('#own-badge') },
+);
+
 const transfer = new SceneTransfer({
   text: () => editor.text,
   sceneName: () => current.name,
-  open: (scene) => {
-    showScene(scene);
-    showFragmentOf(scene);
+  arrived: (arrival) => myScenes.arrived(arrival),
+  shared: (fragment) => {
+    shareLinkShown = true;
+    myScenes.shared(fragment, fragmentOf(current));
   },
   message: (kind, text) => showMessage(kind, text),
 });
@@ -272,8 +339,8 @@ transfer.attach(
   editorElement,
 );
 
-const reference = new ReferencePanel(element<HTMLDialogElement>('dialog#reference'));
-element('#reference-open').addEventListener('click', () => reference.open());
+// The reference, a side panel beside the editor; its Insert buttons edit at the cursor.
+new ReferencePanel(element('#reference'), element<HTMLButtonElement>('#reference-open'), { insert: (lines) => editor.insertAtCursor(lines) });
 
 const canvasFit = new CanvasFit(canvas, element('.canvas-frame'));
 actualSizeButton.addEventListener('click', () => {
@@ -327,7 +394,9 @@ if (GALLERY.length === 0) {
 } else {
   const requested = decodeFragment(location.hash.slice(1));
   if (isShareFragment(requested)) {
-    openSharedScene(requested);
+    void openSharedScene(requested);
+  } else if (requested.startsWith(OWN_SCENE_PREFIX)) {
+    void openOwnScene(requested);
   } else if (requested.startsWith('url=')) {
     openUrlScene(requested.slice(4));
   } else {
@@ -338,3 +407,5 @@ if (GALLERY.length === 0) {
   }
   editor.view.focus();
 }
+// The My scenes list fills in as the stored scenes are read.
+void myScenes.load();

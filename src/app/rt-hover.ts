@@ -10,7 +10,19 @@ import { enclosingBlock } from './enclosing-block.ts';
 
 const WORD_CHAR = /[^\s#{}]/;
 
-function tooltipDom(title: string, summary: string, doc: string): HTMLElement {
+/**
+ * The event a hover's "Reference" button sends (bubbling, from the tooltip): `detail` names the
+ * block and, for a key, the key. The reference panel listens for it and opens that section.
+ */
+export const REFERENCE_REQUEST_EVENT = 'rt-reference-request';
+
+/** What a `REFERENCE_REQUEST_EVENT` asks for. */
+export interface ReferenceRequest {
+  readonly block: string;
+  readonly key?: string;
+}
+
+function tooltipDom(title: string, summary: string, doc: string, request?: ReferenceRequest): HTMLElement {
   const dom = document.createElement('div');
   dom.className = 'rt-doc';
   const head = dom.appendChild(document.createElement('div'));
@@ -18,6 +30,13 @@ function tooltipDom(title: string, summary: string, doc: string): HTMLElement {
   head.appendChild(document.createElement('code')).textContent = title;
   if (summary) head.appendChild(document.createElement('span')).textContent = summary;
   dom.appendChild(document.createElement('div')).textContent = doc;
+  if (request) {
+    const open = dom.appendChild(document.createElement('button'));
+    open.type = 'button';
+    open.className = 'rt-doc-reference';
+    open.textContent = 'Open in the reference';
+    open.addEventListener('click', () => open.dispatchEvent(new CustomEvent<ReferenceRequest>(REFERENCE_REQUEST_EVENT, { bubbles: true, detail: request })));
+  }
   return dom;
 }
 
@@ -40,11 +59,11 @@ export const rtHover = hoverTooltip((view, pos, side): Tooltip | null => {
   let dom: HTMLElement | null = null;
   if (block === null) {
     const spec = blockSpec(word);
-    if (spec) dom = tooltipDom(spec.name, spec.single ? 'block · once' : 'block', spec.doc);
+    if (spec) dom = tooltipDom(spec.name, spec.single ? 'block · once' : 'block', spec.doc, { block: spec.name });
   } else if (block !== 'unknown' && isFirst) {
     const spec = keySpec(block, word);
     dom = spec
-      ? tooltipDom(`${block}.${spec.key}`, keySummary(spec), spec.doc)
+      ? tooltipDom(`${block}.${spec.key}`, keySummary(spec), spec.doc, { block, key: spec.key })
       : tooltipDom(word, `not a key of ${block}`, 'Unknown keys are accepted and have no effect.');
   }
   if (!dom) return null;

@@ -98,6 +98,31 @@ export class SceneEditor {
     this.view.dispatch({ changes: { from: 0, to: this.view.state.doc.length, insert: text } });
   }
 
+  /**
+   * Inserts `lines` at the cursor as one undoable edit of its own (the reference's Insert): on a
+   * line of its own, so a line break is added before when text precedes the cursor and after when
+   * text follows; leading spaces are dropped where the cursor's line is already indented up to it.
+   * The cursor ends after the inserted text, which is scrolled into view.
+   */
+  insertAtCursor(lines: string): void {
+    const state = this.view.state;
+    const head = state.selection.main.head;
+    const line = state.doc.lineAt(head);
+    const before = line.text.slice(0, head - line.from);
+    const after = line.text.slice(head - line.from);
+    let insert = before.trim() === '' && before.length > 0 ? lines.replace(/^[ \t]+/, '') : lines;
+    if (before.trim() !== '') insert = `\n${insert}`;
+    if (after.trim() !== '') insert = `${insert}\n`;
+    this.view.dispatch({
+      changes: { from: head, insert },
+      selection: { anchor: head + insert.length },
+      scrollIntoView: true,
+      // Not a typing event, so the history keeps it as an undo step of its own.
+      userEvent: 'input.paste',
+    });
+    this.view.focus();
+  }
+
   /** Shows diagnostics now, without waiting for the linter's pause. */
   showDiagnostics(diagnostics: readonly Diagnostic[]): void {
     this.view.dispatch(setDiagnostics(this.view.state, toLintDiagnostics(diagnostics, this.view.state.doc)));

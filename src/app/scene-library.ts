@@ -13,11 +13,11 @@ export interface GalleryScene {
    * URL (`#url=…`), that absolute URL.
    */
   readonly path: string;
-  /** Where its edits are kept: the name for a gallery scene, `url:` and the URL for another. */
+  /** Where its edits are kept: the name for a gallery scene, `url:` and the URL for one from a link, `my:ID` for an own scene (own-scenes.ts). */
   readonly key: string;
   /** The text as shipped, with its line breaks as the editor holds them (`editorText`). */
   readonly original: string;
-  /** The URL fragment that opens it, for a scene that is neither `#NAME` nor `#url=…` (a shared link; '' for none). */
+  /** The URL fragment that opens it, for a scene that is neither `#NAME` nor `#url=…` (an own scene's `#my=ID`). */
   readonly fragment?: string;
 }
 
@@ -116,26 +116,11 @@ export function notSceneText(text: string): string | null {
   return unreadable > 8 ? 'it is not UTF-8 text' : null;
 }
 
-/** FNV-1a of a text, as 8 hex digits: a short name for a text's draft. */
-function textHash(text: string): string {
+/** FNV-1a of a text, as 8 hex digits: a short name for a text (a shared link's, see own-scenes.ts). */
+export function textHash(text: string): string {
   let hash = 0x811c9dc5;
   for (let i = 0; i < text.length; i++) hash = Math.imul(hash ^ text.charCodeAt(i), 0x01000193) >>> 0;
   return hash.toString(16).padStart(8, '0');
-}
-
-/**
- * A scene that arrived in a link (`#scene=…`, see share-link.ts). Its edits are kept as a draft of
- * its own, by the text it arrived with, so it never writes over a gallery scene's draft; its
- * texture paths resolve as a gallery scene's do, on this site only.
- */
-export function sharedScene(text: string, fragment: string): GalleryScene {
-  return { name: 'shared', path: 'scenes/shared.rt', key: `shared:${textHash(text)}`, original: editorText(text), fragment };
-}
-
-/** A scene opened from a file of the user's (Open, or dropped on the editor); textures resolve on the site, as for a gallery scene. */
-export function fileScene(fileName: string, text: string): GalleryScene {
-  const name = fileName.replace(/\.rt$/i, '') || 'scene';
-  return { name, path: `scenes/${name}.rt`, key: `file:${name}:${textHash(text)}`, original: editorText(text), fragment: '' };
 }
 
 /** The page's localStorage, or null where reading it throws (storage blocked). */

@@ -1,21 +1,26 @@
 /**
  * Scenes in and out of the page besides the gallery: **Share** puts a link holding the whole text
  * in the address bar and on the clipboard; **Open** (or a file dropped on the editor) reads a
- * `.rt` from disk; **Download** saves the text being edited. What arrives opens as a scene of its
- * own (see `sharedScene`, `fileScene`), so it never writes over a gallery scene's saved edits.
+ * `.rt` from disk; **Download** saves the text being edited. What arrives is handed to the host,
+ * which makes it one of the user's own scenes (own-scenes.ts), so it never writes over a gallery
+ * scene's saved edits nor passes for a gallery scene.
  */
 
 import { downloadSceneText } from './downloads.ts';
 import { readSceneFile } from './scene-file.ts';
-import { fileScene, sharedScene, type GalleryScene } from './scene-library.ts';
 import { MAX_SHARE_LINK_LENGTH, readShareFragment, shareFragment, SHARE_PREFIX } from './share-link.ts';
+
+/** A scene that came into the page from outside. */
+export type Arrival = { readonly kind: 'file'; readonly name: string; readonly text: string } | { readonly kind: 'shared'; readonly fragment: string; readonly text: string };
 
 export interface TransferHost {
   /** The text being edited, and the name of its scene (for file names). */
   text(): string;
   sceneName(): string;
-  /** Shows a scene that arrived (renders it). */
-  open(scene: GalleryScene): void;
+  /** A scene arrived: from a file (its name without `.rt`), or in a link (the fragment without `#`). */
+  arrived(arrival: Arrival): void;
+  /** Share put `fragment` (without `#`) in the address bar for the scene being edited. */
+  shared?(fragment: string): void;
   message(kind: 'error' | 'notice', text: string): void;
 }
 
@@ -63,6 +68,7 @@ export class SceneTransfer {
     }
     // Replaced, not pushed: the link names the text shown, and opening it again must not reload it.
     history.replaceState(null, '', `#${fragment}`);
+    this.host.shared?.(fragment);
     try {
       await navigator.clipboard.writeText(location.href);
       this.host.message('notice', 'A link holding this scene is in the address bar and on the clipboard.');
@@ -78,7 +84,7 @@ export class SceneTransfer {
       this.host.message('error', `${asSentence(read.error)}.`);
       return false;
     }
-    this.host.open(sharedScene(read.text, `#${fragment}`));
+    this.host.arrived({ kind: 'shared', fragment, text: read.text });
     return true;
   }
 
@@ -88,6 +94,6 @@ export class SceneTransfer {
       this.host.message('error', `${asSentence(read.error)}; nothing was opened.`);
       return;
     }
-    this.host.open(fileScene(file.name, read.text));
+    this.host.arrived({ kind: 'file', name: file.name.replace(/\.rt$/i, '') || 'scene', text: read.text });
   }
 }
