@@ -201,11 +201,13 @@ describe('the My scenes list', () => {
 describe('defect 3: an opened file', () => {
   it('is the user’s own scene, saved, never passing for the gallery scene of its name; its card opens the gallery scene', async () => {
     const page = await openApp(app.browser, app.server.url, 'welcome');
+    const shownRevision = await page.$eval('#editor', (editor) => (editor as HTMLElement).dataset.revision);
     const chooser = page.waitForEvent('filechooser');
     await page.getByRole('button', { name: 'Open', exact: true }).click();
     await (await chooser).setFiles({ name: 'welcome.rt', mimeType: 'text/plain', buffer: Buffer.from(welcome) });
-    await page.waitForFunction(() => location.hash.startsWith('#my='));
+    await page.waitForFunction((shown) => (document.querySelector('#editor') as HTMLElement).dataset.revision !== shown, shownRevision);
     await renderedNewest(page);
+    expect(await page.locator('#scene-name').textContent()).toBe('welcome.rt');
     // Named as the user's own: the badge, the title, its item in My scenes selected, no card selected.
     expect(await page.locator('#own-badge').isVisible()).toBe(true);
     expect(await page.title()).toBe('welcome.rt (my scene) · rt studio');
@@ -216,9 +218,8 @@ describe('defect 3: an opened file', () => {
     const mine = page.url();
     // The gallery card of the same name opens the gallery scene.
     await page.locator('.scene-card[data-scene="welcome"]').click();
-    await page.waitForFunction(() => document.querySelector('.scene-card[data-scene="welcome"]')?.classList.contains('selected'));
-    await renderedNewest(page);
-    expect(await editorText(page)).toBe(welcome);
+    await expect.poll(() => editorText(page), { timeout: 5000 }).toBe(welcome);
+    expect(await page.locator('.scene-card[data-scene="welcome"].selected').count()).toBe(1);
     expect(await page.locator('#own-badge').isVisible()).toBe(false);
     // The file's edits are kept: its link, in a new page of the same browser, opens them.
     await storedWhen(page, (scenes) => scenes.length === 1 && scenes[0].text.includes('30C030'));
