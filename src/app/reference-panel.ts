@@ -129,16 +129,16 @@ export class ReferencePanel {
       example.appendChild(this.insertButton(blockExample(block.name), `Insert ${/^[aeiou]/.test(block.name) ? 'an' : 'a'} ${block.name} block`));
       (root.querySelector('p') ?? heading).after(example);
       const table = root.querySelector('table');
-      table?.querySelector('thead tr')?.appendChild(document.createElement('th')).append('example');
       for (const row of table?.querySelectorAll<HTMLTableRowElement>('tbody tr') ?? []) {
         const key = row.cells[0]?.textContent?.trim() ?? '';
         const spec = keysOf(block.name).find((candidate) => candidate.key === key);
         if (!spec) continue;
         row.id = rowId(block.name, key);
-        const cell = row.insertCell();
-        cell.className = 'reference-key-example';
-        cell.appendChild(document.createElement('code')).textContent = keyExample(spec);
-        cell.appendChild(this.insertButton(`  ${keyExample(spec)}`, `Insert ${block.name}.${key}`));
+        // Under the meaning, not in a column of its own: the panel is narrow.
+        const example = row.cells[row.cells.length - 1].appendChild(document.createElement('div'));
+        example.className = 'reference-key-example';
+        example.appendChild(document.createElement('code')).textContent = keyExample(spec);
+        example.appendChild(this.insertButton(`  ${keyExample(spec)}`, `Insert ${block.name}.${key}`));
       }
     }
   }
