@@ -315,7 +315,11 @@ const myScenes = new MyScenes(
       showScene(scene);
       showFragmentOf(scene);
     },
-    showDefault: () => openFragment(`#${DEFAULT_SCENE}`),
+    showDefault: () => {
+      const scene = findScene(DEFAULT_SCENE) ?? GALLERY[0];
+      showScene(scene);
+      showFragmentOf(scene);
+    },
     flush: () => drafts.flush(),
     hasUnstoredEdits: () => drafts.pending || unstored.size > 0,
     message: (kind, text, actions) => showMessage(kind, text, actions),

@@ -161,6 +161,7 @@ describe('the My scenes list', () => {
     // Delete the open one: the page shows the default scene, and the notice's Undo brings it back.
     await page.getByRole('button', { name: 'Delete my <b>ball</b> copy.rt', exact: true }).click();
     await page.waitForFunction(() => document.querySelector('#scene-name')?.textContent === 'welcome.rt');
+    expect(page.url()).toBe(`${app.server.url}#welcome`);
     expect(await itemNames(page)).toEqual(['my <b>ball</b>']);
     await storedWhen(page, (scenes) => scenes.length === 1);
     const notice = page.locator('#messages .message', { hasText: 'was deleted from My scenes' });
