@@ -197,7 +197,8 @@ describe('names', () => {
     const requests: string[] = [];
     page.on('request', (request) => requests.push(request.url()));
     await page.getByRole('button', { name: 'Reference', exact: true }).click();
-    const dialog = page.getByRole('dialog', { name: 'Scene language reference' });
+    // A side panel beside the editor since issue 20 (reference-panel.test.ts drives the rest of it).
+    const dialog = page.getByRole('complementary', { name: 'Scene language reference' });
     await dialog.waitFor();
     const text = (await dialog.textContent()) ?? '';
     // The generated reference: its headings and keys, with their defaults.
