@@ -1,7 +1,8 @@
 /**
- * The scenes a command line names: files as given, folders as every `.rt` file in them (not
- * their subfolders), and glob patterns (`*`, `?`, `[…]` within a name, `**` for any depth) for
- * shells and CI steps that pass them quoted. Sorted within each argument, so a run's order and
+ * The scenes a command line names: files as given (of any extension), folders as every `.rt`
+ * file in them (not their subfolders), and glob patterns (`*`, `?`, `[…]` within a name, `**`
+ * for any depth) for shells and CI steps that pass them quoted, as the `.rt` files they match
+ * (and those of the folders they match). Sorted within each argument, so a run's order and
  * its report's are the same every time.
  */
 
@@ -89,7 +90,7 @@ async function scenesIn(folder: string): Promise<string[]> {
 
 /**
  * The scene files the arguments name, in order and without repeats; or why an argument names
- * none (a glob that matches nothing, a folder with no scene in it). A file that does not exist
+ * none (a glob that matches no `.rt` file, a folder with no scene in it). A file that does not exist
  * is kept: reading it fails with its own message, like any other scene that cannot be read.
  */
 export async function expandScenePaths(args: readonly string[]): Promise<string[] | { readonly error: string }> {
@@ -105,8 +106,9 @@ export async function expandScenePaths(args: readonly string[]): Promise<string[
       const found = (await matchGlob(absolute ? sep : '', arg.split(/[\\/]+/).filter((s) => s !== ''))).sort();
       const files = [];
       for (const path of found) {
+        // A glob picks scenes as a folder does: `scenes/*` skips the notes and images beside them.
         if (await isDirectory(path)) files.push(...(await scenesIn(path)));
-        else files.push(path);
+        else if (path.endsWith(SCENE_EXTENSION)) files.push(path);
       }
       if (files.length === 0) return { error: `no scene matches ${arg}` };
       files.forEach(add);

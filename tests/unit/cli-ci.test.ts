@@ -9,6 +9,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { runCli } from '../../src/cli/run-cli.ts';
+import { expandScenePaths } from '../../src/cli/scene-paths.ts';
 import { ProgressLine, progressText, MAX_REDRAWS_PER_SECOND } from '../../src/cli/progress.ts';
 import { decodePng, encodePng } from '../../src/node/png.ts';
 
@@ -86,6 +87,17 @@ describe('rt-render SCENE… --out-dir DIR', () => {
     const deep = await cli([join(root, '**', 'ball.rt'), '--out-dir', join(root, 'out-deep'), ...W]);
     expect(deep.code).toBe(0);
     expect(readdirSync(join(root, 'out-deep'))).toEqual(['ball.png']);
+  });
+
+  it('takes from a glob only .rt files, as from a folder, but a file named outright of any extension', async () => {
+    const mixed = join(root, 'mixed');
+    mkdirSync(join(mixed, 'inner'), { recursive: true });
+    for (const name of ['a.rt', 'notes.txt', 'b.rt.bak', 'c.rt', join('inner', 'd.rt'), join('inner', 'e.png')]) writeFileSync(join(mixed, name), scene(8, 6));
+    expect(await expandScenePaths([join(mixed, '*')])).toEqual([join(mixed, 'a.rt'), join(mixed, 'c.rt'), join(mixed, 'inner', 'd.rt')]);
+    expect(await expandScenePaths([join(mixed, '**', '*')])).toEqual([join(mixed, 'a.rt'), join(mixed, 'c.rt'), join(mixed, 'inner', 'd.rt')]);
+    expect(await expandScenePaths([join(mixed, '*.txt')])).toEqual({ error: `no scene matches ${join(mixed, '*.txt')}` });
+    expect(await expandScenePaths([join(mixed, 'notes.txt')])).toEqual([join(mixed, 'notes.txt')]);
+    expect(await expandScenePaths([mixed])).toEqual([join(mixed, 'a.rt'), join(mixed, 'c.rt')]);
   });
 
   it('exits 1 when a scene has errors, after trying every scene, and says which', async () => {
