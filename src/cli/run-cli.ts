@@ -240,28 +240,33 @@ async function renderScenes(options: Options, scenes: readonly string[], pool: T
   const encoder = new PngEncoder();
   const encode = scenes.length > 1 ? (image: RgbaImage) => encoder.encode(image) : async (image: RgbaImage) => encodePng(image);
   const writing: Promise<void>[] = [];
-  for await (const [i, scene, prepared] of preparedInTurn(scenes, (next) => prepareScene(next, options))) {
-    const output = options.output ?? join(options.outDir!, `${sceneName(scene)}.png`);
-    const rendered = await renderOne(scene, prepared, progressLabel(scene, i, scenes.length), pool, printer, i === 0 ? started : performance.now());
-    if ('error' in rendered) {
-      failed.push(scene);
-      continue;
+  try {
+    for await (const [i, scene, prepared] of preparedInTurn(scenes, (next) => prepareScene(next, options))) {
+      const output = options.output ?? join(options.outDir!, `${sceneName(scene)}.png`);
+      const rendered = await renderOne(scene, prepared, progressLabel(scene, i, scenes.length), pool, printer, i === 0 ? started : performance.now());
+      if ('error' in rendered) {
+        failed.push(scene);
+        continue;
+      }
+      if (!options.quiet) printer.out(renderSummary(output, rendered.result, rendered.loaded, options));
+      while (writing.length >= MAX_IMAGES_WAITING) await writing.shift();
+      writing.push(
+        encode(rendered.result.image)
+          .then((png) => writeFileAtomically(output, png))
+          .catch((error) => {
+            printer.err(`${output}: cannot write the PNG: ${(error as Error).message}`);
+            failed.push(scene);
+          }),
+      );
     }
-    if (!options.quiet) printer.out(renderSummary(output, rendered.result, rendered.loaded, options));
-    while (writing.length >= MAX_IMAGES_WAITING) await writing.shift();
-    writing.push(
-      encode(rendered.result.image)
-        .then((png) => writeFileAtomically(output, png))
-        .catch((error) => {
-          printer.err(`${output}: cannot write the PNG: ${(error as Error).message}`);
-          failed.push(scene);
-        }),
-    );
+  } finally {
+    // Also when the loop throws (preparing a scene failed unexpectedly): the PNG thread is
+    // unref'd, so the process could exit with the rendered scenes' files half-written.
+    await Promise.allSettled(writing);
+    encoder.close();
   }
-  await Promise.all(writing);
   // A PNG that could not be written is named in the scenes' order, with those that did not render.
   failed.sort((a, b) => scenes.indexOf(a) - scenes.indexOf(b));
-  encoder.close();
   if (options.outDir && !options.quiet) {
     const seconds = ((performance.now() - started) / 1000).toFixed(2);
     const failures = failed.length > 0 ? `, ${failed.length} not (${failed.join(', ')})` : '';
