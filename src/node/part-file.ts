@@ -28,7 +28,8 @@
  */
 
 import { createHash } from 'node:crypto';
-import { PASS_SIZES, TILE_SAMPLES } from '../tracer/index.ts';
+import { PASS_SIZES, PLAN_VERSION, RESOLVE_VERSION, TILE_SAMPLES } from '../tracer/index.ts';
+import { REFINE_TILE_SIDE } from '../tracer/layout.ts';
 import { KERNEL_WASM_SIMD } from '../tracer/kernel/generated/kernel-wasm.ts';
 
 /** The first bytes of every part file. */
@@ -90,14 +91,23 @@ export function sceneDigest(packed: { readonly buffer: ArrayBufferLike; readonly
 }
 
 /**
- * What decides how this build traces and cuts a frame: its kernel and its tile plan. Two builds
- * with the same digest give the same tiles. The SIMD build stands for the kernel's one source
- * (every machine makes it, whichever engine it runs; the three engines give the same bytes), so
- * parts traced by different engines of one build merge.
+ * What decides a frame's tiles and their bytes, besides the kernel: the plan's constants, and the
+ * versions of the plan (`planTiles`, `forEachSample`) and of painting and resolving
+ * (`SampleImage`, `resolvePixels`), which `tests/unit/renderer-digest.test.ts` pins to their output.
+ */
+export function rendererFacts(): string {
+  return JSON.stringify({ PASS_SIZES, TILE_SAMPLES, REFINE_TILE_SIDE, PLAN_VERSION, RESOLVE_VERSION });
+}
+
+/**
+ * What decides how this build traces, cuts, paints and resolves a frame: its kernel and
+ * `rendererFacts`. Two builds with the same digest give the same tiles and the same image from
+ * them. The SIMD build stands for the kernel's one source (every machine makes it, whichever
+ * engine it runs; the three engines give the same bytes), so parts traced by different engines
+ * of one build merge.
  */
 export function rendererDigest(): string {
-  const plan = JSON.stringify({ PASS_SIZES, TILE_SAMPLES });
-  return sha256(...[KERNEL_WASM_SIMD, plan].map((text) => new TextEncoder().encode(text))).toString('hex');
+  return sha256(...[KERNEL_WASM_SIMD, rendererFacts()].map((text) => new TextEncoder().encode(text))).toString('hex');
 }
 
 /** The bytes of a part file. */

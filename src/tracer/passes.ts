@@ -12,6 +12,14 @@
 
 import { REFINE_TILE_SIDE } from './layout.ts';
 
+/**
+ * The version of the plan: bumped whenever `planTiles`, `forEachSample` or `sampleCount` give
+ * other tiles or another order (the constants here are digested besides, see `rendererDigest`
+ * in `src/node/part-file.ts`). `tests/unit/renderer-digest.test.ts` pins their output to this
+ * number, so a change without a bump fails there.
+ */
+export const PLAN_VERSION = 1;
+
 /** Square sizes of the passes, coarsest first. */
 export const PASS_SIZES: readonly number[] = [32, 16, 8, 4, 2, 1];
 

@@ -13,6 +13,14 @@ import { SAMPLE_BYTES } from '../tile-tracer.ts';
 
 const UNPAINTED = 255;
 
+/**
+ * The version of painting and resolving: bumped whenever `SampleImage.paintTile` or
+ * `resolvePixels` give other bytes for the same samples (a shard part's renderer digest holds it,
+ * so parts painted or resolved differently do not merge). `tests/unit/renderer-digest.test.ts`
+ * pins their output to this number, so a change without a bump fails there.
+ */
+export const RESOLVE_VERSION = 1;
+
 export class SampleImage {
   /** RGB per buffer pixel. */
   readonly samples: Uint8Array;
