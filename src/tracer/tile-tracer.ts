@@ -26,6 +26,12 @@ export interface TileTracer {
   traceTile(tile: Tile, out: Uint8Array, ids?: Int32Array): void;
   /** Rays traced since the tracer was made or restarted, by kind. */
   rayCounts(): RayCounts;
+  /**
+   * Camera rays traced since the tracer was made or restarted whose colour was not finite before
+   * it was clamped to a byte (where a NaN turns silently to 0): a debug count, 0 for a sound
+   * kernel, which the fuzzer checks for every tile.
+   */
+  nonFiniteColours(): number;
   /** Starts a new render of the same scene: counts at zero, nothing of the last render kept. */
   restart(): void;
 }

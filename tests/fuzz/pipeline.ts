@@ -2,7 +2,8 @@
  * The fuzzer's only contact with the product: one scene text through parse → compile → pack →
  * trace, at a small image size, checked for the faults the fuzzer looks for: through the hosts'
  * `buildScene`, traced by the kernel, whose colours are checked before they are clamped to bytes
- * (the first camera ray of every sample, through its probe); its three builds (simd, scalar, js)
+ * (every camera ray of every tile, by the kernel's count `nonFiniteColours`; the probe then
+ * names the sample, when it is a first ray); its three builds (simd, scalar, js)
  * must give one another's bytes and item ids, and every tile must be a function of the scene
  * alone: the same bytes from a tracer that traced every tile before it and from a fresh one.
  */
@@ -10,7 +11,7 @@
 import { icosphere } from '../../src/meshes/generate.ts';
 import { buildSceneWith, meshRequests, parse, textureRequests, type Diagnostic, type MeshLoad, type Scene, type TextureLoad } from '../../src/scene-lang/index.ts';
 import { bufferSize } from '../../src/scene-lang/scene-graph.ts';
-import { KernelProbe, SAMPLE_BYTES, TRACE_ENGINES, createTileTracer, packScene, planTiles, refinesEdges, sampleCount } from '../../src/tracer/index.ts';
+import { KernelProbe, SAMPLE_BYTES, TRACE_ENGINES, createTileTracer, forEachSample, packScene, planTiles, refinesEdges, sampleCount, type PackedScene, type Tile } from '../../src/tracer/index.ts';
 
 /** The largest traced buffer side of a fuzz case: big enough for every pass, small enough for thousands of cases a second. */
 const FUZZ_BUFFER_SIDE = 24;
@@ -90,24 +91,48 @@ function runPipeline(text: string): CaseFault | null {
   const scene = shrink(built.scene);
   const packed = packScene(scene);
   const buffer = bufferSize(scene);
-  // Every sample's first camera ray's colour, before a tile clamps it to bytes (where NaN turns silently to 0).
-  const probe = new KernelProbe(packed);
-  for (let y = 0; y < buffer.height; y++) {
-    for (let x = 0; x < buffer.width; x++) {
-      const [r, g, b] = probe.trace(...probe.firstRay(x, y)).colour;
-      if (!(Number.isFinite(r) && Number.isFinite(g) && Number.isFinite(b))) return { kind: 'colour', detail: `the camera ray of sample (${x}, ${y}) returned (${r}, ${g}, ${b})` };
-    }
-  }
+  return traceFaults(packed, buffer);
+}
+
+/**
+ * Where a tile's non-finite colours are, for the fault's text: the first of its samples whose
+ * first camera ray (through the probe) returns one, or that only later rays of its samples do.
+ */
+function nonFiniteWhere(probe: KernelProbe, tile: Tile): string {
+  let found = '';
+  forEachSample(tile, (x, y) => {
+    if (found) return;
+    const [r, g, b] = probe.trace(...probe.firstRay(x, y)).colour;
+    if (!(Number.isFinite(r) && Number.isFinite(g) && Number.isFinite(b))) found = `: the first camera ray of sample (${x}, ${y}) returned (${r}, ${g}, ${b})`;
+  });
+  return found || ': not the first camera ray of a sample (the k×k, random or refine rays)';
+}
+
+/**
+ * The faults of tracing a packed scene of `buffer`'s size: every tile traced by each build, whose
+ * camera rays' colours must all be finite before they are clamped to bytes (the kernel's
+ * `nonFiniteColours`); whose bytes and item ids must agree; and the same from a fresh tracer.
+ */
+export function traceFaults(packed: PackedScene, buffer: { readonly width: number; readonly height: number }): CaseFault | null {
   // The kernel's builds (every host traces with one of them) must agree, tile by tile.
   const [reference, ...others] = TRACE_ENGINES.map((engine) => ({ engine, tracer: createTileTracer(packed, engine) }));
   for (const tile of planTiles(buffer.width, buffer.height, refinesEdges(packed))) {
     const bytes = new Uint8Array(sampleCount(tile) * SAMPLE_BYTES);
     const ids = new Int32Array(sampleCount(tile));
     reference.tracer.traceTile(tile, bytes, ids);
+    // Counted since the tracer was made: the first tile with any is the one returned.
+    const nonFinite = reference.tracer.nonFiniteColours();
+    if (nonFinite > 0) {
+      const where = nonFiniteWhere(new KernelProbe(packed), tile);
+      return { kind: 'colour', detail: `${nonFinite} camera ray${nonFinite === 1 ? '' : 's'} of the tile (${tile.x0}, ${tile.y0})–(${tile.x1}, ${tile.y1}) of pass ${tile.pass} had a colour that is not finite before clamping${where}` };
+    }
     for (const { engine, tracer: other } of others) {
       const otherBytes = new Uint8Array(bytes.length);
       const otherIds = new Int32Array(ids.length);
       other.traceTile(tile, otherBytes, otherIds);
+      if (other.nonFiniteColours() > 0) {
+        return { kind: 'engines', detail: `${engine} traced ${other.nonFiniteColours()} non-finite colours in a tile of pass ${tile.pass}, ${reference.engine} none` };
+      }
       const differs = otherBytes.findIndex((byte, i) => byte !== bytes[i]);
       if (differs >= 0) {
         return { kind: 'engines', detail: `${engine} traced byte ${differs} of a tile of pass ${tile.pass} as ${otherBytes[differs]}, ${reference.engine} as ${bytes[differs]}` };

@@ -12,7 +12,12 @@ import { describe, expect, it } from 'vitest';
 import { KNOWN_FAULTS } from '../fuzz/known.ts';
 import { REGRESSIONS_DIR, loadSeeds, minimise, type FuzzFailure } from '../fuzz/fuzz.ts';
 import { makeCase } from '../fuzz/mutate.ts';
-import { checkCase } from '../fuzz/pipeline.ts';
+import { checkCase, traceFaults } from '../fuzz/pipeline.ts';
+import { buildSceneWith } from '../../src/scene-lang/index.ts';
+import { bufferSize } from '../../src/scene-lang/scene-graph.ts';
+import { packScene } from '../../src/tracer/index.ts';
+import { sceneViews } from '../../src/tracer/pack/packed-scene.ts';
+import { ItemField } from '../../src/tracer/layout.ts';
 import { REPO_ROOT } from '../support/shared.ts';
 
 const run = promisify(execFile);
@@ -47,6 +52,21 @@ describe('the fuzzer', () => {
     const check = (candidate: string) =>
       candidate.includes('KEEP-1') && candidate.includes('KEEP-2') ? { kind: 'throw' as const, detail: 'stand-in' } : null;
     expect(await minimise(text, 'throw', check)).toBe('KEEP-1\nKEEP-2');
+  });
+
+  it('finds a camera ray whose colour is NaN before clamping, in any tile (fault injection)', () => {
+    // No scene text makes a NaN today (the fuzzer's finds are fixed, tests/fuzz/regressions/), so
+    // the fault is injected behind the compiler's back: the packed colour of the one item is NaN,
+    // which the tile clamps to a plausible 0.
+    const text = 'global {\n width 6\n height 4\n sampling adaptive\n}\nitem {\n type plane\n coords 0 0 -10\n color 808080\n}\n';
+    const scene = buildSceneWith(text, new Map(), new Map()).scene!;
+    const sound = packScene(scene);
+    expect(traceFaults(sound, bufferSize(scene))).toBeNull();
+    const poisoned = packScene(scene);
+    sceneViews(poisoned).items[ItemField.Color + 1] = Number.NaN;
+    const fault = traceFaults(poisoned, bufferSize(scene));
+    expect(fault?.kind).toBe('colour');
+    expect(fault?.detail).toMatch(/^\d+ camera rays? of the tile \(0, 0\)–\(6, 4\) of pass \d had a colour that is not finite before clamping: the first camera ray of sample \(\d, \d\) returned \(\S+, NaN, \S+\)$/);
   });
 
   it.each(readdirSync(REGRESSIONS_DIR).filter((f) => f.endsWith('.rt')))('regression scene %s passes', async (file) => {

@@ -39,6 +39,7 @@ export interface KernelExports {
   refineTile(x0: number, y0: number, x1: number, y1: number, out: number, ids: number): number;
   rayCount(kind: number): number;
   resetRayCounts(): void;
+  nonFiniteColours(): number;
   scratchBytes(lights: number): number;
   headerFields(): number;
   // The probes of `probe.ts`.
@@ -231,6 +232,10 @@ class KernelTileRenderer implements TileTracer {
 
   rayCounts(): RayCounts {
     return this.instance.rayCounts();
+  }
+
+  nonFiniteColours(): number {
+    return this.instance.kernel.nonFiniteColours();
   }
 }
 

@@ -34,6 +34,14 @@ let sumG: f64 = 0;
 let sumB: f64 = 0;
 let firstItem: i32 = -1;
 
+/**
+ * Camera rays of the tile paths (`traceRays`) whose colour was not finite before clamping, since
+ * the ray counts were reset: a debug count for the fuzzer and the tests, since clamping turns a
+ * NaN into a plausible 0 unseen. One subtraction and one comparison a ray (x − x is 0 for every
+ * finite x and NaN for ±∞ and NaN; the sum of three colours overflows only past 1e307).
+ */
+let nonFinite: f64 = 0;
+
 /** Traces `count` rays of sample (x, y) placed by strategy `tag`, into `sumR…` and `firstItem`. */
 function traceRays(x: i32, y: i32, tag: i32, count: i32): void {
   const ex = eyeX(), ey = eyeY(), ez = eyeZ();
@@ -51,6 +59,8 @@ function traceRays(x: i32, y: i32, tag: i32, count: i32): void {
     setRay(ex, ey, ez, dx, dy, dz);
     trace(0);
     if (ray == 0) firstItem = integrator.cameraItem;
+    const colourSum = integrator.red + integrator.green + integrator.blue;
+    if (colourSum - colourSum != 0) nonFinite++;
     r += clampUnit(integrator.red);
     g += clampUnit(integrator.green);
     b += clampUnit(integrator.blue);
@@ -165,8 +175,14 @@ export function rayCount(kind: i32): f64 {
   return integrator.transmittedRays;
 }
 
-/** Sets every ray count to zero (a new render). */
+/** Camera rays of `traceTile` and `refineTile` whose colour was not finite before clamping, since the ray counts were reset (0 for a sound kernel). */
+export function nonFiniteColours(): f64 {
+  return nonFinite;
+}
+
+/** Sets every ray count, and `nonFiniteColours`, to zero (a new render). */
 export function resetRayCounts(): void {
+  nonFinite = 0;
   camera.cameraRays = 0;
   search.shadowRays = 0;
   integrator.reflectedRays = 0;
