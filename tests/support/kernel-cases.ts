@@ -101,10 +101,12 @@ export const OPTICS_SCENES = {
 /** The texture `OPTICS_SCENES` name as t.png: colours, a hole and half-transparent texels. */
 export const OPTICS_TEXTURE = { width: 4, height: 4, rgba: new Uint8Array(64).map((_, i) => (i % 4 === 3 ? (i % 8 === 3 ? 0 : 128) : i * 16)) };
 
+/** The meshes of `meshEdgeScenes`, made by `generate` (this tree's generators, or an older tree's for `edge-digests.ts`). */
+export const meshEdgeMeshes = (generate: { torusKnot: typeof torusKnot; terrain: typeof terrain; icosphere: typeof icosphere }) => ({
+  knot: generate.torusKnot({ radius: 8, tube: 2.5, tubularSegments: 96, radialSegments: 12 }),
+  terrain: generate.terrain(30, { size: 60, height: 4 }),
+  sphere: generate.icosphere(3, 9),
+});
+
 /** Mesh scenes at their edges: a torus knot, a terrain, a sphere, and a group drawing one mesh twice. */
-export const meshEdgeScenes = () =>
-  meshTestScenes({
-    knot: torusKnot({ radius: 8, tube: 2.5, tubularSegments: 96, radialSegments: 12 }),
-    terrain: terrain(30, { size: 60, height: 4 }),
-    sphere: icosphere(3, 9),
-  });
+export const meshEdgeScenes = () => meshTestScenes(meshEdgeMeshes({ torusKnot, terrain, icosphere }));
