@@ -379,22 +379,13 @@ describe('13: a phone’s width', () => {
     expect(canvas.width).toBeGreaterThan(innerWidth * 0.8);
   }
 
-  it('at 390 × 844 every control is reachable and the image fits, with the toolbar’s coming buttons too', async () => {
+  it('at 390 × 844 every control of the real toolbar is reachable and the image fits', async () => {
     const page = await openApp(app.browser, app.server.url, 'welcome', { width: 390, height: 844 });
     try {
+      // The toolbar as shipped, New, My scenes and Export… included (issue 20): twelve controls in all.
+      const names = await page.locator('header.topbar .actions > button, header.topbar .actions > label').allTextContents();
+      expect(names.map((name) => name.trim())).toEqual(['New', 'My scenes', 'Ray Trace', 'Stop', 'Save PNG', 'Export…', 'Revert', 'Live', 'Share', 'Open', 'Download', 'Reference']);
       await expectReachable(page);
-      // New, My scenes and Export… join the toolbar (issue 20): twelve controls in all.
-      await page.evaluate(() => {
-        const actions = document.querySelector('header.topbar .actions')!;
-        for (const label of ['New', 'My scenes', 'Export…']) {
-          const extra = document.createElement('button');
-          extra.type = 'button';
-          extra.textContent = label;
-          actions.insertBefore(extra, actions.querySelector('#reference-open'));
-        }
-      });
-      await expectReachable(page);
-      expect(await page.locator('header.topbar .actions > button, header.topbar .actions > label').count()).toBe(12);
     } finally {
       await page.context().close();
     }
