@@ -1,13 +1,14 @@
 /**
  * An export's render: a packed scene traced on the page's worker pool into a sample buffer of its
  * own, off-screen (no canvas on the page is touched), and resolved at the end into a canvas the
- * PNG is made from. The tiles, the sample buffer and the resolving are the CLI's
- * (`renderOnPool`), so the exported PNG is the CLI's image of the same scene and size.
+ * PNG is made from. The tiles (`planScene`), their weights (`tileWeigher`), the sample buffer and the
+ * resolving are the ones the CLI's `renderOnPool` uses, so the exported PNG is the CLI's image of the same
+ * scene and size. It does not call `renderOnPool` itself: that one paints into a Node image and reports to stderr.
  */
 
-import { REFINE_PASS, SampleImage, imageSize, refineSampleWeight, resolvePixels, sampleBufferSize, sampleCount, supersampling, type PackedScene, type Tile } from '../tracer/index.ts';
+import { SampleImage, imageSize, resolvePixels, sampleBufferSize, supersampling, type PackedScene } from '../tracer/index.ts';
 import type { BrowserPool } from '../workers/browser-pool.ts';
-import { planScene, type RenderHandle } from '../workers/tile-pool.ts';
+import { planScene, tileWeigher, type RenderHandle } from '../workers/tile-pool.ts';
 
 /** One export's render under way. */
 export interface ExportRender {
@@ -23,8 +24,7 @@ export interface ExportRender {
 export function renderOffScreen(pool: BrowserPool, packed: PackedScene, onWorkerError: (message: string) => void): ExportRender {
   const buffer = sampleBufferSize(packed);
   const samples = new SampleImage(buffer.width, buffer.height);
-  const refineWeight = refineSampleWeight(packed);
-  const weight = (tile: Tile) => sampleCount(tile) * (tile.pass === REFINE_PASS ? refineWeight : 1);
+  const weight = tileWeigher(packed);
   const totalWeight = planScene(packed).reduce((sum, tile) => sum + weight(tile), 0);
   let doneWeight = 0;
   const handle: RenderHandle = pool.render(packed, {

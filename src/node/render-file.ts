@@ -3,9 +3,9 @@
  * browser. The image does not depend on the number of workers.
  */
 
-import { REFINE_PASS, SampleImage, refineSampleWeight, sampleBufferSize, sampleCount, type PackedScene, type RayCounts, type Tile } from '../tracer/index.ts';
+import { SampleImage, sampleBufferSize, type PackedScene, type RayCounts, type Tile } from '../tracer/index.ts';
 import type { TileReport } from '../workers/protocol.ts';
-import { planScene, type RenderStats, type TilePool } from '../workers/tile-pool.ts';
+import { planScene, tileWeigher, type RenderStats, type TilePool } from '../workers/tile-pool.ts';
 import { createNodePool } from './node-pool.ts';
 import type { RgbaImage } from './png.ts';
 import { shownImage } from './render-image.ts';
@@ -48,8 +48,7 @@ export interface TraceOptions {
 /** Traces tiles of `packed` on `pool`, handing each to `onTile`; resolves to the pool's statistics. */
 export function traceOnPool(pool: TilePool, packed: PackedScene, options: TraceOptions = {}): Promise<RenderStats> {
   const tiles = options.tiles ?? planScene(packed);
-  const refineWeight = refineSampleWeight(packed);
-  const weight = (tile: Tile) => sampleCount(tile) * (tile.pass === REFINE_PASS ? refineWeight : 1);
+  const weight = tileWeigher(packed);
   const totalWeight = tiles.reduce((sum, tile) => sum + weight(tile), 0);
   const passes = tiles.reduce((most, tile) => Math.max(most, tile.pass + 1), 0);
   let doneWeight = 0;

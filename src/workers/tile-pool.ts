@@ -76,11 +76,13 @@ export const DEFAULT_TILE_DEADLINES: TileDeadlines = { initialMs: 30_000, factor
 export const HUNG_WORKER = 'a worker hung';
 
 /**
- * A tile's samples as its deadline and the measured rate count them: a sample of the adaptive
- * refine pass may cost many of the earlier passes' (`refineSampleWeight`).
+ * A tile's samples as deadlines, progress and the measured rate count them: a sample of the
+ * adaptive refine pass may cost many of the earlier passes' (`refineSampleWeight`). Returns the
+ * weighing of `packed`'s tiles, its refine weight worked out once.
  */
-function tileWeight(packed: PackedScene, tile: Tile): number {
-  return sampleCount(tile) * (tile.pass === REFINE_PASS ? refineSampleWeight(packed) : 1);
+export function tileWeigher(packed: PackedScene): (tile: Tile) => number {
+  const refineWeight = refineSampleWeight(packed);
+  return (tile) => sampleCount(tile) * (tile.pass === REFINE_PASS ? refineWeight : 1);
 }
 
 /** Every tile of a scene's frame, in the order the pool hands them out. */
@@ -233,7 +235,7 @@ export class TilePool {
           slot.scene = render.packed;
         }
         if (slot.inFlight.length === 0) slot.headSince = performance.now();
-        slot.inFlight.push({ renderId: render.id, job, samples: tileWeight(render.packed, render.tiles[job]) });
+        slot.inFlight.push({ renderId: render.id, job, samples: tileWeigher(render.packed)(render.tiles[job]) });
         render.attempts[job]++;
         slot.port.post({ type: 'tile', renderId: render.id, jobId: job, tile: render.tiles[job] });
       }
