@@ -7,6 +7,7 @@
 import { HighlightStyle, StreamLanguage, type StringStream } from '@codemirror/language';
 import { tags } from '@lezer/highlight';
 import { blockSpec, keySpec, type BlockName, type KeySpec } from '../scene-lang/index.ts';
+import { COLOUR_WORD, DECIMAL_WORD } from '../scene-lang/value-words.ts';
 
 interface RtState {
   /** The block being read: its name, 'unknown', or null outside every block. */
@@ -19,20 +20,18 @@ interface RtState {
   key: KeySpec | undefined;
 }
 
-const NUMBER = /^[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?$/;
-const COLOUR = /^[0-9a-fA-F]{6}$/;
 const WORD = /^[^\s#{}]+/;
 
 function valueToken(word: string, key: KeySpec | undefined): string | null {
   switch (key?.kind) {
     case 'colour':
-      return COLOUR.test(word) ? 'color' : 'invalid';
+      return COLOUR_WORD.test(word) ? 'color' : 'invalid';
     case 'choice':
       return 'atom';
     case undefined:
-      return COLOUR.test(word) && !NUMBER.test(word) ? 'color' : NUMBER.test(word) ? 'number' : null;
+      return COLOUR_WORD.test(word) && !DECIMAL_WORD.test(word) ? 'color' : DECIMAL_WORD.test(word) ? 'number' : null;
     default:
-      return NUMBER.test(word) ? 'number' : 'invalid';
+      return DECIMAL_WORD.test(word) ? 'number' : 'invalid';
   }
 }
 

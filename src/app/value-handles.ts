@@ -7,6 +7,7 @@
 
 import type { Extension } from '@codemirror/state';
 import { Decoration, EditorView, ViewPlugin, WidgetType, type DecorationSet, type ViewUpdate } from '@codemirror/view';
+import { COLOUR_DIGITS_IN_TEXT } from '../scene-lang/value-words.ts';
 import { enclosingBlock } from './enclosing-block.ts';
 import type { TextPreview } from './text-preview.ts';
 import { colourText, inputColour, scrubNumber, scrubbable, valueTokens, type ValueToken } from './value-tokens.ts';
@@ -53,7 +54,7 @@ function swatches(view: EditorView): DecorationSet {
   for (const { from, to } of view.visibleRanges) {
     for (let pos = from; pos <= to; ) {
       const line = view.state.doc.lineAt(pos);
-      if (/[0-9A-Fa-f]{6}/.test(line.text)) {
+      if (COLOUR_DIGITS_IN_TEXT.test(line.text)) {
         for (const token of tokensOfLine(view, line.from)) {
           if (token.kind === 'colour') marks.push(Decoration.widget({ widget: new SwatchWidget(token.text), side: -1 }).range(token.from));
         }

@@ -5,6 +5,7 @@
  */
 
 import { keySpec, type BlockName, type ValueKind } from '../scene-lang/keys.ts';
+import { COLOUR_WORD, DECIMAL_WORD } from '../scene-lang/value-words.ts';
 
 /** A value token of a line: its offsets in the document and its kind. */
 export interface ValueToken {
@@ -14,8 +15,6 @@ export interface ValueToken {
   readonly kind: ValueKind;
 }
 
-const COLOUR = /^[0-9A-Fa-f]{6}$/;
-const DECIMAL = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
 /** Kinds whose values are numbers a drag can scrub. */
 const SCRUBBED: ReadonlySet<ValueKind> = new Set(['number', 'percent', 'degrees', 'integer']);
 
@@ -34,7 +33,7 @@ export function valueTokens(line: string, lineFrom: number, block: BlockName): V
   const out: ValueToken[] = [];
   for (const word of words.slice(1)) {
     const text = word[0];
-    const fits = spec.kind === 'colour' ? COLOUR.test(text) : DECIMAL.test(text);
+    const fits = spec.kind === 'colour' ? COLOUR_WORD.test(text) : DECIMAL_WORD.test(text);
     if (fits) out.push({ from: lineFrom + word.index!, to: lineFrom + word.index! + text.length, text, kind: spec.kind });
   }
   return out;

@@ -20,6 +20,7 @@ import { KEYS as KEY_TABLE, MAX_SCENE_LENGTH, describeExpected, keySpec, type Bl
 import * as keyLookup from './key-lookup.ts';
 import type { KeyLookup } from './key-lookup.ts';
 import { LineTokens } from './line-tokens.ts';
+import { HASH_COLOUR } from './value-words.ts';
 import { nearestKey } from './key-suggestion.ts';
 import { SceneParse, SegmentTable, type ParseResult, type SegmentProblems } from './scene-parse.ts';
 
@@ -87,7 +88,7 @@ function nothingMessage(spec: KeySpec, text: string, keyTo: number): string {
   while (text[at] === ' ' || text[at] === '\t') at++;
   if (text[at] !== '#') return `${expects(spec)}, got nothing`;
   if (spec.kind === 'colour') {
-    const written = /^#([0-9A-Fa-f]{6})\b/.exec(text.slice(at, at + 8));
+    const written = HASH_COLOUR.exec(text.slice(at, at + 8));
     return `\`#\` starts a comment: write colours without it${written ? ` (${spec.key} ${written[1]})` : ''}; ${expects(spec)}`;
   }
   return `${expects(spec)}, got nothing: \`#\` starts a comment, so what follows it on the line is not read`;
