@@ -11,7 +11,7 @@
  * image on the page are left as they were.
  */
 
-import { MAX_IMAGE_SIDE, largestWidth, resizedSettings, type ImageResize, type SizedScene } from '../scene-lang/index.ts';
+import { MAX_IMAGE_SIDE, MAX_TRACED_SAMPLES_SIDE, largestWidth, resizedSettings, type ImageResize, type SizedScene } from '../scene-lang/index.ts';
 import { sizedSceneOf, type PackedScene } from '../tracer/index.ts';
 import type { BrowserPool } from '../workers/browser-pool.ts';
 import { RenderCancelled } from '../workers/tile-pool.ts';
@@ -129,7 +129,7 @@ export class ExportDialog {
     if (this.quality.selectedOptions[0]?.disabled) this.quality.value = 'scene';
     const settings = resizedSettings(scene, resize);
     const u = resize.supersample ?? scene.supersample;
-    const limit = `at most ${largestWidth(scene, u)} px wide at this quality (sides up to ${MAX_IMAGE_SIDE} px, 8192² traced samples)`;
+    const limit = `at most ${largestWidth(scene, u)} px wide at this quality (sides up to ${MAX_IMAGE_SIDE} px, ${MAX_TRACED_SAMPLES_SIDE}² traced samples)`;
     if ('error' in settings) {
       this.summary.textContent = `From ${scene.width} × ${scene.height} px; ${limit}.`;
       this.showProblem(settings.error);

@@ -11,8 +11,14 @@ import type { BlockReader } from './block-reader.ts';
 import { Mentions, PORTAL } from './item-keys.ts';
 import type { ItemTemplates } from './item-templates.ts';
 
+/** The side of the square of samples one render may trace at most (`MAX_TRACED_SAMPLES`). */
+export const MAX_TRACED_SAMPLES_SIDE = 8192;
+
 /** The most samples one render may trace (8192² — about 200 MB of 8-bit RGB samples). */
-export const MAX_TRACED_SAMPLES = 8192 * 8192;
+export const MAX_TRACED_SAMPLES = MAX_TRACED_SAMPLES_SIDE * MAX_TRACED_SAMPLES_SIDE;
+
+/** The limit as messages name it: `67108864 (8192×8192)`. */
+export const TRACED_SAMPLES_LIMIT_TEXT = `${MAX_TRACED_SAMPLES} (${MAX_TRACED_SAMPLES_SIDE}×${MAX_TRACED_SAMPLES_SIDE})`;
 
 /**
  * Warns where `refract_index` cannot bend anything: on an opaque item (opacity 100 and no
@@ -105,7 +111,7 @@ export function checkHighdef(
     sink.error(
       at(0).from,
       at(0).to,
-      `the image is traced at ${buffer.width}×${buffer.height} samples (width·u × height·u), more than the limit of ${MAX_TRACED_SAMPLES} (8192×8192)`,
+      `the image is traced at ${buffer.width}×${buffer.height} samples (width·u × height·u), more than the limit of ${TRACED_SAMPLES_LIMIT_TEXT}`,
     );
   }
 }

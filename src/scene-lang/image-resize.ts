@@ -9,7 +9,7 @@
  */
 
 import { MAX_IMAGE_SIDE, MAX_SAMPLING_GRID } from './keys.ts';
-import { MAX_TRACED_SAMPLES } from './compile-checks.ts';
+import { MAX_TRACED_SAMPLES, TRACED_SAMPLES_LIMIT_TEXT } from './compile-checks.ts';
 import { bufferScale, bufferSize, type Scene } from './scene-graph.ts';
 
 /** The size asked for: `scale` times the scene's own, or a width (the height follows the aspect). */
@@ -76,7 +76,7 @@ export function resizedSettings(scene: SizedScene, resize: ImageResize): Resized
     return {
       error:
         `${describeSize(size)} of the ${from} image with highdef ${supersample} traces ${buffer.width}×${buffer.height} samples, ` +
-        `more than the limit of ${MAX_TRACED_SAMPLES} (8192×8192) (here: a width of at most ${largestWidth(scene, supersample)}, or a lower highdef)`,
+        `more than the limit of ${TRACED_SAMPLES_LIMIT_TEXT} (here: a width of at most ${largestWidth(scene, supersample)}, or a lower highdef)`,
     };
   }
   return { width, height, distscreen: (scene.distscreen * width) / scene.width, supersample };

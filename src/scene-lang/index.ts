@@ -7,7 +7,7 @@ export { buildScene, buildParsedScene, buildSceneWith, type BuiltScene, type Ass
 export { SceneDocument, type TextChange } from './document.ts';
 export { compile, type CompileOptions, type CompileResult } from './compile.ts';
 export { CompileCache, MAX_DRAWN_ITEMS } from './item-templates.ts';
-export { MAX_TRACED_SAMPLES } from './compile-checks.ts';
+export { MAX_TRACED_SAMPLES, MAX_TRACED_SAMPLES_SIDE } from './compile-checks.ts';
 export {
   textureRequests,
   meshRequests,
