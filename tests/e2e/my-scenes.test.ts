@@ -279,6 +279,13 @@ describe('defect 5: after Share', () => {
   });
 });
 
+/** The type of the next dialog `page` opens, once it has been accepted (for a beforeunload: the page closes). */
+function answerLeaving(page: Page): Promise<string> {
+  return new Promise<string>((resolve, reject) => page.once('dialog', (dialog) => {
+    dialog.accept().then(() => resolve(dialog.type()), reject);
+  }));
+}
+
 describe('failing storage', () => {
   it('without IndexedDB, own scenes work for the session with one message, and closing the tab asks first', async () => {
     const context = await app.browser.newContext({ viewport: { width: 1400, height: 860 }, acceptDownloads: true });
@@ -295,11 +302,10 @@ describe('failing storage', () => {
     expect(await itemNames(page)).toEqual(['untitled']);
     await typeAtEnd(page, '\n# kept in memory only\n');
     expect(await editorText(page)).toContain('# kept in memory only');
-    const asked = new Promise<string>((resolve) => page.once('dialog', (dialog) => {
-      resolve(dialog.type());
-      void dialog.dismiss();
-    }));
-    await page.close({ runBeforeUnload: true });
+    // The question is answered (leave) before anything else closes: a context closed under an
+    // open beforeunload dialog can take the browser with it, and the next tests' contexts.
+    const asked = answerLeaving(page);
+    await Promise.all([page.waitForEvent('close', { timeout: 10_000 }), page.close({ runBeforeUnload: true })]);
     expect(await asked).toBe('beforeunload');
     await context.close();
   });
@@ -327,11 +333,8 @@ describe('failing storage', () => {
     await waitForState(refusing, 'done');
     await typeAtEnd(refusing, '\n# refused\n');
     await refusing.locator('#messages .message.error', { hasText: 'storage refused your edits' }).waitFor();
-    const asked = new Promise<string>((resolve) => refusing.once('dialog', (dialog) => {
-      resolve(dialog.type());
-      void dialog.dismiss();
-    }));
-    await refusing.close({ runBeforeUnload: true });
+    const asked = answerLeaving(refusing);
+    await Promise.all([refusing.waitForEvent('close', { timeout: 10_000 }), refusing.close({ runBeforeUnload: true })]);
     expect(await asked).toBe('beforeunload');
     // It closes (a question, dismissed, would keep it open and fail this wait).
     await Promise.all([page.waitForEvent('close', { timeout: 10_000 }), page.close({ runBeforeUnload: true })]);

@@ -1,11 +1,13 @@
 /**
  * The built app served (`vite preview`) and a headless Chromium launched for one test file, both
  * closed after it: `const app = servedApp();` at the top of the file, then `app.server.url` and
- * `app.browser` in its tests.
+ * `app.browser` in its tests. Each test closes only what it opened (its contexts); should one still
+ * take the browser down (a crash), the next test gets a new browser, so that only the test at fault
+ * fails.
  */
 
 import type { Browser } from 'playwright';
-import { afterAll, beforeAll } from 'vitest';
+import { afterAll, beforeAll, beforeEach } from 'vitest';
 import { launchChromium } from '../../../scripts/support/chromium.ts';
 import { startPreview, type PreviewServer } from '../../../scripts/support/preview-server.ts';
 
@@ -19,6 +21,9 @@ export function servedApp(): ServedApp {
   beforeAll(async () => {
     app.server = await startPreview();
     app.browser = await launchChromium();
+  });
+  beforeEach(async () => {
+    if (!app.browser.isConnected()) app.browser = await launchChromium();
   });
   afterAll(async () => {
     await app.browser?.close();
