@@ -7,7 +7,7 @@
 import type { Text } from '@codemirror/state';
 import type { Diagnostic } from '../scene-lang/index.ts';
 import { BrowserPool } from '../workers/browser-pool.ts';
-import { TRACE_ENGINES, isTraceEngine } from '../tracer/kernel/engine.ts';
+import { TRACE_ENGINES, engineAvailable, isTraceEngine } from '../tracer/kernel/engine.ts';
 import { CanvasFit } from './canvas-fit.ts';
 import { attachCanvasZoom } from './canvas-zoom.ts';
 import { ProblemsPanel } from './problems-panel.ts';
@@ -100,14 +100,20 @@ const toldTooLarge = new Set<string>();
 
 let current: GalleryScene = findScene(DEFAULT_SCENE) ?? GALLERY[0];
 
-/** `?engine=simd|scalar|js` makes every worker trace with that engine (a test hook: docs/browser-app.md). */
+/**
+ * `?engine=simd|scalar|js` makes every worker trace with that engine (a test hook: docs/browser-app.md),
+ * if this page can run it (the CLI's `--engine` rule); an unknown or unavailable one is reported and ignored.
+ */
 const forcedEngine = new URLSearchParams(location.search).get('engine');
+const usableEngine = forcedEngine !== null && isTraceEngine(forcedEngine) && engineAvailable(forcedEngine) ? forcedEngine : undefined;
 const pool = new BrowserPool({
   onWorkerFailure: (reason) => showMessage('error', `A trace worker failed and was replaced: ${reason}`),
-  engine: forcedEngine !== null && isTraceEngine(forcedEngine) ? forcedEngine : undefined,
+  engine: usableEngine,
 });
 if (forcedEngine !== null && !isTraceEngine(forcedEngine)) {
   showMessage('error', `?engine=${forcedEngine} is not an engine (${TRACE_ENGINES.join(', ')}): the workers choose their fastest`);
+} else if (forcedEngine !== null && usableEngine === undefined) {
+  showMessage('error', `?engine=${forcedEngine} cannot run here (this page's WebAssembly lacks what it needs, or may not be compiled): the workers choose their fastest`);
 }
 const status = new RenderStatus(element('#render-status'));
 const gallery = new Gallery(element('#gallery'), GALLERY, (scene) => loadDraft(scene.key) !== null);

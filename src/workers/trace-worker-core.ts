@@ -14,6 +14,8 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
   let packed: PackedScene | null = null;
   let tracer: TileTracer | null = null;
   let engine: TraceEngine = 'js';
+  /** Why this render's tracer could not be made (a build that cannot run here, a layout mismatch, memory that cannot grow), or null. */
+  let tracerFailure: string | null = null;
   return (message) => {
     if (message.type === 'scene') {
       renderId = message.renderId;
@@ -23,10 +25,22 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
       if (message.packed) {
         packed = message.packed;
         engine = message.engine ?? defaultEngine();
-        tracer = createTileTracer(packed, engine);
+        // A tracer that cannot be made must not end the worker (the pool would replace it, fail
+        // again, and end the render "a worker died"): each tile of the render says why instead.
+        try {
+          tracer = createTileTracer(packed, engine);
+          tracerFailure = null;
+        } catch (error) {
+          tracer = null;
+          tracerFailure = `the ${engine} tracer could not start: ${error instanceof Error ? error.message : String(error)}`;
+        }
       } else {
         tracer?.restart();
       }
+      return;
+    }
+    if (message.renderId === renderId && tracerFailure !== null) {
+      post({ type: 'tile-failed', renderId, jobId: message.jobId, message: tracerFailure }, []);
       return;
     }
     if (message.renderId !== renderId || tracer === null) {

@@ -66,6 +66,19 @@ describe('a page that may not compile WebAssembly', () => {
       await page.context().close();
     }
   }, 240_000);
+
+  it('reports an ?engine= it cannot run and falls back to the one it can', async () => {
+    const page = await openApp(browser, `${strict.url}?engine=simd`, 'portals');
+    try {
+      const done = await status(page);
+      expect(done.state).toBe('done');
+      expect(done.engine).toBe('js');
+      expect(await page.locator('#messages .message.error', { hasText: '?engine=simd cannot run here' }).count()).toBe(1);
+      expect(differingBytes(await canvasPixels(page), await cliImage('portals'))).toBe(0);
+    } finally {
+      await page.context().close();
+    }
+  }, 240_000);
 });
 
 describe('?engine= on a page that can run every engine', () => {
