@@ -430,18 +430,28 @@ window.addEventListener('hashchange', () => openFragment(location.hash));
 // Another tab saved a draft of the scene open here: say so and let the user choose, rather than
 // let the next keystroke in either tab overwrite the other silently.
 let otherTabNotice: HTMLElement | null = null;
+// An own scene's draft is dropped once its record is in IndexedDB: a removal there is no revert,
+// but a sign to read the record again, which has the other tab's text if it is newer than ours.
 window.addEventListener('storage', (event) => {
   if (event.storageArea !== null && event.storageArea !== pageStorage()) return;
   if (draftKeyOf(event.key) !== current.key) return;
   const scene = current;
-  const theirs = event.newValue ?? scene.original;
+  if (isOwnScene(scene) && event.newValue === null) {
+    void myScenes.scenes.storedSince(scene).then((stored) => stored && current === scene && offerOtherTabText(scene, stored.text));
+    return;
+  }
+  offerOtherTabText(scene, event.newValue ?? scene.original);
+});
+
+/** Another tab's text `theirs` for `scene`, open here: the user chooses which to keep. */
+function offerOtherTabText(scene: GalleryScene, theirs: string): void {
   if (theirs === editor.text) return;
   otherTabNotice?.remove();
   otherTabNotice = showMessage('notice', `${scene.name}.rt was changed in another tab.`, [
     ['Use the other tab’s text', () => current === scene && editor.replaceText(theirs)],
     ['Keep mine', () => current === scene && saveDraft(scene, editor.text)],
   ]);
-});
+}
 
 const isolated = globalThis.crossOriginIsolated === true && typeof SharedArrayBuffer === 'function';
 element('#environment').textContent =

@@ -154,6 +154,15 @@ export class OwnScenes {
     void this.write(scene);
   }
 
+  /**
+   * The record of `scene` as stored now, when another tab wrote it since this tab's copy (a later
+   * `modified`); else null. Another tab's write drops its draft, so a draft's removal says only "look".
+   */
+  async storedSince(scene: OwnScene): Promise<StoredScene | null> {
+    const stored = await this.store.get(scene.id);
+    return stored !== null && stored.modified > scene.record.modified ? stored : null;
+  }
+
   private async write(scene: OwnScene): Promise<void> {
     const record = scene.record;
     const outcome = await this.store.put(record);

@@ -3,7 +3,7 @@
  * over the IndexedDB API, one object store of records by id. Every call resolves; none throws.
  * Where IndexedDB is missing, blocked (a private window, a policy), broken or full, a call
  * resolves to a failure with a reason for the user, and the page keeps the scenes in memory for
- * the session (see `UserScenes`), as the drafts do when localStorage refuses them.
+ * the session (see `OwnScenes`), as the drafts do when localStorage refuses them.
  */
 
 /** One scene of the user's, as stored. */
@@ -93,6 +93,15 @@ export class SceneStore {
       return { scenes: scenes.sort((a, b) => a.created - b.created) };
     } catch (error) {
       return { reason: reasonOf(error) };
+    }
+  }
+
+  /** The stored scene of `id`, or null when there is none or the store cannot be read. */
+  async get(id: string): Promise<StoredScene | null> {
+    try {
+      return ((await this.run('readonly', (store) => store.get(id) as IDBRequest<StoredScene | undefined>)) ?? null);
+    } catch {
+      return null;
     }
   }
 

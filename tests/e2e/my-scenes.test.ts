@@ -286,6 +286,35 @@ function answerLeaving(page: Page): Promise<string> {
   }));
 }
 
+describe('two tabs', () => {
+  it('an own scene open in both is offered the other tab’s newest text, not the one it opened with, once that tab stored it', async () => {
+    const first = await openApp(app.browser, app.server.url, 'welcome');
+    await first.getByRole('button', { name: 'New', exact: true }).click();
+    await first.waitForFunction(() => location.hash.startsWith('#my='));
+    await renderedNewest(first);
+    await storedWhen(first, (scenes) => scenes.length === 1);
+    const second = await reopened(first.context(), first.url());
+    const noDraft = () => !Object.keys(localStorage).some((key) => key.startsWith('rt-studio.draft.my:'));
+    // The second tab's text differs from the one it opened with.
+    await typeAtEnd(second, '\n# from the second tab\n');
+    await storedWhen(second, (scenes) => scenes[0].text.includes('# from the second tab'));
+    await second.waitForFunction(noDraft);
+    await typeAtEnd(first, '\n# from the first tab\n');
+    // Stored in IndexedDB, and the draft then dropped: its removal reaches the second tab too.
+    await storedWhen(first, (scenes) => scenes[0].text.includes('# from the first tab'));
+    await first.waitForFunction(noDraft);
+    const notice = second.locator('#messages .message.notice', { hasText: 'was changed in another tab' });
+    await notice.waitFor();
+    // Whatever the removal's event did (read the record again, asynchronously) has had time to end.
+    await second.waitForTimeout(500);
+    expect(await notice.count()).toBe(1);
+    await notice.getByRole('button', { name: 'Use the other tab’s text', exact: true }).click();
+    expect(await editorText(second)).toBe(await editorText(first));
+    expect(await editorText(second)).toContain('# from the first tab');
+    await first.context().close();
+  });
+});
+
 describe('failing storage', () => {
   it('without IndexedDB, own scenes work for the session with one message, and closing the tab asks first', async () => {
     const context = await app.browser.newContext({ viewport: { width: 1400, height: 860 }, acceptDownloads: true });
