@@ -331,7 +331,6 @@ function showScene(scene: GalleryScene): void {
   const revision = fresh ? language.open(scene.key, draft ?? scene.original, scene.path) : language.show(scene.key, scene.path);
   editor.open(scene.key, draft ?? scene.original);
   editorElement.dataset.revision = String(revision);
-  sceneLabel.textContent = `${scene.name}.rt`;
   myScenes.shown(scene);
   gallery.select(scene.key);
   // A draft is kept only while it differs from the original; a kept editor state is compared afresh.

@@ -117,7 +117,7 @@ export class MyScenes {
     if (isOwnScene(scene)) this.scenes.kept(scene, text());
   }
 
-  /** `scene` is now shown: the badge says whether it is the user's own, and the list marks it. */
+  /** `scene` is now shown (opened or renamed): its label, the title, the badge saying whether it is the user's own, and the list's mark. */
   shown(scene: GalleryScene): void {
     const own = isOwnScene(scene);
     this.badge.hidden = !own;
