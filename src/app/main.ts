@@ -209,10 +209,13 @@ const picker = new CanvasPicker(canvas, editor, status, new ItemOutline(element<
 
 // By hand (issue 20): camera and item gestures on the image, colour swatches and number
 // scrubbing in the editor; their steps are rendered, not put in the editor, until they end.
-const textPreview = new TextPreview(editor.view, (changes): number => {
+// A gesture's step is an explicit request to see the view: it is rendered whatever Live says
+// (else, with Live off, nothing showed and each frame waited its 1 s); the committed edit is
+// rendered as Live decides, through the editor's onChange.
+const textPreview = new TextPreview(editor.view, (changes, shown): number => {
   const revision: number = language.edit(textChanges(changes));
   picker.edited(revision, changes.desc);
-  if (live.on) rayTrace('edit');
+  if (shown) rayTrace('edit');
   return revision;
 });
 new CameraGestures(canvas, element('#render-status'), { view: editor.view, picker, preview: textPreview });

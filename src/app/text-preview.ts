@@ -17,12 +17,15 @@ export class TextPreview {
   private previewed: Text | null = null;
 
   /**
-   * `render(changes)` renders the text shown changed by `changes`, without the editor (the
-   * language worker's copy and the picker follow), and returns the new revision.
+   * `render(changes, shown)` hands on the text shown changed by `changes`, without the editor (the
+   * language worker's copy and the picker follow), and returns the new revision. `shown` says
+   * whether it is to be rendered whatever Live says: a step, or the way back of a cancelled
+   * preview, is; the way back before a commit is not, since the committed edit follows at once
+   * and is rendered as Live decides (with Live off the image keeps the last step).
    */
   constructor(
     private readonly view: EditorView,
-    private readonly render: (changes: ChangeSet) => number,
+    private readonly render: (changes: ChangeSet, shown: boolean) => number,
   ) {}
 
   /** The text being rendered while a preview runs (the editor still holds the text it started from), or null. */
@@ -52,7 +55,7 @@ export class TextPreview {
     this.applied = changes;
     if (step.empty) return -1;
     this.previewed = changes.apply(base);
-    return this.render(step);
+    return this.render(step, true);
   }
 
   /**
@@ -64,18 +67,23 @@ export class TextPreview {
     const base = this.base;
     if (!base) return;
     const changes = edits ? ChangeSet.of(edits, base.length) : this.applied;
-    this.cancel();
+    this.restore(false);
     if (changes && !changes.empty && this.view.state.doc === base) this.view.dispatch({ changes, userEvent });
   }
 
   /** Ends the preview with nothing written: the renderer goes back to the editor's text. */
   cancel(): void {
+    this.restore(true);
+  }
+
+  /** Takes the renderer back to the editor's text; `shown`: see the constructor. */
+  private restore(shown: boolean): void {
     const base = this.base;
     if (!base) return;
     const back = this.applied?.invert(base);
     this.base = null;
     this.applied = null;
     this.previewed = null;
-    if (back && !back.empty) this.render(back);
+    if (back && !back.empty) this.render(back, shown);
   }
 }

@@ -101,6 +101,33 @@ describe('moving the camera by hand', () => {
     }
   });
 
+  it('with Live off, a drag still renders its steps (a gesture asks to see the view)', async () => {
+    const page = await openApp(app.browser, app.server.url, 'welcome');
+    try {
+      await page.getByRole('checkbox', { name: 'Live' }).uncheck();
+      const opened = await canvasPixels(page);
+      const openedRevision = await page.$eval('#render-status', (e) => Number((e as HTMLElement).dataset.revision));
+      const from = await clientOf(page, 240, 200);
+      await page.mouse.move(from.x, from.y);
+      await page.mouse.down();
+      for (let i = 1; i <= 10; i++) {
+        await page.mouse.move(from.x + i * 8, from.y + i * 3);
+        await page.waitForTimeout(30);
+      }
+      // Still dragging: a step of the gesture has been rendered, though Live is off.
+      await page.waitForFunction((revision) => {
+        const status = (document.querySelector('#render-status') as HTMLElement).dataset;
+        return status.trigger === 'edit' && Number(status.revision) > revision && status.state === 'done';
+      }, openedRevision, { timeout: 20_000 });
+      expect(await dragging(page)).toBe('orbit');
+      expect(differingBytes(opened, await canvasPixels(page))).toBeGreaterThan(0);
+      await page.mouse.up();
+      expect(await editorText(page)).not.toBe(welcomeText);
+    } finally {
+      await page.context().close();
+    }
+  });
+
   it('Shift-drag and the middle button pan; the wheel dollies; each one undo step', async () => {
     const page = await openApp(app.browser, app.server.url, 'welcome');
     try {

@@ -23,8 +23,10 @@ describe('TextPreview', () => {
     const editor = fakeEditor('eye { coords 1 2 3 }');
     let rendered: Text = editor.state.doc;
     let revision = 0;
-    const preview = new TextPreview(editor as unknown as EditorView, (changes: ChangeSet) => {
+    const shown: boolean[] = [];
+    const preview = new TextPreview(editor as unknown as EditorView, (changes: ChangeSet, show: boolean) => {
       rendered = changes.apply(rendered);
+      shown.push(show);
       return ++revision;
     });
     preview.begin();
@@ -41,19 +43,26 @@ describe('TextPreview', () => {
     expect(editor.state.doc.toString()).toBe('eye { coords 7 2 -4.5 }');
     expect(rendered.toString()).toBe('eye { coords 1 2 3 }');
     expect(preview.text).toBe(null);
+    // Each step is to be rendered whatever Live says; the way back before the commit is not (the
+    // committed edit follows, rendered as Live decides).
+    expect(shown).toEqual([true, true, false]);
   });
 
   it('cancel leaves the editor alone and brings the renderer back', () => {
     const editor = fakeEditor('item { radius 40 }');
     let rendered: Text = editor.state.doc;
-    const preview = new TextPreview(editor as unknown as EditorView, (changes: ChangeSet) => {
+    const shown: boolean[] = [];
+    const preview = new TextPreview(editor as unknown as EditorView, (changes: ChangeSet, show: boolean) => {
       rendered = changes.apply(rendered);
+      shown.push(show);
       return 1;
     });
     preview.begin();
     preview.step([{ from: 14, to: 16, insert: '45' }]);
     preview.cancel();
     expect(rendered.toString()).toBe('item { radius 40 }');
+    // A cancelled preview's way back is shown: the image returns to the editor's text.
+    expect(shown).toEqual([true, true]);
     expect(editor.transactions).toBe(0);
     expect(preview.active).toBe(false);
   });
