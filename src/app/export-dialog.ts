@@ -24,10 +24,13 @@ import './export.css';
 export interface ExportHost {
   /** The text being edited, the path its textures resolve against, and the scene's name (for the file). */
   scene(): { readonly text: string; readonly path: string; readonly name: string };
-  /** Stops the on-screen render if one is running; whether one was (it is then resumed). */
+  /**
+   * Stops the on-screen render if one is running and keeps further ones from starting while the
+   * export holds the pool; whether one was running.
+   */
   pauseRender(): boolean;
-  /** Renders the scene on screen again, after an export that paused it. */
-  resumeRender(): void;
+  /** The export is over: the renders asked for meanwhile run, or the paused one (`wasRunning`) again. */
+  resumeRender(wasRunning: boolean): void;
 }
 
 /** Where the dialog stands: the `data-state` test hook of `dialog#export`. */
@@ -213,7 +216,7 @@ export class ExportDialog {
     }
     this.setState(...outcome);
     this.preview();
-    if (resume) this.host.resumeRender();
+    this.host.resumeRender(resume);
   }
 
   /** Stops the export under way, if any (nothing is saved). */

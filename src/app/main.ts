@@ -393,12 +393,11 @@ new ReferencePanel(element('#reference'), element<HTMLButtonElement>('#reference
 // Export…: the scene as a PNG at any size (the on-screen render pauses while it traces).
 const exporter = new ExportDialog(element<HTMLDialogElement>('dialog#export'), pool, {
   scene: () => ({ text: editor.text, path: current.path, name: current.name }),
-  pauseRender: () => {
-    const running = controller.running;
-    controller.stop();
-    return running;
+  // While the export holds the pool, renders asked for (Back, a hash change, Ray Trace) wait for it.
+  pauseRender: () => controller.hold(),
+  resumeRender: (wasRunning) => {
+    if (!controller.release() && wasRunning) rayTrace('button');
   },
-  resumeRender: () => rayTrace('button'),
 });
 element('#export-open').addEventListener('click', () => exporter.open());
 

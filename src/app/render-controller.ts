@@ -77,6 +77,9 @@ export class RenderController {
   private generation = 0;
   private active: ActiveRender | null = null;
   private compiling = false;
+  /** While `hold` lends the pool out; `waiting` is the newest render asked for meanwhile. */
+  private held = false;
+  private waiting: { trigger: RenderTrigger; startedAt: number } | null = null;
   private readonly context: CanvasRenderingContext2D;
   private readonly estimator = new RenderEstimator(pageStorage());
   /** Item ids of an earlier render, reused by the next render of the same size (unless the finished image holds them). */
@@ -112,10 +115,35 @@ export class RenderController {
   }
 
   /**
+   * The pool is lent to another render (an export, which a render of this controller would
+   * cancel): stops the render under way, and until `release` renders asked for wait, the newest
+   * kept. Whether one was running.
+   */
+  hold(): boolean {
+    const running = this.running;
+    this.stop();
+    this.held = true;
+    return running;
+  }
+
+  /** The pool is back: runs the newest render asked for while held, if any; whether it did. */
+  release(): boolean {
+    this.held = false;
+    const waiting = this.waiting;
+    this.waiting = null;
+    if (waiting) void this.start(waiting.trigger, waiting.startedAt);
+    return waiting !== null;
+  }
+
+  /**
    * Renders the newest text; `trigger` says what asked (for the status hooks) and `startedAt` is
    * the `performance.now()` of the click, key or edit that did.
    */
   async start(trigger: RenderTrigger, startedAt = performance.now()): Promise<void> {
+    if (this.held) {
+      this.waiting = { trigger, startedAt };
+      return;
+    }
     const generation = ++this.generation;
     // Tiles of the old text that arrived but are not on the canvas yet stay off it: once newer
     // text is asked for, only its render paints (and a keystroke's task does no painting).

@@ -118,6 +118,31 @@ describe('Export…', () => {
     await page.context().close();
   });
 
+  it('is not cancelled by a scene opened meanwhile (a hash change): that scene renders after it', async () => {
+    const page = await openApp(app.browser, app.server.url, 'welcome');
+    const exporter = await openExport(page);
+    // 960×720 with 2×2 rays per pixel: 2.8 M samples, long enough to change the hash under it.
+    await exporter.getByRole('radio', { name: '2×' }).check();
+    await exporter.getByRole('combobox', { name: 'Quality' }).selectOption('2');
+    const download = page.waitForEvent('download', { timeout: 120_000 });
+    await exporter.getByRole('button', { name: 'Export PNG' }).click();
+    await page.waitForFunction(() => (document.querySelector('#export-progress') as HTMLProgressElement).value > 0, undefined, { timeout: 60_000 });
+    await page.evaluate(() => {
+      location.hash = '#glass';
+    });
+    await page.waitForFunction(() => document.querySelector('#scene-name')?.textContent === 'glass.rt');
+    await page.waitForFunction(() => ['done', 'stopped', 'failed'].includes((document.querySelector('dialog#export') as HTMLElement).dataset.state!), undefined, { timeout: 120_000 });
+    expect(await exportState(page)).toBe('done');
+    expect((await download).suggestedFilename()).toBe('welcome-960x720.png');
+    // The scene opened meanwhile renders once the export is over.
+    await page.waitForFunction(() => {
+      const status = (document.querySelector('#render-status') as HTMLElement).dataset;
+      return status.state === 'done' && status.trigger === 'open' && status.revision === (document.querySelector('#editor') as HTMLElement).dataset.revision;
+    }, undefined, { timeout: 60_000 });
+    await exporter.getByRole('button', { name: 'Close the export' }).click();
+    await page.context().close();
+  });
+
   it('pauses an on-screen render that is running and renders it again afterwards', async () => {
     const page = await openApp(app.browser, app.server.url, 'welcome');
     await page.locator('#live').uncheck();
