@@ -14,11 +14,11 @@
 
 import type { Text } from '@codemirror/state';
 import type { EditorView } from '@codemirror/view';
-import { parse } from '../scene-lang/index.ts';
 import type { SceneAst } from '../scene-lang/ast.ts';
 import { distscreenOf, imageSize, probePixel } from '../tracer/index.ts';
 import { depthOf, dolly, moveFacing, orbit, pan, type Camera, type Vec3 } from './camera-math.ts';
 import type { CanvasPicker } from './canvas-picker.ts';
+import type { DocumentParses } from './document-parse.ts';
 import type { TextPreview } from './text-preview.ts';
 import { COORD_DECIMALS, blockAt, cameraOf, eyeEdits, formatVec3, lastEntry, setKey, type TextEdit } from './scene-text-edit.ts';
 import './camera-gestures.css';
@@ -64,6 +64,8 @@ export interface CameraGestureHost {
   readonly picker: CanvasPicker;
   /** Renders the frames, and writes the gesture's end into the editor. */
   readonly preview: TextPreview;
+  /** The editor's text parsed, kept per document (a gesture's start reads it). */
+  readonly parses: DocumentParses;
 }
 
 export class CameraGestures {
@@ -206,7 +208,7 @@ export class CameraGestures {
     const y = Math.floor(((clientY - shown.top) * height) / shown.height);
     const inside = x >= 0 && y >= 0 && x < width && y < height;
     const base = this.host.view.state.doc;
-    const ast = parse(base.toString()).ast;
+    const ast = this.host.parses.of(base).ast;
     const camera = cameraOf(ast);
     const hit = inside ? probePixel(scene.packed, x, y) : null;
     let target: Gesture['target'];

@@ -14,6 +14,7 @@ import { ProblemsPanel } from './problems-panel.ts';
 import { CanvasPicker } from './canvas-picker.ts';
 import { CameraGestures } from './camera-gestures.ts';
 import { TextPreview } from './text-preview.ts';
+import { DocumentParses } from './document-parse.ts';
 import { valueHandles } from './value-handles.ts';
 import { ItemOutline } from './item-outline.ts';
 import { ReferencePanel } from './reference-panel.ts';
@@ -218,7 +219,9 @@ const textPreview = new TextPreview(editor.view, (changes, shown): number => {
   if (shown) rayTrace('edit');
   return revision;
 });
-new CameraGestures(canvas, element('#render-status'), { view: editor.view, picker, preview: textPreview });
+const documentParses = new DocumentParses();
+editor.addExtension(documentParses.extension);
+new CameraGestures(canvas, element('#render-status'), { view: editor.view, picker, preview: textPreview, parses: documentParses });
 editor.addExtension(valueHandles(() => textPreview));
 
 function showEdited(edited: boolean): void {
