@@ -11,7 +11,7 @@
  * image on the page are left as they were.
  */
 
-import { MAX_IMAGE_SIDE, largestWidth, resizedSettings, type ImageResize, type SizedScene } from '../scene-lang/index.ts';
+import { MAX_IMAGE_SIDE, MAX_TRACED_SAMPLES_SIDE, largestWidth, resizedSettings, type ImageResize, type SizedScene } from '../scene-lang/index.ts';
 import { sizedSceneOf, type PackedScene } from '../tracer/index.ts';
 import type { BrowserPool } from '../workers/browser-pool.ts';
 import { RenderCancelled } from '../workers/tile-pool.ts';
@@ -24,10 +24,13 @@ import './export.css';
 export interface ExportHost {
   /** The text being edited, the path its textures resolve against, and the scene's name (for the file). */
   scene(): { readonly text: string; readonly path: string; readonly name: string };
-  /** Stops the on-screen render if one is running; whether one was (it is then resumed). */
+  /**
+   * Stops the on-screen render if one is running and keeps further ones from starting while the
+   * export holds the pool; whether one was running.
+   */
   pauseRender(): boolean;
-  /** Renders the scene on screen again, after an export that paused it. */
-  resumeRender(): void;
+  /** The export is over: the renders asked for meanwhile run, or the paused one (`wasRunning`) again. */
+  resumeRender(wasRunning: boolean): void;
 }
 
 /** Where the dialog stands: the `data-state` test hook of `dialog#export`. */
@@ -129,7 +132,7 @@ export class ExportDialog {
     if (this.quality.selectedOptions[0]?.disabled) this.quality.value = 'scene';
     const settings = resizedSettings(scene, resize);
     const u = resize.supersample ?? scene.supersample;
-    const limit = `at most ${largestWidth(scene, u)} px wide at this quality (sides up to ${MAX_IMAGE_SIDE} px, 8192² traced samples)`;
+    const limit = `at most ${largestWidth(scene, u)} px wide at this quality (sides up to ${MAX_IMAGE_SIDE} px, ${MAX_TRACED_SAMPLES_SIDE}² traced samples)`;
     if ('error' in settings) {
       this.summary.textContent = `From ${scene.width} × ${scene.height} px; ${limit}.`;
       this.showProblem(settings.error);
@@ -213,7 +216,7 @@ export class ExportDialog {
     }
     this.setState(...outcome);
     this.preview();
-    if (resume) this.host.resumeRender();
+    this.host.resumeRender(resume);
   }
 
   /** Stops the export under way, if any (nothing is saved). */

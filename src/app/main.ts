@@ -7,13 +7,14 @@
 import type { Text } from '@codemirror/state';
 import type { Diagnostic } from '../scene-lang/index.ts';
 import { BrowserPool } from '../workers/browser-pool.ts';
-import { TRACE_ENGINES, isTraceEngine } from '../tracer/kernel/engine.ts';
+import { TRACE_ENGINES, engineAvailable, isTraceEngine } from '../tracer/kernel/engine.ts';
 import { CanvasFit } from './canvas-fit.ts';
 import { attachCanvasZoom } from './canvas-zoom.ts';
 import { ProblemsPanel } from './problems-panel.ts';
 import { CanvasPicker } from './canvas-picker.ts';
 import { CameraGestures } from './camera-gestures.ts';
 import { TextPreview } from './text-preview.ts';
+import { DocumentParses } from './document-parse.ts';
 import { valueHandles } from './value-handles.ts';
 import { ItemOutline } from './item-outline.ts';
 import { ReferencePanel } from './reference-panel.ts';
@@ -100,14 +101,20 @@ const toldTooLarge = new Set<string>();
 
 let current: GalleryScene = findScene(DEFAULT_SCENE) ?? GALLERY[0];
 
-/** `?engine=simd|scalar|js` makes every worker trace with that engine (a test hook: docs/browser-app.md). */
+/**
+ * `?engine=simd|scalar|js` makes every worker trace with that engine (a test hook: docs/browser-app.md),
+ * if this page can run it (the CLI's `--engine` rule); an unknown or unavailable one is reported and ignored.
+ */
 const forcedEngine = new URLSearchParams(location.search).get('engine');
+const usableEngine = forcedEngine !== null && isTraceEngine(forcedEngine) && engineAvailable(forcedEngine) ? forcedEngine : undefined;
 const pool = new BrowserPool({
   onWorkerFailure: (reason) => showMessage('error', `A trace worker failed and was replaced: ${reason}`),
-  engine: forcedEngine !== null && isTraceEngine(forcedEngine) ? forcedEngine : undefined,
+  engine: usableEngine,
 });
 if (forcedEngine !== null && !isTraceEngine(forcedEngine)) {
   showMessage('error', `?engine=${forcedEngine} is not an engine (${TRACE_ENGINES.join(', ')}): the workers choose their fastest`);
+} else if (forcedEngine !== null && usableEngine === undefined) {
+  showMessage('error', `?engine=${forcedEngine} cannot run here (this page's WebAssembly lacks what it needs, or may not be compiled): the workers choose their fastest`);
 }
 const status = new RenderStatus(element('#render-status'));
 const gallery = new Gallery(element('#gallery'), GALLERY, (scene) => loadDraft(scene.key) !== null);
@@ -203,13 +210,18 @@ const picker = new CanvasPicker(canvas, editor, status, new ItemOutline(element<
 
 // By hand (issue 20): camera and item gestures on the image, colour swatches and number
 // scrubbing in the editor; their steps are rendered, not put in the editor, until they end.
-const textPreview = new TextPreview(editor.view, (changes): number => {
+// A gesture's step is an explicit request to see the view: it is rendered whatever Live says
+// (else, with Live off, nothing showed and each frame waited its 1 s); the committed edit is
+// rendered as Live decides, through the editor's onChange.
+const textPreview = new TextPreview(editor.view, (changes, shown): number => {
   const revision: number = language.edit(textChanges(changes));
   picker.edited(revision, changes.desc);
-  if (live.on) rayTrace('edit');
+  if (shown) rayTrace('edit');
   return revision;
 });
-new CameraGestures(canvas, element('#render-status'), { view: editor.view, picker, preview: textPreview });
+const documentParses = new DocumentParses();
+editor.addExtension(documentParses.extension);
+new CameraGestures(canvas, element('#render-status'), { view: editor.view, picker, preview: textPreview, parses: documentParses });
 editor.addExtension(valueHandles(() => textPreview));
 
 function showEdited(edited: boolean): void {
@@ -325,7 +337,6 @@ function showScene(scene: GalleryScene): void {
   const revision = fresh ? language.open(scene.key, draft ?? scene.original, scene.path) : language.show(scene.key, scene.path);
   editor.open(scene.key, draft ?? scene.original);
   editorElement.dataset.revision = String(revision);
-  sceneLabel.textContent = `${scene.name}.rt`;
   myScenes.shown(scene);
   gallery.select(scene.key);
   // A draft is kept only while it differs from the original; a kept editor state is compared afresh.
@@ -385,12 +396,11 @@ new ReferencePanel(element('#reference'), element<HTMLButtonElement>('#reference
 // Export…: the scene as a PNG at any size (the on-screen render pauses while it traces).
 const exporter = new ExportDialog(element<HTMLDialogElement>('dialog#export'), pool, {
   scene: () => ({ text: editor.text, path: current.path, name: current.name }),
-  pauseRender: () => {
-    const running = controller.running;
-    controller.stop();
-    return running;
+  // While the export holds the pool, renders asked for (Back, a hash change, Ray Trace) wait for it.
+  pauseRender: () => controller.hold(),
+  resumeRender: (wasRunning) => {
+    if (!controller.release() && wasRunning) rayTrace('button');
   },
-  resumeRender: () => rayTrace('button'),
 });
 element('#export-open').addEventListener('click', () => exporter.open());
 
@@ -424,18 +434,28 @@ window.addEventListener('hashchange', () => openFragment(location.hash));
 // Another tab saved a draft of the scene open here: say so and let the user choose, rather than
 // let the next keystroke in either tab overwrite the other silently.
 let otherTabNotice: HTMLElement | null = null;
+// An own scene's draft is dropped once its record is in IndexedDB: a removal there is no revert,
+// but a sign to read the record again, which has the other tab's text if it is newer than ours.
 window.addEventListener('storage', (event) => {
   if (event.storageArea !== null && event.storageArea !== pageStorage()) return;
   if (draftKeyOf(event.key) !== current.key) return;
   const scene = current;
-  const theirs = event.newValue ?? scene.original;
+  if (isOwnScene(scene) && event.newValue === null) {
+    void myScenes.scenes.storedSince(scene).then((stored) => stored && current === scene && offerOtherTabText(scene, stored.text));
+    return;
+  }
+  offerOtherTabText(scene, event.newValue ?? scene.original);
+});
+
+/** Another tab's text `theirs` for `scene`, open here: the user chooses which to keep. */
+function offerOtherTabText(scene: GalleryScene, theirs: string): void {
   if (theirs === editor.text) return;
   otherTabNotice?.remove();
   otherTabNotice = showMessage('notice', `${scene.name}.rt was changed in another tab.`, [
     ['Use the other tab’s text', () => current === scene && editor.replaceText(theirs)],
     ['Keep mine', () => current === scene && saveDraft(scene, editor.text)],
   ]);
-});
+}
 
 const isolated = globalThis.crossOriginIsolated === true && typeof SharedArrayBuffer === 'function';
 element('#environment').textContent =

@@ -279,6 +279,42 @@ describe('defect 5: after Share', () => {
   });
 });
 
+/** The type of the next dialog `page` opens, once it has been accepted (for a beforeunload: the page closes). */
+function answerLeaving(page: Page): Promise<string> {
+  return new Promise<string>((resolve, reject) => page.once('dialog', (dialog) => {
+    dialog.accept().then(() => resolve(dialog.type()), reject);
+  }));
+}
+
+describe('two tabs', () => {
+  it('an own scene open in both is offered the other tab’s newest text, not the one it opened with, once that tab stored it', async () => {
+    const first = await openApp(app.browser, app.server.url, 'welcome');
+    await first.getByRole('button', { name: 'New', exact: true }).click();
+    await first.waitForFunction(() => location.hash.startsWith('#my='));
+    await renderedNewest(first);
+    await storedWhen(first, (scenes) => scenes.length === 1);
+    const second = await reopened(first.context(), first.url());
+    const noDraft = () => !Object.keys(localStorage).some((key) => key.startsWith('rt-studio.draft.my:'));
+    // The second tab's text differs from the one it opened with.
+    await typeAtEnd(second, '\n# from the second tab\n');
+    await storedWhen(second, (scenes) => scenes[0].text.includes('# from the second tab'));
+    await second.waitForFunction(noDraft);
+    await typeAtEnd(first, '\n# from the first tab\n');
+    // Stored in IndexedDB, and the draft then dropped: its removal reaches the second tab too.
+    await storedWhen(first, (scenes) => scenes[0].text.includes('# from the first tab'));
+    await first.waitForFunction(noDraft);
+    const notice = second.locator('#messages .message.notice', { hasText: 'was changed in another tab' });
+    await notice.waitFor();
+    // Whatever the removal's event did (read the record again, asynchronously) has had time to end.
+    await second.waitForTimeout(500);
+    expect(await notice.count()).toBe(1);
+    await notice.getByRole('button', { name: 'Use the other tab’s text', exact: true }).click();
+    expect(await editorText(second)).toBe(await editorText(first));
+    expect(await editorText(second)).toContain('# from the first tab');
+    await first.context().close();
+  });
+});
+
 describe('failing storage', () => {
   it('without IndexedDB, own scenes work for the session with one message, and closing the tab asks first', async () => {
     const context = await app.browser.newContext({ viewport: { width: 1400, height: 860 }, acceptDownloads: true });
@@ -295,11 +331,10 @@ describe('failing storage', () => {
     expect(await itemNames(page)).toEqual(['untitled']);
     await typeAtEnd(page, '\n# kept in memory only\n');
     expect(await editorText(page)).toContain('# kept in memory only');
-    const asked = new Promise<string>((resolve) => page.once('dialog', (dialog) => {
-      resolve(dialog.type());
-      void dialog.dismiss();
-    }));
-    await page.close({ runBeforeUnload: true });
+    // The question is answered (leave) before anything else closes: a context closed under an
+    // open beforeunload dialog can take the browser with it, and the next tests' contexts.
+    const asked = answerLeaving(page);
+    await Promise.all([page.waitForEvent('close', { timeout: 10_000 }), page.close({ runBeforeUnload: true })]);
     expect(await asked).toBe('beforeunload');
     await context.close();
   });
@@ -327,11 +362,8 @@ describe('failing storage', () => {
     await waitForState(refusing, 'done');
     await typeAtEnd(refusing, '\n# refused\n');
     await refusing.locator('#messages .message.error', { hasText: 'storage refused your edits' }).waitFor();
-    const asked = new Promise<string>((resolve) => refusing.once('dialog', (dialog) => {
-      resolve(dialog.type());
-      void dialog.dismiss();
-    }));
-    await refusing.close({ runBeforeUnload: true });
+    const asked = answerLeaving(refusing);
+    await Promise.all([refusing.waitForEvent('close', { timeout: 10_000 }), refusing.close({ runBeforeUnload: true })]);
     expect(await asked).toBe('beforeunload');
     // It closes (a question, dismissed, would keep it open and fail this wait).
     await Promise.all([page.waitForEvent('close', { timeout: 10_000 }), page.close({ runBeforeUnload: true })]);
