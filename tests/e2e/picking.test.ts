@@ -13,6 +13,7 @@ import { parse } from '../../src/scene-lang/index.ts';
 import { probeItem, type PackedScene } from '../../src/tracer/index.ts';
 import { launchChromium } from '../../scripts/support/chromium.ts';
 import { sceneFile } from './support/cli-reference.ts';
+import { centreOf, clickPixel, cursorLine } from './support/canvas-pointer.ts';
 import { canvasPixels, differingBytes, openApp } from '../../scripts/support/app-page.ts';
 import { startPreview, type PreviewServer } from '../../scripts/support/preview-server.ts';
 
@@ -36,39 +37,6 @@ afterAll(async () => {
   await browser?.close();
   await server?.close();
 });
-
-/** The mean of the image pixels that show `item`, found with the tracer in this process. */
-function centreOf(packed: PackedScene, item: number): { x: number; y: number } {
-  let sumX = 0, sumY = 0, count = 0;
-  for (let y = 0; y < 360; y += 2) {
-    for (let x = 0; x < 480; x += 2) {
-      if (probeItem(packed, x, y) !== item) continue;
-      sumX += x;
-      sumY += y;
-      count++;
-    }
-  }
-  return { x: Math.round(sumX / count), y: Math.round(sumY / count) };
-}
-
-/** Clicks image pixel (x, y) of the canvas, through its display scaling. */
-async function clickPixel(page: Page, x: number, y: number): Promise<void> {
-  const { left, top, scaleX, scaleY } = await page.$eval('canvas#render', (element) => {
-    const canvas = element as HTMLCanvasElement;
-    const rect = canvas.getBoundingClientRect();
-    return { left: rect.left, top: rect.top, scaleX: rect.width / canvas.width, scaleY: rect.height / canvas.height };
-  });
-  await page.mouse.click(left + (x + 0.5) * scaleX, top + (y + 0.5) * scaleY);
-}
-
-/**
- * The line number of the editor's cursor (CodeMirror marks its line in the line-number gutter,
- * which it settles in its measure phase: read after two frames, not while a scroll is redrawn).
- */
-async function cursorLine(page: Page): Promise<number> {
-  await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
-  return page.$eval('.cm-lineNumbers .cm-activeLineGutter', (element) => Number(element.textContent));
-}
 
 const pickedLine = (page: Page) => page.$eval('#render-status', (element) => (element as HTMLElement).dataset.pickedLine);
 

@@ -14,6 +14,7 @@ import { loadSceneFile } from '../../src/node/load-scene.ts';
 import { probeItem, type PackedScene } from '../../src/tracer/index.ts';
 import { canvasPixels, differingBytes, openApp, setEditorText, status, visibleEditorText, waitForState } from '../../scripts/support/app-page.ts';
 import { sceneFile } from './support/cli-reference.ts';
+import { centreOf, clickPixel, cursorLine } from './support/canvas-pointer.ts';
 import { servedApp } from './support/served-app.ts';
 
 const app = servedApp();
@@ -30,33 +31,8 @@ async function welcome(): Promise<PackedScene> {
 }
 
 /** The mean of the image pixels that show `item`. */
-function centreOf(packed: PackedScene, item: number): { x: number; y: number } {
-  let sumX = 0, sumY = 0, count = 0;
-  for (let y = 0; y < 360; y += 2) for (let x = 0; x < 480; x += 2) {
-    if (probeItem(packed, x, y) !== item) continue;
-    sumX += x;
-    sumY += y;
-    count++;
-  }
-  return { x: Math.round(sumX / count), y: Math.round(sumY / count) };
-}
-
-async function clickPixel(page: Page, x: number, y: number): Promise<void> {
-  const { left, top, scaleX, scaleY } = await page.$eval('canvas#render', (element) => {
-    const canvas = element as HTMLCanvasElement;
-    const rect = canvas.getBoundingClientRect();
-    return { left: rect.left, top: rect.top, scaleX: rect.width / canvas.width, scaleY: rect.height / canvas.height };
-  });
-  await page.mouse.click(left + (x + 0.5) * scaleX, top + (y + 0.5) * scaleY);
-}
-
 const frames = (page: Page) => page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
 const overlayHidden = (page: Page) => page.$eval('canvas#pick-overlay', (element) => (element as HTMLCanvasElement).hidden);
-
-async function cursorLine(page: Page): Promise<number> {
-  await frames(page);
-  return page.$eval('.cm-lineNumbers .cm-activeLineGutter', (element) => Number(element.textContent));
-}
 
 /** Puts the editor's cursor at the end of 1-based line `line`. */
 async function cursorToLine(page: Page, line: number): Promise<void> {
