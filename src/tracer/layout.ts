@@ -120,8 +120,32 @@ export const enum Header {
   BufferScale = 54,
   /** 1 when the adaptive refine pass runs, else 0. */
   Refines = 55,
+  /**
+   * The light transport (`global.integrator`): an `IntegratorTag`. Everything below is read only
+   * by the path integrator; a Whitted scene leaves it at its defaults and renders as before.
+   */
+  Integrator = 56,
+  /** `spp`: samples per pixel to accumulate. */
+  SamplesPerPixel = 57,
+  /** `bounces`: the most scattering events on a path (0: only emitters are seen). */
+  PathBounces = 58,
+  /** The environment's linear radiance: `sky` decoded from sRGB × `sky_power` (3). */
+  Sky = 59,
+  /** 2^`exposure`: what the host scales a pixel's mean radiance by before encoding it. */
+  ExposureScale = 62,
+  /** The eye's thin lens: `aperture` (its radius, scene units; 0 for a pinhole) and `focus` (distance along the view axis). */
+  LensRadius = 63,
+  FocusDistance = 64,
 }
-export const HEADER_FIELDS = 56;
+export const HEADER_FIELDS = 65;
+
+/** The light transport a scene asks for (`global.integrator`). */
+export const enum IntegratorTag {
+  /** The 2012 model: direct light from points and discs, perfect mirrors, flat ambient. */
+  Whitted = 0,
+  /** Unidirectional path tracing with next-event estimation and multiple importance sampling. */
+  Path = 1,
+}
 
 /**
  * Where a sample's camera rays go, with the numbers the packer writes for the `sampling` key's
@@ -159,8 +183,13 @@ export const enum LightField {
   Size = 6,
   /** `samples`: shadow rays per hit towards the disc (1 for a point light). */
   Samples = 7,
+  /**
+   * Path mode: the light's linear radiant intensity per steradian (3), its colour decoded from
+   * sRGB × its intensity share × `power`. A light with `size` is a disc of the same total power.
+   */
+  RadiantIntensity = 8,
 }
-export const LIGHT_STRIDE = 8;
+export const LIGHT_STRIDE = 11;
 
 /**
  * Fields of a drawn item (f64 each). What a hit test reads comes first, so a candidate that is
@@ -221,8 +250,22 @@ export const enum ItemField {
   Mesh = 60,
   /** 1 when a mesh item interpolates its vertex normals (`smooth 1`), 0 for flat faces. */
   Smooth = 61,
+  /**
+   * Path mode only (a Whitted scene leaves these 0). The linear radiance the item emits towards
+   * its outward side: `emit` decoded from sRGB × `emit_power` (3).
+   */
+  Emission = 62,
+  /** Path mode: the GGX α of the reflective share, (`roughness`/100)²; 0 for a perfect mirror. */
+  Roughness = 65,
+  /**
+   * Path mode: the item's linear diffuse albedo (and its checkerboard's or noise's second), its
+   * colours decoded from sRGB × `intensity`/100, each channel at most 1 (3 + 3). Textures' texels
+   * stay sRGB bytes; the kernel decodes them.
+   */
+  Albedo = 66,
+  Albedo2 = 69,
 }
-export const ITEM_STRIDE = 62;
+export const ITEM_STRIDE = 72;
 
 /**
  * The numbers of a row-major 3×4 affine matrix (`ItemField.ObjectFromWorld`, `WorldFromObject`,
@@ -346,6 +389,22 @@ export const JITTER_SECOND_AXIS_SALT = 0x5bd1e995;
 export const SOFT_SHADOW_SALT = 0x2f6b3c1d;
 /** The golden angle, π(3 − √5) radians, the sunflower pattern's turn per point, written out. */
 export const GOLDEN_ANGLE = 2.399963229728653;
+
+/**
+ * A path tile's result (`tracePathTile`): per traced pixel, in `forEachSample` order, the sums
+ * over its samples of their linear radiance (before exposure) and of their luminance squared
+ * (f64 each). Each sample's R, G and B are rounded to a whole multiple of `PATH_SUM_QUANTUM`
+ * before they are added, so every sum is exact and the same in any order: any split of a pixel's
+ * samples among tiles, passes and workers gives the same bytes.
+ */
+export const enum PathSumField {
+  Red = 0,
+  Green = 1,
+  Blue = 2,
+  LuminanceSquared = 3,
+}
+export const PATH_SUM_FIELDS = 4;
+export const PATH_SUM_QUANTUM = 1.52587890625e-5; // 2^-16
 
 /** Bytes per traced sample in a tile's result: R, G, B; then, apart, an i32 item id per sample. */
 export const SAMPLE_BYTES = 3;
