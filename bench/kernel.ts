@@ -36,6 +36,7 @@ import {
   type RayCounts,
   type Tile,
 } from '../src/tracer/index.ts';
+import { SCENE_AT } from '../src/tracer/kernel/kernel.ts';
 import { seededRandom } from '../scripts/support/seeded-random.ts';
 import { median } from './median.ts';
 
@@ -58,8 +59,6 @@ const compiler = join(root, 'node_modules/assemblyscript/bin/asc.js');
 const KERNEL_FLAGS = ['--runtime', 'stub', '-O3', '--noAssert', '--use', 'abort=', '--importMemory', '--initialMemory', '1', '--enable', 'simd'];
 const HOST_MATH = { acos: Math.acos, sin: Math.sin, cos: Math.cos, tan: Math.tan, exp: Math.exp };
 const PAGE_BYTES = 65536;
-/** Where scenes go in a kernel's memory, as in src/tracer/kernel/kernel.ts. */
-const SCENE_AT = 1024;
 
 const pad = (text: string | number, width: number) => String(text).padStart(width);
 

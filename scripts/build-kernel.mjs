@@ -26,6 +26,8 @@ import { fileURLToPath } from 'node:url';
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const sources = join(root, 'src/tracer/kernel/assembly');
 const layout = join(root, 'src/tracer/layout.ts');
+// The sRGB transfer functions, which the kernel compiles from the hosts' own file as it does the layout.
+const colourSpace = join(root, 'src/tracer/colour-space.ts');
 const generated = join(root, 'src/tracer/kernel/generated');
 const wasmOutput = join(generated, 'kernel-wasm.ts');
 const jsOutput = join(generated, 'kernel-js.ts');
@@ -36,7 +38,7 @@ const run = promisify(execFile);
 
 /** Builds the kernel unless its generated modules are newer than every source (or `force`). */
 export async function buildKernelIfStale(force = false) {
-  const inputs = [layout, fileURLToPath(import.meta.url), ...readdirSync(sources).map((name) => join(sources, name))];
+  const inputs = [layout, colourSpace, fileURLToPath(import.meta.url), ...readdirSync(sources).map((name) => join(sources, name))];
   const newestInput = Math.max(...inputs.map((file) => statSync(file).mtimeMs));
   let upToDate = false;
   try {
@@ -109,17 +111,24 @@ async function buildKernel() {
  * instantiates itself once, over a memory of 64 KB, when loaded. The trace engine needs one
  * instance per scene, over a memory the host made: this keeps wasm2js's `asmFunc(imports)` (whose
  * imports are those of the WebAssembly builds: `env.memory`, an object with a `buffer` that it
- * gives a `grow`, and `host`) and exports it, dropping the import and the instance.
+ * gives a `grow`, and `host`) and exports it, dropping the import and the instance. What wasm2js
+ * writes before `asmFunc` is kept: the writing of the kernel's static data (the tables of
+ * `Math.pow`) into the memory, which `asmFunc` calls on every instantiation.
  */
 function instantiable(module) {
+  const hostImport = "import * as host from 'host';";
   const start = module.indexOf('function asmFunc(imports) {');
   const end = module.indexOf('\nvar memasmFunc = ');
-  if (start < 0 || end < start) throw new Error('wasm2js wrote a module of an unexpected shape: see instantiable() in scripts/build-kernel.mjs');
+  const preludeAt = module.indexOf(hostImport);
+  if (start < 0 || end < start || preludeAt < 0 || preludeAt > start) {
+    throw new Error('wasm2js wrote a module of an unexpected shape: see instantiable() in scripts/build-kernel.mjs');
+  }
   return (
     '// @ts-nocheck: machine-written JavaScript, typed where kernel.ts imports it.\n' +
     '// wasm2js\'s globals moved into typed arrays by scripts/build-kernel.mjs (globalsInTypedArrays).\n' +
     '/** Instantiates the kernel as JavaScript: the `imports` of the WebAssembly builds, the same exports. */\n' +
-    'export function instantiateKernel(imports) {\n  return asmFunc(imports);\n}\n\n' +
+    'export function instantiateKernel(imports) {\n  return asmFunc(imports);\n}\n' +
+    module.slice(preludeAt + hostImport.length, start) +
     globalsInTypedArrays(module.slice(start, end)) +
     '\n'
   );

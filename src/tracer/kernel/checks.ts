@@ -1,7 +1,8 @@
 /**
  * The kernel's maths one call at a time on the host (`assembly/checks.ts`), for the unit tests
  * that hold it to the textbook: refraction and reflectance, the spread points of a disc light,
- * Perlin noise, and where each sampling strategy places a sample's rays.
+ * Perlin noise, where each sampling strategy places a sample's rays, and the sRGB transfer
+ * functions as the kernel compiles them.
  */
 
 import type { SamplingTag } from '../layout.ts';
@@ -54,5 +55,15 @@ export class KernelChecks {
     this.instance.kernel.placedRay(tag, grid, seed | 0, x, y, ray, this.answerAt);
     const [px, py] = this.answer(2);
     return [px, py];
+  }
+
+  /** `srgbToLinear` of `colour-space.ts`, as the kernel compiles it. */
+  srgbToLinear(encoded: number): number {
+    return this.instance.kernel.decodedSrgb(encoded);
+  }
+
+  /** `linearToSrgb` of `colour-space.ts`, as the kernel compiles it. */
+  linearToSrgb(linear: number): number {
+    return this.instance.kernel.encodedSrgb(linear);
   }
 }

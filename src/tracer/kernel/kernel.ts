@@ -22,8 +22,12 @@ import type { Scene } from '../../scene-lang/index.ts';
 import { instantiateKernel } from './generated/kernel-js.ts';
 import { defaultEngine, isWasmEngine, kernelModule, type TraceEngine } from './engine.ts';
 
-/** Where a scene starts in a kernel's memory: address 0 means "no item" to the kernel. */
-const SCENE_AT = 1024;
+/**
+ * Where a scene starts in a kernel's memory: address 0 means "no item" to the kernel, and below
+ * this lies the kernel's static data (the tables of the sRGB curve's `Math.pow`, about 6 KB from
+ * address 1024), which instantiating the module writes; each instance checks it fits.
+ */
+export const SCENE_AT = 16384;
 const PAGE_BYTES = 65536;
 /** Samples of the largest tile (of the six passes or the adaptive refine pass). */
 const MAX_TILE_SAMPLES = Math.max(...TILE_SAMPLES, REFINE_TILE_SIDE) ** 2;
@@ -42,6 +46,7 @@ export interface KernelExports {
   nonFiniteColours(): number;
   scratchBytes(lights: number): number;
   headerFields(): number;
+  staticDataEnd(): number;
   // The probes of `probe.ts`.
   probe(ray: number, answer: number): number;
   aimFirstRay(x: number, y: number, ray: number): void;
@@ -51,6 +56,8 @@ export interface KernelExports {
   discPointOf(index: number, count: number, rotation: number, out: number): void;
   noiseAt(x: number, y: number, z: number): number;
   placedRay(tag: number, grid: number, seed: number, x: number, y: number, ray: number, out: number): void;
+  decodedSrgb(encoded: number): number;
+  encodedSrgb(linear: number): number;
 }
 
 /** The host functions the kernel imports: JavaScript's `Math`, so that it rounds as every host does. */
@@ -179,6 +186,9 @@ export class KernelInstance {
       ? (new WebAssembly.Instance(kernelModule(engine, shared), imports as WebAssembly.Imports).exports as unknown as KernelExports)
       : (instantiateKernel(imports) as unknown as KernelExports);
     if (this.kernel.headerFields() !== HEADER_FIELDS) throw new Error('the tracing kernel was built for another scene layout: run npm run build:kernel');
+    if (this.kernel.staticDataEnd() > SCENE_AT) {
+      throw new Error(`the tracing kernel's static data ends at byte ${this.kernel.staticDataEnd()}, past where scenes start (SCENE_AT, ${SCENE_AT}): raise SCENE_AT`);
+    }
     // This instance's own area, past everything the memory holds: the scratch the kernel asks for
     // this scene, then the caller's bytes. memory.grow is atomic, so on a shared memory each worker
     // gets an area of its own whatever the others do.

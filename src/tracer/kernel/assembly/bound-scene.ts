@@ -151,3 +151,12 @@ export function scratchBytes(lights: i32): usize {
 export function headerFields(): i32 {
   return HEADER_FIELDS;
 }
+
+/**
+ * Where the kernel's static data ends (the tables of the standard library's `Math.pow`, which
+ * the sRGB curve uses), for a host's check that the scene it places at its `SCENE_AT` lies past it:
+ * instantiating a module writes that data into the memory it imports.
+ */
+export function staticDataEnd(): usize {
+  return __heap_base;
+}

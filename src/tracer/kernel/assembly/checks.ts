@@ -1,7 +1,8 @@
 /**
  * The kernel's maths one call at a time, for the unit tests that hold it to the textbook: the
  * refracted direction and its reflectance, the spread points of a disc light, the Perlin noise,
- * and where each sampling strategy places a sample's rays. Nothing here is on a tile's path.
+ * where each sampling strategy places a sample's rays, and the sRGB transfer functions the kernel
+ * compiles from the hosts' `colour-space.ts`. Nothing here is on a tile's path.
  */
 
 import * as optics from './optics';
@@ -10,6 +11,7 @@ import * as scene from './bound-scene';
 import * as camera from './camera';
 import { placeRay } from './camera';
 import { noise3 } from './surface';
+import { linearToSrgb, srgbToLinear } from '../../colour-space';
 
 /**
  * `refract` of unit ray d through unit normal n (on d's side) from index n1 into n2: writes the
@@ -50,4 +52,14 @@ export function placedRay(tag: i32, grid: i32, seed: i32, x: i32, y: i32, ray: i
   scene.seed = boundSeed;
   store<f64>(out, camera.rayX);
   store<f64>(out, camera.rayY, 8);
+}
+
+/** `srgbToLinear` as the kernel compiles it: the linear value of an sRGB-encoded one. */
+export function decodedSrgb(encoded: f64): f64 {
+  return srgbToLinear(encoded);
+}
+
+/** `linearToSrgb` as the kernel compiles it: the sRGB encoding of a linear value. */
+export function encodedSrgb(linear: f64): f64 {
+  return linearToSrgb(linear);
 }

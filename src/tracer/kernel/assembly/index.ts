@@ -19,9 +19,9 @@ import { trace } from './integrator';
 import { setRay } from './query';
 import * as search from './search';
 
-export { bind, headerFields, scratchBytes } from './bound-scene';
+export { bind, headerFields, scratchBytes, staticDataEnd } from './bound-scene';
 export { aimFirstRay, probe, traceRay } from './probe';
-export { discPointOf, noiseAt, placedRay, refractionOf } from './checks';
+export { decodedSrgb, discPointOf, encodedSrgb, noiseAt, placedRay, refractionOf } from './checks';
 
 // @ts-ignore: decorator
 @inline function clampUnit(c: f64): f64 {
