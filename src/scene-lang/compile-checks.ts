@@ -5,7 +5,7 @@
 
 import type { SceneAst } from './ast.ts';
 import type { DiagnosticSink } from './diagnostics.ts';
-import { MAX_RANDOM_RAYS, MAX_SAMPLING_GRID, MAX_TREE_RAYS, type SamplingStrategy } from './keys.ts';
+import { MAX_RANDOM_RAYS, MAX_SAMPLING_GRID, MAX_TREE_RAYS, type IntegratorName, type SamplingStrategy } from './keys.ts';
 import { bufferSize, samplingGridSide, type SceneItems } from './scene-graph.ts';
 import type { BlockReader } from './block-reader.ts';
 import { Mentions, PORTAL } from './item-keys.ts';
@@ -80,6 +80,7 @@ export function checkHighdef(
   supersample: number,
   randomRays: number,
   sampling: SamplingStrategy,
+  integrator: IntegratorName,
   width: number,
   height: number,
   sink: DiagnosticSink,
@@ -106,7 +107,7 @@ export function checkHighdef(
   if (!Number.isInteger(randomRays) || randomRays < 0 || randomRays > MAX_RANDOM_RAYS) {
     sink.error(at(1).from, at(1).to, `highdef n (random rays per sample) must be a whole number from 0 to ${MAX_RANDOM_RAYS}, got ${randomRays}`);
   }
-  const buffer = bufferSize({ width, height, supersample, sampling });
+  const buffer = bufferSize({ width, height, supersample, sampling, integrator });
   if (buffer.width * buffer.height > MAX_TRACED_SAMPLES) {
     sink.error(
       at(0).from,

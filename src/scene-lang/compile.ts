@@ -14,7 +14,7 @@
 import { mat4 } from 'gl-matrix';
 import type { Entry, SceneAst } from './ast.ts';
 import { DiagnosticSink, hasErrors, type Diagnostic } from './diagnostics.ts';
-import { SHAPE_TYPES, type BlockName, type SamplingStrategy } from './keys.ts';
+import { SHAPE_TYPES, type BlockName, type IntegratorName, type SamplingStrategy } from './keys.ts';
 import { resizeSceneItems, type Light, type Rgb, type Scene, type SceneItems } from './scene-graph.ts';
 import { BlockReader } from './block-reader.ts';
 import { copyMatrix, invertInto, placement } from './placement.ts';
@@ -92,7 +92,8 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
   const height = global.number('height');
   const [supersample, randomRays = 0] = global.numbers('highdef');
   const sampling = global.word('sampling') as SamplingStrategy;
-  checkHighdef(global, supersample, randomRays, sampling, width, height, sink);
+  const integrator = global.word('integrator') as IntegratorName;
+  checkHighdef(global, supersample, randomRays, sampling, integrator, width, height, sink);
   checkSampling(global, supersample, randomRays, sampling, sink);
 
   const ambientColour = global.colour('l_color');
@@ -100,6 +101,7 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
   const ambient: Rgb = [ambientColour[0] * ambientShare, ambientColour[1] * ambientShare, ambientColour[2] * ambientShare];
 
   const lights: Light[] = blocksNamed('light').map((block) => readLight(new BlockReader('light', [block]), sink));
+  const distscreen = global.number('distscreen');
 
   // Items: ungrouped ones are drawn as they are; grouped ones are templates.
   const cache = options.cache;
@@ -205,10 +207,21 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
     randomRays,
     sampling,
     samplingThreshold: global.number('sampling_threshold'),
-    distscreen: global.number('distscreen'),
+    distscreen,
     maxBounces: global.number('max_reflect'),
+    integrator,
+    samplesPerPixel: global.number('spp'),
+    pathBounces: global.number('bounces'),
+    sky: global.colour('sky'),
+    skyPower: global.number('sky_power'),
+    exposure: global.number('exposure'),
     ambient,
-    eye: { position: eyeReader.vec3('coords'), worldFromCamera: placement(new Float64Array(16), [0, 0, 0], eyeReader.vec3('rot')) },
+    eye: {
+      position: eyeReader.vec3('coords'),
+      worldFromCamera: placement(new Float64Array(16), [0, 0, 0], eyeReader.vec3('rot')),
+      lensRadius: eyeReader.number('aperture'),
+      focusDistance: eyeReader.has('focus') ? eyeReader.number('focus') : distscreen,
+    },
     lights,
     items,
     textures: textures.list,
@@ -234,7 +247,7 @@ function readLight(reader: BlockReader, sink: DiagnosticSink): Light {
       `samples ${samples} has no effect on a point light: every shadow ray would go to the same point; give the light a size (its diameter) for soft shadows`,
     );
   }
-  return { position: reader.vec3('coords'), color: reader.colour('color'), size, samples: size > 0 ? samples : 1 };
+  return { position: reader.vec3('coords'), color: reader.colour('color'), size, samples: size > 0 ? samples : 1, power: reader.number('power') };
 }
 
 /** True when the text holds nothing but white space and comments. */

@@ -10,7 +10,7 @@
 
 import { MAX_IMAGE_SIDE, MAX_SAMPLING_GRID } from './keys.ts';
 import { MAX_TRACED_SAMPLES, TRACED_SAMPLES_LIMIT_TEXT } from './compile-checks.ts';
-import { bufferScale, bufferSize, type Scene } from './scene-graph.ts';
+import { bufferScale, bufferSize, type BufferSizing, type Scene } from './scene-graph.ts';
 
 /** The size asked for: `scale` times the scene's own, or a width (the height follows the aspect). */
 export type ImageSize = { readonly scale: number } | { readonly width: number };
@@ -26,7 +26,7 @@ export interface ImageResize {
 }
 
 /** What the resize reads of a scene. */
-export type SizedScene = Pick<Scene, 'width' | 'height' | 'distscreen' | 'supersample' | 'sampling'>;
+export type SizedScene = Pick<Scene, 'width' | 'height' | 'distscreen' | 'supersample' | 'sampling'> & Pick<BufferSizing, 'integrator'>;
 
 /** What a resize changes: the image's size, `distscreen` with it, and `highdef u`. */
 export interface ResizedSettings {
@@ -71,7 +71,7 @@ export function resizedSettings(scene: SizedScene, resize: ImageResize): Resized
         ` (here: a width of at most ${largestWidth(scene, supersample)})`,
     };
   }
-  const buffer = bufferSize({ width, height, supersample, sampling: scene.sampling });
+  const buffer = bufferSize({ width, height, supersample, sampling: scene.sampling, integrator: scene.integrator });
   if (buffer.width * buffer.height > MAX_TRACED_SAMPLES) {
     return {
       error:
@@ -97,13 +97,13 @@ export function largestWidth(scene: SizedScene, supersample = scene.supersample)
   const fits = (width: number) => {
     const height = Math.round((scene.height * width) / scene.width);
     if (height < 1 || height > MAX_IMAGE_SIDE) return false;
-    const buffer = bufferSize({ width, height, supersample, sampling: scene.sampling });
+    const buffer = bufferSize({ width, height, supersample, sampling: scene.sampling, integrator: scene.integrator });
     return buffer.width * buffer.height <= MAX_TRACED_SAMPLES;
   };
   // Start from the bounds of the side and of the samples (w·s × (w/aspect)·s ≤ the limit, for s
   // samples per pixel along each axis) and step down past what rounding lets through.
   const aspect = scene.width / scene.height;
-  const s = bufferScale(supersample, scene.sampling);
+  const s = bufferScale(supersample, scene.sampling, scene.integrator);
   let width = Math.floor(Math.min(MAX_IMAGE_SIDE, (MAX_IMAGE_SIDE + 0.5) * aspect, Math.sqrt(MAX_TRACED_SAMPLES * aspect) / s + 2));
   while (width >= 1 && !fits(width)) width--;
   return Math.max(0, width);

@@ -28,6 +28,7 @@ export {
   MAX_SCENE_LENGTH,
   MAX_TREE_RAYS,
   MAX_SAMPLING_GRID,
+  INTEGRATORS,
   SAMPLING_STRATEGIES,
   SHAPE_TYPES,
   blockSpec,
@@ -36,6 +37,7 @@ export {
   describeExpected,
   type BlockName,
   type KeySpec,
+  type IntegratorName,
   type SamplingStrategy,
   type ShapeType,
 } from './keys.ts';

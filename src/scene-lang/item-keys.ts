@@ -71,6 +71,11 @@ export function readItemKeys(reader: BlockReader, shape: number, mentions: numbe
   target.brightness[row] = given(reader, absent, 'brightness') ? reader.fraction('brightness') : absent!.brightness[0];
   target.intensity[row] = given(reader, absent, 'intensity') ? reader.fraction('intensity') : absent!.intensity[0];
   target.refractIndex[row] = mentions & Mentions.RefractIndex ? reader.number('refract_index') : 0;
+  // An item emits only where it gives emit; emit_power alone is warned of and has no effect.
+  const emission = reader.has('emit') ? reader.colour('emit') : null;
+  for (let k = 0; k < 3; k++) target.emission[row * 3 + k] = emission ? emission[k] : 0;
+  target.emissionPower[row] = emission ? reader.number('emit_power') : 0;
+  target.roughness[row] = given(reader, absent, 'roughness') ? reader.fraction('roughness') : absent!.roughness[0];
   const limits = given(reader, absent, 'limits') ? reader.numbers('limits') : absent!.limits;
   for (let k = 0; k < 6; k++) target.limits[row * 6 + k] = limits[k];
   target.checkerSize[row] = reader.has('checkerboard') ? reader.number('checkerboard') : 0;
@@ -99,6 +104,9 @@ export function copyItemKeys(source: SceneItems, from: number, target: SceneItem
   target.brightness[to] = source.brightness[from];
   target.intensity[to] = source.intensity[from];
   target.refractIndex[to] = source.refractIndex[from];
+  for (let k = 0; k < 3; k++) target.emission[to * 3 + k] = source.emission[from * 3 + k];
+  target.emissionPower[to] = source.emissionPower[from];
+  target.roughness[to] = source.roughness[from];
   for (let k = 0; k < 6; k++) target.limits[to * 6 + k] = source.limits[from * 6 + k];
   target.checkerSize[to] = source.checkerSize[from];
   target.textureRepeat[to] = source.textureRepeat[from];

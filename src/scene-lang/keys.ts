@@ -101,6 +101,26 @@ export const MAX_SAMPLING_GRID = 8;
  */
 export const DEFAULT_SAMPLING_THRESHOLD = 16;
 
+/**
+ * The light transport (`global.integrator`), as the language writes it; the packer maps it to the
+ * layout's `IntegratorTag` in this order. `whitted` is the 2012 model; `path` is path tracing.
+ */
+export const INTEGRATORS = ['whitted', 'path'] as const;
+export type IntegratorName = (typeof INTEGRATORS)[number];
+/** Cap on `spp`: samples per pixel a path traced image accumulates. */
+export const MAX_SAMPLES_PER_PIXEL = 65536;
+/** Cap on `bounces`: scattering events on one path (past a few dozen, Russian roulette ends nearly every path). */
+export const MAX_PATH_BOUNCES = 64;
+/**
+ * Cap on the power keys (`sky_power`, `emit_power`, a light's `power`): a multiplier of linear
+ * radiance or intensity. A lamp a few units from a surface of the 2012 scenes' sizes (hundreds of
+ * units) needs a power in the ten thousands; 1e9 leaves room for any scale while catching a stray
+ * run of digits, which would only turn the image white.
+ */
+export const MAX_POWER = 1e9;
+/** Bounds on `exposure`, in stops: 2^±20 is a factor of about a million either way. */
+export const MAX_EXPOSURE = 20;
+
 export const SHAPE_TYPES = ['plane', 'sphere', 'cylinder', 'cone', 'portal', 'mesh'] as const;
 export type ShapeType = (typeof SHAPE_TYPES)[number];
 
@@ -144,9 +164,24 @@ export const KEYS: readonly KeySpec[] = [
     'How many bounces (reflection, transparency, portal) a ray may take.', { min: 0, max: MAX_BOUNCES }),
   numberKey('global', 'l_color', 'colour', 1, '000000', 'Colour of the ambient light.'),
   numberKey('global', 'l_intensity', 'percent', 1, '0', 'Strength of the ambient light, in percent of l_color.'),
+  {
+    block: 'global', key: 'integrator', kind: 'choice', minValues: 1, maxValues: 1, defaultText: 'whitted', choices: INTEGRATORS,
+    doc: 'The light transport: whitted (2012: direct light, perfect mirrors, flat ambient) or path (physically based path tracing, converging over spp samples).',
+  },
+  numberKey('global', 'spp', 'integer', 1, '64', 'With integrator path: samples per pixel to accumulate.', { min: 1, max: MAX_SAMPLES_PER_PIXEL }),
+  numberKey('global', 'bounces', 'integer', 1, '8',
+    'With integrator path: the most scattering events on a path (0: only emitters are seen; 1: direct light).', { min: 0, max: MAX_PATH_BOUNCES }),
+  numberKey('global', 'sky', 'colour', 1, '000000', 'With integrator path: the colour of the uniform environment that lights the scene from every direction.'),
+  numberKey('global', 'sky_power', 'number', 1, '1', 'With integrator path: the sky\'s radiance is its colour (decoded from sRGB) times this.', { min: 0, max: MAX_POWER }),
+  numberKey('global', 'exposure', 'number', 1, '0', 'With integrator path: scales the image by 2^exposure (stops) before it is encoded to sRGB.',
+    { min: -MAX_EXPOSURE, max: MAX_EXPOSURE }),
   // eye
   numberKey('eye', 'coords', 'number', 3, '0 0 0', 'Position of the eye.'),
   numberKey('eye', 'rot', 'degrees', 3, '0 0 0', 'Rotation of the eye, degrees about x, y and z.'),
+  numberKey('eye', 'aperture', 'number', 1, '0',
+    'With integrator path: the radius of the eye\'s thin lens, in scene units, for depth of field; 0 is a pinhole (all in focus).', { min: 0 }),
+  numberKey('eye', 'focus', 'number', 1, null,
+    'With integrator path: the distance along the view axis that is in focus. Default: distscreen, the distance to the screen.', { min: 1e-9 }),
   // light
   numberKey('light', 'coords', 'number', 3, '0 0 0', 'Position of the light.'),
   numberKey('light', 'color', 'colour', 1, 'FFFFFF', 'Colour of the light.'),
@@ -155,6 +190,9 @@ export const KEYS: readonly KeySpec[] = [
   numberKey('light', 'samples', 'integer', 1, '1',
     'Shadow rays per hit towards a light with size, at spread points of its disc; the light shows by the share that gets through.',
     { min: 1, max: MAX_SHADOW_SAMPLES }),
+  numberKey('light', 'power', 'number', 1, '1',
+    'With integrator path: the light\'s radiant intensity per steradian is its colour (decoded from sRGB) times this; a light with size is a disc of the same total power.',
+    { min: 0, max: MAX_POWER }),
   // item
   {
     block: 'item', key: 'type', kind: 'choice', minValues: 1, maxValues: 1, defaultText: null, required: true,
@@ -176,6 +214,12 @@ export const KEYS: readonly KeySpec[] = [
     { min: MIN_REFRACT_INDEX, max: MAX_REFRACT_INDEX }),
   numberKey('item', 'brightness', 'percent', 1, '0', 'Added to every channel of the colour before lighting, in percent.'),
   numberKey('item', 'intensity', 'percent', 1, '100', 'Scales the light the item receives (not its ambient term), in percent.'),
+  { block: 'item', key: 'emit', kind: 'colour', minValues: 1, maxValues: 1, defaultText: null,
+    doc: 'With integrator path: the item emits light of this colour towards its outward side. Default: none.' },
+  numberKey('item', 'emit_power', 'number', 1, '1', 'With integrator path: the emitted radiance is the emit colour (decoded from sRGB) times this.',
+    { min: 0, max: MAX_POWER }),
+  numberKey('item', 'roughness', 'percent', 1, '0',
+    'With integrator path: 0 is a perfect mirror; more makes the reflect share glossy (GGX, α = (roughness/100)²).', { min: 0, max: 100 }),
   numberKey('item', 'limits', 'number', 6, '0 0 0 0 0 0',
     'Object-space box xmin xmax ymin ymax zmin zmax cutting the shape; an axis with min ≥ max is not cut.'),
   numberKey('item', 'checkerboard', 'number', 1, null, 'Checker square size (two colours: color and color2).', { min: 1e-9 }),

@@ -4,7 +4,7 @@
  * it knows nothing of text positions beyond what diagnostics need, and nothing of rays.
  */
 
-import { SHAPE_TYPES, type SamplingStrategy, type ShapeType } from './keys.ts';
+import { SHAPE_TYPES, type IntegratorName, type SamplingStrategy, type ShapeType } from './keys.ts';
 
 /** Perlin post-functions, by the numbers of the `pnoise` key: 0 none, 1 plain, 2 rings, 3 cosine. */
 export type NoiseMode = 0 | 1 | 2 | 3;
@@ -88,6 +88,12 @@ export interface SceneItems {
   readonly intensity: Float64Array;
   /** `refract_index`, or 0 for none (light through the item goes straight on). */
   readonly refractIndex: Float64Array;
+  /** `emit`: RGB in [0, 1] as written, sRGB-encoded (3 per item); zeros for an item that gives no `emit`. */
+  readonly emission: Float64Array;
+  /** `emit_power` for an item that gives `emit`, else 0. */
+  readonly emissionPower: Float64Array;
+  /** `roughness` as a fraction in [0, 1] (the packer squares it into GGX's α). */
+  readonly roughness: Float64Array;
   /** `xmin xmax ymin ymax zmin zmax` in object space (6 per item); an axis with min ≥ max is not cut. */
   readonly limits: Float64Array;
   /** Checker square size, or 0 for none. */
@@ -124,7 +130,7 @@ export interface SceneItems {
  */
 const COLUMN_BYTES: Record<Exclude<keyof SceneItems, 'count'>, number> = {
   worldFromObject: 128, objectFromWorld: 128, radius: 8, color: 24, color2: 24, reflect: 8, opacity: 8, brightness: 8,
-  intensity: 8, refractIndex: 8, limits: 48, checkerSize: 8, textureScale: 8, noiseFrequency: 8, noisePersistence: 8,
+  intensity: 8, refractIndex: 8, emission: 24, emissionPower: 8, roughness: 8, limits: 48, checkerSize: 8, textureScale: 8, noiseFrequency: 8, noisePersistence: 8,
   texture: 4, portalPartner: 4, mesh: 4, sourceBlock: 4, groupBlock: 4,
   shape: 1, textureRepeat: 1, hasColourKey: 1, colourKey: 3, noiseMode: 1, noiseOctaves: 1, smooth: 1,
 };
@@ -159,6 +165,9 @@ export function newSceneItems(count: number): SceneItems {
     brightness: f64('brightness'),
     intensity: f64('intensity'),
     refractIndex: f64('refractIndex'),
+    emission: f64('emission'),
+    emissionPower: f64('emissionPower'),
+    roughness: f64('roughness'),
     limits: f64('limits'),
     checkerSize: f64('checkerSize'),
     textureScale: f64('textureScale'),
@@ -221,6 +230,10 @@ export interface SceneItem {
   readonly intensity: number;
   /** 0 for none. */
   readonly refractIndex: number;
+  /** Encoded as written; zeros (and power 0) for none. */
+  readonly emission: Rgb;
+  readonly emissionPower: number;
+  readonly roughness: number;
   readonly limits: readonly number[];
   readonly checkerSize: number;
   readonly texture: number;
@@ -256,6 +269,9 @@ export function sceneItem(items: SceneItems, i: number): SceneItem {
     brightness: items.brightness[i],
     intensity: items.intensity[i],
     refractIndex: items.refractIndex[i],
+    emission: triple(items.emission),
+    emissionPower: items.emissionPower[i],
+    roughness: items.roughness[i],
     limits: Array.from(items.limits.subarray(i * 6, i * 6 + 6)),
     checkerSize: items.checkerSize[i],
     texture: items.texture[i],
@@ -288,6 +304,8 @@ export interface Light {
   readonly size: number;
   /** Shadow rays per hit towards the disc; 1 for a point light. */
   readonly samples: number;
+  /** `power`: with integrator path, the radiant intensity is the decoded colour times this. */
+  readonly power: number;
 }
 
 export interface Scene {
@@ -304,12 +322,27 @@ export interface Scene {
   readonly samplingThreshold: number;
   readonly distscreen: number;
   readonly maxBounces: number;
+  /** `integrator`: the light transport. The fields below it up to `ambient` are read only by `path`. */
+  readonly integrator: IntegratorName;
+  /** `spp`: samples per pixel to accumulate. */
+  readonly samplesPerPixel: number;
+  /** `bounces`: the most scattering events on a path. */
+  readonly pathBounces: number;
+  /** `sky`: RGB in [0, 1] as written, sRGB-encoded; and `sky_power`. */
+  readonly sky: Rgb;
+  readonly skyPower: number;
+  /** `exposure`, in stops. */
+  readonly exposure: number;
   /** `l_color × l_intensity`. */
   readonly ambient: Rgb;
   readonly eye: {
     readonly position: Vec3;
     /** Camera space → world space, rotation only. */
     readonly worldFromCamera: Float64Array;
+    /** `aperture`: the thin lens's radius, in scene units (0: a pinhole). */
+    readonly lensRadius: number;
+    /** `focus`: the distance along the view axis in focus (by default `distscreen`). */
+    readonly focusDistance: number;
   };
   readonly lights: readonly Light[];
   /** Every drawn item: ungrouped items in text order, then one copy per group instance. */
@@ -325,12 +358,16 @@ export interface Scene {
   readonly seed: number;
 }
 
+/** What the traced buffer's size depends on; a scene that names no integrator is `whitted`'s. */
+export type BufferSizing = Pick<Scene, 'width' | 'height' | 'supersample' | 'sampling'> & { readonly integrator?: IntegratorName };
+
 /**
  * The traced buffer's size: `width·u × height·u` samples for the `corner` strategy and for drafts
- * (u < 1); otherwise one sample per pixel, `width × height`, each the mean of its k×k rays.
+ * (u < 1); otherwise one sample per pixel, `width × height`, each the mean of its k×k rays. A path
+ * traced scene is always one sample per pixel: the tracer spreads its `spp` samples over the pixel.
  */
-export function bufferSize(scene: Pick<Scene, 'width' | 'height' | 'supersample' | 'sampling'>): { width: number; height: number } {
-  const scale = bufferScale(scene.supersample, scene.sampling);
+export function bufferSize(scene: BufferSizing): { width: number; height: number } {
+  const scale = bufferScale(scene.supersample, scene.sampling, scene.integrator);
   return {
     width: Math.max(1, Math.round(scene.width * scale)),
     height: Math.max(1, Math.round(scene.height * scale)),
@@ -339,9 +376,10 @@ export function bufferSize(scene: Pick<Scene, 'width' | 'height' | 'supersample'
 
 /**
  * Buffer samples per pixel along each axis: `highdef u` for the `corner` strategy and for drafts
- * (u < 1, where a buffer cell stands for the pixel), else 1.
+ * (u < 1, where a buffer cell stands for the pixel), else 1; always 1 for integrator path.
  */
-export function bufferScale(supersample: number, sampling: SamplingStrategy): number {
+export function bufferScale(supersample: number, sampling: SamplingStrategy, integrator: IntegratorName = 'whitted'): number {
+  if (integrator === 'path') return 1;
   return sampling === 'corner' || supersample < 1 ? supersample : 1;
 }
 

@@ -5,12 +5,14 @@
  * `repackScene` (`repack.ts`) copies the previous buffer and rewrites only what the edit changed.
  */
 
-import type { SamplingStrategy, Scene, SceneItems, SizedScene } from '../../scene-lang/index.ts';
-import { MAX_TREE_RAYS, SAMPLING_STRATEGIES, bufferSize } from '../../scene-lang/index.ts';
+import type { IntegratorName, SamplingStrategy, Scene, SceneItems, SizedScene } from '../../scene-lang/index.ts';
+import { INTEGRATORS, MAX_TREE_RAYS, SAMPLING_STRATEGIES, bufferSize } from '../../scene-lang/index.ts';
+import { srgbToLinear } from '../colour-space.ts';
 import {
   HEADER_FIELDS,
   Header,
   ITEM_STRIDE,
+  IntegratorTag,
   ItemField,
   LATTICE_BYTES,
   LIGHT_STRIDE,
@@ -39,6 +41,11 @@ const TAG_OF_SAMPLING: Record<SamplingStrategy, SamplingTag> = {
   random: SamplingTag.Random,
   jittered: SamplingTag.Jittered,
   adaptive: SamplingTag.Adaptive,
+};
+
+const TAG_OF_INTEGRATOR: Record<IntegratorName, IntegratorTag> = {
+  whitted: IntegratorTag.Whitted,
+  path: IntegratorTag.Path,
 };
 
 /** Gives the buffer and the (8-aligned) offset to write a scene of `byteLength` bytes at. */
@@ -155,18 +162,26 @@ export function writeScene(scene: Scene, plan: PackPlan, allocate: SceneAllocato
   writeMeshes(views, plan.meshes);
   writeTextures(views, plan.textures);
 
-  for (let i = 0; i < scene.items.count; i++) writeItem(views.items, scene.items, i, plan);
+  for (let i = 0; i < scene.items.count; i++) writeItem(views.items, scene.items, i, plan, scene.integrator);
   writePairs(views, plan.pairs);
   return packed;
 }
 
-/** Writes every light's record. */
+/**
+ * Writes every light's record (every field of it, so that a record rewritten in a copied buffer
+ * keeps nothing of the old one). The path integrator's fields are written for integrator path
+ * only: a Whitted scene's stay 0.
+ */
 export function writeLights(lights: Float64Array, scene: Scene): void {
+  const path = scene.integrator === 'path';
   scene.lights.forEach((light, i) => {
-    lights.set(light.position, i * LIGHT_STRIDE + LightField.Position);
-    lights.set(light.color, i * LIGHT_STRIDE + LightField.Color);
-    lights[i * LIGHT_STRIDE + LightField.Size] = light.size;
-    lights[i * LIGHT_STRIDE + LightField.Samples] = light.samples;
+    const at = i * LIGHT_STRIDE;
+    lights.set(light.position, at + LightField.Position);
+    lights.set(light.color, at + LightField.Color);
+    lights[at + LightField.Size] = light.size;
+    lights[at + LightField.Samples] = light.samples;
+    // A light has no intensity key: its colour is its whole share (as LightField.Color is).
+    for (let k = 0; k < 3; k++) lights[at + LightField.RadiantIntensity + k] = path ? srgbToLinear(light.color[k]) * light.power : 0;
   });
 }
 
@@ -183,6 +198,7 @@ export function sizedSceneOf(packed: PackedScene): SizedScene {
     distscreen: header[Header.Distscreen],
     supersample: header[Header.Supersample],
     sampling: SAMPLING_STRATEGIES.find((strategy) => TAG_OF_SAMPLING[strategy] === tag) ?? 'corner',
+    integrator: INTEGRATORS.find((name) => TAG_OF_INTEGRATOR[name] === header[Header.Integrator]) ?? 'whitted',
   };
 }
 
@@ -200,6 +216,7 @@ export function writeHeader(packed: PackedScene, scene: Scene, layout: Float64Ar
   header[Header.Distscreen] = scene.distscreen;
   header[Header.MaxBounces] = scene.maxBounces;
   header.set(scene.ambient, Header.Ambient);
+  writePathHeader(header, scene);
   header.set(scene.eye.position, Header.EyePosition);
   const rotation = scene.eye.worldFromCamera;
   for (let row = 0; row < 3; row++) {
@@ -209,13 +226,29 @@ export function writeHeader(packed: PackedScene, scene: Scene, layout: Float64Ar
   header[Header.RayTreeLimit] = MAX_TREE_RAYS;
   header[Header.Sampling] = TAG_OF_SAMPLING[scene.sampling];
   header[Header.SamplingThreshold] = scene.samplingThreshold;
-  const sampling = samplingFacts(TAG_OF_SAMPLING[scene.sampling], scene.supersample, scene.randomRays);
+  const sampling = samplingFacts(TAG_OF_SAMPLING[scene.sampling], scene.supersample, scene.randomRays, TAG_OF_INTEGRATOR[scene.integrator]);
   header[Header.SamplingGrid] = sampling.grid;
   header[Header.PassSampling] = sampling.passTag;
   header[Header.RaysPerSample] = sampling.raysPerSample;
   header[Header.BufferScale] = sampling.bufferScale;
   header[Header.Refines] = sampling.refines ? 1 : 0;
   return sceneViews(packed);
+}
+
+/**
+ * The header's fields of the path integrator: for integrator path its settings, with the sky's
+ * colour decoded to linear radiance; for a Whitted scene all 0 (`Header.Integrator` is then
+ * `IntegratorTag.Whitted`), so that its header is the one it always had but for these zeros.
+ */
+function writePathHeader(header: Float64Array, scene: Scene): void {
+  const path = scene.integrator === 'path';
+  header[Header.Integrator] = TAG_OF_INTEGRATOR[scene.integrator];
+  header[Header.SamplesPerPixel] = path ? scene.samplesPerPixel : 0;
+  header[Header.PathBounces] = path ? scene.pathBounces : 0;
+  for (let k = 0; k < 3; k++) header[Header.Sky + k] = path ? srgbToLinear(scene.sky[k]) * scene.skyPower : 0;
+  header[Header.ExposureScale] = path ? 2 ** scene.exposure : 0;
+  header[Header.LensRadius] = path ? scene.eye.lensRadius : 0;
+  header[Header.FocusDistance] = path ? scene.eye.focusDistance : 0;
 }
 
 function writeHierarchy(views: SceneViews, bvh: BvhLayout): void {
@@ -225,7 +258,7 @@ function writeHierarchy(views: SceneViews, bvh: BvhLayout): void {
 }
 
 /** Writes the record of item i, every field of it (so that a record rewritten in a copied buffer keeps nothing of the old one). */
-export function writeItem(records: Float64Array, items: SceneItems, i: number, plan: PackPlan): void {
+export function writeItem(records: Float64Array, items: SceneItems, i: number, plan: PackPlan, integrator: IntegratorName): void {
   const at = i * ITEM_STRIDE;
   const shape = TAG_OF_SHAPE_INDEX[items.shape[i]];
   const axes = limitAxes(items, i);
@@ -267,4 +300,22 @@ export function writeItem(records: Float64Array, items: SceneItems, i: number, p
   records[at + ItemField.RefractIndex] = shape === ShapeTag.Portal ? 0 : items.refractIndex[i];
   records[at + ItemField.Mesh] = meshOfItem(items, i, plan.meshes);
   records[at + ItemField.Smooth] = items.smooth[i];
+  writePathItem(records, at, items, i, integrator === 'path');
+}
+
+/**
+ * The path integrator's fields of item i's record at `at`: its emitted radiance, GGX α and
+ * linear albedos for integrator path (`path`), else 0.
+ */
+function writePathItem(records: Float64Array, at: number, items: SceneItems, i: number, path: boolean): void {
+  const intensity = items.intensity[i];
+  const power = items.emissionPower[i];
+  for (let k = 0; k < 3; k++) {
+    records[at + ItemField.Emission + k] = path ? srgbToLinear(items.emission[i * 3 + k]) * power : 0;
+    // An albedo above 1 would reflect more light than reaches the surface.
+    records[at + ItemField.Albedo + k] = path ? Math.min(1, srgbToLinear(items.color[i * 3 + k]) * intensity) : 0;
+    records[at + ItemField.Albedo2 + k] = path ? Math.min(1, srgbToLinear(items.color2[i * 3 + k]) * intensity) : 0;
+  }
+  const roughness = items.roughness[i];
+  records[at + ItemField.Roughness] = path ? roughness * roughness : 0;
 }

@@ -55,6 +55,8 @@ export function repackScene(previous: PackedRevision, scene: Scene, options: Pac
   const changed = new Uint8Array(items.count);
   if (markChangedBoxes(before.items, items, changed) && hierarchy) return afresh();
   markChangedRecords(before.items, items, changed);
+  // Every record holds the path integrator's fields for integrator path only.
+  if (scene.integrator !== before.integrator) changed.fill(1);
   markChangedWords(earlierTextures.variantOf, textures.variantOf, 1, changed);
 
   const plan = planPack(scene, { nodes: earlier.nodes, leaves: earlier.leaves, unbounded: earlier.unbounded }, textures, meshes);
@@ -70,7 +72,7 @@ export function repackScene(previous: PackedRevision, scene: Scene, options: Pac
   let rewrittenItems = 0;
   for (let i = 0; i < items.count; i++) {
     if (!changed[i]) continue;
-    writeItem(views.items, items, i, plan);
+    writeItem(views.items, items, i, plan, scene.integrator);
     rewrittenItems++;
   }
   writePairs(views, plan.pairs);
@@ -104,7 +106,8 @@ function markChangedRecords(before: SceneItems, after: SceneItems, changed: Uint
   numbers('objectFromWorld', 16);
   numbers('color', 3);
   numbers('color2', 3);
-  for (const name of ['reflect', 'opacity', 'brightness', 'intensity', 'checkerSize', 'textureScale', 'refractIndex'] as const) numbers(name, 1);
+  numbers('emission', 3);
+  for (const name of ['reflect', 'opacity', 'brightness', 'intensity', 'checkerSize', 'textureScale', 'refractIndex', 'emissionPower', 'roughness'] as const) numbers(name, 1);
   for (const name of ['noiseFrequency', 'noisePersistence'] as const) numbers(name, 1);
   for (const name of ['textureRepeat', 'noiseMode', 'noiseOctaves', 'smooth'] as const) bytes(name);
   markChangedWords(before.portalPartner, after.portalPartner, 1, changed);

@@ -6,7 +6,7 @@
  */
 
 import { samplingGridSide } from '../../scene-lang/scene-graph.ts';
-import { Header, SamplingTag } from '../layout.ts';
+import { Header, IntegratorTag, SamplingTag } from '../layout.ts';
 
 /** What a tracer needs to know of the scene's sampling. */
 export interface SamplingSetup {
@@ -26,10 +26,14 @@ export interface SamplingSetup {
 }
 
 /**
- * The sampling facts of strategy `tag` at `highdef u n`, derived here once: the packer writes
- * them into the header (`Header.SamplingGrid` …), where the kernel and `samplingSetup` read them.
+ * The sampling facts of strategy `tag` at `highdef u n` under `integrator`, derived here once: the
+ * packer writes them into the header (`Header.SamplingGrid` …), where the kernel and
+ * `samplingSetup` read them. A path traced scene ignores the three keys: its buffer is the image,
+ * one sample per pixel, and each of passes 32…1 traces one ray per sample (the path integrator
+ * spreads a pixel's `spp` samples over it).
  */
-export function samplingFacts(tag: SamplingTag, u: number, randomRays: number): Omit<SamplingSetup, 'tag' | 'threshold'> {
+export function samplingFacts(tag: SamplingTag, u: number, randomRays: number, integrator: IntegratorTag): Omit<SamplingSetup, 'tag' | 'threshold'> {
+  if (integrator === IntegratorTag.Path) return { passTag: SamplingTag.Middle, grid: 1, raysPerSample: 1, refines: false, bufferScale: 1 };
   const grid = samplingGridSide(u);
   const passTag = tag === SamplingTag.Adaptive ? SamplingTag.Middle : tag;
   return {
