@@ -22,6 +22,7 @@ import { Mentions, PORTAL, copyItemKeys } from './item-keys.ts';
 import { MAX_DRAWN_ITEMS, gatherTemplates, type CompileCache, type ItemTemplates } from './item-templates.ts';
 import { attachMeshes, attachTextures, type MeshLoad, type TextureLoad } from './asset-loads.ts';
 import { checkHighdef, checkSampling, warnOfDeepRayTrees, warnOfIdleRefraction } from './compile-checks.ts';
+import { warnOfIntegratorKeys } from './integrator-checks.ts';
 
 /** What a host gives `compile` besides the tree: the files it loaded, and a cache. */
 export interface CompileOptions {
@@ -94,7 +95,9 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
   const sampling = global.word('sampling') as SamplingStrategy;
   const integrator = global.word('integrator') as IntegratorName;
   checkHighdef(global, supersample, randomRays, sampling, integrator, width, height, sink);
-  checkSampling(global, supersample, randomRays, sampling, sink);
+  // A path traced scene ignores the sampling keys, and warnOfIntegratorKeys says so, once per key.
+  if (integrator === 'whitted') checkSampling(global, supersample, randomRays, sampling, sink);
+  warnOfIntegratorKeys(ast, integrator, sink);
 
   const ambientColour = global.colour('l_color');
   const ambientShare = global.fraction('l_intensity');
@@ -191,7 +194,8 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
   const meshes = attachMeshes(items, templates, templateOfRow, readerOf, options.meshes, sink);
   pairPortals(items, templates, templateOfRow, readerOf, sink);
   warnOfIdleRefraction(items, templates, templateOfRow, readerOf, sink);
-  warnOfDeepRayTrees(global, ast, items, sink);
+  // max_reflect does not bound a path (bounces does).
+  if (integrator === 'whitted') warnOfDeepRayTrees(global, ast, items, sink);
 
   // Random rays, random sample placement and the sample points on soft lights read the seed;
   // other scenes skip its hashing.
