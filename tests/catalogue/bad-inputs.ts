@@ -220,6 +220,73 @@ export const BAD_INPUTS: readonly BadInput[] = [
     page: error(4, 10, 'samples must be between 1 and 256, got 300'),
   },
   {
+    id: 'limit-spp',
+    scene: `global {\n integrator path\n spp 100000\n}\n${SPHERE}`,
+    cli: error(3, 6, 'spp must be between 1 and 65536, got 100000'),
+    page: error(3, 6, 'spp must be between 1 and 65536, got 100000'),
+  },
+  {
+    id: 'limit-path-bounces',
+    scene: `global {\n integrator path\n bounces 100\n}\n${SPHERE}`,
+    cli: error(3, 10, 'bounces must be between 0 and 64, got 100'),
+    page: error(3, 10, 'bounces must be between 0 and 64, got 100'),
+  },
+  {
+    id: 'limit-sky-power',
+    scene: `global {\n integrator path\n sky FFFFFF\n sky_power -1\n}\n${SPHERE}`,
+    cli: error(4, 12, 'sky_power must be between 0 and 1000000000, got -1'),
+    page: error(4, 12, 'sky_power must be between 0 and 1000000000, got -1'),
+  },
+  {
+    id: 'limit-exposure',
+    scene: `global {\n integrator path\n exposure 40\n}\n${SPHERE}`,
+    cli: error(3, 11, 'exposure must be between -20 and 20, got 40'),
+    page: error(3, 11, 'exposure must be between -20 and 20, got 40'),
+  },
+  {
+    id: 'limit-aperture',
+    scene: `eye {\n aperture -1\n}\n${SPHERE}`,
+    cli: error(2, 11, 'aperture must be at least 0, got -1'),
+    page: error(2, 11, 'aperture must be at least 0, got -1'),
+  },
+  {
+    id: 'limit-focus',
+    scene: `eye {\n focus 0\n}\n${SPHERE}`,
+    cli: error(2, 8, 'focus must be at least 1e-9, got 0'),
+    page: error(2, 8, 'focus must be at least 1e-9, got 0'),
+  },
+  {
+    id: 'limit-light-power',
+    scene: `light {\n power -5\n}\n${SPHERE}`,
+    cli: error(2, 8, 'power must be between 0 and 1000000000, got -5'),
+    page: error(2, 8, 'power must be between 0 and 1000000000, got -5'),
+  },
+  {
+    id: 'limit-emit-power',
+    scene: 'item {\n type sphere\n emit FFFFFF\n emit_power -2\n}\n',
+    cli: error(4, 13, 'emit_power must be between 0 and 1000000000, got -2'),
+    page: error(4, 13, 'emit_power must be between 0 and 1000000000, got -2'),
+  },
+  {
+    id: 'limit-roughness',
+    scene: 'item {\n type sphere\n roughness 150\n}\n',
+    cli: error(3, 12, 'roughness must be between 0 and 100, got 150'),
+    page: error(3, 12, 'roughness must be between 0 and 100, got 150'),
+  },
+  {
+    id: 'path-key-in-whitted',
+    scene: `global {\n spp 256\n}\n${SPHERE}`,
+    cli: warning(2, 2, 'spp is read only with integrator path; this scene is traced with integrator whitted'),
+    page: warning(2, 2, 'spp is read only with integrator path; this scene is traced with integrator whitted'),
+  },
+  {
+    id: 'whitted-key-in-path',
+    // Small and one sample per pixel: the CLI renders a scene whose diagnostics are warnings.
+    scene: `global {\n integrator path\n width 16\n height 12\n spp 1\n}\nitem {\n type sphere\n brightness 20\n}\n`,
+    cli: warning(9, 2, 'brightness is ignored with integrator path'),
+    page: warning(9, 2, 'brightness is ignored with integrator path'),
+  },
+  {
     id: 'limit-drawn-items',
     scene: tooManyItems(),
     cli: error(TOO_MANY_GROUP_LINE, 2, `this group would bring the scene to more than ${MAX_DRAWN_ITEMS} drawn items`),
