@@ -6,9 +6,9 @@
  */
 
 import { describe, expect, it } from 'vitest';
-import { buildSceneWith } from '../../src/scene-lang/index.ts';
+import { buildSceneWith, resizedSettings } from '../../src/scene-lang/index.ts';
 import { HEADER_FIELDS, Header, ITEM_STRIDE, IntegratorTag, ItemField, LIGHT_STRIDE, LightField } from '../../src/tracer/layout.ts';
-import { packScene } from '../../src/tracer/index.ts';
+import { packScene, sizedSceneOf } from '../../src/tracer/index.ts';
 import { sceneViews } from '../../src/tracer/pack/packed-scene.ts';
 import { repackScene } from '../../src/tracer/pack/repack.ts';
 import { srgbToLinear } from '../../src/tracer/colour-space.ts';
@@ -79,6 +79,14 @@ describe('integrator path packs its keys as linear values', () => {
     expect(header[Header.BufferScale]).toBe(1);
     expect(header[Header.RaysPerSample]).toBe(1);
     expect(header[Header.Refines]).toBe(0);
+  });
+
+  it('reads back as a path traced scene for sizing, whose export traces the image\'s size whatever highdef it asks', () => {
+    const sized = sizedSceneOf(packed);
+    expect(sized.integrator).toBe('path');
+    const settings = resizedSettings(sized, { size: { scale: 2 }, supersample: 4 });
+    expect(settings).toMatchObject({ width: 80, height: 60, supersample: 4 });
+    expect(sizedSceneOf(buildClean(PATH_SCENE.replace('integrator path', '')).packed).integrator).toBeUndefined();
   });
 
   it('writes a light\'s radiant intensity: its decoded colour × power', () => {

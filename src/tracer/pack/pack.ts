@@ -6,7 +6,7 @@
  */
 
 import type { IntegratorName, SamplingStrategy, Scene, SceneItems, SizedScene } from '../../scene-lang/index.ts';
-import { INTEGRATORS, MAX_TREE_RAYS, SAMPLING_STRATEGIES, bufferSize } from '../../scene-lang/index.ts';
+import { MAX_TREE_RAYS, SAMPLING_STRATEGIES, bufferSize } from '../../scene-lang/index.ts';
 import { srgbToLinear } from '../colour-space.ts';
 import {
   HEADER_FIELDS,
@@ -198,7 +198,8 @@ export function sizedSceneOf(packed: PackedScene): SizedScene {
     distscreen: header[Header.Distscreen],
     supersample: header[Header.Supersample],
     sampling: SAMPLING_STRATEGIES.find((strategy) => TAG_OF_SAMPLING[strategy] === tag) ?? 'corner',
-    integrator: INTEGRATORS.find((name) => TAG_OF_INTEGRATOR[name] === header[Header.Integrator]) ?? 'whitted',
+    // A Whitted scene's sizing names no integrator, as a scene graph's need not (`BufferSizing`).
+    ...(header[Header.Integrator] === IntegratorTag.Path ? { integrator: 'path' as const } : {}),
   };
 }
 
