@@ -24,6 +24,15 @@ export interface TileTracer {
    * when given, into `ids` the index of the drawn item each sample's first ray hit first (−1: none).
    */
   traceTile(tile: Tile, out: Uint8Array, ids?: Int32Array): void;
+  /**
+   * Traces samples [firstSample, endSample) of every pixel of `tile` (in `forEachSample` order)
+   * through the path integrator (a scene of `integrator path`) into `sums`, `PATH_SUM_FIELDS`
+   * numbers per pixel (`PathSumField`: the sums of its samples' linear R, G, B, each a whole
+   * multiple of `PATH_SUM_QUANTUM`, and of their luminance squared), and when given into `ids` the
+   * index of the drawn item the first of those samples' camera ray hit first (−1: none). Any split
+   * of a pixel's samples gives sums that add to the same numbers.
+   */
+  tracePathTile(tile: Tile, firstSample: number, endSample: number, sums: Float64Array, ids?: Int32Array): void;
   /** Rays traced since the tracer was made or restarted, by kind. */
   rayCounts(): RayCounts;
   /**

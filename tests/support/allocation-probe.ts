@@ -8,12 +8,16 @@
 
 import { PerformanceObserver } from 'node:perf_hooks';
 import { icosphere, terrain } from '../../src/meshes/generate.ts';
-import { REFINE_PASS, SAMPLE_BYTES, createTileTracer, packScene, sampleCount, type Tile, type TraceEngine } from '../../src/tracer/index.ts';
+import { REFINE_PASS, SAMPLE_BYTES, createTileTracer, drawnItemCount, packScene, sampleCount, type Tile, type TraceEngine } from '../../src/tracer/index.ts';
 import { meshScene } from './mesh-scenes.ts';
+import { asPathScene } from './path-scenes.ts';
+import { PATH_SUM_FIELDS } from '../../src/tracer/layout.ts';
 
 const engine = process.argv[2] as TraceEngine;
 /** `adaptive`: trace a tile of the adaptive refine pass (2×2 jittered rays where edges are) instead. */
 const adaptive = process.argv[3] === 'adaptive';
+/** `path`: trace path tiles (one sample of each of the tile's pixels a time) of the scene switched to the path integrator. */
+const paths = process.argv[3] === 'path';
 
 const texture = { width: 4, height: 4, rgba: new Uint8Array(64).map((_, i) => (i % 4 === 3 ? (i % 8 === 3 ? 0 : 255) : i * 16)) };
 /**
@@ -50,12 +54,33 @@ async function collectionsDuring(work: () => void): Promise<number> {
 
 const meshes = [terrain(12, { size: 40, height: 4 }), icosphere(2, 8)];
 const packed = packScene(meshScene(SCENE, meshes, [{ mesh: 0, smooth: true }, { mesh: 1 }], new Map([['t.png', texture]]), 2));
+if (paths) {
+  // Every item diffuse, glossy (the reflective ones), see-through or glass as its keys say, and
+  // the sky, both lights and the first sphere emitting; a thin lens.
+  const albedo = [0.6, 0.5, 0.4] as const;
+  asPathScene(packed, {
+    sky: [0.2, 0.3, 0.4],
+    lensRadius: 1,
+    focusDistance: 100,
+    items: Array.from({ length: drawnItemCount(packed) }, (_, i) => ({ albedo, albedo2: [0.1, 0.2, 0.3] as const, roughness: i === 0 ? 0.2 : 0, emission: i === 0 || i === 8 ? ([2, 2, 2] as const) : undefined })),
+    lights: [[1000, 1000, 1000], [500, 500, 800]],
+  });
+}
 const tracer = createTileTracer(packed, engine);
-const tile: Tile = { pass: adaptive ? REFINE_PASS : 5, x0: 0, y0: 0, x1: 64, y1: 64 };
+const tile: Tile = { pass: adaptive || paths ? REFINE_PASS : 5, x0: 0, y0: 0, x1: 64, y1: 64 };
 const out = new Uint8Array(sampleCount(tile) * SAMPLE_BYTES);
 const ids = new Int32Array(sampleCount(tile));
+const sums = new Float64Array(sampleCount(tile) * PATH_SUM_FIELDS);
+let sample = 0;
 const trace = (times: number) => () => {
-  for (let i = 0; i < times; i++) tracer.traceTile(tile, out, ids);
+  for (let i = 0; i < times; i++) {
+    if (paths) {
+      tracer.tracePathTile(tile, sample, sample + 1, sums, ids);
+      sample++;
+    } else {
+      tracer.traceTile(tile, out, ids);
+    }
+  }
 };
 trace(20)(); // warm up: let the optimising compiler settle
 const before = tracer.rayCounts();

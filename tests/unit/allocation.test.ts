@@ -40,4 +40,13 @@ describe('per-ray allocation', () => {
     expect(camera).toBeGreaterThan(110 * 65 * 65);
     expect(many).toBeLessThanOrEqual(few + 2);
   });
+
+  it.each(ENGINES)('%s: path tiles allocate nothing per ray either', async (engine) => {
+    const { stdout } = await run(process.execPath, ['--max-semi-space-size=1', '--import', 'tsx', PROBE, engine, 'path'], { cwd: REPO_ROOT });
+    const { few, many, camera, secondary } = JSON.parse(stdout.trim().split('\n').pop()!);
+    // One sample of each of the tile's 64×64 pixels per call.
+    expect(camera).toBe(110 * 64 * 64);
+    expect(secondary).toBeGreaterThan(camera);
+    expect(many).toBeLessThanOrEqual(few + 2);
+  });
 });

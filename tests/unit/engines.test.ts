@@ -14,6 +14,7 @@ import { loadSceneFile } from '../../src/node/load-scene.ts';
 import { REFINE_PASS, packScene, renderSamples, type PackedScene } from '../../src/tracer/index.ts';
 import { OPTICS_SCENES, OPTICS_TEXTURE, PAIRED_SCENE, SAMPLING_CASES, differingBytes, meshEdgeScenes, samplingScene, traceCoarsePasses } from '../support/kernel-cases.ts';
 import { buildClean } from '../support/scenes.ts';
+import { CORNELL_BOX, CORNELL_ITEMS, everyLobeScene, pathScene, tracePathFrame } from '../support/path-scenes.ts';
 import { sceneNames, scenePath } from '../golden/goldens.ts';
 import { CORPUS_DIR, REPO_ROOT, corpusSkipReason } from '../support/shared.ts';
 
@@ -86,5 +87,19 @@ describe("the kernel's three builds", () => {
   const meshes = meshEdgeScenes();
   it.each(Object.keys(meshes))('trace the mesh scene "%s" to the same bytes, item ids and rays', (name) => {
     expectBuildsAgree(packScene(meshes[name]()), 6);
+  });
+
+  // Path tiles: the same sums (exact doubles), item ids, rays and non-finite count.
+  const pathScenes = { 'the Cornell-like box': () => pathScene(CORNELL_BOX, { items: CORNELL_ITEMS }), 'every lobe and emitter': () => everyLobeScene() };
+  it.each(Object.keys(pathScenes))('trace path tiles of %s to the same sums, item ids and rays', (name) => {
+    const packed = pathScenes[name as keyof typeof pathScenes]();
+    const simd = tracePathFrame(packed, 0, 3, 'simd');
+    expect(simd.rays.shadow).toBeGreaterThan(0);
+    for (const engine of OTHER_BUILDS) {
+      const other = tracePathFrame(packed, 0, 3, engine);
+      expect(other.sums, `${engine}: sums`).toEqual(simd.sums);
+      expect(other.ids, `${engine}: item ids`).toEqual(simd.ids);
+      expect([other.rays, other.nonFinite], `${engine}: rays`).toEqual([simd.rays, simd.nonFinite]);
+    }
   });
 });

@@ -12,11 +12,12 @@
  * is copied into a memory of the worker's own.
  */
 
-import { Header, HEADER_FIELDS, ITEM_ID_BYTES, REFINE_TILE_SIDE } from '../layout.ts';
+import { HEADER_FIELDS, ITEM_ID_BYTES, PATH_SUM_FIELDS, REFINE_TILE_SIDE } from '../layout.ts';
 import { packScene, type SceneAllocator } from '../pack/pack.ts';
 import { repackScene, type PackedRevision, type RepackedScene } from '../pack/repack.ts';
-import { sceneViews, type PackedScene } from '../pack/packed-scene.ts';
-import { PASS_SIZES, REFINE_PASS, TILE_SAMPLES, type Tile } from '../passes.ts';
+import { type PackedScene } from '../pack/packed-scene.ts';
+import { srgbToLinear } from '../colour-space.ts';
+import { PASS_SIZES, REFINE_PASS, TILE_SAMPLES, passSize, sampleCount, skipsEarlierSamples, type Tile } from '../passes.ts';
 import { SAMPLE_BYTES, type RayCounts, type TileTracer } from '../tile-tracer.ts';
 import type { Scene } from '../../scene-lang/index.ts';
 import { instantiateKernel } from './generated/kernel-js.ts';
@@ -29,6 +30,12 @@ const PAGE_BYTES = 65536;
 const MAX_TILE_SAMPLES = Math.max(...TILE_SAMPLES, REFINE_TILE_SIDE) ** 2;
 /** Bytes of the largest tile's result: its colours, then an i32 item id per sample. */
 const MAX_TILE_BYTES = MAX_TILE_SAMPLES * (SAMPLE_BYTES + ITEM_ID_BYTES);
+/** Pixels of the largest path tile (`tracePathTile`), 64 a side. */
+const MAX_PATH_TILE_PIXELS = 64 * 64;
+/** Bytes of a path pixel's sums (f64 each). */
+const PATH_SUM_BYTES = PATH_SUM_FIELDS * 8;
+/** Bytes of the largest path tile's result: its sums, then an i32 item id per pixel. */
+const MAX_PATH_TILE_BYTES = MAX_PATH_TILE_PIXELS * (PATH_SUM_BYTES + ITEM_ID_BYTES);
 /** Pages a shared scene's memory may grow by, for the private areas of the workers reading it. */
 const SHARED_GROWTH_PAGES = 1024;
 
@@ -40,7 +47,8 @@ export interface KernelExports {
   rayCount(kind: number): number;
   resetRayCounts(): void;
   nonFiniteColours(): number;
-  scratchBytes(lights: number): number;
+  tracePathTile(size: number, skips: number, x0: number, y0: number, x1: number, y1: number, sampleStart: number, sampleEnd: number, out: number, ids: number): number;
+  scratchBytes(scene: number): number;
   headerFields(): number;
   // The probes of `probe.ts`.
   probe(ray: number, answer: number): number;
@@ -53,8 +61,13 @@ export interface KernelExports {
   placedRay(tag: number, grid: number, seed: number, x: number, y: number, ray: number, out: number): void;
 }
 
-/** The host functions the kernel imports: JavaScript's `Math`, so that it rounds as every host does. */
-const HOST_MATH = { acos: Math.acos, sin: Math.sin, cos: Math.cos, tan: Math.tan, exp: Math.exp };
+/**
+ * The host functions the kernel imports: JavaScript's `Math`, so that it rounds as every host does,
+ * and the sRGB decoding of `colour-space.ts`, the one definition (the path integrator's texel
+ * table; compiled into the kernel, its `Math.pow` would bring AssemblyScript's lookup tables, a
+ * data segment written over the scene's memory).
+ */
+export const HOST_MATH = { acos: Math.acos, sin: Math.sin, cos: Math.cos, tan: Math.tan, exp: Math.exp, srgbToLinear };
 
 /**
  * What the kernel reads its memory through: a `WebAssembly.Memory`, or for the `js` build a plain
@@ -182,7 +195,7 @@ export class KernelInstance {
     // This instance's own area, past everything the memory holds: the scratch the kernel asks for
     // this scene, then the caller's bytes. memory.grow is atomic, so on a shared memory each worker
     // gets an area of its own whatever the others do.
-    const scratch = Math.ceil(this.kernel.scratchBytes(sceneViews(packed).header[Header.LightCount]) / 8) * 8;
+    const scratch = Math.ceil(this.kernel.scratchBytes(this.sceneAt) / 8) * 8;
     this.privateAt = this.memory.grow(Math.ceil((scratch + extraBytes) / PAGE_BYTES)) * PAGE_BYTES;
     this.freeAt = this.privateAt + scratch;
     this.bind();
@@ -207,11 +220,14 @@ class KernelTileRenderer implements TileTracer {
   /** The tile result area in the kernel's memory: the colours, then the item ids (4-byte aligned). */
   private readonly tileAt: number;
   private readonly idsAt: number;
+  /** The same area for a path tile: its sums (8-byte aligned), then the item ids. */
+  private readonly pathIdsAt: number;
 
   constructor(packed: PackedScene, engine: TraceEngine) {
-    this.instance = new KernelInstance(packed, MAX_TILE_BYTES, engine);
+    this.instance = new KernelInstance(packed, Math.max(MAX_TILE_BYTES, MAX_PATH_TILE_BYTES), engine);
     this.tileAt = this.instance.freeAt;
     this.idsAt = this.tileAt + MAX_TILE_SAMPLES * SAMPLE_BYTES;
+    this.pathIdsAt = this.tileAt + MAX_PATH_TILE_PIXELS * PATH_SUM_BYTES;
   }
 
   restart(): void {
@@ -228,6 +244,18 @@ class KernelTileRenderer implements TileTracer {
     const buffer = this.instance.memory.buffer;
     out.set(new Uint8Array(buffer, this.tileAt, bytes));
     if (ids) ids.set(new Int32Array(buffer, this.idsAt, bytes / SAMPLE_BYTES));
+  }
+
+  tracePathTile(tile: Tile, firstSample: number, endSample: number, sums: Float64Array, ids?: Int32Array): void {
+    const pixels = sampleCount(tile);
+    if (pixels > MAX_PATH_TILE_PIXELS) throw new Error(`a path tile traces at most ${MAX_PATH_TILE_PIXELS} pixels, not ${pixels}`);
+    const bytes = this.instance.kernel.tracePathTile(
+      passSize(tile.pass), skipsEarlierSamples(tile.pass) ? 1 : 0, tile.x0, tile.y0, tile.x1, tile.y1, firstSample, endSample, this.tileAt, this.pathIdsAt,
+    );
+    // A grown shared memory has a new buffer: take it afresh for every tile.
+    const buffer = this.instance.memory.buffer;
+    sums.set(new Float64Array(buffer, this.tileAt, bytes / 8));
+    if (ids) ids.set(new Int32Array(buffer, this.pathIdsAt, bytes / PATH_SUM_BYTES));
   }
 
   rayCounts(): RayCounts {

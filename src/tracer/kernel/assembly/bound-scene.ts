@@ -7,7 +7,7 @@
  * `src/tracer/layout.ts` defines, imported from that very file.
  */
 
-import { HEADER_FIELDS, Header, ITEM_STRIDE, LIGHT_STRIDE, MAX_BVH_DEPTH, MEDIUM_STACK_DEPTH, MESH_STRIDE, NODE_STRIDE, PAIR_STRIDE, REFINE_TILE_SIDE, SamplingTag, TEXTURE_STRIDE } from '../../layout';
+import { HEADER_FIELDS, Header, ITEM_STRIDE, IntegratorTag, LIGHT_STRIDE, MAX_BVH_DEPTH, MEDIUM_STACK_DEPTH, MESH_STRIDE, NODE_STRIDE, PAIR_STRIDE, REFINE_TILE_SIDE, SamplingTag, TEXTURE_STRIDE } from '../../layout';
 
 export const ITEM_BYTES: usize = ITEM_STRIDE << 3;
 export const LIGHT_BYTES: usize = LIGHT_STRIDE << 3;
@@ -65,6 +65,18 @@ export let raysPerSample: i32 = 1;
 /** Buffer samples per pixel along each axis: the camera's scale. */
 export let bufferScale: f64 = 1;
 export let samplingThreshold: f64 = 0;
+// The path integrator's settings (a Whitted scene leaves them at their defaults, unread).
+/** An `IntegratorTag`. */
+export let integrator: i32 = IntegratorTag.Whitted;
+/** `bounces`: the most scattering events on a path. */
+export let pathBounces: i32 = 0;
+/** The uniform environment's linear radiance. */
+export let skyR: f64 = 0;
+export let skyG: f64 = 0;
+export let skyB: f64 = 0;
+/** The thin lens: its radius (0: a pinhole) and its focus distance along the view axis. */
+export let lensRadius: f64 = 0;
+export let focusDistance: f64 = 0;
 // This worker's scratch: the BVH stack (i32 node indices), a mesh hierarchy's stack (walked
 // inside a leaf of the scene's), the medium stack, the refine pass's centre colours, then one
 // last-blocker per light.
@@ -73,6 +85,18 @@ export let meshStack: usize = 0;
 export let mediumStack: usize = 0;
 export let centres: usize = 0;
 export let lastBlocker: usize = 0;
+
+/**
+ * The path integrator's scratch, laid out by `bindPath` (`emitters.ts`) after the scene's: the
+ * linear value of each sRGB byte (256 f64), then the sampled emitters' records.
+ */
+export let srgbTable: usize = 0;
+
+/** The linear value of the sRGB-encoded byte `encoded` (a texel's channel), from the table `bindPath` fills. */
+// @ts-ignore: decorator
+@inline export function srgbDecoded(encoded: u8): f64 {
+  return load<f64>(srgbTable + (<usize>encoded << 3));
+}
 
 /** Reads field `field` of the record at `record`. */
 // @ts-ignore: decorator
@@ -97,9 +121,10 @@ export let lastBlocker: usize = 0;
 
 /**
  * Binds the scene at `scene` and the scratch area at `scratch` (`scratchBytes` of them,
- * owned by the calling worker alone).
+ * owned by the calling worker alone). The path integrator's part of the scratch, which follows,
+ * is bound by `bindPath` (`emitters.ts`).
  */
-export function bind(scene: usize, scratch: usize): void {
+export function bindScene(scene: usize, scratch: usize): void {
   header = scene;
   const h = scene;
   items = scene + <usize>f64At(h, Header.ItemsAt);
@@ -134,6 +159,13 @@ export function bind(scene: usize, scratch: usize): void {
   raysPerSample = <i32>f64At(h, Header.RaysPerSample);
   bufferScale = f64At(h, Header.BufferScale);
   samplingThreshold = f64At(h, Header.SamplingThreshold);
+  integrator = <i32>f64At(h, Header.Integrator);
+  pathBounces = <i32>f64At(h, Header.PathBounces);
+  skyR = f64At(h, Header.Sky);
+  skyG = f64At(h, Header.Sky + 1);
+  skyB = f64At(h, Header.Sky + 2);
+  lensRadius = f64At(h, Header.LensRadius);
+  focusDistance = f64At(h, Header.FocusDistance);
   bvhStack = scratch;
   meshStack = scratch + STACK_BYTES;
   mediumStack = meshStack + STACK_BYTES;
@@ -142,8 +174,8 @@ export function bind(scene: usize, scratch: usize): void {
   for (let i = 0; i < lightCount; i++) store<usize>(lastBlocker + (<usize>i << 2), 0);
 }
 
-/** Bytes of scratch a worker needs for a scene of `lightCount` lights. */
-export function scratchBytes(lights: i32): usize {
+/** Bytes of the scratch `bindScene` lays out for a scene of `lights` lights, the part every integrator reads. */
+export function sceneScratchBytes(lights: i32): usize {
   return 2 * STACK_BYTES + MEDIUM_BYTES + CENTRES_BYTES + (<usize>lights << 2);
 }
 

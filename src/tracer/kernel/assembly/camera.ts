@@ -8,7 +8,7 @@
  */
 
 import { Header, JITTER_SECOND_AXIS_SALT, SamplingTag } from '../../layout';
-import { bufferHeight, bufferScale, bufferWidth, distscreen, f64At, header, samplingGrid, seed } from './bound-scene';
+import { bufferHeight, bufferScale, bufferWidth, distscreen, f64At, focusDistance, header, lensRadius, samplingGrid, seed } from './bound-scene';
 import { mix32, unitOfHash } from './hash';
 
 /** Uniform offsets in [−0.5, 0.5), per axis, of random ray `ray` of sample (x, y). */
@@ -97,3 +97,41 @@ export let cameraDZ: f64 = 0;
   cameraDZ = (f64At(h, e + 6) * cx + f64At(h, e + 7) * cy + f64At(h, e + 8) * cz) / length;
 }
 
+
+// The origin of the camera ray `aimThinLens` aimed last (its direction is in `camera*`).
+export let cameraOX: f64 = 0;
+export let cameraOY: f64 = 0;
+export let cameraOZ: f64 = 0;
+
+/**
+ * Aims a path sample's camera ray through buffer position (sx, sy) into `cameraO*` and
+ * `camera*`, through the thin lens of the eye: from the point (lensU, lensV) of the unit disc,
+ * scaled to the lens radius in the camera's y (left) and z (up), towards the point the pinhole ray
+ * meets the plane of focus, perpendicular to the view axis at the focus distance. A pinhole
+ * (radius 0) aims exactly as `aimCamera`, from the eye.
+ */
+// @ts-ignore: decorator
+@inline export function aimThinLens(sx: f64, sy: f64, lensU: f64, lensV: f64): void {
+  const h = header;
+  const ex = eyeX(), ey = eyeY(), ez = eyeZ();
+  if (lensRadius == 0) {
+    aimCamera(sx, sy);
+    cameraOX = ex; cameraOY = ey; cameraOZ = ez;
+    return;
+  }
+  // The pinhole ray's camera-space direction, scaled so that its forward part is the focus distance.
+  // A focus of 0 (never packed for a lens) would put every ray through one point: take the screen.
+  const toFocus = (focusDistance > 0 ? focusDistance : distscreen) / distscreen;
+  const ly = lensRadius * lensU, lz = lensRadius * lensV;
+  const cx = distscreen * toFocus;
+  const cy = ((bufferWidth / 2 - sx) / bufferScale) * toFocus - ly;
+  const cz = ((bufferHeight / 2 - sy) / bufferScale) * toFocus - lz;
+  const length = Math.sqrt(cx * cx + cy * cy + cz * cz);
+  const e = Header.EyeRotation;
+  cameraDX = (f64At(h, e) * cx + f64At(h, e + 1) * cy + f64At(h, e + 2) * cz) / length;
+  cameraDY = (f64At(h, e + 3) * cx + f64At(h, e + 4) * cy + f64At(h, e + 5) * cz) / length;
+  cameraDZ = (f64At(h, e + 6) * cx + f64At(h, e + 7) * cy + f64At(h, e + 8) * cz) / length;
+  cameraOX = ex + f64At(h, e + 1) * ly + f64At(h, e + 2) * lz;
+  cameraOY = ey + f64At(h, e + 4) * ly + f64At(h, e + 5) * lz;
+  cameraOZ = ez + f64At(h, e + 7) * ly + f64At(h, e + 8) * lz;
+}

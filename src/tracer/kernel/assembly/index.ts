@@ -10,16 +10,38 @@
  * `src/tracer/passes.ts` is held to them by a test). Camera rays are made by `camera.ts`.
  */
 
-import { ITEM_ID_BYTES, SAMPLE_BYTES, SamplingTag } from '../../layout';
+import { Header, ITEM_ID_BYTES, PATH_SUM_FIELDS, PATH_SUM_QUANTUM, PathSumField, SAMPLE_BYTES, SamplingTag } from '../../layout';
 import * as camera from './camera';
-import { aimCamera, cameraDX, cameraDY, cameraDZ, eyeX, eyeY, eyeZ, placeRay, rayX, rayY } from './camera';
-import { bufferHeight, bufferWidth, centres, passSampling, raysPerSample, samplingGrid, samplingThreshold } from './bound-scene';
+import { aimCamera, aimThinLens, cameraDX, cameraDY, cameraDZ, eyeX, eyeY, eyeZ, placeRay, rayX, rayY } from './camera';
+import { bindScene, bufferHeight, bufferWidth, centres, lensRadius, passSampling, raysPerSample, samplingGrid, samplingThreshold, sceneScratchBytes } from './bound-scene';
+import { bindPath, pathScratchBytes } from './emitters';
+import * as path from './path';
+import { LENS_DIMENSION, bindPaths, tracePath } from './path';
+import * as sampler from './path-sampler';
+import { dimension, startPixel, startSample } from './path-sampler';
+import * as warps from './warps';
+import { uniformDisc } from './warps';
 import * as integrator from './integrator';
 import { trace } from './integrator';
 import { setRay } from './query';
 import * as search from './search';
 
-export { bind, headerFields, scratchBytes } from './bound-scene';
+export { headerFields } from './bound-scene';
+
+/**
+ * Binds the scene at `scene` and the scratch area at `scratch` (`scratchBytes` of them, owned
+ * by the calling worker alone): the scene's part, then the path integrator's.
+ */
+export function bind(scene: usize, scratch: usize): void {
+  bindScene(scene, scratch);
+  bindPath();
+  bindPaths();
+}
+
+/** Bytes of scratch a worker needs for the scene at `scene` (read before it is bound). */
+export function scratchBytes(scene: usize): usize {
+  return sceneScratchBytes(<i32>load<f64>(scene + (<usize>Header.LightCount << 3))) + pathScratchBytes(scene);
+}
 export { aimFirstRay, probe, traceRay } from './probe';
 export { discPointOf, noiseAt, placedRay, refractionOf } from './checks';
 
@@ -167,6 +189,88 @@ function differsFromNeighbours(centre: usize, rowLength: i32, left: bool, right:
   return false;
 }
 
+/**
+ * The largest a sample's radiance counts in a path tile's sums, per channel: below it, the sums of
+ * up to 2¹⁶ samples (`spp`'s limit) stay below 2³⁶, where every multiple of `PATH_SUM_QUANTUM`
+ * is a double and so every sum is exact. A non-finite radiance counts as 0 (and in
+ * `nonFiniteColours`).
+ */
+const PATH_SAMPLE_LIMIT: f64 = 1048576;
+const QUANTA_PER_UNIT: f64 = 1 / PATH_SUM_QUANTUM;
+
+/** `c` as a path tile's sums take it: clamped to [0, PATH_SAMPLE_LIMIT] (NaN to 0), rounded to the nearest multiple of the quantum. */
+// @ts-ignore: decorator
+@inline function quantised(c: f64): f64 {
+  const clamped = c > 0 ? (c < PATH_SAMPLE_LIMIT ? c : PATH_SAMPLE_LIMIT) : 0;
+  return Math.floor(clamped * QUANTA_PER_UNIT + 0.5) * PATH_SUM_QUANTUM;
+}
+
+/** Rec. 709's luminance weights of linear R, G and B. */
+const LUMINANCE_R: f64 = 0.2126;
+const LUMINANCE_G: f64 = 0.7152;
+const LUMINANCE_B: f64 = 0.0722;
+
+/**
+ * Traces samples [sampleStart, sampleEnd) of pixel (x, y) through the path integrator: writes
+ * their sums (`PathSumField`) at `out` and the item the first one's camera ray hit first (−1 for
+ * none) as an i32 at `id`. Each sample lands uniformly in the pixel's square [x, x + 1) ×
+ * [y, y + 1) of the buffer, stratified (`startSample`), and leaves from a point of the lens.
+ * Each channel is quantised before it is added (`quantised`), and so is the luminance squared,
+ * which is exact too while its sum stays below 2³⁷ (a mean luminance below 1448 at 65536 samples).
+ */
+function tracePixel(x: i32, y: i32, sampleStart: i32, sampleEnd: i32, out: usize, id: usize): void {
+  startPixel(x, y);
+  let r: f64 = 0, g: f64 = 0, b: f64 = 0, squares: f64 = 0;
+  let item: i32 = -1;
+  const lens = lensRadius > 0;
+  for (let s = sampleStart; s < sampleEnd; s++) {
+    startSample(s);
+    if (lens) uniformDisc(dimension(LENS_DIMENSION), dimension(LENS_DIMENSION + 1));
+    aimThinLens(<f64>x + sampler.pixelU, <f64>y + sampler.pixelV, lens ? warps.warpX : 0, lens ? warps.warpY : 0);
+    camera.cameraRays++;
+    setRay(camera.cameraOX, camera.cameraOY, camera.cameraOZ, cameraDX, cameraDY, cameraDZ);
+    tracePath();
+    if (s == sampleStart) item = path.cameraItem;
+    const colourSum = path.red + path.green + path.blue;
+    if (colourSum - colourSum != 0) nonFinite++;
+    const cr = quantised(path.red), cg = quantised(path.green), cb = quantised(path.blue);
+    r += cr;
+    g += cg;
+    b += cb;
+    const luminance = LUMINANCE_R * cr + LUMINANCE_G * cg + LUMINANCE_B * cb;
+    squares += quantised(luminance * luminance);
+  }
+  store<f64>(out, r, PathSumField.Red << 3);
+  store<f64>(out, g, PathSumField.Green << 3);
+  store<f64>(out, b, PathSumField.Blue << 3);
+  store<f64>(out, squares, PathSumField.LuminanceSquared << 3);
+  store<i32>(id, item);
+}
+
+/**
+ * Traces samples [sampleStart, sampleEnd) of every pixel of the tile [x0, x1) × [y0, y1) whose
+ * coordinates are multiples of `size`, skipping (when `skips` is not 0) those at multiples of
+ * twice it, in `traceTile`'s order: `PATH_SUM_FIELDS` f64 per pixel at `out` (`tracePixel`) and an
+ * item id (i32) per pixel at `ids`. Returns the bytes of sums written.
+ */
+export function tracePathTile(size: i32, skips: i32, x0: i32, y0: i32, x1: i32, y1: i32, sampleStart: i32, sampleEnd: i32, out: usize, ids: usize): usize {
+  const startX = (x0 + size - 1) / size * size;
+  const startY = (y0 + size - 1) / size * size;
+  const previous = size * 2;
+  let at = out;
+  let id = ids;
+  for (let y = startY; y < y1; y += size) {
+    const rowWasTraced = skips != 0 && y % previous == 0;
+    for (let x = startX; x < x1; x += size) {
+      if (rowWasTraced && x % previous == 0) continue;
+      tracePixel(x, y, sampleStart, sampleEnd, at, id);
+      at += PATH_SUM_FIELDS << 3;
+      id += ITEM_ID_BYTES;
+    }
+  }
+  return at - out;
+}
+
 /** Rays traced since the scene was bound, by kind: 0 camera, 1 shadow, 2 reflected, 3 transmitted. */
 export function rayCount(kind: i32): f64 {
   if (kind == 0) return camera.cameraRays;
@@ -175,7 +279,11 @@ export function rayCount(kind: i32): f64 {
   return integrator.transmittedRays;
 }
 
-/** Camera rays of `traceTile` and `refineTile` whose colour was not finite before clamping, since the ray counts were reset (0 for a sound kernel). */
+/**
+ * Camera rays of `traceTile` and `refineTile` whose colour was not finite before clamping, and
+ * samples of `tracePathTile` whose radiance was not, since the ray counts were reset (0 for a
+ * sound kernel).
+ */
 export function nonFiniteColours(): f64 {
   return nonFinite;
 }

@@ -9,14 +9,15 @@ import { ItemField, LightField, MatrixField, MEDIUM_STACK_DEPTH, PORTAL_RIM_FALL
 import { mix32, unitOfHash } from './hash';
 import * as optics from './optics';
 import { discPoint, refract } from './optics';
-import * as meshes from './meshes';
+import * as media from './media';
+import { interfaceAt, mediumAt, setMediumAt } from './media';
 import { meshWorldNormal } from './meshes';
-import { ITEM_BYTES, LIGHT_BYTES, ambientB, ambientG, ambientR, f64At, items, lightCount, lights, maxBounces, mediumStack, rayTreeLimit, seed } from './bound-scene';
+import { ITEM_BYTES, LIGHT_BYTES, ambientB, ambientG, ambientR, f64At, items, lightCount, lights, maxBounces, rayTreeLimit, seed } from './bound-scene';
 import * as search from './search';
 import { findNearest, occluded } from './search';
 import * as query from './query';
 import { setRay } from './query';
-import { worldNormal } from './shapes';
+import { outwardSign, worldNormal } from './shapes';
 import * as surface from './surface';
 import { surfaceColour } from './surface';
 
@@ -43,16 +44,6 @@ export let sampleY: i32 = 0;
 export let sampleRay: i32 = 0;
 /** Refracting items (addresses) in the medium stack: the ones the current ray is inside. */
 export let mediumCount: i32 = 0;
-
-// @ts-ignore: decorator
-@inline function mediumAt(k: i32): usize {
-  return load<u32>(mediumStack + (<usize>k << 2));
-}
-
-// @ts-ignore: decorator
-@inline function setMediumAt(k: i32, at: usize): void {
-  store<u32>(mediumStack + (<usize>k << 2), <u32>at);
-}
 
 // The point `visibleShare` looks at the light from, and its answer. Globals rather than arguments
 // and a result, as for `trace`: the `js` engine would box each double across the call.
@@ -214,28 +205,16 @@ export function trace(depth: i32): void {
     const refractIndex = f64At(at, ItemField.RefractIndex);
     if (opacity < 1 && refractIndex > 0) {
       // Bent through the surface, with a Fresnel share reflected.
-      const flip: f64 = shape == ShapeTag.Plane && odz > 0 ? -1 : shape == ShapeTag.Mesh ? meshes.facing : 1;
+      const flip = outwardSign(shape, odz);
       const onx = flip * wnx, ony = flip * wny, onz = flip * wnz;
       const entering = dx * onx + dy * ony + dz * onz < 0;
       const fnx = entering ? onx : -onx, fny = entering ? ony : -ony, fnz = entering ? onz : -onz;
       // The medium stack: the refracting items the ray is inside, innermost last.
       const count = mediumCount;
-      let position: i32 = -1;
-      for (let k = count - 1; k >= 0; k--) {
-        if (mediumAt(k) == at) {
-          position = k;
-          break;
-        }
-      }
-      if (!entering && position < 0) position = count - 1;
-      const current: f64 = count > 0 ? f64At(mediumAt(count - 1), ItemField.RefractIndex) : entering ? 1 : refractIndex;
-      let beyond = refractIndex;
-      if (!entering) {
-        const top = position == count - 1 ? count - 2 : count - 1;
-        beyond = top >= 0 ? f64At(mediumAt(top), ItemField.RefractIndex) : 1;
-      }
-      const n1 = current;
-      const n2 = beyond;
+      interfaceAt(at, refractIndex, entering, count);
+      const position = media.stackPosition;
+      const n1 = media.indexHere;
+      const n2 = media.indexBeyond;
       const transmits = refract(dx, dy, dz, fnx, fny, fnz, n1, n2);
       const fresnel = optics.reflectance;
       let throughR: f64 = 0, throughG: f64 = 0, throughB: f64 = 0;

@@ -9,6 +9,7 @@
  */
 
 import { ItemField, LINEAR_EPSILON, MatrixField, ShapeTag } from '../../layout';
+import * as meshes from './meshes';
 import { intersectMesh } from './meshes';
 import * as query from './query';
 import { counts, rayDX, rayDY, rayDZ, rayOX, rayOY, rayOZ, setUnitNormal } from './query';
@@ -153,4 +154,15 @@ export function intersect(at: usize): bool {
     load<f64>(w, MatrixField.YX << 3) * nx + load<f64>(w, MatrixField.YY << 3) * ny + load<f64>(w, MatrixField.YZ << 3) * nz,
     load<f64>(w, MatrixField.ZX << 3) * nx + load<f64>(w, MatrixField.ZY << 3) * ny + load<f64>(w, MatrixField.ZZ << 3) * nz,
   );
+}
+
+/**
+ * The sign that turns the kept hit's normal (`worldNormal`, `meshWorldNormal`, which face the
+ * ray for planes and meshes) outward: away from what a sphere, cylinder or cone encloses, to the
+ * +z side of a plane in its own space, to a mesh's winding side. The one side rule of refraction
+ * (entering or leaving) and of emission. `objectDZ` is the ray's object-space z direction.
+ */
+// @ts-ignore: decorator
+@inline export function outwardSign(shape: i32, objectDZ: f64): f64 {
+  return shape == ShapeTag.Plane && objectDZ > 0 ? -1 : shape == ShapeTag.Mesh ? meshes.facing : 1;
 }

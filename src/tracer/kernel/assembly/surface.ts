@@ -8,7 +8,7 @@
  */
 
 import { CHECKER_IMAGE_SIDE, ItemField, MeshField, NoiseTag, ShapeTag, TextureField, TRIANGLE_BYTES, UV_BYTES } from '../../layout';
-import { MESH_BYTES, TEXTURE_BYTES, f64At, lattice, meshData, meshes, textures, texels, toInt32 } from './bound-scene';
+import { MESH_BYTES, TEXTURE_BYTES, f64At, lattice, meshData, meshes, srgbDecoded, textures, texels, toInt32 } from './bound-scene';
 
 // @ts-ignore: decorator
 @external('host', 'acos') declare function hostAcos(x: f64): f64;
@@ -133,13 +133,34 @@ export let surfaceAlpha: f64 = 1;
 
 /**
  * The colour of item `at` at the surface point, after texture, checkerboard and noise, into
- * `surfaceR/G/B`, and the texel's alpha into `surfaceAlpha`.
+ * `surfaceR/G/B`, and the texel's alpha into `surfaceAlpha`: the Whitted integrator's, in the
+ * scene's sRGB-encoded colours.
  */
 export function surfaceColour(at: usize, shape: i32): void {
+  surfaceOf(at, shape, ItemField.Color, ItemField.Color2, false);
+}
+
+/**
+ * The path integrator's diffuse albedo of item `at` at the surface point into `surfaceR/G/B`,
+ * linear: `surfaceColour`'s lookups over the linear albedos (`ItemField.Albedo`, `Albedo2`), a
+ * texel decoded from sRGB (`srgbDecoded`) and scaled by the item's intensity share, each channel
+ * at most 1 as the packer makes the albedos; the texel's alpha into `surfaceAlpha`.
+ */
+export function surfaceAlbedo(at: usize, shape: i32): void {
+  surfaceOf(at, shape, ItemField.Albedo, ItemField.Albedo2, true);
+}
+
+/**
+ * The surface of item `at` at the surface point from its colours at fields `first` and `second`,
+ * texels decoded when `linear`: inlined into each of the two above with constant arguments, so
+ * that each compiles to its own code, the Whitted one as before.
+ */
+// @ts-ignore: decorator
+@inline function surfaceOf(at: usize, shape: i32, first: i32, second: i32, linear: bool): void {
   const x = surfaceX, y = surfaceY, z = surfaceZ;
-  let r = f64At(at, ItemField.Color);
-  let g = f64At(at, ItemField.Color + 1);
-  let b = f64At(at, ItemField.Color + 2);
+  let r = f64At(at, first);
+  let g = f64At(at, first + 1);
+  let b = f64At(at, first + 2);
   let alpha: f64 = 1;
   const hasTexture = f64At(at, ItemField.Texture) >= 0;
   const checker = f64At(at, ItemField.CheckerSize);
@@ -154,9 +175,16 @@ export function surfaceColour(at: usize, shape: i32): void {
     if (hasTexture) {
       const texel = texelAddress(at, flat);
       if (texel != 0) {
-        r = <f64>load<u8>(texel) / 255;
-        g = <f64>load<u8>(texel, 1) / 255;
-        b = <f64>load<u8>(texel, 2) / 255;
+        if (linear) {
+          const share = f64At(at, ItemField.Intensity);
+          r = min<f64>(1, srgbDecoded(load<u8>(texel)) * share);
+          g = min<f64>(1, srgbDecoded(load<u8>(texel, 1)) * share);
+          b = min<f64>(1, srgbDecoded(load<u8>(texel, 2)) * share);
+        } else {
+          r = <f64>load<u8>(texel) / 255;
+          g = <f64>load<u8>(texel, 1) / 255;
+          b = <f64>load<u8>(texel, 2) / 255;
+        }
         alpha = <f64>load<u8>(texel, 3) / 255;
       }
     }
@@ -164,13 +192,13 @@ export function surfaceColour(at: usize, shape: i32): void {
       const u = flat ? <f64>CHECKER_IMAGE_SIDE / 2 - y : <f64>CHECKER_IMAGE_SIDE * uFraction;
       const v = flat ? <f64>CHECKER_IMAGE_SIDE / 2 - x : <f64>CHECKER_IMAGE_SIDE * vFraction;
       if ((floorMod(u / checker, 1) > 0.5) == (floorMod(v / checker, 1) > 0.5)) {
-        r = f64At(at, ItemField.Color2);
-        g = f64At(at, ItemField.Color2 + 1);
-        b = f64At(at, ItemField.Color2 + 2);
+        r = f64At(at, second);
+        g = f64At(at, second + 1);
+        b = f64At(at, second + 2);
       } else {
-        r = f64At(at, ItemField.Color);
-        g = f64At(at, ItemField.Color + 1);
-        b = f64At(at, ItemField.Color + 2);
+        r = f64At(at, first);
+        g = f64At(at, first + 1);
+        b = f64At(at, first + 2);
       }
     }
   }
@@ -189,9 +217,9 @@ export function surfaceColour(at: usize, shape: i32): void {
     if (noiseMode == NoiseTag.Rings) n = 20 * n - Math.floor(20 * n);
     else if (noiseMode == NoiseTag.Cosine) n = hostCos(n);
     const share = (clampUnit(n) + 1) / 2;
-    r += (f64At(at, ItemField.Color2) - r) * share;
-    g += (f64At(at, ItemField.Color2 + 1) - g) * share;
-    b += (f64At(at, ItemField.Color2 + 2) - b) * share;
+    r += (f64At(at, second) - r) * share;
+    g += (f64At(at, second + 1) - g) * share;
+    b += (f64At(at, second + 2) - b) * share;
   }
   surfaceR = r;
   surfaceG = g;
