@@ -131,4 +131,133 @@ describe('the path integrator', () => {
     expect(frame.nonFinite).toBe(0);
     expect(frame.sums.every(Number.isFinite)).toBe(true);
   });
+
+  it('shows a glass sphere under a uniform sky as the sky (energy kept through Fresnel, refraction and total internal reflection)', () => {
+    const sky = [0.4, 0.6, 0.8] as const;
+    const text = FURNACE.replace('radius 20\n', 'radius 20\n opacity 0\n refract_index 1.5\n');
+    const frame = tracePathFrame(pathScene(text, { sky, bounces: 64, items: [{ albedo: [1, 1, 1] }] }), 0, 64);
+    const covered = coveredPixels(frame, 0);
+    expect(covered.length).toBeGreaterThan(200);
+    const mean = [0, 0, 0];
+    for (const [x, y] of covered) meanRadiance(frame, x, y, 64).forEach((c, k) => (mean[k] += c / covered.length));
+    mean.forEach((c, k) => expect(Math.abs(c / sky[k] - 1), `channel ${k}`).toBeLessThan(0.01));
+  });
+
+  it('passes straight through an item of opacity 0 without refract_index', () => {
+    const sky = [0.4, 0.6, 0.8] as const;
+    const frame = tracePathFrame(pathScene(FURNACE.replace('radius 20\n', 'radius 20\n opacity 0\n'), { sky, items: [{ albedo: [0.5, 0.5, 0.5] }] }), 0, 4);
+    expect(frame.ids.filter((id) => id === 0).length).toBeGreaterThan(200);
+    for (let k = 0; k < frame.sums.length; k += PATH_SUM_FIELDS) expect(Math.abs(frame.sums[k + PathSumField.Blue] / 4 - sky[2])).toBeLessThan(1e-4);
+    expect(frame.rays.transmitted).toBeGreaterThan(0);
+  });
+
+  it("reflects a uniform sky off a GGX sphere seen head-on by GGX's directional albedo", () => {
+    // E(μo = 1) = ∫ D(h)·G2(wo, wi) / 4 dωi for F = 1 (the mirror is untinted), by quadrature.
+    const alpha = 0.25, a2 = alpha * alpha;
+    const lambda = (mu: number) => (Math.sqrt(1 + (a2 * (1 - mu * mu)) / (mu * mu)) - 1) / 2;
+    let albedoOfGgx = 0;
+    const steps = 200000;
+    for (let i = 0; i < steps; i++) {
+      const theta = ((i + 0.5) / steps) * (Math.PI / 2);
+      const mu = Math.cos(theta);
+      const hz = Math.cos(theta / 2);
+      const d = a2 / (Math.PI * (hz * hz * (a2 - 1) + 1) ** 2);
+      albedoOfGgx += ((d / (1 + lambda(mu))) / 4) * Math.sin(theta) * 2 * Math.PI * ((Math.PI / 2) / steps);
+    }
+    expect(albedoOfGgx).toBeGreaterThan(0.9);
+    expect(albedoOfGgx).toBeLessThan(1);
+    const sky = [1, 1, 1] as const;
+    const text = FURNACE.replace('radius 20\n', 'radius 20\n reflect 100\n');
+    const frame = tracePathFrame(pathScene(text, { sky, items: [{ roughness: alpha }] }), 0, 256);
+    let mean = 0;
+    for (let y = 14; y <= 16; y++) for (let x = 19; x <= 21; x++) mean += meanRadiance(frame, x, y, 256)[1] / 9;
+    expect(Math.abs(mean / albedoOfGgx - 1)).toBeLessThan(0.01);
+  });
+
+  // A diffuse plane at x = 100 facing the eye at the origin, lit by one emitter only (bounces 1).
+  const LIT_PLANE = 'global {\n width 40\n height 30\n distscreen 40\n}\neye {\n coords 0 0 0\n}\nitem {\n type plane\n coords 100 0 0\n rot 0 90 0\n}\n';
+  /** The mean of `radiance(p)` over the points p of the plane pixel (x, y) covers (16×16 of them). */
+  const overPixel = (x: number, y: number, radiance: (p: number[]) => number) => {
+    let sum = 0;
+    for (let i = 0; i < 16; i++) for (let j = 0; j < 16; j++) sum += radiance([100, (100 * (20 - (x + (i + 0.5) / 16))) / 40, (100 * (15 - (y + (j + 0.5) / 16))) / 40]);
+    return sum / 256;
+  };
+  // Uniform cone and area sampling leave the cosines at the lit point to chance: the mean is held
+  // to 4 standard errors (from the pixel's own sums of luminance squared), each below 1.5%.
+  const EMITTER_SAMPLES = 1024;
+  const expectWithinNoise = (frame: ReturnType<typeof tracePathFrame>, x: number, y: number, expected: number) => {
+    const at = (y * frame.width + x) * PATH_SUM_FIELDS;
+    const mean = meanRadiance(frame, x, y, EMITTER_SAMPLES)[0];
+    // A grey scene: the luminance is the red channel.
+    const spread = Math.sqrt(Math.max(0, frame.sums[at + PathSumField.LuminanceSquared] / EMITTER_SAMPLES - mean * mean));
+    const error = spread / Math.sqrt(EMITTER_SAMPLES) / mean;
+    expect(error, `pixel ${x},${y}: standard error`).toBeLessThan(0.015);
+    expect(Math.abs(mean / expected - 1), `pixel ${x},${y}`).toBeLessThan(4 * error);
+  };
+  const PLANE_PIXELS = [[20, 15], [2, 2], [37, 27], [5, 25], [33, 4], [12, 18], [28, 20]];
+
+  it('lights a diffuse plane from an emitting sphere as albedo·L·sin²α·cosθ, light and bounce sampling weighed together', () => {
+    const centre = [80, 30, 6], radius = 6, radiance = 50, albedo = 0.6;
+    const text = LIT_PLANE + `item {\n type sphere\n coords ${centre.join(' ')}\n radius ${radius}\n}\n`;
+    const frame = tracePathFrame(pathScene(text, { bounces: 1, items: [{ albedo: [albedo, albedo, albedo] }, { emission: [radiance, radiance, radiance] }] }), 0, EMITTER_SAMPLES);
+    for (const [x, y] of PLANE_PIXELS) {
+      expect(frame.ids[y * 40 + x]).toBe(0);
+      const expected = overPixel(x, y, (p) => {
+        const w = centre.map((c, k) => c - p[k]);
+        const d2 = w[0] ** 2 + w[1] ** 2 + w[2] ** 2;
+        return albedo * radiance * ((radius * radius) / d2) * (-w[0] / Math.sqrt(d2));
+      });
+      expectWithinNoise(frame, x, y, expected);
+    }
+  });
+
+  it("lights a diffuse plane from an emitting rectangle as albedo/π times Lambert's polygon irradiance", () => {
+    const radiance = 20, albedo = 0.6, half = 8;
+    const corner = (u: number, v: number) => [80, -30 + u, 5 + v];
+    const text = LIT_PLANE + `item {\n type plane\n coords 80 -30 5\n rot 0 90 0\n limits ${-half} ${half} ${-half} ${half} 0 0\n}\n`;
+    const frame = tracePathFrame(pathScene(text, { bounces: 1, items: [{ albedo: [albedo, albedo, albedo] }, { emission: [radiance, radiance, radiance] }] }), 0, EMITTER_SAMPLES);
+    let checked = 0;
+    for (const [x, y] of PLANE_PIXELS) {
+      if (frame.ids[y * 40 + x] !== 0) continue;
+      checked++;
+      const expected = overPixel(x, y, (p) => {
+        const vertices = [corner(-half, -half), corner(half, -half), corner(half, half), corner(-half, half)].map((v) => {
+          const w = v.map((c, k) => c - p[k]);
+          const length = Math.hypot(...w);
+          return w.map((c) => c / length);
+        });
+        // E = L/2 · |Σ angle(u_i, u_i+1) · n·normalise(u_i × u_i+1)|, n the plane's normal (−x).
+        let sum = 0;
+        for (let i = 0; i < 4; i++) {
+          const a = vertices[i], b = vertices[(i + 1) % 4];
+          const cross = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+          sum += Math.acos(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) * (-cross[0] / Math.hypot(...cross));
+        }
+        return (albedo / Math.PI) * (radiance / 2) * Math.abs(sum);
+      });
+      expectWithinNoise(frame, x, y, expected);
+    }
+    expect(checked).toBeGreaterThan(4);
+  });
+
+  it('keeps a plane at the focus distance sharp through a wide lens, and blurs it elsewhere', () => {
+    const text = 'global {\n width 40\n height 30\n distscreen 40\n}\neye {\n coords 0 0 0\n}\nlight {\n coords 40 10 5\n}\nitem {\n type plane\n coords 100 0 0\n rot 0 90 0\n limits 0 0 -100 0 0 0\n}\n';
+    const settings = { items: [{ albedo: [0.5, 0.5, 0.5] as const }], lights: [[3000, 3000, 3000] as const] };
+    const pinhole = tracePathFrame(pathScene(text, settings), 0, 16);
+    const focused = tracePathFrame(pathScene(text, { ...settings, lensRadius: 10, focusDistance: 100 }), 0, 16);
+    const blurred = tracePathFrame(pathScene(text, { ...settings, lensRadius: 10, focusDistance: 50 }), 0, 16);
+    // The plane is cut at y = 0, the image's middle column. Pixels unlike the pinhole's:
+    const differing = (frame: typeof pinhole) => {
+      let count = 0;
+      for (let y = 0; y < 30; y++) for (let x = 0; x < 40; x++) {
+        const seen = meanRadiance(frame, x, y, 16)[1], sharp = meanRadiance(pinhole, x, y, 16)[1];
+        if (Math.abs(seen - sharp) > 0.05 * sharp + 1e-6) count++;
+      }
+      return count;
+    };
+    // Lambertian and at the focus, each lens sample sees the pinhole's point: the same radiance.
+    expect(differing(focused)).toBeLessThanOrEqual(2);
+    // Out of focus the edge spreads over a band (a circle of confusion 4 pixels across on the plane).
+    expect(differing(blurred)).toBeGreaterThan(60);
+  });
 });
