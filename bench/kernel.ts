@@ -38,7 +38,6 @@ import {
 } from '../src/tracer/index.ts';
 import { seededRandom } from '../scripts/support/seeded-random.ts';
 import { median } from './median.ts';
-import { HOST_MATH } from '../src/tracer/kernel/kernel.ts';
 
 const root = resolve(import.meta.dirname, '..');
 const corpus = process.env.RT_CONFORMANCE_DIR ?? resolve(root, '../shared/conformance');
@@ -57,6 +56,7 @@ const HEAVY_SCENES = ['cylinders_3-spheres_reflect', 'origin', 'ventil'];
 const compiler = join(root, 'node_modules/assemblyscript/bin/asc.js');
 /** The flags of scripts/build-kernel.mjs for a memory of the kernel's own. */
 const KERNEL_FLAGS = ['--runtime', 'stub', '-O3', '--noAssert', '--use', 'abort=', '--importMemory', '--initialMemory', '1', '--enable', 'simd'];
+const HOST_MATH = { acos: Math.acos, sin: Math.sin, cos: Math.cos, tan: Math.tan, exp: Math.exp };
 const PAGE_BYTES = 65536;
 /** Where scenes go in a kernel's memory, as in src/tracer/kernel/kernel.ts. */
 const SCENE_AT = 1024;

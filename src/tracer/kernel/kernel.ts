@@ -16,7 +16,6 @@ import { HEADER_FIELDS, ITEM_ID_BYTES, PATH_SUM_FIELDS, REFINE_TILE_SIDE } from 
 import { packScene, type SceneAllocator } from '../pack/pack.ts';
 import { repackScene, type PackedRevision, type RepackedScene } from '../pack/repack.ts';
 import { type PackedScene } from '../pack/packed-scene.ts';
-import { srgbToLinear } from '../colour-space.ts';
 import { PASS_SIZES, REFINE_PASS, TILE_SAMPLES, passSize, sampleCount, skipsEarlierSamples, type Tile } from '../passes.ts';
 import { SAMPLE_BYTES, type RayCounts, type TileTracer } from '../tile-tracer.ts';
 import type { Scene } from '../../scene-lang/index.ts';
@@ -61,13 +60,8 @@ export interface KernelExports {
   placedRay(tag: number, grid: number, seed: number, x: number, y: number, ray: number, out: number): void;
 }
 
-/**
- * The host functions the kernel imports: JavaScript's `Math`, so that it rounds as every host does,
- * and the sRGB decoding of `colour-space.ts`, the one definition (the path integrator's texel
- * table; compiled into the kernel, its `Math.pow` would bring AssemblyScript's lookup tables, a
- * data segment written over the scene's memory).
- */
-export const HOST_MATH = { acos: Math.acos, sin: Math.sin, cos: Math.cos, tan: Math.tan, exp: Math.exp, srgbToLinear };
+/** The host functions the kernel imports: JavaScript's `Math`, so that it rounds as every host does. */
+const HOST_MATH = { acos: Math.acos, sin: Math.sin, cos: Math.cos, tan: Math.tan, exp: Math.exp };
 
 /**
  * What the kernel reads its memory through: a `WebAssembly.Memory`, or for the `js` build a plain

@@ -13,6 +13,7 @@
  */
 
 import { Header, IntegratorTag, ItemField, LightField, MatrixField, ShapeTag } from '../../layout';
+import { srgbToLinear } from '../../colour-space';
 import * as scene from './bound-scene';
 import { ITEM_BYTES, LIGHT_BYTES, f64At, lightCount, lights } from './bound-scene';
 import { dimension } from './path-sampler';
@@ -22,9 +23,6 @@ import { bitangentX, bitangentY, bitangentZ, frameAbout, tangentX, tangentY, tan
 @external('host', 'sin') declare function hostSin(x: f64): f64;
 // @ts-ignore: decorator
 @external('host', 'cos') declare function hostCos(x: f64): f64;
-/** `srgbToLinear` of `src/tracer/colour-space.ts`, the one definition, from the host (see `HOST_MATH` of `kernel.ts`). */
-// @ts-ignore: decorator
-@external('host', 'srgbToLinear') declare function hostSrgbToLinear(encoded: f64): f64;
 
 /** How an emitting item is sampled. */
 const enum EmitterKind {
@@ -126,7 +124,7 @@ export function bindPath(): void {
   for (let i = 0; i < sampled; i++) store<usize>(blockers + (<usize>i << 2), 0);
   const table = (blockers + (<usize>sampled << 2) + 7) & ~(<usize>7);
   scene.srgbTable = table;
-  for (let byte = 0; byte < SRGB_TABLE_ENTRIES; byte++) store<f64>(table + (<usize>byte << 3), hostSrgbToLinear(<f64>byte / 255));
+  for (let byte = 0; byte < SRGB_TABLE_ENTRIES; byte++) store<f64>(table + (<usize>byte << 3), srgbToLinear(<f64>byte / 255));
   emitters = table + SRGB_TABLE_ENTRIES * 8;
   for (let i = 0; i < scene.itemCount; i++) {
     const at = scene.items + <usize>i * ITEM_BYTES;
