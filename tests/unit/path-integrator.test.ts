@@ -6,6 +6,7 @@
  */
 
 import { describe, expect, it } from 'vitest';
+import { srgbToLinear } from '../../src/tracer/colour-space.ts';
 import { PATH_SUM_FIELDS, PATH_SUM_QUANTUM, PathSumField } from '../../src/tracer/layout.ts';
 import { CORNELL_BOX, CORNELL_ITEMS, CORNELL_PANEL, meanRadiance, pathScene, tracePathFrame } from '../support/path-scenes.ts';
 
@@ -259,5 +260,18 @@ describe('the path integrator', () => {
     expect(differing(focused)).toBeLessThanOrEqual(2);
     // Out of focus the edge spreads over a band (a circle of confusion 4 pixels across on the plane).
     expect(differing(blurred)).toBeGreaterThan(60);
+  });
+
+  it("decodes a texture's sRGB texels to linear albedo, times the intensity share", () => {
+    // One colour in every texel: the sphere under the sky is that albedo times the sky, as in the furnace.
+    const texel = [200, 100, 30];
+    const texture = { width: 2, height: 2, rgba: new Uint8Array(16).map((_, i) => (i % 4 === 3 ? 255 : texel[i % 4])) };
+    const sky = [1, 1, 1] as const;
+    const text = FURNACE.replace('radius 20\n', 'radius 20\n tex t.png\n tex_rep 1\n intensity 80\n');
+    const frame = tracePathFrame(pathScene(text, { sky, items: [{ albedo: [0, 0, 0] }] }, new Map([['t.png', texture]])), 0, 4);
+    const covered = coveredPixels(frame, 0);
+    expect(covered.length).toBeGreaterThan(200);
+    const expected = texel.map((byte) => Math.min(1, srgbToLinear(byte / 255) * 0.8));
+    for (const [x, y] of covered) meanRadiance(frame, x, y, 4).forEach((c, k) => expect(Math.abs(c - expected[k])).toBeLessThan(1e-4));
   });
 });
