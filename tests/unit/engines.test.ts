@@ -14,7 +14,9 @@ import { loadSceneFile } from '../../src/node/load-scene.ts';
 import { REFINE_PASS, packScene, renderSamples, type PackedScene } from '../../src/tracer/index.ts';
 import { OPTICS_SCENES, OPTICS_TEXTURE, PAIRED_SCENE, SAMPLING_CASES, differingBytes, meshEdgeScenes, samplingScene, traceCoarsePasses } from '../support/kernel-cases.ts';
 import { buildClean } from '../support/scenes.ts';
-import { CORNELL_BOX, CORNELL_ITEMS, everyLobeScene, pathScene, tracePathFrame } from '../support/path-scenes.ts';
+import { CORNELL_BOX, CORNELL_ITEMS, asPathScene, everyLobeScene, pathScene, tracePathFrame } from '../support/path-scenes.ts';
+import { meshScene } from '../support/mesh-scenes.ts';
+import { icosphere } from '../../src/meshes/generate.ts';
 import { sceneNames, scenePath } from '../golden/goldens.ts';
 import { CORPUS_DIR, REPO_ROOT, corpusSkipReason } from '../support/shared.ts';
 
@@ -90,7 +92,15 @@ describe("the kernel's three builds", () => {
   });
 
   // Path tiles: the same sums (exact doubles), item ids, rays and non-finite count.
-  const pathScenes = { 'the Cornell-like box': () => pathScene(CORNELL_BOX, { items: CORNELL_ITEMS }), 'every lobe and emitter': () => everyLobeScene() };
+  const pathScenes = {
+    'the Cornell-like box': () => pathScene(CORNELL_BOX, { items: CORNELL_ITEMS }),
+    'every lobe and emitter': () => everyLobeScene(),
+    // A smooth icosphere mesh emitting over a glossy floor.
+    'an emitting mesh': () =>
+      asPathScene(packScene(meshScene(CORNELL_BOX + 'item {\n type sphere\n coords 0 0 20\n rot 10 20 30\n}\n', [icosphere(1, 8)], [{ mesh: 0, smooth: true }], undefined, 2)), {
+        items: [...CORNELL_ITEMS.slice(0, 5), {}, { albedo: [0.5, 0.5, 0.5], roughness: 0.2 }, { albedo: [0.5, 0.5, 0.5] }, { emission: [5, 4, 3] }],
+      }),
+  };
   it.each(Object.keys(pathScenes))('trace path tiles of %s to the same sums, item ids and rays', (name) => {
     const packed = pathScenes[name as keyof typeof pathScenes]();
     const simd = tracePathFrame(packed, 0, 3, 'simd');

@@ -8,7 +8,9 @@
 import { describe, expect, it } from 'vitest';
 import { srgbToLinear } from '../../src/tracer/colour-space.ts';
 import { PATH_SUM_FIELDS, PATH_SUM_QUANTUM, PathSumField } from '../../src/tracer/layout.ts';
-import { CORNELL_BOX, CORNELL_ITEMS, CORNELL_PANEL, meanRadiance, pathScene, tracePathFrame } from '../support/path-scenes.ts';
+import { packScene } from '../../src/tracer/index.ts';
+import { meshScene, triangleMesh } from '../support/mesh-scenes.ts';
+import { CORNELL_BOX, CORNELL_ITEMS, CORNELL_PANEL, asPathScene, meanRadiance, pathScene, tracePathFrame } from '../support/path-scenes.ts';
 
 /** A diffuse sphere filling the middle of the image, under the sky alone. */
 const FURNACE = 'global {\n width 40\n height 30\n distscreen 100\n}\neye {\n coords -100 0 0\n}\nitem {\n type sphere\n radius 20\n}\n';
@@ -212,11 +214,18 @@ describe('the path integrator', () => {
     }
   });
 
-  it("lights a diffuse plane from an emitting rectangle as albedo/π times Lambert's polygon irradiance", () => {
+  // The emitter: a rectangle, or the same square as a mesh of two triangles wound towards +z.
+  const EMITTING_SQUARES = {
+    rectangle: (half: number) => pathScene(LIT_PLANE + `item {\n type plane\n coords 80 -30 5\n rot 0 90 0\n limits ${-half} ${half} ${-half} ${half} 0 0\n}\n`, {}),
+    'triangle mesh': (half: number) => asPathScene(packScene(meshScene(LIT_PLANE + 'item {\n type sphere\n coords 80 -30 5\n rot 0 90 0\n}\n', [triangleMesh([-half, -half, 0, half, -half, 0, half, half, 0, -half, half, 0], [0, 1, 2, 0, 2, 3])], [{ mesh: 0 }])), {}),
+  };
+  it.each(Object.keys(EMITTING_SQUARES))("lights a diffuse plane from an emitting %s as albedo/π times Lambert's polygon irradiance", (emitter) => {
     const radiance = 20, albedo = 0.6, half = 8;
     const corner = (u: number, v: number) => [80, -30 + u, 5 + v];
-    const text = LIT_PLANE + `item {\n type plane\n coords 80 -30 5\n rot 0 90 0\n limits ${-half} ${half} ${-half} ${half} 0 0\n}\n`;
-    const frame = tracePathFrame(pathScene(text, { bounces: 1, items: [{ albedo: [albedo, albedo, albedo] }, { emission: [radiance, radiance, radiance] }] }), 0, EMITTER_SAMPLES);
+    const packed = asPathScene(EMITTING_SQUARES[emitter as keyof typeof EMITTING_SQUARES](half), { bounces: 1, items: [{ albedo: [albedo, albedo, albedo] }, { emission: [radiance, radiance, radiance] }] });
+    const frame = tracePathFrame(packed, 0, EMITTER_SAMPLES);
+    // Sampled as a light: a shadow ray from (nearly) every sample that lands on the plane.
+    expect(frame.rays.shadow).toBeGreaterThan((frame.width * frame.height * EMITTER_SAMPLES) / 2);
     let checked = 0;
     for (const [x, y] of PLANE_PIXELS) {
       if (frame.ids[y * 40 + x] !== 0) continue;

@@ -1,21 +1,23 @@
 /**
  * What the path integrator samples light from (next-event estimation): the scene's lights (point
  * lights and the discs of lights with `size`, which no ray can hit, as in 2012) and the emitting
- * items it can sample a point of: world spheres, seen as the cone they fill, and rectangles
- * (planes limited in x and y), by area. Other emitting items (unbounded planes, cylinders, cones,
- * meshes) are reached by the paths' own bounces only.
+ * items it can sample a point of: world spheres, seen as the cone they fill, rectangles (planes
+ * limited in x and y) and triangle meshes, by area. Other emitting items (unbounded planes,
+ * cylinders, cones, and any with holes or, but for rectangles, limits) are reached by the paths'
+ * own bounces only.
  *
  * One is chosen uniformly per sample (`sampleLight`); `emitterPdf` gives the density with which
  * that would have picked a direction a bounce found, for multiple importance sampling.
  *
  * `bindPath` lays out the path integrator's scratch after the scene's (`bindScene`) and fills it:
- * the sRGB decoding table and a record per sampled emitter.
+ * the sRGB decoding table, a record per sampled emitter and each emitting mesh's table of
+ * cumulative triangle areas.
  */
 
-import { Header, IntegratorTag, ItemField, LightField, MatrixField, ShapeTag } from '../../layout';
+import { Header, IntegratorTag, ItemField, LightField, MatrixField, MeshField, ShapeTag, TRIANGLE_BYTES, VERTEX_BYTES } from '../../layout';
 import { srgbToLinear } from '../../colour-space';
 import * as scene from './bound-scene';
-import { ITEM_BYTES, LIGHT_BYTES, f64At, lightCount, lights } from './bound-scene';
+import { ITEM_BYTES, LIGHT_BYTES, MESH_BYTES, f64At, lightCount, lights } from './bound-scene';
 import { dimension } from './path-sampler';
 import { bitangentX, bitangentY, bitangentZ, frameAbout, tangentX, tangentY, tangentZ, uniformDisc, warpX, warpY } from './warps';
 
@@ -32,6 +34,8 @@ const enum EmitterKind {
   Sphere = 0,
   /** A plane limited in x and y (a parallelogram in world space), uniformly by area. */
   Rectangle = 1,
+  /** A triangle mesh, uniformly by world area: a triangle by its share of the area, then a point of it. */
+  Mesh = 2,
 }
 
 /** Fields of a sampled emitter's record in the scratch (f64 each). */
@@ -53,8 +57,11 @@ const enum EmitterField {
   RadiusSquared = 15,
   /** The item's emitted radiance (3). */
   Emission = 16,
+  /** A mesh's table of its triangles' cumulative world areas (its address, f64 each), and their count. */
+  Areas = 19,
+  TriangleCount = 20,
 }
-const EMITTER_STRIDE = 19;
+const EMITTER_STRIDE = 21;
 const EMITTER_BYTES: usize = EMITTER_STRIDE << 3;
 /** Entries of the sRGB decoding table: one per byte value. */
 const SRGB_TABLE_ENTRIES = 256;
@@ -76,6 +83,7 @@ function emitterKind(at: usize): i32 {
   if (!emits(at) || f64At(at, ItemField.TextureHasHoles) != 0) return EmitterKind.None;
   if (f64At(at, ItemField.WorldSphere) != 0) return EmitterKind.Sphere;
   const axes = <i32>f64At(at, ItemField.LimitAxes);
+  if (<i32>f64At(at, ItemField.Shape) == ShapeTag.Mesh) return axes == 0 && f64At(at, ItemField.Mesh) >= 0 ? EmitterKind.Mesh : EmitterKind.None;
   if (<i32>f64At(at, ItemField.Shape) == ShapeTag.Plane && (axes & 3) == 3) {
     // A z limit that leaves out z = 0 hides the whole plane.
     if ((axes & 4) != 0 && (f64At(at, ItemField.Limits + 4) > 0 || f64At(at, ItemField.Limits + 5) < 0)) return EmitterKind.None;
@@ -94,15 +102,81 @@ function sampledEmittersOf(scene: usize): i32 {
   return sampled;
 }
 
+/** The triangles of mesh item `at`'s mesh, in the scene whose meshes' records are at `meshRecords`. */
+// @ts-ignore: decorator
+@inline function meshTriangles(at: usize, meshRecords: usize): i32 {
+  return <i32>f64At(meshRecords + <usize>f64At(at, ItemField.Mesh) * MESH_BYTES, MeshField.TriangleCount);
+}
+
+/** The triangles of all the sampled emitting meshes of the scene at `scene`: their area tables' length. */
+function emittingTrianglesOf(scene: usize): i32 {
+  if (<i32>f64At(scene, Header.Integrator) != IntegratorTag.Path) return 0;
+  const items = scene + <usize>f64At(scene, Header.ItemsAt);
+  const meshRecords = scene + <usize>f64At(scene, Header.MeshesAt);
+  const count = <i32>f64At(scene, Header.ItemCount);
+  let triangles = 0;
+  for (let i = 0; i < count; i++) {
+    const at = items + <usize>i * ITEM_BYTES;
+    if (emitterKind(at) == EmitterKind.Mesh) triangles += meshTriangles(at, meshRecords);
+  }
+  return triangles;
+}
+
 /**
  * Bytes of scratch the path integrator needs after the scene's for the scene at `scene`: a last
- * blocker per sampled emitter (after the lights'), then, 8-byte aligned, the sRGB table and the
- * emitters' records. None for a Whitted scene.
+ * blocker per sampled emitter (after the lights'), then, 8-byte aligned, the sRGB table, the
+ * emitters' records and the emitting meshes' area tables. None for a Whitted scene.
  */
 export function pathScratchBytes(scene: usize): usize {
   if (<i32>f64At(scene, Header.Integrator) != IntegratorTag.Path) return 0;
   const sampled = <usize>sampledEmittersOf(scene);
-  return (sampled << 2) + 8 + SRGB_TABLE_ENTRIES * 8 + sampled * EMITTER_BYTES;
+  return (sampled << 2) + 8 + SRGB_TABLE_ENTRIES * 8 + sampled * EMITTER_BYTES + (<usize>emittingTrianglesOf(scene) << 3);
+}
+
+// A triangle of a mesh item in world space (`worldTriangle`): its first corner, its edges and its
+// area, and the unit normal of its winding side.
+let cornerX: f64 = 0, cornerY: f64 = 0, cornerZ: f64 = 0;
+let edge1X: f64 = 0, edge1Y: f64 = 0, edge1Z: f64 = 0;
+let edge2X: f64 = 0, edge2Y: f64 = 0, edge2Z: f64 = 0;
+let triangleArea: f64 = 0;
+let windingX: f64 = 0, windingY: f64 = 0, windingZ: f64 = 0;
+
+/**
+ * Triangle `triangle` (packed index) of mesh item `at` in world space into `corner*`, `edge*`,
+ * `triangleArea` and `winding*`: the corners through worldFromObject; the winding side's normal,
+ * the object-space e1 × e2 through the transpose of objectFromWorld, as `meshWorldNormal` turns it.
+ */
+function worldTriangle(at: usize, triangle: i32): void {
+  const record = scene.meshes + <usize>f64At(at, ItemField.Mesh) * MESH_BYTES;
+  const vertices = scene.meshData + <usize>f64At(record, MeshField.VerticesAt);
+  const corners = scene.meshData + <usize>f64At(record, MeshField.TrianglesAt) + (<usize>triangle * TRIANGLE_BYTES);
+  const a = vertices + <usize>load<i32>(corners) * VERTEX_BYTES;
+  const b = vertices + <usize>load<i32>(corners, 4) * VERTEX_BYTES;
+  const c = vertices + <usize>load<i32>(corners, 8) * VERTEX_BYTES;
+  const ox1 = load<f64>(b) - load<f64>(a), oy1 = load<f64>(b, 8) - load<f64>(a, 8), oz1 = load<f64>(b, 16) - load<f64>(a, 16);
+  const ox2 = load<f64>(c) - load<f64>(a), oy2 = load<f64>(c, 8) - load<f64>(a, 8), oz2 = load<f64>(c, 16) - load<f64>(a, 16);
+  const w = at + (<usize>ItemField.WorldFromObject << 3);
+  const ax = load<f64>(a), ay = load<f64>(a, 8), az = load<f64>(a, 16);
+  cornerX = load<f64>(w, MatrixField.XX << 3) * ax + load<f64>(w, MatrixField.XY << 3) * ay + load<f64>(w, MatrixField.XZ << 3) * az + load<f64>(w, MatrixField.XW << 3);
+  cornerY = load<f64>(w, MatrixField.YX << 3) * ax + load<f64>(w, MatrixField.YY << 3) * ay + load<f64>(w, MatrixField.YZ << 3) * az + load<f64>(w, MatrixField.YW << 3);
+  cornerZ = load<f64>(w, MatrixField.ZX << 3) * ax + load<f64>(w, MatrixField.ZY << 3) * ay + load<f64>(w, MatrixField.ZZ << 3) * az + load<f64>(w, MatrixField.ZW << 3);
+  edge1X = load<f64>(w, MatrixField.XX << 3) * ox1 + load<f64>(w, MatrixField.XY << 3) * oy1 + load<f64>(w, MatrixField.XZ << 3) * oz1;
+  edge1Y = load<f64>(w, MatrixField.YX << 3) * ox1 + load<f64>(w, MatrixField.YY << 3) * oy1 + load<f64>(w, MatrixField.YZ << 3) * oz1;
+  edge1Z = load<f64>(w, MatrixField.ZX << 3) * ox1 + load<f64>(w, MatrixField.ZY << 3) * oy1 + load<f64>(w, MatrixField.ZZ << 3) * oz1;
+  edge2X = load<f64>(w, MatrixField.XX << 3) * ox2 + load<f64>(w, MatrixField.XY << 3) * oy2 + load<f64>(w, MatrixField.XZ << 3) * oz2;
+  edge2Y = load<f64>(w, MatrixField.YX << 3) * ox2 + load<f64>(w, MatrixField.YY << 3) * oy2 + load<f64>(w, MatrixField.YZ << 3) * oz2;
+  edge2Z = load<f64>(w, MatrixField.ZX << 3) * ox2 + load<f64>(w, MatrixField.ZY << 3) * oy2 + load<f64>(w, MatrixField.ZZ << 3) * oz2;
+  const cx = edge1Y * edge2Z - edge1Z * edge2Y, cy = edge1Z * edge2X - edge1X * edge2Z, cz = edge1X * edge2Y - edge1Y * edge2X;
+  triangleArea = Math.sqrt(cx * cx + cy * cy + cz * cz) / 2;
+  const nx = oy1 * oz2 - oz1 * oy2, ny = oz1 * ox2 - ox1 * oz2, nz = ox1 * oy2 - oy1 * ox2;
+  const o = at + (<usize>ItemField.ObjectFromWorld << 3);
+  const wx = load<f64>(o, MatrixField.XX << 3) * nx + load<f64>(o, MatrixField.YX << 3) * ny + load<f64>(o, MatrixField.ZX << 3) * nz;
+  const wy = load<f64>(o, MatrixField.XY << 3) * nx + load<f64>(o, MatrixField.YY << 3) * ny + load<f64>(o, MatrixField.ZY << 3) * nz;
+  const wz = load<f64>(o, MatrixField.XZ << 3) * nx + load<f64>(o, MatrixField.YZ << 3) * ny + load<f64>(o, MatrixField.ZZ << 3) * nz;
+  const length = Math.sqrt(wx * wx + wy * wy + wz * wz);
+  windingX = length > 0 ? wx / length : 0;
+  windingY = length > 0 ? wy / length : 0;
+  windingZ = length > 0 ? wz / length : 0;
 }
 
 /** Sets field `field` of the record at `record`. */
@@ -126,6 +200,7 @@ export function bindPath(): void {
   scene.srgbTable = table;
   for (let byte = 0; byte < SRGB_TABLE_ENTRIES; byte++) store<f64>(table + (<usize>byte << 3), srgbToLinear(<f64>byte / 255));
   emitters = table + SRGB_TABLE_ENTRIES * 8;
+  let areaTables = emitters + <usize>sampled * EMITTER_BYTES;
   for (let i = 0; i < scene.itemCount; i++) {
     const at = scene.items + <usize>i * ITEM_BYTES;
     const kind = emitterKind(at);
@@ -137,6 +212,19 @@ export function bindPath(): void {
     if (kind == EmitterKind.Sphere) {
       for (let c = 0; c < 3; c++) setField(e, EmitterField.Origin + c, f64At(at, ItemField.WorldCentre + c));
       setField(e, EmitterField.RadiusSquared, f64At(at, ItemField.WorldRadiusSquared));
+    } else if (kind == EmitterKind.Mesh) {
+      const triangles = meshTriangles(at, scene.meshes);
+      let total: f64 = 0;
+      for (let k = 0; k < triangles; k++) {
+        worldTriangle(at, k);
+        total += triangleArea;
+        store<f64>(areaTables + (<usize>k << 3), total);
+      }
+      setField(e, EmitterField.Areas, <f64>areaTables);
+      setField(e, EmitterField.TriangleCount, triangles);
+      areaTables += <usize>triangles << 3;
+      if (!(total > 0 && total < Infinity)) continue;
+      setField(e, EmitterField.Area, total);
     } else {
       // The corner and edges through worldFromObject; the normal of the +z side through the
       // transpose of objectFromWorld (a normal's transform), whatever the transform's handedness.
@@ -279,6 +367,34 @@ export function sampleLight(first: i32): bool {
     const offAxisSquared = centreSquared * sinTheta * sinTheta;
     lightDistance = centreDistance * cosTheta - Math.sqrt(max<f64>(0, radiusSquared - offAxisSquared));
     pdf = 1 / (2 * Math.PI * coneSide * choices);
+  } else if (<i32>f64At(e, EmitterField.Kind) == EmitterKind.Mesh) {
+    // A triangle by its share of the area (the first triangle whose cumulative area passes
+    // u1·total), u1 rescaled within it, then a uniform point of it.
+    const areas = <usize>f64At(e, EmitterField.Areas);
+    const total = f64At(e, EmitterField.Area);
+    const target = u1 * total;
+    let low = 0, high = <i32>f64At(e, EmitterField.TriangleCount) - 1;
+    while (low < high) {
+      const middle = (low + high) >>> 1;
+      if (load<f64>(areas + (<usize>middle << 3)) > target) high = middle;
+      else low = middle + 1;
+    }
+    const before: f64 = low > 0 ? load<f64>(areas + (<usize>(low - 1) << 3)) : 0;
+    const within = min<f64>(1, max<f64>(0, (target - before) / (load<f64>(areas + (<usize>low << 3)) - before)));
+    const at = <usize>f64At(e, EmitterField.Item);
+    worldTriangle(at, low);
+    const root = Math.sqrt(within);
+    const b1 = root * (1 - u2), b2 = root * u2;
+    const sx = cornerX + b1 * edge1X + b2 * edge2X - px, sy = cornerY + b1 * edge1Y + b2 * edge2Y - py, sz = cornerZ + b1 * edge1Z + b2 * edge2Z - pz;
+    const distanceSquared = sx * sx + sy * sy + sz * sz;
+    const distance = Math.sqrt(distanceSquared);
+    if (!(distance > 0)) return false;
+    towardX = sx / distance; towardY = sy / distance; towardZ = sz / distance;
+    // Only the winding side emits.
+    const cosLight = -(towardX * windingX + towardY * windingY + towardZ * windingZ);
+    if (!(cosLight > 0)) return false;
+    lightDistance = distance;
+    pdf = distanceSquared / (cosLight * total * choices);
   } else {
     const qx = f64At(e, EmitterField.Origin) + u1 * f64At(e, EmitterField.EdgeU) + u2 * f64At(e, EmitterField.EdgeV);
     const qy = f64At(e, EmitterField.Origin + 1) + u1 * f64At(e, EmitterField.EdgeU + 1) + u2 * f64At(e, EmitterField.EdgeV + 1);
@@ -309,6 +425,8 @@ export function sampleLight(first: i32): bool {
 export let hitX: f64 = 0;
 export let hitY: f64 = 0;
 export let hitZ: f64 = 0;
+/** The mesh triangle hit (packed index), for a mesh. */
+export let hitTriangle: i32 = 0;
 export let emitterDensity: f64 = 0;
 
 export function emitterPdf(emitter: i32): void {
@@ -331,6 +449,11 @@ export function emitterPdf(emitter: i32): void {
   const sx = hitX - px, sy = hitY - py, sz = hitZ - pz;
   const distanceSquared = sx * sx + sy * sy + sz * sz;
   const distance = Math.sqrt(distanceSquared);
-  const cosLight = Math.abs(sx * f64At(e, EmitterField.Normal) + sy * f64At(e, EmitterField.Normal + 1) + sz * f64At(e, EmitterField.Normal + 2)) / distance;
+  let nx = f64At(e, EmitterField.Normal), ny = f64At(e, EmitterField.Normal + 1), nz = f64At(e, EmitterField.Normal + 2);
+  if (<i32>f64At(e, EmitterField.Kind) == EmitterKind.Mesh) {
+    worldTriangle(<usize>f64At(e, EmitterField.Item), hitTriangle);
+    nx = windingX; ny = windingY; nz = windingZ;
+  }
+  const cosLight = Math.abs(sx * nx + sy * ny + sz * nz) / distance;
   emitterDensity = cosLight > 0 ? distanceSquared / (cosLight * f64At(e, EmitterField.Area) * choices) : 0;
 }

@@ -205,6 +205,7 @@ export function tracePath(): void {
         const emitter = emitterOf(at);
         if (emitter >= 0) {
           emitters.hitX = px; emitters.hitY = py; emitters.hitZ = pz;
+          emitters.hitTriangle = query.keptTriangle;
           emitterPdf(emitter);
           weight = powerHeuristic(bounceDensity, emitters.emitterDensity);
         }
