@@ -3,7 +3,8 @@
  * per second, of each engine on the Cornell-like box of the kernel's tests
  * (`tests/support/path-scenes.ts`: five walls, an emitting panel, two diffuse spheres), at 8
  * bounces, one sample of every pixel of its 64×64 tiles per call, as the accumulation passes ask
- * them. Median of several rounds, after a warm-up; also prints the rays per sample.
+ * them. Median of several rounds, after a warm-up, by the wall clock and by the process's CPU
+ * time (which a loaded machine distorts less); also prints the rays per sample.
  */
 
 import { PATH_SUM_FIELDS } from '../src/tracer/layout.ts';
@@ -25,20 +26,29 @@ function samplesPerSecond(engine: TraceEngine) {
   let next = 0;
   const round = () => {
     const start = performance.now();
+    const cpuStart = process.cpuUsage();
     for (let s = 0; s < SAMPLES_PER_ROUND; s++, next++) {
       for (let y0 = 0; y0 < height; y0 += 64) {
         for (let x0 = 0; x0 < width; x0 += 64) tracer.tracePathTile({ pass: EVERY_PIXEL_PASS, x0, y0, x1: Math.min(x0 + 64, width), y1: Math.min(y0 + 64, height) }, next, next + 1, sums, ids);
       }
     }
-    return (width * height * SAMPLES_PER_ROUND) / ((performance.now() - start) / 1000);
+    const cpu = process.cpuUsage(cpuStart);
+    const samples = width * height * SAMPLES_PER_ROUND;
+    return { wall: samples / ((performance.now() - start) / 1000), cpu: samples / ((cpu.user + cpu.system) / 1e6) };
   };
   round();
   const rates = Array.from({ length: ROUNDS }, round);
   const rays = tracer.rayCounts();
-  const samples = rays.camera;
-  return { engine, msamplesPerSecond: median(rates) / 1e6, raysPerSample: (rays.camera + rays.shadow + rays.reflected + rays.transmitted) / samples };
+  return {
+    engine,
+    msamplesPerSecond: median(rates.map((r) => r.wall)) / 1e6,
+    msamplesPerCpuSecond: median(rates.map((r) => r.cpu)) / 1e6,
+    raysPerSample: (rays.camera + rays.shadow + rays.reflected + rays.transmitted) / rays.camera,
+  };
 }
 
 const results = TRACE_ENGINES.map(samplesPerSecond);
-for (const r of results) console.log(`${r.engine.padEnd(6)} ${r.msamplesPerSecond.toFixed(3)} Msamples/s on one thread (${r.raysPerSample.toFixed(2)} rays a sample)`);
+for (const r of results) {
+  console.log(`${r.engine.padEnd(6)} ${r.msamplesPerSecond.toFixed(3)} Msamples/s on one thread, ${r.msamplesPerCpuSecond.toFixed(3)} per CPU second (${r.raysPerSample.toFixed(2)} rays a sample)`);
+}
 console.log(JSON.stringify({ scene: `cornell-like ${SIDE}×${SIDE}, bounces 8`, results }));
