@@ -11,6 +11,7 @@ import { PATH_SUM_FIELDS, PATH_SUM_QUANTUM, PathSumField } from '../../src/trace
 import { packScene } from '../../src/tracer/index.ts';
 import { meshScene, triangleMesh } from '../support/mesh-scenes.ts';
 import { CORNELL_BOX, CORNELL_ITEMS, CORNELL_PANEL, asPathScene, meanRadiance, pathScene, tracePathFrame } from '../support/path-scenes.ts';
+import { buildClean } from '../support/scenes.ts';
 
 /** A diffuse sphere filling the middle of the image, under the sky alone. */
 const FURNACE = 'global {\n width 40\n height 30\n distscreen 100\n}\neye {\n coords -100 0 0\n}\nitem {\n type sphere\n radius 20\n}\n';
@@ -282,5 +283,15 @@ describe('the path integrator', () => {
     expect(covered.length).toBeGreaterThan(200);
     const expected = texel.map((byte) => Math.min(1, srgbToLinear(byte / 255) * 0.8));
     for (const [x, y] of covered) meanRadiance(frame, x, y, 4).forEach((c, k) => expect(Math.abs(c - expected[k])).toBeLessThan(1e-4));
+  });
+
+  it('renders the furnace written with the language\'s keys as their packed fields say', () => {
+    const text = 'global {\n width 40\n height 30\n distscreen 100\n integrator path\n sky 808080\n sky_power 2\n}\neye {\n coords -100 0 0\n}\nitem {\n type sphere\n radius 20\n color 808080\n intensity 50\n}\n';
+    const frame = tracePathFrame(buildClean(text).packed, 0, 4);
+    const grey = srgbToLinear(128 / 255);
+    const covered = coveredPixels(frame, 0);
+    expect(covered.length).toBeGreaterThan(200);
+    for (const [x, y] of covered) expect(Math.abs(meanRadiance(frame, x, y, 4)[1] - grey * 0.5 * grey * 2)).toBeLessThan(1e-4);
+    expect(Math.abs(meanRadiance(frame, 0, 0, 4)[1] - grey * 2)).toBeLessThan(1e-4);
   });
 });
