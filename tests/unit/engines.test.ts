@@ -14,6 +14,9 @@ import { loadSceneFile } from '../../src/node/load-scene.ts';
 import { REFINE_PASS, packScene, renderSamples, type PackedScene } from '../../src/tracer/index.ts';
 import { OPTICS_SCENES, OPTICS_TEXTURE, PAIRED_SCENE, SAMPLING_CASES, differingBytes, meshEdgeScenes, samplingScene, traceCoarsePasses } from '../support/kernel-cases.ts';
 import { buildClean } from '../support/scenes.ts';
+import { CORNELL_BOX, CORNELL_ITEMS, asPathScene, everyLobeScene, pathScene, tracePathFrame } from '../support/path-scenes.ts';
+import { meshScene } from '../support/mesh-scenes.ts';
+import { icosphere } from '../../src/meshes/generate.ts';
 import { sceneNames, scenePath } from '../golden/goldens.ts';
 import { CORPUS_DIR, REPO_ROOT, corpusSkipReason } from '../support/shared.ts';
 
@@ -86,5 +89,27 @@ describe("the kernel's three builds", () => {
   const meshes = meshEdgeScenes();
   it.each(Object.keys(meshes))('trace the mesh scene "%s" to the same bytes, item ids and rays', (name) => {
     expectBuildsAgree(packScene(meshes[name]()), 6);
+  });
+
+  // Path tiles: the same sums (exact doubles), item ids, rays and non-finite count.
+  const pathScenes = {
+    'the Cornell-like box': () => pathScene(CORNELL_BOX, { items: CORNELL_ITEMS }),
+    'every lobe and emitter': () => everyLobeScene(),
+    // A smooth icosphere mesh emitting over a glossy floor.
+    'an emitting mesh': () =>
+      asPathScene(packScene(meshScene(CORNELL_BOX + 'item {\n type sphere\n coords 0 0 20\n rot 10 20 30\n}\n', [icosphere(1, 8)], [{ mesh: 0, smooth: true }], undefined, 2)), {
+        items: [...CORNELL_ITEMS.slice(0, 5), {}, { albedo: [0.5, 0.5, 0.5], roughness: 0.2 }, { albedo: [0.5, 0.5, 0.5] }, { emission: [5, 4, 3] }],
+      }),
+  };
+  it.each(Object.keys(pathScenes))('trace path tiles of %s to the same sums, item ids and rays', (name) => {
+    const packed = pathScenes[name as keyof typeof pathScenes]();
+    const simd = tracePathFrame(packed, 0, 3, 'simd');
+    expect(simd.rays.shadow).toBeGreaterThan(0);
+    for (const engine of OTHER_BUILDS) {
+      const other = tracePathFrame(packed, 0, 3, engine);
+      expect(other.sums, `${engine}: sums`).toEqual(simd.sums);
+      expect(other.ids, `${engine}: item ids`).toEqual(simd.ids);
+      expect([other.rays, other.nonFinite], `${engine}: rays`).toEqual([simd.rays, simd.nonFinite]);
+    }
   });
 });
