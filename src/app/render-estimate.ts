@@ -23,9 +23,18 @@ const DEFAULT_RAYS_PER_SECOND = 2e6;
  * does the same again; two where items refract (the bent ray and its Fresnel reflection).
  */
 export function modelledRaysPerSample(shape: RenderCostFacts): number {
+  if (shape.pathBounces !== null) return PATH_RAYS_PER_EVENT * (1 + Math.min(shape.pathBounces, PATH_TYPICAL_BOUNCES));
   const secondaries = shape.bounces && shape.maxBounces > 0 ? (shape.refracts ? 2 : 1) : 0;
   return shape.cameraRaysPerSample * (1 + shape.shadowRaysPerHit) * (1 + secondaries);
 }
+
+/**
+ * A path traced sample, modelled: at each scattering event a continuation ray and a shadow ray
+ * towards one light (next-event estimation), over at most `bounces` events; Russian roulette and
+ * rays leaving the scene end most paths after a few, which `PATH_TYPICAL_BOUNCES` stands for.
+ */
+const PATH_RAYS_PER_EVENT = 2;
+const PATH_TYPICAL_BOUNCES = 4;
 
 interface Measured {
   readonly key: string;

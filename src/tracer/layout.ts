@@ -404,6 +404,14 @@ export const enum PathSumField {
   LuminanceSquared = 3,
 }
 export const PATH_SUM_FIELDS = 4;
+/**
+ * The luminance of linear sRGB radiance, Y = 0.2126 R + 0.7152 G + 0.0722 B (ITU-R BT.709, the
+ * primaries sRGB shares): what `PathSumField.LuminanceSquared` squares, and what the host's noise
+ * estimate takes the mean of.
+ */
+export const LUMINANCE_RED = 0.2126;
+export const LUMINANCE_GREEN = 0.7152;
+export const LUMINANCE_BLUE = 0.0722;
 export const PATH_SUM_QUANTUM = 1.52587890625e-5; // 2^-16
 
 /** Bytes per traced sample in a tile's result: R, G, B; then, apart, an i32 item id per sample. */

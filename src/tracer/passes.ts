@@ -6,6 +6,12 @@
  * A scene with adaptive sampling has a seventh pass, `REFINE_PASS`, after them: its tiles hold
  * every sample of their rectangle, traced again with more rays where the image has edges.
  *
+ * A path traced scene (`integrator path`) traces, in the same six passes, every pixel's first
+ * sample (the sample range [0, 1)), so its first picture comes as quickly; then rounds of
+ * `ACCUMULATE_PASS` tiles over the whole frame each add a range of samples to every pixel
+ * (`accumulationRounds`), until the scene's `spp`. Its buffer is its image: one buffer sample
+ * per pixel, which a pixel's samples are spread over.
+ *
  * Work is cut into tiles: rectangles of the traced buffer, aligned to the pass's square size, so
  * a tile of any pass can be traced by anyone, in any order, with the same result.
  */
@@ -37,9 +43,32 @@ export const TILE_SAMPLES: readonly number[] = [16, 64, 64, 64, 64, 64];
  */
 export const REFINE_PASS = PASS_SIZES.length;
 
-/** The square size a sample of pass `pass` fills: 1 for the refine pass. */
+/**
+ * The index of a path traced scene's accumulation pass, after the refine pass's (which a path
+ * traced scene has not): its tiles hold every pixel of their rectangle and add a range of
+ * samples to each.
+ */
+export const ACCUMULATE_PASS = REFINE_PASS + 1;
+
+/**
+ * Pixels per side of an accumulation tile. Each of its pixels traces the round's whole range, so
+ * a tile is a few times a 64-tile of the single-pixel pass in work, and a frame still has enough
+ * tiles to share among the workers.
+ */
+export const ACCUMULATE_TILE_SIDE = 64;
+
+/**
+ * Samples per pixel the first accumulation round adds, and the most any round adds: rounds double
+ * from the first (1, 2, 4, …) up to the most, so the running mean is refreshed often while it is
+ * noisy and the workers are not held up by the owner later. A round is a whole frame: the page's
+ * `N / spp` grows by it.
+ */
+export const FIRST_ROUND_SAMPLES = 1;
+export const MOST_ROUND_SAMPLES = 16;
+
+/** The square size a sample of pass `pass` fills: 1 for the refine and accumulation passes. */
 export function passSize(pass: number): number {
-  return pass === REFINE_PASS ? 1 : PASS_SIZES[pass];
+  return pass >= REFINE_PASS ? 1 : PASS_SIZES[pass];
 }
 
 /** Whether pass `pass` skips the samples at multiples of twice its size (an earlier pass traced them). */
@@ -55,6 +84,20 @@ export interface Tile {
   readonly y0: number;
   readonly x1: number;
   readonly y1: number;
+  /**
+   * A path traced tile's range of samples per pixel, [firstSample, endSample): [0, 1) in the six
+   * passes, a round's range in the accumulation pass. Absent for the Whitted model's tiles.
+   */
+  readonly firstSample?: number;
+  readonly endSample?: number;
+}
+
+/** A tile of a path traced render: it adds a range of samples to each of its pixels. */
+export type PathTile = Tile & { readonly firstSample: number; readonly endSample: number };
+
+/** Whether `tile` is a path traced render's (it carries a sample range). */
+export function isPathTile(tile: Tile): tile is PathTile {
+  return tile.endSample !== undefined;
 }
 
 /** Whether pass `pass` traces the sample at buffer position (x, y). */
@@ -116,4 +159,46 @@ export function planTiles(bufferWidth: number, bufferHeight: number, refine = fa
     }
   });
   return tiles;
+}
+
+/**
+ * The accumulation rounds from sample `first` to `end` (exclusive), each a range [first, end) of
+ * samples per pixel: from `first`, rounds of `FIRST_ROUND_SAMPLES`, doubling up to
+ * `MOST_ROUND_SAMPLES`, the last cut at `end`.
+ */
+export function accumulationRounds(first: number, end: number): [number, number][] {
+  const rounds: [number, number][] = [];
+  let size = FIRST_ROUND_SAMPLES;
+  for (let at = first; at < end; at += size, size = Math.min(MOST_ROUND_SAMPLES, size * 2)) {
+    rounds.push([at, Math.min(end, at + size)]);
+  }
+  return rounds;
+}
+
+/** The accumulation tiles that add samples [first, end) to every pixel of the buffer, round by round. */
+export function planAccumulation(bufferWidth: number, bufferHeight: number, first: number, end: number): PathTile[] {
+  const tiles: PathTile[] = [];
+  const side = ACCUMULATE_TILE_SIDE;
+  for (const [firstSample, endSample] of accumulationRounds(first, end)) {
+    for (let y0 = 0; y0 < bufferHeight; y0 += side) {
+      for (let x0 = 0; x0 < bufferWidth; x0 += side) {
+        tiles.push({ pass: ACCUMULATE_PASS, x0, y0, x1: Math.min(x0 + side, bufferWidth), y1: Math.min(y0 + side, bufferHeight), firstSample, endSample });
+      }
+    }
+  }
+  return tiles;
+}
+
+/**
+ * Every tile of a path traced render of `samplesPerPixel` samples: the six passes' tiles (as
+ * `planTiles` cuts them) each tracing its pixels' first sample, then the accumulation of the rest.
+ */
+export function planPathTiles(bufferWidth: number, bufferHeight: number, samplesPerPixel: number): PathTile[] {
+  const firstSamples = planTiles(bufferWidth, bufferHeight).map((tile) => ({ ...tile, firstSample: 0, endSample: 1 }));
+  return [...firstSamples, ...planAccumulation(bufferWidth, bufferHeight, 1, samplesPerPixel)];
+}
+
+/** Samples per pixel a path tile adds to each of its pixels (1 for a tile of the Whitted model, a sample). */
+export function samplesPerTilePixel(tile: Tile): number {
+  return isPathTile(tile) ? tile.endSample - tile.firstSample : 1;
 }

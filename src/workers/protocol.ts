@@ -17,7 +17,7 @@ export type ToWorker =
    * choice: the CLI's `--engine`, the page's `?engine=`); absent, the fastest this worker runs.
    */
   | { readonly type: 'scene'; readonly renderId: number; readonly packed: PackedScene | null; readonly engine?: TraceEngine }
-  /** Trace one tile of the current scene. */
+  /** Trace one tile of the current scene (a path tile, one with a sample range, comes back as `path-tile-done`). */
   | { readonly type: 'tile'; readonly renderId: number; readonly jobId: number; readonly tile: Tile };
 
 /** What a worker tells of a traced tile besides its samples. */
@@ -44,6 +44,19 @@ export type FromWorker =
       readonly renderId: number;
       readonly jobId: number;
       readonly samples: Uint8Array;
+      readonly ids: Int32Array;
+      readonly report: TileReport;
+    }
+  /**
+   * A traced path tile: per traced pixel, in `forEachSample` order, `PATH_SUM_FIELDS` sums over
+   * its samples of the tile's range (`PathSumField`), and, when the range starts at the first
+   * sample, that sample's item id (else `ids` is empty: picking reads the first sample only).
+   */
+  | {
+      readonly type: 'path-tile-done';
+      readonly renderId: number;
+      readonly jobId: number;
+      readonly sums: Float64Array;
       readonly ids: Int32Array;
       readonly report: TileReport;
     }

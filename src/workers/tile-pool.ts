@@ -5,7 +5,7 @@
  * handed out again. Workers are created once and kept for later renders.
  */
 
-import { REFINE_PASS, planTiles, refineSampleWeight, refinesEdges, sampleBufferSize, sampleCount, type PackedScene, type RayCounts, type Tile } from '../tracer/index.ts';
+import { REFINE_PASS, isPathTraced, planPathTiles, planTiles, refineSampleWeight, refinesEdges, sampleBufferSize, sampleCount, samplesPerPixel, samplesPerTilePixel, type PackedScene, type PathTile, type RayCounts, type Tile } from '../tracer/index.ts';
 import type { TraceEngine } from '../tracer/kernel/engine.ts';
 import type { FromWorker, TileReport, ToWorker } from './protocol.ts';
 
@@ -24,6 +24,12 @@ export interface RenderCallbacks {
    * item id of each sample (see `tile-done`).
    */
   onTile(tile: Tile, samples: Uint8Array, report: TileReport, ids: Int32Array): void;
+  /**
+   * A path tile's sums (`PATH_SUM_FIELDS` per traced pixel, `forEachSample` order) and, for a
+   * range from the first sample, its item ids (else empty; see `path-tile-done`). A render of a
+   * path traced scene needs it.
+   */
+  onPathTile?(tile: PathTile, sums: Float64Array, report: TileReport, ids: Int32Array): void;
   /** A worker failed (it is replaced, its tile retried); for showing, not for control. */
   onWorkerError?(message: string): void;
 }
@@ -82,12 +88,13 @@ export const HUNG_WORKER = 'a worker hung';
  */
 export function tileWeigher(packed: PackedScene): (tile: Tile) => number {
   const refineWeight = refineSampleWeight(packed);
-  return (tile) => sampleCount(tile) * (tile.pass === REFINE_PASS ? refineWeight : 1);
+  return (tile) => sampleCount(tile) * samplesPerTilePixel(tile) * (tile.pass === REFINE_PASS ? refineWeight : 1);
 }
 
-/** Every tile of a scene's frame, in the order the pool hands them out. */
+/** Every tile of a scene's frame, in the order the pool hands them out: a path traced scene's accumulate `spp` samples. */
 export function planScene(packed: PackedScene): Tile[] {
   const { width, height } = sampleBufferSize(packed);
+  if (isPathTraced(packed)) return planPathTiles(width, height, samplesPerPixel(packed));
   return planTiles(width, height, refinesEdges(packed));
 }
 
@@ -248,7 +255,7 @@ export class TilePool {
     if (answered === 0) {
       // The worker's oldest tile: the time since it became the head is what the tile took.
       const now = performance.now();
-      if (render && message.renderId === render.id && message.type === 'tile-done') {
+      if (render && message.renderId === render.id && message.type !== 'tile-failed') {
         render.tracedMs += now - slot.headSince;
         render.tracedSamples += slot.inFlight[0].samples;
       }
@@ -269,8 +276,15 @@ export class TilePool {
       render.rays.transmitted += rays.transmitted;
       render.msTrace += msTrace;
       render.remaining--;
-      if (render.tiles[message.jobId].pass === 0) render.firstPassRemaining--;
-      render.callbacks.onTile(render.tiles[message.jobId], message.samples, message.report, message.ids);
+      const tile = render.tiles[message.jobId];
+      if (tile.pass === 0) render.firstPassRemaining--;
+      if (message.type === 'tile-done') render.callbacks.onTile(tile, message.samples, message.report, message.ids);
+      else if (render.callbacks.onPathTile) render.callbacks.onPathTile(tile as PathTile, message.sums, message.report, message.ids);
+      else {
+        this.active = null;
+        render.reject(new Error('a path traced tile came back to a render that cannot take its sums'));
+        return;
+      }
       if (render.remaining === 0 && this.active === render) {
         this.active = null;
         render.resolve({ tiles: render.tiles.length, rays: render.rays, msTrace: render.msTrace });

@@ -4,8 +4,9 @@
  * them back as transferables.
  */
 
-import { SAMPLE_BYTES, createTileTracer, defaultEngine, sampleCount, type PackedScene, type TileTracer, type TraceEngine } from '../tracer/index.ts';
-import type { FromWorker, ToWorker } from './protocol.ts';
+import { SAMPLE_BYTES, createTileTracer, defaultEngine, isPathTile, sampleCount, type PackedScene, type TileTracer, type TraceEngine } from '../tracer/index.ts';
+import { PATH_SUM_FIELDS } from '../tracer/layout.ts';
+import type { FromWorker, TileReport, ToWorker } from './protocol.ts';
 
 export type PostToOwner = (message: FromWorker, transfer: ArrayBuffer[]) => void;
 
@@ -48,11 +49,24 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
       return;
     }
     try {
-      const samples = new Uint8Array(sampleCount(message.tile) * SAMPLE_BYTES);
-      const ids = new Int32Array(sampleCount(message.tile));
+      const tile = message.tile;
+      const count = sampleCount(tile);
       const before = tracer.rayCounts();
       const started = performance.now();
-      tracer.traceTile(message.tile, samples, ids);
+      // Fresh buffers per tile, handed over (transferred) with the answer.
+      let answer: (report: TileReport) => void;
+      if (isPathTile(tile)) {
+        const sums = new Float64Array(count * PATH_SUM_FIELDS);
+        // Picking reads the first sample's ids; later ranges spare them.
+        const ids = new Int32Array(tile.firstSample === 0 ? count : 0);
+        tracer.tracePathTile(tile, tile.firstSample, tile.endSample, sums, tile.firstSample === 0 ? ids : undefined);
+        answer = (report) => post({ type: 'path-tile-done', renderId, jobId: message.jobId, sums, ids, report }, [sums.buffer, ids.buffer]);
+      } else {
+        const samples = new Uint8Array(count * SAMPLE_BYTES);
+        const ids = new Int32Array(count);
+        tracer.traceTile(tile, samples, ids);
+        answer = (report) => post({ type: 'tile-done', renderId, jobId: message.jobId, samples, ids, report }, [samples.buffer, ids.buffer]);
+      }
       const msTrace = performance.now() - started;
       const after = tracer.rayCounts();
       const rays = {
@@ -61,7 +75,7 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
         reflected: after.reflected - before.reflected,
         transmitted: after.transmitted - before.transmitted,
       };
-      post({ type: 'tile-done', renderId, jobId: message.jobId, samples, ids, report: { rays, engine, msTrace } }, [samples.buffer, ids.buffer]);
+      answer({ rays, engine, msTrace });
     } catch (error) {
       post({ type: 'tile-failed', renderId, jobId: message.jobId, message: String((error as Error)?.stack ?? error) }, []);
     }

@@ -1,6 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { RenderEstimator, modelledRaysPerSample, type RateStore } from '../../src/app/render-estimate.ts';
-import { renderCostFacts, type RenderCostFacts } from '../../src/tracer/index.ts';
+import { renderCostFacts, setSamplesPerPixel, type RenderCostFacts } from '../../src/tracer/index.ts';
+import { HEADER_FIELDS, Header, IntegratorTag } from '../../src/tracer/layout.ts';
 import { buildClean } from '../support/scenes.ts';
 
 const memoryStore = (): RateStore & { values: Map<string, string> } => {
@@ -11,7 +12,7 @@ const memoryStore = (): RateStore & { values: Map<string, string> } => {
 /** Facts of a scene of point lights (one shadow ray each per hit) unless `over` says otherwise. */
 const shape = (over: Partial<RenderCostFacts> = {}): RenderCostFacts => {
   const lights = over.lights ?? 1;
-  return { samples: 640 * 480, cameraRaysPerSample: 1, lights, shadowRaysPerHit: lights, maxBounces: 10, bounces: false, refracts: false, ...over };
+  return { samples: 640 * 480, pathBounces: null, cameraRaysPerSample: 1, lights, shadowRaysPerHit: lights, maxBounces: 10, bounces: false, refracts: false, ...over };
 };
 
 describe('the estimate of a render', () => {
@@ -35,9 +36,27 @@ describe('the estimate of a render', () => {
       'global {\n width 20\n height 10\n}\nlight {\n coords 0 0 9\n}\nlight {\n coords 0 0 9\n size 5\n samples 16\n}\n' +
         'item {\n type sphere\n opacity 50\n refract_index 1.5\n}\n',
     );
-    expect(renderCostFacts(packed)).toEqual({ samples: 200, cameraRaysPerSample: 1, lights: 2, shadowRaysPerHit: 17, maxBounces: 10, bounces: true, refracts: true });
+    expect(renderCostFacts(packed)).toEqual({ samples: 200, pathBounces: null, cameraRaysPerSample: 1, lights: 2, shadowRaysPerHit: 17, maxBounces: 10, bounces: true, refracts: true });
     const plain = renderCostFacts(buildClean('light {\n coords 0 0 9\n}\nitem {\n type sphere\n opacity 50\n}\n').packed);
     expect([plain.shadowRaysPerHit, plain.bounces, plain.refracts]).toEqual([1, true, false]);
+  });
+
+  it('counts a path traced render\'s samples per pixel, and models its rays per sample from its bounces', () => {
+    const { packed } = buildClean('global {\n width 20\n height 10\n}\nlight {\n coords 0 0 9\n}\nitem {\n type sphere\n}\n');
+    const header = new Float64Array(packed.buffer, packed.byteOffset, HEADER_FIELDS);
+    header[Header.Integrator] = IntegratorTag.Path;
+    header[Header.PathBounces] = 8;
+    setSamplesPerPixel(packed, 64);
+    const facts = renderCostFacts(packed);
+    expect([facts.samples, facts.pathBounces, facts.cameraRaysPerSample]).toEqual([200 * 64, 8, 1]);
+    // A continuation and a shadow ray per event, over the typical 4 of its 8 bounces and the camera ray's.
+    expect(modelledRaysPerSample(facts)).toBe(10);
+    expect(modelledRaysPerSample({ ...facts, pathBounces: 1 })).toBe(4);
+    // Twice the samples per pixel, twice the estimate.
+    const estimator = new RenderEstimator(memoryStore());
+    const at64 = estimator.estimateMs('s', facts);
+    setSamplesPerPixel(packed, 128);
+    expect(estimator.estimateMs('s', renderCostFacts(packed))).toBeCloseTo(2 * at64, 6);
   });
 
   it('uses the rate this machine last measured, kept across pages', () => {

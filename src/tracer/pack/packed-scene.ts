@@ -8,6 +8,7 @@ import {
   HEADER_FIELDS,
   Header,
   ITEM_STRIDE,
+  IntegratorTag,
   ItemField,
   LATTICE_BYTES,
   LIGHT_STRIDE,
@@ -79,6 +80,34 @@ export function refineSampleWeight(packed: PackedScene): number {
  */
 export const ESTIMATED_REFINED_SHARE = 0.3;
 
+/** Whether the scene is path traced (`integrator path`): its plan accumulates samples (`planPathTiles`). */
+export function isPathTraced(packed: PackedScene): boolean {
+  return header(packed)[Header.Integrator] === IntegratorTag.Path;
+}
+
+/** The most samples per pixel a path traced render accumulates (`spp`, `--spp`). */
+export const MAX_SAMPLES_PER_PIXEL = 65_536;
+
+/** A path traced scene's samples per pixel (`spp`). */
+export function samplesPerPixel(packed: PackedScene): number {
+  return header(packed)[Header.SamplesPerPixel];
+}
+
+/**
+ * Makes a path traced scene accumulate `spp` samples per pixel instead (the CLI's `--spp`): the
+ * header is rewritten in place, before any worker holds the scene, so the plan, the estimate, the
+ * kernel and a shard's scene digest all see it.
+ */
+export function setSamplesPerPixel(packed: PackedScene, spp: number): void {
+  if (!Number.isInteger(spp) || spp < 1 || spp > MAX_SAMPLES_PER_PIXEL) throw new Error(`samples per pixel must be a whole number from 1 to ${MAX_SAMPLES_PER_PIXEL}, got ${spp}`);
+  header(packed)[Header.SamplesPerPixel] = spp;
+}
+
+/** What a path traced scene's mean radiance is scaled by before it is encoded: 2^`exposure`. */
+export function exposureScale(packed: PackedScene): number {
+  return header(packed)[Header.ExposureScale];
+}
+
 /** How many items the scene draws, group copies included. */
 export function drawnItemCount(packed: PackedScene): number {
   return header(packed)[Header.ItemCount];
@@ -86,8 +115,10 @@ export function drawnItemCount(packed: PackedScene): number {
 
 /** What a render's cost grows with, for telling its time before it starts. */
 export interface RenderCostFacts {
-  /** Samples the render traces (width·u × height·u). */
+  /** Samples the render traces (width·u × height·u; path traced, pixels × `spp`). */
   readonly samples: number;
+  /** Path traced only: the most scattering events on a path (`bounces`); null for the Whitted model. */
+  readonly pathBounces: number | null;
   /**
    * Camera rays per sample, all passes together: 1 + n (corner), 1 (middle), k² (grid, random,
    * jittered); adaptive: 1, plus the refine pass's centre rays again (a tile and its border, about
@@ -117,9 +148,11 @@ export function renderCostFacts(packed: PackedScene): RenderCostFacts {
   const lights = new Float64Array(packed.buffer, packed.byteOffset + h[Header.LightsAt], h[Header.LightCount] * LIGHT_STRIDE);
   let shadowRaysPerHit = 0;
   for (let at = 0; at < lights.length; at += LIGHT_STRIDE) shadowRaysPerHit += lights[at + LightField.Size] > 0 ? lights[at + LightField.Samples] : 1;
+  const pathTraced = h[Header.Integrator] === IntegratorTag.Path;
   return {
-    samples: h[Header.BufferWidth] * h[Header.BufferHeight],
-    cameraRaysPerSample: cameraRaysPerSample(h),
+    samples: h[Header.BufferWidth] * h[Header.BufferHeight] * (pathTraced ? h[Header.SamplesPerPixel] : 1),
+    pathBounces: pathTraced ? h[Header.PathBounces] : null,
+    cameraRaysPerSample: pathTraced ? 1 : cameraRaysPerSample(h),
     lights: h[Header.LightCount],
     shadowRaysPerHit,
     maxBounces: h[Header.MaxBounces],
