@@ -7,6 +7,7 @@ import { defaultWorkerCount } from '../node/node-pool.ts';
 import { parseShard, type Shard } from '../node/shards.ts';
 import { TRACE_ENGINES, defaultEngine, engineAvailable, isTraceEngine, type TraceEngine } from '../tracer/kernel/engine.ts';
 import { MAX_IMAGE_SIDE, type ImageSize } from '../scene-lang/index.ts';
+import { MAX_SAMPLES_PER_PIXEL } from '../tracer/pack/packed-scene.ts';
 
 /** `render` (the default: no command word), `check` against goldens, `merge` shard parts. */
 export type Command = 'render' | 'check' | 'merge';
@@ -25,6 +26,8 @@ export interface Options {
   readonly textureFolders: string[];
   /** `--scale K` or `--width N`: render each scene at this size, its framing kept (see `resizeScene`). */
   size?: ImageSize;
+  /** `--spp N`: a path traced scene accumulates N samples per pixel instead of its `spp`. */
+  spp?: number;
   quiet: boolean;
   progress: boolean;
   shard?: Shard;
@@ -193,6 +196,17 @@ export const OPTIONS: readonly OptionSpec[] = [
       if (typeof value === 'string') return value;
       if (o.size) return 'give --scale or --width, not both';
       o.size = { width: value };
+    },
+  },
+  {
+    names: ['--spp'],
+    value: 'N',
+    commands: RENDERING,
+    help: `samples per pixel a path traced scene (integrator path) accumulates, 1 to ${MAX_SAMPLES_PER_PIXEL}, instead of its spp`,
+    apply: (o, v) => {
+      const value = numberIn('--spp', v, 1, MAX_SAMPLES_PER_PIXEL, true);
+      if (typeof value === 'string') return value;
+      o.spp = value;
     },
   },
   {

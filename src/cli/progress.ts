@@ -28,12 +28,13 @@ export function formatRate(perSecond: number): string {
   return perSecond.toFixed(0);
 }
 
-/** The text of the line: the scene, the pass, the share done, rays per second and the time left. */
+/** The text of the line: the scene, the pass (a path traced render: the samples every pixel has), the share done, rays per second and the time left. */
 export function progressText(label: string, progress: RenderProgress, elapsedMs: number): string {
   const seconds = elapsedMs / 1000;
   const rate = seconds > 0 ? `${formatRate(progress.rays / seconds)} rays/s` : '… rays/s';
   const left = progress.done > 0 && progress.done < 1 ? `${formatDuration((seconds * (1 - progress.done)) / progress.done)} left` : progress.done >= 1 ? 'done' : '… left';
-  return `${label}  pass ${progress.pass + 1}/${progress.passes}  ${(progress.done * 100).toFixed(0).padStart(3)}%  ${rate}  ${left}`;
+  const stage = progress.samples ? `${progress.samples.everyPixel}/${progress.samples.total} spp` : `pass ${progress.pass + 1}/${progress.passes}`;
+  return `${label}  ${stage}  ${(progress.done * 100).toFixed(0).padStart(3)}%  ${rate}  ${left}`;
 }
 
 /** Where the line goes, how wide it may be, and the clock (a test's, or `performance.now`). */

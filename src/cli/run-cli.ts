@@ -23,7 +23,7 @@ import { renderOnPool, type RenderResult } from '../node/render-file.ts';
 import { readSceneFile } from '../node/read-scene-file.ts';
 import { mergeParts, renderShard } from '../node/shards.ts';
 import { writeFileAtomically } from '../node/write-atomic.ts';
-import { repackForWorkers } from '../tracer/index.ts';
+import { isPathTraced, repackForWorkers, setSamplesPerPixel } from '../tracer/index.ts';
 import type { TilePool } from '../workers/tile-pool.ts';
 import { parseArguments, usage, type Options } from './arguments.ts';
 import { junitXml, reportHtml, reportImageName, type CheckResult } from './check-report.ts';
@@ -150,14 +150,22 @@ async function loadScene(scene: string, options: Options, report: (line: string)
     report(`${scene}: ${message}`);
     return { error: `the scene has ${message}` };
   }
-  if (!options.size) return loaded as RenderableScene;
-  // --scale / --width: the page's Export… rule; the packing is copied and its header rewritten.
-  const resized = resizeScene(loaded.scene, { size: options.size });
-  if ('error' in resized) {
-    report(`${scene}: error: ${resized.error}; nothing rendered`);
-    return { error: resized.error };
+  let renderable = loaded as RenderableScene;
+  if (options.size) {
+    // --scale / --width: the page's Export… rule; the packing is copied and its header rewritten.
+    const resized = resizeScene(loaded.scene, { size: options.size });
+    if ('error' in resized) {
+      report(`${scene}: error: ${resized.error}; nothing rendered`);
+      return { error: resized.error };
+    }
+    renderable = { ...loaded, scene: resized, packed: repackForWorkers({ scene: loaded.scene, packed: loaded.packed }, resized) };
   }
-  return { ...loaded, scene: resized, packed: repackForWorkers({ scene: loaded.scene, packed: loaded.packed }, resized) };
+  if (options.spp !== undefined) {
+    // Before any worker holds the packing: the plan, the kernel and a part's digest all read it.
+    if (isPathTraced(renderable.packed)) setSamplesPerPixel(renderable.packed, options.spp);
+    else report(`${scene}: warning: --spp is for path traced scenes (global integrator path); this one is not, so it renders as it is`);
+  }
+  return renderable;
 }
 
 /** A scene loaded ahead of its turn, and the lines (its diagnostics) it prints when its turn comes. */
@@ -216,12 +224,18 @@ async function renderOne(scene: string, prepared: PreparedScene, label: string, 
 
 const plural = (count: number, noun: string) => `${count} ${noun}${count === 1 ? '' : 's'}`;
 
+/** A noise estimate as the summary says it: the mean relative standard error as a percentage, or why there is none. */
+export function noiseText(noise: number | null): string {
+  return noise === null ? 'not measurable (under 2 samples per pixel, or too dark)' : `${(noise * 100).toFixed(2)}%`;
+}
+
 /** The one-line summary of a written render. */
 function renderSummary(output: string, result: RenderResult, loaded: LoadedScene, { workers, engine }: Options): string {
   const { rays } = result;
   const total = rays.camera + rays.shadow + rays.reflected + rays.transmitted;
+  const path = result.path ? `${result.path.samplesPerPixel} samples per pixel, noise ${noiseText(result.path.noise)}, ` : '';
   return (
-    `${output}: ${loaded.scene!.width}×${loaded.scene!.height}, ${result.samples} samples, ${total} rays ` +
+    `${output}: ${loaded.scene!.width}×${loaded.scene!.height}, ${path}${result.samples} samples, ${total} rays ` +
     `(camera ${rays.camera}, shadow ${rays.shadow}, reflected ${rays.reflected}, through ${rays.transmitted}), ` +
     `${result.msTotal.toFixed(0)} ms on ${plural(workers, 'worker')} (${engine})`
   );
@@ -300,7 +314,8 @@ async function renderPart(options: Options, scene: string, pool: TilePool, print
     const { rays } = part.stats;
     const total = rays.camera + rays.shadow + rays.reflected + rays.transmitted;
     const ms = (performance.now() - started).toFixed(0);
-    printer.out(`${options.output}: shard ${shard.index}/${shard.count} of ${scene}, ${part.tiles} of ${part.planTiles} tiles, ${total} rays, ${ms} ms on ${plural(options.workers, 'worker')} (${options.engine})`);
+    const share = part.sampleRange ? `samples ${part.sampleRange[0]} to ${part.sampleRange[1]} of every pixel's` : `${part.tiles} of ${part.planTiles} tiles`;
+    printer.out(`${options.output}: shard ${shard.index}/${shard.count} of ${scene}, ${share}, ${total} rays, ${ms} ms on ${plural(options.workers, 'worker')} (${options.engine})`);
   }
   return EXIT_OK;
 }

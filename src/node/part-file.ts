@@ -22,20 +22,21 @@
  *
  * Kind 1's payload is, per tile of the shard, its index in the plan (u32), the length of its
  * samples (u32) and the samples (3 bytes each, `forEachSample` order): exactly what the workers return, so a merge paints them as
- * the whole render does. Kind 2's is, per buffer pixel, the sums of R, G and B over the range's
- * samples (float64 each), which parts of one frame add up; it is for the path tracer, which
- * accumulates samples, and no renderer writes it yet.
+ * the whole render does. Kind 2's, a path traced render's share of the samples per pixel, is the
+ * scene's exposure scale (float64, 2^`exposure`) and then, per buffer pixel (the image's), the
+ * `PATH_SUM_FIELDS` sums over the range's samples (`PathSumField`, float64 each): exact, so the
+ * parts of one frame add up to the whole render's sums (`PathAccumulator.addFrame`).
  */
 
 import { createHash } from 'node:crypto';
 import { PASS_SIZES, PLAN_VERSION, RESOLVE_VERSION, TILE_SAMPLES } from '../tracer/index.ts';
-import { REFINE_TILE_SIDE } from '../tracer/layout.ts';
+import { PATH_SUM_FIELDS, REFINE_TILE_SIDE } from '../tracer/layout.ts';
 import { KERNEL_WASM_SIMD } from '../tracer/kernel/generated/kernel-wasm.ts';
 
 /** The first bytes of every part file. */
 export const PART_MAGIC = 'RTPART\r\n';
 /** Bumped whenever the layout above changes; a reader refuses any other version. */
-export const PART_FORMAT_VERSION = 1;
+export const PART_FORMAT_VERSION = 2;
 /** The kinds of share a part may hold. */
 export const PartKind = { Tiles: 1, Samples: 2 } as const;
 export type PartKind = (typeof PartKind)[keyof typeof PartKind];
@@ -45,8 +46,10 @@ const DIGEST_BYTES = 32;
 const FLAG_REFINES = 1;
 /** A tile's index in the plan and the length of its samples, before them (two u32). */
 const TILE_ENTRY_BYTES = 8;
-/** Bytes per buffer pixel of a sample range: three float64 sums. */
-const SUM_BYTES = 3 * 8;
+/** Bytes per buffer pixel of a sample range: `PATH_SUM_FIELDS` float64 sums. */
+const SUM_BYTES = PATH_SUM_FIELDS * 8;
+/** Before them, the exposure scale (float64). */
+const EXPOSURE_BYTES = 8;
 
 /** What a part says about the frame and its place in it. */
 export interface PartHeader {
@@ -77,7 +80,7 @@ export interface PartTile {
 /** A part: its header and its share, tiles or sums by its kind. */
 export type Part =
   | { readonly header: PartHeader & { readonly kind: typeof PartKind.Tiles }; readonly tiles: readonly PartTile[] }
-  | { readonly header: PartHeader & { readonly kind: typeof PartKind.Samples }; readonly sums: Float64Array };
+  | { readonly header: PartHeader & { readonly kind: typeof PartKind.Samples }; readonly exposureScale: number; readonly sums: Float64Array };
 
 const sha256 = (...chunks: Uint8Array[]) => {
   const hash = createHash('sha256');
@@ -127,10 +130,11 @@ export function writePart(part: Part): Uint8Array {
       offset += TILE_ENTRY_BYTES + tile.samples.length;
     }
   } else {
-    const sums = (part as Extract<Part, { sums: unknown }>).sums;
-    payload = new Uint8Array(sums.length * 8);
+    const { sums, exposureScale } = part as Extract<Part, { sums: unknown }>;
+    payload = new Uint8Array(EXPOSURE_BYTES + sums.length * 8);
     const view = new DataView(payload.buffer);
-    sums.forEach((sum, i) => view.setFloat64(i * 8, sum, true));
+    view.setFloat64(0, exposureScale, true);
+    sums.forEach((sum, i) => view.setFloat64(EXPOSURE_BYTES + i * 8, sum, true));
   }
   const bytes = new Uint8Array(HEADER_BYTES + payload.length + DIGEST_BYTES);
   const view = new DataView(bytes.buffer);
@@ -191,11 +195,13 @@ export function readPart(bytes: Uint8Array): Part | { readonly error: string } {
   if (header.count < 1 || header.index < 1 || header.index > header.count) return { error: `shard ${header.index}/${header.count} is not a shard` };
   const payload = bytes.subarray(HEADER_BYTES, end);
   if (kind === PartKind.Samples) {
-    if (payload.length !== header.bufferWidth * header.bufferHeight * SUM_BYTES) return { error: 'its sums do not fill its buffer' };
-    const sums = new Float64Array(header.bufferWidth * header.bufferHeight * 3);
+    if (payload.length !== EXPOSURE_BYTES + header.bufferWidth * header.bufferHeight * SUM_BYTES) return { error: 'its sums do not fill its buffer' };
+    if (!(header.sampleRange[0] <= header.sampleRange[1])) return { error: `its samples [${header.sampleRange[0]}, ${header.sampleRange[1]}) are no range` };
+    const sums = new Float64Array(header.bufferWidth * header.bufferHeight * PATH_SUM_FIELDS);
     const sumView = new DataView(payload.buffer, payload.byteOffset, payload.byteLength);
-    for (let i = 0; i < sums.length; i++) sums[i] = sumView.getFloat64(i * 8, true);
-    return { header: header as PartHeader & { kind: typeof PartKind.Samples }, sums };
+    const exposureScale = sumView.getFloat64(0, true);
+    for (let i = 0; i < sums.length; i++) sums[i] = sumView.getFloat64(EXPOSURE_BYTES + i * 8, true);
+    return { header: header as PartHeader & { kind: typeof PartKind.Samples }, exposureScale, sums };
   }
   const tiles = readTiles(payload);
   if ('error' in tiles) return tiles;

@@ -3,7 +3,19 @@
  * browser. The image does not depend on the number of workers.
  */
 
-import { SampleImage, sampleBufferSize, type PackedScene, type RayCounts, type Tile } from '../tracer/index.ts';
+import {
+  CompletedSamples,
+  PathAccumulator,
+  SampleImage,
+  exposureScale,
+  isPathTraced,
+  sampleBufferSize,
+  samplesPerPixel,
+  type PackedScene,
+  type PathTile,
+  type RayCounts,
+  type Tile,
+} from '../tracer/index.ts';
 import type { TileReport } from '../workers/protocol.ts';
 import { planScene, tileWeigher, type RenderStats, type TilePool } from '../workers/tile-pool.ts';
 import { createNodePool } from './node-pool.ts';
@@ -21,6 +33,8 @@ export interface RenderResult {
   /** Time in the workers' tracers (all workers together), and on this thread painting samples. */
   readonly msTrace: number;
   readonly msPaint: number;
+  /** A path traced render's samples per pixel and noise estimate (`PathAccumulator.noise`, null when it has none); null for the Whitted model. */
+  readonly path: { readonly samplesPerPixel: number; readonly noise: number | null } | null;
 }
 
 /** Where a render stands, after each tile (for a progress line). */
@@ -32,6 +46,8 @@ export interface RenderProgress {
   readonly done: number;
   /** Rays traced so far, of all kinds. */
   readonly rays: number;
+  /** A path traced render's samples every pixel has so far and the samples per pixel it will have; absent for the Whitted model. */
+  readonly samples?: { readonly everyPixel: number; readonly total: number };
 }
 
 /** What `traceOnPool` traces and whom it tells. */
@@ -40,6 +56,8 @@ export interface TraceOptions {
   readonly tiles?: readonly Tile[];
   /** Each tile's samples as it comes back (3 bytes per sample, `forEachSample` order). */
   readonly onTile?: (tile: Tile, samples: Uint8Array, report: TileReport) => void;
+  /** Each path tile's sums as it comes back (`PATH_SUM_FIELDS` per pixel, `forEachSample` order). */
+  readonly onPathTile?: (tile: PathTile, sums: Float64Array, report: TileReport) => void;
   readonly onProgress?: (progress: RenderProgress) => void;
   /** A worker failed (it is replaced and its tile traced again); by default a warning on stderr. */
   readonly onWorkerError?: (message: string) => void;
@@ -51,17 +69,29 @@ export function traceOnPool(pool: TilePool, packed: PackedScene, options: TraceO
   const weight = tileWeigher(packed);
   const totalWeight = tiles.reduce((sum, tile) => sum + weight(tile), 0);
   const passes = tiles.reduce((most, tile) => Math.max(most, tile.pass + 1), 0);
+  const completed = isPathTraced(packed) ? new CompletedSamples(tiles) : null;
+  const samplesTotal = completed ? tiles.reduce((most, tile) => Math.max(most, tile.endSample ?? 0), 0) - tiles.reduce((least, tile) => Math.min(least, tile.firstSample ?? 0), Infinity) : 0;
   let doneWeight = 0;
   let rays = 0;
+  const progress = (tile: Tile, report: TileReport) => {
+    completed?.add(tile);
+    if (!options.onProgress) return;
+    doneWeight += weight(tile);
+    rays += report.rays.camera + report.rays.shadow + report.rays.reflected + report.rays.transmitted;
+    const samples = completed ? { everyPixel: completed.samplesEveryPixelHas, total: samplesTotal } : undefined;
+    options.onProgress({ pass: tile.pass, passes, done: totalWeight > 0 ? doneWeight / totalWeight : 1, rays, samples });
+  };
   const handle = pool.render(
     packed,
     {
       onTile(tile, data, report) {
         options.onTile?.(tile, data, report);
-        if (!options.onProgress) return;
-        doneWeight += weight(tile);
-        rays += report.rays.camera + report.rays.shadow + report.rays.reflected + report.rays.transmitted;
-        options.onProgress({ pass: tile.pass, passes, done: totalWeight > 0 ? doneWeight / totalWeight : 1, rays });
+        progress(tile, report);
+      },
+      onPathTile(tile, sums, report) {
+        if (!options.onPathTile) throw new Error('a path traced tile came back to a trace that takes none');
+        options.onPathTile(tile, sums, report);
+        progress(tile, report);
       },
       onWorkerError: options.onWorkerError ?? ((message) => process.stderr.write(`warning: ${message}\n`)),
     },
@@ -87,18 +117,24 @@ export async function renderOnPool(
   let firstPassDone = 0;
   let msFirstPass = 0;
   let msPaint = 0;
+  const timed = (tile: Tile, paint: () => void) => {
+    const paintStarted = performance.now();
+    paint();
+    msPaint += performance.now() - paintStarted;
+    if (tile.pass === 0 && ++firstPassDone === firstPassTiles) msFirstPass = performance.now() - started;
+  };
+  // A path traced scene's buffer is its image: its accumulated means are its samples.
+  const accumulator = isPathTraced(packed) ? new PathAccumulator(width, height, exposureScale(packed)) : null;
   const stats = await traceOnPool(pool, packed, {
     ...options,
     tiles: plan,
-    onTile(tile, data) {
-      const paintStarted = performance.now();
-      samples.paintTile(tile, data);
-      msPaint += performance.now() - paintStarted;
-      if (tile.pass === 0 && ++firstPassDone === firstPassTiles) msFirstPass = performance.now() - started;
-    },
+    onTile: (tile, data) => timed(tile, () => samples.paintTile(tile, data)),
+    onPathTile: (tile, sums) => timed(tile, () => accumulator!.add(tile, sums)),
   });
+  if (accumulator) accumulator.writeImage(samples.samples);
   const msTotal = performance.now() - started;
-  return { image: shownImage(packed, samples), samples: width * height, rays: stats.rays, msFirstPass, msTotal, msTrace: stats.msTrace, msPaint };
+  const path = accumulator ? { samplesPerPixel: samplesPerPixel(packed), noise: accumulator.noise() } : null;
+  return { image: shownImage(packed, samples), samples: width * height * (path?.samplesPerPixel ?? 1), rays: stats.rays, msFirstPass, msTotal, msTrace: stats.msTrace, msPaint, path };
 }
 
 /** Starts `workers` worker threads, renders, and ends them. Times include starting the workers. */

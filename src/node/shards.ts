@@ -3,9 +3,29 @@
  * frame's plan (from the I-th), into a part file (`part-file.ts`), and a merge paints every
  * part's tiles into one buffer. Tiles trace the same wherever and in whatever order they are
  * traced, so the merged image is byte for byte the whole render's.
+ *
+ * A path traced scene is split by samples instead: shard I of N accumulates, over the whole
+ * frame, its share of each pixel's samples (`shardSamples`), and a merge adds the parts' exact
+ * sums (`PathAccumulator.addFrame`), which is again the whole render's image byte for byte.
  */
 
-import { SAMPLE_BYTES, SampleImage, imageSize, planTiles, refinesEdges, sampleBufferSize, sampleCount, supersampling, type PackedScene, type Tile } from '../tracer/index.ts';
+import {
+  PathAccumulator,
+  SAMPLE_BYTES,
+  SampleImage,
+  exposureScale,
+  imageSize,
+  isPathTraced,
+  planAccumulation,
+  planTiles,
+  refinesEdges,
+  sampleBufferSize,
+  sampleCount,
+  samplesPerPixel,
+  supersampling,
+  type PackedScene,
+  type Tile,
+} from '../tracer/index.ts';
 import { planScene, type TilePool } from '../workers/tile-pool.ts';
 import { PartKind, readPart, rendererDigest, sceneDigest, writePart, type Part, type PartHeader, type PartTile } from './part-file.ts';
 import type { RgbaImage } from './png.ts';
@@ -35,8 +55,14 @@ export function parseShard(text: string): Shard | string {
 /** Whether tile `planIndex` of the plan is the shard's: every N-th tile, which spreads each pass's cost. */
 export const isShardTile = (planIndex: number, shard: Shard) => planIndex % shard.count === shard.index - 1;
 
-/** Traces the shard's tiles of `packed` and returns its part file's bytes. */
+/** The samples per pixel [first, end) shard `shard` of a path traced render of `spp` traces: the N shares are as even as whole samples allow. */
+export function shardSamples(shard: Shard, spp: number): [number, number] {
+  return [Math.floor(((shard.index - 1) * spp) / shard.count), Math.floor((shard.index * spp) / shard.count)];
+}
+
+/** Traces the shard's tiles of `packed` (a path traced scene's: its share of the samples) and returns its part file's bytes. */
 export async function renderShard(pool: TilePool, packed: PackedScene, shard: Shard, options: Pick<TraceOptions, 'onProgress' | 'onWorkerError'> = {}) {
+  if (isPathTraced(packed)) return renderSampleShard(pool, packed, shard, options);
   const plan = planScene(packed);
   const indexOf = new Map<Tile, number>(plan.map((tile, i) => [tile, i]));
   const mine = plan.filter((_, i) => isShardTile(i, shard));
@@ -48,27 +74,41 @@ export async function renderShard(pool: TilePool, packed: PackedScene, shard: Sh
     onTile: (tile, samples) => tiles.push({ index: indexOf.get(tile)!, samples }),
   });
   tiles.sort((a, b) => a.index - b.index);
+  const bytes = writePart({ header: { ...frameHeader(packed, shard), kind: PartKind.Tiles, planTiles: plan.length, sampleRange: [0, 0] }, tiles });
+  return { bytes, tiles: mine.length, planTiles: plan.length, stats, sampleRange: null };
+}
+
+/** The header fields of a part of `packed`'s frame, whatever its kind. */
+function frameHeader(packed: PackedScene, shard: Shard) {
   const buffer = sampleBufferSize(packed);
   const shown = imageSize(packed);
+  return {
+    index: shard.index,
+    count: shard.count,
+    sceneDigest: sceneDigest(packed),
+    rendererDigest: rendererDigest(),
+    width: shown.width,
+    height: shown.height,
+    bufferWidth: buffer.width,
+    bufferHeight: buffer.height,
+    supersample: supersampling(packed),
+    refines: refinesEdges(packed),
+  };
+}
+
+/** A path traced shard: its share of every pixel's samples, accumulated over the whole frame into a part of sums. */
+async function renderSampleShard(pool: TilePool, packed: PackedScene, shard: Shard, options: Pick<TraceOptions, 'onProgress' | 'onWorkerError'>) {
+  const { width, height } = sampleBufferSize(packed);
+  const range = shardSamples(shard, samplesPerPixel(packed));
+  const mine = planAccumulation(width, height, range[0], range[1]);
+  const accumulator = new PathAccumulator(width, height, exposureScale(packed));
+  const stats = await traceOnPool(pool, packed, { ...options, tiles: mine, onPathTile: (tile, sums) => accumulator.add(tile, sums) });
   const bytes = writePart({
-    header: {
-      kind: PartKind.Tiles,
-      index: shard.index,
-      count: shard.count,
-      sceneDigest: sceneDigest(packed),
-      rendererDigest: rendererDigest(),
-      width: shown.width,
-      height: shown.height,
-      bufferWidth: buffer.width,
-      bufferHeight: buffer.height,
-      supersample: supersampling(packed),
-      refines: refinesEdges(packed),
-      planTiles: plan.length,
-      sampleRange: [0, 0],
-    },
-    tiles,
+    header: { ...frameHeader(packed, shard), kind: PartKind.Samples, planTiles: 0, sampleRange: range },
+    exposureScale: accumulator.exposureScale,
+    sums: accumulator.sums,
   });
-  return { bytes, tiles: mine.length, planTiles: plan.length, stats };
+  return { bytes, tiles: mine.length, planTiles: mine.length, stats, sampleRange: range };
 }
 
 /** A part file as the merge is given it: a name for messages, and its bytes. */
@@ -119,7 +159,6 @@ export function mergeParts(inputs: readonly PartInput[]): { readonly image: Rgba
     }
   }
   const header = first.part.header;
-  if (header.kind !== PartKind.Tiles) return { error: `${first.name}: a part of sample ranges; merging those comes with the path tracer, and this rt-render has none` };
   const byShard = new Map<number, string>();
   for (const { name, part } of parts) {
     const other = byShard.get(part.header.index);
@@ -133,6 +172,7 @@ export function mergeParts(inputs: readonly PartInput[]): { readonly image: Rgba
     const listed = missing.length > 10 ? `${missing.slice(0, 10).join(', ')} and ${missing.length - 10} more` : missing.join(', ');
     return { error: `shard${missing.length === 1 ? '' : 's'} ${listed} of ${header.count} missing: the ${parts.length} parts given are shard${parts.length === 1 ? '' : 's'} ${[...byShard.keys()].sort((a, b) => a - b).join(', ')}` };
   }
+  if (header.kind === PartKind.Samples) return mergeSampleParts(parts as { name: string; part: Extract<Part, { sums: unknown }> }[]);
   const plan = planTiles(header.bufferWidth, header.bufferHeight, header.refines);
   if (plan.length !== header.planTiles) return { error: `${first.name}: its frame has ${header.planTiles} tiles, but this rt-render cuts it into ${plan.length}` };
   const samplesOf: (Uint8Array | undefined)[] = new Array(plan.length);
@@ -152,5 +192,26 @@ export function mergeParts(inputs: readonly PartInput[]): { readonly image: Rgba
   // In plan order, as the whole render paints them.
   const samples = new SampleImage(header.bufferWidth, header.bufferHeight);
   plan.forEach((tile, i) => samples.paintTile(tile, samplesOf[i]!));
+  return { image: resolveImage(samples, header.supersample, header.width, header.height), shards: header.count };
+}
+
+/**
+ * Adds up the parts of a path traced frame (all of one frame, each shard once): their sample
+ * ranges must follow one another from sample 0, as `shardSamples` cuts them.
+ */
+function mergeSampleParts(parts: readonly { name: string; part: Extract<Part, { sums: unknown }> }[]): { readonly image: RgbaImage; readonly shards: number } | { readonly error: string } {
+  const inOrder = [...parts].sort((a, b) => a.part.header.index - b.part.header.index);
+  const { header } = inOrder[0].part;
+  const accumulator = new PathAccumulator(header.bufferWidth, header.bufferHeight, inOrder[0].part.exposureScale);
+  let next = 0;
+  for (const { name, part } of inOrder) {
+    const [first, end] = part.header.sampleRange;
+    if (first !== next) return { error: `${name}: shard ${part.header.index}/${header.count} holds samples ${first} to ${end}, but the shards before it end at sample ${next}` };
+    if (part.exposureScale !== accumulator.exposureScale) return { error: `${name}: another exposure (${part.exposureScale}) than ${inOrder[0].name} (${accumulator.exposureScale})` };
+    accumulator.addFrame(part.sums, end - first);
+    next = end;
+  }
+  const samples = new SampleImage(header.bufferWidth, header.bufferHeight);
+  accumulator.writeImage(samples.samples);
   return { image: resolveImage(samples, header.supersample, header.width, header.height), shards: header.count };
 }

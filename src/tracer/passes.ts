@@ -202,3 +202,45 @@ export function planPathTiles(bufferWidth: number, bufferHeight: number, samples
 export function samplesPerTilePixel(tile: Tile): number {
   return isPathTile(tile) ? tile.endSample - tile.firstSample : 1;
 }
+
+/**
+ * The samples every pixel has, as a path render's tiles come back in any order: tiles of one
+ * range cover the frame, so every pixel has the samples up to the end of the last range whose
+ * tiles (and all earlier ranges' tiles) are all back. Counted per range, not per pixel, for a
+ * progress line or a status that asks after every tile.
+ */
+export class CompletedSamples {
+  /** The ranges' ends, ascending, and each's tiles still out. */
+  private readonly ends: number[];
+  private readonly remaining: number[];
+  private complete = 0;
+  /** The first sample of the plan's ranges (0, but for a shard's share of the samples). */
+  private readonly start: number;
+
+  constructor(tiles: readonly Tile[]) {
+    const byEnd = new Map<number, number>();
+    let start = Infinity;
+    for (const tile of tiles) {
+      if (!isPathTile(tile)) continue;
+      byEnd.set(tile.endSample, (byEnd.get(tile.endSample) ?? 0) + 1);
+      start = Math.min(start, tile.firstSample);
+    }
+    this.start = byEnd.size === 0 ? 0 : start;
+    this.ends = [...byEnd.keys()].sort((a, b) => a - b);
+    this.remaining = this.ends.map((end) => byEnd.get(end)!);
+  }
+
+  /** A tile of the plan came back. */
+  add(tile: Tile): void {
+    if (!isPathTile(tile)) return;
+    const range = this.ends.indexOf(tile.endSample);
+    if (range < 0) return;
+    this.remaining[range]--;
+    while (this.complete < this.ends.length && this.remaining[this.complete] === 0) this.complete++;
+  }
+
+  /** The samples every pixel has (of the plan's). */
+  get samplesEveryPixelHas(): number {
+    return this.complete === 0 ? 0 : this.ends[this.complete - 1] - this.start;
+  }
+}

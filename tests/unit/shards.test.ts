@@ -10,6 +10,7 @@ import { afterAll, describe, expect, it } from 'vitest';
 import { loadSceneFile } from '../../src/node/load-scene.ts';
 import { createNodePool } from '../../src/node/node-pool.ts';
 import { encodePng } from '../../src/node/png.ts';
+import { PATH_SUM_FIELDS } from '../../src/tracer/layout.ts';
 import { PART_FORMAT_VERSION, PartKind, readPart, rendererDigest, writePart, type Part } from '../../src/node/part-file.ts';
 import { renderOnPool } from '../../src/node/render-file.ts';
 import { isShardTile, mergeParts, parseShard, renderShard } from '../../src/node/shards.ts';
@@ -50,7 +51,7 @@ describe('part files', () => {
     const tiles: Part = { header, tiles: [{ index: 1, samples: new Uint8Array([1, 2, 3]) }, { index: 4, samples: new Uint8Array([4, 5, 6, 7, 8, 9]) }] };
     const read = readPart(writePart(tiles));
     expect(read).toEqual(tiles);
-    const sums: Part = { header: { ...header, kind: PartKind.Samples, planTiles: 0, sampleRange: [16, 32] }, sums: new Float64Array(8 * 4 * 3).map((_, i) => i / 3) };
+    const sums: Part = { header: { ...header, kind: PartKind.Samples, planTiles: 0, sampleRange: [16, 32] }, exposureScale: 0.5, sums: new Float64Array(8 * 4 * PATH_SUM_FIELDS).map((_, i) => i / 3) };
     expect(readPart(writePart(sums))).toEqual(sums);
   });
 
@@ -127,8 +128,11 @@ describe('merging shards', () => {
     expect(mergeParts([parts[0], short, parts[2]])).toEqual({ error: `short-2.bin: tile ${second.tiles[0].index} of its shard is missing` });
     const stray = { name: 'stray-2.bin', bytes: writePart({ header: second.header, tiles: [...second.tiles, { index: 0, samples: new Uint8Array(3) }] }) };
     expect(mergeParts([parts[0], stray, parts[2]])).toEqual({ error: "stray-2.bin: tile 0 is not one of shard 2/3's" });
-    const sums = writePart({ header: { ...header, kind: PartKind.Samples, index: 1, count: 1, planTiles: 0, sampleRange: [0, 16] }, sums: new Float64Array(8 * 4 * 3) });
-    expect(mergeParts([{ name: 'sums.bin', bytes: sums }])).toEqual({ error: 'sums.bin: a part of sample ranges; merging those comes with the path tracer, and this rt-render has none' });
+    // Parts of sample ranges must follow one another from sample 0.
+    const range = (index: number, sampleRange: [number, number]) =>
+      writePart({ header: { ...header, kind: PartKind.Samples, index, count: 2, planTiles: 0, sampleRange }, exposureScale: 1, sums: new Float64Array(8 * 4 * PATH_SUM_FIELDS) });
+    expect(mergeParts([{ name: 'a.bin', bytes: range(1, [0, 8]) }, { name: 'b.bin', bytes: range(2, [9, 16]) }])).toEqual({ error: 'b.bin: shard 2/2 holds samples 9 to 16, but the shards before it end at sample 8' });
+    expect(mergeParts([{ name: 'b.bin', bytes: range(2, [8, 16]) }, { name: 'a.bin', bytes: range(1, [0, 8]) }])).toMatchObject({ shards: 2, image: { width: 4, height: 2 } });
     // A stale part first in the list is still the one named.
     expect(mergeParts([foreign, parts[0], parts[1], parts[2]])).toEqual({ error: expect.stringMatching(/^other-2\.bin: another scene \(160×120, .*\) than part-1\.bin/) });
     const fourths = { name: 'part-2-of-4.bin', bytes: (await renderShard(pool, one, { index: 2, count: 4 })).bytes };
