@@ -6,7 +6,7 @@
  * scene and size. It does not call `renderOnPool` itself: that one paints into a Node image and reports to stderr.
  */
 
-import { SampleImage, imageSize, resolvePixels, sampleBufferSize, supersampling, type PackedScene } from '../tracer/index.ts';
+import { PathAccumulator, SampleImage, exposureScale, imageSize, isPathTraced, resolvePixels, sampleBufferSize, supersampling, type PackedScene } from '../tracer/index.ts';
 import type { BrowserPool } from '../workers/browser-pool.ts';
 import { planScene, tileWeigher, type RenderHandle } from '../workers/tile-pool.ts';
 
@@ -27,15 +27,22 @@ export function renderOffScreen(pool: BrowserPool, packed: PackedScene, onWorker
   const weight = tileWeigher(packed);
   const totalWeight = planScene(packed).reduce((sum, tile) => sum + weight(tile), 0);
   let doneWeight = 0;
+  // A path traced scene's samples are its accumulated means, as the CLI's.
+  const accumulator = isPathTraced(packed) ? new PathAccumulator(buffer.width, buffer.height, exposureScale(packed)) : null;
   const handle: RenderHandle = pool.render(packed, {
     onTile: (tile, data) => {
       samples.paintTile(tile, data);
+      doneWeight += weight(tile);
+    },
+    onPathTile: (tile, sums) => {
+      accumulator!.add(tile, sums);
       doneWeight += weight(tile);
     },
     onWorkerError,
   });
   return {
     done: handle.done.then(() => {
+      accumulator?.writeImage(samples.samples);
       const { width, height } = imageSize(packed);
       const canvas = document.createElement('canvas');
       canvas.width = width;

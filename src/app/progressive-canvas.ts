@@ -14,27 +14,39 @@
  */
 
 import {
+  ACCUMULATE_PASS,
+  CompletedSamples,
   PASS_SIZES,
+  PathAccumulator,
   REFINE_PASS,
   SAMPLE_BYTES,
   SampleImage,
   displayRegion,
+  exposureScale,
   imageSize,
-  planTiles,
+  isPathTile,
+  isPathTraced,
   refinesEdges,
   resolvePixels,
   sampleBufferSize,
   sampleCount,
+  samplesPerTilePixel,
   supersampling,
   type PackedScene,
   type Tile,
 } from '../tracer/index.ts';
+import { planScene } from '../workers/tile-pool.ts';
 
 /** The buffers of the last render on each canvas, reused by the next render of the same size. */
 interface Buffers {
   readonly image: SampleImage;
   readonly pixels: ImageData;
+  /** A path traced render's sums (made by the first such render of this size). */
+  accumulator: PathAccumulator | null;
 }
+
+/** What a tile brings: its samples' bytes, or a path tile's sums (`PATH_SUM_FIELDS` per pixel). */
+type TileResult = Uint8Array | Float64Array;
 const buffersOf = new WeakMap<CanvasRenderingContext2D, Buffers>();
 
 /**
@@ -56,7 +68,7 @@ function buffersFor(context: CanvasRenderingContext2D, bufferWidth: number, buff
     last.image.clear();
     return last;
   }
-  const buffers = { image: new SampleImage(bufferWidth, bufferHeight), pixels: context.createImageData(width, height) };
+  const buffers = { image: new SampleImage(bufferWidth, bufferHeight), pixels: context.createImageData(width, height), accumulator: null };
   buffersOf.set(context, buffers);
   return buffers;
 }
@@ -81,14 +93,21 @@ export class ProgressiveCanvas {
   readonly sampleTotal: number;
   /** Passes in the render's plan: the six of `PASS_SIZES`, and the refine pass for adaptive sampling. */
   private readonly passCount: number;
-  /** Samples painted so far. */
+  /** Samples painted so far (a path tile's: its pixels × its range). */
   samplesPainted = 0;
+  /** A path traced render's sums, and the samples every painted pixel has; null for the Whitted model. */
+  private readonly accumulator: PathAccumulator | null;
+  private readonly completed: CompletedSamples | null;
+  /** A path traced render's samples per pixel, when all are in. */
+  private readonly samplesPerPixelTotal: number;
+  /** The display bytes of a path tile's pixels, for `SampleImage.paintTile` (grown to the largest tile). */
+  private meanBytes = new Uint8Array(0);
   private readonly supersample: number;
   private readonly image: SampleImage;
   private readonly pixels: ImageData;
   private readonly tilesInPass: number[];
   private readonly paintedInPass: number[];
-  private readonly held: { tile: Tile; samples: Uint8Array }[][];
+  private readonly held: { tile: Tile; result: TileResult }[][];
   private dirty: Region[] = [];
   /** Index of the first pass not yet complete (`passCount` when all are). */
   private passIndex = 0;
@@ -112,15 +131,25 @@ export class ProgressiveCanvas {
     this.supersample = supersampling(packed);
     const { width: bufferWidth, height: bufferHeight } = sampleBufferSize(packed);
     this.bufferSamples = bufferWidth * bufferHeight;
-    const tiles = planTiles(bufferWidth, bufferHeight, refinesEdges(packed));
-    this.passCount = refinesEdges(packed) ? REFINE_PASS + 1 : PASS_SIZES.length;
-    this.sampleTotal = tiles.reduce((total, tile) => total + sampleCount(tile), 0);
+    const tiles = planScene(packed);
+    const pathTraced = isPathTraced(packed);
+    this.passCount = pathTraced ? ACCUMULATE_PASS + 1 : refinesEdges(packed) ? REFINE_PASS + 1 : PASS_SIZES.length;
+    this.sampleTotal = tiles.reduce((total, tile) => total + sampleCount(tile) * samplesPerTilePixel(tile), 0);
+    this.samplesPerPixelTotal = pathTraced ? tiles.reduce((most, tile) => Math.max(most, tile.endSample ?? 0), 0) : 0;
+    this.completed = pathTraced ? new CompletedSamples(tiles) : null;
     const canvas = context.canvas;
     if (canvas.width !== this.width || canvas.height !== this.height) {
       canvas.width = this.width;
       canvas.height = this.height;
     }
-    ({ image: this.image, pixels: this.pixels } = buffersFor(context, bufferWidth, bufferHeight, this.width, this.height));
+    const buffers = buffersFor(context, bufferWidth, bufferHeight, this.width, this.height);
+    ({ image: this.image, pixels: this.pixels } = buffers);
+    if (pathTraced) {
+      // Tens of MB at 1280×1024: kept with the canvas's other buffers for the next path render.
+      if (buffers.accumulator) buffers.accumulator.clear(exposureScale(packed));
+      else buffers.accumulator = new PathAccumulator(bufferWidth, bufferHeight, exposureScale(packed));
+    }
+    this.accumulator = pathTraced ? buffers.accumulator : null;
     this.tilesInPass = Array.from({ length: this.passCount }, () => 0);
     this.paintedInPass = Array.from({ length: this.passCount }, () => 0);
     this.held = Array.from({ length: this.passCount }, () => []);
@@ -134,20 +163,36 @@ export class ProgressiveCanvas {
     };
   }
 
-  /** The square size of the pass being traced (the last pass's once all are done), or `'refine'` for the adaptive refine pass. */
+  /**
+   * The square size of the pass being traced (the last pass's once all are done), or `'refine'` for
+   * the adaptive refine pass; 1 for a path traced render's accumulation, which fills single pixels.
+   */
   get passSize(): number | 'refine' {
     const pass = Math.min(this.passIndex, this.passCount - 1);
-    return pass === REFINE_PASS ? 'refine' : PASS_SIZES[pass];
+    return pass === REFINE_PASS ? 'refine' : pass === ACCUMULATE_PASS ? 1 : PASS_SIZES[pass];
   }
 
-  /** Takes a tile's samples (3 bytes each, `forEachSample` order); the canvas shows it at the next flush. */
-  accept(tile: Tile, samples: Uint8Array): void {
+  /** A path traced render's samples every painted pixel has and the samples per pixel it will have; null for the Whitted model. */
+  get samplesPerPixel(): { readonly everyPixel: number; readonly total: number } | null {
+    return this.completed ? { everyPixel: this.completed.samplesEveryPixelHas, total: this.samplesPerPixelTotal } : null;
+  }
+
+  /** A path traced render's noise estimate over what is painted (`PathAccumulator.noise`); null when it has none. */
+  noise(): number | null {
+    return this.accumulator?.noise() ?? null;
+  }
+
+  /**
+   * Takes a tile's samples (3 bytes each, `forEachSample` order) or a path tile's sums; the canvas
+   * shows it at the next flush.
+   */
+  accept(tile: Tile, result: TileResult): void {
     if (this.disposed) return;
     if (tile.pass > this.passIndex || this.releaseQueued) {
-      this.held[tile.pass].push({ tile, samples });
+      this.held[tile.pass].push({ tile, result });
       return;
     }
-    this.paint(tile, samples);
+    this.paint(tile, result);
     this.completePass();
   }
 
@@ -194,7 +239,7 @@ export class ProgressiveCanvas {
     if (this.passIndex >= this.passCount) return;
     const waiting = this.held[this.passIndex];
     this.held[this.passIndex] = [];
-    for (const held of waiting) this.paint(held.tile, held.samples);
+    for (const held of waiting) this.paint(held.tile, held.result);
   }
 
   /**
@@ -223,18 +268,36 @@ export class ProgressiveCanvas {
   finish(): void {
     if (this.disposed) return;
     for (let pass = 0; pass < this.passCount; pass++) {
-      for (const held of this.held[pass]) this.paint(held.tile, held.samples);
+      for (const held of this.held[pass]) this.paint(held.tile, held.result);
       this.held[pass] = [];
     }
     this.passIndex = this.passCount;
+    if (this.accumulator) {
+      // Every pixel's mean of all its samples, as the CLI writes it (whatever order tiles came in).
+      this.accumulator.writeImage(this.image.samples);
+      this.dirty.push({ x0: 0, y0: 0, x1: this.width, y1: this.height });
+    }
     this.flush();
     this.dispose();
   }
 
-  private paint(tile: Tile, samples: Uint8Array): void {
-    this.image.paintTile(tile, samples);
+  private paint(tile: Tile, result: TileResult): void {
+    if (result instanceof Float64Array) {
+      if (!this.accumulator || !isPathTile(tile)) throw new Error('a path tile\'s sums came to a render that is not path traced');
+      // The sums go into the pixels' running means; their bytes are painted like samples: the
+      // first sample in its pass's squares, an accumulation tile pixel by pixel.
+      const bytes = sampleCount(tile) * SAMPLE_BYTES;
+      if (this.meanBytes.length < bytes) this.meanBytes = new Uint8Array(bytes);
+      const means = this.meanBytes.subarray(0, bytes);
+      this.accumulator.add(tile, result, means);
+      this.image.paintTile(tile, means);
+      this.completed!.add(tile);
+      this.samplesPainted += sampleCount(tile) * samplesPerTilePixel(tile);
+    } else {
+      this.image.paintTile(tile, result);
+      this.samplesPainted += result.length / SAMPLE_BYTES;
+    }
     this.paintedInPass[tile.pass]++;
-    this.samplesPainted += samples.length / SAMPLE_BYTES;
     this.dirty.push(displayRegion(tile, this.supersample, this.width, this.height));
   }
 

@@ -63,6 +63,9 @@ interface ActiveRender {
   /** When its tiles went out, and the scene key its time is kept under for the next estimate. */
   readonly dispatchedAt: number;
   readonly sceneKey: string;
+  /** A path traced render's noise estimate, and the samples per pixel it was worked out at (-1: not yet). */
+  noise: number | null;
+  noiseAt: number;
 }
 
 /** Runs `paint` and adds its time to the render's painting time. */
@@ -215,6 +218,15 @@ export class RenderController {
         active.msTrace += msTrace;
         timePainting(active, () => painter.accept(tile, samples));
       },
+      onPathTile: (tile, sums, { rays, engine, msTrace }, ids) => {
+        if (this.active !== active) return;
+        // Picking reads the first sample: later ranges bring no ids.
+        if (tile.firstSample === 0) itemIds.paintTile(tile, ids);
+        active.rays += rays.camera + rays.shadow + rays.reflected + rays.transmitted;
+        active.engines.add(engine);
+        active.msTrace += msTrace;
+        timePainting(active, () => painter.accept(tile, sums));
+      },
       onWorkerError: (message) => this.events.onWorkerError(message),
     });
     this.status.dispatched(performance.now());
@@ -238,6 +250,8 @@ export class RenderController {
       warnings,
       dispatchedAt: performance.now(),
       sceneKey,
+      noise: null,
+      noiseAt: -1,
     };
     this.active = active;
     let frames = 0;
@@ -258,7 +272,7 @@ export class RenderController {
         timePainting(active, () => painter.finish());
         this.finishActive();
         const now = performance.now();
-        this.estimator.record(active.sceneKey, painter.bufferSamples, active.rays, now - active.dispatchedAt);
+        this.estimator.record(active.sceneKey, cost.samples, active.rays, now - active.dispatchedAt);
         this.status.done(this.progressOf(active), now, this.pool.size, {
           engines: [...active.engines],
           sharedScene: active.sharedScene,
@@ -296,7 +310,14 @@ export class RenderController {
 
   private progressOf(active: ActiveRender): Progress {
     const painter = active.painter;
-    return { samplesDone: painter.samplesPainted, samplesTotal: painter.sampleTotal, rays: active.rays, passSize: painter.passSize };
+    const samplesPerPixel = painter.samplesPerPixel;
+    if (samplesPerPixel && samplesPerPixel.everyPixel !== active.noiseAt) {
+      // The noise is worked out over the whole frame, so once per round the frame completes.
+      active.noiseAt = samplesPerPixel.everyPixel;
+      active.noise = painter.noise();
+    }
+    const path = samplesPerPixel ? { samplesPerPixel, noise: active.noise } : undefined;
+    return { samplesDone: painter.samplesPainted, samplesTotal: painter.sampleTotal, rays: active.rays, passSize: painter.passSize, path };
   }
 
   /**

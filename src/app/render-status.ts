@@ -10,7 +10,9 @@
  * `data-scene-memory` (`shared` or `copied`). `data-trigger` says what asked for the render
  * (`edit`, `button`, `key` or `open`) and `data-revision` which revision of the text it renders,
  * once that is known. `data-picked-line` is the first line of the block of the item last picked
- * on the canvas, or `none` when the pick found the background. Inside it: a bar of the share of
+ * on the canvas, or `none` when the pick found the background. A path traced render also carries
+ * `data-spp` (the samples every pixel on the canvas has) and, from 2 samples per pixel on,
+ * `data-noise` (the noise estimate of `PathAccumulator.noise`, a fraction: 0.05 is 5%). Inside it: a bar of the share of
  * samples done, a line with elapsed time, time left, rays per second and the pass, and a line
  * saying which item is under the pointer or was picked last.
  */
@@ -39,6 +41,14 @@ export interface Progress {
   readonly rays: number;
   /** The square size of the pass being traced, or `'refine'`: the adaptive refine pass. */
   readonly passSize: number | 'refine';
+  /** A path traced render's samples every pixel has of the samples per pixel it will have, and its noise estimate (null: none yet). */
+  readonly path?: { readonly samplesPerPixel: { readonly everyPixel: number; readonly total: number }; readonly noise: number | null };
+}
+
+/** A path traced render's progress as the status says it: `N / spp samples per pixel · noise x%`. */
+function samplesText(path: NonNullable<Progress['path']>): string {
+  const { everyPixel, total } = path.samplesPerPixel;
+  return `${everyPixel} / ${total} samples per pixel${path.noise === null ? '' : ` · noise ${(path.noise * 100).toFixed(path.noise < 0.1 ? 2 : 1)}%`}`;
 }
 
 const seconds = (ms: number) => (ms < 10_000 ? `${(ms / 1000).toFixed(1)} s` : `${Math.round(ms / 1000)} s`);
@@ -89,7 +99,7 @@ export class RenderStatus {
   begin(startedAt: number, trigger: RenderTrigger): void {
     this.startedAt = startedAt;
     this.timeLeft = new TimeLeft();
-    for (const hook of ['msFirstPass', 'msTotal', 'msCompile', 'msPack', 'msTrace', 'msPaint', 'msEstimate', 'engine', 'sceneMemory', 'revision', 'refused']) delete this.root.dataset[hook];
+    for (const hook of ['msFirstPass', 'msTotal', 'msCompile', 'msPack', 'msTrace', 'msPaint', 'msEstimate', 'engine', 'sceneMemory', 'revision', 'refused', 'spp', 'noise']) delete this.root.dataset[hook];
     this.root.dataset.trigger = trigger;
     this.root.dataset.pass = '32';
     this.setShare(0);
@@ -146,9 +156,12 @@ export class RenderStatus {
     const share = progress.samplesTotal ? progress.samplesDone / progress.samplesTotal : 0;
     const left = this.timeLeft.estimate(progress.samplesDone, progress.samplesTotal, now);
     this.setShare(share);
+    this.showPath(progress);
     this.set(
       'rendering',
-      `${passName(progress.passSize)} · ${(share * 100).toFixed(share < 0.1 ? 1 : 0)}%`,
+      progress.path && progress.path.samplesPerPixel.everyPixel > 0
+        ? samplesText(progress.path)
+        : `${passName(progress.passSize)} · ${(share * 100).toFixed(share < 0.1 ? 1 : 0)}%`,
       `${seconds(elapsed)} elapsed${left === null ? '' : ` · ${seconds(left)} left`} · ${raysPerSecond(progress.rays, elapsed)}`,
     );
   }
@@ -171,10 +184,11 @@ export class RenderStatus {
     this.root.dataset.sceneMemory = how.sharedScene ? 'shared' : 'copied';
     this.root.dataset.pass = '1';
     this.setShare(1);
+    this.showPath(progress);
     this.set(
       'done',
       `Done in ${seconds(elapsed)}${how.warnings > 0 ? ` · ${how.warnings} warning${how.warnings === 1 ? '' : 's'}` : ''}`,
-      `${progress.samplesTotal.toLocaleString('en')} samples · ${progress.rays.toLocaleString('en')} rays · ` +
+      `${progress.path ? `${samplesText(progress.path)} · ` : ''}${progress.samplesTotal.toLocaleString('en')} samples · ${progress.rays.toLocaleString('en')} rays · ` +
         `${raysPerSecond(progress.rays, elapsed)} on ${workers} worker${workers === 1 ? '' : 's'}` +
         fallbackNotice(how.engines),
     );
@@ -182,7 +196,21 @@ export class RenderStatus {
 
   stopped(progress: Progress | null): void {
     const share = progress && progress.samplesTotal ? progress.samplesDone / progress.samplesTotal : 0;
-    this.set('stopped', 'Stopped', progress ? `while tracing ${passName(progress.passSize)}, ${(share * 100).toFixed(0)}% of samples traced` : 'before tracing began');
+    if (progress) this.showPath(progress);
+    const path = progress?.path && progress.path.samplesPerPixel.everyPixel > 0 ? progress.path : null;
+    this.set(
+      'stopped',
+      'Stopped',
+      path ? `at ${samplesText(path)}; the image stays` : progress ? `while tracing ${passName(progress.passSize)}, ${(share * 100).toFixed(0)}% of samples traced` : 'before tracing began',
+    );
+  }
+
+  /** `data-spp` and `data-noise` of a path traced render's progress. */
+  private showPath(progress: Progress): void {
+    if (!progress.path) return;
+    this.root.dataset.spp = String(progress.path.samplesPerPixel.everyPixel);
+    if (progress.path.noise === null) delete this.root.dataset.noise;
+    else this.root.dataset.noise = progress.path.noise.toPrecision(4);
   }
 
   error(headline: string, details: string): void {

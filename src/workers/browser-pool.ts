@@ -4,7 +4,7 @@
  * per-render scene hand-off, the retries and the replacement of a worker that fails.
  */
 
-import type { Tile } from '../tracer/index.ts';
+import type { PathTile, Tile } from '../tracer/index.ts';
 import type { TraceEngine } from '../tracer/kernel/engine.ts';
 import type { PackedScene } from '../tracer/pack/packed-scene.ts';
 import type { FromWorker, TileReport } from './protocol.ts';
@@ -15,6 +15,8 @@ import { createTraceWorker } from './trace-worker-core.ts';
 export interface BrowserRenderCallbacks {
   /** A tile of the current render, as soon as it arrives, with its worker's report and its samples' item ids. */
   onTile(tile: Tile, samples: Uint8Array, report: TileReport, ids: Int32Array): void;
+  /** A path tile of the current render: its sums, its worker's report, and its first sample's item ids (empty for later ranges). */
+  onPathTile(tile: PathTile, sums: Float64Array, report: TileReport, ids: Int32Array): void;
   /** A worker threw or died; it has been replaced and its tile handed out again. For showing only. */
   onWorkerError?(message: string): void;
 }

@@ -38,15 +38,16 @@ export class PathAccumulator {
   constructor(
     readonly width: number,
     readonly height: number,
-    /** 2^exposure: what a pixel's mean linear radiance is multiplied by before it is encoded. */
-    readonly exposureScale: number,
+    /** 2^exposure: what a pixel's mean linear radiance is multiplied by before it is encoded (set anew by `clear`). */
+    public exposureScale: number,
   ) {
     this.sums = new Float64Array(width * height * PATH_SUM_FIELDS);
     this.counts = new Uint32Array(width * height);
   }
 
-  /** Forgets every sample, for another render of the same size. */
-  clear(): void {
+  /** Forgets every sample, for another render of the same size (at `exposureScale`, by default the same). */
+  clear(exposureScale = this.exposureScale): void {
+    this.exposureScale = exposureScale;
     this.sums.fill(0);
     this.counts.fill(0);
   }

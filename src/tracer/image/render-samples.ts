@@ -5,16 +5,32 @@
 
 import type { TraceEngine } from '../kernel/engine.ts';
 import { createTileTracer } from '../kernel/kernel.ts';
+import { PATH_SUM_FIELDS } from '../layout.ts';
+import { PathAccumulator } from './path-accumulator.ts';
 import { SampleImage } from './sample-image.ts';
 import type { RayCounts } from '../tile-tracer.ts';
-import { refinesEdges, sampleBufferSize, type PackedScene } from '../pack/packed-scene.ts';
-import { planTiles, sampleCount } from '../passes.ts';
+import { exposureScale, isPathTraced, refinesEdges, sampleBufferSize, samplesPerPixel, type PackedScene } from '../pack/packed-scene.ts';
+import { planPathTiles, planTiles, sampleCount } from '../passes.ts';
 import { SAMPLE_BYTES } from '../tile-tracer.ts';
 
 export function renderSamples(packed: PackedScene, engine?: TraceEngine): { image: SampleImage; rays: RayCounts } {
   const { width, height } = sampleBufferSize(packed);
   const tracer = createTileTracer(packed, engine);
   const image = new SampleImage(width, height);
+  if (isPathTraced(packed)) {
+    // A path traced scene's buffer is its image: its samples are the accumulated means.
+    const accumulator = new PathAccumulator(width, height, exposureScale(packed));
+    let sums = new Float64Array(0);
+    for (const tile of planPathTiles(width, height, samplesPerPixel(packed))) {
+      const length = sampleCount(tile) * PATH_SUM_FIELDS;
+      if (sums.length < length) sums = new Float64Array(length);
+      const out = sums.subarray(0, length).fill(0);
+      tracer.tracePathTile(tile, tile.firstSample, tile.endSample, out);
+      accumulator.add(tile, out);
+    }
+    accumulator.writeImage(image.samples);
+    return { image, rays: tracer.rayCounts() };
+  }
   const tiles = planTiles(width, height, refinesEdges(packed));
   let scratch = new Uint8Array(0);
   for (const tile of tiles) {
