@@ -204,43 +204,35 @@ export function samplesPerTilePixel(tile: Tile): number {
 }
 
 /**
- * The samples every pixel has, as a path render's tiles come back in any order: tiles of one
- * range cover the frame, so every pixel has the samples up to the end of the last range whose
- * tiles (and all earlier ranges' tiles) are all back. Counted per range, not per pixel, for a
- * progress line or a status that asks after every tile.
+ * The samples every pixel has, as a path render's tiles come back in any order: the tiles of one
+ * range cover the frame, so once all of a range's tiles are back every pixel has its samples.
+ * Counted per range, not per pixel, for a progress line or a status that asks after every tile.
  */
 export class CompletedSamples {
-  /** The ranges' ends, ascending, and each's tiles still out. */
-  private readonly ends: number[];
-  private readonly remaining: number[];
+  /** Tiles still out per range, by the range's "first-end". */
+  private readonly remaining = new Map<string, number>();
   private complete = 0;
-  /** The first sample of the plan's ranges (0, but for a shard's share of the samples). */
-  private readonly start: number;
 
   constructor(tiles: readonly Tile[]) {
-    const byEnd = new Map<number, number>();
-    let start = Infinity;
     for (const tile of tiles) {
       if (!isPathTile(tile)) continue;
-      byEnd.set(tile.endSample, (byEnd.get(tile.endSample) ?? 0) + 1);
-      start = Math.min(start, tile.firstSample);
+      const key = `${tile.firstSample}-${tile.endSample}`;
+      this.remaining.set(key, (this.remaining.get(key) ?? 0) + 1);
     }
-    this.start = byEnd.size === 0 ? 0 : start;
-    this.ends = [...byEnd.keys()].sort((a, b) => a - b);
-    this.remaining = this.ends.map((end) => byEnd.get(end)!);
   }
 
   /** A tile of the plan came back. */
   add(tile: Tile): void {
     if (!isPathTile(tile)) return;
-    const range = this.ends.indexOf(tile.endSample);
-    if (range < 0) return;
-    this.remaining[range]--;
-    while (this.complete < this.ends.length && this.remaining[this.complete] === 0) this.complete++;
+    const key = `${tile.firstSample}-${tile.endSample}`;
+    const left = this.remaining.get(key);
+    if (left === undefined || left === 0) return;
+    this.remaining.set(key, left - 1);
+    if (left === 1) this.complete += tile.endSample - tile.firstSample;
   }
 
-  /** The samples every pixel has (of the plan's). */
+  /** The samples every pixel has: those of the ranges all of whose tiles are back. */
   get samplesEveryPixelHas(): number {
-    return this.complete === 0 ? 0 : this.ends[this.complete - 1] - this.start;
+    return this.complete;
   }
 }

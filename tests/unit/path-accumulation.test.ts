@@ -9,6 +9,7 @@
 import { describe, expect, it } from 'vitest';
 import {
   ACCUMULATE_PASS,
+  CompletedSamples,
   PASS_SIZES,
   PathAccumulator,
   accumulationRounds,
@@ -114,6 +115,38 @@ describe('the path plan', () => {
     }
     expect(twice).toBe(0);
     expect(seen.every((hit) => hit === 1)).toBe(true);
+  });
+
+  it('counts the samples every pixel has as rounds complete, in any order of arrival', () => {
+    const plan = planPathTiles(130, 70, 10);
+    const completed = new CompletedSamples(plan);
+    const accumulator = new PathAccumulator(130, 70, 1);
+    const sums = (tile: PathTile) => new Float64Array(sampleCount(tile) * PATH_SUM_FIELDS);
+    // Out of order, every pixel has at least the samples counted (a pixel may have more, of ranges not all back).
+    let under = 0;
+    for (const tile of shuffled(plan, 99)) {
+      completed.add(tile);
+      accumulator.add(tile, sums(tile));
+      if (completed.samplesEveryPixelHas > accumulator.samplesEveryPixelHas()) under++;
+    }
+    expect(under).toBe(0);
+    expect(completed.samplesEveryPixelHas).toBe(10);
+    // In order, at each round's end exactly the pixels' count.
+    const inOrder = new CompletedSamples(plan);
+    const counts = new PathAccumulator(130, 70, 1);
+    const atRoundEnds: [number, number][] = [];
+    plan.forEach((tile, i) => {
+      inOrder.add(tile);
+      counts.add(tile, sums(tile));
+      if (plan[i + 1]?.endSample !== tile.endSample) atRoundEnds.push([inOrder.samplesEveryPixelHas, counts.samplesEveryPixelHas()]);
+    });
+    expect(atRoundEnds.map(([counted]) => counted)).toEqual([1, 2, 4, 8, 10]);
+    expect(atRoundEnds.every(([counted, pixels]) => counted === pixels)).toBe(true);
+    // A shard's share of the samples, from sample 4 to 9: 5 samples when all are back.
+    const share = new CompletedSamples(planAccumulation(130, 70, 4, 9));
+    for (const tile of planAccumulation(130, 70, 4, 9)) share.add(tile);
+    expect(share.samplesEveryPixelHas).toBe(5);
+    expect(new CompletedSamples(planTiles(10, 10)).samplesEveryPixelHas).toBe(0);
   });
 
   it('cuts accumulation into whole-frame rounds of tiles that hold every pixel of their rectangle', () => {
