@@ -61,7 +61,10 @@ export const ACCUMULATE_TILE_SIDE = 64;
  * Samples per pixel the first accumulation round adds, and the most any round adds: rounds double
  * from the first (1, 2, 4, …) up to the most, so the running mean is refreshed often while it is
  * noisy and the workers are not held up by the owner later. A round is a whole frame: the page's
- * `N / spp` grows by it.
+ * `N / spp` grows by it. Measured on a 256×192 diffuse scene at 64 spp, 8 bounces, 2 workers
+ * (Node, two runs each, a loaded 2-core machine): rounds of at most 1 sample took 4.0–4.5 s
+ * (the owner painting 0.22 s of it), at most 4 3.8–3.9 s, 16 3.4–3.5 s, 64 3.0–3.5 s; 16 keeps a
+ * 512×512 round near 5 s there, and within noise of 64.
  */
 export const FIRST_ROUND_SAMPLES = 1;
 export const MOST_ROUND_SAMPLES = 16;
