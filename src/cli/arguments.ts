@@ -6,8 +6,7 @@
 import { defaultWorkerCount } from '../node/node-pool.ts';
 import { parseShard, type Shard } from '../node/shards.ts';
 import { TRACE_ENGINES, defaultEngine, engineAvailable, isTraceEngine, type TraceEngine } from '../tracer/kernel/engine.ts';
-import { MAX_IMAGE_SIDE, type ImageSize } from '../scene-lang/index.ts';
-import { MAX_SAMPLES_PER_PIXEL } from '../tracer/pack/packed-scene.ts';
+import { MAX_IMAGE_SIDE, MAX_SAMPLES_PER_PIXEL, type ImageSize } from '../scene-lang/index.ts';
 
 /** `render` (the default: no command word), `check` against goldens, `merge` shard parts. */
 export type Command = 'render' | 'check' | 'merge';

@@ -4,7 +4,7 @@
  */
 export { packScene, sizedSceneOf, type PackOptions, type SceneAllocator } from './pack/pack.ts';
 export { repackScene, type PackedRevision, type RepackedScene } from './pack/repack.ts';
-export { ESTIMATED_REFINED_SHARE, MAX_SAMPLES_PER_PIXEL, distscreenOf, drawnItemCount, exposureScale, imageSize, isPathTraced, refineSampleWeight, samplesPerPixel, setSamplesPerPixel, refinesEdges, renderCostFacts, sampleBufferSize, supersampling, type PackedScene, type RenderCostFacts } from './pack/packed-scene.ts';
+export { ESTIMATED_REFINED_SHARE, distscreenOf, drawnItemCount, exposureScale, imageSize, isPathTraced, refineSampleWeight, samplesPerPixel, setSamplesPerPixel, refinesEdges, renderCostFacts, sampleBufferSize, supersampling, type PackedScene, type RenderCostFacts } from './pack/packed-scene.ts';
 export { ACCUMULATE_PASS, CompletedSamples, PASS_SIZES, PLAN_VERSION, REFINE_PASS, TILE_SAMPLES, accumulationRounds, forEachSample, isPathTile, passSize, planAccumulation, planPathTiles, planTiles, sampleCount, samplesPerTilePixel, tracedInPass, type PathTile, type Tile } from './passes.ts';
 export { samplingSetup, type SamplingSetup } from './pack/sampling-facts.ts';
 export { SAMPLE_BYTES, type RayCounts, type TileTracer } from './tile-tracer.ts';

@@ -10,7 +10,7 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { runCli } from '../../src/cli/run-cli.ts';
 import { decodePng } from '../../src/node/png.ts';
-import { MAX_SAMPLES_PER_PIXEL } from '../../src/tracer/index.ts';
+import { MAX_SAMPLES_PER_PIXEL } from '../../src/scene-lang/index.ts';
 
 async function cli(args: string[]): Promise<{ code: number; stdout: string; stderr: string }> {
   let stdout = '';

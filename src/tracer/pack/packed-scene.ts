@@ -3,6 +3,7 @@
  * through: nothing outside the tracer reads the layout's offsets.
  */
 
+import { MAX_SAMPLES_PER_PIXEL } from '../../scene-lang/keys.ts';
 import { samplingSetup } from './sampling-facts.ts';
 import {
   HEADER_FIELDS,
@@ -84,9 +85,6 @@ export const ESTIMATED_REFINED_SHARE = 0.3;
 export function isPathTraced(packed: PackedScene): boolean {
   return header(packed)[Header.Integrator] === IntegratorTag.Path;
 }
-
-/** The most samples per pixel a path traced render accumulates (`spp`, `--spp`). */
-export const MAX_SAMPLES_PER_PIXEL = 65_536;
 
 /** A path traced scene's samples per pixel (`spp`). */
 export function samplesPerPixel(packed: PackedScene): number {
