@@ -11,6 +11,7 @@ import { describe, expect, it } from 'vitest';
 import { runCli } from '../../src/cli/run-cli.ts';
 import { decodePng } from '../../src/node/png.ts';
 import { MAX_SAMPLES_PER_PIXEL } from '../../src/scene-lang/index.ts';
+import { cornellBox } from '../support/path-scenes.ts';
 
 async function cli(args: string[]): Promise<{ code: number; stdout: string; stderr: string }> {
   let stdout = '';
@@ -23,15 +24,8 @@ async function cli(args: string[]): Promise<{ code: number; stdout: string; stde
 }
 
 const root = mkdtempSync(join(tmpdir(), 'rt-cli-path-'));
-/** A small path traced box: a diffuse sphere on a floor under an emitting panel and a dim sky. */
-const PATH_SCENE =
-  'global {\n width 40\n height 30\n integrator path\n spp 6\n bounces 4\n sky 8090A0\n sky_power 0.3\n}\n' +
-  'eye {\n coords 0 -200 60\n}\nlight {\n coords -100 -100 200\n}\n' +
-  'item {\n type sphere\n radius 40\n coords 0 0 40\n color C04020\n}\n' +
-  'item {\n type plane\n color B0B0B0\n}\n' +
-  'item {\n type sphere\n radius 30\n coords 60 40 150\n emit FFF0D0\n emit_power 4\n}\n';
 const scene = join(root, 'box.rt');
-writeFileSync(scene, PATH_SCENE);
+writeFileSync(scene, cornellBox(40, 6));
 const whitted = join(root, 'plain.rt');
 writeFileSync(whitted, 'global {\n width 8\n height 6\n}\nlight {\n coords 0 0 9\n}\nitem {\n type sphere\n}\n');
 
@@ -71,12 +65,12 @@ describe('rt-render on a path traced scene', () => {
     const three = await cli([scene, '-o', join(root, 'three.png'), '--workers', '3']);
     expect(one.code).toBe(0);
     expect(three.code).toBe(0);
-    expect(one.stdout).toMatch(/one\.png: 40×30, 6 samples per pixel, noise \d+\.\d\d%, 7200 samples, /);
+    expect(one.stdout).toMatch(/one\.png: 40×40, 6 samples per pixel, noise \d+\.\d\d%, 9600 samples, /);
     expect(bytesOf(join(root, 'three.png')).equals(bytesOf(join(root, 'one.png')))).toBe(true);
     // The noise is the same figure, worked out from the same sums.
     expect(three.stdout.match(/noise [^,]+/)![0]).toBe(one.stdout.match(/noise [^,]+/)![0]);
     const image = decodePng(bytesOf(join(root, 'one.png')));
-    expect([image.width, image.height]).toEqual([40, 30]);
+    expect([image.width, image.height]).toEqual([40, 40]);
   });
 
   it('takes --spp over the scene\'s spp, and more samples are less noise', async () => {
