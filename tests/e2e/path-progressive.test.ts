@@ -12,21 +12,10 @@ import { describe, expect, it } from 'vitest';
 import { loadSceneText } from '../../src/node/load-scene.ts';
 import { renderWithWorkers } from '../../src/node/render-file.ts';
 import { button, canvasPixels, differingBytes, openApp, setEditorText, status, waitForState } from '../../scripts/support/app-page.ts';
+import { smallCornellBox } from '../support/small-cornell-box.ts';
 import { servedApp } from './support/served-app.ts';
 
 const app = servedApp();
-
-/** A small path traced box: a diffuse sphere and a mirror sphere on a floor, an emitting ball above, a dim sky. */
-function pathScene(width: number, height: number, spp: number): string {
-  return (
-    `global {\n width ${width}\n height ${height}\n integrator path\n spp ${spp}\n bounces 4\n sky 8090A0\n sky_power 0.3\n}\n` +
-    'eye {\n coords 0 -200 60\n}\nlight {\n coords -100 -100 200\n}\n' +
-    'item {\n type sphere\n radius 40\n coords -30 0 40\n color C04020\n}\n' +
-    'item {\n type sphere\n radius 25\n coords 50 20 25\n reflect 90\n}\n' +
-    'item {\n type plane\n color B0B0B0\n}\n' +
-    'item {\n type sphere\n radius 30\n coords 60 40 150\n emit FFF0D0\n emit_power 4\n}\n'
-  );
-}
 
 /** The CLI's image of a scene's text (its own code path: `renderWithWorkers`). */
 async function cliImageOf(text: string) {
@@ -56,7 +45,7 @@ const headline = (page: Page) => page.locator('#render-status .status-headline')
 
 describe('a path traced scene in the page', () => {
   it('accumulates to spp samples per pixel, the noise falling, and ends on the CLI\'s PNG byte for byte', async () => {
-    const text = pathScene(96, 72, 24);
+    const text = smallCornellBox(64, 24);
     const reference = await cliImageOf(text);
     const page = await openApp(app.browser, app.server.url, 'welcome');
     try {
@@ -86,7 +75,7 @@ describe('a path traced scene in the page', () => {
     const page = await openApp(app.browser, app.server.url, 'welcome');
     try {
       await page.getByRole('checkbox', { name: 'Live' }).uncheck();
-      await setEditorText(page, pathScene(320, 240, 4096));
+      await setEditorText(page, smallCornellBox(256, 4096));
       await button(page, 'Ray Trace').click();
       await page.waitForFunction(() => Number((document.querySelector('#render-status') as HTMLElement).dataset.spp ?? 0) >= 2, undefined, { timeout: 60_000 });
       expect(await headline(page)).toMatch(/^\d+ \/ 4096 samples per pixel/);
@@ -96,7 +85,7 @@ describe('a path traced scene in the page', () => {
       expect(Number(stopped.spp)).toBeGreaterThanOrEqual(2);
       expect(await page.locator('#render-status .status-details').textContent()).toMatch(/^at \d+ \/ 4096 samples per pixel.*the image stays/);
       const first = await canvasPixels(page);
-      expect([first.width, first.height]).toEqual([320, 240]);
+      expect([first.width, first.height]).toEqual([256, 256]);
       await page.waitForTimeout(800);
       expect(differingBytes(first, await canvasPixels(page)), 'bytes that changed after Stop').toBe(0);
       expect((await status(page)).state).toBe('stopped');
@@ -108,11 +97,11 @@ describe('a path traced scene in the page', () => {
   it('a Live edit starts the accumulation again, for the edited scene', async () => {
     const page = await openApp(app.browser, app.server.url, 'welcome');
     try {
-      await setEditorText(page, pathScene(200, 150, 4096));
+      await setEditorText(page, smallCornellBox(160, 4096));
       await page.waitForFunction(() => Number((document.querySelector('#render-status') as HTMLElement).dataset.spp ?? 0) >= 2, undefined, { timeout: 60_000 });
       await recordSamples(page);
       // An edit (Live is on): the render starts over, from the first sample, and ends at its spp.
-      const edited = pathScene(200, 150, 3);
+      const edited = smallCornellBox(160, 3);
       await setEditorText(page, edited);
       await page.waitForFunction(() => {
         const data = (document.querySelector('#render-status') as HTMLElement).dataset;

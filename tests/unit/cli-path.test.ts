@@ -11,7 +11,7 @@ import { describe, expect, it } from 'vitest';
 import { runCli } from '../../src/cli/run-cli.ts';
 import { decodePng } from '../../src/node/png.ts';
 import { MAX_SAMPLES_PER_PIXEL } from '../../src/scene-lang/index.ts';
-import { cornellBox } from '../support/path-scenes.ts';
+import { smallCornellBox } from '../support/small-cornell-box.ts';
 
 async function cli(args: string[]): Promise<{ code: number; stdout: string; stderr: string }> {
   let stdout = '';
@@ -25,7 +25,7 @@ async function cli(args: string[]): Promise<{ code: number; stdout: string; stde
 
 const root = mkdtempSync(join(tmpdir(), 'rt-cli-path-'));
 const scene = join(root, 'box.rt');
-writeFileSync(scene, cornellBox(40, 6));
+writeFileSync(scene, smallCornellBox(40, 6));
 const whitted = join(root, 'plain.rt');
 writeFileSync(whitted, 'global {\n width 8\n height 6\n}\nlight {\n coords 0 0 9\n}\nitem {\n type sphere\n}\n');
 
