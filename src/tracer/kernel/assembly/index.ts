@@ -10,7 +10,7 @@
  * `src/tracer/passes.ts` is held to them by a test). Camera rays are made by `camera.ts`.
  */
 
-import { Header, ITEM_ID_BYTES, PATH_SUM_FIELDS, PATH_SUM_QUANTUM, PathSumField, SAMPLE_BYTES, SamplingTag } from '../../layout';
+import { Header, ITEM_ID_BYTES, LUMINANCE_BLUE, LUMINANCE_GREEN, LUMINANCE_RED, PATH_SUM_FIELDS, PATH_SUM_QUANTUM, PathSumField, SAMPLE_BYTES, SamplingTag } from '../../layout';
 import * as camera from './camera';
 import { aimCamera, aimThinLens, cameraDX, cameraDY, cameraDZ, eyeX, eyeY, eyeZ, placeRay, rayX, rayY } from './camera';
 import { bindScene, bufferHeight, bufferWidth, centres, lensRadius, passSampling, raysPerSample, samplingGrid, samplingThreshold, sceneScratchBytes } from './bound-scene';
@@ -205,10 +205,6 @@ const QUANTA_PER_UNIT: f64 = 1 / PATH_SUM_QUANTUM;
   return Math.floor(clamped * QUANTA_PER_UNIT + 0.5) * PATH_SUM_QUANTUM;
 }
 
-/** Rec. 709's luminance weights of linear R, G and B. */
-const LUMINANCE_R: f64 = 0.2126;
-const LUMINANCE_G: f64 = 0.7152;
-const LUMINANCE_B: f64 = 0.0722;
 
 /**
  * Traces samples [sampleStart, sampleEnd) of pixel (x, y) through the path integrator: writes
@@ -237,7 +233,7 @@ function tracePixel(x: i32, y: i32, sampleStart: i32, sampleEnd: i32, out: usize
     r += cr;
     g += cg;
     b += cb;
-    const luminance = LUMINANCE_R * cr + LUMINANCE_G * cg + LUMINANCE_B * cb;
+    const luminance = LUMINANCE_RED * cr + LUMINANCE_GREEN * cg + LUMINANCE_BLUE * cb;
     squares += quantised(luminance * luminance);
   }
   store<f64>(out, r, PathSumField.Red << 3);
