@@ -16,6 +16,8 @@ import type { PixelItemIds } from '../tracer/index.ts';
  */
 const CONTOUR_WIDTH = 2;
 const HALO_WIDTH = 1;
+/** How far from the items the outline reaches, in rings. */
+export const OUTLINE_RINGS = CONTOUR_WIDTH + HALO_WIDTH;
 /** The contour's colour and the halo's (RGBA bytes). */
 const CONTOUR = [255, 216, 74, 255] as const;
 const HALO = [12, 14, 20, 220] as const;
@@ -25,8 +27,8 @@ function pixelWord(rgba: readonly number[]): number {
   return new Uint32Array(new Uint8Array(rgba).buffer)[0];
 }
 
-/** Not within `CONTOUR_WIDTH + HALO_WIDTH` pixels of an outlined item. */
-const FAR = 255;
+/** Not within `OUTLINE_RINGS` pixels of an outlined item. */
+export const FAR = 255;
 
 export class ItemOutline {
   private readonly context: CanvasRenderingContext2D;
@@ -47,21 +49,7 @@ export class ItemOutline {
       this.overlay.width = width;
       this.overlay.height = height;
     }
-    // Each pixel's distance in rings (8-neighbour steps) from the outlined items: 0 on them.
-    const rings = new Uint8Array(width * height).fill(FAR);
-    for (let at = 0; at < rings.length; at++) {
-      const id = ids[at];
-      if (id >= 0 && outlined[id] === 1) rings[at] = 0;
-    }
-    for (let ring = 1; ring <= CONTOUR_WIDTH + HALO_WIDTH; ring++) {
-      for (let y = 0; y < height; y++) {
-        for (let x = 0; x < width; x++) {
-          const at = y * width + x;
-          if (rings[at] !== FAR || !touchesRing(rings, width, height, x, y, ring - 1)) continue;
-          rings[at] = ring;
-        }
-      }
-    }
+    const rings = outlineRings(ids, width, height, outlined);
     const image = this.context.createImageData(width, height);
     const words = new Uint32Array(image.data.buffer);
     const contour = pixelWord(CONTOUR);
@@ -80,16 +68,50 @@ export class ItemOutline {
   }
 }
 
-/** Whether a pixel among the 8 around (x, y) is in ring `ring`. */
-function touchesRing(rings: Uint8Array, width: number, height: number, x: number, y: number, ring: number): boolean {
-  for (let dy = -1; dy <= 1; dy++) {
-    const row = y + dy;
-    if (row < 0 || row >= height) continue;
-    for (let dx = -1; dx <= 1; dx++) {
-      const column = x + dx;
-      if (column < 0 || column >= width || (dx === 0 && dy === 0)) continue;
-      if (rings[row * width + column] === ring) return true;
+/**
+ * Each pixel's distance in rings (8-neighbour steps, which is the Chebyshev distance) from the
+ * pixels whose item `outlined` marks: 0 on them, up to `OUTLINE_RINGS`, `FAR` beyond. Worked out
+ * along each row and then across rows (the distance is the least, over the rows within reach, of
+ * the larger of the row step and the distance along that row), in tight loops over rows that
+ * skip those with nothing outlined: it runs after every render whose cursor is in an item's
+ * block, on the page's thread.
+ */
+export function outlineRings(ids: Int32Array, width: number, height: number, outlined: Uint8Array): Uint8Array {
+  // Along each row: the distance to the nearest outlined pixel of that row, or FAR past OUTLINE_RINGS.
+  const along = new Uint8Array(width * height).fill(FAR);
+  /** Rows with an outlined pixel (the others are FAR all along). */
+  const near = new Uint8Array(height);
+  for (let y = 0; y < height; y++) {
+    const row = y * width;
+    let last = -FAR;
+    for (let x = 0; x < width; x++) {
+      const id = ids[row + x];
+      if (id >= 0 && outlined[id] === 1) last = x;
+      if (x - last <= OUTLINE_RINGS) along[row + x] = x - last;
+    }
+    if (last < 0) continue;
+    near[y] = 1;
+    last = FAR + width;
+    for (let x = width - 1; x >= 0; x--) {
+      if (along[row + x] === 0) last = x;
+      else if (last - x <= OUTLINE_RINGS && last - x < along[row + x]) along[row + x] = last - x;
     }
   }
-  return false;
+  // Then across rows: each row of rings is the least, over the rows within reach (those with an
+  // outlined pixel near), of the larger of the row step and that row's distances.
+  const rings = new Uint8Array(width * height).fill(FAR);
+  for (let other = 0; other < height; other++) {
+    if (!near[other]) continue;
+    const source = other * width;
+    for (let y = Math.max(0, other - OUTLINE_RINGS); y <= Math.min(height - 1, other + OUTLINE_RINGS); y++) {
+      const step = Math.abs(other - y);
+      const target = y * width;
+      for (let x = 0; x < width; x++) {
+        let ring = along[source + x];
+        if (ring < step) ring = step;
+        if (ring < rings[target + x]) rings[target + x] = ring;
+      }
+    }
+  }
+  return rings;
 }
