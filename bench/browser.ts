@@ -1,7 +1,8 @@
 /**
  * `npm run bench:browser [-- --quick] [-- --million] [-- --runs N] [-- --only NAME,NAME]` (or
  * `-- --stop` for the Stop measurement alone, `-- --interactive` for the big-scene one alone, `-- --drag` for the
- * camera drag's frames per second on the light gallery scenes alone, bench/drag.ts): the same scenes as `npm run bench`, through the real app in
+ * camera drag's frames per second on the light gallery scenes alone, bench/drag.ts; `-- --critical-path`
+ * for a render's fixed cost alone, split from the click to "done"): the same scenes as `npm run bench`, through the real app in
  * headless Chromium: opens each scene, renders it once to warm the workers and the texture cache,
  * then presses Ray Trace and reads `data-ms-first-pass` and `data-ms-total` of `#render-status`
  * (the median of three runs). Corpus and generated scenes are served to the page by request
@@ -38,6 +39,13 @@ const RUNS = Number(option('--runs') ?? (quick ? 1 : 3));
 const only = option('--only')?.split(',');
 const stopOnly = process.argv.includes('--stop');
 const interactiveOnly = process.argv.includes('--interactive');
+/**
+ * `--critical-path`: a render's fixed cost alone, on the small corpus scenes it dominates (or the
+ * `--only` ones): where the time from the click to "done" goes outside the workers' tiles.
+ */
+const criticalPathOnly = process.argv.includes('--critical-path');
+const CRITICAL_PATH_SCENES = ['ball', 'sphere_checkerboard', 'perlin', 'texturing_cut'];
+const CRITICAL_PATH_RUNS = 9;
 /** The corpus scene with the most work per tile (the slowest of the corpus). */
 const STOP_SCENE = 'cylinders_3-spheres_reflect';
 const STOP_RUNS = 5;
@@ -167,6 +175,54 @@ async function measureStop(page: Page): Promise<number[]> {
   return times;
 }
 
+/** A scene's render from a Ray Trace click to "done", in steps (medians over the runs, ms). */
+interface CriticalPath {
+  readonly name: string;
+  /** Click → the packed scene in hand and the first tiles posted (`data-ms-compile` + `data-ms-pack`). */
+  readonly toDispatch: number;
+  /** The first tiles posted → the first tile back. */
+  readonly toFirstTile: number;
+  /** The first tile back → the last one back. */
+  readonly tiles: number;
+  /** The last tile back → "done" (its painting, the canvas, the status). */
+  readonly lastTileToDone: number;
+  readonly total: number;
+  /** The workers' tracers (mean per worker) and this thread's painting, inside the above. */
+  readonly trace: number;
+  readonly paint: number;
+}
+
+/** Renders each scene `CRITICAL_PATH_RUNS` times after its opening render and splits the time (see `CriticalPath`). */
+async function measureCriticalPaths(page: Page, scenes: readonly Case[]): Promise<CriticalPath[]> {
+  const paths: CriticalPath[] = [];
+  for (const c of scenes) {
+    await openScene(page, c.fragment);
+    const runs: Record<keyof Omit<CriticalPath, 'name'>, number[]> = { toDispatch: [], toFirstTile: [], tiles: [], lastTileToDone: [], total: [], trace: [], paint: [] };
+    for (let run = 0; run < CRITICAL_PATH_RUNS; run++) {
+      const status = await rayTrace(page);
+      const dispatch = Number(status.msCompile) + Number(status.msPack);
+      runs.toDispatch.push(dispatch);
+      runs.toFirstTile.push(Number(status.msFirstTile) - dispatch);
+      runs.tiles.push(Number(status.msLastTile) - Number(status.msFirstTile));
+      runs.lastTileToDone.push(Number(status.msTotal) - Number(status.msLastTile));
+      runs.total.push(Number(status.msTotal));
+      runs.trace.push(Number(status.msTrace));
+      runs.paint.push(Number(status.msPaint));
+    }
+    paths.push({ name: c.name, ...(Object.fromEntries(Object.entries(runs).map(([step, values]) => [step, median(values)])) as Omit<CriticalPath, 'name'>) });
+  }
+  return paths;
+}
+
+function printCriticalPaths(paths: readonly CriticalPath[]): void {
+  const pad = (text: string | number, width: number) => String(text).padStart(width);
+  console.log(`a render's critical path, Ray Trace clicked on an open scene (ms, medians of ${CRITICAL_PATH_RUNS}):`);
+  console.log(`${'scene'.padEnd(22)}${pad('→posted', 9)}${pad('→tile 1', 9)}${pad('tiles', 7)}${pad('→done', 7)}${pad('total', 7)}${pad('trace', 7)}${pad('paint', 7)}`);
+  for (const p of paths) {
+    console.log(`${p.name.padEnd(22)}${pad(p.toDispatch, 9)}${pad(p.toFirstTile, 9)}${pad(p.tiles, 7)}${pad(p.lastTileToDone, 7)}${pad(p.total, 7)}${pad(p.trace, 7)}${pad(p.paint, 7)}`);
+  }
+}
+
 const server = await startPreview();
 const browser = await launchChromium();
 
@@ -195,12 +251,17 @@ const pad = (text: string | number, width: number) => String(text).padStart(widt
 console.log(`the app in headless Chromium ${browser.version()}, median of ${RUNS} warm run${RUNS === 1 ? '' : 's'}`);
 console.log(`${'group'.padEnd(14)}${'scene'.padEnd(30)}${pad('first ms', 9)}${pad('total ms', 9)}${pad('2012 first', 11)}${pad('2012 total', 11)}${pad('×', 7)}${pad('est. ms', 9)}${pad('key→32', 8)}  compile/pack/trace/paint ms`);
 let stopMs: number[] = [];
+const criticalPaths: CriticalPath[] = [];
 const interactive: InteractiveResult[] = [];
 let pageLost = false;
 try {
   const page = await openApp(browser, server.url, 'welcome');
   await serveBenchScenes(page);
-  for (const c of stopOnly || interactiveOnly ? [] : cases) {
+  if (criticalPathOnly) {
+    const names = only ?? CRITICAL_PATH_SCENES;
+    criticalPaths.push(...(await measureCriticalPaths(page, cases.filter((c) => names.includes(c.name)))));
+  }
+  for (const c of stopOnly || interactiveOnly || criticalPathOnly ? [] : cases) {
     // Opening a scene renders it: that first render warms the texture cache and the workers.
     const openStarted = performance.now();
     try {
@@ -270,13 +331,13 @@ try {
     );
   }
   const stopCase = cases.find((c) => c.name === STOP_SCENE);
-  if (stopCase && !pageLost && !interactiveOnly) {
+  if (stopCase && !pageLost && !interactiveOnly && !criticalPathOnly) {
     await openScene(page, stopCase.fragment);
     stopMs = await measureStop(page);
     console.log(`Stop during the last pass of ${STOP_SCENE}: ${stopMs.join(', ')} ms from the click to "stopped"`);
   }
   await page.context().close();
-  if (!stopOnly && !quick) {
+  if (!stopOnly && !quick && !criticalPathOnly) {
     // Each big scene in a fresh page of its own, so the measurements are not those of a page
     // that has held the scenes above.
     // The welcome scene (65 lines) first: what "as smooth as a small scene" means on this machine.
@@ -313,4 +374,5 @@ if (corpusResults.length) {
   const theirs = corpusResults.reduce((sum, r) => sum + (r.ms2012?.total ?? 0), 0);
   console.log(`corpus: ${ours} ms in all, against ${theirs} ms for the 2012 program (${(theirs / ours).toFixed(1)}×); slowest first pass ${Math.max(...corpusResults.map((r) => r.msFirstPass))} ms`);
 }
-console.log(JSON.stringify({ engine: 'browser', runs: RUNS, scenes: results, stopMs, interactive }, null, 1));
+if (criticalPaths.length) printCriticalPaths(criticalPaths);
+console.log(JSON.stringify({ engine: 'browser', runs: RUNS, scenes: results, stopMs, interactive, criticalPaths }, null, 1));

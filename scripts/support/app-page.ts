@@ -12,6 +12,8 @@ export interface StatusData {
   readonly state: RenderState;
   readonly pass?: string;
   readonly msFirstPass?: string;
+  readonly msFirstTile?: string;
+  readonly msLastTile?: string;
   readonly msTotal?: string;
   readonly engine?: string;
   readonly sceneMemory?: string;

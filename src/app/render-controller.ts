@@ -209,6 +209,7 @@ export class RenderController {
     const handle = this.pool.render(packed, {
       onTile: (tile, samples, { rays, engine, msTrace }, ids) => {
         if (this.active !== active) return;
+        this.status.tileArrived(performance.now());
         itemIds.paintTile(tile, ids);
         active.rays += rays.camera + rays.shadow + rays.reflected + rays.transmitted;
         active.engines.add(engine);

@@ -58,6 +58,7 @@ export class RenderStatus {
   private pickedText = '';
   private startedAt = 0;
   private packStarted = 0;
+  private lastTileAt = 0;
   private timeLeft = new TimeLeft();
 
   constructor(readonly root: HTMLElement) {
@@ -89,7 +90,7 @@ export class RenderStatus {
   begin(startedAt: number, trigger: RenderTrigger): void {
     this.startedAt = startedAt;
     this.timeLeft = new TimeLeft();
-    for (const hook of ['msFirstPass', 'msTotal', 'msCompile', 'msPack', 'msTrace', 'msPaint', 'msEstimate', 'engine', 'sceneMemory', 'revision', 'refused']) delete this.root.dataset[hook];
+    for (const hook of ['msFirstPass', 'msFirstTile', 'msLastTile', 'msTotal', 'msCompile', 'msPack', 'msTrace', 'msPaint', 'msEstimate', 'engine', 'sceneMemory', 'revision', 'refused']) delete this.root.dataset[hook];
     this.root.dataset.trigger = trigger;
     this.root.dataset.pass = '32';
     this.setShare(0);
@@ -136,6 +137,16 @@ export class RenderStatus {
     }
   }
 
+  /**
+   * A tile came back from a worker at `now`: the first sets `data-ms-first-tile`, each sets
+   * `data-ms-last-tile` (from the request, as every hook), the ends of the render's critical path.
+   */
+  tileArrived(now: number): void {
+    const ms = String(Math.round(now - this.startedAt));
+    this.root.dataset.msFirstTile ??= ms;
+    this.lastTileAt = now;
+  }
+
   /** The 32-pass is on the canvas. */
   firstPassPainted(now: number): void {
     this.root.dataset.msFirstPass = String(Math.round(now - this.startedAt));
@@ -164,6 +175,7 @@ export class RenderStatus {
     how: { engines: readonly TraceEngine[]; sharedScene: boolean; msTracePerWorker: number; msPaint: number; warnings: number },
   ): void {
     const elapsed = now - this.startedAt;
+    this.root.dataset.msLastTile = String(Math.round(this.lastTileAt - this.startedAt));
     this.root.dataset.msTrace = String(Math.round(how.msTracePerWorker));
     this.root.dataset.msPaint = String(Math.round(how.msPaint));
     this.root.dataset.msTotal = String(Math.round(elapsed));
