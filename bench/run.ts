@@ -1,7 +1,7 @@
 /**
  * `npm run bench [-- --quick] [-- --workers N]` (`-- --kernel`: bench/kernel.ts, `-- --language`: bench/language.ts,
  * `-- --sampling`: bench/sampling.ts, `-- --engines`: bench/engines.ts, `-- --against-base DIR`: bench/against-base.ts, `-- --obj`: bench/obj.ts, `-- --mesh`: bench/mesh.ts,
- * `-- --batch`: bench/batch.ts): the CLI engine over the 2012 corpus (when
+ * `-- --batch`: bench/batch.ts, `-- --scaling`: bench/scaling.ts, 1 worker against 2): the CLI engine over the 2012 corpus (when
  * ../shared/conformance is present), the project's scenes, the optics scenes with and without their
  * keys (what refraction and soft shadows cost), the growing sphere series and one 4096×4096 render.
  * Prints a table, then one JSON document with every figure.
@@ -51,6 +51,11 @@ if (args.includes('--sampling')) {
 // `--obj`: the OBJ reader on the million-triangle terrain (bench/obj.ts).
 if (args.includes('--obj')) {
   await import('./obj.ts');
+  process.exit(process.exitCode ?? 0);
+}
+// `--scaling`: the corpus on 1 worker thread against 2, interleaved (bench/scaling.ts).
+if (args.includes('--scaling')) {
+  await import('./scaling.ts');
   process.exit(process.exitCode ?? 0);
 }
 // `--language`: the scene pipeline's stages (parse, compile, pack, an edit) on the sphere series.
