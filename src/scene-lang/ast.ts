@@ -117,6 +117,15 @@ export class EntryColumns {
     this.numbers = new Float64Array(rows * 2);
   }
 
+  /** Columns made elsewhere (another thread's parse, `parse-parts.ts`): `fields` as that parse left them. */
+  static restore(fields: EntryColumnsFields): EntryColumns {
+    const { strings, ...arrays } = fields;
+    const columns = Object.assign(new EntryColumns(0), arrays);
+    columns.strings.length = 0;
+    for (const text of strings) columns.strings.push(text);
+    return columns;
+  }
+
   /** Makes room for one more row. */
   reserveRow(): void {
     if (this.count < this.keyId.length) return;
@@ -151,6 +160,9 @@ export class EntryColumns {
     return this.strings.length - 1;
   }
 }
+
+/** The data of `EntryColumns`, as a message carries it. */
+export type EntryColumnsFields = { -readonly [Field in keyof EntryColumns as EntryColumns[Field] extends (...args: never[]) => unknown ? never : Field]: EntryColumns[Field] };
 
 function grow<T extends Int16Array | Uint8Array | Int32Array | Float64Array>(from: T, to: T): T {
   to.set(from as never);

@@ -11,7 +11,7 @@ import { buildParsedScene, type BuiltScene, type AssetLoaders } from './build-sc
 import { CompileCache } from './item-templates.ts';
 import { parse } from './parse.ts';
 import { reparse, type ChangedRange } from './reparse.ts';
-import type { ParseResult } from './scene-parse.ts';
+import { SceneParse, type ParseResult } from './scene-parse.ts';
 
 /**
  * One replacement in a change set, in application order: `from`/`to` are offsets in the text as
@@ -39,6 +39,8 @@ export class SceneDocument {
   private changed: ChangedRange | null = null;
   /** The last build's work per item block, for the next build (blocks an edit left are the same objects). */
   private readonly compiled = new CompileCache();
+  /** How long an adopted parse took (`adoptParse`), counted as the next build's parse. */
+  private adoptedMs = 0;
 
   constructor(
     text: string,
@@ -78,9 +80,22 @@ export class SceneDocument {
     return this.parsed;
   }
 
+  /**
+   * Takes `result`, a parse of the current text made another way (in two parts on two threads:
+   * `parse-parts.ts`) in `ms`, as this text's parse, which the next build uses.
+   */
+  adoptParse(result: ParseResult, ms = 0): void {
+    if (!(result instanceof SceneParse) || result.text !== this.source) throw new Error('a parse of another text was adopted');
+    this.parsed = result;
+    this.previous = null;
+    this.changed = null;
+    this.adoptedMs = ms;
+  }
+
   /** The scene of the current text, its textures and meshes loaded with `loaders`. */
   build(loaders?: AssetLoaders): Promise<BuiltScene> {
-    const started = performance.now();
+    const started = performance.now() - this.adoptedMs;
+    this.adoptedMs = 0;
     const parsed = this.parse();
     // Located now, while the parse's offsets are those of this text (see the class comment).
     void parsed.diagnostics;

@@ -547,7 +547,7 @@ function trimPathEnd(text: string, line: LineTokens, first: number, end: number,
  * no more than 4 M rows (about 270 MB of columns), so that a huge text of comments does not
  * reserve for entries it does not have; a larger scene's columns grow as it is read.
  */
-const expectedEntries = (characters: number) => Math.min(characters >> 4, 1 << 22);
+export const expectedEntries = (characters: number) => Math.min(characters >> 4, 1 << 22);
 
 const tooLong = (text: string) =>
   // Reading on would only make the page or the CLI slow for a text that is surely a mistake.
