@@ -8,7 +8,9 @@
 
 import { SceneDocument, pickMapBuffers, pickMapOf, resizeScene, type AssetLoaders, type BuiltScene, type ImageResize } from '../scene-lang/index.ts';
 import { packForWorkers, renderCostFacts, repackForWorkers, type PackedRevision } from '../tracer/index.ts';
+import { joinParts, partCut, readHead, type ParsedPart } from '../scene-lang/parse-parts.ts';
 import type { FromLanguageWorker, ToLanguageWorker } from './language-protocol.ts';
+import type { ParseHelper } from './parse-helper.ts';
 
 export type PostToPage = (message: FromLanguageWorker, transfer: ArrayBuffer[]) => void;
 
@@ -20,12 +22,19 @@ export interface LanguageWorkerOptions {
    * messages that arrived before it run first, which is what makes a burst of edits one build.
    */
   readonly later?: (work: () => void) => void;
+  /**
+   * Reads a text from a cut on another thread: a big scene's first parse then runs on two cores
+   * (`parse-parts.ts`). Without it every parse is this thread's.
+   */
+  readonly parseHelper?: ParseHelper;
 }
 
 interface OpenDocument {
   readonly document: SceneDocument;
   /** The revision of the document's current text. */
   revision: number;
+  /** The text as opened, its cut and the helper's part of it, while that first parse is in two parts. */
+  inParts: { readonly text: string; readonly cut: number; readonly part: Promise<ParsedPart | null> } | null;
 }
 
 /** A finished build: the document and revision it is of. */
@@ -92,6 +101,7 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
       if (!open) throw new Error(`a render of ${docId}, which is not open`);
       if (!isBuilt(docId)) {
         const revision = open.revision;
+        if (open.inParts) await parseInParts(open);
         const result = await open.document.build(options.loaders);
         lastBuild = { docId, revision, result };
         // Edits during the texture loads made this build stale: the loop builds the newest.
@@ -103,6 +113,19 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
       waitingRender = null;
       answerRender(render.requestId, lastBuild!, render.resize);
     }
+  }
+
+  /** The first parse of `open`'s text: up to the cut here while the helper reads from it, then joined. */
+  async function parseInParts(open: OpenDocument): Promise<void> {
+    const { text, cut, part } = open.inParts!;
+    open.inParts = null;
+    // Edited before the parse began: the helper's part is of an older text.
+    if (open.document.text !== text) return;
+    const started = performance.now();
+    const head = readHead(text, cut);
+    const tail = await part;
+    // Edits that came meanwhile are parsed on from the whole text, as after any open.
+    if (open.document.text === text) open.document.adoptParse(joinParts(text, head, tail), performance.now() - started);
   }
 
   function answerRender(requestId: number, build: Build, resize?: ImageResize): void {
@@ -132,12 +155,16 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
   function handle(message: ToLanguageWorker): void {
     gaveUp = false;
     switch (message.type) {
-      case 'open':
-        documents.set(message.docId, { document: new SceneDocument(message.text, message.scenePath), revision: message.revision });
+      case 'open': {
+        // A big text's first parse starts on the helper at once; this thread's half runs when it builds.
+        const cut = options.parseHelper ? partCut(message.text) : -1;
+        const inParts = cut > 0 ? { text: message.text, cut, part: options.parseHelper!(message.text, cut) } : null;
+        documents.set(message.docId, { document: new SceneDocument(message.text, message.scenePath), revision: message.revision, inParts });
         lastPacked.delete(message.docId);
         if (lastBuild?.docId === message.docId) lastBuild = null;
         activeDocId = message.docId;
         break;
+      }
       case 'edit': {
         const open = documents.get(message.docId);
         if (!open) throw new Error(`an edit of ${message.docId}, which is not open`);

@@ -12,6 +12,8 @@ import * as tracer from '../../src/tracer/index.ts';
 import { packScene, type PackedScene } from '../../src/tracer/index.ts';
 import type { FromLanguageWorker, ToLanguageWorker } from '../../src/workers/language-protocol.ts';
 import { createLanguageWorker } from '../../src/workers/language-worker-core.ts';
+import { PARSE_IN_PARTS_FROM, partBuffers, readPart, type ParsedPart } from '../../src/scene-lang/parse-parts.ts';
+import { sphereSeriesScene } from '../../bench/sphere-series.ts';
 
 const SCENE =
   'global {\n width 40\n height 30\n}\neye {\n coords -100 0 0\n}\nlight {\n coords -50 40 40\n}\n' +
@@ -237,6 +239,62 @@ function startClient(text: { value: string }) {
 
 const NO_TIMES = { parse: 0, textures: 0, compile: 0 };
 const NO_PICK_MAP = { itemBlock: new Int32Array(0), groupBlock: new Int32Array(0), shape: new Uint8Array(0), blockFrom: new Int32Array(0), blockTo: new Int32Array(0) };
+
+describe('the language worker core with a parse helper', () => {
+  /** A big scene (past PARSE_IN_PARTS_FROM), built once for the comparisons. */
+  const BIG = sphereSeriesScene(14_000);
+  const fresh = buildSceneWith(BIG);
+  /** Whether two packed scenes hold the same bytes (compared whole: a per-element diff of megabytes is slow). */
+  const sameBytes = (a: PackedScene, b: PackedScene) => Buffer.from(bytesOf(a)).equals(Buffer.from(bytesOf(b)));
+
+  /** The core with a helper that reads its part on this thread, delivered as a message would be (or never, with `answer` false). */
+  function startWithHelper(answer: boolean) {
+    const posted: FromLanguageWorker[] = [];
+    const asked: number[] = [];
+    const parseHelper = (text: string, from: number): Promise<ParsedPart | null> => {
+      asked.push(from);
+      if (!answer) return Promise.resolve(null);
+      const part = readPart(text, from);
+      return new Promise((resolve) => setTimeout(() => resolve(structuredClone(part, { transfer: partBuffers(part) })), 0));
+    };
+    const handle = createLanguageWorker((message) => posted.push(message), { parseHelper });
+    const settled = () => new Promise<void>((resolve) => {
+      const poll = () => (posted.some((m) => m.type === 'scene' || m.type === 'failed') ? resolve() : setTimeout(poll, 10));
+      poll();
+    });
+    return { posted, asked, handle, settled };
+  }
+
+  it('parses a big scene’s first opening in two parts, to the diagnostics and packed bytes of a fresh build', async () => {
+    expect(BIG.length).toBeGreaterThan(PARSE_IN_PARTS_FROM);
+    for (const answer of [true, false]) {
+      const { posted, asked, handle, settled } = startWithHelper(answer);
+      handle({ type: 'open', docId: 'big', revision: 1, text: BIG, scenePath: 'scenes/big.rt' });
+      handle({ type: 'render', docId: 'big', revision: 1, requestId: 1 });
+      await settled();
+      expect(asked).toHaveLength(1);
+      expect(asked[0]).toBeGreaterThan(BIG.length / 2);
+      const [diagnostics, scene] = posted as [Extract<FromLanguageWorker, { type: 'diagnostics' }>, Extract<FromLanguageWorker, { type: 'scene' }>];
+      expect(diagnostics.diagnostics).toEqual(fresh.diagnostics);
+      expect(sameBytes(scene.packed, packScene(fresh.scene!))).toBe(true);
+    }
+  });
+
+  it('parses the edited text whole when an edit comes before the first build, and small scenes on one thread', async () => {
+    const { posted, asked, handle, settled } = startWithHelper(true);
+    handle({ type: 'open', docId: 'big', revision: 1, text: BIG, scenePath: 'scenes/big.rt' });
+    const at = BIG.indexOf('radius') + 'radius '.length;
+    const changes = [{ from: at, to: at, insert: '1' }];
+    handle({ type: 'edit', docId: 'big', revision: 2, changes });
+    handle({ type: 'render', docId: 'big', revision: 2, requestId: 1 });
+    await settled();
+    const scene = posted.find((m) => m.type === 'scene') as Extract<FromLanguageWorker, { type: 'scene' }>;
+    expect(scene.revision).toBe(2);
+    expect(sameBytes(scene.packed, packScene(buildSceneWith(applied(BIG, changes)).scene!))).toBe(true);
+    handle({ type: 'open', docId: 'small', revision: 3, text: SCENE, scenePath: 'scenes/a.rt' });
+    expect(asked).toHaveLength(1);
+  });
+});
 
 describe('the page’s language client', () => {
   it('replaces a worker that does not answer a render in time, and fails the render when the new one hangs on the same text too', async () => {
