@@ -73,7 +73,7 @@ function warnOfPathReadings(block: Block, sink: DiagnosticSink): void {
   }
   const type = lastEntry(block, 'type');
   if (type && type.text === 'portal') {
-    sink.warning(type.span.from, type.span.to, 'a portal\'s rim is ignored with integrator path');
+    sink.warning(type.span.from, type.span.to, 'with integrator path a portal is a plain ellipse of its own material: it does not pass rays to its partner, and its rim is ignored');
   }
   const power = lastEntry(block, 'emit_power');
   if (power && !lastEntry(block, 'emit')) {

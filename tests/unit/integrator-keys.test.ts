@@ -110,7 +110,7 @@ describe('2012 features in a path traced scene', () => {
     ]);
   });
 
-  it('says brightness is ignored, checkerboards and noise are albedo, intensity above 100 is clamped, portals lose their rims', () => {
+  it('says brightness is ignored, checkerboards and noise are albedo, intensity above 100 is clamped, portals are plain ellipses', () => {
     const text =
       `${PATH}}\n` +
       'item {\n type sphere\n brightness 30\n intensity 150\n checkerboard 4\n pnoise 2\n}\n' +
@@ -120,8 +120,8 @@ describe('2012 features in a path traced scene', () => {
       'warning 7:2-15 intensity above 100 scales the albedo with integrator path, and each channel is clamped to 1: a surface cannot give back more light than it receives',
       'warning 8:2-16 checkerboard is read as the albedo with integrator path: its two colours are decoded from sRGB to linear and scaled by intensity',
       'warning 9:2-10 pnoise is read as the albedo with integrator path: the colours it blends are decoded from sRGB to linear and scaled by intensity',
-      "warning 12:2-13 a portal's rim is ignored with integrator path",
-      "warning 16:2-13 a portal's rim is ignored with integrator path",
+      "warning 12:2-13 with integrator path a portal is a plain ellipse of its own material: it does not pass rays to its partner, and its rim is ignored",
+      "warning 16:2-13 with integrator path a portal is a plain ellipse of its own material: it does not pass rays to its partner, and its rim is ignored",
     ]);
   });
 
