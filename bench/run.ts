@@ -1,7 +1,7 @@
 /**
  * `npm run bench [-- --quick] [-- --workers N]` (`-- --kernel`: bench/kernel.ts, `-- --language`: bench/language.ts,
  * `-- --sampling`: bench/sampling.ts, `-- --engines`: bench/engines.ts, `-- --against-base DIR`: bench/against-base.ts, `-- --obj`: bench/obj.ts, `-- --mesh`: bench/mesh.ts,
- * `-- --batch`: bench/batch.ts): the CLI engine over the 2012 corpus (when
+ * `-- --batch`: bench/batch.ts, `-- --path [--mitsuba]`: bench/path.ts): the CLI engine over the 2012 corpus (when
  * ../shared/conformance is present), the project's scenes, the optics scenes with and without their
  * keys (what refraction and soft shadows cost), the growing sphere series and one 4096×4096 render.
  * Prints a table, then one JSON document with every figure.
@@ -36,6 +36,11 @@ if (args.includes('--against-base')) {
 // `--batch`: the whole `rt-render --out-dir` and `check` commands over the corpus against the sum of warm renders (bench/batch.ts).
 if (args.includes('--batch')) {
   await import('./batch.ts');
+  process.exit(process.exitCode ?? 0);
+}
+// `--path [--mitsuba]`: the path integrator's samples per second on the Cornell box, against Mitsuba 3's (bench/path.ts).
+if (args.includes('--path')) {
+  await import('./path.ts');
   process.exit(process.exitCode ?? 0);
 }
 // `--mesh`: triangle meshes (bench/mesh.ts): the terrain's hierarchy build, packing and a frame.

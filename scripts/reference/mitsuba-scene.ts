@@ -4,15 +4,16 @@
  * image of `tests/data/reference/`, `npm run bench -- --path --mitsuba`). The scene goes through
  * the project's own compiler, so geometry, camera and materials come from the one source; this
  * file only says how each meaning is written in Mitsuba's terms. What has no exact counterpart
- * here (cut spheres, cylinders, cones, meshes, textures, patterns, transparency) is refused with
+ * here (cut spheres, cylinders, cones, portals, textures, patterns, straight-through transparency) is refused with
  * the item's line, never approximated.
  */
 
 import { writeFile } from 'node:fs/promises';
+import { basename, dirname, join } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { formatDiagnostic, itemShape, LineIndex, parse, type Scene } from '../../src/scene-lang/index.ts';
+import { formatDiagnostic, itemShape, LineIndex, parse, type Scene, type TriangleMesh } from '../../src/scene-lang/index.ts';
 import { loadSceneFile } from '../../src/node/load-scene.ts';
-import { pathFacts, type PathFacts } from './path-facts.ts';
+import { pathFacts, type ItemPathFacts } from './path-facts.ts';
 
 /** Mitsuba counts the camera segment as a bounce: `max_depth` 1 shows only emitters, as `bounces 0` does. */
 export const mitsubaMaxDepth = (bounces: number) => bounces + 1;
@@ -63,31 +64,81 @@ function rectangleFromObject(limits: ArrayLike<number>, at: number): number[] {
 }
 
 /**
- * The item's surface: `reflect` is the share of an untinted mirror (Mitsuba's `conductor` with
- * material `none` reflects everything) or, with roughness, of a GGX one; the rest is diffuse
- * with the linear albedo. Both sides of a surface scatter alike, as the project's do (Mitsuba's
- * are one-sided unless wrapped in `twosided`); only emission is one-sided.
+ * The item's surface, with the shares the path integrator gives its keys: `reflect` r of an
+ * untinted mirror (Mitsuba's `conductor` with material `none` reflects everything; with roughness,
+ * a GGX one); of the rest, the transmitted share 1 − opacity is a smooth dielectric of
+ * `refract_index`; the remainder is diffuse with the linear albedo. Both sides of a surface
+ * scatter alike, as the project's do (Mitsuba's diffuse and conductors are one-sided unless
+ * wrapped in `twosided`); only emission is one-sided.
  */
-function bsdfElement(facts: PathFacts): string {
-  const diffuse = `<bsdf type="diffuse"><rgb name="reflectance" value="${triple(facts.albedo)}"/></bsdf>`;
+function bsdfElement(facts: ItemPathFacts, opacity: number, refractIndex: number): string {
+  const diffuse = `<bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="${triple(facts.albedo)}"/></bsdf></bsdf>`;
   const mirror =
     facts.roughnessAlpha > 0
-      ? `<bsdf type="roughconductor"><string name="material" value="none"/><string name="distribution" value="ggx"/><float name="alpha" value="${number(facts.roughnessAlpha)}"/><boolean name="sample_visible" value="true"/></bsdf>`
-      : `<bsdf type="conductor"><string name="material" value="none"/></bsdf>`;
-  const surface =
-    facts.reflect >= 1 ? mirror
-    : facts.reflect <= 0 ? diffuse
-    : `<bsdf type="blendbsdf"><float name="weight" value="${number(facts.reflect)}"/>${diffuse}${mirror}</bsdf>`;
-  return `<bsdf type="twosided">${surface}</bsdf>`;
+      ? `<bsdf type="twosided"><bsdf type="roughconductor"><string name="material" value="none"/><string name="distribution" value="ggx"/><float name="alpha" value="${number(facts.roughnessAlpha)}"/><boolean name="sample_visible" value="true"/></bsdf></bsdf>`
+      : '<bsdf type="twosided"><bsdf type="conductor"><string name="material" value="none"/></bsdf></bsdf>';
+  const glass = `<bsdf type="dielectric"><float name="int_ior" value="${number(refractIndex)}"/><float name="ext_ior" value="1"/></bsdf>`;
+  // `blendbsdf` is (1 − weight)·first + weight·second.
+  const blend = (weight: number, first: string, second: string) =>
+    weight >= 1 ? second : weight <= 0 ? first : `<bsdf type="blendbsdf"><float name="weight" value="${number(weight)}"/>${first}${second}</bsdf>`;
+  return blend(facts.reflect, blend(1 - opacity, diffuse, glass), mirror);
 }
 
-/** The Mitsuba 3 XML scene (format 3.0.0) of a compiled path-traced scene whose text is `source`. */
-export function mitsubaSceneXml(scene: Scene, source: string, options: MitsubaOptions): string {
+/** Why item i cannot be written exactly in Mitsuba's terms, or null. */
+function unconvertible(scene: Scene, i: number): string | null {
+  const items = scene.items;
+  if (items.texture[i] >= 0) return 'a texture';
+  if (items.checkerSize[i] > 0) return 'a checkerboard';
+  if (items.noiseMode[i] !== 0) return 'Perlin noise';
+  if (items.brightness[i] !== 0) return 'brightness';
+  if (items.opacity[i] < 1 && !(items.refractIndex[i] > 0)) return 'straight-through transparency (opacity without refract_index)';
+  return null;
+}
+
+/**
+ * A binary little-endian PLY of a mesh item's triangles in its object space: positions, and the
+ * vertex normals when it is smooth (flat items are rendered with Mitsuba's face normals).
+ */
+function plyOf(mesh: TriangleMesh, smooth: boolean): Uint8Array {
+  const vertices = mesh.positions.length / 3;
+  const triangles = mesh.triangles.length / 3;
+  const header =
+    `ply\nformat binary_little_endian 1.0\nelement vertex ${vertices}\nproperty float x\nproperty float y\nproperty float z\n` +
+    (smooth ? 'property float nx\nproperty float ny\nproperty float nz\n' : '') +
+    `element face ${triangles}\nproperty list uchar int vertex_indices\nend_header\n`;
+  const head = new TextEncoder().encode(header);
+  const perVertex = (smooth ? 6 : 3) * 4;
+  const bytes = new Uint8Array(head.length + vertices * perVertex + triangles * 13);
+  bytes.set(head);
+  const view = new DataView(bytes.buffer);
+  let at = head.length;
+  for (let v = 0; v < vertices; v++) {
+    for (let k = 0; k < 3; k++, at += 4) view.setFloat32(at, mesh.positions[v * 3 + k], true);
+    if (smooth) for (let k = 0; k < 3; k++, at += 4) view.setFloat32(at, mesh.normals[v * 3 + k], true);
+  }
+  for (let t = 0; t < triangles; t++) {
+    view.setUint8(at++, 3);
+    for (let k = 0; k < 3; k++, at += 4) view.setInt32(at, mesh.triangles[t * 3 + k], true);
+  }
+  return bytes;
+}
+
+/** A Mitsuba scene: its XML, and the files it names beside it (the meshes' PLYs). */
+export interface MitsubaScene {
+  readonly xml: string;
+  readonly files: ReadonlyMap<string, Uint8Array>;
+}
+
+/**
+ * The Mitsuba 3 scene (XML format 3.0.0) of a compiled path-traced scene whose text is `source`;
+ * the files it names are called `filePrefix` and a suffix.
+ */
+export function mitsubaScene(scene: Scene, source: string, options: MitsubaOptions, filePrefix: string): MitsubaScene {
+  const files = new Map<string, Uint8Array>();
   const blocks = parse(source).ast.blocks;
   const lines = new LineIndex(source);
   const where = (i: number) => `line ${lines.locate(blocks[scene.items.sourceBlock[i]].nameSpan.from).line}`;
   const facts = pathFacts(scene, source);
-  if (scene.lights.length > 0) throw new NotConvertible(`a light block is not converted (the reference scenes light themselves with emitting items)`);
 
   const out: string[] = [];
   out.push('<?xml version="1.0" encoding="utf-8"?>');
@@ -118,17 +169,23 @@ export function mitsubaSceneXml(scene: Scene, source: string, options: MitsubaOp
   out.push('  </sensor>');
   if (!isBlack(facts.sky)) out.push(`  <emitter type="constant"><rgb name="radiance" value="${triple(facts.sky)}"/></emitter>`);
 
+  scene.lights.forEach((light, k) => {
+    if (facts.lights[k].size > 0) throw new NotConvertible(`light ${k + 1}: a disc light (size) is not converted, only point lights are`);
+    out.push(`  <emitter type="point"><point name="position" value="${triple(light.position)}"/><rgb name="intensity" value="${triple(facts.lights[k].intensity)}"/></emitter>`);
+  });
   const items = scene.items;
   for (let i = 0; i < items.count; i++) {
     const item = facts.items[i];
     const shape = itemShape(items, i);
-    if (item.unconvertible) throw new NotConvertible(`${where(i)}: ${item.unconvertible} has no exact Mitsuba counterpart here`);
+    const refused = unconvertible(scene, i);
+    if (refused) throw new NotConvertible(`${where(i)}: ${refused} has no exact Mitsuba counterpart here`);
+    const bsdf = bsdfElement(item, items.opacity[i], items.refractIndex[i]);
     const emitter = isBlack(item.emission) ? '' : `<emitter type="area"><rgb name="radiance" value="${triple(item.emission)}"/></emitter>`;
     const limits = items.limits;
     const l = i * 6;
     if (shape === 'plane') {
       if (!(limits[l] < limits[l + 1] && limits[l + 2] < limits[l + 3])) throw new NotConvertible(`${where(i)}: a plane must be cut to a rectangle (limits on x and y)`);
-      out.push(`  <shape type="rectangle"><transform name="to_world">${matrixElement(items.worldFromObject.subarray(i * 16, i * 16 + 16), rectangleFromObject(limits, l))}</transform>${bsdfElement(item)}${emitter}</shape>`);
+      out.push(`  <shape type="rectangle"><transform name="to_world">${matrixElement(items.worldFromObject.subarray(i * 16, i * 16 + 16), rectangleFromObject(limits, l))}</transform>${bsdf}${emitter}</shape>`);
     } else if (shape === 'sphere') {
       for (let axis = 0; axis < 3; axis++) {
         if (limits[l + axis * 2] < limits[l + axis * 2 + 1]) throw new NotConvertible(`${where(i)}: a sphere cut by limits is not converted`);
@@ -136,13 +193,20 @@ export function mitsubaSceneXml(scene: Scene, source: string, options: MitsubaOp
       const m = items.worldFromObject.subarray(i * 16, i * 16 + 16);
       // A group's size_mul scales uniformly: the length of the first column is the scale.
       const scale = Math.hypot(m[0], m[1], m[2]);
-      out.push(`  <shape type="sphere"><point name="center" value="${triple(m, 12)}"/><float name="radius" value="${number(items.radius[i] * scale)}"/>${bsdfElement(item)}${emitter}</shape>`);
+      out.push(`  <shape type="sphere"><point name="center" value="${triple(m, 12)}"/><float name="radius" value="${number(items.radius[i] * scale)}"/>${bsdf}${emitter}</shape>`);
+    } else if (shape === 'mesh') {
+      const meshIndex = items.mesh[i];
+      const smooth = items.smooth[i] === 1;
+      const name = `${filePrefix}-mesh${meshIndex}${smooth ? '-smooth' : ''}.ply`;
+      if (!files.has(name)) files.set(name, plyOf(scene.meshes[meshIndex].mesh, smooth));
+      const faceNormals = smooth ? '' : '<boolean name="face_normals" value="true"/>';
+      out.push(`  <shape type="ply"><string name="filename" value="${name}"/>${faceNormals}<transform name="to_world">${matrixElement(items.worldFromObject.subarray(i * 16, i * 16 + 16))}</transform>${bsdf}${emitter}</shape>`);
     } else {
-      throw new NotConvertible(`${where(i)}: a ${shape} is not converted (planes cut to rectangles and spheres are)`);
+      throw new NotConvertible(`${where(i)}: a ${shape} is not converted (planes cut to rectangles, spheres and meshes are)`);
     }
   }
   out.push('</scene>');
-  return `${out.join('\n')}\n`;
+  return { xml: `${out.join('\n')}\n`, files };
 }
 
 async function main(args: readonly string[]): Promise<number> {
@@ -155,7 +219,10 @@ async function main(args: readonly string[]): Promise<number> {
   for (const d of loaded.diagnostics) if (d.severity === 'error') process.stderr.write(`${formatDiagnostic(input, d)}\n`);
   if (!loaded.scene) return 1;
   try {
-    await writeFile(output, mitsubaSceneXml(loaded.scene, loaded.source, { spp: 64 }));
+    const prefix = basename(output).replace(/\.xml$/, '');
+    const converted = mitsubaScene(loaded.scene, loaded.source, { spp: 64 }, prefix);
+    await writeFile(output, converted.xml);
+    for (const [name, bytes] of converted.files) await writeFile(join(dirname(output), name), bytes);
   } catch (error) {
     if (!(error instanceof NotConvertible)) throw error;
     process.stderr.write(`${input}: ${error.message}\n`);
