@@ -21,8 +21,9 @@ import { loadSceneFile } from '../src/node/load-scene.ts';
 import { createNodePool } from '../src/node/node-pool.ts';
 import { mitsubaScene } from '../scripts/reference/mitsuba-scene.ts';
 import { pathFacts } from '../scripts/reference/path-facts.ts';
+import { setSamplesPerPixel } from '../src/tracer/index.ts';
+import { renderPathOnPool } from '../tests/support/path-render.ts';
 import { median } from './median.ts';
-import { renderPathOnPool } from './path-render.ts';
 
 const run = promisify(execFile);
 const root = resolve(import.meta.dirname, '..');
@@ -95,11 +96,13 @@ const pool = createNodePool(workers);
 const ours: number[] = [];
 const theirs: number[] = [];
 try {
-  // A first render warms the workers and their code paths; it is not counted.
-  await renderPathOnPool(pool, loaded.packed, Math.min(spp, 4));
+  // A first render warms the workers and their code paths; it is not counted. The samples per
+  // pixel are set once, before any worker holds the scene.
+  setSamplesPerPixel(loaded.packed, spp);
+  await renderPathOnPool(pool, loaded.packed);
   for (let i = 0; i < runs; i++) {
     const started = performance.now();
-    await renderPathOnPool(pool, loaded.packed, spp);
+    await renderPathOnPool(pool, loaded.packed);
     ours.push((performance.now() - started) / 1000);
     if (xml) theirs.push(await mitsubaSeconds());
   }

@@ -20,8 +20,8 @@ export const mitsubaMaxDepth = (bounces: number) => bounces + 1;
 
 /** What the Mitsuba file is made for: its defaults, which the render script may override. */
 export interface MitsubaOptions {
-  /** Samples per pixel written as the `$spp` parameter's default. */
-  readonly spp: number;
+  /** Samples per pixel written as the `$spp` parameter's default; by default the scene's `spp`. */
+  readonly spp?: number;
 }
 
 /** A scene that cannot be written exactly in Mitsuba's terms; the message names the item's line. */
@@ -144,7 +144,7 @@ export function mitsubaScene(scene: Scene, source: string, options: MitsubaOptio
   out.push('<?xml version="1.0" encoding="utf-8"?>');
   out.push('<!-- Written by scripts/reference/mitsuba-scene.ts from the project\'s compiled scene; do not edit. -->');
   out.push('<scene version="3.0.0">');
-  out.push(`  <default name="spp" value="${options.spp}"/>`);
+  out.push(`  <default name="spp" value="${options.spp ?? facts.samplesPerPixel}"/>`);
   out.push(`  <integrator type="path"><integer name="max_depth" value="${mitsubaMaxDepth(facts.bounces)}"/></integrator>`);
 
   // The 2012 camera: the sample at screen position (x, y) looks along (distscreen, W/2 − x, H/2 − y)
@@ -220,7 +220,7 @@ async function main(args: readonly string[]): Promise<number> {
   if (!loaded.scene) return 1;
   try {
     const prefix = basename(output).replace(/\.xml$/, '');
-    const converted = mitsubaScene(loaded.scene, loaded.source, { spp: 64 }, prefix);
+    const converted = mitsubaScene(loaded.scene, loaded.source, {}, prefix);
     await writeFile(output, converted.xml);
     for (const [name, bytes] of converted.files) await writeFile(join(dirname(output), name), bytes);
   } catch (error) {
