@@ -202,3 +202,37 @@ export function planPathTiles(bufferWidth: number, bufferHeight: number, samples
 export function samplesPerTilePixel(tile: Tile): number {
   return isPathTile(tile) ? tile.endSample - tile.firstSample : 1;
 }
+
+/**
+ * The samples every pixel has, as a path render's tiles come back in any order: the tiles of one
+ * range cover the frame, so once all of a range's tiles are back every pixel has its samples.
+ * Counted per range, not per pixel, for a progress line or a status that asks after every tile.
+ */
+export class CompletedSamples {
+  /** Tiles still out per range, by the range's "first-end". */
+  private readonly remaining = new Map<string, number>();
+  private complete = 0;
+
+  constructor(tiles: readonly Tile[]) {
+    for (const tile of tiles) {
+      if (!isPathTile(tile)) continue;
+      const key = `${tile.firstSample}-${tile.endSample}`;
+      this.remaining.set(key, (this.remaining.get(key) ?? 0) + 1);
+    }
+  }
+
+  /** A tile of the plan came back. */
+  add(tile: Tile): void {
+    if (!isPathTile(tile)) return;
+    const key = `${tile.firstSample}-${tile.endSample}`;
+    const left = this.remaining.get(key);
+    if (left === undefined || left === 0) return;
+    this.remaining.set(key, left - 1);
+    if (left === 1) this.complete += tile.endSample - tile.firstSample;
+  }
+
+  /** The samples every pixel has: those of the ranges all of whose tiles are back. */
+  get samplesEveryPixelHas(): number {
+    return this.complete;
+  }
+}
