@@ -19,10 +19,10 @@ import { join, resolve } from 'node:path';
 import { promisify } from 'node:util';
 import { loadSceneFile } from '../src/node/load-scene.ts';
 import { createNodePool } from '../src/node/node-pool.ts';
+import { renderOnPool } from '../src/node/render-file.ts';
 import { mitsubaScene } from '../scripts/reference/mitsuba-scene.ts';
 import { pathFacts } from '../scripts/reference/path-facts.ts';
 import { setSamplesPerPixel } from '../src/tracer/index.ts';
-import { renderPathOnPool } from '../tests/support/path-render.ts';
 import { median } from './median.ts';
 
 const run = promisify(execFile);
@@ -99,10 +99,10 @@ try {
   // A first render warms the workers and their code paths; it is not counted. The samples per
   // pixel are set once, before any worker holds the scene.
   setSamplesPerPixel(loaded.packed, spp);
-  await renderPathOnPool(pool, loaded.packed);
+  await renderOnPool(pool, loaded.packed);
   for (let i = 0; i < runs; i++) {
     const started = performance.now();
-    await renderPathOnPool(pool, loaded.packed);
+    await renderOnPool(pool, loaded.packed);
     ours.push((performance.now() - started) / 1000);
     if (xml) theirs.push(await mitsubaSeconds());
   }

@@ -10,6 +10,8 @@ type Rgb = readonly [number, number, number];
 
 export interface ItemPathFacts {
   readonly albedo: Rgb;
+  /** The checkerboard's or noise's second albedo. */
+  readonly albedo2: Rgb;
   readonly emission: Rgb;
   readonly reflect: number;
   readonly roughnessAlpha: number;
@@ -60,9 +62,11 @@ export function pathFacts(scene: Scene, source: string): PathFacts {
     const block = items.sourceBlock[i];
     const c = items.color;
     const k = items.intensity[i];
-    const albedo: Rgb = [Math.min(1, srgbToLinear(c[i * 3]) * k), Math.min(1, srgbToLinear(c[i * 3 + 1]) * k), Math.min(1, srgbToLinear(c[i * 3 + 2]) * k)];
+    const linear = (column: Float64Array): Rgb => [Math.min(1, srgbToLinear(column[i * 3]) * k), Math.min(1, srgbToLinear(column[i * 3 + 1]) * k), Math.min(1, srgbToLinear(column[i * 3 + 2]) * k)];
+    const albedo = linear(c);
+    const albedo2 = linear(items.color2);
     const roughness = numberOf(block, 'roughness', 0) / 100;
-    out.push({ albedo, emission: colourOf(block, 'emit', numberOf(block, 'emit_power', 1)), reflect: items.reflect[i], roughnessAlpha: roughness * roughness });
+    out.push({ albedo, albedo2, emission: colourOf(block, 'emit', numberOf(block, 'emit_power', 1)), reflect: items.reflect[i], roughnessAlpha: roughness * roughness });
   }
   return {
     samplesPerPixel: numberOf(global, 'spp', 64),

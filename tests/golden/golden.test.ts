@@ -10,7 +10,7 @@ import { defaultWorkerCount } from '../../src/node/node-pool.ts';
 import { compareImages } from '../../src/node/image-compare.ts';
 import { decodePng } from '../../src/node/png.ts';
 import { renderWithWorkers } from '../../src/node/render-file.ts';
-import { goldenPath, sceneNames, scenePath } from './goldens.ts';
+import { forGolden, goldenPath, sceneNames, scenePath } from './goldens.ts';
 
 const MIN_SCENES = 12;
 const names = sceneNames();
@@ -24,7 +24,7 @@ describe('golden images of the project\'s scenes', () => {
   it.each(names)('%s renders exactly its golden image', async (name) => {
     const loaded = await loadSceneFile(scenePath(name));
     expect(loaded.diagnostics.filter((d) => d.severity === 'error')).toEqual([]);
-    const { image } = await renderWithWorkers(loaded.packed!, defaultWorkerCount());
+    const { image } = await renderWithWorkers(forGolden(loaded.packed!), defaultWorkerCount());
     const golden = decodePng(readFileSync(goldenPath(name)));
     expect([image.width, image.height]).toEqual([golden.width, golden.height]);
     // The comparison of `rt-render check` at its strictest (threshold 0: every channel equal).

@@ -10,7 +10,7 @@ import { loadSceneFile } from '../../src/node/load-scene.ts';
 import { encodePng } from '../../src/node/png.ts';
 import { renderWithWorkers } from '../../src/node/render-file.ts';
 import { defaultWorkerCount } from '../../src/node/node-pool.ts';
-import { goldenPath, sceneNames, scenePath } from './goldens.ts';
+import { forGolden, goldenPath, sceneNames, scenePath } from './goldens.ts';
 
 const names = process.argv.length > 2 ? process.argv.slice(2) : sceneNames();
 let failed = 0;
@@ -21,7 +21,7 @@ for (const name of names) {
     failed++;
     continue;
   }
-  const result = await renderWithWorkers(loaded.packed, defaultWorkerCount());
+  const result = await renderWithWorkers(forGolden(loaded.packed), defaultWorkerCount());
   await writeFile(goldenPath(name), encodePng(result.image));
   console.log(`${goldenPath(name)}: ${result.image.width}×${result.image.height}, ${result.msTotal.toFixed(0)} ms`);
 }

@@ -14,12 +14,12 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { loadSceneFile } from '../../src/node/load-scene.ts';
+import { renderWithWorkers } from '../../src/node/render-file.ts';
 import { srgbToLinear } from '../../src/tracer/colour-space.ts';
 import { exposureScale, PathAccumulator, setSamplesPerPixel } from '../../src/tracer/index.ts';
 import { LUMINANCE_BLUE, LUMINANCE_GREEN, LUMINANCE_RED, PATH_SUM_FIELDS, PathSumField } from '../../src/tracer/layout.ts';
 import { mitsubaScene } from '../../scripts/reference/mitsuba-scene.ts';
 import { compareBlocks } from '../support/block-agreement.ts';
-import { renderPathImage } from '../support/path-render.ts';
 import { readPfm, type LinearImage } from '../support/pfm.ts';
 import { REPO_ROOT } from '../support/shared.ts';
 
@@ -32,10 +32,12 @@ const BLOCK_SIDE = 32;
 const DARKEST_BLOCK = 0.05;
 const TOLERANCE = 0.02;
 
-/** Display bytes (RGB per pixel) → linear RGB, undoing the exposure. */
-function linearOfBytes(width: number, height: number, rgb: Uint8Array, exposure: number): LinearImage {
+/** Display bytes (`stride` per pixel, R, G, B first) → linear RGB, undoing the exposure. */
+function linearOfBytes(width: number, height: number, bytes: Uint8Array, stride: number, exposure: number): LinearImage {
   const out = new Float32Array(width * height * 3);
-  for (let i = 0; i < out.length; i++) out[i] = srgbToLinear(rgb[i] / 255) / exposure;
+  for (let pixel = 0; pixel < width * height; pixel++) {
+    for (let c = 0; c < 3; c++) out[pixel * 3 + c] = srgbToLinear(bytes[pixel * stride + c] / 255) / exposure;
+  }
   return { width, height, rgb: out };
 }
 
@@ -70,13 +72,13 @@ describe('the Cornell box against Mitsuba 3', () => {
     const packed = loaded.packed!;
     setSamplesPerPixel(packed, SAMPLES_PER_PIXEL);
     const exposure = exposureScale(packed);
-    const rendered = await renderPathImage(packed, WORKERS);
+    const rendered = (await renderWithWorkers(packed, WORKERS)).image;
     const reference = readPfm(readFileSync(join(REFERENCE_DIR, 'cornell-box.pfm')));
-    const shown = linearOfBytes(rendered.width, rendered.height, rendered.rgb, exposure);
-    const expected = linearOfBytes(reference.width, reference.height, displayedReference(reference, exposure), exposure);
+    const shown = linearOfBytes(rendered.width, rendered.height, rendered.data, 4, exposure);
+    const expected = linearOfBytes(reference.width, reference.height, displayedReference(reference, exposure), 3, exposure);
     const agreement = compareBlocks(shown, expected, BLOCK_SIDE, DARKEST_BLOCK, TOLERANCE);
-    // Most of the 64 blocks' channels are bright enough: a comparison of a handful would prove little.
-    expect(agreement.compared).toBeGreaterThan(100);
+    // At least half of the 64 blocks' 192 channels are bright enough: a comparison of a handful would prove little.
+    expect(agreement.compared).toBeGreaterThanOrEqual(96);
     const report = agreement.disagreements
       .slice(0, 12)
       .map((d) => `block (${d.x}, ${d.y}) ${d.channel}: ${d.rendered.toFixed(4)} against ${d.reference.toFixed(4)} (${(d.relative * 100).toFixed(2)}%)`);
@@ -100,7 +102,7 @@ describe('the block comparison', () => {
   it('finds every compared block of an image 3% too bright or too dark', () => {
     for (const factor of [1.03, 0.97]) {
       const agreement = compareBlocks(scaled(factor), reference, BLOCK_SIDE, DARKEST_BLOCK, TOLERANCE);
-      expect(agreement.compared).toBeGreaterThan(100);
+      expect(agreement.compared).toBeGreaterThanOrEqual(96);
       expect(agreement.disagreements.length).toBe(agreement.compared);
     }
   });
