@@ -16,15 +16,18 @@ import { HEADER_FIELDS, ITEM_ID_BYTES, PATH_SUM_FIELDS, REFINE_TILE_SIDE } from 
 import { packScene, type SceneAllocator } from '../pack/pack.ts';
 import { repackScene, type PackedRevision, type RepackedScene } from '../pack/repack.ts';
 import { type PackedScene } from '../pack/packed-scene.ts';
-import { srgbToLinear } from '../colour-space.ts';
 import { PASS_SIZES, REFINE_PASS, TILE_SAMPLES, passSize, sampleCount, skipsEarlierSamples, type Tile } from '../passes.ts';
 import { SAMPLE_BYTES, type RayCounts, type TileTracer } from '../tile-tracer.ts';
 import type { Scene } from '../../scene-lang/index.ts';
 import { instantiateKernel } from './generated/kernel-js.ts';
 import { defaultEngine, isWasmEngine, kernelModule, type TraceEngine } from './engine.ts';
 
-/** Where a scene starts in a kernel's memory: address 0 means "no item" to the kernel. */
-const SCENE_AT = 1024;
+/**
+ * Where a scene starts in a kernel's memory: address 0 means "no item" to the kernel, and below
+ * this lies the kernel's static data (the tables of the sRGB curve's `Math.pow`, about 6 KB from
+ * address 1024), which instantiating the module writes; each instance checks it fits.
+ */
+export const SCENE_AT = 16384;
 const PAGE_BYTES = 65536;
 /** Samples of the largest tile (of the six passes or the adaptive refine pass). */
 const MAX_TILE_SAMPLES = Math.max(...TILE_SAMPLES, REFINE_TILE_SIDE) ** 2;
@@ -50,6 +53,7 @@ export interface KernelExports {
   tracePathTile(size: number, skips: number, x0: number, y0: number, x1: number, y1: number, sampleStart: number, sampleEnd: number, out: number, ids: number): number;
   scratchBytes(scene: number): number;
   headerFields(): number;
+  staticDataEnd(): number;
   // The probes of `probe.ts`.
   probe(ray: number, answer: number): number;
   aimFirstRay(x: number, y: number, ray: number): void;
@@ -59,15 +63,12 @@ export interface KernelExports {
   discPointOf(index: number, count: number, rotation: number, out: number): void;
   noiseAt(x: number, y: number, z: number): number;
   placedRay(tag: number, grid: number, seed: number, x: number, y: number, ray: number, out: number): void;
+  decodedSrgb(encoded: number): number;
+  encodedSrgb(linear: number): number;
 }
 
-/**
- * The host functions the kernel imports: JavaScript's `Math`, so that it rounds as every host does,
- * and the sRGB decoding of `colour-space.ts`, the one definition (the path integrator's texel
- * table; compiled into the kernel, its `Math.pow` would bring AssemblyScript's lookup tables, a
- * data segment written over the scene's memory).
- */
-export const HOST_MATH = { acos: Math.acos, sin: Math.sin, cos: Math.cos, tan: Math.tan, exp: Math.exp, srgbToLinear };
+/** The host functions the kernel imports: JavaScript's `Math`, so that it rounds as every host does. */
+const HOST_MATH = { acos: Math.acos, sin: Math.sin, cos: Math.cos, tan: Math.tan, exp: Math.exp };
 
 /**
  * What the kernel reads its memory through: a `WebAssembly.Memory`, or for the `js` build a plain
@@ -192,6 +193,9 @@ export class KernelInstance {
       ? (new WebAssembly.Instance(kernelModule(engine, shared), imports as WebAssembly.Imports).exports as unknown as KernelExports)
       : (instantiateKernel(imports) as unknown as KernelExports);
     if (this.kernel.headerFields() !== HEADER_FIELDS) throw new Error('the tracing kernel was built for another scene layout: run npm run build:kernel');
+    if (this.kernel.staticDataEnd() > SCENE_AT) {
+      throw new Error(`the tracing kernel's static data ends at byte ${this.kernel.staticDataEnd()}, past where scenes start (SCENE_AT, ${SCENE_AT}): raise SCENE_AT`);
+    }
     // This instance's own area, past everything the memory holds: the scratch the kernel asks for
     // this scene, then the caller's bytes. memory.grow is atomic, so on a shared memory each worker
     // gets an area of its own whatever the others do.

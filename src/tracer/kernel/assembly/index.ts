@@ -26,7 +26,7 @@ import { trace } from './integrator';
 import { setRay } from './query';
 import * as search from './search';
 
-export { headerFields } from './bound-scene';
+export { headerFields, staticDataEnd } from './bound-scene';
 
 /**
  * Binds the scene at `scene` and the scratch area at `scratch` (`scratchBytes` of them, owned
@@ -43,7 +43,7 @@ export function scratchBytes(scene: usize): usize {
   return sceneScratchBytes(<i32>load<f64>(scene + (<usize>Header.LightCount << 3))) + pathScratchBytes(scene);
 }
 export { aimFirstRay, probe, traceRay } from './probe';
-export { discPointOf, noiseAt, placedRay, refractionOf } from './checks';
+export { decodedSrgb, discPointOf, encodedSrgb, noiseAt, placedRay, refractionOf } from './checks';
 
 // @ts-ignore: decorator
 @inline function clampUnit(c: f64): f64 {
