@@ -22,7 +22,7 @@ import { createNodePool } from '../src/node/node-pool.ts';
 import { renderOnPool } from '../src/node/render-file.ts';
 import { mitsubaScene } from '../scripts/reference/mitsuba-scene.ts';
 import { pathFacts } from '../scripts/reference/path-facts.ts';
-import { setSamplesPerPixel } from '../src/tracer/index.ts';
+import { isPathTraced, setSamplesPerPixel } from '../src/tracer/index.ts';
 import { median } from './median.ts';
 
 const run = promisify(execFile);
@@ -50,6 +50,10 @@ const python = process.env.MITSUBA_PYTHON ?? (existsSync(resolve(root, '../venv-
 const loaded = await loadSceneFile(file);
 if (!loaded.scene || !loaded.packed) {
   console.error(`${file}: ${loaded.diagnostics.map((d) => `${d.line}:${d.column} ${d.message}`).join('; ')}`);
+  process.exit(1);
+}
+if (!isPathTraced(loaded.packed)) {
+  console.error(`${file}: not path traced (it has no \`integrator path\`): this bench measures the path integrator`);
   process.exit(1);
 }
 const facts = pathFacts(loaded.scene, loaded.source);

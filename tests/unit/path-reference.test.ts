@@ -31,6 +31,8 @@ const BLOCK_SIDE = 32;
 /** Linear block means at or below this are not compared: a relative error there says little. */
 const DARKEST_BLOCK = 0.05;
 const TOLERANCE = 0.02;
+/** 256 × 65 536 samples take about a minute and a half on two quiet cores; a loaded machine, several times that. */
+const RENDER_TIMEOUT_MS = 600_000;
 
 /** Display bytes (`stride` per pixel, R, G, B first) → linear RGB, undoing the exposure. */
 function linearOfBytes(width: number, height: number, bytes: Uint8Array, stride: number, exposure: number): LinearImage {
@@ -87,7 +89,7 @@ describe('the Cornell box against Mitsuba 3', () => {
       `${agreement.disagreements.length} of ${agreement.compared} block channels off by more than ${TOLERANCE * 100}% ` +
         `(worst ${(agreement.worst * 100).toFixed(2)}%, mean signed ${(agreement.meanRelative * 100).toFixed(2)}%)`,
     ).toEqual([]);
-  });
+  }, RENDER_TIMEOUT_MS);
 });
 
 describe('the block comparison', () => {
