@@ -56,7 +56,7 @@ if (!isPathTraced(loaded.packed)) {
   console.error(`${file}: not path traced (it has no \`integrator path\`): this bench measures the path integrator`);
   process.exit(1);
 }
-const facts = pathFacts(loaded.scene, loaded.source);
+const facts = pathFacts(loaded.packed)!;
 const spp = sppOption ? Number(sppOption) : facts.samplesPerPixel;
 const pixels = loaded.scene.width * loaded.scene.height;
 
@@ -77,7 +77,7 @@ if (withMitsuba) {
   missing = await mitsubaMissing();
   if (!missing) {
     const scratch = mkdtempSync(join(tmpdir(), 'rt-bench-path-'));
-    const converted = mitsubaScene(loaded.scene, loaded.source, { spp }, 'scene');
+    const converted = mitsubaScene(loaded.scene, loaded.packed, loaded.source, { spp }, 'scene');
     xml = join(scratch, 'scene.xml');
     writeFileSync(xml, converted.xml);
     for (const [name, bytes] of converted.files) writeFileSync(join(scratch, name), bytes);

@@ -13,6 +13,7 @@ import { basename, dirname, join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { formatDiagnostic, itemShape, LineIndex, parse, type Scene, type TriangleMesh } from '../../src/scene-lang/index.ts';
 import { loadSceneFile } from '../../src/node/load-scene.ts';
+import type { PackedScene } from '../../src/tracer/index.ts';
 import { pathFacts, type ItemPathFacts } from './path-facts.ts';
 
 /** Mitsuba counts the camera segment as a bounce: `max_depth` 1 shows only emitters, as `bounces 0` does. */
@@ -130,15 +131,18 @@ export interface MitsubaScene {
 }
 
 /**
- * The Mitsuba 3 scene (XML format 3.0.0) of a compiled path-traced scene whose text is `source`;
- * the files it names are called `filePrefix` and a suffix.
+ * The Mitsuba 3 scene (XML format 3.0.0) of a compiled path traced scene (`scene`, packed as
+ * `packed`, from the text `source`): geometry and camera from the scene graph, what the keys mean
+ * to the path integrator from the packed numbers the kernel reads. The files it names are called
+ * `filePrefix` and a suffix.
  */
-export function mitsubaScene(scene: Scene, source: string, options: MitsubaOptions, filePrefix: string): MitsubaScene {
+export function mitsubaScene(scene: Scene, packed: PackedScene, source: string, options: MitsubaOptions, filePrefix: string): MitsubaScene {
   const files = new Map<string, Uint8Array>();
   const blocks = parse(source).ast.blocks;
   const lines = new LineIndex(source);
   const where = (i: number) => `line ${lines.locate(blocks[scene.items.sourceBlock[i]].nameSpan.from).line}`;
-  const facts = pathFacts(scene, source);
+  const facts = pathFacts(packed);
+  if (!facts) throw new NotConvertible('the scene is not path traced (it has no `integrator path`)');
 
   const out: string[] = [];
   out.push('<?xml version="1.0" encoding="utf-8"?>');
@@ -217,10 +221,10 @@ async function main(args: readonly string[]): Promise<number> {
   }
   const loaded = await loadSceneFile(input);
   for (const d of loaded.diagnostics) if (d.severity === 'error') process.stderr.write(`${formatDiagnostic(input, d)}\n`);
-  if (!loaded.scene) return 1;
+  if (!loaded.scene || !loaded.packed) return 1;
   try {
     const prefix = basename(output).replace(/\.xml$/, '');
-    const converted = mitsubaScene(loaded.scene, loaded.source, {}, prefix);
+    const converted = mitsubaScene(loaded.scene, loaded.packed, loaded.source, {}, prefix);
     await writeFile(output, converted.xml);
     for (const [name, bytes] of converted.files) await writeFile(join(dirname(output), name), bytes);
   } catch (error) {

@@ -1,19 +1,20 @@
 /**
- * What a compiled scene means to the path integrator, item by item, in the terms the Mitsuba
- * converter needs: linear albedo and emission, the mirror share and its GGX α, the sky, the lens.
- * PROVISIONAL (until path-lang lands): the path keys are read from the text, as the compiler will.
+ * What a scene means to the path integrator, read from its packed form: the very numbers the
+ * kernel reads (linear albedo and emission, GGX α, each light's radiant intensity, the sky, the
+ * lens, the bounces), so the Mitsuba converter repeats none of the packer's formulas.
  */
 
-import { parse, type Scene } from '../../src/scene-lang/index.ts';
+import { Header, HEADER_FIELDS, IntegratorTag, ITEM_STRIDE, ItemField, LIGHT_STRIDE, LightField } from '../../src/tracer/layout.ts';
+import type { PackedScene } from '../../src/tracer/index.ts';
 
 type Rgb = readonly [number, number, number];
 
 export interface ItemPathFacts {
   readonly albedo: Rgb;
-  /** The checkerboard's or noise's second albedo. */
-  readonly albedo2: Rgb;
   readonly emission: Rgb;
+  /** The share of mirror or glossy reflection. */
   readonly reflect: number;
+  /** GGX α of the reflective share; 0 for a perfect mirror. */
   readonly roughnessAlpha: number;
 }
 
@@ -27,60 +28,44 @@ export interface LightPathFacts {
 export interface PathFacts {
   readonly samplesPerPixel: number;
   readonly bounces: number;
+  /** The environment's linear radiance. */
   readonly sky: Rgb;
   readonly exposureScale: number;
   readonly lensRadius: number;
   readonly focusDistance: number;
+  /** Per drawn item, in the scene graph's order. */
   readonly items: readonly ItemPathFacts[];
   readonly lights: readonly LightPathFacts[];
 }
 
-function srgbToLinear(encoded: number): number {
-  if (encoded <= 0.04045) return encoded / 12.92;
-  return Math.pow((encoded + 0.055) / 1.055, 2.4);
-}
-
-export function pathFacts(scene: Scene, source: string): PathFacts {
-  const blocks = parse(source).ast.blocks;
-  const valueOf = (block: number, key: string) => {
-    if (block < 0) return '';
-    const e = [...blocks[block].entries].reverse().find((entry) => entry.key === key);
-    return e && e.valueSpans.length ? source.slice(e.valueSpans[0].from, e.valueSpans[0].to) : '';
-  };
-  const numberOf = (block: number, key: string, fallback: number) => (valueOf(block, key) ? Number(valueOf(block, key)) : fallback);
-  const colourOf = (block: number, key: string, power: number): Rgb => {
-    const hex = valueOf(block, key);
-    if (!hex) return [0, 0, 0];
-    const [r, g, b] = [0, 2, 4].map((at) => srgbToLinear(parseInt(hex.slice(at, at + 2), 16) / 255) * power);
-    return [r, g, b];
-  };
-  const global = blocks.findIndex((b) => b.name === 'global');
-  const eye = blocks.findIndex((b) => b.name === 'eye');
-  const items = scene.items;
-  const out: ItemPathFacts[] = [];
-  for (let i = 0; i < items.count; i++) {
-    const block = items.sourceBlock[i];
-    const c = items.color;
-    const k = items.intensity[i];
-    const linear = (column: Float64Array): Rgb => [Math.min(1, srgbToLinear(column[i * 3]) * k), Math.min(1, srgbToLinear(column[i * 3 + 1]) * k), Math.min(1, srgbToLinear(column[i * 3 + 2]) * k)];
-    const albedo = linear(c);
-    const albedo2 = linear(items.color2);
-    const roughness = numberOf(block, 'roughness', 0) / 100;
-    out.push({ albedo, albedo2, emission: colourOf(block, 'emit', numberOf(block, 'emit_power', 1)), reflect: items.reflect[i], roughnessAlpha: roughness * roughness });
+/** The path facts of a packed scene, or null when it is not path traced (`integrator path`). */
+export function pathFacts(packed: PackedScene): PathFacts | null {
+  const header = new Float64Array(packed.buffer, packed.byteOffset, HEADER_FIELDS);
+  if (header[Header.Integrator] !== IntegratorTag.Path) return null;
+  const records = new Float64Array(packed.buffer, packed.byteOffset + header[Header.ItemsAt], header[Header.ItemCount] * ITEM_STRIDE);
+  const lightRecords = new Float64Array(packed.buffer, packed.byteOffset + header[Header.LightsAt], header[Header.LightCount] * LIGHT_STRIDE);
+  const rgb = (values: Float64Array, at: number): Rgb => [values[at], values[at + 1], values[at + 2]];
+  const items: ItemPathFacts[] = [];
+  for (let at = 0; at < records.length; at += ITEM_STRIDE) {
+    items.push({
+      albedo: rgb(records, at + ItemField.Albedo),
+      emission: rgb(records, at + ItemField.Emission),
+      reflect: records[at + ItemField.Reflect],
+      roughnessAlpha: records[at + ItemField.Roughness],
+    });
+  }
+  const lights: LightPathFacts[] = [];
+  for (let at = 0; at < lightRecords.length; at += LIGHT_STRIDE) {
+    lights.push({ intensity: rgb(lightRecords, at + LightField.RadiantIntensity), size: lightRecords[at + LightField.Size] });
   }
   return {
-    samplesPerPixel: numberOf(global, 'spp', 64),
-    bounces: numberOf(global, 'bounces', 8),
-    sky: colourOf(global, 'sky', numberOf(global, 'sky_power', 1)),
-    exposureScale: 2 ** numberOf(global, 'exposure', 0),
-    lensRadius: numberOf(eye, 'aperture', 0),
-    focusDistance: numberOf(eye, 'focus', scene.distscreen),
-    items: out,
-    lights: scene.lights.map((light, k) => {
-      const block = blocks.map((b, i) => (b.name === 'light' ? i : -1)).filter((i) => i >= 0)[k];
-      const power = numberOf(block, 'power', 1);
-      const intensity: Rgb = [srgbToLinear(light.color[0]) * power, srgbToLinear(light.color[1]) * power, srgbToLinear(light.color[2]) * power];
-      return { intensity, size: light.size };
-    }),
+    samplesPerPixel: header[Header.SamplesPerPixel],
+    bounces: header[Header.PathBounces],
+    sky: rgb(header, Header.Sky),
+    exposureScale: header[Header.ExposureScale],
+    lensRadius: header[Header.LensRadius],
+    focusDistance: header[Header.FocusDistance],
+    items,
+    lights,
   };
 }

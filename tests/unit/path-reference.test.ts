@@ -65,7 +65,7 @@ describe('the Cornell box against Mitsuba 3', () => {
   it('is the scene the committed Mitsuba scene was converted from (else convert and render the reference again, as its README says)', async () => {
     const loaded = await loadSceneFile(SCENE);
     expect(loaded.diagnostics).toEqual([]);
-    const converted = mitsubaScene(loaded.scene!, loaded.source, {}, 'cornell-box');
+    const converted = mitsubaScene(loaded.scene!, loaded.packed!, loaded.source, {}, 'cornell-box');
     expect(converted.xml).toBe(readFileSync(join(REFERENCE_DIR, 'cornell-box.xml'), 'utf8'));
   });
 
