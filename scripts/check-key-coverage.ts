@@ -20,14 +20,15 @@ import { fileURLToPath } from "node:url";
 const SCENES_DIR = process.argv[2] ?? join(dirname(fileURLToPath(import.meta.url)), "..", "scenes");
 
 const KEYS: Record<string, string[]> = {
-  global: ["width", "height", "distscreen", "highdef", "sampling", "sampling_threshold", "max_reflect", "l_color", "l_intensity"],
-  eye: ["coords", "rot"],
-  light: ["coords", "color", "size", "samples"],
+  global: ["width", "height", "distscreen", "highdef", "sampling", "sampling_threshold", "max_reflect", "l_color", "l_intensity",
+    "integrator", "spp", "bounces", "sky", "sky_power", "exposure"],
+  eye: ["coords", "rot", "aperture", "focus"],
+  light: ["coords", "color", "size", "samples", "power"],
   item: [
     "type", "coords", "rot", "radius", "color", "color2", "reflect", "opacity", "brightness",
     "intensity", "limits", "checkerboard", "tex", "tex_rep", "tex_coef", "tex_cut",
     "tex_color_cut", "pnoise", "pnoise_freq", "pnoise_octave", "pnoise_pers", "group_id", "portal_id",
-    "refract_index", "scale", "mesh", "smooth",
+    "refract_index", "scale", "mesh", "smooth", "emit", "emit_power", "roughness",
   ],
   group: ["id", "coords", "rot", "size_mul"],
 };
