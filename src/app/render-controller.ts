@@ -221,6 +221,7 @@ export class RenderController {
       },
       onPathTile: (tile, sums, { rays, engine, msTrace }, ids) => {
         if (this.active !== active) return;
+        this.status.tileArrived(performance.now());
         // Picking reads the first sample: later ranges bring no ids.
         if (tile.firstSample === 0) itemIds.paintTile(tile, ids);
         active.rays += rays.camera + rays.shadow + rays.reflected + rays.transmitted;

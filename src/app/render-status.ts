@@ -99,6 +99,7 @@ export class RenderStatus {
   /** A render was asked for by `trigger` at `startedAt` (a `performance.now()` time). */
   begin(startedAt: number, trigger: RenderTrigger): void {
     this.startedAt = startedAt;
+    this.lastTileAt = 0;
     this.timeLeft = new TimeLeft();
     for (const hook of ['msFirstPass', 'msFirstTile', 'msLastTile', 'msTotal', 'msCompile', 'msPack', 'msTrace', 'msPaint', 'msEstimate', 'engine', 'sceneMemory', 'revision', 'refused', 'spp', 'noise']) delete this.root.dataset[hook];
     this.root.dataset.trigger = trigger;
@@ -188,7 +189,7 @@ export class RenderStatus {
     how: { engines: readonly TraceEngine[]; sharedScene: boolean; msTracePerWorker: number; msPaint: number; warnings: number },
   ): void {
     const elapsed = now - this.startedAt;
-    this.root.dataset.msLastTile = String(Math.round(this.lastTileAt - this.startedAt));
+    if (this.lastTileAt > 0) this.root.dataset.msLastTile = String(Math.round(this.lastTileAt - this.startedAt));
     this.root.dataset.msTrace = String(Math.round(how.msTracePerWorker));
     this.root.dataset.msPaint = String(Math.round(how.msPaint));
     this.root.dataset.msTotal = String(Math.round(elapsed));

@@ -131,7 +131,7 @@ export const enum Header {
   PathBounces = 58,
   /** The environment's linear radiance: `sky` decoded from sRGB × `sky_power` (3). */
   Sky = 59,
-  /** 2^`exposure`: what the host scales a pixel's mean radiance by before encoding it. */
+  /** 2^`exposure`: the kernel scales each path sample's radiance by it before rounding and summing it (`PathSumField`). */
   ExposureScale = 62,
   /** The eye's thin lens: `aperture` (its radius, scene units; 0 for a pinhole) and `focus` (distance along the view axis). */
   LensRadius = 63,
@@ -392,7 +392,7 @@ export const GOLDEN_ANGLE = 2.399963229728653;
 
 /**
  * A path tile's result (`tracePathTile`): per traced pixel, in `forEachSample` order, the sums
- * over its samples of their linear radiance (before exposure) and of their luminance squared
+ * over its samples of their linear radiance × 2^exposure and of their luminance squared
  * (f64 each). Each sample's R, G and B are rounded to a whole multiple of `PATH_SUM_QUANTUM`
  * before they are added, so every sum is exact and the same in any order: any split of a pixel's
  * samples among tiles, passes and workers gives the same bytes.

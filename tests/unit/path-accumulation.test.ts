@@ -41,6 +41,9 @@ function sampleColour(x: number, y: number, s: number): [number, number, number]
   return [next(), next(), next()];
 }
 
+/** The samples every pixel of `accumulator` holds (the fewest any pixel holds), counted from its pixels. */
+const fewestSamples = (accumulator: PathAccumulator) => (accumulator.counts.length === 0 ? 0 : Math.min(...accumulator.counts));
+
 const luminance = ([r, g, b]: readonly number[]) => LUMINANCE_RED * r + LUMINANCE_GREEN * g + LUMINANCE_BLUE * b;
 
 /** What `tracePathTile` writes for a tile: per traced pixel, the sums over the tile's range. */
@@ -127,7 +130,7 @@ describe('the path plan', () => {
     for (const tile of shuffled(plan, 99)) {
       completed.add(tile);
       accumulator.add(tile, sums(tile));
-      if (completed.samplesEveryPixelHas > accumulator.samplesEveryPixelHas()) under++;
+      if (completed.samplesEveryPixelHas > fewestSamples(accumulator)) under++;
     }
     expect(under).toBe(0);
     expect(completed.samplesEveryPixelHas).toBe(10);
@@ -138,7 +141,7 @@ describe('the path plan', () => {
     plan.forEach((tile, i) => {
       inOrder.add(tile);
       counts.add(tile, sums(tile));
-      if (plan[i + 1]?.endSample !== tile.endSample) atRoundEnds.push([inOrder.samplesEveryPixelHas, counts.samplesEveryPixelHas()]);
+      if (plan[i + 1]?.endSample !== tile.endSample) atRoundEnds.push([inOrder.samplesEveryPixelHas, fewestSamples(counts)]);
     });
     expect(atRoundEnds.map(([counted]) => counted)).toEqual([1, 2, 4, 8, 10]);
     expect(atRoundEnds.every(([counted, pixels]) => counted === pixels)).toBe(true);
@@ -162,9 +165,9 @@ describe('the path accumulator', () => {
   const height = 45;
   const spp = 12;
 
-  it('shows each pixel\'s mean × exposure, encoded to sRGB and rounded to 8 bits', () => {
-    const exposure = 1.6;
-    const { bytes } = accumulate(width, height, planPathTiles(width, height, spp), exposure);
+  it('shows each pixel\'s mean (the kernel has exposed every sample), encoded to sRGB and rounded to 8 bits, whatever exposure the scene has', () => {
+    // The scene's exposure only travels with the accumulator (for merges); it must not scale again.
+    const { bytes } = accumulate(width, height, planPathTiles(width, height, spp), 1.6);
     let wrong = 0;
     let clipped = 0;
     for (let y = 0; y < height; y++) {
@@ -172,7 +175,7 @@ describe('the path accumulator', () => {
         const mean = [0, 0, 0];
         for (let s = 0; s < spp; s++) sampleColour(x, y, s).forEach((c, k) => (mean[k] += c / spp));
         for (let k = 0; k < 3; k++) {
-          const exposed = Math.min(1, mean[k] * exposure);
+          const exposed = Math.min(1, mean[k]);
           if (exposed === 1) clipped++;
           if (bytes[(y * width + x) * 3 + k] !== Math.round(linearToSrgb(exposed) * 255)) wrong++;
         }
@@ -218,15 +221,15 @@ describe('the path accumulator', () => {
     const accumulator = new PathAccumulator(width, height, 1);
     const firstPasses = plan.filter((tile) => tile.pass < PASS_SIZES.length);
     for (const tile of firstPasses.slice(0, -1)) accumulator.add(tile, syntheticSums(tile));
-    expect(accumulator.samplesEveryPixelHas()).toBe(0);
+    expect(fewestSamples(accumulator)).toBe(0);
     accumulator.add(firstPasses.at(-1)!, syntheticSums(firstPasses.at(-1)!));
-    expect(accumulator.samplesEveryPixelHas()).toBe(1);
+    expect(fewestSamples(accumulator)).toBe(1);
     const rounds = plan.slice(firstPasses.length);
     const [firstRound] = accumulationRounds(1, spp);
     for (const tile of rounds.filter((t) => t.firstSample === firstRound[0])) accumulator.add(tile, syntheticSums(tile));
-    expect(accumulator.samplesEveryPixelHas()).toBe(firstRound[1]);
+    expect(fewestSamples(accumulator)).toBe(firstRound[1]);
     for (const tile of rounds.filter((t) => t.firstSample !== firstRound[0])) accumulator.add(tile, syntheticSums(tile));
-    expect(accumulator.samplesEveryPixelHas()).toBe(spp);
+    expect(fewestSamples(accumulator)).toBe(spp);
   });
 
   it('estimates the noise as the mean relative standard error of the pixels\' mean luminance, leaving out dark pixels', () => {
@@ -343,7 +346,7 @@ describe('a tile pool rendering a path traced frame', () => {
     const one = await render(1, () => 0);
     const three = await render(3, (job) => (job * 7919) % 5);
     expect(three.bytes).toEqual(one.bytes);
-    expect(three.accumulator.samplesEveryPixelHas()).toBe(spp);
+    expect(fewestSamples(three.accumulator)).toBe(spp);
     expect(three.ports.every((port) => port.tiles.length > 0)).toBe(true);
     expect(one.idsOfFirstSamples).toBe(width * height);
     expect(one.idsOfLaterSamples).toBe(0);

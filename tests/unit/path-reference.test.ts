@@ -43,12 +43,12 @@ function linearOfBytes(width: number, height: number, bytes: Uint8Array, stride:
   return { width, height, rgb: out };
 }
 
-/** The reference as the project would show it: through `PathAccumulator`'s display step (one sample per pixel). */
+/** The reference as the project would show it: exposed as the kernel exposes samples, then through `PathAccumulator`'s display step (one sample per pixel). */
 function displayedReference(reference: LinearImage, exposure: number): Uint8Array {
   const accumulator = new PathAccumulator(reference.width, reference.height, exposure);
   const sums = new Float64Array(reference.width * reference.height * PATH_SUM_FIELDS);
   for (let pixel = 0; pixel < reference.width * reference.height; pixel++) {
-    const [r, g, b] = [reference.rgb[pixel * 3], reference.rgb[pixel * 3 + 1], reference.rgb[pixel * 3 + 2]];
+    const [r, g, b] = [reference.rgb[pixel * 3] * exposure, reference.rgb[pixel * 3 + 1] * exposure, reference.rgb[pixel * 3 + 2] * exposure];
     const at = pixel * PATH_SUM_FIELDS;
     sums[at + PathSumField.Red] = r;
     sums[at + PathSumField.Green] = g;

@@ -1,13 +1,14 @@
 /**
  * The image of a path traced render, the same for the page, the CLI and a merge of shards: per
  * pixel the sums its tiles bring (`PathSumField`: linear R, G, B and luminance², over its samples)
- * and how many samples they hold. A pixel shows the mean of its samples × 2^exposure, encoded to
+ * and how many samples they hold; the kernel has scaled every sample by 2^exposure already. A
+ * pixel shows the mean of its samples, encoded to
  * sRGB and rounded to 8 bits (clamped). The sums are exact (`PATH_SUM_QUANTUM`), so any split of
  * the samples among tiles, workers and shards, in any order of arrival, gives the same bytes.
  *
  * The noise estimate is the mean, over the pixels bright enough to have one, of the relative
  * standard error of the pixel's mean luminance: with n ≥ 2 samples of luminance ℓ, mean μ = Σℓ/n
- * and sample variance s² = (Σℓ² − n·μ²)/(n − 1), the pixel's is √(s²/n) / μ. A pixel whose exposed
+ * and sample variance s² = (Σℓ² − n·μ²)/(n − 1), the pixel's is √(s²/n) / μ. A pixel whose
  * mean luminance is below `NOISE_DARKEST_LUMINANCE` is left out: its relative error says nothing
  * the eye can see, and near 0 it grows without bound.
  */
@@ -38,7 +39,10 @@ export class PathAccumulator {
   constructor(
     readonly width: number,
     readonly height: number,
-    /** 2^exposure: what a pixel's mean linear radiance is multiplied by before it is encoded (set anew by `clear`). */
+    /**
+     * The scene's 2^exposure, which every sum already includes (the kernel applies it): kept so
+     * that a merge refuses parts of another exposure (set anew by `clear`).
+     */
     public exposureScale: number,
   ) {
     this.sums = new Float64Array(width * height * PATH_SUM_FIELDS);
@@ -88,7 +92,7 @@ export class PathAccumulator {
       out[at] = out[at + 1] = out[at + 2] = 0;
       return;
     }
-    const scale = this.exposureScale / count;
+    const scale = 1 / count;
     const sum = pixel * PATH_SUM_FIELDS;
     out[at] = displayByte(this.sums[sum + PathSumField.Red] * scale);
     out[at + 1] = displayByte(this.sums[sum + PathSumField.Green] * scale);
@@ -100,16 +104,9 @@ export class PathAccumulator {
     for (let pixel = 0; pixel < this.counts.length; pixel++) this.writePixel(pixel, out, pixel * SAMPLE_BYTES);
   }
 
-  /** The samples every pixel has (the fewest any pixel has). */
-  samplesEveryPixelHas(): number {
-    let fewest = Infinity;
-    for (let pixel = 0; pixel < this.counts.length; pixel++) if (this.counts[pixel] < fewest) fewest = this.counts[pixel];
-    return this.counts.length === 0 ? 0 : fewest;
-  }
-
   /** The noise estimate (see the top of this file), or null while no pixel has one (fewer than 2 samples, or all too dark). */
   noise(): number | null {
-    const { sums, counts, exposureScale } = this;
+    const { sums, counts } = this;
     let total = 0;
     let counted = 0;
     for (let pixel = 0; pixel < counts.length; pixel++) {
@@ -117,7 +114,7 @@ export class PathAccumulator {
       if (n < 2) continue;
       const at = pixel * PATH_SUM_FIELDS;
       const mean = (LUMINANCE_RED * sums[at + PathSumField.Red] + LUMINANCE_GREEN * sums[at + PathSumField.Green] + LUMINANCE_BLUE * sums[at + PathSumField.Blue]) / n;
-      if (!(mean * exposureScale >= NOISE_DARKEST_LUMINANCE)) continue;
+      if (!(mean >= NOISE_DARKEST_LUMINANCE)) continue;
       const variance = Math.max(0, (sums[at + PathSumField.LuminanceSquared] - n * mean * mean) / (n - 1));
       total += Math.sqrt(variance / n) / mean;
       counted++;

@@ -75,6 +75,8 @@ export let skyR: f64 = 0;
 export let skyG: f64 = 0;
 export let skyB: f64 = 0;
 /** The thin lens: its radius (0: a pinhole) and its focus distance along the view axis. */
+/** 2^`exposure`: each path sample's radiance is scaled by it before it is rounded and summed. */
+export let exposureScale: f64 = 1;
 export let lensRadius: f64 = 0;
 export let focusDistance: f64 = 0;
 // This worker's scratch: the BVH stack (i32 node indices), a mesh hierarchy's stack (walked
@@ -164,6 +166,7 @@ export function bindScene(scene: usize, scratch: usize): void {
   skyR = f64At(h, Header.Sky);
   skyG = f64At(h, Header.Sky + 1);
   skyB = f64At(h, Header.Sky + 2);
+  exposureScale = f64At(h, Header.ExposureScale);
   lensRadius = f64At(h, Header.LensRadius);
   focusDistance = f64At(h, Header.FocusDistance);
   bvhStack = scratch;

@@ -13,7 +13,7 @@
 import { Header, ITEM_ID_BYTES, LUMINANCE_BLUE, LUMINANCE_GREEN, LUMINANCE_RED, PATH_SUM_FIELDS, PATH_SUM_QUANTUM, PathSumField, SAMPLE_BYTES, SamplingTag } from '../../layout';
 import * as camera from './camera';
 import { aimCamera, aimThinLens, cameraDX, cameraDY, cameraDZ, eyeX, eyeY, eyeZ, placeRay, rayX, rayY } from './camera';
-import { bindScene, bufferHeight, bufferWidth, centres, lensRadius, passSampling, raysPerSample, samplingGrid, samplingThreshold, sceneScratchBytes } from './bound-scene';
+import { bindScene, bufferHeight, bufferWidth, centres, exposureScale, lensRadius, passSampling, raysPerSample, samplingGrid, samplingThreshold, sceneScratchBytes } from './bound-scene';
 import { bindPath, pathScratchBytes } from './emitters';
 import * as path from './path';
 import { LENS_DIMENSION, bindPaths, tracePath } from './path';
@@ -211,14 +211,17 @@ const QUANTA_PER_UNIT: f64 = 1 / PATH_SUM_QUANTUM;
  * their sums (`PathSumField`) at `out` and the item the first one's camera ray hit first (−1 for
  * none) as an i32 at `id`. Each sample lands uniformly in the pixel's square [x, x + 1) ×
  * [y, y + 1) of the buffer, stratified (`startSample`), and leaves from a point of the lens.
- * Each channel is quantised before it is added (`quantised`), and so is the luminance squared,
- * which is exact too while its sum stays below 2³⁷ (a mean luminance below 1448 at 65536 samples).
+ * Each channel is scaled by 2^exposure and quantised before it is added (`quantised`), and so is the luminance squared,
+ * which is exact too while its sum stays below 2³⁷ (an exposed mean luminance below 1448 at 65536
+ * samples); a sample's luminance² counts at most PATH_SAMPLE_LIMIT (a luminance of 1024 times
+ * displayed white), which only the noise estimate reads.
  */
 function tracePixel(x: i32, y: i32, sampleStart: i32, sampleEnd: i32, out: usize, id: usize): void {
   startPixel(x, y);
   let r: f64 = 0, g: f64 = 0, b: f64 = 0, squares: f64 = 0;
   let item: i32 = -1;
   const lens = lensRadius > 0;
+  const exposure = exposureScale;
   for (let s = sampleStart; s < sampleEnd; s++) {
     startSample(s);
     if (lens) uniformDisc(dimension(LENS_DIMENSION), dimension(LENS_DIMENSION + 1));
@@ -229,7 +232,9 @@ function tracePixel(x: i32, y: i32, sampleStart: i32, sampleEnd: i32, out: usize
     if (s == sampleStart) item = path.cameraItem;
     const colourSum = path.red + path.green + path.blue;
     if (colourSum - colourSum != 0) nonFinite++;
-    const cr = quantised(path.red), cg = quantised(path.green), cb = quantised(path.blue);
+    // Exposed before rounding, so that the quantum and the limit are fractions of displayed
+    // white whatever the exposure (rounding raw radiance would bias dark pixels at a high one).
+    const cr = quantised(path.red * exposure), cg = quantised(path.green * exposure), cb = quantised(path.blue * exposure);
     r += cr;
     g += cg;
     b += cb;
