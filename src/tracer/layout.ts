@@ -20,11 +20,12 @@
  *   lattice  LATTICE_BYTES bytes: the noise's permutation, written twice
  *   texels   4 bytes (RGBA) per texel of every texture, one after another
  *   meshes   MESH_STRIDE numbers (f64) per triangle mesh (on a 16-byte boundary)
- *   mesh data per mesh, in object space: its hierarchy's nodes (NODE_STRIDE f64 each), its
- *            vertices (3 f64 each), their normals (3 f64 each, only when an item draws it smooth)
- *            and texture coordinates (2 f64 each, only when it has them and an item's texture or
- *            checkerboard reads them), then its triangles (3 i32 vertex indices each, in leaf
- *            order: a leaf is a contiguous range of them), each part on an 8-byte boundary
+ *   mesh data per mesh, in object space: its hierarchy's wide nodes (MESH_NODE_BYTES each, f32
+ *            boxes and i32 children: `MeshNodeField`, on a 16-byte boundary), its vertices (3 f64
+ *            each), their normals (3 f64 each, only when an item draws it smooth) and texture
+ *            coordinates (2 f64 each, only when it has them and an item's texture or checkerboard
+ *            reads them), then its triangles (3 i32 vertex indices each, in leaf order: a leaf is
+ *            a contiguous range of them), each part on an 8-byte boundary
  *
  * Offsets of sections are in bytes from the start of the scene; offsets of fields are in numbers
  * from the start of their record. Outside `src/tracer/` nothing reads these: hosts use the
@@ -338,12 +339,46 @@ export const enum PairField {
 export const PAIR_STRIDE = 36;
 
 /**
+ * Fields of a mesh hierarchy's wide node, in 4-byte words from its start. A node has
+ * `MESH_NODE_WIDTH` child slots, and each field holds one value per slot, slot by slot, so the
+ * kernel loads a field of all four as one f32x4 vector and tests the four children's slabs at once.
+ * Node 0 is the root.
+ *
+ * A slot's box is f32, rounded outward from its triangles' f64 corners (min down, max up), so it
+ * holds every point of them: the boxes only decide what is culled, and the kernel's f32 slab test
+ * widens its interval by its own rounding (`meshes.ts`), so a triangle whose hit counts is always
+ * tested, in f64, and every hit is the one a test of every triangle finds. An empty slot's box is
+ * inverted (min +∞, max −∞), which every ray misses.
+ */
+export const enum MeshNodeField {
+  /** Per slot: the child's box, min and max on x, then y, then z (4 f32 each). */
+  MinX = 0,
+  MaxX = 4,
+  MinY = 8,
+  MaxY = 12,
+  MinZ = 16,
+  MaxZ = 20,
+  /** Per slot (i32): an inner child's node index, or a leaf's first triangle (leaf order). */
+  Child = 24,
+  /** Per slot (i32): `MESH_INNER_CHILD` for an inner child, else the leaf's triangle count (0 for an empty slot). */
+  Count = 28,
+}
+/** Child slots per mesh node. */
+export const MESH_NODE_WIDTH = 4;
+/** Bytes of a mesh node: 32 words. */
+export const MESH_NODE_BYTES = 128;
+/** `MeshNodeField.Count` of a slot that holds an inner node. */
+export const MESH_INNER_CHILD = -1;
+/** The deepest a mesh's wide hierarchy is, which bounds a walk's stack (at most 3 entries per level, and the root). */
+export const MAX_MESH_DEPTH = 64;
+
+/**
  * Fields of a triangle mesh's record (f64 each). Offsets are in bytes from the start of the mesh
  * data section; several items may draw one mesh, which is packed once. Its hierarchy is built
- * over its triangles in object space (`pack/mesh-bvh.ts`), in the `NodeField` layout: a leaf's `Next`
- * is its first triangle and `Kind` its triangle count.
+ * over its triangles in object space (`pack/mesh-bvh.ts`), in the `MeshNodeField` layout.
  */
 export const enum MeshField {
+  /** Wide nodes (`MeshNodeField`), 0 for a mesh with no triangles. */
   NodeCount = 0,
   NodesAt = 1,
   TriangleCount = 2,

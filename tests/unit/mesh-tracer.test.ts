@@ -12,7 +12,7 @@ import type { Scene, TriangleMesh } from '../../src/scene-lang/index.ts';
 import { renderWithWorkers } from '../../src/node/render-file.ts';
 import { shownImage } from '../../src/node/render-image.ts';
 import { KernelProbe, packForWorkers, packScene, packSharedScene, renderSamples, repackScene, sharedScenesAvailable, type PackedScene } from '../../src/tracer/index.ts';
-import { Header, MAX_BVH_DEPTH, MESH_STRIDE, MeshField, NODE_STRIDE, NodeField } from '../../src/tracer/layout.ts';
+import { Header, MAX_MESH_DEPTH, MESH_INNER_CHILD, MESH_NODE_BYTES, MESH_NODE_WIDTH, MESH_STRIDE, MeshField, MeshNodeField } from '../../src/tracer/layout.ts';
 import { MESH_LEAF_SIZE, buildMeshHierarchy, meshHierarchy } from '../../src/tracer/pack/mesh-bvh.ts';
 import { sceneViews } from '../../src/tracer/pack/packed-scene.ts';
 import { meshScene, meshTestScenes, octahedron, packedMeshScene, triangleMesh } from '../support/mesh-scenes.ts';
@@ -148,34 +148,50 @@ describe('the mesh hierarchy', () => {
     const key = (t: ArrayLike<number>, i: number) => `${t[i * 3]},${t[i * 3 + 1]},${t[i * 3 + 2]}`;
     const original = Array.from({ length: count }, (_, i) => key(mesh.triangles, i)).sort();
     expect(Array.from({ length: count }, (_, i) => key(triangles, i)).sort()).toEqual(original);
+    expect(nodeCount).toBe(nodes.byteLength / MESH_NODE_BYTES);
+    const floats = new Float32Array(nodes);
+    const words = new Int32Array(nodes);
     const covered = new Uint8Array(count);
+    const visited = new Uint8Array(nodeCount);
     const p = mesh.positions;
     const walk = (node: number, depth: number, box: readonly number[]): void => {
-      expect(depth).toBeLessThan(MAX_BVH_DEPTH);
-      const at = node * NODE_STRIDE;
-      const own = Array.from(nodes.subarray(at, at + 6));
-      for (let k = 0; k < 3; k++) expect(own[k] >= box[k] && own[k + 3] <= box[k + 3]).toBe(true);
-      const kind = nodes[at + NodeField.Kind];
-      const next = nodes[at + NodeField.Next];
-      if (kind < 0) {
-        walk(node + 1, depth + 1, own);
-        walk(next, depth + 1, own);
-        return;
-      }
-      expect(kind).toBeLessThanOrEqual(MESH_LEAF_SIZE);
-      for (let t = next; t < next + kind; t++) {
-        covered[t]++;
-        for (let c = 0; c < 3; c++) {
-          for (let k = 0; k < 3; k++) {
-            const v = p[triangles[t * 3 + c] * 3 + k];
-            expect(v >= own[k] && v <= own[k + 3]).toBe(true);
+      expect(depth).toBeLessThan(MAX_MESH_DEPTH);
+      visited[node]++;
+      const at = node * (MESH_NODE_BYTES / 4);
+      let slots = 0;
+      for (let k = 0; k < MESH_NODE_WIDTH; k++) {
+        const slot = [MeshNodeField.MinX, MeshNodeField.MinY, MeshNodeField.MinZ, MeshNodeField.MaxX, MeshNodeField.MaxY, MeshNodeField.MaxZ].map((f) => floats[at + f + k]);
+        const child = words[at + MeshNodeField.Child + k];
+        const size = words[at + MeshNodeField.Count + k];
+        if (size === 0) {
+          // An empty slot: an inverted box, after the filled ones.
+          expect(slot).toEqual([Infinity, Infinity, Infinity, -Infinity, -Infinity, -Infinity]);
+          continue;
+        }
+        expect(k).toBe(slots++);
+        for (let a = 0; a < 3; a++) expect(slot[a] >= box[a] && slot[a + 3] <= box[a + 3]).toBe(true);
+        if (size === MESH_INNER_CHILD) {
+          expect(child).toBeGreaterThan(node);
+          walk(child, depth + 1, slot);
+          continue;
+        }
+        expect(size).toBeLessThanOrEqual(MESH_LEAF_SIZE);
+        for (let t = child; t < child + size; t++) {
+          covered[t]++;
+          for (let c = 0; c < 3; c++) {
+            for (let a = 0; a < 3; a++) {
+              const v = p[triangles[t * 3 + c] * 3 + a];
+              expect(v >= slot[a] && v <= slot[a + 3]).toBe(true);
+            }
           }
         }
       }
+      expect(slots).toBeGreaterThan(0);
     };
-    walk(0, 0, Array.from(bounds));
+    // The root's slots are rounded outward to f32 from the triangles (at most two f32 steps past them).
+    walk(0, 0, Array.from(bounds, (b, k) => b + (k < 3 ? -1 : 1) * Math.abs(b) * 2 ** -22));
     expect(covered.every((c) => c === 1)).toBe(true);
-    expect(nodeCount).toBe(nodes.length / NODE_STRIDE);
+    expect(visited.every((v) => v === 1)).toBe(true);
   });
 
   it('is built once per mesh, however many items draw it and however often it is packed', () => {
@@ -187,15 +203,22 @@ describe('the mesh hierarchy', () => {
     expect(sceneViews(thrice).header[Header.MeshDataBytes]).toBe(sceneViews(once).header[Header.MeshDataBytes]);
   });
 
-  /** `packed` with each mesh's root made one leaf of all its triangles: the walk becomes a loop over every one. */
+  /** `packed` with each mesh's root made one leaf of all its triangles, in a box of all space: the walk becomes a loop over every one. */
   function everyTriangle(packed: PackedScene): PackedScene {
     const copy = { buffer: packed.buffer.slice(0), byteOffset: packed.byteOffset, byteLength: packed.byteLength };
     const views = sceneViews(copy);
-    const data = new Float64Array(views.meshData.buffer, views.meshData.byteOffset, views.meshData.byteLength / 8);
+    const data = views.meshData;
+    const floats = new Float32Array(data.buffer, data.byteOffset, data.byteLength >> 2);
+    const words = new Int32Array(data.buffer, data.byteOffset, data.byteLength >> 2);
     for (let r = 0; r < views.meshes.length; r += MESH_STRIDE) {
-      const root = views.meshes[r + MeshField.NodesAt] / 8;
-      data[root + NodeField.Next] = 0;
-      data[root + NodeField.Kind] = views.meshes[r + MeshField.TriangleCount];
+      const root = views.meshes[r + MeshField.NodesAt] / 4;
+      for (let k = 0; k < MESH_NODE_WIDTH; k++) {
+        const filled = k === 0;
+        for (const min of [MeshNodeField.MinX, MeshNodeField.MinY, MeshNodeField.MinZ]) floats[root + min + k] = filled ? -Infinity : Infinity;
+        for (const max of [MeshNodeField.MaxX, MeshNodeField.MaxY, MeshNodeField.MaxZ]) floats[root + max + k] = filled ? Infinity : -Infinity;
+        words[root + MeshNodeField.Child + k] = 0;
+        words[root + MeshNodeField.Count + k] = filled ? views.meshes[r + MeshField.TriangleCount] : 0;
+      }
     }
     return copy;
   }
@@ -297,7 +320,7 @@ describe('what passes a candidate triangle over', () => {
 });
 
 describe('the packed mesh sections', () => {
-  it('take at most 64 bytes per triangle besides the hierarchy, with normals and texture coordinates', () => {
+  it('take at most 64 bytes per triangle besides the hierarchy, with normals and texture coordinates, and the hierarchy at most 24', () => {
     const mesh = terrain(100);
     const { packed } = packedMeshScene(placedItem('checkerboard 5'), [mesh], [{ mesh: 0, smooth: true }]);
     const views = sceneViews(packed);
@@ -305,8 +328,10 @@ describe('the packed mesh sections', () => {
     expect(record[MeshField.NormalsAt]).toBeGreaterThan(0);
     expect(record[MeshField.UvsAt]).toBeGreaterThan(0);
     const triangles = mesh.triangles.length / 3;
-    const hierarchyBytes = record[MeshField.NodeCount] * NODE_STRIDE * 8;
+    const hierarchyBytes = record[MeshField.NodeCount] * MESH_NODE_BYTES;
     expect((views.header[Header.MeshDataBytes] - hierarchyBytes) / triangles).toBeLessThanOrEqual(64);
+    // The wide hierarchy's nodes (the triangles' leaf order is their list itself, no index list).
+    expect(hierarchyBytes / triangles).toBeLessThanOrEqual(24);
     // Without smooth or a texture the normals and texture coordinates are left out.
     const plain = sceneViews(packedMeshScene(ONE_ITEM, [mesh], [{ mesh: 0 }]).packed);
     expect([plain.meshes[MeshField.NormalsAt], plain.meshes[MeshField.UvsAt]]).toEqual([-1, -1]);

@@ -1,21 +1,27 @@
 /**
- * Builds a triangle mesh's own hierarchy, in object space, when the scene is packed: binned
- * surface area heuristic (pbrt-v4's `BVHAggregate::buildRecursive`, with its bucketing of
- * centroids) over the triangles' boxes, on the axis where the centroids spread most. Everything
- * lives in typed arrays (a box per triangle, moved with its index while partitioning), so a
- * million triangles build without an object per triangle.
+ * Builds a triangle mesh's own hierarchy, in object space, when the scene is packed: a wide
+ * hierarchy (`MeshNodeField`, four child slots a node) made by binned surface area heuristic
+ * (pbrt-v4's `BVHAggregate::buildRecursive`, with its bucketing of centroids) over the triangles'
+ * boxes, on the axis where the centroids spread most. A node's four children are what a binary
+ * SAH tree's node would have two levels down: its range is split, then the child of the largest
+ * area is split again, until there are four or only leaves are left (Wald, Benthin and Boulos,
+ * 2008, collapse a binary tree so; here the splits are made in that order as the tree is built,
+ * with no binary tree in between).
  *
- * The nodes are in the `NodeField` layout, depth first, each inner node followed by its first
- * child (the lower one on its split axis), so the tracers walk the nearer child first as in the
- * scene's hierarchy. The triangles are reordered into leaf order: a leaf is the contiguous range
- * `[Next, Next + Kind)` of the packed triangles, with no index list between.
+ * Everything lives in typed arrays (an f32 box per triangle, moved with its index while
+ * partitioning), so a million triangles build without an object per triangle, in half the bytes
+ * an f64 box would move. Those boxes make the nodes' boxes too, stepped outward (`stepDown`).
+ *
+ * The nodes are depth first, each after its parent. The triangles are reordered into leaf order:
+ * a leaf is the contiguous range `[Child, Child + Count)` of the packed triangles, with no index
+ * list between.
  *
  * A mesh drawn by several items, or packed again after an edit, is built once: hierarchies are
  * kept by the `TriangleMesh` object (a WeakMap, so a mesh no scene holds is let go).
  */
 
 import type { TriangleMesh } from '../../scene-lang/index.ts';
-import { MAX_BVH_DEPTH, NODE_STRIDE, NodeField } from '../layout.ts';
+import { MAX_MESH_DEPTH, MESH_INNER_CHILD, MESH_NODE_BYTES, MESH_NODE_WIDTH, MeshNodeField } from '../layout.ts';
 
 /** Triangles a leaf holds at most (unless the depth bound forces a larger one). */
 export const MESH_LEAF_SIZE = 4;
@@ -24,19 +30,30 @@ const BIN_COUNT = 16;
 /** A node visit's cost against one triangle test, for the SAH's leaf-or-split decision. */
 const TRAVERSAL_COST = 2;
 /**
- * Node boxes are widened by this fraction of the mesh's largest coordinate, so that the slab
- * test's rounding never culls a triangle whose hit lies on the face of its leaf's box (an edge
- * between two leaves must not slip through either).
+ * The mesh's object-space box (which the scene's hierarchy culls the item by, in f64) is widened
+ * by this fraction of its largest coordinate, so that the scene's slab test's rounding never
+ * culls a hit on its face.
  */
 const BOX_PAD = 1e-9;
+/** 32-bit words of a node. */
+const NODE_WORDS = MESH_NODE_BYTES / 4;
+// The layout's numbers as local constants: a bundler that compiles one file at a time reads an
+// imported enum's member through the module on every use.
+const WIDTH = MESH_NODE_WIDTH;
+const INNER = MESH_INNER_CHILD;
+const MIN_X = MeshNodeField.MinX, MIN_Y = MeshNodeField.MinY, MIN_Z = MeshNodeField.MinZ;
+const MAX_X = MeshNodeField.MaxX, MAX_Y = MeshNodeField.MaxY, MAX_Z = MeshNodeField.MaxZ;
+const CHILD = MeshNodeField.Child, COUNT = MeshNodeField.Count;
+/** The deepest a split is made (a binary tree's depth), which bounds the wide tree's depth below `MAX_MESH_DEPTH`. */
+const SPLIT_DEPTH_LIMIT = MAX_MESH_DEPTH - 2;
 
 export interface MeshHierarchy {
-  /** `NODE_STRIDE` numbers per node; empty for a mesh with no triangles. */
-  readonly nodes: Float64Array;
+  /** `MESH_NODE_BYTES` per node (`MeshNodeField`); empty for a mesh with no triangles. */
+  readonly nodes: ArrayBuffer;
   readonly nodeCount: number;
   /** Three vertex indices per triangle, in leaf order. */
   readonly triangles: Int32Array;
-  /** The mesh's object-space box (min xyz, max xyz): the root's, padded as it is. */
+  /** The mesh's object-space box (min xyz, max xyz) in f64, padded by `BOX_PAD`. */
   readonly bounds: Float64Array;
 }
 
@@ -52,154 +69,300 @@ export function meshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   return hierarchy;
 }
 
+/**
+ * The f32 a step (one or two units in the last place) below f32 x, or above: x·2⁻²³ is at least a
+ * unit and under two, and the tiny term steps off zero. The triangles' boxes are rounded to the
+ * nearest f32 (a union of them is the nearest f32 of the union, rounding being monotonic), so
+ * that step rounds a slot's box outward from the triangles' own. ±∞ stays.
+ */
+function stepDown(x: number): number {
+  return x === -Infinity || x === Infinity ? x : Math.fround(x - Math.abs(x) * 1.1920928955078125e-7 - 1.401298464324817e-45);
+}
+function stepUp(x: number): number {
+  return x === -Infinity || x === Infinity ? x : Math.fround(x + Math.abs(x) * 1.1920928955078125e-7 + 1.401298464324817e-45);
+}
+
+/*
+ * A part: a range of triangles (positions in `order`) that is on its way to becoming a child
+ * slot, with its boxes and the split the SAH chose for it. Numbers (f64) from its start:
+ */
+const P_BOX = 0; // its box: min xyz, max xyz (6)
+const P_CENTRES = 6; // the box of its doubled centroids (6)
+const P_FROM = 12;
+const P_TO = 13;
+/** The split depth it was made at (its binary depth). */
+const P_DEPTH = 14;
+/** The split chosen: a bucket (split after it), `MEDIAN_SPLIT`, or `NO_SPLIT` (a leaf). */
+const P_SPLIT = 15;
+const P_AXIS = 16;
+/** The bucketing: the doubled centroids' low end on the axis, buckets per unit, bucket count. */
+const P_LOW = 17;
+const P_SCALE = 18;
+const P_BINS = 19;
+/** With a bucket split: the box of the first side and of the second (6 + 6). */
+const P_FIRST_BOX = 20;
+const P_SECOND_BOX = 26;
+const PART = 32;
+const NO_SPLIT = -2;
+const MEDIAN_SPLIT = -1;
+/** Parts per node while it is being split: its slots and one spare. */
+const PARTS = WIDTH + 1;
+
 /** Builds the hierarchy of `mesh` afresh (see `meshHierarchy`, which keeps it). */
 export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   const positions = mesh.positions;
   const source = mesh.triangles;
   const count = (source.length / 3) | 0;
-  // Per position in `order`: the triangle's box, min xyz then max xyz, moved with it.
-  const boxes = new Float64Array(count * 6);
+  // Per position in `order`: the triangle's box, min xyz then max xyz, in f32 (see `stepDown`), moved with it.
+  const boxes = new Float32Array(count * 6);
   const order = new Int32Array(count);
-  let largest = 0;
-  for (let i = 0; i < count; i++) {
-    order[i] = i;
-    const a = source[i * 3] * 3, b = source[i * 3 + 1] * 3, c = source[i * 3 + 2] * 3;
-    for (let axis = 0; axis < 3; axis++) {
-      const pa = positions[a + axis], pb = positions[b + axis], pc = positions[c + axis];
-      const min = pa < pb ? (pa < pc ? pa : pc) : pb < pc ? pb : pc;
-      const max = pa > pb ? (pa > pc ? pa : pc) : pb > pc ? pb : pc;
-      boxes[i * 6 + axis] = min;
-      boxes[i * 6 + 3 + axis] = max;
-      if (Math.abs(min) > largest) largest = Math.abs(min);
-      if (Math.abs(max) > largest) largest = Math.abs(max);
-    }
-  }
+  const bounds = new Float64Array(6);
+  const largest = triangleBoxes(positions, source, count, boxes, order, bounds);
   const pad = BOX_PAD * (Number.isFinite(largest) ? largest : 0);
+  for (let k = 0; k < 3; k++) {
+    bounds[k] -= pad;
+    bounds[k + 3] += pad;
+  }
 
-  // Room for about as many nodes as triangles (a tree with leaves of one or two has as many), grown if need be.
-  let nodes = new Float64Array((count + (count >> 3) + 1) * NODE_STRIDE);
+  // A node per three leaves or so; grown if need be.
+  let capacity = Math.max(1, Math.ceil(count / 6));
+  let words = new Int32Array(capacity * NODE_WORDS);
+  let floats = new Float32Array(words.buffer);
   let nodeCount = 0;
-  const binCounts = new Int32Array(BIN_COUNT);
-  const binBoxes = new Float64Array(BIN_COUNT * 6);
-  // For a split after bin b: the box and count of bins (b, BIN_COUNT).
-  const rightBoxes = new Float64Array(BIN_COUNT * 6);
-  const rightCounts = new Int32Array(BIN_COUNT);
-  // The SAH cost of the split `bestSplit` chose.
-  const splitCost = new Float64Array(1);
-  // Per depth: the box (6) and doubled-centroid box (6) of the node being built there, and of
-  // its second child while the first is built.
-  const nodeBoxes = new Float64Array(MAX_BVH_DEPTH * 12);
-  const secondBoxes = new Float64Array(MAX_BVH_DEPTH * 12);
-
-  /** Writes the box and doubled-centroid box of positions [from, to) into `out[at..at + 12)`. */
-  const scanBoxes = (from: number, to: number, out: Float64Array, at: number): void => {
-    for (let k = 0; k < 6; k++) out[at + k] = out[at + 6 + k] = k < 3 ? Infinity : -Infinity;
-    for (let i = from; i < to; i++) {
-      for (let k = 0; k < 3; k++) {
-        const min = boxes[i * 6 + k], max = boxes[i * 6 + 3 + k], centre = min + max;
-        if (min < out[at + k]) out[at + k] = min;
-        if (max > out[at + 3 + k]) out[at + 3 + k] = max;
-        if (centre < out[at + 6 + k]) out[at + 6 + k] = centre;
-        if (centre > out[at + 9 + k]) out[at + 9 + k] = centre;
-      }
-    }
+  const scratch: BuildScratch = {
+    binCounts: new Int32Array(BIN_COUNT),
+    binBoxes: new Float64Array(BIN_COUNT * 6),
+    rightBoxes: new Float64Array(BIN_COUNT * 6),
+    rightCounts: new Int32Array(BIN_COUNT),
   };
+  // Per wide level: its node's parts.
+  const parts = new Float64Array((MAX_MESH_DEPTH + 1) * PARTS * PART);
+  // Per wide level: its node's slots' child nodes (−1 for a leaf).
+  const childNodes = new Int32Array((MAX_MESH_DEPTH + 1) * WIDTH);
 
-  const build = (from: number, to: number, depth: number): void => {
-    if (nodeCount === nodes.length / NODE_STRIDE) {
-      const grown = new Float64Array(nodes.length * 2);
-      grown.set(nodes);
-      nodes = grown;
+  /** Builds the node whose range is the part at `parts[at]` (already decided), returning its index. */
+  const build = (at: number, level: number): number => {
+    if (nodeCount === capacity) {
+      capacity *= 2;
+      const grown = new Int32Array(capacity * NODE_WORDS);
+      grown.set(words);
+      words = grown;
+      floats = new Float32Array(words.buffer);
     }
     const node = nodeCount++;
-    const at = node * NODE_STRIDE;
-    const own = depth * 12;
-    const minX = nodeBoxes[own], minY = nodeBoxes[own + 1], minZ = nodeBoxes[own + 2];
-    const maxX = nodeBoxes[own + 3], maxY = nodeBoxes[own + 4], maxZ = nodeBoxes[own + 5];
-    nodes[at + NodeField.Min] = minX - pad;
-    nodes[at + NodeField.Min + 1] = minY - pad;
-    nodes[at + NodeField.Min + 2] = minZ - pad;
-    nodes[at + NodeField.Max] = maxX + pad;
-    nodes[at + NodeField.Max + 1] = maxY + pad;
-    nodes[at + NodeField.Max + 2] = maxZ + pad;
-    const n = to - from;
-    if (n <= 1 || depth >= MAX_BVH_DEPTH - 2) {
-      nodes[at + NodeField.Next] = from;
-      nodes[at + NodeField.Kind] = n;
-      return;
+    const base = level * PARTS * PART;
+    parts.copyWithin(base, at, at + PART);
+    let slots = 1;
+    // Split the part of the largest area that still splits, until the node's slots are full.
+    while (slots < WIDTH) {
+      let widest = -1;
+      let widestArea = -1;
+      for (let k = 0; k < slots; k++) {
+        const p = base + k * PART;
+        if (parts[p + P_SPLIT] === NO_SPLIT) continue;
+        const area = boxHalfArea(parts, p + P_BOX);
+        if (area > widestArea) {
+          widestArea = area;
+          widest = k;
+        }
+      }
+      if (widest < 0) break;
+      const p = base + widest * PART;
+      const spare = base + WIDTH * PART;
+      const second = base + slots * PART;
+      splitPart(parts, p, spare, second, boxes, order);
+      parts.copyWithin(p, spare, spare + PART);
+      decide(parts, p, boxes, scratch);
+      decide(parts, second, boxes, scratch);
+      slots++;
     }
-
-    const spreadX = nodeBoxes[own + 9] - nodeBoxes[own + 6];
-    const spreadY = nodeBoxes[own + 10] - nodeBoxes[own + 7];
-    const spreadZ = nodeBoxes[own + 11] - nodeBoxes[own + 8];
-    const axis = spreadX >= spreadY && spreadX >= spreadZ ? 0 : spreadY >= spreadZ ? 1 : 2;
-    const low = nodeBoxes[own + 6 + axis];
-    const spread = axis === 0 ? spreadX : axis === 1 ? spreadY : spreadZ;
-    // A small node gets as many buckets as triangles: more could not separate them better, and
-    // the buckets' own cost dominates the lowest levels. The bucket of a doubled centroid is the
-    // same expression when binning and when partitioning.
-    const bins = n < BIN_COUNT ? n : BIN_COUNT;
-    const scale = spread > 0 && spread < Infinity ? bins / spread : 0;
-    const child = (depth + 1) * 12;
-    let split = -1;
-    if (scale > 0) {
-      binTriangles(boxes, from, to, axis, low, scale, bins, binCounts, binBoxes);
-      split = bestSplit(bins, binCounts, binBoxes, rightCounts, rightBoxes, nodeBoxes, child, splitCost);
-      const bestCost = splitCost[0];
-      const area = halfArea(maxX - minX, maxY - minY, maxZ - minZ);
-      // A small node stays a leaf when testing its triangles costs no more than splitting it.
-      if (n <= MESH_LEAF_SIZE && (split < 0 || n <= TRAVERSAL_COST + bestCost / area)) split = -2;
-    } else if (n <= MESH_LEAF_SIZE) {
-      split = -2;
+    const children = level * WIDTH;
+    for (let k = 0; k < slots; k++) {
+      const p = base + k * PART;
+      childNodes[children + k] = parts[p + P_SPLIT] === NO_SPLIT ? -1 : build(p, level + 1);
     }
-    if (split === -2) {
-      nodes[at + NodeField.Next] = from;
-      nodes[at + NodeField.Kind] = n;
-      return;
+    const w = node * NODE_WORDS;
+    for (let k = 0; k < WIDTH; k++) {
+      const p = base + k * PART;
+      if (k >= slots) {
+        floats[w + MIN_X + k] = floats[w + MIN_Y + k] = floats[w + MIN_Z + k] = Infinity;
+        floats[w + MAX_X + k] = floats[w + MAX_Y + k] = floats[w + MAX_Z + k] = -Infinity;
+        words[w + CHILD + k] = 0;
+        words[w + COUNT + k] = 0;
+        continue;
+      }
+      floats[w + MIN_X + k] = stepDown(parts[p + P_BOX]);
+      floats[w + MIN_Y + k] = stepDown(parts[p + P_BOX + 1]);
+      floats[w + MIN_Z + k] = stepDown(parts[p + P_BOX + 2]);
+      floats[w + MAX_X + k] = stepUp(parts[p + P_BOX + 3]);
+      floats[w + MAX_Y + k] = stepUp(parts[p + P_BOX + 4]);
+      floats[w + MAX_Z + k] = stepUp(parts[p + P_BOX + 5]);
+      if (childNodes[children + k] >= 0) {
+        words[w + CHILD + k] = childNodes[children + k];
+        words[w + COUNT + k] = INNER;
+      } else {
+        words[w + CHILD + k] = parts[p + P_FROM];
+        words[w + COUNT + k] = parts[p + P_TO] - parts[p + P_FROM];
+      }
     }
-
-    let middle: number;
-    const second = depth * 12;
-    if (split >= 0) {
-      middle = partitionTriangles(boxes, order, from, to, axis, low, scale, bins, split, nodeBoxes, child + 6, secondBoxes, second + 6);
-      const r = split * 6;
-      for (let k = 0; k < 6; k++) secondBoxes[second + k] = rightBoxes[r + k];
-    } else {
-      // Every centroid in one place (or no finite spread): halves by position, which ends the recursion.
-      middle = (from + to) >> 1;
-      scanBoxes(from, middle, nodeBoxes, child);
-      scanBoxes(middle, to, secondBoxes, second);
-    }
-    nodes[at + NodeField.Kind] = -1 - axis;
-    build(from, middle, depth + 1);
-    nodes[at + NodeField.Next] = nodeCount;
-    for (let k = 0; k < 12; k++) nodeBoxes[child + k] = secondBoxes[second + k];
-    build(middle, to, depth + 1);
+    return node;
   };
 
   const triangles = new Int32Array(count * 3);
-  const bounds = new Float64Array(6);
   if (count > 0) {
-    scanBoxes(0, count, nodeBoxes, 0);
-    build(0, count, 0);
+    // The root's part: every triangle.
+    const root = (MAX_MESH_DEPTH + 1) * PARTS * PART - PART * PARTS;
+    scanBoxes(boxes, 0, count, parts, root);
+    parts[root + P_FROM] = 0;
+    parts[root + P_TO] = count;
+    parts[root + P_DEPTH] = 0;
+    // Too few to split, the root holds one leaf.
+    decide(parts, root, boxes, scratch);
+    build(root, 0);
     for (let k = 0; k < count; k++) {
       const t = order[k] * 3;
       triangles[k * 3] = source[t];
       triangles[k * 3 + 1] = source[t + 1];
       triangles[k * 3 + 2] = source[t + 2];
     }
-    for (let k = 0; k < 6; k++) bounds[k] = nodes[k];
   }
-  return { nodes: nodes.subarray(0, nodeCount * NODE_STRIDE), nodeCount, triangles, bounds };
+  return { nodes: words.buffer.slice(0, nodeCount * MESH_NODE_BYTES), nodeCount, triangles, bounds };
+}
+
+interface BuildScratch {
+  readonly binCounts: Int32Array;
+  readonly binBoxes: Float64Array;
+  readonly rightBoxes: Float64Array;
+  readonly rightCounts: Int32Array;
+}
+
+/**
+ * Writes each triangle's box, rounded to the nearest f32, and the identity order; writes the mesh's
+ * f64 box into `bounds` and returns its largest coordinate's magnitude.
+ */
+function triangleBoxes(positions: Float64Array, source: Uint32Array, count: number, boxes: Float32Array, order: Int32Array, bounds: Float64Array): number {
+  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
+  for (let i = 0; i < count; i++) {
+    order[i] = i;
+    const a = source[i * 3] * 3, b = source[i * 3 + 1] * 3, c = source[i * 3 + 2] * 3;
+    const o = i * 6;
+    for (let axis = 0; axis < 3; axis++) {
+      const pa = positions[a + axis], pb = positions[b + axis], pc = positions[c + axis];
+      boxes[o + axis] = pa < pb ? (pa < pc ? pa : pc) : pb < pc ? pb : pc;
+      boxes[o + 3 + axis] = pa > pb ? (pa > pc ? pa : pc) : pb > pc ? pb : pc;
+    }
+    const ax = positions[a], ay = positions[a + 1], az = positions[a + 2];
+    const bx = positions[b], by = positions[b + 1], bz = positions[b + 2];
+    const cx = positions[c], cy = positions[c + 1], cz = positions[c + 2];
+    if (ax < x0) x0 = ax; if (bx < x0) x0 = bx; if (cx < x0) x0 = cx;
+    if (ay < y0) y0 = ay; if (by < y0) y0 = by; if (cy < y0) y0 = cy;
+    if (az < z0) z0 = az; if (bz < z0) z0 = bz; if (cz < z0) z0 = cz;
+    if (ax > x1) x1 = ax; if (bx > x1) x1 = bx; if (cx > x1) x1 = cx;
+    if (ay > y1) y1 = ay; if (by > y1) y1 = by; if (cy > y1) y1 = cy;
+    if (az > z1) z1 = az; if (bz > z1) z1 = bz; if (cz > z1) z1 = cz;
+  }
+  bounds[0] = x0; bounds[1] = y0; bounds[2] = z0; bounds[3] = x1; bounds[4] = y1; bounds[5] = z1;
+  let largest = 0;
+  for (let k = 0; k < 6; k++) if (Math.abs(bounds[k]) > largest) largest = Math.abs(bounds[k]);
+  return count > 0 ? largest : 0;
+}
+
+/** Writes the box and doubled-centroid box of positions [from, to) into `out[at..at + 12)`. */
+function scanBoxes(boxes: Float32Array, from: number, to: number, out: Float64Array, at: number): void {
+  for (let k = 0; k < 6; k++) out[at + k] = out[at + 6 + k] = k < 3 ? Infinity : -Infinity;
+  for (let i = from; i < to; i++) {
+    for (let k = 0; k < 3; k++) {
+      const min = boxes[i * 6 + k], max = boxes[i * 6 + 3 + k], centre = min + max;
+      if (min < out[at + k]) out[at + k] = min;
+      if (max > out[at + 3 + k]) out[at + 3 + k] = max;
+      if (centre < out[at + 6 + k]) out[at + 6 + k] = centre;
+      if (centre > out[at + 9 + k]) out[at + 9 + k] = centre;
+    }
+  }
+}
+
+/** Half the surface area of the box at `box[at..at + 6)` (the SAH compares areas, so the factor 2 is dropped). */
+function boxHalfArea(box: Float64Array, at: number): number {
+  return halfArea(box[at + 3] - box[at], box[at + 4] - box[at + 1], box[at + 5] - box[at + 2]);
+}
+
+/**
+ * Chooses the part at `parts[p]`'s split: a leaf when it is small enough that testing its
+ * triangles costs no more than splitting them (or at the depth bound), else the SAH's bucket, or
+ * halves by position when the centroids do not spread.
+ */
+function decide(parts: Float64Array, p: number, boxes: Float32Array, scratch: BuildScratch): void {
+  const from = parts[p + P_FROM] | 0, to = parts[p + P_TO] | 0;
+  const n = to - from;
+  if (n <= 1 || parts[p + P_DEPTH] >= SPLIT_DEPTH_LIMIT) {
+    parts[p + P_SPLIT] = NO_SPLIT;
+    return;
+  }
+  const c = p + P_CENTRES;
+  const spreadX = parts[c + 3] - parts[c], spreadY = parts[c + 4] - parts[c + 1], spreadZ = parts[c + 5] - parts[c + 2];
+  const axis = spreadX >= spreadY && spreadX >= spreadZ ? 0 : spreadY >= spreadZ ? 1 : 2;
+  const low = parts[c + axis];
+  const spread = axis === 0 ? spreadX : axis === 1 ? spreadY : spreadZ;
+  // A small part gets as many buckets as triangles: more could not separate them better, and the
+  // buckets' own cost dominates the lowest levels. The bucket of a doubled centroid is the same
+  // expression when binning and when partitioning.
+  const bins = (n < BIN_COUNT ? n : BIN_COUNT) | 0;
+  const scale = spread > 0 && spread < Infinity ? bins / spread : 0;
+  parts[p + P_AXIS] = axis;
+  parts[p + P_LOW] = low;
+  parts[p + P_SCALE] = scale;
+  parts[p + P_BINS] = bins;
+  if (scale > 0) {
+    binTriangles(boxes, from, to, axis, low, scale, bins, scratch.binCounts, scratch.binBoxes);
+    const cost = bestSplit(bins, scratch, parts, p + P_FIRST_BOX);
+    const split = cost.split;
+    if (n <= MESH_LEAF_SIZE && (split < 0 || n <= TRAVERSAL_COST + cost.cost / boxHalfArea(parts, p + P_BOX))) {
+      parts[p + P_SPLIT] = NO_SPLIT;
+      return;
+    }
+    parts[p + P_SPLIT] = split < 0 ? MEDIAN_SPLIT : split;
+    if (split >= 0) for (let k = 0; k < 6; k++) parts[p + P_SECOND_BOX + k] = scratch.rightBoxes[split * 6 + k];
+    return;
+  }
+  parts[p + P_SPLIT] = n <= MESH_LEAF_SIZE ? NO_SPLIT : MEDIAN_SPLIT;
+}
+
+/** Splits the part at `parts[p]` as `decide` chose, into the parts at `first` and `second` (undecided). */
+function splitPart(parts: Float64Array, p: number, first: number, second: number, boxes: Float32Array, order: Int32Array): void {
+  const from = parts[p + P_FROM] | 0, to = parts[p + P_TO] | 0;
+  const split = parts[p + P_SPLIT] | 0;
+  let middle: number;
+  if (split >= 0) {
+    middle = partitionTriangles(
+      boxes, order, from, to, parts[p + P_AXIS] | 0, parts[p + P_LOW], parts[p + P_SCALE], parts[p + P_BINS] | 0, split,
+      parts, first + P_CENTRES, second + P_CENTRES,
+    );
+    for (let k = 0; k < 6; k++) {
+      parts[first + P_BOX + k] = parts[p + P_FIRST_BOX + k];
+      parts[second + P_BOX + k] = parts[p + P_SECOND_BOX + k];
+    }
+  } else {
+    // Every centroid in one place (or no finite spread): halves by position, which ends the recursion.
+    middle = (from + to) >> 1;
+    scanBoxes(boxes, from, middle, parts, first);
+    scanBoxes(boxes, middle, to, parts, second);
+  }
+  const depth = parts[p + P_DEPTH] + 1;
+  parts[first + P_FROM] = from;
+  parts[first + P_TO] = middle;
+  parts[first + P_DEPTH] = depth;
+  parts[second + P_FROM] = middle;
+  parts[second + P_TO] = to;
+  parts[second + P_DEPTH] = depth;
 }
 
 /**
  * Counts the triangles at positions [from, to) into `bins` buckets by their doubled centroid on
  * `axis`, and takes each bucket's box. (Hot loops live in functions of their own, where the
- * arrays are locals the compiler keeps in registers, not variables of a closure.)
+ * arrays are locals the compiler keeps in registers.)
  */
 function binTriangles(
-  boxes: Float64Array, from: number, to: number, axis: number, low: number, scale: number, bins: number,
+  boxes: Float32Array, from: number, to: number, axis: number, low: number, scale: number, bins: number,
   binCounts: Int32Array, binBoxes: Float64Array,
 ): void {
   for (let b = 0; b < bins; b++) {
@@ -227,17 +390,16 @@ function binTriangles(
   }
 }
 
+/** What `bestSplit` found: the bucket to split after (−1 when every triangle fell in one) and its SAH cost. */
+const found = { split: -1, cost: Infinity };
+
 /**
- * The split of the SAH's least cost among the `bins` buckets' (after bucket b, for the b it
- * returns, or −1 when every triangle fell in one bucket): writes its cost into `cost[0]` and the
- * box of the buckets before it into `leftBox[leftAt..leftAt + 6)`. `rightCounts` and `rightBoxes`
- * are scratch.
+ * The split of the SAH's least cost among the `bins` buckets' (after bucket b), with the box of
+ * the buckets before it written into `leftBox[leftAt..leftAt + 6)`; `scratch.rightCounts` and
+ * `scratch.rightBoxes` hold, for a split after bucket b, the count and box of buckets (b, bins).
  */
-function bestSplit(
-  bins: number, binCounts: Int32Array, binBoxes: Float64Array, rightCounts: Int32Array, rightBoxes: Float64Array,
-  leftBox: Float64Array, leftAt: number, cost: Float64Array,
-): number {
-  // Sweep from the right: the box and count of buckets (b, bins) for a split after bucket b.
+function bestSplit(bins: number, scratch: BuildScratch, leftBox: Float64Array, leftAt: number): typeof found {
+  const { binCounts, binBoxes, rightCounts, rightBoxes } = scratch;
   let rx0 = Infinity, ry0 = Infinity, rz0 = Infinity, rx1 = -Infinity, ry1 = -Infinity, rz1 = -Infinity;
   let right = 0;
   for (let b = bins - 1; b > 0; b--) {
@@ -279,18 +441,19 @@ function bestSplit(
       leftBox[leftAt + 3] = lx1; leftBox[leftAt + 4] = ly1; leftBox[leftAt + 5] = lz1;
     }
   }
-  cost[0] = bestCost;
-  return split;
+  found.split = split;
+  found.cost = bestCost;
+  return found;
 }
 
 /**
  * Moves the triangles at positions [from, to) whose bucket is at most `split` before the others
  * (their boxes and indices together), writing the doubled-centroid box of the first side and of
- * the second into `first[firstAt..]` and `second[secondAt..]` (6 each). Returns where the second side starts.
+ * the second into `out[firstAt..]` and `out[secondAt..]` (6 each). Returns where the second side starts.
  */
 function partitionTriangles(
-  boxes: Float64Array, order: Int32Array, from: number, to: number, axis: number, low: number, scale: number, bins: number,
-  split: number, first: Float64Array, firstAt: number, second: Float64Array, secondAt: number,
+  boxes: Float32Array, order: Int32Array, from: number, to: number, axis: number, low: number, scale: number, bins: number,
+  split: number, out: Float64Array, firstAt: number, secondAt: number,
 ): number {
   let lcx0 = Infinity, lcy0 = Infinity, lcz0 = Infinity, lcx1 = -Infinity, lcy1 = -Infinity, lcz1 = -Infinity;
   let rcx0 = Infinity, rcy0 = Infinity, rcz0 = Infinity, rcx1 = -Infinity, rcy1 = -Infinity, rcz1 = -Infinity;
@@ -328,14 +491,14 @@ function partitionTriangles(
     order[j] = swap;
     j--;
   }
-  first[firstAt] = lcx0; first[firstAt + 1] = lcy0; first[firstAt + 2] = lcz0;
-  first[firstAt + 3] = lcx1; first[firstAt + 4] = lcy1; first[firstAt + 5] = lcz1;
-  second[secondAt] = rcx0; second[secondAt + 1] = rcy0; second[secondAt + 2] = rcz0;
-  second[secondAt + 3] = rcx1; second[secondAt + 4] = rcy1; second[secondAt + 5] = rcz1;
+  out[firstAt] = lcx0; out[firstAt + 1] = lcy0; out[firstAt + 2] = lcz0;
+  out[firstAt + 3] = lcx1; out[firstAt + 4] = lcy1; out[firstAt + 5] = lcz1;
+  out[secondAt] = rcx0; out[secondAt + 1] = rcy0; out[secondAt + 2] = rcz0;
+  out[secondAt + 3] = rcx1; out[secondAt + 4] = rcy1; out[secondAt + 5] = rcz1;
   return i;
 }
 
-/** Half the surface area of a box of these sides (the SAH compares areas, so the factor 2 is dropped). */
+/** Half the surface area of a box of these sides. */
 function halfArea(x: number, y: number, z: number): number {
   return x * y + y * z + z * x;
 }

@@ -4,10 +4,10 @@
  */
 
 import type { Scene, SceneItems, TriangleMesh } from '../../scene-lang/index.ts';
-import { MESH_STRIDE, MeshField, NODE_STRIDE, ShapeTag } from '../layout.ts';
+import { MESH_NODE_BYTES, MESH_STRIDE, MeshField, ShapeTag } from '../layout.ts';
 import { TAG_OF_SHAPE_INDEX } from './item-shape.ts';
 import { meshHierarchy, type MeshHierarchy } from './mesh-bvh.ts';
-import { align8, type SceneViews } from './packed-scene.ts';
+import { align16, align8, type SceneViews } from './packed-scene.ts';
 
 /**
  * The scene's meshes as packed: each one's hierarchy (built once per `TriangleMesh`, see
@@ -45,9 +45,11 @@ export function planMeshes(scene: Scene): MeshPlan {
     const hierarchy = hierarchies[k];
     const vertexCount = mesh.positions.length / 3;
     const r = k * MESH_STRIDE;
+    // The nodes on a 16-byte boundary (the section starts on one), where the kernel's vector loads are aligned.
+    at = align16(at);
     records[r + MeshField.NodeCount] = hierarchy.nodeCount;
     records[r + MeshField.NodesAt] = at;
-    at += hierarchy.nodeCount * NODE_STRIDE * 8;
+    at += hierarchy.nodeCount * MESH_NODE_BYTES;
     records[r + MeshField.VertexCount] = vertexCount;
     records[r + MeshField.VerticesAt] = at;
     at += vertexCount * 3 * 8;
@@ -72,7 +74,7 @@ export function writeMeshes(views: SceneViews, plan: MeshPlan): void {
   plan.meshes.forEach((mesh, k) => {
     const r = k * MESH_STRIDE;
     const records = plan.records;
-    numbers.set(plan.hierarchies[k].nodes, records[r + MeshField.NodesAt] / 8);
+    data.set(new Uint8Array(plan.hierarchies[k].nodes), records[r + MeshField.NodesAt]);
     const vertexCount = records[r + MeshField.VertexCount];
     numbers.set(mesh.positions.subarray(0, vertexCount * 3), records[r + MeshField.VerticesAt] / 8);
     if (plan.withNormals[k]) numbers.set(mesh.normals.subarray(0, vertexCount * 3), records[r + MeshField.NormalsAt] / 8);

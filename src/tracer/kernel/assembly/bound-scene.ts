@@ -7,7 +7,7 @@
  * `src/tracer/layout.ts` defines, imported from that very file.
  */
 
-import { HEADER_FIELDS, Header, ITEM_STRIDE, LIGHT_STRIDE, MAX_BVH_DEPTH, MEDIUM_STACK_DEPTH, MESH_STRIDE, NODE_STRIDE, PAIR_STRIDE, REFINE_TILE_SIDE, SamplingTag, TEXTURE_STRIDE } from '../../layout';
+import { HEADER_FIELDS, Header, ITEM_STRIDE, LIGHT_STRIDE, MAX_BVH_DEPTH, MAX_MESH_DEPTH, MEDIUM_STACK_DEPTH, MESH_STRIDE, NODE_STRIDE, PAIR_STRIDE, REFINE_TILE_SIDE, SamplingTag, TEXTURE_STRIDE } from '../../layout';
 
 export const ITEM_BYTES: usize = ITEM_STRIDE << 3;
 export const LIGHT_BYTES: usize = LIGHT_STRIDE << 3;
@@ -15,8 +15,15 @@ export const NODE_BYTES: usize = NODE_STRIDE << 3;
 export const TEXTURE_BYTES: usize = TEXTURE_STRIDE << 3;
 export const PAIR_BYTES: usize = PAIR_STRIDE << 3;
 export const MESH_BYTES: usize = MESH_STRIDE << 3;
-/** Bytes of one hierarchy walk's stack (the scene's, then a mesh's), the start of a worker's scratch area. */
+/** Bytes of the scene hierarchy walk's stack, the start of a worker's scratch area. */
 export const STACK_BYTES: usize = MAX_BVH_DEPTH * 2 * 4;
+/**
+ * Bytes of a mesh entry on a mesh hierarchy walk's stack: a slot's child and count (i32 each) and
+ * the distance its box is entered at (f32), and a word to keep entries 16 bytes.
+ */
+export const MESH_ENTRY_BYTES: usize = 16;
+/** Bytes of a mesh hierarchy walk's stack (walked inside a leaf of the scene's): 3 entries a level, and the root. */
+export const MESH_STACK_BYTES: usize = (3 * MAX_MESH_DEPTH + 4) * MESH_ENTRY_BYTES;
 /** Bytes of the medium stack that follows it: an item address (u32) per refracting item a ray is inside. */
 export const MEDIUM_BYTES: usize = MEDIUM_STACK_DEPTH * 4;
 /** Bytes of the refine pass's centre colours: a tile and its one-sample border, RGB. */
@@ -136,7 +143,7 @@ export function bind(scene: usize, scratch: usize): void {
   samplingThreshold = f64At(h, Header.SamplingThreshold);
   bvhStack = scratch;
   meshStack = scratch + STACK_BYTES;
-  mediumStack = meshStack + STACK_BYTES;
+  mediumStack = meshStack + MESH_STACK_BYTES;
   centres = mediumStack + MEDIUM_BYTES;
   lastBlocker = centres + CENTRES_BYTES;
   for (let i = 0; i < lightCount; i++) store<usize>(lastBlocker + (<usize>i << 2), 0);
@@ -144,7 +151,7 @@ export function bind(scene: usize, scratch: usize): void {
 
 /** Bytes of scratch a worker needs for a scene of `lightCount` lights. */
 export function scratchBytes(lights: i32): usize {
-  return 2 * STACK_BYTES + MEDIUM_BYTES + CENTRES_BYTES + (<usize>lights << 2);
+  return STACK_BYTES + MESH_STACK_BYTES + MEDIUM_BYTES + CENTRES_BYTES + (<usize>lights << 2);
 }
 
 /** Numbers in the header, for a host's check that it and the kernel agree on the layout. */

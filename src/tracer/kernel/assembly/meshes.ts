@@ -4,8 +4,8 @@
  * its kept hit. `docs/architecture.md` (Triangle meshes) says why each step is as it is.
  */
 
-import { ItemField, MatrixField, MeshField, NodeField, ShapeTag, TRIANGLE_BYTES, VERTEX_BYTES } from '../../layout';
-import { MESH_BYTES, NODE_BYTES, f64At, meshData, meshStack, meshes } from './bound-scene';
+import { ItemField, MESH_INNER_CHILD, MESH_NODE_BYTES, MESH_NODE_WIDTH, MatrixField, MeshField, MeshNodeField, ShapeTag, TRIANGLE_BYTES, VERTEX_BYTES } from '../../layout';
+import { MESH_BYTES, MESH_ENTRY_BYTES, f64At, meshData, meshStack, meshes } from './bound-scene';
 import * as query from './query';
 import { setUnitNormal } from './query';
 import * as surface from './surface';
@@ -17,6 +17,41 @@ import { textureShowsHole } from './surface';
  * with the normal is the outward one refraction tells entering from leaving by.
  */
 export let facing: f64 = 1;
+
+/** 1 + 2⁻²⁰: what the f32 slab test widens its leave distance by, to cover its own rounding. */
+const SLAB_WIDENING: f32 = 1.00000095367431640625;
+/** The largest finite f32 and the least normal one, as f64. */
+const F32_LARGEST: f64 = 3.4028234663852886e38;
+const F32_LEAST_NORMAL: f64 = 1.1754943508222875e-38;
+
+/** The greatest f32 at most x (x not NaN). */
+// @ts-ignore: decorator
+@inline function f32Below(x: f64): f32 {
+  const f = <f32>x;
+  if (<f64>f <= x) return f;
+  const bits = reinterpret<i32>(f);
+  // One step towards −∞: from a positive f32 its bits less one, from a negative its bits plus one, from zero the least negative.
+  return f == 0 ? reinterpret<f32>(0x80000001) : reinterpret<f32>(f > 0 ? bits - 1 : bits + 1);
+}
+
+/** The least f32 at least x (x not NaN). */
+// @ts-ignore: decorator
+@inline function f32Above(x: f64): f32 {
+  const f = <f32>x;
+  if (<f64>f >= x) return f;
+  const bits = reinterpret<i32>(f);
+  return f == 0 ? reinterpret<f32>(1) : reinterpret<f32>(f > 0 ? bits + 1 : bits - 1);
+}
+
+/**
+ * The f32 of the reciprocal r = 1/v, to a relative half unit, or NaN where it would not be (out
+ * of f32's normal range), which leaves its axis out of the slab test; an exactly zero v keeps ±∞.
+ */
+// @ts-ignore: decorator
+@inline function f32Reciprocal(v: f64, r: f64): f32 {
+  const size = Math.abs(r);
+  return v == 0 || (size <= F32_LARGEST && size >= F32_LEAST_NORMAL) ? <f32>r : <f32>NaN;
+}
 
 /**
  * Whether mesh item `at` has a triangle hit that counts, the nearest one's distance (any one's,
@@ -65,98 +100,169 @@ export function intersectMesh(at: usize): bool {
   let bestTriangle: i32 = -1;
   let bestU: f64 = 0, bestV: f64 = 0, bestW: f64 = 0, bestDet: f64 = 1;
 
+  // The slab tests are f32, four children at once (`MeshNodeField`). They only cull, so they must
+  // keep every box the f64 ray truly enters before bestT. Each slab distance is taken from the
+  // ray's origin rounded to the f32 on the side that can only bring the slab nearer (its near
+  // plane) or farther (its far plane), so each is a bound before rounding; the reciprocal's, the
+  // subtraction's and the product's rounding (3 units of 2⁻²⁴ at most, relative) are then covered
+  // by widening the leave distance by 2⁻²⁰ before it is compared. A NaN (0·∞, a ray in a slab's
+  // plane) leaves its axis out: `pmax(acc, t)` is `acc < t ? t : acc` and keeps acc, which only
+  // culls less. A reciprocal outside f32's normal range is made NaN so (only an exactly zero
+  // component keeps its ∞). Distances below 2⁻¹²⁶ are not covered: no hit lies that close.
   const ix = 1 / vx, iy = 1 / vy, iz = 1 / vz;
-  // The x and y slabs in the two lanes of f64x2 vectors (a node's min x, y and max x, y are
-  // adjacent), with the tracer's arithmetic lane by lane: pmin(a, b) is `b < a ? b : a` and
-  // pmax(a, b) is `a < b ? b : a`, the very comparisons of its swaps and updates. Built without
-  // SIMD (`ASC_FEATURE_SIMD` is a compile-time constant: the other branch is not compiled), each
-  // lane is written out with those comparisons, in scalar instructions.
-  const lowerFirstX = vx >= 0, lowerFirstY = vy >= 0, lowerFirstZ = vz >= 0;
-  const stack = meshStack;
-  store<i32>(stack, 0);
-  let top: usize = 1;
-  while (top > 0) {
-    top--;
-    const node = load<i32>(stack + (top << 2));
-    const n = nodes + <usize>node * NODE_BYTES;
-    let enterX: f64, enterY: f64, leaveX: f64, leaveY: f64;
-    if (ASC_FEATURE_SIMD) {
-      // Made here, not before the loop: a vector local cannot outlive the branch the scalar build
-      // drops (measured against vectors made before the loop: no difference beyond a shared
-      // machine's noise, 39–61 ms against 48–61 ms best of 15 on four mesh scenes).
-      const originXY = f64x2.replace_lane(f64x2.splat(px), 1, py);
-      const inverseXY = f64x2.replace_lane(f64x2.splat(ix), 1, iy);
-      const zero = f64x2.splat(0);
-      const near = f64x2.mul(f64x2.sub(v128.load(n, NodeField.Min << 3, 8), originXY), inverseXY);
-      const far = f64x2.mul(f64x2.sub(v128.load(n, NodeField.Max << 3, 8), originXY), inverseXY);
-      // Per lane: t1, t2 swapped into order, then `enter` raised to t1 and `leave` lowered to t2.
-      const enters = f64x2.pmax(zero, f64x2.pmin(near, far));
-      const leaves = f64x2.pmin(f64x2.splat(bestT), f64x2.pmax(far, near));
-      enterX = f64x2.extract_lane(enters, 0); enterY = f64x2.extract_lane(enters, 1);
-      leaveX = f64x2.extract_lane(leaves, 0); leaveY = f64x2.extract_lane(leaves, 1);
+  const fx = f32Reciprocal(vx, ix), fy = f32Reciprocal(vy, iy), fz = f32Reciprocal(vz, iz);
+  const ascendX = ix >= 0, ascendY = iy >= 0, ascendZ = iz >= 0;
+  const nearX: usize = ascendX ? MeshNodeField.MinX << 2 : MeshNodeField.MaxX << 2;
+  const farX: usize = ascendX ? MeshNodeField.MaxX << 2 : MeshNodeField.MinX << 2;
+  const nearY: usize = ascendY ? MeshNodeField.MinY << 2 : MeshNodeField.MaxY << 2;
+  const farY: usize = ascendY ? MeshNodeField.MaxY << 2 : MeshNodeField.MinY << 2;
+  const nearZ: usize = ascendZ ? MeshNodeField.MinZ << 2 : MeshNodeField.MaxZ << 2;
+  const farZ: usize = ascendZ ? MeshNodeField.MaxZ << 2 : MeshNodeField.MinZ << 2;
+  const nearOX = ascendX ? f32Above(px) : f32Below(px), farOX = ascendX ? f32Below(px) : f32Above(px);
+  const nearOY = ascendY ? f32Above(py) : f32Below(py), farOY = ascendY ? f32Below(py) : f32Above(py);
+  const nearOZ = ascendZ ? f32Above(pz) : f32Below(pz), farOZ = ascendZ ? f32Below(pz) : f32Above(pz);
+  // bestT rounded up, and widened as above for the enter distances kept on the stack.
+  let reach = f32Above(bestT);
+  let reachWide: f32 = reach * SLAB_WIDENING;
+  // The four enter distances of the node just tested, then the stack's entries (`MESH_ENTRY_BYTES`).
+  const enters = meshStack;
+  const entries = meshStack + MESH_ENTRY_BYTES;
+  let top: usize = 0;
+  // The slot being visited: the root node first.
+  let child: i32 = 0;
+  let count: i32 = MESH_INNER_CHILD;
+  while (true) {
+    if (count == MESH_INNER_CHILD) {
+      const n = nodes + <usize>child * MESH_NODE_BYTES;
+      let mask: i32 = 0;
+      if (ASC_FEATURE_SIMD) {
+        // Made here, not before the loop: a vector local cannot outlive the branch the scalar build drops.
+        const enterX = f32x4.mul(f32x4.sub(v128.load(n + nearX), f32x4.splat(nearOX)), f32x4.splat(fx));
+        const enterY = f32x4.mul(f32x4.sub(v128.load(n + nearY), f32x4.splat(nearOY)), f32x4.splat(fy));
+        const enterZ = f32x4.mul(f32x4.sub(v128.load(n + nearZ), f32x4.splat(nearOZ)), f32x4.splat(fz));
+        const leaveX = f32x4.mul(f32x4.sub(v128.load(n + farX), f32x4.splat(farOX)), f32x4.splat(fx));
+        const leaveY = f32x4.mul(f32x4.sub(v128.load(n + farY), f32x4.splat(farOY)), f32x4.splat(fy));
+        const leaveZ = f32x4.mul(f32x4.sub(v128.load(n + farZ), f32x4.splat(farOZ)), f32x4.splat(fz));
+        const enter = f32x4.pmax(f32x4.pmax(f32x4.pmax(f32x4.splat(0), enterX), enterY), enterZ);
+        const leave = f32x4.pmin(f32x4.pmin(f32x4.pmin(f32x4.splat(reach), leaveX), leaveY), leaveZ);
+        v128.store(enters, enter);
+        mask = i32x4.bitmask(f32x4.le(enter, f32x4.mul(leave, f32x4.splat(SLAB_WIDENING))));
+      } else {
+        // The same arithmetic slot by slot: pmax(acc, t) is `acc < t ? t : acc`, pmin(acc, t) is `t < acc ? t : acc`.
+        for (let k: usize = 0; k < <usize>MESH_NODE_WIDTH; k++) {
+          const s = n + (k << 2);
+          const enterX: f32 = (load<f32>(s + nearX) - nearOX) * fx;
+          const enterY: f32 = (load<f32>(s + nearY) - nearOY) * fy;
+          const enterZ: f32 = (load<f32>(s + nearZ) - nearOZ) * fz;
+          const leaveX: f32 = (load<f32>(s + farX) - farOX) * fx;
+          const leaveY: f32 = (load<f32>(s + farY) - farOY) * fy;
+          const leaveZ: f32 = (load<f32>(s + farZ) - farOZ) * fz;
+          let enter: f32 = 0;
+          enter = enter < enterX ? enterX : enter;
+          enter = enter < enterY ? enterY : enter;
+          enter = enter < enterZ ? enterZ : enter;
+          let leave: f32 = reach;
+          leave = leaveX < leave ? leaveX : leave;
+          leave = leaveY < leave ? leaveY : leave;
+          leave = leaveZ < leave ? leaveZ : leave;
+          store<f32>(enters + (k << 2), enter);
+          if (enter <= leave * SLAB_WIDENING) mask |= 1 << <i32>k;
+        }
+      }
+      if (mask != 0) {
+        const slots = n + (<usize>MeshNodeField.Child << 2);
+        const counts = n + (<usize>MeshNodeField.Count << 2);
+        if ((mask & (mask - 1)) == 0) {
+          // One child entered: straight into it.
+          const k = <usize>ctz<i32>(mask) << 2;
+          child = load<i32>(slots + k);
+          count = load<i32>(counts + k);
+          continue;
+        }
+        // Several: onto the stack, sorted so that the nearest is on top, then into that one.
+        const first = top;
+        let left = mask;
+        while (left != 0) {
+          const k = <usize>ctz<i32>(left) << 2;
+          left &= left - 1;
+          const enter = load<f32>(enters + k);
+          let j = top;
+          while (j > first && load<f32>(entries + ((j - 1) << 4), 8) < enter) {
+            const from = entries + ((j - 1) << 4);
+            store<i32>(from, load<i32>(from), MESH_ENTRY_BYTES);
+            store<i32>(from, load<i32>(from, 4), MESH_ENTRY_BYTES + 4);
+            store<f32>(from, load<f32>(from, 8), MESH_ENTRY_BYTES + 8);
+            j--;
+          }
+          const entry = entries + (j << 4);
+          store<i32>(entry, load<i32>(slots + k));
+          store<i32>(entry, load<i32>(counts + k), 4);
+          store<f32>(entry, enter, 8);
+          top++;
+        }
+        top--;
+        const nearest = entries + (top << 4);
+        child = load<i32>(nearest);
+        count = load<i32>(nearest, 4);
+        continue;
+      }
     } else {
-      const nearX = (f64At(n, NodeField.Min) - px) * ix, farX = (f64At(n, NodeField.Max) - px) * ix;
-      const nearY = (f64At(n, NodeField.Min + 1) - py) * iy, farY = (f64At(n, NodeField.Max + 1) - py) * iy;
-      // pmin(near, far), pmax(0, that); pmax(far, near), pmin(bestT, that): lane by lane.
-      const lowX = farX < nearX ? farX : nearX, lowY = farY < nearY ? farY : nearY;
-      const highX = farX < nearX ? nearX : farX, highY = farY < nearY ? nearY : farY;
-      enterX = 0 < lowX ? lowX : 0; enterY = 0 < lowY ? lowY : 0;
-      leaveX = highX < bestT ? highX : bestT; leaveY = highY < bestT ? highY : bestT;
-    }
-    let enter = enterY > enterX ? enterY : enterX;
-    let leave = leaveY < leaveX ? leaveY : leaveX;
-    let t1 = (f64At(n, NodeField.Min + 2) - pz) * iz, t2 = (f64At(n, NodeField.Max + 2) - pz) * iz;
-    if (t1 > t2) { const swap = t1; t1 = t2; t2 = swap; }
-    if (t1 > enter) enter = t1;
-    if (t2 < leave) leave = t2;
-    if (enter > leave) continue;
-    const kind = <i32>f64At(n, NodeField.Kind);
-    const next = <i32>f64At(n, NodeField.Next);
-    if (kind < 0) {
-      const axis = -1 - kind;
-      const lowerFirst = axis == 0 ? lowerFirstX : axis == 1 ? lowerFirstY : lowerFirstZ;
-      store<i32>(stack + (top << 2), lowerFirst ? next : node + 1);
-      store<i32>(stack + ((top + 1) << 2), lowerFirst ? node + 1 : next);
-      top += 2;
-      continue;
-    }
-    for (let triangle = next; triangle < next + kind; triangle++) {
-      const corners = triangles + <usize>triangle * TRIANGLE_BYTES;
-      const va = vertices + <usize>load<i32>(corners) * VERTEX_BYTES;
-      const vb = vertices + <usize>load<i32>(corners, 4) * VERTEX_BYTES;
-      const vc = vertices + <usize>load<i32>(corners, 8) * VERTEX_BYTES;
-      const aKz = load<f64>(va + bz) - okz, bKz = load<f64>(vb + bz) - okz, cKz = load<f64>(vc + bz) - okz;
-      const aX = load<f64>(va + bx) - okx - shearX * aKz, aY = load<f64>(va + by) - oky - shearY * aKz;
-      const bX = load<f64>(vb + bx) - okx - shearX * bKz, bY = load<f64>(vb + by) - oky - shearY * bKz;
-      const cX = load<f64>(vc + bx) - okx - shearX * cKz, cY = load<f64>(vc + by) - oky - shearY * cKz;
-      const u = cX * bY - cY * bX;
-      const v = aX * cY - aY * cX;
-      const w = bX * aY - bY * aX;
-      if ((u < 0 || v < 0 || w < 0) && (u > 0 || v > 0 || w > 0)) continue;
-      const det = u + v + w;
-      if (det == 0) continue;
-      const t = (u * (shearZ * aKz) + v * (shearZ * bKz) + w * (shearZ * cKz)) / det;
-      if (!(t > 0 && (t < bestT || (t == bestT && (bestTriangle < 0 ? tieItem : triangle < bestTriangle))))) continue;
-      if (axes != 0) {
-        const x = px + t * vx, y = py + t * vy, z = pz + t * vz;
-        if ((axes & 1) != 0 && (x < f64At(at, ItemField.Limits) || x > f64At(at, ItemField.Limits + 1))) continue;
-        if ((axes & 2) != 0 && (y < f64At(at, ItemField.Limits + 2) || y > f64At(at, ItemField.Limits + 3))) continue;
-        if ((axes & 4) != 0 && (z < f64At(at, ItemField.Limits + 4) || z > f64At(at, ItemField.Limits + 5))) continue;
+      const before = bestTriangle;
+      for (let triangle = child; triangle < child + count; triangle++) {
+        const corners = triangles + <usize>triangle * TRIANGLE_BYTES;
+        const va = vertices + <usize>load<i32>(corners) * VERTEX_BYTES;
+        const vb = vertices + <usize>load<i32>(corners, 4) * VERTEX_BYTES;
+        const vc = vertices + <usize>load<i32>(corners, 8) * VERTEX_BYTES;
+        const aKz = load<f64>(va + bz) - okz, bKz = load<f64>(vb + bz) - okz, cKz = load<f64>(vc + bz) - okz;
+        const aX = load<f64>(va + bx) - okx - shearX * aKz, aY = load<f64>(va + by) - oky - shearY * aKz;
+        const bX = load<f64>(vb + bx) - okx - shearX * bKz, bY = load<f64>(vb + by) - oky - shearY * bKz;
+        const cX = load<f64>(vc + bx) - okx - shearX * cKz, cY = load<f64>(vc + by) - oky - shearY * cKz;
+        const u = cX * bY - cY * bX;
+        const v = aX * cY - aY * cX;
+        const w = bX * aY - bY * aX;
+        if ((u < 0 || v < 0 || w < 0) && (u > 0 || v > 0 || w > 0)) continue;
+        const det = u + v + w;
+        if (det == 0) continue;
+        const t = (u * (shearZ * aKz) + v * (shearZ * bKz) + w * (shearZ * cKz)) / det;
+        if (!(t > 0 && (t < bestT || (t == bestT && (bestTriangle < 0 ? tieItem : triangle < bestTriangle))))) continue;
+        if (axes != 0) {
+          const x = px + t * vx, y = py + t * vy, z = pz + t * vz;
+          if ((axes & 1) != 0 && (x < f64At(at, ItemField.Limits) || x > f64At(at, ItemField.Limits + 1))) continue;
+          if ((axes & 2) != 0 && (y < f64At(at, ItemField.Limits + 2) || y > f64At(at, ItemField.Limits + 3))) continue;
+          if ((axes & 4) != 0 && (z < f64At(at, ItemField.Limits + 4) || z > f64At(at, ItemField.Limits + 5))) continue;
+        }
+        if (holes) {
+          surface.surfaceTriangle = triangle;
+          surface.surfaceW0 = u / det;
+          surface.surfaceW1 = v / det;
+          surface.surfaceW2 = w / det;
+          surface.setSurfacePoint(px + t * vx, py + t * vy, pz + t * vz);
+          if (textureShowsHole(at, ShapeTag.Mesh)) continue;
+        }
+        bestT = t;
+        bestTriangle = triangle;
+        bestU = u; bestV = v; bestW = w; bestDet = det;
+        if (any) break;
       }
-      if (holes) {
-        surface.surfaceTriangle = triangle;
-        surface.surfaceW0 = u / det;
-        surface.surfaceW1 = v / det;
-        surface.surfaceW2 = w / det;
-        surface.setSurfacePoint(px + t * vx, py + t * vy, pz + t * vz);
-        if (textureShowsHole(at, ShapeTag.Mesh)) continue;
+      if (bestTriangle != before) {
+        if (any) break;
+        reach = f32Above(bestT);
+        reachWide = reach * SLAB_WIDENING;
       }
-      bestT = t;
-      bestTriangle = triangle;
-      bestU = u; bestV = v; bestW = w; bestDet = det;
-      if (any) break;
     }
-    if (any && bestTriangle >= 0) break;
+    // Back to the nearest slot on the stack that the ray still reaches before bestT.
+    let resumed = false;
+    while (top > 0) {
+      top--;
+      const entry = entries + (top << 4);
+      if (load<f32>(entry, 8) <= reachWide) {
+        child = load<i32>(entry);
+        count = load<i32>(entry, 4);
+        resumed = true;
+        break;
+      }
+    }
+    if (!resumed) break;
   }
   if (bestTriangle < 0) return false;
   if (!any) {
