@@ -1,5 +1,5 @@
 /**
- * `npm run bench -- --mesh [--quick] [--runs N]`: triangle meshes on one thread.
+ * `npm run bench -- --mesh [--quick] [--runs N] [--embree [--python PATH]]`: triangle meshes on one thread.
  *
  * 1. Build: the binned-SAH hierarchy of the generated terrain of a million triangles
  *    (`terrain(707)`, 999 698 triangles), built afresh each run: ms (wall, and the process's CPU
@@ -9,13 +9,23 @@
  * 3. Trace: a full 640×480 frame of the terrain (one light, so one shadow ray per hit) through
  *    the kernel's tiles on this thread, every pass, with rays/s.
  *
+ * 4. With `--embree`: the same camera rays (the frame's, one per buffer sample) and shadow rays (one
+ *    per hit, as `lightShare` of the kernel's integrator.ts makes them) through Embree 4 on one
+ *    thread, by bench/embree.py with Python's `embreex`: its build and rays/s against ours. The
+ *    interpreter is `--python PATH`, else `$RT_PYTHON`, else ../venv-ref/bin/python beside the
+ *    checkout when there is one, else `python3`; when it lacks embreex the bench says so.
+ *
  * Figures are medians of the runs (default 3), with the best beside them. Prints a table, then
  * one JSON document.
  */
 
-import { buildSceneWith } from '../src/scene-lang/index.ts';
-import { createTileTracer, packScene, planTiles, sampleBufferSize, sampleCount, SAMPLE_BYTES, type PackedScene, type TraceEngine } from '../src/tracer/index.ts';
-import { Header } from '../src/tracer/layout.ts';
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { buildSceneWith, type TriangleMesh } from '../src/scene-lang/index.ts';
+import { KernelProbe, createTileTracer, packScene, planTiles, sampleBufferSize, sampleCount, SAMPLE_BYTES, type PackedScene, type TraceEngine } from '../src/tracer/index.ts';
+import { Header, LIGHT_STRIDE, LightField, SURFACE_OFFSET } from '../src/tracer/layout.ts';
 import { buildMeshHierarchy, meshHierarchy } from '../src/tracer/pack/mesh-bvh.ts';
 import { sceneViews } from '../src/tracer/pack/packed-scene.ts';
 import { median } from './median.ts';
@@ -33,12 +43,15 @@ function traceFrame(packed: PackedScene, engine: TraceEngine) {
   const largest = Math.max(...tiles.map(sampleCount));
   const bytes = new Uint8Array(largest * SAMPLE_BYTES);
   const ids = new Int32Array(largest);
+  const cpu = process.cpuUsage();
   const started = performance.now();
   for (const tile of tiles) tracer.traceTile(tile, bytes.subarray(0, sampleCount(tile) * SAMPLE_BYTES), ids.subarray(0, sampleCount(tile)));
   const ms = performance.now() - started;
+  const used = process.cpuUsage(cpu);
+  const cpuMs = (used.user + used.system) / 1000;
   const rays = tracer.rayCounts();
   const total = rays.camera + rays.shadow + rays.reflected + rays.transmitted;
-  return { ms, rays: total, mraysPerSecond: total / ms / 1000 };
+  return { ms, cpuMs, rays: total, mraysPerSecond: total / ms / 1000 };
 }
 
 const mesh = terrainMesh(side);
@@ -78,13 +91,18 @@ console.log(
   `mesh sections: ${(meshBytes / triangles).toFixed(1)} bytes per triangle, ${((meshBytes - hierarchyBytes) / triangles).toFixed(1)} without the hierarchy (${(hierarchyBytes / triangles).toFixed(1)})`,
 );
 const engines: TraceEngine[] = args.includes('--engines') ? ['simd', 'scalar', 'js'] : ['simd'];
-const traces: Record<string, { ms: number; best: number; rays: number; mraysPerSecond: number }> = {};
+const traces: Record<string, { ms: number; best: number; cpuMs: number; rays: number; mraysPerSecond: number }> = {};
 for (const engine of engines) {
   const frames = Array.from({ length: runs }, () => traceFrame(packed, engine));
   const ms = median(frames.map((f) => f.ms));
-  traces[engine] = { ms, best: Math.min(...frames.map((f) => f.ms)), rays: frames[0].rays, mraysPerSecond: frames[0].rays / ms / 1000 };
-  console.log(`${engine}: 640×480 frame, every pass: ${ms.toFixed(0)} ms (best ${traces[engine].best.toFixed(0)}), ${frames[0].rays} rays, ${traces[engine].mraysPerSecond.toFixed(2)} Mrays/s`);
+  const cpuMs = median(frames.map((f) => f.cpuMs));
+  traces[engine] = { ms, best: Math.min(...frames.map((f) => f.ms)), cpuMs, rays: frames[0].rays, mraysPerSecond: frames[0].rays / ms / 1000 };
+  console.log(
+    `${engine}: 640×480 frame, every pass: ${ms.toFixed(0)} ms (best ${traces[engine].best.toFixed(0)}; CPU ${cpuMs.toFixed(0)} ms), ` +
+      `${frames[0].rays} rays, ${traces[engine].mraysPerSecond.toFixed(2)} Mrays/s`,
+  );
 }
+const embree = args.includes('--embree') ? compareWithEmbree(packed, mesh, traces.simd) : undefined;
 console.log(
   JSON.stringify({
     triangles,
@@ -94,6 +112,80 @@ console.log(
     packMs,
     bytesPerTriangle: meshBytes / triangles,
     bytesPerTriangleWithoutHierarchy: (meshBytes - hierarchyBytes) / triangles,
+    hierarchyBytesPerTriangle: hierarchyBytes / triangles,
     traces,
+    embree,
   }),
 );
+
+/** The interpreter to run bench/embree.py with (see the header). */
+function python(): string {
+  const named = args.includes('--python') ? args[args.indexOf('--python') + 1] : process.env.RT_PYTHON;
+  if (named) return named;
+  const beside = resolve(import.meta.dirname, '../../venv-ref/bin/python');
+  return existsSync(beside) ? beside : 'python3';
+}
+
+/**
+ * Writes the mesh and the frame's camera and shadow rays for bench/embree.py, runs it, and prints
+ * its figures against ours (`ours`: the simd engine's frame).
+ */
+function compareWithEmbree(packed: PackedScene, mesh: TriangleMesh, ours: { ms: number; cpuMs: number; rays: number; mraysPerSecond: number }) {
+  const views = sceneViews(packed);
+  const { width, height } = sampleBufferSize(packed);
+  const probe = new KernelProbe(packed, 'simd');
+  const lights = views.header[Header.LightCount];
+  const camera = new Float32Array(width * height * 7);
+  const shadow = new Float32Array(width * height * 7 * lights);
+  let cameraRays = 0;
+  let shadowRays = 0;
+  for (let y = 0; y < height; y++) {
+    for (let x = 0; x < width; x++) {
+      const ray = probe.firstRay(x, y);
+      camera.set([...ray, Infinity], cameraRays++ * 7);
+      const hit = probe.probe(...ray);
+      if (!hit) continue;
+      for (let light = 0; light < lights; light++) {
+        const at = light * LIGHT_STRIDE;
+        const l = views.lights.subarray(at + LightField.Position, at + LightField.Position + 3);
+        let tx = l[0] - hit.point[0], ty = l[1] - hit.point[1], tz = l[2] - hit.point[2];
+        const distance = Math.sqrt(tx * tx + ty * ty + tz * tz);
+        tx /= distance; ty /= distance; tz /= distance;
+        const p = hit.point;
+        shadow.set([p[0] + SURFACE_OFFSET * tx, p[1] + SURFACE_OFFSET * ty, p[2] + SURFACE_OFFSET * tz, tx, ty, tz, distance - SURFACE_OFFSET], shadowRays++ * 7);
+      }
+    }
+  }
+  const scratch = mkdtempSync(join(tmpdir(), 'rt-embree-'));
+  const interpreter = python();
+  try {
+    writeFileSync(join(scratch, 'vertices.f32'), new Float32Array(mesh.positions));
+    writeFileSync(join(scratch, 'triangles.u32'), new Uint32Array(mesh.triangles));
+    writeFileSync(join(scratch, 'camera.f32'), camera.subarray(0, cameraRays * 7));
+    writeFileSync(join(scratch, 'shadow.f32'), shadow.subarray(0, shadowRays * 7));
+    let output: string;
+    try {
+      output = execFileSync(interpreter, [resolve(import.meta.dirname, 'embree.py'), scratch, String(Math.max(3, runs))], { encoding: 'utf8' });
+    } catch (error) {
+      const failed = error as { stdout?: string; message: string };
+      output = failed.stdout || JSON.stringify({ error: `${interpreter} could not run bench/embree.py: ${failed.message.split('\n')[0]}` });
+    }
+    const result = JSON.parse(output.trim().split('\n').pop()!) as {
+      error?: string; buildMs: number; mraysPerSecond: number; ms: number; cpuMs: number; cameraRays: number; shadowRays: number;
+    };
+    if (result.error) {
+      console.log(`embree: not compared: ${result.error} (interpreter ${interpreter}; name another with --python PATH or RT_PYTHON)`);
+      return result;
+    }
+    console.log(
+      `embree (${interpreter}, one thread): build ${result.buildMs.toFixed(0)} ms against our ${buildMedian.toFixed(0)}; ` +
+        `${result.cameraRays} camera and ${result.shadowRays} shadow rays (the frame traced ${ours.rays}) in ${result.ms.toFixed(0)} ms, ` +
+        `${result.mraysPerSecond.toFixed(2)} Mrays/s against our ${ours.mraysPerSecond.toFixed(2)} (shading included): ` +
+        `we are ${(result.mraysPerSecond / ours.mraysPerSecond).toFixed(2)}× slower ` +
+        `(by CPU time, ${result.cpuMs.toFixed(0)} ms against our ${ours.cpuMs.toFixed(0)}: ${(ours.cpuMs / result.cpuMs).toFixed(2)}×)`,
+    );
+    return { ...result, interpreter, ratio: result.mraysPerSecond / ours.mraysPerSecond, cpuRatio: ours.cpuMs / result.cpuMs };
+  } finally {
+    rmSync(scratch, { recursive: true, force: true });
+  }
+}

@@ -28,7 +28,7 @@ export const MESH_LEAF_SIZE = 4;
 /** Buckets of the binned SAH along the split axis. */
 const BIN_COUNT = 16;
 /** A node visit's cost against one triangle test, for the SAH's leaf-or-split decision. */
-const TRAVERSAL_COST = 2;
+const TRAVERSAL_COST = 3;
 /**
  * The mesh's object-space box (which the scene's hierarchy culls the item by, in f64) is widened
  * by this fraction of its largest coordinate, so that the scene's slab test's rounding never
