@@ -1,6 +1,6 @@
 // Compiles the tracing kernel (src/tracer/kernel/assembly/, AssemblyScript) into the three trace
 // engines, from the one source:
-//   simd    WebAssembly with f64x2 SIMD (pairs.ts, the mesh slab test in meshes.ts);
+//   simd    WebAssembly with SIMD (f64x2 in pairs.ts, the f32x4 slab test of a mesh node in meshes.ts);
 //   scalar  the same kernel without SIMD, where a host's WebAssembly lacks it (the SIMD sites have
 //           scalar twins chosen at compile time by ASC_FEATURE_SIMD);
 //   js      Binaryen's wasm2js of the scalar build: JavaScript with the same arithmetic, for hosts

@@ -1,5 +1,5 @@
 /**
- * Triangle meshes: the hit test of a mesh item (a walk of the mesh's own hierarchy in object
+ * Triangle meshes: the hit test of a mesh item (a walk of the mesh's own 4-wide hierarchy in object
  * space, with the watertight ray–triangle test of Woop, Benthin and Wald, 2013) and the normal of
  * its kept hit. `docs/architecture.md` (Triangle meshes) says why each step is as it is.
  */
@@ -24,23 +24,28 @@ const SLAB_WIDENING: f32 = 1.00000095367431640625;
 const F32_LARGEST: f64 = 3.4028234663852886e38;
 const F32_LEAST_NORMAL: f64 = 1.1754943508222875e-38;
 
-/** The greatest f32 at most x (x not NaN). */
+/** f32 steps as f64 terms: f·2⁻²³ is one or two units in the last place of f32 f, and the least f32 steps off zero. */
+const F32_STEP: f64 = 1.1920928955078125e-7;
+const F32_LEAST: f64 = 1.401298464324817e-45;
+
+/**
+ * An f32 at most x (x not NaN): its nearest, or, when that lies above x, a step of one or two
+ * units below it (not the bits' neighbour: wasm2js's reinterpretation needs helpers its module
+ * leaves out). Only ever looser than the tightest, which costs a sliver of culling.
+ */
 // @ts-ignore: decorator
 @inline function f32Below(x: f64): f32 {
-  const f = <f32>x;
-  if (<f64>f <= x) return f;
-  const bits = reinterpret<i32>(f);
-  // One step towards −∞: from a positive f32 its bits less one, from a negative its bits plus one, from zero the least negative.
-  return f == 0 ? reinterpret<f32>(0x80000001) : reinterpret<f32>(f > 0 ? bits - 1 : bits + 1);
+  const f = <f64><f32>x;
+  if (f <= x) return <f32>f;
+  return <f32>(f == Infinity ? F32_LARGEST : f - Math.abs(f) * F32_STEP - F32_LEAST);
 }
 
-/** The least f32 at least x (x not NaN). */
+/** An f32 at least x (x not NaN), as `f32Below` is at most. */
 // @ts-ignore: decorator
 @inline function f32Above(x: f64): f32 {
-  const f = <f32>x;
-  if (<f64>f >= x) return f;
-  const bits = reinterpret<i32>(f);
-  return f == 0 ? reinterpret<f32>(1) : reinterpret<f32>(f > 0 ? bits + 1 : bits - 1);
+  const f = <f64><f32>x;
+  if (f >= x) return <f32>f;
+  return <f32>(f == -Infinity ? -F32_LARGEST : f + Math.abs(f) * F32_STEP + F32_LEAST);
 }
 
 /**
