@@ -559,9 +559,9 @@ function sortByMortonCode(positions: Float64Array, source: Uint32Array, count: n
       (spreadBits(cell(positions[a + 1] + positions[b + 1] + positions[c + 1], y0, sy, cells)) << 1) |
       spreadBits(cell(positions[a + 2] + positions[b + 2] + positions[c + 2], z0, sz, cells));
   }
-  let values = order;
+  let values: Int32Array = order;
   let sortedKeys = new Uint32Array(count);
-  let sortedValues = new Int32Array(count);
+  let sortedValues: Int32Array = new Int32Array(count);
   const digits = 1 << RADIX_BITS;
   const starts = new Int32Array(digits);
   for (let shift = 0; shift < 3 * MORTON_BITS; shift += RADIX_BITS) {
