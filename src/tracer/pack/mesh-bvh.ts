@@ -6,7 +6,8 @@
  * SAH tree's node would have two levels down: its range is split, then the child of the largest
  * area is split again, until there are four or only leaves are left (Wald, Benthin and Boulos,
  * 2008, collapse a binary tree so; here the splits are made in that order as the tree is built,
- * with no binary tree in between).
+ * with no binary tree in between). Above `MORTON_PART` triangles a part is split by Morton code
+ * instead (the triangles are radix-sorted by it once), which needs no pass over the part to choose.
  *
  * Everything lives in typed arrays (an f32 box per triangle, moved with its index while
  * partitioning), so a million triangles build without an object per triangle, in half the bytes
