@@ -6,8 +6,7 @@
  * SAH tree's node would have two levels down: its range is split, then the child of the largest
  * area is split again, until there are four or only leaves are left (Wald, Benthin and Boulos,
  * 2008, collapse a binary tree so; here the splits are made in that order as the tree is built,
- * with no binary tree in between). Above `MORTON_PART` triangles a part is split by Morton code
- * instead (the triangles are radix-sorted by it once), which needs no pass over the part to choose.
+ * with no binary tree in between).
  *
  * Everything lives in typed arrays (an f32 box per triangle, moved with its index while
  * partitioning), so a million triangles build without an object per triangle, in half the bytes
@@ -106,19 +105,6 @@ const P_SECOND_BOX = 26;
 const PART = 32;
 const NO_SPLIT = -2;
 const MEDIAN_SPLIT = -1;
-/** Split where the Morton codes' highest differing bit changes (a part larger than `MORTON_PART`). */
-const MORTON_SPLIT = -3;
-/**
- * A part of more triangles than this is split by Morton code (Karras, 2012: the codes' highest
- * differing bit halves the part's space), which needs no pass over the part to choose; smaller
- * ones, whose boxes fit in cache, by binned SAH. The top levels only decide coarse culling, where
- * the SAH gains little.
- */
-const MORTON_PART = 2048;
-/** Bits of a Morton code per axis (three axes in an unsigned 30-bit code). */
-const MORTON_BITS = 10;
-/** Bits of a radix-sort digit: three passes over a 30-bit code. */
-const RADIX_BITS = 10;
 /** Parts per node while it is being split: its slots and one spare. */
 const PARTS = WIDTH + 1;
 
@@ -131,8 +117,6 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   const boxes = new Float32Array(count * 6);
   const order = new Int32Array(count);
   const bounds = new Float64Array(6);
-  for (let i = 0; i < count; i++) order[i] = i;
-  const codes = count > MORTON_PART ? sortByMortonCode(positions, source, count, order) : new Uint32Array(0);
   const largest = triangleBoxes(positions, source, count, boxes, order, bounds);
   const pad = BOX_PAD * (Number.isFinite(largest) ? largest : 0);
   for (let k = 0; k < 3; k++) {
@@ -186,10 +170,10 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
       const p = base + widest * PART;
       const spare = base + WIDTH * PART;
       const second = base + slots * PART;
-      splitPart(parts, p, spare, second, boxes, order, codes);
+      splitPart(parts, p, spare, second, boxes, order);
       parts.copyWithin(p, spare, spare + PART);
-      decide(parts, p, boxes, codes, scratch);
-      decide(parts, second, boxes, codes, scratch);
+      decide(parts, p, boxes, scratch);
+      decide(parts, second, boxes, scratch);
       slots++;
     }
     const children = level * WIDTH;
@@ -233,7 +217,7 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
     parts[root + P_TO] = count;
     parts[root + P_DEPTH] = 0;
     // Too few to split, the root holds one leaf.
-    decide(parts, root, boxes, codes, scratch);
+    decide(parts, root, boxes, scratch);
     build(root, 0);
     for (let k = 0; k < count; k++) {
       const t = order[k] * 3;
@@ -253,14 +237,14 @@ interface BuildScratch {
 }
 
 /**
- * Writes the box of each position's triangle (`order`), rounded to the nearest f32; writes the
- * mesh's f64 box into `bounds` and returns its largest coordinate's magnitude.
+ * Writes each triangle's box, rounded to the nearest f32, and the identity order; writes the mesh's
+ * f64 box into `bounds` and returns its largest coordinate's magnitude.
  */
 function triangleBoxes(positions: Float64Array, source: Uint32Array, count: number, boxes: Float32Array, order: Int32Array, bounds: Float64Array): number {
   let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
   for (let i = 0; i < count; i++) {
-    const t = order[i] * 3;
-    const a = source[t] * 3, b = source[t + 1] * 3, c = source[t + 2] * 3;
+    order[i] = i;
+    const a = source[i * 3] * 3, b = source[i * 3 + 1] * 3, c = source[i * 3 + 2] * 3;
     const o = i * 6;
     for (let axis = 0; axis < 3; axis++) {
       const pa = positions[a + axis], pb = positions[b + axis], pc = positions[c + axis];
@@ -317,17 +301,11 @@ function boxHalfArea(box: Float64Array, at: number): number {
  * triangles costs no more than splitting them (or at the depth bound), else the SAH's bucket, or
  * halves by position when the centroids do not spread.
  */
-function decide(parts: Float64Array, p: number, boxes: Float32Array, codes: Uint32Array, scratch: BuildScratch): void {
+function decide(parts: Float64Array, p: number, boxes: Float32Array, scratch: BuildScratch): void {
   const from = parts[p + P_FROM] | 0, to = parts[p + P_TO] | 0;
   const n = to - from;
   if (n <= 1 || parts[p + P_DEPTH] >= SPLIT_DEPTH_LIMIT) {
     parts[p + P_SPLIT] = NO_SPLIT;
-    return;
-  }
-  // The codes are sorted, so a part whose ends' codes differ has two halves to split into; one of
-  // equal codes is binned, and so are all its descendants (its partitions move equal codes only).
-  if (n > MORTON_PART && codes[from] !== codes[to - 1]) {
-    parts[p + P_SPLIT] = MORTON_SPLIT;
     return;
   }
   const c = p + P_CENTRES;
@@ -360,15 +338,11 @@ function decide(parts: Float64Array, p: number, boxes: Float32Array, codes: Uint
 }
 
 /** Splits the part at `parts[p]` as `decide` chose, into the parts at `first` and `second` (undecided). */
-function splitPart(parts: Float64Array, p: number, first: number, second: number, boxes: Float32Array, order: Int32Array, codes: Uint32Array): void {
+function splitPart(parts: Float64Array, p: number, first: number, second: number, boxes: Float32Array, order: Int32Array): void {
   const from = parts[p + P_FROM] | 0, to = parts[p + P_TO] | 0;
   const split = parts[p + P_SPLIT] | 0;
   let middle: number;
-  if (split === MORTON_SPLIT) {
-    middle = mortonMiddle(codes, from, to);
-    scanBoxes(boxes, from, middle, parts, first);
-    scanBoxes(boxes, middle, to, parts, second);
-  } else if (split >= 0) {
+  if (split >= 0) {
     middle = partitionTriangles(
       boxes, order, from, to, parts[p + P_AXIS] | 0, parts[p + P_LOW], parts[p + P_SCALE], parts[p + P_BINS] | 0, split,
       parts, first + P_CENTRES, second + P_CENTRES,
@@ -532,85 +506,6 @@ function partitionTriangles(
   out[secondAt] = rcx0; out[secondAt + 1] = rcy0; out[secondAt + 2] = rcz0;
   out[secondAt + 3] = rcx1; out[secondAt + 4] = rcy1; out[secondAt + 5] = rcz1;
   return i;
-}
-
-/**
- * Gives each triangle a Morton code of its vertices' sum in the box of the vertices (three times
- * over), and sorts `order` (the identity) by it with a least-significant-digit radix sort; returns
- * the sorted codes.
- */
-function sortByMortonCode(positions: Float64Array, source: Uint32Array, count: number, order: Int32Array): Uint32Array {
-  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
-  for (let v = 0; v + 2 < positions.length; v += 3) {
-    const x = positions[v], y = positions[v + 1], z = positions[v + 2];
-    if (x < x0) x0 = x; if (x > x1) x1 = x;
-    if (y < y0) y0 = y; if (y > y1) y1 = y;
-    if (z < z0) z0 = z; if (z > z1) z1 = z;
-  }
-  const cells = (1 << MORTON_BITS) - 1;
-  // Cells per unit of a sum on each axis; 0 where the vertices do not spread (or not finitely).
-  const sx = x1 > x0 && x1 - x0 < Infinity ? cells / (3 * (x1 - x0)) : 0;
-  const sy = y1 > y0 && y1 - y0 < Infinity ? cells / (3 * (y1 - y0)) : 0;
-  const sz = z1 > z0 && z1 - z0 < Infinity ? cells / (3 * (z1 - z0)) : 0;
-  x0 *= 3; y0 *= 3; z0 *= 3;
-  let keys = new Uint32Array(count);
-  for (let i = 0; i < count; i++) {
-    const a = source[i * 3] * 3, b = source[i * 3 + 1] * 3, c = source[i * 3 + 2] * 3;
-    keys[i] = (spreadBits(cell(positions[a] + positions[b] + positions[c], x0, sx, cells)) << 2) |
-      (spreadBits(cell(positions[a + 1] + positions[b + 1] + positions[c + 1], y0, sy, cells)) << 1) |
-      spreadBits(cell(positions[a + 2] + positions[b + 2] + positions[c + 2], z0, sz, cells));
-  }
-  let values: Int32Array = order;
-  let sortedKeys = new Uint32Array(count);
-  let sortedValues: Int32Array = new Int32Array(count);
-  const digits = 1 << RADIX_BITS;
-  const starts = new Int32Array(digits);
-  for (let shift = 0; shift < 3 * MORTON_BITS; shift += RADIX_BITS) {
-    starts.fill(0);
-    for (let i = 0; i < count; i++) starts[(keys[i] >>> shift) & (digits - 1)]++;
-    let sum = 0;
-    for (let d = 0; d < digits; d++) {
-      const n = starts[d];
-      starts[d] = sum;
-      sum += n;
-    }
-    for (let i = 0; i < count; i++) {
-      const at = starts[(keys[i] >>> shift) & (digits - 1)]++;
-      sortedKeys[at] = keys[i];
-      sortedValues[at] = values[i];
-    }
-    const k = keys; keys = sortedKeys; sortedKeys = k;
-    const v = values; values = sortedValues; sortedValues = v;
-  }
-  // The passes are odd in number, so the sorted indices are not in `order` yet.
-  order.set(values);
-  return keys;
-}
-
-/** The cell, 0 to `cells`, of coordinate c on an axis from `low` at `scale` cells per unit. */
-function cell(c: number, low: number, scale: number, cells: number): number {
-  const k = ((c - low) * scale) | 0;
-  return k < 0 ? 0 : k > cells ? cells : k;
-}
-
-/** The 10 bits of k spread to every third bit (bit i to bit 3i), for interleaving three axes. */
-function spreadBits(k: number): number {
-  k = (k | (k << 16)) & 0x030000ff;
-  k = (k | (k << 8)) & 0x0300f00f;
-  k = (k | (k << 4)) & 0x030c30c3;
-  return (k | (k << 2)) & 0x09249249;
-}
-
-/** The first position in [from, to) whose code has the highest bit that `codes[from]` and `codes[to - 1]` differ in (sorted codes, differing ends). */
-function mortonMiddle(codes: Uint32Array, from: number, to: number): number {
-  const bit = 1 << (31 - Math.clz32(codes[from] ^ codes[to - 1]));
-  let low = from + 1, high = to - 1;
-  while (low < high) {
-    const mid = (low + high) >> 1;
-    if ((codes[mid] & bit) !== 0) high = mid;
-    else low = mid + 1;
-  }
-  return low;
 }
 
 /** Half the surface area of a box of these sides. */
