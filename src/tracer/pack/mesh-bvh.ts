@@ -245,21 +245,24 @@ function triangleBoxes(positions: Float64Array, source: Uint32Array, count: numb
   for (let i = 0; i < count; i++) {
     order[i] = i;
     const a = source[i * 3] * 3, b = source[i * 3 + 1] * 3, c = source[i * 3 + 2] * 3;
-    const o = i * 6;
-    for (let axis = 0; axis < 3; axis++) {
-      const pa = positions[a + axis], pb = positions[b + axis], pc = positions[c + axis];
-      boxes[o + axis] = pa < pb ? (pa < pc ? pa : pc) : pb < pc ? pb : pc;
-      boxes[o + 3 + axis] = pa > pb ? (pa > pc ? pa : pc) : pb > pc ? pb : pc;
-    }
     const ax = positions[a], ay = positions[a + 1], az = positions[a + 2];
     const bx = positions[b], by = positions[b + 1], bz = positions[b + 2];
     const cx = positions[c], cy = positions[c + 1], cz = positions[c + 2];
-    if (ax < x0) x0 = ax; if (bx < x0) x0 = bx; if (cx < x0) x0 = cx;
-    if (ay < y0) y0 = ay; if (by < y0) y0 = by; if (cy < y0) y0 = cy;
-    if (az < z0) z0 = az; if (bz < z0) z0 = bz; if (cz < z0) z0 = cz;
-    if (ax > x1) x1 = ax; if (bx > x1) x1 = bx; if (cx > x1) x1 = cx;
-    if (ay > y1) y1 = ay; if (by > y1) y1 = by; if (cy > y1) y1 = cy;
-    if (az > z1) z1 = az; if (bz > z1) z1 = bz; if (cz > z1) z1 = cz;
+    const minX = ax < bx ? (ax < cx ? ax : cx) : bx < cx ? bx : cx;
+    const minY = ay < by ? (ay < cy ? ay : cy) : by < cy ? by : cy;
+    const minZ = az < bz ? (az < cz ? az : cz) : bz < cz ? bz : cz;
+    const maxX = ax > bx ? (ax > cx ? ax : cx) : bx > cx ? bx : cx;
+    const maxY = ay > by ? (ay > cy ? ay : cy) : by > cy ? by : cy;
+    const maxZ = az > bz ? (az > cz ? az : cz) : bz > cz ? bz : cz;
+    const o = i * 6;
+    boxes[o] = minX; boxes[o + 1] = minY; boxes[o + 2] = minZ;
+    boxes[o + 3] = maxX; boxes[o + 4] = maxY; boxes[o + 5] = maxZ;
+    if (minX < x0) x0 = minX;
+    if (minY < y0) y0 = minY;
+    if (minZ < z0) z0 = minZ;
+    if (maxX > x1) x1 = maxX;
+    if (maxY > y1) y1 = maxY;
+    if (maxZ > z1) z1 = maxZ;
   }
   bounds[0] = x0; bounds[1] = y0; bounds[2] = z0; bounds[3] = x1; bounds[4] = y1; bounds[5] = z1;
   let largest = 0;
