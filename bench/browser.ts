@@ -2,7 +2,9 @@
  * `npm run bench:browser [-- --quick] [-- --million] [-- --runs N] [-- --only NAME,NAME]` (or
  * `-- --stop` for the Stop measurement alone, `-- --interactive` for the big-scene one alone, `-- --drag` for the
  * camera drag's frames per second on the light gallery scenes alone, bench/drag.ts; `-- --critical-path`
- * for a render's fixed cost alone, split from the click to "done"): the same scenes as `npm run bench`, through the real app in
+ * for a render's fixed cost alone, split from the click to "done"; `-- --path [--spp N]` for the path
+ * traced scenes alone, bench/browser-path.ts: the first full frame against the whitted 32→1 time, and the
+ * accumulation rate against the CLI's, paired in one run): the same scenes as `npm run bench`, through the real app in
  * headless Chromium: opens each scene, renders it once to warm the workers and the texture cache,
  * then presses Ray Trace and reads `data-ms-first-pass` and `data-ms-total` of `#render-status`
  * (the median of three runs). Corpus and generated scenes are served to the page by request
@@ -15,6 +17,7 @@
  */
 
 import { existsSync, mkdirSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
+import { loadavg } from 'node:os';
 import { join, resolve } from 'node:path';
 import type { Page } from 'playwright';
 import { launchChromium } from '../scripts/support/chromium.ts';
@@ -25,6 +28,7 @@ import { SPHERE_SERIES, sphereSeriesScene } from './sphere-series.ts';
 import { BENCH_MODELS, terrainObj, terrainScene } from './terrain.ts';
 import { median } from './median.ts';
 import { DRAG_SCENES, measureDrag, printDrag } from './drag.ts';
+import { PATH_SCENES, measurePath, printPath } from './browser-path.ts';
 
 const root = resolve(import.meta.dirname, '..');
 const corpus = process.env.RT_CONFORMANCE_DIR ?? resolve(root, '../shared/conformance');
@@ -44,6 +48,8 @@ const interactiveOnly = process.argv.includes('--interactive');
  * `--only` ones): where the time from the click to "done" goes outside the workers' tiles.
  */
 const criticalPathOnly = process.argv.includes('--critical-path');
+/** `--path`: the path traced scenes alone (bench/browser-path.ts), without writing the generated scenes the others need. */
+const pathOnly = process.argv.includes('--path');
 const CRITICAL_PATH_SCENES = ['ball', 'sphere_checkerboard', 'perlin', 'texturing_cut'];
 const CRITICAL_PATH_RUNS = 9;
 /** The corpus scene with the most work per tile (the slowest of the corpus). */
@@ -91,7 +97,7 @@ for (const count of series) {
 }
 // The terrain's OBJ file (written after the build, which empties dist/) beside a scene that draws it.
 const TERRAIN_CASE = 'terrain-1M';
-if (!quick) {
+if (!quick && !pathOnly) {
   terrainObj();
   // Beside the models folder, which its `mesh models/terrain.obj` names.
   writeFileSync(join(BENCH_MODELS, '..', 'terrain.rt'), terrainScene());
@@ -112,7 +118,7 @@ const seriesText = (count: number) => seriesTexts.get(count) ?? seriesTexts.set(
  */
 const servedSeries = join(root, 'dist', 'bench-scenes', 'series');
 mkdirSync(servedSeries, { recursive: true });
-for (const count of new Set([...series, ...(stopOnly ? [] : INTERACTIVE_SERIES)])) {
+for (const count of pathOnly ? [] : new Set([...series, ...(stopOnly ? [] : INTERACTIVE_SERIES)])) {
   writeFileSync(join(servedSeries, `spheres-${count}.rt`), seriesText(count));
 }
 
@@ -244,6 +250,24 @@ if (process.argv.includes('--drag')) {
   }
   printDrag(dragged);
   console.log(JSON.stringify({ engine: 'browser', drag: dragged }, null, 1));
+  process.exit(0);
+}
+if (pathOnly) {
+  // The path traced scenes alone (`--only` picks among scenes/), in a page of their own.
+  const load = () => loadavg()[0].toFixed(2);
+  console.log(`the app in headless Chromium ${browser.version()}, ${RUNS} run${RUNS === 1 ? '' : 's'}; load ${load()}`);
+  const spp = option('--spp');
+  let measured;
+  try {
+    const page = await openApp(browser, server.url, 'welcome');
+    measured = await measurePath(page, root, only ?? PATH_SCENES, RUNS, spp === undefined ? undefined : Number(spp), join(root, 'dist', 'bench-scenes', 'path'), '/bench-scenes/path');
+  } finally {
+    await browser.close();
+    await server.close();
+    rmSync(join(root, 'dist', 'bench-scenes'), { recursive: true, force: true });
+  }
+  printPath(measured, load);
+  console.log(JSON.stringify({ engine: 'browser', runs: RUNS, path: measured }, null, 1));
   process.exit(0);
 }
 const results: Record<string, unknown>[] = [];
