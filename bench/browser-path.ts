@@ -7,6 +7,8 @@
  * (the first sample is the full frame's, before that interval), against the CLI engine's on the
  * same scene, spp and worker count in this process (`renderOnPool`, pixels × spp over a warm
  * render's whole time, as `npm run bench -- --path` counts it); page and CLI alternate run by run.
+ * The page sets `data-spp` when it paints (every fourth animation frame), so both page times are
+ * those of a frame on the canvas, up to about 70 ms late.
  */
 
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -17,6 +19,7 @@ import { loadSceneFile } from '../src/node/load-scene.ts';
 import { createNodePool } from '../src/node/node-pool.ts';
 import { renderOnPool } from '../src/node/render-file.ts';
 import { isPathTraced, setSamplesPerPixel } from '../src/tracer/index.ts';
+import { pathFacts } from '../scripts/reference/path-facts.ts';
 import { median } from './median.ts';
 
 export const PATH_SCENES = ['cornell-box'];
@@ -111,7 +114,7 @@ export async function measurePath(
     if (!loaded.scene || !loaded.packed || !isPathTraced(loaded.packed)) {
       throw new Error(`${file}: not a path traced scene that compiles (${loaded.diagnostics.map((d) => `${d.line}:${d.column} ${d.message}`).join('; ')})`);
     }
-    const spp = sppOption ?? Number(readFileSync(file, 'utf8').match(SPP_LINE)?.[0].trim().split(/\s+/)[1] ?? 64);
+    const spp = sppOption ?? pathFacts(loaded.packed)!.samplesPerPixel;
     if (spp < 2) throw new Error(`--path needs at least 2 samples per pixel: the rate is taken after the first`);
     const texts = variants(name, readFileSync(file, 'utf8'), spp);
     writeFileSync(join(served, `${name}.rt`), texts.path);
