@@ -13,8 +13,14 @@ import { buildSceneWith, meshRequests, parse, textureRequests, type Diagnostic, 
 import { bufferSize } from '../../src/scene-lang/scene-graph.ts';
 import { KernelProbe, SAMPLE_BYTES, TRACE_ENGINES, createTileTracer, forEachSample, packScene, planTiles, refinesEdges, sampleCount, type PackedScene, type Tile } from '../../src/tracer/index.ts';
 
-/** The largest traced buffer side of a fuzz case: big enough for every pass, small enough for thousands of cases a second. */
-const FUZZ_BUFFER_SIDE = 24;
+/**
+ * The largest traced buffer side of a fuzz case: big enough for every pass, small enough for
+ * thousands of cases a second. 16, not 24: at 24 the regressions whose every ray splits in two up
+ * to the ray-tree cap (`exponential-ray-tree.rt` and its mutants) took 2.0–2.6 s of CPU on the
+ * 2-core machine, at the hang criterion's 2 s, before and after the path integrator alike; their
+ * work is bounded, so fewer pixels keep them clear of the criterion, which stays as it is.
+ */
+const FUZZ_BUFFER_SIDE = 16;
 /** Random rays per sample are capped too: they multiply the work without new code paths beyond the second. */
 const FUZZ_RANDOM_RAYS = 2;
 

@@ -12,7 +12,7 @@
  * is copied into a memory of the worker's own.
  */
 
-import { HEADER_FIELDS, ITEM_ID_BYTES, PATH_SUM_FIELDS, REFINE_TILE_SIDE } from '../layout.ts';
+import { Header, HEADER_FIELDS, ITEM_ID_BYTES, PATH_SUM_FIELDS, REFINE_TILE_SIDE } from '../layout.ts';
 import { packScene, type SceneAllocator } from '../pack/pack.ts';
 import { repackScene, type PackedRevision, type RepackedScene } from '../pack/repack.ts';
 import { type PackedScene } from '../pack/packed-scene.ts';
@@ -171,6 +171,12 @@ export class KernelInstance {
   readonly freeAt: number;
 
   constructor(packed: PackedScene, extraBytes: number, readonly engine: TraceEngine) {
+    // The kernel trusts the header's offsets and counts, so a buffer that cannot hold the header
+    // it claims is refused here, before the kernel reads past it.
+    const headerBytes = HEADER_FIELDS * 8;
+    if (packed.byteLength < headerBytes || new Float64Array(packed.buffer, packed.byteOffset, HEADER_FIELDS)[Header.ByteLength] > packed.byteLength) {
+      throw new Error(`the packed scene is not in the layout the kernel reads: ${packed.byteLength} bytes, shorter than its header says`);
+    }
     // A WebAssembly build imports a shared scene's memory as is; the `js` build copies every scene
     // into a memory of its own.
     const shared = isWasmEngine(engine) && isSharedScene(packed);
