@@ -281,7 +281,7 @@ describe('editing', () => {
       await page.keyboard.press('Control+Space');
       const labels = page.locator('.cm-tooltip-autocomplete .cm-completionLabel');
       // Exactly the light's keys, not those of any other block.
-      await expect.poll(async () => (await labels.allTextContents()).sort()).toEqual(['color', 'coords', 'samples', 'size']);
+      await expect.poll(async () => (await labels.allTextContents()).sort()).toEqual(['color', 'coords', 'power', 'samples', 'size']);
       await page.keyboard.type('co');
       await expect.poll(() => page.locator('.cm-completionInfo').textContent()).toMatch(/colour of the light|position of the light/i);
       await page.keyboard.press('Escape');
