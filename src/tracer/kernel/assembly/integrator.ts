@@ -149,11 +149,7 @@ export function trace(depth: i32): void {
   else worldNormal(at, shape, lx, ly, lz, odz);
   const wnx = query.normalX, wny = query.normalY, wnz = query.normalZ;
 
-  surface.surfaceTriangle = query.keptTriangle;
-  surface.surfaceW0 = query.keptW0;
-  surface.surfaceW1 = query.keptW1;
-  surface.surfaceW2 = query.keptW2;
-  surface.setSurfacePoint(lx, ly, lz);
+  surface.setSurfaceAtKeptHit(lx, ly, lz);
   surfaceColour(at, shape);
   const cr = surface.surfaceR, cg = surface.surfaceG, cb = surface.surfaceB;
   let opacity = f64At(at, ItemField.Opacity) * surface.surfaceAlpha;

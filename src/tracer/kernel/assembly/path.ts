@@ -134,11 +134,7 @@ function visibility(slot: i32): void {
     if (f64At(at, ItemField.RefractIndex) > 0) break;
     let opacity = f64At(at, ItemField.Opacity);
     if (f64At(at, ItemField.Texture) >= 0) {
-      surface.surfaceTriangle = query.keptTriangle;
-      surface.surfaceW0 = query.keptW0;
-      surface.surfaceW1 = query.keptW1;
-      surface.surfaceW2 = query.keptW2;
-      surface.setSurfacePoint(search.hitX, search.hitY, search.hitZ);
+      surface.setSurfaceAtKeptHit(search.hitX, search.hitY, search.hitZ);
       surfaceAlbedo(at, <i32>f64At(at, ItemField.Shape));
       opacity *= surface.surfaceAlpha;
     }
@@ -218,11 +214,7 @@ export function tracePath(): void {
     // The lobe, by the shares of the Whitted integrator's mix (see the top of this file).
     const first = FIRST_VERTEX_DIMENSION + vertex * DIMENSIONS_PER_VERTEX;
     vertex++;
-    surface.surfaceTriangle = query.keptTriangle;
-    surface.surfaceW0 = query.keptW0;
-    surface.surfaceW1 = query.keptW1;
-    surface.surfaceW2 = query.keptW2;
-    surface.setSurfacePoint(lx, ly, lz);
+    surface.setSurfaceAtKeptHit(lx, ly, lz);
     surfaceAlbedo(at, shape);
     const albedoR = surface.surfaceR, albedoG = surface.surfaceG, albedoB = surface.surfaceB;
     const reflect = f64At(at, ItemField.Reflect);

@@ -8,6 +8,7 @@
  */
 
 import { CHECKER_IMAGE_SIDE, ItemField, MeshField, NoiseTag, ShapeTag, TextureField, TRIANGLE_BYTES, UV_BYTES } from '../../layout';
+import * as query from './query';
 import { MESH_BYTES, TEXTURE_BYTES, f64At, lattice, meshData, meshes, srgbDecoded, textures, texels, toInt32 } from './bound-scene';
 
 // @ts-ignore: decorator
@@ -42,6 +43,19 @@ let surfaceZ: f64 = 0;
   surfaceX = x;
   surfaceY = y;
   surfaceZ = z;
+}
+
+/**
+ * Sets the surface that `surfaceColour` and `textureShowsHole` read to the ray query's kept hit:
+ * its object-space point (x, y, z) and, on a mesh, its triangle and barycentric weights.
+ */
+// @ts-ignore: decorator
+@inline export function setSurfaceAtKeptHit(x: f64, y: f64, z: f64): void {
+  surfaceTriangle = query.keptTriangle;
+  surfaceW0 = query.keptW0;
+  surfaceW1 = query.keptW1;
+  surfaceW2 = query.keptW2;
+  setSurfacePoint(x, y, z);
 }
 
 // Spherical coordinates of the last `sphericalFractions`, as fractions of an image.
