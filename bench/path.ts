@@ -23,23 +23,13 @@ import { renderOnPool } from '../src/node/render-file.ts';
 import { mitsubaScene } from '../scripts/reference/mitsuba-scene.ts';
 import { pathFacts } from '../scripts/reference/path-facts.ts';
 import { isPathTraced, setSamplesPerPixel } from '../src/tracer/index.ts';
+import { argumentTaker } from './bench-args.ts';
 import { median } from './median.ts';
 
 const run = promisify(execFile);
 const root = resolve(import.meta.dirname, '..');
 const args = process.argv.slice(2).filter((arg) => arg !== '--path');
-const option = (name: string) => {
-  const at = args.indexOf(name);
-  if (at < 0) return undefined;
-  const value = args[at + 1];
-  args.splice(at, 2);
-  return value;
-};
-const flag = (name: string) => {
-  const at = args.indexOf(name);
-  if (at >= 0) args.splice(at, 1);
-  return at >= 0;
-};
+const { option, flag } = argumentTaker(args);
 const withMitsuba = flag('--mitsuba');
 const workers = Number(option('--workers') ?? 2);
 const runs = Number(option('--runs') ?? 3);

@@ -19,16 +19,11 @@ import { renderOnPool, type RenderResult } from '../src/node/render-file.ts';
 import { SAMPLING_STRATEGIES } from '../src/scene-lang/index.ts';
 import { REFINE_PASS, planTiles, sampleBufferSize, samplingSetup, type PackedScene } from '../src/tracer/index.ts';
 import { HEADER_FIELDS } from '../src/tracer/layout.ts';
+import { argumentTaker } from './bench-args.ts';
 import { median } from './median.ts';
 
 const args = process.argv.slice(2).filter((arg) => arg !== '--sampling');
-const option = (name: string) => {
-  const at = args.indexOf(name);
-  if (at < 0) return undefined;
-  const value = args[at + 1];
-  args.splice(at, 2);
-  return value;
-};
+const { option } = argumentTaker(args);
 const workers = Number(option('--workers') ?? availableParallelism());
 const figure = option('--figure');
 const file = resolve(args[0] ?? resolve(import.meta.dirname, '../scenes/sampling.rt'));
