@@ -4,7 +4,6 @@
  * module; this file only connects them.
  */
 
-import type { Text } from '@codemirror/state';
 import type { Diagnostic } from '../scene-lang/index.ts';
 import { BrowserPool } from '../workers/browser-pool.ts';
 import { TRACE_ENGINES, engineAvailable, isTraceEngine } from '../tracer/kernel/engine.ts';
@@ -22,7 +21,8 @@ import { SceneTransfer, isShareFragment } from './scene-transfer.ts';
 import { HUNG_WORKER } from '../workers/tile-pool.ts';
 import { DraftSaver } from './draft-saver.ts';
 import { Gallery } from './gallery.ts';
-import { LanguageClient } from './language-client.ts';
+import { LanguageClient, type DocumentText } from './language-client.ts';
+import { SLICED_DOCUMENT_LENGTH, documentInSlices } from './document-slices.ts';
 import { liveSetting } from './live-setting.ts';
 import { RenderController } from './render-controller.ts';
 import { RenderNotice } from './render-notice.ts';
@@ -169,6 +169,11 @@ const problems = new ProblemsPanel(element('#problems'), (diagnostic) => editor.
 /** Shows diagnostics of `revision` in the editor if it is the text shown, with the test hooks (see docs/browser-app.md). */
 function showDiagnostics(revision: number, diagnostics: readonly Diagnostic[]): void {
   if (revision !== language.revision) return;
+  // The editor holds no document yet to mark: they wait for it.
+  if (opening) {
+    heldDiagnostics = { revision, diagnostics };
+    return;
+  }
   editor.showDiagnostics(diagnostics);
   problems.show(diagnostics);
   if (!diagnostics.some((d) => d.severity === 'error')) status.sceneFixed();
@@ -179,7 +184,7 @@ function showDiagnostics(revision: number, diagnostics: readonly Diagnostic[]): 
 const language = new LanguageClient({
   onDiagnostics: showDiagnostics,
   onFailure: (message) => showMessage('error', message),
-  shownText: (): Text => textPreview.text ?? editor.doc,
+  shownText: (): DocumentText => textPreview.text ?? opening?.text ?? editor.doc,
 });
 
 const controller = new RenderController(language, pool, canvas, status, {
@@ -320,6 +325,15 @@ function openFragment(hash: string): void {
 /** Whether any scene has been put in the editor yet (a failed `#url=` at start-up has none). */
 let shownOnce = false;
 
+/**
+ * The big scene whose document is being built in slices (`documentInSlices`), and its text, until
+ * `open` shows it; a newer `showScene` supersedes it (the token tells the build it was left).
+ */
+let opening: { readonly token: number; readonly text: string } | null = null;
+let openingTokens = 0;
+/** The shown text's diagnostics that came while its document was being built: shown once it is. */
+let heldDiagnostics: { readonly revision: number; readonly diagnostics: readonly Diagnostic[] } | null = null;
+
 function showScene(scene: GalleryScene): void {
   // A gesture's preview (issue 20, by hand) is of the scene being left: its worker copy goes back first.
   textPreview.cancel();
@@ -327,28 +341,51 @@ function showScene(scene: GalleryScene): void {
   drafts.flush();
   shownOnce = true;
   current = scene;
+  opening = null;
+  heldDiagnostics = null;
   const own = isOwnScene(scene) ? myScenes.textOf(scene) : null;
   const stored = own ? (own.fromDraft ? own.text : null) : loadDraft(scene.key);
   const draft = stored === null ? null : editorText(stored);
+  const text = draft ?? scene.original;
   const fresh = !editor.has(scene.key);
   // The one message of the whole text: a scene shown before is known to the worker already. It
   // goes first, so the worker parses while CodeMirror builds its document of the same text.
   picker.clear();
-  const revision = fresh ? language.open(scene.key, draft ?? scene.original, scene.path) : language.show(scene.key, scene.path);
-  editor.open(scene.key, draft ?? scene.original);
+  const revision = fresh ? language.open(scene.key, text, scene.path) : language.show(scene.key, scene.path);
   editorElement.dataset.revision = String(revision);
   myScenes.shown(scene);
   gallery.select(scene.key);
-  // A draft is kept only while it differs from the original; a kept editor state is compared afresh.
-  if (fresh) {
-    drafts.opened(scene, editor.doc, draft === null);
-    showEdited(draft !== null);
-    // An own scene's draft is newer than its stored text: store it.
-    if (own && draft !== null) drafts.edited(scene, editor.doc);
-  } else {
-    drafts.edited(scene, editor.doc);
+  if (fresh && text.length >= SLICED_DOCUMENT_LENGTH) {
+    // A big text's document is built a slice per task, the render asked for at once: the worker
+    // parses, compiles and packs while the page builds, and no task of the page's is long.
+    const token = ++openingTokens;
+    opening = { token, text };
+    editor.showOpening();
+    rayTrace('open');
+    void documentInSlices(text).then((doc) => {
+      if (opening?.token !== token) return;
+      opening = null;
+      editor.open(scene.key, doc);
+      showOpened(scene, own !== null, draft !== null);
+      const held = heldDiagnostics;
+      heldDiagnostics = null;
+      if (held) showDiagnostics(held.revision, held.diagnostics);
+    });
+    return;
   }
+  editor.open(scene.key, text);
+  if (fresh) showOpened(scene, own !== null, draft !== null);
+  else drafts.edited(scene, editor.doc);
   rayTrace('open');
+}
+
+/** The drafts' and the Edited mark's part of showing `scene` afresh (its text opened from `draft` or its original). */
+function showOpened(scene: GalleryScene, own: boolean, fromDraft: boolean): void {
+  // A draft is kept only while it differs from the original.
+  drafts.opened(scene, editor.doc, !fromDraft);
+  showEdited(fromDraft);
+  // An own scene's draft is newer than its stored text: store it.
+  if (own && fromDraft) drafts.edited(scene, editor.doc);
 }
 
 // My scenes (the user's own, in IndexedDB), New, and the question before closing with unstored edits.

@@ -82,14 +82,12 @@ export class SceneEditor {
   }
 
   /**
-   * Shows scene `name`: its kept state if it was open before, else a fresh one holding `text`.
+   * Shows scene `name`: its kept state if it was open before, else a fresh one holding `text`
+   * (a string, or its document built already: `documentInSlices`).
    * Returns whether it made a fresh one (a kept state keeps its own text).
    */
-  open(name: string, text: string): boolean {
-    if (this.current) {
-      this.states.set(this.current, this.view.state);
-      this.scrolls.set(this.current, this.view.scrollSnapshot());
-    }
+  open(name: string, text: string | Text): boolean {
+    this.keepShown();
     this.current = name;
     const kept = this.states.get(name);
     this.view.setState(kept ?? EditorState.create({ doc: text, extensions: this.extensions }));
@@ -99,6 +97,24 @@ export class SceneEditor {
     if (kept && scroll) this.view.dispatch({ effects: scroll });
     else this.view.scrollDOM.scrollTop = 0;
     return kept === undefined;
+  }
+
+  /**
+   * Shows an empty editor that takes no input while a big scene's document is built
+   * (`documentInSlices`), until `open` shows it: the scene left keeps its state, and nothing
+   * done to this one reaches `onChange`, whose edits would be taken for the new scene's.
+   */
+  showOpening(): void {
+    this.keepShown();
+    this.current = '';
+    this.view.setState(EditorState.create({ doc: '', extensions: [editorTheme, EditorState.readOnly.of(true), EditorView.editable.of(false)] }));
+  }
+
+  /** Keeps the shown scene's state and scroll position for when it is shown again. */
+  private keepShown(): void {
+    if (!this.current) return;
+    this.states.set(this.current, this.view.state);
+    this.scrolls.set(this.current, this.view.scrollSnapshot());
   }
 
   /** The document shown (CodeMirror's; `toString()` copies it whole). */

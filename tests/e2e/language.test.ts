@@ -94,6 +94,70 @@ describe('typing into a large scene', () => {
   });
 });
 
+describe('a large scene opened a slice of its lines per task', () => {
+  it('shows the diagnostics of its last line once its document is built, and draws nothing of it', async () => {
+    const broken = `${LARGE}item {\n type sphere\n radius 2o\n}\n`;
+    const lastLines = broken.split('\n').length - 1;
+    const page = await servingGenerated({ broken });
+    const pageErrors: string[] = [];
+    page.on('pageerror', (error) => pageErrors.push(error.message));
+    try {
+      await page.goto(`${server.url}#url=/generated/broken.rt`);
+      await waitForState(page, 'error', 170_000);
+      await page.waitForFunction(() => /radius expects/.test((document.querySelector('#editor') as HTMLElement).dataset.diagnostics ?? ''), undefined, { timeout: 60_000 });
+      const diagnostics = JSON.parse((await dataset(page, '#editor')).diagnostics!) as { line: number }[];
+      expect(diagnostics.map((d) => d.line)).toEqual([lastLines - 1]);
+      // The error's line is in the editor: its document has every line.
+      await page.locator('#problems').getByText(/radius expects/).first().click();
+      await page.locator('.cm-activeLine', { hasText: 'radius 2o' }).waitFor();
+      expect(pageErrors).toEqual([]);
+    } finally {
+      await page.context().close();
+    }
+  });
+
+  it('gives way to a scene opened while it is built, and opens whole when shown again', async () => {
+    const page = await servingGenerated({ large: LARGE });
+    const pageErrors: string[] = [];
+    page.on('pageerror', (error) => pageErrors.push(error.message));
+    try {
+      await page.goto(`${server.url}#welcome`);
+      await waitForState(page, 'done');
+      // The moment the editor waits for the large document, the welcome scene is asked for again.
+      await page.evaluate(() => {
+        const content = document.querySelector('.cm-editor')!;
+        const observer = new MutationObserver(() => {
+          if (document.querySelector('.cm-content[contenteditable="false"]')) {
+            observer.disconnect();
+            location.hash = '#ambient';
+          }
+        });
+        observer.observe(content, { attributes: true, subtree: true, childList: true });
+        location.hash = '#url=/generated/large.rt';
+      });
+      await page.waitForFunction(() => document.querySelector('#scene-name')?.textContent === 'ambient.rt' && (document.querySelector('#render-status') as HTMLElement).dataset.state === 'done', undefined, { timeout: 170_000 });
+      // Slices still to come must not replace it.
+      await page.waitForTimeout(3000);
+      expect(await page.locator('.cm-content').getAttribute('contenteditable')).toBe('true');
+      expect(await page.locator('.cm-line', { hasText: 'type sphere' }).count()).toBeLessThan(50);
+      expect(differingBytes(await canvasPixels(page), await cliImage('ambient'))).toBe(0);
+
+      const left = Number((await dataset(page, '#editor')).revision);
+      await page.evaluate(() => (location.hash = '#url=/generated/large.rt'));
+      await page.waitForFunction((revision) => Number((document.querySelector('#editor') as HTMLElement).dataset.revision) > revision, left, { timeout: 60_000 });
+      await settled(page);
+      expect(await page.locator('#scene-name').textContent()).toBe('large.rt');
+      expect(await page.locator('.cm-content').getAttribute('contenteditable')).toBe('true');
+      await page.keyboard.press('ControlOrMeta+End');
+      const lastLine = LARGE.trimEnd().split('\n').pop()!;
+      await page.locator('.cm-line', { hasText: lastLine.trim() }).last().waitFor();
+      expect(pageErrors).toEqual([]);
+    } finally {
+      await page.context().close();
+    }
+  });
+});
+
 describe('a language worker that fails', () => {
   it('is said in a message, and a small scene still lints and renders on the page itself', async () => {
     const context = await browser.newContext({ viewport: { width: 1400, height: 860 } });
