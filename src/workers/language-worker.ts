@@ -1,15 +1,18 @@
 /**
  * Entry of the browser's language worker: parses, compiles and packs the edited scene off the
  * page's main thread. Everything it does is in `createLanguageWorker`; this file only binds it to
- * the worker's global scope and gives it the browser's texture loader and a parse helper, a
- * worker of its own that reads the second half of a big scene's first parse.
+ * the worker's global scope and gives it the browser's texture and mesh loaders.
+ *
+ * It starts no parse helper (`parse-helper.ts`): measured paired, a big scene's first parse read
+ * on a second thread opened it no sooner on the 2 cores it was measured on, where the page
+ * builds its editor's document and the trace workers start at the same time (see the README's
+ * "Big scenes" section); a helper would be given here as `parseHelper: startParseHelper()`.
  */
 
 import { loadBrowserMeshes } from '../meshes/browser-meshes.ts';
 import { loadBrowserTextures } from '../textures/browser-textures.ts';
 import type { ToLanguageWorker } from './language-protocol.ts';
 import { createLanguageWorker } from './language-worker-core.ts';
-import { startParseHelper } from './parse-helper.ts';
 
 /** The part of a dedicated worker's global scope used here (the project compiles against the DOM lib). */
 interface WorkerScope {
@@ -20,6 +23,5 @@ interface WorkerScope {
 const scope = self as unknown as WorkerScope;
 const handle = createLanguageWorker((message, transfer) => scope.postMessage(message, transfer), {
   loaders: { textures: loadBrowserTextures, meshes: loadBrowserMeshes },
-  parseHelper: startParseHelper(),
 });
 scope.addEventListener('message', (event: MessageEvent<ToLanguageWorker>) => handle(event.data));
