@@ -334,6 +334,9 @@ let openingTokens = 0;
 /** The shown text's diagnostics that came while its document was being built: shown once it is. */
 let heldDiagnostics: { readonly revision: number; readonly diagnostics: readonly Diagnostic[] } | null = null;
 
+/** The shown scene's whole text: the editor's, or while its document is built, the text it is built of. */
+const shownSceneText = (): string => opening?.text ?? editor.text;
+
 function showScene(scene: GalleryScene): void {
   // A gesture's preview (issue 20, by hand) is of the scene being left: its worker copy goes back first.
   textPreview.cancel();
@@ -394,7 +397,7 @@ let shareLinkShown = false;
 const myScenes = new MyScenes(
   {
     current: () => current,
-    currentText: () => editor.text,
+    currentText: shownSceneText,
     show: (scene) => {
       showScene(scene);
       showFragmentOf(scene);
@@ -412,7 +415,7 @@ const myScenes = new MyScenes(
 );
 
 const transfer = new SceneTransfer({
-  text: () => editor.text,
+  text: shownSceneText,
   sceneName: () => current.name,
   arrived: (arrival) => myScenes.arrived(arrival),
   shared: (fragment) => {
@@ -432,7 +435,7 @@ new ReferencePanel(element('#reference'), element<HTMLButtonElement>('#reference
 
 // Export…: the scene as a PNG at any size (the on-screen render pauses while it traces).
 const exporter = new ExportDialog(element<HTMLDialogElement>('dialog#export'), pool, {
-  scene: () => ({ text: editor.text, path: current.path, name: current.name }),
+  scene: () => ({ text: shownSceneText(), path: current.path, name: current.name }),
   // While the export holds the pool, renders asked for (Back, a hash change, Ray Trace) wait for it.
   pauseRender: () => controller.hold(),
   resumeRender: (wasRunning) => {
@@ -486,11 +489,11 @@ window.addEventListener('storage', (event) => {
 
 /** Another tab's text `theirs` for `scene`, open here: the user chooses which to keep. */
 function offerOtherTabText(scene: GalleryScene, theirs: string): void {
-  if (theirs === editor.text) return;
+  if (theirs === shownSceneText()) return;
   otherTabNotice?.remove();
   otherTabNotice = showMessage('notice', `${scene.name}.rt was changed in another tab.`, [
     ['Use the other tab’s text', () => current === scene && editor.replaceText(theirs)],
-    ['Keep mine', () => current === scene && saveDraft(scene, editor.text)],
+    ['Keep mine', () => current === scene && saveDraft(scene, shownSceneText())],
   ]);
 }
 
