@@ -1,20 +1,31 @@
 /**
  * Builds a triangle mesh's own hierarchy, in object space, when the scene is packed: a wide
- * hierarchy (`MeshNodeField`, four child slots a node) made by binned surface area heuristic
- * (pbrt-v4's `BVHAggregate::buildRecursive`, with its bucketing of centroids) over the triangles'
- * boxes, on the axis where the centroids spread most. A node's four children are what a binary
- * SAH tree's node would have two levels down: its range is split, then the child of the largest
- * area is split again, until there are four or only leaves are left (Wald, Benthin and Boulos,
- * 2008, collapse a binary tree so; here the splits are made in that order as the tree is built,
- * with no binary tree in between).
+ * hierarchy (`MeshNodeField`, four child slots a node), in the way of HLBVH (Pantaleoni and
+ * Luebke, 2010; Garanzha, Pantaleoni and McAllister, 2011):
  *
- * Everything lives in typed arrays (an f32 box per triangle, moved with its index while
- * partitioning), so a million triangles build without an object per triangle, in half the bytes
- * an f64 box would move. Those boxes make the nodes' boxes too, stepped outward (`stepDown`).
+ * 1. The triangles are sorted once by the Morton code of their centroid (a radix sort), in the
+ *    cube around the mesh, so that every cell of the code's grid is a contiguous run of them.
+ * 2. The runs are cut into clusters of at most `CLUSTER_SIZE` triangles where the codes' highest
+ *    differing bit changes (Karras, 2012), each a small cell of space.
+ * 3. The top of the hierarchy is built over the clusters by binned surface area heuristic (pbrt-v4's
+ *    `BVHAggregate::buildRecursive`, with its bucketing of centroids, each cluster weighing its
+ *    triangles), on the axis where the centroids spread most.
+ * 4. Inside a cluster, a part is halved where its codes' highest bit changes: the sorted order
+ *    gives that split with no pass to choose it, and a cluster's boxes are in cache.
  *
- * The nodes are depth first, each after its parent. The triangles are reordered into leaf order:
- * a leaf is the contiguous range `[Child, Child + Count)` of the packed triangles, with no index
- * list between.
+ * A node's four children are what a binary tree's node would have two levels down: its range is
+ * split, then the child of the largest area is split again, until there are four or only leaves
+ * are left (Wald, Benthin and Boulos, 2008, collapse a binary tree so; here the splits are made in
+ * that order as the tree is built, with no binary tree in between).
+ *
+ * Everything lives in typed arrays (an f32 box per triangle and per cluster), so a million
+ * triangles build without an object per triangle. Those boxes make the nodes' boxes too, stepped
+ * outward (`stepDown`). Only a cluster's box and index move while the top is partitioned; the
+ * triangles stay in code order.
+ *
+ * The nodes are depth first, each after its parent. The triangles are written in leaf order as
+ * the leaves are made (`writeNode`): a leaf is the contiguous range `[Child, Child + Count)` of the
+ * packed triangles, with no index list between.
  *
  * A mesh drawn by several items, or packed again after an edit, is built once: hierarchies are
  * kept by the `TriangleMesh` object (a WeakMap, so a mesh no scene holds is let go).
@@ -29,6 +40,15 @@ export const MESH_LEAF_SIZE = 4;
 const BIN_COUNT = 16;
 /** A node visit's cost against one triangle test, for the SAH's leaf-or-split decision. */
 const TRAVERSAL_COST = 3;
+/**
+ * Triangles a cluster holds at most (unless they share one Morton code): the SAH chooses the
+ * splits above clusters, the codes below. Larger clusters build faster and cull a little worse.
+ */
+const CLUSTER_SIZE = 128;
+/** Bits of a Morton code per axis (three axes in an unsigned 30-bit code). */
+const MORTON_BITS = 10;
+/** Bits of a radix-sort digit: two passes over a 30-bit code. */
+const RADIX_BITS = 15;
 /**
  * The mesh's object-space box (which the scene's hierarchy culls the item by, in f64) is widened
  * by this fraction of its largest coordinate, so that the scene's slab test's rounding never
@@ -83,65 +103,140 @@ function stepUp(x: number): number {
 }
 
 /*
- * A part: a range of triangles (positions in `order`) that is on its way to becoming a child
- * slot, with its boxes and the split the SAH chose for it. Numbers (f64) from its start:
+ * A part: a range that is on its way to becoming a child slot, with its boxes and the split
+ * chosen for it. Either a range of clusters (positions in the clusters' order, above the
+ * clusters) or a range of triangles (positions in code order, inside one cluster). Numbers (f64)
+ * from its start:
  */
 const P_BOX = 0; // its box: min xyz, max xyz (6)
-const P_CENTRES = 6; // the box of its doubled centroids (6)
+const P_CENTRES = 6; // of clusters: the box of their doubled centroids (6)
 const P_FROM = 12;
 const P_TO = 13;
 /** The split depth it was made at (its binary depth). */
 const P_DEPTH = 14;
-/** The split chosen: a bucket (split after it), `MEDIAN_SPLIT`, or `NO_SPLIT` (a leaf). */
+/** The split chosen: a bucket (split after it), `MEDIAN_SPLIT`, `CODE_SPLIT`, or `NO_SPLIT` (a leaf). */
 const P_SPLIT = 15;
 const P_AXIS = 16;
 /** The bucketing: the doubled centroids' low end on the axis, buckets per unit, bucket count. */
 const P_LOW = 17;
 const P_SCALE = 18;
 const P_BINS = 19;
-/** With a bucket split: the box of the first side and of the second (6 + 6). */
+/** With a bucket or code split: the box of the first side and of the second (6 + 6). */
 const P_FIRST_BOX = 20;
 const P_SECOND_BOX = 26;
-const PART = 32;
-const NO_SPLIT = -2;
-const MEDIAN_SPLIT = -1;
+/** `CLUSTERS` or `TRIANGLES`: what [from, to) counts. */
+const P_KIND = 32;
+/** Its triangles. */
+const P_TRIANGLES = 33;
+/** With a bucket split, the first side's triangles; with a code split, where the second side starts. */
+const P_FIRST = 34;
+const PART = 35;
+const NO_SPLIT = -3;
+const MEDIAN_SPLIT = -2;
+/** A part of triangles halved where its codes' highest differing bit changes (or at its middle, where they are equal). */
+const CODE_SPLIT = -1;
+const CLUSTERS = 0;
+const TRIANGLES = 1;
 /** Parts per node while it is being split: its slots and one spare. */
 const PARTS = WIDTH + 1;
+
+/** The arrays a build works on, made once per mesh. */
+interface Build {
+  /** Per position in code order: the triangle's index in the mesh, its code, its f32 box (6). */
+  readonly sorted: Int32Array;
+  readonly codes: Uint32Array;
+  readonly boxes: Float32Array;
+  /** Per cluster (by index): its first position in code order and its end. */
+  readonly clusterFrom: Int32Array;
+  readonly clusterTo: Int32Array;
+  /** Per position in the clusters' order (partitioned by the top's splits): the cluster, its f32 box (6). */
+  readonly clusters: Int32Array;
+  readonly clusterBoxes: Float32Array;
+  readonly binCounts: Int32Array;
+  readonly binBoxes: Float64Array;
+  readonly rightBoxes: Float64Array;
+  readonly rightCounts: Int32Array;
+}
 
 /** Builds the hierarchy of `mesh` afresh (see `meshHierarchy`, which keeps it). */
 export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   const positions = mesh.positions;
   const source = mesh.triangles;
   const count = (source.length / 3) | 0;
-  // Per position in `order`: the triangle's box, min xyz then max xyz, in f32 (see `stepDown`), moved with it.
-  const boxes = new Float32Array(count * 6);
-  const order = new Int32Array(count);
+  // Per triangle, in the mesh's order: its box, min xyz then max xyz, in f32 (see `stepDown`).
+  const meshBoxes = new Float32Array(count * 6);
   const bounds = new Float64Array(6);
-  const largest = triangleBoxes(positions, source, count, boxes, order, bounds);
+  const largest = triangleBoxes(positions, source, count, meshBoxes, bounds);
+  const triangles = new Int32Array(count * 3);
+  const empty = { nodes: new ArrayBuffer(0), nodeCount: 0, triangles, bounds };
   const pad = BOX_PAD * (Number.isFinite(largest) ? largest : 0);
   for (let k = 0; k < 3; k++) {
     bounds[k] -= pad;
     bounds[k + 3] += pad;
   }
+  if (count === 0) return empty;
+
+  const sorted = new Int32Array(count);
+  const codes = sortByMortonCode(meshBoxes, count, bounds, sorted);
+  const boxes = new Float32Array(count * 6);
+  for (let i = 0; i < count; i++) {
+    const from = sorted[i] * 6, to = i * 6;
+    boxes[to] = meshBoxes[from]; boxes[to + 1] = meshBoxes[from + 1]; boxes[to + 2] = meshBoxes[from + 2];
+    boxes[to + 3] = meshBoxes[from + 3]; boxes[to + 4] = meshBoxes[from + 4]; boxes[to + 5] = meshBoxes[from + 5];
+  }
+  const { clusterFrom, clusterTo } = cutClusters(codes, count);
+  const clusterCount = clusterFrom.length;
+  const clusters = new Int32Array(clusterCount);
+  const clusterBoxes = new Float32Array(clusterCount * 6);
+  const scanned = new Float64Array(6);
+  for (let c = 0; c < clusterCount; c++) {
+    clusters[c] = c;
+    scanBox(boxes, clusterFrom[c], clusterTo[c], scanned, 0);
+    for (let k = 0; k < 6; k++) clusterBoxes[c * 6 + k] = scanned[k];
+  }
+  const b: Build = {
+    sorted, codes, boxes, clusterFrom, clusterTo, clusters, clusterBoxes,
+    binCounts: new Int32Array(BIN_COUNT),
+    binBoxes: new Float64Array(BIN_COUNT * 6),
+    rightBoxes: new Float64Array(BIN_COUNT * 6),
+    rightCounts: new Int32Array(BIN_COUNT),
+  };
 
   // A node per three leaves or so; grown if need be.
   let capacity = Math.max(1, Math.ceil(count / 6));
   let words = new Int32Array(capacity * NODE_WORDS);
   let floats = new Float32Array(words.buffer);
   let nodeCount = 0;
-  const scratch: BuildScratch = {
-    binCounts: new Int32Array(BIN_COUNT),
-    binBoxes: new Float64Array(BIN_COUNT * 6),
-    rightBoxes: new Float64Array(BIN_COUNT * 6),
-    rightCounts: new Int32Array(BIN_COUNT),
-  };
+  // The triangles (indices in the mesh) in leaf order, as far as the leaves made so far reach.
+  const leafOrder = new Int32Array(count);
+  let leafEnd = 0;
   // Per wide level: its node's parts.
   const parts = new Float64Array((MAX_MESH_DEPTH + 1) * PARTS * PART);
-  // Per wide level: its node's slots' child nodes (−1 for a leaf).
-  const childNodes = new Int32Array((MAX_MESH_DEPTH + 1) * WIDTH);
+  // Per wide level: its node's slots' `Child` and `Count`.
+  const slotChild = new Int32Array((MAX_MESH_DEPTH + 1) * WIDTH);
+  const slotCount = new Int32Array((MAX_MESH_DEPTH + 1) * WIDTH);
+  // Per wide level: a cell node's slots' ranges in code order and boxes (6 each).
+  const cellFrom = new Int32Array((MAX_MESH_DEPTH + 1) * WIDTH);
+  const cellTo = new Int32Array((MAX_MESH_DEPTH + 1) * WIDTH);
+  const cellBoxes = new Float64Array((MAX_MESH_DEPTH + 1) * WIDTH * 6);
 
-  /** Builds the node whose range is the part at `parts[at]` (already decided), returning its index. */
-  const build = (at: number, level: number): number => {
+  /** Appends the part at `parts[p]`'s triangles to the leaf order, returning where they start. */
+  const makeLeaf = (p: number): number => {
+    const start = leafEnd;
+    const from = parts[p + P_FROM], to = parts[p + P_TO];
+    if (parts[p + P_KIND] === TRIANGLES) {
+      for (let i = from; i < to; i++) leafOrder[leafEnd++] = sorted[i];
+    } else {
+      for (let k = from; k < to; k++) {
+        const c = clusters[k];
+        for (let i = clusterFrom[c]; i < clusterTo[c]; i++) leafOrder[leafEnd++] = sorted[i];
+      }
+    }
+    return start;
+  };
+
+  /** A new node's index. */
+  const newNode = (): number => {
     if (nodeCount === capacity) {
       capacity *= 2;
       const grown = new Int32Array(capacity * NODE_WORDS);
@@ -149,7 +244,58 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
       words = grown;
       floats = new Float32Array(words.buffer);
     }
-    const node = nodeCount++;
+    return nodeCount++;
+  };
+
+  /**
+   * Builds the node of the triangles at positions [from, to) in code order (one cluster's, or part
+   * of one, more than a leaf holds), made at binary depth `depth`, returning its index. Its range
+   * is halved at the code split and each half that is more than a leaf halved again: the sorted
+   * codes give those splits with no pass, so a triangle is read once per wide level, for its
+   * slot's box.
+   */
+  const buildCell = (from: number, to: number, level: number, depth: number): number => {
+    const node = newNode();
+    const at = level * WIDTH;
+    let slots = 0;
+    const middle = codeSplit(codes, from, to);
+    if (middle - from > MESH_LEAF_SIZE) {
+      const quarter = codeSplit(codes, from, middle);
+      cellFrom[at] = from; cellTo[at] = quarter;
+      cellFrom[at + 1] = quarter; cellTo[at + 1] = middle;
+      slots = 2;
+    } else {
+      cellFrom[at] = from; cellTo[at] = middle;
+      slots = 1;
+    }
+    if (to - middle > MESH_LEAF_SIZE) {
+      const quarter = codeSplit(codes, middle, to);
+      cellFrom[at + slots] = middle; cellTo[at + slots] = quarter;
+      cellFrom[at + slots + 1] = quarter; cellTo[at + slots + 1] = to;
+      slots += 2;
+    } else {
+      cellFrom[at + slots] = middle; cellTo[at + slots] = to;
+      slots++;
+    }
+    for (let k = 0; k < slots; k++) {
+      const start = cellFrom[at + k], end = cellTo[at + k];
+      scanBox(boxes, start, end, cellBoxes, (at + k) * 6);
+      if (end - start <= MESH_LEAF_SIZE || depth + 2 >= SPLIT_DEPTH_LIMIT) {
+        slotChild[at + k] = leafEnd;
+        slotCount[at + k] = end - start;
+        for (let i = start; i < end; i++) leafOrder[leafEnd++] = sorted[i];
+      } else {
+        slotChild[at + k] = buildCell(start, end, level + 1, depth + 2);
+        slotCount[at + k] = INNER;
+      }
+    }
+    writeNode(words, floats, node, cellBoxes, at * 6, 6, slots, slotChild, slotCount, at);
+    return node;
+  };
+
+  /** Builds the node whose range is the part at `parts[at]` (already decided), returning its index. */
+  const build = (at: number, level: number): number => {
+    const node = newNode();
     const base = level * PARTS * PART;
     parts.copyWithin(base, at, at + PART);
     let slots = 1;
@@ -170,80 +316,87 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
       const p = base + widest * PART;
       const spare = base + WIDTH * PART;
       const second = base + slots * PART;
-      splitPart(parts, p, spare, second, boxes, order);
+      splitPart(parts, p, spare, second, b);
       parts.copyWithin(p, spare, spare + PART);
-      decide(parts, p, boxes, scratch);
-      decide(parts, second, boxes, scratch);
+      decide(parts, p, b);
+      decide(parts, second, b);
       slots++;
     }
-    const children = level * WIDTH;
+    const slotAt = level * WIDTH;
     for (let k = 0; k < slots; k++) {
       const p = base + k * PART;
-      childNodes[children + k] = parts[p + P_SPLIT] === NO_SPLIT ? -1 : build(p, level + 1);
-    }
-    const w = node * NODE_WORDS;
-    for (let k = 0; k < WIDTH; k++) {
-      const p = base + k * PART;
-      if (k >= slots) {
-        floats[w + MIN_X + k] = floats[w + MIN_Y + k] = floats[w + MIN_Z + k] = Infinity;
-        floats[w + MAX_X + k] = floats[w + MAX_Y + k] = floats[w + MAX_Z + k] = -Infinity;
-        words[w + CHILD + k] = 0;
-        words[w + COUNT + k] = 0;
-        continue;
-      }
-      floats[w + MIN_X + k] = stepDown(parts[p + P_BOX]);
-      floats[w + MIN_Y + k] = stepDown(parts[p + P_BOX + 1]);
-      floats[w + MIN_Z + k] = stepDown(parts[p + P_BOX + 2]);
-      floats[w + MAX_X + k] = stepUp(parts[p + P_BOX + 3]);
-      floats[w + MAX_Y + k] = stepUp(parts[p + P_BOX + 4]);
-      floats[w + MAX_Z + k] = stepUp(parts[p + P_BOX + 5]);
-      if (childNodes[children + k] >= 0) {
-        words[w + CHILD + k] = childNodes[children + k];
-        words[w + COUNT + k] = INNER;
+      if (parts[p + P_SPLIT] === NO_SPLIT) {
+        slotChild[slotAt + k] = makeLeaf(p);
+        slotCount[slotAt + k] = parts[p + P_TRIANGLES];
       } else {
-        words[w + CHILD + k] = parts[p + P_FROM];
-        words[w + COUNT + k] = parts[p + P_TO] - parts[p + P_FROM];
+        slotChild[slotAt + k] = parts[p + P_KIND] === TRIANGLES
+          ? buildCell(parts[p + P_FROM], parts[p + P_TO], level + 1, parts[p + P_DEPTH])
+          : build(p, level + 1);
+        slotCount[slotAt + k] = INNER;
       }
     }
+    writeNode(words, floats, node, parts, base + P_BOX, PART, slots, slotChild, slotCount, slotAt);
     return node;
   };
 
-  const triangles = new Int32Array(count * 3);
-  if (count > 0) {
-    // The root's part: every triangle.
-    const root = (MAX_MESH_DEPTH + 1) * PARTS * PART - PART * PARTS;
-    scanBoxes(boxes, 0, count, parts, root);
-    parts[root + P_FROM] = 0;
-    parts[root + P_TO] = count;
-    parts[root + P_DEPTH] = 0;
-    // Too few to split, the root holds one leaf.
-    decide(parts, root, boxes, scratch);
-    build(root, 0);
-    for (let k = 0; k < count; k++) {
-      const t = order[k] * 3;
-      triangles[k * 3] = source[t];
-      triangles[k * 3 + 1] = source[t + 1];
-      triangles[k * 3 + 2] = source[t + 2];
-    }
+  // The root's part: every cluster.
+  const root = (MAX_MESH_DEPTH + 1) * PARTS * PART - PART * PARTS;
+  scanBoxes(clusterBoxes, 0, clusterCount, parts, root);
+  parts[root + P_KIND] = CLUSTERS;
+  parts[root + P_FROM] = 0;
+  parts[root + P_TO] = clusterCount;
+  parts[root + P_TRIANGLES] = count;
+  parts[root + P_DEPTH] = 0;
+  // Too few to split, the root holds one leaf.
+  decide(parts, root, b);
+  build(root, 0);
+  for (let k = 0; k < count; k++) {
+    const t = leafOrder[k] * 3;
+    triangles[k * 3] = source[t];
+    triangles[k * 3 + 1] = source[t + 1];
+    triangles[k * 3 + 2] = source[t + 2];
   }
   return { nodes: words.buffer.slice(0, nodeCount * MESH_NODE_BYTES), nodeCount, triangles, bounds };
 }
 
-interface BuildScratch {
-  readonly binCounts: Int32Array;
-  readonly binBoxes: Float64Array;
-  readonly rightBoxes: Float64Array;
-  readonly rightCounts: Int32Array;
+/**
+ * Writes node `node`, the one place the packed nodes are written: its `slots` filled slots, with
+ * the boxes (min xyz, max xyz) at `boxes[boxAt]`, one every `boxStride` numbers, stepped outward,
+ * and `slotChild`/`slotCount` from `slotAt` (an inner node's index and `MESH_INNER_CHILD`, or a
+ * leaf's first triangle in leaf order and its count); the rest empty.
+ */
+function writeNode(
+  words: Int32Array, floats: Float32Array, node: number, boxes: Float64Array, boxAt: number, boxStride: number, slots: number,
+  slotChild: Int32Array, slotCount: Int32Array, slotAt: number,
+): void {
+  const w = node * NODE_WORDS;
+  for (let k = 0; k < WIDTH; k++) {
+    if (k >= slots) {
+      floats[w + MIN_X + k] = floats[w + MIN_Y + k] = floats[w + MIN_Z + k] = Infinity;
+      floats[w + MAX_X + k] = floats[w + MAX_Y + k] = floats[w + MAX_Z + k] = -Infinity;
+      words[w + CHILD + k] = 0;
+      words[w + COUNT + k] = 0;
+      continue;
+    }
+    const q = boxAt + k * boxStride;
+    floats[w + MIN_X + k] = stepDown(boxes[q]);
+    floats[w + MIN_Y + k] = stepDown(boxes[q + 1]);
+    floats[w + MIN_Z + k] = stepDown(boxes[q + 2]);
+    floats[w + MAX_X + k] = stepUp(boxes[q + 3]);
+    floats[w + MAX_Y + k] = stepUp(boxes[q + 4]);
+    floats[w + MAX_Z + k] = stepUp(boxes[q + 5]);
+    words[w + CHILD + k] = slotChild[slotAt + k];
+    words[w + COUNT + k] = slotCount[slotAt + k];
+  }
 }
 
 /**
- * Writes each triangle's box, rounded to the nearest f32, and the identity order; writes the mesh's
- * f64 box into `bounds` and returns its largest coordinate's magnitude.
+ * Writes each triangle's box, rounded to the nearest f32; writes the mesh's f64 box into `bounds`
+ * and returns its largest coordinate's magnitude.
  */
-function triangleBoxes(positions: Float64Array, source: Uint32Array, count: number, boxes: Float32Array, order: Int32Array, bounds: Float64Array): number {
+function triangleBoxes(positions: Float64Array, source: Uint32Array, count: number, boxes: Float32Array, bounds: Float64Array): number {
   let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
   for (let i = 0; i < count; i++) {
-    order[i] = i;
     const a = source[i * 3] * 3, b = source[i * 3 + 1] * 3, c = source[i * 3 + 2] * 3;
     const ax = positions[a], ay = positions[a + 1], az = positions[a + 2];
     const bx = positions[b], by = positions[b + 1], bz = positions[b + 2];
@@ -268,6 +421,136 @@ function triangleBoxes(positions: Float64Array, source: Uint32Array, count: numb
   let largest = 0;
   for (let k = 0; k < 6; k++) if (Math.abs(bounds[k]) > largest) largest = Math.abs(bounds[k]);
   return count > 0 ? largest : 0;
+}
+
+/**
+ * Gives each triangle the Morton code of its box's centre in the cube on the low corner of
+ * `bounds` whose side is their largest side (a flat mesh's codes so halve it across its breadth
+ * first), and writes the triangles sorted by code (stably, by a least-significant-digit radix
+ * sort) into `sorted`; returns the sorted codes.
+ */
+function sortByMortonCode(boxes: Float32Array, count: number, bounds: Float64Array, sorted: Int32Array): Uint32Array {
+  const cells = 1 << MORTON_BITS;
+  const side = Math.max(bounds[3] - bounds[0], bounds[4] - bounds[1], bounds[5] - bounds[2]);
+  // Cells per unit of a doubled centre; 0 when the boxes do not spread (or not finitely).
+  const scale = side > 0 && side < Infinity ? cells / (2 * side) : 0;
+  const lowX = 2 * bounds[0], lowY = 2 * bounds[1], lowZ = 2 * bounds[2];
+  let keys = new Uint32Array(count);
+  for (let i = 0; i < count; i++) {
+    const o = i * 6;
+    keys[i] = (spreadBits(cell(boxes[o] + boxes[o + 3], lowX, scale, cells)) << 2) |
+      (spreadBits(cell(boxes[o + 1] + boxes[o + 4], lowY, scale, cells)) << 1) |
+      spreadBits(cell(boxes[o + 2] + boxes[o + 5], lowZ, scale, cells));
+  }
+  let values: Int32Array = new Int32Array(count);
+  for (let i = 0; i < count; i++) values[i] = i;
+  let sortedKeys = new Uint32Array(count);
+  let sortedValues: Int32Array = sorted;
+  const digits = 1 << RADIX_BITS;
+  const starts = new Int32Array(digits);
+  for (let shift = 0; shift < 3 * MORTON_BITS; shift += RADIX_BITS) {
+    starts.fill(0);
+    for (let i = 0; i < count; i++) starts[(keys[i] >>> shift) & (digits - 1)]++;
+    let sum = 0;
+    for (let d = 0; d < digits; d++) {
+      const n = starts[d];
+      starts[d] = sum;
+      sum += n;
+    }
+    for (let i = 0; i < count; i++) {
+      const key = keys[i];
+      const at = starts[(key >>> shift) & (digits - 1)]++;
+      sortedKeys[at] = key;
+      sortedValues[at] = values[i];
+    }
+    const k = keys; keys = sortedKeys; sortedKeys = k;
+    const v = values; values = sortedValues; sortedValues = v;
+  }
+  if (values !== sorted) sorted.set(values);
+  return keys;
+}
+
+/** The cell, 0 to `cells` − 1, of a doubled centre c on an axis from `low` at `scale` cells per unit. */
+function cell(c: number, low: number, scale: number, cells: number): number {
+  const k = ((c - low) * scale) | 0;
+  return k < 0 ? 0 : k >= cells ? cells - 1 : k;
+}
+
+/** The 10 bits of k spread to every third bit (bit i to bit 3i), for interleaving three axes. */
+function spreadBits(k: number): number {
+  k = (k | (k << 16)) & 0x030000ff;
+  k = (k | (k << 8)) & 0x0300f00f;
+  k = (k | (k << 4)) & 0x030c30c3;
+  return (k | (k << 2)) & 0x09249249;
+}
+
+/** The first position in [from, to) whose code has the highest bit that `codes[from]` and `codes[to - 1]` differ in (sorted codes, differing ends). */
+function codeMiddle(codes: Uint32Array, from: number, to: number): number {
+  const bit = 1 << (31 - Math.clz32(codes[from] ^ codes[to - 1]));
+  let low = from + 1, high = to - 1;
+  while (low < high) {
+    const mid = (low + high) >> 1;
+    if ((codes[mid] & bit) !== 0) high = mid;
+    else low = mid + 1;
+  }
+  return low;
+}
+
+/** Where the sorted codes at [from, to) split: their highest differing bit's change, or the middle when they are equal. */
+function codeSplit(codes: Uint32Array, from: number, to: number): number {
+  return codes[from] !== codes[to - 1] ? codeMiddle(codes, from, to) : (from + to) >> 1;
+}
+
+/**
+ * Cuts the `count` sorted codes into clusters, in order: a range is halved where its highest
+ * differing bit changes until it holds at most `CLUSTER_SIZE` triangles or one code.
+ */
+function cutClusters(codes: Uint32Array, count: number): { clusterFrom: Int32Array; clusterTo: Int32Array } {
+  let from = new Int32Array(Math.max(16, ((count / CLUSTER_SIZE) | 0) * 4));
+  let to = new Int32Array(from.length);
+  let clusterCount = 0;
+  // Ranges still to cut, the next one on top (the later half pushed first, so clusters come in order).
+  const stack = new Int32Array(2 * 64);
+  let top = 0;
+  stack[top++] = 0;
+  stack[top++] = count;
+  while (top > 0) {
+    const end = stack[--top], start = stack[--top];
+    if (end - start > CLUSTER_SIZE && codes[start] !== codes[end - 1]) {
+      const middle = codeMiddle(codes, start, end);
+      stack[top++] = middle;
+      stack[top++] = end;
+      stack[top++] = start;
+      stack[top++] = middle;
+      continue;
+    }
+    if (clusterCount === from.length) {
+      const grownFrom = new Int32Array(from.length * 2), grownTo = new Int32Array(from.length * 2);
+      grownFrom.set(from);
+      grownTo.set(to);
+      from = grownFrom;
+      to = grownTo;
+    }
+    from[clusterCount] = start;
+    to[clusterCount] = end;
+    clusterCount++;
+  }
+  return { clusterFrom: from.slice(0, clusterCount), clusterTo: to.slice(0, clusterCount) };
+}
+
+/** Writes the box of positions [from, to) of `boxes` into `out[at..at + 6)`. */
+function scanBox(boxes: Float32Array, from: number, to: number, out: Float64Array, at: number): void {
+  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
+  for (let o = from * 6; o < to * 6; o += 6) {
+    const minX = boxes[o], minY = boxes[o + 1], minZ = boxes[o + 2], maxX = boxes[o + 3], maxY = boxes[o + 4], maxZ = boxes[o + 5];
+    if (minX < x0) x0 = minX;
+    if (minY < y0) y0 = minY;
+    if (minZ < z0) z0 = minZ;
+    if (maxX > x1) x1 = maxX;
+    if (maxY > y1) y1 = maxY;
+    if (maxZ > z1) z1 = maxZ;
+  }
+  out[at] = x0; out[at + 1] = y0; out[at + 2] = z0; out[at + 3] = x1; out[at + 4] = y1; out[at + 5] = z1;
 }
 
 /** Writes the box and doubled-centroid box of positions [from, to) into `out[at..at + 12)`. */
@@ -301,14 +584,30 @@ function boxHalfArea(box: Float64Array, at: number): number {
 
 /**
  * Chooses the part at `parts[p]`'s split: a leaf when it is small enough that testing its
- * triangles costs no more than splitting them (or at the depth bound), else the SAH's bucket, or
- * halves by position when the centroids do not spread.
+ * triangles costs no more than splitting them (or at the depth bound); else, for clusters, the
+ * SAH's bucket, or halves by position when the centroids do not spread; for triangles, the code
+ * split. A part of one cluster becomes the part of its triangles first.
  */
-function decide(parts: Float64Array, p: number, boxes: Float32Array, scratch: BuildScratch): void {
+function decide(parts: Float64Array, p: number, b: Build): void {
+  if (parts[p + P_KIND] === CLUSTERS && parts[p + P_TO] - parts[p + P_FROM] === 1) {
+    const c = b.clusters[parts[p + P_FROM]];
+    parts[p + P_KIND] = TRIANGLES;
+    parts[p + P_FROM] = b.clusterFrom[c];
+    parts[p + P_TO] = b.clusterTo[c];
+  }
   const from = parts[p + P_FROM] | 0, to = parts[p + P_TO] | 0;
-  const n = to - from;
+  const n = parts[p + P_TRIANGLES];
   if (n <= 1 || parts[p + P_DEPTH] >= SPLIT_DEPTH_LIMIT) {
     parts[p + P_SPLIT] = NO_SPLIT;
+    return;
+  }
+  if (parts[p + P_KIND] === TRIANGLES) {
+    const middle = codeSplit(b.codes, from, to);
+    scanBox(b.boxes, from, middle, parts, p + P_FIRST_BOX);
+    scanBox(b.boxes, middle, to, parts, p + P_SECOND_BOX);
+    const cost = boxHalfArea(parts, p + P_FIRST_BOX) * (middle - from) + boxHalfArea(parts, p + P_SECOND_BOX) * (to - middle);
+    parts[p + P_SPLIT] = n <= MESH_LEAF_SIZE && n <= TRAVERSAL_COST + cost / boxHalfArea(parts, p + P_BOX) ? NO_SPLIT : CODE_SPLIT;
+    parts[p + P_FIRST] = middle;
     return;
   }
   const c = p + P_CENTRES;
@@ -316,71 +615,88 @@ function decide(parts: Float64Array, p: number, boxes: Float32Array, scratch: Bu
   const axis = spreadX >= spreadY && spreadX >= spreadZ ? 0 : spreadY >= spreadZ ? 1 : 2;
   const low = parts[c + axis];
   const spread = axis === 0 ? spreadX : axis === 1 ? spreadY : spreadZ;
-  // A small part gets as many buckets as triangles: more could not separate them better, and the
-  // buckets' own cost dominates the lowest levels. The bucket of a doubled centroid is the same
-  // expression when binning and when partitioning.
-  const bins = (n < BIN_COUNT ? n : BIN_COUNT) | 0;
+  // A small part gets as many buckets as clusters: more could not separate them better. The
+  // bucket of a doubled centroid is the same expression when binning and when partitioning.
+  const bins = (to - from < BIN_COUNT ? to - from : BIN_COUNT) | 0;
   const scale = spread > 0 && spread < Infinity ? bins / spread : 0;
   parts[p + P_AXIS] = axis;
   parts[p + P_LOW] = low;
   parts[p + P_SCALE] = scale;
   parts[p + P_BINS] = bins;
   if (scale > 0) {
-    binTriangles(boxes, from, to, axis, low, scale, bins, scratch.binCounts, scratch.binBoxes);
-    const cost = bestSplit(bins, scratch, parts, p + P_FIRST_BOX);
+    binClusters(b, from, to, axis, low, scale, bins);
+    const cost = bestSplit(bins, b, parts, p + P_FIRST_BOX);
     const split = cost.split;
     if (n <= MESH_LEAF_SIZE && (split < 0 || n <= TRAVERSAL_COST + cost.cost / boxHalfArea(parts, p + P_BOX))) {
       parts[p + P_SPLIT] = NO_SPLIT;
       return;
     }
     parts[p + P_SPLIT] = split < 0 ? MEDIAN_SPLIT : split;
-    if (split >= 0) for (let k = 0; k < 6; k++) parts[p + P_SECOND_BOX + k] = scratch.rightBoxes[split * 6 + k];
+    if (split >= 0) {
+      for (let k = 0; k < 6; k++) parts[p + P_SECOND_BOX + k] = b.rightBoxes[split * 6 + k];
+      parts[p + P_FIRST] = n - b.rightCounts[split];
+    }
     return;
   }
   parts[p + P_SPLIT] = n <= MESH_LEAF_SIZE ? NO_SPLIT : MEDIAN_SPLIT;
 }
 
 /** Splits the part at `parts[p]` as `decide` chose, into the parts at `first` and `second` (undecided). */
-function splitPart(parts: Float64Array, p: number, first: number, second: number, boxes: Float32Array, order: Int32Array): void {
+function splitPart(parts: Float64Array, p: number, first: number, second: number, b: Build): void {
   const from = parts[p + P_FROM] | 0, to = parts[p + P_TO] | 0;
   const split = parts[p + P_SPLIT] | 0;
+  const kind = parts[p + P_KIND];
   let middle: number;
-  if (split >= 0) {
-    middle = partitionTriangles(
-      boxes, order, from, to, parts[p + P_AXIS] | 0, parts[p + P_LOW], parts[p + P_SCALE], parts[p + P_BINS] | 0, split,
+  if (split === CODE_SPLIT) {
+    middle = parts[p + P_FIRST];
+    for (let k = 0; k < 6; k++) {
+      parts[first + P_BOX + k] = parts[p + P_FIRST_BOX + k];
+      parts[second + P_BOX + k] = parts[p + P_SECOND_BOX + k];
+    }
+    parts[first + P_TRIANGLES] = middle - from;
+    parts[second + P_TRIANGLES] = to - middle;
+  } else if (split >= 0) {
+    middle = partitionClusters(
+      b.clusterBoxes, b.clusters, from, to, parts[p + P_AXIS] | 0, parts[p + P_LOW], parts[p + P_SCALE], parts[p + P_BINS] | 0, split,
       parts, first + P_CENTRES, second + P_CENTRES,
     );
     for (let k = 0; k < 6; k++) {
       parts[first + P_BOX + k] = parts[p + P_FIRST_BOX + k];
       parts[second + P_BOX + k] = parts[p + P_SECOND_BOX + k];
     }
+    parts[first + P_TRIANGLES] = parts[p + P_FIRST];
+    parts[second + P_TRIANGLES] = parts[p + P_TRIANGLES] - parts[p + P_FIRST];
   } else {
-    // Every centroid in one place (or no finite spread): halves by position, which ends the recursion.
+    // Every centroid in one place (or no finite spread): halves by position.
     middle = (from + to) >> 1;
-    scanBoxes(boxes, from, middle, parts, first);
-    scanBoxes(boxes, middle, to, parts, second);
+    scanBoxes(b.clusterBoxes, from, middle, parts, first);
+    scanBoxes(b.clusterBoxes, middle, to, parts, second);
+    let firstTriangles = 0;
+    for (let k = from; k < middle; k++) firstTriangles += b.clusterTo[b.clusters[k]] - b.clusterFrom[b.clusters[k]];
+    parts[first + P_TRIANGLES] = firstTriangles;
+    parts[second + P_TRIANGLES] = parts[p + P_TRIANGLES] - firstTriangles;
   }
   const depth = parts[p + P_DEPTH] + 1;
+  parts[first + P_KIND] = kind;
   parts[first + P_FROM] = from;
   parts[first + P_TO] = middle;
   parts[first + P_DEPTH] = depth;
+  parts[second + P_KIND] = kind;
   parts[second + P_FROM] = middle;
   parts[second + P_TO] = to;
   parts[second + P_DEPTH] = depth;
 }
 
 /**
- * Counts the triangles at positions [from, to) into `bins` buckets by their doubled centroid on
- * `axis`, and takes each bucket's box. (Hot loops live in functions of their own, where the
- * arrays are locals the compiler keeps in registers.)
+ * Counts the triangles of the clusters at positions [from, to) into `bins` buckets by their
+ * doubled centroid on `axis`, and takes each bucket's box. (Hot loops live in functions of their
+ * own, where the arrays are locals the compiler keeps in registers.)
  */
-function binTriangles(
-  boxes: Float32Array, from: number, to: number, axis: number, low: number, scale: number, bins: number,
-  binCounts: Int32Array, binBoxes: Float64Array,
-): void {
-  for (let b = 0; b < bins; b++) {
-    binCounts[b] = 0;
-    const q = b * 6;
+function binClusters(b: Build, from: number, to: number, axis: number, low: number, scale: number, bins: number): void {
+  const { clusterBoxes: boxes, clusters, clusterFrom, clusterTo, binCounts, binBoxes } = b;
+  for (let k = 0; k < bins; k++) {
+    binCounts[k] = 0;
+    const q = k * 6;
     binBoxes[q] = Infinity;
     binBoxes[q + 1] = Infinity;
     binBoxes[q + 2] = Infinity;
@@ -388,10 +704,12 @@ function binTriangles(
     binBoxes[q + 4] = -Infinity;
     binBoxes[q + 5] = -Infinity;
   }
-  for (let o = from * 6; o < to * 6; o += 6) {
+  for (let i = from; i < to; i++) {
+    const o = i * 6;
     let bin = ((boxes[o + axis] + boxes[o + 3 + axis] - low) * scale) | 0;
     if (bin >= bins) bin = bins - 1;
-    binCounts[bin]++;
+    const c = clusters[i];
+    binCounts[bin] += clusterTo[c] - clusterFrom[c];
     const q = bin * 6;
     const x0 = boxes[o], y0 = boxes[o + 1], z0 = boxes[o + 2], x1 = boxes[o + 3], y1 = boxes[o + 4], z1 = boxes[o + 5];
     if (x0 < binBoxes[q]) binBoxes[q] = x0;
@@ -403,29 +721,29 @@ function binTriangles(
   }
 }
 
-/** What `bestSplit` found: the bucket to split after (−1 when every triangle fell in one) and its SAH cost. */
+/** What `bestSplit` found: the bucket to split after (−1 when every cluster fell in one) and its SAH cost. */
 const found = { split: -1, cost: Infinity };
 
 /**
  * The split of the SAH's least cost among the `bins` buckets' (after bucket b), with the box of
- * the buckets before it written into `leftBox[leftAt..leftAt + 6)`; `scratch.rightCounts` and
- * `scratch.rightBoxes` hold, for a split after bucket b, the count and box of buckets (b, bins).
+ * the buckets before it written into `leftBox[leftAt..leftAt + 6)`; `rightCounts` and
+ * `rightBoxes` hold, for a split after bucket b, the triangles and box of buckets (b, bins).
  */
-function bestSplit(bins: number, scratch: BuildScratch, leftBox: Float64Array, leftAt: number): typeof found {
-  const { binCounts, binBoxes, rightCounts, rightBoxes } = scratch;
+function bestSplit(bins: number, b: Build, leftBox: Float64Array, leftAt: number): typeof found {
+  const { binCounts, binBoxes, rightCounts, rightBoxes } = b;
   let rx0 = Infinity, ry0 = Infinity, rz0 = Infinity, rx1 = -Infinity, ry1 = -Infinity, rz1 = -Infinity;
   let right = 0;
-  for (let b = bins - 1; b > 0; b--) {
-    const q = b * 6;
+  for (let k = bins - 1; k > 0; k--) {
+    const q = k * 6;
     if (binBoxes[q] < rx0) rx0 = binBoxes[q];
     if (binBoxes[q + 1] < ry0) ry0 = binBoxes[q + 1];
     if (binBoxes[q + 2] < rz0) rz0 = binBoxes[q + 2];
     if (binBoxes[q + 3] > rx1) rx1 = binBoxes[q + 3];
     if (binBoxes[q + 4] > ry1) ry1 = binBoxes[q + 4];
     if (binBoxes[q + 5] > rz1) rz1 = binBoxes[q + 5];
-    right += binCounts[b];
-    const r = (b - 1) * 6;
-    rightCounts[b - 1] = right;
+    right += binCounts[k];
+    const r = (k - 1) * 6;
+    rightCounts[k - 1] = right;
     rightBoxes[r] = rx0; rightBoxes[r + 1] = ry0; rightBoxes[r + 2] = rz0;
     rightBoxes[r + 3] = rx1; rightBoxes[r + 4] = ry1; rightBoxes[r + 5] = rz1;
   }
@@ -433,23 +751,23 @@ function bestSplit(bins: number, scratch: BuildScratch, leftBox: Float64Array, l
   let left = 0;
   let bestCost = Infinity;
   let split = -1;
-  for (let b = 0; b < bins - 1; b++) {
-    const q = b * 6;
+  for (let k = 0; k < bins - 1; k++) {
+    const q = k * 6;
     if (binBoxes[q] < lx0) lx0 = binBoxes[q];
     if (binBoxes[q + 1] < ly0) ly0 = binBoxes[q + 1];
     if (binBoxes[q + 2] < lz0) lz0 = binBoxes[q + 2];
     if (binBoxes[q + 3] > lx1) lx1 = binBoxes[q + 3];
     if (binBoxes[q + 4] > ly1) ly1 = binBoxes[q + 4];
     if (binBoxes[q + 5] > lz1) lz1 = binBoxes[q + 5];
-    left += binCounts[b];
-    if (left === 0 || rightCounts[b] === 0) continue;
-    const r = b * 6;
+    left += binCounts[k];
+    if (left === 0 || rightCounts[k] === 0) continue;
+    const r = k * 6;
     const x = lx1 - lx0, y = ly1 - ly0, z = lz1 - lz0;
     const rx = rightBoxes[r + 3] - rightBoxes[r], ry = rightBoxes[r + 4] - rightBoxes[r + 1], rz = rightBoxes[r + 5] - rightBoxes[r + 2];
-    const splitCost = (x * y + y * z + z * x) * left + (rx * ry + ry * rz + rz * rx) * rightCounts[b];
+    const splitCost = (x * y + y * z + z * x) * left + (rx * ry + ry * rz + rz * rx) * rightCounts[k];
     if (splitCost < bestCost) {
       bestCost = splitCost;
-      split = b;
+      split = k;
       leftBox[leftAt] = lx0; leftBox[leftAt + 1] = ly0; leftBox[leftAt + 2] = lz0;
       leftBox[leftAt + 3] = lx1; leftBox[leftAt + 4] = ly1; leftBox[leftAt + 5] = lz1;
     }
@@ -460,11 +778,11 @@ function bestSplit(bins: number, scratch: BuildScratch, leftBox: Float64Array, l
 }
 
 /**
- * Moves the triangles at positions [from, to) whose bucket is at most `split` before the others
+ * Moves the clusters at positions [from, to) whose bucket is at most `split` before the others
  * (their boxes and indices together), writing the doubled-centroid box of the first side and of
  * the second into `out[firstAt..]` and `out[secondAt..]` (6 each). Returns where the second side starts.
  */
-function partitionTriangles(
+function partitionClusters(
   boxes: Float32Array, order: Int32Array, from: number, to: number, axis: number, low: number, scale: number, bins: number,
   split: number, out: Float64Array, firstAt: number, secondAt: number,
 ): number {
