@@ -42,9 +42,16 @@ const BIN_COUNT = 16;
 const TRAVERSAL_COST = 3;
 /**
  * Triangles a cluster holds at most (unless they share one Morton code): the SAH chooses the
- * splits above clusters, the codes below. Larger clusters build faster and cull a little worse.
+ * splits above clusters, the codes below. Larger clusters build faster and cull a little worse
+ * (the terrain's: 4 % more SAH cost at 128 than the SAH over every triangle).
  */
 const CLUSTER_SIZE = 128;
+/**
+ * Clusters aimed at: a mesh of fewer than this many triangles gets clusters of one (the SAH over
+ * every triangle, which costs little at that size), a larger one clusters of about
+ * `count / TOP_CLUSTERS` (up to `CLUSTER_SIZE`), so that the SAH's passes stay short.
+ */
+const TOP_CLUSTERS = 8192;
 /** Bits of a Morton code per axis (three axes in an unsigned 30-bit code). */
 const MORTON_BITS = 10;
 /** Bits of a radix-sort digit: two passes over a 30-bit code. */
@@ -168,23 +175,23 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   const bounds = new Float64Array(6);
   const largest = triangleBoxes(positions, source, count, meshBoxes, bounds);
   const triangles = new Int32Array(count * 3);
-  const empty = { nodes: new ArrayBuffer(0), nodeCount: 0, triangles, bounds };
+  if (count === 0) return { nodes: new ArrayBuffer(0), nodeCount: 0, triangles, bounds };
+  const sorted = new Int32Array(count);
+  const codes = sortByMortonCode(meshBoxes, count, bounds, sorted);
   const pad = BOX_PAD * (Number.isFinite(largest) ? largest : 0);
   for (let k = 0; k < 3; k++) {
     bounds[k] -= pad;
     bounds[k + 3] += pad;
   }
-  if (count === 0) return empty;
-
-  const sorted = new Int32Array(count);
-  const codes = sortByMortonCode(meshBoxes, count, bounds, sorted);
+  // The same boxes in code order.
   const boxes = new Float32Array(count * 6);
   for (let i = 0; i < count; i++) {
     const from = sorted[i] * 6, to = i * 6;
     boxes[to] = meshBoxes[from]; boxes[to + 1] = meshBoxes[from + 1]; boxes[to + 2] = meshBoxes[from + 2];
     boxes[to + 3] = meshBoxes[from + 3]; boxes[to + 4] = meshBoxes[from + 4]; boxes[to + 5] = meshBoxes[from + 5];
   }
-  const { clusterFrom, clusterTo } = cutClusters(codes, count);
+  const clusterSize = Math.min(CLUSTER_SIZE, Math.ceil(count / TOP_CLUSTERS));
+  const { clusterFrom, clusterTo } = cutClusters(codes, count, clusterSize);
   const clusterCount = clusterFrom.length;
   const clusters = new Int32Array(clusterCount);
   const clusterBoxes = new Float32Array(clusterCount * 6);
@@ -424,10 +431,11 @@ function triangleBoxes(positions: Float64Array, source: Uint32Array, count: numb
 }
 
 /**
- * Gives each triangle the Morton code of its box's centre in the cube on the low corner of
- * `bounds` whose side is their largest side (a flat mesh's codes so halve it across its breadth
- * first), and writes the triangles sorted by code (stably, by a least-significant-digit radix
- * sort) into `sorted`; returns the sorted codes.
+ * Gives each triangle the Morton code of its box's centre (the two triangles of a quad share it, so
+ * they stay together), in the cube on the low corner of `bounds` (the triangles' unpadded box)
+ * whose side is its largest (a flat mesh's codes so halve it across its breadth first), and
+ * writes the triangles sorted by code (stably, by a least-significant-digit radix sort, every
+ * digit's histogram taken with the codes) into `sorted`; returns the sorted codes.
  */
 function sortByMortonCode(boxes: Float32Array, count: number, bounds: Float64Array, sorted: Int32Array): Uint32Array {
   const cells = 1 << MORTON_BITS;
@@ -435,31 +443,33 @@ function sortByMortonCode(boxes: Float32Array, count: number, bounds: Float64Arr
   // Cells per unit of a doubled centre; 0 when the boxes do not spread (or not finitely).
   const scale = side > 0 && side < Infinity ? cells / (2 * side) : 0;
   const lowX = 2 * bounds[0], lowY = 2 * bounds[1], lowZ = 2 * bounds[2];
+  const digits = 1 << RADIX_BITS;
+  const passes = Math.ceil((3 * MORTON_BITS) / RADIX_BITS);
+  const starts = new Int32Array(digits * passes);
   let keys = new Uint32Array(count);
   for (let i = 0; i < count; i++) {
     const o = i * 6;
-    keys[i] = (spreadBits(cell(boxes[o] + boxes[o + 3], lowX, scale, cells)) << 2) |
+    const key = (spreadBits(cell(boxes[o] + boxes[o + 3], lowX, scale, cells)) << 2) |
       (spreadBits(cell(boxes[o + 1] + boxes[o + 4], lowY, scale, cells)) << 1) |
       spreadBits(cell(boxes[o + 2] + boxes[o + 5], lowZ, scale, cells));
+    keys[i] = key;
+    for (let pass = 0; pass < passes; pass++) starts[pass * digits + ((key >>> (pass * RADIX_BITS)) & (digits - 1))]++;
   }
   let values: Int32Array = new Int32Array(count);
   for (let i = 0; i < count; i++) values[i] = i;
   let sortedKeys = new Uint32Array(count);
   let sortedValues: Int32Array = sorted;
-  const digits = 1 << RADIX_BITS;
-  const starts = new Int32Array(digits);
-  for (let shift = 0; shift < 3 * MORTON_BITS; shift += RADIX_BITS) {
-    starts.fill(0);
-    for (let i = 0; i < count; i++) starts[(keys[i] >>> shift) & (digits - 1)]++;
+  for (let pass = 0; pass < passes; pass++) {
+    const shift = pass * RADIX_BITS, first = pass * digits;
     let sum = 0;
-    for (let d = 0; d < digits; d++) {
+    for (let d = first; d < first + digits; d++) {
       const n = starts[d];
       starts[d] = sum;
       sum += n;
     }
     for (let i = 0; i < count; i++) {
       const key = keys[i];
-      const at = starts[(key >>> shift) & (digits - 1)]++;
+      const at = starts[first + ((key >>> shift) & (digits - 1))]++;
       sortedKeys[at] = key;
       sortedValues[at] = values[i];
     }
@@ -503,10 +513,10 @@ function codeSplit(codes: Uint32Array, from: number, to: number): number {
 
 /**
  * Cuts the `count` sorted codes into clusters, in order: a range is halved where its highest
- * differing bit changes until it holds at most `CLUSTER_SIZE` triangles or one code.
+ * differing bit changes until it holds at most `size` triangles or one code.
  */
-function cutClusters(codes: Uint32Array, count: number): { clusterFrom: Int32Array; clusterTo: Int32Array } {
-  let from = new Int32Array(Math.max(16, ((count / CLUSTER_SIZE) | 0) * 4));
+function cutClusters(codes: Uint32Array, count: number, size: number): { clusterFrom: Int32Array; clusterTo: Int32Array } {
+  let from = new Int32Array(Math.max(16, ((count / size) | 0) * 4));
   let to = new Int32Array(from.length);
   let clusterCount = 0;
   // Ranges still to cut, the next one on top (the later half pushed first, so clusters come in order).
@@ -516,7 +526,7 @@ function cutClusters(codes: Uint32Array, count: number): { clusterFrom: Int32Arr
   stack[top++] = count;
   while (top > 0) {
     const end = stack[--top], start = stack[--top];
-    if (end - start > CLUSTER_SIZE && codes[start] !== codes[end - 1]) {
+    if (end - start > size && codes[start] !== codes[end - 1]) {
       const middle = codeMiddle(codes, start, end);
       stack[top++] = middle;
       stack[top++] = end;
