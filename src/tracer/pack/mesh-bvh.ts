@@ -5,8 +5,9 @@
  *
  * 1. The triangles are sorted once by the Morton code of their centroid (a radix sort), in the
  *    cube around the mesh, so that every cell of the code's grid is a contiguous run of them.
- * 2. The runs are cut into clusters of at most `CLUSTER_SIZE` triangles where the codes' highest
- *    differing bit changes (Karras, 2012), each a small cell of space.
+ * 2. The runs are cut into clusters where the codes' highest differing bit changes (Karras, 2012),
+ *    each a small cell of space of at most `count / TOP_CLUSTERS` triangles (at least 1, at most
+ *    `CLUSTER_SIZE`).
  * 3. The top of the hierarchy is built over the clusters by binned surface area heuristic (pbrt-v4's
  *    `BVHAggregate::buildRecursive`, with its bucketing of centroids, each cluster weighing its
  *    triangles), on the axis where the centroids spread most.
