@@ -228,17 +228,22 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   const cellTo = new Int32Array((MAX_MESH_DEPTH + 1) * WIDTH);
   const cellBoxes = new Float64Array((MAX_MESH_DEPTH + 1) * WIDTH * 6);
 
+  /**
+   * Appends the triangles at positions [from, to) in code order to the leaf order: every leaf's
+   * triangles go through here, as its slot is made, so a leaf is a contiguous range of them.
+   */
+  const appendToLeaves = (from: number, to: number): void => {
+    for (let i = from; i < to; i++) leafOrder[leafEnd++] = sorted[i];
+  };
+
   /** Appends the part at `parts[p]`'s triangles to the leaf order, returning where they start. */
   const makeLeaf = (p: number): number => {
     const start = leafEnd;
     const from = parts[p + P_FROM], to = parts[p + P_TO];
     if (parts[p + P_KIND] === TRIANGLES) {
-      for (let i = from; i < to; i++) leafOrder[leafEnd++] = sorted[i];
+      appendToLeaves(from, to);
     } else {
-      for (let k = from; k < to; k++) {
-        const c = clusters[k];
-        for (let i = clusterFrom[c]; i < clusterTo[c]; i++) leafOrder[leafEnd++] = sorted[i];
-      }
+      for (let k = from; k < to; k++) appendToLeaves(clusterFrom[clusters[k]], clusterTo[clusters[k]]);
     }
     return start;
   };
@@ -291,7 +296,7 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
       if (end - start <= MESH_LEAF_SIZE || depth + 2 >= SPLIT_DEPTH_LIMIT) {
         slotChild[at + k] = leafEnd;
         slotCount[at + k] = end - start;
-        for (let i = start; i < end; i++) leafOrder[leafEnd++] = sorted[i];
+        appendToLeaves(start, end);
       } else {
         slotChild[at + k] = buildCell(start, end, level + 1, depth + 2);
         slotCount[at + k] = INNER;
