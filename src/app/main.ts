@@ -166,9 +166,18 @@ const editor = new SceneEditor(editorElement, {
 
 const problems = new ProblemsPanel(element('#problems'), (diagnostic) => editor.reveal(diagnostic));
 
+/** The diagnostics the editor and the problems panel show, as they were last given, and the editor's text then. */
+let diagnosticsShown: { readonly revision: number; readonly diagnostics: readonly Diagnostic[]; readonly doc: Text } | null = null;
+
 /** Shows diagnostics of `revision` in the editor if it is the text shown, with the test hooks (see docs/browser-app.md). */
 function showDiagnostics(revision: number, diagnostics: readonly Diagnostic[]): void {
   if (revision !== language.revision) return;
+  // A render of the revision shown brings its diagnostics again: showing them once more cost the
+  // click an editor transaction, the panel's rebuild and their style and layout (ms on a small
+  // scene). The same text object: the editor still holds them (a document put back is new text).
+  const doc = editor.doc;
+  if (diagnosticsShown?.revision === revision && diagnosticsShown.diagnostics === diagnostics && diagnosticsShown.doc === doc) return;
+  diagnosticsShown = { revision, diagnostics, doc };
   editor.showDiagnostics(diagnostics);
   problems.show(diagnostics);
   if (!diagnostics.some((d) => d.severity === 'error')) status.sceneFixed();

@@ -51,10 +51,23 @@ export interface RenderHandle {
 /** How often one tile may fail before the render gives up (a deterministic bug would loop). */
 const MAX_TILE_ATTEMPTS = 3;
 /**
- * Tiles handed to one worker before it has answered: with two, a worker starts its next tile
- * while the owner (a busy page's main thread) is still handling the last one's result.
+ * Tiles handed to one worker before it has answered: at least two, so a worker starts its next
+ * tile while the owner (a busy page's main thread) is still handling the last one's result.
  */
-const TILES_IN_FLIGHT = 2;
+export const MIN_TILES_IN_FLIGHT = 2;
+/**
+ * More tiles, while the worker's queue holds less than `QUEUED_WORK_MS` of tracing at the
+ * render's measured rate, up to this many. A page's thread answers late: a tile's result waits
+ * behind the frame the page is drawing (style, layout, paint and the canvas's commit take several
+ * ms, and after a click Chromium draws that frame before it delivers messages), so a worker with
+ * two small tiles ran dry for most of a small render (`npm run bench:browser -- --critical-path`).
+ */
+export const MAX_TILES_IN_FLIGHT = 8;
+/**
+ * The tracing a worker may have queued beyond its first two tiles, in ms: about a frame of the
+ * owner's, and the most a cancelled render's queued tiles hold up the next render's.
+ */
+export const QUEUED_WORK_MS = 12;
 
 /**
  * When a worker counts as hung (a loop inside the tracer never answers, and a thread cannot be
@@ -98,6 +111,13 @@ export function planScene(packed: PackedScene): Tile[] {
   return planTiles(width, height, refinesEdges(packed));
 }
 
+/** The samples a worker has been handed and not yet answered (a stale render's among them: they hold it up as much). */
+function queuedSamples(slot: Slot): number {
+  let samples = 0;
+  for (const entry of slot.inFlight) samples += entry.samples;
+  return samples;
+}
+
 export class RenderCancelled extends Error {
   constructor() {
     super('render cancelled');
@@ -120,6 +140,8 @@ interface ActiveRender {
   readonly id: number;
   readonly packed: PackedScene;
   readonly tiles: readonly Tile[];
+  /** Each tile's work, in samples (`tileWeigher`). */
+  readonly weights: readonly number[];
   readonly callbacks: RenderCallbacks;
   /** Job ids still to hand out, in order (retries go to the front). */
   readonly queue: number[];
@@ -133,6 +155,8 @@ interface ActiveRender {
   /** Time workers spent on the tiles that came back, as this side saw it, and their samples: the measured rate. */
   tracedMs: number;
   tracedSamples: number;
+  /** The samples of the tiles whose reported tracing time `msTrace` sums: the workers' own rate, which sizes their queues. */
+  reportedSamples: number;
   resolve(stats: RenderStats): void;
   reject(error: Error): void;
 }
@@ -175,10 +199,12 @@ export class TilePool {
       resolve = res;
       reject = rej;
     });
+    const weigh = tileWeigher(packed);
     const render: ActiveRender = {
       id: this.nextRenderId++,
       packed,
       tiles,
+      weights: tiles.map(weigh),
       callbacks,
       queue: tiles.map((_, i) => i),
       attempts: tiles.map(() => 0),
@@ -188,6 +214,7 @@ export class TilePool {
       msTrace: 0,
       tracedMs: 0,
       tracedSamples: 0,
+      reportedSamples: 0,
       resolve,
       reject,
     };
@@ -225,8 +252,10 @@ export class TilePool {
   private dispatch(): void {
     const render = this.active;
     if (!render) return;
+    // Before any tile has come back the rate is unknown, and each worker gets the two tiles.
+    const msPerSample = render.reportedSamples > 0 ? render.msTrace / render.reportedSamples : Infinity;
     // Round by round, so that free workers share the first tiles (the 32-pass) evenly.
-    for (let depth = 1; depth <= TILES_IN_FLIGHT; depth++) {
+    for (let depth = 1; depth <= MAX_TILES_IN_FLIGHT; depth++) {
       for (const slot of this.slots) {
         if (slot.inFlight.length >= depth) continue;
         const next = render.queue[0];
@@ -234,6 +263,7 @@ export class TilePool {
         // The first pass is a barrier: while its results are on their way, workers busy with
         // later tiles would take the cores the owner needs to receive and paint it.
         if (render.tiles[next].pass > 0 && render.firstPassRemaining > 0) return;
+        if (depth > MIN_TILES_IN_FLIGHT && (queuedSamples(slot) + render.weights[next]) * msPerSample > QUEUED_WORK_MS) continue;
         const job = render.queue.shift()!;
         if (slot.sceneOf !== render.id) {
           const same = slot.scene === render.packed;
@@ -242,7 +272,7 @@ export class TilePool {
           slot.scene = render.packed;
         }
         if (slot.inFlight.length === 0) slot.headSince = performance.now();
-        slot.inFlight.push({ renderId: render.id, job, samples: tileWeigher(render.packed)(render.tiles[job]) });
+        slot.inFlight.push({ renderId: render.id, job, samples: render.weights[job] });
         render.attempts[job]++;
         slot.port.post({ type: 'tile', renderId: render.id, jobId: job, tile: render.tiles[job] });
       }
@@ -275,6 +305,7 @@ export class TilePool {
       render.rays.reflected += rays.reflected;
       render.rays.transmitted += rays.transmitted;
       render.msTrace += msTrace;
+      render.reportedSamples += render.weights[message.jobId];
       render.remaining--;
       const tile = render.tiles[message.jobId];
       if (tile.pass === 0) render.firstPassRemaining--;

@@ -4,9 +4,9 @@
  */
 
 import { describe, expect, it } from 'vitest';
-import { SampleImage, planTiles, renderSamples, type Tile } from '../../src/tracer/index.ts';
+import { SAMPLE_BYTES, SampleImage, planTiles, renderSamples, sampleCount, type Tile } from '../../src/tracer/index.ts';
 import type { FromWorker, ToWorker } from '../../src/workers/protocol.ts';
-import { RenderCancelled, TilePool, type TracePort } from '../../src/workers/tile-pool.ts';
+import { MAX_TILES_IN_FLIGHT, MIN_TILES_IN_FLIGHT, QUEUED_WORK_MS, RenderCancelled, TilePool, type TracePort } from '../../src/workers/tile-pool.ts';
 import { createTraceWorker } from '../../src/workers/trace-worker-core.ts';
 import { buildClean } from '../support/scenes.ts';
 
@@ -18,12 +18,22 @@ class FakeWorker implements TracePort {
   readonly received: ToWorker[] = [];
   /** Tiles handed over and not yet answered, at the moment each was handed over. */
   readonly outstandingAtPost: number[] = [];
+  /** The samples of the tiles handed over and not yet answered, at the moment each was handed over. */
+  readonly outstandingSamplesAtPost: number[] = [];
   private outstanding = 0;
+  private outstandingSamples = 0;
+  /** When set, each tile reports this many ms of tracing per sample instead of its real time. */
+  msPerSample: number | null = null;
   private onMessage: (message: FromWorker) => void = () => {};
   private onFailure: (reason: string) => void = () => {};
   private readonly handle = createTraceWorker((message) => {
+    if (message.type === 'tile-done' && this.msPerSample !== null) {
+      message = { ...message, report: { ...message.report, msTrace: (message.samples.length / SAMPLE_BYTES) * this.msPerSample } };
+    }
+    const samples = message.type === 'tile-done' ? message.samples.length / SAMPLE_BYTES : 0;
     setTimeout(() => {
       this.outstanding--;
+      this.outstandingSamples -= samples;
       if (!this.dead) this.onMessage(message);
     }, 0);
   });
@@ -37,6 +47,7 @@ class FakeWorker implements TracePort {
     this.received.push(message);
     if (message.type === 'tile') {
       this.outstandingAtPost.push(++this.outstanding);
+      this.outstandingSamplesAtPost.push((this.outstandingSamples += sampleCount(message.tile)));
       if (++this.tiles === this.dieOnTile) {
         this.dead = true;
         setTimeout(() => this.onFailure('it was killed by the test'), 0);
@@ -85,11 +96,34 @@ describe('the tile pool', () => {
     expect(stats.tiles).toBe(seen.length);
     expect(stats.rays.camera).toBe(100 * 70);
     expect(image.samples).toEqual(expected);
-    // Each worker got the scene once, and at most two tiles at a time.
+    // Each worker got the scene once, and never more tiles at a time than the most a queue holds.
     for (const worker of workers) {
       expect(worker.received.filter((m) => m.type === 'scene')).toHaveLength(1);
-      expect(Math.max(...worker.outstandingAtPost)).toBeLessThanOrEqual(2);
+      expect(Math.max(...worker.outstandingAtPost)).toBeLessThanOrEqual(MAX_TILES_IN_FLIGHT);
     }
+    pool.close();
+  });
+
+  it('queues more than two tiles with a worker only while they hold less than a frame of tracing at the measured rate', async () => {
+    // Cheap tiles (a 64-tile of the 1-pass, 3 072 samples, "takes" 0.9 ms): a queue holds several.
+    const msPerSample = 0.0003;
+    const { pool, workers } = poolOf(2, (worker) => (worker.msPerSample = msPerSample));
+    await pool.render(packed, { onTile() {} }).done;
+    for (const worker of workers) {
+      worker.outstandingAtPost.forEach((outstanding, i) => {
+        if (outstanding > MIN_TILES_IN_FLIGHT) expect(worker.outstandingSamplesAtPost[i] * msPerSample).toBeLessThanOrEqual(QUEUED_WORK_MS);
+        expect(outstanding).toBeLessThanOrEqual(MAX_TILES_IN_FLIGHT);
+      });
+    }
+    expect(Math.max(...workers.flatMap((worker) => worker.outstandingAtPost))).toBeGreaterThan(MIN_TILES_IN_FLIGHT);
+    pool.close();
+  });
+
+  it('keeps two tiles with a worker when its tiles are slow, and before any has come back', async () => {
+    // Dear tiles (1 ms a sample): two tiles already hold more than a queue may.
+    const { pool, workers } = poolOf(2, (worker) => (worker.msPerSample = 1));
+    await pool.render(packed, { onTile() {} }).done;
+    for (const worker of workers) expect(Math.max(...worker.outstandingAtPost)).toBe(MIN_TILES_IN_FLIGHT);
     pool.close();
   });
 
