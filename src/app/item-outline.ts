@@ -32,6 +32,15 @@ export const FAR = 255;
 
 export class ItemOutline {
   private readonly context: CanvasRenderingContext2D;
+  /**
+   * The ids and marks the overlay holds the outline of. A render that ends on the same ids (the
+   * same geometry: Ray Trace again, a colour edited with the cursor in its block) shows the same
+   * outline, and comparing them costs a fraction of working it out again (1024×768: about a
+   * millisecond against tens, on the page's thread right after each render).
+   */
+  private drawnIds = new Int32Array(0);
+  private drawnOutlined = new Uint8Array(0);
+  private drawnWidth = 0;
 
   constructor(private readonly overlay: HTMLCanvasElement) {
     const context = overlay.getContext('2d');
@@ -45,6 +54,10 @@ export class ItemOutline {
    */
   show(pixels: PixelItemIds, outlined: Uint8Array): void {
     const { width, height, ids } = pixels;
+    if (this.overlay.width === width && this.overlay.height === height && this.drawnWidth === width && sameValues(this.drawnIds, ids) && sameValues(this.drawnOutlined, outlined)) {
+      this.overlay.hidden = false;
+      return;
+    }
     if (this.overlay.width !== width || this.overlay.height !== height) {
       this.overlay.width = width;
       this.overlay.height = height;
@@ -61,11 +74,22 @@ export class ItemOutline {
     }
     this.context.putImageData(image, 0, 0);
     this.overlay.hidden = false;
+    if (this.drawnIds.length !== ids.length) this.drawnIds = new Int32Array(ids.length);
+    this.drawnIds.set(ids);
+    this.drawnOutlined = outlined.slice();
+    this.drawnWidth = width;
   }
 
   hide(): void {
     this.overlay.hidden = true;
   }
+}
+
+/** Whether two arrays hold the same numbers. */
+function sameValues(a: Int32Array | Uint8Array, b: Int32Array | Uint8Array): boolean {
+  if (a.length !== b.length) return false;
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
+  return true;
 }
 
 /**

@@ -58,9 +58,9 @@ export const MIN_TILES_IN_FLIGHT = 2;
 /**
  * More tiles, while the worker's queue holds less than `QUEUED_WORK_MS` of tracing at the
  * render's measured rate, up to this many. A page's thread answers late: a tile's result waits
- * behind the frame the page is drawing (style, layout, paint and the canvas's commit take several
- * ms, and after a click Chromium draws that frame before it delivers messages), so a worker with
- * two small tiles ran dry for most of a small render (`npm run bench:browser -- --critical-path`).
+ * while it draws a frame (style, layout, paint and the canvas's commit take several ms), so a
+ * worker with two small tiles ran dry for most of a small render (docs/browser-app.md, "A
+ * render's critical path").
  */
 export const MAX_TILES_IN_FLIGHT = 8;
 /**
