@@ -64,8 +64,9 @@ export const MIN_TILES_IN_FLIGHT = 2;
  */
 export const MAX_TILES_IN_FLIGHT = 8;
 /**
- * The tracing a worker may have queued beyond its first two tiles, in ms: about a frame of the
- * owner's, and the most a cancelled render's queued tiles hold up the next render's.
+ * The tracing, in ms, that a worker's tiles in flight may add up to with a third tile or more:
+ * about a frame of the owner's, and the most that a cancelled render's queued tiles (traced and
+ * dropped) then hold up the next render's, beyond two tiles.
  */
 export const QUEUED_WORK_MS = 12;
 
