@@ -4,6 +4,7 @@
  * module; this file only connects them.
  */
 
+import type { Text } from '@codemirror/state';
 import type { Diagnostic } from '../scene-lang/index.ts';
 import { BrowserPool } from '../workers/browser-pool.ts';
 import { TRACE_ENGINES, engineAvailable, isTraceEngine } from '../tracer/kernel/engine.ts';
@@ -166,6 +167,9 @@ const editor = new SceneEditor(editorElement, {
 
 const problems = new ProblemsPanel(element('#problems'), (diagnostic) => editor.reveal(diagnostic));
 
+/** The diagnostics the editor and the problems panel show, as they were last given, and the editor's text then. */
+let diagnosticsShown: { readonly revision: number; readonly diagnostics: readonly Diagnostic[]; readonly doc: Text } | null = null;
+
 /** Shows diagnostics of `revision` in the editor if it is the text shown, with the test hooks (see docs/browser-app.md). */
 function showDiagnostics(revision: number, diagnostics: readonly Diagnostic[]): void {
   if (revision !== language.revision) return;
@@ -174,6 +178,12 @@ function showDiagnostics(revision: number, diagnostics: readonly Diagnostic[]): 
     heldDiagnostics = { revision, diagnostics };
     return;
   }
+  // A render of the revision shown brings its diagnostics again: showing them once more cost the
+  // click an editor transaction, the panel's rebuild and their style and layout (ms on a small
+  // scene). The same text object: the editor still holds them (a document put back is new text).
+  const doc = editor.doc;
+  if (diagnosticsShown?.revision === revision && diagnosticsShown.diagnostics === diagnostics && diagnosticsShown.doc === doc) return;
+  diagnosticsShown = { revision, diagnostics, doc };
   editor.showDiagnostics(diagnostics);
   problems.show(diagnostics);
   if (!diagnostics.some((d) => d.severity === 'error')) status.sceneFixed();
