@@ -9,7 +9,8 @@ counts: infinity for a camera ray, the light's distance less the surface offset 
 
 On one core (the process is pinned to one CPU before Embree starts, so its task scheduler makes
 one thread): the scene's build (the first query commits it), then the camera rays as nearest-hit
-queries and the shadow rays as occlusion queries, best of RUNS. Prints one JSON document.
+queries and the shadow rays as occlusion queries, RUNS times: the median (as bench/mesh.ts takes
+its own) and the best. Prints one JSON document.
 """
 
 import json
@@ -71,7 +72,9 @@ for _ in range(runs):
     # The process's CPU time too: on a machine shared with other work, wall time counts the waits.
     cpu_ms.append((time.process_time() - cpu) * 1000)
 
-best = min(c + s for c, s in zip(camera_ms, shadow_ms))
+totals = sorted(c + s for c, s in zip(camera_ms, shadow_ms))
+# The upper middle of an even count, as bench/median.ts takes it.
+median = totals[len(totals) // 2]
 rays = len(camera) + len(shadow)
 print(
     json.dumps(
@@ -84,11 +87,12 @@ print(
             "shadowRays": len(shadow),
             "cameraHits": int(np.count_nonzero(hits >= 0)),
             "shadowBlocked": int(np.count_nonzero(blocked >= 0)),
-            "cameraMs": min(camera_ms),
-            "shadowMs": min(shadow_ms),
-            "ms": best,
-            "cpuMs": min(cpu_ms),
-            "mraysPerSecond": rays / best / 1000,
+            "cameraMs": sorted(camera_ms)[len(camera_ms) // 2],
+            "shadowMs": sorted(shadow_ms)[len(shadow_ms) // 2],
+            "ms": median,
+            "bestMs": totals[0],
+            "cpuMs": sorted(cpu_ms)[len(cpu_ms) // 2],
+            "mraysPerSecond": rays / median / 1000,
         }
     )
 )

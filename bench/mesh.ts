@@ -11,7 +11,9 @@
  *
  * 4. With `--embree`: the same camera rays (the frame's, one per buffer sample) and shadow rays (one
  *    per hit, as `lightShare` of the kernel's integrator.ts makes them) through Embree 4 on one
- *    thread, by bench/embree.py with Python's `embreex`: its build and rays/s against ours. The
+ *    thread, by bench/embree.py with Python's `embreex`: its build and rays/s against ours, both
+ *    the frame's (shading included) and our kernel's cast of the very rays Embree is given
+ *    (`KernelRayCaster`: nearest-hit and any-hit queries alone, as Embree's are). The
  *    interpreter is `--python PATH`, else `$RT_PYTHON`, else ../venv-ref/bin/python beside the
  *    checkout when there is one, else `python3`; when it lacks embreex the bench says so.
  *
@@ -24,8 +26,8 @@ import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { buildSceneWith, type TriangleMesh } from '../src/scene-lang/index.ts';
-import { KernelProbe, createTileTracer, packScene, planTiles, sampleBufferSize, sampleCount, SAMPLE_BYTES, type PackedScene, type TraceEngine } from '../src/tracer/index.ts';
-import { Header, LIGHT_STRIDE, LightField, SURFACE_OFFSET } from '../src/tracer/layout.ts';
+import { KernelProbe, KernelRayCaster, createTileTracer, packScene, planTiles, sampleBufferSize, sampleCount, SAMPLE_BYTES, type PackedScene, type TraceEngine } from '../src/tracer/index.ts';
+import { CAST_RAY_FIELDS, Header, LIGHT_STRIDE, LightField, SURFACE_OFFSET } from '../src/tracer/layout.ts';
 import { buildMeshHierarchy, meshHierarchy } from '../src/tracer/pack/mesh-bvh.ts';
 import { sceneViews } from '../src/tracer/pack/packed-scene.ts';
 import { median } from './median.ts';
@@ -135,14 +137,15 @@ function compareWithEmbree(packed: PackedScene, mesh: TriangleMesh, ours: { ms: 
   const { width, height } = sampleBufferSize(packed);
   const probe = new KernelProbe(packed, 'simd');
   const lights = views.header[Header.LightCount];
-  const camera = new Float32Array(width * height * 7);
-  const shadow = new Float32Array(width * height * 7 * lights);
+  // Our rays in f64 (`CAST_RAY_FIELDS` each), Embree's the same rounded to f32 (7 each, the same fields).
+  const cameraRays64 = new Float64Array(width * height * CAST_RAY_FIELDS);
+  const shadowRays64 = new Float64Array(width * height * CAST_RAY_FIELDS * lights);
   let cameraRays = 0;
   let shadowRays = 0;
   for (let y = 0; y < height; y++) {
     for (let x = 0; x < width; x++) {
       const ray = probe.firstRay(x, y);
-      camera.set([...ray, Infinity], cameraRays++ * 7);
+      cameraRays64.set([...ray, Infinity], cameraRays++ * CAST_RAY_FIELDS);
       const hit = probe.probe(...ray);
       if (!hit) continue;
       for (let light = 0; light < lights; light++) {
@@ -152,10 +155,13 @@ function compareWithEmbree(packed: PackedScene, mesh: TriangleMesh, ours: { ms: 
         const distance = Math.sqrt(tx * tx + ty * ty + tz * tz);
         tx /= distance; ty /= distance; tz /= distance;
         const p = hit.point;
-        shadow.set([p[0] + SURFACE_OFFSET * tx, p[1] + SURFACE_OFFSET * ty, p[2] + SURFACE_OFFSET * tz, tx, ty, tz, distance - SURFACE_OFFSET], shadowRays++ * 7);
+        shadowRays64.set([p[0] + SURFACE_OFFSET * tx, p[1] + SURFACE_OFFSET * ty, p[2] + SURFACE_OFFSET * tz, tx, ty, tz, distance - SURFACE_OFFSET], shadowRays++ * CAST_RAY_FIELDS);
       }
     }
   }
+  const camera = new Float32Array(cameraRays64.subarray(0, cameraRays * CAST_RAY_FIELDS));
+  const shadow = new Float32Array(shadowRays64.subarray(0, shadowRays * CAST_RAY_FIELDS));
+  const cast = castOurs(packed, cameraRays64.subarray(0, cameraRays * CAST_RAY_FIELDS), shadowRays64.subarray(0, shadowRays * CAST_RAY_FIELDS));
   const scratch = mkdtempSync(join(tmpdir(), 'rt-embree-'));
   const interpreter = python();
   try {
@@ -171,21 +177,61 @@ function compareWithEmbree(packed: PackedScene, mesh: TriangleMesh, ours: { ms: 
       output = failed.stdout || JSON.stringify({ error: `${interpreter} could not run bench/embree.py: ${failed.message.split('\n')[0]}` });
     }
     const result = JSON.parse(output.trim().split('\n').pop()!) as {
-      error?: string; buildMs: number; mraysPerSecond: number; ms: number; cpuMs: number; cameraRays: number; shadowRays: number;
+      error?: string; buildMs: number; mraysPerSecond: number; ms: number; bestMs: number; cpuMs: number; cameraRays: number; shadowRays: number; cameraHits: number; shadowBlocked: number;
     };
     if (result.error) {
       console.log(`embree: not compared: ${result.error} (interpreter ${interpreter}; name another with --python PATH or RT_PYTHON)`);
-      return result;
+      return { ...result, cast };
     }
     console.log(
       `embree (${interpreter}, one thread): build ${result.buildMs.toFixed(0)} ms against our ${buildMedian.toFixed(0)}; ` +
-        `${result.cameraRays} camera and ${result.shadowRays} shadow rays (the frame traced ${ours.rays}) in ${result.ms.toFixed(0)} ms, ` +
-        `${result.mraysPerSecond.toFixed(2)} Mrays/s against our ${ours.mraysPerSecond.toFixed(2)} (shading included): ` +
-        `we are ${(result.mraysPerSecond / ours.mraysPerSecond).toFixed(2)}× slower ` +
+        `${result.cameraRays} camera and ${result.shadowRays} shadow rays (the frame traced ${ours.rays}) in ${result.ms.toFixed(0)} ms (best ${result.bestMs.toFixed(0)}), ` +
+        `${result.cameraHits} hits, ${result.shadowBlocked} blocked: ${result.mraysPerSecond.toFixed(2)} Mrays/s`,
+    );
+    console.log(
+      `  against our frame (shading included): ${ours.mraysPerSecond.toFixed(2)} Mrays/s, ${(result.mraysPerSecond / ours.mraysPerSecond).toFixed(2)}× slower ` +
         `(by CPU time, ${result.cpuMs.toFixed(0)} ms against our ${ours.cpuMs.toFixed(0)}: ${(ours.cpuMs / result.cpuMs).toFixed(2)}×)`,
     );
-    return { ...result, interpreter, ratio: result.mraysPerSecond / ours.mraysPerSecond, cpuRatio: ours.cpuMs / result.cpuMs };
+    console.log(
+      `  against our cast of the same rays (intersection only, simd): ${cast.ms.toFixed(0)} ms (best ${cast.bestMs.toFixed(0)}; camera ${cast.cameraMs.toFixed(0)}, shadow ${cast.shadowMs.toFixed(0)}), ` +
+        `${cast.cameraHits} hits, ${cast.shadowBlocked} blocked: ${cast.mraysPerSecond.toFixed(2)} Mrays/s, ${(result.mraysPerSecond / cast.mraysPerSecond).toFixed(2)}× slower ` +
+        `(by CPU time, ${result.cpuMs.toFixed(0)} ms against our ${cast.cpuMs.toFixed(0)}: ${(cast.cpuMs / result.cpuMs).toFixed(2)}×)`,
+    );
+    return { ...result, interpreter, cast, ratio: result.mraysPerSecond / ours.mraysPerSecond, cpuRatio: ours.cpuMs / result.cpuMs, castRatio: result.mraysPerSecond / cast.mraysPerSecond, castCpuRatio: cast.cpuMs / result.cpuMs };
   } finally {
     rmSync(scratch, { recursive: true, force: true });
   }
+}
+
+/**
+ * Our kernel on the rays Embree is given, with no shading (`KernelRayCaster`, simd): the camera
+ * rays as nearest-hit queries and the shadow rays as any-hit ones, as Embree's are; medians of
+ * the runs (at least 3, as bench/embree.py's), with how many hit and were blocked.
+ */
+function castOurs(packed: PackedScene, camera: Float64Array, shadow: Float64Array) {
+  const caster = new KernelRayCaster(packed, Math.max(camera.length, shadow.length) / CAST_RAY_FIELDS, 'simd');
+  const cameraMs: number[] = [];
+  const shadowMs: number[] = [];
+  const cpuMs: number[] = [];
+  let cameraHits = 0;
+  let shadowBlocked = 0;
+  for (let run = 0; run < Math.max(3, runs); run++) {
+    const cpu = process.cpuUsage();
+    const cameraCount = caster.load(camera);
+    let started = performance.now();
+    caster.cast(cameraCount, false);
+    cameraMs.push(performance.now() - started);
+    cameraHits = caster.answers(cameraCount).filter((t) => t >= 0).length;
+    const shadowCount = caster.load(shadow);
+    started = performance.now();
+    caster.cast(shadowCount, true);
+    shadowMs.push(performance.now() - started);
+    shadowBlocked = caster.answers(shadowCount).filter((b) => b > 0).length;
+    const used = process.cpuUsage(cpu);
+    cpuMs.push((used.user + used.system) / 1000);
+  }
+  const totals = cameraMs.map((c, k) => c + shadowMs[k]);
+  const ms = median(totals);
+  const rays = (camera.length + shadow.length) / CAST_RAY_FIELDS;
+  return { ms, bestMs: Math.min(...totals), cameraMs: median(cameraMs), shadowMs: median(shadowMs), cpuMs: median(cpuMs), cameraHits, shadowBlocked, rays, mraysPerSecond: rays / ms / 1000 };
 }

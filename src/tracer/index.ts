@@ -10,7 +10,7 @@ export { samplingSetup, type SamplingSetup } from './pack/sampling-facts.ts';
 export { SAMPLE_BYTES, type RayCounts, type TileTracer } from './tile-tracer.ts';
 export { pickedSample, probeItem, probePixel } from './kernel/pick.ts';
 export { NO_ID_YET, PixelItemIds } from './image/item-ids.ts';
-export { KernelProbe, type Probe, type Ray } from './kernel/probe.ts';
+export { KernelProbe, KernelRayCaster, type Probe, type Ray } from './kernel/probe.ts';
 export { RESOLVE_VERSION, SampleImage, displayRegion, resolvePixels } from './image/sample-image.ts';
 export { renderSamples } from './image/render-samples.ts';
 export { PathAccumulator, NOISE_DARKEST_LUMINANCE } from './image/path-accumulator.ts';

@@ -474,6 +474,14 @@ export const enum RayField {
   Direction = 3,
 }
 export const RAY_FIELDS = 6;
+/**
+ * A ray of a batch the kernel casts with no shading (`castRays`, for benchmarks against other
+ * tracers on the very same rays): a `RayField` ray, then the distance a hit must lie before
+ * (∞ for a nearest-hit query; a shadow ray's is its light's distance less `SURFACE_OFFSET`).
+ */
+export const CAST_RAY_FIELDS = 7;
+/** Where a cast ray's reach lies, after its `RAY_FIELDS`. */
+export const CAST_REACH = RAY_FIELDS;
 
 /**
  * The kernel's answer to a probe of one world ray (f64 each): `PROBE_FIELDS` numbers, then one

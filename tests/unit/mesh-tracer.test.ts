@@ -11,8 +11,8 @@ import { icosphere, terrain, torusKnot } from '../../src/meshes/generate.ts';
 import type { Scene, TriangleMesh } from '../../src/scene-lang/index.ts';
 import { renderWithWorkers } from '../../src/node/render-file.ts';
 import { shownImage } from '../../src/node/render-image.ts';
-import { KernelProbe, packForWorkers, packScene, packSharedScene, renderSamples, repackScene, sharedScenesAvailable, type PackedScene } from '../../src/tracer/index.ts';
-import { Header, MAX_MESH_DEPTH, MESH_INNER_CHILD, MESH_NODE_BYTES, MESH_NODE_WIDTH, MESH_STRIDE, MeshField, MeshNodeField } from '../../src/tracer/layout.ts';
+import { KernelProbe, KernelRayCaster, packForWorkers, packScene, packSharedScene, renderSamples, repackScene, sharedScenesAvailable, type PackedScene } from '../../src/tracer/index.ts';
+import { CAST_RAY_FIELDS, Header, MAX_MESH_DEPTH, MESH_INNER_CHILD, MESH_NODE_BYTES, MESH_NODE_WIDTH, MESH_STRIDE, MeshField, MeshNodeField } from '../../src/tracer/layout.ts';
 import { MESH_LEAF_SIZE, buildMeshHierarchy, meshHierarchy } from '../../src/tracer/pack/mesh-bvh.ts';
 import { sceneViews } from '../../src/tracer/pack/packed-scene.ts';
 import { meshScene, meshTestScenes, octahedron, packedMeshScene, triangleMesh } from '../support/mesh-scenes.ts';
@@ -243,6 +243,42 @@ describe('the mesh hierarchy', () => {
       if (a) hits++;
     }
     expect(hits).toBeGreaterThan(1500);
+  });
+
+  it('answers a batch cast as the probe does, nearest hits and shadow rays alike, in every engine', () => {
+    const scene = meshScene(
+      placedItem('coords 0 0 0;rot 10 20 30') + placedItem('coords 8 3 -2;rot 80 0 10'),
+      [icosphere(3, 6), terrain(24, { size: 30, height: 4 })],
+      [{ mesh: 0 }, { mesh: 1, smooth: true }],
+    );
+    const packed = packScene(scene);
+    const probe = new KernelProbe(packed);
+    const random = seededRandom(34);
+    const count = 4000;
+    const rays = new Float64Array(count * CAST_RAY_FIELDS);
+    const nearest: number[] = [];
+    const blocked: number[] = [];
+    for (let i = 0; i < count; i++) {
+      // From anywhere towards the items, most rays hitting one.
+      const o = [random() * 60 - 30, random() * 60 - 30, random() * 60 - 30];
+      const d = unit(random() * 16 - 8 - o[0], random() * 16 - 8 - o[1], random() * 16 - 8 - o[2]);
+      // A shadow ray's reach: somewhere along the ray, so that some rays stop short of their hit.
+      const reach = random() * 50;
+      rays.set([...o, ...d, reach], i * CAST_RAY_FIELDS);
+      const hit = probe.probe(o[0], o[1], o[2], d[0], d[1], d[2]);
+      nearest.push(hit ? hit.t : -1);
+      blocked.push(hit && hit.t < reach ? 1 : 0);
+    }
+    expect(blocked.filter((b) => b).length).toBeGreaterThan(1000);
+    expect(nearest.filter((t) => t >= 0).length - blocked.filter((b) => b).length).toBeGreaterThan(1000);
+    for (const engine of ['simd', 'scalar', 'js'] as const) {
+      const caster = new KernelRayCaster(packed, count, engine);
+      caster.load(rays);
+      caster.cast(count, false);
+      expect([engine, Array.from(caster.answers(count))]).toEqual([engine, nearest]);
+      caster.cast(count, true);
+      expect([engine, Array.from(caster.answers(count))]).toEqual([engine, blocked]);
+    }
   });
 });
 

@@ -58,6 +58,7 @@ export interface KernelExports {
   probe(ray: number, answer: number): number;
   aimFirstRay(x: number, y: number, ray: number): void;
   traceRay(ray: number, colour: number): void;
+  castRays(rays: number, count: number, shadow: number, answers: number): void;
   // The maths for the unit tests, of `assembly/checks.ts`.
   refractionOf(dx: number, dy: number, dz: number, nx: number, ny: number, nz: number, n1: number, n2: number, out: number): number;
   discPointOf(index: number, count: number, rotation: number, out: number): void;

@@ -5,7 +5,7 @@
  * or per assertion, not per traced sample.
  */
 
-import { Header, PROBE_FIELDS, ProbeField, RAY_FIELDS, RayField } from '../layout.ts';
+import { CAST_RAY_FIELDS, Header, PROBE_FIELDS, ProbeField, RAY_FIELDS, RayField } from '../layout.ts';
 import { sceneViews, type PackedScene } from '../pack/packed-scene.ts';
 import type { RayCounts } from '../tile-tracer.ts';
 import { defaultEngine, type TraceEngine } from './engine.ts';
@@ -112,5 +112,43 @@ export class KernelProbe {
       weights: triple(ProbeField.Weights),
       lights: Array.from(n.subarray(at + ProbeField.LightShares, at + ProbeField.LightShares + this.lightCount)),
     };
+  }
+}
+
+/**
+ * Casts batches of world rays through the kernel with no shading (`castRays` of
+ * `assembly/probe.ts`): the intersection work alone, for benchmarks against other tracers on the
+ * very same rays. One kernel instance with room for `capacity` rays and their answers.
+ */
+export class KernelRayCaster {
+  private readonly instance: KernelInstance;
+  private readonly raysAt: number;
+  private readonly answersAt: number;
+
+  constructor(packed: PackedScene, readonly capacity: number, engine: TraceEngine = defaultEngine()) {
+    this.instance = new KernelInstance(packed, capacity * (CAST_RAY_FIELDS + 1) * F64_BYTES, engine);
+    this.raysAt = this.instance.freeAt;
+    this.answersAt = this.raysAt + capacity * CAST_RAY_FIELDS * F64_BYTES;
+  }
+
+  /** Writes `rays` (`CAST_RAY_FIELDS` numbers each, at most `capacity` rays) into the kernel's memory for `cast`. */
+  load(rays: Float64Array): number {
+    const count = rays.length / CAST_RAY_FIELDS;
+    if (!Number.isInteger(count) || count > this.capacity) throw new Error(`a cast holds at most ${this.capacity} rays of ${CAST_RAY_FIELDS} numbers, not ${rays.length} numbers`);
+    new Float64Array(this.instance.memory.buffer, this.raysAt, rays.length).set(rays);
+    return count;
+  }
+
+  /**
+   * Casts the first `count` rays `load` wrote: nearest-hit queries (`shadow` false; each answer
+   * the hit's distance, or −1) or shadow rays' any-hit queries (1 blocked, 0 clear).
+   */
+  cast(count: number, shadow: boolean): void {
+    this.instance.kernel.castRays(this.raysAt, count, shadow ? 1 : 0, this.answersAt);
+  }
+
+  /** The answers of the last `cast` of `count` rays (a copy). */
+  answers(count: number): Float64Array {
+    return new Float64Array(this.instance.memory.buffer, this.answersAt, count).slice();
   }
 }

@@ -42,7 +42,7 @@ export function bind(scene: usize, scratch: usize): void {
 export function scratchBytes(scene: usize): usize {
   return sceneScratchBytes(<i32>load<f64>(scene + (<usize>Header.LightCount << 3))) + pathScratchBytes(scene);
 }
-export { aimFirstRay, probe, traceRay } from './probe';
+export { aimFirstRay, castRays, probe, traceRay } from './probe';
 export { decodedSrgb, discPointOf, encodedSrgb, noiseAt, placedRay, refractionOf } from './checks';
 
 // @ts-ignore: decorator

@@ -1,7 +1,8 @@
 /**
  * Probes for tools and tests: one world ray's nearest hit with everything shading knows of it
  * (`probe`), the first camera ray of a buffer sample, which page
- * picking follows (`aimFirstRay`), and one camera ray's colour (`traceRay`). They run the very
+ * picking follows (`aimFirstRay`), one camera ray's colour (`traceRay`), and a batch of rays'
+ * hits with no shading, for benchmarks (`castRays`). They run the very
  * searches, normals and shadow rays of the tiles; nothing here is on a tile's path.
  *
  * Rays and answers lie in the caller's memory, in the layout's `RayField` and `ProbeField`.
@@ -13,7 +14,7 @@
  * `@inline`: the tiles' code stays what it was.
  */
 
-import { ItemField, ProbeField, RayField, ShapeTag } from '../../layout';
+import { CAST_RAY_FIELDS, CAST_REACH, ItemField, ProbeField, RayField, ShapeTag } from '../../layout';
 import * as camera from './camera';
 import { aimCamera, cameraDX, cameraDY, cameraDZ, eyeX, eyeY, eyeZ, placeRay, rayX, rayY } from './camera';
 import * as integrator from './integrator';
@@ -23,7 +24,7 @@ import * as query from './query';
 import { setRay } from './query';
 import { ITEM_BYTES, f64At, items, lightCount, passSampling } from './bound-scene';
 import * as search from './search';
-import { findNearest } from './search';
+import { findNearest, occluded } from './search';
 import { worldNormal } from './shapes';
 
 /** Writes `value` into field `field` of the record at `record`. */
@@ -114,4 +115,29 @@ export function traceRay(ray: usize, colour: usize): void {
   store<f64>(colour, integrator.red);
   store<f64>(colour, integrator.green, 8);
   store<f64>(colour, integrator.blue, 16);
+}
+
+/**
+ * Casts the `count` rays at `rays` (`CAST_RAY_FIELDS` each) with no shading, one f64 answer per
+ * ray into `answers`: for a nearest-hit query (`shadow` 0) the hit's distance, or −1 for a miss;
+ * for an any-hit query towards light 0 (`shadow` 1, as shading's shadow rays ask), 1 when
+ * something lies before the ray's reach, else 0. The intersection work alone of the frame's rays,
+ * for benchmarks against other tracers on the very same rays.
+ */
+export function castRays(rays: usize, count: i32, shadow: i32, answers: usize): void {
+  for (let i = 0; i < count; i++) {
+    const ray = rays + <usize>i * (<usize>CAST_RAY_FIELDS << 3);
+    setRay(
+      f64At(ray, RayField.Origin), f64At(ray, RayField.Origin + 1), f64At(ray, RayField.Origin + 2),
+      f64At(ray, RayField.Direction), f64At(ray, RayField.Direction + 1), f64At(ray, RayField.Direction + 2),
+    );
+    let answer: f64;
+    if (shadow != 0) {
+      query.limitT = f64At(ray, CAST_REACH);
+      answer = occluded(0) ? 1 : 0;
+    } else {
+      answer = findNearest() ? search.hitT : -1;
+    }
+    store<f64>(answers + (<usize>i << 3), answer);
+  }
 }
