@@ -22,8 +22,17 @@ export const STACK_BYTES: usize = MAX_BVH_DEPTH * 2 * 4;
  * the distance its box is entered at (f32), and a word to keep entries 16 bytes.
  */
 export const MESH_ENTRY_BYTES: usize = 16;
-/** Bytes of a mesh hierarchy walk's stack (walked inside a leaf of the scene's): 3 entries a level, and the root. */
-export const MESH_STACK_BYTES: usize = (3 * MAX_MESH_DEPTH + 4) * MESH_ENTRY_BYTES;
+/**
+ * Bytes of a mesh walk's per-ray slab terms (`meshes.ts`), before its stack: nine f32x4 (the
+ * origin rounded for the near and the far planes, and the reciprocal direction, each axis's
+ * splat to four lanes), which the node tests load rather than make anew at every node.
+ */
+export const MESH_RAY_BYTES: usize = 9 * 16;
+/**
+ * Bytes of a mesh hierarchy walk's scratch (walked inside a leaf of the scene's): its per-ray
+ * slab terms, then its stack, 3 entries a level, and the root.
+ */
+export const MESH_STACK_BYTES: usize = MESH_RAY_BYTES + (3 * MAX_MESH_DEPTH + 4) * MESH_ENTRY_BYTES;
 /** Bytes of the medium stack that follows it: an item address (u32) per refracting item a ray is inside. */
 export const MEDIUM_BYTES: usize = MEDIUM_STACK_DEPTH * 4;
 /** Bytes of the refine pass's centre colours: a tile and its one-sample border, RGB. */

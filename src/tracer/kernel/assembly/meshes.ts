@@ -5,7 +5,7 @@
  */
 
 import { ItemField, MESH_INNER_CHILD, MESH_NODE_BYTES, MESH_NODE_WIDTH, MatrixField, MeshField, MeshNodeField, ShapeTag, TRIANGLE_BYTES, VERTEX_BYTES } from '../../layout';
-import { MESH_BYTES, MESH_ENTRY_BYTES, f64At, meshData, meshStack, meshes } from './bound-scene';
+import { MESH_BYTES, MESH_ENTRY_BYTES, MESH_RAY_BYTES, f64At, meshData, meshStack, meshes } from './bound-scene';
 import * as query from './query';
 import { setUnitNormal } from './query';
 import * as surface from './surface';
@@ -31,21 +31,23 @@ const F32_LEAST: f64 = 1.401298464324817e-45;
 /**
  * An f32 at most x (x not NaN): its nearest, or, when that lies above x, a step of one or two
  * units below it (not the bits' neighbour: wasm2js's reinterpretation needs helpers its module
- * leaves out). Only ever looser than the tightest, which costs a sliver of culling.
+ * leaves out). Only ever looser than the tightest, which costs a sliver of culling. Both are
+ * made and one is selected, with no branch: which way x rounds is a coin toss a branch would
+ * mispredict half the time.
  */
 // @ts-ignore: decorator
 @inline function f32Below(x: f64): f32 {
   const f = <f64><f32>x;
-  if (f <= x) return <f32>f;
-  return <f32>(f == Infinity ? F32_LARGEST : f - Math.abs(f) * F32_STEP - F32_LEAST);
+  const stepped = select<f64>(F32_LARGEST, f - Math.abs(f) * F32_STEP - F32_LEAST, f == Infinity);
+  return <f32>select<f64>(f, stepped, f <= x);
 }
 
 /** An f32 at least x (x not NaN), as `f32Below` is at most. */
 // @ts-ignore: decorator
 @inline function f32Above(x: f64): f32 {
   const f = <f64><f32>x;
-  if (f >= x) return <f32>f;
-  return <f32>(f == -Infinity ? -F32_LARGEST : f + Math.abs(f) * F32_STEP + F32_LEAST);
+  const stepped = select<f64>(-F32_LARGEST, f + Math.abs(f) * F32_STEP + F32_LEAST, f == -Infinity);
+  return <f32>select<f64>(f, stepped, f >= x);
 }
 
 /**
@@ -55,7 +57,53 @@ const F32_LEAST: f64 = 1.401298464324817e-45;
 // @ts-ignore: decorator
 @inline function f32Reciprocal(v: f64, r: f64): f32 {
   const size = Math.abs(r);
-  return v == 0 || (size <= F32_LARGEST && size >= F32_LEAST_NORMAL) ? <f32>r : <f32>NaN;
+  return select<f32>(<f32>r, <f32>NaN, v == 0 || (size <= F32_LARGEST && size >= F32_LEAST_NORMAL));
+}
+
+// The walk under way's per-ray terms, set once by `intersectMesh` before its loop. Globals, not
+// locals: V8's optimising compiler schedules pure arithmetic late, next to its uses, and so made
+// the shear's three divisions and the data's addresses anew for every triangle and node; a
+// global's value is read, not remade. The slab test's terms lie in the scratch (`MESH_RAY_BYTES`).
+/** The mesh's vertices, triangles and nodes. */
+let meshVertices: usize = 0;
+let meshTriangles: usize = 0;
+let meshNodes: usize = 0;
+/** The object-space origin on the permuted axes (kx, ky, kz), and the shear that makes the ray the z axis. */
+let originKX: f64 = 0;
+let originKY: f64 = 0;
+let originKZ: f64 = 0;
+let shearX: f64 = 0;
+let shearY: f64 = 0;
+let shearZ: f64 = 0;
+/** Byte offsets of the permuted axes within a vertex. */
+let byteKX: usize = 0;
+let byteKY: usize = 0;
+let byteKZ: usize = 0;
+/** Byte offsets within a node of each axis's near and far planes' field (`MeshNodeField`), by the ray's signs. */
+let nearX: usize = 0;
+let nearY: usize = 0;
+let nearZ: usize = 0;
+let farX: usize = 0;
+let farY: usize = 0;
+let farZ: usize = 0;
+
+// Where each slab term lies in the scratch's first `MESH_RAY_BYTES`: a splat of four f32 each
+// (the scalar build reads the first).
+const NEAR_OX: usize = 0;
+const NEAR_OY: usize = 16;
+const NEAR_OZ: usize = 32;
+const FAR_OX: usize = 48;
+const FAR_OY: usize = 64;
+const FAR_OZ: usize = 80;
+const RECIPROCAL_X: usize = 96;
+const RECIPROCAL_Y: usize = 112;
+const RECIPROCAL_Z: usize = 128;
+
+/** Writes slab term `value` at `at` of the scratch: its splat, or for the scalar build the one f32. */
+// @ts-ignore: decorator
+@inline function setSlabTerm(at: usize, value: f32): void {
+  if (ASC_FEATURE_SIMD) v128.store(at, f32x4.splat(value));
+  else store<f32>(at, value);
 }
 
 /**
@@ -67,9 +115,9 @@ export function intersectMesh(at: usize): bool {
   if (mesh < 0) return false;
   const record = meshes + <usize>mesh * MESH_BYTES;
   if (f64At(record, MeshField.NodeCount) == 0) return false;
-  const nodes = meshData + <usize>f64At(record, MeshField.NodesAt);
-  const vertices = meshData + <usize>f64At(record, MeshField.VerticesAt);
-  const triangles = meshData + <usize>f64At(record, MeshField.TrianglesAt);
+  meshNodes = meshData + <usize>f64At(record, MeshField.NodesAt);
+  meshVertices = meshData + <usize>f64At(record, MeshField.VerticesAt);
+  meshTriangles = meshData + <usize>f64At(record, MeshField.TrianglesAt);
   const ox = query.rayOX, oy = query.rayOY, oz = query.rayOZ, dx = query.rayDX, dy = query.rayDY, dz = query.rayDZ;
   const o = at + (<usize>ItemField.ObjectFromWorld << 3);
   const px = load<f64>(o, MatrixField.XX << 3) * ox + load<f64>(o, MatrixField.XY << 3) * oy + load<f64>(o, MatrixField.XZ << 3) * oz + load<f64>(o, MatrixField.XW << 3);
@@ -90,12 +138,17 @@ export function intersectMesh(at: usize): bool {
   }
   const dkx = kx == 0 ? vx : kx == 1 ? vy : vz;
   const dky = ky == 0 ? vx : ky == 1 ? vy : vz;
-  const okx = kx == 0 ? px : kx == 1 ? py : pz;
-  const oky = ky == 0 ? px : ky == 1 ? py : pz;
-  const okz = kz == 0 ? px : kz == 1 ? py : pz;
-  const shearX = dkx / dkz, shearY = dky / dkz, shearZ = 1 / dkz;
-  // Byte offsets of the permuted axes within a vertex.
-  const bx = <usize>kx << 3, by = <usize>ky << 3, bz = <usize>kz << 3;
+  originKX = kx == 0 ? px : kx == 1 ? py : pz;
+  originKY = ky == 0 ? px : ky == 1 ? py : pz;
+  originKZ = kz == 0 ? px : kz == 1 ? py : pz;
+  shearX = dkx / dkz;
+  shearY = dky / dkz;
+  // 1 / dkz, which is one of the reciprocals below: the same division, once.
+  const ix = 1 / vx, iy = 1 / vy, iz = 1 / vz;
+  shearZ = kz == 0 ? ix : kz == 1 ? iy : iz;
+  byteKX = <usize>kx << 3;
+  byteKY = <usize>ky << 3;
+  byteKZ = <usize>kz << 3;
 
   const any = query.anyHit;
   const tieItem = at < query.limitItem;
@@ -114,46 +167,54 @@ export function intersectMesh(at: usize): bool {
   // plane) leaves its axis out: `pmax(acc, t)` is `acc < t ? t : acc` and keeps acc, which only
   // culls less. A reciprocal outside f32's normal range is made NaN so (only an exactly zero
   // component keeps its ∞). Distances below 2⁻¹²⁶ are not covered: no hit lies that close.
-  const ix = 1 / vx, iy = 1 / vy, iz = 1 / vz;
-  const fx = f32Reciprocal(vx, ix), fy = f32Reciprocal(vy, iy), fz = f32Reciprocal(vz, iz);
   const ascendX = ix >= 0, ascendY = iy >= 0, ascendZ = iz >= 0;
-  const nearX: usize = ascendX ? MeshNodeField.MinX << 2 : MeshNodeField.MaxX << 2;
-  const farX: usize = ascendX ? MeshNodeField.MaxX << 2 : MeshNodeField.MinX << 2;
-  const nearY: usize = ascendY ? MeshNodeField.MinY << 2 : MeshNodeField.MaxY << 2;
-  const farY: usize = ascendY ? MeshNodeField.MaxY << 2 : MeshNodeField.MinY << 2;
-  const nearZ: usize = ascendZ ? MeshNodeField.MinZ << 2 : MeshNodeField.MaxZ << 2;
-  const farZ: usize = ascendZ ? MeshNodeField.MaxZ << 2 : MeshNodeField.MinZ << 2;
-  const nearOX = ascendX ? f32Above(px) : f32Below(px), farOX = ascendX ? f32Below(px) : f32Above(px);
-  const nearOY = ascendY ? f32Above(py) : f32Below(py), farOY = ascendY ? f32Below(py) : f32Above(py);
-  const nearOZ = ascendZ ? f32Above(pz) : f32Below(pz), farOZ = ascendZ ? f32Below(pz) : f32Above(pz);
+  nearX = ascendX ? MeshNodeField.MinX << 2 : MeshNodeField.MaxX << 2;
+  farX = ascendX ? MeshNodeField.MaxX << 2 : MeshNodeField.MinX << 2;
+  nearY = ascendY ? MeshNodeField.MinY << 2 : MeshNodeField.MaxY << 2;
+  farY = ascendY ? MeshNodeField.MaxY << 2 : MeshNodeField.MinY << 2;
+  nearZ = ascendZ ? MeshNodeField.MinZ << 2 : MeshNodeField.MaxZ << 2;
+  farZ = ascendZ ? MeshNodeField.MaxZ << 2 : MeshNodeField.MinZ << 2;
+  const terms = meshStack;
+  setSlabTerm(terms + NEAR_OX, ascendX ? f32Above(px) : f32Below(px));
+  setSlabTerm(terms + NEAR_OY, ascendY ? f32Above(py) : f32Below(py));
+  setSlabTerm(terms + NEAR_OZ, ascendZ ? f32Above(pz) : f32Below(pz));
+  setSlabTerm(terms + FAR_OX, ascendX ? f32Below(px) : f32Above(px));
+  setSlabTerm(terms + FAR_OY, ascendY ? f32Below(py) : f32Above(py));
+  setSlabTerm(terms + FAR_OZ, ascendZ ? f32Below(pz) : f32Above(pz));
+  setSlabTerm(terms + RECIPROCAL_X, f32Reciprocal(vx, ix));
+  setSlabTerm(terms + RECIPROCAL_Y, f32Reciprocal(vy, iy));
+  setSlabTerm(terms + RECIPROCAL_Z, f32Reciprocal(vz, iz));
   // bestT rounded up, and widened as above for the enter distances kept on the stack.
   let reach = f32Above(bestT);
   let reachWide: f32 = reach * SLAB_WIDENING;
   // The four enter distances of the node just tested, then the stack's entries (`MESH_ENTRY_BYTES`).
-  const enters = meshStack;
-  const entries = meshStack + MESH_ENTRY_BYTES;
+  const enters = meshStack + MESH_RAY_BYTES;
+  const entries = enters + MESH_ENTRY_BYTES;
   let top: usize = 0;
   // The slot being visited: the root node first.
   let child: i32 = 0;
   let count: i32 = MESH_INNER_CHILD;
   while (true) {
     if (count == MESH_INNER_CHILD) {
-      const n = nodes + <usize>child * MESH_NODE_BYTES;
+      const n = meshNodes + <usize>child * MESH_NODE_BYTES;
       let mask: i32 = 0;
       if (ASC_FEATURE_SIMD) {
-        // Made here, not before the loop: a vector local cannot outlive the branch the scalar build drops.
-        const enterX = f32x4.mul(f32x4.sub(v128.load(n + nearX), f32x4.splat(nearOX)), f32x4.splat(fx));
-        const enterY = f32x4.mul(f32x4.sub(v128.load(n + nearY), f32x4.splat(nearOY)), f32x4.splat(fy));
-        const enterZ = f32x4.mul(f32x4.sub(v128.load(n + nearZ), f32x4.splat(nearOZ)), f32x4.splat(fz));
-        const leaveX = f32x4.mul(f32x4.sub(v128.load(n + farX), f32x4.splat(farOX)), f32x4.splat(fx));
-        const leaveY = f32x4.mul(f32x4.sub(v128.load(n + farY), f32x4.splat(farOY)), f32x4.splat(fy));
-        const leaveZ = f32x4.mul(f32x4.sub(v128.load(n + farZ), f32x4.splat(farOZ)), f32x4.splat(fz));
+        // The ray's terms are loaded from the scratch, not kept in locals: a vector local cannot outlive the branch the scalar build drops.
+        const enterX = f32x4.mul(f32x4.sub(v128.load(n + nearX), v128.load(terms, NEAR_OX)), v128.load(terms, RECIPROCAL_X));
+        const enterY = f32x4.mul(f32x4.sub(v128.load(n + nearY), v128.load(terms, NEAR_OY)), v128.load(terms, RECIPROCAL_Y));
+        const enterZ = f32x4.mul(f32x4.sub(v128.load(n + nearZ), v128.load(terms, NEAR_OZ)), v128.load(terms, RECIPROCAL_Z));
+        const leaveX = f32x4.mul(f32x4.sub(v128.load(n + farX), v128.load(terms, FAR_OX)), v128.load(terms, RECIPROCAL_X));
+        const leaveY = f32x4.mul(f32x4.sub(v128.load(n + farY), v128.load(terms, FAR_OY)), v128.load(terms, RECIPROCAL_Y));
+        const leaveZ = f32x4.mul(f32x4.sub(v128.load(n + farZ), v128.load(terms, FAR_OZ)), v128.load(terms, RECIPROCAL_Z));
         const enter = f32x4.pmax(f32x4.pmax(f32x4.pmax(f32x4.splat(0), enterX), enterY), enterZ);
         const leave = f32x4.pmin(f32x4.pmin(f32x4.pmin(f32x4.splat(reach), leaveX), leaveY), leaveZ);
         v128.store(enters, enter);
         mask = i32x4.bitmask(f32x4.le(enter, f32x4.mul(leave, f32x4.splat(SLAB_WIDENING))));
       } else {
         // The same arithmetic slot by slot: pmax(acc, t) is `acc < t ? t : acc`, pmin(acc, t) is `t < acc ? t : acc`.
+        const nearOX = load<f32>(terms, NEAR_OX), nearOY = load<f32>(terms, NEAR_OY), nearOZ = load<f32>(terms, NEAR_OZ);
+        const farOX = load<f32>(terms, FAR_OX), farOY = load<f32>(terms, FAR_OY), farOZ = load<f32>(terms, FAR_OZ);
+        const fx = load<f32>(terms, RECIPROCAL_X), fy = load<f32>(terms, RECIPROCAL_Y), fz = load<f32>(terms, RECIPROCAL_Z);
         for (let k: usize = 0; k < <usize>MESH_NODE_WIDTH; k++) {
           const s = n + (k << 2);
           const enterX: f32 = (load<f32>(s + nearX) - nearOX) * fx;
@@ -184,7 +245,9 @@ export function intersectMesh(at: usize): bool {
           count = load<i32>(counts + k);
           continue;
         }
-        // Several: onto the stack, sorted so that the nearest is on top, then into that one.
+        // Several: onto the stack, then into the top one. For the nearest hit they are sorted so
+        // that the nearest is on top; any hit will do for an any-hit query, which must visit every
+        // box it enters unless it finds one, so it takes them as they come.
         const first = top;
         let left = mask;
         while (left != 0) {
@@ -192,7 +255,7 @@ export function intersectMesh(at: usize): bool {
           left &= left - 1;
           const enter = load<f32>(enters + k);
           let j = top;
-          while (j > first && load<f32>(entries + ((j - 1) << 4), 8) < enter) {
+          while (!any && j > first && load<f32>(entries + ((j - 1) << 4), 8) < enter) {
             const from = entries + ((j - 1) << 4);
             store<i32>(from, load<i32>(from), MESH_ENTRY_BYTES);
             store<i32>(from, load<i32>(from, 4), MESH_ENTRY_BYTES + 4);
@@ -214,21 +277,24 @@ export function intersectMesh(at: usize): bool {
     } else {
       const before = bestTriangle;
       for (let triangle = child; triangle < child + count; triangle++) {
-        const corners = triangles + <usize>triangle * TRIANGLE_BYTES;
-        const va = vertices + <usize>load<i32>(corners) * VERTEX_BYTES;
-        const vb = vertices + <usize>load<i32>(corners, 4) * VERTEX_BYTES;
-        const vc = vertices + <usize>load<i32>(corners, 8) * VERTEX_BYTES;
+        const corners = meshTriangles + <usize>triangle * TRIANGLE_BYTES;
+        const va = meshVertices + <usize>load<i32>(corners) * VERTEX_BYTES;
+        const vb = meshVertices + <usize>load<i32>(corners, 4) * VERTEX_BYTES;
+        const vc = meshVertices + <usize>load<i32>(corners, 8) * VERTEX_BYTES;
+        const okx = originKX, oky = originKY, okz = originKZ, sx = shearX, sy = shearY;
+        const bx = byteKX, by = byteKY, bz = byteKZ;
         const aKz = load<f64>(va + bz) - okz, bKz = load<f64>(vb + bz) - okz, cKz = load<f64>(vc + bz) - okz;
-        const aX = load<f64>(va + bx) - okx - shearX * aKz, aY = load<f64>(va + by) - oky - shearY * aKz;
-        const bX = load<f64>(vb + bx) - okx - shearX * bKz, bY = load<f64>(vb + by) - oky - shearY * bKz;
-        const cX = load<f64>(vc + bx) - okx - shearX * cKz, cY = load<f64>(vc + by) - oky - shearY * cKz;
+        const aX = load<f64>(va + bx) - okx - sx * aKz, aY = load<f64>(va + by) - oky - sy * aKz;
+        const bX = load<f64>(vb + bx) - okx - sx * bKz, bY = load<f64>(vb + by) - oky - sy * bKz;
+        const cX = load<f64>(vc + bx) - okx - sx * cKz, cY = load<f64>(vc + by) - oky - sy * cKz;
         const u = cX * bY - cY * bX;
         const v = aX * cY - aY * cX;
         const w = bX * aY - bY * aX;
         if ((u < 0 || v < 0 || w < 0) && (u > 0 || v > 0 || w > 0)) continue;
         const det = u + v + w;
         if (det == 0) continue;
-        const t = (u * (shearZ * aKz) + v * (shearZ * bKz) + w * (shearZ * cKz)) / det;
+        const sz = shearZ;
+        const t = (u * (sz * aKz) + v * (sz * bKz) + w * (sz * cKz)) / det;
         if (!(t > 0 && (t < bestT || (t == bestT && (bestTriangle < 0 ? tieItem : triangle < bestTriangle))))) continue;
         if (axes != 0) {
           const x = px + t * vx, y = py + t * vy, z = pz + t * vz;
