@@ -177,7 +177,7 @@ function compareWithEmbree(packed: PackedScene, mesh: TriangleMesh, ours: { ms: 
       output = failed.stdout || JSON.stringify({ error: `${interpreter} could not run bench/embree.py: ${failed.message.split('\n')[0]}` });
     }
     const result = JSON.parse(output.trim().split('\n').pop()!) as {
-      error?: string; buildMs: number; mraysPerSecond: number; ms: number; bestMs: number; cpuMs: number; cameraRays: number; shadowRays: number; cameraHits: number; shadowBlocked: number;
+      error?: string; buildMs: number; mraysPerSecond: number; ms: number; bestMs: number; cameraMs: number; shadowMs: number; cpuMs: number; cameraRays: number; shadowRays: number; cameraHits: number; shadowBlocked: number;
     };
     if (result.error) {
       console.log(`embree: not compared: ${result.error} (interpreter ${interpreter}; name another with --python PATH or RT_PYTHON)`);
@@ -185,7 +185,7 @@ function compareWithEmbree(packed: PackedScene, mesh: TriangleMesh, ours: { ms: 
     }
     console.log(
       `embree (${interpreter}, one thread): build ${result.buildMs.toFixed(0)} ms against our ${buildMedian.toFixed(0)}; ` +
-        `${result.cameraRays} camera and ${result.shadowRays} shadow rays (the frame traced ${ours.rays}) in ${result.ms.toFixed(0)} ms (best ${result.bestMs.toFixed(0)}), ` +
+        `${result.cameraRays} camera and ${result.shadowRays} shadow rays (the frame traced ${ours.rays}) in ${result.ms.toFixed(0)} ms (best ${result.bestMs.toFixed(0)}; camera ${result.cameraMs.toFixed(0)}, shadow ${result.shadowMs.toFixed(0)}), ` +
         `${result.cameraHits} hits, ${result.shadowBlocked} blocked: ${result.mraysPerSecond.toFixed(2)} Mrays/s`,
     );
     console.log(
@@ -215,20 +215,25 @@ function castOurs(packed: PackedScene, camera: Float64Array, shadow: Float64Arra
   const cpuMs: number[] = [];
   let cameraHits = 0;
   let shadowBlocked = 0;
-  for (let run = 0; run < Math.max(3, runs); run++) {
+  // The process's CPU time of the two casts alone, as the wall time is taken.
+  const cpuOf = (cast: () => void) => {
     const cpu = process.cpuUsage();
+    cast();
+    const used = process.cpuUsage(cpu);
+    return (used.user + used.system) / 1000;
+  };
+  for (let run = 0; run < Math.max(3, runs); run++) {
     const cameraCount = caster.load(camera);
     let started = performance.now();
-    caster.cast(cameraCount, false);
+    let cpu = cpuOf(() => caster.cast(cameraCount, false));
     cameraMs.push(performance.now() - started);
     cameraHits = caster.answers(cameraCount).filter((t) => t >= 0).length;
     const shadowCount = caster.load(shadow);
     started = performance.now();
-    caster.cast(shadowCount, true);
+    cpu += cpuOf(() => caster.cast(shadowCount, true));
     shadowMs.push(performance.now() - started);
     shadowBlocked = caster.answers(shadowCount).filter((b) => b > 0).length;
-    const used = process.cpuUsage(cpu);
-    cpuMs.push((used.user + used.system) / 1000);
+    cpuMs.push(cpu);
   }
   const totals = cameraMs.map((c, k) => c + shadowMs[k]);
   const ms = median(totals);
