@@ -17,10 +17,12 @@ export interface StatusData {
   readonly msTotal?: string;
   readonly engine?: string;
   readonly sceneMemory?: string;
+  readonly frameMemory?: string;
   readonly msCompile?: string;
   readonly msPack?: string;
   readonly msTrace?: string;
   readonly msPaint?: string;
+  readonly msPaintWorkers?: string;
   readonly msEstimate?: string;
   readonly trigger?: 'edit' | 'button' | 'key' | 'open';
   readonly revision?: string;

@@ -8,6 +8,7 @@ import type { Text } from '@codemirror/state';
 import type { Diagnostic } from '../scene-lang/index.ts';
 import { BrowserPool } from '../workers/browser-pool.ts';
 import { TRACE_ENGINES, engineAvailable, isTraceEngine } from '../tracer/kernel/engine.ts';
+import { sharedFramesAvailable } from '../tracer/image/shared-frame.ts';
 import { CanvasFit } from './canvas-fit.ts';
 import { attachCanvasZoom } from './canvas-zoom.ts';
 import { ProblemsPanel } from './problems-panel.ts';
@@ -182,6 +183,11 @@ const language = new LanguageClient({
   shownText: (): Text => textPreview.text ?? editor.doc,
 });
 
+/**
+ * `?frame=messages` keeps the painting on this thread, tiles coming as messages, where the page
+ * could share a frame with its workers (a test hook: docs/browser-app.md).
+ */
+const sharedFrames = sharedFramesAvailable() && new URLSearchParams(location.search).get('frame') !== 'messages';
 const controller = new RenderController(language, pool, canvas, status, {
   onDiagnostics: showDiagnostics,
   // A dead worker is already reported by the pool; what is left are tiles the tracer failed.
@@ -204,7 +210,7 @@ const controller = new RenderController(language, pool, canvas, status, {
   },
   onItemIds: (pixels) => picker.rendered(pixels),
   onImageRestored: ({ scene, itemIds }) => picker.restored(scene, itemIds),
-});
+}, sharedFrames);
 
 const picker = new CanvasPicker(canvas, editor, status, new ItemOutline(element<HTMLCanvasElement>('canvas#pick-overlay')));
 

@@ -5,6 +5,13 @@
  * canvas at each flush (every few animation frames while rendering, at once when the 32-pass
  * completes, and after the last tile).
  *
+ * Where the page is cross-origin isolated the workers do the painting and resolving themselves,
+ * into a frame shared with this thread (`SharedFrame`, claimed for the render by
+ * `claimCanvasFrame`), and this thread only copies the rectangle the tiles reported since the
+ * last flush from it to the canvas. The tiles are then painted as they are traced, in no held
+ * order (`SampleImage` gives the same bytes in any order); the 32-pass still shows alone, since
+ * the pool hands out no later tile before the 32-pass is all back.
+ *
  * Tiles are painted in pass order: a tile of a finer pass that arrives while a coarser pass is
  * still missing tiles is held back until that pass is complete. So the canvas always shows whole
  * passes plus part of the next one. When the 32-pass completes the canvas is updated at once and
@@ -35,6 +42,16 @@ import {
   type PackedScene,
   type Tile,
 } from '../tracer/index.ts';
+import {
+  accumulatorOf,
+  claimFrame,
+  createFrameMemory,
+  releaseFrame,
+  resolvePathFrame,
+  sampleImageOf,
+  type FrameMemory,
+  type SharedFrame,
+} from '../tracer/image/shared-frame.ts';
 import { planScene } from '../workers/tile-pool.ts';
 
 /** The buffers of the last render on each canvas, reused by the next render of the same size. */
@@ -43,6 +60,8 @@ interface Buffers {
   readonly pixels: ImageData;
   /** A path traced render's sums (made by the first such render of this size). */
   accumulator: PathAccumulator | null;
+  /** The shared frame the image (and the sums) are views of, or null where the page paints them itself. */
+  readonly frame: FrameMemory | null;
 }
 
 /** What a tile brings: its samples' bytes, or a path tile's sums (`PATH_SUM_FIELDS` per pixel). */
@@ -55,22 +74,39 @@ const buffersOf = new WeakMap<CanvasRenderingContext2D, Buffers>();
  * every click cost the page's main thread milliseconds before the first tile. Only one render
  * paints a canvas at a time (the previous one is disposed first), so sharing them is safe.
  */
-function buffersFor(context: CanvasRenderingContext2D, bufferWidth: number, bufferHeight: number, width: number, height: number): Buffers {
+function buffersFor(context: CanvasRenderingContext2D, packed: PackedScene, shared: boolean): Buffers {
+  const { width: bufferWidth, height: bufferHeight } = sampleBufferSize(packed);
+  const { width, height } = imageSize(packed);
+  const supersample = supersampling(packed);
   const last = buffersOf.get(context);
   if (
     last &&
     last.image.bufferWidth === bufferWidth &&
     last.image.bufferHeight === bufferHeight &&
     last.pixels.width === width &&
-    last.pixels.height === height
+    last.pixels.height === height &&
+    (last.frame === null ? !shared : shared && last.frame.supersample === supersample)
   ) {
     // The stale samples need no clearing: a pixel is resolved only once a tile has painted it.
-    last.image.clear();
+    // (A shared frame is cleared when claimed.)
+    if (!shared) last.image.clear();
     return last;
   }
-  const buffers = { image: new SampleImage(bufferWidth, bufferHeight), pixels: context.createImageData(width, height), accumulator: null };
+  const frame = shared ? createFrameMemory(width, height, supersample, bufferWidth, bufferHeight) : null;
+  const image = frame ? sampleImageOf(frame) : new SampleImage(bufferWidth, bufferHeight);
+  const buffers = { image, pixels: context.createImageData(width, height), accumulator: null, frame };
   buffersOf.set(context, buffers);
   return buffers;
+}
+
+/**
+ * The canvas's shared frame, cleared and claimed for a render of `packed` (see `SharedFrame`):
+ * handed to the pool with the render's tiles, so it is claimed before they go out, and then to
+ * the render's `ProgressiveCanvas`.
+ */
+export function claimCanvasFrame(context: CanvasRenderingContext2D, packed: PackedScene): SharedFrame {
+  const buffers = buffersFor(context, packed, true);
+  return claimFrame(buffers.frame!, isPathTraced(packed) ? exposureScale(packed) : null);
 }
 
 interface Region {
@@ -105,6 +141,10 @@ export class ProgressiveCanvas {
   private readonly supersample: number;
   private readonly image: SampleImage;
   private readonly pixels: ImageData;
+  /** The render's shared frame, which its workers paint, or null where this thread paints. */
+  private readonly frame: SharedFrame | null;
+  /** The frame's shown image, as the canvas's kind of bytes (a copy into `pixels` is then a plain copy). */
+  private readonly framePixels: Uint8ClampedArray | null;
   private readonly tilesInPass: number[];
   private readonly paintedInPass: number[];
   private readonly held: { tile: Tile; result: TileResult }[][];
@@ -121,11 +161,13 @@ export class ProgressiveCanvas {
    * Sizes the canvas for `packed` (which clears it only when the size changes, so the previous
    * image stays under the new one until it is painted over). `onPassComplete(pass)` is called
    * when every tile of pass `pass` is painted; for the 32-pass, right after the canvas shows it.
+   * `frame`, from `claimCanvasFrame` of this canvas and `packed`, is where the workers paint.
    */
   constructor(
     private readonly context: CanvasRenderingContext2D,
     packed: PackedScene,
     private readonly onPassComplete: (pass: number) => void,
+    frame: SharedFrame | null = null,
   ) {
     ({ width: this.width, height: this.height } = imageSize(packed));
     this.supersample = supersampling(packed);
@@ -142,14 +184,22 @@ export class ProgressiveCanvas {
       canvas.width = this.width;
       canvas.height = this.height;
     }
-    const buffers = buffersFor(context, bufferWidth, bufferHeight, this.width, this.height);
-    ({ image: this.image, pixels: this.pixels } = buffers);
-    if (pathTraced) {
-      // Tens of MB at 1280×1024: kept with the canvas's other buffers for the next path render.
-      if (buffers.accumulator) buffers.accumulator.clear(exposureScale(packed));
-      else buffers.accumulator = new PathAccumulator(bufferWidth, bufferHeight, exposureScale(packed));
+    this.frame = frame;
+    const buffers = frame ? buffersOf.get(context) : buffersFor(context, packed, false);
+    if (frame && buffers?.frame?.pixels !== frame.pixels) throw new Error("a render's shared frame is not its canvas's (claimCanvasFrame)");
+    ({ image: this.image, pixels: this.pixels } = buffers!);
+    this.framePixels = frame ? new Uint8ClampedArray(frame.pixels.buffer, frame.pixels.byteOffset, frame.pixels.length) : null;
+    if (frame) {
+      // Claimed and cleared with the frame (its workers may be painting already).
+      this.accumulator = frame.sums ? accumulatorOf(frame, frame.exposureScale) : null;
+    } else {
+      if (pathTraced) {
+        // Tens of MB at 1280×1024: kept with the canvas's other buffers for the next path render.
+        if (buffers!.accumulator) buffers!.accumulator.clear(exposureScale(packed));
+        else buffers!.accumulator = new PathAccumulator(bufferWidth, bufferHeight, exposureScale(packed));
+      }
+      this.accumulator = pathTraced ? buffers!.accumulator : null;
     }
-    this.accumulator = pathTraced ? buffers.accumulator : null;
     this.tilesInPass = Array.from({ length: this.passCount }, () => 0);
     this.paintedInPass = Array.from({ length: this.passCount }, () => 0);
     this.held = Array.from({ length: this.passCount }, () => []);
@@ -184,10 +234,15 @@ export class ProgressiveCanvas {
 
   /**
    * Takes a tile's samples (3 bytes each, `forEachSample` order) or a path tile's sums; the canvas
-   * shows it at the next flush.
+   * shows it at the next flush. With a shared frame the worker painted it: `result` is empty.
    */
   accept(tile: Tile, result: TileResult): void {
     if (this.disposed) return;
+    if (this.frame) {
+      this.account(tile);
+      this.completePass();
+      return;
+    }
     if (tile.pass > this.passIndex || this.releaseQueued) {
       this.held[tile.pass].push({ tile, result });
       return;
@@ -205,6 +260,8 @@ export class ProgressiveCanvas {
     this.disposed = true;
     this.dirty = [];
     this.releaseChannel.port1.close();
+    // Its tiles still in flight paint nothing more: the next render of this size reuses the frame.
+    if (this.frame) releaseFrame(this.frame);
   }
 
   /**
@@ -223,7 +280,7 @@ export class ProgressiveCanvas {
         // Only the 32-pass is painted: its rows repeat in bands of 32, and are copied, not resolved.
         this.flush(PASS_SIZES[0]);
         this.onPassComplete(completed);
-        if (this.passIndex < this.passCount && !this.releaseQueued) {
+        if (this.passIndex < this.passCount && !this.releaseQueued && !this.frame) {
           this.releaseQueued = true;
           this.releaseChannel.port2.postMessage(null);
         }
@@ -248,6 +305,10 @@ export class ProgressiveCanvas {
    */
   flush(rowBand = 1): void {
     if (this.disposed || this.dirty.length === 0) return;
+    if (this.framePixels) {
+      this.upload(this.framePixels);
+      return;
+    }
     // Largest first, and none inside one already put: on a small scene the tiles of several
     // passes each cover the whole image, and resolving it once per tile was most of a flush.
     const regions = this.dirty.filter((r) => r.x1 > r.x0 && r.y1 > r.y0).sort((a, b) => area(b) - area(a));
@@ -262,6 +323,29 @@ export class ProgressiveCanvas {
   }
 
   /**
+   * Copies the rectangle around every region painted since the last flush from the shared frame
+   * into `pixels` and puts it on the canvas: one copy and one put per flush (an ImageData cannot
+   * be made on shared memory).
+   */
+  private upload(framePixels: Uint8ClampedArray): void {
+    let x0 = this.width, y0 = this.height, x1 = 0, y1 = 0;
+    for (const r of this.dirty) {
+      if (r.x1 <= r.x0 || r.y1 <= r.y0) continue;
+      x0 = Math.min(x0, r.x0);
+      y0 = Math.min(y0, r.y0);
+      x1 = Math.max(x1, r.x1);
+      y1 = Math.max(y1, r.y1);
+    }
+    this.dirty = [];
+    if (x1 <= x0 || y1 <= y0) return;
+    const data = this.pixels.data;
+    const rowBytes = this.width * 4;
+    if (x0 === 0 && x1 === this.width) data.set(framePixels.subarray(y0 * rowBytes, y1 * rowBytes), y0 * rowBytes);
+    else for (let y = y0; y < y1; y++) data.set(framePixels.subarray(y * rowBytes + x0 * 4, y * rowBytes + x1 * 4), y * rowBytes + x0 * 4);
+    this.context.putImageData(this.pixels, 0, 0, x0, y0, x1 - x0, y1 - y0);
+  }
+
+  /**
    * Paints whatever is still held and puts it on the canvas, which then shows the CLI's PNG:
    * every pixel was resolved, and resolved again after each tile that changed its samples.
    */
@@ -272,7 +356,10 @@ export class ProgressiveCanvas {
       this.held[pass] = [];
     }
     this.passIndex = this.passCount;
-    if (this.accumulator) {
+    if (this.frame?.sums) {
+      resolvePathFrame(this.frame);
+      this.dirty.push({ x0: 0, y0: 0, x1: this.width, y1: this.height });
+    } else if (this.accumulator) {
       // Every pixel's mean of all its samples, as the CLI writes it (whatever order tiles came in).
       this.accumulator.writeImage(this.image.samples);
       this.dirty.push({ x0: 0, y0: 0, x1: this.width, y1: this.height });
@@ -291,12 +378,16 @@ export class ProgressiveCanvas {
       const means = this.meanBytes.subarray(0, bytes);
       this.accumulator.add(tile, result, means);
       this.image.paintTile(tile, means);
-      this.completed!.add(tile);
-      this.samplesPainted += sampleCount(tile) * samplesPerTilePixel(tile);
     } else {
       this.image.paintTile(tile, result);
-      this.samplesPainted += result.length / SAMPLE_BYTES;
     }
+    this.account(tile);
+  }
+
+  /** Counts a painted tile (its samples, its pass, a path range's progress) and marks its display rectangle for the next flush. */
+  private account(tile: Tile): void {
+    this.completed?.add(tile);
+    this.samplesPainted += sampleCount(tile) * samplesPerTilePixel(tile);
     this.paintedInPass[tile.pass]++;
     this.dirty.push(displayRegion(tile, this.supersample, this.width, this.height));
   }

@@ -14,7 +14,7 @@ import { RenderCancelled, type RenderHandle } from '../workers/tile-pool.ts';
 import type { RenderableScene } from './language-client.ts';
 import type { PickableScene } from './canvas-picker.ts';
 import { FinishedImage, type FinishedRender } from './finished-image.ts';
-import { ProgressiveCanvas } from './progressive-canvas.ts';
+import { ProgressiveCanvas, claimCanvasFrame } from './progressive-canvas.ts';
 import { ANNOUNCED_RENDER_MS, RenderEstimator } from './render-estimate.ts';
 import { pageStorage } from './scene-library.ts';
 import type { Progress, RenderStatus, RenderTrigger } from './render-status.ts';
@@ -55,9 +55,12 @@ interface ActiveRender {
   readonly engines: Set<TraceEngine>;
   /** Whether the workers read the one packed scene in shared memory. */
   readonly sharedScene: boolean;
-  /** Milliseconds in the workers' tracers (all together), and on this thread painting. */
+  /** Whether its workers paint into a frame shared with this thread (else this thread paints their tiles). */
+  readonly sharedFrame: boolean;
+  /** Milliseconds in the workers' tracers (all together), on this thread painting, and in the workers painting (all together). */
   msTrace: number;
   msPaint: number;
+  msPaintWorkers: number;
   /** Warnings of its scene, for the status at its end. */
   readonly warnings: number;
   /** When its tiles went out, and the scene key its time is kept under for the next estimate. */
@@ -100,6 +103,11 @@ export class RenderController {
     canvas: HTMLCanvasElement,
     private readonly status: RenderStatus,
     private readonly events: RenderEvents,
+    /**
+     * Whether the workers paint into a frame shared with this thread (`SharedFrame`): where the
+     * page is cross-origin isolated, unless the page's `?frame=messages` test hook says not.
+     */
+    private readonly sharedFrames = false,
   ) {
     const context = canvas.getContext('2d', { alpha: false });
     if (!context) throw new Error('the browser gave no 2D context for the canvas');
@@ -207,19 +215,22 @@ export class RenderController {
     const estimate = this.estimator.estimateMs(sceneKey, cost);
     this.status.estimated(estimate);
     if (estimate >= ANNOUNCED_RENDER_MS) this.events.onLongRender(estimate);
+    // The frame the workers paint is cleared and claimed before any tile goes out.
+    const sharedFrame = this.sharedFrames ? claimCanvasFrame(this.context, packed) : null;
     // The tiles go out first, so the workers trace while this thread sets up the painting; no
     // tile can come back before this task ends.
     const handle = this.pool.render(packed, {
-      onTile: (tile, samples, { rays, engine, msTrace }, ids) => {
+      onTile: (tile, samples, { rays, engine, msTrace, msPaint }, ids) => {
         if (this.active !== active) return;
         this.status.tileArrived(performance.now());
         itemIds.paintTile(tile, ids);
         active.rays += rays.camera + rays.shadow + rays.reflected + rays.transmitted;
         active.engines.add(engine);
         active.msTrace += msTrace;
+        active.msPaintWorkers += msPaint ?? 0;
         timePainting(active, () => painter.accept(tile, samples));
       },
-      onPathTile: (tile, sums, { rays, engine, msTrace }, ids) => {
+      onPathTile: (tile, sums, { rays, engine, msTrace, msPaint }, ids) => {
         if (this.active !== active) return;
         this.status.tileArrived(performance.now());
         // Picking reads the first sample: later ranges bring no ids.
@@ -227,10 +238,11 @@ export class RenderController {
         active.rays += rays.camera + rays.shadow + rays.reflected + rays.transmitted;
         active.engines.add(engine);
         active.msTrace += msTrace;
+        active.msPaintWorkers += msPaint ?? 0;
         timePainting(active, () => painter.accept(tile, sums));
       },
       onWorkerError: (message) => this.events.onWorkerError(message),
-    });
+    }, sharedFrame ?? undefined);
     this.status.dispatched(performance.now());
     this.finished.renderStarts(sceneKey);
     const itemIds = this.itemIdsFor(packed);
@@ -239,7 +251,7 @@ export class RenderController {
       const now = performance.now();
       if (pass === 0) this.status.firstPassPainted(now);
       this.status.pass(painter.passSize);
-    });
+    }, sharedFrame);
     const active: ActiveRender = {
       handle,
       painter,
@@ -247,8 +259,10 @@ export class RenderController {
       frame: 0,
       engines: new Set(),
       sharedScene: isSharedScene(packed),
+      sharedFrame: sharedFrame !== null,
       msTrace: 0,
       msPaint: 0,
+      msPaintWorkers: 0,
       warnings,
       dispatchedAt: performance.now(),
       sceneKey,
@@ -278,8 +292,10 @@ export class RenderController {
         this.status.done(this.progressOf(active), now, this.pool.size, {
           engines: [...active.engines],
           sharedScene: active.sharedScene,
+          sharedFrame: active.sharedFrame,
           msTracePerWorker: active.msTrace / this.pool.size,
           msPaint: active.msPaint,
+          msPaintPerWorker: active.msPaintWorkers / this.pool.size,
           warnings: active.warnings,
         });
         this.events.onRunningChange(false);

@@ -101,7 +101,7 @@ export class RenderStatus {
     this.startedAt = startedAt;
     this.lastTileAt = 0;
     this.timeLeft = new TimeLeft();
-    for (const hook of ['msFirstPass', 'msFirstTile', 'msLastTile', 'msTotal', 'msCompile', 'msPack', 'msTrace', 'msPaint', 'msEstimate', 'engine', 'sceneMemory', 'revision', 'refused', 'spp', 'noise']) delete this.root.dataset[hook];
+    for (const hook of ['msFirstPass', 'msFirstTile', 'msLastTile', 'msTotal', 'msCompile', 'msPack', 'msTrace', 'msPaint', 'msPaintWorkers', 'msEstimate', 'engine', 'sceneMemory', 'frameMemory', 'revision', 'refused', 'spp', 'noise']) delete this.root.dataset[hook];
     this.root.dataset.trigger = trigger;
     this.root.dataset.pass = '32';
     this.setShare(0);
@@ -186,15 +186,25 @@ export class RenderStatus {
     progress: Progress,
     now: number,
     workers: number,
-    how: { engines: readonly TraceEngine[]; sharedScene: boolean; msTracePerWorker: number; msPaint: number; warnings: number },
+    how: {
+      engines: readonly TraceEngine[];
+      sharedScene: boolean;
+      sharedFrame: boolean;
+      msTracePerWorker: number;
+      msPaint: number;
+      msPaintPerWorker: number;
+      warnings: number;
+    },
   ): void {
     const elapsed = now - this.startedAt;
     if (this.lastTileAt > 0) this.root.dataset.msLastTile = String(Math.round(this.lastTileAt - this.startedAt));
     this.root.dataset.msTrace = String(Math.round(how.msTracePerWorker));
     this.root.dataset.msPaint = String(Math.round(how.msPaint));
+    this.root.dataset.msPaintWorkers = String(Math.round(how.msPaintPerWorker));
     this.root.dataset.msTotal = String(Math.round(elapsed));
     this.root.dataset.engine = how.engines.join(' ');
     this.root.dataset.sceneMemory = how.sharedScene ? 'shared' : 'copied';
+    this.root.dataset.frameMemory = how.sharedFrame ? 'shared' : 'messages';
     this.root.dataset.pass = '1';
     this.setShare(1);
     this.showPath(progress);

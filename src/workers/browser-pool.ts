@@ -6,9 +6,10 @@
 
 import type { PathTile, Tile } from '../tracer/index.ts';
 import type { TraceEngine } from '../tracer/kernel/engine.ts';
+import type { SharedFrame } from '../tracer/image/shared-frame.ts';
 import type { PackedScene } from '../tracer/pack/packed-scene.ts';
 import type { FromWorker, TileReport } from './protocol.ts';
-import { TilePool, type RenderHandle, type TracePort } from './tile-pool.ts';
+import { TilePool, planScene, type RenderHandle, type TracePort } from './tile-pool.ts';
 import { createTraceWorker } from './trace-worker-core.ts';
 
 /** Callbacks of one browser render: as the TilePool's, plus the rays each accepted tile cost. */
@@ -86,9 +87,12 @@ export class BrowserPool {
     }, this.size, undefined, options.engine);
   }
 
-  /** Starts rendering `packed`, cancelling the render still running, if any. */
-  render(packed: PackedScene, callbacks: BrowserRenderCallbacks): RenderHandle {
-    return this.pool.render(packed, callbacks);
+  /**
+   * Starts rendering `packed`, cancelling the render still running, if any; with `frame`, the
+   * workers paint the tiles into it (`SharedFrame`) and the callbacks get no samples or sums.
+   */
+  render(packed: PackedScene, callbacks: BrowserRenderCallbacks, frame?: SharedFrame): RenderHandle {
+    return this.pool.render(packed, callbacks, planScene(packed), frame);
   }
 
   /** Ends every worker; the pool cannot be used afterwards. */

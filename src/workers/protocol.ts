@@ -3,6 +3,7 @@
  * render's id so results of a stopped or restarted render can be recognised and dropped.
  */
 
+import type { SharedFrame } from '../tracer/image/shared-frame.ts';
 import type { PackedScene } from '../tracer/pack/packed-scene.ts';
 import type { Tile } from '../tracer/passes.ts';
 import type { TraceEngine } from '../tracer/kernel/engine.ts';
@@ -15,8 +16,10 @@ export type ToWorker =
    * `packed` is null when it is the very scene the worker already holds (a render of the same
    * text again), which spares copying its texels. `engine` is the one to trace with (the pool's
    * choice: the CLI's `--engine`, the page's `?engine=`); absent, the fastest this worker runs.
+   * `frame`, where the owner shares one (`SharedFrame`), is where the worker paints the render's
+   * tiles itself; its answers then carry no samples or sums.
    */
-  | { readonly type: 'scene'; readonly renderId: number; readonly packed: PackedScene | null; readonly engine?: TraceEngine }
+  | { readonly type: 'scene'; readonly renderId: number; readonly packed: PackedScene | null; readonly engine?: TraceEngine; readonly frame?: SharedFrame }
   /** Trace one tile of the current scene (a path tile, one with a sample range, comes back as `path-tile-done`). */
   | { readonly type: 'tile'; readonly renderId: number; readonly jobId: number; readonly tile: Tile };
 
@@ -31,13 +34,16 @@ export interface TileReport {
   readonly engine: TraceEngine;
   /** Milliseconds the worker spent tracing it. */
   readonly msTrace: number;
+  /** Milliseconds the worker spent painting it into the render's shared frame (absent: it did not, the owner paints). */
+  readonly msPaint?: number;
 }
 
 /** Worker → owner. */
 export type FromWorker =
   /**
-   * A traced tile: 3 bytes per sample, in `forEachSample` order, and per sample the drawn item its
-   * centre ray hit first (−1: none), for outlining items on the image without tracing again.
+   * A traced tile: 3 bytes per sample, in `forEachSample` order (none when the worker painted
+   * them into the render's shared frame), and per sample the drawn item its centre ray hit first
+   * (−1: none), for outlining items on the image without tracing again.
    */
   | {
       readonly type: 'tile-done';
@@ -49,7 +55,8 @@ export type FromWorker =
     }
   /**
    * A traced path tile: per traced pixel, in `forEachSample` order, `PATH_SUM_FIELDS` sums over
-   * its samples of the tile's range (`PathSumField`), and, when the range starts at the first
+   * its samples of the tile's range (`PathSumField`; none when the worker added them to the
+   * render's shared frame), and, when the range starts at the first
    * sample, that sample's item id (else `ids` is empty: picking reads the first sample only).
    */
   | {

@@ -7,6 +7,7 @@
 
 import { REFINE_PASS, isPathTraced, planPathTiles, planTiles, refineSampleWeight, refinesEdges, sampleBufferSize, sampleCount, samplesPerPixel, samplesPerTilePixel, type PackedScene, type PathTile, type RayCounts, type Tile } from '../tracer/index.ts';
 import type { TraceEngine } from '../tracer/kernel/engine.ts';
+import type { SharedFrame } from '../tracer/image/shared-frame.ts';
 import type { FromWorker, TileReport, ToWorker } from './protocol.ts';
 
 /** One worker as the pool sees it, whatever the host. */
@@ -121,6 +122,8 @@ interface ActiveRender {
   readonly packed: PackedScene;
   readonly tiles: readonly Tile[];
   readonly callbacks: RenderCallbacks;
+  /** The frame its workers paint into themselves, if the owner shares one. */
+  readonly frame: SharedFrame | undefined;
   /** Job ids still to hand out, in order (retries go to the front). */
   readonly queue: number[];
   readonly attempts: number[];
@@ -165,9 +168,10 @@ export class TilePool {
 
   /**
    * Starts rendering `packed`, cancelling any render still running. `tiles` (by default the whole
-   * plan, `planTiles`) may be a part of the plan: a shard's share of the frame.
+   * plan, `planTiles`) may be a part of the plan: a shard's share of the frame. With `frame` the
+   * workers paint the tiles into it and the callbacks get no samples or sums (see `tile-done`).
    */
-  render(packed: PackedScene, callbacks: RenderCallbacks, tiles: readonly Tile[] = planScene(packed)): RenderHandle {
+  render(packed: PackedScene, callbacks: RenderCallbacks, tiles: readonly Tile[] = planScene(packed), frame?: SharedFrame): RenderHandle {
     this.cancelActive();
     let resolve!: (stats: RenderStats) => void;
     let reject!: (error: Error) => void;
@@ -180,6 +184,7 @@ export class TilePool {
       packed,
       tiles,
       callbacks,
+      frame,
       queue: tiles.map((_, i) => i),
       attempts: tiles.map(() => 0),
       remaining: tiles.length,
@@ -237,7 +242,7 @@ export class TilePool {
         const job = render.queue.shift()!;
         if (slot.sceneOf !== render.id) {
           const same = slot.scene === render.packed;
-          slot.port.post({ type: 'scene', renderId: render.id, packed: same ? null : render.packed, engine: this.engine });
+          slot.port.post({ type: 'scene', renderId: render.id, packed: same ? null : render.packed, engine: this.engine, frame: render.frame });
           slot.sceneOf = render.id;
           slot.scene = render.packed;
         }

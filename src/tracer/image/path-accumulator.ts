@@ -44,9 +44,16 @@ export class PathAccumulator {
      * that a merge refuses parts of another exposure (set anew by `clear`).
      */
     public exposureScale: number,
+    /** Where the sums and counts live (memory shared with trace workers: `SharedFrame`); by default fresh, all 0. */
+    storage: { readonly sums: Float64Array; readonly counts: Uint32Array } = {
+      sums: new Float64Array(width * height * PATH_SUM_FIELDS),
+      counts: new Uint32Array(width * height),
+    },
   ) {
-    this.sums = new Float64Array(width * height * PATH_SUM_FIELDS);
-    this.counts = new Uint32Array(width * height);
+    if (storage.sums.length !== width * height * PATH_SUM_FIELDS || storage.counts.length !== width * height) {
+      throw new Error(`a path image of ${width}×${height} was given storage of ${storage.counts.length} pixels`);
+    }
+    ({ sums: this.sums, counts: this.counts } = storage);
   }
 
   /** Forgets every sample, for another render of the same size (at `exposureScale`, by default the same). */

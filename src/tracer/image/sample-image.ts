@@ -14,6 +14,29 @@ import { SAMPLE_BYTES } from '../tile-tracer.ts';
 const UNPAINTED = 255;
 
 /**
+ * Where a SampleImage keeps its state, for one that lives in memory shared with trace workers
+ * (`SharedFrame`): the RGB samples, the pass that painted each, and one cell for the finest pass.
+ */
+export interface SampleImageStorage {
+  readonly samples: Uint8Array;
+  readonly paintedBy: Uint8Array;
+  readonly finestPass: Int32Array;
+}
+
+/** Fresh storage for a buffer of `bufferWidth × bufferHeight`, nothing painted, in the memory `allocate` gives (by default an ArrayBuffer). */
+export function sampleImageStorage(bufferWidth: number, bufferHeight: number, allocate: (bytes: number) => ArrayBufferLike = (bytes) => new ArrayBuffer(bytes)): SampleImageStorage {
+  const pixels = bufferWidth * bufferHeight;
+  const storage = {
+    samples: new Uint8Array(allocate(pixels * SAMPLE_BYTES)),
+    paintedBy: new Uint8Array(allocate(pixels)),
+    finestPass: new Int32Array(allocate(4)),
+  };
+  storage.paintedBy.fill(UNPAINTED);
+  storage.finestPass[0] = -1;
+  return storage;
+}
+
+/**
  * The version of painting and resolving: bumped whenever `SampleImage.paintTile` or
  * `resolvePixels` give other bytes for the same samples (a shard part's renderer digest holds it,
  * so parts painted or resolved differently do not merge). `tests/unit/renderer-digest.test.ts`
@@ -26,31 +49,43 @@ export class SampleImage {
   readonly samples: Uint8Array;
   /** The pass index that last painted each buffer pixel, or UNPAINTED. */
   private readonly paintedBy: Uint8Array;
-  /** The finest pass painted so far, or -1: while tiles come in pass order, no pixel needs checking. */
-  private finestPass = -1;
+  /**
+   * The finest pass painted so far (its one cell), or -1: while tiles come in pass order, no
+   * pixel needs checking.
+   */
+  private readonly finestPass: Int32Array;
 
   constructor(
     readonly bufferWidth: number,
     readonly bufferHeight: number,
+    storage: SampleImageStorage = sampleImageStorage(bufferWidth, bufferHeight),
   ) {
-    this.samples = new Uint8Array(bufferWidth * bufferHeight * SAMPLE_BYTES);
-    this.paintedBy = new Uint8Array(bufferWidth * bufferHeight).fill(UNPAINTED);
+    const pixels = bufferWidth * bufferHeight;
+    if (storage.samples.length !== pixels * SAMPLE_BYTES || storage.paintedBy.length !== pixels) {
+      throw new Error(`a sample buffer of ${bufferWidth}×${bufferHeight} was given storage of ${storage.paintedBy.length} pixels`);
+    }
+    ({ samples: this.samples, paintedBy: this.paintedBy, finestPass: this.finestPass } = storage);
   }
 
   /** Makes the buffer as new (nothing painted), for another render of the same size. */
   clear(): void {
     this.paintedBy.fill(UNPAINTED);
-    this.finestPass = -1;
+    this.finestPass[0] = -1;
   }
 
-  /** Paints a tile's result bytes (as `TileTracer.traceTile` wrote them) into the buffer. */
-  paintTile(tile: Tile, data: Uint8Array): void {
+  /**
+   * Paints a tile's result bytes (as `TileTracer.traceTile` wrote them) into the buffer. Returns
+   * whether it came in pass order (nothing finer was painted before it).
+   */
+  paintTile(tile: Tile, data: Uint8Array): boolean {
     const pass = tile.pass;
     // In pass order (the usual case) nothing finer can be under this tile: fill whole rows.
-    const inOrder = pass >= this.finestPass;
-    if (pass > this.finestPass) this.finestPass = pass;
+    const finest = this.finestPass[0];
+    const inOrder = pass >= finest;
+    if (pass > finest) this.finestPass[0] = pass;
     if (inOrder) this.paintInOrder(tile, data);
     else this.paintUnderFiner(tile, data);
+    return inOrder;
   }
 
   /**
