@@ -1,5 +1,5 @@
 /**
- * `npm run bench:browser [-- --quick] [-- --million] [-- --runs N] [-- --only NAME,NAME]` (or
+ * `npm run bench:browser [-- --quick] [-- --million] [-- --runs N] [-- --only NAME,NAME] [-- --frame-messages]` (or
  * `-- --stop` for the Stop measurement alone, `-- --interactive` for the big-scene one alone, `-- --drag` for the
  * camera drag's frames per second on the light gallery scenes alone, bench/drag.ts; `-- --critical-path`
  * for a render's fixed cost alone, split from the click to "done"; `-- --path [--spp N]` for the path
@@ -50,6 +50,12 @@ const interactiveOnly = process.argv.includes('--interactive');
 const criticalPathOnly = process.argv.includes('--critical-path');
 /** `--path`: the path traced scenes alone (bench/browser-path.ts), without writing the generated scenes the others need. */
 const pathOnly = process.argv.includes('--path');
+/**
+ * `--frame-messages`: the page paints the tiles on its own thread, as where it is not
+ * cross-origin isolated (`?frame=messages`), instead of its workers into a shared frame; for a
+ * paired comparison of the two in one build.
+ */
+const appUrl = (url: string) => (process.argv.includes('--frame-messages') ? `${url}?frame=messages` : url);
 const CRITICAL_PATH_SCENES = ['ball', 'sphere_checkerboard', 'perlin', 'texturing_cut'];
 const CRITICAL_PATH_RUNS = 9;
 /** The corpus scene with the most work per tile (the slowest of the corpus). */
@@ -273,13 +279,13 @@ if (pathOnly) {
 const results: Record<string, unknown>[] = [];
 const pad = (text: string | number, width: number) => String(text).padStart(width);
 console.log(`the app in headless Chromium ${browser.version()}, median of ${RUNS} warm run${RUNS === 1 ? '' : 's'}`);
-console.log(`${'group'.padEnd(14)}${'scene'.padEnd(30)}${pad('first ms', 9)}${pad('total ms', 9)}${pad('2012 first', 11)}${pad('2012 total', 11)}${pad('×', 7)}${pad('est. ms', 9)}${pad('key→32', 8)}  compile/pack/trace/paint ms`);
+console.log(`${'group'.padEnd(14)}${'scene'.padEnd(30)}${pad('first ms', 9)}${pad('total ms', 9)}${pad('2012 first', 11)}${pad('2012 total', 11)}${pad('×', 7)}${pad('est. ms', 9)}${pad('key→32', 8)}  compile/pack/trace/paint/workers' paint ms`);
 let stopMs: number[] = [];
 const criticalPaths: CriticalPath[] = [];
 const interactive: InteractiveResult[] = [];
 let pageLost = false;
 try {
-  const page = await openApp(browser, server.url, 'welcome');
+  const page = await openApp(browser, appUrl(server.url), 'welcome');
   await serveBenchScenes(page);
   if (criticalPathOnly) {
     const names = only ?? CRITICAL_PATH_SCENES;
@@ -329,7 +335,7 @@ try {
     // Where the time of the median run went, as the page measured it.
     const typical = statuses[total.indexOf(median(total))];
     const stages = Object.fromEntries(
-      (['msCompile', 'msPack', 'msTrace', 'msPaint'] as const).map((stage) => [stage, Number(typical[stage])]),
+      (['msCompile', 'msPack', 'msTrace', 'msPaint', 'msPaintWorkers'] as const).map((stage) => [stage, Number(typical[stage])]),
     );
     const result = {
       group: c.group,

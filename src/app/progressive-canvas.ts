@@ -102,11 +102,12 @@ function buffersFor(context: CanvasRenderingContext2D, packed: PackedScene, shar
 /**
  * The canvas's shared frame, cleared and claimed for a render of `packed` (see `SharedFrame`):
  * handed to the pool with the render's tiles, so it is claimed before they go out, and then to
- * the render's `ProgressiveCanvas`.
+ * the render's `ProgressiveCanvas`. `itemIds` (shared, cleared) are the render's ids for the
+ * workers to paint too.
  */
-export function claimCanvasFrame(context: CanvasRenderingContext2D, packed: PackedScene): SharedFrame {
+export function claimCanvasFrame(context: CanvasRenderingContext2D, packed: PackedScene, itemIds: Int32Array | null = null): SharedFrame {
   const buffers = buffersFor(context, packed, true);
-  return claimFrame(buffers.frame!, isPathTraced(packed) ? exposureScale(packed) : null);
+  return claimFrame(buffers.frame!, isPathTraced(packed) ? exposureScale(packed) : null, itemIds);
 }
 
 interface Region {

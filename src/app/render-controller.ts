@@ -15,6 +15,7 @@ import type { RenderableScene } from './language-client.ts';
 import type { PickableScene } from './canvas-picker.ts';
 import { FinishedImage, type FinishedRender } from './finished-image.ts';
 import { ProgressiveCanvas, claimCanvasFrame } from './progressive-canvas.ts';
+import { sharedItemIds } from '../tracer/image/shared-frame.ts';
 import { ANNOUNCED_RENDER_MS, RenderEstimator } from './render-estimate.ts';
 import { pageStorage } from './scene-library.ts';
 import type { Progress, RenderStatus, RenderTrigger } from './render-status.ts';
@@ -215,15 +216,18 @@ export class RenderController {
     const estimate = this.estimator.estimateMs(sceneKey, cost);
     this.status.estimated(estimate);
     if (estimate >= ANNOUNCED_RENDER_MS) this.events.onLongRender(estimate);
-    // The frame the workers paint is cleared and claimed before any tile goes out.
-    const sharedFrame = this.sharedFrames ? claimCanvasFrame(this.context, packed) : null;
+    // The frame the workers paint (and the item ids) are cleared and claimed before any tile goes out.
+    const itemIds = this.itemIdsFor(packed);
+    const sharedFrame = this.sharedFrames ? claimCanvasFrame(this.context, packed, itemIds.ids) : null;
+    // With a shared frame, the workers paint the ids too, and send none.
+    const paintIds = sharedFrame === null;
     // The tiles go out first, so the workers trace while this thread sets up the painting; no
     // tile can come back before this task ends.
     const handle = this.pool.render(packed, {
       onTile: (tile, samples, { rays, engine, msTrace, msPaint }, ids) => {
         if (this.active !== active) return;
         this.status.tileArrived(performance.now());
-        itemIds.paintTile(tile, ids);
+        if (paintIds) itemIds.paintTile(tile, ids);
         active.rays += rays.camera + rays.shadow + rays.reflected + rays.transmitted;
         active.engines.add(engine);
         active.msTrace += msTrace;
@@ -234,7 +238,7 @@ export class RenderController {
         if (this.active !== active) return;
         this.status.tileArrived(performance.now());
         // Picking reads the first sample: later ranges bring no ids.
-        if (tile.firstSample === 0) itemIds.paintTile(tile, ids);
+        if (paintIds && tile.firstSample === 0) itemIds.paintTile(tile, ids);
         active.rays += rays.camera + rays.shadow + rays.reflected + rays.transmitted;
         active.engines.add(engine);
         active.msTrace += msTrace;
@@ -245,7 +249,6 @@ export class RenderController {
     }, sharedFrame ?? undefined);
     this.status.dispatched(performance.now());
     this.finished.renderStarts(sceneKey);
-    const itemIds = this.itemIdsFor(packed);
     const pickable = this.shown!;
     const painter = new ProgressiveCanvas(this.context, packed, (pass) => {
       const now = performance.now();
@@ -321,7 +324,7 @@ export class RenderController {
     // The finished image's ids stay as they are: the render uses the other buffer.
     if (buffer !== null && buffer === this.finished.itemIds) [buffer, this.spareItemIds] = [this.spareItemIds, buffer];
     if (buffer && buffer.width === width && buffer.height === height && buffer.supersample === u) buffer.clear();
-    else buffer = new PixelItemIds(width, height, u);
+    else buffer = this.sharedFrames ? sharedItemIds(width, height, u) : new PixelItemIds(width, height, u);
     this.itemIds = buffer;
     return buffer;
   }

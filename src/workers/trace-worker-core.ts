@@ -12,6 +12,10 @@ import type { FromWorker, TileReport, ToWorker } from './protocol.ts';
 
 export type PostToOwner = (message: FromWorker, transfer: ArrayBuffer[]) => void;
 
+/** The buffers of an answer to transfer: the tile's own (the shared empty ones stay). */
+const handedOver = (...buffers: (Uint8Array | Float64Array | Int32Array)[]): ArrayBuffer[] =>
+  buffers.filter((array) => array.length > 0).map((array) => array.buffer as ArrayBuffer);
+
 export function createTraceWorker(post: PostToOwner): (message: ToWorker) => void {
   let renderId = -1;
   let packed: PackedScene | null = null;
@@ -26,6 +30,7 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
   let sumsScratch = new Float64Array(0);
   const noSamples = new Uint8Array(0);
   const noSums = new Float64Array(0);
+  const noIds = new Int32Array(0);
   return (message) => {
     if (message.type === 'scene') {
       renderId = message.renderId;
@@ -67,6 +72,7 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
       // colours stay here, in buffers it reuses.
       let answer: (report: TileReport) => void;
       let result: Uint8Array | Float64Array;
+      let resultIds: Int32Array;
       if (isPathTile(tile)) {
         const length = count * PATH_SUM_FIELDS;
         if (painter && sumsScratch.length < length) sumsScratch = new Float64Array(length);
@@ -75,8 +81,10 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
         const ids = new Int32Array(tile.firstSample === 0 ? count : 0);
         tracer.tracePathTile(tile, tile.firstSample, tile.endSample, sums, tile.firstSample === 0 ? ids : undefined);
         result = sums;
+        resultIds = ids;
         const sent = painter ? noSums : sums;
-        answer = (report) => post({ type: 'path-tile-done', renderId, jobId: message.jobId, sums: sent, ids, report }, painter ? [ids.buffer] : [sums.buffer, ids.buffer]);
+        const sentIds = painter?.paintsItemIds ? noIds : ids;
+        answer = (report) => post({ type: 'path-tile-done', renderId, jobId: message.jobId, sums: sent, ids: sentIds, report }, handedOver(sent, sentIds));
       } else {
         const bytes = count * SAMPLE_BYTES;
         if (painter && samplesScratch.length < bytes) samplesScratch = new Uint8Array(bytes);
@@ -84,13 +92,15 @@ export function createTraceWorker(post: PostToOwner): (message: ToWorker) => voi
         const ids = new Int32Array(count);
         tracer.traceTile(tile, samples, ids);
         result = samples;
+        resultIds = ids;
         const sent = painter ? noSamples : samples;
-        answer = (report) => post({ type: 'tile-done', renderId, jobId: message.jobId, samples: sent, ids, report }, painter ? [ids.buffer] : [samples.buffer, ids.buffer]);
+        const sentIds = painter?.paintsItemIds ? noIds : ids;
+        answer = (report) => post({ type: 'tile-done', renderId, jobId: message.jobId, samples: sent, ids: sentIds, report }, handedOver(sent, sentIds));
       }
       const traced = performance.now();
       const msTrace = traced - started;
       // A frame taken from this render (stopped or replaced) is left alone: the answer is dropped anyway.
-      const msPaint = painter ? (painter.paint(tile, result), performance.now() - traced) : undefined;
+      const msPaint = painter ? (painter.paint(tile, result, resultIds), performance.now() - traced) : undefined;
       const after = tracer.rayCounts();
       const rays = {
         camera: after.camera - before.camera,

@@ -80,12 +80,30 @@ describe('the finished canvas equals the CLI’s PNG, byte for byte', () => {
       timings[scene] = { msFirstPass: Number(done.msFirstPass), msTotal: Number(done.msTotal) };
       expect(Number(done.msFirstPass)).toBeGreaterThan(0);
       expect(Number(done.msTotal)).toBeGreaterThanOrEqual(Number(done.msFirstPass));
-      // The page is cross-origin isolated: its workers run the WebAssembly kernel on one shared scene.
-      expect([done.engine, done.sceneMemory]).toEqual(['simd', 'shared']);
+      // The page is cross-origin isolated: its workers run the WebAssembly kernel on one shared
+      // scene, and paint into one shared frame.
+      expect([done.engine, done.sceneMemory, done.frameMemory]).toEqual(['simd', 'shared', 'shared']);
       const canvas = await canvasPixels(page);
       const reference = await cliImage(scene);
       expect([canvas.width, canvas.height]).toEqual([reference.width, reference.height]);
       expect(differingBytes(canvas, reference), `${scene}: bytes that differ from the CLI's image`).toBe(0);
+    } finally {
+      await closePage(page);
+    }
+  });
+});
+
+/** The scenes whose painting differs most by supersampling, painted on the page's own thread (as where the page is not isolated). */
+const MESSAGE_SCENES = ['welcome', 'supersample', 'draft', 'sampling'];
+
+describe('with ?frame=messages (the page paints the tiles it is sent), the finished canvas equals the CLI’s PNG', () => {
+  it.each(MESSAGE_SCENES)('%s', async (scene) => {
+    const page = await openApp(browser, `${server.url}?frame=messages`, scene);
+    try {
+      const done = await rayTrace(page);
+      expect(done.frameMemory).toBe('messages');
+      const canvas = await canvasPixels(page);
+      expect(differingBytes(canvas, await cliImage(scene)), `${scene}: bytes that differ from the CLI's image`).toBe(0);
     } finally {
       await closePage(page);
     }

@@ -28,8 +28,11 @@ export class PixelItemIds {
     readonly height: number,
     /** `highdef u`: samples per pixel along each axis, or (u < 1) pixels per sample inverted. */
     readonly supersample: number,
+    /** Where the ids live (memory shared with trace workers: `SharedFrame`), as they are; by default fresh, all `NO_ID_YET`. */
+    ids?: Int32Array,
   ) {
-    this.ids = new Int32Array(width * height).fill(NO_ID_YET);
+    if (ids && ids.length !== width * height) throw new Error(`item ids of ${width}×${height} pixels were given storage of ${ids.length}`);
+    this.ids = ids ?? new Int32Array(width * height).fill(NO_ID_YET);
     this.firstPixelX = this.firstPixels(width);
     this.firstPixelY = this.firstPixels(height);
   }

@@ -20,6 +20,7 @@
  */
 
 import { PATH_SUM_FIELDS } from '../layout.ts';
+import { PixelItemIds } from './item-ids.ts';
 import { PASS_SIZES, isPathTile, sampleCount, type Tile } from '../passes.ts';
 import { SAMPLE_BYTES } from '../tile-tracer.ts';
 import { PathAccumulator } from './path-accumulator.ts';
@@ -71,6 +72,8 @@ export interface SharedFrame extends Omit<FrameMemory, 'sums' | 'counts'> {
   readonly sums: Float64Array | null;
   readonly counts: Uint32Array | null;
   readonly exposureScale: number;
+  /** The render's item id per shown pixel (`PixelItemIds.ids`, in shared memory), which the workers paint too; null: they send them. */
+  readonly itemIds: Int32Array | null;
 }
 
 /** Whether frames can be shared with workers here: SharedArrayBuffer exists and (in a page) it is cross-origin isolated. */
@@ -136,8 +139,10 @@ export function withFrameLock<T>(frame: Pick<FrameMemory, 'control'>, work: () =
  * Gives the frame to a new render: cleared (nothing painted, a path render's sums at 0) and owned
  * by a fresh token, so that no earlier render paints it from now on. `exposure` is a path traced
  * render's 2^exposure (its sums are made on first need), or null for the Whitted model.
+ * `itemIds`, the ids of the render's `PixelItemIds` in shared memory (`sharedItemIds`), are
+ * painted by the workers too (the caller clears them).
  */
-export function claimFrame(memory: FrameMemory, exposure: number | null): SharedFrame {
+export function claimFrame(memory: FrameMemory, exposure: number | null, itemIds: Int32Array | null = null): SharedFrame {
   if (exposure !== null && memory.sums === null) {
     const pixels = memory.bufferWidth * memory.bufferHeight;
     memory.sums = new Float64Array(shared(pixels * PATH_SUM_FIELDS * 8));
@@ -154,6 +159,7 @@ export function claimFrame(memory: FrameMemory, exposure: number | null): Shared
       sums: exposure === null ? null : memory.sums,
       counts: exposure === null ? null : memory.counts,
       exposureScale: exposure ?? 1,
+      itemIds,
     };
   });
 }
@@ -176,27 +182,45 @@ export function accumulatorOf(frame: Pick<FrameMemory, 'bufferWidth' | 'bufferHe
   return new PathAccumulator(frame.bufferWidth, frame.bufferHeight, exposure, { sums: frame.sums, counts: frame.counts });
 }
 
+/** Item ids for `width × height` pixels in shared memory, for a frame's workers to paint (`claimFrame`). */
+export function sharedItemIds(width: number, height: number, supersample: number): PixelItemIds {
+  const ids = new Int32Array(shared(width * height * 4));
+  const pixels = new PixelItemIds(width, height, supersample, ids);
+  pixels.clear();
+  return pixels;
+}
+
 /** A worker's hand on one render's frame: paints the tiles it traces into it. */
 export class FramePainter {
   private readonly image: SampleImage;
   private readonly accumulator: PathAccumulator | null;
+  private readonly itemIds: PixelItemIds | null;
   /** The display bytes of a path tile's pixels (grown to the largest tile). */
   private meanBytes = new Uint8Array(0);
 
   constructor(private readonly frame: SharedFrame) {
     this.image = sampleImageOf(frame);
     this.accumulator = frame.sums ? accumulatorOf(frame, frame.exposureScale) : null;
+    this.itemIds = frame.itemIds ? new PixelItemIds(frame.width, frame.height, frame.supersample, frame.itemIds) : null;
+  }
+
+  /** Whether it paints the tiles' item ids too (else they go to the owner). */
+  get paintsItemIds(): boolean {
+    return this.itemIds !== null;
   }
 
   /**
    * Paints a tile's samples (3 bytes each, `forEachSample` order) or a path tile's sums into the
-   * frame, and resolves the shown pixels it changed, as `ProgressiveCanvas` did on the page.
-   * Returns false, painting nothing, when the frame is no longer its render's.
+   * frame, and resolves the shown pixels it changed, as `ProgressiveCanvas` did on the page;
+   * and the samples' item ids (`ids`, in the same order; empty for a path tile past sample 0),
+   * where the frame holds them. Returns false, painting nothing, when the frame is no longer its
+   * render's.
    */
-  paint(tile: Tile, result: Uint8Array | Float64Array): boolean {
+  paint(tile: Tile, result: Uint8Array | Float64Array, ids: Int32Array): boolean {
     const frame = this.frame;
     return withFrameLock(frame, () => {
       if (Atomics.load(frame.control, Control.Owner) !== frame.token) return false;
+      if (this.itemIds && ids.length > 0) this.itemIds.paintTile(tile, ids);
       let inOrder: boolean;
       if (result instanceof Float64Array) {
         if (!this.accumulator || !isPathTile(tile)) throw new Error("a path tile's sums came to a frame that is not path traced");
