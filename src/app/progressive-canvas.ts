@@ -12,7 +12,7 @@
  * order (`SampleImage` gives the same bytes in any order); the 32-pass still shows alone, since
  * the pool hands out no later tile before the 32-pass is all back.
  *
- * Tiles are painted in pass order: a tile of a finer pass that arrives while a coarser pass is
+ * Otherwise tiles are painted in pass order: a tile of a finer pass that arrives while a coarser pass is
  * still missing tiles is held back until that pass is complete. So the canvas always shows whole
  * passes plus part of the next one. When the 32-pass completes the canvas is updated at once and
  * shows exactly that pass, as uniform 32×32 squares; the held tiles of the 16-pass are let in a
