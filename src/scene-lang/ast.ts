@@ -62,9 +62,16 @@ for (const [id, spec] of KEYS.entries()) {
   ofBlock.set(spec.key, id);
 }
 
+const NO_KEY_IDS: ReadonlyMap<string, KeyId> = new Map();
+
+/** The ids of a block's keys by key, for a reader that looks many keys up in one block. */
+export function keyIdsOf(block: BlockName): ReadonlyMap<string, KeyId> {
+  return keyIdsByBlock.get(block) ?? NO_KEY_IDS;
+}
+
 /** The id of `key` in `block`, or −1 when the block has no such key. */
 export function keyIdOf(block: BlockName, key: string): KeyId {
-  return keyIdsByBlock.get(block)?.get(key) ?? -1;
+  return keyIdsOf(block).get(key) ?? -1;
 }
 
 /** What the flags column of an entry holds. */

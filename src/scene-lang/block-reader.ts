@@ -3,7 +3,7 @@
  * blocks) gives a key, else the key table's default, without making an entry object per key.
  */
 
-import { ParsedBlock, keyIdOf, lastEntry, type Block, type Entry } from './ast.ts';
+import { ParsedBlock, keyIdsOf, lastEntry, type Block, type Entry, type KeyId } from './ast.ts';
 import { colourByte, readColour } from './read-number.ts';
 import { keySpec, type BlockName } from './keys.ts';
 import type { Rgb, Vec3 } from './scene-graph.ts';
@@ -17,11 +17,20 @@ export class BlockReader {
   /** Where the last `find` found its key: a block of `blocks` and an entry index in it. */
   private foundBlock: ParsedBlock | null = null;
   private foundIndex = -1;
+  /**
+   * The key the last `find` looked up and its answer: `has` and then `number` of one key look it
+   * up once (the blocks do not change while they are read).
+   */
+  private foundKey: string | null = null;
+  private foundAnswer = false;
+  private readonly keyIds: ReadonlyMap<string, KeyId>;
 
   constructor(
     private readonly blockName: BlockName,
     private readonly blocks: readonly Block[],
-  ) {}
+  ) {
+    this.keyIds = keyIdsOf(blockName);
+  }
 
   entry(key: string): Entry | undefined {
     for (let i = this.blocks.length - 1; i >= 0; i--) {
@@ -81,7 +90,13 @@ export class BlockReader {
    * (index −1: no block gives it). False when some block is not a `ParsedBlock`.
    */
   private find(key: string): boolean {
-    const keyId = keyIdOf(this.blockName, key);
+    if (key === this.foundKey) return this.foundAnswer;
+    this.foundKey = key;
+    this.foundAnswer = this.search(this.keyIds.get(key) ?? -1);
+    return this.foundAnswer;
+  }
+
+  private search(keyId: KeyId): boolean {
     this.foundBlock = null;
     this.foundIndex = -1;
     for (let i = this.blocks.length - 1; i >= 0; i--) {
