@@ -183,13 +183,19 @@ function showDiagnostics(revision: number, diagnostics: readonly Diagnostic[]): 
   // click an editor transaction, the panel's rebuild and their style and layout (ms on a small
   // scene). The same text object: the editor still holds them (a document put back is new text).
   const doc = editor.doc;
-  if (diagnosticsShown?.revision === revision && diagnosticsShown.diagnostics === diagnostics && diagnosticsShown.doc === doc) return;
-  diagnosticsShown = { revision, diagnostics, doc };
-  editor.showDiagnostics(diagnostics);
-  problems.show(diagnostics);
-  if (!diagnostics.some((d) => d.severity === 'error')) status.sceneFixed();
-  editorElement.dataset.lintRevision = String(revision);
-  editorElement.dataset.diagnostics = JSON.stringify(diagnostics.map(({ severity, line, column, message }) => ({ severity, line, column, message })));
+  const again = diagnosticsShown?.revision === revision && diagnosticsShown.diagnostics === diagnostics && diagnosticsShown.doc === doc;
+  if (!again) {
+    diagnosticsShown = { revision, diagnostics, doc };
+    editor.showDiagnostics(diagnostics);
+    problems.show(diagnostics);
+    if (!diagnostics.some((d) => d.severity === 'error')) status.sceneFixed();
+  }
+  // The hooks say which revision's diagnostics were delivered, each time (a test that removes
+  // them waits for the next delivery), though shown once.
+  if (!again || editorElement.dataset.lintRevision !== String(revision) || editorElement.dataset.diagnostics === undefined) {
+    editorElement.dataset.lintRevision = String(revision);
+    editorElement.dataset.diagnostics = JSON.stringify(diagnostics.map(({ severity, line, column, message }) => ({ severity, line, column, message })));
+  }
 }
 
 const language = new LanguageClient({
