@@ -26,14 +26,13 @@ import {
   PASS_SIZES,
   PathAccumulator,
   REFINE_PASS,
-  SAMPLE_BYTES,
   SampleImage,
   displayRegion,
   exposureScale,
   imageSize,
-  isPathTile,
   isPathTraced,
   refinesEdges,
+  paintTileResult,
   resolvePixels,
   sampleBufferSize,
   sampleCount,
@@ -137,8 +136,6 @@ export class ProgressiveCanvas {
   private readonly completed: CompletedSamples | null;
   /** A path traced render's samples per pixel, when all are in. */
   private readonly samplesPerPixelTotal: number;
-  /** The display bytes of a path tile's pixels, for `SampleImage.paintTile` (grown to the largest tile). */
-  private meanBytes = new Uint8Array(0);
   private readonly supersample: number;
   private readonly image: SampleImage;
   private readonly pixels: ImageData;
@@ -370,18 +367,7 @@ export class ProgressiveCanvas {
   }
 
   private paint(tile: Tile, result: TileResult): void {
-    if (result instanceof Float64Array) {
-      if (!this.accumulator || !isPathTile(tile)) throw new Error('a path tile\'s sums came to a render that is not path traced');
-      // The sums go into the pixels' running means; their bytes are painted like samples: the
-      // first sample in its pass's squares, an accumulation tile pixel by pixel.
-      const bytes = sampleCount(tile) * SAMPLE_BYTES;
-      if (this.meanBytes.length < bytes) this.meanBytes = new Uint8Array(bytes);
-      const means = this.meanBytes.subarray(0, bytes);
-      this.accumulator.add(tile, result, means);
-      this.image.paintTile(tile, means);
-    } else {
-      this.image.paintTile(tile, result);
-    }
+    paintTileResult(this.image, this.accumulator, tile, result);
     this.account(tile);
   }
 

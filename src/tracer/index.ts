@@ -13,6 +13,6 @@ export { NO_ID_YET, PixelItemIds } from './image/item-ids.ts';
 export { KernelProbe, KernelRayCaster, type Probe, type Ray } from './kernel/probe.ts';
 export { RESOLVE_VERSION, SampleImage, displayRegion, resolvePixels } from './image/sample-image.ts';
 export { renderSamples } from './image/render-samples.ts';
-export { PathAccumulator, NOISE_DARKEST_LUMINANCE } from './image/path-accumulator.ts';
+export { PathAccumulator, NOISE_DARKEST_LUMINANCE, paintTileResult } from './image/path-accumulator.ts';
 export { TRACE_ENGINES, defaultEngine, engineAvailable, isTraceEngine, type TraceEngine } from './kernel/engine.ts';
 export { createTileTracer, isSharedScene, packForWorkers, packSharedScene, repackForWorkers, repackSharedScene, sharedScenesAvailable, type SharedPackedScene } from './kernel/kernel.ts';

@@ -15,7 +15,8 @@
 
 import { linearToSrgb } from '../colour-space.ts';
 import { LUMINANCE_BLUE, LUMINANCE_GREEN, LUMINANCE_RED, PATH_SUM_FIELDS, PathSumField } from '../layout.ts';
-import { forEachSample, type PathTile } from '../passes.ts';
+import { forEachSample, isPathTile, sampleCount, type PathTile, type Tile } from '../passes.ts';
+import type { SampleImage } from './sample-image.ts';
 import { SAMPLE_BYTES } from '../tile-tracer.ts';
 
 /**
@@ -35,6 +36,8 @@ export class PathAccumulator {
   readonly sums: Float64Array;
   /** Per pixel, the samples added so far. */
   readonly counts: Uint32Array;
+  /** The display bytes of the last tile `paintTileResult` added (grown to the largest tile). */
+  private meanBytes = new Uint8Array(0);
 
   constructor(
     readonly width: number,
@@ -85,6 +88,15 @@ export class PathAccumulator {
     });
   }
 
+  /** Adds a path tile's sums (`add`) and returns its traced pixels' display bytes after it, in scratch memory the next call reuses. */
+  addForDisplay(tile: PathTile, sums: Float64Array): Uint8Array {
+    const bytes = sampleCount(tile) * SAMPLE_BYTES;
+    if (this.meanBytes.length < bytes) this.meanBytes = new Uint8Array(bytes);
+    const means = this.meanBytes.subarray(0, bytes);
+    this.add(tile, sums, means);
+    return means;
+  }
+
   /** Adds a whole frame's sums (`PATH_SUM_FIELDS` per pixel, row by row), each pixel's over `samples` samples: a shard's part. */
   addFrame(sums: Float64Array, samples: number): void {
     if (sums.length !== this.sums.length) throw new Error(`a frame of ${this.width}×${this.height} has ${this.sums.length} sums, not ${sums.length}`);
@@ -128,4 +140,16 @@ export class PathAccumulator {
     }
     return counted === 0 ? null : total / counted;
   }
+}
+
+/**
+ * Paints a traced tile's result into `image`, the same for the page and for a worker painting a
+ * shared frame: a tile's samples as they are; a path tile's sums added into `accumulator` first,
+ * and its pixels' running means painted like samples (the first sample in its pass's squares, an
+ * accumulation tile pixel by pixel). Returns whether the tile came in pass order (`paintTile`).
+ */
+export function paintTileResult(image: SampleImage, accumulator: PathAccumulator | null, tile: Tile, result: Uint8Array | Float64Array): boolean {
+  if (!(result instanceof Float64Array)) return image.paintTile(tile, result);
+  if (!accumulator || !isPathTile(tile)) throw new Error("a path tile's sums came to a render that is not path traced");
+  return image.paintTile(tile, accumulator.addForDisplay(tile, result));
 }

@@ -21,9 +21,8 @@
 
 import { PATH_SUM_FIELDS } from '../layout.ts';
 import { PixelItemIds } from './item-ids.ts';
-import { PASS_SIZES, isPathTile, sampleCount, type Tile } from '../passes.ts';
-import { SAMPLE_BYTES } from '../tile-tracer.ts';
-import { PathAccumulator } from './path-accumulator.ts';
+import { PASS_SIZES, type Tile } from '../passes.ts';
+import { PathAccumulator, paintTileResult } from './path-accumulator.ts';
 import { SampleImage, displayRegion, resolvePixels, sampleImageStorage } from './sample-image.ts';
 
 /** The cells of a frame's control words. */
@@ -195,8 +194,6 @@ export class FramePainter {
   private readonly image: SampleImage;
   private readonly accumulator: PathAccumulator | null;
   private readonly itemIds: PixelItemIds | null;
-  /** The display bytes of a path tile's pixels (grown to the largest tile). */
-  private meanBytes = new Uint8Array(0);
 
   constructor(private readonly frame: SharedFrame) {
     this.image = sampleImageOf(frame);
@@ -221,17 +218,7 @@ export class FramePainter {
     return withFrameLock(frame, () => {
       if (Atomics.load(frame.control, Control.Owner) !== frame.token) return false;
       if (this.itemIds && ids.length > 0) this.itemIds.paintTile(tile, ids);
-      let inOrder: boolean;
-      if (result instanceof Float64Array) {
-        if (!this.accumulator || !isPathTile(tile)) throw new Error("a path tile's sums came to a frame that is not path traced");
-        const bytes = sampleCount(tile) * SAMPLE_BYTES;
-        if (this.meanBytes.length < bytes) this.meanBytes = new Uint8Array(bytes);
-        const means = this.meanBytes.subarray(0, bytes);
-        this.accumulator.add(tile, result, means);
-        inOrder = this.image.paintTile(tile, means);
-      } else {
-        inOrder = this.image.paintTile(tile, result);
-      }
+      const inOrder = paintTileResult(this.image, this.accumulator, tile, result);
       // A tile of the first pass painted where nothing finer is: its rows repeat in bands of the pass's squares.
       const rowBand = tile.pass === 0 && inOrder ? PASS_SIZES[0] : 1;
       const region = displayRegion(tile, frame.supersample, frame.width, frame.height);
