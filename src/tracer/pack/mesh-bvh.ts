@@ -33,7 +33,7 @@
  */
 
 import type { TriangleMesh } from '../../scene-lang/index.ts';
-import { codeSplit, cutClusters, sortByMortonCode, triangleBoxes } from './mesh-morton.ts';
+import { boxesInCodeOrder, codeSplit, cutClusters, sortByMortonCode, triangleBoxes } from './mesh-morton.ts';
 import { MAX_MESH_DEPTH, MESH_INNER_CHILD, MESH_NODE_BYTES, MESH_NODE_WIDTH, MeshNodeField } from '../layout.ts';
 
 /** Triangles a leaf holds at most (unless the depth bound forces a larger one). */
@@ -126,7 +126,7 @@ const P_AXIS = 16;
 const P_LOW = 17;
 const P_SCALE = 18;
 const P_BINS = 19;
-/** With a bucket or code split: the box of the first side and of the second (6 + 6). */
+/** With a bucket split (or a code split of a leaf's triangles at most, to cost it): the box of the first side and of the second (6 + 6). */
 const P_FIRST_BOX = 20;
 const P_SECOND_BOX = 26;
 /** `CLUSTERS` or `TRIANGLES`: what [from, to) counts. */
@@ -181,24 +181,14 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
     bounds[k] -= pad;
     bounds[k + 3] += pad;
   }
-  // The same boxes in code order.
-  const boxes = new Float32Array(count * 6);
-  for (let i = 0; i < count; i++) {
-    const from = sorted[i] * 6, to = i * 6;
-    boxes[to] = meshBoxes[from]; boxes[to + 1] = meshBoxes[from + 1]; boxes[to + 2] = meshBoxes[from + 2];
-    boxes[to + 3] = meshBoxes[from + 3]; boxes[to + 4] = meshBoxes[from + 4]; boxes[to + 5] = meshBoxes[from + 5];
-  }
   const clusterSize = Math.min(CLUSTER_SIZE, Math.ceil(count / TOP_CLUSTERS));
   const { clusterFrom, clusterTo } = cutClusters(codes, count, clusterSize);
   const clusterCount = clusterFrom.length;
   const clusters = new Int32Array(clusterCount);
+  for (let c = 0; c < clusterCount; c++) clusters[c] = c;
+  const boxes = new Float32Array(count * 6);
   const clusterBoxes = new Float32Array(clusterCount * 6);
-  const scanned = new Float64Array(6);
-  for (let c = 0; c < clusterCount; c++) {
-    clusters[c] = c;
-    scanBox(boxes, clusterFrom[c], clusterTo[c], scanned, 0);
-    for (let k = 0; k < 6; k++) clusterBoxes[c * 6 + k] = scanned[k];
-  }
+  boxesInCodeOrder(meshBoxes, sorted, clusterFrom, clusterTo, boxes, clusterBoxes);
   const b: Build = {
     sorted, codes, boxes, clusterFrom, clusterTo, clusters, clusterBoxes,
     binCounts: new Int32Array(BIN_COUNT),
@@ -212,8 +202,7 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   let words = new Int32Array(capacity * NODE_WORDS);
   let floats = new Float32Array(words.buffer);
   let nodeCount = 0;
-  // The triangles (indices in the mesh) in leaf order, as far as the leaves made so far reach.
-  const leafOrder = new Int32Array(count);
+  // Triangles written into `triangles` (in leaf order) so far.
   let leafEnd = 0;
   // Per wide level: its node's parts.
   const parts = new Float64Array((MAX_MESH_DEPTH + 1) * PARTS * PART);
@@ -223,14 +212,21 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   // Per wide level: a cell node's slots' ranges in code order and boxes (6 each).
   const cellFrom = new Int32Array((MAX_MESH_DEPTH + 1) * WIDTH);
   const cellTo = new Int32Array((MAX_MESH_DEPTH + 1) * WIDTH);
-  const cellBoxes = new Float64Array((MAX_MESH_DEPTH + 1) * WIDTH * 6);
+  const cellBoxes = new Float64Array((MAX_MESH_DEPTH + 1) * WIDTH * 6 + 6);
+  // Where a cell node built for a part writes its box, which the part has already.
+  const CELL_SCRATCH = (MAX_MESH_DEPTH + 1) * WIDTH * 6;
 
   /**
    * Appends the triangles at positions [from, to) in code order to the leaf order: every leaf's
    * triangles go through here, as its slot is made, so a leaf is a contiguous range of them.
    */
   const appendToLeaves = (from: number, to: number): void => {
-    for (let i = from; i < to; i++) leafOrder[leafEnd++] = sorted[i];
+    for (let i = from; i < to; i++) {
+      const t = sorted[i] * 3, at = leafEnd++ * 3;
+      triangles[at] = source[t];
+      triangles[at + 1] = source[t + 1];
+      triangles[at + 2] = source[t + 2];
+    }
   };
 
   /** Appends the part at `parts[p]`'s triangles to the leaf order, returning where they start. */
@@ -264,7 +260,7 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
    * codes give those splits with no pass, so a triangle is read once per wide level, for its
    * slot's box.
    */
-  const buildCell = (from: number, to: number, level: number, depth: number): number => {
+  const buildCell = (from: number, to: number, level: number, depth: number, boxAt: number): number => {
     const node = newNode();
     const at = level * WIDTH;
     let slots = 0;
@@ -289,17 +285,18 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
     }
     for (let k = 0; k < slots; k++) {
       const start = cellFrom[at + k], end = cellTo[at + k];
-      scanBox(boxes, start, end, cellBoxes, (at + k) * 6);
       if (end - start <= MESH_LEAF_SIZE || depth + 2 >= SPLIT_DEPTH_LIMIT) {
+        scanBox(boxes, start, end, cellBoxes, (at + k) * 6);
         slotChild[at + k] = leafEnd;
         slotCount[at + k] = end - start;
         appendToLeaves(start, end);
       } else {
-        slotChild[at + k] = buildCell(start, end, level + 1, depth + 2);
+        slotChild[at + k] = buildCell(start, end, level + 1, depth + 2, (at + k) * 6);
         slotCount[at + k] = INNER;
       }
     }
     writeNode(words, floats, node, cellBoxes, at * 6, 6, slots, slotChild, slotCount, at);
+    unionBoxes(cellBoxes, at * 6, slots, boxAt);
     return node;
   };
 
@@ -340,7 +337,7 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
         slotCount[slotAt + k] = parts[p + P_TRIANGLES];
       } else {
         slotChild[slotAt + k] = parts[p + P_KIND] === TRIANGLES
-          ? buildCell(parts[p + P_FROM], parts[p + P_TO], level + 1, parts[p + P_DEPTH])
+          ? buildCell(parts[p + P_FROM], parts[p + P_TO], level + 1, parts[p + P_DEPTH], CELL_SCRATCH)
           : build(p, level + 1);
         slotCount[slotAt + k] = INNER;
       }
@@ -360,12 +357,6 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   // Too few to split, the root holds one leaf.
   decide(parts, root, b);
   build(root, 0);
-  for (let k = 0; k < count; k++) {
-    const t = leafOrder[k] * 3;
-    triangles[k * 3] = source[t];
-    triangles[k * 3 + 1] = source[t + 1];
-    triangles[k * 3 + 2] = source[t + 2];
-  }
   return { nodes: words.buffer.slice(0, nodeCount * MESH_NODE_BYTES), nodeCount, triangles, bounds };
 }
 
@@ -398,6 +389,20 @@ function writeNode(
     words[w + CHILD + k] = slotChild[slotAt + k];
     words[w + COUNT + k] = slotCount[slotAt + k];
   }
+}
+
+/** Writes the union of the `count` boxes at `boxes[from..]` (6 each) into `boxes[at..at + 6)`. */
+function unionBoxes(boxes: Float64Array, from: number, count: number, at: number): void {
+  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
+  for (let o = from; o < from + count * 6; o += 6) {
+    if (boxes[o] < x0) x0 = boxes[o];
+    if (boxes[o + 1] < y0) y0 = boxes[o + 1];
+    if (boxes[o + 2] < z0) z0 = boxes[o + 2];
+    if (boxes[o + 3] > x1) x1 = boxes[o + 3];
+    if (boxes[o + 4] > y1) y1 = boxes[o + 4];
+    if (boxes[o + 5] > z1) z1 = boxes[o + 5];
+  }
+  boxes[at] = x0; boxes[at + 1] = y0; boxes[at + 2] = z0; boxes[at + 3] = x1; boxes[at + 4] = y1; boxes[at + 5] = z1;
 }
 
 /** Writes the box of positions [from, to) of `boxes` into `out[at..at + 6)`. */
@@ -464,12 +469,17 @@ function decide(parts: Float64Array, p: number, b: Build): void {
     return;
   }
   if (parts[p + P_KIND] === TRIANGLES) {
+    // The halves' boxes are scanned when the part is split (`splitPart`), here only when the
+    // split's cost decides whether to make it.
     const middle = codeSplit(b.codes, from, to);
-    scanBox(b.boxes, from, middle, parts, p + P_FIRST_BOX);
-    scanBox(b.boxes, middle, to, parts, p + P_SECOND_BOX);
-    const cost = boxHalfArea(parts, p + P_FIRST_BOX) * (middle - from) + boxHalfArea(parts, p + P_SECOND_BOX) * (to - middle);
-    parts[p + P_SPLIT] = n <= MESH_LEAF_SIZE && n <= TRAVERSAL_COST + cost / boxHalfArea(parts, p + P_BOX) ? NO_SPLIT : CODE_SPLIT;
     parts[p + P_FIRST] = middle;
+    parts[p + P_SPLIT] = CODE_SPLIT;
+    if (n <= MESH_LEAF_SIZE) {
+      scanBox(b.boxes, from, middle, parts, p + P_FIRST_BOX);
+      scanBox(b.boxes, middle, to, parts, p + P_SECOND_BOX);
+      const cost = boxHalfArea(parts, p + P_FIRST_BOX) * (middle - from) + boxHalfArea(parts, p + P_SECOND_BOX) * (to - middle);
+      if (n <= TRAVERSAL_COST + cost / boxHalfArea(parts, p + P_BOX)) parts[p + P_SPLIT] = NO_SPLIT;
+    }
     return;
   }
   const c = p + P_CENTRES;
@@ -511,10 +521,8 @@ function splitPart(parts: Float64Array, p: number, first: number, second: number
   let middle: number;
   if (split === CODE_SPLIT) {
     middle = parts[p + P_FIRST];
-    for (let k = 0; k < 6; k++) {
-      parts[first + P_BOX + k] = parts[p + P_FIRST_BOX + k];
-      parts[second + P_BOX + k] = parts[p + P_SECOND_BOX + k];
-    }
+    scanBox(b.boxes, from, middle, parts, first + P_BOX);
+    scanBox(b.boxes, middle, to, parts, second + P_BOX);
     parts[first + P_TRIANGLES] = middle - from;
     parts[second + P_TRIANGLES] = to - middle;
   } else if (split >= 0) {

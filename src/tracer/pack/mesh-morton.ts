@@ -8,7 +8,7 @@
 
 /** Bits of a Morton code per axis (three axes in an unsigned 30-bit code). */
 const MORTON_BITS = 10;
-/** Bits of a radix-sort digit: two passes over a 30-bit code. */
+/** Bits of a radix-sort digit: two passes over a 30-bit code (the sort is written for two digits). */
 const RADIX_BITS = 15;
 
 /**
@@ -57,41 +57,47 @@ export function sortByMortonCode(boxes: Float32Array, count: number, bounds: Flo
   // Cells per unit of a doubled centre; 0 when the boxes do not spread (or not finitely).
   const scale = side > 0 && side < Infinity ? cells / (2 * side) : 0;
   const lowX = 2 * bounds[0], lowY = 2 * bounds[1], lowZ = 2 * bounds[2];
-  const digits = 1 << RADIX_BITS;
-  const passes = Math.ceil((3 * MORTON_BITS) / RADIX_BITS);
-  const starts = new Int32Array(digits * passes);
-  let keys = new Uint32Array(count);
+  const digits = 1 << RADIX_BITS, mask = digits - 1;
+  // Each digit's histogram: the low digit's, then the high one's.
+  const starts = new Int32Array(2 * digits);
+  const codes = new Uint32Array(count);
   for (let i = 0; i < count; i++) {
     const o = i * 6;
-    const key = (spreadBits(cell(boxes[o] + boxes[o + 3], lowX, scale, cells)) << 2) |
+    const code = (spreadBits(cell(boxes[o] + boxes[o + 3], lowX, scale, cells)) << 2) |
       (spreadBits(cell(boxes[o + 1] + boxes[o + 4], lowY, scale, cells)) << 1) |
       spreadBits(cell(boxes[o + 2] + boxes[o + 5], lowZ, scale, cells));
-    keys[i] = key;
-    for (let pass = 0; pass < passes; pass++) starts[pass * digits + ((key >>> (pass * RADIX_BITS)) & (digits - 1))]++;
+    codes[i] = code;
+    starts[code & mask]++;
+    starts[digits + (code >>> RADIX_BITS)]++;
   }
-  let values: Int32Array = new Int32Array(count);
-  for (let i = 0; i < count; i++) values[i] = i;
-  let sortedKeys = new Uint32Array(count);
-  let sortedValues: Int32Array = sorted;
-  for (let pass = 0; pass < passes; pass++) {
-    const shift = pass * RADIX_BITS, first = pass * digits;
-    let sum = 0;
-    for (let d = first; d < first + digits; d++) {
-      const n = starts[d];
-      starts[d] = sum;
-      sum += n;
-    }
-    for (let i = 0; i < count; i++) {
-      const key = keys[i];
-      const at = starts[first + ((key >>> shift) & (digits - 1))]++;
-      sortedKeys[at] = key;
-      sortedValues[at] = values[i];
-    }
-    const k = keys; keys = sortedKeys; sortedKeys = k;
-    const v = values; values = sortedValues; sortedValues = v;
+  toStarts(starts, 0, digits);
+  toStarts(starts, digits, 2 * digits);
+  // By the low digit, into pairs of code and triangle, so that a placement writes one place.
+  const pairs = new Uint32Array(2 * count);
+  for (let i = 0; i < count; i++) {
+    const code = codes[i];
+    const at = starts[code & mask]++ * 2;
+    pairs[at] = code;
+    pairs[at + 1] = i;
   }
-  if (values !== sorted) sorted.set(values);
-  return keys;
+  // By the high digit (the sort is stable), into the codes and `sorted`.
+  for (let i = 0; i < 2 * count; i += 2) {
+    const code = pairs[i];
+    const at = starts[digits + (code >>> RADIX_BITS)]++;
+    codes[at] = code;
+    sorted[at] = pairs[i + 1];
+  }
+  return codes;
+}
+
+/** Turns the counts at `starts[from..to)` into where each digit's run starts. */
+function toStarts(starts: Int32Array, from: number, to: number): void {
+  let sum = 0;
+  for (let d = from; d < to; d++) {
+    const n = starts[d];
+    starts[d] = sum;
+    sum += n;
+  }
 }
 
 /** The cell, 0 to `cells` − 1, of a doubled centre c on an axis from `low` at `scale` cells per unit. */
@@ -160,4 +166,32 @@ export function cutClusters(codes: Uint32Array, count: number, size: number): { 
     clusterCount++;
   }
   return { clusterFrom: from.slice(0, clusterCount), clusterTo: to.slice(0, clusterCount) };
+}
+
+/**
+ * Writes the triangles' boxes (`meshBoxes`, in the mesh's order) in code order (`sorted`) into
+ * `boxes`, and each cluster's box into `clusterBoxes`, as they are copied.
+ */
+export function boxesInCodeOrder(
+  meshBoxes: Float32Array, sorted: Int32Array, clusterFrom: Int32Array, clusterTo: Int32Array, boxes: Float32Array, clusterBoxes: Float32Array,
+): void {
+  for (let c = 0; c < clusterFrom.length; c++) {
+    let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
+    for (let i = clusterFrom[c], end = clusterTo[c]; i < end; i++) {
+      const from = sorted[i] * 6, to = i * 6;
+      const minX = meshBoxes[from], minY = meshBoxes[from + 1], minZ = meshBoxes[from + 2];
+      const maxX = meshBoxes[from + 3], maxY = meshBoxes[from + 4], maxZ = meshBoxes[from + 5];
+      boxes[to] = minX; boxes[to + 1] = minY; boxes[to + 2] = minZ;
+      boxes[to + 3] = maxX; boxes[to + 4] = maxY; boxes[to + 5] = maxZ;
+      if (minX < x0) x0 = minX;
+      if (minY < y0) y0 = minY;
+      if (minZ < z0) z0 = minZ;
+      if (maxX > x1) x1 = maxX;
+      if (maxY > y1) y1 = maxY;
+      if (maxZ > z1) z1 = maxZ;
+    }
+    const o = c * 6;
+    clusterBoxes[o] = x0; clusterBoxes[o + 1] = y0; clusterBoxes[o + 2] = z0;
+    clusterBoxes[o + 3] = x1; clusterBoxes[o + 4] = y1; clusterBoxes[o + 5] = z1;
+  }
 }
