@@ -135,7 +135,9 @@ const P_KIND = 32;
 const P_TRIANGLES = 33;
 /** With a bucket split, the first side's triangles; with a code split, where the second side starts. */
 const P_FIRST = 34;
-const PART = 35;
+/** Of triangles: the cluster they are, when they are a whole one (its halves' boxes are known), else −1. */
+const P_CLUSTER = 35;
+const PART = 36;
 const NO_SPLIT = -3;
 const MEDIAN_SPLIT = -2;
 /** A part of triangles halved where its codes' highest differing bit changes (or at its middle, where they are equal). */
@@ -157,6 +159,8 @@ interface Build {
   /** Per position in the clusters' order (partitioned by the top's splits): the cluster, its f32 box (6). */
   readonly clusters: Int32Array;
   readonly clusterBoxes: Float32Array;
+  /** Per cluster (by index): the boxes of its two halves at its code split (6 + 6). */
+  readonly halfBoxes: Float32Array;
   readonly binCounts: Int32Array;
   readonly binBoxes: Float64Array;
   readonly rightBoxes: Float64Array;
@@ -188,9 +192,10 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   for (let c = 0; c < clusterCount; c++) clusters[c] = c;
   const boxes = new Float32Array(count * 6);
   const clusterBoxes = new Float32Array(clusterCount * 6);
-  boxesInCodeOrder(meshBoxes, sorted, clusterFrom, clusterTo, boxes, clusterBoxes);
+  const halfBoxes = new Float32Array(clusterCount * 12);
+  boxesInCodeOrder(meshBoxes, sorted, codes, clusterFrom, clusterTo, boxes, clusterBoxes, halfBoxes);
   const b: Build = {
-    sorted, codes, boxes, clusterFrom, clusterTo, clusters, clusterBoxes,
+    sorted, codes, boxes, clusterFrom, clusterTo, clusters, clusterBoxes, halfBoxes,
     binCounts: new Int32Array(BIN_COUNT),
     binBoxes: new Float64Array(BIN_COUNT * 6),
     rightBoxes: new Float64Array(BIN_COUNT * 6),
@@ -459,6 +464,7 @@ function decide(parts: Float64Array, p: number, b: Build): void {
   if (parts[p + P_KIND] === CLUSTERS && parts[p + P_TO] - parts[p + P_FROM] === 1) {
     const c = b.clusters[parts[p + P_FROM]];
     parts[p + P_KIND] = TRIANGLES;
+    parts[p + P_CLUSTER] = c;
     parts[p + P_FROM] = b.clusterFrom[c];
     parts[p + P_TO] = b.clusterTo[c];
   }
@@ -521,8 +527,16 @@ function splitPart(parts: Float64Array, p: number, first: number, second: number
   let middle: number;
   if (split === CODE_SPLIT) {
     middle = parts[p + P_FIRST];
-    scanBox(b.boxes, from, middle, parts, first + P_BOX);
-    scanBox(b.boxes, middle, to, parts, second + P_BOX);
+    const c = parts[p + P_CLUSTER];
+    if (c >= 0) {
+      for (let k = 0; k < 6; k++) {
+        parts[first + P_BOX + k] = b.halfBoxes[c * 12 + k];
+        parts[second + P_BOX + k] = b.halfBoxes[c * 12 + 6 + k];
+      }
+    } else {
+      scanBox(b.boxes, from, middle, parts, first + P_BOX);
+      scanBox(b.boxes, middle, to, parts, second + P_BOX);
+    }
     parts[first + P_TRIANGLES] = middle - from;
     parts[second + P_TRIANGLES] = to - middle;
   } else if (split >= 0) {
@@ -548,10 +562,12 @@ function splitPart(parts: Float64Array, p: number, first: number, second: number
   }
   const depth = parts[p + P_DEPTH] + 1;
   parts[first + P_KIND] = kind;
+  parts[first + P_CLUSTER] = -1;
   parts[first + P_FROM] = from;
   parts[first + P_TO] = middle;
   parts[first + P_DEPTH] = depth;
   parts[second + P_KIND] = kind;
+  parts[second + P_CLUSTER] = -1;
   parts[second + P_FROM] = middle;
   parts[second + P_TO] = to;
   parts[second + P_DEPTH] = depth;

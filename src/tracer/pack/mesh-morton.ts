@@ -8,6 +8,18 @@
 
 /** Bits of a Morton code per axis (three axes in an unsigned 30-bit code). */
 const MORTON_BITS = 10;
+
+/** The 10 bits of k spread to every third bit (bit i to bit 3i), for interleaving three axes. */
+function spreadBits(k: number): number {
+  k = (k | (k << 16)) & 0x030000ff;
+  k = (k | (k << 8)) & 0x0300f00f;
+  k = (k | (k << 4)) & 0x030c30c3;
+  return (k | (k << 2)) & 0x09249249;
+}
+
+/** `spreadBits` of every cell, 0 to 2^`MORTON_BITS` − 1, looked up as the codes are made. */
+const SPREAD = Uint32Array.from({ length: 1 << MORTON_BITS }, (_, k) => spreadBits(k));
+
 /** Bits of a radix-sort digit: two passes over a 30-bit code (the sort is written for two digits). */
 const RADIX_BITS = 15;
 
@@ -63,9 +75,9 @@ export function sortByMortonCode(boxes: Float32Array, count: number, bounds: Flo
   const codes = new Uint32Array(count);
   for (let i = 0; i < count; i++) {
     const o = i * 6;
-    const code = (spreadBits(cell(boxes[o] + boxes[o + 3], lowX, scale, cells)) << 2) |
-      (spreadBits(cell(boxes[o + 1] + boxes[o + 4], lowY, scale, cells)) << 1) |
-      spreadBits(cell(boxes[o + 2] + boxes[o + 5], lowZ, scale, cells));
+    const code = (SPREAD[cell(boxes[o] + boxes[o + 3], lowX, scale, cells)] << 2) |
+      (SPREAD[cell(boxes[o + 1] + boxes[o + 4], lowY, scale, cells)] << 1) |
+      SPREAD[cell(boxes[o + 2] + boxes[o + 5], lowZ, scale, cells)];
     codes[i] = code;
     starts[code & mask]++;
     starts[digits + (code >>> RADIX_BITS)]++;
@@ -106,13 +118,6 @@ function cell(c: number, low: number, scale: number, cells: number): number {
   return k < 0 ? 0 : k >= cells ? cells - 1 : k;
 }
 
-/** The 10 bits of k spread to every third bit (bit i to bit 3i), for interleaving three axes. */
-function spreadBits(k: number): number {
-  k = (k | (k << 16)) & 0x030000ff;
-  k = (k | (k << 8)) & 0x0300f00f;
-  k = (k | (k << 4)) & 0x030c30c3;
-  return (k | (k << 2)) & 0x09249249;
-}
 
 /** The first position in [from, to) whose code has the highest bit that `codes[from]` and `codes[to - 1]` differ in (sorted codes, differing ends). */
 function codeMiddle(codes: Uint32Array, from: number, to: number): number {
@@ -170,28 +175,43 @@ export function cutClusters(codes: Uint32Array, count: number, size: number): { 
 
 /**
  * Writes the triangles' boxes (`meshBoxes`, in the mesh's order) in code order (`sorted`) into
- * `boxes`, and each cluster's box into `clusterBoxes`, as they are copied.
+ * `boxes`, and as they are copied, each cluster's box into `clusterBoxes` and the boxes of its
+ * halves at its code split (`codeSplit`) into `halfBoxes` (6 + 6 each).
  */
 export function boxesInCodeOrder(
-  meshBoxes: Float32Array, sorted: Int32Array, clusterFrom: Int32Array, clusterTo: Int32Array, boxes: Float32Array, clusterBoxes: Float32Array,
+  meshBoxes: Float32Array, sorted: Int32Array, codes: Uint32Array, clusterFrom: Int32Array, clusterTo: Int32Array,
+  boxes: Float32Array, clusterBoxes: Float32Array, halfBoxes: Float32Array,
 ): void {
   for (let c = 0; c < clusterFrom.length; c++) {
-    let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
-    for (let i = clusterFrom[c], end = clusterTo[c]; i < end; i++) {
-      const from = sorted[i] * 6, to = i * 6;
-      const minX = meshBoxes[from], minY = meshBoxes[from + 1], minZ = meshBoxes[from + 2];
-      const maxX = meshBoxes[from + 3], maxY = meshBoxes[from + 4], maxZ = meshBoxes[from + 5];
-      boxes[to] = minX; boxes[to + 1] = minY; boxes[to + 2] = minZ;
-      boxes[to + 3] = maxX; boxes[to + 4] = maxY; boxes[to + 5] = maxZ;
-      if (minX < x0) x0 = minX;
-      if (minY < y0) y0 = minY;
-      if (minZ < z0) z0 = minZ;
-      if (maxX > x1) x1 = maxX;
-      if (maxY > y1) y1 = maxY;
-      if (maxZ > z1) z1 = maxZ;
+    const from = clusterFrom[c], to = clusterTo[c];
+    const middle = to - from > 1 ? codeSplit(codes, from, to) : to;
+    copyInCodeOrder(meshBoxes, sorted, from, middle, boxes, halfBoxes, c * 12);
+    copyInCodeOrder(meshBoxes, sorted, middle, to, boxes, halfBoxes, c * 12 + 6);
+    const h = c * 12, o = c * 6;
+    // As one scan of the cluster would (the first of equals kept, so a zero keeps its sign).
+    for (let k = 0; k < 3; k++) {
+      const low = halfBoxes[h + k], secondLow = halfBoxes[h + 6 + k], high = halfBoxes[h + 3 + k], secondHigh = halfBoxes[h + 9 + k];
+      clusterBoxes[o + k] = secondLow < low ? secondLow : low;
+      clusterBoxes[o + 3 + k] = secondHigh > high ? secondHigh : high;
     }
-    const o = c * 6;
-    clusterBoxes[o] = x0; clusterBoxes[o + 1] = y0; clusterBoxes[o + 2] = z0;
-    clusterBoxes[o + 3] = x1; clusterBoxes[o + 4] = y1; clusterBoxes[o + 5] = z1;
   }
+}
+
+/** Copies the boxes of positions [from, to) in code order into `boxes`, and writes their box into `out[at..at + 6)`. */
+function copyInCodeOrder(meshBoxes: Float32Array, sorted: Int32Array, from: number, to: number, boxes: Float32Array, out: Float32Array, at: number): void {
+  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
+  for (let i = from; i < to; i++) {
+    const m = sorted[i] * 6, o = i * 6;
+    const minX = meshBoxes[m], minY = meshBoxes[m + 1], minZ = meshBoxes[m + 2];
+    const maxX = meshBoxes[m + 3], maxY = meshBoxes[m + 4], maxZ = meshBoxes[m + 5];
+    boxes[o] = minX; boxes[o + 1] = minY; boxes[o + 2] = minZ;
+    boxes[o + 3] = maxX; boxes[o + 4] = maxY; boxes[o + 5] = maxZ;
+    if (minX < x0) x0 = minX;
+    if (minY < y0) y0 = minY;
+    if (minZ < z0) z0 = minZ;
+    if (maxX > x1) x1 = maxX;
+    if (maxY > y1) y1 = maxY;
+    if (maxZ > z1) z1 = maxZ;
+  }
+  out[at] = x0; out[at + 1] = y0; out[at + 2] = z0; out[at + 3] = x1; out[at + 4] = y1; out[at + 5] = z1;
 }
