@@ -33,7 +33,7 @@
  */
 
 import type { TriangleMesh } from '../../scene-lang/index.ts';
-import { boxesInCodeOrder, codeSplit, cutClusters, sortByMortonCode, triangleBoxes } from './mesh-morton.ts';
+import { clusterBoxesOf, codeSplit, cutClusters, sortByMortonCode, triangleBoxes } from './mesh-morton.ts';
 import {
   BIN_COUNT, CLUSTERS, MESH_LEAF_SIZE, NO_SPLIT, PART, PARTS, P_BOX, P_DEPTH, P_FROM, P_KIND, P_SPLIT, P_TO, P_TRIANGLES, SPLIT_DEPTH_LIMIT, TRIANGLES,
   decide, scanBox, scanBoxes, splitPart, boxHalfArea, type Build,
@@ -112,14 +112,15 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   const positions = mesh.positions;
   const source = mesh.triangles;
   const count = (source.length / 3) | 0;
-  // Per triangle, in the mesh's order: its box, min xyz then max xyz, in f32 (see `stepDown`).
-  const meshBoxes = new Float32Array(count * 6);
+  // Per triangle, in the mesh's order: its box, min xyz then max xyz, in f32 (see `stepDown`),
+  // read through the code order (`sorted`) from here on, never copied into it.
+  const boxes = new Float32Array(count * 6);
   const bounds = new Float64Array(6);
-  const largest = triangleBoxes(positions, source, count, meshBoxes, bounds);
+  const largest = triangleBoxes(positions, source, count, boxes, bounds);
   const triangles = new Int32Array(count * 3);
   if (count === 0) return { nodes: new ArrayBuffer(0), nodeCount: 0, triangles, bounds };
   const sorted = new Int32Array(count);
-  const codes = sortByMortonCode(meshBoxes, count, bounds, sorted);
+  const codes = sortByMortonCode(boxes, count, bounds, sorted);
   const pad = BOX_PAD * (Number.isFinite(largest) ? largest : 0);
   for (let k = 0; k < 3; k++) {
     bounds[k] -= pad;
@@ -130,10 +131,9 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   const clusterCount = clusterFrom.length;
   const clusters = new Int32Array(clusterCount);
   for (let c = 0; c < clusterCount; c++) clusters[c] = c;
-  const boxes = new Float32Array(count * 6);
   const clusterBoxes = new Float32Array(clusterCount * 6);
   const halfBoxes = new Float32Array(clusterCount * 12);
-  boxesInCodeOrder(meshBoxes, sorted, codes, clusterFrom, clusterTo, boxes, clusterBoxes, halfBoxes);
+  clusterBoxesOf(boxes, sorted, codes, clusterFrom, clusterTo, clusterBoxes, halfBoxes);
   const b: Build = {
     sorted, codes, boxes, clusterFrom, clusterTo, clusters, clusterBoxes, halfBoxes,
     binCounts: new Int32Array(BIN_COUNT),
@@ -231,7 +231,7 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
     for (let k = 0; k < slots; k++) {
       const start = cellFrom[at + k], end = cellTo[at + k];
       if (end - start <= LEAF_SIZE || depth + 2 >= DEPTH_LIMIT) {
-        scanBox(boxes, start, end, cellBoxes, (at + k) * 6);
+        scanBox(boxes, sorted, start, end, cellBoxes, (at + k) * 6);
         slotChild[at + k] = leafEnd;
         slotCount[at + k] = end - start;
         appendToLeaves(start, end);

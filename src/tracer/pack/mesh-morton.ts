@@ -174,19 +174,18 @@ export function cutClusters(codes: Uint32Array, count: number, size: number): { 
 }
 
 /**
- * Writes the triangles' boxes (`meshBoxes`, in the mesh's order) in code order (`sorted`) into
- * `boxes`, and as they are copied, each cluster's box into `clusterBoxes` and the boxes of its
- * halves at its code split (`codeSplit`) into `halfBoxes` (6 + 6 each).
+ * Writes each cluster's box (of its triangles' boxes, `boxes` in the mesh's order, taken in code
+ * order, `sorted`) into `clusterBoxes`, and the boxes of its halves at its code split
+ * (`codeSplit`) into `halfBoxes` (6 + 6 each).
  */
-export function boxesInCodeOrder(
-  meshBoxes: Float32Array, sorted: Int32Array, codes: Uint32Array, clusterFrom: Int32Array, clusterTo: Int32Array,
-  boxes: Float32Array, clusterBoxes: Float32Array, halfBoxes: Float32Array,
+export function clusterBoxesOf(
+  boxes: Float32Array, sorted: Int32Array, codes: Uint32Array, clusterFrom: Int32Array, clusterTo: Int32Array, clusterBoxes: Float32Array, halfBoxes: Float32Array,
 ): void {
   for (let c = 0; c < clusterFrom.length; c++) {
     const from = clusterFrom[c], to = clusterTo[c];
     const middle = to - from > 1 ? codeSplit(codes, from, to) : to;
-    copyInCodeOrder(meshBoxes, sorted, from, middle, boxes, halfBoxes, c * 12);
-    copyInCodeOrder(meshBoxes, sorted, middle, to, boxes, halfBoxes, c * 12 + 6);
+    boxOf(boxes, sorted, from, middle, halfBoxes, c * 12);
+    boxOf(boxes, sorted, middle, to, halfBoxes, c * 12 + 6);
     const h = c * 12, o = c * 6;
     // As one scan of the cluster would (the first of equals kept, so a zero keeps its sign).
     for (let k = 0; k < 3; k++) {
@@ -197,15 +196,12 @@ export function boxesInCodeOrder(
   }
 }
 
-/** Copies the boxes of positions [from, to) in code order into `boxes`, and writes their box into `out[at..at + 6)`. */
-function copyInCodeOrder(meshBoxes: Float32Array, sorted: Int32Array, from: number, to: number, boxes: Float32Array, out: Float32Array, at: number): void {
+/** Writes the box of the triangles at positions [from, to) in code order into `out[at..at + 6)`. */
+function boxOf(boxes: Float32Array, sorted: Int32Array, from: number, to: number, out: Float32Array, at: number): void {
   let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
   for (let i = from; i < to; i++) {
-    const m = sorted[i] * 6, o = i * 6;
-    const minX = meshBoxes[m], minY = meshBoxes[m + 1], minZ = meshBoxes[m + 2];
-    const maxX = meshBoxes[m + 3], maxY = meshBoxes[m + 4], maxZ = meshBoxes[m + 5];
-    boxes[o] = minX; boxes[o + 1] = minY; boxes[o + 2] = minZ;
-    boxes[o + 3] = maxX; boxes[o + 4] = maxY; boxes[o + 5] = maxZ;
+    const o = sorted[i] * 6;
+    const minX = boxes[o], minY = boxes[o + 1], minZ = boxes[o + 2], maxX = boxes[o + 3], maxY = boxes[o + 4], maxZ = boxes[o + 5];
     if (minX < x0) x0 = minX;
     if (minY < y0) y0 = minY;
     if (minZ < z0) z0 = minZ;

@@ -59,9 +59,10 @@ export const PARTS = MESH_NODE_WIDTH + 1;
 
 /** The arrays a build works on, made once per mesh. */
 export interface Build {
-  /** Per position in code order: the triangle's index in the mesh, its code, its f32 box (6). */
+  /** Per position in code order: the triangle's index in the mesh, its code. */
   readonly sorted: Int32Array;
   readonly codes: Uint32Array;
+  /** Per triangle, in the mesh's order: its f32 box (6). */
   readonly boxes: Float32Array;
   /** Per cluster (by index): its first position in code order and its end. */
   readonly clusterFrom: Int32Array;
@@ -77,10 +78,11 @@ export interface Build {
   readonly rightCounts: Int32Array;
 }
 
-/** Writes the box of positions [from, to) of `boxes` into `out[at..at + 6)`. */
-export function scanBox(boxes: Float32Array, from: number, to: number, out: Float64Array, at: number): void {
+/** Writes the box of the triangles at positions [from, to) in code order (`sorted`, into `boxes`) into `out[at..at + 6)`. */
+export function scanBox(boxes: Float32Array, sorted: Int32Array, from: number, to: number, out: Float64Array, at: number): void {
   let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
-  for (let o = from * 6; o < to * 6; o += 6) {
+  for (let i = from; i < to; i++) {
+    const o = sorted[i] * 6;
     const minX = boxes[o], minY = boxes[o + 1], minZ = boxes[o + 2], maxX = boxes[o + 3], maxY = boxes[o + 4], maxZ = boxes[o + 5];
     if (minX < x0) x0 = minX;
     if (minY < y0) y0 = minY;
@@ -148,8 +150,8 @@ export function decide(parts: Float64Array, p: number, b: Build): void {
     parts[p + P_FIRST] = middle;
     parts[p + P_SPLIT] = CODE_SPLIT;
     if (n <= MESH_LEAF_SIZE) {
-      scanBox(b.boxes, from, middle, parts, p + P_FIRST_BOX);
-      scanBox(b.boxes, middle, to, parts, p + P_SECOND_BOX);
+      scanBox(b.boxes, b.sorted, from, middle, parts, p + P_FIRST_BOX);
+      scanBox(b.boxes, b.sorted, middle, to, parts, p + P_SECOND_BOX);
       const cost = boxHalfArea(parts, p + P_FIRST_BOX) * (middle - from) + boxHalfArea(parts, p + P_SECOND_BOX) * (to - middle);
       if (n <= TRAVERSAL_COST + cost / boxHalfArea(parts, p + P_BOX)) parts[p + P_SPLIT] = NO_SPLIT;
     }
@@ -201,8 +203,8 @@ export function splitPart(parts: Float64Array, p: number, first: number, second:
         parts[second + P_BOX + k] = b.halfBoxes[c * 12 + 6 + k];
       }
     } else {
-      scanBox(b.boxes, from, middle, parts, first + P_BOX);
-      scanBox(b.boxes, middle, to, parts, second + P_BOX);
+      scanBox(b.boxes, b.sorted, from, middle, parts, first + P_BOX);
+      scanBox(b.boxes, b.sorted, middle, to, parts, second + P_BOX);
     }
     parts[first + P_TRIANGLES] = middle - from;
     parts[second + P_TRIANGLES] = to - middle;
