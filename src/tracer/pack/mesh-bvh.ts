@@ -12,7 +12,14 @@
  *    `BVHAggregate::buildRecursive`, with its bucketing of centroids, each cluster weighing its
  *    triangles), on the axis where the centroids spread most.
  * 4. Inside a cluster, a part is halved where its codes' highest bit changes: the sorted order
- *    gives that split with no pass to choose it, and a cluster's boxes are in cache.
+ *    gives that split with no pass to choose it. A cell's node (`buildCell`) takes its slots'
+ *    boxes from its children's (a union of their slots'), so a triangle's box is read once there,
+ *    for its leaf; a cluster's halves are boxed with the cluster (`clusterBoxesOf`), for the top's
+ *    nodes that split it.
+ *
+ * `mesh-morton.ts` makes the triangles' boxes, codes, order and clusters; `mesh-parts.ts` chooses
+ * each part's split (steps 3 and 4, and leaf or split); this file orders the splits into nodes
+ * and writes them.
  *
  * A node's four children are what a binary tree's node would have two levels down: its range is
  * split, then the child of the largest area is split again, until there are four or only leaves
@@ -21,8 +28,9 @@
  *
  * Everything lives in typed arrays (an f32 box per triangle and per cluster), so a million
  * triangles build without an object per triangle. Those boxes make the nodes' boxes too, stepped
- * outward (`stepDown`). Only a cluster's box and index move while the top is partitioned; the
- * triangles stay in code order.
+ * outward (`stepDown`). The triangles' boxes stay in the mesh's order, read through the code
+ * order (memory traffic, not arithmetic, is most of a large mesh's build); only a cluster's box
+ * and index move while the top is partitioned.
  *
  * The nodes are depth first, each after its parent. The triangles are written in leaf order as
  * the leaves are made (`writeNode`): a leaf is the contiguous range `[Child, Child + Count)` of the

@@ -3,7 +3,7 @@
  * boxes, and their Morton order: each triangle's code (its box's centre on a grid of 2^10 cells
  * an axis, the three axes' bits interleaved), a radix sort by it, and the cuts of the sorted codes
  * where their highest differing bit changes (Karras, 2012), which give the clusters and the
- * splits inside them.
+ * splits inside them; and the clusters' boxes.
  */
 
 /** Bits of a Morton code per axis (three axes in an unsigned 30-bit code). */
