@@ -68,8 +68,8 @@ const TOP_CLUSTERS = 8192;
 const BOX_PAD = 1e-9;
 /** 32-bit words of a node. */
 const NODE_WORDS = MESH_NODE_BYTES / 4;
-// The layout's numbers as local constants: a bundler that compiles one file at a time reads an
-// imported enum's member through the module on every use.
+// The layout's numbers (and mesh-parts.ts's the cells use) as local constants: a bundler that
+// compiles one file at a time reads an imported enum's member through the module on every use.
 const WIDTH = MESH_NODE_WIDTH;
 const INNER = MESH_INNER_CHILD;
 const MIN_X = MeshNodeField.MinX, MIN_Y = MeshNodeField.MinY, MIN_Z = MeshNodeField.MinZ;
