@@ -3,12 +3,24 @@
  * boxes, and their Morton order: each triangle's code (its box's centre on a grid of 2^10 cells
  * an axis, the three axes' bits interleaved), a radix sort by it, and the cuts of the sorted codes
  * where their highest differing bit changes (Karras, 2012), which give the clusters and the
- * splits inside them.
+ * splits inside them; and the clusters' boxes.
  */
 
 /** Bits of a Morton code per axis (three axes in an unsigned 30-bit code). */
 const MORTON_BITS = 10;
-/** Bits of a radix-sort digit: two passes over a 30-bit code. */
+
+/** The 10 bits of k spread to every third bit (bit i to bit 3i), for interleaving three axes. */
+function spreadBits(k: number): number {
+  k = (k | (k << 16)) & 0x030000ff;
+  k = (k | (k << 8)) & 0x0300f00f;
+  k = (k | (k << 4)) & 0x030c30c3;
+  return (k | (k << 2)) & 0x09249249;
+}
+
+/** `spreadBits` of every cell, 0 to 2^`MORTON_BITS` − 1, looked up as the codes are made. */
+const SPREAD = Uint32Array.from({ length: 1 << MORTON_BITS }, (_, k) => spreadBits(k));
+
+/** Bits of a radix-sort digit: two passes over a 30-bit code (the sort is written for two digits). */
 const RADIX_BITS = 15;
 
 /**
@@ -57,41 +69,47 @@ export function sortByMortonCode(boxes: Float32Array, count: number, bounds: Flo
   // Cells per unit of a doubled centre; 0 when the boxes do not spread (or not finitely).
   const scale = side > 0 && side < Infinity ? cells / (2 * side) : 0;
   const lowX = 2 * bounds[0], lowY = 2 * bounds[1], lowZ = 2 * bounds[2];
-  const digits = 1 << RADIX_BITS;
-  const passes = Math.ceil((3 * MORTON_BITS) / RADIX_BITS);
-  const starts = new Int32Array(digits * passes);
-  let keys = new Uint32Array(count);
+  const digits = 1 << RADIX_BITS, mask = digits - 1;
+  // Each digit's histogram: the low digit's, then the high one's.
+  const starts = new Int32Array(2 * digits);
+  const codes = new Uint32Array(count);
   for (let i = 0; i < count; i++) {
     const o = i * 6;
-    const key = (spreadBits(cell(boxes[o] + boxes[o + 3], lowX, scale, cells)) << 2) |
-      (spreadBits(cell(boxes[o + 1] + boxes[o + 4], lowY, scale, cells)) << 1) |
-      spreadBits(cell(boxes[o + 2] + boxes[o + 5], lowZ, scale, cells));
-    keys[i] = key;
-    for (let pass = 0; pass < passes; pass++) starts[pass * digits + ((key >>> (pass * RADIX_BITS)) & (digits - 1))]++;
+    const code = (SPREAD[cell(boxes[o] + boxes[o + 3], lowX, scale, cells)] << 2) |
+      (SPREAD[cell(boxes[o + 1] + boxes[o + 4], lowY, scale, cells)] << 1) |
+      SPREAD[cell(boxes[o + 2] + boxes[o + 5], lowZ, scale, cells)];
+    codes[i] = code;
+    starts[code & mask]++;
+    starts[digits + (code >>> RADIX_BITS)]++;
   }
-  let values: Int32Array = new Int32Array(count);
-  for (let i = 0; i < count; i++) values[i] = i;
-  let sortedKeys = new Uint32Array(count);
-  let sortedValues: Int32Array = sorted;
-  for (let pass = 0; pass < passes; pass++) {
-    const shift = pass * RADIX_BITS, first = pass * digits;
-    let sum = 0;
-    for (let d = first; d < first + digits; d++) {
-      const n = starts[d];
-      starts[d] = sum;
-      sum += n;
-    }
-    for (let i = 0; i < count; i++) {
-      const key = keys[i];
-      const at = starts[first + ((key >>> shift) & (digits - 1))]++;
-      sortedKeys[at] = key;
-      sortedValues[at] = values[i];
-    }
-    const k = keys; keys = sortedKeys; sortedKeys = k;
-    const v = values; values = sortedValues; sortedValues = v;
+  toStarts(starts, 0, digits);
+  toStarts(starts, digits, 2 * digits);
+  // By the low digit, into pairs of code and triangle, so that a placement writes one place.
+  const pairs = new Uint32Array(2 * count);
+  for (let i = 0; i < count; i++) {
+    const code = codes[i];
+    const at = starts[code & mask]++ * 2;
+    pairs[at] = code;
+    pairs[at + 1] = i;
   }
-  if (values !== sorted) sorted.set(values);
-  return keys;
+  // By the high digit (the sort is stable), into the codes and `sorted`.
+  for (let i = 0; i < 2 * count; i += 2) {
+    const code = pairs[i];
+    const at = starts[digits + (code >>> RADIX_BITS)]++;
+    codes[at] = code;
+    sorted[at] = pairs[i + 1];
+  }
+  return codes;
+}
+
+/** Turns the counts at `starts[from..to)` into where each digit's run starts. */
+function toStarts(starts: Int32Array, from: number, to: number): void {
+  let sum = 0;
+  for (let d = from; d < to; d++) {
+    const n = starts[d];
+    starts[d] = sum;
+    sum += n;
+  }
 }
 
 /** The cell, 0 to `cells` − 1, of a doubled centre c on an axis from `low` at `scale` cells per unit. */
@@ -100,13 +118,6 @@ function cell(c: number, low: number, scale: number, cells: number): number {
   return k < 0 ? 0 : k >= cells ? cells - 1 : k;
 }
 
-/** The 10 bits of k spread to every third bit (bit i to bit 3i), for interleaving three axes. */
-function spreadBits(k: number): number {
-  k = (k | (k << 16)) & 0x030000ff;
-  k = (k | (k << 8)) & 0x0300f00f;
-  k = (k | (k << 4)) & 0x030c30c3;
-  return (k | (k << 2)) & 0x09249249;
-}
 
 /** The first position in [from, to) whose code has the highest bit that `codes[from]` and `codes[to - 1]` differ in (sorted codes, differing ends). */
 function codeMiddle(codes: Uint32Array, from: number, to: number): number {
@@ -160,4 +171,43 @@ export function cutClusters(codes: Uint32Array, count: number, size: number): { 
     clusterCount++;
   }
   return { clusterFrom: from.slice(0, clusterCount), clusterTo: to.slice(0, clusterCount) };
+}
+
+/**
+ * Writes each cluster's box (of its triangles' boxes, `boxes` in the mesh's order, taken in code
+ * order, `sorted`) into `clusterBoxes`, and the boxes of its halves at its code split
+ * (`codeSplit`) into `halfBoxes` (6 + 6 each).
+ */
+export function clusterBoxesOf(
+  boxes: Float32Array, sorted: Int32Array, codes: Uint32Array, clusterFrom: Int32Array, clusterTo: Int32Array, clusterBoxes: Float32Array, halfBoxes: Float32Array,
+): void {
+  for (let c = 0; c < clusterFrom.length; c++) {
+    const from = clusterFrom[c], to = clusterTo[c];
+    const middle = to - from > 1 ? codeSplit(codes, from, to) : to;
+    boxOf(boxes, sorted, from, middle, halfBoxes, c * 12);
+    boxOf(boxes, sorted, middle, to, halfBoxes, c * 12 + 6);
+    const h = c * 12, o = c * 6;
+    // As one scan of the cluster would (the first of equals kept, so a zero keeps its sign).
+    for (let k = 0; k < 3; k++) {
+      const low = halfBoxes[h + k], secondLow = halfBoxes[h + 6 + k], high = halfBoxes[h + 3 + k], secondHigh = halfBoxes[h + 9 + k];
+      clusterBoxes[o + k] = secondLow < low ? secondLow : low;
+      clusterBoxes[o + 3 + k] = secondHigh > high ? secondHigh : high;
+    }
+  }
+}
+
+/** Writes the box of the triangles at positions [from, to) in code order into `out[at..at + 6)`. */
+function boxOf(boxes: Float32Array, sorted: Int32Array, from: number, to: number, out: Float32Array, at: number): void {
+  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
+  for (let i = from; i < to; i++) {
+    const o = sorted[i] * 6;
+    const minX = boxes[o], minY = boxes[o + 1], minZ = boxes[o + 2], maxX = boxes[o + 3], maxY = boxes[o + 4], maxZ = boxes[o + 5];
+    if (minX < x0) x0 = minX;
+    if (minY < y0) y0 = minY;
+    if (minZ < z0) z0 = minZ;
+    if (maxX > x1) x1 = maxX;
+    if (maxY > y1) y1 = maxY;
+    if (maxZ > z1) z1 = maxZ;
+  }
+  out[at] = x0; out[at + 1] = y0; out[at + 2] = z0; out[at + 3] = x1; out[at + 4] = y1; out[at + 5] = z1;
 }
