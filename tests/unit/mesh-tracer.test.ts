@@ -373,6 +373,36 @@ describe('the packed mesh sections', () => {
     expect([plain.meshes[MeshField.NormalsAt], plain.meshes[MeshField.UvsAt]]).toEqual([-1, -1]);
   });
 
+  it('number the vertices in the order the leaf-ordered triangles first use them, each with the mesh vertex’s position, normal and texture coordinates', () => {
+    const mesh = terrain(30);
+    const { packed } = packedMeshScene(placedItem('checkerboard 5'), [mesh], [{ mesh: 0, smooth: true }]);
+    const views = sceneViews(packed);
+    const record = views.meshes;
+    const data = views.meshData;
+    const numbers = new Float64Array(data.buffer, data.byteOffset, data.byteLength >> 3);
+    const words = new Int32Array(data.buffer, data.byteOffset, data.byteLength >> 2);
+    const leafOrder = meshHierarchy(mesh).triangles;
+    const corners = words.subarray(record[MeshField.TrianglesAt] / 4, record[MeshField.TrianglesAt] / 4 + leafOrder.length);
+    const parts: [number, number, Float64Array][] = [
+      [record[MeshField.VerticesAt] / 8, 3, mesh.positions],
+      [record[MeshField.NormalsAt] / 8, 3, mesh.normals],
+      [record[MeshField.UvsAt] / 8, 2, mesh.uvs!],
+    ];
+    let firstUses = 0;
+    let outOfOrder = 0;
+    let differing = 0;
+    corners.forEach((vertex, k) => {
+      if (vertex > firstUses) outOfOrder++;
+      if (vertex === firstUses) firstUses++;
+      for (const [at, width, values] of parts) {
+        for (let c = 0; c < width; c++) if (!Object.is(numbers[at + vertex * width + c], values[leafOrder[k] * width + c])) differing++;
+      }
+    });
+    expect({ outOfOrder, differing }).toEqual({ outOfOrder: 0, differing: 0 });
+    // Every vertex of the terrain is a corner, so each is numbered by its first use.
+    expect(firstUses).toBe(mesh.positions.length / 3);
+  });
+
   const bytes = (packed: PackedScene) => new Uint8Array(packed.buffer, packed.byteOffset, packed.byteLength);
   // Mesh items enough for a scene hierarchy of more than one leaf, which a repack keeps.
   const BASE =

@@ -10,6 +10,55 @@ import { meshHierarchy, type MeshHierarchy } from './mesh-bvh.ts';
 import { align16, align8, type SceneViews } from './packed-scene.ts';
 
 /**
+ * A mesh's vertices renumbered in the order its leaf-ordered triangles first use them, so that
+ * the vertices of a leaf, and of the leaves packed beside it, lie beside each other in the packed
+ * data as the triangles do: a walk reads a leaf's triangles and then their corners, and in the
+ * mesh's own order (a terrain's rows) a leaf's corners lie rows apart, a cache line each. Vertices
+ * no triangle uses follow, in the mesh's order. Only where the values lie moves: a triangle's
+ * corners are the same numbers, so every hit is the same bits.
+ */
+export interface VertexOrder {
+  /** Per packed vertex, its index in the mesh. */
+  readonly meshVertex: Int32Array;
+  /** The hierarchy's triangles with their corners renumbered. */
+  readonly triangles: Int32Array;
+}
+
+const vertexOrders = new WeakMap<MeshHierarchy, VertexOrder>();
+
+/** The vertex order of `hierarchy`'s mesh (of `vertexCount` vertices), made the first time it is asked for. */
+export function vertexOrder(hierarchy: MeshHierarchy, vertexCount: number): VertexOrder {
+  let order = vertexOrders.get(hierarchy);
+  if (order) return order;
+  const corners = hierarchy.triangles;
+  const packedVertex = new Int32Array(vertexCount).fill(-1);
+  const meshVertex = new Int32Array(vertexCount);
+  const triangles = new Int32Array(corners.length);
+  let next = 0;
+  for (let k = 0; k < corners.length; k++) {
+    const vertex = corners[k];
+    let packed = packedVertex[vertex];
+    if (packed < 0) {
+      packed = packedVertex[vertex] = next;
+      meshVertex[next++] = vertex;
+    }
+    triangles[k] = packed;
+  }
+  for (let vertex = 0; vertex < vertexCount; vertex++) if (packedVertex[vertex] < 0) meshVertex[next++] = vertex;
+  order = { meshVertex, triangles };
+  vertexOrders.set(hierarchy, order);
+  return order;
+}
+
+/** Writes `width` numbers per vertex of `source` into `target` from `at`, in `meshVertex`'s order. */
+function writeReordered(target: Float64Array, at: number, source: ArrayLike<number>, width: number, meshVertex: Int32Array): void {
+  for (let v = 0; v < meshVertex.length; v++) {
+    const from = meshVertex[v] * width;
+    for (let c = 0; c < width; c++) target[at++] = source[from + c];
+  }
+}
+
+/**
  * The scene's meshes as packed: each one's hierarchy (built once per `TriangleMesh`, see
  * `meshHierarchy`), whether its normals and texture coordinates are packed, and where each of its
  * parts lies in the mesh data section.
@@ -75,11 +124,11 @@ export function writeMeshes(views: SceneViews, plan: MeshPlan): void {
     const r = k * MESH_STRIDE;
     const records = plan.records;
     data.set(new Uint8Array(plan.hierarchies[k].nodes), records[r + MeshField.NodesAt]);
-    const vertexCount = records[r + MeshField.VertexCount];
-    numbers.set(mesh.positions.subarray(0, vertexCount * 3), records[r + MeshField.VerticesAt] / 8);
-    if (plan.withNormals[k]) numbers.set(mesh.normals.subarray(0, vertexCount * 3), records[r + MeshField.NormalsAt] / 8);
-    if (plan.withUvs[k]) numbers.set(mesh.uvs!.subarray(0, vertexCount * 2), records[r + MeshField.UvsAt] / 8);
-    words.set(plan.hierarchies[k].triangles, records[r + MeshField.TrianglesAt] / 4);
+    const order = vertexOrder(plan.hierarchies[k], records[r + MeshField.VertexCount]);
+    writeReordered(numbers, records[r + MeshField.VerticesAt] / 8, mesh.positions, 3, order.meshVertex);
+    if (plan.withNormals[k]) writeReordered(numbers, records[r + MeshField.NormalsAt] / 8, mesh.normals, 3, order.meshVertex);
+    if (plan.withUvs[k]) writeReordered(numbers, records[r + MeshField.UvsAt] / 8, mesh.uvs!, 2, order.meshVertex);
+    words.set(order.triangles, records[r + MeshField.TrianglesAt] / 4);
   });
 }
 
