@@ -17,7 +17,7 @@ import { align16, align8, type SceneViews } from './packed-scene.ts';
  * no triangle uses follow, in the mesh's order. Only where the values lie moves: a triangle's
  * corners are the same numbers, so every hit is the same bits.
  */
-export interface VertexOrder {
+interface VertexOrder {
   /** Per packed vertex, its index in the mesh. */
   readonly meshVertex: Int32Array;
   /** The hierarchy's triangles with their corners renumbered. */
@@ -27,7 +27,7 @@ export interface VertexOrder {
 const vertexOrders = new WeakMap<MeshHierarchy, VertexOrder>();
 
 /** The vertex order of `hierarchy`'s mesh (of `vertexCount` vertices), made the first time it is asked for. */
-export function vertexOrder(hierarchy: MeshHierarchy, vertexCount: number): VertexOrder {
+function vertexOrder(hierarchy: MeshHierarchy, vertexCount: number): VertexOrder {
   let order = vertexOrders.get(hierarchy);
   if (order) return order;
   const corners = hierarchy.triangles;
@@ -51,7 +51,7 @@ export function vertexOrder(hierarchy: MeshHierarchy, vertexCount: number): Vert
 }
 
 /** Writes `width` numbers per vertex of `source` into `target` from `at`, in `meshVertex`'s order. */
-function writeReordered(target: Float64Array, at: number, source: ArrayLike<number>, width: number, meshVertex: Int32Array): void {
+function writeReordered(target: Float64Array, at: number, source: Float64Array, width: number, meshVertex: Int32Array): void {
   for (let v = 0; v < meshVertex.length; v++) {
     const from = meshVertex[v] * width;
     for (let c = 0; c < width; c++) target[at++] = source[from + c];
