@@ -1,7 +1,7 @@
 /**
  * One render at a time, from a request to the last pixel: ask the language client for the packed
  * scene of the newest text (the language worker compiles and packs it), hand it to the worker
- * pool, paint tiles as they arrive, refresh the canvas and the status every few animation frames.
+ * pool, paint tiles as they arrive, refresh the canvas and the status about 15 times a second.
  * A new request during a render restarts it (the pool drops stale tiles by render id, and each
  * render paints through its own ProgressiveCanvas); Stop freezes the canvas on what has been
  * painted. A scene with errors is not rendered and the last image stays.
@@ -20,8 +20,13 @@ import { ANNOUNCED_RENDER_MS, RenderEstimator } from './render-estimate.ts';
 import { pageStorage } from './scene-library.ts';
 import type { Progress, RenderStatus, RenderTrigger } from './render-status.ts';
 
-/** Animation frames per canvas and status update while a render runs. */
-const FRAMES_PER_UPDATE = 4;
+/**
+ * Ms between canvas and status updates while a render runs: about 15 a second, smooth enough to
+ * watch (the 32-pass is shown at once anyway). A timer, not an animation frame loop: a page that
+ * asks for every frame runs its frame's lifecycle (style, layout, paint, commit, and the
+ * compositor's and display's work) 60 times a second, on the cores its workers trace on.
+ */
+const UPDATE_INTERVAL_MS = 67;
 
 /** Where a render gets its scene: the packed scene of the newest text (`LanguageClient`). */
 export interface SceneSource {
@@ -51,7 +56,8 @@ interface ActiveRender {
   readonly handle: RenderHandle;
   readonly painter: ProgressiveCanvas;
   rays: number;
-  frame: number;
+  /** The timer of its next canvas and status update. */
+  update: ReturnType<typeof setTimeout> | undefined;
   /** The tracers that traced its tiles (the kernel, unless WebAssembly could not run). */
   readonly engines: Set<TraceEngine>;
   /** Whether the workers read the one packed scene in shared memory. */
@@ -259,7 +265,7 @@ export class RenderController {
       handle,
       painter,
       rays: 0,
-      frame: 0,
+      update: undefined,
       engines: new Set(),
       sharedScene: isSharedScene(packed),
       sharedFrame: sharedFrame !== null,
@@ -273,18 +279,13 @@ export class RenderController {
       noiseAt: -1,
     };
     this.active = active;
-    let frames = 0;
-    const frame = () => {
+    const update = () => {
       if (this.active !== active) return;
-      // Every fourth frame (about 15 a second) is smooth enough to watch, and leaves the cores
-      // the page shares with its workers to the workers; the 32-pass is shown at once anyway.
-      if (frames++ % FRAMES_PER_UPDATE === 0) {
-        timePainting(active, () => painter.flush());
-        this.status.progress(this.progressOf(active), performance.now());
-      }
-      active.frame = requestAnimationFrame(frame);
+      timePainting(active, () => painter.flush());
+      this.status.progress(this.progressOf(active), performance.now());
+      active.update = setTimeout(update, UPDATE_INTERVAL_MS);
     };
-    active.frame = requestAnimationFrame(frame);
+    active.update = setTimeout(update, UPDATE_INTERVAL_MS);
     handle.done.then(
       () => {
         if (this.active !== active) return;
@@ -356,7 +357,7 @@ export class RenderController {
   /** Forgets the active render; its painter paints nothing more (its buffers go to the next one). */
   private finishActive(): void {
     if (this.active) {
-      cancelAnimationFrame(this.active.frame);
+      clearTimeout(this.active.update);
       this.active.painter.dispose();
     }
     this.active = null;
