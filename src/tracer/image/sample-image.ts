@@ -240,7 +240,9 @@ function resolveWords(image: SampleImage, supersample: number, width: number, ou
         const sx = Math.min(Math.floor(x / k), bufferWidth - 1);
         const i = (sy * bufferWidth + sx) * 3;
         const end = sx === bufferWidth - 1 ? x1 : Math.min(x1, (sx + 1) * k);
-        out.fill(samples[i] | (samples[i + 1] << 8) | (samples[i + 2] << 16) | 0xff000000, row + x, row + end);
+        const word = samples[i] | (samples[i + 1] << 8) | (samples[i + 2] << 16) | 0xff000000;
+        // A loop, not `fill`: a call per sample of a few pixels each cost more than the writes.
+        for (let o = row + x, last = row + end; o < last; o++) out[o] = word;
         x = end;
       }
     } else if (!averaged) {
