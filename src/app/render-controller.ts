@@ -27,6 +27,13 @@ import type { Progress, RenderStatus, RenderTrigger } from './render-status.ts';
  * compositor's and display's work) 60 times a second, on the cores its workers trace on.
  */
 const UPDATE_INTERVAL_MS = 67;
+/**
+ * Canvas updates per status update (its text and progress bar): about 5 a second. A changed status
+ * costs the page's frame its style, layout and paint (the canvas alone costs none of them), and
+ * each frame the compositor's raster: in a Chromium trace of a 1280×1024 render, frames with
+ * the status took 5.3 ms of main thread CPU, frames with only the canvas 2.0 ms.
+ */
+const UPDATES_PER_STATUS = 3;
 
 /** Where a render gets its scene: the packed scene of the newest text (`LanguageClient`). */
 export interface SceneSource {
@@ -279,10 +286,11 @@ export class RenderController {
       noiseAt: -1,
     };
     this.active = active;
+    let updates = 0;
     const update = () => {
       if (this.active !== active) return;
       timePainting(active, () => painter.flush());
-      this.status.progress(this.progressOf(active), performance.now());
+      if (++updates % UPDATES_PER_STATUS === 0) this.status.progress(this.progressOf(active), performance.now());
       active.update = setTimeout(update, UPDATE_INTERVAL_MS);
     };
     active.update = setTimeout(update, UPDATE_INTERVAL_MS);
