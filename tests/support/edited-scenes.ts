@@ -110,11 +110,11 @@ export class EditedScene {
    * Changes one field of one item (`kind`, or a random one) and returns the index of its block;
    * the tree keeps every other block's object.
    */
-  edit(kind?: 'colour' | 'move' | 'any'): number {
+  edit(kind?: 'colour' | 'move' | 'radius' | 'any'): number {
     const item = Math.floor(this.random() * this.items.length);
     const model = this.items[item];
     const r = this.random;
-    const what = kind === 'colour' ? 0 : kind === 'move' ? 1 : Math.floor(r() * 9);
+    const what = kind === 'colour' ? 0 : kind === 'move' ? 1 : kind === 'radius' ? 2 : Math.floor(r() * 9);
     switch (what) {
       case 0: model.colour = Math.floor(r() * 0x1000000); break;
       case 1: model.coords[Math.floor(r() * 3)] = Math.round((r() * 400 - 200) * 100) / 100; break;

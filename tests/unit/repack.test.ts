@@ -26,7 +26,7 @@ function firstDifference(a: PackedScene, b: PackedScene): number | 'length' | nu
 const TEXTURES = new Map([['a.png', { width: 2, height: 1, rgba: new Uint8Array([255, 0, 0, 255, 0, 90, 200, 255]) }]]);
 
 /** Edits a generated scene `steps` times, compiling each revision; calls `check` with each pair that builds. */
-function forEachRevision(seed: number, count: number, steps: number, kind: 'colour' | 'move' | 'any', check: (before: Scene, after: Scene) => void) {
+function forEachRevision(seed: number, count: number, steps: number, kind: 'colour' | 'move' | 'radius' | 'any', check: (before: Scene, after: Scene) => void) {
   const edited = new EditedScene(seededRandom(seed), count);
   const cache = new CompileCache();
   let before = compile(edited.ast, edited.text, { textures: TEXTURES, cache }).scene;
@@ -66,12 +66,31 @@ describe('repacking an edited scene', () => {
     });
   });
 
-  it('packs afresh for a move, which needs a new hierarchy', () => {
-    forEachRevision(13, 120, 10, 'move', (before, after) => {
+  it('refits the hierarchy for a move that leaves its splits as they were, and packs afresh for one that does not', () => {
+    let refitted = 0;
+    let afresh = 0;
+    forEachRevision(13, 120, 40, 'move', (before, after) => {
       const repacked = repackScene({ scene: before, packed: packScene(before) }, after);
-      expect(repacked.rewrittenItems).toBeNull();
+      if (repacked.rewrittenItems === null) afresh++;
+      else refitted++;
       expect(firstDifference(repacked, packScene(after))).toBeNull();
     });
+    // A move across the scene changes some split; one within a leaf's neighbourhood does not.
+    expect(refitted).toBeGreaterThan(0);
+    expect(afresh).toBeGreaterThan(0);
+  });
+
+  it('keeps the hierarchy, refitted, for most changes of radius, which move no sphere\'s centre', () => {
+    let kept = 0;
+    let revisions = 0;
+    forEachRevision(16, 120, 12, 'radius', (before, after) => {
+      const repacked = repackScene({ scene: before, packed: packScene(before) }, after);
+      expect(firstDifference(repacked, packScene(after))).toBeNull();
+      if (repacked.rewrittenItems !== null) kept++;
+      revisions++;
+    });
+    // A cut shape's box centre can move with its radius (a limit cuts one side of it).
+    expect(kept).toBeGreaterThan(revisions / 2);
   });
 
   it('packs afresh when the item count changes', () => {

@@ -7,7 +7,7 @@ import type { SceneItems } from '../../scene-lang/index.ts';
 import { NODE_STRIDE, ShapeTag } from '../layout.ts';
 import { TAG_OF_SHAPE_INDEX } from './item-shape.ts';
 import { meshOfItem, type MeshPlan } from './meshes.ts';
-import { buildBvh, type BvhLayout } from './scene-bvh.ts';
+import { buildBvh, refitBvh, type BuiltBvh, type BvhLayout } from './scene-bvh.ts';
 
 /** Scratch for `worldBox`: the object box, [min, max] per axis. */
 const objectBox = new Float64Array(6);
@@ -102,11 +102,37 @@ function transformBox(items: SceneItems, i: number, out: Float64Array): void {
   }
 }
 
+/**
+ * The hierarchies built last, by the items they were built of (a scene's items are not changed
+ * once compiled): what `refitHierarchy` starts from, the centres it split by among it. A WeakMap,
+ * so a scene let go lets its entry go.
+ */
+const builtOf = new WeakMap<SceneItems, BuiltBvh>();
+
 /** The hierarchy of the scene's items, or (`hierarchy` false) every item listed as unbounded. */
 export function buildHierarchy(items: SceneItems, meshes: MeshPlan, hierarchy: boolean): BvhLayout {
   const bvh = buildBvh(items.count, hierarchy ? (i, out) => worldBox(items, i, meshes, out) : () => false);
   // A hierarchy of one leaf (a few bounded items) saves less than its box test costs every ray:
   // its items join the unbounded ones, where the kernel pairs them. Which list holds an item
   // changes no hit, only the order of the tests.
-  return bvh.nodes.length === NODE_STRIDE ? buildBvh(items.count, () => false) : bvh;
+  if (bvh.nodes.length === NODE_STRIDE) return buildBvh(items.count, () => false);
+  if (hierarchy) builtOf.set(items, bvh);
+  return bvh;
+}
+
+/**
+ * The hierarchy of `items` as `buildHierarchy` would build it, from `earlier` (the one it built of
+ * `before`, an earlier revision's items, as many) where only the items marked in `moved` may have
+ * moved: `earlier` itself when none did, else refitted when every split stands (`refitBvh`); null
+ * when a build would differ, or when what `before`'s build split by is not at hand.
+ */
+export function refitHierarchy(earlier: BvhLayout, before: SceneItems, items: SceneItems, meshes: MeshPlan, moved: Uint8Array): BvhLayout | null {
+  const built = builtOf.get(before);
+  if (!moved.includes(1)) {
+    if (built) builtOf.set(items, built);
+    return earlier;
+  }
+  const refitted = built ? refitBvh(built, items.count, (i, out) => worldBox(items, i, meshes, out), moved) : null;
+  if (refitted) builtOf.set(items, refitted);
+  return refitted;
 }

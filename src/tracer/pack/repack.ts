@@ -5,6 +5,7 @@
 
 import type { Scene, SceneItems } from '../../scene-lang/index.ts';
 import { Header } from '../layout.ts';
+import { refitHierarchy } from './item-bounds.ts';
 import { planMeshes, sameMeshes } from './meshes.ts';
 import { LAYOUT_FIELDS, newBuffer, packScene, planPack, writeHeader, writeItem, writeLights, writeScene, type PackOptions } from './pack.ts';
 import { sceneViews, type PackedScene } from './packed-scene.ts';
@@ -25,11 +26,12 @@ export interface RepackedScene extends PackedScene {
 /**
  * Packs `scene`, byte for byte as `packScene(scene, options)` would, from the packing of an
  * earlier revision of it. When the two have as many items and lights, use the same texture images
- * with the same colour keys, and no item's world box may have moved (its shape, radius, limits and
- * transform are the same), it copies the previous buffer, hierarchy and all, and rewrites the
- * header, the lights, the records of the items that differ and the pairs. Else it packs afresh:
- * once the hierarchy is built again, writing every record costs no more than comparing and copying
- * them. `previous.packed` must be what `packScene` (or this) made of `previous.scene` with the same
+ * with the same colour keys, and the hierarchy stands (no item's world box may have moved: its
+ * shape, radius, limits and transform are the same; or the items that may have moved leave every
+ * split of the hierarchy as a build would make it, `refitHierarchy`), it copies the previous
+ * buffer, hierarchy and all, and rewrites the header, the lights, the refitted nodes, the records
+ * of the items that differ and the pairs. Else it packs afresh: once the hierarchy is built again,
+ * writing every record costs no more than comparing and copying them. `previous.packed` must be what `packScene` (or this) made of `previous.scene` with the same
  * `hierarchy` option; it is only read. `allocate` must give new memory.
  */
 export function repackScene(previous: PackedRevision, scene: Scene, options: PackOptions = {}): RepackedScene {
@@ -53,13 +55,17 @@ export function repackScene(previous: PackedRevision, scene: Scene, options: Pac
   const hadNodes = earlier.header[Header.NodeCount] > 0;
   if (hierarchy !== hadNodes) return afresh();
   const changed = new Uint8Array(items.count);
-  if (markChangedBoxes(before.items, items, changed) && hierarchy) return afresh();
+  markChangedBoxes(before.items, items, changed);
+  const kept = { nodes: earlier.nodes, leaves: earlier.leaves, unbounded: earlier.unbounded };
+  // Boxes that moved keep the hierarchy when a build would split it the same way, refitted.
+  const bvh = hierarchy ? refitHierarchy(kept, before.items, items, meshes, changed) : kept;
+  if (!bvh) return afresh();
   markChangedRecords(before.items, items, changed);
   // Every record holds the path integrator's fields for integrator path only.
   if (scene.integrator !== before.integrator) changed.fill(1);
   markChangedWords(earlierTextures.variantOf, textures.variantOf, 1, changed);
 
-  const plan = planPack(scene, { nodes: earlier.nodes, leaves: earlier.leaves, unbounded: earlier.unbounded }, textures, meshes);
+  const plan = planPack(scene, bvh, textures, meshes);
   if (LAYOUT_FIELDS.some((field) => plan.layout[field] !== earlier.header[field])) {
     return { ...writeScene(scene, plan, allocate), rewrittenItems: null };
   }
@@ -69,6 +75,7 @@ export function repackScene(previous: PackedRevision, scene: Scene, options: Pac
   const packed = { buffer, byteOffset, byteLength };
   const views = writeHeader(packed, scene, plan.layout);
   writeLights(views.lights, scene);
+  if (bvh !== kept) views.nodes.set(bvh.nodes);
   let rewrittenItems = 0;
   for (let i = 0; i < items.count; i++) {
     if (!changed[i]) continue;

@@ -24,11 +24,16 @@ export interface BvhLayout {
   readonly unbounded: Int32Array;
 }
 
+/** A hierarchy as `buildBvh` builds it, with the centres it split by: 3 per item (x y z), 0 for an unbounded item. */
+export interface BuiltBvh extends BvhLayout {
+  readonly centres: Float64Array;
+}
+
 /**
  * Builds the hierarchy of `count` items. `boxOf(i, out)` writes item i's world box (min xyz, max
  * xyz) into `out[0..5]` and returns true, or returns false when the item is unbounded.
  */
-export function buildBvh(count: number, boxOf: (item: number, out: Float64Array) => boolean): BvhLayout {
+export function buildBvh(count: number, boxOf: (item: number, out: Float64Array) => boolean): BuiltBvh {
   // The working arrays share one buffer: a large scene's heap is spared a full collection per array.
   const scratch = new ArrayBuffer(count * (6 + 3) * 8 + count * 2 * 4);
   const boxes = new Float64Array(scratch, 0, count * 6);
@@ -103,7 +108,7 @@ export function buildBvh(count: number, boxOf: (item: number, out: Float64Array)
       if (z > highZ) highZ = z;
     }
     const spreadX = highX - lowX, spreadY = highY - lowY, spreadZ = highZ - lowZ;
-    const axis = spreadX >= spreadY && spreadX >= spreadZ ? 0 : spreadY >= spreadZ ? 1 : 2;
+    const axis = widestAxis(spreadX, spreadY, spreadZ);
     const half = (from + to) >> 1;
     selectMedian(order, centres, axis, from, to, half);
     nodes[b + NodeField.Kind] = -1 - axis;
@@ -120,7 +125,9 @@ export function buildBvh(count: number, boxOf: (item: number, out: Float64Array)
     }
   };
   if (boundedCount > 0) build(0, boundedCount, 0);
-  return { nodes, leaves, unbounded: Int32Array.from(unbounded) };
+  const centresByItem = new Float64Array(count * 3);
+  for (let k = 0; k < boundedCount; k++) for (let axis = 0; axis < 3; axis++) centresByItem[bounded[k] * 3 + axis] = centres[axis][k];
+  return { nodes, leaves, unbounded: Int32Array.from(unbounded), centres: centresByItem };
 }
 
 /**
@@ -176,4 +183,113 @@ function selectMedian(
     else if (k >= i) low = i;
     else return;
   }
+}
+
+/**
+ * The hierarchy `buildBvh(count, boxOf)` would build, made from `earlier` (what it built of the
+ * same items before some moved) when it would split every node the same way: refits the boxes of
+ * the nodes above the items marked in `moved`, or returns null when a fresh build would differ
+ * (a moved item became bounded or unbounded, or at a node above a moved item the axis of widest
+ * spread or the lower half on it changed). The tree a build makes depends on its items' centres
+ * only through those choices, so a tree that passes is the fresh one, node for node. `earlier` is
+ * only read; only the moved items and their leaves' other items are boxed.
+ */
+export function refitBvh(earlier: BuiltBvh, count: number, boxOf: (item: number, out: Float64Array) => boolean, moved: Uint8Array): BuiltBvh | null {
+  const centres = earlier.centres.slice();
+  const box = new Float64Array(6);
+  for (let i = 0; i < count; i++) {
+    if (!moved[i]) continue;
+    if (boxOf(i, box) === isUnbounded(earlier.unbounded, i)) return null;
+    for (let k = 0; k < 3; k++) centres[i * 3 + k] = (box[k] + box[k + 3]) / 2;
+  }
+  const nodes = earlier.nodes.slice();
+  const { leaves } = earlier;
+
+  /** The centre of `item` on `axis` precedes that of `other` in the build's order (centre, then index). */
+  const precedes = (item: number, other: number, axis: number) => {
+    const a = centres[item * 3 + axis], b = centres[other * 3 + axis];
+    return a < b || (a === b && item < other);
+  };
+  /** The first leaf slot of `node`'s subtree and the end of its last (depth first, its leaves are one run). */
+  const leafRange = (node: number): [number, number] => {
+    let first = node;
+    while (nodes[first * NODE_STRIDE + NodeField.Kind] < 0) first++;
+    let last = node;
+    while (nodes[last * NODE_STRIDE + NodeField.Kind] < 0) last = nodes[last * NODE_STRIDE + NodeField.Next];
+    return [nodes[first * NODE_STRIDE + NodeField.Next], nodes[last * NODE_STRIDE + NodeField.Next] + nodes[last * NODE_STRIDE + NodeField.Kind]];
+  };
+  // Refits the subtree at `node`; returns whether it holds a moved item, or null when a split changes.
+  const refit = (node: number): boolean | null => {
+    const b = node * NODE_STRIDE;
+    const kind = nodes[b + NodeField.Kind];
+    if (kind >= 0) {
+      const from = nodes[b + NodeField.Next];
+      let any = false;
+      for (let k = from; k < from + kind; k++) if (moved[leaves[k]]) any = true;
+      if (!any) return false;
+      // Boxes hold no −0 (each is widened by a pad), so min and max do not depend on order.
+      for (let k = 0; k < 3; k++) {
+        nodes[b + NodeField.Min + k] = Infinity;
+        nodes[b + NodeField.Max + k] = -Infinity;
+      }
+      for (let s = from; s < from + kind; s++) {
+        boxOf(leaves[s], box);
+        for (let k = 0; k < 3; k++) {
+          if (box[k] < nodes[b + NodeField.Min + k]) nodes[b + NodeField.Min + k] = box[k];
+          if (box[k + 3] > nodes[b + NodeField.Max + k]) nodes[b + NodeField.Max + k] = box[k + 3];
+        }
+      }
+      return true;
+    }
+    const firstChild = node + 1;
+    const second = nodes[b + NodeField.Next];
+    const lower = refit(firstChild);
+    if (lower === null) return null;
+    const upper = refit(second);
+    if (upper === null) return null;
+    if (!lower && !upper) return false;
+    // The choices a build makes here, over this node's items.
+    const [from, to] = leafRange(node);
+    const low = [Infinity, Infinity, Infinity], high = [-Infinity, -Infinity, -Infinity];
+    for (let s = from; s < to; s++) {
+      const c = leaves[s] * 3;
+      for (let k = 0; k < 3; k++) {
+        const x = centres[c + k];
+        if (x < low[k]) low[k] = x;
+        if (x > high[k]) high[k] = x;
+      }
+    }
+    if (widestAxis(high[0] - low[0], high[1] - low[1], high[2] - low[2]) !== -1 - kind) return null;
+    const axis = -1 - kind;
+    const [, half] = leafRange(firstChild);
+    let lastLower = leaves[from], firstUpper = leaves[half];
+    for (let s = from; s < half; s++) if (precedes(lastLower, leaves[s], axis)) lastLower = leaves[s];
+    for (let s = half; s < to; s++) if (precedes(leaves[s], firstUpper, axis)) firstUpper = leaves[s];
+    if (!precedes(lastLower, firstUpper, axis)) return null;
+    const first = firstChild * NODE_STRIDE, other = second * NODE_STRIDE;
+    for (let k = 0; k < 3; k++) {
+      const min = nodes[other + NodeField.Min + k], max = nodes[other + NodeField.Max + k];
+      nodes[b + NodeField.Min + k] = min < nodes[first + NodeField.Min + k] ? min : nodes[first + NodeField.Min + k];
+      nodes[b + NodeField.Max + k] = max > nodes[first + NodeField.Max + k] ? max : nodes[first + NodeField.Max + k];
+    }
+    return true;
+  };
+  if (nodes.length > 0 && refit(0) === null) return null;
+  return { nodes, leaves, unbounded: earlier.unbounded, centres };
+}
+
+/** Whether `item` is in `unbounded` (ascending item indices). */
+function isUnbounded(unbounded: Int32Array, item: number): boolean {
+  let low = 0, high = unbounded.length;
+  while (low < high) {
+    const middle = (low + high) >> 1;
+    if (unbounded[middle] < item) low = middle + 1;
+    else high = middle;
+  }
+  return low < unbounded.length && unbounded[low] === item;
+}
+
+/** The axis a node is split on, by its centres' spread per axis: the widest, x before y before z on a tie. */
+function widestAxis(spreadX: number, spreadY: number, spreadZ: number): number {
+  return spreadX >= spreadY && spreadX >= spreadZ ? 0 : spreadY >= spreadZ ? 1 : 2;
 }
