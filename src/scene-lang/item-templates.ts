@@ -132,6 +132,8 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
     const t = blocks.length;
     const found = cache ? cache.find(block, hint) : -1;
     let reader: BlockReader | null = null;
+    // An edited block most often stands where the one it replaced stood: the next is likely after that one.
+    if (found < 0) hint++;
     if (found >= 0) {
       hint = found + 1;
       reused++;
