@@ -50,7 +50,10 @@ export interface CompiledItems {
  */
 export class CompileCache {
   private last: CompiledItems | null = null;
-  /** The last compile's templates by block, built the first time a block is not where it was. */
+  /**
+   * The last compile's templates by block, built the first time a block is not where it was and
+   * kept from compile to compile while the templates are as many (see `remember`).
+   */
   private byBlock: Map<Block, number> | null = null;
   private reusedByLast = 0;
 
@@ -79,9 +82,21 @@ export class CompileCache {
 
   /** Keeps `compiled`, of which `reused` templates came from here, in place of the last compile's work (for `compile`). */
   remember(compiled: CompiledItems, reused: number): void {
+    const earlier = this.last?.templates;
+    const map = this.byBlock;
+    const now = compiled.templates;
     this.last = compiled;
-    this.byBlock = null;
     this.reusedByLast = reused;
+    // The map goes on with the templates' blocks: as many templates, most of them the same block
+    // at the same index (an edit of a few blocks), so only the indices whose block changed are
+    // mended, all removed before any is added (two blocks may have swapped places). Else it is
+    // built again when first needed.
+    if (!map || !earlier || earlier.count !== now.count) {
+      this.byBlock = null;
+      return;
+    }
+    for (let t = 0; t < now.count; t++) if (earlier.blocks[t] !== now.blocks[t]) map.delete(earlier.blocks[t]);
+    for (let t = 0; t < now.count; t++) if (earlier.blocks[t] !== now.blocks[t]) map.set(now.blocks[t], t);
   }
 }
 
