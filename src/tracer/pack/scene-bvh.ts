@@ -197,10 +197,19 @@ function selectMedian(
 export function refitBvh(earlier: BuiltBvh, count: number, boxOf: (item: number, out: Float64Array) => boolean, moved: Uint8Array): BuiltBvh | null {
   const centres = earlier.centres.slice();
   const box = new Float64Array(6);
+  // Whether a moved item's centre moved: the splits depend on the centres alone, so while none
+  // did (a sphere's radius changed, say) every split stands and only boxes are refitted.
+  let centreMoved = false;
   for (let i = 0; i < count; i++) {
     if (!moved[i]) continue;
-    if (boxOf(i, box) === isUnbounded(earlier.unbounded, i)) return null;
-    for (let k = 0; k < 3; k++) centres[i * 3 + k] = (box[k] + box[k + 3]) / 2;
+    const bounded = boxOf(i, box);
+    if (bounded === isUnbounded(earlier.unbounded, i)) return null;
+    if (!bounded) continue;
+    for (let k = 0; k < 3; k++) {
+      const centre = (box[k] + box[k + 3]) / 2;
+      if (centre !== centres[i * 3 + k]) centreMoved = true;
+      centres[i * 3 + k] = centre;
+    }
   }
   const nodes = earlier.nodes.slice();
   const { leaves } = earlier;
@@ -248,7 +257,18 @@ export function refitBvh(earlier: BuiltBvh, count: number, boxOf: (item: number,
     const upper = refit(second);
     if (upper === null) return null;
     if (!lower && !upper) return false;
-    // The choices a build makes here, over this node's items.
+    if (centreMoved && !splitStands(node, kind)) return null;
+    const first = firstChild * NODE_STRIDE, other = second * NODE_STRIDE;
+    for (let k = 0; k < 3; k++) {
+      const min = nodes[other + NodeField.Min + k], max = nodes[other + NodeField.Max + k];
+      nodes[b + NodeField.Min + k] = min < nodes[first + NodeField.Min + k] ? min : nodes[first + NodeField.Min + k];
+      nodes[b + NodeField.Max + k] = max > nodes[first + NodeField.Max + k] ? max : nodes[first + NodeField.Max + k];
+    }
+    return true;
+  };
+  // Whether a build would split inner node `node` (of kind `kind`) as it is: its axis is the one
+  // of widest spread of its items' centres, and its lower child's items all come first on it.
+  const splitStands = (node: number, kind: number): boolean => {
     const [from, to] = leafRange(node);
     const low = [Infinity, Infinity, Infinity], high = [-Infinity, -Infinity, -Infinity];
     for (let s = from; s < to; s++) {
@@ -259,20 +279,13 @@ export function refitBvh(earlier: BuiltBvh, count: number, boxOf: (item: number,
         if (x > high[k]) high[k] = x;
       }
     }
-    if (widestAxis(high[0] - low[0], high[1] - low[1], high[2] - low[2]) !== -1 - kind) return null;
+    if (widestAxis(high[0] - low[0], high[1] - low[1], high[2] - low[2]) !== -1 - kind) return false;
     const axis = -1 - kind;
-    const [, half] = leafRange(firstChild);
+    const [, half] = leafRange(node + 1);
     let lastLower = leaves[from], firstUpper = leaves[half];
     for (let s = from; s < half; s++) if (precedes(lastLower, leaves[s], axis)) lastLower = leaves[s];
     for (let s = half; s < to; s++) if (precedes(leaves[s], firstUpper, axis)) firstUpper = leaves[s];
-    if (!precedes(lastLower, firstUpper, axis)) return null;
-    const first = firstChild * NODE_STRIDE, other = second * NODE_STRIDE;
-    for (let k = 0; k < 3; k++) {
-      const min = nodes[other + NodeField.Min + k], max = nodes[other + NodeField.Max + k];
-      nodes[b + NodeField.Min + k] = min < nodes[first + NodeField.Min + k] ? min : nodes[first + NodeField.Min + k];
-      nodes[b + NodeField.Max + k] = max > nodes[first + NodeField.Max + k] ? max : nodes[first + NodeField.Max + k];
-    }
-    return true;
+    return precedes(lastLower, firstUpper, axis);
   };
   if (nodes.length > 0 && refit(0) === null) return null;
   return { nodes, leaves, unbounded: earlier.unbounded, centres };
