@@ -116,7 +116,8 @@ export function buildHierarchy(items: SceneItems, meshes: MeshPlan, hierarchy: b
   // its items join the unbounded ones, where the kernel pairs them. Which list holds an item
   // changes no hit, only the order of the tests.
   if (bvh.nodes.length === NODE_STRIDE) return buildBvh(items.count, () => false);
-  if (hierarchy) builtOf.set(items, bvh);
+  // (The leaves are a view of the build's scratch buffer, 20 times their size: their copy lets it go.)
+  if (hierarchy) builtOf.set(items, { ...bvh, leaves: bvh.leaves.slice() });
   return bvh;
 }
 
