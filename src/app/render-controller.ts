@@ -28,7 +28,8 @@ import type { Progress, RenderStatus, RenderTrigger } from './render-status.ts';
  */
 const UPDATE_INTERVAL_MS = 67;
 /**
- * Canvas updates per status update (its text and progress bar): about 5 a second. A changed status
+ * Canvas updates per status update (its text and progress bar): about 5 a second, from the first
+ * update on (and a path render's each new round of samples at the next update). A changed status
  * costs the page's frame its style, layout and paint (the canvas alone costs none of them), and
  * each frame the compositor's raster: in a Chromium trace of a 1280×1024 render, frames with
  * the status took 5.3 ms of main thread CPU, frames with only the canvas 2.0 ms.
@@ -287,10 +288,17 @@ export class RenderController {
     };
     this.active = active;
     let updates = 0;
+    // The path round (samples every pixel has) the status last showed: a path render's status
+    // shows each new round at the next update, since the count is what a user watches there.
+    let shownRound = -1;
     const update = () => {
       if (this.active !== active) return;
       timePainting(active, () => painter.flush());
-      if (++updates % UPDATES_PER_STATUS === 0) this.status.progress(this.progressOf(active), performance.now());
+      const round = painter.samplesPerPixel?.everyPixel ?? -1;
+      if (updates++ % UPDATES_PER_STATUS === 0 || round !== shownRound) {
+        shownRound = round;
+        this.status.progress(this.progressOf(active), performance.now());
+      }
       active.update = setTimeout(update, UPDATE_INTERVAL_MS);
     };
     active.update = setTimeout(update, UPDATE_INTERVAL_MS);
