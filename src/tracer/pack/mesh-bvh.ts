@@ -41,10 +41,10 @@
  */
 
 import type { TriangleMesh } from '../../scene-lang/index.ts';
-import { clusterBoxesOf, codeSplit, cutClusters, sortByMortonCode, triangleBoxes } from './mesh-morton.ts';
+import { clusterBoxesOf, codeSplit, cutClusters, scanBox, sortByMortonCode, triangleBoxes } from './mesh-morton.ts';
 import {
   BIN_COUNT, CLUSTERS, MESH_LEAF_SIZE, NO_SPLIT, PART, PARTS, P_BOX, P_DEPTH, P_FROM, P_KIND, P_SPLIT, P_TO, P_TRIANGLES, SPLIT_DEPTH_LIMIT, TRIANGLES,
-  decide, scanBox, scanBoxes, splitPart, boxHalfArea, type Build,
+  decide, scanBoxes, splitPart, boxHalfArea, type Build,
 } from './mesh-parts.ts';
 import { MAX_MESH_DEPTH, MESH_INNER_CHILD, MESH_NODE_BYTES, MESH_NODE_WIDTH, MeshNodeField } from '../layout.ts';
 

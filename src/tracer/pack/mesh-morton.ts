@@ -184,8 +184,8 @@ export function clusterBoxesOf(
   for (let c = 0; c < clusterFrom.length; c++) {
     const from = clusterFrom[c], to = clusterTo[c];
     const middle = to - from > 1 ? codeSplit(codes, from, to) : to;
-    boxOf(boxes, sorted, from, middle, halfBoxes, c * 12);
-    boxOf(boxes, sorted, middle, to, halfBoxes, c * 12 + 6);
+    scanBox(boxes, sorted, from, middle, halfBoxes, c * 12);
+    scanBox(boxes, sorted, middle, to, halfBoxes, c * 12 + 6);
     const h = c * 12, o = c * 6;
     // As one scan of the cluster would (the first of equals kept, so a zero keeps its sign).
     for (let k = 0; k < 3; k++) {
@@ -196,8 +196,8 @@ export function clusterBoxesOf(
   }
 }
 
-/** Writes the box of the triangles at positions [from, to) in code order into `out[at..at + 6)`. */
-function boxOf(boxes: Float32Array, sorted: Int32Array, from: number, to: number, out: Float32Array, at: number): void {
+/** Writes the box of the triangles at positions [from, to) in code order (`sorted`, into `boxes`) into `out[at..at + 6)`. */
+export function scanBox(boxes: Float32Array, sorted: Int32Array, from: number, to: number, out: Float32Array | Float64Array, at: number): void {
   let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
   for (let i = from; i < to; i++) {
     const o = sorted[i] * 6;

@@ -5,7 +5,7 @@
  * where testing the triangles costs no more than splitting them.
  */
 
-import { codeSplit } from './mesh-morton.ts';
+import { codeSplit, scanBox } from './mesh-morton.ts';
 import { MAX_MESH_DEPTH, MESH_NODE_WIDTH } from '../layout.ts';
 
 /** Triangles a leaf holds at most (unless the depth bound forces a larger one). */
@@ -78,21 +78,6 @@ export interface Build {
   readonly rightCounts: Int32Array;
 }
 
-/** Writes the box of the triangles at positions [from, to) in code order (`sorted`, into `boxes`) into `out[at..at + 6)`. */
-export function scanBox(boxes: Float32Array, sorted: Int32Array, from: number, to: number, out: Float64Array, at: number): void {
-  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
-  for (let i = from; i < to; i++) {
-    const o = sorted[i] * 6;
-    const minX = boxes[o], minY = boxes[o + 1], minZ = boxes[o + 2], maxX = boxes[o + 3], maxY = boxes[o + 4], maxZ = boxes[o + 5];
-    if (minX < x0) x0 = minX;
-    if (minY < y0) y0 = minY;
-    if (minZ < z0) z0 = minZ;
-    if (maxX > x1) x1 = maxX;
-    if (maxY > y1) y1 = maxY;
-    if (maxZ > z1) z1 = maxZ;
-  }
-  out[at] = x0; out[at + 1] = y0; out[at + 2] = z0; out[at + 3] = x1; out[at + 4] = y1; out[at + 5] = z1;
-}
 
 /** Writes the box and doubled-centroid box of positions [from, to) into `out[at..at + 12)`. */
 export function scanBoxes(boxes: Float32Array, from: number, to: number, out: Float64Array, at: number): void {
