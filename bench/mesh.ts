@@ -26,11 +26,12 @@ import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { buildSceneWith, type TriangleMesh } from '../src/scene-lang/index.ts';
-import { KernelProbe, KernelRayCaster, createTileTracer, packScene, planTiles, sampleBufferSize, sampleCount, SAMPLE_BYTES, type PackedScene, type TraceEngine } from '../src/tracer/index.ts';
-import { CAST_RAY_FIELDS, Header, LIGHT_STRIDE, LightField, SURFACE_OFFSET } from '../src/tracer/layout.ts';
+import { createTileTracer, packScene, planTiles, sampleBufferSize, sampleCount, SAMPLE_BYTES, type PackedScene, type TraceEngine } from '../src/tracer/index.ts';
+import { CAST_RAY_FIELDS, Header } from '../src/tracer/layout.ts';
 import { buildMeshHierarchy, meshHierarchy } from '../src/tracer/pack/mesh-bvh.ts';
 import { sceneViews } from '../src/tracer/pack/packed-scene.ts';
 import { median } from './median.ts';
+import { castOnce, frameRays, rayCaster } from './mesh-rays.ts';
 import { terrainMesh, terrainScene } from './terrain.ts';
 
 const args = process.argv.slice(2);
@@ -133,42 +134,19 @@ function python(): string {
  * its figures against ours (`ours`: the simd engine's frame).
  */
 function compareWithEmbree(packed: PackedScene, mesh: TriangleMesh, ours: { ms: number; cpuMs: number; rays: number; mraysPerSecond: number }) {
-  const views = sceneViews(packed);
-  const { width, height } = sampleBufferSize(packed);
-  const probe = new KernelProbe(packed, 'simd');
-  const lights = views.header[Header.LightCount];
-  // Our rays in f64 (`CAST_RAY_FIELDS` each), Embree's the same rounded to f32 (7 each, the same fields).
-  const cameraRays64 = new Float64Array(width * height * CAST_RAY_FIELDS);
-  const shadowRays64 = new Float64Array(width * height * CAST_RAY_FIELDS * lights);
-  let cameraRays = 0;
-  let shadowRays = 0;
-  for (let y = 0; y < height; y++) {
-    for (let x = 0; x < width; x++) {
-      const ray = probe.firstRay(x, y);
-      cameraRays64.set([...ray, Infinity], cameraRays++ * CAST_RAY_FIELDS);
-      const hit = probe.probe(...ray);
-      if (!hit) continue;
-      for (let light = 0; light < lights; light++) {
-        const at = light * LIGHT_STRIDE;
-        const l = views.lights.subarray(at + LightField.Position, at + LightField.Position + 3);
-        let tx = l[0] - hit.point[0], ty = l[1] - hit.point[1], tz = l[2] - hit.point[2];
-        const distance = Math.sqrt(tx * tx + ty * ty + tz * tz);
-        tx /= distance; ty /= distance; tz /= distance;
-        const p = hit.point;
-        shadowRays64.set([p[0] + SURFACE_OFFSET * tx, p[1] + SURFACE_OFFSET * ty, p[2] + SURFACE_OFFSET * tz, tx, ty, tz, distance - SURFACE_OFFSET], shadowRays++ * CAST_RAY_FIELDS);
-      }
-    }
-  }
-  const camera = new Float32Array(cameraRays64.subarray(0, cameraRays * CAST_RAY_FIELDS));
-  const shadow = new Float32Array(shadowRays64.subarray(0, shadowRays * CAST_RAY_FIELDS));
-  const cast = castOurs(packed, cameraRays64.subarray(0, cameraRays * CAST_RAY_FIELDS), shadowRays64.subarray(0, shadowRays * CAST_RAY_FIELDS));
+  const rays = frameRays(packed);
+  const camera = new Float32Array(rays.camera);
+  const shadow = new Float32Array(rays.shadow);
+  const cameraRays = camera.length / CAST_RAY_FIELDS;
+  const shadowRays = shadow.length / CAST_RAY_FIELDS;
+  const cast = castOurs(packed, rays.camera, rays.shadow);
   const scratch = mkdtempSync(join(tmpdir(), 'rt-embree-'));
   const interpreter = python();
   try {
     writeFileSync(join(scratch, 'vertices.f32'), new Float32Array(mesh.positions));
     writeFileSync(join(scratch, 'triangles.u32'), new Uint32Array(mesh.triangles));
-    writeFileSync(join(scratch, 'camera.f32'), camera.subarray(0, cameraRays * 7));
-    writeFileSync(join(scratch, 'shadow.f32'), shadow.subarray(0, shadowRays * 7));
+    writeFileSync(join(scratch, 'camera.f32'), camera);
+    writeFileSync(join(scratch, 'shadow.f32'), shadow);
     let output: string;
     try {
       output = execFileSync(interpreter, [resolve(import.meta.dirname, 'embree.py'), scratch, String(Math.max(3, runs))], { encoding: 'utf8' });
@@ -209,32 +187,13 @@ function compareWithEmbree(packed: PackedScene, mesh: TriangleMesh, ours: { ms: 
  * the runs (at least 3, as bench/embree.py's), with how many hit and were blocked.
  */
 function castOurs(packed: PackedScene, camera: Float64Array, shadow: Float64Array) {
-  const caster = new KernelRayCaster(packed, Math.max(camera.length, shadow.length) / CAST_RAY_FIELDS, 'simd');
-  const cameraMs: number[] = [];
-  const shadowMs: number[] = [];
-  const cpuMs: number[] = [];
-  let cameraHits = 0;
-  let shadowBlocked = 0;
-  // The process's CPU time of the two casts alone, as the wall time is taken.
-  const cpuOf = (cast: () => void) => {
-    const cpu = process.cpuUsage();
-    cast();
-    const used = process.cpuUsage(cpu);
-    return (used.user + used.system) / 1000;
-  };
-  for (let run = 0; run < Math.max(3, runs); run++) {
-    const cameraCount = caster.load(camera);
-    let started = performance.now();
-    let cpu = cpuOf(() => caster.cast(cameraCount, false));
-    cameraMs.push(performance.now() - started);
-    cameraHits = caster.answers(cameraCount).filter((t) => t >= 0).length;
-    const shadowCount = caster.load(shadow);
-    started = performance.now();
-    cpu += cpuOf(() => caster.cast(shadowCount, true));
-    shadowMs.push(performance.now() - started);
-    shadowBlocked = caster.answers(shadowCount).filter((b) => b > 0).length;
-    cpuMs.push(cpu);
-  }
+  const caster = rayCaster(packed, camera, shadow);
+  const casts = Array.from({ length: Math.max(3, runs) }, () => castOnce(caster, camera, shadow));
+  const cameraMs = casts.map((c) => c.cameraMs);
+  const shadowMs = casts.map((c) => c.shadowMs);
+  const cpuMs = casts.map((c) => c.cpuMs);
+  const cameraHits = casts[0].cameraAnswers.filter((t) => t >= 0).length;
+  const shadowBlocked = casts[0].shadowAnswers.filter((b) => b > 0).length;
   const totals = cameraMs.map((c, k) => c + shadowMs[k]);
   const ms = median(totals);
   const rays = (camera.length + shadow.length) / CAST_RAY_FIELDS;

@@ -1,6 +1,6 @@
 /**
  * `npm run bench [-- --quick] [-- --workers N]` (`-- --kernel`: bench/kernel.ts, `-- --language`: bench/language.ts,
- * `-- --sampling`: bench/sampling.ts, `-- --engines`: bench/engines.ts, `-- --against-base DIR`: bench/against-base.ts, `-- --obj`: bench/obj.ts, `-- --mesh [--embree]`: bench/mesh.ts,
+ * `-- --sampling`: bench/sampling.ts, `-- --engines`: bench/engines.ts, `-- --against-base DIR`: bench/against-base.ts, `-- --obj`: bench/obj.ts, `-- --mesh [--embree]`: bench/mesh.ts, `-- --mesh-against DIR`: bench/mesh-pair.ts,
  * `-- --batch`: bench/batch.ts, `-- --path-kernel`: bench/path-kernel.ts, `-- --path [--mitsuba]`: bench/path.ts,
  * `-- --scaling`: bench/scaling.ts, 1 worker against 2): the CLI engine over the 2012 corpus (when
  * ../shared/conformance is present), the project's scenes, the optics scenes with and without their
@@ -42,6 +42,11 @@ if (args.includes('--batch')) {
 // `--path [--mitsuba]`: the path integrator's samples per second on the Cornell box, against Mitsuba 3's (bench/path.ts).
 if (args.includes('--path')) {
   await import('./path.ts');
+  process.exit(process.exitCode ?? 0);
+}
+// `--mesh-against DIR`: the terrain's cast through this tree's kernel and an older checkout's, paired (bench/mesh-pair.ts).
+if (args.includes('--mesh-against')) {
+  await import('./mesh-pair.ts');
   process.exit(process.exitCode ?? 0);
 }
 // `--mesh`: triangle meshes (bench/mesh.ts): the terrain's hierarchy build, packing and a frame.

@@ -1,0 +1,82 @@
+/**
+ * `npm run bench -- --mesh-against DIR [--rounds N] [--quick]`: the terrain's cast of camera and
+ * shadow rays (bench/mesh.ts's intersection-only figure, the one set against Embree) through this
+ * tree's kernel and through an older checkout's at DIR (its node_modules installed and its kernel
+ * built), paired: each tree builds and packs the terrain with its own code (the packed layouts may
+ * differ), both cast the very same rays, alternating within each round so that a shared machine's
+ * load falls on both alike, and their answers must be the same numbers. Prints the medians of
+ * each tree's Mrays/s (by the clock and by CPU time) and their ratio, with the load average, then
+ * one JSON document.
+ */
+
+import { existsSync } from 'node:fs';
+import { loadavg } from 'node:os';
+import { join, resolve } from 'node:path';
+import { pathToFileURL } from 'node:url';
+import { buildSceneWith } from '../src/scene-lang/index.ts';
+import { packScene } from '../src/tracer/index.ts';
+import { CAST_RAY_FIELDS } from '../src/tracer/layout.ts';
+import { median } from './median.ts';
+import { castOnce, frameRays, rayCaster, type RayCaster } from './mesh-rays.ts';
+import { terrainMesh, terrainScene } from './terrain.ts';
+
+const args = process.argv.slice(2);
+const option = (name: string) => (args.includes(name) ? args[args.indexOf(name) + 1] : undefined);
+const baseDir = resolve(option('--mesh-against') ?? '');
+const rounds = Number(option('--rounds') ?? 9);
+const side = args.includes('--quick') ? 224 : undefined;
+const modules = ['src/scene-lang/index.ts', 'src/tracer/index.ts', 'bench/terrain.ts'].map((file) => join(baseDir, file));
+if (!option('--mesh-against') || modules.some((file) => !existsSync(file))) {
+  console.error(`--mesh-against DIR: no checkout at ${baseDir || '(none given)'} with ${modules.map((f) => f.slice(baseDir.length + 1)).join(', ')}: nothing to compare with`);
+  process.exit(1);
+}
+const [baseLanguage, baseTracer, baseTerrain] = await Promise.all(modules.map((file) => import(pathToFileURL(file).href)));
+
+/** A tree's terrain scene, packed by that tree, and a caster of its kernel. */
+function treeCaster(
+  language: { buildSceneWith: typeof buildSceneWith },
+  pack: (scene: unknown) => unknown,
+  terrain: { terrainMesh: typeof terrainMesh; terrainScene: typeof terrainScene },
+) {
+  const mesh = terrain.terrainMesh(side);
+  const scene = language.buildSceneWith(terrain.terrainScene(), undefined, new Map([['models/terrain.obj', { mesh, problems: [], unlisted: 0 }]])).scene!;
+  return pack(scene);
+}
+const packed = treeCaster({ buildSceneWith }, packScene as (scene: unknown) => unknown, { terrainMesh, terrainScene }) as ReturnType<typeof packScene>;
+const basePacked = treeCaster(baseLanguage, baseTracer.packScene, baseTerrain);
+const { camera, shadow } = frameRays(packed);
+const rays = (camera.length + shadow.length) / CAST_RAY_FIELDS;
+const casters: Record<'new' | 'base', RayCaster> = {
+  new: rayCaster(packed, camera, shadow),
+  base: new baseTracer.KernelRayCaster(basePacked, Math.max(camera.length, shadow.length) / CAST_RAY_FIELDS, 'simd'),
+};
+const same = (a: Float64Array, b: Float64Array) => a.length === b.length && a.every((x, i) => Object.is(x, b[i]));
+const load = [loadavg()[0]];
+const times = { new: { wall: [] as number[], cpu: [] as number[] }, base: { wall: [] as number[], cpu: [] as number[] } };
+console.log(`terrain cast, this tree against ${baseDir}: ${camera.length / CAST_RAY_FIELDS} camera and ${shadow.length / CAST_RAY_FIELDS} shadow rays, simd, one thread, ${rounds} rounds, Node ${process.version}`);
+for (let round = -1; round < rounds; round++) {
+  const order = round % 2 === 0 ? (['new', 'base'] as const) : (['base', 'new'] as const);
+  const casts = order.map((tree) => ({ tree, ...castOnce(casters[tree], camera, shadow) }));
+  if (!same(casts[0].cameraAnswers, casts[1].cameraAnswers) || !same(casts[0].shadowAnswers, casts[1].shadowAnswers)) throw new Error('the two trees answer the same rays differently');
+  // Round −1 warms both up and is not counted.
+  if (round < 0) continue;
+  for (const cast of casts) {
+    times[cast.tree].wall.push(cast.cameraMs + cast.shadowMs);
+    times[cast.tree].cpu.push(cast.cpuMs);
+  }
+  load.push(loadavg()[0]);
+}
+const mrays = (ms: number) => rays / ms / 1000;
+const figures = Object.fromEntries(
+  (['new', 'base'] as const).map((tree) => [tree, { ms: median(times[tree].wall), cpuMs: median(times[tree].cpu), mraysPerSecond: mrays(median(times[tree].wall)), cpuMraysPerSecond: mrays(median(times[tree].cpu)) }]),
+) as Record<'new' | 'base', { ms: number; cpuMs: number; mraysPerSecond: number; cpuMraysPerSecond: number }>;
+const pairedRatios = times.new.wall.map((ms, k) => times.base.wall[k] / ms);
+for (const tree of ['new', 'base'] as const) {
+  const f = figures[tree];
+  console.log(`${tree.padEnd(5)} ${f.ms.toFixed(0)} ms (CPU ${f.cpuMs.toFixed(0)}): ${f.mraysPerSecond.toFixed(2)} Mrays/s (by CPU time ${f.cpuMraysPerSecond.toFixed(2)})`);
+}
+console.log(
+  `new ÷ base speed: ${(figures.new.mraysPerSecond / figures.base.mraysPerSecond).toFixed(3)} (CPU ${(figures.new.cpuMraysPerSecond / figures.base.cpuMraysPerSecond).toFixed(3)}; ` +
+    `median of the rounds' ratios ${median(pairedRatios).toFixed(3)}); load ${Math.min(...load).toFixed(2)}–${Math.max(...load).toFixed(2)}`,
+);
+console.log(JSON.stringify({ bench: 'mesh-against', base: baseDir, rounds, rays, figures, times, pairedRatios, load }));
