@@ -32,8 +32,8 @@ if (!option('--mesh-against') || modules.some((file) => !existsSync(file))) {
 }
 const [baseLanguage, baseTracer, baseTerrain] = await Promise.all(modules.map((file) => import(pathToFileURL(file).href)));
 
-/** A tree's terrain scene, packed by that tree, and a caster of its kernel. */
-function treeCaster(
+/** A tree's terrain scene, packed by that tree. */
+function packTerrain(
   language: { buildSceneWith: typeof buildSceneWith },
   pack: (scene: unknown) => unknown,
   terrain: { terrainMesh: typeof terrainMesh; terrainScene: typeof terrainScene },
@@ -42,8 +42,8 @@ function treeCaster(
   const scene = language.buildSceneWith(terrain.terrainScene(), undefined, new Map([['models/terrain.obj', { mesh, problems: [], unlisted: 0 }]])).scene!;
   return pack(scene);
 }
-const packed = treeCaster({ buildSceneWith }, packScene as (scene: unknown) => unknown, { terrainMesh, terrainScene }) as ReturnType<typeof packScene>;
-const basePacked = treeCaster(baseLanguage, baseTracer.packScene, baseTerrain);
+const packed = packTerrain({ buildSceneWith }, packScene as (scene: unknown) => unknown, { terrainMesh, terrainScene }) as ReturnType<typeof packScene>;
+const basePacked = packTerrain(baseLanguage, baseTracer.packScene, baseTerrain);
 const { camera, shadow } = frameRays(packed);
 const rays = (camera.length + shadow.length) / CAST_RAY_FIELDS;
 const casters: Record<'new' | 'base', RayCaster> = {

@@ -137,8 +137,6 @@ function compareWithEmbree(packed: PackedScene, mesh: TriangleMesh, ours: { ms: 
   const rays = frameRays(packed);
   const camera = new Float32Array(rays.camera);
   const shadow = new Float32Array(rays.shadow);
-  const cameraRays = camera.length / CAST_RAY_FIELDS;
-  const shadowRays = shadow.length / CAST_RAY_FIELDS;
   const cast = castOurs(packed, rays.camera, rays.shadow);
   const scratch = mkdtempSync(join(tmpdir(), 'rt-embree-'));
   const interpreter = python();
