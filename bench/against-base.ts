@@ -1,8 +1,10 @@
 /**
- * `npm run bench -- --against-base DIR [--rounds N] [--scenes a,b]`: this tree's `js` engine (wasm2js's
- * JavaScript of the kernel) against the hand-written JavaScript tracer of an older checkout at DIR
- * (one from before the tracer was deleted, with its `node_modules` installed and its kernel built;
- * its `createTileTracer(packed, 'javascript')`), on one thread, over the corpus scenes.
+ * `npm run bench -- --against-base DIR [--rounds N] [--scenes a,b] [--engine E] [--base-engine E]`: this
+ * tree's `js` engine (wasm2js's JavaScript of the kernel) against the hand-written JavaScript tracer
+ * of an older checkout at DIR (one from before the tracer was deleted, with its `node_modules`
+ * installed and its kernel built; its `createTileTracer(packed, 'javascript')`), on one thread, over
+ * the corpus scenes. `--engine` and `--base-engine` name other engines of the two trees (say `simd`
+ * and `simd`, for a kernel change against the kernel before it).
  *
  * Each tree loads and packs the scene with its own loader (the packed layouts may differ), and
  * renders it whole on this thread (`renderSamples`); the two alternate within each round, first
@@ -17,7 +19,7 @@ import { cpus, loadavg } from 'node:os';
 import { join, resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { loadSceneFile } from '../src/node/load-scene.ts';
-import { renderSamples } from '../src/tracer/index.ts';
+import { renderSamples, type TraceEngine } from '../src/tracer/index.ts';
 import { median } from './median.ts';
 
 const args = process.argv.slice(2);
@@ -25,6 +27,8 @@ const option = (name: string) => (args.includes(name) ? args[args.indexOf(name) 
 const baseDir = resolve(option('--against-base') ?? '');
 const rounds = Number(option('--rounds') ?? 3);
 const only = option('--scenes')?.split(',');
+const ourEngine = (option('--engine') ?? 'js') as TraceEngine;
+const baseEngine = option('--base-engine') ?? 'javascript';
 const corpus = resolve(process.env.RT_CONFORMANCE_DIR ?? resolve(import.meta.dirname, '../../shared/conformance'), 'scenes');
 
 /** What this bench needs of the older tree. */
@@ -52,10 +56,10 @@ const files = readdirSync(corpus)
   .sort();
 const pad = (text: string | number, width: number) => String(text).padStart(width);
 console.log(
-  `js (this tree) against javascript (${baseDir}), ${files.length} corpus scenes, one thread, ${rounds} alternating rounds, ` +
+  `${ourEngine} (this tree) against ${baseEngine} (${baseDir}), ${files.length} corpus scenes, one thread, ${rounds} alternating rounds, ` +
     `${cpus()[0]?.model}, Node ${process.version}, load ${loadavg()[0].toFixed(2)}`,
 );
-console.log(`${'scene'.padEnd(36)}${pad('js ms', 9)}${pad('base ms', 9)}${pad('js/base', 9)}${pad('js cpu', 9)}${pad('base cpu', 9)}${pad('js/base', 9)}`);
+console.log(`${'scene'.padEnd(36)}${pad('this ms', 9)}${pad('base ms', 9)}${pad('this/base', 10)}${pad('this cpu', 9)}${pad('base cpu', 9)}${pad('this/base', 10)}`);
 type Times = { js: number[]; base: number[] };
 const scenes: Record<string, { wall: Times; cpu: Times }> = {};
 for (const file of files) {
@@ -65,8 +69,8 @@ for (const file of files) {
   if (!ours.packed || !theirs.packed) throw new Error(`${file} does not compile in one of the trees`);
   const wall: Times = { js: [], base: [] };
   const cpu: Times = { js: [], base: [] };
-  const renderOurs = () => renderSamples(ours.packed!, 'js').image.samples;
-  const renderBase = () => base.renderSamples(theirs.packed, 'javascript').image.samples;
+  const renderOurs = () => renderSamples(ours.packed!, ourEngine).image.samples;
+  const renderBase = () => base.renderSamples(theirs.packed, baseEngine).image.samples;
   // A warm-up render each, which also holds the two to the same bytes.
   const a = renderOurs();
   const b = renderBase();
@@ -86,7 +90,7 @@ for (const file of files) {
   scenes[file.slice(0, -3)] = { wall, cpu };
   const columns = [wall, cpu].map((times) => {
     const js = median(times.js), old = median(times.base);
-    return `${pad(js.toFixed(0), 9)}${pad(old.toFixed(0), 9)}${pad((js / old).toFixed(2), 9)}`;
+    return `${pad(js.toFixed(0), 9)}${pad(old.toFixed(0), 9)}${pad((js / old).toFixed(2), 10)}`;
   });
   console.log(`${file.slice(0, -3).padEnd(36)}${columns.join('')}`);
 }
@@ -94,8 +98,8 @@ for (const clock of ['wall', 'cpu'] as const) {
   const total = (engine: 'js' | 'base') => Object.values(scenes).reduce((sum, times) => sum + median(times[clock][engine]), 0);
   const ratios = Object.values(scenes).map((times) => median(times[clock].js) / median(times[clock].base));
   console.log(
-    `corpus, sum of medians (${clock === 'wall' ? 'clock' : 'CPU time'}): js ${(total('js') / 1000).toFixed(2)} s, base ${(total('base') / 1000).toFixed(2)} s, ` +
-      `js/base ${(total('js') / total('base')).toFixed(2)}; per-scene ratios from ${Math.min(...ratios).toFixed(2)} to ${Math.max(...ratios).toFixed(2)}, median ${median(ratios).toFixed(2)}`,
+    `corpus, sum of medians (${clock === 'wall' ? 'clock' : 'CPU time'}): this tree ${(total('js') / 1000).toFixed(2)} s, base ${(total('base') / 1000).toFixed(2)} s, ` +
+      `this/base ${(total('js') / total('base')).toFixed(2)}; per-scene ratios from ${Math.min(...ratios).toFixed(2)} to ${Math.max(...ratios).toFixed(2)}, median ${median(ratios).toFixed(2)}`,
   );
 }
 console.log(`load at end ${loadavg()[0].toFixed(2)}`);

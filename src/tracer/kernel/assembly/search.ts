@@ -59,7 +59,7 @@ export function nearestUnboundedOneByOne(): void {
   query.limitT = Infinity;
   query.limitItem = 0;
   nearestUnbounded();
-  if (nodeCount > 0) walk(false, 0);
+  if (nodeCount > 0) walk(false, 0, 0);
   const at = query.limitItem;
   if (at == 0) return false;
   const t = query.limitT;
@@ -112,15 +112,17 @@ export function occluded(light: i32): bool {
       return true;
     }
   }
-  return nodeCount > 0 && walk(true, slot);
+  return nodeCount > 0 && walk(true, slot, cached);
 }
 
 /**
  * Visits the nodes whose box the ray enters before `query.limitT`, testing their items: for the
- * nearest hit, or until the first hit when `anyHit` (remembering the blocker at `blockerSlot`).
+ * nearest hit, or until the first hit when `anyHit` (remembering the blocker at `blockerSlot`),
+ * leaving out item `asked`, which the any-hit query tested first and found not blocking (0 for
+ * none): the same test on the same ray answers the same, and a mesh's is a walk of its own.
  * Returns whether an any-hit query was answered yes.
  */
-function walk(anyHit: bool, blockerSlot: usize): bool {
+function walk(anyHit: bool, blockerSlot: usize, asked: usize): bool {
   const ox = rayOX, oy = rayOY, oz = rayOZ;
   // Reciprocal directions for the slab test; a zero component gives ±Infinity, and a NaN from
   // 0·Infinity compares false below, which leaves that axis out.
@@ -155,7 +157,7 @@ function walk(anyHit: bool, blockerSlot: usize): bool {
       for (let k = 0; k < kind; k++) {
         const at = items + <usize>load<i32>(leaves + (<usize>(next + k) << 2)) * ITEM_BYTES;
         if (anyHit) {
-          if (intersect(at) && !letsShadowsThrough(at)) {
+          if (at != asked && intersect(at) && !letsShadowsThrough(at)) {
             store<usize>(blockerSlot, at);
             return true;
           }
