@@ -75,6 +75,22 @@ let originKZ: f64 = 0;
 let shearX: f64 = 0;
 let shearY: f64 = 0;
 let shearZ: f64 = 0;
+/**
+ * The object-space ray, and the edge functions and determinant of the nearest triangle hit so far:
+ * read only on a rare path (limits, texture holes) or once the walk is over, so globals rather
+ * than locals, which would stay live through the whole walk beside the slab test's vectors and
+ * crowd them out of the registers.
+ */
+let objectOX: f64 = 0;
+let objectOY: f64 = 0;
+let objectOZ: f64 = 0;
+let objectDX: f64 = 0;
+let objectDY: f64 = 0;
+let objectDZ: f64 = 0;
+let bestU: f64 = 0;
+let bestV: f64 = 0;
+let bestW: f64 = 0;
+let bestDet: f64 = 1;
 /** Byte offsets of the permuted axes within a vertex. */
 let byteKX: usize = 0;
 let byteKY: usize = 0;
@@ -126,6 +142,8 @@ export function intersectMesh(at: usize): bool {
   const vx = load<f64>(o, MatrixField.XX << 3) * dx + load<f64>(o, MatrixField.XY << 3) * dy + load<f64>(o, MatrixField.XZ << 3) * dz;
   const vy = load<f64>(o, MatrixField.YX << 3) * dx + load<f64>(o, MatrixField.YY << 3) * dy + load<f64>(o, MatrixField.YZ << 3) * dz;
   const vz = load<f64>(o, MatrixField.ZX << 3) * dx + load<f64>(o, MatrixField.ZY << 3) * dy + load<f64>(o, MatrixField.ZZ << 3) * dz;
+  objectOX = px; objectOY = py; objectOZ = pz;
+  objectDX = vx; objectDY = vy; objectDZ = vz;
   const ax = Math.abs(vx), ay = Math.abs(vy), az = Math.abs(vz);
   const kz: i32 = ax >= ay ? (ax >= az ? 0 : 2) : ay >= az ? 1 : 2;
   let kx: i32 = kz == 2 ? 0 : kz + 1;
@@ -156,7 +174,6 @@ export function intersectMesh(at: usize): bool {
   const holes = f64At(at, ItemField.TextureHasHoles) != 0;
   let bestT = query.limitT;
   let bestTriangle: i32 = -1;
-  let bestU: f64 = 0, bestV: f64 = 0, bestW: f64 = 0, bestDet: f64 = 1;
 
   // The slab tests are f32, four children at once (`MeshNodeField`). They only cull, so they must
   // keep every box the f64 ray truly enters before bestT. Each slab distance is taken from the
@@ -297,7 +314,7 @@ export function intersectMesh(at: usize): bool {
         const t = (u * (sz * aKz) + v * (sz * bKz) + w * (sz * cKz)) / det;
         if (!(t > 0 && (t < bestT || (t == bestT && (bestTriangle < 0 ? tieItem : triangle < bestTriangle))))) continue;
         if (axes != 0) {
-          const x = px + t * vx, y = py + t * vy, z = pz + t * vz;
+          const x = objectOX + t * objectDX, y = objectOY + t * objectDY, z = objectOZ + t * objectDZ;
           if ((axes & 1) != 0 && (x < f64At(at, ItemField.Limits) || x > f64At(at, ItemField.Limits + 1))) continue;
           if ((axes & 2) != 0 && (y < f64At(at, ItemField.Limits + 2) || y > f64At(at, ItemField.Limits + 3))) continue;
           if ((axes & 4) != 0 && (z < f64At(at, ItemField.Limits + 4) || z > f64At(at, ItemField.Limits + 5))) continue;
@@ -307,7 +324,7 @@ export function intersectMesh(at: usize): bool {
           surface.surfaceW0 = u / det;
           surface.surfaceW1 = v / det;
           surface.surfaceW2 = w / det;
-          surface.setSurfacePoint(px + t * vx, py + t * vy, pz + t * vz);
+          surface.setSurfacePoint(objectOX + t * objectDX, objectOY + t * objectDY, objectOZ + t * objectDZ);
           if (textureShowsHole(at, ShapeTag.Mesh)) continue;
         }
         bestT = t;
