@@ -128,7 +128,8 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   const triangles = new Int32Array(count * 3);
   if (count === 0) return { nodes: new ArrayBuffer(0), nodeCount: 0, triangles, bounds };
   const sorted = new Int32Array(count);
-  const codes = sortByMortonCode(boxes, count, bounds, sorted);
+  // `triangles` is filled in leaf order only once the tree is built: till then the sort's scratch.
+  const codes = sortByMortonCode(boxes, count, bounds, sorted, triangles);
   const pad = BOX_PAD * (Number.isFinite(largest) ? largest : 0);
   for (let k = 0; k < 3; k++) {
     bounds[k] -= pad;
@@ -137,170 +138,13 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   const clusterSize = Math.min(CLUSTER_SIZE, Math.ceil(count / TOP_CLUSTERS));
   const { clusterFrom, clusterTo } = cutClusters(codes, count, clusterSize);
   const clusterCount = clusterFrom.length;
-  const clusters = new Int32Array(clusterCount);
-  for (let c = 0; c < clusterCount; c++) clusters[c] = c;
   const clusterBoxes = new Float32Array(clusterCount * 6);
   const halfBoxes = new Float32Array(clusterCount * 12);
   clusterBoxesOf(boxes, sorted, codes, clusterFrom, clusterTo, clusterBoxes, halfBoxes);
-  const b: Build = {
-    sorted, codes, boxes, clusterFrom, clusterTo, clusters, clusterBoxes, halfBoxes,
-    binCounts: new Int32Array(BIN_COUNT),
-    binBoxes: new Float64Array(BIN_COUNT * 6),
-    rightBoxes: new Float64Array(BIN_COUNT * 6),
-    rightCounts: new Int32Array(BIN_COUNT),
-  };
-
-  // A node per three leaves or so; grown if need be.
-  let capacity = Math.max(1, Math.ceil(count / 6));
-  let words = new Int32Array(capacity * NODE_WORDS);
-  let floats = new Float32Array(words.buffer);
-  let nodeCount = 0;
-  // Triangles written into `triangles` (in leaf order) so far.
-  let leafEnd = 0;
-  // Per wide level: its node's parts.
-  const parts = new Float64Array((MAX_MESH_DEPTH + 1) * PARTS * PART);
-  // Per wide level: its node's slots' `Child` and `Count`.
-  const slotChild = new Int32Array((MAX_MESH_DEPTH + 1) * WIDTH);
-  const slotCount = new Int32Array((MAX_MESH_DEPTH + 1) * WIDTH);
-  // Per wide level: a cell node's slots' ranges in code order and boxes (6 each).
-  const cellFrom = new Int32Array((MAX_MESH_DEPTH + 1) * WIDTH);
-  const cellTo = new Int32Array((MAX_MESH_DEPTH + 1) * WIDTH);
-  const cellBoxes = new Float64Array((MAX_MESH_DEPTH + 1) * WIDTH * 6 + 6);
-  // Where a cell node built for a part writes its box, which the part has already.
-  const CELL_SCRATCH = (MAX_MESH_DEPTH + 1) * WIDTH * 6;
-
-  /**
-   * Appends the triangles at positions [from, to) in code order to the leaf order: every leaf's
-   * triangles go through here, as its slot is made, so a leaf is a contiguous range of them.
-   */
-  const appendToLeaves = (from: number, to: number): void => {
-    for (let i = from; i < to; i++) {
-      const t = sorted[i] * 3, at = leafEnd++ * 3;
-      triangles[at] = source[t];
-      triangles[at + 1] = source[t + 1];
-      triangles[at + 2] = source[t + 2];
-    }
-  };
-
-  /** Appends the part at `parts[p]`'s triangles to the leaf order, returning where they start. */
-  const makeLeaf = (p: number): number => {
-    const start = leafEnd;
-    const from = parts[p + P_FROM], to = parts[p + P_TO];
-    if (parts[p + P_KIND] === TRIANGLES) {
-      appendToLeaves(from, to);
-    } else {
-      for (let k = from; k < to; k++) appendToLeaves(clusterFrom[clusters[k]], clusterTo[clusters[k]]);
-    }
-    return start;
-  };
-
-  /** A new node's index. */
-  const newNode = (): number => {
-    if (nodeCount === capacity) {
-      capacity *= 2;
-      const grown = new Int32Array(capacity * NODE_WORDS);
-      grown.set(words);
-      words = grown;
-      floats = new Float32Array(words.buffer);
-    }
-    return nodeCount++;
-  };
-
-  /**
-   * Builds the node of the triangles at positions [from, to) in code order (one cluster's, or part
-   * of one, more than a leaf holds), made at binary depth `depth`, returning its index. Its range
-   * is halved at the code split and each half that is more than a leaf halved again: the sorted
-   * codes give those splits with no pass, so a triangle is read once per wide level, for its
-   * slot's box.
-   */
-  const buildCell = (from: number, to: number, level: number, depth: number, boxAt: number): number => {
-    const node = newNode();
-    const at = level * WIDTH;
-    let slots = 0;
-    const middle = codeSplit(codes, from, to);
-    if (middle - from > LEAF_SIZE) {
-      const quarter = codeSplit(codes, from, middle);
-      cellFrom[at] = from; cellTo[at] = quarter;
-      cellFrom[at + 1] = quarter; cellTo[at + 1] = middle;
-      slots = 2;
-    } else {
-      cellFrom[at] = from; cellTo[at] = middle;
-      slots = 1;
-    }
-    if (to - middle > LEAF_SIZE) {
-      const quarter = codeSplit(codes, middle, to);
-      cellFrom[at + slots] = middle; cellTo[at + slots] = quarter;
-      cellFrom[at + slots + 1] = quarter; cellTo[at + slots + 1] = to;
-      slots += 2;
-    } else {
-      cellFrom[at + slots] = middle; cellTo[at + slots] = to;
-      slots++;
-    }
-    for (let k = 0; k < slots; k++) {
-      const start = cellFrom[at + k], end = cellTo[at + k];
-      if (end - start <= LEAF_SIZE || depth + 2 >= DEPTH_LIMIT) {
-        scanBox(boxes, sorted, start, end, cellBoxes, (at + k) * 6);
-        slotChild[at + k] = leafEnd;
-        slotCount[at + k] = end - start;
-        appendToLeaves(start, end);
-      } else {
-        slotChild[at + k] = buildCell(start, end, level + 1, depth + 2, (at + k) * 6);
-        slotCount[at + k] = INNER;
-      }
-    }
-    writeNode(words, floats, node, cellBoxes, at * 6, 6, slots, slotChild, slotCount, at);
-    unionBoxes(cellBoxes, at * 6, slots, boxAt);
-    return node;
-  };
-
-  /** Builds the node whose range is the part at `parts[at]` (already decided), returning its index. */
-  const build = (at: number, level: number): number => {
-    const node = newNode();
-    const base = level * PARTS * PART;
-    parts.copyWithin(base, at, at + PART);
-    let slots = 1;
-    // Split the part of the largest area that still splits, until the node's slots are full.
-    while (slots < WIDTH) {
-      let widest = -1;
-      let widestArea = -1;
-      for (let k = 0; k < slots; k++) {
-        const p = base + k * PART;
-        if (parts[p + P_SPLIT] === NO_SPLIT) continue;
-        const area = boxHalfArea(parts, p + P_BOX);
-        if (area > widestArea) {
-          widestArea = area;
-          widest = k;
-        }
-      }
-      if (widest < 0) break;
-      const p = base + widest * PART;
-      const spare = base + WIDTH * PART;
-      const second = base + slots * PART;
-      splitPart(parts, p, spare, second, b);
-      parts.copyWithin(p, spare, spare + PART);
-      decide(parts, p, b);
-      decide(parts, second, b);
-      slots++;
-    }
-    const slotAt = level * WIDTH;
-    for (let k = 0; k < slots; k++) {
-      const p = base + k * PART;
-      if (parts[p + P_SPLIT] === NO_SPLIT) {
-        slotChild[slotAt + k] = makeLeaf(p);
-        slotCount[slotAt + k] = parts[p + P_TRIANGLES];
-      } else {
-        slotChild[slotAt + k] = parts[p + P_KIND] === TRIANGLES
-          ? buildCell(parts[p + P_FROM], parts[p + P_TO], level + 1, parts[p + P_DEPTH], CELL_SCRATCH)
-          : build(p, level + 1);
-        slotCount[slotAt + k] = INNER;
-      }
-    }
-    writeNode(words, floats, node, parts, base + P_BOX, PART, slots, slotChild, slotCount, slotAt);
-    return node;
-  };
-
+  const w = new TreeBuild(source, triangles, sorted, codes, boxes, clusterFrom, clusterTo, clusterBoxes, halfBoxes, Math.max(1, Math.ceil(count / 6)));
   // The root's part: every cluster.
-  const root = (MAX_MESH_DEPTH + 1) * PARTS * PART - PART * PARTS;
+  const parts = w.parts;
+  const root = ROOT_PART;
   scanBoxes(clusterBoxes, 0, clusterCount, parts, root);
   parts[root + P_KIND] = CLUSTERS;
   parts[root + P_FROM] = 0;
@@ -308,9 +152,198 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   parts[root + P_TRIANGLES] = count;
   parts[root + P_DEPTH] = 0;
   // Too few to split, the root holds one leaf.
-  decide(parts, root, b);
-  build(root, 0);
-  return { nodes: words.buffer.slice(0, nodeCount * MESH_NODE_BYTES), nodeCount, triangles, bounds };
+  decide(parts, root, w);
+  buildWide(w, root, 0);
+  return { nodes: w.words.buffer.slice(0, w.nodeCount * MESH_NODE_BYTES), nodeCount: w.nodeCount, triangles, bounds };
+}
+
+/** Levels of the per-level scratch: one per wide level, and the root's. */
+const LEVELS = MAX_MESH_DEPTH + 1;
+/** Where the root's part lies in `TreeBuild.parts` (the last level's, which no node reaches). */
+const ROOT_PART = LEVELS * PARTS * PART - PART * PARTS;
+/** Where a cell node built for a part writes its box, which the part has already. */
+const CELL_SCRATCH = LEVELS * WIDTH * 6;
+
+/**
+ * One build's state as its nodes are written: the arrays the splits read (`Build`), the nodes and
+ * leaf-ordered triangles written so far, and per-level scratch. One object whose functions are
+ * the module's, not closures made per build, so that their compiled code serves every build.
+ */
+class TreeBuild implements Build {
+  readonly clusters: Int32Array;
+  readonly binCounts = new Int32Array(BIN_COUNT);
+  readonly binBoxes = new Float64Array(BIN_COUNT * 6);
+  readonly rightBoxes = new Float64Array(BIN_COUNT * 6);
+  readonly rightCounts = new Int32Array(BIN_COUNT);
+  /** The nodes so far (`nodeCount` of `capacity`), as words and as floats; grown if need be. */
+  words: Int32Array<ArrayBuffer>;
+  floats: Float32Array;
+  capacity: number;
+  nodeCount = 0;
+  /** Triangles written into `triangles` (in leaf order) so far. */
+  leafEnd = 0;
+  /** Per wide level: its node's parts. */
+  readonly parts = new Float64Array(LEVELS * PARTS * PART);
+  /** Per wide level: its node's slots' `Child` and `Count`. */
+  readonly slotChild = new Int32Array(LEVELS * WIDTH);
+  readonly slotCount = new Int32Array(LEVELS * WIDTH);
+  /** Per wide level: a cell node's slots' ranges in code order and boxes (6 each), and `CELL_SCRATCH`'s box. */
+  readonly cellFrom = new Int32Array(LEVELS * WIDTH);
+  readonly cellTo = new Int32Array(LEVELS * WIDTH);
+  readonly cellBoxes = new Float64Array(LEVELS * WIDTH * 6 + 6);
+
+  constructor(
+    readonly source: Uint32Array, readonly triangles: Int32Array, readonly sorted: Int32Array, readonly codes: Uint32Array,
+    readonly boxes: Float32Array, readonly clusterFrom: Int32Array, readonly clusterTo: Int32Array,
+    readonly clusterBoxes: Float32Array, readonly halfBoxes: Float32Array, capacity: number,
+  ) {
+    const clusters = new Int32Array(clusterFrom.length);
+    for (let c = 0; c < clusters.length; c++) clusters[c] = c;
+    this.clusters = clusters;
+    // A node per three leaves or so (`capacity`).
+    this.capacity = capacity;
+    this.words = new Int32Array(capacity * NODE_WORDS);
+    this.floats = new Float32Array(this.words.buffer);
+  }
+}
+
+/**
+ * Appends the triangles at positions [from, to) in code order to the leaf order: every leaf's
+ * triangles go through here, as its slot is made, so a leaf is a contiguous range of them.
+ */
+function appendToLeaves(w: TreeBuild, from: number, to: number): void {
+  const { sorted, source, triangles } = w;
+  let at = w.leafEnd * 3;
+  for (let i = from; i < to; i++) {
+    const t = sorted[i] * 3;
+    triangles[at] = source[t];
+    triangles[at + 1] = source[t + 1];
+    triangles[at + 2] = source[t + 2];
+    at += 3;
+  }
+  w.leafEnd += to - from;
+}
+
+/** Appends the part at `parts[p]`'s triangles to the leaf order, returning where they start. */
+function makeLeaf(w: TreeBuild, p: number): number {
+  const start = w.leafEnd;
+  const parts = w.parts;
+  const from = parts[p + P_FROM] | 0, to = parts[p + P_TO] | 0;
+  if (parts[p + P_KIND] === TRIANGLES) {
+    appendToLeaves(w, from, to);
+  } else {
+    const { clusters, clusterFrom, clusterTo } = w;
+    for (let k = from; k < to; k++) appendToLeaves(w, clusterFrom[clusters[k]], clusterTo[clusters[k]]);
+  }
+  return start;
+}
+
+/** A new node's index. */
+function newNode(w: TreeBuild): number {
+  if (w.nodeCount === w.capacity) {
+    w.capacity *= 2;
+    const grown = new Int32Array(w.capacity * NODE_WORDS);
+    grown.set(w.words);
+    w.words = grown;
+    w.floats = new Float32Array(grown.buffer);
+  }
+  return w.nodeCount++;
+}
+
+/**
+ * Builds the node of the triangles at positions [from, to) in code order (one cluster's, or part
+ * of one, more than a leaf holds), made at binary depth `depth`, returning its index. Its range
+ * is halved at the code split and each half that is more than a leaf halved again: the sorted
+ * codes give those splits with no pass, so a triangle is read once per wide level, for its
+ * slot's box.
+ */
+function buildCell(w: TreeBuild, from: number, to: number, level: number, depth: number, boxAt: number): number {
+  const node = newNode(w);
+  const { codes, cellFrom, cellTo, cellBoxes, slotChild, slotCount } = w;
+  const at = level * WIDTH;
+  let slots = 0;
+  const middle = codeSplit(codes, from, to);
+  if (middle - from > LEAF_SIZE) {
+    const quarter = codeSplit(codes, from, middle);
+    cellFrom[at] = from; cellTo[at] = quarter;
+    cellFrom[at + 1] = quarter; cellTo[at + 1] = middle;
+    slots = 2;
+  } else {
+    cellFrom[at] = from; cellTo[at] = middle;
+    slots = 1;
+  }
+  if (to - middle > LEAF_SIZE) {
+    const quarter = codeSplit(codes, middle, to);
+    cellFrom[at + slots] = middle; cellTo[at + slots] = quarter;
+    cellFrom[at + slots + 1] = quarter; cellTo[at + slots + 1] = to;
+    slots += 2;
+  } else {
+    cellFrom[at + slots] = middle; cellTo[at + slots] = to;
+    slots++;
+  }
+  for (let k = 0; k < slots; k++) {
+    const start = cellFrom[at + k], end = cellTo[at + k];
+    if (end - start <= LEAF_SIZE || depth + 2 >= DEPTH_LIMIT) {
+      scanBox(w.boxes, w.sorted, start, end, cellBoxes, (at + k) * 6);
+      slotChild[at + k] = w.leafEnd;
+      slotCount[at + k] = end - start;
+      appendToLeaves(w, start, end);
+    } else {
+      slotChild[at + k] = buildCell(w, start, end, level + 1, depth + 2, (at + k) * 6);
+      slotCount[at + k] = INNER;
+    }
+  }
+  writeNode(w.words, w.floats, node, cellBoxes, at * 6, 6, slots, slotChild, slotCount, at);
+  unionBoxes(cellBoxes, at * 6, slots, boxAt);
+  return node;
+}
+
+/** Builds the node whose range is the part at `parts[at]` (already decided), returning its index. */
+function buildWide(w: TreeBuild, at: number, level: number): number {
+  const node = newNode(w);
+  const parts = w.parts;
+  const base = level * PARTS * PART;
+  parts.copyWithin(base, at, at + PART);
+  let slots = 1;
+  // Split the part of the largest area that still splits, until the node's slots are full.
+  while (slots < WIDTH) {
+    let widest = -1;
+    let widestArea = -1;
+    for (let k = 0; k < slots; k++) {
+      const p = base + k * PART;
+      if (parts[p + P_SPLIT] === NO_SPLIT) continue;
+      const area = boxHalfArea(parts, p + P_BOX);
+      if (area > widestArea) {
+        widestArea = area;
+        widest = k;
+      }
+    }
+    if (widest < 0) break;
+    const p = base + widest * PART;
+    const spare = base + WIDTH * PART;
+    const second = base + slots * PART;
+    splitPart(parts, p, spare, second, w);
+    parts.copyWithin(p, spare, spare + PART);
+    decide(parts, p, w);
+    decide(parts, second, w);
+    slots++;
+  }
+  const { slotChild, slotCount } = w;
+  const slotAt = level * WIDTH;
+  for (let k = 0; k < slots; k++) {
+    const p = base + k * PART;
+    if (parts[p + P_SPLIT] === NO_SPLIT) {
+      slotChild[slotAt + k] = makeLeaf(w, p);
+      slotCount[slotAt + k] = parts[p + P_TRIANGLES];
+    } else {
+      slotChild[slotAt + k] = parts[p + P_KIND] === TRIANGLES
+        ? buildCell(w, parts[p + P_FROM] | 0, parts[p + P_TO] | 0, level + 1, parts[p + P_DEPTH] | 0, CELL_SCRATCH)
+        : buildWide(w, p, level + 1);
+      slotCount[slotAt + k] = INNER;
+    }
+  }
+  writeNode(w.words, w.floats, node, parts, base + P_BOX, PART, slots, slotChild, slotCount, slotAt);
+  return node;
 }
 
 /**

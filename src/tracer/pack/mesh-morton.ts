@@ -63,7 +63,7 @@ export function triangleBoxes(positions: Float64Array, source: Uint32Array, coun
  * writes the triangles sorted by code (stably, by a least-significant-digit radix sort, every
  * digit's histogram taken with the codes) into `sorted`; returns the sorted codes.
  */
-export function sortByMortonCode(boxes: Float32Array, count: number, bounds: Float64Array, sorted: Int32Array): Uint32Array {
+export function sortByMortonCode(boxes: Float32Array, count: number, bounds: Float64Array, sorted: Int32Array, pairs: Int32Array): Uint32Array {
   const cells = 1 << MORTON_BITS;
   const side = Math.max(bounds[3] - bounds[0], bounds[4] - bounds[1], bounds[5] - bounds[2]);
   // Cells per unit of a doubled centre; 0 when the boxes do not spread (or not finitely).
@@ -85,7 +85,6 @@ export function sortByMortonCode(boxes: Float32Array, count: number, bounds: Flo
   toStarts(starts, 0, digits);
   toStarts(starts, digits, 2 * digits);
   // By the low digit, into pairs of code and triangle, so that a placement writes one place.
-  const pairs = new Uint32Array(2 * count);
   for (let i = 0; i < count; i++) {
     const code = codes[i];
     const at = starts[code & mask]++ * 2;
