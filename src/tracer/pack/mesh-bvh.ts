@@ -29,8 +29,10 @@
  * Everything lives in typed arrays (an f32 box per triangle and per cluster), so a million
  * triangles build without an object per triangle. Those boxes make the nodes' boxes too, stepped
  * outward (`stepDown`). The triangles' boxes stay in the mesh's order, read through the code
- * order (memory traffic, not arithmetic, is most of a large mesh's build); only a cluster's box
- * and index move while the top is partitioned.
+ * order (the terrain's tree builds no faster from a mesh already in code order, so copying them
+ * into it would only add a pass); only a cluster's box and index move while the top is
+ * partitioned. The build's state is one `TreeBuild` object that module functions work on, not
+ * closures made per build, whose compiled code each new build's closures would throw away.
  *
  * The nodes are depth first, each after its parent. The triangles are written in leaf order as
  * the leaves are made (`writeNode`): a leaf is the contiguous range `[Child, Child + Count)` of the
