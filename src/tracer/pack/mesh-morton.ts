@@ -61,7 +61,9 @@ export function triangleBoxes(positions: Float64Array, source: Uint32Array, coun
  * they stay together), in the cube on the low corner of `bounds` (the triangles' unpadded box)
  * whose side is its largest (a flat mesh's codes so halve it across its breadth first), and
  * writes the triangles sorted by code (stably, by a least-significant-digit radix sort, every
- * digit's histogram taken with the codes) into `sorted`; returns the sorted codes.
+ * digit's histogram taken with the codes) into `sorted`; returns the sorted codes. `pairs` (at
+ * least 2 numbers a triangle, free while the sort runs) holds the first pass's code-and-triangle
+ * pairs.
  */
 export function sortByMortonCode(boxes: Float32Array, count: number, bounds: Float64Array, sorted: Int32Array, pairs: Int32Array): Uint32Array {
   const cells = 1 << MORTON_BITS;
