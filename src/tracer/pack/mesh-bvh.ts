@@ -43,7 +43,7 @@
  */
 
 import type { TriangleMesh } from '../../scene-lang/index.ts';
-import { clusterBoxesOf, codeSplit, cutClusters, scanBox, sortByMortonCode, triangleBoxes } from './mesh-morton.ts';
+import { clusterBoxesOf, codeSplit, cutClusters, sortByMortonCode, triangleBoxes } from './mesh-morton.ts';
 import {
   BIN_COUNT, CLUSTERS, MESH_LEAF_SIZE, NO_SPLIT, PART, PARTS, P_BOX, P_DEPTH, P_FROM, P_KIND, P_SPLIT, P_TO, P_TRIANGLES, SPLIT_DEPTH_LIMIT, TRIANGLES,
   decide, scanBoxes, splitPart, boxHalfArea, type Build,
@@ -226,6 +226,35 @@ function appendToLeaves(w: TreeBuild, from: number, to: number): void {
   w.leafEnd += to - from;
 }
 
+/**
+ * Appends a cell's leaf, the triangles at positions [from, to) in code order, to the leaf order
+ * (as `appendToLeaves` does) and writes their box (as `scanBox` would) into `cellBoxes[at..]`:
+ * one pass over a leaf's triangles for both, the build's most frequent loop.
+ */
+function appendCellLeaf(w: TreeBuild, from: number, to: number, at: number): void {
+  const { sorted, source, triangles, boxes } = w;
+  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
+  let written = w.leafEnd * 3;
+  for (let i = from; i < to; i++) {
+    const t = sorted[i];
+    const o = t * 6, c = t * 3;
+    const minX = boxes[o], minY = boxes[o + 1], minZ = boxes[o + 2], maxX = boxes[o + 3], maxY = boxes[o + 4], maxZ = boxes[o + 5];
+    if (minX < x0) x0 = minX;
+    if (minY < y0) y0 = minY;
+    if (minZ < z0) z0 = minZ;
+    if (maxX > x1) x1 = maxX;
+    if (maxY > y1) y1 = maxY;
+    if (maxZ > z1) z1 = maxZ;
+    triangles[written] = source[c];
+    triangles[written + 1] = source[c + 1];
+    triangles[written + 2] = source[c + 2];
+    written += 3;
+  }
+  w.leafEnd += to - from;
+  const out = w.cellBoxes;
+  out[at] = x0; out[at + 1] = y0; out[at + 2] = z0; out[at + 3] = x1; out[at + 4] = y1; out[at + 5] = z1;
+}
+
 /** Appends the part at `parts[p]`'s triangles to the leaf order, returning where they start. */
 function makeLeaf(w: TreeBuild, p: number): number {
   const start = w.leafEnd;
@@ -286,10 +315,9 @@ function buildCell(w: TreeBuild, from: number, to: number, level: number, depth:
   for (let k = 0; k < slots; k++) {
     const start = cellFrom[at + k], end = cellTo[at + k];
     if (end - start <= LEAF_SIZE || depth + 2 >= DEPTH_LIMIT) {
-      scanBox(w.boxes, w.sorted, start, end, cellBoxes, (at + k) * 6);
       slotChild[at + k] = w.leafEnd;
       slotCount[at + k] = end - start;
-      appendToLeaves(w, start, end);
+      appendCellLeaf(w, start, end, (at + k) * 6);
     } else {
       slotChild[at + k] = buildCell(w, start, end, level + 1, depth + 2, (at + k) * 6);
       slotCount[at + k] = INNER;
