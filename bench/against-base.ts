@@ -21,6 +21,7 @@ import { pathToFileURL } from 'node:url';
 import { loadSceneFile } from '../src/node/load-scene.ts';
 import { renderSamples, type TraceEngine } from '../src/tracer/index.ts';
 import { median } from './median.ts';
+import { roundOrder, timed } from './timing.ts';
 
 const args = process.argv.slice(2);
 const option = (name: string) => (args.includes(name) ? args[args.indexOf(name) + 1] : undefined);
@@ -76,15 +77,10 @@ for (const file of files) {
   const b = renderBase();
   if (a.length !== b.length || a.some((byte, i) => byte !== b[i])) throw new Error(`${file}: the two trees render different bytes`);
   for (let round = 0; round < rounds; round++) {
-    const order = round % 2 === 0 ? (['js', 'base'] as const) : (['base', 'js'] as const);
-    for (const engine of order) {
-      const started = performance.now();
-      const cpuBefore = process.cpuUsage();
-      if (engine === 'js') renderOurs();
-      else renderBase();
-      const cpuUsed = process.cpuUsage(cpuBefore);
-      wall[engine].push(performance.now() - started);
-      cpu[engine].push((cpuUsed.user + cpuUsed.system) / 1000);
+    for (const engine of roundOrder(round, ['js', 'base'] as const)) {
+      const render = timed(engine === 'js' ? renderOurs : renderBase);
+      wall[engine].push(render.wallMs);
+      cpu[engine].push(render.cpuMs);
     }
   }
   scenes[file.slice(0, -3)] = { wall, cpu };

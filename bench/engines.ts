@@ -15,6 +15,8 @@ import { loadSceneFile } from '../src/node/load-scene.ts';
 import { createNodePool } from '../src/node/node-pool.ts';
 import { renderOnPool } from '../src/node/render-file.ts';
 import type { TraceEngine } from '../src/tracer/index.ts';
+import { median } from './median.ts';
+import { roundOrder } from './timing.ts';
 
 const args = process.argv.slice(2);
 const option = (name: string) => (args.includes(name) ? args[args.indexOf(name) + 1] : undefined);
@@ -26,7 +28,6 @@ const files = readdirSync(corpus).filter((f) => f.endsWith('.rt')).sort();
 
 const pools = new Map(engines.map((engine) => [engine, createNodePool(workers, { engine })]));
 const times = new Map(engines.map((engine) => [engine, new Map<string, number[]>()]));
-const median = (values: number[]) => [...values].sort((a, b) => a - b)[Math.floor(values.length / 2)];
 
 console.log(`engines ${engines.join(', ')} on ${files.length} corpus scenes, ${rounds} paired rounds, ${workers} workers, ${cpus()[0]?.model}, load ${loadavg()[0].toFixed(2)}`);
 try {
@@ -36,8 +37,7 @@ try {
     // A warm-up render per engine: its workers compile the kernel and optimise their hot code.
     for (const engine of engines) await renderOnPool(pools.get(engine)!, packed);
     for (let round = 0; round < rounds; round++) {
-      const order = round % 2 === 0 ? engines : [...engines].reverse();
-      for (const engine of order) {
+      for (const engine of roundOrder(round, engines)) {
         const { msTotal } = await renderOnPool(pools.get(engine)!, packed);
         const perScene = times.get(engine)!;
         perScene.set(file, [...(perScene.get(file) ?? []), msTotal]);

@@ -16,6 +16,7 @@ import { pathToFileURL } from 'node:url';
 import type { TriangleMesh } from '../src/scene-lang/index.ts';
 import { buildMeshHierarchy, type MeshHierarchy } from '../src/tracer/pack/mesh-bvh.ts';
 import { median } from './median.ts';
+import { roundOrder, timed } from './timing.ts';
 import { terrainMesh } from './terrain.ts';
 
 const args = process.argv.slice(2);
@@ -50,14 +51,10 @@ if (digests.this !== digests.base) {
 const times: Record<Tree, { wall: number[]; cpu: number[] }> = { this: { wall: [], cpu: [] }, base: { wall: [], cpu: [] } };
 const loadBefore = loadavg()[0];
 for (let round = 0; round < rounds; round++) {
-  const order: Tree[] = round % 2 === 0 ? ['base', 'this'] : ['this', 'base'];
-  for (const tree of order) {
-    const cpu = process.cpuUsage();
-    const started = performance.now();
-    builds[tree](mesh);
-    times[tree].wall.push(performance.now() - started);
-    const used = process.cpuUsage(cpu);
-    times[tree].cpu.push((used.user + used.system) / 1000);
+  for (const tree of roundOrder<Tree>(round, ['base', 'this'])) {
+    const build = timed(() => builds[tree](mesh));
+    times[tree].wall.push(build.wallMs);
+    times[tree].cpu.push(build.cpuMs);
   }
 }
 const summary = (tree: Tree) => ({ wallMs: median(times[tree].wall), cpuMs: median(times[tree].cpu), bestMs: Math.min(...times[tree].wall) });

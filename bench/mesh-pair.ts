@@ -17,6 +17,7 @@ import { buildSceneWith } from '../src/scene-lang/index.ts';
 import { packScene } from '../src/tracer/index.ts';
 import { CAST_RAY_FIELDS } from '../src/tracer/layout.ts';
 import { median } from './median.ts';
+import { roundOrder } from './timing.ts';
 import { castOnce, frameRays, rayCaster, type RayCaster } from './mesh-rays.ts';
 import { terrainMesh, terrainScene } from './terrain.ts';
 
@@ -55,8 +56,7 @@ const load = [loadavg()[0]];
 const times = { new: { wall: [] as number[], cpu: [] as number[] }, base: { wall: [] as number[], cpu: [] as number[] } };
 console.log(`terrain cast, this tree against ${baseDir}: ${camera.length / CAST_RAY_FIELDS} camera and ${shadow.length / CAST_RAY_FIELDS} shadow rays, simd, one thread, ${rounds} rounds, Node ${process.version}`);
 for (let round = -1; round < rounds; round++) {
-  const order = round % 2 === 0 ? (['new', 'base'] as const) : (['base', 'new'] as const);
-  const casts = order.map((tree) => ({ tree, ...castOnce(casters[tree], camera, shadow) }));
+  const casts = roundOrder(round, ['new', 'base'] as const).map((tree) => ({ tree, ...castOnce(casters[tree], camera, shadow) }));
   if (!same(casts[0].cameraAnswers, casts[1].cameraAnswers) || !same(casts[0].shadowAnswers, casts[1].shadowAnswers)) throw new Error('the two trees answer the same rays differently');
   // Round −1 warms both up and is not counted.
   if (round < 0) continue;

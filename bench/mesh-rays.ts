@@ -6,6 +6,7 @@
 import { KernelProbe, KernelRayCaster, sampleBufferSize, type PackedScene } from '../src/tracer/index.ts';
 import { CAST_RAY_FIELDS, Header, LIGHT_STRIDE, LightField, SURFACE_OFFSET } from '../src/tracer/layout.ts';
 import { sceneViews } from '../src/tracer/pack/packed-scene.ts';
+import { timed } from './timing.ts';
 
 /**
  * The frame's camera rays (one per buffer sample) and shadow rays (one per hit and light, as
@@ -49,20 +50,16 @@ export interface RayCaster {
 
 /** One cast of the camera rays (nearest hit) then the shadow rays (any hit): wall and CPU ms, and the answers. */
 export function castOnce(caster: RayCaster, camera: Float64Array, shadow: Float64Array) {
-  const timed = (rays: Float64Array, isShadow: boolean) => {
+  const castAll = (rays: Float64Array, isShadow: boolean) => {
     const count = caster.load(rays);
-    const cpu = process.cpuUsage();
-    const started = performance.now();
-    caster.cast(count, isShadow);
-    const ms = performance.now() - started;
-    const used = process.cpuUsage(cpu);
-    return { ms, cpuMs: (used.user + used.system) / 1000, answers: caster.answers(count) };
+    const cast = timed(() => caster.cast(count, isShadow));
+    return { ...cast, answers: caster.answers(count) };
   };
-  const cameraCast = timed(camera, false);
-  const shadowCast = timed(shadow, true);
+  const cameraCast = castAll(camera, false);
+  const shadowCast = castAll(shadow, true);
   return {
-    cameraMs: cameraCast.ms,
-    shadowMs: shadowCast.ms,
+    cameraMs: cameraCast.wallMs,
+    shadowMs: shadowCast.wallMs,
     cpuMs: cameraCast.cpuMs + shadowCast.cpuMs,
     cameraAnswers: cameraCast.answers,
     shadowAnswers: shadowCast.answers,

@@ -31,6 +31,7 @@ import { CAST_RAY_FIELDS, Header } from '../src/tracer/layout.ts';
 import { buildMeshHierarchy, meshHierarchy } from '../src/tracer/pack/mesh-bvh.ts';
 import { sceneViews } from '../src/tracer/pack/packed-scene.ts';
 import { median } from './median.ts';
+import { timed } from './timing.ts';
 import { castOnce, frameRays, rayCaster } from './mesh-rays.ts';
 import { terrainMesh, terrainScene } from './terrain.ts';
 
@@ -46,12 +47,9 @@ function traceFrame(packed: PackedScene, engine: TraceEngine) {
   const largest = Math.max(...tiles.map(sampleCount));
   const bytes = new Uint8Array(largest * SAMPLE_BYTES);
   const ids = new Int32Array(largest);
-  const cpu = process.cpuUsage();
-  const started = performance.now();
-  for (const tile of tiles) tracer.traceTile(tile, bytes.subarray(0, sampleCount(tile) * SAMPLE_BYTES), ids.subarray(0, sampleCount(tile)));
-  const ms = performance.now() - started;
-  const used = process.cpuUsage(cpu);
-  const cpuMs = (used.user + used.system) / 1000;
+  const { wallMs: ms, cpuMs } = timed(() => {
+    for (const tile of tiles) tracer.traceTile(tile, bytes.subarray(0, sampleCount(tile) * SAMPLE_BYTES), ids.subarray(0, sampleCount(tile)));
+  });
   const rays = tracer.rayCounts();
   const total = rays.camera + rays.shadow + rays.reflected + rays.transmitted;
   return { ms, cpuMs, rays: total, mraysPerSecond: total / ms / 1000 };
@@ -63,12 +61,9 @@ const buildMs: number[] = [];
 // The process's CPU time too: on a machine shared with other work, wall time counts the waits.
 const buildCpuMs: number[] = [];
 for (let run = 0; run < runs; run++) {
-  const cpu = process.cpuUsage();
-  const started = performance.now();
-  buildMeshHierarchy(mesh);
-  buildMs.push(performance.now() - started);
-  const used = process.cpuUsage(cpu);
-  buildCpuMs.push((used.user + used.system) / 1000);
+  const build = timed(() => buildMeshHierarchy(mesh));
+  buildMs.push(build.wallMs);
+  buildCpuMs.push(build.cpuMs);
 }
 meshHierarchy(mesh);
 // The scene `npm run bench:browser` opens, with the generated mesh handed over as a host's loader would.

@@ -10,6 +10,7 @@
 import { readFileSync, statSync } from 'node:fs';
 import { parseObj, readObjFile } from '../src/meshes/obj.ts';
 import { median } from './median.ts';
+import { timed } from './timing.ts';
 import { terrainObj } from './terrain.ts';
 
 const args = process.argv.slice(2);
@@ -31,13 +32,10 @@ for (const { name, file } of variants) {
   const parse: number[] = [];
   let triangles = 0;
   for (let run = 0; run < RUNS; run++) {
-    const cpu = process.cpuUsage();
-    let started = performance.now();
-    const loaded = readObjFile(bytes);
-    load.push(performance.now() - started);
-    const used = process.cpuUsage(cpu);
-    loadCpu.push((used.user + used.system) / 1000);
-    started = performance.now();
+    const { value: loaded, wallMs, cpuMs } = timed(() => readObjFile(bytes));
+    load.push(wallMs);
+    loadCpu.push(cpuMs);
+    const started = performance.now();
     parseObj(text);
     parse.push(performance.now() - started);
     triangles = loaded.mesh!.triangles.length / 3;

@@ -11,6 +11,7 @@ import { PATH_SUM_FIELDS } from '../src/tracer/layout.ts';
 import { TRACE_ENGINES, createTileTracer, sampleBufferSize, type TraceEngine } from '../src/tracer/index.ts';
 import { CORNELL_ITEMS, EVERY_PIXEL_PASS, cornellBox, pathScene } from '../tests/support/path-scenes.ts';
 import { median } from './median.ts';
+import { timed } from './timing.ts';
 
 const quick = process.argv.includes('--quick');
 const SIDE = 256;
@@ -25,16 +26,15 @@ function samplesPerSecond(engine: TraceEngine) {
   const ids = new Int32Array(64 * 64);
   let next = 0;
   const round = () => {
-    const start = performance.now();
-    const cpuStart = process.cpuUsage();
-    for (let s = 0; s < SAMPLES_PER_ROUND; s++, next++) {
-      for (let y0 = 0; y0 < height; y0 += 64) {
-        for (let x0 = 0; x0 < width; x0 += 64) tracer.tracePathTile({ pass: EVERY_PIXEL_PASS, x0, y0, x1: Math.min(x0 + 64, width), y1: Math.min(y0 + 64, height) }, next, next + 1, sums, ids);
+    const { wallMs, cpuMs } = timed(() => {
+      for (let s = 0; s < SAMPLES_PER_ROUND; s++, next++) {
+        for (let y0 = 0; y0 < height; y0 += 64) {
+          for (let x0 = 0; x0 < width; x0 += 64) tracer.tracePathTile({ pass: EVERY_PIXEL_PASS, x0, y0, x1: Math.min(x0 + 64, width), y1: Math.min(y0 + 64, height) }, next, next + 1, sums, ids);
+        }
       }
-    }
-    const cpu = process.cpuUsage(cpuStart);
+    });
     const samples = width * height * SAMPLES_PER_ROUND;
-    return { wall: samples / ((performance.now() - start) / 1000), cpu: samples / ((cpu.user + cpu.system) / 1e6) };
+    return { wall: samples / (wallMs / 1000), cpu: samples / (cpuMs / 1000) };
   };
   round();
   const rates = Array.from({ length: ROUNDS }, round);

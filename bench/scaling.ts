@@ -13,6 +13,7 @@ import { cpus, loadavg } from 'node:os';
 import { join, resolve } from 'node:path';
 import { promisify } from 'node:util';
 import { median } from './median.ts';
+import { roundOrder } from './timing.ts';
 
 const run = promisify(execFile);
 const root = resolve(import.meta.dirname, '..');
@@ -46,8 +47,7 @@ for (let round = 0; round < ROUNDS; round++) {
   loads.push(loadavg()[0]);
   for (const f of scenes) {
     // Alternate which count goes first, so neither always follows the other.
-    const order = round % 2 === 0 ? WORKER_COUNTS : [...WORKER_COUNTS].reverse();
-    for (const workers of order) runs.get(f)![workers].push(await measure(join(corpus, 'scenes', f), workers));
+    for (const workers of roundOrder(round, WORKER_COUNTS)) runs.get(f)![workers].push(await measure(join(corpus, 'scenes', f), workers));
   }
 }
 
