@@ -231,6 +231,12 @@ export class ParsedBlock implements Block {
     return columns.numbers[columns.firstNumber[this.firstEntry + i] + valueIndex];
   }
 
+  /** The text of the block's i-th entry, a known key's (a choice's word, a path; read from the columns, no view made). */
+  textAt(i: number): string {
+    const columns = this.columns;
+    return columns.strings[columns.textIndex[this.firstEntry + i]];
+  }
+
   /** Whether any entry of the block (valid or not) has the key. */
   hasKeyId(keyId: KeyId): boolean {
     const columns = this.columns;

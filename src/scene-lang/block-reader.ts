@@ -3,33 +3,93 @@
  * blocks) gives a key, else the key table's default, without making an entry object per key.
  */
 
-import { ParsedBlock, keyIdsOf, lastEntry, type Block, type Entry, type KeyId } from './ast.ts';
+import { EntryFlag, ParsedBlock, keyIdsOf, lastEntry, type Block, type Entry, type KeyId } from './ast.ts';
 import { colourByte, readColour } from './read-number.ts';
-import { keySpec, type BlockName } from './keys.ts';
+import { KEYS, keySpec, type BlockName } from './keys.ts';
 import type { Rgb, Vec3 } from './scene-graph.ts';
 
 /**
  * Reads keys of one block (or of several merged blocks) with the table's defaults. Parsed blocks
- * are read by key id straight from their entry columns; an `Entry` view is made only for `entry`
- * and `numbers`.
+ * are indexed once, in one pass over their entry rows: where each key's last valid entry is, by
+ * key id, so every key read after that is a lookup, not a scan. Readers in a hot loop ask by key
+ * id (`given`, `valueOf`), and one reader can be pointed at block after block (`readBlock`), so a
+ * compile of many items makes no reader, index or entry view per item. An `Entry` view is made
+ * only for `entry`, `numbers` and `word`.
  */
 export class BlockReader {
-  /** Where the last `find` found its key: a block of `blocks` and an entry index in it. */
-  private foundBlock: ParsedBlock | null = null;
-  private foundIndex = -1;
+  private blocks: readonly Block[];
+  /** Whether every block is a `ParsedBlock`, read through the index (else through `lastEntry`). */
+  private indexed = false;
   /**
-   * The key the last `find` looked up and its answer: `has` and then `number` of one key look it
-   * up once (the blocks do not change while they are read).
+   * The index, by key id, valid where `stamp` holds the current `generation`: the block (an index
+   * into `blocks`) and the entry index in it of the key's last valid entry.
    */
-  private foundKey: string | null = null;
-  private foundAnswer = false;
+  private readonly stamp = new Uint32Array(KEYS.length);
+  private readonly foundBlock = new Int32Array(KEYS.length);
+  private readonly foundEntry = new Int32Array(KEYS.length);
+  private generation = 0;
+  /** The one-block list `readBlock` reads. */
+  private readonly single: Block[] = [];
   private readonly keyIds: ReadonlyMap<string, KeyId>;
 
   constructor(
     private readonly blockName: BlockName,
-    private readonly blocks: readonly Block[],
+    blocks: readonly Block[],
   ) {
     this.keyIds = keyIdsOf(blockName);
+    this.blocks = blocks;
+    this.index();
+  }
+
+  /** Reads `block` (of this reader's kind) from now on, in place of the blocks read before. */
+  readBlock(block: Block): this {
+    this.single[0] = block;
+    this.blocks = this.single;
+    this.index();
+    return this;
+  }
+
+  private index(): void {
+    const blocks = this.blocks;
+    this.indexed = blocks.every((block) => block instanceof ParsedBlock);
+    if (!this.indexed) return;
+    if (++this.generation === 0xffffffff) {
+      this.stamp.fill(0);
+      this.generation = 1;
+    }
+    const generation = this.generation;
+    // Later blocks and later entries overwrite earlier ones: the last valid entry counts.
+    for (let b = 0; b < blocks.length; b++) {
+      const block = blocks[b] as ParsedBlock;
+      const columns = block.columns;
+      for (let i = 0; i < block.entryCount; i++) {
+        const row = block.firstEntry + i;
+        const id = columns.keyId[row];
+        if (id < 0 || (columns.flags[row] & EntryFlag.Valid) === 0) continue;
+        this.stamp[id] = generation;
+        this.foundBlock[id] = b;
+        this.foundEntry[id] = i;
+      }
+    }
+  }
+
+  /** Whether the blocks give key `id` (a key of this reader's kind of block) a valid value. */
+  given(id: KeyId): boolean {
+    return this.indexed ? this.stamp[id] === this.generation : this.entry(KEYS[id].key) !== undefined;
+  }
+
+  /** Value `i` of key `id`: the last valid entry's, else the table's default. */
+  valueOf(id: KeyId, i = 0): number {
+    if (!this.indexed) return this.numbers(KEYS[id].key)[i];
+    if (this.stamp[id] !== this.generation) return defaultsOf(this.blockName, id, KEYS[id].key)[i];
+    return (this.blocks[this.foundBlock[id]] as ParsedBlock).numberAt(this.foundEntry[id], i);
+  }
+
+  /** The text of key `id`'s last valid entry (a choice's word, a path), or null when none gives it. */
+  textOf(id: KeyId): string | null {
+    if (!this.indexed) return this.entry(KEYS[id].key)?.text ?? null;
+    if (this.stamp[id] !== this.generation) return null;
+    return (this.blocks[this.foundBlock[id]] as ParsedBlock).textAt(this.foundEntry[id]);
   }
 
   entry(key: string): Entry | undefined {
@@ -41,7 +101,8 @@ export class BlockReader {
   }
 
   has(key: string): boolean {
-    return this.find(key) ? this.foundIndex >= 0 : this.entry(key) !== undefined;
+    const id = this.keyIds.get(key);
+    return id === undefined ? this.entry(key) !== undefined : this.given(id);
   }
 
   numbers(key: string): readonly number[] {
@@ -50,24 +111,27 @@ export class BlockReader {
   }
 
   number(key: string): number {
-    return this.find(key) ? this.foundNumber(key, 0) : this.numbers(key)[0];
+    const id = this.keyIds.get(key);
+    return id === undefined ? this.numbers(key)[0] : this.valueOf(id);
   }
 
   vec3(key: string): Vec3 {
-    if (!this.find(key)) {
+    const id = this.keyIds.get(key);
+    if (id === undefined) {
       const [x, y, z] = this.numbers(key);
       return [x, y, z];
     }
-    return [this.foundNumber(key, 0), this.foundNumber(key, 1), this.foundNumber(key, 2)];
+    return [this.valueOf(id, 0), this.valueOf(id, 1), this.valueOf(id, 2)];
   }
 
   /** A colour key as channels in [0, 1]. */
   colour(key: string): Rgb {
-    if (!this.find(key)) {
+    const id = this.keyIds.get(key);
+    if (id === undefined) {
       const [r, g, b] = this.numbers(key);
       return [r / 255, g / 255, b / 255];
     }
-    return [this.foundNumber(key, 0) / 255, this.foundNumber(key, 1) / 255, this.foundNumber(key, 2) / 255];
+    return [this.valueOf(id, 0) / 255, this.valueOf(id, 1) / 255, this.valueOf(id, 2) / 255];
   }
 
   /** A `choice` key's word (the parser accepts only the table's words), or the table's default. */
@@ -79,54 +143,26 @@ export class BlockReader {
   fraction(key: string): number {
     return this.number(key) / 100;
   }
-
-  /** Value `i` of the key the last `find` looked up (its default when no block gives it), read without making an entry. */
-  private foundNumber(key: string, i: number): number {
-    return this.foundIndex >= 0 ? this.foundBlock!.numberAt(this.foundIndex, i) : defaultNumbers(this.blockName, key)[i];
-  }
-
-  /**
-   * Looks `key` up by id in the parsed blocks, last block first, into `foundBlock`/`foundIndex`
-   * (index −1: no block gives it). False when some block is not a `ParsedBlock`.
-   */
-  private find(key: string): boolean {
-    if (key === this.foundKey) return this.foundAnswer;
-    this.foundKey = key;
-    this.foundAnswer = this.search(this.keyIds.get(key) ?? -1);
-    return this.foundAnswer;
-  }
-
-  private search(keyId: KeyId): boolean {
-    this.foundBlock = null;
-    this.foundIndex = -1;
-    for (let i = this.blocks.length - 1; i >= 0; i--) {
-      const block = this.blocks[i];
-      if (!(block instanceof ParsedBlock)) return false;
-      const index = block.lastValidIndex(keyId);
-      if (index >= 0) {
-        this.foundBlock = block;
-        this.foundIndex = index;
-        return true;
-      }
-    }
-    return true;
-  }
 }
 
-const defaults = new Map<BlockName, Map<string, readonly number[]>>();
+/** Defaults by key id, read once per key. */
+const defaultsById: (readonly number[] | undefined)[] = [];
 
-/** The table's default of a key, as the numbers it would parse to (read once per key). */
+/** The table's default of key `id` (named `key` in `block`), as the numbers it would parse to. */
+function defaultsOf(block: BlockName, id: KeyId, key: string): readonly number[] {
+  return (defaultsById[id] ??= defaultNumbers(block, key));
+}
+
+/** The table's default of a key, as the numbers it would parse to. */
 function defaultNumbers(block: BlockName, key: string): readonly number[] {
-  let ofBlock = defaults.get(block);
-  if (!ofBlock) defaults.set(block, (ofBlock = new Map()));
-  let numbers = ofBlock.get(key);
-  if (!numbers) {
-    const spec = keySpec(block, key);
-    const text = spec?.defaultText;
-    if (text == null) throw new Error(`key ${block}.${key} has no default`);
-    numbers = Object.freeze(spec?.kind === 'colour' ? colourChannels(readColour(text, 0, text.length)) : text.split(' ').map(Number));
-    ofBlock.set(key, numbers);
-  }
+  const id = keyIdsOf(block).get(key) ?? -1;
+  const known = defaultsById[id];
+  if (known) return known;
+  const spec = keySpec(block, key);
+  const text = spec?.defaultText;
+  if (text == null) throw new Error(`key ${block}.${key} has no default`);
+  const numbers = Object.freeze(spec?.kind === 'colour' ? colourChannels(readColour(text, 0, text.length)) : text.split(' ').map(Number));
+  defaultsById[id] = numbers;
   return numbers;
 }
 

@@ -7,8 +7,8 @@ import type { Block, SceneAst } from './ast.ts';
 import type { DiagnosticSink } from './diagnostics.ts';
 import { copySceneItemRows, newSceneItems, resizeSceneItems, type SceneItems } from './scene-graph.ts';
 import { BlockReader } from './block-reader.ts';
-import { Mentions, SHAPE_INDEX, copyItemKeys, keyless, readItemKeys } from './item-keys.ts';
-import { copyMatrix, invertInto, itemPlacement } from './placement.ts';
+import { ITEM_KEY as K, Mentions, SHAPE_INDEX, copyItemKeys, keyless, readItemKeys, readItemPlacement } from './item-keys.ts';
+import { copyMatrix, invertInto } from './placement.ts';
 
 /**
  * The most items a scene may draw, group copies included (each costs about 500 bytes in every
@@ -141,12 +141,13 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
   let reused = 0;
   /** Rows [from, from + count) of the last compile's items, to be copied to rows [to, to + count). */
   let run = { from: 0, to: 0, count: 0 };
+  // One reader, pointed at each block read in turn.
+  const reader = new BlockReader('item', []);
   for (let index = 0; index < ast.blocks.length; index++) {
     const block = ast.blocks[index];
     if (block.name !== 'item') continue;
     const t = blocks.length;
     const found = cache ? cache.find(block, hint) : -1;
-    let reader: BlockReader | null = null;
     // An edited block most often stands where the one it replaced stood: the next is likely after that one.
     if (found < 0) hint++;
     if (found >= 0) {
@@ -156,27 +157,27 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
       portalId[t] = previous!.templates.portalId[found];
       mentions[t] = previous!.templates.mentions[found];
     } else {
-      reader = new BlockReader('item', [block]);
-      if (!reader.has('type')) continue; // reported by the parser
-      const hasGroupId = reader.has('group_id');
-      const hasPortalId = reader.has('portal_id');
-      groupId[t] = hasGroupId ? reader.number('group_id') : 0;
-      portalId[t] = hasPortalId ? reader.number('portal_id') : 0;
+      reader.readBlock(block);
+      if (!reader.given(K.type)) continue; // reported by the parser
+      const hasGroupId = reader.given(K.groupId);
+      const hasPortalId = reader.given(K.portalId);
+      groupId[t] = hasGroupId ? reader.valueOf(K.groupId) : 0;
+      portalId[t] = hasPortalId ? reader.valueOf(K.portalId) : 0;
       mentions[t] =
         (hasGroupId ? Mentions.GroupId : 0) |
-        (reader.has('tex') ? Mentions.Texture : 0) |
-        (reader.has('tex_cut') ? Mentions.TextureCut : 0) |
-        (reader.has('tex_color_cut') ? Mentions.TextureColourCut : 0) |
+        (reader.given(K.tex) ? Mentions.Texture : 0) |
+        (reader.given(K.texCut) ? Mentions.TextureCut : 0) |
+        (reader.given(K.texColourCut) ? Mentions.TextureColourCut : 0) |
         (hasPortalId ? Mentions.PortalId : 0) |
-        (reader.has('refract_index') ? Mentions.RefractIndex : 0) |
-        (reader.has('mesh') ? Mentions.MeshPath : 0) |
-        (reader.has('smooth') ? Mentions.Smooth : 0);
+        (reader.given(K.refractIndex) ? Mentions.RefractIndex : 0) |
+        (reader.given(K.mesh) ? Mentions.MeshPath : 0) |
+        (reader.given(K.smooth) ? Mentions.Smooth : 0);
     }
     blocks.push(block);
     blockIndex[t] = index;
     const id = groupId[t];
     if (id === 0 && mentions[t] & Mentions.GroupId) {
-      const entry = (reader ?? new BlockReader('item', [block])).entry('group_id')!;
+      const entry = (found >= 0 ? reader.readBlock(block) : reader).entry('group_id')!;
       sink.warning(entry.span.from, entry.span.to, 'group_id 0 means no group: the item is drawn on its own');
     }
     let target: SceneItems;
@@ -210,10 +211,8 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
     } else {
       // The parser accepts only the table's choices for `type`.
       const absent = keyless();
-      readItemKeys(reader!, SHAPE_INDEX.get(reader!.entry('type')!.text)!, mentions[t], absent.row, target, row[t]);
-      const coords = reader!.has('coords') ? reader!.vec3('coords') : absent.coords;
-      const rot = reader!.has('rot') ? reader!.vec3('rot') : absent.rot;
-      itemPlacement(localFromObject, coords, rot, reader!.has('scale') ? reader!.number('scale') : 1);
+      readItemKeys(reader, SHAPE_INDEX.get(reader.textOf(K.type)!)!, mentions[t], absent.row, target, row[t]);
+      readItemPlacement(reader, absent, localFromObject);
       copyMatrix(localFromObject, 0, target.worldFromObject, row[t]);
       if (ownCopy) invertInto(target.objectFromWorld, row[t], localFromObject);
     }
