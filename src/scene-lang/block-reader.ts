@@ -45,7 +45,8 @@ export class BlockReader {
   readBlock(block: Block): this {
     this.single[0] = block;
     this.blocks = this.single;
-    this.index();
+    this.indexed = block instanceof ParsedBlock;
+    if (this.indexed) this.indexBlock(block as ParsedBlock, 0, this.nextGeneration());
     return this;
   }
 
@@ -53,23 +54,29 @@ export class BlockReader {
     const blocks = this.blocks;
     this.indexed = blocks.every((block) => block instanceof ParsedBlock);
     if (!this.indexed) return;
+    const generation = this.nextGeneration();
+    // Later blocks overwrite earlier ones: the last valid entry counts.
+    for (let b = 0; b < blocks.length; b++) this.indexBlock(blocks[b] as ParsedBlock, b, generation);
+  }
+
+  private nextGeneration(): number {
     if (++this.generation === 0xffffffff) {
       this.stamp.fill(0);
       this.generation = 1;
     }
-    const generation = this.generation;
-    // Later blocks and later entries overwrite earlier ones: the last valid entry counts.
-    for (let b = 0; b < blocks.length; b++) {
-      const block = blocks[b] as ParsedBlock;
-      const columns = block.columns;
-      for (let i = 0; i < block.entryCount; i++) {
-        const row = block.firstEntry + i;
-        const id = columns.keyId[row];
-        if (id < 0 || (columns.flags[row] & EntryFlag.Valid) === 0) continue;
-        this.stamp[id] = generation;
-        this.foundBlock[id] = b;
-        this.foundEntry[id] = i;
-      }
+    return this.generation;
+  }
+
+  /** Indexes the valid entries of `block`, the reader's `b`-th, later entries over earlier ones. */
+  private indexBlock(block: ParsedBlock, b: number, generation: number): void {
+    const { columns, firstEntry, entryCount } = block;
+    const { keyId, flags } = columns;
+    for (let i = 0; i < entryCount; i++) {
+      const id = keyId[firstEntry + i];
+      if (id < 0 || (flags[firstEntry + i] & EntryFlag.Valid) === 0) continue;
+      this.stamp[id] = generation;
+      this.foundBlock[id] = b;
+      this.foundEntry[id] = i;
     }
   }
 
