@@ -144,12 +144,8 @@ function subtreeNodes(count: number, depth: number): number {
 
 /**
  * Reorders order[from, to) (and the centres with it) so that order[k] is the item a full sort
- * would put there, with every item before it coming before it. Items are ordered by centre on
- * `axis`, then by index, so the order is total and no two items are equal; which items end up
- * below k is therefore the same whatever the method, and the tree depends on nothing else (a
- * node's box, axis and leaves do not depend on the order within its items). Floyd and Rivest's
- * selection (1975): a large range is first narrowed by selecting in a sample around where k
- * falls, so each level partitions about once rather than the three times of Hoare's.
+ * would put there, with every item before it coming before it (Hoare's selection, in place). Items
+ * are ordered by centre on `axis`, then by index, so the order is total.
  */
 function selectMedian(
   order: Int32Array,
@@ -159,76 +155,34 @@ function selectMedian(
   to: number,
   k: number,
 ): void {
-  selectRange(order, centres[0], centres[1], centres[2], centres[axis], from, to - 1, k);
-}
-
-/** Ranges above this many items are narrowed by a sample first. */
-const SAMPLED_RANGE = 600;
-
-/** Floyd–Rivest selection of position k within order[left, right] (inclusive), by `key` (one of x, y, z) then index. */
-function selectRange(
-  order: Int32Array,
-  x: Float64Array,
-  y: Float64Array,
-  z: Float64Array,
-  key: Float64Array,
-  left: number,
-  right: number,
-  k: number,
-): void {
-  while (right > left) {
-    if (right - left > SAMPLED_RANGE) {
-      // Select within a sample of about n^(2/3) items around k's expected place: afterwards the
-      // k-th item lies between the sample's bounds with high probability, and either way the
-      // partition below is still correct, only slower.
-      const n = right - left + 1;
-      const i = k - left + 1;
-      const logN = Math.log(n);
-      const s = 0.5 * Math.exp((2 * logN) / 3);
-      const sd = 0.5 * Math.sqrt((logN * s * (n - s)) / n) * (i - n / 2 < 0 ? -1 : 1);
-      const sampleLeft = Math.max(left, Math.floor(k - (i * s) / n + sd));
-      const sampleRight = Math.min(right, Math.floor(k + ((n - i) * s) / n + sd));
-      selectRange(order, x, y, z, key, sampleLeft, sampleRight, k);
-    }
-    // Partition [left, right] about the item now at k.
-    const pivotKey = key[k];
-    const pivot = order[k];
-    let i = left;
-    let j = right;
-    swapItems(order, x, y, z, left, k);
-    if (before(key, order, pivotKey, pivot, right)) swapItems(order, x, y, z, right, left);
-    while (i < j) {
-      swapItems(order, x, y, z, i, j);
-      i++;
-      j--;
+  const key = centres[axis];
+  const [x, y, z] = centres;
+  let low = from;
+  let high = to - 1;
+  while (low < high) {
+    const middle = (low + high) >> 1;
+    const pivot = order[middle];
+    const pivotKey = key[middle];
+    let i = low;
+    let j = high;
+    while (i <= j) {
       while (key[i] < pivotKey || (key[i] === pivotKey && order[i] < pivot)) i++;
       while (pivotKey < key[j] || (pivotKey === key[j] && pivot < order[j])) j--;
+      if (i <= j) {
+        const swap = order[i];
+        order[i] = order[j];
+        order[j] = swap;
+        const sx = x[i], sy = y[i], sz = z[i];
+        x[i] = x[j]; y[i] = y[j]; z[i] = z[j];
+        x[j] = sx; y[j] = sy; z[j] = sz;
+        i++;
+        j--;
+      }
     }
-    if (order[left] === pivot) {
-      swapItems(order, x, y, z, left, j);
-    } else {
-      j++;
-      swapItems(order, x, y, z, j, right);
-    }
-    // The pivot is at j now: every item before j comes before it, every one after, after.
-    if (j <= k) left = j + 1;
-    if (k <= j) right = j - 1;
+    if (k <= j) high = j;
+    else if (k >= i) low = i;
+    else return;
   }
-}
-
-/** Whether the item at position `at` comes after the pivot (key, then index). */
-function before(key: Float64Array, order: Int32Array, pivotKey: number, pivot: number, at: number): boolean {
-  return pivotKey < key[at] || (pivotKey === key[at] && pivot < order[at]);
-}
-
-/** Swaps positions a and b of `order` and of the centres. */
-function swapItems(order: Int32Array, x: Float64Array, y: Float64Array, z: Float64Array, a: number, b: number): void {
-  const swap = order[a];
-  order[a] = order[b];
-  order[b] = swap;
-  const sx = x[a], sy = y[a], sz = z[a];
-  x[a] = x[b]; y[a] = y[b]; z[a] = z[b];
-  x[b] = sx; y[b] = sy; z[b] = sz;
 }
 
 /**
