@@ -19,7 +19,7 @@ export const BLOCK_NAMES = BLOCK_NAME_LIST.join(', ');
 export function blockNameAt(text: string, from: number, to: number): BlockName | null {
   for (let i = 0; i < BLOCK_NAME_LIST.length; i++) {
     const name = BLOCK_NAME_LIST[i];
-    if (name.length === to - from && wordAt(text, from, name)) return name;
+    if (name.length === to - from && text.startsWith(name, from)) return name;
   }
   return null;
 }
@@ -61,17 +61,7 @@ export function keyIdAt(slots: Int16Array, text: string, from: number, to: numbe
   const first = text.charCodeAt(from);
   if (length >= KEY_SLOT_LENGTHS || first < 97 || first > 122) return -1;
   for (let id = slots[keySlot(length, first)]; id >= 0; id = nextKeyOfSlot[id]) {
-    if (wordAt(text, from, KEYS[id].key)) return id;
+    if (text.startsWith(KEYS[id].key, from)) return id;
   }
   return -1;
-}
-
-/**
- * Whether `word` is written in `text` at `from` (its length already known to fit): a loop over
- * character codes, which the optimizing compiler inlines into the parser's loops, where
- * `startsWith` stays a call into the runtime for every token.
- */
-export function wordAt(text: string, from: number, word: string): boolean {
-  for (let i = 0; i < word.length; i++) if (text.charCodeAt(from + i) !== word.charCodeAt(i)) return false;
-  return true;
 }

@@ -37,7 +37,6 @@ const keyIdAt = keyLookup.keyIdAt;
 const blockNameAt = keyLookup.blockNameAt;
 const keyLookups = keyLookup.keyLookups;
 const BLOCK_NAMES = keyLookup.BLOCK_NAMES;
-const wordAt = keyLookup.wordAt;
 
 const OPEN = 123;
 const CLOSE = 125;
@@ -469,7 +468,7 @@ export class SegmentReader {
       const choices = KEY_CHOICES[keyId];
       for (let c = 0; c < choices.length; c++) {
         const word = columns.strings[choices[c]];
-        if (word.length === to - from && wordAt(text, from, word)) {
+        if (word.length === to - from && text.startsWith(word, from)) {
           columns.textIndex[row] = choices[c];
           return true;
         }
