@@ -17,6 +17,7 @@ import { pathToFileURL } from 'node:url';
 import { launchChromium } from '../scripts/support/chromium.ts';
 import { median } from './median.ts';
 import { sphereSeriesScene } from './sphere-series.ts';
+import { roundOrder } from './timing.ts';
 
 const args = process.argv.slice(2);
 const option = (name: string) => (args.includes(name) ? args[args.indexOf(name) + 1] : undefined);
@@ -90,7 +91,7 @@ const browser = await launchChromium();
 const opens = new Map<string, number[]>(trees.map((tree) => [tree, []]));
 try {
   for (let round = 0; round < rounds; round++) {
-    for (const server of round % 2 ? [...servers].reverse() : servers) {
+    for (const server of roundOrder(round, servers)) {
       // Let the last page's memory go before the next open.
       await new Promise((done) => setTimeout(done, 3000));
       const context = await browser.newContext({ viewport: { width: 1400, height: 860 } });
