@@ -32,7 +32,7 @@ export interface InteractiveResult {
   readonly name: string;
   readonly megabytes: number;
   readonly open: { longestTaskMs: number; firstPassMs: number | null };
-  readonly typing: { longestTaskMs: number; keyToFrameMs: number[] };
+  readonly typing: { longestTaskMs: number; keys: KeyTiming[] };
   readonly edits: { keyToDiagnosticsMs: (number | null)[]; keyToFirstPassMs: (number | null)[] };
   readonly error?: string;
 }
@@ -89,25 +89,104 @@ async function openAndTime(page: Page, fragment: string): Promise<number | null>
 }
 
 /** Puts the cursor at the end of the first sphere's `radius` line. */
-async function placeCursorInFirstSphere(page: Page): Promise<void> {
+export async function placeCursorInFirstSphere(page: Page): Promise<void> {
   await page.locator('.cm-content').click();
   await page.keyboard.press('ControlOrMeta+Home');
   await page.locator('.cm-line', { hasText: /^\s*radius / }).first().click();
   await page.keyboard.press('End');
 }
 
-/** Types `key`; returns ms from its keydown's time stamp to the next animation frame. */
+/**
+ * What a keystroke is timed by, three ways, all from its keydown's own time stamp (the key event's
+ * creation, before the page has done anything with it):
+ *
+ * - `shown`, the figure that counts: to the end of the frame that shows the typed character. A
+ *   capture keydown listener (the first code of the page that hears the key) asks for the next
+ *   animation frame; when that frame comes and the editor's revision has moved on (the character
+ *   is in its document, so this frame's style, layout and paint draw it), a task posted from the
+ *   frame's callback runs after the frame's rendering work: its time is the end of the
+ *   main thread's part of that frame. A frame before the edit (when the keydown and the
+ *   character's input were handled apart) waits for the next.
+ * - `paint`, Event Timing's `duration` of the key's events (keydown, keypress, input: the longest):
+ *   from the time stamp to the next paint after their handlers, as the browser reports it (rounded to
+ *   8 ms, and reported only from 16 ms: a keystroke under that counts as 16, an upper bound).
+ * - `afterType`, the older figure: an animation frame asked for only after Playwright's `type`
+ *   has returned, by a second round trip into the page; it adds both trips (CDP's answer to the
+ *   key and the evaluate) and can catch a later frame than the keystroke's.
+ */
+export interface KeyTiming {
+  readonly shown: number | null;
+  readonly paint: number;
+  readonly afterType: number;
+}
+
+/** The least figure Event Timing reports (`durationThreshold`'s floor): shorter events are not reported. */
+const EVENT_TIMING_FLOOR_MS = 16;
+
+/**
+ * The page's keystroke probe, installed once per page (as source: functions written here would
+ * carry tsx's naming helpers, which do not exist in the page). `window.keyProbe.keys` gets one
+ * record per keydown; `events` the Event Timing entries of key events.
+ */
+const KEY_PROBE_SOURCE = `(() => {
+  if (window.keyProbe) return;
+  const probe = { keys: [], events: [] };
+  window.keyProbe = probe;
+  const editor = document.querySelector('#editor');
+  const channel = new MessageChannel();
+  const rendered = [];
+  channel.port1.onmessage = () => {
+    const key = rendered.shift();
+    if (key) key.shown = performance.now() - key.at;
+  };
+  const awaitEditedFrame = (key) =>
+    requestAnimationFrame(() => {
+      if (editor.dataset.revision === key.revision) return awaitEditedFrame(key);
+      rendered.push(key);
+      channel.port2.postMessage(null);
+    });
+  addEventListener('keydown', (event) => {
+    const key = { at: event.timeStamp, revision: editor.dataset.revision, shown: null };
+    probe.keys.push(key);
+    awaitEditedFrame(key);
+  }, { capture: true });
+  new PerformanceObserver((list) => {
+    for (const entry of list.getEntries()) {
+      if (entry.name === 'keydown' || entry.name === 'keypress' || entry.name === 'beforeinput' || entry.name === 'input') {
+        probe.events.push({ start: entry.startTime, duration: entry.duration });
+      }
+    }
+  }).observe({ type: 'event', durationThreshold: ${EVENT_TIMING_FLOOR_MS}, buffered: false });
+})()`;
+
+/** Types `key`; returns `afterType` (see `KeyTiming`). The probe must be installed (`KEY_PROBE_SOURCE`). */
 async function typeAndAwaitFrame(page: Page, key: string): Promise<number> {
-  await page.evaluate(() => {
-    window.addEventListener('keydown', (event) => ((window as unknown as { keyAt: number }).keyAt = event.timeStamp), { once: true, capture: true });
-  });
+  const index = await page.evaluate(() => (window as unknown as { keyProbe: { keys: unknown[] } }).keyProbe.keys.length);
   await page.keyboard.type(key);
   return page.evaluate(
-    () =>
+    (at) =>
       new Promise<number>((resolve) =>
-        requestAnimationFrame(() => resolve(Math.round(performance.now() - (window as unknown as { keyAt: number }).keyAt))),
+        requestAnimationFrame(() => resolve(Math.round(performance.now() - (window as unknown as { keyProbe: { keys: { at: number }[] } }).keyProbe.keys[at].at))),
       ),
+    index,
   );
+}
+
+/** The probe's `shown` and `paint` of the keystrokes since the `from`-th, with their `afterType`s. */
+async function keyTimings(page: Page, from: number, afterType: readonly number[]): Promise<KeyTiming[]> {
+  const probed = await page.evaluate((first) => {
+    const probe = (window as unknown as { keyProbe: { keys: { at: number; shown: number | null }[]; events: { start: number; duration: number }[] } }).keyProbe;
+    // The key's events share its time stamp (keydown, then the character's); keyup's is later.
+    return probe.keys.slice(first).map((key) => ({
+      shown: key.shown,
+      durations: probe.events.filter((entry) => Math.abs(entry.start - key.at) < 1).map((entry) => entry.duration),
+    }));
+  }, from);
+  return probed.map(({ shown, durations }, i) => ({
+    shown: shown === null ? null : Math.round(shown),
+    paint: Math.max(EVENT_TIMING_FLOOR_MS, ...durations),
+    afterType: afterType[i],
+  }));
 }
 
 /**
@@ -153,6 +232,23 @@ export async function typeAndAwaitResults(page: Page, key: string, timeoutMs: nu
   });
 }
 
+/**
+ * Types 10 characters at 10 a second where the cursor is, and times each (`KeyTiming`); then waits
+ * 3 s for the tasks the burst started (and for Event Timing, which reports after the paint).
+ */
+export async function typeBurst(page: Page): Promise<KeyTiming[]> {
+  await page.evaluate(KEY_PROBE_SOURCE);
+  const from = await page.evaluate(() => (window as unknown as { keyProbe: { keys: unknown[] } }).keyProbe.keys.length);
+  const afterType: number[] = [];
+  for (let i = 0; i < 10; i++) {
+    const startedAt = Date.now();
+    afterType.push(await typeAndAwaitFrame(page, '1'));
+    await page.waitForTimeout(Math.max(0, 100 - (Date.now() - startedAt)));
+  }
+  await page.waitForTimeout(3000);
+  return keyTimings(page, from, afterType);
+}
+
 /** Measures one big scene, already served at `fragment`, in a page of the app. */
 export async function measureInteractive(page: Page, name: string, fragment: string, megabytes: number): Promise<InteractiveResult> {
   await watchLongTasks(page);
@@ -164,15 +260,8 @@ export async function measureInteractive(page: Page, name: string, fragment: str
   await page.waitForTimeout(1000);
 
   await watchLongTasks(page);
-  const keyToFrameMs: number[] = [];
-  for (let i = 0; i < 10; i++) {
-    const startedAt = Date.now();
-    keyToFrameMs.push(await typeAndAwaitFrame(page, '1'));
-    await page.waitForTimeout(Math.max(0, 100 - (Date.now() - startedAt)));
-  }
-  // Tasks that the burst started may run after it: wait for them before reading the longest.
-  await page.waitForTimeout(3000);
-  const typing = { longestTaskMs: await longestTask(page), keyToFrameMs };
+  const keys = await typeBurst(page);
+  const typing = { longestTaskMs: await longestTask(page), keys };
 
   const keyToDiagnosticsMs: (number | null)[] = [];
   const keyToFirstPassMs: (number | null)[] = [];
@@ -189,7 +278,7 @@ export async function measureInteractive(page: Page, name: string, fragment: str
 export function printInteractive(results: readonly InteractiveResult[]): void {
   const pad = (text: string | number | null, width: number) => String(text ?? '–').padStart(width);
   console.log('big scenes in the page (ms; medians of per-keystroke figures; – where a hook never answered):');
-  console.log(`${'scene'.padEnd(16)}${pad('MB', 6)}${pad('open task', 11)}${pad('open→32', 9)}${pad('type task', 11)}${pad('key→frame', 11)}${pad('key→lint', 10)}${pad('key→32', 8)}`);
+  console.log(`${'scene'.padEnd(16)}${pad('MB', 6)}${pad('open task', 11)}${pad('open→32', 9)}${pad('type task', 11)}${pad('key→shown', 11)}${pad('key→paint', 11)}${pad('after type', 12)}${pad('key→lint', 10)}${pad('key→32', 8)}`);
   for (const r of results) {
     if (r.error) {
       console.log(`${r.name.padEnd(16)}${pad(r.megabytes, 6)}  failed: ${r.error}`);
@@ -197,7 +286,8 @@ export function printInteractive(results: readonly InteractiveResult[]): void {
     }
     console.log(
       `${r.name.padEnd(16)}${pad(r.megabytes, 6)}${pad(r.open.longestTaskMs, 11)}${pad(r.open.firstPassMs, 9)}${pad(r.typing.longestTaskMs, 11)}` +
-        `${pad(medianKnown(r.typing.keyToFrameMs), 11)}${pad(medianKnown(r.edits.keyToDiagnosticsMs), 10)}${pad(medianKnown(r.edits.keyToFirstPassMs), 8)}`,
+        `${pad(medianKnown(r.typing.keys.map((k) => k.shown)), 11)}${pad(medianKnown(r.typing.keys.map((k) => k.paint)), 11)}` +
+        `${pad(medianKnown(r.typing.keys.map((k) => k.afterType)), 12)}${pad(medianKnown(r.edits.keyToDiagnosticsMs), 10)}${pad(medianKnown(r.edits.keyToFirstPassMs), 8)}`,
     );
   }
 }
