@@ -12,6 +12,7 @@ import { SHAPE_TYPES, type PickMap } from '../scene-lang/index.ts';
 import { imageSize, probeItem, type PackedScene, type PixelItemIds } from '../tracer/index.ts';
 import type { ItemOutline } from './item-outline.ts';
 import type { RenderStatus } from './render-status.ts';
+import { afterNextFrame } from './after-frame.ts';
 
 /** A rendered scene as picking needs it: its packed scene, its pick map, and the revision of the text it is of. */
 export interface PickableScene {
@@ -51,7 +52,7 @@ export class CanvasPicker {
   private pixels: PixelItemIds | null = null;
   /** The block (of the shown scene's text) whose items are outlined, or −1. */
   private outlinedBlock = -1;
-  private outlineFrame = 0;
+  private outlineWaits = false;
   /** The revision of the last finished render of this text (Infinity: none). */
   private finishedRevision = Infinity;
 
@@ -107,10 +108,15 @@ export class CanvasPicker {
     this.status.picked(undefined, '');
   }
 
-  /** The editor's cursor moved: outline what its block drew, once per frame at most. */
+  /**
+   * The editor's cursor moved: outline what its block drew, once per frame at most, after the
+   * frame that shows the move (a keystroke's frame need not wait for the outline: after-frame.ts).
+   */
   cursorMoved(): void {
-    this.outlineFrame ||= requestAnimationFrame(() => {
-      this.outlineFrame = 0;
+    if (this.outlineWaits) return;
+    this.outlineWaits = true;
+    afterNextFrame(() => {
+      this.outlineWaits = false;
       this.outlineAtCursor();
     });
   }

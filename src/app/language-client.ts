@@ -51,6 +51,12 @@ export interface LanguageClientOptions {
   startWorker?: () => Worker;
   /** How long a render may wait for the worker (`languageDeadlineMs` by default; tests pass a short one). */
   deadlineMs?: (characters: number) => number;
+  /**
+   * When keystrokes' edits go out: `send` is called once for the edits since the last call (the
+   * page passes `afterNextFrame`, so the worker's build does not take the cores while the frame
+   * that shows the keystroke is drawn). At once by default. Anything else sent first sends them.
+   */
+  sendEditsLater?: (send: () => void) => void;
 }
 
 /** What a render gets: a revision's diagnostics, and its packed scene unless it has errors. */
@@ -112,6 +118,8 @@ export class LanguageClient {
   /** The hang deadline of the render waiting, and the revision a worker last hung on. */
   private deadline: ReturnType<typeof setTimeout> | null = null;
   private hungOn = 0;
+  /** Edits numbered and waiting for `sendEditsLater`, in order (for the host they were numbered for). */
+  private unsent: ToLanguageWorker[] = [];
 
   constructor(private readonly options: LanguageClientOptions) {
     this.host = this.startHost();
@@ -150,7 +158,7 @@ export class LanguageClient {
     this.revisions.set(docId, revision);
     if (this.told.has(docId)) {
       this.told.set(docId, revision);
-      this.host.post({ type: 'edit', docId, revision, changes });
+      this.sendEdit({ type: 'edit', docId, revision, changes });
     } else {
       this.tell(docId, this.options.shownText());
     }
@@ -174,7 +182,7 @@ export class LanguageClient {
     const requestId = this.nextRequestId++;
     return new Promise((resolve, reject) => {
       this.waiting = { requestId, resize, resolve, reject };
-      this.host.post({ type: 'render', docId, revision, requestId, resize });
+      this.post({ type: 'render', docId, revision, requestId, resize });
       this.armDeadline();
     });
   }
@@ -184,7 +192,36 @@ export class LanguageClient {
     this.waiting?.reject(new RenderSuperseded());
     this.waiting = null;
     this.armDeadline();
+    this.unsent = [];
     this.host.close();
+  }
+
+  /** An edit, sent now or (with `sendEditsLater`) with the others when it says. */
+  private sendEdit(message: ToLanguageWorker): void {
+    const later = this.options.sendEditsLater;
+    if (!later) return this.host.post(message);
+    this.unsent.push(message);
+    if (this.unsent.length === 1) later(() => this.sendUnsent());
+  }
+
+  /** Sends the edits waiting, first: nothing may overtake them. */
+  private sendUnsent(): void {
+    const unsent = this.unsent;
+    this.unsent = [];
+    for (const message of unsent) this.host.post(message);
+  }
+
+  /** Sends `message` to the host, after the edits waiting. */
+  private post(message: ToLanguageWorker): void {
+    this.sendUnsent();
+    this.host.post(message);
+  }
+
+  /** A new host is told the whole shown text, edits and all: those waiting were for the old one. */
+  private replaceHost(host: LanguageHost): void {
+    this.host = host;
+    this.unsent = [];
+    this.told.clear();
   }
 
   /** A worker that does not answer the waiting render in time is hung: `workerHung` ends it. */
@@ -212,8 +249,7 @@ export class LanguageClient {
     const revision = this.revision;
     const again = this.hungOn === revision;
     this.hungOn = revision;
-    this.host = this.startHost();
-    this.told.clear();
+    this.replaceHost(this.startHost());
     this.tell(shown.docId, this.options.shownText());
     if (again) {
       this.waiting = null;
@@ -223,7 +259,7 @@ export class LanguageClient {
       return;
     }
     this.options.onFailure(`The language worker stopped answering (no answer in ${Math.round(ms / 1000)} s) and was replaced; the render goes on.`);
-    this.host.post({ type: 'render', docId: shown.docId, revision, requestId: waiting.requestId, resize: waiting.resize });
+    this.post({ type: 'render', docId: shown.docId, revision, requestId: waiting.requestId, resize: waiting.resize });
     this.armDeadline();
   }
 
@@ -237,7 +273,7 @@ export class LanguageClient {
     }
     const revision = this.revisions.get(docId)!;
     this.told.set(docId, revision);
-    this.host.post({ type: 'open', docId, revision, text: text.toString(), scenePath: this.shown!.scenePath });
+    this.post({ type: 'open', docId, revision, text: text.toString(), scenePath: this.shown!.scenePath });
   }
 
   private tooLargeMessage(length: number): string {
@@ -289,9 +325,8 @@ export class LanguageClient {
     this.options.onFailure(
       `The language worker failed (${reason}); scenes up to ${megabytes(IN_PAGE_LANGUAGE_LIMIT)} are checked and rendered on the page itself from now on, which is slower.`,
     );
-    this.host = inPageHost((message) => this.receive(message));
+    this.replaceHost(inPageHost((message) => this.receive(message)));
     this.armDeadline(); // no deadline on the page's own thread
-    this.told.clear();
     const shown = this.shown;
     if (!shown) return;
     this.tell(shown.docId, this.options.shownText());
@@ -301,7 +336,7 @@ export class LanguageClient {
       this.waiting = null;
       waiting.reject(new Error(this.tooLargeMessage(this.options.shownText().length)));
     } else {
-      this.host.post({ type: 'render', docId: shown.docId, revision: this.revision, requestId: waiting.requestId, resize: waiting.resize });
+      this.post({ type: 'render', docId: shown.docId, revision: this.revision, requestId: waiting.requestId, resize: waiting.resize });
     }
   }
 

@@ -24,6 +24,7 @@ import { HUNG_WORKER } from '../workers/tile-pool.ts';
 import { DraftSaver } from './draft-saver.ts';
 import { Gallery } from './gallery.ts';
 import { LanguageClient, type DocumentText } from './language-client.ts';
+import { afterNextFrame } from './after-frame.ts';
 import { SLICED_DOCUMENT_LENGTH, documentInSlices } from './document-slices.ts';
 import { liveSetting } from './live-setting.ts';
 import { RenderController } from './render-controller.ts';
@@ -160,7 +161,8 @@ const editor = new SceneEditor(editorElement, {
     // A length that differs says "edited" at once; an equal one waits for the draft's comparison.
     if (doc.length !== current.original.length) showEdited(true);
     editedSinceRender = true;
-    if (live.on) rayTrace('edit');
+    // From after the frame that shows the keystroke, which its start would hold up.
+    if (live.on) rayTrace('edit', performance.now(), 'after-frame');
   },
   onRun: () => rayTrace('key'),
   onCursor: () => picker.cursorMoved(),
@@ -202,6 +204,8 @@ const language = new LanguageClient({
   onDiagnostics: showDiagnostics,
   onFailure: (message) => showMessage('error', message),
   shownText: (): DocumentText => textPreview.text ?? opening?.text ?? editor.doc,
+  // A keystroke's build waits for the frame that shows it (after-frame.ts).
+  sendEditsLater: afterNextFrame,
 });
 
 /**
@@ -259,9 +263,10 @@ function showEdited(edited: boolean): void {
   sceneLabel.classList.toggle('edited', edited && !own);
 }
 
-function rayTrace(trigger: RenderTrigger, startedAt = performance.now()): void {
+function rayTrace(trigger: RenderTrigger, startedAt = performance.now(), when: 'now' | 'after-frame' = 'now'): void {
   editedSinceRender = false;
-  void controller.start(trigger, startedAt);
+  if (when === 'after-frame') controller.startAfterFrame(trigger, startedAt);
+  else void controller.start(trigger, startedAt);
 }
 
 /** The fragment that opens a scene: `#NAME` for a gallery scene, `#url=…` for another. */

@@ -15,6 +15,7 @@ import type { RenderableScene } from './language-client.ts';
 import type { PickableScene } from './canvas-picker.ts';
 import { FinishedImage, type FinishedRender } from './finished-image.ts';
 import { ProgressiveCanvas, claimCanvasFrame } from './progressive-canvas.ts';
+import { afterNextFrame } from './after-frame.ts';
 import { sharedItemIds } from '../tracer/image/shared-frame.ts';
 import { ANNOUNCED_RENDER_MS, RenderEstimator } from './render-estimate.ts';
 import { pageStorage } from './scene-library.ts';
@@ -98,6 +99,8 @@ export class RenderController {
   private generation = 0;
   private active: ActiveRender | null = null;
   private compiling = false;
+  /** A render asked for by `startAfterFrame`, not started yet. */
+  private startsAfterFrame = false;
   /** While `hold` lends the pool out; `waiting` is the newest render asked for meanwhile. */
   private held = false;
   private waiting: { trigger: RenderTrigger; startedAt: number } | null = null;
@@ -137,7 +140,7 @@ export class RenderController {
   }
 
   get running(): boolean {
-    return this.active !== null || this.compiling;
+    return this.active !== null || this.compiling || this.startsAfterFrame;
   }
 
   /**
@@ -170,6 +173,7 @@ export class RenderController {
       this.waiting = { trigger, startedAt };
       return;
     }
+    this.startsAfterFrame = false;
     const generation = ++this.generation;
     // Tiles of the old text that arrived but are not on the canvas yet stay off it: once newer
     // text is asked for, only its render paints (and a keystroke's task does no painting).
@@ -211,11 +215,31 @@ export class RenderController {
     this.run(packed, compiled.cost!, compiled.diagnostics.filter((d) => d.severity === 'warning').length);
   }
 
+  /**
+   * `start`, from a task after the next frame (`afterNextFrame`): a Live edit's render, whose start
+   * (the status, the language worker's build, the tiles) would hold up the frame that shows the
+   * edit. The render under way is cancelled now, so its tiles neither reach the canvas nor keep
+   * the workers busy meanwhile; a `start`, `stop` or `hold` before the frame replaces this one.
+   */
+  startAfterFrame(trigger: RenderTrigger, startedAt = performance.now()): void {
+    if (this.held) {
+      this.waiting = { trigger, startedAt };
+      return;
+    }
+    const generation = ++this.generation;
+    this.cancelActive('drop-unpainted');
+    this.startsAfterFrame = true;
+    afterNextFrame(() => {
+      if (generation === this.generation) void this.start(trigger, startedAt);
+    });
+  }
+
   /** Stops the render, leaving on the canvas what has been painted. */
   stop(): void {
     if (!this.running) return;
     this.generation++;
     this.compiling = false;
+    this.startsAfterFrame = false;
     const active = this.active;
     const progress = active ? this.progressOf(active) : null;
     this.cancelActive('paint-received');

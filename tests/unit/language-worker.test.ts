@@ -356,6 +356,34 @@ describe('the page’s language client', () => {
     expect(shown.map((s) => s.revision)).toEqual([edited]);
   });
 
+  it('sends keystrokes when sendEditsLater says, in order, and never behind a later message', () => {
+    const worker = new ScriptedWorker();
+    const later: (() => void)[] = [];
+    const client = new LanguageClient({
+      onDiagnostics: () => {},
+      onFailure: () => {},
+      shownText: (): DocumentText => SCENE,
+      startWorker: () => worker as unknown as Worker,
+      sendEditsLater: (send) => later.push(send),
+    });
+    client.open('a', SCENE, 'scenes/a.rt');
+    const first = client.edit([{ from: 0, to: 0, insert: '#' }]);
+    const second = client.edit([{ from: 1, to: 1, insert: '#' }]);
+    // Numbered at once, sent once, together, when asked.
+    expect(second).toBe(first + 1);
+    expect(client.revision).toBe(second);
+    expect(worker.received.map((m) => m.type)).toEqual(['open']);
+    expect(later).toHaveLength(1);
+    later.shift()!();
+    expect(worker.received.map((m) => (m.type === 'edit' ? m.revision : m.type))).toEqual(['open', first, second]);
+    // A render asked for before then sends the waiting edits first; their later call sends nothing more.
+    const third = client.edit([{ from: 2, to: 2, insert: '#' }]);
+    void client.render().catch(() => {});
+    expect(worker.received.slice(3).map((m) => (m.type === 'edit' ? m.revision : m.type))).toEqual([third, 'render']);
+    later.shift()!();
+    expect(worker.received).toHaveLength(5);
+  });
+
   it('gives a render only the answer to its own request, and reuses a scene already packed', async () => {
     const { worker, client } = startClient({ value: SCENE });
     const revision = client.open('a', SCENE, 'scenes/a.rt');
