@@ -6,7 +6,7 @@
  */
 
 import { basicSetup } from 'codemirror';
-import { setDiagnostics, lintGutter } from '@codemirror/lint';
+import { diagnosticCount, setDiagnostics, lintGutter } from '@codemirror/lint';
 import { syntaxHighlighting } from '@codemirror/language';
 import { EditorSelection, EditorState, Prec, StateEffect, type ChangeDesc, type ChangeSet, type Extension, type Text } from '@codemirror/state';
 import { EditorView, keymap } from '@codemirror/view';
@@ -159,6 +159,9 @@ export class SceneEditor {
 
   /** Shows diagnostics now, without waiting for the linter's pause. */
   showDiagnostics(diagnostics: readonly Diagnostic[]): void {
+    // Most edits of a clean scene leave it clean: a transaction that sets no diagnostics over none
+    // would cost an editor update and a frame's style, layout and paint, each keystroke.
+    if (diagnostics.length === 0 && diagnosticCount(this.view.state) === 0) return;
     this.view.dispatch(setDiagnostics(this.view.state, toLintDiagnostics(diagnostics, this.view.state.doc)));
   }
 
