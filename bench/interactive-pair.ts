@@ -5,8 +5,10 @@
  * `npx vite build` first), each served by its own `vite preview`. Each scene is opened in one page
  * of each build, held open, and the two take turns typing bursts of 10 characters at 10 a second
  * (the order flipped every burst, each burst's last render finished before the other page types),
- * so that a shared machine's load falls on both alike within seconds. Prints each burst's medians,
- * then the medians of every keystroke, with the load average at the start and the end.
+ * so that a shared machine's load falls on both alike within seconds; then as many single
+ * keystrokes each, taking turns, each timed to its diagnostics shown and its 32-pass painted
+ * (`typeAndAwaitResults`). Prints each burst's medians, then the medians of every keystroke, with
+ * the load average at the start and the end.
  */
 
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -17,7 +19,7 @@ import { preview } from 'vite';
 import { launchChromium } from '../scripts/support/chromium.ts';
 import { openApp } from '../scripts/support/app-page.ts';
 import type { Page } from 'playwright';
-import { placeCursorInFirstSphere, typeBurst, type KeyTiming } from './interactive.ts';
+import { placeCursorInFirstSphere, typeAndAwaitResults, typeBurst, type KeyTiming } from './interactive.ts';
 import { sphereSeriesScene } from './sphere-series.ts';
 import { median } from './median.ts';
 
@@ -60,6 +62,8 @@ const med = (values: readonly (number | null)[]) => (known(values).length ? medi
 const summary = (keys: readonly KeyTiming[]) =>
   `shown ${pad(med(keys.map((k) => k.shown)), 4)}  paint ${pad(med(keys.map((k) => k.paint)), 4)}  after type ${pad(med(keys.map((k) => k.afterType)), 4)}`;
 const keys: Record<string, Record<'new' | 'old', KeyTiming[]>> = {};
+/** Single keystrokes' times to their diagnostics shown and (Live) their 32-pass painted. */
+const results: Record<string, Record<'new' | 'old', { diagnostics: number | null; firstPass: number | null }[]>> = {};
 
 /** A page of `build` with the case's scene open, idle, and the cursor in its first item's radius. */
 async function openCase(build: 'new' | 'old', c: (typeof cases)[number]): Promise<Page> {
@@ -92,6 +96,15 @@ try {
           console.log(`${c.name.padEnd(16)}burst ${String(burst + 1).padStart(2)} ${build.padEnd(4)}${summary(typed)}  (load ${loadavg()[0].toFixed(2)})`);
         }
       }
+      // Then single keystrokes, each left to settle, the builds taking turns.
+      results[c.name] = { new: [], old: [] };
+      for (let key = 0; key < bursts; key++) {
+        for (const build of key % 2 === 0 ? (['old', 'new'] as const) : (['new', 'old'] as const)) {
+          results[c.name][build].push(await typeAndAwaitResults(pages[build], '1', 15_000));
+          await pages[build].waitForSelector('#render-status[data-state="done"]', { state: 'attached', timeout: 60_000 });
+          await pages[build].waitForTimeout(500);
+        }
+      }
     } finally {
       await pages.old.context().close();
       await pages.new.context().close();
@@ -104,5 +117,13 @@ try {
 }
 
 console.log(`\nmedians of every keystroke, ${bursts} bursts of 10 each (ms; old = ${trees.old}, new = ${trees.new}); load at the start ${loadAtStart}, at the end ${loadavg().map((l) => l.toFixed(2)).join(' ')}`);
-for (const c of cases) for (const build of ['old', 'new'] as const) console.log(`${build.padEnd(4)}${c.name.padEnd(16)}${summary(keys[c.name][build])}`);
-console.log(JSON.stringify({ bench: 'interactive-pair', trees, bursts, keys }));
+for (const c of cases) {
+  for (const build of ['old', 'new'] as const) {
+    const single = results[c.name]?.[build] ?? [];
+    console.log(
+      `${build.padEnd(4)}${c.name.padEnd(16)}${summary(keys[c.name][build])}` +
+        `  key→lint ${pad(med(single.map((r) => r.diagnostics)), 4)}  key→32 ${pad(med(single.map((r) => r.firstPass)), 4)}`,
+    );
+  }
+}
+console.log(JSON.stringify({ bench: 'interactive-pair', trees, bursts, keys, results }));
