@@ -5,7 +5,8 @@
  *
  * - opening it through `#url=`: the longest main-thread task, and the time to the 32-pass painted;
  * - typing 10 characters at 10 a second into one item's block: the longest task, and each
- *   keystroke's time to the next animation frame (from the key event's own time stamp);
+ *   keystroke's time from its key event's own time stamp to the end of the frame that shows the
+ *   character (key → shown), beside Event Timing's key → paint and the older figure (`KeyTiming`);
  * - single keystrokes (each left to settle): the time to the diagnostics of that revision shown
  *   (`#editor[data-lint-revision]`) and, with Live on, to that revision's 32-pass painted
  *   (`#render-status[data-revision]` and `data-ms-first-pass`).
