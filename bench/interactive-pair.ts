@@ -22,6 +22,7 @@ import type { Page } from 'playwright';
 import { placeCursorInFirstSphere, typeAndAwaitResults, typeBurst, type KeyTiming } from './interactive.ts';
 import { sphereSeriesScene } from './sphere-series.ts';
 import { median } from './median.ts';
+import { roundOrder } from './timing.ts';
 
 const args = process.argv.slice(2);
 const option = (flag: string) => (args.includes(flag) ? args[args.indexOf(flag) + 1] : undefined);
@@ -88,7 +89,7 @@ try {
     const pages = { old: await openCase('old', c), new: await openCase('new', c) };
     try {
       for (let burst = 0; burst < bursts; burst++) {
-        for (const build of burst % 2 === 0 ? (['old', 'new'] as const) : (['new', 'old'] as const)) {
+        for (const build of roundOrder(burst, ['old', 'new'] as const)) {
           const typed = await typeBurst(pages[build]);
           // The burst's last render ends before the other page types.
           await pages[build].waitForSelector('#render-status[data-state="done"]', { state: 'attached', timeout: 60_000 });
@@ -99,7 +100,7 @@ try {
       // Then single keystrokes, each left to settle, the builds taking turns.
       results[c.name] = { new: [], old: [] };
       for (let key = 0; key < bursts; key++) {
-        for (const build of key % 2 === 0 ? (['old', 'new'] as const) : (['new', 'old'] as const)) {
+        for (const build of roundOrder(key, ['old', 'new'] as const)) {
           results[c.name][build].push(await typeAndAwaitResults(pages[build], '1', 15_000));
           await pages[build].waitForSelector('#render-status[data-state="done"]', { state: 'attached', timeout: 60_000 });
           await pages[build].waitForTimeout(500);
