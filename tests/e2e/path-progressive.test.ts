@@ -45,7 +45,10 @@ const headline = (page: Page) => page.locator('#render-status .status-headline')
 
 describe('a path traced scene in the page', () => {
   it('accumulates to spp samples per pixel, the noise falling, and ends on the CLI\'s PNG byte for byte', async () => {
-    const text = smallCornellBox(64, 24);
+    // 128 pixels a side: four accumulation tiles a round (ACCUMULATE_TILE_SIDE 64), so the rounds
+    // last several canvas updates even on a quiet machine; at 64 the whole accumulation (one tile
+    // a round) could end within two updates and the status show a single count.
+    const text = smallCornellBox(128, 24);
     const reference = await cliImageOf(text);
     const page = await openApp(app.browser, app.server.url, 'welcome');
     try {
