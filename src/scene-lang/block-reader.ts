@@ -88,7 +88,7 @@ export class BlockReader {
   /** Value `i` of key `id`: the last valid entry's, else the table's default. */
   valueOf(id: KeyId, i = 0): number {
     if (!this.indexed) return this.numbers(KEYS[id].key)[i];
-    if (this.stamp[id] !== this.generation) return defaultsOf(this.blockName, id, KEYS[id].key)[i];
+    if (this.stamp[id] !== this.generation) return defaultsOf(id)[i];
     return (this.blocks[this.foundBlock[id]] as ParsedBlock).numberAt(this.foundEntry[id], i);
   }
 
@@ -152,25 +152,26 @@ export class BlockReader {
   }
 }
 
-/** Defaults by key id, read once per key. */
+/** The table's defaults, by key id, as the numbers they would parse to: each worked out once. */
 const defaultsById: (readonly number[] | undefined)[] = [];
 
-/** The table's default of key `id` (named `key` in `block`), as the numbers it would parse to. */
-function defaultsOf(block: BlockName, id: KeyId, key: string): readonly number[] {
-  return (defaultsById[id] ??= defaultNumbers(block, key));
-}
-
-/** The table's default of a key, as the numbers it would parse to. */
-function defaultNumbers(block: BlockName, key: string): readonly number[] {
-  const id = keyIdsOf(block).get(key) ?? -1;
+/** The table's default of key `id`, as the numbers it would parse to. */
+function defaultsOf(id: KeyId): readonly number[] {
   const known = defaultsById[id];
   if (known) return known;
-  const spec = keySpec(block, key);
-  const text = spec?.defaultText;
-  if (text == null) throw new Error(`key ${block}.${key} has no default`);
-  const numbers = Object.freeze(spec?.kind === 'colour' ? colourChannels(readColour(text, 0, text.length)) : text.split(' ').map(Number));
+  const spec = KEYS[id];
+  const text = spec.defaultText;
+  if (text == null) throw new Error(`key ${spec.block}.${spec.key} has no default`);
+  const numbers = Object.freeze(spec.kind === 'colour' ? colourChannels(readColour(text, 0, text.length)) : text.split(' ').map(Number));
   defaultsById[id] = numbers;
   return numbers;
+}
+
+/** The table's default of `key` in `block`, as the numbers it would parse to. */
+function defaultNumbers(block: BlockName, key: string): readonly number[] {
+  const id = keyIdsOf(block).get(key);
+  if (id === undefined) throw new Error(`key ${block}.${key} has no default`);
+  return defaultsOf(id);
 }
 
 /** A colour's three bytes, as the parser reads them (`colourByte`). */
