@@ -69,7 +69,13 @@ function openAndRecord(fragment: string): Promise<Event[]> {
       observer.disconnect();
       for (const fetched of performance.getEntriesByType('resource') as PerformanceResourceTiming[]) {
         if (!fetched.name.includes('/bench-scenes/')) continue;
-        log.push([fetched.startTime, 'scene fetch started'], [fetched.responseEnd, `scene fetched (${(fetched.transferSize / 1e6).toFixed(1)} MB sent)`]);
+        // The preview server gzips the file as it sends it (vite preview's compression, on this
+        // machine's cores): the first byte to the last is mostly that, not the page's work.
+        log.push(
+          [fetched.startTime, 'scene fetch started'],
+          [fetched.responseStart, 'scene response started'],
+          [fetched.responseEnd, `scene fetched (${(fetched.transferSize / 1e6).toFixed(1)} MB sent, ${(fetched.decodedBodySize / 1e6).toFixed(1)} MB of text)`],
+        );
       }
       resolve(log.map(([at, what]): Event => [Math.round(at - started), what]).sort((a, b) => a[0] - b[0]));
     });
