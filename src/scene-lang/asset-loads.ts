@@ -81,7 +81,8 @@ export function attachTextures(
   const reported = new Set<Entry>();
   // Each template is looked at once, where it is first drawn: its later copies would repeat it.
   const seen = new Uint8Array(templates.count);
-  for (const t of templateOfRow) {
+  for (let row = 0; row < templateOfRow.length; row++) {
+    const t = templateOfRow[row];
     if (!(templates.mentions[t] & Mentions.Texture) || seen[t]) continue;
     seen[t] = 1;
     const entry = readerOf(t).entry('tex')!;
@@ -113,7 +114,8 @@ export function attachTextures(
     indexOf[t] = index;
   }
   seen.fill(0);
-  for (const t of templateOfRow) {
+  for (let row = 0; row < templateOfRow.length; row++) {
+    const t = templateOfRow[row];
     if (!(templates.mentions[t] & (Mentions.TextureCut | Mentions.TextureColourCut)) || seen[t]) continue;
     seen[t] = 1;
     const reader = readerOf(t);

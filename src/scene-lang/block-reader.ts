@@ -11,70 +11,34 @@ import type { Rgb, Vec3 } from './scene-graph.ts';
 /**
  * Reads keys of one block (or of several merged blocks) with the table's defaults. Parsed blocks
  * are indexed once, in one pass over their entry rows: where each key's last valid entry is, by
- * key id, so every key read after that is a lookup, not a scan. Readers in a hot loop ask by key
- * id (`given`, `valueOf`), and one reader can be pointed at block after block (`readBlock`), so a
- * compile of many items makes no reader, index or entry view per item. An `Entry` view is made
- * only for `entry`, `numbers` and `word`.
+ * key id, so every key read after that is a lookup, not a scan. An `Entry` view is made only for
+ * `entry`, `numbers` and `word`. (Item blocks, read by the thousand, have `ItemBlockScan`.)
  */
 export class BlockReader {
-  private blocks: readonly Block[];
   /** Whether every block is a `ParsedBlock`, read through the index (else through `lastEntry`). */
-  private indexed = false;
-  /**
-   * The index, by key id, valid where `stamp` holds the current `generation`: the block (an index
-   * into `blocks`) and the entry index in it of the key's last valid entry.
-   */
-  private readonly stamp = new Uint32Array(KEYS.length);
-  private readonly foundBlock = new Int32Array(KEYS.length);
+  private readonly indexed: boolean;
+  /** The index, by key id: the block (an index into `blocks`, −1 for none) and the entry index in it of the key's last valid entry. */
+  private readonly foundBlock = new Int32Array(KEYS.length).fill(-1);
   private readonly foundEntry = new Int32Array(KEYS.length);
-  private generation = 0;
-  /** The one-block list `readBlock` reads. */
-  private readonly single: Block[] = [];
   private readonly keyIds: ReadonlyMap<string, KeyId>;
 
   constructor(
     private readonly blockName: BlockName,
-    blocks: readonly Block[],
+    private readonly blocks: readonly Block[],
   ) {
     this.keyIds = keyIdsOf(blockName);
-    this.blocks = blocks;
-    this.index();
-  }
-
-  /** Reads `block` (of this reader's kind) from now on, in place of the blocks read before. */
-  readBlock(block: Block): this {
-    this.single[0] = block;
-    this.blocks = this.single;
-    this.indexed = block instanceof ParsedBlock;
-    if (this.indexed) this.indexBlock(block as ParsedBlock, 0, this.nextGeneration());
-    return this;
-  }
-
-  private index(): void {
-    const blocks = this.blocks;
     this.indexed = blocks.every((block) => block instanceof ParsedBlock);
-    if (!this.indexed) return;
-    const generation = this.nextGeneration();
     // Later blocks overwrite earlier ones: the last valid entry counts.
-    for (let b = 0; b < blocks.length; b++) this.indexBlock(blocks[b] as ParsedBlock, b, generation);
-  }
-
-  private nextGeneration(): number {
-    if (++this.generation === 0xffffffff) {
-      this.stamp.fill(0);
-      this.generation = 1;
-    }
-    return this.generation;
+    if (this.indexed) for (let b = 0; b < blocks.length; b++) this.indexBlock(blocks[b] as ParsedBlock, b);
   }
 
   /** Indexes the valid entries of `block`, the reader's `b`-th, later entries over earlier ones. */
-  private indexBlock(block: ParsedBlock, b: number, generation: number): void {
+  private indexBlock(block: ParsedBlock, b: number): void {
     const { columns, firstEntry, entryCount } = block;
     const { keyId, flags } = columns;
     for (let i = 0; i < entryCount; i++) {
       const id = keyId[firstEntry + i];
       if (id < 0 || (flags[firstEntry + i] & EntryFlag.Valid) === 0) continue;
-      this.stamp[id] = generation;
       this.foundBlock[id] = b;
       this.foundEntry[id] = i;
     }
@@ -82,21 +46,14 @@ export class BlockReader {
 
   /** Whether the blocks give key `id` (a key of this reader's kind of block) a valid value. */
   given(id: KeyId): boolean {
-    return this.indexed ? this.stamp[id] === this.generation : this.entry(KEYS[id].key) !== undefined;
+    return this.indexed ? this.foundBlock[id] >= 0 : this.entry(KEYS[id].key) !== undefined;
   }
 
   /** Value `i` of key `id`: the last valid entry's, else the table's default. */
   valueOf(id: KeyId, i = 0): number {
     if (!this.indexed) return this.numbers(KEYS[id].key)[i];
-    if (this.stamp[id] !== this.generation) return defaultsOf(id)[i];
+    if (this.foundBlock[id] < 0) return defaultsOf(id)[i];
     return (this.blocks[this.foundBlock[id]] as ParsedBlock).numberAt(this.foundEntry[id], i);
-  }
-
-  /** The text of key `id`'s last valid entry (a choice's word, a path), or null when none gives it. */
-  textOf(id: KeyId): string | null {
-    if (!this.indexed) return this.entry(KEYS[id].key)?.text ?? null;
-    if (this.stamp[id] !== this.generation) return null;
-    return (this.blocks[this.foundBlock[id]] as ParsedBlock).textAt(this.foundEntry[id]);
   }
 
   entry(key: string): Entry | undefined {
@@ -156,7 +113,7 @@ export class BlockReader {
 const defaultsById: (readonly number[] | undefined)[] = [];
 
 /** The table's default of key `id`, as the numbers it would parse to. */
-function defaultsOf(id: KeyId): readonly number[] {
+export function defaultsOf(id: KeyId): readonly number[] {
   const known = defaultsById[id];
   if (known) return known;
   const spec = KEYS[id];

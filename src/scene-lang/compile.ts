@@ -12,7 +12,7 @@
  */
 
 import { mat4 } from 'gl-matrix';
-import type { Entry, SceneAst } from './ast.ts';
+import type { Block, Entry, SceneAst } from './ast.ts';
 import { DiagnosticSink, hasErrors, type Diagnostic } from './diagnostics.ts';
 import { SHAPE_TYPES, type BlockName, type IntegratorName, type SamplingStrategy } from './keys.ts';
 import { resizeSceneItems, type Light, type Rgb, type Scene, type SceneItems } from './scene-graph.ts';
@@ -84,7 +84,16 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
     sink.error(0, 0, 'the scene is empty: it has no blocks, so there is nothing to draw (start with item { … })');
     return { scene: null, diagnostics: sink.diagnostics };
   }
-  const blocksNamed = (name: BlockName) => ast.blocks.filter((b) => b.name === name);
+  // Each kind's blocks in text order, in one pass (the item blocks are gathered by gatherTemplates).
+  const byName: Record<Exclude<BlockName, 'item'>, Block[]> = { global: [], eye: [], light: [], group: [] };
+  const groupBlocks: number[] = [];
+  for (let index = 0; index < ast.blocks.length; index++) {
+    const block = ast.blocks[index];
+    if (block.name === 'item') continue;
+    byName[block.name].push(block);
+    if (block.name === 'group') groupBlocks.push(index);
+  }
+  const blocksNamed = (name: Exclude<BlockName, 'item'>) => byName[name];
 
   // Global settings and the eye: later blocks override keys of earlier ones.
   const global = new BlockReader('global', blocksNamed('global'));
@@ -113,9 +122,7 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
   const readerOf = (t: number) => new BlockReader('item', [templates.blocks[t]]);
 
   // Count before building: groups multiply, and a scene over the limit must fail fast.
-  const groupBlocks: number[] = [];
-  ast.blocks.forEach((block, index) => block.name === 'group' && groupBlocks.push(index));
-  const groupReaders = groupBlocks.map((index) => new BlockReader('group', [ast.blocks[index]]));
+  const groupReaders = byName.group.map((block) => new BlockReader('group', [block]));
   let drawnCount = ungroupedCount;
   let overLimit = false;
   if (drawnCount > MAX_DRAWN_ITEMS) {

@@ -5,9 +5,9 @@
  * valid one of its block), as the other warnings of meaning are.
  */
 
-import { lastEntry, type Block, type SceneAst } from './ast.ts';
+import { ParsedBlock, keyIdOf, lastEntry, type Block, type SceneAst } from './ast.ts';
 import type { DiagnosticSink } from './diagnostics.ts';
-import type { BlockName, IntegratorName } from './keys.ts';
+import { KEYS, type BlockName, type IntegratorName } from './keys.ts';
 
 /** The keys only `integrator path` reads, by block. */
 export const PATH_ONLY_KEYS: Readonly<Partial<Record<BlockName, readonly string[]>>> = {
@@ -34,10 +34,45 @@ const PATH_READINGS: Readonly<Partial<Record<BlockName, Readonly<Record<string, 
   },
 };
 
+/** The keys of an item block that `warnOfPathReadings` reads besides its `PATH_READINGS`. */
+const ITEM_PATH_CHECKS = ['pnoise', 'intensity', 'type', 'emit_power'];
+
+/**
+ * Per integrator and block, a flag by key id for each key whose entry may be warned of: a parsed
+ * block with none of them is passed over in one look at its key ids, without a search per key.
+ */
+const WATCHED: Readonly<Record<IntegratorName, ReadonlyMap<BlockName, Uint8Array>>> = {
+  whitted: watchedKeys((block) => PATH_ONLY_KEYS[block] ?? []),
+  path: watchedKeys((block) => [...Object.keys(PATH_READINGS[block] ?? {}), ...(block === 'item' ? ITEM_PATH_CHECKS : [])]),
+};
+
+function watchedKeys(keysOf: (block: BlockName) => readonly string[]): Map<BlockName, Uint8Array> {
+  const watched = new Map<BlockName, Uint8Array>();
+  for (const block of ['global', 'eye', 'light', 'item'] as const) {
+    const flags = new Uint8Array(KEYS.length);
+    for (const key of keysOf(block)) flags[keyIdOf(block, key)] = 1;
+    watched.set(block, flags);
+  }
+  return watched;
+}
+
+/** Whether `block` has an entry (valid or not) of a key `watched` flags; a block not parsed may. */
+function mayWarn(block: Block, watched: Uint8Array): boolean {
+  if (!(block instanceof ParsedBlock)) return true;
+  const { keyId } = block.columns;
+  for (let row = block.firstEntry; row < block.firstEntry + block.entryCount; row++) {
+    const id = keyId[row];
+    if (id >= 0 && watched[id] === 1) return true;
+  }
+  return false;
+}
+
 /** Warns of the keys the scene's integrator does not read as written (see the file's comment). */
 export function warnOfIntegratorKeys(ast: SceneAst, integrator: IntegratorName, sink: DiagnosticSink): void {
+  const watchedOf = WATCHED[integrator];
   for (const block of ast.blocks) {
-    if (block.name === 'group') continue;
+    const watched = watchedOf.get(block.name);
+    if (!watched || !mayWarn(block, watched)) continue;
     if (integrator === 'whitted') warnOfPathOnlyKeys(block, sink);
     else warnOfPathReadings(block, sink);
   }

@@ -3,10 +3,10 @@
  * table, or copied from another row (a cached template, a group's copy).
  */
 
-import { SHAPE_TYPES } from './keys.ts';
-import { newSceneItems, type SceneItems, type Vec3 } from './scene-graph.ts';
-import { BlockReader } from './block-reader.ts';
-import { keyIdsOf, type KeyId } from './ast.ts';
+import { KEYS, SHAPE_TYPES, keysOf } from './keys.ts';
+import type { SceneItems, Vec3 } from './scene-graph.ts';
+import { defaultsOf } from './block-reader.ts';
+import { EntryFlag, ParsedBlock, keyIdOf, type Block } from './ast.ts';
 import { itemPlacement } from './placement.ts';
 
 /** Index in `SHAPE_TYPES` of a portal (as `SceneItems.shape` holds it). */
@@ -28,100 +28,195 @@ export const enum Mentions {
   Smooth = 128,
 }
 
-/**
- * What an item block without keys (but its type) gives, read once through the key table: an
- * absent key is copied from here, which is cheaper than asking the table for it again.
- */
-let keylessItem: { readonly row: SceneItems; readonly coords: Vec3; readonly rot: Vec3 } | null = null;
-
-/** The row and transforms of an item block that gives no key but its type (read on first use). */
-export function keyless(): NonNullable<typeof keylessItem> {
-  if (!keylessItem) {
-    const reader = new BlockReader('item', []);
-    const row = newSceneItems(1);
-    readItemKeys(reader, 0, 0, null, row, 0);
-    keylessItem = { row, coords: reader.vec3('coords'), rot: reader.vec3('rot') };
-  }
-  return keylessItem;
+/** An item key's slot: its id less the first item key's (the item keys lie together in the table). */
+const FIRST_ITEM_KEY = KEYS.findIndex((spec) => spec.block === 'item');
+const ITEM_KEY_COUNT = keysOf('item').length;
+if (KEYS.slice(FIRST_ITEM_KEY, FIRST_ITEM_KEY + ITEM_KEY_COUNT).some((spec) => spec.block !== 'item') || ITEM_KEY_COUNT > 31) {
+  throw new Error('the item keys must lie together in the key table, and fit the bits of a 32-bit mask');
 }
+/** Numbers a slot holds: the most any item key takes (`limits`). */
+const SLOT_WIDTH = 6;
+const slotOf = (key: string): number => keyIdOf('item', key) - FIRST_ITEM_KEY;
 
-/** The item keys `readItemKeys` and the template gathering read, by key id. */
-const itemKeyIds = keyIdsOf('item');
-const idOf = (key: string): KeyId => itemKeyIds.get(key)!;
-export const ITEM_KEY = {
-  type: idOf('type'), radius: idOf('radius'), color: idOf('color'), color2: idOf('color2'), texCut: idOf('tex_cut'),
-  texColourCut: idOf('tex_color_cut'), reflect: idOf('reflect'), opacity: idOf('opacity'), brightness: idOf('brightness'),
-  intensity: idOf('intensity'), refractIndex: idOf('refract_index'), emit: idOf('emit'), emitPower: idOf('emit_power'),
-  roughness: idOf('roughness'), limits: idOf('limits'), checkerboard: idOf('checkerboard'), texRep: idOf('tex_rep'),
-  texCoef: idOf('tex_coef'), pnoise: idOf('pnoise'), pnoiseFreq: idOf('pnoise_freq'), pnoiseOctave: idOf('pnoise_octave'),
-  pnoisePers: idOf('pnoise_pers'), smooth: idOf('smooth'), coords: idOf('coords'), rot: idOf('rot'), scale: idOf('scale'),
-  groupId: idOf('group_id'), portalId: idOf('portal_id'), tex: idOf('tex'), mesh: idOf('mesh'),
+/** The item keys an item's row is read from, by slot (bit `1 << slot` of `ItemBlockScan.given`). */
+export const ITEM_SLOT = {
+  type: slotOf('type'), radius: slotOf('radius'), color: slotOf('color'), color2: slotOf('color2'), texCut: slotOf('tex_cut'),
+  texColourCut: slotOf('tex_color_cut'), reflect: slotOf('reflect'), opacity: slotOf('opacity'), brightness: slotOf('brightness'),
+  intensity: slotOf('intensity'), refractIndex: slotOf('refract_index'), emit: slotOf('emit'), emitPower: slotOf('emit_power'),
+  roughness: slotOf('roughness'), limits: slotOf('limits'), checkerboard: slotOf('checkerboard'), texRep: slotOf('tex_rep'),
+  texCoef: slotOf('tex_coef'), pnoise: slotOf('pnoise'), pnoiseFreq: slotOf('pnoise_freq'), pnoiseOctave: slotOf('pnoise_octave'),
+  pnoisePers: slotOf('pnoise_pers'), smooth: slotOf('smooth'), coords: slotOf('coords'), rot: slotOf('rot'), scale: slotOf('scale'),
+  groupId: slotOf('group_id'), portalId: slotOf('portal_id'), tex: slotOf('tex'), mesh: slotOf('mesh'),
 } as const;
-const K = ITEM_KEY;
-
-/** Whether the block gives key `id`, or the table's default is to be read (no `absent` row). */
-function given(reader: BlockReader, absent: SceneItems | null, id: KeyId): boolean {
-  return absent === null || reader.given(id);
-}
+const S = ITEM_SLOT;
+/** Each slot's first number in `ItemBlockScan.values`. */
+const R = S.radius * SLOT_WIDTH, C = S.color * SLOT_WIDTH, C2 = S.color2 * SLOT_WIDTH, CUT = S.texCut * SLOT_WIDTH;
+const CUT_COLOUR = S.texColourCut * SLOT_WIDTH, REFLECT = S.reflect * SLOT_WIDTH, OPACITY = S.opacity * SLOT_WIDTH;
+const BRIGHTNESS = S.brightness * SLOT_WIDTH, INTENSITY = S.intensity * SLOT_WIDTH, REFRACT = S.refractIndex * SLOT_WIDTH;
+const EMIT = S.emit * SLOT_WIDTH, EMIT_POWER = S.emitPower * SLOT_WIDTH, ROUGHNESS = S.roughness * SLOT_WIDTH;
+const LIMITS = S.limits * SLOT_WIDTH, CHECKER = S.checkerboard * SLOT_WIDTH, TEX_REP = S.texRep * SLOT_WIDTH;
+const TEX_COEF = S.texCoef * SLOT_WIDTH, NOISE = S.pnoise * SLOT_WIDTH, NOISE_FREQ = S.pnoiseFreq * SLOT_WIDTH;
+const NOISE_OCTAVES = S.pnoiseOctave * SLOT_WIDTH, NOISE_PERS = S.pnoisePers * SLOT_WIDTH, SMOOTH = S.smooth * SLOT_WIDTH;
+const COORDS = S.coords * SLOT_WIDTH, ROT = S.rot * SLOT_WIDTH, SCALE = S.scale * SLOT_WIDTH;
+const GROUP = S.groupId * SLOT_WIDTH, PORTAL_ID = S.portalId * SLOT_WIDTH;
+const bit = (slot: number) => 1 << slot;
 
 /**
- * Writes what an item's keys give (all but its transforms, texture, partner and origin) as row
- * `row` of `target`; keys the block does not give are copied from row 0 of `absent` (or, when it
- * is null, read from the table's defaults).
+ * The table's defaults of the item keys, slot by slot, as the numbers they parse to; 0 for a key
+ * without one (which is read only where the block gives it).
  */
-export function readItemKeys(reader: BlockReader, shape: number, mentions: number, absent: SceneItems | null, target: SceneItems, row: number): void {
-  target.shape[row] = shape;
-  target.radius[row] = given(reader, absent, K.radius) ? reader.valueOf(K.radius) : absent!.radius[0];
-  const ownColour = given(reader, absent, K.color);
-  const ownColour2 = reader.given(K.color2);
-  const cutsColour = mentions & Mentions.TextureCut && reader.valueOf(K.texCut) === 1 && mentions & Mentions.TextureColourCut;
-  for (let k = 0; k < 3; k++) {
-    const channel = ownColour ? reader.valueOf(K.color, k) / 255 : absent!.color[k];
-    target.color[row * 3 + k] = channel;
-    target.color2[row * 3 + k] = ownColour2 ? reader.valueOf(K.color2, k) / 255 : 1 - channel;
-    target.colourKey[row * 3 + k] = cutsColour ? reader.valueOf(K.texColourCut, k) : 0;
+const DEFAULT_VALUES = new Float64Array(ITEM_KEY_COUNT * SLOT_WIDTH);
+for (let slot = 0; slot < ITEM_KEY_COUNT; slot++) {
+  const id = FIRST_ITEM_KEY + slot;
+  if (KEYS[id].defaultText != null) defaultsOf(id).forEach((n, k) => (DEFAULT_VALUES[slot * SLOT_WIDTH + k] = n));
+}
+
+// Module-level copies of imported bindings the loops read (a per-file TypeScript loader turns each
+// read of an import into a getter call).
+const VALID = EntryFlag.Valid;
+const Parsed = ParsedBlock;
+
+/**
+ * One item block's keys as the row of the item columns reads them: which keys the block gives (its
+ * last valid entry of each), their numbers (the table's default for a key it does not give) and its
+ * type. One scan is pointed at block after block, in one pass over each block's entry rows, so a
+ * compile of many items makes nothing per item.
+ */
+export class ItemBlockScan {
+  /** Bit `1 << slot` (see `ITEM_SLOT`) for each key the block gives a valid entry of. */
+  given = 0;
+  /** The shape's name (`type`), or null when the block gives none. */
+  shapeName: string | null = null;
+  /** Per slot, `SLOT_WIDTH` numbers: the last valid entry's, else the table's default. */
+  private readonly values = new Float64Array(DEFAULT_VALUES);
+
+  /** Reads `block`, an item block, in place of the block read before. */
+  read(block: Block): this {
+    const values = this.values;
+    // Only the slots the last block gave differ from the defaults.
+    for (let slot = 0, given = this.given; given !== 0; slot++, given >>>= 1) {
+      if (given & 1) for (let k = slot * SLOT_WIDTH; k < slot * SLOT_WIDTH + SLOT_WIDTH; k++) values[k] = DEFAULT_VALUES[k];
+    }
+    this.given = 0;
+    this.shapeName = null;
+    if (block instanceof Parsed) {
+      const { columns, firstEntry, entryCount } = block;
+      const { keyId, flags, firstNumber, numberCount, numbers } = columns;
+      // Later entries over earlier ones: the last valid entry counts.
+      for (let row = firstEntry; row < firstEntry + entryCount; row++) {
+        const id = keyId[row];
+        if (id < 0 || (flags[row] & VALID) === 0) continue;
+        const slot = id - FIRST_ITEM_KEY;
+        this.given |= 1 << slot;
+        const from = firstNumber[row];
+        const count = numberCount[row];
+        for (let k = 0; k < count; k++) values[slot * SLOT_WIDTH + k] = numbers[from + k];
+        if (slot === S.type) this.shapeName = columns.strings[columns.textIndex[row]];
+      }
+      return this;
+    }
+    for (const entry of block.entries) {
+      const id = keyIdOf('item', entry.key);
+      if (id < 0 || !entry.valid) continue;
+      const slot = id - FIRST_ITEM_KEY;
+      this.given |= 1 << slot;
+      entry.numbers.forEach((n, k) => (values[slot * SLOT_WIDTH + k] = n));
+      if (slot === S.type) this.shapeName = entry.text;
+    }
+    return this;
   }
-  target.hasColourKey[row] = cutsColour ? 1 : 0;
-  target.reflect[row] = given(reader, absent, K.reflect) ? reader.valueOf(K.reflect) / 100 : absent!.reflect[0];
-  target.opacity[row] = given(reader, absent, K.opacity) ? reader.valueOf(K.opacity) / 100 : absent!.opacity[0];
-  target.brightness[row] = given(reader, absent, K.brightness) ? reader.valueOf(K.brightness) / 100 : absent!.brightness[0];
-  target.intensity[row] = given(reader, absent, K.intensity) ? reader.valueOf(K.intensity) / 100 : absent!.intensity[0];
-  target.refractIndex[row] = mentions & Mentions.RefractIndex ? reader.valueOf(K.refractIndex) : 0;
-  // An item emits only where it gives emit; emit_power alone is warned of and has no effect.
-  const emits = reader.given(K.emit);
-  for (let k = 0; k < 3; k++) target.emission[row * 3 + k] = emits ? reader.valueOf(K.emit, k) / 255 : 0;
-  target.emissionPower[row] = emits ? reader.valueOf(K.emitPower) : 0;
-  target.roughness[row] = given(reader, absent, K.roughness) ? reader.valueOf(K.roughness) / 100 : absent!.roughness[0];
-  const ownLimits = given(reader, absent, K.limits);
-  for (let k = 0; k < 6; k++) target.limits[row * 6 + k] = ownLimits ? reader.valueOf(K.limits, k) : absent!.limits[k];
-  target.checkerSize[row] = reader.given(K.checkerboard) ? reader.valueOf(K.checkerboard) : 0;
-  target.textureRepeat[row] = given(reader, absent, K.texRep) ? (reader.valueOf(K.texRep) === 1 ? 1 : 0) : absent!.textureRepeat[0];
-  target.textureScale[row] = given(reader, absent, K.texCoef) ? reader.valueOf(K.texCoef) : absent!.textureScale[0];
-  target.noiseMode[row] = given(reader, absent, K.pnoise) ? reader.valueOf(K.pnoise) : absent!.noiseMode[0];
-  target.noiseFrequency[row] = given(reader, absent, K.pnoiseFreq) ? reader.valueOf(K.pnoiseFreq) : absent!.noiseFrequency[0];
-  target.noiseOctaves[row] = given(reader, absent, K.pnoiseOctave) ? reader.valueOf(K.pnoiseOctave) : absent!.noiseOctaves[0];
-  target.noisePersistence[row] = given(reader, absent, K.pnoisePers) ? reader.valueOf(K.pnoisePers) : absent!.noisePersistence[0];
-  // Only a mesh has vertex normals to interpolate (on another shape the key is warned of and has no effect).
-  target.smooth[row] = shape === MESH && (given(reader, absent, K.smooth) ? reader.valueOf(K.smooth) === 1 : absent!.smooth[0] === 1) ? 1 : 0;
+
+  /** Whether the block gives the key of `slot`. */
+  gives(slot: number): boolean {
+    return (this.given & (1 << slot)) !== 0;
+  }
+
+  /** Number `k` of the key of `slot`: the block's last valid entry's, else the table's default. */
+  value(slot: number, k = 0): number {
+    return this.values[slot * SLOT_WIDTH + k];
+  }
+
+  /** The `Mentions` of the keys the block gives. */
+  mentions(): number {
+    const given = this.given;
+    return (
+      (given & bit(S.groupId) ? Mentions.GroupId : 0) |
+      (given & bit(S.tex) ? Mentions.Texture : 0) |
+      (given & bit(S.texCut) ? Mentions.TextureCut : 0) |
+      (given & bit(S.texColourCut) ? Mentions.TextureColourCut : 0) |
+      (given & bit(S.portalId) ? Mentions.PortalId : 0) |
+      (given & bit(S.refractIndex) ? Mentions.RefractIndex : 0) |
+      (given & bit(S.mesh) ? Mentions.MeshPath : 0) |
+      (given & bit(S.smooth) ? Mentions.Smooth : 0)
+    );
+  }
+
+  /** `group_id`, or 0 without one. */
+  groupId(): number {
+    return this.given & bit(S.groupId) ? this.values[GROUP] : 0;
+  }
+
+  /** `portal_id`, or 0 without one. */
+  portalId(): number {
+    return this.given & bit(S.portalId) ? this.values[PORTAL_ID] : 0;
+  }
+
+  /**
+   * Writes what the item's keys give (all but its transforms, texture, partner and origin) as row
+   * `row` of `target`, its shape being `shape`.
+   */
+  writeRow(shape: number, target: SceneItems, row: number): void {
+    const v = this.values;
+    const given = this.given;
+    target.shape[row] = shape;
+    target.radius[row] = v[R];
+    const ownColour2 = (given & bit(S.color2)) !== 0;
+    const cutsColour = given & bit(S.texCut) && v[CUT] === 1 && given & bit(S.texColourCut);
+    for (let k = 0; k < 3; k++) {
+      const channel = v[C + k] / 255;
+      target.color[row * 3 + k] = channel;
+      target.color2[row * 3 + k] = ownColour2 ? v[C2 + k] / 255 : 1 - channel;
+      target.colourKey[row * 3 + k] = cutsColour ? v[CUT_COLOUR + k] : 0;
+    }
+    target.hasColourKey[row] = cutsColour ? 1 : 0;
+    target.reflect[row] = v[REFLECT] / 100;
+    target.opacity[row] = v[OPACITY] / 100;
+    target.brightness[row] = v[BRIGHTNESS] / 100;
+    target.intensity[row] = v[INTENSITY] / 100;
+    target.refractIndex[row] = given & bit(S.refractIndex) ? v[REFRACT] : 0;
+    // An item emits only where it gives emit; emit_power alone is warned of and has no effect.
+    const emits = (given & bit(S.emit)) !== 0;
+    for (let k = 0; k < 3; k++) target.emission[row * 3 + k] = emits ? v[EMIT + k] / 255 : 0;
+    target.emissionPower[row] = emits ? v[EMIT_POWER] : 0;
+    target.roughness[row] = v[ROUGHNESS] / 100;
+    for (let k = 0; k < 6; k++) target.limits[row * 6 + k] = v[LIMITS + k];
+    target.checkerSize[row] = given & bit(S.checkerboard) ? v[CHECKER] : 0;
+    target.textureRepeat[row] = v[TEX_REP] === 1 ? 1 : 0;
+    target.textureScale[row] = v[TEX_COEF];
+    target.noiseMode[row] = v[NOISE];
+    target.noiseFrequency[row] = v[NOISE_FREQ];
+    target.noiseOctaves[row] = v[NOISE_OCTAVES];
+    target.noisePersistence[row] = v[NOISE_PERS];
+    // Only a mesh has vertex normals to interpolate (on another shape the key is warned of and has no effect).
+    target.smooth[row] = shape === MESH && v[SMOOTH] === 1 ? 1 : 0;
+  }
+
+  /** Writes the item's local transform (`coords`, `rot`, `scale`, the table's defaults where it gives none) into `out`. */
+  writePlacement(out: Float64Array): void {
+    const v = this.values;
+    for (let k = 0; k < 3; k++) {
+      coords[k] = v[COORDS + k];
+      rot[k] = v[ROT + k];
+    }
+    itemPlacement(out, coords as unknown as Vec3, rot as unknown as Vec3, v[SCALE]);
+  }
 }
 
-/** Scratch of `readItemPlacement`: the coords and rot an item gives. */
-const givenCoords = [0, 0, 0];
-const givenRot = [0, 0, 0];
+/** Scratch of `writePlacement`: the coords and rot an item gives. */
+const coords = [0, 0, 0];
+const rot = [0, 0, 0];
 
-/** Writes the item's local transform (`coords`, `rot`, `scale`; `absent`'s where it gives none) into `out`. */
-export function readItemPlacement(reader: BlockReader, absent: { readonly coords: Vec3; readonly rot: Vec3 }, out: Float64Array): void {
-  const coords = reader.given(K.coords) ? readVec3(reader, K.coords, givenCoords) : absent.coords;
-  const rot = reader.given(K.rot) ? readVec3(reader, K.rot, givenRot) : absent.rot;
-  itemPlacement(out, coords, rot, reader.given(K.scale) ? reader.valueOf(K.scale) : 1);
-}
-
-function readVec3(reader: BlockReader, id: KeyId, out: number[]): Vec3 {
-  for (let k = 0; k < 3; k++) out[k] = reader.valueOf(id, k);
-  return out as unknown as Vec3;
-}
-
-/** Copies what `readItemKeys` writes from row `from` of `source` to row `to` of `target`. */
+/** Copies what `ItemBlockScan.writeRow` writes from row `from` of `source` to row `to` of `target`. */
 export function copyItemKeys(source: SceneItems, from: number, target: SceneItems, to: number): void {
   target.shape[to] = source.shape[from];
   target.radius[to] = source.radius[from];

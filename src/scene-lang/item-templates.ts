@@ -3,11 +3,10 @@
  * for the next compile of the same document, so that an edit of one block reads only that block.
  */
 
-import type { Block, SceneAst } from './ast.ts';
+import { lastEntry, type Block, type SceneAst } from './ast.ts';
 import type { DiagnosticSink } from './diagnostics.ts';
 import { copySceneItemRows, newSceneItems, resizeSceneItems, type SceneItems } from './scene-graph.ts';
-import { BlockReader } from './block-reader.ts';
-import { ITEM_KEY as K, Mentions, SHAPE_INDEX, copyItemKeys, keyless, readItemKeys, readItemPlacement } from './item-keys.ts';
+import { ItemBlockScan, Mentions, SHAPE_INDEX, copyItemKeys } from './item-keys.ts';
 import { copyMatrix, invertInto } from './placement.ts';
 
 /**
@@ -141,8 +140,8 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
   let reused = 0;
   /** Rows [from, from + count) of the last compile's items, to be copied to rows [to, to + count). */
   let run = { from: 0, to: 0, count: 0 };
-  // One reader, pointed at each block read in turn.
-  const reader = new BlockReader('item', []);
+  // One scan, pointed at each block read in turn.
+  const scan = new ItemBlockScan();
   for (let index = 0; index < ast.blocks.length; index++) {
     const block = ast.blocks[index];
     if (block.name !== 'item') continue;
@@ -157,27 +156,17 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
       portalId[t] = previous!.templates.portalId[found];
       mentions[t] = previous!.templates.mentions[found];
     } else {
-      reader.readBlock(block);
-      if (!reader.given(K.type)) continue; // reported by the parser
-      const hasGroupId = reader.given(K.groupId);
-      const hasPortalId = reader.given(K.portalId);
-      groupId[t] = hasGroupId ? reader.valueOf(K.groupId) : 0;
-      portalId[t] = hasPortalId ? reader.valueOf(K.portalId) : 0;
-      mentions[t] =
-        (hasGroupId ? Mentions.GroupId : 0) |
-        (reader.given(K.tex) ? Mentions.Texture : 0) |
-        (reader.given(K.texCut) ? Mentions.TextureCut : 0) |
-        (reader.given(K.texColourCut) ? Mentions.TextureColourCut : 0) |
-        (hasPortalId ? Mentions.PortalId : 0) |
-        (reader.given(K.refractIndex) ? Mentions.RefractIndex : 0) |
-        (reader.given(K.mesh) ? Mentions.MeshPath : 0) |
-        (reader.given(K.smooth) ? Mentions.Smooth : 0);
+      scan.read(block);
+      if (scan.shapeName === null) continue; // reported by the parser
+      groupId[t] = scan.groupId();
+      portalId[t] = scan.portalId();
+      mentions[t] = scan.mentions();
     }
     blocks.push(block);
     blockIndex[t] = index;
     const id = groupId[t];
     if (id === 0 && mentions[t] & Mentions.GroupId) {
-      const entry = (found >= 0 ? reader.readBlock(block) : reader).entry('group_id')!;
+      const entry = lastEntry(block, 'group_id')!;
       sink.warning(entry.span.from, entry.span.to, 'group_id 0 means no group: the item is drawn on its own');
     }
     let target: SceneItems;
@@ -210,9 +199,8 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
       copyMatrix(source.worldFromObject, sourceRow, target.worldFromObject, row[t]);
     } else {
       // The parser accepts only the table's choices for `type`.
-      const absent = keyless();
-      readItemKeys(reader, SHAPE_INDEX.get(reader.textOf(K.type)!)!, mentions[t], absent.row, target, row[t]);
-      readItemPlacement(reader, absent, localFromObject);
+      scan.writeRow(SHAPE_INDEX.get(scan.shapeName!)!, target, row[t]);
+      scan.writePlacement(localFromObject);
       copyMatrix(localFromObject, 0, target.worldFromObject, row[t]);
       if (ownCopy) invertInto(target.objectFromWorld, row[t], localFromObject);
     }
