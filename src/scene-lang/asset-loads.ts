@@ -3,7 +3,7 @@
  * a load gives, and how the compiler attaches the loads to the items that name them.
  */
 
-import { lastEntry, type Entry, type SceneAst, type Span } from './ast.ts';
+import { ParsedBlock, keyIdOf, lastEntry, type Entry, type SceneAst, type Span } from './ast.ts';
 import type { DiagnosticSink } from './diagnostics.ts';
 import { SHAPE_TYPES } from './keys.ts';
 import { MAX_MESH_TRIANGLES, MAX_TEXTURE_SIDE, type SceneItems, type SceneMesh, type SceneTexture, type Texture, type TriangleMesh } from './scene-graph.ts';
@@ -39,25 +39,50 @@ export interface AssetRequest {
 export type TextureRequest = AssetRequest;
 export type MeshRequest = AssetRequest;
 
-/** The paths that item key `key` names in a scene, once each. */
-function assetRequests(ast: SceneAst, key: 'tex' | 'mesh'): AssetRequest[] {
-  const seen = new Map<string, AssetRequest>();
-  for (const block of ast.blocks) {
+/** The files a scene names, each path once, in text order. */
+export interface SceneAssetRequests {
+  readonly textures: TextureRequest[];
+  readonly meshes: MeshRequest[];
+}
+
+const TEX = keyIdOf('item', 'tex');
+const MESH_PATH = keyIdOf('item', 'mesh');
+
+/**
+ * The texture and mesh paths a scene names, once each, so a host can load them before compiling.
+ * One pass over the blocks, which looks at a parsed block's key ids alone unless it names a file
+ * (most name none); it runs once per build, before the compiler, so it stays one plain loop.
+ */
+export function assetRequests(ast: SceneAst): SceneAssetRequests {
+  const textures = new Map<string, AssetRequest>();
+  const meshes = new Map<string, AssetRequest>();
+  const blocks = ast.blocks;
+  for (let b = 0; b < blocks.length; b++) {
+    const block = blocks[b];
     if (block.name !== 'item') continue;
-    const entry = lastEntry(block, key);
-    if (entry && !seen.has(entry.text)) seen.set(entry.text, { path: entry.text, span: entry.valueSpans[0] });
+    if (block instanceof ParsedBlock) {
+      const keyId = block.columns.keyId;
+      const end = block.firstEntry + block.entryCount;
+      let row = block.firstEntry;
+      while (row < end && keyId[row] !== TEX && keyId[row] !== MESH_PATH) row++;
+      if (row === end) continue;
+    }
+    for (const [key, seen] of [['tex', textures], ['mesh', meshes]] as const) {
+      const entry = lastEntry(block, key);
+      if (entry && !seen.has(entry.text)) seen.set(entry.text, { path: entry.text, span: entry.valueSpans[0] });
+    }
   }
-  return [...seen.values()];
+  return { textures: [...textures.values()], meshes: [...meshes.values()] };
 }
 
-/** The texture paths a scene names, once each, so a host can load them before compiling. */
+/** The texture paths a scene names, once each (see `assetRequests`). */
 export function textureRequests(ast: SceneAst): TextureRequest[] {
-  return assetRequests(ast, 'tex');
+  return assetRequests(ast).textures;
 }
 
-/** The mesh paths a scene names, once each, so a host can load them before compiling. */
+/** The mesh paths a scene names, once each (see `assetRequests`). */
 export function meshRequests(ast: SceneAst): MeshRequest[] {
-  return assetRequests(ast, 'mesh');
+  return assetRequests(ast).meshes;
 }
 
 /** The textures `attachTextures` found usable, and which template draws which. */

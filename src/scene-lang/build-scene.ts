@@ -7,7 +7,7 @@
  */
 
 import { compile } from './compile.ts';
-import { meshRequests, textureRequests, type AssetRequest, type MeshLoad, type TextureLoad } from './asset-loads.ts';
+import { assetRequests, type AssetRequest, type MeshLoad, type TextureLoad } from './asset-loads.ts';
 import type { CompileCache } from './item-templates.ts';
 import { hasErrors, type Diagnostic } from './diagnostics.ts';
 import { parse } from './parse.ts';
@@ -70,9 +70,10 @@ export async function buildParsedScene(
   cache?: CompileCache,
 ): Promise<BuiltScene> {
   const started = performance.now();
+  const requests = assetRequests(parsed.ast);
   const [textures, meshes] = await Promise.all([
-    loadAll(loaders?.textures, textureRequests(parsed.ast), scenePath),
-    loadAll(loaders?.meshes, meshRequests(parsed.ast), scenePath),
+    loadAll(loaders?.textures, requests.textures, scenePath),
+    loadAll(loaders?.meshes, requests.meshes, scenePath),
   ]);
   return compileParsed(text, parsed, { textures, meshes }, { parse: msParse, textures: performance.now() - started }, cache);
 }

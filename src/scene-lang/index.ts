@@ -9,6 +9,7 @@ export { compile, type CompileOptions, type CompileResult } from './compile.ts';
 export { CompileCache, MAX_DRAWN_ITEMS } from './item-templates.ts';
 export { MAX_TRACED_SAMPLES, MAX_TRACED_SAMPLES_SIDE } from './compile-checks.ts';
 export {
+  assetRequests,
   textureRequests,
   meshRequests,
   type TextureLoad,
