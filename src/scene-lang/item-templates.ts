@@ -5,7 +5,7 @@
 
 import { lastEntry, type Block, type SceneAst } from './ast.ts';
 import type { DiagnosticSink } from './diagnostics.ts';
-import { copySceneItemRows, newSceneItems, resizeSceneItems, type SceneItems } from './scene-graph.ts';
+import { copySceneItemRows, newSceneItems, resizeSceneItems, sceneItemsOf, type ItemColumn, type SceneItems } from './scene-graph.ts';
 import { ItemBlockScan, Mentions, SHAPE_INDEX, copyItemKeys } from './item-keys.ts';
 import { copyMatrix, invertInto } from './placement.ts';
 
@@ -129,16 +129,24 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
   const portalId = new Float64Array(capacity);
   const mentions = new Uint8Array(capacity);
   const row = new Int32Array(capacity);
-  // Past the limit the scene fails, so no room is made for more.
-  const ungrouped = newSceneItems(Math.min(capacity, MAX_DRAWN_ITEMS));
-  let grouped = newSceneItems(0);
   const previous = cache?.previous;
+  // Past the limit the scene fails, so no room is made for more. With a last compile to copy
+  // from, the rows read again are written aside, and the rows put together once all are known
+  // (see `assembleRows`); without one, every row is read straight into its place.
+  const room = Math.min(capacity, MAX_DRAWN_ITEMS);
+  const ungrouped = previous ? null : newSceneItems(room);
+  let aside = newSceneItems(previous ? 16 : 0);
+  /** Per row written aside, the ungrouped row it stands for. */
+  const asideRows: number[] = [];
+  let grouped = newSceneItems(0);
   const templatesByGroup = new Map<number, number[]>();
   let ungroupedCount = 0;
   let groupedCount = 0;
   let hint = 0;
   let reused = 0;
-  /** Rows [from, from + count) of the last compile's items, to be copied to rows [to, to + count). */
+  /** Runs of rows of the last compile's items to be copied: from, to, count, each run's three in turn. */
+  const runs: number[] = [];
+  /** The run being extended: rows [from, from + count) of the last compile's items to rows [to, to + count). */
   let run = { from: 0, to: 0, count: 0 };
   // One scan, pointed at each block read in turn.
   const scan = new ItemBlockScan();
@@ -179,8 +187,8 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
       else templatesByGroup.set(id, [t]);
     } else {
       row[t] = ungroupedCount++;
-      if (row[t] >= ungrouped.count) continue;
-      target = ungrouped;
+      if (row[t] >= room) continue;
+      target = ungrouped ?? aside;
     }
     const ownCopy = id === 0;
     if (found >= 0 && ownCopy) {
@@ -189,7 +197,7 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
       if (run.count > 0 && sourceRow === run.from + run.count && row[t] === run.to + run.count) {
         run.count++;
       } else {
-        copySceneItemRows(previous!.items, run.from, ungrouped, run.to, run.count);
+        if (run.count > 0) runs.push(run.from, run.to, run.count);
         run = { from: sourceRow, to: row[t], count: 1 };
       }
     } else if (found >= 0) {
@@ -198,15 +206,71 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
       copyItemKeys(source, sourceRow, target, row[t]);
       copyMatrix(source.worldFromObject, sourceRow, target.worldFromObject, row[t]);
     } else {
+      let at = row[t];
+      if (target === aside) {
+        at = asideRows.push(row[t]) - 1;
+        if (at === aside.count) target = aside = resizeSceneItems(aside, aside.count * 2);
+      }
       // The parser accepts only the table's choices for `type`.
-      scan.writeRow(SHAPE_INDEX.get(scan.shapeName!)!, target, row[t]);
+      scan.writeRow(SHAPE_INDEX.get(scan.shapeName!)!, target, at);
       scan.writePlacement(localFromObject);
-      copyMatrix(localFromObject, 0, target.worldFromObject, row[t]);
-      if (ownCopy) invertInto(target.objectFromWorld, row[t], localFromObject);
+      copyMatrix(localFromObject, 0, target.worldFromObject, at);
+      if (ownCopy) invertInto(target.objectFromWorld, at, localFromObject);
     }
   }
-  copySceneItemRows(previous?.items ?? ungrouped, run.from, ungrouped, run.to, run.count);
+  if (run.count > 0) runs.push(run.from, run.to, run.count);
   const templates: ItemTemplates = { count: blocks.length, blocks, blockIndex, groupId, portalId, mentions, row };
-  const ungroupedRows = ungroupedCount === ungrouped.count ? ungrouped : resizeSceneItems(ungrouped, Math.min(ungroupedCount, MAX_DRAWN_ITEMS));
+  const count = Math.min(ungroupedCount, MAX_DRAWN_ITEMS);
+  const ungroupedRows = ungrouped
+    ? ungroupedCount === ungrouped.count ? ungrouped : resizeSceneItems(ungrouped, count)
+    : assembleRows(previous!.items, runs, aside, asideRows, count);
   return { templates, ungrouped: ungroupedRows, grouped, templatesByGroup, ungroupedCount, reused };
+}
+
+/**
+ * The columns `compile` writes for every drawn row, whatever the rows it was given hold: a
+ * compile that shares the last one's columns gives itself new ones of these.
+ */
+const WRITTEN_BY_COMPILE = new Set<keyof SceneItems>(['texture', 'portalPartner', 'mesh', 'sourceBlock', 'groupBlock']);
+
+/**
+ * The `count` ungrouped rows of a compile from the last compile's `items`: rows copied as `runs`
+ * say, and row `asideRows[a]` from row a of `aside`. When every copied row stays where it was and
+ * few were read again (an edit), the last compile's columns are shared as they are, and only a
+ * column that a row read again changes is copied (the last scene's columns are never written):
+ * an edit of one colour copies the colour columns, not the whole scene.
+ */
+function assembleRows(items: SceneItems, runs: readonly number[], aside: SceneItems, asideRows: readonly number[], count: number): SceneItems {
+  let inPlace = count <= items.count && asideRows.length <= count / 8;
+  for (let r = 0; inPlace && r < runs.length; r += 3) inPlace = runs[r] === runs[r + 1];
+  if (!inPlace) {
+    const rows = newSceneItems(count);
+    for (let r = 0; r < runs.length; r += 3) copySceneItemRows(items, runs[r], rows, runs[r + 1], runs[r + 2]);
+    asideRows.forEach((to, from) => copySceneItemRows(aside, from, rows, to, 1));
+    return rows;
+  }
+  const take = <Column extends ItemColumn>(name: keyof SceneItems): Column => {
+    const column = items[name] as Column;
+    const width = column.length / items.count;
+    if (WRITTEN_BY_COMPILE.has(name)) return new (column.constructor as new (length: number) => Column)(count * width);
+    const asideColumn = aside[name] as Column;
+    let own: Column | null = null;
+    for (let from = 0; from < asideRows.length; from++) {
+      const to = asideRows[from];
+      if (!own && sameBytes(asideColumn, from * width, column, to * width, width)) continue;
+      own ??= column.slice(0, count * width) as Column;
+      own.set(asideColumn.subarray(from * width, from * width + width) as never, to * width);
+    }
+    return own ?? (count === items.count ? column : (column.subarray(0, count * width) as Column));
+  };
+  return sceneItemsOf(count, { f64: take<Float64Array>, i32: take<Int32Array>, u8: take<Uint8Array> });
+}
+
+/** Whether elements [a, a + n) of `first` and [b, b + n) of `second` (of one type) are the same bits (−0, NaN). */
+function sameBytes(first: ArrayBufferView, a: number, second: ArrayBufferView, b: number, n: number): boolean {
+  const size = (first as Uint8Array).BYTES_PER_ELEMENT;
+  const x = new Uint8Array(first.buffer, first.byteOffset + a * size, n * size);
+  const y = new Uint8Array(second.buffer, second.byteOffset + b * size, n * size);
+  for (let i = 0; i < x.length; i++) if (x[i] !== y[i]) return false;
+  return true;
 }

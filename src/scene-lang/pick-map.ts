@@ -27,7 +27,7 @@ export function pickMapOf(scene: Scene, ast: SceneAst): PickMap {
     blockFrom[i] = blocks[i].span.from;
     blockTo[i] = blocks[i].span.to;
   }
-  // Copies: the scene's columns share one buffer, which stays with the scene.
+  // Copies: the scene keeps its columns (in buffers it may share with the next revision's scene).
   const items = scene.items;
   return { itemBlock: items.sourceBlock.slice(), groupBlock: items.groupBlock.slice(), shape: items.shape.slice(), blockFrom, blockTo };
 }

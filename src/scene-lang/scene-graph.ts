@@ -135,6 +135,10 @@ const COLUMN_BYTES: Record<Exclude<keyof SceneItems, 'count'>, number> = {
   shape: 1, textureRepeat: 1, hasColourKey: 1, colourKey: 3, noiseMode: 1, noiseOctaves: 1, smooth: 1,
 };
 
+/** A column's element type, by its name (the widths are `COLUMN_BYTES`). */
+type ColumnName = keyof typeof COLUMN_BYTES;
+export type ItemColumn = SceneItems[ColumnName];
+
 /**
  * Zeroed columns for `count` items, all in one buffer: one large allocation rather than two dozen,
  * which spares a large scene's heap a full collection per column.
@@ -144,15 +148,31 @@ export function newSceneItems(count: number): SceneItems {
   for (const size of Object.values(COLUMN_BYTES)) bytes += size * count;
   const buffer = new ArrayBuffer(bytes);
   let at = 0;
-  const take = (name: keyof typeof COLUMN_BYTES) => {
+  const take = (name: ColumnName) => {
     const from = at;
     at += COLUMN_BYTES[name] * count;
     return from;
   };
-  const f64 = (name: keyof typeof COLUMN_BYTES) => new Float64Array(buffer, take(name), (COLUMN_BYTES[name] / 8) * count);
-  const i32 = (name: keyof typeof COLUMN_BYTES) => new Int32Array(buffer, take(name), count);
-  const u8 = (name: keyof typeof COLUMN_BYTES) => new Uint8Array(buffer, take(name), COLUMN_BYTES[name] * count);
-  // Written out in the table's order, so that every scene's columns have one shape.
+  return sceneItemsOf(count, {
+    f64: (name) => new Float64Array(buffer, take(name), (COLUMN_BYTES[name] / 8) * count),
+    i32: (name) => new Int32Array(buffer, take(name), count),
+    u8: (name) => new Uint8Array(buffer, take(name), COLUMN_BYTES[name] * count),
+  });
+}
+
+/** Where `sceneItemsOf` takes each column from, by its element type. */
+export interface ColumnSource {
+  f64(name: ColumnName): Float64Array;
+  i32(name: ColumnName): Int32Array;
+  u8(name: ColumnName): Uint8Array;
+}
+
+/**
+ * Item columns for `count` items, each taken from `source` in the table's order: written out
+ * once, here, so that every scene's columns have one shape (an object of one hidden class).
+ */
+export function sceneItemsOf(count: number, source: ColumnSource): SceneItems {
+  const { f64, i32, u8 } = source;
   return {
     count,
     worldFromObject: f64('worldFromObject'),
