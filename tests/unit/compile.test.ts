@@ -2,6 +2,7 @@ import { mat4, vec4 } from 'gl-matrix';
 import { describe, expect, it } from 'vitest';
 import {
   CompileCache,
+  SceneDocument,
   compile,
   parse,
   sceneItem,
@@ -295,6 +296,31 @@ describe('compiling again with a cache', () => {
     }
     // The edits are of scenes that build, mostly, and of their warnings.
     expect(scenes).toBeGreaterThan(40);
+  });
+
+  it('leaves every earlier scene as it was, sharing only the columns an edit left alone', () => {
+    const random = seededRandom(9);
+    const colour = () => Math.floor(random() * 0x1000000).toString(16).padStart(6, '0');
+    const items = Array.from({ length: 40 }, (_, i) => item(`type sphere\n coords ${i} 0 0\n color ${colour()}`));
+    const document = new SceneDocument(items.join(''), 'edited.rt');
+    const cache = new CompileCache();
+    const earlier: { result: CompileResult; bytes: ReturnType<typeof exactly> }[] = [];
+    let shared = 0;
+    for (let step = 0; step < 20; step++) {
+      const result = compile(document.parse().ast, document.text, { cache });
+      const last = earlier.at(-1)?.result.scene;
+      if (last && result.scene!.items.radius === last.items.radius && result.scene!.items.color !== last.items.color) shared++;
+      earlier.push({ result, bytes: exactly(result) });
+      // A new colour for one item, and now and then the next item moved as well.
+      const at = (i: number, key: string) => document.text.indexOf(key, document.text.indexOf(`coords ${i} `)) + key.length;
+      const changes = [{ from: at(step, 'color '), to: at(step, 'color ') + 6, insert: colour() }];
+      const y = at(step + 1, `coords ${step + 1} `);
+      if (step % 3 === 2) changes.push({ from: y, to: y + 1, insert: '5' });
+      document.edit(changes);
+    }
+    for (const { result, bytes } of earlier) expect(exactly(result)).toEqual(bytes);
+    // Each edit keeps the radius column and copies the colour column it changes.
+    expect(shared).toBe(19);
   });
 
   it('gives exactly a fresh compile when warmed on another tree that shares some of its blocks', () => {
