@@ -246,7 +246,11 @@ function assembleRows(items: SceneItems, runs: readonly number[], aside: SceneIt
   if (!inPlace) {
     const rows = newSceneItems(count);
     for (let r = 0; r < runs.length; r += 3) copySceneItemRows(items, runs[r], rows, runs[r + 1], runs[r + 2]);
-    asideRows.forEach((to, from) => copySceneItemRows(aside, from, rows, to, 1));
+    // Rows read again lie mostly in runs (a pasted stretch of blocks), each copied at once.
+    for (let from = 0, n = 1; from < asideRows.length; from += n, n = 1) {
+      while (from + n < asideRows.length && asideRows[from + n] === asideRows[from] + n) n++;
+      copySceneItemRows(aside, from, rows, asideRows[from], n);
+    }
     return rows;
   }
   const take = <Column extends ItemColumn>(name: keyof SceneItems): Column => {
@@ -254,10 +258,12 @@ function assembleRows(items: SceneItems, runs: readonly number[], aside: SceneIt
     const width = column.length / items.count;
     if (WRITTEN_BY_COMPILE.has(name)) return new (column.constructor as new (length: number) => Column)(count * width);
     const asideColumn = aside[name] as Column;
+    const [asideBytes, lastBytes] = [bytesOf(asideColumn), bytesOf(column)];
+    const rowBytes = width * column.BYTES_PER_ELEMENT;
     let own: Column | null = null;
     for (let from = 0; from < asideRows.length; from++) {
       const to = asideRows[from];
-      if (!own && sameBytes(asideColumn, from * width, column, to * width, width)) continue;
+      if (!own && sameBytes(asideBytes, from * rowBytes, lastBytes, to * rowBytes, rowBytes)) continue;
       own ??= column.slice(0, count * width) as Column;
       own.set(asideColumn.subarray(from * width, from * width + width) as never, to * width);
     }
@@ -266,11 +272,11 @@ function assembleRows(items: SceneItems, runs: readonly number[], aside: SceneIt
   return sceneItemsOf(count, { f64: take<Float64Array>, i32: take<Int32Array>, u8: take<Uint8Array> });
 }
 
-/** Whether elements [a, a + n) of `first` and [b, b + n) of `second` (of one type) are the same bits (−0, NaN). */
-function sameBytes(first: ArrayBufferView, a: number, second: ArrayBufferView, b: number, n: number): boolean {
-  const size = (first as Uint8Array).BYTES_PER_ELEMENT;
-  const x = new Uint8Array(first.buffer, first.byteOffset + a * size, n * size);
-  const y = new Uint8Array(second.buffer, second.byteOffset + b * size, n * size);
-  for (let i = 0; i < x.length; i++) if (x[i] !== y[i]) return false;
+/** The bytes of a column, to compare rows bit for bit (−0 and NaN as they are). */
+const bytesOf = (column: ItemColumn) => new Uint8Array(column.buffer, column.byteOffset, column.byteLength);
+
+/** Whether bytes [a, a + n) of `first` and [b, b + n) of `second` are the same. */
+function sameBytes(first: Uint8Array, a: number, second: Uint8Array, b: number, n: number): boolean {
+  for (let i = 0; i < n; i++) if (first[a + i] !== second[b + i]) return false;
   return true;
 }
