@@ -103,6 +103,7 @@ export function attachTextures(
   const list: SceneTexture[] = [];
   const byPath = new Map<string, number>();
   const indexOf = new Int32Array(templates.count).fill(-1);
+  if (!(templates.mentioned & (Mentions.Texture | Mentions.TextureCut | Mentions.TextureColourCut))) return { list, indexOf };
   const reported = new Set<Entry>();
   // Each template is looked at once, where it is first drawn: its later copies would repeat it.
   const seen = new Uint8Array(templates.count);
@@ -178,6 +179,10 @@ export function attachMeshes(
   const byPath = new Map<string, number>();
   /** Triangles of the meshes listed so far, each mesh once: held to MAX_MESH_TRIANGLES for the scene. */
   let sceneTriangles = 0;
+  if (!(templates.mentioned & (Mentions.MeshPath | Mentions.Smooth)) && !items.shape.includes(MESH)) {
+    items.mesh.fill(-1);
+    return list;
+  }
   const indexOf = new Int32Array(templates.count).fill(-1);
   // Each template is looked at once, where it is first drawn; its later copies take its index.
   const seen = new Uint8Array(templates.count);

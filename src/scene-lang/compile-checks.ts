@@ -32,6 +32,7 @@ export function warnOfIdleRefraction(
   readerOf: (template: number) => BlockReader,
   sink: DiagnosticSink,
 ): void {
+  if (!(templates.mentioned & Mentions.RefractIndex)) return;
   const seen = new Uint8Array(templates.count);
   for (let row = 0; row < items.count; row++) {
     const t = templateOfRow[row];

@@ -197,7 +197,8 @@ export function compile(ast: SceneAst, source: string, options: CompileOptions =
   cache?.remember({ templates, items, grouped }, gathered.reused);
 
   const textures = attachTextures(templates, templateOfRow, readerOf, options.textures, sink);
-  for (let row = 0; row < drawnCount; row++) items.texture[row] = textures.indexOf[templateOfRow[row]];
+  if (textures.list.length === 0) items.texture.fill(-1);
+  else for (let row = 0; row < drawnCount; row++) items.texture[row] = textures.indexOf[templateOfRow[row]];
   const meshes = attachMeshes(items, templates, templateOfRow, readerOf, options.meshes, sink);
   pairPortals(items, templates, templateOfRow, readerOf, sink);
   warnOfIdleRefraction(items, templates, templateOfRow, readerOf, sink);
@@ -283,6 +284,7 @@ function pairPortals(
   sink: DiagnosticSink,
 ): void {
   items.portalPartner.fill(-1);
+  if (!(templates.mentioned & Mentions.PortalId) && !items.shape.includes(PORTAL)) return;
   const byId = new Map<number, number[]>();
   for (let row = 0; row < items.count; row++) {
     const t = templateOfRow[row];

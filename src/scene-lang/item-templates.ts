@@ -30,6 +30,8 @@ export interface ItemTemplates {
   readonly groupId: Float64Array;
   readonly portalId: Float64Array;
   readonly mentions: Uint8Array;
+  /** Every template's `mentions` together: a check whose key no template gives passes over them all at once. */
+  readonly mentioned: number;
   readonly row: Int32Array;
 }
 
@@ -219,7 +221,9 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
     }
   }
   if (run.count > 0) runs.push(run.from, run.to, run.count);
-  const templates: ItemTemplates = { count: blocks.length, blocks, blockIndex, groupId, portalId, mentions, row };
+  let mentioned = 0;
+  for (let t = 0; t < blocks.length; t++) mentioned |= mentions[t];
+  const templates: ItemTemplates = { count: blocks.length, blocks, blockIndex, groupId, portalId, mentions, mentioned, row };
   const count = Math.min(ungroupedCount, MAX_DRAWN_ITEMS);
   const ungroupedRows = ungrouped
     ? ungroupedCount === ungrouped.count ? ungrouped : resizeSceneItems(ungrouped, count)
