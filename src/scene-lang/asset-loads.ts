@@ -3,7 +3,7 @@
  * a load gives, and how the compiler attaches the loads to the items that name them.
  */
 
-import { lastEntry, type Entry, type SceneAst, type Span } from './ast.ts';
+import { ParsedBlock, keyIdOf, lastEntry, type Entry, type SceneAst, type Span } from './ast.ts';
 import type { DiagnosticSink } from './diagnostics.ts';
 import { SHAPE_TYPES } from './keys.ts';
 import { MAX_MESH_TRIANGLES, MAX_TEXTURE_SIDE, type SceneItems, type SceneMesh, type SceneTexture, type Texture, type TriangleMesh } from './scene-graph.ts';
@@ -39,25 +39,50 @@ export interface AssetRequest {
 export type TextureRequest = AssetRequest;
 export type MeshRequest = AssetRequest;
 
-/** The paths that item key `key` names in a scene, once each. */
-function assetRequests(ast: SceneAst, key: 'tex' | 'mesh'): AssetRequest[] {
-  const seen = new Map<string, AssetRequest>();
-  for (const block of ast.blocks) {
+/** The files a scene names, each path once, in text order. */
+export interface SceneAssetRequests {
+  readonly textures: TextureRequest[];
+  readonly meshes: MeshRequest[];
+}
+
+const TEX = keyIdOf('item', 'tex');
+const MESH_PATH = keyIdOf('item', 'mesh');
+
+/**
+ * The texture and mesh paths a scene names, once each, so a host can load them before compiling.
+ * One pass over the blocks, which looks at a parsed block's key ids alone unless it names a file
+ * (most name none); it runs once per build, before the compiler, so it stays one plain loop.
+ */
+export function assetRequests(ast: SceneAst): SceneAssetRequests {
+  const textures = new Map<string, AssetRequest>();
+  const meshes = new Map<string, AssetRequest>();
+  const blocks = ast.blocks;
+  for (let b = 0; b < blocks.length; b++) {
+    const block = blocks[b];
     if (block.name !== 'item') continue;
-    const entry = lastEntry(block, key);
-    if (entry && !seen.has(entry.text)) seen.set(entry.text, { path: entry.text, span: entry.valueSpans[0] });
+    if (block instanceof ParsedBlock) {
+      const keyId = block.columns.keyId;
+      const end = block.firstEntry + block.entryCount;
+      let row = block.firstEntry;
+      while (row < end && keyId[row] !== TEX && keyId[row] !== MESH_PATH) row++;
+      if (row === end) continue;
+    }
+    for (const [key, seen] of [['tex', textures], ['mesh', meshes]] as const) {
+      const entry = lastEntry(block, key);
+      if (entry && !seen.has(entry.text)) seen.set(entry.text, { path: entry.text, span: entry.valueSpans[0] });
+    }
   }
-  return [...seen.values()];
+  return { textures: [...textures.values()], meshes: [...meshes.values()] };
 }
 
-/** The texture paths a scene names, once each, so a host can load them before compiling. */
+/** The texture paths a scene names, once each (see `assetRequests`). */
 export function textureRequests(ast: SceneAst): TextureRequest[] {
-  return assetRequests(ast, 'tex');
+  return assetRequests(ast).textures;
 }
 
-/** The mesh paths a scene names, once each, so a host can load them before compiling. */
+/** The mesh paths a scene names, once each (see `assetRequests`). */
 export function meshRequests(ast: SceneAst): MeshRequest[] {
-  return assetRequests(ast, 'mesh');
+  return assetRequests(ast).meshes;
 }
 
 /** The textures `attachTextures` found usable, and which template draws which. */
@@ -78,10 +103,12 @@ export function attachTextures(
   const list: SceneTexture[] = [];
   const byPath = new Map<string, number>();
   const indexOf = new Int32Array(templates.count).fill(-1);
+  if (!(templates.mentioned & (Mentions.Texture | Mentions.TextureCut | Mentions.TextureColourCut))) return { list, indexOf };
   const reported = new Set<Entry>();
   // Each template is looked at once, where it is first drawn: its later copies would repeat it.
   const seen = new Uint8Array(templates.count);
-  for (const t of templateOfRow) {
+  for (let row = 0; row < templateOfRow.length; row++) {
+    const t = templateOfRow[row];
     if (!(templates.mentions[t] & Mentions.Texture) || seen[t]) continue;
     seen[t] = 1;
     const entry = readerOf(t).entry('tex')!;
@@ -113,7 +140,8 @@ export function attachTextures(
     indexOf[t] = index;
   }
   seen.fill(0);
-  for (const t of templateOfRow) {
+  for (let row = 0; row < templateOfRow.length; row++) {
+    const t = templateOfRow[row];
     if (!(templates.mentions[t] & (Mentions.TextureCut | Mentions.TextureColourCut)) || seen[t]) continue;
     seen[t] = 1;
     const reader = readerOf(t);
@@ -151,6 +179,10 @@ export function attachMeshes(
   const byPath = new Map<string, number>();
   /** Triangles of the meshes listed so far, each mesh once: held to MAX_MESH_TRIANGLES for the scene. */
   let sceneTriangles = 0;
+  if (!(templates.mentioned & (Mentions.MeshPath | Mentions.Smooth)) && !items.shape.includes(MESH)) {
+    items.mesh.fill(-1);
+    return list;
+  }
   const indexOf = new Int32Array(templates.count).fill(-1);
   // Each template is looked at once, where it is first drawn; its later copies take its index.
   const seen = new Uint8Array(templates.count);

@@ -3,11 +3,10 @@
  * for the next compile of the same document, so that an edit of one block reads only that block.
  */
 
-import type { Block, SceneAst } from './ast.ts';
+import { lastEntry, type Block, type SceneAst } from './ast.ts';
 import type { DiagnosticSink } from './diagnostics.ts';
-import { copySceneItemRows, newSceneItems, resizeSceneItems, type SceneItems } from './scene-graph.ts';
-import { BlockReader } from './block-reader.ts';
-import { ITEM_KEY as K, Mentions, SHAPE_INDEX, copyItemKeys, keyless, readItemKeys, readItemPlacement } from './item-keys.ts';
+import { copySceneItemRows, newSceneItems, resizeSceneItems, sceneItemsOf, type ItemColumn, type SceneItems } from './scene-graph.ts';
+import { ItemBlockScan, Mentions, SHAPE_INDEX, copyItemKeys } from './item-keys.ts';
 import { copyMatrix, invertInto } from './placement.ts';
 
 /**
@@ -31,6 +30,8 @@ export interface ItemTemplates {
   readonly groupId: Float64Array;
   readonly portalId: Float64Array;
   readonly mentions: Uint8Array;
+  /** Every template's `mentions` together: a check whose key no template gives passes over them all at once. */
+  readonly mentioned: number;
   readonly row: Int32Array;
 }
 
@@ -130,19 +131,27 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
   const portalId = new Float64Array(capacity);
   const mentions = new Uint8Array(capacity);
   const row = new Int32Array(capacity);
-  // Past the limit the scene fails, so no room is made for more.
-  const ungrouped = newSceneItems(Math.min(capacity, MAX_DRAWN_ITEMS));
-  let grouped = newSceneItems(0);
   const previous = cache?.previous;
+  // Past the limit the scene fails, so no room is made for more. With a last compile to copy
+  // from, the rows read again are written aside, and the rows put together once all are known
+  // (see `assembleRows`); without one, every row is read straight into its place.
+  const room = Math.min(capacity, MAX_DRAWN_ITEMS);
+  const ungrouped = previous ? null : newSceneItems(room);
+  let aside = newSceneItems(previous ? 16 : 0);
+  /** Per row written aside, the ungrouped row it stands for. */
+  const asideRows: number[] = [];
+  let grouped = newSceneItems(0);
   const templatesByGroup = new Map<number, number[]>();
   let ungroupedCount = 0;
   let groupedCount = 0;
   let hint = 0;
   let reused = 0;
-  /** Rows [from, from + count) of the last compile's items, to be copied to rows [to, to + count). */
+  /** Runs of rows of the last compile's items to be copied: from, to, count, each run's three in turn. */
+  const runs: number[] = [];
+  /** The run being extended: rows [from, from + count) of the last compile's items to rows [to, to + count). */
   let run = { from: 0, to: 0, count: 0 };
-  // One reader, pointed at each block read in turn.
-  const reader = new BlockReader('item', []);
+  // One scan, pointed at each block read in turn.
+  const scan = new ItemBlockScan();
   for (let index = 0; index < ast.blocks.length; index++) {
     const block = ast.blocks[index];
     if (block.name !== 'item') continue;
@@ -157,27 +166,17 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
       portalId[t] = previous!.templates.portalId[found];
       mentions[t] = previous!.templates.mentions[found];
     } else {
-      reader.readBlock(block);
-      if (!reader.given(K.type)) continue; // reported by the parser
-      const hasGroupId = reader.given(K.groupId);
-      const hasPortalId = reader.given(K.portalId);
-      groupId[t] = hasGroupId ? reader.valueOf(K.groupId) : 0;
-      portalId[t] = hasPortalId ? reader.valueOf(K.portalId) : 0;
-      mentions[t] =
-        (hasGroupId ? Mentions.GroupId : 0) |
-        (reader.given(K.tex) ? Mentions.Texture : 0) |
-        (reader.given(K.texCut) ? Mentions.TextureCut : 0) |
-        (reader.given(K.texColourCut) ? Mentions.TextureColourCut : 0) |
-        (hasPortalId ? Mentions.PortalId : 0) |
-        (reader.given(K.refractIndex) ? Mentions.RefractIndex : 0) |
-        (reader.given(K.mesh) ? Mentions.MeshPath : 0) |
-        (reader.given(K.smooth) ? Mentions.Smooth : 0);
+      scan.read(block);
+      if (scan.shapeName === null) continue; // reported by the parser
+      groupId[t] = scan.groupId();
+      portalId[t] = scan.portalId();
+      mentions[t] = scan.mentions();
     }
     blocks.push(block);
     blockIndex[t] = index;
     const id = groupId[t];
     if (id === 0 && mentions[t] & Mentions.GroupId) {
-      const entry = (found >= 0 ? reader.readBlock(block) : reader).entry('group_id')!;
+      const entry = lastEntry(block, 'group_id')!;
       sink.warning(entry.span.from, entry.span.to, 'group_id 0 means no group: the item is drawn on its own');
     }
     let target: SceneItems;
@@ -190,8 +189,8 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
       else templatesByGroup.set(id, [t]);
     } else {
       row[t] = ungroupedCount++;
-      if (row[t] >= ungrouped.count) continue;
-      target = ungrouped;
+      if (row[t] >= room) continue;
+      target = ungrouped ?? aside;
     }
     const ownCopy = id === 0;
     if (found >= 0 && ownCopy) {
@@ -200,7 +199,7 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
       if (run.count > 0 && sourceRow === run.from + run.count && row[t] === run.to + run.count) {
         run.count++;
       } else {
-        copySceneItemRows(previous!.items, run.from, ungrouped, run.to, run.count);
+        if (run.count > 0) runs.push(run.from, run.to, run.count);
         run = { from: sourceRow, to: row[t], count: 1 };
       }
     } else if (found >= 0) {
@@ -209,16 +208,79 @@ export function gatherTemplates(ast: SceneAst, cache: CompileCache | undefined, 
       copyItemKeys(source, sourceRow, target, row[t]);
       copyMatrix(source.worldFromObject, sourceRow, target.worldFromObject, row[t]);
     } else {
+      let at = row[t];
+      if (target === aside) {
+        at = asideRows.push(row[t]) - 1;
+        if (at === aside.count) target = aside = resizeSceneItems(aside, aside.count * 2);
+      }
       // The parser accepts only the table's choices for `type`.
-      const absent = keyless();
-      readItemKeys(reader, SHAPE_INDEX.get(reader.textOf(K.type)!)!, mentions[t], absent.row, target, row[t]);
-      readItemPlacement(reader, absent, localFromObject);
-      copyMatrix(localFromObject, 0, target.worldFromObject, row[t]);
-      if (ownCopy) invertInto(target.objectFromWorld, row[t], localFromObject);
+      scan.writeRow(SHAPE_INDEX.get(scan.shapeName!)!, target, at);
+      scan.writePlacement(localFromObject);
+      copyMatrix(localFromObject, 0, target.worldFromObject, at);
+      if (ownCopy) invertInto(target.objectFromWorld, at, localFromObject);
     }
   }
-  copySceneItemRows(previous?.items ?? ungrouped, run.from, ungrouped, run.to, run.count);
-  const templates: ItemTemplates = { count: blocks.length, blocks, blockIndex, groupId, portalId, mentions, row };
-  const ungroupedRows = ungroupedCount === ungrouped.count ? ungrouped : resizeSceneItems(ungrouped, Math.min(ungroupedCount, MAX_DRAWN_ITEMS));
+  if (run.count > 0) runs.push(run.from, run.to, run.count);
+  let mentioned = 0;
+  for (let t = 0; t < blocks.length; t++) mentioned |= mentions[t];
+  const templates: ItemTemplates = { count: blocks.length, blocks, blockIndex, groupId, portalId, mentions, mentioned, row };
+  const count = Math.min(ungroupedCount, MAX_DRAWN_ITEMS);
+  const ungroupedRows = ungrouped
+    ? ungroupedCount === ungrouped.count ? ungrouped : resizeSceneItems(ungrouped, count)
+    : assembleRows(previous!.items, runs, aside, asideRows, count);
   return { templates, ungrouped: ungroupedRows, grouped, templatesByGroup, ungroupedCount, reused };
+}
+
+/**
+ * The columns `compile` writes for every drawn row, whatever the rows it was given hold: a
+ * compile that shares the last one's columns gives itself new ones of these.
+ */
+const WRITTEN_BY_COMPILE = new Set<keyof SceneItems>(['texture', 'portalPartner', 'mesh', 'sourceBlock', 'groupBlock']);
+
+/**
+ * The `count` ungrouped rows of a compile from the last compile's `items`: rows copied as `runs`
+ * say, and row `asideRows[a]` from row a of `aside`. When every copied row stays where it was and
+ * few were read again (an edit), the last compile's columns are shared as they are, and only a
+ * column that a row read again changes is copied (the last scene's columns are never written):
+ * an edit of one colour copies the colour columns, not the whole scene.
+ */
+function assembleRows(items: SceneItems, runs: readonly number[], aside: SceneItems, asideRows: readonly number[], count: number): SceneItems {
+  let inPlace = count <= items.count && asideRows.length <= count / 8;
+  for (let r = 0; inPlace && r < runs.length; r += 3) inPlace = runs[r] === runs[r + 1];
+  if (!inPlace) {
+    const rows = newSceneItems(count);
+    for (let r = 0; r < runs.length; r += 3) copySceneItemRows(items, runs[r], rows, runs[r + 1], runs[r + 2]);
+    // Rows read again lie mostly in runs (a pasted stretch of blocks), each copied at once.
+    for (let from = 0, n = 1; from < asideRows.length; from += n, n = 1) {
+      while (from + n < asideRows.length && asideRows[from + n] === asideRows[from] + n) n++;
+      copySceneItemRows(aside, from, rows, asideRows[from], n);
+    }
+    return rows;
+  }
+  const take = <Column extends ItemColumn>(name: keyof SceneItems): Column => {
+    const column = items[name] as Column;
+    const width = column.length / items.count;
+    if (WRITTEN_BY_COMPILE.has(name)) return new (column.constructor as new (length: number) => Column)(count * width);
+    const asideColumn = aside[name] as Column;
+    const [asideBytes, lastBytes] = [bytesOf(asideColumn), bytesOf(column)];
+    const rowBytes = width * column.BYTES_PER_ELEMENT;
+    let own: Column | null = null;
+    for (let from = 0; from < asideRows.length; from++) {
+      const to = asideRows[from];
+      if (!own && sameBytes(asideBytes, from * rowBytes, lastBytes, to * rowBytes, rowBytes)) continue;
+      own ??= column.slice(0, count * width) as Column;
+      own.set(asideColumn.subarray(from * width, from * width + width) as never, to * width);
+    }
+    return own ?? (count === items.count ? column : (column.subarray(0, count * width) as Column));
+  };
+  return sceneItemsOf(count, { f64: take<Float64Array>, i32: take<Int32Array>, u8: take<Uint8Array> });
+}
+
+/** The bytes of a column, to compare rows bit for bit (−0 and NaN as they are). */
+const bytesOf = (column: ItemColumn) => new Uint8Array(column.buffer, column.byteOffset, column.byteLength);
+
+/** Whether bytes [a, a + n) of `first` and [b, b + n) of `second` are the same. */
+function sameBytes(first: Uint8Array, a: number, second: Uint8Array, b: number, n: number): boolean {
+  for (let i = 0; i < n; i++) if (first[a + i] !== second[b + i]) return false;
+  return true;
 }
