@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { KernelProbe, packScene, renderSamples } from '../../src/tracer/index.ts';
 import { buildBvh } from '../../src/tracer/pack/scene-bvh.ts';
-import { MAX_BVH_DEPTH, NODE_STRIDE } from '../../src/tracer/layout.ts';
+import { MAX_BVH_DEPTH, NODE_STRIDE, NodeField } from '../../src/tracer/layout.ts';
 import { sceneViews } from '../../src/tracer/pack/packed-scene.ts';
 import type { Scene } from '../../src/scene-lang/index.ts';
 import { buildClean } from '../support/scenes.ts';
@@ -124,5 +124,22 @@ describe('the hierarchy builder', () => {
       expect(Array.from(built.leaves)).toEqual(expected.leaves);
       expect(Array.from(built.unbounded)).toEqual(expected.unbounded);
     }
+  });
+});
+
+describe('the hierarchy builder, given boxes of infinite extent both ways', () => {
+  it('still holds every bounded item in one leaf (their centres are NaN, which no sort orders)', () => {
+    const count = 300;
+    const built = buildBvh(count, (i, out) => {
+      const wide = i % 7 === 0;
+      for (let k = 0; k < 3; k++) {
+        out[k] = wide ? -Infinity : i + k;
+        out[k + 3] = wide ? Infinity : i + k + 1;
+      }
+      return i % 11 !== 0;
+    });
+    const bounded = Array.from({ length: count }, (_, i) => i).filter((i) => i % 11 !== 0);
+    expect(Array.from(built.leaves).sort((a, b) => a - b)).toEqual(bounded);
+    expect(built.nodes[NodeField.Min]).toBe(-Infinity);
   });
 });

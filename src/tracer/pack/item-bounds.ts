@@ -75,11 +75,42 @@ function meshWorldBox(items: SceneItems, i: number, meshes: MeshPlan, out: Float
   return true;
 }
 
-/** The world box (into `out`) of the object box in `objectBox` of item i: its eight corners through worldFromObject, widened by a hair. */
+/**
+ * The world box (into `out`) of the object box in `objectBox` of item i: its eight corners through
+ * worldFromObject, widened by a hair. Each row's lowest corner is the one that takes, term by term,
+ * the lower of the two products: a rounded product and sum do not decrease as a term grows, so
+ * that corner's sum, in the same order of operations, is the least of the eight, bit for bit (but
+ * for the sign of a zero, which the widening takes away). Only where a sum meets ∞ − ∞ are the
+ * corners gone through one by one, as that argument needs no NaN.
+ */
 function transformBox(items: SceneItems, i: number, out: Float64Array): void {
   const box = objectBox;
   const m = items.worldFromObject;
   const at = i * 16;
+  for (let row = 0; row < 3; row++) {
+    const xl = m[at + row] * box[0], xh = m[at + row] * box[1];
+    const yl = m[at + 4 + row] * box[2], yh = m[at + 4 + row] * box[3];
+    const zl = m[at + 8 + row] * box[4], zh = m[at + 8 + row] * box[5];
+    const low = (xl < xh ? xl : xh) + (yl < yh ? yl : yh) + (zl < zh ? zl : zh) + m[at + 12 + row];
+    const high = (xl > xh ? xl : xh) + (yl > yh ? yl : yh) + (zl > zh ? zl : zh) + m[at + 12 + row];
+    if (low !== low || high !== high) {
+      cornersBox(m, at, out);
+      break;
+    }
+    out[row] = low;
+    out[row + 3] = high;
+  }
+  // Widen by a hair so that hits exactly on a box face (a flat portal, say) are never culled.
+  for (let axis = 0; axis < 3; axis++) {
+    const pad = 1e-7 * Math.max(1, Math.abs(out[axis]), Math.abs(out[axis + 3]));
+    out[axis] -= pad;
+    out[axis + 3] += pad;
+  }
+}
+
+/** The box (into `out`) of the eight corners of `objectBox` through the matrix at `m[at]`, corner by corner (NaN corners left out). */
+function cornersBox(m: Float64Array, at: number, out: Float64Array): void {
+  const box = objectBox;
   for (let axis = 0; axis < 3; axis++) {
     out[axis] = Infinity;
     out[axis + 3] = -Infinity;
@@ -93,12 +124,6 @@ function transformBox(items: SceneItems, i: number, out: Float64Array): void {
       if (v < out[row]) out[row] = v;
       if (v > out[row + 3]) out[row + 3] = v;
     }
-  }
-  // Widen by a hair so that hits exactly on a box face (a flat portal, say) are never culled.
-  for (let axis = 0; axis < 3; axis++) {
-    const pad = 1e-7 * Math.max(1, Math.abs(out[axis]), Math.abs(out[axis + 3]));
-    out[axis] -= pad;
-    out[axis + 3] += pad;
   }
 }
 
@@ -116,8 +141,7 @@ export function buildHierarchy(items: SceneItems, meshes: MeshPlan, hierarchy: b
   // its items join the unbounded ones, where the kernel pairs them. Which list holds an item
   // changes no hit, only the order of the tests.
   if (bvh.nodes.length === NODE_STRIDE) return buildBvh(items.count, () => false);
-  // (The leaves are a view of the build's scratch buffer, 20 times their size: their copy lets it go.)
-  if (hierarchy) builtOf.set(items, { ...bvh, leaves: bvh.leaves.slice() });
+  if (hierarchy) builtOf.set(items, bvh);
   return bvh;
 }
 

@@ -66,9 +66,20 @@ export const newBuffer: SceneAllocator = (byteLength) => ({ buffer: new ArrayBuf
 
 /** Writes column-major 4×4 affine matrix `m` of `matrices` (16 numbers each) as row-major 3×4 at `out[at]`. */
 function writeAffineRows(out: Float64Array, at: number, matrices: Float64Array, m: number): void {
-  for (let row = 0; row < 3; row++) {
-    for (let col = 0; col < 4; col++) out[at + row * 4 + col] = matrices[m * 16 + col * 4 + row];
-  }
+  // Written out: V8 does not unroll the loops of this, the records' most written numbers.
+  const from = m * 16;
+  out[at] = matrices[from];
+  out[at + 1] = matrices[from + 4];
+  out[at + 2] = matrices[from + 8];
+  out[at + 3] = matrices[from + 12];
+  out[at + 4] = matrices[from + 1];
+  out[at + 5] = matrices[from + 5];
+  out[at + 6] = matrices[from + 9];
+  out[at + 7] = matrices[from + 13];
+  out[at + 8] = matrices[from + 2];
+  out[at + 9] = matrices[from + 6];
+  out[at + 10] = matrices[from + 10];
+  out[at + 11] = matrices[from + 14];
 }
 
 /** Everything decided before a byte is written: the hierarchy, textures, pairs and where each section goes. */

@@ -6,8 +6,9 @@
  * Median splits on the axis where the items' centres spread most, leaves of up to `LEAF_SIZE`
  * items; the nodes are written depth first in the `NodeField` layout, each inner node followed
  * by its lower child, so a walk can take the child nearer the ray first by the sign of the ray
- * on the split axis. The build partitions index arrays in place (no objects per item), so a
- * million items build in well under a second.
+ * on the split axis. The build sorts the items once per axis by centre (a radix sort of the
+ * centres' bits) and then splits each node by partitioning the three sorted lists stably, in
+ * place (no objects per item): linear work per level, where a selection at every node cost more.
  */
 
 import { MAX_BVH_DEPTH, NODE_STRIDE, NodeField } from '../layout.ts';
@@ -35,40 +36,48 @@ export interface BuiltBvh extends BvhLayout {
  */
 export function buildBvh(count: number, boxOf: (item: number, out: Float64Array) => boolean): BuiltBvh {
   // The working arrays share one buffer: a large scene's heap is spared a full collection per array.
-  const scratch = new ArrayBuffer(count * (6 + 3) * 8 + count * 2 * 4);
+  const scratch = new ArrayBuffer(count * 6 * 8 + count * 5 * 4);
   const boxes = new Float64Array(scratch, 0, count * 6);
-  // The centres by position in `order`, moved with it, so that scans and the selection read memory in order.
-  const centres = [0, 1, 2].map((axis) => new Float64Array(scratch, (6 + axis) * count * 8, count)) as unknown as readonly [Float64Array, Float64Array, Float64Array];
-  const bounded = new Int32Array(scratch, 9 * count * 8, count);
+  const lists = [0, 1, 2].map((axis) => new Int32Array(scratch, count * 6 * 8 + axis * count * 4, count)) as unknown as ItemLists;
+  const leaves = new Int32Array(scratch, count * 6 * 8 + 3 * count * 4, count);
+  const spare = new Int32Array(scratch, count * 6 * 8 + 4 * count * 4, count);
+  const centres = new Float64Array(count * 3);
+  const bounded = lists[0];
   const unbounded: number[] = [];
   const box = new Float64Array(6);
   let boundedCount = 0;
+  let centresCompare = true;
   for (let i = 0; i < count; i++) {
     if (!boxOf(i, box)) {
       unbounded.push(i);
       continue;
     }
     for (let k = 0; k < 6; k++) boxes[i * 6 + k] = box[k];
-    for (let k = 0; k < 3; k++) centres[k][boundedCount] = (box[k] + box[k + 3]) / 2;
+    for (let k = 0; k < 3; k++) {
+      const centre = (box[k] + box[k + 3]) / 2;
+      // A NaN centre (a box of infinite extent both ways) is ordered by no sort.
+      if (centre !== centre) centresCompare = false;
+      centres[i * 3 + k] = centre;
+    }
     bounded[boundedCount++] = i;
   }
-
-  const order = bounded.subarray(0, boundedCount);
+  const order = lists.map((list) => list.subarray(0, boundedCount)) as unknown as ItemLists;
+  const split = centresCompare ? presortedSplit(order, centres, spare) : selectingSplit(order[0], centres);
   const nodes = new Float64Array(boundedCount > 0 ? subtreeNodes(boundedCount, 0) * NODE_STRIDE : 0);
   let nodeCount = 0;
-  const leaves = new Int32Array(scratch, 9 * count * 8 + count * 4, boundedCount);
   let leafCount = 0;
-  const [centreX, centreY, centreZ] = centres;
+  const items = order[0];
 
-  // Builds the subtree of order[from, to) at the next free node. A node's box is the union of its
-  // children's (the same numbers as a scan of its items: min and max do not depend on order).
+  // Builds the subtree of the items at [from, to) of the lists at the next free node. A node's box
+  // is the union of its children's (the same numbers as a scan of its items: min and max do not
+  // depend on order).
   const build = (from: number, to: number, depth: number): void => {
     const node = nodeCount++;
     const b = node * NODE_STRIDE;
     if (to - from <= LEAF_SIZE || depth >= MAX_BVH_DEPTH - 2) {
       let minX = Infinity, minY = Infinity, minZ = Infinity, maxX = -Infinity, maxY = -Infinity, maxZ = -Infinity;
       for (let k = from; k < to; k++) {
-        const o = order[k] * 6;
+        const o = items[k] * 6;
         if (boxes[o] < minX) minX = boxes[o];
         if (boxes[o + 1] < minY) minY = boxes[o + 1];
         if (boxes[o + 2] < minZ) minZ = boxes[o + 2];
@@ -84,7 +93,7 @@ export function buildBvh(count: number, boxOf: (item: number, out: Float64Array)
       nodes[b + NodeField.Max + 2] = maxZ;
       // Drawn order within a leaf, as a plain loop over the items would meet them.
       for (let k = from; k < to; k++) {
-        const item = order[k];
+        const item = items[k];
         let at = leafCount + (k - from);
         while (at > leafCount && leaves[at - 1] > item) {
           leaves[at] = leaves[at - 1];
@@ -97,21 +106,8 @@ export function buildBvh(count: number, boxOf: (item: number, out: Float64Array)
       leafCount += to - from;
       return;
     }
-    let lowX = Infinity, lowY = Infinity, lowZ = Infinity, highX = -Infinity, highY = -Infinity, highZ = -Infinity;
-    for (let k = from; k < to; k++) {
-      const x = centreX[k], y = centreY[k], z = centreZ[k];
-      if (x < lowX) lowX = x;
-      if (x > highX) highX = x;
-      if (y < lowY) lowY = y;
-      if (y > highY) highY = y;
-      if (z < lowZ) lowZ = z;
-      if (z > highZ) highZ = z;
-    }
-    const spreadX = highX - lowX, spreadY = highY - lowY, spreadZ = highZ - lowZ;
-    const axis = widestAxis(spreadX, spreadY, spreadZ);
     const half = (from + to) >> 1;
-    selectMedian(order, centres, axis, from, to, half);
-    nodes[b + NodeField.Kind] = -1 - axis;
+    nodes[b + NodeField.Kind] = -1 - split(from, to, half);
     build(from, half, depth + 1);
     const second = nodeCount;
     nodes[b + NodeField.Next] = second;
@@ -125,9 +121,145 @@ export function buildBvh(count: number, boxOf: (item: number, out: Float64Array)
     }
   };
   if (boundedCount > 0) build(0, boundedCount, 0);
-  const centresByItem = new Float64Array(count * 3);
-  for (let k = 0; k < boundedCount; k++) for (let axis = 0; axis < 3; axis++) centresByItem[bounded[k] * 3 + axis] = centres[axis][k];
-  return { nodes, leaves, unbounded: Int32Array.from(unbounded), centres: centresByItem };
+  // (The leaves are a view of the scratch buffer, many times their size: their copy lets it go.)
+  return { nodes, leaves: leaves.slice(0, boundedCount), unbounded: Int32Array.from(unbounded), centres };
+}
+
+/** Item indices, one list per axis (x, y, z). */
+type ItemLists = readonly [Int32Array, Int32Array, Int32Array];
+
+/**
+ * Splits a node: arranges its items, at [from, to) of the lists, so that [from, half) holds the
+ * lower half on the axis of widest spread of their centres (by centre on it, then by index, a total
+ * order), and returns that axis.
+ */
+type Split = (from: number, to: number, half: number) => number;
+
+/**
+ * The split of a build whose lists start sorted, each by centre on its axis then by index, and
+ * stay so within each node: a node's spread on an axis is its last centre less its first, its
+ * lower half the first half of that axis's list, and the other two lists are partitioned stably
+ * by it. One sort per axis, then linear work per level, in place of a selection at every node.
+ * `centres` are 3 per item; the lists hold the bounded items (in index order in the first) and
+ * are sorted here; `spare` holds as many items.
+ */
+function presortedSplit(lists: ItemLists, centres: Float64Array, spare: Int32Array): Split {
+  const count = lists[0].length;
+  const words = new Uint32Array(count * 4);
+  for (let axis = 2; axis >= 0; axis--) sortByCentre(lists[0], centres, axis, lists[axis], words, spare);
+  // Per item, the last split that put it in a lower half: a node's mark needs no clearing.
+  const lowerAt = new Int32Array(centres.length / 3).fill(-1);
+  let splits = 0;
+  return (from, to, half) => {
+    const axis = widestAxis(
+      centres[lists[0][to - 1] * 3] - centres[lists[0][from] * 3],
+      centres[lists[1][to - 1] * 3 + 1] - centres[lists[1][from] * 3 + 1],
+      centres[lists[2][to - 1] * 3 + 2] - centres[lists[2][from] * 3 + 2],
+    );
+    const mark = splits++;
+    const chosen = lists[axis];
+    for (let k = from; k < half; k++) lowerAt[chosen[k]] = mark;
+    for (let other = 0; other < 3; other++) {
+      if (other === axis) continue;
+      const list = lists[other];
+      let lower = from, upper = 0;
+      for (let k = from; k < to; k++) {
+        const item = list[k];
+        if (lowerAt[item] === mark) list[lower++] = item;
+        else spare[upper++] = item;
+      }
+      for (let k = 0; k < upper; k++) list[half + k] = spare[k];
+    }
+    return axis;
+  };
+}
+
+/** Bits of a digit of the radix sort by centre: a 64-bit key in six passes of at most 11 bits. */
+const DIGIT_BITS = 11;
+const DIGITS = 6;
+const DIGIT_VALUES = 1 << DIGIT_BITS;
+const DIGIT_MASK = DIGIT_VALUES - 1;
+
+/**
+ * Writes into `out` the items of `items` (ascending indices) sorted by centre on `axis`, then by
+ * index: a stable radix sort (least significant digit first) of the centres' bits made to order
+ * as the numbers do (the sign bit flipped, or every bit for a negative number; −0 as 0, as the
+ * comparisons of a build treat them), passing over digits that all keys share. The keys' two
+ * words move with the items, so that each pass reads in order. `out` may be `items`; `words`
+ * (4 per item) and `spare` (as many as `items`) are scratch.
+ */
+function sortByCentre(items: Int32Array, centres: Float64Array, axis: number, out: Int32Array, words: Uint32Array, spare: Int32Array): void {
+  const count = items.length;
+  const keys = new Float64Array(words.buffer, words.byteOffset, count);
+  for (let k = 0; k < count; k++) keys[k] = centres[items[k] * 3 + axis] + 0;
+  const counts = new Int32Array(DIGITS * DIGIT_VALUES);
+  // The keys' words, as [low, high] per item, here and in the second half of `words`, read from
+  // one and written to the other by turns; the items with them, from `out` and `spare`.
+  let words0 = words.subarray(0, count * 2), words1 = words.subarray(count * 2, count * 4);
+  let items0 = spare.subarray(0, count), items1 = out;
+  for (let k = 0; k < count; k++) {
+    // Little-endian: the low word first.
+    let low = words0[k * 2], high = words0[k * 2 + 1];
+    if (high >>> 31) {
+      low = ~low >>> 0;
+      high = ~high >>> 0;
+    } else high = (high | 0x80000000) >>> 0;
+    words0[k * 2] = low;
+    words0[k * 2 + 1] = high;
+    // The six digits: 11, 11 and 10 bits of each word, the low word's first.
+    counts[low & DIGIT_MASK]++;
+    counts[DIGIT_VALUES + ((low >>> DIGIT_BITS) & DIGIT_MASK)]++;
+    counts[2 * DIGIT_VALUES + (low >>> (2 * DIGIT_BITS))]++;
+    counts[3 * DIGIT_VALUES + (high & DIGIT_MASK)]++;
+    counts[4 * DIGIT_VALUES + ((high >>> DIGIT_BITS) & DIGIT_MASK)]++;
+    counts[5 * DIGIT_VALUES + (high >>> (2 * DIGIT_BITS))]++;
+  }
+  items0.set(items);
+  for (let d = 0; d < DIGITS; d++) {
+    const at = d * DIGIT_VALUES;
+    const word = d < 3 ? 0 : 1;
+    const shift = (d % 3) * DIGIT_BITS;
+    if (counts[at + ((words0[word] >>> shift) & DIGIT_MASK)] === count) continue;
+    let start = 0;
+    for (let v = 0; v < DIGIT_VALUES; v++) {
+      const n = counts[at + v];
+      counts[at + v] = start;
+      start += n;
+    }
+    for (let k = 0; k < count; k++) {
+      const low = words0[k * 2], high = words0[k * 2 + 1];
+      const to = counts[at + (((word === 0 ? low : high) >>> shift) & DIGIT_MASK)]++;
+      words1[to * 2] = low;
+      words1[to * 2 + 1] = high;
+      items1[to] = items0[k];
+    }
+    [words0, words1] = [words1, words0];
+    [items0, items1] = [items1, items0];
+  }
+  if (items0 !== out) out.set(items0);
+}
+
+/**
+ * The split of a build whose centres do not all compare (some is NaN): a scan of the node's
+ * centres for their spread, and a selection of its lower half in `order` in place.
+ */
+function selectingSplit(order: Int32Array, centres: Float64Array): Split {
+  return (from, to, half) => {
+    let lowX = Infinity, lowY = Infinity, lowZ = Infinity, highX = -Infinity, highY = -Infinity, highZ = -Infinity;
+    for (let k = from; k < to; k++) {
+      const c = order[k] * 3;
+      const x = centres[c], y = centres[c + 1], z = centres[c + 2];
+      if (x < lowX) lowX = x;
+      if (x > highX) highX = x;
+      if (y < lowY) lowY = y;
+      if (y > highY) highY = y;
+      if (z < lowZ) lowZ = z;
+      if (z > highZ) highZ = z;
+    }
+    const axis = widestAxis(highX - lowX, highY - lowY, highZ - lowZ);
+    selectMedian(order, centres, axis, from, to, half);
+    return axis;
+  };
 }
 
 /**
@@ -143,38 +275,27 @@ function subtreeNodes(count: number, depth: number): number {
 }
 
 /**
- * Reorders order[from, to) (and the centres with it) so that order[k] is the item a full sort
- * would put there, with every item before it coming before it (Hoare's selection, in place). Items
- * are ordered by centre on `axis`, then by index, so the order is total.
+ * Reorders order[from, to) so that order[k] is the item a full sort would put there, with every
+ * item before it coming before it (Hoare's selection, in place). Items are ordered by centre on
+ * `axis` (`centres`, 3 per item), then by index, so the order is total but for NaN centres.
  */
-function selectMedian(
-  order: Int32Array,
-  centres: readonly [Float64Array, Float64Array, Float64Array],
-  axis: number,
-  from: number,
-  to: number,
-  k: number,
-): void {
-  const key = centres[axis];
-  const [x, y, z] = centres;
+function selectMedian(order: Int32Array, centres: Float64Array, axis: number, from: number, to: number, k: number): void {
+  const key = (at: number) => centres[order[at] * 3 + axis];
   let low = from;
   let high = to - 1;
   while (low < high) {
     const middle = (low + high) >> 1;
     const pivot = order[middle];
-    const pivotKey = key[middle];
+    const pivotKey = key(middle);
     let i = low;
     let j = high;
     while (i <= j) {
-      while (key[i] < pivotKey || (key[i] === pivotKey && order[i] < pivot)) i++;
-      while (pivotKey < key[j] || (pivotKey === key[j] && pivot < order[j])) j--;
+      while (key(i) < pivotKey || (key(i) === pivotKey && order[i] < pivot)) i++;
+      while (pivotKey < key(j) || (pivotKey === key(j) && pivot < order[j])) j--;
       if (i <= j) {
         const swap = order[i];
         order[i] = order[j];
         order[j] = swap;
-        const sx = x[i], sy = y[i], sz = z[i];
-        x[i] = x[j]; y[i] = y[j]; z[i] = z[j];
-        x[j] = sx; y[j] = sy; z[j] = sz;
         i++;
         j--;
       }
