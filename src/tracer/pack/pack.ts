@@ -82,6 +82,20 @@ function writeAffineRows(out: Float64Array, at: number, matrices: Float64Array, 
   out[at + 11] = matrices[from + 14];
 }
 
+/**
+ * Copies `count` (3 or 6, a record's runs) numbers of `from` at `start` to `out` at `at`, written
+ * out as the matrices are: a loop of a record's few numbers costs more than its stores.
+ */
+function writeNumbers(out: Float64Array, at: number, from: Float64Array, start: number, count: 3 | 6): void {
+  out[at] = from[start];
+  out[at + 1] = from[start + 1];
+  out[at + 2] = from[start + 2];
+  if (count === 3) return;
+  out[at + 3] = from[start + 3];
+  out[at + 4] = from[start + 4];
+  out[at + 5] = from[start + 5];
+}
+
 /** Everything decided before a byte is written: the hierarchy, textures, pairs and where each section goes. */
 export interface PackPlan {
   readonly bvh: BvhLayout;
@@ -281,7 +295,7 @@ export function writeItem(records: Float64Array, items: SceneItems, i: number, p
   records[at + ItemField.RadiusSquared] = radius * radius;
   records[at + ItemField.Radius] = radius;
   records[at + ItemField.LimitAxes] = axes;
-  for (let k = 0; k < 6; k++) records[at + ItemField.Limits + k] = items.limits[i * 6 + k];
+  writeNumbers(records, at + ItemField.Limits, items.limits, i * 6, 6);
   records[at + ItemField.TextureHasHoles] = holes ? 1 : 0;
   const scale = shape === ShapeTag.Sphere && axes === 0 && !holes ? uniformScale(items.worldFromObject, i) : 0;
   const m = items.worldFromObject;
@@ -291,10 +305,8 @@ export function writeItem(records: Float64Array, items: SceneItems, i: number, p
   records[at + ItemField.WorldCentre + 2] = scale > 0 ? m[i * 16 + 14] : 0;
   records[at + ItemField.WorldRadiusSquared] = scale > 0 ? (radius * scale) ** 2 : 0;
   writeAffineRows(records, at + ItemField.WorldFromObject, m, i);
-  for (let k = 0; k < 3; k++) {
-    records[at + ItemField.Color + k] = items.color[i * 3 + k];
-    records[at + ItemField.Color2 + k] = items.color2[i * 3 + k];
-  }
+  writeNumbers(records, at + ItemField.Color, items.color, i * 3, 3);
+  writeNumbers(records, at + ItemField.Color2, items.color2, i * 3, 3);
   records[at + ItemField.Reflect] = items.reflect[i];
   records[at + ItemField.Opacity] = items.opacity[i];
   records[at + ItemField.Brightness] = items.brightness[i];
