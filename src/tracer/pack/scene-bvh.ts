@@ -316,7 +316,8 @@ function selectMedian(order: Int32Array, centres: Float64Array, axis: number, fr
  * only read; only the moved items and their leaves' other items are boxed.
  */
 export function refitBvh(earlier: BuiltBvh, count: number, boxOf: (item: number, out: Float64Array) => boolean, moved: Uint8Array): BuiltBvh | null {
-  const centres = earlier.centres.slice();
+  // The earlier centres (only read) until one moves, then a copy of them.
+  let centres = earlier.centres;
   const box = new Float64Array(6);
   // Whether a moved item's centre moved: the splits depend on the centres alone, so while none
   // did (a sphere's radius changed, say) every split stands and only boxes are refitted.
@@ -328,7 +329,9 @@ export function refitBvh(earlier: BuiltBvh, count: number, boxOf: (item: number,
     if (!bounded) continue;
     for (let k = 0; k < 3; k++) {
       const centre = (box[k] + box[k + 3]) / 2;
+      if (Object.is(centre, centres[i * 3 + k])) continue;
       if (centre !== centres[i * 3 + k]) centreMoved = true;
+      if (centres === earlier.centres) centres = earlier.centres.slice();
       centres[i * 3 + k] = centre;
     }
   }
