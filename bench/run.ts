@@ -1,7 +1,7 @@
 /**
  * `npm run bench [-- --quick] [-- --workers N]` (`-- --kernel`: bench/kernel.ts, `-- --language`: bench/language.ts,
  * `-- --sampling`: bench/sampling.ts, `-- --engines`: bench/engines.ts, `-- --against-base DIR`: bench/against-base.ts, `-- --obj`: bench/obj.ts, `-- --mesh [--embree]`: bench/mesh.ts,
- * `-- --mesh-against DIR`: bench/mesh-pair.ts, `-- --mesh-build-against DIR`: bench/mesh-build-pair.ts,
+ * `-- --mesh-against DIR`: bench/mesh-pair.ts, `-- --mesh-build-against DIR`: bench/mesh-build-pair.ts, `-- --pack-against DIR`: bench/pack-pair.ts,
  * `-- --batch`: bench/batch.ts, `-- --path-kernel`: bench/path-kernel.ts, `-- --path [--mitsuba]`: bench/path.ts,
  * `-- --scaling`: bench/scaling.ts, 1 worker against 2): the CLI engine over the 2012 corpus (when
  * ../shared/conformance is present), the project's scenes, the optics scenes with and without their
@@ -58,6 +58,11 @@ if (args.includes('--mesh')) {
 // `--mesh-build-against DIR`: the terrain's hierarchy build against an older checkout's, alternating (bench/mesh-build-pair.ts).
 if (args.includes('--mesh-build-against')) {
   await import('./mesh-build-pair.ts');
+  process.exit(process.exitCode ?? 0);
+}
+// `--pack-against DIR`: the sphere series' pack and repacks against an older checkout's, alternating (bench/pack-pair.ts).
+if (args.includes('--pack-against')) {
+  await import('./pack-pair.ts');
   process.exit(process.exitCode ?? 0);
 }
 // `--sampling [SCENE]`: the cost of each sampling strategy on one scene (scenes/sampling.rt).
