@@ -66,9 +66,34 @@ export const newBuffer: SceneAllocator = (byteLength) => ({ buffer: new ArrayBuf
 
 /** Writes column-major 4×4 affine matrix `m` of `matrices` (16 numbers each) as row-major 3×4 at `out[at]`. */
 function writeAffineRows(out: Float64Array, at: number, matrices: Float64Array, m: number): void {
-  for (let row = 0; row < 3; row++) {
-    for (let col = 0; col < 4; col++) out[at + row * 4 + col] = matrices[m * 16 + col * 4 + row];
-  }
+  // Written out: V8 does not unroll the loops of this, the records' most written numbers.
+  const from = m * 16;
+  out[at] = matrices[from];
+  out[at + 1] = matrices[from + 4];
+  out[at + 2] = matrices[from + 8];
+  out[at + 3] = matrices[from + 12];
+  out[at + 4] = matrices[from + 1];
+  out[at + 5] = matrices[from + 5];
+  out[at + 6] = matrices[from + 9];
+  out[at + 7] = matrices[from + 13];
+  out[at + 8] = matrices[from + 2];
+  out[at + 9] = matrices[from + 6];
+  out[at + 10] = matrices[from + 10];
+  out[at + 11] = matrices[from + 14];
+}
+
+/**
+ * Copies `count` (3 or 6, a record's runs) numbers of `from` at `start` to `out` at `at`, written
+ * out as the matrices are: a loop of a record's few numbers costs more than its stores.
+ */
+function writeNumbers(out: Float64Array, at: number, from: Float64Array, start: number, count: 3 | 6): void {
+  out[at] = from[start];
+  out[at + 1] = from[start + 1];
+  out[at + 2] = from[start + 2];
+  if (count === 3) return;
+  out[at + 3] = from[start + 3];
+  out[at + 4] = from[start + 4];
+  out[at + 5] = from[start + 5];
 }
 
 /** Everything decided before a byte is written: the hierarchy, textures, pairs and where each section goes. */
@@ -270,7 +295,7 @@ export function writeItem(records: Float64Array, items: SceneItems, i: number, p
   records[at + ItemField.RadiusSquared] = radius * radius;
   records[at + ItemField.Radius] = radius;
   records[at + ItemField.LimitAxes] = axes;
-  for (let k = 0; k < 6; k++) records[at + ItemField.Limits + k] = items.limits[i * 6 + k];
+  writeNumbers(records, at + ItemField.Limits, items.limits, i * 6, 6);
   records[at + ItemField.TextureHasHoles] = holes ? 1 : 0;
   const scale = shape === ShapeTag.Sphere && axes === 0 && !holes ? uniformScale(items.worldFromObject, i) : 0;
   const m = items.worldFromObject;
@@ -280,10 +305,8 @@ export function writeItem(records: Float64Array, items: SceneItems, i: number, p
   records[at + ItemField.WorldCentre + 2] = scale > 0 ? m[i * 16 + 14] : 0;
   records[at + ItemField.WorldRadiusSquared] = scale > 0 ? (radius * scale) ** 2 : 0;
   writeAffineRows(records, at + ItemField.WorldFromObject, m, i);
-  for (let k = 0; k < 3; k++) {
-    records[at + ItemField.Color + k] = items.color[i * 3 + k];
-    records[at + ItemField.Color2 + k] = items.color2[i * 3 + k];
-  }
+  writeNumbers(records, at + ItemField.Color, items.color, i * 3, 3);
+  writeNumbers(records, at + ItemField.Color2, items.color2, i * 3, 3);
   records[at + ItemField.Reflect] = items.reflect[i];
   records[at + ItemField.Opacity] = items.opacity[i];
   records[at + ItemField.Brightness] = items.brightness[i];
