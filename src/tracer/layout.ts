@@ -339,10 +339,13 @@ export const enum PairField {
 export const PAIR_STRIDE = 36;
 
 /**
- * Fields of a mesh hierarchy's wide node, in 4-byte words from its start. A node has
- * `MESH_NODE_WIDTH` child slots, and each field holds one value per slot, slot by slot, so the
- * kernel loads a field of all four as one f32x4 vector and tests the four children's slabs at once.
- * Node 0 is the root.
+ * Fields of a block of a mesh hierarchy's wide node, in 4-byte words from the block's start. A
+ * block holds `MESH_NODE_WIDTH` child slots, and each field holds one value per slot, slot by slot,
+ * so the kernel loads a field of all four as one f32x4 vector and tests the four children's slabs
+ * at once. A node is 1 to `MESH_NODE_BLOCKS` consecutive blocks (its slots, block by block), and
+ * the slot that points at it says how many: a ray's walk is a chain of dependent reads, a node
+ * per level, and a node of several blocks is several levels of four-wide nodes read at once.
+ * Node 0, the root, starts at block 0.
  *
  * A slot's box is f32, rounded outward from its triangles' f64 corners (min down, max up), so it
  * holds every point of them: the boxes only decide what is culled, and the kernel's f32 slab test
@@ -358,18 +361,20 @@ export const enum MeshNodeField {
   MaxY = 12,
   MinZ = 16,
   MaxZ = 20,
-  /** Per slot (i32): an inner child's node index, or a leaf's first triangle (leaf order). */
+  /** Per slot (i32): an inner child's first block, or a leaf's first triangle (leaf order). */
   Child = 24,
-  /** Per slot (i32): `MESH_INNER_CHILD` for an inner child, else the leaf's triangle count (0 for an empty slot). */
+  /** Per slot (i32): minus the blocks of an inner child's node (below 0, so never a leaf's), else the leaf's triangle count (0 for an empty slot). */
   Count = 28,
 }
-/** Child slots per mesh node. */
+/** Child slots per block of a mesh node. */
 export const MESH_NODE_WIDTH = 4;
-/** Bytes of a mesh node: 32 words. */
+/** Bytes of a block of a mesh node: 32 words. */
 export const MESH_NODE_BYTES = 128;
-/** `MeshNodeField.Count` of a slot that holds an inner node. */
+/** The most blocks a mesh node has: `MESH_NODE_WIDTH` times as many slots. */
+export const MESH_NODE_BLOCKS = 4;
+/** `MeshNodeField.Count` of a slot that holds an inner node of one block; one of b blocks has −b. */
 export const MESH_INNER_CHILD = -1;
-/** The deepest a mesh's wide hierarchy is, which bounds a walk's stack (at most 3 entries per level, and the root). */
+/** The deepest a mesh's wide hierarchy is, which bounds a walk's stack (all but one of a node's slots per level, and the root). */
 export const MAX_MESH_DEPTH = 64;
 
 /**
@@ -394,8 +399,10 @@ export const enum MeshField {
   /** The mesh's object-space box: min xyz, max xyz (3 + 3). */
   Min = 8,
   Max = 11,
+  /** The blocks of the root node (`MeshNodeField`), which starts at block 0. */
+  RootBlocks = 14,
 }
-export const MESH_STRIDE = 14;
+export const MESH_STRIDE = 15;
 /** Bytes of a mesh triangle: 3 i32 vertex indices. */
 export const TRIANGLE_BYTES = 12;
 /** Bytes of a mesh vertex's position or normal (3 f64), and of its texture coordinates (2 f64). */

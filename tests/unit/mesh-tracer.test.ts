@@ -12,7 +12,7 @@ import type { Scene, TriangleMesh } from '../../src/scene-lang/index.ts';
 import { renderWithWorkers } from '../../src/node/render-file.ts';
 import { shownImage } from '../../src/node/render-image.ts';
 import { KernelProbe, KernelRayCaster, packForWorkers, packScene, packSharedScene, renderSamples, repackScene, sharedScenesAvailable, type PackedScene } from '../../src/tracer/index.ts';
-import { CAST_RAY_FIELDS, Header, MAX_MESH_DEPTH, MESH_INNER_CHILD, MESH_NODE_BYTES, MESH_NODE_WIDTH, MESH_STRIDE, MeshField, MeshNodeField } from '../../src/tracer/layout.ts';
+import { CAST_RAY_FIELDS, Header, MAX_MESH_DEPTH, MESH_NODE_BLOCKS, MESH_NODE_BYTES, MESH_NODE_WIDTH, MESH_STRIDE, MeshField, MeshNodeField } from '../../src/tracer/layout.ts';
 import { MESH_LEAF_SIZE, buildMeshHierarchy, meshHierarchy } from '../../src/tracer/pack/mesh-bvh.ts';
 import { sceneViews } from '../../src/tracer/pack/packed-scene.ts';
 import { meshScene, meshTestScenes, octahedron, packedMeshScene, triangleMesh } from '../support/mesh-scenes.ts';
@@ -141,7 +141,7 @@ describe('the mesh hierarchy', () => {
   ];
 
   it.each(meshes)('of %s holds every triangle once, in leaves of at most a few, inside every box above it', (_, mesh) => {
-    const { nodes, nodeCount, triangles, bounds } = buildMeshHierarchy(mesh);
+    const { nodes, nodeCount, rootBlocks, triangles, bounds } = buildMeshHierarchy(mesh);
     const count = mesh.triangles.length / 3;
     expect(triangles.length).toBe(count * 3);
     // The leaf order is a permutation of the triangles, each keeping its corners in order.
@@ -152,17 +152,21 @@ describe('the mesh hierarchy', () => {
     const floats = new Float32Array(nodes);
     const words = new Int32Array(nodes);
     const covered = new Uint8Array(count);
+    // Each block belongs to one node, visited once.
     const visited = new Uint8Array(nodeCount);
     const p = mesh.positions;
-    const walk = (node: number, depth: number, box: readonly number[]): void => {
+    const walk = (node: number, blocks: number, depth: number, box: readonly number[]): void => {
       expect(depth).toBeLessThan(MAX_MESH_DEPTH);
-      visited[node]++;
-      const at = node * (MESH_NODE_BYTES / 4);
+      expect(blocks).toBeGreaterThan(0);
+      expect(blocks).toBeLessThanOrEqual(MESH_NODE_BLOCKS);
       let slots = 0;
-      for (let k = 0; k < MESH_NODE_WIDTH; k++) {
-        const slot = [MeshNodeField.MinX, MeshNodeField.MinY, MeshNodeField.MinZ, MeshNodeField.MaxX, MeshNodeField.MaxY, MeshNodeField.MaxZ].map((f) => floats[at + f + k]);
-        const child = words[at + MeshNodeField.Child + k];
-        const size = words[at + MeshNodeField.Count + k];
+      for (let k = 0; k < blocks * MESH_NODE_WIDTH; k++) {
+        const block = node + Math.floor(k / MESH_NODE_WIDTH);
+        const at = block * (MESH_NODE_BYTES / 4) + (k % MESH_NODE_WIDTH);
+        if (k % MESH_NODE_WIDTH === 0) visited[block]++;
+        const slot = [MeshNodeField.MinX, MeshNodeField.MinY, MeshNodeField.MinZ, MeshNodeField.MaxX, MeshNodeField.MaxY, MeshNodeField.MaxZ].map((f) => floats[at + f]);
+        const child = words[at + MeshNodeField.Child];
+        const size = words[at + MeshNodeField.Count];
         if (size === 0) {
           // An empty slot: an inverted box, after the filled ones.
           expect(slot).toEqual([Infinity, Infinity, Infinity, -Infinity, -Infinity, -Infinity]);
@@ -170,9 +174,9 @@ describe('the mesh hierarchy', () => {
         }
         expect(k).toBe(slots++);
         for (let a = 0; a < 3; a++) expect(slot[a] >= box[a] && slot[a + 3] <= box[a + 3]).toBe(true);
-        if (size === MESH_INNER_CHILD) {
+        if (size < 0) {
           expect(child).toBeGreaterThan(node);
-          walk(child, depth + 1, slot);
+          walk(child, -size, depth + 1, slot);
           continue;
         }
         expect(size).toBeLessThanOrEqual(MESH_LEAF_SIZE);
@@ -186,10 +190,11 @@ describe('the mesh hierarchy', () => {
           }
         }
       }
-      expect(slots).toBeGreaterThan(0);
+      // A node's last block holds a filled slot: no block is empty.
+      expect(slots).toBeGreaterThan((blocks - 1) * MESH_NODE_WIDTH);
     };
     // The root's slots are rounded outward to f32 from the triangles (at most two f32 steps past them).
-    walk(0, 0, Array.from(bounds, (b, k) => b + (k < 3 ? -1 : 1) * Math.abs(b) * 2 ** -22));
+    walk(0, rootBlocks, 0, Array.from(bounds, (b, k) => b + (k < 3 ? -1 : 1) * Math.abs(b) * 2 ** -22));
     expect(covered.every((c) => c === 1)).toBe(true);
     expect(visited.every((v) => v === 1)).toBe(true);
   });
@@ -212,6 +217,7 @@ describe('the mesh hierarchy', () => {
     const words = new Int32Array(data.buffer, data.byteOffset, data.byteLength >> 2);
     for (let r = 0; r < views.meshes.length; r += MESH_STRIDE) {
       const root = views.meshes[r + MeshField.NodesAt] / 4;
+      views.meshes[r + MeshField.RootBlocks] = 1;
       for (let k = 0; k < MESH_NODE_WIDTH; k++) {
         const filled = k === 0;
         for (const min of [MeshNodeField.MinX, MeshNodeField.MinY, MeshNodeField.MinZ]) floats[root + min + k] = filled ? -Infinity : Infinity;

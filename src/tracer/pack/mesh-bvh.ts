@@ -1,6 +1,6 @@
 /**
- * Builds a triangle mesh's own hierarchy, in object space, when the scene is packed: a wide
- * hierarchy (`MeshNodeField`, four child slots a node), in the way of HLBVH (Pantaleoni and
+ * Builds a triangle mesh's own hierarchy, in object space, when the scene is packed: a four-wide
+ * tree (`MeshNodeField`, four child slots a node), in the way of HLBVH (Pantaleoni and
  * Luebke, 2010; Garanzha, Pantaleoni and McAllister, 2011):
  *
  * 1. The triangles are sorted once by the Morton code of their centroid (a radix sort), in the
@@ -34,6 +34,9 @@
  * partitioned. The build's state is one `TreeBuild` object that module functions work on, not
  * closures made per build, whose compiled code each new build's closures would throw away.
  *
+ * 5. The four-wide tree is collapsed into nodes of up to `MESH_NODE_BLOCKS` blocks of four slots
+ *    (`mesh-collapse.ts`), with the same boxes and leaves.
+ *
  * The nodes are depth first, each after its parent. The triangles are written in leaf order as
  * the leaves are made (`writeNode`): a leaf is the contiguous range `[Child, Child + Count)` of the
  * packed triangles, with no index list between.
@@ -49,6 +52,7 @@ import {
   decide, scanBoxes, splitPart, boxHalfArea, type Build,
 } from './mesh-parts.ts';
 import { MAX_MESH_DEPTH, MESH_INNER_CHILD, MESH_NODE_BYTES, MESH_NODE_WIDTH, MeshNodeField } from '../layout.ts';
+import { collapseTree, writeEmptySlot } from './mesh-collapse.ts';
 
 /**
  * Triangles a cluster holds at most (unless they share one Morton code): the SAH chooses the
@@ -83,9 +87,12 @@ const DEPTH_LIMIT = SPLIT_DEPTH_LIMIT;
 export { MESH_LEAF_SIZE };
 
 export interface MeshHierarchy {
-  /** `MESH_NODE_BYTES` per node (`MeshNodeField`); empty for a mesh with no triangles. */
+  /** `MESH_NODE_BYTES` per block of a node (`MeshNodeField`); empty for a mesh with no triangles. */
   readonly nodes: ArrayBuffer;
+  /** Blocks in `nodes`. */
   readonly nodeCount: number;
+  /** The blocks of the root node, block 0 on (0 for no triangles). */
+  readonly rootBlocks: number;
   /** Three vertex indices per triangle, in leaf order. */
   readonly triangles: Int32Array;
   /** The mesh's object-space box (min xyz, max xyz) in f64, padded by `BOX_PAD`. */
@@ -128,7 +135,7 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   const bounds = new Float64Array(6);
   const largest = triangleBoxes(positions, source, count, boxes, bounds);
   const triangles = new Int32Array(count * 3);
-  if (count === 0) return { nodes: new ArrayBuffer(0), nodeCount: 0, triangles, bounds };
+  if (count === 0) return { nodes: new ArrayBuffer(0), nodeCount: 0, rootBlocks: 0, triangles, bounds };
   const sorted = new Int32Array(count);
   // `triangles` is filled in leaf order only once the tree is built: till then the sort's scratch.
   const codes = sortByMortonCode(boxes, count, bounds, sorted, triangles);
@@ -156,7 +163,8 @@ export function buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy {
   // Too few to split, the root holds one leaf.
   decide(parts, root, w);
   buildWide(w, root, 0);
-  return { nodes: w.words.buffer.slice(0, w.nodeCount * MESH_NODE_BYTES), nodeCount: w.nodeCount, triangles, bounds };
+  const collapsed = collapseTree(w.words, w.floats, w.nodeCount);
+  return { nodes: collapsed.nodes, nodeCount: collapsed.blocks, rootBlocks: collapsed.rootBlocks, triangles, bounds };
 }
 
 /** Levels of the per-level scratch: one per wide level, and the root's. */
@@ -389,10 +397,7 @@ function writeNode(
   const w = node * NODE_WORDS;
   for (let k = 0; k < WIDTH; k++) {
     if (k >= slots) {
-      floats[w + MIN_X + k] = floats[w + MIN_Y + k] = floats[w + MIN_Z + k] = Infinity;
-      floats[w + MAX_X + k] = floats[w + MAX_Y + k] = floats[w + MAX_Z + k] = -Infinity;
-      words[w + CHILD + k] = 0;
-      words[w + COUNT + k] = 0;
+      writeEmptySlot(words, floats, w + k);
       continue;
     }
     const q = boxAt + k * boxStride;

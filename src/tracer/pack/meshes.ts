@@ -98,6 +98,7 @@ export function planMeshes(scene: Scene): MeshPlan {
     at = align16(at);
     records[r + MeshField.NodeCount] = hierarchy.nodeCount;
     records[r + MeshField.NodesAt] = at;
+    records[r + MeshField.RootBlocks] = hierarchy.rootBlocks;
     at += hierarchy.nodeCount * MESH_NODE_BYTES;
     records[r + MeshField.VertexCount] = vertexCount;
     records[r + MeshField.VerticesAt] = at;

@@ -7,7 +7,7 @@
  * `src/tracer/layout.ts` defines, imported from that very file.
  */
 
-import { HEADER_FIELDS, Header, ITEM_STRIDE, IntegratorTag, LIGHT_STRIDE, MAX_BVH_DEPTH, MAX_MESH_DEPTH, MEDIUM_STACK_DEPTH, MESH_STRIDE, NODE_STRIDE, PAIR_STRIDE, REFINE_TILE_SIDE, SamplingTag, TEXTURE_STRIDE } from '../../layout';
+import { HEADER_FIELDS, Header, ITEM_STRIDE, IntegratorTag, LIGHT_STRIDE, MAX_BVH_DEPTH, MAX_MESH_DEPTH, MEDIUM_STACK_DEPTH, MESH_NODE_BLOCKS, MESH_NODE_WIDTH, MESH_STRIDE, NODE_STRIDE, PAIR_STRIDE, REFINE_TILE_SIDE, SamplingTag, TEXTURE_STRIDE } from '../../layout';
 
 export const ITEM_BYTES: usize = ITEM_STRIDE << 3;
 export const LIGHT_BYTES: usize = LIGHT_STRIDE << 3;
@@ -22,6 +22,8 @@ export const STACK_BYTES: usize = MAX_BVH_DEPTH * 2 * 4;
  * the distance its box is entered at (f32), and a word to keep entries 16 bytes.
  */
 export const MESH_ENTRY_BYTES: usize = 16;
+/** Bytes of a mesh node's enter distances (an f32 per slot of its blocks), kept while its entered slots go onto the stack. */
+export const MESH_ENTERS_BYTES: usize = MESH_NODE_BLOCKS * MESH_NODE_WIDTH * 4;
 /**
  * Bytes of a mesh walk's per-ray slab terms (`meshes.ts`), before its stack: nine f32x4 (the
  * origin rounded for the near and the far planes, and the reciprocal direction, each axis's
@@ -30,9 +32,9 @@ export const MESH_ENTRY_BYTES: usize = 16;
 export const MESH_RAY_BYTES: usize = 9 * 16;
 /**
  * Bytes of a mesh hierarchy walk's scratch (walked inside a leaf of the scene's): its per-ray
- * slab terms, then its stack, 3 entries a level, and the root.
+ * slab terms, the node's enter distances, then its stack: all but one slot of a node a level, and the root.
  */
-export const MESH_STACK_BYTES: usize = MESH_RAY_BYTES + (3 * MAX_MESH_DEPTH + 4) * MESH_ENTRY_BYTES;
+export const MESH_STACK_BYTES: usize = MESH_RAY_BYTES + MESH_ENTERS_BYTES + ((MESH_NODE_BLOCKS * MESH_NODE_WIDTH - 1) * MAX_MESH_DEPTH + 1) * MESH_ENTRY_BYTES;
 /** Bytes of the medium stack that follows it: an item address (u32) per refracting item a ray is inside. */
 export const MEDIUM_BYTES: usize = MEDIUM_STACK_DEPTH * 4;
 /** Bytes of the refine pass's centre colours: a tile and its one-sample border, RGB. */

@@ -1,11 +1,11 @@
 /**
- * Triangle meshes: the hit test of a mesh item (a walk of the mesh's own 4-wide hierarchy in object
+ * Triangle meshes: the hit test of a mesh item (a walk of the mesh's own wide hierarchy in object
  * space, with the watertight ray–triangle test of Woop, Benthin and Wald, 2013) and the normal of
  * its kept hit. `docs/architecture.md` (Triangle meshes) says why each step is as it is.
  */
 
-import { ItemField, MESH_INNER_CHILD, MESH_NODE_BYTES, MESH_NODE_WIDTH, MatrixField, MeshField, MeshNodeField, ShapeTag, TRIANGLE_BYTES, VERTEX_BYTES } from '../../layout';
-import { MESH_BYTES, MESH_ENTRY_BYTES, MESH_RAY_BYTES, f64At, meshData, meshStack, meshes } from './bound-scene';
+import { ItemField, MESH_NODE_BYTES, MESH_NODE_WIDTH, MatrixField, MeshField, MeshNodeField, ShapeTag, TRIANGLE_BYTES, VERTEX_BYTES } from '../../layout';
+import { MESH_BYTES, MESH_ENTERS_BYTES, MESH_ENTRY_BYTES, MESH_RAY_BYTES, f64At, meshData, meshStack, meshes } from './bound-scene';
 import * as query from './query';
 import { setUnitNormal } from './query';
 import * as surface from './surface';
@@ -115,6 +115,12 @@ const RECIPROCAL_X: usize = 96;
 const RECIPROCAL_Y: usize = 112;
 const RECIPROCAL_Z: usize = 128;
 
+/** The address of slot `k` of the node at `n`, as its block's fields are addressed: lane k & 3 of block k >> 2. */
+// @ts-ignore: decorator
+@inline function slotAt(n: usize, k: usize): usize {
+  return n + (k >> 2) * MESH_NODE_BYTES + ((k & 3) << 2);
+}
+
 /** Writes slab term `value` at `at` of the scratch: its splat, or for the scalar build the one f32. */
 // @ts-ignore: decorator
 @inline function setSlabTerm(at: usize, value: f32): void {
@@ -204,36 +210,41 @@ export function intersectMesh(at: usize): bool {
   // bestT rounded up, and widened as above for the enter distances kept on the stack.
   let reach = f32Above(bestT);
   let reachWide: f32 = reach * SLAB_WIDENING;
-  // The four enter distances of the node just tested, then the stack's entries (`MESH_ENTRY_BYTES`).
+  // The enter distances of the node just tested, slot by slot, then the stack's entries (`MESH_ENTRY_BYTES`).
   const enters = meshStack + MESH_RAY_BYTES;
-  const entries = enters + MESH_ENTRY_BYTES;
+  const entries = enters + MESH_ENTERS_BYTES;
   let top: usize = 0;
   // The slot being visited: the root node first.
   let child: i32 = 0;
-  let count: i32 = MESH_INNER_CHILD;
+  let count: i32 = -<i32>f64At(record, MeshField.RootBlocks);
   while (true) {
-    if (count == MESH_INNER_CHILD) {
+    if (count < 0) {
+      // A node of −count blocks, four slots each (`MeshNodeField`): slot k is lane k & 3 of block k >> 2.
       const n = meshNodes + <usize>child * MESH_NODE_BYTES;
+      const blocks = <usize>-count;
       let mask: i32 = 0;
       if (ASC_FEATURE_SIMD) {
-        // The ray's terms are loaded from the scratch, not kept in locals: a vector local cannot outlive the branch the scalar build drops.
-        const enterX = f32x4.mul(f32x4.sub(v128.load(n + nearX), v128.load(terms, NEAR_OX)), v128.load(terms, RECIPROCAL_X));
-        const enterY = f32x4.mul(f32x4.sub(v128.load(n + nearY), v128.load(terms, NEAR_OY)), v128.load(terms, RECIPROCAL_Y));
-        const enterZ = f32x4.mul(f32x4.sub(v128.load(n + nearZ), v128.load(terms, NEAR_OZ)), v128.load(terms, RECIPROCAL_Z));
-        const leaveX = f32x4.mul(f32x4.sub(v128.load(n + farX), v128.load(terms, FAR_OX)), v128.load(terms, RECIPROCAL_X));
-        const leaveY = f32x4.mul(f32x4.sub(v128.load(n + farY), v128.load(terms, FAR_OY)), v128.load(terms, RECIPROCAL_Y));
-        const leaveZ = f32x4.mul(f32x4.sub(v128.load(n + farZ), v128.load(terms, FAR_OZ)), v128.load(terms, RECIPROCAL_Z));
-        const enter = f32x4.pmax(f32x4.pmax(f32x4.pmax(f32x4.splat(0), enterX), enterY), enterZ);
-        const leave = f32x4.pmin(f32x4.pmin(f32x4.pmin(f32x4.splat(reach), leaveX), leaveY), leaveZ);
-        v128.store(enters, enter);
-        mask = i32x4.bitmask(f32x4.le(enter, f32x4.mul(leave, f32x4.splat(SLAB_WIDENING))));
+        for (let b: usize = 0; b < blocks; b++) {
+          const block = n + b * MESH_NODE_BYTES;
+          // The ray's terms are loaded from the scratch, not kept in locals: a vector local cannot outlive the branch the scalar build drops.
+          const enterX = f32x4.mul(f32x4.sub(v128.load(block + nearX), v128.load(terms, NEAR_OX)), v128.load(terms, RECIPROCAL_X));
+          const enterY = f32x4.mul(f32x4.sub(v128.load(block + nearY), v128.load(terms, NEAR_OY)), v128.load(terms, RECIPROCAL_Y));
+          const enterZ = f32x4.mul(f32x4.sub(v128.load(block + nearZ), v128.load(terms, NEAR_OZ)), v128.load(terms, RECIPROCAL_Z));
+          const leaveX = f32x4.mul(f32x4.sub(v128.load(block + farX), v128.load(terms, FAR_OX)), v128.load(terms, RECIPROCAL_X));
+          const leaveY = f32x4.mul(f32x4.sub(v128.load(block + farY), v128.load(terms, FAR_OY)), v128.load(terms, RECIPROCAL_Y));
+          const leaveZ = f32x4.mul(f32x4.sub(v128.load(block + farZ), v128.load(terms, FAR_OZ)), v128.load(terms, RECIPROCAL_Z));
+          const enter = f32x4.pmax(f32x4.pmax(f32x4.pmax(f32x4.splat(0), enterX), enterY), enterZ);
+          const leave = f32x4.pmin(f32x4.pmin(f32x4.pmin(f32x4.splat(reach), leaveX), leaveY), leaveZ);
+          v128.store(enters + (b << 4), enter);
+          mask |= i32x4.bitmask(f32x4.le(enter, f32x4.mul(leave, f32x4.splat(SLAB_WIDENING)))) << <i32>(b << 2);
+        }
       } else {
         // The same arithmetic slot by slot: pmax(acc, t) is `acc < t ? t : acc`, pmin(acc, t) is `t < acc ? t : acc`.
         const nearOX = load<f32>(terms, NEAR_OX), nearOY = load<f32>(terms, NEAR_OY), nearOZ = load<f32>(terms, NEAR_OZ);
         const farOX = load<f32>(terms, FAR_OX), farOY = load<f32>(terms, FAR_OY), farOZ = load<f32>(terms, FAR_OZ);
         const fx = load<f32>(terms, RECIPROCAL_X), fy = load<f32>(terms, RECIPROCAL_Y), fz = load<f32>(terms, RECIPROCAL_Z);
-        for (let k: usize = 0; k < <usize>MESH_NODE_WIDTH; k++) {
-          const s = n + (k << 2);
+        for (let k: usize = 0; k < blocks * <usize>MESH_NODE_WIDTH; k++) {
+          const s = slotAt(n, k);
           const enterX: f32 = (load<f32>(s + nearX) - nearOX) * fx;
           const enterY: f32 = (load<f32>(s + nearY) - nearOY) * fy;
           const enterZ: f32 = (load<f32>(s + nearZ) - nearOZ) * fz;
@@ -253,13 +264,11 @@ export function intersectMesh(at: usize): bool {
         }
       }
       if (mask != 0) {
-        const slots = n + (<usize>MeshNodeField.Child << 2);
-        const counts = n + (<usize>MeshNodeField.Count << 2);
         if ((mask & (mask - 1)) == 0) {
           // One child entered: straight into it.
-          const k = <usize>ctz<i32>(mask) << 2;
-          child = load<i32>(slots + k);
-          count = load<i32>(counts + k);
+          const s = slotAt(n, <usize>ctz<i32>(mask));
+          child = load<i32>(s, MeshNodeField.Child << 2);
+          count = load<i32>(s, MeshNodeField.Count << 2);
           continue;
         }
         // Several: onto the stack, then into the top one. For the nearest hit they are sorted so
@@ -268,9 +277,9 @@ export function intersectMesh(at: usize): bool {
         const first = top;
         let left = mask;
         while (left != 0) {
-          const k = <usize>ctz<i32>(left) << 2;
+          const k = <usize>ctz<i32>(left);
           left &= left - 1;
-          const enter = load<f32>(enters + k);
+          const enter = load<f32>(enters + (k << 2));
           let j = top;
           while (!any && j > first && load<f32>(entries + ((j - 1) << 4), 8) < enter) {
             const from = entries + ((j - 1) << 4);
@@ -279,9 +288,10 @@ export function intersectMesh(at: usize): bool {
             store<f32>(from, load<f32>(from, 8), MESH_ENTRY_BYTES + 8);
             j--;
           }
+          const s = slotAt(n, k);
           const entry = entries + (j << 4);
-          store<i32>(entry, load<i32>(slots + k));
-          store<i32>(entry, load<i32>(counts + k), 4);
+          store<i32>(entry, load<i32>(s, MeshNodeField.Child << 2));
+          store<i32>(entry, load<i32>(s, MeshNodeField.Count << 2), 4);
           store<f32>(entry, enter, 8);
           top++;
         }
