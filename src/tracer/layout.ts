@@ -20,7 +20,7 @@
  *   lattice  LATTICE_BYTES bytes: the noise's permutation, written twice
  *   texels   4 bytes (RGBA) per texel of every texture, one after another
  *   meshes   MESH_STRIDE numbers (f64) per triangle mesh (on a 16-byte boundary)
- *   mesh data per mesh, in object space: its hierarchy's wide nodes (MESH_NODE_BYTES each, f32
+ *   mesh data per mesh, in object space: its hierarchy's node blocks (MESH_NODE_BYTES each, f32
  *            boxes and i32 children: `MeshNodeField`, on a 16-byte boundary), its vertices (3 f64
  *            each), their normals (3 f64 each, only when an item draws it smooth) and texture
  *            coordinates (2 f64 each, only when it has them and an item's texture or checkerboard
