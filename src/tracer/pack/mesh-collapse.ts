@@ -20,8 +20,6 @@ const MOST_SLOTS = MESH_NODE_WIDTH * MESH_NODE_BLOCKS;
 const MIN_X = MeshNodeField.MinX, MIN_Y = MeshNodeField.MinY, MIN_Z = MeshNodeField.MinZ;
 const MAX_X = MeshNodeField.MaxX, MAX_Y = MeshNodeField.MaxY, MAX_Z = MeshNodeField.MaxZ;
 const CHILD = MeshNodeField.Child, COUNT = MeshNodeField.Count;
-/** The fields of a slot, each copied as it is. */
-const FIELDS = [MIN_X, MIN_Y, MIN_Z, MAX_X, MAX_Y, MAX_Z];
 
 /** One collapse's state: the source tree, the nodes written so far, and per level the slots of the node being made. */
 class Collapse {
@@ -33,6 +31,9 @@ class Collapse {
   /** Per level: each slot's source, as its block and its lane there. */
   readonly slotBlock = new Int32Array((MAX_MESH_DEPTH + 1) * MOST_SLOTS);
   readonly slotLane = new Int32Array((MAX_MESH_DEPTH + 1) * MOST_SLOTS);
+  /** Per level: each slot's child's filled slots if it is inner (else 0), and the half area of its box. */
+  readonly slotTakes = new Int32Array((MAX_MESH_DEPTH + 1) * MOST_SLOTS);
+  readonly slotArea = new Float64Array((MAX_MESH_DEPTH + 1) * MOST_SLOTS);
   /** Per level: each slot's `Child` and `Count` in the collapsed tree. */
   readonly slotChild = new Int32Array((MAX_MESH_DEPTH + 1) * MOST_SLOTS);
   readonly slotCount = new Int32Array((MAX_MESH_DEPTH + 1) * MOST_SLOTS);
@@ -70,10 +71,14 @@ function filledSlots(words: Int32Array, block: number): number {
 
 /** Sets the level's slots from `at` on to the filled slots of source node `block`, in order. */
 function takeSlots(c: Collapse, block: number, at: number): void {
+  const { words, floats } = c;
   for (let lane = 0; lane < WIDTH; lane++) {
-    if (c.words[block * WORDS + COUNT + lane] === 0) continue;
+    const w = block * WORDS + lane;
+    if (words[w + COUNT] === 0) continue;
     c.slotBlock[at] = block;
-    c.slotLane[at++] = lane;
+    c.slotLane[at] = lane;
+    c.slotTakes[at] = words[w + COUNT] < 0 ? filledSlots(words, words[w + CHILD]) : 0;
+    c.slotArea[at++] = slotHalfArea(floats, block, lane);
   }
 }
 
@@ -86,7 +91,7 @@ function slotHalfArea(floats: Float32Array, block: number, lane: number): number
 
 /** Writes the collapse of source node `source`, made at level `level`, returning its first block (its blocks in `madeBlocks`). */
 function collapseNode(c: Collapse, source: number, level: number): number {
-  const { words, floats, slotBlock, slotLane, slotChild, slotCount } = c;
+  const { words, floats, slotBlock, slotLane, slotTakes, slotArea, slotChild, slotCount } = c;
   const at = level * MOST_SLOTS;
   let slots = filledSlots(words, source);
   takeSlots(c, source, at);
@@ -95,9 +100,9 @@ function collapseNode(c: Collapse, source: number, level: number): number {
     let widest = -1;
     let widestArea = -1;
     for (let k = 0; k < slots; k++) {
-      const w = slotBlock[at + k] * WORDS + slotLane[at + k];
-      if (words[w + COUNT] >= 0 || slots - 1 + filledSlots(words, words[w + CHILD]) > MOST_SLOTS) continue;
-      const area = slotHalfArea(floats, slotBlock[at + k], slotLane[at + k]);
+      const takes = slotTakes[at + k];
+      if (takes === 0 || slots - 1 + takes > MOST_SLOTS) continue;
+      const area = slotArea[at + k];
       if (area > widestArea) {
         widestArea = area;
         widest = k;
@@ -105,10 +110,12 @@ function collapseNode(c: Collapse, source: number, level: number): number {
     }
     if (widest < 0) break;
     const child = words[slotBlock[at + widest] * WORDS + slotLane[at + widest] + CHILD];
-    const taken = filledSlots(words, child);
+    const taken = slotTakes[at + widest];
     for (let k = slots - 1; k > widest; k--) {
       slotBlock[at + k + taken - 1] = slotBlock[at + k];
       slotLane[at + k + taken - 1] = slotLane[at + k];
+      slotTakes[at + k + taken - 1] = slotTakes[at + k];
+      slotArea[at + k + taken - 1] = slotArea[at + k];
     }
     takeSlots(c, child, at + widest);
     slots += taken - 1;
@@ -134,7 +141,12 @@ function collapseNode(c: Collapse, source: number, level: number): number {
       continue;
     }
     const w = slotBlock[at + k] * WORDS + slotLane[at + k];
-    for (const field of FIELDS) outFloats[o + field] = floats[w + field];
+    outFloats[o + MIN_X] = floats[w + MIN_X];
+    outFloats[o + MIN_Y] = floats[w + MIN_Y];
+    outFloats[o + MIN_Z] = floats[w + MIN_Z];
+    outFloats[o + MAX_X] = floats[w + MAX_X];
+    outFloats[o + MAX_Y] = floats[w + MAX_Y];
+    outFloats[o + MAX_Z] = floats[w + MAX_Z];
     outWords[o + CHILD] = slotChild[at + k];
     outWords[o + COUNT] = slotCount[at + k];
   }
