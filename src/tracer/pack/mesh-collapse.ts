@@ -31,7 +31,7 @@ class Collapse {
   /** Per level: each slot's source, as its block and its lane there. */
   readonly slotBlock = new Int32Array((MAX_MESH_DEPTH + 1) * MOST_SLOTS);
   readonly slotLane = new Int32Array((MAX_MESH_DEPTH + 1) * MOST_SLOTS);
-  /** Per level: each slot's child's filled slots if it is inner (else 0), and the half area of its box. */
+  /** Per level: each slot's child's filled slots and the half area of its box if it is inner (else 0 and 0). */
   readonly slotTakes = new Int32Array((MAX_MESH_DEPTH + 1) * MOST_SLOTS);
   readonly slotArea = new Float64Array((MAX_MESH_DEPTH + 1) * MOST_SLOTS);
   /** Per level: each slot's `Child` and `Count` in the collapsed tree. */
@@ -71,14 +71,16 @@ function filledSlots(words: Int32Array, block: number): number {
 
 /** Sets the level's slots from `at` on to the filled slots of source node `block`, in order. */
 function takeSlots(c: Collapse, block: number, at: number): void {
-  const { words, floats } = c;
+  const { words, floats, slotBlock, slotLane, slotTakes, slotArea } = c;
   for (let lane = 0; lane < WIDTH; lane++) {
     const w = block * WORDS + lane;
-    if (words[w + COUNT] === 0) continue;
-    c.slotBlock[at] = block;
-    c.slotLane[at] = lane;
-    c.slotTakes[at] = words[w + COUNT] < 0 ? filledSlots(words, words[w + CHILD]) : 0;
-    c.slotArea[at++] = slotHalfArea(floats, block, lane);
+    const count = words[w + COUNT];
+    if (count === 0) continue;
+    slotBlock[at] = block;
+    slotLane[at] = lane;
+    // Only an inner slot is ever taken in, so only its children and area are asked for.
+    slotTakes[at] = count < 0 ? filledSlots(words, words[w + CHILD]) : 0;
+    slotArea[at++] = count < 0 ? slotHalfArea(floats, block, lane) : 0;
   }
 }
 
