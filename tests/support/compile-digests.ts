@@ -25,12 +25,17 @@ export interface CompileModules {
 }
 
 export const COMPILE_DIGESTS_FILE = resolve(import.meta.dirname, 'compile-digests.json');
+const REPO = resolve(import.meta.dirname, '../..');
 
 /** Folds any value a compile returns into `hash`: typed arrays by their bytes, numbers by their 8 bytes (−0 and NaN kept). */
 function fold(hash: Hash, value: unknown): void {
   if (value === null || value === undefined) hash.update(`~${value}`);
   else if (typeof value === 'number') hash.update(`n${new Uint8Array(Float64Array.of(value).buffer).join(',')};`);
-  else if (typeof value === 'string') hash.update(`s${value.length}:${value}`);
+  else if (typeof value === 'string') {
+    // A message about a missing file names its full path: the checkout's place is not the compile's.
+    const text = value.replaceAll(REPO, '<repo>');
+    hash.update(`s${text.length}:${text}`);
+  }
   else if (typeof value === 'boolean') hash.update(`b${value}`);
   else if (ArrayBuffer.isView(value)) {
     hash.update(`t${value.constructor.name}${value.byteLength}:`);
@@ -59,7 +64,6 @@ export function digestOf(results: readonly { scene: unknown; diagnostics: readon
   return hash.digest('hex');
 }
 
-const REPO = resolve(import.meta.dirname, '../..');
 const rtFiles = (folder: string) => readdirSync(folder).filter((name) => name.endsWith('.rt')).sort();
 
 /** Each case's digest, by name: `project/…`, `corpus/…` (when the corpus is at `corpusDir`), and the generated ones. */
