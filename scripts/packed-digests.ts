@@ -3,7 +3,9 @@
  * `npx tsx scripts/packed-digests.ts > tests/support/packed-digests.json`.
  *
  * The file was made at a6aebb1, before the packer was made faster (branch pack-speed), so that the
- * faster packer is held to the bytes of the one it replaced. Regenerate it only on purpose (a
+ * faster packer is held to the bytes of the one it replaced; made again when the mesh hierarchy's
+ * nodes became up to four blocks (mesh-collapse.ts), which changed the four mesh scenes' digests
+ * and no other. Regenerate it only on purpose (a
  * change meant to alter the layout or what it holds), and say so in the commit.
  */
 
