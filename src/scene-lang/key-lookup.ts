@@ -1,10 +1,11 @@
 /**
- * Block names and keys as the parser finds them in the text: from character codes, with no
- * string made per token.
+ * Block names and keys as the parser finds them in the text: from the codes of a line's tokens
+ * (`LineTokens`), with no string made per token.
  */
 
 import { keyIdOf } from './ast.ts';
 import { BLOCKS, KEYS as KEY_TABLE, keysOf, type BlockName } from './keys.ts';
+import type { LineTokens } from './line-tokens.ts';
 
 // Module-level copies of imported bindings that the hot loops read: a per-file TypeScript loader
 // (tsx, vitest) turns each read of an import into a getter call.
@@ -15,11 +16,37 @@ const BLOCK_NAME_LIST: readonly BlockName[] = BLOCKS.map((block) => block.name);
 /** The block names as a message lists them. */
 export const BLOCK_NAMES = BLOCK_NAME_LIST.join(', ');
 
-/** The block named by text[from, to), or null. */
-export function blockNameAt(text: string, from: number, to: number): BlockName | null {
+/** Words' letters as character codes, one after another, for comparing with a line's codes: `text.startsWith` is a call per comparison. */
+class WordCodes {
+  readonly codes: Uint8Array;
+  readonly starts: Int32Array;
+
+  constructor(words: readonly string[]) {
+    this.starts = new Int32Array(words.length + 1);
+    for (let i = 0; i < words.length; i++) this.starts[i + 1] = this.starts[i] + words[i].length;
+    this.codes = new Uint8Array(this.starts[words.length]);
+    for (let i = 0; i < words.length; i++) for (let c = 0; c < words[i].length; c++) this.codes[this.starts[i] + c] = words[i].charCodeAt(c);
+  }
+
+  /** Whether word `index` is token `token` of `line`. */
+  isAt(index: number, line: LineTokens, token: number): boolean {
+    const start = this.starts[index];
+    const from = line.starts[token] - line.codesFrom;
+    const length = line.ends[token] - line.starts[token];
+    if (this.starts[index + 1] - start !== length) return false;
+    const words = this.codes;
+    const codes = line.codes;
+    for (let i = 0; i < length; i++) if (codes[from + i] !== words[start + i]) return false;
+    return true;
+  }
+}
+
+const BLOCK_NAME_CODES = new WordCodes(BLOCK_NAME_LIST);
+
+/** The block named by token `token` of `line`, or null. */
+export function blockNameAt(line: LineTokens, token: number): BlockName | null {
   for (let i = 0; i < BLOCK_NAME_LIST.length; i++) {
-    const name = BLOCK_NAME_LIST[i];
-    if (name.length === to - from && text.startsWith(name, from)) return name;
+    if (BLOCK_NAME_CODES.isAt(i, line, token)) return BLOCK_NAME_LIST[i];
   }
   return null;
 }
@@ -37,6 +64,7 @@ export interface KeyLookup {
 
 /** Keys are shorter than this (the longest, `sampling_threshold`, has 18 letters). */
 const KEY_SLOT_LENGTHS = 24;
+const KEY_CODES = new WordCodes(KEYS.map((spec) => spec.key));
 const nextKeyOfSlot = new Int16Array(KEYS.length).fill(-1);
 const keySlot = (length: number, first: number) => length * 32 + ((first - 97) & 31);
 /** Each block's `KeyLookup`, by block name. */
@@ -55,13 +83,13 @@ for (let id = KEYS.length - 1; id >= 0; id--) {
   slots[slot] = id;
 }
 
-/** The id of the key written at text[from, to) among a block's `slots`, or −1. */
-export function keyIdAt(slots: Int16Array, text: string, from: number, to: number): number {
-  const length = to - from;
-  const first = text.charCodeAt(from);
+/** The id of the key that is token `token` of `line` among a block's `slots`, or −1. */
+export function keyIdAt(slots: Int16Array, line: LineTokens, token: number): number {
+  const length = line.ends[token] - line.starts[token];
+  const first = line.codes[line.starts[token] - line.codesFrom];
   if (length >= KEY_SLOT_LENGTHS || first < 97 || first > 122) return -1;
   for (let id = slots[keySlot(length, first)]; id >= 0; id = nextKeyOfSlot[id]) {
-    if (text.startsWith(KEYS[id].key, from)) return id;
+    if (KEY_CODES.isAt(id, line, token)) return id;
   }
   return -1;
 }

@@ -108,9 +108,10 @@ export class SegmentReader {
   private segmentBlocks = 0;
   private segmentProblems: SegmentProblems | undefined = undefined;
 
-  /** A block name read and waiting for its `{` (from, or −1), and its end. */
+  /** A block name read and waiting for its `{` (from, or −1), its end and the block it names (null for none). */
   private pendingFrom = -1;
   private pendingTo = -1;
+  private pendingName: BlockName | null = null;
   private open = false;
   /** The open block's name, or null for an unknown block (read to its brace, its keys unchecked). */
   private openName: BlockName | null = null;
@@ -189,8 +190,7 @@ export class SegmentReader {
     this.hold('found', 'warning', from, to, message);
   }
 
-  private startBlock(from: number, to: number): void {
-    const name = blockNameAt(this.text, from, to);
+  private startBlock(from: number, to: number, name: BlockName | null): void {
     if (!name) {
       this.error(from, to, `unknown block ${quote(this.text.slice(from, to))}; expected one of ${BLOCK_NAMES}`);
     }
@@ -273,13 +273,13 @@ export class SegmentReader {
     const count = line.count;
     let index = 0;
     while (index < count) {
-      const brace = line.single(index);
+      const brace = line.braces[index];
       if (!this.open) {
         if (this.pendingFrom >= 0) {
           const from = this.pendingFrom;
           const to = this.pendingTo;
           this.pendingFrom = -1;
-          this.startBlock(from, to);
+          this.startBlock(from, to, this.pendingName);
           if (brace === OPEN) {
             index++;
             continue;
@@ -303,8 +303,10 @@ export class SegmentReader {
           index++;
           continue;
         }
-        if (blockNameAt(text, line.starts[index], line.ends[index]) || (index + 1 < count && line.single(index + 1) === OPEN)) {
+        const name = blockNameAt(line, index);
+        if (name || (index + 1 < count && line.braces[index + 1] === OPEN)) {
           // A block name, or an unknown one directly before its brace (startBlock reports it).
+          this.pendingName = name;
           this.pendingFrom = line.starts[index];
           this.pendingTo = line.ends[index];
           index++;
@@ -328,7 +330,8 @@ export class SegmentReader {
       const keyFrom = line.starts[index];
       const keyTo = line.ends[index];
       // A block name followed by "{" inside a block means the previous block lost its "}".
-      if (index + 1 < count && line.single(index + 1) === OPEN && blockNameAt(text, keyFrom, keyTo)) {
+      const nextName = index + 1 < count && line.braces[index + 1] === OPEN ? blockNameAt(line, index) : null;
+      if (nextName) {
         this.error(
           this.openFrom,
           this.openTo,
@@ -337,14 +340,14 @@ export class SegmentReader {
           '; add "}"',
         );
         this.closeBlock(keyFrom);
-        this.startBlock(keyFrom, keyTo);
+        this.startBlock(keyFrom, keyTo, nextName);
         index += 2;
         continue;
       }
       // key value value … up to the end of the line or a "}".
       let end = index + 1;
-      while (end < count && line.single(end) !== CLOSE && line.single(end) !== OPEN) end++;
-      const keyId = this.openKeys ? keyIdAt(this.openKeys.slots, text, keyFrom, keyTo) : -1;
+      while (end < count && line.braces[end] === 0) end++;
+      const keyId = this.openKeys ? keyIdAt(this.openKeys.slots, line, index) : -1;
       const spec = keyId >= 0 ? KEYS[keyId] : undefined;
       // A key of this block among the values is a second entry on the line (`item { type sphere
       // radius 3 }`): one error, and the entry is read as if it had its own line.
@@ -529,7 +532,7 @@ export class SegmentReader {
  */
 function secondKeyAt(line: LineTokens, slots: Int16Array, from: number, end: number): number {
   for (let i = from; i < end; i++) {
-    if (keyIdAt(slots, line.text, line.starts[i], line.ends[i]) >= 0) return i;
+    if (keyIdAt(slots, line, i) >= 0) return i;
   }
   return -1;
 }
