@@ -62,6 +62,19 @@ export interface KeyLookup {
   readonly required: readonly number[];
 }
 
+/** Words of `choice` keys, interned: every `EntryColumns` starts its strings with them, after the empty string. */
+export const CHOICE_WORDS: readonly string[] = [...new Set(KEYS.flatMap((spec) => spec.choices ?? []))];
+const CHOICE_CODES = new WordCodes(CHOICE_WORDS);
+/** A choice key's words as indices into `CHOICE_WORDS`, by key id. */
+const KEY_CHOICES: readonly (readonly number[])[] = KEYS.map((spec) => (spec.choices ?? []).map((word) => CHOICE_WORDS.indexOf(word)));
+
+/** The index in `CHOICE_WORDS` of the word of choice key `keyId` that is token `token` of `line`, or −1. */
+export function choiceAt(keyId: number, line: LineTokens, token: number): number {
+  const choices = KEY_CHOICES[keyId];
+  for (let c = 0; c < choices.length; c++) if (CHOICE_CODES.isAt(choices[c], line, token)) return choices[c];
+  return -1;
+}
+
 /** Keys are shorter than this (the longest, `sampling_threshold`, has 18 letters). */
 const KEY_SLOT_LENGTHS = 24;
 const KEY_CODES = new WordCodes(KEYS.map((spec) => spec.key));

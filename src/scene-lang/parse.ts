@@ -37,14 +37,14 @@ const keyIdAt = keyLookup.keyIdAt;
 const blockNameAt = keyLookup.blockNameAt;
 const keyLookups = keyLookup.keyLookups;
 const BLOCK_NAMES = keyLookup.BLOCK_NAMES;
+const CHOICE_WORDS = keyLookup.CHOICE_WORDS;
+const choiceAt = keyLookup.choiceAt;
 
 const OPEN = 123;
 const CLOSE = 125;
 
 const quote = (text: string) => JSON.stringify(text.length > 40 ? `${text.slice(0, 40)}…` : text);
 
-/** Words of `choice` keys, interned: every `EntryColumns` starts its strings with them. */
-const CHOICE_WORDS: readonly string[] = [...new Set(KEYS.flatMap((spec) => spec.choices ?? []))];
 
 /** How a key's values are read, as the hot loop tells them apart. */
 const enum Reading {
@@ -72,8 +72,6 @@ const KEY_MIN_VALUES = Uint8Array.from(KEYS, (spec) => spec.minValues);
 const KEY_MAX_VALUES = Uint8Array.from(KEYS, (spec) => spec.maxValues);
 const KEY_LOWEST = Float64Array.from(KEYS, (spec) => spec.min ?? -Infinity);
 const KEY_HIGHEST = Float64Array.from(KEYS, (spec) => spec.max ?? Infinity);
-/** A choice key's words as indices into every `EntryColumns`' strings (see `CHOICE_WORDS`). */
-const KEY_CHOICES: readonly (readonly number[])[] = KEYS.map((spec) => (spec.choices ?? []).map((word) => 1 + CHOICE_WORDS.indexOf(word)));
 
 /** `radius expects 1 number`: the start of most value messages (made only for a message). */
 const expects = (spec: KeySpec) => `${spec.key} expects ${describeExpected(spec)}`;
@@ -440,7 +438,9 @@ export class SegmentReader {
 
   private keepValueSpans(first: number, end: number): void {
     const base = this.openFrom;
-    for (let i = first; i < end; i++) this.columns.pushValueSpan(this.line.starts[i] - base, this.line.ends[i] - base);
+    const { starts, ends } = this.line;
+    const columns = this.columns;
+    for (let i = first; i < end; i++) columns.pushValueSpan(starts[i] - base, ends[i] - base);
   }
 
   /**
@@ -466,33 +466,31 @@ export class SegmentReader {
       return false;
     }
     if (reading === Reading.Choice) {
-      const from = line.starts[first];
-      const to = line.ends[first];
-      const choices = KEY_CHOICES[keyId];
-      for (let c = 0; c < choices.length; c++) {
-        const word = columns.strings[choices[c]];
-        if (word.length === to - from && text.startsWith(word, from)) {
-          columns.textIndex[row] = choices[c];
-          return true;
-        }
+      const choice = choiceAt(keyId, line, first);
+      if (choice >= 0) {
+        // The columns' strings start with the empty string, then `CHOICE_WORDS`.
+        columns.textIndex[row] = 1 + choice;
+        return true;
       }
-      this.error(from, to, `${spec.key} expects ${describeExpected(spec)}, got ${quote(line.word(first))}`);
+      this.error(line.starts[first], line.ends[first], `${spec.key} expects ${describeExpected(spec)}, got ${quote(line.word(first))}`);
       return false;
     }
-    for (let i = first; i < end; i++) {
-      const from = line.starts[i];
-      const to = line.ends[i];
-      if (reading === Reading.Colour) {
-        const rgb = readColour(text, from, to);
+    if (reading === Reading.Colour) {
+      for (let i = first; i < end; i++) {
+        const rgb = readColour(text, line.starts[i], line.ends[i]);
         if (rgb < 0) {
-          this.error(from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
+          this.error(line.starts[i], line.ends[i], `${expects(spec)}, got ${quote(line.word(i))}`);
           return false;
         }
         columns.pushNumber(colourByte(rgb, 0));
         columns.pushNumber(colourByte(rgb, 1));
         columns.pushNumber(colourByte(rgb, 2));
-        continue;
       }
+      return true;
+    }
+    for (let i = first; i < end; i++) {
+      const from = line.starts[i];
+      const to = line.ends[i];
       if (!scanDecimal(text, from, to)) {
         this.error(from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
         return false;
