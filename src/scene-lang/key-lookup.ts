@@ -31,11 +31,11 @@ class WordCodes {
   /** Whether word `index` is token `token` of `line`. */
   isAt(index: number, line: LineTokens, token: number): boolean {
     const start = this.starts[index];
-    const from = line.starts[token] - line.codesFrom;
+    const from = line.starts[token] - line.source.from;
     const length = line.ends[token] - line.starts[token];
     if (this.starts[index + 1] - start !== length) return false;
     const words = this.codes;
-    const codes = line.codes;
+    const codes = line.source.codes;
     for (let i = 0; i < length; i++) if (codes[from + i] !== words[start + i]) return false;
     return true;
   }
@@ -99,7 +99,7 @@ for (let id = KEYS.length - 1; id >= 0; id--) {
 /** The id of the key that is token `token` of `line` among a block's `slots`, or −1. */
 export function keyIdAt(slots: Int16Array, line: LineTokens, token: number): number {
   const length = line.ends[token] - line.starts[token];
-  const first = line.codes[line.starts[token] - line.codesFrom];
+  const first = line.source.codes[line.starts[token] - line.source.from];
   if (length >= KEY_SLOT_LENGTHS || first < 97 || first > 122) return -1;
   for (let id = slots[keySlot(length, first)]; id >= 0; id = nextKeyOfSlot[id]) {
     if (KEY_CODES.isAt(id, line, token)) return id;

@@ -1,19 +1,14 @@
 /** The parser's tokenizer: the tokens of one line of `.rt` text, as offsets into the text. */
 
-/** Characters of text held as codes at a time: a reading from a line start (`reparse`) codes no more than it may read. */
-const WINDOW = 1 << 16;
-/** A non-ASCII character's code in `codes`: a word character, like every code above `#` but the braces. */
-const WIDE = 128;
-const encoder = new TextEncoder();
+import { TextCodes } from './text-codes.ts';
 
 /**
  * The tokens of one line, as offsets into the text: token i runs from `starts[i]` to `ends[i]`.
  * Braces are tokens of their own, `#` starts a comment. Reused from line to line, so reading a
  * file makes no object per token.
  *
- * The text is read from `codes`, a window of it as one byte per character (ASCII as itself, any
- * other as `WIDE`), which the parser's key and name lookups read too: a typed array reads several
- * times faster than `charCodeAt` does, and `TextEncoder` fills it at memory speed for ASCII text.
+ * The text is read from `source`, a window of it as one byte per character (`TextCodes`), which
+ * the parser's key, name and number readers read too.
  */
 export class LineTokens {
   starts = new Int32Array(64);
@@ -23,20 +18,21 @@ export class LineTokens {
   count = 0;
   /** End of the line's content before any comment and trailing white space. */
   contentEnd = 0;
-  /** Characters [codesFrom, codesTo) of the text, one byte each; it ends at a line start (or the text's end). */
-  codes = new Uint8Array(0);
-  codesFrom = 0;
-  codesTo = 0;
+  /** The line's characters as codes (its window holds whole lines). */
+  readonly source: TextCodes;
 
-  constructor(readonly text: string) {}
+  constructor(readonly text: string) {
+    this.source = new TextCodes(text);
+  }
 
   /** Reads the line starting at `from`; returns where the next line starts. */
   read(from: number): number {
     const text = this.text;
-    if (from < this.codesFrom || from >= this.codesTo) this.code(from);
-    const codes = this.codes;
-    const base = this.codesFrom;
-    const length = this.codesTo - base;
+    const source = this.source;
+    source.cover(from, Math.min(from + 1, text.length));
+    const codes = source.codes;
+    const base = source.from;
+    const length = source.to - base;
     // Kept in locals while the line is read: a store to `this` per token costs more than the token.
     let starts = this.starts;
     let ends = this.ends;
@@ -81,29 +77,6 @@ export class LineTokens {
     this.count = count;
     this.contentEnd = count > 0 ? ends[count - 1] : from;
     return base + i + 1;
-  }
-
-  /** Codes the window of the text from `from`: about `WINDOW` characters, to the end of a line. */
-  private code(from: number): void {
-    const text = this.text;
-    let to = Math.min(text.length, from + WINDOW);
-    if (to < text.length) {
-      const newline = text.indexOf('\n', to - 1);
-      to = newline < 0 ? text.length : newline + 1;
-    }
-    const length = to - from;
-    if (this.codes.length < length) this.codes = new Uint8Array(Math.max(length, WINDOW));
-    const codes = this.codes;
-    const coded = encoder.encodeInto(text.slice(from, to), codes);
-    if (coded.read !== length || coded.written !== length) {
-      // Not all ASCII, so UTF-8 is not one byte per character: code each one.
-      for (let i = 0; i < length; i++) {
-        const code = text.charCodeAt(from + i);
-        codes[i] = code < WIDE ? code : WIDE;
-      }
-    }
-    this.codesFrom = from;
-    this.codesTo = to;
   }
 
   word(i: number): string {

@@ -29,7 +29,7 @@ import { SceneParse, SegmentTable, type ParseResult, type SegmentProblems } from
 const KEYS = KEY_TABLE;
 const VALID = EntryFlag.Valid;
 const UNKNOWN = UNKNOWN_KEY;
-const scanDecimal = readNumber.scanDecimal;
+const scanDecimalCodes = readNumber.scanDecimalCodes;
 const decimalRead = readNumber.decimalRead;
 const readColour = readNumber.readColour;
 const colourByte = readNumber.colourByte;
@@ -491,7 +491,7 @@ export class SegmentReader {
     for (let i = first; i < end; i++) {
       const from = line.starts[i];
       const to = line.ends[i];
-      if (!scanDecimal(text, from, to)) {
+      if (scanDecimalCodes(line.source, from, to) !== to) {
         this.error(from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
         return false;
       }

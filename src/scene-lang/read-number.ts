@@ -1,7 +1,11 @@
 /**
  * Numbers and colours read straight from the characters of a scene's text, with no string made
- * for the common case: the parser reads every value of a file through these.
+ * for the common case: the parser reads every value of a file through these, decimals from the
+ * codes of its line (`TextCodes`), and other readers (the OBJ reader) from a string, through a
+ * window of codes of their own.
  */
+
+import { TextCodes } from './text-codes.ts';
 
 const isDigit = (code: number) => code >= 48 && code <= 57;
 
@@ -31,33 +35,51 @@ export function scanDecimal(text: string, from: number, to: number): boolean {
   return scanDecimalPrefix(text, from, to) === to;
 }
 
+/** The codes of the last text a string was read from by `scanDecimalPrefix`. */
+let stringCodes = new TextCodes('');
+
+/** `scanDecimalCodes` of a string: its characters are coded a window at a time. */
+export function scanDecimalPrefix(text: string, from: number, to: number): number {
+  if (stringCodes.text !== text) stringCodes = new TextCodes(text);
+  // An equal text that is another string is taken as the one read, so the next check is by identity, not by every character.
+  else stringCodes.text = text;
+  const end = Math.min(to, text.length);
+  stringCodes.cover(from, end);
+  return scanDecimalCodes(stringCodes, from, end);
+}
+
 /**
- * Reads the decimal number that starts at `from` (and ends at `to` at the latest) into
- * `decimalRead[0]` and returns where it ends, or −1 when no number starts there. A reader of
- * space-separated numbers (the OBJ reader) checks what follows instead of finding each end first.
+ * Reads the decimal number that starts at `from` (and ends at `to` at the latest, both in the
+ * window of `source`) into `decimalRead[0]` and returns where it ends, or −1 when no number starts
+ * there. A reader of space-separated numbers (the OBJ reader) checks what follows instead of
+ * finding each end first.
  * Fast path (Clinger): the digits make an integer m ≤ 2^53 and the power of ten k has |k| ≤ 22, so
  * m and 10^k are exact doubles and one correctly rounded division or multiplication gives the
  * correctly rounded value, the one `Number()` gives. Anything else goes to `Number()`.
  */
-export function scanDecimalPrefix(text: string, from: number, to: number): number {
-  let i = from;
-  let code = text.charCodeAt(i);
+export function scanDecimalCodes(source: TextCodes, from: number, to: number): number {
+  const codes = source.codes;
+  const base = source.from;
+  const end = to - base;
+  const start = from - base;
+  let i = start;
+  let code = codes[i];
   const negative = code === 45;
   if (code === 43 || code === 45) i++;
   let mantissa = 0;
   let exact = true;
   let digits = 0;
   let scale = 0;
-  for (; i < to; i++) {
-    const digit = text.charCodeAt(i) - 48;
+  for (; i < end; i++) {
+    const digit = codes[i] - 48;
     if (digit < 0 || digit > 9) break;
     if (mantissa <= MANTISSA_GROWS_EXACTLY) mantissa = mantissa * 10 + digit;
     else exact = false;
     digits++;
   }
-  if (i < to && text.charCodeAt(i) === 46 /* . */) {
-    for (i++; i < to; i++) {
-      const digit = text.charCodeAt(i) - 48;
+  if (i < end && codes[i] === 46 /* . */) {
+    for (i++; i < end; i++) {
+      const digit = codes[i] - 48;
       if (digit < 0 || digit > 9) break;
       if (mantissa <= MANTISSA_GROWS_EXACTLY) mantissa = mantissa * 10 + digit;
       else exact = false;
@@ -66,18 +88,18 @@ export function scanDecimalPrefix(text: string, from: number, to: number): numbe
     }
   }
   if (digits === 0) return -1;
-  if (i < to && (text.charCodeAt(i) | 32) === 101 /* e */) {
+  if (i < end && (codes[i] | 32) === 101 /* e */) {
     i++;
-    code = text.charCodeAt(i);
+    code = codes[i];
     let exponentSign = 1;
-    if (i < to && (code === 43 || code === 45)) {
+    if (i < end && (code === 43 || code === 45)) {
       if (code === 45) exponentSign = -1;
       i++;
     }
     let exponent = 0;
     let exponentDigits = 0;
-    for (; i < to; i++) {
-      const digit = text.charCodeAt(i) - 48;
+    for (; i < end; i++) {
+      const digit = codes[i] - 48;
       if (digit < 0 || digit > 9) break;
       if (exponent <= LARGEST_READ_EXPONENT) exponent = exponent * 10 + digit;
       else exact = false;
@@ -87,12 +109,12 @@ export function scanDecimalPrefix(text: string, from: number, to: number): numbe
     scale += exponentSign * exponent;
   }
   if (!exact || scale < -22 || scale > 22) {
-    decimalRead[0] = Number(text.slice(from, i));
-    return i;
+    decimalRead[0] = Number(source.text.slice(from, base + i));
+    return base + i;
   }
   const magnitude = scale < 0 ? mantissa / EXACT_POWERS_OF_TEN[-scale] : mantissa * EXACT_POWERS_OF_TEN[scale];
   decimalRead[0] = negative ? -magnitude : magnitude;
-  return i;
+  return base + i;
 }
 
 /** The value of a hex digit's character code, or −1. */
