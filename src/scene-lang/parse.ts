@@ -31,7 +31,7 @@ const VALID = EntryFlag.Valid;
 const UNKNOWN = UNKNOWN_KEY;
 const scanDecimalCodes = readNumber.scanDecimalCodes;
 const decimalRead = readNumber.decimalRead;
-const readColour = readNumber.readColour;
+const readColourCodes = readNumber.readColourCodes;
 const colourByte = readNumber.colourByte;
 const keyIdAt = keyLookup.keyIdAt;
 const blockNameAt = keyLookup.blockNameAt;
@@ -477,7 +477,7 @@ export class SegmentReader {
     }
     if (reading === Reading.Colour) {
       for (let i = first; i < end; i++) {
-        const rgb = readColour(text, line.starts[i], line.ends[i]);
+        const rgb = readColourCodes(line.source, line.starts[i], line.ends[i]);
         if (rgb < 0) {
           this.error(line.starts[i], line.ends[i], `${expects(spec)}, got ${quote(line.word(i))}`);
           return false;

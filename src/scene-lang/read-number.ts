@@ -35,16 +35,20 @@ export function scanDecimal(text: string, from: number, to: number): boolean {
   return scanDecimalPrefix(text, from, to) === to;
 }
 
-/** The codes of the last text a string was read from by `scanDecimalPrefix`. */
-let stringCodes = new TextCodes('');
+/** The codes of the last text a string was read from by `scanDecimalPrefix` or `readColour`. */
+const stringCodes = new TextCodes('');
+
+/** `stringCodes` holding text[from, to); returns `to` within the text. */
+function codesOf(text: string, from: number, to: number): number {
+  stringCodes.read(text);
+  const end = Math.min(to, text.length);
+  stringCodes.cover(from, end);
+  return end;
+}
 
 /** `scanDecimalCodes` of a string: its characters are coded a window at a time. */
 export function scanDecimalPrefix(text: string, from: number, to: number): number {
-  if (stringCodes.text !== text) stringCodes = new TextCodes(text);
-  // An equal text that is another string is taken as the one read, so the next check is by identity, not by every character.
-  else stringCodes.text = text;
-  const end = Math.min(to, text.length);
-  stringCodes.cover(from, end);
+  const end = codesOf(text, from, to);
   return scanDecimalCodes(stringCodes, from, end);
 }
 
@@ -132,9 +136,17 @@ export function colourByte(rgb: number, channel: 0 | 1 | 2): number {
 /** text[from, to) as a colour RRGGBB (24 bits), or −1 when it is not six hex digits. */
 export function readColour(text: string, from: number, to: number): number {
   if (to - from !== 6) return -1;
+  return readColourCodes(stringCodes, from, codesOf(text, from, to));
+}
+
+/** Characters [from, to) of `source`'s window as a colour RRGGBB (24 bits), or −1 when they are not six hex digits. */
+export function readColourCodes(source: TextCodes, from: number, to: number): number {
+  if (to - from !== 6) return -1;
+  const codes = source.codes;
+  const base = source.from;
   let value = 0;
-  for (let i = from; i < to; i++) {
-    const digit = hexDigit(text.charCodeAt(i));
+  for (let i = from - base; i < to - base; i++) {
+    const digit = hexDigit(codes[i]);
     if (digit < 0) return -1;
     value = value * 16 + digit;
   }

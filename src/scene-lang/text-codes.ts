@@ -16,7 +16,25 @@ export class TextCodes {
   from = 0;
   to = 0;
 
-  constructor(public text: string) {}
+  constructor(private coded: string) {}
+
+  /** The text coded. */
+  get text(): string {
+    return this.coded;
+  }
+
+  /**
+   * Codes `text` from now on (its window empty, the buffer kept), unless it is the text coded. An
+   * equal text that is another string is taken as the one coded, so the next check is by identity
+   * rather than by every character.
+   */
+  read(text: string): void {
+    if (this.coded !== text) {
+      this.from = 0;
+      this.to = 0;
+    }
+    this.coded = text;
+  }
 
   /**
    * Makes the window hold characters [from, to) (`to` at most the text's length), coding anew from
@@ -25,7 +43,7 @@ export class TextCodes {
    */
   cover(from: number, to: number): void {
     if (from >= this.from && to <= this.to && from < this.to) return;
-    const text = this.text;
+    const text = this.coded;
     let end = Math.min(text.length, Math.max(to, from + WINDOW));
     if (end < text.length) {
       const newline = text.indexOf('\n', end - 1);
