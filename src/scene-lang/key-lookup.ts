@@ -41,14 +41,31 @@ class WordCodes {
   }
 }
 
+/** Keys and block names are shorter than this (the longest, `sampling_threshold`, has 18 letters). */
+const SLOT_LENGTHS = 24;
+/** Words are looked up by their length and first letter, their slot. */
+const slotOf = (length: number, first: number) => length * 32 + ((first - 97) & 31);
+/** The slot of token `token` of `line`, or −1 when it cannot be a key or a block name (too long, or not starting with a lower-case letter). */
+function tokenSlot(line: LineTokens, token: number): number {
+  const length = line.ends[token] - line.starts[token];
+  const first = line.source.codes[line.starts[token] - line.source.from];
+  return length >= SLOT_LENGTHS || first < 97 || first > 122 ? -1 : slotOf(length, first);
+}
+
 const BLOCK_NAME_CODES = new WordCodes(BLOCK_NAME_LIST);
+/** The block name of each slot (index into the list), or −1: no two names share one. */
+const BLOCK_OF_SLOT = new Int8Array(SLOT_LENGTHS * 32).fill(-1);
+for (const [index, name] of BLOCK_NAME_LIST.entries()) {
+  const slot = slotOf(name.length, name.charCodeAt(0));
+  if (BLOCK_OF_SLOT[slot] >= 0) throw new Error(`block names ${name} and ${BLOCK_NAME_LIST[BLOCK_OF_SLOT[slot]]} share a slot of the name lookup`);
+  BLOCK_OF_SLOT[slot] = index;
+}
 
 /** The block named by token `token` of `line`, or null. */
 export function blockNameAt(line: LineTokens, token: number): BlockName | null {
-  for (let i = 0; i < BLOCK_NAME_LIST.length; i++) {
-    if (BLOCK_NAME_CODES.isAt(i, line, token)) return BLOCK_NAME_LIST[i];
-  }
-  return null;
+  const slot = tokenSlot(line, token);
+  const index = slot < 0 ? -1 : BLOCK_OF_SLOT[slot];
+  return index >= 0 && BLOCK_NAME_CODES.isAt(index, line, token) ? BLOCK_NAME_LIST[index] : null;
 }
 
 /**
@@ -75,33 +92,29 @@ export function choiceAt(keyId: number, line: LineTokens, token: number): number
   return -1;
 }
 
-/** Keys are shorter than this (the longest, `sampling_threshold`, has 18 letters). */
-const KEY_SLOT_LENGTHS = 24;
 const KEY_CODES = new WordCodes(KEYS.map((spec) => spec.key));
 const nextKeyOfSlot = new Int16Array(KEYS.length).fill(-1);
-const keySlot = (length: number, first: number) => length * 32 + ((first - 97) & 31);
 /** Each block's `KeyLookup`, by block name. */
 export const keyLookups = new Map<BlockName, KeyLookup>(
   BLOCKS.map(({ name }) => [
     name,
-    { slots: new Int16Array(KEY_SLOT_LENGTHS * 32).fill(-1), required: keysOf(name).filter((spec) => spec.required).map((spec) => keyIdOf(name, spec.key)) },
+    { slots: new Int16Array(SLOT_LENGTHS * 32).fill(-1), required: keysOf(name).filter((spec) => spec.required).map((spec) => keyIdOf(name, spec.key)) },
   ]),
 );
 for (let id = KEYS.length - 1; id >= 0; id--) {
   const { block, key } = KEYS[id];
-  if (key.length >= KEY_SLOT_LENGTHS) throw new Error(`key ${key} is too long for the key lookup`);
+  if (key.length >= SLOT_LENGTHS) throw new Error(`key ${key} is too long for the key lookup`);
   const slots = keyLookups.get(block)!.slots;
-  const slot = keySlot(key.length, key.charCodeAt(0));
+  const slot = slotOf(key.length, key.charCodeAt(0));
   nextKeyOfSlot[id] = slots[slot];
   slots[slot] = id;
 }
 
 /** The id of the key that is token `token` of `line` among a block's `slots`, or −1. */
 export function keyIdAt(slots: Int16Array, line: LineTokens, token: number): number {
-  const length = line.ends[token] - line.starts[token];
-  const first = line.source.codes[line.starts[token] - line.source.from];
-  if (length >= KEY_SLOT_LENGTHS || first < 97 || first > 122) return -1;
-  for (let id = slots[keySlot(length, first)]; id >= 0; id = nextKeyOfSlot[id]) {
+  const slot = tokenSlot(line, token);
+  if (slot < 0) return -1;
+  for (let id = slots[slot]; id >= 0; id = nextKeyOfSlot[id]) {
     if (KEY_CODES.isAt(id, line, token)) return id;
   }
   return -1;

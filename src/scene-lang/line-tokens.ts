@@ -2,6 +2,10 @@
 
 import { TextCodes } from './text-codes.ts';
 
+/** The codes that end a word, 1 each: white space and line ends (9 to 13, 32), `#` and the braces; every other code (up to 128) is part of one. */
+const ENDS_WORD = new Uint8Array(256);
+for (const code of [9, 10, 11, 12, 13, 32, 35, 123, 125]) ENDS_WORD[code] = 1;
+
 /**
  * The tokens of one line, as offsets into the text: token i runs from `starts[i]` to `ends[i]`.
  * Braces are tokens of their own, `#` starts a comment. Reused from line to line, so reading a
@@ -63,11 +67,8 @@ export class LineTokens {
         ends[count++] = base + ++i;
         continue;
       }
-      // A word: up to white space, a line end, a comment or a brace (all but `!` and `"` of the codes up to `#`).
-      for (i++; i < length; i++) {
-        code = codes[i];
-        if (code > 35 ? code === 123 || code === 125 : code === 32 || code === 35 || (code >= 9 && code <= 13)) break;
-      }
+      // A word: up to white space, a line end, a comment or a brace.
+      for (i++; i < length && ENDS_WORD[codes[i]] === 0; i++);
       braces[count] = 0;
       ends[count++] = base + i;
     }
