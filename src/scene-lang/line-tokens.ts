@@ -2,9 +2,21 @@
 
 import { TextCodes } from './text-codes.ts';
 
-/** The codes that end a word, 1 each: white space and line ends (9 to 13, 32), `#` and the braces; every other code (up to 128) is part of one. */
-const ENDS_WORD = new Uint8Array(256);
-for (const code of [9, 10, 11, 12, 13, 32, 35, 123, 125]) ENDS_WORD[code] = 1;
+/** What a character is to the tokenizer, by code (codes are at most 128): a word's, or one of these. */
+const enum Kind {
+  Word = 0,
+  /** Tab, vertical tab, form feed, CR and space. */
+  Space,
+  LineEnd,
+  Comment,
+  Brace,
+}
+const KIND_OF_CODE = new Uint8Array(256);
+for (const code of [9, 11, 12, 13, 32]) KIND_OF_CODE[code] = Kind.Space;
+KIND_OF_CODE[10] = Kind.LineEnd;
+KIND_OF_CODE[35] = Kind.Comment;
+KIND_OF_CODE[123] = Kind.Brace;
+KIND_OF_CODE[125] = Kind.Brace;
 
 /**
  * The tokens of one line, as offsets into the text: token i runs from `starts[i]` to `ends[i]`.
@@ -44,14 +56,11 @@ export class LineTokens {
     let count = 0;
     let i = from - base;
     while (i < length) {
-      let code = codes[i];
       // White space between tokens (and a CR before the line's end).
-      while (code === 32 || code === 9 || code === 13 || code === 12 || code === 11) {
-        if (++i === length) break;
-        code = codes[i];
-      }
-      if (i === length || code === 10) break;
-      if (code === 35 /* # */) {
+      let kind = KIND_OF_CODE[codes[i]];
+      while (kind === Kind.Space && ++i < length) kind = KIND_OF_CODE[codes[i]];
+      if (i === length || kind === Kind.LineEnd) break;
+      if (kind === Kind.Comment) {
         const newline = text.indexOf('\n', base + i);
         i = (newline < 0 ? text.length : newline) - base;
         break;
@@ -62,13 +71,13 @@ export class LineTokens {
         braces = grown(braces, new Uint8Array(count * 2));
       }
       starts[count] = base + i;
-      if (code === 123 /* { */ || code === 125 /* } */) {
-        braces[count] = code;
+      if (kind === Kind.Brace) {
+        braces[count] = codes[i];
         ends[count++] = base + ++i;
         continue;
       }
       // A word: up to white space, a line end, a comment or a brace.
-      for (i++; i < length && ENDS_WORD[codes[i]] === 0; i++);
+      for (i++; i < length && KIND_OF_CODE[codes[i]] === Kind.Word; i++);
       braces[count] = 0;
       ends[count++] = base + i;
     }

@@ -8,8 +8,9 @@
  * read again just the segments an edit touched and keep the others (see `document.ts`). Entries
  * go into typed-array columns (`EntryColumns`), not an object each.
  *
- * Beside it: `line-tokens.ts` cuts a line into tokens, `key-lookup.ts` finds block names and keys
- * from character codes, `scene-parse.ts` holds what a parse keeps (its segments and their
+ * Beside it: `line-tokens.ts` cuts a line into tokens, from the text as one byte per character
+ * (`text-codes.ts`), which `key-lookup.ts` finds block names and keys in and `read-number.ts` reads
+ * values from, `scene-parse.ts` holds what a parse keeps (its segments and their
  * problems) and `reparse.ts` reads again only what an edit touched.
  */
 
@@ -44,7 +45,6 @@ const OPEN = 123;
 const CLOSE = 125;
 
 const quote = (text: string) => JSON.stringify(text.length > 40 ? `${text.slice(0, 40)}…` : text);
-
 
 /** How a key's values are read, as the hot loop tells them apart. */
 const enum Reading {
