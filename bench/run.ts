@@ -1,7 +1,7 @@
 /**
  * `npm run bench [-- --quick] [-- --workers N]` (`-- --kernel`: bench/kernel.ts, `-- --language`: bench/language.ts,
  * `-- --sampling`: bench/sampling.ts, `-- --engines`: bench/engines.ts, `-- --against-base DIR`: bench/against-base.ts, `-- --obj`: bench/obj.ts, `-- --mesh [--embree]`: bench/mesh.ts,
- * `-- --mesh-against DIR`: bench/mesh-pair.ts, `-- --mesh-build-against DIR`: bench/mesh-build-pair.ts,
+ * `-- --mesh-against DIR`: bench/mesh-pair.ts, `-- --mesh-build-against DIR`: bench/mesh-build-pair.ts, `-- --parse-against DIR`: bench/parse-pair.ts,
  * `-- --batch`: bench/batch.ts, `-- --path-kernel`: bench/path-kernel.ts, `-- --path [--mitsuba]`: bench/path.ts,
  * `-- --scaling`: bench/scaling.ts, 1 worker against 2): the CLI engine over the 2012 corpus (when
  * ../shared/conformance is present), the project's scenes, the optics scenes with and without their
@@ -43,6 +43,11 @@ if (args.includes('--batch')) {
 // `--path [--mitsuba]`: the path integrator's samples per second on the Cornell box, against Mitsuba 3's (bench/path.ts).
 if (args.includes('--path')) {
   await import('./path.ts');
+  process.exit(process.exitCode ?? 0);
+}
+// `--parse-against DIR`: the sphere series' parse by this tree's parser and an older checkout's, paired (bench/parse-pair.ts).
+if (args.includes('--parse-against')) {
+  await import('./parse-pair.ts');
   process.exit(process.exitCode ?? 0);
 }
 // `--mesh-against DIR`: the terrain's cast through this tree's kernel and an older checkout's, paired (bench/mesh-pair.ts).
