@@ -48,18 +48,18 @@ export class LineTokens {
     source.cover(from, Math.min(from + 1, text.length));
     const codes = source.codes;
     const base = source.from;
-    const length = source.to - base;
     // Kept in locals while the line is read: a store to `this` per token costs more than the token.
     let starts = this.starts;
     let ends = this.ends;
     let braces = this.braces;
     let count = 0;
     let i = from - base;
-    while (i < length) {
+    // The window's codes end with a line end (`TextCodes.codes[length]`), so the loops over a line need not check for the window's end.
+    for (;;) {
       // White space between tokens (and a CR before the line's end).
       let kind = KIND_OF_CODE[codes[i]];
-      while (kind === Kind.Space && ++i < length) kind = KIND_OF_CODE[codes[i]];
-      if (i === length || kind === Kind.LineEnd) break;
+      while (kind === Kind.Space) kind = KIND_OF_CODE[codes[++i]];
+      if (kind === Kind.LineEnd) break;
       if (kind === Kind.Comment) {
         const newline = text.indexOf('\n', base + i);
         i = (newline < 0 ? text.length : newline) - base;
@@ -77,7 +77,7 @@ export class LineTokens {
         continue;
       }
       // A word: up to white space, a line end, a comment or a brace.
-      for (i++; i < length && KIND_OF_CODE[codes[i]] === Kind.Word; i++);
+      while (KIND_OF_CODE[codes[++i]] === Kind.Word);
       braces[count] = 0;
       ends[count++] = base + i;
     }

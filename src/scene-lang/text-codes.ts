@@ -10,7 +10,7 @@ const WINDOW = 1 << 16;
 export const WIDE_CODE = 128;
 const encoder = new TextEncoder();
 
-/** Characters [from, to) of `text` as `codes`: codes[i − from] is character i's code (ASCII), or `WIDE_CODE`. */
+/** Characters [from, to) of `text` as `codes`: codes[i − from] is character i's code (ASCII), or `WIDE_CODE`; codes[to − from] is a line end. */
 export class TextCodes {
   codes = new Uint8Array(0);
   from = 0;
@@ -50,7 +50,7 @@ export class TextCodes {
       end = newline < 0 ? text.length : newline + 1;
     }
     const length = end - from;
-    if (this.codes.length < length) this.codes = new Uint8Array(Math.max(length, WINDOW));
+    if (this.codes.length <= length) this.codes = new Uint8Array(Math.max(length + 1, WINDOW));
     const codes = this.codes;
     const coded = encoder.encodeInto(text.slice(from, end), codes);
     if (coded.read !== length || coded.written !== length) {
@@ -60,6 +60,8 @@ export class TextCodes {
         codes[i] = code < WIDE_CODE ? code : WIDE_CODE;
       }
     }
+    // A line end after the window, where a reader of its lines stops.
+    codes[length] = 10;
     this.from = from;
     this.to = end;
   }
