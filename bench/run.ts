@@ -1,12 +1,10 @@
 /**
- * `npm run bench [-- --quick] [-- --workers N]` (`-- --kernel`: bench/kernel.ts, `-- --language`: bench/language.ts,
- * `-- --sampling`: bench/sampling.ts, `-- --engines`: bench/engines.ts, `-- --against-base DIR`: bench/against-base.ts, `-- --obj`: bench/obj.ts, `-- --mesh [--embree]`: bench/mesh.ts,
- * `-- --mesh-against DIR`: bench/mesh-pair.ts, `-- --mesh-build-against DIR`: bench/mesh-build-pair.ts, `-- --pack-against DIR`: bench/pack-pair.ts,
- * `-- --batch`: bench/batch.ts, `-- --path-kernel`: bench/path-kernel.ts, `-- --path [--mitsuba]`: bench/path.ts,
- * `-- --scaling`: bench/scaling.ts, 1 worker against 2): the CLI engine over the 2012 corpus (when
+ * `npm run bench [-- --quick] [-- --workers N]`: the CLI engine over the 2012 corpus (when
  * ../shared/conformance is present), the project's scenes, the optics scenes with and without their
  * keys (what refraction and soft shadows cost), the growing sphere series and one 4096×4096 render.
- * Prints a table, then one JSON document with every figure.
+ * Prints a table, then one JSON document with every figure. The benches of their own (`-- --kernel`,
+ * `-- --mesh [--embree]`, `-- --language`, the paired `-- --…-against DIR` and the rest) are the
+ * table `BENCHES` below; `npm run bench -- --list` prints it.
  */
 
 import { execFile } from 'node:child_process';
@@ -20,74 +18,34 @@ const run = promisify(execFile);
 const root = resolve(import.meta.dirname, '..');
 const corpus = process.env.RT_CONFORMANCE_DIR ?? resolve(root, '../shared/conformance');
 const args = process.argv.slice(2);
-// `--kernel`: the tracing kernel's own benchmark (hit tests and single-thread tiles) instead.
-if (args.includes('--kernel')) {
-  await import('./kernel.ts');
-  process.exit(process.exitCode ?? 0);
+/**
+ * The benches of their own: the first of these options given runs its module instead of the corpus
+ * table below, and exits. `npm run bench -- --list` prints them.
+ */
+const BENCHES: readonly (readonly [option: string, module: string, what: string])[] = [
+  ['--kernel', './kernel.ts', "the tracing kernel's own: hit tests and single-thread tiles"],
+  ['--engines', './engines.ts', 'the trace engines against one another over the corpus, paired'],
+  ['--against-base', './against-base.ts', "the `js` engine against an older checkout's hand-written JavaScript tracer"],
+  ['--batch', './batch.ts', 'the whole `rt-render --out-dir` and `check` commands over the corpus against the sum of warm renders'],
+  ['--path', './path.ts', "the path integrator's samples per second on the Cornell box, against Mitsuba 3's (`--mitsuba`)"],
+  ['--parse-against', './parse-pair.ts', "the sphere series' parse by this tree's parser and DIR's, paired"],
+  ['--mesh-against', './mesh-pair.ts', "the terrain's cast through this tree's kernel and DIR's, paired"],
+  ['--mesh', './mesh.ts', "triangle meshes: the terrain's hierarchy build, packing and a frame (`--embree`: against Embree 4)"],
+  ['--mesh-build-against', './mesh-build-pair.ts', "the terrain's hierarchy build against DIR's, alternating"],
+  ['--pack-against', './pack-pair.ts', "the sphere series' pack and repacks against DIR's, alternating"],
+  ['--sampling', './sampling.ts', 'the cost of each sampling strategy on one scene (scenes/sampling.rt)'],
+  ['--obj', './obj.ts', 'the OBJ reader on the million-triangle terrain'],
+  ['--path-kernel', './path-kernel.ts', "the path integrator's single-thread samples per second, per engine"],
+  ['--scaling', './scaling.ts', 'the corpus on 1 worker thread against 2, interleaved'],
+  ['--language', './language.ts', "the scene pipeline's stages (parse, compile, pack, an edit) on the sphere series"],
+];
+if (args.includes('--list')) {
+  for (const [option, module, what] of BENCHES) console.log(`${option.padEnd(22)} ${what} (bench/${module.slice(2)})`);
+  process.exit(0);
 }
-// `--engines`: the trace engines against one another over the corpus, paired (bench/engines.ts).
-if (args.includes('--engines')) {
-  await import('./engines.ts');
-  process.exit(process.exitCode ?? 0);
-}
-// `--against-base DIR`: the `js` engine against an older checkout's hand-written JavaScript tracer (bench/against-base.ts).
-if (args.includes('--against-base')) {
-  await import('./against-base.ts');
-  process.exit(process.exitCode ?? 0);
-}
-// `--batch`: the whole `rt-render --out-dir` and `check` commands over the corpus against the sum of warm renders (bench/batch.ts).
-if (args.includes('--batch')) {
-  await import('./batch.ts');
-  process.exit(process.exitCode ?? 0);
-}
-// `--path [--mitsuba]`: the path integrator's samples per second on the Cornell box, against Mitsuba 3's (bench/path.ts).
-if (args.includes('--path')) {
-  await import('./path.ts');
-  process.exit(process.exitCode ?? 0);
-}
-// `--mesh-against DIR`: the terrain's cast through this tree's kernel and an older checkout's, paired (bench/mesh-pair.ts).
-if (args.includes('--mesh-against')) {
-  await import('./mesh-pair.ts');
-  process.exit(process.exitCode ?? 0);
-}
-// `--mesh`: triangle meshes (bench/mesh.ts): the terrain's hierarchy build, packing and a frame.
-if (args.includes('--mesh')) {
-  await import('./mesh.ts');
-  process.exit(process.exitCode ?? 0);
-}
-// `--mesh-build-against DIR`: the terrain's hierarchy build against an older checkout's, alternating (bench/mesh-build-pair.ts).
-if (args.includes('--mesh-build-against')) {
-  await import('./mesh-build-pair.ts');
-  process.exit(process.exitCode ?? 0);
-}
-// `--pack-against DIR`: the sphere series' pack and repacks against an older checkout's, alternating (bench/pack-pair.ts).
-if (args.includes('--pack-against')) {
-  await import('./pack-pair.ts');
-  process.exit(process.exitCode ?? 0);
-}
-// `--sampling [SCENE]`: the cost of each sampling strategy on one scene (scenes/sampling.rt).
-if (args.includes('--sampling')) {
-  await import('./sampling.ts');
-  process.exit(process.exitCode ?? 0);
-}
-// `--obj`: the OBJ reader on the million-triangle terrain (bench/obj.ts).
-if (args.includes('--obj')) {
-  await import('./obj.ts');
-  process.exit(process.exitCode ?? 0);
-}
-// `--path-kernel`: the path integrator's single-thread samples per second, per engine (bench/path-kernel.ts).
-if (args.includes('--path-kernel')) {
-  await import('./path-kernel.ts');
-  process.exit(process.exitCode ?? 0);
-}
-// `--scaling`: the corpus on 1 worker thread against 2, interleaved (bench/scaling.ts).
-if (args.includes('--scaling')) {
-  await import('./scaling.ts');
-  process.exit(process.exitCode ?? 0);
-}
-// `--language`: the scene pipeline's stages (parse, compile, pack, an edit) on the sphere series.
-if (args.includes('--language')) {
-  await import('./language.ts');
+const chosen = BENCHES.find(([option]) => args.includes(option));
+if (chosen) {
+  await import(chosen[1]);
   process.exit(process.exitCode ?? 0);
 }
 const quick = args.includes('--quick');

@@ -8,8 +8,9 @@
  * read again just the segments an edit touched and keep the others (see `document.ts`). Entries
  * go into typed-array columns (`EntryColumns`), not an object each.
  *
- * Beside it: `line-tokens.ts` cuts a line into tokens, `key-lookup.ts` finds block names and keys
- * from character codes, `scene-parse.ts` holds what a parse keeps (its segments and their
+ * Beside it: `line-tokens.ts` cuts a line into tokens, from the text as one byte per character
+ * (`text-codes.ts`), which `key-lookup.ts` finds block names and keys in and `read-number.ts` reads
+ * values from, `scene-parse.ts` holds what a parse keeps (its segments and their
  * problems) and `reparse.ts` reads again only what an edit touched.
  */
 
@@ -29,22 +30,21 @@ import { SceneParse, SegmentTable, type ParseResult, type SegmentProblems } from
 const KEYS = KEY_TABLE;
 const VALID = EntryFlag.Valid;
 const UNKNOWN = UNKNOWN_KEY;
-const scanDecimal = readNumber.scanDecimal;
+const scanDecimalCodes = readNumber.scanDecimalCodes;
 const decimalRead = readNumber.decimalRead;
-const readColour = readNumber.readColour;
+const readColourCodes = readNumber.readColourCodes;
 const colourByte = readNumber.colourByte;
 const keyIdAt = keyLookup.keyIdAt;
 const blockNameAt = keyLookup.blockNameAt;
 const keyLookups = keyLookup.keyLookups;
 const BLOCK_NAMES = keyLookup.BLOCK_NAMES;
+const CHOICE_WORDS = keyLookup.CHOICE_WORDS;
+const choiceAt = keyLookup.choiceAt;
 
 const OPEN = 123;
 const CLOSE = 125;
 
 const quote = (text: string) => JSON.stringify(text.length > 40 ? `${text.slice(0, 40)}…` : text);
-
-/** Words of `choice` keys, interned: every `EntryColumns` starts its strings with them. */
-const CHOICE_WORDS: readonly string[] = [...new Set(KEYS.flatMap((spec) => spec.choices ?? []))];
 
 /** How a key's values are read, as the hot loop tells them apart. */
 const enum Reading {
@@ -72,8 +72,6 @@ const KEY_MIN_VALUES = Uint8Array.from(KEYS, (spec) => spec.minValues);
 const KEY_MAX_VALUES = Uint8Array.from(KEYS, (spec) => spec.maxValues);
 const KEY_LOWEST = Float64Array.from(KEYS, (spec) => spec.min ?? -Infinity);
 const KEY_HIGHEST = Float64Array.from(KEYS, (spec) => spec.max ?? Infinity);
-/** A choice key's words as indices into every `EntryColumns`' strings (see `CHOICE_WORDS`). */
-const KEY_CHOICES: readonly (readonly number[])[] = KEYS.map((spec) => (spec.choices ?? []).map((word) => 1 + CHOICE_WORDS.indexOf(word)));
 
 /** `radius expects 1 number`: the start of most value messages (made only for a message). */
 const expects = (spec: KeySpec) => `${spec.key} expects ${describeExpected(spec)}`;
@@ -108,9 +106,10 @@ export class SegmentReader {
   private segmentBlocks = 0;
   private segmentProblems: SegmentProblems | undefined = undefined;
 
-  /** A block name read and waiting for its `{` (from, or −1), and its end. */
+  /** A block name read and waiting for its `{` (from, or −1), its end and the block it names (null for none). */
   private pendingFrom = -1;
   private pendingTo = -1;
+  private pendingName: BlockName | null = null;
   private open = false;
   /** The open block's name, or null for an unknown block (read to its brace, its keys unchecked). */
   private openName: BlockName | null = null;
@@ -189,8 +188,7 @@ export class SegmentReader {
     this.hold('found', 'warning', from, to, message);
   }
 
-  private startBlock(from: number, to: number): void {
-    const name = blockNameAt(this.text, from, to);
+  private startBlock(from: number, to: number, name: BlockName | null): void {
     if (!name) {
       this.error(from, to, `unknown block ${quote(this.text.slice(from, to))}; expected one of ${BLOCK_NAMES}`);
     }
@@ -273,13 +271,13 @@ export class SegmentReader {
     const count = line.count;
     let index = 0;
     while (index < count) {
-      const brace = line.single(index);
+      const brace = line.braces[index];
       if (!this.open) {
         if (this.pendingFrom >= 0) {
           const from = this.pendingFrom;
           const to = this.pendingTo;
           this.pendingFrom = -1;
-          this.startBlock(from, to);
+          this.startBlock(from, to, this.pendingName);
           if (brace === OPEN) {
             index++;
             continue;
@@ -303,8 +301,10 @@ export class SegmentReader {
           index++;
           continue;
         }
-        if (blockNameAt(text, line.starts[index], line.ends[index]) || (index + 1 < count && line.single(index + 1) === OPEN)) {
+        const name = blockNameAt(line, index);
+        if (name || (index + 1 < count && line.braces[index + 1] === OPEN)) {
           // A block name, or an unknown one directly before its brace (startBlock reports it).
+          this.pendingName = name;
           this.pendingFrom = line.starts[index];
           this.pendingTo = line.ends[index];
           index++;
@@ -328,7 +328,8 @@ export class SegmentReader {
       const keyFrom = line.starts[index];
       const keyTo = line.ends[index];
       // A block name followed by "{" inside a block means the previous block lost its "}".
-      if (index + 1 < count && line.single(index + 1) === OPEN && blockNameAt(text, keyFrom, keyTo)) {
+      const nextName = index + 1 < count && line.braces[index + 1] === OPEN ? blockNameAt(line, index) : null;
+      if (nextName) {
         this.error(
           this.openFrom,
           this.openTo,
@@ -337,14 +338,14 @@ export class SegmentReader {
           '; add "}"',
         );
         this.closeBlock(keyFrom);
-        this.startBlock(keyFrom, keyTo);
+        this.startBlock(keyFrom, keyTo, nextName);
         index += 2;
         continue;
       }
       // key value value … up to the end of the line or a "}".
       let end = index + 1;
-      while (end < count && line.single(end) !== CLOSE && line.single(end) !== OPEN) end++;
-      const keyId = this.openKeys ? keyIdAt(this.openKeys.slots, text, keyFrom, keyTo) : -1;
+      while (end < count && line.braces[end] === 0) end++;
+      const keyId = this.openKeys ? keyIdAt(this.openKeys.slots, line, index) : -1;
       const spec = keyId >= 0 ? KEYS[keyId] : undefined;
       // A key of this block among the values is a second entry on the line (`item { type sphere
       // radius 3 }`): one error, and the entry is read as if it had its own line.
@@ -437,7 +438,9 @@ export class SegmentReader {
 
   private keepValueSpans(first: number, end: number): void {
     const base = this.openFrom;
-    for (let i = first; i < end; i++) this.columns.pushValueSpan(this.line.starts[i] - base, this.line.ends[i] - base);
+    const { starts, ends } = this.line;
+    const columns = this.columns;
+    for (let i = first; i < end; i++) columns.pushValueSpan(starts[i] - base, ends[i] - base);
   }
 
   /**
@@ -463,34 +466,32 @@ export class SegmentReader {
       return false;
     }
     if (reading === Reading.Choice) {
-      const from = line.starts[first];
-      const to = line.ends[first];
-      const choices = KEY_CHOICES[keyId];
-      for (let c = 0; c < choices.length; c++) {
-        const word = columns.strings[choices[c]];
-        if (word.length === to - from && text.startsWith(word, from)) {
-          columns.textIndex[row] = choices[c];
-          return true;
-        }
+      const choice = choiceAt(keyId, line, first);
+      if (choice >= 0) {
+        // The columns' strings start with the empty string, then `CHOICE_WORDS`.
+        columns.textIndex[row] = 1 + choice;
+        return true;
       }
-      this.error(from, to, `${spec.key} expects ${describeExpected(spec)}, got ${quote(line.word(first))}`);
+      this.error(line.starts[first], line.ends[first], `${spec.key} expects ${describeExpected(spec)}, got ${quote(line.word(first))}`);
       return false;
     }
-    for (let i = first; i < end; i++) {
-      const from = line.starts[i];
-      const to = line.ends[i];
-      if (reading === Reading.Colour) {
-        const rgb = readColour(text, from, to);
+    if (reading === Reading.Colour) {
+      for (let i = first; i < end; i++) {
+        const rgb = readColourCodes(line.source, line.starts[i], line.ends[i]);
         if (rgb < 0) {
-          this.error(from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
+          this.error(line.starts[i], line.ends[i], `${expects(spec)}, got ${quote(line.word(i))}`);
           return false;
         }
         columns.pushNumber(colourByte(rgb, 0));
         columns.pushNumber(colourByte(rgb, 1));
         columns.pushNumber(colourByte(rgb, 2));
-        continue;
       }
-      if (!scanDecimal(text, from, to)) {
+      return true;
+    }
+    for (let i = first; i < end; i++) {
+      const from = line.starts[i];
+      const to = line.ends[i];
+      if (scanDecimalCodes(line.source, from, to) !== to) {
         this.error(from, to, `${expects(spec)}, got ${quote(line.word(i))}`);
         return false;
       }
@@ -529,7 +530,7 @@ export class SegmentReader {
  */
 function secondKeyAt(line: LineTokens, slots: Int16Array, from: number, end: number): number {
   for (let i = from; i < end; i++) {
-    if (keyIdAt(slots, line.text, line.starts[i], line.ends[i]) >= 0) return i;
+    if (keyIdAt(slots, line, i) >= 0) return i;
   }
   return -1;
 }
