@@ -1,5 +1,5 @@
 /**
- * `npx tsx bench/open-timeline.ts [--count N] [--rounds N] [--against DIR]`, after `npx vite build`
+ * `npx tsx bench/open-timeline.ts [--count N] [--rounds N] [--against DIR] [--idle MS]`, after `npx vite build`
  * (and the same in DIR): where the time of opening a big sphere-series scene goes in the page, from
  * setting `#url=` to the 32-pass painted. Each open is in a fresh page of the built app, opened from
  * the welcome scene; a script run before the app's own wraps `Worker`, so the timeline holds every
@@ -15,15 +15,22 @@ import { loadavg } from 'node:os';
 import { join, resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { launchChromium } from '../scripts/support/chromium.ts';
+import { argumentTaker } from './bench-args.ts';
 import { median } from './median.ts';
 import { sphereSeriesScene } from './sphere-series.ts';
 import { roundOrder } from './timing.ts';
 
 const args = process.argv.slice(2);
-const option = (name: string) => (args.includes(name) ? args[args.indexOf(name) + 1] : undefined);
+const { option } = argumentTaker(args);
 const count = Number(option('--count') ?? 100_000);
 const rounds = Number(option('--rounds') ?? 3);
-const trees = [resolve(import.meta.dirname, '..'), ...(option('--against') ? [resolve(option('--against')!)] : [])];
+const against = option('--against');
+// How long the page is left alone after its first scene has rendered, before the open: 0 is an
+// open at once, before the language worker's warm-up (src/workers/warm-up.ts) can run; a person
+// opening a scene a few seconds after the page came up finds it warmed.
+const idleMs = Number(option('--idle') ?? 0);
+if (args.length > 0) throw new Error(`unknown arguments: ${args.join(' ')} (--count N, --rounds N, --against DIR, --idle MS)`);
+const trees = [resolve(import.meta.dirname, '..'), ...(against ? [resolve(against)] : [])];
 
 /** One event of an open: ms from setting the hash, and what happened. */
 type Event = [number, string];
@@ -105,6 +112,7 @@ try {
       const page = await context.newPage();
       await page.goto(`${server.url}#welcome`);
       await page.waitForSelector('#render-status[data-state="done"]', { state: 'attached', timeout: 60_000 });
+      await page.waitForTimeout(idleMs);
       const timeline = await page.evaluate(openAndRecord, `url=/bench-scenes/series/spheres-${count}.rt`);
       const painted = timeline.find(([, what]) => what.endsWith('32-pass painted'))![0];
       opens.get(server.tree)!.push(painted);

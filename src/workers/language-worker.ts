@@ -7,12 +7,15 @@
  * on a second thread opened it no sooner on the 2 cores it was measured on, where the page
  * builds its editor's document and the trace workers start at the same time (see the README's
  * "Big scenes" section); a helper would be given here as `parseHelper: startParseHelper()`.
+ *
+ * It warms up when idle (`warm-up.ts`), so that the first big scene opened is read by fast code.
  */
 
 import { loadBrowserMeshes } from '../meshes/browser-meshes.ts';
 import { loadBrowserTextures } from '../textures/browser-textures.ts';
 import type { ToLanguageWorker } from './language-protocol.ts';
 import { createLanguageWorker } from './language-worker-core.ts';
+import { warmUpWhenIdle } from './warm-up.ts';
 
 /** The part of a dedicated worker's global scope used here (the project compiles against the DOM lib). */
 interface WorkerScope {
@@ -24,4 +27,8 @@ const scope = self as unknown as WorkerScope;
 const handle = createLanguageWorker((message, transfer) => scope.postMessage(message, transfer), {
   loaders: { textures: loadBrowserTextures, meshes: loadBrowserMeshes },
 });
-scope.addEventListener('message', (event: MessageEvent<ToLanguageWorker>) => handle(event.data));
+const notIdle = warmUpWhenIdle();
+scope.addEventListener('message', (event: MessageEvent<ToLanguageWorker>) => {
+  notIdle();
+  handle(event.data);
+});
