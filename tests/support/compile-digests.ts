@@ -11,8 +11,9 @@
  */
 
 import { createHash, type Hash } from 'node:crypto';
-import { readFileSync, readdirSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
+import { REPO_ROOT, sceneFileNames } from './shared.ts';
 
 /** What the digests read of the tree they are made for (imported from that tree by the script). */
 export interface CompileModules {
@@ -25,7 +26,6 @@ export interface CompileModules {
 }
 
 export const COMPILE_DIGESTS_FILE = resolve(import.meta.dirname, 'compile-digests.json');
-const REPO = resolve(import.meta.dirname, '../..');
 
 /** Folds any value a compile returns into `hash`: typed arrays by their bytes, numbers by their 8 bytes (−0 and NaN kept). */
 function fold(hash: Hash, value: unknown): void {
@@ -33,7 +33,7 @@ function fold(hash: Hash, value: unknown): void {
   else if (typeof value === 'number') hash.update(`n${new Uint8Array(Float64Array.of(value).buffer).join(',')};`);
   else if (typeof value === 'string') {
     // A message about a missing file names its full path: the checkout's place is not the compile's.
-    const text = value.replaceAll(REPO, '<repo>');
+    const text = value.replaceAll(REPO_ROOT, '<repo>');
     hash.update(`s${text.length}:${text}`);
   }
   else if (typeof value === 'boolean') hash.update(`b${value}`);
@@ -64,18 +64,17 @@ export function digestOf(results: readonly { scene: unknown; diagnostics: readon
   return hash.digest('hex');
 }
 
-const rtFiles = (folder: string) => readdirSync(folder).filter((name) => name.endsWith('.rt')).sort();
 
 /** Each case's digest, by name: `project/…`, `corpus/…` (when the corpus is at `corpusDir`), and the generated ones. */
 export async function compileDigests(modules: CompileModules, corpusDir: string | null, helpers: CaseHelpers): Promise<Record<string, string>> {
   const { buildScene, parse, compile, CompileCache, loadTextures, loadMeshes } = modules;
   const loaders = { textures: loadTextures, meshes: loadMeshes };
   const digests: Record<string, string> = {};
-  const folders: [string, string][] = [['project', join(REPO, 'scenes')], ['regression', join(REPO, 'tests/fuzz/regressions')]];
+  const folders: [string, string][] = [['project', join(REPO_ROOT, 'scenes')], ['regression', join(REPO_ROOT, 'tests/fuzz/regressions')]];
   if (corpusDir) folders.push(['corpus', join(corpusDir, 'scenes')]);
   const projectTexts: string[] = [];
   for (const [prefix, folder] of folders) {
-    for (const name of rtFiles(folder)) {
+    for (const name of sceneFileNames(folder)) {
       const file = join(folder, name);
       const text = readFileSync(file, 'utf8');
       if (prefix === 'project') projectTexts.push(text);

@@ -7,14 +7,14 @@
  */
 
 import { createHash } from 'node:crypto';
-import { readFile, readdir } from 'node:fs/promises';
+import { readFile } from 'node:fs/promises';
 import { join } from 'node:path';
 import { sphereSeriesScene } from '../../bench/sphere-series.ts';
 import { loadMeshes } from '../../src/meshes/node-meshes.ts';
 import { buildScene, type Scene } from '../../src/scene-lang/index.ts';
 import { loadTextures } from '../../src/textures/node-textures.ts';
 import type { PackOptions, PackedScene } from '../../src/tracer/index.ts';
-import { CORPUS_DIR, REPO_ROOT, corpusPresent } from './shared.ts';
+import { CORPUS_DIR, REPO_ROOT, corpusPresent, sceneFileNames } from './shared.ts';
 
 export const PACKED_DIGESTS_FILE = join(REPO_ROOT, 'tests/support/packed-digests.json');
 
@@ -31,9 +31,8 @@ export interface PackedDigest {
 type Pack = (scene: Scene, options?: PackOptions) => PackedScene;
 
 /** The `.rt` files of `folder`, by name with `prefix`, as their paths. */
-async function sceneFiles(folder: string, prefix: string): Promise<[string, string][]> {
-  const names = (await readdir(folder)).filter((name) => name.endsWith('.rt')).sort();
-  return names.map((name) => [`${prefix}${name.slice(0, -3)}`, join(folder, name)]);
+function sceneFiles(folder: string, prefix: string): [string, string][] {
+  return sceneFileNames(folder).map((name) => [`${prefix}${name.slice(0, -3)}`, join(folder, name)]);
 }
 
 /** The scene of `text`, read as the file at `path` with its textures and meshes; throws on errors. */
@@ -46,8 +45,8 @@ async function sceneOf(text: string, path: string): Promise<Scene> {
 /** The cases by name: `scenes/NAME`, `corpus/NAME` (when the corpus is at hand) and `spheres-10000`. */
 export async function packedCases(): Promise<Map<string, () => Promise<Scene>>> {
   const files = [
-    ...(await sceneFiles(join(REPO_ROOT, 'scenes'), 'scenes/')),
-    ...(corpusPresent ? await sceneFiles(join(CORPUS_DIR, 'scenes'), 'corpus/') : []),
+    ...sceneFiles(join(REPO_ROOT, 'scenes'), 'scenes/'),
+    ...(corpusPresent ? sceneFiles(join(CORPUS_DIR, 'scenes'), 'corpus/') : []),
   ];
   const cases = new Map<string, () => Promise<Scene>>(files.map(([name, path]) => [name, async () => sceneOf(await readFile(path, 'utf8'), path)]));
   cases.set(`spheres-${SPHERE_GRID}`, () => sceneOf(sphereSeriesScene(SPHERE_GRID), join(REPO_ROOT, 'bench/spheres.rt')));

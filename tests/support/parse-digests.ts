@@ -8,14 +8,14 @@
  */
 
 import { createHash } from 'node:crypto';
-import { existsSync, readFileSync, readdirSync } from 'node:fs';
+import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import fc from 'fast-check';
 import type { ParseResult } from '../../src/scene-lang/index.ts';
 import { makeCase } from '../fuzz/mutate.ts';
 import { sphereSeriesScene } from '../../bench/sphere-series.ts';
 import { snapshot, sceneText } from './parse-snapshot.ts';
-import { CORPUS_DIR, REPO_ROOT } from './shared.ts';
+import { CORPUS_DIR, REPO_ROOT, sceneFileNames } from './shared.ts';
 
 export const PARSE_DIGESTS_FILE = join(REPO_ROOT, 'tests/support/parse-digests.json');
 
@@ -51,10 +51,7 @@ const MALFORMED: Record<string, string> = {
 
 function scenesIn(folder: string, label: string): [string, string][] {
   if (!existsSync(folder)) return [];
-  return readdirSync(folder)
-    .filter((name) => name.endsWith('.rt'))
-    .sort()
-    .map((name) => [`${label}/${name}`, readFileSync(join(folder, name), 'utf8')]);
+  return sceneFileNames(folder).map((name) => [`${label}/${name}`, readFileSync(join(folder, name), 'utf8')]);
 }
 
 const FUZZ_SEED = 19;

@@ -4,7 +4,7 @@
  * failure; elsewhere the tests say they are skipped and why.
  */
 
-import { existsSync } from 'node:fs';
+import { existsSync, readdirSync } from 'node:fs';
 import { resolve } from 'node:path';
 
 export const REPO_ROOT = resolve(import.meta.dirname, '../..');
@@ -18,4 +18,11 @@ export function corpusSkipReason(): string | null {
   const message = `the conformance corpus is not at ${CORPUS_DIR} (set RT_CONFORMANCE_DIR, or put shared/ beside the repository)`;
   if (inCI) throw new Error(`CI=true but ${message}`);
   return message;
+}
+
+/** The names of the `.rt` files in `folder`, sorted: the scene folders the tests and digests read. */
+export function sceneFileNames(folder: string): string[] {
+  return readdirSync(folder)
+    .filter((name) => name.endsWith('.rt'))
+    .sort();
 }
