@@ -22,10 +22,12 @@ import { loadSceneFile } from '../src/node/load-scene.ts';
 import { renderSamples, type TraceEngine } from '../src/tracer/index.ts';
 import { median } from './median.ts';
 import { roundOrder, timed } from './timing.ts';
+import { argumentTaker } from './bench-args.ts';
 
 const args = process.argv.slice(2);
-const option = (name: string) => (args.includes(name) ? args[args.indexOf(name) + 1] : undefined);
-const baseDir = resolve(option('--against-base') ?? '');
+const { option } = argumentTaker(args);
+const against = option('--against-base');
+const baseDir = resolve(against ?? '');
 const rounds = Number(option('--rounds') ?? 3);
 const only = option('--scenes')?.split(',');
 const ourEngine = (option('--engine') ?? 'js') as TraceEngine;
@@ -40,7 +42,7 @@ interface BaseTree {
 
 const baseTracer = join(baseDir, 'src/tracer/index.ts');
 const baseLoader = join(baseDir, 'src/node/load-scene.ts');
-if (!option('--against-base') || !existsSync(baseTracer) || !existsSync(baseLoader)) {
+if (!against || !existsSync(baseTracer) || !existsSync(baseLoader)) {
   console.error(
     `--against-base DIR: no older checkout at ${baseDir || '(none given)'} (it needs src/tracer/index.ts and src/node/load-scene.ts, ` +
       'from before the hand-written JavaScript tracer was deleted, with its node_modules and its kernel built): nothing to compare with',

@@ -17,9 +17,10 @@ import { renderOnPool } from '../src/node/render-file.ts';
 import type { TraceEngine } from '../src/tracer/index.ts';
 import { median } from './median.ts';
 import { roundOrder } from './timing.ts';
+import { argumentTaker } from './bench-args.ts';
 
 const args = process.argv.slice(2);
-const option = (name: string) => (args.includes(name) ? args[args.indexOf(name) + 1] : undefined);
+const { option } = argumentTaker(args);
 const rounds = Number(option('--rounds') ?? 3);
 const workers = Number(option('--workers') ?? availableParallelism());
 const engines = (option('--only')?.split(',') ?? ['js', 'scalar', 'simd']) as TraceEngine[];

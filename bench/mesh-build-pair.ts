@@ -18,13 +18,15 @@ import { buildMeshHierarchy, type MeshHierarchy } from '../src/tracer/pack/mesh-
 import { median } from './median.ts';
 import { roundOrder, timed } from './timing.ts';
 import { terrainMesh } from './terrain.ts';
+import { argumentTaker } from './bench-args.ts';
 
 const args = process.argv.slice(2);
-const option = (name: string) => (args.includes(name) ? args[args.indexOf(name) + 1] : undefined);
-const baseDir = resolve(option('--mesh-build-against') ?? '');
+const { option } = argumentTaker(args);
+const against = option('--mesh-build-against');
+const baseDir = resolve(against ?? '');
 const rounds = Number(option('--rounds') ?? 9);
 const baseModule = join(baseDir, 'src/tracer/pack/mesh-bvh.ts');
-if (!option('--mesh-build-against') || !existsSync(baseModule)) {
+if (!against || !existsSync(baseModule)) {
   console.error(`--mesh-build-against DIR: no checkout with src/tracer/pack/mesh-bvh.ts at ${baseDir || '(none given)'}: nothing to compare with`);
   process.exit(1);
 }

@@ -20,14 +20,16 @@ import { median } from './median.ts';
 import { roundOrder } from './timing.ts';
 import { castOnce, frameRays, rayCaster, type RayCaster } from './mesh-rays.ts';
 import { terrainMesh, terrainScene } from './terrain.ts';
+import { argumentTaker } from './bench-args.ts';
 
 const args = process.argv.slice(2);
-const option = (name: string) => (args.includes(name) ? args[args.indexOf(name) + 1] : undefined);
-const baseDir = resolve(option('--mesh-against') ?? '');
+const { option } = argumentTaker(args);
+const against = option('--mesh-against');
+const baseDir = resolve(against ?? '');
 const rounds = Number(option('--rounds') ?? 9);
 const side = args.includes('--quick') ? 224 : undefined;
 const modules = ['src/scene-lang/index.ts', 'src/tracer/index.ts', 'bench/terrain.ts'].map((file) => join(baseDir, file));
-if (!option('--mesh-against') || modules.some((file) => !existsSync(file))) {
+if (!against || modules.some((file) => !existsSync(file))) {
   console.error(`--mesh-against DIR: no checkout at ${baseDir || '(none given)'} with ${modules.map((f) => f.slice(baseDir.length + 1)).join(', ')}: nothing to compare with`);
   process.exit(1);
 }

@@ -22,14 +22,16 @@ import type { PackedScene } from '../src/tracer/pack/packed-scene.ts';
 import { median } from './median.ts';
 import { sphereSeriesScene } from './sphere-series.ts';
 import { roundOrder, timed } from './timing.ts';
+import { argumentTaker } from './bench-args.ts';
 
 const args = process.argv.slice(2);
-const option = (name: string) => (args.includes(name) ? args[args.indexOf(name) + 1] : undefined);
-const baseDir = resolve(option('--pack-against') ?? '');
+const { option } = argumentTaker(args);
+const against = option('--pack-against');
+const baseDir = resolve(against ?? '');
 const count = Number(option('--count') ?? 100_000);
 const rounds = Number(option('--rounds') ?? 9);
 const baseModules = ['pack.ts', 'repack.ts'].map((file) => join(baseDir, 'src/tracer/pack', file));
-if (!option('--pack-against') || !baseModules.every((file) => existsSync(file))) {
+if (!against || !baseModules.every((file) => existsSync(file))) {
   console.error(`--pack-against DIR: no checkout with src/tracer/pack/pack.ts and repack.ts at ${baseDir || '(none given)'}: nothing to compare with`);
   process.exit(1);
 }

@@ -14,14 +14,16 @@ import { parse } from '../src/scene-lang/index.ts';
 import { median } from './median.ts';
 import { sphereSeriesScene } from './sphere-series.ts';
 import { roundOrder } from './timing.ts';
+import { argumentTaker } from './bench-args.ts';
 
 const args = process.argv.slice(2);
-const option = (name: string) => (args.includes(name) ? args[args.indexOf(name) + 1] : undefined);
-const baseDir = resolve(option('--parse-against') ?? '');
+const { option } = argumentTaker(args);
+const against = option('--parse-against');
+const baseDir = resolve(against ?? '');
 const rounds = Number(option('--rounds') ?? 9);
 const count = Number(option('--count') ?? 100_000);
 const baseModule = join(baseDir, 'src/scene-lang/index.ts');
-if (!option('--parse-against') || !existsSync(baseModule)) {
+if (!against || !existsSync(baseModule)) {
   console.error(`--parse-against DIR: no checkout at ${baseDir || '(none given)'} with src/scene-lang/index.ts: nothing to compare with`);
   process.exit(1);
 }
