@@ -4,7 +4,7 @@
  * its kept hit. `docs/architecture.md` (Triangle meshes) says why each step is as it is.
  */
 
-import { ItemField, MESH_NODE_BYTES, MESH_NODE_WIDTH, MatrixField, MeshField, MeshNodeField, ShapeTag, TRIANGLE_BYTES, VERTEX_BYTES } from '../../layout';
+import { ItemField, MESH_NODE_BLOCKS, MESH_NODE_BYTES, MESH_NODE_WIDTH, MatrixField, MeshField, MeshNodeField, ShapeTag, TRIANGLE_BYTES, VERTEX_BYTES } from '../../layout';
 import { MESH_BYTES, MESH_ENTERS_BYTES, MESH_ENTRY_BYTES, MESH_RAY_BYTES, f64At, meshData, meshStack, meshes } from './bound-scene';
 import * as query from './query';
 import { setUnitNormal } from './query';
@@ -128,6 +128,27 @@ const RECIPROCAL_Z: usize = 128;
   else store<f32>(at, value);
 }
 
+if (MESH_NODE_BLOCKS != 4) ERROR('intersectMesh tests a node\'s blocks one by one, four at most: MESH_NODE_BLOCKS must be 4');
+
+/**
+ * The slots of the node block at `block` that the ray enters before its reach (bits 0–3), and
+ * their enter distances stored at `enterAt`: the f32x4 slab test of `intersectMesh`, whose terms
+ * are the scratch's (`NEAR_OX` and on) and the splat of its reach.
+ */
+// @ts-ignore: decorator
+@inline function blockEntered(block: usize, enterAt: usize, nearOX: v128, nearOY: v128, nearOZ: v128, farOX: v128, farOY: v128, farOZ: v128, fx: v128, fy: v128, fz: v128, reaches: v128): i32 {
+  const enterX = f32x4.mul(f32x4.sub(v128.load(block + nearX), nearOX), fx);
+  const enterY = f32x4.mul(f32x4.sub(v128.load(block + nearY), nearOY), fy);
+  const enterZ = f32x4.mul(f32x4.sub(v128.load(block + nearZ), nearOZ), fz);
+  const leaveX = f32x4.mul(f32x4.sub(v128.load(block + farX), farOX), fx);
+  const leaveY = f32x4.mul(f32x4.sub(v128.load(block + farY), farOY), fy);
+  const leaveZ = f32x4.mul(f32x4.sub(v128.load(block + farZ), farOZ), fz);
+  const enter = f32x4.pmax(f32x4.pmax(f32x4.pmax(f32x4.splat(0), enterX), enterY), enterZ);
+  const leave = f32x4.pmin(f32x4.pmin(f32x4.pmin(reaches, leaveX), leaveY), leaveZ);
+  v128.store(enterAt, enter);
+  return i32x4.bitmask(f32x4.le(enter, f32x4.mul(leave, f32x4.splat(SLAB_WIDENING))));
+}
+
 /**
  * Whether mesh item `at` has a triangle hit that counts, the nearest one's distance (any one's,
  * for an any-hit query) in `query.rootT`, as `intersect` answers.
@@ -231,18 +252,15 @@ export function intersectMesh(at: usize): bool {
         const farOX = v128.load(terms, FAR_OX), farOY = v128.load(terms, FAR_OY), farOZ = v128.load(terms, FAR_OZ);
         const fx = v128.load(terms, RECIPROCAL_X), fy = v128.load(terms, RECIPROCAL_Y), fz = v128.load(terms, RECIPROCAL_Z);
         const reaches = f32x4.splat(reach);
-        for (let b: usize = 0; b < blocks; b++) {
-          const block = n + b * MESH_NODE_BYTES;
-          const enterX = f32x4.mul(f32x4.sub(v128.load(block + nearX), nearOX), fx);
-          const enterY = f32x4.mul(f32x4.sub(v128.load(block + nearY), nearOY), fy);
-          const enterZ = f32x4.mul(f32x4.sub(v128.load(block + nearZ), nearOZ), fz);
-          const leaveX = f32x4.mul(f32x4.sub(v128.load(block + farX), farOX), fx);
-          const leaveY = f32x4.mul(f32x4.sub(v128.load(block + farY), farOY), fy);
-          const leaveZ = f32x4.mul(f32x4.sub(v128.load(block + farZ), farOZ), fz);
-          const enter = f32x4.pmax(f32x4.pmax(f32x4.pmax(f32x4.splat(0), enterX), enterY), enterZ);
-          const leave = f32x4.pmin(f32x4.pmin(f32x4.pmin(reaches, leaveX), leaveY), leaveZ);
-          v128.store(enters + (b << 4), enter);
-          mask |= i32x4.bitmask(f32x4.le(enter, f32x4.mul(leave, f32x4.splat(SLAB_WIDENING)))) << <i32>(b << 2);
+        // The blocks one after another, not in a loop (camera rays 3.5% faster on the terrain, shadow
+        // rays the same): a node has one to `MESH_NODE_BLOCKS` blocks, four.
+        mask = blockEntered(n, enters, nearOX, nearOY, nearOZ, farOX, farOY, farOZ, fx, fy, fz, reaches);
+        if (blocks > 1) {
+          mask |= blockEntered(n + MESH_NODE_BYTES, enters + 16, nearOX, nearOY, nearOZ, farOX, farOY, farOZ, fx, fy, fz, reaches) << 4;
+          if (blocks > 2) {
+            mask |= blockEntered(n + 2 * MESH_NODE_BYTES, enters + 32, nearOX, nearOY, nearOZ, farOX, farOY, farOZ, fx, fy, fz, reaches) << 8;
+            if (blocks > 3) mask |= blockEntered(n + 3 * MESH_NODE_BYTES, enters + 48, nearOX, nearOY, nearOZ, farOX, farOY, farOZ, fx, fy, fz, reaches) << 12;
+          }
         }
       } else {
         // The same arithmetic slot by slot: pmax(acc, t) is `acc < t ? t : acc`, pmin(acc, t) is `t < acc ? t : acc`.
