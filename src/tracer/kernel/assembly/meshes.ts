@@ -24,30 +24,27 @@ const SLAB_WIDENING: f32 = 1.00000095367431640625;
 const F32_LARGEST: f64 = 3.4028234663852886e38;
 const F32_LEAST_NORMAL: f64 = 1.1754943508222875e-38;
 
-/** f32 steps as f64 terms: f·2⁻²³ is one or two units in the last place of f32 f, and the least f32 steps off zero. */
+/** f32 steps as f64 terms: |x|·2⁻²³ is at least a unit in the last place of the f32s near x, and the least f32 steps off zero. */
 const F32_STEP: f64 = 1.1920928955078125e-7;
 const F32_LEAST: f64 = 1.401298464324817e-45;
 
 /**
- * An f32 at most x (x not NaN): its nearest, or, when that lies above x, a step of one or two
- * units below it (not the bits' neighbour: wasm2js's reinterpretation needs helpers its module
- * leaves out). Only ever looser than the tightest, which costs a sliver of culling. Both are
- * made and one is selected, with no branch: which way x rounds is a coin toss a branch would
- * mispredict half the time.
+ * An f32 at most x (x finite): x moved down by |x|·2⁻²³ and the least f32 step, held to the
+ * largest finite f32, then rounded to the nearest f32, which moves it back up by at most half
+ * a unit, less than the move (the f64 subtraction's own rounding is 2⁻⁵³ of x). One or two units
+ * below the tightest, which costs a sliver of culling, in half the operations of rounding first,
+ * comparing with x and selecting a stepped value (as this did: 4–8% of the terrain's cast,
+ * paired, on the path to the first node's test).
  */
 // @ts-ignore: decorator
 @inline function f32Below(x: f64): f32 {
-  const f = <f64><f32>x;
-  const stepped = select<f64>(F32_LARGEST, f - Math.abs(f) * F32_STEP - F32_LEAST, f == Infinity);
-  return <f32>select<f64>(f, stepped, f <= x);
+  return <f32>Math.min(x - Math.abs(x) * F32_STEP - F32_LEAST, F32_LARGEST);
 }
 
-/** An f32 at least x (x not NaN), as `f32Below` is at most. */
+/** An f32 at least x (x finite, or +∞, which stays), as `f32Below` is at most. */
 // @ts-ignore: decorator
 @inline function f32Above(x: f64): f32 {
-  const f = <f64><f32>x;
-  const stepped = select<f64>(-F32_LARGEST, f + Math.abs(f) * F32_STEP + F32_LEAST, f == -Infinity);
-  return <f32>select<f64>(f, stepped, f >= x);
+  return <f32>Math.max(x + Math.abs(x) * F32_STEP + F32_LEAST, -F32_LARGEST);
 }
 
 /**
