@@ -66,4 +66,14 @@ export class KernelChecks {
   linearToSrgb(linear: number): number {
     return this.instance.kernel.encodedSrgb(linear);
   }
+
+  /** The mesh walk's rounding of a ray's origin coordinate x to an f32 at most x (`f32Below`). */
+  slabBoundBelow(x: number): number {
+    return this.instance.kernel.slabBoundBelow(x);
+  }
+
+  /** The same to an f32 at least x (`f32Above`). */
+  slabBoundAbove(x: number): number {
+    return this.instance.kernel.slabBoundAbove(x);
+  }
 }

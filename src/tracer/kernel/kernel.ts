@@ -66,6 +66,8 @@ export interface KernelExports {
   placedRay(tag: number, grid: number, seed: number, x: number, y: number, ray: number, out: number): void;
   decodedSrgb(encoded: number): number;
   encodedSrgb(linear: number): number;
+  slabBoundBelow(x: number): number;
+  slabBoundAbove(x: number): number;
 }
 
 /** The host functions the kernel imports: JavaScript's `Math`, so that it rounds as every host does. */

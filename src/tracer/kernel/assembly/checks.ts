@@ -2,7 +2,8 @@
  * The kernel's maths one call at a time, for the unit tests that hold it to the textbook: the
  * refracted direction and its reflectance, the spread points of a disc light, the Perlin noise,
  * where each sampling strategy places a sample's rays, and the sRGB transfer functions the kernel
- * compiles from the hosts' `colour-space.ts`. Nothing here is on a tile's path.
+ * compiles from the hosts' `colour-space.ts`, and the mesh walk's roundings of a ray's origin to
+ * f32. Nothing here is on a tile's path.
  */
 
 import * as optics from './optics';
@@ -10,6 +11,7 @@ import { discPoint, refract } from './optics';
 import * as scene from './bound-scene';
 import * as camera from './camera';
 import { placeRay } from './camera';
+import { f32Above, f32Below } from './meshes';
 import { noise3 } from './surface';
 import { linearToSrgb, srgbToLinear } from '../../colour-space';
 
@@ -62,4 +64,14 @@ export function decodedSrgb(encoded: f64): f64 {
 /** `linearToSrgb` as the kernel compiles it: the sRGB encoding of a linear value. */
 export function encodedSrgb(linear: f64): f64 {
   return linearToSrgb(linear);
+}
+
+/** `f32Below` of meshes.ts: an f32 at most x (x finite), the slab test's rounding of a ray's origin. */
+export function slabBoundBelow(x: f64): f32 {
+  return f32Below(x);
+}
+
+/** `f32Above` of meshes.ts: an f32 at least x (x finite or +∞). */
+export function slabBoundAbove(x: f64): f32 {
+  return f32Above(x);
 }

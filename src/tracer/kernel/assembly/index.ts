@@ -43,7 +43,7 @@ export function scratchBytes(scene: usize): usize {
   return sceneScratchBytes(<i32>load<f64>(scene + (<usize>Header.LightCount << 3))) + pathScratchBytes(scene);
 }
 export { aimFirstRay, castRays, probe, traceRay } from './probe';
-export { decodedSrgb, discPointOf, encodedSrgb, noiseAt, placedRay, refractionOf } from './checks';
+export { decodedSrgb, discPointOf, encodedSrgb, noiseAt, placedRay, refractionOf, slabBoundAbove, slabBoundBelow } from './checks';
 
 // @ts-ignore: decorator
 @inline function clampUnit(c: f64): f64 {

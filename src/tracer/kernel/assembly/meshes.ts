@@ -37,13 +37,13 @@ const F32_LEAST: f64 = 1.401298464324817e-45;
  * paired, on the path to the first node's test).
  */
 // @ts-ignore: decorator
-@inline function f32Below(x: f64): f32 {
+@inline export function f32Below(x: f64): f32 {
   return <f32>Math.min(x - Math.abs(x) * F32_STEP - F32_LEAST, F32_LARGEST);
 }
 
 /** An f32 at least x (x finite, or +∞, which stays), as `f32Below` is at most. */
 // @ts-ignore: decorator
-@inline function f32Above(x: f64): f32 {
+@inline export function f32Above(x: f64): f32 {
   return <f32>Math.max(x + Math.abs(x) * F32_STEP + F32_LEAST, -F32_LARGEST);
 }
 
