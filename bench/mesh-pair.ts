@@ -7,6 +7,11 @@
  * load falls on both alike, and their answers must be the same numbers. Prints the medians of
  * each tree's Mrays/s (by the clock and by CPU time) and their ratio, with the load average, then
  * one JSON document.
+ *
+ * `--chunks N` also casts each batch in N parts, the two trees alternating part by part (a part
+ * is a few milliseconds, so a swing in the load of a shared machine falls on both alike), and
+ * prints the median of the parts' base ÷ new times for the camera and the shadow rays: steadier
+ * than whole casts when other work shares the machine (the parts' answers are held equal too).
  */
 
 import { existsSync } from 'node:fs';
@@ -17,7 +22,7 @@ import { buildSceneWith } from '../src/scene-lang/index.ts';
 import { packScene } from '../src/tracer/index.ts';
 import { CAST_RAY_FIELDS } from '../src/tracer/layout.ts';
 import { median } from './median.ts';
-import { roundOrder } from './timing.ts';
+import { roundOrder, timed } from './timing.ts';
 import { castOnce, frameRays, rayCaster, type RayCaster } from './mesh-rays.ts';
 import { terrainMesh, terrainScene } from './terrain.ts';
 import { argumentTaker } from './bench-args.ts';
@@ -27,6 +32,7 @@ const { option } = argumentTaker(args);
 const against = option('--mesh-against');
 const baseDir = resolve(against ?? '');
 const rounds = Number(option('--rounds') ?? 9);
+const chunks = Number(option('--chunks') ?? 0);
 const side = args.includes('--quick') ? 224 : undefined;
 const modules = ['src/scene-lang/index.ts', 'src/tracer/index.ts', 'bench/terrain.ts'].map((file) => join(baseDir, file));
 if (!against || modules.some((file) => !existsSync(file))) {
@@ -56,6 +62,26 @@ const casters: Record<'new' | 'base', RayCaster> = {
 const same = (a: Float64Array, b: Float64Array) => a.length === b.length && a.every((x, i) => Object.is(x, b[i]));
 const load = [loadavg()[0]];
 const times = { new: { wall: [] as number[], cpu: [] as number[] }, base: { wall: [] as number[], cpu: [] as number[] } };
+const partRatios = { camera: [] as number[], shadow: [] as number[] };
+
+/** Casts `rays` in `chunks` parts through both trees, alternating part by part, keeping each part's base ÷ new time. */
+function castInParts(round: number, rays: Float64Array, isShadow: boolean, ratios: number[]): void {
+  const count = rays.length / CAST_RAY_FIELDS;
+  const step = Math.ceil(count / chunks);
+  for (let part = 0; part * step < count; part++) {
+    const partRays = rays.subarray(part * step * CAST_RAY_FIELDS, Math.min(count, (part + 1) * step) * CAST_RAY_FIELDS);
+    const ms = { new: 0, base: 0 };
+    const answers: Partial<Record<'new' | 'base', Float64Array>> = {};
+    for (const tree of roundOrder(round + part, ['new', 'base'] as const)) {
+      const n = casters[tree].load(partRays);
+      ms[tree] = timed(() => casters[tree].cast(n, isShadow)).wallMs;
+      answers[tree] = casters[tree].answers(n);
+    }
+    if (!same(answers.new!, answers.base!)) throw new Error('the two trees answer the same rays differently');
+    if (round >= 0) ratios.push(ms.base / ms.new);
+  }
+}
+
 console.log(`terrain cast, this tree against ${baseDir}: ${camera.length / CAST_RAY_FIELDS} camera and ${shadow.length / CAST_RAY_FIELDS} shadow rays, simd, one thread, ${rounds} rounds, Node ${process.version}`);
 for (let round = -1; round < rounds; round++) {
   const casts = roundOrder(round, ['new', 'base'] as const).map((tree) => ({ tree, ...castOnce(casters[tree], camera, shadow) }));
@@ -65,6 +91,10 @@ for (let round = -1; round < rounds; round++) {
   for (const cast of casts) {
     times[cast.tree].wall.push(cast.cameraMs + cast.shadowMs);
     times[cast.tree].cpu.push(cast.cpuMs);
+  }
+  if (chunks > 0) {
+    castInParts(round, camera, false, partRatios.camera);
+    castInParts(round, shadow, true, partRatios.shadow);
   }
   load.push(loadavg()[0]);
 }
@@ -81,4 +111,10 @@ console.log(
   `new ÷ base speed: ${(figures.new.mraysPerSecond / figures.base.mraysPerSecond).toFixed(3)} (CPU ${(figures.new.cpuMraysPerSecond / figures.base.cpuMraysPerSecond).toFixed(3)}; ` +
     `median of the rounds' ratios ${median(pairedRatios).toFixed(3)}); load ${Math.min(...load).toFixed(2)}–${Math.max(...load).toFixed(2)}`,
 );
-console.log(JSON.stringify({ bench: 'mesh-against', base: baseDir, rounds, rays, figures, times, pairedRatios, load }));
+if (chunks > 0) {
+  console.log(
+    `part by part (${chunks} parts a batch, ${partRatios.camera.length + partRatios.shadow.length} pairs): base ÷ new time, median: ` +
+      `camera ${median(partRatios.camera).toFixed(3)}, shadow ${median(partRatios.shadow).toFixed(3)}`,
+  );
+}
+console.log(JSON.stringify({ bench: 'mesh-against', base: baseDir, rounds, rays, figures, times, pairedRatios, load, ...(chunks > 0 ? { chunks, partRatios } : {}) }));
