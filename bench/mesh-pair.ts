@@ -11,7 +11,10 @@
  * `--chunks N` also casts each batch in N parts, the two trees alternating part by part (a part
  * is a few milliseconds, so a swing in the load of a shared machine falls on both alike), and
  * prints the median of the parts' base ÷ new times for the camera and the shadow rays: steadier
- * than whole casts when other work shares the machine (the parts' answers are held equal too).
+ * than whole casts when other work shares the machine (the parts' answers are held equal too),
+ * but each part starts in caches the other tree has just filled, so its ratio is not the whole
+ * cast's (1.15 and 1.19 against 1.09 at load 3): it tells which way a change goes on a loaded
+ * machine; the whole casts give the figure.
  */
 
 import { existsSync } from 'node:fs';
