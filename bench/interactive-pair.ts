@@ -19,7 +19,7 @@ import { preview } from 'vite';
 import { launchChromium } from '../scripts/support/chromium.ts';
 import { openApp } from '../scripts/support/app-page.ts';
 import type { Page } from 'playwright';
-import { placeCursorInFirstSphere, typeAndAwaitResults, typeBurst, type KeyTiming } from './interactive.ts';
+import { openForTyping, typeAndAwaitResults, typeBurst, type KeyTiming } from './interactive.ts';
 import { sphereSeriesScene } from './sphere-series.ts';
 import { median } from './median.ts';
 import { roundOrder } from './timing.ts';
@@ -69,14 +69,7 @@ const results: Record<string, Record<'new' | 'old', { diagnostics: number | null
 /** A page of `build` with the case's scene open, idle, and the cursor in its first item's radius. */
 async function openCase(build: 'new' | 'old', c: (typeof cases)[number]): Promise<Page> {
   const page = await openApp(browser, servers[build].url, c.from);
-  await page.evaluate((fragment) => {
-    document.querySelector<HTMLElement>('#render-status')!.dataset.state = 'opening';
-    location.hash = fragment;
-  }, c.fragment);
-  await page.waitForSelector('#render-status[data-state="done"]', { state: 'attached', timeout: 600_000 });
-  // The opening's own work (the linter's first build) settles first.
-  await page.waitForTimeout(2000);
-  await placeCursorInFirstSphere(page);
+  await openForTyping(page, c.fragment);
   // A whole radius ("40") gets a decimal point, so the digits typed after it keep the sphere's size.
   if (c.name === 'welcome') await page.keyboard.type('.');
   await page.waitForSelector('#render-status[data-state="done"]', { state: 'attached', timeout: 60_000 });

@@ -89,6 +89,21 @@ async function openAndTime(page: Page, fragment: string): Promise<number | null>
   return painted;
 }
 
+/**
+ * Opens `fragment` (a scene, or `url=…`) in a page of the app and waits for its render, then 2 s
+ * more for the opening's own work (the linter's first build) to settle, and puts the cursor at
+ * the end of the first sphere's `radius` line.
+ */
+export async function openForTyping(page: Page, fragment: string): Promise<void> {
+  await page.evaluate((value) => {
+    document.querySelector<HTMLElement>('#render-status')!.dataset.state = 'opening';
+    location.hash = value;
+  }, fragment);
+  await page.waitForSelector('#render-status[data-state="done"]', { state: 'attached', timeout: 600_000 });
+  await page.waitForTimeout(2000);
+  await placeCursorInFirstSphere(page);
+}
+
 /** Puts the cursor at the end of the first sphere's `radius` line. */
 export async function placeCursorInFirstSphere(page: Page): Promise<void> {
   await page.locator('.cm-content').click();

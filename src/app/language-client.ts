@@ -9,7 +9,7 @@
  * message rather than freezing the page.
  */
 
-import type { Diagnostic, ImageResize, PickMap, TextChange } from '../scene-lang/index.ts';
+import { PickMapReceiver, type Diagnostic, type ImageResize, type PickMap, type TextChange } from '../scene-lang/index.ts';
 import type { PackedScene, RenderCostFacts } from '../tracer/index.ts';
 import type { FromLanguageWorker, ToLanguageWorker } from '../workers/language-protocol.ts';
 import { createLanguageWorker } from '../workers/language-worker-core.ts';
@@ -118,6 +118,8 @@ export class LanguageClient {
   /** The hang deadline of the render waiting, and the revision a worker last hung on. */
   private deadline: ReturnType<typeof setTimeout> | null = null;
   private hungOn = 0;
+  /** The pick maps' columns the host sent last (a host that replaces one sends its first whole). */
+  private readonly pickMaps = new PickMapReceiver();
   /** Edits numbered and waiting for `sendEditsLater`, in order (for the host they were numbered for). */
   private unsent: ToLanguageWorker[] = [];
 
@@ -291,6 +293,8 @@ export class LanguageClient {
         break;
       case 'scene':
       case 'not-rendered': {
+        // Every pick map, also one of a render no longer waited for: the next may keep its columns.
+        const pickMap = message.type === 'scene' ? this.pickMaps.receive(message.pickMap) : null;
         const waiting = this.waiting;
         if (waiting?.requestId !== message.requestId) return;
         this.waiting = null;
@@ -299,7 +303,7 @@ export class LanguageClient {
         const diagnostics = this.lastDiagnostics?.revision === message.revision ? this.lastDiagnostics.diagnostics : [];
         const scene: RenderableScene =
           message.type === 'scene'
-            ? { revision: message.revision, diagnostics, packed: message.packed, pickMap: message.pickMap, cost: message.cost, msPack: message.ms.pack }
+            ? { revision: message.revision, diagnostics, packed: message.packed, pickMap, cost: message.cost, msPack: message.ms.pack }
             : { revision: message.revision, diagnostics, packed: null, pickMap: null, cost: null, msPack: 0, sizeProblem: message.reason === 'size' ? message.message : undefined };
         if (scene.packed && !waiting.resize) this.lastScene = scene;
         waiting.resolve(scene);

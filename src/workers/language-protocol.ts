@@ -6,7 +6,7 @@
  * changes, never the whole text.
  */
 
-import type { BuiltScene, Diagnostic, ImageResize, PickMap, TextChange } from '../scene-lang/index.ts';
+import type { BuiltScene, Diagnostic, ImageResize, PickMapUpdate, TextChange } from '../scene-lang/index.ts';
 import type { PackedScene, RenderCostFacts } from '../tracer/pack/packed-scene.ts';
 
 /** Page → language worker. */
@@ -52,8 +52,11 @@ export type FromLanguageWorker =
       readonly revision: number;
       readonly requestId: number;
       readonly packed: PackedScene;
-      /** Which blocks of this revision's text drew each item, for picking items on the canvas (transferred). */
-      readonly pickMap: PickMap;
+      /**
+       * Which blocks of this revision's text drew each item, for picking items on the canvas
+       * (transferred); the per-item columns null where they are those sent last (`PickMapUpdate`).
+       */
+      readonly pickMap: PickMapUpdate;
       /** What its render's time grows with (read here, not on the page: it scans every item). */
       readonly cost: RenderCostFacts;
       /** Milliseconds spent packing. */

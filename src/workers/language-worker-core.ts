@@ -6,7 +6,7 @@
  * when a render asks for it.
  */
 
-import { SceneDocument, pickMapBuffers, pickMapOf, resizeScene, type AssetLoaders, type BuiltScene, type ImageResize } from '../scene-lang/index.ts';
+import { PickMapSender, SceneDocument, pickMapOf, resizeScene, type AssetLoaders, type BuiltScene, type ImageResize } from '../scene-lang/index.ts';
 import { packForWorkers, renderCostFacts, repackForWorkers, type PackedRevision } from '../tracer/index.ts';
 import { joinParts, partCut, readHead, type ParsedPart } from '../scene-lang/parse-parts.ts';
 import type { FromLanguageWorker, ToLanguageWorker } from './language-protocol.ts';
@@ -60,6 +60,8 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
    * shared memory is shared, and any other buffer is posted as a copy rather than handed over.
    */
   const lastPacked = new Map<string, PackedRevision>();
+  /** The pick maps' columns sent last: the page keeps them when a revision's are the same. */
+  const pickMaps = new PickMapSender();
   let scheduled = false;
   let working = false;
   /** A build or pack threw (a bug): nothing is retried until the next message, or it would loop. */
@@ -148,8 +150,8 @@ export function createLanguageWorker(post: PostToPage, options: LanguageWorkerOp
     // The document has not been edited since this build (a render waits for the newest build), so
     // its parse is the one the scene was compiled from, at this text's offsets. The packing is
     // not handed over: it stays readable here for the next revision's repack.
-    const pickMap = pickMapOf(scene, documents.get(build.docId)!.document.parse().ast);
-    post({ type: 'scene', revision, requestId, packed, pickMap, cost: renderCostFacts(packed), ms }, pickMapBuffers(pickMap));
+    const { update, transfer } = pickMaps.update(pickMapOf(scene, documents.get(build.docId)!.document.parse().ast));
+    post({ type: 'scene', revision, requestId, packed, pickMap: update, cost: renderCostFacts(packed), ms }, transfer);
   }
 
   function handle(message: ToLanguageWorker): void {

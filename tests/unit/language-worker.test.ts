@@ -88,8 +88,8 @@ describe('the language worker core', () => {
     const scene = posted[1] as Extract<FromLanguageWorker, { type: 'scene' }>;
     expect([scene.revision, scene.requestId]).toEqual([1, 7]);
     // The sphere and the plane, drawn from blocks 3 and 4 (after global, eye and light), ungrouped.
-    expect([...scene.pickMap.itemBlock]).toEqual([3, 4]);
-    expect([...scene.pickMap.groupBlock]).toEqual([-1, -1]);
+    expect([...scene.pickMap.itemBlock!]).toEqual([3, 4]);
+    expect([...scene.pickMap.groupBlock!]).toEqual([-1, -1]);
     expect(scene.pickMap.blockFrom[3]).toBe(SCENE.indexOf('item'));
     expect(scene.pickMap.blockTo[4]).toBe(SCENE.length - 1);
     expect(bytesOf(scene.packed)).toEqual(bytesOf(packScene(buildSceneWith(SCENE).scene!)));
@@ -98,6 +98,10 @@ describe('the language worker core', () => {
     await settle();
     expect(build).toHaveBeenCalledTimes(1);
     expect(posted.at(-1)).toMatchObject({ type: 'scene', revision: 1, requestId: 8 });
+    // Its pick map's per-item columns are those sent before: left out, the blocks' offsets sent.
+    const again = (posted.at(-1) as Extract<FromLanguageWorker, { type: 'scene' }>).pickMap;
+    expect([again.itemBlock, again.groupBlock, again.shape]).toEqual([null, null, null]);
+    expect(again.blockFrom[3]).toBe(SCENE.indexOf('item'));
   });
 
   it('renders the newest text when edits come after the request, and answers only the newest request', async () => {
