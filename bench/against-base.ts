@@ -14,20 +14,19 @@
  * then the sums of the medians and their ratios, then one JSON document.
  */
 
-import { existsSync, readdirSync } from 'node:fs';
+import { readdirSync } from 'node:fs';
 import { cpus, loadavg } from 'node:os';
 import { join, resolve } from 'node:path';
-import { pathToFileURL } from 'node:url';
 import { loadSceneFile } from '../src/node/load-scene.ts';
 import { renderSamples, type TraceEngine } from '../src/tracer/index.ts';
 import { median } from './median.ts';
 import { roundOrder, timed } from './timing.ts';
 import { argumentTaker } from './bench-args.ts';
+import { baseCheckout } from './base-checkout.ts';
 
 const args = process.argv.slice(2);
 const { option } = argumentTaker(args);
-const against = option('--against-base');
-const baseDir = resolve(against ?? '');
+const againstBase = option('--against-base');
 const rounds = Number(option('--rounds') ?? 3);
 const only = option('--scenes')?.split(',');
 const ourEngine = (option('--engine') ?? 'js') as TraceEngine;
@@ -40,19 +39,15 @@ interface BaseTree {
   renderSamples(packed: unknown, engine: string): { image: { samples: Uint8Array } };
 }
 
-const baseTracer = join(baseDir, 'src/tracer/index.ts');
-const baseLoader = join(baseDir, 'src/node/load-scene.ts');
-if (!against || !existsSync(baseTracer) || !existsSync(baseLoader)) {
-  console.error(
-    `--against-base DIR: no older checkout at ${baseDir || '(none given)'} (it needs src/tracer/index.ts and src/node/load-scene.ts, ` +
-      'from before the hand-written JavaScript tracer was deleted, with its node_modules and its kernel built): nothing to compare with',
-  );
-  process.exit(1);
-}
-const base: BaseTree = {
-  ...((await import(pathToFileURL(baseLoader).href)) as Pick<BaseTree, 'loadSceneFile'>),
-  ...((await import(pathToFileURL(baseTracer).href)) as Pick<BaseTree, 'renderSamples'>),
-};
+const checkout = await baseCheckout(
+  '--against-base',
+  againstBase,
+  ['src/node/load-scene.ts', 'src/tracer/index.ts'],
+  'one from before the hand-written JavaScript tracer was deleted, with its node_modules and its kernel built',
+);
+const baseDir = checkout.dir;
+const [baseLoader, baseTracer] = checkout.modules as [Pick<BaseTree, 'loadSceneFile'>, Pick<BaseTree, 'renderSamples'>];
+const base: BaseTree = { ...baseLoader, ...baseTracer };
 
 const files = readdirSync(corpus)
   .filter((f) => f.endsWith('.rt') && (!only || only.includes(f.slice(0, -3))))

@@ -9,28 +9,21 @@
  */
 
 import { createHash } from 'node:crypto';
-import { existsSync } from 'node:fs';
 import { loadavg } from 'node:os';
-import { join, resolve } from 'node:path';
-import { pathToFileURL } from 'node:url';
 import type { TriangleMesh } from '../src/scene-lang/index.ts';
 import { buildMeshHierarchy, type MeshHierarchy } from '../src/tracer/pack/mesh-bvh.ts';
 import { median } from './median.ts';
 import { roundOrder, timed } from './timing.ts';
 import { terrainMesh } from './terrain.ts';
 import { argumentTaker } from './bench-args.ts';
+import { baseCheckout } from './base-checkout.ts';
 
 const args = process.argv.slice(2);
 const { option } = argumentTaker(args);
-const against = option('--mesh-build-against');
-const baseDir = resolve(against ?? '');
+const checkout = await baseCheckout('--mesh-build-against', option('--mesh-build-against'), ['src/tracer/pack/mesh-bvh.ts']);
+const baseDir = checkout.dir;
 const rounds = Number(option('--rounds') ?? 9);
-const baseModule = join(baseDir, 'src/tracer/pack/mesh-bvh.ts');
-if (!against || !existsSync(baseModule)) {
-  console.error(`--mesh-build-against DIR: no checkout with src/tracer/pack/mesh-bvh.ts at ${baseDir || '(none given)'}: nothing to compare with`);
-  process.exit(1);
-}
-const baseBuild = ((await import(pathToFileURL(baseModule).href)) as { buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy }).buildMeshHierarchy;
+const baseBuild = (checkout.modules[0] as { buildMeshHierarchy(mesh: TriangleMesh): MeshHierarchy }).buildMeshHierarchy;
 const builds = { this: buildMeshHierarchy, base: baseBuild };
 type Tree = keyof typeof builds;
 

@@ -17,10 +17,7 @@
  * machine; the whole casts give the figure.
  */
 
-import { existsSync } from 'node:fs';
 import { loadavg } from 'node:os';
-import { join, resolve } from 'node:path';
-import { pathToFileURL } from 'node:url';
 import { buildSceneWith } from '../src/scene-lang/index.ts';
 import { packScene } from '../src/tracer/index.ts';
 import { CAST_RAY_FIELDS } from '../src/tracer/layout.ts';
@@ -29,20 +26,22 @@ import { roundOrder, timed } from './timing.ts';
 import { castOnce, frameRays, rayCaster, type RayCaster } from './mesh-rays.ts';
 import { terrainMesh, terrainScene } from './terrain.ts';
 import { argumentTaker } from './bench-args.ts';
+import { baseCheckout } from './base-checkout.ts';
 
 const args = process.argv.slice(2);
 const { option } = argumentTaker(args);
-const against = option('--mesh-against');
-const baseDir = resolve(against ?? '');
+const checkout = await baseCheckout('--mesh-against', option('--mesh-against'), ['src/scene-lang/index.ts', 'src/tracer/index.ts', 'bench/terrain.ts']);
+const baseDir = checkout.dir;
 const rounds = Number(option('--rounds') ?? 9);
 const chunks = Number(option('--chunks') ?? 0);
 const side = args.includes('--quick') ? 224 : undefined;
-const modules = ['src/scene-lang/index.ts', 'src/tracer/index.ts', 'bench/terrain.ts'].map((file) => join(baseDir, file));
-if (!against || modules.some((file) => !existsSync(file))) {
-  console.error(`--mesh-against DIR: no checkout at ${baseDir || '(none given)'} with ${modules.map((f) => f.slice(baseDir.length + 1)).join(', ')}: nothing to compare with`);
-  process.exit(1);
-}
-const [baseLanguage, baseTracer, baseTerrain] = await Promise.all(modules.map((file) => import(pathToFileURL(file).href)));
+/** What this bench takes from the older tree's scene language, tracer and terrain. */
+type BaseModules = [
+  { buildSceneWith: typeof buildSceneWith },
+  { packScene(scene: unknown): unknown; KernelRayCaster: new (packed: unknown, rays: number, engine: 'simd') => RayCaster },
+  { terrainMesh: typeof terrainMesh; terrainScene: typeof terrainScene },
+];
+const [baseLanguage, baseTracer, baseTerrain] = checkout.modules as BaseModules;
 
 /** A tree's terrain scene, packed by that tree. */
 function packTerrain(

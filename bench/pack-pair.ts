@@ -11,10 +11,7 @@
  */
 
 import { createHash } from 'node:crypto';
-import { existsSync } from 'node:fs';
 import { loadavg } from 'node:os';
-import { join, resolve } from 'node:path';
-import { pathToFileURL } from 'node:url';
 import { CompileCache, compile, SceneDocument, type Scene, type TextChange } from '../src/scene-lang/index.ts';
 import * as thisPack from '../src/tracer/pack/pack.ts';
 import * as thisRepack from '../src/tracer/pack/repack.ts';
@@ -23,19 +20,15 @@ import { median } from './median.ts';
 import { sphereSeriesScene } from './sphere-series.ts';
 import { roundOrder, timed } from './timing.ts';
 import { argumentTaker } from './bench-args.ts';
+import { baseCheckout } from './base-checkout.ts';
 
 const args = process.argv.slice(2);
 const { option } = argumentTaker(args);
-const against = option('--pack-against');
-const baseDir = resolve(against ?? '');
+const checkout = await baseCheckout('--pack-against', option('--pack-against'), ['src/tracer/pack/pack.ts', 'src/tracer/pack/repack.ts']);
+const baseDir = checkout.dir;
 const count = Number(option('--count') ?? 100_000);
 const rounds = Number(option('--rounds') ?? 9);
-const baseModules = ['pack.ts', 'repack.ts'].map((file) => join(baseDir, 'src/tracer/pack', file));
-if (!against || !baseModules.every((file) => existsSync(file))) {
-  console.error(`--pack-against DIR: no checkout with src/tracer/pack/pack.ts and repack.ts at ${baseDir || '(none given)'}: nothing to compare with`);
-  process.exit(1);
-}
-const [basePack, baseRepack] = (await Promise.all(baseModules.map((file) => import(pathToFileURL(file).href)))) as [typeof thisPack, typeof thisRepack];
+const [basePack, baseRepack] = checkout.modules as [typeof thisPack, typeof thisRepack];
 const packers = { this: { ...thisPack, ...thisRepack }, base: { ...basePack, ...baseRepack } };
 type Side = keyof typeof packers;
 const steps = ['pack', 'colour', 'radius'] as const;

@@ -6,28 +6,22 @@
  * tree's time by the clock and by CPU time, their ratio and the load average, then one JSON document.
  */
 
-import { existsSync } from 'node:fs';
 import { loadavg } from 'node:os';
-import { join, resolve } from 'node:path';
-import { pathToFileURL } from 'node:url';
+import { resolve } from 'node:path';
 import { parse } from '../src/scene-lang/index.ts';
 import { median } from './median.ts';
 import { sphereSeriesScene } from './sphere-series.ts';
 import { roundOrder } from './timing.ts';
 import { argumentTaker } from './bench-args.ts';
+import { baseCheckout } from './base-checkout.ts';
 
 const args = process.argv.slice(2);
 const { option } = argumentTaker(args);
-const against = option('--parse-against');
-const baseDir = resolve(against ?? '');
+const checkout = await baseCheckout('--parse-against', option('--parse-against'), ['src/scene-lang/index.ts']);
+const baseDir = checkout.dir;
 const rounds = Number(option('--rounds') ?? 9);
 const count = Number(option('--count') ?? 100_000);
-const baseModule = join(baseDir, 'src/scene-lang/index.ts');
-if (!against || !existsSync(baseModule)) {
-  console.error(`--parse-against DIR: no checkout at ${baseDir || '(none given)'} with src/scene-lang/index.ts: nothing to compare with`);
-  process.exit(1);
-}
-const baseParse = (await import(pathToFileURL(baseModule).href)).parse as typeof parse;
+const baseParse = (checkout.modules[0] as { parse: typeof parse }).parse;
 
 const text = sphereSeriesScene(count);
 const sides = [
