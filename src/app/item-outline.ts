@@ -5,6 +5,7 @@
  * pixels are never touched, so Save PNG saves the render only.
  */
 
+import { sameNumbers } from '../scene-lang/index.ts';
 import type { PixelItemIds } from '../tracer/index.ts';
 
 /**
@@ -54,7 +55,7 @@ export class ItemOutline {
    */
   show(pixels: PixelItemIds, outlined: Uint8Array): void {
     const { width, height, ids } = pixels;
-    if (this.overlay.width === width && this.overlay.height === height && this.drawnWidth === width && sameValues(this.drawnIds, ids) && sameValues(this.drawnOutlined, outlined)) {
+    if (this.overlay.width === width && this.overlay.height === height && this.drawnWidth === width && sameNumbers(this.drawnIds, ids) && sameNumbers(this.drawnOutlined, outlined)) {
       this.overlay.hidden = false;
       return;
     }
@@ -83,13 +84,6 @@ export class ItemOutline {
   hide(): void {
     this.overlay.hidden = true;
   }
-}
-
-/** Whether two arrays hold the same numbers. */
-function sameValues(a: Int32Array | Uint8Array, b: Int32Array | Uint8Array): boolean {
-  if (a.length !== b.length) return false;
-  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
-  return true;
 }
 
 /**

@@ -20,7 +20,7 @@ export {
   type MeshRequest,
 } from './asset-loads.ts';
 export { printScene } from './print.ts';
-export { PickMapReceiver, PickMapSender, pickMapOf, type PickMap, type PickMapUpdate } from './pick-map.ts';
+export { PickMapReceiver, PickMapSender, pickMapOf, sameNumbers, type PickMap, type PickMapUpdate } from './pick-map.ts';
 export { formatDiagnostic, hasErrors, LineIndex, type Diagnostic, type Severity } from './diagnostics.ts';
 export {
   BLOCKS,

@@ -43,8 +43,8 @@ type ItemColumns = Pick<PickMap, 'itemBlock' | 'groupBlock' | 'shape'>;
  */
 export type PickMapUpdate = Omit<PickMap, keyof ItemColumns> & { readonly [K in keyof ItemColumns]: PickMap[K] | null };
 
-/** Whether two arrays hold the same numbers. */
-function sameNumbers(a: ArrayLike<number>, b: ArrayLike<number>): boolean {
+/** Whether two arrays hold the same numbers (also the page's, for the item outline's redraw). */
+export function sameNumbers(a: ArrayLike<number>, b: ArrayLike<number>): boolean {
   if (a.length !== b.length) return false;
   for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
   return true;
